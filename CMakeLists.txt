@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(proofline VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the benchmarks and the demo's time budget assume it.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PROOFLINE_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(PROOFLINE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(PROOFLINE_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(PROOFLINE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(PROOFLINE_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(PROOFLINE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SQLite3 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(CLI11 REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(Threads REQUIRED)
+find_package(GTest REQUIRED)
+if(PROOFLINE_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Where the shipped model and claims live; the programs embed the model too.
+set(PROOFLINE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+enable_testing()
+
+# Each concept is its own folder and library; a folder that is not there yet is skipped.
+foreach(dir src/common src/ffsm ledger src/rules src/orchestrator src/report agents src/cli tests
+            bench fuzz)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,19 @@
+if(NOT PROOFLINE_BENCH)
+  return()
+endif()
+
+# proofline_bench(NAME SOURCES... LIBS libs...): Google Benchmark programs. Run them
+# from a Release build; each compares our code with its baseline in the same binary.
+function(proofline_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE PROOFLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+endfunction()
+
+foreach(dir ffsm ledger rules orchestrator report)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,171 @@
+#pragma once
+// A Ledger is an append-only, tamper-evident log of claims and verdicts stored in
+// one SQLite file. Every entry is a leaf of an RFC 6962 Merkle tree:
+//   leaf hash = SHA-256(0x00 ‖ entry bytes), node hash = SHA-256(0x01 ‖ left ‖ right),
+// where the entry bytes are the canonical JSON of {seq, kind, claim_id, time, payload}.
+//
+// A Ledger is safe for use by several processes at once: every append runs in its
+// own BEGIN IMMEDIATE transaction (WAL journal, synchronous=FULL, a busy timeout),
+// so an entry is either whole or absent after a crash. A Ledger object itself is
+// not thread-safe; give each thread its own.
+//
+// Errors are values (Status); a ledger that finds a bad entry says which one.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/sha256.h"
+
+namespace proofline::ledger {
+
+using Hash = Sha256Digest;
+
+class Status {
+ public:
+  enum class Code { kOk, kNotFound, kCorruption, kIoError, kInvalidArgument, kNotSupported };
+
+  Status() = default;
+  static Status OK() { return Status(); }
+  static Status NotFound(std::string message) { return Status(Code::kNotFound, std::move(message)); }
+  static Status Corruption(std::string message, std::optional<std::uint64_t> seq = std::nullopt) {
+    Status s(Code::kCorruption, std::move(message));
+    s.bad_seq_ = seq;
+    return s;
+  }
+  static Status IoError(std::string message) { return Status(Code::kIoError, std::move(message)); }
+  static Status InvalidArgument(std::string message) {
+    return Status(Code::kInvalidArgument, std::move(message));
+  }
+  static Status NotSupported(std::string message) {
+    return Status(Code::kNotSupported, std::move(message));
+  }
+
+  bool ok() const { return code_ == Code::kOk; }
+  bool IsNotFound() const { return code_ == Code::kNotFound; }
+  bool IsCorruption() const { return code_ == Code::kCorruption; }
+  bool IsIoError() const { return code_ == Code::kIoError; }
+  bool IsInvalidArgument() const { return code_ == Code::kInvalidArgument; }
+  bool IsNotSupported() const { return code_ == Code::kNotSupported; }
+  Code code() const { return code_; }
+  /// One line naming the file, the entry and what is wrong.
+  const std::string& message() const { return message_; }
+  /// For a corruption: the sequence number of the first bad entry, when one is to blame.
+  std::optional<std::uint64_t> bad_seq() const { return bad_seq_; }
+  std::string ToString() const;
+
+ private:
+  Status(Code code, std::string message) : code_(code), message_(std::move(message)) {}
+  Code code_ = Code::kOk;
+  std::string message_;
+  std::optional<std::uint64_t> bad_seq_;
+};
+
+enum class EntryKind { kClaimRegistered, kClaimAmended, kVerdict, kTreeHead };
+
+/// "claim_registered", "claim_amended", "verdict", "tree_head".
+const char* to_string(EntryKind kind);
+std::optional<EntryKind> parse_entry_kind(const std::string& text);
+
+/// What a caller appends. The ledger assigns seq and time.
+struct NewEntry {
+  EntryKind kind = EntryKind::kVerdict;
+  std::string claim_id;     // empty for entries that belong to no claim (tree heads)
+  nlohmann::json payload;   // stored in canonical form; must be finite JSON
+};
+
+/// An entry as stored. Sequence numbers start at 0 and have no gaps; seq is also
+/// the leaf index in the Merkle tree.
+struct Entry {
+  std::uint64_t seq = 0;
+  EntryKind kind = EntryKind::kVerdict;
+  std::string claim_id;
+  std::string time;          // UTC, ISO 8601 with microseconds, e.g. 2026-12-13T11:21:28.123456Z
+  std::string payload;       // canonical JSON text
+  Hash leaf_hash{};
+
+  nlohmann::json payload_json() const { return nlohmann::json::parse(payload); }
+};
+
+/// The bytes that are hashed into an entry's leaf.
+std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
+                        const std::string& time, const std::string& canonical_payload);
+
+struct TreeHead {
+  std::uint64_t size = 0;
+  Hash root{};               // SHA-256 of the empty string for size 0 (RFC 6962 §2.1)
+  std::string time;          // UTC, when the head was computed or stored
+};
+
+struct Options {
+  bool create_if_missing = true;
+  int busy_timeout_ms = 60000;
+  bool read_only = false;
+};
+
+/// What verify found. On failure `status` names the first bad entry or head.
+struct VerifyReport {
+  Status status;
+  std::uint64_t entries_checked = 0;
+  std::uint64_t heads_checked = 0;
+  TreeHead head;             // recomputed head of the whole ledger (when intact)
+};
+
+class Ledger {
+ public:
+  /// Schema version this build writes; a file with a newer one is refused.
+  static constexpr int kSchemaVersion = 1;
+
+  /// Opens (and creates, unless options say otherwise) the ledger at `path`.
+  /// A file that is not a ledger, or of a newer schema, is refused with a message.
+  static Status Open(const std::string& path, const Options& options,
+                     std::unique_ptr<Ledger>* ledger);
+
+  virtual ~Ledger() = default;
+
+  /// Appends one entry in its own transaction; stores its seq in *seq.
+  virtual Status Append(const NewEntry& entry, std::uint64_t* seq) = 0;
+  /// Appends all entries in one transaction: all are stored or none.
+  virtual Status AppendBatch(const std::vector<NewEntry>& entries,
+                             std::vector<std::uint64_t>* seqs) = 0;
+
+  virtual Status Get(std::uint64_t seq, Entry* entry) = 0;
+  /// Calls `visit` for each entry in seq order (optionally only those of one
+  /// claim); stops early when it returns false.
+  virtual Status ForEach(const std::function<bool(const Entry&)>& visit,
+                         const std::optional<std::string>& claim_id = std::nullopt) = 0;
+  virtual Status Size(std::uint64_t* size) = 0;
+
+  /// The Merkle tree head over every entry now in the ledger.
+  virtual Status CurrentHead(TreeHead* head) = 0;
+  /// Computes the current head, stores it in the heads table and appends a
+  /// tree_head entry recording it. Returns the stored head.
+  virtual Status PublishHead(TreeHead* head) = 0;
+  /// Stored heads, oldest first.
+  virtual Status StoredHeads(std::vector<TreeHead>* heads) = 0;
+
+  /// RFC 6962 §2.1.1 audit path of leaf `index` in the tree of the first `tree_size` leaves.
+  virtual Status InclusionProof(std::uint64_t index, std::uint64_t tree_size,
+                                std::vector<Hash>* proof) = 0;
+  /// RFC 6962 §2.1.2 consistency proof between the trees of sizes `old_size` <= `new_size`.
+  virtual Status ConsistencyProof(std::uint64_t old_size, std::uint64_t new_size,
+                                  std::vector<Hash>* proof) = 0;
+
+  /// Recomputes every leaf hash from the stored fields, checks sequence numbers,
+  /// every stored head and tree_head entry against the recomputed tree, and (when
+  /// given) that `expected` is consistent with the current tree.
+  virtual VerifyReport Verify(const std::optional<TreeHead>& expected = std::nullopt) = 0;
+
+  /// The file this ledger lives in.
+  virtual const std::string& path() const = 0;
+};
+
+/// Resolves the ledger path: `flag` if non-empty, else $PROOFLINE_LEDGER, else "proofline.db".
+std::string resolve_ledger_path(const std::string& flag);
+
+}  // namespace proofline::ledger

@@ -1,0 +1,21 @@
+add_library(proofline_cli_support STATIC command_registry.cc)
+target_include_directories(proofline_cli_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(proofline_cli_support PUBLIC CLI11::CLI11 proofline_common)
+
+# Command files register themselves (command_registry.h); they are linked as object
+# files into the program, never through a static library that could drop them.
+file(GLOB ffsm_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ffsm/*.cc)
+add_executable(ffsm ${ffsm_command_sources})
+target_link_libraries(ffsm PRIVATE proofline_cli_support)
+if(TARGET proofline_ffsm)
+  target_link_libraries(ffsm PRIVATE proofline_ffsm)
+endif()
+
+file(GLOB proofline_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proofline/*.cc)
+add_executable(proofline ${proofline_command_sources})
+target_link_libraries(proofline PRIVATE proofline_cli_support)
+foreach(lib proofline_ledger proofline_rules proofline_orchestrator proofline_report)
+  if(TARGET ${lib})
+    target_link_libraries(proofline PRIVATE ${lib})
+  endif()
+endforeach()

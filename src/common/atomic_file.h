@@ -1,0 +1,14 @@
+#pragma once
+// Output files that are either whole or absent.
+
+#include <string>
+#include <string_view>
+
+namespace proofline {
+
+/// Writes `contents` to a temporary file beside `path`, flushes it to disk and
+/// renames it over `path`. A crash or error leaves either the old file or none,
+/// never a half-written one. Throws InputError naming the path on failure.
+void write_file_atomically(const std::string& path, std::string_view contents);
+
+}  // namespace proofline

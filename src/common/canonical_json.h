@@ -1,0 +1,19 @@
+#pragma once
+// Canonical JSON: the byte form that is hashed and stored in the ledger.
+//
+// Object keys sorted by their UTF-8 bytes, no insignificant white space, strings
+// escaped minimally (UTF-8 kept as is), integers in decimal, other numbers in the
+// shortest form that parses back to the same double. Equal documents give equal
+// bytes on every machine. NaN and infinities have no JSON form and are refused.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace proofline {
+
+/// Throws std::invalid_argument naming the JSON path of a NaN or infinite number,
+/// or of a string that is not valid UTF-8.
+std::string canonical_json(const nlohmann::json& document);
+
+}  // namespace proofline

@@ -1,0 +1,64 @@
+#pragma once
+// A claim file (claims/README.md is the user-facing specification).
+//
+// A Claim is the validated, immutable form of one claim file: its rule compiles,
+// its metrics are declared, its agents are resolved. Its hash is the SHA-256 of
+// the canonical JSON of the file's document, so white space and key order in the
+// file do not change it, and any change of content does.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "rules/rule.h"
+
+namespace proofline::orchestrator {
+
+enum class Role { kRebuild, kSkeptic };
+/// "rebuild" or "skeptic".
+const char* to_string(Role role);
+
+struct AgentSpec {
+  /// As written in the claim file: a built agent's name ("rebuild-linear") or a
+  /// path relative to the claim file ("./toy-agent.sh").
+  std::string agent;
+  /// Absolute path of the executable for a path; empty for a built agent's name
+  /// (the orchestrator finds built agents beside the proofline binary).
+  std::string path;
+  nlohmann::json params = nlohmann::json::object();
+  /// A skeptic's own pre-registered refutation condition, if any.
+  std::optional<std::string> refutes_if;
+};
+
+struct Claim {
+  std::string id;
+  std::string title;
+  std::string statement;
+  std::string origin;                   // optional; empty when absent
+  std::vector<std::string> depends_on;  // ids of ancestor claims
+  nlohmann::json study = nlohmann::json::object();  // params shared by every job
+  rules::MetricDeclarations metrics;
+  rules::RuleText rule;
+  std::vector<AgentSpec> rebuilds;
+  std::vector<AgentSpec> skeptics;
+  int quorum = 1;
+
+  std::string source_path;   // the file it was read from
+  nlohmann::json document;   // the document exactly as read
+  std::string hash;          // hex SHA-256 of canonical_json(document)
+};
+
+/// Reads, parses and validates a claim file; compiles its rule and refutes_if
+/// conditions. Throws InputError with "FILE:LINE:COLUMN: ..." for syntax errors and
+/// "FILE: $.json.path: expected ..., found ..." for schema errors. Unknown keys are
+/// errors.
+Claim load_claim_file(const std::string& path);
+
+/// The same validation on a document already parsed; `origin` names it in errors
+/// and `base_directory` anchors relative agent paths.
+Claim claim_from_document(const nlohmann::json& document, const std::string& origin,
+                          const std::string& base_directory);
+
+}  // namespace proofline::orchestrator

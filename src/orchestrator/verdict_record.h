@@ -1,0 +1,89 @@
+#pragma once
+// The payload of a ledger "verdict" entry: one per job, written only by the
+// orchestrator, read by status, show and the report. It records facts (what the
+// agent reported and what the frozen rule said of it); the claim-level status is
+// computed from these records by the synthesis, never stored.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace proofline::orchestrator {
+
+/// Per-job verdict: CONFIRMED | BROKEN | INCONCLUSIVE | ERROR.
+inline constexpr const char* kConfirmed = "CONFIRMED";
+inline constexpr const char* kBroken = "BROKEN";
+inline constexpr const char* kInconclusive = "INCONCLUSIVE";
+inline constexpr const char* kError = "ERROR";
+
+struct CheckRecord {
+  std::string name;
+  bool passed = false;
+  std::string detail;
+};
+
+/// A skeptic's variant, judged by the rule.
+struct VariantRecord {
+  std::string label;
+  nlohmann::json params = nlohmann::json::object();
+  nlohmann::json metrics = nlohmann::json::object();  // as reported
+  std::string verdict;                                // CONFIRMED | BROKEN | INCONCLUSIVE
+  std::string reason;
+  nlohmann::json lets = nlohmann::json::object();     // scalar lets computed
+  /// The skeptic's refutes_if on this variant: true, false, or null (undefined / none).
+  nlohmann::json refutes_if = nullptr;
+};
+
+struct Provenance {
+  std::string agent_path;
+  std::string agent_sha256;
+  std::string agent_name;      // as the agent reported it
+  std::string agent_version;
+  std::string model_path;
+  std::string model_sha256;
+  std::string project_commit;
+  std::string host;
+  std::string start_time;      // UTC ISO 8601
+  std::string end_time;
+  int exit_status = 0;         // exit code, or 128 + signal number
+  std::string stderr_tail;
+};
+
+struct VerdictRecord {
+  std::string claim_hash;
+  int claim_version = 1;
+  std::string role;            // "rebuild" | "skeptic"
+  int roster_index = 0;        // position in the claim's rebuilds / skeptics list
+  std::string agent;           // as named in the claim file
+  nlohmann::json params = nlohmann::json::object();  // study params merged with the agent's
+  /// SHA-256 over claim hash, agent binary hash, model hash and params: a rerun
+  /// with the same inputs_key is skipped unless forced.
+  std::string inputs_key;
+
+  std::string verdict;         // CONFIRMED | BROKEN | INCONCLUSIVE | ERROR
+  std::string reason;
+  nlohmann::json lets = nlohmann::json::object();
+  nlohmann::json metrics = nlohmann::json::object();
+  std::vector<VariantRecord> variants;
+  std::vector<CheckRecord> checks;
+  nlohmann::json refutes_if = nullptr;  // on the top-level metrics, for skeptics
+  nlohmann::json notes = nullptr;
+  Provenance provenance;
+};
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CheckRecord, name, passed, detail)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VariantRecord, label, params, metrics, verdict,
+                                                reason, lets, refutes_if)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Provenance, agent_path, agent_sha256, agent_name,
+                                                agent_version, model_path, model_sha256,
+                                                project_commit, host, start_time, end_time,
+                                                exit_status, stderr_tail)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VerdictRecord, claim_hash, claim_version, role,
+                                                roster_index, agent, params, inputs_key, verdict,
+                                                reason, lets, metrics, variants, checks,
+                                                refutes_if, notes, provenance)
+
+}  // namespace proofline::orchestrator

@@ -1,0 +1,20 @@
+include(GoogleTest)
+
+# proofline_test(NAME SOURCES... LIBS libs...): one executable per test file, so a
+# suite that does not build never hides another. Tests run from the build tree and
+# find the shipped files through PROOFLINE_SOURCE_DIR and PROOFLINE_BIN_DIR.
+function(proofline_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PROOFLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(dir common ffsm ledger rules claims orchestrator agents report e2e)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,2 @@
+proofline_test(common_test SOURCES canonical_json_test.cc json_file_test.cc sha256_test.cc
+               atomic_file_test.cc LIBS proofline_common)
