@@ -12,7 +12,7 @@ function(proofline_bench name)
     PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 endfunction()
 
-foreach(dir ffsm ledger rules orchestrator report)
+foreach(dir ffsm studies ledger rules orchestrator report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
