@@ -1,0 +1,439 @@
+#include "orchestrator/claim.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/canonical_json.h"
+#include "common/input_error.h"
+#include "common/json_file.h"
+#include "common/sha256.h"
+
+namespace proofline::orchestrator {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A JSON path for messages: "$", "$.rule.let.gain", "$.rebuilds[0].agent".
+class Path {
+ public:
+  Path() : text_("$") {}
+  Path key(const std::string& name) const {
+    static const std::regex kPlain("[A-Za-z_][A-Za-z0-9_-]*");
+    Path child = *this;
+    if (std::regex_match(name, kPlain)) {
+      child.text_ += "." + name;
+    } else {
+      child.text_ += "[" + json(name).dump() + "]";
+    }
+    return child;
+  }
+  Path index(std::size_t i) const {
+    Path child = *this;
+    child.text_ += "[" + std::to_string(i) + "]";
+    return child;
+  }
+  const std::string& text() const { return text_; }
+  // The same path without "$." as the rules library names expressions ("rule.confirmed").
+  std::string rule_where() const { return text_.size() > 2 ? text_.substr(2) : text_; }
+
+ private:
+  std::string text_;
+};
+
+std::string json_quoted(const std::string& text) { return json(text).dump(); }
+
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
+  return out;
+}
+
+class Validator {
+ public:
+  Validator(std::string origin, std::string base_directory)
+      : origin_(std::move(origin)), base_directory_(std::move(base_directory)) {}
+
+  Claim validate(const json& document) {
+    const Path root;
+    expect_object(document, root);
+    check_keys(document, root,
+               {"id", "title", "statement", "origin", "depends_on", "study", "metrics", "rule",
+                "rebuilds", "skeptics", "quorum"});
+    Claim claim;
+    claim.id = required_id(document, root, "id");
+    claim.title = required_text(document, root, "title");
+    claim.statement = required_text(document, root, "statement");
+    if (document.contains("origin"))
+      claim.origin = string_at(document["origin"], root.key("origin"));
+    if (document.contains("depends_on")) {
+      claim.depends_on = read_depends_on(document["depends_on"], root.key("depends_on"), claim.id);
+    }
+    if (document.contains("study")) {
+      expect_object(document["study"], root.key("study"));
+      claim.study = document["study"];
+    }
+    claim.metrics = read_metrics(required(document, root, "metrics"), root.key("metrics"));
+    claim.rule = read_rule(required(document, root, "rule"), root.key("rule"), claim.metrics);
+    compile_rule(claim.rule, claim.metrics);
+    claim.rebuilds = read_roster(required(document, root, "rebuilds"), root.key("rebuilds"),
+                                 Role::kRebuild, claim);
+    claim.skeptics = read_roster(required(document, root, "skeptics"), root.key("skeptics"),
+                                 Role::kSkeptic, claim);
+    claim.quorum =
+        read_quorum(required(document, root, "quorum"), root.key("quorum"), claim.rebuilds.size());
+    claim.source_path = origin_;
+    claim.document = document;
+    try {
+      claim.hash = sha256_hex(canonical_json(document));
+    } catch (const std::invalid_argument& error) {
+      throw InputError(origin_ + ": " + error.what());
+    }
+    return claim;
+  }
+
+ private:
+  [[noreturn]] void fail(const Path& path, const std::string& message) const {
+    throw InputError(origin_ + ": " + path.text() + ": " + message);
+  }
+  [[noreturn]] void fail_expected(const Path& path, const std::string& expected,
+                                  const json& found) const {
+    fail(path, "expected " + expected + ", found " + json_type_phrase(found));
+  }
+
+  void expect_object(const json& value, const Path& path) const {
+    if (!value.is_object()) fail_expected(path, "an object", value);
+  }
+
+  // Unknown keys are errors: a misspelt "confimed" must not silently drop a branch.
+  void check_keys(const json& object, const Path& path,
+                  const std::vector<std::string>& allowed) const {
+    for (const auto& item : object.items()) {
+      if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
+        fail(path.key(item.key()), "expected one of the keys " + join(allowed, ", ") +
+                                       ", found an unknown key " + json_quoted(item.key()));
+      }
+    }
+  }
+
+  const json& required(const json& object, const Path& path, const std::string& key) const {
+    if (!object.contains(key)) {
+      fail(path, "expected the key " + json_quoted(key) + ", found no such key");
+    }
+    return object[key];
+  }
+
+  std::string string_at(const json& value, const Path& path) const {
+    if (!value.is_string()) fail_expected(path, "a string", value);
+    return value.get<std::string>();
+  }
+
+  std::string required_text(const json& object, const Path& path, const std::string& key) const {
+    const Path at = path.key(key);
+    std::string text = string_at(required(object, path, key), at);
+    if (text.empty()) fail(at, "expected a non-empty string, found an empty string");
+    return text;
+  }
+
+  std::string id_at(const json& value, const Path& path) const {
+    static const std::regex kId("[a-z0-9][a-z0-9-]*");
+    std::string id = string_at(value, path);
+    if (!std::regex_match(id, kId)) {
+      fail(path,
+           "expected a claim id of lower-case letters, digits and '-' (not starting with "
+           "'-'), found " +
+               json_quoted(id));
+    }
+    return id;
+  }
+
+  std::string required_id(const json& object, const Path& path, const std::string& key) const {
+    return id_at(required(object, path, key), path.key(key));
+  }
+
+  std::vector<std::string> read_depends_on(const json& value, const Path& path,
+                                           const std::string& own_id) const {
+    if (!value.is_array()) fail_expected(path, "an array of claim ids", value);
+    std::vector<std::string> ids;
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      std::string id = id_at(value[i], path.index(i));
+      if (id == own_id)
+        fail(path.index(i), "expected another claim's id, found the claim's own id");
+      if (std::find(ids.begin(), ids.end(), id) != ids.end()) {
+        fail(path.index(i), "expected each id once, found " + json_quoted(id) + " again");
+      }
+      ids.push_back(std::move(id));
+    }
+    return ids;
+  }
+
+  static bool is_identifier(const std::string& name) {
+    static const std::regex kIdentifier("[A-Za-z_][A-Za-z0-9_]*");
+    return std::regex_match(name, kIdentifier);
+  }
+
+  static bool is_builtin_function(const std::string& name) {
+    for (const rules::FunctionInfo& info : rules::builtin_functions()) {
+      if (info.name == name) return true;
+    }
+    return false;
+  }
+
+  void check_name(const std::string& name, const Path& path, const std::string& what) const {
+    if (!is_identifier(name)) {
+      fail(path, "expected " + what +
+                     " made of letters, digits and '_' (not starting with a "
+                     "digit), found " +
+                     json_quoted(name));
+    }
+    if (is_builtin_function(name)) {
+      fail(path,
+           "expected " + what + " that is not a built-in function, found " + json_quoted(name));
+    }
+  }
+
+  rules::MetricDeclarations read_metrics(const json& value, const Path& path) const {
+    expect_object(value, path);
+    if (value.empty()) fail(path, "expected at least one metric, found an empty object");
+    rules::MetricDeclarations metrics;
+    for (const auto& item : value.items()) {
+      const Path at = path.key(item.key());
+      check_name(item.key(), at, "a metric name");
+      const std::string kind = string_at(item.value(), at);
+      if (kind == "scalar") {
+        metrics[item.key()] = rules::MetricKind::kScalar;
+      } else if (kind == "series") {
+        metrics[item.key()] = rules::MetricKind::kSeries;
+      } else {
+        fail(at, "expected \"scalar\" or \"series\", found " + json_quoted(kind));
+      }
+    }
+    return metrics;
+  }
+
+  // Names a let expression mentions that are themselves lets. The scan may see a
+  // name that is not a reference (it does not parse), which can only add an edge;
+  // the rule compiler then judges the expression itself.
+  static std::set<std::string> mentioned_lets(const std::string& text,
+                                              const std::map<std::string, std::string>& lets) {
+    std::set<std::string> found;
+    std::size_t i = 0;
+    while (i < text.size()) {
+      const unsigned char c = static_cast<unsigned char>(text[i]);
+      if (std::isalnum(c) || c == '_') {
+        std::size_t end = i;
+        while (end < text.size() &&
+               (std::isalnum(static_cast<unsigned char>(text[end])) || text[end] == '_')) {
+          ++end;
+        }
+        // A run starting with a digit is (part of) a number such as 1e5, never a name.
+        const std::string word = text.substr(i, end - i);
+        if (!std::isdigit(c) && lets.count(word)) found.insert(word);
+        i = end;
+      } else {
+        ++i;
+      }
+    }
+    return found;
+  }
+
+  // JSON objects carry no order (the claim hash is over sorted keys), so the lets
+  // are put in dependency order, ties broken by name; a cycle is an error.
+  std::vector<std::pair<std::string, std::string>> order_lets(
+      const std::map<std::string, std::string>& lets, const Path& path) const {
+    std::map<std::string, std::set<std::string>> depends;
+    for (const auto& [name, text] : lets) depends[name] = mentioned_lets(text, lets);
+    std::vector<std::pair<std::string, std::string>> ordered;
+    std::set<std::string> done;
+    while (ordered.size() < lets.size()) {
+      bool progressed = false;
+      for (const auto& [name, text] : lets) {
+        if (done.count(name)) continue;
+        const auto& needs = depends[name];
+        if (std::all_of(needs.begin(), needs.end(),
+                        [&](const std::string& n) { return done.count(n) > 0; })) {
+          ordered.emplace_back(name, text);
+          done.insert(name);
+          progressed = true;
+          break;  // restart so that ties are broken by name
+        }
+      }
+      if (!progressed) {
+        for (const auto& [name, text] : lets) {
+          if (!done.count(name)) {
+            fail(path.key(name),
+                 "expected a definition that does not depend on itself, found "
+                 "the cycle " +
+                     describe_cycle(name, depends, done));
+          }
+        }
+      }
+    }
+    return ordered;
+  }
+
+  static std::string describe_cycle(const std::string& start,
+                                    const std::map<std::string, std::set<std::string>>& depends,
+                                    const std::set<std::string>& done) {
+    // Walk undone dependencies until a name repeats; every undone let is on or leads to a cycle.
+    std::vector<std::string> walk{start};
+    while (true) {
+      const std::string& current = walk.back();
+      std::string next;
+      for (const std::string& n : depends.at(current)) {
+        if (!done.count(n)) {
+          next = n;
+          break;
+        }
+      }
+      const auto seen = std::find(walk.begin(), walk.end(), next);
+      if (seen != walk.end()) {
+        std::vector<std::string> cycle(seen, walk.end());
+        cycle.push_back(next);
+        return join(cycle, " -> ");
+      }
+      walk.push_back(next);
+    }
+  }
+
+  rules::RuleText read_rule(const json& value, const Path& path,
+                            const rules::MetricDeclarations& metrics) const {
+    expect_object(value, path);
+    check_keys(value, path, {"let", "confirmed", "broken"});
+    rules::RuleText rule;
+    if (value.contains("let")) {
+      const Path let_path = path.key("let");
+      const json& let = value["let"];
+      expect_object(let, let_path);
+      std::map<std::string, std::string> lets;
+      for (const auto& item : let.items()) {
+        const Path at = let_path.key(item.key());
+        check_name(item.key(), at, "a let name");
+        if (metrics.count(item.key())) {
+          fail(at, "expected a let name that is not a metric, found the metric " +
+                       json_quoted(item.key()));
+        }
+        std::string text = string_at(item.value(), at);
+        if (text.empty()) fail(at, "expected an expression, found an empty string");
+        lets[item.key()] = std::move(text);
+      }
+      rule.let = order_lets(lets, let_path);
+    }
+    rule.confirmed = required_text(value, path, "confirmed");
+    rule.broken = required_text(value, path, "broken");
+    return rule;
+  }
+
+  // "rule.confirmed:7: expected ..." from the rules library -> "FILE: $.rule.confirmed:7: ...".
+  [[noreturn]] void fail_rule(const rules::RuleError& error) const {
+    throw InputError(origin_ + ": $." + error.where() + ":" + std::to_string(error.column()) +
+                     ": " + error.detail());
+  }
+
+  void compile_rule(const rules::RuleText& text, const rules::MetricDeclarations& metrics) {
+    try {
+      rules::Rule::compile(text, metrics);
+    } catch (const rules::RuleError& error) {
+      fail_rule(error);
+    }
+  }
+
+  std::string resolve_agent_path(const std::string& agent) const {
+    fs::path path(agent);
+    if (path.is_relative()) path = fs::path(base_directory_) / path;
+    return path.lexically_normal().string();
+  }
+
+  std::vector<AgentSpec> read_roster(const json& value, const Path& path, Role role,
+                                     const Claim& claim) const {
+    if (!value.is_array()) fail_expected(path, "an array of agents", value);
+    if (role == Role::kRebuild && value.empty()) {
+      fail(path, "expected at least one rebuild agent, found an empty array");
+    }
+    std::vector<std::string> let_names;
+    for (const auto& [name, text] : claim.rule.let) let_names.push_back(name);
+    std::vector<AgentSpec> roster;
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      const Path at = path.index(i);
+      const json& entry = value[i];
+      expect_object(entry, at);
+      if (role == Role::kRebuild) {
+        check_keys(entry, at, {"agent", "params"});
+      } else {
+        check_keys(entry, at, {"agent", "params", "refutes_if"});
+      }
+      AgentSpec spec;
+      spec.agent = required_text(entry, at, "agent");
+      if (spec.agent.find('/') != std::string::npos) {
+        spec.path = resolve_agent_path(spec.agent);
+      } else {
+        static const std::regex kAgentName("[A-Za-z0-9][A-Za-z0-9._-]*");
+        if (!std::regex_match(spec.agent, kAgentName)) {
+          fail(at.key("agent"),
+               "expected a built agent's name (letters, digits, '.', '_', '-') or a path "
+               "containing '/' such as \"./my-agent\", found " +
+                   json_quoted(spec.agent));
+        }
+      }
+      if (entry.contains("params")) {
+        expect_object(entry["params"], at.key("params"));
+        spec.params = entry["params"];
+      }
+      if (entry.contains("refutes_if")) {
+        const Path refutes_path = at.key("refutes_if");
+        std::string text = string_at(entry["refutes_if"], refutes_path);
+        if (text.empty()) fail(refutes_path, "expected an expression, found an empty string");
+        try {
+          rules::Condition::compile(text, refutes_path.rule_where(), claim.metrics, let_names);
+        } catch (const rules::RuleError& error) {
+          fail_rule(error);
+        }
+        spec.refutes_if = std::move(text);
+      }
+      roster.push_back(std::move(spec));
+    }
+    return roster;
+  }
+
+  int read_quorum(const json& value, const Path& path, std::size_t rebuilds) const {
+    const std::string range =
+        "an integer from 1 to " + std::to_string(rebuilds) + " (the number of rebuilds)";
+    if (!value.is_number_integer()) fail_expected(path, range, value);
+    if (value.is_number_unsigned()) {
+      const auto n = value.get<std::uint64_t>();
+      if (n >= 1 && n <= rebuilds) return static_cast<int>(n);
+    } else {
+      const auto n = value.get<std::int64_t>();
+      if (n >= 1 && static_cast<std::uint64_t>(n) <= rebuilds) return static_cast<int>(n);
+    }
+    fail(path, "expected " + range + ", found " + value.dump());
+  }
+
+  std::string origin_;
+  std::string base_directory_;
+};
+
+}  // namespace
+
+const char* to_string(Role role) { return role == Role::kRebuild ? "rebuild" : "skeptic"; }
+
+Claim load_claim_file(const std::string& path) {
+  const json document = read_json_file(path);
+  std::error_code error;
+  fs::path absolute = fs::absolute(path, error);
+  if (error) absolute = fs::path(path);
+  return claim_from_document(document, path, absolute.lexically_normal().parent_path().string());
+}
+
+Claim claim_from_document(const json& document, const std::string& origin,
+                          const std::string& base_directory) {
+  return Validator(origin, base_directory).validate(document);
+}
+
+}  // namespace proofline::orchestrator

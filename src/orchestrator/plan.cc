@@ -1,0 +1,169 @@
+#include "orchestrator/plan.h"
+
+#include <filesystem>
+
+#include "common/canonical_json.h"
+#include "common/input_error.h"
+#include "common/sha256.h"
+#include "orchestrator/agent_locator.h"
+
+namespace proofline::orchestrator {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string claim_directory(const Claim& claim) {
+  std::error_code error;
+  fs::path path = fs::absolute(claim.source_path, error);
+  if (error) path = claim.source_path;
+  return path.lexically_normal().parent_path().string();
+}
+
+json merged_params(const json& study, const json& agent_params) {
+  json params = study.is_object() ? study : json::object();
+  for (const auto& item : agent_params.items()) params[item.key()] = item.value();
+  return params;
+}
+
+std::uint32_t seed_of(const Job& job) {
+  const json inputs = {{"claim_hash", job.claim_hash},
+                       {"params", job.params},
+                       {"role", to_string(job.role)},
+                       {"roster_index", job.roster_index}};
+  const Sha256Digest digest = sha256(canonical_json(inputs));
+  return (std::uint32_t{digest[0]} << 24) | (std::uint32_t{digest[1]} << 16) |
+         (std::uint32_t{digest[2]} << 8) | std::uint32_t{digest[3]};
+}
+
+std::string inputs_key_of(const Job& job) {
+  const json inputs = {{"agent_sha256", job.agent_sha256}, {"claim_hash", job.claim_hash},
+                       {"model_sha256", job.model_sha256}, {"params", job.params},
+                       {"role", to_string(job.role)},      {"roster_index", job.roster_index}};
+  return sha256_hex(canonical_json(inputs));
+}
+
+bool is_readable_file(const std::string& path) {
+  std::error_code error;
+  return fs::is_regular_file(path, error);
+}
+
+class Planner {
+ public:
+  Planner(const Claim& claim, int version, const PlanOptions& options)
+      : claim_(claim), version_(version), options_(options), base_(claim_directory(claim)) {
+    directories_ = options.agent_directories;
+    if (options.use_default_agent_directories) {
+      for (const std::string& d : default_agent_directories()) directories_.push_back(d);
+    }
+  }
+
+  std::vector<Job> plan() {
+    std::vector<Job> jobs;
+    for (std::size_t i = 0; i < claim_.rebuilds.size(); ++i) {
+      jobs.push_back(plan_one(Role::kRebuild, static_cast<int>(i), claim_.rebuilds[i]));
+    }
+    for (std::size_t i = 0; i < claim_.skeptics.size(); ++i) {
+      jobs.push_back(plan_one(Role::kSkeptic, static_cast<int>(i), claim_.skeptics[i]));
+    }
+    return jobs;
+  }
+
+ private:
+  void problem(Job& job, const std::string& message) const {
+    if (!options_.tolerate_missing) throw InputError(message);
+    if (job.problem.empty()) job.problem = message;
+  }
+
+  Job plan_one(Role role, int index, const AgentSpec& spec) {
+    Job job;
+    job.claim_id = claim_.id;
+    job.claim_hash = claim_.hash;
+    job.claim_version = version_;
+    job.role = role;
+    job.roster_index = index;
+    job.agent = spec;
+    job.params = merged_params(claim_.study, spec.params);
+    const std::string at = "$." + job.roster_label();
+
+    try {
+      job.executable = locate_agent(spec, claim_.source_path, at + ".agent", directories_);
+      job.agent_sha256 = sha256_file_hex(job.executable);
+    } catch (const InputError& error) {
+      problem(job, error.what());
+    }
+
+    if (job.params.contains("model")) {
+      // The model key may come from the agent's params or from the study.
+      const std::string model_at =
+          spec.params.contains("model") ? at + ".params.model" : std::string("$.study.model");
+      const json& model = job.params["model"];
+      if (!model.is_string() || model.get<std::string>().empty()) {
+        problem(job, claim_.source_path + ": " + model_at +
+                         ": expected a model file path (a non-empty string), found " +
+                         (model.is_string() ? std::string("an empty string")
+                                            : std::string(model.type_name())));
+      } else {
+        fs::path path(model.get<std::string>());
+        if (path.is_relative()) path = fs::path(base_) / path;
+        job.model_path = path.lexically_normal().string();
+        if (!is_readable_file(job.model_path)) {
+          problem(job, claim_.source_path + ": " + model_at + ": expected a model file at " +
+                           job.model_path + ", found none");
+          job.model_path.clear();
+        } else {
+          job.model_sha256 = sha256_file_hex(job.model_path);
+        }
+      }
+    } else {
+      job.model_path = options_.default_model_path;
+      job.model_sha256 = options_.default_model_sha256;
+      if (job.model_sha256.empty()) {
+        if (!job.model_path.empty() && is_readable_file(job.model_path)) {
+          job.model_sha256 = sha256_file_hex(job.model_path);
+        } else {
+          problem(job, claim_.source_path + ": " + at +
+                           ": expected the default model file, found " +
+                           (job.model_path.empty() ? std::string("no default model given")
+                                                   : "none at " + job.model_path));
+        }
+      }
+    }
+    job.seed = seed_of(job);
+    job.inputs_key = inputs_key_of(job);
+    return job;
+  }
+
+  const Claim& claim_;
+  int version_;
+  const PlanOptions& options_;
+  std::string base_;
+  std::vector<std::string> directories_;
+};
+
+}  // namespace
+
+std::string Job::roster_label() const {
+  return std::string(role == Role::kRebuild ? "rebuilds" : "skeptics") + "[" +
+         std::to_string(roster_index) + "]";
+}
+
+std::vector<Job> plan_jobs(const Claim& claim, int claim_version, const PlanOptions& options) {
+  return Planner(claim, claim_version, options).plan();
+}
+
+json job_document(const Job& job) {
+  return {{"protocol", kProtocolVersion},
+          {"job_id", job.inputs_key},
+          {"claim_id", job.claim_id},
+          {"claim_hash", job.claim_hash},
+          {"claim_version", job.claim_version},
+          {"role", to_string(job.role)},
+          {"roster_index", job.roster_index},
+          {"params", job.params},
+          {"model_path", job.model_path},
+          {"model_sha256", job.model_sha256},
+          {"seed", job.seed}};
+}
+
+}  // namespace proofline::orchestrator

@@ -1,0 +1,72 @@
+#pragma once
+// Job planning: claim × roster (rebuilds, then skeptics) → jobs (DESIGN §1).
+//
+// A Job carries everything that determines its result, so two jobs with the same
+// inputs_key are the same measurement and a verdict already recorded under that
+// key need not be computed again. Planning reads files (agent binaries, models)
+// only to hash them; it runs nothing.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "orchestrator/claim.h"
+
+namespace proofline::orchestrator {
+
+/// The version of the job and result documents (agents/PROTOCOL.md).
+inline constexpr int kProtocolVersion = 1;
+
+struct Job {
+  std::string claim_id;
+  std::string claim_hash;
+  int claim_version = 1;
+  Role role = Role::kRebuild;
+  int roster_index = 0;      // position in the claim's rebuilds or skeptics
+  AgentSpec agent;           // as the claim names it
+  std::string executable;    // absolute path of the agent binary
+  std::string agent_sha256;  // hex SHA-256 of the binary's bytes
+  /// claim.study with the agent's params laid over it key by key (the agent wins).
+  nlohmann::json params = nlohmann::json::object();
+  std::string model_path;  // absolute; params["model"] or the default model
+  std::string model_sha256;
+  /// Deterministic: derived from the claim hash, role, roster index and params, so
+  /// a rebuilt agent binary gets the same seed. In [0, 2^32).
+  std::uint32_t seed = 0;
+  /// Hex SHA-256 of canonical JSON {claim_hash, agent_sha256, model_sha256, params,
+  /// role, roster_index}; also the job id.
+  std::string inputs_key;
+  /// Empty when planned fully; otherwise why the agent or model could not be
+  /// hashed (only with PlanOptions::tolerate_missing).
+  std::string problem;
+
+  /// "rebuilds[0]" or "skeptics[2]": where the job's agent sits in the claim file.
+  std::string roster_label() const;
+};
+
+struct PlanOptions {
+  /// The model used when params has no "model": the runner writes the embedded
+  /// default model into the run directory and passes that path here.
+  std::string default_model_path;
+  /// Its SHA-256; computed from default_model_path when empty.
+  std::string default_model_sha256;
+  /// Where built agents are looked up (agent_locator.h).
+  std::vector<std::string> agent_directories;
+  bool use_default_agent_directories = true;
+  /// When true, a missing agent or model does not throw: the job is returned with
+  /// `problem` set and the missing hashes empty (for `proofline status`).
+  bool tolerate_missing = false;
+};
+
+/// The jobs of one claim version: every rebuild, then every skeptic, in roster order.
+/// Throws InputError naming the claim file and JSON path when an agent or model
+/// cannot be found (unless options.tolerate_missing).
+std::vector<Job> plan_jobs(const Claim& claim, int claim_version, const PlanOptions& options);
+
+/// The protocol-v1 job document given to the agent (`AGENT --job JOB.json`):
+/// {"protocol":1, "job_id", "claim_id", "claim_hash", "claim_version", "role",
+///  "roster_index", "params", "model_path", "model_sha256", "seed"}.
+nlohmann::json job_document(const Job& job);
+
+}  // namespace proofline::orchestrator
