@@ -1,0 +1,65 @@
+#pragma once
+// Conditioning of the free flyer at one configuration: det J, singular values of
+// J_nu_e, J⊕ and Γ, their minima and norms. Two entry points:
+// - evaluate_conditioning: every number (full descending spectra by Jacobi SVD);
+//   for reports and the `ffsm conditioning` command.
+// - evaluate_sigma_min: only the three σ_min, fast (no SVD); for sweeps and maps.
+//
+// Fast σ_min method. σ_min(A) = 1/‖A⁻¹‖₂ = 1/√λ_max(A⁻ᵀA⁻¹): A⁻¹ from an LU
+// factorization (for Γ, the closed-form inverse built on J⊕'s LU), then the largest
+// eigenvalue of the symmetric Gram matrix by Householder tridiagonalization and
+// implicit QL. Why not the eigenvalues of AᵀA: squaring loses every σ below
+// √ε·σ_max ≈ 1e-8, so a singular Γ would read 1e-8 instead of ~1e-17. The largest
+// eigenvalue of A⁻ᵀA⁻¹ is computed to relative accuracy ε, and A⁻¹ by a backward
+// stable LU, so the absolute error of σ_min is O(ε·‖A‖), like an SVD's. An exactly
+// zero pivot gives σ_min = 0. Tested against Eigen::JacobiSVD (conditioning_test).
+
+#include "ffsm/data.h"
+#include "ffsm/model.h"
+
+namespace proofline::ffsm {
+
+using SingularValues6 = Eigen::Matrix<double, 6, 1>;
+using SingularValues12 = Eigen::Matrix<double, 12, 1>;
+
+/// Everything `ffsm conditioning` prints. Singular values are descending.
+struct Conditioning {
+  double det_J = 0.0;                                   ///< det J_nu_e (m³)
+  SingularValues6 sigma_J = SingularValues6::Zero();    ///< σ(J_nu_e)
+  SingularValues6 sigma_J_plus = SingularValues6::Zero();    ///< σ(J⊕)
+  SingularValues12 sigma_gamma = SingularValues12::Zero();   ///< σ(Γ)
+  double sigma_min_J = 0.0;
+  double sigma_min_J_plus = 0.0;
+  double sigma_min_gamma = 0.0;
+  double norm_J = 0.0;       ///< spectral norm ‖J_nu_e‖₂ = σ_max
+  double norm_Jv_bar = 0.0;  ///< spectral norm ‖Jv_bar‖₂
+  double total_mass = 0.0;   ///< kg
+};
+
+/// The three minima, all a sweep needs.
+struct SigmaMinima {
+  double J = 0.0;       ///< σ_min(J_nu_e)
+  double J_plus = 0.0;  ///< σ_min(J⊕)
+  double gamma = 0.0;   ///< σ_min(Γ)
+};
+
+/// Runs the whole pipeline (FK, J, Jv_bar, J⊕, Γ) and the SVDs.
+Conditioning evaluate_conditioning(const Model& model, Data& data, const Pose& base_pose,
+                                   const JointVector& q);
+
+/// Runs the pipeline and the fast σ_min method above (no Γ⁻¹ failure: a singular
+/// J⊕ gives σ_min(J⊕) = σ_min(Γ) = 0). Allocation-free.
+SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_pose,
+                               const JointVector& q);
+
+/// Descending singular values (Eigen::JacobiSVD, values only).
+SingularValues6 singular_values(const Matrix6& a);
+SingularValues12 singular_values(const Matrix12& a);
+
+/// σ_min by the fast method above.
+double sigma_min(const Matrix6& a);
+/// σ_min(A) from a precomputed inverse: 1/‖A⁻¹‖₂.
+double sigma_min_from_inverse(const Matrix6& a_inverse);
+double sigma_min_from_inverse(const Matrix12& a_inverse);
+
+}  // namespace proofline::ffsm
