@@ -1,0 +1,220 @@
+#include "orchestrator/claim_registry.h"
+
+#include <filesystem>
+#include <map>
+
+#include "common/canonical_json.h"
+#include "common/input_error.h"
+#include "common/sha256.h"
+
+namespace proofline::orchestrator {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string absolute_path(const std::string& path) {
+  std::error_code error;
+  const fs::path absolute = fs::absolute(path, error);
+  return (error ? fs::path(path) : absolute).lexically_normal().string();
+}
+
+// A stored version is trusted only as far as its hash matches its document.
+RegisteredVersion version_from_entry(const ledger::Entry& entry) {
+  const std::string where =
+      "ledger entry " + std::to_string(entry.seq) + " (claim \"" + entry.claim_id + "\")";
+  json payload;
+  try {
+    payload = entry.payload_json();
+  } catch (const json::exception& error) {
+    throw InputError(where + ": expected a JSON payload, found unparsable text");
+  }
+  RegisteredVersion version;
+  try {
+    version.version = payload.at("version").get<int>();
+    version.hash = payload.at("hash").get<std::string>();
+    version.document = payload.at("document");
+    version.source_path = payload.value("source_path", std::string());
+    version.reason = payload.value("reason", std::string());
+    version.previous_hash = payload.value("previous_hash", std::string());
+  } catch (const json::exception& error) {
+    throw InputError(where + ": expected a claim payload, found " + payload.dump());
+  }
+  if (sha256_hex(canonical_json(version.document)) != version.hash) {
+    throw InputError(where + ": expected the stored hash " + version.hash +
+                     " to match the stored document, found a different digest");
+  }
+  version.seq = entry.seq;
+  version.time = entry.time;
+  return version;
+}
+
+std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
+                                                   std::vector<std::string>* order,
+                                                   const std::optional<std::string>& only) {
+  std::map<std::string, RegisteredClaim> claims;
+  std::optional<InputError> failure;
+  throw_unless_ok(ledger.ForEach(
+      [&](const ledger::Entry& entry) {
+        if (entry.kind != ledger::EntryKind::kClaimRegistered &&
+            entry.kind != ledger::EntryKind::kClaimAmended) {
+          return true;
+        }
+        try {
+          RegisteredVersion version = version_from_entry(entry);
+          auto [it, inserted] = claims.try_emplace(entry.claim_id);
+          if (inserted) {
+            it->second.id = entry.claim_id;
+            if (order) order->push_back(entry.claim_id);
+          }
+          it->second.versions.push_back(std::move(version));
+        } catch (const InputError& error) {
+          failure = error;
+          return false;
+        }
+        return true;
+      },
+      only));
+  if (failure) throw *failure;
+  return claims;
+}
+
+json payload_of(const Claim& claim, int version, const std::string& reason,
+                const std::string& previous_hash) {
+  json payload = {{"id", claim.id},
+                  {"version", version},
+                  {"hash", claim.hash},
+                  {"document", claim.document},
+                  {"source_path", absolute_path(claim.source_path)}};
+  if (version > 1) {
+    payload["reason"] = reason;
+    payload["previous_hash"] = previous_hash;
+  }
+  return payload;
+}
+
+}  // namespace
+
+const char* to_string(RegisterOutcome outcome) {
+  switch (outcome) {
+    case RegisterOutcome::kRegistered:
+      return "registered";
+    case RegisterOutcome::kUnchanged:
+      return "unchanged";
+    case RegisterOutcome::kAmended:
+      return "amended";
+  }
+  return "";
+}
+
+void throw_unless_ok(const ledger::Status& status) {
+  if (!status.ok()) throw InputError(status.ToString());
+}
+
+std::vector<RegisterResult> ClaimRegistry::register_claims(const std::vector<Claim>& claims) {
+  std::map<std::string, RegisteredClaim> registered = read_claims(ledger_, nullptr, std::nullopt);
+  // Claims earlier in this same batch count as registered for the later ones.
+  std::map<std::string, const Claim*> pending;
+  std::vector<RegisterResult> results;
+  std::vector<ledger::NewEntry> entries;
+  std::vector<std::size_t> appended;  // index into results of each entry
+  for (const Claim& claim : claims) {
+    RegisterResult result;
+    result.id = claim.id;
+    result.hash = claim.hash;
+    result.source_path = claim.source_path;
+    std::string current_hash;
+    int current_version = 0;
+    if (auto it = registered.find(claim.id); it != registered.end()) {
+      current_hash = it->second.latest().hash;
+      current_version = it->second.latest().version;
+    } else if (auto p = pending.find(claim.id); p != pending.end()) {
+      current_hash = p->second->hash;
+      current_version = 1;
+    }
+    if (current_version == 0) {
+      result.outcome = RegisterOutcome::kRegistered;
+      result.version = 1;
+      pending[claim.id] = &claim;
+      entries.push_back(
+          {ledger::EntryKind::kClaimRegistered, claim.id, payload_of(claim, 1, "", "")});
+      appended.push_back(results.size());
+    } else if (current_hash == claim.hash) {
+      result.outcome = RegisterOutcome::kUnchanged;
+      result.version = current_version;
+    } else {
+      throw InputError(claim.source_path + ": claim \"" + claim.id + "\" is registered (version " +
+                       std::to_string(current_version) + ", hash " + current_hash.substr(0, 12) +
+                       ") with a different rule or content; its registered version is frozen: "
+                       "to change it run `proofline amend " +
+                       claim.source_path + " --reason TEXT`");
+    }
+    results.push_back(std::move(result));
+  }
+  if (!entries.empty()) {
+    std::vector<std::uint64_t> seqs;
+    throw_unless_ok(ledger_.AppendBatch(entries, &seqs));
+    for (std::size_t i = 0; i < appended.size() && i < seqs.size(); ++i) {
+      results[appended[i]].seq = seqs[i];
+    }
+  }
+  return results;
+}
+
+RegisterResult ClaimRegistry::amend_claim(const Claim& claim, const std::string& reason) {
+  if (reason.find_first_not_of(" \t\n") == std::string::npos) {
+    throw InputError(claim.source_path +
+                     ": expected a reason for the amendment (--reason TEXT), "
+                     "found an empty one");
+  }
+  std::optional<RegisteredClaim> registered = find(claim.id);
+  if (!registered) {
+    throw InputError(claim.source_path + ": claim \"" + claim.id +
+                     "\" is not registered, so there is nothing to amend: run `proofline "
+                     "register " +
+                     claim.source_path + "` first");
+  }
+  const RegisteredVersion& current = registered->latest();
+  RegisterResult result;
+  result.id = claim.id;
+  result.hash = claim.hash;
+  result.source_path = claim.source_path;
+  if (current.hash == claim.hash) {
+    result.outcome = RegisterOutcome::kUnchanged;
+    result.version = current.version;
+    return result;
+  }
+  result.outcome = RegisterOutcome::kAmended;
+  result.version = current.version + 1;
+  std::uint64_t seq = 0;
+  throw_unless_ok(ledger_.Append({ledger::EntryKind::kClaimAmended, claim.id,
+                                  payload_of(claim, result.version, reason, current.hash)},
+                                 &seq));
+  result.seq = seq;
+  return result;
+}
+
+std::optional<RegisteredClaim> ClaimRegistry::find(const std::string& id) {
+  std::map<std::string, RegisteredClaim> claims = read_claims(ledger_, nullptr, id);
+  auto it = claims.find(id);
+  if (it == claims.end()) return std::nullopt;
+  return std::move(it->second);
+}
+
+std::vector<RegisteredClaim> ClaimRegistry::all() {
+  std::vector<std::string> order;
+  std::map<std::string, RegisteredClaim> claims = read_claims(ledger_, &order, std::nullopt);
+  std::vector<RegisteredClaim> result;
+  for (const std::string& id : order) result.push_back(std::move(claims[id]));
+  return result;
+}
+
+Claim claim_from_registered(const RegisteredClaim& claim, const RegisteredVersion& version) {
+  const std::string origin =
+      version.source_path.empty() ? "ledger claim \"" + claim.id + "\"" : version.source_path;
+  const std::string base = fs::path(version.source_path).parent_path().string();
+  Claim result = claim_from_document(version.document, origin, base);
+  return result;
+}
+
+}  // namespace proofline::orchestrator

@@ -1,0 +1,87 @@
+#pragma once
+// Registered claims in the ledger: registration, amendment and look-up.
+//
+// A claim's first registration is a claim_registered entry (version 1); every
+// amendment is a claim_amended entry with the next version number, a reason and
+// the previous version's hash. Each entry holds the whole claim document, so the
+// rule of every version stays frozen and visible; verdicts name the version and
+// hash they were computed under. Payload:
+//   {"id", "version", "hash", "document", "source_path"[, "reason", "previous_hash"]}
+//
+// ClaimRegistry is a view over one Ledger; it holds no state of its own, so
+// another process appending meanwhile is seen on the next call.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ledger/ledger.h"
+#include "orchestrator/claim.h"
+
+namespace proofline::orchestrator {
+
+/// One frozen version of a claim, as stored.
+struct RegisteredVersion {
+  int version = 1;
+  std::string hash;           // hex SHA-256 of canonical_json(document)
+  nlohmann::json document;    // the claim document as registered
+  std::string source_path;    // absolute path of the file it came from
+  std::string reason;         // why it was amended; empty for version 1
+  std::string previous_hash;  // the amended version's hash; empty for version 1
+  std::uint64_t seq = 0;      // ledger entry
+  std::string time;           // UTC, ISO 8601
+};
+
+struct RegisteredClaim {
+  std::string id;
+  std::vector<RegisteredVersion> versions;  // oldest first; never empty
+  const RegisteredVersion& latest() const { return versions.back(); }
+};
+
+enum class RegisterOutcome { kRegistered, kUnchanged, kAmended };
+/// "registered", "unchanged", "amended".
+const char* to_string(RegisterOutcome outcome);
+
+struct RegisterResult {
+  RegisterOutcome outcome = RegisterOutcome::kUnchanged;
+  std::string id;
+  int version = 1;  // the version now current
+  std::string hash;
+  std::optional<std::uint64_t> seq;  // the appended entry; empty when unchanged
+  std::string source_path;
+};
+
+class ClaimRegistry {
+ public:
+  explicit ClaimRegistry(ledger::Ledger& ledger) : ledger_(ledger) {}
+
+  /// Registers every claim in one transaction, or none: a claim already
+  /// registered with the same hash is "unchanged"; one registered with another
+  /// hash is refused with InputError pointing to `proofline amend FILE --reason TEXT`,
+  /// and then nothing is appended.
+  std::vector<RegisterResult> register_claims(const std::vector<Claim>& claims);
+
+  /// Appends the next version of a registered claim with a non-empty reason. An
+  /// amendment identical to the current version appends nothing ("unchanged").
+  /// Throws InputError for an unregistered claim or an empty reason.
+  RegisterResult amend_claim(const Claim& claim, const std::string& reason);
+
+  /// The claim with every version, or nothing if `id` was never registered.
+  std::optional<RegisteredClaim> find(const std::string& id);
+  /// Every registered claim, in order of first registration.
+  std::vector<RegisteredClaim> all();
+
+ private:
+  ledger::Ledger& ledger_;
+};
+
+/// The validated Claim of a registered version (its rule compiled from the frozen
+/// text, agent paths anchored at the registered file's directory).
+Claim claim_from_registered(const RegisteredClaim& claim, const RegisteredVersion& version);
+
+/// Throws InputError with the status message unless it is OK.
+void throw_unless_ok(const ledger::Status& status);
+
+}  // namespace proofline::orchestrator

@@ -1,0 +1,5 @@
+# Synthesis: the claim-level verdict algebra (DESIGN §5), CLAIMS.md and its plots.
+file(GLOB report_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(proofline_report STATIC ${report_sources})
+target_include_directories(proofline_report PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+target_link_libraries(proofline_report PUBLIC proofline_orchestrator)

@@ -1,0 +1,339 @@
+#include "report/synthesis.h"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <set>
+
+namespace proofline::report {
+namespace {
+
+using orchestrator::kBroken;
+using orchestrator::kConfirmed;
+using orchestrator::kError;
+using orchestrator::kInconclusive;
+using orchestrator::VerdictRecord;
+
+std::string opposite_of(const std::string& verdict) {
+  if (verdict == kConfirmed) return kBroken;
+  if (verdict == kBroken) return kConfirmed;
+  return "";
+}
+
+std::string label(const std::string& role, int index) {
+  return (role == "rebuild" ? "rebuilds[" : "skeptics[") + std::to_string(index) + "]";
+}
+
+std::string short_hash(const std::string& hash) {
+  return hash.empty() ? std::string("(none)") : hash.substr(0, 12);
+}
+
+// Why a skeptic's record refutes the rebuild consensus (empty: it does not).
+std::vector<std::string> refutations_of(const VerdictRecord& record, const std::string& consensus) {
+  std::vector<std::string> why;
+  const std::string opposite = opposite_of(consensus);
+  if (!opposite.empty() && record.verdict == opposite) {
+    why.push_back("its own metrics give " + opposite + " against the rebuilds' " + consensus);
+  }
+  if (record.refutes_if.is_boolean() && record.refutes_if.get<bool>()) {
+    why.push_back("its refutes_if holds");
+  }
+  for (const orchestrator::VariantRecord& variant : record.variants) {
+    if (!opposite.empty() && variant.verdict == opposite) {
+      why.push_back("variant \"" + variant.label + "\" gives " + opposite + " against the " +
+                    "rebuilds' " + consensus);
+    }
+    if (variant.refutes_if.is_boolean() && variant.refutes_if.get<bool>()) {
+      why.push_back("its refutes_if holds on variant \"" + variant.label + "\"");
+    }
+  }
+  for (const orchestrator::CheckRecord& check : record.checks) {
+    if (!check.passed) why.push_back("check \"" + check.name + "\" failed");
+  }
+  return why;
+}
+
+class Synthesis {
+ public:
+  Synthesis(const std::vector<ClaimInput>& claims, const std::vector<RecordedVerdict>& verdicts)
+      : claims_(claims) {
+    for (const RecordedVerdict& verdict : verdicts) by_claim_[verdict.claim_id].push_back(&verdict);
+  }
+
+  std::vector<ClaimStatus> run() {
+    std::vector<ClaimStatus> statuses;
+    for (const ClaimInput& input : claims_) statuses.push_back(judge(input));
+    for (std::size_t i = 0; i < statuses.size(); ++i) index_[statuses[i].id] = i;
+    for (ClaimStatus& status : statuses) judge_ancestors(status, statuses);
+    return statuses;
+  }
+
+ private:
+  ClaimStatus judge(const ClaimInput& input) {
+    const orchestrator::Claim& claim = input.claim;
+    ClaimStatus status;
+    status.id = claim.id;
+    status.version = input.version;
+    status.rebuilds.total = static_cast<int>(claim.rebuilds.size());
+    status.skeptics.total = static_cast<int>(claim.skeptics.size());
+
+    collect_jobs(input, status);
+    check_disk(input, status);
+
+    bool incomplete = false;
+    bool contested = false;
+    std::map<std::string, int> counts;
+    for (JobStatus& job : status.jobs) {
+      const std::string name = label(job.role, job.roster_index) + " (" + job.agent + ")";
+      if (!job.verdict) {
+        incomplete = true;
+        status.reasons.push_back(name + " has no verdict");
+        continue;
+      }
+      const VerdictRecord& record = job.verdict->record;
+      if (record.verdict == kError) {
+        incomplete = true;
+        status.reasons.push_back(name + " failed: " + record.reason);
+        continue;
+      }
+      if (job.role != "rebuild") continue;
+      ++counts[record.verdict];
+      for (const orchestrator::CheckRecord& check : record.checks) {
+        if (!check.passed) {
+          contested = true;
+          status.reasons.push_back(name + " check \"" + check.name + "\" failed");
+        }
+      }
+    }
+
+    const int confirmed = counts[kConfirmed];
+    const int broken = counts[kBroken];
+    const int inconclusive = counts[kInconclusive];
+    std::string consensus;  // the common decisive or inconclusive verdict, if no split
+    if (confirmed > 0 && broken > 0) {
+      contested = true;
+      status.reasons.push_back("rebuilds disagree: " + std::to_string(confirmed) + " CONFIRMED, " +
+                               std::to_string(broken) + " BROKEN");
+      status.rebuilds.verdict = confirmed > broken   ? kConfirmed
+                                : broken > confirmed ? kBroken
+                                                     : "SPLIT";
+      status.rebuilds.agree = std::max(confirmed, broken);
+    } else {
+      const int decisive = std::max(confirmed, broken);
+      // A decisive verdict wins a tie with INCONCLUSIVE: they do not contradict it.
+      if (decisive > 0 && decisive >= inconclusive) {
+        consensus = confirmed > 0 ? kConfirmed : kBroken;
+      } else if (inconclusive > 0) {
+        consensus = kInconclusive;
+      }
+      status.rebuilds.verdict = consensus;
+      status.rebuilds.agree = consensus.empty() ? 0 : counts[consensus];
+    }
+
+    for (JobStatus& job : status.jobs) {
+      if (job.role != "skeptic" || !job.verdict || job.verdict->record.verdict == kError) continue;
+      job.refutations = refutations_of(job.verdict->record, consensus);
+      job.refutes = !job.refutations.empty();
+      if (job.refutes) {
+        ++status.skeptics.refuted;
+        contested = true;
+        for (const std::string& why : job.refutations) {
+          status.reasons.push_back(label(job.role, job.roster_index) + " (" + job.agent +
+                                   ") refutes: " + why);
+        }
+      }
+    }
+
+    if (incomplete) {
+      status.status = kIncomplete;
+    } else if (contested) {
+      status.status = kContested;
+    } else if (!consensus.empty() && status.rebuilds.agree >= claim.quorum) {
+      status.status = consensus;
+      status.reasons.push_back(std::to_string(status.rebuilds.agree) + " of " +
+                               std::to_string(status.rebuilds.total) + " rebuilds give " +
+                               consensus + " (quorum " + std::to_string(claim.quorum) + ")");
+    } else {
+      status.status = kInconclusive;
+      status.reasons.push_back("only " + std::to_string(status.rebuilds.agree) + " of " +
+                               std::to_string(status.rebuilds.total) +
+                               " rebuilds agree; the quorum is " + std::to_string(claim.quorum));
+    }
+    status.holds = status.status == kConfirmed;
+    status.stale = !status.stale_reasons.empty();
+    return status;
+  }
+
+  // The newest verdict of each job of the latest version; staleness of each job.
+  void collect_jobs(const ClaimInput& input, ClaimStatus& status) {
+    const orchestrator::Claim& claim = input.claim;
+    std::map<std::pair<std::string, int>, const RecordedVerdict*> newest;
+    std::set<int> older_versions;
+    if (auto it = by_claim_.find(claim.id); it != by_claim_.end()) {
+      for (const RecordedVerdict* verdict : it->second) {
+        const VerdictRecord& record = verdict->record;
+        if (record.claim_version != input.version || record.claim_hash != claim.hash) {
+          if (record.claim_version < input.version) older_versions.insert(record.claim_version);
+          continue;
+        }
+        const std::size_t size = record.role == "rebuild"   ? claim.rebuilds.size()
+                                 : record.role == "skeptic" ? claim.skeptics.size()
+                                                            : 0;
+        if (record.roster_index < 0 || static_cast<std::size_t>(record.roster_index) >= size) {
+          continue;
+        }
+        const auto key = std::make_pair(record.role, record.roster_index);
+        auto [slot, inserted] = newest.try_emplace(key, verdict);
+        if (!inserted && verdict->seq > slot->second->seq) slot->second = verdict;
+      }
+    }
+
+    bool missing = false;
+    auto add = [&](const std::string& role, const std::vector<orchestrator::AgentSpec>& roster) {
+      for (std::size_t i = 0; i < roster.size(); ++i) {
+        JobStatus job;
+        job.role = role;
+        job.roster_index = static_cast<int>(i);
+        job.agent = roster[i].agent;
+        const std::string name = label(role, job.roster_index) + " (" + job.agent + ")";
+        if (auto it = newest.find({role, job.roster_index}); it != newest.end()) {
+          job.verdict = *it->second;
+          check_inputs(input, job, name, status);
+        } else {
+          missing = true;
+          status.stale_reasons.push_back(name + " has no verdict for version " +
+                                         std::to_string(input.version));
+        }
+        status.jobs.push_back(std::move(job));
+      }
+    };
+    add("rebuild", claim.rebuilds);
+    add("skeptic", claim.skeptics);
+
+    if (missing && !older_versions.empty()) {
+      std::string versions;
+      for (int v : older_versions) versions += (versions.empty() ? "" : ", ") + std::to_string(v);
+      status.stale_reasons.push_back("verdicts were computed under version " + versions +
+                                     "; the claim is now at version " +
+                                     std::to_string(input.version));
+    }
+  }
+
+  // A verdict whose recorded inputs differ from what the job would run now.
+  static void check_inputs(const ClaimInput& input, const JobStatus& job, const std::string& name,
+                           ClaimStatus& status) {
+    const orchestrator::Job* planned = nullptr;
+    for (const orchestrator::Job& candidate : input.planned) {
+      if (orchestrator::to_string(candidate.role) == job.role &&
+          candidate.roster_index == job.roster_index) {
+        planned = &candidate;
+      }
+    }
+    if (!planned) return;
+    const VerdictRecord& record = job.verdict->record;
+    if (!planned->problem.empty()) {
+      status.stale_reasons.push_back(name + " cannot be planned now: " + planned->problem);
+      return;
+    }
+    bool explained = false;
+    if (planned->agent_sha256 != record.provenance.agent_sha256) {
+      status.stale_reasons.push_back(name + " agent binary changed since its verdict (sha256 " +
+                                     short_hash(record.provenance.agent_sha256) + " -> " +
+                                     short_hash(planned->agent_sha256) + ")");
+      explained = true;
+    }
+    const bool model_known = !planned->model_sha256.empty();
+    if (model_known && planned->model_sha256 != record.provenance.model_sha256) {
+      status.stale_reasons.push_back(name + " model changed since its verdict (sha256 " +
+                                     short_hash(record.provenance.model_sha256) + " -> " +
+                                     short_hash(planned->model_sha256) + ")");
+      explained = true;
+    }
+    if (planned->params != record.params) {
+      status.stale_reasons.push_back(name + " params changed since its verdict");
+      explained = true;
+    }
+    if (!explained && model_known && planned->inputs_key != record.inputs_key) {
+      status.stale_reasons.push_back(name + " inputs changed since its verdict (inputs_key " +
+                                     short_hash(record.inputs_key) + " -> " +
+                                     short_hash(planned->inputs_key) + ")");
+    }
+  }
+
+  static void check_disk(const ClaimInput& input, ClaimStatus& status) {
+    const std::string& path = input.claim.source_path;
+    if (!input.disk_problem.empty()) {
+      status.stale_reasons.push_back("claim file " + path + " no longer holds a valid claim (" +
+                                     input.disk_problem + ")");
+    } else if (!input.disk_hash.empty() && input.disk_hash != input.claim.hash) {
+      status.stale_reasons.push_back("claim file " + path + " differs from registered version " +
+                                     std::to_string(input.version) + " (run `proofline amend " +
+                                     path + " --reason TEXT`)");
+    }
+  }
+
+  void judge_ancestors(ClaimStatus& status, std::vector<ClaimStatus>& statuses) {
+    const orchestrator::Claim& claim = claims_[index_.at(status.id)].claim;
+    for (const std::string& id : claim.depends_on) {
+      auto it = index_.find(id);
+      if (it == index_.end()) {
+        status.unknown_ancestors.push_back(id);
+        status.ancestors_hold = false;
+        continue;
+      }
+      std::set<std::string> visiting{status.id};
+      if (!holds_with_ancestors(id, statuses, visiting)) {
+        status.failing_ancestors.push_back(id);
+        status.ancestors_hold = false;
+      }
+    }
+  }
+
+  // A cycle cannot hold: no claim in it can be established first.
+  bool holds_with_ancestors(const std::string& id, const std::vector<ClaimStatus>& statuses,
+                            std::set<std::string>& visiting) {
+    auto it = index_.find(id);
+    if (it == index_.end()) return false;
+    if (!visiting.insert(id).second) return false;
+    bool holds = statuses[it->second].holds;
+    for (const std::string& parent : claims_[it->second].claim.depends_on) {
+      if (!holds) break;
+      holds = holds_with_ancestors(parent, statuses, visiting);
+    }
+    visiting.erase(id);
+    return holds;
+  }
+
+  const std::vector<ClaimInput>& claims_;
+  std::map<std::string, std::vector<const RecordedVerdict*>> by_claim_;
+  std::map<std::string, std::size_t> index_;
+};
+
+}  // namespace
+
+std::vector<ClaimStatus> synthesize(const std::vector<ClaimInput>& claims,
+                                    const std::vector<RecordedVerdict>& verdicts) {
+  return Synthesis(claims, verdicts).run();
+}
+
+nlohmann::json status_json(const ClaimStatus& status) {
+  nlohmann::json rebuild_verdict = nullptr;
+  if (!status.rebuilds.verdict.empty()) rebuild_verdict = status.rebuilds.verdict;
+  return {{"id", status.id},
+          {"status", status.status},
+          {"version", status.version},
+          {"rebuilds",
+           {{"verdict", rebuild_verdict},
+            {"agree", status.rebuilds.agree},
+            {"total", status.rebuilds.total}}},
+          {"skeptics", {{"refuted", status.skeptics.refuted}, {"total", status.skeptics.total}}},
+          {"stale", status.stale},
+          {"stale_reasons", status.stale_reasons},
+          {"reasons", status.reasons},
+          {"ancestors",
+           {{"hold", status.ancestors_hold},
+            {"unknown", status.unknown_ancestors},
+            {"failing", status.failing_ancestors}}}};
+}
+
+}  // namespace proofline::report

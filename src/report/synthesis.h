@@ -1,0 +1,104 @@
+#pragma once
+// The verdict algebra of DESIGN §5: from the verdict records of a claim's jobs to
+// the claim's status. A pure function of its arguments: it reads no ledger and no
+// file, so `proofline status`, `proofline show` and CLAIMS.md agree by construction.
+//
+// Per claim, for its latest registered version, the newest verdict of each job
+// (role, roster index) counts:
+//   INCOMPLETE   a job has no verdict, or its newest verdict is ERROR;
+//   CONTESTED    rebuilds reach opposite decisive verdicts (CONFIRMED and BROKEN),
+//                a skeptic refutes, or a rebuild's check fails;
+//   V            at least `quorum` rebuilds reach the common verdict V
+//                (CONFIRMED, BROKEN or INCONCLUSIVE);
+//   INCONCLUSIVE otherwise (fewer than quorum rebuilds agree).
+// A skeptic refutes when a variant or its top-level metrics reach the decisive
+// verdict opposite to the rebuild consensus, when its refutes_if is true on a
+// variant or the top level, or when one of its checks fails. INCONCLUSIVE
+// variants do not refute.
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "orchestrator/claim.h"
+#include "orchestrator/plan.h"
+#include "orchestrator/verdict_record.h"
+
+namespace proofline::report {
+
+inline constexpr const char* kContested = "CONTESTED";
+inline constexpr const char* kIncomplete = "INCOMPLETE";
+
+/// One registered claim as the synthesis needs it.
+struct ClaimInput {
+  orchestrator::Claim claim;  // its latest registered version
+  int version = 1;            // that version's number
+  /// Hash of the claim file now on disk at claim.source_path; empty when not
+  /// checked (e.g. the file is gone).
+  std::string disk_hash;
+  /// Set when the file on disk exists but is not a valid claim (the message).
+  std::string disk_problem;
+  /// The jobs the latest version plans to now (plan.h), to detect agents or models
+  /// whose hash changed since their verdict. Empty: not checked.
+  std::vector<orchestrator::Job> planned;
+};
+
+/// A verdict entry of the ledger.
+struct RecordedVerdict {
+  std::string claim_id;  // the entry's claim id
+  std::uint64_t seq = 0;
+  orchestrator::VerdictRecord record;
+};
+
+/// What the synthesis concluded about one job of the latest version.
+struct JobStatus {
+  std::string role;  // "rebuild" | "skeptic"
+  int roster_index = 0;
+  std::string agent;
+  /// The newest verdict of this job for the latest version, if any.
+  std::optional<RecordedVerdict> verdict;
+  bool refutes = false;                  // skeptics only
+  std::vector<std::string> refutations;  // why it refutes
+};
+
+struct ClaimStatus {
+  std::string id;
+  int version = 1;
+  std::string status;                // CONFIRMED | BROKEN | INCONCLUSIVE | CONTESTED | INCOMPLETE
+  std::vector<std::string> reasons;  // why that status
+  struct Rebuilds {
+    /// The most common rebuild verdict; "SPLIT" for a tie between CONFIRMED and
+    /// BROKEN; empty when no rebuild has a verdict.
+    std::string verdict;
+    int agree = 0;  // rebuilds with that verdict
+    int total = 0;  // rebuilds in the roster
+  } rebuilds;
+  struct Skeptics {
+    int refuted = 0;
+    int total = 0;
+  } skeptics;
+  bool stale = false;
+  std::vector<std::string> stale_reasons;
+  /// The claim holds: its status is CONFIRMED.
+  bool holds = false;
+  /// Every depends_on holds, and so do their ancestors (false on a cycle).
+  bool ancestors_hold = true;
+  std::vector<std::string> unknown_ancestors;  // depends_on ids never registered
+  std::vector<std::string> failing_ancestors;  // depends_on ids that do not hold
+  std::vector<JobStatus> jobs;                 // rebuilds then skeptics
+};
+
+/// Statuses of `claims`, in the order given. `verdicts` may hold any claim's
+/// records of any version; those of other versions only feed staleness.
+std::vector<ClaimStatus> synthesize(const std::vector<ClaimInput>& claims,
+                                    const std::vector<RecordedVerdict>& verdicts);
+
+/// The `proofline status --json` element:
+/// {"id","status","version","rebuilds":{"verdict","agree","total"},
+///  "skeptics":{"refuted","total"},"stale","stale_reasons":[...]}
+/// plus "reasons" and "ancestors":{"hold","unknown","failing"}.
+nlohmann::json status_json(const ClaimStatus& status);
+
+}  // namespace proofline::report
