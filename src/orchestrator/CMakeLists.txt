@@ -7,3 +7,6 @@ target_include_directories(proofline_orchestrator PUBLIC ${PROJECT_SOURCE_DIR}/s
                                                          ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_orchestrator PUBLIC proofline_common proofline_rules
                                                     proofline_ledger Threads::Threads)
+if(TARGET proofline_models)
+  target_link_libraries(proofline_orchestrator PUBLIC proofline_models)
+endif()

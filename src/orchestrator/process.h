@@ -1,0 +1,113 @@
+#pragma once
+// Running agent executables as child processes (agents/PROTOCOL.md §2).
+//
+// A child is started with posix_spawn from an executable path and an argv — never
+// through a shell — in its own process group, with stdin from /dev/null, its working
+// directory set to a directory the caller created, and the parent's environment.
+// Its stdout is captured up to a size limit, the tail of its stderr is kept, and a
+// wall-clock time limit kills the whole process group (SIGTERM, then SIGKILL after
+// a grace period). When the agent itself exits, whatever is left of its process
+// group is killed too, so no descendant outlives its job (a descendant that leaves
+// the group with setsid escapes; that is outside what a process group can track).
+//
+// Many children run at once from one thread: a ProcessSet polls every child's two
+// pipes and its pidfd (Linux ≥ 5.3) in one poll() call. One thread suffices because
+// the orchestrator's own work per job (validate, evaluate, append) takes
+// milliseconds, far less than an agent; it also keeps the ledger single-writer and
+// makes Ctrl-C handling a matter of one more file descriptor in the poll set.
+
+#include <chrono>
+#include <cstddef>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace proofline::orchestrator {
+
+struct ProcessSpec {
+  /// Path of the executable (absolute, or relative to the caller's cwd). It is not
+  /// looked up on PATH.
+  std::string executable;
+  /// Arguments after argv[0] (argv[0] is the executable path).
+  std::vector<std::string> arguments;
+  /// Working directory of the child; must exist.
+  std::string working_directory;
+  /// Wall-clock limit from spawn; zero or negative means none.
+  std::chrono::milliseconds timeout{0};
+  /// Time between SIGTERM and SIGKILL on timeout.
+  std::chrono::milliseconds kill_grace{1000};
+  /// Bytes of stdout kept; one more byte kills the child (kOutputLimit).
+  std::size_t stdout_limit = 16u << 20;
+  /// Bytes kept from the end of stderr.
+  std::size_t stderr_tail_limit = 4096;
+};
+
+enum class Termination {
+  kExited,       // the agent exited on its own; see exit_code
+  kSignaled,     // the agent was killed by a signal it did not get from us
+  kTimedOut,     // the time limit expired; the process group was killed
+  kOutputLimit,  // stdout exceeded stdout_limit; the process group was killed
+  kSpawnFailed,  // posix_spawn failed (missing, not executable, ...); see error
+  kCancelled,    // ProcessSet::kill_all() ended it (the run was interrupted)
+};
+/// "exited", "signaled", "timed out", "output limit", "spawn failed", "cancelled".
+const char* to_string(Termination termination);
+
+struct ProcessResult {
+  Termination termination = Termination::kExited;
+  int exit_code = -1;       // when the leader exited normally, else -1
+  int signal = 0;           // the signal that ended the leader, else 0
+  std::string stdout_text;  // at most stdout_limit bytes
+  std::string stderr_tail;  // at most stderr_tail_limit bytes, the end of stderr
+  std::string error;        // for kSpawnFailed: "cannot execute PATH: REASON"
+  std::chrono::system_clock::time_point start_time;
+  std::chrono::system_clock::time_point end_time;
+  std::chrono::steady_clock::duration wall_time{};
+  /// The limits it ran under (copied from the spec, for messages).
+  std::chrono::milliseconds timeout{0};
+  std::size_t stdout_limit = 0;
+
+  /// The shell convention: the exit code, or 128 + signal number, or -1 if the
+  /// child never ran.
+  int exit_status() const;
+};
+
+/// Children running concurrently, serviced from the calling thread. Not
+/// thread-safe. Destroying a set kills and reaps every child still in it.
+class ProcessSet {
+ public:
+  using Id = std::uint64_t;
+
+  ProcessSet();
+  ~ProcessSet();
+  ProcessSet(const ProcessSet&) = delete;
+  ProcessSet& operator=(const ProcessSet&) = delete;
+
+  /// Starts a child. A spawn failure is not thrown: the child is finished at once
+  /// with kSpawnFailed and is returned by the next wait().
+  Id start(const ProcessSpec& spec);
+
+  /// Children started and not yet returned by wait().
+  std::size_t size() const;
+
+  /// Waits until at least one child has finished, `wake_fd` (if >= 0) is readable,
+  /// or `max_wait` has passed, servicing pipes and time limits meanwhile. Returns
+  /// the children that finished, each once.
+  std::vector<std::pair<Id, ProcessResult>> wait(std::chrono::milliseconds max_wait,
+                                                 int wake_fd = -1);
+
+  /// Kills every child's process group with SIGKILL, reaps them and returns their
+  /// results (kCancelled unless they had already finished otherwise).
+  std::vector<std::pair<Id, ProcessResult>> kill_all();
+
+ private:
+  struct Child;
+  Id next_id_ = 1;
+  std::map<Id, std::unique_ptr<Child>> children_;
+};
+
+/// Runs one child to completion (a ProcessSet of one).
+ProcessResult run_process(const ProcessSpec& spec);
+
+}  // namespace proofline::orchestrator

@@ -1,0 +1,76 @@
+#pragma once
+// Validation of an agent's result document, protocol v1 (agents/PROTOCOL.md is
+// the normative text).
+//
+// A result document is one JSON object printed on stdout:
+//   {"protocol": 1, "agent": {"name": "toy", "version": "1"},
+//    "metrics": {"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5]}},
+//    "variants": [{"label": ..., "params": {...}, "metrics": {...}}],   (optional)
+//    "checks": [{"name": ..., "passed": true, "detail": "..."}],        (optional)
+//    "notes": anything}                                                 (optional)
+// Unknown keys are errors (a misspelt "check" must not silently drop a failed check).
+// JSON has no NaN: an agent writes null for an undefined number, and it becomes NaN
+// here so that the rule calls it undefined (INCONCLUSIVE, never CONFIRMED).
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "orchestrator/plan.h"  // kProtocolVersion: the major version this build reads
+#include "orchestrator/verdict_record.h"
+#include "rules/rule.h"
+
+namespace proofline::orchestrator {
+
+/// A result document that breaks the protocol. what() is one line, e.g.
+/// "agent stdout: $.metrics.y.x: expected an array of numbers, found a string".
+class ProtocolError : public std::runtime_error {
+ public:
+  explicit ProtocolError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// Metrics as reported (JSON, for the record) and as the rule sees them.
+struct ReportedMetrics {
+  nlohmann::json json = nlohmann::json::object();
+  /// Scalars (null → NaN) and series (null y values → NaN). A series reported as
+  /// null is left out, so the rule finds it missing, hence undefined.
+  rules::MetricSet values;
+  /// Declared metrics that were not reported (the rule calls them undefined when
+  /// it uses them; the judge names them in the reason).
+  std::vector<std::string> missing;
+};
+
+struct ReportedVariant {
+  std::string label;
+  nlohmann::json params = nlohmann::json::object();
+  ReportedMetrics metrics;
+};
+
+struct ResultDocument {
+  int protocol = kProtocolVersion;
+  std::string agent_name;
+  std::string agent_version;
+  ReportedMetrics metrics;
+  std::vector<ReportedVariant> variants;
+  std::vector<CheckRecord> checks;
+  nlohmann::json notes = nullptr;
+};
+
+/// Parses and validates stdout text against protocol v1 and the claim's declared
+/// metrics. A metric reported with the other kind than declared (a number for a
+/// series) is a ProtocolError; an undeclared metric is kept in the JSON but not
+/// given to the rule. `origin` prefixes every message.
+/// Throws ProtocolError for an empty text, a JSON syntax error (with line:column),
+/// a newer protocol and every schema violation (with the JSON path).
+ResultDocument parse_result_document(std::string_view text,
+                                     const rules::MetricDeclarations& declared,
+                                     const std::string& origin = "agent stdout");
+
+/// The same on a parsed document.
+ResultDocument result_from_json(const nlohmann::json& document,
+                                const rules::MetricDeclarations& declared,
+                                const std::string& origin = "agent stdout");
+
+}  // namespace proofline::orchestrator

@@ -1,0 +1,93 @@
+#pragma once
+// Running planned jobs and recording their verdicts (DESIGN §1, agents/PROTOCOL.md).
+//
+// The runner keeps up to `jobs` agents running at once (a ProcessSet serviced from
+// the calling thread), each in a fresh directory holding its job.json, and appends
+// one verdict entry per finished job to the ledger at once, so an interrupted run
+// loses only the jobs that were still running. A job is skipped when the ledger
+// already holds a verdict other than ERROR with the same inputs_key for the same
+// claim version (an ERROR is not a measurement, so it is retried); `force` runs
+// everything again.
+//
+// SIGINT and SIGTERM during run_jobs() stop the launching of new jobs, kill the
+// running agents' process groups and return with `interrupted` set; verdicts
+// already appended stay, and a rerun completes the rest. The previous handlers are
+// restored on return.
+
+#include <chrono>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ledger/ledger.h"
+#include "orchestrator/claim.h"
+#include "orchestrator/plan.h"
+#include "orchestrator/verdict_record.h"
+
+namespace proofline::orchestrator {
+
+/// The project commit this build was configured from, or "unknown".
+const std::string& project_commit();
+
+struct RunOptions {
+  /// Agents running at once; 0 means the number of cores.
+  int jobs = 0;
+  /// Wall-clock limit per agent; zero means none.
+  std::chrono::milliseconds timeout{std::chrono::minutes(10)};
+  /// Time between SIGTERM and SIGKILL when an agent times out.
+  std::chrono::milliseconds kill_grace{std::chrono::seconds(2)};
+  std::size_t stdout_limit = 16u << 20;
+  std::size_t stderr_tail_limit = 4096;
+  /// Run jobs whose inputs already have a verdict.
+  bool force = false;
+  /// The run directory, existing (one subdirectory per job is made in it). Empty:
+  /// a fresh one from make_run_directory(""). It is removed at the end unless
+  /// keep_run_directory.
+  std::string run_directory;
+  bool keep_run_directory = false;
+  /// A progress line on stderr (the caller decides: a terminal, not a pipe).
+  bool progress = false;
+  /// Called after each verdict is appended, and for each skipped job with the
+  /// verdict already recorded (`skipped` true).
+  std::function<void(const Job&, const VerdictRecord&, bool skipped)> on_job;
+};
+
+/// One claim version's jobs (plan_jobs()).
+struct ClaimJobs {
+  Claim claim;
+  std::vector<Job> jobs;
+};
+
+struct RunSummary {
+  std::size_t planned = 0;
+  std::size_t skipped = 0;
+  std::size_t recorded = 0;  // verdict entries appended
+  std::size_t errors = 0;    // of which ERROR
+  std::size_t not_run = 0;   // left for a rerun after an interruption
+  bool interrupted = false;
+  int signal = 0;  // SIGINT or SIGTERM when interrupted
+  std::string run_directory;
+  std::chrono::steady_clock::duration elapsed{};
+};
+
+/// The run directory's name for the embedded default model, and its path under
+/// `run_directory`. plan_jobs() gets it through PlanOptions; run_jobs() writes
+/// the file there only when a job uses it.
+std::string default_model_path_in(const std::string& run_directory);
+
+/// Creates a fresh run directory under `parent` (empty: $TMPDIR, else /tmp) and
+/// returns its absolute path. Throws InputError naming the directory on failure.
+std::string make_run_directory(const std::string& parent);
+
+/// Runs every job not already recorded; appends one verdict entry per finished
+/// job (kind verdict, the job's claim id, payload to_json(VerdictRecord)).
+/// Throws InputError if the ledger refuses an append (running agents are killed).
+RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
+                    const RunOptions& options);
+
+/// The identity and provenance part of a job's verdict record (everything that is
+/// known before the agent runs).
+VerdictRecord record_for(const Job& job);
+
+}  // namespace proofline::orchestrator
