@@ -1,0 +1,60 @@
+#pragma once
+// Numerical inverse kinematics of the camera frame: damped least squares with
+// Levenberg–Marquardt damping control, reporting like a Ceres Solver Summary.
+//
+// The target is the camera pose in the base frame (the standoff of DESIGN §3); the
+// base is held at the identity. The residual is the camera-frame pose error
+// e = (R_eᵀ(p* − p_e), log(R_eᵀ R*)) (m, rad), linear-first like every twist, and the
+// step solves (JᵀJ + λ·I)·δq = Jᵀe with J the LOCAL camera Jacobian. λ shrinks after
+// an accepted step and grows after a rejected one, so the solver behaves like
+// Gauss–Newton near a solution and like gradient descent far from one.
+
+#include <string>
+
+#include "ffsm/data.h"
+#include "ffsm/model.h"
+
+namespace proofline::ffsm {
+
+struct IkOptions {
+  int max_iterations = 100;
+  /// Converged when ‖e‖ ≤ tolerance (position m and rotation rad, joint norm).
+  double tolerance = 1e-12;
+  /// Initial damping λ (m², relative to ‖J‖² ≈ 1 for a UR3-sized arm).
+  double initial_damping = 1e-3;
+  /// Give up when λ exceeds this: no step lowers the residual any more.
+  double max_damping = 1e8;
+};
+
+/// Why the solver stopped.
+enum class IkTermination {
+  kConverged,      ///< residual ≤ tolerance
+  kNoProgress,     ///< no step lowers the residual (a local minimum: unreachable pose?)
+  kMaxIterations,  ///< iteration budget spent
+  kInvalidInput,   ///< non-finite target or seed
+};
+
+/// What happened and why (Ceres-style).
+struct IkSummary {
+  IkTermination termination = IkTermination::kInvalidInput;
+  bool converged = false;
+  int iterations = 0;
+  double initial_residual = 0.0;        ///< ‖e‖ at the seed
+  double residual = 0.0;                ///< ‖e‖ at the returned q
+  JointVector q = JointVector::Zero();  ///< best configuration found (rad, wrapped into (−π, π])
+  std::string reason;                   ///< one line: why it stopped
+
+  /// One line, e.g. "IK converged: 6 iterations, residual 3.1e-15 (from 0.42)".
+  std::string brief_report() const;
+};
+
+/// Solves FK(q).frame_pose = target from `seed`. Never throws for an unreachable
+/// or non-finite target: the summary says so. `data` is the workspace.
+IkSummary solve_ik(const Model& model, Data& data, const Pose& target, const JointVector& seed,
+                   const IkOptions& options = {});
+
+/// The camera-frame pose error e = (R_eᵀ(p* − p_e), log(R_eᵀ R*)) of `current` with
+/// respect to `target` (6-vector, m then rad).
+Vector6 pose_error(const Pose& current, const Pose& target);
+
+}  // namespace proofline::ffsm
