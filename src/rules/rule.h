@@ -41,7 +41,9 @@ class RuleError : public std::invalid_argument {
  public:
   RuleError(const std::string& where, int column, const std::string& message)
       : std::invalid_argument(where + ":" + std::to_string(column) + ": " + message),
-        where_(where), column_(column), detail_(message) {}
+        where_(where),
+        column_(column),
+        detail_(message) {}
   const std::string& where() const { return where_; }
   int column() const { return column_; }
   const std::string& detail() const { return detail_; }
@@ -112,11 +114,20 @@ class Rule {
   /// Evaluates a condition compiled against this rule's lets.
   Truth evaluate(const Condition& condition, const MetricSet& metrics) const;
 
+  /// Compiles a condition (e.g. a skeptic's `refutes_if`) against this rule's
+  /// metrics and lets, with the lets' types known, so that a type error in it is
+  /// caught at registration. Throws RuleError like Condition::compile.
+  Condition compile_condition(const std::string& text, const std::string& where) const;
+
+  /// The let names in definition order (for Condition::compile).
+  std::vector<std::string> let_names() const;
+
   const RuleText& text() const { return text_; }
 
  private:
   Rule() = default;
   RuleText text_;
+  MetricDeclarations metrics_;
   std::vector<std::pair<std::string, std::shared_ptr<const Expression>>> lets_;
   std::shared_ptr<const Expression> confirmed_;
   std::shared_ptr<const Expression> broken_;

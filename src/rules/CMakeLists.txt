@@ -1,0 +1,11 @@
+add_library(proofline_rules
+  check.cc
+  evaluator.cc
+  expression.cc
+  functions.cc
+  lexer.cc
+  parser.cc
+  rule.cc
+  value.cc
+)
+target_include_directories(proofline_rules PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -1,0 +1,63 @@
+#pragma once
+// The values a rule expression computes: scalar, boolean or series, or undefined
+// with a reason. Evaluation never throws; anything that cannot be computed is an
+// undefined Value that carries the first reason it became undefined.
+
+#include <memory>
+#include <string>
+
+#include "rules/rule.h"
+
+namespace proofline::rules {
+
+/// Static type of an expression. kAny is a name whose type is only known at run
+/// time (a let referred to by a Condition compiled with let names only).
+enum class Type { kScalar, kBoolean, kSeries, kAny };
+
+/// "a scalar", "a boolean", "a series", "a value of unknown type".
+const char* type_phrase(Type type);
+
+struct Value {
+  /// Meaningful only when `defined`.
+  Type type = Type::kScalar;
+  bool defined = false;
+  double scalar = 0.0;
+  bool boolean = false;
+  /// Never null for a defined series. A metric's series is referenced, not copied
+  /// (aliasing pointer without ownership); computed series are owned.
+  std::shared_ptr<const Series> series;
+  /// Why the value is undefined, e.g. "metric sigma_gamma is missing".
+  std::string reason;
+
+  static Value of_scalar(double v) {
+    Value value;
+    value.type = Type::kScalar;
+    value.defined = true;
+    value.scalar = v;
+    return value;
+  }
+  static Value of_boolean(bool b) {
+    Value value;
+    value.type = Type::kBoolean;
+    value.defined = true;
+    value.boolean = b;
+    return value;
+  }
+  static Value of_series(std::shared_ptr<const Series> s) {
+    Value value;
+    value.type = Type::kSeries;
+    value.defined = true;
+    value.series = std::move(s);
+    return value;
+  }
+  static Value undefined(std::string why) {
+    Value value;
+    value.reason = std::move(why);
+    return value;
+  }
+};
+
+/// A number as it appears in reasons: shortest "%g"-style text ("1.5", "1e-06").
+std::string format_number(double value);
+
+}  // namespace proofline::rules
