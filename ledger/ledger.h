@@ -14,11 +14,10 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "common/sha256.h"
 
@@ -32,7 +31,9 @@ class Status {
 
   Status() = default;
   static Status OK() { return Status(); }
-  static Status NotFound(std::string message) { return Status(Code::kNotFound, std::move(message)); }
+  static Status NotFound(std::string message) {
+    return Status(Code::kNotFound, std::move(message));
+  }
   static Status Corruption(std::string message, std::optional<std::uint64_t> seq = std::nullopt) {
     Status s(Code::kCorruption, std::move(message));
     s.bad_seq_ = seq;
@@ -75,8 +76,8 @@ std::optional<EntryKind> parse_entry_kind(const std::string& text);
 /// What a caller appends. The ledger assigns seq and time.
 struct NewEntry {
   EntryKind kind = EntryKind::kVerdict;
-  std::string claim_id;     // empty for entries that belong to no claim (tree heads)
-  nlohmann::json payload;   // stored in canonical form; must be finite JSON
+  std::string claim_id;    // empty for entries that belong to no claim (tree heads)
+  nlohmann::json payload;  // stored in canonical form; must be finite JSON
 };
 
 /// An entry as stored. Sequence numbers start at 0 and have no gaps; seq is also
@@ -85,8 +86,8 @@ struct Entry {
   std::uint64_t seq = 0;
   EntryKind kind = EntryKind::kVerdict;
   std::string claim_id;
-  std::string time;          // UTC, ISO 8601 with microseconds, e.g. 2026-12-13T11:21:28.123456Z
-  std::string payload;       // canonical JSON text
+  std::string time;     // UTC, ISO 8601 with microseconds, e.g. 2026-12-13T11:21:28.123456Z
+  std::string payload;  // canonical JSON text
   Hash leaf_hash{};
 
   nlohmann::json payload_json() const { return nlohmann::json::parse(payload); }
@@ -98,14 +99,20 @@ std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& cl
 
 struct TreeHead {
   std::uint64_t size = 0;
-  Hash root{};               // SHA-256 of the empty string for size 0 (RFC 6962 §2.1)
-  std::string time;          // UTC, when the head was computed or stored
+  Hash root{};       // SHA-256 of the empty string for size 0 (RFC 6962 §2.1)
+  std::string time;  // UTC, when the head was computed or stored
 };
 
 struct Options {
   bool create_if_missing = true;
+  /// How long an append waits for other writers before giving up, in milliseconds.
   int busy_timeout_ms = 60000;
+  /// Opens the file for reading only (verify, head, log); a ledger in a read-only
+  /// directory is still readable.
   bool read_only = false;
+  /// Caps the file at this many database pages (0: no cap). Appends beyond it fail
+  /// as on a full disk; used for quotas and to test that nothing is half-written.
+  std::int64_t max_page_count = 0;
 };
 
 /// What verify found. On failure `status` names the first bad entry or head.
@@ -113,7 +120,7 @@ struct VerifyReport {
   Status status;
   std::uint64_t entries_checked = 0;
   std::uint64_t heads_checked = 0;
-  TreeHead head;             // recomputed head of the whole ledger (when intact)
+  TreeHead head;  // recomputed head of the whole ledger (when intact)
 };
 
 class Ledger {

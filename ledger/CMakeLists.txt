@@ -1,0 +1,20 @@
+# The schema is shipped as schema.sql and compiled into the library, so the file
+# a reviewer reads is the one the program runs.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/schema.sql)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/schema.sql LEDGER_SCHEMA_SQL)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/ledger_schema_sql.h
+  CONTENT "#pragma once\n// Generated from ledger/schema.sql by ledger/CMakeLists.txt.\nnamespace proofline::ledger::internal {\ninline constexpr char kSchemaSql[] = R\"schema_sql(@LEDGER_SCHEMA_SQL@)schema_sql\";\n}\n"
+  @ONLY)
+
+add_library(proofline_ledger
+  entry.cc
+  ledger_verify.cc
+  merkle.cc
+  sqlite_ledger.cc
+  sqlite_statement.cc
+  utc_time.cc
+)
+target_include_directories(proofline_ledger
+  PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(proofline_ledger PUBLIC SQLite::SQLite3 proofline_common)

@@ -1,0 +1,577 @@
+#include "ledger/sqlite_ledger.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "common/canonical_json.h"
+#include "ledger/merkle.h"
+#include "ledger/utc_time.h"
+#include "ledger_schema_sql.h"
+
+namespace proofline::ledger {
+namespace internal {
+namespace {
+
+constexpr char kEntryColumns[] = "seq, kind, claim_id, time, payload, leaf_hash";
+
+std::string directory_of(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+// A file: URI for `path`, escaping the characters that URIs give a meaning.
+std::string file_uri(const std::string& path, const char* query) {
+  std::string uri = "file:";
+  for (char c : path) {
+    if (c == '%' || c == '?' || c == '#') {
+      static constexpr char kDigits[] = "0123456789ABCDEF";
+      uri += '%';
+      uri += kDigits[(static_cast<unsigned char>(c) >> 4) & 0xf];
+      uri += kDigits[static_cast<unsigned char>(c) & 0xf];
+    } else {
+      uri += c;
+    }
+  }
+  return uri + "?" + query;
+}
+
+bool is_busy(int rc) {
+  const int primary = rc & 0xff;
+  return primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
+}
+
+}  // namespace
+
+SqliteLedger::SqliteLedger(std::string path, const Options& options)
+    : path_(std::move(path)), options_(options) {}
+
+Status SqliteLedger::Open(const std::string& path, const Options& options,
+                          std::unique_ptr<Ledger>* ledger) {
+  struct stat info {};
+  const bool exists = ::stat(path.c_str(), &info) == 0;
+  if (exists && S_ISDIR(info.st_mode)) {
+    return Status::InvalidArgument(path + ": not a proofline ledger (it is a directory)");
+  }
+  if (!exists && (options.read_only || !options.create_if_missing)) {
+    return Status::IoError(path + ": no ledger here (the file does not exist)");
+  }
+  std::unique_ptr<SqliteLedger> opened(new SqliteLedger(path, options));
+  if (!options.read_only) {
+    Status writable = opened->CheckWritable();
+    if (!writable.ok()) return writable;
+  }
+  Status status = opened->Connect(/*immutable=*/false);
+  // A reader of a WAL file needs its -shm beside it; in a directory it cannot
+  // write, nobody can be writing either, so the file is read as immutable.
+  if (!status.ok() && options.read_only && status.IsIoError()) {
+    status = opened->Connect(/*immutable=*/true);
+  }
+  if (!status.ok()) return status;
+  if (!options.read_only) {
+    status = opened->CreateSchemaIfEmpty();
+    if (!status.ok()) return status;
+  }
+  status = opened->CheckSchema();
+  if (!status.ok()) return status;
+  status = opened->Prepare();
+  if (!status.ok()) return status;
+  *ledger = std::move(opened);
+  return Status::OK();
+}
+
+Status SqliteLedger::CheckWritable() const {
+  if (::access(path_.c_str(), F_OK) == 0) {
+    if (::access(path_.c_str(), W_OK) != 0) {
+      return Status::IoError(path_ + ": cannot write to the ledger: the file is read-only");
+    }
+  }
+  const std::string directory = directory_of(path_);
+  if (::access(directory.c_str(), W_OK) != 0) {
+    return Status::IoError(path_ + ": cannot write to the ledger: directory " + directory +
+                           " is not writable (the journal lives beside the file)");
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::Connect(bool immutable) {
+  db_.reset();
+  int flags = options_.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  if (!options_.read_only && options_.create_if_missing) flags |= SQLITE_OPEN_CREATE;
+  sqlite3* raw = nullptr;
+  const int rc = immutable ? sqlite3_open_v2(file_uri(path_, "immutable=1").c_str(), &raw,
+                                             SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr)
+                           : sqlite3_open_v2(path_.c_str(), &raw, flags, nullptr);
+  db_.reset(raw);
+  if (rc != SQLITE_OK) return Error("cannot open", rc);
+  sqlite3_extended_result_codes(db_.get(), 1);
+  sqlite3_busy_timeout(db_.get(), options_.busy_timeout_ms);
+
+  // Reading the schema is the first access to the file: a file that is not a
+  // database is found here.
+  sqlite3_stmt* probe = nullptr;
+  int probe_rc =
+      sqlite3_prepare_v2(db_.get(), "SELECT count(*) FROM sqlite_master", -1, &probe, nullptr);
+  if (probe_rc == SQLITE_OK) {
+    probe_rc = sqlite3_step(probe);
+    if (probe_rc == SQLITE_ROW) probe_rc = SQLITE_OK;
+  }
+  sqlite3_finalize(probe);
+  if ((probe_rc & 0xff) == SQLITE_NOTADB) {
+    return Status::InvalidArgument(path_ + ": not a proofline ledger (not an SQLite database)");
+  }
+  if (probe_rc != SQLITE_OK) return Error("cannot read", probe_rc);
+
+  if (!options_.read_only && sqlite3_db_readonly(db_.get(), "main") == 1) {
+    return Status::IoError(path_ + ": cannot write to the ledger: the file is read-only");
+  }
+  if (!options_.read_only) {
+    Status status = Exec("PRAGMA synchronous=FULL", "cannot configure");
+    if (!status.ok()) return status;
+    if (options_.max_page_count > 0) {
+      const std::string pragma = "PRAGMA max_page_count=" + std::to_string(options_.max_page_count);
+      status = Exec(pragma.c_str(), "cannot configure");
+      if (!status.ok()) return status;
+    }
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::CreateSchemaIfEmpty() {
+  // WAL must be chosen outside a transaction; on an existing ledger it is a no-op.
+  Status status = Exec("PRAGMA journal_mode=WAL", "cannot switch to WAL");
+  if (!status.ok()) return status;
+  status = BeginImmediate("cannot create the ledger");
+  if (!status.ok()) return status;
+  // Several processes may create the same new file at once; the one that takes
+  // the write lock first writes the schema, the others find it there.
+  sqlite3_stmt* count = nullptr;
+  int rc = sqlite3_prepare_v2(db_.get(), "SELECT count(*) FROM sqlite_master", -1, &count, nullptr);
+  std::int64_t objects = -1;
+  if (rc == SQLITE_OK && (rc = sqlite3_step(count)) == SQLITE_ROW) {
+    objects = sqlite3_column_int64(count, 0);
+    rc = SQLITE_OK;
+  }
+  sqlite3_finalize(count);
+  if (rc != SQLITE_OK) {
+    Rollback();
+    return Error("cannot read", rc);
+  }
+  if (objects == 0) {
+    status = Exec(kSchemaSql, "cannot create the ledger");
+    if (!status.ok()) {
+      Rollback();
+      return status;
+    }
+  }
+  return Commit("cannot create the ledger");
+}
+
+Status SqliteLedger::CheckSchema() {
+  const std::string not_a_ledger = path_ + ": not a proofline ledger";
+  sqlite3_stmt* query = nullptr;
+  std::int64_t application_id = 0;
+  if (sqlite3_prepare_v2(db_.get(), "PRAGMA application_id", -1, &query, nullptr) == SQLITE_OK &&
+      sqlite3_step(query) == SQLITE_ROW) {
+    application_id = sqlite3_column_int64(query, 0);
+  }
+  sqlite3_finalize(query);
+  if (application_id != kApplicationId) {
+    return Status::InvalidArgument(not_a_ledger +
+                                   " (an SQLite database without the proofline application id)");
+  }
+
+  std::string magic;
+  std::string version_text;
+  int rc = sqlite3_prepare_v2(db_.get(), "SELECT key, value FROM meta", -1, &query, nullptr);
+  if (rc == SQLITE_OK) {
+    while ((rc = sqlite3_step(query)) == SQLITE_ROW) {
+      const char* key = reinterpret_cast<const char*>(sqlite3_column_text(query, 0));
+      const char* value = reinterpret_cast<const char*>(sqlite3_column_text(query, 1));
+      if (key == nullptr || value == nullptr) continue;
+      if (std::string(key) == "magic") magic = value;
+      if (std::string(key) == "schema_version") version_text = value;
+    }
+  }
+  sqlite3_finalize(query);
+  if (rc != SQLITE_DONE && (rc & 0xff) != SQLITE_ERROR) return Error("cannot read", rc);
+  if (magic != kMagic) {
+    return Status::InvalidArgument(not_a_ledger + " (no proofline meta table)");
+  }
+  int version = 0;
+  try {
+    std::size_t used = 0;
+    version = std::stoi(version_text, &used);
+    if (used != version_text.size()) version = 0;
+  } catch (const std::exception&) {
+    version = 0;
+  }
+  if (version < 1) {
+    return Status::InvalidArgument(path_ +
+                                   ": damaged ledger: expected a positive schema_version, found '" +
+                                   version_text + "'");
+  }
+  if (version > kSchemaVersion) {
+    return Status::NotSupported(path_ + ": ledger schema version " + std::to_string(version) +
+                                " is newer than this build reads (" +
+                                std::to_string(kSchemaVersion) + "); use a newer proofline");
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::Prepare() {
+  const std::string columns = kEntryColumns;
+  struct {
+    Statement* statement;
+    std::string sql;
+  } const statements[] = {
+      {&insert_entry_, "INSERT INTO entries (" + columns + ") VALUES (?1, ?2, ?3, ?4, ?5, ?6)"},
+      {&next_seq_, "SELECT COALESCE(MAX(seq) + 1, 0) FROM entries"},
+      {&select_entry_, "SELECT " + columns + " FROM entries WHERE seq = ?1"},
+      {&select_all_, "SELECT " + columns + " FROM entries ORDER BY seq"},
+      {&select_by_claim_, "SELECT " + columns + " FROM entries WHERE claim_id = ?1 ORDER BY seq"},
+      {&select_leaves_, "SELECT seq, leaf_hash FROM entries ORDER BY seq LIMIT ?1"},
+      {&insert_head_, "INSERT INTO tree_heads (size, root, time) VALUES (?1, ?2, ?3)"},
+      {&select_heads_, "SELECT size, root, time FROM tree_heads ORDER BY size"},
+  };
+  for (const auto& [statement, sql] : statements) {
+    const int rc = statement->Prepare(db_.get(), sql);
+    if (rc != SQLITE_OK) {
+      return Status::Corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
+    }
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::Error(const std::string& what, int rc) const {
+  std::string message = path_ + ": " + what + ": ";
+  message += db_ ? sqlite3_errmsg(db_.get()) : sqlite3_errstr(rc);
+  const int primary = rc & 0xff;
+  if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB) {
+    return Status::Corruption(message + " (the file is damaged or truncated)");
+  }
+  if (primary == SQLITE_FULL) return Status::IoError(message + "; nothing was written");
+  if (primary == SQLITE_READONLY) return Status::IoError(message + " (the ledger is read-only)");
+  return Status::IoError(message);
+}
+
+Status SqliteLedger::Exec(const char* sql, const std::string& what) {
+  const int rc = sqlite3_exec(db_.get(), sql, nullptr, nullptr, nullptr);
+  return rc == SQLITE_OK ? Status::OK() : Error(what, rc);
+}
+
+Status SqliteLedger::BeginImmediate(const std::string& what) {
+  // The busy handler covers most waits, but SQLite returns SQLITE_BUSY without
+  // calling it in some WAL states (e.g. while another connection recovers the
+  // WAL index), so a busy result is retried here until the timeout is spent.
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point deadline =
+      Clock::now() + std::chrono::milliseconds(options_.busy_timeout_ms);
+  std::minstd_rand jitter(static_cast<unsigned>(::getpid()));
+  int delay_us = 200;
+  for (;;) {
+    const int rc = sqlite3_exec(db_.get(), "BEGIN IMMEDIATE", nullptr, nullptr, nullptr);
+    if (rc == SQLITE_OK) return Status::OK();
+    if (!is_busy(rc) || Clock::now() >= deadline) return Error(what, rc);
+    std::this_thread::sleep_for(std::chrono::microseconds(delay_us / 2 + jitter() % delay_us));
+    delay_us = std::min(delay_us * 2, 20000);
+  }
+}
+
+Status SqliteLedger::Commit(const std::string& what) {
+  for (int attempt = 0;; ++attempt) {
+    const int rc = sqlite3_exec(db_.get(), "COMMIT", nullptr, nullptr, nullptr);
+    if (rc == SQLITE_OK) return Status::OK();
+    // A busy COMMIT leaves the transaction open and may be retried.
+    if (!is_busy(rc) || attempt >= 1000) {
+      Status status = Error(what, rc);
+      Rollback();
+      return status;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+void SqliteLedger::Rollback() {
+  if (sqlite3_get_autocommit(db_.get()) == 0) {
+    sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+}
+
+Status SqliteLedger::NextSeq(std::uint64_t* seq) {
+  StatementReset reset(&next_seq_);
+  const int rc = next_seq_.Step();
+  if (rc != SQLITE_ROW) return Error("cannot read the last entry", rc);
+  *seq = static_cast<std::uint64_t>(next_seq_.ColumnInt64(0));
+  return Status::OK();
+}
+
+Status SqliteLedger::InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
+                                 const std::string& canonical_payload) {
+  const std::string time = utc_now_iso8601();
+  const Hash leaf = merkle::leaf_hash(entry_bytes(seq, kind, claim_id, time, canonical_payload));
+  StatementReset reset(&insert_entry_);
+  insert_entry_.BindInt64(1, static_cast<std::int64_t>(seq));
+  insert_entry_.BindText(2, to_string(kind));
+  insert_entry_.BindText(3, claim_id);
+  insert_entry_.BindText(4, time);
+  insert_entry_.BindText(5, canonical_payload);
+  insert_entry_.BindHash(6, leaf);
+  const int rc = insert_entry_.Step();
+  if (rc != SQLITE_DONE) return Error("cannot append entry " + std::to_string(seq), rc);
+  return Status::OK();
+}
+
+Status SqliteLedger::AppendCanonical(const std::vector<const NewEntry*>& entries,
+                                     const std::vector<std::string>& payloads,
+                                     std::vector<std::uint64_t>* seqs) {
+  if (options_.read_only) {
+    return Status::InvalidArgument(path_ + ": cannot append: the ledger was opened read-only");
+  }
+  Status status = BeginImmediate("cannot append");
+  if (!status.ok()) return status;
+  std::uint64_t next = 0;
+  status = NextSeq(&next);
+  std::vector<std::uint64_t> assigned;
+  assigned.reserve(entries.size());
+  for (std::size_t i = 0; status.ok() && i < entries.size(); ++i) {
+    status = InsertEntry(next, entries[i]->kind, entries[i]->claim_id, payloads[i]);
+    assigned.push_back(next++);
+  }
+  if (status.ok()) status = Commit("cannot append");
+  if (!status.ok()) {
+    Rollback();
+    return status;
+  }
+  if (seqs != nullptr) *seqs = std::move(assigned);
+  return Status::OK();
+}
+
+Status SqliteLedger::Append(const NewEntry& entry, std::uint64_t* seq) {
+  std::vector<std::uint64_t> seqs;
+  Status status = AppendBatch({entry}, &seqs);
+  if (status.ok() && seq != nullptr) *seq = seqs.front();
+  return status;
+}
+
+Status SqliteLedger::AppendBatch(const std::vector<NewEntry>& entries,
+                                 std::vector<std::uint64_t>* seqs) {
+  std::vector<const NewEntry*> pointers;
+  std::vector<std::string> payloads;
+  pointers.reserve(entries.size());
+  payloads.reserve(entries.size());
+  // Bad input is refused before the transaction starts, so nothing is half-written.
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const NewEntry& entry = entries[i];
+    const std::string where =
+        path_ + ": cannot append entry " + std::to_string(i) + " of the batch";
+    if (entry.kind == EntryKind::kTreeHead) {
+      return Status::InvalidArgument(where + ": tree_head entries are written by PublishHead");
+    }
+    try {
+      payloads.push_back(canonical_json(entry.payload));
+      entry_bytes(0, entry.kind, entry.claim_id, "", "");
+    } catch (const std::invalid_argument& error) {
+      return Status::InvalidArgument(where + ": " + error.what());
+    }
+    pointers.push_back(&entry);
+  }
+  if (entries.empty()) {
+    if (seqs != nullptr) seqs->clear();
+    return Status::OK();
+  }
+  return AppendCanonical(pointers, payloads, seqs);
+}
+
+Status SqliteLedger::ReadEntryRow(const Statement& row, Entry* entry) const {
+  entry->seq = static_cast<std::uint64_t>(row.ColumnInt64(0));
+  const std::string kind(row.ColumnText(1));
+  const std::optional<EntryKind> parsed = parse_entry_kind(kind);
+  const std::string where = path_ + ": entry " + std::to_string(entry->seq);
+  if (!parsed) {
+    return Status::Corruption(where + ": unknown kind '" + kind + "'", entry->seq);
+  }
+  entry->kind = *parsed;
+  entry->claim_id = std::string(row.ColumnText(2));
+  entry->time = std::string(row.ColumnText(3));
+  entry->payload = std::string(row.ColumnText(4));
+  if (!row.ColumnHash(5, &entry->leaf_hash)) {
+    return Status::Corruption(where + ": stored leaf hash is not 32 bytes", entry->seq);
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::Get(std::uint64_t seq, Entry* entry) {
+  StatementReset reset(&select_entry_);
+  select_entry_.BindInt64(1, static_cast<std::int64_t>(seq));
+  const int rc = select_entry_.Step();
+  if (rc == SQLITE_DONE) {
+    return Status::NotFound(path_ + ": no entry " + std::to_string(seq));
+  }
+  if (rc != SQLITE_ROW) return Error("cannot read entry " + std::to_string(seq), rc);
+  return ReadEntryRow(select_entry_, entry);
+}
+
+Status SqliteLedger::ForEach(const std::function<bool(const Entry&)>& visit,
+                             const std::optional<std::string>& claim_id) {
+  Statement& query = claim_id ? select_by_claim_ : select_all_;
+  StatementReset reset(&query);
+  if (claim_id) query.BindText(1, *claim_id);
+  Entry entry;
+  int rc;
+  while ((rc = query.Step()) == SQLITE_ROW) {
+    Status status = ReadEntryRow(query, &entry);
+    if (!status.ok()) return status;
+    if (!visit(entry)) return Status::OK();
+  }
+  if (rc != SQLITE_DONE) return Error("cannot read the entries", rc);
+  return Status::OK();
+}
+
+Status SqliteLedger::Size(std::uint64_t* size) { return NextSeq(size); }
+
+Status SqliteLedger::StreamLeafHashes(std::uint64_t limit,
+                                      const std::function<void(const Hash&)>& visit,
+                                      std::uint64_t* count) {
+  StatementReset reset(&select_leaves_);
+  select_leaves_.BindInt64(
+      1, limit > static_cast<std::uint64_t>(INT64_MAX) ? -1 : static_cast<std::int64_t>(limit));
+  std::uint64_t expected = 0;
+  Hash leaf{};
+  int rc;
+  while ((rc = select_leaves_.Step()) == SQLITE_ROW) {
+    const std::int64_t seq = select_leaves_.ColumnInt64(0);
+    if (seq != static_cast<std::int64_t>(expected)) {
+      return Status::Corruption(
+          path_ + ": entry " + std::to_string(expected) + " is missing (run proofline verify)",
+          expected);
+    }
+    if (!select_leaves_.ColumnHash(1, &leaf)) {
+      return Status::Corruption(
+          path_ + ": entry " + std::to_string(expected) + ": stored leaf hash is not 32 bytes",
+          expected);
+    }
+    visit(leaf);
+    ++expected;
+  }
+  if (rc != SQLITE_DONE) return Error("cannot read entry " + std::to_string(expected), rc);
+  *count = expected;
+  return Status::OK();
+}
+
+Status SqliteLedger::CurrentHead(TreeHead* head) {
+  merkle::RootBuilder builder;
+  std::uint64_t count = 0;
+  Status status = StreamLeafHashes(
+      UINT64_MAX, [&builder](const Hash& leaf) { builder.Add(leaf); }, &count);
+  if (!status.ok()) return status;
+  head->size = count;
+  head->root = builder.Root();
+  head->time = utc_now_iso8601();
+  return Status::OK();
+}
+
+Status SqliteLedger::PublishHead(TreeHead* head) {
+  if (options_.read_only) {
+    return Status::InvalidArgument(path_ +
+                                   ": cannot publish a head: the ledger was opened read-only");
+  }
+  Status status = BeginImmediate("cannot publish a head");
+  if (!status.ok()) return status;
+  TreeHead computed;
+  status = CurrentHead(&computed);
+  if (status.ok()) {
+    StatementReset reset(&insert_head_);
+    insert_head_.BindInt64(1, static_cast<std::int64_t>(computed.size));
+    insert_head_.BindHash(2, computed.root);
+    insert_head_.BindText(3, computed.time);
+    const int rc = insert_head_.Step();
+    if (rc != SQLITE_DONE) status = Error("cannot publish a head", rc);
+  }
+  if (status.ok()) {
+    const nlohmann::json payload = {{"size", computed.size}, {"root", to_hex(computed.root)}};
+    status = InsertEntry(computed.size, EntryKind::kTreeHead, "", canonical_json(payload));
+  }
+  if (status.ok()) status = Commit("cannot publish a head");
+  if (!status.ok()) {
+    Rollback();
+    return status;
+  }
+  *head = computed;
+  return Status::OK();
+}
+
+Status SqliteLedger::StoredHeads(std::vector<TreeHead>* heads) {
+  heads->clear();
+  StatementReset reset(&select_heads_);
+  int rc;
+  while ((rc = select_heads_.Step()) == SQLITE_ROW) {
+    TreeHead head;
+    head.size = static_cast<std::uint64_t>(select_heads_.ColumnInt64(0));
+    if (!select_heads_.ColumnHash(1, &head.root)) {
+      return Status::Corruption(path_ + ": stored head of size " + std::to_string(head.size) +
+                                ": root is not 32 bytes");
+    }
+    head.time = std::string(select_heads_.ColumnText(2));
+    heads->push_back(std::move(head));
+  }
+  if (rc != SQLITE_DONE) return Error("cannot read the stored heads", rc);
+  return Status::OK();
+}
+
+Status SqliteLedger::InclusionProof(std::uint64_t index, std::uint64_t tree_size,
+                                    std::vector<Hash>* proof) {
+  if (index >= tree_size) {
+    return Status::InvalidArgument(path_ +
+                                   ": inclusion proof: expected an index below the tree size " +
+                                   std::to_string(tree_size) + ", got " + std::to_string(index));
+  }
+  std::vector<Hash> leaves;
+  std::uint64_t count = 0;
+  Status status = StreamLeafHashes(
+      tree_size, [&leaves](const Hash& leaf) { leaves.push_back(leaf); }, &count);
+  if (!status.ok()) return status;
+  if (count < tree_size) {
+    return Status::InvalidArgument(path_ + ": inclusion proof: the ledger has " +
+                                   std::to_string(count) + " entries, fewer than the tree size " +
+                                   std::to_string(tree_size));
+  }
+  *proof = merkle::inclusion_proof(index, leaves);
+  return Status::OK();
+}
+
+Status SqliteLedger::ConsistencyProof(std::uint64_t old_size, std::uint64_t new_size,
+                                      std::vector<Hash>* proof) {
+  if (old_size > new_size) {
+    return Status::InvalidArgument(path_ +
+                                   ": consistency proof: expected old size <= new size, got " +
+                                   std::to_string(old_size) + " > " + std::to_string(new_size));
+  }
+  std::vector<Hash> leaves;
+  std::uint64_t count = 0;
+  Status status = StreamLeafHashes(
+      new_size, [&leaves](const Hash& leaf) { leaves.push_back(leaf); }, &count);
+  if (!status.ok()) return status;
+  if (count < new_size) {
+    return Status::InvalidArgument(path_ + ": consistency proof: the ledger has " +
+                                   std::to_string(count) + " entries, fewer than the new size " +
+                                   std::to_string(new_size));
+  }
+  *proof = merkle::consistency_proof(old_size, leaves);
+  return Status::OK();
+}
+
+}  // namespace internal
+
+Status Ledger::Open(const std::string& path, const Options& options,
+                    std::unique_ptr<Ledger>* ledger) {
+  return internal::SqliteLedger::Open(path, options, ledger);
+}
+
+}  // namespace proofline::ledger

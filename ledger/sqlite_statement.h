@@ -1,0 +1,69 @@
+#pragma once
+// Thin owners of SQLite handles for the ledger's implementation. Not part of
+// the ledger's interface: callers use ledger.h.
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "common/sha256.h"
+
+namespace proofline::ledger::internal {
+
+struct DatabaseCloser {
+  void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
+};
+
+/// A prepared statement, finalized on destruction. Step() leaves the statement
+/// reset only when it returns something other than SQLITE_ROW; a StatementReset
+/// guard resets it on every path, so no read transaction outlives its use.
+class Statement {
+ public:
+  Statement() = default;
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  ~Statement() { sqlite3_finalize(stmt_); }
+
+  /// Prepares `sql` on `db` as a persistent statement; returns the SQLite code.
+  int Prepare(sqlite3* db, std::string_view sql);
+
+  void BindInt64(int index, std::int64_t value) { sqlite3_bind_int64(stmt_, index, value); }
+  void BindText(int index, std::string_view text) {
+    sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+  }
+  void BindHash(int index, const Sha256Digest& hash) {
+    sqlite3_bind_blob(stmt_, index, hash.data(), static_cast<int>(hash.size()), SQLITE_TRANSIENT);
+  }
+
+  int Step() { return sqlite3_step(stmt_); }
+  void Reset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+
+  std::int64_t ColumnInt64(int column) const { return sqlite3_column_int64(stmt_, column); }
+  /// The column as text (SQLite converts other types); empty for NULL.
+  std::string_view ColumnText(int column) const;
+  /// The column as bytes; false unless it is a BLOB of exactly 32 bytes.
+  bool ColumnHash(int column, Sha256Digest* hash) const;
+  int ColumnBytes(int column) const { return sqlite3_column_bytes(stmt_, column); }
+
+ private:
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+/// Resets a statement when the scope that stepped it ends.
+class StatementReset {
+ public:
+  explicit StatementReset(Statement* statement) : statement_(statement) {}
+  StatementReset(const StatementReset&) = delete;
+  StatementReset& operator=(const StatementReset&) = delete;
+  ~StatementReset() { statement_->Reset(); }
+
+ private:
+  Statement* statement_;
+};
+
+}  // namespace proofline::ledger::internal

@@ -1,0 +1,1 @@
+proofline_test(ledger_merkle_test SOURCES merkle_test.cc LIBS proofline_ledger)
