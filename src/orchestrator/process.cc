@@ -4,7 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/pidfd.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -144,7 +144,9 @@ struct ProcessSet::Child {
     err_fd = err_pipe[0];
     ::fcntl(out_fd, F_SETFL, ::fcntl(out_fd, F_GETFL) | O_NONBLOCK);
     ::fcntl(err_fd, F_SETFL, ::fcntl(err_fd, F_GETFL) | O_NONBLOCK);
-    pid_fd = ::pidfd_open(pid, 0);  // -1 on old kernels: fall back to polling
+    // glibc 2.36's <sys/pidfd.h> lacks C linkage for C++, so call the kernel directly;
+    // -1 on kernels before 5.3: the leader's exit is then found by polling.
+    pid_fd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
     if (spec.timeout.count() > 0) deadline = started + spec.timeout;
   }
 

@@ -21,6 +21,11 @@ std::string element(const std::string& path, std::size_t index) {
   return path + "[" + std::to_string(index) + "]";
 }
 
+std::string non_finite_text(double number) {
+  if (std::isnan(number)) return "NaN";
+  return number > 0 ? "infinity" : "-infinity";
+}
+
 class Validator {
  public:
   Validator(std::string origin, const rules::MetricDeclarations& declared)
@@ -64,7 +69,8 @@ class Validator {
     if (value.is_null()) return kUndefined;
     if (!value.is_number()) expected(path, what, value);
     const double number = value.get<double>();
-    if (!std::isfinite(number)) fail(path, "expected a finite number, found " + value.dump());
+    if (!std::isfinite(number))
+      fail(path, "expected a finite number, found " + non_finite_text(number));
     return number;
   }
 
@@ -171,7 +177,7 @@ class Validator {
   // canonical JSON, which has no form for them.
   void finite_everywhere(const json& value, const std::string& path) const {
     if (value.is_number_float() && !std::isfinite(value.get<double>()))
-      fail(path, "expected a finite number, found " + value.dump());
+      fail(path, "expected a finite number, found " + non_finite_text(value.get<double>()));
     if (value.is_object())
       for (auto it = value.begin(); it != value.end(); ++it)
         finite_everywhere(it.value(), member(path, it.key()));
