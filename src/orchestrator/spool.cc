@@ -1,0 +1,299 @@
+#include "orchestrator/spool.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "common/json_file.h"
+
+namespace proofline::orchestrator {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// The batch script. It takes its inputs as arguments (sbatch passes them through
+// argv), so no path or key is ever interpolated into shell text. It leaves the
+// agent's outcome in a staging directory and commits it with one rename; an
+// attempt killed by scancel (SIGTERM) commits nothing, so the writer judges it
+// from Slurm's job state instead of from a half-finished run.
+constexpr const char* kBatchScript = R"SCRIPT(#!/bin/bash
+# Written by proofline (src/orchestrator/spool.cc) at every Slurm run; do not edit.
+# Usage: proofline-batch.sh SPOOL INPUTS_KEY AGENT TIMEOUT_MS KILL_GRACE_MS
+# Runs AGENT --job WORK/job.json in a fresh working directory WORK that holds a copy
+# of SPOOL/jobs/KEY/job.json (the local executor's layout), stdin from /dev/null,
+# under a wall-clock limit (TIMEOUT_MS, 0 = none: SIGTERM to the agent's process
+# group, SIGKILL KILL_GRACE_MS later), then commits its stdout, stderr and exit
+# status as SPOOL/results/KEY with a single rename.
+set -u
+spool=$1 key=$2 agent=$3 timeout_ms=$4 grace_ms=$5
+id=${SLURM_JOB_ID:?proofline-batch.sh runs under sbatch}
+staging=$spool/results/.$key.$id
+work=$spool/jobs/$key/work.$id
+cancelled=0
+trap 'cancelled=1' TERM INT HUP
+seconds() { printf '%d.%03d' $(($1 / 1000)) $(($1 % 1000)); }
+
+rm -rf "$staging" "$work"
+mkdir -p "$staging" "$work" || exit 1
+cp "$spool/jobs/$key/job.json" "$work/job.json" || exit 1
+printf '%s\n' "$id" >"$staging/slurm_job_id"
+hostname >"$staging/host"
+printf '%s\n' "$timeout_ms" >"$staging/timeout_ms"
+date +%s%N >"$staging/start_ns"
+cd "$work" || exit 1
+if [ "$timeout_ms" -gt 0 ]; then
+  timeout --kill-after="$(seconds "$grace_ms")" "$(seconds "$timeout_ms")" \
+    "$agent" --job "$work/job.json" </dev/null >"$staging/stdout" 2>"$staging/stderr"
+else
+  "$agent" --job "$work/job.json" </dev/null >"$staging/stdout" 2>"$staging/stderr"
+fi
+status=$?
+date +%s%N >"$staging/end_ns"
+if [ "$cancelled" -ne 0 ]; then
+  rm -rf "$staging"
+  echo "proofline-batch.sh: job $id was signalled; no result committed" >&2
+  exit 143
+fi
+printf '%s\n' "$status" >"$staging/exit_status"
+sync "$staging"/* 2>/dev/null
+if ! mv -T "$staging" "$spool/results/$key" 2>/dev/null; then
+  rm -rf "$staging"
+  echo "proofline-batch.sh: $spool/results/$key already holds a result; this one is dropped" >&2
+fi
+exit 0
+)SCRIPT";
+
+std::string absolute_path(const std::string& path) {
+  std::error_code error;
+  const fs::path absolute = fs::absolute(path, error);
+  if (error) throw InputError(path + ": cannot make the spool path absolute: " + error.message());
+  return absolute.lexically_normal().string();
+}
+
+void make_directory(const std::string& path) {
+  std::error_code error;
+  fs::create_directories(path, error);
+  if (error) throw InputError(path + ": cannot create the spool directory: " + error.message());
+}
+
+// Reads a one-line integer file of a committed result.
+std::int64_t read_integer(const std::string& path) {
+  const std::string text = read_text_file(path);
+  std::size_t used = 0;
+  std::int64_t value = 0;
+  try {
+    value = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const bool rest_is_space =
+      used > 0 && text.find_first_not_of(" \t\r\n", used) == std::string::npos;
+  if (!rest_is_space) {
+    throw InputError(path + ": expected an integer, found '" + text.substr(0, 40) + "'");
+  }
+  return value;
+}
+
+std::string read_line(const std::string& path) {
+  std::string text = read_text_file(path);
+  text.erase(text.find_last_not_of(" \t\r\n") + 1);
+  return text;
+}
+
+// At most `limit` bytes from the start of the file, and whether there were more.
+std::string read_head(const std::string& path, std::size_t limit, bool* longer) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  std::string text(limit + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(limit + 1));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  *longer = text.size() > limit;
+  if (*longer) text.resize(limit);
+  return text;
+}
+
+std::string read_tail(const std::string& path, std::size_t limit) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  const std::streamoff size = in.tellg();
+  const std::streamoff start =
+      std::max<std::streamoff>(0, size - static_cast<std::streamoff>(limit));
+  in.seekg(start);
+  std::string text(static_cast<std::size_t>(size - start), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  return text;
+}
+
+std::chrono::system_clock::time_point from_epoch_ns(std::int64_t ns) {
+  return std::chrono::system_clock::time_point(
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(
+          std::chrono::nanoseconds(ns)));
+}
+
+// The outcome as the local executor would classify it. The batch shell reports a
+// signal as 128 + N; coreutils timeout exits 124 after its SIGTERM and 137 after
+// its SIGKILL, which only counts as a timeout if the limit had indeed elapsed.
+ProcessResult process_result(const std::string& dir, std::size_t stdout_limit,
+                             std::size_t stderr_tail_limit) {
+  ProcessResult run;
+  const std::int64_t status = read_integer(dir + "/exit_status");
+  const std::int64_t start_ns = read_integer(dir + "/start_ns");
+  const std::int64_t end_ns = read_integer(dir + "/end_ns");
+  const std::int64_t timeout_ms = read_integer(dir + "/timeout_ms");
+  run.start_time = from_epoch_ns(start_ns);
+  run.end_time = from_epoch_ns(end_ns);
+  run.wall_time = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::nanoseconds(end_ns - start_ns));
+  run.timeout = std::chrono::milliseconds(timeout_ms);
+  run.stdout_limit = stdout_limit;
+
+  bool longer = false;
+  run.stdout_text = read_head(dir + "/stdout", stdout_limit, &longer);
+  run.stderr_tail = read_tail(dir + "/stderr", stderr_tail_limit);
+
+  const bool limit_elapsed =
+      timeout_ms > 0 && (end_ns - start_ns) >= timeout_ms * std::int64_t{1000000};
+  if (limit_elapsed && (status == 124 || status == 128 + SIGKILL)) {
+    run.termination = Termination::kTimedOut;
+    run.signal = status == 124 ? SIGTERM : SIGKILL;
+  } else if (status > 128 && status <= 128 + 64) {
+    run.termination = Termination::kSignaled;
+    run.signal = static_cast<int>(status - 128);
+  } else {
+    run.termination = Termination::kExited;
+    run.exit_code = static_cast<int>(status);
+  }
+  if (longer) run.termination = Termination::kOutputLimit;
+  return run;
+}
+
+SpoolResult spool_result(const std::string& dir, const std::string& inputs_key,
+                         std::size_t stdout_limit, std::size_t stderr_tail_limit) {
+  SpoolResult result;
+  result.inputs_key = inputs_key;
+  result.slurm_job_id = read_integer(dir + "/slurm_job_id");
+  result.host = read_line(dir + "/host");
+  result.run = process_result(dir, stdout_limit, stderr_tail_limit);
+  return result;
+}
+
+bool is_directory(const std::string& path) {
+  struct stat info {};
+  return ::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode);
+}
+
+}  // namespace
+
+Spool::Spool(const std::string& directory) : directory_(absolute_path(directory)) {
+  for (const char* sub : {"", "/jobs", "/results", "/ingested", "/slurm"}) {
+    make_directory(directory_ + sub);
+  }
+  write_file_atomically(batch_script_path(), kBatchScript);
+  if (::chmod(batch_script_path().c_str(), 0755) != 0) {
+    throw InputError(batch_script_path() + ": cannot make it executable: " + std::strerror(errno));
+  }
+}
+
+std::string Spool::batch_script_path() const { return directory_ + "/proofline-batch.sh"; }
+
+std::string Spool::job_document_path(const std::string& inputs_key) const {
+  return directory_ + "/jobs/" + inputs_key + "/job.json";
+}
+
+std::string Spool::slurm_output_pattern() const { return directory_ + "/slurm/%j.out"; }
+
+std::string Spool::slurm_output_path(std::int64_t slurm_job_id) const {
+  return directory_ + "/slurm/" + std::to_string(slurm_job_id) + ".out";
+}
+
+void Spool::write_job_document(const std::string& inputs_key, const json& document) const {
+  make_directory(directory_ + "/jobs/" + inputs_key);
+  write_file_atomically(job_document_path(inputs_key), document.dump(2) + "\n");
+}
+
+std::optional<Submission> Spool::read_submission(const std::string& inputs_key) const {
+  const std::string path = directory_ + "/jobs/" + inputs_key + "/submission.json";
+  if (!fs::exists(path)) return std::nullopt;
+  const json document = read_json_file(path);
+  Submission submission;
+  try {
+    submission.inputs_key = document.at("inputs_key").get<std::string>();
+    submission.claim_id = document.at("claim_id").get<std::string>();
+    submission.slurm_job_ids = document.at("slurm_job_ids").get<std::vector<std::int64_t>>();
+  } catch (const json::exception& error) {
+    throw InputError(path + ": expected {inputs_key, claim_id, slurm_job_ids}: " + error.what());
+  }
+  if (submission.inputs_key != inputs_key) {
+    throw InputError(path + ": $.inputs_key: expected '" + inputs_key + "', found '" +
+                     submission.inputs_key + "'");
+  }
+  return submission;
+}
+
+void Spool::write_submission(const Submission& submission) const {
+  make_directory(directory_ + "/jobs/" + submission.inputs_key);
+  const json document = {{"inputs_key", submission.inputs_key},
+                         {"claim_id", submission.claim_id},
+                         {"slurm_job_ids", submission.slurm_job_ids}};
+  write_file_atomically(directory_ + "/jobs/" + submission.inputs_key + "/submission.json",
+                        document.dump(2) + "\n");
+}
+
+std::optional<SpoolResult> Spool::read_result(const std::string& inputs_key,
+                                              std::size_t stdout_limit,
+                                              std::size_t stderr_tail_limit) const {
+  const std::string dir = directory_ + "/results/" + inputs_key;
+  if (!is_directory(dir)) return std::nullopt;
+  return spool_result(dir, inputs_key, stdout_limit, stderr_tail_limit);
+}
+
+std::optional<SpoolResult> Spool::take_result(const std::string& inputs_key,
+                                              std::size_t stdout_limit,
+                                              std::size_t stderr_tail_limit) const {
+  const std::string dir = directory_ + "/results/" + inputs_key;
+  if (!is_directory(dir)) return std::nullopt;
+  const std::int64_t slurm_job_id = read_integer(dir + "/slurm_job_id");
+  const std::string target =
+      directory_ + "/ingested/" + inputs_key + "." + std::to_string(slurm_job_id);
+  if (::rename(dir.c_str(), target.c_str()) != 0) {
+    throw InputError(dir + ": cannot move the result to " + target + ": " + std::strerror(errno));
+  }
+  return spool_result(target, inputs_key, stdout_limit, stderr_tail_limit);
+}
+
+std::optional<SpoolResult> Spool::ingested_result(const std::string& inputs_key,
+                                                  std::size_t stdout_limit,
+                                                  std::size_t stderr_tail_limit) const {
+  std::optional<SpoolResult> newest;
+  const std::string prefix = inputs_key + ".";
+  for (const fs::directory_entry& entry : fs::directory_iterator(directory_ + "/ingested")) {
+    const std::string name = entry.path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0 || !entry.is_directory()) continue;
+    SpoolResult result =
+        spool_result(entry.path().string(), inputs_key, stdout_limit, stderr_tail_limit);
+    if (!newest || result.run.end_time > newest->run.end_time) newest = std::move(result);
+  }
+  return newest;
+}
+
+std::vector<std::string> Spool::committed_keys() const {
+  std::vector<std::string> keys;
+  for (const fs::directory_entry& entry : fs::directory_iterator(directory_ + "/results")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name[0] == '.' || !entry.is_directory()) continue;
+    keys.push_back(name);
+  }
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+}  // namespace proofline::orchestrator

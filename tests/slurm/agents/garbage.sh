@@ -1,0 +1,3 @@
+#!/bin/sh
+# Not a result document.
+echo "this is not json"

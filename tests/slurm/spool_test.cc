@@ -1,0 +1,239 @@
+// The spool and its batch script, without a cluster: the script is run directly
+// with SLURM_JOB_ID set, as slurmd would run it.
+
+#include "orchestrator/spool.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <thread>
+
+#include "common/input_error.h"
+#include "slurm_test_support.h"
+
+namespace proofline::orchestrator {
+namespace {
+
+namespace fs = std::filesystem;
+using slurm_testing::agent;
+using slurm_testing::read_file;
+using slurm_testing::ScratchDirectory;
+using slurm_testing::write_file;
+
+const std::string kKey = "0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcdef";
+
+ProcessSpec batch_spec(const Spool& spool, const std::string& agent_path, long timeout_ms = 0,
+                       long grace_ms = 500) {
+  ProcessSpec spec;
+  spec.executable = spool.batch_script_path();
+  spec.arguments = {spool.directory(), kKey, agent_path, std::to_string(timeout_ms),
+                    std::to_string(grace_ms)};
+  spec.working_directory = spool.directory();
+  spec.timeout = std::chrono::seconds(60);
+  return spec;
+}
+
+// Runs the batch script as Slurm job `job_id` and returns how the script ended.
+ProcessResult run_batch(const Spool& spool, const std::string& agent_path, int job_id,
+                        long timeout_ms = 0) {
+  ::setenv("SLURM_JOB_ID", std::to_string(job_id).c_str(), 1);
+  const ProcessResult result = run_process(batch_spec(spool, agent_path, timeout_ms));
+  ::unsetenv("SLURM_JOB_ID");
+  return result;
+}
+
+// What the local executor's process runner reports for the same agent.
+ProcessResult run_locally(const std::string& agent_path, const std::string& directory) {
+  write_file(directory + "/job.json", R"({"protocol": 1})");
+  ProcessSpec spec;
+  spec.executable = agent_path;
+  spec.arguments = {"--job", directory + "/job.json"};
+  spec.working_directory = directory;
+  return run_process(spec);
+}
+
+class SpoolTest : public ::testing::Test {
+ protected:
+  SpoolTest() : spool_(scratch_.file("spool")) {
+    spool_.write_job_document(kKey, {{"protocol", 1}, {"job_id", kKey}});
+  }
+  ScratchDirectory scratch_;
+  Spool spool_;
+};
+
+TEST_F(SpoolTest, CommittedResultHoldsWhatTheLocalExecutorCaptures) {
+  ASSERT_EQ(run_batch(spool_, agent("good.sh"), 41).exit_status(), 0);
+  const std::optional<SpoolResult> result = spool_.read_result(kKey);
+  ASSERT_TRUE(result);
+  fs::create_directory(scratch_.file("local"));
+  const ProcessResult local = run_locally(agent("good.sh"), scratch_.file("local"));
+  EXPECT_EQ(result->run.termination, local.termination);
+  EXPECT_EQ(result->run.exit_status(), local.exit_status());
+  EXPECT_EQ(result->run.stdout_text, local.stdout_text);
+  EXPECT_EQ(result->run.stderr_tail, local.stderr_tail);
+  EXPECT_EQ(result->slurm_job_id, 41);
+  char host[256] = {0};
+  ::gethostname(host, sizeof host - 1);
+  EXPECT_EQ(result->host, host);
+  EXPECT_LE(result->run.start_time, result->run.end_time);
+}
+
+TEST_F(SpoolTest, AgentRunsInAFreshWorkingDirectoryHoldingItsJobDocument) {
+  // good.sh exits 65 unless ./job.json is in its working directory.
+  ASSERT_EQ(run_batch(spool_, agent("good.sh"), 7).exit_status(), 0);
+  EXPECT_EQ(spool_.read_result(kKey)->run.exit_status(), 0);
+  EXPECT_EQ(read_file(spool_.directory() + "/jobs/" + kKey + "/work.7/job.json"),
+            read_file(spool_.job_document_path(kKey)));
+}
+
+TEST_F(SpoolTest, NonZeroExitIsKeptAsTheExitCode) {
+  run_batch(spool_, agent("failing.sh"), 1);
+  const SpoolResult result = *spool_.read_result(kKey);
+  EXPECT_EQ(result.run.termination, Termination::kExited);
+  EXPECT_EQ(result.run.exit_code, 3);
+  EXPECT_NE(result.run.stderr_tail.find("could not converge"), std::string::npos);
+}
+
+TEST_F(SpoolTest, DeathBySignalIsReportedAsSignaled) {
+  run_batch(spool_, agent("crash.sh"), 1);
+  const SpoolResult result = *spool_.read_result(kKey);
+  EXPECT_EQ(result.run.termination, Termination::kSignaled);
+  EXPECT_EQ(result.run.signal, SIGSEGV);
+}
+
+TEST_F(SpoolTest, TimeLimitStopsTheAgentAndIsReportedAsTimedOut) {
+  ::setenv("PROOFLINE_TEST_SLEEP", "30", 1);
+  const auto begin = std::chrono::steady_clock::now();
+  run_batch(spool_, agent("sleepy.sh"), 1, /*timeout_ms=*/300);
+  const auto took = std::chrono::steady_clock::now() - begin;
+  ::unsetenv("PROOFLINE_TEST_SLEEP");
+  const SpoolResult result = *spool_.read_result(kKey);
+  EXPECT_EQ(result.run.termination, Termination::kTimedOut);
+  EXPECT_EQ(result.run.timeout, std::chrono::milliseconds(300));
+  EXPECT_GE(result.run.wall_time, std::chrono::milliseconds(300));
+  EXPECT_LT(took, std::chrono::seconds(10));
+}
+
+TEST_F(SpoolTest, StdoutBeyondTheLimitIsAnOutputLimit) {
+  run_batch(spool_, agent("good.sh"), 1);
+  EXPECT_EQ(spool_.read_result(kKey, /*stdout_limit=*/10)->run.termination,
+            Termination::kOutputLimit);
+  EXPECT_EQ(spool_.read_result(kKey, /*stdout_limit=*/10)->run.stdout_text.size(), 10u);
+}
+
+TEST_F(SpoolTest, ResultIsInvisibleWhileTheAgentRuns) {
+  const std::string started = scratch_.file("started");
+  ::setenv("PROOFLINE_TEST_STARTED", started.c_str(), 1);
+  ::setenv("PROOFLINE_TEST_SLEEP", "1", 1);
+  ::setenv("SLURM_JOB_ID", "5", 1);
+  ProcessSet set;
+  set.start(batch_spec(spool_, agent("sleepy.sh")));
+  ::unsetenv("SLURM_JOB_ID");
+  ::unsetenv("PROOFLINE_TEST_SLEEP");
+  ::unsetenv("PROOFLINE_TEST_STARTED");
+  while (!fs::exists(started) && set.size() > 0 &&
+         set.wait(std::chrono::milliseconds(20)).empty()) {
+  }
+  ASSERT_TRUE(fs::exists(started));
+  EXPECT_FALSE(spool_.read_result(kKey));
+  EXPECT_TRUE(spool_.committed_keys().empty());
+  while (set.size() > 0) set.wait(std::chrono::milliseconds(100));
+  EXPECT_TRUE(spool_.read_result(kKey));
+  EXPECT_EQ(spool_.committed_keys(), std::vector<std::string>{kKey});
+}
+
+// What slurmd does on scancel: SIGTERM to every process of the job.
+TEST_F(SpoolTest, SignalledBatchScriptCommitsNothing) {
+  const std::string started = scratch_.file("started");
+  ::setenv("PROOFLINE_TEST_STARTED", started.c_str(), 1);
+  ::setenv("PROOFLINE_TEST_SLEEP", "30", 1);
+  ::setenv("SLURM_JOB_ID", "9", 1);
+  ProcessSet set;
+  set.start(batch_spec(spool_, agent("sleepy.sh"), /*timeout_ms=*/60000));
+  ::unsetenv("SLURM_JOB_ID");
+  ::unsetenv("PROOFLINE_TEST_SLEEP");
+  ::unsetenv("PROOFLINE_TEST_STARTED");
+  while (!fs::exists(started) && set.wait(std::chrono::milliseconds(20)).empty()) {
+  }
+  ASSERT_TRUE(fs::exists(started));
+  // The batch script, timeout and the agent: every process whose command line names
+  // this spool's batch script or the sleeping agent, found through /proc.
+  std::vector<pid_t> job_processes;
+  for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string command = read_file(entry.path().string() + "/cmdline");
+    std::replace(command.begin(), command.end(), '\0', ' ');
+    if (command.find(spool_.directory()) != std::string::npos ||
+        command.find(agent("sleepy.sh")) != std::string::npos) {
+      job_processes.push_back(static_cast<pid_t>(std::stol(name)));
+    }
+  }
+  ASSERT_GE(job_processes.size(), 2u);
+  for (pid_t pid : job_processes) ::kill(pid, SIGTERM);
+  std::vector<std::pair<ProcessSet::Id, ProcessResult>> done;
+  while (done.empty()) done = set.wait(std::chrono::seconds(20));
+  EXPECT_EQ(done.front().second.exit_status(), 143);
+  EXPECT_FALSE(spool_.read_result(kKey));
+  EXPECT_FALSE(fs::exists(spool_.directory() + "/results/." + kKey + ".9"));
+}
+
+TEST_F(SpoolTest, LaterAttemptDoesNotReplaceACommittedResult) {
+  run_batch(spool_, agent("good.sh"), 1);
+  EXPECT_EQ(run_batch(spool_, agent("failing.sh"), 2).exit_status(), 0);
+  const SpoolResult result = *spool_.read_result(kKey);
+  EXPECT_EQ(result.slurm_job_id, 1);
+  EXPECT_EQ(result.run.exit_code, 0);
+  EXPECT_FALSE(fs::exists(spool_.directory() + "/results/." + kKey + ".2"));
+}
+
+TEST_F(SpoolTest, TakingAResultMovesItSoItIsTakenOnce) {
+  run_batch(spool_, agent("good.sh"), 3);
+  const std::optional<SpoolResult> first = spool_.take_result(kKey);
+  ASSERT_TRUE(first);
+  EXPECT_FALSE(spool_.take_result(kKey));
+  EXPECT_FALSE(spool_.read_result(kKey));
+  const std::optional<SpoolResult> kept = spool_.ingested_result(kKey);
+  ASSERT_TRUE(kept);
+  EXPECT_EQ(kept->slurm_job_id, 3);
+  EXPECT_EQ(kept->run.stdout_text, first->run.stdout_text);
+}
+
+TEST_F(SpoolTest, SubmissionRecordRoundTrips) {
+  EXPECT_FALSE(spool_.read_submission(kKey));
+  spool_.write_submission(Submission{kKey, "toy", {12, 15}});
+  const std::optional<Submission> read = spool_.read_submission(kKey);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->claim_id, "toy");
+  EXPECT_EQ(read->slurm_job_ids, (std::vector<std::int64_t>{12, 15}));
+}
+
+TEST_F(SpoolTest, EditedCommittedResultIsAnInputErrorNamingTheFile) {
+  run_batch(spool_, agent("good.sh"), 1);
+  const std::string status_file = spool_.directory() + "/results/" + kKey + "/exit_status";
+  write_file(status_file, "zero\n");
+  try {
+    spool_.read_result(kKey);
+    FAIL() << "an exit status of 'zero' was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find(status_file + ": expected an integer"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
+TEST(SpoolPathTest, RelativeSpoolPathIsMadeAbsolute) {
+  ScratchDirectory scratch;
+  const fs::path before = fs::current_path();
+  fs::current_path(scratch.path());
+  const Spool spool("relative-spool");
+  fs::current_path(before);
+  EXPECT_EQ(spool.directory(), (fs::path(scratch.path()) / "relative-spool").string());
+  EXPECT_TRUE(fs::exists(spool.batch_script_path()));
+}
+
+}  // namespace
+}  // namespace proofline::orchestrator
