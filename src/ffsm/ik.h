@@ -24,6 +24,9 @@ struct IkOptions {
   double initial_damping = 1e-3;
   /// Give up when λ exceeds this: no step lowers the residual any more.
   double max_damping = 1e8;
+  /// Give up when an accepted step lowers ‖e‖ by less than this fraction (Ceres'
+  /// function tolerance): the solver sits in a minimum that is not a solution.
+  double function_tolerance = 1e-8;
 };
 
 /// Why the solver stopped.

@@ -101,12 +101,15 @@ LegSeries fixed_standoff_leg(const Model& model, const FixedStandoffParameters& 
 
 struct ElbowSweepParameters {
   JointVector q = default_posture();  ///< every joint but θ3 held
-  /// θ3 samples (rad); empty means 721 points over [−π, π].
+  /// θ3 samples (rad); empty means 241 points over [−π/6, π/6]. The linear law is
+  /// a statement about the neighbourhood of the straight elbow: farther out the
+  /// reach factor of det J can vanish too (for default_posture() near θ3 ≈ −70°),
+  /// and σ_min(J)/|sin θ3| is no longer constant.
   std::vector<double> theta3;
   double sigma_floor = 0.025;
-  /// Points with |sin θ3| below this are left out of k and its spread (near 0, ±π
+  /// Points with |sin θ3| below this are left out of k and its spread (at 0 and ±π
   /// both σ_min and |sin θ3| vanish and their ratio is 0/0).
-  double min_abs_sin_for_k = 0.2;
+  double min_abs_sin_for_k = 0.02;
 };
 
 struct ElbowSweep {
