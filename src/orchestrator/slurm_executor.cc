@@ -133,7 +133,7 @@ std::map<std::int64_t, QueueEntry> query_queue(const SlurmTools& tools) {
 // Stop signals: the run leaves its batch jobs to Slurm and returns.
 
 volatile sig_atomic_t g_stop_signal = 0;
-extern "C" void on_stop_signal(int sig) {
+extern "C" void proofline_slurm_on_stop_signal(int sig) {
   if (g_stop_signal == 0) g_stop_signal = sig;
 }
 
@@ -142,7 +142,7 @@ class StopSignals {
   StopSignals() {
     g_stop_signal = 0;
     struct sigaction action {};
-    action.sa_handler = on_stop_signal;
+    action.sa_handler = proofline_slurm_on_stop_signal;
     sigemptyset(&action.sa_mask);
     action.sa_flags = SA_RESTART;
     ::sigaction(SIGINT, &action, &old_int_);
