@@ -1,0 +1,100 @@
+// The fast σ_min method (inverse + largest Gram eigenvalue) against a plain
+// Eigen::JacobiSVD, and evaluate_conditioning's fields against their definitions.
+#include "ffsm/conditioning.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include "ffsm/free_flyer.h"
+#include "ffsm/kinematics.h"
+#include "mujoco_reference.h"
+
+namespace proofline::ffsm {
+namespace {
+
+using testing::RandomConfigurations;
+
+class ConditioningTest : public ::testing::Test {
+ protected:
+  Model model_ = load_default_model();
+  Data data_;
+  RandomConfigurations random_{31};
+};
+
+double jacobi_sigma_min(const Matrix12& a) { return Eigen::JacobiSVD<Matrix12>(a).singularValues()(11); }
+double jacobi_sigma_min(const Matrix6& a) { return Eigen::JacobiSVD<Matrix6>(a).singularValues()(5); }
+
+TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdAtRandomConfigurations) {
+  for (int s = 0; s < 100; ++s) {
+    const Pose base = random_.base_pose();
+    const JointVector q = random_.joints();
+    const SigmaMinima fast = evaluate_sigma_min(model_, data_, base, q);
+    gamma(model_, data_);
+    const double j = jacobi_sigma_min(Matrix6(data_.J));
+    const double j_plus = jacobi_sigma_min(Matrix6(data_.J_plus));
+    const double g = jacobi_sigma_min(Matrix12(data_.gamma));
+    EXPECT_NEAR(fast.J, j, 1e-13 + 1e-10 * j) << "sample " << s;
+    EXPECT_NEAR(fast.J_plus, j_plus, 1e-13 + 1e-10 * j_plus) << "sample " << s;
+    EXPECT_NEAR(fast.gamma, g, 1e-13 + 1e-10 * g) << "sample " << s;
+  }
+}
+
+TEST_F(ConditioningTest, FastSigmaMinStaysAccurateApproachingTheElbowSingularity) {
+  // σ_min ∝ |sin θ3|: walk θ3 down to 1e-9 rad; both methods must agree to ~ε·‖A‖.
+  JointVector q;
+  q << 0.4, -1.1, 0.0, -0.7, 1.2, 0.3;
+  for (double theta3 = 1e-1; theta3 > 1e-9; theta3 /= 10.0) {
+    q[2] = theta3;
+    const SigmaMinima fast = evaluate_sigma_min(model_, data_, Pose::identity(), q);
+    gamma(model_, data_);
+    const double g = jacobi_sigma_min(Matrix12(data_.gamma));
+    EXPECT_NEAR(fast.gamma, g, 1e-14 + 1e-8 * g) << "theta3 " << theta3;
+    EXPECT_LT(fast.gamma, 10.0 * theta3);
+  }
+}
+
+TEST_F(ConditioningTest, SigmaMinOfAnExactlySingularMatrixIsZero) {
+  Matrix6 a = Matrix6::Identity();
+  a(3, 3) = 0.0;
+  EXPECT_EQ(sigma_min(a), 0.0);
+}
+
+TEST_F(ConditioningTest, SigmaMinFromInverseOfAKnownDiagonal) {
+  Matrix12 inverse = Matrix12::Zero();
+  for (int i = 0; i < 12; ++i) inverse(i, i) = 1.0 / (i + 1.0);  // σ(A) = 1..12
+  const Eigen::Matrix<double, 12, 12> q = Eigen::HouseholderQR<Matrix12>(Matrix12::Random()).householderQ();
+  EXPECT_NEAR(sigma_min_from_inverse(Matrix12(q * inverse * q.transpose())), 1.0, 1e-14);
+}
+
+TEST_F(ConditioningTest, ConditioningFieldsFollowTheirDefinitions) {
+  const Pose base = random_.base_pose();
+  const JointVector q = random_.joints();
+  const Conditioning c = evaluate_conditioning(model_, data_, base, q);
+  EXPECT_NEAR(c.det_J, Matrix6(data_.J).determinant(), 1e-15);
+  EXPECT_EQ(c.sigma_min_J, c.sigma_J(5));
+  EXPECT_EQ(c.sigma_min_J_plus, c.sigma_J_plus(5));
+  EXPECT_EQ(c.sigma_min_gamma, c.sigma_gamma(11));
+  EXPECT_NEAR(c.norm_J, data_.J.operatorNorm(), 1e-12);
+  EXPECT_NEAR(c.norm_Jv_bar, Eigen::JacobiSVD<ComJacobian>(data_.Jv_bar).singularValues()(0), 1e-15);
+  EXPECT_NEAR(c.total_mass, model_.total_mass(), 1e-12);
+  for (int i = 0; i + 1 < 12; ++i) EXPECT_GE(c.sigma_gamma(i), c.sigma_gamma(i + 1));
+  // |det J| is the product of J's singular values.
+  EXPECT_NEAR(std::abs(c.det_J), c.sigma_J.prod(), 1e-13);
+}
+
+TEST_F(ConditioningTest, SingularValuesDoNotDependOnTheBasePose) {
+  const JointVector q = random_.joints();
+  const Conditioning at_origin = evaluate_conditioning(model_, data_, Pose::identity(), q);
+  const Conditioning moved = evaluate_conditioning(model_, data_, random_.base_pose(), q);
+  EXPECT_LT((at_origin.sigma_gamma - moved.sigma_gamma).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((at_origin.sigma_J_plus - moved.sigma_J_plus).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST_F(ConditioningTest, DefaultModelTotalMassIsBasePlusUr3Links) {
+  EXPECT_NEAR(model_.total_mass(), 10.0 + 2.0 + 3.42 + 1.26 + 0.8 + 0.8 + 0.35, 1e-12);
+}
+
+}  // namespace
+}  // namespace proofline::ffsm

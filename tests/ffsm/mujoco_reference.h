@@ -1,0 +1,169 @@
+#pragma once
+// MuJoCo's own answers for the same model, converted to ffsm's conventions, and
+// random configurations. The independent computation every ffsm test compares with.
+
+#include <mujoco/mujoco.h>
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "ffsm/data.h"
+#include "ffsm/mjcf_loader.h"
+#include "ffsm/model.h"
+
+namespace proofline::ffsm::testing {
+
+inline std::string testdata(const std::string& name) {
+  return std::string(PROOFLINE_SOURCE_DIR) + "/tests/ffsm/testdata/" + name;
+}
+inline std::string default_model_path() {
+  return std::string(PROOFLINE_SOURCE_DIR) + "/models/free_flyer_ur3_x118.xml";
+}
+
+/// One model compiled by MuJoCo, with its ffsm conversion and an mjData.
+class MujocoReference {
+ public:
+  MujocoReference(const std::string& path, const std::string& frame)
+      : mj_model_(compile_mjcf_file(path)),
+        mj_data_(mj_makeData(mj_model_.get())),
+        model_(model_from_mujoco(*mj_model_, frame, path)) {
+    site_ = mj_name2id(mj_model_.get(), mjOBJ_SITE, frame.c_str());
+    for (int j = 0; j < mj_model_->njnt; ++j) {
+      if (mj_model_->jnt_type[j] == mjJNT_FREE) {
+        free_qpos_ = mj_model_->jnt_qposadr[j];
+        base_body_ = mj_model_->jnt_bodyid[j];
+      }
+    }
+    for (int i = 0; i < kJoints; ++i) {
+      const int joint = mj_name2id(mj_model_.get(), mjOBJ_JOINT, model_.joint_names[i].c_str());
+      hinge_qpos_[i] = mj_model_->jnt_qposadr[joint];
+      hinge_dof_[i] = mj_model_->jnt_dofadr[joint];
+      hinge_joint_[i] = joint;
+    }
+  }
+
+  const Model& model() const { return model_; }
+  const mjModel& mj_model() const { return *mj_model_; }
+  mjData& mj_data() { return *mj_data_; }
+
+  /// Sets qpos from (base pose, q) and runs mj_kinematics and mj_comPos.
+  void set_state(const Pose& base, const JointVector& q) {
+    mjData* d = mj_data_.get();
+    mju_zero(d->qpos, mj_model_->nq);
+    const Eigen::Quaterniond quat(base.rotation);
+    for (int k = 0; k < 3; ++k) d->qpos[free_qpos_ + k] = base.translation[k];
+    d->qpos[free_qpos_ + 3] = quat.w();
+    d->qpos[free_qpos_ + 4] = quat.x();
+    d->qpos[free_qpos_ + 5] = quat.y();
+    d->qpos[free_qpos_ + 6] = quat.z();
+    for (int i = 0; i < kJoints; ++i) d->qpos[hinge_qpos_[i]] = q[i];
+    mj_kinematics(mj_model_.get(), d);
+    mj_comPos(mj_model_.get(), d);
+  }
+
+  Pose site_pose() const {
+    Pose pose;
+    for (int r = 0; r < 3; ++r) {
+      pose.translation[r] = mj_data_->site_xpos[3 * site_ + r];
+      for (int c = 0; c < 3; ++c) pose.rotation(r, c) = mj_data_->site_xmat[9 * site_ + 3 * r + c];
+    }
+    return pose;
+  }
+
+  /// mj_jacSite, hinge columns: rows (v of the site, ω), world axes (LOCAL_WORLD_ALIGNED).
+  ArmJacobian site_jacobian_world_aligned() const {
+    std::vector<mjtNum> jacp(3 * mj_model_->nv), jacr(3 * mj_model_->nv);
+    mj_jacSite(mj_model_.get(), mj_data_.get(), jacp.data(), jacr.data(), site_);
+    ArmJacobian j;
+    for (int i = 0; i < kJoints; ++i) {
+      for (int r = 0; r < 3; ++r) {
+        j(r, i) = jacp[r * mj_model_->nv + hinge_dof_[i]];
+        j(3 + r, i) = jacr[r * mj_model_->nv + hinge_dof_[i]];
+      }
+    }
+    return j;
+  }
+
+  /// mj_jacSubtreeCom of the base (whole system), hinge columns, world axes.
+  ComJacobian com_jacobian_world() const {
+    std::vector<mjtNum> jacp(3 * mj_model_->nv);
+    mj_jacSubtreeCom(mj_model_.get(), mj_data_.get(), jacp.data(), base_body_);
+    ComJacobian j;
+    for (int i = 0; i < kJoints; ++i) {
+      for (int r = 0; r < 3; ++r) j(r, i) = jacp[r * mj_model_->nv + hinge_dof_[i]];
+    }
+    return j;
+  }
+
+  Vector3 subtree_com() const {
+    return Vector3(mj_data_->subtree_com[3 * base_body_], mj_data_->subtree_com[3 * base_body_ + 1],
+                   mj_data_->subtree_com[3 * base_body_ + 2]);
+  }
+
+  /// mj_fullM after mj_crb, reordered to (free joint, hinges in chain order).
+  MassMatrix mass_matrix_mujoco_order() {
+    mj_crb(mj_model_.get(), mj_data_.get());
+    const int nv = mj_model_->nv;
+    std::vector<mjtNum> full(nv * nv);
+    mj_fullM(mj_model_.get(), full.data(), mj_data_->qM);
+    std::vector<int> dof(6 + kJoints);
+    for (int k = 0; k < 6; ++k) dof[k] = mj_model_->jnt_dofadr[free_joint()] + k;
+    for (int i = 0; i < kJoints; ++i) dof[6 + i] = hinge_dof_[i];
+    MassMatrix m;
+    for (int r = 0; r < 6 + kJoints; ++r) {
+      for (int c = 0; c < 6 + kJoints; ++c) m(r, c) = full[dof[r] * nv + dof[c]];
+    }
+    return m;
+  }
+
+  /// Hinge anchor and axis (world) after set_state.
+  Vector3 hinge_anchor(int i) const {
+    const int j = hinge_joint_[i];
+    return Vector3(mj_data_->xanchor[3 * j], mj_data_->xanchor[3 * j + 1], mj_data_->xanchor[3 * j + 2]);
+  }
+  Vector3 hinge_axis(int i) const {
+    const int j = hinge_joint_[i];
+    return Vector3(mj_data_->xaxis[3 * j], mj_data_->xaxis[3 * j + 1], mj_data_->xaxis[3 * j + 2]);
+  }
+
+ private:
+  int free_joint() const { return mj_model_->body_jntadr[base_body_]; }
+
+  MjModelPtr mj_model_;
+  MjDataPtr mj_data_;
+  Model model_;
+  int site_ = -1;
+  int free_qpos_ = 0;
+  int base_body_ = -1;
+  int hinge_qpos_[kJoints] = {};
+  int hinge_dof_[kJoints] = {};
+  int hinge_joint_[kJoints] = {};
+};
+
+/// Random configurations from a fixed seed: q uniform in (−π, π), base position in
+/// a 4 m cube, base rotation uniform (normalized Gaussian quaternion).
+class RandomConfigurations {
+ public:
+  explicit RandomConfigurations(unsigned seed) : engine_(seed) {}
+  JointVector joints() {
+    std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+    JointVector q;
+    for (int i = 0; i < kJoints; ++i) q[i] = angle(engine_);
+    return q;
+  }
+  Pose base_pose() {
+    std::uniform_real_distribution<double> position(-2.0, 2.0);
+    std::normal_distribution<double> gauss;
+    Eigen::Quaterniond quat(gauss(engine_), gauss(engine_), gauss(engine_), gauss(engine_));
+    Pose pose;
+    pose.rotation = quat.normalized().toRotationMatrix();
+    pose.translation = Vector3(position(engine_), position(engine_), position(engine_));
+    return pose;
+  }
+
+ private:
+  std::mt19937 engine_;
+};
+
+}  // namespace proofline::ffsm::testing
