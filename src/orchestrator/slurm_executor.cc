@@ -234,7 +234,7 @@ class SlurmRun {
         options_(options),
         slurm_(slurm),
         tools_(std::move(tools)),
-        spool_(slurm.spool_directory.empty() ? "proofline-spool" : slurm.spool_directory) {}
+        spool_(slurm_spool_directory(slurm)) {}
 
   RunSummary run();
 
@@ -266,7 +266,7 @@ class SlurmRun {
 };
 
 void SlurmRun::prepare() {
-  run_directory_ = options_.run_directory.empty() ? spool_.directory() + "/run"
+  run_directory_ = options_.run_directory.empty() ? slurm_run_directory(slurm_)
                                                   : fs::absolute(options_.run_directory).string();
   summary_.run_directory = run_directory_;
   std::error_code error;
@@ -540,8 +540,12 @@ SlurmTools check_slurm(const std::string& partition) {
   }
   const ProcessResult ping = run_client(tools.scontrol, {"ping"});
   if (ping.termination != Termination::kExited || ping.exit_code != 0) {
+    // scontrol ping says "Slurmctld(primary) at HOST is DOWN" first, then a banner.
+    const std::string said = trimmed(ping.stdout_text.substr(0, ping.stdout_text.find('\n')));
     throw InputError("--executor slurm: the Slurm controller does not answer: " +
-                     client_failure("scontrol ping", ping));
+                     (said.empty() || ping.termination != Termination::kExited
+                          ? client_failure("scontrol ping", ping)
+                          : "scontrol ping: " + said));
   }
   if (!partition.empty()) {
     const ProcessResult info =
@@ -556,6 +560,16 @@ SlurmTools check_slurm(const std::string& partition) {
     }
   }
   return tools;
+}
+
+std::string slurm_spool_directory(const SlurmOptions& slurm) {
+  const fs::path spool =
+      slurm.spool_directory.empty() ? fs::path("proofline-spool") : fs::path(slurm.spool_directory);
+  return fs::absolute(spool).lexically_normal().string();
+}
+
+std::string slurm_run_directory(const SlurmOptions& slurm) {
+  return slurm_spool_directory(slurm) + "/run";
 }
 
 std::int64_t slurm_time_limit_minutes(std::chrono::milliseconds timeout,

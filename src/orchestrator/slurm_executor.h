@@ -63,11 +63,21 @@ SlurmTools check_slurm(const std::string& partition);
 std::int64_t slurm_time_limit_minutes(std::chrono::milliseconds timeout,
                                       std::chrono::milliseconds kill_grace);
 
+/// The absolute path of the spool directory these options name ("proofline-spool"
+/// in the current directory when empty).
+std::string slurm_spool_directory(const SlurmOptions& slurm);
+
+/// The run directory for a Slurm run, SPOOL/run: plan with
+/// PlanOptions::default_model_path = default_model_path_in(slurm_run_directory(...))
+/// so that compute nodes find the embedded default model there. It is kept.
+std::string slurm_run_directory(const SlurmOptions& slurm);
+
 /// What run_jobs() does, through Slurm: skips recorded jobs the same way, appends
 /// one verdict per finished job, reports through options.on_job and
 /// options.progress. options.run_directory must be on the shared file system too
 /// when a job uses the embedded default model (it is written there); empty means
-/// SPOOL/run. options.jobs is ignored (Slurm decides how many run at once).
+/// slurm_run_directory(slurm), and it is never removed (options.keep_run_directory
+/// is ignored). options.jobs is ignored (Slurm decides how many run at once).
 /// Throws InputError before submitting anything when Slurm is not usable.
 RunSummary run_jobs_on_slurm(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
                              const RunOptions& options, const SlurmOptions& slurm);

@@ -76,7 +76,9 @@ std::string absolute_path(const std::string& path) {
   std::error_code error;
   const fs::path absolute = fs::absolute(path, error);
   if (error) throw InputError(path + ": cannot make the spool path absolute: " + error.message());
-  return absolute.lexically_normal().string();
+  fs::path normal = absolute.lexically_normal();
+  if (!normal.has_filename() && normal.has_parent_path()) normal = normal.parent_path();  // "a/"
+  return normal.string();
 }
 
 void make_directory(const std::string& path) {
