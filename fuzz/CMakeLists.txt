@@ -33,6 +33,7 @@ function(proofline_collect_libraries dir out)
 endfunction()
 set(proofline_libraries)
 proofline_collect_libraries(${PROJECT_SOURCE_DIR} proofline_libraries)
+message(STATUS "Fuzzers link: ${proofline_libraries}")
 
 # The libraries get coverage instrumentation (fuzzer-no-link) and the sanitizers,
 # or the fuzzer would be blind to the code it tests; whoever links them gets the

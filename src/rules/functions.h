@@ -20,7 +20,7 @@ enum class ResultType { kScalar, kBoolean, kSameAsFirstArgument };
 inline constexpr int kMaxArity = 2;
 
 struct Function {
-  const char* name;
+  std::string_view name;
   int min_arity;
   int max_arity;
   ParamType params[kMaxArity];

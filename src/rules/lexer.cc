@@ -1,10 +1,11 @@
 #include "rules/lexer.h"
 
-#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <system_error>
 
 #include "rules/rule.h"
 
@@ -108,11 +109,18 @@ std::vector<Token> tokenize(std::string_view text, const std::string& where) {
     if (is_digit(c) || (c == '.' && i + 1 < n && is_digit(text[i + 1]))) {
       const int end = scan_number(text, where, i);
       length = end - i;
-      const std::string lexeme(text.substr(i, length));
-      errno = 0;
-      token.number = std::strtod(lexeme.c_str(), nullptr);
-      if (errno == ERANGE && std::isinf(token.number)) {
-        fail(text, where, i, "expected a number within the range of a double, found " + lexeme);
+      const char* begin = text.data() + i;
+      const auto [end_of_number, error] = std::from_chars(begin, begin + length, token.number);
+      if (error == std::errc::result_out_of_range && end_of_number == begin + length) {
+        // from_chars leaves the value unset when out of range; strtod tells
+        // overflow (refused) from underflow (harmless, rounds towards zero).
+        const std::string lexeme(text.substr(i, length));
+        token.number = std::strtod(lexeme.c_str(), nullptr);
+        if (std::isinf(token.number)) {
+          fail(text, where, i, "expected a number within the range of a double, found " + lexeme);
+        }
+      } else if (error != std::errc() || end_of_number != begin + length) {
+        fail(text, where, i, "expected a number, found " + std::string(text.substr(i, length)));
       }
       token.kind = TokenKind::kNumber;
     } else if (is_name_start(c)) {

@@ -175,7 +175,7 @@ const std::vector<FunctionInfo>& builtin_functions() {
   static const std::vector<FunctionInfo> infos = [] {
     std::vector<FunctionInfo> result;
     for (const Function& f : functions()) {
-      result.push_back({f.name, f.min_arity, f.max_arity, f.summary});
+      result.push_back({std::string(f.name), f.min_arity, f.max_arity, f.summary});
     }
     return result;
   }();

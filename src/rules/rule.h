@@ -102,6 +102,8 @@ class Condition {
   std::shared_ptr<const Expression> expression_;
 };
 
+/// A compiled rule. It is immutable: copies share the compiled expressions, and
+/// evaluate() may be called from several threads at once.
 class Rule {
  public:
   Rule(const Rule&) = default;

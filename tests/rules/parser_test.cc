@@ -86,6 +86,7 @@ TEST(RuleParser, NumbersAcceptDecimalAndExponentForms) {
   EXPECT_DOUBLE_EQ(scalar_of(".5"), 0.5);
   EXPECT_DOUBLE_EQ(scalar_of("2."), 2.0);
   EXPECT_DOUBLE_EQ(scalar_of("1.25E+2"), 125.0);
+  EXPECT_DOUBLE_EQ(scalar_of("1e-400"), 0.0);  // underflow rounds to zero, as strtod does
 }
 
 TEST(RuleParser, NodesKeepTheirSourceText) {
