@@ -19,7 +19,10 @@ add_library(proofline_ffsm
   kinematics.cc
   mjcf_loader.cc
   ur_dh.cc
+  ik.cc scaling.cc studies.cc ur_ik.cc  # issue 3 (studies engineer)
 )
 target_include_directories(proofline_ffsm PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_ffsm PUBLIC Eigen3::Eigen mujoco::mujoco proofline_common
                                             proofline_models)
+# The ffsm program's `sweep --plot` needs proofline_plot; until src/cli links it, it comes from here.
+target_link_libraries(proofline_ffsm PUBLIC proofline_plot)
