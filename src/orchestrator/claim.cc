@@ -81,11 +81,11 @@ class Validator {
     }
     claim.metrics = read_metrics(required(document, root, "metrics"), root.key("metrics"));
     claim.rule = read_rule(required(document, root, "rule"), root.key("rule"), claim.metrics);
-    compile_rule(claim.rule, claim.metrics);
+    const rules::Rule rule = compile_rule(claim.rule, claim.metrics);
     claim.rebuilds = read_roster(required(document, root, "rebuilds"), root.key("rebuilds"),
-                                 Role::kRebuild, claim);
+                                 Role::kRebuild, rule);
     claim.skeptics = read_roster(required(document, root, "skeptics"), root.key("skeptics"),
-                                 Role::kSkeptic, claim);
+                                 Role::kSkeptic, rule);
     claim.quorum =
         read_quorum(required(document, root, "quorum"), root.key("quorum"), claim.rebuilds.size());
     claim.source_path = origin_;
@@ -336,9 +336,10 @@ class Validator {
                      ": " + error.detail());
   }
 
-  void compile_rule(const rules::RuleText& text, const rules::MetricDeclarations& metrics) {
+  rules::Rule compile_rule(const rules::RuleText& text,
+                           const rules::MetricDeclarations& metrics) const {
     try {
-      rules::Rule::compile(text, metrics);
+      return rules::Rule::compile(text, metrics);
     } catch (const rules::RuleError& error) {
       fail_rule(error);
     }
@@ -351,13 +352,11 @@ class Validator {
   }
 
   std::vector<AgentSpec> read_roster(const json& value, const Path& path, Role role,
-                                     const Claim& claim) const {
+                                     const rules::Rule& rule) const {
     if (!value.is_array()) fail_expected(path, "an array of agents", value);
     if (role == Role::kRebuild && value.empty()) {
       fail(path, "expected at least one rebuild agent, found an empty array");
     }
-    std::vector<std::string> let_names;
-    for (const auto& [name, text] : claim.rule.let) let_names.push_back(name);
     std::vector<AgentSpec> roster;
     for (std::size_t i = 0; i < value.size(); ++i) {
       const Path at = path.index(i);
@@ -390,7 +389,7 @@ class Validator {
         std::string text = string_at(entry["refutes_if"], refutes_path);
         if (text.empty()) fail(refutes_path, "expected an expression, found an empty string");
         try {
-          rules::Condition::compile(text, refutes_path.rule_where(), claim.metrics, let_names);
+          rule.compile_condition(text, refutes_path.rule_where());
         } catch (const rules::RuleError& error) {
           fail_rule(error);
         }

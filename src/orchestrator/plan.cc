@@ -4,6 +4,7 @@
 
 #include "common/canonical_json.h"
 #include "common/input_error.h"
+#include "common/json_file.h"
 #include "common/sha256.h"
 #include "orchestrator/agent_locator.h"
 
@@ -99,10 +100,10 @@ class Planner {
           spec.params.contains("model") ? at + ".params.model" : std::string("$.study.model");
       const json& model = job.params["model"];
       if (!model.is_string() || model.get<std::string>().empty()) {
-        problem(job, claim_.source_path + ": " + model_at +
-                         ": expected a model file path (a non-empty string), found " +
-                         (model.is_string() ? std::string("an empty string")
-                                            : std::string(model.type_name())));
+        problem(job,
+                claim_.source_path + ": " + model_at +
+                    ": expected a model file path (a non-empty string), found " +
+                    (model.is_string() ? std::string("an empty string") : json_type_phrase(model)));
       } else {
         fs::path path(model.get<std::string>());
         if (path.is_relative()) path = fs::path(base_) / path;

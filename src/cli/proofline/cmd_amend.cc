@@ -1,0 +1,67 @@
+// proofline amend FILE --reason TEXT: register a new version of a claim.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.h"
+#include "common/input_error.h"
+#include "ledger/ledger.h"
+#include "orchestrator/claim_registry.h"
+
+namespace proofline::cli {
+namespace {
+
+struct AmendArgs {
+  std::string file;
+  std::string reason;
+  std::string ledger;
+  bool json = false;
+};
+
+void run_amend(const AmendArgs& args) {
+  const orchestrator::Claim claim = orchestrator::load_claim_file(args.file);
+  std::unique_ptr<ledger::Ledger> ledger;
+  ledger::Options options;
+  options.create_if_missing = false;  // nothing can be amended in a ledger that does not exist
+  orchestrator::throw_unless_ok(
+      ledger::Ledger::Open(ledger::resolve_ledger_path(args.ledger), options, &ledger));
+  const orchestrator::RegisterResult result =
+      orchestrator::ClaimRegistry(*ledger).amend_claim(claim, args.reason);
+
+  if (args.json) {
+    std::cout << nlohmann::json{{"id", result.id},
+                                {"outcome", orchestrator::to_string(result.outcome)},
+                                {"version", result.version},
+                                {"hash", result.hash},
+                                {"seq", result.seq ? nlohmann::json(*result.seq) : nullptr},
+                                {"reason", args.reason},
+                                {"file", result.source_path}}
+                     .dump(2)
+              << "\n";
+    return;
+  }
+  if (result.outcome == orchestrator::RegisterOutcome::kUnchanged) {
+    std::cout << result.id << ": unchanged, version " << result.version << ", sha256 "
+              << result.hash << " (nothing to amend)\n";
+    return;
+  }
+  std::cout << result.id << ": amended, version " << result.version << ", sha256 " << result.hash
+            << ", ledger entry " << *result.seq << "; earlier versions and their verdicts stay "
+            << "in the ledger\n";
+}
+
+void add_amend(CLI::App& app) {
+  auto args = std::make_shared<AmendArgs>();
+  CLI::App* command = app.add_subcommand(
+      "amend", "Register a changed claim file as a new version, with the reason for the change");
+  command->add_option("FILE", args->file, "The changed claim file")->required();
+  command->add_option("--reason", args->reason, "Why the claim or its rule changed")->required();
+  add_ledger_option(*command, &args->ledger);
+  command->add_flag("--json", args->json, "Machine-readable output");
+  command->callback([args] { run_amend(*args); });
+}
+
+const CommandRegistration kRegistration("proofline", 20, add_amend);
+
+}  // namespace
+}  // namespace proofline::cli

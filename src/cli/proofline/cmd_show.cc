@@ -1,0 +1,137 @@
+// proofline show CLAIM: a claim's frozen rule, its versions and every verdict recorded for it.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.h"
+#include "common/input_error.h"
+#include "ledger/ledger.h"
+#include "orchestrator/claim_registry.h"
+#include "report/ledger_status.h"
+#include "report/synthesis.h"
+
+namespace proofline::cli {
+namespace {
+
+using nlohmann::json;
+
+struct ShowArgs {
+  std::string claim;
+  std::string ledger;
+  bool json = false;
+};
+
+json version_json(const orchestrator::RegisteredVersion& version) {
+  return {{"version", version.version},
+          {"hash", version.hash},
+          {"time", version.time},
+          {"seq", version.seq},
+          {"source_path", version.source_path},
+          {"reason", version.reason},
+          {"previous_hash", version.previous_hash},
+          {"rule", version.document.value("rule", json::object())},
+          {"document", version.document}};
+}
+
+json verdict_json(const report::RecordedVerdict& verdict) {
+  const orchestrator::VerdictRecord& record = verdict.record;
+  return {{"seq", verdict.seq},
+          {"claim_version", record.claim_version},
+          {"claim_hash", record.claim_hash},
+          {"role", record.role},
+          {"roster_index", record.roster_index},
+          {"agent", record.agent},
+          {"params", record.params},
+          {"verdict", record.verdict},
+          {"reason", record.reason},
+          {"lets", record.lets},
+          {"inputs_key", record.inputs_key},
+          {"end_time", record.provenance.end_time}};
+}
+
+void print_text(const orchestrator::RegisteredClaim& claim,
+                const std::vector<report::RecordedVerdict>& verdicts,
+                const report::ClaimStatus* status) {
+  const orchestrator::RegisteredVersion& latest = claim.latest();
+  std::cout << claim.id << ": " << latest.document.value("title", std::string()) << "\n"
+            << "  " << latest.document.value("statement", std::string()) << "\n";
+  if (status) {
+    std::cout << "status: " << status->status << " (version " << status->version << ")\n";
+  }
+  for (auto it = claim.versions.rbegin(); it != claim.versions.rend(); ++it) {
+    std::cout << "version " << it->version << (it->version == latest.version ? " (current)" : "")
+              << ": sha256 " << it->hash << ", " << it->time << ", ledger entry " << it->seq
+              << "\n";
+    if (!it->reason.empty()) {
+      std::cout << "  amended from " << it->previous_hash.substr(0, 12) << ": " << it->reason
+                << "\n";
+    }
+    std::cout << "  file: " << it->source_path << "\n"
+              << "  rule: " << it->document.value("rule", json::object()).dump() << "\n";
+  }
+  std::cout << "verdicts: " << verdicts.size() << "\n";
+  for (const report::RecordedVerdict& verdict : verdicts) {
+    const orchestrator::VerdictRecord& record = verdict.record;
+    std::cout << "  #" << verdict.seq << " v" << record.claim_version << " " << record.role << "["
+              << record.roster_index << "] " << record.agent << " " << record.params.dump() << ": "
+              << record.verdict << " (" << record.reason << ")\n";
+  }
+}
+
+void run_show(const ShowArgs& args) {
+  std::unique_ptr<ledger::Ledger> ledger;
+  ledger::Options options;
+  options.create_if_missing = false;
+  const std::string path = ledger::resolve_ledger_path(args.ledger);
+  orchestrator::throw_unless_ok(ledger::Ledger::Open(path, options, &ledger));
+  const report::LedgerContents contents = report::read_ledger_contents(*ledger);
+  const orchestrator::RegisteredClaim* claim = nullptr;
+  for (const auto& candidate : contents.claims) {
+    if (candidate.id == args.claim) claim = &candidate;
+  }
+  if (!claim) {
+    throw InputError(path + ": expected a registered claim id, found \"" + args.claim +
+                     "\" (not registered; see `proofline status`)");
+  }
+  const std::vector<report::RecordedVerdict> verdicts = report::verdicts_of(contents, claim->id);
+  const std::vector<report::ClaimStatus> statuses = report::synthesize(
+      report::claim_inputs(contents, orchestrator::PlanOptions{}), contents.verdicts);
+  const report::ClaimStatus* status = nullptr;
+  for (const auto& candidate : statuses) {
+    if (candidate.id == claim->id) status = &candidate;
+  }
+
+  if (!args.json) {
+    print_text(*claim, verdicts, status);
+    return;
+  }
+  const orchestrator::RegisteredVersion& latest = claim->latest();
+  json out = {{"id", claim->id},
+              {"title", latest.document.value("title", std::string())},
+              {"statement", latest.document.value("statement", std::string())},
+              {"version", latest.version},
+              {"hash", latest.hash},
+              {"time", latest.time},
+              {"rule", latest.document.value("rule", json::object())},
+              {"versions", json::array()},
+              {"verdicts", json::array()},
+              {"status", status ? report::status_json(*status) : json(nullptr)}};
+  for (const auto& version : claim->versions) out["versions"].push_back(version_json(version));
+  for (const auto& verdict : verdicts) out["verdicts"].push_back(verdict_json(verdict));
+  std::cout << out.dump(2) << "\n";
+}
+
+void add_show(CLI::App& app) {
+  auto args = std::make_shared<ShowArgs>();
+  CLI::App* command = app.add_subcommand(
+      "show", "A claim's frozen rule, hash, versions and amendments, and every verdict recorded");
+  command->add_option("CLAIM", args->claim, "Claim id")->required();
+  add_ledger_option(*command, &args->ledger);
+  command->add_flag("--json", args->json, "Machine-readable output");
+  command->callback([args] { run_show(*args); });
+}
+
+const CommandRegistration kRegistration("proofline", 50, add_show);
+
+}  // namespace
+}  // namespace proofline::cli

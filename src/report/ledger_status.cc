@@ -1,0 +1,91 @@
+#include "report/ledger_status.h"
+
+#include <filesystem>
+
+#include "common/input_error.h"
+#include "common/sha256.h"
+#if PROOFLINE_HAVE_DEFAULT_MODEL
+#include "models/default_model.h"
+#endif
+
+namespace proofline::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+RecordedVerdict verdict_from_entry(const ledger::Entry& entry) {
+  RecordedVerdict verdict;
+  verdict.claim_id = entry.claim_id;
+  verdict.seq = entry.seq;
+  try {
+    verdict.record = entry.payload_json().get<orchestrator::VerdictRecord>();
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError("ledger entry " + std::to_string(entry.seq) + " (verdict of claim \"" +
+                     entry.claim_id + "\"): expected a verdict record, found " + error.what());
+  }
+  return verdict;
+}
+
+}  // namespace
+
+LedgerContents read_ledger_contents(ledger::Ledger& ledger) {
+  LedgerContents contents;
+  contents.claims = orchestrator::ClaimRegistry(ledger).all();
+  std::optional<InputError> failure;
+  orchestrator::throw_unless_ok(ledger.ForEach([&](const ledger::Entry& entry) {
+    if (entry.kind != ledger::EntryKind::kVerdict) return true;
+    try {
+      contents.verdicts.push_back(verdict_from_entry(entry));
+    } catch (const InputError& error) {
+      failure = error;
+      return false;
+    }
+    return true;
+  }));
+  if (failure) throw *failure;
+  return contents;
+}
+
+std::vector<RecordedVerdict> verdicts_of(const LedgerContents& contents, const std::string& id) {
+  std::vector<RecordedVerdict> verdicts;
+  for (const RecordedVerdict& verdict : contents.verdicts) {
+    if (verdict.claim_id == id) verdicts.push_back(verdict);
+  }
+  return verdicts;
+}
+
+std::vector<ClaimInput> claim_inputs(const LedgerContents& contents,
+                                     orchestrator::PlanOptions options) {
+  options.tolerate_missing = true;
+#if PROOFLINE_HAVE_DEFAULT_MODEL
+  if (options.default_model_path.empty() && options.default_model_sha256.empty()) {
+    options.default_model_sha256 = sha256_hex(models::default_model_xml());
+  }
+#endif
+  std::vector<ClaimInput> inputs;
+  for (const orchestrator::RegisteredClaim& registered : contents.claims) {
+    const orchestrator::RegisteredVersion& latest = registered.latest();
+    ClaimInput input;
+    input.claim = orchestrator::claim_from_registered(registered, latest);
+    input.version = latest.version;
+    std::error_code error;
+    if (!latest.source_path.empty() && fs::exists(latest.source_path, error)) {
+      try {
+        input.disk_hash = orchestrator::load_claim_file(latest.source_path).hash;
+      } catch (const InputError& problem) {
+        input.disk_problem = problem.what();
+      }
+    }
+    input.planned = orchestrator::plan_jobs(input.claim, input.version, options);
+    inputs.push_back(std::move(input));
+  }
+  return inputs;
+}
+
+std::vector<ClaimStatus> current_statuses(ledger::Ledger& ledger,
+                                          const orchestrator::PlanOptions& options) {
+  const LedgerContents contents = read_ledger_contents(ledger);
+  return synthesize(claim_inputs(contents, options), contents.verdicts);
+}
+
+}  // namespace proofline::report

@@ -1,0 +1,37 @@
+#pragma once
+// Gathering what the synthesis needs from a ledger and the files on disk: every
+// registered claim's latest version, every verdict entry, the claim files as they
+// are now, and the jobs each claim would plan now (to see changed agents and models).
+
+#include <vector>
+
+#include "ledger/ledger.h"
+#include "orchestrator/claim_registry.h"
+#include "orchestrator/plan.h"
+#include "report/synthesis.h"
+
+namespace proofline::report {
+
+struct LedgerContents {
+  std::vector<orchestrator::RegisteredClaim> claims;  // in order of first registration
+  std::vector<RecordedVerdict> verdicts;              // in ledger order
+};
+
+/// Reads claims and verdicts. Throws InputError naming the entry that cannot be read.
+LedgerContents read_ledger_contents(ledger::Ledger& ledger);
+
+/// The verdict entries of one claim (all versions), in ledger order.
+std::vector<RecordedVerdict> verdicts_of(const LedgerContents& contents, const std::string& id);
+
+/// One ClaimInput per registered claim: its latest version compiled, the hash of its
+/// file on disk now, and its jobs planned with `options` (tolerate_missing is forced on).
+/// When options has no default model, the embedded default's hash is used if this
+/// build has it.
+std::vector<ClaimInput> claim_inputs(const LedgerContents& contents,
+                                     orchestrator::PlanOptions options);
+
+/// read_ledger_contents, claim_inputs and synthesize in one call.
+std::vector<ClaimStatus> current_statuses(ledger::Ledger& ledger,
+                                          const orchestrator::PlanOptions& options);
+
+}  // namespace proofline::report

@@ -1,0 +1,347 @@
+// The verdict algebra of DESIGN §5 on hand-built verdict records.
+#include "report/synthesis.h"
+
+#include <gtest/gtest.h>
+
+namespace proofline::report {
+namespace {
+
+using nlohmann::json;
+using orchestrator::AgentSpec;
+using orchestrator::Claim;
+using orchestrator::VerdictRecord;
+
+class SynthesisTest : public ::testing::Test {
+ protected:
+  // A claim with `rebuilds` rebuild agents and `skeptics` skeptic agents.
+  ClaimInput claim(const std::string& id, int rebuilds, int skeptics, int quorum,
+                   std::vector<std::string> depends_on = {}) {
+    ClaimInput input;
+    input.claim.id = id;
+    input.claim.hash = "hash-of-" + id;
+    input.claim.source_path = "/claims/" + id + ".json";
+    input.claim.quorum = quorum;
+    input.claim.depends_on = std::move(depends_on);
+    for (int i = 0; i < rebuilds; ++i) input.claim.rebuilds.push_back(agent("rebuild", i));
+    for (int i = 0; i < skeptics; ++i) input.claim.skeptics.push_back(agent("skeptic", i));
+    input.version = 1;
+    return input;
+  }
+
+  static AgentSpec agent(const std::string& role, int index) {
+    AgentSpec spec;
+    spec.agent = role + "-" + std::to_string(index);
+    return spec;
+  }
+
+  // A record of `role`[index] for `input`'s current version.
+  RecordedVerdict record(const ClaimInput& input, const std::string& role, int index,
+                         const std::string& verdict) {
+    RecordedVerdict recorded;
+    recorded.claim_id = input.claim.id;
+    recorded.seq = next_seq_++;
+    recorded.record.claim_hash = input.claim.hash;
+    recorded.record.claim_version = input.version;
+    recorded.record.role = role;
+    recorded.record.roster_index = index;
+    recorded.record.agent = role + "-" + std::to_string(index);
+    recorded.record.verdict = verdict;
+    recorded.record.reason = "because";
+    return recorded;
+  }
+
+  static orchestrator::VariantRecord variant(const std::string& label, const std::string& verdict,
+                                             json refutes_if = nullptr) {
+    orchestrator::VariantRecord v;
+    v.label = label;
+    v.verdict = verdict;
+    v.refutes_if = std::move(refutes_if);
+    return v;
+  }
+
+  ClaimStatus only(const ClaimInput& input, const std::vector<RecordedVerdict>& verdicts) {
+    const auto statuses = synthesize({input}, verdicts);
+    EXPECT_EQ(statuses.size(), 1u);
+    return statuses.at(0);
+  }
+
+  std::uint64_t next_seq_ = 10;
+};
+
+TEST_F(SynthesisTest, AgreeingRebuildsGiveTheirCommonVerdict) {
+  const ClaimInput c = claim("c", 2, 0, 2);
+  const ClaimStatus s =
+      only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "rebuild", 1, "CONFIRMED")});
+  EXPECT_EQ(s.status, "CONFIRMED");
+  EXPECT_EQ(s.rebuilds.verdict, "CONFIRMED");
+  EXPECT_EQ(s.rebuilds.agree, 2);
+  EXPECT_EQ(s.rebuilds.total, 2);
+  EXPECT_TRUE(s.holds);
+  EXPECT_FALSE(s.stale);
+}
+
+TEST_F(SynthesisTest, AgreeingBrokenRebuildsGiveBroken) {
+  const ClaimInput c = claim("c", 1, 0, 1);
+  const ClaimStatus s = only(c, {record(c, "rebuild", 0, "BROKEN")});
+  EXPECT_EQ(s.status, "BROKEN");
+  EXPECT_FALSE(s.holds);
+}
+
+TEST_F(SynthesisTest, InconclusiveRebuildsGiveInconclusive) {
+  const ClaimInput c = claim("c", 2, 0, 2);
+  const ClaimStatus s =
+      only(c, {record(c, "rebuild", 0, "INCONCLUSIVE"), record(c, "rebuild", 1, "INCONCLUSIVE")});
+  EXPECT_EQ(s.status, "INCONCLUSIVE");
+  EXPECT_EQ(s.rebuilds.verdict, "INCONCLUSIVE");
+}
+
+TEST_F(SynthesisTest, OppositeRebuildVerdictsAreContested) {
+  const ClaimInput c = claim("c", 2, 0, 1);
+  const ClaimStatus s =
+      only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "rebuild", 1, "BROKEN")});
+  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.rebuilds.verdict, "SPLIT");
+  EXPECT_EQ(s.rebuilds.agree, 1);
+}
+
+TEST_F(SynthesisTest, QuorumMetDespiteAnInconclusiveRebuild) {
+  const ClaimInput c = claim("c", 3, 0, 2);
+  const ClaimStatus s =
+      only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "rebuild", 1, "INCONCLUSIVE"),
+               record(c, "rebuild", 2, "CONFIRMED")});
+  EXPECT_EQ(s.status, "CONFIRMED");
+  EXPECT_EQ(s.rebuilds.agree, 2);
+  EXPECT_EQ(s.rebuilds.total, 3);
+}
+
+TEST_F(SynthesisTest, QuorumNotMetIsInconclusive) {
+  const ClaimInput c = claim("c", 3, 0, 2);
+  const ClaimStatus s =
+      only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "rebuild", 1, "INCONCLUSIVE"),
+               record(c, "rebuild", 2, "INCONCLUSIVE")});
+  EXPECT_EQ(s.status, "INCONCLUSIVE");
+  EXPECT_EQ(s.rebuilds.verdict, "INCONCLUSIVE");
+  EXPECT_EQ(s.rebuilds.agree, 2);
+}
+
+TEST_F(SynthesisTest, AMissingJobMakesItIncompleteAndStale) {
+  const ClaimInput c = claim("c", 2, 0, 1);
+  const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED")});
+  EXPECT_EQ(s.status, "INCOMPLETE");
+  EXPECT_TRUE(s.stale);
+  EXPECT_EQ(s.stale_reasons,
+            std::vector<std::string>{"rebuilds[1] (rebuild-1) has no verdict for version 1"});
+}
+
+TEST_F(SynthesisTest, AnErroredJobMakesItIncomplete) {
+  const ClaimInput c = claim("c", 1, 1, 1);
+  const ClaimStatus s =
+      only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "skeptic", 0, "ERROR")});
+  EXPECT_EQ(s.status, "INCOMPLETE");
+}
+
+TEST_F(SynthesisTest, TheNewestVerdictOfAJobCounts) {
+  const ClaimInput c = claim("c", 1, 0, 1);
+  const RecordedVerdict old = record(c, "rebuild", 0, "ERROR");
+  const RecordedVerdict fresh = record(c, "rebuild", 0, "CONFIRMED");
+  EXPECT_EQ(only(c, {fresh, old}).status, "CONFIRMED");  // order in the input does not matter
+  const RecordedVerdict newer_error = record(c, "rebuild", 0, "ERROR");
+  EXPECT_EQ(only(c, {fresh, newer_error}).status, "INCOMPLETE");
+}
+
+TEST_F(SynthesisTest, SkepticVariantWithTheOppositeVerdictRefutes) {
+  const ClaimInput c = claim("c", 1, 1, 1);
+  RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
+  skeptic.record.variants = {variant("cubic", "CONFIRMED"), variant("linear", "BROKEN")};
+  const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic});
+  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.skeptics.refuted, 1);
+  EXPECT_EQ(s.skeptics.total, 1);
+  ASSERT_EQ(s.jobs.size(), 2u);
+  EXPECT_TRUE(s.jobs[1].refutes);
+  EXPECT_EQ(
+      s.jobs[1].refutations,
+      std::vector<std::string>{"variant \"linear\" gives BROKEN against the rebuilds' CONFIRMED"});
+}
+
+TEST_F(SynthesisTest, SkepticTopLevelOppositeVerdictRefutes) {
+  const ClaimInput c = claim("c", 1, 1, 1);
+  const ClaimStatus s =
+      only(c, {record(c, "rebuild", 0, "BROKEN"), record(c, "skeptic", 0, "CONFIRMED")});
+  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.skeptics.refuted, 1);
+}
+
+TEST_F(SynthesisTest, InconclusiveVariantsDoNotRefute) {
+  const ClaimInput c = claim("c", 1, 1, 1);
+  RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
+  skeptic.record.variants = {variant("a", "INCONCLUSIVE"), variant("b", "CONFIRMED")};
+  const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic});
+  EXPECT_EQ(s.status, "CONFIRMED");
+  EXPECT_EQ(s.skeptics.refuted, 0);
+}
+
+TEST_F(SynthesisTest, RefutesIfTrueOnAVariantRefutes) {
+  const ClaimInput c = claim("c", 1, 1, 1);
+  RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
+  skeptic.record.variants = {variant("a", "CONFIRMED", false), variant("b", "CONFIRMED", true)};
+  const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic});
+  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.jobs[1].refutations,
+            std::vector<std::string>{"its refutes_if holds on variant \"b\""});
+}
+
+TEST_F(SynthesisTest, UndefinedRefutesIfDoesNotRefute) {
+  const ClaimInput c = claim("c", 1, 1, 1);
+  RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
+  skeptic.record.refutes_if = nullptr;
+  skeptic.record.variants = {variant("a", "INCONCLUSIVE", nullptr)};
+  EXPECT_EQ(only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic}).status, "CONFIRMED");
+}
+
+TEST_F(SynthesisTest, TopLevelRefutesIfTrueRefutesEvenWithoutAConsensus) {
+  const ClaimInput c = claim("c", 1, 1, 1);
+  RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
+  skeptic.record.refutes_if = true;
+  const ClaimStatus s = only(c, {record(c, "rebuild", 0, "INCONCLUSIVE"), skeptic});
+  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.skeptics.refuted, 1);
+}
+
+TEST_F(SynthesisTest, ASkepticsFailedCheckRefutes) {
+  const ClaimInput c = claim("c", 1, 1, 1);
+  RecordedVerdict skeptic = record(c, "skeptic", 0, "CONFIRMED");
+  skeptic.record.checks = {{"model equals live model", false, "differs at alpha = 1"}};
+  const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic});
+  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.jobs[1].refutations,
+            std::vector<std::string>{"check \"model equals live model\" failed"});
+}
+
+TEST_F(SynthesisTest, ARebuildsFailedCheckPreventsItsVerdict) {
+  const ClaimInput c = claim("c", 1, 0, 1);
+  RecordedVerdict rebuild = record(c, "rebuild", 0, "CONFIRMED");
+  rebuild.record.checks = {{"a", true, ""}, {"b", false, "no"}};
+  EXPECT_EQ(only(c, {rebuild}).status, "CONTESTED");
+  rebuild.record.checks = {{"a", true, ""}, {"b", true, ""}};
+  EXPECT_EQ(only(c, {rebuild}).status, "CONFIRMED");
+}
+
+TEST_F(SynthesisTest, VerdictsOfAnOlderVersionDoNotCountAndMakeItStale) {
+  ClaimInput c = claim("c", 1, 0, 1);
+  const RecordedVerdict old = record(c, "rebuild", 0, "CONFIRMED");  // version 1
+  c.version = 2;
+  c.claim.hash = "hash-of-c-v2";
+  const ClaimStatus s = only(c, {old});
+  EXPECT_EQ(s.status, "INCOMPLETE");
+  EXPECT_EQ(s.version, 2);
+  EXPECT_EQ(s.stale_reasons,
+            (std::vector<std::string>{
+                "rebuilds[0] (rebuild-0) has no verdict for version 2",
+                "verdicts were computed under version 1; the claim is now at version 2"}));
+}
+
+TEST_F(SynthesisTest, VerdictsOfAnotherClaimAreIgnored) {
+  const ClaimInput a = claim("a", 1, 0, 1);
+  const ClaimInput b = claim("b", 1, 0, 1);
+  const auto statuses = synthesize({a, b}, {record(a, "rebuild", 0, "CONFIRMED")});
+  EXPECT_EQ(statuses[0].status, "CONFIRMED");
+  EXPECT_EQ(statuses[1].status, "INCOMPLETE");
+}
+
+TEST_F(SynthesisTest, ClaimFileThatDiffersOnDiskIsStale) {
+  ClaimInput c = claim("c", 1, 0, 1);
+  c.disk_hash = "another-hash";
+  const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED")});
+  EXPECT_EQ(s.status, "CONFIRMED");
+  EXPECT_EQ(s.stale_reasons,
+            std::vector<std::string>{"claim file /claims/c.json differs from registered version 1 "
+                                     "(run `proofline amend /claims/c.json --reason TEXT`)"});
+  c.disk_hash = c.claim.hash;
+  EXPECT_FALSE(only(c, {record(c, "rebuild", 0, "CONFIRMED")}).stale);
+}
+
+TEST_F(SynthesisTest, ChangedAgentOrModelHashMakesItStale) {
+  ClaimInput c = claim("c", 1, 0, 1);
+  RecordedVerdict v = record(c, "rebuild", 0, "CONFIRMED");
+  v.record.inputs_key = "key-1";
+  v.record.provenance.agent_sha256 = "aaaaaaaaaaaaaaaa";
+  v.record.provenance.model_sha256 = "mmmmmmmmmmmmmmmm";
+  orchestrator::Job job;
+  job.role = orchestrator::Role::kRebuild;
+  job.roster_index = 0;
+  job.agent_sha256 = "aaaaaaaaaaaaaaaa";
+  job.model_sha256 = "mmmmmmmmmmmmmmmm";
+  job.inputs_key = "key-1";
+  c.planned = {job};
+  EXPECT_FALSE(only(c, {v}).stale);
+
+  c.planned[0].agent_sha256 = "bbbbbbbbbbbbbbbb";
+  c.planned[0].inputs_key = "key-2";
+  EXPECT_EQ(only(c, {v}).stale_reasons,
+            std::vector<std::string>{"rebuilds[0] (rebuild-0) agent binary changed since its "
+                                     "verdict (sha256 aaaaaaaaaaaa -> bbbbbbbbbbbb)"});
+
+  c.planned[0].agent_sha256 = "aaaaaaaaaaaaaaaa";
+  c.planned[0].model_sha256 = "nnnnnnnnnnnnnnnn";
+  EXPECT_EQ(only(c, {v}).stale_reasons,
+            std::vector<std::string>{"rebuilds[0] (rebuild-0) model changed since its verdict "
+                                     "(sha256 mmmmmmmmmmmm -> nnnnnnnnnnnn)"});
+}
+
+TEST_F(SynthesisTest, AncestorsMustHoldToo) {
+  const ClaimInput base = claim("base", 1, 0, 1);
+  const ClaimInput middle = claim("middle", 1, 0, 1, {"base"});
+  const ClaimInput top = claim("top", 1, 0, 1, {"middle"});
+  const auto statuses = synthesize({base, middle, top}, {record(base, "rebuild", 0, "BROKEN"),
+                                                         record(middle, "rebuild", 0, "CONFIRMED"),
+                                                         record(top, "rebuild", 0, "CONFIRMED")});
+  EXPECT_TRUE(statuses[0].ancestors_hold);  // no ancestors
+  EXPECT_FALSE(statuses[1].ancestors_hold);
+  EXPECT_EQ(statuses[1].failing_ancestors, std::vector<std::string>{"base"});
+  EXPECT_FALSE(statuses[2].ancestors_hold);  // its parent holds, its grandparent does not
+  EXPECT_EQ(statuses[2].failing_ancestors, std::vector<std::string>{"middle"});
+  EXPECT_TRUE(statuses[2].holds);
+}
+
+TEST_F(SynthesisTest, HoldingAncestorsHold) {
+  const ClaimInput base = claim("base", 1, 0, 1);
+  const ClaimInput top = claim("top", 1, 0, 1, {"base"});
+  const auto statuses = synthesize({base, top}, {record(base, "rebuild", 0, "CONFIRMED"),
+                                                 record(top, "rebuild", 0, "CONFIRMED")});
+  EXPECT_TRUE(statuses[1].ancestors_hold);
+  EXPECT_TRUE(statuses[1].failing_ancestors.empty());
+}
+
+TEST_F(SynthesisTest, UnknownAncestorIsReported) {
+  const ClaimInput top = claim("top", 1, 0, 1, {"never-registered"});
+  const ClaimStatus s = only(top, {record(top, "rebuild", 0, "CONFIRMED")});
+  EXPECT_FALSE(s.ancestors_hold);
+  EXPECT_EQ(s.unknown_ancestors, std::vector<std::string>{"never-registered"});
+}
+
+TEST_F(SynthesisTest, ACycleOfDependenciesDoesNotHold) {
+  const ClaimInput a = claim("a", 1, 0, 1, {"b"});
+  const ClaimInput b = claim("b", 1, 0, 1, {"a"});
+  const auto statuses = synthesize(
+      {a, b}, {record(a, "rebuild", 0, "CONFIRMED"), record(b, "rebuild", 0, "CONFIRMED")});
+  EXPECT_FALSE(statuses[0].ancestors_hold);
+  EXPECT_FALSE(statuses[1].ancestors_hold);
+}
+
+TEST_F(SynthesisTest, StatusJsonHasTheDocumentedShape) {
+  const ClaimInput c = claim("c", 2, 1, 1);
+  const json j = status_json(
+      only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "rebuild", 1, "CONFIRMED"),
+               record(c, "skeptic", 0, "CONFIRMED")}));
+  EXPECT_EQ(j["id"], "c");
+  EXPECT_EQ(j["status"], "CONFIRMED");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["rebuilds"], json({{"verdict", "CONFIRMED"}, {"agree", 2}, {"total", 2}}));
+  EXPECT_EQ(j["skeptics"], json({{"refuted", 0}, {"total", 1}}));
+  EXPECT_EQ(j["stale"], false);
+  EXPECT_EQ(j["stale_reasons"], json::array());
+}
+
+}  // namespace
+}  // namespace proofline::report
