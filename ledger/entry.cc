@@ -8,10 +8,25 @@
 namespace proofline::ledger {
 namespace {
 
-// A JSON string literal exactly as canonical_json writes it.
-std::string json_string(const std::string& text) {
+// Appends `text` as a JSON string literal exactly as canonical_json writes it.
+void append_json_string(const std::string& text, std::string* out) {
+  // Printable ASCII without quote or backslash is written as is by every JSON
+  // serializer; anything else goes through nlohmann's.
+  bool plain = true;
+  for (char c : text) {
+    if (c < 0x20 || c > 0x7e || c == '"' || c == '\\') {
+      plain = false;
+      break;
+    }
+  }
+  if (plain) {
+    *out += '"';
+    *out += text;
+    *out += '"';
+    return;
+  }
   try {
-    return nlohmann::json(text).dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
+    *out += nlohmann::json(text).dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
   } catch (const nlohmann::json::type_error& error) {
     throw std::invalid_argument(std::string("expected valid UTF-8: ") + error.what());
   }
@@ -50,7 +65,7 @@ std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& cl
   std::string bytes;
   bytes.reserve(64 + claim_id.size() + time.size() + canonical_payload.size());
   bytes += "{\"claim_id\":";
-  bytes += json_string(claim_id);
+  append_json_string(claim_id, &bytes);
   bytes += ",\"kind\":\"";
   bytes += to_string(kind);
   bytes += "\",\"payload\":";
@@ -58,7 +73,7 @@ std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& cl
   bytes += ",\"seq\":";
   bytes += std::to_string(seq);
   bytes += ",\"time\":";
-  bytes += json_string(time);
+  append_json_string(time, &bytes);
   bytes += '}';
   return bytes;
 }

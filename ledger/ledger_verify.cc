@@ -91,18 +91,18 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
     }
     status = ReadEntryRow(rows, &entry);
     if (!status.ok()) break;
-    const std::string where = file + ": entry " + std::to_string(seq);
+    auto where = [&file, seq] { return file + ": entry " + std::to_string(seq); };
     Hash recomputed{};
     try {
       recomputed = merkle::leaf_hash(
           entry_bytes(seq, entry.kind, entry.claim_id, entry.time, entry.payload));
     } catch (const std::invalid_argument&) {
-      status = Status::Corruption(where + ": fields are not valid UTF-8 (edited)", seq);
+      status = Status::Corruption(where() + ": fields are not valid UTF-8 (edited)", seq);
       break;
     }
     if (recomputed != entry.leaf_hash) {
       status = Status::Corruption(
-          where + ": leaf hash does not match its contents (payload or fields edited)", seq);
+          where() + ": leaf hash does not match its contents (payload or fields edited)", seq);
       break;
     }
     if (entry.kind == EntryKind::kTreeHead) {
@@ -115,13 +115,13 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
                                from_hex(recorded["root"].get<std::string>(), &recorded_root);
       if (!well_formed || recorded["size"].get<std::uint64_t>() != seq) {
         status = Status::Corruption(
-            where + ": tree_head payload is not {size: " + std::to_string(seq) + ", root: HEX}",
+            where() + ": tree_head payload is not {size: " + std::to_string(seq) + ", root: HEX}",
             seq);
         break;
       }
       const Hash root = tree.Root();
       if (root != recorded_root) {
-        status = Status::Corruption(where + ": tree_head records root " + to_hex(recorded_root) +
+        status = Status::Corruption(where() + ": tree_head records root " + to_hex(recorded_root) +
                                         " but entries 0.." + std::to_string(seq) + " give " +
                                         to_hex(root) + ": earlier entries were rewritten",
                                     seq);

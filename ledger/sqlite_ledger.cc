@@ -74,12 +74,24 @@ Status SqliteLedger::Open(const std::string& path, const Options& options,
     status = opened->Connect(/*immutable=*/true);
   }
   if (!status.ok()) return status;
-  if (!options.read_only) {
+  // Nothing is written to a file until it is known to be an empty database or
+  // a ledger: another program's database is refused untouched.
+  std::int64_t objects = 0;
+  status = opened->CountSchemaObjects(&objects);
+  if (!status.ok()) return status;
+  if (objects == 0) {
+    if (options.read_only || !options.create_if_missing) {
+      return Status::InvalidArgument(path + ": not a proofline ledger (an empty database)");
+    }
     status = opened->CreateSchemaIfEmpty();
     if (!status.ok()) return status;
   }
   status = opened->CheckSchema();
   if (!status.ok()) return status;
+  if (!options.read_only) {
+    status = opened->Exec("PRAGMA journal_mode=WAL", "cannot switch to WAL");
+    if (!status.ok()) return status;
+  }
   status = opened->Prepare();
   if (!status.ok()) return status;
   *ledger = std::move(opened);
@@ -102,12 +114,17 @@ Status SqliteLedger::CheckWritable() const {
 
 Status SqliteLedger::Connect(bool immutable) {
   db_.reset();
-  int flags = options_.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
+  // A Ledger object is not shared between threads, so SQLite's own mutexes
+  // would only cost time.
+  int flags = SQLITE_OPEN_NOMUTEX;
+  flags |= options_.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
   if (!options_.read_only && options_.create_if_missing) flags |= SQLITE_OPEN_CREATE;
   sqlite3* raw = nullptr;
-  const int rc = immutable ? sqlite3_open_v2(file_uri(path_, "immutable=1").c_str(), &raw,
-                                             SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr)
-                           : sqlite3_open_v2(path_.c_str(), &raw, flags, nullptr);
+  const int rc =
+      immutable
+          ? sqlite3_open_v2(file_uri(path_, "immutable=1").c_str(), &raw,
+                            SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX, nullptr)
+          : sqlite3_open_v2(path_.c_str(), &raw, flags, nullptr);
   db_.reset(raw);
   if (rc != SQLITE_OK) return Error("cannot open", rc);
   sqlite3_extended_result_codes(db_.get(), 1);
@@ -143,25 +160,30 @@ Status SqliteLedger::Connect(bool immutable) {
   return Status::OK();
 }
 
+Status SqliteLedger::CountSchemaObjects(std::int64_t* objects) {
+  sqlite3_stmt* count = nullptr;
+  int rc = sqlite3_prepare_v2(db_.get(), "SELECT count(*) FROM sqlite_master", -1, &count, nullptr);
+  if (rc == SQLITE_OK && (rc = sqlite3_step(count)) == SQLITE_ROW) {
+    *objects = sqlite3_column_int64(count, 0);
+    rc = SQLITE_OK;
+  }
+  sqlite3_finalize(count);
+  return rc == SQLITE_OK ? Status::OK() : Error("cannot read", rc);
+}
+
 Status SqliteLedger::CreateSchemaIfEmpty() {
-  // WAL must be chosen outside a transaction; on an existing ledger it is a no-op.
+  // WAL must be chosen outside a transaction, and before the first table.
   Status status = Exec("PRAGMA journal_mode=WAL", "cannot switch to WAL");
   if (!status.ok()) return status;
   status = BeginImmediate("cannot create the ledger");
   if (!status.ok()) return status;
   // Several processes may create the same new file at once; the one that takes
   // the write lock first writes the schema, the others find it there.
-  sqlite3_stmt* count = nullptr;
-  int rc = sqlite3_prepare_v2(db_.get(), "SELECT count(*) FROM sqlite_master", -1, &count, nullptr);
   std::int64_t objects = -1;
-  if (rc == SQLITE_OK && (rc = sqlite3_step(count)) == SQLITE_ROW) {
-    objects = sqlite3_column_int64(count, 0);
-    rc = SQLITE_OK;
-  }
-  sqlite3_finalize(count);
-  if (rc != SQLITE_OK) {
+  status = CountSchemaObjects(&objects);
+  if (!status.ok()) {
     Rollback();
-    return Error("cannot read", rc);
+    return status;
   }
   if (objects == 0) {
     status = Exec(kSchemaSql, "cannot create the ledger");
@@ -391,18 +413,22 @@ Status SqliteLedger::AppendBatch(const std::vector<NewEntry>& entries,
 
 Status SqliteLedger::ReadEntryRow(const Statement& row, Entry* entry) const {
   entry->seq = static_cast<std::uint64_t>(row.ColumnInt64(0));
-  const std::string kind(row.ColumnText(1));
-  const std::optional<EntryKind> parsed = parse_entry_kind(kind);
-  const std::string where = path_ + ": entry " + std::to_string(entry->seq);
+  const std::string_view kind = row.ColumnText(1);
+  const std::optional<EntryKind> parsed = parse_entry_kind(std::string(kind));
   if (!parsed) {
-    return Status::Corruption(where + ": unknown kind '" + kind + "'", entry->seq);
+    return Status::Corruption(path_ + ": entry " + std::to_string(entry->seq) + ": unknown kind '" +
+                                  std::string(kind) + "'",
+                              entry->seq);
   }
   entry->kind = *parsed;
-  entry->claim_id = std::string(row.ColumnText(2));
-  entry->time = std::string(row.ColumnText(3));
-  entry->payload = std::string(row.ColumnText(4));
+  // assign() reuses the strings' capacity when one Entry visits many rows.
+  entry->claim_id.assign(row.ColumnText(2));
+  entry->time.assign(row.ColumnText(3));
+  entry->payload.assign(row.ColumnText(4));
   if (!row.ColumnHash(5, &entry->leaf_hash)) {
-    return Status::Corruption(where + ": stored leaf hash is not 32 bytes", entry->seq);
+    return Status::Corruption(
+        path_ + ": entry " + std::to_string(entry->seq) + ": stored leaf hash is not 32 bytes",
+        entry->seq);
   }
   return Status::OK();
 }

@@ -45,6 +45,7 @@ class SqliteLedger final : public Ledger {
 
   Status Connect(bool immutable);
   Status CheckWritable() const;
+  Status CountSchemaObjects(std::int64_t* objects);
   Status CreateSchemaIfEmpty();
   Status CheckSchema();
   Status Prepare();

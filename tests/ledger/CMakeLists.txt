@@ -1,1 +1,7 @@
-proofline_test(ledger_merkle_test SOURCES merkle_test.cc LIBS proofline_ledger)
+set(ledger_test_libs proofline_ledger SQLite::SQLite3)
+proofline_test(ledger_merkle_test SOURCES merkle_test.cc LIBS ${ledger_test_libs})
+proofline_test(ledger_test SOURCES ledger_test.cc LIBS ${ledger_test_libs})
+proofline_test(ledger_corruption_test SOURCES corruption_test.cc LIBS ${ledger_test_libs})
+proofline_test(ledger_recovery_test SOURCES recovery_test.cc LIBS ${ledger_test_libs})
+proofline_test(ledger_fault_injection_test SOURCES fault_injection_test.cc LIBS ${ledger_test_libs})
+proofline_test(ledger_concurrency_test SOURCES concurrency_test.cc LIBS ${ledger_test_libs})

@@ -1,0 +1,132 @@
+#pragma once
+// Shared fixtures of the ledger tests: scratch directories, entries, and raw SQL
+// access to a ledger file (what someone with write access to the file can do).
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "common/canonical_json.h"
+#include "common/sha256.h"
+#include "ledger/ledger.h"
+
+namespace proofline::ledger::testing {
+
+#define ASSERT_LEDGER_OK(expression)                     \
+  do {                                                   \
+    const ::proofline::ledger::Status s_ = (expression); \
+    ASSERT_TRUE(s_.ok()) << s_.ToString();               \
+  } while (0)
+
+/// A fresh directory, removed with its contents at the end of the test. Tests
+/// that fork many writers prefer a memory file system (/dev/shm): SIGKILL and
+/// lock contention behave the same there, and fsync costs nothing.
+class TempDir {
+ public:
+  explicit TempDir(bool prefer_memory = false) {
+    std::string base = "/tmp";
+    if (const char* tmpdir = std::getenv("TMPDIR"); tmpdir != nullptr && *tmpdir != '\0') {
+      base = tmpdir;
+    }
+    if (prefer_memory && ::access("/dev/shm", W_OK) == 0) base = "/dev/shm";
+    std::string pattern = base + "/proofline-ledger-test-XXXXXX";
+    if (::mkdtemp(pattern.data()) == nullptr) ADD_FAILURE() << "mkdtemp " << pattern;
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::permissions(path_, std::filesystem::perms::owner_all,
+                                 std::filesystem::perm_options::add, ignored);
+    std::filesystem::remove_all(path_, ignored);
+  }
+  const std::string& path() const { return path_; }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+inline NewEntry verdict(const std::string& claim_id, int index) {
+  NewEntry entry;
+  entry.kind = EntryKind::kVerdict;
+  entry.claim_id = claim_id;
+  entry.payload = {{"verdict", index % 3 == 0 ? "confirmed" : "refuted"},
+                   {"value", 0.125 * index},
+                   {"marker", "m" + std::to_string(100000 + index)},
+                   {"provenance", {{"host", "test"}, {"exit_status", 0}}}};
+  return entry;
+}
+
+inline std::unique_ptr<Ledger> open_ledger(const std::string& path, Options options = Options()) {
+  std::unique_ptr<Ledger> ledger;
+  const Status status = Ledger::Open(path, options, &ledger);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  return ledger;
+}
+
+inline std::unique_ptr<Ledger> open_reader(const std::string& path) {
+  Options options;
+  options.read_only = true;
+  options.create_if_missing = false;
+  return open_ledger(path, options);
+}
+
+/// Runs `sql` on the file through a plain SQLite connection; returns SQLite's
+/// error message, or "" on success.
+inline std::string raw_sql(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open(path.c_str(), &db) != SQLITE_OK) {
+    std::string message = sqlite3_errmsg(db);
+    sqlite3_close(db);
+    return message;
+  }
+  char* error = nullptr;
+  std::string message;
+  if (sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
+    message = error != nullptr ? error : "error";
+  }
+  sqlite3_free(error);
+  sqlite3_close(db);
+  return message;
+}
+
+/// The first column of the first row of `sql`, as text.
+inline std::string raw_query(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  std::string result;
+  if (sqlite3_open(path.c_str(), &db) == SQLITE_OK) {
+    sqlite3_stmt* statement = nullptr;
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &statement, nullptr) == SQLITE_OK &&
+        sqlite3_step(statement) == SQLITE_ROW) {
+      const unsigned char* text = sqlite3_column_text(statement, 0);
+      if (text != nullptr) result = reinterpret_cast<const char*>(text);
+    }
+    sqlite3_finalize(statement);
+  }
+  sqlite3_close(db);
+  return result;
+}
+
+inline const char* kDropTriggers =
+    "DROP TRIGGER entries_no_update; DROP TRIGGER entries_no_delete; "
+    "DROP TRIGGER tree_heads_no_update; DROP TRIGGER tree_heads_no_delete;";
+
+/// The leaf hash of an entry computed independently of entry_bytes(): SHA-256 of
+/// 0x00 followed by canonical_json of the whole entry object.
+inline Sha256Digest independent_leaf_hash(std::uint64_t seq, const std::string& kind,
+                                          const std::string& claim_id, const std::string& time,
+                                          const std::string& payload_text) {
+  const nlohmann::json object = {{"seq", seq},
+                                 {"kind", kind},
+                                 {"claim_id", claim_id},
+                                 {"time", time},
+                                 {"payload", nlohmann::json::parse(payload_text)}};
+  return sha256(std::string(1, '\0') + canonical_json(object));
+}
+
+}  // namespace proofline::ledger::testing

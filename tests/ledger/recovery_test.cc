@@ -1,0 +1,106 @@
+// Crash recovery, after LevelDB's recovery_test: a child process appends in a
+// loop and is killed with SIGKILL at a random moment; afterwards the file passes
+// SQLite's integrity check, the ledger verifies, every acknowledged append is
+// there, and every batch is either whole or absent.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <random>
+#include <set>
+#include <thread>
+
+#include "ledger/ledger.h"
+#include "ledger_test_util.h"
+
+namespace proofline::ledger {
+namespace {
+
+constexpr int kTrials = 50;
+constexpr int kBatchSize = 5;
+
+// The child: appends batches and single entries until killed, writing the
+// first seq of each acknowledged append to `acks` (a pipe) after it returns.
+[[noreturn]] void append_until_killed(const std::string& path, int trial, int acks) {
+  std::unique_ptr<Ledger> ledger;
+  if (!Ledger::Open(path, Options(), &ledger).ok()) ::_exit(3);
+  for (int round = 0;; ++round) {
+    std::vector<NewEntry> batch;
+    const int size = round % 2 == 0 ? kBatchSize : 1;
+    for (int i = 0; i < size; ++i) {
+      NewEntry entry = testing::verdict("trial-" + std::to_string(trial), i);
+      entry.payload["batch"] = std::to_string(trial) + "/" + std::to_string(round);
+      entry.payload["batch_size"] = size;
+      batch.push_back(std::move(entry));
+    }
+    std::vector<std::uint64_t> seqs;
+    if (!ledger->AppendBatch(batch, &seqs).ok()) ::_exit(4);
+    const std::uint64_t first = seqs.front();
+    if (::write(acks, &first, sizeof first) != sizeof first) ::_exit(5);
+  }
+}
+
+TEST(RecoveryTest, SigkillAtRandomPointsLeavesEveryEntryWholeOrAbsent) {
+  testing::TempDir dir(/*prefer_memory=*/true);
+  const std::string path = dir.file("proofline.db");
+  testing::open_ledger(path);  // created before the first child
+  std::mt19937 random(20261213);
+  std::set<std::uint64_t> acknowledged;  // over all trials
+  for (int trial = 0; trial < kTrials; ++trial) {
+    int pipe_ends[2];
+    ASSERT_EQ(::pipe(pipe_ends), 0);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      ::close(pipe_ends[0]);
+      append_until_killed(path, trial, pipe_ends[1]);
+    }
+    ::close(pipe_ends[1]);
+    // Kill at a random moment once the child is inside its append loop.
+    std::vector<std::uint64_t> acknowledged_now;
+    std::uint64_t first = 0;
+    if (::read(pipe_ends[0], &first, sizeof first) == sizeof first)
+      acknowledged_now.push_back(first);
+    std::this_thread::sleep_for(std::chrono::microseconds(random() % 2000));
+    ASSERT_EQ(::kill(child, SIGKILL), 0);
+    int wait_status = 0;
+    ASSERT_EQ(::waitpid(child, &wait_status, 0), child);
+    ASSERT_TRUE(WIFSIGNALED(wait_status)) << "the child stopped by itself, status " << wait_status;
+    while (::read(pipe_ends[0], &first, sizeof first) == sizeof first) {
+      acknowledged_now.push_back(first);
+    }
+    ::close(pipe_ends[0]);
+
+    ASSERT_EQ(testing::raw_query(path, "PRAGMA integrity_check"), "ok") << "trial " << trial;
+    auto ledger = testing::open_reader(path);
+    ASSERT_TRUE(ledger);
+    const VerifyReport report = ledger->Verify();
+    ASSERT_TRUE(report.status.ok()) << "trial " << trial << ": " << report.status.ToString();
+
+    std::map<std::string, std::pair<int, int>> batches;  // batch -> (entries seen, size)
+    ASSERT_LEDGER_OK(ledger->ForEach([&](const Entry& entry) {
+      const nlohmann::json payload = entry.payload_json();
+      auto& [seen, size] = batches[payload["batch"].get<std::string>()];
+      ++seen;
+      size = payload["batch_size"].get<int>();
+      return true;
+    }));
+    for (const auto& [batch, counts] : batches) {
+      EXPECT_EQ(counts.first, counts.second) << "batch " << batch << " is partly present";
+    }
+    for (std::uint64_t seq : acknowledged_now) {
+      Entry entry;
+      EXPECT_TRUE(ledger->Get(seq, &entry).ok()) << "acknowledged entry " << seq << " was lost";
+      acknowledged.insert(seq);
+    }
+  }
+  EXPECT_GE(acknowledged.size(), static_cast<std::size_t>(kTrials));
+  std::cout << acknowledged.size() << " appends acknowledged over " << kTrials << " trials\n";
+}
+
+}  // namespace
+}  // namespace proofline::ledger
