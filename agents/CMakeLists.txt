@@ -1,0 +1,32 @@
+# The agent executables (agents/README.md). Each is its own program; they land in
+# BUILD/bin beside `proofline`, where the agent locator finds built agents.
+#
+# Three small libraries keep the computing paths apart at link time:
+#   proofline_agent_support  job document, result document, the shared main;
+#   proofline_agent_mujoco   the independent MuJoCo path (never links proofline_ffsm);
+#   proofline_agent_ffsm     the src/ffsm path (studies.h, scaling.h, ...).
+
+add_library(proofline_agent_support STATIC
+  common/agent_main.cc
+  common/job.cc
+  common/leg_measurement.cc
+  common/result.cc
+)
+target_include_directories(proofline_agent_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(proofline_agent_support PUBLIC proofline_common CLI11::CLI11
+                                                     nlohmann_json::nlohmann_json)
+
+add_library(proofline_agent_mujoco STATIC
+  common/com_study_mujoco.cc
+  common/mujoco_arm.cc
+  common/mujoco_arm_description.cc
+  common/mujoco_fidelity.cc
+  common/mujoco_ik.cc
+  common/mujoco_legs.cc
+  common/mujoco_mjcf_writer.cc
+)
+target_link_libraries(proofline_agent_mujoco PUBLIC proofline_agent_support mujoco::mujoco
+                                                    Eigen3::Eigen)
+
+add_executable(rebuild-mujoco rebuild_mujoco.cc)
+target_link_libraries(rebuild-mujoco PRIVATE proofline_agent_mujoco)

@@ -1,0 +1,80 @@
+#include "common/mujoco_legs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+namespace proofline::agents::mujoco_path {
+namespace {
+
+void add_point(LegMeasurement& leg, double alpha, bool ok, const std::string& note,
+               const JointAngles& q, const ArmQuantities& quantities) {
+  leg.add(alpha, ok, note, q, std::abs(std::sin(q[2])), quantities.sigma_min_J,
+          quantities.sigma_min_J_plus, quantities.sigma_min_gamma);
+}
+
+}  // namespace
+
+MujocoArm MujocoFamily::at(double alpha) const {
+  char name[64];
+  std::snprintf(name, sizeof name, "scaled_arm_alpha_%.6g.xml", alpha);
+  return MujocoArm(compile_mjcf_text(scaled_mjcf(arm_, alpha, options_), name), name);
+}
+
+LegMeasurement fixed_bend_leg(const MujocoFamily& family, const std::vector<double>& alphas,
+                              const JointAngles& q) {
+  LegMeasurement leg;
+  for (double alpha : alphas) {
+    MujocoArm arm = family.at(alpha);
+    add_point(leg, alpha, true, "", q, arm.evaluate(q));
+  }
+  return leg;
+}
+
+LegMeasurement fixed_standoff_leg(const MujocoFamily& family, const std::vector<double>& alphas,
+                                  const CameraPose& target, const JointAngles& reference,
+                                  const StandoffOptions& options) {
+  // Solve at every grid point by continuation from α = 1 outward on each side.
+  struct Solved {
+    DlsResult result;
+    ArmQuantities quantities;
+  };
+  std::map<double, Solved> solved;
+  MujocoArm unscaled = family.at(1.0);
+  const DlsResult start = solve_camera_pose(unscaled, target, reference, options.dls);
+  const Solved at_one{start, unscaled.evaluate(start.q)};
+  for (int side : {+1, -1}) {
+    std::vector<double> goals;
+    for (double alpha : alphas) {
+      if ((side > 0 && alpha >= 1.0) || (side < 0 && alpha < 1.0)) goals.push_back(alpha);
+    }
+    std::sort(goals.begin(), goals.end());
+    if (side < 0) std::reverse(goals.begin(), goals.end());
+    double current = 1.0;
+    JointAngles seed = start.q;
+    for (double goal : goals) {
+      const int steps =
+          static_cast<int>(std::ceil(std::abs(goal - current) / options.max_alpha_step));
+      if (steps == 0) solved[goal] = at_one;
+      for (int k = 1; k <= steps; ++k) {
+        const double alpha = k == steps ? goal : current + (goal - current) * k / steps;
+        MujocoArm arm = family.at(alpha);
+        const DlsResult result = solve_camera_pose(arm, target, seed, options.dls);
+        seed = result.q;
+        if (k == steps) solved[goal] = Solved{result, arm.evaluate(result.q)};
+      }
+      current = goal;
+    }
+  }
+  LegMeasurement leg;
+  for (double alpha : alphas) {
+    const Solved& point = solved.at(alpha);
+    add_point(leg, alpha, point.result.converged,
+              point.result.converged ? point.result.reason : "IK failed: " + point.result.reason,
+              point.result.q, point.quantities);
+  }
+  return leg;
+}
+
+}  // namespace proofline::agents::mujoco_path

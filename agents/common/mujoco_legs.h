@@ -1,0 +1,49 @@
+#pragma once
+// The independent computing path, step 5: the two legs of the CoM-cancellation
+// study on MuJoCo's quantities, one self-written MJCF per α (mujoco_mjcf_writer.h).
+//
+// Fixed-bend leg: the joint angles are held. Fixed-standoff leg: the camera pose
+// (base frame) is held by this path's own DLS (mujoco_ik.h) with branch
+// continuation: from α = 1 (seeded with the reference posture) outward to each grid
+// point in steps of at most `max_alpha_step`, each solve seeded with the previous
+// solution, so the arm stays on the branch of the reference posture.
+
+#include <vector>
+
+#include "common/leg_measurement.h"
+#include "common/mujoco_arm.h"
+#include "common/mujoco_ik.h"
+#include "common/mujoco_mjcf_writer.h"
+
+namespace proofline::agents::mujoco_path {
+
+/// The scaling family of one arm: its description and the mass law.
+class MujocoFamily {
+ public:
+  MujocoFamily(ArmDescription arm, ScaledArmOptions options)
+      : arm_(std::move(arm)), options_(std::move(options)) {}
+  /// The arm lengthened by α, written as MJCF and compiled by MuJoCo.
+  MujocoArm at(double alpha) const;
+  const ArmDescription& description() const { return arm_; }
+  const ScaledArmOptions& options() const { return options_; }
+
+ private:
+  ArmDescription arm_;
+  ScaledArmOptions options_;
+};
+
+LegMeasurement fixed_bend_leg(const MujocoFamily& family, const std::vector<double>& alphas,
+                              const JointAngles& q);
+
+struct StandoffOptions {
+  double max_alpha_step = 0.1;
+  DlsOptions dls;
+};
+
+/// \param target The camera pose held (base frame).
+/// \param reference The posture that seeds the first solve at α = 1.
+LegMeasurement fixed_standoff_leg(const MujocoFamily& family, const std::vector<double>& alphas,
+                                  const CameraPose& target, const JointAngles& reference,
+                                  const StandoffOptions& options = {});
+
+}  // namespace proofline::agents::mujoco_path
