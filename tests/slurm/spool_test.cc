@@ -127,7 +127,7 @@ TEST_F(SpoolTest, StdoutBeyondTheLimitIsAnOutputLimit) {
 TEST_F(SpoolTest, ResultIsInvisibleWhileTheAgentRuns) {
   const std::string started = scratch_.file("started");
   ::setenv("PROOFLINE_TEST_STARTED", started.c_str(), 1);
-  ::setenv("PROOFLINE_TEST_SLEEP", "1", 1);
+  ::setenv("PROOFLINE_TEST_SLEEP", "3", 1);  // ample time to look, even on a loaded machine
   ::setenv("SLURM_JOB_ID", "5", 1);
   ProcessSet set;
   set.start(batch_spec(spool_, agent("sleepy.sh")));
@@ -160,19 +160,18 @@ TEST_F(SpoolTest, SignalledBatchScriptCommitsNothing) {
   }
   ASSERT_TRUE(fs::exists(started));
   // The batch script, timeout and the agent: every process whose command line names
-  // this spool's batch script or the sleeping agent, found through /proc.
+  // this test's spool (the agent's does through --job), found through /proc.
   std::vector<pid_t> job_processes;
   for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
     const std::string name = entry.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
     std::string command = read_file(entry.path().string() + "/cmdline");
     std::replace(command.begin(), command.end(), '\0', ' ');
-    if (command.find(spool_.directory()) != std::string::npos ||
-        command.find(agent("sleepy.sh")) != std::string::npos) {
+    if (command.find(spool_.directory() + "/") != std::string::npos) {
       job_processes.push_back(static_cast<pid_t>(std::stol(name)));
     }
   }
-  ASSERT_GE(job_processes.size(), 2u);
+  ASSERT_GE(job_processes.size(), 3u);
   for (pid_t pid : job_processes) ::kill(pid, SIGTERM);
   std::vector<std::pair<ProcessSet::Id, ProcessResult>> done;
   while (done.empty()) done = set.wait(std::chrono::seconds(20));
