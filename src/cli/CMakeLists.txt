@@ -19,3 +19,11 @@ foreach(lib proofline_ledger proofline_rules proofline_orchestrator proofline_re
     target_link_libraries(proofline PRIVATE ${lib})
   endif()
 endforeach()
+# `proofline demo` registers the shipped claims from the source tree by default.
+target_compile_definitions(proofline PRIVATE PROOFLINE_CLAIMS_DIR="${PROJECT_SOURCE_DIR}/claims")
+if(TARGET proofline_plot)
+  target_link_libraries(proofline PRIVATE proofline_plot)
+endif()
+if(TARGET proofline_models)
+  target_link_libraries(proofline PRIVATE proofline_models)
+endif()

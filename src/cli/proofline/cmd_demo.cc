@@ -1,0 +1,118 @@
+// proofline demo: the whole workflow on the shipped claims and the embedded default
+// model — register, run every rebuild and skeptic, write DIR/CLAIMS.md and its plots.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.h"
+#include "common/input_error.h"
+#include "common/sha256.h"
+#include "ledger/ledger.h"
+#include "models/default_model.h"
+#include "orchestrator/claim_registry.h"
+#include "orchestrator/plan.h"
+#include "orchestrator/runner.h"
+#include "report/claims_report.h"
+
+#ifndef PROOFLINE_CLAIMS_DIR
+#define PROOFLINE_CLAIMS_DIR "claims"
+#endif
+
+namespace proofline::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DemoArgs {
+  std::string directory = "proofline-demo";
+  std::string claims = PROOFLINE_CLAIMS_DIR;
+  int jobs = 0;
+};
+
+std::vector<std::string> claim_files_in(const std::string& directory) {
+  std::error_code error;
+  std::vector<std::string> files;
+  for (const fs::directory_entry& entry : fs::directory_iterator(directory, error)) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path().string());
+  }
+  if (error) throw InputError(directory + ": cannot read the claims directory: " + error.message());
+  if (files.empty()) throw InputError(directory + ": expected claim files (*.json), found none");
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+void run_demo(const DemoArgs& args) {
+  std::vector<orchestrator::Claim> claims;
+  for (const std::string& file : claim_files_in(args.claims)) {
+    claims.push_back(orchestrator::load_claim_file(file));
+  }
+  std::error_code error;
+  fs::create_directories(args.directory, error);
+  if (error) throw InputError(args.directory + ": cannot create: " + error.message());
+  const std::string ledger_path = (fs::path(args.directory) / "proofline.db").string();
+  const std::string report_path = (fs::path(args.directory) / "CLAIMS.md").string();
+
+  std::unique_ptr<ledger::Ledger> ledger;
+  orchestrator::throw_unless_ok(ledger::Ledger::Open(ledger_path, ledger::Options{}, &ledger));
+  orchestrator::ClaimRegistry registry(*ledger);
+  for (const orchestrator::RegisterResult& result : registry.register_claims(claims)) {
+    std::cout << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
+              << ", version " << result.version << "\n";
+  }
+
+  const std::string run_directory = orchestrator::make_run_directory("");
+  orchestrator::PlanOptions plan;
+  plan.default_model_path = orchestrator::default_model_path_in(run_directory);
+  plan.default_model_sha256 = sha256_hex(models::default_model_xml());
+  std::vector<orchestrator::ClaimJobs> work;
+  for (const orchestrator::RegisteredClaim& claim : registry.all()) {
+    const orchestrator::RegisteredVersion& latest = claim.latest();
+    orchestrator::ClaimJobs jobs{orchestrator::claim_from_registered(claim, latest), {}};
+    jobs.jobs = orchestrator::plan_jobs(jobs.claim, latest.version, plan);
+    work.push_back(std::move(jobs));
+  }
+  orchestrator::RunOptions options;
+  options.jobs = args.jobs;
+  options.run_directory = run_directory;
+  options.progress = stderr_is_terminal();
+  const orchestrator::RunSummary summary = orchestrator::run_jobs(work, *ledger, options);
+  std::cout << "run: " << summary.recorded << " jobs recorded (" << summary.errors << " ERROR), "
+            << summary.skipped << " already recorded, in "
+            << std::chrono::duration<double>(summary.elapsed).count() << " s\n";
+  if (summary.interrupted) throw Exit{128 + summary.signal};
+
+  report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
+  report::write_claims_report(report_path, input);
+  std::cout << "\n";
+  for (const report::ClaimStatus& status : input.statuses) {
+    std::cout << "  " << status.id << ": " << status.status << " (rebuilds "
+              << (status.rebuilds.verdict.empty() ? "-" : status.rebuilds.verdict) << " "
+              << status.rebuilds.agree << "/" << status.rebuilds.total << ", skeptics refuting "
+              << status.skeptics.refuted << "/" << status.skeptics.total << ")\n";
+  }
+  std::cout << "\nReport: " << report_path << " (plots in " << args.directory << "/plots/)\n"
+            << "Ledger: " << ledger_path << ", head " << input.head.size << ":"
+            << to_hex(input.head.root) << "\n"
+            << "Check it: proofline verify --ledger " << ledger_path << "\n";
+}
+
+void add_demo(CLI::App& app) {
+  auto args = std::make_shared<DemoArgs>();
+  CLI::App* command = app.add_subcommand(
+      "demo",
+      "Register the shipped claims, run every agent on the embedded default model, write "
+      "DIR/CLAIMS.md");
+  command->add_option("--dir", args->directory, "Output directory (default proofline-demo)");
+  command->add_option("--claims", args->claims,
+                      "Directory of claim files (default: the shipped ones)");
+  command->add_option("--jobs,-j", args->jobs, "Agents running at once (default: cores)")
+      ->check(CLI::PositiveNumber);
+  command->callback([args] { run_demo(*args); });
+}
+
+const CommandRegistration kRegistration("proofline", 5, add_demo);
+
+}  // namespace
+}  // namespace proofline::cli

@@ -1,0 +1,58 @@
+#pragma once
+// CLAIMS.md: the claims report a researcher reads (issue 7, DESIGN §1).
+//
+// The report is a pure rendering of what the ledger holds: the synthesis'
+// statuses, every registered version of every claim and every verdict record.
+// It recomputes nothing and judges nothing. Plots are SVG files in a `plots/`
+// folder beside CLAIMS.md, linked from it by relative paths.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ledger/ledger.h"
+#include "report/ledger_status.h"
+#include "report/synthesis.h"
+
+namespace proofline::report {
+
+struct ReportInput {
+  LedgerContents contents;            // registered claims and verdicts
+  std::vector<ClaimStatus> statuses;  // synthesize(...) of the same contents
+  ledger::TreeHead head;              // the ledger's tree head when the report was made
+  std::string ledger_path;
+  std::string generated_time;  // UTC ISO 8601
+  std::string project_commit;
+};
+
+/// A rendered report: the Markdown text and each plot as (relative path, SVG text).
+struct RenderedReport {
+  std::string markdown;
+  std::vector<std::pair<std::string, std::string>> plots;
+};
+
+struct ReportOptions {
+  /// Folder of the plots, relative to CLAIMS.md.
+  std::string plots_directory = "plots";
+  bool plots = true;
+};
+
+/// Renders CLAIMS.md and its plots. Claims appear in the order of `statuses`.
+RenderedReport render_claims_report(const ReportInput& input, const ReportOptions& options = {});
+
+/// Renders and writes the report: the plots first, then CLAIMS.md at `path`, each
+/// file whole or absent (write_file_atomically). Throws InputError naming a path
+/// that cannot be written.
+void write_claims_report(const std::string& path, const ReportInput& input,
+                         const ReportOptions& options = {});
+
+/// Gathers a ReportInput from an open ledger (claims, verdicts, statuses, head).
+ReportInput gather_report_input(ledger::Ledger& ledger, const orchestrator::PlanOptions& options);
+
+/// `text` made safe as Markdown inline text and inside a table cell: HTML special
+/// characters become entities, Markdown punctuation (`|`, backticks, `*`, `_`,
+/// `[`, `]`, `\`, `#`) is backslash-escaped, and line breaks become spaces, so no
+/// claim text can open a tag, a code span, a link or a new table row.
+std::string markdown_text(const std::string& text);
+
+}  // namespace proofline::report
