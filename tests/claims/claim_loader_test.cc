@@ -140,6 +140,27 @@ TEST(ClaimLoader, MissingFileIsAnInputErrorNamingIt) {
   }
 }
 
+// The README's "every key" example must itself be a valid claim.
+TEST(ClaimLoader, ReadmeCompleteExampleIsValid) {
+  const std::string readme =
+      read_text_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/README.md");
+  const std::string heading = "## A complete example with every key";
+  const std::size_t section = readme.find(heading);
+  ASSERT_NE(section, std::string::npos);
+  const std::size_t begin = readme.find("```json\n", section);
+  ASSERT_NE(begin, std::string::npos);
+  const std::size_t end = readme.find("```", begin + 8);
+  ASSERT_NE(end, std::string::npos);
+  const json document = json::parse(readme.substr(begin + 8, end - begin - 8));
+  const Claim claim = claim_from_document(document, "README.md", "/claims");
+  EXPECT_EQ(claim.id, "arm-conditioning-rises");
+  EXPECT_EQ(claim.quorum, 2);
+  ASSERT_EQ(claim.rule.let.size(), 3u);
+  EXPECT_EQ(claim.rule.let[2].first, "gamma_flat");  // after gamma_gain, which it uses
+  EXPECT_EQ(claim.rebuilds[1].path, "/claims/my-rebuild.py");
+  EXPECT_EQ(claim.skeptics[0].refutes_if, std::optional<std::string>("model_error > 1e-9"));
+}
+
 TEST(ClaimLoader, RoleNames) {
   EXPECT_STREQ(to_string(Role::kRebuild), "rebuild");
   EXPECT_STREQ(to_string(Role::kSkeptic), "skeptic");
