@@ -1,0 +1,50 @@
+// CLAIMS.md over many synthetic claims (target: 1000 claims in <= 1 s). Baseline:
+// serialising the same verdict records to JSON, the least any report must do.
+#include <benchmark/benchmark.h>
+
+#include "support/report_fixture.h"
+
+namespace proofline::report {
+namespace {
+
+void BM_RenderReportWithPlots(benchmark::State& state) {
+  const ReportInput input = many_claims(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    RenderedReport report = render_claims_report(input);
+    benchmark::DoNotOptimize(report.markdown.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_RenderReportWithPlots)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void BM_RenderReportWithoutPlots(benchmark::State& state) {
+  const ReportInput input = many_claims(static_cast<int>(state.range(0)));
+  ReportOptions options;
+  options.plots = false;
+  for (auto _ : state) {
+    RenderedReport report = render_claims_report(input, options);
+    benchmark::DoNotOptimize(report.markdown.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_RenderReportWithoutPlots)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void BM_BaselineSerialiseRecords(benchmark::State& state) {
+  const ReportInput input = many_claims(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    std::size_t bytes = 0;
+    for (const ClaimStatus& status : input.statuses) {
+      for (const JobStatus& job : status.jobs) {
+        if (job.verdict) bytes += nlohmann::json(job.verdict->record).dump().size();
+      }
+    }
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_BaselineSerialiseRecords)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace proofline::report
+
+BENCHMARK_MAIN();

@@ -1,0 +1,127 @@
+// CLAIMS.md structure and safety, on hand-built ledger contents.
+#include "report/claims_report.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "support/report_fixture.h"
+
+namespace proofline::report {
+namespace {
+
+namespace fs = std::filesystem;
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(ClaimsReport, HasEverySectionInOrder) {
+  const RenderedReport report = render_claims_report(sample_input("c", "T", "S"));
+  const std::vector<std::string> sections = {
+      "# Claims report",  "## Summary",           "## c: T",   "### Rule",       "### Agents",
+      "### Measurements", "### Skeptic variants", "### Plots", "### Provenance", "## Ledger"};
+  std::size_t at = 0;
+  for (const std::string& section : sections) {
+    const std::size_t found = ("\n" + report.markdown).find("\n" + section + "\n", at);
+    ASSERT_NE(found, std::string::npos) << section << " missing or out of order";
+    at = found + 1;
+  }
+}
+
+TEST(ClaimsReport, AlphaTableHasOneRowPerPointAndAColumnPerSeries) {
+  const RenderedReport report = render_claims_report(sample_input("c", "T", "S"));
+  EXPECT_NE(report.markdown.find("| alpha | gamma\\_over\\_arm | sigma\\_arm | sigma\\_gamma |"),
+            std::string::npos)
+      << report.markdown;
+  EXPECT_NE(report.markdown.find("| 1.5 | 0.69 | 0.045 | 0.03 |"), std::string::npos);
+  EXPECT_NE(report.markdown.find("k = 0.107"), std::string::npos);
+}
+
+TEST(ClaimsReport, TablesKeepTheirColumnCount) {
+  const RenderedReport report =
+      render_claims_report(sample_input("c", "a | b", "pipe | in ` statement\nnew line"));
+  std::istringstream lines(report.markdown);
+  std::string line;
+  int columns = -1;
+  // Every row of a table has as many unescaped '|' as its header.
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] != '|') {
+      columns = -1;
+      continue;
+    }
+    int bars = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (line[i] == '|' && (i == 0 || line[i - 1] != '\\')) ++bars;
+    }
+    if (columns < 0) columns = bars;
+    EXPECT_EQ(bars, columns) << line;
+  }
+}
+
+TEST(ClaimsReport, HostileClaimTextRendersAsText) {
+  const std::string hostile =
+      "x | y `code` <script>alert(1)</script>\nsecond line [link](http://e)";
+  const RenderedReport report = render_claims_report(sample_input("c", hostile, hostile));
+  EXPECT_EQ(report.markdown.find("<script>"), std::string::npos);
+  EXPECT_NE(report.markdown.find("&lt;script&gt;"), std::string::npos);
+  EXPECT_EQ(report.markdown.find("`code`"), std::string::npos);
+  EXPECT_EQ(report.markdown.find("[link](http"), std::string::npos);
+  EXPECT_EQ(report.markdown.find("\nsecond line"), std::string::npos);
+}
+
+TEST(ClaimsReport, MarkdownTextEscapesEveryActiveCharacter) {
+  EXPECT_EQ(markdown_text("a|b"), "a\\|b");
+  EXPECT_EQ(markdown_text("`x`"), "\\`x\\`");
+  EXPECT_EQ(markdown_text("<b>&"), "&lt;b&gt;&amp;");
+  EXPECT_EQ(markdown_text("l1\r\nl2\nl3"), "l1 l2 l3");
+  EXPECT_EQ(markdown_text("*_[]#\\"), "\\*\\_\\[\\]\\#\\\\");
+}
+
+TEST(ClaimsReport, WrittenReportLinksOnlyToPlotsThatExist) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "claims_report_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write_claims_report((dir / "CLAIMS.md").string(), sample_input("c", "T", "S"));
+  const std::string markdown = read(dir / "CLAIMS.md");
+  const std::regex image(R"(!\[[^\]]*\]\(([^)]+)\))");
+  int links = 0;
+  for (auto it = std::sregex_iterator(markdown.begin(), markdown.end(), image);
+       it != std::sregex_iterator(); ++it) {
+    const fs::path plot = dir / (*it)[1].str();
+    ASSERT_TRUE(fs::exists(plot)) << plot;
+    const std::string svg = read(plot);
+    EXPECT_NE(svg.find("<svg"), std::string::npos);
+    EXPECT_NE(svg.find("length scale α"), std::string::npos) << "x axis label";
+    EXPECT_NE(svg.find("rebuilds[0] rebuild-0"), std::string::npos) << "legend";
+    ++links;
+  }
+  // σ group (sigma_arm + sigma_gamma) and gamma_over_arm.
+  EXPECT_EQ(links, 2);
+}
+
+TEST(ClaimsReport, LedgerHeadIsPrintedWithTheVerifyCommand) {
+  ReportInput input = sample_input("c", "T", "S");
+  input.head.root[0] = 0xab;
+  const RenderedReport report = render_claims_report(input);
+  EXPECT_NE(report.markdown.find("--head 4:ab00"), std::string::npos);
+}
+
+TEST(ClaimsReport, AThousandClaimsAllRender) {
+  const ReportInput input = many_claims(1000);
+  ReportOptions options;
+  options.plots = false;  // plot rendering is measured in bench/report
+  const RenderedReport report = render_claims_report(input, options);
+  for (int i = 0; i < 1000; i += 111) {
+    EXPECT_NE(report.markdown.find("## c" + std::to_string(i) + ": T"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace proofline::report
