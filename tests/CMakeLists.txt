@@ -13,7 +13,7 @@ function(proofline_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir common ffsm studies plot ledger rules claims orchestrator slurm agents report e2e)
+foreach(dir common ffsm studies plot ledger rules claims orchestrator slurm agents report e2e demo)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

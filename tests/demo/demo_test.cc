@@ -1,0 +1,121 @@
+// `proofline demo` end to end on the shipped claims and the embedded default model,
+// with its verdicts read back through `proofline status --json` and the ledger
+// checked with `proofline verify`, as a user would.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "common/json_file.h"
+
+extern char** environ;
+
+namespace proofline {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Outcome {
+  int status = -1;
+  std::string out;
+};
+
+// Runs bin/PROGRAM with `args` (no shell), stdout captured through a file.
+Outcome run(const std::string& program, const std::vector<std::string>& args,
+            const fs::path& scratch) {
+  const std::string executable = std::string(PROOFLINE_BIN_DIR) + "/" + program;
+  const std::string out_file = (scratch / "stdout.txt").string();
+  std::vector<std::string> argv_strings = {executable};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& arg : argv_strings) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  Outcome outcome;
+  if (posix_spawn(&pid, executable.c_str(), &actions, nullptr, argv.data(), environ) == 0) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  std::ifstream in(out_file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  outcome.out = text.str();
+  return outcome;
+}
+
+class DemoTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scratch_ = fs::path(::testing::TempDir()) / ("proofline-demo-test-" + std::to_string(getpid()));
+    fs::remove_all(scratch_);
+    fs::create_directories(scratch_);
+  }
+  void TearDown() override { fs::remove_all(scratch_); }
+  fs::path scratch_;
+};
+
+std::vector<std::string> shipped_claim_ids() {
+  std::vector<std::string> ids;
+  for (const auto& entry : fs::directory_iterator(fs::path(PROOFLINE_SOURCE_DIR) / "claims")) {
+    if (entry.path().extension() == ".json") {
+      ids.push_back(read_json_file(entry.path().string())["id"].get<std::string>());
+    }
+  }
+  return ids;
+}
+
+TEST_F(DemoTest, EveryShippedClaimGetsADecisiveStatusAndTheReportShowsIt) {
+  const fs::path dir = scratch_ / "demo";
+  const Outcome demo = run("proofline", {"demo", "--dir", dir.string()}, scratch_);
+  ASSERT_EQ(demo.status, 0) << demo.out;
+
+  const std::string ledger = (dir / "proofline.db").string();
+  const Outcome status = run("proofline", {"status", "--json", "--ledger", ledger}, scratch_);
+  ASSERT_EQ(status.status, 0) << status.out;
+  const json statuses = json::parse(status.out);
+
+  std::map<std::string, json> by_id;
+  for (const json& claim : statuses["claims"]) by_id[claim["id"]] = claim;
+  std::ifstream report_file(dir / "CLAIMS.md");
+  std::stringstream report;
+  report << report_file.rdbuf();
+  for (const std::string& id : shipped_claim_ids()) {
+    ASSERT_TRUE(by_id.count(id)) << id << " was not registered by the demo";
+    const json& claim = by_id[id];
+    // Every job ran and was judged: no claim is left INCOMPLETE by an ERROR.
+    EXPECT_NE(claim["status"], "INCOMPLETE") << id << ": " << claim.dump();
+    EXPECT_EQ(claim["rebuilds"]["total"].get<int>() > 0, true) << id;
+    EXPECT_FALSE(claim["stale"].get<bool>()) << id << ": " << claim.dump();
+    EXPECT_NE(report.str().find("\n## " + id + ": "), std::string::npos) << id;
+    EXPECT_NE(report.str().find("| **" + claim["status"].get<std::string>() + "** |"),
+              std::string::npos)
+        << id;
+  }
+  EXPECT_EQ(run("proofline", {"verify", "--ledger", ledger}, scratch_).status, 0);
+}
+
+TEST_F(DemoTest, RerunningTheDemoRecordsNothingNew) {
+  const fs::path dir = scratch_ / "demo";
+  ASSERT_EQ(run("proofline", {"demo", "--dir", dir.string()}, scratch_).status, 0);
+  const std::string ledger = (dir / "proofline.db").string();
+  const Outcome first = run("proofline", {"head", "--ledger", ledger}, scratch_);
+  ASSERT_EQ(run("proofline", {"demo", "--dir", dir.string()}, scratch_).status, 0);
+  const Outcome second = run("proofline", {"head", "--ledger", ledger}, scratch_);
+  EXPECT_EQ(first.out, second.out);
+}
+
+}  // namespace
+}  // namespace proofline
