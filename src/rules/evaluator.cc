@@ -161,7 +161,7 @@ class Evaluator {
     for (size_t i = 0; i < shape.y.size(); ++i) {
       const double a = left.type == Type::kSeries ? left.series->y[i] : left.scalar;
       const double b = right.type == Type::kSeries ? right.series->y[i] : right.scalar;
-      auto at_x = [&] { return " at " + shape.x_name + " = " + format_number(shape.x[i]); };
+      auto at_x = [&] { return " at " + x_label(shape) + " = " + format_number(shape.x[i]); };
       if (divide && b == 0.0) return failure(node, "division by zero" + at_x());
       result->y[i] = apply(node.op, a, b);
       if (!std::isfinite(result->y[i])) return failure(node, "result is not finite" + at_x());

@@ -119,7 +119,7 @@ Value at(const Value* a, int, const std::string_view* t) {
   const double x = a[1].scalar;
   if (auto why = too_short(s, 1, t[0]); !why.empty()) return Value::undefined(why);
   if (x < s.x.front() || x > s.x.back()) {
-    return Value::undefined(s.x_name + " = " + format_number(x) + " is outside the range [" +
+    return Value::undefined(x_label(s) + " = " + format_number(x) + " is outside the range [" +
                             format_number(s.x.front()) + ", " + format_number(s.x.back()) +
                             "] of " + quoted(t[0]) + " (at does not extrapolate)");
   }

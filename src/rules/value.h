@@ -57,6 +57,12 @@ struct Value {
   }
 };
 
+/// The series' x name for reasons, "x" when the agent gave none.
+inline const std::string& x_label(const Series& series) {
+  static const std::string kX = "x";
+  return series.x_name.empty() ? kX : series.x_name;
+}
+
 /// A number as it appears in reasons: shortest "%g"-style text ("1.5", "1e-06").
 std::string format_number(double value);
 

@@ -99,6 +99,11 @@ TEST(RuleFunctions, AtRefusesToExtrapolate) {
   EXPECT_FALSE(evaluate_text("at(s, 0.99)", hump()).defined);
 }
 
+TEST(RuleFunctions, AtNamesAnUnnamedAbscissaX) {
+  EXPECT_EQ(reason("at(s, 0)", {{"s", series({1, 2}, {1, 2}, "")}}),
+            "at(s, 0): x = 0 is outside the range [1, 2] of s (at does not extrapolate)");
+}
+
 TEST(RuleFunctions, AbsOfAScalarIsItsMagnitude) {
   EXPECT_EQ(scalar("abs(-2.5)"), 2.5);
   EXPECT_EQ(scalar("abs(k - 3)"), std::fabs(2.5 - 3.0));
