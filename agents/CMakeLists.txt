@@ -8,6 +8,7 @@
 
 add_library(proofline_agent_support STATIC
   common/agent_main.cc
+  common/configurations.cc
   common/job.cc
   common/leg_measurement.cc
   common/result.cc
@@ -30,3 +31,14 @@ target_link_libraries(proofline_agent_mujoco PUBLIC proofline_agent_support mujo
 
 add_executable(rebuild-mujoco rebuild_mujoco.cc)
 target_link_libraries(rebuild-mujoco PRIVATE proofline_agent_mujoco)
+
+add_library(proofline_agent_ffsm STATIC
+  common/com_study_ffsm.cc
+  common/ffsm_path.cc
+)
+target_link_libraries(proofline_agent_ffsm PUBLIC proofline_agent_support proofline_ffsm)
+
+add_executable(rebuild-linear rebuild_linear.cc)
+target_link_libraries(rebuild-linear PRIVATE proofline_agent_ffsm)
+add_executable(rebuild-cubic rebuild_cubic.cc)
+target_link_libraries(rebuild-cubic PRIVATE proofline_agent_ffsm)

@@ -21,7 +21,7 @@ Measurement measure_com_cancellation(const Job& job) {
 
   ScaledArmOptions options;
   options.law = mass_law_exponents(law);
-  const MujocoFamily family(description, options);
+  MujocoFamily family(description, options);
   const LegMeasurement bend = fixed_bend_leg(family, alphas, q_ref);
   const LegMeasurement held = fixed_standoff_leg(family, alphas, standoff, q_ref);
 
@@ -29,7 +29,7 @@ Measurement measure_com_cancellation(const Job& job) {
   add_leg_metrics(out.metrics, leg == Leg::kFixedBend ? bend : held, "");
   add_leg_metrics(out.metrics, held, "standoff_");
 
-  MujocoArm mine = family.at(1.0);
+  MujocoArm& mine = family.at(1.0);
   const std::vector<JointAngles> configurations = check_configurations(q_ref, job.seed());
   out.checks.push_back(fidelity_check(max_quantity_difference(mine, live, configurations),
                                       static_cast<int>(configurations.size()), job.model_path()));

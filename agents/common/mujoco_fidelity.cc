@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "common/result.h"
 
@@ -21,19 +20,6 @@ double max_quantity_difference(MujocoArm& mine, MujocoArm& live,
          std::abs(a.sigma_min_gamma - b.sigma_min_gamma), std::abs(a.total_mass - b.total_mass)});
   }
   return difference;
-}
-
-std::vector<JointAngles> check_configurations(const JointAngles& reference, unsigned seed,
-                                              int count) {
-  std::vector<JointAngles> configurations = {reference};
-  std::mt19937 generator(seed);
-  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
-  for (int k = 0; k < count; ++k) {
-    JointAngles q{};
-    for (double& value : q) value = angle(generator);
-    configurations.push_back(q);
-  }
-  return configurations;
 }
 
 nlohmann::json fidelity_check(double difference, int configurations, const std::string& live_model,

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "common/configurations.h"
 #include "common/mujoco_arm.h"
 
 namespace proofline::agents::mujoco_path {
@@ -13,10 +14,6 @@ namespace proofline::agents::mujoco_path {
 /// J, J⊕ and Γ, and total mass, over `configurations`.
 double max_quantity_difference(MujocoArm& mine, MujocoArm& live,
                                const std::vector<JointAngles>& configurations);
-
-/// `reference` followed by `count` configurations uniform in (−π, π]⁶ from `seed`.
-std::vector<JointAngles> check_configurations(const JointAngles& reference, unsigned seed,
-                                              int count = 4);
 
 /// The check entry: passed when the difference is ≤ tolerance (1e-12).
 nlohmann::json fidelity_check(double difference, int configurations, const std::string& live_model,

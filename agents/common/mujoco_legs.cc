@@ -16,23 +16,28 @@ void add_point(LegMeasurement& leg, double alpha, bool ok, const std::string& no
 
 }  // namespace
 
-MujocoArm MujocoFamily::at(double alpha) const {
-  char name[64];
-  std::snprintf(name, sizeof name, "scaled_arm_alpha_%.6g.xml", alpha);
-  return MujocoArm(compile_mjcf_text(scaled_mjcf(arm_, alpha, options_), name), name);
+MujocoArm& MujocoFamily::at(double alpha) {
+  std::unique_ptr<MujocoArm>& arm = compiled_[alpha];
+  if (!arm) {
+    char name[64];
+    std::snprintf(name, sizeof name, "scaled_arm_alpha_%.6g.xml", alpha);
+    arm = std::make_unique<MujocoArm>(compile_mjcf_text(scaled_mjcf(arm_, alpha, options_), name),
+                                      name);
+  }
+  return *arm;
 }
 
-LegMeasurement fixed_bend_leg(const MujocoFamily& family, const std::vector<double>& alphas,
+LegMeasurement fixed_bend_leg(MujocoFamily& family, const std::vector<double>& alphas,
                               const JointAngles& q) {
   LegMeasurement leg;
   for (double alpha : alphas) {
-    MujocoArm arm = family.at(alpha);
+    MujocoArm& arm = family.at(alpha);
     add_point(leg, alpha, true, "", q, arm.evaluate(q));
   }
   return leg;
 }
 
-LegMeasurement fixed_standoff_leg(const MujocoFamily& family, const std::vector<double>& alphas,
+LegMeasurement fixed_standoff_leg(MujocoFamily& family, const std::vector<double>& alphas,
                                   const CameraPose& target, const JointAngles& reference,
                                   const StandoffOptions& options) {
   // Solve at every grid point by continuation from α = 1 outward on each side.
@@ -41,7 +46,7 @@ LegMeasurement fixed_standoff_leg(const MujocoFamily& family, const std::vector<
     ArmQuantities quantities;
   };
   std::map<double, Solved> solved;
-  MujocoArm unscaled = family.at(1.0);
+  MujocoArm& unscaled = family.at(1.0);
   const DlsResult start = solve_camera_pose(unscaled, target, reference, options.dls);
   const Solved at_one{start, unscaled.evaluate(start.q)};
   for (int side : {+1, -1}) {
@@ -59,7 +64,7 @@ LegMeasurement fixed_standoff_leg(const MujocoFamily& family, const std::vector<
       if (steps == 0) solved[goal] = at_one;
       for (int k = 1; k <= steps; ++k) {
         const double alpha = k == steps ? goal : current + (goal - current) * k / steps;
-        MujocoArm arm = family.at(alpha);
+        MujocoArm& arm = family.at(alpha);
         const DlsResult result = solve_camera_pose(arm, target, seed, options.dls);
         seed = result.q;
         if (k == steps) solved[goal] = Solved{result, arm.evaluate(result.q)};

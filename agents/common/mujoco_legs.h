@@ -8,6 +8,8 @@
 // point in steps of at most `max_alpha_step`, each solve seeded with the previous
 // solution, so the arm stays on the branch of the reference posture.
 
+#include <map>
+#include <memory>
 #include <vector>
 
 #include "common/leg_measurement.h"
@@ -17,32 +19,34 @@
 
 namespace proofline::agents::mujoco_path {
 
-/// The scaling family of one arm: its description and the mass law.
+/// The scaling family of one arm: its description and the mass law. The compiled
+/// arm of each α is kept, so both legs share one compilation per grid point.
 class MujocoFamily {
  public:
   MujocoFamily(ArmDescription arm, ScaledArmOptions options)
       : arm_(std::move(arm)), options_(std::move(options)) {}
-  /// The arm lengthened by α, written as MJCF and compiled by MuJoCo.
-  MujocoArm at(double alpha) const;
+  /// The arm lengthened by α, written as MJCF and compiled by MuJoCo (once per α).
+  MujocoArm& at(double alpha);
   const ArmDescription& description() const { return arm_; }
   const ScaledArmOptions& options() const { return options_; }
 
  private:
   ArmDescription arm_;
   ScaledArmOptions options_;
+  std::map<double, std::unique_ptr<MujocoArm>> compiled_;
 };
 
-LegMeasurement fixed_bend_leg(const MujocoFamily& family, const std::vector<double>& alphas,
+LegMeasurement fixed_bend_leg(MujocoFamily& family, const std::vector<double>& alphas,
                               const JointAngles& q);
 
 struct StandoffOptions {
-  double max_alpha_step = 0.1;
+  double max_alpha_step = 0.25;
   DlsOptions dls;
 };
 
 /// \param target The camera pose held (base frame).
 /// \param reference The posture that seeds the first solve at α = 1.
-LegMeasurement fixed_standoff_leg(const MujocoFamily& family, const std::vector<double>& alphas,
+LegMeasurement fixed_standoff_leg(MujocoFamily& family, const std::vector<double>& alphas,
                                   const CameraPose& target, const JointAngles& reference,
                                   const StandoffOptions& options = {});
 

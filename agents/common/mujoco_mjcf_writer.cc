@@ -91,6 +91,9 @@ std::string scaled_mjcf(const ArmDescription& arm, double alpha, const ScaledArm
       << numbers({alpha}) << " -->\n"
       << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
       << "  <option gravity=\"0 0 0\"/>\n"
+      // The kinematics needs a few hundred stack entries; MuJoCo's automatic size
+      // (about 10 MB) would cost more page faults than the whole computation.
+      << "  <size nstack=\"10000\"/>\n"
       << "  <worldbody>\n"
       << "    <body name=\"base\" pos=\"0 0 0\">\n"
       << "      <freejoint name=\"base_free\"/>\n"
@@ -132,9 +135,12 @@ std::string scaled_mjcf(const ArmDescription& arm, double alpha, const ScaledArm
 }
 
 MjModelPtr compile_mjcf_text(const std::string& xml, const std::string& name) {
-  // mjVFS holds fixed arrays of a few MB: keep it off the stack.
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
+  // mjVFS holds fixed arrays of a few MB: one per thread, off the stack, reused.
+  thread_local std::unique_ptr<mjVFS> vfs;
+  if (!vfs) {
+    vfs = std::make_unique<mjVFS>();
+    mj_defaultVFS(vfs.get());
+  }
   if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(xml.size())) != 0) {
     throw std::runtime_error(name + ": MuJoCo's virtual file system refused the file");
   }
@@ -143,7 +149,7 @@ MjModelPtr compile_mjcf_text(const std::string& xml, const std::string& name) {
   std::array<char, 1024> error{};
   mjModel* model =
       mj_loadXML(name.c_str(), vfs.get(), error.data(), static_cast<int>(error.size()));
-  mj_deleteVFS(vfs.get());
+  mj_deleteFileVFS(vfs.get(), name.c_str());
   if (model == nullptr) {
     throw std::runtime_error(
         name + ": MuJoCo could not compile the written MJCF: " + std::string(error.data()));

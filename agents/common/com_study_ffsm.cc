@@ -1,0 +1,48 @@
+#include "common/com_study_ffsm.h"
+
+#include "common/configurations.h"
+#include "common/ffsm_path.h"
+#include "common/input_error.h"
+#include "common/leg_measurement.h"
+
+namespace proofline::agents::ffsm_path {
+
+Measurement measure_com_cancellation(const Job& job, const RebuildAssumptions& assumptions,
+                                     const std::string& agent_name) {
+  const std::string own_law = ffsm::mass_law_name(assumptions.mass_law);
+  if (job.has("mass_law")) {
+    const ffsm::MassLaw asked = mass_law_param(job, "mass_law");
+    if (asked != assumptions.mass_law) {
+      throw InputError(job.origin() + ": $.params.mass_law: expected \"" + own_law + "\" (" +
+                       agent_name + " assumes the " + own_law + " mass law), found \"" +
+                       ffsm::mass_law_name(asked) + "\"");
+    }
+  }
+  const JointAngles q_ref = job.standoff_param("standoff");
+  const std::vector<double> alphas = job.positive_list_param("alpha");
+  const Leg leg = parse_leg(job.string_param("leg", "fixed-bend"), job.origin(), "$.params.leg");
+
+  const ffsm::Model model = load_job_model(job);
+  ffsm::ScalingFamily family;
+  family.mass_law = assumptions.mass_law;
+  const LegMeasurement bend = fixed_bend(model, family, alphas, q_ref);
+  const LegMeasurement held = fixed_standoff(model, family, alphas, q_ref, assumptions.ik);
+
+  Measurement out;
+  add_leg_metrics(out.metrics, leg == Leg::kFixedBend ? bend : held, "");
+  add_leg_metrics(out.metrics, held, "standoff_");
+  out.checks.push_back(fidelity_check(model, {assumptions.mass_law},
+                                      check_configurations(q_ref, job.seed()), job.model_path()));
+  out.notes = {{"computing_path",
+                "src/ffsm (scale, fixed_bend_leg, fixed_standoff_leg; sigma_min by "
+                "evaluate_conditioning, Jacobi SVD)"},
+               {"mass_law", own_law},
+               {"ik", ik_method_name(assumptions.ik)},
+               {"leg", leg_name(leg)},
+               {"fixed_bend", leg_notes(bend)},
+               {"fixed_standoff", leg_notes(held)}};
+  if (!held.all_ok()) out.notes["warning"] = "IK failed at some alpha: those points are null";
+  return out;
+}
+
+}  // namespace proofline::agents::ffsm_path

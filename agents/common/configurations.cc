@@ -1,0 +1,21 @@
+#include "common/configurations.h"
+
+#include <cmath>
+#include <random>
+
+namespace proofline::agents {
+
+std::vector<JointAngles> check_configurations(const JointAngles& reference, unsigned seed,
+                                              int count) {
+  std::vector<JointAngles> configurations = {reference};
+  std::mt19937 generator(seed);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  for (int k = 0; k < count; ++k) {
+    JointAngles q{};
+    for (double& value : q) value = angle(generator);
+    configurations.push_back(q);
+  }
+  return configurations;
+}
+
+}  // namespace proofline::agents

@@ -1,0 +1,127 @@
+#include "common/ffsm_path.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/input_error.h"
+#include "common/result.h"
+#include "ffsm/conditioning.h"
+#include "ffsm/free_flyer.h"
+#include "ffsm/kinematics.h"
+#include "ffsm/mjcf_loader.h"
+
+namespace proofline::agents::ffsm_path {
+
+ffsm::JointVector joint_vector(const JointAngles& q) {
+  ffsm::JointVector v;
+  for (int i = 0; i < 6; ++i) v[i] = q[i];
+  return v;
+}
+
+JointAngles joint_angles(const ffsm::JointVector& q) {
+  JointAngles a{};
+  for (int i = 0; i < 6; ++i) a[i] = q[i];
+  return a;
+}
+
+ffsm::MassLaw parse_law(const std::string& name, const Job& job, const std::string& path) {
+  check_mass_law_name(name, job.origin(), path);
+  return *ffsm::parse_mass_law(name);
+}
+
+ffsm::MassLaw mass_law_param(const Job& job, const std::string& key) {
+  return parse_law(job.string_param(key), job, "$.params." + key);
+}
+
+ffsm::Model load_job_model(const Job& job) { return ffsm::load_model(job.model_path()); }
+
+LegMeasurement from_leg_series(const ffsm::Model& model, const ffsm::ScalingFamily& family,
+                               const ffsm::LegSeries& series) {
+  LegMeasurement leg;
+  ffsm::Data data;
+  for (std::size_t i = 0; i < series.alpha.size(); ++i) {
+    ffsm::Conditioning c;
+    if (series.ok[i]) {
+      const ffsm::Model scaled =
+          ffsm::scale(model, series.alpha[i], family.mass_law, family.options);
+      c = ffsm::evaluate_conditioning(scaled, data, ffsm::Pose::identity(), series.q[i]);
+    }
+    leg.add(series.alpha[i], series.ok[i], series.note[i], joint_angles(series.q[i]),
+            series.abs_sin_theta3[i], c.sigma_min_J, c.sigma_min_J_plus, c.sigma_min_gamma);
+  }
+  return leg;
+}
+
+LegMeasurement fixed_bend(const ffsm::Model& model, const ffsm::ScalingFamily& family,
+                          const std::vector<double>& alphas, const JointAngles& q) {
+  ffsm::FixedBendParameters parameters;
+  parameters.family = family;
+  parameters.alphas = alphas;
+  parameters.q = joint_vector(q);
+  return from_leg_series(model, family, ffsm::fixed_bend_leg(model, parameters));
+}
+
+LegMeasurement fixed_standoff(const ffsm::Model& model, const ffsm::ScalingFamily& family,
+                              const std::vector<double>& alphas, const JointAngles& q_ref,
+                              ffsm::IkMethod method) {
+  ffsm::FixedStandoffParameters parameters;
+  parameters.family = family;
+  parameters.alphas = alphas;
+  parameters.reference = joint_vector(q_ref);
+  parameters.standoff = ffsm::standoff_of(model, parameters.reference);
+  parameters.method = method;
+  return from_leg_series(model, family, ffsm::fixed_standoff_leg(model, parameters));
+}
+
+double max_quantity_difference(const ffsm::Model& mine, const ffsm::Model& live,
+                               const std::vector<JointAngles>& configurations) {
+  ffsm::Data a;
+  ffsm::Data b;
+  double difference = std::abs(mine.total_mass() - live.total_mass());
+  for (const JointAngles& angles : configurations) {
+    const ffsm::JointVector q = joint_vector(angles);
+    const ffsm::Conditioning ca = ffsm::evaluate_conditioning(mine, a, ffsm::Pose::identity(), q);
+    const ffsm::Conditioning cb = ffsm::evaluate_conditioning(live, b, ffsm::Pose::identity(), q);
+    difference = std::max(
+        {difference, (a.J - b.J).cwiseAbs().maxCoeff(), (a.Jv_bar - b.Jv_bar).cwiseAbs().maxCoeff(),
+         (a.J_plus - b.J_plus).cwiseAbs().maxCoeff(), (a.gamma - b.gamma).cwiseAbs().maxCoeff(),
+         std::abs(ca.sigma_min_J - cb.sigma_min_J),
+         std::abs(ca.sigma_min_J_plus - cb.sigma_min_J_plus),
+         std::abs(ca.sigma_min_gamma - cb.sigma_min_gamma)});
+  }
+  return difference;
+}
+
+nlohmann::json fidelity_check(const ffsm::Model& model, const std::vector<ffsm::MassLaw>& laws,
+                              const std::vector<JointAngles>& configurations,
+                              const std::string& live_model, double tolerance) {
+  double difference = 0.0;
+  std::string law_names;
+  for (ffsm::MassLaw law : laws) {
+    difference = std::max(
+        difference, max_quantity_difference(ffsm::scale(model, 1.0, law), model, configurations));
+    law_names += (law_names.empty() ? "" : ", ") + ffsm::mass_law_name(law);
+  }
+  return check(
+      "at alpha = 1 my model's quantities equal the live model's to " + short_number(tolerance),
+      difference <= tolerance,
+      "ffsm::scale(model, 1, law) for " + law_names + " vs " + live_model +
+          " loaded through src/ffsm: max |difference| of J, Jv_bar, J+, Gamma, "
+          "sigma_min and total mass " +
+          short_number(difference) + " over " + std::to_string(configurations.size()) +
+          " configurations");
+}
+
+const char* ik_method_name(ffsm::IkMethod method) {
+  switch (method) {
+    case ffsm::IkMethod::kAuto:
+      return "closed form when the model is a UR arm, else numerical (src/ffsm)";
+    case ffsm::IkMethod::kClosedForm:
+      return "closed-form UR IK, nearest branch (src/ffsm ur_ik.h)";
+    case ffsm::IkMethod::kNumerical:
+      return "damped least squares seeded from the previous point (src/ffsm ik.h)";
+  }
+  return "";
+}
+
+}  // namespace proofline::agents::ffsm_path

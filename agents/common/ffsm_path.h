@@ -1,0 +1,60 @@
+#pragma once
+// The src/ffsm computing path of the agents: the job's model loaded through
+// ffsm::load_model, the scaling family of scaling.h and the studies of studies.h,
+// converted to the agents' LegMeasurement, and the α = 1 check of that path.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/configurations.h"
+#include "common/job.h"
+#include "common/leg_measurement.h"
+#include "ffsm/model.h"
+#include "ffsm/scaling.h"
+#include "ffsm/studies.h"
+
+namespace proofline::agents::ffsm_path {
+
+ffsm::JointVector joint_vector(const JointAngles& q);
+JointAngles joint_angles(const ffsm::JointVector& q);
+
+/// params[key] as a mass law; InputError naming the path for an unknown name.
+ffsm::MassLaw mass_law_param(const Job& job, const std::string& key);
+/// The same for one string found at `path`.
+ffsm::MassLaw parse_law(const std::string& name, const Job& job, const std::string& path);
+
+/// The job's model file through ffsm::load_model (InputError when unreadable).
+ffsm::Model load_job_model(const Job& job);
+
+/// The points of a studies.h leg with σ_min of J, J⊕ and Γ re-evaluated by
+/// ffsm::evaluate_conditioning (Jacobi SVD) at each point's q on scale(model, α, law):
+/// the legs' own evaluate_sigma_min (the fast inverse-Gram method) was seen to return
+/// a σ_min(J) of 0.251 where the SVD gives 0.136 (reported to the physics engineer).
+LegMeasurement from_leg_series(const ffsm::Model& model, const ffsm::ScalingFamily& family,
+                               const ffsm::LegSeries& series);
+
+/// The fixed-bend leg: q held at every α.
+LegMeasurement fixed_bend(const ffsm::Model& model, const ffsm::ScalingFamily& family,
+                          const std::vector<double>& alphas, const JointAngles& q);
+
+/// The fixed-standoff leg: the camera pose of `q_ref` on `model` (α = 1) held by IK
+/// (`method`), branch continuation from q_ref.
+LegMeasurement fixed_standoff(const ffsm::Model& model, const ffsm::ScalingFamily& family,
+                              const std::vector<double>& alphas, const JointAngles& q_ref,
+                              ffsm::IkMethod method);
+
+/// Largest absolute difference between the two models' J, Jv_bar, J⊕, Γ, σ_min of
+/// J, J⊕ and Γ, and total mass, over `configurations` (base at the identity).
+double max_quantity_difference(const ffsm::Model& mine, const ffsm::Model& live,
+                               const std::vector<JointAngles>& configurations);
+
+/// The α = 1 check: for every law, scale(model, 1, law) against the loaded model.
+nlohmann::json fidelity_check(const ffsm::Model& model, const std::vector<ffsm::MassLaw>& laws,
+                              const std::vector<JointAngles>& configurations,
+                              const std::string& live_model, double tolerance = 1e-12);
+
+/// "IK: closed form" etc., for notes.
+const char* ik_method_name(ffsm::IkMethod method);
+
+}  // namespace proofline::agents::ffsm_path

@@ -1,0 +1,20 @@
+// rebuild-cubic: the CoM-cancellation study on src/ffsm under the cubic mass law
+// (geometric similarity), fixed-standoff leg by src/ffsm's damped least squares IK
+// (agents/README.md).
+
+#include "common/agent_main.h"
+#include "common/com_study_ffsm.h"
+
+int main(int argc, char** argv) {
+  using namespace proofline::agents;
+  return run_agent(
+      argc, argv, {"rebuild-cubic", kAgentVersion},
+      "rebuild-cubic: sigma_min of J, J+ and Gamma over the alpha grid on the fixed-bend and "
+      "fixed-standoff legs, src/ffsm, cubic mass law, numerical IK (params: standoff {q_ref}, "
+      "alpha, leg; mass_law must be \"cubic\" if given).",
+      [](const Job& job) {
+        return ffsm_path::measure_com_cancellation(
+            job, {proofline::ffsm::MassLaw::kCubic, proofline::ffsm::IkMethod::kNumerical},
+            "rebuild-cubic");
+      });
+}
