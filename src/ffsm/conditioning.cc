@@ -11,11 +11,50 @@
 namespace proofline::ffsm {
 namespace {
 
+// Largest eigenvalue of a symmetric positive semi-definite matrix: Householder
+// tridiagonalization T, then the largest root of det(T − xI) by Laguerre's method
+// from Gershgorin's upper bound. For x above every eigenvalue, Laguerre's iterates
+// decrease monotonically to the largest one and converge cubically (3-5 steps); the LDLᵀ pivots
+// d_k of T − xI (all negative there) give p'/p and (p'/p)' without overflow.
 template <int N>
 double largest_eigenvalue(const Eigen::Matrix<double, N, N>& symmetric) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> solver(symmetric,
-                                                                          Eigen::EigenvaluesOnly);
-  return solver.eigenvalues()(N - 1);  // ascending
+  const Eigen::Tridiagonalization<Eigen::Matrix<double, N, N>> tridiagonal(symmetric);
+  const Eigen::Matrix<double, N, 1> a = tridiagonal.diagonal();
+  const Eigen::Matrix<double, N - 1, 1> b = tridiagonal.subDiagonal();
+  double x = 0.0;
+  for (int k = 0; k < N; ++k) {
+    const double radius = (k > 0 ? std::abs(b(k - 1)) : 0.0) + (k < N - 1 ? std::abs(b(k)) : 0.0);
+    x = std::max(x, a(k) + radius);
+  }
+  if (!(x > 0.0)) return 0.0;
+  constexpr double kTiny = 1e-300;
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    double d = a(0) - x, d1 = -1.0, d2 = 0.0;  // pivot and its first two x-derivatives
+    double g = d1 / d, h = d2 / d - g * g;     // Σ d'/d and Σ (d''/d − (d'/d)²)
+    for (int k = 1; k < N; ++k) {
+      const double beta = b(k - 1) * b(k - 1);
+      if (d == 0.0) d = -kTiny;
+      const double inv = 1.0 / d;
+      const double next = (a(k) - x) - beta * inv;
+      const double next1 = -1.0 + beta * d1 * inv * inv;
+      const double next2 = beta * (d2 - 2.0 * d1 * d1 * inv) * inv * inv;
+      d = next == 0.0 ? -kTiny : next;
+      d1 = next1;
+      d2 = next2;
+      const double ratio = d1 / d;
+      g += ratio;
+      h += d2 / d - ratio * ratio;
+    }
+    // g = p'/p = Σ 1/(x − λ_i) and H = g² − p''/p = −h. Above the spectrum g > 0; once
+    // rounding puts x a hair below λ_max, g < 0 and the step changes sign: taking the
+    // denominator's sign from g keeps Laguerre on the nearest (largest) root.
+    const double root = std::sqrt(std::max(0.0, (N - 1) * (N * -h - g * g)));
+    const double step = N / (g + std::copysign(root, g));
+    if (!std::isfinite(step)) break;
+    x -= step;
+    if (std::abs(step) <= 1e-14 * x) break;
+  }
+  return x;
 }
 
 template <int N>
@@ -45,13 +84,17 @@ void run_pipeline(const Model& model, Data& data, const Pose& base_pose, const J
 
 }  // namespace
 
-SingularValues6 singular_values(const Matrix6& a) { return Eigen::JacobiSVD<Matrix6>(a).singularValues(); }
+SingularValues6 singular_values(const Matrix6& a) {
+  return Eigen::JacobiSVD<Matrix6>(a).singularValues();
+}
 
 SingularValues12 singular_values(const Matrix12& a) {
   return Eigen::JacobiSVD<Matrix12>(a).singularValues();
 }
 
-double sigma_min_from_inverse(const Matrix6& a_inverse) { return sigma_min_of_inverse<6>(a_inverse); }
+double sigma_min_from_inverse(const Matrix6& a_inverse) {
+  return sigma_min_of_inverse<6>(a_inverse);
+}
 
 double sigma_min_from_inverse(const Matrix12& a_inverse) {
   return sigma_min_of_inverse<12>(a_inverse);
@@ -85,7 +128,7 @@ SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_
   run_pipeline(model, data, base_pose, q);
   SigmaMinima s;
   s.J = sigma_min(Matrix6(data.J));
-  Matrix6 k;  // J⊕⁻¹
+  Matrix6 k;                              // J⊕⁻¹
   if (!invert(data.J_plus, k)) return s;  // J⊕ exactly singular: Γ is too
   s.J_plus = sigma_min_of_inverse<6>(k);
   // Γ⁻¹ in closed form (free_flyer.h), times blockdiag(R_tb, I₃, I₆) on the right: an

@@ -24,10 +24,10 @@ using SingularValues12 = Eigen::Matrix<double, 12, 1>;
 
 /// Everything `ffsm conditioning` prints. Singular values are descending.
 struct Conditioning {
-  double det_J = 0.0;                                   ///< det J_nu_e (m³)
-  SingularValues6 sigma_J = SingularValues6::Zero();    ///< σ(J_nu_e)
-  SingularValues6 sigma_J_plus = SingularValues6::Zero();    ///< σ(J⊕)
-  SingularValues12 sigma_gamma = SingularValues12::Zero();   ///< σ(Γ)
+  double det_J = 0.0;                                       ///< det J_nu_e (m³)
+  SingularValues6 sigma_J = SingularValues6::Zero();        ///< σ(J_nu_e)
+  SingularValues6 sigma_J_plus = SingularValues6::Zero();   ///< σ(J⊕)
+  SingularValues12 sigma_gamma = SingularValues12::Zero();  ///< σ(Γ)
   double sigma_min_J = 0.0;
   double sigma_min_J_plus = 0.0;
   double sigma_min_gamma = 0.0;

@@ -26,10 +26,10 @@ struct Data {
   std::array<Vector3, kJoints> link_com;  ///< link i+1 CoM in T
 
   // center_of_mass
-  double total_mass = 0.0;                       ///< m (kg), base included
-  Vector3 com = Vector3::Zero();                 ///< whole-system CoM p_tc in T
-  std::array<double, kJoints> subtree_mass{};    ///< mass of links i+1..n (kg)
-  std::array<Vector3, kJoints> subtree_com;      ///< CoM of links i+1..n in T
+  double total_mass = 0.0;                     ///< m (kg), base included
+  Vector3 com = Vector3::Zero();               ///< whole-system CoM p_tc in T
+  std::array<double, kJoints> subtree_mass{};  ///< mass of links i+1..n (kg)
+  std::array<Vector3, kJoints> subtree_com;    ///< CoM of links i+1..n in T
 
   // com_jacobian
   ComJacobian Jv_bar = ComJacobian::Zero();  ///< ∂p_bc/∂q, base frame (3×n)
@@ -39,12 +39,12 @@ struct Data {
   ArmJacobian J_plus = ArmJacobian::Zero();  ///< J⊕ = J_nu_e − [R_eb; 0]·Jv_bar, 6×n
 
   // gamma / gamma_inverse
-  Gamma gamma = Gamma::Zero();          ///< Γ, 12×(6+n)
+  Gamma gamma = Gamma::Zero();            ///< Γ, 12×(6+n)
   Matrix12 gamma_inv = Matrix12::Zero();  ///< Γ⁻¹, (6+n)×12 (valid when gamma_inverse succeeded)
 
   // mass_matrix / generalized_jacobian
-  MassMatrix M = MassMatrix::Zero();           ///< (6+n)² inertia, free-flyer LOCAL
-  ArmJacobian J_star = ArmJacobian::Zero();    ///< Umetani–Yoshida J*, camera frame
+  MassMatrix M = MassMatrix::Zero();         ///< (6+n)² inertia, free-flyer LOCAL
+  ArmJacobian J_star = ArmJacobian::Zero();  ///< Umetani–Yoshida J*, camera frame
 };
 
 }  // namespace proofline::ffsm

@@ -58,7 +58,8 @@ ArmJacobian frame_jacobian(const Model&, const Data& data, ReferenceFrame frame)
 Matrix6 frame_base_jacobian(const Model&, const Data& data, ReferenceFrame frame) {
   const Matrix3& r_tb = data.base_pose.rotation;
   const Vector3& p_tb = data.base_pose.translation;
-  const Vector3 point = frame == ReferenceFrame::WORLD ? Vector3::Zero() : data.frame_pose.translation;
+  const Vector3 point =
+      frame == ReferenceFrame::WORLD ? Vector3::Zero() : data.frame_pose.translation;
   Matrix6 jacobian;
   // v(point) = R_tb v_b + (R_tb ω_b) × (point − p_tb); ω = R_tb ω_b.
   jacobian.topLeftCorner<3, 3>() = r_tb;

@@ -33,7 +33,8 @@ MjModelPtr compile(const std::string& filename, const mjVFS* vfs, const std::str
 
 Pose mj_pose(const mjtNum* pos, const mjtNum* quat) {
   Pose pose;
-  pose.rotation = Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).normalized().toRotationMatrix();
+  pose.rotation =
+      Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).normalized().toRotationMatrix();
   pose.translation = Vector3(pos[0], pos[1], pos[2]);
   return pose;
 }
@@ -48,7 +49,8 @@ void merge_inertia(LinkInertia& total, const LinkInertia& part) {
   const Vector3 com = (total.mass * total.com + part.mass * part.com) / mass;
   auto shifted = [&com](const LinkInertia& body) {
     const Vector3 d = body.com - com;
-    return Matrix3(body.inertia + body.mass * (d.squaredNorm() * Matrix3::Identity() - d * d.transpose()));
+    return Matrix3(body.inertia +
+                   body.mass * (d.squaredNorm() * Matrix3::Identity() - d * d.transpose()));
   };
   total.inertia = shifted(total) + shifted(part);
   total.com = com;
@@ -126,7 +128,8 @@ Model model_from_mujoco(const mjModel& m, const std::string& frame, const std::s
   for (int b = base + 1; b < m.nbody; ++b) {  // MuJoCo orders bodies parent first
     const int parent = m.body_parentid[b];
     if (link_of[parent] < 0) continue;  // another tree of the world
-    const Pose in_parent_link = link_from_body[parent] * mj_pose(m.body_pos + 3 * b, m.body_quat + 4 * b);
+    const Pose in_parent_link =
+        link_from_body[parent] * mj_pose(m.body_pos + 3 * b, m.body_quat + 4 * b);
     if (m.body_jntnum[b] == 0) {
       link_of[b] = link_of[parent];
       link_from_body[b] = in_parent_link;
@@ -160,8 +163,8 @@ Model model_from_mujoco(const mjModel& m, const std::string& frame, const std::s
   std::vector<int> chain;
   for (int l = link_of[site_body]; l > 0; l = link_parent[l]) chain.insert(chain.begin(), l);
   if (static_cast<int>(chain.size()) != kJoints) {
-    fail("expected " + std::to_string(kJoints) + " hinge joints from base '" +
-         body_name(m, base) + "' to site '" + frame + "', found " + std::to_string(chain.size()));
+    fail("expected " + std::to_string(kJoints) + " hinge joints from base '" + body_name(m, base) +
+         "' to site '" + frame + "', found " + std::to_string(chain.size()));
   }
   if (m.njnt != kJoints + 1 || m.nv != 6 + kJoints) {
     fail("expected only the free joint and the " + std::to_string(kJoints) +
@@ -182,11 +185,10 @@ Model model_from_mujoco(const mjModel& m, const std::string& frame, const std::s
   for (int b = base; b < m.nbody; ++b) {
     if (link_of[b] < 0) continue;
     const Pose body = link_from_body[b];
-    const Matrix3 principal =
-        Eigen::Quaterniond(m.body_iquat[4 * b], m.body_iquat[4 * b + 1], m.body_iquat[4 * b + 2],
-                           m.body_iquat[4 * b + 3])
-            .normalized()
-            .toRotationMatrix();
+    const Matrix3 principal = Eigen::Quaterniond(m.body_iquat[4 * b], m.body_iquat[4 * b + 1],
+                                                 m.body_iquat[4 * b + 2], m.body_iquat[4 * b + 3])
+                                  .normalized()
+                                  .toRotationMatrix();
     const Matrix3 rotation = body.rotation * principal;
     LinkInertia part;
     part.mass = m.body_mass[b];

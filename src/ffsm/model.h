@@ -36,16 +36,16 @@ namespace proofline::ffsm {
 inline constexpr int kJoints = 6;
 
 using JointVector = Eigen::Matrix<double, kJoints, 1>;
-using ArmJacobian = Eigen::Matrix<double, 6, kJoints>;     ///< 6×n, joint columns
-using ComJacobian = Eigen::Matrix<double, 3, kJoints>;     ///< 3×n
-using Gamma = Eigen::Matrix<double, 12, 6 + kJoints>;      ///< 12×(6+n)
+using ArmJacobian = Eigen::Matrix<double, 6, kJoints>;  ///< 6×n, joint columns
+using ComJacobian = Eigen::Matrix<double, 3, kJoints>;  ///< 3×n
+using Gamma = Eigen::Matrix<double, 12, 6 + kJoints>;   ///< 12×(6+n)
 using MassMatrix = Eigen::Matrix<double, 6 + kJoints, 6 + kJoints>;
 
 /// Rigid-body inertia of one link, in that link's frame.
 struct LinkInertia {
-  double mass = 0.0;                      ///< kg, > 0 for the base
-  Vector3 com = Vector3::Zero();          ///< centre of mass (m), link frame
-  Matrix3 inertia = Matrix3::Zero();      ///< rotational inertia about the CoM (kg·m²), link axes
+  double mass = 0.0;                  ///< kg, > 0 for the base
+  Vector3 com = Vector3::Zero();      ///< centre of mass (m), link frame
+  Matrix3 inertia = Matrix3::Zero();  ///< rotational inertia about the CoM (kg·m²), link axes
 };
 
 struct Model {

@@ -27,9 +27,7 @@ struct Pose {
     return Pose{rotation * child.rotation, rotation * child.translation + translation};
   }
   Vector3 act(const Vector3& point) const { return rotation * point + translation; }
-  Pose inverse() const {
-    return Pose{rotation.transpose(), -(rotation.transpose() * translation)};
-  }
+  Pose inverse() const { return Pose{rotation.transpose(), -(rotation.transpose() * translation)}; }
 };
 
 /// How a Jacobian's rows are expressed (Pinocchio's ReferenceFrame):

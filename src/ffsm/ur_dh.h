@@ -19,9 +19,9 @@
 namespace proofline::ffsm {
 
 struct DhTable {
-  Pose mount;                   ///< DH frame 0 in the base frame
-  std::array<double, 6> d{};    ///< d_i (m), i = 1..6 at index i−1
-  std::array<double, 6> a{};    ///< a_i (m)
+  Pose mount;                     ///< DH frame 0 in the base frame
+  std::array<double, 6> d{};      ///< d_i (m), i = 1..6 at index i−1
+  std::array<double, 6> a{};      ///< a_i (m)
   std::array<double, 6> alpha{};  ///< α_i (rad), in (−π, π]
 };
 

@@ -23,8 +23,12 @@ class ConditioningTest : public ::testing::Test {
   RandomConfigurations random_{31};
 };
 
-double jacobi_sigma_min(const Matrix12& a) { return Eigen::JacobiSVD<Matrix12>(a).singularValues()(11); }
-double jacobi_sigma_min(const Matrix6& a) { return Eigen::JacobiSVD<Matrix6>(a).singularValues()(5); }
+double jacobi_sigma_min(const Matrix12& a) {
+  return Eigen::JacobiSVD<Matrix12>(a).singularValues()(11);
+}
+double jacobi_sigma_min(const Matrix6& a) {
+  return Eigen::JacobiSVD<Matrix6>(a).singularValues()(5);
+}
 
 TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdAtRandomConfigurations) {
   for (int s = 0; s < 100; ++s) {
@@ -64,7 +68,8 @@ TEST_F(ConditioningTest, SigmaMinOfAnExactlySingularMatrixIsZero) {
 TEST_F(ConditioningTest, SigmaMinFromInverseOfAKnownDiagonal) {
   Matrix12 inverse = Matrix12::Zero();
   for (int i = 0; i < 12; ++i) inverse(i, i) = 1.0 / (i + 1.0);  // σ(A) = 1..12
-  const Eigen::Matrix<double, 12, 12> q = Eigen::HouseholderQR<Matrix12>(Matrix12::Random()).householderQ();
+  const Eigen::Matrix<double, 12, 12> q =
+      Eigen::HouseholderQR<Matrix12>(Matrix12::Random()).householderQ();
   EXPECT_NEAR(sigma_min_from_inverse(Matrix12(q * inverse * q.transpose())), 1.0, 1e-14);
 }
 
@@ -77,7 +82,8 @@ TEST_F(ConditioningTest, ConditioningFieldsFollowTheirDefinitions) {
   EXPECT_EQ(c.sigma_min_J_plus, c.sigma_J_plus(5));
   EXPECT_EQ(c.sigma_min_gamma, c.sigma_gamma(11));
   EXPECT_NEAR(c.norm_J, data_.J.operatorNorm(), 1e-12);
-  EXPECT_NEAR(c.norm_Jv_bar, Eigen::JacobiSVD<ComJacobian>(data_.Jv_bar).singularValues()(0), 1e-15);
+  EXPECT_NEAR(c.norm_Jv_bar, Eigen::JacobiSVD<ComJacobian>(data_.Jv_bar).singularValues()(0),
+              1e-15);
   EXPECT_NEAR(c.total_mass, model_.total_mass(), 1e-12);
   for (int i = 0; i + 1 < 12; ++i) EXPECT_GE(c.sigma_gamma(i), c.sigma_gamma(i + 1));
   // |det J| is the product of J's singular values.

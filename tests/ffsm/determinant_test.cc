@@ -112,8 +112,8 @@ TEST_F(Determinant, DhTableOfTheDefaultModelMatchesMujocoGeometry) {
 
 TEST_F(Determinant, NeutralConfigurationIsSingular) {
   Data data;
-  const Conditioning c = evaluate_conditioning(reference_.model(), data, Pose::identity(),
-                                               JointVector::Zero());
+  const Conditioning c =
+      evaluate_conditioning(reference_.model(), data, Pose::identity(), JointVector::Zero());
   EXPECT_LT(c.sigma_min_gamma, 1e-10);
   EXPECT_LT(c.sigma_min_J, 1e-10);
   const SigmaMinima fast =

@@ -132,8 +132,8 @@ TEST_F(FreeFlyer, GeneralizedJacobianEqualsTheFormulaOnMujocoMatrices) {
     }
     const Matrix6 h_b = h.topLeftCorner<6, 6>();
     const Eigen::Matrix<double, 6, kJoints> h_bm = h.topRightCorner<6, kJoints>();
-    const ArmJacobian world = j_full.rightCols<kJoints>() -
-                              j_full.leftCols<6>() * Eigen::LLT<Matrix6>(h_b).solve(h_bm);
+    const ArmJacobian world =
+        j_full.rightCols<kJoints>() - j_full.leftCols<6>() * Eigen::LLT<Matrix6>(h_b).solve(h_bm);
     const Matrix3 r_et = reference.site_pose().rotation.transpose();
     ArmJacobian theirs;
     theirs.topRows<3>() = r_et * world.topRows<3>();

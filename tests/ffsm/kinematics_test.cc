@@ -148,7 +148,8 @@ TEST_P(AgainstMujoco, ForwardKinematicsFiniteDifferencesAgreeWithJacobian) {
   constexpr double kStep = 1e-6;
   for (int s = 0; s < 10; ++s) {
     next_configuration();
-    const ArmJacobian jacobian = frame_jacobian(model(), data_, ReferenceFrame::LOCAL_WORLD_ALIGNED);
+    const ArmJacobian jacobian =
+        frame_jacobian(model(), data_, ReferenceFrame::LOCAL_WORLD_ALIGNED);
     Data plus, minus;
     for (int j = 0; j < kJoints; ++j) {
       JointVector qp = q_, qm = q_;
@@ -158,7 +159,8 @@ TEST_P(AgainstMujoco, ForwardKinematicsFiniteDifferencesAgreeWithJacobian) {
       forward_kinematics(model(), minus, base_, qm);
       const Vector3 v =
           (plus.frame_pose.translation - minus.frame_pose.translation) / (2.0 * kStep);
-      const Eigen::AngleAxisd turn(plus.frame_pose.rotation * minus.frame_pose.rotation.transpose());
+      const Eigen::AngleAxisd turn(plus.frame_pose.rotation *
+                                   minus.frame_pose.rotation.transpose());
       const Vector3 w = turn.axis() * turn.angle() / (2.0 * kStep);
       EXPECT_LT((v - jacobian.col(j).head<3>()).norm(), 1e-8) << "joint " << j;
       EXPECT_LT((w - jacobian.col(j).tail<3>()).norm(), 1e-8) << "joint " << j;

@@ -30,8 +30,8 @@ class Loader : public ::testing::Test {
     return "";
   }
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("ffsm_loader_test_" + std::to_string(::getpid()));
+    dir_ =
+        std::filesystem::temp_directory_path() / ("ffsm_loader_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -44,7 +44,9 @@ std::string chain_xml(int hinges, bool free_joint = true, const std::string& sit
   if (free_joint) xml += "<freejoint/>";
   xml += "<geom size=\"0.1\" mass=\"5\"/>";
   for (int i = 0; i < hinges; ++i) {
-    xml += "<body pos=\"0 0 0.1\"><joint type=\"hinge\" axis=\"0 1 0\"/><geom size=\"0.02\" mass=\"1\"/>";
+    xml +=
+        "<body pos=\"0 0 0.1\"><joint type=\"hinge\" axis=\"0 1 0\"/><geom size=\"0.02\" "
+        "mass=\"1\"/>";
   }
   xml += "<site name=\"" + site + "\"/>";
   for (int i = 0; i < hinges; ++i) xml += "</body>";
@@ -124,7 +126,8 @@ TEST_F(Loader, MinimalSixHingeChainLoads) {
 
 TEST_F(Loader, HingeOffTheChainIsRefused) {
   std::string xml = chain_xml(6);
-  const std::string extra = "<body pos=\"0 1 0\"><joint type=\"hinge\"/><geom size=\"0.01\" mass=\"1\"/></body>";
+  const std::string extra =
+      "<body pos=\"0 1 0\"><joint type=\"hinge\"/><geom size=\"0.01\" mass=\"1\"/></body>";
   xml.insert(xml.find("<geom size=\"0.1\" mass=\"5\"/>") + 27, extra);
   const std::string message = load_error(write("branch.xml", xml));
   EXPECT_NE(message.find("expected only the free joint and the 6 hinges"), std::string::npos)

@@ -120,7 +120,8 @@ class MujocoReference {
   /// Hinge anchor and axis (world) after set_state.
   Vector3 hinge_anchor(int i) const {
     const int j = hinge_joint_[i];
-    return Vector3(mj_data_->xanchor[3 * j], mj_data_->xanchor[3 * j + 1], mj_data_->xanchor[3 * j + 2]);
+    return Vector3(mj_data_->xanchor[3 * j], mj_data_->xanchor[3 * j + 1],
+                   mj_data_->xanchor[3 * j + 2]);
   }
   Vector3 hinge_axis(int i) const {
     const int j = hinge_joint_[i];

@@ -1,0 +1,1 @@
+proofline_bench(ffsm_conditioning_bench SOURCES conditioning_bench.cc LIBS proofline_ffsm)

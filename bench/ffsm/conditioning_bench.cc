@@ -1,0 +1,193 @@
+// One full conditioning evaluation (FK, J_nu_e, Jv_bar, J⊕, Γ and the three σ_min)
+// through ffsm's own kinematics and through MuJoCo's routines (mj_kinematics,
+// mj_comPos, mj_jacSite, mj_jacSubtreeCom), in one binary. Γ is assembled by the
+// same code for both; the σ_min step is either the fast method of conditioning.h or
+// a plain Eigen::JacobiSVD, so the four combinations separate kinematics from
+// linear algebra. The headline ratio: MujocoJacobiSvd / OursFastSigma.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/SVD>
+#include <random>
+#include <vector>
+
+#include "ffsm/conditioning.h"
+#include "ffsm/free_flyer.h"
+#include "ffsm/kinematics.h"
+#include "ffsm/mjcf_loader.h"
+
+namespace proofline::ffsm {
+namespace {
+
+constexpr int kConfigurations = 1024;
+
+struct Fixture {
+  Fixture()
+      : mj_model(compile_default_mjcf()),
+        mj_data(mj_makeData(mj_model.get())),
+        model(model_from_mujoco(*mj_model, kDefaultFrame, "default")),
+        site(mj_name2id(mj_model.get(), mjOBJ_SITE, kDefaultFrame)),
+        base_body(mj_name2id(mj_model.get(), mjOBJ_BODY, model.base_name.c_str())),
+        jacp(3 * mj_model->nv),
+        jacr(3 * mj_model->nv) {
+    std::mt19937 engine(1);
+    std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+    for (int k = 0; k < kConfigurations; ++k) {
+      JointVector q;
+      for (int i = 0; i < kJoints; ++i) q[i] = angle(engine);
+      configurations.push_back(q);
+    }
+  }
+
+  // MuJoCo's kinematics, converted into the fields Γ's assembly reads.
+  void mujoco_pipeline(const JointVector& q, Data& data) {
+    mjData* d = mj_data.get();
+    d->qpos[0] = d->qpos[1] = d->qpos[2] = 0.0;
+    d->qpos[3] = 1.0;
+    d->qpos[4] = d->qpos[5] = d->qpos[6] = 0.0;
+    for (int i = 0; i < kJoints; ++i) d->qpos[7 + i] = q[i];
+    mj_kinematics(mj_model.get(), d);
+    mj_comPos(mj_model.get(), d);
+    mj_jacSite(mj_model.get(), d, jacp.data(), jacr.data(), site);
+    const int nv = mj_model->nv;
+    Pose frame;
+    for (int r = 0; r < 3; ++r) {
+      frame.translation[r] = d->site_xpos[3 * site + r];
+      for (int c = 0; c < 3; ++c) frame.rotation(r, c) = d->site_xmat[9 * site + 3 * r + c];
+    }
+    ArmJacobian world;
+    for (int r = 0; r < 3; ++r) {
+      for (int i = 0; i < kJoints; ++i) {
+        world(r, i) = jacp[r * nv + 6 + i];
+        world(3 + r, i) = jacr[r * nv + 6 + i];
+      }
+    }
+    mj_jacSubtreeCom(mj_model.get(), d, jacp.data(), base_body);
+    for (int r = 0; r < 3; ++r) {
+      for (int i = 0; i < kJoints; ++i) data.Jv_bar(r, i) = jacp[r * nv + 6 + i];  // R_tb = I
+    }
+    data.base_pose = Pose::identity();
+    data.frame_pose = frame;
+    data.com = Vector3(d->subtree_com[3 * base_body], d->subtree_com[3 * base_body + 1],
+                       d->subtree_com[3 * base_body + 2]);
+    const Matrix3 r_et = frame.rotation.transpose();
+    data.J.topRows<3>() = r_et * world.topRows<3>();
+    data.J.bottomRows<3>() = r_et * world.bottomRows<3>();
+    data.J_plus = data.J;
+    data.J_plus.topRows<3>() -= r_et * data.Jv_bar;  // R_eb with R_tb = I
+  }
+
+  void ours_pipeline(const JointVector& q, Data& data) {
+    forward_kinematics(model, data, Pose::identity(), q);
+    center_of_mass(model, data);
+    com_jacobian(model, data);
+    circumcentroidal_jacobian(model, data);
+  }
+
+  MjModelPtr mj_model;
+  MjDataPtr mj_data;
+  Model model;
+  int site;
+  int base_body;
+  std::vector<mjtNum> jacp, jacr;
+  std::vector<JointVector> configurations;
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+SigmaMinima jacobi_sigma_min(const Model& model, Data& data) {
+  gamma(model, data);
+  SigmaMinima s;
+  s.J = Eigen::JacobiSVD<Matrix6>(data.J).singularValues()(5);
+  s.J_plus = Eigen::JacobiSVD<Matrix6>(data.J_plus).singularValues()(5);
+  s.gamma = Eigen::JacobiSVD<Matrix12>(Matrix12(data.gamma)).singularValues()(11);
+  return s;
+}
+
+SigmaMinima fast_sigma_min(const Model& model, Data& data) {
+  SigmaMinima s;
+  s.J = sigma_min(Matrix6(data.J));
+  s.J_plus = sigma_min(Matrix6(data.J_plus));
+  gamma_inverse(model, data);
+  s.gamma = sigma_min_from_inverse(data.gamma_inv);
+  return s;
+}
+
+void OursFastSigma(benchmark::State& state) {
+  Fixture& f = fixture();
+  Data data;
+  size_t k = 0;
+  for (auto _ : state) {
+    const SigmaMinima s = evaluate_sigma_min(f.model, data, Pose::identity(),
+                                             f.configurations[k++ % kConfigurations]);
+    benchmark::DoNotOptimize(s);
+  }
+}
+
+void OursJacobiSvd(benchmark::State& state) {
+  Fixture& f = fixture();
+  Data data;
+  size_t k = 0;
+  for (auto _ : state) {
+    f.ours_pipeline(f.configurations[k++ % kConfigurations], data);
+    const SigmaMinima s = jacobi_sigma_min(f.model, data);
+    benchmark::DoNotOptimize(s);
+  }
+}
+
+void MujocoFastSigma(benchmark::State& state) {
+  Fixture& f = fixture();
+  Data data;
+  size_t k = 0;
+  for (auto _ : state) {
+    f.mujoco_pipeline(f.configurations[k++ % kConfigurations], data);
+    const SigmaMinima s = fast_sigma_min(f.model, data);
+    benchmark::DoNotOptimize(s);
+  }
+}
+
+void MujocoJacobiSvd(benchmark::State& state) {
+  Fixture& f = fixture();
+  Data data;
+  size_t k = 0;
+  for (auto _ : state) {
+    f.mujoco_pipeline(f.configurations[k++ % kConfigurations], data);
+    const SigmaMinima s = jacobi_sigma_min(f.model, data);
+    benchmark::DoNotOptimize(s);
+  }
+}
+
+// Kinematics alone (no σ): where the two pipelines differ.
+void OursKinematicsOnly(benchmark::State& state) {
+  Fixture& f = fixture();
+  Data data;
+  size_t k = 0;
+  for (auto _ : state) {
+    f.ours_pipeline(f.configurations[k++ % kConfigurations], data);
+    benchmark::DoNotOptimize(data.J_plus);
+  }
+}
+
+void MujocoKinematicsOnly(benchmark::State& state) {
+  Fixture& f = fixture();
+  Data data;
+  size_t k = 0;
+  for (auto _ : state) {
+    f.mujoco_pipeline(f.configurations[k++ % kConfigurations], data);
+    benchmark::DoNotOptimize(data.J_plus);
+  }
+}
+
+BENCHMARK(OursFastSigma);
+BENCHMARK(MujocoJacobiSvd);
+BENCHMARK(MujocoFastSigma);
+BENCHMARK(OursJacobiSvd);
+BENCHMARK(OursKinematicsOnly);
+BENCHMARK(MujocoKinematicsOnly);
+
+}  // namespace
+}  // namespace proofline::ffsm
+
+BENCHMARK_MAIN();

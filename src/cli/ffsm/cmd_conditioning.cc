@@ -1,0 +1,95 @@
+// ffsm conditioning: det J, singular values of J_nu_e, J⊕ and Γ, their minima, norms
+// and total mass at one configuration.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli/command_registry.h"
+#include "cli/ffsm/ffsm_args.h"
+#include "ffsm/conditioning.h"
+
+namespace proofline::cli {
+namespace {
+
+struct Options {
+  ffsm_args::ModelOptions model;
+  std::vector<std::string> q;
+  std::vector<std::string> base_pose;
+  bool json = false;
+};
+
+template <typename Vector>
+std::vector<double> to_vector(const Vector& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+template <typename Vector>
+std::string row(const Vector& v) {
+  std::string text;
+  char buffer[32];
+  for (int i = 0; i < v.size(); ++i) {
+    std::snprintf(buffer, sizeof buffer, "%s%.6g", i > 0 ? "  " : "", v[i]);
+    text += buffer;
+  }
+  return text;
+}
+
+void run(const Options& options) {
+  const ffsm::JointVector q = ffsm_args::parse_joints(options.q, "--q");
+  const ffsm::Pose base = ffsm_args::parse_base_pose(options.base_pose, "--base-pose");
+  const ffsm::Model model = ffsm_args::load(options.model);
+  ffsm::Data data;
+  const ffsm::Conditioning c = ffsm::evaluate_conditioning(model, data, base, q);
+  if (options.json) {
+    const nlohmann::json out = {
+        {"det_J", c.det_J},
+        {"sigma",
+         {{"J", to_vector(c.sigma_J)},
+          {"J_plus", to_vector(c.sigma_J_plus)},
+          {"Gamma", to_vector(c.sigma_gamma)}}},
+        {"sigma_min",
+         {{"J", c.sigma_min_J}, {"J_plus", c.sigma_min_J_plus}, {"Gamma", c.sigma_min_gamma}}},
+        {"norm", {{"J", c.norm_J}, {"Jv_bar", c.norm_Jv_bar}}},
+        {"total_mass", c.total_mass}};
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  char line[160];
+  std::cout << "model        " << ffsm_args::describe(model) << "\n";
+  std::cout << "q (rad)      " << row(q) << "\n";
+  std::snprintf(line, sizeof line, "det J        %.6g m^3\n", c.det_J);
+  std::cout << line;
+  std::cout << "sigma(J)     " << row(c.sigma_J) << "\n";
+  std::cout << "sigma(J+)    " << row(c.sigma_J_plus) << "\n";
+  std::cout << "sigma(Gamma) " << row(c.sigma_gamma) << "\n";
+  std::snprintf(line, sizeof line, "sigma_min    J %.6g   J+ %.6g   Gamma %.6g\n", c.sigma_min_J,
+                c.sigma_min_J_plus, c.sigma_min_gamma);
+  std::cout << line;
+  std::snprintf(line, sizeof line, "norm         |J| %.6g   |Jv_bar| %.6g\n", c.norm_J,
+                c.norm_Jv_bar);
+  std::cout << line;
+  std::snprintf(line, sizeof line, "total mass   %.6g kg\n", c.total_mass);
+  std::cout << line;
+}
+
+void add_conditioning(CLI::App& app) {
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "conditioning",
+      "det J and the singular values of J, J+ (circumcentroidal) and Gamma at one configuration");
+  ffsm_args::add_model_options(*cmd, options->model);
+  cmd->add_option("--q", options->q, "Joint angles q1,...,q6 (rad)")->required()->delimiter(',');
+  cmd->add_option("--base-pose", options->base_pose,
+                  "Base pose x,y,z,qw,qx,qy,qz in the target frame (default: identity)")
+      ->delimiter(',');
+  cmd->add_flag("--json", options->json, "Print JSON (det_J, sigma, sigma_min, norm, total_mass)");
+  cmd->callback([options] { run(*options); });
+}
+
+const CommandRegistration kRegistration("ffsm", 10, add_conditioning);
+
+}  // namespace
+}  // namespace proofline::cli

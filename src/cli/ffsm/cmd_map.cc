@@ -1,0 +1,211 @@
+// ffsm map: σ_min of J, J⊕ and Γ on an N×N grid of two joints, the others fixed.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli/command_registry.h"
+#include "cli/ffsm/ffsm_args.h"
+#include "cli/ffsm/map_image.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "ffsm/conditioning.h"
+
+namespace proofline::cli {
+namespace {
+
+constexpr int kMaxResolution = 4000;
+
+struct Options {
+  ffsm_args::ModelOptions model;
+  std::vector<std::string> q;
+  std::vector<std::string> axes;
+  std::string resolution;
+  std::string floor = "0.025";
+  std::string out;
+  std::string image;
+  bool json = false;
+};
+
+struct Grid {
+  int n = 0;
+  int axis_i = 0, axis_j = 0;            // 0-based joints
+  std::vector<ffsm::SigmaMinima> cells;  // row-major: index = j·n + i
+};
+
+double cell_centre(int k, int n) { return -M_PI + 2.0 * M_PI * (k + 0.5) / n; }
+
+int parse_axis(const std::string& text, int position) {
+  const std::string what = "--axes value " + std::to_string(position);
+  const double v = ffsm_args::parse_finite(text, what);
+  if (v != std::floor(v) || v < 1 || v > ffsm::kJoints) {
+    throw InputError(what + ": expected a joint number 1.." + std::to_string(ffsm::kJoints) +
+                     ", found '" + text + "'");
+  }
+  return static_cast<int>(v) - 1;
+}
+
+void compute(const ffsm::Model& model, const ffsm::JointVector& q, Grid& grid) {
+  const int n = grid.n;
+  grid.cells.resize(static_cast<size_t>(n) * n);
+  const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
+  auto rows = [&](unsigned t) {
+    ffsm::Data data;  // one workspace per thread, reused for every cell
+    ffsm::JointVector x = q;
+    for (int j = static_cast<int>(t); j < n; j += static_cast<int>(threads)) {
+      x[grid.axis_j] = cell_centre(j, n);
+      for (int i = 0; i < n; ++i) {
+        x[grid.axis_i] = cell_centre(i, n);
+        grid.cells[static_cast<size_t>(j) * n + i] =
+            ffsm::evaluate_sigma_min(model, data, ffsm::Pose::identity(), x);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(rows, t);
+  rows(0);
+  for (std::thread& thread : pool) thread.join();
+}
+
+void append_number(std::string& out, double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  out.append(buffer, result.ptr);
+}
+
+std::string csv(const Grid& grid) {
+  const std::string ti = "theta" + std::to_string(grid.axis_i + 1);
+  const std::string tj = "theta" + std::to_string(grid.axis_j + 1);
+  std::string out = ti + "," + tj + ",sigma_min_J,sigma_min_J_plus,sigma_min_Gamma\n";
+  out.reserve(out.size() + grid.cells.size() * 90);
+  for (int j = 0; j < grid.n; ++j) {
+    for (int i = 0; i < grid.n; ++i) {
+      const ffsm::SigmaMinima& c = grid.cells[static_cast<size_t>(j) * grid.n + i];
+      append_number(out, cell_centre(i, grid.n));
+      out += ',';
+      append_number(out, cell_centre(j, grid.n));
+      out += ',';
+      append_number(out, c.J);
+      out += ',';
+      append_number(out, c.J_plus);
+      out += ',';
+      append_number(out, c.gamma);
+      out += '\n';
+    }
+  }
+  return out;
+}
+
+void run(const Options& options) {
+  const ffsm::JointVector q = ffsm_args::parse_joints(options.q, "--q");
+  if (options.axes.size() != 2) {
+    throw InputError("--axes: expected two joint numbers I,J, found " +
+                     std::to_string(options.axes.size()) + " values");
+  }
+  Grid grid;
+  grid.axis_i = parse_axis(options.axes[0], 1);
+  grid.axis_j = parse_axis(options.axes[1], 2);
+  if (grid.axis_i == grid.axis_j)
+    throw InputError("--axes: expected two different joints, found " +
+                     std::to_string(grid.axis_i + 1) + " twice");
+  const double resolution = ffsm_args::parse_finite(options.resolution, "--resolution");
+  if (resolution != std::floor(resolution) || resolution < 1 || resolution > kMaxResolution) {
+    throw InputError("--resolution: expected an integer 1.." + std::to_string(kMaxResolution) +
+                     ", found '" + options.resolution + "'");
+  }
+  grid.n = static_cast<int>(resolution);
+  const double floor = ffsm_args::parse_finite(options.floor, "--floor");
+  if (floor < 0) throw InputError("--floor: expected a number >= 0, found '" + options.floor + "'");
+  if (!options.image.empty() && (options.image.size() < 4 ||
+                                 options.image.compare(options.image.size() - 4, 4, ".svg") != 0)) {
+    throw InputError("--image: expected a file name ending in .svg, found '" + options.image + "'");
+  }
+  const ffsm::Model model = ffsm_args::load(options.model);
+
+  compute(model, q, grid);
+
+  double min_gamma = std::numeric_limits<double>::infinity(), sum = 0.0;
+  long long below = 0;
+  size_t argmin = 0;
+  for (size_t k = 0; k < grid.cells.size(); ++k) {
+    const double g = grid.cells[k].gamma;
+    if (g < min_gamma) min_gamma = g, argmin = k;
+    sum += g;
+    if (g < floor) ++below;
+  }
+  const double mean = sum / static_cast<double>(grid.cells.size());
+
+  if (!options.out.empty()) write_file_atomically(options.out, csv(grid));
+  if (!options.image.empty()) {
+    HeatMap map;
+    map.resolution = grid.n;
+    map.values.reserve(grid.cells.size());
+    for (const ffsm::SigmaMinima& c : grid.cells) map.values.push_back(c.gamma);
+    map.x_label = "θ" + std::to_string(grid.axis_i + 1) + " (rad)";
+    map.y_label = "θ" + std::to_string(grid.axis_j + 1) + " (rad)";
+    map.title = "σ_min(Γ), " + model.name + ", other joints at --q";
+    map.floor = floor;
+    write_file_atomically(options.image, render_heat_map_svg(map));
+  }
+
+  const long long cells = static_cast<long long>(grid.cells.size());
+  if (options.json) {
+    const nlohmann::json out = {{"cells", cells},
+                                {"min_sigma_gamma", min_gamma},
+                                {"mean_sigma_gamma", mean},
+                                {"below_floor", below}};
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  const int ai = static_cast<int>(argmin % grid.n), aj = static_cast<int>(argmin / grid.n);
+  char line[200];
+  std::cout << "model        " << ffsm_args::describe(model) << "\n";
+  std::snprintf(line, sizeof line,
+                "grid         theta%d x theta%d, %d x %d cell centres over (-pi, pi)\n",
+                grid.axis_i + 1, grid.axis_j + 1, grid.n, grid.n);
+  std::cout << line << "cells        " << cells << "\n";
+  std::snprintf(line, sizeof line,
+                "sigma_min(Gamma): min %.6g at (theta%d, theta%d) = (%.6g, %.6g), mean %.6g\n",
+                min_gamma, grid.axis_i + 1, grid.axis_j + 1, cell_centre(ai, grid.n),
+                cell_centre(aj, grid.n), mean);
+  std::cout << line;
+  std::snprintf(line, sizeof line, "below floor  %lld cells (%.4g %%) with sigma_min(Gamma) < %g\n",
+                below, 100.0 * static_cast<double>(below) / static_cast<double>(cells), floor);
+  std::cout << line;
+  if (!options.out.empty()) std::cout << "csv          " << options.out << "\n";
+  if (!options.image.empty()) std::cout << "image        " << options.image << "\n";
+}
+
+void add_map(CLI::App& app) {
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "map", "sigma_min of J, J+ and Gamma on an N x N grid of two joints (others at --q)");
+  ffsm_args::add_model_options(*cmd, options->model);
+  cmd->add_option("--q", options->q,
+                  "Joint angles q1,...,q6 (rad); the two mapped ones are ignored")
+      ->required()
+      ->delimiter(',');
+  cmd->add_option("--axes", options->axes, "The two mapped joints I,J (1-based)")
+      ->required()
+      ->delimiter(',');
+  cmd->add_option("--resolution", options->resolution, "N: cells per axis")->required();
+  cmd->add_option("--floor", options->floor, "sigma_min(Gamma) floor counted in below_floor")
+      ->capture_default_str();
+  cmd->add_option("--out", options->out, "Write every cell to FILE.csv");
+  cmd->add_option("--image", options->image, "Write a heat map of sigma_min(Gamma) to FILE.svg");
+  cmd->add_flag("--json", options->json,
+                "Print JSON (cells, min_sigma_gamma, mean_sigma_gamma, below_floor)");
+  cmd->callback([options] { run(*options); });
+}
+
+const CommandRegistration kRegistration("ffsm", 20, add_map);
+
+}  // namespace
+}  // namespace proofline::cli
