@@ -1,0 +1,193 @@
+// proofline run [CLAIM...|--all]: run every agent of registered claims, judge what
+// they report with the frozen rules and append one verdict per job to the ledger.
+//
+// Exit status: 0 when every job has a verdict (CONFIRMED, BROKEN or INCONCLUSIVE
+// alike: a BROKEN claim is a result, not a failure); 1 when a job ended in ERROR
+// (the claim stays INCOMPLETE until a rerun succeeds); 2 for bad input; 128 + the
+// signal number after SIGINT or SIGTERM.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.h"
+#include "common/input_error.h"
+#include "common/sha256.h"
+#include "ledger/ledger.h"
+#include "models/default_model.h"
+#include "orchestrator/claim_registry.h"
+#include "orchestrator/plan.h"
+#include "orchestrator/runner.h"
+
+namespace proofline::cli {
+namespace {
+
+using nlohmann::json;
+
+struct RunArgs {
+  std::vector<std::string> claims;
+  bool all = false;
+  int jobs = 0;
+  double timeout_seconds = 600;
+  bool force = false;
+  std::string ledger;
+  std::string workdir;
+  bool json = false;
+};
+
+std::string job_label(const orchestrator::Job& job) {
+  return job.claim_id + " v" + std::to_string(job.claim_version) + " " + job.roster_label() + " (" +
+         job.agent.agent + ")";
+}
+
+std::vector<orchestrator::RegisteredClaim> selected_claims(orchestrator::ClaimRegistry& registry,
+                                                           const RunArgs& args) {
+  if (args.all) return registry.all();
+  std::vector<orchestrator::RegisteredClaim> claims;
+  for (const std::string& id : args.claims) {
+    auto claim = registry.find(id);
+    if (!claim) {
+      std::string known;
+      for (const auto& registered : registry.all())
+        known += (known.empty() ? "" : ", ") + registered.id;
+      throw InputError("run: expected a registered claim id, found \"" + id +
+                       "\" (registered: " + (known.empty() ? "none" : known) + ")");
+    }
+    claims.push_back(std::move(*claim));
+  }
+  return claims;
+}
+
+// Removes the run directory if planning fails before the runner owns it.
+struct RunDirectoryGuard {
+  std::string path;
+  bool keep;
+  bool armed = true;
+  ~RunDirectoryGuard() {
+    if (armed && !keep) {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  }
+};
+
+void run_run(const RunArgs& args) {
+  if (args.all == !args.claims.empty())
+    throw InputError("run: expected claim ids or --all (exactly one of them)");
+  if (!(args.timeout_seconds > 0) || !std::isfinite(args.timeout_seconds))
+    throw InputError("run: --timeout: expected a positive number of seconds, found " +
+                     std::to_string(args.timeout_seconds));
+
+  std::unique_ptr<ledger::Ledger> ledger;
+  ledger::Options ledger_options;
+  ledger_options.create_if_missing = false;
+  orchestrator::throw_unless_ok(
+      ledger::Ledger::Open(ledger::resolve_ledger_path(args.ledger), ledger_options, &ledger));
+  orchestrator::ClaimRegistry registry(*ledger);
+  const std::vector<orchestrator::RegisteredClaim> registered = selected_claims(registry, args);
+  if (registered.empty()) {
+    std::cout << "no claims registered: nothing to run\n";
+    return;
+  }
+
+  RunDirectoryGuard run_directory{orchestrator::make_run_directory(args.workdir),
+                                  !args.workdir.empty()};
+  orchestrator::PlanOptions plan;
+  plan.default_model_path = orchestrator::default_model_path_in(run_directory.path);
+  plan.default_model_sha256 = sha256_hex(models::default_model_xml());
+  std::vector<orchestrator::ClaimJobs> work;
+  for (const orchestrator::RegisteredClaim& claim : registered) {
+    const orchestrator::RegisteredVersion& latest = claim.latest();
+    orchestrator::ClaimJobs jobs{orchestrator::claim_from_registered(claim, latest), {}};
+    jobs.jobs = orchestrator::plan_jobs(jobs.claim, latest.version, plan);
+    work.push_back(std::move(jobs));
+  }
+
+  orchestrator::RunOptions options;
+  options.jobs = args.jobs;
+  options.timeout = std::chrono::milliseconds(
+      static_cast<long long>(std::llround(args.timeout_seconds * 1000.0)));
+  options.force = args.force;
+  options.run_directory = run_directory.path;
+  options.keep_run_directory = run_directory.keep;
+  options.progress = !args.json && stderr_is_terminal();
+  json job_list = json::array();
+  options.on_job = [&](const orchestrator::Job& job, const orchestrator::VerdictRecord& record,
+                       bool skipped) {
+    if (args.json) {
+      job_list.push_back({{"claim_id", job.claim_id},
+                          {"claim_version", job.claim_version},
+                          {"job", job.roster_label()},
+                          {"agent", job.agent.agent},
+                          {"inputs_key", job.inputs_key},
+                          {"skipped", skipped},
+                          {"verdict", record.verdict},
+                          {"reason", record.reason}});
+      return;
+    }
+    if (skipped) {
+      std::cout << job_label(job) << ": skipped, " << record.verdict << " " << record.reason
+                << "\n";
+    } else {
+      std::cout << job_label(job) << ": " << record.verdict << ": " << record.reason << "\n";
+    }
+    std::cout.flush();
+  };
+  run_directory.armed = false;  // the runner removes it now
+  const orchestrator::RunSummary summary = orchestrator::run_jobs(work, *ledger, options);
+  const double seconds = std::chrono::duration<double>(summary.elapsed).count();
+
+  if (args.json) {
+    std::cout << json({{"jobs", job_list},
+                       {"planned", summary.planned},
+                       {"skipped", summary.skipped},
+                       {"recorded", summary.recorded},
+                       {"errors", summary.errors},
+                       {"not_run", summary.not_run},
+                       {"interrupted", summary.interrupted},
+                       {"elapsed_seconds", seconds}})
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << "ran " << summary.recorded << " job" << (summary.recorded == 1 ? "" : "s") << " ("
+              << summary.errors << " ERROR), skipped " << summary.skipped << ", in " << seconds
+              << " s\n";
+  }
+  if (summary.interrupted) {
+    std::cerr << "proofline: run interrupted by "
+              << (summary.signal == SIGINT ? "SIGINT" : "SIGTERM") << ": running agents killed, "
+              << summary.not_run << " jobs not recorded; the " << summary.recorded
+              << " verdicts recorded stay, and running the same command again completes the rest\n";
+    throw Exit{128 + summary.signal};
+  }
+  if (summary.errors > 0) throw Exit{kExitNegative};
+}
+
+void add_run(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* command = app.add_subcommand(
+      "run",
+      "Run the agents of registered claims and record one verdict per job (exit 1 if a job "
+      "ended in ERROR)");
+  command->add_option("CLAIM", args->claims, "Ids of registered claims (latest version)");
+  command->add_flag("--all", args->all, "Run every registered claim");
+  command->add_option("--jobs,-j", args->jobs, "Agents running at once (default: cores)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--timeout", args->timeout_seconds,
+                      "Wall-clock limit per agent in seconds (default 600)");
+  command->add_flag("--force", args->force, "Run jobs whose exact inputs already have a verdict");
+  add_ledger_option(*command, &args->ledger);
+  command->add_option("--workdir", args->workdir,
+                      "Keep the job directories under this directory (default: a temporary "
+                      "directory, removed after the run)");
+  command->add_flag("--json", args->json, "Machine-readable output");
+  command->callback([args] { run_run(*args); });
+}
+
+const CommandRegistration kRegistration("proofline", 30, add_run);
+
+}  // namespace
+}  // namespace proofline::cli

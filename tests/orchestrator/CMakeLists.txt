@@ -1,0 +1,8 @@
+if(NOT TARGET proofline_orchestrator)
+  return()
+endif()
+foreach(suite process protocol judge runner)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}_test.cc)
+    proofline_test(orchestrator_${suite}_test SOURCES ${suite}_test.cc LIBS proofline_orchestrator)
+  endif()
+endforeach()
