@@ -6,6 +6,7 @@
 
 #include "ledger/merkle.h"
 #include "ledger/sqlite_ledger.h"
+#include "ledger/utc_time.h"
 
 namespace proofline::ledger::internal {
 namespace {
@@ -171,7 +172,7 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
   if (status.ok()) {
     report.head.size = tree.size();
     report.head.root = tree.Root();
-    report.head.time = entry.time;
+    report.head.time = utc_now_iso8601();
   }
   return report;
 }

@@ -5,3 +5,8 @@ proofline_test(ledger_corruption_test SOURCES corruption_test.cc LIBS ${ledger_t
 proofline_test(ledger_recovery_test SOURCES recovery_test.cc LIBS ${ledger_test_libs})
 proofline_test(ledger_fault_injection_test SOURCES fault_injection_test.cc LIBS ${ledger_test_libs})
 proofline_test(ledger_concurrency_test SOURCES concurrency_test.cc LIBS ${ledger_test_libs})
+# Runs the proofline program itself.
+proofline_test(ledger_cli_test SOURCES cli_test.cc LIBS ${ledger_test_libs})
+if(TARGET proofline)
+  add_dependencies(ledger_cli_test proofline)
+endif()
