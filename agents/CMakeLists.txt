@@ -48,3 +48,8 @@ foreach(agent skeptic-mass-scaling skeptic-standoff skeptic-mechanism)
   add_executable(${agent} ${agent_source}.cc)
   target_link_libraries(${agent} PRIVATE proofline_agent_ffsm)
 endforeach()
+
+# ffsm-study links both paths; each engine's file uses only its own.
+add_executable(ffsm-study ffsm_study/main.cc ffsm_study/study_ffsm.cc ffsm_study/study_mujoco.cc
+                          ffsm_study/study_params.cc)
+target_link_libraries(ffsm-study PRIVATE proofline_agent_ffsm proofline_agent_mujoco)

@@ -1,0 +1,49 @@
+// ffsm-study: see study.h.
+
+#include "common/agent_main.h"
+#include "common/input_error.h"
+#include "ffsm_study/study.h"
+
+namespace proofline::agents::study {
+namespace {
+
+Study parse_study(const Job& job) {
+  const std::string name = job.string_param("study");
+  if (name == "neutral") return Study::kNeutral;
+  if (name == "determinant") return Study::kDeterminant;
+  if (name == "elbow") return Study::kElbow;
+  if (name == "overfold") return Study::kOverfold;
+  throw InputError(job.origin() +
+                   ": $.params.study: expected \"neutral\", \"determinant\", \"elbow\" or "
+                   "\"overfold\", found \"" +
+                   name + "\"");
+}
+
+Measurement measure(const Job& job) {
+  const Study study = parse_study(job);
+  const std::string engine = job.string_param("engine", "ffsm");
+  Measurement out;
+  if (engine == "ffsm") {
+    out = measure_ffsm(job, study);
+  } else if (engine == "mujoco") {
+    out = measure_mujoco(job, study);
+  } else {
+    throw InputError(job.origin() + ": $.params.engine: expected \"ffsm\" or \"mujoco\", found \"" +
+                     engine + "\"");
+  }
+  out.notes["study"] = job.string_param("study");
+  out.notes["engine"] = engine;
+  return out;
+}
+
+}  // namespace
+}  // namespace proofline::agents::study
+
+int main(int argc, char** argv) {
+  using namespace proofline::agents;
+  return run_agent(
+      argc, argv, {"ffsm-study", kAgentVersion},
+      "ffsm-study: the neutral, determinant, elbow and overfold studies (params.study) on "
+      "src/ffsm or on MuJoCo's own Jacobians (params.engine = ffsm | mujoco).",
+      study::measure);
+}
