@@ -1,0 +1,221 @@
+// The `ffsm conditioning` and `ffsm map` commands, run as processes: the documented
+// JSON keys, values equal to an independent library computation (Jacobi SVD), and
+// bad input refused with one line, exit status 2 and no output file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "ffsm/conditioning.h"
+#include "ffsm/mjcf_loader.h"
+#include "mujoco_reference.h"
+
+namespace proofline::ffsm {
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("ffsm_cli_test_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  Result run(const std::string& args) {
+    const std::string command = std::string(PROOFLINE_BIN_DIR) + "/ffsm " + args + " > " +
+                                (dir_ / "out").string() + " 2> " + (dir_ / "err").string();
+    const int raw = std::system(command.c_str());
+    Result r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = slurp(dir_ / "out");
+    r.err = slurp(dir_ / "err");
+    return r;
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  std::filesystem::path dir_;
+};
+
+const char* kQ = "0.3,-1.2,0.8,-0.9,1.1,0.2";
+
+JointVector q_value() {
+  JointVector q;
+  q << 0.3, -1.2, 0.8, -0.9, 1.1, 0.2;
+  return q;
+}
+
+bool one_line(const std::string& text) {
+  return !text.empty() && text.find('\n') == text.size() - 1;
+}
+
+TEST_F(Cli, ConditioningJsonHasTheDocumentedKeysAndValues) {
+  const Result r = run(std::string("conditioning --json --q ") + kQ);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::vector<std::string> keys;
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"det_J", "norm", "sigma", "sigma_min", "total_mass"}));
+  EXPECT_EQ(j["sigma"]["J"].size(), 6u);
+  EXPECT_EQ(j["sigma"]["J_plus"].size(), 6u);
+  EXPECT_EQ(j["sigma"]["Gamma"].size(), 12u);
+  // Independent: Eigen's JacobiSVD on the library's matrices.
+  const Model model = load_default_model();
+  Data data;
+  const Conditioning c = evaluate_conditioning(model, data, Pose::identity(), q_value());
+  EXPECT_NEAR(j["det_J"].get<double>(), Matrix6(data.J).determinant(), 1e-15);
+  EXPECT_NEAR(j["sigma_min"]["Gamma"].get<double>(),
+              Eigen::JacobiSVD<Matrix12>(Matrix12(data.gamma)).singularValues()(11), 1e-15);
+  EXPECT_NEAR(j["total_mass"].get<double>(), 18.63, 1e-12);
+  EXPECT_NEAR(j["norm"]["J"].get<double>(), c.sigma_J(0), 1e-15);
+}
+
+TEST_F(Cli, ConditioningTextNamesTheModelAndPrintsEveryQuantity) {
+  const Result r = run(std::string("conditioning --q ") + kQ);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* word :
+       {"free_flyer_ur3_x118", "det J", "sigma(J+)", "sigma(Gamma)", "sigma_min", "total mass"}) {
+    EXPECT_NE(r.out.find(word), std::string::npos) << word;
+  }
+}
+
+TEST_F(Cli, ConditioningOnAnotherModelAndFrame) {
+  const Result r = run("conditioning --json --model " + testing::testdata("dh_site_named.xml") +
+                       " --frame tool_camera --q " + kQ);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Model model = load_model(testing::testdata("dh_site_named.xml"), "tool_camera");
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["total_mass"].get<double>(), model.total_mass(), 1e-12);
+}
+
+TEST_F(Cli, WrongCountOfJointValuesIsBadInput) {
+  const Result r = run("conditioning --q 0.1,0.2,0.3");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("expected 6"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST_F(Cli, NonNumberIsBadInputNamingTheValue) {
+  const Result r = run("conditioning --q 0.1,0.2,abc,0,0,0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("--q value 3"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, NanIsBadInput) {
+  const Result r = run("conditioning --q 0.1,nan,0,0,0,0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("finite"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, InfinityIsBadInput) {
+  const Result r = run("conditioning --q 0.1,0,0,0,0,-inf");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+}
+
+TEST_F(Cli, MissingModelFileIsBadInput) {
+  const Result r = run("conditioning --model " + path("absent.xml") + " --q " + kQ);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("absent.xml"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, ModelWithoutTheFrameIsBadInput) {
+  const Result r =
+      run("conditioning --model " + testing::testdata("dh_site_named.xml") + " --q " + kQ);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("expected a site named 'cam'"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, BadBasePoseIsBadInput) {
+  const Result r = run(std::string("conditioning --q ") + kQ + " --base-pose 1,2,3,0,0,0,0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("non-zero quaternion"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, MapSummaryEqualsAJacobiSvdSweepOfTheSameGrid) {
+  constexpr int kN = 12;
+  const Result r = run(std::string("map --json --axes 3,5 --resolution 12 --floor 0.05 --q ") + kQ);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::vector<std::string> keys;
+  for (const auto& item : j.items()) keys.push_back(item.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"below_floor", "cells", "mean_sigma_gamma",
+                                            "min_sigma_gamma"}));
+  const Model model = load_default_model();
+  Data data;
+  double min = INFINITY, sum = 0;
+  int below = 0;
+  for (int a = 0; a < kN; ++a) {
+    for (int b = 0; b < kN; ++b) {
+      JointVector q = q_value();
+      q[2] = -M_PI + 2 * M_PI * (a + 0.5) / kN;
+      q[4] = -M_PI + 2 * M_PI * (b + 0.5) / kN;
+      const double s = evaluate_conditioning(model, data, Pose::identity(), q).sigma_min_gamma;
+      min = std::min(min, s);
+      sum += s;
+      below += s < 0.05;
+    }
+  }
+  EXPECT_EQ(j["cells"].get<int>(), kN * kN);
+  EXPECT_NEAR(j["min_sigma_gamma"].get<double>(), min, 1e-12);
+  EXPECT_NEAR(j["mean_sigma_gamma"].get<double>(), sum / (kN * kN), 1e-12);
+  EXPECT_EQ(j["below_floor"].get<int>(), below);
+}
+
+TEST_F(Cli, MapWritesCsvOfEveryCellAndALabelledSvg) {
+  const Result r = run(std::string("map --axes 2,3 --resolution 5 --q ") + kQ + " --out " +
+                       path("map.csv") + " --image " + path("map.svg"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream csv(path("map.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "theta2,theta3,sigma_min_J,sigma_min_J_plus,sigma_min_Gamma");
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 25);
+  const std::string svg = slurp(path("map.svg"));
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("θ2 (rad)"), std::string::npos);
+  EXPECT_NE(svg.find("σ_min(Γ)"), std::string::npos);
+}
+
+TEST_F(Cli, MapWithBadInputWritesNoFile) {
+  const Result r = run("map --axes 3,5 --resolution 10 --q 0,0,nan,0,0,0 --out " + path("m.csv") +
+                       " --image " + path("m.svg"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("m.csv")));
+  EXPECT_FALSE(std::filesystem::exists(path("m.svg")));
+}
+
+TEST_F(Cli, MapRefusesTheSameAxisTwiceAndABadResolution) {
+  EXPECT_EQ(run(std::string("map --axes 3,3 --resolution 10 --q ") + kQ).status, 2);
+  EXPECT_EQ(run(std::string("map --axes 3,7 --resolution 10 --q ") + kQ).status, 2);
+  const Result r = run(std::string("map --axes 3,5 --resolution 2.5 --q ") + kQ);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--resolution"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace proofline::ffsm
