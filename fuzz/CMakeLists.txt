@@ -1,6 +1,6 @@
 # libFuzzer targets: every fuzz/*_fuzzer.cc becomes a program of the same name,
-# built with -fsanitize=fuzzer,address,undefined and linked to every proofline_*
-# library. Built only with -DPROOFLINE_FUZZ=ON and clang (scripts/build fuzz);
+# built with -fsanitize=fuzzer,address,undefined and linked to the libraries of the
+# fuzzed code. Built only with -DPROOFLINE_FUZZ=ON and clang (scripts/build fuzz);
 # scripts/fuzz runs each one for a bounded time over tests/fuzz_corpus/<name>/.
 if(NOT PROOFLINE_FUZZ)
   return()
@@ -14,25 +14,17 @@ endif()
 set(PROOFLINE_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all
                               -fno-omit-frame-pointer)
 
-# Every library target named proofline_* in the tree. fuzz/ is added last, so
-# they all exist by now.
-function(proofline_collect_libraries dir out)
-  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
-  set(found ${${out}})
-  foreach(target IN LISTS targets)
-    get_target_property(type ${target} TYPE)
-    if(target MATCHES "^proofline_" AND type MATCHES "^(STATIC|SHARED|OBJECT|INTERFACE)_LIBRARY$")
-      list(APPEND found ${target})
-    endif()
-  endforeach()
-  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
-  foreach(subdir IN LISTS subdirs)
-    proofline_collect_libraries(${subdir} found)
-  endforeach()
-  set(${out} ${found} PARENT_SCOPE)
-endfunction()
+# The libraries the fuzzed code lives in (the claim loader reaches rules, the ledger
+# contract and the embedded model through proofline_orchestrator). The physics is
+# left out: it is not on any fuzzed path, and instrumenting it would double the
+# fuzz build's time in CI.
 set(proofline_libraries)
-proofline_collect_libraries(${PROJECT_SOURCE_DIR} proofline_libraries)
+foreach(library proofline_common proofline_rules proofline_ledger proofline_models
+                proofline_orchestrator)
+  if(TARGET ${library})
+    list(APPEND proofline_libraries ${library})
+  endif()
+endforeach()
 message(STATUS "Fuzzers link: ${proofline_libraries}")
 
 # The libraries get coverage instrumentation (fuzzer-no-link) and the sanitizers,
