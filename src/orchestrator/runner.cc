@@ -10,13 +10,13 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
 #include <set>
 #include <thread>
 
-#include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "common/sha256.h"
 #include "models/default_model.h"
@@ -125,6 +125,16 @@ RecordedKeys recorded_keys(ledger::Ledger& ledger, const std::string& claim_id) 
       claim_id);
   if (!status.ok()) throw InputError(status.message());
   return keys;
+}
+
+// Files in the run directory are scratch inputs of this run only: a crash makes the
+// run itself void, so they need no fsync (write_file_atomically's would cost a disk
+// flush per job; the one flush per job that matters is the ledger's).
+void write_scratch_file(const std::string& path, const std::string& contents) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << contents;
+  out.close();
+  if (!out) throw InputError(path + ": cannot write: " + std::strerror(errno));
 }
 
 struct Prepared {
@@ -258,7 +268,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
   auto launch = [&](const Prepared& prepared) {
     const Job& job = *prepared.job;
     if (job.model_path == model_path && !model_written) {
-      write_file_atomically(model_path, models::default_model_xml());
+      write_scratch_file(model_path, models::default_model_xml());
       model_written = true;
     }
     const fs::path directory = fs::path(summary.run_directory) /
@@ -270,7 +280,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
       throw InputError(directory.string() +
                        ": cannot create the job directory: " + error.message());
     const std::string job_file = (directory / "job.json").string();
-    write_file_atomically(job_file, job_document(job).dump(2) + "\n");
+    write_scratch_file(job_file, job_document(job).dump(2) + "\n");
     ProcessSpec spec;
     spec.executable = job.executable;
     spec.arguments = {"--job", job_file};

@@ -1,0 +1,164 @@
+// Orchestration overhead per job: spawn + validate + evaluate + append (issue 6:
+// ≤ 5 ms), against the baseline of a bare posix_spawn + read + waitpid of the same
+// trivial agent. The overhead is BM_RunJobs's time per job minus BM_BareSpawn's.
+//
+//   build/bin/orchestrator_overhead_bench
+// BM_RunJobs/20 runs 20 jobs per iteration: its time / 20 is the time per job
+// (also 1 / items_per_second).
+#include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "common/sha256.h"
+#include "ledger/ledger.h"
+#include "models/default_model.h"
+#include "orchestrator/claim.h"
+#include "orchestrator/judge.h"
+#include "orchestrator/plan.h"
+#include "orchestrator/process.h"
+#include "orchestrator/runner.h"
+
+extern char** environ;
+
+namespace proofline::orchestrator {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kAgent = std::string(PROOFLINE_BIN_DIR) + "/bench_trivial_agent";
+
+std::string scratch_directory() {
+  const char* tmp = std::getenv("TMPDIR");
+  std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/proofline-bench-XXXXXX";
+  return ::mkdtemp(pattern.data()) ? pattern : std::string("/tmp");
+}
+
+// Baseline: what any launcher pays for the agent itself.
+void BM_BareSpawn(benchmark::State& state) {
+  char* argv[] = {const_cast<char*>(kAgent.c_str()), nullptr};
+  char buffer[4096];
+  for (auto _ : state) {
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) state.SkipWithError("pipe");
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
+    pid_t pid = -1;
+    if (::posix_spawn(&pid, kAgent.c_str(), &actions, nullptr, argv, environ) != 0)
+      state.SkipWithError("posix_spawn");
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(fds[1]);
+    while (::read(fds[0], buffer, sizeof buffer) > 0) {
+    }
+    ::close(fds[0]);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+  }
+}
+BENCHMARK(BM_BareSpawn)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The process layer alone: own process group, fresh cwd, pidfd poll loop, limits.
+void BM_RunProcess(benchmark::State& state) {
+  const std::string directory = scratch_directory();
+  ProcessSpec spec;
+  spec.executable = kAgent;
+  spec.arguments = {"--job", directory + "/job.json"};
+  spec.working_directory = directory;
+  spec.timeout = std::chrono::seconds(10);
+  for (auto _ : state) benchmark::DoNotOptimize(run_process(spec));
+  fs::remove_all(directory);
+}
+BENCHMARK(BM_RunProcess)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Validate + evaluate only, on the agent's output (no process).
+void BM_JudgeToyResult(benchmark::State& state) {
+  const rules::MetricDeclarations declared{{"y", rules::MetricKind::kSeries}};
+  const rules::Rule rule =
+      rules::Rule::compile({{{"gain", "last(y) / first(y)"}}, "gain >= 2", "gain < 2"}, declared);
+  JudgeContext context;
+  context.rule = &rule;
+  context.declared = &declared;
+  ProcessResult run;
+  run.exit_code = 0;
+  run.stdout_text =
+      R"({"protocol": 1, "agent": {"name": "toy", "version": "1"},
+ "metrics": {"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5]}}, "checks": []})";
+  for (auto _ : state) benchmark::DoNotOptimize(judge_run(context, run, VerdictRecord()));
+}
+BENCHMARK(BM_JudgeToyResult)->Unit(benchmark::kMicrosecond);
+
+// One verdict entry appended (its own BEGIN IMMEDIATE transaction, synchronous=FULL).
+void BM_AppendVerdict(benchmark::State& state) {
+  const std::string directory = scratch_directory();
+  std::unique_ptr<ledger::Ledger> ledger;
+  if (!ledger::Ledger::Open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
+    state.SkipWithError("cannot open the ledger");
+  VerdictRecord record;
+  record.verdict = kConfirmed;
+  record.metrics = json::parse(R"({"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5]}})");
+  ledger::NewEntry entry{ledger::EntryKind::kVerdict, "bench", record};
+  std::uint64_t seq = 0;
+  for (auto _ : state)
+    if (!ledger->Append(entry, &seq).ok()) state.SkipWithError("append failed");
+  ledger.reset();
+  fs::remove_all(directory);
+}
+BENCHMARK(BM_AppendVerdict)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The whole job path: job directory and job.json, spawn, validate, evaluate, and
+// one ledger append (BEGIN IMMEDIATE, synchronous=FULL) per job; `--jobs 1` so
+// the jobs run one after another and the time per job is the latency.
+void BM_RunJobs(benchmark::State& state) {
+  const int jobs_per_run = static_cast<int>(state.range(0));
+  const std::string directory = scratch_directory();
+  json document = {{"id", "bench"},
+                   {"title", "Bench"},
+                   {"statement", "y at least doubles over the sweep"},
+                   {"metrics", {{"y", "series"}}},
+                   {"rule",
+                    {{"let", {{"gain", "last(y) / first(y)"}}},
+                     {"confirmed", "gain >= 2"},
+                     {"broken", "gain < 2"}}},
+                   {"rebuilds", json::array()},
+                   {"skeptics", json::array()},
+                   {"quorum", 1}};
+  for (int i = 0; i < jobs_per_run; ++i)
+    document["rebuilds"].push_back({{"agent", "./bench_trivial_agent"}, {"params", {{"i", i}}}});
+  const Claim claim = claim_from_document(document, std::string(PROOFLINE_BIN_DIR) + "/bench.json",
+                                          PROOFLINE_BIN_DIR);
+  std::unique_ptr<ledger::Ledger> ledger;
+  if (!ledger::Ledger::Open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
+    state.SkipWithError("cannot open the ledger");
+  PlanOptions plan;
+  plan.default_model_path = default_model_path_in(directory);
+  plan.default_model_sha256 = sha256_hex(models::default_model_xml());
+  plan.use_default_agent_directories = false;
+  const std::vector<ClaimJobs> work{{claim, plan_jobs(claim, 1, plan)}};
+  RunOptions options;
+  options.jobs = 1;
+  options.force = true;
+  options.timeout = std::chrono::seconds(10);
+  int serial = 0;
+  for (auto _ : state) {
+    options.run_directory = directory + "/run" + std::to_string(++serial);
+    fs::create_directory(options.run_directory);
+    const RunSummary summary = run_jobs(work, *ledger, options);
+    if (summary.recorded != static_cast<std::size_t>(jobs_per_run))
+      state.SkipWithError("a job was not recorded");
+  }
+  state.SetItemsProcessed(state.iterations() * jobs_per_run);
+  ledger.reset();
+  fs::remove_all(directory);
+}
+BENCHMARK(BM_RunJobs)->Arg(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace proofline::orchestrator
+
+BENCHMARK_MAIN();
