@@ -180,12 +180,38 @@ void MujocoKinematicsOnly(benchmark::State& state) {
   }
 }
 
+// The σ_min steps alone, on the matrices of one configuration.
+void SigmaMinSixBySix(benchmark::State& state) {
+  Fixture& f = fixture();
+  Data data;
+  f.ours_pipeline(f.configurations[0], data);
+  Matrix6 j = data.J_plus;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sigma_min(j));
+    j(0, 0) += 1e-12;
+  }
+}
+
+void SigmaMinGammaFromInverse(benchmark::State& state) {
+  Fixture& f = fixture();
+  Data data;
+  f.ours_pipeline(f.configurations[0], data);
+  gamma_inverse(f.model, data);
+  Matrix12 inverse = data.gamma_inv;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sigma_min_from_inverse(inverse));
+    inverse(0, 0) += 1e-12;
+  }
+}
+
 BENCHMARK(OursFastSigma);
 BENCHMARK(MujocoJacobiSvd);
 BENCHMARK(MujocoFastSigma);
 BENCHMARK(OursJacobiSvd);
 BENCHMARK(OursKinematicsOnly);
 BENCHMARK(MujocoKinematicsOnly);
+BENCHMARK(SigmaMinSixBySix);
+BENCHMARK(SigmaMinGammaFromInverse);
 
 }  // namespace
 }  // namespace proofline::ffsm

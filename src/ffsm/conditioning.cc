@@ -30,20 +30,21 @@ double largest_eigenvalue(const Eigen::Matrix<double, N, N>& symmetric) {
   constexpr double kTiny = 1e-300;
   for (int iteration = 0; iteration < 50; ++iteration) {
     double d = a(0) - x, d1 = -1.0, d2 = 0.0;  // pivot and its first two x-derivatives
-    double g = d1 / d, h = d2 / d - g * g;     // Σ d'/d and Σ (d''/d − (d'/d)²)
+    if (d == 0.0) d = -kTiny;
+    double inv = 1.0 / d;                       // one division per pivot
+    double g = d1 * inv, h = d2 * inv - g * g;  // Σ d'/d and Σ (d''/d − (d'/d)²)
     for (int k = 1; k < N; ++k) {
       const double beta = b(k - 1) * b(k - 1);
-      if (d == 0.0) d = -kTiny;
-      const double inv = 1.0 / d;
       const double next = (a(k) - x) - beta * inv;
       const double next1 = -1.0 + beta * d1 * inv * inv;
       const double next2 = beta * (d2 - 2.0 * d1 * d1 * inv) * inv * inv;
       d = next == 0.0 ? -kTiny : next;
       d1 = next1;
       d2 = next2;
-      const double ratio = d1 / d;
+      inv = 1.0 / d;
+      const double ratio = d1 * inv;
       g += ratio;
-      h += d2 / d - ratio * ratio;
+      h += d2 * inv - ratio * ratio;
     }
     // g = p'/p = Σ 1/(x − λ_i) and H = g² − p''/p = −h. Above the spectrum g > 0; once
     // rounding puts x a hair below λ_max, g < 0 and the step changes sign: taking the
