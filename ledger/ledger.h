@@ -93,7 +93,11 @@ struct Entry {
   nlohmann::json payload_json() const { return nlohmann::json::parse(payload); }
 };
 
-/// The bytes that are hashed into an entry's leaf.
+/// The bytes that are hashed into an entry's leaf: canonical_json of the object
+/// {claim_id, kind, payload, seq, time}. `canonical_payload` is spliced in as is,
+/// so it must be canonical_json text (as stored); any other spelling of the same
+/// document gives other bytes, which is how verify notices a re-spelled payload.
+/// Throws std::invalid_argument if `claim_id` or `time` is not valid UTF-8.
 std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
                         const std::string& time, const std::string& canonical_payload);
 

@@ -335,8 +335,7 @@ Status SqliteLedger::NextSeq(std::uint64_t* seq) {
 }
 
 Status SqliteLedger::InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
-                                 const std::string& canonical_payload) {
-  const std::string time = utc_now_iso8601();
+                                 const std::string& time, const std::string& canonical_payload) {
   const Hash leaf = merkle::leaf_hash(entry_bytes(seq, kind, claim_id, time, canonical_payload));
   StatementReset reset(&insert_entry_);
   insert_entry_.BindInt64(1, static_cast<std::int64_t>(seq));
@@ -362,8 +361,10 @@ Status SqliteLedger::AppendCanonical(const std::vector<const NewEntry*>& entries
   status = NextSeq(&next);
   std::vector<std::uint64_t> assigned;
   assigned.reserve(entries.size());
+  // One transaction is one instant: every entry of a batch gets the same time.
+  const std::string time = utc_now_iso8601();
   for (std::size_t i = 0; status.ok() && i < entries.size(); ++i) {
-    status = InsertEntry(next, entries[i]->kind, entries[i]->claim_id, payloads[i]);
+    status = InsertEntry(next, entries[i]->kind, entries[i]->claim_id, time, payloads[i]);
     assigned.push_back(next++);
   }
   if (status.ok()) status = Commit("cannot append");
@@ -522,7 +523,8 @@ Status SqliteLedger::PublishHead(TreeHead* head) {
   }
   if (status.ok()) {
     const nlohmann::json payload = {{"size", computed.size}, {"root", to_hex(computed.root)}};
-    status = InsertEntry(computed.size, EntryKind::kTreeHead, "", canonical_json(payload));
+    status = InsertEntry(computed.size, EntryKind::kTreeHead, "", computed.time,
+                         canonical_json(payload));
   }
   if (status.ok()) status = Commit("cannot publish a head");
   if (!status.ok()) {

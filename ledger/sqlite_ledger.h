@@ -60,7 +60,7 @@ class SqliteLedger final : public Ledger {
 
   /// Inserts one entry at `seq` inside the caller's transaction.
   Status InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
-                     const std::string& canonical_payload);
+                     const std::string& time, const std::string& canonical_payload);
   Status AppendCanonical(const std::vector<const NewEntry*>& entries,
                          const std::vector<std::string>& payloads,
                          std::vector<std::uint64_t>* seqs);

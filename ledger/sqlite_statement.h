@@ -29,12 +29,13 @@ class Statement {
   /// Prepares `sql` on `db` as a persistent statement; returns the SQLite code.
   int Prepare(sqlite3* db, std::string_view sql);
 
+  // Bound text and blobs are not copied: they must outlive the Step() that uses them.
   void BindInt64(int index, std::int64_t value) { sqlite3_bind_int64(stmt_, index, value); }
   void BindText(int index, std::string_view text) {
-    sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_STATIC);
   }
   void BindHash(int index, const Sha256Digest& hash) {
-    sqlite3_bind_blob(stmt_, index, hash.data(), static_cast<int>(hash.size()), SQLITE_TRANSIENT);
+    sqlite3_bind_blob(stmt_, index, hash.data(), static_cast<int>(hash.size()), SQLITE_STATIC);
   }
 
   int Step() { return sqlite3_step(stmt_); }

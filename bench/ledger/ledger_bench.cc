@@ -84,7 +84,12 @@ void BM_AppendOneTransactionPerEntry(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_AppendOneTransactionPerEntry)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+// items_per_second is per wall-clock second (UseRealTime): the fsync of each
+// commit is time the caller waits without using the CPU.
+BENCHMARK(BM_AppendOneTransactionPerEntry)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
 void BM_AppendBatched(benchmark::State& state) {
   const std::string path = bench_dir() + "/append-batched.db";
@@ -100,7 +105,12 @@ void BM_AppendBatched(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * batch_size);
 }
-BENCHMARK(BM_AppendBatched)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AppendBatched)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_Verify(benchmark::State& state) {
   const std::string& path = ledger_of_size(state.range(0));
@@ -114,7 +124,12 @@ void BM_Verify(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_Verify)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Verify)
+    ->Arg(100000)
+    ->Arg(1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
 
 // The floor: step through the same rows and touch every column, hashing nothing.
 void BM_ScanRowsBaseline(benchmark::State& state) {
@@ -140,7 +155,8 @@ BENCHMARK(BM_ScanRowsBaseline)
     ->Arg(100000)
     ->Arg(1000000)
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(3);
+    ->Iterations(3)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace proofline::ledger
