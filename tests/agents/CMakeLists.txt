@@ -1,0 +1,11 @@
+# The agents run as real processes on job documents planned from the shipped claims.
+if(NOT TARGET proofline_orchestrator OR NOT TARGET ffsm-study)
+  return()
+endif()
+proofline_test(agents_process_test SOURCES agents_process_test.cc agent_runner.cc
+               LIBS proofline_orchestrator)
+add_dependencies(agents_process_test rebuild-linear rebuild-cubic rebuild-mujoco
+                 skeptic-mass-scaling skeptic-standoff skeptic-mechanism ffsm-study)
+proofline_test(agents_agreement_test SOURCES agents_agreement_test.cc agent_runner.cc
+               LIBS proofline_orchestrator)
+add_dependencies(agents_agreement_test rebuild-linear rebuild-cubic rebuild-mujoco ffsm-study)

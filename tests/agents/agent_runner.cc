@@ -1,0 +1,114 @@
+#include "agent_runner.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+extern char** environ;
+
+namespace proofline::agents::testing {
+namespace {
+
+std::string make_temp_directory() {
+  std::string pattern = (std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp");
+  pattern += "/agents-test-XXXXXX";
+  if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+  return pattern;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+std::string agent_path(const std::string& name) {
+  return std::string(PROOFLINE_BIN_DIR) + "/" + name;
+}
+
+std::string default_model_path() {
+  return std::string(PROOFLINE_SOURCE_DIR) + "/models/free_flyer_ur3_x118.xml";
+}
+
+AgentRun run_agent_args(const std::string& agent, const std::vector<std::string>& arguments) {
+  const std::string directory = make_temp_directory();
+  const std::string out_path = directory + "/stdout";
+  const std::string err_path = directory + "/stderr";
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0600);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0600);
+  const std::string path = agent_path(agent);
+  std::vector<char*> argv = {const_cast<char*>(path.c_str())};
+  for (const std::string& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, path.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) throw std::runtime_error("cannot spawn " + path);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  AgentRun run;
+  run.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = slurp(out_path);
+  run.err = slurp(err_path);
+  run.document = nlohmann::json::parse(run.out, nullptr, /*allow_exceptions=*/false);
+  if (run.document.is_discarded()) run.document = nullptr;
+  return run;
+}
+
+AgentRun run_agent_on(const std::string& agent, const nlohmann::json& job) {
+  const std::string directory = make_temp_directory();
+  const std::string job_path = directory + "/job.json";
+  std::ofstream(job_path) << job.dump();
+  return run_agent_args(agent, {"--job", job_path});
+}
+
+nlohmann::json job_with(const nlohmann::json& params, unsigned seed) {
+  return {{"protocol", 1},
+          {"job_id", "test"},
+          {"claim_id", "test"},
+          {"claim_hash", "test"},
+          {"claim_version", 1},
+          {"role", "rebuild"},
+          {"roster_index", 0},
+          {"params", params},
+          {"model_path", default_model_path()},
+          {"model_sha256", "not checked by agents"},
+          {"seed", seed}};
+}
+
+nlohmann::json shipped_params(const std::string& claim, const std::string& role, int index) {
+  std::ifstream in(std::string(PROOFLINE_SOURCE_DIR) + "/claims/" + claim + ".json");
+  const nlohmann::json document = nlohmann::json::parse(in);
+  nlohmann::json params = document.value("study", nlohmann::json::object());
+  for (const auto& [key, value] : document.at(role).at(index).at("params").items()) {
+    params[key] = value;
+  }
+  return params;
+}
+
+std::vector<double> series_y(const nlohmann::json& metrics, const std::string& name) {
+  std::vector<double> y;
+  for (const nlohmann::json& value : metrics.at(name).at("y")) {
+    y.push_back(value.is_null() ? std::numeric_limits<double>::quiet_NaN() : value.get<double>());
+  }
+  return y;
+}
+
+}  // namespace proofline::agents::testing
