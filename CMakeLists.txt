@@ -50,3 +50,21 @@ foreach(dir src/common models src/ffsm src/plot ledger src/rules src/orchestrato
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# `programs`: the two command-line programs and every agent (what scripts/demo needs),
+# without the tests and benchmarks.
+add_custom_target(programs)
+foreach(program proofline ffsm)
+  if(TARGET ${program})
+    add_dependencies(programs ${program})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/agents/CMakeLists.txt)
+  get_property(agent_targets DIRECTORY agents PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target IN LISTS agent_targets)
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      add_dependencies(programs ${target})
+    endif()
+  endforeach()
+endif()

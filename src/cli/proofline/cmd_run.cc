@@ -21,6 +21,7 @@
 #include "orchestrator/claim_registry.h"
 #include "orchestrator/plan.h"
 #include "orchestrator/runner.h"
+#include "orchestrator/slurm_executor.h"
 
 namespace proofline::cli {
 namespace {
@@ -36,6 +37,10 @@ struct RunArgs {
   std::string ledger;
   std::string workdir;
   bool json = false;
+  std::string executor = "local";
+  std::string partition;
+  std::string spool;
+  std::vector<std::string> sbatch_args;
 };
 
 std::string job_label(const orchestrator::Job& job) {
@@ -93,8 +98,18 @@ void run_run(const RunArgs& args) {
     return;
   }
 
-  RunDirectoryGuard run_directory{orchestrator::make_run_directory(args.workdir),
-                                  !args.workdir.empty()};
+  const bool on_slurm = args.executor == "slurm";
+  orchestrator::SlurmOptions slurm;
+  slurm.partition = args.partition;
+  slurm.spool_directory = args.spool;
+  slurm.sbatch_arguments = args.sbatch_args;
+  // Slurm must answer before anything is planned, written or submitted.
+  if (on_slurm) orchestrator::check_slurm(slurm.partition);
+  // On Slurm the run directory (where the default model is written) must be on the
+  // shared file system: it is SPOOL/run, and it is kept.
+  RunDirectoryGuard run_directory{on_slurm ? orchestrator::slurm_run_directory(slurm)
+                                           : orchestrator::make_run_directory(args.workdir),
+                                  on_slurm || !args.workdir.empty()};
   orchestrator::PlanOptions plan;
   plan.default_model_path = orchestrator::default_model_path_in(run_directory.path);
   plan.default_model_sha256 = sha256_hex(models::default_model_xml());
@@ -137,7 +152,9 @@ void run_run(const RunArgs& args) {
     std::cout.flush();
   };
   run_directory.armed = false;  // the runner removes it now
-  const orchestrator::RunSummary summary = orchestrator::run_jobs(work, *ledger, options);
+  const orchestrator::RunSummary summary =
+      on_slurm ? orchestrator::run_jobs_on_slurm(work, *ledger, options, slurm)
+               : orchestrator::run_jobs(work, *ledger, options);
   const double seconds = std::chrono::duration<double>(summary.elapsed).count();
 
   if (args.json) {
@@ -155,6 +172,14 @@ void run_run(const RunArgs& args) {
     std::cout << "ran " << summary.recorded << " job" << (summary.recorded == 1 ? "" : "s") << " ("
               << summary.errors << " ERROR), skipped " << summary.skipped << ", in " << seconds
               << " s\n";
+  }
+  if (summary.interrupted && on_slurm) {
+    std::cerr << "proofline: run interrupted by "
+              << (summary.signal == SIGINT ? "SIGINT" : "SIGTERM") << ": " << summary.not_run
+              << " batch jobs keep running in Slurm; the " << summary.recorded
+              << " verdicts recorded stay, and running the same command again ingests the "
+                 "results they leave in the spool\n";
+    throw Exit{128 + summary.signal};
   }
   if (summary.interrupted) {
     std::cerr << "proofline: run interrupted by "
@@ -184,6 +209,17 @@ void add_run(CLI::App& app) {
                       "Keep the job directories under this directory (default: a temporary "
                       "directory, removed after the run)");
   command->add_flag("--json", args->json, "Machine-readable output");
+  command->add_option("--executor", args->executor,
+                      "Where agents run: local (a process pool, default) or slurm (sbatch)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  command->add_option("--partition", args->partition,
+                      "Slurm partition (default: the cluster's default)");
+  command->add_option("--spool", args->spool,
+                      "Slurm spool directory, on a file system the compute nodes share "
+                      "(default: ./proofline-spool)");
+  command->add_option("--sbatch-arg", args->sbatch_args,
+                      "Extra sbatch option, repeatable; write --sbatch-arg=--account=NAME")
+      ->allow_extra_args(false);
   command->callback([args] { run_run(*args); });
 }
 
