@@ -91,9 +91,9 @@ std::string scaled_mjcf(const ArmDescription& arm, double alpha, const ScaledArm
       << numbers({alpha}) << " -->\n"
       << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
       << "  <option gravity=\"0 0 0\"/>\n"
-      // The kinematics needs a few hundred stack entries; MuJoCo's automatic size
-      // (about 10 MB) would cost more page faults than the whole computation.
-      << "  <size nstack=\"10000\"/>\n"
+      // No geoms, contacts or constraints: MuJoCo's default sizes (a 10 MB stack, a
+      // 500² constraint matrix) would cost more page faults than the whole computation.
+      << "  <size nstack=\"10000\" njmax=\"1\" nconmax=\"1\"/>\n"
       << "  <worldbody>\n"
       << "    <body name=\"base\" pos=\"0 0 0\">\n"
       << "      <freejoint name=\"base_free\"/>\n"

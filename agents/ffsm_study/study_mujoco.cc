@@ -2,6 +2,7 @@
 // job's model file or on this path's self-written scaled MJCF (agents/common/
 // mujoco_*); its own fit, root finding and IK. Nothing from src/ffsm.
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -87,13 +88,16 @@ Measurement determinant(const Job& job) {
     Eigen::MatrixXd features(samples, 3);
     Eigen::VectorXd quotient(samples);
     int used = 0;
+    CameraPose camera;
+    Matrix6 J;
     for (int s = 0; s < samples; ++s) {
       JointAngles q{};
       for (double& value : q) value = angle(generator);
       const double s3_s5 = std::sin(q[2]) * std::sin(q[4]);
       if (std::abs(s3_s5) < kMinAbsS3S5) continue;
       features.row(used) << std::cos(q[1]), std::cos(q[1] + q[2]), std::sin(q[1] + q[2] + q[3]);
-      quotient[used] = arm.evaluate(q).det_J / s3_s5;
+      arm.camera_and_jacobian(q, camera, J);
+      quotient[used] = J.determinant() / s3_s5;
       ++used;
     }
     used_counts.push_back(used);

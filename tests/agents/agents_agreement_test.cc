@@ -47,7 +47,7 @@ TEST(Rebuilds, AllThreeAgreeAtAlphaOneOnTheFixedBendLeg) {
     const nlohmann::json& o = other->document.at("metrics");
     for (const char* name :
          {"sigma_arm", "sigma_plus", "sigma_gamma", "gamma_over_arm", "sin_theta3"}) {
-      ASSERT_DOUBLE_EQ(series_y(l, name).size(), series_y(o, name).size());
+      ASSERT_EQ(series_y(l, name).size(), series_y(o, name).size());
       EXPECT_NEAR(series_y(l, name)[0], series_y(o, name)[0], 1e-9) << name;
     }
   }
