@@ -28,9 +28,11 @@ ffsm::MassLaw parse_law(const std::string& name, const Job& job, const std::stri
 ffsm::Model load_job_model(const Job& job);
 
 /// The points of a studies.h leg with σ_min of J, J⊕ and Γ re-evaluated by
-/// ffsm::evaluate_conditioning (Jacobi SVD) at each point's q on scale(model, α, law):
-/// the legs' own evaluate_sigma_min (the fast inverse-Gram method) was seen to return
-/// a σ_min(J) of 0.251 where the SVD gives 0.136 (reported to the physics engineer).
+/// ffsm::evaluate_conditioning (Jacobi SVD) at each point's q on scale(model, α, law).
+/// Why not the legs' own evaluate_sigma_min (the fast inverse-Gram method): at commit
+/// 7a88e54 it returned σ_min(J) = 0.251 where the SVD gives 0.136 (α = 1.18, q of
+/// the fixed-standoff leg from q_ref (0, −1.2, 0.35, −0.9, 1.3, 0)); since b0884ff it
+/// agrees on that case, but the agents' numbers should not rest on the fast path.
 LegMeasurement from_leg_series(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                                const ffsm::LegSeries& series);
 
