@@ -31,6 +31,20 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CLI11 REQUIRED)
 find_package(mujoco REQUIRED)
+# Debian's libmujoco-dev 2.2.2 exports /usr/include/libqhull_r/ as an include
+# directory of mujoco::mujoco although MuJoCo's public headers never include qhull
+# (that directory comes only with libqhull-dev). Drop include directories that do
+# not exist so that linking mujoco::mujoco works without the unneeded package.
+get_target_property(mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(mujoco_existing_includes)
+foreach(dir IN LISTS mujoco_includes)
+  if(EXISTS ${dir})
+    list(APPEND mujoco_existing_includes ${dir})
+  endif()
+endforeach()
+set_target_properties(mujoco::mujoco PROPERTIES
+  INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_includes}")
+
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
 if(PROOFLINE_BENCH)

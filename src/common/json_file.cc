@@ -45,8 +45,13 @@ std::string describe_found(std::string_view text, std::size_t byte) {
 
 // "syntax error while parsing object - unexpected ... ; expected '}'" -> the useful part.
 std::string expectation_from(const std::string& what) {
-  const std::size_t expected = what.find("expected ");
-  if (expected != std::string::npos) return what.substr(expected);
+  // nlohmann says "...: syntax error while parsing object - unexpected '}'; expected
+  // string literal": the part after "; expected " is what a person needs (the word
+  // "unexpected" itself contains "expected ", so search for the separator first).
+  const std::size_t separator = what.find("; expected ");
+  if (separator != std::string::npos) return what.substr(separator + 2);
+  const std::size_t expected = what.find(" expected ");
+  if (expected != std::string::npos) return what.substr(expected + 1);
   const std::size_t dash = what.find(" - ");
   return dash == std::string::npos ? what : what.substr(dash + 3);
 }
@@ -60,8 +65,8 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& origin)
     const Position at = position_of(text, error.byte);
     std::string expectation = expectation_from(error.what());
     std::ostringstream message;
-    message << origin << ":" << at.line << ":" << at.column << ": " << expectation
-            << ", found " << describe_found(text, error.byte);
+    message << origin << ":" << at.line << ":" << at.column << ": " << expectation << ", found "
+            << describe_found(text, error.byte);
     throw InputError(message.str());
   }
 }
@@ -81,15 +86,23 @@ nlohmann::json read_json_file(const std::string& path) {
 
 std::string json_type_phrase(const nlohmann::json& value) {
   switch (value.type()) {
-    case nlohmann::json::value_t::null: return "null";
-    case nlohmann::json::value_t::object: return "an object";
-    case nlohmann::json::value_t::array: return "an array";
-    case nlohmann::json::value_t::string: return "a string";
-    case nlohmann::json::value_t::boolean: return "a boolean";
+    case nlohmann::json::value_t::null:
+      return "null";
+    case nlohmann::json::value_t::object:
+      return "an object";
+    case nlohmann::json::value_t::array:
+      return "an array";
+    case nlohmann::json::value_t::string:
+      return "a string";
+    case nlohmann::json::value_t::boolean:
+      return "a boolean";
     case nlohmann::json::value_t::number_integer:
-    case nlohmann::json::value_t::number_unsigned: return "an integer";
-    case nlohmann::json::value_t::number_float: return "a number";
-    default: return "a value";
+    case nlohmann::json::value_t::number_unsigned:
+      return "an integer";
+    case nlohmann::json::value_t::number_float:
+      return "a number";
+    default:
+      return "a value";
   }
 }
 

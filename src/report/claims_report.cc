@@ -120,7 +120,8 @@ std::string job_label(const JobStatus& job) {
 // ------------------------------------------------------------------ plots
 
 struct Curve {
-  std::string label;
+  std::string label;  // the job: "rebuilds[0] rebuild-linear"
+  std::string agent;  // the agent alone, for figures with several metrics
   SeriesView series;
 };
 
@@ -137,7 +138,7 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
     for (const auto& [name, value] : metrics.items()) {
       std::optional<SeriesView> series = series_of(value);
       if (!series || series->x.empty()) continue;
-      groups[plot_group_of(name)].push_back({name, Curve{job_label(job), *series}});
+      groups[plot_group_of(name)].push_back({name, Curve{job_label(job), job.agent, *series}});
     }
   }
   std::vector<std::pair<std::string, plot::Figure>> figures;
@@ -146,10 +147,21 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
     for (const auto& [metric, curve] : curves) ++metric_count[metric];
     const bool single_metric = metric_count.size() == 1;
 
+    std::string metric_names;
+    for (const auto& [metric, count] : metric_count) {
+      metric_names += (metric_names.empty() ? "" : ", ") + metric;
+    }
     plot::Figure figure;
-    figure.title = status.id + ": " + (single_metric ? curves.front().first : group);
+    figure.title = status.id + ": " + metric_names;
+    if (!single_metric) figure.width = 960;  // room for "agent: metric" in the legend
     figure.x_axis = x_axis_for(curves.front().second.series.x_name);
-    figure.y_axis = {single_metric ? curves.front().first : "σ_min (" + group + ")", ""};
+    if (single_metric) {
+      figure.y_axis = {curves.front().first, ""};
+    } else {  // a "...sigma" group: the prefix names the leg ("standoff_", "neutral_")
+      std::string leg = group.substr(0, group.rfind("sigma"));
+      if (!leg.empty() && leg.back() == '_') leg.pop_back();
+      figure.y_axis = {leg.empty() ? "σ_min" : "σ_min, " + leg, ""};
+    }
     double lowest = INFINITY, highest = 0.0;
     bool all_positive = true;
     for (const auto& [metric, curve] : curves) {
@@ -159,7 +171,7 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
         lowest = std::min(lowest, y);
         highest = std::max(highest, y);
       }
-      const std::string label = single_metric ? curve.label : curve.label + ": " + metric;
+      const std::string label = single_metric ? curve.label : curve.agent + ": " + metric;
       figure.series.emplace_back(label, curve.series.x, curve.series.y);
     }
     figure.y_axis.log_scale = all_positive && std::isfinite(lowest) && highest > 20 * lowest;

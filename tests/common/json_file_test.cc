@@ -29,6 +29,13 @@ TEST(JsonFile, TruncatedDocumentSaysEndOfInput) {
   EXPECT_NE(message.find("end of input"), std::string::npos) << message;
 }
 
+TEST(JsonFile, TrailingCommaSaysWhatWasExpectedOnce) {
+  const std::string message = error_of("{\"id\": 1,}");
+  EXPECT_EQ(message.rfind("claim.json:1:", 0), 0u) << message;
+  EXPECT_NE(message.find(": expected string literal, found '}'"), std::string::npos) << message;
+  EXPECT_EQ(message.find("unexpected"), std::string::npos) << message;
+}
+
 TEST(JsonFile, MissingFileNamesIt) {
   try {
     read_json_file("/nonexistent/claim.json");

@@ -99,7 +99,7 @@ TEST(ClaimsReport, WrittenReportLinksOnlyToPlotsThatExist) {
     const std::string svg = read(plot);
     EXPECT_NE(svg.find("<svg"), std::string::npos);
     EXPECT_NE(svg.find("length scale α"), std::string::npos) << "x axis label";
-    EXPECT_NE(svg.find("rebuilds[0] rebuild-0"), std::string::npos) << "legend";
+    EXPECT_NE(svg.find("rebuild-0"), std::string::npos) << "legend names the agent";
     ++links;
   }
   // σ group (sigma_arm + sigma_gamma) and gamma_over_arm.
