@@ -9,6 +9,7 @@
 
 #include "ffsm/free_flyer.h"
 #include "ffsm/kinematics.h"
+#include "ffsm/scaling.h"
 #include "mujoco_reference.h"
 
 namespace proofline::ffsm {
@@ -43,6 +44,24 @@ TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdAtRandomConfigurations) {
     EXPECT_NEAR(fast.J_plus, j_plus, 1e-13 + 1e-10 * j_plus) << "sample " << s;
     EXPECT_NEAR(fast.gamma, g, 1e-13 + 1e-10 * g) << "sample " << s;
   }
+}
+
+TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdOnTheScaledModelCaseThatOnceDisagreed) {
+  // rebuild-cubic's fixed-standoff leg met this configuration of the α = 1.18 linear
+  // model, where an earlier λ_max iteration converged to an inner eigenvalue
+  // (0.2512 instead of 0.1356 for σ_min(J)).
+  const Model scaled = scale(model_, 1.18, MassLaw::kLinear);
+  JointVector q;
+  q << -5.34e-14, -1.57763989659616, 1.16981607958601, -1.34217618298988, 1.30000000000001,
+      5.64e-14;
+  const SigmaMinima fast = evaluate_sigma_min(scaled, data_, Pose::identity(), q);
+  gamma(scaled, data_);
+  const double j = jacobi_sigma_min(Matrix6(data_.J));
+  const double j_plus = jacobi_sigma_min(Matrix6(data_.J_plus));
+  const double g = jacobi_sigma_min(Matrix12(data_.gamma));
+  EXPECT_NEAR(fast.J, j, 1e-10 * j);
+  EXPECT_NEAR(fast.J_plus, j_plus, 1e-10 * j_plus);
+  EXPECT_NEAR(fast.gamma, g, 1e-10 * g);
 }
 
 TEST_F(ConditioningTest, FastSigmaMinStaysAccurateApproachingTheElbowSingularity) {
