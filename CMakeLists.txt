@@ -22,6 +22,11 @@ if(PROOFLINE_WERROR)
 endif()
 if(PROOFLINE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12's -Wmaybe-uninitialized misfires inside libstdc++ (std::regex,
+    # std::function) once the sanitizers instrument it; the Release build keeps it.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -46,6 +51,9 @@ set_target_properties(mujoco::mujoco PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_includes}")
 
 find_package(Threads REQUIRED)
+# librsvg + cairo draw the PNG copies of our SVG pictures (ffsm map --image FILE.png).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 find_package(GTest REQUIRED)
 if(PROOFLINE_BENCH)
   find_package(benchmark REQUIRED)

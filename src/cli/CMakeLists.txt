@@ -6,7 +6,7 @@ target_link_libraries(proofline_cli_support PUBLIC CLI11::CLI11 proofline_common
 # files into the program, never through a static library that could drop them.
 file(GLOB ffsm_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ffsm/*.cc)
 add_executable(ffsm ${ffsm_command_sources})
-target_link_libraries(ffsm PRIVATE proofline_cli_support)
+target_link_libraries(ffsm PRIVATE proofline_cli_support PkgConfig::RSVG)
 if(TARGET proofline_ffsm)
   target_link_libraries(ffsm PRIVATE proofline_ffsm)
 endif()

@@ -200,6 +200,38 @@ TEST_F(Cli, MapWritesCsvOfEveryCellAndALabelledSvg) {
   EXPECT_NE(svg.find("σ_min(Γ)"), std::string::npos);
 }
 
+TEST_F(Cli, MapWritesAPngOfTheSameSizeAsItsSvg) {
+  const std::string args = std::string("map --axes 3,5 --resolution 8 --q ") + kQ + " --image ";
+  ASSERT_EQ(run(args + path("map.svg")).status, 0);
+  const Result r = run(args + path("map.png"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string png = slurp(path("map.png"));
+  ASSERT_GT(png.size(), 24u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  auto big_endian = [&](std::size_t at) {
+    return (static_cast<unsigned char>(png[at]) << 24) |
+           (static_cast<unsigned char>(png[at + 1]) << 16) |
+           (static_cast<unsigned char>(png[at + 2]) << 8) | static_cast<unsigned char>(png[at + 3]);
+  };
+  // The raster is the SVG drawn at its own size: compare with the SVG's width and height.
+  const std::string svg = slurp(path("map.svg"));
+  auto attribute = [&](const std::string& name) {
+    const std::size_t at = svg.find(" " + name + "=\"", svg.find("<svg"));
+    return std::stod(svg.substr(at + name.size() + 3));
+  };
+  EXPECT_EQ(big_endian(16), static_cast<unsigned>(std::ceil(attribute("width"))));
+  EXPECT_EQ(big_endian(20), static_cast<unsigned>(std::ceil(attribute("height"))));
+}
+
+TEST_F(Cli, MapRefusesAnImageFormatItCannotWrite) {
+  const Result r =
+      run(std::string("map --axes 3,5 --resolution 4 --q ") + kQ + " --image " + path("m.jpg"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("m.jpg")));
+}
+
 TEST_F(Cli, MapWithBadInputWritesNoFile) {
   const Result r = run("map --axes 3,5 --resolution 10 --q 0,0,nan,0,0,0 --out " + path("m.csv") +
                        " --image " + path("m.svg"));

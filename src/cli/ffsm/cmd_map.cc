@@ -14,6 +14,7 @@
 #include "cli/command_registry.h"
 #include "cli/ffsm/ffsm_args.h"
 #include "cli/ffsm/map_image.h"
+#include "cli/ffsm/svg_to_png.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "ffsm/conditioning.h"
@@ -123,9 +124,14 @@ void run(const Options& options) {
   grid.n = static_cast<int>(resolution);
   const double floor = ffsm_args::parse_finite(options.floor, "--floor");
   if (floor < 0) throw InputError("--floor: expected a number >= 0, found '" + options.floor + "'");
-  if (!options.image.empty() && (options.image.size() < 4 ||
-                                 options.image.compare(options.image.size() - 4, 4, ".svg") != 0)) {
-    throw InputError("--image: expected a file name ending in .svg, found '" + options.image + "'");
+  auto ends_with = [](const std::string& text, const std::string& suffix) {
+    return text.size() >= suffix.size() &&
+           text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  const bool png = ends_with(options.image, ".png");
+  if (!options.image.empty() && !png && !ends_with(options.image, ".svg")) {
+    throw InputError("--image: expected a file name ending in .svg or .png, found '" +
+                     options.image + "'");
   }
   const ffsm::Model model = ffsm_args::load(options.model);
 
@@ -152,7 +158,8 @@ void run(const Options& options) {
     map.y_label = "θ" + std::to_string(grid.axis_j + 1) + " (rad)";
     map.title = "σ_min(Γ), " + model.name + ", other joints at --q";
     map.floor = floor;
-    write_file_atomically(options.image, render_heat_map_svg(map));
+    const std::string svg = render_heat_map_svg(map);
+    write_file_atomically(options.image, png ? render_svg_to_png(svg) : svg);
   }
 
   const long long cells = static_cast<long long>(grid.cells.size());
@@ -199,7 +206,8 @@ void add_map(CLI::App& app) {
   cmd->add_option("--floor", options->floor, "sigma_min(Gamma) floor counted in below_floor")
       ->capture_default_str();
   cmd->add_option("--out", options->out, "Write every cell to FILE.csv");
-  cmd->add_option("--image", options->image, "Write a heat map of sigma_min(Gamma) to FILE.svg");
+  cmd->add_option("--image", options->image,
+                  "Write a heat map of sigma_min(Gamma) to FILE.svg or FILE.png");
   cmd->add_flag("--json", options->json,
                 "Print JSON (cells, min_sigma_gamma, mean_sigma_gamma, below_floor)");
   cmd->callback([options] { run(*options); });
