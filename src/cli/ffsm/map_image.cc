@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "plot/svg_plot.h"
+
 namespace proofline::cli {
 namespace {
 
@@ -36,29 +38,6 @@ std::string color(int level) {
   }
   std::snprintf(text, sizeof text, "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
   return text;
-}
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 std::string number(double v) {
@@ -105,7 +84,8 @@ std::string render_heat_map_svg(const HeatMap& map) {
          "\" font-family=\"sans-serif\" font-size=\"13\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg += "<text x=\"" + std::to_string(kLeft + kPlot / 2) +
-         "\" y=\"28\" text-anchor=\"middle\" font-size=\"15\">" + escape(map.title) + "</text>\n";
+         "\" y=\"28\" text-anchor=\"middle\" font-size=\"15\">" + plot::escape_xml(map.title) +
+         "</text>\n";
   // Cells: y grows upward in the plot (θ_J = −π at the bottom).
   const double cell = static_cast<double>(kPlot) / blocks;
   svg += "<g shape-rendering=\"crispEdges\">\n";
@@ -142,10 +122,10 @@ std::string render_heat_map_svg(const HeatMap& map) {
            "\" text-anchor=\"end\">" + tick_labels[t] + "</text>\n";
   }
   svg += "<text x=\"" + std::to_string(kLeft + kPlot / 2) + "\" y=\"" +
-         std::to_string(kTop + kPlot + 45) + "\" text-anchor=\"middle\">" + escape(map.x_label) +
-         "</text>\n";
+         std::to_string(kTop + kPlot + 45) + "\" text-anchor=\"middle\">" +
+         plot::escape_xml(map.x_label) + "</text>\n";
   svg += "<text transform=\"translate(22," + std::to_string(kTop + kPlot / 2) +
-         ") rotate(-90)\" text-anchor=\"middle\">" + escape(map.y_label) + "</text>\n";
+         ") rotate(-90)\" text-anchor=\"middle\">" + plot::escape_xml(map.y_label) + "</text>\n";
   // Colour bar, log scale, with decade ticks and the floor.
   const int bar_x = kLeft + kPlot + kBarGap;
   for (int level = 0; level < kLevels; ++level) {
