@@ -1,27 +1,24 @@
 #include "orchestrator/runner.h"
 
-#include <fcntl.h>
-#include <signal.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <memory>
-#include <optional>
-#include <set>
 #include <thread>
 
 #include "common/input_error.h"
-#include "common/sha256.h"
 #include "models/default_model.h"
 #include "orchestrator/judge.h"
 #include "orchestrator/process.h"
+#include "orchestrator/progress_line.h"
+#include "orchestrator/stop_signals.h"
+#include "orchestrator/verdict_recording.h"
 
 #ifndef PROOFLINE_PROJECT_COMMIT
 #define PROOFLINE_PROJECT_COMMIT "unknown"
@@ -31,61 +28,7 @@ namespace proofline::orchestrator {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using Clock = std::chrono::steady_clock;
-
-// ---------------------------------------------------------------------------
-// SIGINT / SIGTERM: the handler only writes the signal number to a pipe that the
-// poll loop watches (async-signal-safe), so the loop wakes at once.
-
-int g_signal_pipe_write = -1;
-
-extern "C" void on_stop_signal(int sig) {
-  const int saved = errno;
-  const unsigned char byte = static_cast<unsigned char>(sig);
-  if (g_signal_pipe_write >= 0) {
-    [[maybe_unused]] const ssize_t written = ::write(g_signal_pipe_write, &byte, 1);
-  }
-  errno = saved;
-}
-
-class StopSignals {
- public:
-  StopSignals() {
-    if (::pipe2(fds_, O_CLOEXEC | O_NONBLOCK) != 0)
-      throw InputError(std::string("cannot create a pipe: ") + std::strerror(errno));
-    g_signal_pipe_write = fds_[1];
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESTART;
-    ::sigaction(SIGINT, &action, &old_int_);
-    ::sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    ::sigaction(SIGINT, &old_int_, nullptr);
-    ::sigaction(SIGTERM, &old_term_, nullptr);
-    g_signal_pipe_write = -1;
-    ::close(fds_[0]);
-    ::close(fds_[1]);
-  }
-  int read_fd() const { return fds_[0]; }
-  /// The first signal received since the last call, or 0.
-  int take() {
-    unsigned char byte = 0;
-    int sig = 0;
-    while (::read(fds_[0], &byte, 1) == 1)
-      if (sig == 0) sig = byte;
-    return sig;
-  }
-
- private:
-  int fds_[2] = {-1, -1};
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
-
-// ---------------------------------------------------------------------------
 
 std::string host_name() {
   char name[256] = {0};
@@ -97,34 +40,6 @@ std::string directory_safe(const std::string& text) {
   std::string out;
   for (char c : text) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-') ? c : '_';
   return out;
-}
-
-struct Recorded {
-  std::string verdict;
-  std::uint64_t seq = 0;
-};
-using RecordedKeys = std::map<std::pair<int, std::string>, Recorded>;
-
-// (claim version, inputs_key) of every recorded non-ERROR verdict of a claim.
-RecordedKeys recorded_keys(ledger::Ledger& ledger, const std::string& claim_id) {
-  RecordedKeys keys;
-  const ledger::Status status = ledger.ForEach(
-      [&](const ledger::Entry& entry) {
-        if (entry.kind != ledger::EntryKind::kVerdict) return true;
-        try {
-          const json payload = entry.payload_json();
-          const std::string verdict = payload.value("verdict", std::string(kError));
-          if (verdict == kError) return true;
-          keys[{payload.value("claim_version", 0), payload.value("inputs_key", "")}] =
-              Recorded{verdict, entry.seq};
-        } catch (const json::exception&) {
-          // An unreadable payload is verify's business; it simply does not count here.
-        }
-        return true;
-      },
-      claim_id);
-  if (!status.ok()) throw InputError(status.message());
-  return keys;
 }
 
 // Files in the run directory are scratch inputs of this run only: a crash makes the
@@ -140,30 +55,6 @@ void write_scratch_file(const std::string& path, const std::string& contents) {
 struct Prepared {
   const Job* job;
   std::size_t claim_index;
-};
-
-class Progress {
- public:
-  Progress(bool enabled, std::size_t total) : enabled_(enabled), total_(total) {}
-  void update(std::size_t done, std::size_t running, std::size_t failed, Clock::duration elapsed) {
-    if (!enabled_) return;
-    const double seconds = std::chrono::duration<double>(elapsed).count();
-    std::fprintf(stderr, "\r\033[K[%zu/%zu] %zu running, %zu failed, %.1fs elapsed", done, total_,
-                 running, failed, seconds);
-    std::fflush(stderr);
-    shown_ = true;
-  }
-  void clear() {
-    if (!enabled_ || !shown_) return;
-    std::fputs("\r\033[K", stderr);
-    std::fflush(stderr);
-    shown_ = false;
-  }
-
- private:
-  bool enabled_;
-  std::size_t total_;
-  bool shown_ = false;
 };
 
 }  // namespace
@@ -218,39 +109,18 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
   const std::string model_path = default_model_path_in(summary.run_directory);
   bool model_written = fs::exists(model_path);
 
-  // Compile each claim's rule and refutes_if conditions once.
-  struct Compiled {
-    std::optional<rules::Rule> rule;
-    std::map<int, rules::Condition> refutes_if;  // by skeptic roster index
-  };
-  std::vector<Compiled> compiled(work.size());
+  std::vector<CompiledClaim> compiled;
   std::deque<Prepared> pending;
   for (std::size_t c = 0; c < work.size(); ++c) {
     const Claim& claim = work[c].claim;
-    compiled[c].rule = rules::Rule::compile(claim.rule, claim.metrics);
-    std::vector<std::string> let_names;
-    for (const auto& [name, text] : claim.rule.let) let_names.push_back(name);
-    for (std::size_t s = 0; s < claim.skeptics.size(); ++s) {
-      if (!claim.skeptics[s].refutes_if) continue;
-      compiled[c].refutes_if.emplace(
-          static_cast<int>(s),
-          rules::Condition::compile(*claim.skeptics[s].refutes_if,
-                                    "skeptics[" + std::to_string(s) + "].refutes_if", claim.metrics,
-                                    let_names));
-    }
-    const RecordedKeys done = options.force ? RecordedKeys{} : recorded_keys(ledger, claim.id);
+    compiled.push_back(compile_claim(claim));
+    const PriorVerdicts priors = options.force ? PriorVerdicts{} : prior_verdicts(ledger, claim.id);
     for (const Job& job : work[c].jobs) {
       ++summary.planned;
-      const auto recorded = done.find({job.claim_version, job.inputs_key});
-      if (recorded != done.end()) {
+      const auto prior = priors.find({job.claim_version, job.inputs_key});
+      if (prior != priors.end() && prior->second.measured) {
         ++summary.skipped;
-        if (options.on_job) {
-          VerdictRecord record = record_for(job);
-          record.verdict = recorded->second.verdict;
-          record.reason = "already recorded in ledger entry " +
-                          std::to_string(recorded->second.seq) + " (--force runs it again)";
-          options.on_job(job, record, true);
-        }
+        if (options.on_job) options.on_job(job, skipped_record(job, prior->second), true);
         continue;
       }
       pending.push_back({&job, c});
@@ -262,7 +132,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
   StopSignals stop;
   ProcessSet processes;
   std::map<ProcessSet::Id, Prepared> running;
-  Progress progress(options.progress, summary.planned - summary.skipped);
+  ProgressLine progress(options.progress, summary.planned - summary.skipped, "running");
   std::size_t serial = 0;
 
   auto launch = [&](const Prepared& prepared) {
@@ -294,22 +164,10 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
 
   auto record = [&](const Prepared& prepared, const ProcessResult& result) {
     const Job& job = *prepared.job;
-    const Compiled& claim = compiled[prepared.claim_index];
-    JudgeContext context;
-    context.rule = &*claim.rule;
-    context.declared = &work[prepared.claim_index].claim.metrics;
-    if (job.role == Role::kSkeptic) {
-      const auto condition = claim.refutes_if.find(job.roster_index);
-      if (condition != claim.refutes_if.end()) context.refutes_if = &condition->second;
-    }
-    VerdictRecord verdict = judge_run(context, result, record_for(job));
-    ledger::NewEntry entry;
-    entry.kind = ledger::EntryKind::kVerdict;
-    entry.claim_id = job.claim_id;
-    entry.payload = verdict;
-    std::uint64_t seq = 0;
-    const ledger::Status status = ledger.Append(entry, &seq);
-    if (!status.ok()) throw InputError(status.message());
+    const VerdictRecord verdict = judge_run(
+        judge_context(compiled[prepared.claim_index], work[prepared.claim_index].claim, job),
+        result, record_for(job));
+    append_verdict(ledger, job, verdict);
     ++summary.recorded;
     if (verdict.verdict == kError) ++summary.errors;
     if (options.on_job) {
@@ -330,7 +188,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
       running.erase(id);
       record(prepared, result);
     }
-    if (const int sig = stop.take(); sig != 0 && !summary.interrupted) {
+    if (const int sig = stop.received(); sig != 0 && !summary.interrupted) {
       summary.interrupted = true;
       summary.signal = sig;
       // Agents killed by us measured nothing: they are not recorded, so a rerun

@@ -1,11 +1,9 @@
 #include "orchestrator/slurm_executor.h"
 
-#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -20,13 +18,15 @@
 #include "models/default_model.h"
 #include "orchestrator/judge.h"
 #include "orchestrator/process.h"
+#include "orchestrator/progress_line.h"
 #include "orchestrator/spool.h"
+#include "orchestrator/stop_signals.h"
+#include "orchestrator/verdict_recording.h"
 
 namespace proofline::orchestrator {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 constexpr std::chrono::seconds kClientTimeout{60};
@@ -130,91 +130,10 @@ std::map<std::int64_t, QueueEntry> query_queue(const SlurmTools& tools) {
 }
 
 // ---------------------------------------------------------------------------
-// Stop signals: the run leaves its batch jobs to Slurm and returns.
-
-volatile sig_atomic_t g_stop_signal = 0;
-extern "C" void proofline_slurm_on_stop_signal(int sig) {
-  if (g_stop_signal == 0) g_stop_signal = sig;
-}
-
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = proofline_slurm_on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESTART;
-    ::sigaction(SIGINT, &action, &old_int_);
-    ::sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    ::sigaction(SIGINT, &old_int_, nullptr);
-    ::sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  int received() const { return g_stop_signal; }
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
-
-// ---------------------------------------------------------------------------
 
 // A job's name in the queue: recognisable, and tied to its inputs_key so that a
 // rerun can tell its own live jobs from a recycled job id.
 std::string slurm_job_name(const Job& job) { return "proofline-" + job.inputs_key.substr(0, 16); }
-
-struct Known {
-  bool any = false;       // some verdict (ERROR included) holds this key
-  bool measured = false;  // a non-ERROR verdict holds it: the job is skipped
-  std::string verdict;
-  std::uint64_t seq = 0;
-};
-
-// (claim version, inputs_key) → what the ledger already says, for one claim.
-std::map<std::pair<int, std::string>, Known> known_keys(ledger::Ledger& ledger,
-                                                        const std::string& claim_id) {
-  std::map<std::pair<int, std::string>, Known> keys;
-  const ledger::Status status = ledger.ForEach(
-      [&](const ledger::Entry& entry) {
-        if (entry.kind != ledger::EntryKind::kVerdict) return true;
-        try {
-          const json payload = entry.payload_json();
-          Known& known = keys[{payload.value("claim_version", 0), payload.value("inputs_key", "")}];
-          known.any = true;
-          const std::string verdict = payload.value("verdict", std::string(kError));
-          if (verdict != kError) known = Known{true, true, verdict, entry.seq};
-        } catch (const json::exception&) {
-          // An unreadable payload is verify's business; it does not count here.
-        }
-        return true;
-      },
-      claim_id);
-  if (!status.ok()) throw InputError(status.message());
-  return keys;
-}
-
-struct Compiled {
-  std::optional<rules::Rule> rule;
-  std::map<int, rules::Condition> refutes_if;  // by skeptic roster index
-};
-
-Compiled compile_claim(const Claim& claim) {
-  Compiled compiled;
-  compiled.rule = rules::Rule::compile(claim.rule, claim.metrics);
-  std::vector<std::string> let_names;
-  for (const auto& [name, text] : claim.rule.let) let_names.push_back(name);
-  for (std::size_t s = 0; s < claim.skeptics.size(); ++s) {
-    if (!claim.skeptics[s].refutes_if) continue;
-    compiled.refutes_if.emplace(
-        static_cast<int>(s),
-        rules::Condition::compile(*claim.skeptics[s].refutes_if,
-                                  "skeptics[" + std::to_string(s) + "].refutes_if", claim.metrics,
-                                  let_names));
-  }
-  return compiled;
-}
 
 // One job as the run follows it.
 struct Tracked {
@@ -255,14 +174,14 @@ class SlurmRun {
   const SlurmOptions& slurm_;
   const SlurmTools tools_;
   const Spool spool_;
-  std::vector<Compiled> compiled_;
-  std::vector<std::map<std::pair<int, std::string>, Known>> known_;
+  std::vector<CompiledClaim> compiled_;
+  std::vector<PriorVerdicts> priors_;
   std::vector<Tracked> tracked_;
   std::string run_directory_;
   bool model_written_ = false;
   RunSummary summary_;
   Clock::time_point started_ = Clock::now();
-  bool progress_shown_ = false;
+  std::optional<ProgressLine> progress_;  // from prepare() on, when the total is known
 };
 
 void SlurmRun::prepare() {
@@ -277,21 +196,15 @@ void SlurmRun::prepare() {
   for (std::size_t c = 0; c < work_.size(); ++c) {
     const Claim& claim = work_[c].claim;
     compiled_.push_back(compile_claim(claim));
-    known_.push_back(known_keys(ledger_, claim.id));
+    priors_.push_back(prior_verdicts(ledger_, claim.id));
   }
   for (std::size_t c = 0; c < work_.size(); ++c) {
     for (const Job& job : work_[c].jobs) {
       ++summary_.planned;
-      const auto known = known_[c].find({job.claim_version, job.inputs_key});
-      if (!options_.force && known != known_[c].end() && known->second.measured) {
+      const auto prior = priors_[c].find({job.claim_version, job.inputs_key});
+      if (!options_.force && prior != priors_[c].end() && prior->second.measured) {
         ++summary_.skipped;
-        if (options_.on_job) {
-          VerdictRecord record = record_for(job);
-          record.verdict = known->second.verdict;
-          record.reason = "already recorded in ledger entry " + std::to_string(known->second.seq) +
-                          " (--force runs it again)";
-          options_.on_job(job, record, true);
-        }
+        if (options_.on_job) options_.on_job(job, skipped_record(job, prior->second), true);
         continue;
       }
       Tracked tracked;
@@ -300,6 +213,7 @@ void SlurmRun::prepare() {
       tracked_.push_back(std::move(tracked));
     }
   }
+  progress_.emplace(options_.progress, tracked_.size(), "in Slurm");
 }
 
 // A job enters the run: from a result already in the spool, from a batch job
@@ -311,8 +225,9 @@ void SlurmRun::start(Tracked& tracked, const std::map<std::int64_t, QueueEntry>&
     ingest(tracked, *result);
     return;
   }
-  const auto known = known_[tracked.claim_index].find({job.claim_version, job.inputs_key});
-  const bool any_verdict = known != known_[tracked.claim_index].end() && known->second.any;
+  const PriorVerdicts& priors = priors_[tracked.claim_index];
+  const auto prior = priors.find({job.claim_version, job.inputs_key});
+  const bool any_verdict = prior != priors.end() && prior->second.any;
   if (!any_verdict && !options_.force) {
     // A previous writer took this result and died before appending its verdict.
     if (auto orphan = spool_.ingested_result(job.inputs_key, options_.stdout_limit,
@@ -443,14 +358,8 @@ std::string SlurmRun::batch_output_line(std::int64_t slurm_job_id) const {
 
 void SlurmRun::ingest(Tracked& tracked, const SpoolResult& result) {
   const Job& job = *tracked.job;
-  const Compiled& claim = compiled_[tracked.claim_index];
-  JudgeContext context;
-  context.rule = &*claim.rule;
-  context.declared = &work_[tracked.claim_index].claim.metrics;
-  if (job.role == Role::kSkeptic) {
-    const auto condition = claim.refutes_if.find(job.roster_index);
-    if (condition != claim.refutes_if.end()) context.refutes_if = &condition->second;
-  }
+  const JudgeContext context =
+      judge_context(compiled_[tracked.claim_index], work_[tracked.claim_index].claim, job);
   VerdictRecord record = record_for(job);
   record.provenance.host = result.host;
   append(tracked, judge_run(context, result.run, std::move(record)));
@@ -461,32 +370,20 @@ void SlurmRun::record_error(Tracked& tracked, const std::string& reason) {
 }
 
 void SlurmRun::append(Tracked& tracked, const VerdictRecord& verdict) {
-  ledger::NewEntry entry;
-  entry.kind = ledger::EntryKind::kVerdict;
-  entry.claim_id = tracked.job->claim_id;
-  entry.payload = verdict;
-  std::uint64_t seq = 0;
-  const ledger::Status status = ledger_.Append(entry, &seq);
-  if (!status.ok()) throw InputError(status.message());
+  append_verdict(ledger_, *tracked.job, verdict);
   tracked.done = true;
   ++summary_.recorded;
   if (verdict.verdict == kError) ++summary_.errors;
   if (options_.on_job) {
-    if (progress_shown_) std::fputs("\r\033[K", stderr);
-    progress_shown_ = false;
+    progress_->clear();
     options_.on_job(*tracked.job, verdict, false);
   }
 }
 
 void SlurmRun::show_progress() {
-  if (!options_.progress) return;
   std::size_t waiting = 0;
   for (const Tracked& tracked : tracked_) waiting += tracked.done ? 0 : 1;
-  const double seconds = std::chrono::duration<double>(Clock::now() - started_).count();
-  std::fprintf(stderr, "\r\033[K[%zu/%zu] %zu in Slurm, %zu failed, %.1fs elapsed",
-               summary_.recorded, tracked_.size(), waiting, summary_.errors, seconds);
-  std::fflush(stderr);
-  progress_shown_ = true;
+  progress_->update(summary_.recorded, waiting, summary_.errors, Clock::now() - started_);
 }
 
 RunSummary SlurmRun::run() {
@@ -513,7 +410,7 @@ RunSummary SlurmRun::run() {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
-  if (progress_shown_) std::fputs("\r\033[K", stderr);
+  progress_->clear();
   if (stop.received() != 0) {
     summary_.interrupted = true;
     summary_.signal = stop.received();

@@ -1,0 +1,79 @@
+#include "orchestrator/verdict_recording.h"
+
+#include <vector>
+
+#include "common/input_error.h"
+#include "orchestrator/runner.h"
+
+namespace proofline::orchestrator {
+
+using nlohmann::json;
+
+CompiledClaim compile_claim(const Claim& claim) {
+  CompiledClaim compiled;
+  compiled.rule = rules::Rule::compile(claim.rule, claim.metrics);
+  std::vector<std::string> let_names;
+  for (const auto& [name, text] : claim.rule.let) let_names.push_back(name);
+  for (std::size_t s = 0; s < claim.skeptics.size(); ++s) {
+    if (!claim.skeptics[s].refutes_if) continue;
+    compiled.refutes_if.emplace(
+        static_cast<int>(s),
+        rules::Condition::compile(*claim.skeptics[s].refutes_if,
+                                  "skeptics[" + std::to_string(s) + "].refutes_if", claim.metrics,
+                                  let_names));
+  }
+  return compiled;
+}
+
+JudgeContext judge_context(const CompiledClaim& compiled, const Claim& claim, const Job& job) {
+  JudgeContext context;
+  context.rule = &*compiled.rule;
+  context.declared = &claim.metrics;
+  if (job.role == Role::kSkeptic) {
+    const auto condition = compiled.refutes_if.find(job.roster_index);
+    if (condition != compiled.refutes_if.end()) context.refutes_if = &condition->second;
+  }
+  return context;
+}
+
+PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id) {
+  PriorVerdicts priors;
+  const ledger::Status status = ledger.ForEach(
+      [&](const ledger::Entry& entry) {
+        if (entry.kind != ledger::EntryKind::kVerdict) return true;
+        try {
+          const json payload = entry.payload_json();
+          PriorVerdict& prior =
+              priors[{payload.value("claim_version", 0), payload.value("inputs_key", "")}];
+          prior.any = true;
+          const std::string verdict = payload.value("verdict", std::string(kError));
+          if (verdict != kError) prior = PriorVerdict{true, true, verdict, entry.seq};
+        } catch (const json::exception&) {
+          // An unreadable payload is verify's business; it does not count here.
+        }
+        return true;
+      },
+      claim_id);
+  if (!status.ok()) throw InputError(status.message());
+  return priors;
+}
+
+VerdictRecord skipped_record(const Job& job, const PriorVerdict& prior) {
+  VerdictRecord record = record_for(job);
+  record.verdict = prior.verdict;
+  record.reason =
+      "already recorded in ledger entry " + std::to_string(prior.seq) + " (--force runs it again)";
+  return record;
+}
+
+void append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict) {
+  ledger::NewEntry entry;
+  entry.kind = ledger::EntryKind::kVerdict;
+  entry.claim_id = job.claim_id;
+  entry.payload = verdict;
+  std::uint64_t seq = 0;
+  const ledger::Status status = ledger.Append(entry, &seq);
+  if (!status.ok()) throw InputError(status.message());
+}
+
+}  // namespace proofline::orchestrator

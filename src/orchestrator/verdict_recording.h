@@ -1,0 +1,58 @@
+#pragma once
+// The part of a run that does not depend on where the agents run, shared by both
+// executors (runner.h, slurm_executor.h): the claim's rule compiled once, which
+// jobs the ledger already answers, and the verdict entry appended per job. Both
+// executors therefore skip, judge and record a job the same way.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "ledger/ledger.h"
+#include "orchestrator/claim.h"
+#include "orchestrator/judge.h"
+#include "orchestrator/plan.h"
+#include "orchestrator/verdict_record.h"
+#include "rules/rule.h"
+
+namespace proofline::orchestrator {
+
+/// A claim's rule and its skeptics' refutes_if conditions, compiled.
+struct CompiledClaim {
+  std::optional<rules::Rule> rule;
+  std::map<int, rules::Condition> refutes_if;  // by skeptic roster index
+};
+
+/// Compiles `claim`'s rule and every skeptic's refutes_if (against the rule's let
+/// names). Throws what rules::Rule::compile and rules::Condition::compile throw.
+CompiledClaim compile_claim(const Claim& claim);
+
+/// The context `job` of `claim` is judged in; it points into `compiled` and
+/// `claim`, which must outlive it.
+JudgeContext judge_context(const CompiledClaim& compiled, const Claim& claim, const Job& job);
+
+/// What the ledger already holds for one (claim version, inputs_key).
+struct PriorVerdict {
+  bool any = false;       // some verdict entry, ERROR included
+  bool measured = false;  // a verdict other than ERROR: the job need not run again
+  std::string verdict;    // the latest such verdict, when measured
+  std::uint64_t seq = 0;  // and its ledger entry
+};
+using PriorVerdicts = std::map<std::pair<int, std::string>, PriorVerdict>;
+
+/// Every verdict entry of `claim_id`, by (claim version, inputs_key). An unreadable
+/// payload does not count (that is verify's business). Throws InputError when the
+/// ledger cannot be read.
+PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id);
+
+/// The record RunOptions::on_job receives for a job skipped because `prior`
+/// measured it already.
+VerdictRecord skipped_record(const Job& job, const PriorVerdict& prior);
+
+/// Appends `verdict` as `job`'s verdict entry. Throws InputError when the ledger
+/// refuses it.
+void append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict);
+
+}  // namespace proofline::orchestrator
