@@ -6,33 +6,19 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "support/scratch_directory.h"
 
 extern char** environ;
 
 namespace proofline::agents::testing {
-namespace {
 
-std::string make_temp_directory() {
-  std::string pattern = (std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp");
-  pattern += "/agents-test-XXXXXX";
-  if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-}  // namespace
+using test_support::read_file;
+using test_support::ScratchDirectory;
 
 std::string agent_path(const std::string& name) {
   return std::string(PROOFLINE_BIN_DIR) + "/" + name;
@@ -43,9 +29,9 @@ std::string default_model_path() {
 }
 
 AgentRun run_agent_args(const std::string& agent, const std::vector<std::string>& arguments) {
-  const std::string directory = make_temp_directory();
-  const std::string out_path = directory + "/stdout";
-  const std::string err_path = directory + "/stderr";
+  const ScratchDirectory scratch("agents-test");
+  const std::string out_path = scratch.file("stdout");
+  const std::string err_path = scratch.file("stderr");
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
@@ -65,17 +51,17 @@ AgentRun run_agent_args(const std::string& agent, const std::vector<std::string>
   waitpid(pid, &status, 0);
   AgentRun run;
   run.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = slurp(out_path);
-  run.err = slurp(err_path);
+  run.out = read_file(out_path);
+  run.err = read_file(err_path);
   run.document = nlohmann::json::parse(run.out, nullptr, /*allow_exceptions=*/false);
   if (run.document.is_discarded()) run.document = nullptr;
   return run;
 }
 
 AgentRun run_agent_on(const std::string& agent, const nlohmann::json& job) {
-  const std::string directory = make_temp_directory();
-  const std::string job_path = directory + "/job.json";
-  std::ofstream(job_path) << job.dump();
+  const ScratchDirectory scratch("agents-test");
+  const std::string job_path = scratch.file("job.json");
+  test_support::write_file(job_path, job.dump());
   return run_agent_args(agent, {"--job", job_path});
 }
 

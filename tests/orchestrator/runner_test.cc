@@ -9,6 +9,7 @@
 #include "common/sha256.h"
 #include "models/default_model.h"
 #include "orchestrator/claim.h"
+#include "support/toy_claim.h"
 #include "test_support.h"
 
 namespace proofline::orchestrator {
@@ -28,17 +29,7 @@ std::string agents_directory() {
 // The DESIGN §4 toy claim with the given rebuild and skeptic scripts.
 Claim toy_claim(const std::vector<std::string>& rebuilds,
                 const std::vector<std::string>& skeptics = {}) {
-  json document = {{"id", "toy-growth"},
-                   {"title", "Toy growth"},
-                   {"statement", "y at least doubles over the sweep"},
-                   {"metrics", {{"y", "series"}}},
-                   {"rule",
-                    {{"let", {{"gain", "last(y) / first(y)"}}},
-                     {"confirmed", "gain >= 2"},
-                     {"broken", "gain < 2"}}},
-                   {"rebuilds", json::array()},
-                   {"skeptics", json::array()},
-                   {"quorum", 1}};
+  json document = test_support::toy_claim_document();
   for (const std::string& agent : rebuilds)
     document["rebuilds"].push_back({{"agent", "./" + agent}, {"params", {{"k", 2}}}});
   for (const std::string& agent : skeptics)

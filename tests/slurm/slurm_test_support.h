@@ -5,8 +5,6 @@
 #include <unistd.h>
 
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,39 +15,19 @@
 #include "orchestrator/plan.h"
 #include "orchestrator/process.h"
 #include "orchestrator/runner.h"
+#include "support/scratch_directory.h"
+#include "support/toy_claim.h"
 
 namespace proofline::orchestrator::slurm_testing {
 
-/// A fresh directory under $TMPDIR, removed when the object goes.
-class ScratchDirectory {
+/// Scratch directories named proofline-slurm-test-XXXXXX.
+class ScratchDirectory : public test_support::ScratchDirectory {
  public:
-  ScratchDirectory() {
-    const char* tmp = std::getenv("TMPDIR");
-    std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/proofline-slurm-test-XXXXXX";
-    path_ = ::mkdtemp(pattern.data()) ? pattern : std::string();
-  }
-  ~ScratchDirectory() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  const std::string& path() const { return path_; }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
+  ScratchDirectory() : test_support::ScratchDirectory("proofline-slurm-test") {}
 };
 
-inline std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-inline void write_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-}
+using test_support::read_file;
+using test_support::write_file;
 
 /// A test agent (tests/slurm/agents/NAME), by absolute path.
 inline std::string agent(const std::string& name) {
@@ -61,17 +39,7 @@ inline std::string agent(const std::string& name) {
 inline Claim toy_claim(const std::string& directory, const std::string& id,
                        const std::vector<std::string>& rebuilds,
                        const std::vector<std::string>& skeptics = {}) {
-  nlohmann::json document = {{"id", id},
-                             {"title", "Toy growth"},
-                             {"statement", "y at least doubles over the sweep"},
-                             {"metrics", {{"y", "series"}}},
-                             {"rule",
-                              {{"let", {{"gain", "last(y) / first(y)"}}},
-                               {"confirmed", "gain >= 2"},
-                               {"broken", "gain < 2"}}},
-                             {"rebuilds", nlohmann::json::array()},
-                             {"skeptics", nlohmann::json::array()},
-                             {"quorum", 1}};
+  nlohmann::json document = test_support::toy_claim_document(id);
   int k = 0;
   for (const std::string& path : rebuilds)
     document["rebuilds"].push_back({{"agent", path}, {"params", {{"k", ++k}}}});
