@@ -1,7 +1,7 @@
 // One full conditioning evaluation (FK, J_nu_e, Jv_bar, J⊕, Γ and the three σ_min)
 // through ffsm's own kinematics and through MuJoCo's routines (mj_kinematics,
 // mj_comPos, mj_jacSite, mj_jacSubtreeCom), in one binary. Γ is assembled by the
-// same code for both; the σ_min step is either the fast method of conditioning.h or
+// same code for both; the σ_min step is either the fast method of sigma_min.h or
 // a plain Eigen::JacobiSVD, so the four combinations separate kinematics from
 // linear algebra. The headline ratio: MujocoJacobiSvd / OursFastSigma.
 #include <benchmark/benchmark.h>

@@ -1,5 +1,6 @@
 add_library(proofline_ffsm
   conditioning.cc
+  sigma_min.cc
   dynamics.cc
   free_flyer.cc
   kinematics.cc

@@ -5,17 +5,11 @@
 //   for reports and the `ffsm conditioning` command.
 // - evaluate_sigma_min: only the three σ_min, fast (no SVD); for sweeps and maps.
 //
-// Fast σ_min method. σ_min(A) = 1/‖A⁻¹‖₂ = 1/√λ_max(A⁻ᵀA⁻¹): A⁻¹ from an LU
-// factorization (for Γ, the closed-form inverse built on J⊕'s LU), then the largest
-// eigenvalue of the symmetric Gram matrix by Householder tridiagonalization and
-// implicit QL. Why not the eigenvalues of AᵀA: squaring loses every σ below
-// √ε·σ_max ≈ 1e-8, so a singular Γ would read 1e-8 instead of ~1e-17. The largest
-// eigenvalue of A⁻ᵀA⁻¹ is computed to relative accuracy ε, and A⁻¹ by a backward
-// stable LU, so the absolute error of σ_min is O(ε·‖A‖), like an SVD's. An exactly
-// zero pivot gives σ_min = 0. Tested against Eigen::JacobiSVD (conditioning_test).
+// The fast method and its accuracy argument: sigma_min.h.
 
 #include "ffsm/data.h"
 #include "ffsm/model.h"
+#include "ffsm/sigma_min.h"
 
 namespace proofline::ffsm {
 
@@ -47,7 +41,7 @@ struct SigmaMinima {
 Conditioning evaluate_conditioning(const Model& model, Data& data, const Pose& base_pose,
                                    const JointVector& q);
 
-/// Runs the pipeline and the fast σ_min method above (no Γ⁻¹ failure: a singular
+/// Runs the pipeline and the fast σ_min method of sigma_min.h (no Γ⁻¹ failure: a singular
 /// J⊕ gives σ_min(J⊕) = σ_min(Γ) = 0). Allocation-free.
 SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_pose,
                                const JointVector& q);
@@ -55,11 +49,5 @@ SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_
 /// Descending singular values (Eigen::JacobiSVD, values only).
 SingularValues6 singular_values(const Matrix6& a);
 SingularValues12 singular_values(const Matrix12& a);
-
-/// σ_min by the fast method above.
-double sigma_min(const Matrix6& a);
-/// σ_min(A) from a precomputed inverse: 1/‖A⁻¹‖₂.
-double sigma_min_from_inverse(const Matrix6& a_inverse);
-double sigma_min_from_inverse(const Matrix12& a_inverse);
 
 }  // namespace proofline::ffsm

@@ -78,20 +78,6 @@ TEST_F(ConditioningTest, FastSigmaMinStaysAccurateApproachingTheElbowSingularity
   }
 }
 
-TEST_F(ConditioningTest, SigmaMinOfAnExactlySingularMatrixIsZero) {
-  Matrix6 a = Matrix6::Identity();
-  a(3, 3) = 0.0;
-  EXPECT_EQ(sigma_min(a), 0.0);
-}
-
-TEST_F(ConditioningTest, SigmaMinFromInverseOfAKnownDiagonal) {
-  Matrix12 inverse = Matrix12::Zero();
-  for (int i = 0; i < 12; ++i) inverse(i, i) = 1.0 / (i + 1.0);  // σ(A) = 1..12
-  const Eigen::Matrix<double, 12, 12> q =
-      Eigen::HouseholderQR<Matrix12>(Matrix12::Random()).householderQ();
-  EXPECT_NEAR(sigma_min_from_inverse(Matrix12(q * inverse * q.transpose())), 1.0, 1e-14);
-}
-
 TEST_F(ConditioningTest, ConditioningFieldsFollowTheirDefinitions) {
   const Pose base = random_.base_pose();
   const JointVector q = random_.joints();

@@ -1,0 +1,41 @@
+#pragma once
+// The smallest singular value of a small square matrix, fast and without an SVD.
+//
+// Method. σ_min(A) = 1/‖A⁻¹‖₂ = 1/√λ_max(A⁻ᵀA⁻¹): A⁻¹ from an LU factorization with
+// partial pivoting (for Γ, the closed-form inverse of free_flyer.h built on J⊕'s),
+// then the largest eigenvalue of the symmetric Gram matrix by Householder
+// tridiagonalization and Laguerre's method on the tridiagonal's characteristic
+// polynomial. Why not the eigenvalues of AᵀA: squaring loses every σ below
+// √ε·σ_max ≈ 1e-8, so a singular Γ would read 1e-8 instead of ~1e-17. The largest
+// eigenvalue of A⁻ᵀA⁻¹ is computed to relative accuracy O(ε), and A⁻¹ by a backward
+// stable LU, so the absolute error of σ_min is O(ε·‖A‖), like an SVD's.
+//
+// Why hand-written kernels and not Eigen's PartialPivLU, Tridiagonalization and
+// matrix product: for 6×6 and 12×12 those dispatch to blocked, dynamic-size code
+// whose set-up costs more than the arithmetic; these loops have compile-time sizes.
+// Tested against Eigen::JacobiSVD and Eigen::SelfAdjointEigenSolver
+// (tests/ffsm/sigma_min_test.cc); timed in bench/ffsm/conditioning_bench.cc.
+
+#include "ffsm/data.h"
+#include "ffsm/spatial.h"
+
+namespace proofline::ffsm {
+
+/// σ_min(A) by the method above; 0 when LU meets an exactly zero pivot or A⁻¹ is not
+/// finite. Allocation-free.
+double sigma_min(const Matrix6& a);
+
+/// σ_min(A) = 1/‖A⁻¹‖₂ from a precomputed A⁻¹; 0 when A⁻¹ has a non-finite entry.
+double sigma_min_from_inverse(const Matrix6& a_inverse);
+double sigma_min_from_inverse(const Matrix12& a_inverse);
+
+/// A⁻¹ by LU with partial pivoting. \return false, leaving `inverse` unspecified, for
+/// an exactly zero pivot or a non-finite result.
+bool invert(const Matrix6& a, Matrix6& inverse);
+
+/// λ_max of a symmetric positive semi-definite matrix (only the lower triangle is
+/// read); 0 for the zero matrix.
+double largest_eigenvalue(const Matrix6& symmetric);
+double largest_eigenvalue(const Matrix12& symmetric);
+
+}  // namespace proofline::ffsm

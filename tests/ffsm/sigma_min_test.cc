@@ -1,0 +1,159 @@
+// The fast σ_min kernels against Eigen's own decompositions: invert against
+// PartialPivLU, largest_eigenvalue against SelfAdjointEigenSolver, σ_min against
+// JacobiSVD on matrices built from prescribed singular values (A = U·diag(σ)·Vᵀ with
+// random orthogonal U, V), so the expected answer is known independently of both.
+#include "ffsm/sigma_min.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <random>
+
+namespace proofline::ffsm {
+namespace {
+
+template <int N>
+Eigen::Matrix<double, N, N> random_orthogonal(std::mt19937& engine) {
+  std::normal_distribution<double> normal;
+  Eigen::Matrix<double, N, N> g;
+  for (int i = 0; i < N * N; ++i) g.data()[i] = normal(engine);
+  return Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(g).householderQ();
+}
+
+// U·diag(sigma)·Vᵀ: a matrix whose singular values are exactly `sigma` (to rounding).
+template <int N>
+Eigen::Matrix<double, N, N> with_singular_values(const Eigen::Matrix<double, N, 1>& sigma,
+                                                 std::mt19937& engine) {
+  return random_orthogonal<N>(engine) * sigma.asDiagonal() *
+         random_orthogonal<N>(engine).transpose();
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> log_uniform_spectrum(double smallest, std::mt19937& engine) {
+  std::uniform_real_distribution<double> exponent(std::log10(smallest), 0.0);
+  Eigen::Matrix<double, N, 1> sigma;
+  for (int i = 0; i < N; ++i) sigma(i) = std::pow(10.0, exponent(engine));
+  sigma(0) = 1.0;
+  sigma(N - 1) = smallest;
+  return sigma;
+}
+
+class SigmaMinTest : public ::testing::Test {
+ protected:
+  std::mt19937 engine_{2026};
+};
+
+TEST_F(SigmaMinTest, InverseEqualsEigensPartialPivLu) {
+  std::uniform_real_distribution<double> entry(-1.0, 1.0);
+  for (int s = 0; s < 200; ++s) {
+    Matrix6 a;
+    for (int i = 0; i < 36; ++i) a.data()[i] = entry(engine_);
+    Matrix6 ours;
+    ASSERT_TRUE(invert(a, ours));
+    const Matrix6 eigen = Eigen::PartialPivLU<Matrix6>(a).inverse();
+    const double scale = eigen.cwiseAbs().maxCoeff();
+    EXPECT_LT((ours - eigen).cwiseAbs().maxCoeff(), 1e-12 * scale) << "sample " << s;
+    EXPECT_LT((a * ours - Matrix6::Identity()).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  }
+}
+
+TEST_F(SigmaMinTest, InverseNeedsPivoting) {
+  // A zero leading entry: LU without row exchanges would divide by zero.
+  Matrix6 a = Matrix6::Identity();
+  a.block<2, 2>(0, 0) << 0.0, 1.0, 1.0, 0.0;
+  Matrix6 inverse;
+  ASSERT_TRUE(invert(a, inverse));
+  EXPECT_EQ(inverse, a);  // a permutation is its own inverse here
+}
+
+TEST_F(SigmaMinTest, InverseRefusesAnExactlySingularMatrix) {
+  Matrix6 a = Matrix6::Random();
+  a.col(4) = 2.0 * a.col(1);
+  a.row(5).setZero();
+  Matrix6 inverse;
+  EXPECT_FALSE(invert(a, inverse));
+  EXPECT_EQ(sigma_min(a), 0.0);
+}
+
+TEST_F(SigmaMinTest, LargestEigenvalueEqualsSelfAdjointEigenSolver) {
+  for (int s = 0; s < 200; ++s) {
+    const Matrix12 x = with_singular_values<12>(log_uniform_spectrum<12>(1e-6, engine_), engine_);
+    const Matrix12 spd = x.transpose() * x;
+    const double expected = Eigen::SelfAdjointEigenSolver<Matrix12>(spd).eigenvalues()(11);
+    EXPECT_NEAR(largest_eigenvalue(spd), expected, 1e-13 * expected) << "sample " << s;
+    const Matrix6 y = with_singular_values<6>(log_uniform_spectrum<6>(1e-6, engine_), engine_);
+    const Matrix6 spd6 = y.transpose() * y;
+    const double expected6 = Eigen::SelfAdjointEigenSolver<Matrix6>(spd6).eigenvalues()(5);
+    EXPECT_NEAR(largest_eigenvalue(spd6), expected6, 1e-13 * expected6) << "sample " << s;
+  }
+}
+
+TEST_F(SigmaMinTest, LargestEigenvalueOfClusteredAndRepeatedSpectra) {
+  // Repeated top eigenvalue, a cluster 1e-12 apart, and an already diagonal matrix
+  // (every Householder step skipped).
+  Eigen::Matrix<double, 12, 1> repeated = Eigen::Matrix<double, 12, 1>::Constant(0.5);
+  repeated.head<3>().setConstant(2.0);
+  Eigen::Matrix<double, 12, 1> cluster = Eigen::Matrix<double, 12, 1>::LinSpaced(12, 0.1, 1.0);
+  cluster(10) = 1.0 - 1e-12;
+  for (const auto& spectrum : {repeated, cluster}) {
+    const Matrix12 q = random_orthogonal<12>(engine_);
+    const Matrix12 spd = q * spectrum.asDiagonal() * q.transpose();
+    // q·Λ·qᵀ itself carries O(Nε) relative rounding.
+    EXPECT_NEAR(largest_eigenvalue(spd), spectrum.maxCoeff(), 1e-14 * spectrum.maxCoeff());
+    EXPECT_NEAR(largest_eigenvalue(Matrix12(spectrum.asDiagonal())), spectrum.maxCoeff(), 1e-15);
+  }
+  EXPECT_EQ(largest_eigenvalue(Matrix12(Matrix12::Zero())), 0.0);
+  EXPECT_EQ(largest_eigenvalue(Matrix6(Matrix6::Identity())), 1.0);
+}
+
+TEST_F(SigmaMinTest, SigmaMinEqualsTheSmallestPrescribedSingularValue) {
+  // Condition numbers up to 1e15: the error stays O(ε·σ_max), as for an SVD.
+  for (double smallest : {1e-1, 1e-4, 1e-8, 1e-12, 1e-15}) {
+    for (int s = 0; s < 50; ++s) {
+      const Matrix6 a =
+          with_singular_values<6>(log_uniform_spectrum<6>(smallest, engine_), engine_);
+      const double svd = Eigen::JacobiSVD<Matrix6>(a).singularValues()(5);
+      EXPECT_NEAR(sigma_min(a), svd, 1e-14 + 1e-10 * svd) << "smallest " << smallest;
+      EXPECT_NEAR(sigma_min(a), smallest, 1e-14 + 1e-10 * smallest) << "smallest " << smallest;
+      const Matrix12 b =
+          with_singular_values<12>(log_uniform_spectrum<12>(smallest, engine_), engine_);
+      const double svd12 = Eigen::JacobiSVD<Matrix12>(b).singularValues()(11);
+      const Matrix12 b_inverse = Eigen::PartialPivLU<Matrix12>(b).inverse();
+      EXPECT_NEAR(sigma_min_from_inverse(b_inverse), svd12, 1e-14 + 1e-10 * svd12)
+          << "smallest " << smallest;
+    }
+  }
+}
+
+TEST_F(SigmaMinTest, SigmaMinDoesNotOverflowOrUnderflowAtExtremeScales) {
+  // σ_min scales with A: at 1e±150 the Gram matrix of an unscaled A⁻¹ would overflow
+  // or underflow to zero.
+  const Matrix6 a = with_singular_values<6>(log_uniform_spectrum<6>(1e-3, engine_), engine_);
+  const double reference = sigma_min(a);
+  for (double scale : {1e-150, 1e150}) {
+    EXPECT_NEAR(sigma_min(Matrix6(scale * a)) / scale, reference, 1e-12 * reference)
+        << "scale " << scale;
+  }
+}
+
+TEST_F(SigmaMinTest, SigmaMinFromInverseOfAKnownDiagonal) {
+  Matrix12 inverse = Matrix12::Zero();
+  for (int i = 0; i < 12; ++i) inverse(i, i) = 1.0 / (i + 1.0);  // σ(A) = 1..12
+  const Matrix12 q = random_orthogonal<12>(engine_);
+  EXPECT_NEAR(sigma_min_from_inverse(Matrix12(q * inverse * q.transpose())), 1.0, 1e-14);
+  EXPECT_EQ(sigma_min_from_inverse(Matrix12(inverse)), 1.0);
+}
+
+TEST_F(SigmaMinTest, NonFiniteInverseGivesZero) {
+  Matrix12 inverse = Matrix12::Identity();
+  inverse(3, 7) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(sigma_min_from_inverse(inverse), 0.0);
+  inverse(3, 7) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(sigma_min_from_inverse(inverse), 0.0);
+}
+
+}  // namespace
+}  // namespace proofline::ffsm
