@@ -11,18 +11,15 @@ if(TARGET proofline_models)
   target_link_libraries(proofline_orchestrator PUBLIC proofline_models)
 endif()
 
-# Provenance names the commit the programs were configured from (with "-dirty"
-# when the work tree had uncommitted changes then); reconfigure to refresh it.
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse HEAD
-                OUTPUT_VARIABLE proofline_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT proofline_commit)
-  set(proofline_commit unknown)
-else()
-  execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} status --porcelain --untracked-files=no
-                  OUTPUT_VARIABLE proofline_dirty OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(proofline_dirty)
-    string(APPEND proofline_commit "-dirty")
-  endif()
-endif()
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/runner.cc PROPERTIES
-  COMPILE_DEFINITIONS PROOFLINE_PROJECT_COMMIT="${proofline_commit}")
+# Provenance names the commit the programs were built from (with "-dirty" when
+# tracked files had uncommitted changes): project_commit.cmake regenerates
+# project_commit.cc on every build, touching it only when the commit changes.
+set(project_commit_source ${CMAKE_CURRENT_BINARY_DIR}/project_commit.cc)
+add_custom_target(proofline_project_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${project_commit_source}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/project_commit.cmake
+  BYPRODUCTS ${project_commit_source}
+  COMMENT "Stamping the project commit"
+  VERBATIM)
+target_sources(proofline_orchestrator PRIVATE ${project_commit_source})
+add_dependencies(proofline_orchestrator proofline_project_commit)

@@ -20,10 +20,6 @@
 #include "orchestrator/stop_signals.h"
 #include "orchestrator/verdict_recording.h"
 
-#ifndef PROOFLINE_PROJECT_COMMIT
-#define PROOFLINE_PROJECT_COMMIT "unknown"
-#endif
-
 namespace proofline::orchestrator {
 namespace {
 
@@ -59,8 +55,11 @@ struct Prepared {
 
 }  // namespace
 
+// Defined in the project_commit.cc that the build generates (CMakeLists.txt).
+extern const char kProjectCommit[];
+
 const std::string& project_commit() {
-  static const std::string commit = PROOFLINE_PROJECT_COMMIT;
+  static const std::string commit = kProjectCommit;
   return commit;
 }
 

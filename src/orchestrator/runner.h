@@ -27,7 +27,8 @@
 
 namespace proofline::orchestrator {
 
-/// The project commit this build was configured from, or "unknown".
+/// The project commit this build was built from ("-dirty" appended when tracked files
+/// had uncommitted changes), or "unknown" outside a git checkout.
 const std::string& project_commit();
 
 struct RunOptions {

@@ -4,10 +4,8 @@ if(NOT TARGET proofline_orchestrator OR NOT TARGET ffsm-study)
 endif()
 proofline_test(agents_process_test SOURCES agents_process_test.cc agent_runner.cc
                LIBS proofline_orchestrator)
-target_include_directories(agents_process_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_dependencies(agents_process_test rebuild-linear rebuild-cubic rebuild-mujoco
                  skeptic-mass-scaling skeptic-standoff skeptic-mechanism ffsm-study)
 proofline_test(agents_agreement_test SOURCES agents_agreement_test.cc agent_runner.cc
                LIBS proofline_orchestrator)
-target_include_directories(agents_agreement_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_dependencies(agents_agreement_test rebuild-linear rebuild-cubic rebuild-mujoco ffsm-study)

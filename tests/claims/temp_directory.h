@@ -1,30 +1,17 @@
 #pragma once
-// A fresh directory per test, removed afterwards, and small file helpers.
-
-#include <stdlib.h>
+// A fresh directory per test, removed afterwards, that also writes files into itself.
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "support/scratch_directory.h"
+
 namespace proofline::testing {
 
-class TempDirectory {
+class TempDirectory : public test_support::ScratchDirectory {
  public:
-  TempDirectory() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "proofline-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDirectory() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  TempDirectory(const TempDirectory&) = delete;
-  TempDirectory& operator=(const TempDirectory&) = delete;
-
-  const std::string& path() const { return path_; }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
+  TempDirectory() : ScratchDirectory("proofline") {}
 
   /// Writes `contents` to `name` (creating parent directories) and returns its path.
   std::string write(const std::string& name, const std::string& contents,
@@ -38,9 +25,6 @@ class TempDirectory {
     }
     return target;
   }
-
- private:
-  std::string path_;
 };
 
 }  // namespace proofline::testing

@@ -18,6 +18,7 @@
 #include "common/json_file.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
+#include "support/scratch_directory.h"
 
 extern char** environ;
 
@@ -28,29 +29,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-class Scratch {
- public:
-  Scratch() {
-    const char* tmp = std::getenv("TMPDIR");
-    std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/proofline-e2e-XXXXXX";
-    path_ = ::mkdtemp(pattern.data()) ? pattern : std::string();
-  }
-  ~Scratch() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using Scratch = test_support::ScratchDirectory;
+using test_support::read_file;
 
 // A running program whose stdout and stderr go to files.
 struct Program {
@@ -98,8 +78,8 @@ Finished wait_for(const Program& program) {
   ::waitpid(program.pid, &status, 0);
   Finished finished;
   finished.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  finished.out = slurp(program.out_file);
-  finished.err = slurp(program.err_file);
+  finished.out = read_file(program.out_file);
+  finished.err = read_file(program.err_file);
   return finished;
 }
 
@@ -251,7 +231,7 @@ TEST(RunEndToEndTest, SigintKillsAgentsKeepsFinishedVerdictsAndARerunCompletesTh
   while (std::chrono::steady_clock::now() < give_up) {
     slow.clear();
     for (const auto& entry : fs::directory_iterator(scratch.file("pids")))
-      slow.push_back(std::stoi(slurp(entry.path().string())));
+      slow.push_back(std::stoi(read_file(entry.path().string())));
     if (slow.size() == 2 && verdicts(ledger).size() == 2) break;
     std::this_thread::sleep_for(20ms);
   }

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
-#include <stdlib.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include "common/canonical_json.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
+#include "support/scratch_directory.h"
 
 namespace proofline::ledger::testing {
 
@@ -26,29 +26,11 @@ namespace proofline::ledger::testing {
 /// A fresh directory, removed with its contents at the end of the test. Tests
 /// that fork many writers prefer a memory file system (/dev/shm): SIGKILL and
 /// lock contention behave the same there, and fsync costs nothing.
-class TempDir {
+class TempDir : public test_support::ScratchDirectory {
  public:
-  explicit TempDir(bool prefer_memory = false) {
-    std::string base = "/tmp";
-    if (const char* tmpdir = std::getenv("TMPDIR"); tmpdir != nullptr && *tmpdir != '\0') {
-      base = tmpdir;
-    }
-    if (prefer_memory && ::access("/dev/shm", W_OK) == 0) base = "/dev/shm";
-    std::string pattern = base + "/proofline-ledger-test-XXXXXX";
-    if (::mkdtemp(pattern.data()) == nullptr) ADD_FAILURE() << "mkdtemp " << pattern;
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::permissions(path_, std::filesystem::perms::owner_all,
-                                 std::filesystem::perm_options::add, ignored);
-    std::filesystem::remove_all(path_, ignored);
-  }
-  const std::string& path() const { return path_; }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
+  explicit TempDir(bool prefer_memory = false)
+      : ScratchDirectory("proofline-ledger-test",
+                         prefer_memory && ::access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "") {}
 };
 
 inline NewEntry verdict(const std::string& claim_id, int index) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <map>
 
@@ -219,8 +220,25 @@ TEST_F(FaultRunTest, ProvenanceNamesAgentModelHostAndTimes) {
             provenance.at("end_time").get<std::string>());
   EXPECT_EQ(provenance.at("exit_status"), 0);
   EXPECT_EQ(provenance.at("stderr_tail"), "good agent measured\n");
-  EXPECT_FALSE(provenance.at("project_commit").get<std::string>().empty());
+  EXPECT_EQ(provenance.at("project_commit"), project_commit());
   EXPECT_EQ(good.at("params"), json({{"k", 2}}));
+}
+
+// The stamp names the commit of the source tree that was built: git's own answer,
+// read here independently of the build.
+TEST(ProjectCommitTest, NamesTheSourceTreesHeadCommit) {
+  const std::string command =
+      "git -C '" + std::string(PROOFLINE_SOURCE_DIR) + "' rev-parse HEAD 2>/dev/null";
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char line[128] = {0};
+  const bool read = std::fgets(line, sizeof line, pipe) != nullptr;
+  const int status = ::pclose(pipe);
+  if (!read || status != 0) GTEST_SKIP() << "the source tree is not a git checkout";
+  const std::string head = std::string(line).substr(0, 40);
+  const std::string& stamped = project_commit();
+  EXPECT_EQ(stamped.substr(0, 40), head);
+  EXPECT_TRUE(stamped.size() == 40 || stamped.substr(40) == "-dirty") << stamped;
 }
 
 // ---------------------------------------------------------------------------

@@ -4,14 +4,12 @@ if(NOT TARGET proofline_orchestrator)
   return()
 endif()
 proofline_test(slurm_spool_test SOURCES spool_test.cc LIBS proofline_orchestrator)
-target_include_directories(slurm_spool_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 # Not through proofline_test: these tests share one cluster, and one of them marks
 # its node DOWN, so ctest must never run two of them at once (RESOURCE_LOCK).
 add_executable(slurm_executor_test slurm_executor_test.cc)
 target_link_libraries(slurm_executor_test PRIVATE proofline_orchestrator GTest::gtest
                                                   GTest::gtest_main)
-target_include_directories(slurm_executor_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(slurm_executor_test PRIVATE
   PROOFLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

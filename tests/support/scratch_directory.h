@@ -16,20 +16,25 @@
 
 namespace proofline::test_support {
 
-/// A fresh directory $TMPDIR/PREFIX-XXXXXX (/tmp when TMPDIR is unset or empty),
-/// removed with everything in it when the object goes. Throws std::runtime_error
-/// when it cannot be created.
+/// A fresh directory BASE/PREFIX-XXXXXX, BASE being $TMPDIR (/tmp when TMPDIR is
+/// unset or empty) unless given, removed with everything in it when the object
+/// goes, even after a test took away its write permission. Throws
+/// std::runtime_error when it cannot be created.
 class ScratchDirectory {
  public:
-  explicit ScratchDirectory(const std::string& prefix = "proofline-test") {
+  explicit ScratchDirectory(const std::string& prefix = "proofline-test",
+                            const std::string& base = "") {
     const char* tmp = std::getenv("TMPDIR");
-    std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/" + prefix + "-XXXXXX";
+    const std::string parent = !base.empty() ? base : tmp && *tmp ? tmp : "/tmp";
+    std::string pattern = parent + "/" + prefix + "-XXXXXX";
     if (::mkdtemp(pattern.data()) == nullptr)
       throw std::runtime_error(pattern + ": mkdtemp: " + std::strerror(errno));
     path_ = pattern;
   }
   ~ScratchDirectory() {
     std::error_code ignored;
+    std::filesystem::permissions(path_, std::filesystem::perms::owner_all,
+                                 std::filesystem::perm_options::add, ignored);
     std::filesystem::remove_all(path_, ignored);
   }
   ScratchDirectory(const ScratchDirectory&) = delete;
