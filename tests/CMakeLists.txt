@@ -9,6 +9,11 @@ function(proofline_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   # Shared fixtures live in tests/support/ ("support/scratch_directory.h").
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  # The test code itself needs no -O3, and compiles about a third faster at -O1;
+  # the libraries and programs under test keep the Release flags.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   target_compile_definitions(${name} PRIVATE
     PROOFLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
