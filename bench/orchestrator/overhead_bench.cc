@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "common/json_file.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "models/default_model.h"
@@ -117,17 +118,9 @@ BENCHMARK(BM_AppendVerdict)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_RunJobs(benchmark::State& state) {
   const int jobs_per_run = static_cast<int>(state.range(0));
   const std::string directory = scratch_directory();
-  json document = {{"id", "bench"},
-                   {"title", "Bench"},
-                   {"statement", "y at least doubles over the sweep"},
-                   {"metrics", {{"y", "series"}}},
-                   {"rule",
-                    {{"let", {{"gain", "last(y) / first(y)"}}},
-                     {"confirmed", "gain >= 2"},
-                     {"broken", "gain < 2"}}},
-                   {"rebuilds", json::array()},
-                   {"skeptics", json::array()},
-                   {"quorum", 1}};
+  // The shipped toy claim, its roster replaced by the trivial agent.
+  json document = read_json_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/toy-growth.json");
+  document["rebuilds"] = json::array();
   for (int i = 0; i < jobs_per_run; ++i)
     document["rebuilds"].push_back({{"agent", "./bench_trivial_agent"}, {"params", {{"i", i}}}});
   const Claim claim = claim_from_document(document, std::string(PROOFLINE_BIN_DIR) + "/bench.json",

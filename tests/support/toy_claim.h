@@ -4,22 +4,19 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "common/json_file.h"
+
 namespace proofline::test_support {
 
-/// The claim document of claims/toy-growth.json under the id `id`, with empty
-/// "rebuilds" and "skeptics" for the test to fill.
+/// The shipped claims/toy-growth.json under the id `id`, with empty "rebuilds" and
+/// "skeptics" for the test to fill.
 inline nlohmann::json toy_claim_document(const std::string& id = "toy-growth") {
-  return {{"id", id},
-          {"title", "Toy growth"},
-          {"statement", "y at least doubles over the sweep"},
-          {"metrics", {{"y", "series"}}},
-          {"rule",
-           {{"let", {{"gain", "last(y) / first(y)"}}},
-            {"confirmed", "gain >= 2"},
-            {"broken", "gain < 2"}}},
-          {"rebuilds", nlohmann::json::array()},
-          {"skeptics", nlohmann::json::array()},
-          {"quorum", 1}};
+  nlohmann::json document =
+      read_json_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/toy-growth.json");
+  document["id"] = id;
+  document["rebuilds"] = nlohmann::json::array();
+  document["skeptics"] = nlohmann::json::array();
+  return document;
 }
 
 }  // namespace proofline::test_support
