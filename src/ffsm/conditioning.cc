@@ -54,17 +54,9 @@ SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_
   s.J_plus = sigma_min_from_inverse(k);
   // Γ⁻¹ in closed form (free_flyer.h), times blockdiag(R_tb, I₃, I₆) on the right: an
   // orthogonal factor, so the singular values are Γ⁻¹'s, and the R_tbᵀ block becomes I₃.
-  const Vector3 p_bc =
-      data.base_pose.rotation.transpose() * (data.com - data.base_pose.translation);
-  const Eigen::Matrix<double, 6, 3> k_g = k * omega_coupling(data);
   Matrix12 inv;
-  inv.setZero();
+  gamma_inverse_from(data, k, inv);
   inv.block<3, 3>(0, 0).setIdentity();
-  inv.block<3, 3>(0, 3) = skew(p_bc) + data.Jv_bar * k_g;
-  inv.block<3, 6>(0, 6) = -data.Jv_bar * k;
-  inv.block<3, 3>(3, 3).setIdentity();
-  inv.block<6, 3>(6, 3) = -k_g;
-  inv.block<6, 6>(6, 6) = k;
   s.gamma = sigma_min_from_inverse(inv);
   return s;
 }

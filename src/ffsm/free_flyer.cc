@@ -13,6 +13,19 @@ constexpr double kSingularRcond = 4.0 * std::numeric_limits<double>::epsilon();
 
 }  // namespace
 
+void gamma_inverse_from(const Data& data, const Matrix6& k, Matrix12& inv) {
+  const Matrix3& r_tb = data.base_pose.rotation;
+  const Vector3 p_bc = r_tb.transpose() * (data.com - data.base_pose.translation);
+  const Eigen::Matrix<double, 6, 3> k_g = k * omega_coupling(data);
+  inv.setZero();
+  inv.block<3, 3>(0, 0) = r_tb.transpose();
+  inv.block<3, 3>(0, 3) = skew(p_bc) + data.Jv_bar * k_g;
+  inv.block<3, 6>(0, 6) = -data.Jv_bar * k;
+  inv.block<3, 3>(3, 3).setIdentity();
+  inv.block<6, 3>(6, 3) = -k_g;
+  inv.block<6, 6>(6, 6) = k;
+}
+
 Eigen::Matrix<double, 6, 3> omega_coupling(const Data& data) {
   const Matrix3 r_et = data.frame_pose.rotation.transpose();
   const Matrix3 r_eb = r_et * data.base_pose.rotation;
@@ -50,17 +63,7 @@ bool gamma_inverse(const Model&, Data& data) {
   if (!(lu.rcond() >= kSingularRcond)) return false;
   const Matrix6 k = lu.inverse();  // J⊕⁻¹
   if (!k.allFinite()) return false;
-  const Matrix3& r_tb = data.base_pose.rotation;
-  const Vector3 p_bc = r_tb.transpose() * (data.com - data.base_pose.translation);
-  const Eigen::Matrix<double, 6, 3> k_g = k * omega_coupling(data);
-  Matrix12& inv = data.gamma_inv;
-  inv.setZero();
-  inv.block<3, 3>(0, 0) = r_tb.transpose();
-  inv.block<3, 3>(0, 3) = skew(p_bc) + data.Jv_bar * k_g;
-  inv.block<3, 6>(0, 6) = -data.Jv_bar * k;
-  inv.block<3, 3>(3, 3).setIdentity();
-  inv.block<6, 3>(6, 3) = -k_g;
-  inv.block<6, 6>(6, 6) = k;
+  gamma_inverse_from(data, k, data.gamma_inv);
   return true;
 }
 

@@ -32,6 +32,10 @@ const Gamma& gamma(const Model& model, Data& data);
 /// precision (a zero LU pivot or a non-finite inverse); true and data.gamma_inv otherwise.
 bool gamma_inverse(const Model& model, Data& data);
 
+/// The closed form of gamma_inverse from a J⊕⁻¹ the caller already has, into `out`.
+/// \pre circumcentroidal_jacobian ran; `j_plus_inverse` is J⊕⁻¹.
+void gamma_inverse_from(const Data& data, const Matrix6& j_plus_inverse, Matrix12& out);
+
 /// G_ωb = [[p_ec]× R_eb ; R_eb] (6×3). \pre center_of_mass ran.
 Eigen::Matrix<double, 6, 3> omega_coupling(const Data& data);
 

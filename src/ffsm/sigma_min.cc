@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace proofline::ffsm {
 namespace {
@@ -88,7 +89,8 @@ double largest_tridiagonal_eigenvalue(const double (&d)[N], const double (&e)[N 
     trace += a[k];
   }
   // The trace is exact up to O(Nε) rounding, which could put it a hair below λ_max.
-  double x = std::min(gershgorin, trace * (1.0 + 64.0 * N * 2.220446049250313e-16));
+  double x =
+      std::min(gershgorin, trace * (1.0 + 64.0 * N * std::numeric_limits<double>::epsilon()));
   if (!(x > 0.0)) return 0.0;
   for (int iteration = 0; iteration < 50; ++iteration) {
     double p0 = 1.0, p0d = 0.0, p0dd = 0.0;     // p_{k-1} and its derivatives
