@@ -21,10 +21,13 @@ add_library(proofline_agent_mujoco STATIC
   common/com_study_mujoco.cc
   common/mujoco_arm.cc
   common/mujoco_arm_description.cc
+  common/mujoco_com_held.cc
   common/mujoco_fidelity.cc
+  common/mujoco_free_floating.cc
   common/mujoco_ik.cc
   common/mujoco_legs.cc
   common/mujoco_mjcf_writer.cc
+  common/mujoco_scaled_model.cc
 )
 target_link_libraries(proofline_agent_mujoco PUBLIC proofline_agent_support mujoco::mujoco
                                                     Eigen3::Eigen)
@@ -36,7 +39,9 @@ add_library(proofline_agent_ffsm STATIC
   common/com_study_ffsm.cc
   common/ffsm_path.cc
 )
-target_link_libraries(proofline_agent_ffsm PUBLIC proofline_agent_support proofline_ffsm)
+# The α = 1 check of the src/ffsm path compares with the job's model loaded through MuJoCo.
+target_link_libraries(proofline_agent_ffsm PUBLIC proofline_agent_support proofline_ffsm
+                                                  proofline_agent_mujoco)
 
 add_executable(rebuild-linear rebuild_linear.cc)
 target_link_libraries(rebuild-linear PRIVATE proofline_agent_ffsm)
@@ -48,8 +53,11 @@ foreach(agent skeptic-mass-scaling skeptic-standoff skeptic-mechanism)
   add_executable(${agent} ${agent_source}.cc)
   target_link_libraries(${agent} PRIVATE proofline_agent_ffsm)
 endforeach()
+# skeptic-mechanism's engine "mujoco" (the com-cancellation v2 amendment) uses the MuJoCo path.
+target_link_libraries(skeptic-mechanism PRIVATE proofline_agent_mujoco)
 
 # ffsm-study links both paths; each engine's file uses only its own.
 add_executable(ffsm-study ffsm_study/main.cc ffsm_study/study_ffsm.cc ffsm_study/study_mujoco.cc
-                          ffsm_study/study_params.cc)
+                          ffsm_study/study_params.cc ffsm_study/grid.cc
+                          ffsm_study/journal_studies.cc)
 target_link_libraries(ffsm-study PRIVATE proofline_agent_ffsm proofline_agent_mujoco)

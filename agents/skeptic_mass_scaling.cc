@@ -29,6 +29,7 @@ Measurement measure(const Job& job) {
     for (double base_mass : base_masses) {
       ffsm::ScalingFamily family;
       family.mass_law = law;
+      family.options = ffsm_path::scale_options(job);
       family.options.base_mass = base_mass;
       const LegMeasurement leg = ffsm_path::fixed_bend(model, family, alphas, q_ref);
       nlohmann::json metrics = nlohmann::json::object();

@@ -1,7 +1,12 @@
 // skeptic-mechanism: is the mechanism the claim relies on there? Over mass laws ×
-// base masses × standoffs × both legs, on src/ffsm (agents/README.md):
-//   com_rotation_rows  max |rows 4–6 of (J⊕ − J_nu_e)| (the CoM correction must touch
-//                      only the translation rows);
+// base masses × standoffs × both legs, on src/ffsm (engine "ffsm", the default) or on
+// the MuJoCo path (engine "mujoco") (agents/README.md):
+//   com_rotation_rows  engine ffsm: max |rows 4–6 of (J⊕ − J_nu_e)| as the code builds
+//                      them (structural: zero by construction). Engine mujoco: physical —
+//                      max |ω_cam − (J q̇)_ω| over unit q̇, ω_cam the camera's angular
+//                      velocity MuJoCo reports with the base not rotating and translating
+//                      so that the CoM stays still (mujoco_com_held.h); also
+//                      com_translation_rows, the same for the translation rows against J⊕;
 //   jv_bar_ratio(α)    max ‖Jv_bar‖₂/‖J‖₂;
 //   haircut(α)         min σ_min(Γ)/σ_min(J).
 // Variants: the same three per leg.
@@ -13,7 +18,11 @@
 #include "common/agent_main.h"
 #include "common/configurations.h"
 #include "common/ffsm_path.h"
+#include "common/input_error.h"
 #include "common/leg_measurement.h"
+#include "common/mujoco_com_held.h"
+#include "common/mujoco_fidelity.h"
+#include "common/mujoco_legs.h"
 #include "common/result.h"
 #include "ffsm/conditioning.h"
 
@@ -29,6 +38,7 @@ struct Mechanism {
         haircut(points, std::numeric_limits<double>::infinity()),
         counted(points, 0) {}
   double com_rotation_rows = 0.0;
+  double com_translation_rows = -1.0;  ///< engine mujoco only
   std::vector<double> jv_bar_ratio;
   std::vector<double> haircut;
   std::vector<int> counted;
@@ -38,10 +48,16 @@ struct Mechanism {
     ffsm::Data data;
     const ffsm::Conditioning c =
         ffsm::evaluate_conditioning(scaled, data, ffsm::Pose::identity(), q);
-    com_rotation_rows =
-        std::max(com_rotation_rows, (data.J_plus - data.J).bottomRows<3>().cwiseAbs().maxCoeff());
-    jv_bar_ratio[point] = std::max(jv_bar_ratio[point], c.norm_Jv_bar / c.norm_J);
-    haircut[point] = std::min(haircut[point], c.sigma_min_gamma / c.sigma_min_J);
+    add_values((data.J_plus - data.J).bottomRows<3>().cwiseAbs().maxCoeff(), -1.0,
+               c.norm_Jv_bar / c.norm_J, c.sigma_min_gamma / c.sigma_min_J, point);
+  }
+
+  void add_values(double rotation_rows, double translation_rows, double ratio, double cut,
+                  std::size_t point) {
+    com_rotation_rows = std::max(com_rotation_rows, rotation_rows);
+    com_translation_rows = std::max(com_translation_rows, translation_rows);
+    jv_bar_ratio[point] = std::max(jv_bar_ratio[point], ratio);
+    haircut[point] = std::min(haircut[point], cut);
     ++counted[point];
   }
 
@@ -51,15 +67,111 @@ struct Mechanism {
     for (std::size_t i = 0; i < alphas.size(); ++i) {
       if (counted[i] == 0) ratio[i] = cut[i] = kNan;
     }
-    return {{"com_rotation_rows", number_or_null(com_rotation_rows)},
-            {"jv_bar_ratio", series("alpha", alphas, ratio)},
-            {"haircut", series("alpha", alphas, cut)}};
+    nlohmann::json out = {{"com_rotation_rows", number_or_null(com_rotation_rows)},
+                          {"jv_bar_ratio", series("alpha", alphas, ratio)},
+                          {"haircut", series("alpha", alphas, cut)}};
+    if (com_translation_rows >= 0.0) {
+      out["com_translation_rows"] = number_or_null(com_translation_rows);
+    }
+    return out;
   }
 };
+
+struct Grid {
+  std::vector<std::string> law_names;
+  std::vector<double> base_masses;
+  std::vector<JointAngles> standoffs;
+  std::vector<double> alphas;
+};
+
+Measurement report(const Mechanism& all, const Mechanism& bend, const Mechanism& held,
+                   const Grid& grid) {
+  Measurement out;
+  out.metrics = all.metrics(grid.alphas);
+  out.variants.push_back({{"label", "fixed-bend leg"},
+                          {"params", {{"leg", "fixed-bend"}}},
+                          {"metrics", bend.metrics(grid.alphas)}});
+  out.variants.push_back({{"label", "fixed-standoff leg"},
+                          {"params", {{"leg", "fixed-standoff"}}},
+                          {"metrics", held.metrics(grid.alphas)}});
+  out.notes["grid"] = std::to_string(grid.law_names.size()) + " mass laws x " +
+                      std::to_string(grid.base_masses.size()) + " base masses x " +
+                      std::to_string(grid.standoffs.size()) + " standoffs x 2 legs x " +
+                      std::to_string(grid.alphas.size()) + " alphas";
+  out.notes["ik_failures"] = all.failed;
+  return out;
+}
+
+// Engine mujoco: the MuJoCo path's scaled MJCF, legs and IK; com_rotation_rows physical.
+Measurement measure_mujoco(const Job& job, const Grid& grid) {
+  using namespace mujoco_path;
+  MujocoArm live = live_arm(job);
+  Mechanism all(grid.alphas.size()), bend(grid.alphas.size()), held(grid.alphas.size());
+  double com_speed = 0.0;
+  double fidelity = 0.0;
+  for (const std::string& law : grid.law_names) {
+    for (double base_mass : grid.base_masses) {
+      ScaledArmOptions options;
+      options.law = mass_law_exponents(law);
+      options.base_mass = base_mass;
+      MujocoFamily family = family_for_job(job, live, options);
+      for (const JointAngles& standoff : grid.standoffs) {
+        for (Leg leg_kind : {Leg::kFixedBend, Leg::kFixedStandoff}) {
+          const LegMeasurement leg =
+              leg_kind == Leg::kFixedBend
+                  ? fixed_bend_leg(family, grid.alphas, standoff)
+                  : fixed_standoff_leg(family, grid.alphas, live.evaluate(standoff).camera,
+                                       standoff);
+          Mechanism& own = leg_kind == Leg::kFixedBend ? bend : held;
+          for (std::size_t i = 0; i < grid.alphas.size(); ++i) {
+            if (!leg.ok[i]) {
+              ++all.failed;
+              ++own.failed;
+              continue;
+            }
+            MujocoArm& arm = family.at(grid.alphas[i]);
+            const ArmQuantities q = arm.evaluate(leg.q[i]);
+            const ComHeldTwist physical = com_held_twists(arm, leg.q[i]);
+            com_speed = std::max(com_speed, physical.com_speed);
+            const double rotation =
+                (physical.twists.bottomRows<3>() - q.J.bottomRows<3>()).cwiseAbs().maxCoeff();
+            const double translation =
+                (physical.twists.topRows<3>() - q.J_plus.topRows<3>()).cwiseAbs().maxCoeff();
+            for (Mechanism* m : {&all, &own}) {
+              m->add_values(rotation, translation, q.norm_Jv_bar / q.norm_J,
+                            q.sigma_min_gamma / q.sigma_min_J, i);
+            }
+          }
+        }
+      }
+      if (base_mass == grid.base_masses.front() && law == grid.law_names.front()) {
+        // The base-mass override is compared only where it equals the live model's.
+        ScaledArmOptions same;
+        same.law = options.law;
+        MujocoFamily unchanged = family_for_job(job, live, same);
+        fidelity = max_quantity_difference(unchanged.at(1.0), live,
+                                           check_configurations(grid.standoffs[0], job.seed()));
+      }
+    }
+  }
+  Measurement out = report(all, bend, held, grid);
+  out.checks.push_back(fidelity_check(fidelity, 5, job.model_path()));
+  out.notes["computing_path"] =
+      "MuJoCo path (self-written scaled MJCF, mj_jacSite, mj_jacSubtreeCom, own DLS IK); "
+      "com_rotation_rows and com_translation_rows physical: mj_objectVelocity of the camera "
+      "with omega_b = 0 and the base velocity cancelling mj_subtreeVel's CoM velocity";
+  out.notes["com_speed_left"] = com_speed;
+  return out;
+}
 
 Measurement measure(const Job& job) {
   std::vector<ffsm::MassLaw> laws;
   const std::vector<std::string> law_names = job.string_list_param("mass_laws");
+  const std::string engine = job.string_param("engine", "ffsm");
+  if (engine != "ffsm" && engine != "mujoco") {
+    throw InputError(job.origin() + ": $.params.engine: expected \"ffsm\" or \"mujoco\", found \"" +
+                     engine + "\"");
+  }
   for (std::size_t i = 0; i < law_names.size(); ++i) {
     laws.push_back(
         ffsm_path::parse_law(law_names[i], job, "$.params.mass_laws[" + std::to_string(i) + "]"));
@@ -67,6 +179,11 @@ Measurement measure(const Job& job) {
   const std::vector<double> base_masses = job.positive_list_param("base_masses");
   const std::vector<JointAngles> standoffs = job.standoff_list_param("standoffs");
   const std::vector<double> alphas = job.positive_list_param("alpha");
+  if (engine == "mujoco") {
+    Measurement out = measure_mujoco(job, {law_names, base_masses, standoffs, alphas});
+    out.notes["engine"] = engine;
+    return out;
+  }
   const ffsm::Model model = ffsm_path::load_job_model(job);
 
   Mechanism all(alphas.size());
@@ -76,6 +193,7 @@ Measurement measure(const Job& job) {
     for (double base_mass : base_masses) {
       ffsm::ScalingFamily family;
       family.mass_law = law;
+      family.options = ffsm_path::scale_options(job);
       family.options.base_mass = base_mass;
       for (const JointAngles& standoff : standoffs) {
         for (Leg leg_kind : {Leg::kFixedBend, Leg::kFixedStandoff}) {
@@ -101,24 +219,14 @@ Measurement measure(const Job& job) {
     }
   }
 
-  Measurement out;
-  out.metrics = all.metrics(alphas);
-  out.variants.push_back({{"label", "fixed-bend leg"},
-                          {"params", {{"leg", "fixed-bend"}}},
-                          {"metrics", bend.metrics(alphas)}});
-  out.variants.push_back({{"label", "fixed-standoff leg"},
-                          {"params", {{"leg", "fixed-standoff"}}},
-                          {"metrics", held.metrics(alphas)}});
+  Measurement out = report(all, bend, held, {law_names, base_masses, standoffs, alphas});
   out.checks.push_back(ffsm_path::fidelity_check(
       model, laws, check_configurations(standoffs[0], job.seed()), job.model_path()));
-  out.notes = {
-      {"computing_path",
-       "src/ffsm (evaluate_conditioning: J_nu_e, J+, Jv_bar, Gamma; Jacobi SVD) on the "
-       "fixed-bend and fixed-standoff legs (IK: closed form when UR, else numerical)"},
-      {"grid", std::to_string(laws.size()) + " mass laws x " + std::to_string(base_masses.size()) +
-                   " base masses x " + std::to_string(standoffs.size()) + " standoffs x 2 legs x " +
-                   std::to_string(alphas.size()) + " alphas"},
-      {"ik_failures", all.failed}};
+  out.notes["computing_path"] =
+      "src/ffsm (evaluate_conditioning: J_nu_e, J+, Jv_bar, Gamma; Jacobi SVD) on the "
+      "fixed-bend and fixed-standoff legs (IK: closed form when UR, else numerical); "
+      "com_rotation_rows structural (rows 4-6 of the code's J+ - J)";
+  out.notes["engine"] = engine;
   return out;
 }
 
@@ -127,10 +235,12 @@ Measurement measure(const Job& job) {
 
 int main(int argc, char** argv) {
   using namespace proofline::agents;
-  return run_agent(argc, argv, {"skeptic-mechanism", kAgentVersion},
-                   "skeptic-mechanism: com_rotation_rows = max |rows 4-6 of (J+ - J)|, "
-                   "jv_bar_ratio(alpha) = max |Jv_bar|/|J|, haircut(alpha) = min "
-                   "sigma_min(Gamma)/sigma_min(J) over mass laws x base masses x standoffs x "
-                   "both legs (params: mass_laws, base_masses, standoffs [{q_ref}], alpha).",
-                   measure);
+  return run_agent(
+      argc, argv, {"skeptic-mechanism", kAgentVersion},
+      "skeptic-mechanism: com_rotation_rows = max |rows 4-6 of (J+ - J)|, "
+      "jv_bar_ratio(alpha) = max |Jv_bar|/|J|, haircut(alpha) = min "
+      "sigma_min(Gamma)/sigma_min(J) over mass laws x base masses x standoffs x "
+      "both legs (params: mass_laws, base_masses, standoffs [{q_ref}], alpha, engine = ffsm | "
+      "mujoco; with mujoco com_rotation_rows is measured physically).",
+      measure);
 }

@@ -24,6 +24,7 @@ Measurement measure(const Job& job) {
   const ffsm::Model model = ffsm_path::load_job_model(job);
   ffsm::ScalingFamily family;
   family.mass_law = law;
+  family.options = ffsm_path::scale_options(job);
 
   Measurement out;
   nlohmann::json leg_details = nlohmann::json::array();

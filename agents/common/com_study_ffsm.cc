@@ -25,8 +25,10 @@ Measurement measure_com_cancellation(const Job& job, const RebuildAssumptions& a
   const ffsm::Model model = load_job_model(job);
   ffsm::ScalingFamily family;
   family.mass_law = assumptions.mass_law;
+  family.options = scale_options(job);
+  const ffsm::IkMethod ik = ik_for_model(model, assumptions.ik);
   const LegMeasurement bend = fixed_bend(model, family, alphas, q_ref);
-  const LegMeasurement held = fixed_standoff(model, family, alphas, q_ref, assumptions.ik);
+  const LegMeasurement held = fixed_standoff(model, family, alphas, q_ref, ik);
 
   Measurement out;
   add_leg_metrics(out.metrics, leg == Leg::kFixedBend ? bend : held, "");
@@ -37,7 +39,7 @@ Measurement measure_com_cancellation(const Job& job, const RebuildAssumptions& a
                 "src/ffsm (scale, fixed_bend_leg, fixed_standoff_leg; sigma_min by "
                 "evaluate_conditioning, Jacobi SVD)"},
                {"mass_law", own_law},
-               {"ik", ik_method_name(assumptions.ik)},
+               {"ik", ik_method_name(ik)},
                {"leg", leg_name(leg)},
                {"fixed_bend", leg_notes(bend)},
                {"fixed_standoff", leg_notes(held)}};

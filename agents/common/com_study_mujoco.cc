@@ -14,14 +14,12 @@ Measurement measure_com_cancellation(const Job& job) {
   const std::vector<double> alphas = job.positive_list_param("alpha");
   const Leg leg = parse_leg(job.string_param("leg", "fixed-bend"), job.origin(), "$.params.leg");
 
-  MjModelPtr live_model = compile_mjcf_file(job.model_path());
-  const ArmDescription description = describe_arm(*live_model, job.model_path());
-  MujocoArm live(std::move(live_model), job.model_path());
+  MujocoArm live = live_arm(job);
   const CameraPose standoff = live.evaluate(q_ref).camera;
 
   ScaledArmOptions options;
   options.law = mass_law_exponents(law);
-  MujocoFamily family(description, options);
+  MujocoFamily family = family_for_job(job, live, options);
   const LegMeasurement bend = fixed_bend_leg(family, alphas, q_ref);
   const LegMeasurement held = fixed_standoff_leg(family, alphas, standoff, q_ref);
 
@@ -41,6 +39,8 @@ Measurement measure_com_cancellation(const Job& job) {
        "MuJoCo (mj_kinematics, mj_comPos, mj_jacSite, mj_jacSubtreeCom) on a self-written "
        "scaled MJCF; own damped least squares IK; Eigen JacobiSVD"},
       {"mass_law", law},
+      {"scaling", family.method()},
+      {"ik", "numerical: own damped least squares on MuJoCo's J (any model)"},
       {"leg", leg_name(leg)},
       {"jv_bar_mass_matrix_difference", (by_jacobian - by_mass_matrix).cwiseAbs().maxCoeff()},
       {"fixed_bend", leg_notes(bend)},

@@ -4,11 +4,14 @@
 #include <cmath>
 
 #include "common/input_error.h"
+#include "common/mujoco_arm.h"
+#include "common/mujoco_scaled_model.h"
 #include "common/result.h"
 #include "ffsm/conditioning.h"
 #include "ffsm/free_flyer.h"
 #include "ffsm/kinematics.h"
 #include "ffsm/mjcf_loader.h"
+#include "ffsm/ur_ik.h"
 
 namespace proofline::agents::ffsm_path {
 
@@ -33,7 +36,21 @@ ffsm::MassLaw mass_law_param(const Job& job, const std::string& key) {
   return parse_law(job.string_param(key), job, "$.params." + key);
 }
 
-ffsm::Model load_job_model(const Job& job) { return ffsm::load_model(job.model_path()); }
+ffsm::Model load_job_model(const Job& job) {
+  try {
+    return ffsm::load_model(job.model_path(), job.string_param("frame", "cam"));
+  } catch (const std::invalid_argument& error) {
+    throw InputError(job.origin() + ": $.model_path: " + error.what());
+  }
+}
+
+ffsm::ScaleOptions scale_options(const Job& job) {
+  ffsm::ScaleOptions options;
+  if (!job.has("scaled_links")) return options;
+  const mujoco_path::MujocoArm live = mujoco_path::live_arm(job);
+  options.scaled_links = mujoco_path::scaled_links_of(job, live);
+  return options;
+}
 
 LegMeasurement from_leg_series(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                                const ffsm::LegSeries& series) {
@@ -95,21 +112,49 @@ double max_quantity_difference(const ffsm::Model& mine, const ffsm::Model& live,
 nlohmann::json fidelity_check(const ffsm::Model& model, const std::vector<ffsm::MassLaw>& laws,
                               const std::vector<JointAngles>& configurations,
                               const std::string& live_model, double tolerance) {
+  // The live model loaded independently: the job's file compiled by MuJoCo, its
+  // quantities from MuJoCo's own Jacobians and mass matrix (agents/common/mujoco_*).
+  mujoco_path::MujocoArm live(mujoco_path::compile_mjcf_file(live_model), live_model,
+                              model.frame_name);
   double difference = 0.0;
+  double star_difference = 0.0;
   std::string law_names;
   for (ffsm::MassLaw law : laws) {
+    const ffsm::Model mine = ffsm::scale(model, 1.0, law);
     difference = std::max(
-        difference, max_quantity_difference(ffsm::scale(model, 1.0, law), model, configurations));
+        difference, std::abs(mine.total_mass() - live.model().body_subtreemass[live.base_body()]));
+    ffsm::Data data;
+    for (const JointAngles& angles : configurations) {
+      const ffsm::Conditioning c =
+          ffsm::evaluate_conditioning(mine, data, ffsm::Pose::identity(), joint_vector(angles));
+      const mujoco_path::ArmQuantities b = live.evaluate(angles);
+      difference = std::max({difference, (data.J - b.J).cwiseAbs().maxCoeff(),
+                             (data.Jv_bar - b.Jv_bar).cwiseAbs().maxCoeff(),
+                             (data.J_plus - b.J_plus).cwiseAbs().maxCoeff(),
+                             (data.gamma - b.gamma).cwiseAbs().maxCoeff(),
+                             std::abs(c.sigma_min_J - b.sigma_min_J),
+                             std::abs(c.sigma_min_J_plus - b.sigma_min_J_plus),
+                             std::abs(c.sigma_min_gamma - b.sigma_min_gamma)});
+      star_difference = std::max(
+          star_difference, (data.J_star - live.generalized_jacobian(angles)).cwiseAbs().maxCoeff());
+    }
     law_names += (law_names.empty() ? "" : ", ") + ffsm::mass_law_name(law);
   }
+  const double star_tolerance = 1e-10;  // J* solves with H_b: a few digits less than J
   return check(
-      "at alpha = 1 my model's quantities equal the live model's to " + short_number(tolerance),
-      difference <= tolerance,
-      "ffsm::scale(model, 1, law) for " + law_names + " vs " + live_model +
-          " loaded through src/ffsm: max |difference| of J, Jv_bar, J+, Gamma, "
-          "sigma_min and total mass " +
-          short_number(difference) + " over " + std::to_string(configurations.size()) +
-          " configurations");
+      "at alpha = 1 my model's quantities equal the live model's, loaded through MuJoCo, to " +
+          short_number(tolerance) + " (J* to " + short_number(star_tolerance) + ")",
+      difference <= tolerance && star_difference <= star_tolerance,
+      "ffsm::scale(model, 1, law) for " + law_names + " through src/ffsm vs " + live_model +
+          " compiled by MuJoCo (mj_jacSite, mj_jacSubtreeCom, mj_fullM): max |difference| of J, "
+          "Jv_bar, J+, Gamma, sigma_min and total mass " +
+          short_number(difference) + ", of J* " + short_number(star_difference) + " over " +
+          std::to_string(configurations.size()) + " configurations");
+}
+
+ffsm::IkMethod ik_for_model(const ffsm::Model& model, ffsm::IkMethod requested) {
+  if (requested != ffsm::IkMethod::kClosedForm) return requested;
+  return ffsm::ur_geometry_from_model(model).ok ? requested : ffsm::IkMethod::kNumerical;
 }
 
 const char* ik_method_name(ffsm::IkMethod method) {

@@ -24,8 +24,13 @@ ffsm::MassLaw mass_law_param(const Job& job, const std::string& key);
 /// The same for one string found at `path`.
 ffsm::MassLaw parse_law(const std::string& name, const Job& job, const std::string& path);
 
-/// The job's model file through ffsm::load_model (InputError when unreadable).
+/// The job's model file through ffsm::load_model with the job's `frame` (default
+/// "cam"); InputError when unreadable.
 ffsm::Model load_job_model(const Job& job);
+
+/// The job's scaling options: params.scaled_links (body names of chain links, mapped
+/// to links through the model compiled by MuJoCo), default links 2 and 3.
+ffsm::ScaleOptions scale_options(const Job& job);
 
 /// The points of a studies.h leg with σ_min of J, J⊕ and Γ re-evaluated by
 /// ffsm::evaluate_conditioning (Jacobi SVD) at each point's q on scale(model, α, law).
@@ -55,6 +60,10 @@ double max_quantity_difference(const ffsm::Model& mine, const ffsm::Model& live,
 nlohmann::json fidelity_check(const ffsm::Model& model, const std::vector<ffsm::MassLaw>& laws,
                               const std::vector<JointAngles>& configurations,
                               const std::string& live_model, double tolerance = 1e-12);
+
+/// `requested`, except that closed-form UR IK on a model that is not UR-DH form
+/// (ur_geometry_from_model) becomes numerical: closed form only where it applies.
+ffsm::IkMethod ik_for_model(const ffsm::Model& model, ffsm::IkMethod requested);
 
 /// "IK: closed form" etc., for notes.
 const char* ik_method_name(ffsm::IkMethod method);

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "common/input_error.h"
+#include "common/mujoco_free_floating.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {
@@ -36,8 +37,13 @@ double largest_singular_value(const Eigen::MatrixXd& a) {
   return Eigen::JacobiSVD<Eigen::MatrixXd>(a).singularValues()[0];
 }
 
-MujocoArm::MujocoArm(MjModelPtr model, std::string source)
-    : model_(std::move(model)), source_(std::move(source)) {
+MujocoArm live_arm(const Job& job) {
+  return MujocoArm(compile_mjcf_file(job.model_path()), job.model_path(),
+                   job.string_param("frame", kCameraSite));
+}
+
+MujocoArm::MujocoArm(MjModelPtr model, std::string source, std::string frame)
+    : model_(std::move(model)), source_(std::move(source)), frame_(std::move(frame)) {
   const mjModel& m = *model_;
   for (int j = 0; j < m.njnt; ++j) {
     if (m.jnt_type[j] == mjJNT_FREE) {
@@ -48,26 +54,30 @@ MujocoArm::MujocoArm(MjModelPtr model, std::string source)
     }
   }
   if (base_ < 0) throw InputError(source_ + ": expected a free joint on the base, found none");
-  site_ = mj_name2id(&m, mjOBJ_SITE, kCameraSite);
-  if (site_ < 0) throw InputError(source_ + ": expected a site named \"cam\", found none");
+  site_ = mj_name2id(&m, mjOBJ_SITE, frame_.c_str());
+  if (site_ < 0) {
+    throw InputError(source_ + ": expected a site named \"" + frame_ + "\", found none");
+  }
   std::vector<int> hinges;
   for (int body = m.site_bodyid[site_]; body != base_ && body > 0; body = m.body_parentid[body]) {
     for (int k = m.body_jntnum[body] - 1; k >= 0; --k) {
       const int joint = m.body_jntadr[body] + k;
       if (m.jnt_type[joint] != mjJNT_HINGE) {
-        throw InputError(source_ + ": expected only hinge joints between the base and \"cam\"");
+        throw InputError(source_ + ": expected only hinge joints between the base and \"" + frame_ +
+                         "\"");
       }
       hinges.push_back(joint);
     }
   }
   if (hinges.size() != 6) {
-    throw InputError(source_ + ": expected 6 hinges from the base to \"cam\", found " +
+    throw InputError(source_ + ": expected 6 hinges from the base to \"" + frame_ + "\", found " +
                      std::to_string(hinges.size()));
   }
   for (int i = 0; i < 6; ++i) {
     const int joint = hinges[5 - i];
     hinge_qpos_[i] = m.jnt_qposadr[joint];
     hinge_dof_[i] = m.jnt_dofadr[joint];
+    link_body_[i] = m.jnt_bodyid[joint];
   }
   data_.reset(mj_makeData(&m));
   jacp_.assign(3 * m.nv, 0.0);
@@ -184,6 +194,11 @@ Matrix3x6 MujocoArm::com_jacobian_from_mass_matrix(const JointAngles& q) {
     }
   }
   return R_tb.transpose() * coupling / m.body_subtreemass[base_];
+}
+
+Matrix6 MujocoArm::generalized_jacobian(const JointAngles& q) {
+  run_kinematics(q);
+  return generalized_jacobian_of_state(*this, *data_);
 }
 
 }  // namespace proofline::agents::mujoco_path

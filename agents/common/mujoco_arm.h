@@ -50,9 +50,9 @@ struct ArmQuantities {
 /// One compiled model with its workspace. Not copyable; one per thread.
 class MujocoArm {
  public:
-  /// Finds the free-joint base, the site "cam" and the six hinges from the base to
+  /// Finds the free-joint base, the site `frame` and the six hinges from the base to
   /// it. Throws InputError naming `source` when the model lacks them.
-  MujocoArm(MjModelPtr model, std::string source);
+  MujocoArm(MjModelPtr model, std::string source, std::string frame = kCameraSite);
 
   /// The quantities at joint angles q (rad), base at the identity.
   ArmQuantities evaluate(const JointAngles& q);
@@ -61,8 +61,20 @@ class MujocoArm {
   /// Jv_bar from the mass matrix instead, R_tbᵀ·M[0:3, hinges]/m (mj_crb, mj_fullM):
   /// a second MuJoCo route to the same quantity, for a consistency note.
   Matrix3x6 com_jacobian_from_mass_matrix(const JointAngles& q);
+  /// The free-floating generalized Jacobian J* (camera frame, LOCAL) at q, base at the
+  /// identity, from mj_fullM and mj_jacSite (mujoco_free_floating.h).
+  Matrix6 generalized_jacobian(const JointAngles& q);
 
   const mjModel& model() const { return *model_; }
+  int base_body() const { return base_; }
+  int site() const { return site_; }
+  int free_qpos() const { return free_qpos_; }
+  int free_dof() const { return free_dof_; }
+  const std::array<int, 6>& hinge_qpos() const { return hinge_qpos_; }
+  const std::array<int, 6>& hinge_dof() const { return hinge_dof_; }
+  /// The body carrying hinge i (0..5), link i+1.
+  int link_body(int i) const { return link_body_[i]; }
+  const std::string& frame() const { return frame_; }
   const std::string& source() const { return source_; }
 
  private:
@@ -73,6 +85,8 @@ class MujocoArm {
   MjModelPtr model_;
   MjDataPtr data_;
   std::string source_;
+  std::string frame_;
+  std::array<int, 6> link_body_{};
   int base_ = -1;
   int site_ = -1;
   int free_qpos_ = -1;
@@ -83,6 +97,9 @@ class MujocoArm {
   std::vector<mjtNum> jacr_;
   std::vector<mjtNum> full_mass_;
 };
+
+/// The job's model compiled by MuJoCo, with the job's `frame` (default "cam").
+MujocoArm live_arm(const Job& job);
 
 /// σ_min and σ_max by Eigen::JacobiSVD.
 double smallest_singular_value(const Eigen::MatrixXd& a);

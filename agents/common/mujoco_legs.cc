@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <map>
 
+#include "common/input_error.h"
+#include "common/mujoco_scaled_model.h"
+
 namespace proofline::agents::mujoco_path {
 namespace {
 
@@ -18,6 +21,12 @@ void add_point(LegMeasurement& leg, double alpha, bool ok, const std::string& no
 
 MujocoArm& MujocoFamily::at(double alpha) {
   std::unique_ptr<MujocoArm>& arm = compiled_[alpha];
+  if (!arm && live_ != nullptr) {
+    char name[96];
+    std::snprintf(name, sizeof name, "%s scaled in place, alpha %.6g", live_->source().c_str(),
+                  alpha);
+    arm = std::make_unique<MujocoArm>(scaled_model(*live_, alpha, options_), name, live_->frame());
+  }
   if (!arm) {
     char name[64];
     std::snprintf(name, sizeof name, "scaled_arm_alpha_%.6g.xml", alpha);
@@ -25,6 +34,23 @@ MujocoArm& MujocoFamily::at(double alpha) {
                                       name);
   }
   return *arm;
+}
+
+const char* MujocoFamily::method() const {
+  return live_ != nullptr ? "in-place edit of the compiled model (mujoco_scaled_model.h)"
+                          : "DH writer (mujoco_mjcf_writer.h)";
+}
+
+MujocoFamily family_for_job(const Job& job, const MujocoArm& live, ScaledArmOptions options) {
+  options.scaled_links = scaled_links_of(job, live);
+  if (!job.has("scaled_links") && !job.has("frame")) {
+    try {
+      return MujocoFamily(describe_arm(live.model(), live.source()), std::move(options));
+    } catch (const InputError&) {
+      // Not DH form: the in-place edit below.
+    }
+  }
+  return MujocoFamily(live, std::move(options));
 }
 
 LegMeasurement fixed_bend_leg(MujocoFamily& family, const std::vector<double>& alphas,

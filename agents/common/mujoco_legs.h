@@ -23,18 +23,29 @@ namespace proofline::agents::mujoco_path {
 /// arm of each α is kept, so both legs share one compilation per grid point.
 class MujocoFamily {
  public:
+  /// The DH writer (mujoco_mjcf_writer.h): a DH-form model, links 2 and 3.
   MujocoFamily(ArmDescription arm, ScaledArmOptions options)
       : arm_(std::move(arm)), options_(std::move(options)) {}
-  /// The arm lengthened by α, written as MJCF and compiled by MuJoCo (once per α).
+  /// Any model: the live arm's compiled model edited in place (mujoco_scaled_model.h).
+  MujocoFamily(const MujocoArm& live, ScaledArmOptions options)
+      : live_(&live), options_(std::move(options)) {}
+  /// The arm lengthened by α (once per α).
   MujocoArm& at(double alpha);
-  const ArmDescription& description() const { return arm_; }
   const ScaledArmOptions& options() const { return options_; }
+  /// "DH writer" or "in-place edit of the compiled model", for notes.
+  const char* method() const;
 
  private:
   ArmDescription arm_;
+  const MujocoArm* live_ = nullptr;  ///< set: in-place mode
   ScaledArmOptions options_;
   std::map<double, std::unique_ptr<MujocoArm>> compiled_;
 };
+
+/// The family a job asks for: the DH writer when the model is DH form and the job
+/// names neither `scaled_links` nor `frame` (the shipped numbers), else the in-place
+/// edit of `live` with the job's scaled links.
+MujocoFamily family_for_job(const Job& job, const MujocoArm& live, ScaledArmOptions options);
 
 LegMeasurement fixed_bend_leg(MujocoFamily& family, const std::vector<double>& alphas,
                               const JointAngles& q);

@@ -15,6 +15,7 @@
 // Numbers are written with 17 significant digits, so MuJoCo reads back exactly
 // the doubles computed here.
 
+#include <array>
 #include <optional>
 #include <string>
 
@@ -37,6 +38,9 @@ struct ScaledArmOptions {
   std::optional<double> base_mass;
   double link_radius = 0.04;         ///< m, cylinder radius at α = 1
   double min_segment_length = 0.02;  ///< m, shortest cylinder length for an inertia
+  /// Links (1..6 at 0..5) whose length α multiplies. The DH writer supports only the
+  /// default (links 2 and 3); mujoco_scaled_model.h any set.
+  std::array<bool, 6> scaled_links{false, true, true, false, false, false};
 };
 
 /// The MJCF of `arm` with links 2 and 3 lengthened by `alpha` (> 0).

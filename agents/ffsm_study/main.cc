@@ -13,9 +13,13 @@ Study parse_study(const Job& job) {
   if (name == "determinant") return Study::kDeterminant;
   if (name == "elbow") return Study::kElbow;
   if (name == "overfold") return Study::kOverfold;
+  if (name == "haircut" || name == "jvbar" || name == "free-floating") return Study::kGrid;
+  if (name == "neutral-cause") return Study::kNeutralCause;
+  if (name == "elbow-constant") return Study::kElbowConstant;
   throw InputError(job.origin() +
-                   ": $.params.study: expected \"neutral\", \"determinant\", \"elbow\" or "
-                   "\"overfold\", found \"" +
+                   ": $.params.study: expected \"neutral\", \"determinant\", \"elbow\", "
+                   "\"overfold\", \"haircut\", \"jvbar\", \"free-floating\", \"neutral-cause\" or "
+                   "\"elbow-constant\", found \"" +
                    name + "\"");
 }
 
@@ -43,7 +47,8 @@ int main(int argc, char** argv) {
   using namespace proofline::agents;
   return run_agent(
       argc, argv, {"ffsm-study", kAgentVersion},
-      "ffsm-study: the neutral, determinant, elbow and overfold studies (params.study) on "
+      "ffsm-study: the neutral, determinant, elbow, overfold, haircut, jvbar, free-floating, "
+      "neutral-cause and elbow-constant studies (params.study) on "
       "src/ffsm or on MuJoCo's own Jacobians (params.engine = ffsm | mujoco).",
       study::measure);
 }

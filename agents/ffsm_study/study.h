@@ -11,7 +11,9 @@
 //                squares of det J/(s3·s5) on (c2, c23, s234) over params.samples random
 //                configurations from the job's seed;
 //   elbow        elbow_ratio(θ3 in degrees) = σ_min(J)/|sin θ3|, theta3_floor_deg;
-//   overfold     standoff_sin_theta3(α) at params.standoff.
+//   overfold     standoff_sin_theta3(α) at params.standoff;
+//   haircut, jvbar, free-floating   the grid of grid.h;
+//   neutral-cause, elbow-constant   journal_studies.h (elbow-constant also elbow_ratio).
 
 #include <string>
 #include <vector>
@@ -21,7 +23,15 @@
 
 namespace proofline::agents::study {
 
-enum class Study { kNeutral, kDeterminant, kElbow, kOverfold };
+enum class Study {
+  kNeutral,
+  kDeterminant,
+  kElbow,
+  kOverfold,
+  kGrid,  ///< haircut, jvbar, free-floating (grid.h)
+  kNeutralCause,
+  kElbowConstant
+};
 
 /// The elbow sweep's samples in degrees: min, min + step, … ≤ max (+1e-9).
 struct ElbowGrid {

@@ -7,13 +7,20 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
+#include <optional>
 #include <random>
 
 #include "common/configurations.h"
 #include "common/input_error.h"
 #include "common/leg_measurement.h"
 #include "common/mujoco_fidelity.h"
+#include "common/mujoco_free_floating.h"
 #include "common/mujoco_legs.h"
+#include "common/mujoco_scaled_model.h"
+#include "ffsm_study/grid.h"
+#include "ffsm_study/journal_studies.h"
 #include "ffsm_study/study.h"
 
 namespace proofline::agents::study {
@@ -24,13 +31,18 @@ using namespace mujoco_path;
 constexpr double kDegree = M_PI / 180.0;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
-// The job's model through MuJoCo: its description (for the writer) and the arm.
+// The job's model through MuJoCo: the arm (with the job's frame) and, for a DH-form
+// model, its description (the DH writer's input and the determinant's expected values).
 struct LiveModel {
-  explicit LiveModel(const Job& job)
-      : description(describe_arm(*compile_mjcf_file(job.model_path()), job.model_path())),
-        arm(compile_mjcf_file(job.model_path()), job.model_path()) {}
-  ArmDescription description;
+  explicit LiveModel(const Job& job) : arm(live_arm(job)) {
+    try {
+      description = describe_arm(arm.model(), job.model_path());
+    } catch (const InputError&) {
+      description.reset();  // not DH form: the in-place scaling, no DH table
+    }
+  }
   MujocoArm arm;
+  std::optional<ArmDescription> description;
 };
 
 nlohmann::json writer_check(LiveModel& live, MujocoFamily& family, const JointAngles& reference,
@@ -40,10 +52,10 @@ nlohmann::json writer_check(LiveModel& live, MujocoFamily& family, const JointAn
                         static_cast<int>(configurations.size()), job.model_path());
 }
 
-MujocoFamily family_of(const LiveModel& live, const std::string& law) {
+MujocoFamily family_of(const Job& job, const LiveModel& live, const std::string& law) {
   ScaledArmOptions options;
   options.law = mass_law_exponents(law);
-  return MujocoFamily(live.description, options);
+  return family_for_job(job, live.arm, options);
 }
 
 Measurement neutral(const Job& job) {
@@ -56,7 +68,7 @@ Measurement neutral(const Job& job) {
   Measurement out;
   const JointAngles zero{};
   for (const std::string& law : laws) {
-    MujocoFamily family = family_of(live, law);
+    MujocoFamily family = family_of(job, live, law);
     std::vector<double> sigma_gamma, sigma_arm;
     for (double alpha : alphas) {
       const ArmQuantities q = family.at(alpha).evaluate(zero);
@@ -76,7 +88,7 @@ Measurement determinant(const Job& job) {
   const std::vector<double> alphas = job.positive_list_param("alpha");
   const int samples = job.positive_int_param("samples", 200);
   LiveModel live(job);
-  MujocoFamily family = family_of(live, study_mass_law(job));
+  MujocoFamily family = family_of(job, live, study_mass_law(job));
   std::mt19937_64 generator(job.seed());
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   constexpr double kMinAbsS3S5 = 0.05;  // the quotient is 0/0 where s3·s5 vanishes
@@ -114,10 +126,11 @@ Measurement determinant(const Job& job) {
     const Eigen::VectorXd y = quotient.head(used);
     const Eigen::Vector3d beta =
         Eigen::JacobiSVD<Eigen::MatrixXd>(x, Eigen::ComputeThinU | Eigen::ComputeThinV).solve(y);
-    // The written model's signed DH lengths: rows 2 and 3 scaled by α, row 5 not.
-    const double a2 = alpha * live.description.dh[1].a;
-    const double a3 = alpha * live.description.dh[2].a;
-    const double d5 = live.description.dh[4].d;
+    // The written model's signed DH lengths: rows 2 and 3 scaled by α, row 5 not. A model
+    // not in DH form has no such lengths: its expected values are null.
+    const double a2 = live.description ? alpha * live.description->dh[1].a : kNan;
+    const double a3 = live.description ? alpha * live.description->dh[2].a : kNan;
+    const double d5 = live.description ? live.description->dh[4].d : kNan;
     residual.push_back((x * beta - y).norm() / y.norm());
     constant.push_back(beta[0]);
     expected_constant.push_back(a2 * a2 * a3);
@@ -206,7 +219,7 @@ Measurement overfold(const Job& job) {
   const JointAngles q_ref = job.standoff_param("standoff");
   const std::vector<double> alphas = job.positive_list_param("alpha");
   LiveModel live(job);
-  MujocoFamily family = family_of(live, study_mass_law(job));
+  MujocoFamily family = family_of(job, live, study_mass_law(job));
   const CameraPose target = live.arm.evaluate(q_ref).camera;
   const LegMeasurement leg = fixed_standoff_leg(family, alphas, target, q_ref);
   Measurement out;
@@ -217,6 +230,93 @@ Measurement overfold(const Job& job) {
       "branch continuation";
   out.notes["fixed_standoff"] = leg_notes(leg);
   if (!leg.all_ok()) out.notes["warning"] = "IK failed at some alpha: those points are null";
+  return out;
+}
+
+// Relative agreement of the simulated twist with J*·q̇ that passes the check; RK4 at
+// 1e-4 s over 0.01 s leaves momentum drift many orders below it.
+constexpr double kSimulationTolerance = 1e-6;
+
+Measurement grid(const Job& job) {
+  LiveModel live(job);
+  std::map<std::pair<std::string, double>, std::unique_ptr<MujocoFamily>> families;
+  std::mt19937_64 generator(job.seed());
+  std::uniform_real_distribution<double> rate(-0.5, 0.5);
+  double worst_simulation = 0.0, worst_momentum = 0.0;
+  int simulations = 0;
+  auto measure = [&](const GridCombination& combination, const std::vector<double>& alphas) {
+    const double mass_key = combination.base_mass ? *combination.base_mass : -1.0;
+    auto& slot = families[{combination.law, mass_key}];
+    if (!slot) {
+      ScaledArmOptions options;
+      options.law = mass_law_exponents(combination.law);
+      options.base_mass = combination.base_mass;
+      slot = std::make_unique<MujocoFamily>(family_for_job(job, live.arm, options));
+    }
+    MujocoFamily& family = *slot;
+    const LegMeasurement leg =
+        combination.leg == Leg::kFixedBend
+            ? fixed_bend_leg(family, alphas, combination.standoff)
+            : fixed_standoff_leg(family, alphas, live.arm.evaluate(combination.standoff).camera,
+                                 combination.standoff);
+    std::vector<GridPoint> points(alphas.size());
+    for (std::size_t i = 0; i < alphas.size(); ++i) {
+      if (!leg.ok[i]) continue;
+      MujocoArm& arm = family.at(alphas[i]);
+      const ArmQuantities q = arm.evaluate(leg.q[i]);
+      const double star = smallest_singular_value(arm.generalized_jacobian(leg.q[i]));
+      points[i] = {true, q.sigma_min_J, q.sigma_min_gamma, q.norm_Jv_bar / q.norm_J, star};
+      JointAngles qdot{};
+      for (double& v : qdot) v = rate(generator);
+      const FreeFloatingSimulation run = free_floating_simulation(arm, leg.q[i], qdot);
+      worst_simulation = std::max(worst_simulation, run.relative_error);
+      worst_momentum = std::max(worst_momentum, run.momentum);
+      ++simulations;
+    }
+    return points;
+  };
+  Measurement out = measure_grid(job, measure);
+  const JointAngles reference = job.has("standoffs") ? job.standoff_list_param("standoffs")[0]
+                                                     : job.standoff_param("standoff");
+  // The α = 1 check on the first law with the model's own base mass (an override differs).
+  ScaledArmOptions unchanged_options;
+  unchanged_options.law = mass_law_exponents(families.begin()->first.first);
+  MujocoFamily unchanged = family_for_job(job, live.arm, unchanged_options);
+  out.checks.push_back(writer_check(live, unchanged, reference, job));
+  out.checks.push_back(check(
+      "J* by simulation: from rest, zero gravity, free base, hinges driven by MuJoCo (RK4, 100 "
+      "steps of 1e-4 s); the camera twist equals J*.qdot",
+      simulations > 0 && worst_simulation <= kSimulationTolerance,
+      "max relative |twist - J*.qdot| " + short_number(worst_simulation) + " over " +
+          std::to_string(simulations) + " simulations (tolerance " +
+          short_number(kSimulationTolerance) + "); max base momentum " +
+          short_number(worst_momentum)));
+  out.notes["computing_path"] =
+      "MuJoCo Jacobians on the self-written scaled MJCF; J* from mj_fullM and mj_jacSite; "
+      "Eigen JacobiSVD; own damped least squares IK on the fixed-standoff leg";
+  out.notes["ik"] = "numerical (damped least squares on MuJoCo's J)";
+  return out;
+}
+
+std::optional<std::array<double, 2>> reach_of(const std::optional<ArmDescription>& d) {
+  if (!d) return std::nullopt;
+  return std::array<double, 2>{d->dh[2].a / d->dh[1].a, d->dh[4].d / d->dh[1].a};
+}
+
+Measurement neutral_cause_mujoco(const Job& job) {
+  LiveModel live(job);
+  Measurement out = neutral_cause(
+      job, [&](const JointAngles& q) { return live.arm.evaluate(q).sigma_min_J; },
+      reach_of(live.description));
+  out.notes["computing_path"] = "MuJoCo mj_jacSite on the job's model, Eigen JacobiSVD";
+  return out;
+}
+
+Measurement elbow_constant_mujoco(const Job& job) {
+  Measurement out = elbow(job);
+  LiveModel live(job);
+  journal_determinant(
+      job, [&](const JointAngles& q) { return live.arm.evaluate(q).det_J; }, out);
   return out;
 }
 
@@ -232,6 +332,12 @@ Measurement measure_mujoco(const Job& job, Study study) {
       return elbow(job);
     case Study::kOverfold:
       return overfold(job);
+    case Study::kGrid:
+      return grid(job);
+    case Study::kNeutralCause:
+      return neutral_cause_mujoco(job);
+    case Study::kElbowConstant:
+      return elbow_constant_mujoco(job);
   }
   return {};
 }

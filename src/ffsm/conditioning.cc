@@ -3,6 +3,7 @@
 #include <Eigen/SVD>
 #include <cmath>
 
+#include "ffsm/dynamics.h"
 #include "ffsm/free_flyer.h"
 #include "ffsm/kinematics.h"
 
@@ -38,6 +39,9 @@ Conditioning evaluate_conditioning(const Model& model, Data& data, const Pose& b
   c.sigma_min_J = c.sigma_J(5);
   c.sigma_min_J_plus = c.sigma_J_plus(5);
   c.sigma_min_gamma = c.sigma_gamma(11);
+  mass_matrix(model, data);
+  c.sigma_J_star = singular_values(Matrix6(generalized_jacobian(model, data)));
+  c.sigma_min_J_star = c.sigma_J_star(5);
   c.norm_J = c.sigma_J(0);
   c.norm_Jv_bar = Eigen::JacobiSVD<ComJacobian>(data.Jv_bar).singularValues()(0);
   c.total_mass = data.total_mass;
@@ -58,6 +62,14 @@ SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_
   gamma_inverse_from(data, k, inv);
   inv.block<3, 3>(0, 0).setIdentity();
   s.gamma = sigma_min_from_inverse(inv);
+  return s;
+}
+
+SigmaMinima evaluate_sigma_min_with_star(const Model& model, Data& data, const Pose& base_pose,
+                                         const JointVector& q) {
+  SigmaMinima s = evaluate_sigma_min(model, data, base_pose, q);
+  mass_matrix(model, data);
+  s.J_star = sigma_min(Matrix6(generalized_jacobian(model, data)));
   return s;
 }
 

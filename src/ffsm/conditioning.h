@@ -25,6 +25,9 @@ struct Conditioning {
   double sigma_min_J = 0.0;
   double sigma_min_J_plus = 0.0;
   double sigma_min_gamma = 0.0;
+  /// σ(J*) of the free-floating system (dynamics.h: base unactuated, zero momentum).
+  SingularValues6 sigma_J_star = SingularValues6::Zero();
+  double sigma_min_J_star = 0.0;
   double norm_J = 0.0;       ///< spectral norm ‖J_nu_e‖₂ = σ_max
   double norm_Jv_bar = 0.0;  ///< spectral norm ‖Jv_bar‖₂
   double total_mass = 0.0;   ///< kg
@@ -35,9 +38,10 @@ struct SigmaMinima {
   double J = 0.0;       ///< σ_min(J_nu_e)
   double J_plus = 0.0;  ///< σ_min(J⊕)
   double gamma = 0.0;   ///< σ_min(Γ)
+  double J_star = 0.0;  ///< σ_min(J*), only from evaluate_sigma_min_with_star
 };
 
-/// Runs the whole pipeline (FK, J, Jv_bar, J⊕, Γ) and the SVDs.
+/// Runs the whole pipeline (FK, J, Jv_bar, J⊕, Γ, H and J*) and the SVDs.
 Conditioning evaluate_conditioning(const Model& model, Data& data, const Pose& base_pose,
                                    const JointVector& q);
 
@@ -45,6 +49,11 @@ Conditioning evaluate_conditioning(const Model& model, Data& data, const Pose& b
 /// J⊕ gives σ_min(J⊕) = σ_min(Γ) = 0). Allocation-free.
 SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_pose,
                                const JointVector& q);
+
+/// evaluate_sigma_min plus σ_min(J*) (mass matrix, generalized Jacobian, fast σ_min of
+/// sigma_min.h on J*). For `ffsm map --quantity J_star`.
+SigmaMinima evaluate_sigma_min_with_star(const Model& model, Data& data, const Pose& base_pose,
+                                         const JointVector& q);
 
 /// Descending singular values (Eigen::JacobiSVD, values only).
 SingularValues6 singular_values(const Matrix6& a);

@@ -79,7 +79,11 @@ Model scale(const Model& model, double alpha, MassLaw law, const ScaleOptions& o
                                 std::to_string(*options.base_mass));
   }
   Model scaled = model;
-  if (options.every_length) {
+  if (options.scaled_links) {
+    for (int link = 1; link <= kJoints; ++link) {
+      if ((*options.scaled_links)[link - 1]) scale_link(scaled, link, alpha, law, options);
+    }
+  } else if (options.every_length) {
     for (int link = 1; link <= kJoints; ++link) scale_link(scaled, link, alpha, law, options);
   } else {
     scale_link(scaled, 2, alpha, law, options);

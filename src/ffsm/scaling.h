@@ -21,6 +21,7 @@
 //   linear k = 1, p = 0   constant cross-section;
 //   cubic  k = 3, p = 1   geometric similarity.
 
+#include <array>
 #include <optional>
 #include <string>
 
@@ -42,6 +43,9 @@ std::optional<MassLaw> parse_mass_law(const std::string& name);
 struct ScaleOptions {
   /// Scale every arm length (d1, A2, A3, d4, d5, d6), not only A2 and A3.
   bool every_length = false;
+  /// When set, exactly these links (1..kJoints at 0..kJoints−1) are scaled, whatever
+  /// every_length says (a claim's "scaled_links"). The default {2, 3} is the same as unset.
+  std::optional<std::array<bool, kJoints>> scaled_links;
   /// Replace the base mass (kg, > 0); its inertia scales with it (same shape).
   std::optional<double> base_mass;
   /// Radius of the links' cylinders at α = 1 (m), as in the default model.

@@ -44,16 +44,19 @@ void run(const Options& options) {
   ffsm::Data data;
   const ffsm::Conditioning c = ffsm::evaluate_conditioning(model, data, base, q);
   if (options.json) {
-    const nlohmann::json out = {
-        {"det_J", c.det_J},
-        {"sigma",
-         {{"J", to_vector(c.sigma_J)},
-          {"J_plus", to_vector(c.sigma_J_plus)},
-          {"Gamma", to_vector(c.sigma_gamma)}}},
-        {"sigma_min",
-         {{"J", c.sigma_min_J}, {"J_plus", c.sigma_min_J_plus}, {"Gamma", c.sigma_min_gamma}}},
-        {"norm", {{"J", c.norm_J}, {"Jv_bar", c.norm_Jv_bar}}},
-        {"total_mass", c.total_mass}};
+    const nlohmann::json out = {{"det_J", c.det_J},
+                                {"sigma",
+                                 {{"J", to_vector(c.sigma_J)},
+                                  {"J_plus", to_vector(c.sigma_J_plus)},
+                                  {"Gamma", to_vector(c.sigma_gamma)},
+                                  {"J_star", to_vector(c.sigma_J_star)}}},
+                                {"sigma_min",
+                                 {{"J", c.sigma_min_J},
+                                  {"J_plus", c.sigma_min_J_plus},
+                                  {"Gamma", c.sigma_min_gamma},
+                                  {"J_star", c.sigma_min_J_star}}},
+                                {"norm", {{"J", c.norm_J}, {"Jv_bar", c.norm_Jv_bar}}},
+                                {"total_mass", c.total_mass}};
     std::cout << out.dump(2) << "\n";
     return;
   }
@@ -65,8 +68,9 @@ void run(const Options& options) {
   std::cout << "sigma(J)     " << row(c.sigma_J) << "\n";
   std::cout << "sigma(J+)    " << row(c.sigma_J_plus) << "\n";
   std::cout << "sigma(Gamma) " << row(c.sigma_gamma) << "\n";
-  std::snprintf(line, sizeof line, "sigma_min    J %.6g   J+ %.6g   Gamma %.6g\n", c.sigma_min_J,
-                c.sigma_min_J_plus, c.sigma_min_gamma);
+  std::cout << "sigma(J*)    " << row(c.sigma_J_star) << "   (free floating)\n";
+  std::snprintf(line, sizeof line, "sigma_min    J %.6g   J+ %.6g   Gamma %.6g   J* %.6g\n",
+                c.sigma_min_J, c.sigma_min_J_plus, c.sigma_min_gamma, c.sigma_min_J_star);
   std::cout << line;
   std::snprintf(line, sizeof line, "norm         |J| %.6g   |Jv_bar| %.6g\n", c.norm_J,
                 c.norm_Jv_bar);
@@ -79,7 +83,8 @@ void add_conditioning(CLI::App& app) {
   auto options = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "conditioning",
-      "det J and the singular values of J, J+ (circumcentroidal) and Gamma at one configuration");
+      "det J and the singular values of J, J+ (circumcentroidal), Gamma and the free-floating "
+      "J* at one configuration");
   ffsm_args::add_model_options(*cmd, options->model);
   cmd->add_option("--q", options->q, "Joint angles q1,...,q6 (rad)")->required()->delimiter(',');
   cmd->add_option("--base-pose", options->base_pose,

@@ -32,8 +32,49 @@ struct Options {
   std::string floor = "0.025";
   std::string out;
   std::string image;
+  std::string quantity = "Gamma";
   bool json = false;
 };
+
+// The mapped quantity: which σ_min the summary, --json and --image describe.
+enum class Quantity { kJ, kJPlus, kGamma, kJStar };
+
+Quantity parse_quantity(const std::string& text) {
+  if (text == "J") return Quantity::kJ;
+  if (text == "J_plus") return Quantity::kJPlus;
+  if (text == "Gamma") return Quantity::kGamma;
+  if (text == "J_star") return Quantity::kJStar;
+  throw InputError("--quantity: expected J, J_plus, Gamma or J_star, found '" + text + "'");
+}
+
+double value_of(const ffsm::SigmaMinima& c, Quantity quantity) {
+  switch (quantity) {
+    case Quantity::kJ:
+      return c.J;
+    case Quantity::kJPlus:
+      return c.J_plus;
+    case Quantity::kGamma:
+      return c.gamma;
+    case Quantity::kJStar:
+      return c.J_star;
+  }
+  return c.gamma;
+}
+
+// "Gamma" -> "Γ", "J_star" -> "J*" for titles.
+std::string symbol_of(Quantity quantity) {
+  switch (quantity) {
+    case Quantity::kJ:
+      return "J";
+    case Quantity::kJPlus:
+      return "J⊕";
+    case Quantity::kGamma:
+      return "Γ";
+    case Quantity::kJStar:
+      return "J*";
+  }
+  return "Γ";
+}
 
 struct Grid {
   int n = 0;
@@ -53,7 +94,7 @@ int parse_axis(const std::string& text, int position) {
   return static_cast<int>(v) - 1;
 }
 
-void compute(const ffsm::Model& model, const ffsm::JointVector& q, Grid& grid) {
+void compute(const ffsm::Model& model, const ffsm::JointVector& q, bool with_star, Grid& grid) {
   const int n = grid.n;
   grid.cells.resize(static_cast<size_t>(n) * n);
   const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
@@ -65,7 +106,8 @@ void compute(const ffsm::Model& model, const ffsm::JointVector& q, Grid& grid) {
       for (int i = 0; i < n; ++i) {
         x[grid.axis_i] = cell_centre(i, n);
         grid.cells[static_cast<size_t>(j) * n + i] =
-            ffsm::evaluate_sigma_min(model, data, ffsm::Pose::identity(), x);
+            with_star ? ffsm::evaluate_sigma_min_with_star(model, data, ffsm::Pose::identity(), x)
+                      : ffsm::evaluate_sigma_min(model, data, ffsm::Pose::identity(), x);
       }
     }
   };
@@ -81,10 +123,11 @@ void append_number(std::string& out, double v) {
   out.append(buffer, result.ptr);
 }
 
-std::string csv(const Grid& grid) {
+std::string csv(const Grid& grid, bool with_star) {
   const std::string ti = "theta" + std::to_string(grid.axis_i + 1);
   const std::string tj = "theta" + std::to_string(grid.axis_j + 1);
-  std::string out = ti + "," + tj + ",sigma_min_J,sigma_min_J_plus,sigma_min_Gamma\n";
+  std::string out = ti + "," + tj + ",sigma_min_J,sigma_min_J_plus,sigma_min_Gamma" +
+                    (with_star ? ",sigma_min_J_star\n" : "\n");
   out.reserve(out.size() + grid.cells.size() * 90);
   for (int j = 0; j < grid.n; ++j) {
     for (int i = 0; i < grid.n; ++i) {
@@ -98,6 +141,10 @@ std::string csv(const Grid& grid) {
       append_number(out, c.J_plus);
       out += ',';
       append_number(out, c.gamma);
+      if (with_star) {
+        out += ',';
+        append_number(out, c.J_star);
+      }
       out += '\n';
     }
   }
@@ -133,30 +180,32 @@ void run(const Options& options) {
     throw InputError("--image: expected a file name ending in .svg or .png, found '" +
                      options.image + "'");
   }
+  const Quantity quantity = parse_quantity(options.quantity);
+  const bool with_star = quantity == Quantity::kJStar;
   const ffsm::Model model = ffsm_args::load(options.model);
 
-  compute(model, q, grid);
+  compute(model, q, with_star, grid);
 
   double min_gamma = std::numeric_limits<double>::infinity(), sum = 0.0;
   long long below = 0;
   size_t argmin = 0;
   for (size_t k = 0; k < grid.cells.size(); ++k) {
-    const double g = grid.cells[k].gamma;
+    const double g = value_of(grid.cells[k], quantity);
     if (g < min_gamma) min_gamma = g, argmin = k;
     sum += g;
     if (g < floor) ++below;
   }
   const double mean = sum / static_cast<double>(grid.cells.size());
 
-  if (!options.out.empty()) write_file_atomically(options.out, csv(grid));
+  if (!options.out.empty()) write_file_atomically(options.out, csv(grid, with_star));
   if (!options.image.empty()) {
     HeatMap map;
     map.resolution = grid.n;
     map.values.reserve(grid.cells.size());
-    for (const ffsm::SigmaMinima& c : grid.cells) map.values.push_back(c.gamma);
+    for (const ffsm::SigmaMinima& c : grid.cells) map.values.push_back(value_of(c, quantity));
     map.x_label = "θ" + std::to_string(grid.axis_i + 1) + " (rad)";
     map.y_label = "θ" + std::to_string(grid.axis_j + 1) + " (rad)";
-    map.title = "σ_min(Γ), " + model.name + ", other joints at --q";
+    map.title = "σ_min(" + symbol_of(quantity) + "), " + model.name + ", other joints at --q";
     map.floor = floor;
     const std::string svg = render_heat_map_svg(map);
     write_file_atomically(options.image, png ? render_svg_to_png(svg) : svg);
@@ -164,9 +213,12 @@ void run(const Options& options) {
 
   const long long cells = static_cast<long long>(grid.cells.size());
   if (options.json) {
+    // The keys keep their Gamma names for the default quantity; "quantity" says which.
+    const std::string suffix = quantity == Quantity::kGamma ? "gamma" : options.quantity;
     const nlohmann::json out = {{"cells", cells},
-                                {"min_sigma_gamma", min_gamma},
-                                {"mean_sigma_gamma", mean},
+                                {"quantity", options.quantity},
+                                {"min_sigma_" + suffix, min_gamma},
+                                {"mean_sigma_" + suffix, mean},
                                 {"below_floor", below}};
     std::cout << out.dump(2) << "\n";
     return;
@@ -179,12 +231,13 @@ void run(const Options& options) {
                 grid.axis_i + 1, grid.axis_j + 1, grid.n, grid.n);
   std::cout << line << "cells        " << cells << "\n";
   std::snprintf(line, sizeof line,
-                "sigma_min(Gamma): min %.6g at (theta%d, theta%d) = (%.6g, %.6g), mean %.6g\n",
-                min_gamma, grid.axis_i + 1, grid.axis_j + 1, cell_centre(ai, grid.n),
-                cell_centre(aj, grid.n), mean);
+                "sigma_min(%s): min %.6g at (theta%d, theta%d) = (%.6g, %.6g), mean %.6g\n",
+                options.quantity.c_str(), min_gamma, grid.axis_i + 1, grid.axis_j + 1,
+                cell_centre(ai, grid.n), cell_centre(aj, grid.n), mean);
   std::cout << line;
-  std::snprintf(line, sizeof line, "below floor  %lld cells (%.4g %%) with sigma_min(Gamma) < %g\n",
-                below, 100.0 * static_cast<double>(below) / static_cast<double>(cells), floor);
+  std::snprintf(line, sizeof line, "below floor  %lld cells (%.4g %%) with sigma_min(%s) < %g\n",
+                below, 100.0 * static_cast<double>(below) / static_cast<double>(cells),
+                options.quantity.c_str(), floor);
   std::cout << line;
   if (!options.out.empty()) std::cout << "csv          " << options.out << "\n";
   if (!options.image.empty()) std::cout << "image        " << options.image << "\n";
@@ -208,8 +261,13 @@ void add_map(CLI::App& app) {
   cmd->add_option("--out", options->out, "Write every cell to FILE.csv");
   cmd->add_option("--image", options->image,
                   "Write a heat map of sigma_min(Gamma) to FILE.svg or FILE.png");
+  cmd->add_option("--quantity", options->quantity,
+                  "The sigma_min summarised, counted and drawn: J, J_plus, Gamma or J_star "
+                  "(the free-floating generalized Jacobian; adds a CSV column)")
+      ->capture_default_str();
   cmd->add_flag("--json", options->json,
-                "Print JSON (cells, min_sigma_gamma, mean_sigma_gamma, below_floor)");
+                "Print JSON (cells, quantity, min_sigma_Q, mean_sigma_Q, below_floor; Q = gamma "
+                "for the default quantity)");
   cmd->callback([options] { run(*options); });
 }
 

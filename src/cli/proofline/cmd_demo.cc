@@ -1,10 +1,16 @@
 // proofline demo: the whole workflow on the shipped claims and the embedded default
 // model — register, run every rebuild and skeptic, write DIR/CLAIMS.md and its plots.
+// Shipped amendments (CLAIMS/amendments/ID.vN.json with the reason in ID.vN.reason)
+// are applied after the claims are registered, so version 1 of an amended claim stays
+// in the ledger (and in git) and version N carries its reason (claims/README.md).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
+#include <optional>
 
 #include "cli/command_registry.h"
 #include "common/input_error.h"
@@ -43,6 +49,49 @@ std::vector<std::string> claim_files_in(const std::string& directory) {
   return files;
 }
 
+bool has_version_with_hash(orchestrator::ClaimRegistry& registry, const std::string& id,
+                           const std::string& hash) {
+  const std::optional<orchestrator::RegisteredClaim> claim = registry.find(id);
+  if (!claim) return false;
+  for (const orchestrator::RegisteredVersion& version : claim->versions) {
+    if (version.hash == hash) return true;
+  }
+  return false;
+}
+
+// Registers the claims, then each shipped amendment in file-name order; a claim or
+// amendment already in the ledger (a rerun) is left as it is.
+void register_with_amendments(orchestrator::ClaimRegistry& registry,
+                              const std::vector<orchestrator::Claim>& claims,
+                              const std::string& claims_directory) {
+  std::vector<orchestrator::Claim> fresh;
+  for (const orchestrator::Claim& claim : claims) {
+    if (has_version_with_hash(registry, claim.id, claim.hash)) {
+      std::cout << "register " << claim.id << ": unchanged (already in the ledger)\n";
+    } else {
+      fresh.push_back(claim);
+    }
+  }
+  for (const orchestrator::RegisterResult& result : registry.register_claims(fresh)) {
+    std::cout << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
+              << ", version " << result.version << "\n";
+  }
+  const fs::path amendments = fs::path(claims_directory) / "amendments";
+  if (!fs::is_directory(amendments)) return;
+  for (const std::string& file : claim_files_in(amendments.string())) {
+    const orchestrator::Claim claim = orchestrator::load_claim_file(file);
+    if (has_version_with_hash(registry, claim.id, claim.hash)) continue;
+    const std::string reason_file = fs::path(file).replace_extension(".reason").string();
+    std::ifstream in(reason_file);
+    if (!in) throw InputError(reason_file + ": expected the reason for " + file + ", found none");
+    const std::string reason((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+    const orchestrator::RegisterResult result = registry.amend_claim(claim, reason);
+    std::cout << "amend " << result.id << ": " << orchestrator::to_string(result.outcome)
+              << ", version " << result.version << " (" << file << ")\n";
+  }
+}
+
 void run_demo(const DemoArgs& args) {
   std::vector<orchestrator::Claim> claims;
   for (const std::string& file : claim_files_in(args.claims)) {
@@ -57,10 +106,7 @@ void run_demo(const DemoArgs& args) {
   std::unique_ptr<ledger::Ledger> ledger;
   orchestrator::throw_unless_ok(ledger::Ledger::Open(ledger_path, ledger::Options{}, &ledger));
   orchestrator::ClaimRegistry registry(*ledger);
-  for (const orchestrator::RegisterResult& result : registry.register_claims(claims)) {
-    std::cout << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
-              << ", version " << result.version << "\n";
-  }
+  register_with_amendments(registry, claims, args.claims);
 
   const std::string run_directory = orchestrator::make_run_directory("");
   orchestrator::PlanOptions plan;

@@ -1,0 +1,199 @@
+// The study on any robot (issue 14): every shipped claim runs decisively on a model
+// file it has never seen, the default scaled_links reproduces the shipped numbers,
+// the MuJoCo path's in-place scaling equals its DH writer, and the free-floating
+// simulation check of J* can fail.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "agent_runner.h"
+#include "common/mujoco_arm.h"
+#include "common/mujoco_free_floating.h"
+#include "support/scratch_directory.h"
+
+namespace proofline::agents::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using test_support::ScratchDirectory;
+
+const char* const kSecondModel = "offset_arm_6r.xml";
+
+std::string second_model_path() {
+  return std::string(PROOFLINE_SOURCE_DIR) + "/tests/studies/testdata/" + kSecondModel;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+// The claim with the second model named in its study, as a user would write it.
+nlohmann::json on_second_model(nlohmann::json claim, const std::string& model = kSecondModel) {
+  claim["study"]["model"] = model;
+  claim["study"]["frame"] = "tool";
+  claim["study"]["scaled_links"] = {"upper_arm", "forearm"};
+  return claim;
+}
+
+double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
+  const ScratchDirectory scratch("any-model");
+  const fs::path claims = fs::path(scratch.path()) / "claims";
+  fs::create_directories(claims / "amendments");
+  fs::copy_file(second_model_path(), claims / kSecondModel);
+  int count = 0;
+  const fs::path shipped = fs::path(PROOFLINE_SOURCE_DIR) / "claims";
+  for (const fs::directory_entry& entry : fs::directory_iterator(shipped)) {
+    if (entry.path().extension() != ".json" || entry.path().stem() == "toy-growth") continue;
+    std::ofstream(claims / entry.path().filename()) << on_second_model(read_json(entry.path()));
+    ++count;
+  }
+  for (const fs::directory_entry& entry : fs::directory_iterator(shipped / "amendments")) {
+    if (entry.path().extension() == ".json") {
+      std::ofstream(claims / "amendments" / entry.path().filename())
+          << on_second_model(read_json(entry.path()), std::string("../") + kSecondModel);
+    } else {
+      fs::copy_file(entry.path(), claims / "amendments" / entry.path().filename());
+    }
+  }
+  ASSERT_GE(count, 12);
+
+  const std::string out = (fs::path(scratch.path()) / "out").string();
+  const AgentRun run = run_agent_args(
+      "proofline", {"demo", "--claims", claims.string(), "--dir", out, "--jobs", "2"});
+  ASSERT_EQ(run.exit_status, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find(" (0 ERROR)"), std::string::npos) << run.out;
+  // Every job of the latest version of every claim measured what the rule needs: a
+  // rebuild is CONFIRMED or BROKEN, or INCONCLUSIVE only because its (defined) numbers
+  // fall between the frozen rule's two branches — never because a metric is missing or
+  // undefined, and nothing is ERROR.
+  int decisive = 0, rebuilds = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(claims)) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string id = read_json(entry.path()).at("id");
+    const AgentRun show =
+        run_agent_args("proofline", {"show", id, "--ledger", out + "/proofline.db", "--json"});
+    ASSERT_EQ(show.exit_status, 0) << show.err;
+    const nlohmann::json& claim = show.document;
+    int jobs = 0;
+    for (const nlohmann::json& verdict : claim.at("verdicts")) {
+      if (verdict.at("claim_version") != claim.at("version")) continue;
+      ++jobs;
+      const std::string v = verdict.at("verdict"), reason = verdict.at("reason");
+      EXPECT_NE(v, "ERROR") << id << ": " << reason;
+      if (verdict.at("role") != "rebuild") continue;
+      ++rebuilds;
+      if (v == "CONFIRMED" || v == "BROKEN") {
+        ++decisive;
+      } else {
+        EXPECT_EQ(reason.rfind("neither branch holds", 0), 0u) << id << ": " << v << ": " << reason;
+      }
+    }
+    EXPECT_GT(jobs, 0) << id << ": no verdict of version " << claim.at("version");
+  }
+  EXPECT_GE(rebuilds, 2 * count);
+  EXPECT_GE(decisive, rebuilds - 3) << run.out;  // measured: 2 rebuilds in the rule's gap
+}
+
+TEST(SecondModel, TheFfsmAndMujocoEnginesAgreeOnItsGrid) {
+  nlohmann::json params = on_second_model(read_json(std::string(PROOFLINE_SOURCE_DIR) +
+                                                    "/claims/free-floating-lengthening.json"))
+                              .at("study");
+  params.erase("model");
+  params["engine"] = "ffsm";
+  nlohmann::json job = job_with(params);
+  job["model_path"] = second_model_path();
+  const AgentRun ffsm = run_agent_on("ffsm-study", job);
+  job["params"]["engine"] = "mujoco";
+  const AgentRun mujoco = run_agent_on("ffsm-study", job);
+  ASSERT_EQ(ffsm.exit_status, 0) << ffsm.err;
+  ASSERT_EQ(mujoco.exit_status, 0) << mujoco.err;
+  for (const char* name : {"haircut_low", "haircut_high", "jv_bar_ratio", "sigma_star_low"}) {
+    EXPECT_LT(max_difference(series_y(ffsm.document["metrics"], name),
+                             series_y(mujoco.document["metrics"], name)),
+              1e-9)
+        << name;
+  }
+  for (const nlohmann::json& check : ffsm.document["checks"]) EXPECT_TRUE(check["passed"]) << check;
+  for (const nlohmann::json& check : mujoco.document["checks"]) {
+    EXPECT_TRUE(check["passed"]) << check;
+  }
+}
+
+TEST(DefaultScaledLinks, ReproduceTheShippedNumbersExactly) {
+  nlohmann::json params = shipped_params("com-cancellation", "rebuilds", 0);
+  const AgentRun shipped = run_agent_on("rebuild-linear", job_with(params));
+  params["scaled_links"] = {"link2", "link3"};
+  const AgentRun named = run_agent_on("rebuild-linear", job_with(params));
+  ASSERT_EQ(shipped.exit_status, 0) << shipped.err;
+  ASSERT_EQ(named.exit_status, 0) << named.err;
+  EXPECT_EQ(shipped.document["metrics"], named.document["metrics"]);
+  params["scaled_links"] = {"link2"};
+  const AgentRun other = run_agent_on("rebuild-linear", job_with(params));
+  ASSERT_EQ(other.exit_status, 0) << other.err;
+  EXPECT_NE(shipped.document["metrics"]["sigma_arm"], other.document["metrics"]["sigma_arm"]);
+}
+
+TEST(MujocoPath, InPlaceScalingEqualsTheDhWriterOnTheDefaultModel) {
+  nlohmann::json params = shipped_params("haircut-band", "rebuilds", 1);
+  const AgentRun writer = run_agent_on("ffsm-study", job_with(params));
+  params["frame"] = "cam";  // naming the frame selects the in-place scaling
+  const AgentRun in_place = run_agent_on("ffsm-study", job_with(params));
+  ASSERT_EQ(writer.exit_status, 0) << writer.err;
+  ASSERT_EQ(in_place.exit_status, 0) << in_place.err;
+  for (const char* name : {"haircut_low", "haircut_high", "jv_bar_ratio"}) {
+    EXPECT_LT(max_difference(series_y(writer.document["metrics"], name),
+                             series_y(in_place.document["metrics"], name)),
+              1e-13)
+        << name;
+  }
+  // J* involves the rotational inertia: the writer recomputes the cylinder from
+  // scratch, the in-place edit adds its change to the file's (rounded) inertia.
+  EXPECT_LT(max_difference(series_y(writer.document["metrics"], "sigma_star_low"),
+                           series_y(in_place.document["metrics"], "sigma_star_low")),
+            1e-9);
+}
+
+TEST(MujocoPath, AnUnknownScaledLinkIsAnInputErrorNamingThePath) {
+  nlohmann::json params = shipped_params("haircut-band", "rebuilds", 1);
+  params["scaled_links"] = {"link2", "no_such_body"};
+  const AgentRun run = run_agent_on("ffsm-study", job_with(params));
+  EXPECT_EQ(run.exit_status, 2);
+  EXPECT_NE(run.err.find("$.params.scaled_links[1]"), std::string::npos) << run.err;
+}
+
+TEST(FreeFloatingSimulation, AgreesWithJStarAndNotWithTheBareArmJacobian) {
+  using namespace mujoco_path;
+  const MujocoArm arm(compile_mjcf_file(default_model_path()), default_model_path());
+  const JointAngles q{0.3, -1.1, 0.7, -0.6, 1.2, 0.2};
+  const JointAngles qdot{0.2, -0.3, 0.4, 0.1, -0.2, 0.3};
+  const FreeFloatingSimulation run = free_floating_simulation(arm, q, qdot);
+  EXPECT_LT(run.relative_error, 1e-6);
+  EXPECT_LT(run.momentum, 1e-9);
+  EXPECT_GT(run.joint_speed, 0.1);
+  // The same simulation judged against the bare-arm J (a fixed base) must disagree:
+  // the check can fail. The base moves, so J·q̇ misses the base's share of the twist.
+  MujocoArm probe(compile_mjcf_file(default_model_path()), default_model_path());
+  CameraPose camera;
+  Matrix6 J;
+  probe.camera_and_jacobian(q, camera, J);
+  const Matrix6 J_star = probe.generalized_jacobian(q);
+  Eigen::Matrix<double, 6, 1> rates;
+  for (int i = 0; i < 6; ++i) rates[i] = qdot[i];
+  EXPECT_GT((J * rates - J_star * rates).norm() / (J_star * rates).norm(), 1e-3);
+}
+
+}  // namespace
+}  // namespace proofline::agents::testing
