@@ -107,6 +107,33 @@ TEST_F(DemoTest, EveryShippedClaimGetsADecisiveStatusAndTheReportShowsIt) {
   EXPECT_EQ(run("proofline", {"verify", "--ledger", ledger}, scratch_).status, 0);
 }
 
+TEST_F(DemoTest, ShippedAmendmentsKeepVersionOneAndRecordTheirReason) {
+  const fs::path dir = scratch_ / "demo";
+  ASSERT_EQ(run("proofline", {"demo", "--dir", dir.string()}, scratch_).status, 0);
+  const std::string ledger = (dir / "proofline.db").string();
+  const fs::path claims = fs::path(PROOFLINE_SOURCE_DIR) / "claims";
+  int amendments = 0;
+  for (const auto& entry : fs::directory_iterator(claims / "amendments")) {
+    if (entry.path().extension() != ".json") continue;
+    ++amendments;
+    const std::string id = read_json_file(entry.path().string())["id"];
+    const Outcome show = run("proofline", {"show", id, "--json", "--ledger", ledger}, scratch_);
+    ASSERT_EQ(show.status, 0) << show.out;
+    const json versions = json::parse(show.out)["versions"];
+    ASSERT_EQ(versions.size(), 2u) << id;
+    // Version 1 is the shipped claim file as it is in git, version 2 the amendment.
+    EXPECT_EQ(versions[0]["source_path"], (claims / (id + ".json")).string()) << id;
+    EXPECT_EQ(versions[0]["reason"], "") << id;
+    EXPECT_EQ(versions[1]["previous_hash"], versions[0]["hash"]) << id;
+    std::ifstream reason_file(fs::path(entry.path()).replace_extension(".reason"));
+    std::stringstream reason;
+    reason << reason_file.rdbuf();
+    EXPECT_EQ(versions[1]["reason"], reason.str()) << id;
+    EXPECT_NE(versions[0]["rule"], json()) << id;
+  }
+  EXPECT_GE(amendments, 2);
+}
+
 TEST_F(DemoTest, RerunningTheDemoRecordsNothingNew) {
   const fs::path dir = scratch_ / "demo";
   ASSERT_EQ(run("proofline", {"demo", "--dir", dir.string()}, scratch_).status, 0);
