@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -181,6 +182,47 @@ TEST_F(Cli, MapSummaryEqualsAJacobiSvdSweepOfTheSameGrid) {
   EXPECT_NEAR(j["min_sigma_gamma"].get<double>(), min, 1e-12);
   EXPECT_NEAR(j["mean_sigma_gamma"].get<double>(), sum / (kN * kN), 1e-12);
   EXPECT_EQ(j["below_floor"].get<int>(), below);
+}
+
+TEST_F(Cli, ConditioningReportsSigmaMinOfJStarAsMujocoComputesIt) {
+  const Result r = run(std::string("conditioning --json --q ") + kQ);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  MujocoReference reference(testing::default_model_path(), "cam");
+  reference.set_state(Pose::identity(), q_value());
+  const double expected =
+      Eigen::JacobiSVD<ArmJacobian>(reference.generalized_jacobian_mujoco()).singularValues()(5);
+  EXPECT_NEAR(j["sigma_min"]["J_star"].get<double>(), expected, 1e-12);
+  EXPECT_EQ(j["sigma"]["J_star"].size(), 6u);
+  const Result text = run(std::string("conditioning --q ") + kQ);
+  EXPECT_NE(text.out.find("sigma(J*)"), std::string::npos) << text.out;
+}
+
+TEST_F(Cli, MapOfJStarSummarisesTheSigmaMinOfJStarOverTheGrid) {
+  constexpr int kN = 8;
+  const Result r = run(std::string("map --json --quantity J_star --axes 3,5 --resolution 8 --q ") +
+                       kQ + " --out " + path("star.csv"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  MujocoReference reference(testing::default_model_path(), "cam");
+  double min = INFINITY;
+  for (int a = 0; a < kN; ++a) {
+    for (int b = 0; b < kN; ++b) {
+      JointVector q = q_value();
+      q[2] = -M_PI + 2 * M_PI * (a + 0.5) / kN;
+      q[4] = -M_PI + 2 * M_PI * (b + 0.5) / kN;
+      reference.set_state(Pose::identity(), q);
+      min = std::min(min, Eigen::JacobiSVD<ArmJacobian>(reference.generalized_jacobian_mujoco())
+                              .singularValues()(5));
+    }
+  }
+  EXPECT_EQ(j["quantity"], "J_star");
+  EXPECT_NEAR(j["min_sigma_J_star"].get<double>(), min, 1e-10);
+  std::ifstream csv(path("star.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "theta3,theta5,sigma_min_J,sigma_min_J_plus,sigma_min_Gamma,sigma_min_J_star");
+  EXPECT_EQ(run(std::string("map --quantity Jstar --axes 3,5 --resolution 4 --q ") + kQ).status, 2);
 }
 
 TEST_F(Cli, MapWritesCsvOfEveryCellAndALabelledSvg) {

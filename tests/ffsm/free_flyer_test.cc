@@ -117,27 +117,7 @@ TEST_F(FreeFlyer, GeneralizedJacobianEqualsTheFormulaOnMujocoMatrices) {
     mass_matrix(model, data_);
     const ArmJacobian ours = generalized_jacobian(model, data_);
 
-    // MuJoCo convention throughout (qvel = T ν), then rotate into the camera frame.
-    const MassMatrix h = reference.mass_matrix_mujoco_order();
-    const mjModel& m = reference.mj_model();
-    std::vector<mjtNum> jacp(3 * m.nv), jacr(3 * m.nv);
-    mj_jacSite(&m, &reference.mj_data(), jacp.data(), jacr.data(),
-               mj_name2id(&m, mjOBJ_SITE, "cam"));
-    Eigen::Matrix<double, 6, 6 + kJoints> j_full;
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < m.nv; ++c) {
-        j_full(r, c) = jacp[r * m.nv + c];
-        j_full(3 + r, c) = jacr[r * m.nv + c];
-      }
-    }
-    const Matrix6 h_b = h.topLeftCorner<6, 6>();
-    const Eigen::Matrix<double, 6, kJoints> h_bm = h.topRightCorner<6, kJoints>();
-    const ArmJacobian world =
-        j_full.rightCols<kJoints>() - j_full.leftCols<6>() * Eigen::LLT<Matrix6>(h_b).solve(h_bm);
-    const Matrix3 r_et = reference.site_pose().rotation.transpose();
-    ArmJacobian theirs;
-    theirs.topRows<3>() = r_et * world.topRows<3>();
-    theirs.bottomRows<3>() = r_et * world.bottomRows<3>();
+    const ArmJacobian theirs = reference.generalized_jacobian_mujoco();
     EXPECT_LT((ours - theirs).cwiseAbs().maxCoeff(), 1e-11) << "sample " << s;
   }
 }

@@ -4,6 +4,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <Eigen/Cholesky>
 #include <random>
 #include <string>
 #include <vector>
@@ -115,6 +116,35 @@ class MujocoReference {
       for (int c = 0; c < 6 + kJoints; ++c) m(r, c) = full[dof[r] * nv + dof[c]];
     }
     return m;
+  }
+
+  /// The free-floating generalized Jacobian J* = J_m − J_b H_b⁻¹ H_bm from MuJoCo's own
+  /// matrices (mj_fullM, mj_jacSite, MuJoCo's qvel convention throughout; J* does not
+  /// depend on the base's velocity coordinates), rotated into the frame (LOCAL).
+  ArmJacobian generalized_jacobian_mujoco() {
+    const MassMatrix h = mass_matrix_mujoco_order();
+    const int nv = mj_model_->nv;
+    std::vector<mjtNum> jacp(3 * nv), jacr(3 * nv);
+    mj_jacSite(mj_model_.get(), mj_data_.get(), jacp.data(), jacr.data(), site_);
+    std::vector<int> dof(6 + kJoints);
+    for (int k = 0; k < 6; ++k) dof[k] = mj_model_->jnt_dofadr[free_joint()] + k;
+    for (int i = 0; i < kJoints; ++i) dof[6 + i] = hinge_dof_[i];
+    Eigen::Matrix<double, 6, 6 + kJoints> j_full;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 6 + kJoints; ++c) {
+        j_full(r, c) = jacp[r * nv + dof[c]];
+        j_full(3 + r, c) = jacr[r * nv + dof[c]];
+      }
+    }
+    const Matrix6 h_b = h.topLeftCorner<6, 6>();
+    const Eigen::Matrix<double, 6, kJoints> h_bm = h.topRightCorner<6, kJoints>();
+    const ArmJacobian world =
+        j_full.rightCols<kJoints>() - j_full.leftCols<6>() * Eigen::LLT<Matrix6>(h_b).solve(h_bm);
+    const Matrix3 r_et = site_pose().rotation.transpose();
+    ArmJacobian local;
+    local.topRows<3>() = r_et * world.topRows<3>();
+    local.bottomRows<3>() = r_et * world.bottomRows<3>();
+    return local;
   }
 
   /// Hinge anchor and axis (world) after set_state.

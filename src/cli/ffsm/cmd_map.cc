@@ -215,11 +215,11 @@ void run(const Options& options) {
   if (options.json) {
     // The keys keep their Gamma names for the default quantity; "quantity" says which.
     const std::string suffix = quantity == Quantity::kGamma ? "gamma" : options.quantity;
-    const nlohmann::json out = {{"cells", cells},
-                                {"quantity", options.quantity},
-                                {"min_sigma_" + suffix, min_gamma},
-                                {"mean_sigma_" + suffix, mean},
-                                {"below_floor", below}};
+    nlohmann::json out = {{"cells", cells},
+                          {"min_sigma_" + suffix, min_gamma},
+                          {"mean_sigma_" + suffix, mean},
+                          {"below_floor", below}};
+    if (quantity != Quantity::kGamma) out["quantity"] = options.quantity;
     std::cout << out.dump(2) << "\n";
     return;
   }
@@ -266,8 +266,8 @@ void add_map(CLI::App& app) {
                   "(the free-floating generalized Jacobian; adds a CSV column)")
       ->capture_default_str();
   cmd->add_flag("--json", options->json,
-                "Print JSON (cells, quantity, min_sigma_Q, mean_sigma_Q, below_floor; Q = gamma "
-                "for the default quantity)");
+                "Print JSON (cells, min_sigma_Q, mean_sigma_Q, below_floor; Q = gamma for the "
+                "default quantity, else the quantity, also named in \"quantity\")");
   cmd->callback([options] { run(*options); });
 }
 
