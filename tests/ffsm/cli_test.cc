@@ -188,7 +188,7 @@ TEST_F(Cli, ConditioningReportsSigmaMinOfJStarAsMujocoComputesIt) {
   const Result r = run(std::string("conditioning --json --q ") + kQ);
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  MujocoReference reference(testing::default_model_path(), "cam");
+  testing::MujocoReference reference(testing::default_model_path(), "cam");
   reference.set_state(Pose::identity(), q_value());
   const double expected =
       Eigen::JacobiSVD<ArmJacobian>(reference.generalized_jacobian_mujoco()).singularValues()(5);
@@ -204,7 +204,7 @@ TEST_F(Cli, MapOfJStarSummarisesTheSigmaMinOfJStarOverTheGrid) {
                        kQ + " --out " + path("star.csv"));
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  MujocoReference reference(testing::default_model_path(), "cam");
+  testing::MujocoReference reference(testing::default_model_path(), "cam");
   double min = INFINITY;
   for (int a = 0; a < kN; ++a) {
     for (int b = 0; b < kN; ++b) {
