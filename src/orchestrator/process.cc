@@ -97,11 +97,52 @@ struct ProcessSet::Child {
       return;
     }
 
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(spec.executable.c_str()));
+    for (const std::string& argument : spec.arguments)
+      argv.push_back(const_cast<char*>(argument.c_str()));
+    argv.push_back(nullptr);
+    std::vector<char*> envp;
+    if (spec.environment) {
+      for (const std::string& entry : *spec.environment)
+        envp.push_back(const_cast<char*>(entry.c_str()));
+      envp.push_back(nullptr);
+    }
+
+    std::string spawn_error;
+    if (spec.confinement != nullptr) {
+      spawn_error = spawn_confined_child(out_pipe[1], err_pipe[1]);
+    } else {
+      spawn_error = posix_spawn_child(out_pipe[1], err_pipe[1], argv.data(),
+                                      spec.environment ? envp.data() : environ);
+    }
+    ::close(out_pipe[1]);
+    ::close(err_pipe[1]);
+    if (!spawn_error.empty()) {
+      pid = -1;
+      ::close(out_pipe[0]);
+      ::close(err_pipe[0]);
+      fail(std::move(spawn_error));
+      return;
+    }
+    out_fd = out_pipe[0];
+    err_fd = err_pipe[0];
+    ::fcntl(out_fd, F_SETFL, ::fcntl(out_fd, F_GETFL) | O_NONBLOCK);
+    ::fcntl(err_fd, F_SETFL, ::fcntl(err_fd, F_GETFL) | O_NONBLOCK);
+    // glibc 2.36's <sys/pidfd.h> lacks C linkage for C++, so call the kernel directly;
+    // -1 on kernels before 5.3: the leader's exit is then found by polling.
+    pid_fd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
+    if (spec.timeout.count() > 0) deadline = started + spec.timeout;
+  }
+
+  // Returns "" on success, else the error; sets pid.
+  std::string posix_spawn_child(int out_write, int err_write, char* const* argv,
+                                char* const* envp) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_adddup2(&actions, out_pipe[1], STDOUT_FILENO);
-    posix_spawn_file_actions_adddup2(&actions, err_pipe[1], STDERR_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, out_write, STDOUT_FILENO);
+    posix_spawn_file_actions_adddup2(&actions, err_write, STDERR_FILENO);
     posix_spawn_file_actions_addchdir_np(&actions, spec.working_directory.c_str());
 
     posix_spawnattr_t attributes;
@@ -119,35 +160,32 @@ struct ProcessSet::Child {
     posix_spawnattr_setsigdefault(&attributes, &default_signals);
     posix_spawnattr_setflags(
         &attributes, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(spec.executable.c_str()));
-    for (const std::string& argument : spec.arguments)
-      argv.push_back(const_cast<char*>(argument.c_str()));
-    argv.push_back(nullptr);
-
     const int status =
-        ::posix_spawn(&pid, spec.executable.c_str(), &actions, &attributes, argv.data(), environ);
+        ::posix_spawn(&pid, spec.executable.c_str(), &actions, &attributes, argv, envp);
     posix_spawn_file_actions_destroy(&actions);
     posix_spawnattr_destroy(&attributes);
-    ::close(out_pipe[1]);
-    ::close(err_pipe[1]);
-    if (status != 0) {
-      pid = -1;
-      ::close(out_pipe[0]);
-      ::close(err_pipe[0]);
-      fail("cannot execute " + spec.executable + " in " + spec.working_directory + ": " +
-           std::strerror(status));
-      return;
-    }
-    out_fd = out_pipe[0];
-    err_fd = err_pipe[0];
-    ::fcntl(out_fd, F_SETFL, ::fcntl(out_fd, F_GETFL) | O_NONBLOCK);
-    ::fcntl(err_fd, F_SETFL, ::fcntl(err_fd, F_GETFL) | O_NONBLOCK);
-    // glibc 2.36's <sys/pidfd.h> lacks C linkage for C++, so call the kernel directly;
-    // -1 on kernels before 5.3: the leader's exit is then found by polling.
-    pid_fd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
-    if (spec.timeout.count() > 0) deadline = started + spec.timeout;
+    if (status == 0) return "";
+    return "cannot execute " + spec.executable + " in " + spec.working_directory + ": " +
+           std::strerror(status);
+  }
+
+  std::string spawn_confined_child(int out_write, int err_write) {
+    const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    if (null_fd < 0) return std::string("cannot open /dev/null: ") + std::strerror(errno);
+    sandbox::SpawnRequest request;
+    request.executable = spec.executable;
+    request.argv.push_back(spec.executable);
+    request.argv.insert(request.argv.end(), spec.arguments.begin(), spec.arguments.end());
+    request.environment = spec.environment ? *spec.environment : std::vector<std::string>{};
+    request.working_directory = spec.working_directory;
+    request.stdin_fd = null_fd;
+    request.stdout_fd = out_write;
+    request.stderr_fd = err_write;
+    request.policy = spec.confinement;
+    std::string error;
+    pid = sandbox::spawn_confined(request, &error);
+    ::close(null_fd);
+    return pid > 0 ? "" : error;
   }
 
   void fail(std::string message) {

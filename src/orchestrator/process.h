@@ -1,14 +1,18 @@
 #pragma once
 // Running agent executables as child processes (agents/PROTOCOL.md §2).
 //
-// A child is started with posix_spawn from an executable path and an argv — never
-// through a shell — in its own process group, with stdin from /dev/null, its working
-// directory set to a directory the caller created, and the parent's environment.
-// Its stdout is captured up to a size limit, the tail of its stderr is kept, and a
-// wall-clock time limit kills the whole process group (SIGTERM, then SIGKILL after
-// a grace period). When the agent itself exits, whatever is left of its process
-// group is killed too, so no descendant outlives its job (a descendant that leaves
-// the group with setsid escapes; that is outside what a process group can track).
+// A child is started from an executable path and an argv — never through a shell —
+// in its own process group, with stdin from /dev/null and its working directory set
+// to a directory the caller created. Unconfined (ProcessSpec::confinement null) it is
+// started with posix_spawn and gets the given environment or the parent's; confined,
+// with sandbox::spawn_confined() (src/sandbox/sandbox.h), which makes it PID 1 of its
+// own PID namespace, so that when it exits or is killed the kernel kills every
+// process it left, setsid or not. Its stdout is captured up to a size limit, the tail
+// of its stderr is kept, and a wall-clock time limit kills the whole process group
+// (SIGTERM, then SIGKILL after a grace period; a confined leader, being a namespace's
+// init, sees the SIGTERM only if it handles it). When the agent itself exits,
+// whatever is left of its process group is killed too. Unconfined, a descendant that
+// leaves the group with setsid escapes that; confined, none can.
 //
 // Many children run at once from one thread: a ProcessSet polls every child's two
 // pipes and its pidfd (Linux ≥ 5.3) in one poll() call. One thread suffices because
@@ -20,8 +24,11 @@
 #include <cstddef>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "sandbox/sandbox.h"
 
 namespace proofline::orchestrator {
 
@@ -41,6 +48,10 @@ struct ProcessSpec {
   std::size_t stdout_limit = 16u << 20;
   /// Bytes kept from the end of stderr.
   std::size_t stderr_tail_limit = 4096;
+  /// The child's environment, "NAME=value" each; unset: the parent's.
+  std::optional<std::vector<std::string>> environment;
+  /// When set (it must outlive start()), the child starts confined under this policy.
+  const sandbox::Policy* confinement = nullptr;
 };
 
 enum class Termination {
@@ -48,7 +59,7 @@ enum class Termination {
   kSignaled,     // the agent was killed by a signal it did not get from us
   kTimedOut,     // the time limit expired; the process group was killed
   kOutputLimit,  // stdout exceeded stdout_limit; the process group was killed
-  kSpawnFailed,  // posix_spawn failed (missing, not executable, ...); see error
+  kSpawnFailed,  // the child could not be started (missing, not executable, ...); see error
   kCancelled,    // ProcessSet::kill_all() ended it (the run was interrupted)
 };
 /// "exited", "signaled", "timed out", "output limit", "spawn failed", "cancelled".

@@ -1,5 +1,6 @@
 #include "orchestrator/runner.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cctype>
@@ -10,9 +11,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <thread>
+#include <tuple>
 
 #include "common/input_error.h"
+#include "common/sha256.h"
 #include "models/default_model.h"
 #include "orchestrator/judge.h"
 #include "orchestrator/process.h"
@@ -48,9 +52,43 @@ void write_scratch_file(const std::string& path, const std::string& contents) {
   if (!out) throw InputError(path + ": cannot write: " + std::strerror(errno));
 }
 
+std::string read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw InputError(path + ": cannot read: " + std::strerror(errno));
+  if (!in.is_open()) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  return bytes;
+}
+
 struct Prepared {
   const Job* job;
   std::size_t claim_index;
+};
+
+// Agent binaries hashed at launch, each once while its inode, size and change time
+// stay the same (the change time cannot be set back by a user).
+class LaunchHashes {
+ public:
+  std::string agent_sha256(const std::string& path) {
+    struct stat info {};
+    if (::stat(path.c_str(), &info) != 0) return "";
+    Key key{path,         info.st_dev,         info.st_ino,
+            info.st_size, info.st_ctim.tv_sec, info.st_ctim.tv_nsec};
+    auto found = cache_.find(key);
+    if (found != cache_.end()) return found->second;
+    std::string hash;
+    try {
+      hash = sha256_file_hex(path);
+    } catch (const std::exception&) {
+      return "";
+    }
+    cache_.emplace(key, hash);
+    return hash;
+  }
+
+ private:
+  using Key = std::tuple<std::string, dev_t, ino_t, off_t, time_t, long>;
+  std::map<Key, std::string> cache_;
 };
 
 }  // namespace
@@ -81,6 +119,21 @@ std::string make_run_directory(const std::string& parent) {
   return pattern;
 }
 
+std::vector<std::string> ledger_protected_paths(const std::string& ledger_path) {
+  std::error_code error;
+  const fs::path ledger = fs::absolute(ledger_path, error);
+  std::vector<std::string> paths = {ledger.string()};
+  for (const char* suffix : {"-wal", "-shm", "-journal"}) paths.push_back(ledger.string() + suffix);
+  const std::string name = ledger.filename().string();
+  for (fs::directory_iterator it(ledger.parent_path(), error), end; !error && it != end;
+       it.increment(error)) {
+    const std::string entry = it->path().filename().string();
+    if (entry.size() > name.size() && entry.compare(0, name.size(), name) == 0)
+      paths.push_back(it->path().string());
+  }
+  return paths;
+}
+
 VerdictRecord record_for(const Job& job) {
   VerdictRecord record;
   record.claim_hash = job.claim_hash;
@@ -106,7 +159,6 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
   summary.run_directory =
       options.run_directory.empty() ? make_run_directory("") : options.run_directory;
   const std::string model_path = default_model_path_in(summary.run_directory);
-  bool model_written = fs::exists(model_path);
 
   std::vector<CompiledClaim> compiled;
   std::deque<Prepared> pending;
@@ -133,39 +185,116 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
   std::map<ProcessSet::Id, Prepared> running;
   ProgressLine progress(options.progress, summary.planned - summary.skipped, "running");
   std::size_t serial = 0;
+  struct Launched {
+    std::string job_sha256;
+  };
+  std::map<ProcessSet::Id, Launched> launched;
 
+  // Confinement: every job's policy shares the read grants, computed once.
+  sandbox::Policy base_policy;
+  nlohmann::json confinement = "unconfined";
+  if (options.confine) {
+    const sandbox::Support& support = sandbox::probe();
+    if (!support.usable())
+      throw InputError("run: cannot confine the agents: " + support.problem +
+                       " (--unconfined runs them without confinement)");
+    std::vector<std::string> protect = options.protected_paths;
+    protect.push_back(summary.run_directory);
+    for (const std::string& path : sandbox::always_protected()) protect.push_back(path);
+    base_policy.readable = sandbox::readable_roots(protect);
+    base_policy.limits = options.limits;
+    confinement = sandbox::describe(support, options.limits);
+  }
+  LaunchHashes launch_hashes;
+  std::vector<std::pair<ProcessResult, Prepared>> refused;  // inputs changed since planning
+
+  // The job's private directory: its own job.json and model copy, read-only to the
+  // agent, and work/ (cwd, HOME, TMPDIR), the only place it may write.
   auto launch = [&](const Prepared& prepared) {
     const Job& job = *prepared.job;
-    if (job.model_path == model_path && !model_written) {
-      write_scratch_file(model_path, models::default_model_xml());
-      model_written = true;
-    }
     const fs::path directory = fs::path(summary.run_directory) /
                                (std::to_string(++serial) + "-" + directory_safe(job.claim_id) +
                                 "-" + job.roster_label() + "-" + job.inputs_key.substr(0, 12));
     std::error_code error;
     fs::create_directory(directory, error);
+    if (!error) fs::create_directory(directory / "work", error);
     if (error)
       throw InputError(directory.string() +
                        ": cannot create the job directory: " + error.message());
+    auto refuse = [&](const std::string& why) {
+      ProcessResult result;
+      result.termination = Termination::kSpawnFailed;
+      result.error = why;
+      result.start_time = result.end_time = std::chrono::system_clock::now();
+      refused.emplace_back(std::move(result), prepared);
+    };
+
+    std::string model_bytes;
+    if (job.model_path == model_path) {
+      model_bytes = models::default_model_xml();
+    } else {
+      try {
+        model_bytes = read_whole_file(job.model_path);
+      } catch (const InputError& failure) {
+        refuse(std::string("the model is gone since planning: ") + failure.what());
+        return;
+      }
+    }
+    const std::string model_sha256 = sha256_hex(model_bytes);
+    if (model_sha256 != job.model_sha256) {
+      refuse("the model " + job.model_path + " changed since planning (planned " +
+             job.model_sha256.substr(0, 12) + ", found " + model_sha256.substr(0, 12) +
+             "); run again to plan with it");
+      return;
+    }
+    const std::string agent_sha256 = launch_hashes.agent_sha256(job.executable);
+    if (agent_sha256 != job.agent_sha256) {
+      refuse("the agent " + job.executable +
+             (agent_sha256.empty()
+                  ? std::string(" is gone or unreadable since planning")
+                  : " changed since planning (planned " + job.agent_sha256.substr(0, 12) +
+                        ", found " + agent_sha256.substr(0, 12) + ")") +
+             "; run again to plan with it");
+      return;
+    }
+    const std::string model_copy = (directory / fs::path(job.model_path).filename()).string();
+    write_scratch_file(model_copy, model_bytes);
+    Job handed = job;
+    handed.model_path = model_copy;
+    if (handed.params.contains("model")) handed.params["model"] = model_copy;
+    const std::string job_text = job_document(handed).dump(2) + "\n";
     const std::string job_file = (directory / "job.json").string();
-    write_scratch_file(job_file, job_document(job).dump(2) + "\n");
+    write_scratch_file(job_file, job_text);
+
     ProcessSpec spec;
     spec.executable = job.executable;
     spec.arguments = {"--job", job_file};
-    spec.working_directory = directory.string();
+    spec.working_directory = (directory / "work").string();
+    spec.environment = sandbox::allowlisted_environment(spec.working_directory);
     spec.timeout = options.timeout;
     spec.kill_grace = options.kill_grace;
     spec.stdout_limit = options.stdout_limit;
     spec.stderr_tail_limit = options.stderr_tail_limit;
-    running.emplace(processes.start(spec), prepared);
+    std::unique_ptr<sandbox::Policy> policy;
+    if (options.confine) {
+      policy = std::make_unique<sandbox::Policy>(base_policy);
+      policy->read_only = {directory.string()};
+      policy->read_write = {spec.working_directory};
+      spec.confinement = policy.get();
+    }
+    const ProcessSet::Id id = processes.start(spec);
+    running.emplace(id, prepared);
+    launched.emplace(id, Launched{sha256_hex(job_text)});
   };
 
-  auto record = [&](const Prepared& prepared, const ProcessResult& result) {
+  auto record = [&](const Prepared& prepared, const ProcessResult& result, const Launched* handed) {
     const Job& job = *prepared.job;
+    VerdictRecord base = record_for(job);
+    base.provenance.confinement = confinement;
+    if (handed) base.provenance.job_sha256 = handed->job_sha256;
     const VerdictRecord verdict = judge_run(
         judge_context(compiled[prepared.claim_index], work[prepared.claim_index].claim, job),
-        result, record_for(job));
+        result, std::move(base));
     append_verdict(ledger, job, verdict);
     ++summary.recorded;
     if (verdict.verdict == kError) ++summary.errors;
@@ -181,11 +310,16 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
       launch(pending.front());
       pending.pop_front();
     }
+    for (auto& [result, prepared] : refused) record(prepared, result, nullptr);
+    refused.clear();
+    if (running.empty()) continue;
     progress.update(summary.recorded, running.size(), summary.errors, Clock::now() - started);
     for (auto& [id, result] : processes.wait(tick, stop.read_fd())) {
       const Prepared prepared = running.at(id);
       running.erase(id);
-      record(prepared, result);
+      const Launched handed = launched.at(id);
+      launched.erase(id);
+      record(prepared, result, &handed);
     }
     if (const int sig = stop.received(); sig != 0 && !summary.interrupted) {
       summary.interrupted = true;
@@ -195,6 +329,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
       processes.kill_all();
       summary.not_run = running.size() + pending.size();
       running.clear();
+      launched.clear();
       pending.clear();
     }
   }

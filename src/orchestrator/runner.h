@@ -2,14 +2,20 @@
 // Running planned jobs and recording their verdicts (DESIGN §1, agents/PROTOCOL.md).
 //
 // The runner keeps up to `jobs` agents running at once (a ProcessSet serviced from
-// the calling thread), each in a fresh directory holding its job.json, and appends
+// the calling thread), each in a private directory of its own holding its own copies
+// of job.json and of the model and a work/ subdirectory (its cwd, HOME and TMPDIR),
+// and, unless `confine` is off, confined (src/sandbox/sandbox.h): it can write only
+// its work/, read neither the protected paths nor the run directory beyond its own
+// inputs, and leaves no process behind. The agent binary, the model copy and the job
+// document are hashed at launch and recorded in provenance; an agent or model that
+// changed since planning is an ERROR for that job, without running it. It appends
 // one verdict entry per finished job to the ledger at once, so an interrupted run
 // loses only the jobs that were still running. A job is skipped when the ledger
 // already holds a verdict other than ERROR with the same inputs_key for the same
 // claim version (an ERROR is not a measurement, so it is retried); `force` runs
 // everything again.
 //
-// SIGINT and SIGTERM during run_jobs() stop the launching of new jobs, kill the
+// SIGINT, SIGTERM and SIGHUP during run_jobs() stop the launching of new jobs, kill the
 // running agents' process groups and return with `interrupted` set; verdicts
 // already appended stay, and a rerun completes the rest. The previous handlers are
 // restored on return.
@@ -24,6 +30,7 @@
 #include "orchestrator/claim.h"
 #include "orchestrator/plan.h"
 #include "orchestrator/verdict_record.h"
+#include "sandbox/sandbox.h"
 
 namespace proofline::orchestrator {
 
@@ -49,6 +56,14 @@ struct RunOptions {
   bool keep_run_directory = false;
   /// A progress line on stderr (the caller decides: a terminal, not a pipe).
   bool progress = false;
+  /// Run every agent confined (src/sandbox). run_jobs() throws InputError before
+  /// running anything when the kernel offers no confinement; false runs them as plain
+  /// children with the allowlisted environment, recorded as "unconfined".
+  bool confine = true;
+  sandbox::Limits limits;
+  /// Paths no agent may read or write (ledger_protected_paths(), keys); the run
+  /// directory and /dev are added by run_jobs().
+  std::vector<std::string> protected_paths;
   /// Called after each verdict is appended, and for each skipped job with the
   /// verdict already recorded (`skipped` true).
   std::function<void(const Job&, const VerdictRecord&, bool skipped)> on_job;
@@ -67,7 +82,7 @@ struct RunSummary {
   std::size_t errors = 0;    // of which ERROR
   std::size_t not_run = 0;   // left for a rerun after an interruption
   bool interrupted = false;
-  int signal = 0;  // SIGINT or SIGTERM when interrupted
+  int signal = 0;  // SIGINT, SIGTERM or SIGHUP when interrupted
   std::string run_directory;
   std::chrono::steady_clock::duration elapsed{};
 };
@@ -80,6 +95,12 @@ std::string default_model_path_in(const std::string& run_directory);
 /// Creates a fresh run directory under `parent` (empty: $TMPDIR, else /tmp) and
 /// returns its absolute path. Throws InputError naming the directory on failure.
 std::string make_run_directory(const std::string& parent);
+
+/// The files of a ledger an agent must never reach, as absolute paths: the ledger,
+/// its -wal, -shm and -journal, and every file in its directory whose name starts
+/// with the ledger's file name (LEDGER.key, LEDGER.vkey, ...). Files created there
+/// later are unreachable anyway (sandbox.h: a partly granted directory).
+std::vector<std::string> ledger_protected_paths(const std::string& ledger_path);
 
 /// Runs every job not already recorded; appends one verdict entry per finished
 /// job (kind verdict, the job's claim id, payload to_json(VerdictRecord)).

@@ -35,11 +35,14 @@ StopSignals::StopSignals() {
   action.sa_flags = SA_RESTART;
   ::sigaction(SIGINT, &action, &old_int_);
   ::sigaction(SIGTERM, &action, &old_term_);
+  // A closed terminal or a dropped ssh session: stop like SIGTERM, agents included.
+  ::sigaction(SIGHUP, &action, &old_hup_);
 }
 
 StopSignals::~StopSignals() {
   ::sigaction(SIGINT, &old_int_, nullptr);
   ::sigaction(SIGTERM, &old_term_, nullptr);
+  ::sigaction(SIGHUP, &old_hup_, nullptr);
   g_signal_pipe_write = -1;
   ::close(fds_[0]);
   ::close(fds_[1]);

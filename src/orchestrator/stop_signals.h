@@ -1,5 +1,5 @@
 #pragma once
-// SIGINT and SIGTERM during a run, for both executors (runner.h, slurm_executor.h):
+// SIGINT, SIGTERM and SIGHUP during a run, for both executors (runner.h, slurm_executor.h):
 // a signal asks the run to stop launching work and return, instead of killing the
 // process between a finished job and its verdict entry.
 
@@ -7,7 +7,7 @@
 
 namespace proofline::orchestrator {
 
-/// While alive, SIGINT and SIGTERM are caught; the previous handlers are restored
+/// While alive, SIGINT, SIGTERM and SIGHUP are caught; the previous handlers are restored
 /// on destruction. The handler only writes the signal number to a pipe
 /// (async-signal-safe), so a poll loop that watches read_fd() wakes at once. At
 /// most one StopSignals may be alive at a time.
@@ -29,6 +29,7 @@ class StopSignals {
   int first_ = 0;
   struct sigaction old_int_ {};
   struct sigaction old_term_ {};
+  struct sigaction old_hup_ {};
 };
 
 }  // namespace proofline::orchestrator

@@ -5,11 +5,10 @@
 // computed from these records by the synthesis, never stored.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace proofline::orchestrator {
 
@@ -32,7 +31,7 @@ struct VariantRecord {
   nlohmann::json metrics = nlohmann::json::object();  // as reported
   std::string verdict;                                // CONFIRMED | BROKEN | INCONCLUSIVE
   std::string reason;
-  nlohmann::json lets = nlohmann::json::object();     // scalar lets computed
+  nlohmann::json lets = nlohmann::json::object();  // scalar lets computed
   /// The skeptic's refutes_if on this variant: true, false, or null (undefined / none).
   nlohmann::json refutes_if = nullptr;
 };
@@ -40,30 +39,36 @@ struct VariantRecord {
 struct Provenance {
   std::string agent_path;
   std::string agent_sha256;
-  std::string agent_name;      // as the agent reported it
+  std::string agent_name;  // as the agent reported it
   std::string agent_version;
   std::string model_path;
   std::string model_sha256;
   std::string project_commit;
   std::string host;
-  std::string start_time;      // UTC ISO 8601
+  std::string start_time;  // UTC ISO 8601
   std::string end_time;
-  int exit_status = 0;         // exit code, or 128 + signal number
+  int exit_status = 0;  // exit code, or 128 + signal number
   std::string stderr_tail;
+  /// SHA-256 of the job document exactly as handed to the agent (its own copy).
+  std::string job_sha256;
+  /// What the agent ran under: sandbox::describe() ({"landlock_abi": 7, "namespaces":
+  /// [...], "limits": {...}, ...}), or the string "unconfined"; null in records
+  /// written before confinement existed.
+  nlohmann::json confinement = nullptr;
 };
 
 struct VerdictRecord {
   std::string claim_hash;
   int claim_version = 1;
-  std::string role;            // "rebuild" | "skeptic"
-  int roster_index = 0;        // position in the claim's rebuilds / skeptics list
-  std::string agent;           // as named in the claim file
+  std::string role;      // "rebuild" | "skeptic"
+  int roster_index = 0;  // position in the claim's rebuilds / skeptics list
+  std::string agent;     // as named in the claim file
   nlohmann::json params = nlohmann::json::object();  // study params merged with the agent's
   /// SHA-256 over claim hash, agent binary hash, model hash and params: a rerun
   /// with the same inputs_key is skipped unless forced.
   std::string inputs_key;
 
-  std::string verdict;         // CONFIRMED | BROKEN | INCONCLUSIVE | ERROR
+  std::string verdict;  // CONFIRMED | BROKEN | INCONCLUSIVE | ERROR
   std::string reason;
   nlohmann::json lets = nlohmann::json::object();
   nlohmann::json metrics = nlohmann::json::object();
@@ -80,10 +85,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VariantRecord, label, params, me
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Provenance, agent_path, agent_sha256, agent_name,
                                                 agent_version, model_path, model_sha256,
                                                 project_commit, host, start_time, end_time,
-                                                exit_status, stderr_tail)
+                                                exit_status, stderr_tail, job_sha256, confinement)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VerdictRecord, claim_hash, claim_version, role,
                                                 roster_index, agent, params, inputs_key, verdict,
-                                                reason, lets, metrics, variants, checks,
-                                                refutes_if, notes, provenance)
+                                                reason, lets, metrics, variants, checks, refutes_if,
+                                                notes, provenance)
 
 }  // namespace proofline::orchestrator

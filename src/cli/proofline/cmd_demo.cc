@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/command_registry.h"
+#include "cli/proofline/run_flags.h"
 #include "common/input_error.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
@@ -28,7 +29,7 @@ namespace fs = std::filesystem;
 struct DemoArgs {
   std::string directory = "proofline-demo";
   std::string claims = PROOFLINE_CLAIMS_DIR;
-  int jobs = 0;
+  RunFlags flags;
 };
 
 std::vector<std::string> claim_files_in(const std::string& directory) {
@@ -74,7 +75,7 @@ void run_demo(const DemoArgs& args) {
     work.push_back(std::move(jobs));
   }
   orchestrator::RunOptions options;
-  options.jobs = args.jobs;
+  apply_run_flags(args.flags, ledger_path, {}, &options);
   options.run_directory = run_directory;
   options.progress = stderr_is_terminal();
   const orchestrator::RunSummary summary = orchestrator::run_jobs(work, *ledger, options);
@@ -107,8 +108,7 @@ void add_demo(CLI::App& app) {
   command->add_option("--dir", args->directory, "Output directory (default proofline-demo)");
   command->add_option("--claims", args->claims,
                       "Directory of claim files (default: the shipped ones)");
-  command->add_option("--jobs,-j", args->jobs, "Agents running at once (default: cores)")
-      ->check(CLI::PositiveNumber);
+  add_run_flags(*command, &args->flags);
   command->callback([args] { run_demo(*args); });
 }
 

@@ -4,7 +4,7 @@
 // Exit status: 0 when every job has a verdict (CONFIRMED, BROKEN or INCONCLUSIVE
 // alike: a BROKEN claim is a result, not a failure); 1 when a job ended in ERROR
 // (the claim stays INCOMPLETE until a rerun succeeds); 2 for bad input; 128 + the
-// signal number after SIGINT or SIGTERM.
+// signal number after SIGINT, SIGTERM or SIGHUP.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "cli/command_registry.h"
+#include "cli/proofline/run_flags.h"
 #include "common/input_error.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
@@ -31,8 +32,7 @@ using nlohmann::json;
 struct RunArgs {
   std::vector<std::string> claims;
   bool all = false;
-  int jobs = 0;
-  double timeout_seconds = 600;
+  RunFlags flags;
   bool force = false;
   std::string ledger;
   std::string workdir;
@@ -79,18 +79,24 @@ struct RunDirectoryGuard {
   }
 };
 
+const char* stop_signal_name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGHUP ? "SIGHUP" : "SIGTERM";
+}
+
 void run_run(const RunArgs& args) {
   if (args.all == !args.claims.empty())
     throw InputError("run: expected claim ids or --all (exactly one of them)");
-  if (!(args.timeout_seconds > 0) || !std::isfinite(args.timeout_seconds))
-    throw InputError("run: --timeout: expected a positive number of seconds, found " +
-                     std::to_string(args.timeout_seconds));
+  // A batch job runs its agent through proofline-batch.sh, which confines nothing.
+  if (args.executor == "slurm" && !args.flags.unconfined)
+    throw InputError(
+        "run: --executor slurm runs agents unconfined on the compute nodes; pass --unconfined "
+        "to accept that (it is recorded in every verdict)");
 
   std::unique_ptr<ledger::Ledger> ledger;
   ledger::Options ledger_options;
   ledger_options.create_if_missing = false;
-  orchestrator::throw_unless_ok(
-      ledger::Ledger::Open(ledger::resolve_ledger_path(args.ledger), ledger_options, &ledger));
+  const std::string ledger_path = ledger::resolve_ledger_path(args.ledger);
+  orchestrator::throw_unless_ok(ledger::Ledger::Open(ledger_path, ledger_options, &ledger));
   orchestrator::ClaimRegistry registry(*ledger);
   const std::vector<orchestrator::RegisteredClaim> registered = selected_claims(registry, args);
   if (registered.empty()) {
@@ -122,9 +128,8 @@ void run_run(const RunArgs& args) {
   }
 
   orchestrator::RunOptions options;
-  options.jobs = args.jobs;
-  options.timeout = std::chrono::milliseconds(
-      static_cast<long long>(std::llround(args.timeout_seconds * 1000.0)));
+  // An explicit signing key path (--key), when run gets one, joins the protected set here.
+  apply_run_flags(args.flags, ledger_path, /*extra_protected=*/{}, &options);
   options.force = args.force;
   options.run_directory = run_directory.path;
   options.keep_run_directory = run_directory.keep;
@@ -174,17 +179,16 @@ void run_run(const RunArgs& args) {
               << " s\n";
   }
   if (summary.interrupted && on_slurm) {
-    std::cerr << "proofline: run interrupted by "
-              << (summary.signal == SIGINT ? "SIGINT" : "SIGTERM") << ": " << summary.not_run
-              << " batch jobs keep running in Slurm; the " << summary.recorded
+    std::cerr << "proofline: run interrupted by " << stop_signal_name(summary.signal) << ": "
+              << summary.not_run << " batch jobs keep running in Slurm; the " << summary.recorded
               << " verdicts recorded stay, and running the same command again ingests the "
                  "results they leave in the spool\n";
     throw Exit{128 + summary.signal};
   }
   if (summary.interrupted) {
-    std::cerr << "proofline: run interrupted by "
-              << (summary.signal == SIGINT ? "SIGINT" : "SIGTERM") << ": running agents killed, "
-              << summary.not_run << " jobs not recorded; the " << summary.recorded
+    std::cerr << "proofline: run interrupted by " << stop_signal_name(summary.signal)
+              << ": running agents killed, " << summary.not_run << " jobs not recorded; the "
+              << summary.recorded
               << " verdicts recorded stay, and running the same command again completes the rest\n";
     throw Exit{128 + summary.signal};
   }
@@ -199,26 +203,25 @@ void add_run(CLI::App& app) {
       "ended in ERROR)");
   command->add_option("CLAIM", args->claims, "Ids of registered claims (latest version)");
   command->add_flag("--all", args->all, "Run every registered claim");
-  command->add_option("--jobs,-j", args->jobs, "Agents running at once (default: cores)")
-      ->check(CLI::PositiveNumber);
-  command->add_option("--timeout", args->timeout_seconds,
-                      "Wall-clock limit per agent in seconds (default 600)");
+  add_run_flags(*command, &args->flags);
   command->add_flag("--force", args->force, "Run jobs whose exact inputs already have a verdict");
   add_ledger_option(*command, &args->ledger);
   command->add_option("--workdir", args->workdir,
                       "Keep the job directories under this directory (default: a temporary "
                       "directory, removed after the run)");
   command->add_flag("--json", args->json, "Machine-readable output");
-  command->add_option("--executor", args->executor,
-                      "Where agents run: local (a process pool, default) or slurm (sbatch)")
+  command
+      ->add_option("--executor", args->executor,
+                   "Where agents run: local (a process pool, default) or slurm (sbatch)")
       ->check(CLI::IsMember({"local", "slurm"}));
   command->add_option("--partition", args->partition,
                       "Slurm partition (default: the cluster's default)");
   command->add_option("--spool", args->spool,
                       "Slurm spool directory, on a file system the compute nodes share "
                       "(default: ./proofline-spool)");
-  command->add_option("--sbatch-arg", args->sbatch_args,
-                      "Extra sbatch option, repeatable; write --sbatch-arg=--account=NAME")
+  command
+      ->add_option("--sbatch-arg", args->sbatch_args,
+                   "Extra sbatch option, repeatable; write --sbatch-arg=--account=NAME")
       ->allow_extra_args(false);
   command->callback([args] { run_run(*args); });
 }

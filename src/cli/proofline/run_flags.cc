@@ -1,0 +1,77 @@
+#include "cli/proofline/run_flags.h"
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
+
+namespace proofline::cli {
+namespace {
+
+// Agents built with AddressSanitizer reserve terabytes of address space, so a
+// sanitizer build of proofline does not limit it by default.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+std::string at_least_one(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const long long value = std::stoll(text, &used);
+    if (used == text.size() && value >= 1) return "";
+  } catch (const std::exception&) {
+  }
+  return "must be >= 1, found " + text;
+}
+
+}  // namespace
+
+void add_run_flags(CLI::App& command, RunFlags* flags) {
+  if (kSanitized) flags->memory_limit = 0;
+  command.add_option("--jobs,-j", flags->jobs, "Agents running at once (default: cores)")
+      ->check(CLI::Validator(at_least_one, "INT>=1"));
+  command
+      .add_option("--timeout", flags->timeout_seconds,
+                  "Wall-clock limit per agent in seconds, 0.1 to 604800 (7 days); default 600")
+      ->check(CLI::Range(kMinTimeoutSeconds, kMaxTimeoutSeconds));
+  command.add_flag("--unconfined", flags->unconfined,
+                   "Run agents without confinement (no Landlock, namespaces or limits); for "
+                   "kernels that offer none. Recorded in every verdict's provenance");
+  command
+      .add_option("--memory-limit", flags->memory_limit,
+                  "Address space per agent process, e.g. 4G; 0 = unlimited (default 4G)")
+      ->transform(CLI::AsSizeValue(false));
+  command.add_option("--max-processes", flags->max_processes,
+                     "Processes and threads per agent, its descendants included; 0 = unlimited "
+                     "(default 256)");
+  command
+      .add_option("--file-size-limit", flags->file_size_limit,
+                  "Largest file an agent may write, e.g. 1G; 0 = unlimited (default 1G)")
+      ->transform(CLI::AsSizeValue(false));
+}
+
+void apply_run_flags(const RunFlags& flags, const std::string& ledger_path,
+                     const std::vector<std::string>& extra_protected,
+                     orchestrator::RunOptions* options) {
+  options->jobs = flags.jobs;
+  options->timeout = std::chrono::milliseconds(
+      static_cast<long long>(std::llround(flags.timeout_seconds * 1000.0)));
+  options->confine = !flags.unconfined;
+  options->limits.address_space_bytes = flags.memory_limit;
+  options->limits.max_processes = flags.max_processes;
+  options->limits.file_size_bytes = flags.file_size_limit;
+  options->protected_paths = orchestrator::ledger_protected_paths(ledger_path);
+  // The signing key, wherever it is (the second integrity issue's --key, $PROOFLINE_KEY).
+  if (const char* key = std::getenv("PROOFLINE_KEY"); key && *key)
+    options->protected_paths.push_back(key);
+  for (const std::string& path : extra_protected) options->protected_paths.push_back(path);
+}
+
+}  // namespace proofline::cli

@@ -1,0 +1,40 @@
+#pragma once
+// Flags shared by `proofline run` and `proofline demo`: how many agents at once, their
+// time limit, and the confinement they run under (agents/PROTOCOL.md "Threat model").
+
+#include <string>
+
+#include "orchestrator/runner.h"
+
+namespace CLI {
+class App;
+}
+
+namespace proofline::cli {
+
+/// --timeout's range, seconds: from 0.1 s (less is no time to start a process) to
+/// 7 days (the time limit must fit the poll loop's millisecond clock many times over).
+inline constexpr double kMinTimeoutSeconds = 0.1;
+inline constexpr double kMaxTimeoutSeconds = 7 * 24 * 3600;
+
+struct RunFlags {
+  int jobs = 0;
+  double timeout_seconds = 600;
+  bool unconfined = false;
+  std::uint64_t memory_limit = orchestrator::RunOptions{}.limits.address_space_bytes;
+  std::uint64_t max_processes = orchestrator::RunOptions{}.limits.max_processes;
+  std::uint64_t file_size_limit = orchestrator::RunOptions{}.limits.file_size_bytes;
+};
+
+/// Adds --jobs, --timeout, --unconfined, --memory-limit, --max-processes and
+/// --file-size-limit; the values are validated by CLI11 (exit 2, one line).
+void add_run_flags(CLI::App& command, RunFlags* flags);
+
+/// Sets options' jobs, timeout, confine and limits from the flags, and its protected
+/// paths: the ledger's files (ledger_protected_paths), $PROOFLINE_KEY when set, and
+/// `extra_protected` (an explicit signing key given on the command line).
+void apply_run_flags(const RunFlags& flags, const std::string& ledger_path,
+                     const std::vector<std::string>& extra_protected,
+                     orchestrator::RunOptions* options);
+
+}  // namespace proofline::cli

@@ -1,0 +1,74 @@
+// What the kernel offers (probe) and how a confinement is recorded (describe).
+#include <sched.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+
+#include "sandbox/landlock_rules.h"
+#include "sandbox/sandbox.h"
+
+namespace proofline::sandbox {
+namespace {
+
+using nlohmann::json;
+
+json bytes_or_null(std::uint64_t value) { return value == 0 ? json(nullptr) : json(value); }
+
+Support run_probe() {
+  Support support;
+  support.landlock_abi = internal::landlock_abi();
+  const long pid = ::syscall(SYS_clone, CLONE_NEWUSER | CLONE_NEWPID | CLONE_NEWIPC | SIGCHLD,
+                             nullptr, nullptr, nullptr, nullptr);
+  if (pid == 0) ::_exit(0);
+  const int clone_errno = errno;
+  if (pid > 0) {
+    int status = 0;
+    while (::waitpid(static_cast<pid_t>(pid), &status, 0) < 0 && errno == EINTR) {
+    }
+    support.namespaces = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  }
+  if (support.landlock_abi < 3) {
+    support.problem = support.landlock_abi == 0
+                          ? "this kernel offers no Landlock (needs Linux >= 6.2 with "
+                            "CONFIG_SECURITY_LANDLOCK and landlock in lsm=)"
+                          : "this kernel's Landlock is ABI " +
+                                std::to_string(support.landlock_abi) +
+                                ", which does not cover truncate(2) (needs ABI >= 3, Linux >= 6.2)";
+  } else if (!support.namespaces) {
+    support.problem = std::string("this kernel refuses unprivileged user and PID namespaces (") +
+                      (pid < 0 ? std::strerror(clone_errno) : "the probe child failed") + ")";
+  } else if (::prctl(PR_GET_SECCOMP, 0, 0, 0, 0) < 0) {
+    support.problem = "this kernel offers no seccomp filters (CONFIG_SECCOMP_FILTER)";
+  }
+  return support;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const Limits& limits) {
+  return {{"address_space_bytes", bytes_or_null(limits.address_space_bytes)},
+          {"max_processes", bytes_or_null(limits.max_processes)},
+          {"file_size_bytes", bytes_or_null(limits.file_size_bytes)},
+          {"core_bytes", 0}};
+}
+
+const Support& probe() {
+  static const Support support = run_probe();
+  return support;
+}
+
+nlohmann::json describe(const Support& support, const Limits& limits) {
+  return {{"landlock_abi", support.landlock_abi},
+          {"namespaces", {"user", "pid", "ipc"}},
+          {"uid", ::geteuid() == 0 ? "65534" : "caller"},
+          {"seccomp", {"socket", "io_uring"}},
+          {"limits", to_json(limits)}};
+}
+
+}  // namespace proofline::sandbox
