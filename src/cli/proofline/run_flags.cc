@@ -31,6 +31,18 @@ std::string at_least_one(const std::string& text) {
   return "must be >= 1, found " + text;
 }
 
+std::string timeout_in_range(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(value) && value >= kMinTimeoutSeconds &&
+        value <= kMaxTimeoutSeconds)
+      return "";
+  } catch (const std::exception&) {
+  }
+  return "must be between 0.1 and 604800 seconds (7 days), found " + text;
+}
+
 }  // namespace
 
 void add_run_flags(CLI::App& command, RunFlags* flags) {
@@ -40,7 +52,7 @@ void add_run_flags(CLI::App& command, RunFlags* flags) {
   command
       .add_option("--timeout", flags->timeout_seconds,
                   "Wall-clock limit per agent in seconds, 0.1 to 604800 (7 days); default 600")
-      ->check(CLI::Range(kMinTimeoutSeconds, kMaxTimeoutSeconds));
+      ->check(CLI::Validator(timeout_in_range, "SECONDS"));
   command.add_flag("--unconfined", flags->unconfined,
                    "Run agents without confinement (no Landlock, namespaces or limits); for "
                    "kernels that offer none. Recorded in every verdict's provenance");
