@@ -1,6 +1,8 @@
 // Orchestration overhead per job: spawn + validate + evaluate + append (issue 6:
-// ≤ 5 ms), against the baseline of a bare posix_spawn + read + waitpid of the same
-// trivial agent. The overhead is BM_RunJobs's time per job minus BM_BareSpawn's.
+// ≤ 5 ms; issue 12: still < 5 ms with the agent confined), against the baseline of a
+// bare posix_spawn + read + waitpid of the same trivial agent. The overhead is
+// BM_RunJobs's time per job minus BM_BareSpawn's; BM_RunJobs/confined:0 is the same
+// run with the agents unconfined, so the difference is what confinement costs.
 //
 //   build/bin/orchestrator_overhead_bench
 // BM_RunJobs/20 runs 20 jobs per iteration: its time / 20 is the time per job
@@ -117,6 +119,7 @@ BENCHMARK(BM_AppendVerdict)->Unit(benchmark::kMillisecond)->UseRealTime();
 // the jobs run one after another and the time per job is the latency.
 void BM_RunJobs(benchmark::State& state) {
   const int jobs_per_run = static_cast<int>(state.range(0));
+  const bool confined = state.range(1) != 0;
   const std::string directory = scratch_directory();
   // The shipped toy claim, its roster replaced by the trivial agent.
   json document = read_json_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/toy-growth.json");
@@ -137,6 +140,8 @@ void BM_RunJobs(benchmark::State& state) {
   options.jobs = 1;
   options.force = true;
   options.timeout = std::chrono::seconds(10);
+  options.confine = confined;
+  options.protected_paths = ledger_protected_paths(directory + "/ledger.db");
   int serial = 0;
   for (auto _ : state) {
     options.run_directory = directory + "/run" + std::to_string(++serial);
@@ -144,12 +149,18 @@ void BM_RunJobs(benchmark::State& state) {
     const RunSummary summary = run_jobs(work, *ledger, options);
     if (summary.recorded != static_cast<std::size_t>(jobs_per_run))
       state.SkipWithError("a job was not recorded");
+    if (summary.errors != 0) state.SkipWithError("a job ended in ERROR");
   }
   state.SetItemsProcessed(state.iterations() * jobs_per_run);
   ledger.reset();
   fs::remove_all(directory);
 }
-BENCHMARK(BM_RunJobs)->Arg(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RunJobs)
+    ->ArgNames({"jobs", "confined"})
+    ->Args({20, 1})
+    ->Args({20, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace proofline::orchestrator

@@ -159,6 +159,9 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
   summary.run_directory =
       options.run_directory.empty() ? make_run_directory("") : options.run_directory;
   const std::string model_path = default_model_path_in(summary.run_directory);
+  // The default model's planned path stays a real file (provenance names it); each
+  // job still gets its own copy.
+  bool model_written = fs::exists(model_path);
 
   std::vector<CompiledClaim> compiled;
   std::deque<Prepared> pending;
@@ -232,6 +235,8 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
     std::string model_bytes;
     if (job.model_path == model_path) {
       model_bytes = models::default_model_xml();
+      if (!model_written) write_scratch_file(model_path, model_bytes);
+      model_written = true;
     } else {
       try {
         model_bytes = read_whole_file(job.model_path);

@@ -362,11 +362,15 @@ void SlurmRun::ingest(Tracked& tracked, const SpoolResult& result) {
       judge_context(compiled_[tracked.claim_index], work_[tracked.claim_index].claim, job);
   VerdictRecord record = record_for(job);
   record.provenance.host = result.host;
+  // proofline-batch.sh confines nothing; `run` demands --unconfined for Slurm.
+  record.provenance.confinement = "unconfined";
   append(tracked, judge_run(context, result.run, std::move(record)));
 }
 
 void SlurmRun::record_error(Tracked& tracked, const std::string& reason) {
-  append(tracked, error_record(reason, record_for(*tracked.job)));
+  VerdictRecord record = record_for(*tracked.job);
+  record.provenance.confinement = "unconfined";
+  append(tracked, error_record(reason, std::move(record)));
 }
 
 void SlurmRun::append(Tracked& tracked, const VerdictRecord& verdict) {
