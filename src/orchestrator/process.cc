@@ -63,6 +63,7 @@ struct ProcessSet::Child {
   int out_fd = -1;
   int err_fd = -1;
   int pid_fd = -1;
+  int status_fd = -1;  // confined: the agent's own wait status (sandbox.h)
   bool reaped = false;
   bool term_sent = false;
   std::optional<Termination> forced;  // why we killed it, if we did
@@ -183,7 +184,7 @@ struct ProcessSet::Child {
     request.stderr_fd = err_write;
     request.policy = spec.confinement;
     std::string error;
-    pid = sandbox::spawn_confined(request, &error);
+    pid = sandbox::spawn_confined(request, &status_fd, &error);
     ::close(null_fd);
     return pid > 0 ? "" : error;
   }
@@ -256,6 +257,10 @@ struct ProcessSet::Child {
     reaped = true;
     reaped_at = Clock::now();
     close_fd(&pid_fd);
+    // Confined, pid is the namespace's reaper; the agent's own status comes from it
+    // (none when the reaper itself was killed: then its SIGKILL is the status).
+    if (got == pid && status_fd >= 0) sandbox::read_agent_status(status_fd, &status);
+    close_fd(&status_fd);
     if (got == pid) {
       if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
       if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);

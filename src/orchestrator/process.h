@@ -5,14 +5,13 @@
 // in its own process group, with stdin from /dev/null and its working directory set
 // to a directory the caller created. Unconfined (ProcessSpec::confinement null) it is
 // started with posix_spawn and gets the given environment or the parent's; confined,
-// with sandbox::spawn_confined() (src/sandbox/sandbox.h), which makes it PID 1 of its
-// own PID namespace, so that when it exits or is killed the kernel kills every
-// process it left, setsid or not. Its stdout is captured up to a size limit, the tail
-// of its stderr is kept, and a wall-clock time limit kills the whole process group
-// (SIGTERM, then SIGKILL after a grace period; a confined leader, being a namespace's
-// init, sees the SIGTERM only if it handles it). When the agent itself exits,
-// whatever is left of its process group is killed too. Unconfined, a descendant that
-// leaves the group with setsid escapes that; confined, none can.
+// with sandbox::spawn_confined() (src/sandbox/sandbox.h), which runs it in its own PID
+// namespace under a reaper (the pid we hold), so that when it exits or is killed the
+// kernel kills every process it left, setsid or not. Its stdout is captured up to a size limit, the
+// tail of its stderr is kept, and a wall-clock time limit kills the whole process group (SIGTERM,
+// then SIGKILL after a grace period). When the agent itself exits, whatever is left of its process
+// group is killed too. Unconfined, a descendant that leaves the group with setsid escapes that;
+// confined, none can.
 //
 // Many children run at once from one thread: a ProcessSet polls every child's two
 // pipes and its pidfd (Linux ≥ 5.3) in one poll() call. One thread suffices because

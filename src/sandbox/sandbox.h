@@ -3,9 +3,13 @@
 // (agents/PROTOCOL.md "Threat model").
 //
 // spawn_confined() starts an executable so that, from its first instruction on:
-//   - it is PID 1 of a fresh PID namespace inside a fresh user namespace: when it
-//     exits or is killed, the kernel kills every process left in that namespace,
-//     setsid or not, so nothing it started outlives it;
+//   - it runs as PID 2 of a fresh PID namespace inside a fresh user namespace, whose
+//     PID 1 is a small reaper (the clone child, which never execs) that waits for it,
+//     hands its wait status to the caller and exits: the kernel then kills every
+//     process left in the namespace, setsid or not, so nothing it started outlives
+//     it, and killing PID 1 (the pid the caller gets) kills them all. The agent not
+//     being the namespace's init keeps signals normal (init ignores a SIGTERM, or
+//     abort()'s SIGABRT, it has no handler for);
 //   - it runs as an unprivileged user: the caller's uid when that is not 0; when
 //     the caller is root, uid 65534 (so that RLIMIT_NPROC applies, which it never
 //     does to uid 0) keeping only CAP_DAC_OVERRIDE, and that only over files owned
@@ -108,11 +112,18 @@ struct SpawnRequest {
   const Policy* policy = nullptr;  // required
 };
 
-/// Starts the child confined and returns its pid (in the caller's PID namespace);
-/// it is the leader of its own process group. Returns -1 with `error` set
-/// ("cannot execute PATH: REASON", or what setup step failed) when it could not be
-/// started; no child is left behind then. Blocks until the child has called execve.
-pid_t spawn_confined(const SpawnRequest& request, std::string* error);
+/// Starts the child confined and returns the pid of its namespace's reaper (PID 1,
+/// in the caller's PID namespace), the leader of the process group the agent is in:
+/// wait for that pid, signal that group. `*status_fd` receives a pipe (O_CLOEXEC,
+/// O_NONBLOCK) from which read_agent_status() gives the agent's own wait status once
+/// the reaper has exited; the caller closes it. Returns -1 with `error` set ("cannot
+/// execute PATH: REASON", or what setup step failed) when it could not be started;
+/// no child is left behind then. Blocks until the agent has called execve.
+pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* error);
+
+/// The agent's wait status (as waitpid() gives it), once the reaper has exited
+/// normally; false when there is none (the reaper was killed: by a timeout, say).
+bool read_agent_status(int status_fd, int* wait_status);
 
 /// The environment a confined agent gets: PATH (the caller's, else a default),
 /// HOME and TMPDIR set to `home`, LANG, LANGUAGE and every LC_* copied from the

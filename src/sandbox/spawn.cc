@@ -120,7 +120,7 @@ struct ChildPlan {
   char* const* envp;
   const char* directory;
   int stdin_fd, stdout_fd, stderr_fd;
-  int sync_read, sync_write, error_write;
+  int sync_read, sync_write, error_write, status_write;
   int ruleset;
   bool as_nobody;
   rlimit address_space, processes, file_size, core;
@@ -185,8 +185,30 @@ struct ChildPlan {
   if (::syscall(SYS_landlock_restrict_self, plan.ruleset, 0) != 0) child_fail(plan, kStepLandlock);
   if (::prctl(PR_SET_SECCOMP, SECCOMP_MODE_FILTER, plan.filter, 0, 0) != 0)
     child_fail(plan, kStepSeccomp);
-  ::execve(plan.executable, plan.argv, plan.envp);
-  child_fail(plan, kStepExec);
+
+  // This process stays PID 1 of the namespace, a reaper that never execs; the agent
+  // is its child, so signals reach the agent as they reach any process (a
+  // namespace's init ignores those it has no handler for, abort()'s included).
+  const long agent = ::syscall(SYS_clone, SIGCHLD, nullptr, nullptr, nullptr, nullptr);
+  if (agent < 0) child_fail(plan, kStepExec);
+  if (agent == 0) {
+    ::close(plan.status_write);
+    ::execve(plan.executable, plan.argv, plan.envp);
+    child_fail(plan, kStepExec);
+  }
+  ::close(plan.error_write);
+  for (int fd = 0; fd <= 2; ++fd) ::close(fd);
+  for (;;) {
+    int status = 0;
+    const pid_t got = ::waitpid(-1, &status, 0);
+    if (got < 0 && errno == EINTR) continue;
+    if (got == agent || got < 0) {
+      // The agent's own wait status for the parent; then the kernel kills whatever
+      // is left in the namespace as this process exits.
+      [[maybe_unused]] const ssize_t n = ::write(plan.status_write, &status, sizeof status);
+      ::_exit(got < 0 ? 127 : 0);
+    }
+  }
 }
 
 rlimit limit_of(std::uint64_t value) {
@@ -221,7 +243,7 @@ void reap(pid_t pid) {
 
 }  // namespace
 
-pid_t spawn_confined(const SpawnRequest& request, std::string* error) {
+pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* error) {
   const Support& support = probe();
   if (!support.usable()) {
     *error = support.problem;
@@ -245,9 +267,12 @@ pid_t spawn_confined(const SpawnRequest& request, std::string* error) {
   std::vector<char*> envp = pointers(request.environment);
   int sync_pipe[2] = {-1, -1};
   int error_pipe[2] = {-1, -1};
-  if (::pipe2(sync_pipe, O_CLOEXEC) != 0 || ::pipe2(error_pipe, O_CLOEXEC) != 0) {
+  int status_pipe[2] = {-1, -1};
+  if (::pipe2(sync_pipe, O_CLOEXEC) != 0 || ::pipe2(error_pipe, O_CLOEXEC) != 0 ||
+      ::pipe2(status_pipe, O_CLOEXEC | O_NONBLOCK) != 0) {
     *error = std::string("cannot create pipes: ") + std::strerror(errno);
-    for (int fd : {sync_pipe[0], sync_pipe[1], error_pipe[0], error_pipe[1], ruleset})
+    for (int fd : {sync_pipe[0], sync_pipe[1], error_pipe[0], error_pipe[1], status_pipe[0],
+                   status_pipe[1], ruleset})
       if (fd >= 0) ::close(fd);
     return -1;
   }
@@ -262,6 +287,7 @@ pid_t spawn_confined(const SpawnRequest& request, std::string* error) {
                        sync_pipe[0],
                        sync_pipe[1],
                        error_pipe[1],
+                       status_pipe[1],
                        ruleset,
                        as_nobody,
                        limit_of(limits.address_space_bytes),
@@ -276,10 +302,12 @@ pid_t spawn_confined(const SpawnRequest& request, std::string* error) {
   const int clone_errno = errno;
   ::close(sync_pipe[0]);
   ::close(error_pipe[1]);
+  ::close(status_pipe[1]);
   ::close(ruleset);
   if (pid < 0) {
     ::close(sync_pipe[1]);
     ::close(error_pipe[0]);
+    ::close(status_pipe[0]);
     *error = std::string("clone: ") + std::strerror(clone_errno);
     return -1;
   }
@@ -300,6 +328,7 @@ pid_t spawn_confined(const SpawnRequest& request, std::string* error) {
   ::close(error_pipe[0]);
   if (!mapped || got != 0) {
     reap(child);
+    ::close(status_pipe[0]);
     if (mapped) {
       if (got != static_cast<ssize_t>(sizeof failure)) {
         *error = "the confined child died during setup";
@@ -313,7 +342,16 @@ pid_t spawn_confined(const SpawnRequest& request, std::string* error) {
     }
     return -1;
   }
+  *status_fd = status_pipe[0];
   return child;
+}
+
+bool read_agent_status(int status_fd, int* wait_status) {
+  int status = 0;
+  if (::read(status_fd, &status, sizeof status) != static_cast<ssize_t>(sizeof status))
+    return false;
+  *wait_status = status;
+  return true;
 }
 
 }  // namespace proofline::sandbox

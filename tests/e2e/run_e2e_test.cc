@@ -213,7 +213,7 @@ TEST(RunEndToEndTest, UnknownClaimIsBadInput) {
 TEST(RunEndToEndTest, SigintKillsAgentsKeepsFinishedVerdictsAndARerunCompletesTheRest) {
   Scratch scratch;
   const std::string ledger = scratch.file("ledger.db");
-  fs::create_directory(scratch.file("pids"));
+  std::ofstream(scratch.file("slow.hold")) << "hold\n";
   ASSERT_EQ(
       proofline({"register",
                  write_claim(scratch, "interrupted", {"good.sh", "good.sh", "slow.sh", "slow.sh"}),
@@ -222,16 +222,26 @@ TEST(RunEndToEndTest, SigintKillsAgentsKeepsFinishedVerdictsAndARerunCompletesTh
           .status,
       0);
   const Program running =
-      spawn({"run", "interrupted", "--ledger", ledger, "--jobs", "4"}, scratch,
-            {"PROOFLINE_TEST_SLOW=60", "PROOFLINE_TEST_PID_DIR=" + scratch.file("pids")});
+      spawn({"run", "interrupted", "--ledger", ledger, "--jobs", "4"}, scratch, {});
+  // The slow agents' processes, by their command line (pids inside their own PID
+  // namespaces would name nothing here).
+  const std::string slow_script = scratch.file("slow.sh");
+  auto running_slow_agents = [&] {
+    std::vector<pid_t> found;
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+      const std::string name = entry.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (read_file(entry.path().string() + "/cmdline").find(slow_script) != std::string::npos)
+        found.push_back(std::stoi(name));
+    }
+    return found;
+  };
 
   // Wait until both fast jobs are recorded and both slow agents are running.
   std::vector<pid_t> slow;
   const auto give_up = std::chrono::steady_clock::now() + 20s;
   while (std::chrono::steady_clock::now() < give_up) {
-    slow.clear();
-    for (const auto& entry : fs::directory_iterator(scratch.file("pids")))
-      slow.push_back(std::stoi(read_file(entry.path().string())));
+    slow = running_slow_agents();
     if (slow.size() == 2 && verdicts(ledger).size() == 2) break;
     std::this_thread::sleep_for(20ms);
   }
@@ -247,6 +257,7 @@ TEST(RunEndToEndTest, SigintKillsAgentsKeepsFinishedVerdictsAndARerunCompletesTh
   for (pid_t pid : slow) EXPECT_FALSE(alive(pid)) << "slow agent " << pid << " survived Ctrl-C";
   EXPECT_EQ(verdicts(ledger).size(), 2u);  // the killed jobs are not recorded
 
+  fs::remove(scratch.file("slow.hold"));
   const Finished rerun = proofline({"run", "interrupted", "--ledger", ledger}, scratch);
   EXPECT_EQ(rerun.status, 0) << rerun.err;
   const std::vector<json> recorded = verdicts(ledger);

@@ -158,11 +158,13 @@ TEST_F(FaultRunTest, HangTimesOutAndItsChildIsGone) {
   EXPECT_EQ(reason("hang.sh"), "timed out after 1s; stderr: hanging");
   int found = 0;
   for (const auto& entry : fs::directory_iterator(scratch_->file("run"))) {
-    const fs::path pid_file = entry.path() / "child.pid";
+    const fs::path pid_file = entry.path() / "work" / "child.pid";
     if (!fs::exists(pid_file)) continue;
     ++found;
-    const pid_t child = std::stoi(read_file(pid_file.string()));
-    EXPECT_FALSE(process_alive(child)) << "the hung agent's child " << child << " survived";
+    const std::string name = "hang-child:" + (entry.path() / "work").string();
+    for (const auto& process : fs::directory_iterator("/proc"))
+      EXPECT_EQ(read_file(process.path().string() + "/cmdline").find(name), std::string::npos)
+          << "the hung agent's child survived: " << process.path();
   }
   EXPECT_EQ(found, 1);
 }

@@ -2,6 +2,7 @@
 // Each test runs a shell command confined and reads what it printed.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -46,7 +47,8 @@ class SpawnConfinedTest : public ::testing::Test {
     request.stderr_fd = out[1];
     request.policy = &policy_;
     std::string error;
-    const pid_t pid = spawn_confined(request, &error);
+    int status_fd = -1;
+    const pid_t pid = spawn_confined(request, &status_fd, &error);
     ::close(out[1]);
     ::close(null_fd);
     Ran ran;
@@ -57,6 +59,9 @@ class SpawnConfinedTest : public ::testing::Test {
     EXPECT_GT(pid, 0) << error;
     int status = 0;
     if (pid > 0) ::waitpid(pid, &status, 0);
+    // The reaper exits 0; the agent's own status comes through the pipe.
+    EXPECT_TRUE(pid <= 0 || read_agent_status(status_fd, &status));
+    if (status_fd >= 0) ::close(status_fd);
     ran.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return ran;
   }
@@ -80,9 +85,9 @@ TEST_F(SpawnConfinedTest, WritesOnlyInItsWorkDirectory) {
   EXPECT_FALSE(fs::exists(root_ + "/new"));
 }
 
-TEST_F(SpawnConfinedTest, IsPidOneOfItsOwnNamespaceAndUnprivileged) {
+TEST_F(SpawnConfinedTest, RunsUnderItsNamespacesReaperAndUnprivileged) {
   const Ran ran = sh("echo $$; id -u; grep CapEff /proc/self/status");
-  EXPECT_EQ(ran.out.substr(0, 2), "1\n") << ran.out;
+  EXPECT_EQ(ran.out.substr(0, 2), "2\n") << ran.out;  // PID 1 is the reaper
   EXPECT_EQ(ran.out.find("\n0\n"), std::string::npos) << "runs as uid 0: " << ran.out;
 }
 
@@ -95,6 +100,12 @@ TEST_F(SpawnConfinedTest, ReachesTheHarmlessDevicesButNoOtherEntryOfDev) {
   EXPECT_NE(ran.out.find("dev-refused"), std::string::npos) << ran.out;
 }
 
+TEST_F(SpawnConfinedTest, SignalsReachTheAgentAsAnyProcess) {
+  // As a namespace's init, sh would survive its own SIGTERM; as PID 2 it dies of it.
+  EXPECT_EQ(sh("kill -TERM $$; echo survived").status, 128 + SIGTERM);
+  EXPECT_EQ(sh("exit 7").status, 7);
+}
+
 TEST_F(SpawnConfinedTest, MissingExecutableIsAnErrorNotAChild) {
   SpawnRequest request;
   request.executable = root_ + "/no-such-agent";
@@ -103,7 +114,8 @@ TEST_F(SpawnConfinedTest, MissingExecutableIsAnErrorNotAChild) {
   request.stdin_fd = request.stdout_fd = request.stderr_fd = 2;
   request.policy = &policy_;
   std::string error;
-  EXPECT_EQ(spawn_confined(request, &error), -1);
+  int status_fd = -1;
+  EXPECT_EQ(spawn_confined(request, &status_fd, &error), -1);
   EXPECT_NE(error.find("cannot execute"), std::string::npos) << error;
   EXPECT_NE(error.find("No such file"), std::string::npos) << error;
 }

@@ -1,8 +1,9 @@
 #!/bin/sh
-# Protocol v1 from the outside: called as `good.sh --job FILE` in a fresh directory
-# holding FILE; prints the DESIGN §4 toy result document.
+# Protocol v1 from the outside: called as `good.sh --job FILE` in the work/ directory
+# beside FILE (PROTOCOL §2); prints the DESIGN §4 toy result document.
 [ "$1" = "--job" ] && [ -f "$2" ] || { echo "usage: good.sh --job JOB.json" >&2; exit 64; }
-[ -f ./job.json ] || { echo "job.json is not in my working directory" >&2; exit 65; }
+[ "$(basename "$PWD")" = work ] && [ -f ../job.json ] ||
+  { echo "job.json is not beside my work directory" >&2; exit 65; }
 grep -q '"protocol": 1' "$2" || { echo "not a protocol 1 job" >&2; exit 66; }
 echo "good agent measured" >&2
 cat <<'JSON'

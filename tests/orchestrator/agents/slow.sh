@@ -1,8 +1,8 @@
 #!/bin/sh
-# Sleeps $PROOFLINE_TEST_SLOW seconds (if set) before answering like good.sh; its pid
-# goes to $PROOFLINE_TEST_PID_DIR so a test can check it is gone after Ctrl-C.
-if [ -n "$PROOFLINE_TEST_SLOW" ]; then
-  [ -n "$PROOFLINE_TEST_PID_DIR" ] && echo $$ > "$PROOFLINE_TEST_PID_DIR/slow.$$.pid"
-  sleep "$PROOFLINE_TEST_SLOW"
+# Sleeps 60 s while the file slow.hold exists beside it, then answers like good.sh. A
+# test finds it running by its command line (which names this script's path) and
+# checks it is gone after Ctrl-C; it cannot write outside its work directory.
+if [ -f "$(dirname "$0")/slow.hold" ]; then
+  sleep 60
 fi
 echo '{"protocol": 1, "agent": {"name": "slow", "version": "1"}, "metrics": {"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5]}}}'
