@@ -9,7 +9,9 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/ledger_schema_sql.h
 add_library(proofline_ledger
   entry.cc
   ledger_verify.cc
+  job_leases.cc
   merkle.cc
+  schema_check.cc
   sqlite_ledger.cc
   sqlite_statement.cc
   utc_time.cc

@@ -98,6 +98,9 @@ std::string Status::ToString() const {
     case Code::kNotSupported:
       prefix = "Not supported: ";
       break;
+    case Code::kConflict:
+      prefix = "Conflict: ";
+      break;
   }
   return prefix + message_;
 }

@@ -27,7 +27,15 @@ using Hash = Sha256Digest;
 
 class Status {
  public:
-  enum class Code { kOk, kNotFound, kCorruption, kIoError, kInvalidArgument, kNotSupported };
+  enum class Code {
+    kOk,
+    kNotFound,
+    kCorruption,
+    kIoError,
+    kInvalidArgument,
+    kNotSupported,
+    kConflict
+  };
 
   Status() = default;
   static Status OK() { return Status(); }
@@ -47,7 +55,15 @@ class Status {
     return Status(Code::kNotSupported, std::move(message));
   }
 
+  /// An append the schema's integrity constraints refused (a second version 1 of a
+  /// claim, a version out of order, a second decisive verdict of one job): another
+  /// writer got there first; re-read and decide again.
+  static Status Conflict(std::string message) {
+    return Status(Code::kConflict, std::move(message));
+  }
+
   bool ok() const { return code_ == Code::kOk; }
+  bool IsConflict() const { return code_ == Code::kConflict; }
   bool IsNotFound() const { return code_ == Code::kNotFound; }
   bool IsCorruption() const { return code_ == Code::kCorruption; }
   bool IsIoError() const { return code_ == Code::kIoError; }
@@ -127,10 +143,40 @@ struct VerifyReport {
   TreeHead head;  // recomputed head of the whole ledger (when intact)
 };
 
+/// One job of a run: a claim version and the job's inputs_key (verdict payloads
+/// carry the same three fields).
+struct JobKey {
+  std::string claim_id;
+  int claim_version = 1;
+  std::string inputs_key;
+};
+
+struct LeaseRequest {
+  /// How long the lease holds if its holder is on another host (or its liveness
+  /// cannot be told); on this host a holder that has exited loses it at once.
+  std::int64_t ttl_seconds = 3600;
+  /// Grant the lease even when a decisive verdict is recorded (--force).
+  bool even_if_decided = false;
+};
+
+struct LeaseGrant {
+  enum class Outcome {
+    kTaken,    // this process holds the lease now: run the job
+    kHeld,     // a live process holds it: skip the job in this run
+    kDecided,  // a decisive verdict is recorded (and even_if_decided is false)
+  };
+  Outcome outcome = Outcome::kTaken;
+  /// The latest decisive verdict of the job, if any (for kDecided and for a forced
+  /// kTaken: the entry a rerun repeats).
+  std::optional<std::uint64_t> decided_seq;
+  /// For kHeld: "pid 123 on host h since 2026-...".
+  std::string holder;
+};
+
 class Ledger {
  public:
   /// Schema version this build writes; a file with a newer one is refused.
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   /// Opens (and creates, unless options say otherwise) the ledger at `path`.
   /// A file that is not a ledger, or of a newer schema, is refused with a message.
@@ -171,6 +217,14 @@ class Ledger {
   /// every stored head and tree_head entry against the recomputed tree, and (when
   /// given) that `expected` is consistent with the current tree.
   virtual VerifyReport Verify(const std::optional<TreeHead>& expected = std::nullopt) = 0;
+
+  /// Takes the lease on one job before it is launched (BEGIN IMMEDIATE), so that
+  /// concurrent runs on one ledger never run a job twice. See JobLease.
+  virtual Status TakeJobLease(const JobKey& job, const LeaseRequest& request,
+                              LeaseGrant* grant) = 0;
+  /// Gives back a lease this process holds (after the verdict is appended, or when
+  /// the job is abandoned). Releasing a lease not held is not an error.
+  virtual Status ReleaseJobLease(const JobKey& job) = 0;
 
   /// The file this ledger lives in.
   virtual const std::string& path() const = 0;

@@ -21,9 +21,6 @@ std::string head_text(const TreeHead& head) {
   return std::to_string(head.size) + ":" + to_hex(head.root);
 }
 
-constexpr const char* kTriggers[] = {"entries_no_update", "entries_no_delete",
-                                     "tree_heads_no_update", "tree_heads_no_delete"};
-
 }  // namespace
 
 VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
@@ -149,25 +146,9 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
             std::to_string(tree.size()) + " on were deleted or the file was truncated",
         tree.size());
   }
-  if (status.ok()) {
-    // Everything the hashes cover is intact; a missing trigger is still tampering.
-    for (const char* trigger : kTriggers) {
-      sqlite3_stmt* query = nullptr;
-      bool present = false;
-      if (sqlite3_prepare_v2(db_.get(),
-                             "SELECT 1 FROM sqlite_master WHERE type = 'trigger' AND name = ?1", -1,
-                             &query, nullptr) == SQLITE_OK) {
-        sqlite3_bind_text(query, 1, trigger, -1, SQLITE_STATIC);
-        present = sqlite3_step(query) == SQLITE_ROW;
-      }
-      sqlite3_finalize(query);
-      if (!present) {
-        status = Status::Corruption(file + ": the append-only trigger " + trigger +
-                                    " is missing: the schema was altered");
-        break;
-      }
-    }
-  }
+  // Everything the hashes cover is intact; an altered constraint or trigger is
+  // still tampering.
+  if (status.ok()) status = CheckSchemaText();
   report.status = status;
   if (status.ok()) {
     report.head.size = tree.size();

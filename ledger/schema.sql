@@ -1,4 +1,4 @@
--- Proofline ledger, schema version 1.
+-- Proofline ledger, schema version 2.
 --
 -- An append-only log: every row of `entries` is a leaf of an RFC 6962 Merkle
 -- tree whose index is `seq`. The triggers make UPDATE and DELETE fail for anyone
@@ -18,7 +18,7 @@ CREATE TABLE meta (
 );
 
 INSERT INTO meta (key, value) VALUES ('magic', 'proofline-ledger');
-INSERT INTO meta (key, value) VALUES ('schema_version', '1');
+INSERT INTO meta (key, value) VALUES ('schema_version', '2');
 
 CREATE TABLE entries (
   seq       INTEGER PRIMARY KEY NOT NULL CHECK (seq >= 0),
@@ -57,3 +57,58 @@ CREATE TRIGGER tree_heads_no_delete BEFORE DELETE ON tree_heads
 BEGIN
   SELECT RAISE(ABORT, 'proofline ledger: tree heads are append-only (DELETE refused)');
 END;
+
+-- Integrity constraints (issue 12)
+--
+-- One writer and no races, enforced by the file itself rather than only by the
+-- code that writes it: however many processes append at once, a claim id has
+-- exactly one version 1, its versions go up by one without gaps or duplicates,
+-- and a job (claim version, inputs_key) has at most one decisive verdict per
+-- rerun. `proofline verify` checks that these objects exist with exactly this
+-- text (sqlite_master compared with this file applied to an empty database).
+
+-- One claim_registered entry per claim id: the loser of two concurrent
+-- registrations is refused, whatever rule it carried.
+CREATE UNIQUE INDEX claims_registered_once ON entries (claim_id)
+  WHERE kind = 'claim_registered';
+
+-- One entry per (claim id, version).
+CREATE UNIQUE INDEX claims_version_once ON entries (claim_id, json_extract(payload, '$.version'))
+  WHERE kind IN ('claim_registered', 'claim_amended');
+
+-- A registration is version 1 of the id it names; an amendment is the current
+-- version + 1 of a registered claim.
+CREATE TRIGGER claims_version_next BEFORE INSERT ON entries
+  WHEN NEW.kind IN ('claim_registered', 'claim_amended')
+BEGIN
+  SELECT RAISE(ABORT, 'proofline ledger: a claim entry must name its own claim id')
+    WHERE json_extract(NEW.payload, '$.id') IS NOT NEW.claim_id;
+  SELECT RAISE(ABORT, 'proofline ledger: a claim registration must be version 1')
+    WHERE NEW.kind = 'claim_registered' AND json_extract(NEW.payload, '$.version') IS NOT 1;
+  SELECT RAISE(ABORT, 'proofline ledger: a claim version must be the current version + 1')
+    WHERE json_extract(NEW.payload, '$.version') IS NOT
+          (SELECT COALESCE(MAX(json_extract(payload, '$.version')), 0) + 1 FROM entries
+            WHERE claim_id = NEW.claim_id AND kind IN ('claim_registered', 'claim_amended'));
+END;
+
+-- One decisive (not ERROR) verdict per job and rerun: `rerun_of` is null for the
+-- first measurement and names the decisive verdict a forced rerun repeats.
+CREATE UNIQUE INDEX verdicts_decisive_once ON entries (
+    claim_id, json_extract(payload, '$.claim_version'), json_extract(payload, '$.inputs_key'),
+    ifnull(json_extract(payload, '$.rerun_of'), -1))
+  WHERE kind = 'verdict' AND json_extract(payload, '$.verdict') <> 'ERROR';
+
+-- Jobs being run now, so that concurrent runs do not launch the same job twice.
+-- Mutable and outside the Merkle log: a lease is a lock, not a record. A lease
+-- whose holder died (same host: no such pid, or another process start) or whose
+-- `expires` (Unix seconds) has passed may be taken over.
+CREATE TABLE job_leases (
+  claim_id      TEXT NOT NULL,
+  claim_version INTEGER NOT NULL,
+  inputs_key    TEXT NOT NULL,
+  host          TEXT NOT NULL,
+  pid           INTEGER NOT NULL,
+  process_start TEXT NOT NULL,
+  expires       INTEGER NOT NULL,
+  PRIMARY KEY (claim_id, claim_version, inputs_key)
+);

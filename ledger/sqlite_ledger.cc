@@ -59,6 +59,14 @@ Status SqliteLedger::Open(const std::string& path, const Options& options,
   if (exists && S_ISDIR(info.st_mode)) {
     return Status::InvalidArgument(path + ": not a proofline ledger (it is a directory)");
   }
+  // SQLite would take an empty file for a new database and write a fresh ledger
+  // into it: a ledger truncated to nothing must not quietly start again.
+  if (exists && S_ISREG(info.st_mode) && info.st_size == 0) {
+    return Status::InvalidArgument(path +
+                                   ": not a proofline ledger (an empty file, 0 bytes): a truncated "
+                                   "ledger is not re-created; restore it from a copy, or move it "
+                                   "away to start a new ledger");
+  }
   if (!exists && (options.read_only || !options.create_if_missing)) {
     return Status::IoError(path + ": no ledger here (the file does not exist)");
   }
@@ -239,6 +247,14 @@ Status SqliteLedger::CheckSchema() {
                                    ": damaged ledger: expected a positive schema_version, found '" +
                                    version_text + "'");
   }
+  if (version < kSchemaVersion) {
+    return Status::NotSupported(
+        path_ + ": ledger schema version " + std::to_string(version) + " predates version " +
+        std::to_string(kSchemaVersion) +
+        ", whose schema enforces one registration per claim, versions in order and one "
+        "decisive verdict per job; keep this file as a record (the older proofline still "
+        "verifies it) and register the claims into a new ledger");
+  }
   if (version > kSchemaVersion) {
     return Status::NotSupported(path_ + ": ledger schema version " + std::to_string(version) +
                                 " is newer than this build reads (" +
@@ -277,6 +293,9 @@ Status SqliteLedger::Error(const std::string& what, int rc) const {
   const int primary = rc & 0xff;
   if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB) {
     return Status::Corruption(message + " (the file is damaged or truncated)");
+  }
+  if (primary == SQLITE_CONSTRAINT) {
+    return Status::Conflict(message + " (refused by the ledger's integrity constraints)");
   }
   if (primary == SQLITE_FULL) return Status::IoError(message + "; nothing was written");
   if (primary == SQLITE_READONLY) return Status::IoError(message + " (the ledger is read-only)");

@@ -38,6 +38,8 @@ class SqliteLedger final : public Ledger {
   Status ConsistencyProof(std::uint64_t old_size, std::uint64_t new_size,
                           std::vector<Hash>* proof) override;
   VerifyReport Verify(const std::optional<TreeHead>& expected) override;
+  Status TakeJobLease(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) override;
+  Status ReleaseJobLease(const JobKey& job) override;
   const std::string& path() const override { return path_; }
 
  private:
@@ -70,6 +72,10 @@ class SqliteLedger final : public Ledger {
   Status StreamLeafHashes(std::uint64_t limit, const std::function<void(const Hash&)>& visit,
                           std::uint64_t* count);
   Status ReadEntryRow(const Statement& row, Entry* entry) const;
+  /// Verify's check of the schema itself (schema_check.cc): every table, index and
+  /// trigger in sqlite_master has exactly the SQL text schema.sql creates, and no
+  /// other object exists, so a constraint neutered through writable_schema is found.
+  Status CheckSchemaText();
 
   std::string path_;
   Options options_;

@@ -91,9 +91,8 @@ BENCHMARK(BM_AppendOneTransactionPerEntry)
     ->MinTime(2.0)
     ->UseRealTime();
 
-void BM_AppendBatched(benchmark::State& state) {
-  const std::string path = bench_dir() + "/append-batched.db";
-  auto ledger = must_open(path, Options());
+// Appends batches of state.range(0) entries, one transaction each.
+void append_batches(benchmark::State& state, Ledger& ledger) {
   const std::int64_t batch_size = state.range(0);
   std::int64_t i = 0;
   for (auto _ : state) {
@@ -101,11 +100,41 @@ void BM_AppendBatched(benchmark::State& state) {
     std::vector<NewEntry> batch;
     for (std::int64_t j = 0; j < batch_size; ++j) batch.push_back(bench_entry(i++));
     state.ResumeTiming();
-    if (!ledger->AppendBatch(batch, nullptr).ok()) state.SkipWithError("append failed");
+    if (!ledger.AppendBatch(batch, nullptr).ok()) state.SkipWithError("append failed");
   }
   state.SetItemsProcessed(state.iterations() * batch_size);
 }
+
+void BM_AppendBatched(benchmark::State& state) {
+  const std::string path = bench_dir() + "/append-batched.db";
+  auto ledger = must_open(path, Options());
+  append_batches(state, *ledger);
+}
 BENCHMARK(BM_AppendBatched)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The baseline of the schema-2 integrity constraints (ledger/schema.sql, issue 12):
+// the same batched appends into a ledger whose unique indexes and version trigger
+// were dropped, so the difference to BM_AppendBatched is what they cost.
+void BM_AppendBatchedWithoutIntegrityConstraints(benchmark::State& state) {
+  const std::string path = bench_dir() + "/append-batched-unconstrained.db";
+  must_open(path, Options());
+  sqlite3* db = nullptr;
+  if (sqlite3_open(path.c_str(), &db) != SQLITE_OK ||
+      sqlite3_exec(db,
+                   "DROP INDEX claims_registered_once; DROP INDEX claims_version_once; "
+                   "DROP TRIGGER claims_version_next; DROP INDEX verdicts_decisive_once;",
+                   nullptr, nullptr, nullptr) != SQLITE_OK)
+    std::abort();
+  sqlite3_close(db);
+  auto ledger = must_open(path, Options());
+  append_batches(state, *ledger);
+}
+BENCHMARK(BM_AppendBatchedWithoutIntegrityConstraints)
     ->Arg(100)
     ->Arg(1000)
     ->Arg(10000)

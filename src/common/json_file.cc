@@ -1,9 +1,16 @@
 #include "common/json_file.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
-#include <fstream>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "common/input_error.h"
 
@@ -56,9 +63,105 @@ std::string expectation_from(const std::string& what) {
   return dash == std::string::npos ? what : what.substr(dash + 3);
 }
 
+// The bounds checks as a SAX pass before the document is built: depth, duplicate
+// keys and out-of-range numbers are found without building a tree that could
+// itself be the problem. A syntax error ends the pass quietly; json::parse reports it.
+class BoundsCheck final : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  explicit BoundsCheck(const JsonLimits& limits) : limits_(limits) {}
+
+  const std::string& failure() const { return failure_; }
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t number, const string_t& text) override {
+    if (!std::isfinite(number)) {
+      return fail(path() +
+                  ": expected a number within the range of a double (about 1.8e308), "
+                  "found " +
+                  text);
+    }
+    return value();
+  }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(true); }
+  bool key(string_t& key) override {
+    Frame& frame = frames_.back();
+    if (!frame.keys.insert(key).second) {
+      return fail(path(/*with_current_key=*/false) +
+                  ": expected each key once in an object, found " + nlohmann::json(key).dump() +
+                  " again (a reader would see one value and the program another)");
+    }
+    frame.key = key;
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(false); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool object = false;
+    std::size_t index = 0;  // next element of an array
+    std::string key;        // current member of an object
+    std::set<std::string> keys;
+  };
+
+  bool fail(std::string message) {
+    failure_ = std::move(message);
+    return false;
+  }
+  // A scalar or a finished container takes the next position in its parent.
+  bool value() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+    return true;
+  }
+  bool open(bool object) {
+    if (frames_.size() >= limits_.max_depth) {
+      return fail(path() + ": expected at most " + std::to_string(limits_.max_depth) +
+                  " levels of nested arrays and objects, found deeper nesting");
+    }
+    frames_.push_back(Frame{object, 0, "", {}});
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    return value();
+  }
+  // The JSON path of the value being read; with_current_key false: of the object
+  // whose key is being read.
+  std::string path(bool with_current_key = true) const {
+    std::string text = "$";
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const Frame& frame = frames_[i];
+      if (frame.object) {
+        const bool innermost = i + 1 == frames_.size();
+        if (!frame.key.empty() && (with_current_key || !innermost)) text += "." + frame.key;
+      } else {
+        text += "[" + std::to_string(frame.index) + "]";
+      }
+    }
+    return text;
+  }
+
+  const JsonLimits& limits_;
+  std::vector<Frame> frames_;
+  std::string failure_;
+};
+
 }  // namespace
 
-nlohmann::json parse_json_text(std::string_view text, const std::string& origin) {
+nlohmann::json parse_json_text(std::string_view text, const std::string& origin,
+                               const JsonLimits& limits) {
+  BoundsCheck check(limits);
+  nlohmann::json::sax_parse(text.begin(), text.end(), &check);
+  if (!check.failure().empty()) throw InputError(origin + ": " + check.failure());
   try {
     return nlohmann::json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::parse_error& error) {
@@ -71,17 +174,48 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& origin)
   }
 }
 
-std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": read error");
-  return contents.str();
+std::string read_text_file(const std::string& path, std::size_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses it.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) throw InputError(path + ": cannot stat: " + std::strerror(errno));
+  if (!S_ISREG(info.st_mode)) {
+    throw InputError(path + ": expected a regular file, found " +
+                     (S_ISDIR(info.st_mode)    ? "a directory"
+                      : S_ISFIFO(info.st_mode) ? "a FIFO"
+                      : S_ISCHR(info.st_mode)  ? "a character device"
+                      : S_ISSOCK(info.st_mode) ? "a socket"
+                                               : "not a regular file"));
+  }
+  if (static_cast<std::uint64_t>(info.st_size) > max_bytes) {
+    throw InputError(path + ": expected at most " + std::to_string(max_bytes) + " bytes, found " +
+                     std::to_string(info.st_size));
+  }
+  std::string contents;
+  char buffer[65536];
+  for (;;) {
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) throw InputError(path + ": read error: " + std::strerror(errno));
+    if (got == 0) break;
+    // The file may grow after fstat: the bound holds for what is read, too.
+    if (contents.size() + static_cast<std::size_t>(got) > max_bytes) {
+      throw InputError(path + ": expected at most " + std::to_string(max_bytes) +
+                       " bytes, found more");
+    }
+    contents.append(buffer, static_cast<std::size_t>(got));
+  }
+  return contents;
 }
 
-nlohmann::json read_json_file(const std::string& path) {
-  return parse_json_text(read_text_file(path), path);
+nlohmann::json read_json_file(const std::string& path, std::size_t max_bytes,
+                              const JsonLimits& limits) {
+  return parse_json_text(read_text_file(path, max_bytes), path, limits);
 }
 
 std::string json_type_phrase(const nlohmann::json& value) {

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -62,6 +63,52 @@ std::string body_name(const mjModel& m, int body) {
   return name != nullptr ? std::string(name) : "#" + std::to_string(body);
 }
 
+// The model's numbers, before any is used: MuJoCo compiles `nan`, 1e300 and a
+// zero quaternion without complaint, and the physics would turn them into results.
+void check_geometry(const mjModel& m, const std::string& source) {
+  auto fail = [&source](const std::string& what) { throw InputError(source + ": " + what); };
+  if (m.nbody - 1 > kMaxBodies) {
+    fail("expected at most " + std::to_string(kMaxBodies) + " bodies, found " +
+         std::to_string(m.nbody - 1));
+  }
+  auto check_vector = [&](const mjtNum* v, int n, double bound, const std::string& what) {
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(v[i]))
+        fail(what + ": expected finite numbers, found " + std::to_string(v[i]));
+      if (std::abs(v[i]) > bound) {
+        fail(what + ": expected values within ±" + std::to_string(static_cast<long>(bound)) +
+             ", found " + std::to_string(v[i]));
+      }
+    }
+  };
+  auto check_quaternion = [&](const mjtNum* q, const std::string& what) {
+    check_vector(q, 4, 2.0, what);
+    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (std::abs(norm - 1.0) > 1e-6)
+      fail(what + ": expected a non-zero quaternion, found a zero one");
+  };
+  for (int b = 1; b < m.nbody; ++b) {
+    const std::string body = "body '" + body_name(m, b) + "'";
+    check_vector(m.body_pos + 3 * b, 3, kMaxLength, body + " pos (m)");
+    check_quaternion(m.body_quat + 4 * b, body + " quat");
+    check_vector(m.body_ipos + 3 * b, 3, kMaxLength, body + " inertial pos (m)");
+    check_quaternion(m.body_iquat + 4 * b, body + " inertial quat");
+    check_vector(m.body_mass + b, 1, kMaxMass, body + " mass (kg)");
+    check_vector(m.body_inertia + 3 * b, 3, kMaxMass * kMaxLength * kMaxLength,
+                 body + " inertia (kg m²)");
+  }
+  for (int j = 0; j < m.njnt; ++j) {
+    const std::string joint = "joint #" + std::to_string(j);
+    check_vector(m.jnt_pos + 3 * j, 3, kMaxLength, joint + " pos (m)");
+    check_vector(m.jnt_axis + 3 * j, 3, 2.0, joint + " axis");
+  }
+  for (int s = 0; s < m.nsite; ++s) {
+    const std::string site = "site #" + std::to_string(s);
+    check_vector(m.site_pos + 3 * s, 3, kMaxLength, site + " pos (m)");
+    check_quaternion(m.site_quat + 4 * s, site + " quat");
+  }
+}
+
 }  // namespace
 
 MjModelPtr compile_mjcf_file(const std::string& path) {
@@ -95,6 +142,7 @@ MjModelPtr compile_default_mjcf() {
 
 Model model_from_mujoco(const mjModel& m, const std::string& frame, const std::string& source) {
   auto fail = [&source](const std::string& what) { throw InputError(source + ": " + what); };
+  check_geometry(m, source);
 
   // The base: the one body carrying the one free joint.
   int base = -1;

@@ -10,6 +10,9 @@
 //   one hinge each (bodies without joints may sit anywhere: they are welded to
 //   their parent and their inertia is merged into it);
 // - no other joints (slide, ball or hinges off the chain).
+// - finite geometry within bounds: every position and offset within ±kMaxLength
+//   metres, every quaternion non-zero, masses within kMaxMass kg, at most kMaxBodies
+//   bodies (MuJoCo itself accepts `nan`, 1e300 and a zero quaternion).
 // The conversion folds each hinge's anchor (`pos`) and reference angle (`ref`) into
 // the joint placement, so q equals MuJoCo's qpos. Joint armature, damping, geoms,
 // actuators and keyframes are ignored.
@@ -24,6 +27,11 @@
 namespace proofline::ffsm {
 
 inline constexpr const char* kDefaultFrame = "cam";
+/// Bounds on a model's geometry (see above): a space manipulator is metres across,
+/// not kilometres, and has tens of bodies, not thousands.
+inline constexpr double kMaxLength = 1e3;  // m
+inline constexpr double kMaxMass = 1e6;    // kg
+inline constexpr int kMaxBodies = 1000;
 
 struct MjModelDeleter {
   void operator()(mjModel* model) const { mj_deleteModel(model); }

@@ -144,6 +144,10 @@ class Validator {
   std::string id_at(const json& value, const Path& path) const {
     static const std::regex kId("[a-z0-9][a-z0-9-]*");
     std::string id = string_at(value, path);
+    if (id.size() > kMaxClaimIdLength) {
+      fail(path, "expected a claim id of at most " + std::to_string(kMaxClaimIdLength) +
+                     " characters, found one of " + std::to_string(id.size()));
+    }
     if (!std::regex_match(id, kId)) {
       fail(path,
            "expected a claim id of lower-case letters, digits and '-' (not starting with "
@@ -327,7 +331,32 @@ class Validator {
     }
     rule.confirmed = required_text(value, path, "confirmed");
     rule.broken = required_text(value, path, "broken");
+    require_metric(rule, rule.confirmed, path.key("confirmed"), metrics);
+    require_metric(rule, rule.broken, path.key("broken"), metrics);
     return rule;
+  }
+
+  // A branch that names no metric, directly or through its lets, decides without
+  // measuring anything (`1 > 0`): a rule like that is not a pre-registered test.
+  void require_metric(const rules::RuleText& rule, const std::string& text, const Path& path,
+                      const rules::MetricDeclarations& metrics) const {
+    std::map<std::string, std::string> names;  // lets and metrics, by name
+    for (const auto& [name, definition] : rule.let) names[name] = definition;
+    for (const auto& [name, kind] : metrics) names[name] = "";
+    std::vector<std::string> pending{text};
+    std::set<std::string> seen;
+    while (!pending.empty()) {
+      const std::string expression = pending.back();
+      pending.pop_back();
+      for (const std::string& name : mentioned_lets(expression, names)) {
+        if (metrics.count(name)) return;
+        if (seen.insert(name).second) pending.push_back(names[name]);
+      }
+    }
+    fail(path,
+         "expected an expression that names at least one metric (directly or through a "
+         "let), found " +
+             json_quoted(text) + ", which decides without a measurement");
   }
 
   // "rule.confirmed:7: expected ..." from the rules library -> "FILE: $.rule.confirmed:7: ...".

@@ -6,11 +6,11 @@
 // the canonical JSON of the file's document, so white space and key order in the
 // file do not change it, and any change of content does.
 
+#include <cstddef>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "rules/rule.h"
 
@@ -36,8 +36,8 @@ struct Claim {
   std::string id;
   std::string title;
   std::string statement;
-  std::string origin;                   // optional; empty when absent
-  std::vector<std::string> depends_on;  // ids of ancestor claims
+  std::string origin;                               // optional; empty when absent
+  std::vector<std::string> depends_on;              // ids of ancestor claims
   nlohmann::json study = nlohmann::json::object();  // params shared by every job
   rules::MetricDeclarations metrics;
   rules::RuleText rule;
@@ -45,15 +45,21 @@ struct Claim {
   std::vector<AgentSpec> skeptics;
   int quorum = 1;
 
-  std::string source_path;   // the file it was read from
-  nlohmann::json document;   // the document exactly as read
-  std::string hash;          // hex SHA-256 of canonical_json(document)
+  std::string source_path;  // the file it was read from
+  nlohmann::json document;  // the document exactly as read
+  std::string hash;         // hex SHA-256 of canonical_json(document)
 };
+
+/// The longest claim id: ids name job directories and ledger rows, so they stay
+/// well within a file name (255 bytes) with room for the job's suffix.
+inline constexpr std::size_t kMaxClaimIdLength = 64;
 
 /// Reads, parses and validates a claim file; compiles its rule and refutes_if
 /// conditions. Throws InputError with "FILE:LINE:COLUMN: ..." for syntax errors and
-/// "FILE: $.json.path: expected ..., found ..." for schema errors. Unknown keys are
-/// errors.
+/// "FILE: $.json.path: expected ..., found ..." for schema errors. Unknown keys,
+/// duplicate keys, a file that is not regular, larger than 1 MiB or nested deeper
+/// than 64 levels (common/json_file.h), an id longer than kMaxClaimIdLength and a
+/// rule branch that names no metric are errors.
 Claim load_claim_file(const std::string& path);
 
 /// The same validation on a document already parsed; `origin` names it in errors

@@ -6,6 +6,8 @@
 #include "common/canonical_json.h"
 #include "common/input_error.h"
 #include "common/sha256.h"
+#include "models/default_model.h"
+#include "orchestrator/plan.h"
 
 namespace proofline::orchestrator {
 namespace {
@@ -112,6 +114,18 @@ void throw_unless_ok(const ledger::Status& status) {
 }
 
 std::vector<RegisterResult> ClaimRegistry::register_claims(const std::vector<Claim>& claims) {
+  for (int attempt = 1;; ++attempt) {
+    std::vector<RegisterResult> results;
+    const ledger::Status status = try_register(claims, &results);
+    if (status.ok()) return results;
+    // The schema refused the batch because another writer registered one of these
+    // ids meanwhile: decide again on what it wrote (unchanged, or refused as changed).
+    if (!status.IsConflict() || attempt == kConflictAttempts) throw_unless_ok(status);
+  }
+}
+
+ledger::Status ClaimRegistry::try_register(const std::vector<Claim>& claims,
+                                           std::vector<RegisterResult>* out) {
   std::map<std::string, RegisteredClaim> registered = read_claims(ledger_, nullptr, std::nullopt);
   // Claims earlier in this same batch count as registered for the later ones.
   std::map<std::string, const Claim*> pending;
@@ -153,12 +167,14 @@ std::vector<RegisterResult> ClaimRegistry::register_claims(const std::vector<Cla
   }
   if (!entries.empty()) {
     std::vector<std::uint64_t> seqs;
-    throw_unless_ok(ledger_.AppendBatch(entries, &seqs));
+    const ledger::Status status = ledger_.AppendBatch(entries, &seqs);
+    if (!status.ok()) return status;
     for (std::size_t i = 0; i < appended.size() && i < seqs.size(); ++i) {
       results[appended[i]].seq = seqs[i];
     }
   }
-  return results;
+  *out = std::move(results);
+  return ledger::Status::OK();
 }
 
 RegisterResult ClaimRegistry::amend_claim(const Claim& claim, const std::string& reason) {
@@ -167,6 +183,17 @@ RegisterResult ClaimRegistry::amend_claim(const Claim& claim, const std::string&
                      ": expected a reason for the amendment (--reason TEXT), "
                      "found an empty one");
   }
+  for (int attempt = 1;; ++attempt) {
+    RegisterResult result;
+    const ledger::Status status = try_amend(claim, reason, &result);
+    if (status.ok()) return result;
+    // Another amendment took this version number meanwhile: amend what it made.
+    if (!status.IsConflict() || attempt == kConflictAttempts) throw_unless_ok(status);
+  }
+}
+
+ledger::Status ClaimRegistry::try_amend(const Claim& claim, const std::string& reason,
+                                        RegisterResult* out) {
   std::optional<RegisteredClaim> registered = find(claim.id);
   if (!registered) {
     throw InputError(claim.source_path + ": claim \"" + claim.id +
@@ -182,16 +209,27 @@ RegisterResult ClaimRegistry::amend_claim(const Claim& claim, const std::string&
   if (current.hash == claim.hash) {
     result.outcome = RegisterOutcome::kUnchanged;
     result.version = current.version;
-    return result;
+    *out = std::move(result);
+    return ledger::Status::OK();
   }
   result.outcome = RegisterOutcome::kAmended;
   result.version = current.version + 1;
   std::uint64_t seq = 0;
-  throw_unless_ok(ledger_.Append({ledger::EntryKind::kClaimAmended, claim.id,
-                                  payload_of(claim, result.version, reason, current.hash)},
-                                 &seq));
+  const ledger::Status status =
+      ledger_.Append({ledger::EntryKind::kClaimAmended, claim.id,
+                      payload_of(claim, result.version, reason, current.hash)},
+                     &seq);
+  if (!status.ok()) return status;
   result.seq = seq;
-  return result;
+  *out = std::move(result);
+  return ledger::Status::OK();
+}
+
+void require_runnable(const Claim& claim) {
+  PlanOptions options;
+  options.default_model_path = "(the embedded default model)";
+  options.default_model_sha256 = sha256_hex(models::default_model_xml());
+  plan_jobs(claim, 1, options);
 }
 
 std::optional<RegisteredClaim> ClaimRegistry::find(const std::string& id) {

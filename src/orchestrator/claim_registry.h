@@ -60,12 +60,15 @@ class ClaimRegistry {
   /// Registers every claim in one transaction, or none: a claim already
   /// registered with the same hash is "unchanged"; one registered with another
   /// hash is refused with InputError pointing to `proofline amend FILE --reason TEXT`,
-  /// and then nothing is appended.
+  /// and then nothing is appended. Concurrent registrations of one id are decided
+  /// by the ledger's schema (one version 1 per id): the loser re-reads and is
+  /// refused, or told "unchanged", exactly as if it had come second.
   std::vector<RegisterResult> register_claims(const std::vector<Claim>& claims);
 
   /// Appends the next version of a registered claim with a non-empty reason. An
   /// amendment identical to the current version appends nothing ("unchanged").
-  /// Throws InputError for an unregistered claim or an empty reason.
+  /// Throws InputError for an unregistered claim or an empty reason. Concurrent
+  /// amendments get consecutive versions (the schema refuses a duplicate or a gap).
   RegisterResult amend_claim(const Claim& claim, const std::string& reason);
 
   /// The claim with every version, or nothing if `id` was never registered.
@@ -74,12 +77,25 @@ class ClaimRegistry {
   std::vector<RegisteredClaim> all();
 
  private:
+  /// Conflicts retried before giving up: each one means another writer appended,
+  /// so this bounds only a pathological stream of concurrent writers.
+  static constexpr int kConflictAttempts = 1000;
+  /// One decision and its append; a Conflict status when the schema refused it.
+  ledger::Status try_register(const std::vector<Claim>& claims, std::vector<RegisterResult>* out);
+  ledger::Status try_amend(const Claim& claim, const std::string& reason, RegisterResult* out);
+
   ledger::Ledger& ledger_;
 };
 
 /// The validated Claim of a registered version (its rule compiled from the frozen
 /// text, agent paths anchored at the registered file's directory).
 Claim claim_from_registered(const RegisteredClaim& claim, const RegisteredVersion& version);
+
+/// Refuses a claim that could not run as registered: every agent must be an
+/// executable regular file and every model named in params a file (the plan of
+/// plan.h, at registration). Throws InputError "FILE: $.rebuilds[0].agent: ...".
+/// register and amend call it before the ledger is opened, so nothing is appended.
+void require_runnable(const Claim& claim);
 
 /// Throws InputError with the status message unless it is OK.
 void throw_unless_ok(const ledger::Status& status);

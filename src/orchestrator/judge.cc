@@ -175,7 +175,12 @@ VerdictRecord judge_run(const JudgeContext& context, const ProcessResult& run,
     const ResultDocument result = parse_result_document(run.stdout_text, *context.declared);
     return judge_result(context, result, std::move(record));
   } catch (const ProtocolError& error) {
-    return error_record(error.what(), std::move(record));
+    return error_record(valid_utf8(error.what()), std::move(record));
+  } catch (const std::exception& error) {
+    // Whatever else the JSON layer or the rule throws on hostile output costs this
+    // job alone (PROTOCOL §5).
+    return error_record(valid_utf8(std::string("agent stdout: cannot be judged: ") + error.what()),
+                        std::move(record));
   }
 }
 

@@ -1,5 +1,6 @@
 #include "orchestrator/protocol.h"
 
+#include <cctype>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -232,6 +233,33 @@ bool blank(std::string_view text) {
   return true;
 }
 
+// A bare NaN or Infinity token (as Python's json.dumps writes them), outside a word.
+bool has_non_finite_token(std::string_view text) {
+  auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  for (const std::string_view token : {"NaN", "nan", "Infinity", "inf"}) {
+    for (std::size_t at = text.find(token); at != std::string_view::npos;
+         at = text.find(token, at + 1)) {
+      const bool starts = at == 0 || (!word(text[at - 1]) && text[at - 1] != '"');
+      const std::size_t end = at + token.size();
+      const bool ends = end == text.size() || (!word(text[end]) && text[end] != '"');
+      if (starts && ends) return true;
+    }
+  }
+  return false;
+}
+
+// What a person should change, for the two mistakes agents make most.
+std::string fix_for(std::string_view text, const std::string& message) {
+  if (has_non_finite_token(text))
+    return "; use null for an undefined number (JSON has no NaN or infinity)";
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  // Text before the document, or after it ("expected end of input"): log lines.
+  if ((first != std::string_view::npos && text[first] != '{') ||
+      message.find("expected end of input") != std::string::npos)
+    return "; stdout must hold only the result document; write logs to stderr";
+  return "";
+}
+
 }  // namespace
 
 ResultDocument result_from_json(const json& document, const rules::MetricDeclarations& declared,
@@ -247,7 +275,8 @@ ResultDocument parse_result_document(std::string_view text,
   try {
     document = parse_json_text(text, origin);
   } catch (const InputError& error) {
-    throw ProtocolError(error.what());
+    const std::string message = error.what();
+    throw ProtocolError(message + fix_for(text, message));
   }
   return result_from_json(document, declared, origin);
 }

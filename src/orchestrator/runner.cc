@@ -51,7 +51,17 @@ void write_scratch_file(const std::string& path, const std::string& contents) {
 struct Prepared {
   const Job* job;
   std::size_t claim_index;
+  ledger::LeaseGrant lease;  // taken at launch
 };
+
+// How long a lease holds for a holder on another host: the agent's time limit and
+// its kill grace, with a margin; a week when the agent has no limit.
+std::int64_t lease_ttl_seconds(const RunOptions& options) {
+  if (options.timeout.count() <= 0) return 7 * 24 * 3600;
+  return std::chrono::duration_cast<std::chrono::seconds>(options.timeout + options.kill_grace)
+             .count() +
+         300;
+}
 
 }  // namespace
 
@@ -122,7 +132,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
         if (options.on_job) options.on_job(job, skipped_record(job, prior->second), true);
         continue;
       }
-      pending.push_back({&job, c});
+      pending.push_back({&job, c, {}});
     }
   }
 
@@ -134,8 +144,25 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
   ProgressLine progress(options.progress, summary.planned - summary.skipped, "running");
   std::size_t serial = 0;
 
-  auto launch = [&](const Prepared& prepared) {
+  // False when another run recorded the job meanwhile or is running it now.
+  auto launch = [&](Prepared prepared) {
     const Job& job = *prepared.job;
+    if (!job.problem.empty()) {
+      // Its agent or model is gone since registration: an ERROR for this job alone.
+      const VerdictRecord verdict = error_record(job.problem, record_for(job));
+      if (!append_verdict(ledger, job, verdict)) return;
+      ++summary.recorded;
+      ++summary.errors;
+      if (options.on_job) options.on_job(job, verdict, false);
+      return;
+    }
+    prepared.lease = lease_job(ledger, job, options.force, lease_ttl_seconds(options));
+    if (prepared.lease.outcome != ledger::LeaseGrant::Outcome::kTaken) {
+      ++summary.skipped;
+      if (options.on_job)
+        options.on_job(job, leased_elsewhere_record(ledger, job, prepared.lease), true);
+      return;
+    }
     if (job.model_path == model_path && !model_written) {
       write_scratch_file(model_path, models::default_model_xml());
       model_written = true;
@@ -163,10 +190,16 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
 
   auto record = [&](const Prepared& prepared, const ProcessResult& result) {
     const Job& job = *prepared.job;
-    const VerdictRecord verdict = judge_run(
+    VerdictRecord verdict = judge_run(
         judge_context(compiled[prepared.claim_index], work[prepared.claim_index].claim, job),
         result, record_for(job));
-    append_verdict(ledger, job, verdict);
+    if (prepared.lease.decided_seq) verdict.rerun_of = *prepared.lease.decided_seq;
+    const bool appended = append_verdict(ledger, job, verdict);
+    ledger.ReleaseJobLease(job_key(job));
+    if (!appended) {
+      ++summary.skipped;
+      return;
+    }
     ++summary.recorded;
     if (verdict.verdict == kError) ++summary.errors;
     if (options.on_job) {
@@ -193,6 +226,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
       // Agents killed by us measured nothing: they are not recorded, so a rerun
       // runs them again.
       processes.kill_all();
+      for (const auto& [id, prepared] : running) ledger.ReleaseJobLease(job_key(*prepared.job));
       summary.not_run = running.size() + pending.size();
       running.clear();
       pending.clear();

@@ -220,6 +220,7 @@ void SlurmRun::prepare() {
 // still in the queue, or by a new submission.
 void SlurmRun::start(Tracked& tracked, const std::map<std::int64_t, QueueEntry>& queue) {
   const Job& job = *tracked.job;
+  if (!job.problem.empty()) return record_error(tracked, job.problem);  // agent or model gone
   if (auto result =
           spool_.take_result(job.inputs_key, options_.stdout_limit, options_.stderr_tail_limit)) {
     ingest(tracked, *result);
@@ -369,9 +370,17 @@ void SlurmRun::record_error(Tracked& tracked, const std::string& reason) {
   append(tracked, error_record(reason, record_for(*tracked.job)));
 }
 
-void SlurmRun::append(Tracked& tracked, const VerdictRecord& verdict) {
-  append_verdict(ledger_, *tracked.job, verdict);
+void SlurmRun::append(Tracked& tracked, const VerdictRecord& given) {
+  VerdictRecord verdict = given;
+  const auto prior =
+      priors_[tracked.claim_index].find({tracked.job->claim_version, tracked.job->inputs_key});
+  if (options_.force && prior != priors_[tracked.claim_index].end() && prior->second.measured)
+    verdict.rerun_of = prior->second.seq;
   tracked.done = true;
+  if (!append_verdict(ledger_, *tracked.job, verdict)) {
+    ++summary_.skipped;  // another run recorded it first
+    return;
+  }
   ++summary_.recorded;
   if (verdict.verdict == kError) ++summary_.errors;
   if (options_.on_job) {

@@ -5,11 +5,10 @@
 // computed from these records by the synthesis, never stored.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace proofline::orchestrator {
 
@@ -32,7 +31,7 @@ struct VariantRecord {
   nlohmann::json metrics = nlohmann::json::object();  // as reported
   std::string verdict;                                // CONFIRMED | BROKEN | INCONCLUSIVE
   std::string reason;
-  nlohmann::json lets = nlohmann::json::object();     // scalar lets computed
+  nlohmann::json lets = nlohmann::json::object();  // scalar lets computed
   /// The skeptic's refutes_if on this variant: true, false, or null (undefined / none).
   nlohmann::json refutes_if = nullptr;
 };
@@ -40,30 +39,30 @@ struct VariantRecord {
 struct Provenance {
   std::string agent_path;
   std::string agent_sha256;
-  std::string agent_name;      // as the agent reported it
+  std::string agent_name;  // as the agent reported it
   std::string agent_version;
   std::string model_path;
   std::string model_sha256;
   std::string project_commit;
   std::string host;
-  std::string start_time;      // UTC ISO 8601
+  std::string start_time;  // UTC ISO 8601
   std::string end_time;
-  int exit_status = 0;         // exit code, or 128 + signal number
+  int exit_status = 0;  // exit code, or 128 + signal number
   std::string stderr_tail;
 };
 
 struct VerdictRecord {
   std::string claim_hash;
   int claim_version = 1;
-  std::string role;            // "rebuild" | "skeptic"
-  int roster_index = 0;        // position in the claim's rebuilds / skeptics list
-  std::string agent;           // as named in the claim file
+  std::string role;      // "rebuild" | "skeptic"
+  int roster_index = 0;  // position in the claim's rebuilds / skeptics list
+  std::string agent;     // as named in the claim file
   nlohmann::json params = nlohmann::json::object();  // study params merged with the agent's
   /// SHA-256 over claim hash, agent binary hash, model hash and params: a rerun
   /// with the same inputs_key is skipped unless forced.
   std::string inputs_key;
 
-  std::string verdict;         // CONFIRMED | BROKEN | INCONCLUSIVE | ERROR
+  std::string verdict;  // CONFIRMED | BROKEN | INCONCLUSIVE | ERROR
   std::string reason;
   nlohmann::json lets = nlohmann::json::object();
   nlohmann::json metrics = nlohmann::json::object();
@@ -72,6 +71,11 @@ struct VerdictRecord {
   nlohmann::json refutes_if = nullptr;  // on the top-level metrics, for skeptics
   nlohmann::json notes = nullptr;
   Provenance provenance;
+  /// Null for a job's first decisive verdict; for a forced rerun, the ledger entry
+  /// of the decisive verdict it repeats. The ledger's schema allows one decisive
+  /// verdict per (claim version, inputs_key, rerun_of), so two runs cannot record
+  /// the same measurement twice (ledger/schema.sql).
+  nlohmann::json rerun_of = nullptr;
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CheckRecord, name, passed, detail)
@@ -83,7 +87,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Provenance, agent_path, agent_sh
                                                 exit_status, stderr_tail)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VerdictRecord, claim_hash, claim_version, role,
                                                 roster_index, agent, params, inputs_key, verdict,
-                                                reason, lets, metrics, variants, checks,
-                                                refutes_if, notes, provenance)
+                                                reason, lets, metrics, variants, checks, refutes_if,
+                                                notes, provenance, rerun_of)
 
 }  // namespace proofline::orchestrator

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "common/canonical_json.h"
 #include "common/input_error.h"
 #include "orchestrator/runner.h"
 
@@ -66,14 +67,56 @@ VerdictRecord skipped_record(const Job& job, const PriorVerdict& prior) {
   return record;
 }
 
-void append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict) {
+bool append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict) {
   ledger::NewEntry entry;
   entry.kind = ledger::EntryKind::kVerdict;
   entry.claim_id = job.claim_id;
   entry.payload = verdict;
+  try {
+    canonical_json(entry.payload);
+  } catch (const std::exception& error) {
+    // Whatever an agent reported, the job gets a verdict: this one.
+    VerdictRecord stored = error_record(
+        std::string("the result cannot be stored in the ledger: ") + error.what(), verdict);
+    stored.provenance.agent_name.clear();
+    stored.provenance.agent_version.clear();
+    entry.payload = stored;
+  }
   std::uint64_t seq = 0;
   const ledger::Status status = ledger.Append(entry, &seq);
+  if (status.IsConflict()) return false;
   if (!status.ok()) throw InputError(status.message());
+  return true;
+}
+
+ledger::JobKey job_key(const Job& job) { return {job.claim_id, job.claim_version, job.inputs_key}; }
+
+ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const Job& job, bool force,
+                             std::int64_t ttl_seconds) {
+  ledger::LeaseRequest request;
+  request.ttl_seconds = ttl_seconds;
+  request.even_if_decided = force;
+  ledger::LeaseGrant grant;
+  const ledger::Status status = ledger.TakeJobLease(job_key(job), request, &grant);
+  if (!status.ok()) throw InputError(status.message());
+  return grant;
+}
+
+VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const Job& job,
+                                      const ledger::LeaseGrant& grant) {
+  if (grant.outcome == ledger::LeaseGrant::Outcome::kDecided && grant.decided_seq) {
+    PriorVerdict prior{true, true, "", *grant.decided_seq};
+    ledger::Entry entry;
+    if (ledger.Get(*grant.decided_seq, &entry).ok()) {
+      const json payload = json::parse(entry.payload, nullptr, false);
+      if (payload.is_object() && payload.contains("verdict") && payload["verdict"].is_string())
+        prior.verdict = payload["verdict"].get<std::string>();
+    }
+    return skipped_record(job, prior);
+  }
+  VerdictRecord record = record_for(job);
+  record.reason = "being run by another proofline run (" + grant.holder + ")";
+  return record;
 }
 
 }  // namespace proofline::orchestrator

@@ -51,8 +51,25 @@ PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id
 /// measured it already.
 VerdictRecord skipped_record(const Job& job, const PriorVerdict& prior);
 
-/// Appends `verdict` as `job`'s verdict entry. Throws InputError when the ledger
-/// refuses it.
-void append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict);
+/// Appends `verdict` as `job`'s verdict entry. A record the ledger cannot store
+/// (text that is not UTF-8, a non-finite number) is stored as an ERROR with the
+/// reason instead. Returns false when the schema refuses it as a second decisive
+/// verdict of the job (another run recorded it first). Throws InputError when the
+/// ledger refuses it for any other reason.
+bool append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict);
+
+/// `job`'s key in the ledger's verdict index and lease table.
+ledger::JobKey job_key(const Job& job);
+
+/// Takes `job`'s lease before it is launched (ledger.h, TakeJobLease). `force`
+/// grants it even when a decisive verdict is recorded; `ttl_seconds` bounds how
+/// long a holder on another host keeps it. Throws InputError when the ledger fails.
+ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const Job& job, bool force,
+                             std::int64_t ttl_seconds);
+
+/// The record RunOptions::on_job receives for a job this run skips because of
+/// `grant` (recorded meanwhile, or held by another live run).
+VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const Job& job,
+                                      const ledger::LeaseGrant& grant);
 
 }  // namespace proofline::orchestrator

@@ -1,6 +1,8 @@
 #include "common/json_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "common/input_error.h"
 
@@ -43,6 +45,72 @@ TEST(JsonFile, MissingFileNamesIt) {
   } catch (const InputError& error) {
     EXPECT_EQ(std::string(error.what()).rfind("/nonexistent/claim.json: ", 0), 0u);
   }
+}
+
+TEST(JsonFile, DuplicateKeyIsNamedWithItsObjectsPath) {
+  const std::string message = error_of(R"({"rule": {"confirmed": "a", "confirmed": "b"}})");
+  EXPECT_EQ(message.rfind("claim.json: $.rule: expected each key once", 0), 0u) << message;
+  EXPECT_NE(message.find("\"confirmed\" again"), std::string::npos) << message;
+}
+
+TEST(JsonFile, SameKeyInTwoObjectsIsNoDuplicate) {
+  EXPECT_EQ(error_of(R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 1}, {"x": 2}]})"), "");
+}
+
+TEST(JsonFile, NestingBeyondTheBoundIsRefusedWithItsPath) {
+  EXPECT_EQ(error_of(std::string(64, '[') + std::string(64, ']')), "");
+  const std::string message = error_of(std::string(65, '[') + std::string(65, ']'));
+  EXPECT_EQ(message.rfind("claim.json: $[0][0]", 0), 0u) << message;
+  EXPECT_NE(message.find("expected at most 64 levels"), std::string::npos) << message;
+  // 20 000 levels (what crashed register) take the same path, without recursion.
+  EXPECT_NE(error_of(std::string(20000, '[') + std::string(20000, ']')).find("at most 64"),
+            std::string::npos);
+}
+
+TEST(JsonFile, NumberBeyondADoubleIsRefused) {
+  // DBL_MAX is about 1.797e308: 1.7e308 fits, 1e309 does not.
+  EXPECT_EQ(error_of(R"({"x": [1.7e308]})"), "");
+  const std::string message = error_of(R"({"x": [1, -1e999]})");
+  EXPECT_EQ(message.rfind("claim.json: $.x[1]: expected a number within the range", 0), 0u)
+      << message;
+  EXPECT_NE(message.find("found -1e999"), std::string::npos) << message;
+}
+
+TEST(JsonFile, FifoAndDeviceAreRefusedWithoutReading) {
+  char directory[] = "/tmp/json-file-test-XXXXXX";
+  ASSERT_NE(::mkdtemp(directory), nullptr);
+  const std::string fifo = std::string(directory) + "/claim.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const auto& [path, found] :
+       {std::pair<std::string, std::string>{fifo, "a FIFO"}, {"/dev/zero", "a character device"}}) {
+    try {
+      read_json_file(path);
+      ADD_FAILURE() << path;
+    } catch (const InputError& error) {
+      EXPECT_EQ(std::string(error.what()), path + ": expected a regular file, found " + found);
+    }
+  }
+  ::unlink(fifo.c_str());
+  ::rmdir(directory);
+}
+
+TEST(JsonFile, FileAboveTheSizeBoundIsRefused) {
+  char path[] = "/tmp/json-file-test-XXXXXX";
+  const int fd = ::mkstemp(path);
+  ASSERT_GE(fd, 0);
+  const std::string text = "[" + std::string(100, ' ') + "]";
+  ASSERT_EQ(::write(fd, text.data(), text.size()), static_cast<ssize_t>(text.size()));
+  ::close(fd);
+  EXPECT_NO_THROW(read_json_file(path, text.size()));
+  try {
+    read_json_file(path, text.size() - 1);
+    ADD_FAILURE();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("expected at most 101 bytes, found 102"),
+              std::string::npos)
+        << error.what();
+  }
+  ::unlink(path);
 }
 
 TEST(JsonFile, TypePhrases) {

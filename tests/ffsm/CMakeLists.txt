@@ -6,3 +6,4 @@ proofline_test(ffsm_sigma_min_test SOURCES sigma_min_test.cc LIBS proofline_ffsm
 proofline_test(ffsm_mjcf_loader_test SOURCES mjcf_loader_test.cc LIBS proofline_ffsm)
 proofline_test(ffsm_cli_test SOURCES cli_test.cc LIBS proofline_ffsm)
 add_dependencies(ffsm_cli_test ffsm)
+proofline_test(ffsm_mjcf_geometry_bounds_test SOURCES mjcf_geometry_bounds_test.cc LIBS proofline_ffsm)

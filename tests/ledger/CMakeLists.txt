@@ -10,3 +10,5 @@ proofline_test(ledger_cli_test SOURCES cli_test.cc LIBS ${ledger_test_libs})
 if(TARGET proofline)
   add_dependencies(ledger_cli_test proofline)
 endif()
+proofline_test(ledger_integrity_constraints_test SOURCES integrity_constraints_test.cc
+               LIBS ${ledger_test_libs})

@@ -96,7 +96,8 @@ inline std::string raw_query(const std::string& path, const std::string& sql) {
 
 inline const char* kDropTriggers =
     "DROP TRIGGER entries_no_update; DROP TRIGGER entries_no_delete; "
-    "DROP TRIGGER tree_heads_no_update; DROP TRIGGER tree_heads_no_delete;";
+    "DROP TRIGGER tree_heads_no_update; DROP TRIGGER tree_heads_no_delete; "
+    "DROP TRIGGER claims_version_next;";
 
 /// The leaf hash of an entry computed independently of entry_bytes(): SHA-256 of
 /// 0x00 followed by canonical_json of the whole entry object.

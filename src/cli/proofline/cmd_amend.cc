@@ -20,6 +20,7 @@ struct AmendArgs {
 
 void run_amend(const AmendArgs& args) {
   const orchestrator::Claim claim = orchestrator::load_claim_file(args.file);
+  orchestrator::require_runnable(claim);
   std::unique_ptr<ledger::Ledger> ledger;
   ledger::Options options;
   options.create_if_missing = false;  // nothing can be amended in a ledger that does not exist

@@ -21,6 +21,7 @@ void run_register(const RegisterArgs& args) {
   // Every file is validated before the ledger is opened: one bad file leaves it untouched.
   std::vector<orchestrator::Claim> claims;
   for (const std::string& file : args.files) claims.push_back(orchestrator::load_claim_file(file));
+  for (const orchestrator::Claim& claim : claims) orchestrator::require_runnable(claim);
 
   std::unique_ptr<ledger::Ledger> ledger;
   orchestrator::throw_unless_ok(

@@ -113,12 +113,21 @@ void run_run(const RunArgs& args) {
   orchestrator::PlanOptions plan;
   plan.default_model_path = orchestrator::default_model_path_in(run_directory.path);
   plan.default_model_sha256 = sha256_hex(models::default_model_xml());
+  // A job whose agent or model has gone since registration is an ERROR of its own
+  // (Job::problem), not the end of everyone's run.
+  plan.tolerate_missing = true;
   std::vector<orchestrator::ClaimJobs> work;
+  bool claim_skipped = false;
   for (const orchestrator::RegisteredClaim& claim : registered) {
     const orchestrator::RegisteredVersion& latest = claim.latest();
-    orchestrator::ClaimJobs jobs{orchestrator::claim_from_registered(claim, latest), {}};
-    jobs.jobs = orchestrator::plan_jobs(jobs.claim, latest.version, plan);
-    work.push_back(std::move(jobs));
+    try {
+      orchestrator::ClaimJobs jobs{orchestrator::claim_from_registered(claim, latest), {}};
+      jobs.jobs = orchestrator::plan_jobs(jobs.claim, latest.version, plan);
+      work.push_back(std::move(jobs));
+    } catch (const InputError& error) {
+      std::cerr << "proofline: " << claim.id << ": not run: " << error.what() << "\n";
+      claim_skipped = true;
+    }
   }
 
   orchestrator::RunOptions options;
@@ -188,7 +197,7 @@ void run_run(const RunArgs& args) {
               << " verdicts recorded stay, and running the same command again completes the rest\n";
     throw Exit{128 + summary.signal};
   }
-  if (summary.errors > 0) throw Exit{kExitNegative};
+  if (summary.errors > 0 || claim_skipped) throw Exit{kExitNegative};
 }
 
 void add_run(CLI::App& app) {
@@ -209,16 +218,18 @@ void add_run(CLI::App& app) {
                       "Keep the job directories under this directory (default: a temporary "
                       "directory, removed after the run)");
   command->add_flag("--json", args->json, "Machine-readable output");
-  command->add_option("--executor", args->executor,
-                      "Where agents run: local (a process pool, default) or slurm (sbatch)")
+  command
+      ->add_option("--executor", args->executor,
+                   "Where agents run: local (a process pool, default) or slurm (sbatch)")
       ->check(CLI::IsMember({"local", "slurm"}));
   command->add_option("--partition", args->partition,
                       "Slurm partition (default: the cluster's default)");
   command->add_option("--spool", args->spool,
                       "Slurm spool directory, on a file system the compute nodes share "
                       "(default: ./proofline-spool)");
-  command->add_option("--sbatch-arg", args->sbatch_args,
-                      "Extra sbatch option, repeatable; write --sbatch-arg=--account=NAME")
+  command
+      ->add_option("--sbatch-arg", args->sbatch_args,
+                   "Extra sbatch option, repeatable; write --sbatch-arg=--account=NAME")
       ->allow_extra_args(false);
   command->callback([args] { run_run(*args); });
 }
