@@ -83,8 +83,8 @@ CREATE TRIGGER claims_version_next BEFORE INSERT ON entries
 BEGIN
   SELECT RAISE(ABORT, 'proofline ledger: a claim entry must name its own claim id')
     WHERE json_extract(NEW.payload, '$.id') IS NOT NEW.claim_id;
-  SELECT RAISE(ABORT, 'proofline ledger: a claim registration must be version 1')
-    WHERE NEW.kind = 'claim_registered' AND json_extract(NEW.payload, '$.version') IS NOT 1;
+  SELECT RAISE(ABORT, 'proofline ledger: version 1 is a registration, later versions amendments')
+    WHERE (NEW.kind = 'claim_registered') <> (json_extract(NEW.payload, '$.version') IS 1);
   SELECT RAISE(ABORT, 'proofline ledger: a claim version must be the current version + 1')
     WHERE json_extract(NEW.payload, '$.version') IS NOT
           (SELECT COALESCE(MAX(json_extract(payload, '$.version')), 0) + 1 FROM entries

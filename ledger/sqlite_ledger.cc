@@ -3,7 +3,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -47,6 +49,34 @@ bool is_busy(int rc) {
   return primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
 }
 
+// A new ledger appears whole: the schema is written into a temporary file beside
+// `path`, which is then linked into place (link() fails if another process got
+// there first, whose ledger is then used). So a file of 0 bytes at `path` is never
+// one being created, and can be refused as truncated.
+Status create_atomically(const std::string& path) {
+  std::string temp = path + ".creating-XXXXXX";
+  const int fd = ::mkstemp(temp.data());
+  if (fd < 0) {
+    return Status::IoError(path + ": cannot create the ledger: " + std::strerror(errno));
+  }
+  ::close(fd);
+  sqlite3* raw = nullptr;
+  int rc = sqlite3_open_v2(temp.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr);
+  std::unique_ptr<sqlite3, DatabaseCloser> db(raw);
+  std::string schema = std::string("BEGIN;") + kSchemaSql + ";COMMIT;";
+  if (rc == SQLITE_OK) rc = sqlite3_exec(db.get(), schema.c_str(), nullptr, nullptr, nullptr);
+  const std::string error = rc == SQLITE_OK ? "" : sqlite3_errmsg(db.get());
+  db.reset();
+  Status status;
+  if (rc != SQLITE_OK) {
+    status = Status::IoError(path + ": cannot create the ledger: " + error);
+  } else if (::link(temp.c_str(), path.c_str()) != 0 && errno != EEXIST) {
+    status = Status::IoError(path + ": cannot create the ledger: " + std::strerror(errno));
+  }
+  ::unlink(temp.c_str());
+  return status;
+}
+
 }  // namespace
 
 SqliteLedger::SqliteLedger(std::string path, const Options& options)
@@ -74,6 +104,10 @@ Status SqliteLedger::Open(const std::string& path, const Options& options,
   if (!options.read_only) {
     Status writable = opened->CheckWritable();
     if (!writable.ok()) return writable;
+  }
+  if (!exists) {
+    Status created = create_atomically(path);
+    if (!created.ok()) return created;
   }
   Status status = opened->Connect(/*immutable=*/false);
   // A reader of a WAL file needs its -shm beside it; in a directory it cannot

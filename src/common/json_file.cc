@@ -81,7 +81,7 @@ class BoundsCheck final : public nlohmann::json_sax<nlohmann::json> {
       return fail(path() +
                   ": expected a number within the range of a double (about 1.8e308), "
                   "found " +
-                  text);
+                  (text.size() > 40 ? text.substr(0, 40) + "..." : text));
     }
     return value();
   }
@@ -101,7 +101,11 @@ class BoundsCheck final : public nlohmann::json_sax<nlohmann::json> {
   bool end_object() override { return close(); }
   bool start_array(std::size_t) override { return open(false); }
   bool end_array() override { return close(); }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+  // nlohmann reports a number that overflows a double (406) as a parse error of
+  // its own; any other is a syntax error, left to json::parse to report.
+  bool parse_error(std::size_t, const std::string& token,
+                   const nlohmann::detail::exception& error) override {
+    if (error.id == 406) return number_float(HUGE_VAL, token);
     return false;
   }
 
@@ -171,6 +175,8 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& origin,
     message << origin << ":" << at.line << ":" << at.column << ": " << expectation << ", found "
             << describe_found(text, error.byte);
     throw InputError(message.str());
+  } catch (const nlohmann::json::exception& error) {
+    throw InputError(origin + ": " + error.what());  // whatever else the parser throws
   }
 }
 

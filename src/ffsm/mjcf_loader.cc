@@ -23,11 +23,29 @@ std::string one_line(std::string text) {
   return text;
 }
 
+// MuJoCo's XML reader turns a `nan` it reads into 0 and only warns (through the
+// global mju_user_warning); the warning is caught here so that the model is refused.
+thread_local std::string* compile_warnings = nullptr;
+void collect_warning(const char* message) {
+  if (compile_warnings != nullptr) *compile_warnings += std::string(message) + " ";
+}
+
 MjModelPtr compile(const std::string& filename, const mjVFS* vfs, const std::string& shown) {
   std::array<char, 1024> error{};
+  std::string warnings;
+  void (*previous)(const char*) = mju_user_warning;
+  compile_warnings = &warnings;
+  mju_user_warning = collect_warning;
   mjModel* model = mj_loadXML(filename.c_str(), vfs, error.data(), static_cast<int>(error.size()));
+  mju_user_warning = previous;
+  compile_warnings = nullptr;
   if (model == nullptr) {
     throw InputError(shown + ": MuJoCo could not compile the MJCF: " + one_line(error.data()));
+  }
+  if (warnings.find("NaN") != std::string::npos) {
+    mj_deleteModel(model);
+    throw InputError(shown + ": expected finite numbers, found NaN (MuJoCo: " + one_line(warnings) +
+                     ")");
   }
   return MjModelPtr(model);
 }

@@ -40,7 +40,9 @@ class BadClaimFilesTest : public ::testing::Test {
     options.read_only = true;
     EXPECT_TRUE(ledger::Ledger::Open(ledger_, options, &ledger).ok());
     std::uint64_t size = 0;
-    if (ledger) EXPECT_TRUE(ledger->Size(&size).ok());
+    if (ledger) {
+      EXPECT_TRUE(ledger->Size(&size).ok());
+    }
     return size;
   }
 

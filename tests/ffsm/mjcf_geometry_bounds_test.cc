@@ -37,14 +37,15 @@ TEST(MjcfGeometryBoundsTest, TheUneditedModelLoads) {
 TEST(MjcfGeometryBoundsTest, NanPositionIsRefused) {
   const std::string error =
       load_error(edited("<body name=\"link3\"", "pos=\"-0.287507 0 0\"", "pos=\"nan 0 0\""));
-  EXPECT_NE(error.find("body 'link3' pos (m): expected finite numbers"), std::string::npos)
-      << error;
+  // MuJoCo reads it as 0 with a warning; the loader refuses the file.
+  EXPECT_EQ(error.rfind("edited.xml: expected finite numbers, found NaN", 0), 0u) << error;
 }
 
 TEST(MjcfGeometryBoundsTest, InfinitePositionIsRefused) {
   const std::string error =
       load_error(edited("<body name=\"link3\"", "pos=\"-0.287507 0 0\"", "pos=\"-inf 0 0\""));
-  EXPECT_NE(error.find("expected finite numbers"), std::string::npos) << error;
+  EXPECT_NE(error.find("body 'link3' pos (m): expected finite numbers"), std::string::npos)
+      << error;
 }
 
 TEST(MjcfGeometryBoundsTest, HugeOffsetIsRefused) {

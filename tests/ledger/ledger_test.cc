@@ -62,7 +62,8 @@ TEST(LedgerTest, PayloadIsStoredInCanonicalForm) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
   NewEntry entry;
-  entry.kind = EntryKind::kClaimRegistered;
+  // A verdict: a claim entry must carry its id and version (schema.sql's trigger).
+  entry.kind = EntryKind::kVerdict;
   entry.claim_id = "claim-α";
   entry.payload = nlohmann::json::parse(R"({"z": [1, 2.5, "x"], "a": {"y": true, "b": null}})");
   std::uint64_t seq = 0;
@@ -70,7 +71,7 @@ TEST(LedgerTest, PayloadIsStoredInCanonicalForm) {
   Entry stored;
   ASSERT_LEDGER_OK(ledger->Get(seq, &stored));
   EXPECT_EQ(stored.payload, R"({"a":{"b":null,"y":true},"z":[1,2.5,"x"]})");
-  EXPECT_EQ(stored.kind, EntryKind::kClaimRegistered);
+  EXPECT_EQ(stored.kind, EntryKind::kVerdict);
   EXPECT_EQ(stored.claim_id, "claim-α");
   EXPECT_EQ(stored.payload_json(), entry.payload);
 }
