@@ -59,6 +59,21 @@ void bind_job(Statement* statement, const JobKey& job) {
 
 }  // namespace
 
+// A lease is a lock, not a record: losing one to a power cut loses nothing (its
+// holder is gone too), so its transactions skip the fsync that synchronous=FULL
+// gives every entry. In WAL mode that keeps the file consistent; the next entry's
+// commit syncs the lease rows along with it.
+class SqliteLedger::LeaseDurability {
+ public:
+  explicit LeaseDurability(SqliteLedger* ledger) : ledger_(ledger) {
+    ledger_->Exec("PRAGMA synchronous=NORMAL", "cannot configure");
+  }
+  ~LeaseDurability() { ledger_->Exec("PRAGMA synchronous=FULL", "cannot configure"); }
+
+ private:
+  SqliteLedger* ledger_;
+};
+
 Status SqliteLedger::TakeJobLease(const JobKey& job, const LeaseRequest& request,
                                   LeaseGrant* grant) {
   if (options_.read_only) {
@@ -67,6 +82,7 @@ Status SqliteLedger::TakeJobLease(const JobKey& job, const LeaseRequest& request
                                    "read-only");
   }
   *grant = LeaseGrant{};
+  const LeaseDurability lease_durability(this);
   const std::string what = "cannot take the lease of job " + job.inputs_key.substr(0, 12);
   Status status = BeginImmediate(what);
   if (!status.ok()) return status;
@@ -80,7 +96,8 @@ Status SqliteLedger::TakeJobLease(const JobKey& job, const LeaseRequest& request
   int rc = decided.Prepare(
       db_.get(),
       "SELECT seq FROM entries WHERE kind = 'verdict' AND json_extract(payload, '$.verdict') <> "
-      "'ERROR' AND claim_id = ?1 AND json_extract(payload, '$.claim_version') = ?2 AND "
+      "'ERROR' AND json_extract(payload, '$.inputs_key') IS NOT NULL AND claim_id = ?1 AND "
+      "json_extract(payload, '$.claim_version') = ?2 AND "
       "json_extract(payload, '$.inputs_key') = ?3 ORDER BY seq DESC LIMIT 1");
   if (rc != SQLITE_OK) return Error(what, rc);
   bind_job(&decided, job);
@@ -144,6 +161,7 @@ Status SqliteLedger::TakeJobLease(const JobKey& job, const LeaseRequest& request
 
 Status SqliteLedger::ReleaseJobLease(const JobKey& job) {
   if (options_.read_only) return Status::OK();
+  const LeaseDurability lease_durability(this);
   Statement release;
   int rc = release.Prepare(db_.get(),
                            "DELETE FROM job_leases WHERE claim_id = ?1 AND claim_version = ?2 AND "

@@ -92,11 +92,14 @@ BEGIN
 END;
 
 -- One decisive (not ERROR) verdict per job and rerun: `rerun_of` is null for the
--- first measurement and names the decisive verdict a forced rerun repeats.
+-- first measurement and names the decisive verdict a forced rerun repeats. One
+-- json_extract with three paths gives the key as one JSON array text, such as
+-- [1,"5f3a...",null] (a null inside it compares equal, unlike an SQL NULL). A
+-- verdict entry without an inputs_key belongs to no job and is not constrained.
 CREATE UNIQUE INDEX verdicts_decisive_once ON entries (
-    claim_id, json_extract(payload, '$.claim_version'), json_extract(payload, '$.inputs_key'),
-    ifnull(json_extract(payload, '$.rerun_of'), -1))
-  WHERE kind = 'verdict' AND json_extract(payload, '$.verdict') <> 'ERROR';
+    claim_id, json_extract(payload, '$.claim_version', '$.inputs_key', '$.rerun_of'))
+  WHERE kind = 'verdict' AND json_extract(payload, '$.verdict') <> 'ERROR'
+    AND json_extract(payload, '$.inputs_key') IS NOT NULL;
 
 -- Jobs being run now, so that concurrent runs do not launch the same job twice.
 -- Mutable and outside the Merkle log: a lease is a lock, not a record. A lease

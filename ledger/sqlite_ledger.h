@@ -76,6 +76,8 @@ class SqliteLedger final : public Ledger {
   /// trigger in sqlite_master has exactly the SQL text schema.sql creates, and no
   /// other object exists, so a constraint neutered through writable_schema is found.
   Status CheckSchemaText();
+  /// Lowers synchronous to NORMAL for the lifetime of a lease transaction (job_leases.cc).
+  class LeaseDurability;
 
   std::string path_;
   Options options_;

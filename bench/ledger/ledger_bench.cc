@@ -91,16 +91,27 @@ BENCHMARK(BM_AppendOneTransactionPerEntry)
     ->MinTime(2.0)
     ->UseRealTime();
 
-// Appends batches of state.range(0) entries, one transaction each.
+// Appends batches of state.range(0) entries, one transaction each; with
+// state.range(1) = 1 each is a job's verdict (a claim_version and a distinct
+// inputs_key), which the schema's verdicts_decisive_once index constrains.
 void append_batches(benchmark::State& state, Ledger& ledger) {
   const std::int64_t batch_size = state.range(0);
-  std::int64_t i = 0;
+  static std::int64_t i = 0;  // across calls: the files persist, and keys must stay distinct
   for (auto _ : state) {
     state.PauseTiming();
     std::vector<NewEntry> batch;
-    for (std::int64_t j = 0; j < batch_size; ++j) batch.push_back(bench_entry(i++));
+    for (std::int64_t j = 0; j < batch_size; ++j) {
+      batch.push_back(bench_entry(i++));
+      if (state.range(1) == 1) {
+        batch.back().payload["claim_version"] = 1;
+        batch.back().payload["inputs_key"] = "key-" + std::to_string(i);
+      }
+    }
     state.ResumeTiming();
-    if (!ledger.AppendBatch(batch, nullptr).ok()) state.SkipWithError("append failed");
+    if (!ledger.AppendBatch(batch, nullptr).ok()) {
+      state.SkipWithError("append failed");
+      break;
+    }
   }
   state.SetItemsProcessed(state.iterations() * batch_size);
 }
@@ -111,9 +122,7 @@ void BM_AppendBatched(benchmark::State& state) {
   append_batches(state, *ledger);
 }
 BENCHMARK(BM_AppendBatched)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
+    ->ArgsProduct({{100, 1000, 10000}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -126,8 +135,9 @@ void BM_AppendBatchedWithoutIntegrityConstraints(benchmark::State& state) {
   sqlite3* db = nullptr;
   if (sqlite3_open(path.c_str(), &db) != SQLITE_OK ||
       sqlite3_exec(db,
-                   "DROP INDEX claims_registered_once; DROP INDEX claims_version_once; "
-                   "DROP TRIGGER claims_version_next; DROP INDEX verdicts_decisive_once;",
+                   "DROP INDEX IF EXISTS claims_registered_once; DROP INDEX IF EXISTS "
+                   "claims_version_once; DROP TRIGGER IF EXISTS claims_version_next; DROP INDEX "
+                   "IF EXISTS verdicts_decisive_once;",
                    nullptr, nullptr, nullptr) != SQLITE_OK)
     std::abort();
   sqlite3_close(db);
@@ -135,9 +145,7 @@ void BM_AppendBatchedWithoutIntegrityConstraints(benchmark::State& state) {
   append_batches(state, *ledger);
 }
 BENCHMARK(BM_AppendBatchedWithoutIntegrityConstraints)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
+    ->ArgsProduct({{100, 1000, 10000}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -105,8 +105,12 @@ void BM_AppendVerdict(benchmark::State& state) {
   record.metrics = json::parse(R"({"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5]}})");
   ledger::NewEntry entry{ledger::EntryKind::kVerdict, "bench", record};
   std::uint64_t seq = 0;
-  for (auto _ : state)
+  std::int64_t job = 0;
+  for (auto _ : state) {
+    // Each a different job: the schema allows one decisive verdict per job.
+    entry.payload["inputs_key"] = std::to_string(job++);
     if (!ledger->Append(entry, &seq).ok()) state.SkipWithError("append failed");
+  }
   ledger.reset();
   fs::remove_all(directory);
 }

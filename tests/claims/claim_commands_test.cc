@@ -65,8 +65,9 @@ class ClaimCommandsTest : public ::testing::Test {
     directory_.write("toy-growth.json", document.dump(2));
   }
 
-  // A verdict entry as the runner would append it for the claim's job now.
-  void append_verdict(const std::string& verdict) {
+  // A verdict entry as the runner would append it for the claim's job now; a second
+  // decisive verdict of the job is a forced rerun and names the entry it repeats.
+  void append_verdict(const std::string& verdict, json rerun_of = nullptr) {
     const orchestrator::Claim claim = orchestrator::load_claim_file(claim_);
     orchestrator::PlanOptions options;
     options.default_model_sha256 = sha256_hex(models::default_model_xml());
@@ -84,6 +85,7 @@ class ClaimCommandsTest : public ::testing::Test {
     record.reason = verdict == "CONFIRMED" ? "confirmed holds" : "broken holds";
     record.provenance.agent_sha256 = job.agent_sha256;
     record.provenance.model_sha256 = job.model_sha256;
+    record.rerun_of = rerun_of;
     std::unique_ptr<ledger::Ledger> ledger;
     ASSERT_TRUE(ledger::Ledger::Open(ledger_, {}, &ledger).ok());
     std::uint64_t seq = 0;
@@ -234,7 +236,7 @@ TEST_F(ClaimCommandsTest, StatusSaysStaleWhenTheClaimFileDiffers) {
 TEST_F(ClaimCommandsTest, ShowListsEveryVerdictWithItsSequenceNumber) {
   ASSERT_EQ(run("register " + claim_).status, 0);
   append_verdict("CONFIRMED");
-  append_verdict("BROKEN");
+  append_verdict("BROKEN", /*rerun_of=*/1);
   const json show = json::parse(run("show toy-growth --json").out);
   ASSERT_EQ(show["verdicts"].size(), 2u);
   EXPECT_EQ(show["verdicts"][0]["seq"], 1);
