@@ -63,6 +63,7 @@ std::string read_whole_file(const std::string& path) {
 struct Prepared {
   const Job* job;
   std::size_t claim_index;
+  ledger::LeaseGrant lease;  // taken at launch
 };
 
 // Agent binaries hashed at launch, each once while its inode, size and change time
@@ -90,6 +91,15 @@ class LaunchHashes {
   using Key = std::tuple<std::string, dev_t, ino_t, off_t, time_t, long>;
   std::map<Key, std::string> cache_;
 };
+
+// How long a lease holds for a holder on another host: the agent's time limit and
+// its kill grace, with a margin; a week when the agent has no limit.
+std::int64_t lease_ttl_seconds(const RunOptions& options) {
+  if (options.timeout.count() <= 0) return 7 * 24 * 3600;
+  return std::chrono::duration_cast<std::chrono::seconds>(options.timeout + options.kill_grace)
+             .count() +
+         300;
+}
 
 }  // namespace
 
@@ -177,7 +187,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
         if (options.on_job) options.on_job(job, skipped_record(job, prior->second), true);
         continue;
       }
-      pending.push_back({&job, c});
+      pending.push_back({&job, c, {}});
     }
   }
 
@@ -213,8 +223,25 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
 
   // The job's private directory: its own job.json and model copy, read-only to the
   // agent, and work/ (cwd, HOME, TMPDIR), the only place it may write.
-  auto launch = [&](const Prepared& prepared) {
+  // A job another run recorded meanwhile, or is running now, is skipped.
+  auto launch = [&](Prepared prepared) {
     const Job& job = *prepared.job;
+    if (!job.problem.empty()) {
+      // Its agent or model is gone since registration: an ERROR for this job alone.
+      const VerdictRecord verdict = error_record(job.problem, record_for(job));
+      if (!append_verdict(ledger, job, verdict)) return;
+      ++summary.recorded;
+      ++summary.errors;
+      if (options.on_job) options.on_job(job, verdict, false);
+      return;
+    }
+    prepared.lease = lease_job(ledger, job, options.force, lease_ttl_seconds(options));
+    if (prepared.lease.outcome != ledger::LeaseGrant::Outcome::kTaken) {
+      ++summary.skipped;
+      if (options.on_job)
+        options.on_job(job, leased_elsewhere_record(ledger, job, prepared.lease), true);
+      return;
+    }
     const fs::path directory = fs::path(summary.run_directory) /
                                (std::to_string(++serial) + "-" + directory_safe(job.claim_id) +
                                 "-" + job.roster_label() + "-" + job.inputs_key.substr(0, 12));
@@ -297,10 +324,16 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
     VerdictRecord base = record_for(job);
     base.provenance.confinement = confinement;
     if (handed) base.provenance.job_sha256 = handed->job_sha256;
-    const VerdictRecord verdict = judge_run(
+    VerdictRecord verdict = judge_run(
         judge_context(compiled[prepared.claim_index], work[prepared.claim_index].claim, job),
         result, std::move(base));
-    append_verdict(ledger, job, verdict);
+    if (prepared.lease.decided_seq) verdict.rerun_of = *prepared.lease.decided_seq;
+    const bool appended = append_verdict(ledger, job, verdict);
+    ledger.ReleaseJobLease(job_key(job));
+    if (!appended) {
+      ++summary.skipped;
+      return;
+    }
     ++summary.recorded;
     if (verdict.verdict == kError) ++summary.errors;
     if (options.on_job) {
@@ -332,6 +365,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
       // Agents killed by us measured nothing: they are not recorded, so a rerun
       // runs them again.
       processes.kill_all();
+      for (const auto& [id, prepared] : running) ledger.ReleaseJobLease(job_key(*prepared.job));
       summary.not_run = running.size() + pending.size();
       running.clear();
       launched.clear();

@@ -77,6 +77,11 @@ struct VerdictRecord {
   nlohmann::json refutes_if = nullptr;  // on the top-level metrics, for skeptics
   nlohmann::json notes = nullptr;
   Provenance provenance;
+  /// Null for a job's first decisive verdict; for a forced rerun, the ledger entry
+  /// of the decisive verdict it repeats. The ledger's schema allows one decisive
+  /// verdict per (claim version, inputs_key, rerun_of), so two runs cannot record
+  /// the same measurement twice (ledger/schema.sql).
+  nlohmann::json rerun_of = nullptr;
 };
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CheckRecord, name, passed, detail)
@@ -89,6 +94,6 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Provenance, agent_path, agent_sh
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VerdictRecord, claim_hash, claim_version, role,
                                                 roster_index, agent, params, inputs_key, verdict,
                                                 reason, lets, metrics, variants, checks, refutes_if,
-                                                notes, provenance)
+                                                notes, provenance, rerun_of)
 
 }  // namespace proofline::orchestrator

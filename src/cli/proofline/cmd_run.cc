@@ -119,12 +119,21 @@ void run_run(const RunArgs& args) {
   orchestrator::PlanOptions plan;
   plan.default_model_path = orchestrator::default_model_path_in(run_directory.path);
   plan.default_model_sha256 = sha256_hex(models::default_model_xml());
+  // A job whose agent or model has gone since registration is an ERROR of its own
+  // (Job::problem), not the end of everyone's run.
+  plan.tolerate_missing = true;
   std::vector<orchestrator::ClaimJobs> work;
+  bool claim_skipped = false;
   for (const orchestrator::RegisteredClaim& claim : registered) {
     const orchestrator::RegisteredVersion& latest = claim.latest();
-    orchestrator::ClaimJobs jobs{orchestrator::claim_from_registered(claim, latest), {}};
-    jobs.jobs = orchestrator::plan_jobs(jobs.claim, latest.version, plan);
-    work.push_back(std::move(jobs));
+    try {
+      orchestrator::ClaimJobs jobs{orchestrator::claim_from_registered(claim, latest), {}};
+      jobs.jobs = orchestrator::plan_jobs(jobs.claim, latest.version, plan);
+      work.push_back(std::move(jobs));
+    } catch (const InputError& error) {
+      std::cerr << "proofline: " << claim.id << ": not run: " << error.what() << "\n";
+      claim_skipped = true;
+    }
   }
 
   orchestrator::RunOptions options;
@@ -192,7 +201,7 @@ void run_run(const RunArgs& args) {
               << " verdicts recorded stay, and running the same command again completes the rest\n";
     throw Exit{128 + summary.signal};
   }
-  if (summary.errors > 0) throw Exit{kExitNegative};
+  if (summary.errors > 0 || claim_skipped) throw Exit{kExitNegative};
 }
 
 void add_run(CLI::App& app) {
