@@ -15,6 +15,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "common/json_file.h"
 #include "common/sha256.h"
@@ -135,6 +136,9 @@ void BM_RunJobs(benchmark::State& state) {
   plan.default_model_path = default_model_path_in(directory);
   plan.default_model_sha256 = sha256_hex(models::default_model_xml());
   plan.use_default_agent_directories = false;
+  // Each iteration has its own run directory, so the planned model is this file,
+  // which each job copies at launch.
+  std::ofstream(plan.default_model_path, std::ios::binary) << models::default_model_xml();
   const std::vector<ClaimJobs> work{{claim, plan_jobs(claim, 1, plan)}};
   RunOptions options;
   options.jobs = 1;

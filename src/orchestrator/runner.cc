@@ -195,6 +195,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
 
   // Confinement: every job's policy shares the read grants, computed once.
   sandbox::Policy base_policy;
+  std::unique_ptr<sandbox::OpenedGrants> opened_grants;
   nlohmann::json confinement = "unconfined";
   if (options.confine) {
     const sandbox::Support& support = sandbox::probe();
@@ -205,6 +206,8 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
     protect.push_back(summary.run_directory);
     for (const std::string& path : sandbox::always_protected()) protect.push_back(path);
     base_policy.readable = sandbox::readable_roots(protect);
+    opened_grants = std::make_unique<sandbox::OpenedGrants>(base_policy.readable);
+    base_policy.readable_opened = opened_grants.get();
     base_policy.limits = options.limits;
     confinement = sandbox::describe(support, options.limits);
   }

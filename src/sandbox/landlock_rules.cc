@@ -115,7 +115,36 @@ bool add_path_rule(int ruleset, const std::string& path, std::uint64_t rights, s
   return true;
 }
 
+bool add_fd_rule(int ruleset, int fd, bool directory, std::uint64_t rights, std::string* error) {
+  if (!directory) rights &= kFileRights;
+  landlock_path_beneath_attr attr{};
+  attr.allowed_access = rights;
+  attr.parent_fd = fd;
+  if (::syscall(SYS_landlock_add_rule, ruleset, LANDLOCK_RULE_PATH_BENEATH, &attr, 0) != 0) {
+    *error = std::string("landlock_add_rule: ") + std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+OpenedGrants::OpenedGrants(const std::vector<std::string>& paths) {
+  for (const std::string& path : paths) {
+    const int fd = ::open(path.c_str(), O_PATH | O_CLOEXEC | O_NOFOLLOW);
+    if (fd < 0) continue;
+    struct stat info {};
+    if (::fstat(fd, &info) != 0 || S_ISLNK(info.st_mode)) {
+      ::close(fd);
+      continue;
+    }
+    grants_.push_back({fd, S_ISDIR(info.st_mode)});
+  }
+}
+
+OpenedGrants::~OpenedGrants() {
+  for (const Grant& grant : grants_) ::close(grant.fd);
+}
 
 std::vector<std::string> readable_roots(const std::vector<std::string>& protected_paths) {
   std::set<std::string> protected_set;
@@ -161,9 +190,14 @@ int create_ruleset(const Policy& policy, int abi, std::string* error) {
     *error = rule_error;
     return -1;
   };
-  for (const std::string& path : policy.readable) {
-    add_path_rule(ruleset, path, kRead & attr.handled_access_fs, &rule_error);
-    if (!rule_error.empty()) return fail();
+  if (policy.readable_opened != nullptr) {
+    for (const OpenedGrants::Grant& grant : policy.readable_opened->grants())
+      if (!add_fd_rule(ruleset, grant.fd, grant.directory, kRead, &rule_error)) return fail();
+  } else {
+    for (const std::string& path : policy.readable) {
+      add_path_rule(ruleset, path, kRead & attr.handled_access_fs, &rule_error);
+      if (!rule_error.empty()) return fail();
+    }
   }
   for (const std::string& path : policy.read_only) {
     add_path_rule(ruleset, path, kRead, &rule_error);

@@ -85,11 +85,32 @@ nlohmann::json describe(const Support& support, const Limits& limits);
 /// symbolic link among them is resolved. The result is sorted.
 std::vector<std::string> readable_roots(const std::vector<std::string>& protected_paths);
 
+/// Read grants opened once (O_PATH descriptors, closed on destruction), so that many
+/// rulesets can be built from them without opening each path again (about half the
+/// cost of a ruleset). Paths that cannot be opened, and symbolic links, are skipped.
+class OpenedGrants {
+ public:
+  explicit OpenedGrants(const std::vector<std::string>& paths);
+  ~OpenedGrants();
+  OpenedGrants(const OpenedGrants&) = delete;
+  OpenedGrants& operator=(const OpenedGrants&) = delete;
+  struct Grant {
+    int fd;
+    bool directory;
+  };
+  const std::vector<Grant>& grants() const { return grants_; }
+
+ private:
+  std::vector<Grant> grants_;
+};
+
 /// What a confined child may reach.
 struct Policy {
   /// readable_roots() of the protected set (computed once; the set must include /dev
   /// for the device grants below to be the only devices reachable).
   std::vector<std::string> readable;
+  /// When set, used instead of `readable` (the same paths, opened).
+  const OpenedGrants* readable_opened = nullptr;
   /// Granted read and execute although beneath a protected path (a job's inputs).
   std::vector<std::string> read_only;
   /// Granted read, write, create and remove beneath (a job's work directory).

@@ -189,7 +189,9 @@ struct ChildPlan {
   // This process stays PID 1 of the namespace, a reaper that never execs; the agent
   // is its child, so signals reach the agent as they reach any process (a
   // namespace's init ignores those it has no handler for, abort()'s included).
-  const long agent = ::syscall(SYS_clone, SIGCHLD, nullptr, nullptr, nullptr, nullptr);
+  // vfork: no second copy of the page tables; the agent child only closes a
+  // descriptor (its own table), execs, or reports and _exits.
+  const pid_t agent = ::vfork();
   if (agent < 0) child_fail(plan, kStepExec);
   if (agent == 0) {
     ::close(plan.status_write);
@@ -296,8 +298,8 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
                        rlimit{0, 0},
                        &filter.fprog};
 
-  const long pid = ::syscall(SYS_clone, CLONE_NEWUSER | CLONE_NEWPID | CLONE_NEWIPC | SIGCHLD,
-                             nullptr, nullptr, nullptr, nullptr);
+  const long pid = ::syscall(SYS_clone, CLONE_NEWUSER | CLONE_NEWPID | SIGCHLD, nullptr, nullptr,
+                             nullptr, nullptr);
   if (pid == 0) child_main(plan);
   const int clone_errno = errno;
   ::close(sync_pipe[0]);

@@ -23,8 +23,8 @@ json bytes_or_null(std::uint64_t value) { return value == 0 ? json(nullptr) : js
 Support run_probe() {
   Support support;
   support.landlock_abi = internal::landlock_abi();
-  const long pid = ::syscall(SYS_clone, CLONE_NEWUSER | CLONE_NEWPID | CLONE_NEWIPC | SIGCHLD,
-                             nullptr, nullptr, nullptr, nullptr);
+  const long pid = ::syscall(SYS_clone, CLONE_NEWUSER | CLONE_NEWPID | SIGCHLD, nullptr, nullptr,
+                             nullptr, nullptr);
   if (pid == 0) ::_exit(0);
   const int clone_errno = errno;
   if (pid > 0) {
