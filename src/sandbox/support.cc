@@ -65,7 +65,7 @@ const Support& probe() {
 
 nlohmann::json describe(const Support& support, const Limits& limits) {
   return {{"landlock_abi", support.landlock_abi},
-          {"namespaces", {"user", "pid", "ipc"}},
+          {"namespaces", {"user", "pid"}},
           {"uid", ::geteuid() == 0 ? "65534" : "caller"},
           {"seccomp", {"socket", "io_uring"}},
           {"limits", to_json(limits)}};

@@ -218,7 +218,7 @@ TEST_F(HostileAgentTest, ProvenanceRecordsTheConfinementOrItsAbsence) {
   const long abi = ::syscall(SYS_landlock_create_ruleset, nullptr, 0, 1);
   const json confinement = verdicts()["victim"]["provenance"]["confinement"];
   EXPECT_EQ(confinement["landlock_abi"], abi) << confinement.dump();
-  EXPECT_EQ(confinement["namespaces"], json::parse(R"(["user", "pid", "ipc"])"));
+  EXPECT_EQ(confinement["namespaces"], json::parse(R"(["user", "pid"])"));
   const Outcome unconfined = run_all("--force --unconfined");
   ASSERT_EQ(unconfined.status, 0) << unconfined.err;
   EXPECT_EQ(verdicts()["victim"]["provenance"]["confinement"], "unconfined");
