@@ -7,12 +7,20 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/ledger_schema_sql.h
   @ONLY)
 
 add_library(proofline_ledger
+  checkpoint.cc
   entry.cc
   ledger_verify.cc
   merkle.cc
+  note.cc
+  signing.cc
+  sqlite_checkpoints.cc
   sqlite_ledger.cc
+  sqlite_tree.cc
   sqlite_statement.cc
+  subtrees.cc
+  tiles.cc
   utc_time.cc
+  witness.cc
 )
 target_include_directories(proofline_ledger
   PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "common/sha256.h"
 #include "ledger/ledger.h"
 
 namespace proofline::ledger {
@@ -56,21 +57,20 @@ std::optional<EntryKind> parse_entry_kind(const std::string& text) {
   return std::nullopt;
 }
 
-// canonical_json of {claim_id, kind, payload, seq, time} with the payload's
-// canonical text spliced in: the keys are written in their sorted byte order, so
-// this is the same string without re-parsing a payload that is already canonical
-// (verify recomputes a million of these).
+// canonical_json of {claim_id, kind, payload_sha256, seq, time}: the keys are
+// written in their sorted byte order, so this is the same string canonical_json
+// would give, without building a JSON document (verify recomputes a million).
 std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
                         const std::string& time, const std::string& canonical_payload) {
   std::string bytes;
-  bytes.reserve(64 + claim_id.size() + time.size() + canonical_payload.size());
+  bytes.reserve(160 + claim_id.size() + time.size());
   bytes += "{\"claim_id\":";
   append_json_string(claim_id, &bytes);
   bytes += ",\"kind\":\"";
   bytes += to_string(kind);
-  bytes += "\",\"payload\":";
-  bytes += canonical_payload;
-  bytes += ",\"seq\":";
+  bytes += "\",\"payload_sha256\":\"";
+  bytes += sha256_hex(canonical_payload);
+  bytes += "\",\"seq\":";
   bytes += std::to_string(seq);
   bytes += ",\"time\":";
   append_json_string(time, &bytes);

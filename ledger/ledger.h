@@ -25,6 +25,11 @@ namespace proofline::ledger {
 
 using Hash = Sha256Digest;
 
+namespace note {
+struct Signer;
+struct Verifier;
+}  // namespace note
+
 class Status {
  public:
   enum class Code { kOk, kNotFound, kCorruption, kIoError, kInvalidArgument, kNotSupported };
@@ -93,10 +98,13 @@ struct Entry {
   nlohmann::json payload_json() const { return nlohmann::json::parse(payload); }
 };
 
-/// The bytes that are hashed into an entry's leaf: canonical_json of the object
-/// {claim_id, kind, payload, seq, time}. `canonical_payload` is spliced in as is,
-/// so it must be canonical_json text (as stored); any other spelling of the same
-/// document gives other bytes, which is how verify notices a re-spelled payload.
+/// The bytes that are hashed into an entry's leaf (schema 2): canonical_json of the
+/// object {claim_id, kind, payload_sha256, seq, time}, where payload_sha256 is the
+/// lower-case hex SHA-256 of `canonical_payload` exactly as stored. The leaf thus
+/// stays small (a tile entry is at most 65 535 bytes, c2sp.org/tlog-tiles) however
+/// large the payload (agent results reach 16 MiB); the payload is exported beside
+/// it and checked against its hash. Any other spelling of the same payload gives
+/// another hash, which is how verify notices a re-spelled payload.
 /// Throws std::invalid_argument if `claim_id` or `time` is not valid UTF-8.
 std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
                         const std::string& time, const std::string& canonical_payload);
@@ -117,6 +125,23 @@ struct Options {
   /// Caps the file at this many database pages (0: no cap). Appends beyond it fail
   /// as on a full disk; used for quotas and to test that nothing is half-written.
   std::int64_t max_page_count = 0;
+  /// When set, every append transaction ends by signing a C2SP checkpoint of the
+  /// new tree with this key (stored in the checkpoints table), after checking that
+  /// the last stored checkpoint verifies under it and covers every entry: an entry
+  /// slipped in by someone without the key is never signed over.
+  std::shared_ptr<const note::Signer> signer;
+  /// The log's verifier key, for Verify and CheckLatestCheckpoint (default: the
+  /// signer's). Without either, stored checkpoints' signatures are not checked.
+  std::shared_ptr<const note::Verifier> verifier;
+};
+
+/// A signed checkpoint as stored in the ledger (its own table, not an entry).
+struct StoredCheckpoint {
+  std::int64_t id = 0;
+  std::uint64_t size = 0;
+  Hash root{};
+  std::string note;  // the C2SP signed note text
+  std::string time;
 };
 
 /// What verify found. On failure `status` names the first bad entry or head.
@@ -125,6 +150,9 @@ struct VerifyReport {
   std::uint64_t entries_checked = 0;
   std::uint64_t heads_checked = 0;
   TreeHead head;  // recomputed head of the whole ledger (when intact)
+  std::uint64_t checkpoints_checked = 0;  // stored signed checkpoints matched
+  bool signatures_checked = false;        // whether a log key checked their signatures
+  std::uint64_t covered = 0;              // entries [0, covered) lie under a signed checkpoint
 };
 
 class Ledger {
@@ -159,6 +187,22 @@ class Ledger {
   virtual Status PublishHead(TreeHead* head) = 0;
   /// Stored heads, oldest first.
   virtual Status StoredHeads(std::vector<TreeHead>* heads) = 0;
+
+  /// The tree head of the first `size` entries, from the stored subtree hashes (O(log n)).
+  virtual Status HeadAt(std::uint64_t size, TreeHead* head) = 0;
+  /// MTH of perfect subtree (height, index): leaves [index·2^height, (index+1)·2^height).
+  virtual Status SubtreeHash(int height, std::uint64_t index, Hash* hash) = 0;
+
+  /// Signs the current tree head with the Options signer (same checks as an
+  /// append), stores the checkpoint unless the latest one already says the same,
+  /// and returns it.
+  virtual Status SignCheckpoint(StoredCheckpoint* checkpoint) = 0;
+  /// Stored signed checkpoints, oldest first.
+  virtual Status StoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints) = 0;
+  /// The cheap check reports run first: the latest stored checkpoint verifies under
+  /// the log key, covers every entry, and its root is the root recomputed from the
+  /// stored subtree hashes. O(log n); does not rehash the entries (Verify does).
+  virtual Status CheckLatestCheckpoint(StoredCheckpoint* latest) = 0;
 
   /// RFC 6962 §2.1.1 audit path of leaf `index` in the tree of the first `tree_size` leaves.
   virtual Status InclusionProof(std::uint64_t index, std::uint64_t tree_size,

@@ -21,8 +21,10 @@ std::string head_text(const TreeHead& head) {
   return std::to_string(head.size) + ":" + to_hex(head.root);
 }
 
-constexpr const char* kTriggers[] = {"entries_no_update", "entries_no_delete",
-                                     "tree_heads_no_update", "tree_heads_no_delete"};
+constexpr const char* kTriggers[] = {"entries_no_update",     "entries_no_delete",
+                                     "tree_heads_no_update",  "tree_heads_no_delete",
+                                     "tree_nodes_no_update",  "tree_nodes_no_delete",
+                                     "checkpoints_no_update", "checkpoints_no_delete"};
 
 }  // namespace
 
@@ -52,12 +54,47 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
     checkpoints.push_back({head, "stored head " + head_text(head) + " (" + head.time + ")"});
   }
   if (expected) checkpoints.push_back({*expected, "the given head " + head_text(*expected)});
+  // Signed checkpoints: each signature (when a log key is known), then each root below.
+  std::vector<StoredCheckpoint> signed_checkpoints;
+  status = CheckStoredCheckpoints(&signed_checkpoints, &report);
+  if (!status.ok()) {
+    report.status = status;
+    return report;
+  }
+  for (const StoredCheckpoint& signed_checkpoint : signed_checkpoints) {
+    checkpoints.push_back({TreeHead{signed_checkpoint.size, signed_checkpoint.root, ""},
+                           "signed checkpoint " + std::to_string(signed_checkpoint.id) + " (" +
+                               head_text({signed_checkpoint.size, signed_checkpoint.root, ""}) +
+                               ", " + signed_checkpoint.time + ")"});
+  }
+  // The stored subtree hashes, each compared below with the one the leaves give.
+  std::vector<std::vector<Hash>> stored_subtrees;
+  status = LoadStoredSubtrees(&stored_subtrees);
+  if (!status.ok()) {
+    report.status = status;
+    return report;
+  }
+  Status subtree_status;
+  const auto check_subtree = [&](const merkle::Subtree& subtree) {
+    if (subtree.height < merkle::kStoredMinHeight || !subtree_status.ok()) return;
+    const auto& level = stored_subtrees[static_cast<std::size_t>(subtree.height)];
+    if (subtree.index >= level.size() || level[subtree.index] != subtree.hash) {
+      const std::uint64_t first = subtree.index << subtree.height;
+      subtree_status = Status::Corruption(
+          file + ": stored subtree hash (height " + std::to_string(subtree.height) + ", entries " +
+              std::to_string(first) + ".." +
+              std::to_string(first + (std::uint64_t{1} << subtree.height) - 1) +
+              (subtree.index >= level.size() ? ") is missing" : ") does not match the entries") +
+              ": entries were added or subtree hashes rewritten without the ledger's writer",
+          first);
+    }
+  };
   std::stable_sort(
       checkpoints.begin(), checkpoints.end(),
       [](const Checkpoint& a, const Checkpoint& b) { return a.head.size < b.head.size; });
   std::size_t next_checkpoint = 0;
 
-  merkle::RootBuilder tree;
+  merkle::Frontier tree;
   // Checks every checkpoint of the size the tree has now reached.
   auto check_checkpoints = [&]() -> Status {
     while (next_checkpoint < checkpoints.size() &&
@@ -130,7 +167,11 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
       }
       ++report.heads_checked;
     }
-    tree.Add(entry.leaf_hash);
+    tree.Add(entry.leaf_hash, check_subtree);
+    if (!subtree_status.ok()) {
+      status = subtree_status;
+      break;
+    }
   }
   if (status.ok() && rc != SQLITE_DONE) {
     const std::uint64_t seq = tree.size();
@@ -149,6 +190,7 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
             std::to_string(tree.size()) + " on were deleted or the file was truncated",
         tree.size());
   }
+  if (status.ok()) status = CheckCoverage(tree.size(), stored_subtrees, &report);
   if (status.ok()) {
     // Everything the hashes cover is intact; a missing trigger is still tampering.
     for (const char* trigger : kTriggers) {

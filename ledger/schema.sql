@@ -57,3 +57,55 @@ CREATE TRIGGER tree_heads_no_delete BEFORE DELETE ON tree_heads
 BEGIN
   SELECT RAISE(ABORT, 'proofline ledger: tree heads are append-only (DELETE refused)');
 END;
+
+-- Signed checkpoints and tiles (issue 13)
+--
+-- Leaf bytes (schema 2): canonical JSON {claim_id, kind, payload_sha256, seq,
+-- time}; payload_sha256 is the hex SHA-256 of the stored canonical payload. A
+-- leaf therefore fits the 65 535-byte limit of a tlog-tiles entry bundle however
+-- large the payload; `proofline export tiles` writes the payloads beside the
+-- bundles (DIR/payload/N[.p/W], each a big-endian uint32 length and the bytes),
+-- and a client checks each against the hash its leaf commits to.
+--
+-- tree_nodes: the hash of every perfect subtree of height >= 4 (leaves
+-- [idx*2^height, (idx+1)*2^height)), written in the transaction that completes
+-- it, so that heads, proofs, checkpoints and tiles read O(log n) hashes. verify
+-- recomputes every one of them from the leaves.
+CREATE TABLE tree_nodes (
+  height INTEGER NOT NULL CHECK (height >= 1),
+  idx    INTEGER NOT NULL CHECK (idx >= 0),
+  hash   BLOB NOT NULL CHECK (length(hash) = 32),
+  PRIMARY KEY (height, idx)
+) WITHOUT ROWID;
+
+-- checkpoints: C2SP tlog-checkpoint notes signed by the log key (Ed25519), one at
+-- the end of every append transaction of a writer holding the key. An entry no
+-- checkpoint covers was not written by proofline; the writer refuses to sign
+-- over it, and verify names it.
+CREATE TABLE checkpoints (
+  id   INTEGER PRIMARY KEY NOT NULL,
+  size INTEGER NOT NULL CHECK (size >= 0),
+  root BLOB NOT NULL CHECK (length(root) = 32),
+  note TEXT NOT NULL,
+  time TEXT NOT NULL
+);
+
+CREATE TRIGGER tree_nodes_no_update BEFORE UPDATE ON tree_nodes
+BEGIN
+  SELECT RAISE(ABORT, 'proofline ledger: subtree hashes are append-only (UPDATE refused)');
+END;
+
+CREATE TRIGGER tree_nodes_no_delete BEFORE DELETE ON tree_nodes
+BEGIN
+  SELECT RAISE(ABORT, 'proofline ledger: subtree hashes are append-only (DELETE refused)');
+END;
+
+CREATE TRIGGER checkpoints_no_update BEFORE UPDATE ON checkpoints
+BEGIN
+  SELECT RAISE(ABORT, 'proofline ledger: checkpoints are append-only (UPDATE refused)');
+END;
+
+CREATE TRIGGER checkpoints_no_delete BEFORE DELETE ON checkpoints
+BEGIN
+  SELECT RAISE(ABORT, 'proofline ledger: checkpoints are append-only (DELETE refused)');
+END;

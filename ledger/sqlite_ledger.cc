@@ -268,7 +268,7 @@ Status SqliteLedger::Prepare() {
       return Status::Corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
     }
   }
-  return Status::OK();
+  return PrepareTree();
 }
 
 Status SqliteLedger::Error(const std::string& what, int rc) const {
@@ -335,7 +335,8 @@ Status SqliteLedger::NextSeq(std::uint64_t* seq) {
 }
 
 Status SqliteLedger::InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
-                                 const std::string& time, const std::string& canonical_payload) {
+                                 const std::string& time, const std::string& canonical_payload,
+                                 merkle::Frontier* tree) {
   const Hash leaf = merkle::leaf_hash(entry_bytes(seq, kind, claim_id, time, canonical_payload));
   StatementReset reset(&insert_entry_);
   insert_entry_.BindInt64(1, static_cast<std::int64_t>(seq));
@@ -346,7 +347,7 @@ Status SqliteLedger::InsertEntry(std::uint64_t seq, EntryKind kind, const std::s
   insert_entry_.BindHash(6, leaf);
   const int rc = insert_entry_.Step();
   if (rc != SQLITE_DONE) return Error("cannot append entry " + std::to_string(seq), rc);
-  return Status::OK();
+  return AddLeaf(tree, leaf);
 }
 
 Status SqliteLedger::AppendCanonical(const std::vector<const NewEntry*>& entries,
@@ -359,14 +360,18 @@ Status SqliteLedger::AppendCanonical(const std::vector<const NewEntry*>& entries
   if (!status.ok()) return status;
   std::uint64_t next = 0;
   status = NextSeq(&next);
+  merkle::Frontier tree;
+  if (status.ok()) status = LoadFrontier(next, &tree);
+  if (status.ok() && options_.signer) status = CheckSignedUpTo(*options_.signer, tree);
   std::vector<std::uint64_t> assigned;
   assigned.reserve(entries.size());
   // One transaction is one instant: every entry of a batch gets the same time.
   const std::string time = utc_now_iso8601();
   for (std::size_t i = 0; status.ok() && i < entries.size(); ++i) {
-    status = InsertEntry(next, entries[i]->kind, entries[i]->claim_id, time, payloads[i]);
+    status = InsertEntry(next, entries[i]->kind, entries[i]->claim_id, time, payloads[i], &tree);
     assigned.push_back(next++);
   }
+  if (status.ok() && options_.signer) status = StoreCheckpoint(*options_.signer, tree, time, nullptr);
   if (status.ok()) status = Commit("cannot append");
   if (!status.ok()) {
     Rollback();
@@ -399,7 +404,11 @@ Status SqliteLedger::AppendBatch(const std::vector<NewEntry>& entries,
     }
     try {
       payloads.push_back(canonical_json(entry.payload));
-      entry_bytes(0, entry.kind, entry.claim_id, "", "");
+      // A tile entry is at most 65 535 bytes (c2sp.org/tlog-tiles); the leaf holds
+      // the claim id and fixed-size fields, so the claim id bounds it.
+      if (entry_bytes(0, entry.kind, entry.claim_id, "", "").size() > 65000) {
+        return Status::InvalidArgument(where + ": claim id longer than 64 000 bytes");
+      }
     } catch (const std::invalid_argument& error) {
       return Status::InvalidArgument(where + ": " + error.what());
     }
@@ -492,18 +501,6 @@ Status SqliteLedger::StreamLeafHashes(std::uint64_t limit,
   return Status::OK();
 }
 
-Status SqliteLedger::CurrentHead(TreeHead* head) {
-  merkle::RootBuilder builder;
-  std::uint64_t count = 0;
-  Status status = StreamLeafHashes(
-      UINT64_MAX, [&builder](const Hash& leaf) { builder.Add(leaf); }, &count);
-  if (!status.ok()) return status;
-  head->size = count;
-  head->root = builder.Root();
-  head->time = utc_now_iso8601();
-  return Status::OK();
-}
-
 Status SqliteLedger::PublishHead(TreeHead* head) {
   if (options_.read_only) {
     return Status::InvalidArgument(path_ +
@@ -512,8 +509,13 @@ Status SqliteLedger::PublishHead(TreeHead* head) {
   Status status = BeginImmediate("cannot publish a head");
   if (!status.ok()) return status;
   TreeHead computed;
-  status = CurrentHead(&computed);
+  merkle::Frontier tree;
+  status = NextSeq(&computed.size);
+  if (status.ok()) status = LoadFrontier(computed.size, &tree);
+  if (status.ok() && options_.signer) status = CheckSignedUpTo(*options_.signer, tree);
   if (status.ok()) {
+    computed.root = tree.Root();
+    computed.time = utc_now_iso8601();
     StatementReset reset(&insert_head_);
     insert_head_.BindInt64(1, static_cast<std::int64_t>(computed.size));
     insert_head_.BindHash(2, computed.root);
@@ -524,7 +526,10 @@ Status SqliteLedger::PublishHead(TreeHead* head) {
   if (status.ok()) {
     const nlohmann::json payload = {{"size", computed.size}, {"root", to_hex(computed.root)}};
     status = InsertEntry(computed.size, EntryKind::kTreeHead, "", computed.time,
-                         canonical_json(payload));
+                         canonical_json(payload), &tree);
+  }
+  if (status.ok() && options_.signer) {
+    status = StoreCheckpoint(*options_.signer, tree, computed.time, nullptr);
   }
   if (status.ok()) status = Commit("cannot publish a head");
   if (!status.ok()) {
@@ -550,48 +555,6 @@ Status SqliteLedger::StoredHeads(std::vector<TreeHead>* heads) {
     heads->push_back(std::move(head));
   }
   if (rc != SQLITE_DONE) return Error("cannot read the stored heads", rc);
-  return Status::OK();
-}
-
-Status SqliteLedger::InclusionProof(std::uint64_t index, std::uint64_t tree_size,
-                                    std::vector<Hash>* proof) {
-  if (index >= tree_size) {
-    return Status::InvalidArgument(path_ +
-                                   ": inclusion proof: expected an index below the tree size " +
-                                   std::to_string(tree_size) + ", got " + std::to_string(index));
-  }
-  std::vector<Hash> leaves;
-  std::uint64_t count = 0;
-  Status status = StreamLeafHashes(
-      tree_size, [&leaves](const Hash& leaf) { leaves.push_back(leaf); }, &count);
-  if (!status.ok()) return status;
-  if (count < tree_size) {
-    return Status::InvalidArgument(path_ + ": inclusion proof: the ledger has " +
-                                   std::to_string(count) + " entries, fewer than the tree size " +
-                                   std::to_string(tree_size));
-  }
-  *proof = merkle::inclusion_proof(index, leaves);
-  return Status::OK();
-}
-
-Status SqliteLedger::ConsistencyProof(std::uint64_t old_size, std::uint64_t new_size,
-                                      std::vector<Hash>* proof) {
-  if (old_size > new_size) {
-    return Status::InvalidArgument(path_ +
-                                   ": consistency proof: expected old size <= new size, got " +
-                                   std::to_string(old_size) + " > " + std::to_string(new_size));
-  }
-  std::vector<Hash> leaves;
-  std::uint64_t count = 0;
-  Status status = StreamLeafHashes(
-      new_size, [&leaves](const Hash& leaf) { leaves.push_back(leaf); }, &count);
-  if (!status.ok()) return status;
-  if (count < new_size) {
-    return Status::InvalidArgument(path_ + ": consistency proof: the ledger has " +
-                                   std::to_string(count) + " entries, fewer than the new size " +
-                                   std::to_string(new_size));
-  }
-  *proof = merkle::consistency_proof(old_size, leaves);
   return Status::OK();
 }
 

@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "ledger/ledger.h"
+#include "ledger/note.h"
 #include "ledger/sqlite_statement.h"
+#include "ledger/subtrees.h"
 
 namespace proofline::ledger::internal {
 
@@ -37,6 +39,11 @@ class SqliteLedger final : public Ledger {
                         std::vector<Hash>* proof) override;
   Status ConsistencyProof(std::uint64_t old_size, std::uint64_t new_size,
                           std::vector<Hash>* proof) override;
+  Status HeadAt(std::uint64_t size, TreeHead* head) override;
+  Status SubtreeHash(int height, std::uint64_t index, Hash* hash) override;
+  Status SignCheckpoint(StoredCheckpoint* checkpoint) override;
+  Status StoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints) override;
+  Status CheckLatestCheckpoint(StoredCheckpoint* latest) override;
   VerifyReport Verify(const std::optional<TreeHead>& expected) override;
   const std::string& path() const override { return path_; }
 
@@ -60,7 +67,8 @@ class SqliteLedger final : public Ledger {
 
   /// Inserts one entry at `seq` inside the caller's transaction.
   Status InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
-                     const std::string& time, const std::string& canonical_payload);
+                     const std::string& time, const std::string& canonical_payload,
+                     merkle::Frontier* tree);
   Status AppendCanonical(const std::vector<const NewEntry*>& entries,
                          const std::vector<std::string>& payloads,
                          std::vector<std::uint64_t>* seqs);
@@ -70,6 +78,35 @@ class SqliteLedger final : public Ledger {
   Status StreamLeafHashes(std::uint64_t limit, const std::function<void(const Hash&)>& visit,
                           std::uint64_t* count);
   Status ReadEntryRow(const Statement& row, Entry* entry) const;
+
+  // Stored subtrees and signed checkpoints (sqlite_tree.cc, sqlite_checkpoints.cc).
+  Status PrepareTree();
+  /// A SubtreeSource over the stored hashes; the first failure lands in *status.
+  merkle::SubtreeSource Subtrees(Status* status);
+  /// The right edge of the first `size` entries, inside the caller's transaction.
+  Status LoadFrontier(std::uint64_t size, merkle::Frontier* frontier);
+  /// Adds a leaf to `frontier`, storing every subtree of stored height it completes.
+  Status AddLeaf(merkle::Frontier* frontier, const Hash& leaf);
+  Status HeadInTransaction(std::uint64_t size, TreeHead* head);
+  /// Inside an append transaction, before any insert: the last stored checkpoint
+  /// verifies under `signer`, and its size and root are those of the tree now.
+  Status CheckSignedUpTo(const note::Signer& signer, const merkle::Frontier& now);
+  /// Signs and stores the checkpoint of `frontier` inside the caller's transaction.
+  Status StoreCheckpoint(const note::Signer& signer, const merkle::Frontier& frontier,
+                         const std::string& time, StoredCheckpoint* stored);
+  Status LatestCheckpoint(std::optional<StoredCheckpoint>* latest);
+  // Verify's parts for the signed tree (sqlite_checkpoints.cc, sqlite_tree.cc).
+  /// Reads the stored checkpoints and checks every signature under the log key.
+  Status CheckStoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints, VerifyReport* report);
+  /// Stored subtree hashes by height, each level checked for gaps.
+  Status LoadStoredSubtrees(std::vector<std::vector<Hash>>* by_height);
+  /// After the leaves of a `size`-entry tree were checked: no stored subtree lies
+  /// beyond them, and every entry is under a signed checkpoint (when the ledger has
+  /// one or a log key is known).
+  Status CheckCoverage(std::uint64_t size, const std::vector<std::vector<Hash>>& by_height,
+                       VerifyReport* report);
+  /// The log key checkpoints are checked with: Options verifier, else the signer's.
+  std::optional<note::Verifier> LogKey() const;
 
   std::string path_;
   Options options_;
@@ -82,6 +119,13 @@ class SqliteLedger final : public Ledger {
   Statement select_leaves_;
   Statement insert_head_;
   Statement select_heads_;
+  Statement select_leaf_;
+  Statement select_leaf_range_;
+  Statement select_node_;
+  Statement insert_node_;
+  Statement insert_checkpoint_;
+  Statement select_checkpoints_;
+  Statement select_last_checkpoint_;
 };
 
 }  // namespace proofline::ledger::internal
