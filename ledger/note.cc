@@ -245,10 +245,12 @@ Status parse_signer(std::string_view raw, const std::string& where, Signer* sign
   const std::string expected = "expected PRIVATE+KEY+NAME+HASH+BASE64 (a signed-note signer key)";
   if (text.rfind(kPrivatePrefix, 0) != 0) return bad(where, expected);
   const std::string rest = text.substr(sizeof kPrivatePrefix - 1);
-  const std::size_t last = rest.rfind('+');
-  if (last == std::string::npos || last < 9) return bad(where, expected);
-  const std::size_t middle = last - 9;
-  if (rest[middle] != '+') return bad(where, expected);
+  // NAME+HASH+BASE64: the name holds no '+', the base64 may.
+  const std::size_t middle = rest.find('+');
+  if (middle == std::string::npos || rest.size() < middle + 10 || rest[middle + 9] != '+') {
+    return bad(where, expected);
+  }
+  const std::size_t last = middle + 9;
   Signer parsed;
   parsed.name = rest.substr(0, middle);
   std::string key;
@@ -276,10 +278,13 @@ Status parse_verifier(std::string_view raw, const std::string& where, Verifier* 
   if (text.rfind(kPrivatePrefix, 0) == 0) {
     return bad(where, "this is a private signer key; expected the verifier key (.vkey)");
   }
-  const std::size_t last = text.rfind('+');
-  if (last == std::string::npos || last < 9 || text[last - 9] != '+') return bad(where, expected);
+  const std::size_t middle = text.find('+');
+  if (middle == std::string::npos || text.size() < middle + 10 || text[middle + 9] != '+') {
+    return bad(where, expected);
+  }
+  const std::size_t last = middle + 9;
   Verifier parsed;
-  parsed.name = text.substr(0, last - 9);
+  parsed.name = text.substr(0, middle);
   std::string key;
   if (!valid_key_name(parsed.name) || !parse_hex8(text.substr(last - 8, 8), &parsed.id) ||
       !base64_decode(text.substr(last + 1), &key) || key.size() != 33) {

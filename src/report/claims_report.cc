@@ -214,6 +214,10 @@ class Writer {
          << code(input_.project_commit) << ". Every verdict below was computed by Proofline "
          << "from the rule frozen when the claim was registered; the report only renders "
          << "the ledger.\n\n";
+    if (input_.unverified) {
+      out_ << "**UNVERIFIED**: written with `--unverified`; the ledger's latest signed "
+           << "checkpoint was not checked or did not check out.\n\n";
+    }
     summary();
     for (const ClaimStatus& status : input_.statuses) claim_section(status);
     ledger_section();
@@ -464,6 +468,13 @@ class Writer {
     out_ << "A reader holding this report can check that the ledger has only grown since:\n\n";
     out_ << "```sh\nproofline verify --ledger " << input_.ledger_path << " --head "
          << input_.head.size << ":" << to_hex(input_.head.root) << "\n```\n";
+    if (input_.checkpoint_note.empty()) return;
+    out_ << "\nThe ledger's signed checkpoint (C2SP tlog-checkpoint, Ed25519). Save it as "
+         << "`checkpoint.txt`, with the log's verifier key `" << input_.ledger_path
+         << ".vkey`; anyone can check that the ledger is an append-only extension of it:\n\n";
+    out_ << "```\n" << input_.checkpoint_note << "```\n\n";
+    out_ << "```sh\nproofline verify --ledger " << input_.ledger_path
+         << " --checkpoint checkpoint.txt --key " << input_.ledger_path << ".vkey\n```\n";
   }
 
   const ReportInput& input_;

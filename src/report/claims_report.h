@@ -23,6 +23,8 @@ struct ReportInput {
   std::string ledger_path;
   std::string generated_time;  // UTC ISO 8601
   std::string project_commit;
+  std::string checkpoint_note;  // the latest signed checkpoint (C2SP note), when verified
+  bool unverified = false;      // read with --unverified: said in the header
 };
 
 /// A rendered report: the Markdown text and each plot as (relative path, SVG text).

@@ -86,7 +86,7 @@ TEST(LedgerTest, TimeIsUtcIso8601WithMicroseconds) {
       << stored.time;
 }
 
-TEST(LedgerTest, EntryBytesAreTheCanonicalJsonOfTheWholeEntry) {
+TEST(LedgerTest, EntryBytesAreTheCanonicalJsonOfTheEntryWithItsPayloadHash) {
   const nlohmann::json payloads[] = {nlohmann::json::object(),
                                      {{"b", 1}, {"a", "\"quoted\"\n"}},
                                      {{"x", 1e-300}, {"y", -0.0}},
@@ -97,7 +97,7 @@ TEST(LedgerTest, EntryBytesAreTheCanonicalJsonOfTheWholeEntry) {
                                   {"kind", "claim_amended"},
                                   {"claim_id", "c\"1\\"},
                                   {"time", "2026-01-01T00:00:00.000001Z"},
-                                  {"payload", payload}};
+                                  {"payload_sha256", sha256_hex(canonical)}};
     EXPECT_EQ(entry_bytes(42, EntryKind::kClaimAmended, "c\"1\\", "2026-01-01T00:00:00.000001Z",
                           canonical),
               canonical_json(whole));

@@ -99,7 +99,8 @@ inline const char* kDropTriggers =
     "DROP TRIGGER tree_heads_no_update; DROP TRIGGER tree_heads_no_delete;";
 
 /// The leaf hash of an entry computed independently of entry_bytes(): SHA-256 of
-/// 0x00 followed by canonical_json of the whole entry object.
+/// 0x00 followed by canonical_json of the entry object whose payload is committed
+/// to by its SHA-256 (schema 2: {claim_id, kind, payload_sha256, seq, time}).
 inline Sha256Digest independent_leaf_hash(std::uint64_t seq, const std::string& kind,
                                           const std::string& claim_id, const std::string& time,
                                           const std::string& payload_text) {
@@ -107,7 +108,7 @@ inline Sha256Digest independent_leaf_hash(std::uint64_t seq, const std::string& 
                                  {"kind", kind},
                                  {"claim_id", claim_id},
                                  {"time", time},
-                                 {"payload", nlohmann::json::parse(payload_text)}};
+                                 {"payload_sha256", sha256_hex(payload_text)}};
   return sha256(std::string(1, '\0') + canonical_json(object));
 }
 

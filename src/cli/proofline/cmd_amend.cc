@@ -6,6 +6,7 @@
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
+#include "ledger_access.h"
 #include "orchestrator/claim_registry.h"
 
 namespace proofline::cli {
@@ -15,16 +16,16 @@ struct AmendArgs {
   std::string file;
   std::string reason;
   std::string ledger;
+  std::string key;
   bool json = false;
 };
 
 void run_amend(const AmendArgs& args) {
   const orchestrator::Claim claim = orchestrator::load_claim_file(args.file);
-  std::unique_ptr<ledger::Ledger> ledger;
   ledger::Options options;
   options.create_if_missing = false;  // nothing can be amended in a ledger that does not exist
-  orchestrator::throw_unless_ok(
-      ledger::Ledger::Open(ledger::resolve_ledger_path(args.ledger), options, &ledger));
+  std::unique_ptr<ledger::Ledger> ledger =
+      open_for_append(ledger::resolve_ledger_path(args.ledger), args.key, options);
   const orchestrator::RegisterResult result =
       orchestrator::ClaimRegistry(*ledger).amend_claim(claim, args.reason);
 
@@ -57,6 +58,7 @@ void add_amend(CLI::App& app) {
   command->add_option("FILE", args->file, "The changed claim file")->required();
   command->add_option("--reason", args->reason, "Why the claim or its rule changed")->required();
   add_ledger_option(*command, &args->ledger);
+  add_signing_key_option(*command, &args->key);
   command->add_flag("--json", args->json, "Machine-readable output");
   command->callback([args] { run_amend(*args); });
 }

@@ -9,7 +9,9 @@
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "common/sha256.h"
+#include "common/atomic_file.h"
 #include "ledger/ledger.h"
+#include "ledger_access.h"
 #include "models/default_model.h"
 #include "orchestrator/claim_registry.h"
 #include "orchestrator/plan.h"
@@ -29,6 +31,7 @@ struct DemoArgs {
   std::string directory = "proofline-demo";
   std::string claims = PROOFLINE_CLAIMS_DIR;
   int jobs = 0;
+  std::string key;  // signing key; the confine helper adds it to RunOptions::protected_paths
 };
 
 std::vector<std::string> claim_files_in(const std::string& directory) {
@@ -54,8 +57,9 @@ void run_demo(const DemoArgs& args) {
   const std::string ledger_path = (fs::path(args.directory) / "proofline.db").string();
   const std::string report_path = (fs::path(args.directory) / "CLAIMS.md").string();
 
-  std::unique_ptr<ledger::Ledger> ledger;
-  orchestrator::throw_unless_ok(ledger::Ledger::Open(ledger_path, ledger::Options{}, &ledger));
+  const std::string checkpoint_path = (fs::path(args.directory) / "checkpoint.txt").string();
+  std::unique_ptr<ledger::Ledger> ledger =
+      open_for_append(ledger_path, args.key, ledger::Options{});
   orchestrator::ClaimRegistry registry(*ledger);
   for (const orchestrator::RegisterResult& result : registry.register_claims(claims)) {
     std::cout << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
@@ -84,6 +88,11 @@ void run_demo(const DemoArgs& args) {
   if (summary.interrupted) throw Exit{128 + summary.signal};
 
   report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
+  // The run's last append signed this head; the checkpoint is published beside CLAIMS.md.
+  ledger::StoredCheckpoint checkpoint;
+  orchestrator::throw_unless_ok(ledger->SignCheckpoint(&checkpoint));
+  input.checkpoint_note = checkpoint.note;
+  write_file_atomically(checkpoint_path, checkpoint.note);
   report::write_claims_report(report_path, input);
   std::cout << "\n";
   for (const report::ClaimStatus& status : input.statuses) {
@@ -95,7 +104,9 @@ void run_demo(const DemoArgs& args) {
   std::cout << "\nReport: " << report_path << " (plots in " << args.directory << "/plots/)\n"
             << "Ledger: " << ledger_path << ", head " << input.head.size << ":"
             << to_hex(input.head.root) << "\n"
-            << "Check it: proofline verify --ledger " << ledger_path << "\n";
+            << "Checkpoint: " << checkpoint_path << " (signed by " << ledger_path << ".key)\n"
+            << "Check it: proofline verify --ledger " << ledger_path << " --checkpoint "
+            << checkpoint_path << " --key " << ledger_path << ".vkey\n";
 }
 
 void add_demo(CLI::App& app) {
@@ -109,6 +120,7 @@ void add_demo(CLI::App& app) {
                       "Directory of claim files (default: the shipped ones)");
   command->add_option("--jobs,-j", args->jobs, "Agents running at once (default: cores)")
       ->check(CLI::PositiveNumber);
+  add_signing_key_option(*command, &args->key);
   command->callback([args] { run_demo(*args); });
 }
 

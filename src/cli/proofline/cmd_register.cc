@@ -6,6 +6,7 @@
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
+#include "ledger_access.h"
 #include "orchestrator/claim_registry.h"
 
 namespace proofline::cli {
@@ -14,6 +15,7 @@ namespace {
 struct RegisterArgs {
   std::vector<std::string> files;
   std::string ledger;
+  std::string key;
   bool json = false;
 };
 
@@ -22,9 +24,8 @@ void run_register(const RegisterArgs& args) {
   std::vector<orchestrator::Claim> claims;
   for (const std::string& file : args.files) claims.push_back(orchestrator::load_claim_file(file));
 
-  std::unique_ptr<ledger::Ledger> ledger;
-  orchestrator::throw_unless_ok(
-      ledger::Ledger::Open(ledger::resolve_ledger_path(args.ledger), ledger::Options{}, &ledger));
+  std::unique_ptr<ledger::Ledger> ledger =
+      open_for_append(ledger::resolve_ledger_path(args.ledger), args.key, ledger::Options{});
   const std::vector<orchestrator::RegisterResult> results =
       orchestrator::ClaimRegistry(*ledger).register_claims(claims);
 
@@ -57,6 +58,7 @@ void add_register(CLI::App& app) {
       "use amend)");
   command->add_option("FILE", args->files, "Claim files (JSON, see claims/README.md)")->required();
   add_ledger_option(*command, &args->ledger);
+  add_signing_key_option(*command, &args->key);
   command->add_flag("--json", args->json, "Machine-readable output");
   command->callback([args] { run_register(*args); });
 }

@@ -5,6 +5,7 @@
 
 #include "cli/command_registry.h"
 #include "ledger/ledger.h"
+#include "ledger_access.h"
 #include "orchestrator/claim_registry.h"
 #include "report/claims_report.h"
 
@@ -15,18 +16,18 @@ struct ReportArgs {
   std::string ledger;
   std::string output = "CLAIMS.md";
   bool no_plots = false;
+  bool unverified = false;
 };
 
 void run_report(const ReportArgs& args) {
-  std::unique_ptr<ledger::Ledger> ledger;
-  ledger::Options options;
-  options.create_if_missing = false;
-  orchestrator::throw_unless_ok(
-      ledger::Ledger::Open(ledger::resolve_ledger_path(args.ledger), options, &ledger));
+  std::string checkpoint;
+  std::unique_ptr<ledger::Ledger> ledger =
+      open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified, &checkpoint);
   report::ReportOptions report_options;
   report_options.plots = !args.no_plots;
-  const report::ReportInput input =
-      report::gather_report_input(*ledger, orchestrator::PlanOptions{});
+  report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
+  input.checkpoint_note = checkpoint;
+  input.unverified = args.unverified;
   report::write_claims_report(args.output, input, report_options);
   std::cout << "wrote " << args.output << " (" << input.statuses.size() << " claims, ledger head "
             << input.head.size << ":" << to_hex(input.head.root) << ")\n";
@@ -37,6 +38,7 @@ void add_report(CLI::App& app) {
   CLI::App* command =
       app.add_subcommand("report", "Write CLAIMS.md (and plots/ beside it) from the ledger");
   add_ledger_option(*command, &args->ledger);
+  add_unverified_option(*command, &args->unverified);
   command->add_option("-o,--output", args->output, "Report file (default CLAIMS.md)");
   command->add_flag("--no-plots", args->no_plots, "Do not write the SVG plots");
   command->callback([args] { run_report(*args); });

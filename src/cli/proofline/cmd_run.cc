@@ -17,6 +17,7 @@
 #include "common/input_error.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
+#include "ledger_access.h"
 #include "models/default_model.h"
 #include "orchestrator/claim_registry.h"
 #include "orchestrator/plan.h"
@@ -35,6 +36,7 @@ struct RunArgs {
   double timeout_seconds = 600;
   bool force = false;
   std::string ledger;
+  std::string key;  // signing key; the confine helper adds it to RunOptions::protected_paths
   std::string workdir;
   bool json = false;
   std::string executor = "local";
@@ -86,11 +88,10 @@ void run_run(const RunArgs& args) {
     throw InputError("run: --timeout: expected a positive number of seconds, found " +
                      std::to_string(args.timeout_seconds));
 
-  std::unique_ptr<ledger::Ledger> ledger;
   ledger::Options ledger_options;
   ledger_options.create_if_missing = false;
-  orchestrator::throw_unless_ok(
-      ledger::Ledger::Open(ledger::resolve_ledger_path(args.ledger), ledger_options, &ledger));
+  std::unique_ptr<ledger::Ledger> ledger =
+      open_for_append(ledger::resolve_ledger_path(args.ledger), args.key, ledger_options);
   orchestrator::ClaimRegistry registry(*ledger);
   const std::vector<orchestrator::RegisteredClaim> registered = selected_claims(registry, args);
   if (registered.empty()) {
@@ -205,6 +206,7 @@ void add_run(CLI::App& app) {
                       "Wall-clock limit per agent in seconds (default 600)");
   command->add_flag("--force", args->force, "Run jobs whose exact inputs already have a verdict");
   add_ledger_option(*command, &args->ledger);
+  add_signing_key_option(*command, &args->key);
   command->add_option("--workdir", args->workdir,
                       "Keep the job directories under this directory (default: a temporary "
                       "directory, removed after the run)");

@@ -6,6 +6,7 @@
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
+#include "ledger_access.h"
 #include "orchestrator/claim_registry.h"
 #include "report/ledger_status.h"
 #include "report/synthesis.h"
@@ -19,6 +20,7 @@ struct ShowArgs {
   std::string claim;
   std::string ledger;
   bool json = false;
+  bool unverified = false;
 };
 
 json version_json(const orchestrator::RegisteredVersion& version) {
@@ -79,11 +81,8 @@ void print_text(const orchestrator::RegisteredClaim& claim,
 }
 
 void run_show(const ShowArgs& args) {
-  std::unique_ptr<ledger::Ledger> ledger;
-  ledger::Options options;
-  options.create_if_missing = false;
   const std::string path = ledger::resolve_ledger_path(args.ledger);
-  orchestrator::throw_unless_ok(ledger::Ledger::Open(path, options, &ledger));
+  std::unique_ptr<ledger::Ledger> ledger = open_verified(path, args.unverified);
   const report::LedgerContents contents = report::read_ledger_contents(*ledger);
   const orchestrator::RegisteredClaim* claim = nullptr;
   for (const auto& candidate : contents.claims) {
@@ -127,6 +126,7 @@ void add_show(CLI::App& app) {
       "show", "A claim's frozen rule, hash, versions and amendments, and every verdict recorded");
   command->add_option("CLAIM", args->claim, "Claim id")->required();
   add_ledger_option(*command, &args->ledger);
+  add_unverified_option(*command, &args->unverified);
   command->add_flag("--json", args->json, "Machine-readable output");
   command->callback([args] { run_show(*args); });
 }

@@ -6,6 +6,7 @@
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
+#include "ledger_access.h"
 #include "orchestrator/claim_registry.h"
 #include "report/ledger_status.h"
 #include "report/synthesis.h"
@@ -16,6 +17,7 @@ namespace {
 struct StatusArgs {
   std::string ledger;
   bool json = false;
+  bool unverified = false;
 };
 
 void print_text(const std::vector<report::ClaimStatus>& statuses) {
@@ -41,11 +43,8 @@ void print_text(const std::vector<report::ClaimStatus>& statuses) {
 }
 
 void run_status(const StatusArgs& args) {
-  std::unique_ptr<ledger::Ledger> ledger;
-  ledger::Options options;
-  options.create_if_missing = false;
-  orchestrator::throw_unless_ok(
-      ledger::Ledger::Open(ledger::resolve_ledger_path(args.ledger), options, &ledger));
+  std::unique_ptr<ledger::Ledger> ledger =
+      open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified);
   const std::vector<report::ClaimStatus> statuses =
       report::current_statuses(*ledger, orchestrator::PlanOptions{});
   if (!args.json) {
@@ -64,6 +63,7 @@ void add_status(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "status", "Per claim: status, rebuild agreement, skeptic refutations, staleness and why");
   add_ledger_option(*command, &args->ledger);
+  add_unverified_option(*command, &args->unverified);
   command->add_flag("--json", args->json, "Machine-readable output");
   command->callback([args] { run_status(*args); });
 }

@@ -7,7 +7,11 @@
 
 #include "cli/command_registry.h"
 #include "common/input_error.h"
+#include "ledger/checkpoint.h"
 #include "ledger/ledger.h"
+#include "ledger/signing.h"
+#include <nlohmann/json.hpp>
+#include <vector>
 
 namespace proofline::cli {
 namespace {
@@ -28,46 +32,126 @@ ledger::TreeHead parse_head_option(const std::string& text) {
   return head;
 }
 
+struct VerifyArgs {
+  std::string ledger;
+  std::string head;
+  std::string checkpoint;
+  std::string key;
+  std::vector<std::string> witnesses;
+  bool json = false;
+};
+
+// Prints the outcome (text or JSON) and exits 1 on a negative one.
+void finish(const VerifyArgs& args, const std::string& path, const ledger::VerifyReport& report,
+            const ledger::Status& status, const std::optional<ledger::TreeHead>& expected) {
+  if (args.json) {
+    nlohmann::json out = {{"ledger", path},
+                          {"intact", status.ok()},
+                          {"entries_checked", report.entries_checked},
+                          {"heads_checked", report.heads_checked},
+                          {"checkpoints_checked", report.checkpoints_checked},
+                          {"signatures_checked", report.signatures_checked},
+                          {"covered", report.covered}};
+    if (status.ok()) {
+      out["head"] = {{"size", report.head.size}, {"root", to_hex(report.head.root)}};
+    } else {
+      out["error"] = status.message();
+      out["bad_entry"] = status.bad_seq() ? nlohmann::json(*status.bad_seq()) : nullptr;
+    }
+    if (expected) out["checkpoint"] = {{"size", expected->size}, {"root", to_hex(expected->root)}};
+    std::cout << out.dump(2) << "\n";
+    if (!status.ok()) throw Exit{kExitNegative};
+    return;
+  }
+  if (!status.ok()) {
+    std::cerr << "proofline: " << status.message() << "\n";
+    throw Exit{kExitNegative};
+  }
+  std::cout << path << ": intact: " << report.entries_checked << " entries, "
+            << report.heads_checked << " recorded heads checked; head " << report.head.size << ":"
+            << to_hex(report.head.root);
+  if (report.checkpoints_checked > 0) {
+    std::cout << "; " << report.checkpoints_checked << " signed checkpoints"
+              << (report.signatures_checked ? "" : " (signatures NOT checked: no verifier key)")
+              << ", every entry covered";
+  }
+  if (expected) {
+    std::cout << "; append-only extension of " << (args.checkpoint.empty() ? "the given head " : "the checkpoint ")
+              << expected->size << ":" << to_hex(expected->root);
+  }
+  std::cout << "\n";
+}
+
+void run_verify(const VerifyArgs& args) {
+  std::optional<ledger::TreeHead> expected;
+  if (!args.head.empty()) expected = parse_head_option(args.head);
+  const std::string path = ledger::resolve_ledger_path(args.ledger);
+  ledger::Options options;
+  options.read_only = true;
+  options.create_if_missing = false;
+  std::shared_ptr<const ledger::note::Verifier> key;
+  ledger::Status key_status = ledger::resolve_verifier(path, args.key, &key);
+  if (!key_status.ok() && !(key_status.IsNotFound() && args.checkpoint.empty())) {
+    throw InputError(key_status.message() +
+                     (args.checkpoint.empty() ? "" : " (--checkpoint needs the log's --key VKEY)"));
+  }
+  options.verifier = key;
+  ledger::VerifyReport report;
+  if (!args.checkpoint.empty()) {
+    if (expected) throw InputError("verify: expected --head or --checkpoint, not both");
+    ledger::SignedCheckpoint checkpoint;
+    ledger::Status status = ledger::read_checkpoint_file(args.checkpoint, &checkpoint);
+    if (!status.ok()) throw InputError(status.message());
+    status = ledger::check_log_signature(checkpoint, *key, args.checkpoint);
+    for (const std::string& witness_path : args.witnesses) {
+      if (!status.ok()) break;
+      ledger::note::Verifier witness;
+      const ledger::Status read = ledger::note::read_verifier_file(witness_path, &witness);
+      if (!read.ok()) throw InputError(read.message());
+      const ledger::note::Check check = ledger::note::check(checkpoint.note, witness);
+      if (check != ledger::note::Check::kVerified) {
+        status = ledger::Status::Corruption(
+            args.checkpoint + ": " +
+            (check == ledger::note::Check::kNoSignature ? "not cosigned by the witness "
+                                                        : "a bad signature by the witness ") +
+            witness.name + " (" + witness_path + ")");
+      }
+    }
+    expected = ledger::TreeHead{checkpoint.body.size, checkpoint.body.root, ""};
+    if (!status.ok()) {
+      finish(args, path, report, status, expected);
+      return;
+    }
+  }
+  std::unique_ptr<ledger::Ledger> ledger;
+  ledger::Status status = ledger::Ledger::Open(path, options, &ledger);
+  if (!status.ok() && !status.IsCorruption()) throw InputError(status.message());
+  if (status.ok()) {
+    report = ledger->Verify(expected);
+    status = report.status;
+  }
+  if (!status.ok() && !status.IsCorruption()) throw InputError(status.message());
+  finish(args, path, report, status, expected);
+}
+
 void add_verify(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "verify",
-      "Recompute every leaf hash and stored tree head of the ledger (exit 0 intact, 1 tampered, "
-      "2 unreadable)");
-  auto ledger_flag = std::make_shared<std::string>();
-  auto head_text = std::make_shared<std::string>();
-  add_ledger_option(*cmd, ledger_flag.get());
-  cmd->add_option("--head", *head_text,
+      "Recompute every leaf hash, stored subtree hash, tree head and signed checkpoint of the "
+      "ledger (exit 0 intact, 1 tampered, 2 unreadable)");
+  auto args = std::make_shared<VerifyArgs>();
+  add_ledger_option(*cmd, &args->ledger);
+  cmd->add_option("--head", args->head,
                   "A head printed earlier by `proofline head` (SIZE:ROOT); the ledger must still "
                   "begin with exactly those entries");
-  cmd->callback([ledger_flag, head_text]() {
-    std::optional<ledger::TreeHead> expected;
-    if (!head_text->empty()) expected = parse_head_option(*head_text);
-    const std::string path = ledger::resolve_ledger_path(*ledger_flag);
-    ledger::Options options;
-    options.read_only = true;
-    options.create_if_missing = false;
-    std::unique_ptr<ledger::Ledger> ledger;
-    ledger::Status status = ledger::Ledger::Open(path, options, &ledger);
-    if (!status.ok() && !status.IsCorruption()) throw InputError(status.message());
-    ledger::VerifyReport report;
-    if (status.ok()) {
-      report = ledger->Verify(expected);
-      status = report.status;
-    }
-    if (!status.ok()) {
-      if (!status.IsCorruption()) throw InputError(status.message());
-      std::cerr << "proofline: " << status.message() << "\n";
-      throw Exit{kExitNegative};
-    }
-    std::cout << path << ": intact: " << report.entries_checked << " entries, "
-              << report.heads_checked << " recorded heads checked; head " << report.head.size << ":"
-              << to_hex(report.head.root);
-    if (expected) {
-      std::cout << "; consistent with the given head " << expected->size << ":"
-                << to_hex(expected->root);
-    }
-    std::cout << "\n";
-  });
+  cmd->add_option("--checkpoint", args->checkpoint,
+                  "A signed checkpoint published earlier: its signature must verify under --key "
+                  "and the ledger must be an append-only extension of it");
+  cmd->add_option("--key", args->key, "The log's verifier key (default: LEDGER.vkey)");
+  cmd->add_option("--witness", args->witnesses,
+                  "A witness's verifier key whose cosignature the checkpoint must carry");
+  cmd->add_flag("--json", args->json, "Machine-readable outcome");
+  cmd->callback([args]() { run_verify(*args); });
 }
 
 const CommandRegistration kRegistration("proofline", 70, add_verify);

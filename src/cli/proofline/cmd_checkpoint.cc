@@ -1,0 +1,48 @@
+// proofline checkpoint: sign the ledger's current tree head as a C2SP checkpoint.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "ledger_access.h"
+
+namespace proofline::cli {
+namespace {
+
+struct CheckpointArgs {
+  std::string ledger;
+  std::string key;
+  std::string out;
+};
+
+void add_checkpoint(CLI::App& app) {
+  auto args = std::make_shared<CheckpointArgs>();
+  CLI::App* command = app.add_subcommand(
+      "checkpoint",
+      "Sign the current tree head as a C2SP tlog-checkpoint, store it in the ledger and print it "
+      "(exit 1 if entries no checkpoint covers are found)");
+  add_ledger_option(*command, &args->ledger);
+  add_signing_key_option(*command, &args->key);
+  command->add_option("--out", args->out, "Also write the checkpoint to this file");
+  command->callback([args] {
+    ledger::Options options;
+    options.create_if_missing = false;
+    auto ledger = open_for_append(ledger::resolve_ledger_path(args->ledger), args->key, options);
+    ledger::StoredCheckpoint checkpoint;
+    const ledger::Status status = ledger->SignCheckpoint(&checkpoint);
+    if (!status.ok()) {
+      if (!status.IsCorruption()) throw InputError(status.message());
+      std::cerr << "proofline: " << status.message() << "\n";
+      throw Exit{kExitNegative};
+    }
+    if (!args->out.empty()) write_file_atomically(args->out, checkpoint.note);
+    std::cout << checkpoint.note;
+  });
+}
+
+const CommandRegistration kRegistration("proofline", 82, add_checkpoint);
+
+}  // namespace
+}  // namespace proofline::cli

@@ -1,0 +1,76 @@
+// proofline export tiles DIR --checkpoint FILE: the ledger as a C2SP tlog-tiles tree.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.h"
+#include "common/input_error.h"
+#include "ledger/checkpoint.h"
+#include "ledger/signing.h"
+#include "ledger/tiles.h"
+
+namespace proofline::cli {
+namespace {
+
+struct ExportArgs {
+  std::string ledger;
+  std::string key;
+  std::string directory;
+  std::string checkpoint;
+};
+
+void run_export(const ExportArgs& args) {
+  const std::string path = ledger::resolve_ledger_path(args.ledger);
+  std::shared_ptr<const ledger::note::Verifier> key;
+  ledger::Status status = ledger::resolve_verifier(path, args.key, &key);
+  if (!status.ok()) throw InputError(status.message());
+  ledger::SignedCheckpoint checkpoint;
+  status = ledger::read_checkpoint_file(args.checkpoint, &checkpoint);
+  if (!status.ok()) throw InputError(status.message());
+  status = ledger::check_log_signature(checkpoint, *key, args.checkpoint);
+  if (!status.ok()) {
+    std::cerr << "proofline: " << status.message() << "\n";
+    throw Exit{kExitNegative};
+  }
+  ledger::Options options;
+  options.read_only = true;
+  options.create_if_missing = false;
+  std::unique_ptr<ledger::Ledger> ledger;
+  status = ledger::Ledger::Open(path, options, &ledger);
+  if (!status.ok()) throw InputError(status.message());
+  ledger::TreeHead head;
+  status = ledger->HeadAt(checkpoint.body.size, &head);
+  if (status.ok() && head.root != checkpoint.body.root) {
+    status = ledger::Status::Corruption(path + ": its tree at size " + std::to_string(head.size) +
+                                        " is not the one " + args.checkpoint + " signs");
+  }
+  ledger::tiles::ExportReport report;
+  if (status.ok()) status = ledger::tiles::export_tiles(*ledger, checkpoint, args.directory, &report);
+  if (!status.ok()) {
+    if (!status.IsCorruption()) throw InputError(status.message());
+    std::cerr << "proofline: " << status.message() << "\n";
+    throw Exit{kExitNegative};
+  }
+  std::cout << args.directory << ": " << checkpoint.body.size << " entries in " << report.bundles
+            << " entry bundles and " << report.tiles << " hash tiles (c2sp.org/tlog-tiles)\n";
+}
+
+void add_export(CLI::App& app) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* command = app.add_subcommand("export", "Export the ledger for static serving");
+  command->require_subcommand(1);
+  CLI::App* tiles = command->add_subcommand(
+      "tiles",
+      "Write DIR/checkpoint, DIR/tile/L/N (height 8), DIR/tile/entries/N and DIR/payload/N for "
+      "the tree a checkpoint signs");
+  tiles->add_option("DIR", args->directory, "Output directory")->required();
+  tiles->add_option("--checkpoint", args->checkpoint, "A checkpoint of this ledger")->required();
+  tiles->add_option("--key", args->key, "The log's verifier key (default: LEDGER.vkey)");
+  add_ledger_option(*tiles, &args->ledger);
+  tiles->callback([args] { run_export(*args); });
+}
+
+const CommandRegistration kRegistration("proofline", 87, add_export);
+
+}  // namespace
+}  // namespace proofline::cli

@@ -1,0 +1,149 @@
+// proofline prove inclusion|consistency: RFC 9162 proofs against signed checkpoints,
+// printed as base64 hashes, one per line (§2.1.3.1 and §2.1.4.1 order).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "ledger/checkpoint.h"
+#include "ledger/ledger.h"
+#include "ledger/merkle.h"
+#include "ledger/signing.h"
+
+namespace proofline::cli {
+namespace {
+
+struct ProveArgs {
+  std::string ledger;
+  std::string key;
+  std::uint64_t entry = 0;
+  std::string checkpoint;
+  std::string entry_out;
+  std::string from;
+  std::string to;
+};
+
+[[noreturn]] void cannot_prove(const std::string& message) {
+  std::cerr << "proofline: " << message << "\n";
+  throw Exit{kExitNegative};
+}
+
+std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
+                                            std::shared_ptr<const ledger::note::Verifier>* key) {
+  const std::string path = ledger::resolve_ledger_path(args.ledger);
+  const ledger::Status key_status = ledger::resolve_verifier(path, args.key, key);
+  if (!key_status.ok() && !key_status.IsNotFound()) throw InputError(key_status.message());
+  ledger::Options options;
+  options.read_only = true;
+  options.create_if_missing = false;
+  std::unique_ptr<ledger::Ledger> ledger;
+  const ledger::Status status = ledger::Ledger::Open(path, options, &ledger);
+  if (!status.ok()) throw InputError(status.message());
+  return ledger;
+}
+
+// Reads a checkpoint, checks its signature (when a log key is known) and that this
+// ledger's tree at its size has its root.
+ledger::SignedCheckpoint checked_checkpoint(ledger::Ledger& ledger, const std::string& file,
+                                            const ledger::note::Verifier* key) {
+  ledger::SignedCheckpoint checkpoint;
+  ledger::Status status = ledger::read_checkpoint_file(file, &checkpoint);
+  if (!status.ok()) throw InputError(status.message());
+  if (key != nullptr) {
+    status = ledger::check_log_signature(checkpoint, *key, file);
+    if (!status.ok()) cannot_prove(status.message());
+  }
+  ledger::TreeHead head;
+  status = ledger.HeadAt(checkpoint.body.size, &head);
+  if (!status.ok()) cannot_prove(status.message() + ": cannot prove anything about " + file);
+  if (head.root != checkpoint.body.root) {
+    cannot_prove(ledger.path() + ": holds a different history: its tree at size " +
+                 std::to_string(head.size) + " has root " + to_hex(head.root) + ", " + file +
+                 " says " + to_hex(checkpoint.body.root));
+  }
+  return checkpoint;
+}
+
+void run_inclusion(const ProveArgs& args) {
+  std::shared_ptr<const ledger::note::Verifier> key;
+  auto ledger = open_reader(args, &key);
+  const ledger::SignedCheckpoint checkpoint = checked_checkpoint(*ledger, args.checkpoint, key.get());
+  const std::uint64_t size = checkpoint.body.size;
+  if (args.entry >= size) {
+    cannot_prove("entry " + std::to_string(args.entry) + " is not in the tree of " +
+                 std::to_string(size) + " entries that " + args.checkpoint + " signs");
+  }
+  std::vector<ledger::Hash> proof;
+  ledger::Status status = ledger->InclusionProof(args.entry, size, &proof);
+  ledger::Entry entry;
+  if (status.ok()) status = ledger->Get(args.entry, &entry);
+  if (!status.ok()) cannot_prove(status.message());
+  const std::string leaf_bytes =
+      ledger::entry_bytes(entry.seq, entry.kind, entry.claim_id, entry.time, entry.payload);
+  if (!ledger::merkle::verify_inclusion(args.entry, size, ledger::merkle::leaf_hash(leaf_bytes),
+                                        proof, checkpoint.body.root)) {
+    cannot_prove(ledger->path() + ": entry " + std::to_string(args.entry) +
+                 " does not hash into the signed tree (run proofline verify)");
+  }
+  if (!args.entry_out.empty()) write_file_atomically(args.entry_out, leaf_bytes);
+  std::cout << ledger::format_proof(proof);
+}
+
+void run_consistency(const ProveArgs& args) {
+  std::shared_ptr<const ledger::note::Verifier> key;
+  auto ledger = open_reader(args, &key);
+  const ledger::SignedCheckpoint old_checkpoint = checked_checkpoint(*ledger, args.from, key.get());
+  const ledger::SignedCheckpoint new_checkpoint = checked_checkpoint(*ledger, args.to, key.get());
+  if (old_checkpoint.body.origin != new_checkpoint.body.origin) {
+    cannot_prove(args.from + " and " + args.to + " are checkpoints of different logs ('" +
+                 old_checkpoint.body.origin + "', '" + new_checkpoint.body.origin + "')");
+  }
+  if (old_checkpoint.body.size > new_checkpoint.body.size) {
+    cannot_prove(args.from + " (size " + std::to_string(old_checkpoint.body.size) +
+                 ") is larger than " + args.to + " (size " +
+                 std::to_string(new_checkpoint.body.size) + "): expected --from the older one");
+  }
+  std::vector<ledger::Hash> proof;
+  const ledger::Status status =
+      ledger->ConsistencyProof(old_checkpoint.body.size, new_checkpoint.body.size, &proof);
+  if (!status.ok()) cannot_prove(status.message());
+  if (!ledger::merkle::verify_consistency(old_checkpoint.body.size, new_checkpoint.body.size,
+                                          old_checkpoint.body.root, new_checkpoint.body.root,
+                                          proof)) {
+    cannot_prove(ledger->path() + ": the stored tree does not prove its own consistency (run "
+                 "proofline verify)");
+  }
+  std::cout << ledger::format_proof(proof);
+}
+
+void add_prove(CLI::App& app) {
+  auto args = std::make_shared<ProveArgs>();
+  CLI::App* command = app.add_subcommand(
+      "prove", "RFC 9162 inclusion and consistency proofs against signed checkpoints");
+  command->require_subcommand(1);
+  CLI::App* inclusion = command->add_subcommand(
+      "inclusion", "The inclusion proof of an entry in the tree a checkpoint signs (exit 1 if "
+                   "this ledger cannot prove it)");
+  inclusion->add_option("--entry", args->entry, "Entry (leaf index)")->required();
+  inclusion->add_option("--checkpoint", args->checkpoint, "Checkpoint file")->required();
+  inclusion->add_option("--entry-out", args->entry_out,
+                        "Write the entry's leaf bytes (whose RFC 6962 leaf hash is in the tree)");
+  CLI::App* consistency = command->add_subcommand(
+      "consistency",
+      "The consistency proof between two checkpoints (exit 1 if this ledger cannot prove it)");
+  consistency->add_option("--from", args->from, "The older checkpoint file")->required();
+  consistency->add_option("--to", args->to, "The newer checkpoint file")->required();
+  for (CLI::App* sub : {inclusion, consistency}) {
+    add_ledger_option(*sub, &args->ledger);
+    sub->add_option("--key", args->key, "The log's verifier key (default: LEDGER.vkey)");
+  }
+  inclusion->callback([args] { run_inclusion(*args); });
+  consistency->callback([args] { run_consistency(*args); });
+}
+
+const CommandRegistration kRegistration("proofline", 86, add_prove);
+
+}  // namespace
+}  // namespace proofline::cli

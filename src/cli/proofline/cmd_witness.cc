@@ -1,0 +1,84 @@
+// proofline witness cosign: cosign a log's checkpoint only if consistent with the
+// last one this witness cosigned (ledger/witness.h).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli/command_registry.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "ledger/witness.h"
+
+namespace proofline::cli {
+namespace {
+
+struct WitnessArgs {
+  std::string checkpoint;
+  std::string log_key;
+  std::string key;
+  std::string state;
+  std::string proof;
+  std::string out;
+};
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+void run_cosign(const WitnessArgs& args) {
+  ledger::witness::Request request;
+  request.checkpoint_path = args.checkpoint;
+  request.checkpoint_note = read_text(args.checkpoint);
+  ledger::Status status = ledger::note::read_verifier_file(args.log_key, &request.log_key);
+  if (status.ok()) status = ledger::note::read_signer_file(args.key, &request.witness_key);
+  if (status.ok() && !args.proof.empty()) {
+    std::vector<ledger::Hash> proof;
+    status = ledger::parse_proof(read_text(args.proof), args.proof, &proof);
+    request.proof = proof;
+  }
+  if (!status.ok()) throw InputError(status.message());
+  request.state_dir = args.state;
+  request.timestamp = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::seconds>(
+          std::chrono::system_clock::now().time_since_epoch())
+          .count());
+  std::string cosigned;
+  status = ledger::witness::cosign(request, &cosigned);
+  if (!status.ok()) {
+    std::cerr << "proofline: witness: " << status.message() << "\n";
+    throw Exit{kExitNegative};
+  }
+  write_file_atomically(args.out, cosigned);
+  std::cout << args.out << ": cosigned by " << request.witness_key.name << "\n";
+}
+
+void add_witness(CLI::App& app) {
+  auto args = std::make_shared<WitnessArgs>();
+  CLI::App* command = app.add_subcommand("witness", "A witness of a log's checkpoints");
+  command->require_subcommand(1);
+  CLI::App* cosign = command->add_subcommand(
+      "cosign",
+      "Cosign CHECKPOINT if it is the first of its origin, or --proof shows it consistent with "
+      "the last one cosigned (exit 1 and nothing written otherwise)");
+  cosign->add_option("CHECKPOINT", args->checkpoint, "The log's signed checkpoint")->required();
+  cosign->add_option("--log-key", args->log_key, "The log's verifier key")->required();
+  cosign->add_option("--key", args->key, "The witness's signing key")->required();
+  cosign->add_option("--state", args->state, "The witness's state directory")->required();
+  cosign->add_option("--proof", args->proof,
+                     "Consistency proof from the last cosigned checkpoint (proofline prove "
+                     "consistency)");
+  cosign->add_option("--out", args->out, "The cosigned checkpoint")->required();
+  cosign->callback([args] { run_cosign(*args); });
+}
+
+const CommandRegistration kRegistration("proofline", 88, add_witness);
+
+}  // namespace
+}  // namespace proofline::cli

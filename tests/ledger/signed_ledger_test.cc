@@ -1,0 +1,190 @@
+// Signed checkpoints in the append transaction, and the attacks they catch: a row
+// slipped in by another process with a correct leaf hash, a forged checkpoint row,
+// and a history rewritten from scratch and re-signed with the same key.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "ledger/checkpoint.h"
+#include "ledger/ledger.h"
+#include "ledger/merkle.h"
+#include "ledger/note.h"
+#include "ledger_test_util.h"
+
+namespace proofline::ledger {
+namespace {
+
+using testing::TempDir;
+
+std::shared_ptr<note::Signer> new_key(const std::string& name = "example.org/test-log") {
+  auto signer = std::make_shared<note::Signer>();
+  EXPECT_TRUE(note::generate_signer(name, signer.get()).ok());
+  return signer;
+}
+
+Options signed_by(std::shared_ptr<note::Signer> signer) {
+  Options options;
+  options.signer = std::move(signer);
+  return options;
+}
+
+// Inserts entry `seq` with a correct leaf hash from another process (sqlite3 CLI),
+// as anyone with write access to the file can: no key, no subtree hashes.
+void insert_from_another_process(const std::string& path, std::uint64_t seq) {
+  const std::string time = "2026-12-16T00:00:00.000000Z";
+  const std::string payload = R"({"verdict":"confirmed"})";
+  const Hash leaf =
+      merkle::leaf_hash(entry_bytes(seq, EntryKind::kVerdict, "slipped", time, payload));
+  const std::string sql = "INSERT INTO entries VALUES (" + std::to_string(seq) +
+                          ", 'verdict', 'slipped', '" + time + "', '" + payload + "', X'" +
+                          to_hex(leaf) + "');";
+  const std::string script = path + ".attack.sql";
+  std::ofstream(script) << sql;
+  const std::string command = "sqlite3 '" + path + "' < '" + script + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+}
+
+TEST(SignedLedgerTest, EveryAppendEndsWithACheckpointOfTheNewTree) {
+  TempDir dir(/*prefer_memory=*/true);
+  auto key = new_key();
+  auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(key));
+  for (int batch : {1, 3, 20}) {
+    std::vector<NewEntry> entries;
+    for (int i = 0; i < batch; ++i) entries.push_back(testing::verdict("c", i));
+    ASSERT_LEDGER_OK(ledger->AppendBatch(entries, nullptr));
+    std::vector<StoredCheckpoint> checkpoints;
+    ASSERT_LEDGER_OK(ledger->StoredCheckpoints(&checkpoints));
+    TreeHead head;
+    ASSERT_LEDGER_OK(ledger->CurrentHead(&head));
+    const StoredCheckpoint& last = checkpoints.back();
+    EXPECT_EQ(last.size, head.size);
+    SignedCheckpoint parsed;
+    ASSERT_LEDGER_OK(parse_signed_checkpoint(last.note, "stored", &parsed));
+    ASSERT_LEDGER_OK(check_log_signature(parsed, key->verifier(), "stored"));
+    EXPECT_EQ(parsed.body.origin, key->name);
+    EXPECT_EQ(parsed.body.size, head.size);
+    EXPECT_EQ(parsed.body.root, head.root);
+  }
+  const VerifyReport report = ledger->Verify();
+  ASSERT_LEDGER_OK(report.status);
+  EXPECT_EQ(report.checkpoints_checked, 3u);
+  EXPECT_EQ(report.covered, 24u);
+  EXPECT_TRUE(report.signatures_checked);
+}
+
+TEST(SignedLedgerTest, RowSlippedInByAnotherProcessIsNamedAndNeverSignedOver) {
+  TempDir dir;
+  const std::string path = dir.file("l.db");
+  auto key = new_key();
+  {
+    auto ledger = testing::open_ledger(path, signed_by(key));
+    for (int i = 0; i < 5; ++i) ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", i), nullptr));
+  }
+  insert_from_another_process(path, 5);
+  auto ledger = testing::open_ledger(path, signed_by(key));
+  const VerifyReport report = ledger->Verify();
+  ASSERT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  EXPECT_NE(report.status.message().find("entries 5..5 are not covered by a signed checkpoint"),
+            std::string::npos)
+      << report.status.message();
+  EXPECT_EQ(report.status.bad_seq(), 5u) << report.status.message();
+  // The writer refuses to sign over it, and appends nothing.
+  const Status appended = ledger->Append(testing::verdict("c", 9), nullptr);
+  EXPECT_TRUE(appended.IsCorruption()) << appended.ToString();
+  EXPECT_NE(appended.message().find("entries 5..5 are not covered"), std::string::npos);
+  std::uint64_t size = 0;
+  ASSERT_LEDGER_OK(ledger->Size(&size));
+  EXPECT_EQ(size, 6u);
+  StoredCheckpoint latest;
+  EXPECT_TRUE(ledger->CheckLatestCheckpoint(&latest).IsCorruption());
+}
+
+TEST(SignedLedgerTest, CheckpointRowForgedWithoutTheKeyIsRefused) {
+  TempDir dir;
+  const std::string path = dir.file("l.db");
+  auto key = new_key();
+  {
+    auto ledger = testing::open_ledger(path, signed_by(key));
+    for (int i = 0; i < 3; ++i) ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", i), nullptr));
+  }
+  insert_from_another_process(path, 3);
+  // The attacker covers the row with a checkpoint signed by a key of the same name.
+  auto forger = new_key(key->name);
+  auto reader = testing::open_ledger(path);
+  std::vector<Hash> leaves;
+  ASSERT_LEDGER_OK(reader->ForEach([&](const Entry& entry) {
+    leaves.push_back(entry.leaf_hash);
+    return true;
+  }));
+  const std::string forged = sign_checkpoint(*forger, 4, merkle::root(leaves));
+  ASSERT_EQ(testing::raw_sql(path, "INSERT INTO checkpoints (size, root, note, time) VALUES (4, X'" +
+                                       to_hex(merkle::root(leaves)) + "', '" + forged +
+                                       "', 'now')"),
+            "");
+  auto ledger = testing::open_ledger(path, signed_by(key));
+  const VerifyReport report = ledger->Verify();
+  EXPECT_TRUE(report.status.IsCorruption());
+  EXPECT_NE(report.status.message().find("not signed by the key"), std::string::npos)
+      << report.status.message();
+  EXPECT_TRUE(ledger->Append(testing::verdict("c", 9), nullptr).IsCorruption());
+}
+
+TEST(SignedLedgerTest, HistoryRewrittenAndResignedWithTheSameKeyFailsAgainstAnOldCheckpoint) {
+  TempDir dir;
+  auto key = new_key();
+  SignedCheckpoint published;
+  {
+    auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(key));
+    for (int i = 0; i < 10; ++i) ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", i), nullptr));
+    StoredCheckpoint checkpoint;
+    ASSERT_LEDGER_OK(ledger->SignCheckpoint(&checkpoint));
+    ASSERT_LEDGER_OK(parse_signed_checkpoint(checkpoint.note, "old", &published));
+  }
+  // The key's holder rebuilds the ledger from scratch with entry 4 changed.
+  ASSERT_EQ(::unlink(dir.file("l.db").c_str()), 0);
+  ::unlink(dir.file("l.db-wal").c_str());
+  ::unlink(dir.file("l.db-shm").c_str());
+  auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(key));
+  for (int i = 0; i < 12; ++i) {
+    ASSERT_LEDGER_OK(ledger->Append(testing::verdict(i == 4 ? "rewritten" : "c", i), nullptr));
+  }
+  ASSERT_LEDGER_OK(ledger->Verify().status);  // self-consistent and fully signed
+  const VerifyReport report =
+      ledger->Verify(TreeHead{published.body.size, published.body.root, ""});
+  ASSERT_TRUE(report.status.IsCorruption());
+  EXPECT_NE(report.status.message().find("does not match entries 0..10"), std::string::npos)
+      << report.status.message();
+}
+
+TEST(SignedLedgerTest, SignCheckpointTwiceStoresOne) {
+  TempDir dir(/*prefer_memory=*/true);
+  auto key = new_key();
+  auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(key));
+  ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", 0), nullptr));
+  StoredCheckpoint first, second;
+  ASSERT_LEDGER_OK(ledger->SignCheckpoint(&first));
+  ASSERT_LEDGER_OK(ledger->SignCheckpoint(&second));
+  EXPECT_EQ(first.id, second.id);
+  std::vector<StoredCheckpoint> all;
+  ASSERT_LEDGER_OK(ledger->StoredCheckpoints(&all));
+  EXPECT_EQ(all.size(), 1u);
+}
+
+TEST(SignedLedgerTest, AnotherKeyCannotContinueASignedLedger) {
+  TempDir dir(/*prefer_memory=*/true);
+  {
+    auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(new_key()));
+    ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", 0), nullptr));
+  }
+  auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(new_key("example.org/other")));
+  const Status status = ledger->Append(testing::verdict("c", 1), nullptr);
+  EXPECT_TRUE(status.IsCorruption()) << status.ToString();
+  std::uint64_t size = 0;
+  ASSERT_LEDGER_OK(ledger->Size(&size));
+  EXPECT_EQ(size, 1u);
+}
+
+}  // namespace
+}  // namespace proofline::ledger
