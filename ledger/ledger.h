@@ -149,7 +149,7 @@ struct VerifyReport {
   Status status;
   std::uint64_t entries_checked = 0;
   std::uint64_t heads_checked = 0;
-  TreeHead head;  // recomputed head of the whole ledger (when intact)
+  TreeHead head;                          // recomputed head of the whole ledger (when intact)
   std::uint64_t checkpoints_checked = 0;  // stored signed checkpoints matched
   bool signatures_checked = false;        // whether a log key checked their signatures
   std::uint64_t covered = 0;              // entries [0, covered) lie under a signed checkpoint

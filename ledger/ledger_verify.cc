@@ -14,7 +14,8 @@ namespace {
 // A head the recomputed tree must reproduce when it reaches `head.size` leaves.
 struct Checkpoint {
   TreeHead head;
-  std::string name;  // how the message refers to it
+  std::string name;        // how the message refers to it
+  bool is_signed = false;  // a signed checkpoint (counted apart from the heads)
 };
 
 std::string head_text(const TreeHead& head) {
@@ -51,9 +52,11 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
   }
   std::vector<Checkpoint> checkpoints;
   for (const TreeHead& head : stored) {
-    checkpoints.push_back({head, "stored head " + head_text(head) + " (" + head.time + ")"});
+    checkpoints.push_back({head, "stored head " + head_text(head) + " (" + head.time + ")", false});
   }
-  if (expected) checkpoints.push_back({*expected, "the given head " + head_text(*expected)});
+  if (expected) {
+    checkpoints.push_back({*expected, "the given head " + head_text(*expected), false});
+  }
   // Signed checkpoints: each signature (when a log key is known), then each root below.
   std::vector<StoredCheckpoint> signed_checkpoints;
   status = CheckStoredCheckpoints(&signed_checkpoints, &report);
@@ -65,7 +68,8 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
     checkpoints.push_back({TreeHead{signed_checkpoint.size, signed_checkpoint.root, ""},
                            "signed checkpoint " + std::to_string(signed_checkpoint.id) + " (" +
                                head_text({signed_checkpoint.size, signed_checkpoint.root, ""}) +
-                               ", " + signed_checkpoint.time + ")"});
+                               ", " + signed_checkpoint.time + ")",
+                           true});
   }
   // The stored subtree hashes, each compared below with the one the leaves give.
   std::vector<std::vector<Hash>> stored_subtrees;
@@ -75,20 +79,28 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
     return report;
   }
   Status subtree_status;
-  const auto check_subtree = [&](const merkle::Subtree& subtree) {
-    if (subtree.height < merkle::kStoredMinHeight || !subtree_status.ok()) return;
-    const auto& level = stored_subtrees[static_cast<std::size_t>(subtree.height)];
-    if (subtree.index >= level.size() || level[subtree.index] != subtree.hash) {
-      const std::uint64_t first = subtree.index << subtree.height;
-      subtree_status = Status::Corruption(
-          file + ": stored subtree hash (height " + std::to_string(subtree.height) + ", entries " +
-              std::to_string(first) + ".." +
-              std::to_string(first + (std::uint64_t{1} << subtree.height) - 1) +
-              (subtree.index >= level.size() ? ") is missing" : ") does not match the entries") +
-              ": entries were added or subtree hashes rewritten without the ledger's writer",
-          first);
-    }
-  };
+  const std::function<void(const merkle::Subtree&)> check_subtree =
+      [&](const merkle::Subtree& subtree) {
+        if (subtree.height < merkle::kStoredMinHeight || !subtree_status.ok()) return;
+        const auto& level = stored_subtrees[static_cast<std::size_t>(subtree.height)];
+        // Past the last signed checkpoint a missing subtree is an unsigned entry,
+        // which the coverage check below names.
+        if (subtree.index >= level.size() && !signed_checkpoints.empty() &&
+            ((subtree.index + 1) << subtree.height) > signed_checkpoints.back().size) {
+          return;
+        }
+        if (subtree.index >= level.size() || level[subtree.index] != subtree.hash) {
+          const std::uint64_t first = subtree.index << subtree.height;
+          subtree_status = Status::Corruption(
+              file + ": stored subtree hash (height " + std::to_string(subtree.height) +
+                  ", entries " + std::to_string(first) + ".." +
+                  std::to_string(first + (std::uint64_t{1} << subtree.height) - 1) +
+                  (subtree.index >= level.size() ? ") is missing"
+                                                 : ") does not match the entries") +
+                  ": entries were added or subtree hashes rewritten without the ledger's writer",
+              first);
+        }
+      };
   std::stable_sort(
       checkpoints.begin(), checkpoints.end(),
       [](const Checkpoint& a, const Checkpoint& b) { return a.head.size < b.head.size; });
@@ -106,7 +118,7 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
                                   std::to_string(tree.size()) + " (their root is " + to_hex(root) +
                                   "): the head or earlier entries were rewritten");
       }
-      ++report.heads_checked;
+      if (!checkpoint.is_signed) ++report.heads_checked;
     }
     return Status::OK();
   };

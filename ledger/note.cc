@@ -96,9 +96,9 @@ std::string public_key_of_seed(std::string_view seed) {
   Pkey key(EVP_PKEY_new_raw_private_key(EVP_PKEY_ED25519, nullptr, bytes_of(seed), seed.size()));
   std::string public_key(32, '\0');
   std::size_t length = public_key.size();
-  if (!key || EVP_PKEY_get_raw_public_key(key.get(), reinterpret_cast<unsigned char*>(
-                                                         public_key.data()),
-                                          &length) != 1 ||
+  if (!key ||
+      EVP_PKEY_get_raw_public_key(key.get(), reinterpret_cast<unsigned char*>(public_key.data()),
+                                  &length) != 1 ||
       length != 32) {
     return "";
   }
@@ -114,6 +114,19 @@ Status read_whole(const std::string& path, std::string* text) {
   return Status::OK();
 }
 
+// Splits "NAME+HASH+BASE64" (the name holds no '+', the base64 may) and decodes
+// the 33-byte type-and-key material.
+bool split_key_text(const std::string& text, std::string* name, std::uint32_t* id,
+                    std::string* material) {
+  const std::size_t middle = text.find('+');
+  if (middle == std::string::npos || text.size() < middle + 10 || text[middle + 9] != '+') {
+    return false;
+  }
+  *name = text.substr(0, middle);
+  return valid_key_name(*name) && parse_hex8(text.substr(middle + 1, 8), id) &&
+         base64_decode(text.substr(middle + 10), material) && material->size() == 33;
+}
+
 std::string cosigned_message(const std::string& text, std::uint64_t timestamp) {
   return "cosignature/v1\ntime " + std::to_string(timestamp) + "\n" + text;
 }
@@ -122,8 +135,8 @@ std::string cosigned_message(const std::string& text, std::uint64_t timestamp) {
 
 std::string base64_encode(std::string_view bytes) {
   std::string out(4 * ((bytes.size() + 2) / 3) + 1, '\0');
-  const int written = EVP_EncodeBlock(reinterpret_cast<unsigned char*>(out.data()),
-                                      bytes_of(bytes), static_cast<int>(bytes.size()));
+  const int written = EVP_EncodeBlock(reinterpret_cast<unsigned char*>(out.data()), bytes_of(bytes),
+                                      static_cast<int>(bytes.size()));
   out.resize(static_cast<std::size_t>(written));
   return out;
 }
@@ -143,8 +156,8 @@ bool base64_decode(std::string_view text, std::string* bytes) {
     }
   }
   std::string out(text.size() / 4 * 3, '\0');
-  const int written = EVP_DecodeBlock(reinterpret_cast<unsigned char*>(out.data()),
-                                      bytes_of(text), static_cast<int>(text.size()));
+  const int written = EVP_DecodeBlock(reinterpret_cast<unsigned char*>(out.data()), bytes_of(text),
+                                      static_cast<int>(text.size()));
   if (written < 0 || static_cast<std::size_t>(written) < padding) return false;
   out.resize(static_cast<std::size_t>(written) - padding);
   // Non-canonical encodings (stray bits in the last character) are refused.
@@ -181,8 +194,8 @@ std::uint32_t key_id(std::string_view name, std::uint8_t type, std::string_view 
 }
 
 std::string Verifier::text() const {
-  return name + "+" + hex8(id) + "+" + base64_encode(std::string(1, static_cast<char>(type)) +
-                                                     public_key);
+  return name + "+" + hex8(id) + "+" +
+         base64_encode(std::string(1, static_cast<char>(type)) + public_key);
 }
 
 bool Verifier::verify_raw(std::string_view message, std::string_view signature) const {
@@ -244,18 +257,9 @@ Status parse_signer(std::string_view raw, const std::string& where, Signer* sign
   const std::string text = trimmed(raw);
   const std::string expected = "expected PRIVATE+KEY+NAME+HASH+BASE64 (a signed-note signer key)";
   if (text.rfind(kPrivatePrefix, 0) != 0) return bad(where, expected);
-  const std::string rest = text.substr(sizeof kPrivatePrefix - 1);
-  // NAME+HASH+BASE64: the name holds no '+', the base64 may.
-  const std::size_t middle = rest.find('+');
-  if (middle == std::string::npos || rest.size() < middle + 10 || rest[middle + 9] != '+') {
-    return bad(where, expected);
-  }
-  const std::size_t last = middle + 9;
   Signer parsed;
-  parsed.name = rest.substr(0, middle);
   std::string key;
-  if (!valid_key_name(parsed.name) || !parse_hex8(rest.substr(middle + 1, 8), &parsed.id) ||
-      !base64_decode(rest.substr(last + 1), &key) || key.size() != 33) {
+  if (!split_key_text(text.substr(sizeof kPrivatePrefix - 1), &parsed.name, &parsed.id, &key)) {
     return bad(where, expected);
   }
   if (static_cast<std::uint8_t>(key[0]) != kEd25519) {
@@ -278,18 +282,9 @@ Status parse_verifier(std::string_view raw, const std::string& where, Verifier* 
   if (text.rfind(kPrivatePrefix, 0) == 0) {
     return bad(where, "this is a private signer key; expected the verifier key (.vkey)");
   }
-  const std::size_t middle = text.find('+');
-  if (middle == std::string::npos || text.size() < middle + 10 || text[middle + 9] != '+') {
-    return bad(where, expected);
-  }
-  const std::size_t last = middle + 9;
   Verifier parsed;
-  parsed.name = text.substr(0, middle);
   std::string key;
-  if (!valid_key_name(parsed.name) || !parse_hex8(text.substr(last - 8, 8), &parsed.id) ||
-      !base64_decode(text.substr(last + 1), &key) || key.size() != 33) {
-    return bad(where, expected);
-  }
+  if (!split_key_text(text, &parsed.name, &parsed.id, &key)) return bad(where, expected);
   parsed.type = static_cast<std::uint8_t>(key[0]);
   if (parsed.type != kEd25519 && parsed.type != kCosignatureV1) {
     return bad(where, "expected an Ed25519 (0x01) or cosignature/v1 (0x04) key");

@@ -117,8 +117,8 @@ Status resolve_verifier(const std::string& ledger_path, const std::string& vkey_
     if (status.ok()) *verifier = std::make_shared<note::Verifier>(signer.verifier());
     return status;
   }
-  return Status::NotFound(ledger_path + ": no verifier key: expected --key VKEY or " +
-                          ledger_path + ".vkey");
+  return Status::NotFound(ledger_path + ": no verifier key: expected --key VKEY or " + ledger_path +
+                          ".vkey");
 }
 
 }  // namespace proofline::ledger

@@ -154,7 +154,8 @@ Status SqliteLedger::SignCheckpoint(StoredCheckpoint* checkpoint) {
     *checkpoint = *latest;
     return Status::OK();
   }
-  if (status.ok()) status = StoreCheckpoint(*options_.signer, frontier, utc_now_iso8601(), checkpoint);
+  if (status.ok())
+    status = StoreCheckpoint(*options_.signer, frontier, utc_now_iso8601(), checkpoint);
   if (status.ok()) status = Commit("cannot sign a checkpoint");
   if (!status.ok()) Rollback();
   return status;
@@ -172,8 +173,9 @@ Status SqliteLedger::CheckLatestCheckpoint(StoredCheckpoint* latest_out) {
     ~Snapshot() {
       if (began) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
     }
-  } snapshot{db_.get(), sqlite3_get_autocommit(db_.get()) != 0 &&
-                            sqlite3_exec(db_.get(), "BEGIN", nullptr, nullptr, nullptr) == SQLITE_OK};
+  } snapshot{db_.get(),
+             sqlite3_get_autocommit(db_.get()) != 0 &&
+                 sqlite3_exec(db_.get(), "BEGIN", nullptr, nullptr, nullptr) == SQLITE_OK};
   std::optional<StoredCheckpoint> latest;
   std::uint64_t size = 0;
   Status status = LatestCheckpoint(&latest);
@@ -184,7 +186,8 @@ Status SqliteLedger::CheckLatestCheckpoint(StoredCheckpoint* latest_out) {
     return Status::OK();
   }
   if (!latest) {
-    return Status::Corruption(path_ + ": no signed checkpoint: entries 0.." + std::to_string(size - 1) +
+    return Status::Corruption(path_ + ": no signed checkpoint: entries 0.." +
+                                  std::to_string(size - 1) +
                                   " are not covered by a signed checkpoint",
                               0);
   }
@@ -242,7 +245,8 @@ Status SqliteLedger::CheckCoverage(std::uint64_t size,
   Status status = StoredCheckpoints(&checkpoints);
   if (!status.ok()) return status;
   std::uint64_t covered = 0;
-  for (const StoredCheckpoint& checkpoint : checkpoints) covered = std::max(covered, checkpoint.size);
+  for (const StoredCheckpoint& checkpoint : checkpoints)
+    covered = std::max(covered, checkpoint.size);
   report->checkpoints_checked = checkpoints.size();
   report->covered = covered;
   if (covered < size && (!checkpoints.empty() || LogKey())) {

@@ -371,7 +371,8 @@ Status SqliteLedger::AppendCanonical(const std::vector<const NewEntry*>& entries
     status = InsertEntry(next, entries[i]->kind, entries[i]->claim_id, time, payloads[i], &tree);
     assigned.push_back(next++);
   }
-  if (status.ok() && options_.signer) status = StoreCheckpoint(*options_.signer, tree, time, nullptr);
+  if (status.ok() && options_.signer)
+    status = StoreCheckpoint(*options_.signer, tree, time, nullptr);
   if (status.ok()) status = Commit("cannot append");
   if (!status.ok()) {
     Rollback();

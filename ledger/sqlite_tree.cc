@@ -44,8 +44,9 @@ Status SqliteLedger::PrepareTree() {
   };
   for (const auto& [statement, sql] : statements) {
     if (statement->Prepare(db_.get(), sql) != SQLITE_OK) {
-      return Status::Corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()) +
-                                " (a ledger of schema 1 has no stored subtrees: see ledger/schema.sql)");
+      return Status::Corruption(
+          path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()) +
+          " (a ledger of schema 1 has no stored subtrees: see ledger/schema.sql)");
     }
   }
   return Status::OK();
@@ -82,9 +83,9 @@ Status SqliteLedger::SubtreeHash(int height, std::uint64_t index, Hash* hash) {
       Hash leaf{};
       if (select_leaf_range_.ColumnInt64(0) != static_cast<std::int64_t>(seq) ||
           !select_leaf_range_.ColumnHash(1, &leaf)) {
-        return Status::Corruption(
-            path_ + ": entry " + std::to_string(seq) + " is missing or damaged (run proofline verify)",
-            seq);
+        return Status::Corruption(path_ + ": entry " + std::to_string(seq) +
+                                      " is missing or damaged (run proofline verify)",
+                                  seq);
       }
       leaves.push_back(leaf);
     }
@@ -101,9 +102,10 @@ Status SqliteLedger::SubtreeHash(int height, std::uint64_t index, Hash* hash) {
   select_node_.BindInt64(2, static_cast<std::int64_t>(index));
   const int rc = select_node_.Step();
   if (rc == SQLITE_DONE) {
-    return Status::NotFound(path_ + ": " + name + " is not stored (leaves " +
-                            std::to_string(begin) + ".." + std::to_string(end - 1) +
-                            "): entries were added without the ledger's writer (run proofline verify)");
+    return Status::NotFound(
+        path_ + ": " + name + " is not stored (leaves " + std::to_string(begin) + ".." +
+        std::to_string(end - 1) +
+        "): entries were added without the ledger's writer (run proofline verify)");
   }
   if (rc != SQLITE_ROW) return Error("cannot read the " + name, rc);
   if (!select_node_.ColumnHash(0, hash)) {
@@ -156,16 +158,20 @@ Status SqliteLedger::CurrentHead(TreeHead* head) {
   return status.ok() ? HeadInTransaction(size, head) : status;
 }
 
+// Inside a read snapshot: the ledger holds at least `size` entries.
+static Status check_holds(const std::string& path, std::uint64_t count, std::uint64_t size,
+                          const std::string& what) {
+  if (count >= size) return Status::OK();
+  return Status::InvalidArgument(path + ": " + what + "the ledger has " + std::to_string(count) +
+                                 " entries, fewer than the tree size " + std::to_string(size));
+}
+
 Status SqliteLedger::HeadAt(std::uint64_t size, TreeHead* head) {
   ReadSnapshot snapshot(db_.get());
   std::uint64_t count = 0;
   Status status = NextSeq(&count);
-  if (!status.ok()) return status;
-  if (size > count) {
-    return Status::InvalidArgument(path_ + ": the ledger has " + std::to_string(count) +
-                                   " entries, fewer than the tree size " + std::to_string(size));
-  }
-  return HeadInTransaction(size, head);
+  if (status.ok()) status = check_holds(path_, count, size, "");
+  return status.ok() ? HeadInTransaction(size, head) : status;
 }
 
 Status SqliteLedger::InclusionProof(std::uint64_t index, std::uint64_t tree_size,
@@ -178,13 +184,8 @@ Status SqliteLedger::InclusionProof(std::uint64_t index, std::uint64_t tree_size
   ReadSnapshot snapshot(db_.get());
   std::uint64_t count = 0;
   Status status = NextSeq(&count);
-  if (!status.ok()) return status;
-  if (count < tree_size) {
-    return Status::InvalidArgument(path_ + ": inclusion proof: the ledger has " +
-                                   std::to_string(count) + " entries, fewer than the tree size " +
-                                   std::to_string(tree_size));
-  }
-  merkle::inclusion_proof(index, tree_size, Subtrees(&status), proof);
+  if (status.ok()) status = check_holds(path_, count, tree_size, "inclusion proof: ");
+  if (status.ok()) merkle::inclusion_proof(index, tree_size, Subtrees(&status), proof);
   return status;
 }
 
@@ -198,13 +199,8 @@ Status SqliteLedger::ConsistencyProof(std::uint64_t old_size, std::uint64_t new_
   ReadSnapshot snapshot(db_.get());
   std::uint64_t count = 0;
   Status status = NextSeq(&count);
-  if (!status.ok()) return status;
-  if (count < new_size) {
-    return Status::InvalidArgument(path_ + ": consistency proof: the ledger has " +
-                                   std::to_string(count) + " entries, fewer than the new size " +
-                                   std::to_string(new_size));
-  }
-  merkle::consistency_proof(old_size, new_size, Subtrees(&status), proof);
+  if (status.ok()) status = check_holds(path_, count, new_size, "consistency proof: ");
+  if (status.ok()) merkle::consistency_proof(old_size, new_size, Subtrees(&status), proof);
   return status;
 }
 

@@ -52,7 +52,8 @@ bool subproof(std::uint64_t m, std::uint64_t begin, std::uint64_t end, bool comp
 
 }  // namespace
 
-Frontier::Frontier(std::uint64_t size, std::vector<Hash> edge) : edge_(std::move(edge)), size_(size) {
+Frontier::Frontier(std::uint64_t size, std::vector<Hash> edge)
+    : edge_(std::move(edge)), size_(size) {
   for (int bit = 63; bit >= 0; --bit) {
     if (size >> bit & 1) heights_.push_back(bit);
   }
@@ -126,8 +127,8 @@ bool inclusion_proof(std::uint64_t index, std::uint64_t size, const SubtreeSourc
   return index < size && path(index, 0, size, source, proof);
 }
 
-bool consistency_proof(std::uint64_t old_size, std::uint64_t new_size,
-                       const SubtreeSource& source, std::vector<Hash>* proof) {
+bool consistency_proof(std::uint64_t old_size, std::uint64_t new_size, const SubtreeSource& source,
+                       std::vector<Hash>* proof) {
   proof->clear();
   if (old_size > new_size) return false;
   if (old_size == 0 || old_size == new_size) return true;

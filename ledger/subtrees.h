@@ -65,7 +65,7 @@ bool inclusion_proof(std::uint64_t index, std::uint64_t size, const SubtreeSourc
                      std::vector<Hash>* proof);
 /// PROOF(old_size, D[0:new_size]) of RFC 6962 §2.1.2 (RFC 9162 §2.1.4.1); empty
 /// when old_size is 0 or equals new_size. \pre old_size <= new_size.
-bool consistency_proof(std::uint64_t old_size, std::uint64_t new_size,
-                       const SubtreeSource& source, std::vector<Hash>* proof);
+bool consistency_proof(std::uint64_t old_size, std::uint64_t new_size, const SubtreeSource& source,
+                       std::vector<Hash>* proof);
 
 }  // namespace proofline::ledger::merkle

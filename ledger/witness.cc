@@ -40,16 +40,15 @@ Status cosign(const Request& request, std::string* cosigned) {
     }
     if (incoming.body.size == last.body.size) {
       if (incoming.body.root != last.body.root) {
-        return Status::Corruption(where + ": split view: size " +
-                                  std::to_string(incoming.body.size) +
-                                  " with another root than the checkpoint cosigned before" +
-                                  before + "; not cosigned");
+        return Status::Corruption(
+            where + ": split view: size " + std::to_string(incoming.body.size) +
+            " with another root than the checkpoint cosigned before" + before + "; not cosigned");
       }
     } else {
       if (!request.proof) {
         return Status::InvalidArgument(where + ": a consistency proof from size " +
-                                       std::to_string(last.body.size) +
-                                       " is needed (--proof)" + before + "; not cosigned");
+                                       std::to_string(last.body.size) + " is needed (--proof)" +
+                                       before + "; not cosigned");
       }
       if (!merkle::verify_consistency(last.body.size, incoming.body.size, last.body.root,
                                       incoming.body.root, *request.proof)) {

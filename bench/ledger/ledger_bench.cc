@@ -3,6 +3,10 @@
 // entries against a bare SQLite scan of the same rows (the floor Verify can reach).
 //
 // Targets (issue 4): >= 50 000 entries/s batched; Verify of 1e6 entries <= 2 s.
+// Targets (issue 13), on 1e6 entries: checkpoint <= 20 ms, each proof <= 2 ms,
+// export <= 10 s, verify <= 2 s, appends no slower than 108k/s batched. The
+// baselines are the O(n) head and proofs of before (every leaf hash streamed out
+// of SQLite, then merkle::root / inclusion_proof / consistency_proof over them).
 // Files go to $PROOFLINE_BENCH_DIR, else $TMPDIR, else /tmp: a real disk, since
 // synchronous=FULL makes every commit an fsync.
 #include <benchmark/benchmark.h>
@@ -10,12 +14,17 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
 
+#include "ledger/checkpoint.h"
 #include "ledger/ledger.h"
+#include "ledger/merkle.h"
+#include "ledger/note.h"
+#include "ledger/tiles.h"
 
 namespace proofline::ledger {
 namespace {
@@ -58,13 +67,29 @@ std::unique_ptr<Ledger> must_open(const std::string& path, const Options& option
   return ledger;
 }
 
-// A ledger of `size` entries, built once per size and reused.
+std::shared_ptr<const note::Signer> bench_key() {
+  static const std::shared_ptr<const note::Signer> key = [] {
+    auto signer = std::make_shared<note::Signer>();
+    if (!note::generate_signer("bench.invalid/ledger", signer.get()).ok()) std::abort();
+    return signer;
+  }();
+  return key;
+}
+
+Options signed_options() {
+  Options options;
+  options.signer = bench_key();
+  return options;
+}
+
+// A ledger of `size` entries, built once per size and reused; every batch of
+// 10 000 is signed by a checkpoint, as the writer does.
 const std::string& ledger_of_size(std::int64_t size) {
   static std::map<std::int64_t, std::string> built;
   auto it = built.find(size);
   if (it != built.end()) return it->second;
   const std::string path = bench_dir() + "/verify-" + std::to_string(size) + ".db";
-  auto ledger = must_open(path, Options());
+  auto ledger = must_open(path, signed_options());
   constexpr std::int64_t kBatch = 10000;
   std::vector<NewEntry> batch;
   for (std::int64_t i = 0; i < size; i += kBatch) {
@@ -91,9 +116,9 @@ BENCHMARK(BM_AppendOneTransactionPerEntry)
     ->MinTime(2.0)
     ->UseRealTime();
 
-void BM_AppendBatched(benchmark::State& state) {
-  const std::string path = bench_dir() + "/append-batched.db";
-  auto ledger = must_open(path, Options());
+// Appends batches of state.range(0) entries to `path`, one transaction each.
+void append_batches(benchmark::State& state, const std::string& path, const Options& options) {
+  auto ledger = must_open(path, options);
   const std::int64_t batch_size = state.range(0);
   std::int64_t i = 0;
   for (auto _ : state) {
@@ -105,6 +130,10 @@ void BM_AppendBatched(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * batch_size);
 }
+
+void BM_AppendBatched(benchmark::State& state) {
+  append_batches(state, bench_dir() + "/append-batched.db", Options());
+}
 BENCHMARK(BM_AppendBatched)
     ->Arg(100)
     ->Arg(1000)
@@ -112,10 +141,148 @@ BENCHMARK(BM_AppendBatched)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The writer's appends: the same batches, each transaction ending with a signed checkpoint.
+void BM_AppendBatchedSigned(benchmark::State& state) {
+  append_batches(state, bench_dir() + "/append-batched-signed.db", signed_options());
+}
+BENCHMARK(BM_AppendBatchedSigned)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+constexpr std::int64_t kMillion = 1000000;
+
+// What `proofline checkpoint` computes on 1e6 entries: the head from the stored
+// subtrees, the check of the last checkpoint's signature, and the new signature.
+void BM_CheckpointOfMillion(benchmark::State& state) {
+  const std::string& path = ledger_of_size(kMillion);
+  Options options = signed_options();
+  options.read_only = true;
+  auto ledger = must_open(path, options);
+  std::vector<StoredCheckpoint> stored;
+  if (!ledger->StoredCheckpoints(&stored).ok()) std::abort();
+  for (auto _ : state) {
+    TreeHead head;
+    if (!ledger->CurrentHead(&head).ok()) state.SkipWithError("head failed");
+    SignedCheckpoint last;
+    if (!parse_signed_checkpoint(stored.back().note, "last", &last).ok() ||
+        !check_log_signature(last, bench_key()->verifier(), "last").ok()) {
+      state.SkipWithError("last checkpoint does not verify");
+    }
+    benchmark::DoNotOptimize(sign_checkpoint(*bench_key(), head.size, head.root));
+  }
+}
+BENCHMARK(BM_CheckpointOfMillion)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same end to end: one entry appended in its own transaction and signed (fsync included).
+void BM_AppendOneSignedOnMillion(benchmark::State& state) {
+  const std::string& path = ledger_of_size(kMillion);
+  auto ledger = must_open(path, signed_options());
+  std::int64_t i = kMillion;
+  for (auto _ : state) {
+    if (!ledger->Append(bench_entry(i++), nullptr).ok()) state.SkipWithError("append failed");
+  }
+}
+BENCHMARK(BM_AppendOneSignedOnMillion)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Baseline: the head of before, every leaf hash streamed and hashed (O(n)).
+std::vector<Hash> all_leaves(const std::string& path) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* rows = nullptr;
+  sqlite3_prepare_v2(db, "SELECT leaf_hash FROM entries ORDER BY seq", -1, &rows, nullptr);
+  std::vector<Hash> leaves;
+  while (sqlite3_step(rows) == SQLITE_ROW) {
+    Hash leaf{};
+    std::memcpy(leaf.data(), sqlite3_column_blob(rows, 0), leaf.size());
+    leaves.push_back(leaf);
+  }
+  sqlite3_finalize(rows);
+  sqlite3_close(db);
+  return leaves;
+}
+
+void BM_HeadOfMillionBaselineAllLeaves(benchmark::State& state) {
+  const std::string& path = ledger_of_size(kMillion);
+  for (auto _ : state) benchmark::DoNotOptimize(merkle::root(all_leaves(path)));
+}
+BENCHMARK(BM_HeadOfMillionBaselineAllLeaves)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
+
+void BM_InclusionProofOfMillion(benchmark::State& state) {
+  const std::string& path = ledger_of_size(kMillion);
+  Options options;
+  options.read_only = true;
+  auto ledger = must_open(path, options);
+  std::uint64_t index = 12345;
+  for (auto _ : state) {
+    std::vector<Hash> proof;
+    index = (index * 2654435761u + 1) % kMillion;
+    if (!ledger->InclusionProof(index, kMillion - 3, &proof).ok()) state.SkipWithError("failed");
+    benchmark::DoNotOptimize(proof);
+  }
+}
+BENCHMARK(BM_InclusionProofOfMillion)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_ConsistencyProofOfMillion(benchmark::State& state) {
+  const std::string& path = ledger_of_size(kMillion);
+  Options options;
+  options.read_only = true;
+  auto ledger = must_open(path, options);
+  std::uint64_t old_size = 12345;
+  for (auto _ : state) {
+    std::vector<Hash> proof;
+    old_size = (old_size * 2654435761u + 1) % (kMillion - 1) + 1;
+    if (!ledger->ConsistencyProof(old_size, kMillion - 3, &proof).ok())
+      state.SkipWithError("failed");
+    benchmark::DoNotOptimize(proof);
+  }
+}
+BENCHMARK(BM_ConsistencyProofOfMillion)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_InclusionProofOfMillionBaselineAllLeaves(benchmark::State& state) {
+  const std::string& path = ledger_of_size(kMillion);
+  for (auto _ : state) {
+    const std::vector<Hash> leaves = all_leaves(path);
+    benchmark::DoNotOptimize(merkle::inclusion_proof(777777, {leaves.begin(), leaves.end() - 3}));
+  }
+}
+BENCHMARK(BM_InclusionProofOfMillionBaselineAllLeaves)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
+
+void BM_ExportTilesOfMillion(benchmark::State& state) {
+  const std::string& path = ledger_of_size(kMillion);
+  Options options = signed_options();
+  options.read_only = true;
+  auto ledger = must_open(path, options);
+  std::vector<StoredCheckpoint> stored;
+  if (!ledger->StoredCheckpoints(&stored).ok()) std::abort();
+  SignedCheckpoint checkpoint;
+  if (!parse_signed_checkpoint(stored.back().note, "c", &checkpoint).ok()) std::abort();
+  int run = 0;
+  for (auto _ : state) {
+    const std::string dir = bench_dir() + "/tiles-" + std::to_string(run++);
+    tiles::ExportReport report;
+    const Status status = tiles::export_tiles(*ledger, checkpoint, dir, &report);
+    if (!status.ok()) state.SkipWithError(status.ToString().c_str());
+    state.PauseTiming();
+    std::error_code ignored;
+    std::filesystem::remove_all(dir, ignored);
+    state.ResumeTiming();
+  }
+}
+BENCHMARK(BM_ExportTilesOfMillion)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
+
 void BM_Verify(benchmark::State& state) {
   const std::string& path = ledger_of_size(state.range(0));
   Options options;
   options.read_only = true;
+  options.verifier = std::make_shared<note::Verifier>(bench_key()->verifier());
   for (auto _ : state) {
     auto ledger = must_open(path, options);
     const VerifyReport report = ledger->Verify();

@@ -13,6 +13,7 @@
 #include "common/json_file.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
+#include "ledger/signing.h"
 #include "models/default_model.h"
 #include "orchestrator/claim.h"
 #include "orchestrator/plan.h"
@@ -84,8 +85,9 @@ class ClaimCommandsTest : public ::testing::Test {
     record.reason = verdict == "CONFIRMED" ? "confirmed holds" : "broken holds";
     record.provenance.agent_sha256 = job.agent_sha256;
     record.provenance.model_sha256 = job.model_sha256;
+    // Signed with the ledger's key, as the runner's appends are.
     std::unique_ptr<ledger::Ledger> ledger;
-    ASSERT_TRUE(ledger::Ledger::Open(ledger_, {}, &ledger).ok());
+    ASSERT_TRUE(ledger::open_signed(ledger_, "", {}, &ledger, nullptr).ok());
     std::uint64_t seq = 0;
     ASSERT_TRUE(ledger->Append({ledger::EntryKind::kVerdict, "toy-growth", record}, &seq).ok());
   }

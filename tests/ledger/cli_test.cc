@@ -16,30 +16,11 @@ namespace {
 
 using testing::TempDir;
 
-struct CommandResult {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using testing::CommandResult;
+using testing::slurp;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// Runs `proofline ARGS` in `dir` (a shell line: the arguments are quoted by the caller).
 CommandResult proofline(const TempDir& dir, const std::string& args, const std::string& env = "") {
-  const std::string out = dir.file("stdout.txt");
-  const std::string err = dir.file("stderr.txt");
-  const std::string command = "cd '" + dir.path() + "' && " + env +
-                              " '" PROOFLINE_BIN_DIR "/proofline' " + args + " >'" + out + "' 2>'" +
-                              err + "'";
-  CommandResult run;
-  const int raw = std::system(command.c_str());
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  run.out = slurp(out);
-  run.err = slurp(err);
-  return run;
+  return testing::run_proofline(dir, args, env);
 }
 
 class CliTest : public ::testing::Test {

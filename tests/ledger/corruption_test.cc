@@ -190,8 +190,22 @@ TEST_F(CorruptionTest, ConsistentlyRehashedEditAfterTheLastHeadIsCaughtByAKeptHe
       path_, "SELECT group_concat(sql, ';') FROM sqlite_master WHERE type = 'trigger'");
   ASSERT_EQ(
       raw_sql(path_, std::string(testing::kDropTriggers) + "DELETE FROM entries WHERE seq = 15;" +
-                         "INSERT INTO entries VALUES " + forged_row(15, "{}") + ";" + triggers),
+                         "INSERT INTO entries VALUES " + forged_row(15, "{}")),
       "");
+  // The stored subtree hash of entries 0..15 now differs from theirs; verify says so.
+  EXPECT_NE(verify().status.message().find("stored subtree hash (height 4, entries 0..15) does "
+                                           "not match the entries"),
+            std::string::npos)
+      << verify().status.message();
+  // So the attacker rewrites it too, from the leaf hashes now stored.
+  std::vector<Hash> leaves;
+  ASSERT_LEDGER_OK(testing::open_reader(path_)->ForEach([&leaves](const Entry& entry) {
+    leaves.push_back(entry.leaf_hash);
+    return leaves.size() < 16;
+  }));
+  ASSERT_EQ(raw_sql(path_, "DELETE FROM tree_nodes; INSERT INTO tree_nodes VALUES (4, 0, X'" +
+                               to_hex(merkle::root(leaves)) + "');" + triggers),
+            "");
   EXPECT_TRUE(verify().status.ok()) << "undetectable without a head from before the edit";
   const VerifyReport report = verify(final_head_);
   EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();

@@ -4,9 +4,13 @@
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 
@@ -58,6 +62,34 @@ inline std::unique_ptr<Ledger> open_reader(const std::string& path) {
   return open_ledger(path, options);
 }
 
+/// What a run of the proofline program printed, and its exit status.
+struct CommandResult {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// Runs `ENV proofline ARGS` in `dir` (a shell line: the caller quotes the arguments).
+inline CommandResult run_proofline(const TempDir& dir, const std::string& args,
+                                   const std::string& env = "") {
+  const std::string out = dir.file("stdout.txt");
+  const std::string err = dir.file("stderr.txt");
+  const std::string command = "cd '" + dir.path() + "' && " + env +
+                              " '" PROOFLINE_BIN_DIR "/proofline' " + args + " >'" + out + "' 2>'" +
+                              err + "'";
+  CommandResult run;
+  const int raw = std::system(command.c_str());
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  run.out = slurp(out);
+  run.err = slurp(err);
+  return run;
+}
+
 /// Runs `sql` on the file through a plain SQLite connection; returns SQLite's
 /// error message, or "" on success.
 inline std::string raw_sql(const std::string& path, const std::string& sql) {
@@ -96,7 +128,9 @@ inline std::string raw_query(const std::string& path, const std::string& sql) {
 
 inline const char* kDropTriggers =
     "DROP TRIGGER entries_no_update; DROP TRIGGER entries_no_delete; "
-    "DROP TRIGGER tree_heads_no_update; DROP TRIGGER tree_heads_no_delete;";
+    "DROP TRIGGER tree_heads_no_update; DROP TRIGGER tree_heads_no_delete; "
+    "DROP TRIGGER tree_nodes_no_update; DROP TRIGGER tree_nodes_no_delete; "
+    "DROP TRIGGER checkpoints_no_update; DROP TRIGGER checkpoints_no_delete;";
 
 /// The leaf hash of an entry computed independently of entry_bytes(): SHA-256 of
 /// 0x00 followed by canonical_json of the entry object whose payload is committed

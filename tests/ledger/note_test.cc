@@ -1,10 +1,11 @@
 // Signed notes and checkpoints against the C2SP texts (signed-note, tlog-checkpoint,
 // tlog-cosignature), RFC 4648 base64 and RFC 8032 Ed25519 vectors.
+#include "ledger/note.h"
+
 #include <gtest/gtest.h>
 
 #include "common/sha256.h"
 #include "ledger/checkpoint.h"
-#include "ledger/note.h"
 
 namespace proofline::ledger {
 namespace {
@@ -24,12 +25,17 @@ constexpr char kSpecNote[] =
     "This is an example message.\n"
     "\n"
     "\xE2\x80\x94 example.com/foo "
-    "Uw2QOkn8srV1yJGh2VYRlL1Tnagv1YEq6TfXppzi2ONncAlTgK7Ztg1ERYNZXsYjOBH3mFXmRKuwHjG1Yu72IneyaQM=\n";
+    "Uw2QOkn8srV1yJGh2VYRlL1Tnagv1YEq6TfXppzi2ONncAlTgK7Ztg1ERYNZXsYjOBH3mFXmRKuwHjG1Yu72IneyaQM="
+    "\n";
 
 TEST(NoteTest, Base64MatchesRfc4648TestVectors) {
-  const std::pair<const char*, const char*> vectors[] = {
-      {"", ""},         {"f", "Zg=="},     {"fo", "Zm8="},       {"foo", "Zm9v"},
-      {"foob", "Zm9vYg=="}, {"fooba", "Zm9vYmE="}, {"foobar", "Zm9vYmFy"}};
+  const std::pair<const char*, const char*> vectors[] = {{"", ""},
+                                                         {"f", "Zg=="},
+                                                         {"fo", "Zm8="},
+                                                         {"foo", "Zm9v"},
+                                                         {"foob", "Zm9vYg=="},
+                                                         {"fooba", "Zm9vYmE="},
+                                                         {"foobar", "Zm9vYmFy"}};
   for (const auto& [plain, encoded] : vectors) {
     EXPECT_EQ(note::base64_encode(plain), encoded);
     std::string decoded;
@@ -47,8 +53,8 @@ TEST(NoteTest, Ed25519MatchesRfc8032TestVector1) {
   note::Signer signer;
   const std::string text =
       "PRIVATE+KEY+test+00000000+" +
-      note::base64_encode("\x01" +
-                          unhex("9d61b19deffd5a60ba844af492ec2cc44449c5697b326919703bac031cae7f60"));
+      note::base64_encode(
+          "\x01" + unhex("9d61b19deffd5a60ba844af492ec2cc44449c5697b326919703bac031cae7f60"));
   // The key hash in the text is checked, so compute it the way the spec defines it.
   const std::string public_key =
       unhex("d75a980182b10ab7d54bfed3c964073a0ee172f3daa62325af021a68f707511a");
@@ -61,7 +67,8 @@ TEST(NoteTest, Ed25519MatchesRfc8032TestVector1) {
   EXPECT_EQ(signer.sign_raw(""),
             unhex("e5564300c360ac729086e2cc806e828a84877f1eb8e5d974d873e065224901555fb8821590a33bac"
                   "c61e39701cf9b46bd25bf5f0595bbe24655141438e7a100b"));
-  EXPECT_FALSE(note::parse_signer("PRIVATE+KEY+test+00000000+" + text.substr(26), "k", &signer).ok());
+  EXPECT_FALSE(
+      note::parse_signer("PRIVATE+KEY+test+00000000+" + text.substr(26), "k", &signer).ok());
 }
 
 TEST(NoteTest, SpecExampleKeyHashIsTheTruncatedSha256OfNameTypeAndKey) {
@@ -95,7 +102,8 @@ TEST(NoteTest, TextIsSeparatedFromSignaturesByTheLastBlankLine) {
   const std::string quasimodo =
       "Ognuno sta solo sul cuor della terra\ntrafitto da un raggio di sole:\n\ned \xC3\xA8 subito "
       "sera.\n\n\xE2\x80\x94 quasimodo.example/salvatore "
-      "NnugSzTjtVAewIS+Z/iJhUPeFDkO/5QQ2i5ddnGITLlC+EhfLW9oJKONrMouFSQU0xMcXxj99ihAQwaqP3ZekRwNtIc=\n";
+      "NnugSzTjtVAewIS+Z/iJhUPeFDkO/"
+      "5QQ2i5ddnGITLlC+EhfLW9oJKONrMouFSQU0xMcXxj99ihAQwaqP3ZekRwNtIc=\n";
   note::Note parsed;
   ASSERT_TRUE(note::parse_note(quasimodo, "n", &parsed).ok());
   EXPECT_EQ(parsed.text,
@@ -115,7 +123,11 @@ TEST(NoteTest, MalformedNotesAreRefusedNamingTheLine) {
 
 TEST(NoteTest, KeyNamesWithSpacesOrPlusAreRefused) {
   EXPECT_TRUE(note::valid_key_name("example.com/log42"));
-  for (const char* bad : {"", "a b", "a+b", "a\xC2\xA0" "b", "a\xE3\x80\x80" "b"}) {
+  for (const char* bad : {"", "a b", "a+b",
+                          "a\xC2\xA0"
+                          "b",
+                          "a\xE3\x80\x80"
+                          "b"}) {
     EXPECT_FALSE(note::valid_key_name(bad)) << bad;
   }
 }
@@ -154,25 +166,26 @@ TEST(CheckpointTest, SpecExampleParsesAndFormatsBackToTheSameText) {
 
 TEST(CheckpointTest, SizesWithLeadingZeroesOrNoRootAreRefused) {
   CheckpointBody body;
-  EXPECT_FALSE(parse_checkpoint_text("o\n012\nCsUYapGGPo4dkMgIAUqom/Xajj7h2fB2MPA3j2jxq2I=\n", "c",
-                                     &body)
-                   .ok());
+  EXPECT_FALSE(
+      parse_checkpoint_text("o\n012\nCsUYapGGPo4dkMgIAUqom/Xajj7h2fB2MPA3j2jxq2I=\n", "c", &body)
+          .ok());
   EXPECT_FALSE(parse_checkpoint_text("o\n12\nCsUY\n", "c", &body).ok());
   EXPECT_FALSE(parse_checkpoint_text("o\n12\n", "c", &body).ok());
-  EXPECT_TRUE(parse_checkpoint_text("o\n0\nCsUYapGGPo4dkMgIAUqom/Xajj7h2fB2MPA3j2jxq2I=\n", "c",
-                                    &body)
-                  .ok());
+  EXPECT_TRUE(
+      parse_checkpoint_text("o\n0\nCsUYapGGPo4dkMgIAUqom/Xajj7h2fB2MPA3j2jxq2I=\n", "c", &body)
+          .ok());
 }
 
 TEST(CheckpointTest, SpecCosignatureLineCarriesTheSpecTimestamp) {
   // c2sp.org/tlog-cosignature's example line, and the time of its example message.
-  const std::string cosigned = std::string(kSpecCheckpointText) +
-                               "\n\xE2\x80\x94 example.com/behind-the-sofa "
-                               "Az3grlgtzPICa5OS8npVmf1Myq/5IZniMp+ZJurmRDeOoRDe4URYN7u5/"
-                               "Zhcyv2q1gGzGku9nTo+zyWE+xeMcTOAYQ8=\n"
-                               "\xE2\x80\x94 witness.example.com/w1 "
-                               "jWbPPwAAAABkGFDLEZMHwSRaJNiIDoe9DYn/zXcrtPHeolMI5OWXEhZCB9dlrDJsX3b2"
-                               "oyin1nPZqhf5nNo0xUe+mbIUBkBIfZ+qnA==\n";
+  const std::string cosigned =
+      std::string(kSpecCheckpointText) +
+      "\n\xE2\x80\x94 example.com/behind-the-sofa "
+      "Az3grlgtzPICa5OS8npVmf1Myq/5IZniMp+ZJurmRDeOoRDe4URYN7u5/"
+      "Zhcyv2q1gGzGku9nTo+zyWE+xeMcTOAYQ8=\n"
+      "\xE2\x80\x94 witness.example.com/w1 "
+      "jWbPPwAAAABkGFDLEZMHwSRaJNiIDoe9DYn/zXcrtPHeolMI5OWXEhZCB9dlrDJsX3b2"
+      "oyin1nPZqhf5nNo0xUe+mbIUBkBIfZ+qnA==\n";
   SignedCheckpoint checkpoint;
   ASSERT_TRUE(parse_signed_checkpoint(cosigned, "c", &checkpoint).ok());
   ASSERT_EQ(checkpoint.note.signatures.size(), 2u);
@@ -180,7 +193,8 @@ TEST(CheckpointTest, SpecCosignatureLineCarriesTheSpecTimestamp) {
   EXPECT_EQ(witness.name, "witness.example.com/w1");
   ASSERT_EQ(witness.bytes.size(), 8u + 64u);
   std::uint64_t timestamp = 0;
-  for (int i = 0; i < 8; ++i) timestamp = timestamp << 8 | static_cast<unsigned char>(witness.bytes[i]);
+  for (int i = 0; i < 8; ++i)
+    timestamp = timestamp << 8 | static_cast<unsigned char>(witness.bytes[i]);
   EXPECT_EQ(timestamp, 1679315147u);
 }
 

@@ -70,7 +70,8 @@ Leaves subproof(std::uint64_t m, const Leaves& d, std::uint64_t a, std::uint64_t
 
 Leaves leaves_of(std::uint64_t n) {
   Leaves d;
-  for (std::uint64_t i = 0; i < n; ++i) d.push_back(sha256(std::string(1, '\0') + std::to_string(i)));
+  for (std::uint64_t i = 0; i < n; ++i)
+    d.push_back(sha256(std::string(1, '\0') + std::to_string(i)));
   return d;
 }
 

@@ -119,10 +119,10 @@ TEST(SignedLedgerTest, CheckpointRowForgedWithoutTheKeyIsRefused) {
     return true;
   }));
   const std::string forged = sign_checkpoint(*forger, 4, merkle::root(leaves));
-  ASSERT_EQ(testing::raw_sql(path, "INSERT INTO checkpoints (size, root, note, time) VALUES (4, X'" +
-                                       to_hex(merkle::root(leaves)) + "', '" + forged +
-                                       "', 'now')"),
-            "");
+  ASSERT_EQ(
+      testing::raw_sql(path, "INSERT INTO checkpoints (size, root, note, time) VALUES (4, X'" +
+                                 to_hex(merkle::root(leaves)) + "', '" + forged + "', 'now')"),
+      "");
   auto ledger = testing::open_ledger(path, signed_by(key));
   const VerifyReport report = ledger->Verify();
   EXPECT_TRUE(report.status.IsCorruption());
@@ -137,7 +137,8 @@ TEST(SignedLedgerTest, HistoryRewrittenAndResignedWithTheSameKeyFailsAgainstAnOl
   SignedCheckpoint published;
   {
     auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(key));
-    for (int i = 0; i < 10; ++i) ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", i), nullptr));
+    for (int i = 0; i < 10; ++i)
+      ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", i), nullptr));
     StoredCheckpoint checkpoint;
     ASSERT_LEDGER_OK(ledger->SignCheckpoint(&checkpoint));
     ASSERT_LEDGER_OK(parse_signed_checkpoint(checkpoint.note, "old", &published));

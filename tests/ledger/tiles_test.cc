@@ -1,6 +1,8 @@
 // The tlog-tiles export against c2sp.org/tlog-tiles: its path rules, its example
 // of a tree of 70 000 entries, and a client's reading of the files (hashes
 // recomputed here from RFC 9162's MTH, entries and payloads from their bundles).
+#include "ledger/tiles.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -12,7 +14,6 @@
 #include "ledger/checkpoint.h"
 #include "ledger/merkle.h"
 #include "ledger/note.h"
-#include "ledger/tiles.h"
 #include "ledger_test_util.h"
 
 namespace proofline::ledger {
@@ -92,8 +93,8 @@ TEST(TilesTest, TreeOfSeventyThousandHasTheSpecsTiles) {
     std::size_t at = 0;
     std::size_t payload_at = 0;
     for (std::uint64_t i = 0; i < width; ++i) {
-      const std::size_t length = static_cast<unsigned char>(bundle[at]) << 8 |
-                                 static_cast<unsigned char>(bundle[at + 1]);
+      const std::size_t length =
+          static_cast<unsigned char>(bundle[at]) << 8 | static_cast<unsigned char>(bundle[at + 1]);
       const std::string entry = bundle.substr(at + 2, length);
       at += 2 + length;
       const Hash leaf = sha256(std::string(1, '\0') + entry);

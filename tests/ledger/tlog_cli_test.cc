@@ -23,16 +23,8 @@ namespace {
 
 using testing::TempDir;
 
-struct CommandResult {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using testing::CommandResult;
+using testing::slurp;
 
 class TlogCliTest : public ::testing::Test {
  protected:
@@ -47,17 +39,7 @@ class TlogCliTest : public ::testing::Test {
   }
 
   CommandResult run(const std::string& args) {
-    const std::string out = dir_.file("stdout.txt");
-    const std::string err = dir_.file("stderr.txt");
-    const std::string command = "cd '" + dir_.path() + "' && env -u PROOFLINE_KEY -u " +
-                                "PROOFLINE_LEDGER '" PROOFLINE_BIN_DIR "/proofline' " + args +
-                                " >'" + out + "' 2>'" + err + "'";
-    CommandResult result;
-    const int raw = std::system(command.c_str());
-    result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    result.out = slurp(out);
-    result.err = slurp(err);
-    return result;
+    return testing::run_proofline(dir_, args, "env -u PROOFLINE_KEY -u PROOFLINE_LEDGER");
   }
 
   SignedCheckpoint checkpoint_file(const std::string& name) {
@@ -84,7 +66,8 @@ TEST_F(TlogCliTest, KeygenWritesAPrivateKeyOnlyItsOwnerReadsAndAVerifierKey) {
   const std::string key = slurp(dir_.file("k.key"));
   const std::string vkey = slurp(dir_.file("k.vkey"));
   std::smatch match;
-  ASSERT_TRUE(std::regex_match(key, std::regex(R"(PRIVATE\+KEY\+example\.org/mylog\+[0-9a-f]{8}\+[A-Za-z0-9+/]{44}\n)")));
+  ASSERT_TRUE(std::regex_match(
+      key, std::regex(R"(PRIVATE\+KEY\+example\.org/mylog\+[0-9a-f]{8}\+[A-Za-z0-9+/]{44}\n)")));
   ASSERT_TRUE(std::regex_match(
       vkey, match, std::regex(R"((example\.org/mylog)\+([0-9a-f]{8})\+([A-Za-z0-9+/]{44})\n)")));
   EXPECT_EQ(keygen.out, vkey);
@@ -158,14 +141,13 @@ TEST_F(TlogCliTest, RowSlippedInWithTheSqliteProgramIsNamedAndReportsRefuse) {
   // Another process, without the key, appends entry 2 with a correct leaf hash.
   const std::string time = "2026-12-16T00:00:00.000000Z";
   const std::string payload = R"({"verdict":"confirmed"})";
-  const Hash leaf =
-      merkle::leaf_hash(entry_bytes(2, EntryKind::kVerdict, "toy-a", time, payload));
+  const Hash leaf = merkle::leaf_hash(entry_bytes(2, EntryKind::kVerdict, "toy-a", time, payload));
   const std::string sql = "INSERT INTO entries VALUES (2, 'verdict', 'toy-a', '" + time + "', '" +
                           payload + "', X'" + to_hex(leaf) + "');";
   std::ofstream(dir_.file("attack.sql")) << sql;
-  ASSERT_EQ(std::system(("sqlite3 '" + dir_.file("proofline.db") + "' < '" +
-                         dir_.file("attack.sql") + "'")
-                            .c_str()),
+  ASSERT_EQ(std::system(
+                ("sqlite3 '" + dir_.file("proofline.db") + "' < '" + dir_.file("attack.sql") + "'")
+                    .c_str()),
             0);
 
   const CommandResult verify = run("verify");

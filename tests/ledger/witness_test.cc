@@ -1,6 +1,8 @@
 // The witness cosigns the first checkpoint of an origin, then only what a proof
 // shows consistent with the last one, and refuses split views, smaller sizes and
 // bad proofs without writing anything.
+#include "ledger/witness.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,7 +10,6 @@
 #include "ledger/checkpoint.h"
 #include "ledger/merkle.h"
 #include "ledger/note.h"
-#include "ledger/witness.h"
 #include "ledger_test_util.h"
 
 namespace proofline::ledger {

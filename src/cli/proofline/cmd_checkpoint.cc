@@ -32,11 +32,7 @@ void add_checkpoint(CLI::App& app) {
     auto ledger = open_for_append(ledger::resolve_ledger_path(args->ledger), args->key, options);
     ledger::StoredCheckpoint checkpoint;
     const ledger::Status status = ledger->SignCheckpoint(&checkpoint);
-    if (!status.ok()) {
-      if (!status.IsCorruption()) throw InputError(status.message());
-      std::cerr << "proofline: " << status.message() << "\n";
-      throw Exit{kExitNegative};
-    }
+    if (!status.ok()) fail(status);
     if (!args->out.empty()) write_file_atomically(args->out, checkpoint.note);
     std::cout << checkpoint.note;
   });

@@ -7,9 +7,9 @@
 #include <memory>
 
 #include "cli/command_registry.h"
+#include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "common/sha256.h"
-#include "common/atomic_file.h"
 #include "ledger/ledger.h"
 #include "ledger_access.h"
 #include "models/default_model.h"

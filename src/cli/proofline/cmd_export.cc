@@ -8,6 +8,7 @@
 #include "ledger/checkpoint.h"
 #include "ledger/signing.h"
 #include "ledger/tiles.h"
+#include "ledger_access.h"
 
 namespace proofline::cli {
 namespace {
@@ -28,10 +29,7 @@ void run_export(const ExportArgs& args) {
   status = ledger::read_checkpoint_file(args.checkpoint, &checkpoint);
   if (!status.ok()) throw InputError(status.message());
   status = ledger::check_log_signature(checkpoint, *key, args.checkpoint);
-  if (!status.ok()) {
-    std::cerr << "proofline: " << status.message() << "\n";
-    throw Exit{kExitNegative};
-  }
+  if (!status.ok()) fail(ledger::Status::Corruption(status.message()));
   ledger::Options options;
   options.read_only = true;
   options.create_if_missing = false;
@@ -45,12 +43,9 @@ void run_export(const ExportArgs& args) {
                                         " is not the one " + args.checkpoint + " signs");
   }
   ledger::tiles::ExportReport report;
-  if (status.ok()) status = ledger::tiles::export_tiles(*ledger, checkpoint, args.directory, &report);
-  if (!status.ok()) {
-    if (!status.IsCorruption()) throw InputError(status.message());
-    std::cerr << "proofline: " << status.message() << "\n";
-    throw Exit{kExitNegative};
-  }
+  if (status.ok())
+    status = ledger::tiles::export_tiles(*ledger, checkpoint, args.directory, &report);
+  if (!status.ok()) fail(status);
   std::cout << args.directory << ": " << checkpoint.body.size << " entries in " << report.bundles
             << " entry bundles and " << report.tiles << " hash tiles (c2sp.org/tlog-tiles)\n";
 }

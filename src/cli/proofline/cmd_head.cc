@@ -8,6 +8,7 @@
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
+#include "ledger_access.h"
 
 namespace proofline::cli {
 namespace {
@@ -16,6 +17,7 @@ struct HeadArgs {
   std::string ledger;
   bool publish = false;
   bool json = false;
+  std::string key;
 };
 
 void add_head(CLI::App& app) {
@@ -25,6 +27,7 @@ void add_head(CLI::App& app) {
   add_ledger_option(*cmd, &args->ledger);
   cmd->add_flag("--publish", args->publish,
                 "Also store the head in the ledger and append a tree_head entry recording it");
+  add_signing_key_option(*cmd, &args->key);
   cmd->add_flag("--json", args->json, "Print {\"size\", \"root\", \"time\"} as JSON");
   cmd->callback([args]() {
     const std::string path = ledger::resolve_ledger_path(args->ledger);
@@ -32,7 +35,13 @@ void add_head(CLI::App& app) {
     options.read_only = !args->publish;
     options.create_if_missing = false;
     std::unique_ptr<ledger::Ledger> ledger;
-    ledger::Status status = ledger::Ledger::Open(path, options, &ledger);
+    // A published head is an append: it is signed like every other.
+    ledger::Status status = ledger::Status::OK();
+    if (args->publish) {
+      ledger = open_for_append(path, args->key, options);
+    } else {
+      status = ledger::Ledger::Open(path, options, &ledger);
+    }
     ledger::TreeHead head;
     if (status.ok())
       status = args->publish ? ledger->PublishHead(&head) : ledger->CurrentHead(&head);

@@ -69,7 +69,8 @@ ledger::SignedCheckpoint checked_checkpoint(ledger::Ledger& ledger, const std::s
 void run_inclusion(const ProveArgs& args) {
   std::shared_ptr<const ledger::note::Verifier> key;
   auto ledger = open_reader(args, &key);
-  const ledger::SignedCheckpoint checkpoint = checked_checkpoint(*ledger, args.checkpoint, key.get());
+  const ledger::SignedCheckpoint checkpoint =
+      checked_checkpoint(*ledger, args.checkpoint, key.get());
   const std::uint64_t size = checkpoint.body.size;
   if (args.entry >= size) {
     cannot_prove("entry " + std::to_string(args.entry) + " is not in the tree of " +
@@ -112,7 +113,8 @@ void run_consistency(const ProveArgs& args) {
   if (!ledger::merkle::verify_consistency(old_checkpoint.body.size, new_checkpoint.body.size,
                                           old_checkpoint.body.root, new_checkpoint.body.root,
                                           proof)) {
-    cannot_prove(ledger->path() + ": the stored tree does not prove its own consistency (run "
+    cannot_prove(ledger->path() +
+                 ": the stored tree does not prove its own consistency (run "
                  "proofline verify)");
   }
   std::cout << ledger::format_proof(proof);
@@ -124,8 +126,9 @@ void add_prove(CLI::App& app) {
       "prove", "RFC 9162 inclusion and consistency proofs against signed checkpoints");
   command->require_subcommand(1);
   CLI::App* inclusion = command->add_subcommand(
-      "inclusion", "The inclusion proof of an entry in the tree a checkpoint signs (exit 1 if "
-                   "this ledger cannot prove it)");
+      "inclusion",
+      "The inclusion proof of an entry in the tree a checkpoint signs (exit 1 if "
+      "this ledger cannot prove it)");
   inclusion->add_option("--entry", args->entry, "Entry (leaf index)")->required();
   inclusion->add_option("--checkpoint", args->checkpoint, "Checkpoint file")->required();
   inclusion->add_option("--entry-out", args->entry_out,

@@ -211,16 +211,18 @@ void add_run(CLI::App& app) {
                       "Keep the job directories under this directory (default: a temporary "
                       "directory, removed after the run)");
   command->add_flag("--json", args->json, "Machine-readable output");
-  command->add_option("--executor", args->executor,
-                      "Where agents run: local (a process pool, default) or slurm (sbatch)")
+  command
+      ->add_option("--executor", args->executor,
+                   "Where agents run: local (a process pool, default) or slurm (sbatch)")
       ->check(CLI::IsMember({"local", "slurm"}));
   command->add_option("--partition", args->partition,
                       "Slurm partition (default: the cluster's default)");
   command->add_option("--spool", args->spool,
                       "Slurm spool directory, on a file system the compute nodes share "
                       "(default: ./proofline-spool)");
-  command->add_option("--sbatch-arg", args->sbatch_args,
-                      "Extra sbatch option, repeatable; write --sbatch-arg=--account=NAME")
+  command
+      ->add_option("--sbatch-arg", args->sbatch_args,
+                   "Extra sbatch option, repeatable; write --sbatch-arg=--account=NAME")
       ->allow_extra_args(false);
   command->callback([args] { run_run(*args); });
 }

@@ -3,15 +3,15 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/checkpoint.h"
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
-#include <nlohmann/json.hpp>
-#include <vector>
 
 namespace proofline::cli {
 namespace {
@@ -76,8 +76,9 @@ void finish(const VerifyArgs& args, const std::string& path, const ledger::Verif
               << ", every entry covered";
   }
   if (expected) {
-    std::cout << "; append-only extension of " << (args.checkpoint.empty() ? "the given head " : "the checkpoint ")
-              << expected->size << ":" << to_hex(expected->root);
+    std::cout << "; append-only extension of "
+              << (args.checkpoint.empty() ? "the given head " : "the checkpoint ") << expected->size
+              << ":" << to_hex(expected->root);
   }
   std::cout << "\n";
 }
@@ -110,11 +111,11 @@ void run_verify(const VerifyArgs& args) {
       if (!read.ok()) throw InputError(read.message());
       const ledger::note::Check check = ledger::note::check(checkpoint.note, witness);
       if (check != ledger::note::Check::kVerified) {
-        status = ledger::Status::Corruption(
-            args.checkpoint + ": " +
-            (check == ledger::note::Check::kNoSignature ? "not cosigned by the witness "
-                                                        : "a bad signature by the witness ") +
-            witness.name + " (" + witness_path + ")");
+        status = ledger::Status::Corruption(args.checkpoint + ": " +
+                                            (check == ledger::note::Check::kNoSignature
+                                                 ? "not cosigned by the witness "
+                                                 : "a bad signature by the witness ") +
+                                            witness.name + " (" + witness_path + ")");
       }
     }
     expected = ledger::TreeHead{checkpoint.body.size, checkpoint.body.root, ""};

@@ -11,6 +11,7 @@
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "ledger/witness.h"
+#include "ledger_access.h"
 
 namespace proofline::cli {
 namespace {
@@ -45,16 +46,14 @@ void run_cosign(const WitnessArgs& args) {
   }
   if (!status.ok()) throw InputError(status.message());
   request.state_dir = args.state;
-  request.timestamp = static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::seconds>(
-          std::chrono::system_clock::now().time_since_epoch())
-          .count());
+  request.timestamp =
+      static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::seconds>(
+                                     std::chrono::system_clock::now().time_since_epoch())
+                                     .count());
   std::string cosigned;
   status = ledger::witness::cosign(request, &cosigned);
-  if (!status.ok()) {
-    std::cerr << "proofline: witness: " << status.message() << "\n";
-    throw Exit{kExitNegative};
-  }
+  // Every refusal is a negative result: exit 1, nothing written.
+  if (!status.ok()) fail(ledger::Status::Corruption(status.message()), "witness: ");
   write_file_atomically(args.out, cosigned);
   std::cout << args.out << ": cosigned by " << request.witness_key.name << "\n";
 }

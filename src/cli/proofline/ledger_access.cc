@@ -30,6 +30,12 @@ std::unique_ptr<ledger::Ledger> open_for_append(const std::string& ledger_path,
   return ledger;
 }
 
+void fail(const ledger::Status& status, const std::string& prefix) {
+  if (!status.IsCorruption()) throw InputError(status.message());
+  std::cerr << "proofline: " << prefix << status.message() << "\n";
+  throw Exit{kExitNegative};
+}
+
 void add_unverified_option(CLI::App& command, bool* unverified) {
   command.add_flag("--unverified", *unverified,
                    "Read the ledger even if its latest signed checkpoint does not check out");

@@ -23,6 +23,11 @@ std::unique_ptr<ledger::Ledger> open_for_append(const std::string& ledger_path,
                                                 const std::string& key_flag,
                                                 ledger::Options options);
 
+/// Ends a command on a failed status: a Corruption (a negative result: tampering, a
+/// bad signature, a refused cosignature) is printed after `prefix` and exits 1;
+/// anything else is bad input (InputError, exit 2).
+[[noreturn]] void fail(const ledger::Status& status, const std::string& prefix = "");
+
 /// Adds `--unverified`: read the ledger even if its latest checkpoint does not check out.
 void add_unverified_option(CLI::App& command, bool* unverified);
 
