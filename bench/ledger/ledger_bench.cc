@@ -20,6 +20,7 @@
 #include <memory>
 #include <string>
 
+#include "common/canonical_json.h"
 #include "ledger/checkpoint.h"
 #include "ledger/ledger.h"
 #include "ledger/merkle.h"
@@ -142,6 +143,61 @@ BENCHMARK(BM_AppendBatched)
     ->UseRealTime();
 
 // The writer's appends: the same batches, each transaction ending with a signed checkpoint.
+// Baseline: what an append cost before issue 13, in the same binary: the schema-1
+// entries table, the leaf over the whole entry (payload included), no subtree
+// hashes, no signature; BEGIN IMMEDIATE ... COMMIT with synchronous=FULL.
+void BM_AppendBatchedBaselineSchema1(benchmark::State& state) {
+  const std::string path = bench_dir() + "/append-schema1.db";
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_exec(db,
+               "PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; CREATE TABLE entries (seq "
+               "INTEGER PRIMARY KEY NOT NULL, kind TEXT NOT NULL, claim_id TEXT NOT NULL, time "
+               "TEXT NOT NULL, payload TEXT NOT NULL, leaf_hash BLOB NOT NULL);",
+               nullptr, nullptr, nullptr);
+  sqlite3_stmt* insert = nullptr;
+  sqlite3_prepare_v2(db, "INSERT INTO entries VALUES (?1, ?2, ?3, ?4, ?5, ?6)", -1, &insert,
+                     nullptr);
+  const std::int64_t batch_size = state.range(0);
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::vector<NewEntry> batch;
+    for (std::int64_t j = 0; j < batch_size; ++j) batch.push_back(bench_entry(i + j));
+    state.ResumeTiming();
+    sqlite3_exec(db, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr);
+    const std::string time = "2026-12-16T00:00:00.000000Z";
+    for (const NewEntry& entry : batch) {
+      const std::string payload = canonical_json(entry.payload);
+      const nlohmann::json whole = {{"seq", i},
+                                    {"kind", "verdict"},
+                                    {"claim_id", entry.claim_id},
+                                    {"time", time},
+                                    {"payload", entry.payload}};
+      const Hash leaf = merkle::leaf_hash(canonical_json(whole));
+      sqlite3_bind_int64(insert, 1, i++);
+      sqlite3_bind_text(insert, 2, "verdict", -1, SQLITE_STATIC);
+      sqlite3_bind_text(insert, 3, entry.claim_id.c_str(), -1, SQLITE_STATIC);
+      sqlite3_bind_text(insert, 4, time.c_str(), -1, SQLITE_STATIC);
+      sqlite3_bind_text(insert, 5, payload.c_str(), -1, SQLITE_STATIC);
+      sqlite3_bind_blob(insert, 6, leaf.data(), 32, SQLITE_STATIC);
+      if (sqlite3_step(insert) != SQLITE_DONE) state.SkipWithError("insert failed");
+      sqlite3_reset(insert);
+    }
+    if (sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) {
+      state.SkipWithError("commit failed");
+    }
+  }
+  sqlite3_finalize(insert);
+  sqlite3_close(db);
+  state.SetItemsProcessed(state.iterations() * batch_size);
+}
+BENCHMARK(BM_AppendBatchedBaselineSchema1)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 void BM_AppendBatchedSigned(benchmark::State& state) {
   append_batches(state, bench_dir() + "/append-batched-signed.db", signed_options());
 }

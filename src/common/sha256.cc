@@ -19,12 +19,30 @@ struct EvpContextDeleter {
 };
 using EvpContext = std::unique_ptr<EVP_MD_CTX, EvpContextDeleter>;
 
+// The SHA-256 implementation, fetched once: EVP_sha256() looks it up on every use.
+const EVP_MD* sha256_method() {
+  static EVP_MD* const method = EVP_MD_fetch(nullptr, "SHA256", nullptr);
+  if (method == nullptr) throw std::runtime_error("OpenSSL: no SHA-256 implementation");
+  return method;
+}
+
 EvpContext new_context() {
   EvpContext context(EVP_MD_CTX_new());
-  if (!context || EVP_DigestInit_ex(context.get(), EVP_sha256(), nullptr) != 1) {
+  if (!context || EVP_DigestInit_ex(context.get(), sha256_method(), nullptr) != 1) {
     throw std::runtime_error("OpenSSL: cannot initialise SHA-256");
   }
   return context;
+}
+
+// One context per thread, reinitialised for each one-shot digest: verify and the
+// ledger's appends hash millions of short strings, and a context per digest costs
+// as much as the hashing.
+EVP_MD_CTX* reused_context() {
+  thread_local EvpContext context(EVP_MD_CTX_new());
+  if (!context || EVP_DigestInit_ex(context.get(), sha256_method(), nullptr) != 1) {
+    throw std::runtime_error("OpenSSL: cannot initialise SHA-256");
+  }
+  return context.get();
 }
 
 void update(EVP_MD_CTX* context, const void* data, std::size_t size) {
@@ -45,17 +63,17 @@ Sha256Digest finish(EVP_MD_CTX* context) {
 }  // namespace
 
 Sha256Digest sha256(std::string_view bytes) {
-  EvpContext context = new_context();
-  update(context.get(), bytes.data(), bytes.size());
-  return finish(context.get());
+  EVP_MD_CTX* context = reused_context();
+  update(context, bytes.data(), bytes.size());
+  return finish(context);
 }
 
 Sha256Digest sha256(std::uint8_t prefix, std::string_view a, std::string_view b) {
-  EvpContext context = new_context();
-  update(context.get(), &prefix, 1);
-  update(context.get(), a.data(), a.size());
-  update(context.get(), b.data(), b.size());
-  return finish(context.get());
+  EVP_MD_CTX* context = reused_context();
+  update(context, &prefix, 1);
+  update(context, a.data(), a.size());
+  update(context, b.data(), b.size());
+  return finish(context);
 }
 
 std::string to_hex(const Sha256Digest& digest) {
