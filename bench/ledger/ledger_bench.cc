@@ -147,7 +147,8 @@ BENCHMARK(BM_AppendBatched)
 // entries table, the leaf over the whole entry (payload included), no subtree
 // hashes, no signature; BEGIN IMMEDIATE ... COMMIT with synchronous=FULL.
 void BM_AppendBatchedBaselineSchema1(benchmark::State& state) {
-  const std::string path = bench_dir() + "/append-schema1.db";
+  static int run = 0;  // Google Benchmark calls this once per trial: a new file each
+  const std::string path = bench_dir() + "/append-schema1-" + std::to_string(run++) + ".db";
   sqlite3* db = nullptr;
   sqlite3_open(path.c_str(), &db);
   sqlite3_exec(db,
@@ -181,12 +182,13 @@ void BM_AppendBatchedBaselineSchema1(benchmark::State& state) {
       sqlite3_bind_text(insert, 4, time.c_str(), -1, SQLITE_STATIC);
       sqlite3_bind_text(insert, 5, payload.c_str(), -1, SQLITE_STATIC);
       sqlite3_bind_blob(insert, 6, leaf.data(), 32, SQLITE_STATIC);
-      if (sqlite3_step(insert) != SQLITE_DONE) state.SkipWithError("insert failed");
+      if (sqlite3_step(insert) != SQLITE_DONE) {
+        std::fprintf(stderr, "%s\n", sqlite3_errmsg(db));
+        std::abort();
+      }
       sqlite3_reset(insert);
     }
-    if (sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) {
-      state.SkipWithError("commit failed");
-    }
+    if (sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) std::abort();
   }
   sqlite3_finalize(insert);
   sqlite3_close(db);
