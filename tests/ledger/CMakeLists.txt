@@ -12,3 +12,13 @@ if(TARGET proofline)
 endif()
 proofline_test(ledger_integrity_constraints_test SOURCES integrity_constraints_test.cc
                LIBS ${ledger_test_libs})
+# Signed checkpoints, proofs, tiles and the witness (issue 13).
+proofline_test(ledger_note_test SOURCES note_test.cc LIBS ${ledger_test_libs})
+proofline_test(ledger_proofs_test SOURCES proofs_test.cc LIBS ${ledger_test_libs})
+proofline_test(ledger_signed_test SOURCES signed_ledger_test.cc LIBS ${ledger_test_libs})
+proofline_test(ledger_tiles_test SOURCES tiles_test.cc LIBS ${ledger_test_libs})
+proofline_test(ledger_witness_test SOURCES witness_test.cc LIBS ${ledger_test_libs})
+proofline_test(ledger_tlog_cli_test SOURCES tlog_cli_test.cc LIBS ${ledger_test_libs})
+if(TARGET proofline)
+  add_dependencies(ledger_tlog_cli_test proofline)
+endif()

@@ -14,9 +14,12 @@
 
 #include "cli/command_registry.h"
 #include "cli/proofline/run_flags.h"
+#include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
+#include "ledger/signing.h"
+#include "ledger_access.h"
 #include "models/default_model.h"
 #include "orchestrator/claim_registry.h"
 #include "orchestrator/plan.h"
@@ -36,6 +39,7 @@ struct DemoArgs {
   std::string directory = "proofline-demo";
   std::string claims = PROOFLINE_CLAIMS_DIR;
   RunFlags flags;
+  std::string key;  // signing key (--key); protected from the agents like the ledger
 };
 
 std::vector<std::string> claim_files_in(const std::string& directory) {
@@ -104,8 +108,9 @@ void run_demo(const DemoArgs& args) {
   const std::string ledger_path = (fs::path(args.directory) / "proofline.db").string();
   const std::string report_path = (fs::path(args.directory) / "CLAIMS.md").string();
 
-  std::unique_ptr<ledger::Ledger> ledger;
-  orchestrator::throw_unless_ok(ledger::Ledger::Open(ledger_path, ledger::Options{}, &ledger));
+  const std::string checkpoint_path = (fs::path(args.directory) / "checkpoint.txt").string();
+  std::unique_ptr<ledger::Ledger> ledger =
+      open_for_append(ledger_path, args.key, ledger::Options{});
   orchestrator::ClaimRegistry registry(*ledger);
   register_with_amendments(registry, claims, args.claims);
 
@@ -121,7 +126,8 @@ void run_demo(const DemoArgs& args) {
     work.push_back(std::move(jobs));
   }
   orchestrator::RunOptions options;
-  apply_run_flags(args.flags, ledger_path, {}, &options);
+  apply_run_flags(args.flags, ledger_path, {ledger::resolve_key_path(ledger_path, args.key)},
+                  &options);
   options.run_directory = run_directory;
   options.progress = stderr_is_terminal();
   const orchestrator::RunSummary summary = orchestrator::run_jobs(work, *ledger, options);
@@ -131,6 +137,11 @@ void run_demo(const DemoArgs& args) {
   if (summary.interrupted) throw Exit{128 + summary.signal};
 
   report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
+  // The run's last append signed this head; the checkpoint is published beside CLAIMS.md.
+  ledger::StoredCheckpoint checkpoint;
+  orchestrator::throw_unless_ok(ledger->SignCheckpoint(&checkpoint));
+  input.checkpoint_note = checkpoint.note;
+  write_file_atomically(checkpoint_path, checkpoint.note);
   report::write_claims_report(report_path, input);
   std::cout << "\n";
   for (const report::ClaimStatus& status : input.statuses) {
@@ -142,7 +153,9 @@ void run_demo(const DemoArgs& args) {
   std::cout << "\nReport: " << report_path << " (plots in " << args.directory << "/plots/)\n"
             << "Ledger: " << ledger_path << ", head " << input.head.size << ":"
             << to_hex(input.head.root) << "\n"
-            << "Check it: proofline verify --ledger " << ledger_path << "\n";
+            << "Checkpoint: " << checkpoint_path << " (signed by " << ledger_path << ".key)\n"
+            << "Check it: proofline verify --ledger " << ledger_path << " --checkpoint "
+            << checkpoint_path << " --key " << ledger_path << ".vkey\n";
 }
 
 void add_demo(CLI::App& app) {
@@ -155,6 +168,7 @@ void add_demo(CLI::App& app) {
   command->add_option("--claims", args->claims,
                       "Directory of claim files (default: the shipped ones)");
   add_run_flags(*command, &args->flags);
+  add_signing_key_option(*command, &args->key);
   command->callback([args] { run_demo(*args); });
 }
 

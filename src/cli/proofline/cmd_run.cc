@@ -18,6 +18,8 @@
 #include "common/input_error.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
+#include "ledger/signing.h"
+#include "ledger_access.h"
 #include "models/default_model.h"
 #include "orchestrator/claim_registry.h"
 #include "orchestrator/plan.h"
@@ -35,6 +37,7 @@ struct RunArgs {
   RunFlags flags;
   bool force = false;
   std::string ledger;
+  std::string key;  // signing key (--key); protected from the agents like the ledger
   std::string workdir;
   bool json = false;
   std::string executor = "local";
@@ -92,11 +95,10 @@ void run_run(const RunArgs& args) {
         "run: --executor slurm runs agents unconfined on the compute nodes; pass --unconfined "
         "to accept that (it is recorded in every verdict)");
 
-  std::unique_ptr<ledger::Ledger> ledger;
   ledger::Options ledger_options;
   ledger_options.create_if_missing = false;
   const std::string ledger_path = ledger::resolve_ledger_path(args.ledger);
-  orchestrator::throw_unless_ok(ledger::Ledger::Open(ledger_path, ledger_options, &ledger));
+  std::unique_ptr<ledger::Ledger> ledger = open_for_append(ledger_path, args.key, ledger_options);
   orchestrator::ClaimRegistry registry(*ledger);
   const std::vector<orchestrator::RegisteredClaim> registered = selected_claims(registry, args);
   if (registered.empty()) {
@@ -137,8 +139,9 @@ void run_run(const RunArgs& args) {
   }
 
   orchestrator::RunOptions options;
-  // An explicit signing key path (--key), when run gets one, joins the protected set here.
-  apply_run_flags(args.flags, ledger_path, /*extra_protected=*/{}, &options);
+  // The signing key, wherever --key or $PROOFLINE_KEY puts it, is out of every agent's reach.
+  apply_run_flags(args.flags, ledger_path, {ledger::resolve_key_path(ledger_path, args.key)},
+                  &options);
   options.force = args.force;
   options.run_directory = run_directory.path;
   options.keep_run_directory = run_directory.keep;
@@ -215,6 +218,7 @@ void add_run(CLI::App& app) {
   add_run_flags(*command, &args->flags);
   command->add_flag("--force", args->force, "Run jobs whose exact inputs already have a verdict");
   add_ledger_option(*command, &args->ledger);
+  add_signing_key_option(*command, &args->key);
   command->add_option("--workdir", args->workdir,
                       "Keep the job directories under this directory (default: a temporary "
                       "directory, removed after the run)");
