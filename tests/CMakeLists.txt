@@ -20,7 +20,7 @@ function(proofline_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir common ffsm studies plot ledger rules claims orchestrator slurm agents report e2e demo)
+foreach(dir common ffsm studies plot ledger rules claims orchestrator slurm agents report e2e demo cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,6 +1,8 @@
-add_library(proofline_cli_support STATIC command_registry.cc)
+add_library(proofline_cli_support STATIC command_registry.cc help_export.cc)
 target_include_directories(proofline_cli_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(proofline_cli_support PUBLIC CLI11::CLI11 proofline_common)
+# --version prints the project version.
+target_compile_definitions(proofline_cli_support PRIVATE PROOFLINE_VERSION="${PROJECT_VERSION}")
 
 # Command files register themselves (command_registry.h); they are linked as object
 # files into the program, never through a static library that could drop them.
@@ -9,6 +11,10 @@ add_executable(ffsm ${ffsm_command_sources})
 target_link_libraries(ffsm PRIVATE proofline_cli_support PkgConfig::RSVG)
 if(TARGET proofline_ffsm)
   target_link_libraries(ffsm PRIVATE proofline_ffsm)
+endif()
+# The build-stamped commit (kProjectCommit) for --version.
+if(TARGET proofline_orchestrator)
+  target_link_libraries(ffsm PRIVATE proofline_orchestrator)
 endif()
 
 file(GLOB proofline_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proofline/*.cc)

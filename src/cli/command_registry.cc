@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 
@@ -37,8 +39,65 @@ void add_registered_commands(const std::string& program, CLI::App& app) {
   for (const Registered& command : commands) command.add(app);
 }
 
+namespace {
+
+// The first word that is not an option or an option's value: the subcommand.
+std::string first_word(const CLI::App& app, int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") return i + 1 < argc ? argv[i + 1] : "";
+    if (arg.empty() || arg[0] != '-') return arg;
+    if (arg.find('=') != std::string::npos) continue;
+    const CLI::Option* option = app.get_option_no_throw(arg);
+    if (option && option->get_type_size() != 0) ++i;  // skip its value
+  }
+  return "";
+}
+
+int levenshtein(const std::string& a, const std::string& b) {
+  std::vector<int> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    int diagonal = row[0];
+    row[0] = static_cast<int>(i);
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const int above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string nearest_command(const CLI::App& app, const std::string& word) {
+  std::string best;
+  int best_distance = std::max<int>(2, static_cast<int>(word.size()) / 3) + 1;
+  for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; })) {
+    const int distance = levenshtein(word, command->get_name());
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = command->get_name();
+    }
+  }
+  return best;
+}
+
 int run_program(CLI::App& app, int argc, char** argv) {
   const std::string program = app.get_name();
+  const std::string word = first_word(app, argc, argv);
+  bool known = false;
+  const std::vector<const CLI::App*> commands =
+      static_cast<const CLI::App&>(app).get_subcommands([](const CLI::App*) { return true; });
+  for (const CLI::App* command : commands) known = known || command->check_name(word);
+  if (!word.empty() && !commands.empty() && !known) {
+    const std::string nearest = nearest_command(app, word);
+    std::cerr << program << ": unknown command '" << word << "'"
+              << (nearest.empty() ? "" : "; did you mean '" + nearest + "'?")
+              << " (see " << program << " --help)\n";
+    return kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
     return 0;
@@ -68,5 +127,47 @@ void add_ledger_option(CLI::App& command, std::string* path) {
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+void add_version_flag(CLI::App& app, const std::string& commit, int protocol) {
+  app.set_version_flag("--version",
+                       app.get_name() + " " PROOFLINE_VERSION " (commit " + commit + ", protocol " +
+                           std::to_string(protocol) + ")",
+                       "Print the version, the commit built from and the protocol version");
+}
+
+void add_global_ledger_option(CLI::App& app) {
+  app.add_option_function<std::string>(
+         "--ledger",
+         [](const std::string& path) { ::setenv("PROOFLINE_LEDGER", path.c_str(), 1); },
+         "Ledger file for the command (default: $PROOFLINE_LEDGER, else proofline.db)")
+      ->type_name("FILE");
+}
+
+std::string seconds_text(double seconds) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", seconds);
+  return std::string(buffer) + " s";
+}
+
+namespace {
+void clear_negative_zero(nlohmann::json& value) {
+  if (value.is_number_float() && value.get<double>() == 0.0) {
+    value = 0.0;
+  } else if (value.is_structured()) {
+    for (nlohmann::json& child : value) clear_negative_zero(child);
+  }
+}
+}  // namespace
+
+std::string json_text(const nlohmann::json& document, int indent) {
+  nlohmann::json copy = document;
+  clear_negative_zero(copy);
+  return copy.dump(indent);
+}
+
+std::string count_text(std::size_t count, const std::string& singular, const std::string& plural) {
+  return std::to_string(count) + " " +
+         (count == 1 ? singular : plural.empty() ? singular + "s" : plural);
+}
 
 }  // namespace proofline::cli

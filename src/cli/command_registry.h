@@ -11,6 +11,8 @@
 // proofline::cli::Exit{status} for a non-zero status, or InputError for bad input.
 
 #include <functional>
+#include <nlohmann/json.hpp>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -45,5 +47,27 @@ void add_ledger_option(CLI::App& command, std::string* path);
 
 /// Whether stdout / stderr is a terminal (progress lines only on a terminal).
 bool stderr_is_terminal();
+
+/// Adds `--version` to the program: "PROGRAM VERSION (commit COMMIT, protocol N)".
+void add_version_flag(CLI::App& app, const std::string& commit, int protocol);
+
+/// Adds `--ledger FILE` before the subcommand (`proofline --ledger X status`): it
+/// sets $PROOFLINE_LEDGER for the command, whose own --ledger still wins.
+void add_global_ledger_option(CLI::App& app);
+
+/// The known subcommand nearest to `word` by edit distance, or empty when none is
+/// within a third of the word's length (at least 2 edits).
+std::string nearest_command(const CLI::App& app, const std::string& word);
+
+/// A duration in seconds with 3 significant digits: "0.0123 s", "1.23 s", "123 s".
+std::string seconds_text(double seconds);
+
+/// `document` as text for stdout (`indent` as nlohmann's dump), with every -0.0
+/// written as 0: a reader (and a diff) should not see a sign on zero.
+std::string json_text(const nlohmann::json& document, int indent = 2);
+
+/// "1 claim", "3 claims".
+std::string count_text(std::size_t count, const std::string& singular,
+                       const std::string& plural = "");
 
 }  // namespace proofline::cli

@@ -30,6 +30,9 @@ struct AgentSpec {
   nlohmann::json params = nlohmann::json::object();
   /// A skeptic's own pre-registered refutation condition, if any.
   std::optional<std::string> refutes_if;
+  /// Extra input files (paths or globs relative to the claim file) whose contents
+  /// enter the job's inputs key, e.g. a module the agent imports.
+  std::vector<std::string> inputs;
 };
 
 struct Claim {
@@ -44,6 +47,8 @@ struct Claim {
   std::vector<AgentSpec> rebuilds;
   std::vector<AgentSpec> skeptics;
   int quorum = 1;
+  /// Extra inputs of every job of the claim (as AgentSpec::inputs).
+  std::vector<std::string> inputs;
 
   std::string source_path;   // the file it was read from
   nlohmann::json document;   // the document exactly as read

@@ -1,5 +1,6 @@
 #include "orchestrator/judge.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -25,9 +26,16 @@ std::string joined(const std::vector<std::string>& names) {
   return out;
 }
 
-std::string with_missing(std::string reason, const std::vector<std::string>& missing) {
-  if (missing.empty()) return reason;
-  return reason + " (not reported: " + joined(missing) + ")";
+// Names only the missing metrics the rule reads: the others cannot matter.
+std::string with_missing(std::string reason, const std::vector<std::string>& missing,
+                         const rules::Rule& rule) {
+  const std::vector<std::string> used = rule.metrics_used();
+  std::vector<std::string> needed;
+  for (const std::string& name : missing) {
+    if (std::find(used.begin(), used.end(), name) != used.end()) needed.push_back(name);
+  }
+  if (needed.empty()) return reason;
+  return reason + " (not reported: " + joined(needed) + ")";
 }
 
 std::string seconds_text(std::chrono::milliseconds duration) {
@@ -107,7 +115,7 @@ VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& re
   if (has_top_level || result.variants.empty()) {
     const rules::RuleVerdict verdict = rule.evaluate(result.metrics.values);
     record.verdict = rules::to_string(verdict.decision);
-    record.reason = with_missing(verdict.reason, result.metrics.missing);
+    record.reason = with_missing(verdict.reason, result.metrics.missing, rule);
     record.lets = lets_json(verdict.lets);
     if (context.refutes_if)
       record.refutes_if = truth_json(rule.evaluate(*context.refutes_if, result.metrics.values));
@@ -122,7 +130,7 @@ VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& re
     variant.metrics = reported.metrics.json;
     const rules::RuleVerdict verdict = rule.evaluate(reported.metrics.values);
     variant.verdict = rules::to_string(verdict.decision);
-    variant.reason = with_missing(verdict.reason, reported.metrics.missing);
+    variant.reason = with_missing(verdict.reason, reported.metrics.missing, rule);
     variant.lets = lets_json(verdict.lets);
     if (context.refutes_if)
       variant.refutes_if = truth_json(rule.evaluate(*context.refutes_if, reported.metrics.values));

@@ -1,6 +1,11 @@
 #include "orchestrator/plan.h"
 
+#include <glob.h>
+
+#include <cstdio>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "common/canonical_json.h"
 #include "common/input_error.h"
@@ -37,17 +42,73 @@ std::uint32_t seed_of(const Job& job) {
          (std::uint32_t{digest[2]} << 8) | std::uint32_t{digest[3]};
 }
 
-std::string inputs_key_of(const Job& job) {
-  const json inputs = {{"agent_sha256", job.agent_sha256}, {"claim_hash", job.claim_hash},
-                       {"model_sha256", job.model_sha256}, {"params", job.params},
-                       {"role", to_string(job.role)},      {"roster_index", job.roster_index}};
-  return sha256_hex(canonical_json(inputs));
-}
-
 bool is_readable_file(const std::string& path) {
   std::error_code error;
   return fs::is_regular_file(path, error);
 }
+
+std::string inputs_key_of(const Job& job) {
+  json inputs = {{"agent_sha256", job.agent_sha256}, {"claim_hash", job.claim_hash},
+                 {"model_sha256", job.model_sha256}, {"params", job.params},
+                 {"role", to_string(job.role)},      {"roster_index", job.roster_index}};
+  // Only a job that declares extra inputs gets the key, so no other key changes.
+  if (!job.extra_inputs.is_null()) inputs["extra_inputs"] = job.extra_inputs;
+  return sha256_hex(canonical_json(inputs));
+}
+
+// The commit of the git repository holding `directory` ("-dirty" with uncommitted
+// changes to tracked files), or "" outside a repository. Asked of git once per
+// directory and process.
+std::string repository_commit(const std::string& directory) {
+  static std::mutex mutex;
+  static std::map<std::string, std::string> known;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (auto it = known.find(directory); it != known.end()) return it->second;
+  std::string quoted = "'";
+  for (char c : directory) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted += "'";
+  auto read = [](const std::string& command) {
+    std::string out;
+    if (FILE* pipe = ::popen(command.c_str(), "r")) {
+      char buffer[256];
+      while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+      ::pclose(pipe);
+    }
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+    return out;
+  };
+  std::string commit = read("git -C " + quoted + " rev-parse HEAD 2>/dev/null");
+  if (commit.size() == 40 &&
+      !read("git -C " + quoted + " status --porcelain --untracked-files=no 2>/dev/null").empty()) {
+    commit += "-dirty";
+  }
+  if (commit.size() < 40) commit.clear();
+  known[directory] = commit;
+  return commit;
+}
+
+// {pattern: {file: sha256}} for every declared pattern, files relative to `base`
+// (a pattern matching nothing maps to {}, so a file appearing changes the key too).
+json extra_inputs_of(const std::vector<std::string>& patterns, const std::string& base) {
+  json inputs = json::object();
+  for (const std::string& pattern : patterns) {
+    json files = json::object();
+    const fs::path absolute = fs::path(pattern).is_absolute() ? fs::path(pattern)
+                                                               : fs::path(base) / pattern;
+    glob_t matches{};
+    if (::glob(absolute.string().c_str(), 0, nullptr, &matches) == 0) {
+      for (std::size_t i = 0; i < matches.gl_pathc; ++i) {
+        const std::string path = matches.gl_pathv[i];
+        if (!is_readable_file(path)) continue;
+        files[fs::path(path).lexically_relative(base).string()] = sha256_file_hex(path);
+      }
+    }
+    ::globfree(&matches);
+    inputs[pattern] = std::move(files);
+  }
+  return inputs;
+}
+
 
 class Planner {
  public:
@@ -130,6 +191,10 @@ class Planner {
         }
       }
     }
+    std::vector<std::string> patterns = claim_.inputs;
+    patterns.insert(patterns.end(), spec.inputs.begin(), spec.inputs.end());
+    if (!patterns.empty()) job.extra_inputs = extra_inputs_of(patterns, base_);
+    job.claim_commit = repository_commit(base_);
     job.seed = seed_of(job);
     job.inputs_key = inputs_key_of(job);
     return job;

@@ -34,8 +34,14 @@ struct Job {
   /// Deterministic: derived from the claim hash, role, roster index and params, so
   /// a rebuilt agent binary gets the same seed. In [0, 2^32).
   std::uint32_t seed = 0;
+  /// The commit of the git repository holding the claim file ("" outside one): the
+  /// user's own code, recorded beside Proofline's commit in the provenance.
+  std::string claim_commit;
+  /// The declared extra inputs (claim and agent "inputs"): {pattern: {file: sha256}},
+  /// files relative to the claim's directory; null when none is declared.
+  nlohmann::json extra_inputs;
   /// Hex SHA-256 of canonical JSON {claim_hash, agent_sha256, model_sha256, params,
-  /// role, roster_index}; also the job id.
+  /// role, roster_index} plus extra_inputs when declared; also the job id.
   std::string inputs_key;
   /// Empty when planned fully; otherwise why the agent or model could not be
   /// hashed (only with PlanOptions::tolerate_missing).

@@ -95,6 +95,7 @@ VerdictRecord record_for(const Job& job) {
   record.provenance.model_path = job.model_path;
   record.provenance.model_sha256 = job.model_sha256;
   record.provenance.project_commit = project_commit();
+  record.provenance.claim_commit = job.claim_commit;
   record.provenance.host = host_name();
   return record;
 }

@@ -45,6 +45,7 @@ struct Provenance {
   std::string model_path;
   std::string model_sha256;
   std::string project_commit;
+  std::string claim_commit;    // the claim file's repository commit; "" outside git
   std::string host;
   std::string start_time;      // UTC ISO 8601
   std::string end_time;
@@ -79,7 +80,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VariantRecord, label, params, me
                                                 reason, lets, refutes_if)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Provenance, agent_path, agent_sha256, agent_name,
                                                 agent_version, model_path, model_sha256,
-                                                project_commit, host, start_time, end_time,
+                                                project_commit, claim_commit, host,
+                                                start_time, end_time,
                                                 exit_status, stderr_tail)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VerdictRecord, claim_hash, claim_version, role,
                                                 roster_index, agent, params, inputs_key, verdict,

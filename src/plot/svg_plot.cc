@@ -12,8 +12,10 @@
 namespace proofline::plot {
 namespace {
 
+// Twelve colours told apart by hue and lightness (Tableau 10 and two dark tones).
 constexpr const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
-                                    "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+                                    "#9467bd", "#8c564b", "#e377c2", "#17becf",
+                                    "#7f7f7f", "#bcbd22", "#393b79", "#000000"};
 constexpr int kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
 
 // Plot-area margins in pixels; the legend sits in the right margin.
@@ -22,10 +24,29 @@ constexpr double kMarginTop = 42.0;
 constexpr double kMarginBottom = 56.0;
 constexpr double kLegendWidth = 190.0;
 
+// Advance widths of DejaVu Sans (the font the SVG asks for first) in 1/2048 em,
+// for ASCII 32..126; text is laid out with them so that it fits the canvas.
+constexpr int kDejaVuAdvance[95] = {
+    651,  821,  942,  1716, 1303, 1946, 1597, 563,  799,  799,  1024, 1716, 651,  739,  651,
+    690,  1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 690,  690,  1716, 1716,
+    1716, 1087, 2048, 1401, 1405, 1430, 1577, 1294, 1178, 1587, 1540, 604,  604,  1343, 1141,
+    1767, 1532, 1612, 1235, 1612, 1423, 1300, 1251, 1499, 1401, 2025, 1403, 1251, 1403, 799,
+    690,  799,  1716, 1024, 1024, 1255, 1300, 1126, 1300, 1260, 721,  1300, 1298, 569,  569,
+    1186, 569,  1995, 1298, 1253, 1300, 1300, 842,  1067, 803,  1298, 1212, 1675, 1212, 1212,
+    1075, 1303, 690,  1303, 1716};
+// Any other character (α, σ, ⊕, …): as wide as the widest common glyphs.
+constexpr int kOtherAdvance = 1716;
+
 std::string number(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.2f", value);
   return buffer;
+}
+
+// Pixel sizes are whole numbers unless the layout made them otherwise.
+std::string number_or_int(double value) {
+  if (value == std::floor(value)) return std::to_string(static_cast<long long>(value));
+  return number(value);
 }
 
 std::string tick_label(double value, double step) {
@@ -105,15 +126,16 @@ Range make_range(const Axis& axis, double data_lo, double data_hi) {
 
 class Canvas {
  public:
-  Canvas(const Figure& figure, Range x, Range y)
+  Canvas(const Figure& figure, Range x, Range y, double width, double height,
+         double legend_width)
       : x_(std::move(x)),
         y_(std::move(y)),
         x_log_(figure.x_axis.log_scale),
         y_log_(figure.y_axis.log_scale),
         left_(kMarginLeft),
         top_(kMarginTop),
-        right_(figure.width - kLegendWidth),
-        bottom_(figure.height - kMarginBottom) {}
+        right_(width - legend_width),
+        bottom_(height - kMarginBottom) {}
 
   double px(double x) const { return left_ + fraction(x, x_, x_log_) * (right_ - left_); }
   double py(double y) const { return bottom_ - fraction(y, y_, y_log_) * (bottom_ - top_); }
@@ -170,6 +192,28 @@ std::vector<std::string> polyline_pieces(const Canvas& canvas, const std::vector
 }
 
 }  // namespace
+
+double text_width(std::string_view text, double font_size) {
+  double units = 0.0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x80 && c < 0xC0) continue;  // a UTF-8 continuation byte
+    units += (c >= 32 && c <= 126) ? kDejaVuAdvance[c - 32] : kOtherAdvance;
+  }
+  return units / 2048.0 * font_size;
+}
+
+std::string fit_text(const std::string& text, double font_size, double width) {
+  if (text_width(text, font_size) <= width) return text;
+  const std::string ellipsis = "…";
+  std::string cut = text;
+  while (!cut.empty() && text_width(cut + ellipsis, font_size) > width) {
+    cut.pop_back();
+    while (!cut.empty() && (static_cast<unsigned char>(cut.back()) & 0xC0) == 0x80) cut.pop_back();
+    if (!cut.empty() && static_cast<unsigned char>(cut.back()) >= 0xC0) cut.pop_back();
+  }
+  return cut + ellipsis;
+}
 
 std::string escape_xml(std::string_view text) {
   std::string out;
@@ -272,18 +316,47 @@ std::string render_svg(const Figure& figure) {
   for (const ReferenceLine& r : figure.reference_lines) {
     if (usable(r.y, y_log)) extend(r.y, &y_lo, &y_hi);
   }
+  // Layout: the legend is as wide as its longest entry (the canvas grows to keep
+  // the plot area at least kMinPlotWidth wide) and as tall as its rows; every
+  // other text is cut with "…" where it would leave the canvas.
+  double longest = 0.0;
+  std::size_t rows = figure.series.size() + figure.reference_lines.size() + figure.bands.size();
+  for (const Series& s : figure.series) longest = std::max(longest, text_width(s.label, 12));
+  for (const ReferenceLine& r : figure.reference_lines) {
+    longest = std::max(longest, text_width(r.label, 12));
+  }
+  for (const Band& b : figure.bands) longest = std::max(longest, text_width(b.label, 12));
+  constexpr double kMinPlotWidth = 360.0;
+  constexpr double kMaxLegendWidth = 420.0;
+  const double legend_width =
+      std::min(kMaxLegendWidth, std::max(kLegendWidth, 14.0 + 30.0 + longest + 10.0));
+  const double plot_width =
+      std::min(kMinPlotWidth, figure.width - kMarginLeft - kLegendWidth);  // never narrower
+  const double width = std::max<double>(figure.width, kMarginLeft + plot_width + legend_width);
+  const double height =
+      std::max<double>(figure.height, kMarginTop + 8.0 + 20.0 * rows + kMarginBottom);
+  const double legend_text_width = legend_width - 14.0 - 30.0 - 6.0;
   const Canvas canvas(figure, make_range(figure.x_axis, x_lo, x_hi),
-                      make_range(figure.y_axis, y_lo, y_hi));
+                      make_range(figure.y_axis, y_lo, y_hi), width, height, legend_width);
+  double title_size = 15.0;
+  while (title_size > 11.0 && text_width(figure.title, title_size) > width - 16.0) {
+    title_size -= 1.0;
+  }
+  const std::string title = fit_text(figure.title, title_size, width - 16.0);
+  const double title_x = std::clamp((canvas.left() + canvas.right()) / 2,
+                                    8.0 + text_width(title, title_size) / 2,
+                                    width - 8.0 - text_width(title, title_size) / 2);
 
   std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << figure.width << "\" height=\""
-      << figure.height << "\" viewBox=\"0 0 " << figure.width << ' ' << figure.height
-      << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << number_or_int(width)
+      << "\" height=\"" << number_or_int(height) << "\" viewBox=\"0 0 " << number_or_int(width)
+      << ' ' << number_or_int(height)
+      << "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"12\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text class=\"title\" x=\"" << number((canvas.left() + canvas.right()) / 2)
-      << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">" << escape_xml(figure.title)
-      << "</text>\n";
+      << "<text class=\"title\" x=\"" << number(title_x)
+      << "\" y=\"24\" text-anchor=\"middle\" font-size=\"" << title_size << "\">"
+      << escape_xml(title) << "</text>\n";
 
   // grid and ticks
   const double x_step = canvas.x_range().ticks.size() >= 2
@@ -317,12 +390,13 @@ std::string render_svg(const Figure& figure) {
       << "\" width=\"" << number(canvas.right() - canvas.left()) << "\" height=\""
       << number(canvas.bottom() - canvas.top()) << "\" fill=\"none\" stroke=\"#222222\"/>\n";
   svg << "<text class=\"x-label\" x=\"" << number((canvas.left() + canvas.right()) / 2) << "\" y=\""
-      << number(figure.height - 14.0) << "\" text-anchor=\"middle\">"
-      << escape_xml(axis_title(figure.x_axis)) << "</text>\n";
+      << number(height - 14.0) << "\" text-anchor=\"middle\">"
+      << escape_xml(fit_text(axis_title(figure.x_axis), 12, canvas.right() - canvas.left()))
+      << "</text>\n";
   const double y_mid = (canvas.top() + canvas.bottom()) / 2;
   svg << "<text class=\"y-label\" x=\"18\" y=\"" << number(y_mid)
       << "\" text-anchor=\"middle\" transform=\"rotate(-90 18 " << number(y_mid) << ")\">"
-      << escape_xml(axis_title(figure.y_axis)) << "</text>\n";
+      << escape_xml(fit_text(axis_title(figure.y_axis), 12, height - 16.0)) << "</text>\n";
 
   // data, clipped to the plot area
   svg << "<defs><clipPath id=\"plot-area\"><rect x=\"" << number(canvas.left()) << "\" y=\""
@@ -385,7 +459,8 @@ std::string render_svg(const Figure& figure) {
   const double lx = canvas.right() + 14;
   auto entry = [&](const std::string& label, const std::string& swatch) {
     svg << swatch << "<text class=\"legend-entry\" x=\"" << number(lx + 30) << "\" y=\""
-        << number(row + 4) << "\">" << escape_xml(label) << "</text>\n";
+        << number(row + 4) << "\">" << escape_xml(fit_text(label, 12, legend_text_width))
+        << "</text>\n";
     row += 20;
   };
   for (std::size_t k = 0; k < figure.series.size(); ++k) {
@@ -405,7 +480,14 @@ std::string render_svg(const Figure& figure) {
                        "\" fill-opacity=\"" + std::to_string(b.opacity) + "\"/>");
   }
   svg << "</g>\n</svg>\n";
-  return svg.str();
+  // Every text gets an id (t0, t1, ...) so that a renderer can be asked for its box.
+  std::string out = svg.str();
+  int text_index = 0;
+  for (std::size_t at = out.find("<text "); at != std::string::npos;
+       at = out.find("<text ", at + 6)) {
+    out.insert(at + 6, "id=\"t" + std::to_string(text_index++) + "\" ");
+  }
+  return out;
 }
 
 void write_svg(const std::string& path, const Figure& figure) {

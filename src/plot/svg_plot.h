@@ -100,7 +100,11 @@ struct Figure {
 };
 
 /// The SVG document for `figure` (UTF-8, with an XML declaration). Every text is
-/// escaped for XML.
+/// escaped for XML, has an id "t0", "t1", ... and fits the canvas: the legend is as
+/// wide as its longest label (the canvas grows for it, up to a limit past which
+/// labels are cut with "…"), the canvas is as tall as the legend, and a title or
+/// axis label too long is set smaller, then cut. Text is measured with DejaVu Sans,
+/// the first font the document names.
 /// \throws std::invalid_argument if a series' x and y (or a band's arrays) differ
 ///         in length, if the size is below 200×150 px, or if an explicit axis limit
 ///         is not finite, not increasing, or not positive on a log axis.
@@ -118,6 +122,14 @@ std::vector<double> nice_ticks(double lo, double hi, int target_count = 6);
 /// Ticks for a log axis over [lo, hi] (0 < lo < hi): the powers of ten inside,
 /// or, when fewer than two fit, nice linear ticks.
 std::vector<double> log_ticks(double lo, double hi);
+
+/// The advance width in pixels of `text` (UTF-8) set in DejaVu Sans at `font_size`
+/// px; characters outside ASCII count as wide ones, so it errs on the wide side.
+double text_width(std::string_view text, double font_size);
+
+/// `text`, cut at the end with "…" so that text_width(result) <= `width` (whole
+/// characters only; "…" alone when nothing else fits).
+std::string fit_text(const std::string& text, double font_size, double width);
 
 /// `text` with &, <, >, " and ' replaced by XML entities.
 std::string escape_xml(std::string_view text);

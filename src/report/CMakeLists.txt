@@ -8,3 +8,8 @@ if(TARGET proofline_models)
   target_link_libraries(proofline_report PUBLIC proofline_models)
   target_compile_definitions(proofline_report PRIVATE PROOFLINE_HAVE_DEFAULT_MODEL=1)
 endif()
+# The HTML view renders CLAIMS.md with cmark-gfm and its table extension (Debian
+# libcmark-gfm-dev, libcmark-gfm-extensions-dev).
+pkg_check_modules(CMARK_GFM REQUIRED IMPORTED_TARGET libcmark-gfm)
+find_library(CMARK_GFM_EXTENSIONS cmark-gfm-extensions REQUIRED)
+target_link_libraries(proofline_report PRIVATE PkgConfig::CMARK_GFM ${CMARK_GFM_EXTENSIONS})

@@ -12,6 +12,7 @@
 #include "common/input_error.h"
 #include "orchestrator/runner.h"
 #include "plot/svg_plot.h"
+#include "report/explanation.h"
 
 namespace proofline::report {
 namespace {
@@ -25,9 +26,7 @@ using orchestrator::VerdictRecord;
 
 std::string number_text(double value) {
   if (!std::isfinite(value)) return "—";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.4g", value);
-  return buffer;
+  return plain_number(value);
 }
 
 std::string json_value_text(const json& value) {
@@ -57,6 +56,9 @@ std::string lets_text(const json& lets) {
 }
 
 std::string anchor_of(const std::string& id) { return "claim-" + id; }
+
+// Params longer than this leave the agents table for a line under it.
+constexpr std::size_t kLongParams = 40;
 
 // ------------------------------------------------------------------- series
 
@@ -89,10 +91,12 @@ std::string plot_group_of(const std::string& metric) {
   return sigma == std::string::npos ? metric : metric.substr(0, sigma) + "sigma";
 }
 
+// The x axis names what the agent reported; a unit only where the name says it.
 plot::Axis x_axis_for(const std::string& x_name) {
-  if (x_name == "alpha") return {"length scale α", "1"};
-  if (x_name == "theta3_deg") return {"elbow angle θ3", "deg"};
-  return {x_name, ""};
+  if (x_name.size() > 4 && x_name.compare(x_name.size() - 4, 4, "_deg") == 0) {
+    return {x_name.substr(0, x_name.size() - 4), "deg"};
+  }
+  return {x_name.empty() ? "x" : x_name, ""};
 }
 
 std::string file_safe(const std::string& text) {
@@ -128,17 +132,53 @@ struct Curve {
 // One figure per plot group of a claim, with a curve for every job and metric of the
 // group; a single-metric group measured by several agents on the same x also gets
 // the band between their smallest and largest values.
-std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus& status) {
+// The claim's "plots" declaration naming `metric`, if any.
+const json* declared_plot(const json& plots, const std::string& metric) {
+  if (!plots.is_array()) return nullptr;
+  for (const json& plot : plots) {
+    if (!plot.is_object() || !plot.contains("metrics")) continue;
+    for (const json& name : plot["metrics"]) {
+      if (name == metric) return &plot;
+    }
+  }
+  return nullptr;
+}
+
+std::string declared_text(const json& object, const char* key) {
+  return object.is_object() && object.contains(key) && object[key].is_string()
+             ? object[key].get<std::string>()
+             : "";
+}
+
+std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus& status,
+                                                              const json& plots) {
   std::map<std::string, std::vector<std::pair<std::string, Curve>>>
       groups;  // group -> (metric, curve)
-  for (const JobStatus& job : status.jobs) {
-    if (!job.verdict) continue;
-    const json& metrics = job.verdict->record.metrics;
-    if (!metrics.is_object()) continue;
+  std::map<std::string, int> label_uses;  // a legend never shows one label twice
+  auto add_curves = [&](const json& metrics, const std::string& label, const std::string& agent) {
+    if (!metrics.is_object()) return;
     for (const auto& [name, value] : metrics.items()) {
       std::optional<SeriesView> series = series_of(value);
       if (!series || series->x.empty()) continue;
-      groups[plot_group_of(name)].push_back({name, Curve{job_label(job), job.agent, *series}});
+      const int use = ++label_uses[label + "\n" + name];
+      const std::string unique = use == 1 ? label : label + " (" + std::to_string(use) + ")";
+      const json* declared = declared_plot(plots, name);
+      std::string group = plot_group_of(name);
+      if (declared) {  // named by its metrics: "sigma_arm-sigma_gamma"
+        group.clear();
+        for (const json& metric : (*declared)["metrics"]) {
+          group += (group.empty() ? "" : "-") + metric.get<std::string>();
+        }
+      }
+      groups[group].push_back({name, Curve{unique, agent, *series}});
+    }
+  };
+  for (const JobStatus& job : status.jobs) {
+    if (!job.verdict) continue;
+    add_curves(job.verdict->record.metrics, job_label(job), job.agent);
+    for (const orchestrator::VariantRecord& variant : job.verdict->record.variants) {
+      add_curves(variant.metrics, job_label(job) + " " + variant.label,
+                 job.agent + " " + variant.label);
     }
   }
   std::vector<std::pair<std::string, plot::Figure>> figures;
@@ -175,6 +215,22 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
       figure.series.emplace_back(label, curve.series.x, curve.series.y);
     }
     figure.y_axis.log_scale = all_positive && std::isfinite(lowest) && highest > 20 * lowest;
+    // What the claim declares wins: its title, axis labels, units and log scale.
+    if (const json* declared = declared_plot(plots, curves.front().first)) {
+      if (!declared_text(*declared, "title").empty()) {
+        figure.title = status.id + ": " + declared_text(*declared, "title");
+      }
+      for (auto [key, axis] : {std::pair<const char*, plot::Axis*>{"x", &figure.x_axis},
+                               std::pair<const char*, plot::Axis*>{"y", &figure.y_axis}}) {
+        if (!declared->contains(key)) continue;
+        const json& spec = (*declared)[key];
+        if (!declared_text(spec, "label").empty()) axis->label = declared_text(spec, "label");
+        if (spec.contains("unit")) axis->unit = declared_text(spec, "unit");
+        if (spec.contains("log") && spec["log"].is_boolean()) {
+          axis->log_scale = spec["log"].get<bool>() && (key[0] == 'x' || all_positive);
+        }
+      }
+    }
 
     if (single_metric && curves.size() >= 2) {
       const std::vector<double>& x = curves.front().second.series.x;
@@ -232,13 +288,74 @@ class Writer {
         origin = json_value_text(claim->latest().document["origin"]);
       }
       out_ << "| [" << markdown_text(status.id) << "](#" << anchor_of(status.id) << ") | **"
-           << status.status << "** | " << (status.ancestors_hold ? "yes" : "no") << " | "
+           << status.status << "**" << amended_marker(status) << " | " << ancestors_cell(status)
+           << " | "
            << markdown_text(status.rebuilds.verdict.empty() ? "—" : status.rebuilds.verdict) << " "
            << status.rebuilds.agree << "/" << status.rebuilds.total << " | "
            << status.skeptics.refuted << "/" << status.skeptics.total << " | "
            << (status.stale ? "yes" : "no") << " | " << origin << " |\n";
     }
     out_ << "\n";
+    amendment_notes();
+  }
+
+  // "yes" / "no" when the claim declares ancestors, "none declared" otherwise.
+  std::string ancestors_cell(const ClaimStatus& status) const {
+    const RegisteredClaim* claim = find_claim(input_.contents, status.id);
+    const bool declares = claim && claim->latest().document.contains("depends_on") &&
+                          !claim->latest().document["depends_on"].empty();
+    if (!declares) return "none declared";
+    return status.ancestors_hold ? "yes" : "no";
+  }
+
+  // The status of each earlier version that has verdicts, by the same synthesis.
+  std::vector<std::pair<const RegisteredVersion*, std::string>> earlier_statuses(
+      const ClaimStatus& status) const {
+    std::vector<std::pair<const RegisteredVersion*, std::string>> earlier;
+    const RegisteredClaim* claim = find_claim(input_.contents, status.id);
+    if (!claim || claim->versions.size() < 2) return earlier;
+    const std::vector<RecordedVerdict> verdicts = verdicts_of(input_.contents, status.id);
+    for (const RegisteredVersion& version : claim->versions) {
+      if (&version == &claim->latest()) continue;
+      bool judged = false;
+      for (const RecordedVerdict& verdict : verdicts) {
+        judged = judged || (verdict.record.claim_version == version.version &&
+                            verdict.record.claim_hash == version.hash);
+      }
+      if (!judged) continue;
+      try {
+        ClaimInput old;
+        old.claim = orchestrator::claim_from_registered(*claim, version);
+        old.version = version.version;
+        earlier.emplace_back(&version, synthesize({old}, verdicts).front().status);
+      } catch (const std::exception&) {
+        earlier.emplace_back(&version, "(rule no longer compiles)");
+      }
+    }
+    return earlier;
+  }
+
+  std::string amended_marker(const ClaimStatus& status) const {
+    return earlier_statuses(status).empty() ? "" : " (amended after a verdict)";
+  }
+
+  void amendment_notes() {
+    bool any = false;
+    for (const ClaimStatus& status : input_.statuses) {
+      const auto earlier = earlier_statuses(status);
+      if (earlier.empty()) continue;
+      if (!any) out_ << "Amended after a verdict:\n\n";
+      any = true;
+      const RegisteredClaim* claim = find_claim(input_.contents, status.id);
+      out_ << "- " << markdown_text(status.id) << " is at version " << status.version << " ("
+           << status.status << ", reason: " << markdown_text(claim->latest().reason)
+           << "); earlier:";
+      for (const auto& [version, old_status] : earlier) {
+        out_ << " version " << version->version << " was " << old_status << ";";
+      }
+      out_ << " every version's verdicts stay in the ledger.\n";
+    }
+    if (any) out_ << "\n";
   }
 
   void claim_section(const ClaimStatus& status) {
@@ -281,7 +398,10 @@ class Writer {
         out_ << "; " << markdown_text(id) << " is not registered";
       out_ << ".\n\n";
     }
+    rule_ = claim ? rule_of(*claim, claim->latest()) : std::nullopt;
+    used_ = rule_ ? rule_->metrics_used() : std::vector<std::string>{};
     if (claim) rule_section(*claim);
+    why_section(status);
     agents_table(status);
     measurement_tables(status);
     variant_tables(status);
@@ -317,10 +437,45 @@ class Writer {
     }
   }
 
+  // Each job's comparisons with both sides and margins; a skeptic by its variants.
+  void why_section(const ClaimStatus& status) {
+    bool heading = false;
+    for (const JobStatus& job : status.jobs) {
+      if (!job.verdict) continue;
+      const VerdictRecord& record = job.verdict->record;
+      if (!heading) {
+        out_ << "### Why\n\n";
+        heading = true;
+      }
+      out_ << "- " << markdown_text(job_label(job)) << ": ";
+      if (job.role == "skeptic" && !record.variants.empty()) {
+        out_ << markdown_text(variants_summary(record)) << "; refutes: "
+             << (job.refutes ? "**yes**" : "no");
+        for (const std::string& why : job.refutations) out_ << " (" << markdown_text(why) << ")";
+        out_ << "\n";
+        continue;
+      }
+      out_ << "**" << markdown_text(record.verdict) << "**";
+      if (record.verdict == orchestrator::kError) {
+        out_ << " — " << markdown_text(record.reason) << "\n";
+        continue;
+      }
+      if (rule_) {
+        for (const std::string& text : branch_texts(*rule_, record.metrics)) {
+          out_ << "; " << markdown_text(text);
+        }
+      }
+      if (job.role == "skeptic") out_ << "; refutes: " << (job.refutes ? "**yes**" : "no");
+      out_ << "\n";
+    }
+    if (heading) out_ << "\n";
+  }
+
   void agents_table(const ClaimStatus& status) {
     out_ << "### Agents\n\n";
     out_ << "| job | role | agent | params | verdict | reason | key values | refutes | entry |\n";
     out_ << "|---|---|---|---|---|---|---|---|---|\n";
+    std::vector<std::pair<std::string, std::string>> long_params;
     for (const JobStatus& job : status.jobs) {
       out_ << "| " << markdown_text(job_label(job)) << " | " << job.role << " | "
            << markdown_text(job.agent) << " | ";
@@ -334,11 +489,19 @@ class Writer {
         refutes = job.refutes ? "**yes**" : "no";
         for (const std::string& why : job.refutations) refutes += ": " + markdown_text(why);
       }
-      out_ << code(record.params.dump()) << " | **" << markdown_text(record.verdict) << "** | "
-           << markdown_text(record.reason) << " | " << lets_text(record.lets) << " | " << refutes
-           << " | " << job.verdict->seq << " |\n";
+      const std::string params = record.params.dump();
+      if (params.size() > kLongParams) long_params.emplace_back(job_label(job), params);
+      const std::string verdict = job.role == "skeptic" && !record.variants.empty()
+                                      ? markdown_text(variants_summary(record))
+                                      : "**" + markdown_text(record.verdict) + "**";
+      out_ << (params.size() > kLongParams ? std::string("see below") : code(params)) << " | "
+           << verdict << " | " << markdown_text(needed_reason(record.reason, used_)) << " | "
+           << lets_text(record.lets) << " | " << refutes << " | " << job.verdict->seq << " |\n";
     }
     out_ << "\n";
+    for (const auto& [label, params] : long_params) {
+      out_ << "Params of " << markdown_text(label) << ": " << code(params) << "\n\n";
+    }
   }
 
   // For each job, its series metrics grouped by shared x, one table per group, and
@@ -411,7 +574,8 @@ class Writer {
       out_ << "|---|---|---|---|---|---|\n";
       for (const orchestrator::VariantRecord& variant : job.verdict->record.variants) {
         out_ << "| " << markdown_text(variant.label) << " | " << code(variant.params.dump())
-             << " | " << markdown_text(variant.verdict) << " | " << markdown_text(variant.reason)
+             << " | " << markdown_text(variant.verdict) << " | "
+             << markdown_text(needed_reason(variant.reason, used_))
              << " | " << lets_text(variant.lets) << " | " << json_value_text(variant.refutes_if)
              << " |\n";
       }
@@ -420,11 +584,32 @@ class Writer {
   }
 
   void plot_section(const ClaimStatus& status) {
-    std::vector<std::pair<std::string, plot::Figure>> figures = figures_for(status);
+    const RegisteredClaim* claim = find_claim(input_.contents, status.id);
+    const json plots = claim && claim->latest().document.contains("plots")
+                           ? claim->latest().document["plots"]
+                           : json::array();
+    std::vector<std::pair<std::string, plot::Figure>> figures = figures_for(status, plots);
     if (figures.empty()) return;
     out_ << "### Plots\n\n";
     for (auto& [file, figure] : figures) {
       const std::string relative = options_.plots_directory + "/" + file;
+      if (options_.inline_plots) {  // an HTML block: it runs to the next blank line
+        std::string svg = plot::render_svg(figure);
+        svg.erase(0, svg.find("<svg"));
+        std::string compact;  // no blank line may end the block early
+        for (char c : svg) compact += c == '\n' ? ' ' : c;
+        // Ids are per document in HTML: each plot's get a prefix of their own.
+        const std::string prefix = "plot" + std::to_string(++inline_plot_count_) + "-";
+        for (const std::string& from : {std::string("id=\""), std::string("url(#")}) {
+          for (std::size_t at = compact.find(from); at != std::string::npos;
+               at = compact.find(from, at + from.size() + prefix.size())) {
+            compact.insert(at + from.size(), prefix);
+          }
+        }
+        out_ << "<div class=\"plot\" role=\"img\" aria-label=\"" << plot::escape_xml(figure.title)
+             << "\">" << compact << "</div>\n\n";
+        continue;
+      }
       out_ << "![" << markdown_text(figure.title) << "](" << relative << ")\n\n";
       plots_.emplace_back(relative, plot::render_svg(figure));
     }
@@ -437,8 +622,13 @@ class Writer {
     for (const JobStatus& job : status.jobs) {
       if (!job.verdict) continue;
       const orchestrator::Provenance& p = job.verdict->record.provenance;
+      // A job shows a model only when it has one: it names it, or it is a built agent
+      // (which reads the default robot model); a user's own agent gets none shown.
+      const bool has_model = job.verdict->record.params.contains("model") ||
+                             job.agent.find('/') == std::string::npos;
       out_ << "| " << markdown_text(job_label(job)) << " | " << code(short_hash(p.agent_sha256))
-           << " | " << code(short_hash(p.model_sha256)) << " | "
+           << " | " << (has_model && !p.model_sha256.empty() ? code(short_hash(p.model_sha256)) : "—")
+           << " | "
            << markdown_text(p.agent_name + " " + p.agent_version) << " | " << markdown_text(p.host)
            << " | " << markdown_text(p.start_time) << " | " << markdown_text(p.end_time) << " | "
            << p.exit_status << " | " << job.verdict->seq << " |\n";
@@ -451,8 +641,24 @@ class Writer {
     std::sort(commits.begin(), commits.end());
     commits.erase(std::unique(commits.begin(), commits.end()), commits.end());
     for (std::size_t i = 0; i < commits.size(); ++i) out_ << (i ? ", " : "") << code(commits[i]);
-    out_ << (commits.empty() ? "none yet" : "") << ". Full hashes: `proofline show "
-         << markdown_text(status.id) << "`.\n\n";
+    out_ << (commits.empty() ? "none yet" : "") << ".";
+    std::vector<std::string> claim_commits;
+    for (const JobStatus& job : status.jobs) {
+      if (job.verdict && !job.verdict->record.provenance.claim_commit.empty()) {
+        claim_commits.push_back(job.verdict->record.provenance.claim_commit);
+      }
+    }
+    std::sort(claim_commits.begin(), claim_commits.end());
+    claim_commits.erase(std::unique(claim_commits.begin(), claim_commits.end()),
+                        claim_commits.end());
+    if (!claim_commits.empty()) {
+      out_ << " Commit of the claim's own repository: ";
+      for (std::size_t i = 0; i < claim_commits.size(); ++i) {
+        out_ << (i ? ", " : "") << code(claim_commits[i]);
+      }
+      out_ << ".";
+    }
+    out_ << " Full hashes: `proofline show " << markdown_text(status.id) << "`.\n\n";
   }
 
   void ledger_section() {
@@ -470,6 +676,9 @@ class Writer {
   const ReportOptions& options_;
   std::ostringstream out_;
   std::vector<std::pair<std::string, std::string>> plots_;
+  int inline_plot_count_ = 0;
+  std::optional<rules::Rule> rule_;  // the claim being written's rule
+  std::vector<std::string> used_;    // the metrics that rule reads
 };
 
 std::string utc_now() {

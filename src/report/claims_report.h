@@ -35,6 +35,9 @@ struct ReportOptions {
   /// Folder of the plots, relative to CLAIMS.md.
   std::string plots_directory = "plots";
   bool plots = true;
+  /// Plots as inline <svg> blocks in the text instead of files (for the HTML view);
+  /// RenderedReport::plots is then empty.
+  bool inline_plots = false;
 };
 
 /// Renders CLAIMS.md and its plots. Claims appear in the order of `statuses`.

@@ -254,9 +254,17 @@ class Synthesis {
       explained = true;
     }
     if (!explained && model_known && planned->inputs_key != record.inputs_key) {
-      status.stale_reasons.push_back(name + " inputs changed since its verdict (inputs_key " +
-                                     short_hash(record.inputs_key) + " -> " +
-                                     short_hash(planned->inputs_key) + ")");
+      std::string declared;  // the extra inputs are the usual cause when there are any
+      if (planned->extra_inputs.is_object()) {
+        for (const auto& item : planned->extra_inputs.items()) {
+          declared += (declared.empty() ? "" : ", ") + item.key();
+        }
+      }
+      status.stale_reasons.push_back(
+          name + " inputs changed since its verdict (" +
+          (declared.empty() ? std::string() : "declared inputs " + declared + "; ") +
+          "inputs_key " + short_hash(record.inputs_key) + " -> " +
+          short_hash(planned->inputs_key) + ")");
     }
   }
 

@@ -1,6 +1,7 @@
 add_library(proofline_rules
   check.cc
   evaluator.cc
+  explain.cc
   expression.cc
   functions.cc
   lexer.cc

@@ -4,6 +4,7 @@
 
 #include "rules/check.h"
 #include "rules/evaluator.h"
+#include "rules/explain.h"
 #include "rules/expression.h"
 #include "rules/functions.h"
 #include "rules/parser.h"
@@ -163,6 +164,30 @@ RuleVerdict Rule::evaluate(const MetricSet& metrics) const {
     verdict.reason = "neither branch holds";
   }
   return verdict;
+}
+
+std::vector<Comparison> Rule::comparisons(const MetricSet& metrics) const {
+  const LetValues lets = compute_lets(lets_, metrics, nullptr);
+  const Environment environment{&metrics, &lets};
+  std::vector<Comparison> out;
+  collect_comparisons(*confirmed_, "confirmed", environment, &out);
+  collect_comparisons(*broken_, "broken", environment, &out);
+  return out;
+}
+
+std::vector<std::string> Rule::metrics_used() const {
+  std::set<std::string> lets_read, metrics;
+  collect_let_names(*confirmed_, &lets_read);
+  collect_let_names(*broken_, &lets_read);
+  collect_metric_names(*confirmed_, &metrics);
+  collect_metric_names(*broken_, &metrics);
+  // A let may read earlier lets: walk them from the last definition back.
+  for (auto it = lets_.rbegin(); it != lets_.rend(); ++it) {
+    if (lets_read.count(it->first) == 0) continue;
+    collect_let_names(*it->second, &lets_read);
+    collect_metric_names(*it->second, &metrics);
+  }
+  return {metrics.begin(), metrics.end()};
 }
 
 Truth Rule::evaluate(const Condition& condition, const MetricSet& metrics) const {

@@ -83,6 +83,24 @@ struct Truth {
 
 class Expression;  // compiled expression (expression.h)
 
+/// One comparison of a rule branch (`a >= b`, `x < 2`) with both sides evaluated,
+/// for a report that says why a verdict came out as it did.
+struct Comparison {
+  std::string branch;  // "confirmed" | "broken"
+  std::string left;    // source text of each side, e.g. "arm_gain", "1.2"
+  std::string op;      // as written: "<", "<=", ">", ">=", "==", "!="
+  std::string right;
+  /// Side values; empty when undefined or not a scalar (the reason says why).
+  std::optional<double> left_value;
+  std::optional<double> right_value;
+  /// Whether it holds; empty when a side is undefined.
+  std::optional<bool> holds;
+  /// How far it holds (positive) or fails (negative): left − right for > and >=,
+  /// right − left for < and <=; empty for == and != and undefined sides.
+  std::optional<double> margin;
+  std::string reason;  // set when a side is undefined
+};
+
 /// A single compiled boolean expression, such as a skeptic's `refutes_if`.
 /// It may refer to the rule's lets (pass the rule it belongs to) and metrics.
 class Condition {
@@ -123,6 +141,13 @@ class Rule {
 
   /// The let names in definition order (for Condition::compile).
   std::vector<std::string> let_names() const;
+
+  /// Every comparison of the confirmed branch, then of the broken branch, in
+  /// source order, with both sides evaluated on `metrics` (lets computed first).
+  std::vector<Comparison> comparisons(const MetricSet& metrics) const;
+
+  /// The metric names the rule reads, directly or through its lets.
+  std::vector<std::string> metrics_used() const;
 
   const RuleText& text() const { return text_; }
 

@@ -1,6 +1,7 @@
 // ffsm factorize: the determinant factorization det J = c·[c2 + b1·c23 + b2·s234]·s3·s5,
 // fitted on the actual det J at random configurations, per α.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 
@@ -48,17 +49,19 @@ void run_factorize(const FactorizeArgs& args) {
                       {"relative_residual", f.relative_residual[i]},
                       {"samples_used", f.samples_used[i]}});
     }
-    std::cout << nlohmann::json{{"rows", rows},
-                                {"max_coefficient_error", f.max_coefficient_error},
-                                {"holds", holds}}
-                     .dump(2)
+    std::cout << json_text(nlohmann::json{{"rows", rows},
+                                          {"max_coefficient_error", f.max_coefficient_error},
+                                          {"holds", holds}})
               << "\n";
   } else {
     for (std::size_t i = 0; i < f.alpha.size(); ++i) {
+      // "c2 + 0.875200*c23 - 0.296862*s234": the sign goes into the operator.
       std::printf(
-          "alpha %.4g: det J = %.6g * [c2 + %.6f*c23 + %.6f*s234] * s3 * s5   "
+          "alpha %.4g: det J = %.6g * [c2 %c %.6f*c23 %c %.6f*s234] * s3 * s5   "
           "(A2^2*A3 = %.6g, A3/A2 = %.6f, D5/A2 = %.6f; residual %.2g over %d samples)\n",
-          f.alpha[i], f.constant[i], f.coefficient_c23[i], f.coefficient_s234[i],
+          f.alpha[i], f.constant[i], f.coefficient_c23[i] < 0 ? '-' : '+',
+          std::abs(f.coefficient_c23[i]), f.coefficient_s234[i] < 0 ? '-' : '+',
+          std::abs(f.coefficient_s234[i]),
           f.expected_constant[i], f.expected_c23[i], f.expected_s234[i], f.relative_residual[i],
           f.samples_used[i]);
     }

@@ -76,12 +76,19 @@ std::string render_heat_map_svg(const HeatMap& map) {
     return std::clamp(static_cast<int>(t * (kLevels - 1) + 0.5), 0, kLevels - 1);
   };
 
-  const int width = kLeft + kPlot + kBarGap + kBar + 90;
+  // The colour bar's labels (decades, the floor) set the column its title stands in.
+  const std::string floor_label = "floor " + number(map.floor);
+  double label_width = plot::text_width("1e-10", 13);
+  if (map.floor > lo && map.floor < hi) {
+    label_width = std::max(label_width, plot::text_width(floor_label, 13));
+  }
+  const int bar_title_x = kLeft + kPlot + kBarGap + kBar + 8 + static_cast<int>(label_width) + 8;
+  const int width = bar_title_x + 24;
   const int height = kTop + kPlot + 70;
   std::string svg = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(width) +
          "\" height=\"" + std::to_string(height) +
-         "\" font-family=\"sans-serif\" font-size=\"13\">\n";
+         "\" font-family=\"DejaVu Sans, sans-serif\" font-size=\"13\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg += "<text x=\"" + std::to_string(kLeft + kPlot / 2) +
          "\" y=\"28\" text-anchor=\"middle\" font-size=\"15\">" + plot::escape_xml(map.title) +
@@ -150,10 +157,10 @@ std::string render_heat_map_svg(const HeatMap& map) {
     svg += "<line x1=\"" + std::to_string(bar_x - 4) + "\" y1=\"" + number(y) + "\" x2=\"" +
            std::to_string(bar_x + kBar + 4) + "\" y2=\"" + number(y) +
            "\" stroke=\"red\" stroke-width=\"2\"/>\n";
-    svg += "<text x=\"" + std::to_string(bar_x + kBar + 8) + "\" y=\"" + number(y + 4) +
-           "\" fill=\"red\">floor " + number(map.floor) + "</text>\n";
+    svg += "<text id=\"floor-label\" x=\"" + std::to_string(bar_x + kBar + 8) + "\" y=\"" +
+           number(y + 4) + "\" fill=\"red\">" + plot::escape_xml(floor_label) + "</text>\n";
   }
-  svg += "<text transform=\"translate(" + std::to_string(bar_x + kBar + 75) + "," +
+  svg += "<text id=\"bar-title\" transform=\"translate(" + std::to_string(bar_title_x) + "," +
          std::to_string(kTop + kPlot / 2) +
          ") rotate(90)\" text-anchor=\"middle\">σ_min(Γ) (log scale; " +
          (n > blocks ? "block minimum" : "per cell") + ", below " + number(lo) +

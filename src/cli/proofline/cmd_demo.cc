@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli/command_registry.h"
 #include "common/input_error.h"
@@ -29,6 +30,7 @@ struct DemoArgs {
   std::string directory = "proofline-demo";
   std::string claims = PROOFLINE_CLAIMS_DIR;
   int jobs = 0;
+  bool json = false;  // one JSON document on stdout instead of the text
 };
 
 std::vector<std::string> claim_files_in(const std::string& directory) {
@@ -57,8 +59,10 @@ void run_demo(const DemoArgs& args) {
   std::unique_ptr<ledger::Ledger> ledger;
   orchestrator::throw_unless_ok(ledger::Ledger::Open(ledger_path, ledger::Options{}, &ledger));
   orchestrator::ClaimRegistry registry(*ledger);
+  std::ostringstream unused;  // --json prints one document, so the lines go nowhere
+  std::ostream& text = args.json ? static_cast<std::ostream&>(unused) : std::cout;
   for (const orchestrator::RegisterResult& result : registry.register_claims(claims)) {
-    std::cout << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
+    text << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
               << ", version " << result.version << "\n";
   }
 
@@ -78,13 +82,31 @@ void run_demo(const DemoArgs& args) {
   options.run_directory = run_directory;
   options.progress = stderr_is_terminal();
   const orchestrator::RunSummary summary = orchestrator::run_jobs(work, *ledger, options);
-  std::cout << "run: " << summary.recorded << " jobs recorded (" << summary.errors << " ERROR), "
-            << summary.skipped << " already recorded, in "
-            << std::chrono::duration<double>(summary.elapsed).count() << " s\n";
+  const double seconds = std::chrono::duration<double>(summary.elapsed).count();
+  text << "run: " << count_text(summary.recorded, "job") << " recorded (" << summary.errors
+       << " ERROR), " << summary.skipped << " already recorded, in " << seconds_text(seconds)
+       << "\n";
   if (summary.interrupted) throw Exit{128 + summary.signal};
 
   report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
   report::write_claims_report(report_path, input);
+  if (args.json) {
+    nlohmann::json statuses = nlohmann::json::array();
+    for (const report::ClaimStatus& status : input.statuses) {
+      statuses.push_back(report::status_json(status));
+    }
+    std::cout << json_text(nlohmann::json{{"report", report_path},
+                                {"ledger", ledger_path},
+                                {"head", {{"size", input.head.size},
+                                          {"root", to_hex(input.head.root)}}},
+                                {"run", {{"recorded", summary.recorded},
+                                         {"errors", summary.errors},
+                                         {"skipped", summary.skipped},
+                                         {"elapsed_seconds", seconds}}},
+                                {"claims", statuses}})
+              << "\n";
+    return;
+  }
   std::cout << "\n";
   for (const report::ClaimStatus& status : input.statuses) {
     std::cout << "  " << status.id << ": " << status.status << " (rebuilds "
@@ -109,6 +131,7 @@ void add_demo(CLI::App& app) {
                       "Directory of claim files (default: the shipped ones)");
   command->add_option("--jobs,-j", args->jobs, "Agents running at once (default: cores)")
       ->check(CLI::PositiveNumber);
+  command->add_flag("--json", args->json, "One JSON document on stdout instead of the summary");
   command->callback([args] { run_demo(*args); });
 }
 

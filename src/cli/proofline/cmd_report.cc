@@ -7,6 +7,7 @@
 #include "ledger/ledger.h"
 #include "orchestrator/claim_registry.h"
 #include "report/claims_report.h"
+#include "report/html_report.h"
 
 namespace proofline::cli {
 namespace {
@@ -15,9 +16,12 @@ struct ReportArgs {
   std::string ledger;
   std::string output = "CLAIMS.md";
   bool no_plots = false;
+  bool json = false;
+  bool html = false;
 };
 
-void run_report(const ReportArgs& args) {
+void run_report(ReportArgs args) {
+  if (args.html && args.output == "CLAIMS.md") args.output = "CLAIMS.html";
   std::unique_ptr<ledger::Ledger> ledger;
   ledger::Options options;
   options.create_if_missing = false;
@@ -27,9 +31,26 @@ void run_report(const ReportArgs& args) {
   report_options.plots = !args.no_plots;
   const report::ReportInput input =
       report::gather_report_input(*ledger, orchestrator::PlanOptions{});
-  report::write_claims_report(args.output, input, report_options);
-  std::cout << "wrote " << args.output << " (" << input.statuses.size() << " claims, ledger head "
-            << input.head.size << ":" << to_hex(input.head.root) << ")\n";
+  if (args.html) {
+    report::write_html_report(args.output, input, report_options);
+  } else {
+    report::write_claims_report(args.output, input, report_options);
+  }
+  if (args.json) {
+    nlohmann::json claims = nlohmann::json::array();
+    for (const report::ClaimStatus& status : input.statuses) {
+      claims.push_back(report::status_json(status));
+    }
+    std::cout << json_text(nlohmann::json{{"output", args.output},
+                                {"plots", !args.no_plots},
+                                {"head", {{"size", input.head.size},
+                                          {"root", to_hex(input.head.root)}}},
+                                {"claims", claims}})
+              << "\n";
+    return;
+  }
+  std::cout << "wrote " << args.output << " (" << count_text(input.statuses.size(), "claim")
+            << ", ledger head " << input.head.size << ":" << to_hex(input.head.root) << ")\n";
 }
 
 void add_report(CLI::App& app) {
@@ -37,8 +58,12 @@ void add_report(CLI::App& app) {
   CLI::App* command =
       app.add_subcommand("report", "Write CLAIMS.md (and plots/ beside it) from the ledger");
   add_ledger_option(*command, &args->ledger);
-  command->add_option("-o,--output", args->output, "Report file (default CLAIMS.md)");
+  command->add_option("-o,--output", args->output,
+                      "Report file (default CLAIMS.md, with --html CLAIMS.html)");
+  command->add_flag("--html", args->html,
+                    "One self-contained HTML file: the same content, plots as inline SVG");
   command->add_flag("--no-plots", args->no_plots, "Do not write the SVG plots");
+  command->add_flag("--json", args->json, "Machine-readable summary of what was written");
   command->callback([args] { run_report(*args); });
 }
 

@@ -2,11 +2,14 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
+#include <set>
 
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "orchestrator/claim_registry.h"
+#include "common/atomic_file.h"
+#include "report/gating.h"
 #include "report/ledger_status.h"
 #include "report/synthesis.h"
 
@@ -16,6 +19,8 @@ namespace {
 struct StatusArgs {
   std::string ledger;
   bool json = false;
+  std::vector<std::string> fail_on;  // gate states (report/gating.h)
+  std::string junit;                 // JUnit XML file, if asked
 };
 
 void print_text(const std::vector<report::ClaimStatus>& statuses) {
@@ -40,7 +45,23 @@ void print_text(const std::vector<report::ClaimStatus>& statuses) {
   }
 }
 
+// --fail-on and --junit: exit 1 when a claim is in a gated state.
+void apply_gate(const StatusArgs& args, const std::vector<report::ClaimStatus>& statuses) {
+  const std::set<std::string> gate = report::parse_gate(args.fail_on);
+  if (!args.junit.empty()) write_file_atomically(args.junit, report::junit_xml(statuses, gate));
+  int failing = 0;
+  for (const report::ClaimStatus& status : statuses) {
+    if (!report::failed_states(status, gate).empty()) ++failing;
+  }
+  if (failing > 0) {
+    std::cerr << "proofline status: " << failing << (failing == 1 ? " claim is" : " claims are")
+              << " in a --fail-on state\n";
+    throw Exit{1};
+  }
+}
+
 void run_status(const StatusArgs& args) {
+  report::parse_gate(args.fail_on);  // a bad --fail-on is exit 2 before any work
   std::unique_ptr<ledger::Ledger> ledger;
   ledger::Options options;
   options.create_if_missing = false;
@@ -50,13 +71,15 @@ void run_status(const StatusArgs& args) {
       report::current_statuses(*ledger, orchestrator::PlanOptions{});
   if (!args.json) {
     print_text(statuses);
+    apply_gate(args, statuses);
     return;
   }
   nlohmann::json out = {{"claims", nlohmann::json::array()}};
   for (const report::ClaimStatus& status : statuses) {
     out["claims"].push_back(report::status_json(status));
   }
-  std::cout << out.dump(2) << "\n";
+  std::cout << json_text(out) << "\n";
+  apply_gate(args, statuses);
 }
 
 void add_status(CLI::App& app) {
@@ -65,6 +88,13 @@ void add_status(CLI::App& app) {
       "status", "Per claim: status, rebuild agreement, skeptic refutations, staleness and why");
   add_ledger_option(*command, &args->ledger);
   command->add_flag("--json", args->json, "Machine-readable output");
+  command
+      ->add_option("--fail-on", args->fail_on,
+                   "Exit 1 when a claim is in one of these states: comma-separated BROKEN, "
+                   "CONTESTED, INCOMPLETE, INCONCLUSIVE, CONFIRMED, STALE")
+      ->delimiter(',');
+  command->add_option("--junit", args->junit,
+                      "Write JUnit XML: one testcase per claim, a failure for a --fail-on state");
   command->callback([args] { run_status(*args); });
 }
 

@@ -2,11 +2,30 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/command_registry.h"
+#include "cli/help_export.h"
+#include "orchestrator/plan.h"
+#include "orchestrator/runner.h"
+
+// The EXIT STATUS section of the man page (README.md has the same table).
+constexpr const char* kExitStatus =
+    ".TP\n.B 0\nSuccess.\n"
+    ".TP\n.B 1\nA completed command whose result is negative: \\fBstatus \\-\\-fail\\-on\\fR found a "
+    "claim in a listed state, \\fBverify\\fR found a bad entry or a head the ledger does not "
+    "extend.\n"
+    ".TP\n.B 2\nBad input or usage: one line on stderr names the file, the line:column or JSON "
+    "path, and what was expected.\n"
+    ".TP\n.B 3\nAn internal error.\n"
+    ".TP\n.B 128+N\n\\fBrun\\fR or \\fBdemo\\fR stopped by signal N; verdicts already recorded "
+    "stay.\n";
 
 int main(int argc, char** argv) {
   CLI::App app{"Proofline: pre-registered claims, independent agents, a tamper-evident ledger",
                "proofline"};
   app.require_subcommand(1);
+  proofline::cli::add_version_flag(app, proofline::orchestrator::project_commit(),
+                                   proofline::orchestrator::kProtocolVersion);
+  proofline::cli::add_global_ledger_option(app);
   proofline::cli::add_registered_commands("proofline", app);
+  proofline::cli::add_help_export_commands(app, kExitStatus);
   return proofline::cli::run_program(app, argc, argv);
 }

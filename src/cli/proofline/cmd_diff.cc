@@ -1,0 +1,162 @@
+// proofline diff: what changed between two versions of a claim (rule, agents,
+// params), or between two ledger states given by their sizes (statuses, verdicts).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.h"
+#include "common/input_error.h"
+#include "ledger/ledger.h"
+#include "orchestrator/claim_registry.h"
+#include "report/diff.h"
+#include "report/ledger_status.h"
+
+namespace proofline::cli {
+namespace {
+
+using nlohmann::json;
+
+struct DiffArgs {
+  std::string ledger;
+  bool json = false;
+  // claim
+  std::string id;
+  int from_version = 0;  // 0: the version before to_version
+  int to_version = 0;    // 0: the latest
+  // ledger
+  std::string from_state;
+  std::string to_state;  // empty: the ledger now
+};
+
+std::unique_ptr<ledger::Ledger> open_ledger(const std::string& flag) {
+  std::unique_ptr<ledger::Ledger> ledger;
+  ledger::Options options;
+  options.create_if_missing = false;
+  orchestrator::throw_unless_ok(
+      ledger::Ledger::Open(ledger::resolve_ledger_path(flag), options, &ledger));
+  return ledger;
+}
+
+std::string value_text(const json& value) { return value.is_null() ? "—" : value.dump(); }
+
+void run_claim_diff(const DiffArgs& args) {
+  auto ledger = open_ledger(args.ledger);
+  const std::optional<orchestrator::RegisteredClaim> claim =
+      orchestrator::ClaimRegistry(*ledger).find(args.id);
+  if (!claim) throw InputError("diff claim: no claim \"" + args.id + "\" is registered");
+  const int latest = claim->latest().version;
+  const int to = args.to_version ? args.to_version : latest;
+  const int from = args.from_version ? args.from_version : to - 1;
+  auto version = [&](int number, const char* option) -> const orchestrator::RegisteredVersion& {
+    for (const auto& v : claim->versions) {
+      if (v.version == number) return v;
+    }
+    throw InputError("diff claim " + args.id + ": " + option + ": expected a version from 1 to " +
+                     std::to_string(latest) + ", found " + std::to_string(number));
+  };
+  const auto& before = version(from, "--from");
+  const auto& after = version(to, "--to");
+  const std::vector<report::DocumentChange> changes =
+      report::diff_documents(before.document, after.document);
+  if (args.json) {
+    json out = {{"claim", args.id}, {"from", from}, {"to", to}, {"reason", after.reason},
+                {"changes", json::array()}};
+    for (const auto& change : changes) out["changes"].push_back(report::to_json(change));
+    std::cout << json_text(out) << "\n";
+    return;
+  }
+  std::cout << args.id << ": version " << from << " -> " << to
+            << (after.reason.empty() ? "" : " (reason: " + after.reason + ")") << "\n";
+  if (changes.empty()) std::cout << "  no change\n";
+  for (const auto& change : changes) {
+    std::cout << "  " << change.section << " " << change.path << ": ";
+    if (change.op == "add") {
+      std::cout << "added " << value_text(change.to) << "\n";
+    } else if (change.op == "remove") {
+      std::cout << "removed " << value_text(change.from) << "\n";
+    } else {
+      std::cout << value_text(change.from) << " -> " << value_text(change.to) << "\n";
+    }
+  }
+}
+
+// A state is a ledger size for now; checkpoint files can be accepted here later.
+std::uint64_t state_size(const std::string& text, const char* option, std::uint64_t size_now) {
+  std::size_t used = 0;
+  unsigned long long value = 0;
+  try {
+    value = std::stoull(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size() || text[0] == '-') {
+    throw InputError(std::string("diff ledger: ") + option +
+                     ": expected a ledger size (a number of entries), found '" + text + "'");
+  }
+  if (value > size_now) {
+    throw InputError(std::string("diff ledger: ") + option + ": expected a size up to " +
+                     std::to_string(size_now) + " (the ledger now), found " + text);
+  }
+  return value;
+}
+
+void run_ledger_diff(const DiffArgs& args) {
+  auto ledger = open_ledger(args.ledger);
+  ledger::TreeHead head;
+  orchestrator::throw_unless_ok(ledger->CurrentHead(&head));
+  const std::uint64_t from = state_size(args.from_state, "--from", head.size);
+  const std::uint64_t to =
+      args.to_state.empty() ? head.size : state_size(args.to_state, "--to", head.size);
+  const report::LedgerContents contents = report::read_ledger_contents(*ledger);
+  const std::vector<report::StatusChange> changes =
+      report::diff_statuses(report::prefix_of(contents, from), report::prefix_of(contents, to));
+  if (args.json) {
+    json out = {{"from", from}, {"to", to}, {"claims", json::array()}};
+    for (const auto& change : changes) out["claims"].push_back(report::to_json(change));
+    std::cout << json_text(out) << "\n";
+    return;
+  }
+  std::cout << "ledger size " << from << " -> " << to << ": "
+            << count_text(changes.size(), "claim") << " changed\n";
+  for (const auto& change : changes) {
+    std::cout << "  " << change.id << ": " << (change.from.empty() ? "(new)" : change.from);
+    if (change.from_version) std::cout << " (version " << change.from_version << ")";
+    std::cout << " -> " << change.to << " (version " << change.to_version << ")\n";
+    for (const auto& job : change.jobs) {
+      std::cout << "    " << job.job << ": " << (job.from.empty() ? "no verdict" : job.from)
+                << " -> " << (job.to.empty() ? "no verdict" : job.to) << "\n";
+    }
+  }
+}
+
+void add_diff(CLI::App& app) {
+  auto args = std::make_shared<DiffArgs>();
+  CLI::App* command = app.add_subcommand(
+      "diff", "What changed: between two versions of a claim, or two ledger states");
+  command->require_subcommand(1);
+
+  CLI::App* claim = command->add_subcommand(
+      "claim", "Rule, agents and params between two registered versions of a claim");
+  claim->add_option("ID", args->id, "Claim id")->required();
+  claim->add_option("--from", args->from_version, "Version (default: the one before --to)")
+      ->check(CLI::PositiveNumber);
+  claim->add_option("--to", args->to_version, "Version (default: the latest)")
+      ->check(CLI::PositiveNumber);
+  add_ledger_option(*claim, &args->ledger);
+  claim->add_flag("--json", args->json, "Machine-readable output");
+  claim->callback([args] { run_claim_diff(*args); });
+
+  CLI::App* states = command->add_subcommand(
+      "ledger", "Claim statuses and job verdicts that changed between two ledger sizes");
+  states->add_option("--from", args->from_state, "Ledger size (entries) of the earlier state")
+      ->required();
+  states->add_option("--to", args->to_state, "Ledger size of the later state (default: now)");
+  add_ledger_option(*states, &args->ledger);
+  states->add_flag("--json", args->json, "Machine-readable output");
+  states->callback([args] { run_ledger_diff(*args); });
+}
+
+const CommandRegistration kRegistration("proofline", 55, add_diff);
+
+}  // namespace
+}  // namespace proofline::cli

@@ -1,0 +1,69 @@
+#pragma once
+// Running the programs from a test: a shell line in a scratch directory, its exit
+// status and its output, and small claim files whose agents are shell scripts.
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "support/scratch_directory.h"
+
+namespace proofline::cli_test {
+
+using test_support::read_file;
+using test_support::ScratchDirectory;
+using test_support::write_file;
+
+struct Run {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string bin(const std::string& program) {
+  return std::string("'" PROOFLINE_BIN_DIR "/") + program + "'";
+}
+
+/// Runs `line` (a shell command line) in `dir` with PROOFLINE_LEDGER unset.
+inline Run shell(const ScratchDirectory& dir, const std::string& line) {
+  const std::string out = dir.file(".stdout");
+  const std::string err = dir.file(".stderr");
+  const std::string command = "cd '" + dir.path() + "' && unset PROOFLINE_LEDGER && " + line +
+                              " >'" + out + "' 2>'" + err + "'";
+  const int raw = std::system(command.c_str());
+  Run run;
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  run.out = read_file(out);
+  run.err = read_file(err);
+  return run;
+}
+
+inline Run proofline(const ScratchDirectory& dir, const std::string& args) {
+  return shell(dir, bin("proofline") + " " + args);
+}
+
+/// Writes an executable shell agent that prints a toy result with y = [1, last_y].
+inline void write_agent(const ScratchDirectory& dir, const std::string& name, double last_y) {
+  write_file(dir.file(name), "#!/bin/sh\n"
+                             "echo '{\"protocol\": 1, \"agent\": {\"name\": \"" +
+                                 name + "\", \"version\": \"1\"}, \"metrics\": {\"y\": " +
+                                 "{\"x_name\": \"alpha\", \"x\": [1, 2], \"y\": [1.0, " +
+                                 std::to_string(last_y) + "]}}, \"checks\": []}'\n");
+  ::chmod(dir.file(name).c_str(), 0755);
+}
+
+/// Writes ID.json: y must at least double; one rebuild, the agent `agent`.
+inline std::string write_claim(const ScratchDirectory& dir, const std::string& id,
+                               const std::string& agent, const std::string& extra = "") {
+  const std::string path = dir.file(id + ".json");
+  write_file(path, "{\"id\": \"" + id + "\", \"title\": \"" + id + "\", \"statement\": \"y at " +
+                       "least doubles\", \"metrics\": {\"y\": \"series\"}, \"rule\": {\"let\": " +
+                       "{\"gain\": \"last(y) / first(y)\"}, \"confirmed\": \"gain >= 2\", " +
+                       "\"broken\": \"gain < 2\"}, \"rebuilds\": [{\"agent\": \"./" + agent +
+                       "\"}], \"skeptics\": [], \"quorum\": 1" + extra + "}\n");
+  return path;
+}
+
+}  // namespace proofline::cli_test

@@ -1,0 +1,96 @@
+// `proofline status --fail-on` and `--junit`, run as a CI job runs them: the exit
+// status for every gated state, and the JUnit file read by xmllint against a JUnit
+// schema and by python3's XML parser (independent consumers, not a string compare).
+#include <gtest/gtest.h>
+
+#include "cli/cli_run.h"
+
+namespace proofline::cli_test {
+namespace {
+
+class StatusGateTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    write_agent(dir_, "doubles.sh", 2.5);
+    write_agent(dir_, "flat.sh", 1.2);
+    write_claim(dir_, "grows", "doubles.sh");
+    write_claim(dir_, "stays", "flat.sh");
+    ASSERT_EQ(proofline(dir_, "register grows.json stays.json").status, 0);
+    const Run run = proofline(dir_, "run");
+    ASSERT_EQ(run.status, 0) << run.err;
+  }
+  ScratchDirectory dir_{"cli-gate"};
+};
+
+TEST_F(StatusGateTest, WithoutFailOnABrokenClaimStillExitsZero) {
+  const Run run = proofline(dir_, "status");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("stays: BROKEN"), std::string::npos) << run.out;
+}
+
+TEST_F(StatusGateTest, FailOnBrokenExitsOneWhenAClaimIsBroken) {
+  const Run run = proofline(dir_, "status --fail-on BROKEN");
+  EXPECT_EQ(run.status, 1) << run.err;
+  EXPECT_NE(run.err.find("1 claim is in a --fail-on state"), std::string::npos) << run.err;
+}
+
+TEST_F(StatusGateTest, FailOnStatesNoClaimIsInExitsZero) {
+  EXPECT_EQ(proofline(dir_, "status --fail-on CONTESTED,INCOMPLETE,STALE").status, 0);
+  EXPECT_EQ(proofline(dir_, "status --json --fail-on CONTESTED").status, 0);
+}
+
+TEST_F(StatusGateTest, FailOnIncompleteCatchesAClaimThatWasNeverRun) {
+  write_agent(dir_, "later.sh", 3.0);
+  write_claim(dir_, "pending", "later.sh");
+  ASSERT_EQ(proofline(dir_, "register pending.json").status, 0);
+  EXPECT_EQ(proofline(dir_, "status --fail-on INCOMPLETE").status, 1);
+  EXPECT_EQ(proofline(dir_, "status --fail-on CONTESTED").status, 0);
+}
+
+TEST_F(StatusGateTest, FailOnStaleCatchesAChangedAgent) {
+  EXPECT_EQ(proofline(dir_, "status --fail-on STALE").status, 0);
+  write_agent(dir_, "doubles.sh", 2.6);  // new bytes, new SHA-256
+  const Run run = proofline(dir_, "status --fail-on STALE");
+  EXPECT_EQ(run.status, 1) << run.out;
+  EXPECT_NE(run.out.find("agent binary changed"), std::string::npos) << run.out;
+}
+
+TEST_F(StatusGateTest, AnUnknownStateIsBadInputNamingTheWord) {
+  const Run run = proofline(dir_, "status --fail-on BROKEN,BORKEN");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.err.find("'BORKEN'"), std::string::npos) << run.err;
+  EXPECT_EQ(run.out, "");
+}
+
+TEST_F(StatusGateTest, JunitFileValidatesAgainstTheJunitSchema) {
+  if (std::system("command -v xmllint >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "xmllint (Debian libxml2-utils) is not installed";
+  }
+  ASSERT_EQ(proofline(dir_, "status --fail-on BROKEN --junit report.xml").status, 1);
+  const Run check = shell(dir_, "xmllint --noout --schema '" PROOFLINE_CLI_TESTDATA
+                                "/junit.xsd' report.xml");
+  EXPECT_EQ(check.status, 0) << check.err;
+}
+
+TEST_F(StatusGateTest, JunitFileHasOneTestcasePerClaimAndFailsTheBrokenOne) {
+  ASSERT_EQ(proofline(dir_, "status --fail-on BROKEN --junit report.xml").status, 1);
+  const Run parsed =
+      shell(dir_, "python3 '" PROOFLINE_CLI_TESTDATA "/junit_summary.py' report.xml");
+  ASSERT_EQ(parsed.status, 0) << parsed.err;
+  EXPECT_NE(parsed.out.find("grows PASS\n"), std::string::npos) << parsed.out;
+  EXPECT_NE(parsed.out.find("stays FAIL BROKEN: stays is BROKEN: 1 of 1 rebuilds give BROKEN"),
+            std::string::npos)
+      << parsed.out;
+  EXPECT_NE(parsed.out.find("declared 2 1 counted 2 1"), std::string::npos) << parsed.out;
+}
+
+TEST_F(StatusGateTest, JunitWithoutFailOnPassesEveryClaimAndExitsZero) {
+  ASSERT_EQ(proofline(dir_, "status --junit report.xml").status, 0);
+  const Run parsed =
+      shell(dir_, "python3 '" PROOFLINE_CLI_TESTDATA "/junit_summary.py' report.xml");
+  ASSERT_EQ(parsed.status, 0) << parsed.err;
+  EXPECT_NE(parsed.out.find("declared 2 0 counted 2 0"), std::string::npos) << parsed.out;
+}
+
+}  // namespace
+}  // namespace proofline::cli_test
