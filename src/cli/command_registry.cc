@@ -94,8 +94,8 @@ int run_program(CLI::App& app, int argc, char** argv) {
   if (!word.empty() && !commands.empty() && !known) {
     const std::string nearest = nearest_command(app, word);
     std::cerr << program << ": unknown command '" << word << "'"
-              << (nearest.empty() ? "" : "; did you mean '" + nearest + "'?")
-              << " (see " << program << " --help)\n";
+              << (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") << " (see " << program
+              << " --help)\n";
     return kExitBadInput;
   }
   try {
@@ -137,8 +137,7 @@ void add_version_flag(CLI::App& app, const std::string& commit, int protocol) {
 
 void add_global_ledger_option(CLI::App& app) {
   app.add_option_function<std::string>(
-         "--ledger",
-         [](const std::string& path) { ::setenv("PROOFLINE_LEDGER", path.c_str(), 1); },
+         "--ledger", [](const std::string& path) { ::setenv("PROOFLINE_LEDGER", path.c_str(), 1); },
          "Ledger file for the command (default: $PROOFLINE_LEDGER, else proofline.db)")
       ->type_name("FILE");
 }
@@ -167,7 +166,9 @@ std::string json_text(const nlohmann::json& document, int indent) {
 
 std::string count_text(std::size_t count, const std::string& singular, const std::string& plural) {
   return std::to_string(count) + " " +
-         (count == 1 ? singular : plural.empty() ? singular + "s" : plural);
+         (count == 1       ? singular
+          : plural.empty() ? singular + "s"
+                           : plural);
 }
 
 }  // namespace proofline::cli

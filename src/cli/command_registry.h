@@ -10,9 +10,9 @@
 // The callback set with cmd->callback() runs the command; it returns by throwing
 // proofline::cli::Exit{status} for a non-zero status, or InputError for bad input.
 
+#include <cstddef>
 #include <functional>
 #include <nlohmann/json.hpp>
-#include <cstddef>
 #include <string>
 #include <vector>
 

@@ -1,6 +1,7 @@
 #include "cli/help_export.h"
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -75,11 +76,27 @@ std::string path_walk(const std::vector<Node>& all, const char* word_expression)
   return out.str();
 }
 
+// One UTF-8 character at text[i] as groff's \[uXXXX] (advancing i past it), so
+// the page is ASCII and formats without preconv.
+std::string roff_unicode(const std::string& text, std::size_t& i) {
+  const unsigned char lead = static_cast<unsigned char>(text[i]);
+  const int length = lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : lead >= 0xC0 ? 2 : 1;
+  unsigned code = length == 1 ? lead : lead & (0x7F >> length);
+  for (int k = 1; k < length && i + 1 < text.size(); ++k) {
+    code = (code << 6) | (static_cast<unsigned char>(text[++i]) & 0x3F);
+  }
+  char buffer[16];
+  std::snprintf(buffer, sizeof buffer, "\\[u%04X]", code);
+  return buffer;
+}
+
 std::string roff(const std::string& text) {
   std::string out;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
-    if (c == '\\') {
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      out += roff_unicode(text, i);
+    } else if (c == '\\') {
       out += "\\e";
     } else if (c == '-') {
       out += "\\-";
@@ -179,7 +196,8 @@ std::string man_page(const CLI::App& app, const std::string& exit_status) {
         << roff(node.app->get_description()) << "\n";
     options(*node.app);
   }
-  out << ".SH \"EXIT STATUS\"\n" << exit_status << ".SH \"SEE ALSO\"\n"
+  out << ".SH \"EXIT STATUS\"\n"
+      << exit_status << ".SH \"SEE ALSO\"\n"
       << roff(program) << " \\fBcompletion bash\\fR | \\fBcompletion zsh\\fR (shell completion)\n";
   return out.str();
 }

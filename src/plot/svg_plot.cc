@@ -27,13 +27,12 @@ constexpr double kLegendWidth = 190.0;
 // Advance widths of DejaVu Sans (the font the SVG asks for first) in 1/2048 em,
 // for ASCII 32..126; text is laid out with them so that it fits the canvas.
 constexpr int kDejaVuAdvance[95] = {
-    651,  821,  942,  1716, 1303, 1946, 1597, 563,  799,  799,  1024, 1716, 651,  739,  651,
-    690,  1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 690,  690,  1716, 1716,
-    1716, 1087, 2048, 1401, 1405, 1430, 1577, 1294, 1178, 1587, 1540, 604,  604,  1343, 1141,
-    1767, 1532, 1612, 1235, 1612, 1423, 1300, 1251, 1499, 1401, 2025, 1403, 1251, 1403, 799,
-    690,  799,  1716, 1024, 1024, 1255, 1300, 1126, 1300, 1260, 721,  1300, 1298, 569,  569,
-    1186, 569,  1995, 1298, 1253, 1300, 1300, 842,  1067, 803,  1298, 1212, 1675, 1212, 1212,
-    1075, 1303, 690,  1303, 1716};
+    651,  821,  942,  1716, 1303, 1946, 1597, 563,  799,  799,  1024, 1716, 651,  739,  651,  690,
+    1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 1303, 690,  690,  1716, 1716, 1716, 1087,
+    2048, 1401, 1405, 1430, 1577, 1294, 1178, 1587, 1540, 604,  604,  1343, 1141, 1767, 1532, 1612,
+    1235, 1612, 1423, 1300, 1251, 1499, 1401, 2025, 1403, 1251, 1403, 799,  690,  799,  1716, 1024,
+    1024, 1255, 1300, 1126, 1300, 1260, 721,  1300, 1298, 569,  569,  1186, 569,  1995, 1298, 1253,
+    1300, 1300, 842,  1067, 803,  1298, 1212, 1675, 1212, 1212, 1075, 1303, 690,  1303, 1716};
 // Any other character (α, σ, ⊕, …): as wide as the widest common glyphs.
 constexpr int kOtherAdvance = 1716;
 
@@ -126,8 +125,7 @@ Range make_range(const Axis& axis, double data_lo, double data_hi) {
 
 class Canvas {
  public:
-  Canvas(const Figure& figure, Range x, Range y, double width, double height,
-         double legend_width)
+  Canvas(const Figure& figure, Range x, Range y, double width, double height, double legend_width)
       : x_(std::move(x)),
         y_(std::move(y)),
         x_log_(figure.x_axis.log_scale),
@@ -343,9 +341,9 @@ std::string render_svg(const Figure& figure) {
     title_size -= 1.0;
   }
   const std::string title = fit_text(figure.title, title_size, width - 16.0);
-  const double title_x = std::clamp((canvas.left() + canvas.right()) / 2,
-                                    8.0 + text_width(title, title_size) / 2,
-                                    width - 8.0 - text_width(title, title_size) / 2);
+  const double title_x =
+      std::clamp((canvas.left() + canvas.right()) / 2, 8.0 + text_width(title, title_size) / 2,
+                 width - 8.0 - text_width(title, title_size) / 2);
 
   std::ostringstream svg;
   svg << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"

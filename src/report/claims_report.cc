@@ -153,7 +153,7 @@ std::string declared_text(const json& object, const char* key) {
 std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus& status,
                                                               const json& plots) {
   std::map<std::string, std::vector<std::pair<std::string, Curve>>>
-      groups;  // group -> (metric, curve)
+      groups;                             // group -> (metric, curve)
   std::map<std::string, int> label_uses;  // a legend never shows one label twice
   auto add_curves = [&](const json& metrics, const std::string& label, const std::string& agent) {
     if (!metrics.is_object()) return;
@@ -449,8 +449,8 @@ class Writer {
       }
       out_ << "- " << markdown_text(job_label(job)) << ": ";
       if (job.role == "skeptic" && !record.variants.empty()) {
-        out_ << markdown_text(variants_summary(record)) << "; refutes: "
-             << (job.refutes ? "**yes**" : "no");
+        out_ << markdown_text(variants_summary(record))
+             << "; refutes: " << (job.refutes ? "**yes**" : "no");
         for (const std::string& why : job.refutations) out_ << " (" << markdown_text(why) << ")";
         out_ << "\n";
         continue;
@@ -575,9 +575,8 @@ class Writer {
       for (const orchestrator::VariantRecord& variant : job.verdict->record.variants) {
         out_ << "| " << markdown_text(variant.label) << " | " << code(variant.params.dump())
              << " | " << markdown_text(variant.verdict) << " | "
-             << markdown_text(needed_reason(variant.reason, used_))
-             << " | " << lets_text(variant.lets) << " | " << json_value_text(variant.refutes_if)
-             << " |\n";
+             << markdown_text(needed_reason(variant.reason, used_)) << " | "
+             << lets_text(variant.lets) << " | " << json_value_text(variant.refutes_if) << " |\n";
       }
       out_ << "\n";
     }
@@ -624,14 +623,15 @@ class Writer {
       const orchestrator::Provenance& p = job.verdict->record.provenance;
       // A job shows a model only when it has one: it names it, or it is a built agent
       // (which reads the default robot model); a user's own agent gets none shown.
-      const bool has_model = job.verdict->record.params.contains("model") ||
-                             job.agent.find('/') == std::string::npos;
+      const bool has_model =
+          job.verdict->record.params.contains("model") || job.agent.find('/') == std::string::npos;
       out_ << "| " << markdown_text(job_label(job)) << " | " << code(short_hash(p.agent_sha256))
-           << " | " << (has_model && !p.model_sha256.empty() ? code(short_hash(p.model_sha256)) : "—")
            << " | "
-           << markdown_text(p.agent_name + " " + p.agent_version) << " | " << markdown_text(p.host)
-           << " | " << markdown_text(p.start_time) << " | " << markdown_text(p.end_time) << " | "
-           << p.exit_status << " | " << job.verdict->seq << " |\n";
+           << (has_model && !p.model_sha256.empty() ? code(short_hash(p.model_sha256)) : "—")
+           << " | " << markdown_text(p.agent_name + " " + p.agent_version) << " | "
+           << markdown_text(p.host) << " | " << markdown_text(p.start_time) << " | "
+           << markdown_text(p.end_time) << " | " << p.exit_status << " | " << job.verdict->seq
+           << " |\n";
     }
     out_ << "\nProject commit of the run: ";
     std::vector<std::string> commits;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 
 namespace proofline::report {
@@ -50,8 +51,8 @@ rules::MetricSet metric_set_of(const json& metrics) {
   rules::MetricSet set;
   if (!metrics.is_object()) return set;
   for (const auto& [name, value] : metrics.items()) {
-    if (value.is_object() && value.contains("x") && value.contains("y") &&
-        value["x"].is_array() && value["y"].is_array()) {
+    if (value.is_object() && value.contains("x") && value.contains("y") && value["x"].is_array() &&
+        value["y"].is_array()) {
       rules::Series series;
       if (value.contains("x_name") && value["x_name"].is_string()) series.x_name = value["x_name"];
       for (const json& x : value["x"]) series.x.push_back(number_or_nan(x));
@@ -116,8 +117,8 @@ std::string variants_summary(const orchestrator::VerdictRecord& record) {
   std::stable_sort(ordered.begin(), ordered.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
   const std::string total = std::to_string(record.variants.size());
-  std::string text = std::to_string(ordered.front().second) + "/" + total + " variants " +
-                     ordered.front().first;
+  std::string text =
+      std::to_string(ordered.front().second) + "/" + total + " variants " + ordered.front().first;
   for (std::size_t i = 1; i < ordered.size(); ++i) {
     text += ", " + std::to_string(ordered[i].second) + " " + ordered[i].first;
   }
@@ -128,8 +129,8 @@ std::string needed_reason(const std::string& reason, const std::vector<std::stri
   const std::string marker = " (not reported: ";
   const std::size_t begin = reason.find(marker);
   if (begin == std::string::npos || reason.back() != ')') return reason;
-  const std::string list = reason.substr(begin + marker.size(),
-                                         reason.size() - 1 - begin - marker.size());
+  const std::string list =
+      reason.substr(begin + marker.size(), reason.size() - 1 - begin - marker.size());
   std::string kept;
   std::size_t start = 0;
   while (start <= list.size()) {

@@ -21,7 +21,7 @@ std::string xml_text(const std::string& text) {
 }  // namespace
 
 const std::vector<std::string>& gate_states() {
-  static const std::vector<std::string> states = {"CONFIRMED", "BROKEN",     "INCONCLUSIVE",
+  static const std::vector<std::string> states = {"CONFIRMED", "BROKEN",    "INCONCLUSIVE",
                                                   kContested,  kIncomplete, "STALE"};
   return states;
 }
@@ -52,8 +52,7 @@ std::vector<std::string> failed_states(const ClaimStatus& status,
   return states;
 }
 
-std::string junit_xml(const std::vector<ClaimStatus>& statuses,
-                      const std::set<std::string>& gate) {
+std::string junit_xml(const std::vector<ClaimStatus>& statuses, const std::set<std::string>& gate) {
   int failures = 0;
   std::ostringstream cases;
   for (const ClaimStatus& status : statuses) {

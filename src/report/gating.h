@@ -23,7 +23,8 @@ const std::vector<std::string>& gate_states();
 std::set<std::string> parse_gate(const std::vector<std::string>& words);
 
 /// The gate's states that `status` is in (empty: it passes).
-std::vector<std::string> failed_states(const ClaimStatus& status, const std::set<std::string>& gate);
+std::vector<std::string> failed_states(const ClaimStatus& status,
+                                       const std::set<std::string>& gate);
 
 /// The JUnit XML document for `statuses` under `gate` (UTF-8, escaped).
 std::string junit_xml(const std::vector<ClaimStatus>& statuses, const std::set<std::string>& gate);

@@ -30,8 +30,8 @@ blockquote { border-left: 4px solid #ccc; margin-left: 0; padding-left: 1em; col
 // here because the report escapes every text that came from a claim or an agent.
 std::string markdown_to_html(const std::string& markdown) {
   cmark_gfm_core_extensions_ensure_registered();
-  std::unique_ptr<cmark_parser, void (*)(cmark_parser*)> parser(
-      cmark_parser_new(CMARK_OPT_UNSAFE), cmark_parser_free);
+  std::unique_ptr<cmark_parser, void (*)(cmark_parser*)> parser(cmark_parser_new(CMARK_OPT_UNSAFE),
+                                                                cmark_parser_free);
   cmark_syntax_extension* table = cmark_find_syntax_extension("table");
   if (!table || !cmark_parser_attach_syntax_extension(parser.get(), table)) {
     throw std::runtime_error("cmark-gfm has no table extension");
@@ -58,8 +58,7 @@ std::string render_html_report(const ReportInput& input, ReportOptions options) 
          "</body>\n</html>\n";
 }
 
-void write_html_report(const std::string& path, const ReportInput& input,
-                       ReportOptions options) {
+void write_html_report(const std::string& path, const ReportInput& input, ReportOptions options) {
   write_file_atomically(path, render_html_report(input, std::move(options)));
 }
 

@@ -263,8 +263,8 @@ class Synthesis {
       status.stale_reasons.push_back(
           name + " inputs changed since its verdict (" +
           (declared.empty() ? std::string() : "declared inputs " + declared + "; ") +
-          "inputs_key " + short_hash(record.inputs_key) + " -> " +
-          short_hash(planned->inputs_key) + ")");
+          "inputs_key " + short_hash(record.inputs_key) + " -> " + short_hash(planned->inputs_key) +
+          ")");
     }
   }
 

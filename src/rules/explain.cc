@@ -59,7 +59,8 @@ void collect_comparisons(const Expression& expression, const std::string& branch
 
 void collect_metric_names(const Expression& expression, std::set<std::string>* out) {
   walk(expression.root(), [&](const Node& node) {
-    if (node.kind == NodeKind::kName && node.binding == NameBinding::kMetric) out->insert(node.name);
+    if (node.kind == NodeKind::kName && node.binding == NameBinding::kMetric)
+      out->insert(node.name);
   });
 }
 

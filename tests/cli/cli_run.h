@@ -16,7 +16,7 @@ using test_support::read_file;
 using test_support::ScratchDirectory;
 using test_support::write_file;
 
-struct Run {
+struct Outcome {
   int status = -1;
   std::string out;
   std::string err;
@@ -27,30 +27,31 @@ inline std::string bin(const std::string& program) {
 }
 
 /// Runs `line` (a shell command line) in `dir` with PROOFLINE_LEDGER unset.
-inline Run shell(const ScratchDirectory& dir, const std::string& line) {
+inline Outcome shell(const ScratchDirectory& dir, const std::string& line) {
   const std::string out = dir.file(".stdout");
   const std::string err = dir.file(".stderr");
   const std::string command = "cd '" + dir.path() + "' && unset PROOFLINE_LEDGER && " + line +
                               " >'" + out + "' 2>'" + err + "'";
   const int raw = std::system(command.c_str());
-  Run run;
+  Outcome run;
   run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   run.out = read_file(out);
   run.err = read_file(err);
   return run;
 }
 
-inline Run proofline(const ScratchDirectory& dir, const std::string& args) {
+inline Outcome proofline(const ScratchDirectory& dir, const std::string& args) {
   return shell(dir, bin("proofline") + " " + args);
 }
 
 /// Writes an executable shell agent that prints a toy result with y = [1, last_y].
 inline void write_agent(const ScratchDirectory& dir, const std::string& name, double last_y) {
-  write_file(dir.file(name), "#!/bin/sh\n"
-                             "echo '{\"protocol\": 1, \"agent\": {\"name\": \"" +
-                                 name + "\", \"version\": \"1\"}, \"metrics\": {\"y\": " +
-                                 "{\"x_name\": \"alpha\", \"x\": [1, 2], \"y\": [1.0, " +
-                                 std::to_string(last_y) + "]}}, \"checks\": []}'\n");
+  write_file(dir.file(name),
+             "#!/bin/sh\n"
+             "echo '{\"protocol\": 1, \"agent\": {\"name\": \"" +
+                 name + "\", \"version\": \"1\"}, \"metrics\": {\"y\": " +
+                 "{\"x_name\": \"alpha\", \"x\": [1, 2], \"y\": [1.0, " + std::to_string(last_y) +
+                 "]}}, \"checks\": []}'\n");
   ::chmod(dir.file(name).c_str(), 0755);
 }
 

@@ -13,13 +13,19 @@ namespace {
 
 class ConventionsTest : public ::testing::Test {
  protected:
+  // claims/grows.json with its agent, for `demo --claims claims`.
+  void write_demo_claims() {
+    ASSERT_EQ(shell(dir_, "mkdir claims").status, 0);
+    write_agent(dir_, "claims/doubles.sh", 2.5);
+    write_file(dir_.file("claims/grows.json"), read_file(write_claim(dir_, "grows", "doubles.sh")));
+  }
   ScratchDirectory dir_{"cli-conventions"};
 };
 
 TEST_F(ConventionsTest, VersionNamesVersionCommitAndProtocolOnBothPrograms) {
-  const Run git = shell(dir_, "git -C '" PROOFLINE_SOURCE_DIR "' rev-parse HEAD");
+  const Outcome git = shell(dir_, "git -C '" PROOFLINE_SOURCE_DIR "' rev-parse HEAD");
   for (const std::string program : {"proofline", "ffsm"}) {
-    const Run run = shell(dir_, bin(program) + " --version");
+    const Outcome run = shell(dir_, bin(program) + " --version");
     EXPECT_EQ(run.status, 0) << run.err;
     EXPECT_EQ(run.out.rfind(program + " 0.", 0), 0u) << run.out;
     EXPECT_NE(run.out.find(", protocol 1)"), std::string::npos) << run.out;
@@ -33,31 +39,28 @@ TEST_F(ConventionsTest, LedgerBeforeTheSubcommandIsUsedByIt) {
   write_agent(dir_, "doubles.sh", 2.5);
   write_claim(dir_, "grows", "doubles.sh");
   ASSERT_EQ(proofline(dir_, "--ledger other.db register grows.json").status, 0);
-  const Run run = proofline(dir_, "--ledger other.db status");
+  const Outcome run = proofline(dir_, "--ledger other.db status");
   EXPECT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("grows: INCOMPLETE"), std::string::npos) << run.out;
   EXPECT_NE(proofline(dir_, "status").status, 0);  // nothing at the default proofline.db
 }
 
 TEST_F(ConventionsTest, AnUnknownCommandIsNamedWithTheNearestOne) {
-  const Run run = proofline(dir_, "stauts");
+  const Outcome run = proofline(dir_, "stauts");
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("unknown command 'stauts'; did you mean 'status'?"), std::string::npos)
       << run.err;
-  const Run far = proofline(dir_, "--ledger x.db xyzzyq");
+  const Outcome far = proofline(dir_, "--ledger x.db xyzzyq");
   EXPECT_EQ(far.status, 2);
   EXPECT_NE(far.err.find("unknown command 'xyzzyq'"), std::string::npos) << far.err;
   EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
-  const Run ffsm = shell(dir_, bin("ffsm") + " conditionning");
+  const Outcome ffsm = shell(dir_, bin("ffsm") + " conditionning");
   EXPECT_NE(ffsm.err.find("did you mean 'conditioning'?"), std::string::npos) << ffsm.err;
 }
 
 TEST_F(ConventionsTest, DemoJsonIsOneDocumentWithTheRunAndEveryClaim) {
-  ASSERT_EQ(shell(dir_, "mkdir claims").status, 0);
-  write_agent(dir_, "claims/doubles.sh", 2.5);
-  write_file(dir_.file("claims/grows.json"),
-             read_file(write_claim(dir_, "grows", "doubles.sh")));
-  const Run run = proofline(dir_, "demo --claims claims --dir out --json");
+  write_demo_claims();
+  const Outcome run = proofline(dir_, "demo --claims claims --dir out --json");
   ASSERT_EQ(run.status, 0) << run.err;
   const nlohmann::json out = nlohmann::json::parse(run.out);
   EXPECT_EQ(out["run"]["recorded"], 1);
@@ -67,11 +70,8 @@ TEST_F(ConventionsTest, DemoJsonIsOneDocumentWithTheRunAndEveryClaim) {
 }
 
 TEST_F(ConventionsTest, DemoTextSaysOneJobAndTimesWithThreeDigits) {
-  ASSERT_EQ(shell(dir_, "mkdir claims").status, 0);
-  write_agent(dir_, "claims/doubles.sh", 2.5);
-  write_file(dir_.file("claims/grows.json"),
-             read_file(write_claim(dir_, "grows", "doubles.sh")));
-  const Run run = proofline(dir_, "demo --claims claims --dir out");
+  write_demo_claims();
+  const Outcome run = proofline(dir_, "demo --claims claims --dir out");
   ASSERT_EQ(run.status, 0) << run.err;
   const std::size_t at = run.out.find("run: 1 job recorded (0 ERROR), 0 already recorded, in ");
   ASSERT_NE(at, std::string::npos) << run.out;
@@ -89,13 +89,12 @@ TEST_F(ConventionsTest, DemoTextSaysOneJobAndTimesWithThreeDigits) {
 }
 
 TEST_F(ConventionsTest, BashCompletionCompletesCommandsAndTheirOptions) {
-  const Run script = proofline(dir_, "completion bash");
+  const Outcome script = proofline(dir_, "completion bash");
   ASSERT_EQ(script.status, 0) << script.err;
   write_file(dir_.file("proofline.bash"), script.out);
   auto complete = [&](const std::string& words, int current) {
-    return shell(dir_, "bash -c 'source ./proofline.bash; COMP_WORDS=(" + words +
-                           "); COMP_CWORD=" + std::to_string(current) +
-                           "; _proofline; echo \"${COMPREPLY[*]}\"'")
+    return shell(dir_, "bash -c 'source ./proofline.bash; COMP_WORDS=(" + words + "); COMP_CWORD=" +
+                           std::to_string(current) + "; _proofline; echo \"${COMPREPLY[*]}\"'")
         .out;
   };
   EXPECT_EQ(complete("proofline sta", 1), "status\n");
@@ -106,30 +105,32 @@ TEST_F(ConventionsTest, BashCompletionCompletesCommandsAndTheirOptions) {
 
 TEST_F(ConventionsTest, ZshCompletionIsAValidCompdefFunction) {
   if (shell(dir_, "command -v zsh").status != 0) GTEST_SKIP() << "zsh is not installed";
-  const Run script = proofline(dir_, "completion zsh");
+  const Outcome script = proofline(dir_, "completion zsh");
   ASSERT_EQ(script.status, 0) << script.err;
   EXPECT_EQ(script.out.rfind("#compdef proofline\n", 0), 0u);
   write_file(dir_.file("_proofline"), script.out);
-  const Run syntax = shell(dir_, "zsh -n _proofline");
+  const Outcome syntax = shell(dir_, "zsh -n _proofline");
   EXPECT_EQ(syntax.status, 0) << syntax.err;
-  // Run it with compadd stubbed: the candidates after "proofline status".
-  const Run candidates = shell(
-      dir_, "zsh -c 'compadd() { shift; print -l -- \"$@\"; }; words=(proofline status --); "
+  // Outcome it with compadd stubbed: the candidates after "proofline status".
+  const Outcome candidates =
+      shell(dir_,
+            "zsh -c 'compadd() { shift; print -l -- \"$@\"; }; words=(proofline status --); "
             "CURRENT=3; source ./_proofline' ");
   EXPECT_NE(candidates.out.find("--fail-on\n"), std::string::npos) << candidates.out;
 }
 
 TEST_F(ConventionsTest, ManPagesFormatWithoutWarningsAndListEveryCommand) {
   for (const std::string program : {"proofline", "ffsm"}) {
-    const Run page = shell(dir_, bin(program) + " man");
+    const Outcome page = shell(dir_, bin(program) + " man");
     ASSERT_EQ(page.status, 0) << page.err;
     write_file(dir_.file(program + ".1"), page.out);
-    const Run formatted = shell(dir_, "groff -man -Tutf8 -ww " + program + ".1");
+    const Outcome formatted = shell(dir_, "groff -man -Tutf8 -ww " + program + ".1");
     EXPECT_EQ(formatted.status, 0) << formatted.err;
     EXPECT_EQ(formatted.err, "") << program;
-    EXPECT_NE(formatted.out.find("EXIT STATUS"), std::string::npos);
+    const Outcome plain = shell(dir_, "groff -man -Tascii -P-c -P-b -P-u " + program + ".1");
+    EXPECT_NE(plain.out.find("EXIT STATUS"), std::string::npos) << plain.out;
   }
-  const Run formatted = shell(dir_, "groff -man -Tascii -P-c -P-b -P-u proofline.1");
+  const Outcome formatted = shell(dir_, "groff -man -Tascii -P-c -P-b -P-u proofline.1");
   for (const char* command : {"proofline status", "proofline diff claim", "proofline run"}) {
     EXPECT_NE(formatted.out.find(command), std::string::npos) << command;
   }

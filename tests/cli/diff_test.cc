@@ -16,18 +16,18 @@ class DiffTest : public ::testing::Test {
     write_agent(dir_, "doubles.sh", 2.5);
     write_claim(dir_, "c", "flat.sh");
     ASSERT_EQ(proofline(dir_, "register c.json").status, 0);  // entry 0
-    ASSERT_EQ(proofline(dir_, "run").status, 0);              // entry 1: BROKEN
+    ASSERT_EQ(proofline(dir_, "run --all").status, 0);        // entry 1: BROKEN
     std::string claim = read_file(write_claim(dir_, "c", "doubles.sh"));
     claim.replace(claim.find("gain >= 2"), 9, "gain >= 2.2");
     write_file(dir_.file("c.json"), claim);
     ASSERT_EQ(proofline(dir_, "amend c.json --reason 'stricter and fixed'").status, 0);  // 2
-    ASSERT_EQ(proofline(dir_, "run").status, 0);  // entry 3: CONFIRMED
+    ASSERT_EQ(proofline(dir_, "run --all").status, 0);  // entry 3: CONFIRMED
   }
   ScratchDirectory dir_{"cli-diff"};
 };
 
 TEST_F(DiffTest, ClaimVersionsShowTheRuleAndAgentChanges) {
-  const Run run = proofline(dir_, "diff claim c");
+  const Outcome run = proofline(dir_, "diff claim c");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("c: version 1 -> 2 (reason: stricter and fixed)"), std::string::npos)
       << run.out;
@@ -40,7 +40,7 @@ TEST_F(DiffTest, ClaimVersionsShowTheRuleAndAgentChanges) {
 }
 
 TEST_F(DiffTest, ClaimVersionsAsJsonArePatchOperations) {
-  const Run run = proofline(dir_, "diff claim c --from 1 --to 2 --json");
+  const Outcome run = proofline(dir_, "diff claim c --from 1 --to 2 --json");
   ASSERT_EQ(run.status, 0) << run.err;
   const nlohmann::json out = nlohmann::json::parse(run.out);
   ASSERT_EQ(out["changes"].size(), 2u) << run.out;
@@ -51,7 +51,7 @@ TEST_F(DiffTest, ClaimVersionsAsJsonArePatchOperations) {
 }
 
 TEST_F(DiffTest, LedgerSizesShowWhichStatusesAndVerdictsChanged) {
-  const Run run = proofline(dir_, "diff ledger --from 2 --to 4");
+  const Outcome run = proofline(dir_, "diff ledger --from 2 --to 4");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("ledger size 2 -> 4: 1 claim changed"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("c: BROKEN (version 1) -> CONFIRMED (version 2)"), std::string::npos)
@@ -65,7 +65,7 @@ TEST_F(DiffTest, LedgerSizesShowWhichStatusesAndVerdictsChanged) {
 }
 
 TEST_F(DiffTest, BadVersionsAndSizesAreBadInput) {
-  Run run = proofline(dir_, "diff claim c --from 3");
+  Outcome run = proofline(dir_, "diff claim c --from 3");
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("--from: expected a version from 1 to 2, found 3"), std::string::npos)
       << run.err;
@@ -87,14 +87,14 @@ TEST(ExtraInputsTest, ChangingADeclaredHelperMakesTheClaimStale) {
                 "\"agent\": \"./doubles.sh\", \"inputs\": [\"lib/*.py\"]");
   write_file(dir.file("helped.json"), claim);
   ASSERT_EQ(proofline(dir, "register helped.json").status, 0);
-  ASSERT_EQ(proofline(dir, "run").status, 0);
+  ASSERT_EQ(proofline(dir, "run --all").status, 0);
   EXPECT_EQ(proofline(dir, "status --fail-on STALE").status, 0);
 
   write_file(dir.file("helper.py"), "two\n");  // the claim's own input
-  Run run = proofline(dir, "status --fail-on STALE");
+  Outcome run = proofline(dir, "status --fail-on STALE");
   EXPECT_EQ(run.status, 1) << run.out;
   EXPECT_NE(run.out.find("declared inputs helper.py, lib/*.py"), std::string::npos) << run.out;
-  ASSERT_EQ(proofline(dir, "run").status, 0);  // not skipped: its inputs key changed
+  ASSERT_EQ(proofline(dir, "run --all").status, 0);  // not skipped: its inputs key changed
   EXPECT_EQ(proofline(dir, "status --fail-on STALE").status, 0);
 
   write_file(dir.file("lib/b.py"), "new module\n");  // a new file under the agent's glob
@@ -105,7 +105,7 @@ TEST(ExtraInputsTest, InputsThatAreNotAnArrayOfStringsAreBadInput) {
   ScratchDirectory dir("cli-inputs");
   write_agent(dir, "doubles.sh", 2.5);
   write_claim(dir, "bad", "doubles.sh", R"(, "inputs": ["ok.py", 3])");
-  const Run run = proofline(dir, "register bad.json");
+  const Outcome run = proofline(dir, "register bad.json");
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("$.inputs[1]"), std::string::npos) << run.err;
 }

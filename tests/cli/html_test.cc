@@ -24,17 +24,18 @@ class HtmlReportTest : public ::testing::Test {
  protected:
   void SetUp() override {
     browser_ = chromium_binary();
-    if (browser_.empty()) GTEST_SKIP() << "chromium is not installed (scripts/bootstrap installs it)";
+    if (browser_.empty())
+      GTEST_SKIP() << "chromium is not installed (scripts/bootstrap installs it)";
     write_agent(dir_, "doubles.sh", 2.5);
     write_agent(dir_, "flat.sh", 1.2);
     write_claim(dir_, "grows", "doubles.sh");
     write_claim(dir_, "stays", "flat.sh");
     ASSERT_EQ(proofline(dir_, "register grows.json stays.json").status, 0);
-    ASSERT_EQ(proofline(dir_, "run").status, 0);
-    const Run run = proofline(dir_, "report --html");
+    ASSERT_EQ(proofline(dir_, "run --all").status, 0);
+    const Outcome run = proofline(dir_, "report --html");
     ASSERT_EQ(run.status, 0) << run.err;
   }
-  Run chromium(const std::string& args) {
+  Outcome chromium(const std::string& args) {
     return shell(dir_, "HOME='" + dir_.path() + "' timeout 120 " + browser_ +
                            " --headless --no-sandbox --disable-gpu --no-first-run " + args +
                            " 'file://" + dir_.file("CLAIMS.html") + "'");
@@ -44,7 +45,7 @@ class HtmlReportTest : public ::testing::Test {
 };
 
 TEST_F(HtmlReportTest, TheBrowsersDomHasInlinePlotsClaimLinksAndNoScripts) {
-  const Run dom = chromium("--dump-dom");
+  const Outcome dom = chromium("--dump-dom");
   ASSERT_EQ(dom.status, 0) << dom.err;
   const std::string& html = dom.out;
   EXPECT_NE(html.find("<svg"), std::string::npos);
@@ -60,8 +61,8 @@ TEST_F(HtmlReportTest, TheBrowsersDomHasInlinePlotsClaimLinksAndNoScripts) {
 }
 
 TEST_F(HtmlReportTest, TheBrowserRendersAScreenshotOfThePage) {
-  const Run shot = chromium("--window-size=1200,1600 --screenshot='" + dir_.file("shot.png") +
-                            "'");
+  const Outcome shot =
+      chromium("--window-size=1200,1600 --screenshot='" + dir_.file("shot.png") + "'");
   ASSERT_EQ(shot.status, 0) << shot.err;
   const std::string png = read_file(dir_.file("shot.png"));
   ASSERT_GT(png.size(), 24u);

@@ -27,7 +27,7 @@ void write_variant_skeptic(const ScratchDirectory& dir, const std::string& name,
 class ReportTest : public ::testing::Test {
  protected:
   std::string report() {
-    const Run run = proofline(dir_, "report --no-plots");
+    const Outcome run = proofline(dir_, "report --no-plots");
     EXPECT_EQ(run.status, 0) << run.err;
     return read_file(dir_.file("CLAIMS.md"));
   }
@@ -38,7 +38,7 @@ TEST_F(ReportTest, EachComparisonShowsBothSidesAndTheMargin) {
   write_agent(dir_, "doubles.sh", 2.5);  // gain = 2.5 / 1.0
   write_claim(dir_, "grows", "doubles.sh");
   ASSERT_EQ(proofline(dir_, "register grows.json").status, 0);
-  ASSERT_EQ(proofline(dir_, "run").status, 0);
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
   const std::string markdown = report();
   EXPECT_NE(markdown.find("confirmed: gain = 2.5 ≥ 2 (+0.5)"), std::string::npos) << markdown;
   EXPECT_NE(markdown.find("broken: gain = 2.5 &lt; 2 (−0.5)"), std::string::npos) << markdown;
@@ -51,7 +51,7 @@ TEST_F(ReportTest, ARuleWithoutLetsShowsItsComparisonsToo) {
                  "rule": {"confirmed": "last(y) / first(y) >= 2", "broken": "max(y) < 2"},
                  "rebuilds": [{"agent": "./flat.sh"}], "skeptics": [], "quorum": 1})");
   ASSERT_EQ(proofline(dir_, "register nolet.json").status, 0);
-  ASSERT_EQ(proofline(dir_, "run").status, 0);
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
   const std::string markdown = report();
   EXPECT_NE(markdown.find("confirmed: last(y) / first(y) = 1.5 ≥ 2 (−0.5)"), std::string::npos)
       << markdown;
@@ -63,10 +63,11 @@ TEST_F(ReportTest, ASkepticIsShownByWhatItsVariantsFound) {
   write_variant_skeptic(dir_, "variants.sh", 1.3);
   write_claim(dir_, "skep", "flat.sh");
   std::string claim = read_file(dir_.file("skep.json"));
-  claim.replace(claim.find("\"skeptics\": []"), 14, "\"skeptics\": [{\"agent\": \"./variants.sh\"}]");
+  claim.replace(claim.find("\"skeptics\": []"), 14,
+                "\"skeptics\": [{\"agent\": \"./variants.sh\"}]");
   write_file(dir_.file("skep.json"), claim);
   ASSERT_EQ(proofline(dir_, "register skep.json").status, 0);
-  ASSERT_EQ(proofline(dir_, "run").status, 0);
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
   const std::string markdown = report();
   EXPECT_NE(markdown.find("skeptics\\[0\\] ./variants.sh: 3/3 variants BROKEN; refutes: no"),
             std::string::npos)
@@ -78,11 +79,11 @@ TEST_F(ReportTest, AnAmendmentAfterAVerdictIsInTheSummaryWithTheEarlierStatus) {
   write_agent(dir_, "flat.sh", 1.2);
   write_claim(dir_, "amended", "flat.sh");
   ASSERT_EQ(proofline(dir_, "register amended.json").status, 0);
-  ASSERT_EQ(proofline(dir_, "run").status, 0);
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
   write_agent(dir_, "doubles.sh", 2.5);
   write_claim(dir_, "amended", "doubles.sh");
   ASSERT_EQ(proofline(dir_, "amend amended.json --reason 'agent fixed'").status, 0);
-  ASSERT_EQ(proofline(dir_, "run").status, 0);
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
   const std::string markdown = report();
   EXPECT_NE(markdown.find("**CONFIRMED** (amended after a verdict)"), std::string::npos)
       << markdown;
@@ -102,7 +103,7 @@ TEST_F(ReportTest, NoNoiseForUnusedMetricsMissingAncestorsOrLongParams) {
                                "params": {"a_rather_long_parameter_name": "and a long value too"}}],
                  "skeptics": [], "quorum": 1})");
   ASSERT_EQ(proofline(dir_, "register quiet.json").status, 0);
-  ASSERT_EQ(proofline(dir_, "run").status, 0);
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
   const std::string markdown = report();
   EXPECT_EQ(markdown.find("not reported"), std::string::npos) << markdown;
   EXPECT_NE(markdown.find("| none declared |"), std::string::npos) << markdown;
@@ -114,18 +115,20 @@ TEST_F(ReportTest, NoNoiseForUnusedMetricsMissingAncestorsOrLongParams) {
 TEST_F(ReportTest, ProvenanceHasTheClaimRepositoryCommitAndNoRobotModelForAShellAgent) {
   write_agent(dir_, "doubles.sh", 2.5);
   write_claim(dir_, "mine", "doubles.sh");
-  ASSERT_EQ(shell(dir_, "git init -q . && git add mine.json doubles.sh && git -c user.name=t -c "
-                        "user.email=t@example.org commit -q -m claim")
+  ASSERT_EQ(shell(dir_,
+                  "git init -q . && git add mine.json doubles.sh && git -c user.name=t -c "
+                  "user.email=t@example.org commit -q -m claim")
                 .status,
             0);
   const std::string commit = shell(dir_, "git rev-parse HEAD").out.substr(0, 40);
   ASSERT_EQ(proofline(dir_, "register mine.json").status, 0);
-  ASSERT_EQ(proofline(dir_, "run").status, 0);
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
   const std::string markdown = report();
   EXPECT_NE(markdown.find("Commit of the claim's own repository: <code>" + commit + "</code>"),
             std::string::npos)
       << markdown;
-  const std::size_t row = markdown.find("| rebuilds\\[0\\] ./doubles.sh | <code>", markdown.find("### Provenance"));
+  const std::size_t row =
+      markdown.find("| rebuilds\\[0\\] ./doubles.sh | <code>", markdown.find("### Provenance"));
   ASSERT_NE(row, std::string::npos) << markdown;
   const std::string line = markdown.substr(row, markdown.find('\n', row) - row);
   EXPECT_NE(line.find("</code> | — |"), std::string::npos) << line;
@@ -137,7 +140,7 @@ TEST_F(ReportTest, DeclaredPlotAxesAreWrittenWithUnits) {
               R"(, "plots": [{"metrics": ["y"], "title": "height over time",
                   "x": {"label": "time", "unit": "s"}, "y": {"label": "height", "unit": "m"}}])");
   ASSERT_EQ(proofline(dir_, "register axes.json").status, 0);
-  ASSERT_EQ(proofline(dir_, "run").status, 0);
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
   ASSERT_EQ(proofline(dir_, "report").status, 0);
   const std::string svg = read_file(dir_.file("plots/axes--y.svg"));
   EXPECT_NE(svg.find(">time [s]<"), std::string::npos) << svg;
@@ -150,10 +153,10 @@ TEST_F(ReportTest, ReportJsonNamesTheFileTheHeadAndEveryClaim) {
   write_agent(dir_, "doubles.sh", 2.5);
   write_claim(dir_, "grows", "doubles.sh");
   ASSERT_EQ(proofline(dir_, "register grows.json").status, 0);
-  ASSERT_EQ(proofline(dir_, "run").status, 0);
-  const Run text = proofline(dir_, "report --no-plots");
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
+  const Outcome text = proofline(dir_, "report --no-plots");
   EXPECT_NE(text.out.find("(1 claim, ledger head"), std::string::npos) << text.out;
-  const Run run = proofline(dir_, "report --no-plots --json");
+  const Outcome run = proofline(dir_, "report --no-plots --json");
   ASSERT_EQ(run.status, 0) << run.err;
   const nlohmann::json out = nlohmann::json::parse(run.out);
   EXPECT_EQ(out["output"], "CLAIMS.md");

@@ -16,20 +16,20 @@ class StatusGateTest : public ::testing::Test {
     write_claim(dir_, "grows", "doubles.sh");
     write_claim(dir_, "stays", "flat.sh");
     ASSERT_EQ(proofline(dir_, "register grows.json stays.json").status, 0);
-    const Run run = proofline(dir_, "run");
+    const Outcome run = proofline(dir_, "run --all");
     ASSERT_EQ(run.status, 0) << run.err;
   }
   ScratchDirectory dir_{"cli-gate"};
 };
 
 TEST_F(StatusGateTest, WithoutFailOnABrokenClaimStillExitsZero) {
-  const Run run = proofline(dir_, "status");
+  const Outcome run = proofline(dir_, "status");
   EXPECT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("stays: BROKEN"), std::string::npos) << run.out;
 }
 
 TEST_F(StatusGateTest, FailOnBrokenExitsOneWhenAClaimIsBroken) {
-  const Run run = proofline(dir_, "status --fail-on BROKEN");
+  const Outcome run = proofline(dir_, "status --fail-on BROKEN");
   EXPECT_EQ(run.status, 1) << run.err;
   EXPECT_NE(run.err.find("1 claim is in a --fail-on state"), std::string::npos) << run.err;
 }
@@ -50,13 +50,13 @@ TEST_F(StatusGateTest, FailOnIncompleteCatchesAClaimThatWasNeverRun) {
 TEST_F(StatusGateTest, FailOnStaleCatchesAChangedAgent) {
   EXPECT_EQ(proofline(dir_, "status --fail-on STALE").status, 0);
   write_agent(dir_, "doubles.sh", 2.6);  // new bytes, new SHA-256
-  const Run run = proofline(dir_, "status --fail-on STALE");
+  const Outcome run = proofline(dir_, "status --fail-on STALE");
   EXPECT_EQ(run.status, 1) << run.out;
   EXPECT_NE(run.out.find("agent binary changed"), std::string::npos) << run.out;
 }
 
 TEST_F(StatusGateTest, AnUnknownStateIsBadInputNamingTheWord) {
-  const Run run = proofline(dir_, "status --fail-on BROKEN,BORKEN");
+  const Outcome run = proofline(dir_, "status --fail-on BROKEN,BORKEN");
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("'BORKEN'"), std::string::npos) << run.err;
   EXPECT_EQ(run.out, "");
@@ -67,14 +67,14 @@ TEST_F(StatusGateTest, JunitFileValidatesAgainstTheJunitSchema) {
     GTEST_SKIP() << "xmllint (Debian libxml2-utils) is not installed";
   }
   ASSERT_EQ(proofline(dir_, "status --fail-on BROKEN --junit report.xml").status, 1);
-  const Run check = shell(dir_, "xmllint --noout --schema '" PROOFLINE_CLI_TESTDATA
-                                "/junit.xsd' report.xml");
+  const Outcome check =
+      shell(dir_, "xmllint --noout --schema '" PROOFLINE_CLI_TESTDATA "/junit.xsd' report.xml");
   EXPECT_EQ(check.status, 0) << check.err;
 }
 
 TEST_F(StatusGateTest, JunitFileHasOneTestcasePerClaimAndFailsTheBrokenOne) {
   ASSERT_EQ(proofline(dir_, "status --fail-on BROKEN --junit report.xml").status, 1);
-  const Run parsed =
+  const Outcome parsed =
       shell(dir_, "python3 '" PROOFLINE_CLI_TESTDATA "/junit_summary.py' report.xml");
   ASSERT_EQ(parsed.status, 0) << parsed.err;
   EXPECT_NE(parsed.out.find("grows PASS\n"), std::string::npos) << parsed.out;
@@ -86,7 +86,7 @@ TEST_F(StatusGateTest, JunitFileHasOneTestcasePerClaimAndFailsTheBrokenOne) {
 
 TEST_F(StatusGateTest, JunitWithoutFailOnPassesEveryClaimAndExitsZero) {
   ASSERT_EQ(proofline(dir_, "status --junit report.xml").status, 0);
-  const Run parsed =
+  const Outcome parsed =
       shell(dir_, "python3 '" PROOFLINE_CLI_TESTDATA "/junit_summary.py' report.xml");
   ASSERT_EQ(parsed.status, 0) << parsed.err;
   EXPECT_NE(parsed.out.find("declared 2 0 counted 2 0"), std::string::npos) << parsed.out;

@@ -33,7 +33,8 @@ TEST(CountText, SingularForOne) {
 
 TEST(FfsmFactorize, ANegativeCoefficientIsWrittenWithAMinusOperator) {
   cli_test::ScratchDirectory dir("cli-format");
-  const cli_test::Run run = cli_test::shell(dir, cli_test::bin("ffsm") + " factorize --samples 40");
+  const cli_test::Outcome run =
+      cli_test::shell(dir, cli_test::bin("ffsm") + " factorize --samples 40");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_EQ(run.out.find("+ -"), std::string::npos) << run.out;
   // With the default model D5/A2 > 0 enters with a minus sign: "c2 + ...*c23 - ...*s234".

@@ -27,8 +27,8 @@ struct Rendered {
 Rendered render(const std::string& svg) {
   Rendered out;
   GError* error = nullptr;
-  RsvgHandle* handle = rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg.data()),
-                                                 svg.size(), &error);
+  RsvgHandle* handle =
+      rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg.data()), svg.size(), &error);
   EXPECT_NE(handle, nullptr) << (error ? error->message : "");
   if (!handle) return out;
   rsvg_handle_get_intrinsic_size_in_pixels(handle, &out.width, &out.height);
@@ -37,8 +37,7 @@ Rendered render(const std::string& svg) {
     const std::string id = "#t" + std::to_string(i);
     if (!rsvg_handle_has_sub(handle, id.c_str())) break;
     RsvgRectangle ink{}, logical{};
-    if (rsvg_handle_get_geometry_for_layer(handle, id.c_str(), &viewport, &ink, &logical,
-                                           &error)) {
+    if (rsvg_handle_get_geometry_for_layer(handle, id.c_str(), &viewport, &ink, &logical, &error)) {
       out.texts.emplace_back(id, Box{ink.x, ink.y, ink.width, ink.height});
     } else {
       ADD_FAILURE() << id << ": " << (error ? error->message : "no geometry");
@@ -78,8 +77,9 @@ Figure crowded(int series, const std::string& label_stem) {
 }
 
 TEST(SvgFit, LongLegendLabelsTitleAndAxisLabelsStayOnTheCanvas) {
-  expect_inside(render_svg(crowded(3, "skeptics[0] skeptic-heavy-base cubic, base 50 kg: "
-                                      "standoff_sigma_gamma ")),
+  expect_inside(render_svg(crowded(3,
+                                   "skeptics[0] skeptic-heavy-base cubic, base 50 kg: "
+                                   "standoff_sigma_gamma ")),
                 "long labels");
 }
 
@@ -104,8 +104,8 @@ TEST(SvgFit, ASmallFigureWithAVeryLongTitleIsCutToFit) {
 }
 
 TEST(SvgFit, TextWidthIsNeverBelowWhatLibrsvgDraws) {
-  for (const std::string text : {"WWWW mmmm", "rebuilds[0] rebuild-linear", "σ_min(J⊕) α θ3",
-                                 "0.000125 1e-05 (+0.83)"}) {
+  for (const std::string text :
+       {"WWWW mmmm", "rebuilds[0] rebuild-linear", "σ_min(J⊕) α θ3", "0.000125 1e-05 (+0.83)"}) {
     Figure figure;
     figure.title = text;
     figure.series.emplace_back("s", std::vector<double>{0, 1}, std::vector<double>{0, 1});

@@ -98,7 +98,9 @@ TEST(ClaimsReport, WrittenReportLinksOnlyToPlotsThatExist) {
     ASSERT_TRUE(fs::exists(plot)) << plot;
     const std::string svg = read(plot);
     EXPECT_NE(svg.find("<svg"), std::string::npos);
-    EXPECT_NE(svg.find("length scale α"), std::string::npos) << "x axis label";
+    // Without a "plots" declaration the x axis says what the agent called x, no more.
+    EXPECT_NE(svg.find(">alpha</text>"), std::string::npos) << "x axis label";
+    EXPECT_EQ(svg.find("length scale"), std::string::npos) << "an x axis label made up";
     EXPECT_NE(svg.find("rebuild-0"), std::string::npos) << "legend names the agent";
     ++links;
   }

@@ -63,7 +63,7 @@ void run_demo(const DemoArgs& args) {
   std::ostream& text = args.json ? static_cast<std::ostream&>(unused) : std::cout;
   for (const orchestrator::RegisterResult& result : registry.register_claims(claims)) {
     text << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
-              << ", version " << result.version << "\n";
+         << ", version " << result.version << "\n";
   }
 
   const std::string run_directory = orchestrator::make_run_directory("");
@@ -95,15 +95,16 @@ void run_demo(const DemoArgs& args) {
     for (const report::ClaimStatus& status : input.statuses) {
       statuses.push_back(report::status_json(status));
     }
-    std::cout << json_text(nlohmann::json{{"report", report_path},
-                                {"ledger", ledger_path},
-                                {"head", {{"size", input.head.size},
-                                          {"root", to_hex(input.head.root)}}},
-                                {"run", {{"recorded", summary.recorded},
-                                         {"errors", summary.errors},
-                                         {"skipped", summary.skipped},
-                                         {"elapsed_seconds", seconds}}},
-                                {"claims", statuses}})
+    std::cout << json_text(nlohmann::json{
+                     {"report", report_path},
+                     {"ledger", ledger_path},
+                     {"head", {{"size", input.head.size}, {"root", to_hex(input.head.root)}}},
+                     {"run",
+                      {{"recorded", summary.recorded},
+                       {"errors", summary.errors},
+                       {"skipped", summary.skipped},
+                       {"elapsed_seconds", seconds}}},
+                     {"claims", statuses}})
               << "\n";
     return;
   }

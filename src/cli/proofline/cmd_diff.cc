@@ -59,7 +59,10 @@ void run_claim_diff(const DiffArgs& args) {
   const std::vector<report::DocumentChange> changes =
       report::diff_documents(before.document, after.document);
   if (args.json) {
-    json out = {{"claim", args.id}, {"from", from}, {"to", to}, {"reason", after.reason},
+    json out = {{"claim", args.id},
+                {"from", from},
+                {"to", to},
+                {"reason", after.reason},
                 {"changes", json::array()}};
     for (const auto& change : changes) out["changes"].push_back(report::to_json(change));
     std::cout << json_text(out) << "\n";
@@ -116,8 +119,8 @@ void run_ledger_diff(const DiffArgs& args) {
     std::cout << json_text(out) << "\n";
     return;
   }
-  std::cout << "ledger size " << from << " -> " << to << ": "
-            << count_text(changes.size(), "claim") << " changed\n";
+  std::cout << "ledger size " << from << " -> " << to << ": " << count_text(changes.size(), "claim")
+            << " changed\n";
   for (const auto& change : changes) {
     std::cout << "  " << change.id << ": " << (change.from.empty() ? "(new)" : change.from);
     if (change.from_version) std::cout << " (version " << change.from_version << ")";

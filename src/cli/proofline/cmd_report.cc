@@ -41,11 +41,11 @@ void run_report(ReportArgs args) {
     for (const report::ClaimStatus& status : input.statuses) {
       claims.push_back(report::status_json(status));
     }
-    std::cout << json_text(nlohmann::json{{"output", args.output},
-                                {"plots", !args.no_plots},
-                                {"head", {{"size", input.head.size},
-                                          {"root", to_hex(input.head.root)}}},
-                                {"claims", claims}})
+    std::cout << json_text(nlohmann::json{
+                     {"output", args.output},
+                     {"plots", !args.no_plots},
+                     {"head", {{"size", input.head.size}, {"root", to_hex(input.head.root)}}},
+                     {"claims", claims}})
               << "\n";
     return;
   }

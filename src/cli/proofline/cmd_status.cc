@@ -5,10 +5,10 @@
 #include <set>
 
 #include "cli/command_registry.h"
+#include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "orchestrator/claim_registry.h"
-#include "common/atomic_file.h"
 #include "report/gating.h"
 #include "report/ledger_status.h"
 #include "report/synthesis.h"

@@ -9,7 +9,8 @@
 // The EXIT STATUS section of the man page (README.md has the same table).
 constexpr const char* kExitStatus =
     ".TP\n.B 0\nSuccess.\n"
-    ".TP\n.B 1\nA completed command whose result is negative: \\fBstatus \\-\\-fail\\-on\\fR found a "
+    ".TP\n.B 1\nA completed command whose result is negative: \\fBstatus \\-\\-fail\\-on\\fR found "
+    "a "
     "claim in a listed state, \\fBverify\\fR found a bad entry or a head the ledger does not "
     "extend.\n"
     ".TP\n.B 2\nBad input or usage: one line on stderr names the file, the line:column or JSON "
