@@ -83,7 +83,8 @@ class Validator {
       claim.inputs = read_inputs(document["inputs"], root.key("inputs"));
     }
     claim.metrics = read_metrics(required(document, root, "metrics"), root.key("metrics"));
-    if (document.contains("plots")) check_plots(document["plots"], root.key("plots"), claim.metrics);
+    if (document.contains("plots"))
+      check_plots(document["plots"], root.key("plots"), claim.metrics);
     claim.rule = read_rule(required(document, root, "rule"), root.key("rule"), claim.metrics);
     const rules::Rule rule = compile_rule(claim.rule, claim.metrics);
     claim.rebuilds = read_roster(required(document, root, "rebuilds"), root.key("rebuilds"),

@@ -93,8 +93,8 @@ json extra_inputs_of(const std::vector<std::string>& patterns, const std::string
   json inputs = json::object();
   for (const std::string& pattern : patterns) {
     json files = json::object();
-    const fs::path absolute = fs::path(pattern).is_absolute() ? fs::path(pattern)
-                                                               : fs::path(base) / pattern;
+    const fs::path absolute =
+        fs::path(pattern).is_absolute() ? fs::path(pattern) : fs::path(base) / pattern;
     glob_t matches{};
     if (::glob(absolute.string().c_str(), 0, nullptr, &matches) == 0) {
       for (std::size_t i = 0; i < matches.gl_pathc; ++i) {
@@ -108,7 +108,6 @@ json extra_inputs_of(const std::vector<std::string>& patterns, const std::string
   }
   return inputs;
 }
-
 
 class Planner {
  public:

@@ -61,9 +61,8 @@ void run_factorize(const FactorizeArgs& args) {
           "(A2^2*A3 = %.6g, A3/A2 = %.6f, D5/A2 = %.6f; residual %.2g over %d samples)\n",
           f.alpha[i], f.constant[i], f.coefficient_c23[i] < 0 ? '-' : '+',
           std::abs(f.coefficient_c23[i]), f.coefficient_s234[i] < 0 ? '-' : '+',
-          std::abs(f.coefficient_s234[i]),
-          f.expected_constant[i], f.expected_c23[i], f.expected_s234[i], f.relative_residual[i],
-          f.samples_used[i]);
+          std::abs(f.coefficient_s234[i]), f.expected_constant[i], f.expected_c23[i],
+          f.expected_s234[i], f.relative_residual[i], f.samples_used[i]);
     }
     std::printf("coefficients %s the link-length ratios (max error %.3g, tolerance %.3g)\n",
                 holds ? "equal" : "DIFFER FROM", f.max_coefficient_error, args.tolerance);
