@@ -41,17 +41,48 @@ void add_registered_commands(const std::string& program, CLI::App& app) {
 
 namespace {
 
-// The first word that is not an option or an option's value: the subcommand.
-std::string first_word(const CLI::App& app, int argc, char** argv) {
+std::vector<const CLI::App*> subcommands_of(const CLI::App& app) {
+  return app.get_subcommands([](const CLI::App*) { return true; });
+}
+
+// A word naming no subcommand where one is expected: the command it was typed
+// under (its path, "" for the program) and the word; the word is empty when every
+// command word is known. Options and their values are skipped; words after a
+// command without subcommands are its arguments.
+struct UnknownWord {
+  const CLI::App* parent = nullptr;
+  std::string path;
+  std::string word;
+};
+
+UnknownWord find_unknown_word(const CLI::App& app, int argc, char** argv) {
+  UnknownWord found;
+  const CLI::App* current = &app;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--") return i + 1 < argc ? argv[i + 1] : "";
-    if (arg.empty() || arg[0] != '-') return arg;
-    if (arg.find('=') != std::string::npos) continue;
-    const CLI::Option* option = app.get_option_no_throw(arg);
-    if (option && option->get_type_size() != 0) ++i;  // skip its value
+    if (arg == "--") break;
+    if (!arg.empty() && arg[0] == '-') {
+      if (arg.find('=') != std::string::npos) continue;
+      const CLI::Option* option = current->get_option_no_throw(arg);
+      if (option && option->get_type_size() != 0) ++i;  // skip its value
+      continue;
+    }
+    const std::vector<const CLI::App*> commands = subcommands_of(*current);
+    if (commands.empty()) break;
+    const CLI::App* next = nullptr;
+    for (const CLI::App* command : commands) {
+      if (command->check_name(arg)) next = command;
+    }
+    if (!next) {
+      found.parent = current;
+      found.word = arg;
+      return found;
+    }
+    found.path += (found.path.empty() ? "" : " ") + next->get_name();
+    current = next;
   }
-  return "";
+  found.path.clear();
+  return found;
 }
 
 int levenshtein(const std::string& a, const std::string& b) {
@@ -74,7 +105,7 @@ int levenshtein(const std::string& a, const std::string& b) {
 std::string nearest_command(const CLI::App& app, const std::string& word) {
   std::string best;
   int best_distance = std::max<int>(2, static_cast<int>(word.size()) / 3) + 1;
-  for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; })) {
+  for (const CLI::App* command : subcommands_of(app)) {
     const int distance = levenshtein(word, command->get_name());
     if (distance < best_distance) {
       best_distance = distance;
@@ -86,15 +117,12 @@ std::string nearest_command(const CLI::App& app, const std::string& word) {
 
 int run_program(CLI::App& app, int argc, char** argv) {
   const std::string program = app.get_name();
-  const std::string word = first_word(app, argc, argv);
-  bool known = false;
-  const std::vector<const CLI::App*> commands =
-      static_cast<const CLI::App&>(app).get_subcommands([](const CLI::App*) { return true; });
-  for (const CLI::App* command : commands) known = known || command->check_name(word);
-  if (!word.empty() && !commands.empty() && !known) {
-    const std::string nearest = nearest_command(app, word);
-    std::cerr << program << ": unknown command '" << word << "'"
-              << (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") << " (see " << program
+  const UnknownWord unknown = find_unknown_word(app, argc, argv);
+  if (!unknown.word.empty()) {
+    const std::string nearest = nearest_command(*unknown.parent, unknown.word);
+    const std::string where = unknown.path.empty() ? program : program + " " + unknown.path;
+    std::cerr << where << ": unknown command '" << unknown.word << "'"
+              << (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") << " (see " << where
               << " --help)\n";
     return kExitBadInput;
   }

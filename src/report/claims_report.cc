@@ -202,6 +202,7 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
       if (!leg.empty() && leg.back() == '_') leg.pop_back();
       figure.y_axis = {leg.empty() ? "σ_min" : "σ_min, " + leg, ""};
     }
+    std::map<std::string, int> legend_uses;
     double lowest = INFINITY, highest = 0.0;
     bool all_positive = true;
     for (const auto& [metric, curve] : curves) {
@@ -211,7 +212,9 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
         lowest = std::min(lowest, y);
         highest = std::max(highest, y);
       }
-      const std::string label = single_metric ? curve.label : curve.agent + ": " + metric;
+      std::string label = single_metric ? curve.label : curve.agent + ": " + metric;
+      const int use = ++legend_uses[label];  // a legend never shows one label twice
+      if (use > 1) label += " (" + std::to_string(use) + ")";
       figure.series.emplace_back(label, curve.series.x, curve.series.y);
     }
     figure.y_axis.log_scale = all_positive && std::isfinite(lowest) && highest > 20 * lowest;

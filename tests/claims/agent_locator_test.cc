@@ -24,12 +24,12 @@ std::string error_of(const AgentSpec& spec, const std::vector<std::string>& dire
 TEST(AgentLocator, ExecutablePathIsReturnedAsIs) {
   testing::TempDirectory directory;
   const std::string path = directory.write("agent.sh", "#!/bin/sh\n", true);
-  AgentSpec spec{"./agent.sh", path, {}, std::nullopt};
+  AgentSpec spec{"./agent.sh", path, {}, std::nullopt, {}};
   EXPECT_EQ(locate_agent(spec, "c.json", "$.rebuilds[0].agent", {}), path);
 }
 
 TEST(AgentLocator, MissingPathNamesClaimFileAndJsonPath) {
-  AgentSpec spec{"./gone.sh", "/nonexistent/gone.sh", {}, std::nullopt};
+  AgentSpec spec{"./gone.sh", "/nonexistent/gone.sh", {}, std::nullopt, {}};
   EXPECT_EQ(error_of(spec, {}),
             "claims/c.json: $.rebuilds[0].agent: expected an executable file at "
             "/nonexistent/gone.sh (agent \"./gone.sh\", relative to the claim file), found no "
@@ -41,14 +41,14 @@ TEST(AgentLocator, NonExecutablePathIsRefused) {
   const std::string path = directory.write("agent.sh", "#!/bin/sh\n", false);
   std::filesystem::permissions(path, std::filesystem::perms::owner_read,
                                std::filesystem::perm_options::replace);
-  AgentSpec spec{"./agent.sh", path, {}, std::nullopt};
+  AgentSpec spec{"./agent.sh", path, {}, std::nullopt, {}};
   if (::access(path.c_str(), X_OK) == 0) GTEST_SKIP() << "running as root: every file executes";
   EXPECT_NE(error_of(spec, {}).find("found a file that is not executable"), std::string::npos);
 }
 
 TEST(AgentLocator, DirectoryIsNotAnAgent) {
   testing::TempDirectory directory;
-  AgentSpec spec{"./d", directory.path(), {}, std::nullopt};
+  AgentSpec spec{"./d", directory.path(), {}, std::nullopt, {}};
   EXPECT_NE(error_of(spec, {}).find("found something that is not a regular file"),
             std::string::npos);
 }
@@ -56,7 +56,7 @@ TEST(AgentLocator, DirectoryIsNotAnAgent) {
 TEST(AgentLocator, BuiltAgentIsFoundInTheFirstDirectoryHoldingIt) {
   testing::TempDirectory first, second;
   const std::string in_second = second.write("rebuild-x", "#!/bin/sh\n", true);
-  AgentSpec spec{"rebuild-x", "", {}, std::nullopt};
+  AgentSpec spec{"rebuild-x", "", {}, std::nullopt, {}};
   EXPECT_EQ(locate_agent(spec, "c.json", "$.rebuilds[0].agent", {first.path(), second.path()}),
             in_second);
   const std::string in_first = first.write("rebuild-x", "#!/bin/sh\n", true);
@@ -65,7 +65,7 @@ TEST(AgentLocator, BuiltAgentIsFoundInTheFirstDirectoryHoldingIt) {
 }
 
 TEST(AgentLocator, UnknownBuiltAgentListsTheDirectoriesSearched) {
-  AgentSpec spec{"rebuild-typo", "", {}, std::nullopt};
+  AgentSpec spec{"rebuild-typo", "", {}, std::nullopt, {}};
   EXPECT_EQ(error_of(spec, {"/a", "/b"}),
             "claims/c.json: $.rebuilds[0].agent: expected a built agent named \"rebuild-typo\" "
             "beside the proofline program or in $PROOFLINE_AGENT_PATH (searched: /a, /b), found "

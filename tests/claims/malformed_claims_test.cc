@@ -43,7 +43,8 @@ Case edited(const std::string& name, const std::function<void(json&)>& edit,
 }
 
 const std::string kKeys =
-    "id, title, statement, origin, depends_on, study, metrics, rule, rebuilds, skeptics, quorum";
+    "id, title, statement, origin, depends_on, study, metrics, rule, rebuilds, skeptics, quorum, "
+    "inputs, plots";
 const std::string kIdShape =
     "expected a claim id of lower-case letters, digits and '-' (not starting with '-'), found ";
 
@@ -171,11 +172,11 @@ std::vector<Case> cases() {
           ": $.rebuilds[0]: expected an object, found a string"),
       edited(
           "rebuild_unknown_key", [](json& d) { d["rebuilds"][0]["param"] = json::object(); },
-          ": $.rebuilds[0].param: expected one of the keys agent, params, found an unknown key "
+          ": $.rebuilds[0].param: expected one of the keys agent, params, inputs, found an unknown key "
           "\"param\""),
       edited(
           "rebuild_with_refutes_if", [](json& d) { d["rebuilds"][0]["refutes_if"] = "gain < 1"; },
-          ": $.rebuilds[0].refutes_if: expected one of the keys agent, params, found an unknown "
+          ": $.rebuilds[0].refutes_if: expected one of the keys agent, params, inputs, found an unknown "
           "key \"refutes_if\""),
       edited(
           "rebuild_agent_missing", [](json& d) { d["rebuilds"][0].erase("agent"); },
@@ -195,7 +196,7 @@ std::vector<Case> cases() {
           ": $: expected the key \"skeptics\", found no such key"),
       edited(
           "skeptic_unknown_key", [](json& d) { d["skeptics"][0]["refute_if"] = "gain < 1"; },
-          ": $.skeptics[0].refute_if: expected one of the keys agent, params, refutes_if, found "
+          ": $.skeptics[0].refute_if: expected one of the keys agent, params, refutes_if, inputs, found "
           "an unknown key \"refute_if\""),
       edited(
           "skeptic_refutes_if_boolean", [](json& d) { d["skeptics"][0]["refutes_if"] = true; },

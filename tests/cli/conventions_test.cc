@@ -54,6 +54,11 @@ TEST_F(ConventionsTest, AnUnknownCommandIsNamedWithTheNearestOne) {
   EXPECT_EQ(far.status, 2);
   EXPECT_NE(far.err.find("unknown command 'xyzzyq'"), std::string::npos) << far.err;
   EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+  const Outcome nested = proofline(dir_, "diff clam c");
+  EXPECT_EQ(nested.status, 2);
+  EXPECT_NE(nested.err.find("proofline diff: unknown command 'clam'; did you mean 'claim'?"),
+            std::string::npos)
+      << nested.err;
   const Outcome ffsm = shell(dir_, bin("ffsm") + " conditionning");
   EXPECT_NE(ffsm.err.find("did you mean 'conditioning'?"), std::string::npos) << ffsm.err;
 }

@@ -2,5 +2,6 @@
 file(GLOB report_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(source ${report_tests})
   get_filename_component(name ${source} NAME_WE)
-  proofline_test(${name} SOURCES ${source} LIBS proofline_report)
+  # librsvg measures the plots' text (report_plots_test).
+  proofline_test(${name} SOURCES ${source} LIBS proofline_report PkgConfig::RSVG)
 endforeach()
