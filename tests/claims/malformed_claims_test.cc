@@ -172,11 +172,13 @@ std::vector<Case> cases() {
           ": $.rebuilds[0]: expected an object, found a string"),
       edited(
           "rebuild_unknown_key", [](json& d) { d["rebuilds"][0]["param"] = json::object(); },
-          ": $.rebuilds[0].param: expected one of the keys agent, params, inputs, found an unknown key "
+          ": $.rebuilds[0].param: expected one of the keys agent, params, inputs, found an unknown "
+          "key "
           "\"param\""),
       edited(
           "rebuild_with_refutes_if", [](json& d) { d["rebuilds"][0]["refutes_if"] = "gain < 1"; },
-          ": $.rebuilds[0].refutes_if: expected one of the keys agent, params, inputs, found an unknown "
+          ": $.rebuilds[0].refutes_if: expected one of the keys agent, params, inputs, found an "
+          "unknown "
           "key \"refutes_if\""),
       edited(
           "rebuild_agent_missing", [](json& d) { d["rebuilds"][0].erase("agent"); },
@@ -196,7 +198,8 @@ std::vector<Case> cases() {
           ": $: expected the key \"skeptics\", found no such key"),
       edited(
           "skeptic_unknown_key", [](json& d) { d["skeptics"][0]["refute_if"] = "gain < 1"; },
-          ": $.skeptics[0].refute_if: expected one of the keys agent, params, refutes_if, inputs, found "
+          ": $.skeptics[0].refute_if: expected one of the keys agent, params, refutes_if, inputs, "
+          "found "
           "an unknown key \"refute_if\""),
       edited(
           "skeptic_refutes_if_boolean", [](json& d) { d["skeptics"][0]["refutes_if"] = true; },

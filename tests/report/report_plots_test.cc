@@ -26,8 +26,8 @@ ReportInput with_variant_series() {
 std::vector<std::string> legend_labels(const std::string& svg) {
   std::vector<std::string> labels;
   const std::regex entry("class=\"legend-entry\"[^>]*>([^<]*)<");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), entry);
-       it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), entry); it != std::sregex_iterator();
+       ++it) {
     labels.push_back((*it)[1]);
   }
   return labels;
@@ -52,8 +52,8 @@ TEST(ReportPlots, EveryTextOfEveryPlotLiesOnItsCanvas) {
   const RenderedReport report = render_claims_report(with_variant_series());
   for (const auto& [path, svg] : report.plots) {
     GError* error = nullptr;
-    RsvgHandle* handle = rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg.data()),
-                                                   svg.size(), &error);
+    RsvgHandle* handle =
+        rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg.data()), svg.size(), &error);
     ASSERT_NE(handle, nullptr) << path;
     double width = 0, height = 0;
     rsvg_handle_get_intrinsic_size_in_pixels(handle, &width, &height);
@@ -63,8 +63,8 @@ TEST(ReportPlots, EveryTextOfEveryPlotLiesOnItsCanvas) {
       const std::string id = "#t" + std::to_string(i);
       if (!rsvg_handle_has_sub(handle, id.c_str())) break;
       RsvgRectangle ink{}, logical{};
-      ASSERT_TRUE(
-          rsvg_handle_get_geometry_for_layer(handle, id.c_str(), &viewport, &ink, &logical, &error));
+      ASSERT_TRUE(rsvg_handle_get_geometry_for_layer(handle, id.c_str(), &viewport, &ink, &logical,
+                                                     &error));
       EXPECT_GE(ink.x, -0.5) << path << id;
       EXPECT_GE(ink.y, -0.5) << path << id;
       EXPECT_LE(ink.x + ink.width, width + 0.5) << path << id;
