@@ -155,7 +155,11 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
   std::map<std::string, std::vector<std::pair<std::string, Curve>>>
       groups;                             // group -> (metric, curve)
   std::map<std::string, int> label_uses;  // a legend never shows one label twice
-  auto add_curves = [&](const json& metrics, const std::string& label, const std::string& agent) {
+  // A skeptic's variants get figures of their own ("--skeptics_0_" in the file name),
+  // so that the rebuilds' figure stays readable and each figure has few series.
+  std::map<std::string, std::string> title_suffix;  // group -> " (skeptics[0] variants)"
+  auto add_curves = [&](const json& metrics, const std::string& label, const std::string& agent,
+                        const std::string& variants_of = "") {
     if (!metrics.is_object()) return;
     for (const auto& [name, value] : metrics.items()) {
       std::optional<SeriesView> series = series_of(value);
@@ -170,6 +174,10 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
           group += (group.empty() ? "" : "-") + metric.get<std::string>();
         }
       }
+      if (!variants_of.empty()) {
+        group += "--" + variants_of;
+        title_suffix[group] = " (" + variants_of + " variants)";
+      }
       groups[group].push_back({name, Curve{unique, agent, *series}});
     }
   };
@@ -177,8 +185,9 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
     if (!job.verdict) continue;
     add_curves(job.verdict->record.metrics, job_label(job), job.agent);
     for (const orchestrator::VariantRecord& variant : job.verdict->record.variants) {
-      add_curves(variant.metrics, job_label(job) + " " + variant.label,
-                 job.agent + " " + variant.label);
+      add_curves(variant.metrics, variant.label, variant.label,
+                 (job.role == "rebuild" ? "rebuilds[" : "skeptics[") +
+                     std::to_string(job.roster_index) + "]");
     }
   }
   std::vector<std::pair<std::string, plot::Figure>> figures;
@@ -192,7 +201,7 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
       metric_names += (metric_names.empty() ? "" : ", ") + metric;
     }
     plot::Figure figure;
-    figure.title = status.id + ": " + metric_names;
+    figure.title = status.id + ": " + metric_names + title_suffix[group];
     if (!single_metric) figure.width = 960;  // room for "agent: metric" in the legend
     figure.x_axis = x_axis_for(curves.front().second.series.x_name);
     if (single_metric) {
@@ -251,7 +260,9 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
         for (std::size_t i = 0; i < x.size(); ++i) {
           if (!std::isfinite(low[i])) low[i] = high[i] = std::nan("");
         }
-        figure.bands.emplace_back("spread across agents", x, low, high);
+        figure.bands.emplace_back(
+            title_suffix[group].empty() ? "spread across agents" : "spread across variants", x, low,
+            high);
       }
     }
     figures.emplace_back(file_safe(status.id) + "--" + file_safe(group) + ".svg", figure);

@@ -41,8 +41,12 @@ TEST(ReportPlots, SkepticVariantsArePlottedWithDistinctLegendLabels) {
     const std::vector<std::string> labels = legend_labels(svg);
     const std::set<std::string> distinct(labels.begin(), labels.end());
     EXPECT_EQ(distinct.size(), labels.size()) << path;
-    for (const std::string& label : labels) {
-      variant_plotted = variant_plotted || label.find("cubic, base 50 kg") != std::string::npos;
+    if (path.find("--skeptics_0_") != std::string::npos) {  // a figure of its variants
+      variant_plotted = true;
+      for (const std::string& label : labels) {
+        if (label == "spread across variants") continue;
+        EXPECT_NE(label.find("cubic, base 50 kg"), std::string::npos) << path << ": " << label;
+      }
     }
   }
   EXPECT_TRUE(variant_plotted);
