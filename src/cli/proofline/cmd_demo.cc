@@ -11,6 +11,7 @@
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "cli/command_registry.h"
 #include "cli/proofline/run_flags.h"
@@ -39,7 +40,8 @@ struct DemoArgs {
   std::string directory = "proofline-demo";
   std::string claims = PROOFLINE_CLAIMS_DIR;
   RunFlags flags;
-  std::string key;  // signing key (--key); protected from the agents like the ledger
+  std::string key;    // signing key (--key); protected from the agents like the ledger
+  bool json = false;  // one JSON document on stdout instead of the text
 };
 
 std::vector<std::string> claim_files_in(const std::string& directory) {
@@ -68,18 +70,18 @@ bool has_version_with_hash(orchestrator::ClaimRegistry& registry, const std::str
 // amendment already in the ledger (a rerun) is left as it is.
 void register_with_amendments(orchestrator::ClaimRegistry& registry,
                               const std::vector<orchestrator::Claim>& claims,
-                              const std::string& claims_directory) {
+                              const std::string& claims_directory, std::ostream& out) {
   std::vector<orchestrator::Claim> fresh;
   for (const orchestrator::Claim& claim : claims) {
     if (has_version_with_hash(registry, claim.id, claim.hash)) {
-      std::cout << "register " << claim.id << ": unchanged (already in the ledger)\n";
+      out << "register " << claim.id << ": unchanged (already in the ledger)\n";
     } else {
       fresh.push_back(claim);
     }
   }
   for (const orchestrator::RegisterResult& result : registry.register_claims(fresh)) {
-    std::cout << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
-              << ", version " << result.version << "\n";
+    out << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
+        << ", version " << result.version << "\n";
   }
   const fs::path amendments = fs::path(claims_directory) / "amendments";
   if (!fs::is_directory(amendments)) return;
@@ -92,8 +94,8 @@ void register_with_amendments(orchestrator::ClaimRegistry& registry,
     const std::string reason((std::istreambuf_iterator<char>(in)),
                              std::istreambuf_iterator<char>());
     const orchestrator::RegisterResult result = registry.amend_claim(claim, reason);
-    std::cout << "amend " << result.id << ": " << orchestrator::to_string(result.outcome)
-              << ", version " << result.version << " (" << file << ")\n";
+    out << "amend " << result.id << ": " << orchestrator::to_string(result.outcome) << ", version "
+        << result.version << " (" << file << ")\n";
   }
 }
 
@@ -112,7 +114,9 @@ void run_demo(const DemoArgs& args) {
   std::unique_ptr<ledger::Ledger> ledger =
       open_for_append(ledger_path, args.key, ledger::Options{});
   orchestrator::ClaimRegistry registry(*ledger);
-  register_with_amendments(registry, claims, args.claims);
+  std::ostringstream unused;  // --json prints one document, so the lines go nowhere
+  std::ostream& text = args.json ? static_cast<std::ostream&>(unused) : std::cout;
+  register_with_amendments(registry, claims, args.claims, text);
 
   const std::string run_directory = orchestrator::make_run_directory("");
   orchestrator::PlanOptions plan;
@@ -131,9 +135,10 @@ void run_demo(const DemoArgs& args) {
   options.run_directory = run_directory;
   options.progress = stderr_is_terminal();
   const orchestrator::RunSummary summary = orchestrator::run_jobs(work, *ledger, options);
-  std::cout << "run: " << summary.recorded << " jobs recorded (" << summary.errors << " ERROR), "
-            << summary.skipped << " already recorded, in "
-            << std::chrono::duration<double>(summary.elapsed).count() << " s\n";
+  const double seconds = std::chrono::duration<double>(summary.elapsed).count();
+  text << "run: " << count_text(summary.recorded, "job") << " recorded (" << summary.errors
+       << " ERROR), " << summary.skipped << " already recorded, in " << seconds_text(seconds)
+       << "\n";
   if (summary.interrupted) throw Exit{128 + summary.signal};
 
   report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
@@ -143,6 +148,24 @@ void run_demo(const DemoArgs& args) {
   input.checkpoint_note = checkpoint.note;
   write_file_atomically(checkpoint_path, checkpoint.note);
   report::write_claims_report(report_path, input);
+  if (args.json) {
+    nlohmann::json statuses = nlohmann::json::array();
+    for (const report::ClaimStatus& status : input.statuses) {
+      statuses.push_back(report::status_json(status));
+    }
+    std::cout << json_text(nlohmann::json{
+                     {"report", report_path},
+                     {"ledger", ledger_path},
+                     {"head", {{"size", input.head.size}, {"root", to_hex(input.head.root)}}},
+                     {"run",
+                      {{"recorded", summary.recorded},
+                       {"errors", summary.errors},
+                       {"skipped", summary.skipped},
+                       {"elapsed_seconds", seconds}}},
+                     {"claims", statuses}})
+              << "\n";
+    return;
+  }
   std::cout << "\n";
   for (const report::ClaimStatus& status : input.statuses) {
     std::cout << "  " << status.id << ": " << status.status << " (rebuilds "
@@ -169,6 +192,7 @@ void add_demo(CLI::App& app) {
                       "Directory of claim files (default: the shipped ones)");
   add_run_flags(*command, &args->flags);
   add_signing_key_option(*command, &args->key);
+  command->add_flag("--json", args->json, "One JSON document on stdout instead of the summary");
   command->callback([args] { run_demo(*args); });
 }
 

@@ -8,6 +8,7 @@
 #include "ledger_access.h"
 #include "orchestrator/claim_registry.h"
 #include "report/claims_report.h"
+#include "report/html_report.h"
 
 namespace proofline::cli {
 namespace {
@@ -17,9 +18,12 @@ struct ReportArgs {
   std::string output = "CLAIMS.md";
   bool no_plots = false;
   bool unverified = false;
+  bool json = false;
+  bool html = false;
 };
 
-void run_report(const ReportArgs& args) {
+void run_report(ReportArgs args) {
+  if (args.html && args.output == "CLAIMS.md") args.output = "CLAIMS.html";
   std::string checkpoint;
   std::unique_ptr<ledger::Ledger> ledger =
       open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified, &checkpoint);
@@ -28,9 +32,26 @@ void run_report(const ReportArgs& args) {
   report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
   input.checkpoint_note = checkpoint;
   input.unverified = args.unverified;
-  report::write_claims_report(args.output, input, report_options);
-  std::cout << "wrote " << args.output << " (" << input.statuses.size() << " claims, ledger head "
-            << input.head.size << ":" << to_hex(input.head.root) << ")\n";
+  if (args.html) {
+    report::write_html_report(args.output, input, report_options);
+  } else {
+    report::write_claims_report(args.output, input, report_options);
+  }
+  if (args.json) {
+    nlohmann::json claims = nlohmann::json::array();
+    for (const report::ClaimStatus& status : input.statuses) {
+      claims.push_back(report::status_json(status));
+    }
+    std::cout << json_text(nlohmann::json{
+                     {"output", args.output},
+                     {"plots", !args.no_plots},
+                     {"head", {{"size", input.head.size}, {"root", to_hex(input.head.root)}}},
+                     {"claims", claims}})
+              << "\n";
+    return;
+  }
+  std::cout << "wrote " << args.output << " (" << count_text(input.statuses.size(), "claim")
+            << ", ledger head " << input.head.size << ":" << to_hex(input.head.root) << ")\n";
 }
 
 void add_report(CLI::App& app) {
@@ -39,8 +60,12 @@ void add_report(CLI::App& app) {
       app.add_subcommand("report", "Write CLAIMS.md (and plots/ beside it) from the ledger");
   add_ledger_option(*command, &args->ledger);
   add_unverified_option(*command, &args->unverified);
-  command->add_option("-o,--output", args->output, "Report file (default CLAIMS.md)");
+  command->add_option("-o,--output", args->output,
+                      "Report file (default CLAIMS.md, with --html CLAIMS.html)");
+  command->add_flag("--html", args->html,
+                    "One self-contained HTML file: the same content, plots as inline SVG");
   command->add_flag("--no-plots", args->no_plots, "Do not write the SVG plots");
+  command->add_flag("--json", args->json, "Machine-readable summary of what was written");
   command->callback([args] { run_report(*args); });
 }
 
