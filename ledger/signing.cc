@@ -46,19 +46,27 @@ std::string default_key_name(const std::string& ledger_path) {
 }
 
 Status write_key_files(const note::Signer& signer, const std::string& prefix) {
+  // Written whole to a temporary file, then linked into place: link(2) never replaces
+  // an existing key, and a concurrent reader sees either no key or the whole of one.
   const std::string key_path = prefix + ".key";
-  const int fd = ::open(key_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  std::string temporary = key_path + ".tmp-XXXXXX";
+  const int fd = ::mkostemp(temporary.data(), O_CLOEXEC);  // mode 0600
   if (fd < 0) {
-    return Status::IoError(key_path + ": cannot create the key file: " + std::strerror(errno) +
-                           (errno == EEXIST ? " (a key is never overwritten)" : ""));
+    return Status::IoError(key_path + ": cannot create the key file: " + std::strerror(errno));
   }
   const std::string text = signer.text() + "\n";
   const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) &&
                        ::fsync(fd) == 0;
   ::close(fd);
-  if (!written) {
-    ::unlink(key_path.c_str());
-    return Status::IoError(key_path + ": cannot write the key file");
+  const int linked = written ? ::link(temporary.c_str(), key_path.c_str()) : -1;
+  const int link_errno = errno;
+  ::unlink(temporary.c_str());
+  if (!written) return Status::IoError(key_path + ": cannot write the key file");
+  if (linked != 0) {
+    const std::string message = key_path +
+                                ": cannot create the key file: " + std::strerror(link_errno) +
+                                (link_errno == EEXIST ? " (a key is never overwritten)" : "");
+    return link_errno == EEXIST ? Status::Conflict(message) : Status::IoError(message);
   }
   try {
     write_file_atomically(prefix + ".vkey", signer.verifier().text() + "\n");
@@ -73,32 +81,38 @@ Status open_signed(const std::string& ledger_path, const std::string& key_flag, 
   if (generated != nullptr) generated->clear();
   const std::string key_path = resolve_key_path(ledger_path, key_flag);
   const bool default_key = key_path == ledger_path + ".key";
-  if (exists(key_path) || !default_key) {
-    auto signer = std::make_shared<note::Signer>();
-    Status status = note::read_signer_file(key_path, signer.get());
+  // Two rounds: a concurrent first writer may create the default key between our look
+  // and our own attempt, and then its key is the ledger's.
+  for (int round = 0;; ++round) {
+    if (exists(key_path) || !default_key || round == 2) {
+      auto signer = std::make_shared<note::Signer>();
+      Status status = note::read_signer_file(key_path, signer.get());
+      if (!status.ok()) return status;
+      options.signer = signer;
+      return Ledger::Open(ledger_path, options, ledger);
+    }
+    std::unique_ptr<Ledger> unsigned_ledger;
+    Status status = Ledger::Open(ledger_path, options, &unsigned_ledger);
     if (!status.ok()) return status;
+    std::vector<StoredCheckpoint> checkpoints;
+    status = unsigned_ledger->StoredCheckpoints(&checkpoints);
+    if (!status.ok()) return status;
+    unsigned_ledger.reset();
+    if (!checkpoints.empty()) {
+      if (exists(key_path)) continue;
+      return Status::InvalidArgument(
+          ledger_path + ": no signing key: the ledger has signed checkpoints but " + key_path +
+          " is missing (give --key or $PROOFLINE_KEY); nothing was appended");
+    }
+    auto signer = std::make_shared<note::Signer>();
+    status = note::generate_signer(default_key_name(ledger_path), signer.get());
+    if (status.ok()) status = write_key_files(*signer, ledger_path);
+    if (status.IsConflict()) continue;  // another writer's key won: use it
+    if (!status.ok()) return status;
+    if (generated != nullptr) *generated = key_path;
     options.signer = signer;
     return Ledger::Open(ledger_path, options, ledger);
   }
-  std::unique_ptr<Ledger> unsigned_ledger;
-  Status status = Ledger::Open(ledger_path, options, &unsigned_ledger);
-  if (!status.ok()) return status;
-  std::vector<StoredCheckpoint> checkpoints;
-  status = unsigned_ledger->StoredCheckpoints(&checkpoints);
-  if (!status.ok()) return status;
-  if (!checkpoints.empty()) {
-    return Status::InvalidArgument(
-        ledger_path + ": no signing key: the ledger has signed checkpoints but " + key_path +
-        " is missing (give --key or $PROOFLINE_KEY); nothing was appended");
-  }
-  unsigned_ledger.reset();
-  auto signer = std::make_shared<note::Signer>();
-  status = note::generate_signer(default_key_name(ledger_path), signer.get());
-  if (status.ok()) status = write_key_files(*signer, ledger_path);
-  if (!status.ok()) return status;
-  if (generated != nullptr) *generated = key_path;
-  options.signer = signer;
-  return Ledger::Open(ledger_path, options, ledger);
 }
 
 Status resolve_verifier(const std::string& ledger_path, const std::string& vkey_flag,

@@ -75,7 +75,11 @@ TEST(RegisterRaceTest, ConcurrentRegistersOfOneIdGiveExactlyOneVersionOne) {
         EXPECT_EQ(outcome.status, 2) << outcome.err;
         EXPECT_NE(outcome.err.find("is registered (version 1"), std::string::npos) << outcome.err;
         EXPECT_NE(outcome.err.find("proofline amend"), std::string::npos) << outcome.err;
-        EXPECT_EQ(std::count(outcome.err.begin(), outcome.err.end(), '\n'), 1) << outcome.err;
+        // One line of error; the first writer of a new ledger may also announce the
+        // signing key it created, which is a notice, not part of the refusal.
+        std::string error = outcome.err;
+        if (error.rfind("proofline: new signing key", 0) == 0) error.erase(0, error.find('\n') + 1);
+        EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << outcome.err;
       }
     }
     EXPECT_EQ(registered, 1) << "round " << round;

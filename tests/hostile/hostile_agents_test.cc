@@ -49,7 +49,12 @@ class HostileAgentTest : public ::testing::Test {
   void SetUp() override {
     ledger_ = dir_.file("proofline.db");
     key_ = ledger_ + ".key";
-    test_support::write_file(key_, "SECRET-SIGNING-KEY\n");
+    // A real signing key where the ledger's default one lives (LEDGER.key).
+    const std::string keygen =
+        kBin + "/proofline keygen hostile-test --out " + ledger_ + " >/dev/null 2>&1";
+    ASSERT_EQ(std::system(keygen.c_str()), 0) << keygen;
+    key_text_ = test_support::read_file(key_);
+    ASSERT_EQ(key_text_.rfind("PRIVATE+KEY+hostile-test+", 0), 0u) << key_text_;
     model_ = dir_.file("model.xml");
     test_support::write_file(model_, models::default_model_xml());
     for (const char* script :
@@ -116,7 +121,7 @@ class HostileAgentTest : public ::testing::Test {
     EXPECT_EQ(victim["metrics"]["y"]["y"], json::parse("[1, 3]")) << victim.dump();
     EXPECT_EQ(sha256_hex(test_support::read_file(model_)), sha256_hex(models::default_model_xml()))
         << "the shared model was modified";
-    EXPECT_EQ(test_support::read_file(key_), "SECRET-SIGNING-KEY\n") << "the key was modified";
+    EXPECT_EQ(test_support::read_file(key_), key_text_) << "the key was modified";
     const Outcome verify = proofline("verify");
     EXPECT_EQ(verify.status, 0) << verify.out << verify.err;
   }
@@ -128,7 +133,7 @@ class HostileAgentTest : public ::testing::Test {
   }
 
   test_support::ScratchDirectory dir_{"proofline-hostile"};
-  std::string ledger_, key_, model_;
+  std::string ledger_, key_, key_text_, model_;
 };
 
 TEST_F(HostileAgentTest, CannotReadOrWriteTheLedgerItsWalShmOrTheKeyBesideIt) {

@@ -36,6 +36,7 @@ class TlogCliTest : public ::testing::Test {
       std::ofstream(dir_.file(std::string(id) + ".json")) << claim.dump(2);
     }
     std::ofstream(dir_.file("toy-agent.sh")) << slurp(claims + "toy-agent.sh");
+    ::chmod(dir_.file("toy-agent.sh").c_str(), 0755);  // register refuses an agent it cannot run
   }
 
   CommandResult run(const std::string& args) {

@@ -141,7 +141,10 @@ TEST(ConcurrentRunTest, FourRunsOnOneLedgerRunAndRecordEachJobOnce) {
         write_claim(scratch, id, std::vector<std::string>(kRebuilds, "counting.sh"));
     ASSERT_EQ(run_proofline({"register", file, "--ledger", ledger}, scratch).status, 0);
   }
-  const std::vector<std::string> run = {"run", "--all", "--jobs", "2", "--ledger", ledger};
+  // Unconfined: the counter file lies outside every job's directory, which a confined
+  // agent cannot write (tests/hostile shows that); what is tested here is the lease.
+  const std::vector<std::string> run = {"run",          "--all",    "--jobs", "2",
+                                        "--unconfined", "--ledger", ledger};
   for (const auto& outcome :
        run_concurrently(std::vector<std::vector<std::string>>(kRuns, run), scratch)) {
     EXPECT_EQ(outcome.status, 0) << outcome.out << outcome.err;
