@@ -198,8 +198,10 @@ TEST_F(SlurmExecutorTest, RerunAfterAnInterruptionIngestsEachResultOnceAndSubmit
 
 TEST_F(SlurmExecutorTest, UnknownPartitionIsRefusedBeforeAnythingIsSubmitted) {
   slurm_.partition = "no-such-partition";
+  // Planned outside the spool, so that the spool's absence afterwards shows the
+  // executor created nothing.
   std::vector<ClaimJobs> work = {
-      planned(toy_claim(scratch_.path(), "toy", {agent("good.sh")}), scratch_.file("spool/run"))};
+      planned(toy_claim(scratch_.path(), "toy", {agent("good.sh")}), scratch_.file("planned"))};
   auto ledger = open_ledger(scratch_.file("ledger.db"));
   try {
     run_jobs_on_slurm(work, *ledger, options_, slurm_);

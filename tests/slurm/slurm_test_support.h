@@ -4,6 +4,9 @@
 
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -50,9 +53,13 @@ inline Claim toy_claim(const std::string& directory, const std::string& id,
   return load_claim_file(file);
 }
 
-/// The claim's jobs, planned against the embedded default model placed (by the
-/// runner, when a job needs it) in `run_directory`.
+/// The claim's jobs, planned against the embedded default model, written at plan
+/// time into `run_directory` (a local run of the same jobs in a run directory of its
+/// own copies the model from there and checks its hash, as it does for any model).
 inline ClaimJobs planned(const Claim& claim, const std::string& run_directory) {
+  std::filesystem::create_directories(run_directory);
+  std::ofstream(default_model_path_in(run_directory), std::ios::binary)
+      << models::default_model_xml();
   PlanOptions options;
   options.default_model_path = default_model_path_in(run_directory);
   options.default_model_sha256 = sha256_hex(models::default_model_xml());
