@@ -41,10 +41,25 @@
 
 namespace proofline::sandbox {
 
+/// True in a build with AddressSanitizer. Its processes (the reaper forked from this
+/// one, and agents built the same way) reserve terabytes of address space, so such a
+/// build sets no address-space limit by default.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAddressSanitizer = true;
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+
 /// Resource limits of a confined process and its descendants; 0 means unlimited.
 struct Limits {
-  /// RLIMIT_AS, bytes of address space per process.
-  std::uint64_t address_space_bytes = 4ull << 30;
+  /// RLIMIT_AS, bytes of address space per process (4 GiB; unlimited under ASan).
+  std::uint64_t address_space_bytes = kAddressSanitizer ? 0 : 4ull << 30;
   /// RLIMIT_NPROC, processes (and threads) of the confined user, counted inside its
   /// own user namespace, so per job.
   std::uint64_t max_processes = 256;

@@ -27,6 +27,7 @@
 #include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "models/default_model.h"
+#include "sandbox/sandbox.h"
 #include "support/scratch_directory.h"
 
 namespace proofline {
@@ -208,6 +209,9 @@ TEST_F(HostileAgentTest, HugeFileHitsTheFileSizeLimit) {
 }
 
 TEST_F(HostileAgentTest, MemoryHogHitsTheMemoryLimit) {
+  if (sandbox::kAddressSanitizer)
+    GTEST_SKIP() << "an address-space limit cannot hold under AddressSanitizer, which reserves "
+                    "terabytes of it (the Release build runs this test)";
   add_claim("attacker", "./memory_hog", {{"k", 1}});
   const Outcome run = run_all("--memory-limit 512M");
   const json attacker = verdicts()["attacker"];

@@ -7,20 +7,6 @@
 namespace proofline::cli {
 namespace {
 
-// Agents built with AddressSanitizer reserve terabytes of address space, so a
-// sanitizer build of proofline does not limit it by default.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
 std::string at_least_one(const std::string& text) {
   try {
     std::size_t used = 0;
@@ -46,7 +32,6 @@ std::string timeout_in_range(const std::string& text) {
 }  // namespace
 
 void add_run_flags(CLI::App& command, RunFlags* flags) {
-  if (kSanitized) flags->memory_limit = 0;
   command.add_option("--jobs,-j", flags->jobs, "Agents running at once (default: cores)")
       ->check(CLI::Validator(at_least_one, "INT>=1"));
   command
