@@ -9,28 +9,32 @@
 namespace proofline::ledger {
 namespace {
 
+// Printable ASCII without quote or backslash is written as is by every JSON
+// serializer; anything else goes through nlohmann's.
+bool is_plain(const std::string& text) {
+  for (char c : text) {
+    if (c < 0x20 || c > 0x7e || c == '"' || c == '\\') return false;
+  }
+  return true;
+}
+
+std::string json_string(const std::string& text) {
+  try {
+    return nlohmann::json(text).dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
+  } catch (const nlohmann::json::type_error& error) {
+    throw std::invalid_argument(std::string("expected valid UTF-8: ") + error.what());
+  }
+}
+
 // Appends `text` as a JSON string literal exactly as canonical_json writes it.
 void append_json_string(const std::string& text, std::string* out) {
-  // Printable ASCII without quote or backslash is written as is by every JSON
-  // serializer; anything else goes through nlohmann's.
-  bool plain = true;
-  for (char c : text) {
-    if (c < 0x20 || c > 0x7e || c == '"' || c == '\\') {
-      plain = false;
-      break;
-    }
-  }
-  if (plain) {
+  if (is_plain(text)) {
     *out += '"';
     *out += text;
     *out += '"';
     return;
   }
-  try {
-    *out += nlohmann::json(text).dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
-  } catch (const nlohmann::json::type_error& error) {
-    throw std::invalid_argument(std::string("expected valid UTF-8: ") + error.what());
-  }
+  *out += json_string(text);
 }
 
 }  // namespace
@@ -76,6 +80,10 @@ std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& cl
   append_json_string(time, &bytes);
   bytes += '}';
   return bytes;
+}
+
+void check_leaf_text(const std::string& text) {
+  if (!is_plain(text)) json_string(text);
 }
 
 std::string Status::ToString() const {

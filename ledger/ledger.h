@@ -125,6 +125,10 @@ struct Entry {
 std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
                         const std::string& time, const std::string& canonical_payload);
 
+/// Throws std::invalid_argument, as entry_bytes would, unless `text` (a claim id)
+/// is valid UTF-8.
+void check_leaf_text(const std::string& text);
+
 struct TreeHead {
   std::uint64_t size = 0;
   Hash root{};       // SHA-256 of the empty string for size 0 (RFC 6962 §2.1)
@@ -269,6 +273,17 @@ class Ledger {
   /// Gives back a lease this process holds (after the verdict is appended, or when
   /// the job is abandoned). Releasing a lease not held is not an error.
   virtual Status ReleaseJobLease(const JobKey& job) = 0;
+  /// The end of a job in one transaction: appends `verdict` as Append does (with
+  /// the signed checkpoint when a signer is set) and gives back this process's
+  /// lease on `job`, with one BEGIN IMMEDIATE ... COMMIT and one fsync, where
+  /// Append then ReleaseJobLease take two transactions. `verdict` must be a verdict
+  /// entry of the job: its claim_id, payload.claim_version (an integer) and
+  /// payload.inputs_key are the job's, else InvalidArgument. All or nothing: on
+  /// any error (a Conflict included: the schema refused the verdict) neither the
+  /// entry nor the release is written and the lease is still held; the caller
+  /// then calls ReleaseJobLease if it abandons the job.
+  virtual Status AppendVerdictReleasingLease(const JobKey& job, const NewEntry& verdict,
+                                             std::uint64_t* seq) = 0;
 
   /// The file this ledger lives in.
   virtual const std::string& path() const = 0;

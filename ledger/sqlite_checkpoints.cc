@@ -56,17 +56,21 @@ Status SqliteLedger::LatestCheckpoint(std::optional<StoredCheckpoint>* latest) {
   return Status::OK();
 }
 
-// Checks `stored` against `key` and the tree of `size` entries whose root (at the
+// Checks `stored` against `key` (unless its note is `trusted_note`, whose bytes
+// are known to verify under it) and the tree of `size` entries whose root (at the
 // checkpoint's size) `root_at` gives.
 static Status check_stored(const std::string& path, const StoredCheckpoint& stored,
-                           const note::Verifier& key, std::uint64_t size,
+                           const note::Verifier& key, const std::string& trusted_note,
+                           std::uint64_t size,
                            const std::function<Status(std::uint64_t, Hash*)>& root_at,
                            const std::string& consequence) {
   const std::string name = path + ": the latest signed checkpoint (size " +
                            std::to_string(stored.size) + ", " + stored.time + ")";
   SignedCheckpoint parsed;
   Status status = parse_signed_checkpoint(stored.note, name, &parsed);
-  if (status.ok()) status = check_log_signature(parsed, key, name);
+  if (status.ok() && (trusted_note.empty() || stored.note != trusted_note)) {
+    status = check_log_signature(parsed, key, name);
+  }
   if (!status.ok()) return Status::Corruption(status.message() + consequence);
   if (parsed.body.size != stored.size || parsed.body.root != stored.root) {
     return Status::Corruption(name + ": its size or root column differs from the signed note" +
@@ -102,14 +106,18 @@ Status SqliteLedger::CheckSignedUpTo(const note::Signer& signer, const merkle::F
   // The first checkpoint vouches for what the ledger holds when it is signed.
   if (!status.ok() || !latest) return status;
   const Hash root_now = now.Root();
-  return check_stored(
-      path_, *latest, signer.verifier(), now.size(),
+  // Ed25519 verification is most of an append's CPU time when it is one entry:
+  // a note whose bytes this object signed or verified before is not verified again.
+  status = check_stored(
+      path_, *latest, signer.verifier(), trusted_note_, now.size(),
       [&](std::uint64_t size, Hash* root) {
         *root = root_now;
         (void)size;
         return Status::OK();
       },
       "; refusing to sign (run proofline verify)");
+  if (status.ok()) trusted_note_ = latest->note;
+  return status;
 }
 
 Status SqliteLedger::StoreCheckpoint(const note::Signer& signer, const merkle::Frontier& frontier,
@@ -119,6 +127,8 @@ Status SqliteLedger::StoreCheckpoint(const note::Signer& signer, const merkle::F
   checkpoint.root = frontier.Root();
   checkpoint.note = sign_checkpoint(signer, checkpoint.size, checkpoint.root);
   checkpoint.time = time;
+  // Signed by this key whether or not the transaction commits.
+  trusted_note_ = checkpoint.note;
   StatementReset reset(&insert_checkpoint_);
   insert_checkpoint_.BindInt64(1, static_cast<std::int64_t>(checkpoint.size));
   insert_checkpoint_.BindHash(2, checkpoint.root);
@@ -192,7 +202,7 @@ Status SqliteLedger::CheckLatestCheckpoint(StoredCheckpoint* latest_out) {
                               0);
   }
   status = check_stored(
-      path_, *latest, *key, size,
+      path_, *latest, *key, /*trusted_note=*/"", size,
       [this](std::uint64_t at, Hash* root) {
         TreeHead head;
         Status computed = HeadInTransaction(at, &head);

@@ -318,7 +318,8 @@ Status SqliteLedger::Prepare() {
       return Status::Corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
     }
   }
-  return PrepareTree();
+  Status status = PrepareTree();
+  return status.ok() ? PrepareLeases() : status;
 }
 
 Status SqliteLedger::Error(const std::string& what, int rc) const {
@@ -405,7 +406,8 @@ Status SqliteLedger::InsertEntry(std::uint64_t seq, EntryKind kind, const std::s
 
 Status SqliteLedger::AppendCanonical(const std::vector<const NewEntry*>& entries,
                                      const std::vector<std::string>& payloads,
-                                     std::vector<std::uint64_t>* seqs) {
+                                     std::vector<std::uint64_t>* seqs,
+                                     const std::function<Status()>& also) {
   if (options_.read_only) {
     return Status::InvalidArgument(path_ + ": cannot append: the ledger was opened read-only");
   }
@@ -424,6 +426,7 @@ Status SqliteLedger::AppendCanonical(const std::vector<const NewEntry*>& entries
     status = InsertEntry(next, entries[i]->kind, entries[i]->claim_id, time, payloads[i], &tree);
     assigned.push_back(next++);
   }
+  if (status.ok() && also) status = also();
   if (status.ok() && options_.signer)
     status = StoreCheckpoint(*options_.signer, tree, time, nullptr);
   if (status.ok()) status = Commit("cannot append");
@@ -442,32 +445,42 @@ Status SqliteLedger::Append(const NewEntry& entry, std::uint64_t* seq) {
   return status;
 }
 
+Status SqliteLedger::CanonicalizeBatch(const std::vector<NewEntry>& entries,
+                                       std::vector<const NewEntry*>* pointers,
+                                       std::vector<std::string>* payloads) const {
+  pointers->reserve(entries.size());
+  payloads->reserve(entries.size());
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const NewEntry& entry = entries[i];
+    const auto where = [&] {
+      return path_ + ": cannot append entry " + std::to_string(i) + " of the batch";
+    };
+    if (entry.kind == EntryKind::kTreeHead) {
+      return Status::InvalidArgument(where() + ": tree_head entries are written by PublishHead");
+    }
+    // A tile entry is at most 65 535 bytes (c2sp.org/tlog-tiles); the leaf holds
+    // the claim id and fixed-size fields, so the claim id bounds it.
+    if (entry.claim_id.size() > 64000) {
+      return Status::InvalidArgument(where() + ": claim id longer than 64 000 bytes");
+    }
+    try {
+      check_leaf_text(entry.claim_id);
+      payloads->push_back(canonical_json(entry.payload));
+    } catch (const std::invalid_argument& error) {
+      return Status::InvalidArgument(where() + ": " + error.what());
+    }
+    pointers->push_back(&entry);
+  }
+  return Status::OK();
+}
+
 Status SqliteLedger::AppendBatch(const std::vector<NewEntry>& entries,
                                  std::vector<std::uint64_t>* seqs) {
   std::vector<const NewEntry*> pointers;
   std::vector<std::string> payloads;
-  pointers.reserve(entries.size());
-  payloads.reserve(entries.size());
   // Bad input is refused before the transaction starts, so nothing is half-written.
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    const NewEntry& entry = entries[i];
-    const std::string where =
-        path_ + ": cannot append entry " + std::to_string(i) + " of the batch";
-    if (entry.kind == EntryKind::kTreeHead) {
-      return Status::InvalidArgument(where + ": tree_head entries are written by PublishHead");
-    }
-    try {
-      payloads.push_back(canonical_json(entry.payload));
-      // A tile entry is at most 65 535 bytes (c2sp.org/tlog-tiles); the leaf holds
-      // the claim id and fixed-size fields, so the claim id bounds it.
-      if (entry_bytes(0, entry.kind, entry.claim_id, "", "").size() > 65000) {
-        return Status::InvalidArgument(where + ": claim id longer than 64 000 bytes");
-      }
-    } catch (const std::invalid_argument& error) {
-      return Status::InvalidArgument(where + ": " + error.what());
-    }
-    pointers.push_back(&entry);
-  }
+  Status status = CanonicalizeBatch(entries, &pointers, &payloads);
+  if (!status.ok()) return status;
   if (entries.empty()) {
     if (seqs != nullptr) seqs->clear();
     return Status::OK();

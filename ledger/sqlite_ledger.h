@@ -47,6 +47,8 @@ class SqliteLedger final : public Ledger {
   VerifyReport Verify(const std::optional<TreeHead>& expected) override;
   Status TakeJobLease(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) override;
   Status ReleaseJobLease(const JobKey& job) override;
+  Status AppendVerdictReleasingLease(const JobKey& job, const NewEntry& verdict,
+                                     std::uint64_t* seq) override;
   const std::string& path() const override { return path_; }
 
  private:
@@ -71,9 +73,16 @@ class SqliteLedger final : public Ledger {
   Status InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
                      const std::string& time, const std::string& canonical_payload,
                      merkle::Frontier* tree);
+  /// Refuses bad entries (tree heads, non-finite payloads, overlong claim ids)
+  /// before any transaction; gives the canonical payloads.
+  Status CanonicalizeBatch(const std::vector<NewEntry>& entries,
+                           std::vector<const NewEntry*>* pointers,
+                           std::vector<std::string>* payloads) const;
+  /// One append transaction: the entries, then `also` (when set) in the same
+  /// transaction, then the signed checkpoint; all or nothing.
   Status AppendCanonical(const std::vector<const NewEntry*>& entries,
-                         const std::vector<std::string>& payloads,
-                         std::vector<std::uint64_t>* seqs);
+                         const std::vector<std::string>& payloads, std::vector<std::uint64_t>* seqs,
+                         const std::function<Status()>& also = nullptr);
   Status NextSeq(std::uint64_t* seq);
   /// Calls `visit` with the leaf hashes of entries 0, 1, ... (at most `limit`),
   /// checking that their sequence numbers have no gaps.
@@ -86,6 +95,9 @@ class SqliteLedger final : public Ledger {
   Status CheckSchemaText();
   /// Lowers synchronous to NORMAL for the lifetime of a lease transaction (job_leases.cc).
   class LeaseDurability;
+  Status PrepareLeases();
+  /// Deletes this process's lease row of `job`, inside the caller's transaction or alone.
+  Status DeleteLease(const JobKey& job);
 
   // Stored subtrees and signed checkpoints (sqlite_tree.cc, sqlite_checkpoints.cc).
   Status PrepareTree();
@@ -134,6 +146,14 @@ class SqliteLedger final : public Ledger {
   Statement insert_checkpoint_;
   Statement select_checkpoints_;
   Statement select_last_checkpoint_;
+  Statement lease_decided_;
+  Statement lease_holder_;
+  Statement lease_take_;
+  Statement lease_release_;
+  /// The text of a checkpoint note known to verify under options_.signer (this
+  /// object signed or checked it): CheckSignedUpTo checks the signature of a stored
+  /// note only when its bytes differ from these.
+  std::string trusted_note_;
 };
 
 }  // namespace proofline::ledger::internal

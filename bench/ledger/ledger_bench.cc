@@ -21,6 +21,7 @@
 #include <string>
 
 #include "common/canonical_json.h"
+#include "common/sha256.h"
 #include "ledger/checkpoint.h"
 #include "ledger/ledger.h"
 #include "ledger/merkle.h"
@@ -240,6 +241,116 @@ void BM_AppendBatchedSigned(benchmark::State& state) {
 BENCHMARK(BM_AppendBatchedSigned)
     ->ArgsProduct({{1000, 10000}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The per-job work `proofline run` does in the ledger (src/orchestrator/runner.cc):
+// take the job's lease before the launch, then append its verdict (one signed
+// transaction) and give the lease back. The ledger already holds
+// state.range(0) verdicts of the same claim, as a long run's does.
+NewEntry job_verdict(std::int64_t i) {
+  NewEntry entry;
+  entry.kind = EntryKind::kVerdict;
+  entry.claim_id = "toy-growth";
+  const std::string key = sha256_hex("job-" + std::to_string(i));
+  entry.payload = {
+      {"claim_hash", sha256_hex("claim")},
+      {"claim_version", 1},
+      {"role", "rebuild"},
+      {"agent", "./bench_trivial_agent"},
+      {"params", {{"i", i}, {"alpha", {0.5, 1.0, 1.5, 2.0}}, {"mass_law", "cubic"}}},
+      {"inputs_key", key},
+      {"verdict", "CONFIRMED"},
+      {"reason", "sigma_arm rises and sigma_gamma flat"},
+      {"metrics", {{"sigma_arm_slope", 0.031 * static_cast<double>(i % 7)}, {"sigma_gamma", 1e-4}}},
+      {"provenance",
+       {{"agent_path", "/usr/lib/proofline/agents/rebuild"},
+        {"agent_sha256", sha256_hex("agent")},
+        {"model_path", "/tmp/run/ffsm_default.xml"},
+        {"model_sha256", sha256_hex("model")},
+        {"project_commit", "060edf5"},
+        {"host", "bench"},
+        {"start_time", "2026-12-16T04:00:00.000000Z"},
+        {"end_time", "2026-12-16T04:00:00.004000Z"},
+        {"exit_status", 0},
+        {"job_sha256", sha256_hex(key)},
+        {"confinement", "unconfined"}}},
+      {"rerun_of", nullptr}};
+  return entry;
+}
+
+JobKey job_key_of(const NewEntry& verdict) {
+  return {verdict.claim_id, verdict.payload["claim_version"].get<int>(),
+          verdict.payload["inputs_key"].get<std::string>()};
+}
+
+// A signed ledger holding `prior` verdicts of the job claim, built once per size
+// and copied for each benchmark (its appends must not change the next one's start).
+std::string job_ledger(std::int64_t prior, const std::string& name) {
+  static std::map<std::int64_t, std::string> built;
+  auto it = built.find(prior);
+  if (it == built.end()) {
+    const std::string path = bench_dir() + "/jobs-" + std::to_string(prior) + ".db";
+    auto ledger = must_open(path, signed_options());
+    std::vector<NewEntry> batch;
+    for (std::int64_t i = 0; i < prior; ++i) {
+      batch.push_back(job_verdict(-1 - i));
+      if (batch.size() == 1000 || i + 1 == prior) {
+        if (!ledger->AppendBatch(batch, nullptr).ok()) std::abort();
+        batch.clear();
+      }
+    }
+    it = built.emplace(prior, path).first;
+  }
+  const std::string copy = bench_dir() + "/" + name + "-" + std::to_string(prior) + ".db";
+  std::filesystem::copy_file(it->second, copy, std::filesystem::copy_options::overwrite_existing);
+  for (const char* suffix : {"-wal", "-shm"}) std::filesystem::remove(copy + suffix);
+  return copy;
+}
+
+// One job per iteration: TakeJobLease, then either Append and ReleaseJobLease (the
+// runner's sequence before AppendVerdictReleasingLease) or that one call.
+void run_job_cycles(benchmark::State& state, const std::string& name, bool in_one_transaction) {
+  auto ledger = must_open(job_ledger(state.range(0), name), signed_options());
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    const NewEntry verdict = job_verdict(i++);
+    const JobKey job = job_key_of(verdict);
+    LeaseGrant grant;
+    bool done = ledger->TakeJobLease(job, LeaseRequest{}, &grant).ok() &&
+                grant.outcome == LeaseGrant::Outcome::kTaken;
+    if (done && in_one_transaction) {
+      done = ledger->AppendVerdictReleasingLease(job, verdict, nullptr).ok();
+    } else if (done) {
+      done = ledger->Append(verdict, nullptr).ok() && ledger->ReleaseJobLease(job).ok();
+    }
+    if (!done) {
+      state.SkipWithError("job cycle failed");
+      break;
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+// Baseline: three transactions per job (lease; verdict and checkpoint; release).
+void BM_JobCycleLeaseAppendRelease(benchmark::State& state) {
+  run_job_cycles(state, "cycle-old", false);
+}
+BENCHMARK(BM_JobCycleLeaseAppendRelease)
+    ->Arg(0)
+    ->Arg(10000)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
+
+// Two: the lease, then the verdict, its signed checkpoint and the release in one.
+void BM_JobCycleLeaseThenAppendReleasing(benchmark::State& state) {
+  run_job_cycles(state, "cycle-new", true);
+}
+BENCHMARK(BM_JobCycleLeaseThenAppendReleasing)
+    ->Arg(0)
+    ->Arg(10000)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0)
     ->UseRealTime();
 
 constexpr std::int64_t kMillion = 1000000;
