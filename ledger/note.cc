@@ -222,12 +222,21 @@ Verifier Signer::cosignature_verifier() const {
 }
 
 std::string Signer::sign_raw(std::string_view message) const {
-  Pkey key(EVP_PKEY_new_raw_private_key(EVP_PKEY_ED25519, nullptr, bytes_of(seed), seed.size()));
+  // Loading a raw Ed25519 private key derives its public key, a scalar
+  // multiplication as dear as the signature: the ledger signs at every append, so
+  // each thread keeps the key it loaded last.
+  thread_local std::string loaded_seed;
+  thread_local Pkey loaded;
+  if (!loaded || loaded_seed != seed) {
+    loaded.reset(
+        EVP_PKEY_new_raw_private_key(EVP_PKEY_ED25519, nullptr, bytes_of(seed), seed.size()));
+    loaded_seed = loaded ? seed : std::string();
+  }
+  EVP_PKEY* key = loaded.get();
   MdContext context(EVP_MD_CTX_new());
   std::string signature(64, '\0');
   std::size_t length = signature.size();
-  if (!key || !context ||
-      EVP_DigestSignInit(context.get(), nullptr, nullptr, nullptr, key.get()) != 1 ||
+  if (!key || !context || EVP_DigestSignInit(context.get(), nullptr, nullptr, nullptr, key) != 1 ||
       EVP_DigestSign(context.get(), reinterpret_cast<unsigned char*>(signature.data()), &length,
                      bytes_of(message), message.size()) != 1 ||
       length != 64) {

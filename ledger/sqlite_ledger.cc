@@ -190,6 +190,11 @@ Status SqliteLedger::Connect(bool immutable) {
   if (!options_.read_only && sqlite3_db_readonly(db_.get(), "main") == 1) {
     return Status::IoError(path_ + ": cannot write to the ledger: the file is read-only");
   }
+  // The default page cache (2 MiB) holds less than one batch of appends touches
+  // in the entries table and its indexes; a miss is a read, an overflow a spill
+  // into the WAL in the middle of the transaction.
+  Status configured = Exec("PRAGMA cache_size=-32768", "cannot configure");
+  if (!configured.ok()) return configured;
   if (!options_.read_only) {
     Status status = Exec("PRAGMA synchronous=FULL", "cannot configure");
     if (!status.ok()) return status;

@@ -22,3 +22,5 @@ proofline_test(ledger_tlog_cli_test SOURCES tlog_cli_test.cc LIBS ${ledger_test_
 if(TARGET proofline)
   add_dependencies(ledger_tlog_cli_test proofline)
 endif()
+# The end of a job in one transaction, and the lease's indexed lookup (issue 13's speed).
+proofline_test(ledger_job_end_test SOURCES job_end_test.cc LIBS ${ledger_test_libs})

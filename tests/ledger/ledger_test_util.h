@@ -17,6 +17,7 @@
 #include "common/canonical_json.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
+#include "ledger/note.h"
 #include "support/scratch_directory.h"
 
 namespace proofline::ledger::testing {
@@ -46,6 +47,20 @@ inline NewEntry verdict(const std::string& claim_id, int index) {
                    {"marker", "m" + std::to_string(100000 + index)},
                    {"provenance", {{"host", "test"}, {"exit_status", 0}}}};
   return entry;
+}
+
+/// A fresh Ed25519 log key.
+inline std::shared_ptr<note::Signer> new_key(const std::string& name = "example.org/test-log") {
+  auto signer = std::make_shared<note::Signer>();
+  EXPECT_TRUE(note::generate_signer(name, signer.get()).ok());
+  return signer;
+}
+
+/// Options of a writer that signs every append with `signer`.
+inline Options signed_by(std::shared_ptr<note::Signer> signer) {
+  Options options;
+  options.signer = std::move(signer);
+  return options;
 }
 
 inline std::unique_ptr<Ledger> open_ledger(const std::string& path, Options options = Options()) {

@@ -16,19 +16,9 @@
 namespace proofline::ledger {
 namespace {
 
+using testing::new_key;
+using testing::signed_by;
 using testing::TempDir;
-
-std::shared_ptr<note::Signer> new_key(const std::string& name = "example.org/test-log") {
-  auto signer = std::make_shared<note::Signer>();
-  EXPECT_TRUE(note::generate_signer(name, signer.get()).ok());
-  return signer;
-}
-
-Options signed_by(std::shared_ptr<note::Signer> signer) {
-  Options options;
-  options.signer = std::move(signer);
-  return options;
-}
 
 // Inserts entry `seq` with a correct leaf hash from another process (sqlite3 CLI),
 // as anyone with write access to the file can: no key, no subtree hashes.
