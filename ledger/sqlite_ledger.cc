@@ -190,13 +190,12 @@ Status SqliteLedger::Connect(bool immutable) {
   if (!options_.read_only && sqlite3_db_readonly(db_.get(), "main") == 1) {
     return Status::IoError(path_ + ": cannot write to the ledger: the file is read-only");
   }
-  // The default page cache (2 MiB) holds less than one batch of appends touches
-  // in the entries table and its indexes; a miss is a read, an overflow a spill
-  // into the WAL in the middle of the transaction.
-  Status configured = Exec("PRAGMA cache_size=-32768", "cannot configure");
-  if (!configured.ok()) return configured;
   if (!options_.read_only) {
     Status status = Exec("PRAGMA synchronous=FULL", "cannot configure");
+    // The default page cache (2 MiB) holds less than a batch of appends touches in
+    // the entries table and its indexes (a miss is a read, an overflow a spill into
+    // the WAL mid-transaction). Readers keep the default: a scan gains nothing.
+    if (status.ok()) status = Exec("PRAGMA cache_size=-32768", "cannot configure");
     if (!status.ok()) return status;
     if (options_.max_page_count > 0) {
       const std::string pragma = "PRAGMA max_page_count=" + std::to_string(options_.max_page_count);
