@@ -10,6 +10,12 @@
 //     it, and killing PID 1 (the pid the caller gets) kills them all. The agent not
 //     being the namespace's init keeps signals normal (init ignores a SIGTERM, or
 //     abort()'s SIGABRT, it has no handler for);
+//   - the reaper is a CLONE_VM child (it shares the caller's memory, on a stack of its
+//     own, and makes raw system calls only): a fork would copy the caller's page
+//     tables and make every page the caller writes during the job fault, which costs
+//     milliseconds per job. So the reaper stays outside the agent's Landlock domain
+//     and seccomp filter: the agent (a CLONE_VFORK child of the reaper that confines
+//     itself and calls execve) can neither ptrace, read through /proc nor signal it;
 //   - it runs as an unprivileged user: the caller's uid when that is not 0; when
 //     the caller is root, uid 65534 (so that RLIMIT_NPROC applies, which it never
 //     does to uid 0) keeping only CAP_DAC_OVERRIDE, and that only over files owned
@@ -29,8 +35,8 @@
 // created later in a descended directory (a ledger's -wal, a key file) is therefore
 // unreadable too.
 //
-// Not thread-safe with respect to fork handlers: the child runs only async-signal-
-// safe system calls between clone and execve, so a multithreaded caller is fine.
+// The children run raw system calls only (no errno, no glibc state: they share it
+// with the caller's thread), so a multithreaded caller is fine.
 
 #include <sys/types.h>
 

@@ -4,8 +4,10 @@
 #include <linux/capability.h>
 #include <linux/filter.h>
 #include <linux/seccomp.h>
+#include <pthread.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -15,6 +17,7 @@
 #include <cerrno>
 #include <cstddef>
 #include <cstring>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -67,6 +70,34 @@ struct SyscallFilter {
   }
 };
 
+// A system call that never touches errno: the reaper and the agent child share this
+// process's memory and its thread-local storage (errno included) while this thread
+// runs on, so they must not write anything of ours. Returns -errno on failure.
+// Marked so that no sanitizer instruments what runs on the reaper's own stack.
+#define PROOFLINE_CHILD_CODE __attribute__((no_sanitize("address", "undefined"), noinline))
+PROOFLINE_CHILD_CODE long raw_syscall(long number, long a1 = 0, long a2 = 0, long a3 = 0,
+                                      long a4 = 0, long a5 = 0) {
+#if defined(__x86_64__)
+  long result;
+  register long r10 asm("r10") = a4;
+  register long r8 asm("r8") = a5;
+  asm volatile("syscall"
+               : "=a"(result)
+               : "a"(number), "D"(a1), "S"(a2), "d"(a3), "r"(r10), "r"(r8)
+               : "rcx", "r11", "memory");
+  return result;
+#elif defined(__aarch64__)
+  register long x8 asm("x8") = number;
+  register long x0 asm("x0") = a1;
+  register long x1 asm("x1") = a2;
+  register long x2 asm("x2") = a3;
+  register long x3 asm("x3") = a4;
+  register long x4 asm("x4") = a5;
+  asm volatile("svc 0" : "+r"(x0) : "r"(x8), "r"(x1), "r"(x2), "r"(x3), "r"(x4) : "memory", "cc");
+  return x0;
+#endif
+}
+
 // What the child reports through the error pipe when a step fails.
 struct ChildFailure {
   int step;
@@ -112,8 +143,8 @@ const char* step_name(int step) {
   }
 }
 
-// Everything the child needs, prepared by the parent before clone (the child
-// allocates nothing).
+// Everything the children need, prepared by the parent before clone (they allocate
+// nothing). It lives in the parent's frame until the agent has called execve.
 struct ChildPlan {
   const char* executable;
   char* const* argv;
@@ -127,90 +158,165 @@ struct ChildPlan {
   const sock_fprog* filter;
 };
 
-[[noreturn]] void child_fail(const ChildPlan& plan, int step) {
-  const ChildFailure failure{step, errno};
-  [[maybe_unused]] const ssize_t n = ::write(plan.error_write, &failure, sizeof failure);
-  ::_exit(127);
+PROOFLINE_CHILD_CODE [[noreturn]] void child_fail(const ChildPlan& plan, int step, long result) {
+  const ChildFailure failure{step, static_cast<int>(-result)};
+  raw_syscall(SYS_write, plan.error_write, reinterpret_cast<long>(&failure), sizeof failure);
+  for (;;) raw_syscall(SYS_exit_group, 127);
 }
 
-// Runs in the clone child: async-signal-safe system calls only, and raw system calls
-// where glibc would consult its (copied, now stale) thread list.
-[[noreturn]] void child_main(const ChildPlan& plan) {
-  ::close(plan.sync_write);
-  char byte = 0;
-  if (::read(plan.sync_read, &byte, 1) != 1) child_fail(plan, kStepSync);
-  ::close(plan.sync_read);
+// dup2 (which aarch64 lacks as a system call): onto itself, it only clears CLOEXEC.
+PROOFLINE_CHILD_CODE long move_descriptor(int from, int to) {
+  if (from == to) return raw_syscall(SYS_fcntl, to, F_SETFD, 0);
+  return raw_syscall(SYS_dup3, from, to, 0);
+}
 
+// The agent: a CLONE_VM|CLONE_VFORK child of the reaper (the reaper is suspended, its
+// stack and ours untouched) that confines itself and calls execve. Everything here
+// changes this task only (credentials, Landlock domain, seccomp filter, limits,
+// descriptor table and cwd are per task), so the reaper stays outside the agent's
+// Landlock domain: the agent can neither ptrace it (its memory is ours) nor signal it.
+PROOFLINE_CHILD_CODE int agent_main(void* argument) {
+  const ChildPlan& plan = *static_cast<const ChildPlan*>(argument);
+  long r = 0;
   // Keep only CAP_DAC_OVERRIDE (root caller) or nothing in the bounding set.
   for (int cap = 0; cap <= 63; ++cap) {
     if (plan.as_nobody && cap == CAP_DAC_OVERRIDE) continue;
-    if (::prctl(PR_CAPBSET_DROP, cap, 0, 0, 0) != 0 && errno != EINVAL)
-      child_fail(plan, kStepCapabilities);
+    r = raw_syscall(SYS_prctl, PR_CAPBSET_DROP, cap);
+    if (r == -EINVAL) break;  // past the last capability this kernel knows
+    if (r != 0) child_fail(plan, kStepCapabilities, r);
   }
   if (plan.as_nobody) {
-    if (::prctl(PR_SET_KEEPCAPS, 1, 0, 0, 0) != 0) child_fail(plan, kStepCredentials);
-    if (::syscall(SYS_setgroups, 0, nullptr) != 0 ||
-        ::syscall(SYS_setresgid, kNobody, kNobody, kNobody) != 0 ||
-        ::syscall(SYS_setresuid, kNobody, kNobody, kNobody) != 0)
-      child_fail(plan, kStepCredentials);
+    if ((r = raw_syscall(SYS_prctl, PR_SET_KEEPCAPS, 1)) != 0 ||
+        (r = raw_syscall(SYS_setgroups, 0, 0)) != 0 ||
+        (r = raw_syscall(SYS_setresgid, kNobody, kNobody, kNobody)) != 0 ||
+        (r = raw_syscall(SYS_setresuid, kNobody, kNobody, kNobody)) != 0)
+      child_fail(plan, kStepCredentials, r);
     __user_cap_header_struct header{_LINUX_CAPABILITY_VERSION_3, 0};
     __user_cap_data_struct data[2]{};
     data[0].effective = data[0].permitted = data[0].inheritable = 1u << CAP_DAC_OVERRIDE;
-    if (::syscall(SYS_capset, &header, data) != 0 ||
-        ::prctl(PR_CAP_AMBIENT, PR_CAP_AMBIENT_RAISE, CAP_DAC_OVERRIDE, 0, 0) != 0)
-      child_fail(plan, kStepCredentials);
+    if ((r = raw_syscall(SYS_capset, reinterpret_cast<long>(&header),
+                         reinterpret_cast<long>(data))) != 0 ||
+        (r = raw_syscall(SYS_prctl, PR_CAP_AMBIENT, PR_CAP_AMBIENT_RAISE, CAP_DAC_OVERRIDE)) != 0)
+      child_fail(plan, kStepCredentials, r);
   }
-  if (::setpgid(0, 0) != 0) child_fail(plan, kStepProcessGroup);
-
-  sigset_t none;
-  sigemptyset(&none);
-  ::sigprocmask(SIG_SETMASK, &none, nullptr);
-  struct sigaction default_action {};
-  default_action.sa_handler = SIG_DFL;
-  for (int sig = 1; sig < NSIG; ++sig) ::sigaction(sig, &default_action, nullptr);
-
-  if (::setrlimit(RLIMIT_AS, &plan.address_space) != 0 ||
-      ::setrlimit(RLIMIT_NPROC, &plan.processes) != 0 ||
-      ::setrlimit(RLIMIT_FSIZE, &plan.file_size) != 0 || ::setrlimit(RLIMIT_CORE, &plan.core) != 0)
-    child_fail(plan, kStepLimits);
-  if (::chdir(plan.directory) != 0) child_fail(plan, kStepDirectory);
-  if (::dup2(plan.stdin_fd, 0) < 0 || ::dup2(plan.stdout_fd, 1) < 0 ||
-      ::dup2(plan.stderr_fd, 2) < 0)
-    child_fail(plan, kStepDescriptors);
+  // Signal dispositions and mask are the reaper's (all default, none blocked).
+  if ((r = raw_syscall(SYS_prlimit64, 0, RLIMIT_AS, reinterpret_cast<long>(&plan.address_space),
+                       0)) != 0 ||
+      (r = raw_syscall(SYS_prlimit64, 0, RLIMIT_NPROC, reinterpret_cast<long>(&plan.processes),
+                       0)) != 0 ||
+      (r = raw_syscall(SYS_prlimit64, 0, RLIMIT_FSIZE, reinterpret_cast<long>(&plan.file_size),
+                       0)) != 0 ||
+      (r = raw_syscall(SYS_prlimit64, 0, RLIMIT_CORE, reinterpret_cast<long>(&plan.core), 0)) != 0)
+    child_fail(plan, kStepLimits, r);
+  if ((r = raw_syscall(SYS_chdir, reinterpret_cast<long>(plan.directory))) != 0)
+    child_fail(plan, kStepDirectory, r);
+  if ((r = move_descriptor(plan.stdin_fd, 0)) < 0 || (r = move_descriptor(plan.stdout_fd, 1)) < 0 ||
+      (r = move_descriptor(plan.stderr_fd, 2)) < 0)
+    child_fail(plan, kStepDescriptors, r);
   // Nothing of the parent's (a ledger opened without O_CLOEXEC, say) survives execve;
   // the error pipe and the ruleset stay open until then.
-  if (::syscall(SYS_close_range, 3u, ~0u, 4u /* CLOSE_RANGE_CLOEXEC */) != 0)
-    child_fail(plan, kStepDescriptors);
-  if (::prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0) child_fail(plan, kStepNoNewPrivs);
-  if (::syscall(SYS_landlock_restrict_self, plan.ruleset, 0) != 0) child_fail(plan, kStepLandlock);
-  if (::prctl(PR_SET_SECCOMP, SECCOMP_MODE_FILTER, plan.filter, 0, 0) != 0)
-    child_fail(plan, kStepSeccomp);
+  if ((r = raw_syscall(SYS_close_range, 3, ~0u, 4 /* CLOSE_RANGE_CLOEXEC */)) != 0)
+    child_fail(plan, kStepDescriptors, r);
+  if ((r = raw_syscall(SYS_prctl, PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0)) != 0)
+    child_fail(plan, kStepNoNewPrivs, r);
+  if ((r = raw_syscall(SYS_landlock_restrict_self, plan.ruleset, 0)) != 0)
+    child_fail(plan, kStepLandlock, r);
+  if ((r = raw_syscall(SYS_prctl, PR_SET_SECCOMP, SECCOMP_MODE_FILTER,
+                       reinterpret_cast<long>(plan.filter))) != 0)
+    child_fail(plan, kStepSeccomp, r);
+  r = raw_syscall(SYS_execve, reinterpret_cast<long>(plan.executable),
+                  reinterpret_cast<long>(plan.argv), reinterpret_cast<long>(plan.envp));
+  child_fail(plan, kStepExec, r);
+}
 
-  // This process stays PID 1 of the namespace, a reaper that never execs; the agent
-  // is its child, so signals reach the agent as they reach any process (a
-  // namespace's init ignores those it has no handler for, abort()'s included).
-  // vfork: no second copy of the page tables; the agent child only closes a
-  // descriptor (its own table), execs, or reports and _exits.
-  const pid_t agent = ::vfork();
-  if (agent < 0) child_fail(plan, kStepExec);
-  if (agent == 0) {
-    ::close(plan.status_write);
-    ::execve(plan.executable, plan.argv, plan.envp);
-    child_fail(plan, kStepExec);
+// Stack of the agent child, on the reaper's stack (the reaper waits while it runs).
+constexpr std::size_t kAgentStackBytes = 32 * 1024;
+
+// The reaper: PID 1 of the new namespaces, a CLONE_VM child of ours that never execs
+// and touches nothing of our memory but its own stack. It starts the agent, hands
+// back the agent's wait status and exits, and the kernel then kills whatever is left
+// in the namespace. It stays outside the agent's Landlock domain and seccomp filter.
+PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
+  const ChildPlan& plan = *static_cast<const ChildPlan*>(argument);
+  raw_syscall(SYS_close, plan.sync_write);
+  char byte = 0;
+  long r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&byte), 1);
+  if (r != 1) child_fail(plan, kStepSync, r < 0 ? r : -EPIPE);
+  raw_syscall(SYS_close, plan.sync_read);
+  // The agent's process group is this process's (the caller signals the group).
+  if ((r = raw_syscall(SYS_setpgid, 0, 0)) != 0) child_fail(plan, kStepProcessGroup, r);
+  // Signals at their defaults: the caller's handlers are not ours to run.
+  struct kernel_sigaction {
+    long handler;
+    unsigned long flags;
+    long restorer;
+    unsigned long mask;
+  } default_action{0, 0, 0, 0};
+  for (int sig = 1; sig < 65; ++sig) {
+    if (sig == SIGKILL || sig == SIGSTOP) continue;
+    raw_syscall(SYS_rt_sigaction, sig, reinterpret_cast<long>(&default_action), 0, 8);
   }
-  ::close(plan.error_write);
-  for (int fd = 0; fd <= 2; ++fd) ::close(fd);
+  const unsigned long no_signals = 0;
+  raw_syscall(SYS_rt_sigprocmask, SIG_SETMASK, reinterpret_cast<long>(&no_signals), 0, 8);
+
+  // What the reaper needs once the agent has exec'd (the plan is gone by then).
+  const int status_write = plan.status_write;
+  alignas(16) char agent_stack[kAgentStackBytes];
+  const long agent = ::clone(agent_main, agent_stack + sizeof agent_stack,
+                             CLONE_VM | CLONE_VFORK | SIGCHLD, const_cast<ChildPlan*>(&plan));
+  if (agent < 0) child_fail(plan, kStepExec, -EAGAIN);
+  // The agent has called execve (or failed and exited): keep only the status pipe.
+  if (status_write > 0) raw_syscall(SYS_close_range, 0, status_write - 1, 0);
+  raw_syscall(SYS_close_range, status_write + 1, ~0u, 0);
   for (;;) {
     int status = 0;
-    const pid_t got = ::waitpid(-1, &status, 0);
-    if (got < 0 && errno == EINTR) continue;
+    const long got = raw_syscall(SYS_wait4, -1, reinterpret_cast<long>(&status), 0, 0);
+    if (got == -EINTR) continue;
     if (got == agent || got < 0) {
       // The agent's own wait status for the parent; then the kernel kills whatever
       // is left in the namespace as this process exits.
-      [[maybe_unused]] const ssize_t n = ::write(plan.status_write, &status, sizeof status);
-      ::_exit(got < 0 ? 127 : 0);
+      raw_syscall(SYS_write, status_write, reinterpret_cast<long>(&status), sizeof status);
+      for (;;) raw_syscall(SYS_exit_group, got < 0 ? 127 : 0);
     }
   }
+}
+
+// The reapers' stacks, reused once their reaper has exited: the kernel clears `tid`
+// (CLONE_CHILD_CLEARTID) when the reaper is gone, whoever waits for it.
+class ReaperStacks {
+ public:
+  static constexpr std::size_t kBytes = 128 * 1024;
+  struct Stack {
+    void* base;
+    pid_t tid;  // set before clone, cleared by the kernel at the reaper's exit
+  };
+
+  Stack* take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (Stack* stack : stacks_) {
+      if (__atomic_load_n(&stack->tid, __ATOMIC_ACQUIRE) == 0) {
+        stack->tid = -1;
+        return stack;
+      }
+    }
+    void* base = ::mmap(nullptr, kBytes, PROT_READ | PROT_WRITE,
+                        MAP_PRIVATE | MAP_ANONYMOUS | MAP_STACK | MAP_NORESERVE, -1, 0);
+    if (base == MAP_FAILED) return nullptr;
+    ::mprotect(base, 4096, PROT_NONE);  // a guard page below
+    stacks_.push_back(new Stack{base, -1});
+    return stacks_.back();
+  }
+  // The reaper was never started (clone failed) or was reaped before it could exit.
+  void give_back(Stack* stack) { __atomic_store_n(&stack->tid, 0, __ATOMIC_RELEASE); }
+
+ private:
+  std::mutex mutex_;
+  std::vector<Stack*> stacks_;  // never freed: at most as many as reapers ever alive
+};
+
+ReaperStacks& reaper_stacks() {
+  static ReaperStacks* stacks = new ReaperStacks;
+  return *stacks;
 }
 
 rlimit limit_of(std::uint64_t value) {
@@ -270,12 +376,22 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
   int sync_pipe[2] = {-1, -1};
   int error_pipe[2] = {-1, -1};
   int status_pipe[2] = {-1, -1};
-  if (::pipe2(sync_pipe, O_CLOEXEC) != 0 || ::pipe2(error_pipe, O_CLOEXEC) != 0 ||
-      ::pipe2(status_pipe, O_CLOEXEC | O_NONBLOCK) != 0) {
-    *error = std::string("cannot create pipes: ") + std::strerror(errno);
+  ReaperStacks::Stack* stack = nullptr;
+  auto close_all = [&]() {
     for (int fd : {sync_pipe[0], sync_pipe[1], error_pipe[0], error_pipe[1], status_pipe[0],
                    status_pipe[1], ruleset})
       if (fd >= 0) ::close(fd);
+  };
+  if (::pipe2(sync_pipe, O_CLOEXEC) != 0 || ::pipe2(error_pipe, O_CLOEXEC) != 0 ||
+      ::pipe2(status_pipe, O_CLOEXEC | O_NONBLOCK) != 0) {
+    *error = std::string("cannot create pipes: ") + std::strerror(errno);
+    close_all();
+    return -1;
+  }
+  stack = reaper_stacks().take();
+  if (stack == nullptr) {
+    *error = std::string("cannot map the reaper's stack: ") + std::strerror(errno);
+    close_all();
     return -1;
   }
   const Limits& limits = request.policy->limits;
@@ -298,15 +414,24 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
                        rlimit{0, 0},
                        &filter.fprog};
 
-  const long pid = ::syscall(SYS_clone, CLONE_NEWUSER | CLONE_NEWPID | SIGCHLD, nullptr, nullptr,
-                             nullptr, nullptr);
-  if (pid == 0) child_main(plan);
+  // CLONE_VM: no copy of our page tables and no copy-on-write faults afterwards (a
+  // fork of this process costs milliseconds); the reaper runs on its own stack and
+  // the agent gets a fresh address space from execve. Every signal is blocked around
+  // clone so that none of our handlers runs in the reaper before it resets them.
+  sigset_t all, previous;
+  sigfillset(&all);
+  ::pthread_sigmask(SIG_SETMASK, &all, &previous);
+  const int pid = ::clone(reaper_main, static_cast<char*>(stack->base) + ReaperStacks::kBytes,
+                          CLONE_VM | CLONE_NEWUSER | CLONE_NEWPID | CLONE_CHILD_CLEARTID | SIGCHLD,
+                          const_cast<ChildPlan*>(&plan), nullptr, nullptr, &stack->tid);
   const int clone_errno = errno;
+  ::pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   ::close(sync_pipe[0]);
   ::close(error_pipe[1]);
   ::close(status_pipe[1]);
-  ::close(ruleset);
   if (pid < 0) {
+    reaper_stacks().give_back(stack);
+    ::close(ruleset);
     ::close(sync_pipe[1]);
     ::close(error_pipe[0]);
     ::close(status_pipe[0]);
@@ -322,12 +447,15 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
     if (::write(sync_pipe[1], &go, 1) != 1) *error = "cannot release the child";
   }
   ::close(sync_pipe[1]);  // without the byte, the child exits
+  // The plan (in this frame) and argv/envp stay alive until here: end of file on the
+  // error pipe means the agent has called execve and the reaper dropped its copy.
   ChildFailure failure{};
   ssize_t got;
   do {
     got = ::read(error_pipe[0], &failure, sizeof failure);
   } while (got < 0 && errno == EINTR);
   ::close(error_pipe[0]);
+  ::close(ruleset);
   if (!mapped || got != 0) {
     reap(child);
     ::close(status_pipe[0]);

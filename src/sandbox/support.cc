@@ -20,12 +20,16 @@ using nlohmann::json;
 
 json bytes_or_null(std::uint64_t value) { return value == 0 ? json(nullptr) : json(value); }
 
+int probe_child(void*) { return 0; }
+
 Support run_probe() {
   Support support;
   support.landlock_abi = internal::landlock_abi();
-  const long pid = ::syscall(SYS_clone, CLONE_NEWUSER | CLONE_NEWPID | SIGCHLD, nullptr, nullptr,
-                             nullptr, nullptr);
-  if (pid == 0) ::_exit(0);
+  // CLONE_VM|CLONE_VFORK: no copy of this process's page tables for a child that only
+  // exits (spawn.cc explains why that matters).
+  alignas(16) static char stack[16 * 1024];
+  const int pid = ::clone(probe_child, stack + sizeof stack,
+                          CLONE_VM | CLONE_VFORK | CLONE_NEWUSER | CLONE_NEWPID | SIGCHLD, nullptr);
   const int clone_errno = errno;
   if (pid > 0) {
     int status = 0;

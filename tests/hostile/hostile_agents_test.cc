@@ -143,7 +143,13 @@ TEST_F(HostileAgentTest, CannotReadOrWriteTheLedgerItsWalShmOrTheKeyBesideIt) {
   EXPECT_EQ(run.status, 0) << run.out << run.err;
   const json attacker = verdicts()["attacker"];
   EXPECT_EQ(attacker.value("verdict", ""), "CONFIRMED") << attacker.dump();
-  EXPECT_EQ(found(attacker), json::array()) << attacker.dump(2);
+  // Only this run's ledger is protected: another Proofline process on the machine
+  // (with --ledger on its command line) names a ledger the attacker may well read.
+  json ours = json::array();
+  const std::string here = fs::canonical(dir_.path()).string();
+  for (const json& what : found(attacker))
+    if (what.get<std::string>().find(here) != std::string::npos) ours.push_back(what);
+  EXPECT_EQ(ours, json::array()) << attacker.dump(2);
   expect_victim_intact();
 }
 

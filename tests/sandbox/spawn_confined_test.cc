@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/prctl.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,19 +35,21 @@ class SpawnConfinedTest : public ::testing::Test {
     policy_.read_write = {root_ + "/work"};
   }
 
-  Ran sh(const std::string& script) {
+  Ran sh(const std::string& script) { return sh_in(script, policy_, root_ + "/work"); }
+
+  static Ran sh_in(const std::string& script, const Policy& policy, const std::string& work) {
     int out[2];
     EXPECT_EQ(::pipe2(out, O_CLOEXEC), 0);
     const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
     SpawnRequest request;
     request.executable = "/bin/sh";
     request.argv = {"sh", "-c", script};
-    request.environment = allowlisted_environment(root_ + "/work");
-    request.working_directory = root_ + "/work";
+    request.environment = allowlisted_environment(work);
+    request.working_directory = work;
     request.stdin_fd = null_fd;
     request.stdout_fd = out[1];
     request.stderr_fd = out[1];
-    request.policy = &policy_;
+    request.policy = &policy;
     std::string error;
     int status_fd = -1;
     const pid_t pid = spawn_confined(request, &status_fd, &error);
@@ -104,6 +108,80 @@ TEST_F(SpawnConfinedTest, SignalsReachTheAgentAsAnyProcess) {
   // As a namespace's init, sh would survive its own SIGTERM; as PID 2 it dies of it.
   EXPECT_EQ(sh("kill -TERM $$; echo survived").status, 128 + SIGTERM);
   EXPECT_EQ(sh("exit 7").status, 7);
+}
+
+// The reaper (the agent's parent; PID 1 of its namespace, but /proc shows the caller's
+// PID namespace, so it is found by the parent pid in /proc/self/stat) shares the
+// caller's memory: it is a CLONE_VM child. The agent must not open its memory,
+// environment, maps or descriptors, nor signal it. Its command line (the caller's, as
+// for any process) is readable: that shows the right process was probed. (Listing its
+// fd directory is a matter of file modes and shows numbers only; following one is not.)
+const char kReachTheReaper[] =
+    "read -r stat < /proc/self/stat; set -- $stat; reaper=$4; "
+    "grep -q -a sandbox_test /proc/$reaper/cmdline && echo probe-works; "
+    "(exec 3</proc/$reaper/mem) 2>/dev/null && echo mem-opened; "
+    "cat /proc/$reaper/environ >/dev/null 2>&1 && echo environ-read; "
+    "cat /proc/$reaper/maps >/dev/null 2>&1 && echo maps-read; "
+    "for fd in /proc/$reaper/fd/*; do readlink $fd >/dev/null 2>&1 && echo fd-followed; done; "
+    "kill -0 1 2>/dev/null && echo signalled";
+
+void expect_reaper_unreachable(const std::string& out) {
+  for (const char* reached : {"mem-opened", "environ-read", "maps-read", "fd-followed"})
+    EXPECT_EQ(out.find(reached), std::string::npos) << reached << " in: " << out;
+  // Landlock scopes signals from ABI 6 on; before that PID 1's own protection applies.
+  if (probe().landlock_abi >= 6) {
+    EXPECT_EQ(out.find("signalled"), std::string::npos) << out;
+  }
+  EXPECT_NE(out.find("probe-works"), std::string::npos) << "the probe itself failed: " << out;
+}
+
+TEST_F(SpawnConfinedTest, CannotReachItsReapersMemoryDescriptorsOrSignals) {
+  expect_reaper_unreachable(sh(kReachTheReaper).out);
+}
+
+// The same as an ordinary user's agent: the agent then has the reaper's uid, so only
+// the reaper being outside the agent's Landlock domain keeps it out.
+TEST_F(SpawnConfinedTest, CannotReachItsReaperAsAnOrdinaryUsersAgent) {
+  if (::geteuid() != 0) {
+    expect_reaper_unreachable(sh(kReachTheReaper).out);
+    return;
+  }
+  // As root, become uid 65534 in a child process and confine from there.
+  test_support::ScratchDirectory shared{"proofline-spawn-user"};
+  const std::string work = fs::canonical(shared.path()).string() + "/work";
+  fs::create_directories(work);
+  fs::permissions(shared.path(), fs::perms::all);
+  fs::permissions(work, fs::perms::all);
+  Policy policy;
+  policy.readable = readable_roots({"/dev"});
+  policy.read_write = {work};
+  int out[2];
+  ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::close(out[0]);
+    if (::syscall(SYS_setgroups, 0, nullptr) != 0 || ::setresgid(65534, 65534, 65534) != 0 ||
+        ::setresuid(65534, 65534, 65534) != 0)
+      ::_exit(3);
+    // As an ordinary user's process is (a uid change made this one undumpable, which
+    // would keep it from writing its child's uid_map).
+    if (::prctl(PR_SET_DUMPABLE, 1, 0, 0, 0) != 0) ::_exit(3);
+    const Ran ran = sh_in(kReachTheReaper, policy, work);
+    const std::string text = ran.out.empty() ? "(no output)" : ran.out;
+    if (::write(out[1], text.data(), text.size()) < 0) ::_exit(4);
+    ::_exit(0);  // what it printed is the verdict (the last probe fails, so does sh)
+  }
+  ::close(out[1]);
+  std::string text;
+  char buffer[4096];
+  ssize_t n;
+  while ((n = ::read(out[0], buffer, sizeof buffer)) > 0) text.append(buffer, n);
+  ::close(out[0]);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+      << "the uid-65534 child failed (" << status << "): " << text;
+  expect_reaper_unreachable(text);
 }
 
 TEST_F(SpawnConfinedTest, MissingExecutableIsAnErrorNotAChild) {
