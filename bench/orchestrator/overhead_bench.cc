@@ -2,7 +2,8 @@
 // ≤ 5 ms; issue 12: still < 5 ms with the agent confined), against the baseline of a
 // bare posix_spawn + read + waitpid of the same trivial agent. The overhead is
 // BM_RunJobs's time per job minus BM_BareSpawn's; BM_RunJobs/confined:0 is the same
-// run with the agents unconfined, so the difference is what confinement costs.
+// run with the agents unconfined, so the difference is what confinement costs;
+// BM_SpawnConfined against BM_BareSpawn is the confined launch alone.
 //
 //   build/bin/orchestrator_overhead_bench
 // BM_RunJobs/20 runs 20 jobs per iteration: its time / 20 is the time per job
@@ -26,6 +27,7 @@
 #include "orchestrator/plan.h"
 #include "orchestrator/process.h"
 #include "orchestrator/runner.h"
+#include "sandbox/sandbox.h"
 
 extern char** environ;
 
@@ -66,6 +68,59 @@ void BM_BareSpawn(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_BareSpawn)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The confined launch alone: what spawn_confined() adds to a bare spawn (namespaces,
+// reaper, Landlock ruleset of a run's policy, seccomp, limits), the read grants
+// computed and opened once as a run does.
+void BM_SpawnConfined(benchmark::State& state) {
+  if (!sandbox::probe().usable()) {
+    state.SkipWithError(sandbox::probe().problem.c_str());
+    return;
+  }
+  const std::string directory = scratch_directory();
+  fs::create_directories(directory + "/run/1/work");
+  std::vector<std::string> protect = ledger_protected_paths(directory + "/ledger.db");
+  protect.push_back(directory + "/run");
+  for (const std::string& path : sandbox::always_protected()) protect.push_back(path);
+  sandbox::Policy policy;
+  policy.readable = sandbox::readable_roots(protect);
+  const sandbox::OpenedGrants opened(policy.readable);
+  policy.readable_opened = &opened;
+  policy.read_only = {directory + "/run/1"};
+  policy.read_write = {directory + "/run/1/work"};
+  sandbox::SpawnRequest request;
+  request.executable = kAgent;
+  request.argv = {kAgent};
+  request.environment = sandbox::allowlisted_environment(directory + "/run/1/work");
+  request.working_directory = directory + "/run/1/work";
+  request.policy = &policy;
+  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  char buffer[4096];
+  for (auto _ : state) {
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) state.SkipWithError("pipe");
+    request.stdin_fd = null_fd;
+    request.stdout_fd = request.stderr_fd = fds[1];
+    std::string error;
+    int status_fd = -1;
+    const pid_t pid = sandbox::spawn_confined(request, &status_fd, &error);
+    ::close(fds[1]);
+    if (pid < 0) {
+      state.SkipWithError(error.c_str());
+      break;
+    }
+    while (::read(fds[0], buffer, sizeof buffer) > 0) {
+    }
+    ::close(fds[0]);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ::close(status_fd);
+  }
+  ::close(null_fd);
+  state.counters["read_grants"] = static_cast<double>(policy.readable.size());
+  fs::remove_all(directory);
+}
+BENCHMARK(BM_SpawnConfined)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The process layer alone: own process group, fresh cwd, pidfd poll loop, limits.
 void BM_RunProcess(benchmark::State& state) {

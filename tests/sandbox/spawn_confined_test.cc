@@ -184,6 +184,86 @@ TEST_F(SpawnConfinedTest, CannotReachItsReaperAsAnOrdinaryUsersAgent) {
   expect_reaper_unreachable(text);
 }
 
+// A run's layout: one protected run directory, a directory per job granted back
+// read-only with its work/ read-write, the read grants computed and opened once. Many
+// agents at once (each with its own reaper and reaper stack, reused once a reaper is
+// gone): each reads its own input, and neither reads nor writes any sibling's.
+TEST_F(SpawnConfinedTest, ManyAgentsAtOnceEachReachOnlyTheirOwnJobDirectory) {
+  constexpr int kJobs = 24;
+  const std::string run = root_ + "/run";
+  std::vector<std::string> protect = {run, root_ + "/secret"};
+  for (const std::string& path : always_protected()) protect.push_back(path);
+  for (int job = 0; job < kJobs; ++job) {
+    fs::create_directories(run + "/" + std::to_string(job) + "/work");
+    test_support::write_file(run + "/" + std::to_string(job) + "/input",
+                             "INPUT" + std::to_string(job));
+  }
+  Policy base;
+  base.readable = readable_roots(protect);
+  const OpenedGrants opened(base.readable);
+  base.readable_opened = &opened;
+  for (int round = 0; round < 2; ++round) {
+    std::vector<Policy> policies(kJobs, base);
+    struct Running {
+      pid_t pid;
+      int out;
+      int status_fd;
+    };
+    std::vector<Running> running;
+    const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    for (int job = 0; job < kJobs; ++job) {
+      const std::string mine = run + "/" + std::to_string(job);
+      policies[job].read_only = {mine};
+      policies[job].read_write = {mine + "/work"};
+      // Its own input; then every sibling's input and work/, by relative and absolute path.
+      const std::string script =
+          "cat ../input; echo; sleep 0.2; "
+          "for d in " +
+          run + "/*; do [ \"$d\" = " + mine +
+          " ] && continue; "
+          "cat $d/input 2>/dev/null && echo \" read $d\"; "
+          "ls $d >/dev/null 2>&1 && echo \"listed $d\"; "
+          "echo x 2>/dev/null > $d/work/planted && echo \"wrote $d\"; "
+          "echo x 2>/dev/null > $d/planted && echo \"wrote $d\"; done; "
+          "echo x > planted-here && echo own-work-ok";
+      int out[2];
+      ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
+      SpawnRequest request;
+      request.executable = "/bin/sh";
+      request.argv = {"sh", "-c", script};
+      request.environment = allowlisted_environment(mine + "/work");
+      request.working_directory = mine + "/work";
+      request.stdin_fd = null_fd;
+      request.stdout_fd = request.stderr_fd = out[1];
+      request.policy = &policies[job];
+      std::string error;
+      int status_fd = -1;
+      const pid_t pid = spawn_confined(request, &status_fd, &error);
+      ::close(out[1]);
+      ASSERT_GT(pid, 0) << error;
+      running.push_back({pid, out[0], status_fd});
+    }
+    ::close(null_fd);
+    for (int job = 0; job < kJobs; ++job) {
+      std::string text;
+      char buffer[4096];
+      ssize_t n;
+      while ((n = ::read(running[job].out, buffer, sizeof buffer)) > 0) text.append(buffer, n);
+      ::close(running[job].out);
+      int status = 0;
+      ::waitpid(running[job].pid, &status, 0);
+      ::close(running[job].status_fd);
+      EXPECT_EQ(text, "INPUT" + std::to_string(job) + "\nown-work-ok\n") << "job " << job;
+    }
+    for (int job = 0; job < kJobs; ++job) {
+      const std::string mine = run + "/" + std::to_string(job);
+      EXPECT_FALSE(fs::exists(mine + "/planted")) << mine;
+      EXPECT_FALSE(fs::exists(mine + "/work/planted")) << mine;
+      EXPECT_TRUE(fs::exists(mine + "/work/planted-here")) << mine;
+    }
+  }
+}
+
 TEST_F(SpawnConfinedTest, MissingExecutableIsAnErrorNotAChild) {
   SpawnRequest request;
   request.executable = root_ + "/no-such-agent";
