@@ -158,7 +158,7 @@ struct ChildPlan {
   const sock_fprog* filter;
 };
 
-PROOFLINE_CHILD_CODE [[noreturn]] void child_fail(const ChildPlan& plan, int step, long result) {
+[[noreturn]] PROOFLINE_CHILD_CODE void child_fail(const ChildPlan& plan, int step, long result) {
   const ChildFailure failure{step, static_cast<int>(-result)};
   raw_syscall(SYS_write, plan.error_write, reinterpret_cast<long>(&failure), sizeof failure);
   for (;;) raw_syscall(SYS_exit_group, 127);
