@@ -66,7 +66,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 enable_testing()
 
 # Each concept is its own folder and library; a folder that is not there yet is skipped.
-foreach(dir src/common src/sandbox models src/ffsm src/plot ledger src/rules src/orchestrator src/report agents src/cli tests
+foreach(dir src/common src/sandbox models src/ffsm src/plot ledger src/rules src/claims src/orchestrator src/report agents src/cli tests
             bench fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

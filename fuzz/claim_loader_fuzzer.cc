@@ -5,15 +5,15 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 
+#include "claims/claim.h"
 #include "common/input_error.h"
-#include "orchestrator/claim.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const nlohmann::json document = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (document.is_discarded()) return 0;
   try {
-    proofline::orchestrator::claim_from_document(document, "fuzz.json", "/fuzz");
+    proofline::claims::claim_from_document(document, "fuzz.json", "/fuzz");
   } catch (const proofline::InputError&) {
   }
   return 0;

@@ -17,13 +17,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "claims/claim.h"
+#include "claims/plan.h"
 #include "common/json_file.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "models/default_model.h"
-#include "orchestrator/claim.h"
 #include "orchestrator/judge.h"
-#include "orchestrator/plan.h"
 #include "orchestrator/process.h"
 #include "orchestrator/runner.h"
 
@@ -93,7 +93,7 @@ void BM_JudgeToyResult(benchmark::State& state) {
   run.stdout_text =
       R"({"protocol": 1, "agent": {"name": "toy", "version": "1"},
  "metrics": {"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5]}}, "checks": []})";
-  for (auto _ : state) benchmark::DoNotOptimize(judge_run(context, run, VerdictRecord()));
+  for (auto _ : state) benchmark::DoNotOptimize(judge_run(context, run, claims::VerdictRecord()));
 }
 BENCHMARK(BM_JudgeToyResult)->Unit(benchmark::kMicrosecond);
 
@@ -103,8 +103,8 @@ void BM_AppendVerdict(benchmark::State& state) {
   std::unique_ptr<ledger::Ledger> ledger;
   if (!ledger::Ledger::Open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
     state.SkipWithError("cannot open the ledger");
-  VerdictRecord record;
-  record.verdict = kConfirmed;
+  claims::VerdictRecord record;
+  record.verdict = claims::kConfirmed;
   record.metrics = json::parse(R"({"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5]}})");
   ledger::NewEntry entry{ledger::EntryKind::kVerdict, "bench", record};
   std::uint64_t seq = 0;
@@ -131,19 +131,19 @@ void BM_RunJobs(benchmark::State& state) {
   document["rebuilds"] = json::array();
   for (int i = 0; i < jobs_per_run; ++i)
     document["rebuilds"].push_back({{"agent", "./bench_trivial_agent"}, {"params", {{"i", i}}}});
-  const Claim claim = claim_from_document(document, std::string(PROOFLINE_BIN_DIR) + "/bench.json",
-                                          PROOFLINE_BIN_DIR);
+  const claims::Claim claim = claims::claim_from_document(
+      document, std::string(PROOFLINE_BIN_DIR) + "/bench.json", PROOFLINE_BIN_DIR);
   std::unique_ptr<ledger::Ledger> ledger;
   if (!ledger::Ledger::Open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
     state.SkipWithError("cannot open the ledger");
-  PlanOptions plan;
+  claims::PlanOptions plan;
   plan.default_model_path = default_model_path_in(directory);
   plan.default_model_sha256 = sha256_hex(models::default_model_xml());
   plan.use_default_agent_directories = false;
   // Each iteration has its own run directory, so the planned model is this file,
   // which each job copies at launch.
   std::ofstream(plan.default_model_path, std::ios::binary) << models::default_model_xml();
-  const std::vector<ClaimJobs> work{{claim, plan_jobs(claim, 1, plan)}};
+  const std::vector<ClaimJobs> work{{claim, claims::plan_jobs(claim, 1, plan)}};
   RunOptions options;
   options.jobs = 1;
   options.force = true;

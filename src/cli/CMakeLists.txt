@@ -12,15 +12,14 @@ target_link_libraries(ffsm PRIVATE proofline_cli_support PkgConfig::RSVG)
 if(TARGET proofline_ffsm)
   target_link_libraries(ffsm PRIVATE proofline_ffsm)
 endif()
-# The build-stamped commit (kProjectCommit) for --version.
-if(TARGET proofline_orchestrator)
-  target_link_libraries(ffsm PRIVATE proofline_orchestrator)
-endif()
+# The build-stamped commit (common/build_info.h) for --version.
+target_link_libraries(ffsm PRIVATE proofline_build_info)
 
 file(GLOB proofline_command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proofline/*.cc)
 add_executable(proofline ${proofline_command_sources})
 target_link_libraries(proofline PRIVATE proofline_cli_support)
-foreach(lib proofline_ledger proofline_rules proofline_orchestrator proofline_report)
+foreach(lib proofline_ledger proofline_rules proofline_claims proofline_orchestrator proofline_report
+            proofline_build_info)
   if(TARGET ${lib})
     target_link_libraries(proofline PRIVATE ${lib})
   endif()

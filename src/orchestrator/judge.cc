@@ -90,8 +90,8 @@ std::string valid_utf8(const std::string& text) {
 
 }  // namespace
 
-VerdictRecord error_record(std::string reason, VerdictRecord record) {
-  record.verdict = kError;
+claims::VerdictRecord error_record(std::string reason, claims::VerdictRecord record) {
+  record.verdict = claims::kError;
   record.reason = std::move(reason);
   record.lets = json::object();
   record.metrics = json::object();
@@ -102,8 +102,8 @@ VerdictRecord error_record(std::string reason, VerdictRecord record) {
   return record;
 }
 
-VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& result,
-                           VerdictRecord record) {
+claims::VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& result,
+                                   claims::VerdictRecord record) {
   const rules::Rule& rule = *context.rule;
   record.provenance.agent_name = result.agent_name;
   record.provenance.agent_version = result.agent_version;
@@ -124,7 +124,7 @@ VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& re
   int counts[3] = {0, 0, 0};
   record.variants.clear();
   for (const ReportedVariant& reported : result.variants) {
-    VariantRecord variant;
+    claims::VariantRecord variant;
     variant.label = reported.label;
     variant.params = reported.params;
     variant.metrics = reported.metrics.json;
@@ -140,7 +140,7 @@ VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& re
 
   if (!has_top_level && !result.variants.empty()) {
     // Only variants: no decision of its own; the synthesis weighs the variants.
-    record.verdict = kInconclusive;
+    record.verdict = claims::kInconclusive;
     record.reason = "no top-level metrics; " + std::to_string(result.variants.size()) +
                     " variants judged: " + std::to_string(counts[0]) + " CONFIRMED, " +
                     std::to_string(counts[1]) + " BROKEN, " + std::to_string(counts[2]) +
@@ -170,8 +170,8 @@ std::string failure_reason(const ProcessResult& run) {
   return "unknown termination";
 }
 
-VerdictRecord judge_run(const JudgeContext& context, const ProcessResult& run,
-                        VerdictRecord record) {
+claims::VerdictRecord judge_run(const JudgeContext& context, const ProcessResult& run,
+                                claims::VerdictRecord record) {
   record.provenance.exit_status = run.exit_status();
   record.provenance.start_time = iso_utc(run.start_time);
   record.provenance.end_time = iso_utc(run.end_time);

@@ -11,9 +11,9 @@
 
 #include <string>
 
+#include "claims/verdict_record.h"
 #include "orchestrator/process.h"
 #include "orchestrator/protocol.h"
-#include "orchestrator/verdict_record.h"
 #include "rules/rule.h"
 
 namespace proofline::orchestrator {
@@ -29,11 +29,11 @@ struct JudgeContext {
 /// Fills the verdict fields of `record` (whose identity and provenance the caller
 /// has set) from a validated result document; also sets the agent name and
 /// version in its provenance.
-VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& result,
-                           VerdictRecord record);
+claims::VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& result,
+                                   claims::VerdictRecord record);
 
 /// Marks `record` ERROR with `reason`; the other verdict fields are cleared.
-VerdictRecord error_record(std::string reason, VerdictRecord record);
+claims::VerdictRecord error_record(std::string reason, claims::VerdictRecord record);
 
 /// Why a finished process did not measure, or the empty string when it exited 0.
 /// E.g. "timed out after 1s", "killed by signal SIGSEGV (Segmentation fault)",
@@ -43,7 +43,7 @@ std::string failure_reason(const ProcessResult& run);
 /// The whole judgement of a finished process: ERROR for a failure or a protocol
 /// violation (the reason names the JSON path), else judge_result(). Sets the exit
 /// status, times and stderr tail in the record's provenance.
-VerdictRecord judge_run(const JudgeContext& context, const ProcessResult& run,
-                        VerdictRecord record);
+claims::VerdictRecord judge_run(const JudgeContext& context, const ProcessResult& run,
+                                claims::VerdictRecord record);
 
 }  // namespace proofline::orchestrator

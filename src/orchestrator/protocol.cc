@@ -154,15 +154,15 @@ class Validator {
     return variants;
   }
 
-  std::vector<CheckRecord> checks_at(const json& value, const std::string& path) const {
+  std::vector<claims::CheckRecord> checks_at(const json& value, const std::string& path) const {
     if (!value.is_array()) expected(path, "an array of checks", value);
-    std::vector<CheckRecord> checks;
+    std::vector<claims::CheckRecord> checks;
     for (std::size_t i = 0; i < value.size(); ++i) {
       const std::string at = element(path, i);
       const json& item = value[i];
       if (!item.is_object()) expected(at, "an object {name, passed, detail}", item);
       only_keys(item, at, {"name", "passed", "detail"});
-      CheckRecord check;
+      claims::CheckRecord check;
       check.name = string_at(require(item, at, "name"), member(at, "name"));
       const json& passed = require(item, at, "passed");
       if (!passed.is_boolean()) expected(member(at, "passed"), "true or false", passed);
@@ -197,10 +197,10 @@ class Validator {
     if (!protocol.is_number_integer())
       expected(member(path, "protocol"), "the integer protocol version", protocol);
     const long long version = protocol.get<long long>();
-    if (version > kProtocolVersion)
+    if (version > claims::kProtocolVersion)
       fail(member(path, "protocol"), "protocol " + std::to_string(version) +
                                          " is newer than this Proofline reads (" +
-                                         std::to_string(kProtocolVersion) + ")");
+                                         std::to_string(claims::kProtocolVersion) + ")");
     if (version < 1) fail(member(path, "protocol"), "expected 1, found " + std::to_string(version));
     result.protocol = static_cast<int>(version);
 

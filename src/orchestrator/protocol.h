@@ -18,8 +18,8 @@
 #include <string_view>
 #include <vector>
 
-#include "orchestrator/plan.h"  // kProtocolVersion: the major version this build reads
-#include "orchestrator/verdict_record.h"
+#include "claims/plan.h"  // kProtocolVersion: the major version this build reads
+#include "claims/verdict_record.h"
 #include "rules/rule.h"
 
 namespace proofline::orchestrator {
@@ -49,12 +49,12 @@ struct ReportedVariant {
 };
 
 struct ResultDocument {
-  int protocol = kProtocolVersion;
+  int protocol = claims::kProtocolVersion;
   std::string agent_name;
   std::string agent_version;
   ReportedMetrics metrics;
   std::vector<ReportedVariant> variants;
-  std::vector<CheckRecord> checks;
+  std::vector<claims::CheckRecord> checks;
   nlohmann::json notes = nullptr;
 };
 

@@ -15,6 +15,7 @@
 #include <thread>
 #include <tuple>
 
+#include "common/build_info.h"
 #include "common/input_error.h"
 #include "common/sha256.h"
 #include "models/default_model.h"
@@ -25,6 +26,13 @@
 #include "orchestrator/verdict_recording.h"
 
 namespace proofline::orchestrator {
+
+// The vocabulary of claims/ (claims, jobs, verdict records).
+using claims::Claim;
+using claims::Job;
+using claims::job_document;
+using claims::kError;
+using claims::VerdictRecord;
 namespace {
 
 namespace fs = std::filesystem;
@@ -102,14 +110,6 @@ std::int64_t lease_ttl_seconds(const RunOptions& options) {
 }
 
 }  // namespace
-
-// Defined in the project_commit.cc that the build generates (CMakeLists.txt).
-extern const char kProjectCommit[];
-
-const std::string& project_commit() {
-  static const std::string commit = kProjectCommit;
-  return commit;
-}
 
 std::string default_model_path_in(const std::string& run_directory) {
   return (fs::path(run_directory) / models::default_model_name()).string();

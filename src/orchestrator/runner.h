@@ -26,17 +26,13 @@
 #include <string>
 #include <vector>
 
+#include "claims/claim.h"
+#include "claims/plan.h"
+#include "claims/verdict_record.h"
 #include "ledger/ledger.h"
-#include "orchestrator/claim.h"
-#include "orchestrator/plan.h"
-#include "orchestrator/verdict_record.h"
 #include "sandbox/sandbox.h"
 
 namespace proofline::orchestrator {
-
-/// The project commit this build was built from ("-dirty" appended when tracked files
-/// had uncommitted changes), or "unknown" outside a git checkout.
-const std::string& project_commit();
 
 struct RunOptions {
   /// Agents running at once; 0 means the number of cores.
@@ -66,13 +62,13 @@ struct RunOptions {
   std::vector<std::string> protected_paths;
   /// Called after each verdict is appended, and for each skipped job with the
   /// verdict already recorded (`skipped` true).
-  std::function<void(const Job&, const VerdictRecord&, bool skipped)> on_job;
+  std::function<void(const claims::Job&, const claims::VerdictRecord&, bool skipped)> on_job;
 };
 
 /// One claim version's jobs (plan_jobs()).
 struct ClaimJobs {
-  Claim claim;
-  std::vector<Job> jobs;
+  claims::Claim claim;
+  std::vector<claims::Job> jobs;
 };
 
 struct RunSummary {
@@ -110,6 +106,6 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
 
 /// The identity and provenance part of a job's verdict record (everything that is
 /// known before the agent runs).
-VerdictRecord record_for(const Job& job);
+claims::VerdictRecord record_for(const claims::Job& job);
 
 }  // namespace proofline::orchestrator

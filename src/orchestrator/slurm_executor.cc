@@ -24,6 +24,13 @@
 #include "orchestrator/verdict_recording.h"
 
 namespace proofline::orchestrator {
+
+// The vocabulary of claims/ (claims, jobs, verdict records).
+using claims::Claim;
+using claims::Job;
+using claims::job_document;
+using claims::kError;
+using claims::VerdictRecord;
 namespace {
 
 namespace fs = std::filesystem;

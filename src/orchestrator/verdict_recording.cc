@@ -10,7 +10,7 @@ namespace proofline::orchestrator {
 
 using nlohmann::json;
 
-CompiledClaim compile_claim(const Claim& claim) {
+CompiledClaim compile_claim(const claims::Claim& claim) {
   CompiledClaim compiled;
   compiled.rule = rules::Rule::compile(claim.rule, claim.metrics);
   std::vector<std::string> let_names;
@@ -26,11 +26,12 @@ CompiledClaim compile_claim(const Claim& claim) {
   return compiled;
 }
 
-JudgeContext judge_context(const CompiledClaim& compiled, const Claim& claim, const Job& job) {
+JudgeContext judge_context(const CompiledClaim& compiled, const claims::Claim& claim,
+                           const claims::Job& job) {
   JudgeContext context;
   context.rule = &*compiled.rule;
   context.declared = &claim.metrics;
-  if (job.role == Role::kSkeptic) {
+  if (job.role == claims::Role::kSkeptic) {
     const auto condition = compiled.refutes_if.find(job.roster_index);
     if (condition != compiled.refutes_if.end()) context.refutes_if = &condition->second;
   }
@@ -47,8 +48,8 @@ PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id
           PriorVerdict& prior =
               priors[{payload.value("claim_version", 0), payload.value("inputs_key", "")}];
           prior.any = true;
-          const std::string verdict = payload.value("verdict", std::string(kError));
-          if (verdict != kError) prior = PriorVerdict{true, true, verdict, entry.seq};
+          const std::string verdict = payload.value("verdict", std::string(claims::kError));
+          if (verdict != claims::kError) prior = PriorVerdict{true, true, verdict, entry.seq};
         } catch (const json::exception&) {
           // An unreadable payload is verify's business; it does not count here.
         }
@@ -59,15 +60,16 @@ PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id
   return priors;
 }
 
-VerdictRecord skipped_record(const Job& job, const PriorVerdict& prior) {
-  VerdictRecord record = record_for(job);
+claims::VerdictRecord skipped_record(const claims::Job& job, const PriorVerdict& prior) {
+  claims::VerdictRecord record = record_for(job);
   record.verdict = prior.verdict;
   record.reason =
       "already recorded in ledger entry " + std::to_string(prior.seq) + " (--force runs it again)";
   return record;
 }
 
-bool append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict) {
+bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
+                    const claims::VerdictRecord& verdict) {
   ledger::NewEntry entry;
   entry.kind = ledger::EntryKind::kVerdict;
   entry.claim_id = job.claim_id;
@@ -76,7 +78,7 @@ bool append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord&
     canonical_json(entry.payload);
   } catch (const std::exception& error) {
     // Whatever an agent reported, the job gets a verdict: this one.
-    VerdictRecord stored = error_record(
+    claims::VerdictRecord stored = error_record(
         std::string("the result cannot be stored in the ledger: ") + error.what(), verdict);
     stored.provenance.agent_name.clear();
     stored.provenance.agent_version.clear();
@@ -89,9 +91,11 @@ bool append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord&
   return true;
 }
 
-ledger::JobKey job_key(const Job& job) { return {job.claim_id, job.claim_version, job.inputs_key}; }
+ledger::JobKey job_key(const claims::Job& job) {
+  return {job.claim_id, job.claim_version, job.inputs_key};
+}
 
-ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const Job& job, bool force,
+ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const claims::Job& job, bool force,
                              std::int64_t ttl_seconds) {
   ledger::LeaseRequest request;
   request.ttl_seconds = ttl_seconds;
@@ -102,8 +106,8 @@ ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const Job& job, bool force,
   return grant;
 }
 
-VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const Job& job,
-                                      const ledger::LeaseGrant& grant) {
+claims::VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const claims::Job& job,
+                                              const ledger::LeaseGrant& grant) {
   if (grant.outcome == ledger::LeaseGrant::Outcome::kDecided && grant.decided_seq) {
     PriorVerdict prior{true, true, "", *grant.decided_seq};
     ledger::Entry entry;
@@ -114,7 +118,7 @@ VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const Job& job,
     }
     return skipped_record(job, prior);
   }
-  VerdictRecord record = record_for(job);
+  claims::VerdictRecord record = record_for(job);
   record.reason = "being run by another proofline run (" + grant.holder + ")";
   return record;
 }

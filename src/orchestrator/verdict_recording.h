@@ -10,11 +10,11 @@
 #include <string>
 #include <utility>
 
+#include "claims/claim.h"
+#include "claims/plan.h"
+#include "claims/verdict_record.h"
 #include "ledger/ledger.h"
-#include "orchestrator/claim.h"
 #include "orchestrator/judge.h"
-#include "orchestrator/plan.h"
-#include "orchestrator/verdict_record.h"
 #include "rules/rule.h"
 
 namespace proofline::orchestrator {
@@ -27,11 +27,12 @@ struct CompiledClaim {
 
 /// Compiles `claim`'s rule and every skeptic's refutes_if (against the rule's let
 /// names). Throws what rules::Rule::compile and rules::Condition::compile throw.
-CompiledClaim compile_claim(const Claim& claim);
+CompiledClaim compile_claim(const claims::Claim& claim);
 
 /// The context `job` of `claim` is judged in; it points into `compiled` and
 /// `claim`, which must outlive it.
-JudgeContext judge_context(const CompiledClaim& compiled, const Claim& claim, const Job& job);
+JudgeContext judge_context(const CompiledClaim& compiled, const claims::Claim& claim,
+                           const claims::Job& job);
 
 /// What the ledger already holds for one (claim version, inputs_key).
 struct PriorVerdict {
@@ -49,27 +50,28 @@ PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id
 
 /// The record RunOptions::on_job receives for a job skipped because `prior`
 /// measured it already.
-VerdictRecord skipped_record(const Job& job, const PriorVerdict& prior);
+claims::VerdictRecord skipped_record(const claims::Job& job, const PriorVerdict& prior);
 
 /// Appends `verdict` as `job`'s verdict entry. A record the ledger cannot store
 /// (text that is not UTF-8, a non-finite number) is stored as an ERROR with the
 /// reason instead. Returns false when the schema refuses it as a second decisive
 /// verdict of the job (another run recorded it first). Throws InputError when the
 /// ledger refuses it for any other reason.
-bool append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict);
+bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
+                    const claims::VerdictRecord& verdict);
 
 /// `job`'s key in the ledger's verdict index and lease table.
-ledger::JobKey job_key(const Job& job);
+ledger::JobKey job_key(const claims::Job& job);
 
 /// Takes `job`'s lease before it is launched (ledger.h, TakeJobLease). `force`
 /// grants it even when a decisive verdict is recorded; `ttl_seconds` bounds how
 /// long a holder on another host keeps it. Throws InputError when the ledger fails.
-ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const Job& job, bool force,
+ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const claims::Job& job, bool force,
                              std::int64_t ttl_seconds);
 
 /// The record RunOptions::on_job receives for a job this run skips because of
 /// `grant` (recorded meanwhile, or held by another live run).
-VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const Job& job,
-                                      const ledger::LeaseGrant& grant);
+claims::VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const claims::Job& job,
+                                              const ledger::LeaseGrant& grant);
 
 }  // namespace proofline::orchestrator

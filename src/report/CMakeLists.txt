@@ -2,7 +2,8 @@
 file(GLOB report_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(proofline_report STATIC ${report_sources})
 target_include_directories(proofline_report PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
-target_link_libraries(proofline_report PUBLIC proofline_orchestrator proofline_plot)
+target_link_libraries(proofline_report PUBLIC proofline_claims proofline_ledger proofline_rules
+                                              proofline_plot proofline_common proofline_build_info)
 # Status compares default-model jobs against the embedded model's hash when it exists.
 if(TARGET proofline_models)
   target_link_libraries(proofline_report PUBLIC proofline_models)

@@ -9,18 +9,18 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/build_info.h"
 #include "common/input_error.h"
-#include "orchestrator/runner.h"
 #include "plot/svg_plot.h"
 #include "report/explanation.h"
 
 namespace proofline::report {
 namespace {
 
+using claims::RegisteredClaim;
+using claims::RegisteredVersion;
+using claims::VerdictRecord;
 using nlohmann::json;
-using orchestrator::RegisteredClaim;
-using orchestrator::RegisteredVersion;
-using orchestrator::VerdictRecord;
 
 // ---------------------------------------------------------------- formatting
 
@@ -184,7 +184,7 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
   for (const JobStatus& job : status.jobs) {
     if (!job.verdict) continue;
     add_curves(job.verdict->record.metrics, job_label(job), job.agent);
-    for (const orchestrator::VariantRecord& variant : job.verdict->record.variants) {
+    for (const claims::VariantRecord& variant : job.verdict->record.variants) {
       add_curves(variant.metrics, variant.label, variant.label,
                  (job.role == "rebuild" ? "rebuilds[" : "skeptics[") +
                      std::to_string(job.roster_index) + "]");
@@ -343,7 +343,7 @@ class Writer {
       if (!judged) continue;
       try {
         ClaimInput old;
-        old.claim = orchestrator::claim_from_registered(*claim, version);
+        old.claim = claims::claim_from_registered(*claim, version);
         old.version = version.version;
         earlier.emplace_back(&version, synthesize({old}, verdicts).front().status);
       } catch (const std::exception&) {
@@ -474,7 +474,7 @@ class Writer {
         continue;
       }
       out_ << "**" << markdown_text(record.verdict) << "**";
-      if (record.verdict == orchestrator::kError) {
+      if (record.verdict == claims::kError) {
         out_ << " — " << markdown_text(record.reason) << "\n";
         continue;
       }
@@ -590,7 +590,7 @@ class Writer {
       out_ << "#### " << markdown_text(job_label(job)) << "\n\n";
       out_ << "| variant | params | verdict | reason | key values | refutes_if |\n";
       out_ << "|---|---|---|---|---|---|\n";
-      for (const orchestrator::VariantRecord& variant : job.verdict->record.variants) {
+      for (const claims::VariantRecord& variant : job.verdict->record.variants) {
         out_ << "| " << markdown_text(variant.label) << " | " << code(variant.params.dump())
              << " | " << markdown_text(variant.verdict) << " | "
              << markdown_text(needed_reason(variant.reason, used_)) << " | "
@@ -638,7 +638,7 @@ class Writer {
             "| entry |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const JobStatus& job : status.jobs) {
       if (!job.verdict) continue;
-      const orchestrator::Provenance& p = job.verdict->record.provenance;
+      const claims::Provenance& p = job.verdict->record.provenance;
       // A job shows a model only when it has one: it names it, or it is a built agent
       // (which reads the default robot model); a user's own agent gets none shown.
       const bool has_model =
@@ -780,14 +780,14 @@ void write_claims_report(const std::string& path, const ReportInput& input,
   write_file_atomically(path, report.markdown);
 }
 
-ReportInput gather_report_input(ledger::Ledger& ledger, const orchestrator::PlanOptions& options) {
+ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOptions& options) {
   ReportInput input;
   input.contents = read_ledger_contents(ledger);
   input.statuses = synthesize(claim_inputs(input.contents, options), input.contents.verdicts);
-  orchestrator::throw_unless_ok(ledger.CurrentHead(&input.head));
+  claims::throw_unless_ok(ledger.CurrentHead(&input.head));
   input.ledger_path = ledger.path();
   input.generated_time = utc_now();
-  input.project_commit = orchestrator::project_commit();
+  input.project_commit = proofline::project_commit();
   return input;
 }
 

@@ -52,7 +52,7 @@ void write_claims_report(const std::string& path, const ReportInput& input,
                          const ReportOptions& options = {});
 
 /// Gathers a ReportInput from an open ledger (claims, verdicts, statuses, head).
-ReportInput gather_report_input(ledger::Ledger& ledger, const orchestrator::PlanOptions& options);
+ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOptions& options);
 
 /// `text` made safe as Markdown inline text and inside a table cell: HTML special
 /// characters become entities, Markdown punctuation (`|`, backticks, `*`, `_`,

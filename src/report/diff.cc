@@ -20,9 +20,9 @@ std::string section_of(const std::string& path) {
 
 std::vector<ClaimStatus> statuses_of(const LedgerContents& contents) {
   std::vector<ClaimInput> inputs;
-  for (const orchestrator::RegisteredClaim& registered : contents.claims) {
+  for (const claims::RegisteredClaim& registered : contents.claims) {
     ClaimInput input;
-    input.claim = orchestrator::claim_from_registered(registered, registered.latest());
+    input.claim = claims::claim_from_registered(registered, registered.latest());
     input.version = registered.latest().version;
     inputs.push_back(std::move(input));
   }
@@ -53,9 +53,9 @@ std::vector<DocumentChange> diff_documents(const json& from, const json& to) {
 
 LedgerContents prefix_of(const LedgerContents& contents, std::uint64_t size) {
   LedgerContents prefix;
-  for (const orchestrator::RegisteredClaim& claim : contents.claims) {
-    orchestrator::RegisteredClaim kept{claim.id, {}};
-    for (const orchestrator::RegisteredVersion& version : claim.versions) {
+  for (const claims::RegisteredClaim& claim : contents.claims) {
+    claims::RegisteredClaim kept{claim.id, {}};
+    for (const claims::RegisteredVersion& version : claim.versions) {
       if (version.seq < size) kept.versions.push_back(version);
     }
     if (!kept.versions.empty()) prefix.claims.push_back(std::move(kept));

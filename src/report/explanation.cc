@@ -37,10 +37,10 @@ double number_or_nan(const json& value) {
 
 }  // namespace
 
-std::optional<rules::Rule> rule_of(const orchestrator::RegisteredClaim& claim,
-                                   const orchestrator::RegisteredVersion& version) {
+std::optional<rules::Rule> rule_of(const claims::RegisteredClaim& claim,
+                                   const claims::RegisteredVersion& version) {
   try {
-    const orchestrator::Claim compiled = orchestrator::claim_from_registered(claim, version);
+    const claims::Claim compiled = claims::claim_from_registered(claim, version);
     return rules::Rule::compile(compiled.rule, compiled.metrics);
   } catch (const std::exception&) {
     return std::nullopt;
@@ -109,10 +109,10 @@ std::vector<std::string> branch_texts(const rules::Rule& rule, const json& metri
   return texts;
 }
 
-std::string variants_summary(const orchestrator::VerdictRecord& record) {
+std::string variants_summary(const claims::VerdictRecord& record) {
   if (record.variants.empty()) return "";
   std::map<std::string, int> counts;
-  for (const orchestrator::VariantRecord& variant : record.variants) ++counts[variant.verdict];
+  for (const claims::VariantRecord& variant : record.variants) ++counts[variant.verdict];
   std::vector<std::pair<std::string, int>> ordered(counts.begin(), counts.end());
   std::stable_sort(ordered.begin(), ordered.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });

@@ -11,15 +11,15 @@
 #include <string>
 #include <vector>
 
-#include "orchestrator/claim_registry.h"
-#include "orchestrator/verdict_record.h"
+#include "claims/claim_registry.h"
+#include "claims/verdict_record.h"
 #include "rules/rule.h"
 
 namespace proofline::report {
 
 /// The registered version's rule, compiled; empty when it no longer compiles.
-std::optional<rules::Rule> rule_of(const orchestrator::RegisteredClaim& claim,
-                                   const orchestrator::RegisteredVersion& version);
+std::optional<rules::Rule> rule_of(const claims::RegisteredClaim& claim,
+                                   const claims::RegisteredVersion& version);
 
 /// Recorded metrics as the rule sees them: numbers (null → NaN) and {x,y} series.
 rules::MetricSet metric_set_of(const nlohmann::json& metrics);
@@ -38,7 +38,7 @@ std::string comparison_text(const rules::Comparison& comparison);
 std::vector<std::string> branch_texts(const rules::Rule& rule, const nlohmann::json& metrics);
 
 /// "9/9 variants BROKEN", "7/9 variants BROKEN, 2 INCONCLUSIVE"; empty without variants.
-std::string variants_summary(const orchestrator::VerdictRecord& record);
+std::string variants_summary(const claims::VerdictRecord& record);
 
 /// `reason` with its "(not reported: a, b)" part naming only metrics in `used`
 /// (dropped when none is).

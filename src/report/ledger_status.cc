@@ -18,7 +18,7 @@ RecordedVerdict verdict_from_entry(const ledger::Entry& entry) {
   verdict.claim_id = entry.claim_id;
   verdict.seq = entry.seq;
   try {
-    verdict.record = entry.payload_json().get<orchestrator::VerdictRecord>();
+    verdict.record = entry.payload_json().get<claims::VerdictRecord>();
   } catch (const nlohmann::json::exception& error) {
     throw InputError("ledger entry " + std::to_string(entry.seq) + " (verdict of claim \"" +
                      entry.claim_id + "\"): expected a verdict record, found " + error.what());
@@ -30,9 +30,9 @@ RecordedVerdict verdict_from_entry(const ledger::Entry& entry) {
 
 LedgerContents read_ledger_contents(ledger::Ledger& ledger) {
   LedgerContents contents;
-  contents.claims = orchestrator::ClaimRegistry(ledger).all();
+  contents.claims = claims::ClaimRegistry(ledger).all();
   std::optional<InputError> failure;
-  orchestrator::throw_unless_ok(ledger.ForEach([&](const ledger::Entry& entry) {
+  claims::throw_unless_ok(ledger.ForEach([&](const ledger::Entry& entry) {
     if (entry.kind != ledger::EntryKind::kVerdict) return true;
     try {
       contents.verdicts.push_back(verdict_from_entry(entry));
@@ -54,8 +54,7 @@ std::vector<RecordedVerdict> verdicts_of(const LedgerContents& contents, const s
   return verdicts;
 }
 
-std::vector<ClaimInput> claim_inputs(const LedgerContents& contents,
-                                     orchestrator::PlanOptions options) {
+std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::PlanOptions options) {
   options.tolerate_missing = true;
 #if PROOFLINE_HAVE_DEFAULT_MODEL
   if (options.default_model_path.empty() && options.default_model_sha256.empty()) {
@@ -63,27 +62,27 @@ std::vector<ClaimInput> claim_inputs(const LedgerContents& contents,
   }
 #endif
   std::vector<ClaimInput> inputs;
-  for (const orchestrator::RegisteredClaim& registered : contents.claims) {
-    const orchestrator::RegisteredVersion& latest = registered.latest();
+  for (const claims::RegisteredClaim& registered : contents.claims) {
+    const claims::RegisteredVersion& latest = registered.latest();
     ClaimInput input;
-    input.claim = orchestrator::claim_from_registered(registered, latest);
+    input.claim = claims::claim_from_registered(registered, latest);
     input.version = latest.version;
     std::error_code error;
     if (!latest.source_path.empty() && fs::exists(latest.source_path, error)) {
       try {
-        input.disk_hash = orchestrator::load_claim_file(latest.source_path).hash;
+        input.disk_hash = claims::load_claim_file(latest.source_path).hash;
       } catch (const InputError& problem) {
         input.disk_problem = problem.what();
       }
     }
-    input.planned = orchestrator::plan_jobs(input.claim, input.version, options);
+    input.planned = claims::plan_jobs(input.claim, input.version, options);
     inputs.push_back(std::move(input));
   }
   return inputs;
 }
 
 std::vector<ClaimStatus> current_statuses(ledger::Ledger& ledger,
-                                          const orchestrator::PlanOptions& options) {
+                                          const claims::PlanOptions& options) {
   const LedgerContents contents = read_ledger_contents(ledger);
   return synthesize(claim_inputs(contents, options), contents.verdicts);
 }

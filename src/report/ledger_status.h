@@ -5,16 +5,16 @@
 
 #include <vector>
 
+#include "claims/claim_registry.h"
+#include "claims/plan.h"
 #include "ledger/ledger.h"
-#include "orchestrator/claim_registry.h"
-#include "orchestrator/plan.h"
 #include "report/synthesis.h"
 
 namespace proofline::report {
 
 struct LedgerContents {
-  std::vector<orchestrator::RegisteredClaim> claims;  // in order of first registration
-  std::vector<RecordedVerdict> verdicts;              // in ledger order
+  std::vector<claims::RegisteredClaim> claims;  // in order of first registration
+  std::vector<RecordedVerdict> verdicts;        // in ledger order
 };
 
 /// Reads claims and verdicts. Throws InputError naming the entry that cannot be read.
@@ -27,11 +27,10 @@ std::vector<RecordedVerdict> verdicts_of(const LedgerContents& contents, const s
 /// file on disk now, and its jobs planned with `options` (tolerate_missing is forced on).
 /// When options has no default model, the embedded default's hash is used if this
 /// build has it.
-std::vector<ClaimInput> claim_inputs(const LedgerContents& contents,
-                                     orchestrator::PlanOptions options);
+std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::PlanOptions options);
 
 /// read_ledger_contents, claim_inputs and synthesize in one call.
 std::vector<ClaimStatus> current_statuses(ledger::Ledger& ledger,
-                                          const orchestrator::PlanOptions& options);
+                                          const claims::PlanOptions& options);
 
 }  // namespace proofline::report

@@ -8,11 +8,11 @@
 namespace proofline::report {
 namespace {
 
-using orchestrator::kBroken;
-using orchestrator::kConfirmed;
-using orchestrator::kError;
-using orchestrator::kInconclusive;
-using orchestrator::VerdictRecord;
+using claims::kBroken;
+using claims::kConfirmed;
+using claims::kError;
+using claims::kInconclusive;
+using claims::VerdictRecord;
 
 std::string opposite_of(const std::string& verdict) {
   if (verdict == kConfirmed) return kBroken;
@@ -38,7 +38,7 @@ std::vector<std::string> refutations_of(const VerdictRecord& record, const std::
   if (record.refutes_if.is_boolean() && record.refutes_if.get<bool>()) {
     why.push_back("its refutes_if holds");
   }
-  for (const orchestrator::VariantRecord& variant : record.variants) {
+  for (const claims::VariantRecord& variant : record.variants) {
     if (!opposite.empty() && variant.verdict == opposite) {
       why.push_back("variant \"" + variant.label + "\" gives " + opposite + " against the " +
                     "rebuilds' " + consensus);
@@ -47,7 +47,7 @@ std::vector<std::string> refutations_of(const VerdictRecord& record, const std::
       why.push_back("its refutes_if holds on variant \"" + variant.label + "\"");
     }
   }
-  for (const orchestrator::CheckRecord& check : record.checks) {
+  for (const claims::CheckRecord& check : record.checks) {
     if (!check.passed) why.push_back("check \"" + check.name + "\" failed");
   }
   return why;
@@ -70,7 +70,7 @@ class Synthesis {
 
  private:
   ClaimStatus judge(const ClaimInput& input) {
-    const orchestrator::Claim& claim = input.claim;
+    const claims::Claim& claim = input.claim;
     ClaimStatus status;
     status.id = claim.id;
     status.version = input.version;
@@ -98,7 +98,7 @@ class Synthesis {
       }
       if (job.role != "rebuild") continue;
       ++counts[record.verdict];
-      for (const orchestrator::CheckRecord& check : record.checks) {
+      for (const claims::CheckRecord& check : record.checks) {
         if (!check.passed) {
           contested = true;
           status.reasons.push_back(name + " check \"" + check.name + "\" failed");
@@ -166,7 +166,7 @@ class Synthesis {
 
   // The newest verdict of each job of the latest version; staleness of each job.
   void collect_jobs(const ClaimInput& input, ClaimStatus& status) {
-    const orchestrator::Claim& claim = input.claim;
+    const claims::Claim& claim = input.claim;
     std::map<std::pair<std::string, int>, const RecordedVerdict*> newest;
     std::set<int> older_versions;
     if (auto it = by_claim_.find(claim.id); it != by_claim_.end()) {
@@ -189,7 +189,7 @@ class Synthesis {
     }
 
     bool missing = false;
-    auto add = [&](const std::string& role, const std::vector<orchestrator::AgentSpec>& roster) {
+    auto add = [&](const std::string& role, const std::vector<claims::AgentSpec>& roster) {
       for (std::size_t i = 0; i < roster.size(); ++i) {
         JobStatus job;
         job.role = role;
@@ -222,9 +222,9 @@ class Synthesis {
   // A verdict whose recorded inputs differ from what the job would run now.
   static void check_inputs(const ClaimInput& input, const JobStatus& job, const std::string& name,
                            ClaimStatus& status) {
-    const orchestrator::Job* planned = nullptr;
-    for (const orchestrator::Job& candidate : input.planned) {
-      if (orchestrator::to_string(candidate.role) == job.role &&
+    const claims::Job* planned = nullptr;
+    for (const claims::Job& candidate : input.planned) {
+      if (claims::to_string(candidate.role) == job.role &&
           candidate.roster_index == job.roster_index) {
         planned = &candidate;
       }
@@ -281,7 +281,7 @@ class Synthesis {
   }
 
   void judge_ancestors(ClaimStatus& status, std::vector<ClaimStatus>& statuses) {
-    const orchestrator::Claim& claim = claims_[index_.at(status.id)].claim;
+    const claims::Claim& claim = claims_[index_.at(status.id)].claim;
     for (const std::string& id : claim.depends_on) {
       auto it = index_.find(id);
       if (it == index_.end()) {

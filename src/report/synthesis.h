@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "orchestrator/claim.h"
-#include "orchestrator/plan.h"
-#include "orchestrator/verdict_record.h"
+#include "claims/claim.h"
+#include "claims/plan.h"
+#include "claims/verdict_record.h"
 
 namespace proofline::report {
 
@@ -33,8 +33,8 @@ inline constexpr const char* kIncomplete = "INCOMPLETE";
 
 /// One registered claim as the synthesis needs it.
 struct ClaimInput {
-  orchestrator::Claim claim;  // its latest registered version
-  int version = 1;            // that version's number
+  claims::Claim claim;  // its latest registered version
+  int version = 1;      // that version's number
   /// Hash of the claim file now on disk at claim.source_path; empty when not
   /// checked (e.g. the file is gone).
   std::string disk_hash;
@@ -42,14 +42,14 @@ struct ClaimInput {
   std::string disk_problem;
   /// The jobs the latest version plans to now (plan.h), to detect agents or models
   /// whose hash changed since their verdict. Empty: not checked.
-  std::vector<orchestrator::Job> planned;
+  std::vector<claims::Job> planned;
 };
 
 /// A verdict entry of the ledger.
 struct RecordedVerdict {
   std::string claim_id;  // the entry's claim id
   std::uint64_t seq = 0;
-  orchestrator::VerdictRecord record;
+  claims::VerdictRecord record;
 };
 
 /// What the synthesis concluded about one job of the latest version.

@@ -9,8 +9,8 @@
 #include <map>
 
 #include "agent_runner.h"
-#include "orchestrator/claim.h"
-#include "orchestrator/plan.h"
+#include "claims/claim.h"
+#include "claims/plan.h"
 #include "orchestrator/protocol.h"
 
 namespace proofline::agents::testing {
@@ -18,7 +18,7 @@ namespace {
 
 struct PlannedRun {
   std::string agent;
-  orchestrator::Job job;
+  claims::Job job;
   AgentRun run;
 };
 
@@ -27,29 +27,29 @@ const std::vector<PlannedRun>& runs_of(const std::string& claim_id) {
   static std::map<std::string, std::vector<PlannedRun>> cache;
   auto it = cache.find(claim_id);
   if (it != cache.end()) return it->second;
-  const orchestrator::Claim claim = orchestrator::load_claim_file(
-      std::string(PROOFLINE_SOURCE_DIR) + "/claims/" + claim_id + ".json");
-  orchestrator::PlanOptions options;
+  const claims::Claim claim =
+      claims::load_claim_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/" + claim_id + ".json");
+  claims::PlanOptions options;
   options.default_model_path = default_model_path();
   options.agent_directories = {PROOFLINE_BIN_DIR};
   options.use_default_agent_directories = false;
   std::vector<PlannedRun> runs;
-  for (const orchestrator::Job& job : orchestrator::plan_jobs(claim, 1, options)) {
+  for (const claims::Job& job : claims::plan_jobs(claim, 1, options)) {
     runs.push_back(
-        {job.agent.agent, job, run_agent_on(job.agent.agent, orchestrator::job_document(job))});
+        {job.agent.agent, job, run_agent_on(job.agent.agent, claims::job_document(job))});
   }
   return cache[claim_id] = runs;
 }
 
-orchestrator::Claim shipped_claim(const std::string& claim_id) {
-  return orchestrator::load_claim_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/" + claim_id +
-                                       ".json");
+claims::Claim shipped_claim(const std::string& claim_id) {
+  return claims::load_claim_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/" + claim_id +
+                                 ".json");
 }
 
 class ShippedClaim : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedClaim, EveryJobExitsZeroWithADocumentTheValidatorAccepts) {
-  const orchestrator::Claim claim = shipped_claim(GetParam());
+  const claims::Claim claim = shipped_claim(GetParam());
   for (const PlannedRun& planned : runs_of(GetParam())) {
     SCOPED_TRACE(planned.agent + " " + planned.job.roster_label() + "\n" + planned.run.err);
     EXPECT_EQ(planned.run.exit_status, 0);
@@ -78,9 +78,9 @@ TEST_P(ShippedClaim, EveryCheckPassesOnTheDefaultModel) {
 }
 
 TEST_P(ShippedClaim, EveryRebuildReportsEveryDeclaredMetricItMeasures) {
-  const orchestrator::Claim claim = shipped_claim(GetParam());
+  const claims::Claim claim = shipped_claim(GetParam());
   for (const PlannedRun& planned : runs_of(GetParam())) {
-    if (planned.job.role != orchestrator::Role::kRebuild) continue;
+    if (planned.job.role != claims::Role::kRebuild) continue;
     SCOPED_TRACE(planned.agent);
     ASSERT_TRUE(planned.run.document.is_object());
     const nlohmann::json& metrics = planned.run.document.at("metrics");

@@ -1,5 +1,5 @@
 // Resolving agents: paths relative to the claim file, built agents by name.
-#include "orchestrator/agent_locator.h"
+#include "claims/agent_locator.h"
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -9,7 +9,7 @@
 #include "common/input_error.h"
 #include "temp_directory.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 namespace {
 
 std::string error_of(const AgentSpec& spec, const std::vector<std::string>& directories) {
@@ -81,4 +81,4 @@ TEST(AgentLocator, DefaultDirectoriesAreTheProgramsThenTheEnvironmentPath) {
 }
 
 }  // namespace
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

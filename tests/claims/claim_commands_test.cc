@@ -10,14 +10,14 @@
 #include <memory>
 #include <sstream>
 
+#include "claims/claim.h"
+#include "claims/plan.h"
+#include "claims/verdict_record.h"
 #include "common/json_file.h"
 #include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
 #include "models/default_model.h"
-#include "orchestrator/claim.h"
-#include "orchestrator/plan.h"
-#include "orchestrator/verdict_record.h"
 #include "temp_directory.h"
 
 namespace proofline {
@@ -69,12 +69,12 @@ class ClaimCommandsTest : public ::testing::Test {
   // A verdict entry as the runner would append it for the claim's job now; a second
   // decisive verdict of the job is a forced rerun and names the entry it repeats.
   void append_verdict(const std::string& verdict, json rerun_of = nullptr) {
-    const orchestrator::Claim claim = orchestrator::load_claim_file(claim_);
-    orchestrator::PlanOptions options;
+    const claims::Claim claim = claims::load_claim_file(claim_);
+    claims::PlanOptions options;
     options.default_model_sha256 = sha256_hex(models::default_model_xml());
     options.use_default_agent_directories = false;
-    const orchestrator::Job job = orchestrator::plan_jobs(claim, 1, options)[0];
-    orchestrator::VerdictRecord record;
+    const claims::Job job = claims::plan_jobs(claim, 1, options)[0];
+    claims::VerdictRecord record;
     record.claim_hash = claim.hash;
     record.claim_version = 1;
     record.role = "rebuild";
@@ -113,7 +113,7 @@ TEST_F(ClaimCommandsTest, RegisterJsonReportsTheHashOfTheClaim) {
   ASSERT_EQ(outcome.status, 0) << outcome.err;
   const json out = json::parse(outcome.out);
   EXPECT_EQ(out["claims"][0]["outcome"], "registered");
-  EXPECT_EQ(out["claims"][0]["hash"], orchestrator::load_claim_file(claim_).hash);
+  EXPECT_EQ(out["claims"][0]["hash"], claims::load_claim_file(claim_).hash);
   EXPECT_EQ(out["claims"][0]["seq"], 0);
 }
 
@@ -160,7 +160,7 @@ TEST_F(ClaimCommandsTest, AmendKeepsTheOldVersionVisibleInShow) {
   EXPECT_EQ(show["versions"][0]["rule"]["confirmed"], "gain >= 2");
   EXPECT_EQ(show["versions"][1]["reason"], "stricter threshold");
   EXPECT_EQ(show["versions"][1]["previous_hash"], show["versions"][0]["hash"]);
-  EXPECT_EQ(show["hash"], orchestrator::load_claim_file(claim_).hash);
+  EXPECT_EQ(show["hash"], claims::load_claim_file(claim_).hash);
 }
 
 TEST_F(ClaimCommandsTest, AmendWithoutAReasonIsAUsageError) {

@@ -3,14 +3,14 @@
 
 #include <filesystem>
 
+#include "claims/claim.h"
 #include "common/canonical_json.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
 #include "common/sha256.h"
-#include "orchestrator/claim.h"
 #include "temp_directory.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 namespace {
 
 using nlohmann::json;
@@ -167,4 +167,4 @@ TEST(ClaimLoader, RoleNames) {
 }
 
 }  // namespace
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

@@ -1,5 +1,5 @@
 // register / unchanged / refused / amend against a real SQLite ledger file.
-#include "orchestrator/claim_registry.h"
+#include "claims/claim_registry.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include "ledger/ledger.h"
 #include "temp_directory.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 namespace {
 
 using nlohmann::json;
@@ -212,4 +212,4 @@ TEST_F(ClaimRegistryTest, OutcomeNames) {
 }
 
 }  // namespace
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

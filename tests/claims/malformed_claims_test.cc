@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
+#include "claims/claim.h"
 #include "common/input_error.h"
-#include "orchestrator/claim.h"
 #include "rules/rule.h"
 #include "temp_directory.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 namespace {
 
 using nlohmann::json;
@@ -365,4 +365,4 @@ TEST(MalformedRule, SkepticRefutesIfWithAnUnknownNameNamesTheSkeptic) {
 }
 
 }  // namespace
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

@@ -1,5 +1,5 @@
 // Job planning: roster order, params, models, seeds, inputs keys and the job document.
-#include "orchestrator/plan.h"
+#include "claims/plan.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include "common/sha256.h"
 #include "temp_directory.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 namespace {
 
 using nlohmann::json;
@@ -182,4 +182,4 @@ TEST_F(PlanTest, JobDocumentCarriesTheProtocolFields) {
 }
 
 }  // namespace
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

@@ -7,9 +7,10 @@
 #include <filesystem>
 #include <map>
 
+#include "claims/claim.h"
+#include "common/build_info.h"
 #include "common/sha256.h"
 #include "models/default_model.h"
-#include "orchestrator/claim.h"
 #include "support/toy_claim.h"
 #include "test_support.h"
 
@@ -28,14 +29,15 @@ std::string agents_directory() {
 }
 
 // The DESIGN §4 toy claim with the given rebuild and skeptic scripts.
-Claim toy_claim(const std::vector<std::string>& rebuilds,
-                const std::vector<std::string>& skeptics = {}) {
+claims::Claim toy_claim(const std::vector<std::string>& rebuilds,
+                        const std::vector<std::string>& skeptics = {}) {
   json document = test_support::toy_claim_document();
   for (const std::string& agent : rebuilds)
     document["rebuilds"].push_back({{"agent", "./" + agent}, {"params", {{"k", 2}}}});
   for (const std::string& agent : skeptics)
     document["skeptics"].push_back({{"agent", "./" + agent}, {"refutes_if", "gain < 1.5"}});
-  return claim_from_document(document, agents_directory() + "/toy-growth.json", agents_directory());
+  return claims::claim_from_document(document, agents_directory() + "/toy-growth.json",
+                                     agents_directory());
 }
 
 std::unique_ptr<ledger::Ledger> open_ledger(const std::string& path) {
@@ -72,12 +74,12 @@ RunOptions fast_options(const std::string& run_directory) {
   return options;
 }
 
-RunSummary run_claim(const Claim& claim, ledger::Ledger& ledger, RunOptions options) {
-  PlanOptions plan;
+RunSummary run_claim(const claims::Claim& claim, ledger::Ledger& ledger, RunOptions options) {
+  claims::PlanOptions plan;
   plan.default_model_path = default_model_path_in(options.run_directory);
   plan.default_model_sha256 = sha256_hex(models::default_model_xml());
   plan.use_default_agent_directories = false;
-  std::vector<ClaimJobs> work{{claim, plan_jobs(claim, 1, plan)}};
+  std::vector<ClaimJobs> work{{claim, claims::plan_jobs(claim, 1, plan)}};
   return run_jobs(work, ledger, options);
 }
 
@@ -222,7 +224,7 @@ TEST_F(FaultRunTest, ProvenanceNamesAgentModelHostAndTimes) {
             provenance.at("end_time").get<std::string>());
   EXPECT_EQ(provenance.at("exit_status"), 0);
   EXPECT_EQ(provenance.at("stderr_tail"), "good agent measured\n");
-  EXPECT_EQ(provenance.at("project_commit"), project_commit());
+  EXPECT_EQ(provenance.at("project_commit"), proofline::project_commit());
   EXPECT_EQ(good.at("params"), json({{"k", 2}}));
 }
 
@@ -238,7 +240,7 @@ TEST(ProjectCommitTest, NamesTheSourceTreesHeadCommit) {
   const int status = ::pclose(pipe);
   if (!read || status != 0) GTEST_SKIP() << "the source tree is not a git checkout";
   const std::string head = std::string(line).substr(0, 40);
-  const std::string& stamped = project_commit();
+  const std::string& stamped = proofline::project_commit();
   EXPECT_EQ(stamped.substr(0, 40), head);
   EXPECT_TRUE(stamped.size() == 40 || stamped.substr(40) == "-dirty") << stamped;
 }
@@ -248,7 +250,7 @@ TEST(ProjectCommitTest, NamesTheSourceTreesHeadCommit) {
 TEST(RunnerTest, RerunSkipsJobsAlreadyRecorded) {
   ScratchDirectory scratch;
   auto ledger = open_ledger(scratch.file("ledger.db"));
-  const Claim claim = toy_claim({"good.sh", "weak.sh"});
+  const claims::Claim claim = toy_claim({"good.sh", "weak.sh"});
   run_claim(claim, *ledger, fast_options(scratch.path()));
   const RunSummary second = run_claim(claim, *ledger, fast_options(scratch.path()));
   EXPECT_EQ(second.skipped, 2u);
@@ -259,7 +261,7 @@ TEST(RunnerTest, RerunSkipsJobsAlreadyRecorded) {
 TEST(RunnerTest, ErroredJobIsRetriedOnRerun) {
   ScratchDirectory scratch;
   auto ledger = open_ledger(scratch.file("ledger.db"));
-  const Claim claim = toy_claim({"good.sh", "crash.sh"});
+  const claims::Claim claim = toy_claim({"good.sh", "crash.sh"});
   run_claim(claim, *ledger, fast_options(scratch.path()));
   const RunSummary second = run_claim(claim, *ledger, fast_options(scratch.path()));
   EXPECT_EQ(second.skipped, 1u);
@@ -271,7 +273,7 @@ TEST(RunnerTest, ErroredJobIsRetriedOnRerun) {
 TEST(RunnerTest, ForceRunsRecordedJobsAgain) {
   ScratchDirectory scratch;
   auto ledger = open_ledger(scratch.file("ledger.db"));
-  const Claim claim = toy_claim({"good.sh"});
+  const claims::Claim claim = toy_claim({"good.sh"});
   run_claim(claim, *ledger, fast_options(scratch.path()));
   RunOptions options = fast_options(scratch.path());
   options.force = true;
@@ -282,7 +284,7 @@ TEST(RunnerTest, ForceRunsRecordedJobsAgain) {
 }
 
 TEST(RunnerTest, OneWorkerAndFourWorkersGiveTheSameVerdicts) {
-  const Claim claim = toy_claim(
+  const claims::Claim claim = toy_claim(
       {"good.sh", "weak.sh", "nan.sh", "crash.sh", "garbage.sh", "good.sh"}, {"skeptic.sh"});
   // What must not depend on scheduling: everything but times and the workdir.
   auto essence = [](ledger::Ledger& ledger) {

@@ -29,9 +29,9 @@ TEST(Explanation, ComparisonTextOmitsTheValueOfALiteral) {
 }
 
 TEST(Explanation, VariantsSummaryCountsTheMostCommonVerdictFirst) {
-  orchestrator::VerdictRecord record;
+  claims::VerdictRecord record;
   for (const char* verdict : {"INCONCLUSIVE", "BROKEN", "BROKEN"}) {
-    orchestrator::VariantRecord variant;
+    claims::VariantRecord variant;
     variant.verdict = verdict;
     record.variants.push_back(variant);
   }

@@ -16,7 +16,7 @@ namespace {
 ReportInput with_variant_series() {
   ReportInput input = sample_input("c", "T", "S");
   JobStatus& skeptic = input.statuses[0].jobs[2];
-  for (orchestrator::VariantRecord& variant : skeptic.verdict->record.variants) {
+  for (claims::VariantRecord& variant : skeptic.verdict->record.variants) {
     variant.metrics = {{"sigma_arm", alpha_series({1, 1.5, 2}, {0.031, 0.047, 0.061})},
                        {"gamma_over_arm", alpha_series({1, 1.5, 2}, {0.71, 0.7, 0.69})}};
   }

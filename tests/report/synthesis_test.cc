@@ -6,10 +6,10 @@
 namespace proofline::report {
 namespace {
 
+using claims::AgentSpec;
+using claims::Claim;
+using claims::VerdictRecord;
 using nlohmann::json;
-using orchestrator::AgentSpec;
-using orchestrator::Claim;
-using orchestrator::VerdictRecord;
 
 class SynthesisTest : public ::testing::Test {
  protected:
@@ -50,9 +50,9 @@ class SynthesisTest : public ::testing::Test {
     return recorded;
   }
 
-  static orchestrator::VariantRecord variant(const std::string& label, const std::string& verdict,
-                                             json refutes_if = nullptr) {
-    orchestrator::VariantRecord v;
+  static claims::VariantRecord variant(const std::string& label, const std::string& verdict,
+                                       json refutes_if = nullptr) {
+    claims::VariantRecord v;
     v.label = label;
     v.verdict = verdict;
     v.refutes_if = std::move(refutes_if);
@@ -267,8 +267,8 @@ TEST_F(SynthesisTest, ChangedAgentOrModelHashMakesItStale) {
   v.record.inputs_key = "key-1";
   v.record.provenance.agent_sha256 = "aaaaaaaaaaaaaaaa";
   v.record.provenance.model_sha256 = "mmmmmmmmmmmmmmmm";
-  orchestrator::Job job;
-  job.role = orchestrator::Role::kRebuild;
+  claims::Job job;
+  job.role = claims::Role::kRebuild;
   job.roster_index = 0;
   job.agent_sha256 = "aaaaaaaaaaaaaaaa";
   job.model_sha256 = "mmmmmmmmmmmmmmmm";

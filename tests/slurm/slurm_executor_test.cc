@@ -115,9 +115,9 @@ TEST_F(SlurmExecutorTest, ToyClaimsGiveExactlyTheLocalExecutorsVerdicts) {
   for (const json& verdict : from_slurm) {
     if (verdict["role"] == "rebuild") verdict_of_agent[verdict["agent"]] = verdict["verdict"];
   }
-  EXPECT_EQ(verdict_of_agent[agent("good.sh")], kConfirmed);
-  EXPECT_EQ(verdict_of_agent[agent("weak.sh")], kBroken);
-  EXPECT_EQ(verdict_of_agent[agent("failing.sh")], kError);
+  EXPECT_EQ(verdict_of_agent[agent("good.sh")], claims::kConfirmed);
+  EXPECT_EQ(verdict_of_agent[agent("weak.sh")], claims::kBroken);
+  EXPECT_EQ(verdict_of_agent[agent("failing.sh")], claims::kError);
 }
 
 TEST_F(SlurmExecutorTest, ScancelledJobIsRecordedAsErrorWithTheReason) {
@@ -141,7 +141,7 @@ TEST_F(SlurmExecutorTest, ScancelledJobIsRecordedAsErrorWithTheReason) {
   EXPECT_EQ(summary.errors, 1u);
   const std::vector<json> recorded = verdicts(*ledger);
   ASSERT_EQ(recorded.size(), 1u);
-  EXPECT_EQ(recorded[0]["verdict"], kError);
+  EXPECT_EQ(recorded[0]["verdict"], claims::kError);
   EXPECT_EQ(recorded[0]["reason"],
             "Slurm job " + slurm_id_of(key) + " was cancelled (scancel) before the agent finished");
 }
@@ -159,7 +159,8 @@ TEST_F(SlurmExecutorTest, RerunAfterAnInterruptionIngestsEachResultOnceAndSubmit
   std::thread interrupter([&] {
     for (int i = 0; i < 600; ++i) {
       bool all = true;
-      for (const Job& job : work[0].jobs) all = all && spool.read_submission(job.inputs_key);
+      for (const claims::Job& job : work[0].jobs)
+        all = all && spool.read_submission(job.inputs_key);
       if (all) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
@@ -184,7 +185,7 @@ TEST_F(SlurmExecutorTest, RerunAfterAnInterruptionIngestsEachResultOnceAndSubmit
   EXPECT_EQ(first.recorded + second.recorded, 3u);
   std::map<std::string, int> times_recorded;
   for (const json& verdict : verdicts(*ledger)) ++times_recorded[verdict["inputs_key"]];
-  for (const Job& job : work[0].jobs) {
+  for (const claims::Job& job : work[0].jobs) {
     EXPECT_EQ(times_recorded[job.inputs_key], 1) << job.roster_label();
     EXPECT_EQ(spool.read_submission(job.inputs_key)->slurm_job_ids.size(), 1u)
         << job.roster_label() << " was submitted again";
@@ -243,7 +244,7 @@ TEST_F(SlurmExecutorTest, JobOfAFailedNodeIsSubmittedAgain) {
   failer.join();
   const std::vector<json> recorded = verdicts(*ledger);
   ASSERT_EQ(recorded.size(), 1u);
-  EXPECT_EQ(recorded[0]["verdict"], kConfirmed) << recorded[0]["reason"];
+  EXPECT_EQ(recorded[0]["verdict"], claims::kConfirmed) << recorded[0]["reason"];
   EXPECT_EQ(Spool(slurm_.spool_directory).read_submission(key)->slurm_job_ids.size(), 2u);
   EXPECT_EQ(summary.errors, 0u);
 }

@@ -4,18 +4,17 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-
-#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "claims/claim.h"
+#include "claims/plan.h"
 #include "common/sha256.h"
 #include "models/default_model.h"
-#include "orchestrator/claim.h"
-#include "orchestrator/plan.h"
 #include "orchestrator/process.h"
 #include "orchestrator/runner.h"
 #include "support/scratch_directory.h"
@@ -39,9 +38,9 @@ inline std::string agent(const std::string& name) {
 
 /// Writes a claim file for the DESIGN §4 toy rule with the given agents (absolute
 /// paths) as rebuilds and skeptics, and loads it.
-inline Claim toy_claim(const std::string& directory, const std::string& id,
-                       const std::vector<std::string>& rebuilds,
-                       const std::vector<std::string>& skeptics = {}) {
+inline claims::Claim toy_claim(const std::string& directory, const std::string& id,
+                               const std::vector<std::string>& rebuilds,
+                               const std::vector<std::string>& skeptics = {}) {
   nlohmann::json document = test_support::toy_claim_document(id);
   int k = 0;
   for (const std::string& path : rebuilds)
@@ -50,21 +49,21 @@ inline Claim toy_claim(const std::string& directory, const std::string& id,
     document["skeptics"].push_back({{"agent", path}, {"params", {{"k", ++k}}}});
   const std::string file = directory + "/" + id + ".json";
   write_file(file, document.dump(2));
-  return load_claim_file(file);
+  return claims::load_claim_file(file);
 }
 
 /// The claim's jobs, planned against the embedded default model, written at plan
 /// time into `run_directory` (a local run of the same jobs in a run directory of its
 /// own copies the model from there and checks its hash, as it does for any model).
-inline ClaimJobs planned(const Claim& claim, const std::string& run_directory) {
+inline ClaimJobs planned(const claims::Claim& claim, const std::string& run_directory) {
   std::filesystem::create_directories(run_directory);
   std::ofstream(default_model_path_in(run_directory), std::ios::binary)
       << models::default_model_xml();
-  PlanOptions options;
+  claims::PlanOptions options;
   options.default_model_path = default_model_path_in(run_directory);
   options.default_model_sha256 = sha256_hex(models::default_model_xml());
   options.use_default_agent_directories = false;
-  return ClaimJobs{claim, plan_jobs(claim, 1, options)};
+  return ClaimJobs{claim, claims::plan_jobs(claim, 1, options)};
 }
 
 /// An executable on $PATH, or "".

@@ -17,9 +17,9 @@ inline nlohmann::json alpha_series(const std::vector<double>& x, const std::vect
 inline ReportInput sample_input(const std::string& id, const std::string& title,
                                 const std::string& statement) {
   ReportInput input;
-  orchestrator::RegisteredClaim claim;
+  claims::RegisteredClaim claim;
   claim.id = id;
-  orchestrator::RegisteredVersion version;
+  claims::RegisteredVersion version;
   version.version = 1;
   version.hash = std::string(64, 'a');
   version.time = "2026-12-13T10:00:00.000000Z";
@@ -61,7 +61,7 @@ inline ReportInput sample_input(const std::string& id, const std::string& title,
           {"gamma_over_arm", alpha_series({1, 1.5, 2}, {0.7, 0.69, 0.68})},
           {"k", 0.107}};
     } else {
-      orchestrator::VariantRecord variant;
+      claims::VariantRecord variant;
       variant.label = "cubic, base 50 kg";
       variant.verdict = "INCONCLUSIVE";
       variant.reason = "neither branch holds";

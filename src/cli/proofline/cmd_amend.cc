@@ -3,11 +3,11 @@
 #include <iostream>
 #include <memory>
 
+#include "claims/claim_registry.h"
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "ledger_access.h"
-#include "orchestrator/claim_registry.h"
 
 namespace proofline::cli {
 namespace {
@@ -21,18 +21,18 @@ struct AmendArgs {
 };
 
 void run_amend(const AmendArgs& args) {
-  const orchestrator::Claim claim = orchestrator::load_claim_file(args.file);
-  orchestrator::require_runnable(claim);
+  const claims::Claim claim = claims::load_claim_file(args.file);
+  claims::require_runnable(claim);
   ledger::Options options;
   options.create_if_missing = false;  // nothing can be amended in a ledger that does not exist
   std::unique_ptr<ledger::Ledger> ledger =
       open_for_append(ledger::resolve_ledger_path(args.ledger), args.key, options);
-  const orchestrator::RegisterResult result =
-      orchestrator::ClaimRegistry(*ledger).amend_claim(claim, args.reason);
+  const claims::RegisterResult result =
+      claims::ClaimRegistry(*ledger).amend_claim(claim, args.reason);
 
   if (args.json) {
     std::cout << nlohmann::json{{"id", result.id},
-                                {"outcome", orchestrator::to_string(result.outcome)},
+                                {"outcome", claims::to_string(result.outcome)},
                                 {"version", result.version},
                                 {"hash", result.hash},
                                 {"seq", result.seq ? nlohmann::json(*result.seq) : nullptr},
@@ -42,7 +42,7 @@ void run_amend(const AmendArgs& args) {
               << "\n";
     return;
   }
-  if (result.outcome == orchestrator::RegisterOutcome::kUnchanged) {
+  if (result.outcome == claims::RegisterOutcome::kUnchanged) {
     std::cout << result.id << ": unchanged, version " << result.version << ", sha256 "
               << result.hash << " (nothing to amend)\n";
     return;

@@ -13,6 +13,8 @@
 #include <optional>
 #include <sstream>
 
+#include "claims/claim_registry.h"
+#include "claims/plan.h"
 #include "cli/command_registry.h"
 #include "cli/proofline/run_flags.h"
 #include "common/atomic_file.h"
@@ -22,8 +24,6 @@
 #include "ledger/signing.h"
 #include "ledger_access.h"
 #include "models/default_model.h"
-#include "orchestrator/claim_registry.h"
-#include "orchestrator/plan.h"
 #include "orchestrator/runner.h"
 #include "report/claims_report.h"
 
@@ -56,11 +56,11 @@ std::vector<std::string> claim_files_in(const std::string& directory) {
   return files;
 }
 
-bool has_version_with_hash(orchestrator::ClaimRegistry& registry, const std::string& id,
+bool has_version_with_hash(claims::ClaimRegistry& registry, const std::string& id,
                            const std::string& hash) {
-  const std::optional<orchestrator::RegisteredClaim> claim = registry.find(id);
+  const std::optional<claims::RegisteredClaim> claim = registry.find(id);
   if (!claim) return false;
-  for (const orchestrator::RegisteredVersion& version : claim->versions) {
+  for (const claims::RegisteredVersion& version : claim->versions) {
     if (version.hash == hash) return true;
   }
   return false;
@@ -68,41 +68,41 @@ bool has_version_with_hash(orchestrator::ClaimRegistry& registry, const std::str
 
 // Registers the claims, then each shipped amendment in file-name order; a claim or
 // amendment already in the ledger (a rerun) is left as it is.
-void register_with_amendments(orchestrator::ClaimRegistry& registry,
-                              const std::vector<orchestrator::Claim>& claims,
+void register_with_amendments(claims::ClaimRegistry& registry,
+                              const std::vector<claims::Claim>& claims,
                               const std::string& claims_directory, std::ostream& out) {
-  std::vector<orchestrator::Claim> fresh;
-  for (const orchestrator::Claim& claim : claims) {
+  std::vector<claims::Claim> fresh;
+  for (const claims::Claim& claim : claims) {
     if (has_version_with_hash(registry, claim.id, claim.hash)) {
       out << "register " << claim.id << ": unchanged (already in the ledger)\n";
     } else {
       fresh.push_back(claim);
     }
   }
-  for (const orchestrator::RegisterResult& result : registry.register_claims(fresh)) {
-    out << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
-        << ", version " << result.version << "\n";
+  for (const claims::RegisterResult& result : registry.register_claims(fresh)) {
+    out << "register " << result.id << ": " << claims::to_string(result.outcome) << ", version "
+        << result.version << "\n";
   }
   const fs::path amendments = fs::path(claims_directory) / "amendments";
   if (!fs::is_directory(amendments)) return;
   for (const std::string& file : claim_files_in(amendments.string())) {
-    const orchestrator::Claim claim = orchestrator::load_claim_file(file);
+    const claims::Claim claim = claims::load_claim_file(file);
     if (has_version_with_hash(registry, claim.id, claim.hash)) continue;
     const std::string reason_file = fs::path(file).replace_extension(".reason").string();
     std::ifstream in(reason_file);
     if (!in) throw InputError(reason_file + ": expected the reason for " + file + ", found none");
     const std::string reason((std::istreambuf_iterator<char>(in)),
                              std::istreambuf_iterator<char>());
-    const orchestrator::RegisterResult result = registry.amend_claim(claim, reason);
-    out << "amend " << result.id << ": " << orchestrator::to_string(result.outcome) << ", version "
+    const claims::RegisterResult result = registry.amend_claim(claim, reason);
+    out << "amend " << result.id << ": " << claims::to_string(result.outcome) << ", version "
         << result.version << " (" << file << ")\n";
   }
 }
 
 void run_demo(const DemoArgs& args) {
-  std::vector<orchestrator::Claim> claims;
+  std::vector<claims::Claim> claims;
   for (const std::string& file : claim_files_in(args.claims)) {
-    claims.push_back(orchestrator::load_claim_file(file));
+    claims.push_back(claims::load_claim_file(file));
   }
   std::error_code error;
   fs::create_directories(args.directory, error);
@@ -113,20 +113,20 @@ void run_demo(const DemoArgs& args) {
   const std::string checkpoint_path = (fs::path(args.directory) / "checkpoint.txt").string();
   std::unique_ptr<ledger::Ledger> ledger =
       open_for_append(ledger_path, args.key, ledger::Options{});
-  orchestrator::ClaimRegistry registry(*ledger);
+  claims::ClaimRegistry registry(*ledger);
   std::ostringstream unused;  // --json prints one document, so the lines go nowhere
   std::ostream& text = args.json ? static_cast<std::ostream&>(unused) : std::cout;
   register_with_amendments(registry, claims, args.claims, text);
 
   const std::string run_directory = orchestrator::make_run_directory("");
-  orchestrator::PlanOptions plan;
+  claims::PlanOptions plan;
   plan.default_model_path = orchestrator::default_model_path_in(run_directory);
   plan.default_model_sha256 = sha256_hex(models::default_model_xml());
   std::vector<orchestrator::ClaimJobs> work;
-  for (const orchestrator::RegisteredClaim& claim : registry.all()) {
-    const orchestrator::RegisteredVersion& latest = claim.latest();
-    orchestrator::ClaimJobs jobs{orchestrator::claim_from_registered(claim, latest), {}};
-    jobs.jobs = orchestrator::plan_jobs(jobs.claim, latest.version, plan);
+  for (const claims::RegisteredClaim& claim : registry.all()) {
+    const claims::RegisteredVersion& latest = claim.latest();
+    orchestrator::ClaimJobs jobs{claims::claim_from_registered(claim, latest), {}};
+    jobs.jobs = claims::plan_jobs(jobs.claim, latest.version, plan);
     work.push_back(std::move(jobs));
   }
   orchestrator::RunOptions options;
@@ -141,10 +141,10 @@ void run_demo(const DemoArgs& args) {
        << "\n";
   if (summary.interrupted) throw Exit{128 + summary.signal};
 
-  report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
+  report::ReportInput input = report::gather_report_input(*ledger, claims::PlanOptions{});
   // The run's last append signed this head; the checkpoint is published beside CLAIMS.md.
   ledger::StoredCheckpoint checkpoint;
-  orchestrator::throw_unless_ok(ledger->SignCheckpoint(&checkpoint));
+  claims::throw_unless_ok(ledger->SignCheckpoint(&checkpoint));
   input.checkpoint_note = checkpoint.note;
   write_file_atomically(checkpoint_path, checkpoint.note);
   report::write_claims_report(report_path, input);

@@ -4,10 +4,10 @@
 #include <iostream>
 #include <memory>
 
+#include "claims/claim_registry.h"
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
-#include "orchestrator/claim_registry.h"
 #include "report/diff.h"
 #include "report/ledger_status.h"
 
@@ -32,7 +32,7 @@ std::unique_ptr<ledger::Ledger> open_ledger(const std::string& flag) {
   std::unique_ptr<ledger::Ledger> ledger;
   ledger::Options options;
   options.create_if_missing = false;
-  orchestrator::throw_unless_ok(
+  claims::throw_unless_ok(
       ledger::Ledger::Open(ledger::resolve_ledger_path(flag), options, &ledger));
   return ledger;
 }
@@ -41,13 +41,12 @@ std::string value_text(const json& value) { return value.is_null() ? "—" : val
 
 void run_claim_diff(const DiffArgs& args) {
   auto ledger = open_ledger(args.ledger);
-  const std::optional<orchestrator::RegisteredClaim> claim =
-      orchestrator::ClaimRegistry(*ledger).find(args.id);
+  const std::optional<claims::RegisteredClaim> claim = claims::ClaimRegistry(*ledger).find(args.id);
   if (!claim) throw InputError("diff claim: no claim \"" + args.id + "\" is registered");
   const int latest = claim->latest().version;
   const int to = args.to_version ? args.to_version : latest;
   const int from = args.from_version ? args.from_version : to - 1;
-  auto version = [&](int number, const char* option) -> const orchestrator::RegisteredVersion& {
+  auto version = [&](int number, const char* option) -> const claims::RegisteredVersion& {
     for (const auto& v : claim->versions) {
       if (v.version == number) return v;
     }
@@ -106,7 +105,7 @@ std::uint64_t state_size(const std::string& text, const char* option, std::uint6
 void run_ledger_diff(const DiffArgs& args) {
   auto ledger = open_ledger(args.ledger);
   ledger::TreeHead head;
-  orchestrator::throw_unless_ok(ledger->CurrentHead(&head));
+  claims::throw_unless_ok(ledger->CurrentHead(&head));
   const std::uint64_t from = state_size(args.from_state, "--from", head.size);
   const std::uint64_t to =
       args.to_state.empty() ? head.size : state_size(args.to_state, "--to", head.size);

@@ -3,11 +3,11 @@
 #include <iostream>
 #include <memory>
 
+#include "claims/claim_registry.h"
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "ledger_access.h"
-#include "orchestrator/claim_registry.h"
 
 namespace proofline::cli {
 namespace {
@@ -21,20 +21,20 @@ struct RegisterArgs {
 
 void run_register(const RegisterArgs& args) {
   // Every file is validated before the ledger is opened: one bad file leaves it untouched.
-  std::vector<orchestrator::Claim> claims;
-  for (const std::string& file : args.files) claims.push_back(orchestrator::load_claim_file(file));
-  for (const orchestrator::Claim& claim : claims) orchestrator::require_runnable(claim);
+  std::vector<claims::Claim> claims;
+  for (const std::string& file : args.files) claims.push_back(claims::load_claim_file(file));
+  for (const claims::Claim& claim : claims) claims::require_runnable(claim);
 
   std::unique_ptr<ledger::Ledger> ledger =
       open_for_append(ledger::resolve_ledger_path(args.ledger), args.key, ledger::Options{});
-  const std::vector<orchestrator::RegisterResult> results =
-      orchestrator::ClaimRegistry(*ledger).register_claims(claims);
+  const std::vector<claims::RegisterResult> results =
+      claims::ClaimRegistry(*ledger).register_claims(claims);
 
   if (args.json) {
     nlohmann::json out = {{"claims", nlohmann::json::array()}};
     for (const auto& result : results) {
       out["claims"].push_back({{"id", result.id},
-                               {"outcome", orchestrator::to_string(result.outcome)},
+                               {"outcome", claims::to_string(result.outcome)},
                                {"version", result.version},
                                {"hash", result.hash},
                                {"seq", result.seq ? nlohmann::json(*result.seq) : nullptr},
@@ -44,7 +44,7 @@ void run_register(const RegisterArgs& args) {
     return;
   }
   for (const auto& result : results) {
-    std::cout << result.id << ": " << orchestrator::to_string(result.outcome) << ", version "
+    std::cout << result.id << ": " << claims::to_string(result.outcome) << ", version "
               << result.version << ", sha256 " << result.hash;
     if (result.seq) std::cout << ", ledger entry " << *result.seq;
     std::cout << " (" << result.source_path << ")\n";

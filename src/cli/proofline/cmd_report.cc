@@ -3,10 +3,10 @@
 #include <iostream>
 #include <memory>
 
+#include "claims/claim_registry.h"
 #include "cli/command_registry.h"
 #include "ledger/ledger.h"
 #include "ledger_access.h"
-#include "orchestrator/claim_registry.h"
 #include "report/claims_report.h"
 #include "report/html_report.h"
 
@@ -29,7 +29,7 @@ void run_report(ReportArgs args) {
       open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified, &checkpoint);
   report::ReportOptions report_options;
   report_options.plots = !args.no_plots;
-  report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
+  report::ReportInput input = report::gather_report_input(*ledger, claims::PlanOptions{});
   input.checkpoint_note = checkpoint;
   input.unverified = args.unverified;
   if (args.html) {

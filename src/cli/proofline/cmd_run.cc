@@ -13,6 +13,8 @@
 #include <iostream>
 #include <memory>
 
+#include "claims/claim_registry.h"
+#include "claims/plan.h"
 #include "cli/command_registry.h"
 #include "cli/proofline/run_flags.h"
 #include "common/input_error.h"
@@ -21,8 +23,6 @@
 #include "ledger/signing.h"
 #include "ledger_access.h"
 #include "models/default_model.h"
-#include "orchestrator/claim_registry.h"
-#include "orchestrator/plan.h"
 #include "orchestrator/runner.h"
 #include "orchestrator/slurm_executor.h"
 
@@ -46,15 +46,15 @@ struct RunArgs {
   std::vector<std::string> sbatch_args;
 };
 
-std::string job_label(const orchestrator::Job& job) {
+std::string job_label(const claims::Job& job) {
   return job.claim_id + " v" + std::to_string(job.claim_version) + " " + job.roster_label() + " (" +
          job.agent.agent + ")";
 }
 
-std::vector<orchestrator::RegisteredClaim> selected_claims(orchestrator::ClaimRegistry& registry,
-                                                           const RunArgs& args) {
+std::vector<claims::RegisteredClaim> selected_claims(claims::ClaimRegistry& registry,
+                                                     const RunArgs& args) {
   if (args.all) return registry.all();
-  std::vector<orchestrator::RegisteredClaim> claims;
+  std::vector<claims::RegisteredClaim> claims;
   for (const std::string& id : args.claims) {
     auto claim = registry.find(id);
     if (!claim) {
@@ -99,8 +99,8 @@ void run_run(const RunArgs& args) {
   ledger_options.create_if_missing = false;
   const std::string ledger_path = ledger::resolve_ledger_path(args.ledger);
   std::unique_ptr<ledger::Ledger> ledger = open_for_append(ledger_path, args.key, ledger_options);
-  orchestrator::ClaimRegistry registry(*ledger);
-  const std::vector<orchestrator::RegisteredClaim> registered = selected_claims(registry, args);
+  claims::ClaimRegistry registry(*ledger);
+  const std::vector<claims::RegisteredClaim> registered = selected_claims(registry, args);
   if (registered.empty()) {
     std::cout << "no claims registered: nothing to run\n";
     return;
@@ -118,7 +118,7 @@ void run_run(const RunArgs& args) {
   RunDirectoryGuard run_directory{on_slurm ? orchestrator::slurm_run_directory(slurm)
                                            : orchestrator::make_run_directory(args.workdir),
                                   on_slurm || !args.workdir.empty()};
-  orchestrator::PlanOptions plan;
+  claims::PlanOptions plan;
   plan.default_model_path = orchestrator::default_model_path_in(run_directory.path);
   plan.default_model_sha256 = sha256_hex(models::default_model_xml());
   // A job whose agent or model has gone since registration is an ERROR of its own
@@ -126,11 +126,11 @@ void run_run(const RunArgs& args) {
   plan.tolerate_missing = true;
   std::vector<orchestrator::ClaimJobs> work;
   bool claim_skipped = false;
-  for (const orchestrator::RegisteredClaim& claim : registered) {
-    const orchestrator::RegisteredVersion& latest = claim.latest();
+  for (const claims::RegisteredClaim& claim : registered) {
+    const claims::RegisteredVersion& latest = claim.latest();
     try {
-      orchestrator::ClaimJobs jobs{orchestrator::claim_from_registered(claim, latest), {}};
-      jobs.jobs = orchestrator::plan_jobs(jobs.claim, latest.version, plan);
+      orchestrator::ClaimJobs jobs{claims::claim_from_registered(claim, latest), {}};
+      jobs.jobs = claims::plan_jobs(jobs.claim, latest.version, plan);
       work.push_back(std::move(jobs));
     } catch (const InputError& error) {
       std::cerr << "proofline: " << claim.id << ": not run: " << error.what() << "\n";
@@ -147,8 +147,7 @@ void run_run(const RunArgs& args) {
   options.keep_run_directory = run_directory.keep;
   options.progress = !args.json && stderr_is_terminal();
   json job_list = json::array();
-  options.on_job = [&](const orchestrator::Job& job, const orchestrator::VerdictRecord& record,
-                       bool skipped) {
+  options.on_job = [&](const claims::Job& job, const claims::VerdictRecord& record, bool skipped) {
     if (args.json) {
       job_list.push_back({{"claim_id", job.claim_id},
                           {"claim_version", job.claim_version},

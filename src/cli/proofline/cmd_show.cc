@@ -3,11 +3,11 @@
 #include <iostream>
 #include <memory>
 
+#include "claims/claim_registry.h"
 #include "cli/command_registry.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "ledger_access.h"
-#include "orchestrator/claim_registry.h"
 #include "report/ledger_status.h"
 #include "report/synthesis.h"
 
@@ -23,7 +23,7 @@ struct ShowArgs {
   bool unverified = false;
 };
 
-json version_json(const orchestrator::RegisteredVersion& version) {
+json version_json(const claims::RegisteredVersion& version) {
   return {{"version", version.version},
           {"hash", version.hash},
           {"time", version.time},
@@ -36,7 +36,7 @@ json version_json(const orchestrator::RegisteredVersion& version) {
 }
 
 json verdict_json(const report::RecordedVerdict& verdict) {
-  const orchestrator::VerdictRecord& record = verdict.record;
+  const claims::VerdictRecord& record = verdict.record;
   return {{"seq", verdict.seq},
           {"claim_version", record.claim_version},
           {"claim_hash", record.claim_hash},
@@ -51,10 +51,10 @@ json verdict_json(const report::RecordedVerdict& verdict) {
           {"end_time", record.provenance.end_time}};
 }
 
-void print_text(const orchestrator::RegisteredClaim& claim,
+void print_text(const claims::RegisteredClaim& claim,
                 const std::vector<report::RecordedVerdict>& verdicts,
                 const report::ClaimStatus* status) {
-  const orchestrator::RegisteredVersion& latest = claim.latest();
+  const claims::RegisteredVersion& latest = claim.latest();
   std::cout << claim.id << ": " << latest.document.value("title", std::string()) << "\n"
             << "  " << latest.document.value("statement", std::string()) << "\n";
   if (status) {
@@ -73,7 +73,7 @@ void print_text(const orchestrator::RegisteredClaim& claim,
   }
   std::cout << "verdicts: " << verdicts.size() << "\n";
   for (const report::RecordedVerdict& verdict : verdicts) {
-    const orchestrator::VerdictRecord& record = verdict.record;
+    const claims::VerdictRecord& record = verdict.record;
     std::cout << "  #" << verdict.seq << " v" << record.claim_version << " " << record.role << "["
               << record.roster_index << "] " << record.agent << " " << record.params.dump() << ": "
               << record.verdict << " (" << record.reason << ")\n";
@@ -84,7 +84,7 @@ void run_show(const ShowArgs& args) {
   const std::string path = ledger::resolve_ledger_path(args.ledger);
   std::unique_ptr<ledger::Ledger> ledger = open_verified(path, args.unverified);
   const report::LedgerContents contents = report::read_ledger_contents(*ledger);
-  const orchestrator::RegisteredClaim* claim = nullptr;
+  const claims::RegisteredClaim* claim = nullptr;
   for (const auto& candidate : contents.claims) {
     if (candidate.id == args.claim) claim = &candidate;
   }
@@ -93,8 +93,8 @@ void run_show(const ShowArgs& args) {
                      "\" (not registered; see `proofline status`)");
   }
   const std::vector<report::RecordedVerdict> verdicts = report::verdicts_of(contents, claim->id);
-  const std::vector<report::ClaimStatus> statuses = report::synthesize(
-      report::claim_inputs(contents, orchestrator::PlanOptions{}), contents.verdicts);
+  const std::vector<report::ClaimStatus> statuses =
+      report::synthesize(report::claim_inputs(contents, claims::PlanOptions{}), contents.verdicts);
   const report::ClaimStatus* status = nullptr;
   for (const auto& candidate : statuses) {
     if (candidate.id == claim->id) status = &candidate;
@@ -104,7 +104,7 @@ void run_show(const ShowArgs& args) {
     print_text(*claim, verdicts, status);
     return;
   }
-  const orchestrator::RegisteredVersion& latest = claim->latest();
+  const claims::RegisteredVersion& latest = claim->latest();
   json out = {{"id", claim->id},
               {"title", latest.document.value("title", std::string())},
               {"statement", latest.document.value("statement", std::string())},

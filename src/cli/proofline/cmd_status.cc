@@ -4,12 +4,12 @@
 #include <memory>
 #include <set>
 
+#include "claims/claim_registry.h"
 #include "cli/command_registry.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "ledger_access.h"
-#include "orchestrator/claim_registry.h"
 #include "report/gating.h"
 #include "report/ledger_status.h"
 #include "report/synthesis.h"
@@ -67,7 +67,7 @@ void run_status(const StatusArgs& args) {
   std::unique_ptr<ledger::Ledger> ledger =
       open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified);
   const std::vector<report::ClaimStatus> statuses =
-      report::current_statuses(*ledger, orchestrator::PlanOptions{});
+      report::current_statuses(*ledger, claims::PlanOptions{});
   if (!args.json) {
     print_text(statuses);
     apply_gate(args, statuses);

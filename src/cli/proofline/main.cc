@@ -1,10 +1,10 @@
 // proofline: register claims with frozen rules, run agents, judge, report.
 #include <CLI/CLI.hpp>
 
+#include "claims/plan.h"
 #include "cli/command_registry.h"
 #include "cli/help_export.h"
-#include "orchestrator/plan.h"
-#include "orchestrator/runner.h"
+#include "common/build_info.h"
 
 // The EXIT STATUS section of the man page (README.md has the same table).
 constexpr const char* kExitStatus =
@@ -23,8 +23,8 @@ int main(int argc, char** argv) {
   CLI::App app{"Proofline: pre-registered claims, independent agents, a tamper-evident ledger",
                "proofline"};
   app.require_subcommand(1);
-  proofline::cli::add_version_flag(app, proofline::orchestrator::project_commit(),
-                                   proofline::orchestrator::kProtocolVersion);
+  proofline::cli::add_version_flag(app, proofline::project_commit(),
+                                   proofline::claims::kProtocolVersion);
   proofline::cli::add_global_ledger_option(app);
   proofline::cli::add_registered_commands("proofline", app);
   proofline::cli::add_help_export_commands(app, kExitStatus);

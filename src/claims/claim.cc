@@ -1,4 +1,4 @@
-#include "orchestrator/claim.h"
+#include "claims/claim.h"
 
 #include <algorithm>
 #include <cctype>
@@ -14,7 +14,7 @@
 #include "common/json_file.h"
 #include "common/sha256.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 namespace {
 
 namespace fs = std::filesystem;
@@ -519,4 +519,4 @@ Claim claim_from_document(const json& document, const std::string& origin,
   return Validator(origin, base_directory).validate(document);
 }
 
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

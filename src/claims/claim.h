@@ -14,7 +14,7 @@
 
 #include "rules/rule.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 
 enum class Role { kRebuild, kSkeptic };
 /// "rebuild" or "skeptic".
@@ -72,4 +72,4 @@ Claim load_claim_file(const std::string& path);
 Claim claim_from_document(const nlohmann::json& document, const std::string& origin,
                           const std::string& base_directory);
 
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

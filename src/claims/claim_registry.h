@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
+#include "claims/claim.h"
 #include "ledger/ledger.h"
-#include "orchestrator/claim.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 
 /// One frozen version of a claim, as stored.
 struct RegisteredVersion {
@@ -100,4 +100,4 @@ void require_runnable(const Claim& claim);
 /// Throws InputError with the status message unless it is OK.
 void throw_unless_ok(const ledger::Status& status);
 
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "orchestrator/claim.h"
+#include "claims/claim.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 
 /// The directories searched for built agents, in order: the directory of the
 /// running program (/proc/self/exe), then $PROOFLINE_AGENT_PATH's entries.
@@ -26,4 +26,4 @@ std::string locate_agent(const AgentSpec& spec, const std::string& claim_file,
                          const std::string& json_path,
                          const std::vector<std::string>& directories = default_agent_directories());
 
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

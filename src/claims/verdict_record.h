@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 
 /// Per-job verdict: CONFIRMED | BROKEN | INCONCLUSIVE | ERROR.
 inline constexpr const char* kConfirmed = "CONFIRMED";
@@ -98,4 +98,4 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VerdictRecord, claim_hash, claim
                                                 reason, lets, metrics, variants, checks, refutes_if,
                                                 notes, provenance, rerun_of)
 
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

@@ -1,4 +1,4 @@
-#include "orchestrator/plan.h"
+#include "claims/plan.h"
 
 #include <glob.h>
 
@@ -7,13 +7,13 @@
 #include <map>
 #include <mutex>
 
+#include "claims/agent_locator.h"
 #include "common/canonical_json.h"
 #include "common/input_error.h"
 #include "common/json_file.h"
 #include "common/sha256.h"
-#include "orchestrator/agent_locator.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 namespace {
 
 namespace fs = std::filesystem;
@@ -231,4 +231,4 @@ json job_document(const Job& job) {
           {"seed", job.seed}};
 }
 
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "orchestrator/claim.h"
+#include "claims/claim.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 
 /// The version of the job and result documents (agents/PROTOCOL.md).
 inline constexpr int kProtocolVersion = 1;
@@ -75,4 +75,4 @@ std::vector<Job> plan_jobs(const Claim& claim, int claim_version, const PlanOpti
 ///  "roster_index", "params", "model_path", "model_sha256", "seed"}.
 nlohmann::json job_document(const Job& job);
 
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

@@ -1,4 +1,4 @@
-#include "orchestrator/agent_locator.h"
+#include "claims/agent_locator.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 
 #include "common/input_error.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 namespace {
 
 namespace fs = std::filesystem;
@@ -85,4 +85,4 @@ std::string locate_agent(const AgentSpec& spec, const std::string& claim_file,
                    (searched.empty() ? std::string("no directories") : searched) + "), found none");
 }
 
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims

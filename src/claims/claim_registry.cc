@@ -1,15 +1,15 @@
-#include "orchestrator/claim_registry.h"
+#include "claims/claim_registry.h"
 
 #include <filesystem>
 #include <map>
 
+#include "claims/plan.h"
 #include "common/canonical_json.h"
 #include "common/input_error.h"
 #include "common/sha256.h"
 #include "models/default_model.h"
-#include "orchestrator/plan.h"
 
-namespace proofline::orchestrator {
+namespace proofline::claims {
 namespace {
 
 namespace fs = std::filesystem;
@@ -255,4 +255,4 @@ Claim claim_from_registered(const RegisteredClaim& claim, const RegisteredVersio
   return result;
 }
 
-}  // namespace proofline::orchestrator
+}  // namespace proofline::claims
