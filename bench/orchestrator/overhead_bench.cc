@@ -104,7 +104,7 @@ void BM_AppendVerdict(benchmark::State& state) {
   if (!ledger::Ledger::Open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
     state.SkipWithError("cannot open the ledger");
   claims::VerdictRecord record;
-  record.verdict = claims::kConfirmed;
+  record.verdict = claims::Verdict::kConfirmed;
   record.metrics = json::parse(R"({"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5]}})");
   ledger::NewEntry entry{ledger::EntryKind::kVerdict, "bench", record};
   std::uint64_t seq = 0;

@@ -5,6 +5,7 @@ add_library(proofline_claims STATIC
   claim.cc
   claim_registry.cc
   plan.cc
+  verdict.cc
 )
 target_include_directories(proofline_claims PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_claims PUBLIC proofline_common proofline_rules proofline_ledger)

@@ -87,10 +87,12 @@ class Validator {
       check_plots(document["plots"], root.key("plots"), claim.metrics);
     claim.rule = read_rule(required(document, root, "rule"), root.key("rule"), claim.metrics);
     const rules::Rule rule = compile_rule(claim.rule, claim.metrics);
+    std::map<int, rules::Condition> refutes_if;
     claim.rebuilds = read_roster(required(document, root, "rebuilds"), root.key("rebuilds"),
-                                 Role::kRebuild, rule);
+                                 Role::kRebuild, rule, &refutes_if);
     claim.skeptics = read_roster(required(document, root, "skeptics"), root.key("skeptics"),
-                                 Role::kSkeptic, rule);
+                                 Role::kSkeptic, rule, &refutes_if);
+    claim.compiled = std::make_shared<const CompiledRule>(CompiledRule{rule, refutes_if});
     claim.quorum =
         read_quorum(required(document, root, "quorum"), root.key("quorum"), claim.rebuilds.size());
     claim.source_path = origin_;
@@ -386,7 +388,8 @@ class Validator {
   }
 
   std::vector<AgentSpec> read_roster(const json& value, const Path& path, Role role,
-                                     const rules::Rule& rule) const {
+                                     const rules::Rule& rule,
+                                     std::map<int, rules::Condition>* refutes_if) const {
     if (!value.is_array()) fail_expected(path, "an array of agents", value);
     if (role == Role::kRebuild && value.empty()) {
       fail(path, "expected at least one rebuild agent, found an empty array");
@@ -424,7 +427,8 @@ class Validator {
         std::string text = string_at(entry["refutes_if"], refutes_path);
         if (text.empty()) fail(refutes_path, "expected an expression, found an empty string");
         try {
-          rule.compile_condition(text, refutes_path.rule_where());
+          refutes_if->emplace(static_cast<int>(i),
+                              rule.compile_condition(text, refutes_path.rule_where()));
         } catch (const rules::RuleError& error) {
           fail_rule(error);
         }
@@ -504,7 +508,10 @@ class Validator {
 
 }  // namespace
 
-const char* to_string(Role role) { return role == Role::kRebuild ? "rebuild" : "skeptic"; }
+const rules::Condition* CompiledRule::refutes_if_of(int skeptic_index) const {
+  const auto found = refutes_if.find(skeptic_index);
+  return found == refutes_if.end() ? nullptr : &found->second;
+}
 
 Claim load_claim_file(const std::string& path) {
   const json document = read_json_file(path);

@@ -7,18 +7,17 @@
 // file do not change it, and any change of content does.
 
 #include <cstddef>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "claims/verdict.h"
 #include "rules/rule.h"
 
 namespace proofline::claims {
-
-enum class Role { kRebuild, kSkeptic };
-/// "rebuild" or "skeptic".
-const char* to_string(Role role);
 
 struct AgentSpec {
   /// As written in the claim file: a built agent's name ("rebuild-linear") or a
@@ -35,6 +34,18 @@ struct AgentSpec {
   std::vector<std::string> inputs;
 };
 
+/// A claim's rule and its skeptics' refutes_if conditions, compiled once when the
+/// claim is loaded (with every let's type known, so a refutes_if is checked as
+/// strictly as at registration). Immutable and shared by every copy of the Claim,
+/// as Pinocchio's Model is: the executors and the report judge with this one.
+struct CompiledRule {
+  rules::Rule rule;
+  std::map<int, rules::Condition> refutes_if;  // by skeptic roster index
+
+  /// The skeptic's compiled refutes_if, or null when it declared none.
+  const rules::Condition* refutes_if_of(int skeptic_index) const;
+};
+
 struct Claim {
   std::string id;
   std::string title;
@@ -44,6 +55,9 @@ struct Claim {
   nlohmann::json study = nlohmann::json::object();  // params shared by every job
   rules::MetricDeclarations metrics;
   rules::RuleText rule;
+  /// `rule` compiled; never null in a Claim from load_claim_file() or
+  /// claim_from_document().
+  std::shared_ptr<const CompiledRule> compiled;
   std::vector<AgentSpec> rebuilds;
   std::vector<AgentSpec> skeptics;
   int quorum = 1;

@@ -10,13 +10,9 @@
 #include <string>
 #include <vector>
 
-namespace proofline::claims {
+#include "claims/verdict.h"
 
-/// Per-job verdict: CONFIRMED | BROKEN | INCONCLUSIVE | ERROR.
-inline constexpr const char* kConfirmed = "CONFIRMED";
-inline constexpr const char* kBroken = "BROKEN";
-inline constexpr const char* kInconclusive = "INCONCLUSIVE";
-inline constexpr const char* kError = "ERROR";
+namespace proofline::claims {
 
 struct CheckRecord {
   std::string name;
@@ -29,7 +25,7 @@ struct VariantRecord {
   std::string label;
   nlohmann::json params = nlohmann::json::object();
   nlohmann::json metrics = nlohmann::json::object();  // as reported
-  std::string verdict;                                // CONFIRMED | BROKEN | INCONCLUSIVE
+  Verdict verdict = Verdict::kInconclusive;           // never ERROR
   std::string reason;
   nlohmann::json lets = nlohmann::json::object();  // scalar lets computed
   /// The skeptic's refutes_if on this variant: true, false, or null (undefined / none).
@@ -61,7 +57,7 @@ struct Provenance {
 struct VerdictRecord {
   std::string claim_hash;
   int claim_version = 1;
-  std::string role;      // "rebuild" | "skeptic"
+  Role role = Role::kRebuild;
   int roster_index = 0;  // position in the claim's rebuilds / skeptics list
   std::string agent;     // as named in the claim file
   nlohmann::json params = nlohmann::json::object();  // study params merged with the agent's
@@ -69,7 +65,9 @@ struct VerdictRecord {
   /// with the same inputs_key is skipped unless forced.
   std::string inputs_key;
 
-  std::string verdict;  // CONFIRMED | BROKEN | INCONCLUSIVE | ERROR
+  /// Empty only in a record not judged (a job another run is measuring); every
+  /// stored record has one.
+  std::optional<Verdict> verdict;
   std::string reason;
   nlohmann::json lets = nlohmann::json::object();
   nlohmann::json metrics = nlohmann::json::object();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <sstream>
 
 namespace proofline::orchestrator {
@@ -91,7 +92,7 @@ std::string valid_utf8(const std::string& text) {
 }  // namespace
 
 claims::VerdictRecord error_record(std::string reason, claims::VerdictRecord record) {
-  record.verdict = claims::kError;
+  record.verdict = claims::Verdict::kError;
   record.reason = std::move(reason);
   record.lets = json::object();
   record.metrics = json::object();
@@ -114,14 +115,14 @@ claims::VerdictRecord judge_result(const JudgeContext& context, const ResultDocu
   const bool has_top_level = !result.metrics.json.empty();
   if (has_top_level || result.variants.empty()) {
     const rules::RuleVerdict verdict = rule.evaluate(result.metrics.values);
-    record.verdict = rules::to_string(verdict.decision);
+    record.verdict = claims::verdict_of(verdict.decision);
     record.reason = with_missing(verdict.reason, result.metrics.missing, rule);
     record.lets = lets_json(verdict.lets);
     if (context.refutes_if)
       record.refutes_if = truth_json(rule.evaluate(*context.refutes_if, result.metrics.values));
   }
 
-  int counts[3] = {0, 0, 0};
+  std::map<claims::Verdict, int> counts;
   record.variants.clear();
   for (const ReportedVariant& reported : result.variants) {
     claims::VariantRecord variant;
@@ -129,21 +130,22 @@ claims::VerdictRecord judge_result(const JudgeContext& context, const ResultDocu
     variant.params = reported.params;
     variant.metrics = reported.metrics.json;
     const rules::RuleVerdict verdict = rule.evaluate(reported.metrics.values);
-    variant.verdict = rules::to_string(verdict.decision);
+    variant.verdict = claims::verdict_of(verdict.decision);
     variant.reason = with_missing(verdict.reason, reported.metrics.missing, rule);
     variant.lets = lets_json(verdict.lets);
     if (context.refutes_if)
       variant.refutes_if = truth_json(rule.evaluate(*context.refutes_if, reported.metrics.values));
-    ++counts[static_cast<int>(verdict.decision)];
+    ++counts[variant.verdict];
     record.variants.push_back(std::move(variant));
   }
 
   if (!has_top_level && !result.variants.empty()) {
     // Only variants: no decision of its own; the synthesis weighs the variants.
-    record.verdict = claims::kInconclusive;
+    record.verdict = claims::Verdict::kInconclusive;
     record.reason = "no top-level metrics; " + std::to_string(result.variants.size()) +
-                    " variants judged: " + std::to_string(counts[0]) + " CONFIRMED, " +
-                    std::to_string(counts[1]) + " BROKEN, " + std::to_string(counts[2]) +
+                    " variants judged: " + std::to_string(counts[claims::Verdict::kConfirmed]) +
+                    " CONFIRMED, " + std::to_string(counts[claims::Verdict::kBroken]) +
+                    " BROKEN, " + std::to_string(counts[claims::Verdict::kInconclusive]) +
                     " INCONCLUSIVE";
     record.lets = json::object();
   }

@@ -31,7 +31,7 @@ namespace proofline::orchestrator {
 using claims::Claim;
 using claims::Job;
 using claims::job_document;
-using claims::kError;
+using claims::Verdict;
 using claims::VerdictRecord;
 namespace {
 
@@ -148,7 +148,7 @@ VerdictRecord record_for(const Job& job) {
   VerdictRecord record;
   record.claim_hash = job.claim_hash;
   record.claim_version = job.claim_version;
-  record.role = to_string(job.role);
+  record.role = job.role;
   record.roster_index = job.roster_index;
   record.agent = job.agent.agent;
   record.params = job.params;
@@ -174,11 +174,9 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
   // job still gets its own copy.
   bool model_written = fs::exists(model_path);
 
-  std::vector<CompiledClaim> compiled;
   std::deque<Prepared> pending;
   for (std::size_t c = 0; c < work.size(); ++c) {
     const Claim& claim = work[c].claim;
-    compiled.push_back(compile_claim(claim));
     const PriorVerdicts priors = options.force ? PriorVerdicts{} : prior_verdicts(ledger, claim.id);
     for (const Job& job : work[c].jobs) {
       ++summary.planned;
@@ -328,9 +326,8 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
     VerdictRecord base = record_for(job);
     base.provenance.confinement = confinement;
     if (handed) base.provenance.job_sha256 = handed->job_sha256;
-    VerdictRecord verdict = judge_run(
-        judge_context(compiled[prepared.claim_index], work[prepared.claim_index].claim, job),
-        result, std::move(base));
+    VerdictRecord verdict =
+        judge_run(judge_context(work[prepared.claim_index].claim, job), result, std::move(base));
     if (prepared.lease.decided_seq) verdict.rerun_of = *prepared.lease.decided_seq;
     const bool appended = append_verdict(ledger, job, verdict);
     ledger.ReleaseJobLease(job_key(job));
@@ -339,7 +336,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
       return;
     }
     ++summary.recorded;
-    if (verdict.verdict == kError) ++summary.errors;
+    if (verdict.verdict == Verdict::kError) ++summary.errors;
     if (options.on_job) {
       progress.clear();
       options.on_job(job, verdict, false);

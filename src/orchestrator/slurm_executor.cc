@@ -29,7 +29,7 @@ namespace proofline::orchestrator {
 using claims::Claim;
 using claims::Job;
 using claims::job_document;
-using claims::kError;
+using claims::Verdict;
 using claims::VerdictRecord;
 namespace {
 
@@ -181,7 +181,6 @@ class SlurmRun {
   const SlurmOptions& slurm_;
   const SlurmTools tools_;
   const Spool spool_;
-  std::vector<CompiledClaim> compiled_;
   std::vector<PriorVerdicts> priors_;
   std::vector<Tracked> tracked_;
   std::string run_directory_;
@@ -202,7 +201,6 @@ void SlurmRun::prepare() {
 
   for (std::size_t c = 0; c < work_.size(); ++c) {
     const Claim& claim = work_[c].claim;
-    compiled_.push_back(compile_claim(claim));
     priors_.push_back(prior_verdicts(ledger_, claim.id));
   }
   for (std::size_t c = 0; c < work_.size(); ++c) {
@@ -366,8 +364,7 @@ std::string SlurmRun::batch_output_line(std::int64_t slurm_job_id) const {
 
 void SlurmRun::ingest(Tracked& tracked, const SpoolResult& result) {
   const Job& job = *tracked.job;
-  const JudgeContext context =
-      judge_context(compiled_[tracked.claim_index], work_[tracked.claim_index].claim, job);
+  const JudgeContext context = judge_context(work_[tracked.claim_index].claim, job);
   VerdictRecord record = record_for(job);
   record.provenance.host = result.host;
   // proofline-batch.sh confines nothing; `run` demands --unconfined for Slurm.
@@ -393,7 +390,7 @@ void SlurmRun::append(Tracked& tracked, const VerdictRecord& given) {
     return;
   }
   ++summary_.recorded;
-  if (verdict.verdict == kError) ++summary_.errors;
+  if (verdict.verdict == Verdict::kError) ++summary_.errors;
   if (options_.on_job) {
     progress_->clear();
     options_.on_job(*tracked.job, verdict, false);

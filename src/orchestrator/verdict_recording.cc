@@ -10,30 +10,12 @@ namespace proofline::orchestrator {
 
 using nlohmann::json;
 
-CompiledClaim compile_claim(const claims::Claim& claim) {
-  CompiledClaim compiled;
-  compiled.rule = rules::Rule::compile(claim.rule, claim.metrics);
-  std::vector<std::string> let_names;
-  for (const auto& [name, text] : claim.rule.let) let_names.push_back(name);
-  for (std::size_t s = 0; s < claim.skeptics.size(); ++s) {
-    if (!claim.skeptics[s].refutes_if) continue;
-    compiled.refutes_if.emplace(
-        static_cast<int>(s),
-        rules::Condition::compile(*claim.skeptics[s].refutes_if,
-                                  "skeptics[" + std::to_string(s) + "].refutes_if", claim.metrics,
-                                  let_names));
-  }
-  return compiled;
-}
-
-JudgeContext judge_context(const CompiledClaim& compiled, const claims::Claim& claim,
-                           const claims::Job& job) {
+JudgeContext judge_context(const claims::Claim& claim, const claims::Job& job) {
   JudgeContext context;
-  context.rule = &*compiled.rule;
+  context.rule = &claim.compiled->rule;
   context.declared = &claim.metrics;
   if (job.role == claims::Role::kSkeptic) {
-    const auto condition = compiled.refutes_if.find(job.roster_index);
-    if (condition != compiled.refutes_if.end()) context.refutes_if = &condition->second;
+    context.refutes_if = claim.compiled->refutes_if_of(job.roster_index);
   }
   return context;
 }
@@ -48,8 +30,11 @@ PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id
           PriorVerdict& prior =
               priors[{payload.value("claim_version", 0), payload.value("inputs_key", "")}];
           prior.any = true;
-          const std::string verdict = payload.value("verdict", std::string(claims::kError));
-          if (verdict != claims::kError) prior = PriorVerdict{true, true, verdict, entry.seq};
+          const std::optional<claims::Verdict> verdict =
+              claims::parse_verdict(payload.value("verdict", std::string()));
+          if (verdict && verdict != claims::Verdict::kError) {
+            prior = PriorVerdict{true, true, verdict, entry.seq};
+          }
         } catch (const json::exception&) {
           // An unreadable payload is verify's business; it does not count here.
         }
@@ -109,12 +94,12 @@ ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const claims::Job& job, boo
 claims::VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const claims::Job& job,
                                               const ledger::LeaseGrant& grant) {
   if (grant.outcome == ledger::LeaseGrant::Outcome::kDecided && grant.decided_seq) {
-    PriorVerdict prior{true, true, "", *grant.decided_seq};
+    PriorVerdict prior{true, true, std::nullopt, *grant.decided_seq};
     ledger::Entry entry;
     if (ledger.Get(*grant.decided_seq, &entry).ok()) {
       const json payload = json::parse(entry.payload, nullptr, false);
       if (payload.is_object() && payload.contains("verdict") && payload["verdict"].is_string())
-        prior.verdict = payload["verdict"].get<std::string>();
+        prior.verdict = claims::parse_verdict(payload["verdict"].get<std::string>());
     }
     return skipped_record(job, prior);
   }

@@ -1,6 +1,6 @@
 #pragma once
 // The part of a run that does not depend on where the agents run, shared by both
-// executors (runner.h, slurm_executor.h): the claim's rule compiled once, which
+// executors (runner.h, slurm_executor.h): the judge context of a job, which
 // jobs the ledger already answers, and the verdict entry appended per job. Both
 // executors therefore skip, judge and record a job the same way.
 
@@ -19,27 +19,17 @@
 
 namespace proofline::orchestrator {
 
-/// A claim's rule and its skeptics' refutes_if conditions, compiled.
-struct CompiledClaim {
-  std::optional<rules::Rule> rule;
-  std::map<int, rules::Condition> refutes_if;  // by skeptic roster index
-};
-
-/// Compiles `claim`'s rule and every skeptic's refutes_if (against the rule's let
-/// names). Throws what rules::Rule::compile and rules::Condition::compile throw.
-CompiledClaim compile_claim(const claims::Claim& claim);
-
-/// The context `job` of `claim` is judged in; it points into `compiled` and
+/// The context `job` of `claim` is judged in: the claim's rule as compiled when the
+/// claim was loaded (claims::CompiledRule), never compiled again. It points into
 /// `claim`, which must outlive it.
-JudgeContext judge_context(const CompiledClaim& compiled, const claims::Claim& claim,
-                           const claims::Job& job);
+JudgeContext judge_context(const claims::Claim& claim, const claims::Job& job);
 
 /// What the ledger already holds for one (claim version, inputs_key).
 struct PriorVerdict {
-  bool any = false;       // some verdict entry, ERROR included
-  bool measured = false;  // a verdict other than ERROR: the job need not run again
-  std::string verdict;    // the latest such verdict, when measured
-  std::uint64_t seq = 0;  // and its ledger entry
+  bool any = false;                        // some verdict entry, ERROR included
+  bool measured = false;                   // a verdict other than ERROR: the job need not run again
+  std::optional<claims::Verdict> verdict;  // the latest such verdict, when measured
+  std::uint64_t seq = 0;                   // and its ledger entry
 };
 using PriorVerdicts = std::map<std::pair<int, std::string>, PriorVerdict>;
 

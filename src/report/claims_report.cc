@@ -117,8 +117,8 @@ const RegisteredClaim* find_claim(const LedgerContents& contents, const std::str
 }
 
 std::string job_label(const JobStatus& job) {
-  return (job.role == "rebuild" ? "rebuilds[" : "skeptics[") + std::to_string(job.roster_index) +
-         "] " + job.agent;
+  return (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") +
+         std::to_string(job.roster_index) + "] " + job.agent;
 }
 
 // ------------------------------------------------------------------ plots
@@ -186,7 +186,7 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
     add_curves(job.verdict->record.metrics, job_label(job), job.agent);
     for (const claims::VariantRecord& variant : job.verdict->record.variants) {
       add_curves(variant.metrics, variant.label, variant.label,
-                 (job.role == "rebuild" ? "rebuilds[" : "skeptics[") +
+                 (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") +
                      std::to_string(job.roster_index) + "]");
     }
   }
@@ -308,8 +308,9 @@ class Writer {
       out_ << "| [" << markdown_text(status.id) << "](#" << anchor_of(status.id) << ") | **"
            << status.status << "**" << amended_marker(status) << " | " << ancestors_cell(status)
            << " | "
-           << markdown_text(status.rebuilds.verdict.empty() ? "—" : status.rebuilds.verdict) << " "
-           << status.rebuilds.agree << "/" << status.rebuilds.total << " | "
+           << markdown_text(status.rebuilds.verdict_name().empty() ? "—"
+                                                                   : status.rebuilds.verdict_name())
+           << " " << status.rebuilds.agree << "/" << status.rebuilds.total << " | "
            << status.skeptics.refuted << "/" << status.skeptics.total << " | "
            << (status.stale ? "yes" : "no") << " | " << origin << " |\n";
     }
@@ -345,7 +346,7 @@ class Writer {
         ClaimInput old;
         old.claim = claims::claim_from_registered(*claim, version);
         old.version = version.version;
-        earlier.emplace_back(&version, synthesize({old}, verdicts).front().status);
+        earlier.emplace_back(&version, to_string(synthesize({old}, verdicts).front().status));
       } catch (const std::exception&) {
         earlier.emplace_back(&version, "(rule no longer compiles)");
       }
@@ -384,8 +385,9 @@ class Writer {
     out_ << "<a id=\"" << anchor_of(status.id) << "\"></a>\n\n";
     out_ << "## " << markdown_text(status.id) << ": " << markdown_text(title) << "\n\n";
     out_ << "**" << status.status << "** — rebuilds "
-         << markdown_text(status.rebuilds.verdict.empty() ? "none" : status.rebuilds.verdict) << " "
-         << status.rebuilds.agree << "/" << status.rebuilds.total << ", skeptics refuting "
+         << markdown_text(status.rebuilds.verdict_name().empty() ? "none"
+                                                                 : status.rebuilds.verdict_name())
+         << " " << status.rebuilds.agree << "/" << status.rebuilds.total << ", skeptics refuting "
          << status.skeptics.refuted << "/" << status.skeptics.total << ", version "
          << status.version << (status.stale ? ", **stale**" : "") << ".\n\n";
     for (const std::string& reason : status.reasons) out_ << "- " << markdown_text(reason) << "\n";
@@ -466,15 +468,15 @@ class Writer {
         heading = true;
       }
       out_ << "- " << markdown_text(job_label(job)) << ": ";
-      if (job.role == "skeptic" && !record.variants.empty()) {
+      if (job.role == claims::Role::kSkeptic && !record.variants.empty()) {
         out_ << markdown_text(variants_summary(record))
              << "; refutes: " << (job.refutes ? "**yes**" : "no");
         for (const std::string& why : job.refutations) out_ << " (" << markdown_text(why) << ")";
         out_ << "\n";
         continue;
       }
-      out_ << "**" << markdown_text(record.verdict) << "**";
-      if (record.verdict == claims::kError) {
+      out_ << "**" << markdown_text(claims::to_string(record.verdict)) << "**";
+      if (record.verdict == claims::Verdict::kError) {
         out_ << " — " << markdown_text(record.reason) << "\n";
         continue;
       }
@@ -483,7 +485,8 @@ class Writer {
           out_ << "; " << markdown_text(text);
         }
       }
-      if (job.role == "skeptic") out_ << "; refutes: " << (job.refutes ? "**yes**" : "no");
+      if (job.role == claims::Role::kSkeptic)
+        out_ << "; refutes: " << (job.refutes ? "**yes**" : "no");
       out_ << "\n";
     }
     if (heading) out_ << "\n";
@@ -503,15 +506,16 @@ class Writer {
       }
       const VerdictRecord& record = job.verdict->record;
       std::string refutes;
-      if (job.role == "skeptic") {
+      if (job.role == claims::Role::kSkeptic) {
         refutes = job.refutes ? "**yes**" : "no";
         for (const std::string& why : job.refutations) refutes += ": " + markdown_text(why);
       }
       const std::string params = record.params.dump();
       if (params.size() > kLongParams) long_params.emplace_back(job_label(job), params);
-      const std::string verdict = job.role == "skeptic" && !record.variants.empty()
-                                      ? markdown_text(variants_summary(record))
-                                      : "**" + markdown_text(record.verdict) + "**";
+      const std::string verdict =
+          job.role == claims::Role::kSkeptic && !record.variants.empty()
+              ? markdown_text(variants_summary(record))
+              : "**" + markdown_text(claims::to_string(record.verdict)) + "**";
       out_ << (params.size() > kLongParams ? std::string("see below") : code(params)) << " | "
            << verdict << " | " << markdown_text(needed_reason(record.reason, used_)) << " | "
            << lets_text(record.lets) << " | " << refutes << " | " << job.verdict->seq << " |\n";
@@ -592,7 +596,7 @@ class Writer {
       out_ << "|---|---|---|---|---|---|\n";
       for (const claims::VariantRecord& variant : job.verdict->record.variants) {
         out_ << "| " << markdown_text(variant.label) << " | " << code(variant.params.dump())
-             << " | " << markdown_text(variant.verdict) << " | "
+             << " | " << markdown_text(claims::to_string(variant.verdict)) << " | "
              << markdown_text(needed_reason(variant.reason, used_)) << " | "
              << lets_text(variant.lets) << " | " << json_value_text(variant.refutes_if) << " |\n";
       }

@@ -30,8 +30,8 @@ std::vector<ClaimStatus> statuses_of(const LedgerContents& contents) {
 }
 
 std::string job_name(const JobStatus& job) {
-  return (job.role == "rebuild" ? "rebuilds[" : "skeptics[") + std::to_string(job.roster_index) +
-         "] " + job.agent;
+  return (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") +
+         std::to_string(job.roster_index) + "] " + job.agent;
 }
 
 }  // namespace
@@ -73,18 +73,18 @@ std::vector<StatusChange> diff_statuses(const LedgerContents& from, const Ledger
   for (const ClaimStatus& after : statuses_of(to)) {
     StatusChange change;
     change.id = after.id;
-    change.to = after.status;
+    change.to = to_string(after.status);
     change.to_version = after.version;
     std::map<std::string, std::string> old_jobs;
     if (auto it = before.find(after.id); it != before.end()) {
-      change.from = it->second.status;
+      change.from = to_string(it->second.status);
       change.from_version = it->second.version;
       for (const JobStatus& job : it->second.jobs) {
-        old_jobs[job_name(job)] = job.verdict ? job.verdict->record.verdict : "";
+        old_jobs[job_name(job)] = job.verdict ? to_string(job.verdict->record.verdict) : "";
       }
     }
     for (const JobStatus& job : after.jobs) {
-      const std::string now = job.verdict ? job.verdict->record.verdict : "";
+      const std::string now = job.verdict ? to_string(job.verdict->record.verdict) : "";
       const std::string name = job_name(job);
       const std::string then = old_jobs.count(name) ? old_jobs[name] : "";
       if (then != now) change.jobs.push_back({name, then, now});

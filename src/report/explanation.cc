@@ -40,8 +40,7 @@ double number_or_nan(const json& value) {
 std::optional<rules::Rule> rule_of(const claims::RegisteredClaim& claim,
                                    const claims::RegisteredVersion& version) {
   try {
-    const claims::Claim compiled = claims::claim_from_registered(claim, version);
-    return rules::Rule::compile(compiled.rule, compiled.metrics);
+    return claims::claim_from_registered(claim, version).compiled->rule;
   } catch (const std::exception&) {
     return std::nullopt;
   }
@@ -112,7 +111,7 @@ std::vector<std::string> branch_texts(const rules::Rule& rule, const json& metri
 std::string variants_summary(const claims::VerdictRecord& record) {
   if (record.variants.empty()) return "";
   std::map<std::string, int> counts;
-  for (const claims::VariantRecord& variant : record.variants) ++counts[variant.verdict];
+  for (const claims::VariantRecord& variant : record.variants) ++counts[to_string(variant.verdict)];
   std::vector<std::pair<std::string, int>> ordered(counts.begin(), counts.end());
   std::stable_sort(ordered.begin(), ordered.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });

@@ -21,8 +21,8 @@ std::string xml_text(const std::string& text) {
 }  // namespace
 
 const std::vector<std::string>& gate_states() {
-  static const std::vector<std::string> states = {"CONFIRMED", "BROKEN",    "INCONCLUSIVE",
-                                                  kContested,  kIncomplete, "STALE"};
+  static const std::vector<std::string> states = {"CONFIRMED", "BROKEN",     "INCONCLUSIVE",
+                                                  "CONTESTED", "INCOMPLETE", "STALE"};
   return states;
 }
 
@@ -47,7 +47,7 @@ std::set<std::string> parse_gate(const std::vector<std::string>& words) {
 std::vector<std::string> failed_states(const ClaimStatus& status,
                                        const std::set<std::string>& gate) {
   std::vector<std::string> states;
-  if (gate.count(status.status)) states.push_back(status.status);
+  if (gate.count(to_string(status.status))) states.push_back(to_string(status.status));
   if (status.stale && gate.count("STALE")) states.push_back("STALE");
   return states;
 }

@@ -8,20 +8,13 @@
 namespace proofline::report {
 namespace {
 
-using claims::kBroken;
-using claims::kConfirmed;
-using claims::kError;
-using claims::kInconclusive;
+using claims::ClaimState;
+using claims::Role;
+using claims::Verdict;
 using claims::VerdictRecord;
 
-std::string opposite_of(const std::string& verdict) {
-  if (verdict == kConfirmed) return kBroken;
-  if (verdict == kBroken) return kConfirmed;
-  return "";
-}
-
-std::string label(const std::string& role, int index) {
-  return (role == "rebuild" ? "rebuilds[" : "skeptics[") + std::to_string(index) + "]";
+std::string label(Role role, int index) {
+  return (role == Role::kRebuild ? "rebuilds[" : "skeptics[") + std::to_string(index) + "]";
 }
 
 std::string short_hash(const std::string& hash) {
@@ -29,19 +22,22 @@ std::string short_hash(const std::string& hash) {
 }
 
 // Why a skeptic's record refutes the rebuild consensus (empty: it does not).
-std::vector<std::string> refutations_of(const VerdictRecord& record, const std::string& consensus) {
+std::vector<std::string> refutations_of(const VerdictRecord& record,
+                                        const std::optional<Verdict>& consensus) {
   std::vector<std::string> why;
-  const std::string opposite = opposite_of(consensus);
-  if (!opposite.empty() && record.verdict == opposite) {
-    why.push_back("its own metrics give " + opposite + " against the rebuilds' " + consensus);
+  const std::optional<Verdict> opposite =
+      consensus ? claims::opposite_of(*consensus) : std::nullopt;
+  if (opposite && record.verdict == opposite) {
+    why.push_back(std::string("its own metrics give ") + to_string(*opposite) +
+                  " against the rebuilds' " + to_string(*consensus));
   }
   if (record.refutes_if.is_boolean() && record.refutes_if.get<bool>()) {
     why.push_back("its refutes_if holds");
   }
   for (const claims::VariantRecord& variant : record.variants) {
-    if (!opposite.empty() && variant.verdict == opposite) {
-      why.push_back("variant \"" + variant.label + "\" gives " + opposite + " against the " +
-                    "rebuilds' " + consensus);
+    if (opposite && variant.verdict == *opposite) {
+      why.push_back("variant \"" + variant.label + "\" gives " + to_string(*opposite) +
+                    " against the " + "rebuilds' " + to_string(*consensus));
     }
     if (variant.refutes_if.is_boolean() && variant.refutes_if.get<bool>()) {
       why.push_back("its refutes_if holds on variant \"" + variant.label + "\"");
@@ -82,7 +78,7 @@ class Synthesis {
 
     bool incomplete = false;
     bool contested = false;
-    std::map<std::string, int> counts;
+    std::map<Verdict, int> counts;
     for (JobStatus& job : status.jobs) {
       const std::string name = label(job.role, job.roster_index) + " (" + job.agent + ")";
       if (!job.verdict) {
@@ -91,13 +87,13 @@ class Synthesis {
         continue;
       }
       const VerdictRecord& record = job.verdict->record;
-      if (record.verdict == kError) {
+      if (record.verdict == Verdict::kError || !record.verdict) {
         incomplete = true;
         status.reasons.push_back(name + " failed: " + record.reason);
         continue;
       }
-      if (job.role != "rebuild") continue;
-      ++counts[record.verdict];
+      if (job.role != Role::kRebuild) continue;
+      ++counts[*record.verdict];
       for (const claims::CheckRecord& check : record.checks) {
         if (!check.passed) {
           contested = true;
@@ -106,32 +102,37 @@ class Synthesis {
       }
     }
 
-    const int confirmed = counts[kConfirmed];
-    const int broken = counts[kBroken];
-    const int inconclusive = counts[kInconclusive];
-    std::string consensus;  // the common decisive or inconclusive verdict, if no split
+    const int confirmed = counts[Verdict::kConfirmed];
+    const int broken = counts[Verdict::kBroken];
+    const int inconclusive = counts[Verdict::kInconclusive];
+    std::optional<Verdict> consensus;  // the common decisive or inconclusive verdict, if no split
     if (confirmed > 0 && broken > 0) {
       contested = true;
       status.reasons.push_back("rebuilds disagree: " + std::to_string(confirmed) + " CONFIRMED, " +
                                std::to_string(broken) + " BROKEN");
-      status.rebuilds.verdict = confirmed > broken   ? kConfirmed
-                                : broken > confirmed ? kBroken
-                                                     : "SPLIT";
+      if (confirmed != broken) {
+        status.rebuilds.verdict = confirmed > broken ? Verdict::kConfirmed : Verdict::kBroken;
+      } else {
+        status.rebuilds.split = true;
+      }
       status.rebuilds.agree = std::max(confirmed, broken);
     } else {
       const int decisive = std::max(confirmed, broken);
       // A decisive verdict wins a tie with INCONCLUSIVE: they do not contradict it.
       if (decisive > 0 && decisive >= inconclusive) {
-        consensus = confirmed > 0 ? kConfirmed : kBroken;
+        consensus = confirmed > 0 ? Verdict::kConfirmed : Verdict::kBroken;
       } else if (inconclusive > 0) {
-        consensus = kInconclusive;
+        consensus = Verdict::kInconclusive;
       }
       status.rebuilds.verdict = consensus;
-      status.rebuilds.agree = consensus.empty() ? 0 : counts[consensus];
+      status.rebuilds.agree = consensus ? counts[*consensus] : 0;
     }
 
     for (JobStatus& job : status.jobs) {
-      if (job.role != "skeptic" || !job.verdict || job.verdict->record.verdict == kError) continue;
+      if (job.role != Role::kSkeptic || !job.verdict ||
+          job.verdict->record.verdict == Verdict::kError) {
+        continue;
+      }
       job.refutations = refutations_of(job.verdict->record, consensus);
       job.refutes = !job.refutations.empty();
       if (job.refutes) {
@@ -145,21 +146,22 @@ class Synthesis {
     }
 
     if (incomplete) {
-      status.status = kIncomplete;
+      status.status = ClaimState::kIncomplete;
     } else if (contested) {
-      status.status = kContested;
-    } else if (!consensus.empty() && status.rebuilds.agree >= claim.quorum) {
-      status.status = consensus;
+      status.status = ClaimState::kContested;
+    } else if (consensus && status.rebuilds.agree >= claim.quorum) {
+      status.status = claims::claim_state_of(*consensus);
       status.reasons.push_back(std::to_string(status.rebuilds.agree) + " of " +
                                std::to_string(status.rebuilds.total) + " rebuilds give " +
-                               consensus + " (quorum " + std::to_string(claim.quorum) + ")");
+                               to_string(*consensus) + " (quorum " + std::to_string(claim.quorum) +
+                               ")");
     } else {
-      status.status = kInconclusive;
+      status.status = ClaimState::kInconclusive;
       status.reasons.push_back("only " + std::to_string(status.rebuilds.agree) + " of " +
                                std::to_string(status.rebuilds.total) +
                                " rebuilds agree; the quorum is " + std::to_string(claim.quorum));
     }
-    status.holds = status.status == kConfirmed;
+    status.holds = status.status == ClaimState::kConfirmed;
     status.stale = !status.stale_reasons.empty();
     return status;
   }
@@ -167,7 +169,7 @@ class Synthesis {
   // The newest verdict of each job of the latest version; staleness of each job.
   void collect_jobs(const ClaimInput& input, ClaimStatus& status) {
     const claims::Claim& claim = input.claim;
-    std::map<std::pair<std::string, int>, const RecordedVerdict*> newest;
+    std::map<std::pair<Role, int>, const RecordedVerdict*> newest;
     std::set<int> older_versions;
     if (auto it = by_claim_.find(claim.id); it != by_claim_.end()) {
       for (const RecordedVerdict* verdict : it->second) {
@@ -176,9 +178,8 @@ class Synthesis {
           if (record.claim_version < input.version) older_versions.insert(record.claim_version);
           continue;
         }
-        const std::size_t size = record.role == "rebuild"   ? claim.rebuilds.size()
-                                 : record.role == "skeptic" ? claim.skeptics.size()
-                                                            : 0;
+        const std::size_t size =
+            record.role == Role::kRebuild ? claim.rebuilds.size() : claim.skeptics.size();
         if (record.roster_index < 0 || static_cast<std::size_t>(record.roster_index) >= size) {
           continue;
         }
@@ -189,7 +190,7 @@ class Synthesis {
     }
 
     bool missing = false;
-    auto add = [&](const std::string& role, const std::vector<claims::AgentSpec>& roster) {
+    auto add = [&](Role role, const std::vector<claims::AgentSpec>& roster) {
       for (std::size_t i = 0; i < roster.size(); ++i) {
         JobStatus job;
         job.role = role;
@@ -207,8 +208,8 @@ class Synthesis {
         status.jobs.push_back(std::move(job));
       }
     };
-    add("rebuild", claim.rebuilds);
-    add("skeptic", claim.skeptics);
+    add(Role::kRebuild, claim.rebuilds);
+    add(Role::kSkeptic, claim.skeptics);
 
     if (missing && !older_versions.empty()) {
       std::string versions;
@@ -224,8 +225,7 @@ class Synthesis {
                            ClaimStatus& status) {
     const claims::Job* planned = nullptr;
     for (const claims::Job& candidate : input.planned) {
-      if (claims::to_string(candidate.role) == job.role &&
-          candidate.roster_index == job.roster_index) {
+      if (candidate.role == job.role && candidate.roster_index == job.roster_index) {
         planned = &candidate;
       }
     }
@@ -324,9 +324,16 @@ std::vector<ClaimStatus> synthesize(const std::vector<ClaimInput>& claims,
   return Synthesis(claims, verdicts).run();
 }
 
+std::string ClaimStatus::Rebuilds::verdict_name() const {
+  if (split) return "SPLIT";
+  return claims::to_string(verdict);
+}
+
 nlohmann::json status_json(const ClaimStatus& status) {
   nlohmann::json rebuild_verdict = nullptr;
-  if (!status.rebuilds.verdict.empty()) rebuild_verdict = status.rebuilds.verdict;
+  if (status.rebuilds.split || status.rebuilds.verdict) {
+    rebuild_verdict = status.rebuilds.verdict_name();
+  }
   return {{"id", status.id},
           {"status", status.status},
           {"version", status.version},

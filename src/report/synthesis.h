@@ -28,9 +28,6 @@
 
 namespace proofline::report {
 
-inline constexpr const char* kContested = "CONTESTED";
-inline constexpr const char* kIncomplete = "INCOMPLETE";
-
 /// One registered claim as the synthesis needs it.
 struct ClaimInput {
   claims::Claim claim;  // its latest registered version
@@ -54,7 +51,7 @@ struct RecordedVerdict {
 
 /// What the synthesis concluded about one job of the latest version.
 struct JobStatus {
-  std::string role;  // "rebuild" | "skeptic"
+  claims::Role role = claims::Role::kRebuild;
   int roster_index = 0;
   std::string agent;
   /// The newest verdict of this job for the latest version, if any.
@@ -66,12 +63,15 @@ struct JobStatus {
 struct ClaimStatus {
   std::string id;
   int version = 1;
-  std::string status;                // CONFIRMED | BROKEN | INCONCLUSIVE | CONTESTED | INCOMPLETE
+  claims::ClaimState status = claims::ClaimState::kIncomplete;
   std::vector<std::string> reasons;  // why that status
   struct Rebuilds {
-    /// The most common rebuild verdict; "SPLIT" for a tie between CONFIRMED and
-    /// BROKEN; empty when no rebuild has a verdict.
-    std::string verdict;
+    /// The most common rebuild verdict; empty when no rebuild has a verdict, and on
+    /// a tie between CONFIRMED and BROKEN (`split`).
+    std::optional<claims::Verdict> verdict;
+    bool split = false;
+    /// "SPLIT", the verdict's name, or "" when none.
+    std::string verdict_name() const;
     int agree = 0;  // rebuilds with that verdict
     int total = 0;  // rebuilds in the roster
   } rebuilds;

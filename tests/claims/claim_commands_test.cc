@@ -77,12 +77,12 @@ class ClaimCommandsTest : public ::testing::Test {
     claims::VerdictRecord record;
     record.claim_hash = claim.hash;
     record.claim_version = 1;
-    record.role = "rebuild";
+    record.role = claims::Role::kRebuild;
     record.roster_index = 0;
     record.agent = "./toy-agent.sh";
     record.params = job.params;
     record.inputs_key = job.inputs_key;
-    record.verdict = verdict;
+    record.verdict = claims::parse_verdict(verdict);
     record.reason = verdict == "CONFIRMED" ? "confirmed holds" : "broken holds";
     record.provenance.agent_sha256 = job.agent_sha256;
     record.provenance.model_sha256 = job.model_sha256;

@@ -57,7 +57,7 @@ TEST_F(JudgeTest, GainOfTwoAndAHalfIsConfirmed) {
   // 2.5 / 1.0 = 2.5 >= 2.
   const claims::VerdictRecord record =
       judge_run(context(), exited(document(R"({"y": )" + series(1.0, "2.5") + "}")), {});
-  EXPECT_EQ(record.verdict, claims::kConfirmed);
+  EXPECT_EQ(record.verdict, claims::Verdict::kConfirmed);
   EXPECT_DOUBLE_EQ(record.lets.at("gain").get<double>(), 2.5);
   EXPECT_EQ(record.provenance.agent_name, "t");
   EXPECT_EQ(record.provenance.agent_version, "7");
@@ -68,19 +68,19 @@ TEST_F(JudgeTest, GainOfOneAndAHalfIsBroken) {
   // 3.0 / 2.0 = 1.5 < 2.
   const claims::VerdictRecord record =
       judge_run(context(), exited(document(R"({"y": )" + series(2.0, "3.0") + "}")), {});
-  EXPECT_EQ(record.verdict, claims::kBroken);
+  EXPECT_EQ(record.verdict, claims::Verdict::kBroken);
   EXPECT_DOUBLE_EQ(record.lets.at("gain").get<double>(), 1.5);
 }
 
 TEST_F(JudgeTest, NullValueMakesTheJobInconclusive) {
   const claims::VerdictRecord record =
       judge_run(context(), exited(document(R"({"y": )" + series(1.0, "null") + "}")), {});
-  EXPECT_EQ(record.verdict, claims::kInconclusive) << record.reason;
+  EXPECT_EQ(record.verdict, claims::Verdict::kInconclusive) << record.reason;
 }
 
 TEST_F(JudgeTest, MissingMetricMakesTheJobInconclusiveAndIsNamed) {
   const claims::VerdictRecord record = judge_run(context(), exited(document("{}")), {});
-  EXPECT_EQ(record.verdict, claims::kInconclusive);
+  EXPECT_EQ(record.verdict, claims::Verdict::kInconclusive);
   EXPECT_NE(record.reason.find("not reported: y"), std::string::npos) << record.reason;
 }
 
@@ -91,17 +91,17 @@ TEST_F(JudgeTest, SkepticVariantsAreEachJudgedWithRefutesIf) {
                                R"(}}], "checks": [{"name": "fidelity", "passed": false}])";
   const claims::VerdictRecord record =
       judge_run(context(true), exited(document("{}", variants)), {});
-  EXPECT_EQ(record.verdict, claims::kInconclusive);
+  EXPECT_EQ(record.verdict, claims::Verdict::kInconclusive);
   EXPECT_EQ(record.reason,
             "no top-level metrics; 2 variants judged: 1 CONFIRMED, 1 BROKEN, 0 "
             "INCONCLUSIVE");
   ASSERT_EQ(record.variants.size(), 2u);
   EXPECT_EQ(record.variants[0].label, "steep");
-  EXPECT_EQ(record.variants[0].verdict, claims::kConfirmed);  // 3.0 >= 2
-  EXPECT_EQ(record.variants[0].refutes_if, false);            // 3.0 < 1.5 is false
-  EXPECT_EQ(record.variants[1].verdict, claims::kBroken);     // 1.2 < 2
-  EXPECT_EQ(record.variants[1].refutes_if, true);             // 1.2 < 1.5
-  EXPECT_TRUE(record.refutes_if.is_null());                   // no top-level metrics
+  EXPECT_EQ(record.variants[0].verdict, claims::Verdict::kConfirmed);  // 3.0 >= 2
+  EXPECT_EQ(record.variants[0].refutes_if, false);                     // 3.0 < 1.5 is false
+  EXPECT_EQ(record.variants[1].verdict, claims::Verdict::kBroken);     // 1.2 < 2
+  EXPECT_EQ(record.variants[1].refutes_if, true);                      // 1.2 < 1.5
+  EXPECT_TRUE(record.refutes_if.is_null());                            // no top-level metrics
   ASSERT_EQ(record.checks.size(), 1u);
   EXPECT_FALSE(record.checks[0].passed);
 }
@@ -109,7 +109,7 @@ TEST_F(JudgeTest, SkepticVariantsAreEachJudgedWithRefutesIf) {
 TEST_F(JudgeTest, SkepticTopLevelMetricsGetRuleAndRefutesIf) {
   const claims::VerdictRecord record =
       judge_run(context(true), exited(document(R"({"y": )" + series(1.0, "1.4") + "}")), {});
-  EXPECT_EQ(record.verdict, claims::kBroken);
+  EXPECT_EQ(record.verdict, claims::Verdict::kBroken);
   EXPECT_EQ(record.refutes_if, true);  // 1.4 < 1.5
 }
 
@@ -117,7 +117,7 @@ TEST_F(JudgeTest, NonZeroExitIsAnErrorEvenWithAValidDocument) {
   ProcessResult run = exited(document(R"({"y": )" + series(1.0, "2.5") + "}"), 3);
   run.stderr_tail = "progress\ncould not converge\n";
   const claims::VerdictRecord record = judge_run(context(), run, {});
-  EXPECT_EQ(record.verdict, claims::kError);
+  EXPECT_EQ(record.verdict, claims::Verdict::kError);
   EXPECT_EQ(record.reason, "exited with status 3; stderr: could not converge");
   EXPECT_TRUE(record.metrics.empty());
   EXPECT_EQ(record.provenance.exit_status, 3);
@@ -129,7 +129,7 @@ TEST_F(JudgeTest, TimeoutIsAnErrorNamingTheLimit) {
   run.termination = Termination::kTimedOut;
   run.signal = SIGTERM;
   const claims::VerdictRecord record = judge_run(context(), run, {});
-  EXPECT_EQ(record.verdict, claims::kError);
+  EXPECT_EQ(record.verdict, claims::Verdict::kError);
   EXPECT_EQ(record.reason, "timed out after 1s");
   EXPECT_EQ(record.provenance.exit_status, 128 + SIGTERM);
 }
@@ -139,7 +139,7 @@ TEST_F(JudgeTest, SignalIsAnErrorNamingTheSignal) {
   run.termination = Termination::kSignaled;
   run.signal = SIGSEGV;
   const claims::VerdictRecord record = judge_run(context(), run, {});
-  EXPECT_EQ(record.verdict, claims::kError);
+  EXPECT_EQ(record.verdict, claims::Verdict::kError);
   EXPECT_EQ(record.reason.rfind("killed by signal SIGSEGV", 0), 0u) << record.reason;
 }
 
@@ -147,13 +147,13 @@ TEST_F(JudgeTest, OversizedOutputIsAnError) {
   ProcessResult run = exited(std::string(1024, 'x'));
   run.termination = Termination::kOutputLimit;
   const claims::VerdictRecord record = judge_run(context(), run, {});
-  EXPECT_EQ(record.verdict, claims::kError);
+  EXPECT_EQ(record.verdict, claims::Verdict::kError);
   EXPECT_EQ(record.reason, "result document exceeds 1024 bytes");
 }
 
 TEST_F(JudgeTest, InvalidDocumentIsAnErrorWithItsJsonPath) {
   const claims::VerdictRecord record = judge_run(context(), exited(document(R"({"y": 2})")), {});
-  EXPECT_EQ(record.verdict, claims::kError);
+  EXPECT_EQ(record.verdict, claims::Verdict::kError);
   EXPECT_EQ(record.reason.rfind("agent stdout: $.metrics.y: ", 0), 0u) << record.reason;
 }
 

@@ -32,7 +32,7 @@ TEST(Explanation, VariantsSummaryCountsTheMostCommonVerdictFirst) {
   claims::VerdictRecord record;
   for (const char* verdict : {"INCONCLUSIVE", "BROKEN", "BROKEN"}) {
     claims::VariantRecord variant;
-    variant.verdict = verdict;
+    variant.verdict = *claims::parse_verdict(verdict);
     record.variants.push_back(variant);
   }
   EXPECT_EQ(variants_summary(record), "2/3 variants BROKEN, 1 INCONCLUSIVE");
@@ -47,7 +47,7 @@ TEST(Explanation, NotReportedKeepsOnlyMetricsTheRuleReads) {
 
 TEST(Gating, StaleIsAStateOfItsOwnBesideTheStatus) {
   ClaimStatus status;
-  status.status = "BROKEN";
+  status.status = claims::ClaimState::kBroken;
   status.stale = true;
   EXPECT_EQ(failed_states(status, parse_gate({"BROKEN", "STALE"})),
             (std::vector<std::string>{"BROKEN", "STALE"}));

@@ -42,10 +42,10 @@ class SynthesisTest : public ::testing::Test {
     recorded.seq = next_seq_++;
     recorded.record.claim_hash = input.claim.hash;
     recorded.record.claim_version = input.version;
-    recorded.record.role = role;
+    recorded.record.role = *claims::parse_role(role);
     recorded.record.roster_index = index;
     recorded.record.agent = role + "-" + std::to_string(index);
-    recorded.record.verdict = verdict;
+    recorded.record.verdict = claims::parse_verdict(verdict);
     recorded.record.reason = "because";
     return recorded;
   }
@@ -54,7 +54,7 @@ class SynthesisTest : public ::testing::Test {
                                        json refutes_if = nullptr) {
     claims::VariantRecord v;
     v.label = label;
-    v.verdict = verdict;
+    v.verdict = *claims::parse_verdict(verdict);
     v.refutes_if = std::move(refutes_if);
     return v;
   }
@@ -72,8 +72,8 @@ TEST_F(SynthesisTest, AgreeingRebuildsGiveTheirCommonVerdict) {
   const ClaimInput c = claim("c", 2, 0, 2);
   const ClaimStatus s =
       only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "rebuild", 1, "CONFIRMED")});
-  EXPECT_EQ(s.status, "CONFIRMED");
-  EXPECT_EQ(s.rebuilds.verdict, "CONFIRMED");
+  EXPECT_EQ(s.status, claims::ClaimState::kConfirmed);
+  EXPECT_EQ(s.rebuilds.verdict_name(), "CONFIRMED");
   EXPECT_EQ(s.rebuilds.agree, 2);
   EXPECT_EQ(s.rebuilds.total, 2);
   EXPECT_TRUE(s.holds);
@@ -83,7 +83,7 @@ TEST_F(SynthesisTest, AgreeingRebuildsGiveTheirCommonVerdict) {
 TEST_F(SynthesisTest, AgreeingBrokenRebuildsGiveBroken) {
   const ClaimInput c = claim("c", 1, 0, 1);
   const ClaimStatus s = only(c, {record(c, "rebuild", 0, "BROKEN")});
-  EXPECT_EQ(s.status, "BROKEN");
+  EXPECT_EQ(s.status, claims::ClaimState::kBroken);
   EXPECT_FALSE(s.holds);
 }
 
@@ -91,16 +91,16 @@ TEST_F(SynthesisTest, InconclusiveRebuildsGiveInconclusive) {
   const ClaimInput c = claim("c", 2, 0, 2);
   const ClaimStatus s =
       only(c, {record(c, "rebuild", 0, "INCONCLUSIVE"), record(c, "rebuild", 1, "INCONCLUSIVE")});
-  EXPECT_EQ(s.status, "INCONCLUSIVE");
-  EXPECT_EQ(s.rebuilds.verdict, "INCONCLUSIVE");
+  EXPECT_EQ(s.status, claims::ClaimState::kInconclusive);
+  EXPECT_EQ(s.rebuilds.verdict_name(), "INCONCLUSIVE");
 }
 
 TEST_F(SynthesisTest, OppositeRebuildVerdictsAreContested) {
   const ClaimInput c = claim("c", 2, 0, 1);
   const ClaimStatus s =
       only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "rebuild", 1, "BROKEN")});
-  EXPECT_EQ(s.status, "CONTESTED");
-  EXPECT_EQ(s.rebuilds.verdict, "SPLIT");
+  EXPECT_EQ(s.status, claims::ClaimState::kContested);
+  EXPECT_EQ(s.rebuilds.verdict_name(), "SPLIT");
   EXPECT_EQ(s.rebuilds.agree, 1);
 }
 
@@ -109,7 +109,7 @@ TEST_F(SynthesisTest, QuorumMetDespiteAnInconclusiveRebuild) {
   const ClaimStatus s =
       only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "rebuild", 1, "INCONCLUSIVE"),
                record(c, "rebuild", 2, "CONFIRMED")});
-  EXPECT_EQ(s.status, "CONFIRMED");
+  EXPECT_EQ(s.status, claims::ClaimState::kConfirmed);
   EXPECT_EQ(s.rebuilds.agree, 2);
   EXPECT_EQ(s.rebuilds.total, 3);
 }
@@ -119,15 +119,15 @@ TEST_F(SynthesisTest, QuorumNotMetIsInconclusive) {
   const ClaimStatus s =
       only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "rebuild", 1, "INCONCLUSIVE"),
                record(c, "rebuild", 2, "INCONCLUSIVE")});
-  EXPECT_EQ(s.status, "INCONCLUSIVE");
-  EXPECT_EQ(s.rebuilds.verdict, "INCONCLUSIVE");
+  EXPECT_EQ(s.status, claims::ClaimState::kInconclusive);
+  EXPECT_EQ(s.rebuilds.verdict_name(), "INCONCLUSIVE");
   EXPECT_EQ(s.rebuilds.agree, 2);
 }
 
 TEST_F(SynthesisTest, AMissingJobMakesItIncompleteAndStale) {
   const ClaimInput c = claim("c", 2, 0, 1);
   const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED")});
-  EXPECT_EQ(s.status, "INCOMPLETE");
+  EXPECT_EQ(s.status, claims::ClaimState::kIncomplete);
   EXPECT_TRUE(s.stale);
   EXPECT_EQ(s.stale_reasons,
             std::vector<std::string>{"rebuilds[1] (rebuild-1) has no verdict for version 1"});
@@ -137,16 +137,17 @@ TEST_F(SynthesisTest, AnErroredJobMakesItIncomplete) {
   const ClaimInput c = claim("c", 1, 1, 1);
   const ClaimStatus s =
       only(c, {record(c, "rebuild", 0, "CONFIRMED"), record(c, "skeptic", 0, "ERROR")});
-  EXPECT_EQ(s.status, "INCOMPLETE");
+  EXPECT_EQ(s.status, claims::ClaimState::kIncomplete);
 }
 
 TEST_F(SynthesisTest, TheNewestVerdictOfAJobCounts) {
   const ClaimInput c = claim("c", 1, 0, 1);
   const RecordedVerdict old = record(c, "rebuild", 0, "ERROR");
   const RecordedVerdict fresh = record(c, "rebuild", 0, "CONFIRMED");
-  EXPECT_EQ(only(c, {fresh, old}).status, "CONFIRMED");  // order in the input does not matter
+  EXPECT_EQ(only(c, {fresh, old}).status,
+            claims::ClaimState::kConfirmed);  // order in the input does not matter
   const RecordedVerdict newer_error = record(c, "rebuild", 0, "ERROR");
-  EXPECT_EQ(only(c, {fresh, newer_error}).status, "INCOMPLETE");
+  EXPECT_EQ(only(c, {fresh, newer_error}).status, claims::ClaimState::kIncomplete);
 }
 
 TEST_F(SynthesisTest, SkepticVariantWithTheOppositeVerdictRefutes) {
@@ -154,7 +155,7 @@ TEST_F(SynthesisTest, SkepticVariantWithTheOppositeVerdictRefutes) {
   RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
   skeptic.record.variants = {variant("cubic", "CONFIRMED"), variant("linear", "BROKEN")};
   const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic});
-  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.status, claims::ClaimState::kContested);
   EXPECT_EQ(s.skeptics.refuted, 1);
   EXPECT_EQ(s.skeptics.total, 1);
   ASSERT_EQ(s.jobs.size(), 2u);
@@ -168,7 +169,7 @@ TEST_F(SynthesisTest, SkepticTopLevelOppositeVerdictRefutes) {
   const ClaimInput c = claim("c", 1, 1, 1);
   const ClaimStatus s =
       only(c, {record(c, "rebuild", 0, "BROKEN"), record(c, "skeptic", 0, "CONFIRMED")});
-  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.status, claims::ClaimState::kContested);
   EXPECT_EQ(s.skeptics.refuted, 1);
 }
 
@@ -177,7 +178,7 @@ TEST_F(SynthesisTest, InconclusiveVariantsDoNotRefute) {
   RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
   skeptic.record.variants = {variant("a", "INCONCLUSIVE"), variant("b", "CONFIRMED")};
   const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic});
-  EXPECT_EQ(s.status, "CONFIRMED");
+  EXPECT_EQ(s.status, claims::ClaimState::kConfirmed);
   EXPECT_EQ(s.skeptics.refuted, 0);
 }
 
@@ -186,7 +187,7 @@ TEST_F(SynthesisTest, RefutesIfTrueOnAVariantRefutes) {
   RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
   skeptic.record.variants = {variant("a", "CONFIRMED", false), variant("b", "CONFIRMED", true)};
   const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic});
-  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.status, claims::ClaimState::kContested);
   EXPECT_EQ(s.jobs[1].refutations,
             std::vector<std::string>{"its refutes_if holds on variant \"b\""});
 }
@@ -196,7 +197,8 @@ TEST_F(SynthesisTest, UndefinedRefutesIfDoesNotRefute) {
   RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
   skeptic.record.refutes_if = nullptr;
   skeptic.record.variants = {variant("a", "INCONCLUSIVE", nullptr)};
-  EXPECT_EQ(only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic}).status, "CONFIRMED");
+  EXPECT_EQ(only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic}).status,
+            claims::ClaimState::kConfirmed);
 }
 
 TEST_F(SynthesisTest, TopLevelRefutesIfTrueRefutesEvenWithoutAConsensus) {
@@ -204,7 +206,7 @@ TEST_F(SynthesisTest, TopLevelRefutesIfTrueRefutesEvenWithoutAConsensus) {
   RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
   skeptic.record.refutes_if = true;
   const ClaimStatus s = only(c, {record(c, "rebuild", 0, "INCONCLUSIVE"), skeptic});
-  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.status, claims::ClaimState::kContested);
   EXPECT_EQ(s.skeptics.refuted, 1);
 }
 
@@ -213,7 +215,7 @@ TEST_F(SynthesisTest, ASkepticsFailedCheckRefutes) {
   RecordedVerdict skeptic = record(c, "skeptic", 0, "CONFIRMED");
   skeptic.record.checks = {{"model equals live model", false, "differs at alpha = 1"}};
   const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic});
-  EXPECT_EQ(s.status, "CONTESTED");
+  EXPECT_EQ(s.status, claims::ClaimState::kContested);
   EXPECT_EQ(s.jobs[1].refutations,
             std::vector<std::string>{"check \"model equals live model\" failed"});
 }
@@ -222,9 +224,9 @@ TEST_F(SynthesisTest, ARebuildsFailedCheckPreventsItsVerdict) {
   const ClaimInput c = claim("c", 1, 0, 1);
   RecordedVerdict rebuild = record(c, "rebuild", 0, "CONFIRMED");
   rebuild.record.checks = {{"a", true, ""}, {"b", false, "no"}};
-  EXPECT_EQ(only(c, {rebuild}).status, "CONTESTED");
+  EXPECT_EQ(only(c, {rebuild}).status, claims::ClaimState::kContested);
   rebuild.record.checks = {{"a", true, ""}, {"b", true, ""}};
-  EXPECT_EQ(only(c, {rebuild}).status, "CONFIRMED");
+  EXPECT_EQ(only(c, {rebuild}).status, claims::ClaimState::kConfirmed);
 }
 
 TEST_F(SynthesisTest, VerdictsOfAnOlderVersionDoNotCountAndMakeItStale) {
@@ -233,7 +235,7 @@ TEST_F(SynthesisTest, VerdictsOfAnOlderVersionDoNotCountAndMakeItStale) {
   c.version = 2;
   c.claim.hash = "hash-of-c-v2";
   const ClaimStatus s = only(c, {old});
-  EXPECT_EQ(s.status, "INCOMPLETE");
+  EXPECT_EQ(s.status, claims::ClaimState::kIncomplete);
   EXPECT_EQ(s.version, 2);
   EXPECT_EQ(s.stale_reasons,
             (std::vector<std::string>{
@@ -245,15 +247,15 @@ TEST_F(SynthesisTest, VerdictsOfAnotherClaimAreIgnored) {
   const ClaimInput a = claim("a", 1, 0, 1);
   const ClaimInput b = claim("b", 1, 0, 1);
   const auto statuses = synthesize({a, b}, {record(a, "rebuild", 0, "CONFIRMED")});
-  EXPECT_EQ(statuses[0].status, "CONFIRMED");
-  EXPECT_EQ(statuses[1].status, "INCOMPLETE");
+  EXPECT_EQ(statuses[0].status, claims::ClaimState::kConfirmed);
+  EXPECT_EQ(statuses[1].status, claims::ClaimState::kIncomplete);
 }
 
 TEST_F(SynthesisTest, ClaimFileThatDiffersOnDiskIsStale) {
   ClaimInput c = claim("c", 1, 0, 1);
   c.disk_hash = "another-hash";
   const ClaimStatus s = only(c, {record(c, "rebuild", 0, "CONFIRMED")});
-  EXPECT_EQ(s.status, "CONFIRMED");
+  EXPECT_EQ(s.status, claims::ClaimState::kConfirmed);
   EXPECT_EQ(s.stale_reasons,
             std::vector<std::string>{"claim file /claims/c.json differs from registered version 1 "
                                      "(run `proofline amend /claims/c.json --reason TEXT`)"});

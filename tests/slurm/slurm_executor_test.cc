@@ -115,9 +115,9 @@ TEST_F(SlurmExecutorTest, ToyClaimsGiveExactlyTheLocalExecutorsVerdicts) {
   for (const json& verdict : from_slurm) {
     if (verdict["role"] == "rebuild") verdict_of_agent[verdict["agent"]] = verdict["verdict"];
   }
-  EXPECT_EQ(verdict_of_agent[agent("good.sh")], claims::kConfirmed);
-  EXPECT_EQ(verdict_of_agent[agent("weak.sh")], claims::kBroken);
-  EXPECT_EQ(verdict_of_agent[agent("failing.sh")], claims::kError);
+  EXPECT_EQ(verdict_of_agent[agent("good.sh")], claims::to_string(claims::Verdict::kConfirmed));
+  EXPECT_EQ(verdict_of_agent[agent("weak.sh")], claims::to_string(claims::Verdict::kBroken));
+  EXPECT_EQ(verdict_of_agent[agent("failing.sh")], claims::to_string(claims::Verdict::kError));
 }
 
 TEST_F(SlurmExecutorTest, ScancelledJobIsRecordedAsErrorWithTheReason) {
@@ -141,7 +141,7 @@ TEST_F(SlurmExecutorTest, ScancelledJobIsRecordedAsErrorWithTheReason) {
   EXPECT_EQ(summary.errors, 1u);
   const std::vector<json> recorded = verdicts(*ledger);
   ASSERT_EQ(recorded.size(), 1u);
-  EXPECT_EQ(recorded[0]["verdict"], claims::kError);
+  EXPECT_EQ(recorded[0]["verdict"], claims::to_string(claims::Verdict::kError));
   EXPECT_EQ(recorded[0]["reason"],
             "Slurm job " + slurm_id_of(key) + " was cancelled (scancel) before the agent finished");
 }
@@ -244,7 +244,8 @@ TEST_F(SlurmExecutorTest, JobOfAFailedNodeIsSubmittedAgain) {
   failer.join();
   const std::vector<json> recorded = verdicts(*ledger);
   ASSERT_EQ(recorded.size(), 1u);
-  EXPECT_EQ(recorded[0]["verdict"], claims::kConfirmed) << recorded[0]["reason"];
+  EXPECT_EQ(recorded[0]["verdict"], claims::to_string(claims::Verdict::kConfirmed))
+      << recorded[0]["reason"];
   EXPECT_EQ(Spool(slurm_.spool_directory).read_submission(key)->slurm_job_ids.size(), 2u);
   EXPECT_EQ(summary.errors, 0u);
 }

@@ -34,13 +34,13 @@ inline ReportInput sample_input(const std::string& id, const std::string& title,
 
   ClaimStatus status;
   status.id = id;
-  status.status = "BROKEN";
-  status.rebuilds = {"BROKEN", 2, 2};
+  status.status = claims::ClaimState::kBroken;
+  status.rebuilds = {claims::Verdict::kBroken, false, 2, 2};
   status.skeptics = {0, 1};
   status.reasons = {"2 of 2 rebuilds give BROKEN"};
   for (int i = 0; i < 3; ++i) {
     JobStatus job;
-    job.role = i < 2 ? "rebuild" : "skeptic";
+    job.role = i < 2 ? claims::Role::kRebuild : claims::Role::kSkeptic;
     job.roster_index = i < 2 ? i : 0;
     job.agent = i < 2 ? "rebuild-" + std::to_string(i) : "skeptic-x";
     RecordedVerdict verdict;
@@ -49,7 +49,7 @@ inline ReportInput sample_input(const std::string& id, const std::string& title,
     verdict.record.role = job.role;
     verdict.record.roster_index = job.roster_index;
     verdict.record.agent = job.agent;
-    verdict.record.verdict = "BROKEN";
+    verdict.record.verdict = claims::Verdict::kBroken;
     verdict.record.reason = "broken holds";
     verdict.record.params = {{"mass_law", "linear"}};
     verdict.record.provenance.agent_sha256 = std::string(64, 'b');
@@ -63,7 +63,7 @@ inline ReportInput sample_input(const std::string& id, const std::string& title,
     } else {
       claims::VariantRecord variant;
       variant.label = "cubic, base 50 kg";
-      variant.verdict = "INCONCLUSIVE";
+      variant.verdict = claims::Verdict::kInconclusive;
       variant.reason = "neither branch holds";
       verdict.record.variants = {variant, variant};
     }

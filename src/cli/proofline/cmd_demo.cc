@@ -169,9 +169,10 @@ void run_demo(const DemoArgs& args) {
   std::cout << "\n";
   for (const report::ClaimStatus& status : input.statuses) {
     std::cout << "  " << status.id << ": " << status.status << " (rebuilds "
-              << (status.rebuilds.verdict.empty() ? "-" : status.rebuilds.verdict) << " "
-              << status.rebuilds.agree << "/" << status.rebuilds.total << ", skeptics refuting "
-              << status.skeptics.refuted << "/" << status.skeptics.total << ")\n";
+              << (status.rebuilds.verdict_name().empty() ? "-" : status.rebuilds.verdict_name())
+              << " " << status.rebuilds.agree << "/" << status.rebuilds.total
+              << ", skeptics refuting " << status.skeptics.refuted << "/" << status.skeptics.total
+              << ")\n";
   }
   std::cout << "\nReport: " << report_path << " (plots in " << args.directory << "/plots/)\n"
             << "Ledger: " << ledger_path << ", head " << input.head.size << ":"

@@ -155,15 +155,16 @@ void run_run(const RunArgs& args) {
                           {"agent", job.agent.agent},
                           {"inputs_key", job.inputs_key},
                           {"skipped", skipped},
-                          {"verdict", record.verdict},
+                          {"verdict", claims::to_string(record.verdict)},
                           {"reason", record.reason}});
       return;
     }
     if (skipped) {
-      std::cout << job_label(job) << ": skipped, " << record.verdict << " " << record.reason
-                << "\n";
+      std::cout << job_label(job) << ": skipped, " << claims::to_string(record.verdict) << " "
+                << record.reason << "\n";
     } else {
-      std::cout << job_label(job) << ": " << record.verdict << ": " << record.reason << "\n";
+      std::cout << job_label(job) << ": " << claims::to_string(record.verdict) << ": "
+                << record.reason << "\n";
     }
     std::cout.flush();
   };

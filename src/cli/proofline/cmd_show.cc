@@ -76,7 +76,7 @@ void print_text(const claims::RegisteredClaim& claim,
     const claims::VerdictRecord& record = verdict.record;
     std::cout << "  #" << verdict.seq << " v" << record.claim_version << " " << record.role << "["
               << record.roster_index << "] " << record.agent << " " << record.params.dump() << ": "
-              << record.verdict << " (" << record.reason << ")\n";
+              << claims::to_string(record.verdict) << " (" << record.reason << ")\n";
   }
 }
 

@@ -30,7 +30,8 @@ void print_text(const std::vector<report::ClaimStatus>& statuses) {
   for (const report::ClaimStatus& status : statuses) {
     std::cout << status.id << ": " << status.status << " (version " << status.version
               << "); rebuilds "
-              << (status.rebuilds.verdict.empty() ? std::string("-") : status.rebuilds.verdict)
+              << (status.rebuilds.verdict_name().empty() ? std::string("-")
+                                                         : status.rebuilds.verdict_name())
               << " " << status.rebuilds.agree << "/" << status.rebuilds.total << "; skeptics "
               << status.skeptics.refuted << "/" << status.skeptics.total << " refute"
               << (status.stale ? "; STALE" : "") << "\n";
