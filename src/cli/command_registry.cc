@@ -141,11 +141,14 @@ int run_program(CLI::App& app, int argc, char** argv) {
   } catch (const InputError& error) {
     std::cerr << program << ": " << error.what() << "\n";
     return kExitBadInput;
+  } catch (const EnvironmentError& error) {
+    std::cerr << program << ": " << error.what() << "\n";
+    return kExitEnvironment;
   } catch (const Exit& exit) {
     return exit.status;
   } catch (const std::exception& error) {
     std::cerr << program << ": internal error: " << error.what() << "\n";
-    return 3;
+    return kExitInternal;
   }
 }
 

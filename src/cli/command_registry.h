@@ -39,7 +39,8 @@ struct Exit {
 };
 
 /// Runs `app` on argv: parse errors and InputError print one line to stderr and
-/// give status 2; Exit{s} gives s; anything else unexpected gives 3.
+/// give status 2; EnvironmentError prints one line and gives 4; Exit{s} gives s;
+/// anything else unexpected gives 3 (common/input_error.h).
 int run_program(CLI::App& app, int argc, char** argv);
 
 /// Adds the shared `--ledger FILE` option (default: $PROOFLINE_LEDGER, else proofline.db).

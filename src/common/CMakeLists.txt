@@ -1,6 +1,7 @@
 add_library(proofline_common
   atomic_file.cc
   canonical_json.cc
+  input_error.cc
   json_file.cc
   sha256.cc
 )

@@ -16,12 +16,12 @@ namespace proofline {
 void write_file_atomically(const std::string& path, std::string_view contents) {
   std::string temporary = path + ".tmp.XXXXXX";
   const int fd = ::mkstemp(temporary.data());
-  if (fd < 0) throw InputError(path + ": cannot create: " + std::strerror(errno));
+  if (fd < 0) throw_os_error(path + ": cannot create", errno);
   auto fail = [&](const char* what) {
     const int saved = errno;
     ::close(fd);
     ::unlink(temporary.c_str());
-    throw InputError(path + ": " + what + ": " + std::strerror(saved));
+    throw_os_error(path + ": " + what, saved);
   };
   const char* data = contents.data();
   std::size_t left = contents.size();
@@ -39,12 +39,12 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
   if (::close(fd) != 0) {
     const int saved = errno;
     ::unlink(temporary.c_str());
-    throw InputError(path + ": cannot close: " + std::strerror(saved));
+    throw_os_error(path + ": cannot close", saved);
   }
   if (::rename(temporary.c_str(), path.c_str()) != 0) {
     const int saved = errno;
     ::unlink(temporary.c_str());
-    throw InputError(path + ": cannot rename into place: " + std::strerror(saved));
+    throw_os_error(path + ": cannot rename into place", saved);
   }
 }
 

@@ -183,13 +183,13 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& origin,
 std::string read_text_file(const std::string& path, std::size_t max_bytes) {
   // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then refuses it.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  if (fd < 0) throw_os_error(path + ": cannot open", errno);
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
   struct stat info {};
-  if (::fstat(fd, &info) != 0) throw InputError(path + ": cannot stat: " + std::strerror(errno));
+  if (::fstat(fd, &info) != 0) throw_os_error(path + ": cannot stat", errno);
   if (!S_ISREG(info.st_mode)) {
     throw InputError(path + ": expected a regular file, found " +
                      (S_ISDIR(info.st_mode)    ? "a directory"
@@ -207,7 +207,7 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
   for (;;) {
     const ssize_t got = ::read(fd, buffer, sizeof buffer);
     if (got < 0 && errno == EINTR) continue;
-    if (got < 0) throw InputError(path + ": read error: " + std::strerror(errno));
+    if (got < 0) throw_os_error(path + ": read error", errno);
     if (got == 0) break;
     // The file may grow after fstat: the bound holds for what is read, too.
     if (contents.size() + static_cast<std::size_t>(got) > max_bytes) {

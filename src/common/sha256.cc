@@ -105,7 +105,7 @@ bool from_hex(std::string_view hex, Sha256Digest* digest) {
 
 std::string sha256_file_hex(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open for hashing: " + std::strerror(errno));
+  if (!in) throw_os_error(path + ": cannot open for hashing", errno);
   EvpContext context = new_context();
   std::vector<char> buffer(1 << 16);
   while (in) {

@@ -1,5 +1,5 @@
 add_library(proofline_rules
-  check.cc
+  type_check.cc
   evaluator.cc
   explain.cc
   expression.cc

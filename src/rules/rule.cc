@@ -2,12 +2,12 @@
 
 #include <set>
 
-#include "rules/check.h"
 #include "rules/evaluator.h"
 #include "rules/explain.h"
 #include "rules/expression.h"
 #include "rules/functions.h"
 #include "rules/parser.h"
+#include "rules/type_check.h"
 
 namespace proofline::rules {
 namespace {

@@ -4,10 +4,10 @@
 
 #include <string>
 
-#include "rules/check.h"
 #include "rules/evaluator.h"
 #include "rules/parser.h"
 #include "rules/rule.h"
+#include "rules/type_check.h"
 
 namespace proofline::rules::testing {
 

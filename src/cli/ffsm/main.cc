@@ -12,7 +12,9 @@ constexpr const char* kExitStatus =
     ".TP\n.B 1\nA completed study whose property does not hold (e.g. \\fBfactorize\\fR: the "
     "coefficients differ from the link-length ratios).\n"
     ".TP\n.B 2\nBad input or usage.\n"
-    ".TP\n.B 3\nAn internal error.\n";
+    ".TP\n.B 3\nAn internal error.\n"
+    ".TP\n.B 4\nThe environment or I/O failed (a full disk, a file too large, a permission, "
+    "an OS call): the input was fine; fix the machine and run again.\n";
 
 int main(int argc, char** argv) {
   CLI::App app{"ffsm: singularity analysis of a free-flying space manipulator", "ffsm"};

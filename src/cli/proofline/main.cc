@@ -16,6 +16,8 @@ constexpr const char* kExitStatus =
     ".TP\n.B 2\nBad input or usage: one line on stderr names the file, the line:column or JSON "
     "path, and what was expected.\n"
     ".TP\n.B 3\nAn internal error.\n"
+    ".TP\n.B 4\nThe environment or I/O failed (a full disk, a file too large, a permission, "
+    "an OS call): the input was fine; fix the machine and run again.\n"
     ".TP\n.B 128+N\n\\fBrun\\fR or \\fBdemo\\fR stopped by signal N; verdicts already recorded "
     "stay.\n";
 

@@ -1,5 +1,5 @@
 #pragma once
-// The static check run at registration: every name is a let or a declared metric,
+// The type checker run at registration: every name is a let or a declared metric,
 // every function exists with the right arity, and the types fit (series vs scalar
 // vs boolean), so that a typo is caught before any agent runs.
 

@@ -1,4 +1,4 @@
-#include "rules/check.h"
+#include "rules/type_check.h"
 
 #include <string>
 
