@@ -1,6 +1,7 @@
 #include "report/ledger_status.h"
 
 #include <filesystem>
+#include <optional>
 
 #include "common/input_error.h"
 #include "common/sha256.h"
@@ -13,12 +14,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-RecordedVerdict verdict_from_entry(const ledger::Entry& entry) {
+// Nothing for a record whose verdict or role is not a known name (claims/verdict.h
+// throws other_error for those): such a record never counted for any job, and
+// verify names the entry that should not be there.
+std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry) {
   RecordedVerdict verdict;
   verdict.claim_id = entry.claim_id;
   verdict.seq = entry.seq;
   try {
     verdict.record = entry.payload_json().get<claims::VerdictRecord>();
+  } catch (const nlohmann::json::other_error&) {
+    return std::nullopt;
   } catch (const nlohmann::json::exception& error) {
     throw InputError("ledger entry " + std::to_string(entry.seq) + " (verdict of claim \"" +
                      entry.claim_id + "\"): expected a verdict record, found " + error.what());
@@ -35,7 +41,7 @@ LedgerContents read_ledger_contents(ledger::Ledger& ledger) {
   claims::throw_unless_ok(ledger.ForEach([&](const ledger::Entry& entry) {
     if (entry.kind != ledger::EntryKind::kVerdict) return true;
     try {
-      contents.verdicts.push_back(verdict_from_entry(entry));
+      if (auto verdict = verdict_from_entry(entry)) contents.verdicts.push_back(*verdict);
     } catch (const InputError& error) {
       failure = error;
       return false;
