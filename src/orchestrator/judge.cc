@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <sstream>
 
 namespace proofline::orchestrator {
@@ -90,8 +91,8 @@ std::string valid_utf8(const std::string& text) {
 
 }  // namespace
 
-VerdictRecord error_record(std::string reason, VerdictRecord record) {
-  record.verdict = kError;
+claims::VerdictRecord error_record(std::string reason, claims::VerdictRecord record) {
+  record.verdict = claims::Verdict::kError;
   record.reason = std::move(reason);
   record.lets = json::object();
   record.metrics = json::object();
@@ -102,8 +103,8 @@ VerdictRecord error_record(std::string reason, VerdictRecord record) {
   return record;
 }
 
-VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& result,
-                           VerdictRecord record) {
+claims::VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& result,
+                                   claims::VerdictRecord record) {
   const rules::Rule& rule = *context.rule;
   record.provenance.agent_name = result.agent_name;
   record.provenance.agent_version = result.agent_version;
@@ -114,36 +115,37 @@ VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& re
   const bool has_top_level = !result.metrics.json.empty();
   if (has_top_level || result.variants.empty()) {
     const rules::RuleVerdict verdict = rule.evaluate(result.metrics.values);
-    record.verdict = rules::to_string(verdict.decision);
+    record.verdict = claims::verdict_of(verdict.decision);
     record.reason = with_missing(verdict.reason, result.metrics.missing, rule);
     record.lets = lets_json(verdict.lets);
     if (context.refutes_if)
       record.refutes_if = truth_json(rule.evaluate(*context.refutes_if, result.metrics.values));
   }
 
-  int counts[3] = {0, 0, 0};
+  std::map<claims::Verdict, int> counts;
   record.variants.clear();
   for (const ReportedVariant& reported : result.variants) {
-    VariantRecord variant;
+    claims::VariantRecord variant;
     variant.label = reported.label;
     variant.params = reported.params;
     variant.metrics = reported.metrics.json;
     const rules::RuleVerdict verdict = rule.evaluate(reported.metrics.values);
-    variant.verdict = rules::to_string(verdict.decision);
+    variant.verdict = claims::verdict_of(verdict.decision);
     variant.reason = with_missing(verdict.reason, reported.metrics.missing, rule);
     variant.lets = lets_json(verdict.lets);
     if (context.refutes_if)
       variant.refutes_if = truth_json(rule.evaluate(*context.refutes_if, reported.metrics.values));
-    ++counts[static_cast<int>(verdict.decision)];
+    ++counts[variant.verdict];
     record.variants.push_back(std::move(variant));
   }
 
   if (!has_top_level && !result.variants.empty()) {
     // Only variants: no decision of its own; the synthesis weighs the variants.
-    record.verdict = kInconclusive;
+    record.verdict = claims::Verdict::kInconclusive;
     record.reason = "no top-level metrics; " + std::to_string(result.variants.size()) +
-                    " variants judged: " + std::to_string(counts[0]) + " CONFIRMED, " +
-                    std::to_string(counts[1]) + " BROKEN, " + std::to_string(counts[2]) +
+                    " variants judged: " + std::to_string(counts[claims::Verdict::kConfirmed]) +
+                    " CONFIRMED, " + std::to_string(counts[claims::Verdict::kBroken]) +
+                    " BROKEN, " + std::to_string(counts[claims::Verdict::kInconclusive]) +
                     " INCONCLUSIVE";
     record.lets = json::object();
   }
@@ -170,8 +172,8 @@ std::string failure_reason(const ProcessResult& run) {
   return "unknown termination";
 }
 
-VerdictRecord judge_run(const JudgeContext& context, const ProcessResult& run,
-                        VerdictRecord record) {
+claims::VerdictRecord judge_run(const JudgeContext& context, const ProcessResult& run,
+                                claims::VerdictRecord record) {
   record.provenance.exit_status = run.exit_status();
   record.provenance.start_time = iso_utc(run.start_time);
   record.provenance.end_time = iso_utc(run.end_time);

@@ -9,18 +9,18 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/build_info.h"
 #include "common/input_error.h"
-#include "orchestrator/runner.h"
 #include "plot/svg_plot.h"
 #include "report/explanation.h"
 
 namespace proofline::report {
 namespace {
 
+using claims::RegisteredClaim;
+using claims::RegisteredVersion;
+using claims::VerdictRecord;
 using nlohmann::json;
-using orchestrator::RegisteredClaim;
-using orchestrator::RegisteredVersion;
-using orchestrator::VerdictRecord;
 
 // ---------------------------------------------------------------- formatting
 
@@ -117,8 +117,8 @@ const RegisteredClaim* find_claim(const LedgerContents& contents, const std::str
 }
 
 std::string job_label(const JobStatus& job) {
-  return (job.role == "rebuild" ? "rebuilds[" : "skeptics[") + std::to_string(job.roster_index) +
-         "] " + job.agent;
+  return (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") +
+         std::to_string(job.roster_index) + "] " + job.agent;
 }
 
 // ------------------------------------------------------------------ plots
@@ -184,9 +184,9 @@ std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus&
   for (const JobStatus& job : status.jobs) {
     if (!job.verdict) continue;
     add_curves(job.verdict->record.metrics, job_label(job), job.agent);
-    for (const orchestrator::VariantRecord& variant : job.verdict->record.variants) {
+    for (const claims::VariantRecord& variant : job.verdict->record.variants) {
       add_curves(variant.metrics, variant.label, variant.label,
-                 (job.role == "rebuild" ? "rebuilds[" : "skeptics[") +
+                 (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") +
                      std::to_string(job.roster_index) + "]");
     }
   }
@@ -308,8 +308,9 @@ class Writer {
       out_ << "| [" << markdown_text(status.id) << "](#" << anchor_of(status.id) << ") | **"
            << status.status << "**" << amended_marker(status) << " | " << ancestors_cell(status)
            << " | "
-           << markdown_text(status.rebuilds.verdict.empty() ? "—" : status.rebuilds.verdict) << " "
-           << status.rebuilds.agree << "/" << status.rebuilds.total << " | "
+           << markdown_text(status.rebuilds.verdict_name().empty() ? "—"
+                                                                   : status.rebuilds.verdict_name())
+           << " " << status.rebuilds.agree << "/" << status.rebuilds.total << " | "
            << status.skeptics.refuted << "/" << status.skeptics.total << " | "
            << (status.stale ? "yes" : "no") << " | " << origin << " |\n";
     }
@@ -343,9 +344,9 @@ class Writer {
       if (!judged) continue;
       try {
         ClaimInput old;
-        old.claim = orchestrator::claim_from_registered(*claim, version);
+        old.claim = claims::claim_from_registered(*claim, version);
         old.version = version.version;
-        earlier.emplace_back(&version, synthesize({old}, verdicts).front().status);
+        earlier.emplace_back(&version, to_string(synthesize({old}, verdicts).front().status));
       } catch (const std::exception&) {
         earlier.emplace_back(&version, "(rule no longer compiles)");
       }
@@ -384,8 +385,9 @@ class Writer {
     out_ << "<a id=\"" << anchor_of(status.id) << "\"></a>\n\n";
     out_ << "## " << markdown_text(status.id) << ": " << markdown_text(title) << "\n\n";
     out_ << "**" << status.status << "** — rebuilds "
-         << markdown_text(status.rebuilds.verdict.empty() ? "none" : status.rebuilds.verdict) << " "
-         << status.rebuilds.agree << "/" << status.rebuilds.total << ", skeptics refuting "
+         << markdown_text(status.rebuilds.verdict_name().empty() ? "none"
+                                                                 : status.rebuilds.verdict_name())
+         << " " << status.rebuilds.agree << "/" << status.rebuilds.total << ", skeptics refuting "
          << status.skeptics.refuted << "/" << status.skeptics.total << ", version "
          << status.version << (status.stale ? ", **stale**" : "") << ".\n\n";
     for (const std::string& reason : status.reasons) out_ << "- " << markdown_text(reason) << "\n";
@@ -466,15 +468,15 @@ class Writer {
         heading = true;
       }
       out_ << "- " << markdown_text(job_label(job)) << ": ";
-      if (job.role == "skeptic" && !record.variants.empty()) {
+      if (job.role == claims::Role::kSkeptic && !record.variants.empty()) {
         out_ << markdown_text(variants_summary(record))
              << "; refutes: " << (job.refutes ? "**yes**" : "no");
         for (const std::string& why : job.refutations) out_ << " (" << markdown_text(why) << ")";
         out_ << "\n";
         continue;
       }
-      out_ << "**" << markdown_text(record.verdict) << "**";
-      if (record.verdict == orchestrator::kError) {
+      out_ << "**" << markdown_text(claims::to_string(record.verdict)) << "**";
+      if (record.verdict == claims::Verdict::kError) {
         out_ << " — " << markdown_text(record.reason) << "\n";
         continue;
       }
@@ -483,7 +485,8 @@ class Writer {
           out_ << "; " << markdown_text(text);
         }
       }
-      if (job.role == "skeptic") out_ << "; refutes: " << (job.refutes ? "**yes**" : "no");
+      if (job.role == claims::Role::kSkeptic)
+        out_ << "; refutes: " << (job.refutes ? "**yes**" : "no");
       out_ << "\n";
     }
     if (heading) out_ << "\n";
@@ -503,15 +506,16 @@ class Writer {
       }
       const VerdictRecord& record = job.verdict->record;
       std::string refutes;
-      if (job.role == "skeptic") {
+      if (job.role == claims::Role::kSkeptic) {
         refutes = job.refutes ? "**yes**" : "no";
         for (const std::string& why : job.refutations) refutes += ": " + markdown_text(why);
       }
       const std::string params = record.params.dump();
       if (params.size() > kLongParams) long_params.emplace_back(job_label(job), params);
-      const std::string verdict = job.role == "skeptic" && !record.variants.empty()
-                                      ? markdown_text(variants_summary(record))
-                                      : "**" + markdown_text(record.verdict) + "**";
+      const std::string verdict =
+          job.role == claims::Role::kSkeptic && !record.variants.empty()
+              ? markdown_text(variants_summary(record))
+              : "**" + markdown_text(claims::to_string(record.verdict)) + "**";
       out_ << (params.size() > kLongParams ? std::string("see below") : code(params)) << " | "
            << verdict << " | " << markdown_text(needed_reason(record.reason, used_)) << " | "
            << lets_text(record.lets) << " | " << refutes << " | " << job.verdict->seq << " |\n";
@@ -590,9 +594,9 @@ class Writer {
       out_ << "#### " << markdown_text(job_label(job)) << "\n\n";
       out_ << "| variant | params | verdict | reason | key values | refutes_if |\n";
       out_ << "|---|---|---|---|---|---|\n";
-      for (const orchestrator::VariantRecord& variant : job.verdict->record.variants) {
+      for (const claims::VariantRecord& variant : job.verdict->record.variants) {
         out_ << "| " << markdown_text(variant.label) << " | " << code(variant.params.dump())
-             << " | " << markdown_text(variant.verdict) << " | "
+             << " | " << markdown_text(claims::to_string(variant.verdict)) << " | "
              << markdown_text(needed_reason(variant.reason, used_)) << " | "
              << lets_text(variant.lets) << " | " << json_value_text(variant.refutes_if) << " |\n";
       }
@@ -638,7 +642,7 @@ class Writer {
             "| entry |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const JobStatus& job : status.jobs) {
       if (!job.verdict) continue;
-      const orchestrator::Provenance& p = job.verdict->record.provenance;
+      const claims::Provenance& p = job.verdict->record.provenance;
       // A job shows a model only when it has one: it names it, or it is a built agent
       // (which reads the default robot model); a user's own agent gets none shown.
       const bool has_model =
@@ -780,14 +784,14 @@ void write_claims_report(const std::string& path, const ReportInput& input,
   write_file_atomically(path, report.markdown);
 }
 
-ReportInput gather_report_input(ledger::Ledger& ledger, const orchestrator::PlanOptions& options) {
+ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOptions& options) {
   ReportInput input;
   input.contents = read_ledger_contents(ledger);
   input.statuses = synthesize(claim_inputs(input.contents, options), input.contents.verdicts);
-  orchestrator::throw_unless_ok(ledger.CurrentHead(&input.head));
+  claims::throw_unless_ok(ledger.CurrentHead(&input.head));
   input.ledger_path = ledger.path();
   input.generated_time = utc_now();
-  input.project_commit = orchestrator::project_commit();
+  input.project_commit = proofline::project_commit();
   return input;
 }
 

@@ -22,19 +22,16 @@
 #include <string>
 #include <vector>
 
-#include "orchestrator/claim.h"
-#include "orchestrator/plan.h"
-#include "orchestrator/verdict_record.h"
+#include "claims/claim.h"
+#include "claims/plan.h"
+#include "claims/verdict_record.h"
 
 namespace proofline::report {
 
-inline constexpr const char* kContested = "CONTESTED";
-inline constexpr const char* kIncomplete = "INCOMPLETE";
-
 /// One registered claim as the synthesis needs it.
 struct ClaimInput {
-  orchestrator::Claim claim;  // its latest registered version
-  int version = 1;            // that version's number
+  claims::Claim claim;  // its latest registered version
+  int version = 1;      // that version's number
   /// Hash of the claim file now on disk at claim.source_path; empty when not
   /// checked (e.g. the file is gone).
   std::string disk_hash;
@@ -42,19 +39,19 @@ struct ClaimInput {
   std::string disk_problem;
   /// The jobs the latest version plans to now (plan.h), to detect agents or models
   /// whose hash changed since their verdict. Empty: not checked.
-  std::vector<orchestrator::Job> planned;
+  std::vector<claims::Job> planned;
 };
 
 /// A verdict entry of the ledger.
 struct RecordedVerdict {
   std::string claim_id;  // the entry's claim id
   std::uint64_t seq = 0;
-  orchestrator::VerdictRecord record;
+  claims::VerdictRecord record;
 };
 
 /// What the synthesis concluded about one job of the latest version.
 struct JobStatus {
-  std::string role;  // "rebuild" | "skeptic"
+  claims::Role role = claims::Role::kRebuild;
   int roster_index = 0;
   std::string agent;
   /// The newest verdict of this job for the latest version, if any.
@@ -66,12 +63,15 @@ struct JobStatus {
 struct ClaimStatus {
   std::string id;
   int version = 1;
-  std::string status;                // CONFIRMED | BROKEN | INCONCLUSIVE | CONTESTED | INCOMPLETE
+  claims::ClaimState status = claims::ClaimState::kIncomplete;
   std::vector<std::string> reasons;  // why that status
   struct Rebuilds {
-    /// The most common rebuild verdict; "SPLIT" for a tie between CONFIRMED and
-    /// BROKEN; empty when no rebuild has a verdict.
-    std::string verdict;
+    /// The most common rebuild verdict; empty when no rebuild has a verdict, and on
+    /// a tie between CONFIRMED and BROKEN (`split`).
+    std::optional<claims::Verdict> verdict;
+    bool split = false;
+    /// "SPLIT", the verdict's name, or "" when none.
+    std::string verdict_name() const;
     int agree = 0;  // rebuilds with that verdict
     int total = 0;  // rebuilds in the roster
   } rebuilds;

@@ -4,12 +4,12 @@
 #include <memory>
 #include <set>
 
+#include "claims/claim_registry.h"
 #include "cli/command_registry.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "ledger_access.h"
-#include "orchestrator/claim_registry.h"
 #include "report/gating.h"
 #include "report/ledger_status.h"
 #include "report/synthesis.h"
@@ -30,7 +30,8 @@ void print_text(const std::vector<report::ClaimStatus>& statuses) {
   for (const report::ClaimStatus& status : statuses) {
     std::cout << status.id << ": " << status.status << " (version " << status.version
               << "); rebuilds "
-              << (status.rebuilds.verdict.empty() ? std::string("-") : status.rebuilds.verdict)
+              << (status.rebuilds.verdict_name().empty() ? std::string("-")
+                                                         : status.rebuilds.verdict_name())
               << " " << status.rebuilds.agree << "/" << status.rebuilds.total << "; skeptics "
               << status.skeptics.refuted << "/" << status.skeptics.total << " refute"
               << (status.stale ? "; STALE" : "") << "\n";
@@ -67,7 +68,7 @@ void run_status(const StatusArgs& args) {
   std::unique_ptr<ledger::Ledger> ledger =
       open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified);
   const std::vector<report::ClaimStatus> statuses =
-      report::current_statuses(*ledger, orchestrator::PlanOptions{});
+      report::current_statuses(*ledger, claims::PlanOptions{});
   if (!args.json) {
     print_text(statuses);
     apply_gate(args, statuses);
