@@ -25,6 +25,7 @@
 #include "orchestrator/judge.h"
 #include "orchestrator/plan.h"
 #include "orchestrator/process.h"
+#include "orchestrator/run_plan.h"
 #include "orchestrator/runner.h"
 
 extern char** environ;
@@ -136,13 +137,10 @@ void BM_RunJobs(benchmark::State& state) {
   std::unique_ptr<ledger::Ledger> ledger;
   if (!ledger::Ledger::Open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
     state.SkipWithError("cannot open the ledger");
-  PlanOptions plan;
-  plan.default_model_path = default_model_path_in(directory);
-  plan.default_model_sha256 = sha256_hex(models::default_model_xml());
-  plan.use_default_agent_directories = false;
   // Each iteration has its own run directory, so the planned model is this file,
   // which each job copies at launch.
-  std::ofstream(plan.default_model_path, std::ios::binary) << models::default_model_xml();
+  PlanOptions plan = plan_options_for_run(directory);
+  plan.use_default_agent_directories = false;
   const std::vector<ClaimJobs> work{{claim, plan_jobs(claim, 1, plan)}};
   RunOptions options;
   options.jobs = 1;

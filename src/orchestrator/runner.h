@@ -1,24 +1,16 @@
 #pragma once
-// Running planned jobs and recording their verdicts (DESIGN §1, agents/PROTOCOL.md).
+// Running planned jobs and recording their verdicts (DESIGN §1, agents/PROTOCOL.md):
+// the options and summary of a run, and run_jobs(), the run loop (run_loop.h) over
+// local processes (local_executor.h). The Slurm executor (slurm_executor.h) runs the
+// same loop over batch jobs.
 //
-// The runner keeps up to `jobs` agents running at once (a ProcessSet serviced from
-// the calling thread), each in a private directory of its own holding its own copies
-// of job.json and of the model and a work/ subdirectory (its cwd, HOME and TMPDIR),
-// and, unless `confine` is off, confined (src/sandbox/sandbox.h): it can write only
-// its work/, read neither the protected paths nor the run directory beyond its own
-// inputs, and leaves no process behind. The agent binary, the model copy and the job
-// document are hashed at launch and recorded in provenance; an agent or model that
-// changed since planning is an ERROR for that job, without running it. It appends
-// one verdict entry per finished job to the ledger at once, so an interrupted run
-// loses only the jobs that were still running. A job is skipped when the ledger
-// already holds a verdict other than ERROR with the same inputs_key for the same
-// claim version (an ERROR is not a measurement, so it is retried); `force` runs
-// everything again.
-//
-// SIGINT, SIGTERM and SIGHUP during run_jobs() stop the launching of new jobs, kill the
+// A job is skipped when the ledger already holds a verdict other than ERROR with the
+// same inputs_key for the same claim version (an ERROR is not a measurement, so it is
+// retried); `force` runs everything again. One verdict entry is appended per finished
+// job at once, so an interrupted run loses only the jobs that were still running.
+// SIGINT, SIGTERM and SIGHUP during a run stop the launching of new jobs, kill the
 // running agents' process groups and return with `interrupted` set; verdicts
-// already appended stay, and a rerun completes the rest. The previous handlers are
-// restored on return.
+// already appended stay, and a rerun completes the rest.
 
 #include <chrono>
 #include <cstddef>
@@ -87,11 +79,6 @@ struct RunSummary {
   std::chrono::steady_clock::duration elapsed{};
 };
 
-/// The run directory's name for the embedded default model, and its path under
-/// `run_directory`. plan_jobs() gets it through PlanOptions; run_jobs() writes
-/// the file there only when a job uses it.
-std::string default_model_path_in(const std::string& run_directory);
-
 /// Creates a fresh run directory under `parent` (empty: $TMPDIR, else /tmp) and
 /// returns its absolute path. Throws InputError naming the directory on failure.
 std::string make_run_directory(const std::string& parent);
@@ -102,7 +89,8 @@ std::string make_run_directory(const std::string& parent);
 /// later are unreachable anyway (sandbox.h: a partly granted directory).
 std::vector<std::string> ledger_protected_paths(const std::string& ledger_path);
 
-/// Runs every job not already recorded; appends one verdict entry per finished
+/// Runs every job not already recorded on this host (run_claims() over a
+/// LocalExecutor in options.run_directory); appends one verdict entry per finished
 /// job (kind verdict, the job's claim id, payload to_json(VerdictRecord)).
 /// Throws InputError if the ledger refuses an append (running agents are killed).
 RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,

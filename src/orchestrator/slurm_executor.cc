@@ -1,5 +1,6 @@
 #include "orchestrator/slurm_executor.h"
 
+#include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -7,21 +8,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <optional>
-#include <set>
+#include <iterator>
+#include <limits>
 #include <sstream>
-#include <thread>
 
-#include "common/atomic_file.h"
 #include "common/input_error.h"
-#include "models/default_model.h"
-#include "orchestrator/judge.h"
+#include "common/sha256.h"
 #include "orchestrator/process.h"
-#include "orchestrator/progress_line.h"
-#include "orchestrator/spool.h"
-#include "orchestrator/stop_signals.h"
-#include "orchestrator/verdict_recording.h"
+#include "orchestrator/run_loop.h"
 
 namespace proofline::orchestrator {
 namespace {
@@ -84,188 +78,145 @@ std::string client_failure(const std::string& name, const ProcessResult& run) {
   return detail.empty() ? why : why + ": " + detail;
 }
 
-// ---------------------------------------------------------------------------
-// The queue as squeue reports it.
-
-struct QueueEntry {
-  std::string name;
-  std::string state;   // PENDING, RUNNING, COMPLETED, CANCELLED, NODE_FAIL, ...
-  std::string reason;  // squeue %r
-};
-
-bool is_active(const std::string& state) {
-  static const std::set<std::string> active = {
-      "PENDING",     "RUNNING",      "CONFIGURING", "COMPLETING", "SUSPENDED", "REQUEUED",
-      "REQUEUE_FED", "REQUEUE_HOLD", "RESIZING",    "SIGNALING",  "STAGE_OUT", "STOPPED"};
-  return active.count(state) > 0;
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
-bool is_node_failure(const std::string& state) {
-  return state == "NODE_FAIL" || state == "BOOT_FAIL" || state == "PREEMPTED";
-}
-
-// Every job of ours Slurm still remembers (finished ones for MinJobAge), by id.
-// `squeue --jobs` is not used: it fails outright when every id has been purged.
-std::map<std::int64_t, QueueEntry> query_queue(const SlurmTools& tools) {
-  const ProcessResult run =
-      run_client(tools.squeue, {"--noheader", "--me", "--states=all", "--format=%i|%T|%r|%j"});
-  if (run.termination != Termination::kExited || run.exit_code != 0) {
-    throw InputError("cannot read the Slurm queue: " + client_failure("squeue", run));
-  }
-  std::map<std::int64_t, QueueEntry> queue;
-  std::stringstream lines(run.stdout_text);
+// `scontrol show config` says "MaxArraySize            = 1001".
+std::size_t max_array_size_of(const std::string& config) {
+  std::stringstream lines(config);
   std::string line;
   while (std::getline(lines, line)) {
-    std::stringstream fields(line);
-    std::string id, state, reason, name;
-    if (!std::getline(fields, id, '|') || !std::getline(fields, state, '|') ||
-        !std::getline(fields, reason, '|') || !std::getline(fields, name)) {
-      continue;
-    }
-    // Array tasks ("123_4") and heterogeneous components are never ours.
-    if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos) continue;
-    queue[std::stoll(id)] = QueueEntry{name, state, reason};
+    if (line.compare(0, 12, "MaxArraySize") != 0) continue;
+    const std::string value = trimmed(line.substr(line.find('=') + 1));
+    if (!value.empty() && value.find_first_not_of("0123456789") == std::string::npos)
+      return std::max<std::size_t>(1, std::stoull(value));
   }
-  return queue;
+  return 1001;  // Slurm's default
 }
 
-// ---------------------------------------------------------------------------
-
-// A job's name in the queue: recognisable, and tied to its inputs_key so that a
-// rerun can tell its own live jobs from a recycled job id.
-std::string slurm_job_name(const Job& job) { return "proofline-" + job.inputs_key.substr(0, 16); }
+}  // namespace
 
 // One job as the run follows it.
-struct Tracked {
-  const Job* job = nullptr;
-  std::size_t claim_index = 0;
-  Submission submission;
-  std::optional<Clock::time_point> gone_since;  // when the current job left the queue
-  bool done = false;
+struct SlurmExecutor::Tracked {
+  ExecutorJob given;
+  std::optional<TaskId> task;  // the task it runs as; none while waiting for submission
+  std::string name;            // that task's array's job name
+  std::size_t attempts = 0;
+  std::optional<Clock::time_point> gone_since;  // when the task left the queue
 };
 
-class SlurmRun {
- public:
-  SlurmRun(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger, const RunOptions& options,
-           const SlurmOptions& slurm, SlurmTools tools)
-      : work_(work),
-        ledger_(ledger),
-        options_(options),
-        slurm_(slurm),
-        tools_(std::move(tools)),
-        spool_(slurm_spool_directory(slurm)) {}
-
-  RunSummary run();
-
- private:
-  void prepare();
-  void start(Tracked& tracked, const std::map<std::int64_t, QueueEntry>& queue);
-  void submit(Tracked& tracked);
-  void poll(const std::map<std::int64_t, QueueEntry>& queue);
-  void ingest(Tracked& tracked, const SpoolResult& result);
-  void record_error(Tracked& tracked, const std::string& reason);
-  void append(Tracked& tracked, const VerdictRecord& verdict);
-  void show_progress();
-  std::string batch_output_line(std::int64_t slurm_job_id) const;
-
-  const std::vector<ClaimJobs>& work_;
-  ledger::Ledger& ledger_;
-  const RunOptions& options_;
-  const SlurmOptions& slurm_;
-  const SlurmTools tools_;
-  const Spool spool_;
-  std::vector<CompiledClaim> compiled_;
-  std::vector<PriorVerdicts> priors_;
-  std::vector<Tracked> tracked_;
-  std::string run_directory_;
-  bool model_written_ = false;
-  RunSummary summary_;
-  Clock::time_point started_ = Clock::now();
-  std::optional<ProgressLine> progress_;  // from prepare() on, when the total is known
-};
-
-void SlurmRun::prepare() {
-  run_directory_ = options_.run_directory.empty() ? slurm_run_directory(slurm_)
-                                                  : fs::absolute(options_.run_directory).string();
-  summary_.run_directory = run_directory_;
-  std::error_code error;
-  fs::create_directories(run_directory_, error);
-  if (error)
-    throw InputError(run_directory_ + ": cannot create the run directory: " + error.message());
-
-  for (std::size_t c = 0; c < work_.size(); ++c) {
-    const Claim& claim = work_[c].claim;
-    compiled_.push_back(compile_claim(claim));
-    priors_.push_back(prior_verdicts(ledger_, claim.id));
-  }
-  for (std::size_t c = 0; c < work_.size(); ++c) {
-    for (const Job& job : work_[c].jobs) {
-      ++summary_.planned;
-      const auto prior = priors_[c].find({job.claim_version, job.inputs_key});
-      if (!options_.force && prior != priors_[c].end() && prior->second.measured) {
-        ++summary_.skipped;
-        if (options_.on_job) options_.on_job(job, skipped_record(job, prior->second), true);
-        continue;
-      }
-      Tracked tracked;
-      tracked.job = &job;
-      tracked.claim_index = c;
-      tracked_.push_back(std::move(tracked));
+SlurmExecutor::SlurmExecutor(const RunOptions& options, const SlurmOptions& slurm, SlurmTools tools)
+    : options_(options),
+      slurm_(slurm),
+      tools_(std::move(tools)),
+      spool_(slurm_spool_directory(slurm)) {
+  for (const ArraySubmission& array : spool_.array_submissions()) {
+    for (std::size_t i = 0; i < array.inputs_keys.size(); ++i) {
+      Attempts& attempts = attempts_[array.inputs_keys[i]];
+      attempts.task = TaskId{array.array_job_id, static_cast<int>(i)};
+      attempts.name = array.name;
+      ++attempts.count;
     }
   }
-  progress_.emplace(options_.progress, tracked_.size(), "in Slurm");
+  // Without accounting storage sacct fails ("Slurm accounting storage is disabled").
+  sacct_usable_ =
+      !tools_.sacct.empty() &&
+      run_client(tools_.sacct, {"--noheader", "--allocations", "--starttime=now", "--format=JobID"})
+              .exit_status() == 0;
 }
 
-// A job enters the run: from a result already in the spool, from a batch job
-// still in the queue, or by a new submission.
-void SlurmRun::start(Tracked& tracked, const std::map<std::int64_t, QueueEntry>& queue) {
-  const Job& job = *tracked.job;
-  if (!job.problem.empty()) return record_error(tracked, job.problem);  // agent or model gone
+SlurmExecutor::~SlurmExecutor() = default;
+
+std::size_t SlurmExecutor::capacity() const { return std::numeric_limits<std::size_t>::max(); }
+
+// A job enters the run: from a result already in the spool, from a task still in
+// the queue, or by a new submission at the next poll.
+void SlurmExecutor::start(const ExecutorJob& given) {
+  const Job& job = *given.job;
+  auto tracked = std::make_unique<Tracked>();
+  tracked->given = given;
   if (auto result =
           spool_.take_result(job.inputs_key, options_.stdout_limit, options_.stderr_tail_limit)) {
-    ingest(tracked, *result);
-    return;
+    return ingest(*tracked, *result);
   }
-  const PriorVerdicts& priors = priors_[tracked.claim_index];
-  const auto prior = priors.find({job.claim_version, job.inputs_key});
-  const bool any_verdict = prior != priors.end() && prior->second.any;
+  const bool any_verdict = given.prior && given.prior->any;
   if (!any_verdict && !options_.force) {
     // A previous writer took this result and died before appending its verdict.
     if (auto orphan = spool_.ingested_result(job.inputs_key, options_.stdout_limit,
                                              options_.stderr_tail_limit)) {
-      ingest(tracked, *orphan);
-      return;
+      return ingest(*tracked, *orphan);
     }
   }
-  if (auto submission = spool_.read_submission(job.inputs_key)) {
-    tracked.submission = *submission;
-    // Adopt the previous run's batch job while it is queued or running, or when it
-    // ended and no verdict was recorded for it; a job whose ERROR is in the ledger is
-    // being retried, so it is submitted afresh.
-    const auto entry = queue.find(
-        tracked.submission.slurm_job_ids.empty() ? -1 : tracked.submission.slurm_job_ids.back());
-    if (entry != queue.end() && entry->second.name == slurm_job_name(job) &&
-        (is_active(entry->second.state) || !any_verdict)) {
+  const std::uint64_t ticket = given.ticket;
+  const auto attempts = attempts_.find(job.inputs_key);
+  if (attempts != attempts_.end() && attempts->second.task) {
+    tracked->task = attempts->second.task;
+    tracked->name = attempts->second.name;
+    tracked->attempts = attempts->second.count;
+    // Adopt the previous run's task while it is queued or running, or when it ended
+    // and no verdict was recorded for it; a job whose ERROR is in the ledger is being
+    // retried, so it is submitted afresh.
+    if (!initial_states_) {
+      std::vector<TaskId> known;
+      for (const auto& [key, latest] : attempts_) known.push_back(*latest.task);
+      initial_states_ = read_states(known);
+    }
+    const auto entry = initial_states_->find(*tracked->task);
+    if (entry != initial_states_->end() && entry->second.name == tracked->name &&
+        (is_active_state(entry->second.state) || !any_verdict)) {
+      tracked_.emplace(ticket, std::move(tracked));
       return;
     }
-  } else {
-    tracked.submission.inputs_key = job.inputs_key;
-    tracked.submission.claim_id = job.claim_id;
+    tracked->task.reset();
   }
-  submit(tracked);
+  tracked_.emplace(ticket, std::move(tracked));
+  waiting_.push_back(ticket);
 }
 
-void SlurmRun::submit(Tracked& tracked) {
-  const Job& job = *tracked.job;
-  if (job.model_path == default_model_path_in(run_directory_) && !model_written_ &&
-      !fs::exists(job.model_path)) {
-    write_file_atomically(job.model_path, models::default_model_xml());
-    model_written_ = true;
+std::size_t SlurmExecutor::array_size_limit() {
+  if (slurm_.max_array_size > 0) return slurm_.max_array_size;
+  if (max_array_size_ == 0) {
+    const ProcessResult config = run_client(tools_.scontrol, {"show", "config"});
+    if (config.termination != Termination::kExited || config.exit_code != 0)
+      throw InputError("cannot read the Slurm configuration: " +
+                       client_failure("scontrol show config", config));
+    max_array_size_ = max_array_size_of(config.stdout_text);
   }
-  spool_.write_job_document(job.inputs_key, job_document(job));
+  return max_array_size_;
+}
+
+void SlurmExecutor::submit_waiting() {
+  if (waiting_.empty()) return;
+  const std::size_t chunk = array_size_limit();
+  for (std::size_t first = 0; first < waiting_.size(); first += chunk) {
+    const std::size_t last = std::min(waiting_.size(), first + chunk);
+    submit_array(std::vector<std::uint64_t>(waiting_.begin() + first, waiting_.begin() + last));
+  }
+  waiting_.clear();
+}
+
+// Stages every job's files, flushes them once, and submits them as one array whose
+// task I runs the I-th.
+void SlurmExecutor::submit_array(const std::vector<std::uint64_t>& tickets) {
+  ArraySubmission array;
+  for (std::uint64_t ticket : tickets) {
+    const Job& job = *tracked_.at(ticket)->given.job;
+    spool_.stage_job(job.inputs_key, job_document(job), job.executable);
+    array.inputs_keys.push_back(job.inputs_key);
+  }
+  array.submitted_ns = now_ns();
+  std::string identity = std::to_string(array.submitted_ns);
+  for (const std::string& key : array.inputs_keys) identity += "\n" + key;
+  array.name = "proofline-" + sha256_hex(identity).substr(0, 16);
+  const std::string manifest = spool_.write_manifest(array.name, array.inputs_keys);
+  spool_.flush();
 
   std::vector<std::string> args = {"--parsable",
-                                   "--job-name=" + slurm_job_name(job),
+                                   "--job-name=" + array.name,
+                                   "--array=0-" + std::to_string(tickets.size() - 1),
                                    "--output=" + spool_.slurm_output_pattern(),
                                    "--chdir=" + spool_.directory(),
                                    "--no-requeue",
@@ -276,80 +227,156 @@ void SlurmRun::submit(Tracked& tracked) {
   for (const std::string& arg : slurm_.sbatch_arguments) args.push_back(arg);
   const long long timeout_ms = options_.timeout.count() > 0 ? options_.timeout.count() : 0;
   args.insert(args.end(),
-              {spool_.batch_script_path(), spool_.directory(), job.inputs_key, job.executable,
+              {spool_.batch_script_path(), spool_.directory(), "--array", manifest,
                std::to_string(timeout_ms), std::to_string(options_.kill_grace.count())});
 
   const ProcessResult run = run_client(tools_.sbatch, args);
+  ++submissions_;
   const std::string printed = trimmed(run.stdout_text);
   const std::string id_text = printed.substr(0, printed.find(';'));  // "ID" or "ID;CLUSTER"
   if (run.termination != Termination::kExited || run.exit_code != 0 || id_text.empty() ||
-      id_text.find_first_not_of("0123456789") != std::string::npos) {
-    throw InputError("cannot submit " + job.claim_id + " " + job.roster_label() + ": " +
-                     client_failure("sbatch", run));
+      id_text.size() > 18 || id_text.find_first_not_of("0123456789") != std::string::npos) {
+    const Job& first = *tracked_.at(tickets.front())->given.job;
+    throw InputError("cannot submit " + std::to_string(tickets.size()) + " job" +
+                     (tickets.size() == 1 ? "" : "s") + " (the first " + first.claim_id + " " +
+                     first.roster_label() + "): " + client_failure("sbatch", run));
   }
-  tracked.submission.slurm_job_ids.push_back(std::stoll(id_text));
-  spool_.write_submission(tracked.submission);
-  tracked.gone_since.reset();
+  array.array_job_id = std::stoll(id_text);
+  spool_.write_array_submission(array);
+  for (std::size_t i = 0; i < tickets.size(); ++i) {
+    Tracked& tracked = *tracked_.at(tickets[i]);
+    tracked.task = TaskId{array.array_job_id, static_cast<int>(i)};
+    tracked.name = array.name;
+    ++tracked.attempts;
+    tracked.gone_since.reset();
+    Attempts& attempts = attempts_[array.inputs_keys[i]];
+    attempts.task = tracked.task;
+    attempts.name = array.name;
+    attempts.count = tracked.attempts;
+  }
 }
 
-void SlurmRun::poll(const std::map<std::int64_t, QueueEntry>& queue) {
-  for (Tracked& tracked : tracked_) {
-    if (tracked.done) continue;
-    const Job& job = *tracked.job;
-    if (tracked.submission.slurm_job_ids.empty()) continue;
-    const std::int64_t id = tracked.submission.slurm_job_ids.back();
-    const auto entry = queue.find(id);
-    const bool listed = entry != queue.end() && entry->second.name == slurm_job_name(job);
-    const std::string state = listed ? entry->second.state : "";
+// squeue's states, and sacct's for `wanted` tasks squeue no longer lists (Slurm
+// forgets a finished job MinJobAge after it ended; accounting keeps it).
+TaskStates SlurmExecutor::read_states(const std::vector<TaskId>& wanted) {
+  const ProcessResult queue = run_client(
+      tools_.squeue,
+      std::vector<std::string>(std::begin(kSqueueArguments), std::end(kSqueueArguments)));
+  if (queue.termination != Termination::kExited || queue.exit_code != 0)
+    throw InputError("cannot read the Slurm queue: " + client_failure("squeue", queue));
+  TaskStates states = parse_squeue(queue.stdout_text);
+  if (!sacct_usable_) return states;
+  std::set<std::int64_t> arrays;
+  for (const TaskId& task : wanted) {
+    if (states.count(task) == 0) arrays.insert(task.first);
+  }
+  if (arrays.empty()) return states;
+  std::string ids;
+  for (std::int64_t id : arrays) ids += (ids.empty() ? "" : ",") + std::to_string(id);
+  const ProcessResult accounting =
+      run_client(tools_.sacct, {"--noheader", "--parsable2", "--allocations", "--jobs=" + ids,
+                                std::string("--format=") + kSacctFormat});
+  if (accounting.termination != Termination::kExited || accounting.exit_code != 0) {
+    sacct_usable_ = false;  // squeue alone from now on
+    return states;
+  }
+  for (auto& [task, state] : parse_sacct(accounting.stdout_text)) states.emplace(task, state);
+  return states;
+}
 
+std::vector<AgentOutcome> SlurmExecutor::poll(std::chrono::milliseconds max_wait, int wake_fd) {
+  submit_waiting();
+  if (ready_.empty() && last_query_) {
+    const auto since = Clock::now() - *last_query_;
+    if (since < slurm_.poll_interval) {
+      const auto wait = std::min<Clock::duration>(slurm_.poll_interval - since, max_wait);
+      struct pollfd fd {
+        wake_fd, POLLIN, 0
+      };
+      ::poll(&fd, wake_fd >= 0 ? 1 : 0,
+             static_cast<int>(std::chrono::ceil<std::chrono::milliseconds>(wait).count()));
+      if (Clock::now() - *last_query_ < slurm_.poll_interval) return {};
+    }
+  }
+  if (ready_.empty()) {
+    std::vector<TaskId> wanted;
+    std::vector<std::uint64_t> tickets;
+    for (const auto& [ticket, tracked] : tracked_) {
+      tickets.push_back(ticket);
+      if (tracked->task) wanted.push_back(*tracked->task);
+    }
+    const TaskStates states = read_states(wanted);
+    last_query_ = Clock::now();
+    const std::vector<std::string> keys = spool_.committed_keys();
+    const std::set<std::string> committed(keys.begin(), keys.end());
+    for (std::uint64_t ticket : tickets) {
+      const auto found = tracked_.find(ticket);
+      if (found != tracked_.end()) check(*found->second, states, committed);
+    }
+    submit_waiting();  // resubmissions after node failures
+  }
+  std::vector<AgentOutcome> outcomes = std::move(ready_);
+  ready_.clear();
+  return outcomes;
+}
+
+void SlurmExecutor::check(Tracked& tracked, const TaskStates& states,
+                          const std::set<std::string>& committed) {
+  if (!tracked.task) return;  // waiting for its submission
+  const Job& job = *tracked.given.job;
+  const TaskId task = *tracked.task;
+  const auto entry = states.find(task);
+  const bool listed = entry != states.end() && entry->second.name == tracked.name;
+  const std::string state = listed ? entry->second.state : "";
+  const std::string task_job = "Slurm job " + task_text(task);
+
+  if (committed.count(job.inputs_key) > 0) {
     if (auto result =
             spool_.take_result(job.inputs_key, options_.stdout_limit, options_.stderr_tail_limit)) {
       // The batch script commits nothing once it is signalled; a result that still
       // raced past scancel is the agent killed under us, not a measurement.
       if (state == "CANCELLED" && result->run.termination != Termination::kExited) {
-        record_error(tracked, "Slurm job " + std::to_string(result->slurm_job_id) +
-                                  " was cancelled (scancel) before the agent finished");
-      } else {
-        ingest(tracked, *result);
+        return fail(tracked, task_job + " was cancelled (scancel) before the agent finished");
       }
-      continue;
-    }
-    if (listed && is_active(state)) {
-      tracked.gone_since.reset();
-      continue;
-    }
-    // Finished without a result so far: give the file system a moment.
-    if (!tracked.gone_since) tracked.gone_since = Clock::now();
-    if (Clock::now() - *tracked.gone_since < slurm_.result_grace) continue;
-
-    const std::string job_text = "Slurm job " + std::to_string(id);
-    const std::size_t attempts = tracked.submission.slurm_job_ids.size();
-    if (!listed) {
-      record_error(tracked, job_text + " is no longer known to Slurm and left no result in " +
-                                spool_.directory());
-    } else if (state == "CANCELLED") {
-      record_error(tracked, job_text + " was cancelled (scancel) before the agent finished");
-    } else if (is_node_failure(state)) {
-      if (static_cast<int>(attempts) <= slurm_.max_retries) {
-        submit(tracked);
-      } else {
-        record_error(tracked, job_text + " ended " + state + " (reason " + entry->second.reason +
-                                  ") without a result, after " + std::to_string(attempts) +
-                                  " attempts");
-      }
-    } else {
-      std::string reason = job_text + " ended " + state;
-      if (state == "TIMEOUT") reason += " (its Slurm time limit)";
-      reason += " without a result";
-      const std::string output = batch_output_line(id);
-      if (!output.empty()) reason += "; " + spool_.slurm_output_path(id) + ": " + output;
-      record_error(tracked, reason);
+      return ingest(tracked, *result);
     }
   }
+  if (listed && is_active_state(state)) {
+    tracked.gone_since.reset();
+    return;
+  }
+  // Finished without a result so far: give the file system a moment.
+  if (!tracked.gone_since) tracked.gone_since = Clock::now();
+  if (Clock::now() - *tracked.gone_since < slurm_.result_grace) return;
+
+  if (!listed) {
+    return fail(tracked, task_job + " is no longer known to Slurm and left no result in " +
+                             spool_.directory());
+  }
+  if (state == "CANCELLED") {
+    return fail(tracked, task_job + " was cancelled (scancel) before the agent finished");
+  }
+  if (is_node_failure_state(state)) {
+    if (static_cast<int>(tracked.attempts) <= slurm_.max_retries) {
+      tracked.task.reset();
+      waiting_.push_back(tracked.given.ticket);
+      return;
+    }
+    return fail(tracked, task_job + " ended " + state + " (reason " + entry->second.reason +
+                             ") without a result, after " + std::to_string(tracked.attempts) +
+                             " attempts");
+  }
+  std::string reason = task_job + " ended " + state;
+  if (state == "TIMEOUT") reason += " (its Slurm time limit)";
+  reason += " without a result";
+  const std::string output = batch_output_line(task);
+  if (!output.empty())
+    reason += "; " + spool_.slurm_output_path(task.first, task.second) + ": " + output;
+  fail(tracked, reason);
 }
 
-std::string SlurmRun::batch_output_line(std::int64_t slurm_job_id) const {
-  std::ifstream in(spool_.slurm_output_path(slurm_job_id));
+std::string SlurmExecutor::batch_output_line(const TaskId& task) const {
+  std::ifstream in(spool_.slurm_output_path(task.first, task.second));
   std::string line, last;
   while (std::getline(in, line)) {
     if (!trimmed(line).empty()) last = trimmed(line);
@@ -357,83 +384,32 @@ std::string SlurmRun::batch_output_line(std::int64_t slurm_job_id) const {
   return last.size() > 200 ? last.substr(0, 200) + "..." : last;
 }
 
-void SlurmRun::ingest(Tracked& tracked, const SpoolResult& result) {
-  const Job& job = *tracked.job;
-  const JudgeContext context =
-      judge_context(compiled_[tracked.claim_index], work_[tracked.claim_index].claim, job);
-  VerdictRecord record = record_for(job);
-  record.provenance.host = result.host;
-  // proofline-batch.sh confines nothing; `run` demands --unconfined for Slurm.
-  record.provenance.confinement = "unconfined";
-  append(tracked, judge_run(context, result.run, std::move(record)));
+// proofline-batch.sh confines nothing; `run` demands --unconfined for Slurm.
+void SlurmExecutor::ingest(Tracked& tracked, const SpoolResult& result) {
+  AgentOutcome outcome;
+  outcome.ticket = tracked.given.ticket;
+  outcome.run = result.run;
+  outcome.host = result.host;
+  const std::uint64_t ticket = tracked.given.ticket;
+  ready_.push_back(std::move(outcome));
+  tracked_.erase(ticket);
 }
 
-void SlurmRun::record_error(Tracked& tracked, const std::string& reason) {
-  VerdictRecord record = record_for(*tracked.job);
-  record.provenance.confinement = "unconfined";
-  append(tracked, error_record(reason, std::move(record)));
+void SlurmExecutor::fail(Tracked& tracked, const std::string& reason) {
+  AgentOutcome outcome;
+  outcome.ticket = tracked.given.ticket;
+  outcome.error = reason;
+  const std::uint64_t ticket = tracked.given.ticket;
+  ready_.push_back(std::move(outcome));
+  tracked_.erase(ticket);
 }
 
-void SlurmRun::append(Tracked& tracked, const VerdictRecord& given) {
-  VerdictRecord verdict = given;
-  const auto prior =
-      priors_[tracked.claim_index].find({tracked.job->claim_version, tracked.job->inputs_key});
-  if (options_.force && prior != priors_[tracked.claim_index].end() && prior->second.measured)
-    verdict.rerun_of = prior->second.seq;
-  tracked.done = true;
-  if (!append_verdict(ledger_, *tracked.job, verdict)) {
-    ++summary_.skipped;  // another run recorded it first
-    return;
-  }
-  ++summary_.recorded;
-  if (verdict.verdict == kError) ++summary_.errors;
-  if (options_.on_job) {
-    progress_->clear();
-    options_.on_job(*tracked.job, verdict, false);
-  }
+void SlurmExecutor::cancel() {
+  // Batch jobs already submitted keep running: a rerun collects their results.
+  tracked_.clear();
+  waiting_.clear();
+  ready_.clear();
 }
-
-void SlurmRun::show_progress() {
-  std::size_t waiting = 0;
-  for (const Tracked& tracked : tracked_) waiting += tracked.done ? 0 : 1;
-  progress_->update(summary_.recorded, waiting, summary_.errors, Clock::now() - started_);
-}
-
-RunSummary SlurmRun::run() {
-  prepare();
-  StopSignals stop;
-  const std::map<std::int64_t, QueueEntry> queue = query_queue(tools_);
-  for (Tracked& tracked : tracked_) {
-    if (stop.received() != 0) break;
-    start(tracked, queue);
-  }
-  // Jobs a previous run submitted are adopted when the queue still holds them; the
-  // first poll finds the others' results or their end.
-  auto unfinished = [&] {
-    std::size_t n = 0;
-    for (const Tracked& tracked : tracked_) n += tracked.done ? 0 : 1;
-    return n;
-  };
-  while (unfinished() > 0 && stop.received() == 0) {
-    show_progress();
-    poll(query_queue(tools_));
-    if (unfinished() == 0) break;
-    const Clock::time_point wake = Clock::now() + slurm_.poll_interval;
-    while (Clock::now() < wake && stop.received() == 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-  }
-  progress_->clear();
-  if (stop.received() != 0) {
-    summary_.interrupted = true;
-    summary_.signal = stop.received();
-    summary_.not_run = unfinished();
-  }
-  summary_.elapsed = Clock::now() - started_;
-  return summary_;
-}
-
-}  // namespace
 
 SlurmTools check_slurm(const std::string& partition) {
   SlurmTools tools;
@@ -441,6 +417,7 @@ SlurmTools check_slurm(const std::string& partition) {
                                                            {"squeue", &tools.squeue},
                                                            {"scontrol", &tools.scontrol},
                                                            {"sinfo", &tools.sinfo}};
+  tools.sacct = find_on_path("sacct");
   for (const auto& [name, path] : programs) {
     *path = find_on_path(name);
     if (path->empty()) {
@@ -492,8 +469,17 @@ std::int64_t slurm_time_limit_minutes(std::chrono::milliseconds timeout,
 RunSummary run_jobs_on_slurm(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
                              const RunOptions& options, const SlurmOptions& slurm) {
   SlurmTools tools = check_slurm(slurm.partition);
-  SlurmRun run(work, ledger, options, slurm, std::move(tools));
-  return run.run();
+  const std::string run_directory = options.run_directory.empty()
+                                        ? slurm_run_directory(slurm)
+                                        : fs::absolute(options.run_directory).string();
+  std::error_code error;
+  fs::create_directories(run_directory, error);
+  if (error)
+    throw InputError(run_directory + ": cannot create the run directory: " + error.message());
+  SlurmExecutor executor(options, slurm, std::move(tools));
+  RunSummary summary = run_claims(work, ledger, executor, options);
+  summary.run_directory = run_directory;
+  return summary;
 }
 
 }  // namespace proofline::orchestrator

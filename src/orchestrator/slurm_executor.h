@@ -1,28 +1,41 @@
 #pragma once
-// Running planned jobs on a Slurm cluster (DESIGN §8; README "Running on a cluster").
+// Running planned jobs on a Slurm cluster (DESIGN §8; README "Running on a cluster"):
+// an Executor (executor.h) for the run loop (run_loop.h).
 //
-// Each job becomes one batch job (`sbatch`, found on PATH) whose script runs the
-// agent exactly as the local executor does and leaves its outcome in a spool
+// The jobs a run starts are submitted together at its next poll, as one
+// `sbatch --array` per MaxArraySize jobs (the cluster's limit, read with scontrol),
+// so 10^4 jobs take 10 submissions. Each array task runs the batch script, which runs
+// the agent exactly as the local executor does and leaves its outcome in a spool
 // directory (spool.h). This process stays the single writer: it polls the spool and
-// the queue (`squeue`), judges each finished result with the frozen rule and
-// appends one verdict, the same record the local runner would append for the same
-// agent output. Jobs that end without a result are judged from their Slurm state:
-//   CANCELLED               → ERROR "... was cancelled (scancel) ..."
+// the tasks' states (squeue; sacct for tasks squeue no longer lists, where the
+// cluster keeps accounting), and the run loop judges each finished result with the
+// frozen rule and appends one verdict, the same record the local executor would give
+// the same agent output. Tasks that end without a result are judged from their state:
+//   CANCELLED               → ERROR "Slurm job A_I was cancelled (scancel) ..."
 //   NODE_FAIL, BOOT_FAIL,   → submitted again, up to SlurmOptions::max_retries times,
 //   PREEMPTED                 then ERROR naming the state
 //   TIMEOUT, OUT_OF_MEMORY,  → ERROR naming the state and the batch script's output
 //   FAILED, anything else
 // An interrupted run (SIGINT, SIGTERM) leaves its batch jobs queued or running: a
 // rerun with the same spool ingests what finished meanwhile (each result at most
-// once), adopts jobs still in the queue, and submits only what is missing.
+// once), adopts tasks still in the queue, and submits only what is missing. Batch
+// jobs run unconfined (`run` demands --unconfined), and are not leased: the spool is
+// the record of who runs them.
 
 #include <chrono>
 #include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "ledger/ledger.h"
+#include "orchestrator/executor.h"
 #include "orchestrator/runner.h"
+#include "orchestrator/slurm_queue.h"
+#include "orchestrator/spool.h"
 
 namespace proofline::orchestrator {
 
@@ -36,6 +49,8 @@ struct SlurmOptions {
   std::vector<std::string> sbatch_arguments;
   /// Resubmissions of a job whose node failed (NODE_FAIL, BOOT_FAIL, PREEMPTED).
   int max_retries = 2;
+  /// Jobs per sbatch --array; 0: the cluster's MaxArraySize.
+  std::size_t max_array_size = 0;
   /// How often the spool and the queue are polled.
   std::chrono::milliseconds poll_interval{1000};
   /// How long a job that left the queue may take for its result to show in the
@@ -50,6 +65,7 @@ struct SlurmTools {
   std::string squeue;
   std::string scontrol;
   std::string sinfo;
+  std::string sacct;  // empty when not installed
 };
 
 /// Finds sbatch, squeue, scontrol and sinfo on $PATH and checks that the controller
@@ -67,15 +83,64 @@ std::int64_t slurm_time_limit_minutes(std::chrono::milliseconds timeout,
 /// in the current directory when empty).
 std::string slurm_spool_directory(const SlurmOptions& slurm);
 
-/// The run directory for a Slurm run, SPOOL/run: plan with
-/// PlanOptions::default_model_path = default_model_path_in(slurm_run_directory(...))
-/// so that compute nodes find the embedded default model there. It is kept.
+/// The run directory for a Slurm run, SPOOL/run: plan with the default model
+/// written there (run_plan.h) so that compute nodes find it. It is kept.
 std::string slurm_run_directory(const SlurmOptions& slurm);
 
-/// What run_jobs() does, through Slurm: skips recorded jobs the same way, appends
+/// Jobs as Slurm array tasks, as described above. Used from one thread.
+class SlurmExecutor : public Executor {
+ public:
+  /// Opens the spool (creating it) and reads what previous runs submitted through
+  /// it. Of `options` it reads timeout, kill_grace and the output limits.
+  SlurmExecutor(const RunOptions& options, const SlurmOptions& slurm, SlurmTools tools);
+  ~SlurmExecutor() override;
+
+  std::size_t capacity() const override;
+  void start(const ExecutorJob& job) override;
+  std::vector<AgentOutcome> poll(std::chrono::milliseconds max_wait, int wake_fd) override;
+  void cancel() override;
+  bool leases_jobs() const override { return false; }
+  const char* progress_label() const override { return "in Slurm"; }
+
+  /// sbatch calls made so far.
+  std::size_t submissions() const { return submissions_; }
+
+ private:
+  struct Tracked;
+  struct Attempts {
+    std::optional<TaskId> task;  // the latest
+    std::string name;            // its array's job name
+    std::size_t count = 0;
+  };
+
+  void submit_waiting();
+  void submit_array(const std::vector<std::uint64_t>& tickets);
+  std::size_t array_size_limit();
+  TaskStates read_states(const std::vector<TaskId>& wanted);
+  void check(Tracked& tracked, const TaskStates& states, const std::set<std::string>& committed);
+  void ingest(Tracked& tracked, const SpoolResult& result);
+  void fail(Tracked& tracked, const std::string& reason);
+  std::string batch_output_line(const TaskId& task) const;
+
+  const RunOptions& options_;
+  const SlurmOptions& slurm_;
+  const SlurmTools tools_;
+  const Spool spool_;
+  std::map<std::string, Attempts> attempts_;  // by inputs_key, from the spool
+  std::map<std::uint64_t, std::unique_ptr<Tracked>> tracked_;
+  std::vector<std::uint64_t> waiting_;  // tickets to submit at the next poll
+  std::vector<AgentOutcome> ready_;
+  std::optional<TaskStates> initial_states_;
+  std::optional<std::chrono::steady_clock::time_point> last_query_;
+  std::size_t max_array_size_ = 0;
+  bool sacct_usable_;
+  std::size_t submissions_ = 0;
+};
+
+/// The run loop (run_claims) over a SlurmExecutor: skips recorded jobs, appends
 /// one verdict per finished job, reports through options.on_job and
 /// options.progress. options.run_directory must be on the shared file system too
-/// when a job uses the embedded default model (it is written there); empty means
+/// when a job uses the embedded default model; empty means
 /// slurm_run_directory(slurm), and it is never removed (options.keep_run_directory
 /// is ignored). options.jobs is ignored (Slurm decides how many run at once).
 /// Throws InputError before submitting anything when Slurm is not usable.

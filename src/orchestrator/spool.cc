@@ -1,6 +1,8 @@
 #include "orchestrator/spool.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -9,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "common/atomic_file.h"
 #include "common/input_error.h"
@@ -28,13 +31,29 @@ using nlohmann::json;
 constexpr const char* kBatchScript = R"SCRIPT(#!/bin/bash
 # Written by proofline (src/orchestrator/spool.cc) at every Slurm run; do not edit.
 # Usage: proofline-batch.sh SPOOL INPUTS_KEY AGENT TIMEOUT_MS KILL_GRACE_MS
+#        proofline-batch.sh SPOOL --array MANIFEST TIMEOUT_MS KILL_GRACE_MS
+# (an array task: INPUTS_KEY is line SLURM_ARRAY_TASK_ID + 1 of MANIFEST, AGENT the
+# NUL-terminated path in SPOOL/jobs/INPUTS_KEY/agent).
 # Runs AGENT --job WORK/job.json in a fresh working directory WORK that holds a copy
 # of SPOOL/jobs/KEY/job.json (the local executor's layout), stdin from /dev/null,
 # under a wall-clock limit (TIMEOUT_MS, 0 = none: SIGTERM to the agent's process
 # group, SIGKILL KILL_GRACE_MS later), then commits its stdout, stderr and exit
 # status as SPOOL/results/KEY with a single rename.
 set -u
-spool=$1 key=$2 agent=$3 timeout_ms=$4 grace_ms=$5
+if [ "$2" = --array ]; then
+  spool=$1 manifest=$3 timeout_ms=$4 grace_ms=$5
+  line=$((${SLURM_ARRAY_TASK_ID:?proofline-batch.sh --array runs as an array task} + 1))
+  key=$(sed -n "${line}p" "$manifest")
+  case $key in
+    '' | *[!0-9a-f]*)
+      echo "proofline-batch.sh: $manifest: line $line: expected an inputs_key, found '$key'" >&2
+      exit 1 ;;
+  esac
+  agent=
+  IFS= read -r -d '' agent <"$spool/jobs/$key/agent" || [ -n "$agent" ] || exit 1
+else
+  spool=$1 key=$2 agent=$3 timeout_ms=$4 grace_ms=$5
+fi
 id=${SLURM_JOB_ID:?proofline-batch.sh runs under sbatch}
 staging=$spool/results/.$key.$id
 work=$spool/jobs/$key/work.$id
@@ -188,6 +207,19 @@ SpoolResult spool_result(const std::string& dir, const std::string& inputs_key,
   return result;
 }
 
+// Whole or absent (a rename), but not flushed: Spool::flush() flushes many at once.
+void write_unflushed(const std::string& path, const std::string& contents) {
+  const std::string staging = path + ".tmp";
+  {
+    std::ofstream out(staging, std::ios::binary | std::ios::trunc);
+    out << contents;
+    out.close();
+    if (!out) throw InputError(staging + ": cannot write: " + std::strerror(errno));
+  }
+  if (::rename(staging.c_str(), path.c_str()) != 0)
+    throw InputError(path + ": cannot write: " + std::strerror(errno));
+}
+
 bool is_directory(const std::string& path) {
   struct stat info {};
   return ::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode);
@@ -196,7 +228,7 @@ bool is_directory(const std::string& path) {
 }  // namespace
 
 Spool::Spool(const std::string& directory) : directory_(absolute_path(directory)) {
-  for (const char* sub : {"", "/jobs", "/results", "/ingested", "/slurm"}) {
+  for (const char* sub : {"", "/jobs", "/results", "/ingested", "/slurm", "/arrays"}) {
     make_directory(directory_ + sub);
   }
   write_file_atomically(batch_script_path(), kBatchScript);
@@ -211,10 +243,11 @@ std::string Spool::job_document_path(const std::string& inputs_key) const {
   return directory_ + "/jobs/" + inputs_key + "/job.json";
 }
 
-std::string Spool::slurm_output_pattern() const { return directory_ + "/slurm/%j.out"; }
+std::string Spool::slurm_output_pattern() const { return directory_ + "/slurm/%A_%a.out"; }
 
-std::string Spool::slurm_output_path(std::int64_t slurm_job_id) const {
-  return directory_ + "/slurm/" + std::to_string(slurm_job_id) + ".out";
+std::string Spool::slurm_output_path(std::int64_t array_job_id, int task_index) const {
+  return directory_ + "/slurm/" + std::to_string(array_job_id) + "_" + std::to_string(task_index) +
+         ".out";
 }
 
 void Spool::write_job_document(const std::string& inputs_key, const json& document) const {
@@ -222,32 +255,73 @@ void Spool::write_job_document(const std::string& inputs_key, const json& docume
   write_file_atomically(job_document_path(inputs_key), document.dump(2) + "\n");
 }
 
-std::optional<Submission> Spool::read_submission(const std::string& inputs_key) const {
-  const std::string path = directory_ + "/jobs/" + inputs_key + "/submission.json";
-  if (!fs::exists(path)) return std::nullopt;
-  const json document = read_json_file(path);
-  Submission submission;
-  try {
-    submission.inputs_key = document.at("inputs_key").get<std::string>();
-    submission.claim_id = document.at("claim_id").get<std::string>();
-    submission.slurm_job_ids = document.at("slurm_job_ids").get<std::vector<std::int64_t>>();
-  } catch (const json::exception& error) {
-    throw InputError(path + ": expected {inputs_key, claim_id, slurm_job_ids}: " + error.what());
-  }
-  if (submission.inputs_key != inputs_key) {
-    throw InputError(path + ": $.inputs_key: expected '" + inputs_key + "', found '" +
-                     submission.inputs_key + "'");
-  }
-  return submission;
+void Spool::stage_job(const std::string& inputs_key, const json& document,
+                      const std::string& agent_path) const {
+  make_directory(directory_ + "/jobs/" + inputs_key);
+  write_unflushed(job_document_path(inputs_key), document.dump(2) + "\n");
+  write_unflushed(directory_ + "/jobs/" + inputs_key + "/agent", agent_path + std::string(1, '\0'));
 }
 
-void Spool::write_submission(const Submission& submission) const {
-  make_directory(directory_ + "/jobs/" + submission.inputs_key);
-  const json document = {{"inputs_key", submission.inputs_key},
-                         {"claim_id", submission.claim_id},
-                         {"slurm_job_ids", submission.slurm_job_ids}};
-  write_file_atomically(directory_ + "/jobs/" + submission.inputs_key + "/submission.json",
-                        document.dump(2) + "\n");
+std::string Spool::write_manifest(const std::string& name,
+                                  const std::vector<std::string>& keys) const {
+  std::string text;
+  for (const std::string& key : keys) text += key + "\n";
+  const std::string path = directory_ + "/arrays/" + name + ".keys";
+  write_unflushed(path, text);
+  return path;
+}
+
+void Spool::flush() const {
+  const int fd = ::open(directory_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::syncfs(fd) == 0;
+  const int error = errno;
+  if (fd >= 0) ::close(fd);
+  if (!synced) throw InputError(directory_ + ": cannot flush the spool: " + std::strerror(error));
+}
+
+void Spool::write_array_submission(const ArraySubmission& array) const {
+  const json document = {{"name", array.name},
+                         {"array_job_id", array.array_job_id},
+                         {"submitted_ns", array.submitted_ns},
+                         {"inputs_keys", array.inputs_keys}};
+  write_file_atomically(directory_ + "/arrays/" + array.name + ".json", document.dump() + "\n");
+}
+
+std::vector<ArraySubmission> Spool::array_submissions() const {
+  std::vector<ArraySubmission> arrays;
+  for (const fs::directory_entry& entry : fs::directory_iterator(directory_ + "/arrays")) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string path = entry.path().string();
+    const json document = read_json_file(path);
+    ArraySubmission array;
+    try {
+      array.name = document.at("name").get<std::string>();
+      array.array_job_id = document.at("array_job_id").get<std::int64_t>();
+      array.submitted_ns = document.at("submitted_ns").get<std::int64_t>();
+      array.inputs_keys = document.at("inputs_keys").get<std::vector<std::string>>();
+    } catch (const json::exception& error) {
+      throw InputError(
+          path + ": expected {name, array_job_id, submitted_ns, inputs_keys}: " + error.what());
+    }
+    arrays.push_back(std::move(array));
+  }
+  std::sort(arrays.begin(), arrays.end(), [](const ArraySubmission& a, const ArraySubmission& b) {
+    return std::tie(a.submitted_ns, a.array_job_id) < std::tie(b.submitted_ns, b.array_job_id);
+  });
+  return arrays;
+}
+
+std::optional<Submission> Spool::read_submission(const std::string& inputs_key) const {
+  Submission submission{inputs_key, {}};
+  for (const ArraySubmission& array : array_submissions()) {
+    for (std::size_t i = 0; i < array.inputs_keys.size(); ++i) {
+      if (array.inputs_keys[i] == inputs_key)
+        submission.slurm_job_ids.push_back(std::to_string(array.array_job_id) + "_" +
+                                           std::to_string(i));
+    }
+  }
+  if (submission.slurm_job_ids.empty()) return std::nullopt;
+  return submission;
 }
 
 std::optional<SpoolResult> Spool::read_result(const std::string& inputs_key,

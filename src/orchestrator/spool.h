@@ -12,9 +12,11 @@
 // submit host and on every compute node):
 //   proofline-batch.sh           the batch script (constant text, written by Spool)
 //   jobs/KEY/job.json            the job document the agent reads
-//   jobs/KEY/submission.json     the Slurm job ids this inputs_key was submitted as
+//   jobs/KEY/agent               the agent's path, NUL-terminated
 //   jobs/KEY/work.SLURMID/       the agent's working directory for one attempt
-//   slurm/SLURMID.out            Slurm's own output of the batch script
+//   arrays/NAME.keys             an array's manifest: task I runs the key on line I+1
+//   arrays/NAME.json             the array as submitted (ArraySubmission)
+//   slurm/ARRAYID_I.out          Slurm's own output of the batch script of task I
 //   results/.KEY.SLURMID/        a result being written (never read)
 //   results/KEY/                 a committed result: stdout, stderr, exit_status,
 //                                start_ns, end_ns, host, slurm_job_id, timeout_ms
@@ -50,12 +52,19 @@ struct SpoolResult {
   ProcessResult run;
 };
 
-/// What the submit host remembers about one inputs_key's Slurm jobs.
+/// One `sbatch --array` submission: task I runs inputs_keys[I].
+struct ArraySubmission {
+  std::string name;  // its Slurm job name
+  std::int64_t array_job_id = 0;
+  std::int64_t submitted_ns = 0;  // since the epoch: orders a key's attempts
+  std::vector<std::string> inputs_keys;
+};
+
+/// Every Slurm array task one inputs_key was submitted as, oldest first (a retry
+/// is a task of a later array).
 struct Submission {
   std::string inputs_key;
-  std::string claim_id;
-  /// Every Slurm job submitted for this key, oldest first (retries append).
-  std::vector<std::int64_t> slurm_job_ids;
+  std::vector<std::string> slurm_job_ids;  // "ARRAYID_I", Slurm's notation
 };
 
 class Spool {
@@ -68,19 +77,34 @@ class Spool {
   const std::string& directory() const { return directory_; }
   std::string batch_script_path() const;
   std::string job_document_path(const std::string& inputs_key) const;
-  /// Where Slurm writes the batch script's own stdout and stderr ("%j" = job id),
-  /// for sbatch --output.
+  /// Where Slurm writes an array task's own stdout and stderr ("%A_%a": array job
+  /// id and task index), for sbatch --output.
   std::string slurm_output_pattern() const;
-  std::string slurm_output_path(std::int64_t slurm_job_id) const;
+  std::string slurm_output_path(std::int64_t array_job_id, int task_index) const;
 
   /// Writes the job document atomically (whole or absent).
   void write_job_document(const std::string& inputs_key, const nlohmann::json& document) const;
 
-  /// The submission record of a key, or nothing if it was never submitted. A
-  /// record that does not parse is an InputError naming the file.
+  /// Writes what an array task needs to run the job: its job document and its
+  /// agent's path, each whole or absent but not flushed to disk; flush() before
+  /// submitting.
+  void stage_job(const std::string& inputs_key, const nlohmann::json& document,
+                 const std::string& agent_path) const;
+  /// Writes an array's manifest (one key per line, task I on line I+1), unflushed,
+  /// and returns its path.
+  std::string write_manifest(const std::string& name, const std::vector<std::string>& keys) const;
+  /// Flushes everything written to the spool's file system (syncfs): one flush per
+  /// submission instead of one per file. Throws InputError when it fails.
+  void flush() const;
+
+  /// Writes the record of a submitted array atomically.
+  void write_array_submission(const ArraySubmission& array) const;
+  /// Every array submitted through this spool, oldest first. A record that does not
+  /// parse is an InputError naming the file.
+  std::vector<ArraySubmission> array_submissions() const;
+  /// The tasks a key was submitted as, from array_submissions(), or nothing if it
+  /// never was.
   std::optional<Submission> read_submission(const std::string& inputs_key) const;
-  /// Writes the record atomically.
-  void write_submission(const Submission& submission) const;
 
   /// The committed result of a key, or nothing. `stdout_limit` bytes of stdout are
   /// read; a longer stdout is kOutputLimit; the last `stderr_tail_limit` bytes of

@@ -10,6 +10,7 @@
 #include "common/sha256.h"
 #include "models/default_model.h"
 #include "orchestrator/claim.h"
+#include "orchestrator/run_plan.h"
 #include "support/toy_claim.h"
 #include "test_support.h"
 
@@ -73,9 +74,7 @@ RunOptions fast_options(const std::string& run_directory) {
 }
 
 RunSummary run_claim(const Claim& claim, ledger::Ledger& ledger, RunOptions options) {
-  PlanOptions plan;
-  plan.default_model_path = default_model_path_in(options.run_directory);
-  plan.default_model_sha256 = sha256_hex(models::default_model_xml());
+  PlanOptions plan = plan_options_for_run(options.run_directory);
   plan.use_default_agent_directories = false;
   std::vector<ClaimJobs> work{{claim, plan_jobs(claim, 1, plan)}};
   return run_jobs(work, ledger, options);

@@ -76,7 +76,7 @@ class SlurmExecutorTest : public ::testing::Test {
   std::string slurm_id_of(const std::string& inputs_key) {
     const std::optional<Submission> submission =
         Spool(slurm_.spool_directory).read_submission(inputs_key);
-    return submission ? std::to_string(submission->slurm_job_ids.back()) : "";
+    return submission ? submission->slurm_job_ids.back() : "";
   }
 
   ScratchDirectory scratch_;

@@ -4,10 +4,9 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-
-#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "orchestrator/claim.h"
 #include "orchestrator/plan.h"
 #include "orchestrator/process.h"
+#include "orchestrator/run_plan.h"
 #include "orchestrator/runner.h"
 #include "support/scratch_directory.h"
 #include "support/toy_claim.h"
@@ -57,12 +57,7 @@ inline Claim toy_claim(const std::string& directory, const std::string& id,
 /// time into `run_directory` (a local run of the same jobs in a run directory of its
 /// own copies the model from there and checks its hash, as it does for any model).
 inline ClaimJobs planned(const Claim& claim, const std::string& run_directory) {
-  std::filesystem::create_directories(run_directory);
-  std::ofstream(default_model_path_in(run_directory), std::ios::binary)
-      << models::default_model_xml();
-  PlanOptions options;
-  options.default_model_path = default_model_path_in(run_directory);
-  options.default_model_sha256 = sha256_hex(models::default_model_xml());
+  PlanOptions options = plan_options_for_run(run_directory);
   options.use_default_agent_directories = false;
   return ClaimJobs{claim, plan_jobs(claim, 1, options)};
 }

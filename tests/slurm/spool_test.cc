@@ -45,6 +45,22 @@ ProcessResult run_batch(const Spool& spool, const std::string& agent_path, int j
   return result;
 }
 
+// Runs the batch script as task `task` of an array, Slurm job `job_id`.
+ProcessResult run_array_task(const Spool& spool, const std::string& manifest, int job_id,
+                             int task) {
+  ProcessSpec spec;
+  spec.executable = spool.batch_script_path();
+  spec.arguments = {spool.directory(), "--array", manifest, "0", "500"};
+  spec.working_directory = spool.directory();
+  spec.timeout = std::chrono::seconds(60);
+  ::setenv("SLURM_JOB_ID", std::to_string(job_id).c_str(), 1);
+  ::setenv("SLURM_ARRAY_TASK_ID", std::to_string(task).c_str(), 1);
+  const ProcessResult result = run_process(spec);
+  ::unsetenv("SLURM_ARRAY_TASK_ID");
+  ::unsetenv("SLURM_JOB_ID");
+  return result;
+}
+
 // What the local executor's process runner reports for the same agent.
 ProcessResult run_locally(const std::string& agent_path, const std::string& directory) {
   write_file(directory + "/job.json", R"({"protocol": 1})");
@@ -201,13 +217,50 @@ TEST_F(SpoolTest, TakingAResultMovesItSoItIsTakenOnce) {
   EXPECT_EQ(kept->run.stdout_text, first->run.stdout_text);
 }
 
-TEST_F(SpoolTest, SubmissionRecordRoundTrips) {
+TEST_F(SpoolTest, EachKeysAttemptsAreTheTasksOfTheArraysThatRanIt) {
+  const std::string other(64, 'e');
   EXPECT_FALSE(spool_.read_submission(kKey));
-  spool_.write_submission(Submission{kKey, "toy", {12, 15}});
+  // Written out of order: the attempts are ordered by submission time.
+  spool_.write_array_submission(ArraySubmission{"proofline-b", 15, 2000, {other, kKey}});
+  spool_.write_array_submission(ArraySubmission{"proofline-a", 12, 1000, {kKey}});
   const std::optional<Submission> read = spool_.read_submission(kKey);
   ASSERT_TRUE(read);
-  EXPECT_EQ(read->claim_id, "toy");
-  EXPECT_EQ(read->slurm_job_ids, (std::vector<std::int64_t>{12, 15}));
+  EXPECT_EQ(read->slurm_job_ids, (std::vector<std::string>{"12_0", "15_1"}));
+  EXPECT_EQ(spool_.read_submission(other)->slurm_job_ids, (std::vector<std::string>{"15_0"}));
+  const std::vector<ArraySubmission> arrays = spool_.array_submissions();
+  ASSERT_EQ(arrays.size(), 2u);
+  EXPECT_EQ(arrays[0].name, "proofline-a");
+  EXPECT_EQ(arrays[1].inputs_keys, (std::vector<std::string>{other, kKey}));
+}
+
+// An array task finds its key on line SLURM_ARRAY_TASK_ID + 1 of the manifest and
+// its agent beside its job document, and leaves the same result as the one-job form.
+TEST_F(SpoolTest, ArrayTaskRunsTheKeyOnItsManifestLine) {
+  const std::string other(64, 'e');
+  spool_.stage_job(other, {{"protocol", 1}, {"job_id", other}}, agent("failing.sh"));
+  spool_.stage_job(kKey, {{"protocol", 1}, {"job_id", kKey}}, agent("good.sh"));
+  const std::string manifest = spool_.write_manifest("proofline-test", {other, kKey});
+  spool_.flush();
+  const ProcessResult script = run_array_task(spool_, manifest, 41, 1);
+  EXPECT_EQ(script.exit_status(), 0) << script.stderr_tail;
+  EXPECT_FALSE(spool_.read_result(other));
+  const std::optional<SpoolResult> result = spool_.read_result(kKey);
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->slurm_job_id, 41);
+  const ProcessResult local = run_locally(agent("good.sh"), scratch_.path());
+  EXPECT_EQ(result->run.termination, Termination::kExited);
+  EXPECT_EQ(result->run.exit_code, local.exit_code);
+  EXPECT_EQ(result->run.stdout_text, local.stdout_text);
+}
+
+TEST_F(SpoolTest, ArrayTaskBeyondTheManifestCommitsNothingAndSaysWhy) {
+  const std::string manifest = spool_.write_manifest("proofline-short", {kKey});
+  const ProcessResult script = run_array_task(spool_, manifest, 42, 1);
+  EXPECT_EQ(script.exit_status(), 1);
+  EXPECT_NE(script.stderr_tail.find(manifest + ": line 2: expected an inputs_key"),
+            std::string::npos)
+      << script.stderr_tail;
+  EXPECT_TRUE(spool_.committed_keys().empty());
 }
 
 TEST_F(SpoolTest, EditedCommittedResultIsAnInputErrorNamingTheFile) {

@@ -21,9 +21,8 @@
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
 #include "ledger_access.h"
-#include "models/default_model.h"
 #include "orchestrator/claim_registry.h"
-#include "orchestrator/plan.h"
+#include "orchestrator/run_plan.h"
 #include "orchestrator/runner.h"
 #include "report/claims_report.h"
 
@@ -99,6 +98,17 @@ void register_with_amendments(orchestrator::ClaimRegistry& registry,
   }
 }
 
+// The verifier key beside the signing key KEY.key (KEY.vkey, as keygen and a new
+// ledger write them), else the ledger's own LEDGER.vkey.
+std::string verifier_key_path(const std::string& key_path, const std::string& ledger_path) {
+  const fs::path key(key_path);
+  if (key.extension() == ".key") {
+    const fs::path vkey = fs::path(key).replace_extension(".vkey");
+    if (fs::exists(vkey)) return vkey.string();
+  }
+  return ledger_path + ".vkey";
+}
+
 void run_demo(const DemoArgs& args) {
   std::vector<orchestrator::Claim> claims;
   for (const std::string& file : claim_files_in(args.claims)) {
@@ -119,16 +129,8 @@ void run_demo(const DemoArgs& args) {
   register_with_amendments(registry, claims, args.claims, text);
 
   const std::string run_directory = orchestrator::make_run_directory("");
-  orchestrator::PlanOptions plan;
-  plan.default_model_path = orchestrator::default_model_path_in(run_directory);
-  plan.default_model_sha256 = sha256_hex(models::default_model_xml());
-  std::vector<orchestrator::ClaimJobs> work;
-  for (const orchestrator::RegisteredClaim& claim : registry.all()) {
-    const orchestrator::RegisteredVersion& latest = claim.latest();
-    orchestrator::ClaimJobs jobs{orchestrator::claim_from_registered(claim, latest), {}};
-    jobs.jobs = orchestrator::plan_jobs(jobs.claim, latest.version, plan);
-    work.push_back(std::move(jobs));
-  }
+  const std::vector<orchestrator::ClaimJobs> work =
+      orchestrator::plan_registered_claims(registry.all(), run_directory, /*lenient=*/false).work;
   orchestrator::RunOptions options;
   apply_run_flags(args.flags, ledger_path, {ledger::resolve_key_path(ledger_path, args.key)},
                   &options);
@@ -140,11 +142,20 @@ void run_demo(const DemoArgs& args) {
        << " ERROR), " << summary.skipped << " already recorded, in " << seconds_text(seconds)
        << "\n";
   if (summary.interrupted) throw Exit{128 + summary.signal};
+  const std::string key_path = ledger::resolve_key_path(ledger_path, args.key);
 
   report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
-  // The run's last append signed this head; the checkpoint is published beside CLAIMS.md.
+  // The checkpoint of this head is published beside CLAIMS.md: the one stored when
+  // it covers the head already (a rerun that appended nothing), else a new one.
+  std::vector<ledger::StoredCheckpoint> stored;
+  orchestrator::throw_unless_ok(ledger->StoredCheckpoints(&stored));
   ledger::StoredCheckpoint checkpoint;
-  orchestrator::throw_unless_ok(ledger->SignCheckpoint(&checkpoint));
+  if (!stored.empty() && stored.back().size == input.head.size &&
+      stored.back().root == input.head.root) {
+    checkpoint = stored.back();
+  } else {
+    orchestrator::throw_unless_ok(ledger->SignCheckpoint(&checkpoint));
+  }
   input.checkpoint_note = checkpoint.note;
   write_file_atomically(checkpoint_path, checkpoint.note);
   report::write_claims_report(report_path, input);
@@ -176,9 +187,9 @@ void run_demo(const DemoArgs& args) {
   std::cout << "\nReport: " << report_path << " (plots in " << args.directory << "/plots/)\n"
             << "Ledger: " << ledger_path << ", head " << input.head.size << ":"
             << to_hex(input.head.root) << "\n"
-            << "Checkpoint: " << checkpoint_path << " (signed by " << ledger_path << ".key)\n"
+            << "Checkpoint: " << checkpoint_path << " (signed by " << key_path << ")\n"
             << "Check it: proofline verify --ledger " << ledger_path << " --checkpoint "
-            << checkpoint_path << " --key " << ledger_path << ".vkey\n";
+            << checkpoint_path << " --key " << verifier_key_path(key_path, ledger_path) << "\n";
 }
 
 void add_demo(CLI::App& app) {

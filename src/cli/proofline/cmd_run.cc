@@ -16,13 +16,11 @@
 #include "cli/command_registry.h"
 #include "cli/proofline/run_flags.h"
 #include "common/input_error.h"
-#include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
 #include "ledger_access.h"
-#include "models/default_model.h"
 #include "orchestrator/claim_registry.h"
-#include "orchestrator/plan.h"
+#include "orchestrator/run_plan.h"
 #include "orchestrator/runner.h"
 #include "orchestrator/slurm_executor.h"
 
@@ -118,25 +116,14 @@ void run_run(const RunArgs& args) {
   RunDirectoryGuard run_directory{on_slurm ? orchestrator::slurm_run_directory(slurm)
                                            : orchestrator::make_run_directory(args.workdir),
                                   on_slurm || !args.workdir.empty()};
-  orchestrator::PlanOptions plan;
-  plan.default_model_path = orchestrator::default_model_path_in(run_directory.path);
-  plan.default_model_sha256 = sha256_hex(models::default_model_xml());
   // A job whose agent or model has gone since registration is an ERROR of its own
   // (Job::problem), not the end of everyone's run.
-  plan.tolerate_missing = true;
-  std::vector<orchestrator::ClaimJobs> work;
-  bool claim_skipped = false;
-  for (const orchestrator::RegisteredClaim& claim : registered) {
-    const orchestrator::RegisteredVersion& latest = claim.latest();
-    try {
-      orchestrator::ClaimJobs jobs{orchestrator::claim_from_registered(claim, latest), {}};
-      jobs.jobs = orchestrator::plan_jobs(jobs.claim, latest.version, plan);
-      work.push_back(std::move(jobs));
-    } catch (const InputError& error) {
-      std::cerr << "proofline: " << claim.id << ": not run: " << error.what() << "\n";
-      claim_skipped = true;
-    }
-  }
+  orchestrator::PlannedRun planned =
+      orchestrator::plan_registered_claims(registered, run_directory.path, /*lenient=*/true);
+  for (const auto& [id, why] : planned.not_planned)
+    std::cerr << "proofline: " << id << ": not run: " << why << "\n";
+  const bool claim_skipped = !planned.not_planned.empty();
+  const std::vector<orchestrator::ClaimJobs>& work = planned.work;
 
   orchestrator::RunOptions options;
   // The signing key, wherever --key or $PROOFLINE_KEY puts it, is out of every agent's reach.

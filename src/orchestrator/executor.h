@@ -1,0 +1,83 @@
+#pragma once
+// Where agents run: the seam between the run loop (run_loop.h) and the machinery
+// that starts agents, in the manner of LevelDB's Env.
+//
+// The run loop decides which jobs run (it plans, skips what the ledger answers,
+// takes leases), judges what comes back and appends the verdicts; an Executor only
+// starts jobs and reports how each ended. Three implement it: LocalExecutor
+// (local_executor.h, a process pool on this host, confined or not), SlurmExecutor
+// (slurm_executor.h, batch jobs through a spool) and the in-process one of the run
+// loop's tests. An Executor is used from one thread.
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "orchestrator/plan.h"
+#include "orchestrator/process.h"
+#include "orchestrator/verdict_recording.h"
+
+namespace proofline::orchestrator {
+
+/// One job handed to an executor. `ticket` names it in the outcome; `job` and
+/// `prior` stay valid until that outcome is returned (or the executor is cancelled).
+struct ExecutorJob {
+  std::uint64_t ticket = 0;
+  const Job* job = nullptr;
+  /// What the ledger held for the job when the run was planned, or null when the run
+  /// did not read it (a forced local run: the lease says what is recorded).
+  const PriorVerdict* prior = nullptr;
+};
+
+/// How one job ended, as an executor saw it. Exactly one of `run` (the agent ran,
+/// or at least was started: judge_run() judges it) and `error` (the agent did not
+/// run, or ended without a measurement, for a reason the executor knows better than
+/// a process status: an ERROR with that reason) is set.
+struct AgentOutcome {
+  std::uint64_t ticket = 0;
+  std::optional<ProcessResult> run;
+  std::string error;
+  /// Provenance the executor knows: the host the agent ran on (empty: this host),
+  /// its confinement (sandbox::describe(), or "unconfined"), and the SHA-256 of the
+  /// job document it was handed (empty when none was).
+  std::string host;
+  nlohmann::json confinement = "unconfined";
+  std::string job_sha256;
+};
+
+class Executor {
+ public:
+  virtual ~Executor() = default;
+
+  /// Jobs that may be started and not yet returned by poll() at once; the run loop
+  /// never exceeds it.
+  virtual std::size_t capacity() const = 0;
+
+  /// Takes the job. Its outcome is returned once by a later poll(), unless the run
+  /// is cancelled first. A job that cannot start is an outcome too, never a throw;
+  /// start() throws InputError only when the executor itself is broken (a job
+  /// directory that cannot be created, a batch system that refuses submissions).
+  virtual void start(const ExecutorJob& job) = 0;
+
+  /// Waits at most `max_wait`, or until `wake_fd` (when >= 0) is readable, for jobs
+  /// to end, and returns the outcomes of those that did (possibly none).
+  virtual std::vector<AgentOutcome> poll(std::chrono::milliseconds max_wait, int wake_fd) = 0;
+
+  /// The run was interrupted: every job started and not yet returned is abandoned
+  /// (a local agent is killed; a batch job is left to the batch system, for a rerun
+  /// to collect). Its outcome is never returned.
+  virtual void cancel() = 0;
+
+  /// Whether the run loop leases each job in the ledger before starting it, so
+  /// that concurrent runs never start the same job twice (ledger.h, TakeJobLease).
+  virtual bool leases_jobs() const { return true; }
+
+  /// The word after the count on the progress line: "running", "in Slurm".
+  virtual const char* progress_label() const = 0;
+};
+
+}  // namespace proofline::orchestrator

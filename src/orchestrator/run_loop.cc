@@ -1,0 +1,212 @@
+#include "orchestrator/run_loop.h"
+
+#include <deque>
+#include <map>
+
+#include "orchestrator/judge.h"
+#include "orchestrator/progress_line.h"
+#include "orchestrator/stop_signals.h"
+#include "orchestrator/verdict_recording.h"
+
+namespace proofline::orchestrator {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// How long a lease holds for a holder on another host: the agent's time limit and
+// its kill grace, with a margin; a week when the agent has no limit.
+std::int64_t lease_ttl_seconds(const RunOptions& options) {
+  if (options.timeout.count() <= 0) return 7 * 24 * 3600;
+  return std::chrono::duration_cast<std::chrono::seconds>(options.timeout + options.kill_grace)
+             .count() +
+         300;
+}
+
+struct Planned {
+  const Job* job;
+  std::size_t claim_index;
+  const PriorVerdict* prior;  // null when not read, or nothing recorded
+};
+
+struct Started {
+  Planned planned;
+  std::optional<std::uint64_t> rerun_of;
+  bool leased = false;
+};
+
+class RunLoop {
+ public:
+  RunLoop(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger, Executor& executor,
+          const RunOptions& options)
+      : work_(work), ledger_(ledger), executor_(executor), options_(options) {}
+
+  RunSummary run();
+
+ private:
+  void plan();
+  void admit(const Planned& planned);
+  void record(const AgentOutcome& outcome);
+  void append(const Job& job, const VerdictRecord& verdict);
+  void abandon_started();
+
+  const std::vector<ClaimJobs>& work_;
+  ledger::Ledger& ledger_;
+  Executor& executor_;
+  const RunOptions& options_;
+  std::vector<CompiledClaim> compiled_;
+  std::vector<PriorVerdicts> priors_;
+  std::deque<Planned> pending_;
+  std::map<std::uint64_t, Started> started_;
+  std::uint64_t next_ticket_ = 1;
+  std::optional<ProgressLine> progress_;
+  RunSummary summary_;
+};
+
+void RunLoop::plan() {
+  // A forced run that leases learns what is recorded from the lease; reading every
+  // verdict of the claim first would cost it a scan of the claim's history.
+  const bool read_priors = !options_.force || !executor_.leases_jobs();
+  for (std::size_t c = 0; c < work_.size(); ++c) {
+    const Claim& claim = work_[c].claim;
+    compiled_.push_back(compile_claim(claim));
+    priors_.push_back(read_priors ? prior_verdicts(ledger_, claim.id) : PriorVerdicts{});
+  }
+  for (std::size_t c = 0; c < work_.size(); ++c) {
+    for (const Job& job : work_[c].jobs) {
+      ++summary_.planned;
+      const auto found = priors_[c].find({job.claim_version, job.inputs_key});
+      const PriorVerdict* prior = found == priors_[c].end() ? nullptr : &found->second;
+      if (!options_.force && prior && prior->measured) {
+        ++summary_.skipped;
+        if (options_.on_job) options_.on_job(job, skipped_record(job, *prior), true);
+        continue;
+      }
+      pending_.push_back({&job, c, prior});
+    }
+  }
+}
+
+void RunLoop::admit(const Planned& planned) {
+  const Job& job = *planned.job;
+  if (!job.problem.empty()) {
+    // Its agent or model is gone since registration: an ERROR for this job alone.
+    VerdictRecord base = record_for(job);
+    append(job, error_record(job.problem, std::move(base)));
+    return;
+  }
+  Started started{planned, std::nullopt, false};
+  if (executor_.leases_jobs()) {
+    const ledger::LeaseGrant lease =
+        lease_job(ledger_, job, options_.force, lease_ttl_seconds(options_));
+    if (lease.outcome != ledger::LeaseGrant::Outcome::kTaken) {
+      ++summary_.skipped;
+      if (options_.on_job) options_.on_job(job, leased_elsewhere_record(ledger_, job, lease), true);
+      return;
+    }
+    started.leased = true;
+    started.rerun_of = lease.decided_seq;
+  } else if (options_.force && planned.prior && planned.prior->measured) {
+    started.rerun_of = planned.prior->seq;
+  }
+  const std::uint64_t ticket = next_ticket_++;
+  started_.emplace(ticket, started);
+  try {
+    executor_.start(ExecutorJob{ticket, &job, planned.prior});
+  } catch (...) {
+    abandon_started();
+    throw;
+  }
+}
+
+void RunLoop::record(const AgentOutcome& outcome) {
+  const auto found = started_.find(outcome.ticket);
+  if (found == started_.end()) return;  // not ours, or returned twice: never append twice
+  const Started started = found->second;
+  started_.erase(found);
+  const Job& job = *started.planned.job;
+  VerdictRecord base = record_for(job);
+  base.provenance.confinement = outcome.confinement;
+  if (!outcome.host.empty()) base.provenance.host = outcome.host;
+  base.provenance.job_sha256 = outcome.job_sha256;
+  VerdictRecord verdict;
+  if (outcome.run) {
+    const std::size_t c = started.planned.claim_index;
+    verdict =
+        judge_run(judge_context(compiled_[c], work_[c].claim, job), *outcome.run, std::move(base));
+  } else {
+    verdict = error_record(outcome.error, std::move(base));
+  }
+  if (started.rerun_of) verdict.rerun_of = *started.rerun_of;
+  try {
+    append(job, verdict);
+  } catch (...) {
+    if (started.leased) ledger_.ReleaseJobLease(job_key(job));
+    abandon_started();
+    throw;
+  }
+  if (started.leased) ledger_.ReleaseJobLease(job_key(job));
+}
+
+void RunLoop::append(const Job& job, const VerdictRecord& verdict) {
+  if (!append_verdict(ledger_, job, verdict)) {
+    ++summary_.skipped;  // another run recorded it first
+    return;
+  }
+  ++summary_.recorded;
+  if (verdict.verdict == kError) ++summary_.errors;
+  if (options_.on_job) {
+    if (progress_) progress_->clear();
+    options_.on_job(job, verdict, false);
+  }
+}
+
+// Cancels what was started and gives back its leases: nothing of it is recorded, so
+// a rerun runs it again.
+void RunLoop::abandon_started() {
+  executor_.cancel();
+  for (const auto& [ticket, started] : started_) {
+    if (started.leased) ledger_.ReleaseJobLease(job_key(*started.planned.job));
+  }
+  started_.clear();
+}
+
+RunSummary RunLoop::run() {
+  const Clock::time_point begun = Clock::now();
+  plan();
+  StopSignals stop;
+  progress_.emplace(options_.progress, summary_.planned - summary_.skipped,
+                    executor_.progress_label());
+  const auto tick = options_.progress ? std::chrono::milliseconds(250) : std::chrono::hours(1);
+  while (!pending_.empty() || !started_.empty()) {
+    while (!summary_.interrupted && !pending_.empty() && started_.size() < executor_.capacity()) {
+      const Planned next = pending_.front();
+      pending_.pop_front();
+      admit(next);
+      if (stop.received() != 0) break;
+    }
+    if (!started_.empty() && stop.received() == 0) {
+      progress_->update(summary_.recorded, started_.size(), summary_.errors, Clock::now() - begun);
+      for (const AgentOutcome& outcome : executor_.poll(tick, stop.read_fd())) record(outcome);
+    }
+    if (const int sig = stop.received(); sig != 0) {
+      summary_.interrupted = true;
+      summary_.signal = sig;
+      summary_.not_run = started_.size() + pending_.size();
+      abandon_started();
+      pending_.clear();
+    }
+  }
+  progress_->clear();
+  summary_.elapsed = Clock::now() - begun;
+  return summary_;
+}
+
+}  // namespace
+
+RunSummary run_claims(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
+                      Executor& executor, const RunOptions& options) {
+  RunLoop loop(work, ledger, executor, options);
+  return loop.run();
+}
+
+}  // namespace proofline::orchestrator
