@@ -1,7 +1,7 @@
 if(NOT TARGET proofline_orchestrator)
   return()
 endif()
-foreach(suite process protocol judge runner)
+foreach(suite process protocol judge runner run_loop)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}_test.cc)
     proofline_test(orchestrator_${suite}_test SOURCES ${suite}_test.cc LIBS proofline_orchestrator)
   endif()

@@ -4,6 +4,7 @@ if(NOT TARGET proofline_orchestrator)
   return()
 endif()
 proofline_test(slurm_spool_test SOURCES spool_test.cc LIBS proofline_orchestrator)
+proofline_test(slurm_queue_test SOURCES slurm_queue_test.cc LIBS proofline_orchestrator)
 
 # Not through proofline_test: these tests share one cluster, and one of them marks
 # its node DOWN, so ctest must never run two of them at once (RESOURCE_LOCK).
