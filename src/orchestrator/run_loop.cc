@@ -46,7 +46,7 @@ class RunLoop {
   void plan();
   void admit(const Planned& planned);
   void record(const AgentOutcome& outcome);
-  void append(const Job& job, const VerdictRecord& verdict);
+  void append(const Job& job, const VerdictRecord& verdict, bool release_lease = false);
   void abandon_started();
 
   const std::vector<ClaimJobs>& work_;
@@ -138,17 +138,18 @@ void RunLoop::record(const AgentOutcome& outcome) {
   }
   if (started.rerun_of) verdict.rerun_of = *started.rerun_of;
   try {
-    append(job, verdict);
+    append(job, verdict, started.leased);
   } catch (...) {
-    if (started.leased) ledger_.ReleaseJobLease(job_key(job));
     abandon_started();
     throw;
   }
-  if (started.leased) ledger_.ReleaseJobLease(job_key(job));
 }
 
-void RunLoop::append(const Job& job, const VerdictRecord& verdict) {
-  if (!append_verdict(ledger_, job, verdict)) {
+// With `release_lease`, the append gives back the job's lease in its transaction.
+void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_lease) {
+  const bool appended = release_lease ? append_verdict_releasing_lease(ledger_, job, verdict)
+                                      : append_verdict(ledger_, job, verdict);
+  if (!appended) {
     ++summary_.skipped;  // another run recorded it first
     return;
   }

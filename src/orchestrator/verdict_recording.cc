@@ -67,7 +67,11 @@ VerdictRecord skipped_record(const Job& job, const PriorVerdict& prior) {
   return record;
 }
 
-bool append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict) {
+namespace {
+
+// `verdict` as `job`'s verdict entry; a record the ledger cannot store becomes an
+// ERROR with the reason.
+ledger::NewEntry verdict_entry(const Job& job, const VerdictRecord& verdict) {
   ledger::NewEntry entry;
   entry.kind = ledger::EntryKind::kVerdict;
   entry.claim_id = job.claim_id;
@@ -82,11 +86,29 @@ bool append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord&
     stored.provenance.agent_version.clear();
     entry.payload = stored;
   }
+  return entry;
+}
+
+}  // namespace
+
+bool append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict) {
   std::uint64_t seq = 0;
-  const ledger::Status status = ledger.Append(entry, &seq);
+  const ledger::Status status = ledger.Append(verdict_entry(job, verdict), &seq);
   if (status.IsConflict()) return false;
   if (!status.ok()) throw InputError(status.message());
   return true;
+}
+
+bool append_verdict_releasing_lease(ledger::Ledger& ledger, const Job& job,
+                                    const VerdictRecord& verdict) {
+  std::uint64_t seq = 0;
+  const ledger::Status status =
+      ledger.AppendVerdictReleasingLease(job_key(job), verdict_entry(job, verdict), &seq);
+  if (status.ok()) return true;
+  // Nothing was written and the lease is still held.
+  ledger.ReleaseJobLease(job_key(job));
+  if (status.IsConflict()) return false;
+  throw InputError(status.message());
 }
 
 ledger::JobKey job_key(const Job& job) { return {job.claim_id, job.claim_version, job.inputs_key}; }

@@ -58,6 +58,13 @@ VerdictRecord skipped_record(const Job& job, const PriorVerdict& prior);
 /// ledger refuses it for any other reason.
 bool append_verdict(ledger::Ledger& ledger, const Job& job, const VerdictRecord& verdict);
 
+/// append_verdict() and the release of this process's lease on `job` in one
+/// transaction (ledger.h, AppendVerdictReleasingLease). The lease is given back
+/// whatever happens: on false (another run recorded the job first) and before the
+/// InputError.
+bool append_verdict_releasing_lease(ledger::Ledger& ledger, const Job& job,
+                                    const VerdictRecord& verdict);
+
 /// `job`'s key in the ledger's verdict index and lease table.
 ledger::JobKey job_key(const Job& job);
 

@@ -132,7 +132,8 @@ class RunLoopTest : public ::testing::Test {
   std::vector<std::pair<std::uint64_t, json>> verdicts() {
     std::vector<std::pair<std::uint64_t, json>> out;
     ledger_->ForEach([&](const ledger::Entry& entry) {
-      if (entry.kind == ledger::EntryKind::kVerdict) out.emplace_back(entry.seq, entry.payload_json());
+      if (entry.kind == ledger::EntryKind::kVerdict)
+        out.emplace_back(entry.seq, entry.payload_json());
       return true;
     });
     return out;
