@@ -196,6 +196,33 @@ TEST_F(SlurmExecutorTest, RerunAfterAnInterruptionIngestsEachResultOnceAndSubmit
   EXPECT_EQ(verdicts(*ledger).size(), 3u);
 }
 
+// Jobs go out as sbatch --array submissions of at most max_array_size tasks each,
+// every task running its own job.
+TEST_F(SlurmExecutorTest, JobsAreSubmittedAsArraysOfAtMostTheLimit) {
+  slurm_.max_array_size = 2;
+  std::vector<ClaimJobs> work = {
+      planned(toy_claim(scratch_.path(), "toy-arrays",
+                        {agent("good.sh"), agent("good.sh"), agent("weak.sh"), agent("good.sh"),
+                         agent("weak.sh")}),
+              scratch_.file("spool/run"))};
+  auto ledger = open_ledger(scratch_.file("ledger.db"));
+  const RunSummary summary = run_jobs_on_slurm(work, *ledger, options_, slurm_);
+  EXPECT_EQ(summary.recorded, 5u);
+  EXPECT_EQ(summary.errors, 0u);
+  const std::vector<ArraySubmission> arrays = Spool(slurm_.spool_directory).array_submissions();
+  ASSERT_EQ(arrays.size(), 3u);
+  EXPECT_EQ(arrays[0].inputs_keys.size(), 2u);
+  EXPECT_EQ(arrays[1].inputs_keys.size(), 2u);
+  EXPECT_EQ(arrays[2].inputs_keys.size(), 1u);
+  // good.sh's gain is 2.5, weak.sh's 1.5 (tests/slurm/agents): the toy rule's verdicts.
+  std::map<int, std::string> by_roster;
+  for (const json& verdict : verdicts(*ledger))
+    by_roster[verdict["roster_index"].get<int>()] = verdict["verdict"].get<std::string>();
+  EXPECT_EQ(by_roster,
+            (std::map<int, std::string>{
+                {0, kConfirmed}, {1, kConfirmed}, {2, kBroken}, {3, kConfirmed}, {4, kBroken}}));
+}
+
 TEST_F(SlurmExecutorTest, UnknownPartitionIsRefusedBeforeAnythingIsSubmitted) {
   slurm_.partition = "no-such-partition";
   // Planned outside the spool, so that the spool's absence afterwards shows the
