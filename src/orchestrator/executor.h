@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "orchestrator/plan.h"
+#include "claims/plan.h"
 #include "orchestrator/process.h"
 #include "orchestrator/verdict_recording.h"
 
@@ -27,7 +27,7 @@ namespace proofline::orchestrator {
 /// `prior` stay valid until that outcome is returned (or the executor is cancelled).
 struct ExecutorJob {
   std::uint64_t ticket = 0;
-  const Job* job = nullptr;
+  const claims::Job* job = nullptr;
   /// What the ledger held for the job when the run was planned, or null when the run
   /// did not read it (a forced local run: the lease says what is recorded).
   const PriorVerdict* prior = nullptr;

@@ -14,6 +14,10 @@
 #include "common/sha256.h"
 
 namespace proofline::orchestrator {
+
+// The vocabulary of claims/ (claims, jobs, verdict records).
+using claims::Job;
+using claims::job_document;
 namespace {
 
 namespace fs = std::filesystem;

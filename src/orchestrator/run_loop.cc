@@ -9,6 +9,12 @@
 #include "orchestrator/verdict_recording.h"
 
 namespace proofline::orchestrator {
+
+// The vocabulary of claims/ (claims, jobs, verdict records).
+using claims::Claim;
+using claims::Job;
+using claims::kError;
+using claims::VerdictRecord;
 namespace {
 
 using Clock = std::chrono::steady_clock;

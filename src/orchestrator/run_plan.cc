@@ -36,23 +36,23 @@ std::string write_default_model(const std::string& directory) {
   return path.string();
 }
 
-PlanOptions plan_options_for_run(const std::string& run_directory) {
-  PlanOptions plan;
+claims::PlanOptions plan_options_for_run(const std::string& run_directory) {
+  claims::PlanOptions plan;
   plan.default_model_path = write_default_model(run_directory);
   plan.default_model_sha256 = sha256_hex(models::default_model_xml());
   return plan;
 }
 
-PlannedRun plan_registered_claims(const std::vector<RegisteredClaim>& claims,
+PlannedRun plan_registered_claims(const std::vector<claims::RegisteredClaim>& claims,
                                   const std::string& run_directory, bool lenient) {
-  PlanOptions plan = plan_options_for_run(run_directory);
+  claims::PlanOptions plan = plan_options_for_run(run_directory);
   plan.tolerate_missing = lenient;
   PlannedRun planned;
-  for (const RegisteredClaim& claim : claims) {
-    const RegisteredVersion& latest = claim.latest();
+  for (const claims::RegisteredClaim& claim : claims) {
+    const claims::RegisteredVersion& latest = claim.latest();
     try {
-      ClaimJobs jobs{claim_from_registered(claim, latest), {}};
-      jobs.jobs = plan_jobs(jobs.claim, latest.version, plan);
+      ClaimJobs jobs{claims::claim_from_registered(claim, latest), {}};
+      jobs.jobs = claims::plan_jobs(jobs.claim, latest.version, plan);
       planned.work.push_back(std::move(jobs));
     } catch (const InputError& error) {
       if (!lenient) throw;

@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "orchestrator/claim_registry.h"
-#include "orchestrator/plan.h"
+#include "claims/claim_registry.h"
+#include "claims/plan.h"
 #include "orchestrator/runner.h"
 
 namespace proofline::orchestrator {
@@ -20,8 +20,8 @@ namespace proofline::orchestrator {
 /// naming the file when it cannot.
 std::string write_default_model(const std::string& directory);
 
-/// PlanOptions whose default model is write_default_model(run_directory).
-PlanOptions plan_options_for_run(const std::string& run_directory);
+/// claims::PlanOptions whose default model is write_default_model(run_directory).
+claims::PlanOptions plan_options_for_run(const std::string& run_directory);
 
 struct PlannedRun {
   std::vector<ClaimJobs> work;
@@ -34,7 +34,7 @@ struct PlannedRun {
 /// planned with Job::problem set (it becomes an ERROR of its own), and a claim that
 /// cannot be planned at all is listed in not_planned; otherwise either throws the
 /// InputError that names the claim file and JSON path.
-PlannedRun plan_registered_claims(const std::vector<RegisteredClaim>& claims,
+PlannedRun plan_registered_claims(const std::vector<claims::RegisteredClaim>& claims,
                                   const std::string& run_directory, bool lenient);
 
 }  // namespace proofline::orchestrator

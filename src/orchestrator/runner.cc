@@ -7,11 +7,19 @@
 #include <cstring>
 #include <filesystem>
 
+#include "common/build_info.h"
 #include "common/input_error.h"
 #include "orchestrator/local_executor.h"
 #include "orchestrator/run_loop.h"
 
 namespace proofline::orchestrator {
+
+// The vocabulary of claims/ (claims, jobs, verdict records).
+using claims::Claim;
+using claims::Job;
+using claims::job_document;
+using claims::kError;
+using claims::VerdictRecord;
 namespace {
 
 namespace fs = std::filesystem;
@@ -23,14 +31,6 @@ std::string host_name() {
 }
 
 }  // namespace
-
-// Defined in the project_commit.cc that the build generates (CMakeLists.txt).
-extern const char kProjectCommit[];
-
-const std::string& project_commit() {
-  static const std::string commit = kProjectCommit;
-  return commit;
-}
 
 std::string make_run_directory(const std::string& parent) {
   std::string base = parent;

@@ -18,6 +18,17 @@
 #include "orchestrator/run_loop.h"
 
 namespace proofline::orchestrator {
+
+// The vocabulary of claims/ (claims, jobs, verdict records).
+using claims::Job;
+using claims::job_document;
+
+// The vocabulary of claims/ (claims, jobs, verdict records).
+using claims::Claim;
+using claims::Job;
+using claims::job_document;
+using claims::kError;
+using claims::VerdictRecord;
 namespace {
 
 namespace fs = std::filesystem;

@@ -14,7 +14,7 @@
 #include <map>
 #include <sstream>
 
-#include "orchestrator/claim.h"
+#include "claims/claim.h"
 #include "orchestrator/run_plan.h"
 #include "support/toy_claim.h"
 #include "test_support.h"
@@ -22,6 +22,12 @@
 namespace proofline::orchestrator {
 namespace {
 
+using claims::Claim;
+using claims::claim_from_document;
+using claims::Job;
+using claims::plan_jobs;
+using claims::PlanOptions;
+using claims::VerdictRecord;
 using nlohmann::json;
 using testing::ScratchDirectory;
 

@@ -13,6 +13,8 @@
 #include <optional>
 #include <sstream>
 
+#include "claims/claim_registry.h"
+#include "claims/plan.h"
 #include "cli/command_registry.h"
 #include "cli/proofline/run_flags.h"
 #include "common/atomic_file.h"
@@ -21,7 +23,6 @@
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
 #include "ledger_access.h"
-#include "orchestrator/claim_registry.h"
 #include "orchestrator/run_plan.h"
 #include "orchestrator/runner.h"
 #include "report/claims_report.h"
@@ -55,11 +56,11 @@ std::vector<std::string> claim_files_in(const std::string& directory) {
   return files;
 }
 
-bool has_version_with_hash(orchestrator::ClaimRegistry& registry, const std::string& id,
+bool has_version_with_hash(claims::ClaimRegistry& registry, const std::string& id,
                            const std::string& hash) {
-  const std::optional<orchestrator::RegisteredClaim> claim = registry.find(id);
+  const std::optional<claims::RegisteredClaim> claim = registry.find(id);
   if (!claim) return false;
-  for (const orchestrator::RegisteredVersion& version : claim->versions) {
+  for (const claims::RegisteredVersion& version : claim->versions) {
     if (version.hash == hash) return true;
   }
   return false;
@@ -67,33 +68,33 @@ bool has_version_with_hash(orchestrator::ClaimRegistry& registry, const std::str
 
 // Registers the claims, then each shipped amendment in file-name order; a claim or
 // amendment already in the ledger (a rerun) is left as it is.
-void register_with_amendments(orchestrator::ClaimRegistry& registry,
-                              const std::vector<orchestrator::Claim>& claims,
+void register_with_amendments(claims::ClaimRegistry& registry,
+                              const std::vector<claims::Claim>& claims,
                               const std::string& claims_directory, std::ostream& out) {
-  std::vector<orchestrator::Claim> fresh;
-  for (const orchestrator::Claim& claim : claims) {
+  std::vector<claims::Claim> fresh;
+  for (const claims::Claim& claim : claims) {
     if (has_version_with_hash(registry, claim.id, claim.hash)) {
       out << "register " << claim.id << ": unchanged (already in the ledger)\n";
     } else {
       fresh.push_back(claim);
     }
   }
-  for (const orchestrator::RegisterResult& result : registry.register_claims(fresh)) {
-    out << "register " << result.id << ": " << orchestrator::to_string(result.outcome)
-        << ", version " << result.version << "\n";
+  for (const claims::RegisterResult& result : registry.register_claims(fresh)) {
+    out << "register " << result.id << ": " << claims::to_string(result.outcome) << ", version "
+        << result.version << "\n";
   }
   const fs::path amendments = fs::path(claims_directory) / "amendments";
   if (!fs::is_directory(amendments)) return;
   for (const std::string& file : claim_files_in(amendments.string())) {
-    const orchestrator::Claim claim = orchestrator::load_claim_file(file);
+    const claims::Claim claim = claims::load_claim_file(file);
     if (has_version_with_hash(registry, claim.id, claim.hash)) continue;
     const std::string reason_file = fs::path(file).replace_extension(".reason").string();
     std::ifstream in(reason_file);
     if (!in) throw InputError(reason_file + ": expected the reason for " + file + ", found none");
     const std::string reason((std::istreambuf_iterator<char>(in)),
                              std::istreambuf_iterator<char>());
-    const orchestrator::RegisterResult result = registry.amend_claim(claim, reason);
-    out << "amend " << result.id << ": " << orchestrator::to_string(result.outcome) << ", version "
+    const claims::RegisterResult result = registry.amend_claim(claim, reason);
+    out << "amend " << result.id << ": " << claims::to_string(result.outcome) << ", version "
         << result.version << " (" << file << ")\n";
   }
 }
@@ -110,9 +111,9 @@ std::string verifier_key_path(const std::string& key_path, const std::string& le
 }
 
 void run_demo(const DemoArgs& args) {
-  std::vector<orchestrator::Claim> claims;
+  std::vector<claims::Claim> claims;
   for (const std::string& file : claim_files_in(args.claims)) {
-    claims.push_back(orchestrator::load_claim_file(file));
+    claims.push_back(claims::load_claim_file(file));
   }
   std::error_code error;
   fs::create_directories(args.directory, error);
@@ -123,7 +124,7 @@ void run_demo(const DemoArgs& args) {
   const std::string checkpoint_path = (fs::path(args.directory) / "checkpoint.txt").string();
   std::unique_ptr<ledger::Ledger> ledger =
       open_for_append(ledger_path, args.key, ledger::Options{});
-  orchestrator::ClaimRegistry registry(*ledger);
+  claims::ClaimRegistry registry(*ledger);
   std::ostringstream unused;  // --json prints one document, so the lines go nowhere
   std::ostream& text = args.json ? static_cast<std::ostream&>(unused) : std::cout;
   register_with_amendments(registry, claims, args.claims, text);
@@ -144,17 +145,17 @@ void run_demo(const DemoArgs& args) {
   if (summary.interrupted) throw Exit{128 + summary.signal};
   const std::string key_path = ledger::resolve_key_path(ledger_path, args.key);
 
-  report::ReportInput input = report::gather_report_input(*ledger, orchestrator::PlanOptions{});
+  report::ReportInput input = report::gather_report_input(*ledger, claims::PlanOptions{});
   // The checkpoint of this head is published beside CLAIMS.md: the one stored when
   // it covers the head already (a rerun that appended nothing), else a new one.
   std::vector<ledger::StoredCheckpoint> stored;
-  orchestrator::throw_unless_ok(ledger->StoredCheckpoints(&stored));
+  claims::throw_unless_ok(ledger->StoredCheckpoints(&stored));
   ledger::StoredCheckpoint checkpoint;
   if (!stored.empty() && stored.back().size == input.head.size &&
       stored.back().root == input.head.root) {
     checkpoint = stored.back();
   } else {
-    orchestrator::throw_unless_ok(ledger->SignCheckpoint(&checkpoint));
+    claims::throw_unless_ok(ledger->SignCheckpoint(&checkpoint));
   }
   input.checkpoint_note = checkpoint.note;
   write_file_atomically(checkpoint_path, checkpoint.note);

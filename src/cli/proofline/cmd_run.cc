@@ -13,13 +13,14 @@
 #include <iostream>
 #include <memory>
 
+#include "claims/claim_registry.h"
+#include "claims/plan.h"
 #include "cli/command_registry.h"
 #include "cli/proofline/run_flags.h"
 #include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
 #include "ledger_access.h"
-#include "orchestrator/claim_registry.h"
 #include "orchestrator/run_plan.h"
 #include "orchestrator/runner.h"
 #include "orchestrator/slurm_executor.h"
@@ -44,15 +45,15 @@ struct RunArgs {
   std::vector<std::string> sbatch_args;
 };
 
-std::string job_label(const orchestrator::Job& job) {
+std::string job_label(const claims::Job& job) {
   return job.claim_id + " v" + std::to_string(job.claim_version) + " " + job.roster_label() + " (" +
          job.agent.agent + ")";
 }
 
-std::vector<orchestrator::RegisteredClaim> selected_claims(orchestrator::ClaimRegistry& registry,
-                                                           const RunArgs& args) {
+std::vector<claims::RegisteredClaim> selected_claims(claims::ClaimRegistry& registry,
+                                                     const RunArgs& args) {
   if (args.all) return registry.all();
-  std::vector<orchestrator::RegisteredClaim> claims;
+  std::vector<claims::RegisteredClaim> claims;
   for (const std::string& id : args.claims) {
     auto claim = registry.find(id);
     if (!claim) {
@@ -97,8 +98,8 @@ void run_run(const RunArgs& args) {
   ledger_options.create_if_missing = false;
   const std::string ledger_path = ledger::resolve_ledger_path(args.ledger);
   std::unique_ptr<ledger::Ledger> ledger = open_for_append(ledger_path, args.key, ledger_options);
-  orchestrator::ClaimRegistry registry(*ledger);
-  const std::vector<orchestrator::RegisteredClaim> registered = selected_claims(registry, args);
+  claims::ClaimRegistry registry(*ledger);
+  const std::vector<claims::RegisteredClaim> registered = selected_claims(registry, args);
   if (registered.empty()) {
     std::cout << "no claims registered: nothing to run\n";
     return;
@@ -134,8 +135,7 @@ void run_run(const RunArgs& args) {
   options.keep_run_directory = run_directory.keep;
   options.progress = !args.json && stderr_is_terminal();
   json job_list = json::array();
-  options.on_job = [&](const orchestrator::Job& job, const orchestrator::VerdictRecord& record,
-                       bool skipped) {
+  options.on_job = [&](const claims::Job& job, const claims::VerdictRecord& record, bool skipped) {
     if (args.json) {
       job_list.push_back({{"claim_id", job.claim_id},
                           {"claim_version", job.claim_version},
