@@ -26,6 +26,7 @@
 #include "models/default_model.h"
 #include "orchestrator/judge.h"
 #include "orchestrator/process.h"
+#include "orchestrator/run_plan.h"
 #include "orchestrator/runner.h"
 #include "sandbox/sandbox.h"
 
@@ -191,13 +192,10 @@ void BM_RunJobs(benchmark::State& state) {
   std::unique_ptr<ledger::Ledger> ledger;
   if (!ledger::Ledger::Open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
     state.SkipWithError("cannot open the ledger");
-  claims::PlanOptions plan;
-  plan.default_model_path = default_model_path_in(directory);
-  plan.default_model_sha256 = sha256_hex(models::default_model_xml());
-  plan.use_default_agent_directories = false;
   // Each iteration has its own run directory, so the planned model is this file,
   // which each job copies at launch.
-  std::ofstream(plan.default_model_path, std::ios::binary) << models::default_model_xml();
+  claims::PlanOptions plan = plan_options_for_run(directory);
+  plan.use_default_agent_directories = false;
   const std::vector<ClaimJobs> work{{claim, claims::plan_jobs(claim, 1, plan)}};
   RunOptions options;
   options.jobs = 1;

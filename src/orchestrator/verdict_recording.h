@@ -50,6 +50,13 @@ claims::VerdictRecord skipped_record(const claims::Job& job, const PriorVerdict&
 bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
                     const claims::VerdictRecord& verdict);
 
+/// append_verdict() and the release of this process's lease on `job` in one
+/// transaction (ledger.h, AppendVerdictReleasingLease). The lease is given back
+/// whatever happens: on false (another run recorded the job first) and before the
+/// InputError.
+bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& job,
+                                    const claims::VerdictRecord& verdict);
+
 /// `job`'s key in the ledger's verdict index and lease table.
 ledger::JobKey job_key(const claims::Job& job);
 

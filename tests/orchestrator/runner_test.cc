@@ -11,6 +11,7 @@
 #include "common/build_info.h"
 #include "common/sha256.h"
 #include "models/default_model.h"
+#include "orchestrator/run_plan.h"
 #include "support/toy_claim.h"
 #include "test_support.h"
 
@@ -75,9 +76,7 @@ RunOptions fast_options(const std::string& run_directory) {
 }
 
 RunSummary run_claim(const claims::Claim& claim, ledger::Ledger& ledger, RunOptions options) {
-  claims::PlanOptions plan;
-  plan.default_model_path = default_model_path_in(options.run_directory);
-  plan.default_model_sha256 = sha256_hex(models::default_model_xml());
+  claims::PlanOptions plan = plan_options_for_run(options.run_directory);
   plan.use_default_agent_directories = false;
   std::vector<ClaimJobs> work{{claim, claims::plan_jobs(claim, 1, plan)}};
   return run_jobs(work, ledger, options);

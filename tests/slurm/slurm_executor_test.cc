@@ -76,7 +76,7 @@ class SlurmExecutorTest : public ::testing::Test {
   std::string slurm_id_of(const std::string& inputs_key) {
     const std::optional<Submission> submission =
         Spool(slurm_.spool_directory).read_submission(inputs_key);
-    return submission ? std::to_string(submission->slurm_job_ids.back()) : "";
+    return submission ? submission->slurm_job_ids.back() : "";
   }
 
   ScratchDirectory scratch_;
@@ -195,6 +195,35 @@ TEST_F(SlurmExecutorTest, RerunAfterAnInterruptionIngestsEachResultOnceAndSubmit
   EXPECT_EQ(third.recorded, 0u);
   EXPECT_EQ(third.skipped, 3u);
   EXPECT_EQ(verdicts(*ledger).size(), 3u);
+}
+
+// Jobs go out as sbatch --array submissions of at most max_array_size tasks each,
+// every task running its own job.
+TEST_F(SlurmExecutorTest, JobsAreSubmittedAsArraysOfAtMostTheLimit) {
+  slurm_.max_array_size = 2;
+  std::vector<ClaimJobs> work = {
+      planned(toy_claim(scratch_.path(), "toy-arrays",
+                        {agent("good.sh"), agent("good.sh"), agent("weak.sh"), agent("good.sh"),
+                         agent("weak.sh")}),
+              scratch_.file("spool/run"))};
+  auto ledger = open_ledger(scratch_.file("ledger.db"));
+  const RunSummary summary = run_jobs_on_slurm(work, *ledger, options_, slurm_);
+  EXPECT_EQ(summary.recorded, 5u);
+  EXPECT_EQ(summary.errors, 0u);
+  const std::vector<ArraySubmission> arrays = Spool(slurm_.spool_directory).array_submissions();
+  ASSERT_EQ(arrays.size(), 3u);
+  EXPECT_EQ(arrays[0].inputs_keys.size(), 2u);
+  EXPECT_EQ(arrays[1].inputs_keys.size(), 2u);
+  EXPECT_EQ(arrays[2].inputs_keys.size(), 1u);
+  // good.sh's gain is 2.5, weak.sh's 1.5 (tests/slurm/agents): the toy rule's verdicts.
+  std::map<int, std::string> by_roster;
+  for (const json& verdict : verdicts(*ledger))
+    by_roster[verdict["roster_index"].get<int>()] = verdict["verdict"].get<std::string>();
+  EXPECT_EQ(by_roster, (std::map<int, std::string>{{0, claims::kConfirmed},
+                                                   {1, claims::kConfirmed},
+                                                   {2, claims::kBroken},
+                                                   {3, claims::kConfirmed},
+                                                   {4, claims::kBroken}}));
 }
 
 TEST_F(SlurmExecutorTest, UnknownPartitionIsRefusedBeforeAnythingIsSubmitted) {

@@ -16,6 +16,7 @@
 #include "common/sha256.h"
 #include "models/default_model.h"
 #include "orchestrator/process.h"
+#include "orchestrator/run_plan.h"
 #include "orchestrator/runner.h"
 #include "support/scratch_directory.h"
 #include "support/toy_claim.h"
@@ -56,12 +57,7 @@ inline claims::Claim toy_claim(const std::string& directory, const std::string& 
 /// time into `run_directory` (a local run of the same jobs in a run directory of its
 /// own copies the model from there and checks its hash, as it does for any model).
 inline ClaimJobs planned(const claims::Claim& claim, const std::string& run_directory) {
-  std::filesystem::create_directories(run_directory);
-  std::ofstream(default_model_path_in(run_directory), std::ios::binary)
-      << models::default_model_xml();
-  claims::PlanOptions options;
-  options.default_model_path = default_model_path_in(run_directory);
-  options.default_model_sha256 = sha256_hex(models::default_model_xml());
+  claims::PlanOptions options = plan_options_for_run(run_directory);
   options.use_default_agent_directories = false;
   return ClaimJobs{claim, claims::plan_jobs(claim, 1, options)};
 }
