@@ -6,6 +6,7 @@ add_library(proofline_orchestrator STATIC ${orchestrator_sources})
 target_include_directories(proofline_orchestrator PUBLIC ${PROJECT_SOURCE_DIR}/src
                                                          ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_orchestrator PUBLIC proofline_common proofline_sandbox proofline_rules
+                                                    proofline_report_section
                                                     proofline_ledger Threads::Threads)
 if(TARGET proofline_models)
   target_link_libraries(proofline_orchestrator PUBLIC proofline_models)

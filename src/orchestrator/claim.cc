@@ -13,6 +13,7 @@
 #include "common/input_error.h"
 #include "common/json_file.h"
 #include "common/sha256.h"
+#include "report/report_section.h"
 
 namespace proofline::orchestrator {
 namespace {
@@ -65,7 +66,7 @@ class Validator {
     expect_object(document, root);
     check_keys(document, root,
                {"id", "title", "statement", "origin", "depends_on", "study", "metrics", "rule",
-                "rebuilds", "skeptics", "quorum", "inputs", "plots"});
+                "rebuilds", "skeptics", "quorum", "inputs", "report"});
     Claim claim;
     claim.id = required_id(document, root, "id");
     claim.title = required_text(document, root, "title");
@@ -83,8 +84,10 @@ class Validator {
       claim.inputs = read_inputs(document["inputs"], root.key("inputs"));
     }
     claim.metrics = read_metrics(required(document, root, "metrics"), root.key("metrics"));
-    if (document.contains("plots"))
-      check_plots(document["plots"], root.key("plots"), claim.metrics);
+    if (document.contains("report")) {  // presentation only: checked, never read by the rule
+      report::read_report_section(document["report"], origin_, root.key("report").text(),
+                                  claim.metrics);
+    }
     claim.rule = read_rule(required(document, root, "rule"), root.key("rule"), claim.metrics);
     const rules::Rule rule = compile_rule(claim.rule, claim.metrics);
     claim.rebuilds = read_roster(required(document, root, "rebuilds"), root.key("rebuilds"),
@@ -445,43 +448,6 @@ class Validator {
       inputs.push_back(std::move(pattern));
     }
     return inputs;
-  }
-
-  // Plot declarations for the report: [{"metrics": [...], "title", "x": {"label", "unit"},
-  // "y": {"label", "unit", "log"}}]; every metric must be a declared series.
-  void check_plots(const json& value, const Path& path,
-                   const rules::MetricDeclarations& metrics) const {
-    if (!value.is_array()) fail_expected(path, "an array of plot declarations", value);
-    for (std::size_t i = 0; i < value.size(); ++i) {
-      const Path at = path.index(i);
-      const json& plot = value[i];
-      expect_object(plot, at);
-      check_keys(plot, at, {"metrics", "title", "x", "y"});
-      const json& names = required(plot, at, "metrics");
-      if (!names.is_array() || names.empty()) {
-        fail_expected(at.key("metrics"), "a non-empty array of series metric names", names);
-      }
-      for (std::size_t k = 0; k < names.size(); ++k) {
-        const std::string name = string_at(names[k], at.key("metrics").index(k));
-        auto it = metrics.find(name);
-        if (it == metrics.end() || it->second != rules::MetricKind::kSeries) {
-          fail(at.key("metrics").index(k),
-               "expected a declared series metric, found " + json_quoted(name));
-        }
-      }
-      if (plot.contains("title")) string_at(plot["title"], at.key("title"));
-      for (const char* axis : {"x", "y"}) {
-        if (!plot.contains(axis)) continue;
-        const Path axis_at = at.key(axis);
-        expect_object(plot[axis], axis_at);
-        check_keys(plot[axis], axis_at, {"label", "unit", "log"});
-        if (plot[axis].contains("label")) string_at(plot[axis]["label"], axis_at.key("label"));
-        if (plot[axis].contains("unit")) string_at(plot[axis]["unit"], axis_at.key("unit"));
-        if (plot[axis].contains("log") && !plot[axis]["log"].is_boolean()) {
-          fail_expected(axis_at.key("log"), "true or false", plot[axis]["log"]);
-        }
-      }
-    }
   }
 
   int read_quorum(const json& value, const Path& path, std::size_t rebuilds) const {

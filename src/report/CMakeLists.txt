@@ -1,8 +1,15 @@
 # Synthesis: the claim-level verdict algebra (DESIGN §5), CLAIMS.md and its plots.
 file(GLOB report_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(REMOVE_ITEM report_sources ${CMAKE_CURRENT_SOURCE_DIR}/report_section.cc)
+# The claim's "report" section on its own: the claim parser checks it at registration
+# without depending on the report.
+add_library(proofline_report_section STATIC report_section.cc)
+target_include_directories(proofline_report_section PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(proofline_report_section PUBLIC proofline_common proofline_rules)
 add_library(proofline_report STATIC ${report_sources})
 target_include_directories(proofline_report PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
-target_link_libraries(proofline_report PUBLIC proofline_orchestrator proofline_plot)
+target_link_libraries(proofline_report PUBLIC proofline_orchestrator proofline_plot
+                                               proofline_report_section)
 # Status compares default-model jobs against the embedded model's hash when it exists.
 if(TARGET proofline_models)
   target_link_libraries(proofline_report PUBLIC proofline_models)

@@ -10,9 +10,9 @@
 
 #include "common/atomic_file.h"
 #include "common/input_error.h"
-#include "orchestrator/runner.h"
 #include "plot/svg_plot.h"
 #include "report/explanation.h"
+#include "report/report_figures.h"
 
 namespace proofline::report {
 namespace {
@@ -60,214 +60,11 @@ std::string anchor_of(const std::string& id) { return "claim-" + id; }
 // Params longer than this leave the agents table for a line under it.
 constexpr std::size_t kLongParams = 40;
 
-// ------------------------------------------------------------------- series
-
-struct SeriesView {
-  std::string x_name;
-  std::vector<double> x;
-  std::vector<double> y;  // NaN where the agent reported null
-};
-
-std::optional<SeriesView> series_of(const json& metric) {
-  if (!metric.is_object() || !metric.contains("x") || !metric.contains("y")) return std::nullopt;
-  const json& x = metric["x"];
-  const json& y = metric["y"];
-  if (!x.is_array() || !y.is_array() || x.size() != y.size()) return std::nullopt;
-  SeriesView view;
-  if (metric.contains("x_name") && metric["x_name"].is_string()) {
-    view.x_name = metric["x_name"].get<std::string>();
-  }
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    view.x.push_back(x[i].is_number() ? x[i].get<double>() : std::nan(""));
-    view.y.push_back(y[i].is_number() ? y[i].get<double>() : std::nan(""));
-  }
-  return view;
-}
-
-// Series metrics that belong in one plot: every "...sigma..." metric with the same
-// prefix before "sigma" (the σ_min of J, J⊕ and Γ on one leg), others alone.
-std::string plot_group_of(const std::string& metric) {
-  const std::size_t sigma = metric.find("sigma");
-  return sigma == std::string::npos ? metric : metric.substr(0, sigma) + "sigma";
-}
-
-// The x axis names what the agent reported; a unit only where the name says it.
-plot::Axis x_axis_for(const std::string& x_name) {
-  if (x_name.size() > 4 && x_name.compare(x_name.size() - 4, 4, "_deg") == 0) {
-    return {x_name.substr(0, x_name.size() - 4), "deg"};
-  }
-  return {x_name.empty() ? "x" : x_name, ""};
-}
-
-std::string file_safe(const std::string& text) {
-  std::string safe;
-  for (char c : text) {
-    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                      c == '-' || c == '_';
-    safe += keep ? c : '_';
-  }
-  return safe;
-}
-
 const RegisteredClaim* find_claim(const LedgerContents& contents, const std::string& id) {
   for (const RegisteredClaim& claim : contents.claims) {
     if (claim.id == id) return &claim;
   }
   return nullptr;
-}
-
-std::string job_label(const JobStatus& job) {
-  return (job.role == "rebuild" ? "rebuilds[" : "skeptics[") + std::to_string(job.roster_index) +
-         "] " + job.agent;
-}
-
-// ------------------------------------------------------------------ plots
-
-struct Curve {
-  std::string label;  // the job: "rebuilds[0] rebuild-linear"
-  std::string agent;  // the agent alone, for figures with several metrics
-  SeriesView series;
-};
-
-// One figure per plot group of a claim, with a curve for every job and metric of the
-// group; a single-metric group measured by several agents on the same x also gets
-// the band between their smallest and largest values.
-// The claim's "plots" declaration naming `metric`, if any.
-const json* declared_plot(const json& plots, const std::string& metric) {
-  if (!plots.is_array()) return nullptr;
-  for (const json& plot : plots) {
-    if (!plot.is_object() || !plot.contains("metrics")) continue;
-    for (const json& name : plot["metrics"]) {
-      if (name == metric) return &plot;
-    }
-  }
-  return nullptr;
-}
-
-std::string declared_text(const json& object, const char* key) {
-  return object.is_object() && object.contains(key) && object[key].is_string()
-             ? object[key].get<std::string>()
-             : "";
-}
-
-std::vector<std::pair<std::string, plot::Figure>> figures_for(const ClaimStatus& status,
-                                                              const json& plots) {
-  std::map<std::string, std::vector<std::pair<std::string, Curve>>>
-      groups;                             // group -> (metric, curve)
-  std::map<std::string, int> label_uses;  // a legend never shows one label twice
-  // A skeptic's variants get figures of their own ("--skeptics_0_" in the file name),
-  // so that the rebuilds' figure stays readable and each figure has few series.
-  std::map<std::string, std::string> title_suffix;  // group -> " (skeptics[0] variants)"
-  auto add_curves = [&](const json& metrics, const std::string& label, const std::string& agent,
-                        const std::string& variants_of = "") {
-    if (!metrics.is_object()) return;
-    for (const auto& [name, value] : metrics.items()) {
-      std::optional<SeriesView> series = series_of(value);
-      if (!series || series->x.empty()) continue;
-      const int use = ++label_uses[label + "\n" + name];
-      const std::string unique = use == 1 ? label : label + " (" + std::to_string(use) + ")";
-      const json* declared = declared_plot(plots, name);
-      std::string group = plot_group_of(name);
-      if (declared) {  // named by its metrics: "sigma_arm-sigma_gamma"
-        group.clear();
-        for (const json& metric : (*declared)["metrics"]) {
-          group += (group.empty() ? "" : "-") + metric.get<std::string>();
-        }
-      }
-      if (!variants_of.empty()) {
-        group += "--" + variants_of;
-        title_suffix[group] = " (" + variants_of + " variants)";
-      }
-      groups[group].push_back({name, Curve{unique, agent, *series}});
-    }
-  };
-  for (const JobStatus& job : status.jobs) {
-    if (!job.verdict) continue;
-    add_curves(job.verdict->record.metrics, job_label(job), job.agent);
-    for (const orchestrator::VariantRecord& variant : job.verdict->record.variants) {
-      add_curves(variant.metrics, variant.label, variant.label,
-                 (job.role == "rebuild" ? "rebuilds[" : "skeptics[") +
-                     std::to_string(job.roster_index) + "]");
-    }
-  }
-  std::vector<std::pair<std::string, plot::Figure>> figures;
-  for (auto& [group, curves] : groups) {
-    std::map<std::string, int> metric_count;
-    for (const auto& [metric, curve] : curves) ++metric_count[metric];
-    const bool single_metric = metric_count.size() == 1;
-
-    std::string metric_names;
-    for (const auto& [metric, count] : metric_count) {
-      metric_names += (metric_names.empty() ? "" : ", ") + metric;
-    }
-    plot::Figure figure;
-    figure.title = status.id + ": " + metric_names + title_suffix[group];
-    if (!single_metric) figure.width = 960;  // room for "agent: metric" in the legend
-    figure.x_axis = x_axis_for(curves.front().second.series.x_name);
-    if (single_metric) {
-      figure.y_axis = {curves.front().first, ""};
-    } else {  // a "...sigma" group: the prefix names the leg ("standoff_", "neutral_")
-      std::string leg = group.substr(0, group.rfind("sigma"));
-      if (!leg.empty() && leg.back() == '_') leg.pop_back();
-      figure.y_axis = {leg.empty() ? "σ_min" : "σ_min, " + leg, ""};
-    }
-    std::map<std::string, int> legend_uses;
-    double lowest = INFINITY, highest = 0.0;
-    bool all_positive = true;
-    for (const auto& [metric, curve] : curves) {
-      for (double y : curve.series.y) {
-        if (!std::isfinite(y)) continue;
-        if (y <= 0) all_positive = false;
-        lowest = std::min(lowest, y);
-        highest = std::max(highest, y);
-      }
-      std::string label = single_metric ? curve.label : curve.agent + ": " + metric;
-      const int use = ++legend_uses[label];  // a legend never shows one label twice
-      if (use > 1) label += " (" + std::to_string(use) + ")";
-      figure.series.emplace_back(label, curve.series.x, curve.series.y);
-    }
-    figure.y_axis.log_scale = all_positive && std::isfinite(lowest) && highest > 20 * lowest;
-    // What the claim declares wins: its title, axis labels, units and log scale.
-    if (const json* declared = declared_plot(plots, curves.front().first)) {
-      if (!declared_text(*declared, "title").empty()) {
-        figure.title = status.id + ": " + declared_text(*declared, "title");
-      }
-      for (auto [key, axis] : {std::pair<const char*, plot::Axis*>{"x", &figure.x_axis},
-                               std::pair<const char*, plot::Axis*>{"y", &figure.y_axis}}) {
-        if (!declared->contains(key)) continue;
-        const json& spec = (*declared)[key];
-        if (!declared_text(spec, "label").empty()) axis->label = declared_text(spec, "label");
-        if (spec.contains("unit")) axis->unit = declared_text(spec, "unit");
-        if (spec.contains("log") && spec["log"].is_boolean()) {
-          axis->log_scale = spec["log"].get<bool>() && (key[0] == 'x' || all_positive);
-        }
-      }
-    }
-
-    if (single_metric && curves.size() >= 2) {
-      const std::vector<double>& x = curves.front().second.series.x;
-      bool same_x = true;
-      for (const auto& [metric, curve] : curves) same_x = same_x && curve.series.x == x;
-      if (same_x) {
-        std::vector<double> low(x.size(), INFINITY), high(x.size(), -INFINITY);
-        for (const auto& [metric, curve] : curves) {
-          for (std::size_t i = 0; i < x.size(); ++i) {
-            if (!std::isfinite(curve.series.y[i])) continue;
-            low[i] = std::min(low[i], curve.series.y[i]);
-            high[i] = std::max(high[i], curve.series.y[i]);
-          }
-        }
-        for (std::size_t i = 0; i < x.size(); ++i) {
-          if (!std::isfinite(low[i])) low[i] = high[i] = std::nan("");
-        }
-        figure.bands.emplace_back(
-            title_suffix[group].empty() ? "spread across agents" : "spread across variants", x, low,
-            high);
-      }
-    }
-    figures.emplace_back(file_safe(status.id) + "--" + file_safe(group) + ".svg", figure);
-  }
-  return figures;
 }
 
 // ----------------------------------------------------------------- sections
@@ -602,13 +399,12 @@ class Writer {
 
   void plot_section(const ClaimStatus& status) {
     const RegisteredClaim* claim = find_claim(input_.contents, status.id);
-    const json plots = claim && claim->latest().document.contains("plots")
-                           ? claim->latest().document["plots"]
-                           : json::array();
-    std::vector<std::pair<std::string, plot::Figure>> figures = figures_for(status, plots);
+    const ReportSection section =
+        claim ? report_section_of(claim->latest().document) : ReportSection{};
+    std::vector<NamedFigure> figures = figures_for(status, section);
     if (figures.empty()) return;
     out_ << "### Plots\n\n";
-    for (auto& [file, figure] : figures) {
+    for (const auto& [file, figure] : figures) {
       const std::string relative = options_.plots_directory + "/" + file;
       if (options_.inline_plots) {  // an HTML block: it runs to the next blank line
         std::string svg = plot::render_svg(figure);
@@ -706,15 +502,6 @@ class Writer {
   std::vector<std::string> used_;    // the metrics that rule reads
 };
 
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return buffer;
-}
-
 }  // namespace
 
 std::string markdown_text(const std::string& text) {
@@ -778,17 +565,6 @@ void write_claims_report(const std::string& path, const ReportInput& input,
     write_file_atomically(plot_path.string(), svg);
   }
   write_file_atomically(path, report.markdown);
-}
-
-ReportInput gather_report_input(ledger::Ledger& ledger, const orchestrator::PlanOptions& options) {
-  ReportInput input;
-  input.contents = read_ledger_contents(ledger);
-  input.statuses = synthesize(claim_inputs(input.contents, options), input.contents.verdicts);
-  orchestrator::throw_unless_ok(ledger.CurrentHead(&input.head));
-  input.ledger_path = ledger.path();
-  input.generated_time = utc_now();
-  input.project_commit = orchestrator::project_commit();
-  return input;
 }
 
 }  // namespace proofline::report

@@ -4,28 +4,16 @@
 // The report is a pure rendering of what the ledger holds: the synthesis'
 // statuses, every registered version of every claim and every verdict record.
 // It recomputes nothing and judges nothing. Plots are SVG files in a `plots/`
-// folder beside CLAIMS.md, linked from it by relative paths.
+// folder beside CLAIMS.md, linked from it by relative paths. What the report reads
+// is gathered by report_input.h; its figures are chosen by report_figures.h.
 
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "ledger/ledger.h"
-#include "report/ledger_status.h"
-#include "report/synthesis.h"
+#include "report/report_input.h"
 
 namespace proofline::report {
-
-struct ReportInput {
-  LedgerContents contents;            // registered claims and verdicts
-  std::vector<ClaimStatus> statuses;  // synthesize(...) of the same contents
-  ledger::TreeHead head;              // the ledger's tree head when the report was made
-  std::string ledger_path;
-  std::string generated_time;  // UTC ISO 8601
-  std::string project_commit;
-  std::string checkpoint_note;  // the latest signed checkpoint (C2SP note), when verified
-  bool unverified = false;      // read with --unverified: said in the header
-};
 
 /// A rendered report: the Markdown text and each plot as (relative path, SVG text).
 struct RenderedReport {
@@ -50,9 +38,6 @@ RenderedReport render_claims_report(const ReportInput& input, const ReportOption
 /// that cannot be written.
 void write_claims_report(const std::string& path, const ReportInput& input,
                          const ReportOptions& options = {});
-
-/// Gathers a ReportInput from an open ledger (claims, verdicts, statuses, head).
-ReportInput gather_report_input(ledger::Ledger& ledger, const orchestrator::PlanOptions& options);
 
 /// `text` made safe as Markdown inline text and inside a table cell: HTML special
 /// characters become entities, Markdown punctuation (`|`, backticks, `*`, `_`,

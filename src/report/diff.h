@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "report/ledger_status.h"
+#include "report/synthesis_input.h"
 
 namespace proofline::report {
 

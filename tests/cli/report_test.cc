@@ -1,8 +1,12 @@
 // CLAIMS.md as a reader meets it, from claims registered and run by the real
 // programs: margins of each comparison, skeptics by their variants, amendments in
-// the summary, less noise, the user's own commit, and declared plot axes.
+// the summary, less noise, the user's own commit, and the claim's "report" section
+// (declared plot axes, refused when malformed, never part of the verdict).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_run.h"
@@ -137,8 +141,8 @@ TEST_F(ReportTest, ProvenanceHasTheClaimRepositoryCommitAndNoRobotModelForAShell
 TEST_F(ReportTest, DeclaredPlotAxesAreWrittenWithUnits) {
   write_agent(dir_, "doubles.sh", 2.5);
   write_claim(dir_, "axes", "doubles.sh",
-              R"(, "plots": [{"metrics": ["y"], "title": "height over time",
-                  "x": {"label": "time", "unit": "s"}, "y": {"label": "height", "unit": "m"}}])");
+              R"(, "report": {"plots": [{"metrics": ["y"], "title": "height over time",
+                  "x": {"label": "time", "unit": "s"}, "y": {"label": "height", "unit": "m"}}]})");
   ASSERT_EQ(proofline(dir_, "register axes.json").status, 0);
   ASSERT_EQ(proofline(dir_, "run --all").status, 0);
   ASSERT_EQ(proofline(dir_, "report").status, 0);
@@ -147,6 +151,39 @@ TEST_F(ReportTest, DeclaredPlotAxesAreWrittenWithUnits) {
   EXPECT_NE(svg.find(">height [m]<"), std::string::npos) << svg;
   EXPECT_NE(svg.find("axes: height over time"), std::string::npos) << svg;
   EXPECT_EQ(svg.find("length scale"), std::string::npos) << svg;
+}
+
+TEST_F(ReportTest, ABadReportSectionIsRefusedNamingItsJsonPath) {
+  write_agent(dir_, "doubles.sh", 2.5);
+  write_claim(dir_, "badaxes", "doubles.sh",
+              R"(, "report": {"plots": [{"metrics": ["y"], "x": {"unit": 1}}]})");
+  const Outcome run = proofline(dir_, "register badaxes.json");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(
+      run.err.find("badaxes.json: $.report.plots[0].x.unit: expected a string, found an integer"),
+      std::string::npos)
+      << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_.file("proofline.db"))) << "nothing half-written";
+}
+
+TEST_F(ReportTest, TheReportSectionNeverReachesTheVerdict) {
+  // Two claims alike but for their report section: same verdict, different hashes.
+  write_agent(dir_, "doubles.sh", 2.5);
+  write_claim(dir_, "plain", "doubles.sh");
+  write_claim(
+      dir_, "dressed", "doubles.sh",
+      R"(, "report": {"plots": [{"metrics": ["y"], "y": {"label": "height", "unit": "m"}}]})");
+  const Outcome plain = proofline(dir_, "register plain.json");
+  const Outcome dressed = proofline(dir_, "register dressed.json");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  ASSERT_EQ(dressed.status, 0) << dressed.err;
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
+  const nlohmann::json status = nlohmann::json::parse(proofline(dir_, "status --json").out);
+  std::map<std::string, std::string> verdicts;
+  for (const nlohmann::json& claim : status["claims"]) verdicts[claim["id"]] = claim["status"];
+  EXPECT_EQ(verdicts["plain"], "CONFIRMED") << status.dump();
+  EXPECT_EQ(verdicts["dressed"], "CONFIRMED") << status.dump();
 }
 
 TEST_F(ReportTest, ReportJsonNamesTheFileTheHeadAndEveryClaim) {

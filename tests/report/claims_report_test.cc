@@ -98,14 +98,14 @@ TEST(ClaimsReport, WrittenReportLinksOnlyToPlotsThatExist) {
     ASSERT_TRUE(fs::exists(plot)) << plot;
     const std::string svg = read(plot);
     EXPECT_NE(svg.find("<svg"), std::string::npos);
-    // Without a "plots" declaration the x axis says what the agent called x, no more.
+    // Without a "report" section the x axis says what the agent called x, no more.
     EXPECT_NE(svg.find(">alpha</text>"), std::string::npos) << "x axis label";
     EXPECT_EQ(svg.find("length scale"), std::string::npos) << "an x axis label made up";
     EXPECT_NE(svg.find("rebuild-0"), std::string::npos) << "legend names the agent";
     ++links;
   }
-  // σ group (sigma_arm + sigma_gamma) and gamma_over_arm.
-  EXPECT_EQ(links, 2);
+  // One generic figure per series metric: sigma_arm, sigma_gamma, gamma_over_arm.
+  EXPECT_EQ(links, 3);
 }
 
 TEST(ClaimsReport, LedgerHeadIsPrintedWithTheVerifyCommand) {

@@ -9,7 +9,7 @@
 #include "ledger/ledger.h"
 #include "orchestrator/claim_registry.h"
 #include "report/diff.h"
-#include "report/ledger_status.h"
+#include "report/synthesis_input.h"
 
 namespace proofline::cli {
 namespace {

@@ -8,7 +8,7 @@
 #include "ledger/ledger.h"
 #include "ledger_access.h"
 #include "orchestrator/claim_registry.h"
-#include "report/ledger_status.h"
+#include "report/synthesis_input.h"
 #include "report/synthesis.h"
 
 namespace proofline::cli {

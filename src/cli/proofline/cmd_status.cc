@@ -11,7 +11,7 @@
 #include "ledger_access.h"
 #include "orchestrator/claim_registry.h"
 #include "report/gating.h"
-#include "report/ledger_status.h"
+#include "report/synthesis_input.h"
 #include "report/synthesis.h"
 
 namespace proofline::cli {

@@ -1,4 +1,4 @@
-#include "report/ledger_status.h"
+#include "report/synthesis_input.h"
 
 #include <filesystem>
 

@@ -1,0 +1,31 @@
+#pragma once
+// What CLAIMS.md is rendered from: the ledger's registered claims and verdicts,
+// their synthesized statuses and the ledger's tree head, gathered in one place so
+// that rendering (claims_report.h) reads nothing itself.
+
+#include <string>
+#include <vector>
+
+#include "ledger/ledger.h"
+#include "orchestrator/plan.h"
+#include "report/synthesis.h"
+#include "report/synthesis_input.h"
+
+namespace proofline::report {
+
+struct ReportInput {
+  LedgerContents contents;            // registered claims and verdicts
+  std::vector<ClaimStatus> statuses;  // synthesize(...) of the same contents
+  ledger::TreeHead head;              // the ledger's tree head when the report was made
+  std::string ledger_path;
+  std::string generated_time;  // UTC ISO 8601
+  std::string project_commit;
+  std::string checkpoint_note;  // the latest signed checkpoint (C2SP note), when verified
+  bool unverified = false;      // read with --unverified: said in the header
+};
+
+/// Gathers a ReportInput from an open ledger (claims, verdicts, statuses, head), with
+/// the current UTC time and this build's project commit.
+ReportInput gather_report_input(ledger::Ledger& ledger, const orchestrator::PlanOptions& options);
+
+}  // namespace proofline::report
