@@ -240,7 +240,8 @@ class Writer {
       for (const RegisteredVersion& version : claim.versions) {
         out_ << "| " << version.version << " | " << markdown_text(version.time) << " | "
              << code(short_hash(version.hash)) << " | " << markdown_text(version.reason) << " | "
-             << code(short_hash(version.previous_hash)) << " |\n";
+             << (version.previous_hash.empty() ? "—" : code(short_hash(version.previous_hash)))
+             << " |\n";
       }
       out_ << "\n";
       for (const RegisteredVersion& version : claim.versions) {
@@ -401,7 +402,9 @@ class Writer {
     const RegisteredClaim* claim = find_claim(input_.contents, status.id);
     const ReportSection section =
         claim ? report_section_of(claim->latest().document) : ReportSection{};
-    std::vector<NamedFigure> figures = figures_for(status, section);
+    std::vector<NamedFigure> figures =
+        figures_for(status, section,
+                    claim ? metrics_of(claim->latest().document) : rules::MetricDeclarations{});
     if (figures.empty()) return;
     out_ << "### Plots\n\n";
     for (const auto& [file, figure] : figures) {

@@ -154,13 +154,15 @@ std::string file_safe(const std::string& text) {
   return safe;
 }
 
-std::vector<NamedFigure> figures_for(const ClaimStatus& status, const ReportSection& section) {
+std::vector<NamedFigure> figures_for(const ClaimStatus& status, const ReportSection& section,
+                                     const rules::MetricDeclarations& declared) {
   std::map<std::string, Group> groups;    // file-name part -> its figure's curves
   std::map<std::string, int> label_uses;  // a job's label never repeats for one metric
   auto add_curves = [&](const json& metrics, const json& params, const std::string& label,
                         const std::string& agent, const std::string& variants_of) {
     if (!metrics.is_object()) return;
     for (const auto& [name, value] : metrics.items()) {
+      if (!declared.empty() && !declared.count(name)) continue;
       std::optional<SeriesView> series = series_of(value);
       if (!series || series->x.empty()) continue;
       const int use = ++label_uses[label + "\n" + name];

@@ -43,6 +43,9 @@ struct NamedFigure {
 /// of that param. A single-metric figure measured by several agents on the same x
 /// also shows the band between their smallest and largest values. No legend shows
 /// one label twice.
-std::vector<NamedFigure> figures_for(const ClaimStatus& status, const ReportSection& section);
+/// Only the series `declared` names are drawn (an agent may report more: they stay in
+/// the measurement tables); an empty `declared` draws every series.
+std::vector<NamedFigure> figures_for(const ClaimStatus& status, const ReportSection& section,
+                                     const rules::MetricDeclarations& declared = {});
 
 }  // namespace proofline::report

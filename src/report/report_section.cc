@@ -160,16 +160,20 @@ ReportSection read_report_section(const json& section, const std::string& origin
   return SectionReader(origin, metrics).read(section, path);
 }
 
-ReportSection report_section_of(const json& document) {
-  if (!document.is_object() || !document.contains("report")) return {};
+rules::MetricDeclarations metrics_of(const json& document) {
   rules::MetricDeclarations metrics;
-  if (document.contains("metrics") && document["metrics"].is_object()) {
+  if (document.is_object() && document.contains("metrics") && document["metrics"].is_object()) {
     for (const auto& [name, kind] : document["metrics"].items()) {
       metrics[name] = kind == "series" ? rules::MetricKind::kSeries : rules::MetricKind::kScalar;
     }
   }
+  return metrics;
+}
+
+ReportSection report_section_of(const json& document) {
+  if (!document.is_object() || !document.contains("report")) return {};
   try {
-    return read_report_section(document["report"], "claim", "$.report", metrics);
+    return read_report_section(document["report"], "claim", "$.report", metrics_of(document));
   } catch (const InputError&) {
     return {};
   }

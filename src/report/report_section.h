@@ -78,4 +78,8 @@ ReportSection read_report_section(const nlohmann::json& section, const std::stri
 /// else the empty section (every series generic).
 ReportSection report_section_of(const nlohmann::json& document);
 
+/// The metric declarations of a registered claim document ("metrics"), empty when it
+/// has none.
+rules::MetricDeclarations metrics_of(const nlohmann::json& document);
+
 }  // namespace proofline::report

@@ -117,18 +117,22 @@ TEST_F(DemoTest, ShippedAmendmentsKeepVersionOneAndRecordTheirReason) {
     if (entry.path().extension() != ".json") continue;
     ++amendments;
     const std::string id = read_json_file(entry.path().string())["id"];
+    // ID.vN.json is version N; version 1 is the shipped claim file as it is in git.
+    const std::string stem = entry.path().stem().string();  // "ID.vN"
+    const std::size_t n = std::stoul(stem.substr(stem.rfind(".v") + 2));
+    ASSERT_GE(n, 2u) << entry.path();
     const Outcome show = run("proofline", {"show", id, "--json", "--ledger", ledger}, scratch_);
     ASSERT_EQ(show.status, 0) << show.out;
     const json versions = json::parse(show.out)["versions"];
-    ASSERT_EQ(versions.size(), 2u) << id;
-    // Version 1 is the shipped claim file as it is in git, version 2 the amendment.
+    ASSERT_GE(versions.size(), n) << id;
     EXPECT_EQ(versions[0]["source_path"], (claims / (id + ".json")).string()) << id;
     EXPECT_EQ(versions[0]["reason"], "") << id;
-    EXPECT_EQ(versions[1]["previous_hash"], versions[0]["hash"]) << id;
+    EXPECT_EQ(versions[n - 1]["version"], n) << id;
+    EXPECT_EQ(versions[n - 1]["previous_hash"], versions[n - 2]["hash"]) << id;
     std::ifstream reason_file(fs::path(entry.path()).replace_extension(".reason"));
     std::stringstream reason;
     reason << reason_file.rdbuf();
-    EXPECT_EQ(versions[1]["reason"], reason.str()) << id;
+    EXPECT_EQ(versions[n - 1]["reason"], reason.str()) << id;
     EXPECT_NE(versions[0]["rule"], json()) << id;
   }
   EXPECT_GE(amendments, 2);

@@ -44,6 +44,15 @@ TEST(ReportFigures, WithoutASectionEachSeriesIsAloneWithTheAgentsXNameAndNoUnit)
   EXPECT_EQ(find_figure(figures, "c--sigma_arm.svg")->figure.y_axis.label, "sigma_arm");
 }
 
+TEST(ReportFigures, OnlyTheClaimsDeclaredSeriesAreDrawn) {
+  // The agents also report gamma_over_arm, which this claim does not declare.
+  const std::vector<NamedFigure> figures =
+      figures_for(sample_status(), ReportSection{},
+                  {{"sigma_arm", rules::MetricKind::kSeries}, {"k", rules::MetricKind::kScalar}});
+  ASSERT_EQ(figures.size(), 1u);
+  EXPECT_EQ(figures[0].file, "c--sigma_arm.svg");
+}
+
 TEST(ReportFigures, ADeclaredPlotDrawsItsMetricsTogetherWithItsLabelsAndUnits) {
   const std::vector<NamedFigure> figures = figures_for(
       sample_status(),
