@@ -9,6 +9,7 @@
 
 #include "cli/command_registry.h"
 #include "cli/ffsm/ffsm_args.h"
+#include "cli/ffsm/unsigned_zero.h"
 #include "ffsm/conditioning.h"
 
 namespace proofline::cli {
@@ -31,7 +32,7 @@ std::string row(const Vector& v) {
   std::string text;
   char buffer[32];
   for (int i = 0; i < v.size(); ++i) {
-    std::snprintf(buffer, sizeof buffer, "%s%.6g", i > 0 ? "  " : "", v[i]);
+    std::snprintf(buffer, sizeof buffer, "%s%.6g", i > 0 ? "  " : "", unsigned_zero(v[i]));
     text += buffer;
   }
   return text;
@@ -57,20 +58,21 @@ void run(const Options& options) {
                                   {"J_star", c.sigma_min_J_star}}},
                                 {"norm", {{"J", c.norm_J}, {"Jv_bar", c.norm_Jv_bar}}},
                                 {"total_mass", c.total_mass}};
-    std::cout << out.dump(2) << "\n";
+    std::cout << json_text(out) << "\n";
     return;
   }
   char line[160];
   std::cout << "model        " << ffsm_args::describe(model) << "\n";
   std::cout << "q (rad)      " << row(q) << "\n";
-  std::snprintf(line, sizeof line, "det J        %.6g m^3\n", c.det_J);
+  std::snprintf(line, sizeof line, "det J        %.6g m^3\n", unsigned_zero(c.det_J));
   std::cout << line;
   std::cout << "sigma(J)     " << row(c.sigma_J) << "\n";
   std::cout << "sigma(J+)    " << row(c.sigma_J_plus) << "\n";
   std::cout << "sigma(Gamma) " << row(c.sigma_gamma) << "\n";
   std::cout << "sigma(J*)    " << row(c.sigma_J_star) << "   (free floating)\n";
   std::snprintf(line, sizeof line, "sigma_min    J %.6g   J+ %.6g   Gamma %.6g   J* %.6g\n",
-                c.sigma_min_J, c.sigma_min_J_plus, c.sigma_min_gamma, c.sigma_min_J_star);
+                unsigned_zero(c.sigma_min_J), unsigned_zero(c.sigma_min_J_plus),
+                unsigned_zero(c.sigma_min_gamma), unsigned_zero(c.sigma_min_J_star));
   std::cout << line;
   std::snprintf(line, sizeof line, "norm         |J| %.6g   |Jv_bar| %.6g\n", c.norm_J,
                 c.norm_Jv_bar);

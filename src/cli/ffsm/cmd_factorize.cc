@@ -7,6 +7,7 @@
 
 #include "cli/command_registry.h"
 #include "cli/ffsm/study_cli.h"
+#include "cli/ffsm/unsigned_zero.h"
 #include "common/input_error.h"
 #include "ffsm/studies.h"
 
@@ -59,7 +60,7 @@ void run_factorize(const FactorizeArgs& args) {
       std::printf(
           "alpha %.4g: det J = %.6g * [c2 %c %.6f*c23 %c %.6f*s234] * s3 * s5   "
           "(A2^2*A3 = %.6g, A3/A2 = %.6f, D5/A2 = %.6f; residual %.2g over %d samples)\n",
-          f.alpha[i], f.constant[i], f.coefficient_c23[i] < 0 ? '-' : '+',
+          f.alpha[i], unsigned_zero(f.constant[i]), f.coefficient_c23[i] < 0 ? '-' : '+',
           std::abs(f.coefficient_c23[i]), f.coefficient_s234[i] < 0 ? '-' : '+',
           std::abs(f.coefficient_s234[i]), f.expected_constant[i], f.expected_c23[i],
           f.expected_s234[i], f.relative_residual[i], f.samples_used[i]);

@@ -107,7 +107,7 @@ void run_ik(const IkArgs& args) {
     }
   }
   if (args.json) {
-    std::cout << out.dump(2) << "\n";
+    std::cout << json_text(out) << "\n";
   } else {
     if (out.contains("closed_form")) {
       const json& cf = out["closed_form"];
@@ -117,7 +117,8 @@ void run_ik(const IkArgs& args) {
         for (const json& b : cf["branches"]) {
           std::cout << "closed form " << b["branch"] << " " << b["name"].get<std::string>() << ": ";
           if (b["valid"].get<bool>()) {
-            std::cout << "q = " << b["q"].dump() << ", FK error " << b["fk_error"] << "\n";
+            std::cout << "q = " << json_text(b["q"], -1) << ", FK error "
+                      << json_text(b["fk_error"], -1) << "\n";
           } else {
             std::cout << b["reason"].get<std::string>() << "\n";
           }
@@ -127,8 +128,9 @@ void run_ik(const IkArgs& args) {
     if (out.contains("numerical")) {
       const json& n = out["numerical"];
       std::cout << "numerical: " << (n["converged"].get<bool>() ? "converged" : "failed") << " in "
-                << n["iterations"] << " iterations, residual " << n["residual"] << " ("
-                << n["reason"].get<std::string>() << "), q = " << n["q"].dump() << "\n";
+                << n["iterations"] << " iterations, residual " << json_text(n["residual"], -1)
+                << " (" << n["reason"].get<std::string>() << "), q = " << json_text(n["q"], -1)
+                << "\n";
     }
   }
   if (!found) throw Exit{kExitNegative};

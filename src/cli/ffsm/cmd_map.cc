@@ -15,6 +15,7 @@
 #include "cli/ffsm/ffsm_args.h"
 #include "cli/ffsm/map_image.h"
 #include "cli/ffsm/svg_to_png.h"
+#include "cli/ffsm/unsigned_zero.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "ffsm/conditioning.h"
@@ -220,7 +221,7 @@ void run(const Options& options) {
                           {"mean_sigma_" + suffix, mean},
                           {"below_floor", below}};
     if (quantity != Quantity::kGamma) out["quantity"] = options.quantity;
-    std::cout << out.dump(2) << "\n";
+    std::cout << json_text(out) << "\n";
     return;
   }
   const int ai = static_cast<int>(argmin % grid.n), aj = static_cast<int>(argmin / grid.n);
@@ -232,8 +233,9 @@ void run(const Options& options) {
   std::cout << line << "cells        " << cells << "\n";
   std::snprintf(line, sizeof line,
                 "sigma_min(%s): min %.6g at (theta%d, theta%d) = (%.6g, %.6g), mean %.6g\n",
-                options.quantity.c_str(), min_gamma, grid.axis_i + 1, grid.axis_j + 1,
-                cell_centre(ai, grid.n), cell_centre(aj, grid.n), mean);
+                options.quantity.c_str(), unsigned_zero(min_gamma), grid.axis_i + 1,
+                grid.axis_j + 1, unsigned_zero(cell_centre(ai, grid.n)),
+                unsigned_zero(cell_centre(aj, grid.n)), unsigned_zero(mean));
   std::cout << line;
   std::snprintf(line, sizeof line, "below floor  %lld cells (%.4g %%) with sigma_min(%s) < %g\n",
                 below, 100.0 * static_cast<double>(below) / static_cast<double>(cells),

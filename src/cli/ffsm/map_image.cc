@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "cli/ffsm/unsigned_zero.h"
 #include "plot/svg_plot.h"
 
 namespace proofline::cli {
@@ -42,7 +43,7 @@ std::string color(int level) {
 
 std::string number(double v) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.6g", v);
+  std::snprintf(text, sizeof text, "%.6g", unsigned_zero(v));
   return text;
 }
 

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cli/command_registry.h"
+#include "cli/ffsm/unsigned_zero.h"
 #include "common/input_error.h"
 #include "ffsm/mjcf_loader.h"
 
@@ -18,7 +20,7 @@ std::string cell_text(const nlohmann::json& cell) {
   if (cell.is_string()) return cell.get<std::string>();
   if (cell.is_number_float()) {
     char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.6g", cell.get<double>());
+    std::snprintf(buffer, sizeof buffer, "%.6g", unsigned_zero(cell.get<double>()));
     return buffer;
   }
   return cell.dump();
@@ -101,11 +103,10 @@ void print_table(const std::string& study, const Table& table, Format format) {
   if (format == Format::kJson) {
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& row : table.rows) rows.push_back(row);
-    std::cout << nlohmann::json{{"study", study},
-                                {"columns", table.columns},
-                                {"rows", rows},
-                                {"summary", table.summary}}
-                     .dump(2)
+    std::cout << json_text(nlohmann::json{{"study", study},
+                                          {"columns", table.columns},
+                                          {"rows", rows},
+                                          {"summary", table.summary}})
               << "\n";
     return;
   }
