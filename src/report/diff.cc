@@ -10,6 +10,7 @@ using nlohmann::json;
 std::string section_of(const std::string& path) {
   auto starts = [&](const char* prefix) { return path.rfind(prefix, 0) == 0; };
   if (starts("/rule")) return "rule";
+  if (starts("/report")) return "report";  // presentation: never read by the rule
   if (starts("/study")) return "params";
   if (starts("/rebuilds/") || starts("/skeptics/")) {
     return path.find("/params") != std::string::npos ? "params" : "agents";

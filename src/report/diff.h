@@ -22,7 +22,7 @@
 namespace proofline::report {
 
 struct DocumentChange {
-  std::string section;  // "rule" | "agents" | "params" | "claim"
+  std::string section;  // "rule" | "agents" | "params" | "report" | "claim"
   std::string op;       // "add" | "remove" | "replace"
   std::string path;     // JSON pointer, e.g. "/rule/confirmed"
   nlohmann::json from;  // null for an add

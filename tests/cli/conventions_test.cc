@@ -74,13 +74,8 @@ TEST_F(ConventionsTest, DemoJsonIsOneDocumentWithTheRunAndEveryClaim) {
   EXPECT_TRUE(out["run"]["elapsed_seconds"].is_number());
 }
 
-TEST_F(ConventionsTest, DemoTextSaysOneJobAndTimesWithThreeDigits) {
-  write_demo_claims();
-  const Outcome run = proofline(dir_, "demo --claims claims --dir out");
-  ASSERT_EQ(run.status, 0) << run.err;
-  const std::size_t at = run.out.find("run: 1 job recorded (0 ERROR), 0 already recorded, in ");
-  ASSERT_NE(at, std::string::npos) << run.out;
-  const std::string line = run.out.substr(at, run.out.find('\n', at) - at);
+// The significant digits of the duration that ends `line` ("... in 0.0123 s").
+std::size_t duration_digits(const std::string& line) {
   const std::string seconds = line.substr(line.rfind(" in ") + 4);
   std::size_t digits = 0;  // significant digits: all digits after leading zeros
   bool leading = true;
@@ -90,7 +85,30 @@ TEST_F(ConventionsTest, DemoTextSaysOneJobAndTimesWithThreeDigits) {
     leading = false;
     ++digits;
   }
-  EXPECT_LE(digits, 3u) << line;
+  return digits;
+}
+
+TEST_F(ConventionsTest, DemoTextSaysOneJobAndTimesWithThreeDigits) {
+  write_demo_claims();
+  const Outcome run = proofline(dir_, "demo --claims claims --dir out");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::size_t at = run.out.find("run: 1 job recorded (0 ERROR), 0 already recorded, in ");
+  ASSERT_NE(at, std::string::npos) << run.out;
+  const std::string line = run.out.substr(at, run.out.find('\n', at) - at);
+  EXPECT_LE(duration_digits(line), 3u) << line;
+}
+
+TEST_F(ConventionsTest, RunTextTimesWithThreeDigits) {
+  write_agent(dir_, "doubles.sh", 2.5);
+  write_claim(dir_, "grows", "doubles.sh");
+  ASSERT_EQ(proofline(dir_, "register grows.json").status, 0);
+  const Outcome run = proofline(dir_, "run --all");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::size_t at = run.out.find("ran 1 job (0 ERROR), skipped 0, in ");
+  ASSERT_NE(at, std::string::npos) << run.out;
+  const std::string line = run.out.substr(at, run.out.find('\n', at) - at);
+  EXPECT_LE(duration_digits(line), 3u) << line;
+  EXPECT_EQ(line.substr(line.size() - 2), " s") << line;
 }
 
 TEST_F(ConventionsTest, BashCompletionCompletesCommandsAndTheirOptions) {

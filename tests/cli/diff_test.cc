@@ -50,6 +50,22 @@ TEST_F(DiffTest, ClaimVersionsAsJsonArePatchOperations) {
   }
 }
 
+TEST_F(DiffTest, APresentationAmendmentIsShownAsAReportChangeAlone) {
+  std::string claim = read_file(dir_.file("c.json"));
+  claim.insert(claim.rfind('}'),
+               R"(, "report": {"plots": [{"metrics": ["y"], "y": {"unit": "m"}}]})");
+  write_file(dir_.file("c.json"), claim);
+  ASSERT_EQ(proofline(dir_, "amend c.json --reason 'units'").status, 0);
+  const Outcome run = proofline(dir_, "diff claim c --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const nlohmann::json out = nlohmann::json::parse(run.out);
+  ASSERT_EQ(out["changes"].size(), 1u) << run.out;
+  EXPECT_EQ(out["changes"][0]["section"], "report") << run.out;
+  EXPECT_EQ(out["changes"][0]["op"], "add") << run.out;
+  const Outcome text = proofline(dir_, "diff claim c");
+  EXPECT_NE(text.out.find("  report /report: added "), std::string::npos) << text.out;
+}
+
 TEST_F(DiffTest, LedgerSizesShowWhichStatusesAndVerdictsChanged) {
   const Outcome run = proofline(dir_, "diff ledger --from 2 --to 4");
   ASSERT_EQ(run.status, 0) << run.err;

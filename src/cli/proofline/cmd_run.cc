@@ -187,8 +187,8 @@ void run_run(const RunArgs& args) {
               << "\n";
   } else {
     std::cout << "ran " << summary.recorded << " job" << (summary.recorded == 1 ? "" : "s") << " ("
-              << summary.errors << " ERROR), skipped " << summary.skipped << ", in " << seconds
-              << " s\n";
+              << summary.errors << " ERROR), skipped " << summary.skipped << ", in "
+              << seconds_text(seconds) << "\n";
   }
   if (summary.interrupted && on_slurm) {
     std::cerr << "proofline: run interrupted by " << stop_signal_name(summary.signal) << ": "
