@@ -22,6 +22,7 @@ struct Group {
   const PlotSpec* spec = nullptr;  // nullptr: a generic single-metric figure
   std::string title_suffix;        // " (skeptics[0] variants)", " (mass_law = cubic)"
   bool variants = false;
+  std::string only_metric;  // a declared plot's variants: one figure per metric
   std::vector<Curve> curves;
 };
 
@@ -40,7 +41,9 @@ std::string joined(const std::vector<std::string>& items, const std::string& sep
 plot::Figure figure_of(const std::string& claim_id, const Group& group) {
   const PlotSpec* spec = group.spec;
   std::vector<std::string> metrics;  // in the declared order, else by name
-  if (spec) {
+  if (!group.only_metric.empty()) {
+    metrics = {group.only_metric};
+  } else if (spec) {
     metrics = spec->metrics;
   } else {
     metrics = {group.curves.front().metric};
@@ -180,7 +183,15 @@ std::vector<NamedFigure> figures_for(const ClaimStatus& status, const ReportSect
         key += "--" + spec->group_by + "=" + value_text;
         suffix += " (" + spec->group_by + " = " + value_text + ")";
       }
+      std::string only_metric;
       if (!variants_of.empty()) {
+        // Variants are many: with several metrics, one figure per metric, so that a
+        // legend names variants only and stays within the palette.
+        if (spec && spec->metrics.size() > 1) {
+          only_metric = name;
+          key += "--" + name;
+          suffix += ", " + (spec->legend.count(name) ? spec->legend.at(name) : name);
+        }
         key += "--" + variants_of;
         suffix += " (" + variants_of + " variants)";
       }
@@ -188,6 +199,7 @@ std::vector<NamedFigure> figures_for(const ClaimStatus& status, const ReportSect
       group.spec = spec;
       group.title_suffix = suffix;
       group.variants = !variants_of.empty();
+      group.only_metric = only_metric;
       group.curves.push_back(Curve{name, unique, agent, *series});
     }
   };

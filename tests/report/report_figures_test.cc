@@ -76,6 +76,28 @@ TEST(ReportFigures, ADeclaredPlotDrawsItsMetricsTogetherWithItsLabelsAndUnits) {
   EXPECT_EQ(together->figure.series[3].label, "rebuild-1: σ_min(Γ)");
 }
 
+TEST(ReportFigures, VariantsOfADeclaredPlotGetOneFigurePerMetric) {
+  ClaimStatus status = sample_status();
+  for (orchestrator::VariantRecord& variant : status.jobs[2].verdict->record.variants) {
+    variant.metrics = {{"sigma_arm", alpha_series({1, 2}, {0.03, 0.06})},
+                       {"sigma_gamma", alpha_series({1, 2}, {0.02, 0.04})}};
+  }
+  const std::vector<NamedFigure> figures = figures_for(
+      status, section_of(R"js({"plots": [{"metrics": ["sigma_arm", "sigma_gamma"], "title": "σ",
+                   "legend": {"sigma_arm": "σ_min(J)"}}]})js"));
+  const NamedFigure* arm =
+      find_figure(figures, "c--sigma_arm-sigma_gamma--sigma_arm--skeptics_0_.svg");
+  const NamedFigure* gamma =
+      find_figure(figures, "c--sigma_arm-sigma_gamma--sigma_gamma--skeptics_0_.svg");
+  ASSERT_NE(arm, nullptr);
+  ASSERT_NE(gamma, nullptr);
+  EXPECT_EQ(arm->figure.title, "c: σ, σ_min(J) (skeptics[0] variants)");
+  // Two variants with one label: the legend tells them apart, and names no metric.
+  ASSERT_EQ(arm->figure.series.size(), 2u);
+  EXPECT_EQ(arm->figure.series[0].label, "cubic, base 50 kg");
+  EXPECT_EQ(arm->figure.series[1].label, "cubic, base 50 kg (2)");
+}
+
 TEST(ReportFigures, ADeclaredLabelIsNeverPutOnAnotherX) {
   ClaimStatus status = sample_status();
   // The second rebuild reports sigma_arm over theta3 instead.
