@@ -93,9 +93,13 @@ class Writer {
 
  private:
   void summary() {
+    // The ancestors column only when some claim declares ancestors.
+    bool any_ancestors = false;
+    for (const ClaimStatus& status : input_.statuses) any_ancestors |= declares_ancestors(status);
     out_ << "## Summary\n\n";
-    out_ << "| claim | status | with ancestors | rebuilds | skeptics refuting | stale | origin |\n";
-    out_ << "|---|---|---|---|---|---|---|\n";
+    out_ << "| claim | status | " << (any_ancestors ? "with ancestors | " : "")
+         << "rebuilds | skeptics refuting | stale | origin |\n";
+    out_ << (any_ancestors ? "|---|---|---|---|---|---|---|\n" : "|---|---|---|---|---|---|\n");
     for (const ClaimStatus& status : input_.statuses) {
       const RegisteredClaim* claim = find_claim(input_.contents, status.id);
       std::string origin;
@@ -103,8 +107,8 @@ class Writer {
         origin = json_value_text(claim->latest().document["origin"]);
       }
       out_ << "| [" << markdown_text(status.id) << "](#" << anchor_of(status.id) << ") | **"
-           << status.status << "**" << amended_marker(status) << " | " << ancestors_cell(status)
-           << " | "
+           << status.status << "**" << amended_marker(status) << " | "
+           << (any_ancestors ? ancestors_cell(status) + " | " : "")
            << markdown_text(status.rebuilds.verdict.empty() ? "—" : status.rebuilds.verdict) << " "
            << status.rebuilds.agree << "/" << status.rebuilds.total << " | "
            << status.skeptics.refuted << "/" << status.skeptics.total << " | "
@@ -114,12 +118,15 @@ class Writer {
     amendment_notes();
   }
 
+  bool declares_ancestors(const ClaimStatus& status) const {
+    const RegisteredClaim* claim = find_claim(input_.contents, status.id);
+    return claim && claim->latest().document.contains("depends_on") &&
+           !claim->latest().document["depends_on"].empty();
+  }
+
   // "yes" / "no" when the claim declares ancestors, "none declared" otherwise.
   std::string ancestors_cell(const ClaimStatus& status) const {
-    const RegisteredClaim* claim = find_claim(input_.contents, status.id);
-    const bool declares = claim && claim->latest().document.contains("depends_on") &&
-                          !claim->latest().document["depends_on"].empty();
-    if (!declares) return "none declared";
+    if (!declares_ancestors(status)) return "none declared";
     return status.ancestors_hold ? "yes" : "no";
   }
 

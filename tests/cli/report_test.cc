@@ -110,7 +110,9 @@ TEST_F(ReportTest, NoNoiseForUnusedMetricsMissingAncestorsOrLongParams) {
   ASSERT_EQ(proofline(dir_, "run --all").status, 0);
   const std::string markdown = report();
   EXPECT_EQ(markdown.find("not reported"), std::string::npos) << markdown;
-  EXPECT_NE(markdown.find("| none declared |"), std::string::npos) << markdown;
+  // No claim declares ancestors: no ancestors column at all.
+  EXPECT_EQ(markdown.find("with ancestors"), std::string::npos) << markdown;
+  EXPECT_EQ(markdown.find("none declared"), std::string::npos) << markdown;
   EXPECT_NE(markdown.find("| see below |"), std::string::npos) << markdown;
   EXPECT_NE(markdown.find("Params of rebuilds\\[0\\] ./doubles.sh: <code>"), std::string::npos)
       << markdown;
@@ -151,6 +153,21 @@ TEST_F(ReportTest, DeclaredPlotAxesAreWrittenWithUnits) {
   EXPECT_NE(svg.find(">height [m]<"), std::string::npos) << svg;
   EXPECT_NE(svg.find("axes: height over time"), std::string::npos) << svg;
   EXPECT_EQ(svg.find("length scale"), std::string::npos) << svg;
+}
+
+TEST_F(ReportTest, TheAncestorsColumnAppearsWhenAClaimDeclaresAncestors) {
+  write_agent(dir_, "doubles.sh", 2.5);
+  write_claim(dir_, "base", "doubles.sh");
+  write_claim(dir_, "child", "doubles.sh", R"(, "depends_on": ["base"])");
+  ASSERT_EQ(proofline(dir_, "register base.json child.json").status, 0);
+  ASSERT_EQ(proofline(dir_, "run --all").status, 0);
+  const std::string markdown = report();
+  EXPECT_NE(markdown.find("| claim | status | with ancestors | rebuilds |"), std::string::npos)
+      << markdown;
+  EXPECT_NE(markdown.find("| **CONFIRMED** | none declared | CONFIRMED 1/1 |"), std::string::npos)
+      << markdown;
+  EXPECT_NE(markdown.find("| **CONFIRMED** | yes | CONFIRMED 1/1 |"), std::string::npos)
+      << markdown;
 }
 
 TEST_F(ReportTest, ABadReportSectionIsRefusedNamingItsJsonPath) {
