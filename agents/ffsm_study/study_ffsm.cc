@@ -24,7 +24,7 @@ namespace {
 constexpr double kDegree = M_PI / 180.0;
 
 Measurement neutral(const Job& job, const ffsm::Model& model) {
-  ffsm::NeutralScanParameters parameters;
+  ffsm::NeutralStudyParameters parameters;
   parameters.alphas = job.positive_list_param("alpha");
   parameters.laws.clear();
   parameters.options = ffsm_path::scale_options(job);
@@ -33,7 +33,7 @@ Measurement neutral(const Job& job, const ffsm::Model& model) {
     parameters.laws.push_back(
         ffsm_path::parse_law(names[i], job, "$.params.mass_laws[" + std::to_string(i) + "]"));
   }
-  const ffsm::NeutralScan scan = ffsm::neutral_scan(model, parameters);
+  const ffsm::NeutralStudy scan = ffsm::neutral_study(model, parameters);
   Measurement out;
   for (ffsm::MassLaw law : parameters.laws) {
     std::vector<double> alpha, sigma_gamma, sigma_arm;
@@ -50,7 +50,7 @@ Measurement neutral(const Job& job, const ffsm::Model& model) {
   }
   out.checks.push_back(ffsm_path::fidelity_check(
       model, parameters.laws, check_configurations(JointAngles{}, job.seed()), job.model_path()));
-  out.notes["computing_path"] = "src/ffsm neutral_scan (evaluate_conditioning, Jacobi SVD), q = 0";
+  out.notes["computing_path"] = "src/ffsm neutral_study (evaluate_conditioning, Jacobi SVD), q = 0";
   return out;
 }
 
@@ -134,11 +134,11 @@ Measurement determinant(const Job& job, const ffsm::Model& model) {
 
 Measurement elbow(const Job& job, const ffsm::Model& model) {
   const ElbowGrid grid = elbow_grid(job);
-  ffsm::ElbowSweepParameters parameters;
+  ffsm::ElbowStudyParameters parameters;
   parameters.q = ffsm_path::joint_vector(grid.posture);
   for (double degrees : grid.theta3_deg) parameters.theta3.push_back(degrees * kDegree);
   parameters.sigma_floor = grid.floor;
-  const ffsm::ElbowSweep sweep = ffsm::elbow_sweep(model, parameters);
+  const ffsm::ElbowStudy sweep = ffsm::elbow_study(model, parameters);
   Measurement out;
   out.metrics["elbow_ratio"] = series("theta3_deg", grid.theta3_deg, sweep.ratio);
   out.metrics["theta3_floor_deg"] = number_or_null(sweep.abs_theta3_floor / kDegree);
@@ -146,7 +146,7 @@ Measurement elbow(const Job& job, const ffsm::Model& model) {
   out.metrics["theta3_floor_negative_deg"] = number_or_null(sweep.theta3_floor_negative / kDegree);
   out.metrics["elbow_sigma_arm"] = series("theta3_deg", grid.theta3_deg, sweep.sigma_min_J);
   out.notes["computing_path"] =
-      "src/ffsm elbow_sweep on the job's model; theta3_floor_deg = max(theta3 > 0, -theta3 < 0) "
+      "src/ffsm elbow_study on the job's model; theta3_floor_deg = max(theta3 > 0, -theta3 < 0) "
       "where sigma_min(J) first reaches the floor outward from 0 (bisection on sigma_min)";
   return out;
 }

@@ -162,12 +162,12 @@ LegSeries fixed_standoff_leg(const Model& model, const FixedStandoffParameters& 
   return leg;
 }
 
-ElbowSweep elbow_sweep(const Model& model, const ElbowSweepParameters& parameters) {
+ElbowStudy elbow_study(const Model& model, const ElbowStudyParameters& parameters) {
   if (!(std::isfinite(parameters.sigma_floor) && parameters.sigma_floor > 0.0)) {
     throw std::invalid_argument("expected a σ floor > 0 and finite, got " +
                                 number_text(parameters.sigma_floor));
   }
-  ElbowSweep sweep;
+  ElbowStudy sweep;
   sweep.theta3 = parameters.theta3;
   if (sweep.theta3.empty()) {
     constexpr int kPoints = 241;
@@ -215,9 +215,9 @@ ElbowSweep elbow_sweep(const Model& model, const ElbowSweepParameters& parameter
   return sweep;
 }
 
-NeutralScan neutral_scan(const Model& model, const NeutralScanParameters& parameters) {
+NeutralStudy neutral_study(const Model& model, const NeutralStudyParameters& parameters) {
   check_alpha_grid(parameters.alphas);
-  NeutralScan scan;
+  NeutralStudy scan;
   Data data;
   for (MassLaw law : parameters.laws) {
     for (double alpha : parameters.alphas) {

@@ -3,13 +3,19 @@
 // series out. Nothing here prints, writes files or keeps state; the `ffsm sweep`
 // command and the agents format the results.
 //
+// One name per study across layers: the name `ffsm sweep --study`, a claim's
+// `params.study` and the ffsm-study agent use is the function's, with '-' for '_'
+// ("elbow" → elbow_study, "neutral" → neutral_study, "fixed-bend" → fixed_bend_leg,
+// "com-bound" → com_bound); the determinant study's function says what it returns
+// (determinant_factors). Names inside shipped claim files are frozen with them.
+//
 //   a. fixed_bend_leg        σ_min of J, J⊕, Γ and Γ/arm vs α, joint angles held;
 //   b. fixed_standoff_leg    the same with the camera pose held by IK (branch
 //                            continuation: each α takes the solution nearest the
 //                            previous one), plus |sin θ3|(α);
-//   c. elbow_sweep           σ_min(J)/|sin θ3| vs θ3, its coefficient k and spread,
+//   c. elbow_study           σ_min(J)/|sin θ3| vs θ3, its coefficient k and spread,
 //                            and the smallest |θ3| whose σ_min(J) clears a floor;
-//   d. neutral_scan          σ_min at q = 0 for every α × mass law;
+//   d. neutral_study         σ_min at q = 0 for every α × mass law;
 //   e. determinant_factors   least-squares fit of det J/(s3·s5) onto (c2, c23, s234);
 //   f. com_bound             ‖Jv_bar‖/‖J‖ and σ_min(Γ)/σ_min(J) over α × law × standoff.
 //
@@ -99,7 +105,7 @@ LegSeries fixed_standoff_leg(const Model& model, const FixedStandoffParameters& 
 
 // c. elbow sweep
 
-struct ElbowSweepParameters {
+struct ElbowStudyParameters {
   JointVector q = default_posture();  ///< every joint but θ3 held
   /// θ3 samples (rad); empty means 241 points over [−π/6, π/6]. The linear law is
   /// a statement about the neighbourhood of the straight elbow: farther out the
@@ -112,7 +118,7 @@ struct ElbowSweepParameters {
   double min_abs_sin_for_k = 0.02;
 };
 
-struct ElbowSweep {
+struct ElbowStudy {
   std::vector<double> theta3;  ///< rad
   std::vector<double> sigma_min_J;
   std::vector<double> ratio;  ///< σ_min(J)/|sin θ3| (NaN where sin θ3 = 0)
@@ -131,18 +137,18 @@ struct ElbowSweep {
   double abs_theta3_floor_from_k = 0.0;
 };
 
-ElbowSweep elbow_sweep(const Model& model, const ElbowSweepParameters& parameters);
+ElbowStudy elbow_study(const Model& model, const ElbowStudyParameters& parameters);
 
 // d. neutral scan
 
-struct NeutralScanParameters {
+struct NeutralStudyParameters {
   std::vector<double> alphas = default_alpha_grid();
   std::vector<MassLaw> laws = {MassLaw::kFixed, MassLaw::kLinear, MassLaw::kCubic};
   ScaleOptions options;
 };
 
 /// One row per (law, α), law-major.
-struct NeutralScan {
+struct NeutralStudy {
   std::vector<MassLaw> law;
   std::vector<double> alpha;
   std::vector<double> det_J;
@@ -151,7 +157,7 @@ struct NeutralScan {
   std::vector<double> sigma_min_gamma;
 };
 
-NeutralScan neutral_scan(const Model& model, const NeutralScanParameters& parameters);
+NeutralStudy neutral_study(const Model& model, const NeutralStudyParameters& parameters);
 
 // e. determinant factors
 

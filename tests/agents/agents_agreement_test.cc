@@ -98,7 +98,7 @@ TEST(StudyEngines, DeterminantFitsAgree) {
   expect_series_near(a, b, "coefficient_error", 1e-9);
 }
 
-TEST(StudyEngines, ElbowSweepAndFloorAgree) {
+TEST(StudyEngines, ElbowStudyAndFloorAgree) {
   const nlohmann::json params = shipped_params("elbow-law", "rebuilds", 0);
   const AgentRun ffsm = measured("ffsm-study", engine(params, "ffsm"));
   const AgentRun mujoco = measured("ffsm-study", engine(params, "mujoco"));

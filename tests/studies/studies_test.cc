@@ -151,15 +151,15 @@ TEST(FixedStandoffLeg, UnreachableStandoffGivesPointsWithReasons) {
   }
 }
 
-TEST(ElbowSweep, SigmaMinOverSinTheta3IsNearlyConstantNearTheStraightElbow) {
-  const ElbowSweep sweep = elbow_sweep(default_model(), {});
+TEST(ElbowStudy, SigmaMinOverSinTheta3IsNearlyConstantNearTheStraightElbow) {
+  const ElbowStudy sweep = elbow_study(default_model(), {});
   EXPECT_GT(sweep.k, 0.0);
   EXPECT_LT(sweep.spread, 0.1);
 }
 
-TEST(ElbowSweep, FloorCrossingIsWhereTheSvdSigmaMinReachesTheFloor) {
-  const ElbowSweepParameters parameters;
-  const ElbowSweep sweep = elbow_sweep(default_model(), parameters);
+TEST(ElbowStudy, FloorCrossingIsWhereTheSvdSigmaMinReachesTheFloor) {
+  const ElbowStudyParameters parameters;
+  const ElbowStudy sweep = elbow_study(default_model(), parameters);
   for (double theta3 : {sweep.theta3_floor_positive, sweep.theta3_floor_negative}) {
     ASSERT_TRUE(std::isfinite(theta3));
     JointVector q = parameters.q;
@@ -172,8 +172,8 @@ TEST(ElbowSweep, FloorCrossingIsWhereTheSvdSigmaMinReachesTheFloor) {
   EXPECT_LT(sweep.theta3_floor_negative, 0.0);
 }
 
-TEST(NeutralScan, NeutralConfigurationIsSingularForEveryAlphaAndMassLaw) {
-  const NeutralScan scan = neutral_scan(default_model(), {});
+TEST(NeutralStudy, NeutralConfigurationIsSingularForEveryAlphaAndMassLaw) {
+  const NeutralStudy scan = neutral_study(default_model(), {});
   ASSERT_EQ(scan.alpha.size(), 15u);
   for (std::size_t i = 0; i < scan.alpha.size(); ++i) {
     EXPECT_LT(scan.sigma_min_J[i], 1e-12) << i;
@@ -222,9 +222,9 @@ TEST(Studies, NonPositiveOrNanAlphaIsRejectedByEveryStudy) {
     FixedStandoffParameters standoff;
     standoff.alphas = {bad};
     EXPECT_THROW(fixed_standoff_leg(default_model(), standoff), std::invalid_argument);
-    NeutralScanParameters neutral;
+    NeutralStudyParameters neutral;
     neutral.alphas = {bad};
-    EXPECT_THROW(neutral_scan(default_model(), neutral), std::invalid_argument);
+    EXPECT_THROW(neutral_study(default_model(), neutral), std::invalid_argument);
     DeterminantParameters determinant;
     determinant.alphas = {bad};
     EXPECT_THROW(determinant_factors(default_model(), determinant), std::invalid_argument);

@@ -161,14 +161,14 @@ void run_sweep(const SweepArgs& args) {
         throw InputError(
             "--theta3-range/--points: expected MIN,MAX with MIN < MAX and >= 2 points");
       }
-      ff::ElbowSweepParameters p;
+      ff::ElbowStudyParameters p;
       p.q = q;
       p.sigma_floor = args.floor;
       for (int i = 0; i < args.points; ++i) {
         p.theta3.push_back(args.theta3_range[0] +
                            (args.theta3_range[1] - args.theta3_range[0]) * i / (args.points - 1));
       }
-      const ff::ElbowSweep sweep = ff::elbow_sweep(model, p);
+      const ff::ElbowStudy sweep = ff::elbow_study(model, p);
       table.columns = {"theta3", "sigma_min_J", "ratio"};
       std::vector<double> degrees, law_line;
       for (std::size_t i = 0; i < sweep.theta3.size(); ++i) {
@@ -194,11 +194,11 @@ void run_sweep(const SweepArgs& args) {
       figure.series.emplace_back("k·|sin θ3|", degrees, law_line, plot::Marks::kLine);
       figure.reference_lines.emplace_back(args.floor, "σ floor");
     } else if (args.study == "neutral") {
-      ff::NeutralScanParameters p;
+      ff::NeutralStudyParameters p;
       p.alphas = args.family.alphas;
       p.laws = laws_arg(args.laws);
       p.options = options;
-      const ff::NeutralScan scan = ff::neutral_scan(model, p);
+      const ff::NeutralStudy scan = ff::neutral_study(model, p);
       table.columns = {
           "law", "alpha", "det_J", "sigma_min_J", "sigma_min_J_plus", "sigma_min_gamma"};
       double worst = 0.0;
