@@ -3,12 +3,11 @@
 // status and its output, and small claim files whose agents are shell scripts.
 
 #include <sys/stat.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <string>
 
 #include "support/scratch_directory.h"
+#include "support/shell_command.h"
 
 namespace proofline::cli_test {
 
@@ -16,28 +15,12 @@ using test_support::read_file;
 using test_support::ScratchDirectory;
 using test_support::write_file;
 
-struct Outcome {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-inline std::string bin(const std::string& program) {
-  return std::string("'" PROOFLINE_BIN_DIR "/") + program + "'";
-}
+using Outcome = test_support::ShellOutcome;
+using test_support::bin;
 
 /// Runs `line` (a shell command line) in `dir` with PROOFLINE_LEDGER unset.
 inline Outcome shell(const ScratchDirectory& dir, const std::string& line) {
-  const std::string out = dir.file(".stdout");
-  const std::string err = dir.file(".stderr");
-  const std::string command = "cd '" + dir.path() + "' && unset PROOFLINE_LEDGER && " + line +
-                              " >'" + out + "' 2>'" + err + "'";
-  const int raw = std::system(command.c_str());
-  Outcome run;
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  run.out = read_file(out);
-  run.err = read_file(err);
-  return run;
+  return test_support::run_shell(dir, line);
 }
 
 inline Outcome proofline(const ScratchDirectory& dir, const std::string& args) {

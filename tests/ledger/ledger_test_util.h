@@ -18,6 +18,7 @@
 #include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "support/scratch_directory.h"
+#include "support/shell_command.h"
 
 namespace proofline::ledger::testing {
 
@@ -63,11 +64,7 @@ inline std::unique_ptr<Ledger> open_reader(const std::string& path) {
 }
 
 /// What a run of the proofline program printed, and its exit status.
-struct CommandResult {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using CommandResult = test_support::ShellOutcome;
 
 inline std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -77,17 +74,7 @@ inline std::string slurp(const std::string& path) {
 /// Runs `ENV proofline ARGS` in `dir` (a shell line: the caller quotes the arguments).
 inline CommandResult run_proofline(const TempDir& dir, const std::string& args,
                                    const std::string& env = "") {
-  const std::string out = dir.file("stdout.txt");
-  const std::string err = dir.file("stderr.txt");
-  const std::string command = "cd '" + dir.path() + "' && " + env +
-                              " '" PROOFLINE_BIN_DIR "/proofline' " + args + " >'" + out + "' 2>'" +
-                              err + "'";
-  CommandResult run;
-  const int raw = std::system(command.c_str());
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  run.out = slurp(out);
-  run.err = slurp(err);
-  return run;
+  return test_support::run_shell(dir, env + " " + test_support::bin("proofline") + " " + args);
 }
 
 /// Runs `sql` on the file through a plain SQLite connection; returns SQLite's
