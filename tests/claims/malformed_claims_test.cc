@@ -44,7 +44,7 @@ Case edited(const std::string& name, const std::function<void(json&)>& edit,
 
 const std::string kKeys =
     "id, title, statement, origin, depends_on, study, metrics, rule, rebuilds, skeptics, quorum, "
-    "inputs, plots";
+    "inputs, report";
 const std::string kIdShape =
     "expected a claim id of lower-case letters, digits and '-' (not starting with '-'), found ";
 
