@@ -9,7 +9,7 @@
 #include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "report/diff.h"
-#include "report/ledger_status.h"
+#include "report/synthesis_input.h"
 
 namespace proofline::cli {
 namespace {

@@ -8,7 +8,8 @@
 #include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "ledger_access.h"
-#include "report/ledger_status.h"
+#include "claims/claim_registry.h"
+#include "report/synthesis_input.h"
 #include "report/synthesis.h"
 
 namespace proofline::cli {
