@@ -13,7 +13,7 @@ namespace proofline::orchestrator {
 // The vocabulary of claims/ (claims, jobs, verdict records).
 using claims::Claim;
 using claims::Job;
-using claims::kError;
+using claims::Verdict;
 using claims::VerdictRecord;
 namespace {
 
@@ -59,7 +59,6 @@ class RunLoop {
   ledger::Ledger& ledger_;
   Executor& executor_;
   const RunOptions& options_;
-  std::vector<CompiledClaim> compiled_;
   std::vector<PriorVerdicts> priors_;
   std::deque<Planned> pending_;
   std::map<std::uint64_t, Started> started_;
@@ -74,7 +73,6 @@ void RunLoop::plan() {
   const bool read_priors = !options_.force || !executor_.leases_jobs();
   for (std::size_t c = 0; c < work_.size(); ++c) {
     const Claim& claim = work_[c].claim;
-    compiled_.push_back(compile_claim(claim));
     priors_.push_back(read_priors ? prior_verdicts(ledger_, claim.id) : PriorVerdicts{});
   }
   for (std::size_t c = 0; c < work_.size(); ++c) {
@@ -138,7 +136,7 @@ void RunLoop::record(const AgentOutcome& outcome) {
   if (outcome.run) {
     const std::size_t c = started.planned.claim_index;
     verdict =
-        judge_run(judge_context(compiled_[c], work_[c].claim, job), *outcome.run, std::move(base));
+        judge_run(judge_context(work_[c].claim, job), *outcome.run, std::move(base));
   } else {
     verdict = error_record(outcome.error, std::move(base));
   }
@@ -160,7 +158,7 @@ void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_
     return;
   }
   ++summary_.recorded;
-  if (verdict.verdict == kError) ++summary_.errors;
+  if (verdict.verdict == Verdict::kError) ++summary_.errors;
   if (options_.on_job) {
     if (progress_) progress_->clear();
     options_.on_job(job, verdict, false);

@@ -18,7 +18,7 @@ namespace proofline::orchestrator {
 using claims::Claim;
 using claims::Job;
 using claims::job_document;
-using claims::kError;
+using claims::Verdict;
 using claims::VerdictRecord;
 namespace {
 
@@ -65,7 +65,7 @@ VerdictRecord record_for(const Job& job) {
   VerdictRecord record;
   record.claim_hash = job.claim_hash;
   record.claim_version = job.claim_version;
-  record.role = to_string(job.role);
+  record.role = job.role;
   record.roster_index = job.roster_index;
   record.agent = job.agent.agent;
   record.params = job.params;

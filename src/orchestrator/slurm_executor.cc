@@ -27,7 +27,7 @@ using claims::job_document;
 using claims::Claim;
 using claims::Job;
 using claims::job_document;
-using claims::kError;
+using claims::Verdict;
 using claims::VerdictRecord;
 namespace {
 

@@ -143,7 +143,7 @@ std::optional<SeriesView> series_of(const json& metric) {
 }
 
 std::string job_label(const JobStatus& job) {
-  return (job.role == "rebuild" ? "rebuilds[" : "skeptics[") + std::to_string(job.roster_index) +
+  return (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") + std::to_string(job.roster_index) +
          "] " + job.agent;
 }
 
@@ -205,11 +205,11 @@ std::vector<NamedFigure> figures_for(const ClaimStatus& status, const ReportSect
   };
   for (const JobStatus& job : status.jobs) {
     if (!job.verdict) continue;
-    const orchestrator::VerdictRecord& record = job.verdict->record;
+    const claims::VerdictRecord& record = job.verdict->record;
     add_curves(record.metrics, record.params, job_label(job), job.agent, "");
-    const std::string owner = (job.role == "rebuild" ? "rebuilds[" : "skeptics[") +
+    const std::string owner = (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") +
                               std::to_string(job.roster_index) + "]";
-    for (const orchestrator::VariantRecord& variant : record.variants) {
+    for (const claims::VariantRecord& variant : record.variants) {
       json params = record.params.is_object() ? record.params : json::object();
       if (variant.params.is_object()) params.update(variant.params);
       add_curves(variant.metrics, params, variant.label, variant.label, owner);

@@ -129,7 +129,7 @@ class RunLoopTest : public ::testing::Test {
     RunOptions options;
     options.force = force;
     options.on_job = [&](const Job&, const VerdictRecord& record, bool skipped) {
-      (skipped ? skipped_seen_ : recorded_seen_).push_back(record.verdict);
+      (skipped ? skipped_seen_ : recorded_seen_).push_back(claims::to_string(record.verdict));
     };
     return run_claims(work, *ledger_, executor, options);
   }

@@ -78,7 +78,7 @@ TEST(ReportFigures, ADeclaredPlotDrawsItsMetricsTogetherWithItsLabelsAndUnits) {
 
 TEST(ReportFigures, VariantsOfADeclaredPlotGetOneFigurePerMetric) {
   ClaimStatus status = sample_status();
-  for (orchestrator::VariantRecord& variant : status.jobs[2].verdict->record.variants) {
+  for (claims::VariantRecord& variant : status.jobs[2].verdict->record.variants) {
     variant.metrics = {{"sigma_arm", alpha_series({1, 2}, {0.03, 0.06})},
                        {"sigma_gamma", alpha_series({1, 2}, {0.02, 0.04})}};
   }

@@ -219,11 +219,11 @@ TEST_F(SlurmExecutorTest, JobsAreSubmittedAsArraysOfAtMostTheLimit) {
   std::map<int, std::string> by_roster;
   for (const json& verdict : verdicts(*ledger))
     by_roster[verdict["roster_index"].get<int>()] = verdict["verdict"].get<std::string>();
-  EXPECT_EQ(by_roster, (std::map<int, std::string>{{0, claims::kConfirmed},
-                                                   {1, claims::kConfirmed},
-                                                   {2, claims::kBroken},
-                                                   {3, claims::kConfirmed},
-                                                   {4, claims::kBroken}}));
+  EXPECT_EQ(by_roster, (std::map<int, std::string>{{0, "CONFIRMED"},
+                                                   {1, "CONFIRMED"},
+                                                   {2, "BROKEN"},
+                                                   {3, "CONFIRMED"},
+                                                   {4, "BROKEN"}}));
 }
 
 TEST_F(SlurmExecutorTest, UnknownPartitionIsRefusedBeforeAnythingIsSubmitted) {
