@@ -59,6 +59,23 @@ if(PROOFLINE_BENCH)
   find_package(benchmark REQUIRED)
 endif()
 
+# proofline_argv_code(TARGET | SOURCE FILE...): argv parsing code. CLI11 is header-only
+# and instantiating it at -O3 costs twice the CPU of -O1 (command_registry.cc: 20 s
+# against 11 s with g++ 12) for no runtime that matters, so such code is built at -O1
+# in Release; the libraries it calls keep -O3.
+function(proofline_argv_code)
+  if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "TARGETS;SOURCES" ${ARGN})
+  foreach(target IN LISTS ARG_TARGETS)
+    target_compile_options(${target} PRIVATE -O1)
+  endforeach()
+  if(ARG_SOURCES)
+    set_source_files_properties(${ARG_SOURCES} PROPERTIES COMPILE_OPTIONS -O1)
+  endif()
+endfunction()
+
 # Where the shipped model and claims live; the programs embed the model too.
 set(PROOFLINE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -1,14 +1,14 @@
 # libFuzzer targets: every fuzz/*_fuzzer.cc becomes a program of the same name,
 # built with -fsanitize=fuzzer,address,undefined and linked to the libraries of the
-# fuzzed code. Built only with -DPROOFLINE_FUZZ=ON and clang (scripts/build fuzz);
-# scripts/fuzz runs each one for a bounded time over tests/fuzz_corpus/<name>/.
+# fuzzed code. Built with -DPROOFLINE_FUZZ=ON and clang, in the sanitizer tree
+# (scripts/build sanitize or fuzz: build-asan/); scripts/fuzz runs each one for a
+# bounded time over tests/fuzz_corpus/<name>/.
 if(NOT PROOFLINE_FUZZ)
   return()
 endif()
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  message(WARNING "PROOFLINE_FUZZ needs clang (the compiler is ${CMAKE_CXX_COMPILER_ID}); "
-                  "fuzz/ is skipped. Use scripts/build fuzz.")
-  return()
+  message(FATAL_ERROR "PROOFLINE_FUZZ needs clang (the compiler is ${CMAKE_CXX_COMPILER_ID}); "
+                      "use scripts/build fuzz.")
 endif()
 
 set(PROOFLINE_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all
