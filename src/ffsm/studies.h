@@ -1,5 +1,5 @@
 #pragma once
-// The six studies of issue 3, as pure functions: a Model and a parameter struct in,
+// The six studies of the journal, as pure functions: a Model and a parameter struct in,
 // series out. Nothing here prints, writes files or keeps state; the `ffsm sweep`
 // command and the agents format the results.
 //

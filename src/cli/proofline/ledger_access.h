@@ -1,5 +1,5 @@
 #pragma once
-// How commands open the ledger once it is signed (issue 13): writers with the
+// How commands open the ledger once it is signed: writers with the
 // log's signing key, readers only after the cheap check of its latest checkpoint.
 
 #include <memory>
