@@ -82,28 +82,20 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 enable_testing()
 
-# Each concept is its own folder and library; a folder that is not there yet is skipped.
-foreach(dir src/common src/sandbox models src/ffsm src/plot ledger src/rules src/claims src/orchestrator src/report agents src/cli tests
-            bench fuzz)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+# Each concept is its own folder and library (README "Which library may use which").
+foreach(dir src/common src/sandbox models src/ffsm src/plot ledger src/rules src/claims
+            src/orchestrator src/report agents src/cli tests bench fuzz)
+  add_subdirectory(${dir})
 endforeach()
 
 # `programs`: the two command-line programs and every agent (what scripts/demo needs),
 # without the tests and benchmarks.
 add_custom_target(programs)
-foreach(program proofline ffsm)
-  if(TARGET ${program})
-    add_dependencies(programs ${program})
+add_dependencies(programs proofline ffsm)
+get_property(agent_targets DIRECTORY agents PROPERTY BUILDSYSTEM_TARGETS)
+foreach(target IN LISTS agent_targets)
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "EXECUTABLE")
+    add_dependencies(programs ${target})
   endif()
 endforeach()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/agents/CMakeLists.txt)
-  get_property(agent_targets DIRECTORY agents PROPERTY BUILDSYSTEM_TARGETS)
-  foreach(target IN LISTS agent_targets)
-    get_target_property(type ${target} TYPE)
-    if(type STREQUAL "EXECUTABLE")
-      add_dependencies(programs ${target})
-    endif()
-  endforeach()
-endif()

@@ -14,7 +14,7 @@ add_library(proofline_agent_support STATIC
   common/result.cc
 )
 proofline_argv_code(SOURCES common/agent_main.cc)
-target_include_directories(proofline_agent_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(proofline_agent_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_agent_support PUBLIC proofline_common CLI11::CLI11
                                                      nlohmann_json::nlohmann_json)
 

@@ -2,8 +2,8 @@
 // (geometric similarity), fixed-standoff leg by src/ffsm's damped least squares IK
 // (agents/README.md).
 
-#include "common/agent_main.h"
-#include "common/com_study_ffsm.h"
+#include "agents/common/agent_main.h"
+#include "agents/common/com_study_ffsm.h"
 
 int main(int argc, char** argv) {
   using namespace proofline::agents;

@@ -1,8 +1,8 @@
 // rebuild-linear: the CoM-cancellation study on src/ffsm under the linear mass law
 // (constant cross-section), fixed-standoff leg by closed-form UR IK (agents/README.md).
 
-#include "common/agent_main.h"
-#include "common/com_study_ffsm.h"
+#include "agents/common/agent_main.h"
+#include "agents/common/com_study_ffsm.h"
 
 int main(int argc, char** argv) {
   using namespace proofline::agents;

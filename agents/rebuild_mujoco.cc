@@ -3,8 +3,8 @@
 // from the DH table and the mass law; its fixed-standoff IK is its own damped least
 // squares on MuJoCo's Jacobians. Nothing from src/ffsm (agents/README.md).
 
-#include "common/agent_main.h"
-#include "common/com_study_mujoco.h"
+#include "agents/common/agent_main.h"
+#include "agents/common/com_study_mujoco.h"
 
 int main(int argc, char** argv) {
   using namespace proofline::agents;

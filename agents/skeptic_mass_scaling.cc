@@ -4,10 +4,10 @@
 
 #include <cstdio>
 
-#include "common/agent_main.h"
-#include "common/configurations.h"
-#include "common/ffsm_path.h"
-#include "common/leg_measurement.h"
+#include "agents/common/agent_main.h"
+#include "agents/common/configurations.h"
+#include "agents/common/ffsm_path.h"
+#include "agents/common/leg_measurement.h"
 
 namespace proofline::agents {
 namespace {

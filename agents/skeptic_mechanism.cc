@@ -15,16 +15,16 @@
 #include <cmath>
 #include <limits>
 
-#include "common/agent_main.h"
-#include "common/configurations.h"
-#include "common/ffsm_path.h"
-#include "common/input_error.h"
-#include "common/leg_measurement.h"
-#include "common/mujoco_com_held.h"
-#include "common/mujoco_fidelity.h"
-#include "common/mujoco_legs.h"
-#include "common/result.h"
-#include "ffsm/conditioning.h"
+#include "agents/common/agent_main.h"
+#include "agents/common/configurations.h"
+#include "agents/common/ffsm_path.h"
+#include "agents/common/leg_measurement.h"
+#include "agents/common/mujoco_com_held.h"
+#include "agents/common/mujoco_fidelity.h"
+#include "agents/common/mujoco_legs.h"
+#include "agents/common/result.h"
+#include "src/common/input_error.h"
+#include "src/ffsm/conditioning.h"
 
 namespace proofline::agents {
 namespace {

@@ -13,7 +13,5 @@ function(proofline_bench name)
 endfunction()
 
 foreach(dir ffsm studies ledger rules orchestrator report)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

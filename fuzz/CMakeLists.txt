@@ -18,14 +18,8 @@ set(PROOFLINE_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover
 # contract and the embedded model through proofline_orchestrator). The physics is
 # left out: it is not on any fuzzed path, and instrumenting it would double the
 # fuzz build's time in CI.
-set(proofline_libraries)
-foreach(library proofline_common proofline_rules proofline_ledger proofline_models
-                proofline_orchestrator)
-  if(TARGET ${library})
-    list(APPEND proofline_libraries ${library})
-  endif()
-endforeach()
-message(STATUS "Fuzzers link: ${proofline_libraries}")
+set(proofline_libraries proofline_common proofline_rules proofline_ledger proofline_models
+                        proofline_orchestrator)
 
 # The libraries get coverage instrumentation (fuzzer-no-link) and the sanitizers,
 # or the fuzzer would be blind to the code it tests; whoever links them gets the
@@ -38,10 +32,8 @@ foreach(library IN LISTS proofline_libraries)
   target_link_options(${library} INTERFACE -fsanitize=address,undefined)
 endforeach()
 
-file(GLOB fuzzer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzzer.cc)
-foreach(source IN LISTS fuzzer_sources)
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
+foreach(name claim_loader_fuzzer rule_parser_fuzzer)
+  add_executable(${name} ${name}.cc)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${PROOFLINE_FUZZ_SANITIZERS})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${name} PRIVATE ${proofline_libraries})

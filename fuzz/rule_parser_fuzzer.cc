@@ -10,7 +10,7 @@
 #include <limits>
 #include <string>
 
-#include "rules/rule.h"
+#include "src/rules/rule.h"
 
 namespace {
 
@@ -57,8 +57,12 @@ void check_error(const RuleError& error, const std::string& where, const std::st
 
 void check_verdict(const RuleVerdict& verdict) {
   switch (verdict.decision) {
-    case Decision::kConfirmed: require(verdict.reason == "confirmed holds"); break;
-    case Decision::kBroken: require(verdict.reason == "broken holds"); break;
+    case Decision::kConfirmed:
+      require(verdict.reason == "confirmed holds");
+      break;
+    case Decision::kBroken:
+      require(verdict.reason == "broken holds");
+      break;
     case Decision::kInconclusive:
       require(verdict.reason == "neither branch holds" || verdict.reason == "both branches hold" ||
               verdict.reason.rfind("undefined: ", 0) == 0);
@@ -73,8 +77,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   // As a condition over the metrics and one let.
   try {
-    const Rule rule = Rule::compile({{{"gain", "ratio(y)"}}, "gain > 1", "gain <= 1"},
-                                    declarations());
+    const Rule rule =
+        Rule::compile({{{"gain", "ratio(y)"}}, "gain > 1", "gain <= 1"}, declarations());
     const Condition condition =
         Condition::compile(text, "fuzz.condition", declarations(), rule.let_names());
     for (const MetricSet& metrics : metric_sets()) {

@@ -25,6 +25,6 @@ add_library(proofline_ledger
   witness.cc
 )
 target_include_directories(proofline_ledger
-  PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src
+  PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(proofline_ledger PUBLIC SQLite::SQLite3 proofline_common)

@@ -3,8 +3,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "common/sha256.h"
 #include "ledger/ledger.h"
+#include "src/common/sha256.h"
 
 namespace proofline::ledger {
 namespace {

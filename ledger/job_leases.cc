@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/canonical_json.h"
 #include "ledger/sqlite_ledger.h"
+#include "src/common/canonical_json.h"
 
 namespace proofline::ledger::internal {
 namespace {

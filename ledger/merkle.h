@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-#include "common/sha256.h"
+#include "src/common/sha256.h"
 
 namespace proofline::ledger::merkle {
 

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "common/sha256.h"
+#include "src/common/sha256.h"
 
 namespace proofline::ledger::note {
 namespace {

@@ -9,8 +9,8 @@
 #include <cstring>
 #include <vector>
 
-#include "common/atomic_file.h"
-#include "common/input_error.h"
+#include "src/common/atomic_file.h"
+#include "src/common/input_error.h"
 
 namespace proofline::ledger {
 namespace {

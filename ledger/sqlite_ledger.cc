@@ -10,10 +10,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "common/canonical_json.h"
 #include "ledger/merkle.h"
 #include "ledger/utc_time.h"
 #include "ledger_schema_sql.h"
+#include "src/common/canonical_json.h"
 
 namespace proofline::ledger {
 namespace internal {

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "common/sha256.h"
+#include "src/common/sha256.h"
 
 namespace proofline::ledger::internal {
 

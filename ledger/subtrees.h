@@ -12,7 +12,7 @@
 #include <functional>
 #include <vector>
 
-#include "common/sha256.h"
+#include "src/common/sha256.h"
 
 namespace proofline::ledger::merkle {
 

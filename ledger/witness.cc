@@ -6,9 +6,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/atomic_file.h"
-#include "common/input_error.h"
 #include "ledger/merkle.h"
+#include "src/common/atomic_file.h"
+#include "src/common/input_error.h"
 
 namespace proofline::ledger::witness {
 

@@ -7,8 +7,7 @@ function(proofline_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  # Shared fixtures live in tests/support/ ("support/scratch_directory.h").
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  # Shared fixtures live in tests/support/ ("tests/support/scratch_directory.h").
   # The test code itself needs no -O3, and compiles about a third faster at -O1;
   # the libraries and programs under test keep the Release flags.
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
@@ -21,7 +20,5 @@ function(proofline_test name)
 endfunction()
 
 foreach(dir common sandbox ffsm studies plot ledger rules claims orchestrator slurm agents report e2e demo hostile cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

@@ -1,4 +1,4 @@
-#include "common/agent_main.h"
+#include "agents/common/agent_main.h"
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -6,7 +6,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents {
 namespace {

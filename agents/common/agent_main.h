@@ -11,8 +11,8 @@
 #include <functional>
 #include <string>
 
-#include "common/job.h"
-#include "common/result.h"
+#include "agents/common/job.h"
+#include "agents/common/result.h"
 
 namespace proofline::agents {
 

@@ -1,9 +1,9 @@
-#include "common/com_study_ffsm.h"
+#include "agents/common/com_study_ffsm.h"
 
-#include "common/configurations.h"
-#include "common/ffsm_path.h"
-#include "common/input_error.h"
-#include "common/leg_measurement.h"
+#include "agents/common/configurations.h"
+#include "agents/common/ffsm_path.h"
+#include "agents/common/leg_measurement.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents::ffsm_path {
 

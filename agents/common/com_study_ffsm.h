@@ -5,10 +5,10 @@
 
 #include <string>
 
-#include "common/job.h"
-#include "common/result.h"
-#include "ffsm/scaling.h"
-#include "ffsm/studies.h"
+#include "agents/common/job.h"
+#include "agents/common/result.h"
+#include "src/ffsm/scaling.h"
+#include "src/ffsm/studies.h"
 
 namespace proofline::agents::ffsm_path {
 

@@ -1,9 +1,9 @@
-#include "common/com_study_mujoco.h"
+#include "agents/common/com_study_mujoco.h"
 
-#include "common/leg_measurement.h"
-#include "common/mujoco_fidelity.h"
-#include "common/mujoco_legs.h"
-#include "common/result.h"
+#include "agents/common/leg_measurement.h"
+#include "agents/common/mujoco_fidelity.h"
+#include "agents/common/mujoco_legs.h"
+#include "agents/common/result.h"
 
 namespace proofline::agents::mujoco_path {
 

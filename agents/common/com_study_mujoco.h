@@ -3,8 +3,8 @@
 // {"q_ref": [6]}, alpha, leg). The standoff is the camera pose, in the base frame,
 // of the job's model at α = 1 with q_ref, computed by MuJoCo on the job's file.
 
-#include "common/job.h"
-#include "common/result.h"
+#include "agents/common/job.h"
+#include "agents/common/result.h"
 
 namespace proofline::agents::mujoco_path {
 

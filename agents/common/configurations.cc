@@ -1,4 +1,4 @@
-#include "common/configurations.h"
+#include "agents/common/configurations.h"
 
 #include <cmath>
 #include <random>

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "common/job.h"
+#include "agents/common/job.h"
 
 namespace proofline::agents {
 

@@ -1,17 +1,17 @@
-#include "common/ffsm_path.h"
+#include "agents/common/ffsm_path.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "common/input_error.h"
-#include "common/mujoco_arm.h"
-#include "common/mujoco_scaled_model.h"
-#include "common/result.h"
-#include "ffsm/conditioning.h"
-#include "ffsm/free_flyer.h"
-#include "ffsm/kinematics.h"
-#include "ffsm/mjcf_loader.h"
-#include "ffsm/ur_ik.h"
+#include "agents/common/mujoco_arm.h"
+#include "agents/common/mujoco_scaled_model.h"
+#include "agents/common/result.h"
+#include "src/common/input_error.h"
+#include "src/ffsm/conditioning.h"
+#include "src/ffsm/free_flyer.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/mjcf_loader.h"
+#include "src/ffsm/ur_ik.h"
 
 namespace proofline::agents::ffsm_path {
 

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "common/configurations.h"
-#include "common/job.h"
-#include "common/leg_measurement.h"
-#include "ffsm/model.h"
-#include "ffsm/scaling.h"
-#include "ffsm/studies.h"
+#include "agents/common/configurations.h"
+#include "agents/common/job.h"
+#include "agents/common/leg_measurement.h"
+#include "src/ffsm/model.h"
+#include "src/ffsm/scaling.h"
+#include "src/ffsm/studies.h"
 
 namespace proofline::agents::ffsm_path {
 

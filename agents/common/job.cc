@@ -1,11 +1,11 @@
-#include "common/job.h"
+#include "agents/common/job.h"
 
 #include <cmath>
 #include <fstream>
 #include <limits>
 
-#include "common/input_error.h"
-#include "common/json_file.h"
+#include "src/common/input_error.h"
+#include "src/common/json_file.h"
 
 namespace proofline::agents {
 namespace {

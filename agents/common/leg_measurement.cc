@@ -1,9 +1,9 @@
-#include "common/leg_measurement.h"
+#include "agents/common/leg_measurement.h"
 
 #include <cmath>
 #include <limits>
 
-#include "common/result.h"
+#include "agents/common/result.h"
 
 namespace proofline::agents {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "common/job.h"
+#include "agents/common/job.h"
 
 namespace proofline::agents {
 

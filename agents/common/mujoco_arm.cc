@@ -1,11 +1,11 @@
-#include "common/mujoco_arm.h"
+#include "agents/common/mujoco_arm.h"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <utility>
 
-#include "common/input_error.h"
-#include "common/mujoco_free_floating.h"
+#include "agents/common/mujoco_free_floating.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {

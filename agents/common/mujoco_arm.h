@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "common/job.h"
-#include "common/mujoco_arm_description.h"
+#include "agents/common/job.h"
+#include "agents/common/mujoco_arm_description.h"
 
 namespace proofline::agents::mujoco_path {
 

@@ -1,4 +1,4 @@
-#include "common/mujoco_arm_description.h"
+#include "agents/common/mujoco_arm_description.h"
 
 #include <algorithm>
 #include <array>
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <vector>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {

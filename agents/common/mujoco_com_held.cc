@@ -1,9 +1,9 @@
-#include "common/mujoco_com_held.h"
+#include "agents/common/mujoco_com_held.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "common/mujoco_free_floating.h"
+#include "agents/common/mujoco_free_floating.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {

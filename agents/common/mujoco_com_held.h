@@ -6,7 +6,7 @@
 // Jacobian to set the state: the base velocity comes from MuJoCo's subtree velocity
 // (mj_subtreeVel), the twist from mj_objectVelocity.
 
-#include "common/mujoco_arm.h"
+#include "agents/common/mujoco_arm.h"
 
 namespace proofline::agents::mujoco_path {
 

@@ -1,9 +1,9 @@
-#include "common/mujoco_fidelity.h"
+#include "agents/common/mujoco_fidelity.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "common/result.h"
+#include "agents/common/result.h"
 
 namespace proofline::agents::mujoco_path {
 

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "common/configurations.h"
-#include "common/mujoco_arm.h"
+#include "agents/common/configurations.h"
+#include "agents/common/mujoco_arm.h"
 
 namespace proofline::agents::mujoco_path {
 

@@ -1,4 +1,4 @@
-#include "common/mujoco_free_floating.h"
+#include "agents/common/mujoco_free_floating.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>

@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "common/mujoco_arm.h"
+#include "agents/common/mujoco_arm.h"
 
 namespace proofline::agents::mujoco_path {
 

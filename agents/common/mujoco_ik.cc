@@ -1,4 +1,4 @@
-#include "common/mujoco_ik.h"
+#include "agents/common/mujoco_ik.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>

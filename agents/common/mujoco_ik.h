@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "common/mujoco_arm.h"
+#include "agents/common/mujoco_arm.h"
 
 namespace proofline::agents::mujoco_path {
 

@@ -1,12 +1,12 @@
-#include "common/mujoco_legs.h"
+#include "agents/common/mujoco_legs.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 
-#include "common/input_error.h"
-#include "common/mujoco_scaled_model.h"
+#include "agents/common/mujoco_scaled_model.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {

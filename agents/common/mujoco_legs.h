@@ -12,10 +12,10 @@
 #include <memory>
 #include <vector>
 
-#include "common/leg_measurement.h"
-#include "common/mujoco_arm.h"
-#include "common/mujoco_ik.h"
-#include "common/mujoco_mjcf_writer.h"
+#include "agents/common/leg_measurement.h"
+#include "agents/common/mujoco_arm.h"
+#include "agents/common/mujoco_ik.h"
+#include "agents/common/mujoco_mjcf_writer.h"
 
 namespace proofline::agents::mujoco_path {
 

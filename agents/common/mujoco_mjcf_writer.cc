@@ -1,4 +1,4 @@
-#include "common/mujoco_mjcf_writer.h"
+#include "agents/common/mujoco_mjcf_writer.h"
 
 #include <Eigen/Geometry>
 #include <array>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {

@@ -19,7 +19,7 @@
 #include <optional>
 #include <string>
 
-#include "common/mujoco_arm_description.h"
+#include "agents/common/mujoco_arm_description.h"
 
 namespace proofline::agents::mujoco_path {
 

@@ -1,4 +1,4 @@
-#include "common/mujoco_scaled_model.h"
+#include "agents/common/mujoco_scaled_model.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {

@@ -17,8 +17,8 @@
 
 #include <string>
 
-#include "common/mujoco_arm.h"
-#include "common/mujoco_mjcf_writer.h"
+#include "agents/common/mujoco_arm.h"
+#include "agents/common/mujoco_mjcf_writer.h"
 
 namespace proofline::agents::mujoco_path {
 

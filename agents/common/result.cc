@@ -1,4 +1,4 @@
-#include "common/result.h"
+#include "agents/common/result.h"
 
 #include <cmath>
 #include <cstdio>

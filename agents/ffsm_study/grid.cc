@@ -1,4 +1,4 @@
-#include "ffsm_study/grid.h"
+#include "agents/ffsm_study/grid.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "ffsm_study/journal_studies.h"
+#include "agents/ffsm_study/journal_studies.h"
 
 #include <Eigen/SVD>
 #include <algorithm>

@@ -27,8 +27,8 @@
 #include <functional>
 #include <optional>
 
-#include "common/job.h"
-#include "common/result.h"
+#include "agents/common/job.h"
+#include "agents/common/result.h"
 
 namespace proofline::agents::study {
 

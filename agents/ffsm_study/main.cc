@@ -1,8 +1,8 @@
 // ffsm-study: see study.h.
 
-#include "common/agent_main.h"
-#include "common/input_error.h"
-#include "ffsm_study/study.h"
+#include "agents/common/agent_main.h"
+#include "agents/ffsm_study/study.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents::study {
 namespace {

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "common/job.h"
-#include "common/result.h"
+#include "agents/common/job.h"
+#include "agents/common/result.h"
 
 namespace proofline::agents::study {
 

@@ -7,16 +7,16 @@
 #include <random>
 #include <stdexcept>
 
-#include "common/configurations.h"
-#include "common/ffsm_path.h"
-#include "common/input_error.h"
-#include "common/leg_measurement.h"
-#include "ffsm/conditioning.h"
-#include "ffsm/studies.h"
-#include "ffsm/ur_dh.h"
-#include "ffsm_study/grid.h"
-#include "ffsm_study/journal_studies.h"
-#include "ffsm_study/study.h"
+#include "agents/common/configurations.h"
+#include "agents/common/ffsm_path.h"
+#include "agents/common/leg_measurement.h"
+#include "agents/ffsm_study/grid.h"
+#include "agents/ffsm_study/journal_studies.h"
+#include "agents/ffsm_study/study.h"
+#include "src/common/input_error.h"
+#include "src/ffsm/conditioning.h"
+#include "src/ffsm/studies.h"
+#include "src/ffsm/ur_dh.h"
 
 namespace proofline::agents::study {
 namespace {

@@ -12,16 +12,16 @@
 #include <optional>
 #include <random>
 
-#include "common/configurations.h"
-#include "common/input_error.h"
-#include "common/leg_measurement.h"
-#include "common/mujoco_fidelity.h"
-#include "common/mujoco_free_floating.h"
-#include "common/mujoco_legs.h"
-#include "common/mujoco_scaled_model.h"
-#include "ffsm_study/grid.h"
-#include "ffsm_study/journal_studies.h"
-#include "ffsm_study/study.h"
+#include "agents/common/configurations.h"
+#include "agents/common/leg_measurement.h"
+#include "agents/common/mujoco_fidelity.h"
+#include "agents/common/mujoco_free_floating.h"
+#include "agents/common/mujoco_legs.h"
+#include "agents/common/mujoco_scaled_model.h"
+#include "agents/ffsm_study/grid.h"
+#include "agents/ffsm_study/journal_studies.h"
+#include "agents/ffsm_study/study.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents::study {
 namespace {

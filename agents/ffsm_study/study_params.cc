@@ -1,7 +1,7 @@
 #include <cmath>
 
-#include "common/input_error.h"
-#include "ffsm_study/study.h"
+#include "agents/ffsm_study/study.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents::study {
 

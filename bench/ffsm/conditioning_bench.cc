@@ -10,10 +10,10 @@
 #include <random>
 #include <vector>
 
-#include "ffsm/conditioning.h"
-#include "ffsm/free_flyer.h"
-#include "ffsm/kinematics.h"
-#include "ffsm/mjcf_loader.h"
+#include "src/ffsm/conditioning.h"
+#include "src/ffsm/free_flyer.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/mjcf_loader.h"
 
 namespace proofline::ffsm {
 namespace {

@@ -20,13 +20,13 @@
 #include <memory>
 #include <string>
 
-#include "common/canonical_json.h"
-#include "common/sha256.h"
 #include "ledger/checkpoint.h"
 #include "ledger/ledger.h"
 #include "ledger/merkle.h"
 #include "ledger/note.h"
 #include "ledger/tiles.h"
+#include "src/common/canonical_json.h"
+#include "src/common/sha256.h"
 
 namespace proofline::ledger {
 namespace {

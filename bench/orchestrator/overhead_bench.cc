@@ -18,17 +18,17 @@
 #include <filesystem>
 #include <fstream>
 
-#include "claims/claim.h"
-#include "claims/plan.h"
-#include "common/json_file.h"
-#include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "models/default_model.h"
-#include "orchestrator/judge.h"
-#include "orchestrator/process.h"
-#include "orchestrator/run_plan.h"
-#include "orchestrator/runner.h"
-#include "sandbox/sandbox.h"
+#include "src/claims/claim.h"
+#include "src/claims/plan.h"
+#include "src/common/json_file.h"
+#include "src/common/sha256.h"
+#include "src/orchestrator/judge.h"
+#include "src/orchestrator/process.h"
+#include "src/orchestrator/run_plan.h"
+#include "src/orchestrator/runner.h"
+#include "src/sandbox/sandbox.h"
 
 extern char** environ;
 

@@ -2,7 +2,7 @@
 // serialising the same verdict records to JSON, the least any report must do.
 #include <benchmark/benchmark.h>
 
-#include "support/report_fixture.h"
+#include "tests/support/report_fixture.h"
 
 namespace proofline::report {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "rules/rule.h"
+#include "src/rules/rule.h"
 
 namespace proofline::rules {
 namespace {

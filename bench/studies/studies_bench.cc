@@ -10,12 +10,12 @@
 #include <random>
 #include <vector>
 
-#include "ffsm/conditioning.h"
-#include "ffsm/ik.h"
-#include "ffsm/kinematics.h"
-#include "ffsm/mjcf_loader.h"
-#include "ffsm/studies.h"
-#include "ffsm/ur_ik.h"
+#include "src/ffsm/conditioning.h"
+#include "src/ffsm/ik.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/mjcf_loader.h"
+#include "src/ffsm/studies.h"
+#include "src/ffsm/ur_ik.h"
 
 namespace {
 

@@ -7,9 +7,6 @@ add_library(proofline_claims STATIC
   plan.cc
   verdict.cc
 )
-target_include_directories(proofline_claims PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+target_include_directories(proofline_claims PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_claims PUBLIC proofline_common proofline_rules proofline_ledger
-                                              proofline_report_section)
-if(TARGET proofline_models)
-  target_link_libraries(proofline_claims PUBLIC proofline_models)
-endif()
+                                              proofline_report_section proofline_models)

@@ -1,4 +1,4 @@
-#include "claims/agent_locator.h"
+#include "src/claims/agent_locator.h"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline::claims {
 namespace {

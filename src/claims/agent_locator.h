@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "claims/claim.h"
+#include "src/claims/claim.h"
 
 namespace proofline::claims {
 

@@ -1,4 +1,4 @@
-#include "claims/claim.h"
+#include "src/claims/claim.h"
 
 #include <algorithm>
 #include <cctype>
@@ -9,11 +9,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "common/canonical_json.h"
-#include "common/input_error.h"
-#include "common/json_file.h"
-#include "common/sha256.h"
-#include "report/report_section.h"
+#include "src/common/canonical_json.h"
+#include "src/common/input_error.h"
+#include "src/common/json_file.h"
+#include "src/common/sha256.h"
+#include "src/report/report_section.h"
 
 namespace proofline::claims {
 namespace {

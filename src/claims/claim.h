@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "claims/verdict.h"
-#include "rules/rule.h"
+#include "src/claims/verdict.h"
+#include "src/rules/rule.h"
 
 namespace proofline::claims {
 

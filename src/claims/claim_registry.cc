@@ -1,13 +1,13 @@
-#include "claims/claim_registry.h"
+#include "src/claims/claim_registry.h"
 
 #include <filesystem>
 #include <map>
 
-#include "claims/plan.h"
-#include "common/canonical_json.h"
-#include "common/input_error.h"
-#include "common/sha256.h"
 #include "models/default_model.h"
+#include "src/claims/plan.h"
+#include "src/common/canonical_json.h"
+#include "src/common/input_error.h"
+#include "src/common/sha256.h"
 
 namespace proofline::claims {
 namespace {

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "claims/claim.h"
 #include "ledger/ledger.h"
+#include "src/claims/claim.h"
 
 namespace proofline::claims {
 

@@ -1,4 +1,4 @@
-#include "claims/plan.h"
+#include "src/claims/plan.h"
 
 #include <glob.h>
 
@@ -7,11 +7,11 @@
 #include <map>
 #include <mutex>
 
-#include "claims/agent_locator.h"
-#include "common/canonical_json.h"
-#include "common/input_error.h"
-#include "common/json_file.h"
-#include "common/sha256.h"
+#include "src/claims/agent_locator.h"
+#include "src/common/canonical_json.h"
+#include "src/common/input_error.h"
+#include "src/common/json_file.h"
+#include "src/common/sha256.h"
 
 namespace proofline::claims {
 namespace {

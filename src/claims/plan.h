@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "claims/claim.h"
+#include "src/claims/claim.h"
 
 namespace proofline::claims {
 

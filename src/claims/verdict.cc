@@ -1,4 +1,4 @@
-#include "claims/verdict.h"
+#include "src/claims/verdict.h"
 
 #include <array>
 #include <utility>

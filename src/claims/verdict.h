@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "rules/rule.h"
+#include "src/rules/rule.h"
 
 namespace proofline::claims {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "claims/verdict.h"
+#include "src/claims/verdict.h"
 
 namespace proofline::claims {
 

@@ -1,4 +1,4 @@
-#include "cli/command_registry.h"
+#include "src/cli/command_registry.h"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 #include <iostream>
 #include <map>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline::cli {
 namespace {

@@ -1,4 +1,4 @@
-#include "cli/help_export.h"
+#include "src/cli/help_export.h"
 
 #include <CLI/CLI.hpp>
 #include <cstdio>

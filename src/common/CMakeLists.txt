@@ -5,7 +5,7 @@ add_library(proofline_common
   json_file.cc
   sha256.cc
 )
-target_include_directories(proofline_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(proofline_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_common PUBLIC nlohmann_json::nlohmann_json OpenSSL::Crypto)
 
 # proofline_build_info: provenance facts of the build. The commit the programs were
@@ -21,5 +21,5 @@ add_custom_target(proofline_project_commit
   COMMENT "Stamping the project commit"
   VERBATIM)
 add_library(proofline_build_info STATIC build_info.cc ${project_commit_source})
-target_include_directories(proofline_build_info PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(proofline_build_info PUBLIC ${PROJECT_SOURCE_DIR})
 add_dependencies(proofline_build_info proofline_project_commit)

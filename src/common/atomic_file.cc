@@ -1,4 +1,4 @@
-#include "common/atomic_file.h"
+#include "src/common/atomic_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -9,7 +9,7 @@
 #include <cstring>
 #include <string>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline {
 

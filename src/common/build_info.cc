@@ -1,4 +1,4 @@
-#include "common/build_info.h"
+#include "src/common/build_info.h"
 
 namespace proofline {
 

@@ -1,4 +1,4 @@
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 #include <cerrno>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "common/json_file.h"
+#include "src/common/json_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <vector>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline {
 namespace {

@@ -1,4 +1,4 @@
-#include "common/sha256.h"
+#include "src/common/sha256.h"
 
 #include <openssl/evp.h>
 
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline {
 namespace {

@@ -11,6 +11,6 @@ add_library(proofline_ffsm
   studies.cc
   ur_ik.cc
 )
-target_include_directories(proofline_ffsm PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+target_include_directories(proofline_ffsm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_ffsm PUBLIC Eigen3::Eigen mujoco::mujoco proofline_common
                                             proofline_models)

@@ -1,11 +1,11 @@
-#include "ffsm/conditioning.h"
+#include "src/ffsm/conditioning.h"
 
 #include <Eigen/SVD>
 #include <cmath>
 
-#include "ffsm/dynamics.h"
-#include "ffsm/free_flyer.h"
-#include "ffsm/kinematics.h"
+#include "src/ffsm/dynamics.h"
+#include "src/ffsm/free_flyer.h"
+#include "src/ffsm/kinematics.h"
 
 namespace proofline::ffsm {
 namespace {

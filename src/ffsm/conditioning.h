@@ -7,9 +7,9 @@
 //
 // The fast method and its accuracy argument: sigma_min.h.
 
-#include "ffsm/data.h"
-#include "ffsm/model.h"
-#include "ffsm/sigma_min.h"
+#include "src/ffsm/data.h"
+#include "src/ffsm/model.h"
+#include "src/ffsm/sigma_min.h"
 
 namespace proofline::ffsm {
 

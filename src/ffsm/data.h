@@ -8,8 +8,8 @@
 
 #include <array>
 
-#include "ffsm/model.h"
-#include "ffsm/spatial.h"
+#include "src/ffsm/model.h"
+#include "src/ffsm/spatial.h"
 
 namespace proofline::ffsm {
 

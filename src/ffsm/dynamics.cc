@@ -1,8 +1,8 @@
-#include "ffsm/dynamics.h"
+#include "src/ffsm/dynamics.h"
 
 #include <Eigen/Cholesky>
 
-#include "ffsm/kinematics.h"
+#include "src/ffsm/kinematics.h"
 
 namespace proofline::ffsm {
 namespace {

@@ -10,8 +10,8 @@
 // and, kinetic energy being the same, M_ours = Tᵀ M_mujoco T (mj_fullM gives
 // M_mujoco). Only the linear base rows/columns differ, by R_tb.
 
-#include "ffsm/data.h"
-#include "ffsm/model.h"
+#include "src/ffsm/data.h"
+#include "src/ffsm/model.h"
 
 namespace proofline::ffsm {
 

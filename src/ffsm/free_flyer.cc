@@ -1,9 +1,9 @@
-#include "ffsm/free_flyer.h"
+#include "src/ffsm/free_flyer.h"
 
 #include <Eigen/LU>
 #include <limits>
 
-#include "ffsm/kinematics.h"
+#include "src/ffsm/kinematics.h"
 
 namespace proofline::ffsm {
 namespace {

@@ -6,8 +6,8 @@
 // Notation: R_eb = R_teᵀ R_tb, p_bc = R_tbᵀ(p_tc − p_tb), p_ec = R_teᵀ(p_tc − p_te),
 // G_ωb = [[p_ec]× R_eb ; R_eb] (6×3).
 
-#include "ffsm/data.h"
-#include "ffsm/model.h"
+#include "src/ffsm/data.h"
+#include "src/ffsm/model.h"
 
 namespace proofline::ffsm {
 

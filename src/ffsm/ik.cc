@@ -1,10 +1,10 @@
-#include "ffsm/ik.h"
+#include "src/ffsm/ik.h"
 
 #include <cmath>
 #include <cstdio>
 
-#include "ffsm/kinematics.h"
-#include "ffsm/ur_ik.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/ur_ik.h"
 
 namespace proofline::ffsm {
 namespace {

@@ -11,8 +11,8 @@
 
 #include <string>
 
-#include "ffsm/data.h"
-#include "ffsm/model.h"
+#include "src/ffsm/data.h"
+#include "src/ffsm/model.h"
 
 namespace proofline::ffsm {
 

@@ -1,4 +1,4 @@
-#include "ffsm/kinematics.h"
+#include "src/ffsm/kinematics.h"
 
 #include <cmath>
 

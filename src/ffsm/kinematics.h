@@ -6,8 +6,8 @@
 // then any of frame_jacobian / center_of_mass, then com_jacobian. Each states what
 // it needs; none allocates.
 
-#include "ffsm/data.h"
-#include "ffsm/model.h"
+#include "src/ffsm/data.h"
+#include "src/ffsm/model.h"
 
 namespace proofline::ffsm {
 

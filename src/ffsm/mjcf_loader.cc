@@ -1,4 +1,4 @@
-#include "ffsm/mjcf_loader.h"
+#include "src/ffsm/mjcf_loader.h"
 
 #include <array>
 #include <cerrno>
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "common/input_error.h"
 #include "models/default_model.h"
+#include "src/common/input_error.h"
 
 namespace proofline::ffsm {
 namespace {

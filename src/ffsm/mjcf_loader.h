@@ -22,7 +22,7 @@
 #include <memory>
 #include <string>
 
-#include "ffsm/model.h"
+#include "src/ffsm/model.h"
 
 namespace proofline::ffsm {
 

@@ -27,7 +27,7 @@
 #include <array>
 #include <string>
 
-#include "ffsm/spatial.h"
+#include "src/ffsm/spatial.h"
 
 namespace proofline::ffsm {
 

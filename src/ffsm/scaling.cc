@@ -1,4 +1,4 @@
-#include "ffsm/scaling.h"
+#include "src/ffsm/scaling.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -25,7 +25,7 @@
 #include <optional>
 #include <string>
 
-#include "ffsm/model.h"
+#include "src/ffsm/model.h"
 
 namespace proofline::ffsm {
 

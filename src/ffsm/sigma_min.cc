@@ -1,4 +1,4 @@
-#include "ffsm/sigma_min.h"
+#include "src/ffsm/sigma_min.h"
 
 #include <algorithm>
 #include <cmath>

@@ -16,8 +16,8 @@
 // Tested against Eigen::JacobiSVD and Eigen::SelfAdjointEigenSolver
 // (tests/ffsm/sigma_min_test.cc); timed in bench/ffsm/conditioning_bench.cc.
 
-#include "ffsm/data.h"
-#include "ffsm/spatial.h"
+#include "src/ffsm/data.h"
+#include "src/ffsm/spatial.h"
 
 namespace proofline::ffsm {
 

@@ -1,13 +1,13 @@
-#include "ffsm/studies.h"
+#include "src/ffsm/studies.h"
 
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
 
-#include "ffsm/conditioning.h"
-#include "ffsm/kinematics.h"
-#include "ffsm/ur_ik.h"
+#include "src/ffsm/conditioning.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/ur_ik.h"
 
 namespace proofline::ffsm {
 namespace {

@@ -29,9 +29,9 @@
 #include <string>
 #include <vector>
 
-#include "ffsm/ik.h"
-#include "ffsm/model.h"
-#include "ffsm/scaling.h"
+#include "src/ffsm/ik.h"
+#include "src/ffsm/model.h"
+#include "src/ffsm/scaling.h"
 
 namespace proofline::ffsm {
 

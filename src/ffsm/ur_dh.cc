@@ -1,4 +1,4 @@
-#include "ffsm/ur_dh.h"
+#include "src/ffsm/ur_dh.h"
 
 #include <cmath>
 #include <sstream>

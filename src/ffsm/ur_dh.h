@@ -14,7 +14,7 @@
 
 #include <array>
 
-#include "ffsm/model.h"
+#include "src/ffsm/model.h"
 
 namespace proofline::ffsm {
 

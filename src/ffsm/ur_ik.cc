@@ -1,4 +1,4 @@
-#include "ffsm/ur_ik.h"
+#include "src/ffsm/ur_ik.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "ffsm/data.h"
-#include "ffsm/kinematics.h"
-#include "ffsm/ur_dh.h"
+#include "src/ffsm/data.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/ur_dh.h"
 
 namespace proofline::ffsm {
 namespace {

@@ -19,7 +19,7 @@
 #include <array>
 #include <string>
 
-#include "ffsm/model.h"
+#include "src/ffsm/model.h"
 
 namespace proofline::ffsm {
 

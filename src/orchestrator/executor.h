@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "claims/plan.h"
-#include "orchestrator/process.h"
-#include "orchestrator/verdict_recording.h"
+#include "src/claims/plan.h"
+#include "src/orchestrator/process.h"
+#include "src/orchestrator/verdict_recording.h"
 
 namespace proofline::orchestrator {
 

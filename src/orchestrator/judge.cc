@@ -1,4 +1,4 @@
-#include "orchestrator/judge.h"
+#include "src/orchestrator/judge.h"
 
 #include <algorithm>
 #include <cmath>

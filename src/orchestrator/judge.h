@@ -11,10 +11,10 @@
 
 #include <string>
 
-#include "claims/verdict_record.h"
-#include "orchestrator/process.h"
-#include "orchestrator/protocol.h"
-#include "rules/rule.h"
+#include "src/claims/verdict_record.h"
+#include "src/orchestrator/process.h"
+#include "src/orchestrator/protocol.h"
+#include "src/rules/rule.h"
 
 namespace proofline::orchestrator {
 

@@ -1,4 +1,4 @@
-#include "orchestrator/local_executor.h"
+#include "src/orchestrator/local_executor.h"
 
 #include <sys/stat.h>
 
@@ -10,8 +10,8 @@
 #include <thread>
 #include <tuple>
 
-#include "common/input_error.h"
-#include "common/sha256.h"
+#include "src/common/input_error.h"
+#include "src/common/sha256.h"
 
 namespace proofline::orchestrator {
 

@@ -15,10 +15,10 @@
 #include <memory>
 #include <string>
 
-#include "orchestrator/executor.h"
-#include "orchestrator/process.h"
-#include "orchestrator/runner.h"
-#include "sandbox/sandbox.h"
+#include "src/orchestrator/executor.h"
+#include "src/orchestrator/process.h"
+#include "src/orchestrator/runner.h"
+#include "src/sandbox/sandbox.h"
 
 namespace proofline::orchestrator {
 

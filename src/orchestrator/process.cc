@@ -1,4 +1,4 @@
-#include "orchestrator/process.h"
+#include "src/orchestrator/process.h"
 
 #include <fcntl.h>
 #include <poll.h>

@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "sandbox/sandbox.h"
+#include "src/sandbox/sandbox.h"
 
 namespace proofline::orchestrator {
 

@@ -1,4 +1,4 @@
-#include "orchestrator/progress_line.h"
+#include "src/orchestrator/progress_line.h"
 
 #include <cstdio>
 #include <utility>

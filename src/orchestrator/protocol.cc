@@ -1,4 +1,4 @@
-#include "orchestrator/protocol.h"
+#include "src/orchestrator/protocol.h"
 
 #include <cctype>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <limits>
 #include <set>
 
-#include "common/input_error.h"
-#include "common/json_file.h"
+#include "src/common/input_error.h"
+#include "src/common/json_file.h"
 
 namespace proofline::orchestrator {
 namespace {

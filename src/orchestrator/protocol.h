@@ -18,9 +18,9 @@
 #include <string_view>
 #include <vector>
 
-#include "claims/plan.h"  // kProtocolVersion: the major version this build reads
-#include "claims/verdict_record.h"
-#include "rules/rule.h"
+#include "src/claims/plan.h"  // kProtocolVersion: the major version this build reads
+#include "src/claims/verdict_record.h"
+#include "src/rules/rule.h"
 
 namespace proofline::orchestrator {
 

@@ -1,12 +1,12 @@
-#include "orchestrator/run_loop.h"
+#include "src/orchestrator/run_loop.h"
 
 #include <deque>
 #include <map>
 
-#include "orchestrator/judge.h"
-#include "orchestrator/progress_line.h"
-#include "orchestrator/stop_signals.h"
-#include "orchestrator/verdict_recording.h"
+#include "src/orchestrator/judge.h"
+#include "src/orchestrator/progress_line.h"
+#include "src/orchestrator/stop_signals.h"
+#include "src/orchestrator/verdict_recording.h"
 
 namespace proofline::orchestrator {
 
@@ -135,8 +135,7 @@ void RunLoop::record(const AgentOutcome& outcome) {
   VerdictRecord verdict;
   if (outcome.run) {
     const std::size_t c = started.planned.claim_index;
-    verdict =
-        judge_run(judge_context(work_[c].claim, job), *outcome.run, std::move(base));
+    verdict = judge_run(judge_context(work_[c].claim, job), *outcome.run, std::move(base));
   } else {
     verdict = error_record(outcome.error, std::move(base));
   }

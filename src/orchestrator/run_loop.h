@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "ledger/ledger.h"
-#include "orchestrator/executor.h"
-#include "orchestrator/runner.h"
+#include "src/orchestrator/executor.h"
+#include "src/orchestrator/runner.h"
 
 namespace proofline::orchestrator {
 

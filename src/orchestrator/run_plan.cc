@@ -1,13 +1,13 @@
-#include "orchestrator/run_plan.h"
+#include "src/orchestrator/run_plan.h"
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 
-#include "common/atomic_file.h"
-#include "common/input_error.h"
-#include "common/sha256.h"
 #include "models/default_model.h"
+#include "src/common/atomic_file.h"
+#include "src/common/input_error.h"
+#include "src/common/sha256.h"
 
 namespace proofline::orchestrator {
 namespace {

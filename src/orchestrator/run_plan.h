@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "claims/claim_registry.h"
-#include "claims/plan.h"
-#include "orchestrator/runner.h"
+#include "src/claims/claim_registry.h"
+#include "src/claims/plan.h"
+#include "src/orchestrator/runner.h"
 
 namespace proofline::orchestrator {
 

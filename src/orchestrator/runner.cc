@@ -1,4 +1,4 @@
-#include "orchestrator/runner.h"
+#include "src/orchestrator/runner.h"
 
 #include <unistd.h>
 
@@ -7,10 +7,10 @@
 #include <cstring>
 #include <filesystem>
 
-#include "common/build_info.h"
-#include "common/input_error.h"
-#include "orchestrator/local_executor.h"
-#include "orchestrator/run_loop.h"
+#include "src/common/build_info.h"
+#include "src/common/input_error.h"
+#include "src/orchestrator/local_executor.h"
+#include "src/orchestrator/run_loop.h"
 
 namespace proofline::orchestrator {
 

@@ -18,11 +18,11 @@
 #include <string>
 #include <vector>
 
-#include "claims/claim.h"
-#include "claims/plan.h"
-#include "claims/verdict_record.h"
 #include "ledger/ledger.h"
-#include "sandbox/sandbox.h"
+#include "src/claims/claim.h"
+#include "src/claims/plan.h"
+#include "src/claims/verdict_record.h"
+#include "src/sandbox/sandbox.h"
 
 namespace proofline::orchestrator {
 

@@ -1,4 +1,4 @@
-#include "orchestrator/slurm_executor.h"
+#include "src/orchestrator/slurm_executor.h"
 
 #include <poll.h>
 #include <sys/stat.h>
@@ -12,10 +12,10 @@
 #include <limits>
 #include <sstream>
 
-#include "common/input_error.h"
-#include "common/sha256.h"
-#include "orchestrator/process.h"
-#include "orchestrator/run_loop.h"
+#include "src/common/input_error.h"
+#include "src/common/sha256.h"
+#include "src/orchestrator/process.h"
+#include "src/orchestrator/run_loop.h"
 
 namespace proofline::orchestrator {
 

@@ -32,10 +32,10 @@
 #include <vector>
 
 #include "ledger/ledger.h"
-#include "orchestrator/executor.h"
-#include "orchestrator/runner.h"
-#include "orchestrator/slurm_queue.h"
-#include "orchestrator/spool.h"
+#include "src/orchestrator/executor.h"
+#include "src/orchestrator/runner.h"
+#include "src/orchestrator/slurm_queue.h"
+#include "src/orchestrator/spool.h"
 
 namespace proofline::orchestrator {
 

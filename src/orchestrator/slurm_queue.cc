@@ -1,4 +1,4 @@
-#include "orchestrator/slurm_queue.h"
+#include "src/orchestrator/slurm_queue.h"
 
 #include <optional>
 #include <set>

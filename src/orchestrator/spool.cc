@@ -1,4 +1,4 @@
-#include "orchestrator/spool.h"
+#include "src/orchestrator/spool.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -13,9 +13,9 @@
 #include <fstream>
 #include <tuple>
 
-#include "common/atomic_file.h"
-#include "common/input_error.h"
-#include "common/json_file.h"
+#include "src/common/atomic_file.h"
+#include "src/common/input_error.h"
+#include "src/common/json_file.h"
 
 namespace proofline::orchestrator {
 namespace {

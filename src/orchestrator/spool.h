@@ -36,7 +36,7 @@
 #include <string>
 #include <vector>
 
-#include "orchestrator/process.h"
+#include "src/orchestrator/process.h"
 
 namespace proofline::orchestrator {
 

@@ -1,4 +1,4 @@
-#include "orchestrator/stop_signals.h"
+#include "src/orchestrator/stop_signals.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -7,7 +7,7 @@
 #include <cstring>
 #include <string>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline::orchestrator {
 namespace {

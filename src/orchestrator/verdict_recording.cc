@@ -1,10 +1,10 @@
-#include "orchestrator/verdict_recording.h"
+#include "src/orchestrator/verdict_recording.h"
 
 #include <vector>
 
-#include "common/canonical_json.h"
-#include "common/input_error.h"
-#include "orchestrator/runner.h"
+#include "src/common/canonical_json.h"
+#include "src/common/input_error.h"
+#include "src/orchestrator/runner.h"
 
 namespace proofline::orchestrator {
 

@@ -10,12 +10,12 @@
 #include <string>
 #include <utility>
 
-#include "claims/claim.h"
-#include "claims/plan.h"
-#include "claims/verdict_record.h"
 #include "ledger/ledger.h"
-#include "orchestrator/judge.h"
-#include "rules/rule.h"
+#include "src/claims/claim.h"
+#include "src/claims/plan.h"
+#include "src/claims/verdict_record.h"
+#include "src/orchestrator/judge.h"
+#include "src/rules/rule.h"
 
 namespace proofline::orchestrator {
 

@@ -1,4 +1,4 @@
-#include "plot/svg_plot.h"
+#include "src/plot/svg_plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "common/atomic_file.h"
+#include "src/common/atomic_file.h"
 
 namespace proofline::plot {
 namespace {

@@ -1,4 +1,4 @@
-#include "report/claims_report.h"
+#include "src/report/claims_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,12 +8,12 @@
 #include <optional>
 #include <sstream>
 
-#include "common/atomic_file.h"
-#include "common/build_info.h"
-#include "common/input_error.h"
-#include "plot/svg_plot.h"
-#include "report/explanation.h"
-#include "report/report_figures.h"
+#include "src/common/atomic_file.h"
+#include "src/common/build_info.h"
+#include "src/common/input_error.h"
+#include "src/plot/svg_plot.h"
+#include "src/report/explanation.h"
+#include "src/report/report_figures.h"
 
 namespace proofline::report {
 namespace {

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "report/report_input.h"
+#include "src/report/report_input.h"
 
 namespace proofline::report {
 

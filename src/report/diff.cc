@@ -1,4 +1,4 @@
-#include "report/diff.h"
+#include "src/report/diff.h"
 
 #include <map>
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "report/synthesis_input.h"
+#include "src/report/synthesis_input.h"
 
 namespace proofline::report {
 

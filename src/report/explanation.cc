@@ -1,4 +1,4 @@
-#include "report/explanation.h"
+#include "src/report/explanation.h"
 
 #include <algorithm>
 #include <cmath>

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "claims/claim_registry.h"
-#include "claims/verdict_record.h"
-#include "rules/rule.h"
+#include "src/claims/claim_registry.h"
+#include "src/claims/verdict_record.h"
+#include "src/rules/rule.h"
 
 namespace proofline::report {
 

@@ -1,9 +1,9 @@
-#include "report/gating.h"
+#include "src/report/gating.h"
 
 #include <sstream>
 
-#include "common/input_error.h"
-#include "plot/svg_plot.h"
+#include "src/common/input_error.h"
+#include "src/plot/svg_plot.h"
 
 namespace proofline::report {
 namespace {

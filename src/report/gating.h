@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "report/synthesis.h"
+#include "src/report/synthesis.h"
 
 namespace proofline::report {
 

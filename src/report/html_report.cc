@@ -1,4 +1,4 @@
-#include "report/html_report.h"
+#include "src/report/html_report.h"
 
 #include <cmark-gfm-core-extensions.h>
 #include <cmark-gfm-extension_api.h>
@@ -8,8 +8,8 @@
 #include <memory>
 #include <stdexcept>
 
-#include "common/atomic_file.h"
-#include "plot/svg_plot.h"
+#include "src/common/atomic_file.h"
+#include "src/plot/svg_plot.h"
 
 namespace proofline::report {
 namespace {

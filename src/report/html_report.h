@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "report/claims_report.h"
+#include "src/report/claims_report.h"
 
 namespace proofline::report {
 

@@ -1,4 +1,4 @@
-#include "report/report_figures.h"
+#include "src/report/report_figures.h"
 
 #include <algorithm>
 #include <cmath>
@@ -143,8 +143,8 @@ std::optional<SeriesView> series_of(const json& metric) {
 }
 
 std::string job_label(const JobStatus& job) {
-  return (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") + std::to_string(job.roster_index) +
-         "] " + job.agent;
+  return (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") +
+         std::to_string(job.roster_index) + "] " + job.agent;
 }
 
 std::string file_safe(const std::string& text) {

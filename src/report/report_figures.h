@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "plot/svg_plot.h"
-#include "report/report_section.h"
-#include "report/synthesis.h"
+#include "src/plot/svg_plot.h"
+#include "src/report/report_section.h"
+#include "src/report/synthesis.h"
 
 namespace proofline::report {
 

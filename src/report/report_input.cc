@@ -1,9 +1,9 @@
-#include "report/report_input.h"
+#include "src/report/report_input.h"
 
 #include <ctime>
 
-#include "claims/claim_registry.h"
-#include "common/build_info.h"
+#include "src/claims/claim_registry.h"
+#include "src/common/build_info.h"
 
 namespace proofline::report {
 namespace {

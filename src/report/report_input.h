@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "ledger/ledger.h"
-#include "claims/plan.h"
-#include "report/synthesis.h"
-#include "report/synthesis_input.h"
+#include "src/claims/plan.h"
+#include "src/report/synthesis.h"
+#include "src/report/synthesis_input.h"
 
 namespace proofline::report {
 

@@ -1,10 +1,10 @@
-#include "report/report_section.h"
+#include "src/report/report_section.h"
 
 #include <algorithm>
 #include <regex>
 
-#include "common/input_error.h"
-#include "common/json_file.h"
+#include "src/common/input_error.h"
+#include "src/common/json_file.h"
 
 namespace proofline::report {
 namespace {

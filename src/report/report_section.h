@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "rules/rule.h"
+#include "src/rules/rule.h"
 
 namespace proofline::report {
 

@@ -1,4 +1,4 @@
-#include "report/synthesis.h"
+#include "src/report/synthesis.h"
 
 #include <algorithm>
 #include <functional>

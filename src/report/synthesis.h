@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "claims/claim.h"
-#include "claims/plan.h"
-#include "claims/verdict_record.h"
+#include "src/claims/claim.h"
+#include "src/claims/plan.h"
+#include "src/claims/verdict_record.h"
 
 namespace proofline::report {
 

@@ -1,13 +1,11 @@
-#include "report/synthesis_input.h"
+#include "src/report/synthesis_input.h"
 
 #include <filesystem>
 #include <optional>
 
-#include "common/input_error.h"
-#include "common/sha256.h"
-#if PROOFLINE_HAVE_DEFAULT_MODEL
 #include "models/default_model.h"
-#endif
+#include "src/common/input_error.h"
+#include "src/common/sha256.h"
 
 namespace proofline::report {
 namespace {
@@ -62,11 +60,9 @@ std::vector<RecordedVerdict> verdicts_of(const LedgerContents& contents, const s
 
 std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::PlanOptions options) {
   options.tolerate_missing = true;
-#if PROOFLINE_HAVE_DEFAULT_MODEL
   if (options.default_model_path.empty() && options.default_model_sha256.empty()) {
     options.default_model_sha256 = sha256_hex(models::default_model_xml());
   }
-#endif
   std::vector<ClaimInput> inputs;
   for (const claims::RegisteredClaim& registered : contents.claims) {
     const claims::RegisteredVersion& latest = registered.latest();

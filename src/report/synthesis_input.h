@@ -5,10 +5,10 @@
 
 #include <vector>
 
-#include "claims/claim_registry.h"
-#include "claims/plan.h"
 #include "ledger/ledger.h"
-#include "report/synthesis.h"
+#include "src/claims/claim_registry.h"
+#include "src/claims/plan.h"
+#include "src/report/synthesis.h"
 
 namespace proofline::report {
 

@@ -9,4 +9,4 @@ add_library(proofline_rules
   rule.cc
   value.cc
 )
-target_include_directories(proofline_rules PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(proofline_rules PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,10 +1,10 @@
-#include "rules/evaluator.h"
+#include "src/rules/evaluator.h"
 
 #include <cmath>
 #include <memory>
 #include <string>
 
-#include "rules/functions.h"
+#include "src/rules/functions.h"
 
 namespace proofline::rules {
 namespace {

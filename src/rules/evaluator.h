@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "rules/expression.h"
+#include "src/rules/expression.h"
 
 namespace proofline::rules {
 

@@ -1,4 +1,4 @@
-#include "rules/explain.h"
+#include "src/rules/explain.h"
 
 #include <functional>
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "rules/evaluator.h"
-#include "rules/expression.h"
+#include "src/rules/evaluator.h"
+#include "src/rules/expression.h"
 
 namespace proofline::rules {
 

@@ -1,6 +1,6 @@
-#include "rules/expression.h"
+#include "src/rules/expression.h"
 
-#include "rules/lexer.h"
+#include "src/rules/lexer.h"
 
 namespace proofline::rules {
 

@@ -6,8 +6,8 @@
 #include <string_view>
 #include <vector>
 
-#include "rules/rule.h"
-#include "rules/value.h"
+#include "src/rules/rule.h"
+#include "src/rules/value.h"
 
 namespace proofline::rules {
 

@@ -1,4 +1,4 @@
-#include "rules/functions.h"
+#include "src/rules/functions.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "rules/value.h"
+#include "src/rules/value.h"
 
 namespace proofline::rules {
 

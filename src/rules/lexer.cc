@@ -1,4 +1,4 @@
-#include "rules/lexer.h"
+#include "src/rules/lexer.h"
 
 #include <charconv>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <string>
 #include <system_error>
 
-#include "rules/rule.h"
+#include "src/rules/rule.h"
 
 namespace proofline::rules {
 namespace {

@@ -1,10 +1,10 @@
-#include "rules/parser.h"
+#include "src/rules/parser.h"
 
 #include <algorithm>
 #include <string>
 #include <vector>
 
-#include "rules/lexer.h"
+#include "src/rules/lexer.h"
 
 namespace proofline::rules {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "rules/expression.h"
+#include "src/rules/expression.h"
 
 namespace proofline::rules {
 

@@ -1,13 +1,13 @@
-#include "rules/rule.h"
+#include "src/rules/rule.h"
 
 #include <set>
 
-#include "rules/evaluator.h"
-#include "rules/explain.h"
-#include "rules/expression.h"
-#include "rules/functions.h"
-#include "rules/parser.h"
-#include "rules/type_check.h"
+#include "src/rules/evaluator.h"
+#include "src/rules/explain.h"
+#include "src/rules/expression.h"
+#include "src/rules/functions.h"
+#include "src/rules/parser.h"
+#include "src/rules/type_check.h"
 
 namespace proofline::rules {
 namespace {

@@ -1,8 +1,8 @@
-#include "rules/type_check.h"
+#include "src/rules/type_check.h"
 
 #include <string>
 
-#include "rules/functions.h"
+#include "src/rules/functions.h"
 
 namespace proofline::rules {
 namespace {

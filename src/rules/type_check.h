@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "rules/expression.h"
+#include "src/rules/expression.h"
 
 namespace proofline::rules {
 

@@ -1,4 +1,4 @@
-#include "rules/value.h"
+#include "src/rules/value.h"
 
 #include <cstdio>
 

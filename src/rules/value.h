@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "rules/rule.h"
+#include "src/rules/rule.h"
 
 namespace proofline::rules {
 

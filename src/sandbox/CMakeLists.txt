@@ -4,5 +4,5 @@ add_library(proofline_sandbox STATIC
   spawn.cc
   support.cc
 )
-target_include_directories(proofline_sandbox PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(proofline_sandbox PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_sandbox PUBLIC nlohmann_json::nlohmann_json)

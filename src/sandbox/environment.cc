@@ -3,7 +3,7 @@
 #include <cstring>
 #include <string>
 
-#include "sandbox/sandbox.h"
+#include "src/sandbox/sandbox.h"
 
 extern char** environ;
 

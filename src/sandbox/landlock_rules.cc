@@ -1,4 +1,4 @@
-#include "sandbox/landlock_rules.h"
+#include "src/sandbox/landlock_rules.h"
 
 #include <fcntl.h>
 #include <linux/landlock.h>

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "sandbox/sandbox.h"
+#include "src/sandbox/sandbox.h"
 
 namespace proofline::sandbox::internal {
 

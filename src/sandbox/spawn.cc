@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "sandbox/landlock_rules.h"
-#include "sandbox/sandbox.h"
+#include "src/sandbox/landlock_rules.h"
+#include "src/sandbox/sandbox.h"
 
 namespace proofline::sandbox {
 namespace {

@@ -10,8 +10,8 @@
 #include <cstring>
 #include <string>
 
-#include "sandbox/landlock_rules.h"
-#include "sandbox/sandbox.h"
+#include "src/sandbox/landlock_rules.h"
+#include "src/sandbox/sandbox.h"
 
 namespace proofline::sandbox {
 namespace {

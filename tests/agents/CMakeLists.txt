@@ -11,6 +11,5 @@ proofline_test(agents_agreement_test SOURCES agents_agreement_test.cc agent_runn
 add_dependencies(agents_agreement_test rebuild-linear rebuild-cubic rebuild-mujoco ffsm-study)
 proofline_test(study_any_model_test SOURCES study_any_model_test.cc agent_runner.cc
                LIBS proofline_orchestrator proofline_agent_mujoco)
-target_include_directories(study_any_model_test PRIVATE ${PROJECT_SOURCE_DIR}/agents)
 add_dependencies(study_any_model_test proofline rebuild-linear rebuild-cubic rebuild-mujoco
                  skeptic-mass-scaling skeptic-standoff skeptic-mechanism ffsm-study)

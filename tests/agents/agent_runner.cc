@@ -1,4 +1,4 @@
-#include "agent_runner.h"
+#include "tests/agents/agent_runner.h"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "support/scratch_directory.h"
+#include "tests/support/scratch_directory.h"
 
 extern char** environ;
 

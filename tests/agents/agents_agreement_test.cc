@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "agent_runner.h"
+#include "tests/agents/agent_runner.h"
 
 namespace proofline::agents::testing {
 namespace {

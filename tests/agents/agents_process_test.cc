@@ -8,10 +8,10 @@
 #include <fstream>
 #include <map>
 
-#include "agent_runner.h"
-#include "claims/claim.h"
-#include "claims/plan.h"
-#include "orchestrator/protocol.h"
+#include "src/claims/claim.h"
+#include "src/claims/plan.h"
+#include "src/orchestrator/protocol.h"
+#include "tests/agents/agent_runner.h"
 
 namespace proofline::agents::testing {
 namespace {

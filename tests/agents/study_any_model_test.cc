@@ -11,10 +11,10 @@
 #include <sstream>
 #include <string>
 
-#include "agent_runner.h"
-#include "common/mujoco_arm.h"
-#include "common/mujoco_free_floating.h"
-#include "support/scratch_directory.h"
+#include "agents/common/mujoco_arm.h"
+#include "agents/common/mujoco_free_floating.h"
+#include "tests/agents/agent_runner.h"
+#include "tests/support/scratch_directory.h"
 
 namespace proofline::agents::testing {
 namespace {

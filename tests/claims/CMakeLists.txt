@@ -2,17 +2,13 @@ proofline_test(claim_loader_test SOURCES claim_loader_test.cc LIBS proofline_cla
 proofline_test(malformed_claims_test SOURCES malformed_claims_test.cc LIBS proofline_claims)
 proofline_test(claim_registry_test SOURCES claim_registry_test.cc LIBS proofline_claims)
 proofline_test(plan_test SOURCES plan_test.cc agent_locator_test.cc LIBS proofline_claims)
-if(TARGET proofline)
-  # Drives the real program: register / amend / show / status against a ledger file.
-  proofline_test(claim_commands_test SOURCES claim_commands_test.cc
-                 LIBS proofline_report proofline_ledger)
-  add_dependencies(claim_commands_test proofline)
-endif()
-if(TARGET proofline)
-  # Concurrent writers and bad claim files, as real proofline processes.
-  foreach(suite register_race bad_claim_files)
-    proofline_test(${suite}_test SOURCES ${suite}_test.cc LIBS proofline_ledger proofline_common)
-    add_dependencies(${suite}_test proofline)
-  endforeach()
-endif()
+# Drives the real program: register / amend / show / status against a ledger file.
+proofline_test(claim_commands_test SOURCES claim_commands_test.cc
+               LIBS proofline_report proofline_ledger)
+add_dependencies(claim_commands_test proofline)
+# Concurrent writers and bad claim files, as real proofline processes.
+foreach(suite register_race bad_claim_files)
+  proofline_test(${suite}_test SOURCES ${suite}_test.cc LIBS proofline_ledger proofline_common)
+  add_dependencies(${suite}_test proofline)
+endforeach()
 proofline_test(verdict_test SOURCES verdict_test.cc LIBS proofline_claims)

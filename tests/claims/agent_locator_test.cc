@@ -1,13 +1,13 @@
 // Resolving agents: paths relative to the claim file, built agents by name.
-#include "claims/agent_locator.h"
+#include "src/claims/agent_locator.h"
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
 #include <filesystem>
 
-#include "common/input_error.h"
-#include "temp_directory.h"
+#include "src/common/input_error.h"
+#include "tests/claims/temp_directory.h"
 
 namespace proofline::claims {
 namespace {

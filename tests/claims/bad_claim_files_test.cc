@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "common/json_file.h"
 #include "ledger/ledger.h"
-#include "support/proofline_process.h"
+#include "src/common/json_file.h"
+#include "tests/support/proofline_process.h"
 
 namespace proofline {
 namespace {

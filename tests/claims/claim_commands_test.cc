@@ -10,15 +10,15 @@
 #include <memory>
 #include <sstream>
 
-#include "claims/claim.h"
-#include "claims/plan.h"
-#include "claims/verdict_record.h"
-#include "common/json_file.h"
-#include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
 #include "models/default_model.h"
-#include "temp_directory.h"
+#include "src/claims/claim.h"
+#include "src/claims/plan.h"
+#include "src/claims/verdict_record.h"
+#include "src/common/json_file.h"
+#include "src/common/sha256.h"
+#include "tests/claims/temp_directory.h"
 
 namespace proofline {
 namespace {

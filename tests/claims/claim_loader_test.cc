@@ -3,12 +3,12 @@
 
 #include <filesystem>
 
-#include "claims/claim.h"
-#include "common/canonical_json.h"
-#include "common/input_error.h"
-#include "common/json_file.h"
-#include "common/sha256.h"
-#include "temp_directory.h"
+#include "src/claims/claim.h"
+#include "src/common/canonical_json.h"
+#include "src/common/input_error.h"
+#include "src/common/json_file.h"
+#include "src/common/sha256.h"
+#include "tests/claims/temp_directory.h"
 
 namespace proofline::claims {
 namespace {

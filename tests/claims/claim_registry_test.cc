@@ -1,14 +1,14 @@
 // register / unchanged / refused / amend against a real SQLite ledger file.
-#include "claims/claim_registry.h"
+#include "src/claims/claim_registry.h"
 
 #include <gtest/gtest.h>
 
 #include <memory>
 
-#include "common/input_error.h"
-#include "common/json_file.h"
 #include "ledger/ledger.h"
-#include "temp_directory.h"
+#include "src/common/input_error.h"
+#include "src/common/json_file.h"
+#include "tests/claims/temp_directory.h"
 
 namespace proofline::claims {
 namespace {

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "claims/claim.h"
-#include "common/input_error.h"
-#include "rules/rule.h"
-#include "temp_directory.h"
+#include "src/claims/claim.h"
+#include "src/common/input_error.h"
+#include "src/rules/rule.h"
+#include "tests/claims/temp_directory.h"
 
 namespace proofline::claims {
 namespace {

@@ -1,12 +1,12 @@
 // Job planning: roster order, params, models, seeds, inputs keys and the job document.
-#include "claims/plan.h"
+#include "src/claims/plan.h"
 
 #include <gtest/gtest.h>
 
-#include "common/canonical_json.h"
-#include "common/input_error.h"
-#include "common/sha256.h"
-#include "temp_directory.h"
+#include "src/common/canonical_json.h"
+#include "src/common/input_error.h"
+#include "src/common/sha256.h"
+#include "tests/claims/temp_directory.h"
 
 namespace proofline::claims {
 namespace {

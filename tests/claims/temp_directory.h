@@ -5,7 +5,7 @@
 #include <fstream>
 #include <string>
 
-#include "support/scratch_directory.h"
+#include "tests/support/scratch_directory.h"
 
 namespace proofline::testing {
 

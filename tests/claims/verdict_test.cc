@@ -1,12 +1,12 @@
 // The typed vocabulary (claims/verdict.h) and the rule a Claim compiles once.
 
-#include "claims/verdict.h"
+#include "src/claims/verdict.h"
 
 #include <gtest/gtest.h>
 
-#include "claims/claim.h"
-#include "claims/verdict_record.h"
-#include "common/input_error.h"
+#include "src/claims/claim.h"
+#include "src/claims/verdict_record.h"
+#include "src/common/input_error.h"
 
 namespace proofline::claims {
 namespace {

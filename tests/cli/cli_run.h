@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "support/scratch_directory.h"
-#include "support/shell_command.h"
+#include "tests/support/scratch_directory.h"
+#include "tests/support/shell_command.h"
 
 namespace proofline::cli_test {
 

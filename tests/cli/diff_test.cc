@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_run.h"
+#include "tests/cli/cli_run.h"
 
 namespace proofline::cli_test {
 namespace {

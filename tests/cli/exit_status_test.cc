@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "cli_run.h"
+#include "tests/cli/cli_run.h"
 
 namespace proofline::cli_test {
 namespace {

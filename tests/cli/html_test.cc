@@ -6,7 +6,7 @@
 
 #include <regex>
 
-#include "cli/cli_run.h"
+#include "tests/cli/cli_run.h"
 
 namespace proofline::cli_test {
 namespace {

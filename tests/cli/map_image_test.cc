@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <librsvg/rsvg.h>
 
-#include "cli/cli_run.h"
+#include "tests/cli/cli_run.h"
 
 namespace proofline::cli_test {
 namespace {

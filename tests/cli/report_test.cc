@@ -9,7 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_run.h"
+#include "tests/cli/cli_run.h"
 
 namespace proofline::cli_test {
 namespace {

@@ -3,7 +3,7 @@
 // schema and by python3's XML parser (independent consumers, not a string compare).
 #include <gtest/gtest.h>
 
-#include "cli/cli_run.h"
+#include "tests/cli/cli_run.h"
 
 namespace proofline::cli_test {
 namespace {

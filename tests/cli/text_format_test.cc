@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "cli/cli_run.h"
-#include "cli/command_registry.h"
+#include "src/cli/command_registry.h"
+#include "tests/cli/cli_run.h"
 
 namespace proofline::cli {
 namespace {

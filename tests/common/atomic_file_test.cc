@@ -1,4 +1,4 @@
-#include "common/atomic_file.h"
+#include "src/common/atomic_file.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline {
 namespace {

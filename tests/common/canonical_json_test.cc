@@ -1,4 +1,4 @@
-#include "common/canonical_json.h"
+#include "src/common/canonical_json.h"
 
 #include <gtest/gtest.h>
 

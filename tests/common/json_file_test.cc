@@ -1,10 +1,10 @@
-#include "common/json_file.h"
+#include "src/common/json_file.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline {
 namespace {

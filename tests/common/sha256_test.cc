@@ -1,10 +1,10 @@
-#include "common/sha256.h"
+#include "src/common/sha256.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline {
 namespace {

@@ -12,7 +12,7 @@
 #include <map>
 #include <sstream>
 
-#include "common/json_file.h"
+#include "src/common/json_file.h"
 
 extern char** environ;
 

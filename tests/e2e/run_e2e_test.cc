@@ -14,11 +14,11 @@
 #include <sstream>
 #include <thread>
 
-#include "common/canonical_json.h"
-#include "common/json_file.h"
-#include "common/sha256.h"
 #include "ledger/ledger.h"
-#include "support/scratch_directory.h"
+#include "src/common/canonical_json.h"
+#include "src/common/json_file.h"
+#include "src/common/sha256.h"
+#include "tests/support/scratch_directory.h"
 
 extern char** environ;
 

@@ -13,9 +13,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "ffsm/conditioning.h"
-#include "ffsm/mjcf_loader.h"
-#include "mujoco_reference.h"
+#include "src/ffsm/conditioning.h"
+#include "src/ffsm/mjcf_loader.h"
+#include "tests/ffsm/mujoco_reference.h"
 
 namespace proofline::ffsm {
 namespace {

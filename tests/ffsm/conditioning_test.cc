@@ -1,16 +1,16 @@
 // The fast σ_min method (inverse + largest Gram eigenvalue) against a plain
 // Eigen::JacobiSVD, and evaluate_conditioning's fields against their definitions.
-#include "ffsm/conditioning.h"
+#include "src/ffsm/conditioning.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
-#include "ffsm/free_flyer.h"
-#include "ffsm/kinematics.h"
-#include "ffsm/scaling.h"
-#include "mujoco_reference.h"
+#include "src/ffsm/free_flyer.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/scaling.h"
+#include "tests/ffsm/mujoco_reference.h"
 
 namespace proofline::ffsm {
 namespace {

@@ -5,10 +5,10 @@
 
 #include <cmath>
 
-#include "ffsm/conditioning.h"
-#include "ffsm/kinematics.h"
-#include "ffsm/ur_dh.h"
-#include "mujoco_reference.h"
+#include "src/ffsm/conditioning.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/ur_dh.h"
+#include "tests/ffsm/mujoco_reference.h"
 
 namespace proofline::ffsm {
 namespace {

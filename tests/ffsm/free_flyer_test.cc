@@ -1,16 +1,16 @@
 // J⊕, Γ, Γ⁻¹ and J*: identities that hold by construction, checked numerically, and
 // J* against the same formula assembled from MuJoCo's matrices.
-#include "ffsm/free_flyer.h"
+#include "src/ffsm/free_flyer.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
-#include "ffsm/conditioning.h"
-#include "ffsm/dynamics.h"
-#include "ffsm/kinematics.h"
-#include "mujoco_reference.h"
+#include "src/ffsm/conditioning.h"
+#include "src/ffsm/dynamics.h"
+#include "src/ffsm/kinematics.h"
+#include "tests/ffsm/mujoco_reference.h"
 
 namespace proofline::ffsm {
 namespace {

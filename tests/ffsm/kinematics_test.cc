@@ -1,14 +1,14 @@
 // Our forward kinematics, frame Jacobians, centre of mass and mass matrix against
 // MuJoCo's own routines on the same compiled model, at random configurations and
 // random base poses, for three models written in different MJCF styles.
-#include "ffsm/kinematics.h"
+#include "src/ffsm/kinematics.h"
 
 #include <gtest/gtest.h>
 
 #include <memory>
 
-#include "ffsm/dynamics.h"
-#include "mujoco_reference.h"
+#include "src/ffsm/dynamics.h"
+#include "tests/ffsm/mujoco_reference.h"
 
 namespace proofline::ffsm {
 namespace {

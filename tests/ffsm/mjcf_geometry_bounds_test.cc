@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "common/input_error.h"
-#include "ffsm/mjcf_loader.h"
 #include "models/default_model.h"
+#include "src/common/input_error.h"
+#include "src/ffsm/mjcf_loader.h"
 
 namespace proofline::ffsm {
 namespace {

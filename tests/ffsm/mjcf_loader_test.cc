@@ -1,14 +1,14 @@
 // Loading MJCF of several styles, and refusing what is not a free flyer with one line
 // that names the file and the problem.
-#include "ffsm/mjcf_loader.h"
+#include "src/ffsm/mjcf_loader.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "common/input_error.h"
-#include "mujoco_reference.h"
+#include "src/common/input_error.h"
+#include "tests/ffsm/mujoco_reference.h"
 
 namespace proofline::ffsm {
 namespace {

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "ffsm/data.h"
-#include "ffsm/mjcf_loader.h"
-#include "ffsm/model.h"
+#include "src/ffsm/data.h"
+#include "src/ffsm/mjcf_loader.h"
+#include "src/ffsm/model.h"
 
 namespace proofline::ffsm::testing {
 

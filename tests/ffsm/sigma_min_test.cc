@@ -2,7 +2,7 @@
 // PartialPivLU, largest_eigenvalue against SelfAdjointEigenSolver, σ_min against
 // JacobiSVD on matrices built from prescribed singular values (A = U·diag(σ)·Vᵀ with
 // random orthogonal U, V), so the expected answer is known independently of both.
-#include "ffsm/sigma_min.h"
+#include "src/ffsm/sigma_min.h"
 
 #include <gtest/gtest.h>
 

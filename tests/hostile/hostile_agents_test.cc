@@ -24,11 +24,11 @@
 #include <memory>
 #include <thread>
 
-#include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "models/default_model.h"
-#include "sandbox/sandbox.h"
-#include "support/scratch_directory.h"
+#include "src/common/sha256.h"
+#include "src/sandbox/sandbox.h"
+#include "tests/support/scratch_directory.h"
 
 namespace proofline {
 namespace {

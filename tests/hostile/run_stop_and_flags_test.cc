@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "support/scratch_directory.h"
+#include "tests/support/scratch_directory.h"
 
 namespace proofline {
 namespace {

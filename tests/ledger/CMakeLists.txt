@@ -7,20 +7,16 @@ proofline_test(ledger_fault_injection_test SOURCES fault_injection_test.cc LIBS 
 proofline_test(ledger_concurrency_test SOURCES concurrency_test.cc LIBS ${ledger_test_libs})
 # Runs the proofline program itself.
 proofline_test(ledger_cli_test SOURCES cli_test.cc LIBS ${ledger_test_libs})
-if(TARGET proofline)
-  add_dependencies(ledger_cli_test proofline)
-endif()
+add_dependencies(ledger_cli_test proofline)
 proofline_test(ledger_integrity_constraints_test SOURCES integrity_constraints_test.cc
                LIBS ${ledger_test_libs})
-# Signed checkpoints, proofs, tiles and the witness (issue 13).
+# Signed checkpoints, proofs, tiles and the witness.
 proofline_test(ledger_note_test SOURCES note_test.cc LIBS ${ledger_test_libs})
 proofline_test(ledger_proofs_test SOURCES proofs_test.cc LIBS ${ledger_test_libs})
 proofline_test(ledger_signed_test SOURCES signed_ledger_test.cc LIBS ${ledger_test_libs})
 proofline_test(ledger_tiles_test SOURCES tiles_test.cc LIBS ${ledger_test_libs})
 proofline_test(ledger_witness_test SOURCES witness_test.cc LIBS ${ledger_test_libs})
 proofline_test(ledger_tlog_cli_test SOURCES tlog_cli_test.cc LIBS ${ledger_test_libs})
-if(TARGET proofline)
-  add_dependencies(ledger_tlog_cli_test proofline)
-endif()
-# The end of a job in one transaction, and the lease's indexed lookup (issue 13's speed).
+add_dependencies(ledger_tlog_cli_test proofline)
+# The end of a job in one transaction, and the lease's indexed lookup.
 proofline_test(ledger_job_end_test SOURCES job_end_test.cc LIBS ${ledger_test_libs})

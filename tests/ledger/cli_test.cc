@@ -9,7 +9,7 @@
 
 #include "ledger/ledger.h"
 #include "ledger/merkle.h"
-#include "ledger_test_util.h"
+#include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {
 namespace {

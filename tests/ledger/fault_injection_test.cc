@@ -13,7 +13,7 @@
 #include <iterator>
 
 #include "ledger/ledger.h"
-#include "ledger_test_util.h"
+#include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {
 namespace {

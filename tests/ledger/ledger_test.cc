@@ -9,7 +9,7 @@
 #include <regex>
 
 #include "ledger/merkle.h"
-#include "ledger_test_util.h"
+#include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {
 namespace {

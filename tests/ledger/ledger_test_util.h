@@ -14,12 +14,12 @@
 #include <memory>
 #include <string>
 
-#include "common/canonical_json.h"
-#include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "ledger/note.h"
-#include "support/scratch_directory.h"
-#include "support/shell_command.h"
+#include "src/common/canonical_json.h"
+#include "src/common/sha256.h"
+#include "tests/support/scratch_directory.h"
+#include "tests/support/shell_command.h"
 
 namespace proofline::ledger::testing {
 

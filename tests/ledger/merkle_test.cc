@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "common/sha256.h"
+#include "src/common/sha256.h"
 
 namespace proofline::ledger::merkle {
 namespace {

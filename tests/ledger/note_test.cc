@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "common/sha256.h"
 #include "ledger/checkpoint.h"
+#include "src/common/sha256.h"
 
 namespace proofline::ledger {
 namespace {

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "ledger/merkle.h"
 #include "ledger/subtrees.h"
-#include "ledger_test_util.h"
+#include "src/common/sha256.h"
+#include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {
 namespace {

@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "ledger/ledger.h"
-#include "ledger_test_util.h"
+#include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {
 namespace {

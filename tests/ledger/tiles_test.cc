@@ -10,11 +10,11 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "common/sha256.h"
 #include "ledger/checkpoint.h"
 #include "ledger/merkle.h"
 #include "ledger/note.h"
-#include "ledger_test_util.h"
+#include "src/common/sha256.h"
+#include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {
 namespace {

@@ -10,7 +10,7 @@
 #include "ledger/checkpoint.h"
 #include "ledger/merkle.h"
 #include "ledger/note.h"
-#include "ledger_test_util.h"
+#include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {
 namespace {

@@ -9,9 +9,9 @@
 #include <map>
 #include <set>
 
-#include "common/json_file.h"
 #include "ledger/ledger.h"
-#include "support/proofline_process.h"
+#include "src/common/json_file.h"
+#include "tests/support/proofline_process.h"
 
 namespace proofline {
 namespace {

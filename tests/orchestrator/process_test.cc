@@ -1,4 +1,4 @@
-#include "orchestrator/process.h"
+#include "src/orchestrator/process.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -9,7 +9,7 @@
 #include <fstream>
 #include <thread>
 
-#include "test_support.h"
+#include "tests/orchestrator/test_support.h"
 
 namespace proofline::orchestrator {
 namespace {

@@ -1,4 +1,4 @@
-#include "orchestrator/protocol.h"
+#include "src/orchestrator/protocol.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 // executor ran the jobs. The verdicts are checked against the toy rule computed here
 // (gain = last(y) / first(y), CONFIRMED iff gain >= 2) and against the ledger.
 
-#include "orchestrator/run_loop.h"
+#include "src/orchestrator/run_loop.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -14,10 +14,10 @@
 #include <map>
 #include <sstream>
 
-#include "claims/claim.h"
-#include "orchestrator/run_plan.h"
-#include "support/toy_claim.h"
-#include "test_support.h"
+#include "src/claims/claim.h"
+#include "src/orchestrator/run_plan.h"
+#include "tests/orchestrator/test_support.h"
+#include "tests/support/toy_claim.h"
 
 namespace proofline::orchestrator {
 namespace {

@@ -1,4 +1,4 @@
-#include "orchestrator/runner.h"
+#include "src/orchestrator/runner.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <map>
 
-#include "claims/claim.h"
-#include "common/build_info.h"
-#include "common/sha256.h"
 #include "models/default_model.h"
-#include "orchestrator/run_plan.h"
-#include "support/toy_claim.h"
-#include "test_support.h"
+#include "src/claims/claim.h"
+#include "src/common/build_info.h"
+#include "src/common/sha256.h"
+#include "src/orchestrator/run_plan.h"
+#include "tests/orchestrator/test_support.h"
+#include "tests/support/toy_claim.h"
 
 namespace proofline::orchestrator {
 namespace {

@@ -10,7 +10,7 @@
 #include <set>
 #include <string>
 
-#include "plot/svg_plot.h"
+#include "src/plot/svg_plot.h"
 
 namespace proofline::plot {
 namespace {

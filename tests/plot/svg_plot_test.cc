@@ -1,4 +1,4 @@
-#include "plot/svg_plot.h"
+#include "src/plot/svg_plot.h"
 
 #include <expat.h>
 #include <gtest/gtest.h>

@@ -1,7 +1,5 @@
-# One test executable per *_test.cc, so the report's later suites need no edit here.
-file(GLOB report_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-foreach(source ${report_tests})
-  get_filename_component(name ${source} NAME_WE)
+foreach(name claims_report_test explanation_test report_figures_test report_plots_test
+             report_section_test shipped_amendments_test synthesis_test)
   # librsvg measures the plots' text (report_plots_test).
-  proofline_test(${name} SOURCES ${source} LIBS proofline_report PkgConfig::RSVG)
+  proofline_test(${name} SOURCES ${name}.cc LIBS proofline_report PkgConfig::RSVG)
 endforeach()

@@ -1,5 +1,5 @@
 // CLAIMS.md structure and safety, on hand-built ledger contents.
-#include "report/claims_report.h"
+#include "src/report/claims_report.h"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <regex>
 #include <sstream>
 
-#include "support/report_fixture.h"
+#include "tests/support/report_fixture.h"
 
 namespace proofline::report {
 namespace {

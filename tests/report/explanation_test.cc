@@ -1,10 +1,10 @@
 // The words CLAIMS.md uses to explain a verdict, and the CI gate on statuses.
-#include "report/explanation.h"
+#include "src/report/explanation.h"
 
 #include <gtest/gtest.h>
 
-#include "common/input_error.h"
-#include "report/gating.h"
+#include "src/common/input_error.h"
+#include "src/report/gating.h"
 
 namespace proofline::report {
 namespace {

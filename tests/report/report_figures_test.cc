@@ -1,12 +1,12 @@
 // Which series share a figure and how its axes are labelled: generic without a
 // "report" section (nothing about the domain assumed), as declared with one.
-#include "report/report_figures.h"
+#include "src/report/report_figures.h"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "support/report_fixture.h"
+#include "tests/support/report_fixture.h"
 
 namespace proofline::report {
 namespace {

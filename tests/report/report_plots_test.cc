@@ -6,8 +6,8 @@
 #include <regex>
 #include <set>
 
-#include "report/claims_report.h"
-#include "support/report_fixture.h"
+#include "src/report/claims_report.h"
+#include "tests/support/report_fixture.h"
 
 namespace proofline::report {
 namespace {

@@ -1,10 +1,10 @@
 // The claim's "report" section: what it accepts and, for what it refuses, the one
 // line naming the JSON path.
-#include "report/report_section.h"
+#include "src/report/report_section.h"
 
 #include <gtest/gtest.h>
 
-#include "common/input_error.h"
+#include "src/common/input_error.h"
 
 namespace proofline::report {
 namespace {

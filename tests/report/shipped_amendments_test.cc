@@ -9,9 +9,9 @@
 #include <regex>
 #include <sstream>
 
-#include "common/json_file.h"
-#include "claims/claim.h"
-#include "report/report_section.h"
+#include "src/claims/claim.h"
+#include "src/common/json_file.h"
+#include "src/report/report_section.h"
 
 namespace proofline::report {
 namespace {
@@ -55,7 +55,7 @@ TEST(ShippedAmendments, APresentationAmendmentChangesOnlyTheReportSection) {
     EXPECT_EQ(amended, previous) << file << ": more than the report section changed";
     // The section is valid for the claim, as registration checks it.
     EXPECT_NO_THROW(claims::claim_from_document(version_document(id, n), file,
-                                                      (kClaims / "amendments").string()))
+                                                (kClaims / "amendments").string()))
         << file;
   }
   EXPECT_GE(presentation, 11);

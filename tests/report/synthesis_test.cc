@@ -1,5 +1,5 @@
 // The verdict algebra of DESIGN §5 on hand-built verdict records.
-#include "report/synthesis.h"
+#include "src/report/synthesis.h"
 
 #include <gtest/gtest.h>
 

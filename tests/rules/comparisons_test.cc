@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "rules/rule.h"
-#include "rules_test_util.h"
+#include "src/rules/rule.h"
+#include "tests/rules/rules_test_util.h"
 
 namespace proofline::rules {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "rules_test_util.h"
+#include "tests/rules/rules_test_util.h"
 
 namespace proofline::rules {
 namespace {

@@ -1,6 +1,6 @@
 // Every built-in against a direct computation on the same data.
 
-#include "rules/functions.h"
+#include "src/rules/functions.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "rules_test_util.h"
+#include "tests/rules/rules_test_util.h"
 
 namespace proofline::rules {
 namespace {

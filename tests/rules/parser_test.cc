@@ -7,8 +7,8 @@
 // The C++ twins of the rule texts deliberately rely on && binding tighter than ||.
 #pragma GCC diagnostic ignored "-Wparentheses"
 
-#include "rules/lexer.h"
-#include "rules_test_util.h"
+#include "src/rules/lexer.h"
+#include "tests/rules/rules_test_util.h"
 
 namespace proofline::rules {
 namespace {

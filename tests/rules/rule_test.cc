@@ -2,7 +2,7 @@
 // INCONCLUSIVE decision with its reason, on the DESIGN §4 toy rule and the
 // journal's "σ_arm rises AND σ_Γ flat ⇒ CONFIRMED; both rise ⇒ BROKEN".
 
-#include "rules/rule.h"
+#include "src/rules/rule.h"
 
 #include <gtest/gtest.h>
 

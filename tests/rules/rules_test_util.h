@@ -4,10 +4,10 @@
 
 #include <string>
 
-#include "rules/evaluator.h"
-#include "rules/parser.h"
-#include "rules/rule.h"
-#include "rules/type_check.h"
+#include "src/rules/evaluator.h"
+#include "src/rules/parser.h"
+#include "src/rules/rule.h"
+#include "src/rules/type_check.h"
 
 namespace proofline::rules::testing {
 

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "rules/rule.h"
+#include "src/rules/rule.h"
 
 namespace proofline::rules {
 namespace {

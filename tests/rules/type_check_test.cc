@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "rules_test_util.h"
+#include "tests/rules/rules_test_util.h"
 
 namespace proofline::rules {
 namespace {

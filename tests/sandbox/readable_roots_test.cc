@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "sandbox/sandbox.h"
-#include "support/scratch_directory.h"
+#include "src/sandbox/sandbox.h"
+#include "tests/support/scratch_directory.h"
 
 namespace proofline::sandbox {
 namespace {

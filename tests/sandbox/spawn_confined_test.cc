@@ -10,8 +10,8 @@
 
 #include <filesystem>
 
-#include "sandbox/sandbox.h"
-#include "support/scratch_directory.h"
+#include "src/sandbox/sandbox.h"
+#include "tests/support/scratch_directory.h"
 
 namespace proofline::sandbox {
 namespace {

@@ -11,7 +11,6 @@ proofline_test(slurm_queue_test SOURCES slurm_queue_test.cc LIBS proofline_orche
 add_executable(slurm_executor_test slurm_executor_test.cc)
 target_link_libraries(slurm_executor_test PRIVATE proofline_orchestrator GTest::gtest
                                                   GTest::gtest_main)
-target_include_directories(slurm_executor_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(slurm_executor_test PRIVATE
   PROOFLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

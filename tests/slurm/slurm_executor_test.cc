@@ -2,7 +2,7 @@
 // on this machine). Tests that need the cluster skip, saying why, without one, and
 // fail instead when PROOFLINE_SLURM=1 promised it.
 
-#include "orchestrator/slurm_executor.h"
+#include "src/orchestrator/slurm_executor.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -13,10 +13,10 @@
 #include <map>
 #include <thread>
 
-#include "common/input_error.h"
-#include "orchestrator/runner.h"
-#include "orchestrator/spool.h"
-#include "slurm_test_support.h"
+#include "src/common/input_error.h"
+#include "src/orchestrator/runner.h"
+#include "src/orchestrator/spool.h"
+#include "tests/slurm/slurm_test_support.h"
 
 namespace proofline::orchestrator {
 namespace {
@@ -219,11 +219,10 @@ TEST_F(SlurmExecutorTest, JobsAreSubmittedAsArraysOfAtMostTheLimit) {
   std::map<int, std::string> by_roster;
   for (const json& verdict : verdicts(*ledger))
     by_roster[verdict["roster_index"].get<int>()] = verdict["verdict"].get<std::string>();
-  EXPECT_EQ(by_roster, (std::map<int, std::string>{{0, "CONFIRMED"},
-                                                   {1, "CONFIRMED"},
-                                                   {2, "BROKEN"},
-                                                   {3, "CONFIRMED"},
-                                                   {4, "BROKEN"}}));
+  EXPECT_EQ(
+      by_roster,
+      (std::map<int, std::string>{
+          {0, "CONFIRMED"}, {1, "CONFIRMED"}, {2, "BROKEN"}, {3, "CONFIRMED"}, {4, "BROKEN"}}));
 }
 
 TEST_F(SlurmExecutorTest, UnknownPartitionIsRefusedBeforeAnythingIsSubmitted) {

@@ -3,7 +3,7 @@
 // cluster for squeue; sacct's from its documentation, since the local cluster keeps
 // no accounting).
 
-#include "orchestrator/slurm_queue.h"
+#include "src/orchestrator/slurm_queue.h"
 
 #include <gtest/gtest.h>
 

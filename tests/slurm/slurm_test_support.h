@@ -11,15 +11,15 @@
 #include <string>
 #include <vector>
 
-#include "claims/claim.h"
-#include "claims/plan.h"
-#include "common/sha256.h"
 #include "models/default_model.h"
-#include "orchestrator/process.h"
-#include "orchestrator/run_plan.h"
-#include "orchestrator/runner.h"
-#include "support/scratch_directory.h"
-#include "support/toy_claim.h"
+#include "src/claims/claim.h"
+#include "src/claims/plan.h"
+#include "src/common/sha256.h"
+#include "src/orchestrator/process.h"
+#include "src/orchestrator/run_plan.h"
+#include "src/orchestrator/runner.h"
+#include "tests/support/scratch_directory.h"
+#include "tests/support/toy_claim.h"
 
 namespace proofline::orchestrator::slurm_testing {
 

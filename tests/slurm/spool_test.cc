@@ -1,7 +1,7 @@
 // The spool and its batch script, without a cluster: the script is run directly
 // with SLURM_JOB_ID set, as slurmd would run it.
 
-#include "orchestrator/spool.h"
+#include "src/orchestrator/spool.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <thread>
 
-#include "common/input_error.h"
-#include "slurm_test_support.h"
+#include "src/common/input_error.h"
+#include "tests/slurm/slurm_test_support.h"
 
 namespace proofline::orchestrator {
 namespace {

@@ -1,13 +1,13 @@
-#include "ffsm/ik.h"
+#include "src/ffsm/ik.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "ffsm/kinematics.h"
-#include "ffsm/mjcf_loader.h"
-#include "ffsm/ur_ik.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/mjcf_loader.h"
+#include "src/ffsm/ur_ik.h"
 
 namespace proofline::ffsm {
 namespace {

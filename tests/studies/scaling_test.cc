@@ -1,12 +1,12 @@
-#include "ffsm/scaling.h"
+#include "src/ffsm/scaling.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "ffsm/mjcf_loader.h"
-#include "ffsm/ur_dh.h"
+#include "src/ffsm/mjcf_loader.h"
+#include "src/ffsm/ur_dh.h"
 
 namespace proofline::ffsm {
 namespace {

@@ -1,4 +1,4 @@
-#include "ffsm/studies.h"
+#include "src/ffsm/studies.h"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "ffsm/kinematics.h"
-#include "ffsm/mjcf_loader.h"
-#include "ffsm/ur_ik.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/mjcf_loader.h"
+#include "src/ffsm/ur_ik.h"
 
 namespace proofline::ffsm {
 namespace {

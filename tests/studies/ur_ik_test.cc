@@ -1,4 +1,4 @@
-#include "ffsm/ur_ik.h"
+#include "src/ffsm/ur_ik.h"
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "ffsm/mjcf_loader.h"
+#include "src/ffsm/mjcf_loader.h"
 
 namespace proofline::ffsm {
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "support/scratch_directory.h"
+#include "tests/support/scratch_directory.h"
 
 extern char** environ;
 

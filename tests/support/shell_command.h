@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "support/scratch_directory.h"
+#include "tests/support/scratch_directory.h"
 
 namespace proofline::test_support {
 

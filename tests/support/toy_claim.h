@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "common/json_file.h"
+#include "src/common/json_file.h"
 
 namespace proofline::test_support {
 

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "cli/command_registry.h"
-#include "cli/ffsm/ffsm_args.h"
-#include "cli/ffsm/unsigned_zero.h"
-#include "ffsm/conditioning.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/ffsm/ffsm_args.h"
+#include "src/cli/ffsm/unsigned_zero.h"
+#include "src/ffsm/conditioning.h"
 
 namespace proofline::cli {
 namespace {

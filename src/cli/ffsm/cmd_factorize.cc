@@ -5,11 +5,11 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "cli/command_registry.h"
-#include "cli/ffsm/study_cli.h"
-#include "cli/ffsm/unsigned_zero.h"
-#include "common/input_error.h"
-#include "ffsm/studies.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/ffsm/study_cli.h"
+#include "src/cli/ffsm/unsigned_zero.h"
+#include "src/common/input_error.h"
+#include "src/ffsm/studies.h"
 
 namespace proofline::cli {
 namespace {

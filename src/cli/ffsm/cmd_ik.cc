@@ -4,12 +4,12 @@
 #include <cmath>
 #include <iostream>
 
-#include "cli/command_registry.h"
-#include "cli/ffsm/study_cli.h"
-#include "common/input_error.h"
-#include "ffsm/ik.h"
-#include "ffsm/kinematics.h"
-#include "ffsm/ur_ik.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/ffsm/study_cli.h"
+#include "src/common/input_error.h"
+#include "src/ffsm/ik.h"
+#include "src/ffsm/kinematics.h"
+#include "src/ffsm/ur_ik.h"
 
 namespace proofline::cli {
 namespace {

@@ -11,14 +11,14 @@
 #include <thread>
 #include <vector>
 
-#include "cli/command_registry.h"
-#include "cli/ffsm/ffsm_args.h"
-#include "cli/ffsm/map_image.h"
-#include "cli/ffsm/svg_to_png.h"
-#include "cli/ffsm/unsigned_zero.h"
-#include "common/atomic_file.h"
-#include "common/input_error.h"
-#include "ffsm/conditioning.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/ffsm/ffsm_args.h"
+#include "src/cli/ffsm/map_image.h"
+#include "src/cli/ffsm/svg_to_png.h"
+#include "src/cli/ffsm/unsigned_zero.h"
+#include "src/common/atomic_file.h"
+#include "src/common/input_error.h"
+#include "src/ffsm/conditioning.h"
 
 namespace proofline::cli {
 namespace {

@@ -4,11 +4,11 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "cli/command_registry.h"
-#include "cli/ffsm/study_cli.h"
-#include "common/input_error.h"
-#include "ffsm/studies.h"
-#include "plot/svg_plot.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/ffsm/study_cli.h"
+#include "src/common/input_error.h"
+#include "src/ffsm/studies.h"
+#include "src/plot/svg_plot.h"
 
 namespace proofline::cli {
 namespace {

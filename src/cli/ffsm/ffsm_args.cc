@@ -1,12 +1,12 @@
-#include "cli/ffsm/ffsm_args.h"
+#include "src/cli/ffsm/ffsm_args.h"
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
-#include "common/input_error.h"
-#include "ffsm/mjcf_loader.h"
+#include "src/common/input_error.h"
+#include "src/ffsm/mjcf_loader.h"
 
 namespace proofline::cli::ffsm_args {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "ffsm/model.h"
-#include "ffsm/spatial.h"
+#include "src/ffsm/model.h"
+#include "src/ffsm/spatial.h"
 
 namespace CLI {
 class App;

@@ -1,4 +1,4 @@
-#include "cli/ffsm/map_image.h"
+#include "src/cli/ffsm/map_image.h"
 
 #include <algorithm>
 #include <array>
@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <limits>
 
-#include "cli/ffsm/unsigned_zero.h"
-#include "plot/svg_plot.h"
+#include "src/cli/ffsm/unsigned_zero.h"
+#include "src/plot/svg_plot.h"
 
 namespace proofline::cli {
 namespace {

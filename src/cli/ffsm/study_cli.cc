@@ -1,4 +1,4 @@
-#include "cli/ffsm/study_cli.h"
+#include "src/cli/ffsm/study_cli.h"
 
 #include <cmath>
 #include <cstdio>
@@ -7,10 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "cli/command_registry.h"
-#include "cli/ffsm/unsigned_zero.h"
-#include "common/input_error.h"
-#include "ffsm/mjcf_loader.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/ffsm/unsigned_zero.h"
+#include "src/common/input_error.h"
+#include "src/ffsm/mjcf_loader.h"
 
 namespace proofline::cli::ffsm_study {
 namespace {

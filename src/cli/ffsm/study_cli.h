@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "ffsm/model.h"
-#include "ffsm/scaling.h"
-#include "ffsm/studies.h"
+#include "src/ffsm/model.h"
+#include "src/ffsm/scaling.h"
+#include "src/ffsm/studies.h"
 
 namespace proofline::cli::ffsm_study {
 

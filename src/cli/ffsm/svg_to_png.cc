@@ -1,4 +1,4 @@
-#include "cli/ffsm/svg_to_png.h"
+#include "src/cli/ffsm/svg_to_png.h"
 
 #include <cairo.h>
 #include <librsvg/rsvg.h>

@@ -3,11 +3,11 @@
 #include <iostream>
 #include <memory>
 
-#include "claims/claim_registry.h"
-#include "cli/command_registry.h"
-#include "common/input_error.h"
 #include "ledger/ledger.h"
-#include "ledger_access.h"
+#include "src/claims/claim_registry.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
+#include "src/common/input_error.h"
 
 namespace proofline::cli {
 namespace {

@@ -3,10 +3,10 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/command_registry.h"
-#include "common/atomic_file.h"
-#include "common/input_error.h"
-#include "ledger_access.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
+#include "src/common/atomic_file.h"
+#include "src/common/input_error.h"
 
 namespace proofline::cli {
 namespace {

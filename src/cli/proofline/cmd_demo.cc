@@ -13,19 +13,19 @@
 #include <optional>
 #include <sstream>
 
-#include "claims/claim_registry.h"
-#include "claims/plan.h"
-#include "cli/command_registry.h"
-#include "cli/proofline/run_flags.h"
-#include "common/atomic_file.h"
-#include "common/input_error.h"
-#include "common/sha256.h"
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
-#include "ledger_access.h"
-#include "orchestrator/run_plan.h"
-#include "orchestrator/runner.h"
-#include "report/claims_report.h"
+#include "src/claims/claim_registry.h"
+#include "src/claims/plan.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/run_flags.h"
+#include "src/common/atomic_file.h"
+#include "src/common/input_error.h"
+#include "src/common/sha256.h"
+#include "src/orchestrator/run_plan.h"
+#include "src/orchestrator/runner.h"
+#include "src/report/claims_report.h"
 
 #ifndef PROOFLINE_CLAIMS_DIR
 #define PROOFLINE_CLAIMS_DIR "claims"

@@ -4,12 +4,12 @@
 #include <iostream>
 #include <memory>
 
-#include "claims/claim_registry.h"
-#include "cli/command_registry.h"
-#include "common/input_error.h"
 #include "ledger/ledger.h"
-#include "report/diff.h"
-#include "report/synthesis_input.h"
+#include "src/claims/claim_registry.h"
+#include "src/cli/command_registry.h"
+#include "src/common/input_error.h"
+#include "src/report/diff.h"
+#include "src/report/synthesis_input.h"
 
 namespace proofline::cli {
 namespace {

@@ -3,12 +3,12 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/command_registry.h"
-#include "common/input_error.h"
 #include "ledger/checkpoint.h"
 #include "ledger/signing.h"
 #include "ledger/tiles.h"
-#include "ledger_access.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
+#include "src/common/input_error.h"
 
 namespace proofline::cli {
 namespace {

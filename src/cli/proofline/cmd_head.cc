@@ -5,10 +5,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "cli/command_registry.h"
-#include "common/input_error.h"
 #include "ledger/ledger.h"
-#include "ledger_access.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
+#include "src/common/input_error.h"
 
 namespace proofline::cli {
 namespace {

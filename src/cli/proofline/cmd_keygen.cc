@@ -3,10 +3,10 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/command_registry.h"
-#include "common/input_error.h"
 #include "ledger/note.h"
 #include "ledger/signing.h"
+#include "src/cli/command_registry.h"
+#include "src/common/input_error.h"
 
 namespace proofline::cli {
 namespace {

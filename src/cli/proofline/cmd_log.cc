@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "cli/command_registry.h"
-#include "common/input_error.h"
 #include "ledger/ledger.h"
+#include "src/cli/command_registry.h"
+#include "src/common/input_error.h"
 
 namespace proofline::cli {
 namespace {

@@ -4,13 +4,13 @@
 #include <iostream>
 #include <memory>
 
-#include "cli/command_registry.h"
-#include "common/atomic_file.h"
-#include "common/input_error.h"
 #include "ledger/checkpoint.h"
 #include "ledger/ledger.h"
 #include "ledger/merkle.h"
 #include "ledger/signing.h"
+#include "src/cli/command_registry.h"
+#include "src/common/atomic_file.h"
+#include "src/common/input_error.h"
 
 namespace proofline::cli {
 namespace {

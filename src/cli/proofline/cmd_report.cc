@@ -3,12 +3,12 @@
 #include <iostream>
 #include <memory>
 
-#include "claims/claim_registry.h"
-#include "cli/command_registry.h"
 #include "ledger/ledger.h"
-#include "ledger_access.h"
-#include "report/claims_report.h"
-#include "report/html_report.h"
+#include "src/claims/claim_registry.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
+#include "src/report/claims_report.h"
+#include "src/report/html_report.h"
 
 namespace proofline::cli {
 namespace {

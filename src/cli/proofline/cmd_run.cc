@@ -13,17 +13,17 @@
 #include <iostream>
 #include <memory>
 
-#include "claims/claim_registry.h"
-#include "claims/plan.h"
-#include "cli/command_registry.h"
-#include "cli/proofline/run_flags.h"
-#include "common/input_error.h"
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
-#include "ledger_access.h"
-#include "orchestrator/run_plan.h"
-#include "orchestrator/runner.h"
-#include "orchestrator/slurm_executor.h"
+#include "src/claims/claim_registry.h"
+#include "src/claims/plan.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/run_flags.h"
+#include "src/common/input_error.h"
+#include "src/orchestrator/run_plan.h"
+#include "src/orchestrator/runner.h"
+#include "src/orchestrator/slurm_executor.h"
 
 namespace proofline::cli {
 namespace {

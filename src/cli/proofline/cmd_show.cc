@@ -3,14 +3,13 @@
 #include <iostream>
 #include <memory>
 
-#include "claims/claim_registry.h"
-#include "cli/command_registry.h"
-#include "common/input_error.h"
 #include "ledger/ledger.h"
-#include "ledger_access.h"
-#include "claims/claim_registry.h"
-#include "report/synthesis_input.h"
-#include "report/synthesis.h"
+#include "src/claims/claim_registry.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
+#include "src/common/input_error.h"
+#include "src/report/synthesis.h"
+#include "src/report/synthesis_input.h"
 
 namespace proofline::cli {
 namespace {

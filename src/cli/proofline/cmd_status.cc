@@ -4,15 +4,15 @@
 #include <memory>
 #include <set>
 
-#include "claims/claim_registry.h"
-#include "cli/command_registry.h"
-#include "common/atomic_file.h"
-#include "common/input_error.h"
 #include "ledger/ledger.h"
-#include "ledger_access.h"
-#include "report/gating.h"
-#include "report/synthesis_input.h"
-#include "report/synthesis.h"
+#include "src/claims/claim_registry.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
+#include "src/common/atomic_file.h"
+#include "src/common/input_error.h"
+#include "src/report/gating.h"
+#include "src/report/synthesis.h"
+#include "src/report/synthesis_input.h"
 
 namespace proofline::cli {
 namespace {

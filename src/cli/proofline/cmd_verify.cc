@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "cli/command_registry.h"
-#include "common/input_error.h"
 #include "ledger/checkpoint.h"
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
+#include "src/cli/command_registry.h"
+#include "src/common/input_error.h"
 
 namespace proofline::cli {
 namespace {

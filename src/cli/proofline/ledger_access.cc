@@ -1,11 +1,11 @@
-#include "ledger_access.h"
+#include "src/cli/proofline/ledger_access.h"
 
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "cli/command_registry.h"
-#include "common/input_error.h"
 #include "ledger/signing.h"
+#include "src/cli/command_registry.h"
+#include "src/common/input_error.h"
 
 namespace proofline::cli {
 

@@ -1,10 +1,10 @@
 // proofline: register claims with frozen rules, run agents, judge, report.
 #include <CLI/CLI.hpp>
 
-#include "claims/plan.h"
-#include "cli/command_registry.h"
-#include "cli/help_export.h"
-#include "common/build_info.h"
+#include "src/claims/plan.h"
+#include "src/cli/command_registry.h"
+#include "src/cli/help_export.h"
+#include "src/common/build_info.h"
 
 // The EXIT STATUS section of the man page (README.md has the same table).
 constexpr const char* kExitStatus =

@@ -1,4 +1,4 @@
-#include "cli/proofline/run_flags.h"
+#include "src/cli/proofline/run_flags.h"
 
 #include <CLI/CLI.hpp>
 #include <cmath>

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "orchestrator/runner.h"
+#include "src/orchestrator/runner.h"
 
 namespace CLI {
 class App;
