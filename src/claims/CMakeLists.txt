@@ -1,6 +1,7 @@
 # The vocabulary shared by the executors and the report: claims, their registry in the
 # ledger, job plans and verdict records. Nothing here runs an agent.
 add_library(proofline_claims STATIC
+  agent_identity.cc
   agent_locator.cc
   claim.cc
   claim_registry.cc

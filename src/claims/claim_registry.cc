@@ -39,6 +39,7 @@ RegisteredVersion version_from_entry(const ledger::Entry& entry) {
     version.source_path = payload.value("source_path", std::string());
     version.reason = payload.value("reason", std::string());
     version.previous_hash = payload.value("previous_hash", std::string());
+    if (payload.contains("agents")) version.agents = identities_from_json(payload["agents"]);
   } catch (const json::exception& error) {
     throw InputError(where + ": expected a claim payload, found " + payload.dump());
   }
@@ -82,12 +83,13 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
 }
 
 json payload_of(const Claim& claim, int version, const std::string& reason,
-                const std::string& previous_hash) {
+                const std::string& previous_hash, const std::vector<AgentIdentity>& agents) {
   json payload = {{"id", claim.id},
                   {"version", version},
                   {"hash", claim.hash},
                   {"document", claim.document},
-                  {"source_path", absolute_path(claim.source_path)}};
+                  {"source_path", absolute_path(claim.source_path)},
+                  {"agents", identities_json(agents)}};
   if (version > 1) {
     payload["reason"] = reason;
     payload["previous_hash"] = previous_hash;
@@ -114,9 +116,11 @@ void throw_unless_ok(const ledger::Status& status) {
 }
 
 std::vector<RegisterResult> ClaimRegistry::register_claims(const std::vector<Claim>& claims) {
+  std::vector<std::vector<AgentIdentity>> agents;
+  for (const Claim& claim : claims) agents.push_back(resolve_identities(claim));
   for (int attempt = 1;; ++attempt) {
     std::vector<RegisterResult> results;
-    const ledger::Status status = try_register(claims, &results);
+    const ledger::Status status = try_register(claims, agents, &results);
     if (status.ok()) return results;
     // The schema refused the batch because another writer registered one of these
     // ids meanwhile: decide again on what it wrote (unchanged, or refused as changed).
@@ -125,6 +129,7 @@ std::vector<RegisterResult> ClaimRegistry::register_claims(const std::vector<Cla
 }
 
 ledger::Status ClaimRegistry::try_register(const std::vector<Claim>& claims,
+                                           const std::vector<std::vector<AgentIdentity>>& agents,
                                            std::vector<RegisterResult>* out) {
   std::map<std::string, RegisteredClaim> registered = read_claims(ledger_, nullptr, std::nullopt);
   // Claims earlier in this same batch count as registered for the later ones.
@@ -132,7 +137,8 @@ ledger::Status ClaimRegistry::try_register(const std::vector<Claim>& claims,
   std::vector<RegisterResult> results;
   std::vector<ledger::NewEntry> entries;
   std::vector<std::size_t> appended;  // index into results of each entry
-  for (const Claim& claim : claims) {
+  for (std::size_t i = 0; i < claims.size(); ++i) {
+    const Claim& claim = claims[i];
     RegisterResult result;
     result.id = claim.id;
     result.hash = claim.hash;
@@ -151,7 +157,7 @@ ledger::Status ClaimRegistry::try_register(const std::vector<Claim>& claims,
       result.version = 1;
       pending[claim.id] = &claim;
       entries.push_back(
-          {ledger::EntryKind::kClaimRegistered, claim.id, payload_of(claim, 1, "", "")});
+          {ledger::EntryKind::kClaimRegistered, claim.id, payload_of(claim, 1, "", "", agents[i])});
       appended.push_back(results.size());
     } else if (current_hash == claim.hash) {
       result.outcome = RegisterOutcome::kUnchanged;
@@ -183,9 +189,10 @@ RegisterResult ClaimRegistry::amend_claim(const Claim& claim, const std::string&
                      ": expected a reason for the amendment (--reason TEXT), "
                      "found an empty one");
   }
+  const std::vector<AgentIdentity> agents = resolve_identities(claim);
   for (int attempt = 1;; ++attempt) {
     RegisterResult result;
-    const ledger::Status status = try_amend(claim, reason, &result);
+    const ledger::Status status = try_amend(claim, reason, agents, &result);
     if (status.ok()) return result;
     // Another amendment took this version number meanwhile: amend what it made.
     if (!status.IsConflict() || attempt == kConflictAttempts) throw_unless_ok(status);
@@ -193,6 +200,7 @@ RegisterResult ClaimRegistry::amend_claim(const Claim& claim, const std::string&
 }
 
 ledger::Status ClaimRegistry::try_amend(const Claim& claim, const std::string& reason,
+                                        const std::vector<AgentIdentity>& agents,
                                         RegisterResult* out) {
   std::optional<RegisteredClaim> registered = find(claim.id);
   if (!registered) {
@@ -206,7 +214,7 @@ ledger::Status ClaimRegistry::try_amend(const Claim& claim, const std::string& r
   result.id = claim.id;
   result.hash = claim.hash;
   result.source_path = claim.source_path;
-  if (current.hash == claim.hash) {
+  if (current.hash == claim.hash && current.agents && same_identities(*current.agents, agents)) {
     result.outcome = RegisterOutcome::kUnchanged;
     result.version = current.version;
     *out = std::move(result);
@@ -217,7 +225,7 @@ ledger::Status ClaimRegistry::try_amend(const Claim& claim, const std::string& r
   std::uint64_t seq = 0;
   const ledger::Status status =
       ledger_.Append({ledger::EntryKind::kClaimAmended, claim.id,
-                      payload_of(claim, result.version, reason, current.hash)},
+                      payload_of(claim, result.version, reason, current.hash, agents)},
                      &seq);
   if (!status.ok()) return status;
   result.seq = seq;

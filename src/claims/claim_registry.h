@@ -6,7 +6,9 @@
 // the previous version's hash. Each entry holds the whole claim document, so the
 // rule of every version stays frozen and visible; verdicts name the version and
 // hash they were computed under. Payload:
-//   {"id", "version", "hash", "document", "source_path"[, "reason", "previous_hash"]}
+//   {"id", "version", "hash", "document", "source_path", "agents"[, "reason", "previous_hash"]}
+// "agents" (agent_identity.h) is each agent's identity as it resolved when the
+// version was recorded; entries written before it existed have none.
 //
 // ClaimRegistry is a view over one Ledger; it holds no state of its own, so
 // another process appending meanwhile is seen on the next call.
@@ -18,6 +20,7 @@
 #include <vector>
 
 #include "ledger/ledger.h"
+#include "src/claims/agent_identity.h"
 #include "src/claims/claim.h"
 
 namespace proofline::claims {
@@ -30,8 +33,11 @@ struct RegisteredVersion {
   std::string source_path;    // absolute path of the file it came from
   std::string reason;         // why it was amended; empty for version 1
   std::string previous_hash;  // the amended version's hash; empty for version 1
-  std::uint64_t seq = 0;      // ledger entry
-  std::string time;           // UTC, ISO 8601
+  /// Each agent's identity when this version was recorded; none for an entry written
+  /// before identities were recorded (its agents are "identity not recorded").
+  std::optional<std::vector<AgentIdentity>> agents;
+  std::uint64_t seq = 0;  // ledger entry
+  std::string time;       // UTC, ISO 8601
 };
 
 struct RegisteredClaim {
@@ -57,7 +63,8 @@ class ClaimRegistry {
  public:
   explicit ClaimRegistry(ledger::Ledger& ledger) : ledger_(ledger) {}
 
-  /// Registers every claim in one transaction, or none: a claim already
+  /// Registers every claim in one transaction, or none, each with its agents'
+  /// identities as they resolve now (agent_identity.h): a claim already
   /// registered with the same hash is "unchanged"; one registered with another
   /// hash is refused with InputError pointing to `proofline amend FILE --reason TEXT`,
   /// and then nothing is appended. Concurrent registrations of one id are decided
@@ -65,8 +72,11 @@ class ClaimRegistry {
   /// refused, or told "unchanged", exactly as if it had come second.
   std::vector<RegisterResult> register_claims(const std::vector<Claim>& claims);
 
-  /// Appends the next version of a registered claim with a non-empty reason. An
-  /// amendment identical to the current version appends nothing ("unchanged").
+  /// Appends the next version of a registered claim with a non-empty reason, with its
+  /// agents' identities as they resolve now. An amendment identical to the current
+  /// version, agent identities included, appends nothing ("unchanged"); the same
+  /// document with a moved or changed agent (or one whose identity was never
+  /// recorded) is a new version that re-records them.
   /// Throws InputError for an unregistered claim or an empty reason. Concurrent
   /// amendments get consecutive versions (the schema refuses a duplicate or a gap).
   RegisterResult amend_claim(const Claim& claim, const std::string& reason);
@@ -81,8 +91,11 @@ class ClaimRegistry {
   /// so this bounds only a pathological stream of concurrent writers.
   static constexpr int kConflictAttempts = 1000;
   /// One decision and its append; a Conflict status when the schema refused it.
-  ledger::Status try_register(const std::vector<Claim>& claims, std::vector<RegisterResult>* out);
-  ledger::Status try_amend(const Claim& claim, const std::string& reason, RegisterResult* out);
+  ledger::Status try_register(const std::vector<Claim>& claims,
+                              const std::vector<std::vector<AgentIdentity>>& agents,
+                              std::vector<RegisterResult>* out);
+  ledger::Status try_amend(const Claim& claim, const std::string& reason,
+                           const std::vector<AgentIdentity>& agents, RegisterResult* out);
 
   ledger::Ledger& ledger_;
 };

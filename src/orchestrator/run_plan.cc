@@ -23,6 +23,34 @@ bool holds_exactly(const std::string& path, const std::string& bytes) {
 
 }  // namespace
 
+std::string AgentMismatch::message() const {
+  const std::string where = claim_file + ": " + check.at + ": ";
+  const std::string claim = "claim \"" + claim_id + "\" version " + std::to_string(claim_version);
+  const std::string found =
+      check.current
+          ? check.current->describe()
+          : "nothing" + (check.problem.empty() ? std::string() : " (" + check.problem + ")");
+  if (!check.registered) {
+    return where + "agent identity not recorded at registration of " + claim +
+           " (a ledger written before identities were recorded); running what is found now, " +
+           found + " (`proofline amend " + claim_file + " --reason TEXT` records it)";
+  }
+  return where + "expected the agent recorded at registration of " + claim + " (" +
+         check.registered->describe() + "), found " + found + " (" +
+         claims::to_string(check.state) + "); run `proofline amend " + claim_file +
+         " --reason TEXT` to re-record it";
+}
+
+std::string stale_agents_refusal(const std::vector<AgentMismatch>& stale) {
+  if (stale.empty()) return "";
+  std::string line = stale.front().message();
+  if (stale.size() > 1) {
+    line += " (and " + std::to_string(stale.size() - 1) + " more stale agent" +
+            (stale.size() > 2 ? "s" : "") + ")";
+  }
+  return line + "; nothing was run (`proofline run --allow-stale-agents` runs them anyway)";
+}
+
 std::string write_default_model(const std::string& directory) {
   const std::string& xml = models::default_model_xml();
   const fs::path name = models::default_model_name();
@@ -53,6 +81,12 @@ PlannedRun plan_registered_claims(const std::vector<claims::RegisteredClaim>& cl
     try {
       ClaimJobs jobs{claims::claim_from_registered(claim, latest), {}};
       jobs.jobs = claims::plan_jobs(jobs.claim, latest.version, plan);
+      for (claims::AgentCheck& check : claims::check_agents(latest.agents, jobs.jobs)) {
+        if (check.state == claims::AgentState::kFresh) continue;
+        const bool stale = check.stale();
+        AgentMismatch mismatch{claim.id, latest.version, jobs.claim.source_path, std::move(check)};
+        (stale ? planned.stale_agents : planned.unrecorded_agents).push_back(std::move(mismatch));
+      }
       planned.work.push_back(std::move(jobs));
     } catch (const InputError& error) {
       if (!lenient) throw;

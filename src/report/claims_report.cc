@@ -114,7 +114,10 @@ class Writer {
                                                                    : status.rebuilds.verdict_name())
            << " " << status.rebuilds.agree << "/" << status.rebuilds.total << " | "
            << status.skeptics.refuted << "/" << status.skeptics.total << " | "
-           << (status.stale ? "yes" : "no") << " | " << origin << " |\n";
+           << (status.stale_agent ? "yes, agent"
+               : status.stale     ? "yes"
+                                  : "no")
+           << " | " << origin << " |\n";
     }
     out_ << "\n";
     amendment_notes();
@@ -194,7 +197,9 @@ class Writer {
                                                                  : status.rebuilds.verdict_name())
          << " " << status.rebuilds.agree << "/" << status.rebuilds.total << ", skeptics refuting "
          << status.skeptics.refuted << "/" << status.skeptics.total << ", version "
-         << status.version << (status.stale ? ", **stale**" : "") << ".\n\n";
+         << status.version << (status.stale ? ", **stale**" : "")
+         << (status.stale_agent ? " (an agent moved or changed since registration)" : "")
+         << ".\n\n";
     for (const std::string& reason : status.reasons) out_ << "- " << markdown_text(reason) << "\n";
     for (const std::string& reason : status.stale_reasons) {
       out_ << "- stale: " << markdown_text(reason) << "\n";

@@ -75,6 +75,7 @@ class Synthesis {
 
     collect_jobs(input, status);
     check_disk(input, status);
+    check_agent_identities(input, status);
 
     bool incomplete = false;
     bool contested = false;
@@ -280,6 +281,26 @@ class Synthesis {
     }
   }
 
+  // A moved, changed or missing agent, or one whose identity was never recorded, is
+  // stale until `proofline amend` records what it is now.
+  static void check_agent_identities(const ClaimInput& input, ClaimStatus& status) {
+    if (!input.check_agents) return;
+    status.agents = claims::check_agents(input.registered_agents, input.planned);
+    const std::string remedy =
+        "run `proofline amend " + input.claim.source_path + " --reason TEXT` to re-record it";
+    for (const claims::AgentCheck& check : status.agents) {
+      const std::string name = check.label + " (" + check.agent + ")";
+      if (check.stale()) {
+        status.stale_agent = true;
+        status.stale_reasons.push_back(name + " agent STALE (" + claims::to_string(check.state) +
+                                       " since registration): " + check.comparison() + "; " +
+                                       remedy);
+      } else if (check.state == claims::AgentState::kNotRecorded) {
+        status.stale_reasons.push_back(name + " agent " + check.comparison() + "; " + remedy);
+      }
+    }
+  }
+
   void judge_ancestors(ClaimStatus& status, std::vector<ClaimStatus>& statuses) {
     const claims::Claim& claim = claims_[index_.at(status.id)].claim;
     for (const std::string& id : claim.depends_on) {
@@ -334,6 +355,8 @@ nlohmann::json status_json(const ClaimStatus& status) {
   if (status.rebuilds.split || status.rebuilds.verdict) {
     rebuild_verdict = status.rebuilds.verdict_name();
   }
+  nlohmann::json agents = nlohmann::json::array();
+  for (const claims::AgentCheck& check : status.agents) agents.push_back(check.to_json());
   return {{"id", status.id},
           {"status", status.status},
           {"version", status.version},
@@ -348,7 +371,9 @@ nlohmann::json status_json(const ClaimStatus& status) {
           {"ancestors",
            {{"hold", status.ancestors_hold},
             {"unknown", status.unknown_ancestors},
-            {"failing", status.failing_ancestors}}}};
+            {"failing", status.failing_ancestors}}},
+          {"stale_agent", status.stale_agent},
+          {"agents", agents}};
 }
 
 }  // namespace proofline::report

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "src/claims/agent_identity.h"
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
 #include "src/claims/verdict_record.h"
@@ -40,6 +41,12 @@ struct ClaimInput {
   /// The jobs the latest version plans to now (plan.h), to detect agents or models
   /// whose hash changed since their verdict. Empty: not checked.
   std::vector<claims::Job> planned;
+  /// Compare `planned` with the agent identities recorded for this version
+  /// (agent_identity.h): a moved, changed or missing agent makes the claim stale, and
+  /// so does an identity that was never recorded. False: not checked.
+  bool check_agents = false;
+  /// The identities recorded with the version; none when it was recorded without.
+  std::optional<std::vector<claims::AgentIdentity>> registered_agents;
 };
 
 /// A verdict entry of the ledger.
@@ -81,6 +88,10 @@ struct ClaimStatus {
   } skeptics;
   bool stale = false;
   std::vector<std::string> stale_reasons;
+  /// Each agent's recorded identity against its current one (when checked), and
+  /// whether one of them is moved, changed or missing (`run` refuses such a claim).
+  std::vector<claims::AgentCheck> agents;
+  bool stale_agent = false;
   /// The claim holds: its status is CONFIRMED.
   bool holds = false;
   /// Every depends_on holds, and so do their ancestors (false on a cycle).
@@ -98,7 +109,8 @@ std::vector<ClaimStatus> synthesize(const std::vector<ClaimInput>& claims,
 /// The `proofline status --json` element:
 /// {"id","status","version","rebuilds":{"verdict","agree","total"},
 ///  "skeptics":{"refuted","total"},"stale","stale_reasons":[...]}
-/// plus "reasons" and "ancestors":{"hold","unknown","failing"}.
+/// plus "reasons", "ancestors":{"hold","unknown","failing"}, "stale_agent" and
+/// "agents" (AgentCheck::to_json of each; empty when not checked).
 nlohmann::json status_json(const ClaimStatus& status);
 
 }  // namespace proofline::report

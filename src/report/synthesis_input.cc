@@ -78,6 +78,8 @@ std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::Pla
       }
     }
     input.planned = claims::plan_jobs(input.claim, input.version, options);
+    input.check_agents = true;
+    input.registered_agents = latest.agents;
     inputs.push_back(std::move(input));
   }
   return inputs;

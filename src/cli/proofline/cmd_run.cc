@@ -35,6 +35,7 @@ struct RunArgs {
   bool all = false;
   RunFlags flags;
   bool force = false;
+  bool allow_stale_agents = false;
   std::string ledger;
   std::string key;  // signing key (--key); protected from the agents like the ledger
   std::string workdir;
@@ -121,6 +122,15 @@ void run_run(const RunArgs& args) {
   // (Job::problem), not the end of everyone's run.
   orchestrator::PlannedRun planned =
       orchestrator::plan_registered_claims(registered, run_directory.path, /*lenient=*/true);
+  // An agent moved or changed since registration is refused before anything runs;
+  // with --allow-stale-agents its verdicts record the path and hash that really ran.
+  if (!planned.stale_agents.empty() && !args.allow_stale_agents)
+    throw InputError(orchestrator::stale_agents_refusal(planned.stale_agents));
+  for (const auto& stale : planned.stale_agents)
+    std::cerr << "proofline: running a stale agent (--allow-stale-agents): " << stale.message()
+              << "\n";
+  for (const auto& unrecorded : planned.unrecorded_agents)
+    std::cerr << "proofline: " << unrecorded.message() << "\n";
   for (const auto& [id, why] : planned.not_planned)
     std::cerr << "proofline: " << id << ": not run: " << why << "\n";
   const bool claim_skipped = !planned.not_planned.empty();
@@ -205,6 +215,9 @@ void add_run(CLI::App& app) {
   command->add_flag("--all", args->all, "Run every registered claim");
   add_run_flags(*command, &args->flags);
   command->add_flag("--force", args->force, "Run jobs whose exact inputs already have a verdict");
+  command->add_flag("--allow-stale-agents", args->allow_stale_agents,
+                    "Run agents moved, changed or missing since registration (refused otherwise; "
+                    "each verdict records the agent path and SHA-256 that ran)");
   add_ledger_option(*command, &args->ledger);
   add_signing_key_option(*command, &args->key);
   command->add_option("--workdir", args->workdir,

@@ -31,6 +31,7 @@ json version_json(const claims::RegisteredVersion& version) {
           {"source_path", version.source_path},
           {"reason", version.reason},
           {"previous_hash", version.previous_hash},
+          {"agents", version.agents ? claims::identities_json(*version.agents) : json(nullptr)},
           {"rule", version.document.value("rule", json::object())},
           {"document", version.document}};
 }
@@ -58,7 +59,16 @@ void print_text(const claims::RegisteredClaim& claim,
   std::cout << claim.id << ": " << latest.document.value("title", std::string()) << "\n"
             << "  " << latest.document.value("statement", std::string()) << "\n";
   if (status) {
-    std::cout << "status: " << status->status << " (version " << status->version << ")\n";
+    std::cout << "status: " << status->status << " (version " << status->version << ")"
+              << (status->stale_agent ? "; STALE: an agent moved or changed since registration"
+                                      : "")
+              << "\n";
+    for (const claims::AgentCheck& agent : status->agents) {
+      std::cout << "  agent " << agent.label << " " << agent.agent << ": "
+                << (agent.stale() ? "STALE (" + std::string(claims::to_string(agent.state)) + ")"
+                                  : std::string(claims::to_string(agent.state)))
+                << ": " << agent.comparison() << "\n";
+    }
   }
   for (auto it = claim.versions.rbegin(); it != claim.versions.rend(); ++it) {
     std::cout << "version " << it->version << (it->version == latest.version ? " (current)" : "")

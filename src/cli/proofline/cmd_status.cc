@@ -34,7 +34,9 @@ void print_text(const std::vector<report::ClaimStatus>& statuses) {
                                                          : status.rebuilds.verdict_name())
               << " " << status.rebuilds.agree << "/" << status.rebuilds.total << "; skeptics "
               << status.skeptics.refuted << "/" << status.skeptics.total << " refute"
-              << (status.stale ? "; STALE" : "") << "\n";
+              << (status.stale ? "; STALE" : "")
+              << (status.stale_agent ? " (an agent moved or changed since registration)" : "")
+              << "\n";
     for (const std::string& reason : status.reasons) std::cout << "  why: " << reason << "\n";
     for (const std::string& id : status.unknown_ancestors) {
       std::cout << "  depends on " << id << ", which is not registered\n";
