@@ -6,8 +6,8 @@ proofline_test(plan_test SOURCES plan_test.cc agent_locator_test.cc LIBS proofli
 proofline_test(claim_commands_test SOURCES claim_commands_test.cc
                LIBS proofline_report proofline_ledger)
 add_dependencies(claim_commands_test proofline)
-# Concurrent writers and bad claim files, as real proofline processes.
-foreach(suite register_race bad_claim_files)
+# Concurrent writers, bad claim files and agent identities, as real proofline processes.
+foreach(suite register_race bad_claim_files agent_identity)
   proofline_test(${suite}_test SOURCES ${suite}_test.cc LIBS proofline_ledger proofline_common)
   add_dependencies(${suite}_test proofline)
 endforeach()

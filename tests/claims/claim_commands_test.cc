@@ -217,8 +217,11 @@ TEST_F(ClaimCommandsTest, StatusSaysStaleWhenTheAgentBinaryChanged) {
   std::ofstream(directory_.file("toy-agent.sh"), std::ios::app) << "# edited\n";
   const json claim = json::parse(run("status --json").out)["claims"][0];
   EXPECT_EQ(claim["stale"], true);
-  ASSERT_EQ(claim["stale_reasons"].size(), 1u);
+  // Changed since its verdict, and since its identity was recorded at registration.
+  ASSERT_EQ(claim["stale_reasons"].size(), 2u) << claim.dump();
   EXPECT_NE(claim["stale_reasons"][0].get<std::string>().find("agent binary changed"),
+            std::string::npos);
+  EXPECT_NE(claim["stale_reasons"][1].get<std::string>().find("agent STALE (changed"),
             std::string::npos);
 }
 

@@ -91,7 +91,7 @@ TEST(HostileRunTest, EachHostileOutputIsAnErrorOfItsOwnAndTheGoodClaimIsRecorded
   EXPECT_EQ(run_proofline({"verify", "--ledger", ledger}, scratch).status, 0);
 }
 
-TEST(HostileRunTest, AgentGoneSinceRegistrationIsAnErrorForItsJobAlone) {
+TEST(HostileRunTest, AgentGoneSinceRegistrationIsRefusedOrWhenAllowedAnErrorForItsJobAlone) {
   ScratchDirectory scratch;
   const std::string ledger = scratch.file("ledger.db");
   ASSERT_EQ(
@@ -110,7 +110,12 @@ TEST(HostileRunTest, AgentGoneSinceRegistrationIsAnErrorForItsJobAlone) {
             0);
   fs::remove(scratch.file("vanishing.sh"));
 
-  const auto run = run_proofline({"run", "--all", "--ledger", ledger}, scratch);
+  // A missing agent is a stale one (src/claims/agent_identity.h): refused, nothing run.
+  const auto refused = run_proofline({"run", "--all", "--ledger", ledger}, scratch);
+  EXPECT_EQ(refused.status, 2) << refused.out << refused.err;
+  EXPECT_TRUE(verdicts(ledger).empty());
+  const auto run =
+      run_proofline({"run", "--all", "--allow-stale-agents", "--ledger", ledger}, scratch);
   EXPECT_EQ(run.status, 1) << run.out << run.err;
   std::map<std::string, json> by_claim;
   for (const json& verdict : verdicts(ledger)) by_claim[verdict["agent"]] = verdict;
