@@ -291,6 +291,107 @@ TEST_F(SynthesisTest, ChangedAgentOrModelHashMakesItStale) {
                                      "(sha256 mmmmmmmmmmmm -> nnnnnnnnnnnn)"});
 }
 
+// A planned rebuild job whose agent resolved to `path` with `sha256` (a built agent
+// by name when `by_name`), or that could not be resolved when `path` is empty.
+claims::Job planned_agent(const std::string& path, const std::string& sha256, bool by_name) {
+  claims::Job job;
+  job.role = claims::Role::kRebuild;
+  job.roster_index = 0;
+  job.agent.agent = by_name ? "rebuild-0" : "./rebuild-0";
+  if (!by_name) job.agent.path = path;
+  job.executable = path;
+  job.agent_sha256 = path.empty() ? "" : sha256;
+  if (path.empty()) job.problem = "expected an executable file, found no such file";
+  return job;
+}
+
+claims::AgentIdentity recorded_agent(const std::string& path, const std::string& sha256,
+                                     bool by_name) {
+  return *claims::identity_of(planned_agent(path, sha256, by_name));
+}
+
+TEST_F(SynthesisTest, AnAgentMatchingItsRecordedIdentityIsFresh) {
+  ClaimInput c = claim("c", 1, 0, 1);
+  c.check_agents = true;
+  c.planned = {planned_agent("/nonexistent/a.sh", std::string(64, 'a'), false)};
+  c.registered_agents = std::vector<claims::AgentIdentity>{
+      recorded_agent("/nonexistent/a.sh", std::string(64, 'a'), false)};
+  RecordedVerdict v = record(c, "rebuild", 0, "CONFIRMED");
+  v.record.provenance.agent_sha256 = std::string(64, 'a');
+  const ClaimStatus s = only(c, {v});
+  EXPECT_FALSE(s.stale_agent);
+  EXPECT_FALSE(s.stale) << s.stale_reasons.front();
+  ASSERT_EQ(s.agents.size(), 1u);
+  EXPECT_EQ(s.agents[0].state, claims::AgentState::kFresh);
+}
+
+TEST_F(SynthesisTest, MovedChangedAndMissingAgentsAreStaleWithBothIdentities) {
+  ClaimInput c = claim("c", 1, 0, 1);
+  c.check_agents = true;
+  c.registered_agents = std::vector<claims::AgentIdentity>{
+      recorded_agent("/nonexistent/a.sh", std::string(64, 'a'), false)};
+  const RecordedVerdict v = record(c, "rebuild", 0, "CONFIRMED");
+  const std::string remedy = "; run `proofline amend /claims/c.json --reason TEXT` to re-record it";
+
+  c.planned = {planned_agent("/nonexistent/b.sh", std::string(64, 'a'), false)};
+  ClaimStatus s = only(c, {v});
+  EXPECT_TRUE(s.stale_agent);
+  EXPECT_EQ(s.status, claims::ClaimState::kConfirmed);  // the verdicts still stand
+  EXPECT_EQ(s.stale_reasons.back(),
+            "rebuilds[0] (./rebuild-0) agent STALE (moved since registration): registered "
+            "/nonexistent/a.sh sha256 aaaaaaaaaaaa, found /nonexistent/b.sh sha256 aaaaaaaaaaaa" +
+                remedy);
+
+  c.planned = {planned_agent("/nonexistent/a.sh", std::string(64, 'b'), false)};
+  s = only(c, {v});
+  EXPECT_EQ(s.agents[0].state, claims::AgentState::kChanged);
+  EXPECT_EQ(s.stale_reasons.back(),
+            "rebuilds[0] (./rebuild-0) agent STALE (changed since registration): registered "
+            "/nonexistent/a.sh sha256 aaaaaaaaaaaa, found /nonexistent/a.sh sha256 bbbbbbbbbbbb" +
+                remedy);
+
+  c.planned = {planned_agent("", "", false)};
+  s = only(c, {v});
+  EXPECT_EQ(s.agents[0].state, claims::AgentState::kMissing);
+  EXPECT_TRUE(s.stale_agent);
+  EXPECT_EQ(s.stale_reasons.back(),
+            "rebuilds[0] (./rebuild-0) agent STALE (missing since registration): registered "
+            "/nonexistent/a.sh sha256 aaaaaaaaaaaa, found nothing (expected an executable file, "
+            "found no such file)" +
+                remedy);
+}
+
+TEST_F(SynthesisTest, ABuiltAgentFoundElsewhereWithTheSameBytesIsFresh) {
+  ClaimInput c = claim("c", 1, 0, 1);
+  c.check_agents = true;
+  c.registered_agents = std::vector<claims::AgentIdentity>{
+      recorded_agent("/checkout-1/build/bin/rebuild-0", std::string(64, 'a'), true)};
+  c.planned = {planned_agent("/checkout-2/build/bin/rebuild-0", std::string(64, 'a'), true)};
+  EXPECT_EQ(only(c, {}).agents[0].state, claims::AgentState::kFresh);
+  c.planned = {planned_agent("/checkout-2/build/bin/rebuild-0", std::string(64, 'c'), true)};
+  const ClaimStatus s = only(c, {});
+  EXPECT_EQ(s.agents[0].state, claims::AgentState::kChanged);
+  EXPECT_TRUE(s.stale_agent);
+}
+
+TEST_F(SynthesisTest, AVersionRecordedWithoutIdentitiesIsStaleButNoStaleAgent) {
+  ClaimInput c = claim("c", 1, 0, 1);
+  c.check_agents = true;
+  c.planned = {planned_agent("/nonexistent/a.sh", std::string(64, 'a'), false)};
+  RecordedVerdict v = record(c, "rebuild", 0, "CONFIRMED");
+  v.record.provenance.agent_sha256 = std::string(64, 'a');
+  const ClaimStatus s = only(c, {v});
+  EXPECT_TRUE(s.stale);
+  EXPECT_FALSE(s.stale_agent);
+  EXPECT_EQ(s.agents[0].state, claims::AgentState::kNotRecorded);
+  EXPECT_EQ(s.stale_reasons,
+            std::vector<std::string>{
+                "rebuilds[0] (./rebuild-0) agent identity not recorded at registration, found "
+                "/nonexistent/a.sh sha256 aaaaaaaaaaaa; run `proofline amend /claims/c.json "
+                "--reason TEXT` to re-record it"});
+  EXPECT_EQ(status_json(s)["agents"][0]["registered"], nullptr);
+}
+
 TEST_F(SynthesisTest, AncestorsMustHoldToo) {
   const ClaimInput base = claim("base", 1, 0, 1);
   const ClaimInput middle = claim("middle", 1, 0, 1, {"base"});
