@@ -185,6 +185,21 @@ class Writer {
     if (any) out_ << "\n";
   }
 
+  // Whether the verdict's agent is the build recorded at registration: "" when it is or
+  // when the registration recorded no identity for it.
+  static std::string registered_build_note(const ClaimStatus& status, const JobStatus& job,
+                                           const std::string& agent_sha256) {
+    const std::string at =
+        std::string(job.role == claims::Role::kRebuild ? "$.rebuilds[" : "$.skeptics[") +
+        std::to_string(job.roster_index) + "].agent";
+    for (const claims::AgentCheck& check : status.agents) {
+      if (check.at == at && check.registered && check.registered->sha256 != agent_sha256) {
+        return " (not the registered " + code(short_hash(check.registered->sha256)) + ")";
+      }
+    }
+    return "";
+  }
+
   void claim_section(const ClaimStatus& status) {
     const RegisteredClaim* claim = find_claim(input_.contents, status.id);
     const json document = claim ? claim->latest().document : json::object();
@@ -460,7 +475,7 @@ class Writer {
       const bool has_model =
           job.verdict->record.params.contains("model") || job.agent.find('/') == std::string::npos;
       out_ << "| " << markdown_text(job_label(job)) << " | " << code(short_hash(p.agent_sha256))
-           << " | "
+           << registered_build_note(status, job, p.agent_sha256) << " | "
            << (has_model && !p.model_sha256.empty() ? code(short_hash(p.model_sha256)) : "—")
            << " | " << markdown_text(p.agent_name + " " + p.agent_version) << " | "
            << markdown_text(p.host) << " | " << markdown_text(p.start_time) << " | "

@@ -108,6 +108,41 @@ TEST(ClaimsReport, WrittenReportLinksOnlyToPlotsThatExist) {
   EXPECT_EQ(links, 3);
 }
 
+TEST(ClaimsReport, AStaleAgentIsNamedInTheStateLineTheSummaryAndTheProvenance) {
+  ReportInput input = sample_input("c", "T", "S");
+  ClaimStatus& status = input.statuses.front();
+  const std::string plain = render_claims_report(input).markdown;
+  EXPECT_EQ(plain.find("moved or changed since registration"), std::string::npos);
+  EXPECT_EQ(plain.find("not the registered"), std::string::npos);
+
+  claims::AgentCheck check;
+  check.at = "$.rebuilds[1].agent";
+  check.label = "rebuilds[1]";
+  check.agent = "rebuild-1";
+  check.state = claims::AgentState::kChanged;
+  check.registered =
+      claims::AgentIdentity{check.at, check.agent, true, "/bin/rebuild-1", std::string(64, 'd')};
+  check.current =
+      claims::AgentIdentity{check.at, check.agent, true, "/bin/rebuild-1", std::string(64, 'b')};
+  status.agents = {check};
+  status.stale = status.stale_agent = true;
+  status.stale_reasons = {"rebuilds[1] (rebuild-1) agent STALE (changed since registration)"};
+  const std::string report = render_claims_report(input).markdown;
+  EXPECT_NE(report.find("version 1, **stale** (an agent moved or changed since registration)."),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("| yes, agent |"), std::string::npos) << report;
+  EXPECT_NE(report.find("- stale: rebuilds\\[1\\] (rebuild-1) agent STALE"), std::string::npos)
+      << report;
+  // rebuilds[1]'s verdict was produced by bbbb…, not the registered dddd…; rebuilds[0] has
+  // no recorded identity here, so nothing is said about it.
+  EXPECT_NE(report.find("<code>" + std::string(12, 'b') + "</code> (not the registered <code>" +
+                        std::string(12, 'd') + "</code>)"),
+            std::string::npos)
+      << report;
+  EXPECT_EQ(report.find("not the registered"), report.rfind("not the registered"));
+}
+
 TEST(ClaimsReport, LedgerHeadIsPrintedWithTheVerifyCommand) {
   ReportInput input = sample_input("c", "T", "S");
   input.head.root[0] = 0xab;
