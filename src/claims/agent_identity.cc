@@ -116,12 +116,14 @@ bool AgentCheck::stale() const {
          state == AgentState::kMissing;
 }
 
+std::string AgentCheck::found() const {
+  if (current) return current->describe();
+  return "nothing" + (problem.empty() ? std::string() : " (" + problem + ")");
+}
+
 std::string AgentCheck::comparison() const {
-  const std::string found =
-      current ? current->describe()
-              : "nothing" + (problem.empty() ? std::string() : " (" + problem + ")");
-  if (!registered) return "identity not recorded at registration, found " + found;
-  return "registered " + registered->describe() + ", found " + found;
+  if (!registered) return "identity not recorded at registration, found " + found();
+  return "registered " + registered->describe() + ", found " + found();
 }
 
 json AgentCheck::to_json() const {

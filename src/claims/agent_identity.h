@@ -74,6 +74,8 @@ struct AgentCheck {
 
   /// Moved, changed or missing: `run` refuses to launch it.
   bool stale() const;
+  /// The current identity described, or "nothing (PROBLEM)" when it is missing.
+  std::string found() const;
   /// "registered /abs/a.sh sha256 0123456789ab, found /abs/a.sh sha256 fedcba987654",
   /// "registered ..., found nothing (PROBLEM)" or "identity not recorded at registration, found
   /// ...".

@@ -26,10 +26,7 @@ bool holds_exactly(const std::string& path, const std::string& bytes) {
 std::string AgentMismatch::message() const {
   const std::string where = claim_file + ": " + check.at + ": ";
   const std::string claim = "claim \"" + claim_id + "\" version " + std::to_string(claim_version);
-  const std::string found =
-      check.current
-          ? check.current->describe()
-          : "nothing" + (check.problem.empty() ? std::string() : " (" + check.problem + ")");
+  const std::string found = check.found();
   if (!check.registered) {
     return where + "agent identity not recorded at registration of " + claim +
            " (a ledger written before identities were recorded); running what is found now, " +
