@@ -114,7 +114,10 @@ class Writer {
                                                                    : status.rebuilds.verdict_name())
            << " " << status.rebuilds.agree << "/" << status.rebuilds.total << " | "
            << status.skeptics.refuted << "/" << status.skeptics.total << " | "
-           << (status.stale ? "yes" : "no") << " | " << origin << " |\n";
+           << (status.stale_agent ? "yes, agent"
+               : status.stale     ? "yes"
+                                  : "no")
+           << " | " << origin << " |\n";
     }
     out_ << "\n";
     amendment_notes();
@@ -182,6 +185,21 @@ class Writer {
     if (any) out_ << "\n";
   }
 
+  // Whether the verdict's agent is the build recorded at registration: "" when it is or
+  // when the registration recorded no identity for it.
+  static std::string registered_build_note(const ClaimStatus& status, const JobStatus& job,
+                                           const std::string& agent_sha256) {
+    const std::string at =
+        std::string(job.role == claims::Role::kRebuild ? "$.rebuilds[" : "$.skeptics[") +
+        std::to_string(job.roster_index) + "].agent";
+    for (const claims::AgentCheck& check : status.agents) {
+      if (check.at == at && check.registered && check.registered->sha256 != agent_sha256) {
+        return " (not the registered " + code(short_hash(check.registered->sha256)) + ")";
+      }
+    }
+    return "";
+  }
+
   void claim_section(const ClaimStatus& status) {
     const RegisteredClaim* claim = find_claim(input_.contents, status.id);
     const json document = claim ? claim->latest().document : json::object();
@@ -194,7 +212,9 @@ class Writer {
                                                                  : status.rebuilds.verdict_name())
          << " " << status.rebuilds.agree << "/" << status.rebuilds.total << ", skeptics refuting "
          << status.skeptics.refuted << "/" << status.skeptics.total << ", version "
-         << status.version << (status.stale ? ", **stale**" : "") << ".\n\n";
+         << status.version << (status.stale ? ", **stale**" : "")
+         << (status.stale_agent ? " (an agent moved or changed since registration)" : "")
+         << ".\n\n";
     for (const std::string& reason : status.reasons) out_ << "- " << markdown_text(reason) << "\n";
     for (const std::string& reason : status.stale_reasons) {
       out_ << "- stale: " << markdown_text(reason) << "\n";
@@ -455,7 +475,7 @@ class Writer {
       const bool has_model =
           job.verdict->record.params.contains("model") || job.agent.find('/') == std::string::npos;
       out_ << "| " << markdown_text(job_label(job)) << " | " << code(short_hash(p.agent_sha256))
-           << " | "
+           << registered_build_note(status, job, p.agent_sha256) << " | "
            << (has_model && !p.model_sha256.empty() ? code(short_hash(p.model_sha256)) : "—")
            << " | " << markdown_text(p.agent_name + " " + p.agent_version) << " | "
            << markdown_text(p.host) << " | " << markdown_text(p.start_time) << " | "
