@@ -30,6 +30,18 @@ struct Signer;
 struct Verifier;
 }  // namespace note
 
+/// What a failed call says, and whose the failure is (the CLI turns each code into
+/// one exit status, README "Exit status"):
+///   kNotFound, kInvalidArgument, kNotSupported  the caller's input: no ledger at the
+///       path (ENOENT, no directory), a directory or a file that is not a ledger
+///       (SQLITE_NOTADB, no proofline application id), a schema this build does not
+///       read, an argument out of range;
+///   kCorruption  the file is damaged or was tampered with (SQLITE_CORRUPT, a bad hash
+///       or signature): a negative result, not an error of the caller;
+///   kIoError  the system failed on a good input: SQLITE_FULL, SQLITE_IOERR_*,
+///       SQLITE_READONLY, SQLITE_PERM, SQLITE_CANTOPEN on an existing file, a busy
+///       timeout, a read-only file or directory, an OS call's errno;
+///   kConflict  another writer got there first (SQLITE_CONSTRAINT): re-read, decide again.
 class Status {
  public:
   enum class Code {

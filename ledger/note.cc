@@ -3,7 +3,9 @@
 #include <openssl/evp.h>
 #include <openssl/rand.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -107,7 +109,16 @@ std::string public_key_of_seed(std::string_view seed) {
 
 Status read_whole(const std::string& path, std::string* text) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::IoError(path + ": cannot read the key file");
+  if (!in) {
+    // A key file that is not there is a wrong --key (the caller's NotFound means
+    // "no key at all", which a reader may accept); any other failure is the system's.
+    const int errnum = errno;
+    const std::string message = path + ": cannot read the key file: " + std::strerror(errnum);
+    if (errnum == ENOENT || errnum == ENOTDIR || errnum == EISDIR) {
+      return Status::InvalidArgument(message);
+    }
+    return Status::IoError(message);
+  }
   std::ostringstream buffer;
   buffer << in.rdbuf();
   *text = buffer.str();

@@ -44,6 +44,15 @@ std::string file_uri(const std::string& path, const char* query) {
   return uri + "?" + query;
 }
 
+// An OS call on the ledger's path failed: a path that is not there (or names no
+// directory) is the caller's NotFound; every other errno (ENOSPC, EIO, EACCES,
+// EROFS, ...) is the system failing, IoError.
+Status os_error(const std::string& what, int errnum) {
+  const std::string message = what + ": " + std::strerror(errnum);
+  if (errnum == ENOENT || errnum == ENOTDIR) return Status::NotFound(message);
+  return Status::IoError(message);
+}
+
 bool is_busy(int rc) {
   const int primary = rc & 0xff;
   return primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
@@ -56,9 +65,7 @@ bool is_busy(int rc) {
 Status create_atomically(const std::string& path) {
   std::string temp = path + ".creating-XXXXXX";
   const int fd = ::mkstemp(temp.data());
-  if (fd < 0) {
-    return Status::IoError(path + ": cannot create the ledger: " + std::strerror(errno));
-  }
+  if (fd < 0) return os_error(path + ": cannot create the ledger", errno);
   ::close(fd);
   sqlite3* raw = nullptr;
   int rc = sqlite3_open_v2(temp.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr);
@@ -71,7 +78,7 @@ Status create_atomically(const std::string& path) {
   if (rc != SQLITE_OK) {
     status = Status::IoError(path + ": cannot create the ledger: " + error);
   } else if (::link(temp.c_str(), path.c_str()) != 0 && errno != EEXIST) {
-    status = Status::IoError(path + ": cannot create the ledger: " + std::strerror(errno));
+    status = os_error(path + ": cannot create the ledger", errno);
   }
   ::unlink(temp.c_str());
   return status;
@@ -98,7 +105,7 @@ Status SqliteLedger::Open(const std::string& path, const Options& options,
                                    "away to start a new ledger");
   }
   if (!exists && (options.read_only || !options.create_if_missing)) {
-    return Status::IoError(path + ": no ledger here (the file does not exist)");
+    return Status::NotFound(path + ": no ledger here (the file does not exist)");
   }
   std::unique_ptr<SqliteLedger> opened(new SqliteLedger(path, options));
   if (!options.read_only) {
@@ -148,6 +155,9 @@ Status SqliteLedger::CheckWritable() const {
   }
   const std::string directory = directory_of(path_);
   if (::access(directory.c_str(), W_OK) != 0) {
+    if (errno == ENOENT || errno == ENOTDIR) {
+      return Status::NotFound(path_ + ": no directory " + directory + " to create the ledger in");
+    }
     return Status::IoError(path_ + ": cannot write to the ledger: directory " + directory +
                            " is not writable (the journal lives beside the file)");
   }
@@ -329,16 +339,25 @@ Status SqliteLedger::Prepare() {
 Status SqliteLedger::Error(const std::string& what, int rc) const {
   std::string message = path_ + ": " + what + ": ";
   message += db_ ? sqlite3_errmsg(db_.get()) : sqlite3_errstr(rc);
-  const int primary = rc & 0xff;
-  if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB) {
-    return Status::Corruption(message + " (the file is damaged or truncated)");
+  switch (rc & 0xff) {
+    case SQLITE_CORRUPT:
+      return Status::Corruption(message + " (the file is damaged or truncated)");
+    case SQLITE_NOTADB:
+      return Status::InvalidArgument(message + " (not a proofline ledger)");
+    case SQLITE_CONSTRAINT:
+      return Status::Conflict(message + " (refused by the ledger's integrity constraints)");
+    case SQLITE_TOOBIG:
+      return Status::InvalidArgument(message + " (larger than SQLite stores)");
+    case SQLITE_FULL:
+      return Status::IoError(message + "; nothing was written");
+    case SQLITE_READONLY:
+      return Status::IoError(message + " (the ledger is read-only)");
+    default:
+      // SQLITE_IOERR_*, SQLITE_PERM, SQLITE_CANTOPEN (the file exists: Open says
+      // NotFound before SQLite sees a missing one), SQLITE_BUSY after the timeout,
+      // SQLITE_NOMEM and anything else: the system failed, not the caller.
+      return Status::IoError(message);
   }
-  if (primary == SQLITE_CONSTRAINT) {
-    return Status::Conflict(message + " (refused by the ledger's integrity constraints)");
-  }
-  if (primary == SQLITE_FULL) return Status::IoError(message + "; nothing was written");
-  if (primary == SQLITE_READONLY) return Status::IoError(message + " (the ledger is read-only)");
-  return Status::IoError(message);
 }
 
 Status SqliteLedger::Exec(const char* sql, const std::string& what) {

@@ -61,7 +61,10 @@ class SqliteLedger final : public Ledger {
   Status CheckSchema();
   Status Prepare();
 
-  /// "PATH: WHAT: sqlite's message", as Corruption for damaged files, else IoError.
+  /// "PATH: WHAT: sqlite's message" with the code ledger.h's Status documents for
+  /// SQLite result `rc`: CORRUPT Corruption, NOTADB and TOOBIG InvalidArgument,
+  /// CONSTRAINT Conflict, everything else (FULL, IOERR_*, READONLY, PERM, CANTOPEN,
+  /// BUSY, NOMEM) IoError.
   Status Error(const std::string& what, int rc) const;
   Status Exec(const char* sql, const std::string& what);
   /// BEGIN IMMEDIATE, retried with backoff while another process holds the lock.

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <map>
 
+#include "ledger/status_error.h"
 #include "models/default_model.h"
 #include "src/claims/plan.h"
 #include "src/common/canonical_json.h"
@@ -110,7 +111,7 @@ const char* to_string(RegisterOutcome outcome) {
 }
 
 void throw_unless_ok(const ledger::Status& status) {
-  if (!status.ok()) throw InputError(status.ToString());
+  if (!status.ok()) throw ledger::StatusError(status);
 }
 
 std::vector<RegisterResult> ClaimRegistry::register_claims(const std::vector<Claim>& claims) {

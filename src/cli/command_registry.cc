@@ -115,7 +115,7 @@ std::string nearest_command(const CLI::App& app, const std::string& word) {
   return best;
 }
 
-int run_program(CLI::App& app, int argc, char** argv) {
+int run_program(CLI::App& app, int argc, char** argv, const ConvertError& convert) {
   const std::string program = app.get_name();
   const UnknownWord unknown = find_unknown_word(app, argc, argv);
   if (!unknown.word.empty()) {
@@ -127,8 +127,13 @@ int run_program(CLI::App& app, int argc, char** argv) {
     return kExitBadInput;
   }
   try {
-    app.parse(argc, argv);
-    return 0;
+    try {
+      app.parse(argc, argv);
+      return 0;
+    } catch (const std::exception& error) {
+      if (convert) convert(error);
+      throw;
+    }
   } catch (const CLI::CallForHelp& help) {
     return app.exit(help);
   } catch (const CLI::CallForAllHelp& help) {
@@ -150,6 +155,13 @@ int run_program(CLI::App& app, int argc, char** argv) {
     std::cerr << program << ": internal error: " << error.what() << "\n";
     return kExitInternal;
   }
+}
+
+CLI::App* add_command_group(CLI::App& app, const std::string& name,
+                            const std::string& description) {
+  CLI::App* group = app.add_subcommand(name, description);
+  group->require_subcommand(1);
+  return group;
 }
 
 void add_ledger_option(CLI::App& command, std::string* path) {

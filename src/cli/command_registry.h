@@ -11,6 +11,7 @@
 // proofline::cli::Exit{status} for a non-zero status, or InputError for bad input.
 
 #include <cstddef>
+#include <exception>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -38,10 +39,19 @@ struct Exit {
   int status;
 };
 
+/// Turns an exception a command let out into one run_program knows, by throwing
+/// InputError, EnvironmentError or Exit; returning leaves it as it was.
+using ConvertError = std::function<void(const std::exception&)>;
+
 /// Runs `app` on argv: parse errors and InputError print one line to stderr and
 /// give status 2; EnvironmentError prints one line and gives 4; Exit{s} gives s;
-/// anything else unexpected gives 3 (common/input_error.h).
-int run_program(CLI::App& app, int argc, char** argv);
+/// anything else unexpected gives 3 (common/input_error.h). An exception is offered
+/// to `convert` first (proofline's converts ledger statuses).
+int run_program(CLI::App& app, int argc, char** argv, const ConvertError& convert = {});
+
+/// Adds a command that only groups subcommands (`proofline export tiles`): one of
+/// them is required.
+CLI::App* add_command_group(CLI::App& app, const std::string& name, const std::string& description);
 
 /// Adds the shared `--ledger FILE` option (default: $PROOFLINE_LEDGER, else proofline.db).
 void add_ledger_option(CLI::App& command, std::string* path);

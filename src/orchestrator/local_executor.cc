@@ -35,14 +35,14 @@ void write_scratch_file(const std::string& path, const std::string& contents) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << contents;
   out.close();
-  if (!out) throw InputError(path + ": cannot write: " + std::strerror(errno));
+  if (!out) throw_os_error(path + ": cannot write", errno);
 }
 
 std::string read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in.is_open()) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  if (!in.is_open()) throw_os_error(path + ": cannot open", errno);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) throw InputError(path + ": cannot read: " + std::strerror(errno));
+  if (!in.good() && !in.eof()) throw_os_error(path + ": cannot read", errno);
   return bytes;
 }
 
@@ -84,8 +84,8 @@ LocalExecutor::LocalExecutor(const RunOptions& options, std::string run_director
   // Every job's policy shares the read grants, computed and opened once.
   const sandbox::Support& support = sandbox::probe();
   if (!support.usable())
-    throw InputError("run: cannot confine the agents: " + support.problem +
-                     " (--unconfined runs them without confinement)");
+    throw EnvironmentError("run: cannot confine the agents: " + support.problem +
+                           " (--unconfined runs them without confinement)");
   std::vector<std::string> protect = options.protected_paths;
   protect.push_back(run_directory_);
   for (const std::string& path : sandbox::always_protected()) protect.push_back(path);
@@ -112,7 +112,7 @@ void LocalExecutor::start(const ExecutorJob& given) {
   fs::create_directory(directory, error);
   if (!error) fs::create_directory(directory / "work", error);
   if (error)
-    throw InputError(directory.string() + ": cannot create the job directory: " + error.message());
+    throw_os_error(directory.string() + ": cannot create the job directory", error.value());
   auto refuse = [&](const std::string& why) {
     outcome.error = why;
     refused_.push_back(std::move(outcome));

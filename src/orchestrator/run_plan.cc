@@ -28,7 +28,7 @@ std::string write_default_model(const std::string& directory) {
   const fs::path name = models::default_model_name();
   std::error_code error;
   fs::create_directories(directory, error);
-  if (error) throw InputError(directory + ": cannot create the run directory: " + error.message());
+  if (error) throw_os_error(directory + ": cannot create the run directory", error.value());
   const fs::path path =
       fs::absolute(directory, error) /
       (name.stem().string() + "-" + sha256_hex(xml).substr(0, 16) + name.extension().string());

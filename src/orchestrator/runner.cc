@@ -4,7 +4,6 @@
 
 #include <cerrno>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 
 #include "src/common/build_info.h"
@@ -14,12 +13,9 @@
 
 namespace proofline::orchestrator {
 
-// The vocabulary of claims/ (claims, jobs, verdict records).
-using claims::Claim;
 using claims::Job;
-using claims::job_document;
-using claims::Verdict;
 using claims::VerdictRecord;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -42,7 +38,7 @@ std::string make_run_directory(const std::string& parent) {
   fs::create_directories(base, error);
   std::string pattern = (fs::absolute(base, error) / "proofline-run-XXXXXX").string();
   if (::mkdtemp(pattern.data()) == nullptr)
-    throw InputError(base + ": cannot create a run directory: " + std::strerror(errno));
+    throw_os_error(base + ": cannot create a run directory", errno);
   return pattern;
 }
 

@@ -19,16 +19,9 @@
 
 namespace proofline::orchestrator {
 
-// The vocabulary of claims/ (claims, jobs, verdict records).
 using claims::Job;
 using claims::job_document;
 
-// The vocabulary of claims/ (claims, jobs, verdict records).
-using claims::Claim;
-using claims::Job;
-using claims::job_document;
-using claims::Verdict;
-using claims::VerdictRecord;
 namespace {
 
 namespace fs = std::filesystem;
@@ -192,8 +185,8 @@ std::size_t SlurmExecutor::array_size_limit() {
   if (max_array_size_ == 0) {
     const ProcessResult config = run_client(tools_.scontrol, {"show", "config"});
     if (config.termination != Termination::kExited || config.exit_code != 0)
-      throw InputError("cannot read the Slurm configuration: " +
-                       client_failure("scontrol show config", config));
+      throw EnvironmentError("cannot read the Slurm configuration: " +
+                             client_failure("scontrol show config", config));
     max_array_size_ = max_array_size_of(config.stdout_text);
   }
   return max_array_size_;
@@ -248,9 +241,9 @@ void SlurmExecutor::submit_array(const std::vector<std::uint64_t>& tickets) {
   if (run.termination != Termination::kExited || run.exit_code != 0 || id_text.empty() ||
       id_text.size() > 18 || id_text.find_first_not_of("0123456789") != std::string::npos) {
     const Job& first = *tracked_.at(tickets.front())->given.job;
-    throw InputError("cannot submit " + std::to_string(tickets.size()) + " job" +
-                     (tickets.size() == 1 ? "" : "s") + " (the first " + first.claim_id + " " +
-                     first.roster_label() + "): " + client_failure("sbatch", run));
+    throw EnvironmentError("cannot submit " + std::to_string(tickets.size()) + " job" +
+                           (tickets.size() == 1 ? "" : "s") + " (the first " + first.claim_id +
+                           " " + first.roster_label() + "): " + client_failure("sbatch", run));
   }
   array.array_job_id = std::stoll(id_text);
   spool_.write_array_submission(array);
@@ -274,7 +267,7 @@ TaskStates SlurmExecutor::read_states(const std::vector<TaskId>& wanted) {
       tools_.squeue,
       std::vector<std::string>(std::begin(kSqueueArguments), std::end(kSqueueArguments)));
   if (queue.termination != Termination::kExited || queue.exit_code != 0)
-    throw InputError("cannot read the Slurm queue: " + client_failure("squeue", queue));
+    throw EnvironmentError("cannot read the Slurm queue: " + client_failure("squeue", queue));
   TaskStates states = parse_squeue(queue.stdout_text);
   if (!sacct_usable_) return states;
   std::set<std::int64_t> arrays;
@@ -432,25 +425,25 @@ SlurmTools check_slurm(const std::string& partition) {
   for (const auto& [name, path] : programs) {
     *path = find_on_path(name);
     if (path->empty()) {
-      throw InputError(std::string("--executor slurm: ") + name +
-                       " is not on PATH (is Slurm installed on this host?)");
+      throw EnvironmentError(std::string("--executor slurm: ") + name +
+                             " is not on PATH (is Slurm installed on this host?)");
     }
   }
   const ProcessResult ping = run_client(tools.scontrol, {"ping"});
   if (ping.termination != Termination::kExited || ping.exit_code != 0) {
     // scontrol ping says "Slurmctld(primary) at HOST is DOWN" first, then a banner.
     const std::string said = trimmed(ping.stdout_text.substr(0, ping.stdout_text.find('\n')));
-    throw InputError("--executor slurm: the Slurm controller does not answer: " +
-                     (said.empty() || ping.termination != Termination::kExited
-                          ? client_failure("scontrol ping", ping)
-                          : "scontrol ping: " + said));
+    throw EnvironmentError("--executor slurm: the Slurm controller does not answer: " +
+                           (said.empty() || ping.termination != Termination::kExited
+                                ? client_failure("scontrol ping", ping)
+                                : "scontrol ping: " + said));
   }
   if (!partition.empty()) {
     const ProcessResult info =
         run_client(tools.sinfo, {"--noheader", "--partition=" + partition, "--format=%P"});
     if (info.termination != Termination::kExited || info.exit_code != 0) {
-      throw InputError("--executor slurm: cannot list partitions: " +
-                       client_failure("sinfo", info));
+      throw EnvironmentError("--executor slurm: cannot list partitions: " +
+                             client_failure("sinfo", info));
     }
     if (trimmed(info.stdout_text).empty()) {
       throw InputError("--partition: expected a partition of this cluster, found '" + partition +
@@ -485,8 +478,7 @@ RunSummary run_jobs_on_slurm(const std::vector<ClaimJobs>& work, ledger::Ledger&
                                         : fs::absolute(options.run_directory).string();
   std::error_code error;
   fs::create_directories(run_directory, error);
-  if (error)
-    throw InputError(run_directory + ": cannot create the run directory: " + error.message());
+  if (error) throw_os_error(run_directory + ": cannot create the run directory", error.value());
   SlurmExecutor executor(options, slurm, std::move(tools));
   RunSummary summary = run_claims(work, ledger, executor, options);
   summary.run_directory = run_directory;

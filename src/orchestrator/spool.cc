@@ -94,7 +94,7 @@ exit 0
 std::string absolute_path(const std::string& path) {
   std::error_code error;
   const fs::path absolute = fs::absolute(path, error);
-  if (error) throw InputError(path + ": cannot make the spool path absolute: " + error.message());
+  if (error) throw_os_error(path + ": cannot make the spool path absolute", error.value());
   fs::path normal = absolute.lexically_normal();
   if (!normal.has_filename() && normal.has_parent_path()) normal = normal.parent_path();  // "a/"
   return normal.string();
@@ -103,7 +103,7 @@ std::string absolute_path(const std::string& path) {
 void make_directory(const std::string& path) {
   std::error_code error;
   fs::create_directories(path, error);
-  if (error) throw InputError(path + ": cannot create the spool directory: " + error.message());
+  if (error) throw_os_error(path + ": cannot create the spool directory", error.value());
 }
 
 // Reads a one-line integer file of a committed result.
@@ -119,7 +119,9 @@ std::int64_t read_integer(const std::string& path) {
   const bool rest_is_space =
       used > 0 && text.find_first_not_of(" \t\r\n", used) == std::string::npos;
   if (!rest_is_space) {
-    throw InputError(path + ": expected an integer, found '" + text.substr(0, 40) + "'");
+    // The spool is written by the batch jobs, not by the user: a damaged file there
+    // is the environment's failure.
+    throw EnvironmentError(path + ": expected an integer, found '" + text.substr(0, 40) + "'");
   }
   return value;
 }
@@ -133,7 +135,7 @@ std::string read_line(const std::string& path) {
 // At most `limit` bytes from the start of the file, and whether there were more.
 std::string read_head(const std::string& path, std::size_t limit, bool* longer) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  if (!in) throw_os_error(path + ": cannot open", errno);
   std::string text(limit + 1, '\0');
   in.read(text.data(), static_cast<std::streamsize>(limit + 1));
   text.resize(static_cast<std::size_t>(in.gcount()));
@@ -144,7 +146,7 @@ std::string read_head(const std::string& path, std::size_t limit, bool* longer) 
 
 std::string read_tail(const std::string& path, std::size_t limit) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  if (!in) throw_os_error(path + ": cannot open", errno);
   const std::streamoff size = in.tellg();
   const std::streamoff start =
       std::max<std::streamoff>(0, size - static_cast<std::streamoff>(limit));
@@ -214,10 +216,9 @@ void write_unflushed(const std::string& path, const std::string& contents) {
     std::ofstream out(staging, std::ios::binary | std::ios::trunc);
     out << contents;
     out.close();
-    if (!out) throw InputError(staging + ": cannot write: " + std::strerror(errno));
+    if (!out) throw_os_error(staging + ": cannot write", errno);
   }
-  if (::rename(staging.c_str(), path.c_str()) != 0)
-    throw InputError(path + ": cannot write: " + std::strerror(errno));
+  if (::rename(staging.c_str(), path.c_str()) != 0) throw_os_error(path + ": cannot write", errno);
 }
 
 bool is_directory(const std::string& path) {
@@ -233,7 +234,7 @@ Spool::Spool(const std::string& directory) : directory_(absolute_path(directory)
   }
   write_file_atomically(batch_script_path(), kBatchScript);
   if (::chmod(batch_script_path().c_str(), 0755) != 0) {
-    throw InputError(batch_script_path() + ": cannot make it executable: " + std::strerror(errno));
+    throw_os_error(batch_script_path() + ": cannot make it executable", errno);
   }
 }
 
@@ -276,7 +277,7 @@ void Spool::flush() const {
   const bool synced = fd >= 0 && ::syncfs(fd) == 0;
   const int error = errno;
   if (fd >= 0) ::close(fd);
-  if (!synced) throw InputError(directory_ + ": cannot flush the spool: " + std::strerror(error));
+  if (!synced) throw_os_error(directory_ + ": cannot flush the spool", error);
 }
 
 void Spool::write_array_submission(const ArraySubmission& array) const {
@@ -300,7 +301,7 @@ std::vector<ArraySubmission> Spool::array_submissions() const {
       array.submitted_ns = document.at("submitted_ns").get<std::int64_t>();
       array.inputs_keys = document.at("inputs_keys").get<std::vector<std::string>>();
     } catch (const json::exception& error) {
-      throw InputError(
+      throw EnvironmentError(
           path + ": expected {name, array_job_id, submitted_ns, inputs_keys}: " + error.what());
     }
     arrays.push_back(std::move(array));
@@ -341,7 +342,7 @@ std::optional<SpoolResult> Spool::take_result(const std::string& inputs_key,
   const std::string target =
       directory_ + "/ingested/" + inputs_key + "." + std::to_string(slurm_job_id);
   if (::rename(dir.c_str(), target.c_str()) != 0) {
-    throw InputError(dir + ": cannot move the result to " + target + ": " + std::strerror(errno));
+    throw_os_error(dir + ": cannot move the result to " + target, errno);
   }
   return spool_result(target, inputs_key, stdout_limit, stderr_tail_limit);
 }

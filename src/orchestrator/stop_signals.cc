@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstring>
 #include <string>
 
 #include "src/common/input_error.h"
@@ -26,8 +25,7 @@ extern "C" void proofline_on_stop_signal(int sig) {
 }  // namespace
 
 StopSignals::StopSignals() {
-  if (::pipe2(fds_, O_CLOEXEC | O_NONBLOCK) != 0)
-    throw InputError(std::string("cannot create a pipe: ") + std::strerror(errno));
+  if (::pipe2(fds_, O_CLOEXEC | O_NONBLOCK) != 0) throw_os_error("cannot create a pipe", errno);
   g_signal_pipe_write = fds_[1];
   struct sigaction action {};
   action.sa_handler = proofline_on_stop_signal;

@@ -2,8 +2,8 @@
 
 #include <vector>
 
+#include "ledger/status_error.h"
 #include "src/common/canonical_json.h"
-#include "src/common/input_error.h"
 #include "src/orchestrator/runner.h"
 
 namespace proofline::orchestrator {
@@ -41,7 +41,7 @@ PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id
         return true;
       },
       claim_id);
-  if (!status.ok()) throw InputError(status.message());
+  if (!status.ok()) throw ledger::StatusError(status);
   return priors;
 }
 
@@ -82,7 +82,7 @@ bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
   std::uint64_t seq = 0;
   const ledger::Status status = ledger.Append(verdict_entry(job, verdict), &seq);
   if (status.IsConflict()) return false;
-  if (!status.ok()) throw InputError(status.message());
+  if (!status.ok()) throw ledger::StatusError(status);
   return true;
 }
 
@@ -95,7 +95,7 @@ bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& j
   // Nothing was written and the lease is still held.
   ledger.ReleaseJobLease(job_key(job));
   if (status.IsConflict()) return false;
-  throw InputError(status.message());
+  throw ledger::StatusError(status);
 }
 
 ledger::JobKey job_key(const claims::Job& job) {
@@ -109,7 +109,7 @@ ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const claims::Job& job, boo
   request.even_if_decided = force;
   ledger::LeaseGrant grant;
   const ledger::Status status = ledger.TakeJobLease(job_key(job), request, &grant);
-  if (!status.ok()) throw InputError(status.message());
+  if (!status.ok()) throw ledger::StatusError(status);
   return grant;
 }
 

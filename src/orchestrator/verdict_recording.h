@@ -34,8 +34,8 @@ struct PriorVerdict {
 using PriorVerdicts = std::map<std::pair<int, std::string>, PriorVerdict>;
 
 /// Every verdict entry of `claim_id`, by (claim version, inputs_key). An unreadable
-/// payload does not count (that is verify's business). Throws InputError when the
-/// ledger cannot be read.
+/// payload does not count (that is verify's business). Throws ledger::StatusError
+/// when the ledger cannot be read.
 PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id);
 
 /// The record RunOptions::on_job receives for a job skipped because `prior`
@@ -45,15 +45,15 @@ claims::VerdictRecord skipped_record(const claims::Job& job, const PriorVerdict&
 /// Appends `verdict` as `job`'s verdict entry. A record the ledger cannot store
 /// (text that is not UTF-8, a non-finite number) is stored as an ERROR with the
 /// reason instead. Returns false when the schema refuses it as a second decisive
-/// verdict of the job (another run recorded it first). Throws InputError when the
-/// ledger refuses it for any other reason.
+/// verdict of the job (another run recorded it first). Throws ledger::StatusError
+/// when the ledger refuses it for any other reason (a full disk: kIoError).
 bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
                     const claims::VerdictRecord& verdict);
 
 /// append_verdict() and the release of this process's lease on `job` in one
 /// transaction (ledger.h, AppendVerdictReleasingLease). The lease is given back
 /// whatever happens: on false (another run recorded the job first) and before the
-/// InputError.
+/// ledger::StatusError.
 bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& job,
                                     const claims::VerdictRecord& verdict);
 
@@ -62,7 +62,7 @@ ledger::JobKey job_key(const claims::Job& job);
 
 /// Takes `job`'s lease before it is launched (ledger.h, TakeJobLease). `force`
 /// grants it even when a decisive verdict is recorded; `ttl_seconds` bounds how
-/// long a holder on another host keeps it. Throws InputError when the ledger fails.
+/// long a holder on another host keeps it. Throws ledger::StatusError when the ledger fails.
 ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const claims::Job& job, bool force,
                              std::int64_t ttl_seconds);
 

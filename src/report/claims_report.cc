@@ -575,7 +575,7 @@ void write_claims_report(const std::string& path, const ReportInput& input,
     std::error_code error;
     std::filesystem::create_directories(plot_path.parent_path(), error);
     if (error) {
-      throw InputError(plot_path.parent_path().string() + ": cannot create: " + error.message());
+      throw_os_error(plot_path.parent_path().string() + ": cannot create", error.value());
     }
     write_file_atomically(plot_path.string(), svg);
   }

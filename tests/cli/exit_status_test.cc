@@ -1,10 +1,14 @@
 // The exit-status taxonomy (common/input_error.h, README "Exit status"), on real
 // processes and real OS failures: a write the kernel refuses is the environment's
 // failure (exit 4), a directory that is not there is bad input (exit 2), and neither
-// leaves a file behind.
+// leaves a file behind. The ledger's statuses reach the same exits through the CLI's
+// one conversion (src/cli/proofline/ledger_access.h, fail()).
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -68,6 +72,152 @@ TEST(ExitStatus, TheManualListsEveryExitStatus) {
       EXPECT_NE(run.out.find(status), std::string::npos) << program << " man page lacks " << status;
     }
   }
+}
+
+// --- The ledger's failures, one exit each -------------------------------------------
+
+// A shell prefix that runs a command without root's power to ignore file modes, so
+// that a permission means the same in a root CI container as for a user.
+std::string unprivileged() {
+  return ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups -- " : "";
+}
+
+Outcome register_unprivileged(const ScratchDirectory& dir, const std::string& args) {
+  return shell(dir, unprivileged() + bin("proofline") + " register " + args);
+}
+
+// One line on stderr, naming `file`.
+void expect_one_line_naming(const Outcome& run, const std::string& file) {
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  EXPECT_NE(run.err.find(file), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("internal error"), std::string::npos) << run.err;
+}
+
+// A scratch directory an unprivileged user can work in, with a registrable claim.
+void prepare_claim(const ScratchDirectory& dir) {
+  ASSERT_EQ(::chmod(dir.path().c_str(), 0777), 0);
+  write_agent(dir, "doubles.sh", 2.5);
+  write_claim(dir, "grows", "doubles.sh");
+}
+
+TEST(LedgerExitStatus, RegisterIntoAReadOnlyDirectoryExits4NamingTheLedger) {
+  ScratchDirectory dir;
+  prepare_claim(dir);
+  ASSERT_EQ(::mkdir(dir.file("sealed").c_str(), 0555), 0);
+  ASSERT_EQ(::chmod(dir.file("sealed").c_str(), 0555), 0);  // whatever the umask
+  const Outcome run = register_unprivileged(dir, "grows.json --ledger sealed/l.db");
+  EXPECT_EQ(run.status, 4) << run.err;
+  expect_one_line_naming(run, "sealed/l.db: cannot write to the ledger: directory sealed");
+  EXPECT_TRUE(fs::is_empty(dir.file("sealed")));
+}
+
+TEST(LedgerExitStatus, RegisterIntoAReadOnlyLedgerFileExits4NamingIt) {
+  ScratchDirectory dir;
+  prepare_claim(dir);
+  ASSERT_EQ(proofline(dir, "register grows.json --ledger l.db").status, 0);
+  write_claim(dir, "second", "doubles.sh");
+  const std::string before = read_file(dir.file("l.db"));
+  ASSERT_EQ(::chmod(dir.file("l.db").c_str(), 0444), 0);
+  ASSERT_EQ(::chmod(dir.file("l.db.key").c_str(), 0644), 0);  // the key is not the point here
+  const Outcome run = register_unprivileged(dir, "second.json --ledger l.db");
+  EXPECT_EQ(run.status, 4) << run.err;
+  expect_one_line_naming(run, "l.db: cannot write to the ledger: the file is read-only");
+  EXPECT_EQ(read_file(dir.file("l.db")), before);
+}
+
+TEST(LedgerExitStatus, StatusOfAMissingLedgerExits2NamingIt) {
+  ScratchDirectory dir;
+  const Outcome run = proofline(dir, "status --ledger absent.db");
+  EXPECT_EQ(run.status, 2) << run.err;
+  expect_one_line_naming(run, "absent.db: no ledger here");
+  EXPECT_FALSE(fs::exists(dir.file("absent.db")));
+}
+
+TEST(LedgerExitStatus, ADirectoryGivenAsTheLedgerExits2NamingIt) {
+  ScratchDirectory dir;
+  prepare_claim(dir);
+  ASSERT_EQ(::mkdir(dir.file("folder.db").c_str(), 0755), 0);
+  for (const char* command : {"status", "log", "register grows.json"}) {
+    const Outcome run = proofline(dir, std::string(command) + " --ledger folder.db");
+    EXPECT_EQ(run.status, 2) << command << ": " << run.err;
+    expect_one_line_naming(run, "folder.db: not a proofline ledger (it is a directory)");
+  }
+  EXPECT_TRUE(fs::is_empty(dir.file("folder.db")));
+}
+
+TEST(LedgerExitStatus, AFileThatIsNotSqliteExits2AndIsLeftUntouched) {
+  ScratchDirectory dir;
+  prepare_claim(dir);
+  const std::string text = "these are my notes, not a database\n";
+  write_file(dir.file("notes.db"), text);
+  for (const char* command : {"status", "head", "register grows.json"}) {
+    const Outcome run = proofline(dir, std::string(command) + " --ledger notes.db");
+    EXPECT_EQ(run.status, 2) << command << ": " << run.err;
+    expect_one_line_naming(run, "notes.db: not a proofline ledger (not an SQLite database)");
+  }
+  EXPECT_EQ(read_file(dir.file("notes.db")), text);
+}
+
+// The size field of `proofline head` (SIZE:ROOT), or -1.
+long ledger_size(const ScratchDirectory& dir) {
+  const Outcome head = proofline(dir, "head --ledger l.db");
+  if (head.status != 0) return -1;
+  return std::stol(head.out.substr(0, head.out.find(':')));
+}
+
+// An agent whose result (its series of 40 000 points, recorded in the verdict) is
+// larger than a file-size limit of 256 KiB lets through: run's only large write is
+// the verdict's append to the ledger's WAL.
+void write_large_result_agent(const ScratchDirectory& dir) {
+  std::string x;
+  std::string y;
+  for (int i = 1; i <= 40000; ++i) {
+    x += (i > 1 ? "," : "") + std::to_string(i);
+    y += i == 1 ? "1.0" : i == 40000 ? ",2.5" : ",1.5";
+  }
+  write_file(dir.file("result.json"),
+             "{\"protocol\": 1, \"agent\": {\"name\": \"large\", \"version\": \"1\"}, "
+             "\"metrics\": {\"y\": {\"x_name\": \"alpha\", \"x\": [" +
+                 x + "], \"y\": [" + y + "]}}, \"checks\": []}\n");
+  write_file(dir.file("large.sh"), "#!/bin/sh\nexec cat '" + dir.file("result.json") + "'\n");
+  ASSERT_EQ(::chmod(dir.file("large.sh").c_str(), 0755), 0);
+}
+
+TEST(LedgerExitStatus, AnAppendTheFileSizeLimitRefusesExits4AndWritesNothing) {
+  ScratchDirectory dir;
+  write_large_result_agent(dir);
+  write_claim(dir, "grows", "large.sh");
+  ASSERT_EQ(proofline(dir, "register grows.json --ledger l.db").status, 0);
+  const long before = ledger_size(dir);
+  ASSERT_GT(before, 0);
+  ASSERT_LT(fs::file_size(dir.file("l.db")), 200u * 1024);  // the limit is above the file
+  // SIGXFSZ ignored (as `trap '' XFSZ` does), so the process sees EFBIG and says so.
+  const Outcome run = shell(dir, "( trap '' XFSZ; ulimit -f 256; exec " + bin("proofline") +
+                                     " run --all --unconfined --ledger l.db )");
+  EXPECT_EQ(run.status, 4) << run.out << run.err;
+  expect_one_line_naming(run, "l.db: cannot append");
+  // Nothing half-written: the ledger verifies and holds what it held.
+  const Outcome verify = proofline(dir, "verify --ledger l.db");
+  EXPECT_EQ(verify.status, 0) << verify.err;
+  EXPECT_EQ(ledger_size(dir), before);
+  // The input was fine: without the limit the same command records the verdict.
+  const Outcome again = proofline(dir, "run --all --unconfined --ledger l.db");
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_GT(ledger_size(dir), before);
+}
+
+TEST(LedgerExitStatus, ASlurmRunWithoutSbatchOnPathExits4NamingIt) {
+  ScratchDirectory dir;
+  prepare_claim(dir);
+  ASSERT_EQ(proofline(dir, "register grows.json --ledger l.db").status, 0);
+  ASSERT_EQ(::mkdir(dir.file("empty-bin").c_str(), 0755), 0);
+  const long before = ledger_size(dir);
+  const Outcome run = shell(dir, "PATH='" + dir.file("empty-bin") + "' " + bin("proofline") +
+                                     " run --all --executor slurm --unconfined --ledger l.db");
+  EXPECT_EQ(run.status, 4) << run.err;
+  expect_one_line_naming(run, "sbatch is not on PATH");
+  EXPECT_EQ(ledger_size(dir), before);
+  EXPECT_FALSE(fs::exists(dir.file("proofline-spool")));
 }
 
 }  // namespace

@@ -221,10 +221,21 @@ TEST(FaultInjectionTest, MissingFileIsNotCreatedWhenCreationIsOff) {
     options.create_if_missing = false;
     std::unique_ptr<Ledger> ledger;
     const Status status = Ledger::Open(path, options, &ledger);
-    EXPECT_TRUE(status.IsIoError()) << status.ToString();
+    // The caller named a path with no ledger: NotFound, not the system failing.
+    EXPECT_TRUE(status.IsNotFound()) << status.ToString();
     expect_one_line_about(status, path, "does not exist");
   }
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(FaultInjectionTest, ALedgerInADirectoryThatIsNotThereIsNotFound) {
+  TempDir dir;
+  const std::string path = dir.file("missing/proofline.db");
+  std::unique_ptr<Ledger> ledger;
+  const Status status = Ledger::Open(path, Options(), &ledger);
+  EXPECT_TRUE(status.IsNotFound()) << status.ToString();
+  expect_one_line_about(status, path, "no directory " + dir.file("missing"));
+  EXPECT_FALSE(std::filesystem::exists(dir.file("missing")));
 }
 
 }  // namespace

@@ -297,7 +297,7 @@ TEST(SlurmCheckTest, MissingSbatchIsAnErrorBeforeAnythingIsSubmitted) {
   std::string message;
   try {
     check_slurm("");
-  } catch (const InputError& error) {
+  } catch (const EnvironmentError& error) {  // the machine lacks Slurm: exit 4, not bad input
     message = error.what();
   }
   ::setenv("PATH", saved_path.c_str(), 1);
@@ -321,7 +321,7 @@ TEST(SlurmCheckTest, ControllerThatDoesNotAnswerIsAnErrorBeforeAnythingIsSubmitt
   std::string message;
   try {
     check_slurm("");
-  } catch (const InputError& error) {
+  } catch (const EnvironmentError& error) {  // the machine lacks Slurm: exit 4, not bad input
     message = error.what();
   }
   if (saved) {

@@ -263,14 +263,16 @@ TEST_F(SpoolTest, ArrayTaskBeyondTheManifestCommitsNothingAndSaysWhy) {
   EXPECT_TRUE(spool_.committed_keys().empty());
 }
 
-TEST_F(SpoolTest, EditedCommittedResultIsAnInputErrorNamingTheFile) {
+// The spool is the batch jobs' writing, not the user's input: a damaged file there
+// is the environment's failure (exit 4).
+TEST_F(SpoolTest, EditedCommittedResultIsAnEnvironmentErrorNamingTheFile) {
   run_batch(spool_, agent("good.sh"), 1);
   const std::string status_file = spool_.directory() + "/results/" + kKey + "/exit_status";
   write_file(status_file, "zero\n");
   try {
     spool_.read_result(kKey);
     FAIL() << "an exit status of 'zero' was accepted";
-  } catch (const InputError& error) {
+  } catch (const EnvironmentError& error) {
     EXPECT_NE(std::string(error.what()).find(status_file + ": expected an integer"),
               std::string::npos)
         << error.what();

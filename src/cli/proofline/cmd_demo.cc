@@ -40,7 +40,6 @@ struct DemoArgs {
   std::string directory = "proofline-demo";
   std::string claims = PROOFLINE_CLAIMS_DIR;
   RunFlags flags;
-  std::string key;    // signing key (--key); protected from the agents like the ledger
   bool json = false;  // one JSON document on stdout instead of the text
 };
 
@@ -50,7 +49,7 @@ std::vector<std::string> claim_files_in(const std::string& directory) {
   for (const fs::directory_entry& entry : fs::directory_iterator(directory, error)) {
     if (entry.path().extension() == ".json") files.push_back(entry.path().string());
   }
-  if (error) throw InputError(directory + ": cannot read the claims directory: " + error.message());
+  if (error) throw_os_error(directory + ": cannot read the claims directory", error.value());
   if (files.empty()) throw InputError(directory + ": expected claim files (*.json), found none");
   std::sort(files.begin(), files.end());
   return files;
@@ -117,13 +116,13 @@ void run_demo(const DemoArgs& args) {
   }
   std::error_code error;
   fs::create_directories(args.directory, error);
-  if (error) throw InputError(args.directory + ": cannot create: " + error.message());
+  if (error) throw_os_error(args.directory + ": cannot create", error.value());
   const std::string ledger_path = (fs::path(args.directory) / "proofline.db").string();
   const std::string report_path = (fs::path(args.directory) / "CLAIMS.md").string();
 
   const std::string checkpoint_path = (fs::path(args.directory) / "checkpoint.txt").string();
   std::unique_ptr<ledger::Ledger> ledger =
-      open_for_append(ledger_path, args.key, ledger::Options{});
+      open_for_append(ledger_path, args.flags.key, ledger::Options{});
   claims::ClaimRegistry registry(*ledger);
   std::ostringstream unused;  // --json prints one document, so the lines go nowhere
   std::ostream& text = args.json ? static_cast<std::ostream&>(unused) : std::cout;
@@ -133,8 +132,7 @@ void run_demo(const DemoArgs& args) {
   const std::vector<orchestrator::ClaimJobs> work =
       orchestrator::plan_registered_claims(registry.all(), run_directory, /*lenient=*/false).work;
   orchestrator::RunOptions options;
-  apply_run_flags(args.flags, ledger_path, {ledger::resolve_key_path(ledger_path, args.key)},
-                  &options);
+  apply_run_flags(args.flags, ledger_path, &options);
   options.run_directory = run_directory;
   options.progress = stderr_is_terminal();
   const orchestrator::RunSummary summary = orchestrator::run_jobs(work, *ledger, options);
@@ -143,19 +141,19 @@ void run_demo(const DemoArgs& args) {
        << " ERROR), " << summary.skipped << " already recorded, in " << seconds_text(seconds)
        << "\n";
   if (summary.interrupted) throw Exit{128 + summary.signal};
-  const std::string key_path = ledger::resolve_key_path(ledger_path, args.key);
+  const std::string key_path = ledger::resolve_key_path(ledger_path, args.flags.key);
 
   report::ReportInput input = report::gather_report_input(*ledger, claims::PlanOptions{});
   // The checkpoint of this head is published beside CLAIMS.md: the one stored when
   // it covers the head already (a rerun that appended nothing), else a new one.
   std::vector<ledger::StoredCheckpoint> stored;
-  claims::throw_unless_ok(ledger->StoredCheckpoints(&stored));
+  fail_unless_ok(ledger->StoredCheckpoints(&stored));
   ledger::StoredCheckpoint checkpoint;
   if (!stored.empty() && stored.back().size == input.head.size &&
       stored.back().root == input.head.root) {
     checkpoint = stored.back();
   } else {
-    claims::throw_unless_ok(ledger->SignCheckpoint(&checkpoint));
+    fail_unless_ok(ledger->SignCheckpoint(&checkpoint));
   }
   input.checkpoint_note = checkpoint.note;
   write_file_atomically(checkpoint_path, checkpoint.note);
@@ -204,7 +202,6 @@ void add_demo(CLI::App& app) {
   command->add_option("--claims", args->claims,
                       "Directory of claim files (default: the shipped ones)");
   add_run_flags(*command, &args->flags);
-  add_signing_key_option(*command, &args->key);
   command->add_flag("--json", args->json, "One JSON document on stdout instead of the summary");
   command->callback([args] { run_demo(*args); });
 }

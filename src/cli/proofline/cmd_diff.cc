@@ -7,6 +7,7 @@
 #include "ledger/ledger.h"
 #include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
 #include "src/common/input_error.h"
 #include "src/report/diff.h"
 #include "src/report/synthesis_input.h"
@@ -28,19 +29,10 @@ struct DiffArgs {
   std::string to_state;  // empty: the ledger now
 };
 
-std::unique_ptr<ledger::Ledger> open_ledger(const std::string& flag) {
-  std::unique_ptr<ledger::Ledger> ledger;
-  ledger::Options options;
-  options.create_if_missing = false;
-  claims::throw_unless_ok(
-      ledger::Ledger::Open(ledger::resolve_ledger_path(flag), options, &ledger));
-  return ledger;
-}
-
 std::string value_text(const json& value) { return value.is_null() ? "—" : value.dump(); }
 
 void run_claim_diff(const DiffArgs& args) {
-  auto ledger = open_ledger(args.ledger);
+  auto ledger = open_existing(ledger::resolve_ledger_path(args.ledger));
   const std::optional<claims::RegisteredClaim> claim = claims::ClaimRegistry(*ledger).find(args.id);
   if (!claim) throw InputError("diff claim: no claim \"" + args.id + "\" is registered");
   const int latest = claim->latest().version;
@@ -103,9 +95,9 @@ std::uint64_t state_size(const std::string& text, const char* option, std::uint6
 }
 
 void run_ledger_diff(const DiffArgs& args) {
-  auto ledger = open_ledger(args.ledger);
+  auto ledger = open_existing(ledger::resolve_ledger_path(args.ledger));
   ledger::TreeHead head;
-  claims::throw_unless_ok(ledger->CurrentHead(&head));
+  fail_unless_ok(ledger->CurrentHead(&head));
   const std::uint64_t from = state_size(args.from_state, "--from", head.size);
   const std::uint64_t to =
       args.to_state.empty() ? head.size : state_size(args.to_state, "--to", head.size);
@@ -133,9 +125,8 @@ void run_ledger_diff(const DiffArgs& args) {
 
 void add_diff(CLI::App& app) {
   auto args = std::make_shared<DiffArgs>();
-  CLI::App* command = app.add_subcommand(
-      "diff", "What changed: between two versions of a claim, or two ledger states");
-  command->require_subcommand(1);
+  CLI::App* command = add_command_group(
+      app, "diff", "What changed: between two versions of a claim, or two ledger states");
 
   CLI::App* claim = command->add_subcommand(
       "claim", "Rule, agents and params between two registered versions of a claim");

@@ -23,19 +23,12 @@ struct ExportArgs {
 void run_export(const ExportArgs& args) {
   const std::string path = ledger::resolve_ledger_path(args.ledger);
   std::shared_ptr<const ledger::note::Verifier> key;
-  ledger::Status status = ledger::resolve_verifier(path, args.key, &key);
-  if (!status.ok()) throw InputError(status.message());
+  fail_unless_ok(ledger::resolve_verifier(path, args.key, &key));
   ledger::SignedCheckpoint checkpoint;
-  status = ledger::read_checkpoint_file(args.checkpoint, &checkpoint);
-  if (!status.ok()) throw InputError(status.message());
-  status = ledger::check_log_signature(checkpoint, *key, args.checkpoint);
+  fail_unless_ok(ledger::read_checkpoint_file(args.checkpoint, &checkpoint));
+  ledger::Status status = ledger::check_log_signature(checkpoint, *key, args.checkpoint);
   if (!status.ok()) fail(ledger::Status::Corruption(status.message()));
-  ledger::Options options;
-  options.read_only = true;
-  options.create_if_missing = false;
-  std::unique_ptr<ledger::Ledger> ledger;
-  status = ledger::Ledger::Open(path, options, &ledger);
-  if (!status.ok()) throw InputError(status.message());
+  std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
   ledger::TreeHead head;
   status = ledger->HeadAt(checkpoint.body.size, &head);
   if (status.ok() && head.root != checkpoint.body.root) {
@@ -52,8 +45,7 @@ void run_export(const ExportArgs& args) {
 
 void add_export(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
-  CLI::App* command = app.add_subcommand("export", "Export the ledger for static serving");
-  command->require_subcommand(1);
+  CLI::App* command = add_command_group(app, "export", "Export the ledger for static serving");
   CLI::App* tiles = command->add_subcommand(
       "tiles",
       "Write DIR/checkpoint, DIR/tile/L/N (height 8), DIR/tile/entries/N and DIR/payload/N for "

@@ -31,25 +31,13 @@ void add_head(CLI::App& app) {
   cmd->add_flag("--json", args->json, "Print {\"size\", \"root\", \"time\"} as JSON");
   cmd->callback([args]() {
     const std::string path = ledger::resolve_ledger_path(args->ledger);
-    ledger::Options options;
+    ledger::Options options = reader_options();
     options.read_only = !args->publish;
-    options.create_if_missing = false;
-    std::unique_ptr<ledger::Ledger> ledger;
     // A published head is an append: it is signed like every other.
-    ledger::Status status = ledger::Status::OK();
-    if (args->publish) {
-      ledger = open_for_append(path, args->key, options);
-    } else {
-      status = ledger::Ledger::Open(path, options, &ledger);
-    }
+    std::unique_ptr<ledger::Ledger> ledger =
+        args->publish ? open_for_append(path, args->key, options) : open_existing(path, options);
     ledger::TreeHead head;
-    if (status.ok())
-      status = args->publish ? ledger->PublishHead(&head) : ledger->CurrentHead(&head);
-    if (!status.ok()) {
-      if (!status.IsCorruption()) throw InputError(status.message());
-      std::cerr << "proofline: " << status.message() << "\n";
-      throw Exit{kExitNegative};
-    }
+    fail_unless_ok(args->publish ? ledger->PublishHead(&head) : ledger->CurrentHead(&head));
     if (args->json) {
       const nlohmann::json document = {
           {"size", head.size}, {"root", to_hex(head.root)}, {"time", head.time}};

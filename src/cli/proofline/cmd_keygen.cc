@@ -6,6 +6,7 @@
 #include "ledger/note.h"
 #include "ledger/signing.h"
 #include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
 #include "src/common/input_error.h"
 
 namespace proofline::cli {
@@ -29,7 +30,9 @@ void add_keygen(CLI::App& app) {
     ledger::note::Signer signer;
     ledger::Status status = ledger::note::generate_signer(args->name, &signer);
     if (status.ok()) status = ledger::write_key_files(signer, args->prefix);
-    if (!status.ok()) throw InputError(status.message());
+    // An existing key at the prefix is the user's to move: never overwritten.
+    if (status.IsConflict()) throw InputError(status.message());
+    fail_unless_ok(status);
     std::cout << signer.verifier().text() << "\n";
   });
 }

@@ -7,6 +7,7 @@
 
 #include "ledger/ledger.h"
 #include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
 #include "src/common/input_error.h"
 
 namespace proofline::cli {
@@ -36,20 +37,11 @@ void add_log(CLI::App& app) {
                 "Print a JSON array of {seq, kind, claim_id, time, payload, leaf_hash}");
   cmd->callback([args]() {
     const std::string path = ledger::resolve_ledger_path(args->ledger);
-    ledger::Options options;
-    options.read_only = true;
-    options.create_if_missing = false;
-    std::unique_ptr<ledger::Ledger> ledger;
-    ledger::Status status = ledger::Ledger::Open(path, options, &ledger);
-    if (!status.ok()) {
-      if (!status.IsCorruption()) throw InputError(status.message());
-      std::cerr << "proofline: " << status.message() << "\n";
-      throw Exit{kExitNegative};
-    }
+    std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
     // Entries are streamed, so a long ledger is never held in memory whole.
     bool first = true;
     if (args->json) std::cout << "[";
-    status = ledger->ForEach(
+    const ledger::Status status = ledger->ForEach(
         [&](const ledger::Entry& entry) {
           if (args->json) {
             std::cout << (first ? "\n  " : ",\n  ") << entry_json(entry).dump();
@@ -64,10 +56,7 @@ void add_log(CLI::App& app) {
         args->claim.empty() ? std::nullopt : std::optional<std::string>(args->claim));
     if (args->json) std::cout << (first ? "]\n" : "\n]\n");
     std::cout.flush();
-    if (!status.ok()) {
-      std::cerr << "proofline: " << status.message() << "\n";
-      throw Exit{status.IsCorruption() ? kExitNegative : kExitBadInput};
-    }
+    fail_unless_ok(status);
   });
 }
 

@@ -9,6 +9,7 @@
 #include "ledger/merkle.h"
 #include "ledger/signing.h"
 #include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
 
@@ -34,14 +35,8 @@ std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
                                             std::shared_ptr<const ledger::note::Verifier>* key) {
   const std::string path = ledger::resolve_ledger_path(args.ledger);
   const ledger::Status key_status = ledger::resolve_verifier(path, args.key, key);
-  if (!key_status.ok() && !key_status.IsNotFound()) throw InputError(key_status.message());
-  ledger::Options options;
-  options.read_only = true;
-  options.create_if_missing = false;
-  std::unique_ptr<ledger::Ledger> ledger;
-  const ledger::Status status = ledger::Ledger::Open(path, options, &ledger);
-  if (!status.ok()) throw InputError(status.message());
-  return ledger;
+  if (!key_status.ok() && !key_status.IsNotFound()) fail(key_status);
+  return open_existing(path);
 }
 
 // Reads a checkpoint, checks its signature (when a log key is known) and that this
@@ -49,8 +44,8 @@ std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
 ledger::SignedCheckpoint checked_checkpoint(ledger::Ledger& ledger, const std::string& file,
                                             const ledger::note::Verifier* key) {
   ledger::SignedCheckpoint checkpoint;
-  ledger::Status status = ledger::read_checkpoint_file(file, &checkpoint);
-  if (!status.ok()) throw InputError(status.message());
+  fail_unless_ok(ledger::read_checkpoint_file(file, &checkpoint));
+  ledger::Status status;
   if (key != nullptr) {
     status = ledger::check_log_signature(checkpoint, *key, file);
     if (!status.ok()) cannot_prove(status.message());
@@ -122,9 +117,8 @@ void run_consistency(const ProveArgs& args) {
 
 void add_prove(CLI::App& app) {
   auto args = std::make_shared<ProveArgs>();
-  CLI::App* command = app.add_subcommand(
-      "prove", "RFC 9162 inclusion and consistency proofs against signed checkpoints");
-  command->require_subcommand(1);
+  CLI::App* command = add_command_group(
+      app, "prove", "RFC 9162 inclusion and consistency proofs against signed checkpoints");
   CLI::App* inclusion = command->add_subcommand(
       "inclusion",
       "The inclusion proof of an entry in the tree a checkpoint signs (exit 1 if "

@@ -36,7 +36,6 @@ struct RunArgs {
   RunFlags flags;
   bool force = false;
   std::string ledger;
-  std::string key;  // signing key (--key); protected from the agents like the ledger
   std::string workdir;
   bool json = false;
   std::string executor = "local";
@@ -97,7 +96,8 @@ void run_run(const RunArgs& args) {
   ledger::Options ledger_options;
   ledger_options.create_if_missing = false;
   const std::string ledger_path = ledger::resolve_ledger_path(args.ledger);
-  std::unique_ptr<ledger::Ledger> ledger = open_for_append(ledger_path, args.key, ledger_options);
+  std::unique_ptr<ledger::Ledger> ledger =
+      open_for_append(ledger_path, args.flags.key, ledger_options);
   claims::ClaimRegistry registry(*ledger);
   const std::vector<claims::RegisteredClaim> registered = selected_claims(registry, args);
   if (registered.empty()) {
@@ -128,8 +128,7 @@ void run_run(const RunArgs& args) {
 
   orchestrator::RunOptions options;
   // The signing key, wherever --key or $PROOFLINE_KEY puts it, is out of every agent's reach.
-  apply_run_flags(args.flags, ledger_path, {ledger::resolve_key_path(ledger_path, args.key)},
-                  &options);
+  apply_run_flags(args.flags, ledger_path, &options);
   options.force = args.force;
   options.run_directory = run_directory.path;
   options.keep_run_directory = run_directory.keep;
@@ -206,7 +205,6 @@ void add_run(CLI::App& app) {
   add_run_flags(*command, &args->flags);
   command->add_flag("--force", args->force, "Run jobs whose exact inputs already have a verdict");
   add_ledger_option(*command, &args->ledger);
-  add_signing_key_option(*command, &args->key);
   command->add_option("--workdir", args->workdir,
                       "Keep the job directories under this directory (default: a temporary "
                       "directory, removed after the run)");

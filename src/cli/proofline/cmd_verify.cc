@@ -11,6 +11,7 @@
 #include "ledger/ledger.h"
 #include "ledger/signing.h"
 #include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
 #include "src/common/input_error.h"
 
 namespace proofline::cli {
@@ -87,14 +88,14 @@ void run_verify(const VerifyArgs& args) {
   std::optional<ledger::TreeHead> expected;
   if (!args.head.empty()) expected = parse_head_option(args.head);
   const std::string path = ledger::resolve_ledger_path(args.ledger);
-  ledger::Options options;
-  options.read_only = true;
-  options.create_if_missing = false;
+  ledger::Options options = reader_options();
   std::shared_ptr<const ledger::note::Verifier> key;
   ledger::Status key_status = ledger::resolve_verifier(path, args.key, &key);
   if (!key_status.ok() && !(key_status.IsNotFound() && args.checkpoint.empty())) {
-    throw InputError(key_status.message() +
-                     (args.checkpoint.empty() ? "" : " (--checkpoint needs the log's --key VKEY)"));
+    fail(key_status.IsNotFound()
+             ? ledger::Status::NotFound(key_status.message() +
+                                        " (--checkpoint needs the log's --key VKEY)")
+             : key_status);
   }
   options.verifier = key;
   ledger::VerifyReport report;
@@ -102,13 +103,13 @@ void run_verify(const VerifyArgs& args) {
     if (expected) throw InputError("verify: expected --head or --checkpoint, not both");
     ledger::SignedCheckpoint checkpoint;
     ledger::Status status = ledger::read_checkpoint_file(args.checkpoint, &checkpoint);
-    if (!status.ok()) throw InputError(status.message());
+    fail_unless_ok(status);
     status = ledger::check_log_signature(checkpoint, *key, args.checkpoint);
     for (const std::string& witness_path : args.witnesses) {
       if (!status.ok()) break;
       ledger::note::Verifier witness;
       const ledger::Status read = ledger::note::read_verifier_file(witness_path, &witness);
-      if (!read.ok()) throw InputError(read.message());
+      fail_unless_ok(read);
       const ledger::note::Check check = ledger::note::check(checkpoint.note, witness);
       if (check != ledger::note::Check::kVerified) {
         status = ledger::Status::Corruption(args.checkpoint + ": " +
@@ -126,12 +127,12 @@ void run_verify(const VerifyArgs& args) {
   }
   std::unique_ptr<ledger::Ledger> ledger;
   ledger::Status status = ledger::Ledger::Open(path, options, &ledger);
-  if (!status.ok() && !status.IsCorruption()) throw InputError(status.message());
+  if (!status.ok() && !status.IsCorruption()) fail(status);
   if (status.ok()) {
     report = ledger->Verify(expected);
     status = report.status;
   }
-  if (!status.ok() && !status.IsCorruption()) throw InputError(status.message());
+  if (!status.ok() && !status.IsCorruption()) fail(status);
   finish(args, path, report, status, expected);
 }
 

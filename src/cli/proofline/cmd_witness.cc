@@ -1,6 +1,7 @@
 // proofline witness cosign: cosign a log's checkpoint only if consistent with the
 // last one this witness cosigned (ledger/witness.h).
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -27,7 +28,7 @@ struct WitnessArgs {
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read");
+  if (!in) throw_os_error(path + ": cannot read", errno);
   std::ostringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
@@ -44,7 +45,7 @@ void run_cosign(const WitnessArgs& args) {
     status = ledger::parse_proof(read_text(args.proof), args.proof, &proof);
     request.proof = proof;
   }
-  if (!status.ok()) throw InputError(status.message());
+  fail_unless_ok(status);
   request.state_dir = args.state;
   request.timestamp =
       static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::seconds>(
@@ -60,8 +61,7 @@ void run_cosign(const WitnessArgs& args) {
 
 void add_witness(CLI::App& app) {
   auto args = std::make_shared<WitnessArgs>();
-  CLI::App* command = app.add_subcommand("witness", "A witness of a log's checkpoints");
-  command->require_subcommand(1);
+  CLI::App* command = add_command_group(app, "witness", "A witness of a log's checkpoints");
   CLI::App* cosign = command->add_subcommand(
       "cosign",
       "Cosign CHECKPOINT if it is the first of its origin, or --proof shows it consistent with "

@@ -2,8 +2,10 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <stdexcept>
 
 #include "ledger/signing.h"
+#include "ledger/status_error.h"
 #include "src/cli/command_registry.h"
 #include "src/common/input_error.h"
 
@@ -22,7 +24,7 @@ std::unique_ptr<ledger::Ledger> open_for_append(const std::string& ledger_path,
   std::string generated;
   const ledger::Status status =
       ledger::open_signed(ledger_path, key_flag, options, &ledger, &generated);
-  if (!status.ok()) throw InputError(status.message());
+  fail_unless_ok(status);
   if (!generated.empty()) {
     std::cerr << "proofline: new signing key " << generated << " (verifier key " << ledger_path
               << ".vkey): publish the .vkey, keep the .key secret\n";
@@ -31,9 +33,46 @@ std::unique_ptr<ledger::Ledger> open_for_append(const std::string& ledger_path,
 }
 
 void fail(const ledger::Status& status, const std::string& prefix) {
-  if (!status.IsCorruption()) throw InputError(status.message());
-  std::cerr << "proofline: " << prefix << status.message() << "\n";
-  throw Exit{kExitNegative};
+  using Code = ledger::Status::Code;
+  switch (status.code()) {
+    case Code::kCorruption:
+      std::cerr << "proofline: " << prefix << status.message() << "\n";
+      throw Exit{kExitNegative};
+    case Code::kNotFound:
+    case Code::kInvalidArgument:
+    case Code::kNotSupported:
+      throw InputError(prefix + status.message());
+    case Code::kIoError:
+    case Code::kConflict:
+      throw EnvironmentError(prefix + status.message());
+    case Code::kOk:
+      break;
+  }
+  throw std::logic_error("fail() called with " + status.ToString());
+}
+
+void fail_unless_ok(const ledger::Status& status) {
+  if (!status.ok()) fail(status);
+}
+
+void convert_status_error(const std::exception& error) {
+  if (const auto* carried = dynamic_cast<const ledger::StatusError*>(&error)) {
+    fail(carried->status());
+  }
+}
+
+ledger::Options reader_options() {
+  ledger::Options options;
+  options.read_only = true;
+  options.create_if_missing = false;
+  return options;
+}
+
+std::unique_ptr<ledger::Ledger> open_existing(const std::string& ledger_path,
+                                              const ledger::Options& options) {
+  std::unique_ptr<ledger::Ledger> ledger;
+  fail_unless_ok(ledger::Ledger::Open(ledger_path, options, &ledger));
+  return ledger;
 }
 
 void add_unverified_option(CLI::App& command, bool* unverified) {
@@ -43,18 +82,14 @@ void add_unverified_option(CLI::App& command, bool* unverified) {
 
 std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bool unverified,
                                               std::string* checkpoint_note) {
-  ledger::Options options;
-  options.read_only = true;
-  options.create_if_missing = false;
+  ledger::Options options = reader_options();
   std::shared_ptr<const ledger::note::Verifier> key;
-  ledger::Status key_status = ledger::resolve_verifier(ledger_path, "", &key);
-  if (!key_status.ok() && !key_status.IsNotFound()) throw InputError(key_status.message());
+  const ledger::Status key_status = ledger::resolve_verifier(ledger_path, "", &key);
+  if (!key_status.ok() && !key_status.IsNotFound()) fail(key_status);
   options.verifier = key;
-  std::unique_ptr<ledger::Ledger> ledger;
-  ledger::Status status = ledger::Ledger::Open(ledger_path, options, &ledger);
-  if (!status.ok()) throw InputError(status.message());
+  std::unique_ptr<ledger::Ledger> ledger = open_existing(ledger_path, options);
   ledger::StoredCheckpoint latest;
-  status = key ? ledger->CheckLatestCheckpoint(&latest) : key_status;
+  const ledger::Status status = key ? ledger->CheckLatestCheckpoint(&latest) : key_status;
   if (checkpoint_note != nullptr) *checkpoint_note = status.ok() ? latest.note : "";
   if (!status.ok() && !unverified) {
     std::cerr << "proofline: " << status.message()

@@ -2,6 +2,7 @@
 // How commands open the ledger once it is signed: writers with the
 // log's signing key, readers only after the cheap check of its latest checkpoint.
 
+#include <exception>
 #include <memory>
 #include <string>
 
@@ -18,15 +19,37 @@ void add_signing_key_option(CLI::App& command, std::string* key);
 
 /// Opens the ledger to append, every append signed by its key (ledger/signing.h:
 /// a new ledger gets LEDGER.key and LEDGER.vkey, which is said on stderr).
-/// Throws InputError on failure.
+/// fail()s when it cannot.
 std::unique_ptr<ledger::Ledger> open_for_append(const std::string& ledger_path,
                                                 const std::string& key_flag,
                                                 ledger::Options options);
 
-/// Ends a command on a failed status: a Corruption (a negative result: tampering, a
-/// bad signature, a refused cosignature) is printed after `prefix` and exits 1;
-/// anything else is bad input (InputError, exit 2).
+/// The one place a ledger Status becomes an exit status (README "Exit status"):
+///   kCorruption (tampering, a damaged file, a bad signature, a refused
+///       cosignature): `prefix` and the message are printed, exit 1;
+///   kNotFound, kInvalidArgument, kNotSupported (no ledger there, not a ledger, a
+///       wrong argument): bad input, InputError, exit 2;
+///   kIoError (a full disk, EIO, a permission, a read-only file or directory, a busy
+///       timeout) and kConflict (another writer changed the ledger first; running
+///       again decides on what it wrote): the environment, EnvironmentError, exit 4;
+///   kOk: calling fail() without a failure is a bug, exit 3.
 [[noreturn]] void fail(const ledger::Status& status, const std::string& prefix = "");
+
+/// fail()s unless `status` is OK.
+void fail_unless_ok(const ledger::Status& status);
+
+/// For run_program (command_registry.h): a ledger::StatusError a command let out
+/// (the run loop, the claim registry) ends the program as fail() would; any other
+/// exception is left as it is.
+void convert_status_error(const std::exception& error);
+
+/// Options of a reader: read-only, never creating the file.
+ledger::Options reader_options();
+
+/// Opens the existing ledger at `ledger_path` with `options` (default: a reader's),
+/// fail()ing when it cannot: no file is bad input, a damaged one exits 1.
+std::unique_ptr<ledger::Ledger> open_existing(const std::string& ledger_path,
+                                              const ledger::Options& options = reader_options());
 
 /// Adds `--unverified`: read the ledger even if its latest checkpoint does not check out.
 void add_unverified_option(CLI::App& command, bool* unverified);

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "ledger/signing.h"
+#include "src/cli/proofline/ledger_access.h"
+
 namespace proofline::cli {
 namespace {
 
@@ -52,10 +55,10 @@ void add_run_flags(CLI::App& command, RunFlags* flags) {
       .add_option("--file-size-limit", flags->file_size_limit,
                   "Largest file an agent may write, e.g. 1G; 0 = unlimited (default 1G)")
       ->transform(CLI::AsSizeValue(false));
+  add_signing_key_option(command, &flags->key);
 }
 
 void apply_run_flags(const RunFlags& flags, const std::string& ledger_path,
-                     const std::vector<std::string>& extra_protected,
                      orchestrator::RunOptions* options) {
   options->jobs = flags.jobs;
   options->timeout = std::chrono::milliseconds(
@@ -68,7 +71,7 @@ void apply_run_flags(const RunFlags& flags, const std::string& ledger_path,
   // The signing key, wherever it is (the second integrity issue's --key, $PROOFLINE_KEY).
   if (const char* key = std::getenv("PROOFLINE_KEY"); key && *key)
     options->protected_paths.push_back(key);
-  for (const std::string& path : extra_protected) options->protected_paths.push_back(path);
+  options->protected_paths.push_back(ledger::resolve_key_path(ledger_path, flags.key));
 }
 
 }  // namespace proofline::cli
