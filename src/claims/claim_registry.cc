@@ -22,15 +22,19 @@ std::string absolute_path(const std::string& path) {
   return (error ? fs::path(path) : absolute).lexically_normal().string();
 }
 
-// A stored version is trusted only as far as its hash matches its document.
-RegisteredVersion version_from_entry(const ledger::Entry& entry) {
+// A stored version is trusted only as far as its hash matches its document; one
+// that does not is a damaged ledger `file` (a Corruption naming the entry).
+RegisteredVersion version_from_entry(const ledger::Entry& entry, const std::string& file) {
   const std::string where =
-      "ledger entry " + std::to_string(entry.seq) + " (claim \"" + entry.claim_id + "\")";
+      file + ": ledger entry " + std::to_string(entry.seq) + " (claim \"" + entry.claim_id + "\")";
+  auto damaged = [&](const std::string& what) {
+    return ledger::StatusError(ledger::Status::Corruption(where + ": " + what, entry.seq));
+  };
   json payload;
   try {
     payload = entry.payload_json();
   } catch (const json::exception& error) {
-    throw InputError(where + ": expected a JSON payload, found unparsable text");
+    throw damaged("expected a JSON payload, found unparsable text");
   }
   RegisteredVersion version;
   try {
@@ -41,11 +45,11 @@ RegisteredVersion version_from_entry(const ledger::Entry& entry) {
     version.reason = payload.value("reason", std::string());
     version.previous_hash = payload.value("previous_hash", std::string());
   } catch (const json::exception& error) {
-    throw InputError(where + ": expected a claim payload, found " + payload.dump());
+    throw damaged("expected a claim payload, found " + payload.dump());
   }
   if (sha256_hex(canonical_json(version.document)) != version.hash) {
-    throw InputError(where + ": expected the stored hash " + version.hash +
-                     " to match the stored document, found a different digest");
+    throw damaged("expected the stored hash " + version.hash +
+                  " to match the stored document, found a different digest");
   }
   version.seq = entry.seq;
   version.time = entry.time;
@@ -56,7 +60,7 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
                                                    std::vector<std::string>* order,
                                                    const std::optional<std::string>& only) {
   std::map<std::string, RegisteredClaim> claims;
-  std::optional<InputError> failure;
+  std::optional<ledger::StatusError> failure;
   throw_unless_ok(ledger.ForEach(
       [&](const ledger::Entry& entry) {
         if (entry.kind != ledger::EntryKind::kClaimRegistered &&
@@ -64,14 +68,14 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
           return true;
         }
         try {
-          RegisteredVersion version = version_from_entry(entry);
+          RegisteredVersion version = version_from_entry(entry, ledger.path());
           auto [it, inserted] = claims.try_emplace(entry.claim_id);
           if (inserted) {
             it->second.id = entry.claim_id;
             if (order) order->push_back(entry.claim_id);
           }
           it->second.versions.push_back(std::move(version));
-        } catch (const InputError& error) {
+        } catch (const ledger::StatusError& error) {
           failure = error;
           return false;
         }

@@ -4,9 +4,9 @@
 
 #include <cctype>
 #include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <thread>
 #include <tuple>
 
@@ -121,7 +121,8 @@ void LocalExecutor::start(const ExecutorJob& given) {
   std::string model_bytes;
   try {
     model_bytes = read_whole_file(job.model_path);
-  } catch (const InputError& failure) {
+  } catch (const std::runtime_error& failure) {
+    // Gone (InputError) or unreadable (EnvironmentError): this job's ERROR alone.
     return refuse(std::string("the model is gone since planning: ") + failure.what());
   }
   const std::string model_sha256 = sha256_hex(model_bytes);

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "ledger/status_error.h"
 #include "models/default_model.h"
 #include "src/common/input_error.h"
 #include "src/common/sha256.h"
@@ -15,7 +16,8 @@ namespace fs = std::filesystem;
 // Nothing for a record whose verdict or role is not a known name (claims/verdict.h
 // throws other_error for those): such a record never counted for any job, and
 // verify names the entry that should not be there.
-std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry) {
+std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry,
+                                                  const std::string& file) {
   RecordedVerdict verdict;
   verdict.claim_id = entry.claim_id;
   verdict.seq = entry.seq;
@@ -24,8 +26,11 @@ std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry) {
   } catch (const nlohmann::json::other_error&) {
     return std::nullopt;
   } catch (const nlohmann::json::exception& error) {
-    throw InputError("ledger entry " + std::to_string(entry.seq) + " (verdict of claim \"" +
-                     entry.claim_id + "\"): expected a verdict record, found " + error.what());
+    // The ledger is damaged there (verify names the entry too): exit 1, not bad input.
+    throw ledger::StatusError(ledger::Status::Corruption(
+        file + ": ledger entry " + std::to_string(entry.seq) + " (verdict of claim \"" +
+            entry.claim_id + "\"): expected a verdict record, found " + error.what(),
+        entry.seq));
   }
   return verdict;
 }
@@ -35,12 +40,14 @@ std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry) {
 LedgerContents read_ledger_contents(ledger::Ledger& ledger) {
   LedgerContents contents;
   contents.claims = claims::ClaimRegistry(ledger).all();
-  std::optional<InputError> failure;
+  std::optional<ledger::StatusError> failure;
   claims::throw_unless_ok(ledger.ForEach([&](const ledger::Entry& entry) {
     if (entry.kind != ledger::EntryKind::kVerdict) return true;
     try {
-      if (auto verdict = verdict_from_entry(entry)) contents.verdicts.push_back(*verdict);
-    } catch (const InputError& error) {
+      if (auto verdict = verdict_from_entry(entry, ledger.path())) {
+        contents.verdicts.push_back(*verdict);
+      }
+    } catch (const ledger::StatusError& error) {
       failure = error;
       return false;
     }

@@ -220,5 +220,25 @@ TEST(LedgerExitStatus, ASlurmRunWithoutSbatchOnPathExits4NamingIt) {
   EXPECT_FALSE(fs::exists(dir.file("proofline-spool")));
 }
 
+// A stored claim whose document no longer matches its hash (edited with the
+// append-only trigger dropped and put back, so the schema still checks) is a damaged
+// ledger: exit 1 naming the file and the entry, as verify finds too, not bad input.
+TEST(LedgerExitStatus, AStoredClaimEditedInTheLedgerExits1NamingTheEntry) {
+  ScratchDirectory dir;
+  prepare_claim(dir);
+  ASSERT_EQ(proofline(dir, "register grows.json --ledger l.db").status, 0);
+  const Outcome edit = shell(
+      dir,
+      "python3 -c \"import sqlite3; c = sqlite3.connect('l.db'); t = c.execute(\\\"SELECT sql "
+      "FROM sqlite_master WHERE name = 'entries_no_update'\\\").fetchone()[0]; c.execute('DROP "
+      "TRIGGER entries_no_update'); c.execute(\\\"UPDATE entries SET payload = replace(payload, "
+      "'gain >= 2', 'gain >= 1') WHERE seq = 0\\\"); c.execute(t); c.commit()\"");
+  ASSERT_EQ(edit.status, 0) << edit.err;
+  const Outcome run = proofline(dir, "status --ledger l.db");
+  EXPECT_EQ(run.status, 1) << run.err;
+  expect_one_line_naming(run, "l.db: ledger entry 0 (claim \"grows\"): expected the stored hash");
+  EXPECT_EQ(proofline(dir, "verify --ledger l.db").status, 1);
+}
+
 }  // namespace
 }  // namespace proofline::cli_test
