@@ -24,21 +24,11 @@ void run_export(const ExportArgs& args) {
   const std::string path = ledger::resolve_ledger_path(args.ledger);
   std::shared_ptr<const ledger::note::Verifier> key;
   fail_unless_ok(ledger::resolve_verifier(path, args.key, &key));
-  ledger::SignedCheckpoint checkpoint;
-  fail_unless_ok(ledger::read_checkpoint_file(args.checkpoint, &checkpoint));
-  ledger::Status status = ledger::check_log_signature(checkpoint, *key, args.checkpoint);
-  if (!status.ok()) fail(ledger::Status::Corruption(status.message()));
   std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
-  ledger::TreeHead head;
-  status = ledger->HeadAt(checkpoint.body.size, &head);
-  if (status.ok() && head.root != checkpoint.body.root) {
-    status = ledger::Status::Corruption(path + ": its tree at size " + std::to_string(head.size) +
-                                        " is not the one " + args.checkpoint + " signs");
-  }
+  const ledger::SignedCheckpoint checkpoint =
+      checked_checkpoint(*ledger, args.checkpoint, key.get());
   ledger::tiles::ExportReport report;
-  if (status.ok())
-    status = ledger::tiles::export_tiles(*ledger, checkpoint, args.directory, &report);
-  if (!status.ok()) fail(status);
+  fail_unless_ok(ledger::tiles::export_tiles(*ledger, checkpoint, args.directory, &report));
   std::cout << args.directory << ": " << checkpoint.body.size << " entries in " << report.bundles
             << " entry bundles and " << report.tiles << " hash tiles (c2sp.org/tlog-tiles)\n";
 }

@@ -27,8 +27,7 @@ struct ProveArgs {
 };
 
 [[noreturn]] void cannot_prove(const std::string& message) {
-  std::cerr << "proofline: " << message << "\n";
-  throw Exit{kExitNegative};
+  fail(ledger::Status::Corruption(message));
 }
 
 std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
@@ -37,28 +36,6 @@ std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
   const ledger::Status key_status = ledger::resolve_verifier(path, args.key, key);
   if (!key_status.ok() && !key_status.IsNotFound()) fail(key_status);
   return open_existing(path);
-}
-
-// Reads a checkpoint, checks its signature (when a log key is known) and that this
-// ledger's tree at its size has its root.
-ledger::SignedCheckpoint checked_checkpoint(ledger::Ledger& ledger, const std::string& file,
-                                            const ledger::note::Verifier* key) {
-  ledger::SignedCheckpoint checkpoint;
-  fail_unless_ok(ledger::read_checkpoint_file(file, &checkpoint));
-  ledger::Status status;
-  if (key != nullptr) {
-    status = ledger::check_log_signature(checkpoint, *key, file);
-    if (!status.ok()) cannot_prove(status.message());
-  }
-  ledger::TreeHead head;
-  status = ledger.HeadAt(checkpoint.body.size, &head);
-  if (!status.ok()) cannot_prove(status.message() + ": cannot prove anything about " + file);
-  if (head.root != checkpoint.body.root) {
-    cannot_prove(ledger.path() + ": holds a different history: its tree at size " +
-                 std::to_string(head.size) + " has root " + to_hex(head.root) + ", " + file +
-                 " says " + to_hex(checkpoint.body.root));
-  }
-  return checkpoint;
 }
 
 void run_inclusion(const ProveArgs& args) {

@@ -99,4 +99,27 @@ std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bo
   return ledger;
 }
 
+ledger::SignedCheckpoint checked_checkpoint(ledger::Ledger& ledger, const std::string& file,
+                                            const ledger::note::Verifier* key) {
+  ledger::SignedCheckpoint checkpoint;
+  fail_unless_ok(ledger::read_checkpoint_file(file, &checkpoint));
+  ledger::Status status;
+  if (key != nullptr) {
+    status = ledger::check_log_signature(checkpoint, *key, file);
+    if (!status.ok()) fail(ledger::Status::Corruption(status.message()));
+  }
+  ledger::TreeHead head;
+  status = ledger.HeadAt(checkpoint.body.size, &head);
+  if (!status.ok()) {
+    fail(ledger::Status::Corruption(status.message() + ": cannot prove anything about " + file));
+  }
+  if (head.root != checkpoint.body.root) {
+    fail(ledger::Status::Corruption(ledger.path() +
+                                    ": holds a different history: its tree at size " +
+                                    std::to_string(head.size) + " has root " + to_hex(head.root) +
+                                    ", " + file + " says " + to_hex(checkpoint.body.root)));
+  }
+  return checkpoint;
+}
+
 }  // namespace proofline::cli

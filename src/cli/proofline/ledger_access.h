@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "ledger/checkpoint.h"
 #include "ledger/ledger.h"
 
 namespace CLI {
@@ -59,5 +60,11 @@ void add_unverified_option(CLI::App& command, bool* unverified);
 /// *checkpoint_note receives the latest checkpoint (empty when none).
 std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bool unverified,
                                               std::string* checkpoint_note = nullptr);
+
+/// Reads the checkpoint `file` (unreadable or malformed: bad input, exit 2) and
+/// checks its signature under `key` (when one is known) and that `ledger`'s tree at
+/// its size has its root; otherwise says why and exits 1, as for a Corruption.
+ledger::SignedCheckpoint checked_checkpoint(ledger::Ledger& ledger, const std::string& file,
+                                            const ledger::note::Verifier* key);
 
 }  // namespace proofline::cli
