@@ -23,37 +23,19 @@ struct ExportArgs {
 void run_export(const ExportArgs& args) {
   const std::string path = ledger::resolve_ledger_path(args.ledger);
   std::shared_ptr<const ledger::note::Verifier> key;
-  ledger::Status status = ledger::resolve_verifier(path, args.key, &key);
-  if (!status.ok()) throw InputError(status.message());
-  ledger::SignedCheckpoint checkpoint;
-  status = ledger::read_checkpoint_file(args.checkpoint, &checkpoint);
-  if (!status.ok()) throw InputError(status.message());
-  status = ledger::check_log_signature(checkpoint, *key, args.checkpoint);
-  if (!status.ok()) fail(ledger::Status::Corruption(status.message()));
-  ledger::Options options;
-  options.read_only = true;
-  options.create_if_missing = false;
-  std::unique_ptr<ledger::Ledger> ledger;
-  status = ledger::Ledger::Open(path, options, &ledger);
-  if (!status.ok()) throw InputError(status.message());
-  ledger::TreeHead head;
-  status = ledger->HeadAt(checkpoint.body.size, &head);
-  if (status.ok() && head.root != checkpoint.body.root) {
-    status = ledger::Status::Corruption(path + ": its tree at size " + std::to_string(head.size) +
-                                        " is not the one " + args.checkpoint + " signs");
-  }
+  fail_unless_ok(ledger::resolve_verifier(path, args.key, &key));
+  std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
+  const ledger::SignedCheckpoint checkpoint =
+      checked_checkpoint(*ledger, args.checkpoint, key.get());
   ledger::tiles::ExportReport report;
-  if (status.ok())
-    status = ledger::tiles::export_tiles(*ledger, checkpoint, args.directory, &report);
-  if (!status.ok()) fail(status);
+  fail_unless_ok(ledger::tiles::export_tiles(*ledger, checkpoint, args.directory, &report));
   std::cout << args.directory << ": " << checkpoint.body.size << " entries in " << report.bundles
             << " entry bundles and " << report.tiles << " hash tiles (c2sp.org/tlog-tiles)\n";
 }
 
 void add_export(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
-  CLI::App* command = app.add_subcommand("export", "Export the ledger for static serving");
-  command->require_subcommand(1);
+  CLI::App* command = add_command_group(app, "export", "Export the ledger for static serving");
   CLI::App* tiles = command->add_subcommand(
       "tiles",
       "Write DIR/checkpoint, DIR/tile/L/N (height 8), DIR/tile/entries/N and DIR/payload/N for "

@@ -9,6 +9,7 @@
 #include "ledger/merkle.h"
 #include "ledger/signing.h"
 #include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_access.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
 
@@ -26,44 +27,15 @@ struct ProveArgs {
 };
 
 [[noreturn]] void cannot_prove(const std::string& message) {
-  std::cerr << "proofline: " << message << "\n";
-  throw Exit{kExitNegative};
+  fail(ledger::Status::Corruption(message));
 }
 
 std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
                                             std::shared_ptr<const ledger::note::Verifier>* key) {
   const std::string path = ledger::resolve_ledger_path(args.ledger);
   const ledger::Status key_status = ledger::resolve_verifier(path, args.key, key);
-  if (!key_status.ok() && !key_status.IsNotFound()) throw InputError(key_status.message());
-  ledger::Options options;
-  options.read_only = true;
-  options.create_if_missing = false;
-  std::unique_ptr<ledger::Ledger> ledger;
-  const ledger::Status status = ledger::Ledger::Open(path, options, &ledger);
-  if (!status.ok()) throw InputError(status.message());
-  return ledger;
-}
-
-// Reads a checkpoint, checks its signature (when a log key is known) and that this
-// ledger's tree at its size has its root.
-ledger::SignedCheckpoint checked_checkpoint(ledger::Ledger& ledger, const std::string& file,
-                                            const ledger::note::Verifier* key) {
-  ledger::SignedCheckpoint checkpoint;
-  ledger::Status status = ledger::read_checkpoint_file(file, &checkpoint);
-  if (!status.ok()) throw InputError(status.message());
-  if (key != nullptr) {
-    status = ledger::check_log_signature(checkpoint, *key, file);
-    if (!status.ok()) cannot_prove(status.message());
-  }
-  ledger::TreeHead head;
-  status = ledger.HeadAt(checkpoint.body.size, &head);
-  if (!status.ok()) cannot_prove(status.message() + ": cannot prove anything about " + file);
-  if (head.root != checkpoint.body.root) {
-    cannot_prove(ledger.path() + ": holds a different history: its tree at size " +
-                 std::to_string(head.size) + " has root " + to_hex(head.root) + ", " + file +
-                 " says " + to_hex(checkpoint.body.root));
-  }
-  return checkpoint;
+  if (!key_status.ok() && !key_status.IsNotFound()) fail(key_status);
+  return open_existing(path);
 }
 
 void run_inclusion(const ProveArgs& args) {
@@ -122,9 +94,8 @@ void run_consistency(const ProveArgs& args) {
 
 void add_prove(CLI::App& app) {
   auto args = std::make_shared<ProveArgs>();
-  CLI::App* command = app.add_subcommand(
-      "prove", "RFC 9162 inclusion and consistency proofs against signed checkpoints");
-  command->require_subcommand(1);
+  CLI::App* command = add_command_group(
+      app, "prove", "RFC 9162 inclusion and consistency proofs against signed checkpoints");
   CLI::App* inclusion = command->add_subcommand(
       "inclusion",
       "The inclusion proof of an entry in the tree a checkpoint signs (exit 1 if "
