@@ -13,12 +13,7 @@ namespace proofline::agents {
 namespace {
 
 Measurement measure(const Job& job) {
-  std::vector<ffsm::MassLaw> laws;
-  const std::vector<std::string> law_names = job.string_list_param("mass_laws");
-  for (std::size_t i = 0; i < law_names.size(); ++i) {
-    laws.push_back(
-        ffsm_path::parse_law(law_names[i], job, "$.params.mass_laws[" + std::to_string(i) + "]"));
-  }
+  const std::vector<ffsm::MassLaw> laws = ffsm_path::mass_laws_param(job, "mass_laws");
   const std::vector<double> base_masses = job.positive_list_param("base_masses");
   const JointAngles q_ref = job.standoff_param("standoff");
   const std::vector<double> alphas = job.positive_list_param("alpha");
@@ -27,10 +22,7 @@ Measurement measure(const Job& job) {
   Measurement out;
   for (ffsm::MassLaw law : laws) {
     for (double base_mass : base_masses) {
-      ffsm::ScalingFamily family;
-      family.mass_law = law;
-      family.options = ffsm_path::scale_options(job);
-      family.options.base_mass = base_mass;
+      const ffsm::ScalingFamily family = ffsm_path::family_with_base_mass(job, law, base_mass);
       const LegMeasurement leg = ffsm_path::fixed_bend(model, family, alphas, q_ref);
       nlohmann::json metrics = nlohmann::json::object();
       add_leg_metrics(metrics, leg, "");

@@ -165,17 +165,11 @@ Measurement measure_mujoco(const Job& job, const Grid& grid) {
 }
 
 Measurement measure(const Job& job) {
-  std::vector<ffsm::MassLaw> laws;
-  const std::vector<std::string> law_names = job.string_list_param("mass_laws");
   const std::string engine = job.string_param("engine", "ffsm");
   if (engine != "ffsm" && engine != "mujoco") {
-    throw InputError(job.origin() + ": $.params.engine: expected \"ffsm\" or \"mujoco\", found \"" +
-                     engine + "\"");
+    job.fail_param("engine", "expected \"ffsm\" or \"mujoco\", found \"" + engine + "\"");
   }
-  for (std::size_t i = 0; i < law_names.size(); ++i) {
-    laws.push_back(
-        ffsm_path::parse_law(law_names[i], job, "$.params.mass_laws[" + std::to_string(i) + "]"));
-  }
+  const std::vector<ffsm::MassLaw> laws = ffsm_path::mass_laws_param(job, "mass_laws");
   const std::vector<double> base_masses = job.positive_list_param("base_masses");
   const std::vector<JointAngles> standoffs = job.standoff_list_param("standoffs");
   const std::vector<double> alphas = job.positive_list_param("alpha");
@@ -191,10 +185,7 @@ Measurement measure(const Job& job) {
   Mechanism held(alphas.size());
   for (ffsm::MassLaw law : laws) {
     for (double base_mass : base_masses) {
-      ffsm::ScalingFamily family;
-      family.mass_law = law;
-      family.options = ffsm_path::scale_options(job);
-      family.options.base_mass = base_mass;
+      const ffsm::ScalingFamily family = ffsm_path::family_with_base_mass(job, law, base_mass);
       for (const JointAngles& standoff : standoffs) {
         for (Leg leg_kind : {Leg::kFixedBend, Leg::kFixedStandoff}) {
           const LegMeasurement leg =

@@ -16,8 +16,7 @@ Measurement measure(const Job& job) {
   std::vector<Leg> legs;
   const std::vector<std::string> leg_names = job.string_list_param("legs");
   for (std::size_t i = 0; i < leg_names.size(); ++i) {
-    legs.push_back(
-        parse_leg(leg_names[i], job.origin(), "$.params.legs[" + std::to_string(i) + "]"));
+    legs.push_back(parse_leg(leg_names[i], job.origin(), job.param_path("legs").index(i)));
   }
   const std::vector<JointAngles> standoffs = job.standoff_list_param("standoffs");
   const std::vector<double> alphas = job.positive_list_param("alpha");

@@ -21,7 +21,6 @@ add_library(proofline_ledger
   sqlite_statement.cc
   subtrees.cc
   tiles.cc
-  utc_time.cc
   witness.cc
 )
 target_include_directories(proofline_ledger

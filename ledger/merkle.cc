@@ -1,8 +1,5 @@
 #include "ledger/merkle.h"
 
-#include <openssl/evp.h>
-
-#include <stdexcept>
 #include <string>
 
 namespace proofline::ledger::merkle {
@@ -54,54 +51,16 @@ void append_subproof(std::size_t m, const Hash* first, std::size_t count, bool c
   }
 }
 
-// SHA-256 of prefix ‖ a ‖ b with the algorithm fetched once and the context reused:
-// OpenSSL 3 re-fetches (under a lock) on every EVP_DigestInit_ex(EVP_sha256()),
-// which would dominate verify's two hashes per entry.
-class Hasher {
- public:
-  Hasher() : sha256_(EVP_MD_fetch(nullptr, "SHA256", nullptr)), context_(EVP_MD_CTX_new()) {
-    if (sha256_ == nullptr || context_ == nullptr) {
-      throw std::runtime_error("OpenSSL: cannot set up SHA-256");
-    }
-  }
-  Hasher(const Hasher&) = delete;
-  Hasher& operator=(const Hasher&) = delete;
-  ~Hasher() {
-    EVP_MD_CTX_free(context_);
-    EVP_MD_free(sha256_);
-  }
-
-  Hash Digest(std::uint8_t prefix, std::string_view a, std::string_view b) {
-    Hash digest{};
-    unsigned int length = 0;
-    if (EVP_DigestInit_ex2(context_, sha256_, nullptr) != 1 ||
-        EVP_DigestUpdate(context_, &prefix, 1) != 1 ||
-        (!a.empty() && EVP_DigestUpdate(context_, a.data(), a.size()) != 1) ||
-        (!b.empty() && EVP_DigestUpdate(context_, b.data(), b.size()) != 1) ||
-        EVP_DigestFinal_ex(context_, digest.data(), &length) != 1 || length != digest.size()) {
-      throw std::runtime_error("OpenSSL: SHA-256 failed");
-    }
-    return digest;
-  }
-
- private:
-  EVP_MD* sha256_;
-  EVP_MD_CTX* context_;
-};
-
-Hasher& hasher() {
-  thread_local Hasher instance;
-  return instance;
-}
-
 }  // namespace
 
 Hash empty_root() { return sha256(std::string_view()); }
 
-Hash leaf_hash(std::string_view data) { return hasher().Digest(kLeafPrefix, data, {}); }
+// SHA-256(prefix ‖ a ‖ b) is src/common/sha256.h's, which fetches the algorithm once and
+// reuses one context per thread.
+Hash leaf_hash(std::string_view data) { return sha256(kLeafPrefix, data); }
 
 Hash node_hash(const Hash& left, const Hash& right) {
-  return hasher().Digest(kNodePrefix, bytes_of(left), bytes_of(right));
+  return sha256(kNodePrefix, bytes_of(left), bytes_of(right));
 }
 
 void RootBuilder::Add(const Hash& leaf) {

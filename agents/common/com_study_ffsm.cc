@@ -13,14 +13,15 @@ Measurement measure_com_cancellation(const Job& job, const RebuildAssumptions& a
   if (job.has("mass_law")) {
     const ffsm::MassLaw asked = mass_law_param(job, "mass_law");
     if (asked != assumptions.mass_law) {
-      throw InputError(job.origin() + ": $.params.mass_law: expected \"" + own_law + "\" (" +
-                       agent_name + " assumes the " + own_law + " mass law), found \"" +
-                       ffsm::mass_law_name(asked) + "\"");
+      job.fail_param("mass_law", "expected \"" + own_law + "\" (" + agent_name + " assumes the " +
+                                     own_law + " mass law), found \"" + ffsm::mass_law_name(asked) +
+                                     "\"");
     }
   }
   const JointAngles q_ref = job.standoff_param("standoff");
   const std::vector<double> alphas = job.positive_list_param("alpha");
-  const Leg leg = parse_leg(job.string_param("leg", "fixed-bend"), job.origin(), "$.params.leg");
+  const Leg leg =
+      parse_leg(job.string_param("leg", "fixed-bend"), job.origin(), job.param_path("leg"));
 
   const ffsm::Model model = load_job_model(job);
   ffsm::ScalingFamily family;

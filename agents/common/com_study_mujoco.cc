@@ -9,10 +9,11 @@ namespace proofline::agents::mujoco_path {
 
 Measurement measure_com_cancellation(const Job& job) {
   const std::string law = job.string_param("mass_law");
-  check_mass_law_name(law, job.origin(), "$.params.mass_law");
+  check_mass_law_name(law, job.origin(), job.param_path("mass_law"));
   const JointAngles q_ref = job.standoff_param("standoff");
   const std::vector<double> alphas = job.positive_list_param("alpha");
-  const Leg leg = parse_leg(job.string_param("leg", "fixed-bend"), job.origin(), "$.params.leg");
+  const Leg leg =
+      parse_leg(job.string_param("leg", "fixed-bend"), job.origin(), job.param_path("leg"));
 
   MujocoArm live = live_arm(job);
   const CameraPose standoff = live.evaluate(q_ref).camera;

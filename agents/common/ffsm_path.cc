@@ -27,13 +27,22 @@ JointAngles joint_angles(const ffsm::JointVector& q) {
   return a;
 }
 
-ffsm::MassLaw parse_law(const std::string& name, const Job& job, const std::string& path) {
+ffsm::MassLaw parse_law(const std::string& name, const Job& job, const JsonPath& path) {
   check_mass_law_name(name, job.origin(), path);
   return *ffsm::parse_mass_law(name);
 }
 
 ffsm::MassLaw mass_law_param(const Job& job, const std::string& key) {
-  return parse_law(job.string_param(key), job, "$.params." + key);
+  return parse_law(job.string_param(key), job, job.param_path(key));
+}
+
+std::vector<ffsm::MassLaw> mass_laws_param(const Job& job, const std::string& key) {
+  const std::vector<std::string> names = job.string_list_param(key);
+  std::vector<ffsm::MassLaw> laws;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    laws.push_back(parse_law(names[i], job, job.param_path(key).index(i)));
+  }
+  return laws;
 }
 
 ffsm::Model load_job_model(const Job& job) {
@@ -50,6 +59,14 @@ ffsm::ScaleOptions scale_options(const Job& job) {
   const mujoco_path::MujocoArm live = mujoco_path::live_arm(job);
   options.scaled_links = mujoco_path::scaled_links_of(job, live);
   return options;
+}
+
+ffsm::ScalingFamily family_with_base_mass(const Job& job, ffsm::MassLaw law, double base_mass) {
+  ffsm::ScalingFamily family;
+  family.mass_law = law;
+  family.options = scale_options(job);
+  family.options.base_mass = base_mass;
+  return family;
 }
 
 LegMeasurement from_leg_series(const ffsm::Model& model, const ffsm::ScalingFamily& family,

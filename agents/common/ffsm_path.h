@@ -22,7 +22,9 @@ JointAngles joint_angles(const ffsm::JointVector& q);
 /// params[key] as a mass law; InputError naming the path for an unknown name.
 ffsm::MassLaw mass_law_param(const Job& job, const std::string& key);
 /// The same for one string found at `path`.
-ffsm::MassLaw parse_law(const std::string& name, const Job& job, const std::string& path);
+ffsm::MassLaw parse_law(const std::string& name, const Job& job, const JsonPath& path);
+/// params[key] as a non-empty array of mass laws; InputError naming the bad element.
+std::vector<ffsm::MassLaw> mass_laws_param(const Job& job, const std::string& key);
 
 /// The job's model file through ffsm::load_model with the job's `frame` (default
 /// "cam"); InputError when unreadable.
@@ -31,6 +33,10 @@ ffsm::Model load_job_model(const Job& job);
 /// The job's scaling options: params.scaled_links (body names of chain links, mapped
 /// to links through the model compiled by MuJoCo), default links 2 and 3.
 ffsm::ScaleOptions scale_options(const Job& job);
+
+/// The scaling family of `law` with the job's scaling options and the base mass
+/// replaced by `base_mass` (kg): one cell of a skeptic's mass law × base mass grid.
+ffsm::ScalingFamily family_with_base_mass(const Job& job, ffsm::MassLaw law, double base_mass);
 
 /// The points of a studies.h leg with σ_min of J, J⊕ and Γ re-evaluated by
 /// ffsm::evaluate_conditioning (Jacobi SVD) at each point's q on scale(model, α, law).

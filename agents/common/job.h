@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "src/common/json_reader.h"
+
 namespace proofline::agents {
 
 /// Six joint angles (rad), the arm's configuration.
@@ -54,16 +56,20 @@ class Job {
   /// The list of standoff objects at params[key].
   std::vector<JointAngles> standoff_list_param(const std::string& key) const;
 
-  /// Standoff objects are read through this too, so errors name the whole path.
-  static JointAngles standoff_from_json(const nlohmann::json& value, const std::string& origin,
-                                        const std::string& path);
+  /// The standoff object {"q_ref": [6 angles]} at `value`; errors name its whole path.
+  static JointAngles standoff_from_json(const JsonReader& value);
+  /// Exactly six finite numbers (rad) at `value`.
+  static JointAngles joint_angles_from_json(const JsonReader& value);
+
+  /// A reader on the whole document, and on params[key] (which must be there).
+  JsonReader root() const;
+  JsonReader param(const std::string& key) const;
+  /// The JSON path of params[key], there or not ("$.params.KEY").
+  JsonPath param_path(const std::string& key) const;
+  /// Throws InputError "ORIGIN: $.params.KEY: MESSAGE" (KEY need not be there).
+  [[noreturn]] void fail_param(const std::string& key, const std::string& message) const;
 
  private:
-  const nlohmann::json& required(const std::string& key) const;
-  /// Throws the InputError; `found` is nullptr for a missing value.
-  [[noreturn]] void fail(const std::string& path, const std::string& expected,
-                         const nlohmann::json* found) const;
-
   std::string origin_;
   nlohmann::json document_;
   std::string model_path_;
@@ -72,13 +78,12 @@ class Job {
 
 /// The mass laws an agent accepts by name ("fixed", "linear", "cubic"); an unknown
 /// name is an InputError naming `path`.
-void check_mass_law_name(const std::string& name, const std::string& origin,
-                         const std::string& path);
+void check_mass_law_name(const std::string& name, const std::string& origin, const JsonPath& path);
 
 /// The legs of the CoM-cancellation study.
 enum class Leg { kFixedBend, kFixedStandoff };
 /// "fixed-bend" or "fixed-standoff"; anything else is an InputError naming `path`.
-Leg parse_leg(const std::string& name, const std::string& origin, const std::string& path);
+Leg parse_leg(const std::string& name, const std::string& origin, const JsonPath& path);
 const char* leg_name(Leg leg);
 
 }  // namespace proofline::agents

@@ -23,16 +23,12 @@
 #include <memory>
 #include <string>
 
+#include "src/common/mujoco_handles.h"
+
 namespace proofline::agents::mujoco_path {
 
-struct MjModelDeleter {
-  void operator()(mjModel* model) const { mj_deleteModel(model); }
-};
-struct MjDataDeleter {
-  void operator()(mjData* data) const { mj_deleteData(data); }
-};
-using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
-using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+using proofline::MjDataPtr;
+using proofline::MjModelPtr;
 
 /// The camera site's name in every model the agents read.
 inline constexpr const char* kCameraSite = "cam";

@@ -98,10 +98,10 @@ std::array<bool, 6> scaled_links_of(const Job& job, const MujocoArm& live) {
       if (body >= 0 && live.link_body(k) == body) link = k;
     }
     if (link < 0) {
-      throw InputError(job.origin() + ": $.params.scaled_links[" + std::to_string(i) +
-                       "]: expected the name of a body carrying one of the six hinges from the "
-                       "base to \"" +
-                       live.frame() + "\", found \"" + names[i] + "\"");
+      fail_at(job.origin(), job.param_path("scaled_links").index(i),
+              "expected the name of a body carrying one of the six hinges from the "
+              "base to \"" +
+                  live.frame() + "\", found \"" + names[i] + "\"");
     }
     links[link] = true;
   }

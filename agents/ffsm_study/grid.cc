@@ -61,11 +61,11 @@ std::vector<std::string> laws_of(const Job& job) {
   if (job.has("mass_laws")) {
     laws = job.string_list_param("mass_laws");
     for (std::size_t i = 0; i < laws.size(); ++i) {
-      check_mass_law_name(laws[i], job.origin(), "$.params.mass_laws[" + std::to_string(i) + "]");
+      check_mass_law_name(laws[i], job.origin(), job.param_path("mass_laws").index(i));
     }
   } else {
     laws.push_back(job.string_param("mass_law", "linear"));
-    check_mass_law_name(laws[0], job.origin(), "$.params.mass_law");
+    check_mass_law_name(laws[0], job.origin(), job.param_path("mass_law"));
   }
   return laws;
 }
@@ -75,10 +75,11 @@ std::vector<Leg> legs_of(const Job& job) {
   if (job.has("legs")) {
     const std::vector<std::string> names = job.string_list_param("legs");
     for (std::size_t i = 0; i < names.size(); ++i) {
-      legs.push_back(parse_leg(names[i], job.origin(), "$.params.legs[" + std::to_string(i) + "]"));
+      legs.push_back(parse_leg(names[i], job.origin(), job.param_path("legs").index(i)));
     }
   } else {
-    legs.push_back(parse_leg(job.string_param("leg", "fixed-bend"), job.origin(), "$.params.leg"));
+    legs.push_back(
+        parse_leg(job.string_param("leg", "fixed-bend"), job.origin(), job.param_path("leg")));
   }
   return legs;
 }

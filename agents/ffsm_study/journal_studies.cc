@@ -7,10 +7,11 @@
 #include <random>
 #include <vector>
 
+#include "src/common/angles.h"
+
 namespace proofline::agents::study {
 namespace {
 
-constexpr double kDegree = M_PI / 180.0;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 double median(std::vector<double> values) {

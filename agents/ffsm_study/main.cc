@@ -16,11 +16,11 @@ Study parse_study(const Job& job) {
   if (name == "haircut" || name == "jvbar" || name == "free-floating") return Study::kGrid;
   if (name == "neutral-cause") return Study::kNeutralCause;
   if (name == "elbow-constant") return Study::kElbowConstant;
-  throw InputError(job.origin() +
-                   ": $.params.study: expected \"neutral\", \"determinant\", \"elbow\", "
-                   "\"overfold\", \"haircut\", \"jvbar\", \"free-floating\", \"neutral-cause\" or "
-                   "\"elbow-constant\", found \"" +
-                   name + "\"");
+  job.fail_param("study",
+                 "expected \"neutral\", \"determinant\", \"elbow\", "
+                 "\"overfold\", \"haircut\", \"jvbar\", \"free-floating\", \"neutral-cause\" or "
+                 "\"elbow-constant\", found \"" +
+                     name + "\"");
 }
 
 Measurement measure(const Job& job) {
@@ -32,8 +32,7 @@ Measurement measure(const Job& job) {
   } else if (engine == "mujoco") {
     out = measure_mujoco(job, study);
   } else {
-    throw InputError(job.origin() + ": $.params.engine: expected \"ffsm\" or \"mujoco\", found \"" +
-                     engine + "\"");
+    job.fail_param("engine", "expected \"ffsm\" or \"mujoco\", found \"" + engine + "\"");
   }
   out.notes["study"] = job.string_param("study");
   out.notes["engine"] = engine;

@@ -13,6 +13,7 @@
 #include "agents/ffsm_study/grid.h"
 #include "agents/ffsm_study/journal_studies.h"
 #include "agents/ffsm_study/study.h"
+#include "src/common/angles.h"
 #include "src/common/input_error.h"
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/studies.h"
@@ -21,18 +22,11 @@
 namespace proofline::agents::study {
 namespace {
 
-constexpr double kDegree = M_PI / 180.0;
-
 Measurement neutral(const Job& job, const ffsm::Model& model) {
   ffsm::NeutralStudyParameters parameters;
   parameters.alphas = job.positive_list_param("alpha");
-  parameters.laws.clear();
   parameters.options = ffsm_path::scale_options(job);
-  const std::vector<std::string> names = job.string_list_param("mass_laws");
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    parameters.laws.push_back(
-        ffsm_path::parse_law(names[i], job, "$.params.mass_laws[" + std::to_string(i) + "]"));
-  }
+  parameters.laws = ffsm_path::mass_laws_param(job, "mass_laws");
   const ffsm::NeutralStudy scan = ffsm::neutral_study(model, parameters);
   Measurement out;
   for (ffsm::MassLaw law : parameters.laws) {
@@ -161,10 +155,10 @@ Measurement overfold(const Job& job, const ffsm::Model& model) {
   } else if (ik == "numerical") {
     method = ffsm::IkMethod::kNumerical;
   } else {
-    throw InputError(job.origin() +
-                     ": $.params.ik: expected \"closed-form\" or \"numerical\", "
-                     "found \"" +
-                     ik + "\"");
+    job.fail_param("ik",
+                   "expected \"closed-form\" or \"numerical\", "
+                   "found \"" +
+                       ik + "\"");
   }
   ffsm::ScalingFamily family;
   family.mass_law = *ffsm::parse_mass_law(study_mass_law(job));

@@ -21,6 +21,7 @@
 #include "agents/ffsm_study/grid.h"
 #include "agents/ffsm_study/journal_studies.h"
 #include "agents/ffsm_study/study.h"
+#include "src/common/angles.h"
 #include "src/common/input_error.h"
 
 namespace proofline::agents::study {
@@ -28,7 +29,6 @@ namespace {
 
 using namespace mujoco_path;
 
-constexpr double kDegree = M_PI / 180.0;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 // The job's model through MuJoCo: the arm (with the job's frame) and, for a DH-form
@@ -62,7 +62,7 @@ Measurement neutral(const Job& job) {
   const std::vector<double> alphas = job.positive_list_param("alpha");
   const std::vector<std::string> laws = job.string_list_param("mass_laws");
   for (std::size_t i = 0; i < laws.size(); ++i) {
-    check_mass_law_name(laws[i], job.origin(), "$.params.mass_laws[" + std::to_string(i) + "]");
+    check_mass_law_name(laws[i], job.origin(), job.param_path("mass_laws").index(i));
   }
   LiveModel live(job);
   Measurement out;
@@ -211,10 +211,10 @@ Measurement elbow(const Job& job) {
 Measurement overfold(const Job& job) {
   const std::string ik = job.string_param("ik", "numerical");
   if (ik != "numerical") {
-    throw InputError(job.origin() +
-                     ": $.params.ik: expected \"numerical\" with engine "
-                     "\"mujoco\" (its IK is its own damped least squares), found \"" +
-                     ik + "\"");
+    job.fail_param("ik",
+                   "expected \"numerical\" with engine "
+                   "\"mujoco\" (its IK is its own damped least squares), found \"" +
+                       ik + "\"");
   }
   const JointAngles q_ref = job.standoff_param("standoff");
   const std::vector<double> alphas = job.positive_list_param("alpha");

@@ -12,6 +12,7 @@
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
 #include "src/common/json_file.h"
+#include "src/common/json_reader.h"
 #include "src/common/sha256.h"
 #include "src/report/report_section.h"
 
@@ -21,32 +22,12 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// A JSON path for messages: "$", "$.rule.let.gain", "$.rebuilds[0].agent".
-class Path {
- public:
-  Path() : text_("$") {}
-  Path key(const std::string& name) const {
-    static const std::regex kPlain("[A-Za-z_][A-Za-z0-9_-]*");
-    Path child = *this;
-    if (std::regex_match(name, kPlain)) {
-      child.text_ += "." + name;
-    } else {
-      child.text_ += "[" + json(name).dump() + "]";
-    }
-    return child;
-  }
-  Path index(std::size_t i) const {
-    Path child = *this;
-    child.text_ += "[" + std::to_string(i) + "]";
-    return child;
-  }
-  const std::string& text() const { return text_; }
-  // The same path without "$." as the rules library names expressions ("rule.confirmed").
-  std::string rule_where() const { return text_.size() > 2 ? text_.substr(2) : text_; }
-
- private:
-  std::string text_;
-};
+// The path of a value without "$.", as the rules library names expressions
+// ("rule.confirmed", "skeptics[0].refutes_if").
+std::string rule_where(const JsonReader& value) {
+  const std::string& text = value.path().text();
+  return text.size() > 2 ? text.substr(2) : text;
+}
 
 std::string json_quoted(const std::string& text) { return json(text).dump(); }
 
@@ -62,42 +43,31 @@ class Validator {
       : origin_(std::move(origin)), base_directory_(std::move(base_directory)) {}
 
   Claim validate(const json& document) {
-    const Path root;
-    expect_object(document, root);
-    check_keys(document, root,
-               {"id", "title", "statement", "origin", "depends_on", "study", "metrics", "rule",
-                "rebuilds", "skeptics", "quorum", "inputs", "report"});
+    const JsonReader root(document, origin_);
+    root.expect_object();
+    root.expect_keys({"id", "title", "statement", "origin", "depends_on", "study", "metrics",
+                      "rule", "rebuilds", "skeptics", "quorum", "inputs", "report"});
     Claim claim;
-    claim.id = required_id(document, root, "id");
-    claim.title = required_text(document, root, "title");
-    claim.statement = required_text(document, root, "statement");
-    if (document.contains("origin"))
-      claim.origin = string_at(document["origin"], root.key("origin"));
-    if (document.contains("depends_on")) {
-      claim.depends_on = read_depends_on(document["depends_on"], root.key("depends_on"), claim.id);
+    claim.id = id_at(root.at("id"));
+    claim.title = required_text(root, "title");
+    claim.statement = required_text(root, "statement");
+    if (const auto origin = root.find("origin")) claim.origin = origin->get<std::string>();
+    if (const auto depends_on = root.find("depends_on")) {
+      claim.depends_on = read_depends_on(*depends_on, claim.id);
     }
-    if (document.contains("study")) {
-      expect_object(document["study"], root.key("study"));
-      claim.study = document["study"];
+    if (const auto study = root.find("study")) claim.study = study->expect_object().json();
+    if (const auto inputs = root.find("inputs")) claim.inputs = read_inputs(*inputs);
+    claim.metrics = read_metrics(root.at("metrics"));
+    if (const auto report = root.find("report")) {  // presentation only: never read by the rule
+      report::read_report_section(report->json(), origin_, report->path().text(), claim.metrics);
     }
-    if (document.contains("inputs")) {
-      claim.inputs = read_inputs(document["inputs"], root.key("inputs"));
-    }
-    claim.metrics = read_metrics(required(document, root, "metrics"), root.key("metrics"));
-    if (document.contains("report")) {  // presentation only: checked, never read by the rule
-      report::read_report_section(document["report"], origin_, root.key("report").text(),
-                                  claim.metrics);
-    }
-    claim.rule = read_rule(required(document, root, "rule"), root.key("rule"), claim.metrics);
+    claim.rule = read_rule(root.at("rule"), claim.metrics);
     const rules::Rule rule = compile_rule(claim.rule, claim.metrics);
     std::map<int, rules::Condition> refutes_if;
-    claim.rebuilds = read_roster(required(document, root, "rebuilds"), root.key("rebuilds"),
-                                 Role::kRebuild, rule, &refutes_if);
-    claim.skeptics = read_roster(required(document, root, "skeptics"), root.key("skeptics"),
-                                 Role::kSkeptic, rule, &refutes_if);
+    claim.rebuilds = read_roster(root.at("rebuilds"), Role::kRebuild, rule, &refutes_if);
+    claim.skeptics = read_roster(root.at("skeptics"), Role::kSkeptic, rule, &refutes_if);
     claim.compiled = std::make_shared<const CompiledRule>(CompiledRule{rule, refutes_if});
-    claim.quorum =
-        read_quorum(required(document, root, "quorum"), root.key("quorum"), claim.rebuilds.size());
+    claim.quorum = read_quorum(root.at("quorum"), claim.rebuilds.size());
     claim.source_path = origin_;
     claim.document = document;
     try {
@@ -109,78 +79,38 @@ class Validator {
   }
 
  private:
-  [[noreturn]] void fail(const Path& path, const std::string& message) const {
-    throw InputError(origin_ + ": " + path.text() + ": " + message);
-  }
-  [[noreturn]] void fail_expected(const Path& path, const std::string& expected,
-                                  const json& found) const {
-    fail(path, "expected " + expected + ", found " + json_type_phrase(found));
-  }
-
-  void expect_object(const json& value, const Path& path) const {
-    if (!value.is_object()) fail_expected(path, "an object", value);
-  }
-
-  // Unknown keys are errors: a misspelt "confimed" must not silently drop a branch.
-  void check_keys(const json& object, const Path& path,
-                  const std::vector<std::string>& allowed) const {
-    for (const auto& item : object.items()) {
-      if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
-        fail(path.key(item.key()), "expected one of the keys " + join(allowed, ", ") +
-                                       ", found an unknown key " + json_quoted(item.key()));
-      }
-    }
-  }
-
-  const json& required(const json& object, const Path& path, const std::string& key) const {
-    if (!object.contains(key)) {
-      fail(path, "expected the key " + json_quoted(key) + ", found no such key");
-    }
-    return object[key];
-  }
-
-  std::string string_at(const json& value, const Path& path) const {
-    if (!value.is_string()) fail_expected(path, "a string", value);
-    return value.get<std::string>();
-  }
-
-  std::string required_text(const json& object, const Path& path, const std::string& key) const {
-    const Path at = path.key(key);
-    std::string text = string_at(required(object, path, key), at);
-    if (text.empty()) fail(at, "expected a non-empty string, found an empty string");
+  std::string required_text(const JsonReader& object, const std::string& key) const {
+    const JsonReader value = object.at(key);
+    std::string text = value.get<std::string>();
+    if (text.empty()) value.fail("expected a non-empty string, found an empty string");
     return text;
   }
 
-  std::string id_at(const json& value, const Path& path) const {
+  std::string id_at(const JsonReader& value) const {
     static const std::regex kId("[a-z0-9][a-z0-9-]*");
-    std::string id = string_at(value, path);
+    std::string id = value.get<std::string>();
     if (id.size() > kMaxClaimIdLength) {
-      fail(path, "expected a claim id of at most " + std::to_string(kMaxClaimIdLength) +
-                     " characters, found one of " + std::to_string(id.size()));
+      value.fail("expected a claim id of at most " + std::to_string(kMaxClaimIdLength) +
+                 " characters, found one of " + std::to_string(id.size()));
     }
     if (!std::regex_match(id, kId)) {
-      fail(path,
-           "expected a claim id of lower-case letters, digits and '-' (not starting with "
-           "'-'), found " +
-               json_quoted(id));
+      value.fail(
+          "expected a claim id of lower-case letters, digits and '-' (not starting with "
+          "'-'), found " +
+          json_quoted(id));
     }
     return id;
   }
 
-  std::string required_id(const json& object, const Path& path, const std::string& key) const {
-    return id_at(required(object, path, key), path.key(key));
-  }
-
-  std::vector<std::string> read_depends_on(const json& value, const Path& path,
+  std::vector<std::string> read_depends_on(const JsonReader& value,
                                            const std::string& own_id) const {
-    if (!value.is_array()) fail_expected(path, "an array of claim ids", value);
+    value.expect_array("an array of claim ids");
     std::vector<std::string> ids;
     for (std::size_t i = 0; i < value.size(); ++i) {
-      std::string id = id_at(value[i], path.index(i));
-      if (id == own_id)
-        fail(path.index(i), "expected another claim's id, found the claim's own id");
+      std::string id = id_at(value[i]);
+      if (id == own_id) value[i].fail("expected another claim's id, found the claim's own id");
       if (std::find(ids.begin(), ids.end(), id) != ids.end()) {
-        fail(path.index(i), "expected each id once, found " + json_quoted(id) + " again");
+        value[i].fail("expected each id once, found " + json_quoted(id) + " again");
       }
       ids.push_back(std::move(id));
     }
@@ -199,33 +129,32 @@ class Validator {
     return false;
   }
 
-  void check_name(const std::string& name, const Path& path, const std::string& what) const {
+  void check_name(const std::string& name, const JsonReader& at, const std::string& what) const {
     if (!is_identifier(name)) {
-      fail(path, "expected " + what +
-                     " made of letters, digits and '_' (not starting with a "
-                     "digit), found " +
-                     json_quoted(name));
+      at.fail("expected " + what +
+              " made of letters, digits and '_' (not starting with a "
+              "digit), found " +
+              json_quoted(name));
     }
     if (is_builtin_function(name)) {
-      fail(path,
-           "expected " + what + " that is not a built-in function, found " + json_quoted(name));
+      at.fail("expected " + what + " that is not a built-in function, found " + json_quoted(name));
     }
   }
 
-  rules::MetricDeclarations read_metrics(const json& value, const Path& path) const {
-    expect_object(value, path);
-    if (value.empty()) fail(path, "expected at least one metric, found an empty object");
+  rules::MetricDeclarations read_metrics(const JsonReader& value) const {
+    value.expect_object();
+    if (value.size() == 0) value.fail("expected at least one metric, found an empty object");
     rules::MetricDeclarations metrics;
-    for (const auto& item : value.items()) {
-      const Path at = path.key(item.key());
+    for (const auto& item : value.json().items()) {
+      const JsonReader at = value.at(item.key());
       check_name(item.key(), at, "a metric name");
-      const std::string kind = string_at(item.value(), at);
+      const std::string kind = at.get<std::string>();
       if (kind == "scalar") {
         metrics[item.key()] = rules::MetricKind::kScalar;
       } else if (kind == "series") {
         metrics[item.key()] = rules::MetricKind::kSeries;
       } else {
-        fail(at, "expected \"scalar\" or \"series\", found " + json_quoted(kind));
+        at.fail("expected \"scalar\" or \"series\", found " + json_quoted(kind));
       }
     }
     return metrics;
@@ -260,7 +189,7 @@ class Validator {
   // JSON objects carry no order (the claim hash is over sorted keys), so the lets
   // are put in dependency order, ties broken by name; a cycle is an error.
   std::vector<std::pair<std::string, std::string>> order_lets(
-      const std::map<std::string, std::string>& lets, const Path& path) const {
+      const std::map<std::string, std::string>& lets, const JsonReader& let) const {
     std::map<std::string, std::set<std::string>> depends;
     for (const auto& [name, text] : lets) depends[name] = mentioned_lets(text, lets);
     std::vector<std::pair<std::string, std::string>> ordered;
@@ -281,10 +210,10 @@ class Validator {
       if (!progressed) {
         for (const auto& [name, text] : lets) {
           if (!done.count(name)) {
-            fail(path.key(name),
-                 "expected a definition that does not depend on itself, found "
-                 "the cycle " +
-                     describe_cycle(name, depends, done));
+            let.at(name).fail(
+                "expected a definition that does not depend on itself, found "
+                "the cycle " +
+                describe_cycle(name, depends, done));
           }
         }
       }
@@ -316,39 +245,37 @@ class Validator {
     }
   }
 
-  rules::RuleText read_rule(const json& value, const Path& path,
+  rules::RuleText read_rule(const JsonReader& value,
                             const rules::MetricDeclarations& metrics) const {
-    expect_object(value, path);
-    check_keys(value, path, {"let", "confirmed", "broken"});
+    value.expect_object();
+    value.expect_keys({"let", "confirmed", "broken"});
     rules::RuleText rule;
-    if (value.contains("let")) {
-      const Path let_path = path.key("let");
-      const json& let = value["let"];
-      expect_object(let, let_path);
+    if (const auto let = value.find("let")) {
+      let->expect_object();
       std::map<std::string, std::string> lets;
-      for (const auto& item : let.items()) {
-        const Path at = let_path.key(item.key());
+      for (const auto& item : let->json().items()) {
+        const JsonReader at = let->at(item.key());
         check_name(item.key(), at, "a let name");
         if (metrics.count(item.key())) {
-          fail(at, "expected a let name that is not a metric, found the metric " +
-                       json_quoted(item.key()));
+          at.fail("expected a let name that is not a metric, found the metric " +
+                  json_quoted(item.key()));
         }
-        std::string text = string_at(item.value(), at);
-        if (text.empty()) fail(at, "expected an expression, found an empty string");
+        std::string text = at.get<std::string>();
+        if (text.empty()) at.fail("expected an expression, found an empty string");
         lets[item.key()] = std::move(text);
       }
-      rule.let = order_lets(lets, let_path);
+      rule.let = order_lets(lets, *let);
     }
-    rule.confirmed = required_text(value, path, "confirmed");
-    rule.broken = required_text(value, path, "broken");
-    require_metric(rule, rule.confirmed, path.key("confirmed"), metrics);
-    require_metric(rule, rule.broken, path.key("broken"), metrics);
+    rule.confirmed = required_text(value, "confirmed");
+    rule.broken = required_text(value, "broken");
+    require_metric(rule, rule.confirmed, value.at("confirmed"), metrics);
+    require_metric(rule, rule.broken, value.at("broken"), metrics);
     return rule;
   }
 
   // A branch that names no metric, directly or through its lets, decides without
   // measuring anything (`1 > 0`): a rule like that is not a pre-registered test.
-  void require_metric(const rules::RuleText& rule, const std::string& text, const Path& path,
+  void require_metric(const rules::RuleText& rule, const std::string& text, const JsonReader& at,
                       const rules::MetricDeclarations& metrics) const {
     std::map<std::string, std::string> names;  // lets and metrics, by name
     for (const auto& [name, definition] : rule.let) names[name] = definition;
@@ -363,10 +290,10 @@ class Validator {
         if (seen.insert(name).second) pending.push_back(names[name]);
       }
     }
-    fail(path,
-         "expected an expression that names at least one metric (directly or through a "
-         "let), found " +
-             json_quoted(text) + ", which decides without a measurement");
+    at.fail(
+        "expected an expression that names at least one metric (directly or through a "
+        "let), found " +
+        json_quoted(text) + ", which decides without a measurement");
   }
 
   // "rule.confirmed:7: expected ..." from the rules library -> "FILE: $.rule.confirmed:7: ...".
@@ -390,48 +317,42 @@ class Validator {
     return path.lexically_normal().string();
   }
 
-  std::vector<AgentSpec> read_roster(const json& value, const Path& path, Role role,
-                                     const rules::Rule& rule,
+  std::vector<AgentSpec> read_roster(const JsonReader& value, Role role, const rules::Rule& rule,
                                      std::map<int, rules::Condition>* refutes_if) const {
-    if (!value.is_array()) fail_expected(path, "an array of agents", value);
-    if (role == Role::kRebuild && value.empty()) {
-      fail(path, "expected at least one rebuild agent, found an empty array");
+    value.expect_array("an array of agents");
+    if (role == Role::kRebuild && value.size() == 0) {
+      value.fail("expected at least one rebuild agent, found an empty array");
     }
     std::vector<AgentSpec> roster;
     for (std::size_t i = 0; i < value.size(); ++i) {
-      const Path at = path.index(i);
-      const json& entry = value[i];
-      expect_object(entry, at);
+      const JsonReader entry = value[i];
+      entry.expect_object();
       if (role == Role::kRebuild) {
-        check_keys(entry, at, {"agent", "params", "inputs"});
+        entry.expect_keys({"agent", "params", "inputs"});
       } else {
-        check_keys(entry, at, {"agent", "params", "refutes_if", "inputs"});
+        entry.expect_keys({"agent", "params", "refutes_if", "inputs"});
       }
       AgentSpec spec;
-      spec.agent = required_text(entry, at, "agent");
+      spec.agent = required_text(entry, "agent");
       if (spec.agent.find('/') != std::string::npos) {
         spec.path = resolve_agent_path(spec.agent);
       } else {
         static const std::regex kAgentName("[A-Za-z0-9][A-Za-z0-9._-]*");
         if (!std::regex_match(spec.agent, kAgentName)) {
-          fail(at.key("agent"),
-               "expected a built agent's name (letters, digits, '.', '_', '-') or a path "
-               "containing '/' such as \"./my-agent\", found " +
-                   json_quoted(spec.agent));
+          entry.at("agent").fail(
+              "expected a built agent's name (letters, digits, '.', '_', '-') or a path "
+              "containing '/' such as \"./my-agent\", found " +
+              json_quoted(spec.agent));
         }
       }
-      if (entry.contains("inputs")) spec.inputs = read_inputs(entry["inputs"], at.key("inputs"));
-      if (entry.contains("params")) {
-        expect_object(entry["params"], at.key("params"));
-        spec.params = entry["params"];
-      }
-      if (entry.contains("refutes_if")) {
-        const Path refutes_path = at.key("refutes_if");
-        std::string text = string_at(entry["refutes_if"], refutes_path);
-        if (text.empty()) fail(refutes_path, "expected an expression, found an empty string");
+      if (const auto inputs = entry.find("inputs")) spec.inputs = read_inputs(*inputs);
+      if (const auto params = entry.find("params")) spec.params = params->expect_object().json();
+      if (const auto refutes = entry.find("refutes_if")) {
+        std::string text = refutes->get<std::string>();
+        if (text.empty()) refutes->fail("expected an expression, found an empty string");
         try {
           refutes_if->emplace(static_cast<int>(i),
-                              rule.compile_condition(text, refutes_path.rule_where()));
+                              rule.compile_condition(text, rule_where(*refutes)));
         } catch (const rules::RuleError& error) {
           fail_rule(error);
         }
@@ -443,21 +364,22 @@ class Validator {
   }
 
   // Extra input files of a job (claims/README.md): paths or globs, relative to the claim.
-  std::vector<std::string> read_inputs(const json& value, const Path& path) const {
-    if (!value.is_array()) fail_expected(path, "an array of file paths or globs", value);
+  std::vector<std::string> read_inputs(const JsonReader& value) const {
+    value.expect_array("an array of file paths or globs");
     std::vector<std::string> inputs;
     for (std::size_t i = 0; i < value.size(); ++i) {
-      std::string pattern = string_at(value[i], path.index(i));
-      if (pattern.empty()) fail(path.index(i), "expected a file path or glob, found \"\"");
+      std::string pattern = value[i].get<std::string>();
+      if (pattern.empty()) value[i].fail("expected a file path or glob, found \"\"");
       inputs.push_back(std::move(pattern));
     }
     return inputs;
   }
 
-  int read_quorum(const json& value, const Path& path, std::size_t rebuilds) const {
+  int read_quorum(const JsonReader& quorum, std::size_t rebuilds) const {
     const std::string range =
         "an integer from 1 to " + std::to_string(rebuilds) + " (the number of rebuilds)";
-    if (!value.is_number_integer()) fail_expected(path, range, value);
+    const json& value = quorum.json();
+    if (!value.is_number_integer()) quorum.fail_expected(range);
     if (value.is_number_unsigned()) {
       const auto n = value.get<std::uint64_t>();
       if (n >= 1 && n <= rebuilds) return static_cast<int>(n);
@@ -465,7 +387,7 @@ class Validator {
       const auto n = value.get<std::int64_t>();
       if (n >= 1 && static_cast<std::uint64_t>(n) <= rebuilds) return static_cast<int>(n);
     }
-    fail(path, "expected " + range + ", found " + value.dump());
+    quorum.fail("expected " + range + ", found " + value.dump());
   }
 
   std::string origin_;

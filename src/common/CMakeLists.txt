@@ -2,8 +2,11 @@ add_library(proofline_common
   atomic_file.cc
   canonical_json.cc
   input_error.cc
+  last_line.cc
   json_file.cc
+  json_reader.cc
   sha256.cc
+  utc_time.cc
 )
 target_include_directories(proofline_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_common PUBLIC nlohmann_json::nlohmann_json OpenSSL::Crypto)

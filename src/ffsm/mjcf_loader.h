@@ -22,6 +22,7 @@
 #include <memory>
 #include <string>
 
+#include "src/common/mujoco_handles.h"
 #include "src/ffsm/model.h"
 
 namespace proofline::ffsm {
@@ -33,15 +34,8 @@ inline constexpr double kMaxLength = 1e3;  // m
 inline constexpr double kMaxMass = 1e6;    // kg
 inline constexpr int kMaxBodies = 1000;
 
-struct MjModelDeleter {
-  void operator()(mjModel* model) const { mj_deleteModel(model); }
-};
-struct MjDataDeleter {
-  void operator()(mjData* data) const { mj_deleteData(data); }
-};
-/// Owning handles for MuJoCo's compiled model and its data.
-using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
-using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+using proofline::MjDataPtr;
+using proofline::MjModelPtr;
 
 /// Compiles an MJCF file with MuJoCo. Throws InputError (one line, naming `path`)
 /// when the file cannot be read or MuJoCo rejects it.

@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "src/common/angles.h"
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/kinematics.h"
 #include "src/ffsm/ur_ik.h"
@@ -12,7 +13,6 @@
 namespace proofline::ffsm {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 std::string number_text(double value) {

@@ -141,11 +141,14 @@ ElbowStudy elbow_study(const Model& model, const ElbowStudyParameters& parameter
 
 // d. neutral scan
 
-struct NeutralStudyParameters {
+/// The grid a study over every mass law sweeps: α values, mass laws, and what α scales.
+struct LawGrid {
   std::vector<double> alphas = default_alpha_grid();
   std::vector<MassLaw> laws = {MassLaw::kFixed, MassLaw::kLinear, MassLaw::kCubic};
   ScaleOptions options;
 };
+
+struct NeutralStudyParameters : LawGrid {};
 
 /// One row per (law, α), law-major.
 struct NeutralStudy {
@@ -193,10 +196,7 @@ DeterminantFactors determinant_factors(const Model& model, const DeterminantPara
 
 // f. CoM-coupling bound
 
-struct ComBoundParameters {
-  std::vector<double> alphas = default_alpha_grid();
-  std::vector<MassLaw> laws = {MassLaw::kFixed, MassLaw::kLinear, MassLaw::kCubic};
-  ScaleOptions options;
+struct ComBoundParameters : LawGrid {
   /// Postures whose camera poses at α = 1 are the standoffs; each is also the
   /// reference of its fixed-standoff leg. Empty: three built-in postures.
   std::vector<JointVector> standoff_postures;

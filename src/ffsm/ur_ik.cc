@@ -6,6 +6,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "src/common/angles.h"
 #include "src/ffsm/data.h"
 #include "src/ffsm/kinematics.h"
 #include "src/ffsm/ur_dh.h"
@@ -13,7 +14,6 @@
 namespace proofline::ffsm {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Tolerance of the structural checks on a DH table (m, rad).
 constexpr double kStructureTolerance = 1e-9;
 // A cosine this far beyond ±1 is rounding and is clamped; farther is out of reach.

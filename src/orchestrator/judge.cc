@@ -6,6 +6,9 @@
 #include <map>
 #include <sstream>
 
+#include "src/common/last_line.h"
+#include "src/common/utc_time.h"
+
 namespace proofline::orchestrator {
 namespace {
 
@@ -46,18 +49,14 @@ std::string seconds_text(std::chrono::milliseconds duration) {
 }
 
 // The last non-empty line of the stderr tail, shortened, for one-line reasons.
-std::string last_line(const std::string& text) {
-  std::size_t end = text.find_last_not_of(" \t\r\n");
-  if (end == std::string::npos) return "";
-  const std::size_t begin = text.rfind('\n', end);
-  std::string line = text.substr(begin == std::string::npos ? 0 : begin + 1,
-                                 end - (begin == std::string::npos ? 0 : begin + 1) + 1);
+std::string short_last_line(const std::string& text) {
+  std::string line = last_line(text);
   if (line.size() > kStderrLineInReason) line = line.substr(0, kStderrLineInReason) + "...";
   return line;
 }
 
 std::string with_stderr(std::string reason, const ProcessResult& run) {
-  const std::string line = last_line(run.stderr_tail);
+  const std::string line = short_last_line(run.stderr_tail);
   return line.empty() ? reason : reason + "; stderr: " + line;
 }
 
@@ -69,17 +68,18 @@ std::string signal_text(int sig) {
   return out;
 }
 
-std::string iso_utc(std::chrono::system_clock::time_point time) {
-  const auto micros =
-      std::chrono::duration_cast<std::chrono::microseconds>(time.time_since_epoch()).count();
-  const std::time_t seconds = static_cast<std::time_t>(micros / 1000000);
-  std::tm utc{};
-  ::gmtime_r(&seconds, &utc);
-  char text[96];
-  std::snprintf(text, sizeof text, "%04d-%02d-%02dT%02d:%02d:%02d.%06lldZ", utc.tm_year + 1900,
-                utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec,
-                static_cast<long long>(micros % 1000000));
-  return text;
+// The frozen rule (and the skeptic's refutes_if) on one set of metrics, stored in
+// `judged`: the job's own record or one of its variants.
+template <typename Judged>
+void judge_metrics(const JudgeContext& context, const ReportedMetrics& metrics, Judged* judged) {
+  const rules::Rule& rule = *context.rule;
+  const rules::RuleVerdict verdict = rule.evaluate(metrics.values);
+  judged->verdict = claims::verdict_of(verdict.decision);
+  judged->reason = with_missing(verdict.reason, metrics.missing, rule);
+  judged->lets = lets_json(verdict.lets);
+  if (context.refutes_if) {
+    judged->refutes_if = truth_json(rule.evaluate(*context.refutes_if, metrics.values));
+  }
 }
 
 // Agents may write any bytes to stderr, and the tail may cut a character in two;
@@ -105,7 +105,6 @@ claims::VerdictRecord error_record(std::string reason, claims::VerdictRecord rec
 
 claims::VerdictRecord judge_result(const JudgeContext& context, const ResultDocument& result,
                                    claims::VerdictRecord record) {
-  const rules::Rule& rule = *context.rule;
   record.provenance.agent_name = result.agent_name;
   record.provenance.agent_version = result.agent_version;
   record.metrics = result.metrics.json;
@@ -113,14 +112,7 @@ claims::VerdictRecord judge_result(const JudgeContext& context, const ResultDocu
   record.notes = result.notes;
 
   const bool has_top_level = !result.metrics.json.empty();
-  if (has_top_level || result.variants.empty()) {
-    const rules::RuleVerdict verdict = rule.evaluate(result.metrics.values);
-    record.verdict = claims::verdict_of(verdict.decision);
-    record.reason = with_missing(verdict.reason, result.metrics.missing, rule);
-    record.lets = lets_json(verdict.lets);
-    if (context.refutes_if)
-      record.refutes_if = truth_json(rule.evaluate(*context.refutes_if, result.metrics.values));
-  }
+  if (has_top_level || result.variants.empty()) judge_metrics(context, result.metrics, &record);
 
   std::map<claims::Verdict, int> counts;
   record.variants.clear();
@@ -129,12 +121,7 @@ claims::VerdictRecord judge_result(const JudgeContext& context, const ResultDocu
     variant.label = reported.label;
     variant.params = reported.params;
     variant.metrics = reported.metrics.json;
-    const rules::RuleVerdict verdict = rule.evaluate(reported.metrics.values);
-    variant.verdict = claims::verdict_of(verdict.decision);
-    variant.reason = with_missing(verdict.reason, reported.metrics.missing, rule);
-    variant.lets = lets_json(verdict.lets);
-    if (context.refutes_if)
-      variant.refutes_if = truth_json(rule.evaluate(*context.refutes_if, reported.metrics.values));
+    judge_metrics(context, reported.metrics, &variant);
     ++counts[variant.verdict];
     record.variants.push_back(std::move(variant));
   }
@@ -175,8 +162,8 @@ std::string failure_reason(const ProcessResult& run) {
 claims::VerdictRecord judge_run(const JudgeContext& context, const ProcessResult& run,
                                 claims::VerdictRecord record) {
   record.provenance.exit_status = run.exit_status();
-  record.provenance.start_time = iso_utc(run.start_time);
-  record.provenance.end_time = iso_utc(run.end_time);
+  record.provenance.start_time = utc_iso8601(run.start_time);
+  record.provenance.end_time = utc_iso8601(run.end_time);
   record.provenance.stderr_tail = valid_utf8(run.stderr_tail);
 
   const std::string failure = valid_utf8(failure_reason(run));

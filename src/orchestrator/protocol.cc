@@ -2,12 +2,13 @@
 
 #include <cctype>
 #include <cmath>
-#include <initializer_list>
 #include <limits>
 #include <set>
+#include <vector>
 
 #include "src/common/input_error.h"
 #include "src/common/json_file.h"
+#include "src/common/json_reader.h"
 
 namespace proofline::orchestrator {
 namespace {
@@ -16,159 +17,119 @@ using nlohmann::json;
 
 constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
 
-// JSON paths as the messages print them: $.metrics.y.x, $.variants[2].label.
-std::string member(const std::string& path, const std::string& key) { return path + "." + key; }
-std::string element(const std::string& path, std::size_t index) {
-  return path + "[" + std::to_string(index) + "]";
-}
-
 std::string non_finite_text(double number) {
   if (std::isnan(number)) return "NaN";
   return number > 0 ? "infinity" : "-infinity";
 }
 
+// The keys protocol v1 allows in each object.
+const std::vector<std::string> kDocumentKeys = {"protocol", "agent",  "metrics",
+                                                "variants", "checks", "notes"};
+const std::vector<std::string> kAgentKeys = {"name", "version"};
+const std::vector<std::string> kSeriesKeys = {"x_name", "x", "y"};
+const std::vector<std::string> kVariantKeys = {"label", "params", "metrics"};
+const std::vector<std::string> kCheckKeys = {"name", "passed", "detail"};
+
+// The checks are JsonReader's (src/common/json_reader.h), which throws InputError;
+// result_from_json turns that into a ProtocolError.
 class Validator {
  public:
-  Validator(std::string origin, const rules::MetricDeclarations& declared)
-      : origin_(std::move(origin)), declared_(declared) {}
-
-  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
-    throw ProtocolError(origin_ + ": " + path + ": " + message);
-  }
-  [[noreturn]] void expected(const std::string& path, const std::string& what,
-                             const json& found) const {
-    fail(path, "expected " + what + ", found " + json_type_phrase(found));
-  }
-
-  // Every key of `object` must be one of `allowed`.
-  void only_keys(const json& object, const std::string& path,
-                 std::initializer_list<const char*> allowed) const {
-    for (auto it = object.begin(); it != object.end(); ++it) {
-      bool known = false;
-      for (const char* key : allowed) known = known || it.key() == key;
-      if (known) continue;
-      std::string list;
-      for (const char* key : allowed) list += (list.empty() ? "" : ", ") + std::string(key);
-      fail(member(path, it.key()), "unknown key (protocol v1 allows " + list + ")");
-    }
-  }
-
-  const json& require(const json& object, const std::string& path, const char* key) const {
-    const auto it = object.find(key);
-    if (it == object.end()) fail(member(path, key), "missing (required by protocol v1)");
-    return *it;
-  }
-
-  std::string string_at(const json& value, const std::string& path) const {
-    if (!value.is_string()) expected(path, "a string", value);
-    return value.get<std::string>();
-  }
+  explicit Validator(const rules::MetricDeclarations& declared) : declared_(declared) {}
 
   // A number, or null for "undefined"; infinities cannot come from JSON text but
   // can from a parsed document, and have no place in the ledger either.
-  double number_or_null(const json& value, const std::string& path, const char* what) const {
-    if (value.is_null()) return kUndefined;
-    if (!value.is_number()) expected(path, what, value);
-    const double number = value.get<double>();
+  static double number_or_null(const JsonReader& value, const std::string& what) {
+    if (value.json().is_null()) return kUndefined;
+    if (!value.json().is_number()) value.fail_expected(what);
+    const double number = value.json().get<double>();
     if (!std::isfinite(number))
-      fail(path, "expected a finite number, found " + non_finite_text(number));
+      value.fail("expected a finite number, found " + non_finite_text(number));
     return number;
   }
 
-  rules::Series series_at(const json& value, const std::string& path) const {
-    only_keys(value, path, {"x_name", "x", "y"});
+  static rules::Series series_at(const JsonReader& value) {
+    value.expect_keys(kSeriesKeys);
     rules::Series series;
-    series.x_name = string_at(require(value, path, "x_name"), member(path, "x_name"));
-    const json& x = require(value, path, "x");
-    const json& y = require(value, path, "y");
-    if (!x.is_array()) expected(member(path, "x"), "an array of numbers", x);
-    if (!y.is_array()) expected(member(path, "y"), "an array of numbers or nulls", y);
+    series.x_name = value.require<std::string>("x_name");
+    const JsonReader x = value.at("x");
+    const JsonReader y = value.at("y");
+    x.expect_array("an array of numbers");
+    y.expect_array("an array of numbers or nulls");
     if (x.size() != y.size())
-      fail(path, "expected x and y of the same length, found " + std::to_string(x.size()) +
-                     " x values and " + std::to_string(y.size()) + " y values");
+      value.fail("expected x and y of the same length, found " + std::to_string(x.size()) +
+                 " x values and " + std::to_string(y.size()) + " y values");
     for (std::size_t i = 0; i < x.size(); ++i) {
-      const std::string at = element(member(path, "x"), i);
-      if (x[i].is_null())
-        fail(at, "expected a number, found null (an x value cannot be undefined)");
-      series.x.push_back(number_or_null(x[i], at, "a number"));
+      if (x[i].json().is_null())
+        x[i].fail("expected a number, found null (an x value cannot be undefined)");
+      series.x.push_back(number_or_null(x[i], "a number"));
     }
     for (std::size_t i = 0; i < y.size(); ++i)
-      series.y.push_back(number_or_null(y[i], element(member(path, "y"), i), "a number or null"));
+      series.y.push_back(number_or_null(y[i], "a number or null"));
     return series;
   }
 
-  ReportedMetrics metrics_at(const json& value, const std::string& path) const {
-    if (!value.is_object()) expected(path, "an object of metrics", value);
+  ReportedMetrics metrics_at(const JsonReader& value) const {
+    value.expect_object("an object of metrics");
     ReportedMetrics metrics;
-    metrics.json = value;
-    for (auto it = value.begin(); it != value.end(); ++it) {
-      const std::string at = member(path, it.key());
-      const json& reported = it.value();
+    metrics.json = value.json();
+    for (auto it = value.json().begin(); it != value.json().end(); ++it) {
+      const JsonReader reported = value.at(it.key());
       const auto declaration = declared_.find(it.key());
       if (declaration == declared_.end()) {
         // Undeclared: validated for shape, kept in the record, invisible to the rule.
-        if (reported.is_object())
-          series_at(reported, at);
+        if (reported.json().is_object())
+          series_at(reported);
         else
-          number_or_null(reported, at, "a number, null or a series {x_name, x, y}");
+          number_or_null(reported, "a number, null or a series {x_name, x, y}");
         continue;
       }
       if (declaration->second == rules::MetricKind::kScalar) {
-        if (reported.is_object())
-          fail(at, "expected a number or null (the claim declares " + it.key() +
-                       " a scalar), found a series");
-        metrics.values.emplace(it.key(), number_or_null(reported, at, "a number or null"));
+        if (reported.json().is_object())
+          reported.fail("expected a number or null (the claim declares " + it.key() +
+                        " a scalar), found a series");
+        metrics.values.emplace(it.key(), number_or_null(reported, "a number or null"));
       } else {
-        if (reported.is_null()) continue;  // undefined as a whole: the rule finds it missing
-        if (!reported.is_object())
-          fail(at, "expected a series {x_name, x, y} or null (the claim declares " + it.key() +
-                       " a series), found " + json_type_phrase(reported));
-        metrics.values.emplace(it.key(), series_at(reported, at));
+        if (reported.json().is_null()) continue;  // undefined as a whole: the rule finds it missing
+        reported.expect_object("a series {x_name, x, y} or null (the claim declares " + it.key() +
+                               " a series)");
+        metrics.values.emplace(it.key(), series_at(reported));
       }
     }
     for (const auto& [name, kind] : declared_)
-      if (!value.contains(name)) metrics.missing.push_back(name);
+      if (!value.has(name)) metrics.missing.push_back(name);
     return metrics;
   }
 
-  std::vector<ReportedVariant> variants_at(const json& value, const std::string& path) const {
-    if (!value.is_array()) expected(path, "an array of variants", value);
+  std::vector<ReportedVariant> variants_at(const JsonReader& value) const {
+    value.expect_array("an array of variants");
     std::vector<ReportedVariant> variants;
     std::set<std::string> labels;
     for (std::size_t i = 0; i < value.size(); ++i) {
-      const std::string at = element(path, i);
-      const json& item = value[i];
-      if (!item.is_object()) expected(at, "an object {label, params, metrics}", item);
-      only_keys(item, at, {"label", "params", "metrics"});
+      const JsonReader item = value[i];
+      item.expect_object("an object {label, params, metrics}");
+      item.expect_keys(kVariantKeys);
       ReportedVariant variant;
-      variant.label = string_at(require(item, at, "label"), member(at, "label"));
+      variant.label = item.require<std::string>("label");
       if (!labels.insert(variant.label).second)
-        fail(member(at, "label"), "duplicate variant label \"" + variant.label + "\"");
-      if (const auto params = item.find("params"); params != item.end()) {
-        if (!params->is_object()) expected(member(at, "params"), "an object", *params);
-        variant.params = *params;
-      }
-      variant.metrics = metrics_at(require(item, at, "metrics"), member(at, "metrics"));
+        item.at("label").fail("duplicate variant label \"" + variant.label + "\"");
+      if (const auto params = item.find("params")) variant.params = params->expect_object().json();
+      variant.metrics = metrics_at(item.at("metrics"));
       variants.push_back(std::move(variant));
     }
     return variants;
   }
 
-  std::vector<claims::CheckRecord> checks_at(const json& value, const std::string& path) const {
-    if (!value.is_array()) expected(path, "an array of checks", value);
+  static std::vector<claims::CheckRecord> checks_at(const JsonReader& value) {
+    value.expect_array("an array of checks");
     std::vector<claims::CheckRecord> checks;
     for (std::size_t i = 0; i < value.size(); ++i) {
-      const std::string at = element(path, i);
-      const json& item = value[i];
-      if (!item.is_object()) expected(at, "an object {name, passed, detail}", item);
-      only_keys(item, at, {"name", "passed", "detail"});
+      const JsonReader item = value[i];
+      item.expect_object("an object {name, passed, detail}");
+      item.expect_keys(kCheckKeys);
       claims::CheckRecord check;
-      check.name = string_at(require(item, at, "name"), member(at, "name"));
-      const json& passed = require(item, at, "passed");
-      if (!passed.is_boolean()) expected(member(at, "passed"), "true or false", passed);
-      check.passed = passed.get<bool>();
-      if (const auto detail = item.find("detail"); detail != item.end())
-        check.detail = string_at(*detail, member(at, "detail"));
+      check.name = item.require<std::string>("name");
+      check.passed = item.require<bool>("passed");
+      if (const auto detail = item.optional<std::string>("detail")) check.detail = *detail;
       checks.push_back(std::move(check));
     }
     return checks;
@@ -176,56 +137,52 @@ class Validator {
 
   // No NaN or infinity anywhere (params and notes included): the ledger stores
   // canonical JSON, which has no form for them.
-  void finite_everywhere(const json& value, const std::string& path) const {
-    if (value.is_number_float() && !std::isfinite(value.get<double>()))
-      fail(path, "expected a finite number, found " + non_finite_text(value.get<double>()));
-    if (value.is_object())
-      for (auto it = value.begin(); it != value.end(); ++it)
-        finite_everywhere(it.value(), member(path, it.key()));
-    if (value.is_array())
-      for (std::size_t i = 0; i < value.size(); ++i) finite_everywhere(value[i], element(path, i));
+  static void finite_everywhere(const JsonReader& value) {
+    const json& v = value.json();
+    if (v.is_number_float() && !std::isfinite(v.get<double>()))
+      value.fail("expected a finite number, found " + non_finite_text(v.get<double>()));
+    if (v.is_object())
+      for (auto it = v.begin(); it != v.end(); ++it) finite_everywhere(value.at(it.key()));
+    if (v.is_array())
+      for (std::size_t i = 0; i < v.size(); ++i) finite_everywhere(value[i]);
   }
 
-  ResultDocument document(const json& root) const {
-    const std::string path = "$";
-    if (!root.is_object()) expected(path, "a result document (a JSON object)", root);
-    finite_everywhere(root, path);
+  ResultDocument document(const JsonReader& root) const {
+    root.expect_object("a result document (a JSON object)");
+    finite_everywhere(root);
     ResultDocument result;
 
     // The version first: a newer document is refused as such, not for its keys.
-    const json& protocol = require(root, path, "protocol");
-    if (!protocol.is_number_integer())
-      expected(member(path, "protocol"), "the integer protocol version", protocol);
-    const long long version = protocol.get<long long>();
+    const JsonReader protocol = root.at("protocol");
+    const long long version = protocol.get<std::int64_t>("the integer protocol version");
     if (version > claims::kProtocolVersion)
-      fail(member(path, "protocol"), "protocol " + std::to_string(version) +
-                                         " is newer than this Proofline reads (" +
-                                         std::to_string(claims::kProtocolVersion) + ")");
-    if (version < 1) fail(member(path, "protocol"), "expected 1, found " + std::to_string(version));
+      protocol.fail("protocol " + std::to_string(version) +
+                    " is newer than this Proofline reads (" +
+                    std::to_string(claims::kProtocolVersion) + ")");
+    if (version < 1) protocol.fail("expected 1, found " + std::to_string(version));
     result.protocol = static_cast<int>(version);
 
-    only_keys(root, path, {"protocol", "agent", "metrics", "variants", "checks", "notes"});
-    const std::string agent_path = member(path, "agent");
-    const json& agent = require(root, path, "agent");
-    if (!agent.is_object()) expected(agent_path, "an object {name, version}", agent);
-    only_keys(agent, agent_path, {"name", "version"});
-    result.agent_name = string_at(require(agent, agent_path, "name"), member(agent_path, "name"));
-    result.agent_version =
-        string_at(require(agent, agent_path, "version"), member(agent_path, "version"));
+    root.expect_keys(kDocumentKeys);
+    const JsonReader agent = root.at("agent");
+    agent.expect_object("an object {name, version}");
+    agent.expect_keys(kAgentKeys);
+    result.agent_name = agent.require<std::string>("name");
+    result.agent_version = agent.require<std::string>("version");
 
-    result.metrics = metrics_at(require(root, path, "metrics"), member(path, "metrics"));
-    if (const auto variants = root.find("variants"); variants != root.end())
-      result.variants = variants_at(*variants, member(path, "variants"));
-    if (const auto checks = root.find("checks"); checks != root.end())
-      result.checks = checks_at(*checks, member(path, "checks"));
-    if (const auto notes = root.find("notes"); notes != root.end()) result.notes = *notes;
+    result.metrics = metrics_at(root.at("metrics"));
+    if (const auto variants = root.find("variants")) result.variants = variants_at(*variants);
+    if (const auto checks = root.find("checks")) result.checks = checks_at(*checks);
+    if (const auto notes = root.find("notes")) result.notes = notes->json();
     return result;
   }
 
  private:
-  std::string origin_;
   const rules::MetricDeclarations& declared_;
 };
+
+}  // namespace
+
+namespace {
 
 bool blank(std::string_view text) {
   for (char c : text)
@@ -264,7 +221,11 @@ std::string fix_for(std::string_view text, const std::string& message) {
 
 ResultDocument result_from_json(const json& document, const rules::MetricDeclarations& declared,
                                 const std::string& origin) {
-  return Validator(origin, declared).document(document);
+  try {
+    return Validator(declared).document(JsonReader(document, origin));
+  } catch (const InputError& error) {
+    throw ProtocolError(error.what());
+  }
 }
 
 ResultDocument parse_result_document(std::string_view text,

@@ -13,15 +13,13 @@
 #include "src/plot/svg_plot.h"
 #include "src/report/report_section.h"
 #include "src/report/synthesis.h"
+#include "src/rules/rule.h"
 
 namespace proofline::report {
 
 /// A series metric as an agent reported it ({x_name, x, y}); null points are NaN.
-struct SeriesView {
-  std::string x_name;
-  std::vector<double> x;
-  std::vector<double> y;
-};
+/// The rules library's Series: the rule and the figure read the same shape.
+using SeriesView = rules::Series;
 
 /// `metric` as a series, or nullopt when it is a scalar or malformed.
 std::optional<SeriesView> series_of(const nlohmann::json& metric);

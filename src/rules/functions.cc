@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace proofline::rules {
 namespace {
@@ -23,29 +24,19 @@ std::string too_short(const Series& s, size_t needed, std::string_view text) {
 
 // --- values at the ends
 
-Value first(const Value* a, int, const std::string_view* t) {
+// The y (kAxis = &Series::y) or x of the first (kFirst) or last point.
+template <std::vector<double> Series::*kAxis, bool kFirst>
+Value end_point(const Value* a, int, const std::string_view* t) {
   const Series& s = *a[0].series;
   if (auto why = too_short(s, 1, t[0]); !why.empty()) return Value::undefined(why);
-  return Value::of_scalar(s.y.front());
+  const std::vector<double>& values = s.*kAxis;
+  return Value::of_scalar(kFirst ? values.front() : values.back());
 }
 
-Value last(const Value* a, int, const std::string_view* t) {
-  const Series& s = *a[0].series;
-  if (auto why = too_short(s, 1, t[0]); !why.empty()) return Value::undefined(why);
-  return Value::of_scalar(s.y.back());
-}
-
-Value first_x(const Value* a, int, const std::string_view* t) {
-  const Series& s = *a[0].series;
-  if (auto why = too_short(s, 1, t[0]); !why.empty()) return Value::undefined(why);
-  return Value::of_scalar(s.x.front());
-}
-
-Value last_x(const Value* a, int, const std::string_view* t) {
-  const Series& s = *a[0].series;
-  if (auto why = too_short(s, 1, t[0]); !why.empty()) return Value::undefined(why);
-  return Value::of_scalar(s.x.back());
-}
+constexpr auto first = end_point<&Series::y, true>;
+constexpr auto last = end_point<&Series::y, false>;
+constexpr auto first_x = end_point<&Series::x, true>;
+constexpr auto last_x = end_point<&Series::x, false>;
 
 Value ratio(const Value* a, int, const std::string_view* t) {
   const Series& s = *a[0].series;
@@ -63,29 +54,18 @@ size_t index_of_min(const Series& s) {
   return static_cast<size_t>(std::min_element(s.y.begin(), s.y.end()) - s.y.begin());
 }
 
-Value max(const Value* a, int, const std::string_view* t) {
+// y (kAxis = &Series::y) or x (&Series::x) at the largest (kLargest) or smallest y.
+template <std::vector<double> Series::*kAxis, bool kLargest>
+Value at_extreme(const Value* a, int, const std::string_view* t) {
   const Series& s = *a[0].series;
   if (auto why = too_short(s, 1, t[0]); !why.empty()) return Value::undefined(why);
-  return Value::of_scalar(s.y[index_of_max(s)]);
+  return Value::of_scalar((s.*kAxis)[kLargest ? index_of_max(s) : index_of_min(s)]);
 }
 
-Value min(const Value* a, int, const std::string_view* t) {
-  const Series& s = *a[0].series;
-  if (auto why = too_short(s, 1, t[0]); !why.empty()) return Value::undefined(why);
-  return Value::of_scalar(s.y[index_of_min(s)]);
-}
-
-Value argmax(const Value* a, int, const std::string_view* t) {
-  const Series& s = *a[0].series;
-  if (auto why = too_short(s, 1, t[0]); !why.empty()) return Value::undefined(why);
-  return Value::of_scalar(s.x[index_of_max(s)]);
-}
-
-Value argmin(const Value* a, int, const std::string_view* t) {
-  const Series& s = *a[0].series;
-  if (auto why = too_short(s, 1, t[0]); !why.empty()) return Value::undefined(why);
-  return Value::of_scalar(s.x[index_of_min(s)]);
-}
+constexpr auto max = at_extreme<&Series::y, true>;
+constexpr auto min = at_extreme<&Series::y, false>;
+constexpr auto argmax = at_extreme<&Series::x, true>;
+constexpr auto argmin = at_extreme<&Series::x, false>;
 
 double sum_of(const Series& s) {
   double sum = 0.0;
@@ -150,61 +130,56 @@ bool tolerance(const Value* a, int count, double* tol, std::string* why) {
   return true;
 }
 
-Value increasing(const Value* a, int count, const std::string_view* t) {
+// Every step y[i+1] - y[i], times kDirection (+1: increasing, -1: decreasing), is
+// above -tol.
+template <int kDirection>
+Value monotone(const Value* a, int count, const std::string_view* t) {
   const Series& s = *a[0].series;
   if (auto why = too_short(s, 2, t[0]); !why.empty()) return Value::undefined(why);
   double tol;
   std::string why;
   if (!tolerance(a, count, &tol, &why)) return Value::undefined(why);
   for (size_t i = 1; i < s.y.size(); ++i) {
-    if (!(s.y[i] - s.y[i - 1] > -tol)) return Value::of_boolean(false);
+    if (!(kDirection * (s.y[i] - s.y[i - 1]) > -tol)) return Value::of_boolean(false);
   }
   return Value::of_boolean(true);
 }
 
-Value decreasing(const Value* a, int count, const std::string_view* t) {
+constexpr auto increasing = monotone<+1>;
+constexpr auto decreasing = monotone<-1>;
+
+// The largest (kLargest) or smallest step y[i+1] - y[i].
+template <bool kLargest>
+Value extreme_step(const Value* a, int, const std::string_view* t) {
   const Series& s = *a[0].series;
   if (auto why = too_short(s, 2, t[0]); !why.empty()) return Value::undefined(why);
-  double tol;
-  std::string why;
-  if (!tolerance(a, count, &tol, &why)) return Value::undefined(why);
-  for (size_t i = 1; i < s.y.size(); ++i) {
-    if (!(s.y[i] - s.y[i - 1] < tol)) return Value::of_boolean(false);
+  double best = s.y[1] - s.y[0];
+  for (size_t i = 2; i < s.y.size(); ++i) {
+    const double step = s.y[i] - s.y[i - 1];
+    best = kLargest ? std::max(best, step) : std::min(best, step);
   }
-  return Value::of_boolean(true);
-}
-
-Value max_step(const Value* a, int, const std::string_view* t) {
-  const Series& s = *a[0].series;
-  if (auto why = too_short(s, 2, t[0]); !why.empty()) return Value::undefined(why);
-  double best = s.y[1] - s.y[0];
-  for (size_t i = 2; i < s.y.size(); ++i) best = std::max(best, s.y[i] - s.y[i - 1]);
   return Value::of_scalar(best);
 }
 
-Value min_step(const Value* a, int, const std::string_view* t) {
-  const Series& s = *a[0].series;
-  if (auto why = too_short(s, 2, t[0]); !why.empty()) return Value::undefined(why);
-  double best = s.y[1] - s.y[0];
-  for (size_t i = 2; i < s.y.size(); ++i) best = std::min(best, s.y[i] - s.y[i - 1]);
-  return Value::of_scalar(best);
-}
+constexpr auto max_step = extreme_step<true>;
+constexpr auto min_step = extreme_step<false>;
 
-// True iff some interior point is strictly above (below) both end points: a
-// plateau that reaches an end is not an interior extreme.
-Value interior_max(const Value* a, int, const std::string_view* t) {
+// True iff some interior point is strictly above (kAbove) or below both end points:
+// a plateau that reaches an end is not an interior extreme.
+template <bool kAbove>
+Value interior_extreme(const Value* a, int, const std::string_view* t) {
   const Series& s = *a[0].series;
   if (auto why = too_short(s, 3, t[0]); !why.empty()) return Value::undefined(why);
-  const double inner = *std::max_element(s.y.begin() + 1, s.y.end() - 1);
-  return Value::of_boolean(inner > s.y.front() && inner > s.y.back());
-}
-
-Value interior_min(const Value* a, int, const std::string_view* t) {
-  const Series& s = *a[0].series;
-  if (auto why = too_short(s, 3, t[0]); !why.empty()) return Value::undefined(why);
+  if (kAbove) {
+    const double inner = *std::max_element(s.y.begin() + 1, s.y.end() - 1);
+    return Value::of_boolean(inner > s.y.front() && inner > s.y.back());
+  }
   const double inner = *std::min_element(s.y.begin() + 1, s.y.end() - 1);
   return Value::of_boolean(inner < s.y.front() && inner < s.y.back());
 }
+
+constexpr auto interior_max = interior_extreme<true>;
+constexpr auto interior_min = interior_extreme<false>;
 
 constexpr ParamType S = ParamType::kSeries;
 constexpr ParamType X = ParamType::kScalar;

@@ -30,29 +30,32 @@ struct Value {
   std::string reason;
 
   static Value of_scalar(double v) {
-    Value value;
-    value.type = Type::kScalar;
-    value.defined = true;
+    Value value = defined_of(Type::kScalar);
     value.scalar = v;
     return value;
   }
   static Value of_boolean(bool b) {
-    Value value;
-    value.type = Type::kBoolean;
-    value.defined = true;
+    Value value = defined_of(Type::kBoolean);
     value.boolean = b;
     return value;
   }
   static Value of_series(std::shared_ptr<const Series> s) {
-    Value value;
-    value.type = Type::kSeries;
-    value.defined = true;
+    Value value = defined_of(Type::kSeries);
     value.series = std::move(s);
     return value;
   }
   static Value undefined(std::string why) {
     Value value;
     value.reason = std::move(why);
+    return value;
+  }
+
+ private:
+  // A defined value of `type`, its payload still to be set.
+  static Value defined_of(Type type) {
+    Value value;
+    value.type = type;
+    value.defined = true;
     return value;
   }
 };

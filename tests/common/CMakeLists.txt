@@ -1,2 +1,3 @@
 proofline_test(common_test SOURCES canonical_json_test.cc json_file_test.cc sha256_test.cc
-               atomic_file_test.cc LIBS proofline_common)
+               atomic_file_test.cc utc_time_test.cc last_line_test.cc
+               json_reader_test.cc LIBS proofline_common)

@@ -119,14 +119,14 @@ TEST(ProtocolTest, NewerProtocolIsRefused) {
 
 TEST(ProtocolTest, MissingProtocolIsRefused) {
   EXPECT_EQ(error_of(R"({"agent": {"name": "a", "version": "1"}, "metrics": {}})"),
-            "agent stdout: $.protocol: missing (required by protocol v1)");
+            "agent stdout: $: expected the key \"protocol\", found no such key");
 }
 
 TEST(ProtocolTest, UnknownKeyIsRefused) {
   EXPECT_EQ(error_of(R"({"protocol": 1, "agent": {"name": "a", "version": "1"}, "metrics": {},
       "check": []})"),
-            "agent stdout: $.check: unknown key (protocol v1 allows protocol, agent, metrics, "
-            "variants, checks, notes)");
+            "agent stdout: $.check: expected one of the keys protocol, agent, metrics, variants, "
+            "checks, notes, found an unknown key \"check\"");
 }
 
 TEST(ProtocolTest, EmptyOutputIsRefused) {

@@ -6,6 +6,7 @@
 
 #include "src/cli/command_registry.h"
 #include "src/cli/ffsm/study_cli.h"
+#include "src/common/angles.h"
 #include "src/common/input_error.h"
 #include "src/ffsm/studies.h"
 #include "src/plot/svg_plot.h"
@@ -18,7 +19,6 @@ using ffsm_study::number;
 using ffsm_study::Table;
 using nlohmann::json;
 
-constexpr double kPi = 3.14159265358979323846;
 const char* const kStudies[] = {"fixed-bend", "fixed-standoff", "elbow",
                                 "neutral",    "determinant",    "com-bound"};
 
