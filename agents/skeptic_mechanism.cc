@@ -165,6 +165,7 @@ Measurement measure_mujoco(const Job& job, const Grid& grid) {
 }
 
 Measurement measure(const Job& job) {
+  const std::vector<std::string> law_names = job.string_list_param("mass_laws");
   const std::string engine = job.string_param("engine", "ffsm");
   if (engine != "ffsm" && engine != "mujoco") {
     job.fail_param("engine", "expected \"ffsm\" or \"mujoco\", found \"" + engine + "\"");

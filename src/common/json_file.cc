@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "src/common/input_error.h"
+#include "src/common/json_reader.h"
 
 namespace proofline {
 namespace {
@@ -96,6 +97,7 @@ class BoundsCheck final : public nlohmann::json_sax<nlohmann::json> {
                   " again (a reader would see one value and the program another)");
     }
     frame.key = key;
+    frame.has_key = true;
     return true;
   }
   bool end_object() override { return close(); }
@@ -114,6 +116,7 @@ class BoundsCheck final : public nlohmann::json_sax<nlohmann::json> {
     bool object = false;
     std::size_t index = 0;  // next element of an array
     std::string key;        // current member of an object
+    bool has_key = false;   // whether `key` is set (a key may be "")
     std::set<std::string> keys;
   };
 
@@ -131,7 +134,7 @@ class BoundsCheck final : public nlohmann::json_sax<nlohmann::json> {
       return fail(path() + ": expected at most " + std::to_string(limits_.max_depth) +
                   " levels of nested arrays and objects, found deeper nesting");
     }
-    frames_.push_back(Frame{object, 0, "", {}});
+    frames_.push_back(Frame{object, 0, "", false, {}});
     return true;
   }
   bool close() {
@@ -140,18 +143,19 @@ class BoundsCheck final : public nlohmann::json_sax<nlohmann::json> {
   }
   // The JSON path of the value being read; with_current_key false: of the object
   // whose key is being read.
+  // An object's frame holds no key before its first member.
   std::string path(bool with_current_key = true) const {
-    std::string text = "$";
+    JsonPath path;
     for (std::size_t i = 0; i < frames_.size(); ++i) {
       const Frame& frame = frames_[i];
       if (frame.object) {
         const bool innermost = i + 1 == frames_.size();
-        if (!frame.key.empty() && (with_current_key || !innermost)) text += "." + frame.key;
+        if (frame.has_key && (with_current_key || !innermost)) path = path.key(frame.key);
       } else {
-        text += "[" + std::to_string(frame.index) + "]";
+        path = path.index(frame.index);
       }
     }
-    return text;
+    return path.text();
   }
 
   const JsonLimits& limits_;

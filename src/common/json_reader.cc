@@ -122,11 +122,12 @@ double JsonReader::get<double>(const std::string& expected) const {
 
 template <>
 std::int64_t JsonReader::get<std::int64_t>(const std::string& expected) const {
-  const bool fits = value_->is_number_integer() &&
-                    (!value_->is_number_unsigned() ||
-                     value_->get<std::uint64_t>() <=
-                         static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
-  if (!fits) fail_expected(or_default(expected, "an integer"));
+  if (!value_->is_number_integer()) fail_expected(or_default(expected, "an integer"));
+  if (value_->is_number_unsigned() &&
+      value_->get<std::uint64_t>() >
+          static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+    fail("expected " + or_default(expected, "an integer below 2^63") + ", found " + value_->dump());
+  }
   return value_->get<std::int64_t>();
 }
 

@@ -79,7 +79,8 @@ class JsonReader {
 
   /// The value as T: std::string, bool, double (finite) or std::int64_t. A value of
   /// another type fails with "expected EXPECTED, found TYPE"; an empty `expected`
-  /// says "a string", "true or false", "a finite number" or "an integer".
+  /// says "a string", "true or false", "a finite number" or "an integer" (one below
+  /// 2^63: an int64_t).
   template <typename T>
   T get(const std::string& expected = {}) const;
   /// at(key).get<T>(expected).

@@ -1,3 +1,5 @@
+# The job document's typed accessors and their messages.
+proofline_test(agents_job_test SOURCES job_test.cc LIBS proofline_agent_support)
 # The agents run as real processes on job documents planned from the shipped claims.
 if(NOT TARGET proofline_orchestrator OR NOT TARGET ffsm-study)
   return()

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "src/common/input_error.h"
+#include "src/common/json_reader.h"
 
 namespace proofline {
 namespace {
@@ -51,6 +52,13 @@ TEST(JsonFile, DuplicateKeyIsNamedWithItsObjectsPath) {
   const std::string message = error_of(R"({"rule": {"confirmed": "a", "confirmed": "b"}})");
   EXPECT_EQ(message.rfind("claim.json: $.rule: expected each key once", 0), 0u) << message;
   EXPECT_NE(message.find("\"confirmed\" again"), std::string::npos) << message;
+}
+
+TEST(JsonFile, DuplicateKeyPathSpellsOddKeysAsJsonReaderDoes) {
+  const std::string message = error_of(R"({"odd key": [0, {"": {"x": 1, "x": 2}}]})");
+  const std::string path = JsonPath().key("odd key").index(1).key("").text();
+  EXPECT_EQ(path, "$[\"odd key\"][1][\"\"]");
+  EXPECT_EQ(message.rfind("claim.json: " + path + ": expected each key once", 0), 0u) << message;
 }
 
 TEST(JsonFile, SameKeyInTwoObjectsIsNoDuplicate) {

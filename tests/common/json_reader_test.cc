@@ -78,7 +78,7 @@ TEST(JsonReader, NumberAsIntegerIsRefused) {
 TEST(JsonReader, IntegerBeyondInt64IsRefused) {
   const json document = json::parse(R"({"n": 18446744073709551615})");
   EXPECT_EQ(error_of([&] { JsonReader(document, "j.json").require<std::int64_t>("n"); }),
-            "j.json: $.n: expected an integer, found an integer");
+            "j.json: $.n: expected an integer below 2^63, found 18446744073709551615");
 }
 
 TEST(JsonReader, NonFiniteNumberIsRefusedAsADouble) {
