@@ -73,11 +73,12 @@ void bind_job(Statement* statement, const JobKey& job) {
   statement->BindText(3, job.inputs_key);
 }
 
-// The job's keys in the unique index verdicts_decisive_once are the JSON array
-// [claim_version,inputs_key,rerun_of] that json_extract writes, each value spelled
-// as in the payload: canonical JSON, as canonical_json writes them. Every key of
-// the job starts with "[V,K," and is below "[V,K-" (',' + 1 = '-'), so the lookup
-// is a range of that index, O(log n), however many verdicts the claim has.
+// A decisive verdict's slot in the unique index entries_by_claim_slot is the JSON
+// array [claim_version,inputs_key,rerun_of] that json_extract writes, each value
+// spelled as in the payload: canonical JSON, as canonical_json writes them. Every
+// key of the job starts with "[V,K," and is below "[V,K-" (',' + 1 = '-'), so the
+// lookup is a range of that index, O(log n), however many verdicts the claim has
+// (other slots are integers, which sort before any text).
 std::pair<std::string, std::string> decisive_key_range(const JobKey& job) {
   std::string low = "[" + std::to_string(job.claim_version) + "," +
                     canonical_json(nlohmann::json(job.inputs_key)) + ",";
@@ -108,16 +109,12 @@ Status SqliteLedger::PrepareLeases() {
     Statement* statement;
     const char* sql;
   } const statements[] = {
-      // The WHERE terms repeat the partial index verdicts_decisive_once's, and the
-      // range is on its expression, so that index answers; the last two terms
-      // check each row it gives.
-      {&lease_decided_,
-       "SELECT seq FROM entries WHERE kind = 'verdict' AND json_extract(payload, '$.verdict') <> "
-       "'ERROR' AND json_extract(payload, '$.inputs_key') IS NOT NULL AND claim_id = ?1 AND "
-       "json_extract(payload, '$.claim_version', '$.inputs_key', '$.rerun_of') >= ?4 AND "
-       "json_extract(payload, '$.claim_version', '$.inputs_key', '$.rerun_of') < ?5 AND "
-       "json_extract(payload, '$.claim_version') = ?2 AND "
-       "json_extract(payload, '$.inputs_key') = ?3 ORDER BY seq DESC LIMIT 1"},
+      // A range of entries_by_claim_slot. Only a writer takes leases, and a writer's
+      // file is of schema 3 (a version-2 file read-only has no slots: not prepared).
+      {&lease_decided_, schema_version_ >= 3
+                            ? "SELECT seq FROM entries WHERE claim_id = ?1 AND slot >= ?4 AND "
+                              "slot < ?5 ORDER BY seq DESC LIMIT 1"
+                            : nullptr},
       {&lease_holder_,
        "SELECT host, pid, process_start, expires FROM job_leases WHERE claim_id = ?1 AND "
        "claim_version = ?2 AND inputs_key = ?3"},
@@ -129,6 +126,7 @@ Status SqliteLedger::PrepareLeases() {
        "AND host = ?4 AND pid = ?5"},
   };
   for (const auto& [statement, sql] : statements) {
+    if (sql == nullptr) continue;
     if (statement->Prepare(db_.get(), sql) != SQLITE_OK) {
       return Status::Corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
     }
@@ -157,7 +155,7 @@ Status SqliteLedger::TakeJobLease(const JobKey& job, const LeaseRequest& request
   {
     const auto [low, high] = decisive_key_range(job);
     StatementReset reset(&lease_decided_);
-    bind_job(&lease_decided_, job);
+    lease_decided_.BindText(1, job.claim_id);
     lease_decided_.BindText(4, low);
     lease_decided_.BindText(5, high);
     rc = lease_decided_.Step();
@@ -246,12 +244,11 @@ Status SqliteLedger::AppendVerdictReleasingLease(const JobKey& job, const NewEnt
                                    "payload.claim_version and payload.inputs_key are the job's");
   }
   const std::vector<NewEntry> batch = {verdict};
-  std::vector<const NewEntry*> entries;
-  std::vector<std::string> payloads;
-  Status status = CanonicalizeBatch(batch, &entries, &payloads);
+  std::vector<Prepared> entries;
+  Status status = CanonicalizeBatch(batch, &entries);
   if (!status.ok()) return status;
   std::vector<std::uint64_t> seqs;
-  status = AppendCanonical(entries, payloads, &seqs, [&] { return DeleteLease(job); });
+  status = AppendCanonical(entries, &seqs, [&] { return DeleteLease(job); });
   if (status.ok() && seq != nullptr) *seq = seqs.front();
   return status;
 }

@@ -208,7 +208,11 @@ struct LeaseGrant {
 class Ledger {
  public:
   /// Schema version this build writes; a file with a newer one is refused.
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
+  /// The oldest schema version this build reads: a version-2 file is read as it
+  /// is when opened read-only, and migrated in place to version 3 (one
+  /// transaction, leaf bytes unchanged) when opened for writing.
+  static constexpr int kOldestReadableSchemaVersion = 2;
 
   /// Opens (and creates, unless options say otherwise) the ledger at `path`.
   /// A file that is not a ledger, or of a newer schema, is refused with a message.
@@ -224,8 +228,11 @@ class Ledger {
                              std::vector<std::uint64_t>* seqs) = 0;
 
   virtual Status Get(std::uint64_t seq, Entry* entry) = 0;
-  /// Calls `visit` for each entry in seq order (optionally only those of one
-  /// claim); stops early when it returns false.
+  /// Calls `visit` for each entry in seq order; stops early when it returns false.
+  /// With `claim_id`, only that claim's registration, amendments and the verdicts
+  /// of its jobs (verdicts with an inputs_key), read through the claim index; a
+  /// verdict without an inputs_key belongs to no job and only the unfiltered
+  /// ForEach visits it.
   virtual Status ForEach(const std::function<bool(const Entry&)>& visit,
                          const std::optional<std::string>& claim_id = std::nullopt) = 0;
   virtual Status Size(std::uint64_t* size) = 0;

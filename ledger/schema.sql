@@ -1,4 +1,4 @@
--- Proofline ledger, schema version 2.
+-- Proofline ledger, schema version 3.
 --
 -- An append-only log: every row of `entries` is a leaf of an RFC 6962 Merkle
 -- tree whose index is `seq`. The triggers make UPDATE and DELETE fail for anyone
@@ -9,6 +9,26 @@
 -- The application id (0x50524F46, "PROF") and the meta row `magic` tell a
 -- ledger from any other SQLite file; `schema_version` lets an older build refuse
 -- a newer file instead of misreading it.
+--
+-- Schema 3 against schema 2 (ledger/schema_v2.sql): the same entries, leaf bytes
+-- and guarantees, cheaper per row. The column `slot` names what an entry is
+-- unique under within its claim, written by the writer and held to the payload
+-- by the table's CHECK (one JSON parse for most rows, at most two plus one of the
+-- short slot for a job's verdict); one partial unique index on (claim_id, slot)
+-- replaces schema 2's four indexes on entries (entries_by_claim and three
+-- JSON-expression indexes), and the version trigger looks up one index key
+-- instead of taking a MAX() over the payloads of a claim.
+--
+-- Migration: a version-2 file stays readable (read-only commands and verify read
+-- it against schema_v2.sql). The first writer to open it migrates it in place, in
+-- one IMMEDIATE transaction: the entries table is rebuilt with this file's text
+-- and the slots computed from the stored payloads (every row passing the CHECK
+-- and the version trigger below, in seq order), and schema_version becomes 3.
+-- The leaf bytes do not change, so checkpoints, proofs and tiles of before stay
+-- valid. A file whose schema_version is newer than 3 is refused.
+--
+-- The append-only triggers below are one statement per table and operation,
+-- alike but for their names: SQL has no way to share a trigger body.
 
 PRAGMA application_id = 1347571526;
 
@@ -18,7 +38,7 @@ CREATE TABLE meta (
 );
 
 INSERT INTO meta (key, value) VALUES ('magic', 'proofline-ledger');
-INSERT INTO meta (key, value) VALUES ('schema_version', '2');
+INSERT INTO meta (key, value) VALUES ('schema_version', '3');
 
 CREATE TABLE entries (
   seq       INTEGER PRIMARY KEY NOT NULL CHECK (seq >= 0),
@@ -26,10 +46,33 @@ CREATE TABLE entries (
   claim_id  TEXT NOT NULL,
   time      TEXT NOT NULL,
   payload   TEXT NOT NULL,
-  leaf_hash BLOB NOT NULL CHECK (length(leaf_hash) = 32)
+  leaf_hash BLOB NOT NULL CHECK (length(leaf_hash) = 32),
+  -- What the entry is unique under within its claim (no affinity: stored as
+  -- written): a claim entry's version (1 for a registration); a decisive verdict
+  -- of a job, the job's key, the JSON array text [claim_version,inputs_key,
+  -- rerun_of] that json_extract writes; any other verdict of a job (ERROR, or no
+  -- verdict), -1 - seq, unique by construction; NULL for a verdict without an
+  -- inputs_key (it belongs to no job) and for every other kind.
+  slot,
+  -- A NULL result would pass a CHECK: coalesce makes it a refusal.
+  CHECK (coalesce(CASE kind
+    WHEN 'verdict' THEN CASE
+      WHEN typeof(slot) = 'text' THEN
+        json_extract(payload, '$.verdict') <> 'ERROR'
+        AND slot = json_extract(payload, '$.claim_version', '$.inputs_key', '$.rerun_of')
+        AND json_extract(slot, '$[1]') IS NOT NULL
+      ELSE slot IS CASE
+        WHEN json_extract(payload, '$.inputs_key') IS NULL THEN NULL
+        WHEN json_extract(payload, '$.verdict') <> 'ERROR' THEN 'the job key (text)'
+        ELSE -1 - seq END
+      END
+    WHEN 'claim_registered' THEN
+      slot IS 1 AND json_extract(payload, '$.id', '$.version') IS json_array(claim_id, 1)
+    WHEN 'claim_amended' THEN
+      typeof(slot) = 'integer' AND slot > 1
+      AND json_extract(payload, '$.id', '$.version') IS json_array(claim_id, slot)
+    ELSE slot IS NULL END, 0))
 );
-
-CREATE INDEX entries_by_claim ON entries (claim_id, seq);
 
 -- Signed-tree-head analogue: the root of the first `size` entries at `time`.
 CREATE TABLE tree_heads (
@@ -58,7 +101,7 @@ BEGIN
   SELECT RAISE(ABORT, 'proofline ledger: tree heads are append-only (DELETE refused)');
 END;
 
--- Integrity constraints (issue 12)
+-- Integrity constraints
 --
 -- One writer and no races, enforced by the file itself rather than only by the
 -- code that writes it: however many processes append at once, a claim id has
@@ -66,40 +109,24 @@ END;
 -- and a job (claim version, inputs_key) has at most one decisive verdict per
 -- rerun. `proofline verify` checks that these objects exist with exactly this
 -- text (sqlite_master compared with this file applied to an empty database).
+--
+-- One entry per (claim id, slot): one registration per id (version 1), one
+-- entry per version, one decisive (not ERROR) verdict per job and rerun
+-- (`rerun_of` is null for the first measurement and names the decisive verdict a
+-- forced rerun repeats; a null inside the key text compares equal, unlike an SQL
+-- NULL). It also serves the reads of one claim's entries and the job lookups
+-- (a range of job keys). Verdicts without an inputs_key are not in it.
+CREATE UNIQUE INDEX entries_by_claim_slot ON entries (claim_id, slot) WHERE slot IS NOT NULL;
 
--- One claim_registered entry per claim id: the loser of two concurrent
--- registrations is refused, whatever rule it carried.
-CREATE UNIQUE INDEX claims_registered_once ON entries (claim_id)
-  WHERE kind = 'claim_registered';
-
--- One entry per (claim id, version).
-CREATE UNIQUE INDEX claims_version_once ON entries (claim_id, json_extract(payload, '$.version'))
-  WHERE kind IN ('claim_registered', 'claim_amended');
-
--- A registration is version 1 of the id it names; an amendment is the current
--- version + 1 of a registered claim.
+-- An amendment (version > 1, by the CHECK) follows the version before it, which
+-- with the index above makes the versions of an id 1, 2, 3, ... without gaps.
 CREATE TRIGGER claims_version_next BEFORE INSERT ON entries
-  WHEN NEW.kind IN ('claim_registered', 'claim_amended')
+  WHEN NEW.kind = 'claim_amended'
 BEGIN
-  SELECT RAISE(ABORT, 'proofline ledger: a claim entry must name its own claim id')
-    WHERE json_extract(NEW.payload, '$.id') IS NOT NEW.claim_id;
-  SELECT RAISE(ABORT, 'proofline ledger: version 1 is a registration, later versions amendments')
-    WHERE (NEW.kind = 'claim_registered') <> (json_extract(NEW.payload, '$.version') IS 1);
   SELECT RAISE(ABORT, 'proofline ledger: a claim version must be the current version + 1')
-    WHERE json_extract(NEW.payload, '$.version') IS NOT
-          (SELECT COALESCE(MAX(json_extract(payload, '$.version')), 0) + 1 FROM entries
-            WHERE claim_id = NEW.claim_id AND kind IN ('claim_registered', 'claim_amended'));
+    WHERE NOT EXISTS (SELECT 1 FROM entries
+                       WHERE claim_id = NEW.claim_id AND slot = NEW.slot - 1);
 END;
-
--- One decisive (not ERROR) verdict per job and rerun: `rerun_of` is null for the
--- first measurement and names the decisive verdict a forced rerun repeats. One
--- json_extract with three paths gives the key as one JSON array text, such as
--- [1,"5f3a...",null] (a null inside it compares equal, unlike an SQL NULL). A
--- verdict entry without an inputs_key belongs to no job and is not constrained.
-CREATE UNIQUE INDEX verdicts_decisive_once ON entries (
-    claim_id, json_extract(payload, '$.claim_version', '$.inputs_key', '$.rerun_of'))
-  WHERE kind = 'verdict' AND json_extract(payload, '$.verdict') <> 'ERROR'
-    AND json_extract(payload, '$.inputs_key') IS NOT NULL;
 
 -- Jobs being run now, so that concurrent runs do not launch the same job twice.
 -- Mutable and outside the Merkle log: a lease is a lock, not a record. A lease

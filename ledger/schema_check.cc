@@ -31,10 +31,15 @@ int read_schema_objects(sqlite3* db, SchemaObjects* objects) {
 }  // namespace
 
 Status SqliteLedger::CheckSchemaText() {
+  // A version-2 file (read-only: a writer migrates it) is held to the schema it was made with.
+  return CheckSchemaTextOf(schema_version_ == 2 ? kSchemaV2Sql : kSchemaSql);
+}
+
+Status SqliteLedger::CheckSchemaTextOf(const char* schema_sql) {
   sqlite3* raw = nullptr;
   int rc = sqlite3_open_v2(":memory:", &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_MEMORY, nullptr);
   std::unique_ptr<sqlite3, DatabaseCloser> reference(raw);
-  if (rc == SQLITE_OK) rc = sqlite3_exec(reference.get(), kSchemaSql, nullptr, nullptr, nullptr);
+  if (rc == SQLITE_OK) rc = sqlite3_exec(reference.get(), schema_sql, nullptr, nullptr, nullptr);
   SchemaObjects expected;
   if (rc == SQLITE_OK) rc = read_schema_objects(reference.get(), &expected);
   if (rc != SQLITE_OK) {

@@ -21,6 +21,24 @@ namespace {
 
 constexpr char kEntryColumns[] = "seq, kind, claim_id, time, payload, leaf_hash";
 
+// Binds `slot` to parameter `index` of `statement` for the entry at `seq`.
+void bind_slot(Statement* statement, int index, const Slot& slot, std::uint64_t seq) {
+  switch (slot.type) {
+    case Slot::Type::kNull:
+      statement->BindNull(index);
+      return;
+    case Slot::Type::kVersion:
+      statement->BindInt64(index, slot.version);
+      return;
+    case Slot::Type::kJobKey:
+      statement->BindText(index, slot.job_key);
+      return;
+    case Slot::Type::kMinusSeq:
+      statement->BindInt64(index, -1 - static_cast<std::int64_t>(seq));
+      return;
+  }
+}
+
 std::string directory_of(const std::string& path) {
   const std::size_t slash = path.find_last_of('/');
   if (slash == std::string::npos) return ".";
@@ -132,6 +150,8 @@ Status SqliteLedger::Open(const std::string& path, const Options& options,
   if (!status.ok()) return status;
   if (!options.read_only) {
     status = opened->Exec("PRAGMA journal_mode=WAL", "cannot switch to WAL");
+    if (!status.ok()) return status;
+    if (opened->schema_version_ < kSchemaVersion) status = opened->MigrateFromV2();
     if (!status.ok()) return status;
   }
   status = opened->Prepare();
@@ -285,10 +305,10 @@ Status SqliteLedger::CheckSchema() {
                                    ": damaged ledger: expected a positive schema_version, found '" +
                                    version_text + "'");
   }
-  if (version < kSchemaVersion) {
+  if (version < kOldestReadableSchemaVersion) {
     return Status::NotSupported(
         path_ + ": ledger schema version " + std::to_string(version) + " predates version " +
-        std::to_string(kSchemaVersion) +
+        std::to_string(kOldestReadableSchemaVersion) +
         ", whose schema enforces one registration per claim, versions in order and one "
         "decisive verdict per job; keep this file as a record (the older proofline still "
         "verifies it) and register the claims into a new ledger");
@@ -298,25 +318,37 @@ Status SqliteLedger::CheckSchema() {
                                 " is newer than this build reads (" +
                                 std::to_string(kSchemaVersion) + "); use a newer proofline");
   }
+  schema_version_ = version;
   return Status::OK();
 }
 
 Status SqliteLedger::Prepare() {
   const std::string columns = kEntryColumns;
+  // A version-2 file is only ever read (a writer migrated it at Open): it has no
+  // slot column, and ForEach of a claim selects the same entries through its own
+  // claim index.
+  const bool version_2 = schema_version_ == 2;
   struct {
     Statement* statement;
     std::string sql;
   } const statements[] = {
-      {&insert_entry_, "INSERT INTO entries (" + columns + ") VALUES (?1, ?2, ?3, ?4, ?5, ?6)"},
+      {&insert_entry_, version_2 ? ""
+                                 : "INSERT INTO entries (" + columns +
+                                       ", slot) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
       {&next_seq_, "SELECT COALESCE(MAX(seq) + 1, 0) FROM entries"},
       {&select_entry_, "SELECT " + columns + " FROM entries WHERE seq = ?1"},
       {&select_all_, "SELECT " + columns + " FROM entries ORDER BY seq"},
-      {&select_by_claim_, "SELECT " + columns + " FROM entries WHERE claim_id = ?1 ORDER BY seq"},
+      {&select_by_claim_,
+       "SELECT " + columns + " FROM entries WHERE claim_id = ?1 AND " +
+           (version_2 ? "(kind <> 'verdict' OR json_extract(payload, '$.inputs_key') IS NOT NULL)"
+                      : "slot IS NOT NULL") +
+           " ORDER BY seq"},
       {&select_leaves_, "SELECT seq, leaf_hash FROM entries ORDER BY seq LIMIT ?1"},
       {&insert_head_, "INSERT INTO tree_heads (size, root, time) VALUES (?1, ?2, ?3)"},
       {&select_heads_, "SELECT size, root, time FROM tree_heads ORDER BY size"},
   };
   for (const auto& [statement, sql] : statements) {
+    if (sql.empty()) continue;
     const int rc = statement->Prepare(db_.get(), sql);
     if (rc != SQLITE_OK) {
       return Status::Corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
@@ -394,7 +426,7 @@ Status SqliteLedger::NextSeq(std::uint64_t* seq) {
 
 Status SqliteLedger::InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
                                  const std::string& time, const std::string& canonical_payload,
-                                 merkle::Frontier* tree) {
+                                 const Slot& slot, merkle::Frontier* tree) {
   const Hash leaf = merkle::leaf_hash(entry_bytes(seq, kind, claim_id, time, canonical_payload));
   StatementReset reset(&insert_entry_);
   insert_entry_.BindInt64(1, static_cast<std::int64_t>(seq));
@@ -403,13 +435,13 @@ Status SqliteLedger::InsertEntry(std::uint64_t seq, EntryKind kind, const std::s
   insert_entry_.BindText(4, time);
   insert_entry_.BindText(5, canonical_payload);
   insert_entry_.BindHash(6, leaf);
+  bind_slot(&insert_entry_, 7, slot, seq);
   const int rc = insert_entry_.Step();
   if (rc != SQLITE_DONE) return Error("cannot append entry " + std::to_string(seq), rc);
   return AddLeaf(tree, leaf);
 }
 
-Status SqliteLedger::AppendCanonical(const std::vector<const NewEntry*>& entries,
-                                     const std::vector<std::string>& payloads,
+Status SqliteLedger::AppendCanonical(const std::vector<Prepared>& entries,
                                      std::vector<std::uint64_t>* seqs,
                                      const std::function<Status()>& also) {
   if (options_.read_only) {
@@ -427,7 +459,9 @@ Status SqliteLedger::AppendCanonical(const std::vector<const NewEntry*>& entries
   // One transaction is one instant: every entry of a batch gets the same time.
   const std::string time = utc_now_iso8601();
   for (std::size_t i = 0; status.ok() && i < entries.size(); ++i) {
-    status = InsertEntry(next, entries[i]->kind, entries[i]->claim_id, time, payloads[i], &tree);
+    const Prepared& entry = entries[i];
+    status = InsertEntry(next, entry.entry->kind, entry.entry->claim_id, time, entry.payload,
+                         entry.slot, &tree);
     assigned.push_back(next++);
   }
   if (status.ok() && also) status = also();
@@ -450,10 +484,8 @@ Status SqliteLedger::Append(const NewEntry& entry, std::uint64_t* seq) {
 }
 
 Status SqliteLedger::CanonicalizeBatch(const std::vector<NewEntry>& entries,
-                                       std::vector<const NewEntry*>* pointers,
-                                       std::vector<std::string>* payloads) const {
-  pointers->reserve(entries.size());
-  payloads->reserve(entries.size());
+                                       std::vector<Prepared>* prepared) const {
+  prepared->reserve(entries.size());
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const NewEntry& entry = entries[i];
     const auto where = [&] {
@@ -469,27 +501,25 @@ Status SqliteLedger::CanonicalizeBatch(const std::vector<NewEntry>& entries,
     }
     try {
       check_leaf_text(entry.claim_id);
-      payloads->push_back(canonical_json(entry.payload));
+      prepared->push_back({&entry, canonical_json(entry.payload), slot_of(entry)});
     } catch (const std::invalid_argument& error) {
       return Status::InvalidArgument(where() + ": " + error.what());
     }
-    pointers->push_back(&entry);
   }
   return Status::OK();
 }
 
 Status SqliteLedger::AppendBatch(const std::vector<NewEntry>& entries,
                                  std::vector<std::uint64_t>* seqs) {
-  std::vector<const NewEntry*> pointers;
-  std::vector<std::string> payloads;
+  std::vector<Prepared> prepared;
   // Bad input is refused before the transaction starts, so nothing is half-written.
-  Status status = CanonicalizeBatch(entries, &pointers, &payloads);
+  Status status = CanonicalizeBatch(entries, &prepared);
   if (!status.ok()) return status;
   if (entries.empty()) {
     if (seqs != nullptr) seqs->clear();
     return Status::OK();
   }
-  return AppendCanonical(pointers, payloads, seqs);
+  return AppendCanonical(prepared, seqs);
 }
 
 Status SqliteLedger::ReadEntryRow(const Statement& row, Entry* entry) const {
@@ -597,7 +627,7 @@ Status SqliteLedger::PublishHead(TreeHead* head) {
   if (status.ok()) {
     const nlohmann::json payload = {{"size", computed.size}, {"root", to_hex(computed.root)}};
     status = InsertEntry(computed.size, EntryKind::kTreeHead, "", computed.time,
-                         canonical_json(payload), &tree);
+                         canonical_json(payload), Slot{}, &tree);
   }
   if (status.ok() && options_.signer) {
     status = StoreCheckpoint(*options_.signer, tree, computed.time, nullptr);

@@ -11,6 +11,7 @@
 
 #include "ledger/ledger.h"
 #include "ledger/note.h"
+#include "ledger/slot.h"
 #include "ledger/sqlite_statement.h"
 #include "ledger/subtrees.h"
 
@@ -58,7 +59,13 @@ class SqliteLedger final : public Ledger {
   Status CheckWritable() const;
   Status CountSchemaObjects(std::int64_t* objects);
   Status CreateSchemaIfEmpty();
+  /// Reads the file's schema_version into schema_version_; refuses versions
+  /// this build does not read.
   Status CheckSchema();
+  /// Rebuilds a version-2 file's entries table as schema.sql's, in one IMMEDIATE
+  /// transaction, and sets schema_version 3 (migration.cc). A no-op if another
+  /// process migrated it first.
+  Status MigrateFromV2();
   Status Prepare();
 
   /// "PATH: WHAT: sqlite's message", as Corruption for damaged files, else IoError.
@@ -72,16 +79,20 @@ class SqliteLedger final : public Ledger {
   /// Inserts one entry at `seq` inside the caller's transaction.
   Status InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
                      const std::string& time, const std::string& canonical_payload,
-                     merkle::Frontier* tree);
+                     const Slot& slot, merkle::Frontier* tree);
+  /// An entry ready to insert: its canonical payload and its slot.
+  struct Prepared {
+    const NewEntry* entry;
+    std::string payload;
+    Slot slot;
+  };
   /// Refuses bad entries (tree heads, non-finite payloads, overlong claim ids)
-  /// before any transaction; gives the canonical payloads.
+  /// before any transaction; gives the canonical payloads and slots.
   Status CanonicalizeBatch(const std::vector<NewEntry>& entries,
-                           std::vector<const NewEntry*>* pointers,
-                           std::vector<std::string>* payloads) const;
+                           std::vector<Prepared>* prepared) const;
   /// One append transaction: the entries, then `also` (when set) in the same
   /// transaction, then the signed checkpoint; all or nothing.
-  Status AppendCanonical(const std::vector<const NewEntry*>& entries,
-                         const std::vector<std::string>& payloads, std::vector<std::uint64_t>* seqs,
+  Status AppendCanonical(const std::vector<Prepared>& entries, std::vector<std::uint64_t>* seqs,
                          const std::function<Status()>& also = nullptr);
   Status NextSeq(std::uint64_t* seq);
   /// Calls `visit` with the leaf hashes of entries 0, 1, ... (at most `limit`),
@@ -93,6 +104,8 @@ class SqliteLedger final : public Ledger {
   /// trigger in sqlite_master has exactly the SQL text schema.sql creates, and no
   /// other object exists, so a constraint neutered through writable_schema is found.
   Status CheckSchemaText();
+  /// Like CheckSchemaText, against `schema_sql` (schema.sql or schema_v2.sql).
+  Status CheckSchemaTextOf(const char* schema_sql);
   /// Lowers synchronous to NORMAL for the lifetime of a lease transaction (job_leases.cc).
   class LeaseDurability;
   Status PrepareLeases();
@@ -131,6 +144,9 @@ class SqliteLedger final : public Ledger {
   std::string path_;
   Options options_;
   std::unique_ptr<sqlite3, DatabaseCloser> db_;
+  /// The file's schema_version: Ledger::kSchemaVersion, or 2 for a version-2 file
+  /// opened read-only.
+  int schema_version_ = 0;
   Statement insert_entry_;
   Statement next_seq_;
   Statement select_entry_;

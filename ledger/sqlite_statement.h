@@ -31,6 +31,7 @@ class Statement {
 
   // Bound text and blobs are not copied: they must outlive the Step() that uses them.
   void BindInt64(int index, std::int64_t value) { sqlite3_bind_int64(stmt_, index, value); }
+  void BindNull(int index) { sqlite3_bind_null(stmt_, index); }
   void BindText(int index, std::string_view text) {
     sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_STATIC);
   }

@@ -201,14 +201,14 @@ TEST(FaultInjectionTest, NewerSchemaIsRefusedWithTheVersions) {
   TempDir dir;
   const std::string path = dir.file("proofline.db");
   make_ledger(path, 2);
-  ASSERT_EQ(testing::raw_sql(path, "UPDATE meta SET value = '3' WHERE key = 'schema_version'"), "");
+  ASSERT_EQ(testing::raw_sql(path, "UPDATE meta SET value = '4' WHERE key = 'schema_version'"), "");
   for (bool read_only : {false, true}) {
     Options options;
     options.read_only = read_only;
     std::unique_ptr<Ledger> ledger;
     const Status status = Ledger::Open(path, options, &ledger);
     EXPECT_TRUE(status.IsNotSupported()) << status.ToString();
-    expect_one_line_about(status, path, "schema version 3 is newer than this build reads (2)");
+    expect_one_line_about(status, path, "schema version 4 is newer than this build reads (3)");
   }
 }
 

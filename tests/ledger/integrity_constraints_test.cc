@@ -1,6 +1,7 @@
-// The integrity constraints of schema version 2 (ledger/schema.sql, "Integrity
-// constraints (issue 12)"): enforced by the file itself, whoever appends, and
-// checked by verify down to the text of every schema object.
+// The integrity constraints of schema version 3 (ledger/schema.sql, "Integrity
+// constraints"): enforced by the file itself, whoever appends, and checked by
+// verify down to the text of every schema object. The rows written by hand here
+// are what a hostile writer with SQLite and write access to the file can insert.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -100,7 +101,7 @@ TEST(IntegrityConstraintsTest, ConstraintsHoldForAPlainSqliteWriterToo) {
   { auto ledger = open_ledger(path); }
   const std::string insert =
       "INSERT INTO entries VALUES (%d, 'claim_registered', 'c', 't', "
-      "'{\"id\":\"c\",\"version\":1}', zeroblob(32))";
+      "'{\"id\":\"c\",\"version\":1}', zeroblob(32), 1)";
   char sql[256];
   std::snprintf(sql, sizeof sql, insert.c_str(), 0);
   EXPECT_EQ(raw_sql(path, sql), "");
@@ -131,9 +132,117 @@ TEST(IntegrityConstraintsTest, VerifyFindsATriggerNeuteredThroughWritableSchema)
       << report.status.message();
 }
 
+// Rows whose slot disagrees with their payload, each refused by the table's CHECK
+// (or, for a slot that dodges it, by the index or trigger), written by hand.
+TEST(IntegrityConstraintsTest, ASlotThatDisagreesWithItsPayloadIsRefusedByTheFile) {
+  TempDir dir;
+  const std::string path = dir.file("ledger.db");
+  { auto ledger = open_ledger(path); }
+  const auto insert = [&](int seq, const char* kind, const char* claim, const char* payload,
+                          const char* slot) {
+    return raw_sql(path, "INSERT INTO entries VALUES (" + std::to_string(seq) + ", '" + kind +
+                             "', '" + claim + "', 't', '" + payload + "', zeroblob(32), " + slot +
+                             ")");
+  };
+  const char* decisive =
+      R"({"claim_version":1,"inputs_key":"k","rerun_of":null,"verdict":"BROKEN"})";
+  const char* error = R"({"claim_version":1,"inputs_key":"k","rerun_of":null,"verdict":"ERROR"})";
+  ASSERT_EQ(insert(0, "claim_registered", "c", R"({"id":"c","version":1})", "1"), "");
+  struct Case {
+    const char* what;
+    const char* kind;
+    const char* claim;
+    const char* payload;
+    const char* slot;
+  } const refused[] = {
+      {"a registration whose slot is not 1", "claim_registered", "d", R"({"id":"d","version":1})",
+       "2"},
+      {"a registration of version 2 with slot 1", "claim_registered", "d",
+       R"({"id":"d","version":2})", "1"},
+      {"a registration naming another claim id", "claim_registered", "d",
+       R"({"id":"x","version":1})", "1"},
+      {"an amendment whose slot is not its version", "claim_amended", "c",
+       R"({"id":"c","version":3})", "2"},
+      {"an amendment with a text slot", "claim_amended", "c", R"({"id":"c","version":2})", "'2'"},
+      {"a decisive verdict without a slot", "verdict", "c", decisive, "NULL"},
+      {"a decisive verdict with an ERROR verdict's slot", "verdict", "c", decisive, "-2"},
+      {"a decisive verdict with another job's key", "verdict", "c", decisive, R"('[1,"k2",null]')"},
+      {"a decisive verdict with another rerun's key", "verdict", "c", decisive, R"('[1,"k",0]')"},
+      {"an ERROR verdict with its job's key", "verdict", "c", error, R"('[1,"k",null]')"},
+      {"an ERROR verdict without a slot", "verdict", "c", error, "NULL"},
+      {"an ERROR verdict with another seq's slot", "verdict", "c", error, "-1"},
+      {"a verdict of no job with a slot", "verdict", "c", R"({"verdict":"BROKEN"})", "-2"},
+      {"a tree head with a slot", "tree_head", "", R"({"root":"00","size":1})", "1"},
+  };
+  for (const Case& row : refused) {
+    EXPECT_NE(insert(1, row.kind, row.claim, row.payload, row.slot), "") << row.what;
+  }
+  EXPECT_EQ(raw_query(path, "SELECT count(*) FROM entries"), "1");
+  // The same payloads with the slots the writer gives them are accepted.
+  EXPECT_EQ(insert(1, "verdict", "c", decisive, R"('[1,"k",null]')"), "");
+  EXPECT_EQ(insert(2, "verdict", "c", error, "-3"), "");
+  EXPECT_EQ(insert(3, "verdict", "c", R"({"verdict":"BROKEN"})", "NULL"), "");
+  EXPECT_EQ(insert(4, "claim_amended", "c", R"({"id":"c","version":2})", "2"), "");
+}
+
+TEST(IntegrityConstraintsTest, SlotsOfTheWriterMatchTheFilesRule) {
+  TempDir dir;
+  const std::string path = dir.file("ledger.db");
+  auto ledger = open_ledger(path);
+  // Claim ids and keys that JSON must escape: the CHECK compares JSON texts.
+  const std::string id = "q\"\\\x01\u00e9/";
+  ASSERT_LEDGER_OK(ledger->Append(claim_entry(EntryKind::kClaimRegistered, id, 1, "r"), nullptr));
+  ASSERT_LEDGER_OK(ledger->Append(verdict_entry(id, 1, "k\"\t\u00e9", "CONFIRMED"), nullptr));
+  ASSERT_LEDGER_OK(ledger->Append(verdict_entry(id, 1, "k", "ERROR", 1.5), nullptr));
+  ASSERT_LEDGER_OK(ledger->Append(
+      {EntryKind::kVerdict, id, {{"inputs_key", {{"nested", {1, 2.5, "x"}}}}, {"verdict", 7}}},
+      nullptr));
+  ASSERT_LEDGER_OK(ledger->Append({EntryKind::kVerdict, id, {{"verdict", "BROKEN"}}}, nullptr));
+  // The slots, recomputed from the payloads by SQLite itself.
+  EXPECT_EQ(raw_query(path,
+                      "SELECT group_concat(quote(slot), ' ') FROM (SELECT slot FROM entries "
+                      "ORDER BY seq)"),
+            "1 '[1,\"k\\\"\\t\u00e9\",null]' -3 '[null,{\"nested\":[1,2.5,\"x\"]},null]' NULL");
+  EXPECT_EQ(raw_query(path,
+                      "SELECT count(*) FROM entries WHERE kind = 'verdict' AND slot IS NOT "
+                      "json_extract(payload, '$.claim_version', '$.inputs_key', '$.rerun_of') AND "
+                      "json_extract(payload, '$.verdict') <> 'ERROR' AND "
+                      "json_extract(payload, '$.inputs_key') IS NOT NULL"),
+            "0");
+}
+
+TEST(IntegrityConstraintsTest, VerifyFindsACheckRemovedThroughWritableSchema) {
+  TempDir dir;
+  const std::string path = dir.file("ledger.db");
+  {
+    auto ledger = open_ledger(path);
+    ASSERT_LEDGER_OK(
+        ledger->Append(claim_entry(EntryKind::kClaimRegistered, "c", 1, "rule"), nullptr));
+  }
+  // The entries table without its CHECK: a slot that disagrees with its payload
+  // then gets in (a second registration of c, under slot 7), with a leaf hash
+  // that matches it, so that only the schema gives it away.
+  ASSERT_EQ(raw_sql(path,
+                    "PRAGMA writable_schema = ON; UPDATE sqlite_master SET sql = substr(sql, 1, "
+                    "instr(sql, ',' || char(10) || '  -- A NULL result') - 1) || char(10) || ')' "
+                    "WHERE name = 'entries'; PRAGMA writable_schema = OFF;"),
+            "");
+  const std::string payload = R"({"id":"c","version":1})";
+  const std::string leaf =
+      to_hex(testing::independent_leaf_hash(1, "claim_registered", "c", "t", payload));
+  ASSERT_EQ(raw_sql(path, "INSERT INTO entries VALUES (1, 'claim_registered', 'c', 't', '" +
+                              payload + "', x'" + leaf + "', 7)"),
+            "");
+  EXPECT_EQ(raw_query(path, "SELECT count(*) FROM entries WHERE kind = 'claim_registered'"), "2");
+  auto ledger = testing::open_reader(path);
+  const VerifyReport report = ledger->Verify();
+  EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  EXPECT_NE(report.status.message().find("table entries differs"), std::string::npos)
+      << report.status.message();
+}
+
 TEST(IntegrityConstraintsTest, VerifyFindsADroppedConstraint) {
-  for (const char* object : {"INDEX claims_registered_once", "INDEX verdicts_decisive_once",
-                             "TRIGGER claims_version_next"}) {
+  for (const char* object : {"INDEX entries_by_claim_slot", "TRIGGER claims_version_next"}) {
     TempDir dir;
     const std::string path = dir.file("ledger.db");
     { auto ledger = open_ledger(path); }

@@ -190,12 +190,25 @@ TEST(LedgerTest, ConsistencyProofLinksAnOldPublishedHeadToTheCurrentOne) {
   EXPECT_TRUE(ledger->ConsistencyProof(5, 4, &proof).IsInvalidArgument());
 }
 
+// A verdict of a job: one with an inputs_key.
+NewEntry job_verdict(const std::string& claim_id, int index, const char* verdict_name) {
+  NewEntry entry = verdict(claim_id, index);
+  entry.payload["claim_version"] = 1;
+  entry.payload["inputs_key"] = "key-" + std::to_string(index);
+  entry.payload["verdict"] = verdict_name;
+  return entry;
+}
+
 TEST(LedgerTest, ForEachFiltersByClaimAndStopsWhenAsked) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
-  ASSERT_LEDGER_OK(ledger->AppendBatch(
-      {verdict("a", 0), verdict("b", 1), verdict("a", 2), verdict("b", 3), verdict("a", 4)},
-      nullptr));
+  ASSERT_LEDGER_OK(
+      ledger->AppendBatch({job_verdict("a", 0, "CONFIRMED"),
+                           job_verdict("b", 1, "CONFIRMED"),
+                           job_verdict("a", 2, "ERROR"),
+                           job_verdict("b", 3, "REFUTED"),
+                           {EntryKind::kClaimRegistered, "a", {{"id", "a"}, {"version", 1}}}},
+                          nullptr));
   std::vector<std::uint64_t> seen;
   ASSERT_LEDGER_OK(ledger->ForEach(
       [&](const Entry& entry) {
@@ -210,6 +223,27 @@ TEST(LedgerTest, ForEachFiltersByClaimAndStopsWhenAsked) {
     return seen.size() < 2;
   }));
   EXPECT_EQ(seen, (std::vector<std::uint64_t>{0, 1}));
+}
+
+TEST(LedgerTest, ForEachOfAClaimSkipsVerdictsOfNoJob) {
+  TempDir dir(/*prefer_memory=*/true);
+  auto ledger = open_ledger(dir.file("l.db"));
+  ASSERT_LEDGER_OK(ledger->AppendBatch(
+      {verdict("a", 0), job_verdict("a", 1, "CONFIRMED"), verdict("a", 2)}, nullptr));
+  std::vector<std::uint64_t> seen;
+  ASSERT_LEDGER_OK(ledger->ForEach(
+      [&](const Entry& entry) {
+        seen.push_back(entry.seq);
+        return true;
+      },
+      std::string("a")));
+  EXPECT_EQ(seen, (std::vector<std::uint64_t>{1}));
+  seen.clear();
+  ASSERT_LEDGER_OK(ledger->ForEach([&](const Entry& entry) {
+    seen.push_back(entry.seq);
+    return true;
+  }));
+  EXPECT_EQ(seen, (std::vector<std::uint64_t>{0, 1, 2}));
 }
 
 TEST(LedgerTest, BatchWithANonFinitePayloadStoresNothing) {
