@@ -80,7 +80,9 @@ Status SqliteLedger::MigrateFromV2() {
   // one: verify names what was altered.
   status = CheckSchemaTextOf(kSchemaV2Sql);
   if (!status.ok()) {
-    return Status::Corruption(what + ": " + status.message() + " (run proofline verify)");
+    std::string why = status.message();
+    if (why.rfind(path_ + ": ", 0) == 0) why.erase(0, path_.size() + 2);
+    return Status::Corruption(path_ + ": " + what + ": " + why + " (run proofline verify)");
   }
   std::vector<std::string> old_objects;
   rc = texts_of(db_.get(),

@@ -54,8 +54,9 @@ CREATE TABLE entries (
   -- verdict), -1 - seq, unique by construction; NULL for a verdict without an
   -- inputs_key (it belongs to no job) and for every other kind.
   slot,
-  -- A NULL result would pass a CHECK: coalesce makes it a refusal.
-  CHECK (coalesce(CASE kind
+  -- A NULL result would pass a CHECK: coalesce makes it a refusal. Named, so
+  -- that SQLite's message names it rather than quoting the expression.
+  CONSTRAINT slot_matches_payload CHECK (coalesce(CASE kind
     WHEN 'verdict' THEN CASE
       WHEN typeof(slot) = 'text' THEN
         json_extract(payload, '$.verdict') <> 'ERROR'

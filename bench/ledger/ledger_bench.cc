@@ -4,7 +4,8 @@
 //
 // Targets (issue 4): >= 50 000 entries/s batched; Verify of 1e6 entries <= 2 s.
 // Targets (issue 13), on 1e6 entries: checkpoint <= 20 ms, each proof <= 2 ms,
-// export <= 10 s, verify <= 2 s, appends no slower than 108k/s batched. The
+// export <= 10 s, verify <= 2 s, appends no slower than 108k/s batched (1000 per
+// transaction; baselines: schema 1, and the schema-2 fixture ledger/schema_v2.sql). The
 // baselines are the O(n) head and proofs of before (every leaf hash streamed out
 // of SQLite, then merkle::root / inclusion_proof / consistency_proof over them).
 // Files go to $PROOFLINE_BENCH_DIR, else $TMPDIR, else /tmp: a real disk, since
@@ -16,14 +17,17 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 
 #include "ledger/checkpoint.h"
 #include "ledger/ledger.h"
 #include "ledger/merkle.h"
 #include "ledger/note.h"
+#include "ledger/slot.h"
 #include "ledger/tiles.h"
 #include "src/common/canonical_json.h"
 #include "src/common/sha256.h"
@@ -118,22 +122,30 @@ BENCHMARK(BM_AppendOneTransactionPerEntry)
     ->MinTime(2.0)
     ->UseRealTime();
 
-// Appends batches of state.range(0) entries, one transaction each; with
-// state.range(1) = 1 each is a job's verdict (a claim_version and a distinct
-// inputs_key), which the schema's verdicts_decisive_once index constrains.
+// A batch of `size` entries from *next on; with `jobs` each is a job's verdict (a
+// claim_version and a distinct inputs_key), which the schema's unique index
+// entries_by_claim_slot constrains (schema 2: verdicts_decisive_once).
+std::vector<NewEntry> bench_batch(std::int64_t size, bool jobs, std::int64_t* next) {
+  std::vector<NewEntry> batch;
+  for (std::int64_t j = 0; j < size; ++j) {
+    const std::int64_t i = (*next)++;
+    batch.push_back(bench_entry(i));
+    if (jobs) {
+      batch.back().payload["claim_version"] = 1;
+      batch.back().payload["inputs_key"] = "key-" + std::to_string(i + 1);
+    }
+  }
+  return batch;
+}
+
+// Appends batches of state.range(0) entries, one transaction each; state.range(1)
+// = 1 makes them job verdicts (bench_batch).
 void append_batches(benchmark::State& state, Ledger& ledger) {
   const std::int64_t batch_size = state.range(0);
   static std::int64_t i = 0;  // across calls: the files persist, and keys must stay distinct
   for (auto _ : state) {
     state.PauseTiming();
-    std::vector<NewEntry> batch;
-    for (std::int64_t j = 0; j < batch_size; ++j) {
-      batch.push_back(bench_entry(i++));
-      if (state.range(1) == 1) {
-        batch.back().payload["claim_version"] = 1;
-        batch.back().payload["inputs_key"] = "key-" + std::to_string(i);
-      }
-    }
+    const std::vector<NewEntry> batch = bench_batch(batch_size, state.range(1) == 1, &i);
     state.ResumeTiming();
     if (!ledger.AppendBatch(batch, nullptr).ok()) {
       state.SkipWithError("append failed");
@@ -153,18 +165,20 @@ BENCHMARK(BM_AppendBatched)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The baseline of the schema-2 integrity constraints (ledger/schema.sql, issue 12):
-// the same batched appends into a ledger whose unique indexes and version trigger
-// were dropped, so the difference to BM_AppendBatched is what they cost.
+// The baseline of the integrity constraints (ledger/schema.sql): the same batched
+// appends into a ledger whose version trigger was dropped and whose CHECK was
+// removed through writable_schema (its unique index stays: it is also the claim
+// index), so the difference to BM_AppendBatched is what they cost.
 void BM_AppendBatchedWithoutIntegrityConstraints(benchmark::State& state) {
   const std::string path = bench_dir() + "/append-batched-unconstrained.db";
   must_open(path, Options());
   sqlite3* db = nullptr;
   if (sqlite3_open(path.c_str(), &db) != SQLITE_OK ||
       sqlite3_exec(db,
-                   "DROP INDEX IF EXISTS claims_registered_once; DROP INDEX IF EXISTS "
-                   "claims_version_once; DROP TRIGGER IF EXISTS claims_version_next; DROP INDEX "
-                   "IF EXISTS verdicts_decisive_once;",
+                   "DROP TRIGGER IF EXISTS claims_version_next; PRAGMA writable_schema = ON; "
+                   "UPDATE sqlite_master SET sql = substr(sql, 1, instr(sql, ',' || char(10) || "
+                   "'  -- A NULL result') - 1) || char(10) || ')' WHERE name = 'entries' AND "
+                   "instr(sql, '-- A NULL result') > 0; PRAGMA writable_schema = OFF;",
                    nullptr, nullptr, nullptr) != SQLITE_OK)
     std::abort();
   sqlite3_close(db);
@@ -231,6 +245,96 @@ void BM_AppendBatchedBaselineSchema1(benchmark::State& state) {
 BENCHMARK(BM_AppendBatchedBaselineSchema1)
     ->Arg(1000)
     ->Arg(10000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Baselines: the same batches of the same entries (the same /0 and /1 cases),
+// written by plain SQLite into a file of the schema-2 fixture (ledger/schema_v2.sql,
+// as shipped before schema 3) or of schema.sql, with what every writer must do per
+// entry (canonical payload, leaf hash; schema 3, the slot) and nothing else: no
+// subtree hashes, no signature. The schema-2 file's constraints parse the payload in
+// SQL; the schema-3 file's CHECK parses it to check the slot.
+std::string read_source_file(const std::string& relative) {
+  std::ifstream in(std::string(PROOFLINE_SOURCE_DIR) + "/" + relative);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (text.str().empty()) std::abort();
+  return text.str();
+}
+
+void append_batches_raw(benchmark::State& state, const std::string& schema_sql, bool with_slot) {
+  static int run = 0;  // a new file for each trial
+  const std::string path = bench_dir() + "/append-raw-" + std::to_string(run++) + ".db";
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  const std::string setup =
+      "PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL; PRAGMA "
+      "cache_size=-32768; BEGIN;" +
+      schema_sql + ";COMMIT;";
+  if (sqlite3_exec(db, setup.c_str(), nullptr, nullptr, nullptr) != SQLITE_OK) std::abort();
+  sqlite3_stmt* insert = nullptr;
+  const char* sql = with_slot ? "INSERT INTO entries VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"
+                              : "INSERT INTO entries VALUES (?1, ?2, ?3, ?4, ?5, ?6)";
+  if (sqlite3_prepare_v2(db, sql, -1, &insert, nullptr) != SQLITE_OK) std::abort();
+  const std::int64_t batch_size = state.range(0);
+  std::int64_t i = 0;
+  std::uint64_t seq = 0;
+  const std::string time = "2026-12-16T00:00:00.000000Z";
+  for (auto _ : state) {
+    state.PauseTiming();
+    const std::vector<NewEntry> batch = bench_batch(batch_size, state.range(1) == 1, &i);
+    state.ResumeTiming();
+    sqlite3_exec(db, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr);
+    for (const NewEntry& entry : batch) {
+      const std::string payload = canonical_json(entry.payload);
+      const Hash leaf =
+          merkle::leaf_hash(entry_bytes(seq, entry.kind, entry.claim_id, time, payload));
+      sqlite3_bind_int64(insert, 1, static_cast<std::int64_t>(seq));
+      sqlite3_bind_text(insert, 2, to_string(entry.kind), -1, SQLITE_STATIC);
+      sqlite3_bind_text(insert, 3, entry.claim_id.c_str(), -1, SQLITE_STATIC);
+      sqlite3_bind_text(insert, 4, time.c_str(), -1, SQLITE_STATIC);
+      sqlite3_bind_text(insert, 5, payload.c_str(), -1, SQLITE_STATIC);
+      sqlite3_bind_blob(insert, 6, leaf.data(), 32, SQLITE_STATIC);
+      internal::Slot slot;
+      if (with_slot) {
+        slot = internal::slot_of(entry);
+        if (slot.type == internal::Slot::Type::kJobKey) {
+          sqlite3_bind_text(insert, 7, slot.job_key.c_str(), -1, SQLITE_STATIC);
+        } else if (slot.type == internal::Slot::Type::kMinusSeq) {
+          sqlite3_bind_int64(insert, 7, -1 - static_cast<std::int64_t>(seq));
+        } else {
+          sqlite3_bind_null(insert, 7);
+        }
+      }
+      if (sqlite3_step(insert) != SQLITE_DONE) {
+        std::fprintf(stderr, "%s\n", sqlite3_errmsg(db));
+        std::abort();
+      }
+      sqlite3_reset(insert);
+      ++seq;
+    }
+    if (sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) std::abort();
+  }
+  sqlite3_finalize(insert);
+  sqlite3_close(db);
+  state.SetItemsProcessed(state.iterations() * batch_size);
+}
+
+void BM_AppendBatchedBaselineSchema2(benchmark::State& state) {
+  static const std::string schema = read_source_file("ledger/schema_v2.sql");
+  append_batches_raw(state, schema, false);
+}
+BENCHMARK(BM_AppendBatchedBaselineSchema2)
+    ->ArgsProduct({{1000, 10000}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_AppendBatchedBaselineSchema3Raw(benchmark::State& state) {
+  static const std::string schema = read_source_file("ledger/schema.sql");
+  append_batches_raw(state, schema, true);
+}
+BENCHMARK(BM_AppendBatchedBaselineSchema3Raw)
+    ->ArgsProduct({{1000, 10000}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

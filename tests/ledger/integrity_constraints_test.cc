@@ -211,6 +211,19 @@ TEST(IntegrityConstraintsTest, SlotsOfTheWriterMatchTheFilesRule) {
             "0");
 }
 
+TEST(IntegrityConstraintsTest, AClaimEntryWithoutAnIntegerVersionIsAOneLineConflict) {
+  TempDir dir;
+  const std::string path = dir.file("ledger.db");
+  auto ledger = open_ledger(path);
+  const Status status =
+      ledger->Append({EntryKind::kClaimRegistered, "c", {{"id", "c"}, {"version", "1"}}}, nullptr);
+  EXPECT_TRUE(status.IsConflict()) << status.ToString();
+  EXPECT_EQ(status.message().rfind(path + ": ", 0), 0u) << status.message();
+  EXPECT_NE(status.message().find("slot_matches_payload"), std::string::npos) << status.message();
+  EXPECT_EQ(status.message().find('\n'), std::string::npos) << status.message();
+  EXPECT_EQ(size_of(*ledger), 0u);
+}
+
 TEST(IntegrityConstraintsTest, VerifyFindsACheckRemovedThroughWritableSchema) {
   TempDir dir;
   const std::string path = dir.file("ledger.db");
