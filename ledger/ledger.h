@@ -205,6 +205,16 @@ struct LeaseGrant {
   std::string holder;
 };
 
+/// Which entries of a claim ForEach visits.
+enum class ClaimEntries {
+  /// Every entry of the claim, found by reading the whole log.
+  kAll,
+  /// Its registration, amendments and the verdicts of its jobs (verdicts with an
+  /// inputs_key), found through the claim index in time proportional to their
+  /// number; a verdict without an inputs_key belongs to no job and is left out.
+  kClaimAndJobs,
+};
+
 class Ledger {
  public:
   /// Schema version this build writes; a file with a newer one is refused.
@@ -228,13 +238,11 @@ class Ledger {
                              std::vector<std::uint64_t>* seqs) = 0;
 
   virtual Status Get(std::uint64_t seq, Entry* entry) = 0;
-  /// Calls `visit` for each entry in seq order; stops early when it returns false.
-  /// With `claim_id`, only that claim's registration, amendments and the verdicts
-  /// of its jobs (verdicts with an inputs_key), read through the claim index; a
-  /// verdict without an inputs_key belongs to no job and only the unfiltered
-  /// ForEach visits it.
+  /// Calls `visit` for each entry in seq order (optionally only those of one
+  /// claim, as `which` says); stops early when it returns false.
   virtual Status ForEach(const std::function<bool(const Entry&)>& visit,
-                         const std::optional<std::string>& claim_id = std::nullopt) = 0;
+                         const std::optional<std::string>& claim_id = std::nullopt,
+                         ClaimEntries which = ClaimEntries::kAll) = 0;
   virtual Status Size(std::uint64_t* size) = 0;
 
   /// The Merkle tree head over every entry now in the ledger.

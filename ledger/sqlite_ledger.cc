@@ -326,7 +326,7 @@ Status SqliteLedger::Prepare() {
   const std::string columns = kEntryColumns;
   // A version-2 file is only ever read (a writer migrated it at Open): it has no
   // slot column, and ForEach of a claim selects the same entries through its own
-  // claim index.
+  // claim index (entries_by_claim, every entry of every claim).
   const bool version_2 = schema_version_ == 2;
   struct {
     Statement* statement;
@@ -338,7 +338,8 @@ Status SqliteLedger::Prepare() {
       {&next_seq_, "SELECT COALESCE(MAX(seq) + 1, 0) FROM entries"},
       {&select_entry_, "SELECT " + columns + " FROM entries WHERE seq = ?1"},
       {&select_all_, "SELECT " + columns + " FROM entries ORDER BY seq"},
-      {&select_by_claim_,
+      {&select_by_claim_, "SELECT " + columns + " FROM entries WHERE claim_id = ?1 ORDER BY seq"},
+      {&select_claim_and_jobs_,
        "SELECT " + columns + " FROM entries WHERE claim_id = ?1 AND " +
            (version_2 ? "(kind <> 'verdict' OR json_extract(payload, '$.inputs_key') IS NOT NULL)"
                       : "slot IS NOT NULL") +
@@ -556,8 +557,10 @@ Status SqliteLedger::Get(std::uint64_t seq, Entry* entry) {
 }
 
 Status SqliteLedger::ForEach(const std::function<bool(const Entry&)>& visit,
-                             const std::optional<std::string>& claim_id) {
-  Statement& query = claim_id ? select_by_claim_ : select_all_;
+                             const std::optional<std::string>& claim_id, ClaimEntries which) {
+  Statement& query = !claim_id                              ? select_all_
+                     : which == ClaimEntries::kClaimAndJobs ? select_claim_and_jobs_
+                                                            : select_by_claim_;
   StatementReset reset(&query);
   if (claim_id) query.BindText(1, *claim_id);
   Entry entry;

@@ -31,7 +31,7 @@ class SqliteLedger final : public Ledger {
                      std::vector<std::uint64_t>* seqs) override;
   Status Get(std::uint64_t seq, Entry* entry) override;
   Status ForEach(const std::function<bool(const Entry&)>& visit,
-                 const std::optional<std::string>& claim_id) override;
+                 const std::optional<std::string>& claim_id, ClaimEntries which) override;
   Status Size(std::uint64_t* size) override;
   Status CurrentHead(TreeHead* head) override;
   Status PublishHead(TreeHead* head) override;
@@ -121,6 +121,9 @@ class SqliteLedger final : public Ledger {
   /// Adds a leaf to `frontier`, storing every subtree of stored height it completes.
   Status AddLeaf(merkle::Frontier* frontier, const Hash& leaf);
   Status HeadInTransaction(std::uint64_t size, TreeHead* head);
+  /// Inside a read snapshot: the ledger holds at least `size` entries, else an
+  /// InvalidArgument whose message starts "PATH: WHAT".
+  Status HoldsAtLeast(std::uint64_t size, const std::string& what);
   /// Inside an append transaction, before any insert: the last stored checkpoint
   /// verifies under `signer`, and its size and root are those of the tree now.
   Status CheckSignedUpTo(const note::Signer& signer, const merkle::Frontier& now);
@@ -151,7 +154,8 @@ class SqliteLedger final : public Ledger {
   Statement next_seq_;
   Statement select_entry_;
   Statement select_all_;
-  Statement select_by_claim_;
+  Statement select_by_claim_;        // every entry of a claim (a scan)
+  Statement select_claim_and_jobs_;  // ClaimEntries::kClaimAndJobs (the claim index)
   Statement select_leaves_;
   Statement insert_head_;
   Statement select_heads_;

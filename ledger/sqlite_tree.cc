@@ -158,19 +158,17 @@ Status SqliteLedger::CurrentHead(TreeHead* head) {
   return status.ok() ? HeadInTransaction(size, head) : status;
 }
 
-// Inside a read snapshot: the ledger holds at least `size` entries.
-static Status check_holds(const std::string& path, std::uint64_t count, std::uint64_t size,
-                          const std::string& what) {
-  if (count >= size) return Status::OK();
-  return Status::InvalidArgument(path + ": " + what + "the ledger has " + std::to_string(count) +
+Status SqliteLedger::HoldsAtLeast(std::uint64_t size, const std::string& what) {
+  std::uint64_t count = 0;
+  Status status = NextSeq(&count);
+  if (!status.ok() || count >= size) return status;
+  return Status::InvalidArgument(path_ + ": " + what + "the ledger has " + std::to_string(count) +
                                  " entries, fewer than the tree size " + std::to_string(size));
 }
 
 Status SqliteLedger::HeadAt(std::uint64_t size, TreeHead* head) {
   ReadSnapshot snapshot(db_.get());
-  std::uint64_t count = 0;
-  Status status = NextSeq(&count);
-  if (status.ok()) status = check_holds(path_, count, size, "");
+  const Status status = HoldsAtLeast(size, "");
   return status.ok() ? HeadInTransaction(size, head) : status;
 }
 
@@ -182,9 +180,7 @@ Status SqliteLedger::InclusionProof(std::uint64_t index, std::uint64_t tree_size
                                    std::to_string(tree_size) + ", got " + std::to_string(index));
   }
   ReadSnapshot snapshot(db_.get());
-  std::uint64_t count = 0;
-  Status status = NextSeq(&count);
-  if (status.ok()) status = check_holds(path_, count, tree_size, "inclusion proof: ");
+  Status status = HoldsAtLeast(tree_size, "inclusion proof: ");
   if (status.ok()) merkle::inclusion_proof(index, tree_size, Subtrees(&status), proof);
   return status;
 }
@@ -197,9 +193,7 @@ Status SqliteLedger::ConsistencyProof(std::uint64_t old_size, std::uint64_t new_
                                    std::to_string(old_size) + " > " + std::to_string(new_size));
   }
   ReadSnapshot snapshot(db_.get());
-  std::uint64_t count = 0;
-  Status status = NextSeq(&count);
-  if (status.ok()) status = check_holds(path_, count, new_size, "consistency proof: ");
+  Status status = HoldsAtLeast(new_size, "consistency proof: ");
   if (status.ok()) merkle::consistency_proof(old_size, new_size, Subtrees(&status), proof);
   return status;
 }

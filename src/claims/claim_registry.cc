@@ -76,7 +76,7 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
         }
         return true;
       },
-      only));
+      only, ledger::ClaimEntries::kClaimAndJobs));
   if (failure) throw *failure;
   return claims;
 }

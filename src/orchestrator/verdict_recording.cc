@@ -40,7 +40,7 @@ PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id
         }
         return true;
       },
-      claim_id);
+      claim_id, ledger::ClaimEntries::kClaimAndJobs);
   if (!status.ok()) throw InputError(status.message());
   return priors;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -100,6 +101,18 @@ TEST_F(CliTest, VerifyOfAFileThatIsNotALedgerExitsTwo) {
   const CommandResult run = proofline(dir_, "verify --ledger notes.txt");
   EXPECT_EQ(run.status, 2);
   EXPECT_NE(run.err.find("notes.txt: not a proofline ledger"), std::string::npos) << run.err;
+}
+
+TEST_F(CliTest, VerifyOfANewerSchemaExitsTwoInOneLine) {
+  ASSERT_EQ(testing::raw_sql(path_, "UPDATE meta SET value = '4' WHERE key = 'schema_version'"),
+            "");
+  const CommandResult run = proofline(dir_, "verify --ledger proofline.db");
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(
+      run.err.find("proofline.db: ledger schema version 4 is newer than this build reads (3)"),
+      std::string::npos)
+      << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
 }
 
 TEST_F(CliTest, MalformedHeadOptionExitsTwo) {

@@ -157,17 +157,22 @@ TEST_F(CorruptionTest, SwappedEntriesAreNamedAtTheFirst) {
 
 TEST_F(CorruptionTest, EntryInsertedInTheMiddleIsNamed) {
   // Shift entries 6.. up by one and put a well-formed forged entry at 6.
-  ASSERT_EQ(raw_sql(path_, std::string(testing::kDropTriggers) +
-                               "UPDATE entries SET seq = seq + 1000 WHERE seq >= 6;"
-                               "UPDATE entries SET seq = seq - 999 WHERE seq >= 1000;"
-                               "INSERT INTO entries VALUES " +
-                               forged_row(6, R"({"verdict":"confirmed"})")),
-            "");
+  ASSERT_EQ(
+      raw_sql(path_,
+              std::string(testing::kDropTriggers) +
+                  "UPDATE entries SET seq = seq + 1000 WHERE seq >= 6;"
+                  "UPDATE entries SET seq = seq - 999 WHERE seq >= 1000;"
+                  "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash) VALUES " +
+                  forged_row(6, R"({"verdict":"confirmed"})")),
+      "");
   expect_bad_entry(verify(), 7, "leaf hash does not match its contents");
 }
 
 TEST_F(CorruptionTest, ForgedEntryBehindAGapIsNamedAtTheGap) {
-  ASSERT_EQ(raw_sql(path_, "INSERT INTO entries VALUES " + forged_row(25, "{}")), "");
+  ASSERT_EQ(
+      raw_sql(path_, "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash) VALUES " +
+                         forged_row(25, "{}")),
+      "");
   expect_bad_entry(verify(), kEntries, "is missing");
 }
 
@@ -175,8 +180,10 @@ TEST_F(CorruptionTest, ConsistentlyRehashedEditIsCaughtByTheStoredHead) {
   // The attacker edits entry 2 and recomputes its leaf hash: every leaf checks
   // out, but the head stored at size 10 no longer matches.
   ASSERT_EQ(
-      raw_sql(path_, std::string(testing::kDropTriggers) + "DELETE FROM entries WHERE seq = 2;" +
-                         "INSERT INTO entries VALUES " + forged_row(2, "{}")),
+      raw_sql(path_,
+              std::string(testing::kDropTriggers) + "DELETE FROM entries WHERE seq = 2;" +
+                  "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash) VALUES " +
+                  forged_row(2, "{}")),
       "");
   const VerifyReport report = verify();
   EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
@@ -189,8 +196,10 @@ TEST_F(CorruptionTest, ConsistentlyRehashedEditAfterTheLastHeadIsCaughtByAKeptHe
   const std::string triggers = testing::raw_query(
       path_, "SELECT group_concat(sql, ';') FROM sqlite_master WHERE type = 'trigger'");
   ASSERT_EQ(
-      raw_sql(path_, std::string(testing::kDropTriggers) + "DELETE FROM entries WHERE seq = 15;" +
-                         "INSERT INTO entries VALUES " + forged_row(15, "{}")),
+      raw_sql(path_,
+              std::string(testing::kDropTriggers) + "DELETE FROM entries WHERE seq = 15;" +
+                  "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash) VALUES " +
+                  forged_row(15, "{}")),
       "");
   // The stored subtree hash of entries 0..15 now differs from theirs; verify says so.
   EXPECT_NE(verify().status.message().find("stored subtree hash (height 4, entries 0..15) does "

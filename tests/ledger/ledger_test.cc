@@ -225,25 +225,27 @@ TEST(LedgerTest, ForEachFiltersByClaimAndStopsWhenAsked) {
   EXPECT_EQ(seen, (std::vector<std::uint64_t>{0, 1}));
 }
 
-TEST(LedgerTest, ForEachOfAClaimSkipsVerdictsOfNoJob) {
+TEST(LedgerTest, ForEachOfAClaimAndItsJobsSkipsVerdictsOfNoJob) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
-  ASSERT_LEDGER_OK(ledger->AppendBatch(
-      {verdict("a", 0), job_verdict("a", 1, "CONFIRMED"), verdict("a", 2)}, nullptr));
-  std::vector<std::uint64_t> seen;
-  ASSERT_LEDGER_OK(ledger->ForEach(
-      [&](const Entry& entry) {
-        seen.push_back(entry.seq);
-        return true;
-      },
-      std::string("a")));
-  EXPECT_EQ(seen, (std::vector<std::uint64_t>{1}));
-  seen.clear();
-  ASSERT_LEDGER_OK(ledger->ForEach([&](const Entry& entry) {
-    seen.push_back(entry.seq);
-    return true;
-  }));
-  EXPECT_EQ(seen, (std::vector<std::uint64_t>{0, 1, 2}));
+  ASSERT_LEDGER_OK(
+      ledger->AppendBatch({verdict("a", 0), job_verdict("a", 1, "CONFIRMED"), verdict("b", 2),
+                           job_verdict("a", 3, "ERROR"), verdict("a", 4)},
+                          nullptr));
+  const auto seqs = [&](ClaimEntries which) {
+    std::vector<std::uint64_t> seen;
+    EXPECT_TRUE(ledger
+                    ->ForEach(
+                        [&](const Entry& entry) {
+                          seen.push_back(entry.seq);
+                          return true;
+                        },
+                        std::string("a"), which)
+                    .ok());
+    return seen;
+  };
+  EXPECT_EQ(seqs(ClaimEntries::kClaimAndJobs), (std::vector<std::uint64_t>{1, 3}));
+  EXPECT_EQ(seqs(ClaimEntries::kAll), (std::vector<std::uint64_t>{0, 1, 3, 4}));
 }
 
 TEST(LedgerTest, BatchWithANonFinitePayloadStoresNothing) {

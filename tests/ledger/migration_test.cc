@@ -102,14 +102,18 @@ TEST(MigrationTest, AReaderLeavesAVersion2FileAsItIsAndVerifiesIt) {
   EXPECT_EQ(report.entries_checked, 5u);
   EXPECT_EQ(report.checkpoints_checked, 1u);
   EXPECT_TRUE(report.signatures_checked);
-  std::vector<std::uint64_t> seen;
-  ASSERT_LEDGER_OK(reader->ForEach(
-      [&](const Entry& entry) {
-        seen.push_back(entry.seq);
-        return true;
-      },
-      std::string("c")));
-  EXPECT_EQ(seen, (std::vector<std::uint64_t>{0, 1, 2, 4}));
+  for (const auto& [which, expected] :
+       {std::pair{ClaimEntries::kClaimAndJobs, std::vector<std::uint64_t>{0, 1, 2, 4}},
+        std::pair{ClaimEntries::kAll, std::vector<std::uint64_t>{0, 1, 2, 3, 4}}}) {
+    std::vector<std::uint64_t> seen;
+    ASSERT_LEDGER_OK(reader->ForEach(
+        [&](const Entry& entry) {
+          seen.push_back(entry.seq);
+          return true;
+        },
+        std::string("c"), which));
+    EXPECT_EQ(seen, expected);
+  }
   EXPECT_EQ(raw_query(path, "SELECT value FROM meta WHERE key = 'schema_version'"), "2");
   EXPECT_EQ(raw_query(path,
                       "SELECT count(*) FROM pragma_table_info('entries') WHERE name = "

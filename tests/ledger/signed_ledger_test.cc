@@ -27,9 +27,10 @@ void insert_from_another_process(const std::string& path, std::uint64_t seq) {
   const std::string payload = R"({"verdict":"confirmed"})";
   const Hash leaf =
       merkle::leaf_hash(entry_bytes(seq, EntryKind::kVerdict, "slipped", time, payload));
-  const std::string sql = "INSERT INTO entries VALUES (" + std::to_string(seq) +
-                          ", 'verdict', 'slipped', '" + time + "', '" + payload + "', X'" +
-                          to_hex(leaf) + "');";
+  const std::string sql =
+      "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash) VALUES (" +
+      std::to_string(seq) + ", 'verdict', 'slipped', '" + time + "', '" + payload + "', X'" +
+      to_hex(leaf) + "');";
   const std::string script = path + ".attack.sql";
   std::ofstream(script) << sql;
   const std::string command = "sqlite3 '" + path + "' < '" + script + "'";

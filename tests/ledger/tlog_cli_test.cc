@@ -143,8 +143,10 @@ TEST_F(TlogCliTest, RowSlippedInWithTheSqliteProgramIsNamedAndReportsRefuse) {
   const std::string time = "2026-12-16T00:00:00.000000Z";
   const std::string payload = R"({"verdict":"confirmed"})";
   const Hash leaf = merkle::leaf_hash(entry_bytes(2, EntryKind::kVerdict, "toy-a", time, payload));
-  const std::string sql = "INSERT INTO entries VALUES (2, 'verdict', 'toy-a', '" + time + "', '" +
-                          payload + "', X'" + to_hex(leaf) + "');";
+  const std::string sql =
+      "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash) VALUES (2, 'verdict', "
+      "'toy-a', '" +
+      time + "', '" + payload + "', X'" + to_hex(leaf) + "');";
   std::ofstream(dir_.file("attack.sql")) << sql;
   ASSERT_EQ(std::system(
                 ("sqlite3 '" + dir_.file("proofline.db") + "' < '" + dir_.file("attack.sql") + "'")
