@@ -217,10 +217,24 @@ struct LeaseGrant {
   std::string holder;
 };
 
+/// Which entries of a claim ForEach visits.
+enum class ClaimEntries {
+  /// Every entry of the claim, found by reading the whole log.
+  kAll,
+  /// Its registration, amendments and the verdicts of its jobs (verdicts with an
+  /// inputs_key), found through the claim index in time proportional to their
+  /// number; a verdict without an inputs_key belongs to no job and is left out.
+  kClaimAndJobs,
+};
+
 class Ledger {
  public:
   /// Schema version this build writes; a file with a newer one is refused.
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
+  /// The oldest schema version this build reads: a version-2 file is read as it
+  /// is when opened read-only, and migrated in place to version 3 (one
+  /// transaction, leaf bytes unchanged) when opened for writing.
+  static constexpr int kOldestReadableSchemaVersion = 2;
 
   /// Opens (and creates, unless options say otherwise) the ledger at `path`.
   /// A file that is not a ledger, or of a newer schema, is refused with a message.
@@ -237,9 +251,10 @@ class Ledger {
 
   virtual Status Get(std::uint64_t seq, Entry* entry) = 0;
   /// Calls `visit` for each entry in seq order (optionally only those of one
-  /// claim); stops early when it returns false.
+  /// claim, as `which` says); stops early when it returns false.
   virtual Status ForEach(const std::function<bool(const Entry&)>& visit,
-                         const std::optional<std::string>& claim_id = std::nullopt) = 0;
+                         const std::optional<std::string>& claim_id = std::nullopt,
+                         ClaimEntries which = ClaimEntries::kAll) = 0;
   virtual Status Size(std::uint64_t* size) = 0;
 
   /// The Merkle tree head over every entry now in the ledger.
