@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "src/common/input_error.h"
+#include "src/common/last_line.h"
 #include "src/common/sha256.h"
 #include "src/orchestrator/process.h"
 #include "src/orchestrator/run_loop.h"
@@ -63,12 +64,6 @@ std::string trimmed(std::string text) {
   return text;
 }
 
-std::string last_line(const std::string& text) {
-  const std::string t = trimmed(text);
-  const std::size_t newline = t.rfind('\n');
-  return newline == std::string::npos ? t : t.substr(newline + 1);
-}
-
 // "sbatch exited with status 1: sbatch: error: invalid partition specified: x"
 std::string client_failure(const std::string& name, const ProcessResult& run) {
   std::string why;
@@ -78,7 +73,8 @@ std::string client_failure(const std::string& name, const ProcessResult& run) {
   } else {
     why = name + " exited with status " + std::to_string(run.exit_status());
   }
-  const std::string detail = last_line(run.stderr_tail.empty() ? run.stdout_text : run.stderr_tail);
+  const std::string detail =
+      trimmed(last_line(run.stderr_tail.empty() ? run.stdout_text : run.stderr_tail));
   return detail.empty() ? why : why + ": " + detail;
 }
 
