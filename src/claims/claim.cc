@@ -59,7 +59,7 @@ class Validator {
     if (const auto inputs = root.find("inputs")) claim.inputs = read_inputs(*inputs);
     claim.metrics = read_metrics(root.at("metrics"));
     if (const auto report = root.find("report")) {  // presentation only: never read by the rule
-      report::read_report_section(report->json(), origin_, report->path().text(), claim.metrics);
+      report::read_report_section(*report, claim.metrics);
     }
     claim.rule = read_rule(root.at("rule"), claim.metrics);
     const rules::Rule rule = compile_rule(claim.rule, claim.metrics);

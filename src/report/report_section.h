@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "src/common/json_reader.h"
 #include "src/rules/rule.h"
 
 namespace proofline::report {
@@ -64,13 +65,12 @@ struct ReportSection {
   const PlotSpec* plot_of(const std::string& metric) const;
 };
 
-/// Reads and checks a "report" section. `origin` names the claim file and
-/// `path` the section's JSON path ("$.report"). Every metric a plot names must be
-/// a declared series of `metrics`, and each metric in at most one plot; unknown
-/// keys are errors at every level.
+/// Reads and checks a "report" section, `section` (a reader naming the claim file
+/// and the section's JSON path, "$.report"). Every metric a plot names must be a
+/// declared series of `metrics`, and each metric in at most one plot; unknown keys
+/// are errors at every level.
 /// \throws InputError "ORIGIN: $.report.plots[0].x.unit: expected a string, found a number".
-ReportSection read_report_section(const nlohmann::json& section, const std::string& origin,
-                                  const std::string& path,
+ReportSection read_report_section(const JsonReader& section,
                                   const rules::MetricDeclarations& metrics);
 
 /// The section of a registered claim document: read_report_section on its "report"

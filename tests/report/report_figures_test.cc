@@ -16,7 +16,7 @@ using nlohmann::json;
 ClaimStatus sample_status() { return sample_input("c", "T", "S").statuses[0]; }
 
 ReportSection section_of(const std::string& text) {
-  return read_report_section(json::parse(text), "c.json", "$.report",
+  return read_report_section(JsonReader(json::parse(text), "c.json", JsonPath().key("report")),
                              {{"sigma_arm", rules::MetricKind::kSeries},
                               {"sigma_gamma", rules::MetricKind::kSeries},
                               {"gamma_over_arm", rules::MetricKind::kSeries}});

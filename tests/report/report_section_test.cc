@@ -17,7 +17,8 @@ const rules::MetricDeclarations kMetrics = {{"sigma_arm", rules::MetricKind::kSe
 
 std::string error_of(const std::string& section) {
   try {
-    read_report_section(json::parse(section), "c.json", "$.report", kMetrics);
+    read_report_section(JsonReader(json::parse(section), "c.json", JsonPath().key("report")),
+                        kMetrics);
   } catch (const InputError& error) {
     return error.what();
   }
@@ -26,13 +27,14 @@ std::string error_of(const std::string& section) {
 
 TEST(ReportSection, ReadsEveryKey) {
   const ReportSection section = read_report_section(
-      json::parse(R"js({"plots": [{"metrics": ["sigma_arm", "sigma_gamma"], "title": "t",
+      JsonReader(json::parse(R"js({"plots": [{"metrics": ["sigma_arm", "sigma_gamma"], "title": "t",
         "x": {"param": "alpha", "label": "arm length scale α", "unit": "1", "log": false},
         "y": {"label": "σ_min", "unit": "m/s per rad/s", "log": true},
         "legend": {"sigma_arm": "σ_min(J)"}, "group_by": "mass_law"
 }]
 })js"),
-      "c.json", "$.report", kMetrics);
+                 "c.json", JsonPath().key("report")),
+      kMetrics);
   ASSERT_EQ(section.plots.size(), 1u);
   const PlotSpec& plot = section.plots[0];
   EXPECT_EQ(plot.metrics, (std::vector<std::string>{"sigma_arm", "sigma_gamma"}));
@@ -48,7 +50,9 @@ TEST(ReportSection, ReadsEveryKey) {
 }
 
 TEST(ReportSection, AnEmptySectionIsAllGeneric) {
-  EXPECT_TRUE(read_report_section(json::object(), "c.json", "$.report", kMetrics).plots.empty());
+  EXPECT_TRUE(
+      read_report_section(JsonReader(json::object(), "c.json", JsonPath().key("report")), kMetrics)
+          .plots.empty());
 }
 
 TEST(ReportSection, RefusalsNameTheJsonPath) {
