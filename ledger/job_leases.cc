@@ -146,10 +146,7 @@ Status SqliteLedger::TakeJobLease(const JobKey& job, const LeaseRequest& request
   const std::string what = "cannot take the lease of job " + job.inputs_key.substr(0, 12);
   Status status = BeginImmediate(what);
   if (!status.ok()) return status;
-  struct EndTransaction {
-    SqliteLedger* ledger;
-    ~EndTransaction() { ledger->Rollback(); }
-  } end{this};
+  const RollbackOnExit end{this};
 
   int rc;
   {

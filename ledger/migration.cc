@@ -64,10 +64,7 @@ Status SqliteLedger::MigrateFromV2() {
   const std::string what = "cannot migrate the ledger from schema version 2 to 3";
   Status status = BeginImmediate(what);
   if (!status.ok()) return status;
-  struct EndTransaction {
-    SqliteLedger* ledger;
-    ~EndTransaction() { ledger->Rollback(); }
-  } end{this};
+  const RollbackOnExit end{this};
   // Another writer may have migrated the file since CheckSchema read it.
   std::vector<std::string> version;
   int rc = texts_of(db_.get(), "SELECT value FROM meta WHERE key = 'schema_version'", &version);

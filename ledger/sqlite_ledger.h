@@ -78,6 +78,12 @@ class SqliteLedger final : public Ledger {
   Status BeginImmediate(const std::string& what);
   Status Commit(const std::string& what);
   void Rollback();
+  /// Rolls the open transaction back when it leaves scope, so that every early return
+  /// leaves the file as it was; after a COMMIT there is no transaction and it does nothing.
+  struct RollbackOnExit {
+    SqliteLedger* ledger;
+    ~RollbackOnExit() { ledger->Rollback(); }
+  };
 
   /// Inserts one entry at `seq` inside the caller's transaction.
   Status InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
