@@ -2,9 +2,6 @@
 
 #include <filesystem>
 
-#include "models/default_model.h"
-#include "src/common/sha256.h"
-
 namespace proofline::claims {
 namespace {
 
@@ -59,9 +56,7 @@ std::vector<AgentIdentity> identities_of(const std::vector<Job>& jobs) {
 }
 
 std::vector<AgentIdentity> resolve_identities(const Claim& claim) {
-  PlanOptions options;
-  options.default_model_path = "(the embedded default model)";
-  options.default_model_sha256 = sha256_hex(models::default_model_xml());
+  PlanOptions options = embedded_model_options();
   options.tolerate_missing = true;
   return identities_of(plan_jobs(claim, 1, options));
 }

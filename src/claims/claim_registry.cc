@@ -4,7 +4,6 @@
 #include <map>
 
 #include "ledger/status_error.h"
-#include "models/default_model.h"
 #include "src/claims/plan.h"
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
@@ -238,12 +237,7 @@ ledger::Status ClaimRegistry::try_amend(const Claim& claim, const std::string& r
   return ledger::Status::OK();
 }
 
-void require_runnable(const Claim& claim) {
-  PlanOptions options;
-  options.default_model_path = "(the embedded default model)";
-  options.default_model_sha256 = sha256_hex(models::default_model_xml());
-  plan_jobs(claim, 1, options);
-}
+void require_runnable(const Claim& claim) { plan_jobs(claim, 1, embedded_model_options()); }
 
 std::optional<RegisteredClaim> ClaimRegistry::find(const std::string& id) {
   std::map<std::string, RegisteredClaim> claims = read_claims(ledger_, nullptr, id);

@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 
+#include "models/default_model.h"
 #include "src/claims/agent_locator.h"
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
@@ -229,6 +230,18 @@ json job_document(const Job& job) {
           {"model_path", job.model_path},
           {"model_sha256", job.model_sha256},
           {"seed", job.seed}};
+}
+
+const std::string& embedded_model_sha256() {
+  static const std::string hash = sha256_hex(models::default_model_xml());
+  return hash;
+}
+
+PlanOptions embedded_model_options() {
+  PlanOptions options;
+  options.default_model_path = "(the embedded default model)";
+  options.default_model_sha256 = embedded_model_sha256();
+  return options;
 }
 
 }  // namespace proofline::claims

@@ -65,6 +65,14 @@ struct PlanOptions {
   bool tolerate_missing = false;
 };
 
+/// The SHA-256 (hex) of the embedded default model (models/default_model.h), computed
+/// once per process.
+const std::string& embedded_model_sha256();
+
+/// Options that plan against the embedded default model without writing it anywhere
+/// (the registration check, agent identities): its path is a label, its hash real.
+PlanOptions embedded_model_options();
+
 /// The jobs of one claim version: every rebuild, then every skeptic, in roster order.
 /// Throws InputError naming the claim file and JSON path when an agent or model
 /// cannot be found (unless options.tolerate_missing).

@@ -64,7 +64,7 @@ std::string write_default_model(const std::string& directory) {
 claims::PlanOptions plan_options_for_run(const std::string& run_directory) {
   claims::PlanOptions plan;
   plan.default_model_path = write_default_model(run_directory);
-  plan.default_model_sha256 = sha256_hex(models::default_model_xml());
+  plan.default_model_sha256 = claims::embedded_model_sha256();
   return plan;
 }
 

@@ -4,9 +4,7 @@
 #include <optional>
 
 #include "ledger/status_error.h"
-#include "models/default_model.h"
 #include "src/common/input_error.h"
-#include "src/common/sha256.h"
 
 namespace proofline::report {
 namespace {
@@ -68,7 +66,7 @@ std::vector<RecordedVerdict> verdicts_of(const LedgerContents& contents, const s
 std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::PlanOptions options) {
   options.tolerate_missing = true;
   if (options.default_model_path.empty() && options.default_model_sha256.empty()) {
-    options.default_model_sha256 = sha256_hex(models::default_model_xml());
+    options.default_model_sha256 = claims::embedded_model_sha256();
   }
   std::vector<ClaimInput> inputs;
   for (const claims::RegisteredClaim& registered : contents.claims) {
