@@ -1,5 +1,5 @@
 #!/bin/sh
-# The smallest agent (DESIGN §4): Proofline runs it as `toy-agent.sh --job JOB.json`.
+# The smallest agent (docs/design.md §4): Proofline runs it as `toy-agent.sh --job JOB.json`.
 # It measures nothing real; it prints the protocol-v1 result document of the design
 # on stdout. Any language works the same way: read the job file, print one JSON document.
 set -eu

@@ -1,7 +1,7 @@
 <!--
   Proofline default model: a fully actuated spacecraft base on a free joint
   carrying a UR3-class 6R arm whose upper arm and forearm are scaled by 1.18,
-  with a camera frame (site "cam") at the flange. DESIGN.md §3.
+  with a camera frame (site "cam") at the flange. docs/design.md §3.
 
   Every assumption, so that a reader can rebuild the numbers by hand:
 

@@ -1,8 +1,17 @@
 include(GoogleTest)
 
+# proofline_test_paths: the source and binary folders, compiled into one file
+# (tests/support/build_paths.h), so every other test source compiles to the same
+# command in any clone and ccache serves it across clone paths.
+add_library(proofline_test_paths STATIC support/build_paths.cc)
+target_include_directories(proofline_test_paths PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(proofline_test_paths PRIVATE
+  PROOFLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+
 # proofline_test(NAME SOURCES... LIBS libs...): one executable per test file, so a
 # suite that does not build never hides another. Tests run from the build tree and
-# find the shipped files through PROOFLINE_SOURCE_DIR and PROOFLINE_BIN_DIR.
+# find the shipped files through tests/support/build_paths.h.
 function(proofline_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -13,12 +22,10 @@ function(proofline_test name)
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
     target_compile_options(${name} PRIVATE -O1)
   endif()
-  target_compile_definitions(${name} PRIVATE
-    PROOFLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  target_link_libraries(${name} PRIVATE proofline_test_paths)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir common sandbox ffsm studies plot ledger rules claims orchestrator slurm agents report e2e demo hostile cli)
+foreach(dir common sandbox ffsm plot ledger rules claims orchestrator slurm agents report e2e demo hostile cli)
   add_subdirectory(${dir})
 endforeach()

@@ -1,7 +1,7 @@
 #pragma once
 // The independent computing path, step 3: every Jacobian from MuJoCo's own routines
 // (mj_kinematics, mj_comPos, mj_jacSite, mj_jacSubtreeCom; mj_crb + mj_fullM for the
-// mass-matrix cross-check), assembled into the quantities of DESIGN §3 with Eigen.
+// mass-matrix cross-check), assembled into the quantities of docs/design.md §3 with Eigen.
 // Nothing here uses src/ffsm.
 //
 // The base sits at the identity (the standoff is a camera pose in the base frame),

@@ -1,7 +1,7 @@
 #pragma once
 // What J⊕ means, measured physically in MuJoCo: the camera twist when the joints move
 // at q̇ while the base does not rotate (ω_b = 0) and translates so that the whole
-// system's centre of mass stays still (DESIGN §3: J⊕ is the map from q̇ to the camera
+// system's centre of mass stays still (docs/design.md §3: J⊕ is the map from q̇ to the camera
 // twist at v_c = 0, ω_b = 0). Nothing here uses src/ffsm, and nothing here uses a
 // Jacobian to set the state: the base velocity comes from MuJoCo's subtree velocity
 // (mj_subtreeVel), the twist from mj_objectVelocity.

@@ -5,7 +5,7 @@
 // Targets (issue 4): >= 50 000 entries/s batched; Verify of 1e6 entries <= 2 s.
 // Targets (issue 13), on 1e6 entries: checkpoint <= 20 ms, each proof <= 2 ms,
 // export <= 10 s, verify <= 2 s, appends no slower than 108k/s batched (1000 per
-// transaction; baselines: schema 1, and the schema-2 fixture ledger/schema_v2.sql). The
+// transaction; baselines: schema 1, and the schema-2 fixture src/ledger/schema_v2.sql). The
 // baselines are the O(n) head and proofs of before (every leaf hash streamed out
 // of SQLite, then merkle::root / inclusion_proof / consistency_proof over them).
 // Files go to $PROOFLINE_BENCH_DIR, else $TMPDIR, else /tmp: a real disk, since
@@ -23,14 +23,14 @@
 #include <sstream>
 #include <string>
 
-#include "ledger/checkpoint.h"
-#include "ledger/ledger.h"
-#include "ledger/merkle.h"
-#include "ledger/note.h"
-#include "ledger/slot.h"
-#include "ledger/tiles.h"
 #include "src/common/canonical_json.h"
 #include "src/common/sha256.h"
+#include "src/ledger/checkpoint.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/merkle.h"
+#include "src/ledger/note.h"
+#include "src/ledger/slot.h"
+#include "src/ledger/tiles.h"
 
 namespace proofline::ledger {
 namespace {
@@ -165,7 +165,7 @@ BENCHMARK(BM_AppendBatched)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The baseline of the integrity constraints (ledger/schema.sql): the same batched
+// The baseline of the integrity constraints (src/ledger/schema.sql): the same batched
 // appends into a ledger whose version trigger was dropped and whose CHECK was
 // removed through writable_schema (its unique index stays: it is also the claim
 // index), so the difference to BM_AppendBatched is what they cost.
@@ -249,7 +249,7 @@ BENCHMARK(BM_AppendBatchedBaselineSchema1)
     ->UseRealTime();
 
 // Baselines: the same batches of the same entries (the same /0 and /1 cases),
-// written by plain SQLite into a file of the schema-2 fixture (ledger/schema_v2.sql,
+// written by plain SQLite into a file of the schema-2 fixture (src/ledger/schema_v2.sql,
 // as shipped before schema 3) or of schema.sql, with what every writer must do per
 // entry (canonical payload, leaf hash; schema 3, the slot) and nothing else: no
 // subtree hashes, no signature. The schema-2 file's constraints parse the payload in
@@ -321,7 +321,7 @@ void append_batches_raw(benchmark::State& state, const std::string& schema_sql, 
 }
 
 void BM_AppendBatchedBaselineSchema2(benchmark::State& state) {
-  static const std::string schema = read_source_file("ledger/schema_v2.sql");
+  static const std::string schema = read_source_file("src/ledger/schema_v2.sql");
   append_batches_raw(state, schema, false);
 }
 BENCHMARK(BM_AppendBatchedBaselineSchema2)
@@ -330,7 +330,7 @@ BENCHMARK(BM_AppendBatchedBaselineSchema2)
     ->UseRealTime();
 
 void BM_AppendBatchedBaselineSchema3Raw(benchmark::State& state) {
-  static const std::string schema = read_source_file("ledger/schema.sql");
+  static const std::string schema = read_source_file("src/ledger/schema.sql");
   append_batches_raw(state, schema, true);
 }
 BENCHMARK(BM_AppendBatchedBaselineSchema3Raw)

@@ -18,12 +18,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "ledger/ledger.h"
-#include "models/default_model.h"
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
+#include "src/ledger/ledger.h"
+#include "src/models/default_model.h"
 #include "src/orchestrator/judge.h"
 #include "src/orchestrator/process.h"
 #include "src/orchestrator/run_plan.h"

@@ -6,8 +6,9 @@ add_library(proofline_claims STATIC
   claim.cc
   claim_registry.cc
   plan.cc
+  report_section.cc
   verdict.cc
 )
 target_include_directories(proofline_claims PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_claims PUBLIC proofline_common proofline_rules proofline_ledger
-                                              proofline_report_section proofline_models)
+                                              proofline_models)

@@ -9,12 +9,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/claims/report_section.h"
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
 #include "src/common/json_file.h"
 #include "src/common/json_reader.h"
 #include "src/common/sha256.h"
-#include "src/report/report_section.h"
 
 namespace proofline::claims {
 namespace {

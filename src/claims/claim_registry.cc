@@ -3,11 +3,11 @@
 #include <filesystem>
 #include <map>
 
-#include "ledger/status_error.h"
 #include "src/claims/plan.h"
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
 #include "src/common/sha256.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::claims {
 namespace {

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "ledger/ledger.h"
 #include "src/claims/agent_identity.h"
 #include "src/claims/claim.h"
+#include "src/ledger/ledger.h"
 
 namespace proofline::claims {
 

@@ -7,12 +7,12 @@
 #include <map>
 #include <mutex>
 
-#include "models/default_model.h"
 #include "src/claims/agent_locator.h"
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
+#include "src/models/default_model.h"
 
 namespace proofline::claims {
 namespace {

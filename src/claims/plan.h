@@ -1,5 +1,5 @@
 #pragma once
-// Job planning: claim × roster (rebuilds, then skeptics) → jobs (DESIGN §1).
+// Job planning: claim × roster (rebuilds, then skeptics) → jobs (docs/design.md §1).
 //
 // A Job carries everything that determines its result, so two jobs with the same
 // inputs_key are the same measurement and a verdict already recorded under that
@@ -65,7 +65,7 @@ struct PlanOptions {
   bool tolerate_missing = false;
 };
 
-/// The SHA-256 (hex) of the embedded default model (models/default_model.h), computed
+/// The SHA-256 (hex) of the embedded default model (src/models/default_model.h), computed
 /// once per process.
 const std::string& embedded_model_sha256();
 

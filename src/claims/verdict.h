@@ -1,8 +1,8 @@
 #pragma once
-// The typed states of the claims vocabulary (DESIGN §5): a job's verdict, an agent's
+// The typed states of the claims vocabulary (docs/design.md §5): a job's verdict, an agent's
 // role and a claim's state. Code compares these enums; their names ("CONFIRMED",
 // "rebuild", "CONTESTED") exist only at the JSON and text boundary, converted here,
-// the way ledger::EntryKind is in ledger/ledger.h.
+// the way ledger::EntryKind is in src/ledger/ledger.h.
 
 #include <nlohmann/json.hpp>
 #include <optional>

@@ -79,7 +79,7 @@ struct VerdictRecord {
   /// Null for a job's first decisive verdict; for a forced rerun, the ledger entry
   /// of the decisive verdict it repeats. The ledger's schema allows one decisive
   /// verdict per (claim version, inputs_key, rerun_of), so two runs cannot record
-  /// the same measurement twice (ledger/schema.sql).
+  /// the same measurement twice (src/ledger/schema.sql).
   nlohmann::json rerun_of = nullptr;
 };
 

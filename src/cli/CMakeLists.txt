@@ -18,7 +18,7 @@ add_executable(ffsm
   ffsm/study_cli.cc
   ffsm/svg_to_png.cc
 )
-# proofline_build_info: the build-stamped commit (common/build_info.h) for --version.
+# proofline_build_info: the build-stamped commit (src/build_info/build_info.h) for --version.
 target_link_libraries(ffsm PRIVATE proofline_cli_support proofline_ffsm proofline_plot
                                    proofline_build_info PkgConfig::RSVG)
 
@@ -47,5 +47,8 @@ target_link_libraries(proofline PRIVATE proofline_cli_support proofline_ledger p
                                         proofline_claims proofline_orchestrator proofline_report
                                         proofline_build_info proofline_plot proofline_models)
 # `proofline demo` registers the shipped claims from the source tree by default.
-target_compile_definitions(proofline PRIVATE PROOFLINE_CLAIMS_DIR="${PROJECT_SOURCE_DIR}/claims")
+# The demo's default claims folder is this source tree's: the only absolute path in
+# a compile command of the programs, kept to the one file that needs it.
+set_source_files_properties(proofline/cmd_demo.cc PROPERTIES
+  COMPILE_DEFINITIONS PROOFLINE_CLAIMS_DIR="${PROJECT_SOURCE_DIR}/claims")
 proofline_argv_code(TARGETS proofline_cli_support ffsm proofline)

@@ -31,7 +31,7 @@ class EnvironmentError : public std::runtime_error {
   explicit EnvironmentError(const std::string& message) : std::runtime_error(message) {}
 };
 
-/// Exit status for bad input or usage, shared by every command (DESIGN §7).
+/// Exit status for bad input or usage, shared by every command (docs/design.md §7).
 inline constexpr int kExitBadInput = 2;
 /// Exit status for a completed run whose result is negative (tampered ledger, ...).
 inline constexpr int kExitNegative = 1;

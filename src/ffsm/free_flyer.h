@@ -1,5 +1,5 @@
 #pragma once
-// The free-flying (base actuated) quantities of DESIGN §3: the circumcentroidal
+// The free-flying (base actuated) quantities of docs/design.md §3: the circumcentroidal
 // Jacobian J⊕ (Giordano et al. 2019) and the map Γ from (v_b, ω_b, q̇) to
 // (v_c, ω_b, ν_e⊕), with its closed-form inverse.
 //
@@ -23,7 +23,7 @@ const ArmJacobian& circumcentroidal_jacobian(const Model& model, Data& data);
 /// \pre circumcentroidal_jacobian ran. Fills data.gamma.
 const Gamma& gamma(const Model& model, Data& data);
 
-/// Γ⁻¹ in closed form (DESIGN §3), from J⊕⁻¹:
+/// Γ⁻¹ in closed form (docs/design.md §3), from J⊕⁻¹:
 ///   [ R_tbᵀ  [p_bc]× + Jv_bar J⊕⁻¹ G_ωb   −Jv_bar J⊕⁻¹ ]
 ///   [ 0      I₃                           0            ]
 ///   [ 0      −J⊕⁻¹ G_ωb                   J⊕⁻¹         ]

@@ -2,7 +2,7 @@
 // Numerical inverse kinematics of the camera frame: damped least squares with
 // Levenberg–Marquardt damping control, reporting like a Ceres Solver Summary.
 //
-// The target is the camera pose in the base frame (the standoff of DESIGN §3); the
+// The target is the camera pose in the base frame (the standoff of docs/design.md §3); the
 // base is held at the identity. The residual is the camera-frame pose error
 // e = (R_eᵀ(p* − p_e), log(R_eᵀ R*)) (m, rad), linear-first like every twist, and the
 // step solves (JᵀJ + λ·I)·δq = Jᵀe with J the LOCAL camera Jacobian. λ shrinks after

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "models/default_model.h"
 #include "src/common/input_error.h"
+#include "src/models/default_model.h"
 
 namespace proofline::ffsm {
 namespace {

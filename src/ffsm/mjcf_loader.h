@@ -45,7 +45,7 @@ MjModelPtr compile_mjcf_file(const std::string& path);
 /// `name` (a file name) appears in errors.
 MjModelPtr compile_mjcf_text(const std::string& xml, const std::string& name);
 
-/// The embedded default model (models/default_model.h), compiled.
+/// The embedded default model (src/models/default_model.h), compiled.
 MjModelPtr compile_default_mjcf();
 
 /// Converts a compiled model. `source` names it in errors and in Model::source.

@@ -1,5 +1,5 @@
 #pragma once
-// The link-length scaling family of DESIGN §3: lengthen the arm by α under a mass
+// The link-length scaling family of docs/design.md §3: lengthen the arm by α under a mass
 // law and get a new, self-consistent Model.
 //
 // What α changes (link k's segment runs from its joint origin to the next joint

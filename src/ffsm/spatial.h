@@ -1,7 +1,7 @@
 #pragma once
 // Rigid-body placements and the small spatial helpers every ffsm algorithm shares.
 //
-// Conventions (DESIGN §3): a Pose maps coordinates of a child frame into its parent
+// Conventions (docs/design.md §3): a Pose maps coordinates of a child frame into its parent
 // frame, x_parent = rotation · x_child + translation. Twists and Jacobian rows are
 // stacked linear-first (v, ω).
 

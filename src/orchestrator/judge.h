@@ -1,5 +1,5 @@
 #pragma once
-// Judging one job: the frozen rule applied to what an agent reported (DESIGN §5).
+// Judging one job: the frozen rule applied to what an agent reported (docs/design.md §5).
 //
 // The judge records facts only. A rebuild's verdict is the rule's decision on its
 // metrics. A skeptic's record holds the rule's decision on its top-level metrics

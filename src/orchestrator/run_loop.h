@@ -1,5 +1,5 @@
 #pragma once
-// The one run loop (DESIGN §1): every planned job either skipped, because the ledger
+// The one run loop (docs/design.md §1): every planned job either skipped, because the ledger
 // already answers it, or started on an Executor (executor.h), judged with its
 // claim's frozen rule and appended as one verdict entry, whichever executor ran it.
 //
@@ -22,7 +22,7 @@
 
 #include <vector>
 
-#include "ledger/ledger.h"
+#include "src/ledger/ledger.h"
 #include "src/orchestrator/executor.h"
 #include "src/orchestrator/runner.h"
 

@@ -4,10 +4,10 @@
 #include <fstream>
 #include <iterator>
 
-#include "models/default_model.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
 #include "src/common/sha256.h"
+#include "src/models/default_model.h"
 
 namespace proofline::orchestrator {
 namespace {

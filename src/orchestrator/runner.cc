@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "src/common/build_info.h"
+#include "src/build_info/build_info.h"
 #include "src/common/input_error.h"
 #include "src/orchestrator/local_executor.h"
 #include "src/orchestrator/run_loop.h"

@@ -1,5 +1,5 @@
 #pragma once
-// Running planned jobs and recording their verdicts (DESIGN §1, agents/PROTOCOL.md):
+// Running planned jobs and recording their verdicts (docs/design.md §1, agents/PROTOCOL.md):
 // the options and summary of a run, and run_jobs(), the run loop (run_loop.h) over
 // local processes (local_executor.h). The Slurm executor (slurm_executor.h) runs the
 // same loop over batch jobs.
@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "ledger/ledger.h"
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
 #include "src/claims/verdict_record.h"
+#include "src/ledger/ledger.h"
 #include "src/sandbox/sandbox.h"
 
 namespace proofline::orchestrator {

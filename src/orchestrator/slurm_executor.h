@@ -1,5 +1,5 @@
 #pragma once
-// Running planned jobs on a Slurm cluster (DESIGN §8; README "Running on a cluster"):
+// Running planned jobs on a Slurm cluster (docs/design.md §8; README "Running on a cluster"):
 // an Executor (executor.h) for the run loop (run_loop.h).
 //
 // The jobs a run starts are submitted together at its next poll, as one
@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "ledger/ledger.h"
+#include "src/ledger/ledger.h"
 #include "src/orchestrator/executor.h"
 #include "src/orchestrator/runner.h"
 #include "src/orchestrator/slurm_queue.h"

@@ -1,6 +1,6 @@
 #pragma once
 // The spool directory through which Slurm jobs hand their results to the single
-// writer (DESIGN §8).
+// writer (docs/design.md §8).
 //
 // Compute nodes never open the ledger: SQLite's WAL does not work on a network file
 // system. A batch job runs the agent exactly as the local executor does

@@ -2,8 +2,8 @@
 
 #include <vector>
 
-#include "ledger/status_error.h"
 #include "src/common/canonical_json.h"
+#include "src/ledger/status_error.h"
 #include "src/orchestrator/runner.h"
 
 namespace proofline::orchestrator {

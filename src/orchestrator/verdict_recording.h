@@ -10,10 +10,10 @@
 #include <string>
 #include <utility>
 
-#include "ledger/ledger.h"
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
 #include "src/claims/verdict_record.h"
+#include "src/ledger/ledger.h"
 #include "src/orchestrator/judge.h"
 #include "src/rules/rule.h"
 

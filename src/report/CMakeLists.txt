@@ -1,9 +1,4 @@
-# Synthesis: the claim-level verdict algebra (DESIGN §5), CLAIMS.md and its plots.
-# The claim's "report" section on its own: the claim parser checks it at registration
-# without depending on the report.
-add_library(proofline_report_section STATIC report_section.cc)
-target_include_directories(proofline_report_section PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(proofline_report_section PUBLIC proofline_common proofline_rules)
+# Synthesis: the claim-level verdict algebra (docs/design.md §5), CLAIMS.md and its plots.
 add_library(proofline_report STATIC
   claims_report.cc
   diff.cc
@@ -18,7 +13,7 @@ add_library(proofline_report STATIC
 target_include_directories(proofline_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_report PUBLIC proofline_claims proofline_ledger proofline_rules
                                               proofline_plot proofline_common proofline_build_info
-                                              proofline_report_section proofline_models)
+                                              proofline_models)
 # The HTML view renders CLAIMS.md with cmark-gfm and its table extension (Debian
 # libcmark-gfm-dev, libcmark-gfm-extensions-dev).
 pkg_check_modules(CMARK_GFM REQUIRED IMPORTED_TARGET libcmark-gfm)

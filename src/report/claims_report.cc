@@ -8,8 +8,8 @@
 #include <optional>
 #include <sstream>
 
+#include "src/build_info/build_info.h"
 #include "src/common/atomic_file.h"
-#include "src/common/build_info.h"
 #include "src/common/input_error.h"
 #include "src/plot/svg_plot.h"
 #include "src/report/explanation.h"

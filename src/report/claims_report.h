@@ -1,5 +1,5 @@
 #pragma once
-// CLAIMS.md: the claims report a researcher reads (DESIGN §1).
+// CLAIMS.md: the claims report a researcher reads (docs/design.md §1).
 //
 // The report is a pure rendering of what the ledger holds: the synthesis'
 // statuses, every registered version of every claim and every verdict record.

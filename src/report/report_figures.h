@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "src/claims/report_section.h"
 #include "src/plot/svg_plot.h"
-#include "src/report/report_section.h"
 #include "src/report/synthesis.h"
 #include "src/rules/rule.h"
 

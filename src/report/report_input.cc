@@ -1,7 +1,7 @@
 #include "src/report/report_input.h"
 
+#include "src/build_info/build_info.h"
 #include "src/claims/claim_registry.h"
-#include "src/common/build_info.h"
 #include "src/common/utc_time.h"
 
 namespace proofline::report {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "ledger/ledger.h"
 #include "src/claims/plan.h"
+#include "src/ledger/ledger.h"
 #include "src/report/synthesis.h"
 #include "src/report/synthesis_input.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-// The verdict algebra of DESIGN §5: from the verdict records of a claim's jobs to
+// The verdict algebra of docs/design.md §5: from the verdict records of a claim's jobs to
 // the claim's status. A pure function of its arguments: it reads no ledger and no
 // file, so `proofline status`, `proofline show` and CLAIMS.md agree by construction.
 //

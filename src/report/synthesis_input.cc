@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <optional>
 
-#include "ledger/status_error.h"
 #include "src/common/input_error.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::report {
 namespace {

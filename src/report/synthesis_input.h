@@ -5,9 +5,9 @@
 
 #include <vector>
 
-#include "ledger/ledger.h"
 #include "src/claims/claim_registry.h"
 #include "src/claims/plan.h"
+#include "src/ledger/ledger.h"
 #include "src/report/synthesis.h"
 
 namespace proofline::report {

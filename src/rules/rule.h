@@ -1,5 +1,5 @@
 #pragma once
-// Pre-registered decision rules (DESIGN §5).
+// Pre-registered decision rules (docs/design.md §5).
 //
 // A rule is text written in a claim file before any agent runs:
 //   "let": {"gain": "last(y) / first(y)"}, "confirmed": "gain >= 2", "broken": "gain < 2"

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
 
 extern char** environ;
@@ -21,11 +22,11 @@ using test_support::read_file;
 using test_support::ScratchDirectory;
 
 std::string agent_path(const std::string& name) {
-  return std::string(PROOFLINE_BIN_DIR) + "/" + name;
+  return std::string(proofline::test_paths::bin_dir()) + "/" + name;
 }
 
 std::string default_model_path() {
-  return std::string(PROOFLINE_SOURCE_DIR) + "/models/free_flyer_ur3_x118.xml";
+  return std::string(proofline::test_paths::source_dir()) + "/models/free_flyer_ur3_x118.xml";
 }
 
 AgentRun run_agent_args(const std::string& agent, const std::vector<std::string>& arguments) {
@@ -80,7 +81,7 @@ nlohmann::json job_with(const nlohmann::json& params, unsigned seed) {
 }
 
 nlohmann::json shipped_params(const std::string& claim, const std::string& role, int index) {
-  std::ifstream in(std::string(PROOFLINE_SOURCE_DIR) + "/claims/" + claim + ".json");
+  std::ifstream in(std::string(proofline::test_paths::source_dir()) + "/claims/" + claim + ".json");
   const nlohmann::json document = nlohmann::json::parse(in);
   nlohmann::json params = document.value("study", nlohmann::json::object());
   for (const auto& [key, value] : document.at(role).at(index).at("params").items()) {

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/support/build_paths.h"
+
 namespace proofline::agents::testing {
 
 struct AgentRun {
@@ -14,7 +16,7 @@ struct AgentRun {
   nlohmann::json document;
 };
 
-/// The built agent's absolute path (PROOFLINE_BIN_DIR/name).
+/// The built agent's absolute path (proofline::test_paths::bin_dir()/name).
 std::string agent_path(const std::string& name);
 /// The shipped default model.
 std::string default_model_path();

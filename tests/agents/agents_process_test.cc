@@ -12,6 +12,7 @@
 #include "src/claims/plan.h"
 #include "src/orchestrator/protocol.h"
 #include "tests/agents/agent_runner.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::agents::testing {
 namespace {
@@ -27,11 +28,11 @@ const std::vector<PlannedRun>& runs_of(const std::string& claim_id) {
   static std::map<std::string, std::vector<PlannedRun>> cache;
   auto it = cache.find(claim_id);
   if (it != cache.end()) return it->second;
-  const claims::Claim claim =
-      claims::load_claim_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/" + claim_id + ".json");
+  const claims::Claim claim = claims::load_claim_file(
+      std::string(proofline::test_paths::source_dir()) + "/claims/" + claim_id + ".json");
   claims::PlanOptions options;
   options.default_model_path = default_model_path();
-  options.agent_directories = {PROOFLINE_BIN_DIR};
+  options.agent_directories = {proofline::test_paths::bin_dir()};
   options.use_default_agent_directories = false;
   std::vector<PlannedRun> runs;
   for (const claims::Job& job : claims::plan_jobs(claim, 1, options)) {
@@ -42,8 +43,8 @@ const std::vector<PlannedRun>& runs_of(const std::string& claim_id) {
 }
 
 claims::Claim shipped_claim(const std::string& claim_id) {
-  return claims::load_claim_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/" + claim_id +
-                                 ".json");
+  return claims::load_claim_file(std::string(proofline::test_paths::source_dir()) + "/claims/" +
+                                 claim_id + ".json");
 }
 
 class ShippedClaim : public ::testing::TestWithParam<std::string> {};

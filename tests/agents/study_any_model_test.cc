@@ -14,6 +14,7 @@
 #include "agents/common/mujoco_arm.h"
 #include "agents/common/mujoco_free_floating.h"
 #include "tests/agents/agent_runner.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
 
 namespace proofline::agents::testing {
@@ -25,7 +26,7 @@ using test_support::ScratchDirectory;
 const char* const kSecondModel = "offset_arm_6r.xml";
 
 std::string second_model_path() {
-  return std::string(PROOFLINE_SOURCE_DIR) + "/tests/studies/testdata/" + kSecondModel;
+  return std::string(proofline::test_paths::source_dir()) + "/tests/ffsm/testdata/" + kSecondModel;
 }
 
 nlohmann::json read_json(const fs::path& path) {
@@ -54,7 +55,7 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
   fs::create_directories(claims / "amendments");
   fs::copy_file(second_model_path(), claims / kSecondModel);
   int count = 0;
-  const fs::path shipped = fs::path(PROOFLINE_SOURCE_DIR) / "claims";
+  const fs::path shipped = fs::path(proofline::test_paths::source_dir()) / "claims";
   for (const fs::directory_entry& entry : fs::directory_iterator(shipped)) {
     if (entry.path().extension() != ".json" || entry.path().stem() == "toy-growth") continue;
     std::ofstream(claims / entry.path().filename()) << on_second_model(read_json(entry.path()));
@@ -108,9 +109,10 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
 }
 
 TEST(SecondModel, TheFfsmAndMujocoEnginesAgreeOnItsGrid) {
-  nlohmann::json params = on_second_model(read_json(std::string(PROOFLINE_SOURCE_DIR) +
-                                                    "/claims/free-floating-lengthening.json"))
-                              .at("study");
+  nlohmann::json params =
+      on_second_model(read_json(std::string(proofline::test_paths::source_dir()) +
+                                "/claims/free-floating-lengthening.json"))
+          .at("study");
   params.erase("model");
   params["engine"] = "ffsm";
   nlohmann::json job = job_with(params);

@@ -13,11 +13,12 @@
 #include <memory>
 #include <optional>
 
-#include "ledger/ledger.h"
-#include "ledger/signing.h"
 #include "src/common/canonical_json.h"
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/signing.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/proofline_process.h"
 
 namespace proofline {
@@ -63,7 +64,8 @@ class AgentPath {
 class AgentIdentityTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    agent_bytes_ = read_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/toy-agent.sh");
+    agent_bytes_ =
+        read_file(std::string(proofline::test_paths::source_dir()) + "/claims/toy-agent.sh");
     write_agent("toy-agent.sh", agent_bytes_);
     claim_ = write_claim("toy-growth.json", "./toy-agent.sh");
     ledger_ = scratch_.file("ledger.db");
@@ -75,7 +77,8 @@ class AgentIdentityTest : public ::testing::Test {
   }
 
   std::string write_claim(const std::string& name, const std::string& agent) {
-    json claim = read_json_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/toy-growth.json");
+    json claim = read_json_file(std::string(proofline::test_paths::source_dir()) +
+                                "/claims/toy-growth.json");
     claim["rebuilds"][0]["agent"] = agent;
     write_file(scratch_.file(name), claim.dump(2));
     return scratch_.file(name);

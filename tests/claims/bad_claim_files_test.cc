@@ -8,8 +8,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "ledger/ledger.h"
 #include "src/common/json_file.h"
+#include "src/ledger/ledger.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/proofline_process.h"
 
 namespace proofline {
@@ -23,7 +24,8 @@ using test_support::ScratchDirectory;
 class BadClaimFilesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string source = std::string(PROOFLINE_SOURCE_DIR) + "/tests/e2e/toy-growth/";
+    const std::string source =
+        std::string(proofline::test_paths::source_dir()) + "/tests/e2e/toy-growth/";
     fs::copy_file(source + "toy-agent.sh", scratch_.file("toy-agent.sh"));
     claim_ = read_json_file(source + "toy-growth.json");
     ledger_ = scratch_.file("ledger.db");

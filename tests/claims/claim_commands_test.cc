@@ -10,15 +10,16 @@
 #include <memory>
 #include <sstream>
 
-#include "ledger/ledger.h"
-#include "ledger/signing.h"
-#include "models/default_model.h"
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
 #include "src/claims/verdict_record.h"
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/signing.h"
+#include "src/models/default_model.h"
 #include "tests/claims/temp_directory.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline {
 namespace {
@@ -34,7 +35,7 @@ struct Outcome {
 class ClaimCommandsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string claims = std::string(PROOFLINE_SOURCE_DIR) + "/claims/";
+    const std::string claims = std::string(proofline::test_paths::source_dir()) + "/claims/";
     claim_ = directory_.write("toy-growth.json", read_text_file(claims + "toy-growth.json"));
     directory_.write("toy-agent.sh", read_text_file(claims + "toy-agent.sh"), true);
     ledger_ = directory_.file("ledger.db");
@@ -42,8 +43,8 @@ class ClaimCommandsTest : public ::testing::Test {
 
   Outcome run(const std::string& arguments) {
     const std::string out = directory_.file("stdout"), err = directory_.file("stderr");
-    const std::string command = std::string(PROOFLINE_BIN_DIR) + "/proofline " + arguments +
-                                " --ledger " + ledger_ + " >" + out + " 2>" + err;
+    const std::string command = std::string(proofline::test_paths::bin_dir()) + "/proofline " +
+                                arguments + " --ledger " + ledger_ + " >" + out + " 2>" + err;
     const int raw = std::system(command.c_str());
     Outcome outcome;
     outcome.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

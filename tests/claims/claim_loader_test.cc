@@ -1,4 +1,4 @@
-// Loading valid claim files: the DESIGN §4 example, hashing, let order, agent naming.
+// Loading valid claim files: the docs/design.md §4 example, hashing, let order, agent naming.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,13 +9,15 @@
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
 #include "tests/claims/temp_directory.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::claims {
 namespace {
 
 using nlohmann::json;
 
-const std::string kToyGrowth = std::string(PROOFLINE_SOURCE_DIR) + "/claims/toy-growth.json";
+const std::string kToyGrowth =
+    std::string(proofline::test_paths::source_dir()) + "/claims/toy-growth.json";
 
 TEST(ClaimLoader, DesignExampleLoadsAsWritten) {
   const Claim claim = load_claim_file(kToyGrowth);
@@ -40,8 +42,8 @@ TEST(ClaimLoader, DesignExampleLoadsAsWritten) {
 
 TEST(ClaimLoader, RelativeAgentPathIsResolvedAgainstTheClaimFile) {
   const Claim claim = load_claim_file(kToyGrowth);
-  const std::filesystem::path expected =
-      std::filesystem::canonical(std::string(PROOFLINE_SOURCE_DIR) + "/claims/toy-agent.sh");
+  const std::filesystem::path expected = std::filesystem::canonical(
+      std::string(proofline::test_paths::source_dir()) + "/claims/toy-agent.sh");
   EXPECT_EQ(std::filesystem::path(claim.rebuilds[0].path), expected);
 }
 
@@ -143,7 +145,7 @@ TEST(ClaimLoader, MissingFileIsAnInputErrorNamingIt) {
 // The README's "every key" example must itself be a valid claim.
 TEST(ClaimLoader, ReadmeCompleteExampleIsValid) {
   const std::string readme =
-      read_text_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/README.md");
+      read_text_file(std::string(proofline::test_paths::source_dir()) + "/claims/README.md");
   const std::string heading = "## A complete example with every key";
   const std::size_t section = readme.find(heading);
   ASSERT_NE(section, std::string::npos);

@@ -5,17 +5,19 @@
 
 #include <memory>
 
-#include "ledger/ledger.h"
 #include "src/common/input_error.h"
 #include "src/common/json_file.h"
+#include "src/ledger/ledger.h"
 #include "tests/claims/temp_directory.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::claims {
 namespace {
 
 using nlohmann::json;
 
-const std::string kToyGrowth = std::string(PROOFLINE_SOURCE_DIR) + "/claims/toy-growth.json";
+const std::string kToyGrowth =
+    std::string(proofline::test_paths::source_dir()) + "/claims/toy-growth.json";
 
 class ClaimRegistryTest : public ::testing::Test {
  protected:

@@ -15,7 +15,8 @@ namespace {
 
 using nlohmann::json;
 
-// DESIGN §4's smallest complete example, with a skeptic so that skeptic keys can be broken too.
+// docs/design.md §4's smallest complete example, with a skeptic so that skeptic keys can be broken
+// too.
 json base_document() {
   return json::parse(R"json({
     "id": "toy-growth",

@@ -9,8 +9,9 @@
 #include <fstream>
 #include <set>
 
-#include "ledger/ledger.h"
 #include "src/common/json_file.h"
+#include "src/ledger/ledger.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/proofline_process.h"
 
 namespace proofline {
@@ -26,7 +27,8 @@ constexpr int kWriters = 8;
 
 // The toy claim with the threshold `threshold`: a different rule per threshold.
 std::string write_claim(const ScratchDirectory& scratch, const std::string& name, int threshold) {
-  const std::string source = std::string(PROOFLINE_SOURCE_DIR) + "/tests/e2e/toy-growth/";
+  const std::string source =
+      std::string(proofline::test_paths::source_dir()) + "/tests/e2e/toy-growth/";
   if (!fs::exists(scratch.file("toy-agent.sh"))) {
     fs::copy_file(source + "toy-agent.sh", scratch.file("toy-agent.sh"));
   }

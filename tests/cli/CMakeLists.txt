@@ -4,7 +4,5 @@ foreach(name conventions_test diff_test exit_status_test html_test map_image_tes
              status_gate_test text_format_test)
   proofline_test(cli_${name} SOURCES ${name}.cc LIBS nlohmann_json::nlohmann_json
                  proofline_cli_support PkgConfig::RSVG)
-  target_compile_definitions(cli_${name} PRIVATE
-    PROOFLINE_CLI_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/testdata")
   add_dependencies(cli_${name} proofline ffsm)
 endforeach()

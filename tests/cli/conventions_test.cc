@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/cli/cli_run.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::cli_test {
 namespace {
@@ -23,7 +24,8 @@ class ConventionsTest : public ::testing::Test {
 };
 
 TEST_F(ConventionsTest, VersionNamesVersionCommitAndProtocolOnBothPrograms) {
-  const Outcome git = shell(dir_, "git -C '" PROOFLINE_SOURCE_DIR "' rev-parse HEAD");
+  const Outcome git =
+      shell(dir_, "git -C '" + proofline::test_paths::source_dir() + "' rev-parse HEAD");
   for (const std::string program : {"proofline", "ffsm"}) {
     const Outcome run = shell(dir_, bin(program) + " --version");
     EXPECT_EQ(run.status, 0) << run.err;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/cli/cli_run.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::cli_test {
 namespace {
@@ -68,14 +69,15 @@ TEST_F(StatusGateTest, JunitFileValidatesAgainstTheJunitSchema) {
   }
   ASSERT_EQ(proofline(dir_, "status --fail-on BROKEN --junit report.xml").status, 1);
   const Outcome check =
-      shell(dir_, "xmllint --noout --schema '" PROOFLINE_CLI_TESTDATA "/junit.xsd' report.xml");
+      shell(dir_, "xmllint --noout --schema '" + proofline::test_paths::source_dir() +
+                      "/tests/cli/testdata/junit.xsd' report.xml");
   EXPECT_EQ(check.status, 0) << check.err;
 }
 
 TEST_F(StatusGateTest, JunitFileHasOneTestcasePerClaimAndFailsTheBrokenOne) {
   ASSERT_EQ(proofline(dir_, "status --fail-on BROKEN --junit report.xml").status, 1);
-  const Outcome parsed =
-      shell(dir_, "python3 '" PROOFLINE_CLI_TESTDATA "/junit_summary.py' report.xml");
+  const Outcome parsed = shell(dir_, "python3 '" + proofline::test_paths::source_dir() +
+                                         "/tests/cli/testdata/junit_summary.py' report.xml");
   ASSERT_EQ(parsed.status, 0) << parsed.err;
   EXPECT_NE(parsed.out.find("grows PASS\n"), std::string::npos) << parsed.out;
   EXPECT_NE(parsed.out.find("stays FAIL BROKEN: stays is BROKEN: 1 of 1 rebuilds give BROKEN"),
@@ -86,8 +88,8 @@ TEST_F(StatusGateTest, JunitFileHasOneTestcasePerClaimAndFailsTheBrokenOne) {
 
 TEST_F(StatusGateTest, JunitWithoutFailOnPassesEveryClaimAndExitsZero) {
   ASSERT_EQ(proofline(dir_, "status --junit report.xml").status, 0);
-  const Outcome parsed =
-      shell(dir_, "python3 '" PROOFLINE_CLI_TESTDATA "/junit_summary.py' report.xml");
+  const Outcome parsed = shell(dir_, "python3 '" + proofline::test_paths::source_dir() +
+                                         "/tests/cli/testdata/junit_summary.py' report.xml");
   ASSERT_EQ(parsed.status, 0) << parsed.err;
   EXPECT_NE(parsed.out.find("declared 2 0 counted 2 0"), std::string::npos) << parsed.out;
 }

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "src/common/json_file.h"
+#include "tests/support/build_paths.h"
 
 extern char** environ;
 
@@ -30,7 +31,7 @@ struct Outcome {
 // Runs bin/PROGRAM with `args` (no shell), stdout captured through a file.
 Outcome run(const std::string& program, const std::vector<std::string>& args,
             const fs::path& scratch) {
-  const std::string executable = std::string(PROOFLINE_BIN_DIR) + "/" + program;
+  const std::string executable = std::string(proofline::test_paths::bin_dir()) + "/" + program;
   const std::string out_file = (scratch / "stdout.txt").string();
   std::vector<std::string> argv_strings = {executable};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
@@ -69,7 +70,8 @@ class DemoTest : public ::testing::Test {
 
 std::vector<std::string> shipped_claim_ids() {
   std::vector<std::string> ids;
-  for (const auto& entry : fs::directory_iterator(fs::path(PROOFLINE_SOURCE_DIR) / "claims")) {
+  for (const auto& entry :
+       fs::directory_iterator(fs::path(proofline::test_paths::source_dir()) / "claims")) {
     if (entry.path().extension() == ".json") {
       ids.push_back(read_json_file(entry.path().string())["id"].get<std::string>());
     }
@@ -111,7 +113,7 @@ TEST_F(DemoTest, ShippedAmendmentsKeepVersionOneAndRecordTheirReason) {
   const fs::path dir = scratch_ / "demo";
   ASSERT_EQ(run("proofline", {"demo", "--dir", dir.string()}, scratch_).status, 0);
   const std::string ledger = (dir / "proofline.db").string();
-  const fs::path claims = fs::path(PROOFLINE_SOURCE_DIR) / "claims";
+  const fs::path claims = fs::path(proofline::test_paths::source_dir()) / "claims";
   int amendments = 0;
   for (const auto& entry : fs::directory_iterator(claims / "amendments")) {
     if (entry.path().extension() != ".json") continue;

@@ -14,10 +14,11 @@
 #include <sstream>
 #include <thread>
 
-#include "ledger/ledger.h"
 #include "src/common/canonical_json.h"
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
+#include "src/ledger/ledger.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
 
 extern char** environ;
@@ -45,7 +46,7 @@ Program spawn(const std::vector<std::string>& args, const Scratch& scratch,
   Program program;
   program.out_file = scratch.file("out." + std::to_string(++serial));
   program.err_file = scratch.file("err." + std::to_string(serial));
-  const std::string binary = std::string(PROOFLINE_BIN_DIR) + "/proofline";
+  const std::string binary = std::string(proofline::test_paths::bin_dir()) + "/proofline";
   std::vector<char*> argv{const_cast<char*>(binary.c_str())};
   for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
@@ -116,7 +117,7 @@ void copy_agent(const std::string& from, const std::string& to) {
 }
 
 std::string source(const std::string& relative) {
-  return std::string(PROOFLINE_SOURCE_DIR) + "/" + relative;
+  return std::string(proofline::test_paths::source_dir()) + "/" + relative;
 }
 
 // A claim file in `scratch` with the toy rule and these rebuild scripts from

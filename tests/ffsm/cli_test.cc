@@ -16,6 +16,7 @@
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/mjcf_loader.h"
 #include "tests/ffsm/mujoco_reference.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::ffsm {
 namespace {
@@ -42,8 +43,8 @@ class Cli : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
   Result run(const std::string& args) {
-    const std::string command = std::string(PROOFLINE_BIN_DIR) + "/ffsm " + args + " > " +
-                                (dir_ / "out").string() + " 2> " + (dir_ / "err").string();
+    const std::string command = std::string(proofline::test_paths::bin_dir()) + "/ffsm " + args +
+                                " > " + (dir_ / "out").string() + " 2> " + (dir_ / "err").string();
     const int raw = std::system(command.c_str());
     Result r;
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

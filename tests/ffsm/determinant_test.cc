@@ -92,7 +92,7 @@ TEST_F(Determinant, FactorsIntoReachElbowAndWristTerms) {
 }
 
 TEST_F(Determinant, ReachCoefficientsAreTheShippedLinkLengthRatios) {
-  // The journal's constants (0.02080; 0.8752, 0.2969) follow from DESIGN §3's table.
+  // The journal's constants (0.02080; 0.8752, 0.2969) follow from docs/design.md §3's table.
   const UrLengths l = lengths_from_mujoco(reference_);
   EXPECT_NEAR(l.a2 * l.a2 * l.a3, 0.24365 * 1.18 * 0.24365 * 1.18 * 0.21325 * 1.18, 1e-12);
   EXPECT_NEAR(l.a3 / l.a2, 0.21325 / 0.24365, 1e-12);

@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "models/default_model.h"
 #include "src/common/input_error.h"
 #include "src/ffsm/mjcf_loader.h"
+#include "src/models/default_model.h"
 
 namespace proofline::ffsm {
 namespace {

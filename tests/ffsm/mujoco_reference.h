@@ -12,14 +12,15 @@
 #include "src/ffsm/data.h"
 #include "src/ffsm/mjcf_loader.h"
 #include "src/ffsm/model.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::ffsm::testing {
 
 inline std::string testdata(const std::string& name) {
-  return std::string(PROOFLINE_SOURCE_DIR) + "/tests/ffsm/testdata/" + name;
+  return std::string(proofline::test_paths::source_dir()) + "/tests/ffsm/testdata/" + name;
 }
 inline std::string default_model_path() {
-  return std::string(PROOFLINE_SOURCE_DIR) + "/models/free_flyer_ur3_x118.xml";
+  return std::string(proofline::test_paths::source_dir()) + "/models/free_flyer_ur3_x118.xml";
 }
 
 /// One model compiled by MuJoCo, with its ffsm conversion and an mjData.

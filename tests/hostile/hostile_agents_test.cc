@@ -24,10 +24,11 @@
 #include <memory>
 #include <thread>
 
-#include "ledger/ledger.h"
-#include "models/default_model.h"
 #include "src/common/sha256.h"
+#include "src/ledger/ledger.h"
+#include "src/models/default_model.h"
 #include "src/sandbox/sandbox.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
 
 namespace proofline {
@@ -36,8 +37,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const std::string kBin = PROOFLINE_BIN_DIR;
-const std::string kAgents = std::string(PROOFLINE_SOURCE_DIR) + "/tests/hostile/agents/";
+const std::string kBin = proofline::test_paths::bin_dir();
+const std::string kAgents =
+    std::string(proofline::test_paths::source_dir()) + "/tests/hostile/agents/";
 
 struct Outcome {
   int status = -1;

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
 
 namespace proofline {
@@ -20,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kProofline = std::string(PROOFLINE_BIN_DIR) + "/proofline";
+const std::string kProofline = std::string(proofline::test_paths::bin_dir()) + "/proofline";
 
 class RunFlagsTest : public ::testing::Test {
  protected:

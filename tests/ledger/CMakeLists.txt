@@ -20,5 +20,5 @@ proofline_test(ledger_tlog_cli_test SOURCES tlog_cli_test.cc LIBS ${ledger_test_
 add_dependencies(ledger_tlog_cli_test proofline)
 # The end of a job in one transaction, and the lease's indexed lookup.
 proofline_test(ledger_job_end_test SOURCES job_end_test.cc LIBS ${ledger_test_libs})
-# Schema 2 files, built from the shipped ledger/schema_v2.sql, read and migrated.
+# Schema 2 files, built from the shipped src/ledger/schema_v2.sql, read and migrated.
 proofline_test(ledger_migration_test SOURCES migration_test.cc LIBS ${ledger_test_libs})

@@ -8,7 +8,7 @@
 #include <iostream>
 #include <set>
 
-#include "ledger/ledger.h"
+#include "src/ledger/ledger.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <iterator>
 
-#include "ledger/ledger.h"
-#include "ledger/merkle.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/merkle.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {

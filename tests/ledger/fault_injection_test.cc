@@ -12,7 +12,7 @@
 #include <functional>
 #include <iterator>
 
-#include "ledger/ledger.h"
+#include "src/ledger/ledger.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {

@@ -1,4 +1,4 @@
-// The integrity constraints of schema version 3 (ledger/schema.sql, "Integrity
+// The integrity constraints of schema version 3 (src/ledger/schema.sql, "Integrity
 // constraints"): enforced by the file itself, whoever appends, and checked by
 // verify down to the text of every schema object. The rows written by hand here
 // are what a hostile writer with SQLite and write access to the file can insert.
@@ -9,7 +9,7 @@
 
 #include <fstream>
 
-#include "ledger/ledger.h"
+#include "src/ledger/ledger.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {

@@ -5,10 +5,10 @@
 // cached trust in its own checkpoints does not let a forged one through.
 #include <gtest/gtest.h>
 
-#include "ledger/checkpoint.h"
-#include "ledger/ledger.h"
-#include "ledger/merkle.h"
-#include "ledger/note.h"
+#include "src/ledger/checkpoint.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/merkle.h"
+#include "src/ledger/note.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {

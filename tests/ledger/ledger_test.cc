@@ -1,6 +1,6 @@
 // The ledger's contract (ledger.h): appends, reads, heads and proofs, each
 // checked against an independent computation of what the RFC 6962 tree must be.
-#include "ledger/ledger.h"
+#include "src/ledger/ledger.h"
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <regex>
 
-#include "ledger/merkle.h"
+#include "src/ledger/merkle.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {

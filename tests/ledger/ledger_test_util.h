@@ -14,10 +14,10 @@
 #include <memory>
 #include <string>
 
-#include "ledger/ledger.h"
-#include "ledger/note.h"
 #include "src/common/canonical_json.h"
 #include "src/common/sha256.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/note.h"
 #include "tests/support/scratch_directory.h"
 #include "tests/support/shell_command.h"
 

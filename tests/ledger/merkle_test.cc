@@ -2,7 +2,7 @@
 // RFC's recursive definitions (MTH, PATH, PROOF/SUBPROOF) over raw leaf data, for
 // every tree size 1..64 and every leaf index / pair of sizes, and against the
 // reference roots that Certificate Transparency publishes.
-#include "ledger/merkle.h"
+#include "src/ledger/merkle.h"
 
 #include <gtest/gtest.h>
 

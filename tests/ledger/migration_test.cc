@@ -1,5 +1,5 @@
-// Schema 2 -> 3 (ledger/schema.sql, "Migration"). The version-2 files here are
-// built by plain SQLite from the shipped ledger/schema_v2.sql, their leaf hashes
+// Schema 2 -> 3 (src/ledger/schema.sql, "Migration"). The version-2 files here are
+// built by plain SQLite from the shipped src/ledger/schema_v2.sql, their leaf hashes
 // computed without entry_bytes() and their checkpoint signed over a root of those
 // leaves: the code under test only ever opens them.
 #include <gtest/gtest.h>
@@ -9,10 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "ledger/checkpoint.h"
-#include "ledger/ledger.h"
-#include "ledger/merkle.h"
+#include "src/ledger/checkpoint.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/merkle.h"
 #include "tests/ledger/ledger_test_util.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::ledger {
 namespace {
@@ -53,7 +54,8 @@ std::vector<Row> version_2_rows() {
 // before the rows go in (to build a damaged one).
 void write_version_2_ledger(const std::string& path, const std::vector<Row>& rows,
                             const note::Signer& signer, const std::string& before_rows = "") {
-  const std::string schema = testing::slurp(PROOFLINE_SOURCE_DIR "/ledger/schema_v2.sql");
+  const std::string schema =
+      testing::slurp((proofline::test_paths::source_dir() + "/src/ledger/schema_v2.sql"));
   ASSERT_NE(schema.find("schema_version', '2'"), std::string::npos);
   ASSERT_EQ(raw_sql(path, "PRAGMA journal_mode=WAL; BEGIN;" + schema + ";COMMIT;" + before_rows),
             "");

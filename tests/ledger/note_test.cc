@@ -1,11 +1,11 @@
 // Signed notes and checkpoints against the C2SP texts (signed-note, tlog-checkpoint,
 // tlog-cosignature), RFC 4648 base64 and RFC 8032 Ed25519 vectors.
-#include "ledger/note.h"
+#include "src/ledger/note.h"
 
 #include <gtest/gtest.h>
 
-#include "ledger/checkpoint.h"
 #include "src/common/sha256.h"
+#include "src/ledger/checkpoint.h"
 
 namespace proofline::ledger {
 namespace {

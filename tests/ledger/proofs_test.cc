@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "ledger/ledger.h"
-#include "ledger/merkle.h"
-#include "ledger/subtrees.h"
 #include "src/common/sha256.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/merkle.h"
+#include "src/ledger/subtrees.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {

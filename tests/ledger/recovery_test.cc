@@ -14,7 +14,7 @@
 #include <set>
 #include <thread>
 
-#include "ledger/ledger.h"
+#include "src/ledger/ledger.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {

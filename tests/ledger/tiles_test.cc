@@ -1,7 +1,7 @@
 // The tlog-tiles export against c2sp.org/tlog-tiles: its path rules, its example
 // of a tree of 70 000 entries, and a client's reading of the files (hashes
 // recomputed here from RFC 9162's MTH, entries and payloads from their bundles).
-#include "ledger/tiles.h"
+#include "src/ledger/tiles.h"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "ledger/checkpoint.h"
-#include "ledger/merkle.h"
-#include "ledger/note.h"
 #include "src/common/sha256.h"
+#include "src/ledger/checkpoint.h"
+#include "src/ledger/merkle.h"
+#include "src/ledger/note.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {

@@ -12,11 +12,12 @@
 #include <iterator>
 #include <regex>
 
-#include "ledger/checkpoint.h"
-#include "ledger/merkle.h"
-#include "ledger/note.h"
 #include "src/common/sha256.h"
+#include "src/ledger/checkpoint.h"
+#include "src/ledger/merkle.h"
+#include "src/ledger/note.h"
 #include "tests/ledger/ledger_test_util.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::ledger {
 namespace {
@@ -29,7 +30,7 @@ using testing::slurp;
 class TlogCliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const std::string claims = std::string(PROOFLINE_SOURCE_DIR) + "/claims/";
+    const std::string claims = std::string(proofline::test_paths::source_dir()) + "/claims/";
     nlohmann::json claim = nlohmann::json::parse(slurp(claims + "toy-growth.json"));
     for (const char* id : {"toy-a", "toy-b", "toy-c"}) {
       claim["id"] = id;

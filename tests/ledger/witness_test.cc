@@ -1,15 +1,15 @@
 // The witness cosigns the first checkpoint of an origin, then only what a proof
 // shows consistent with the last one, and refuses split views, smaller sizes and
 // bad proofs without writing anything.
-#include "ledger/witness.h"
+#include "src/ledger/witness.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "ledger/checkpoint.h"
-#include "ledger/merkle.h"
-#include "ledger/note.h"
+#include "src/ledger/checkpoint.h"
+#include "src/ledger/merkle.h"
+#include "src/ledger/note.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {

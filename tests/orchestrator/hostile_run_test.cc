@@ -9,8 +9,9 @@
 #include <map>
 #include <set>
 
-#include "ledger/ledger.h"
 #include "src/common/json_file.h"
+#include "src/ledger/ledger.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/proofline_process.h"
 
 namespace proofline {
@@ -23,14 +24,14 @@ using test_support::run_proofline;
 using test_support::ScratchDirectory;
 
 std::string agent_source(const std::string& name) {
-  return std::string(PROOFLINE_SOURCE_DIR) + "/tests/orchestrator/agents/" + name;
+  return std::string(proofline::test_paths::source_dir()) + "/tests/orchestrator/agents/" + name;
 }
 
 // A toy claim `id` in `scratch` whose rebuilds are these scripts (copied beside it).
 std::string write_claim(const ScratchDirectory& scratch, const std::string& id,
                         const std::vector<std::string>& agents) {
-  json claim =
-      read_json_file(std::string(PROOFLINE_SOURCE_DIR) + "/tests/e2e/toy-growth/toy-growth.json");
+  json claim = read_json_file(std::string(proofline::test_paths::source_dir()) +
+                              "/tests/e2e/toy-growth/toy-growth.json");
   claim["id"] = id;
   claim["rebuilds"] = json::array();
   for (const std::string& agent : agents) {

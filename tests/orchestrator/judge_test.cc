@@ -11,7 +11,7 @@ namespace {
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-// The DESIGN §4 toy rule: y at least doubles over the sweep.
+// The docs/design.md §4 toy rule: y at least doubles over the sweep.
 class JudgeTest : public ::testing::Test {
  protected:
   JudgeTest()

@@ -17,6 +17,7 @@
 #include "src/claims/claim.h"
 #include "src/orchestrator/run_plan.h"
 #include "tests/orchestrator/test_support.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/toy_claim.h"
 
 namespace proofline::orchestrator {
@@ -32,7 +33,7 @@ using nlohmann::json;
 using testing::ScratchDirectory;
 
 std::string agents_directory() {
-  return std::string(PROOFLINE_SOURCE_DIR) + "/tests/orchestrator/agents";
+  return std::string(proofline::test_paths::source_dir()) + "/tests/orchestrator/agents";
 }
 
 // The toy claim with `jobs` rebuilds of good.sh, told apart by their params.

@@ -7,12 +7,13 @@
 #include <filesystem>
 #include <map>
 
-#include "models/default_model.h"
+#include "src/build_info/build_info.h"
 #include "src/claims/claim.h"
-#include "src/common/build_info.h"
 #include "src/common/sha256.h"
+#include "src/models/default_model.h"
 #include "src/orchestrator/run_plan.h"
 #include "tests/orchestrator/test_support.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/toy_claim.h"
 
 namespace proofline::orchestrator {
@@ -26,10 +27,10 @@ using testing::read_file;
 using testing::ScratchDirectory;
 
 std::string agents_directory() {
-  return std::string(PROOFLINE_SOURCE_DIR) + "/tests/orchestrator/agents";
+  return std::string(proofline::test_paths::source_dir()) + "/tests/orchestrator/agents";
 }
 
-// The DESIGN §4 toy claim with the given rebuild and skeptic scripts.
+// The docs/design.md §4 toy claim with the given rebuild and skeptic scripts.
 claims::Claim toy_claim(const std::vector<std::string>& rebuilds,
                         const std::vector<std::string>& skeptics = {}) {
   json document = test_support::toy_claim_document();
@@ -230,8 +231,8 @@ TEST_F(FaultRunTest, ProvenanceNamesAgentModelHostAndTimes) {
 // The stamp names the commit of the source tree that was built: git's own answer,
 // read here independently of the build.
 TEST(ProjectCommitTest, NamesTheSourceTreesHeadCommit) {
-  const std::string command =
-      "git -C '" + std::string(PROOFLINE_SOURCE_DIR) + "' rev-parse HEAD 2>/dev/null";
+  const std::string command = "git -C '" + std::string(proofline::test_paths::source_dir()) +
+                              "' rev-parse HEAD 2>/dev/null";
   std::FILE* pipe = ::popen(command.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   char line[128] = {0};

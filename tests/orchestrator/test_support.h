@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
 
 namespace proofline::orchestrator::testing {
@@ -28,7 +29,7 @@ inline bool process_alive(pid_t pid) {
 
 /// The directory of the test agents (shell scripts that speak protocol v1).
 inline std::string agent(const std::string& name) {
-  return std::string(PROOFLINE_SOURCE_DIR) + "/tests/orchestrator/agents/" + name;
+  return std::string(proofline::test_paths::source_dir()) + "/tests/orchestrator/agents/" + name;
 }
 
 }  // namespace proofline::orchestrator::testing

@@ -1,6 +1,6 @@
 // The claim's "report" section: what it accepts and, for what it refuses, the one
 // line naming the JSON path.
-#include "src/report/report_section.h"
+#include "src/claims/report_section.h"
 
 #include <gtest/gtest.h>
 

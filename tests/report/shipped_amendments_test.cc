@@ -10,8 +10,9 @@
 #include <sstream>
 
 #include "src/claims/claim.h"
+#include "src/claims/report_section.h"
 #include "src/common/json_file.h"
-#include "src/report/report_section.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::report {
 namespace {
@@ -19,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const fs::path kClaims = fs::path(PROOFLINE_SOURCE_DIR) / "claims";
+const fs::path kClaims = fs::path(proofline::test_paths::source_dir()) / "claims";
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);

@@ -1,4 +1,4 @@
-// The verdict algebra of DESIGN §5 on hand-built verdict records.
+// The verdict algebra of docs/design.md §5 on hand-built verdict records.
 #include "src/report/synthesis.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Rule and Condition: compile-time refusal and the CONFIRMED / BROKEN /
-// INCONCLUSIVE decision with its reason, on the DESIGN §4 toy rule and the
+// INCONCLUSIVE decision with its reason, on the docs/design.md §4 toy rule and the
 // journal's "σ_arm rises AND σ_Γ flat ⇒ CONFIRMED; both rise ⇒ BROKEN".
 
 #include "src/rules/rule.h"
@@ -24,7 +24,7 @@ std::string compile_error(const RuleText& text, const MetricDeclarations& metric
   return "";
 }
 
-// DESIGN §4, exactly as written.
+// docs/design.md §4, exactly as written.
 RuleText toy_text() { return {{{"gain", "last(y) / first(y)"}}, "gain >= 2", "gain < 2"}; }
 const MetricDeclarations kToyMetrics = {{"y", MetricKind::kSeries}};
 

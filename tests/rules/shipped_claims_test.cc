@@ -9,14 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include "src/rules/rule.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::rules {
 namespace {
 
 TEST(ShippedClaims, EveryRuleAndRefutesIfCompiles) {
   int claims = 0;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::string(PROOFLINE_SOURCE_DIR) + "/claims")) {
+  for (const auto& entry : std::filesystem::directory_iterator(
+           std::string(proofline::test_paths::source_dir()) + "/claims")) {
     if (entry.path().extension() != ".json") continue;
     SCOPED_TRACE(entry.path().string());
     std::ifstream in(entry.path());

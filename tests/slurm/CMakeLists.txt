@@ -9,10 +9,7 @@ proofline_test(slurm_queue_test SOURCES slurm_queue_test.cc LIBS proofline_orche
 # Not through proofline_test: these tests share one cluster, and one of them marks
 # its node DOWN, so ctest must never run two of them at once (RESOURCE_LOCK).
 add_executable(slurm_executor_test slurm_executor_test.cc)
-target_link_libraries(slurm_executor_test PRIVATE proofline_orchestrator GTest::gtest
-                                                  GTest::gtest_main)
-target_compile_definitions(slurm_executor_test PRIVATE
-  PROOFLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+target_link_libraries(slurm_executor_test PRIVATE proofline_orchestrator proofline_test_paths
+                                                  GTest::gtest GTest::gtest_main)
 gtest_discover_tests(slurm_executor_test DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600 RESOURCE_LOCK proofline_slurm_cluster)

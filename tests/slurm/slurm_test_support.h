@@ -11,13 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "models/default_model.h"
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
 #include "src/common/sha256.h"
+#include "src/models/default_model.h"
 #include "src/orchestrator/process.h"
 #include "src/orchestrator/run_plan.h"
 #include "src/orchestrator/runner.h"
+#include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
 #include "tests/support/toy_claim.h"
 
@@ -34,10 +35,10 @@ using test_support::write_file;
 
 /// A test agent (tests/slurm/agents/NAME), by absolute path.
 inline std::string agent(const std::string& name) {
-  return std::string(PROOFLINE_SOURCE_DIR) + "/tests/slurm/agents/" + name;
+  return std::string(proofline::test_paths::source_dir()) + "/tests/slurm/agents/" + name;
 }
 
-/// Writes a claim file for the DESIGN §4 toy rule with the given agents (absolute
+/// Writes a claim file for the docs/design.md §4 toy rule with the given agents (absolute
 /// paths) as rebuilds and skeptics, and loads it.
 inline claims::Claim toy_claim(const std::string& directory, const std::string& id,
                                const std::vector<std::string>& rebuilds,

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
 
 extern char** environ;
@@ -38,7 +39,7 @@ inline ProoflineProcess start_proofline(const std::vector<std::string>& args,
   ++serial;
   process.out_file = scratch.file("proofline-out." + std::to_string(serial));
   process.err_file = scratch.file("proofline-err." + std::to_string(serial));
-  const std::string binary = std::string(PROOFLINE_BIN_DIR) + "/proofline";
+  const std::string binary = std::string(proofline::test_paths::bin_dir()) + "/proofline";
   std::vector<char*> argv{const_cast<char*>(binary.c_str())};
   for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
 
 namespace proofline::test_support {
@@ -33,9 +34,9 @@ inline ShellOutcome run_shell(const ScratchDirectory& dir, const std::string& li
   return run;
 }
 
-/// The built `program` (PROOFLINE_BIN_DIR/program), quoted for a shell line.
+/// The built `program` (test_paths::bin_dir()/program), quoted for a shell line.
 inline std::string bin(const std::string& program) {
-  return std::string("'" PROOFLINE_BIN_DIR "/") + program + "'";
+  return "'" + proofline::test_paths::bin_dir() + "/" + program + "'";
 }
 
 }  // namespace proofline::test_support

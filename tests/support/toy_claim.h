@@ -1,10 +1,11 @@
 #pragma once
-// The DESIGN §4 toy claim for the executor tests, with the roster left to the test.
+// The docs/design.md §4 toy claim for the executor tests, with the roster left to the test.
 
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "src/common/json_file.h"
+#include "tests/support/build_paths.h"
 
 namespace proofline::test_support {
 
@@ -12,7 +13,7 @@ namespace proofline::test_support {
 /// "skeptics" for the test to fill.
 inline nlohmann::json toy_claim_document(const std::string& id = "toy-growth") {
   nlohmann::json document =
-      read_json_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/toy-growth.json");
+      read_json_file(std::string(proofline::test_paths::source_dir()) + "/claims/toy-growth.json");
   document["id"] = id;
   document["rebuilds"] = nlohmann::json::array();
   document["skeptics"] = nlohmann::json::array();

@@ -3,11 +3,11 @@
 #include <iostream>
 #include <memory>
 
-#include "ledger/ledger.h"
 #include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/common/input_error.h"
+#include "src/ledger/ledger.h"
 
 namespace proofline::cli {
 namespace {

@@ -13,8 +13,6 @@
 #include <optional>
 #include <sstream>
 
-#include "ledger/ledger.h"
-#include "ledger/signing.h"
 #include "src/claims/claim_registry.h"
 #include "src/claims/plan.h"
 #include "src/cli/command_registry.h"
@@ -23,6 +21,8 @@
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
 #include "src/common/sha256.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/signing.h"
 #include "src/orchestrator/run_plan.h"
 #include "src/orchestrator/runner.h"
 #include "src/report/claims_report.h"

@@ -3,12 +3,12 @@
 #include <iostream>
 #include <memory>
 
-#include "ledger/checkpoint.h"
-#include "ledger/signing.h"
-#include "ledger/tiles.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/common/input_error.h"
+#include "src/ledger/checkpoint.h"
+#include "src/ledger/signing.h"
+#include "src/ledger/tiles.h"
 
 namespace proofline::cli {
 namespace {

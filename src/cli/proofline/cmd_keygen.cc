@@ -3,11 +3,11 @@
 #include <iostream>
 #include <memory>
 
-#include "ledger/note.h"
-#include "ledger/signing.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/common/input_error.h"
+#include "src/ledger/note.h"
+#include "src/ledger/signing.h"
 
 namespace proofline::cli {
 namespace {

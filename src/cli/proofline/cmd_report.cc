@@ -3,10 +3,10 @@
 #include <iostream>
 #include <memory>
 
-#include "ledger/ledger.h"
 #include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/ledger/ledger.h"
 #include "src/report/claims_report.h"
 #include "src/report/html_report.h"
 

@@ -13,14 +13,14 @@
 #include <iostream>
 #include <memory>
 
-#include "ledger/ledger.h"
-#include "ledger/signing.h"
 #include "src/claims/claim_registry.h"
 #include "src/claims/plan.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/run_flags.h"
 #include "src/common/input_error.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/signing.h"
 #include "src/orchestrator/run_plan.h"
 #include "src/orchestrator/runner.h"
 #include "src/orchestrator/slurm_executor.h"

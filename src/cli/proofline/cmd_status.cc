@@ -4,12 +4,12 @@
 #include <memory>
 #include <set>
 
-#include "ledger/ledger.h"
 #include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
+#include "src/ledger/ledger.h"
 #include "src/report/gating.h"
 #include "src/report/synthesis.h"
 #include "src/report/synthesis_input.h"

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "ledger/checkpoint.h"
-#include "ledger/ledger.h"
-#include "ledger/signing.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/common/input_error.h"
+#include "src/ledger/checkpoint.h"
+#include "src/ledger/ledger.h"
+#include "src/ledger/signing.h"
 
 namespace proofline::cli {
 namespace {

@@ -1,5 +1,5 @@
 // proofline witness cosign: cosign a log's checkpoint only if consistent with the
-// last one this witness cosigned (ledger/witness.h).
+// last one this witness cosigned (src/ledger/witness.h).
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <chrono>
@@ -8,11 +8,11 @@
 #include <memory>
 #include <sstream>
 
-#include "ledger/witness.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
+#include "src/ledger/witness.h"
 
 namespace proofline::cli {
 namespace {

@@ -4,10 +4,10 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "ledger/signing.h"
-#include "ledger/status_error.h"
 #include "src/cli/command_registry.h"
 #include "src/common/input_error.h"
+#include "src/ledger/signing.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::cli {
 

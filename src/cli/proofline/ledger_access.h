@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "ledger/checkpoint.h"
-#include "ledger/ledger.h"
+#include "src/ledger/checkpoint.h"
+#include "src/ledger/ledger.h"
 
 namespace CLI {
 class App;
@@ -18,7 +18,7 @@ namespace proofline::cli {
 /// Adds `--key FILE`: the signing key (default: $PROOFLINE_KEY, else LEDGER.key).
 void add_signing_key_option(CLI::App& command, std::string* key);
 
-/// Opens the ledger to append, every append signed by its key (ledger/signing.h:
+/// Opens the ledger to append, every append signed by its key (src/ledger/signing.h:
 /// a new ledger gets LEDGER.key and LEDGER.vkey, which is said on stderr).
 /// fail()s when it cannot.
 std::unique_ptr<ledger::Ledger> open_for_append(const std::string& ledger_path,

@@ -1,11 +1,11 @@
 // proofline: register claims with frozen rules, run agents, judge, report.
 #include <CLI/CLI.hpp>
 
+#include "src/build_info/build_info.h"
 #include "src/claims/plan.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/help_export.h"
 #include "src/cli/proofline/ledger_access.h"
-#include "src/common/build_info.h"
 
 // The EXIT STATUS section of the man page (README.md has the same table).
 constexpr const char* kExitStatus =

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "ledger/signing.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/ledger/signing.h"
 
 namespace proofline::cli {
 namespace {

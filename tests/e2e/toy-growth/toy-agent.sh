@@ -1,5 +1,5 @@
 #!/bin/sh
-# The DESIGN §4 toy agent, speaking protocol v1 purely from the outside: it is run
+# The docs/design.md §4 toy agent, speaking protocol v1 purely from the outside: it is run
 # as `toy-agent.sh --job JOB.json` in a fresh directory and prints one document.
 if [ "$1" != "--job" ] || [ ! -f "$2" ]; then
   echo "usage: toy-agent.sh --job JOB.json" >&2

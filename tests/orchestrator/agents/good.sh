@@ -1,6 +1,6 @@
 #!/bin/sh
 # Protocol v1 from the outside: called as `good.sh --job FILE` in the work/ directory
-# beside FILE (PROTOCOL §2); prints the DESIGN §4 toy result document.
+# beside FILE (PROTOCOL §2); prints the docs/design.md §4 toy result document.
 [ "$1" = "--job" ] && [ -f "$2" ] || { echo "usage: good.sh --job JOB.json" >&2; exit 64; }
 [ "$(basename "$PWD")" = work ] && [ -f ../job.json ] ||
   { echo "job.json is not beside my work directory" >&2; exit 65; }

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The DESIGN §4 toy agent: gain last(y)/first(y) = 2.5, so the toy rule says CONFIRMED.
+# The docs/design.md §4 toy agent: gain last(y)/first(y) = 2.5, so the toy rule says CONFIRMED.
 # It insists on an executor's layout: job.json beside its working directory work/
 # (the local executor, PROTOCOL §2) or in it (the Slurm batch script).
 [ "$1" = "--job" ] && [ -f "$2" ] || { echo "usage: good.sh --job JOB.json" >&2; exit 64; }

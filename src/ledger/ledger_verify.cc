@@ -1,0 +1,213 @@
+// Verify: recompute the ledger from its stored fields and compare it with every
+// hash and head it records. Kept apart from sqlite_ledger.cc because it changes
+// when the checks change, not when the storage does.
+#include <algorithm>
+#include <stdexcept>
+
+#include "src/ledger/merkle.h"
+#include "src/ledger/sqlite_ledger.h"
+#include "src/ledger/utc_time.h"
+
+namespace proofline::ledger::internal {
+namespace {
+
+// A head the recomputed tree must reproduce when it reaches `head.size` leaves.
+struct Checkpoint {
+  TreeHead head;
+  std::string name;        // how the message refers to it
+  bool is_signed = false;  // a signed checkpoint (counted apart from the heads)
+};
+
+std::string head_text(const TreeHead& head) {
+  return std::to_string(head.size) + ":" + to_hex(head.root);
+}
+
+}  // namespace
+
+VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
+  VerifyReport report;
+  const std::string& file = path_;
+  // One read transaction: the entries and the heads are the same snapshot even
+  // while other processes append.
+  Status status = Exec("BEGIN", "cannot read");
+  if (!status.ok()) {
+    report.status = status;
+    return report;
+  }
+  struct EndRead {
+    SqliteLedger* ledger;
+    ~EndRead() { ledger->Rollback(); }
+  } end_read{this};
+
+  std::vector<TreeHead> stored;
+  status = StoredHeads(&stored);
+  if (!status.ok()) {
+    report.status = status;
+    return report;
+  }
+  std::vector<Checkpoint> checkpoints;
+  for (const TreeHead& head : stored) {
+    checkpoints.push_back({head, "stored head " + head_text(head) + " (" + head.time + ")", false});
+  }
+  if (expected) {
+    checkpoints.push_back({*expected, "the given head " + head_text(*expected), false});
+  }
+  // Signed checkpoints: each signature (when a log key is known), then each root below.
+  std::vector<StoredCheckpoint> signed_checkpoints;
+  status = CheckStoredCheckpoints(&signed_checkpoints, &report);
+  if (!status.ok()) {
+    report.status = status;
+    return report;
+  }
+  for (const StoredCheckpoint& signed_checkpoint : signed_checkpoints) {
+    checkpoints.push_back({TreeHead{signed_checkpoint.size, signed_checkpoint.root, ""},
+                           "signed checkpoint " + std::to_string(signed_checkpoint.id) + " (" +
+                               head_text({signed_checkpoint.size, signed_checkpoint.root, ""}) +
+                               ", " + signed_checkpoint.time + ")",
+                           true});
+  }
+  // The stored subtree hashes, each compared below with the one the leaves give.
+  std::vector<std::vector<Hash>> stored_subtrees;
+  status = LoadStoredSubtrees(&stored_subtrees);
+  if (!status.ok()) {
+    report.status = status;
+    return report;
+  }
+  Status subtree_status;
+  const std::function<void(const merkle::Subtree&)> check_subtree =
+      [&](const merkle::Subtree& subtree) {
+        if (subtree.height < merkle::kStoredMinHeight || !subtree_status.ok()) return;
+        const auto& level = stored_subtrees[static_cast<std::size_t>(subtree.height)];
+        // Past the last signed checkpoint a missing subtree is an unsigned entry,
+        // which the coverage check below names.
+        if (subtree.index >= level.size() && !signed_checkpoints.empty() &&
+            ((subtree.index + 1) << subtree.height) > signed_checkpoints.back().size) {
+          return;
+        }
+        if (subtree.index >= level.size() || level[subtree.index] != subtree.hash) {
+          const std::uint64_t first = subtree.index << subtree.height;
+          subtree_status = Status::Corruption(
+              file + ": stored subtree hash (height " + std::to_string(subtree.height) +
+                  ", entries " + std::to_string(first) + ".." +
+                  std::to_string(first + (std::uint64_t{1} << subtree.height) - 1) +
+                  (subtree.index >= level.size() ? ") is missing"
+                                                 : ") does not match the entries") +
+                  ": entries were added or subtree hashes rewritten without the ledger's writer",
+              first);
+        }
+      };
+  std::stable_sort(
+      checkpoints.begin(), checkpoints.end(),
+      [](const Checkpoint& a, const Checkpoint& b) { return a.head.size < b.head.size; });
+  std::size_t next_checkpoint = 0;
+
+  merkle::Frontier tree;
+  // Checks every checkpoint of the size the tree has now reached.
+  auto check_checkpoints = [&]() -> Status {
+    while (next_checkpoint < checkpoints.size() &&
+           checkpoints[next_checkpoint].head.size == tree.size()) {
+      const Checkpoint& checkpoint = checkpoints[next_checkpoint++];
+      const Hash root = tree.Root();
+      if (root != checkpoint.head.root) {
+        return Status::Corruption(file + ": " + checkpoint.name + " does not match entries 0.." +
+                                  std::to_string(tree.size()) + " (their root is " + to_hex(root) +
+                                  "): the head or earlier entries were rewritten");
+      }
+      if (!checkpoint.is_signed) ++report.heads_checked;
+    }
+    return Status::OK();
+  };
+
+  Statement& rows = select_all_;
+  StatementReset reset(&rows);
+  Entry entry;
+  int rc;
+  while ((rc = rows.Step()) == SQLITE_ROW) {
+    const std::uint64_t seq = tree.size();
+    status = check_checkpoints();
+    if (!status.ok()) break;
+    const std::int64_t stored_seq = rows.ColumnInt64(0);
+    if (stored_seq != static_cast<std::int64_t>(seq)) {
+      status = Status::Corruption(file + ": entry " + std::to_string(seq) +
+                                      " is missing (the next stored entry is " +
+                                      std::to_string(stored_seq) + "): entries were deleted",
+                                  seq);
+      break;
+    }
+    status = ReadEntryRow(rows, &entry);
+    if (!status.ok()) break;
+    auto where = [&file, seq] { return file + ": entry " + std::to_string(seq); };
+    Hash recomputed{};
+    try {
+      recomputed = merkle::leaf_hash(
+          entry_bytes(seq, entry.kind, entry.claim_id, entry.time, entry.payload));
+    } catch (const std::invalid_argument&) {
+      status = Status::Corruption(where() + ": fields are not valid UTF-8 (edited)", seq);
+      break;
+    }
+    if (recomputed != entry.leaf_hash) {
+      status = Status::Corruption(
+          where() + ": leaf hash does not match its contents (payload or fields edited)", seq);
+      break;
+    }
+    if (entry.kind == EntryKind::kTreeHead) {
+      // A tree_head entry records the head of the entries before it.
+      nlohmann::json recorded = nlohmann::json::parse(entry.payload, nullptr, false);
+      Hash recorded_root{};
+      const bool well_formed = recorded.is_object() && recorded.contains("size") &&
+                               recorded["size"].is_number_unsigned() && recorded.contains("root") &&
+                               recorded["root"].is_string() &&
+                               from_hex(recorded["root"].get<std::string>(), &recorded_root);
+      if (!well_formed || recorded["size"].get<std::uint64_t>() != seq) {
+        status = Status::Corruption(
+            where() + ": tree_head payload is not {size: " + std::to_string(seq) + ", root: HEX}",
+            seq);
+        break;
+      }
+      const Hash root = tree.Root();
+      if (root != recorded_root) {
+        status = Status::Corruption(where() + ": tree_head records root " + to_hex(recorded_root) +
+                                        " but entries 0.." + std::to_string(seq) + " give " +
+                                        to_hex(root) + ": earlier entries were rewritten",
+                                    seq);
+        break;
+      }
+      ++report.heads_checked;
+    }
+    tree.Add(entry.leaf_hash, check_subtree);
+    if (!subtree_status.ok()) {
+      status = subtree_status;
+      break;
+    }
+  }
+  if (status.ok() && rc != SQLITE_DONE) {
+    const std::uint64_t seq = tree.size();
+    status = Status::Corruption(file + ": entry " + std::to_string(seq) +
+                                    ": cannot be read: " + sqlite3_errmsg(db_.get()) +
+                                    " (the file is damaged or truncated)",
+                                seq);
+  }
+  report.entries_checked = tree.size();
+  if (status.ok()) status = check_checkpoints();
+  if (status.ok() && next_checkpoint < checkpoints.size()) {
+    const Checkpoint& beyond = checkpoints[next_checkpoint];
+    status = Status::Corruption(
+        file + ": " + beyond.name + " covers " + std::to_string(beyond.head.size) +
+            " entries but the ledger has " + std::to_string(tree.size()) + ": entries from " +
+            std::to_string(tree.size()) + " on were deleted or the file was truncated",
+        tree.size());
+  }
+  if (status.ok()) status = CheckCoverage(tree.size(), stored_subtrees, &report);
+  // Everything the hashes cover is intact; an altered constraint or trigger is
+  // still tampering.
+  if (status.ok()) status = CheckSchemaText();
+  report.status = status;
+  if (status.ok()) {
+    report.head.size = tree.size();
+    report.head.root = tree.Root();
+    report.head.time = utc_now_iso8601();
+  }
+  return report;
+}
+
+}  // namespace proofline::ledger::internal

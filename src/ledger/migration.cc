@@ -1,0 +1,115 @@
+// Schema 2 -> 3 in place (schema.sql, "Migration"): the entries table is rebuilt
+// with schema.sql's text, its slots computed from the stored payloads, in one
+// IMMEDIATE transaction. Every row is inserted again in seq order, so the CHECK,
+// the unique index and the version trigger of schema 3 judge each one; a file
+// they refuse is left as it was. Nothing hashed changes: the leaf bytes are
+// {claim_id, kind, payload_sha256, seq, time} in both versions.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ledger_schema_sql.h"
+#include "src/ledger/sqlite_ledger.h"
+
+namespace proofline::ledger::internal {
+namespace {
+
+// The slot rule of schema.sql (and slot.cc), in SQL, for rows already stored.
+constexpr char kCopyEntries[] =
+    "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash, slot) "
+    "SELECT seq, kind, claim_id, time, payload, leaf_hash, CASE kind "
+    "  WHEN 'verdict' THEN CASE "
+    "    WHEN json_extract(payload, '$.inputs_key') IS NULL THEN NULL "
+    "    WHEN json_extract(payload, '$.verdict') <> 'ERROR' "
+    "      THEN json_extract(payload, '$.claim_version', '$.inputs_key', '$.rerun_of') "
+    "    ELSE -1 - seq END "
+    "  WHEN 'claim_registered' THEN json_extract(payload, '$.version') "
+    "  WHEN 'claim_amended' THEN json_extract(payload, '$.version') "
+    "  END "
+    "FROM entries_v2 ORDER BY seq";
+
+// Runs `sql` on `db` and collects the first column of each row.
+int texts_of(sqlite3* db, const char* sql, std::vector<std::string>* texts) {
+  sqlite3_stmt* query = nullptr;
+  int rc = sqlite3_prepare_v2(db, sql, -1, &query, nullptr);
+  if (rc != SQLITE_OK) return rc;
+  while ((rc = sqlite3_step(query)) == SQLITE_ROW) {
+    const unsigned char* text = sqlite3_column_text(query, 0);
+    texts->emplace_back(text == nullptr ? "" : reinterpret_cast<const char*>(text));
+  }
+  sqlite3_finalize(query);
+  return rc == SQLITE_DONE ? SQLITE_OK : rc;
+}
+
+// The statements that create schema.sql's entries table and its indexes and
+// triggers, in an order that can run: read from schema.sql applied to an empty
+// database, so that the migrated file's objects have exactly the text verify expects.
+int schema3_entries_objects(std::vector<std::string>* statements) {
+  sqlite3* raw = nullptr;
+  int rc = sqlite3_open_v2(":memory:", &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_MEMORY, nullptr);
+  std::unique_ptr<sqlite3, DatabaseCloser> reference(raw);
+  if (rc == SQLITE_OK) rc = sqlite3_exec(reference.get(), kSchemaSql, nullptr, nullptr, nullptr);
+  if (rc == SQLITE_OK) {
+    rc = texts_of(reference.get(),
+                  "SELECT sql FROM sqlite_master WHERE tbl_name = 'entries' AND sql IS NOT NULL "
+                  "ORDER BY CASE type WHEN 'table' THEN 0 WHEN 'index' THEN 1 ELSE 2 END, name",
+                  statements);
+  }
+  return rc;
+}
+
+}  // namespace
+
+Status SqliteLedger::MigrateFromV2() {
+  const std::string what = "cannot migrate the ledger from schema version 2 to 3";
+  Status status = BeginImmediate(what);
+  if (!status.ok()) return status;
+  const RollbackOnExit end{this};
+  // Another writer may have migrated the file since CheckSchema read it.
+  std::vector<std::string> version;
+  int rc = texts_of(db_.get(), "SELECT value FROM meta WHERE key = 'schema_version'", &version);
+  if (rc != SQLITE_OK) return Error(what, rc);
+  if (version.size() == 1 && version[0] == std::to_string(kSchemaVersion)) {
+    schema_version_ = kSchemaVersion;
+    return Commit(what);
+  }
+  // A version-2 file whose constraints were altered is not rebuilt into a clean
+  // one: verify names what was altered.
+  status = CheckSchemaTextOf(kSchemaV2Sql);
+  if (!status.ok()) {
+    std::string why = status.message();
+    if (why.rfind(path_ + ": ", 0) == 0) why.erase(0, path_.size() + 2);
+    return Status::Corruption(path_ + ": " + what + ": " + why + " (run proofline verify)");
+  }
+  std::vector<std::string> old_objects;
+  rc = texts_of(db_.get(),
+                "SELECT 'DROP ' || type || ' ' || name FROM sqlite_master WHERE tbl_name = "
+                "'entries' AND type IN ('index', 'trigger') AND sql IS NOT NULL",
+                &old_objects);
+  std::vector<std::string> new_objects;
+  if (rc == SQLITE_OK) rc = schema3_entries_objects(&new_objects);
+  if (rc != SQLITE_OK) return Error(what, rc);
+
+  std::vector<std::string> steps = std::move(old_objects);
+  steps.emplace_back("ALTER TABLE entries RENAME TO entries_v2");
+  steps.insert(steps.end(), new_objects.begin(), new_objects.end());
+  steps.emplace_back(kCopyEntries);
+  steps.emplace_back("DROP TABLE entries_v2");
+  steps.emplace_back("UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+  for (const std::string& step : steps) {
+    rc = sqlite3_exec(db_.get(), step.c_str(), nullptr, nullptr, nullptr);
+    if (rc != SQLITE_OK) {
+      Status failed = Error(what, rc);
+      // An entry the constraints refuse is the file's fault, not the disk's.
+      if ((rc & 0xff) == SQLITE_CONSTRAINT) {
+        return Status::Corruption(failed.message() + ": an entry breaks the integrity constraints");
+      }
+      return failed;
+    }
+  }
+  status = Commit(what);
+  if (status.ok()) schema_version_ = kSchemaVersion;
+  return status;
+}
+
+}  // namespace proofline::ledger::internal

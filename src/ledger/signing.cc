@@ -1,0 +1,138 @@
+#include "src/ledger/signing.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include "src/common/atomic_file.h"
+#include "src/common/input_error.h"
+
+namespace proofline::ledger {
+namespace {
+
+bool exists(const std::string& path) {
+  struct stat info {};
+  return ::stat(path.c_str(), &info) == 0;
+}
+
+std::string sanitized(std::string text) {
+  for (char& c : text) {
+    if (static_cast<unsigned char>(c) <= 0x20 || c == '+' || static_cast<unsigned char>(c) >= 0x7f)
+      c = '_';
+  }
+  return text.empty() ? "_" : text;
+}
+
+}  // namespace
+
+std::string resolve_key_path(const std::string& ledger_path, const std::string& flag) {
+  if (!flag.empty()) return flag;
+  const char* from_environment = std::getenv("PROOFLINE_KEY");
+  if (from_environment != nullptr && *from_environment != '\0') return from_environment;
+  return ledger_path + ".key";
+}
+
+std::string default_key_name(const std::string& ledger_path) {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "localhost");
+  const std::size_t slash = ledger_path.find_last_of('/');
+  const std::string file = slash == std::string::npos ? ledger_path : ledger_path.substr(slash + 1);
+  return "proofline.invalid/" + sanitized(host) + "/" + sanitized(file);
+}
+
+Status write_key_files(const note::Signer& signer, const std::string& prefix) {
+  // Written whole to a temporary file, then linked into place: link(2) never replaces
+  // an existing key, and a concurrent reader sees either no key or the whole of one.
+  const std::string key_path = prefix + ".key";
+  std::string temporary = key_path + ".tmp-XXXXXX";
+  const int fd = ::mkostemp(temporary.data(), O_CLOEXEC);  // mode 0600
+  if (fd < 0) {
+    return Status::IoError(key_path + ": cannot create the key file: " + std::strerror(errno));
+  }
+  const std::string text = signer.text() + "\n";
+  const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) &&
+                       ::fsync(fd) == 0;
+  ::close(fd);
+  const int linked = written ? ::link(temporary.c_str(), key_path.c_str()) : -1;
+  const int link_errno = errno;
+  ::unlink(temporary.c_str());
+  if (!written) return Status::IoError(key_path + ": cannot write the key file");
+  if (linked != 0) {
+    const std::string message = key_path +
+                                ": cannot create the key file: " + std::strerror(link_errno) +
+                                (link_errno == EEXIST ? " (a key is never overwritten)" : "");
+    return link_errno == EEXIST ? Status::Conflict(message) : Status::IoError(message);
+  }
+  try {
+    write_file_atomically(prefix + ".vkey", signer.verifier().text() + "\n");
+  } catch (const InputError& error) {
+    return Status::IoError(error.what());
+  }
+  return Status::OK();
+}
+
+Status open_signed(const std::string& ledger_path, const std::string& key_flag, Options options,
+                   std::unique_ptr<Ledger>* ledger, std::string* generated) {
+  if (generated != nullptr) generated->clear();
+  const std::string key_path = resolve_key_path(ledger_path, key_flag);
+  const bool default_key = key_path == ledger_path + ".key";
+  // Two rounds: a concurrent first writer may create the default key between our look
+  // and our own attempt, and then its key is the ledger's.
+  for (int round = 0;; ++round) {
+    if (exists(key_path) || !default_key || round == 2) {
+      auto signer = std::make_shared<note::Signer>();
+      Status status = note::read_signer_file(key_path, signer.get());
+      if (!status.ok()) return status;
+      options.signer = signer;
+      return Ledger::Open(ledger_path, options, ledger);
+    }
+    std::unique_ptr<Ledger> unsigned_ledger;
+    Status status = Ledger::Open(ledger_path, options, &unsigned_ledger);
+    if (!status.ok()) return status;
+    std::vector<StoredCheckpoint> checkpoints;
+    status = unsigned_ledger->StoredCheckpoints(&checkpoints);
+    if (!status.ok()) return status;
+    unsigned_ledger.reset();
+    if (!checkpoints.empty()) {
+      if (exists(key_path)) continue;
+      return Status::InvalidArgument(
+          ledger_path + ": no signing key: the ledger has signed checkpoints but " + key_path +
+          " is missing (give --key or $PROOFLINE_KEY); nothing was appended");
+    }
+    auto signer = std::make_shared<note::Signer>();
+    status = note::generate_signer(default_key_name(ledger_path), signer.get());
+    if (status.ok()) status = write_key_files(*signer, ledger_path);
+    if (status.IsConflict()) continue;  // another writer's key won: use it
+    if (!status.ok()) return status;
+    if (generated != nullptr) *generated = key_path;
+    options.signer = signer;
+    return Ledger::Open(ledger_path, options, ledger);
+  }
+}
+
+Status resolve_verifier(const std::string& ledger_path, const std::string& vkey_flag,
+                        std::shared_ptr<const note::Verifier>* verifier) {
+  auto key = std::make_shared<note::Verifier>();
+  if (!vkey_flag.empty() || exists(ledger_path + ".vkey")) {
+    Status status =
+        note::read_verifier_file(vkey_flag.empty() ? ledger_path + ".vkey" : vkey_flag, key.get());
+    if (status.ok()) *verifier = key;
+    return status;
+  }
+  const std::string key_path = resolve_key_path(ledger_path, "");
+  if (exists(key_path) && ::access(key_path.c_str(), R_OK) == 0) {
+    note::Signer signer;
+    Status status = note::read_signer_file(key_path, &signer);
+    if (status.ok()) *verifier = std::make_shared<note::Verifier>(signer.verifier());
+    return status;
+  }
+  return Status::NotFound(ledger_path + ": no verifier key: expected --key VKEY or " + ledger_path +
+                          ".vkey");
+}
+
+}  // namespace proofline::ledger

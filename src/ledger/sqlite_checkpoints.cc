@@ -1,0 +1,271 @@
+// Signed checkpoints (table checkpoints): signing at the end of an append
+// transaction, the refusal to sign over entries nobody signed, and the cheap
+// check reports run before they trust the ledger.
+#include "src/ledger/checkpoint.h"
+#include "src/ledger/sqlite_ledger.h"
+#include "src/ledger/utc_time.h"
+
+namespace proofline::ledger::internal {
+namespace {
+
+std::string range_text(std::uint64_t first, std::uint64_t end) {
+  return std::to_string(first) + ".." + std::to_string(end - 1);
+}
+
+}  // namespace
+
+std::optional<note::Verifier> SqliteLedger::LogKey() const {
+  if (options_.verifier) return *options_.verifier;
+  if (options_.signer) return options_.signer->verifier();
+  return std::nullopt;
+}
+
+Status SqliteLedger::StoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints) {
+  checkpoints->clear();
+  StatementReset reset(&select_checkpoints_);
+  int rc;
+  while ((rc = select_checkpoints_.Step()) == SQLITE_ROW) {
+    StoredCheckpoint checkpoint;
+    checkpoint.id = select_checkpoints_.ColumnInt64(0);
+    checkpoint.size = static_cast<std::uint64_t>(select_checkpoints_.ColumnInt64(1));
+    if (!select_checkpoints_.ColumnHash(2, &checkpoint.root)) {
+      return Status::Corruption(path_ + ": stored checkpoint " + std::to_string(checkpoint.id) +
+                                ": root is not 32 bytes");
+    }
+    checkpoint.note = std::string(select_checkpoints_.ColumnText(3));
+    checkpoint.time = std::string(select_checkpoints_.ColumnText(4));
+    checkpoints->push_back(std::move(checkpoint));
+  }
+  if (rc != SQLITE_DONE) return Error("cannot read the stored checkpoints", rc);
+  return Status::OK();
+}
+
+Status SqliteLedger::LatestCheckpoint(std::optional<StoredCheckpoint>* latest) {
+  latest->reset();
+  StatementReset reset(&select_last_checkpoint_);
+  const int rc = select_last_checkpoint_.Step();
+  if (rc == SQLITE_DONE) return Status::OK();
+  if (rc != SQLITE_ROW) return Error("cannot read the stored checkpoints", rc);
+  StoredCheckpoint checkpoint;
+  checkpoint.id = select_last_checkpoint_.ColumnInt64(0);
+  checkpoint.size = static_cast<std::uint64_t>(select_last_checkpoint_.ColumnInt64(1));
+  select_last_checkpoint_.ColumnHash(2, &checkpoint.root);
+  checkpoint.note = std::string(select_last_checkpoint_.ColumnText(3));
+  checkpoint.time = std::string(select_last_checkpoint_.ColumnText(4));
+  *latest = std::move(checkpoint);
+  return Status::OK();
+}
+
+// Checks `stored` against `key` (unless its note is `trusted_note`, whose bytes
+// are known to verify under it) and the tree of `size` entries whose root (at the
+// checkpoint's size) `root_at` gives.
+static Status check_stored(const std::string& path, const StoredCheckpoint& stored,
+                           const note::Verifier& key, const std::string& trusted_note,
+                           std::uint64_t size,
+                           const std::function<Status(std::uint64_t, Hash*)>& root_at,
+                           const std::string& consequence) {
+  const std::string name = path + ": the latest signed checkpoint (size " +
+                           std::to_string(stored.size) + ", " + stored.time + ")";
+  SignedCheckpoint parsed;
+  Status status = parse_signed_checkpoint(stored.note, name, &parsed);
+  if (status.ok() && (trusted_note.empty() || stored.note != trusted_note)) {
+    status = check_log_signature(parsed, key, name);
+  }
+  if (!status.ok()) return Status::Corruption(status.message() + consequence);
+  if (parsed.body.size != stored.size || parsed.body.root != stored.root) {
+    return Status::Corruption(name + ": its size or root column differs from the signed note" +
+                              consequence);
+  }
+  if (stored.size > size) {
+    return Status::Corruption(name + " covers " + std::to_string(stored.size) +
+                                  " entries but the ledger has " + std::to_string(size) +
+                                  ": entries were deleted" + consequence,
+                              size);
+  }
+  if (stored.size < size) {
+    return Status::Corruption(path + ": entries " + range_text(stored.size, size) +
+                                  " are not covered by a signed checkpoint (proofline did not "
+                                  "write them)" +
+                                  consequence,
+                              stored.size);
+  }
+  Hash root{};
+  status = root_at(stored.size, &root);
+  if (!status.ok()) return status;
+  if (root != stored.root) {
+    return Status::Corruption(name + ": the stored tree's root at that size is " + to_hex(root) +
+                              ", not the signed " + to_hex(stored.root) +
+                              ": entries or subtree hashes were rewritten" + consequence);
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::CheckSignedUpTo(const note::Signer& signer, const merkle::Frontier& now) {
+  std::optional<StoredCheckpoint> latest;
+  Status status = LatestCheckpoint(&latest);
+  // The first checkpoint vouches for what the ledger holds when it is signed.
+  if (!status.ok() || !latest) return status;
+  const Hash root_now = now.Root();
+  // Ed25519 verification is most of an append's CPU time when it is one entry:
+  // a note whose bytes this object signed or verified before is not verified again.
+  status = check_stored(
+      path_, *latest, signer.verifier(), trusted_note_, now.size(),
+      [&](std::uint64_t size, Hash* root) {
+        *root = root_now;
+        (void)size;
+        return Status::OK();
+      },
+      "; refusing to sign (run proofline verify)");
+  if (status.ok()) trusted_note_ = latest->note;
+  return status;
+}
+
+Status SqliteLedger::StoreCheckpoint(const note::Signer& signer, const merkle::Frontier& frontier,
+                                     const std::string& time, StoredCheckpoint* stored) {
+  StoredCheckpoint checkpoint;
+  checkpoint.size = frontier.size();
+  checkpoint.root = frontier.Root();
+  checkpoint.note = sign_checkpoint(signer, checkpoint.size, checkpoint.root);
+  checkpoint.time = time;
+  // Signed by this key whether or not the transaction commits.
+  trusted_note_ = checkpoint.note;
+  StatementReset reset(&insert_checkpoint_);
+  insert_checkpoint_.BindInt64(1, static_cast<std::int64_t>(checkpoint.size));
+  insert_checkpoint_.BindHash(2, checkpoint.root);
+  insert_checkpoint_.BindText(3, checkpoint.note);
+  insert_checkpoint_.BindText(4, checkpoint.time);
+  const int rc = insert_checkpoint_.Step();
+  if (rc != SQLITE_DONE) return Error("cannot store the signed checkpoint", rc);
+  checkpoint.id = sqlite3_last_insert_rowid(db_.get());
+  if (stored != nullptr) *stored = std::move(checkpoint);
+  return Status::OK();
+}
+
+Status SqliteLedger::SignCheckpoint(StoredCheckpoint* checkpoint) {
+  if (!options_.signer) {
+    return Status::InvalidArgument(path_ + ": cannot sign a checkpoint: no signing key given");
+  }
+  if (options_.read_only) {
+    return Status::InvalidArgument(path_ +
+                                   ": cannot sign a checkpoint: the ledger was opened read-only");
+  }
+  Status status = BeginImmediate("cannot sign a checkpoint");
+  if (!status.ok()) return status;
+  std::uint64_t size = 0;
+  merkle::Frontier frontier;
+  std::optional<StoredCheckpoint> latest;
+  status = NextSeq(&size);
+  if (status.ok()) status = LoadFrontier(size, &frontier);
+  if (status.ok()) status = CheckSignedUpTo(*options_.signer, frontier);
+  if (status.ok()) status = LatestCheckpoint(&latest);
+  if (status.ok() && latest && latest->size == size) {
+    // Already signed (CheckSignedUpTo verified it under this key).
+    Rollback();
+    *checkpoint = *latest;
+    return Status::OK();
+  }
+  if (status.ok())
+    status = StoreCheckpoint(*options_.signer, frontier, utc_now_iso8601(), checkpoint);
+  if (status.ok()) status = Commit("cannot sign a checkpoint");
+  if (!status.ok()) Rollback();
+  return status;
+}
+
+Status SqliteLedger::CheckLatestCheckpoint(StoredCheckpoint* latest_out) {
+  const std::optional<note::Verifier> key = LogKey();
+  if (!key) {
+    return Status::InvalidArgument(path_ +
+                                   ": no log key to check the ledger's signed checkpoint with");
+  }
+  struct Snapshot {
+    sqlite3* db;
+    bool began;
+    ~Snapshot() {
+      if (began) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    }
+  } snapshot{db_.get(),
+             sqlite3_get_autocommit(db_.get()) != 0 &&
+                 sqlite3_exec(db_.get(), "BEGIN", nullptr, nullptr, nullptr) == SQLITE_OK};
+  std::optional<StoredCheckpoint> latest;
+  std::uint64_t size = 0;
+  Status status = LatestCheckpoint(&latest);
+  if (status.ok()) status = NextSeq(&size);
+  if (!status.ok()) return status;
+  if (!latest && size == 0) {
+    if (latest_out != nullptr) *latest_out = StoredCheckpoint{};
+    return Status::OK();
+  }
+  if (!latest) {
+    return Status::Corruption(path_ + ": no signed checkpoint: entries 0.." +
+                                  std::to_string(size - 1) +
+                                  " are not covered by a signed checkpoint",
+                              0);
+  }
+  status = check_stored(
+      path_, *latest, *key, /*trusted_note=*/"", size,
+      [this](std::uint64_t at, Hash* root) {
+        TreeHead head;
+        Status computed = HeadInTransaction(at, &head);
+        *root = head.root;
+        return computed;
+      },
+      "");
+  if (status.ok() && latest_out != nullptr) *latest_out = *latest;
+  return status;
+}
+
+}  // namespace proofline::ledger::internal
+
+namespace proofline::ledger::internal {
+
+Status SqliteLedger::CheckStoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints,
+                                            VerifyReport* report) {
+  Status status = StoredCheckpoints(checkpoints);
+  if (!status.ok()) return status;
+  const std::optional<note::Verifier> key = LogKey();
+  report->signatures_checked = key.has_value();
+  for (const StoredCheckpoint& stored : *checkpoints) {
+    const std::string name = path_ + ": signed checkpoint " + std::to_string(stored.id) +
+                             " (size " + std::to_string(stored.size) + ", " + stored.time + ")";
+    SignedCheckpoint parsed;
+    status = parse_signed_checkpoint(stored.note, name, &parsed);
+    if (status.ok() && key) status = check_log_signature(parsed, *key, name);
+    if (status.ok() && (parsed.body.size != stored.size || parsed.body.root != stored.root)) {
+      status = Status::Corruption(name + ": its size or root column differs from the signed note");
+    }
+    if (!status.ok()) {
+      return Status::Corruption(status.message() + " (a checkpoint not signed by the log key)");
+    }
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::CheckCoverage(std::uint64_t size,
+                                   const std::vector<std::vector<Hash>>& by_height,
+                                   VerifyReport* report) {
+  for (std::size_t height = 0; height < by_height.size(); ++height) {
+    const std::uint64_t complete = height >= 64 ? 0 : size >> height;
+    if (by_height[height].size() > complete) {
+      return Status::Corruption(path_ + ": a stored subtree hash of height " +
+                                std::to_string(height) + " covers entries beyond the last one (" +
+                                std::to_string(size) + "): entries were deleted");
+    }
+  }
+  std::vector<StoredCheckpoint> checkpoints;
+  Status status = StoredCheckpoints(&checkpoints);
+  if (!status.ok()) return status;
+  std::uint64_t covered = 0;
+  for (const StoredCheckpoint& checkpoint : checkpoints)
+    covered = std::max(covered, checkpoint.size);
+  report->checkpoints_checked = checkpoints.size();
+  report->covered = covered;
+  if (covered < size && (!checkpoints.empty() || LogKey())) {
+    return Status::Corruption(path_ + ": entries " + range_text(covered, size) +
+                                  " are not covered by a signed checkpoint (proofline did not "
+                                  "write them, or wrote them without the log key)",
+                              covered);
+  }
+  return Status::OK();
+}
+
+}  // namespace proofline::ledger::internal

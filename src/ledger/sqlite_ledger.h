@@ -1,0 +1,188 @@
+#pragma once
+// The Ledger of ledger.h over one SQLite file (schema.sql). Internal: callers
+// use Ledger::Open.
+
+#include <sqlite3.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "src/ledger/ledger.h"
+#include "src/ledger/note.h"
+#include "src/ledger/slot.h"
+#include "src/ledger/sqlite_statement.h"
+#include "src/ledger/subtrees.h"
+
+namespace proofline::ledger::internal {
+
+/// "PROF": PRAGMA application_id of every ledger file.
+inline constexpr std::int32_t kApplicationId = 0x50524F46;
+inline constexpr char kMagic[] = "proofline-ledger";
+
+class SqliteLedger final : public Ledger {
+ public:
+  static Status Open(const std::string& path, const Options& options,
+                     std::unique_ptr<Ledger>* ledger);
+
+  Status Append(const NewEntry& entry, std::uint64_t* seq) override;
+  Status AppendBatch(const std::vector<NewEntry>& entries,
+                     std::vector<std::uint64_t>* seqs) override;
+  Status Get(std::uint64_t seq, Entry* entry) override;
+  Status ForEach(const std::function<bool(const Entry&)>& visit,
+                 const std::optional<std::string>& claim_id, ClaimEntries which) override;
+  Status Size(std::uint64_t* size) override;
+  Status CurrentHead(TreeHead* head) override;
+  Status PublishHead(TreeHead* head) override;
+  Status StoredHeads(std::vector<TreeHead>* heads) override;
+  Status InclusionProof(std::uint64_t index, std::uint64_t tree_size,
+                        std::vector<Hash>* proof) override;
+  Status ConsistencyProof(std::uint64_t old_size, std::uint64_t new_size,
+                          std::vector<Hash>* proof) override;
+  Status HeadAt(std::uint64_t size, TreeHead* head) override;
+  Status SubtreeHash(int height, std::uint64_t index, Hash* hash) override;
+  Status SignCheckpoint(StoredCheckpoint* checkpoint) override;
+  Status StoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints) override;
+  Status CheckLatestCheckpoint(StoredCheckpoint* latest) override;
+  VerifyReport Verify(const std::optional<TreeHead>& expected) override;
+  Status TakeJobLease(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) override;
+  Status ReleaseJobLease(const JobKey& job) override;
+  Status AppendVerdictReleasingLease(const JobKey& job, const NewEntry& verdict,
+                                     std::uint64_t* seq) override;
+  const std::string& path() const override { return path_; }
+
+ private:
+  SqliteLedger(std::string path, const Options& options);
+
+  Status Connect(bool immutable);
+  Status CheckWritable() const;
+  Status CountSchemaObjects(std::int64_t* objects);
+  Status CreateSchemaIfEmpty();
+  /// Reads the file's schema_version into schema_version_; refuses versions
+  /// this build does not read.
+  Status CheckSchema();
+  /// Rebuilds a version-2 file's entries table as schema.sql's, in one IMMEDIATE
+  /// transaction, and sets schema_version 3 (migration.cc). A no-op if another
+  /// process migrated it first.
+  Status MigrateFromV2();
+  Status Prepare();
+
+  /// "PATH: WHAT: sqlite's message" with the code ledger.h's Status documents for
+  /// SQLite result `rc`: CORRUPT Corruption, NOTADB and TOOBIG InvalidArgument,
+  /// CONSTRAINT Conflict, everything else (FULL, IOERR_*, READONLY, PERM, CANTOPEN,
+  /// BUSY, NOMEM) IoError.
+  Status Error(const std::string& what, int rc) const;
+  Status Exec(const char* sql, const std::string& what);
+  /// BEGIN IMMEDIATE, retried with backoff while another process holds the lock.
+  Status BeginImmediate(const std::string& what);
+  Status Commit(const std::string& what);
+  void Rollback();
+  /// Rolls the open transaction back when it leaves scope, so that every early return
+  /// leaves the file as it was; after a COMMIT there is no transaction and it does nothing.
+  struct RollbackOnExit {
+    SqliteLedger* ledger;
+    ~RollbackOnExit() { ledger->Rollback(); }
+  };
+
+  /// Inserts one entry at `seq` inside the caller's transaction.
+  Status InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
+                     const std::string& time, const std::string& canonical_payload,
+                     const Slot& slot, merkle::Frontier* tree);
+  /// An entry ready to insert: its canonical payload and its slot.
+  struct Prepared {
+    const NewEntry* entry;
+    std::string payload;
+    Slot slot;
+  };
+  /// Refuses bad entries (tree heads, non-finite payloads, overlong claim ids)
+  /// before any transaction; gives the canonical payloads and slots.
+  Status CanonicalizeBatch(const std::vector<NewEntry>& entries,
+                           std::vector<Prepared>* prepared) const;
+  /// One append transaction: the entries, then `also` (when set) in the same
+  /// transaction, then the signed checkpoint; all or nothing.
+  Status AppendCanonical(const std::vector<Prepared>& entries, std::vector<std::uint64_t>* seqs,
+                         const std::function<Status()>& also = nullptr);
+  Status NextSeq(std::uint64_t* seq);
+  /// Calls `visit` with the leaf hashes of entries 0, 1, ... (at most `limit`),
+  /// checking that their sequence numbers have no gaps.
+  Status StreamLeafHashes(std::uint64_t limit, const std::function<void(const Hash&)>& visit,
+                          std::uint64_t* count);
+  Status ReadEntryRow(const Statement& row, Entry* entry) const;
+  /// Verify's check of the schema itself (schema_check.cc): every table, index and
+  /// trigger in sqlite_master has exactly the SQL text schema.sql creates, and no
+  /// other object exists, so a constraint neutered through writable_schema is found.
+  Status CheckSchemaText();
+  /// Like CheckSchemaText, against `schema_sql` (schema.sql or schema_v2.sql).
+  Status CheckSchemaTextOf(const char* schema_sql);
+  /// Lowers synchronous to NORMAL for the lifetime of a lease transaction (job_leases.cc).
+  class LeaseDurability;
+  Status PrepareLeases();
+  /// Deletes this process's lease row of `job`, inside the caller's transaction or alone.
+  Status DeleteLease(const JobKey& job);
+
+  // Stored subtrees and signed checkpoints (sqlite_tree.cc, sqlite_checkpoints.cc).
+  Status PrepareTree();
+  /// A SubtreeSource over the stored hashes; the first failure lands in *status.
+  merkle::SubtreeSource Subtrees(Status* status);
+  /// The right edge of the first `size` entries, inside the caller's transaction.
+  Status LoadFrontier(std::uint64_t size, merkle::Frontier* frontier);
+  /// Adds a leaf to `frontier`, storing every subtree of stored height it completes.
+  Status AddLeaf(merkle::Frontier* frontier, const Hash& leaf);
+  Status HeadInTransaction(std::uint64_t size, TreeHead* head);
+  /// Inside a read snapshot: the ledger holds at least `size` entries, else an
+  /// InvalidArgument whose message starts "PATH: WHAT".
+  Status HoldsAtLeast(std::uint64_t size, const std::string& what);
+  /// Inside an append transaction, before any insert: the last stored checkpoint
+  /// verifies under `signer`, and its size and root are those of the tree now.
+  Status CheckSignedUpTo(const note::Signer& signer, const merkle::Frontier& now);
+  /// Signs and stores the checkpoint of `frontier` inside the caller's transaction.
+  Status StoreCheckpoint(const note::Signer& signer, const merkle::Frontier& frontier,
+                         const std::string& time, StoredCheckpoint* stored);
+  Status LatestCheckpoint(std::optional<StoredCheckpoint>* latest);
+  // Verify's parts for the signed tree (sqlite_checkpoints.cc, sqlite_tree.cc).
+  /// Reads the stored checkpoints and checks every signature under the log key.
+  Status CheckStoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints, VerifyReport* report);
+  /// Stored subtree hashes by height, each level checked for gaps.
+  Status LoadStoredSubtrees(std::vector<std::vector<Hash>>* by_height);
+  /// After the leaves of a `size`-entry tree were checked: no stored subtree lies
+  /// beyond them, and every entry is under a signed checkpoint (when the ledger has
+  /// one or a log key is known).
+  Status CheckCoverage(std::uint64_t size, const std::vector<std::vector<Hash>>& by_height,
+                       VerifyReport* report);
+  /// The log key checkpoints are checked with: Options verifier, else the signer's.
+  std::optional<note::Verifier> LogKey() const;
+
+  std::string path_;
+  Options options_;
+  std::unique_ptr<sqlite3, DatabaseCloser> db_;
+  /// The file's schema_version: Ledger::kSchemaVersion, or 2 for a version-2 file
+  /// opened read-only.
+  int schema_version_ = 0;
+  Statement insert_entry_;
+  Statement next_seq_;
+  Statement select_entry_;
+  Statement select_all_;
+  Statement select_by_claim_;        // every entry of a claim (a scan)
+  Statement select_claim_and_jobs_;  // ClaimEntries::kClaimAndJobs (the claim index)
+  Statement select_leaves_;
+  Statement insert_head_;
+  Statement select_heads_;
+  Statement select_leaf_;
+  Statement select_leaf_range_;
+  Statement select_node_;
+  Statement insert_node_;
+  Statement insert_checkpoint_;
+  Statement select_checkpoints_;
+  Statement select_last_checkpoint_;
+  Statement lease_decided_;
+  Statement lease_holder_;
+  Statement lease_take_;
+  Statement lease_release_;
+  /// The text of a checkpoint note known to verify under options_.signer (this
+  /// object signed or checked it): CheckSignedUpTo checks the signature of a stored
+  /// note only when its bytes differ from these.
+  std::string trusted_note_;
+};
+
+}  // namespace proofline::ledger::internal

@@ -1,0 +1,236 @@
+// The ledger's Merkle tree from stored subtree hashes (table tree_nodes): heads and
+// proofs in O(log n) reads, and the subtrees each append completes.
+#include "src/ledger/merkle.h"
+#include "src/ledger/sqlite_ledger.h"
+#include "src/ledger/utc_time.h"
+
+namespace proofline::ledger::internal {
+namespace {
+
+// Runs reads as one snapshot: BEGIN unless a transaction is already open.
+class ReadSnapshot {
+ public:
+  explicit ReadSnapshot(sqlite3* db) : db_(db) {
+    if (sqlite3_get_autocommit(db_) != 0) {
+      began_ = sqlite3_exec(db_, "BEGIN", nullptr, nullptr, nullptr) == SQLITE_OK;
+    }
+  }
+  ~ReadSnapshot() {
+    if (began_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+
+ private:
+  sqlite3* db_;
+  bool began_ = false;
+};
+
+}  // namespace
+
+Status SqliteLedger::PrepareTree() {
+  struct {
+    Statement* statement;
+    const char* sql;
+  } const statements[] = {
+      {&select_leaf_, "SELECT leaf_hash FROM entries WHERE seq = ?1"},
+      {&select_leaf_range_,
+       "SELECT seq, leaf_hash FROM entries WHERE seq >= ?1 AND seq < ?2 ORDER BY seq"},
+      {&select_node_, "SELECT hash FROM tree_nodes WHERE height = ?1 AND idx = ?2"},
+      {&insert_node_, "INSERT INTO tree_nodes (height, idx, hash) VALUES (?1, ?2, ?3)"},
+      {&insert_checkpoint_,
+       "INSERT INTO checkpoints (size, root, note, time) VALUES (?1, ?2, ?3, ?4)"},
+      {&select_checkpoints_, "SELECT id, size, root, note, time FROM checkpoints ORDER BY id"},
+      {&select_last_checkpoint_,
+       "SELECT id, size, root, note, time FROM checkpoints ORDER BY id DESC LIMIT 1"},
+  };
+  for (const auto& [statement, sql] : statements) {
+    if (statement->Prepare(db_.get(), sql) != SQLITE_OK) {
+      return Status::Corruption(
+          path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()) +
+          " (a ledger of schema 1 has no stored subtrees: see src/ledger/schema.sql)");
+    }
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::SubtreeHash(int height, std::uint64_t index, Hash* hash) {
+  const std::string name =
+      "subtree (height " + std::to_string(height) + ", index " + std::to_string(index) + ")";
+  if (height < 0 || height > 62 || index > (std::uint64_t{1} << (62 - height))) {
+    return Status::InvalidArgument(path_ + ": no " + name);
+  }
+  const std::uint64_t begin = index << height;
+  const std::uint64_t end = (index + 1) << height;
+  if (height == 0) {
+    StatementReset reset(&select_leaf_);
+    select_leaf_.BindInt64(1, static_cast<std::int64_t>(index));
+    const int rc = select_leaf_.Step();
+    if (rc == SQLITE_DONE) return Status::NotFound(path_ + ": no entry " + std::to_string(index));
+    if (rc != SQLITE_ROW) return Error("cannot read entry " + std::to_string(index), rc);
+    if (!select_leaf_.ColumnHash(0, hash)) {
+      return Status::Corruption(
+          path_ + ": entry " + std::to_string(index) + ": stored leaf hash is not 32 bytes", index);
+    }
+    return Status::OK();
+  }
+  if (height < merkle::kStoredMinHeight) {
+    StatementReset reset(&select_leaf_range_);
+    select_leaf_range_.BindInt64(1, static_cast<std::int64_t>(begin));
+    select_leaf_range_.BindInt64(2, static_cast<std::int64_t>(end));
+    std::vector<Hash> leaves;
+    int rc;
+    while ((rc = select_leaf_range_.Step()) == SQLITE_ROW) {
+      const std::uint64_t seq = begin + leaves.size();
+      Hash leaf{};
+      if (select_leaf_range_.ColumnInt64(0) != static_cast<std::int64_t>(seq) ||
+          !select_leaf_range_.ColumnHash(1, &leaf)) {
+        return Status::Corruption(path_ + ": entry " + std::to_string(seq) +
+                                      " is missing or damaged (run proofline verify)",
+                                  seq);
+      }
+      leaves.push_back(leaf);
+    }
+    if (rc != SQLITE_DONE) return Error("cannot read entries", rc);
+    if (leaves.size() != end - begin) {
+      return Status::NotFound(path_ + ": " + name + " is not complete: the ledger has fewer than " +
+                              std::to_string(end) + " entries");
+    }
+    *hash = merkle::root(leaves);
+    return Status::OK();
+  }
+  StatementReset reset(&select_node_);
+  select_node_.BindInt64(1, height);
+  select_node_.BindInt64(2, static_cast<std::int64_t>(index));
+  const int rc = select_node_.Step();
+  if (rc == SQLITE_DONE) {
+    return Status::NotFound(
+        path_ + ": " + name + " is not stored (leaves " + std::to_string(begin) + ".." +
+        std::to_string(end - 1) +
+        "): entries were added without the ledger's writer (run proofline verify)");
+  }
+  if (rc != SQLITE_ROW) return Error("cannot read the " + name, rc);
+  if (!select_node_.ColumnHash(0, hash)) {
+    return Status::Corruption(path_ + ": stored " + name + " is not 32 bytes");
+  }
+  return Status::OK();
+}
+
+merkle::SubtreeSource SqliteLedger::Subtrees(Status* status) {
+  return [this, status](int height, std::uint64_t index, Hash* hash) {
+    *status = SubtreeHash(height, index, hash);
+    return status->ok();
+  };
+}
+
+Status SqliteLedger::LoadFrontier(std::uint64_t size, merkle::Frontier* frontier) {
+  Status status;
+  merkle::Frontier::Load(size, Subtrees(&status), frontier);
+  return status;
+}
+
+Status SqliteLedger::AddLeaf(merkle::Frontier* frontier, const Hash& leaf) {
+  Status status;
+  frontier->Add(leaf, [this, &status](const merkle::Subtree& subtree) {
+    if (!status.ok() || subtree.height < merkle::kStoredMinHeight) return;
+    StatementReset reset(&insert_node_);
+    insert_node_.BindInt64(1, subtree.height);
+    insert_node_.BindInt64(2, static_cast<std::int64_t>(subtree.index));
+    insert_node_.BindHash(3, subtree.hash);
+    const int rc = insert_node_.Step();
+    if (rc != SQLITE_DONE) status = Error("cannot store a subtree hash", rc);
+  });
+  return status;
+}
+
+Status SqliteLedger::HeadInTransaction(std::uint64_t size, TreeHead* head) {
+  Status status;
+  Hash root{};
+  if (!merkle::tree_root(size, Subtrees(&status), &root)) return status;
+  head->size = size;
+  head->root = root;
+  head->time = utc_now_iso8601();
+  return Status::OK();
+}
+
+Status SqliteLedger::CurrentHead(TreeHead* head) {
+  ReadSnapshot snapshot(db_.get());
+  std::uint64_t size = 0;
+  Status status = NextSeq(&size);
+  return status.ok() ? HeadInTransaction(size, head) : status;
+}
+
+Status SqliteLedger::HoldsAtLeast(std::uint64_t size, const std::string& what) {
+  std::uint64_t count = 0;
+  Status status = NextSeq(&count);
+  if (!status.ok() || count >= size) return status;
+  return Status::InvalidArgument(path_ + ": " + what + "the ledger has " + std::to_string(count) +
+                                 " entries, fewer than the tree size " + std::to_string(size));
+}
+
+Status SqliteLedger::HeadAt(std::uint64_t size, TreeHead* head) {
+  ReadSnapshot snapshot(db_.get());
+  const Status status = HoldsAtLeast(size, "");
+  return status.ok() ? HeadInTransaction(size, head) : status;
+}
+
+Status SqliteLedger::InclusionProof(std::uint64_t index, std::uint64_t tree_size,
+                                    std::vector<Hash>* proof) {
+  if (index >= tree_size) {
+    return Status::InvalidArgument(path_ +
+                                   ": inclusion proof: expected an index below the tree size " +
+                                   std::to_string(tree_size) + ", got " + std::to_string(index));
+  }
+  ReadSnapshot snapshot(db_.get());
+  Status status = HoldsAtLeast(tree_size, "inclusion proof: ");
+  if (status.ok()) merkle::inclusion_proof(index, tree_size, Subtrees(&status), proof);
+  return status;
+}
+
+Status SqliteLedger::ConsistencyProof(std::uint64_t old_size, std::uint64_t new_size,
+                                      std::vector<Hash>* proof) {
+  if (old_size > new_size) {
+    return Status::InvalidArgument(path_ +
+                                   ": consistency proof: expected old size <= new size, got " +
+                                   std::to_string(old_size) + " > " + std::to_string(new_size));
+  }
+  ReadSnapshot snapshot(db_.get());
+  Status status = HoldsAtLeast(new_size, "consistency proof: ");
+  if (status.ok()) merkle::consistency_proof(old_size, new_size, Subtrees(&status), proof);
+  return status;
+}
+
+}  // namespace proofline::ledger::internal
+
+namespace proofline::ledger::internal {
+
+Status SqliteLedger::LoadStoredSubtrees(std::vector<std::vector<Hash>>* by_height) {
+  by_height->assign(64, {});
+  Statement rows;
+  if (rows.Prepare(db_.get(), "SELECT height, idx, hash FROM tree_nodes ORDER BY height, idx") !=
+      SQLITE_OK) {
+    return Error("cannot read the stored subtree hashes", SQLITE_ERROR);
+  }
+  int rc;
+  while ((rc = rows.Step()) == SQLITE_ROW) {
+    const std::int64_t height = rows.ColumnInt64(0);
+    const std::int64_t index = rows.ColumnInt64(1);
+    Hash hash{};
+    if (height < merkle::kStoredMinHeight || height > 63 || !rows.ColumnHash(2, &hash)) {
+      return Status::Corruption(path_ + ": stored subtree hash (height " + std::to_string(height) +
+                                ", index " + std::to_string(index) +
+                                ") is malformed: subtree hashes were written by hand");
+    }
+    auto& level = (*by_height)[static_cast<std::size_t>(height)];
+    if (index != static_cast<std::int64_t>(level.size())) {
+      const std::uint64_t first = level.size() << height;
+      return Status::Corruption(path_ + ": stored subtree hash (height " + std::to_string(height) +
+                                    ", entries from " + std::to_string(first) +
+                                    ") is missing: subtree hashes were deleted",
+                                first);
+    }
+    level.push_back(hash);
+  }
+  if (rc != SQLITE_DONE) return Error("cannot read the stored subtree hashes", rc);
+  return Status::OK();
+}
+
+}  // namespace proofline::ledger::internal
