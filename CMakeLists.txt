@@ -20,12 +20,19 @@ add_compile_options(-Wall -Wextra)
 if(PROOFLINE_WERROR)
   add_compile_options(-Werror)
 endif()
+# The sanitizers instrument every folder but the Eigen/MuJoCo physics
+# (proofline_uninstrumented_dirs, below): it allocates nothing per call and MuJoCo
+# itself is an uninstrumented Debian library, so instrumenting it found nothing and
+# cost about 8 minutes of CI. Every program links the sanitizer runtimes, so the
+# instrumented code they call is still checked.
+set(proofline_sanitize_options)
 if(PROOFLINE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  set(proofline_sanitize_options -fsanitize=address,undefined -fno-omit-frame-pointer
+                                 -fno-sanitize-recover=all)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12's -Wmaybe-uninitialized misfires inside libstdc++ (std::regex,
     # std::function) once the sanitizers instrument it; the Release build keeps it.
-    add_compile_options(-Wno-maybe-uninitialized)
+    list(APPEND proofline_sanitize_options -Wno-maybe-uninitialized)
   endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -83,9 +90,25 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 enable_testing()
 
 # Each concept is its own folder and library (README "Which library may use which").
+# The physics folders are built without the sanitizers (see proofline_sanitize_options).
+set(proofline_uninstrumented_dirs src/ffsm agents)
+get_directory_property(proofline_compile_options COMPILE_OPTIONS)
 foreach(dir src/common src/build_info src/sandbox src/models src/ffsm src/plot src/ledger src/rules src/claims
             src/orchestrator src/report agents src/cli tests bench fuzz)
-  add_subdirectory(${dir})
+  if(dir IN_LIST proofline_uninstrumented_dirs)
+    set_directory_properties(PROPERTIES COMPILE_OPTIONS "${proofline_compile_options}")
+  else()
+    set_directory_properties(PROPERTIES COMPILE_OPTIONS
+                             "${proofline_compile_options};${proofline_sanitize_options}")
+  endif()
+  if(dir STREQUAL "bench")
+    # The benchmarks are not part of `all` (scripts/test neither builds nor runs them):
+    # `scripts/build release benchmarks` builds them, and .ci/run does so to keep them
+    # compiling.
+    add_subdirectory(${dir} EXCLUDE_FROM_ALL)
+  else()
+    add_subdirectory(${dir})
+  endif()
 endforeach()
 
 # `programs`: the two command-line programs and every agent (what scripts/demo needs),

@@ -1,4 +1,15 @@
-include(GoogleTest)
+# The tests: one program per folder, tests/<folder>/ → bin/<folder>_tests, run by ctest
+# one test suite per process.
+#
+# Why one program per folder: each test program links gtest, the libraries under test
+# and their dependencies; 72 programs spent most of CI's 145 s of linking on that. A
+# folder's files share one link (and one precompiled gtest + nlohmann-json header).
+#
+# Why one process per suite (not per TEST): a suite's SetUpTestSuite and its
+# function-local caches (the planned claims, a prepared ledger) then run once, as
+# they would for a user; the runner faults suite went from 13.9 s to 1.1 s. Suites
+# still run in parallel (ctest -j), and every TEST's result is in
+# <build>/junit/<folder>/<suite>.xml (scripts/test lists the skipped ones).
 
 # proofline_test_paths: the source and binary folders, compiled into one file
 # (tests/support/build_paths.h), so every other test source compiles to the same
@@ -9,23 +20,83 @@ target_compile_definitions(proofline_test_paths PRIVATE
   PROOFLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
-# proofline_test(NAME SOURCES... LIBS libs...): one executable per test file, so a
-# suite that does not build never hides another. Tests run from the build tree and
-# find the shipped files through tests/support/build_paths.h.
-function(proofline_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  # Shared fixtures live in tests/support/ ("tests/support/scratch_directory.h").
-  # The test code itself needs no -O3, and compiles about a third faster at -O1;
-  # the libraries and programs under test keep the Release flags.
+# proofline_test_pch: gtest and nlohmann-json, parsed once per tree and reused by
+# every test program (REUSE_FROM needs the same flags, which all test code has).
+add_library(proofline_test_pch OBJECT support/precompiled.cc)
+target_link_libraries(proofline_test_pch PUBLIC GTest::gtest nlohmann_json::nlohmann_json)
+target_precompile_headers(proofline_test_pch PUBLIC support/precompiled.h)
+
+# proofline_test_options(TARGET): what every test program gets. The test code itself
+# needs no -O3 and compiles about a third faster at -O1; the libraries and programs
+# under test keep the Release flags. Shared fixtures live in tests/support/.
+function(proofline_test_options target)
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
-    target_compile_options(${name} PRIVATE -O1)
+    target_compile_options(${target} PRIVATE -O1)
   endif()
-  target_link_libraries(${name} PRIVATE proofline_test_paths)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  target_link_libraries(${target} PRIVATE proofline_test_paths GTest::gtest GTest::gtest_main
+                                          nlohmann_json::nlohmann_json)
+  target_precompile_headers(${target} REUSE_FROM proofline_test_pch)
 endfunction()
 
-foreach(dir common sandbox ffsm plot ledger rules claims orchestrator slurm agents report e2e demo hostile cli)
+# proofline_test_suites(TARGET [PROPERTIES prop value...]): after TARGET is linked,
+# lists its suites (--gtest_list_tests) and registers one ctest test per suite,
+# named <folder>/<Suite>, with the given test properties (default TIMEOUT 600).
+function(proofline_test_suites target)
+  cmake_parse_arguments(ARG "" "" "PROPERTIES" ${ARGN})
+  get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  set(ctest_file ${CMAKE_CURRENT_BINARY_DIR}/${target}_suites.cmake)
+  set(properties TIMEOUT 600 LABELS ${folder} ${ARG_PROPERTIES})
+  string(REPLACE ";" "|" properties "${properties}")
+  add_custom_command(TARGET ${target} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -D "program=$<TARGET_FILE:${target}>" -D "folder=${folder}"
+            -D "ctest_file=${ctest_file}" -D "working_directory=${CMAKE_CURRENT_BINARY_DIR}"
+            -D "junit_dir=${CMAKE_BINARY_DIR}/junit/${folder}" -D "properties=${properties}"
+            -P ${PROJECT_SOURCE_DIR}/tests/support/gtest_suites.cmake
+    BYPRODUCTS ${ctest_file}
+    VERBATIM)
+  # Until the program is built, ctest reports it as one failing test, not as nothing.
+  set(include_file ${CMAKE_CURRENT_BINARY_DIR}/${target}_include.cmake)
+  file(WRITE ${include_file}
+    "if(EXISTS [==[${ctest_file}]==])\n"
+    "  include([==[${ctest_file}]==])\n"
+    "else()\n"
+    "  add_test([==[${folder}/${target}_NOT_BUILT]==] [==[${target}_NOT_BUILT]==])\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${include_file})
+endfunction()
+
+# proofline_test(NAME SOURCES... LIBS libs...): adds the test files to their folder's
+# program, <folder>_tests. NAME is an interface target carrying LIBS, so
+# add_dependencies(NAME proofline) still makes the folder's program wait for the
+# programs the test runs. A new test file is one more proofline_test(...) line (or one
+# more source in an existing one) in its folder's CMakeLists.txt.
+function(proofline_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  set(program ${folder}_tests)
+  add_library(${name} INTERFACE)
+  target_link_libraries(${name} INTERFACE ${ARG_LIBS})
+  if(NOT TARGET ${program})
+    add_executable(${program} ${ARG_SOURCES})
+    proofline_test_options(${program})
+    proofline_test_suites(${program})
+  else()
+    target_sources(${program} PRIVATE ${ARG_SOURCES})
+  endif()
+  target_link_libraries(${program} PRIVATE ${name})
+endfunction()
+
+# The sanitizer tree (PROOFLINE_SANITIZE) builds and runs the suites of the code with
+# memory or concurrency risk: storage, parsing, sandboxing, spawning and judging
+# agents, and the programs driven from outside (cli, e2e, hostile, slurm, demo). It
+# leaves out tests/ffsm and tests/agents: they test the Eigen/MuJoCo physics, which
+# allocates nothing per call, is built uninstrumented in that tree (CMakeLists.txt,
+# proofline_uninstrumented_dirs) and is covered by the Release run.
+set(proofline_test_dirs common sandbox plot ledger rules claims orchestrator slurm report e2e
+                        demo hostile cli)
+if(NOT PROOFLINE_SANITIZE)
+  list(APPEND proofline_test_dirs ffsm agents)
+endif()
+foreach(dir IN LISTS proofline_test_dirs)
   add_subdirectory(${dir})
 endforeach()

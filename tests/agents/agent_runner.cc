@@ -1,9 +1,6 @@
 #include "tests/agents/agent_runner.h"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -13,8 +10,7 @@
 
 #include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
-
-extern char** environ;
+#include "tests/support/spawn.h"
 
 namespace proofline::agents::testing {
 
@@ -33,23 +29,10 @@ AgentRun run_agent_args(const std::string& agent, const std::vector<std::string>
   const ScratchDirectory scratch("agents-test");
   const std::string out_path = scratch.file("stdout");
   const std::string err_path = scratch.file("stderr");
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0600);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0600);
   const std::string path = agent_path(agent);
-  std::vector<char*> argv = {const_cast<char*>(path.c_str())};
-  for (const std::string& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, path.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) throw std::runtime_error("cannot spawn " + path);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const pid_t pid = test_support::spawn_program(path, arguments, {"/dev/null", out_path, err_path});
+  if (pid < 0) throw std::runtime_error("cannot spawn " + path);
+  const int status = test_support::wait_for_status(pid);
   AgentRun run;
   run.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.out = read_file(out_path);

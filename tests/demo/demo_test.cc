@@ -1,10 +1,7 @@
 // `proofline demo` end to end on the shipped claims and the embedded default model,
 // with its verdicts read back through `proofline status --json` and the ledger
 // checked with `proofline verify`, as a user would.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -14,8 +11,7 @@
 
 #include "src/common/json_file.h"
 #include "tests/support/build_paths.h"
-
-extern char** environ;
+#include "tests/support/spawn.h"
 
 namespace proofline {
 namespace {
@@ -33,23 +29,9 @@ Outcome run(const std::string& program, const std::vector<std::string>& args,
             const fs::path& scratch) {
   const std::string executable = std::string(proofline::test_paths::bin_dir()) + "/" + program;
   const std::string out_file = (scratch / "stdout.txt").string();
-  std::vector<std::string> argv_strings = {executable};
-  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& arg : argv_strings) argv.push_back(arg.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
   Outcome outcome;
-  if (posix_spawn(&pid, executable.c_str(), &actions, nullptr, argv.data(), environ) == 0) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = test_support::spawn_program(executable, args, {"", out_file, ""});
+  if (pid >= 0) outcome.status = test_support::exit_code(test_support::wait_for_status(pid));
   std::ifstream in(out_file);
   std::ostringstream text;
   text << in.rdbuf();

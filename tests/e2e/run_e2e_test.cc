@@ -1,10 +1,8 @@
 // `proofline register` and `proofline run` driven from the outside, as a user would:
 // the programs are spawned here with posix_spawn, the agents are shell scripts, and
 // the verdicts are read back from the ledger file.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,8 +18,7 @@
 #include "src/ledger/ledger.h"
 #include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
-
-extern char** environ;
+#include "tests/support/spawn.h"
 
 namespace proofline {
 namespace {
@@ -47,24 +44,11 @@ Program spawn(const std::vector<std::string>& args, const Scratch& scratch,
   program.out_file = scratch.file("out." + std::to_string(++serial));
   program.err_file = scratch.file("err." + std::to_string(serial));
   const std::string binary = std::string(proofline::test_paths::bin_dir()) + "/proofline";
-  std::vector<char*> argv{const_cast<char*>(binary.c_str())};
-  for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-  argv.push_back(nullptr);
-  std::vector<std::string> env_strings(extra_env);
-  for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, "PROOFLINE_LEDGER=", 17) != 0) env_strings.push_back(*e);
-  std::vector<char*> envp;
-  for (std::string& e : env_strings) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, program.out_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, program.err_file.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  EXPECT_EQ(
-      ::posix_spawn(&program.pid, binary.c_str(), &actions, nullptr, argv.data(), envp.data()), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const std::vector<std::string> environment =
+      test_support::environment_without({"PROOFLINE_LEDGER"}, extra_env);
+  program.pid = test_support::spawn_program(binary, args, {"", program.out_file, program.err_file},
+                                            &environment);
+  EXPECT_GE(program.pid, 0);
   return program;
 }
 
@@ -75,10 +59,8 @@ struct Finished {
 };
 
 Finished wait_for(const Program& program) {
-  int status = 0;
-  ::waitpid(program.pid, &status, 0);
   Finished finished;
-  finished.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  finished.status = test_support::exit_code(test_support::wait_for_status(program.pid));
   finished.out = read_file(program.out_file);
   finished.err = read_file(program.err_file);
   return finished;

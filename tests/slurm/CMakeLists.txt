@@ -6,10 +6,10 @@ endif()
 proofline_test(slurm_spool_test SOURCES spool_test.cc LIBS proofline_orchestrator)
 proofline_test(slurm_queue_test SOURCES slurm_queue_test.cc LIBS proofline_orchestrator)
 
-# Not through proofline_test: these tests share one cluster, and one of them marks
-# its node DOWN, so ctest must never run two of them at once (RESOURCE_LOCK).
+# Its own program, not through proofline_test: these tests share one cluster, and one
+# of them marks its node DOWN, so ctest must never run two of them at once
+# (RESOURCE_LOCK).
 add_executable(slurm_executor_test slurm_executor_test.cc)
-target_link_libraries(slurm_executor_test PRIVATE proofline_orchestrator proofline_test_paths
-                                                  GTest::gtest GTest::gtest_main)
-gtest_discover_tests(slurm_executor_test DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 600 RESOURCE_LOCK proofline_slurm_cluster)
+target_link_libraries(slurm_executor_test PRIVATE proofline_orchestrator)
+proofline_test_options(slurm_executor_test)
+proofline_test_suites(slurm_executor_test PROPERTIES RESOURCE_LOCK proofline_slurm_cluster)
