@@ -20,11 +20,17 @@ target_compile_definitions(proofline_test_paths PRIVATE
   PROOFLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PROOFLINE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
-# proofline_test_pch: gtest and nlohmann-json, parsed once per tree and reused by
-# every test program (REUSE_FROM needs the same flags, which all test code has).
+# proofline_test_pch: gtest, nlohmann-json and the standard headers every test uses,
+# parsed once per tree and reused by every test program (REUSE_FROM needs the same
+# flags, which all test code has). Named by <...> only, so the generated header names
+# no path of this clone and ccache serves the precompiled header to any clone.
 add_library(proofline_test_pch OBJECT support/precompiled.cc)
 target_link_libraries(proofline_test_pch PUBLIC GTest::gtest nlohmann_json::nlohmann_json)
-target_precompile_headers(proofline_test_pch PUBLIC support/precompiled.h)
+target_precompile_headers(proofline_test_pch PUBLIC <gtest/gtest.h> <nlohmann/json.hpp>
+                          <filesystem> <string> <vector>)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(proofline_test_pch PRIVATE -O1)  # as the test programs (below)
+endif()
 
 # proofline_test_options(TARGET): what every test program gets. The test code itself
 # needs no -O3 and compiles about a third faster at -O1; the libraries and programs

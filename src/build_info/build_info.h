@@ -1,7 +1,7 @@
 #pragma once
 // Build and provenance facts of this build of Proofline.
 //
-// The commit is stamped by src/common/project_commit.cmake on every build (the
+// The commit is stamped by src/build_info/project_commit.cmake on every build (the
 // generated source changes only when the commit does), so every program, and every
 // verdict's provenance, names the code it came from.
 

@@ -13,8 +13,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "src/claims/plan.h"
@@ -33,14 +33,19 @@ struct ExecutorJob {
   const PriorVerdict* prior = nullptr;
 };
 
-/// How one job ended, as an executor saw it. Exactly one of `run` (the agent ran,
-/// or at least was started: judge_run() judges it) and `error` (the agent did not
-/// run, or ended without a measurement, for a reason the executor knows better than
-/// a process status: an ERROR with that reason) is set.
+/// Why a job ended without a run, for a reason the executor knows better than a
+/// process status (the agent did not start, or ended without a measurement): an
+/// ERROR with this reason.
+struct AgentError {
+  std::string reason;
+};
+
+/// How one job ended, as an executor saw it: `ended` holds either the agent's run
+/// (it ran, or at least was started: judge_run() judges it) or an AgentError, never
+/// both; a default AgentOutcome is an AgentError with no reason.
 struct AgentOutcome {
   std::uint64_t ticket = 0;
-  std::optional<ProcessResult> run;
-  std::string error;
+  std::variant<AgentError, ProcessResult> ended;
   /// Provenance the executor knows: the host the agent ran on (empty: this host),
   /// its confinement (sandbox::describe(), or "unconfined"), and the SHA-256 of the
   /// job document it was handed (empty when none was).

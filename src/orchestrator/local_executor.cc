@@ -114,7 +114,7 @@ void LocalExecutor::start(const ExecutorJob& given) {
   if (error)
     throw_os_error(directory.string() + ": cannot create the job directory", error.value());
   auto refuse = [&](const std::string& why) {
-    outcome.error = why;
+    outcome.ended = AgentError{why};
     refused_.push_back(std::move(outcome));
   };
 
@@ -178,7 +178,7 @@ std::vector<AgentOutcome> LocalExecutor::poll(std::chrono::milliseconds max_wait
     auto found = running_.find(id);
     AgentOutcome outcome = std::move(found->second);
     running_.erase(found);
-    outcome.run = std::move(result);
+    outcome.ended = std::move(result);
     outcomes.push_back(std::move(outcome));
   }
   return outcomes;

@@ -133,11 +133,11 @@ void RunLoop::record(const AgentOutcome& outcome) {
   if (!outcome.host.empty()) base.provenance.host = outcome.host;
   base.provenance.job_sha256 = outcome.job_sha256;
   VerdictRecord verdict;
-  if (outcome.run) {
+  if (const ProcessResult* run = std::get_if<ProcessResult>(&outcome.ended)) {
     const std::size_t c = started.planned.claim_index;
-    verdict = judge_run(judge_context(work_[c].claim, job), *outcome.run, std::move(base));
+    verdict = judge_run(judge_context(work_[c].claim, job), *run, std::move(base));
   } else {
-    verdict = error_record(outcome.error, std::move(base));
+    verdict = error_record(std::get<AgentError>(outcome.ended).reason, std::move(base));
   }
   if (started.rerun_of) verdict.rerun_of = *started.rerun_of;
   try {

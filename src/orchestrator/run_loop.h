@@ -12,7 +12,7 @@
 //     live run holds, or recorded meanwhile, is skipped; a dead holder's lease is
 //     taken over (ledger.h, TakeJobLease);
 //   - the executor starts it, at most Executor::capacity() at once;
-//   - its outcome is judged (judge_run) or made an ERROR (AgentOutcome::error) and
+//   - its outcome is judged (judge_run) or made an ERROR (an AgentError) and
 //     appended at once, so an interrupted run loses only what was still running; a
 //     forced rerun names the verdict it repeats (rerun_of). An append the schema
 //     refuses as a second decisive verdict (another run was first) counts as skipped.

@@ -388,7 +388,7 @@ std::string SlurmExecutor::batch_output_line(const TaskId& task) const {
 void SlurmExecutor::ingest(Tracked& tracked, const SpoolResult& result) {
   AgentOutcome outcome;
   outcome.ticket = tracked.given.ticket;
-  outcome.run = result.run;
+  outcome.ended = result.run;
   outcome.host = result.host;
   const std::uint64_t ticket = tracked.given.ticket;
   ready_.push_back(std::move(outcome));
@@ -398,7 +398,7 @@ void SlurmExecutor::ingest(Tracked& tracked, const SpoolResult& result) {
 void SlurmExecutor::fail(Tracked& tracked, const std::string& reason) {
   AgentOutcome outcome;
   outcome.ticket = tracked.given.ticket;
-  outcome.error = reason;
+  outcome.ended = AgentError{reason};
   const std::uint64_t ticket = tracked.given.ticket;
   ready_.push_back(std::move(outcome));
   tracked_.erase(ticket);

@@ -108,7 +108,7 @@ class ScriptedExecutor : public Executor {
 
 AgentOutcome measured(double last) {
   AgentOutcome outcome;
-  outcome.run = exited_with(toy_result(last));
+  outcome.ended = exited_with(toy_result(last));
   return outcome;
 }
 
@@ -208,7 +208,7 @@ TEST_F(RunLoopTest, FailedStartIsAnErrorWithItsReasonAndIsRetriedOnRerun) {
   ScriptedExecutor executor([](const Job& job) {
     if (job.roster_index == 0) return measured(2.5);
     AgentOutcome outcome;
-    outcome.error = "the batch system refused it";
+    outcome.ended = AgentError{"the batch system refused it"};
     return outcome;
   });
   const RunSummary summary = run(work, executor);

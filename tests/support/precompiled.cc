@@ -1,1 +1,2 @@
-// The translation unit that builds tests/support/precompiled.h's precompiled header.
+// The translation unit that builds the test programs' precompiled header
+// (tests/CMakeLists.txt, proofline_test_pch).
