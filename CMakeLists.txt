@@ -111,6 +111,14 @@ foreach(dir src/common src/build_info src/sandbox src/models src/ffsm src/plot s
   endif()
 endforeach()
 
+if(PROOFLINE_SANITIZE)
+  # The MJCF loader reads files a user hands in and copies MuJoCo's error and name
+  # buffers: instrumented like the rest of the input code (tests/CMakeLists.txt runs
+  # its tests in the sanitizer tree).
+  set_source_files_properties(src/ffsm/mjcf_loader.cc DIRECTORY src/ffsm
+                              PROPERTIES COMPILE_OPTIONS "${proofline_sanitize_options}")
+endif()
+
 # `programs`: the two command-line programs and every agent (what scripts/demo needs),
 # without the tests and benchmarks.
 add_custom_target(programs)

@@ -82,6 +82,10 @@ function(proofline_test name)
   set(program ${folder}_tests)
   add_library(${name} INTERFACE)
   target_link_libraries(${name} INTERFACE ${ARG_LIBS})
+  if(PROOFLINE_SANITIZE AND folder IN_LIST proofline_physics_test_dirs AND
+     NOT name IN_LIST proofline_sanitized_physics_tests)
+    return()  # the physics: tested in the Release tree only (below)
+  endif()
   if(NOT TARGET ${program})
     add_executable(${program} ${ARG_SOURCES})
     proofline_test_options(${program})
@@ -94,15 +98,15 @@ endfunction()
 
 # The sanitizer tree (PROOFLINE_SANITIZE) builds and runs the suites of the code with
 # memory or concurrency risk: storage, parsing, sandboxing, spawning and judging
-# agents, and the programs driven from outside (cli, e2e, hostile, slurm, demo). It
-# leaves out tests/ffsm and tests/agents: they test the Eigen/MuJoCo physics, which
-# allocates nothing per call, is built uninstrumented in that tree (CMakeLists.txt,
-# proofline_uninstrumented_dirs) and is covered by the Release run.
-set(proofline_test_dirs common sandbox plot ledger rules claims orchestrator slurm report e2e
-                        demo hostile cli)
-if(NOT PROOFLINE_SANITIZE)
-  list(APPEND proofline_test_dirs ffsm agents)
-endif()
-foreach(dir IN LISTS proofline_test_dirs)
+# agents, and the programs driven from outside (every folder but the two below). Of
+# tests/ffsm and tests/agents it builds only proofline_sanitized_physics_tests, the
+# MJCF loader's (it reads files a user hands in and copies MuJoCo's buffers; it is
+# instrumented there, CMakeLists.txt); the rest test the Eigen/MuJoCo physics, which
+# allocates nothing per call, is built uninstrumented in that tree
+# (proofline_uninstrumented_dirs) and is covered by the Release run.
+set(proofline_physics_test_dirs ffsm agents)
+set(proofline_sanitized_physics_tests ffsm_mjcf_loader_test ffsm_mjcf_geometry_bounds_test)
+foreach(dir common sandbox plot ledger rules claims orchestrator slurm report e2e demo hostile cli
+            ffsm agents)
   add_subdirectory(${dir})
 endforeach()
