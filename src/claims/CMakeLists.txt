@@ -5,6 +5,7 @@ add_library(proofline_claims STATIC
   agent_locator.cc
   claim.cc
   claim_registry.cc
+  explained_by.cc
   plan.cc
   report_section.cc
   verdict.cc

@@ -46,26 +46,41 @@ class Validator {
     const JsonReader root(document, origin_);
     root.expect_object();
     root.expect_keys({"id", "title", "statement", "origin", "depends_on", "study", "metrics",
-                      "rule", "rebuilds", "skeptics", "quorum", "inputs", "report"});
+                      "rule", "rebuilds", "skeptics", "quorum", "inputs", "report", "explained_by",
+                      "prior_knowledge"});
     Claim claim;
     claim.id = id_at(root.at("id"));
     claim.title = required_text(root, "title");
     claim.statement = required_text(root, "statement");
     if (const auto origin = root.find("origin")) claim.origin = origin->get<std::string>();
     if (const auto depends_on = root.find("depends_on")) {
-      claim.depends_on = read_depends_on(*depends_on, claim.id);
+      claim.depends_on = read_claim_ids(*depends_on, claim.id);
+    }
+    if (const auto explained_by = root.find("explained_by")) {
+      claim.explained_by = read_claim_ids(*explained_by, claim.id);
+    }
+    if (const auto prior = root.find("prior_knowledge")) {
+      claim.prior_knowledge = read_prior_knowledge(*prior);
     }
     if (const auto study = root.find("study")) claim.study = study->expect_object().json();
     if (const auto inputs = root.find("inputs")) claim.inputs = read_inputs(*inputs);
     claim.metrics = read_metrics(root.at("metrics"));
     if (const auto report = root.find("report")) {  // presentation only: never read by the rule
-      report::read_report_section(*report, claim.metrics);
+      claim.report = report::read_report_section(*report, claim.metrics);
     }
     claim.rule = read_rule(root.at("rule"), claim.metrics);
     const rules::Rule rule = compile_rule(claim.rule, claim.metrics);
     std::map<int, rules::Condition> refutes_if;
     claim.rebuilds = read_roster(root.at("rebuilds"), Role::kRebuild, rule, &refutes_if);
     claim.skeptics = read_roster(root.at("skeptics"), Role::kSkeptic, rule, &refutes_if);
+    // A refutes_if, like a branch, must rest on a measurement (claims/README.md
+    // "What a refutation is").
+    for (std::size_t i = 0; i < claim.skeptics.size(); ++i) {
+      if (claim.skeptics[i].refutes_if) {
+        require_metric(claim.rule, *claim.skeptics[i].refutes_if,
+                       root.at("skeptics")[i].at("refutes_if"), claim.metrics);
+      }
+    }
     claim.compiled = std::make_shared<const CompiledRule>(CompiledRule{rule, refutes_if});
     claim.quorum = read_quorum(root.at("quorum"), claim.rebuilds.size());
     claim.source_path = origin_;
@@ -102,8 +117,9 @@ class Validator {
     return id;
   }
 
-  std::vector<std::string> read_depends_on(const JsonReader& value,
-                                           const std::string& own_id) const {
+  // depends_on, explained_by: other claims' ids, each once.
+  std::vector<std::string> read_claim_ids(const JsonReader& value,
+                                          const std::string& own_id) const {
     value.expect_array("an array of claim ids");
     std::vector<std::string> ids;
     for (std::size_t i = 0; i < value.size(); ++i) {
@@ -115,6 +131,22 @@ class Validator {
       ids.push_back(std::move(id));
     }
     return ids;
+  }
+
+  PriorKnowledge read_prior_knowledge(const JsonReader& value) const {
+    value.expect_object();
+    value.expect_keys({"results_seen", "what"});
+    PriorKnowledge prior;
+    prior.results_seen = value.require<bool>("results_seen");
+    if (const auto what = value.find("what")) {
+      prior.what = what->get<std::string>();
+      if (prior.what.empty()) what->fail("expected a non-empty string, found an empty string");
+    } else if (prior.results_seen) {
+      value.fail(
+          "expected \"what\" saying which results were seen (results_seen is true), found "
+          "none");
+    }
+    return prior;
   }
 
   static bool is_identifier(const std::string& name) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "src/claims/report_section.h"
 #include "src/claims/verdict.h"
 #include "src/rules/rule.h"
 
@@ -46,12 +47,29 @@ struct CompiledRule {
   const rules::Condition* refutes_if_of(int skeptic_index) const;
 };
 
+/// What the researcher declares was known when the claim was registered
+/// (claims/README.md "Prior knowledge"), as a preregistration form asks. It is a
+/// declaration, not something the ledger can prove: the report labels it so.
+struct PriorKnowledge {
+  /// Whether results bearing on the claim (its metrics' values, a plot of them) had
+  /// been seen before the rule was written: true makes the claim exploratory.
+  bool results_seen = false;
+  /// What was known, in words; non-empty when results_seen is true.
+  std::string what;
+};
+
 struct Claim {
   std::string id;
   std::string title;
   std::string statement;
-  std::string origin;                               // optional; empty when absent
-  std::vector<std::string> depends_on;              // ids of ancestor claims
+  std::string origin;                   // optional; empty when absent
+  std::vector<std::string> depends_on;  // ids of ancestor claims
+  /// Ids of the claims that state this claim's mechanism (its explanation). Their
+  /// statuses are shown beside this claim's verdict and never change it; register
+  /// and amend refuse an id that is not registered and a cycle (claim_registry.h).
+  std::vector<std::string> explained_by;
+  /// Declared at registration; empty when the document does not declare it.
+  std::optional<PriorKnowledge> prior_knowledge;
   nlohmann::json study = nlohmann::json::object();  // params shared by every job
   rules::MetricDeclarations metrics;
   rules::RuleText rule;
@@ -63,6 +81,9 @@ struct Claim {
   int quorum = 1;
   /// Extra inputs of every job of the claim (as AgentSpec::inputs).
   std::vector<std::string> inputs;
+  /// The "report" section, read and checked once here (empty: every series generic).
+  /// Presentation only: no rule, refutes_if or verdict reads it.
+  report::ReportSection report;
 
   std::string source_path;  // the file it was read from
   nlohmann::json document;  // the document exactly as read

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <map>
 
+#include "src/claims/explained_by.h"
 #include "src/claims/plan.h"
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
@@ -101,6 +102,13 @@ json payload_of(const Claim& claim, int version, const std::string& reason,
   return payload;
 }
 
+// The explained_by of every registered claim's latest version.
+ExplanationGraph graph_of(const std::map<std::string, RegisteredClaim>& registered) {
+  ExplanationGraph graph;
+  for (const auto& [id, claim] : registered) graph[id] = explained_by_of(claim.latest().document);
+  return graph;
+}
+
 }  // namespace
 
 const char* to_string(RegisterOutcome outcome) {
@@ -175,6 +183,10 @@ ledger::Status ClaimRegistry::try_register(const std::vector<Claim>& claims,
     }
     results.push_back(std::move(result));
   }
+  // Every claim of the batch counts as registered for the others' explained_by.
+  ExplanationGraph graph = graph_of(registered);
+  for (const Claim& claim : claims) graph[claim.id] = claim.explained_by;
+  for (const auto& [id, claim] : pending) check_explained_by(*claim, graph);
   if (!entries.empty()) {
     std::vector<std::uint64_t> seqs;
     const ledger::Status status = ledger_.AppendBatch(entries, &seqs);
@@ -212,6 +224,11 @@ ledger::Status ClaimRegistry::try_amend(const Claim& claim, const std::string& r
                      "\" is not registered, so there is nothing to amend: run `proofline "
                      "register " +
                      claim.source_path + "` first");
+  }
+  if (!claim.explained_by.empty()) {
+    ExplanationGraph graph = graph_of(read_claims(ledger_, nullptr, std::nullopt));
+    graph[claim.id] = claim.explained_by;
+    check_explained_by(claim, graph);
   }
   const RegisteredVersion& current = registered->latest();
   RegisterResult result;

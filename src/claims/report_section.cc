@@ -123,14 +123,10 @@ rules::MetricDeclarations metrics_of(const json& document) {
   return metrics;
 }
 
-ReportSection report_section_of(const json& document) {
+ReportSection report_section_of(const json& document, const std::string& origin) {
   if (!document.is_object() || !document.contains("report")) return {};
-  try {
-    return read_report_section(JsonReader(document["report"], "claim", JsonPath().key("report")),
-                               metrics_of(document));
-  } catch (const InputError&) {
-    return {};
-  }
+  return read_report_section(JsonReader(document["report"], origin, JsonPath().key("report")),
+                             metrics_of(document));
 }
 
 }  // namespace proofline::report

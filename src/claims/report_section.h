@@ -73,13 +73,13 @@ struct ReportSection {
 ReportSection read_report_section(const JsonReader& section,
                                   const rules::MetricDeclarations& metrics);
 
-/// The section of a registered claim document: read_report_section on its "report"
-/// key when it has one and it reads (a claim registered by an older build may not),
-/// else the empty section (every series generic).
-ReportSection report_section_of(const nlohmann::json& document);
-
 /// The metric declarations of a registered claim document ("metrics"), empty when it
 /// has none.
 rules::MetricDeclarations metrics_of(const nlohmann::json& document);
+
+/// The section of a registered claim document, read as read_report_section does
+/// (the empty section when it has no "report" key).
+/// \throws InputError naming `origin` and the JSON path of a malformed section.
+ReportSection report_section_of(const nlohmann::json& document, const std::string& origin);
 
 }  // namespace proofline::report

@@ -28,8 +28,17 @@ struct VariantRecord {
   Verdict verdict = Verdict::kInconclusive;           // never ERROR
   std::string reason;
   nlohmann::json lets = nlohmann::json::object();  // scalar lets computed
-  /// The skeptic's refutes_if on this variant: true, false, or null (undefined / none).
+  /// The skeptic's refutes_if on this variant: true, false, or null (undefined, none,
+  /// or true only within resolution: then refutes_if_within_resolution says why).
   nlohmann::json refutes_if = nullptr;
+  /// Set when the rule decided CONFIRMED or BROKEN by less than the metrics' stated
+  /// resolution, so `verdict` is INCONCLUSIVE: {"decision": the rule's own decision,
+  /// "perturbation": the values within resolution that change it, "outcome": what
+  /// the rule gives there}. Null otherwise (and in records older than resolutions).
+  nlohmann::json within_resolution = nullptr;
+  /// Set when refutes_if held but not at every value within resolution:
+  /// {"perturbation", "outcome"}; refutes_if is then null.
+  nlohmann::json refutes_if_within_resolution = nullptr;
 };
 
 struct Provenance {
@@ -52,6 +61,10 @@ struct Provenance {
   /// [...], "limits": {...}, ...}), or the string "unconfined"; null in records
   /// written before confinement existed.
   nlohmann::json confinement = nullptr;
+  /// What the agent declared it computes with (agents/PROTOCOL.md §4 "Computing
+  /// path": engine, sampling, aggregation, mass_law, standoff, sources, other), as
+  /// validated; null when it declared none (or in records written before it existed).
+  nlohmann::json computing_path = nullptr;
 };
 
 struct VerdictRecord {
@@ -74,6 +87,10 @@ struct VerdictRecord {
   std::vector<VariantRecord> variants;
   std::vector<CheckRecord> checks;
   nlohmann::json refutes_if = nullptr;  // on the top-level metrics, for skeptics
+  /// As VariantRecord::within_resolution and refutes_if_within_resolution, for the
+  /// top-level metrics.
+  nlohmann::json within_resolution = nullptr;
+  nlohmann::json refutes_if_within_resolution = nullptr;
   nlohmann::json notes = nullptr;
   Provenance provenance;
   /// Null for a job's first decisive verdict; for a forced rerun, the ledger entry
@@ -85,15 +102,17 @@ struct VerdictRecord {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CheckRecord, name, passed, detail)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VariantRecord, label, params, metrics, verdict,
-                                                reason, lets, refutes_if)
+                                                reason, lets, refutes_if, within_resolution,
+                                                refutes_if_within_resolution)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(Provenance, agent_path, agent_sha256, agent_name,
                                                 agent_version, model_path, model_sha256,
                                                 project_commit, claim_commit, host, start_time,
                                                 end_time, exit_status, stderr_tail, job_sha256,
-                                                confinement)
+                                                confinement, computing_path)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VerdictRecord, claim_hash, claim_version, role,
                                                 roster_index, agent, params, inputs_key, verdict,
                                                 reason, lets, metrics, variants, checks, refutes_if,
+                                                within_resolution, refutes_if_within_resolution,
                                                 notes, provenance, rerun_of)
 
 }  // namespace proofline::claims

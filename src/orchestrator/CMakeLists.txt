@@ -7,6 +7,7 @@ add_library(proofline_orchestrator STATIC
   process.cc
   progress_line.cc
   protocol.cc
+  resolution.cc
   run_loop.cc
   run_plan.cc
   runner.cc

@@ -8,6 +8,7 @@
 
 #include "src/common/last_line.h"
 #include "src/common/utc_time.h"
+#include "src/orchestrator/resolution.h"
 
 namespace proofline::orchestrator {
 namespace {
@@ -77,8 +78,31 @@ void judge_metrics(const JudgeContext& context, const ReportedMetrics& metrics, 
   judged->verdict = claims::verdict_of(verdict.decision);
   judged->reason = with_missing(verdict.reason, metrics.missing, rule);
   judged->lets = lets_json(verdict.lets);
+  judged->within_resolution = nullptr;
+  judged->refutes_if_within_resolution = nullptr;
+  // A decisive verdict that a value within the stated resolutions would change is
+  // not decisive (docs/design.md §5 "Decided within resolution").
+  if (verdict.decision != rules::Decision::kInconclusive) {
+    if (const auto flip = rule_flip_within_resolution(rule, metrics, verdict.decision)) {
+      const std::string decision = rules::to_string(verdict.decision);
+      judged->verdict = claims::Verdict::kInconclusive;
+      judged->reason = "decided within resolution: the rule gives " + decision + " (" +
+                       judged->reason + "), but with " + flip->perturbation + " it gives " +
+                       flip->outcome;
+      judged->within_resolution = {
+          {"decision", decision}, {"perturbation", flip->perturbation}, {"outcome", flip->outcome}};
+    }
+  }
   if (context.refutes_if) {
-    judged->refutes_if = truth_json(rule.evaluate(*context.refutes_if, metrics.values));
+    const rules::Truth truth = rule.evaluate(*context.refutes_if, metrics.values);
+    judged->refutes_if = truth_json(truth);
+    if (truth.value == std::optional<bool>(true)) {
+      if (const auto flip = condition_flip_within_resolution(rule, *context.refutes_if, metrics)) {
+        judged->refutes_if = nullptr;  // holds only within resolution: it does not refute
+        judged->refutes_if_within_resolution = {{"perturbation", flip->perturbation},
+                                                {"outcome", flip->outcome}};
+      }
+    }
   }
 }
 
@@ -99,6 +123,8 @@ claims::VerdictRecord error_record(std::string reason, claims::VerdictRecord rec
   record.variants.clear();
   record.checks.clear();
   record.refutes_if = nullptr;
+  record.within_resolution = nullptr;
+  record.refutes_if_within_resolution = nullptr;
   record.notes = nullptr;
   return record;
 }
@@ -107,6 +133,7 @@ claims::VerdictRecord judge_result(const JudgeContext& context, const ResultDocu
                                    claims::VerdictRecord record) {
   record.provenance.agent_name = result.agent_name;
   record.provenance.agent_version = result.agent_version;
+  record.provenance.computing_path = result.computing_path;
   record.metrics = result.metrics.json;
   record.checks = result.checks;
   record.notes = result.notes;

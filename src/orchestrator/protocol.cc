@@ -25,8 +25,12 @@ std::string non_finite_text(double number) {
 // The keys protocol v1 allows in each object.
 const std::vector<std::string> kDocumentKeys = {"protocol", "agent",  "metrics",
                                                 "variants", "checks", "notes"};
-const std::vector<std::string> kAgentKeys = {"name", "version"};
-const std::vector<std::string> kSeriesKeys = {"x_name", "x", "y"};
+const std::vector<std::string> kAgentKeys = {"name", "version", "computing_path"};
+const std::vector<std::string> kComputingPathKeys = {
+    "engine", "sampling", "aggregation", "mass_law", "standoff", "sources", "other"};
+const std::vector<std::string> kSeriesKeys = {"x_name", "x", "y", "resolution"};
+const std::vector<std::string> kResolutionKeys = {"x", "y"};
+const std::vector<std::string> kToleranceKeys = {"value", "tolerance"};
 const std::vector<std::string> kVariantKeys = {"label", "params", "metrics"};
 const std::vector<std::string> kCheckKeys = {"name", "passed", "detail"};
 
@@ -47,8 +51,25 @@ class Validator {
     return number;
   }
 
-  static rules::Series series_at(const JsonReader& value) {
+  // A stated resolution or tolerance: a finite number >= 0.
+  static double resolution_at(const JsonReader& value) {
+    const double number = number_or_null(value, "a finite number >= 0");
+    if (std::isnan(number) || number < 0) {
+      value.fail("expected a finite number >= 0, found " + value.json().dump());
+    }
+    return number;
+  }
+
+  static rules::Series series_at(const JsonReader& value, MetricResolution* resolution = nullptr) {
     value.expect_keys(kSeriesKeys);
+    if (const auto stated = value.find("resolution")) {
+      stated->expect_object("an object {x, y} of resolutions");
+      stated->expect_keys(kResolutionKeys);
+      MetricResolution r;
+      if (const auto x = stated->find("x")) r.x = resolution_at(*x);
+      if (const auto y = stated->find("y")) r.value = resolution_at(*y);
+      if (resolution) *resolution = r;
+    }
     rules::Series series;
     series.x_name = value.require<std::string>("x_name");
     const JsonReader x = value.at("x");
@@ -68,6 +89,21 @@ class Validator {
     return series;
   }
 
+  // A scalar as a number, null, or {"value": number or null, "tolerance": t}.
+  static double scalar_at(const JsonReader& value, const std::string& what,
+                          MetricResolution* resolution = nullptr) {
+    if (!value.json().is_object()) return number_or_null(value, what);
+    value.expect_keys(kToleranceKeys);
+    const double tolerance = resolution_at(value.at("tolerance"));
+    if (resolution) resolution->value = tolerance;
+    return number_or_null(value.at("value"), "a number or null");
+  }
+
+  static bool is_toleranced_scalar(const JsonReader& value) {
+    return value.json().is_object() &&
+           (value.json().contains("value") || value.json().contains("tolerance"));
+  }
+
   ReportedMetrics metrics_at(const JsonReader& value) const {
     value.expect_object("an object of metrics");
     ReportedMetrics metrics;
@@ -77,27 +113,59 @@ class Validator {
       const auto declaration = declared_.find(it.key());
       if (declaration == declared_.end()) {
         // Undeclared: validated for shape, kept in the record, invisible to the rule.
-        if (reported.json().is_object())
+        if (is_toleranced_scalar(reported))
+          scalar_at(reported, "");
+        else if (reported.json().is_object())
           series_at(reported);
         else
-          number_or_null(reported, "a number, null or a series {x_name, x, y}");
+          number_or_null(reported, "a number, null, {value, tolerance} or a series {x_name, x, y}");
         continue;
       }
+      MetricResolution resolution;
       if (declaration->second == rules::MetricKind::kScalar) {
-        if (reported.json().is_object())
-          reported.fail("expected a number or null (the claim declares " + it.key() +
-                        " a scalar), found a series");
-        metrics.values.emplace(it.key(), number_or_null(reported, "a number or null"));
+        if (reported.json().is_object() && !is_toleranced_scalar(reported))
+          reported.fail("expected a number, null or {value, tolerance} (the claim declares " +
+                        it.key() + " a scalar), found a series");
+        metrics.values.emplace(it.key(), scalar_at(reported, "a number or null", &resolution));
       } else {
         if (reported.json().is_null()) continue;  // undefined as a whole: the rule finds it missing
         reported.expect_object("a series {x_name, x, y} or null (the claim declares " + it.key() +
                                " a series)");
-        metrics.values.emplace(it.key(), series_at(reported));
+        if (is_toleranced_scalar(reported))
+          reported.fail("expected a series {x_name, x, y} (the claim declares " + it.key() +
+                        " a series), found a scalar {value, tolerance}");
+        metrics.values.emplace(it.key(), series_at(reported, &resolution));
       }
+      if (resolution.value > 0 || resolution.x > 0) metrics.resolution[it.key()] = resolution;
     }
     for (const auto& [name, kind] : declared_)
       if (!value.has(name)) metrics.missing.push_back(name);
     return metrics;
+  }
+
+  // {"engine", "sampling", "aggregation", "mass_law", "standoff": non-empty strings,
+  //  "sources": [non-empty strings], "other": {name: non-empty string}}, each optional.
+  static json computing_path_at(const JsonReader& value) {
+    value.expect_object(
+        "an object {engine, sampling, aggregation, mass_law, standoff, sources, "
+        "other}");
+    value.expect_keys(kComputingPathKeys);
+    auto text = [](const JsonReader& at) {
+      if (at.get<std::string>().empty()) at.fail("expected a non-empty string, found \"\"");
+    };
+    for (const auto& item : value.json().items()) {
+      const JsonReader at = value.at(item.key());
+      if (item.key() == "sources") {
+        at.expect_array("an array of source file paths");
+        for (std::size_t i = 0; i < at.size(); ++i) text(at[i]);
+      } else if (item.key() == "other") {
+        at.expect_object("an object of named computing choices {name: string}");
+        for (const auto& other : at.json().items()) text(at.at(other.key()));
+      } else {
+        text(at);
+      }
+    }
+    return value.json();
   }
 
   std::vector<ReportedVariant> variants_at(const JsonReader& value) const {
@@ -168,6 +236,9 @@ class Validator {
     agent.expect_keys(kAgentKeys);
     result.agent_name = agent.require<std::string>("name");
     result.agent_version = agent.require<std::string>("version");
+    if (const auto path = agent.find("computing_path")) {
+      result.computing_path = computing_path_at(*path);
+    }
 
     result.metrics = metrics_at(root.at("metrics"));
     if (const auto variants = root.find("variants")) result.variants = variants_at(*variants);

@@ -3,8 +3,11 @@
 // the normative text).
 //
 // A result document is one JSON object printed on stdout:
-//   {"protocol": 1, "agent": {"name": "toy", "version": "1"},
-//    "metrics": {"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5]}},
+//   {"protocol": 1, "agent": {"name": "toy", "version": "1",
+//                             "computing_path": {...}},                 (optional)
+//    "metrics": {"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5],
+//                      "resolution": {"x": 0.05, "y": 1e-9}},           (optional)
+//                "peak": {"value": 1.31, "tolerance": 1e-4}},            (or a number)
 //    "variants": [{"label": ..., "params": {...}, "metrics": {...}}],   (optional)
 //    "checks": [{"name": ..., "passed": true, "detail": "..."}],        (optional)
 //    "notes": anything}                                                 (optional)
@@ -12,6 +15,7 @@
 // JSON has no NaN: an agent writes null for an undefined number, and it becomes NaN
 // here so that the rule calls it undefined (INCONCLUSIVE, never CONFIRMED).
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -31,6 +35,13 @@ class ProtocolError : public std::runtime_error {
   explicit ProtocolError(const std::string& message) : std::runtime_error(message) {}
 };
 
+/// A metric's stated resolution (PROTOCOL §4 "Resolution"): how far the reported
+/// value may be from the quantity it measures. Zero: none stated.
+struct MetricResolution {
+  double value = 0.0;  ///< a scalar's tolerance, or a series' y resolution
+  double x = 0.0;      ///< a series only: the resolution of a position along x
+};
+
 /// Metrics as reported (JSON, for the record) and as the rule sees them.
 struct ReportedMetrics {
   nlohmann::json json = nlohmann::json::object();
@@ -40,6 +51,8 @@ struct ReportedMetrics {
   /// Declared metrics that were not reported (the rule calls them undefined when
   /// it uses them; the judge names them in the reason).
   std::vector<std::string> missing;
+  /// Declared metrics reported with a non-zero resolution, by name.
+  std::map<std::string, MetricResolution> resolution;
 };
 
 struct ReportedVariant {
@@ -52,6 +65,9 @@ struct ResultDocument {
   int protocol = claims::kProtocolVersion;
   std::string agent_name;
   std::string agent_version;
+  /// The agent's declared computing path (PROTOCOL §4 "Computing path"), validated;
+  /// null when it declares none.
+  nlohmann::json computing_path = nullptr;
   ReportedMetrics metrics;
   std::vector<ReportedVariant> variants;
   std::vector<claims::CheckRecord> checks;

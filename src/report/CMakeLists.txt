@@ -1,10 +1,13 @@
 # Synthesis: the claim-level verdict algebra (docs/design.md §5), CLAIMS.md and its plots.
 add_library(proofline_report STATIC
   claims_report.cc
+  claims_report_facts.cc
   diff.cc
   explanation.cc
   gating.cc
   html_report.cc
+  independence.cc
+  prior_knowledge.cc
   report_figures.cc
   report_input.cc
   synthesis.cc

@@ -12,6 +12,7 @@
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
 #include "src/plot/svg_plot.h"
+#include "src/report/claims_report_facts.h"
 #include "src/report/explanation.h"
 #include "src/report/report_figures.h"
 
@@ -32,6 +33,9 @@ std::string number_text(double value) {
 
 std::string json_value_text(const json& value) {
   if (value.is_number()) return number_text(value.get<double>());
+  if (value.is_object() && value.contains("value") && value.contains("tolerance")) {
+    return json_value_text(value["value"]) + " ± " + json_value_text(value["tolerance"]);
+  }
   if (value.is_null()) return "—";
   if (value.is_boolean()) return value.get<bool>() ? "true" : "false";
   if (value.is_string()) return markdown_text(value.get<std::string>());
@@ -108,7 +112,7 @@ class Writer {
         origin = json_value_text(claim->latest().document["origin"]);
       }
       out_ << "| [" << markdown_text(status.id) << "](#" << anchor_of(status.id) << ") | **"
-           << status.status << "**" << amended_marker(status) << " | "
+           << status.status << "**" << mechanism_suffix(status) << amended_marker(status) << " | "
            << (any_ancestors ? ancestors_cell(status) + " | " : "")
            << markdown_text(status.rebuilds.verdict_name().empty() ? "—"
                                                                    : status.rebuilds.verdict_name())
@@ -120,6 +124,7 @@ class Writer {
            << " | " << origin << " |\n";
     }
     out_ << "\n";
+    out_ << design_and_independence_summary(input_.statuses);
     amendment_notes();
   }
 
@@ -207,7 +212,7 @@ class Writer {
         document.contains("title") && document["title"].is_string() ? document["title"] : "";
     out_ << "<a id=\"" << anchor_of(status.id) << "\"></a>\n\n";
     out_ << "## " << markdown_text(status.id) << ": " << markdown_text(title) << "\n\n";
-    out_ << "**" << status.status << "** — rebuilds "
+    out_ << "**" << status.status << "**" << mechanism_suffix(status) << " — rebuilds "
          << markdown_text(status.rebuilds.verdict_name().empty() ? "none"
                                                                  : status.rebuilds.verdict_name())
          << " " << status.rebuilds.agree << "/" << status.rebuilds.total << ", skeptics refuting "
@@ -246,8 +251,10 @@ class Writer {
     rule_ = claim ? rule_of(*claim, claim->latest()) : std::nullopt;
     used_ = rule_ ? rule_->metrics_used() : std::vector<std::string>{};
     if (claim) rule_section(*claim);
+    out_ << prior_knowledge_section(status);
     why_section(status);
     agents_table(status);
+    out_ << independence_section(status);
     measurement_tables(status);
     variant_tables(status);
     if (options_.plots) plot_section(status);
@@ -432,11 +439,18 @@ class Writer {
 
   void plot_section(const ClaimStatus& status) {
     const RegisteredClaim* claim = find_claim(input_.contents, status.id);
-    const ReportSection section =
-        claim ? report_section_of(claim->latest().document) : ReportSection{};
-    std::vector<NamedFigure> figures =
-        figures_for(status, section,
-                    claim ? metrics_of(claim->latest().document) : rules::MetricDeclarations{});
+    ReportSection section;
+    rules::MetricDeclarations metrics;
+    if (const auto compiled = input_.claims.find(status.id); compiled != input_.claims.end()) {
+      section = compiled->second.report;  // parsed once, by the claim loader
+      metrics = compiled->second.metrics;
+    } else if (claim) {
+      const std::string origin =
+          "ledger entry " + std::to_string(claim->latest().seq) + " (claim \"" + claim->id + "\")";
+      section = report_section_of(claim->latest().document, origin);
+      metrics = metrics_of(claim->latest().document);
+    }
+    std::vector<NamedFigure> figures = figures_for(status, section, metrics);
     if (figures.empty()) return;
     out_ << "### Plots\n\n";
     for (const auto& [file, figure] : figures) {

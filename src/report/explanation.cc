@@ -59,6 +59,8 @@ rules::MetricSet metric_set_of(const json& metrics) {
       set[name] = std::move(series);
     } else if (value.is_number() || value.is_null()) {
       set[name] = number_or_nan(value);
+    } else if (value.is_object() && value.contains("value")) {  // {value, tolerance}
+      set[name] = number_or_nan(value["value"]);
     }
   }
   return set;

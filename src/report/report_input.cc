@@ -9,7 +9,9 @@ namespace proofline::report {
 ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOptions& options) {
   ReportInput input;
   input.contents = read_ledger_contents(ledger);
-  input.statuses = synthesize(claim_inputs(input.contents, options), input.contents.verdicts);
+  const std::vector<ClaimInput> claims = claim_inputs(input.contents, options);
+  input.statuses = synthesize(claims, input.contents.verdicts);
+  for (const ClaimInput& claim : claims) input.claims.emplace(claim.claim.id, claim.claim);
   claims::throw_unless_ok(ledger.CurrentHead(&input.head));
   input.ledger_path = ledger.path();
   input.generated_time = utc_iso8601(std::chrono::system_clock::now(), UtcPrecision::kSeconds);

@@ -3,6 +3,7 @@
 // their synthesized statuses and the ledger's tree head, gathered in one place so
 // that rendering (claims_report.h) reads nothing itself.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,12 @@ namespace proofline::report {
 struct ReportInput {
   LedgerContents contents;            // registered claims and verdicts
   std::vector<ClaimStatus> statuses;  // synthesize(...) of the same contents
-  ledger::TreeHead head;              // the ledger's tree head when the report was made
+  /// Each claim's latest version as the claim loader validated it (its typed report
+  /// section included), by id. A claim missing here (hand-built input) has its
+  /// registered document's section read strictly instead: a malformed section is
+  /// an error either way, never a silent fall-back to the generic plots.
+  std::map<std::string, claims::Claim> claims;
+  ledger::TreeHead head;  // the ledger's tree head when the report was made
   std::string ledger_path;
   std::string generated_time;  // UTC ISO 8601
   std::string project_commit;

@@ -5,6 +5,8 @@
 #include <map>
 #include <set>
 
+#include "src/report/independence.h"
+
 namespace proofline::report {
 namespace {
 
@@ -61,6 +63,7 @@ class Synthesis {
     for (const ClaimInput& input : claims_) statuses.push_back(judge(input));
     for (std::size_t i = 0; i < statuses.size(); ++i) index_[statuses[i].id] = i;
     for (ClaimStatus& status : statuses) judge_ancestors(status, statuses);
+    for (ClaimStatus& status : statuses) judge_mechanism(status, statuses);
     return statuses;
   }
 
@@ -95,6 +98,10 @@ class Synthesis {
       }
       if (job.role != Role::kRebuild) continue;
       ++counts[*record.verdict];
+      if (record.within_resolution.is_object()) {
+        status.within_resolution.push_back(label(job.role, job.roster_index));
+        status.reasons.push_back(name + " is not decisive: " + record.reason);
+      }
       for (const claims::CheckRecord& check : record.checks) {
         if (!check.passed) {
           contested = true;
@@ -164,7 +171,23 @@ class Synthesis {
     }
     status.holds = status.status == ClaimState::kConfirmed;
     status.stale = !status.stale_reasons.empty();
+    static const std::vector<const RecordedVerdict*> kNone;
+    const auto verdicts = by_claim_.find(claim.id);
+    status.prior = prior_knowledge_status(claim.prior_knowledge, input.rule_frozen,
+                                          verdicts == by_claim_.end() ? kNone : verdicts->second);
     return status;
+  }
+
+  // The status of each claim named in explained_by: shown, never folded into this one.
+  void judge_mechanism(ClaimStatus& status, const std::vector<ClaimStatus>& statuses) {
+    const claims::Claim& claim = claims_[index_.at(status.id)].claim;
+    for (const std::string& id : claim.explained_by) {
+      ClaimStatus::Mechanism mechanism{id, std::nullopt};
+      if (const auto it = index_.find(id); it != index_.end()) {
+        mechanism.status = statuses[it->second].status;
+      }
+      status.mechanism.push_back(std::move(mechanism));
+    }
   }
 
   // The newest verdict of each job of the latest version; staleness of each job.
@@ -345,6 +368,18 @@ std::vector<ClaimStatus> synthesize(const std::vector<ClaimInput>& claims,
   return Synthesis(claims, verdicts).run();
 }
 
+std::string ClaimStatus::mechanism_text() const {
+  if (mechanism.empty()) return "";
+  std::string text = "stated mechanism: ";
+  for (std::size_t i = 0; i < mechanism.size(); ++i) {
+    text += (i ? ", " : "") +
+            (mechanism[i].status ? std::string(claims::to_string(*mechanism[i].status))
+                                 : std::string("NOT REGISTERED")) +
+            " (" + mechanism[i].id + ")";
+  }
+  return text;
+}
+
 std::string ClaimStatus::Rebuilds::verdict_name() const {
   if (split) return "SPLIT";
   return claims::to_string(verdict);
@@ -357,6 +392,12 @@ nlohmann::json status_json(const ClaimStatus& status) {
   }
   nlohmann::json agents = nlohmann::json::array();
   for (const claims::AgentCheck& check : status.agents) agents.push_back(check.to_json());
+  nlohmann::json mechanism = nlohmann::json::array();
+  for (const ClaimStatus::Mechanism& m : status.mechanism) {
+    mechanism.push_back(
+        {{"id", m.id},
+         {"status", m.status ? nlohmann::json(claims::to_string(*m.status)) : nlohmann::json()}});
+  }
   return {{"id", status.id},
           {"status", status.status},
           {"version", status.version},
@@ -373,7 +414,12 @@ nlohmann::json status_json(const ClaimStatus& status) {
             {"unknown", status.unknown_ancestors},
             {"failing", status.failing_ancestors}}},
           {"stale_agent", status.stale_agent},
-          {"agents", agents}};
+          {"agents", agents},
+          {"mechanism", mechanism},
+          {"mechanism_text", status.mechanism_text()},
+          {"prior_knowledge", prior_knowledge_json(status.prior)},
+          {"within_resolution", status.within_resolution},
+          {"independence", independence_json(independence_of(status.jobs))}};
 }
 
 }  // namespace proofline::report

@@ -26,6 +26,7 @@
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
 #include "src/claims/verdict_record.h"
+#include "src/report/prior_knowledge.h"
 
 namespace proofline::report {
 
@@ -47,12 +48,16 @@ struct ClaimInput {
   bool check_agents = false;
   /// The identities recorded with the version; none when it was recorded without.
   std::optional<std::vector<claims::AgentIdentity>> registered_agents;
+  /// When the current decision rule was frozen (prior_knowledge.h); the default, entry
+  /// 0, counts every verdict as recorded after it.
+  RuleFrozen rule_frozen;
 };
 
 /// A verdict entry of the ledger.
 struct RecordedVerdict {
   std::string claim_id;  // the entry's claim id
   std::uint64_t seq = 0;
+  std::string time;  // the entry's time, UTC
   claims::VerdictRecord record;
 };
 
@@ -99,6 +104,19 @@ struct ClaimStatus {
   std::vector<std::string> unknown_ancestors;  // depends_on ids never registered
   std::vector<std::string> failing_ancestors;  // depends_on ids that do not hold
   std::vector<JobStatus> jobs;                 // rebuilds then skeptics
+
+  // Shown beside the status, never changing it (docs/design.md §5).
+  /// Each claim named in explained_by with its status; none: not registered.
+  struct Mechanism {
+    std::string id;
+    std::optional<claims::ClaimState> status;
+  };
+  std::vector<Mechanism> mechanism;
+  /// "stated mechanism: BROKEN (jvbar-ceiling)"; "" without explained_by.
+  std::string mechanism_text() const;
+  PriorKnowledgeStatus prior;
+  /// The rebuilds whose decisive verdict was decided within resolution, by label.
+  std::vector<std::string> within_resolution;
 };
 
 /// Statuses of `claims`, in the order given. `verdicts` may hold any claim's
@@ -109,8 +127,11 @@ std::vector<ClaimStatus> synthesize(const std::vector<ClaimInput>& claims,
 /// The `proofline status --json` element:
 /// {"id","status","version","rebuilds":{"verdict","agree","total"},
 ///  "skeptics":{"refuted","total"},"stale","stale_reasons":[...]}
-/// plus "reasons", "ancestors":{"hold","unknown","failing"}, "stale_agent" and
-/// "agents" (AgentCheck::to_json of each; empty when not checked).
+/// plus "reasons", "ancestors":{"hold","unknown","failing"}, "stale_agent",
+/// "agents" (AgentCheck::to_json of each; empty when not checked),
+/// "mechanism":[{"id","status"}] (status null: not registered), "mechanism_text",
+/// "prior_knowledge" (prior_knowledge_json), "within_resolution":[labels] and
+/// "independence" (independence_json of the claim's rebuilds).
 nlohmann::json status_json(const ClaimStatus& status);
 
 }  // namespace proofline::report

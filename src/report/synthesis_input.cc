@@ -19,6 +19,7 @@ std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry,
   RecordedVerdict verdict;
   verdict.claim_id = entry.claim_id;
   verdict.seq = entry.seq;
+  verdict.time = entry.time;
   try {
     verdict.record = entry.payload_json().get<claims::VerdictRecord>();
   } catch (const nlohmann::json::other_error&) {
@@ -31,6 +32,16 @@ std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry,
         entry.seq));
   }
   return verdict;
+}
+
+// The earliest version of the unbroken run of versions, ending at the latest, whose
+// decision rule is the latest's.
+RuleFrozen rule_frozen_of(const claims::RegisteredClaim& claim) {
+  const nlohmann::json rule = decision_rule_of(claim.latest().document);
+  std::size_t first = claim.versions.size() - 1;
+  while (first > 0 && decision_rule_of(claim.versions[first - 1].document) == rule) --first;
+  const claims::RegisteredVersion& version = claim.versions[first];
+  return RuleFrozen{version.version, version.seq, version.time};
 }
 
 }  // namespace
@@ -85,6 +96,7 @@ std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::Pla
     input.planned = claims::plan_jobs(input.claim, input.version, options);
     input.check_agents = true;
     input.registered_agents = latest.agents;
+    input.rule_frozen = rule_frozen_of(registered);
     inputs.push_back(std::move(input));
   }
   return inputs;

@@ -51,6 +51,8 @@ class ShippedClaim : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedClaim, EveryJobExitsZeroWithADocumentTheValidatorAccepts) {
   const claims::Claim claim = shipped_claim(GetParam());
+  // One run per roster entry: a loop over no runs would assert nothing.
+  ASSERT_EQ(runs_of(GetParam()).size(), claim.rebuilds.size() + claim.skeptics.size());
   for (const PlannedRun& planned : runs_of(GetParam())) {
     SCOPED_TRACE(planned.agent + " " + planned.job.roster_label() + "\n" + planned.run.err);
     EXPECT_EQ(planned.run.exit_status, 0);
@@ -68,20 +70,31 @@ TEST_P(ShippedClaim, EveryJobReportsItsOwnAgentNameAndProtocolOne) {
 }
 
 TEST_P(ShippedClaim, EveryCheckPassesOnTheDefaultModel) {
+  ASSERT_FALSE(runs_of(GetParam()).empty());
   for (const PlannedRun& planned : runs_of(GetParam())) {
     SCOPED_TRACE(planned.agent);
     ASSERT_TRUE(planned.run.document.is_object());
-    for (const nlohmann::json& check :
-         planned.run.document.value("checks", nlohmann::json::array())) {
+    // Every built agent checks its model against the live one at α = 1: a document
+    // with no checks (or no "checks" key) must fail here, not pass vacuously.
+    ASSERT_TRUE(planned.run.document.contains("checks"));
+    const nlohmann::json& checks = planned.run.document.at("checks");
+    ASSERT_TRUE(checks.is_array());
+    EXPECT_GE(checks.size(), 1u);
+    std::size_t passed = 0;
+    for (const nlohmann::json& check : checks) {
       EXPECT_TRUE(check.at("passed").get<bool>()) << check.dump();
+      passed += check.at("passed").get<bool>() ? 1 : 0;
     }
+    EXPECT_EQ(passed, checks.size());
   }
 }
 
 TEST_P(ShippedClaim, EveryRebuildReportsEveryDeclaredMetricItMeasures) {
   const claims::Claim claim = shipped_claim(GetParam());
+  std::size_t rebuilds = 0;
   for (const PlannedRun& planned : runs_of(GetParam())) {
     if (planned.job.role != claims::Role::kRebuild) continue;
+    ++rebuilds;
     SCOPED_TRACE(planned.agent);
     ASSERT_TRUE(planned.run.document.is_object());
     const nlohmann::json& metrics = planned.run.document.at("metrics");
@@ -91,6 +104,7 @@ TEST_P(ShippedClaim, EveryRebuildReportsEveryDeclaredMetricItMeasures) {
       EXPECT_TRUE(metrics.contains(name)) << name;
     }
   }
+  EXPECT_EQ(rebuilds, claim.rebuilds.size());
 }
 
 INSTANTIATE_TEST_SUITE_P(Claims, ShippedClaim,
@@ -99,18 +113,23 @@ INSTANTIATE_TEST_SUITE_P(Claims, ShippedClaim,
                                            "neutral-singular", "overfold"));
 
 TEST(SkepticMechanism, ReportsTheThreeMechanismMetricsAtTheTopLevel) {
+  int found = 0;  // the agent must be on the roster: a loop that skips all asserts nothing
   for (const PlannedRun& planned : runs_of("com-cancellation")) {
     if (planned.agent != "skeptic-mechanism") continue;
+    ++found;
     const nlohmann::json& metrics = planned.run.document.at("metrics");
     EXPECT_TRUE(metrics.at("com_rotation_rows").is_number());
     EXPECT_EQ(series_y(metrics, "jv_bar_ratio").size(), 5u);
     EXPECT_EQ(series_y(metrics, "haircut").size(), 5u);
   }
+  EXPECT_EQ(found, 1);
 }
 
 TEST(SkepticStandoff, ReportsOneVariantPerStandoffAndLeg) {
+  int found = 0;
   for (const PlannedRun& planned : runs_of("com-cancellation")) {
     if (planned.agent != "skeptic-standoff") continue;
+    ++found;
     const nlohmann::json& variants = planned.run.document.at("variants");
     ASSERT_EQ(variants.size(), 10u);
     for (const nlohmann::json& variant : variants) {
@@ -118,6 +137,7 @@ TEST(SkepticStandoff, ReportsOneVariantPerStandoffAndLeg) {
       EXPECT_TRUE(variant.at("metrics").contains("sigma_gamma"));
     }
   }
+  EXPECT_EQ(found, 1);
 }
 
 // An unreachable standoff at α = 0.3 (the arm is too short) is a measurement with a

@@ -125,6 +125,28 @@ TEST(ClaimLoader, OptionalKeysAreRead) {
   EXPECT_EQ(claim.skeptics[0].params, json::object());
 }
 
+TEST(ClaimLoader, ExplainedByAndPriorKnowledgeAreReadAndHashed) {
+  json document = read_json_file(kToyGrowth);
+  const std::string unhashed = load_claim_file(kToyGrowth).hash;
+  document["explained_by"] = {"mechanism-a", "mechanism-b"};
+  document["prior_knowledge"] = {{"results_seen", true}, {"what", "the README's table"}};
+  const Claim claim = claim_from_document(document, "doc", "/");
+  EXPECT_EQ(claim.explained_by, (std::vector<std::string>{"mechanism-a", "mechanism-b"}));
+  ASSERT_TRUE(claim.prior_knowledge.has_value());
+  EXPECT_TRUE(claim.prior_knowledge->results_seen);
+  EXPECT_EQ(claim.prior_knowledge->what, "the README's table");
+  // Part of the frozen document: the hash covers them.
+  EXPECT_EQ(claim.hash, sha256_hex(canonical_json(document)));
+  EXPECT_NE(claim.hash, unhashed);
+
+  document["prior_knowledge"] = {{"results_seen", false}};  // "what" optional when unseen
+  const Claim unseen = claim_from_document(document, "doc", "/");
+  ASSERT_TRUE(unseen.prior_knowledge.has_value());
+  EXPECT_FALSE(unseen.prior_knowledge->results_seen);
+  EXPECT_TRUE(unseen.prior_knowledge->what.empty());
+  EXPECT_FALSE(load_claim_file(kToyGrowth).prior_knowledge.has_value());
+}
+
 TEST(ClaimLoader, QuorumUpToTheNumberOfRebuildsIsAccepted) {
   json document = read_json_file(kToyGrowth);
   document["rebuilds"].push_back({{"agent", "rebuild-b"}});

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <memory>
 
 #include "src/common/input_error.h"
@@ -30,6 +31,16 @@ class ClaimRegistryTest : public ::testing::Test {
     std::uint64_t n = 0;
     EXPECT_TRUE(ledger_->Size(&n).ok());
     return n;
+  }
+
+  // The InputError message of `call`, or "" when it is accepted.
+  static std::string refusal_of(const std::function<void()>& call) {
+    try {
+      call();
+    } catch (const InputError& error) {
+      return error.what();
+    }
+    return "";
   }
 
   Claim write_and_load(const std::string& name, const json& document) {
@@ -117,6 +128,67 @@ TEST_F(ClaimRegistryTest, TwoNewClaimsAreRegisteredTogether) {
   EXPECT_EQ(results[1].outcome, RegisterOutcome::kRegistered);
   EXPECT_NE(*results[0].seq, *results[1].seq);
   EXPECT_EQ(size(), 2u);
+}
+
+// explained_by names registered claims (or claims of the same batch), and no cycle.
+TEST_F(ClaimRegistryTest, ExplainedByMustNameARegisteredClaim) {
+  ClaimRegistry registry(*ledger_);
+  document_["explained_by"] = {"mechanism"};
+  const Claim claim = write_and_load("toy.json", document_);
+  EXPECT_EQ(refusal_of([&] { registry.register_claims({claim}); }),
+            directory_.file("toy.json") +
+                ": $.explained_by[0]: expected the id of a registered claim, found "
+                "\"mechanism\", which is not registered (register it first, or in the same "
+                "`proofline register` call)");
+  EXPECT_EQ(size(), 0u);
+
+  json mechanism = read_json_file(kToyGrowth);
+  mechanism["id"] = "mechanism";
+  // In the same batch, in either order, it counts as registered.
+  const auto results = registry.register_claims({claim, write_and_load("m.json", mechanism)});
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0].outcome, RegisterOutcome::kRegistered);
+  EXPECT_EQ(results[1].outcome, RegisterOutcome::kRegistered);
+  EXPECT_EQ(size(), 2u);
+  EXPECT_EQ(registry.find("toy-growth")->latest().document["explained_by"], json({"mechanism"}));
+}
+
+TEST_F(ClaimRegistryTest, ExplainedByRefusesACycleAtRegistrationAndAmendment) {
+  ClaimRegistry registry(*ledger_);
+  json a = document_, b = document_, c = document_;
+  a["id"] = "a";
+  b["id"] = "b";
+  c["id"] = "c";
+  a["explained_by"] = {"b"};
+  b["explained_by"] = {"a"};
+  EXPECT_EQ(refusal_of([&] {
+              registry.register_claims({write_and_load("a.json", a), write_and_load("b.json", b)});
+            }),
+            directory_.file("a.json") +
+                ": $.explained_by[0]: expected explanations that do not lead back to \"a\", "
+                "found the cycle a -> b -> a");
+  EXPECT_EQ(size(), 0u);
+
+  // c <- b <- a registered; then amending c to be explained by a closes a -> b -> c -> a.
+  b["explained_by"] = {"c"};
+  registry.register_claims(
+      {write_and_load("c.json", c), write_and_load("b.json", b), write_and_load("a.json", a)});
+  ASSERT_EQ(size(), 3u);
+  c["explained_by"] = {"a"};
+  EXPECT_EQ(refusal_of([&] { registry.amend_claim(write_and_load("c.json", c), "explain c"); }),
+            directory_.file("c.json") +
+                ": $.explained_by[0]: expected explanations that do not lead back to \"c\", "
+                "found the cycle c -> a -> b -> c");
+  EXPECT_EQ(size(), 3u);
+  // An amendment naming an unregistered claim is refused the same way.
+  c["explained_by"] = {"nowhere"};
+  EXPECT_THROW(registry.amend_claim(write_and_load("c.json", c), "explain c"), InputError);
+  EXPECT_EQ(size(), 3u);
+  // A diamond is not a cycle.
+  c["explained_by"] = json::array();
+  a["explained_by"] = {"b", "c"};
+  EXPECT_EQ(registry.amend_claim(write_and_load("a.json", a), "two mechanisms").outcome,
+            RegisterOutcome::kAmended);
 }
 
 TEST_F(ClaimRegistryTest, AmendAppendsTheNextVersionAndKeepsTheOld) {

@@ -45,7 +45,7 @@ Case edited(const std::string& name, const std::function<void(json&)>& edit,
 
 const std::string kKeys =
     "id, title, statement, origin, depends_on, study, metrics, rule, rebuilds, skeptics, quorum, "
-    "inputs, report";
+    "inputs, report, explained_by, prior_knowledge";
 const std::string kIdShape =
     "expected a claim id of lower-case letters, digits and '-' (not starting with '-'), found ";
 
@@ -205,6 +205,58 @@ std::vector<Case> cases() {
       edited(
           "skeptic_refutes_if_boolean", [](json& d) { d["skeptics"][0]["refutes_if"] = true; },
           ": $.skeptics[0].refutes_if: expected a string, found a boolean"),
+      // explained_by: other claims' ids (registration checks that they are registered)
+      edited(
+          "explained_by_string", [](json& d) { d["explained_by"] = "jvbar-ceiling"; },
+          ": $.explained_by: expected an array of claim ids, found a string"),
+      edited(
+          "explained_by_own_id", [](json& d) { d["explained_by"] = {"toy-growth"}; },
+          ": $.explained_by[0]: expected another claim's id, found the claim's own id"),
+      edited(
+          "explained_by_twice",
+          [](json& d) {
+            d["explained_by"] = {"a", "b", "a"};
+          },
+          ": $.explained_by[2]: expected each id once, found \"a\" again"),
+      edited(
+          "explained_by_bad_id", [](json& d) { d["explained_by"] = {"Mech"}; },
+          ": $.explained_by[0]: " + kIdShape + "\"Mech\""),
+      // prior_knowledge: {results_seen, what}
+      edited(
+          "prior_knowledge_boolean", [](json& d) { d["prior_knowledge"] = true; },
+          ": $.prior_knowledge: expected an object, found a boolean"),
+      edited(
+          "prior_knowledge_without_results_seen",
+          [](json& d) {
+            d["prior_knowledge"] = {{"what", "nothing"}};
+          },
+          ": $.prior_knowledge: expected the key \"results_seen\", found no such key"),
+      edited(
+          "prior_knowledge_results_seen_string",
+          [](json& d) {
+            d["prior_knowledge"] = {{"results_seen", "no"}};
+          },
+          ": $.prior_knowledge.results_seen: expected true or false, found a string"),
+      edited(
+          "prior_knowledge_seen_without_what",
+          [](json& d) {
+            d["prior_knowledge"] = {{"results_seen", true}};
+          },
+          ": $.prior_knowledge: expected \"what\" saying which results were seen (results_seen "
+          "is true), found none"),
+      edited(
+          "prior_knowledge_empty_what",
+          [](json& d) {
+            d["prior_knowledge"] = {{"results_seen", false}, {"what", ""}};
+          },
+          ": $.prior_knowledge.what: expected a non-empty string, found an empty string"),
+      edited(
+          "prior_knowledge_unknown_key",
+          [](json& d) {
+            d["prior_knowledge"] = {{"results_seen", false}, {"when", "x"}};
+          },
+          ": $.prior_knowledge.when: expected one of the keys results_seen, what, found an "
+          "unknown key \"when\""),
       // quorum
       edited(
           "quorum_zero", [](json& d) { d["quorum"] = 0; },

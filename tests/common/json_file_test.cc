@@ -20,8 +20,11 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(JsonFile, SyntaxErrorNamesLineAndColumnOfTheOffendingCharacter) {
-  // Line 3, column 12 is the 'r' that should have been a ',' or '}'.
-  const std::string message = error_of("{\n  \"id\": \"x\",\n  \"title\": 1 r\n}");
+  // Line 3 is `  "title": 1 r`; its 14th character (1-based) is the 'r' that should
+  // have been a ',' or '}'.
+  const std::string line3 = "  \"title\": 1 r";
+  ASSERT_EQ(line3.find('r') + 1, 14u);
+  const std::string message = error_of("{\n  \"id\": \"x\",\n" + line3 + "\n}");
   EXPECT_EQ(message.rfind("claim.json:3:14: ", 0), 0u) << message;
   EXPECT_NE(message.find("found 'r'"), std::string::npos) << message;
 }

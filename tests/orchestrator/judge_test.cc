@@ -164,5 +164,116 @@ TEST_F(JudgeTest, InvalidUtf8OnStderrIsRecordedAsReplacementCharacters) {
   EXPECT_EQ(record.provenance.stderr_tail, "bad \xef\xbf\xbd byte\n");  // U+FFFD
 }
 
+// Decided within resolution (docs/design.md §5): a peak located in a band, as the
+// overfold-peak-position claim does, with the margin to the band's edge computed
+// here by hand and compared with the stated tolerance.
+class ResolutionTest : public ::testing::Test {
+ protected:
+  ResolutionTest()
+      : declared_{{"peak", rules::MetricKind::kScalar}, {"s", rules::MetricKind::kSeries}},
+        scalar_rule_(rules::Rule::compile(
+            {{}, "peak >= 1.2 && peak <= 1.4", "peak < 1.2 || peak > 1.4"}, declared_)),
+        series_rule_(rules::Rule::compile({{{"where", "argmax(s)"}},
+                                           "where >= 1.2 && where <= 1.4",
+                                           "where < 1.2 || where > 1.4"},
+                                          declared_)),
+        refutes_(scalar_rule_.compile_condition("peak > 1.39", "skeptics[0].refutes_if")) {}
+
+  claims::VerdictRecord judge(const rules::Rule& rule, const std::string& metrics,
+                              bool skeptic = false) const {
+    JudgeContext context;
+    context.rule = &rule;
+    context.declared = &declared_;
+    context.refutes_if = skeptic ? &refutes_ : nullptr;
+    const std::string text =
+        R"({"protocol": 1, "agent": {"name": "t", "version": "1"}, "metrics": )" + metrics + "}";
+    return judge_result(context, parse_result_document(text, declared_), {});
+  }
+
+  rules::MetricDeclarations declared_;
+  rules::Rule scalar_rule_;
+  rules::Rule series_rule_;
+  rules::Condition refutes_;
+};
+
+TEST_F(ResolutionTest, AMarginBelowTheToleranceIsNotDecisive) {
+  // 1.4 − 1.39995 = 5e-5 < 1e-4: the peak may lie beyond the band's edge.
+  const claims::VerdictRecord close =
+      judge(scalar_rule_, R"({"peak": {"value": 1.39995, "tolerance": 1e-4}})");
+  EXPECT_EQ(close.verdict, claims::Verdict::kInconclusive) << close.reason;
+  EXPECT_EQ(close.reason.rfind("decided within resolution: the rule gives CONFIRMED", 0), 0u)
+      << close.reason;
+  EXPECT_EQ(close.within_resolution["decision"], "CONFIRMED");
+  EXPECT_EQ(close.within_resolution["perturbation"], "peak + 0.0001 (tolerance)");
+  EXPECT_EQ(close.within_resolution["outcome"].get<std::string>().rfind("BROKEN", 0), 0u);
+
+  // 1.4 − 1.3 = 0.1 > 1e-4 either way: decisive.
+  const claims::VerdictRecord clear =
+      judge(scalar_rule_, R"({"peak": {"value": 1.3, "tolerance": 1e-4}})");
+  EXPECT_EQ(clear.verdict, claims::Verdict::kConfirmed) << clear.reason;
+  EXPECT_TRUE(clear.within_resolution.is_null());
+  // The same value without a tolerance is taken as exact, as before.
+  EXPECT_EQ(judge(scalar_rule_, R"({"peak": 1.39995})").verdict, claims::Verdict::kConfirmed);
+  // A BROKEN verdict by less than the tolerance: 1.2 − 1.19999 = 1e-5 < 1e-4.
+  const claims::VerdictRecord broken =
+      judge(scalar_rule_, R"({"peak": {"value": 1.19999, "tolerance": 1e-4}})");
+  EXPECT_EQ(broken.verdict, claims::Verdict::kInconclusive);
+  EXPECT_EQ(broken.within_resolution["decision"], "BROKEN");
+  EXPECT_EQ(broken.within_resolution["perturbation"], "peak + 0.0001 (tolerance)");
+}
+
+TEST_F(ResolutionTest, AGridPeakOnTheBandsEdgeIsDecidedWithinTheGridsResolution) {
+  // argmax on the grid is 1.4, the band's upper edge; the grid spacing says the
+  // peak is known to ±0.1, so it may lie at 1.5, outside the band.
+  const std::string on_edge = R"({"s": {"x_name": "alpha", "x": [1.0, 1.2, 1.4, 1.6],
+      "y": [0.1, 0.5, 0.9, 0.2], "resolution": {"x": 0.1}}})";
+  const claims::VerdictRecord edge = judge(series_rule_, on_edge);
+  EXPECT_EQ(edge.verdict, claims::Verdict::kInconclusive) << edge.reason;
+  EXPECT_EQ(edge.within_resolution["perturbation"], "s.x + 0.1 (x resolution)");
+  // A refined grid puts the peak at 1.3, 0.1 from either edge, and its spacing 0.05
+  // keeps it inside.
+  const std::string refined = R"({"s": {"x_name": "alpha", "x": [1.2, 1.25, 1.3, 1.35, 1.4],
+      "y": [0.5, 0.8, 0.9, 0.8, 0.5], "resolution": {"x": 0.05}}})";
+  EXPECT_EQ(judge(series_rule_, refined).verdict, claims::Verdict::kConfirmed);
+}
+
+TEST_F(ResolutionTest, ARefutesIfThatHoldsOnlyWithinResolutionDoesNotHold) {
+  // peak > 1.39 with peak = 1.39005 ± 1e-4: at 1.38995 it is false.
+  const claims::VerdictRecord record =
+      judge(scalar_rule_, R"({"peak": {"value": 1.39005, "tolerance": 1e-4}})", true);
+  EXPECT_TRUE(record.refutes_if.is_null());
+  EXPECT_EQ(record.refutes_if_within_resolution["perturbation"], "peak − 0.0001 (tolerance)");
+  EXPECT_EQ(record.refutes_if_within_resolution["outcome"], "false");
+  // Well above the threshold it holds.
+  EXPECT_EQ(
+      judge(scalar_rule_, R"({"peak": {"value": 1.395, "tolerance": 1e-4}})", true).refutes_if,
+      json(true));
+}
+
+TEST_F(ResolutionTest, BeyondEightQuantitiesEachIsMovedAlone) {
+  // Nine toleranced scalars; the sum is 9.05 and its threshold 9: moving any one by
+  // 0.1 crosses it, which the one-at-a-time search must find.
+  rules::MetricDeclarations declared;
+  std::string sum, metrics = "{";
+  for (int i = 0; i < 9; ++i) {
+    const std::string name = "m" + std::to_string(i);
+    declared[name] = rules::MetricKind::kScalar;
+    sum += (i ? " + " : "") + name;
+    metrics += std::string(i ? ", " : "") + "\"" + name +
+               "\": {\"value\": " + (i == 0 ? "1.05" : "1") + ", \"tolerance\": 0.1}";
+  }
+  metrics += "}";
+  const rules::Rule rule = rules::Rule::compile({{}, sum + " >= 9", sum + " < 9"}, declared);
+  JudgeContext context;
+  context.rule = &rule;
+  context.declared = &declared;
+  const std::string text =
+      R"({"protocol": 1, "agent": {"name": "t", "version": "1"}, "metrics": )" + metrics + "}";
+  const claims::VerdictRecord record =
+      judge_result(context, parse_result_document(text, declared), {});
+  EXPECT_EQ(record.verdict, claims::Verdict::kInconclusive) << record.reason;
+  EXPECT_EQ(record.within_resolution["perturbation"], "m0 − 0.1 (tolerance)");
+}
+
 }  // namespace
 }  // namespace proofline::orchestrator

@@ -187,5 +187,80 @@ TEST(ProtocolTest, InfiniteNumberInAParsedDocumentIsRefused) {
   }
 }
 
+// A computing path (PROTOCOL §4) is validated and kept; it never reaches the rule.
+TEST(ProtocolTest, ComputingPathIsReadAndChecked) {
+  const ResultDocument result = parse_result_document(
+      R"({"protocol": 1, "agent": {"name": "a", "version": "1", "computing_path": {
+            "engine": "mujoco", "sampling": "grid of 9 + Brent", "aggregation": "max",
+            "mass_law": "cubic", "standoff": "0.45 m", "sources": ["agents/a.cc"],
+            "other": {"ik": "analytic"}}},
+          "metrics": {"y": null}})",
+      kToyMetrics);
+  EXPECT_EQ(result.computing_path["engine"], "mujoco");
+  EXPECT_EQ(result.computing_path["sources"], nlohmann::json({"agents/a.cc"}));
+  EXPECT_EQ(result.computing_path["other"]["ik"], "analytic");
+  // Optional: a document without it is valid and has none.
+  EXPECT_TRUE(parse_result_document(kToyDocument, kToyMetrics).computing_path.is_null());
+
+  const std::string head = R"({"protocol": 1, "metrics": {}, "agent": {"name": "a", "version": "1",
+      "computing_path": )";
+  EXPECT_EQ(error_of(head + R"({"engin": "x"}}})"),
+            "agent stdout: $.agent.computing_path.engin: expected one of the keys engine, "
+            "sampling, aggregation, mass_law, standoff, sources, other, found an unknown key "
+            "\"engin\"");
+  EXPECT_EQ(error_of(head + R"({"engine": ""}}})"),
+            "agent stdout: $.agent.computing_path.engine: expected a non-empty string, found \"\"");
+  EXPECT_EQ(error_of(head + R"({"sources": "a.cc"}}})"),
+            "agent stdout: $.agent.computing_path.sources: expected an array of source file "
+            "paths, found a string");
+  EXPECT_EQ(error_of(head + R"({"other": {"ik": 3}}}})"),
+            "agent stdout: $.agent.computing_path.other.ik: expected a string, found an integer");
+}
+
+// A scalar may carry its tolerance, a series its resolution (PROTOCOL §4 "Resolution");
+// the rule sees the value, the judge the resolution.
+TEST(ProtocolTest, ToleranceAndResolutionAreRead) {
+  const ResultDocument result = parse_result_document(
+      R"({"protocol": 1, "agent": {"name": "a", "version": "1"},
+          "metrics": {"gain": {"value": 1.25, "tolerance": 0.001},
+                      "y": {"x_name": "alpha", "x": [1, 2], "y": [1, 2],
+                            "resolution": {"x": 0.05}},
+                      "extra": {"value": null, "tolerance": 0}}})",
+      kScalarMetrics);
+  EXPECT_EQ(std::get<double>(result.metrics.values.at("gain")), 1.25);
+  EXPECT_EQ(result.metrics.resolution.at("gain").value, 0.001);
+  EXPECT_EQ(result.metrics.resolution.at("y").x, 0.05);
+  EXPECT_EQ(result.metrics.resolution.at("y").value, 0.0);
+  EXPECT_EQ(result.metrics.values.count("extra"), 0u);
+  EXPECT_EQ(result.metrics.json.at("gain").at("tolerance"), 0.001);  // kept as reported
+  // A null value with a tolerance is undefined, as a bare null is.
+  const ResultDocument undefined = parse_result_document(
+      R"({"protocol": 1, "agent": {"name": "a", "version": "1"},
+          "metrics": {"gain": {"value": null, "tolerance": 0.1}}})",
+      kScalarMetrics);
+  EXPECT_TRUE(std::isnan(std::get<double>(undefined.metrics.values.at("gain"))));
+
+  const std::string head = R"({"protocol": 1, "agent": {"name": "a", "version": "1"}, "metrics": )";
+  EXPECT_EQ(error_of(head + R"({"gain": {"value": 1, "tolerance": -1}}})", kScalarMetrics),
+            "agent stdout: $.metrics.gain.tolerance: expected a finite number >= 0, found -1");
+  EXPECT_EQ(error_of(head + R"({"gain": {"value": 1}}})", kScalarMetrics),
+            "agent stdout: $.metrics.gain: expected the key \"tolerance\", found no such key");
+  EXPECT_EQ(
+      error_of(head + R"({"gain": {"value": 1, "tolerance": 1, "unit": "m"}}})", kScalarMetrics),
+      "agent stdout: $.metrics.gain.unit: expected one of the keys value, tolerance, found "
+      "an unknown key \"unit\"");
+  EXPECT_EQ(error_of(head + R"({"y": {"value": 1, "tolerance": 1}}})", kScalarMetrics),
+            "agent stdout: $.metrics.y: expected a series {x_name, x, y} (the claim declares y a "
+            "series), found a scalar {value, tolerance}");
+  EXPECT_EQ(error_of(head + R"({"y": {"x_name": "a", "x": [1], "y": [1],
+                                      "resolution": {"x": "fine"}}}})"),
+            "agent stdout: $.metrics.y.resolution.x: expected a finite number >= 0, found a "
+            "string");
+  EXPECT_EQ(error_of(head + R"({"y": {"x_name": "a", "x": [1], "y": [1],
+                                      "resolution": {"z": 1}}}})"),
+            "agent stdout: $.metrics.y.resolution.z: expected one of the keys x, y, found an "
+            "unknown key \"z\"");
+}
+
 }  // namespace
 }  // namespace proofline::orchestrator

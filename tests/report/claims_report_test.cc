@@ -9,6 +9,7 @@
 #include <regex>
 #include <sstream>
 
+#include "src/common/input_error.h"
 #include "tests/support/report_fixture.h"
 
 namespace proofline::report {
@@ -24,9 +25,18 @@ std::string read(const fs::path& path) {
 
 TEST(ClaimsReport, HasEverySectionInOrder) {
   const RenderedReport report = render_claims_report(sample_input("c", "T", "S"));
-  const std::vector<std::string> sections = {
-      "# Claims report",  "## Summary",           "## c: T",   "### Rule",       "### Agents",
-      "### Measurements", "### Skeptic variants", "### Plots", "### Provenance", "## Ledger"};
+  const std::vector<std::string> sections = {"# Claims report",
+                                             "## Summary",
+                                             "## c: T",
+                                             "### Rule",
+                                             "### Prior knowledge",
+                                             "### Agents",
+                                             "### Independence of rebuilds",
+                                             "### Measurements",
+                                             "### Skeptic variants",
+                                             "### Plots",
+                                             "### Provenance",
+                                             "## Ledger"};
   std::size_t at = 0;
   for (const std::string& section : sections) {
     const std::size_t found = ("\n" + report.markdown).find("\n" + section + "\n", at);
@@ -158,6 +168,101 @@ TEST(ClaimsReport, AThousandClaimsAllRender) {
   for (int i = 0; i < 1000; i += 111) {
     EXPECT_NE(report.markdown.find("## c" + std::to_string(i) + ": T"), std::string::npos);
   }
+}
+
+// The verdict and its stated mechanism, both parts, in the summary and the section.
+TEST(ClaimsReport, TheStatedMechanismIsShownBesideTheVerdict) {
+  ReportInput input = sample_input("com-cancellation", "T", "S");
+  input.statuses[0].mechanism = {{"jvbar-ceiling", claims::ClaimState::kBroken}};
+  const std::string markdown = render_claims_report(input).markdown;
+  const std::string both =
+      "**BROKEN** · stated mechanism: BROKEN ([jvbar-ceiling](#claim-jvbar-ceiling))";
+  const std::size_t summary = markdown.find("## Summary");
+  const std::size_t section = markdown.find("## com-cancellation: T");
+  ASSERT_NE(section, std::string::npos);
+  EXPECT_NE(markdown.find("| " + both, summary), std::string::npos) << markdown;
+  EXPECT_LT(markdown.find("| " + both, summary), section);
+  EXPECT_NE(markdown.find(both + " — rebuilds BROKEN 2/2", section), std::string::npos);
+  // Without explained_by there is no mechanism text at all.
+  EXPECT_EQ(render_claims_report(sample_input("c", "T", "S")).markdown.find("stated mechanism"),
+            std::string::npos);
+}
+
+TEST(ClaimsReport, PriorKnowledgeSeparatesTheLedgersProofFromTheDeclaration) {
+  ReportInput input = sample_input("c", "T", "S");
+  PriorKnowledgeStatus& prior = input.statuses[0].prior;
+  prior.declared = claims::PriorKnowledge{true, "values | printed in the README"};
+  prior.rule = {2, 7, "2026-12-13T09:00:00Z"};
+  prior.first_verdict_seq = 9;
+  prior.first_verdict_time = "2026-12-13T09:30:00Z";
+  prior.design = Design::kExploratory;
+  prior.why = "the researcher declares results were seen before registration";
+  const std::string markdown = render_claims_report(input).markdown;
+  EXPECT_NE(markdown.find("What the ledger proves: the current rule (version 2) was frozen at "
+                          "2026-12-13T09:00:00Z (ledger entry 7), before its first verdict at "
+                          "2026-12-13T09:30:00Z (ledger entry 9)."),
+            std::string::npos)
+      << markdown;
+  EXPECT_NE(markdown.find("The researcher's declaration (not proven by the ledger): results "
+                          "**were seen** before registration — values \\| printed in the README."),
+            std::string::npos);
+  EXPECT_NE(markdown.find("- exploratory (1): [c](#claim-c)"), std::string::npos);
+  EXPECT_NE(markdown.find("- confirmatory (0): none"), std::string::npos);
+}
+
+TEST(ClaimsReport, TheIndependenceTableShowsWhatRebuildsShareAndWarns) {
+  // sample_input's two rebuilds run the same executable on the same model and
+  // declare no computing path: one measurement under two labels.
+  ReportInput input = sample_input("c", "T", "S");
+  std::string markdown = render_claims_report(input).markdown;
+  EXPECT_NE(markdown.find("| aspect | rebuilds\\[0\\] (rebuild-0) × rebuilds\\[1\\] (rebuild-1) |"),
+            std::string::npos)
+      << markdown;
+  EXPECT_NE(markdown.find("| executable | **shared**: bbbbbbbbbbbb |"), std::string::npos);
+  EXPECT_NE(markdown.find("| engine | not declared: — / — |"), std::string::npos);
+  EXPECT_NE(markdown.find("**Warning**: rebuilds\\[0\\] (rebuild-0) and rebuilds\\[1\\] "
+                          "(rebuild-1) share everything but a label"),
+            std::string::npos);
+  EXPECT_NE(markdown.find("**Rebuilds that are not independent**"), std::string::npos);
+
+  // Declared different engines: a table without a warning.
+  input.statuses[0].jobs[0].verdict->record.provenance.computing_path = {{"engine", "mujoco"}};
+  input.statuses[0].jobs[1].verdict->record.provenance.computing_path = {{"engine", "src/ffsm"}};
+  markdown = render_claims_report(input).markdown;
+  EXPECT_NE(markdown.find("| engine | different: mujoco / src/ffsm |"), std::string::npos);
+  EXPECT_EQ(markdown.find("**Warning**"), std::string::npos);
+  EXPECT_EQ(markdown.find("not independent"), std::string::npos);
+}
+
+// The report section is the claim loader's, parsed once; a malformed stored one is an
+// error naming the entry, never the generic plots.
+TEST(ClaimsReport, AMalformedStoredReportSectionIsAnErrorNotTheGenericPlots) {
+  ReportInput input = sample_input("c", "T", "S");
+  input.contents.claims[0].versions[0].document["metrics"] = {{"sigma_arm", "series"}};
+  input.contents.claims[0].versions[0].document["report"] = {
+      {"plots", {{{"metrics", {"sigma_arm"}}, {"x", 3}}}}};
+  try {
+    render_claims_report(input);
+    FAIL() << "a malformed section was rendered";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "ledger entry 0 (claim \"c\"): $.report.plots[0].x: expected an object, found an "
+              "integer");
+  }
+  // With the loader's Claim given, its typed section is used: one titled figure for
+  // sigma_arm, generic ones for the other two series.
+  claims::Claim claim;
+  claim.id = "c";
+  claim.metrics = {{"sigma_arm", rules::MetricKind::kSeries},
+                   {"sigma_gamma", rules::MetricKind::kSeries},
+                   {"gamma_over_arm", rules::MetricKind::kSeries}};
+  PlotSpec plot;
+  plot.metrics = {"sigma_arm"};
+  plot.title = "typed title";
+  claim.report.plots = {plot};
+  input.claims.emplace("c", claim);
+  const std::string markdown = render_claims_report(input).markdown;
+  EXPECT_NE(markdown.find("typed title"), std::string::npos) << markdown;
 }
 
 }  // namespace

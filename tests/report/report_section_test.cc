@@ -80,11 +80,27 @@ TEST(ReportSection, RefusalsNameTheJsonPath) {
 }
 
 TEST(ReportSection, ARegisteredDocumentWithoutTheSectionIsAllGeneric) {
-  EXPECT_TRUE(report_section_of(json::parse(R"js({"metrics": {"y": "series"}})js")).plots.empty());
-  const ReportSection section = report_section_of(json::parse(
-      R"js({"metrics": {"y": "series"}, "report": {"plots": [{"metrics": ["y"]}]}})js"));
+  EXPECT_TRUE(
+      report_section_of(json::parse(R"js({"metrics": {"y": "series"}})js"), "e").plots.empty());
+  const ReportSection section = report_section_of(
+      json::parse(R"js({"metrics": {"y": "series"}, "report": {"plots": [{"metrics": ["y"]}]}})js"),
+      "e");
   ASSERT_EQ(section.plots.size(), 1u);
   EXPECT_EQ(section.plots[0].metrics, std::vector<std::string>{"y"});
+}
+
+// A malformed stored section is an error naming where, never the generic plots.
+TEST(ReportSection, AMalformedRegisteredSectionIsAnErrorNotTheGenericPlots) {
+  const json document = json::parse(
+      R"js({"metrics": {"y": "series"}, "report": {"plots": [{"metrics": ["y"], "x": 3}]}})js");
+  try {
+    report_section_of(document, "ledger entry 4 (claim \"c\")");
+    FAIL() << "a malformed section was read";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "ledger entry 4 (claim \"c\"): $.report.plots[0].x: expected an object, found an "
+              "integer");
+  }
 }
 
 }  // namespace

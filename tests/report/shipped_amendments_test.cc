@@ -66,7 +66,7 @@ TEST(ShippedAmendments, EveryDeclaredUnitIsWrittenAndEveryAlphaAxisSaysWhatAlpha
   for (const auto& entry : fs::directory_iterator(kClaims / "amendments")) {
     if (entry.path().extension() != ".json") continue;
     const json document = read_json_file(entry.path().string());
-    for (const PlotSpec& plot : report_section_of(document).plots) {
+    for (const PlotSpec& plot : report_section_of(document, entry.path().string()).plots) {
       EXPECT_FALSE(plot.y.unit.empty()) << entry.path() << ": " << plot.title;
       EXPECT_FALSE(plot.x.unit.empty()) << entry.path() << ": " << plot.title;
       EXPECT_FALSE(plot.x.param.empty()) << entry.path() << ": " << plot.title;

@@ -446,5 +446,85 @@ TEST_F(SynthesisTest, StatusJsonHasTheDocumentedShape) {
   EXPECT_EQ(j["stale_reasons"], json::array());
 }
 
+// The mechanism is shown beside the verdict and never changes it (issue 22 §1): the
+// journal's com-cancellation is BROKEN, and so is its stated mechanism.
+TEST_F(SynthesisTest, TheStatedMechanismIsShownAndNeverChangesTheVerdict) {
+  ClaimInput c = claim("com-cancellation", 1, 0, 1);
+  c.claim.explained_by = {"jvbar-ceiling", "never-registered"};
+  const ClaimInput m = claim("jvbar-ceiling", 1, 0, 1);
+  const std::vector<ClaimStatus> statuses =
+      synthesize({c, m}, {record(c, "rebuild", 0, "BROKEN"), record(m, "rebuild", 0, "BROKEN")});
+  EXPECT_EQ(statuses[0].status, claims::ClaimState::kBroken);
+  ASSERT_EQ(statuses[0].mechanism.size(), 2u);
+  EXPECT_EQ(statuses[0].mechanism[0].id, "jvbar-ceiling");
+  EXPECT_EQ(statuses[0].mechanism[0].status, claims::ClaimState::kBroken);
+  EXPECT_FALSE(statuses[0].mechanism[1].status.has_value());
+  EXPECT_EQ(statuses[0].mechanism_text(),
+            "stated mechanism: BROKEN (jvbar-ceiling), NOT REGISTERED (never-registered)");
+  const json out = status_json(statuses[0]);
+  EXPECT_EQ(out["status"], "BROKEN");
+  EXPECT_EQ(out["mechanism"][0], json({{"id", "jvbar-ceiling"}, {"status", "BROKEN"}}));
+  EXPECT_TRUE(out["mechanism"][1]["status"].is_null());
+  // Without explained_by: nothing shown.
+  EXPECT_TRUE(statuses[1].mechanism.empty());
+  EXPECT_EQ(statuses[1].mechanism_text(), "");
+
+  // A CONFIRMED verdict stays CONFIRMED when its mechanism is BROKEN.
+  const std::vector<ClaimStatus> again =
+      synthesize({c, m}, {record(c, "rebuild", 0, "CONFIRMED"), record(m, "rebuild", 0, "BROKEN")});
+  EXPECT_EQ(again[0].status, claims::ClaimState::kConfirmed);
+  EXPECT_EQ(again[0].mechanism_text().rfind("stated mechanism: BROKEN (jvbar-ceiling)", 0), 0u);
+}
+
+TEST_F(SynthesisTest, PriorKnowledgeSeparatesConfirmatoryFromExploratory) {
+  ClaimInput c = claim("c", 1, 0, 1);
+  c.rule_frozen = {1, 5, "2026-12-01T00:00:00Z"};
+  // Undeclared.
+  EXPECT_EQ(only(c, {record(c, "rebuild", 0, "BROKEN")}).prior.design, Design::kUndeclared);
+  // Declared unseen, and the ledger shows no verdict before entry 5: confirmatory.
+  c.claim.prior_knowledge = claims::PriorKnowledge{false, ""};
+  RecordedVerdict first = record(c, "rebuild", 0, "BROKEN");  // entry 11 or later
+  first.time = "2026-12-02T00:00:00Z";
+  const ClaimStatus confirmatory = only(c, {first});
+  EXPECT_EQ(confirmatory.prior.design, Design::kConfirmatory);
+  EXPECT_EQ(confirmatory.prior.first_verdict_seq, first.seq);
+  EXPECT_EQ(confirmatory.prior.first_verdict_time, "2026-12-02T00:00:00Z");
+  EXPECT_FALSE(confirmatory.prior.verdict_before_rule_seq.has_value());
+  const json out = status_json(confirmatory)["prior_knowledge"];
+  EXPECT_EQ(out["design"], "confirmatory");
+  EXPECT_EQ(out["declared"], json({{"results_seen", false}, {"what", ""}}));
+  EXPECT_EQ(out["ledger"]["rule_frozen_entry"], 5);
+  EXPECT_EQ(out["ledger"]["first_verdict_entry"], first.seq);
+  // A verdict recorded before the rule was frozen overrules the declaration.
+  RecordedVerdict early = record(c, "rebuild", 0, "CONFIRMED");
+  early.seq = 3;
+  early.record.claim_version = 0;
+  const ClaimStatus overruled = only(c, {early, first});
+  EXPECT_EQ(overruled.prior.design, Design::kExploratory);
+  EXPECT_EQ(overruled.prior.verdict_before_rule_seq, std::optional<std::uint64_t>(3));
+  // Declared seen: exploratory.
+  c.claim.prior_knowledge = claims::PriorKnowledge{true, "the README table"};
+  EXPECT_EQ(only(c, {first}).prior.design, Design::kExploratory);
+}
+
+TEST_F(SynthesisTest, AVerdictDecidedWithinResolutionIsNotDecisive) {
+  const ClaimInput c = claim("c", 2, 0, 1);
+  RecordedVerdict close = record(c, "rebuild", 0, "INCONCLUSIVE");
+  close.record.reason = "decided within resolution: the rule gives CONFIRMED (...)";
+  close.record.within_resolution = {{"decision", "CONFIRMED"}};
+  RecordedVerdict also = record(c, "rebuild", 1, "INCONCLUSIVE");
+  also.record.within_resolution = {{"decision", "CONFIRMED"}};
+  const ClaimStatus s = only(c, {close, also});
+  EXPECT_EQ(s.status, claims::ClaimState::kInconclusive);
+  EXPECT_EQ(s.within_resolution, (std::vector<std::string>{"rebuilds[0]", "rebuilds[1]"}));
+  EXPECT_EQ(status_json(s)["within_resolution"], json({"rebuilds[0]", "rebuilds[1]"}));
+  bool named = false;
+  for (const std::string& reason : s.reasons) {
+    named =
+        named || reason.rfind("rebuilds[0] (rebuild-0) is not decisive: decided within", 0) == 0;
+  }
+  EXPECT_TRUE(named);
+}
+
 }  // namespace
 }  // namespace proofline::report
