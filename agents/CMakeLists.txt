@@ -1,13 +1,23 @@
 # The agent executables (agents/README.md). Each is its own program; they land in
 # BUILD/bin beside `proofline`, where the agent locator finds built agents.
 #
-# Three small libraries keep the computing paths apart at link time:
+# Three small libraries:
 #   proofline_agent_support  job document, result document, the shared main;
-#   proofline_agent_mujoco   the independent MuJoCo path (never links proofline_ffsm);
-#   proofline_agent_ffsm     the src/ffsm path (studies.h, scaling.h, ...).
+#   proofline_agent_mujoco   the MuJoCo path; it never links proofline_ffsm, so no number
+#                            of rebuild-mujoco or of ffsm-study's engine mujoco can come
+#                            from src/ffsm;
+#   proofline_agent_ffsm     the src/ffsm path (studies.h, scaling.h, ...). It does link
+#                            proofline_agent_mujoco, for two things that are not its
+#                            measurements: the α = 1 check compares its model with the
+#                            job's file compiled by MuJoCo (ffsm_path::fidelity_check), and
+#                            params.scaled_links body names are resolved on MuJoCo's compiled
+#                            model (ffsm_path::scale_options). Every number it reports is
+#                            computed by src/ffsm; each agent's computing_path declaration
+#                            (agents/README.md) lists the MuJoCo files it loads for the check.
 
 add_library(proofline_agent_support STATIC
   common/agent_main.cc
+  common/computing_path.cc
   common/configurations.cc
   common/job.cc
   common/leg_measurement.cc
@@ -40,7 +50,7 @@ add_library(proofline_agent_ffsm STATIC
   common/com_study_ffsm.cc
   common/ffsm_path.cc
 )
-# The α = 1 check of the src/ffsm path compares with the job's model loaded through MuJoCo.
+# The α = 1 check's reference and the scaled_links names (above); no measurement.
 target_link_libraries(proofline_agent_ffsm PUBLIC proofline_agent_support proofline_ffsm
                                                   proofline_agent_mujoco)
 

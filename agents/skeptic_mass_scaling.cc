@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "agents/common/agent_main.h"
+#include "agents/common/computing_path.h"
 #include "agents/common/configurations.h"
 #include "agents/common/ffsm_path.h"
 #include "agents/common/leg_measurement.h"
@@ -43,6 +44,11 @@ Measurement measure(const Job& job) {
                 "evaluate_conditioning, Jacobi SVD)"},
                {"leg", "fixed-bend (joint angles of the standoff held)"},
                {"variants", laws.size() * base_masses.size()}};
+  out.computing_path = computing_path_of(
+      job, "src/ffsm", "params.alpha grid, fixed-bend leg, one variant per mass law x base mass",
+      "none: one value per alpha and variant",
+      ffsm_path::computing_sources(ffsm::IkMethod::kClosedForm,
+                                   {"agents/skeptic_mass_scaling.cc"}));
   return out;
 }
 

@@ -1,12 +1,15 @@
 // skeptic-mechanism: is the mechanism the claim relies on there? Over mass laws ×
 // base masses × standoffs × both legs, on src/ffsm (engine "ffsm", the default) or on
 // the MuJoCo path (engine "mujoco") (agents/README.md):
-//   com_rotation_rows  engine ffsm: max |rows 4–6 of (J⊕ − J_nu_e)| as the code builds
-//                      them (structural: zero by construction). Engine mujoco: physical —
-//                      max |ω_cam − (J q̇)_ω| over unit q̇, ω_cam the camera's angular
-//                      velocity MuJoCo reports with the base not rotating and translating
-//                      so that the CoM stays still (mujoco_com_held.h); also
-//                      com_translation_rows, the same for the translation rows against J⊕;
+//   com_translation_rows  engine mujoco only: max |v_cam − (J⊕ q̇)_v| over unit q̇, v_cam
+//                      the camera's linear velocity MuJoCo reports with the base not
+//                      rotating and translating so that the CoM stays still
+//                      (mujoco_com_held.h). It fails if J⊕ = J − [R_eb; 0]·Jv_bar is not
+//                      the CoM-held map every rebuild's Γ is built from;
+//   com_rotation_rows  kept for the claim versions that name it, and it cannot fail: with
+//                      ω_b = 0 the camera's angular velocity is J's rotation rows times q̇
+//                      whatever the base translates by (a rigid-body identity; engine
+//                      ffsm: rows 4–6 of the code's J⊕ − J, zero by construction);
 //   jv_bar_ratio(α)    max ‖Jv_bar‖₂/‖J‖₂;
 //   haircut(α)         min σ_min(Γ)/σ_min(J).
 // Variants: the same three per leg.
@@ -16,12 +19,14 @@
 #include <limits>
 
 #include "agents/common/agent_main.h"
+#include "agents/common/computing_path.h"
 #include "agents/common/configurations.h"
 #include "agents/common/ffsm_path.h"
 #include "agents/common/leg_measurement.h"
 #include "agents/common/mujoco_com_held.h"
 #include "agents/common/mujoco_fidelity.h"
 #include "agents/common/mujoco_legs.h"
+#include "agents/common/mujoco_sources.h"
 #include "agents/common/result.h"
 #include "src/common/input_error.h"
 #include "src/ffsm/conditioning.h"
@@ -161,6 +166,13 @@ Measurement measure_mujoco(const Job& job, const Grid& grid) {
       "com_rotation_rows and com_translation_rows physical: mj_objectVelocity of the camera "
       "with omega_b = 0 and the base velocity cancelling mj_subtreeVel's CoM velocity";
   out.notes["com_speed_left"] = com_speed;
+  out.computing_path = computing_path_of(
+      job, "MuJoCo (mj_jacSite, mj_jacSubtreeCom; mj_objectVelocity, mj_subtreeVel)",
+      "params.alpha grid over mass laws x base masses x standoffs x both legs",
+      "max |Jv_bar|/|J| and min Gamma/arm per alpha over the grid; max row differences",
+      mujoco_path::computing_sources({"agents/skeptic_mechanism.cc", "agents/common/mujoco_ik.cc",
+                                      "agents/common/mujoco_com_held.cc"}));
+  out.computing_path.other = {{"ik", "own damped least squares on MuJoCo's J"}};
   return out;
 }
 
@@ -219,6 +231,11 @@ Measurement measure(const Job& job) {
       "fixed-bend and fixed-standoff legs (IK: closed form when UR, else numerical); "
       "com_rotation_rows structural (rows 4-6 of the code's J+ - J)";
   out.notes["engine"] = engine;
+  out.computing_path = computing_path_of(
+      job, "src/ffsm", "params.alpha grid over mass laws x base masses x standoffs x both legs",
+      "max |Jv_bar|/|J| and min Gamma/arm per alpha over the grid",
+      ffsm_path::computing_sources(ffsm::IkMethod::kAuto, {"agents/skeptic_mechanism.cc"}));
+  out.computing_path.other = {{"ik", ffsm_path::ik_method_name(ffsm::IkMethod::kAuto)}};
   return out;
 }
 

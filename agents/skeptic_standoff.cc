@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "agents/common/agent_main.h"
+#include "agents/common/computing_path.h"
 #include "agents/common/configurations.h"
 #include "agents/common/ffsm_path.h"
 #include "agents/common/leg_measurement.h"
@@ -62,6 +63,11 @@ Measurement measure(const Job& job) {
                {"mass_law", ffsm::mass_law_name(law)},
                {"legs", leg_details}};
   if (!all_ok) out.notes["warning"] = "IK failed at some alpha: those points are null";
+  out.computing_path = computing_path_of(
+      job, "src/ffsm", "params.alpha grid, one variant per standoff x leg",
+      "none: one value per alpha and variant",
+      ffsm_path::computing_sources(ffsm::IkMethod::kAuto, {"agents/skeptic_standoff.cc"}));
+  out.computing_path.other = {{"ik", ffsm_path::ik_method_name(ffsm::IkMethod::kAuto)}};
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "agents/common/com_study_ffsm.h"
 
+#include "agents/common/computing_path.h"
 #include "agents/common/configurations.h"
 #include "agents/common/ffsm_path.h"
 #include "agents/common/leg_measurement.h"
@@ -45,6 +46,12 @@ Measurement measure_com_cancellation(const Job& job, const RebuildAssumptions& a
                {"fixed_bend", leg_notes(bend)},
                {"fixed_standoff", leg_notes(held)}};
   if (!held.all_ok()) out.notes["warning"] = "IK failed at some alpha: those points are null";
+  out.computing_path = computing_path_of(
+      job, "src/ffsm",
+      "params.alpha grid (" + std::to_string(alphas.size()) + " points), both legs at each",
+      "none: one value per alpha", computing_sources(ik, {"agents/common/com_study_ffsm.cc"}));
+  out.computing_path.mass_law = own_law;
+  out.computing_path.other = {{"ik", ik_method_name(ik)}};
   return out;
 }
 

@@ -1,8 +1,10 @@
 #include "agents/common/com_study_mujoco.h"
 
+#include "agents/common/computing_path.h"
 #include "agents/common/leg_measurement.h"
 #include "agents/common/mujoco_fidelity.h"
 #include "agents/common/mujoco_legs.h"
+#include "agents/common/mujoco_sources.h"
 #include "agents/common/result.h"
 
 namespace proofline::agents::mujoco_path {
@@ -47,6 +49,13 @@ Measurement measure_com_cancellation(const Job& job) {
       {"fixed_bend", leg_notes(bend)},
       {"fixed_standoff", leg_notes(held)}};
   if (!held.all_ok()) out.notes["warning"] = "IK failed at some alpha: those points are null";
+  out.computing_path = computing_path_of(
+      job, "MuJoCo (mj_jacSite, mj_jacSubtreeCom on a self-written scaled MJCF)",
+      "params.alpha grid (" + std::to_string(alphas.size()) +
+          " points), both legs at each; fixed-standoff by continuation in steps <= 0.25",
+      "none: one value per alpha",
+      computing_sources({"agents/common/com_study_mujoco.cc", "agents/common/mujoco_ik.cc"}));
+  out.computing_path.other = {{"ik", "own damped least squares on MuJoCo's J"}};
   return out;
 }
 

@@ -186,4 +186,15 @@ const char* ik_method_name(ffsm::IkMethod method) {
   return "";
 }
 
+std::vector<std::string> computing_sources(ffsm::IkMethod ik, std::vector<std::string> extra) {
+  std::vector<std::string> files = {
+      "agents/common/ffsm_path.cc", "agents/common/leg_measurement.cc", "src/ffsm/mjcf_loader.cc",
+      "src/ffsm/scaling.cc",        "src/ffsm/kinematics.cc",           "src/ffsm/free_flyer.cc",
+      "src/ffsm/dynamics.cc",       "src/ffsm/conditioning.cc",         "src/ffsm/studies.cc"};
+  if (ik != ffsm::IkMethod::kNumerical) files.push_back("src/ffsm/ur_ik.cc");
+  if (ik != ffsm::IkMethod::kClosedForm) files.push_back("src/ffsm/ik.cc");
+  files.insert(files.end(), extra.begin(), extra.end());
+  return files;
+}
+
 }  // namespace proofline::agents::ffsm_path

@@ -71,6 +71,12 @@ nlohmann::json fidelity_check(const ffsm::Model& model, const std::vector<ffsm::
 /// (ur_geometry_from_model) becomes numerical: closed form only where it applies.
 ffsm::IkMethod ik_for_model(const ffsm::Model& model, ffsm::IkMethod requested);
 
+/// The repository files whose code computes this path's numbers (a computing_path's
+/// sources): the model loader, scaling, kinematics, Γ, conditioning and the legs of
+/// src/ffsm, the IK file of `ik` (both for kAuto), and `extra`. The MuJoCo files the
+/// α = 1 check compares against are not among them: they compute no reported number.
+std::vector<std::string> computing_sources(ffsm::IkMethod ik, std::vector<std::string> extra = {});
+
 /// "IK: closed form" etc., for notes.
 const char* ik_method_name(ffsm::IkMethod method);
 

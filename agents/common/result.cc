@@ -22,6 +22,25 @@ nlohmann::json series(const std::string& x_name, const std::vector<double>& x,
   return {{"x_name", x_name}, {"x", x}, {"y", ys}};
 }
 
+nlohmann::json scalar_with_tolerance(double value, double tolerance) {
+  return {{"value", number_or_null(value)}, {"tolerance", tolerance}};
+}
+
+nlohmann::json ComputingPath::to_json() const {
+  nlohmann::json out = nlohmann::json::object();
+  const std::pair<const char*, const std::string*> fields[] = {{"engine", &engine},
+                                                               {"sampling", &sampling},
+                                                               {"aggregation", &aggregation},
+                                                               {"mass_law", &mass_law},
+                                                               {"standoff", &standoff}};
+  for (const auto& [key, value] : fields) {
+    if (!value->empty()) out[key] = *value;
+  }
+  if (!sources.empty()) out["sources"] = sources;
+  for (const auto& [key, value] : other) out["other"][key] = value;
+  return out;
+}
+
 nlohmann::json check(const std::string& name, bool passed, const std::string& detail) {
   return {{"name", name}, {"passed", passed}, {"detail", detail}};
 }
@@ -31,6 +50,8 @@ nlohmann::json result_document(const AgentInfo& info, const Measurement& measure
                              {"agent", {{"name", info.name}, {"version", info.version}}},
                              {"metrics", measurement.metrics},
                              {"checks", measurement.checks}};
+  const nlohmann::json path = measurement.computing_path.to_json();
+  if (!path.empty()) document["agent"]["computing_path"] = path;
   if (!measurement.variants.empty()) document["variants"] = measurement.variants;
   if (!measurement.notes.empty()) document["notes"] = measurement.notes;
   return document;

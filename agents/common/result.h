@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace proofline::agents {
@@ -27,6 +28,26 @@ nlohmann::json number_or_null(double value);
 nlohmann::json series(const std::string& x_name, const std::vector<double>& x,
                       const std::vector<double>& y);
 
+/// A scalar known to ±tolerance: {"value": number or null, "tolerance": tolerance}
+/// (agents/PROTOCOL.md §4, "Resolution"): a point located by a search that stops
+/// at a stated bracket, so that a rule decided inside it is "decided within resolution".
+nlohmann::json scalar_with_tolerance(double value, double tolerance);
+
+/// What an agent computes with (agents/PROTOCOL.md §4, "Computing path"): each field
+/// left empty is not declared. `sources` are repository paths of the files whose code
+/// produces the reported numbers; `other` names further choices (IK, refinement).
+struct ComputingPath {
+  std::string engine;
+  std::string sampling;
+  std::string aggregation;
+  std::string mass_law;
+  std::string standoff;
+  std::vector<std::string> sources;
+  std::vector<std::pair<std::string, std::string>> other;
+
+  nlohmann::json to_json() const;
+};
+
 /// A check {"name", "passed", "detail"}.
 nlohmann::json check(const std::string& name, bool passed, const std::string& detail);
 
@@ -36,6 +57,8 @@ struct Measurement {
   nlohmann::json variants = nlohmann::json::array();  ///< left out when empty
   nlohmann::json checks = nlohmann::json::array();
   nlohmann::json notes = nlohmann::json::object();  ///< left out when empty
+  /// agent.computing_path of the document; left out when nothing is declared.
+  ComputingPath computing_path;
 };
 
 /// The complete result document.

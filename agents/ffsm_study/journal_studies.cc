@@ -21,6 +21,37 @@ double median(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+// Ranks 1..n of `values`, ties given their average rank.
+std::vector<double> ranks(const std::vector<double>& values) {
+  std::vector<std::size_t> order(values.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  std::vector<double> rank(values.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j + 1 < order.size() && values[order[j + 1]] == values[order[i]]) ++j;
+    for (std::size_t k = i; k <= j; ++k) rank[order[k]] = 0.5 * static_cast<double>(i + j) + 1.0;
+    i = j + 1;
+  }
+  return rank;
+}
+
+// Spearman's rank correlation: Pearson's correlation of the ranks; NaN for fewer than
+// three points or a constant input.
+double rank_correlation(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size() || x.size() < 3) return kNan;
+  const std::vector<double> rx = ranks(x), ry = ranks(y);
+  const double mean = 0.5 * static_cast<double>(x.size() + 1);
+  double sxy = 0.0, sxx = 0.0, syy = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxy += (rx[i] - mean) * (ry[i] - mean);
+    sxx += (rx[i] - mean) * (rx[i] - mean);
+    syy += (ry[i] - mean) * (ry[i] - mean);
+  }
+  return sxx > 0.0 && syy > 0.0 ? sxy / std::sqrt(sxx * syy) : kNan;
+}
+
 double reach_factor(const JointAngles& q, const std::array<double, 2>& r) {
   return std::cos(q[1]) + r[0] * std::cos(q[1] + q[2]) + r[1] * std::sin(q[1] + q[2] + q[3]);
 }
@@ -77,13 +108,15 @@ Measurement neutral_cause(const Job& job, const SigmaAt& sigma,
   only3[2] = escape;
   only5[4] = escape;
   std::normal_distribution<double> kick(0.0, step);
-  std::vector<double> end, reset3, reset5;
+  std::vector<double> end, reset3, reset5, sin3, sin5;
   for (int w = 0; w < walks; ++w) {
     JointAngles q{};
     for (int k = 0; k < steps; ++k) {
       for (double& v : q) v += kick(generator);
     }
     end.push_back(sigma(q));
+    sin3.push_back(std::abs(std::sin(q[2])));
+    sin5.push_back(std::abs(std::sin(q[4])));
     JointAngles a = q, b = q;
     a[2] = 0.0;
     b[4] = 0.0;
@@ -99,6 +132,8 @@ Measurement neutral_cause(const Job& job, const SigmaAt& sigma,
   out.metrics["walk_sigma"] = number_or_null(median(end));
   out.metrics["walk_theta3_reset"] = number_or_null(median(reset3));
   out.metrics["walk_theta5_reset"] = number_or_null(median(reset5));
+  out.metrics["walk_rank_corr_theta3"] = number_or_null(rank_correlation(end, sin3));
+  out.metrics["walk_rank_corr_theta5"] = number_or_null(rank_correlation(end, sin5));
   out.notes["zero_families"] =
       reach ? "theta3 = 0, theta5 = 0, reach factor = 0 (" + std::to_string(reach_points) +
                   " solvable samples)"

@@ -16,6 +16,9 @@
 //                       (`walk_steps` steps, each joint + N(0, walk_step_rad))
 //   walk_theta3_reset   the same median with θ3 set back to 0 at the end
 //   walk_theta5_reset   the same median with θ5 set back to 0
+//   walk_rank_corr_theta3, walk_rank_corr_theta5   Spearman's rank correlation over the
+//                       walks of σ_min(J) at the walk's end with |sin θ3| (resp. |sin θ5|)
+//                       there: which factor's distance from zero governs the escape
 //   All random numbers from std::mt19937_64(seed).
 //
 // elbow-constant's determinant in the journal's angles (φ2,3,4 = −q2,3,4; φ1,5,6 = q1,5,6):

@@ -3,10 +3,12 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <stdexcept>
 
+#include "agents/common/computing_path.h"
 #include "agents/common/configurations.h"
 #include "agents/common/ffsm_path.h"
 #include "agents/common/leg_measurement.h"
@@ -126,6 +128,8 @@ Measurement determinant(const Job& job, const ffsm::Model& model) {
   return out;
 }
 
+constexpr double kFloorToleranceDeg = 1e-9;
+
 Measurement elbow(const Job& job, const ffsm::Model& model) {
   const ElbowGrid grid = elbow_grid(job);
   ffsm::ElbowStudyParameters parameters;
@@ -135,9 +139,13 @@ Measurement elbow(const Job& job, const ffsm::Model& model) {
   const ffsm::ElbowStudy sweep = ffsm::elbow_study(model, parameters);
   Measurement out;
   out.metrics["elbow_ratio"] = series("theta3_deg", grid.theta3_deg, sweep.ratio);
-  out.metrics["theta3_floor_deg"] = number_or_null(sweep.abs_theta3_floor / kDegree);
-  out.metrics["theta3_floor_positive_deg"] = number_or_null(sweep.theta3_floor_positive / kDegree);
-  out.metrics["theta3_floor_negative_deg"] = number_or_null(sweep.theta3_floor_negative / kDegree);
+  // studies.h bisects each crossing to 1e-12 rad (5.7e-11 deg); 1e-9 deg is stated.
+  out.metrics["theta3_floor_deg"] =
+      scalar_with_tolerance(sweep.abs_theta3_floor / kDegree, kFloorToleranceDeg);
+  out.metrics["theta3_floor_positive_deg"] =
+      scalar_with_tolerance(sweep.theta3_floor_positive / kDegree, kFloorToleranceDeg);
+  out.metrics["theta3_floor_negative_deg"] =
+      scalar_with_tolerance(sweep.theta3_floor_negative / kDegree, kFloorToleranceDeg);
   out.metrics["elbow_sigma_arm"] = series("theta3_deg", grid.theta3_deg, sweep.sigma_min_J);
   out.notes["computing_path"] =
       "src/ffsm elbow_study on the job's model; theta3_floor_deg = max(theta3 > 0, -theta3 < 0) "
@@ -145,8 +153,145 @@ Measurement elbow(const Job& job, const ffsm::Model& model) {
   return out;
 }
 
+// The α of the largest |sin θ3| on the fixed-standoff leg, refined from the claim's grid
+// (the grid is the starting point, not the answer): golden-section search on |sin θ3|(α)
+// in [α_{k−1}, α_{k+1}] around the grid argmax k until the bracket is narrower than
+// kPeakTolerance; each evaluation continues the IK branch along the grid points up to
+// α_{k−1} and then to α, so it stays on the branch the grid followed. A grid argmax at
+// an end of the grid is that end (the largest value on the closed range lies there).
+struct Peak {
+  double alpha = 0.0;
+  double abs_sin_theta3 = 0.0;
+  double bracket = 0.0;  ///< width of the final bracket (0 at an end of the grid)
+  int evaluations = 0;
+  bool interior = false;
+};
+
+constexpr double kPeakTolerance = 1e-7;
+// The tolerance reported with standoff_peak_alpha: ten times the final bracket, because
+// near a smooth maximum |sin θ3| differs from its peak by ~(α − α*)², so comparisons of
+// two values within ~1e-8 of α* are decided by rounding.
+constexpr double kPeakReportedTolerance = 1e-6;
+
+Peak refine_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family,
+                 const std::vector<double>& alphas, const JointAngles& q_ref, ffsm::IkMethod method,
+                 const LegMeasurement& leg) {
+  std::size_t k = alphas.size();
+  for (std::size_t i = 0; i < alphas.size(); ++i) {
+    if (std::isfinite(leg.abs_sin_theta3[i]) &&
+        (k == alphas.size() || leg.abs_sin_theta3[i] > leg.abs_sin_theta3[k])) {
+      k = i;
+    }
+  }
+  Peak peak;
+  if (k == alphas.size()) {
+    peak.alpha = peak.abs_sin_theta3 = std::numeric_limits<double>::quiet_NaN();
+    return peak;
+  }
+  peak.alpha = alphas[k];
+  peak.abs_sin_theta3 = leg.abs_sin_theta3[k];
+  if (k == 0 || k + 1 == alphas.size() || !std::is_sorted(alphas.begin(), alphas.end())) {
+    return peak;
+  }
+  const std::vector<double> prefix(alphas.begin(), alphas.begin() + static_cast<long>(k));
+  auto value = [&](double alpha) {
+    std::vector<double> path = prefix;
+    path.push_back(alpha);
+    ++peak.evaluations;
+    const LegMeasurement walk = ffsm_path::fixed_standoff(model, family, path, q_ref, method);
+    return walk.ok.back() ? walk.abs_sin_theta3.back() : -1.0;
+  };
+  const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
+  double a = alphas[k - 1], b = alphas[k + 1];
+  double c = b - ratio * (b - a), d = a + ratio * (b - a);
+  double fc = value(c), fd = value(d);
+  while (b - a > kPeakTolerance) {
+    if (fc >= fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - ratio * (b - a);
+      fc = value(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + ratio * (b - a);
+      fd = value(d);
+    }
+  }
+  const double best = fc >= fd ? c : d;
+  const double best_value = std::max(fc, fd);
+  if (best_value >= peak.abs_sin_theta3) {
+    peak.alpha = best;
+    peak.abs_sin_theta3 = best_value;
+  }
+  peak.bracket = b - a;
+  peak.interior = true;
+  return peak;
+}
+
+// σ_min(J) and σ_min(Γ) beyond the peak: at α* and at every grid α > α*, the IK branch
+// continued along the grid up to α_{k−1}, then α*, then the grid beyond it. Null series
+// when the peak is not interior (there is no "beyond the peak" on the grid's range).
+void add_beyond_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family,
+                     const std::vector<double>& alphas, const JointAngles& q_ref,
+                     ffsm::IkMethod method, const Peak& peak, nlohmann::json& metrics) {
+  if (!peak.interior) {
+    metrics["beyond_peak_sigma_arm"] = nullptr;
+    metrics["beyond_peak_sigma_gamma"] = nullptr;
+    return;
+  }
+  std::vector<double> path;
+  for (double alpha : alphas) {
+    if (alpha < peak.alpha) path.push_back(alpha);
+  }
+  const std::size_t first = path.size();
+  path.push_back(peak.alpha);
+  for (double alpha : alphas) {
+    if (alpha > peak.alpha) path.push_back(alpha);
+  }
+  const LegMeasurement walk = ffsm_path::fixed_standoff(model, family, path, q_ref, method);
+  const std::vector<double> x(walk.alpha.begin() + static_cast<long>(first), walk.alpha.end());
+  const std::vector<double> arm(walk.sigma_arm.begin() + static_cast<long>(first),
+                                walk.sigma_arm.end());
+  const std::vector<double> gamma(walk.sigma_gamma.begin() + static_cast<long>(first),
+                                  walk.sigma_gamma.end());
+  metrics["beyond_peak_sigma_arm"] = series("alpha", x, arm);
+  metrics["beyond_peak_sigma_gamma"] = series("alpha", x, gamma);
+}
+
+// One standoff of the overfold study: the leg's series, the refined peak, beyond it.
+struct OverfoldAt {
+  nlohmann::json metrics = nlohmann::json::object();
+  nlohmann::json peak_notes;
+  LegMeasurement leg;
+};
+
+OverfoldAt overfold_at(const ffsm::Model& model, const ffsm::ScalingFamily& family,
+                       const std::vector<double>& alphas, const JointAngles& q_ref,
+                       ffsm::IkMethod method) {
+  OverfoldAt out;
+  out.leg = ffsm_path::fixed_standoff(model, family, alphas, q_ref, method);
+  add_leg_metrics(out.metrics, out.leg, "standoff_");
+  const Peak peak = refine_peak(model, family, alphas, q_ref, method, out.leg);
+  out.metrics["standoff_peak_alpha"] =
+      peak.interior ? scalar_with_tolerance(peak.alpha, kPeakReportedTolerance)
+                    : number_or_null(peak.alpha);
+  out.metrics["standoff_peak_sin_theta3"] = number_or_null(peak.abs_sin_theta3);
+  add_beyond_peak(model, family, alphas, q_ref, method, peak, out.metrics);
+  out.peak_notes = {
+      {"method", peak.interior ? "golden-section search on |sin theta3|(alpha) in the grid "
+                                 "bracket around the grid argmax, IK continued along the grid"
+                               : "the grid argmax is an end of the grid: reported as is"},
+      {"tolerance_alpha", kPeakTolerance},
+      {"final_bracket", peak.bracket},
+      {"evaluations", peak.evaluations}};
+  return out;
+}
+
+// params.standoff, or with params.standoffs (a skeptic) one variant per standoff.
 Measurement overfold(const Job& job, const ffsm::Model& model) {
-  const JointAngles q_ref = job.standoff_param("standoff");
   const std::vector<double> alphas = job.positive_list_param("alpha");
   const std::string ik = job.string_param("ik", "closed-form");
   ffsm::IkMethod method;
@@ -164,15 +309,40 @@ Measurement overfold(const Job& job, const ffsm::Model& model) {
   family.mass_law = *ffsm::parse_mass_law(study_mass_law(job));
   family.options = ffsm_path::scale_options(job);
   method = ffsm_path::ik_for_model(model, method);
-  const LegMeasurement leg = ffsm_path::fixed_standoff(model, family, alphas, q_ref, method);
   Measurement out;
-  add_leg_metrics(out.metrics, leg, "standoff_");
+  bool all_ok = true;
+  JointAngles reference{};
+  if (job.has("standoffs")) {
+    const std::vector<JointAngles> standoffs = job.standoff_list_param("standoffs");
+    reference = standoffs[0];
+    nlohmann::json peaks = nlohmann::json::array();
+    for (std::size_t s = 0; s < standoffs.size(); ++s) {
+      const JointAngles& q = standoffs[s];
+      const OverfoldAt at = overfold_at(model, family, alphas, q, method);
+      all_ok = all_ok && at.leg.all_ok();
+      char label[128];
+      std::snprintf(label, sizeof label, "standoff %zu (q_ref %g %g %g %g %g %g)", s + 1, q[0],
+                    q[1], q[2], q[3], q[4], q[5]);
+      out.variants.push_back(
+          {{"label", label}, {"params", {{"standoff", {{"q_ref", q}}}}}, {"metrics", at.metrics}});
+      nlohmann::json detail = at.peak_notes;
+      detail["label"] = label;
+      peaks.push_back(detail);
+    }
+    out.notes["peak"] = peaks;
+  } else {
+    reference = job.standoff_param("standoff");
+    const OverfoldAt at = overfold_at(model, family, alphas, reference, method);
+    all_ok = at.leg.all_ok();
+    out.metrics = at.metrics;
+    out.notes["peak"] = at.peak_notes;
+    out.notes["fixed_standoff"] = leg_notes(at.leg);
+  }
   out.checks.push_back(ffsm_path::fidelity_check(
-      model, {family.mass_law}, check_configurations(q_ref, job.seed()), job.model_path()));
+      model, {family.mass_law}, check_configurations(reference, job.seed()), job.model_path()));
   out.notes["computing_path"] = "src/ffsm fixed_standoff_leg";
   out.notes["ik"] = ffsm_path::ik_method_name(method);
-  out.notes["fixed_standoff"] = leg_notes(leg);
-  if (!leg.all_ok()) out.notes["warning"] = "IK failed at some alpha: those points are null";
+  if (!all_ok) out.notes["warning"] = "IK failed at some alpha: those points are null";
   return out;
 }
 
@@ -256,10 +426,77 @@ Measurement elbow_constant(const Job& job, const ffsm::Model& model) {
   return out;
 }
 
-}  // namespace
+// What each study of this engine computes with (agents/PROTOCOL.md §4).
+ComputingPath computing_path(const Job& job, Study study) {
+  const std::string self = "agents/ffsm_study/study_ffsm.cc";
+  using ffsm::IkMethod;
+  switch (study) {
+    case Study::kNeutral:
+      return computing_path_of(job, "src/ffsm", "params.alpha x params.mass_laws at q = 0",
+                               "none: one value per alpha and law",
+                               ffsm_path::computing_sources(IkMethod::kClosedForm, {self}));
+    case Study::kDeterminant:
+      return computing_path_of(
+          job, "src/ffsm",
+          "params.samples configurations uniform in (-pi, pi]^6 per alpha (mt19937_64 of the "
+          "job's seed), |s3 s5| >= 0.05",
+          "least squares of det J/(s3 s5) on (c2, c23, s234), column-pivoted QR "
+          "(src/ffsm determinant_factors)",
+          ffsm_path::computing_sources(IkMethod::kClosedForm, {self, "src/ffsm/ur_dh.cc"}),
+          "linear (lengths alone decide det J)");
+    case Study::kElbow:
+    case Study::kElbowConstant: {
+      ComputingPath path = computing_path_of(
+          job, "src/ffsm",
+          "theta3 grid of params (deg), other joints at params.posture; floor crossings by "
+          "bracketing and bisection to 1e-12 rad on sigma_min(J) (src/ffsm elbow_study)",
+          study == Study::kElbow ? "none; floor = max over both sides"
+                                 : "none; floor = max over both sides; determinant in the "
+                                   "journal's angles by least squares (journal_studies.cc)",
+          ffsm_path::computing_sources(
+              IkMethod::kClosedForm,
+              study == Study::kElbow
+                  ? std::vector<std::string>{self}
+                  : std::vector<std::string>{self, "agents/ffsm_study/journal_studies.cc"}),
+          "not used (the job's model, alpha = 1)");
+      path.standoff = "params.posture";
+      return path;
+    }
+    case Study::kOverfold: {
+      ComputingPath path = computing_path_of(
+          job, "src/ffsm",
+          "params.alpha grid; the peak refined from the grid argmax by golden-section search "
+          "to a bracket of 1e-7 (reported tolerance 1e-6)",
+          "none: one value per alpha; beyond the peak: alpha* and the grid beyond it",
+          ffsm_path::computing_sources(job.string_param("ik", "closed-form") == "numerical"
+                                           ? IkMethod::kNumerical
+                                           : IkMethod::kClosedForm,
+                                       {self}));
+      path.other = {{"ik", job.string_param("ik", "closed-form")}};
+      return path;
+    }
+    case Study::kGrid:
+      return computing_path_of(
+          job, "src/ffsm",
+          "params.alpha over mass laws x base masses x standoffs x legs (agents/ffsm_study/"
+          "grid.cc)",
+          "min and max over the grid per alpha (grid.cc); star_net_gain the minimum ratio",
+          ffsm_path::computing_sources(IkMethod::kAuto, {self, "agents/ffsm_study/grid.cc"}),
+          "linear");
+    case Study::kNeutralCause:
+      return computing_path_of(
+          job, "src/ffsm",
+          "random configurations of each zero family and off it, random walks from q = 0 "
+          "(mt19937_64 of the job's seed)",
+          "max, min, medians and rank correlations (agents/ffsm_study/journal_studies.cc)",
+          ffsm_path::computing_sources(IkMethod::kClosedForm,
+                                       {self, "agents/ffsm_study/journal_studies.cc"}),
+          "not used (the job's model, alpha = 1)");
+  }
+  return {};
+}
 
-Measurement measure_ffsm(const Job& job, Study study) {
-  const ffsm::Model model = ffsm_path::load_job_model(job);
+Measurement measure_study(const Job& job, Study study, const ffsm::Model& model) {
   switch (study) {
     case Study::kNeutral:
       return neutral(job, model);
@@ -277,6 +514,15 @@ Measurement measure_ffsm(const Job& job, Study study) {
       return elbow_constant(job, model);
   }
   return {};
+}
+
+}  // namespace
+
+Measurement measure_ffsm(const Job& job, Study study) {
+  const ffsm::Model model = ffsm_path::load_job_model(job);
+  Measurement out = measure_study(job, study, model);
+  out.computing_path = computing_path(job, study);
+  return out;
 }
 
 }  // namespace proofline::agents::study

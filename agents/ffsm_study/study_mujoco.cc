@@ -12,12 +12,14 @@
 #include <optional>
 #include <random>
 
+#include "agents/common/computing_path.h"
 #include "agents/common/configurations.h"
 #include "agents/common/leg_measurement.h"
 #include "agents/common/mujoco_fidelity.h"
 #include "agents/common/mujoco_free_floating.h"
 #include "agents/common/mujoco_legs.h"
 #include "agents/common/mujoco_scaled_model.h"
+#include "agents/common/mujoco_sources.h"
 #include "agents/ffsm_study/grid.h"
 #include "agents/ffsm_study/journal_studies.h"
 #include "agents/ffsm_study/study.h"
@@ -197,15 +199,143 @@ Measurement elbow(const Job& job) {
   const double negative = floor_crossing(live.arm, grid.posture, grid.floor, -1.0);
   Measurement out;
   out.metrics["elbow_ratio"] = series("theta3_deg", grid.theta3_deg, ratio);
-  out.metrics["theta3_floor_deg"] = number_or_null(std::max(positive, -negative) / kDegree);
-  out.metrics["theta3_floor_positive_deg"] = number_or_null(positive / kDegree);
-  out.metrics["theta3_floor_negative_deg"] = number_or_null(negative / kDegree);
+  // Each crossing bisected to 1e-12 rad (5.7e-11 deg); 1e-9 deg is stated.
+  constexpr double kFloorToleranceDeg = 1e-9;
+  out.metrics["theta3_floor_deg"] =
+      scalar_with_tolerance(std::max(positive, -negative) / kDegree, kFloorToleranceDeg);
+  out.metrics["theta3_floor_positive_deg"] =
+      scalar_with_tolerance(positive / kDegree, kFloorToleranceDeg);
+  out.metrics["theta3_floor_negative_deg"] =
+      scalar_with_tolerance(negative / kDegree, kFloorToleranceDeg);
   out.metrics["elbow_sigma_arm"] = series("theta3_deg", grid.theta3_deg, sigma);
   out.notes["computing_path"] =
       "MuJoCo Jacobians (mj_jacSite) on the job's model, Eigen JacobiSVD; theta3_floor_deg = "
       "max(theta3 > 0, -theta3 < 0) where sigma_min(J) first reaches the floor outward from 0 "
       "(0.25 deg bracketing, bisection)";
   return out;
+}
+
+// The α of the largest |sin θ3| on the fixed-standoff leg, found without the claim's
+// grid: continuation along the IK branch from α = 1 to the grid's last α in steps of
+// kWalkStep (each solve seeded with the previous solution), then, around the walk's
+// argmax, bisection on the sign of the slope of |sin θ3|(α) (central difference of
+// ±kSlopeStep, both solves seeded from the walk) until the bracket is narrower than
+// kPeakTolerance. An argmax at an end of the walk is that end.
+struct Peak {
+  double alpha = kNan;
+  double abs_sin_theta3 = kNan;
+  double bracket = 0.0;
+  int solves = 0;
+  bool interior = false;
+  JointAngles q{};  ///< the IK solution at alpha
+};
+
+constexpr double kWalkStep = 0.01;
+constexpr double kSlopeStep = 1e-5;
+constexpr double kPeakTolerance = 1e-7;
+// Reported with standoff_peak_alpha: ten times the final bracket (the slope's sign is
+// decided by rounding within ~1e-10 of α*, and the two IK solves by 1e-12 each).
+constexpr double kPeakReportedTolerance = 1e-6;
+
+Peak continuation_peak(MujocoFamily& family, const CameraPose& target, const JointAngles& q_ref,
+                       double alpha_end) {
+  Peak peak;
+  MujocoArm& unscaled = family.at(1.0);
+  DlsResult solved = solve_camera_pose(unscaled, target, q_ref);
+  ++peak.solves;
+  std::vector<double> walk_alpha{1.0}, walk_value;
+  std::vector<JointAngles> walk_q{solved.q};
+  walk_value.push_back(solved.converged ? std::abs(std::sin(solved.q[2])) : kNan);
+  const int steps = std::max(1, static_cast<int>(std::ceil((alpha_end - 1.0) / kWalkStep)));
+  for (int i = 1; i <= steps && solved.converged; ++i) {
+    const double alpha = 1.0 + (alpha_end - 1.0) * i / steps;
+    solved = solve_camera_pose(family.at(alpha), target, walk_q.back());
+    ++peak.solves;
+    walk_alpha.push_back(alpha);
+    walk_q.push_back(solved.q);
+    walk_value.push_back(solved.converged ? std::abs(std::sin(solved.q[2])) : kNan);
+  }
+  std::size_t k = walk_value.size();
+  for (std::size_t i = 0; i < walk_value.size(); ++i) {
+    if (std::isfinite(walk_value[i]) && (k == walk_value.size() || walk_value[i] > walk_value[k])) {
+      k = i;
+    }
+  }
+  if (k == walk_value.size()) return peak;
+  peak.alpha = walk_alpha[k];
+  peak.abs_sin_theta3 = walk_value[k];
+  if (k == 0 || k + 1 == walk_value.size() || !std::isfinite(walk_value[k + 1])) return peak;
+  // The solve at α seeded from the walk's point before the bracket (a step of ≤ 0.02).
+  const JointAngles seed = walk_q[k - 1];
+  JointAngles last_q{};
+  auto abs_sin_at = [&](double alpha, bool& ok) {
+    MujocoArm& arm = family.at(alpha);
+    const DlsResult result = solve_camera_pose(arm, target, seed);
+    ++peak.solves;
+    ok = ok && result.converged;
+    last_q = result.q;
+    return std::abs(std::sin(result.q[2]));
+  };
+  double low = walk_alpha[k - 1], high = walk_alpha[k + 1];
+  bool ok = true;
+  while (high - low > kPeakTolerance && ok) {
+    const double middle = 0.5 * (low + high);
+    const double slope = abs_sin_at(middle + kSlopeStep, ok) - abs_sin_at(middle - kSlopeStep, ok);
+    (slope > 0.0 ? low : high) = middle;
+  }
+  if (!ok) return peak;  // an IK failure inside the bracket: the walk's argmax stands
+  const double alpha = 0.5 * (low + high);
+  bool value_ok = true;
+  const double value = abs_sin_at(alpha, value_ok);
+  if (value_ok) {
+    peak.alpha = alpha;
+    peak.abs_sin_theta3 = value;
+    peak.q = last_q;
+    peak.bracket = high - low;
+    peak.interior = true;
+  }
+  return peak;
+}
+
+// σ_min(J) and σ_min(Γ) at α* and at every grid α > α*, continuing the IK branch from
+// the peak's solution in steps of at most kWalkStep. Null series when the peak is not
+// interior; null points where the IK failed.
+void add_beyond_peak(MujocoFamily& family, const CameraPose& target,
+                     const std::vector<double>& alphas, const Peak& peak, nlohmann::json& metrics) {
+  if (!peak.interior) {
+    metrics["beyond_peak_sigma_arm"] = nullptr;
+    metrics["beyond_peak_sigma_gamma"] = nullptr;
+    return;
+  }
+  std::vector<double> x{peak.alpha}, arm_sigma, gamma_sigma;
+  const ArmQuantities at_peak = family.at(peak.alpha).evaluate(peak.q);
+  arm_sigma.push_back(at_peak.sigma_min_J);
+  gamma_sigma.push_back(at_peak.sigma_min_gamma);
+  std::vector<double> goals;
+  for (double alpha : alphas) {
+    if (alpha > peak.alpha) goals.push_back(alpha);
+  }
+  std::sort(goals.begin(), goals.end());
+  double current = peak.alpha;
+  JointAngles seed = peak.q;
+  bool ok = true;
+  for (double goal : goals) {
+    const int steps = std::max(1, static_cast<int>(std::ceil((goal - current) / kWalkStep)));
+    DlsResult result;
+    for (int k = 1; k <= steps; ++k) {
+      const double alpha = k == steps ? goal : current + (goal - current) * k / steps;
+      result = solve_camera_pose(family.at(alpha), target, seed);
+      seed = result.q;
+      ok = ok && result.converged;
+    }
+    const ArmQuantities q = family.at(goal).evaluate(result.q);
+    x.push_back(goal);
+    arm_sigma.push_back(ok ? q.sigma_min_J : kNan);
+    gamma_sigma.push_back(ok ? q.sigma_min_gamma : kNan);
+    current = goal;
+  }
+  metrics["beyond_peak_sigma_arm"] = series("alpha", x, arm_sigma);
+  metrics["beyond_peak_sigma_gamma"] = series("alpha", x, gamma_sigma);
 }
 
 Measurement overfold(const Job& job) {
@@ -216,6 +346,11 @@ Measurement overfold(const Job& job) {
                    "\"mujoco\" (its IK is its own damped least squares), found \"" +
                        ik + "\"");
   }
+  if (job.has("standoffs")) {
+    job.fail_param("standoffs",
+                   "expected no list of standoffs with engine \"mujoco\" (the overfold study's "
+                   "variants per standoff run on engine \"ffsm\"), found one");
+  }
   const JointAngles q_ref = job.standoff_param("standoff");
   const std::vector<double> alphas = job.positive_list_param("alpha");
   LiveModel live(job);
@@ -224,10 +359,25 @@ Measurement overfold(const Job& job) {
   const LegMeasurement leg = fixed_standoff_leg(family, alphas, target, q_ref);
   Measurement out;
   add_leg_metrics(out.metrics, leg, "standoff_");
+  const Peak peak =
+      continuation_peak(family, target, q_ref, *std::max_element(alphas.begin(), alphas.end()));
+  out.metrics["standoff_peak_alpha"] =
+      peak.interior ? scalar_with_tolerance(peak.alpha, kPeakReportedTolerance)
+                    : number_or_null(peak.alpha);
+  out.metrics["standoff_peak_sin_theta3"] = number_or_null(peak.abs_sin_theta3);
+  add_beyond_peak(family, target, alphas, peak, out.metrics);
   out.checks.push_back(writer_check(live, family, q_ref, job));
   out.notes["computing_path"] =
       "MuJoCo Jacobians on the self-written scaled MJCF, own damped least squares IK with "
       "branch continuation";
+  out.notes["peak"] = {
+      {"method", peak.interior ? "continuation along the IK branch from alpha = 1 (step 0.01, "
+                                 "independent of the claim's grid), then bisection on the sign "
+                                 "of the central-difference slope of |sin theta3|(alpha)"
+                               : "the continuation's argmax is an end of its walk: reported as is"},
+      {"tolerance_alpha", kPeakTolerance},
+      {"final_bracket", peak.bracket},
+      {"ik_solves", peak.solves}};
   out.notes["fixed_standoff"] = leg_notes(leg);
   if (!leg.all_ok()) out.notes["warning"] = "IK failed at some alpha: those points are null";
   return out;
@@ -320,9 +470,70 @@ Measurement elbow_constant_mujoco(const Job& job) {
   return out;
 }
 
-}  // namespace
+// What each study of this engine computes with (agents/PROTOCOL.md §4).
+ComputingPath computing_path(const Job& job, Study study) {
+  const std::string self = "agents/ffsm_study/study_mujoco.cc";
+  const std::string engine = "MuJoCo (mj_jacSite, mj_jacSubtreeCom; Eigen JacobiSVD)";
+  switch (study) {
+    case Study::kNeutral:
+      return computing_path_of(job, engine, "params.alpha x params.mass_laws at q = 0",
+                               "none: one value per alpha and law", computing_sources({self}));
+    case Study::kDeterminant:
+      return computing_path_of(
+          job, engine,
+          "params.samples configurations uniform in (-pi, pi]^6 per alpha (mt19937_64 of the "
+          "job's seed), |s3 s5| >= 0.05",
+          "least squares of det J/(s3 s5) on (c2, c23, s234) by Eigen JacobiSVD",
+          computing_sources({self}), "linear (lengths alone decide det J)");
+    case Study::kElbow:
+    case Study::kElbowConstant: {
+      ComputingPath path = computing_path_of(
+          job, engine,
+          "theta3 grid of params (deg), other joints at params.posture; floor crossings by "
+          "0.25 deg bracketing and bisection to 1e-12 rad on sigma_min(J)",
+          study == Study::kElbow ? "none; floor = max over both sides"
+                                 : "none; floor = max over both sides; determinant in the "
+                                   "journal's angles by least squares (journal_studies.cc)",
+          study == Study::kElbow
+              ? computing_sources({self})
+              : computing_sources({self, "agents/ffsm_study/journal_studies.cc"}),
+          "not used (the job's model, alpha = 1)");
+      path.standoff = "params.posture";
+      return path;
+    }
+    case Study::kOverfold: {
+      ComputingPath path = computing_path_of(
+          job, engine,
+          "params.alpha grid for the series; the peak by its own continuation from alpha = 1 in "
+          "steps of 0.01 and bisection on the slope's sign to a bracket of 1e-7 (reported "
+          "tolerance 1e-6), independent of the grid",
+          "none: one value per alpha; beyond the peak: alpha* and the grid beyond it",
+          computing_sources({self, "agents/common/mujoco_ik.cc"}));
+      path.other = {{"ik", "own damped least squares on MuJoCo's J, branch continuation"}};
+      return path;
+    }
+    case Study::kGrid:
+      return computing_path_of(
+          job, engine,
+          "params.alpha over mass laws x base masses x standoffs x legs (agents/ffsm_study/"
+          "grid.cc); J* checked by simulation",
+          "min and max over the grid per alpha (grid.cc); star_net_gain the minimum ratio",
+          computing_sources({self, "agents/ffsm_study/grid.cc", "agents/common/mujoco_ik.cc",
+                             "agents/common/mujoco_free_floating.cc"}),
+          "linear");
+    case Study::kNeutralCause:
+      return computing_path_of(
+          job, engine,
+          "random configurations of each zero family and off it, random walks from q = 0 "
+          "(mt19937_64 of the job's seed)",
+          "max, min, medians and rank correlations (agents/ffsm_study/journal_studies.cc)",
+          computing_sources({self, "agents/ffsm_study/journal_studies.cc"}),
+          "not used (the job's model, alpha = 1)");
+  }
+  return {};
+}
 
-Measurement measure_mujoco(const Job& job, Study study) {
+Measurement measure_study(const Job& job, Study study) {
   switch (study) {
     case Study::kNeutral:
       return neutral(job);
@@ -340,6 +551,14 @@ Measurement measure_mujoco(const Job& job, Study study) {
       return elbow_constant_mujoco(job);
   }
   return {};
+}
+
+}  // namespace
+
+Measurement measure_mujoco(const Job& job, Study study) {
+  Measurement out = measure_study(job, study);
+  out.computing_path = computing_path(job, study);
+  return out;
 }
 
 }  // namespace proofline::agents::study

@@ -15,3 +15,7 @@ proofline_test(study_any_model_test SOURCES study_any_model_test.cc agent_runner
                LIBS proofline_orchestrator proofline_agent_mujoco)
 add_dependencies(study_any_model_test proofline rebuild-linear rebuild-cubic rebuild-mujoco
                  skeptic-mass-scaling skeptic-standoff skeptic-mechanism ffsm-study)
+# Points on a continuous axis refined off the grid by both ffsm-study engines.
+proofline_test(agents_continuous_metrics_test SOURCES continuous_metrics_test.cc agent_runner.cc
+               LIBS proofline_orchestrator)
+add_dependencies(agents_continuous_metrics_test ffsm-study)

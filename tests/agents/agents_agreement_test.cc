@@ -106,7 +106,10 @@ TEST(StudyEngines, ElbowStudyAndFloorAgree) {
   const nlohmann::json& b = mujoco.document.at("metrics");
   expect_series_near(a, b, "elbow_ratio", 1e-9);
   // Both root finders stop at 1e-12 rad.
-  EXPECT_NEAR(a.at("theta3_floor_deg").get<double>(), b.at("theta3_floor_deg").get<double>(), 1e-8);
+  // A located point carries its tolerance: {"value", "tolerance"} (agents/PROTOCOL.md §4).
+  EXPECT_NEAR(a.at("theta3_floor_deg").at("value").get<double>(),
+              b.at("theta3_floor_deg").at("value").get<double>(), 1e-8);
+  EXPECT_LE(a.at("theta3_floor_deg").at("tolerance").get<double>(), 1e-8);
 }
 
 TEST(StudyEngines, OverfoldAgreesAcrossNumericalClosedFormAndMujoco) {
