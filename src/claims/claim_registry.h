@@ -69,7 +69,9 @@ class ClaimRegistry {
   /// hash is refused with InputError pointing to `proofline amend FILE --reason TEXT`,
   /// and then nothing is appended. Concurrent registrations of one id are decided
   /// by the ledger's schema (one version 1 per id): the loser re-reads and is
-  /// refused, or told "unchanged", exactly as if it had come second.
+  /// refused, or told "unchanged", exactly as if it had come second. Each new
+  /// claim's explained_by must name claims registered before or in this batch, and
+  /// close no cycle (explained_by.h); otherwise InputError and nothing is appended.
   std::vector<RegisterResult> register_claims(const std::vector<Claim>& claims);
 
   /// Appends the next version of a registered claim with a non-empty reason, with its
@@ -77,7 +79,8 @@ class ClaimRegistry {
   /// version, agent identities included, appends nothing ("unchanged"); the same
   /// document with a moved or changed agent (or one whose identity was never
   /// recorded) is a new version that re-records them.
-  /// Throws InputError for an unregistered claim or an empty reason. Concurrent
+  /// Throws InputError for an unregistered claim, an empty reason, or an explained_by
+  /// naming an unregistered claim or closing a cycle (explained_by.h). Concurrent
   /// amendments get consecutive versions (the schema refuses a duplicate or a gap).
   RegisterResult amend_claim(const Claim& claim, const std::string& reason);
 

@@ -5,6 +5,12 @@
 // into it. register and amend refuse an explained_by that names an unregistered
 // claim or closes a cycle (a mechanism cannot be explained, in the end, by the claim
 // it explains).
+//
+// The check reads the ledger, then the registry appends: two concurrent amendments of
+// two different claims, each naming the other, can each pass it and together form a
+// cycle (the ledger's schema orders versions of one id, not the graph across ids).
+// Nothing depends on the graph being acyclic for correctness: the synthesis shows
+// each named claim's status without following explained_by any further.
 
 #include <map>
 #include <string>

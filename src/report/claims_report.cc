@@ -381,6 +381,7 @@ class Writer {
         heading = true;
       }
       out_ << "#### " << markdown_text(job_label(job)) << "\n\n";
+      if (const std::string note = resolution_note(metrics); !note.empty()) out_ << note << "\n\n";
       if (!scalars.empty()) {
         for (std::size_t i = 0; i < scalars.size(); ++i) {
           out_ << (i ? ", " : "") << markdown_text(scalars[i].first) << " = " << scalars[i].second;

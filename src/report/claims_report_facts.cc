@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "src/report/claims_report.h"
+#include "src/report/explanation.h"
 #include "src/report/independence.h"
 
 namespace proofline::report {
@@ -133,6 +134,29 @@ std::string independence_section(const ClaimStatus& status) {
     out << "**Warning**: " << markdown_text(warning) << ".\n\n";
   }
   return out.str();
+}
+
+std::string resolution_note(const nlohmann::json& metrics) {
+  if (!metrics.is_object()) return "";
+  auto number = [](const nlohmann::json& value) {
+    return value.is_number() ? plain_number(value.get<double>()) : std::string("—");
+  };
+  std::string parts;
+  for (const auto& [name, value] : metrics.items()) {
+    if (!value.is_object()) continue;
+    std::string part;
+    if (value.contains("tolerance")) {
+      part = markdown_text(name) + " ± " + number(value["tolerance"]);
+    } else if (value.contains("resolution") && value["resolution"].is_object()) {
+      const nlohmann::json& r = value["resolution"];
+      part = markdown_text(name) + ":";
+      if (r.contains("x")) part += " x ± " + number(r["x"]);
+      if (r.contains("y"))
+        part += std::string(r.contains("x") ? "," : "") + " y ± " + number(r["y"]);
+    }
+    if (!part.empty()) parts += (parts.empty() ? "" : "; ") + part;
+  }
+  return parts.empty() ? "" : "Stated resolution: " + parts + ".";
 }
 
 }  // namespace proofline::report

@@ -5,6 +5,7 @@
 // independence of its rebuilds, and the verdicts decided within resolution.
 // Each function returns Markdown with every claim-supplied text escaped.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -28,5 +29,10 @@ std::string prior_knowledge_section(const ClaimStatus& status);
 /// compared aspect, and the warning for a pair that shares everything but a label.
 /// "" when fewer than two rebuilds have a verdict.
 std::string independence_section(const ClaimStatus& status);
+
+/// "Stated resolution: peak ± 0.0001; s: x ± 0.05, y ± 1e-09.", naming each metric of
+/// `metrics` (a verdict record's, as reported) that states a tolerance or resolution;
+/// "" when none does.
+std::string resolution_note(const nlohmann::json& metrics);
 
 }  // namespace proofline::report

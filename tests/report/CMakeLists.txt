@@ -6,5 +6,5 @@ endforeach()
 # What is shown beside a verdict (mechanism, prior knowledge, independence, resolution),
 # through the real program and shell agents.
 proofline_test(verdict_context_process_test SOURCES verdict_context_process_test.cc
-               LIBS nlohmann_json::nlohmann_json)
+               LIBS nlohmann_json::nlohmann_json proofline_common)
 add_dependencies(verdict_context_process_test proofline)

@@ -265,5 +265,20 @@ TEST(ClaimsReport, AMalformedStoredReportSectionIsAnErrorNotTheGenericPlots) {
   EXPECT_NE(markdown.find("typed title"), std::string::npos) << markdown;
 }
 
+TEST(ClaimsReport, StatedTolerancesAndResolutionsAreShownWithTheMeasurements) {
+  ReportInput input = sample_input("c", "T", "S");
+  nlohmann::json& metrics = input.statuses[0].jobs[0].verdict->record.metrics;
+  metrics["peak"] = {{"value", 1.3}, {"tolerance", 1e-4}};
+  metrics["sigma_arm"]["resolution"] = {{"x", 0.05}, {"y", 1e-9}};
+  const std::string markdown = render_claims_report(input).markdown;
+  EXPECT_NE(markdown.find("Stated resolution: peak ± 0.0001; sigma\\_arm: x ± 0.05, y ± 1e-09."),
+            std::string::npos)
+      << markdown;
+  EXPECT_NE(markdown.find("peak = 1.3 ± 0.0001"), std::string::npos);
+  // The other rebuild states none: no line for it.
+  EXPECT_EQ(markdown.find("Stated resolution", markdown.find("#### rebuilds\\[1\\]")),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace proofline::report

@@ -63,17 +63,21 @@ class VerdictContextTest : public ::testing::Test {
   json status_of(const std::string& id) {
     const ShellOutcome status = proofline("status --json");
     EXPECT_EQ(status.status, 0) << status.err;
-    for (const json& claim : json::parse(status.out)["claims"]) {
+    const json all = json::parse(status.out);  // outlives the loop over its claims
+    for (const json& claim : all["claims"]) {
       if (claim["id"] == id) return claim;
     }
     ADD_FAILURE() << id << " not in " << status.out;
     return json();
   }
 
+  // Exit 2 and one line (besides the notice of a signing key made for a new ledger).
   static void expect_one_line_refusal(const ShellOutcome& run, const std::string& expected) {
     EXPECT_EQ(run.status, 2) << run.out << run.err;
-    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
-    EXPECT_NE(run.err.find(expected), std::string::npos) << run.err;
+    std::string err = run.err;
+    if (err.rfind("proofline: new signing key ", 0) == 0) err.erase(0, err.find('\n') + 1);
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << run.err;
+    EXPECT_NE(err.find(expected), std::string::npos) << run.err;
   }
 
   ScratchDirectory dir_{"verdict-context"};
