@@ -62,7 +62,11 @@ class Validator {
       report::read_report_section(*report, claim.metrics);
     }
     claim.rule = read_rule(root.at("rule"), claim.metrics);
+    // Compiled first: a misspelt metric is an unknown name, not a rule without one.
     const rules::Rule rule = compile_rule(claim.rule, claim.metrics);
+    require_metric(claim.rule, claim.rule.confirmed, root.at("rule").at("confirmed"),
+                   claim.metrics);
+    require_metric(claim.rule, claim.rule.broken, root.at("rule").at("broken"), claim.metrics);
     std::map<int, rules::Condition> refutes_if;
     claim.rebuilds = read_roster(root.at("rebuilds"), Role::kRebuild, rule, &refutes_if);
     claim.skeptics = read_roster(root.at("skeptics"), Role::kSkeptic, rule, &refutes_if);
@@ -268,8 +272,6 @@ class Validator {
     }
     rule.confirmed = required_text(value, "confirmed");
     rule.broken = required_text(value, "broken");
-    require_metric(rule, rule.confirmed, value.at("confirmed"), metrics);
-    require_metric(rule, rule.broken, value.at("broken"), metrics);
     return rule;
   }
 

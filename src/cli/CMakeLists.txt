@@ -40,6 +40,7 @@ add_executable(proofline
   proofline/cmd_verify.cc
   proofline/cmd_witness.cc
   proofline/ledger_access.cc
+  proofline/ledger_location.cc
   proofline/main.cc
   proofline/run_flags.cc
 )

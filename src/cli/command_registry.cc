@@ -10,6 +10,8 @@
 #include <map>
 
 #include "src/common/input_error.h"
+#include "src/common/nearest_word.h"
+#include "src/common/terminal_text.h"
 
 namespace proofline::cli {
 namespace {
@@ -53,7 +55,18 @@ struct UnknownWord {
   const CLI::App* parent = nullptr;
   std::string path;
   std::string word;
+  // The first option no command on the way knows, and the command it was typed under.
+  std::string option;
+  const CLI::App* option_command = nullptr;
+  std::string option_path;
 };
+
+const CLI::Option* find_option(const CLI::App* command, const std::string& name) {
+  for (; command != nullptr; command = command->get_parent()) {
+    if (const CLI::Option* option = command->get_option_no_throw(name)) return option;
+  }
+  return nullptr;
+}
 
 UnknownWord find_unknown_word(const CLI::App& app, int argc, char** argv) {
   UnknownWord found;
@@ -62,13 +75,19 @@ UnknownWord find_unknown_word(const CLI::App& app, int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg == "--") break;
     if (!arg.empty() && arg[0] == '-') {
+      const std::string name = arg.substr(0, arg.find('='));
+      const CLI::Option* option = find_option(current, name);
+      if (!option && found.option.empty() && name.size() > 1) {
+        found.option = name;
+        found.option_command = current;
+        found.option_path = found.path;
+      }
       if (arg.find('=') != std::string::npos) continue;
-      const CLI::Option* option = current->get_option_no_throw(arg);
       if (option && option->get_type_size() != 0) ++i;  // skip its value
       continue;
     }
     const std::vector<const CLI::App*> commands = subcommands_of(*current);
-    if (commands.empty()) break;
+    if (commands.empty()) continue;  // an argument; options may still follow
     const CLI::App* next = nullptr;
     for (const CLI::App* command : commands) {
       if (command->check_name(arg)) next = command;
@@ -82,37 +101,25 @@ UnknownWord find_unknown_word(const CLI::App& app, int argc, char** argv) {
     current = next;
   }
   found.path.clear();
+  found.parent = nullptr;
   return found;
-}
-
-int levenshtein(const std::string& a, const std::string& b) {
-  std::vector<int> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    int diagonal = row[0];
-    row[0] = static_cast<int>(i);
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const int above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
 }
 
 }  // namespace
 
-std::string nearest_command(const CLI::App& app, const std::string& word) {
-  std::string best;
-  int best_distance = std::max<int>(2, static_cast<int>(word.size()) / 3) + 1;
-  for (const CLI::App* command : subcommands_of(app)) {
-    const int distance = levenshtein(word, command->get_name());
-    if (distance < best_distance) {
-      best_distance = distance;
-      best = command->get_name();
-    }
+std::vector<std::string> option_names(const CLI::App& command) {
+  std::vector<std::string> names;
+  for (const CLI::Option* option : command.get_options()) {
+    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
+    for (const std::string& name : option->get_snames()) names.push_back("-" + name);
   }
-  return best;
+  return names;
+}
+
+std::string nearest_command(const CLI::App& app, const std::string& word) {
+  std::vector<std::string> names;
+  for (const CLI::App* command : subcommands_of(app)) names.push_back(command->get_name());
+  return nearest_word(word, names);
 }
 
 int run_program(CLI::App& app, int argc, char** argv, const ConvertError& convert) {
@@ -121,7 +128,7 @@ int run_program(CLI::App& app, int argc, char** argv, const ConvertError& conver
   if (!unknown.word.empty()) {
     const std::string nearest = nearest_command(*unknown.parent, unknown.word);
     const std::string where = unknown.path.empty() ? program : program + " " + unknown.path;
-    std::cerr << where << ": unknown command '" << unknown.word << "'"
+    std::cerr << where << ": unknown command '" << visible_text(unknown.word) << "'"
               << (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") << " (see " << where
               << " --help)\n";
     return kExitBadInput;
@@ -140,19 +147,31 @@ int run_program(CLI::App& app, int argc, char** argv, const ConvertError& conver
     return app.exit(help);
   } catch (const CLI::CallForVersion& version) {
     return app.exit(version);
+  } catch (const CLI::ExtrasError& error) {
+    // An option no command knows: name it, with the nearest one the command has.
+    if (!unknown.option.empty()) {
+      const std::string where =
+          unknown.option_path.empty() ? program : program + " " + unknown.option_path;
+      std::cerr << where << ": unknown option '" << visible_text(unknown.option) << "'"
+                << did_you_mean(unknown.option, option_names(*unknown.option_command)) << " (see "
+                << where << " --help)\n";
+      return kExitBadInput;
+    }
+    std::cerr << program << ": " << visible_text(error.what()) << " (see --help)\n";
+    return kExitBadInput;
   } catch (const CLI::ParseError& error) {
-    std::cerr << program << ": " << error.what() << " (see --help)\n";
+    std::cerr << program << ": " << visible_text(error.what()) << " (see --help)\n";
     return kExitBadInput;
   } catch (const InputError& error) {
-    std::cerr << program << ": " << error.what() << "\n";
+    std::cerr << program << ": " << visible_text(error.what()) << "\n";
     return kExitBadInput;
   } catch (const EnvironmentError& error) {
-    std::cerr << program << ": " << error.what() << "\n";
+    std::cerr << program << ": " << visible_text(error.what()) << "\n";
     return kExitEnvironment;
   } catch (const Exit& exit) {
     return exit.status;
   } catch (const std::exception& error) {
-    std::cerr << program << ": internal error: " << error.what() << "\n";
+    std::cerr << program << ": internal error: " << visible_text(error.what()) << "\n";
     return kExitInternal;
   }
 }
@@ -165,8 +184,11 @@ CLI::App* add_command_group(CLI::App& app, const std::string& name,
 }
 
 void add_ledger_option(CLI::App& command, std::string* path) {
-  command.add_option("--ledger", *path,
-                     "Ledger file (default: $PROOFLINE_LEDGER, else proofline.db)");
+  command
+      .add_option("--ledger", *path,
+                  "Ledger file (default: the global --ledger, $PROOFLINE_LEDGER, else the nearest "
+                  "proofline.db here or above)")
+      ->type_name("FILE");
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
@@ -178,12 +200,14 @@ void add_version_flag(CLI::App& app, const std::string& commit, int protocol) {
                        "Print the version, the commit built from and the protocol version");
 }
 
-void add_global_ledger_option(CLI::App& app) {
-  app.add_option_function<std::string>(
-         "--ledger", [](const std::string& path) { ::setenv("PROOFLINE_LEDGER", path.c_str(), 1); },
-         "Ledger file for the command (default: $PROOFLINE_LEDGER, else proofline.db)")
+void add_global_ledger_option(CLI::App& app, std::string* path) {
+  app.add_option("--ledger", *path,
+                 "Ledger file for the command (default: $PROOFLINE_LEDGER, else the nearest "
+                 "proofline.db here or above)")
       ->type_name("FILE");
 }
+
+std::string program_version() { return PROOFLINE_VERSION; }
 
 std::string seconds_text(double seconds) {
   char buffer[32];

@@ -53,7 +53,8 @@ int run_program(CLI::App& app, int argc, char** argv, const ConvertError& conver
 /// them is required.
 CLI::App* add_command_group(CLI::App& app, const std::string& name, const std::string& description);
 
-/// Adds the shared `--ledger FILE` option (default: $PROOFLINE_LEDGER, else proofline.db).
+/// Adds the shared `--ledger FILE` option (src/cli/proofline/ledger_location.h says
+/// which ledger is used without it).
 void add_ledger_option(CLI::App& command, std::string* path);
 
 /// Whether stdout / stderr is a terminal (progress lines only on a terminal).
@@ -62,9 +63,15 @@ bool stderr_is_terminal();
 /// Adds `--version` to the program: "PROGRAM VERSION (commit COMMIT, protocol N)".
 void add_version_flag(CLI::App& app, const std::string& commit, int protocol);
 
-/// Adds `--ledger FILE` before the subcommand (`proofline --ledger X status`): it
-/// sets $PROOFLINE_LEDGER for the command, whose own --ledger still wins.
-void add_global_ledger_option(CLI::App& app);
+/// Adds `--ledger FILE` before the subcommand (`proofline --ledger X status`), parsed
+/// into *path before any command runs; a command's own --ledger still wins.
+void add_global_ledger_option(CLI::App& app, std::string* path);
+
+/// The project version the program was built as ("0.9.0").
+std::string program_version();
+
+/// Every spelling of every option of `command`, as typed: "--fail-on", "-n".
+std::vector<std::string> option_names(const CLI::App& command);
 
 /// The known subcommand nearest to `word` by edit distance, or empty when none is
 /// within a third of the word's length (at least 2 edits).

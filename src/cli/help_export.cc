@@ -1,12 +1,16 @@
 #include "src/cli/help_export.h"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <vector>
+
+#include "src/cli/command_registry.h"
 
 namespace proofline::cli {
 namespace {
@@ -32,16 +36,6 @@ std::vector<Node> nodes(const CLI::App& app) {
   std::vector<Node> out;
   collect(app, "", &out);
   return out;
-}
-
-// Option names as typed: "--json", "-o", "--output".
-std::vector<std::string> option_names(const CLI::App& app) {
-  std::vector<std::string> names;
-  for (const CLI::Option* option : app.get_options()) {
-    for (const std::string& name : option->get_lnames()) names.push_back("--" + name);
-    for (const std::string& name : option->get_snames()) names.push_back("-" + name);
-  }
-  return names;
 }
 
 std::string words_of(const CLI::App& app) {
@@ -115,9 +109,62 @@ std::string upper(std::string text) {
   return text;
 }
 
+// The options that take a value, by how their value completes: "words:W1 W2",
+// "ids" or "files"; shell `case` patterns, one per kind.
+struct ValueCases {
+  std::map<std::string, std::string> words;  // option -> its words
+  std::vector<std::string> ids;
+  std::vector<std::string> files;
+};
+
+ValueCases value_cases(const std::vector<Node>& all, const CompletionHints& hints) {
+  ValueCases cases;
+  std::set<std::string> seen;
+  for (const Node& node : all) {
+    for (const CLI::Option* option : node.app->get_options()) {
+      if (option->get_type_size() == 0 || option->get_lnames().empty()) continue;
+      for (const std::string& lname : option->get_lnames()) {
+        const std::string name = "--" + lname;
+        if (!seen.insert(name).second) continue;
+        if (hints.option_values.count(name)) {
+          cases.words[name] = hints.option_values.at(name);
+        } else if (name == hints.ids_option) {
+          cases.ids.push_back(name);
+        } else {
+          cases.files.push_back(name);
+        }
+      }
+    }
+  }
+  return cases;
+}
+
+std::string joined_patterns(const std::vector<std::string>& names) {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : "|") + name;
+  return text;
+}
+
+// The commands whose positionals are ids, and those whose positionals are files.
+std::pair<std::vector<std::string>, std::vector<std::string>> positional_commands(
+    const std::vector<Node>& all, const CompletionHints& hints) {
+  std::vector<std::string> ids, files;
+  for (const Node& node : all) {
+    for (const CLI::Option* option : node.app->get_options()) {
+      if (!option->get_lnames().empty() || !option->get_snames().empty()) continue;
+      const std::string name = option->get_name();
+      const bool id = std::find(hints.id_positionals.begin(), hints.id_positionals.end(), name) !=
+                      hints.id_positionals.end();
+      if (id) ids.push_back("\"" + node.path + "\"");
+      if (name == "FILE") files.push_back("\"" + node.path + "\"");
+    }
+  }
+  return {ids, files};
+}
+
 }  // namespace
 
-std::string bash_completion(const CLI::App& app) {
+std::string bash_completion(const CLI::App& app, const CompletionHints& hints) {
   const std::vector<Node> all = nodes(app);
   const std::string name = function_name(app);
   std::ostringstream out;
@@ -126,19 +173,60 @@ std::string bash_completion(const CLI::App& app) {
       << name << "() {\n"
       << "  local cur=${COMP_WORDS[COMP_CWORD]} cmdpath=\"\" i words=\"\"\n"
       << "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
-      << path_walk(all, "${COMP_WORDS[i]}") << "  done\n"
+      << path_walk(all, "${COMP_WORDS[i]}") << "  done\n";
+  const ValueCases values = value_cases(all, hints);
+  const auto [id_commands, file_commands] = positional_commands(all, hints);
+  const bool ids = !hints.ids_command.empty();
+  if (ids) {
+    // The ids from the ledger the line names (--ledger X), else the default one.
+    out << "  local ledger=()\n"
+        << "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
+        << "    [[ ${COMP_WORDS[i]} == --ledger ]] && ledger=(--ledger \"${COMP_WORDS[i+1]}\")\n"
+        << "  done\n";
+  }
+  const std::string id_words =
+      "$(" + app.get_name() + " \"${ledger[@]}\" " + hints.ids_command + " 2>/dev/null)";
+  out << "  local prev=\"\"\n"
+      << "  ((COMP_CWORD > 1)) && prev=${COMP_WORDS[COMP_CWORD-1]}\n"
+      << "  case \"$prev\" in\n";
+  for (const auto& [name, words] : values.words) {
+    out << "    " << name << ") local head=\"\"; [[ $cur == *,* ]] && head=${cur%,*},\n"
+        << "      COMPREPLY=($(compgen -P \"$head\" -W \"" << words << "\" -- \"${cur##*,}\"))"
+        << "; return ;;\n";
+  }
+  if (ids && !values.ids.empty()) {
+    out << "    " << joined_patterns(values.ids) << ") COMPREPLY=($(compgen -W \"" << id_words
+        << "\" -- \"$cur\")); return ;;\n";
+  }
+  if (!values.files.empty()) {
+    out << "    " << joined_patterns(values.files)
+        << ") COMPREPLY=($(compgen -f -- \"$cur\")); return ;;\n";
+  }
+  out << "  esac\n"
       << "  case \"$cmdpath\" in\n";
   for (const Node& node : all) {
     out << "    \"" << node.path << "\") words=\"" << words_of(*node.app) << "\" ;;\n";
   }
-  out << "  esac\n"
-      << "  COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n"
+  out << "  esac\n";
+  if (!file_commands.empty() || (ids && !id_commands.empty())) {
+    out << "  if [[ $cur != -* ]]; then\n    case \"$cmdpath\" in\n";
+    if (ids && !id_commands.empty()) {
+      out << "      " << joined_patterns(id_commands) << ") words=\"$words " << id_words
+          << "\" ;;\n";
+    }
+    if (!file_commands.empty()) {
+      out << "      " << joined_patterns(file_commands)
+          << ") COMPREPLY=($(compgen -f -- \"$cur\")); return ;;\n";
+    }
+    out << "    esac\n  fi\n";
+  }
+  out << "  COMPREPLY=($(compgen -W \"$words\" -- \"$cur\"))\n"
       << "}\n"
       << "complete -o default -F " << name << " " << app.get_name() << "\n";
   return out.str();
 }
 
-std::string zsh_completion(const CLI::App& app) {
+std::string zsh_completion(const CLI::App& app, const CompletionHints& hints) {
   const std::vector<Node> all = nodes(app);
   const std::string name = function_name(app);
   std::ostringstream out;
@@ -149,19 +237,43 @@ std::string zsh_completion(const CLI::App& app) {
       << "  local cmdpath=\"\" i\n"
       << "  local -a candidates\n"
       << "  for ((i = 2; i < CURRENT; i++)); do\n"
-      << path_walk(all, "${words[i]}") << "  done\n"
+      << path_walk(all, "${words[i]}") << "  done\n";
+  const ValueCases values = value_cases(all, hints);
+  const auto [id_commands, file_commands] = positional_commands(all, hints);
+  const bool ids = !hints.ids_command.empty();
+  const std::string id_words =
+      "${(f)\"$(" + app.get_name() + " " + hints.ids_command + " 2>/dev/null)\"}";
+  out << "  case \"${words[CURRENT-1]}\" in\n";
+  for (const auto& [name, words] : values.words) {
+    out << "    " << name << ") compadd -q -S , -- " << words << "; return ;;\n";
+  }
+  if (ids && !values.ids.empty()) {
+    out << "    " << joined_patterns(values.ids) << ") compadd -- " << id_words << "; return ;;\n";
+  }
+  if (!values.files.empty()) {
+    out << "    " << joined_patterns(values.files) << ") _files; return ;;\n";
+  }
+  out << "  esac\n"
       << "  case \"$cmdpath\" in\n";
   for (const Node& node : all) {
     out << "    \"" << node.path << "\") candidates=(" << words_of(*node.app) << ") ;;\n";
   }
-  out << "  esac\n"
-      << "  compadd -- $candidates\n"
+  out << "  esac\n";
+  if (ids && !id_commands.empty()) {
+    out << "  case \"$cmdpath\" in " << joined_patterns(id_commands) << ") candidates+=("
+        << id_words << ") ;; esac\n";
+  }
+  if (!file_commands.empty()) {
+    out << "  case \"$cmdpath\" in " << joined_patterns(file_commands) << ") _files ;; esac\n";
+  }
+  out << "  compadd -- $candidates\n"
       << "}\n"
       << name << " \"$@\"\n";
   return out.str();
 }
 
-std::string man_page(const CLI::App& app, const std::string& exit_status) {
+std::string man_page(const CLI::App& app, const std::string& exit_status,
+                     const std::string& sections) {
   const std::string program = app.get_name();
   std::ostringstream out;
   out << ".\\\" Generated by `" << program << " man` from the program's command definitions.\n"
@@ -197,12 +309,13 @@ std::string man_page(const CLI::App& app, const std::string& exit_status) {
     options(*node.app);
   }
   out << ".SH \"EXIT STATUS\"\n"
-      << exit_status << ".SH \"SEE ALSO\"\n"
+      << exit_status << sections << ".SH \"SEE ALSO\"\n"
       << roff(program) << " \\fBcompletion bash\\fR | \\fBcompletion zsh\\fR (shell completion)\n";
   return out.str();
 }
 
-void add_help_export_commands(CLI::App& app, const std::string& exit_status) {
+void add_help_export_commands(CLI::App& app, const std::string& exit_status,
+                              const std::string& man_sections, const CompletionHints& hints) {
   CLI::App* root = &app;
   auto shell = std::make_shared<std::string>();
   CLI::App* completion = app.add_subcommand(
@@ -212,12 +325,14 @@ void add_help_export_commands(CLI::App& app, const std::string& exit_status) {
   completion->add_option("SHELL", *shell, "bash or zsh")
       ->required()
       ->check(CLI::IsMember({"bash", "zsh"}));
-  completion->callback([root, shell] {
-    std::cout << (*shell == "bash" ? bash_completion(*root) : zsh_completion(*root));
+  completion->callback([root, shell, hints] {
+    std::cout << (*shell == "bash" ? bash_completion(*root, hints) : zsh_completion(*root, hints));
   });
   CLI::App* man = app.add_subcommand(
       "man", "Print the man page (roff): `" + app.get_name() + " man | man -l -`");
-  man->callback([root, exit_status] { std::cout << man_page(*root, exit_status); });
+  man->callback([root, exit_status, man_sections] {
+    std::cout << man_page(*root, exit_status, man_sections);
+  });
 }
 
 }  // namespace proofline::cli

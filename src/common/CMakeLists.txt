@@ -3,8 +3,10 @@ add_library(proofline_common
   canonical_json.cc
   input_error.cc
   last_line.cc
+  nearest_word.cc
   json_file.cc
   json_reader.cc
+  terminal_text.cc
   sha256.cc
   utc_time.cc
 )

@@ -150,6 +150,17 @@ void RunLoop::record(const AgentOutcome& outcome) {
 
 // With `release_lease`, the append gives back the job's lease in its transaction.
 void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_lease) {
+  if (verdict.verdict == Verdict::kError && !options_.record_errors) {
+    // A development loop: the ERROR is reported, not recorded, and the job stays to do.
+    if (release_lease) ledger_.ReleaseJobLease(job_key(job));
+    ++summary_.errors;
+    ++summary_.unrecorded_errors;
+    if (options_.on_job) {
+      if (progress_) progress_->clear();
+      options_.on_job(job, verdict, false);
+    }
+    return;
+  }
   const bool appended = release_lease ? append_verdict_releasing_lease(ledger_, job, verdict)
                                       : append_verdict(ledger_, job, verdict);
   if (!appended) {

@@ -16,6 +16,7 @@
 //     appended at once, so an interrupted run loses only what was still running; a
 //     forced rerun names the verdict it repeats (rerun_of). An append the schema
 //     refuses as a second decisive verdict (another run was first) counts as skipped.
+//     With record_errors false an ERROR is only reported (on_job), never appended.
 // SIGINT, SIGTERM and SIGHUP stop the starting of new jobs, cancel the started ones
 // (Executor::cancel) and return with `interrupted` set; the previous handlers are
 // restored on return.

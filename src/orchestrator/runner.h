@@ -52,6 +52,9 @@ struct RunOptions {
   /// Paths no agent may read or write (ledger_protected_paths(), keys); the run
   /// directory and /dev are added by run_jobs().
   std::vector<std::string> protected_paths;
+  /// Append ERROR verdicts (false: report them through on_job only, for a
+  /// development loop that should not leave ERROR entries behind; run_loop.h).
+  bool record_errors = true;
   /// Called after each verdict is appended, and for each skipped job with the
   /// verdict already recorded (`skipped` true).
   std::function<void(const claims::Job&, const claims::VerdictRecord&, bool skipped)> on_job;
@@ -66,9 +69,10 @@ struct ClaimJobs {
 struct RunSummary {
   std::size_t planned = 0;
   std::size_t skipped = 0;
-  std::size_t recorded = 0;  // verdict entries appended
-  std::size_t errors = 0;    // of which ERROR
-  std::size_t not_run = 0;   // left for a rerun after an interruption
+  std::size_t recorded = 0;           // verdict entries appended
+  std::size_t errors = 0;             // of which ERROR (unrecorded ones included)
+  std::size_t unrecorded_errors = 0;  // ERRORs not appended (RunOptions::record_errors)
+  std::size_t not_run = 0;            // left for a rerun after an interruption
   bool interrupted = false;
   int signal = 0;  // SIGINT, SIGTERM or SIGHUP when interrupted
   std::string run_directory;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "src/common/atomic_file.h"
+#include "src/common/terminal_text.h"
 
 namespace proofline::plot {
 namespace {
@@ -213,7 +214,48 @@ std::string fit_text(const std::string& text, double font_size, double width) {
   return cut + ellipsis;
 }
 
-std::string escape_xml(std::string_view text) {
+namespace {
+
+// Series k's dash pattern and marker shape: curves that coincide (rebuilds that
+// agree) stay distinguishable, in colour and without it.
+std::string dash_attribute(std::size_t k) {
+  static const char* const kDashes[] = {"", "8 4", "2 3", "10 3 2 3", "5 5", "1 5"};
+  const char* dash = kDashes[k % (sizeof kDashes / sizeof kDashes[0])];
+  return *dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string();
+}
+
+std::string marker_shape(std::size_t k, double x, double y, const std::string& color,
+                         const char* css_class = "marker") {
+  const std::string cls = std::string("class=\"") + css_class + "\" ";
+  switch (k % 5) {
+    case 0:
+      return "<circle " + cls + "cx=\"" + number(x) + "\" cy=\"" + number(y) +
+             "\" r=\"3.5\" fill=\"" + color + "\"/>";
+    case 1:
+      return "<rect " + cls + "x=\"" + number(x - 3.5) + "\" y=\"" + number(y - 3.5) +
+             "\" width=\"7\" height=\"7\" fill=\"none\" stroke=\"" + color +
+             "\" stroke-width=\"1.5\"/>";
+    case 2:
+      return "<path " + cls + "d=\"M" + number(x) + " " + number(y - 4.5) + "L" + number(x + 4) +
+             " " + number(y + 3) + "L" + number(x - 4) + " " + number(y + 3) + "Z\" fill=\"" +
+             color + "\"/>";
+    case 3:
+      return "<path " + cls + "d=\"M" + number(x) + " " + number(y - 4.5) + "L" + number(x + 4.5) +
+             " " + number(y) + "L" + number(x) + " " + number(y + 4.5) + "L" + number(x - 4.5) +
+             " " + number(y) + "Z\" fill=\"none\" stroke=\"" + color + "\" stroke-width=\"1.5\"/>";
+    default:
+      return "<path " + cls + "d=\"M" + number(x - 4) + " " + number(y - 4) + "L" + number(x + 4) +
+             " " + number(y + 4) + "M" + number(x - 4) + " " + number(y + 4) + "L" + number(x + 4) +
+             " " + number(y - 4) + "\" stroke=\"" + color + "\" stroke-width=\"1.5\"/>";
+  }
+}
+
+}  // namespace
+
+std::string escape_xml(std::string_view raw) {
+  // XML 1.0 cannot hold most control characters even as references; they, and the
+  // bidi controls, are shown as visible escapes (src/common/terminal_text.h).
+  const std::string text = visible_text(raw, Lines::kKeep);
   std::string out;
   out.reserve(text.size());
   for (char c : text) {
@@ -431,14 +473,13 @@ std::string render_svg(const Figure& figure) {
     if (s.marks != Marks::kMarkers) {
       for (const std::string& piece : polyline_pieces(canvas, s.x, s.y, x_log, y_log)) {
         svg << "<polyline class=\"series\" points=\"" << piece << "\" fill=\"none\" stroke=\""
-            << color << "\" stroke-width=\"2\"/>\n";
+            << color << "\" stroke-width=\"2\"" << dash_attribute(k) << "/>\n";
       }
     }
     if (s.marks != Marks::kLine) {
       for (std::size_t i = 0; i < s.x.size(); ++i) {
         if (!usable(s.x[i], x_log) || !usable(s.y[i], y_log)) continue;
-        svg << "<circle class=\"marker\" cx=\"" << number(canvas.px(s.x[i])) << "\" cy=\""
-            << number(canvas.py(s.y[i])) << "\" r=\"3\" fill=\"" << color << "\"/>\n";
+        svg << marker_shape(k, canvas.px(s.x[i]), canvas.py(s.y[i]), color) << "\n";
       }
     }
   }
@@ -463,9 +504,17 @@ std::string render_svg(const Figure& figure) {
   };
   for (std::size_t k = 0; k < figure.series.size(); ++k) {
     const std::string color = escape_xml(colors[k]);
-    entry(figure.series[k].label, "<line x1=\"" + number(lx) + "\" y1=\"" + number(row) +
-                                      "\" x2=\"" + number(lx + 22) + "\" y2=\"" + number(row) +
-                                      "\" stroke=\"" + color + "\" stroke-width=\"2\"/>");
+    const Marks marks = figure.series[k].marks;
+    std::string swatch;
+    if (marks != Marks::kMarkers) {
+      swatch += "<line x1=\"" + number(lx) + "\" y1=\"" + number(row) + "\" x2=\"" +
+                number(lx + 22) + "\" y2=\"" + number(row) + "\" stroke=\"" + color +
+                "\" stroke-width=\"2\"" + dash_attribute(k) + "/>";
+    }
+    if (marks != Marks::kLine) {
+      swatch += marker_shape(k, lx + 11, row, color, "legend-marker");
+    }
+    entry(figure.series[k].label, swatch);
   }
   for (const ReferenceLine& r : figure.reference_lines) {
     entry(r.label, "<line x1=\"" + number(lx) + "\" y1=\"" + number(row) + "\" x2=\"" +

@@ -131,7 +131,8 @@ double text_width(std::string_view text, double font_size);
 /// characters only; "…" alone when nothing else fits).
 std::string fit_text(const std::string& text, double font_size, double width);
 
-/// `text` with &, <, >, " and ' replaced by XML entities.
+/// `text` with its control and bidi characters made visible (src/common/terminal_text.h)
+/// and &, <, >, " and ' replaced by XML entities: always well-formed XML character data.
 std::string escape_xml(std::string_view text);
 
 }  // namespace proofline::plot

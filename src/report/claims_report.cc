@@ -1,6 +1,7 @@
 #include "src/report/claims_report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include "src/build_info/build_info.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
+#include "src/common/terminal_text.h"
 #include "src/plot/svg_plot.h"
 #include "src/report/explanation.h"
 #include "src/report/report_figures.h"
@@ -40,6 +42,32 @@ std::string json_value_text(const json& value) {
 
 std::string short_hash(const std::string& hash) { return hash.substr(0, 12); }
 
+// A hash or a time as a token that never wraps: a short, copy-friendly form with the
+// full value on hover (the HTML view styles the classes; Markdown shows the text).
+std::string hash_code(const std::string& hash) {
+  return "<code class=\"hash\" title=\"" + plot::escape_xml(hash) + "\">" +
+         plot::escape_xml(short_hash(hash)) + "</code>";
+}
+
+std::string time_code(const std::string& time) {
+  // "2026-12-13T11:21:28.123456Z" -> "2026-12-13 11:21:28"
+  std::string shown = time.substr(0, 19);
+  if (shown.size() > 10 && shown[10] == 'T') shown[10] = ' ';
+  return "<span class=\"time\" title=\"" + plot::escape_xml(time) + "\">" +
+         plot::escape_xml(shown) + "</span>";
+}
+
+// The status as a word that reads without colour, in a class per status
+// ("status-broken") that the HTML view colours.
+std::string status_badge(claims::ClaimState state, const std::string& id = "") {
+  std::string name = to_string(state);
+  std::string lower = name;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return "<strong class=\"status status-" + lower + "\"" +
+         (id.empty() ? "" : " id=\"status-" + plot::escape_xml(id) + "\"") + ">" + name +
+         "</strong>";
+}
+
 std::string code(const std::string& text) {
   // Inline code that cannot be broken out of: the text is escaped like any other
   // and set in <code>, where Markdown punctuation is shown literally.
@@ -54,6 +82,18 @@ std::string lets_text(const json& lets) {
     text += markdown_text(name) + " = " + json_value_text(value);
   }
   return text;
+}
+
+// `word` as one shell word inside a fenced code block: single-quoted unless plain,
+// on one line, with control characters visible (no line can close the fence).
+std::string shell_word(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of(
+                                          "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                          "0123456789_./-+=:,@") == std::string::npos;
+  if (plain) return word;
+  std::string quoted = "'";
+  for (const char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return visible_text(quoted + "'");
 }
 
 std::string anchor_of(const std::string& id) { return "claim-" + id; }
@@ -86,6 +126,9 @@ class Writer {
       out_ << "**UNVERIFIED**: written with `--unverified`; the ledger's latest signed "
            << "checkpoint was not checked or did not check out.\n\n";
     }
+    // The previous report's ledger size, for the next report's "changed since".
+    out_ << "<!-- proofline-ledger-size: " << input_.head.size << " -->\n\n";
+    at_a_glance();
     summary();
     for (const ClaimStatus& status : input_.statuses) claim_section(status);
     ledger_section();
@@ -93,6 +136,34 @@ class Writer {
   }
 
  private:
+  // Counts by status, and the claims whose status changed since the previous report.
+  void at_a_glance() {
+    std::map<std::string, int> counts;
+    for (const ClaimStatus& status : input_.statuses) ++counts[to_string(status.status)];
+    out_ << "**At a glance:** " << input_.statuses.size() << " claims";
+    for (const char* state : {"CONFIRMED", "BROKEN", "CONTESTED", "INCONCLUSIVE", "INCOMPLETE"}) {
+      if (counts.count(state)) out_ << " · " << counts[state] << " " << state;
+    }
+    int stale = 0;
+    for (const ClaimStatus& status : input_.statuses) stale += status.stale ? 1 : 0;
+    if (stale) out_ << " · " << stale << " stale";
+    out_ << ".\n\n";
+    if (!input_.previous_size) return;
+    if (input_.changes.empty()) {
+      out_ << "No claim changed since the previous report (ledger size " << *input_.previous_size
+           << ").\n\n";
+      return;
+    }
+    out_ << "Changed since the previous report (ledger size " << *input_.previous_size << " → "
+         << input_.head.size << "):\n\n";
+    for (const StatusChange& change : input_.changes) {
+      out_ << "- [" << markdown_text(change.id) << "](#" << anchor_of(change.id)
+           << "): " << (change.from.empty() ? std::string("new") : markdown_text(change.from))
+           << " → " << markdown_text(change.to) << "\n";
+    }
+    out_ << "\n";
+  }
+
   void summary() {
     // The ancestors column only when some claim declares ancestors.
     bool any_ancestors = false;
@@ -107,8 +178,8 @@ class Writer {
       if (claim && claim->latest().document.contains("origin")) {
         origin = json_value_text(claim->latest().document["origin"]);
       }
-      out_ << "| [" << markdown_text(status.id) << "](#" << anchor_of(status.id) << ") | **"
-           << status.status << "**" << amended_marker(status) << " | "
+      out_ << "| [" << markdown_text(status.id) << "](#" << anchor_of(status.id) << ") | "
+           << status_badge(status.status) << amended_marker(status) << " | "
            << (any_ancestors ? ancestors_cell(status) + " | " : "")
            << markdown_text(status.rebuilds.verdict_name().empty() ? "—"
                                                                    : status.rebuilds.verdict_name())
@@ -121,6 +192,19 @@ class Writer {
     }
     out_ << "\n";
     amendment_notes();
+  }
+
+  // The lets, then each scalar metric the rule reads: a rule without `let` still
+  // shows the values it decided on.
+  std::string key_values(const json& lets, const json& metrics) const {
+    std::string text = lets_text(lets);
+    for (const std::string& name : used_) {
+      if (!metrics.is_object() || !metrics.contains(name)) continue;
+      const json& value = metrics.at(name);
+      if (!value.is_number() && !value.is_null()) continue;  // a series is plotted instead
+      text += (text.empty() ? "" : ", ") + markdown_text(name) + " = " + json_value_text(value);
+    }
+    return text;
   }
 
   bool declares_ancestors(const ClaimStatus& status) const {
@@ -194,7 +278,7 @@ class Writer {
         std::to_string(job.roster_index) + "].agent";
     for (const claims::AgentCheck& check : status.agents) {
       if (check.at == at && check.registered && check.registered->sha256 != agent_sha256) {
-        return " (not the registered " + code(short_hash(check.registered->sha256)) + ")";
+        return " (not the registered " + hash_code(check.registered->sha256) + ")";
       }
     }
     return "";
@@ -206,8 +290,10 @@ class Writer {
     const std::string title =
         document.contains("title") && document["title"].is_string() ? document["title"] : "";
     out_ << "<a id=\"" << anchor_of(status.id) << "\"></a>\n\n";
-    out_ << "## " << markdown_text(status.id) << ": " << markdown_text(title) << "\n\n";
-    out_ << "**" << status.status << "** — rebuilds "
+    out_ << "## " << markdown_text(status.id) << ": " << markdown_text(title)
+         << " <a class=\"permalink\" href=\"#" << anchor_of(status.id)
+         << "\" title=\"Link to this claim\">¶</a>\n\n";
+    out_ << status_badge(status.status, status.id) << " — rebuilds "
          << markdown_text(status.rebuilds.verdict_name().empty() ? "none"
                                                                  : status.rebuilds.verdict_name())
          << " " << status.rebuilds.agree << "/" << status.rebuilds.total << ", skeptics refuting "
@@ -257,7 +343,7 @@ class Writer {
   void rule_section(const RegisteredClaim& claim) {
     const RegisteredVersion& latest = claim.latest();
     out_ << "### Rule\n\n";
-    out_ << "Version " << latest.version << ", registered " << markdown_text(latest.time)
+    out_ << "Version " << latest.version << ", registered " << time_code(latest.time)
          << " (ledger entry " << latest.seq << "), claim hash " << code(latest.hash) << ":\n\n";
     // The rule grammar has no backticks, so a fence cannot be closed from inside.
     out_ << "```json\n"
@@ -268,10 +354,9 @@ class Writer {
               "version they were computed under):\n\n";
       out_ << "| version | registered | hash | reason | previous hash |\n|---|---|---|---|---|\n";
       for (const RegisteredVersion& version : claim.versions) {
-        out_ << "| " << version.version << " | " << markdown_text(version.time) << " | "
-             << code(short_hash(version.hash)) << " | " << markdown_text(version.reason) << " | "
-             << (version.previous_hash.empty() ? "—" : code(short_hash(version.previous_hash)))
-             << " |\n";
+        out_ << "| " << version.version << " | " << time_code(version.time) << " | "
+             << hash_code(version.hash) << " | " << markdown_text(version.reason) << " | "
+             << (version.previous_hash.empty() ? "—" : hash_code(version.previous_hash)) << " |\n";
       }
       out_ << "\n";
       for (const RegisteredVersion& version : claim.versions) {
@@ -344,7 +429,8 @@ class Writer {
               : "**" + markdown_text(claims::to_string(record.verdict)) + "**";
       out_ << (params.size() > kLongParams ? std::string("see below") : code(params)) << " | "
            << verdict << " | " << markdown_text(needed_reason(record.reason, used_)) << " | "
-           << lets_text(record.lets) << " | " << refutes << " | " << job.verdict->seq << " |\n";
+           << key_values(record.lets, record.metrics) << " | " << refutes << " | "
+           << job.verdict->seq << " |\n";
     }
     out_ << "\n";
     for (const auto& [label, params] : long_params) {
@@ -424,7 +510,8 @@ class Writer {
         out_ << "| " << markdown_text(variant.label) << " | " << code(variant.params.dump())
              << " | " << markdown_text(claims::to_string(variant.verdict)) << " | "
              << markdown_text(needed_reason(variant.reason, used_)) << " | "
-             << lets_text(variant.lets) << " | " << json_value_text(variant.refutes_if) << " |\n";
+             << key_values(variant.lets, variant.metrics) << " | "
+             << json_value_text(variant.refutes_if) << " |\n";
       }
       out_ << "\n";
     }
@@ -474,13 +561,12 @@ class Writer {
       // (which reads the default robot model); a user's own agent gets none shown.
       const bool has_model =
           job.verdict->record.params.contains("model") || job.agent.find('/') == std::string::npos;
-      out_ << "| " << markdown_text(job_label(job)) << " | " << code(short_hash(p.agent_sha256))
+      out_ << "| " << markdown_text(job_label(job)) << " | " << hash_code(p.agent_sha256)
            << registered_build_note(status, job, p.agent_sha256) << " | "
-           << (has_model && !p.model_sha256.empty() ? code(short_hash(p.model_sha256)) : "—")
-           << " | " << markdown_text(p.agent_name + " " + p.agent_version) << " | "
-           << markdown_text(p.host) << " | " << markdown_text(p.start_time) << " | "
-           << markdown_text(p.end_time) << " | " << p.exit_status << " | " << job.verdict->seq
-           << " |\n";
+           << (has_model && !p.model_sha256.empty() ? hash_code(p.model_sha256) : "—") << " | "
+           << markdown_text(p.agent_name + " " + p.agent_version) << " | " << markdown_text(p.host)
+           << " | " << time_code(p.start_time) << " | " << time_code(p.end_time) << " | "
+           << p.exit_status << " | " << job.verdict->seq << " |\n";
     }
     out_ << "\nProject commit of the run: ";
     std::vector<std::string> commits;
@@ -517,15 +603,16 @@ class Writer {
     out_ << "- root: " << code(to_hex(input_.head.root)) << "\n";
     out_ << "- time: " << markdown_text(input_.head.time) << "\n\n";
     out_ << "A reader holding this report can check that the ledger has only grown since:\n\n";
-    out_ << "```sh\nproofline verify --ledger " << input_.ledger_path << " --head "
-         << input_.head.size << ":" << to_hex(input_.head.root) << "\n```\n";
+    const std::string ledger = shell_word(input_.ledger_path);
+    out_ << "```sh\nproofline verify --ledger " << ledger << " --head " << input_.head.size << ":"
+         << to_hex(input_.head.root) << "\n```\n";
     if (input_.checkpoint_note.empty()) return;
     out_ << "\nThe ledger's signed checkpoint (C2SP tlog-checkpoint, Ed25519). Save it as "
-         << "`checkpoint.txt`, with the log's verifier key `" << input_.ledger_path
-         << ".vkey`; anyone can check that the ledger is an append-only extension of it:\n\n";
-    out_ << "```\n" << input_.checkpoint_note << "```\n\n";
-    out_ << "```sh\nproofline verify --ledger " << input_.ledger_path
-         << " --checkpoint checkpoint.txt --key " << input_.ledger_path << ".vkey\n```\n";
+         << "`checkpoint.txt`, with the log's verifier key " << code(input_.ledger_path + ".vkey")
+         << "; anyone can check that the ledger is an append-only extension of it:\n\n";
+    out_ << "```\n" << visible_text(input_.checkpoint_note, Lines::kKeep) << "```\n\n";
+    out_ << "```sh\nproofline verify --ledger " << ledger << " --checkpoint checkpoint.txt --key "
+         << shell_word(input_.ledger_path + ".vkey") << "\n```\n";
   }
 
   const ReportInput& input_;
@@ -539,11 +626,19 @@ class Writer {
 
 }  // namespace
 
-std::string markdown_text(const std::string& text) {
+std::string markdown_text(const std::string& raw) {
+  // Line breaks become spaces first; what is left that could steer a terminal or
+  // reorder the line is made visible (src/common/terminal_text.h).
+  std::string spaced;
+  spaced.reserve(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    if (raw[i] == '\r' && i + 1 < raw.size() && raw[i + 1] == '\n') continue;
+    spaced += raw[i] == '\r' || raw[i] == '\n' ? ' ' : raw[i];
+  }
+  const std::string text = visible_text(spaced);
   std::string safe;
   safe.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
+  for (const char c : text) {
     switch (c) {
       case '&':
         safe += "&amp;";
@@ -556,13 +651,6 @@ std::string markdown_text(const std::string& text) {
         break;
       case '"':
         safe += "&quot;";
-        break;
-      case '\r':
-        if (i + 1 < text.size() && text[i + 1] == '\n') ++i;
-        safe += ' ';
-        break;
-      case '\n':
-        safe += ' ';
         break;
       case '|':
       case '`':

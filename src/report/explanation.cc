@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <map>
 
+#include "src/report/synthesis.h"
+
 namespace proofline::report {
 namespace {
 
@@ -143,6 +145,30 @@ std::string needed_reason(const std::string& reason, const std::vector<std::stri
   }
   const std::string head = reason.substr(0, begin);
   return kept.empty() ? head : head + marker + kept + ")";
+}
+
+std::vector<std::string> margin_lines(const claims::RegisteredClaim& claim,
+                                      const ClaimStatus& status) {
+  std::vector<std::string> lines;
+  const std::optional<rules::Rule> rule = rule_of(claim, claim.latest());
+  const std::vector<std::string> used = rule ? rule->metrics_used() : std::vector<std::string>{};
+  for (const JobStatus& job : status.jobs) {
+    if (!job.verdict) continue;
+    const claims::VerdictRecord& record = job.verdict->record;
+    std::string line = (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") +
+                       std::to_string(job.roster_index) + "] " + job.agent + ": " +
+                       claims::to_string(record.verdict);
+    if (record.verdict == claims::Verdict::kError) {
+      line += " (" + needed_reason(record.reason, used) + ")";
+    } else if (job.role == claims::Role::kSkeptic && !record.variants.empty()) {
+      line += "; " + variants_summary(record);
+    } else if (rule) {
+      for (const std::string& text : branch_texts(*rule, record.metrics)) line += "; " + text;
+    }
+    if (job.role == claims::Role::kSkeptic) line += job.refutes ? "; refutes" : "; does not refute";
+    lines.push_back(line);
+  }
+  return lines;
 }
 
 }  // namespace proofline::report

@@ -17,6 +17,8 @@
 
 namespace proofline::report {
 
+struct ClaimStatus;  // synthesis.h
+
 /// The registered version's rule, compiled; empty when it no longer compiles.
 std::optional<rules::Rule> rule_of(const claims::RegisteredClaim& claim,
                                    const claims::RegisteredVersion& version);
@@ -36,6 +38,14 @@ std::string comparison_text(const rules::Comparison& comparison);
 /// The comparisons of `rule` on `metrics`, one text per branch:
 /// {"confirmed: gain = 2.5 ≥ 2 (+0.5)", "broken: gain = 2.5 < 2 (−0.5)"}.
 std::vector<std::string> branch_texts(const rules::Rule& rule, const nlohmann::json& metrics);
+
+/// One line per job of `status` that has a verdict, as `status` and `show` print them
+/// and CLAIMS.md writes them: "rebuilds[0] ./agent: CONFIRMED; confirmed: gain = 2.5 ≥ 2
+/// (+0.5); broken: gain = 2.5 < 2 (−0.5)" (the margins of the rule of `claim`'s latest
+/// version on the job's recorded metrics), a skeptic's variants summarised, an ERROR
+/// with its reason. Plain text: callers escape it for where it goes.
+std::vector<std::string> margin_lines(const claims::RegisteredClaim& claim,
+                                      const ClaimStatus& status);
 
 /// "9/9 variants BROKEN", "7/9 variants BROKEN, 2 INCONCLUSIVE"; empty without variants.
 std::string variants_summary(const claims::VerdictRecord& record);

@@ -14,17 +14,54 @@
 namespace proofline::report {
 namespace {
 
+// Wide tables scroll inside their own container, never the page; hashes and times
+// are unbreakable monospace tokens (full value on hover); each status has a class
+// and a colour, and its name is always written, so it reads without colour too.
 constexpr const char* kStyle = R"(
-body { font-family: "DejaVu Sans", sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em;
-       line-height: 1.45; color: #222; }
-table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
-th, td { border: 1px solid #ccc; padding: 0.25em 0.5em; text-align: left; vertical-align: top; }
+body { font-family: "DejaVu Sans", sans-serif; max-width: 1200px; margin: 2em auto;
+       padding: 0 1em; line-height: 1.45; color: #222; overflow-wrap: anywhere; }
+.table-wrap { max-width: 100%; overflow-x: auto; margin: 0.5em 0 1em; }
+table { border-collapse: collapse; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.5em; text-align: left; vertical-align: top;
+         overflow-wrap: normal; }
 th { background: #f2f2f2; }
-code { font-family: "DejaVu Sans Mono", monospace; font-size: 0.88em; word-break: break-all; }
+code { font-family: "DejaVu Sans Mono", monospace; font-size: 0.88em; overflow-wrap: anywhere; }
+code.hash, .time { font-family: "DejaVu Sans Mono", monospace; white-space: nowrap;
+                   overflow-wrap: normal; }
 pre { background: #f7f7f7; padding: 0.6em; overflow-x: auto; }
 blockquote { border-left: 4px solid #ccc; margin-left: 0; padding-left: 1em; color: #444; }
-.plot svg { max-width: 100%; height: auto; }
+.plot { text-align: center; margin: 1em auto; max-width: 100%; overflow-x: auto; }
+.plot svg { width: 100%; max-width: 1100px; height: auto; }
+.status { padding: 0 0.3em; border-radius: 3px; border: 1px solid currentColor; }
+.status-confirmed { color: #1a6b2a; background: #e6f4e9; }
+.status-broken { color: #a11d1d; background: #fbe9e9; }
+.status-contested { color: #8a4b00; background: #fff1dc; }
+.status-inconclusive { color: #4a4a8a; background: #ececf8; }
+.status-incomplete { color: #555; background: #eee; }
+a.permalink { color: #999; text-decoration: none; font-size: 0.8em; margin-left: 0.3em; }
+a.permalink:hover { color: #222; }
 )";
+
+// Every table in its own horizontally scrolling container.
+std::string wrap_tables(std::string html) {
+  std::string out;
+  out.reserve(html.size() + 64);
+  std::size_t at = 0;
+  while (true) {
+    const std::size_t open = html.find("<table", at);
+    if (open == std::string::npos) break;
+    const std::size_t close = html.find("</table>", open);
+    if (close == std::string::npos) break;
+    const std::size_t end = close + std::string("</table>").size();
+    out.append(html, at, open - at);
+    out += "<div class=\"table-wrap\">";
+    out.append(html, open, end - open);
+    out += "</div>";
+    at = end;
+  }
+  out.append(html, at, std::string::npos);
+  return out;
+}
 
 // Markdown (GitHub flavour: tables) to HTML; raw HTML passes through, which is safe
 // here because the report escapes every text that came from a claim or an agent.
@@ -50,12 +87,14 @@ std::string markdown_to_html(const std::string& markdown) {
 
 std::string render_html_report(const ReportInput& input, ReportOptions options) {
   options.inline_plots = true;
+  // A report's tables come only from claims_report, whose cells escape "<": the only
+  // "<table" and "</table>" in the HTML are the ones cmark writes.
   const RenderedReport report = render_claims_report(input, options);
   return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
          "<meta name=\"generator\" content=\"proofline report --html\">\n"
          "<title>Claims report</title>\n<style>" +
-         std::string(kStyle) + "</style>\n</head>\n<body>\n" + markdown_to_html(report.markdown) +
-         "</body>\n</html>\n";
+         std::string(kStyle) + "</style>\n</head>\n<body>\n" +
+         wrap_tables(markdown_to_html(report.markdown)) + "</body>\n</html>\n";
 }
 
 void write_html_report(const std::string& path, const ReportInput& input, ReportOptions options) {

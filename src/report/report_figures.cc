@@ -15,6 +15,9 @@ struct Curve {
   std::string label;  // the job or variant: "rebuilds[0] rebuild-linear"
   std::string agent;  // the agent alone, for figures with several metrics
   SeriesView series;
+  std::string place;             // "rebuilds[0]"; empty for a variant
+  bool rebuild = false;          // a rebuild's own curve (comparable with the others)
+  json params = json::object();  // the job's params, for the legend
 };
 
 // The curves of one figure and what the figure is.
@@ -36,6 +39,40 @@ std::string joined(const std::vector<std::string>& items, const std::string& sep
   std::string text;
   for (const std::string& item : items) text += (text.empty() ? "" : separator) + item;
   return text;
+}
+
+// The params whose values differ between the curves of `group` (by name).
+std::vector<std::string> differing_params(const Group& group) {
+  std::set<std::string> names;
+  for (const Curve& curve : group.curves) {
+    if (!curve.params.is_object()) continue;
+    for (const auto& [name, value] : curve.params.items()) names.insert(name);
+  }
+  std::vector<std::string> differing;
+  for (const std::string& name : names) {
+    const std::string first = param_text(group.curves.front().params, name);
+    for (const Curve& curve : group.curves) {
+      if (param_text(curve.params, name) != first) {
+        differing.push_back(name);
+        break;
+      }
+    }
+  }
+  return differing;
+}
+
+// A job's legend names what differs between the curves: its place, its agent only
+// when the agents differ, and the params that differ ("rebuilds[1] (mass_law = cubic)").
+std::string legend_label(const Curve& curve, const Group& group,
+                         const std::vector<std::string>& differing) {
+  if (curve.place.empty()) return curve.label;  // a variant: its own label
+  bool one_agent = true;
+  for (const Curve& other : group.curves) one_agent = one_agent && other.agent == curve.agent;
+  std::string label = one_agent ? curve.place : curve.label;
+  std::string params;
+  for (const std::string& name : differing)
+    params += (params.empty() ? "" : ", ") + name + " = " + param_text(curve.params, name);
+  return params.empty() ? label : label + " (" + params + ")";
 }
 
 plot::Figure figure_of(const std::string& claim_id, const Group& group) {
@@ -79,6 +116,7 @@ plot::Figure figure_of(const std::string& claim_id, const Group& group) {
                    spec ? spec->y.unit : ""};
 
   std::map<std::string, int> legend_uses;
+  const std::vector<std::string> differing = differing_params(group);
   double lowest = INFINITY, highest = 0.0;
   bool all_positive = true;
   for (const std::string& metric : present) {
@@ -92,7 +130,8 @@ plot::Figure figure_of(const std::string& claim_id, const Group& group) {
       }
       std::string metric_name = metric;
       if (spec && spec->legend.count(metric)) metric_name = spec->legend.at(metric);
-      std::string label = single_metric ? curve.label : curve.agent + ": " + metric_name;
+      std::string label =
+          single_metric ? legend_label(curve, group, differing) : curve.agent + ": " + metric_name;
       const int use = ++legend_uses[label];  // a legend never shows one label twice
       if (use > 1) label += " (" + std::to_string(use) + ")";
       figure.series.emplace_back(label, curve.series.x, curve.series.y);
@@ -101,13 +140,20 @@ plot::Figure figure_of(const std::string& claim_id, const Group& group) {
   const bool spans = all_positive && std::isfinite(lowest) && highest > 20 * lowest;
   figure.y_axis.log_scale = spec && spec->y.log ? *spec->y.log && all_positive : spans;
 
-  if (single_metric && group.curves.size() >= 2) {
-    const std::vector<double>& x = group.curves.front().series.x;
+  // The spread band covers comparable series only: a group's variants, or its
+  // rebuilds (each computes the same thing); never a skeptic run with other params.
+  std::vector<const Curve*> comparable;
+  for (const Curve& curve : group.curves) {
+    if (group.variants || curve.rebuild) comparable.push_back(&curve);
+  }
+  if (single_metric && comparable.size() >= 2) {
+    const std::vector<double>& x = comparable.front()->series.x;
     bool same_x = true;
-    for (const Curve& curve : group.curves) same_x = same_x && curve.series.x == x;
+    for (const Curve* curve : comparable) same_x = same_x && curve->series.x == x;
     if (same_x) {
       std::vector<double> low(x.size(), INFINITY), high(x.size(), -INFINITY);
-      for (const Curve& curve : group.curves) {
+      for (const Curve* pointer : comparable) {
+        const Curve& curve = *pointer;
         for (std::size_t i = 0; i < x.size(); ++i) {
           if (!std::isfinite(curve.series.y[i])) continue;
           low[i] = std::min(low[i], curve.series.y[i]);
@@ -117,8 +163,8 @@ plot::Figure figure_of(const std::string& claim_id, const Group& group) {
       for (std::size_t i = 0; i < x.size(); ++i) {
         if (!std::isfinite(low[i])) low[i] = high[i] = std::nan("");
       }
-      figure.bands.emplace_back(group.variants ? "spread across variants" : "spread across agents",
-                                x, low, high);
+      figure.bands.emplace_back(
+          group.variants ? "spread across variants" : "spread across rebuilds", x, low, high);
     }
   }
   return figure;
@@ -162,7 +208,8 @@ std::vector<NamedFigure> figures_for(const ClaimStatus& status, const ReportSect
   std::map<std::string, Group> groups;    // file-name part -> its figure's curves
   std::map<std::string, int> label_uses;  // a job's label never repeats for one metric
   auto add_curves = [&](const json& metrics, const json& params, const std::string& label,
-                        const std::string& agent, const std::string& variants_of) {
+                        const std::string& agent, const std::string& variants_of,
+                        const std::string& place, bool rebuild) {
     if (!metrics.is_object()) return;
     for (const auto& [name, value] : metrics.items()) {
       if (!declared.empty() && !declared.count(name)) continue;
@@ -200,19 +247,21 @@ std::vector<NamedFigure> figures_for(const ClaimStatus& status, const ReportSect
       group.title_suffix = suffix;
       group.variants = !variants_of.empty();
       group.only_metric = only_metric;
-      group.curves.push_back(Curve{name, unique, agent, *series});
+      group.curves.push_back(Curve{name, unique, agent, *series, place, rebuild,
+                                   params.is_object() ? params : json::object()});
     }
   };
   for (const JobStatus& job : status.jobs) {
     if (!job.verdict) continue;
     const claims::VerdictRecord& record = job.verdict->record;
-    add_curves(record.metrics, record.params, job_label(job), job.agent, "");
     const std::string owner = (job.role == claims::Role::kRebuild ? "rebuilds[" : "skeptics[") +
                               std::to_string(job.roster_index) + "]";
+    add_curves(record.metrics, record.params, job_label(job), job.agent, "", owner,
+               job.role == claims::Role::kRebuild);
     for (const claims::VariantRecord& variant : record.variants) {
       json params = record.params.is_object() ? record.params : json::object();
       if (variant.params.is_object()) params.update(variant.params);
-      add_curves(variant.metrics, params, variant.label, variant.label, owner);
+      add_curves(variant.metrics, params, variant.label, variant.label, owner, "", false);
     }
   }
   std::vector<NamedFigure> figures;

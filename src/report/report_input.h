@@ -3,11 +3,14 @@
 // their synthesized statuses and the ledger's tree head, gathered in one place so
 // that rendering (claims_report.h) reads nothing itself.
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "src/claims/plan.h"
 #include "src/ledger/ledger.h"
+#include "src/report/diff.h"
 #include "src/report/synthesis.h"
 #include "src/report/synthesis_input.h"
 
@@ -22,6 +25,10 @@ struct ReportInput {
   std::string project_commit;
   std::string checkpoint_note;  // the latest signed checkpoint (C2SP note), when verified
   bool unverified = false;      // read with --unverified: said in the header
+  /// The ledger size the previous report was written from (when known), and the
+  /// claims whose status changed since then (diff.h): the report's summary names them.
+  std::optional<std::uint64_t> previous_size;
+  std::vector<StatusChange> changes;
 };
 
 /// Gathers a ReportInput from an open ledger (claims, verdicts, statuses, head), with

@@ -10,3 +10,4 @@ add_library(proofline_rules
   value.cc
 )
 target_include_directories(proofline_rules PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(proofline_rules PUBLIC proofline_common)

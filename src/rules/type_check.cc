@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "src/common/nearest_word.h"
 #include "src/rules/functions.h"
 
 namespace proofline::rules {
@@ -101,7 +102,11 @@ class Checker {
       fail(node.anchor,
            "unknown name '" + node.name + "' (a function: write " + node.name + "(...))");
     }
-    fail(node.anchor, "unknown name '" + node.name + "' " + known_names());
+    std::vector<std::string> known;
+    for (const auto& [name, kind] : *scope_.metrics) known.push_back(name);
+    for (const auto& [name, type] : scope_.lets) known.push_back(name);
+    fail(node.anchor,
+         "unknown name '" + node.name + "'" + did_you_mean(node.name, known) + " " + known_names());
   }
 
   void binary(Node& node) {

@@ -27,6 +27,18 @@ inline Outcome proofline(const ScratchDirectory& dir, const std::string& args) {
   return shell(dir, bin("proofline") + " " + args);
 }
 
+/// Runs `update` (one SQL UPDATE of the entries table) on the ledger `db` in `dir` as a
+/// co-researcher with write access would: the append-only trigger dropped, the row
+/// edited and the trigger put back, so the schema still checks.
+inline Outcome edit_ledger_behind_trigger(const ScratchDirectory& dir, const std::string& db,
+                                          const std::string& update) {
+  return shell(dir, "python3 -c \"import sqlite3; c = sqlite3.connect('" + db +
+                        "'); t = c.execute(\\\"SELECT sql FROM sqlite_master WHERE name = "
+                        "'entries_no_update'\\\").fetchone()[0]; c.execute('DROP TRIGGER "
+                        "entries_no_update'); c.execute(\\\"" +
+                        update + "\\\"); c.execute(t); c.commit()\"");
+}
+
 /// Writes an executable shell agent that prints a toy result with y = [1, last_y].
 inline void write_agent(const ScratchDirectory& dir, const std::string& name, double last_y) {
   write_file(dir.file(name),

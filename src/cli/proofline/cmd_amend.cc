@@ -6,6 +6,7 @@
 #include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/input_error.h"
 #include "src/ledger/ledger.h"
 
@@ -25,8 +26,9 @@ void run_amend(const AmendArgs& args) {
   claims::require_runnable(claim);
   ledger::Options options;
   options.create_if_missing = false;  // nothing can be amended in a ledger that does not exist
-  std::unique_ptr<ledger::Ledger> ledger =
-      open_for_append(ledger::resolve_ledger_path(args.ledger), args.key, options);
+  const LedgerLocation location = locate_ledger(args.ledger);
+  say_which_ledger(location);
+  std::unique_ptr<ledger::Ledger> ledger = open_for_append(location.path, args.key, options);
   const claims::RegisterResult result =
       claims::ClaimRegistry(*ledger).amend_claim(claim, args.reason);
 

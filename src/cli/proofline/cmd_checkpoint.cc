@@ -5,6 +5,7 @@
 
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
 
@@ -29,7 +30,7 @@ void add_checkpoint(CLI::App& app) {
   command->callback([args] {
     ledger::Options options;
     options.create_if_missing = false;
-    auto ledger = open_for_append(ledger::resolve_ledger_path(args->ledger), args->key, options);
+    auto ledger = open_for_append(ledger_path(args->ledger), args->key, options);
     ledger::StoredCheckpoint checkpoint;
     const ledger::Status status = ledger->SignCheckpoint(&checkpoint);
     if (!status.ok()) fail(status);

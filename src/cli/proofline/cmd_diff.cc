@@ -7,7 +7,9 @@
 #include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/input_error.h"
+#include "src/common/terminal_text.h"
 #include "src/ledger/ledger.h"
 #include "src/report/diff.h"
 #include "src/report/synthesis_input.h"
@@ -32,7 +34,7 @@ struct DiffArgs {
 std::string value_text(const json& value) { return value.is_null() ? "—" : value.dump(); }
 
 void run_claim_diff(const DiffArgs& args) {
-  auto ledger = open_existing(ledger::resolve_ledger_path(args.ledger));
+  auto ledger = open_existing(ledger_path(args.ledger));
   const std::optional<claims::RegisteredClaim> claim = claims::ClaimRegistry(*ledger).find(args.id);
   if (!claim) throw InputError("diff claim: no claim \"" + args.id + "\" is registered");
   const int latest = claim->latest().version;
@@ -60,7 +62,8 @@ void run_claim_diff(const DiffArgs& args) {
     return;
   }
   std::cout << args.id << ": version " << from << " -> " << to
-            << (after.reason.empty() ? "" : " (reason: " + after.reason + ")") << "\n";
+            << (after.reason.empty() ? "" : " (reason: " + visible_text(after.reason) + ")")
+            << "\n";
   if (changes.empty()) std::cout << "  no change\n";
   for (const auto& change : changes) {
     std::cout << "  " << change.section << " " << change.path << ": ";
@@ -95,7 +98,7 @@ std::uint64_t state_size(const std::string& text, const char* option, std::uint6
 }
 
 void run_ledger_diff(const DiffArgs& args) {
-  auto ledger = open_existing(ledger::resolve_ledger_path(args.ledger));
+  auto ledger = open_existing(ledger_path(args.ledger));
   ledger::TreeHead head;
   fail_unless_ok(ledger->CurrentHead(&head));
   const std::uint64_t from = state_size(args.from_state, "--from", head.size);

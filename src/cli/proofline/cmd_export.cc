@@ -5,6 +5,7 @@
 
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/input_error.h"
 #include "src/ledger/checkpoint.h"
 #include "src/ledger/signing.h"
@@ -21,7 +22,7 @@ struct ExportArgs {
 };
 
 void run_export(const ExportArgs& args) {
-  const std::string path = ledger::resolve_ledger_path(args.ledger);
+  const std::string path = ledger_path(args.ledger);
   std::shared_ptr<const ledger::note::Verifier> key;
   fail_unless_ok(ledger::resolve_verifier(path, args.key, &key));
   std::unique_ptr<ledger::Ledger> ledger = open_existing(path);

@@ -7,6 +7,7 @@
 
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/input_error.h"
 #include "src/ledger/ledger.h"
 
@@ -30,7 +31,7 @@ void add_head(CLI::App& app) {
   add_signing_key_option(*cmd, &args->key);
   cmd->add_flag("--json", args->json, "Print {\"size\", \"root\", \"time\"} as JSON");
   cmd->callback([args]() {
-    const std::string path = ledger::resolve_ledger_path(args->ledger);
+    const std::string path = ledger_path(args->ledger);
     ledger::Options options = reader_options();
     options.read_only = !args->publish;
     // A published head is an append: it is signed like every other.

@@ -1,13 +1,18 @@
 // proofline log: the ledger's entries, oldest first, as text or as JSON.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/input_error.h"
+#include "src/common/nearest_word.h"
+#include "src/common/terminal_text.h"
 #include "src/ledger/ledger.h"
 
 namespace proofline::cli {
@@ -17,7 +22,30 @@ struct LogArgs {
   std::string ledger;
   std::string claim;
   bool json = false;
+  bool oneline = false;
 };
+
+// One short line: "SEQ TIME KIND CLAIM vVERSION" for a claim entry, "... VERDICT
+// ROLE[i]" for a verdict, the payload's first 60 characters otherwise.
+std::string oneline_text(const ledger::Entry& entry) {
+  std::string line = std::to_string(entry.seq) + " " + entry.time.substr(0, 19) + " " +
+                     std::string(ledger::to_string(entry.kind)) + " " +
+                     (entry.claim_id.empty() ? "-" : entry.claim_id);
+  const nlohmann::json payload = nlohmann::json::parse(entry.payload, nullptr, false);
+  if (payload.is_object() && payload.contains("verdict") && payload["verdict"].is_string()) {
+    line += " " + payload["verdict"].get<std::string>();
+    if (payload.contains("role") && payload.contains("roster_index"))
+      line += " " +
+              (payload["role"].is_string() ? payload["role"].get<std::string>()
+                                           : payload["role"].dump()) +
+              "[" + payload["roster_index"].dump() + "]";
+  } else if (payload.is_object() && payload.contains("version")) {
+    line += " v" + payload["version"].dump();
+  } else {
+    line += " " + entry.payload.substr(0, 60);
+  }
+  return visible_text(line);
+}
 
 nlohmann::json entry_json(const ledger::Entry& entry) {
   // A payload that is not JSON (a damaged ledger) is shown as the text it is.
@@ -35,9 +63,23 @@ void add_log(CLI::App& app) {
   cmd->add_option("--claim", args->claim, "Only the entries of this claim id");
   cmd->add_flag("--json", args->json,
                 "Print a JSON array of {seq, kind, claim_id, time, payload, leaf_hash}");
+  cmd->add_flag("--oneline", args->oneline,
+                "One short line per entry: seq, time, kind, claim, version or verdict")
+      ->excludes("--json");
   cmd->callback([args]() {
-    const std::string path = ledger::resolve_ledger_path(args->ledger);
+    const std::string path = ledger_path(args->ledger);
     std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
+    if (!args->claim.empty()) {
+      // A claim that was never registered is a mistake, not an empty history.
+      const std::vector<claims::RegisteredClaim> registered = claims::ClaimRegistry(*ledger).all();
+      std::vector<std::string> ids;
+      for (const auto& claim : registered) ids.push_back(claim.id);
+      if (std::find(ids.begin(), ids.end(), args->claim) == ids.end()) {
+        throw InputError(path + ": log --claim: expected a registered claim id, found \"" +
+                         args->claim + "\"" + did_you_mean(args->claim, ids) +
+                         " (see `proofline status`)");
+      }
+    }
     // Entries are streamed, so a long ledger is never held in memory whole.
     bool first = true;
     if (args->json) std::cout << "[";
@@ -45,6 +87,8 @@ void add_log(CLI::App& app) {
         [&](const ledger::Entry& entry) {
           if (args->json) {
             std::cout << (first ? "\n  " : ",\n  ") << entry_json(entry).dump();
+          } else if (args->oneline) {
+            std::cout << oneline_text(entry) << "\n";
           } else {
             std::cout << entry.seq << "  " << entry.time << "  " << ledger::to_string(entry.kind)
                       << "  " << (entry.claim_id.empty() ? "-" : entry.claim_id) << "  "

@@ -6,6 +6,7 @@
 
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
 #include "src/ledger/checkpoint.h"
@@ -32,7 +33,7 @@ struct ProveArgs {
 
 std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
                                             std::shared_ptr<const ledger::note::Verifier>* key) {
-  const std::string path = ledger::resolve_ledger_path(args.ledger);
+  const std::string path = ledger_path(args.ledger);
   const ledger::Status key_status = ledger::resolve_verifier(path, args.key, key);
   if (!key_status.ok() && !key_status.IsNotFound()) fail(key_status);
   return open_existing(path);

@@ -1,13 +1,19 @@
 // proofline report: CLAIMS.md and its plots from the ledger.
 #include <CLI/CLI.hpp>
+#include <cctype>
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
+#include "src/common/json_file.h"
 #include "src/ledger/ledger.h"
 #include "src/report/claims_report.h"
+#include "src/report/diff.h"
 #include "src/report/html_report.h"
 
 namespace proofline::cli {
@@ -22,16 +28,47 @@ struct ReportArgs {
   bool html = false;
 };
 
+// The ledger size the report already at `path` was written from (its
+// "proofline-ledger-size" marker), if there is such a report; never an error.
+std::optional<std::uint64_t> previous_report_size(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) return std::nullopt;
+  std::string text;
+  try {
+    text = read_text_file(path, std::size_t{64} << 20);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  const std::string marker = "<!-- proofline-ledger-size: ";
+  const std::size_t at = text.find(marker);
+  if (at == std::string::npos) return std::nullopt;
+  std::uint64_t size = 0;
+  std::size_t i = at + marker.size();
+  if (i >= text.size() || !std::isdigit(static_cast<unsigned char>(text[i]))) return std::nullopt;
+  for (;
+       i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])) && size < (1ull << 60);
+       ++i)
+    size = size * 10 + static_cast<std::uint64_t>(text[i] - '0');
+  return size;
+}
+
 void run_report(ReportArgs args) {
   if (args.html && args.output == "CLAIMS.md") args.output = "CLAIMS.html";
   std::string checkpoint;
   std::unique_ptr<ledger::Ledger> ledger =
-      open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified, &checkpoint);
+      open_verified(ledger_path(args.ledger), args.unverified, &checkpoint);
   report::ReportOptions report_options;
   report_options.plots = !args.no_plots;
   report::ReportInput input = report::gather_report_input(*ledger, claims::PlanOptions{});
   input.checkpoint_note = checkpoint;
   input.unverified = args.unverified;
+  // What changed since the report this one replaces (diff ledger --from ITS SIZE).
+  const std::optional<std::uint64_t> previous = previous_report_size(args.output);
+  if (previous && *previous <= input.head.size) {
+    input.previous_size = previous;
+    input.changes =
+        report::diff_statuses(report::prefix_of(input.contents, *previous), input.contents);
+  }
   if (args.html) {
     report::write_html_report(args.output, input, report_options);
   } else {

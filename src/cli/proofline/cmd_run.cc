@@ -1,5 +1,8 @@
 // proofline run [CLAIM...|--all]: run every agent of registered claims, judge what
 // they report with the frozen rules and append one verdict per job to the ledger.
+// Without claim ids it runs every registered claim, and only jobs with work to do
+// run (as `make` or `dvc repro`): a job whose exact inputs have a verdict is skipped.
+// `--dry-run` (-n) prints the jobs it would launch and why, and records nothing.
 //
 // Exit status: 0 when every job has a verdict (CONFIRMED, BROKEN or INCONCLUSIVE
 // alike: a BROKEN claim is a result, not a failure); 1 when a job ended in ERROR
@@ -11,19 +14,24 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "src/claims/claim_registry.h"
 #include "src/claims/plan.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/cli/proofline/run_flags.h"
 #include "src/common/input_error.h"
+#include "src/common/nearest_word.h"
+#include "src/common/terminal_text.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/signing.h"
 #include "src/orchestrator/run_plan.h"
 #include "src/orchestrator/runner.h"
 #include "src/orchestrator/slurm_executor.h"
+#include "src/report/synthesis_input.h"
 
 namespace proofline::cli {
 namespace {
@@ -39,6 +47,8 @@ struct RunArgs {
   std::string ledger;
   std::string workdir;
   bool json = false;
+  bool dry_run = false;
+  std::string record_errors = "yes";
   std::string executor = "local";
   std::string partition;
   std::string spool;
@@ -47,12 +57,12 @@ struct RunArgs {
 
 std::string job_label(const claims::Job& job) {
   return job.claim_id + " v" + std::to_string(job.claim_version) + " " + job.roster_label() + " (" +
-         job.agent.agent + ")";
+         visible_text(job.agent.agent) + ")";
 }
 
 std::vector<claims::RegisteredClaim> selected_claims(claims::ClaimRegistry& registry,
                                                      const RunArgs& args) {
-  if (args.all) return registry.all();
+  if (args.all || args.claims.empty()) return registry.all();
   std::vector<claims::RegisteredClaim> claims;
   for (const std::string& id : args.claims) {
     auto claim = registry.find(id);
@@ -60,8 +70,11 @@ std::vector<claims::RegisteredClaim> selected_claims(claims::ClaimRegistry& regi
       std::string known;
       for (const auto& registered : registry.all())
         known += (known.empty() ? "" : ", ") + registered.id;
-      throw InputError("run: expected a registered claim id, found \"" + id +
-                       "\" (registered: " + (known.empty() ? "none" : known) + ")");
+      std::vector<std::string> ids;
+      for (const auto& registered : registry.all()) ids.push_back(registered.id);
+      throw InputError("run: expected a registered claim id, found \"" + id + "\"" +
+                       did_you_mean(id, ids) + " (registered: " + (known.empty() ? "none" : known) +
+                       ")");
     }
     claims.push_back(std::move(*claim));
   }
@@ -85,9 +98,122 @@ const char* stop_signal_name(int sig) {
   return sig == SIGINT ? "SIGINT" : sig == SIGHUP ? "SIGHUP" : "SIGTERM";
 }
 
+// Why a job would run, from the verdicts already recorded for its claim: "new" (none
+// for its role and roster place), "stale" (one for other inputs or another version),
+// "failed" (only ERRORs for these exact inputs), "forced"; or empty when it is up to
+// date (a verdict other than ERROR for these inputs) and would be skipped.
+struct DryRunJob {
+  std::string why;
+  std::string detail;
+};
+
+DryRunJob dry_run_job(const claims::Job& job, const std::vector<report::RecordedVerdict>& verdicts,
+                      bool force) {
+  const report::RecordedVerdict* same_inputs = nullptr;
+  const report::RecordedVerdict* measured = nullptr;
+  const report::RecordedVerdict* same_place = nullptr;
+  for (const report::RecordedVerdict& verdict : verdicts) {
+    const claims::VerdictRecord& record = verdict.record;
+    if (record.role != job.role || record.roster_index != job.roster_index) continue;
+    same_place = &verdict;
+    if (record.claim_version != job.claim_version || record.inputs_key != job.inputs_key) continue;
+    same_inputs = &verdict;
+    if (record.verdict != claims::Verdict::kError) measured = &verdict;
+  }
+  if (!job.problem.empty()) return {"error", job.problem};
+  if (measured) {
+    const std::string recorded = std::string(claims::to_string(measured->record.verdict)) +
+                                 " (ledger entry " + std::to_string(measured->seq) + ")";
+    if (force) return {"forced", "repeats " + recorded};
+    return {"", "up to date: " + recorded};
+  }
+  if (same_inputs) {
+    return {"failed", "its last run was an ERROR (ledger entry " +
+                          std::to_string(same_inputs->seq) + "): " + same_inputs->record.reason};
+  }
+  if (same_place) {
+    const claims::VerdictRecord& record = same_place->record;
+    return {"stale", "its verdict " + std::string(claims::to_string(record.verdict)) +
+                         " (ledger entry " + std::to_string(same_place->seq) + ") was for " +
+                         (record.claim_version != job.claim_version
+                              ? "version " + std::to_string(record.claim_version)
+                              : std::string("other inputs (agent, model or params changed)"))};
+  }
+  return {"new", "no verdict yet"};
+}
+
+// --dry-run: plans as `run` does, prints each job and why it would (or would not)
+// run, and writes nothing: the ledger is opened read-only and never created.
+void dry_run(const RunArgs& args, const std::string& ledger_path) {
+  std::unique_ptr<ledger::Ledger> ledger = open_existing(ledger_path);
+  claims::ClaimRegistry registry(*ledger);
+  const std::vector<claims::RegisteredClaim> registered = selected_claims(registry, args);
+  RunDirectoryGuard run_directory{orchestrator::make_run_directory(""), false};
+  const orchestrator::PlannedRun planned =
+      orchestrator::plan_registered_claims(registered, run_directory.path, /*lenient=*/true);
+  const report::LedgerContents contents = report::read_ledger_contents(*ledger);
+  json jobs = json::array();
+  std::map<std::string, int> counts;
+  int up_to_date = 0;
+  for (const orchestrator::ClaimJobs& claim : planned.work) {
+    const std::vector<report::RecordedVerdict> verdicts =
+        report::verdicts_of(contents, claim.claim.id);
+    for (const claims::Job& job : claim.jobs) {
+      const DryRunJob decision = dry_run_job(job, verdicts, args.force);
+      decision.why.empty() ? ++up_to_date : ++counts[decision.why];
+      if (args.json) {
+        jobs.push_back({{"claim_id", job.claim_id},
+                        {"claim_version", job.claim_version},
+                        {"job", job.roster_label()},
+                        {"agent", job.agent.agent},
+                        {"inputs_key", job.inputs_key},
+                        {"would_run", !decision.why.empty()},
+                        {"why", decision.why.empty() ? "up to date" : decision.why},
+                        {"detail", decision.detail}});
+        continue;
+      }
+      if (decision.why.empty()) {
+        std::cout << "skip " << job_label(job) << ": " << visible_text(decision.detail) << "\n";
+      } else {
+        std::cout << "would run " << job_label(job) << ": " << decision.why << ", "
+                  << visible_text(decision.detail) << "\n";
+      }
+    }
+  }
+  for (const auto& stale : planned.stale_agents) {
+    std::cout << "would refuse (unless --allow-stale-agents): " << visible_text(stale.message())
+              << "\n";
+  }
+  for (const auto& [id, why] : planned.not_planned)
+    std::cout << "not run: " << id << ": " << visible_text(why) << "\n";
+  int would_run = 0;
+  for (const auto& [why, count] : counts) would_run += count;
+  if (args.json) {
+    std::cout << json({{"dry_run", true},
+                       {"jobs", jobs},
+                       {"would_run", would_run},
+                       {"up_to_date", up_to_date},
+                       {"recorded", 0}})
+                     .dump(2)
+              << "\n";
+    return;
+  }
+  std::string parts;
+  for (const auto& [why, count] : counts)
+    parts += (parts.empty() ? "" : ", ") + std::to_string(count) + " " + why;
+  std::cout << "dry run: " << count_text(static_cast<std::size_t>(would_run), "job") << " would run"
+            << (parts.empty() ? "" : " (" + parts + ")") << ", " << up_to_date
+            << " up to date; nothing recorded\n";
+}
+
 void run_run(const RunArgs& args) {
-  if (args.all == !args.claims.empty())
-    throw InputError("run: expected claim ids or --all (exactly one of them)");
+  if (args.all && !args.claims.empty())
+    throw InputError("run: expected claim ids or --all, not both");
+  const LedgerLocation location = locate_ledger(args.ledger);
+  if (args.dry_run) {
+    dry_run(args, location.path);
+    return;
+  }
   // A batch job runs its agent through proofline-batch.sh, which confines nothing.
   if (args.executor == "slurm" && !args.flags.unconfined)
     throw InputError(
@@ -96,7 +222,8 @@ void run_run(const RunArgs& args) {
 
   ledger::Options ledger_options;
   ledger_options.create_if_missing = false;
-  const std::string ledger_path = ledger::resolve_ledger_path(args.ledger);
+  const std::string& ledger_path = location.path;
+  say_which_ledger(location);
   std::unique_ptr<ledger::Ledger> ledger =
       open_for_append(ledger_path, args.flags.key, ledger_options);
   claims::ClaimRegistry registry(*ledger);
@@ -140,6 +267,7 @@ void run_run(const RunArgs& args) {
   // The signing key, wherever --key or $PROOFLINE_KEY puts it, is out of every agent's reach.
   apply_run_flags(args.flags, ledger_path, &options);
   options.force = args.force;
+  options.record_errors = args.record_errors == "yes";
   options.run_directory = run_directory.path;
   options.keep_run_directory = run_directory.keep;
   options.progress = !args.json && stderr_is_terminal();
@@ -158,10 +286,12 @@ void run_run(const RunArgs& args) {
     }
     if (skipped) {
       std::cout << job_label(job) << ": skipped, " << claims::to_string(record.verdict) << " "
-                << record.reason << "\n";
+                << visible_text(record.reason) << "\n";
     } else {
-      std::cout << job_label(job) << ": " << claims::to_string(record.verdict) << ": "
-                << record.reason << "\n";
+      const bool unrecorded = record.verdict == claims::Verdict::kError && !options.record_errors;
+      std::cout << job_label(job) << ": " << claims::to_string(record.verdict)
+                << (unrecorded ? " (not recorded: --record-errors=no)" : "") << ": "
+                << visible_text(record.reason) << "\n";
     }
     std::cout.flush();
   };
@@ -177,6 +307,7 @@ void run_run(const RunArgs& args) {
                        {"skipped", summary.skipped},
                        {"recorded", summary.recorded},
                        {"errors", summary.errors},
+                       {"unrecorded_errors", summary.unrecorded_errors},
                        {"not_run", summary.not_run},
                        {"interrupted", summary.interrupted},
                        {"elapsed_seconds", seconds}})
@@ -184,8 +315,11 @@ void run_run(const RunArgs& args) {
               << "\n";
   } else {
     std::cout << "ran " << summary.recorded << " job" << (summary.recorded == 1 ? "" : "s") << " ("
-              << summary.errors << " ERROR), skipped " << summary.skipped << ", in "
-              << seconds_text(seconds) << "\n";
+              << summary.errors << " ERROR"
+              << (summary.unrecorded_errors
+                      ? ", " + std::to_string(summary.unrecorded_errors) + " not recorded"
+                      : "")
+              << "), skipped " << summary.skipped << ", in " << seconds_text(seconds) << "\n";
   }
   if (summary.interrupted && on_slurm) {
     std::cerr << "proofline: run interrupted by " << stop_signal_name(summary.signal) << ": "
@@ -208,10 +342,19 @@ void add_run(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* command = app.add_subcommand(
       "run",
-      "Run the agents of registered claims and record one verdict per job (exit 1 if a job "
-      "ended in ERROR)");
-  command->add_option("CLAIM", args->claims, "Ids of registered claims (latest version)");
-  command->add_flag("--all", args->all, "Run every registered claim");
+      "Run the agents of registered claims that have work to do and record one verdict per job "
+      "(exit 1 if a job ended in ERROR)");
+  command->add_option("CLAIM", args->claims,
+                      "Ids of registered claims (latest version; default: every claim)");
+  command->add_flag("--all", args->all, "Run every registered claim (the default)");
+  command->add_flag("-n,--dry-run", args->dry_run,
+                    "Print the jobs that would run and why (new, stale, failed, forced); run "
+                    "and record nothing");
+  command
+      ->add_option("--record-errors", args->record_errors,
+                   "yes (default): an agent failure is recorded as an ERROR verdict; no: it is "
+                   "only printed, for a development loop")
+      ->transform(CLI::IsMember({"yes", "no"}, CLI::ignore_case));
   add_run_flags(*command, &args->flags);
   command->add_flag("--force", args->force, "Run jobs whose exact inputs already have a verdict");
   command->add_flag("--allow-stale-agents", args->allow_stale_agents,

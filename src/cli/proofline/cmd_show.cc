@@ -6,8 +6,12 @@
 #include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/input_error.h"
+#include "src/common/nearest_word.h"
+#include "src/common/terminal_text.h"
 #include "src/ledger/ledger.h"
+#include "src/report/explanation.h"
 #include "src/report/synthesis.h"
 #include "src/report/synthesis_input.h"
 
@@ -56,29 +60,32 @@ void print_text(const claims::RegisteredClaim& claim,
                 const std::vector<report::RecordedVerdict>& verdicts,
                 const report::ClaimStatus* status) {
   const claims::RegisteredVersion& latest = claim.latest();
-  std::cout << claim.id << ": " << latest.document.value("title", std::string()) << "\n"
-            << "  " << latest.document.value("statement", std::string()) << "\n";
+  std::cout << claim.id << ": " << visible_text(latest.document.value("title", std::string()))
+            << "\n"
+            << "  " << visible_text(latest.document.value("statement", std::string())) << "\n";
   if (status) {
     std::cout << "status: " << status->status << " (version " << status->version << ")"
               << (status->stale_agent ? "; STALE: an agent moved or changed since registration"
                                       : "")
               << "\n";
     for (const claims::AgentCheck& agent : status->agents) {
-      std::cout << "  agent " << agent.label << " " << agent.agent << ": "
+      std::cout << "  agent " << agent.label << " " << visible_text(agent.agent) << ": "
                 << (agent.stale() ? "STALE (" + std::string(claims::to_string(agent.state)) + ")"
                                   : std::string(claims::to_string(agent.state)))
-                << ": " << agent.comparison() << "\n";
+                << ": " << visible_text(agent.comparison()) << "\n";
     }
+    for (const std::string& line : report::margin_lines(claim, *status))
+      std::cout << "  " << visible_text(line) << "\n";
   }
   for (auto it = claim.versions.rbegin(); it != claim.versions.rend(); ++it) {
     std::cout << "version " << it->version << (it->version == latest.version ? " (current)" : "")
               << ": sha256 " << it->hash << ", " << it->time << ", ledger entry " << it->seq
               << "\n";
     if (!it->reason.empty()) {
-      std::cout << "  amended from " << it->previous_hash.substr(0, 12) << ": " << it->reason
-                << "\n";
+      std::cout << "  amended from " << it->previous_hash.substr(0, 12) << ": "
+                << visible_text(it->reason) << "\n";
     }
-    std::cout << "  file: " << it->source_path << "\n"
+    std::cout << "  file: " << visible_text(it->source_path) << "\n"
               << "  rule: " << it->document.value("rule", json::object()).dump() << "\n";
   }
   std::cout << "verdicts: " << verdicts.size() << "\n";
@@ -86,12 +93,12 @@ void print_text(const claims::RegisteredClaim& claim,
     const claims::VerdictRecord& record = verdict.record;
     std::cout << "  #" << verdict.seq << " v" << record.claim_version << " " << record.role << "["
               << record.roster_index << "] " << record.agent << " " << record.params.dump() << ": "
-              << claims::to_string(record.verdict) << " (" << record.reason << ")\n";
+              << claims::to_string(record.verdict) << " (" << visible_text(record.reason) << ")\n";
   }
 }
 
 void run_show(const ShowArgs& args) {
-  const std::string path = ledger::resolve_ledger_path(args.ledger);
+  const std::string path = ledger_path(args.ledger);
   std::unique_ptr<ledger::Ledger> ledger = open_verified(path, args.unverified);
   const report::LedgerContents contents = report::read_ledger_contents(*ledger);
   const claims::RegisteredClaim* claim = nullptr;
@@ -99,8 +106,10 @@ void run_show(const ShowArgs& args) {
     if (candidate.id == args.claim) claim = &candidate;
   }
   if (!claim) {
-    throw InputError(path + ": expected a registered claim id, found \"" + args.claim +
-                     "\" (not registered; see `proofline status`)");
+    std::vector<std::string> ids;
+    for (const auto& candidate : contents.claims) ids.push_back(candidate.id);
+    throw InputError(path + ": expected a registered claim id, found \"" + args.claim + "\"" +
+                     did_you_mean(args.claim, ids) + " (not registered; see `proofline status`)");
   }
   const std::vector<report::RecordedVerdict> verdicts = report::verdicts_of(contents, claim->id);
   const std::vector<report::ClaimStatus> statuses =

@@ -7,9 +7,13 @@
 #include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
+#include "src/common/terminal_text.h"
+#include "src/common/utc_time.h"
 #include "src/ledger/ledger.h"
+#include "src/report/explanation.h"
 #include "src/report/gating.h"
 #include "src/report/synthesis.h"
 #include "src/report/synthesis_input.h"
@@ -23,9 +27,20 @@ struct StatusArgs {
   bool unverified = false;
   std::vector<std::string> fail_on;  // gate states (report/gating.h)
   std::string junit;                 // JUnit XML file, if asked
+  bool verify = false;               // recompute the whole ledger first
+  bool ids = false;                  // only the claim ids (shell completion)
 };
 
-void print_text(const std::vector<report::ClaimStatus>& statuses) {
+const claims::RegisteredClaim* find_claim(const report::LedgerContents& contents,
+                                          const std::string& id) {
+  for (const claims::RegisteredClaim& claim : contents.claims) {
+    if (claim.id == id) return &claim;
+  }
+  return nullptr;
+}
+
+void print_text(const report::LedgerContents& contents,
+                const std::vector<report::ClaimStatus>& statuses) {
   if (statuses.empty()) std::cout << "no claims registered\n";
   for (const report::ClaimStatus& status : statuses) {
     std::cout << status.id << ": " << status.status << " (version " << status.version
@@ -37,7 +52,8 @@ void print_text(const std::vector<report::ClaimStatus>& statuses) {
               << (status.stale ? "; STALE" : "")
               << (status.stale_agent ? " (an agent moved or changed since registration)" : "")
               << "\n";
-    for (const std::string& reason : status.reasons) std::cout << "  why: " << reason << "\n";
+    for (const std::string& reason : status.reasons)
+      std::cout << "  why: " << visible_text(reason) << "\n";
     for (const std::string& id : status.unknown_ancestors) {
       std::cout << "  depends on " << id << ", which is not registered\n";
     }
@@ -45,15 +61,31 @@ void print_text(const std::vector<report::ClaimStatus>& statuses) {
       std::cout << "  depends on " << id << ", which does not hold\n";
     }
     for (const std::string& reason : status.stale_reasons) {
-      std::cout << "  stale: " << reason << "\n";
+      std::cout << "  stale: " << visible_text(reason) << "\n";
+    }
+    if (const claims::RegisteredClaim* claim = find_claim(contents, status.id)) {
+      for (const std::string& line : report::margin_lines(*claim, status))
+        std::cout << "  " << visible_text(line) << "\n";
     }
   }
 }
 
 // --fail-on and --junit: exit 1 when a claim is in a gated state.
-void apply_gate(const StatusArgs& args, const std::vector<report::ClaimStatus>& statuses) {
+void apply_gate(const StatusArgs& args, ledger::Ledger& ledger,
+                const report::LedgerContents& contents,
+                const std::vector<report::ClaimStatus>& statuses) {
   const std::set<std::string> gate = report::parse_gate(args.fail_on);
-  if (!args.junit.empty()) write_file_atomically(args.junit, report::junit_xml(statuses, gate));
+  if (!args.junit.empty()) {
+    report::JunitContext context;
+    context.version = program_version();
+    context.timestamp = utc_iso8601(std::chrono::system_clock::now(), UtcPrecision::kSeconds);
+    ledger::TreeHead head;
+    fail_unless_ok(ledger.CurrentHead(&head));
+    context.ledger_head = std::to_string(head.size) + ":" + to_hex(head.root);
+    for (const claims::RegisteredClaim& claim : contents.claims)
+      context.claim_hashes[claim.id] = claim.latest().hash;
+    write_file_atomically(args.junit, report::junit_xml(statuses, gate, context));
+  }
   int failing = 0;
   for (const report::ClaimStatus& status : statuses) {
     if (!report::failed_states(status, gate).empty()) ++failing;
@@ -67,13 +99,30 @@ void apply_gate(const StatusArgs& args, const std::vector<report::ClaimStatus>& 
 
 void run_status(const StatusArgs& args) {
   report::parse_gate(args.fail_on);  // a bad --fail-on is exit 2 before any work
-  std::unique_ptr<ledger::Ledger> ledger =
-      open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified);
+  const std::string path = ledger_path(args.ledger);
+  if (args.ids) {
+    std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
+    for (const claims::RegisteredClaim& claim : claims::ClaimRegistry(*ledger).all())
+      std::cout << claim.id << "\n";
+    return;
+  }
+  std::unique_ptr<ledger::Ledger> ledger = open_verified(path, args.unverified);
+  if (args.verify) {
+    // As `proofline verify`: every leaf, subtree, head and signed checkpoint recomputed.
+    const ledger::VerifyReport report = ledger->Verify(std::nullopt);
+    if (!report.status.ok()) {
+      if (!report.status.IsCorruption()) fail(report.status);
+      std::cerr << "proofline status: " << path << " does not verify: " << report.status.message()
+                << "\n";
+      throw Exit{kExitNegative};
+    }
+  }
+  const report::LedgerContents contents = report::read_ledger_contents(*ledger);
   const std::vector<report::ClaimStatus> statuses =
-      report::current_statuses(*ledger, claims::PlanOptions{});
+      report::synthesize(report::claim_inputs(contents, claims::PlanOptions{}), contents.verdicts);
   if (!args.json) {
-    print_text(statuses);
-    apply_gate(args, statuses);
+    print_text(contents, statuses);
+    apply_gate(args, *ledger, contents, statuses);
     return;
   }
   nlohmann::json out = {{"claims", nlohmann::json::array()}};
@@ -81,7 +130,7 @@ void run_status(const StatusArgs& args) {
     out["claims"].push_back(report::status_json(status));
   }
   std::cout << json_text(out) << "\n";
-  apply_gate(args, statuses);
+  apply_gate(args, *ledger, contents, statuses);
 }
 
 void add_status(CLI::App& app) {
@@ -94,10 +143,17 @@ void add_status(CLI::App& app) {
   command
       ->add_option("--fail-on", args->fail_on,
                    "Exit 1 when a claim is in one of these states: comma-separated BROKEN, "
-                   "CONTESTED, INCOMPLETE, INCONCLUSIVE, CONFIRMED, STALE")
-      ->delimiter(',');
+                   "CONTESTED, INCOMPLETE, INCONCLUSIVE, CONFIRMED, STALE (any case)")
+      ->delimiter(',')
+      ->type_name("STATES");
   command->add_option("--junit", args->junit,
-                      "Write JUnit XML: one testcase per claim, a failure for a --fail-on state");
+                      "Write JUnit XML as pytest does: one testcase per claim; a --fail-on state "
+                      "is an <error> when INCOMPLETE, a <failure> otherwise");
+  command->add_flag("--ids", args->ids,
+                    "Print only the registered claim ids, one a line (for shell completion)");
+  command->add_flag("--verify", args->verify,
+                    "First recompute the whole ledger as `proofline verify` does; exit 1 when "
+                    "it does not verify (for CI)");
   command->callback([args] { run_status(*args); });
 }
 

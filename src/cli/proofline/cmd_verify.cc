@@ -9,6 +9,7 @@
 
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/input_error.h"
 #include "src/ledger/checkpoint.h"
 #include "src/ledger/ledger.h"
@@ -87,7 +88,7 @@ void finish(const VerifyArgs& args, const std::string& path, const ledger::Verif
 void run_verify(const VerifyArgs& args) {
   std::optional<ledger::TreeHead> expected;
   if (!args.head.empty()) expected = parse_head_option(args.head);
-  const std::string path = ledger::resolve_ledger_path(args.ledger);
+  const std::string path = ledger_path(args.ledger);
   ledger::Options options = reader_options();
   std::shared_ptr<const ledger::note::Verifier> key;
   ledger::Status key_status = ledger::resolve_verifier(path, args.key, &key);
