@@ -147,6 +147,11 @@ Measurement elbow(const Job& job, const ffsm::Model& model) {
   out.metrics["theta3_floor_negative_deg"] =
       scalar_with_tolerance(sweep.theta3_floor_negative / kDegree, kFloorToleranceDeg);
   out.metrics["elbow_sigma_arm"] = series("theta3_deg", grid.theta3_deg, sweep.sigma_min_J);
+  // The elbow study reads the job's model unscaled: its check is that src/ffsm's model
+  // of the file gives the quantities MuJoCo gives for it (the α = 1 check, any law).
+  out.checks.push_back(ffsm_path::fidelity_check(model, {ffsm::MassLaw::kLinear},
+                                                 check_configurations(grid.posture, job.seed()),
+                                                 job.model_path()));
   out.notes["computing_path"] =
       "src/ffsm elbow_study on the job's model; theta3_floor_deg = max(theta3 > 0, -theta3 < 0) "
       "where sigma_min(J) first reaches the floor outward from 0 (bisection on sigma_min)";
@@ -408,6 +413,9 @@ double sigma_min_J(const ffsm::Model& model, const JointAngles& q) {
 Measurement neutral_cause_ffsm(const Job& job, const ffsm::Model& model) {
   Measurement out = neutral_cause(
       job, [&](const JointAngles& q) { return sigma_min_J(model, q); }, reach_coefficients(model));
+  out.checks.push_back(ffsm_path::fidelity_check(model, {ffsm::MassLaw::kLinear},
+                                                 check_configurations(JointAngles{}, job.seed()),
+                                                 job.model_path()));
   out.notes["computing_path"] = "src/ffsm evaluate_conditioning on the job's model (Jacobi SVD)";
   return out;
 }

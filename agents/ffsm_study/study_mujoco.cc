@@ -156,6 +156,42 @@ Measurement determinant(const Job& job) {
   return out;
 }
 
+// The studies on the job's model itself (elbow, neutral-cause, elbow-constant) scale
+// nothing, so their check is of the Jacobian they read: MuJoCo's LOCAL camera J against
+// central differences of the camera pose MuJoCo computes (step 1e-6 rad; linear rows
+// R_eᵀ Δp/2h, angular rows the skew part of R_eᵀ ΔR/2h), at the check configurations.
+constexpr double kJacobianTolerance = 1e-6;
+
+nlohmann::json jacobian_check(MujocoArm& arm, const JointAngles& reference, const Job& job) {
+  constexpr double h = 1e-6;
+  double worst = 0.0;
+  const std::vector<JointAngles> configurations = check_configurations(reference, job.seed());
+  for (const JointAngles& q : configurations) {
+    CameraPose at, plus, minus;
+    Matrix6 J, unused;
+    arm.camera_and_jacobian(q, at, J);
+    for (int i = 0; i < 6; ++i) {
+      JointAngles qp = q, qm = q;
+      qp[i] += h;
+      qm[i] -= h;
+      arm.camera_and_jacobian(qp, plus, unused);
+      arm.camera_and_jacobian(qm, minus, unused);
+      const Eigen::Vector3d v =
+          at.rotation.transpose() * (plus.position - minus.position) / (2 * h);
+      const Eigen::Matrix3d s =
+          at.rotation.transpose() * (plus.rotation - minus.rotation) / (2 * h);
+      const Eigen::Vector3d w(s(2, 1) - s(1, 2), s(0, 2) - s(2, 0), s(1, 0) - s(0, 1));
+      worst = std::max({worst, (J.col(i).head<3>() - v).cwiseAbs().maxCoeff(),
+                        (J.col(i).tail<3>() - 0.5 * w).cwiseAbs().maxCoeff()});
+    }
+  }
+  return check("MuJoCo's camera Jacobian equals central differences of MuJoCo's camera pose",
+               worst <= kJacobianTolerance,
+               "max |J - J_fd| " + short_number(worst) + " over " +
+                   std::to_string(configurations.size()) + " configurations (tolerance " +
+                   short_number(kJacobianTolerance) + ")");
+}
+
 // σ_min(J) − floor along θ3 (rad), the other joints at the posture.
 double excess(MujocoArm& arm, JointAngles q, double theta3, double floor) {
   q[2] = theta3;
@@ -208,6 +244,7 @@ Measurement elbow(const Job& job) {
   out.metrics["theta3_floor_negative_deg"] =
       scalar_with_tolerance(negative / kDegree, kFloorToleranceDeg);
   out.metrics["elbow_sigma_arm"] = series("theta3_deg", grid.theta3_deg, sigma);
+  out.checks.push_back(jacobian_check(live.arm, grid.posture, job));
   out.notes["computing_path"] =
       "MuJoCo Jacobians (mj_jacSite) on the job's model, Eigen JacobiSVD; theta3_floor_deg = "
       "max(theta3 > 0, -theta3 < 0) where sigma_min(J) first reaches the floor outward from 0 "
@@ -458,6 +495,7 @@ Measurement neutral_cause_mujoco(const Job& job) {
   Measurement out = neutral_cause(
       job, [&](const JointAngles& q) { return live.arm.evaluate(q).sigma_min_J; },
       reach_of(live.description));
+  out.checks.push_back(jacobian_check(live.arm, JointAngles{}, job));
   out.notes["computing_path"] = "MuJoCo mj_jacSite on the job's model, Eigen JacobiSVD";
   return out;
 }

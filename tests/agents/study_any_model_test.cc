@@ -80,7 +80,10 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
   // rebuild is CONFIRMED or BROKEN, or INCONCLUSIVE only because its (defined) numbers
   // fall between the frozen rule's two branches — never because a metric is missing or
   // undefined, and nothing is ERROR.
-  int decisive = 0, rebuilds = 0;
+  // One more honest INCONCLUSIVE: where |sin θ3| has no interior peak on this arm,
+  // nothing lies "beyond the peak", so ffsm-study reports the beyond_peak_ series as
+  // null and the rule is undefined (agents/README.md, overfold).
+  int decisive = 0, rebuilds = 0, no_peak = 0;
   for (const fs::directory_entry& entry : fs::directory_iterator(claims)) {
     if (entry.path().extension() != ".json") continue;
     const std::string id = read_json(entry.path()).at("id");
@@ -98,6 +101,8 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
       ++rebuilds;
       if (v == "CONFIRMED" || v == "BROKEN") {
         ++decisive;
+      } else if (reason.rfind("undefined: metric beyond_peak_", 0) == 0) {
+        ++no_peak;
       } else {
         EXPECT_EQ(reason.rfind("neither branch holds", 0), 0u) << id << ": " << v << ": " << reason;
       }
@@ -105,7 +110,11 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
     EXPECT_GT(jobs, 0) << id << ": no verdict of version " << claim.at("version");
   }
   EXPECT_GE(rebuilds, 2 * count);
-  EXPECT_GE(decisive, rebuilds - 3) << run.out;  // measured: 2 rebuilds in the rule's gap
+  RecordProperty("rebuilds", rebuilds);
+  RecordProperty("decisive", decisive);
+  RecordProperty("no_interior_peak", no_peak);
+  EXPECT_LE(no_peak, 4);  // the two beyond-peak claims' two rebuilds
+  EXPECT_GE(decisive, rebuilds - 3 - no_peak) << run.out;
 }
 
 TEST(SecondModel, TheFfsmAndMujocoEnginesAgreeOnItsGrid) {

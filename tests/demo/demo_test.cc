@@ -107,6 +107,31 @@ TEST_F(DemoTest, EveryShippedClaimGetsADecisiveStatusAndTheReportShowsIt) {
         << id;
   }
   EXPECT_EQ(run("proofline", {"verify", "--ledger", ledger}, scratch_).status, 0);
+
+  // The journal's six original verdicts (journal 000_aa07ca4e707e9cbb, its verdict
+  // table), and com-cancellation's 0/3 skeptics refuting with its stated mechanism
+  // shown beside the verdict, never changing it (issue 22 §1).
+  const std::map<std::string, std::string> journal = {{"determinant-factorization", "CONFIRMED"},
+                                                      {"neutral-singular", "CONFIRMED"},
+                                                      {"elbow-law", "CONFIRMED"},
+                                                      {"overfold", "CONFIRMED"},
+                                                      {"com-cancellation", "BROKEN"},
+                                                      {"lengthening-never-helps", "BROKEN"}};
+  for (const auto& [id, verdict] : journal) {
+    ASSERT_TRUE(by_id.count(id)) << id;
+    EXPECT_EQ(by_id[id]["status"], verdict) << id << ": " << by_id[id].dump();
+  }
+  const json& com = by_id["com-cancellation"];
+  EXPECT_EQ(com["skeptics"]["refuted"], 0) << com.dump();
+  EXPECT_EQ(com["skeptics"]["total"], 3) << com.dump();
+  ASSERT_EQ(com["mechanism"].size(), 1u) << com.dump();
+  EXPECT_EQ(com["mechanism"][0]["id"], "jvbar-ceiling");
+  EXPECT_EQ(com["mechanism"][0]["status"], by_id["jvbar-ceiling"]["status"]);
+  // Every shipped claim but the toy declares what was known when it was registered.
+  for (const std::string& id : shipped_claim_ids()) {
+    if (id == "toy-growth") continue;
+    EXPECT_NE(by_id[id]["prior_knowledge"]["design"], "undeclared") << id;
+  }
 }
 
 TEST_F(DemoTest, ShippedAmendmentsKeepVersionOneAndRecordTheirReason) {
