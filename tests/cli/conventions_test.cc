@@ -128,6 +128,33 @@ TEST_F(ConventionsTest, BashCompletionCompletesCommandsAndTheirOptions) {
   EXPECT_EQ(complete("proofline diff cl", 2), "claim\n");
 }
 
+// Values as well as names: --fail-on states (after a comma too), claim ids from the
+// ledger the line names, and file paths for files.
+TEST_F(ConventionsTest, BashCompletionOffersStatesClaimIdsAndFiles) {
+  write_agent(dir_, "doubles.sh", 2.5);
+  write_claim(dir_, "grows", "doubles.sh");
+  write_claim(dir_, "gone", "doubles.sh");
+  ASSERT_EQ(proofline(dir_, "--ledger l.db register grows.json gone.json").status, 0);
+  const Outcome script = proofline(dir_, "completion bash");
+  ASSERT_EQ(script.status, 0) << script.err;
+  write_file(dir_.file("proofline.bash"), script.out);
+  auto complete = [&](const std::string& words, int current) {
+    return shell(dir_, "PATH='" + test_paths::bin_dir() +
+                           "':$PATH bash -c 'source ./proofline.bash; COMP_WORDS=(" + words +
+                           "); COMP_CWORD=" + std::to_string(current) +
+                           "; _proofline; echo \"${COMPREPLY[*]}\"'")
+        .out;
+  };
+  EXPECT_EQ(complete("proofline status --fail-on BR", 3), "BROKEN\n");
+  EXPECT_EQ(complete("proofline status --fail-on BROKEN,CON", 3),
+            "BROKEN,CONFIRMED BROKEN,CONTESTED\n");
+  EXPECT_EQ(complete("proofline --ledger l.db show gr", 4), "grows\n");
+  EXPECT_EQ(complete("proofline --ledger l.db run g", 4), "grows gone\n");
+  EXPECT_EQ(complete("proofline --ledger l.db log --claim go", 5), "gone\n");
+  EXPECT_EQ(complete("proofline register gro", 2), "grows.json\n");
+  EXPECT_EQ(complete("proofline status --junit gon", 3), "gone.json\n");
+}
+
 TEST_F(ConventionsTest, ZshCompletionIsAValidCompdefFunction) {
   if (shell(dir_, "command -v zsh").status != 0) GTEST_SKIP() << "zsh is not installed";
   const Outcome script = proofline(dir_, "completion zsh");
@@ -160,6 +187,11 @@ TEST_F(ConventionsTest, ManPagesFormatWithoutWarningsAndListEveryCommand) {
     EXPECT_NE(formatted.out.find(command), std::string::npos) << command;
   }
   EXPECT_NE(formatted.out.find("--fail-on"), std::string::npos);
+  for (const char* section : {"CLAIM FILES", "AGENT PROTOCOL", "EXIT STATUS", "FILES"}) {
+    EXPECT_NE(formatted.out.find(section), std::string::npos) << section;
+  }
+  EXPECT_NE(formatted.out.find("--job"), std::string::npos) << "the agent invocation";
+  EXPECT_NE(formatted.out.find("\"confirmed\": \"gain >= 2\""), std::string::npos);
 }
 
 }  // namespace
