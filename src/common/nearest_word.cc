@@ -34,7 +34,8 @@ std::string nearest_word(const std::string& word, const std::vector<std::string>
   const std::string typed = lower(word);
   for (const std::string& candidate : known) {
     const int distance = edit_distance(typed, lower(candidate));
-    if (distance < best_distance) {
+    // Never a whole replacement: "b" is not a misspelt "y".
+    if (distance < best_distance && distance < static_cast<int>(word.size())) {
       best_distance = distance;
       best = candidate;
     }

@@ -11,8 +11,8 @@ namespace proofline {
 int edit_distance(const std::string& a, const std::string& b);
 
 /// The word of `known` nearest to `word` by edit_distance, ignoring case; empty when
-/// none is within a third of the word's length (at least 2 edits). The first of equally
-/// near words wins.
+/// none is within a third of the word's length (at least 2 edits) and fewer edits than
+/// the word has characters. The first of equally near words wins.
 std::string nearest_word(const std::string& word, const std::vector<std::string>& known);
 
 /// "; did you mean 'X'?" for nearest_word(word, known), or "" when there is none.

@@ -69,7 +69,11 @@ std::size_t escape_one(std::string_view text, std::size_t i, Lines lines, bool p
     }
     *changed = true;
     if (out) {
-      *out += c == '\n' ? "\\n" : c == '\r' ? "\\r" : hex_escape("\\x%02x", c);
+      // DEL as "\u007f": nlohmann writes it raw in JSON, where this escape means it.
+      *out += c == '\n'   ? "\\n"
+              : c == '\r' ? "\\r"
+              : c == 0x7F ? "\\u007f"
+                          : hex_escape("\\x%02x", c);
     }
     return 1;
   }

@@ -19,14 +19,15 @@ enum class Lines {
 
 /// `text` with every character that could steer a terminal or reorder a line written
 /// as a visible escape; every other character, backslash included, is kept:
-///   - C0 controls U+0000..U+001F except tab (and line feed with Lines::kKeep), and
-///     DEL: "\r", "\n", "\t"-style for CR/LF, otherwise "\x1b";
+///   - C0 controls U+0000..U+001F except tab (and line feed with Lines::kKeep): "\r"
+///     and "\n" for CR and LF, otherwise "\x1b"; DEL: "\u007f";
 ///   - C1 controls U+0080..U+009F: "\u009b";
 ///   - bidi controls U+061C, U+200E, U+200F, U+202A..U+202E, U+2066..U+2069 and the
 ///     line and paragraph separators U+2028, U+2029: "\u202e";
 ///   - bytes that are not well-formed UTF-8: "\xff".
 /// The escapes are themselves printable ASCII, so visible_text is idempotent, and a
-/// "\uXXXX" inside a JSON string means the same character it replaced.
+/// "\uXXXX" inside a JSON string means the same character it replaced (JSON text as
+/// nlohmann writes it escapes C0 itself, so it stays valid JSON after this).
 std::string visible_text(std::string_view text, Lines lines = Lines::kEscape);
 
 /// Whether visible_text(text, lines) would change `text`.

@@ -57,15 +57,14 @@ std::string time_code(const std::string& time) {
          plot::escape_xml(shown) + "</span>";
 }
 
-// The status as a word that reads without colour, in a class per status
-// ("status-broken") that the HTML view colours.
-std::string status_badge(claims::ClaimState state, const std::string& id = "") {
+// The claim's status as a word that reads without colour, in a class per status
+// ("status-broken") that the HTML view colours, with the id "status-ID".
+std::string status_badge(claims::ClaimState state, const std::string& id) {
   std::string name = to_string(state);
   std::string lower = name;
   for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return "<strong class=\"status status-" + lower + "\"" +
-         (id.empty() ? "" : " id=\"status-" + plot::escape_xml(id) + "\"") + ">" + name +
-         "</strong>";
+  return "<strong class=\"status status-" + lower + "\" id=\"status-" + plot::escape_xml(id) +
+         "\">" + name + "</strong>";
 }
 
 std::string code(const std::string& text) {
@@ -140,7 +139,8 @@ class Writer {
   void at_a_glance() {
     std::map<std::string, int> counts;
     for (const ClaimStatus& status : input_.statuses) ++counts[to_string(status.status)];
-    out_ << "**At a glance:** " << input_.statuses.size() << " claims";
+    out_ << "**At a glance:** " << input_.statuses.size()
+         << (input_.statuses.size() == 1 ? " claim" : " claims");
     for (const char* state : {"CONFIRMED", "BROKEN", "CONTESTED", "INCONCLUSIVE", "INCOMPLETE"}) {
       if (counts.count(state)) out_ << " · " << counts[state] << " " << state;
     }
@@ -179,7 +179,7 @@ class Writer {
         origin = json_value_text(claim->latest().document["origin"]);
       }
       out_ << "| [" << markdown_text(status.id) << "](#" << anchor_of(status.id) << ") | "
-           << status_badge(status.status) << amended_marker(status) << " | "
+           << "**" << status.status << "**" << amended_marker(status) << " | "
            << (any_ancestors ? ancestors_cell(status) + " | " : "")
            << markdown_text(status.rebuilds.verdict_name().empty() ? "—"
                                                                    : status.rebuilds.verdict_name())

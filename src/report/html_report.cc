@@ -4,6 +4,7 @@
 #include <cmark-gfm-extension_api.h>
 #include <cmark-gfm.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
@@ -41,6 +42,23 @@ blockquote { border-left: 4px solid #ccc; margin-left: 0; padding-left: 1em; col
 a.permalink { color: #999; text-decoration: none; font-size: 0.8em; margin-left: 0.3em; }
 a.permalink:hover { color: #222; }
 )";
+
+// A status written in bold ("**BROKEN**": the summary, the verdicts) gets its class;
+// claim texts cannot write <strong> (they are escaped), so these are the report's own.
+std::string classify_statuses(std::string html) {
+  for (const char* name : {"CONFIRMED", "BROKEN", "CONTESTED", "INCONCLUSIVE", "INCOMPLETE"}) {
+    std::string lower = name;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string plain = std::string("<strong>") + name + "</strong>";
+    const std::string classed =
+        "<strong class=\"status status-" + lower + "\">" + name + "</strong>";
+    for (std::size_t at = html.find(plain); at != std::string::npos;
+         at = html.find(plain, at + classed.size())) {
+      html.replace(at, plain.size(), classed);
+    }
+  }
+  return html;
+}
 
 // Every table in its own horizontally scrolling container.
 std::string wrap_tables(std::string html) {
@@ -94,7 +112,7 @@ std::string render_html_report(const ReportInput& input, ReportOptions options) 
          "<meta name=\"generator\" content=\"proofline report --html\">\n"
          "<title>Claims report</title>\n<style>" +
          std::string(kStyle) + "</style>\n</head>\n<body>\n" +
-         wrap_tables(markdown_to_html(report.markdown)) + "</body>\n</html>\n";
+         wrap_tables(classify_statuses(markdown_to_html(report.markdown))) + "</body>\n</html>\n";
 }
 
 void write_html_report(const std::string& path, const ReportInput& input, ReportOptions options) {

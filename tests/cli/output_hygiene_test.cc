@@ -42,7 +42,9 @@ std::string hostile_byte(const std::string& text) {
 
 // A JSON string literal for a claim file holding the hostile characters.
 std::string hostile_json(const std::string& word) {
-  return word + " \\u001b]52;c;ZXZpbA==\\u0007 \\u009b31m \\u202eevil\\u202c \\u2066x\\u2069 \\r";
+  return word +
+         " \\u001b]52;c;ZXZpbA==\\u0007 \\u009b31m \\u202eevil\\u202c \\u2066x\\u2069 \\r "
+         "\\u007f";
 }
 
 class OutputHygieneTest : public ::testing::Test {
@@ -104,6 +106,11 @@ TEST_F(OutputHygieneTest, TerminalCommandsShowHostileTextAsVisibleEscapes) {
     EXPECT_EQ(run.status, 0) << command << ": " << run.err;
     expect_clean(run, command);
   }
+  // JSON output stays JSON: the escapes it gets are JSON's own.
+  for (const char* command : {"status --json", "show evil --json", "log --json"}) {
+    run = shell(dir_, bin("proofline") + " " + command + " | python3 -m json.tool >/dev/null");
+    EXPECT_EQ(run.status, 0) << command << ": " << run.err;
+  }
   run = proofline(dir_, "show evil");
   EXPECT_NE(run.out.find("title \\x1b]52;c;ZXZpbA==\\x07 \\u009b31m \\u202eevil\\u202c"),
             std::string::npos)
@@ -145,7 +152,8 @@ TEST_F(OutputHygieneTest, TheLedgerKeepsTheBytesAsTheyWere) {
       "titles = [e['payload']['document']['title'] for e in entries\n"
       "          if e['kind'].startswith('claim') and e['claim_id'] == 'evil']\n"
       "assert titles, 'no claim entry'\n"
-      "want = 'title \\x1b]52;c;ZXZpbA==\\x07 \\x9b31m \\u202eevil\\u202c \\u2066x\\u2069 \\r'\n"
+      "want = 'title \\x1b]52;c;ZXZpbA==\\x07 \\x9b31m \\u202eevil\\u202c \\u2066x\\u2069 \\r "
+      "\\x7f'\n"
       "assert titles[0] == want, repr(titles[0])\n"
       "reasons = [e['payload'].get('reason') for e in entries if e['kind'].startswith('claim')]\n"
       "assert open('reason.txt', encoding='utf-8').read() in reasons, reasons\n"

@@ -133,8 +133,8 @@ TEST_F(ReportTest, ProvenanceHasTheClaimRepositoryCommitAndNoRobotModelForAShell
   EXPECT_NE(markdown.find("Commit of the claim's own repository: <code>" + commit + "</code>"),
             std::string::npos)
       << markdown;
-  const std::size_t row =
-      markdown.find("| rebuilds\\[0\\] ./doubles.sh | <code>", markdown.find("### Provenance"));
+  const std::size_t row = markdown.find("| rebuilds\\[0\\] ./doubles.sh | <code class=\"hash\"",
+                                        markdown.find("### Provenance"));
   ASSERT_NE(row, std::string::npos) << markdown;
   const std::string line = markdown.substr(row, markdown.find('\n', row) - row);
   EXPECT_NE(line.find("</code> | — |"), std::string::npos) << line;

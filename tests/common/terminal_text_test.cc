@@ -15,7 +15,7 @@ TEST(VisibleText, C0ControlsAndDelAreEscapedTabAndTextKept) {
   EXPECT_EQ(visible_text("a\x1b]52;c;ZXZp\x07z"), "a\\x1b]52;c;ZXZp\\x07z");
   EXPECT_EQ(visible_text("over\rwrite"), "over\\rwrite");
   EXPECT_EQ(visible_text(std::string("nul\0x", 5)), "nul\\x00x");
-  EXPECT_EQ(visible_text("del\x7f"), "del\\x7f");
+  EXPECT_EQ(visible_text("del\x7f"), "del\\u007f");
   EXPECT_EQ(visible_text("a\tb"), "a\tb");
   EXPECT_EQ(visible_text("line\nnext"), "line\\nnext");
   EXPECT_EQ(visible_text("line\nnext", Lines::kKeep), "line\nnext");

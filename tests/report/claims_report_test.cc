@@ -25,8 +25,16 @@ std::string read(const fs::path& path) {
 TEST(ClaimsReport, HasEverySectionInOrder) {
   const RenderedReport report = render_claims_report(sample_input("c", "T", "S"));
   const std::vector<std::string> sections = {
-      "# Claims report",  "## Summary",           "## c: T",   "### Rule",       "### Agents",
-      "### Measurements", "### Skeptic variants", "### Plots", "### Provenance", "## Ledger"};
+      "# Claims report",
+      "## Summary",
+      "## c: T <a class=\"permalink\" href=\"#claim-c\" title=\"Link to this claim\">¶</a>",
+      "### Rule",
+      "### Agents",
+      "### Measurements",
+      "### Skeptic variants",
+      "### Plots",
+      "### Provenance",
+      "## Ledger"};
   std::size_t at = 0;
   for (const std::string& section : sections) {
     const std::size_t found = ("\n" + report.markdown).find("\n" + section + "\n", at);
@@ -136,8 +144,11 @@ TEST(ClaimsReport, AStaleAgentIsNamedInTheStateLineTheSummaryAndTheProvenance) {
       << report;
   // rebuilds[1]'s verdict was produced by bbbb…, not the registered dddd…; rebuilds[0] has
   // no recorded identity here, so nothing is said about it.
-  EXPECT_NE(report.find("<code>" + std::string(12, 'b') + "</code> (not the registered <code>" +
-                        std::string(12, 'd') + "</code>)"),
+  // Each hash short, the full value on hover.
+  EXPECT_NE(report.find("<code class=\"hash\" title=\"" + std::string(64, 'b') + "\">" +
+                        std::string(12, 'b') +
+                        "</code> (not the registered <code class=\"hash\" title=\"" +
+                        std::string(64, 'd') + "\">" + std::string(12, 'd') + "</code>)"),
             std::string::npos)
       << report;
   EXPECT_EQ(report.find("not the registered"), report.rfind("not the registered"));

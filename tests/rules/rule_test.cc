@@ -146,7 +146,7 @@ TEST(RuleCompile, UnknownNameInALetNamesTheLet) {
   RuleText text = toy_text();
   text.let[0].second = "last(yy) / first(y)";
   EXPECT_EQ(compile_error(text, kToyMetrics),
-            "rule.let.gain:6: unknown name 'yy' (metrics: y; lets: none)");
+            "rule.let.gain:6: unknown name 'yy'; did you mean 'y'? (metrics: y; lets: none)");
 }
 
 TEST(RuleCompile, LetCannotReferToALaterLet) {

@@ -15,7 +15,8 @@ const MetricDeclarations kDeclared = {{"sigma_arm", MetricKind::kSeries},
 
 TEST(RuleCheck, UnknownNameListsMetricsAndLets) {
   EXPECT_EQ(error_of("ratio(sigma_gama) > 1", kDeclared, {{"gain", Type::kScalar}}),
-            "rule.confirmed:7: unknown name 'sigma_gama' (metrics: k, sigma_arm, sigma_gamma; "
+            "rule.confirmed:7: unknown name 'sigma_gama'; did you mean 'sigma_gamma'? (metrics: k, "
+            "sigma_arm, sigma_gamma; "
             "lets: gain)");
 }
 
