@@ -60,6 +60,15 @@ std::string job_label(const claims::Job& job) {
          visible_text(job.agent.agent) + ")";
 }
 
+// The fields that name a job in --json output.
+json job_json(const claims::Job& job) {
+  return {{"claim_id", job.claim_id},
+          {"claim_version", job.claim_version},
+          {"job", job.roster_label()},
+          {"agent", job.agent.agent},
+          {"inputs_key", job.inputs_key}};
+}
+
 std::vector<claims::RegisteredClaim> selected_claims(claims::ClaimRegistry& registry,
                                                      const RunArgs& args) {
   if (args.all || args.claims.empty()) return registry.all();
@@ -162,14 +171,11 @@ void dry_run(const RunArgs& args, const std::string& ledger_path) {
       const DryRunJob decision = dry_run_job(job, verdicts, args.force);
       decision.why.empty() ? ++up_to_date : ++counts[decision.why];
       if (args.json) {
-        jobs.push_back({{"claim_id", job.claim_id},
-                        {"claim_version", job.claim_version},
-                        {"job", job.roster_label()},
-                        {"agent", job.agent.agent},
-                        {"inputs_key", job.inputs_key},
-                        {"would_run", !decision.why.empty()},
-                        {"why", decision.why.empty() ? "up to date" : decision.why},
-                        {"detail", decision.detail}});
+        json entry = job_json(job);
+        entry["would_run"] = !decision.why.empty();
+        entry["why"] = decision.why.empty() ? "up to date" : decision.why;
+        entry["detail"] = decision.detail;
+        jobs.push_back(std::move(entry));
         continue;
       }
       if (decision.why.empty()) {
@@ -274,14 +280,11 @@ void run_run(const RunArgs& args) {
   json job_list = json::array();
   options.on_job = [&](const claims::Job& job, const claims::VerdictRecord& record, bool skipped) {
     if (args.json) {
-      job_list.push_back({{"claim_id", job.claim_id},
-                          {"claim_version", job.claim_version},
-                          {"job", job.roster_label()},
-                          {"agent", job.agent.agent},
-                          {"inputs_key", job.inputs_key},
-                          {"skipped", skipped},
-                          {"verdict", claims::to_string(record.verdict)},
-                          {"reason", record.reason}});
+      json entry = job_json(job);
+      entry["skipped"] = skipped;
+      entry["verdict"] = claims::to_string(record.verdict);
+      entry["reason"] = record.reason;
+      job_list.push_back(std::move(entry));
       return;
     }
     if (skipped) {
