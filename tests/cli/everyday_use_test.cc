@@ -184,7 +184,7 @@ TEST_F(EverydayUseTest, LogOnelineAndAnUnknownClaimIsAnError) {
   EXPECT_NE(log.out.find("verdict grows CONFIRMED rebuild[0]\n"), std::string::npos) << log.out;
   log = proofline(dir_, "log --claim nosuch");
   EXPECT_EQ(log.status, 2);
-  EXPECT_NE(log.err.find("expected a registered claim id, found \"nosuch\""), std::string::npos)
+  EXPECT_NE(log.err.find("expected a claim id with entries in the ledger, found \"nosuch\""), std::string::npos)
       << log.err;
   log = proofline(dir_, "log --claim grow");
   EXPECT_NE(log.err.find("did you mean 'grows'?"), std::string::npos) << log.err;

@@ -1,6 +1,5 @@
 // proofline log: the ledger's entries, oldest first, as text or as JSON.
 #include <CLI/CLI.hpp>
-#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -69,24 +68,12 @@ void add_log(CLI::App& app) {
   cmd->callback([args]() {
     const std::string path = ledger_path(args->ledger);
     std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
-    if (!args->claim.empty()) {
-      // A claim that was never registered is a mistake, not an empty history.
-      const std::vector<claims::RegisteredClaim> registered = claims::ClaimRegistry(*ledger).all();
-      std::vector<std::string> ids;
-      for (const auto& claim : registered) ids.push_back(claim.id);
-      if (std::find(ids.begin(), ids.end(), args->claim) == ids.end()) {
-        throw InputError(path + ": log --claim: expected a registered claim id, found \"" +
-                         args->claim + "\"" + did_you_mean(args->claim, ids) +
-                         " (see `proofline status`)");
-      }
-    }
     // Entries are streamed, so a long ledger is never held in memory whole.
     bool first = true;
-    if (args->json) std::cout << "[";
     const ledger::Status status = ledger->ForEach(
         [&](const ledger::Entry& entry) {
           if (args->json) {
-            std::cout << (first ? "\n  " : ",\n  ") << entry_json(entry).dump();
+            std::cout << (first ? "[\n  " : ",\n  ") << entry_json(entry).dump();
           } else if (args->oneline) {
             std::cout << oneline_text(entry) << "\n";
           } else {
@@ -98,9 +85,17 @@ void add_log(CLI::App& app) {
           return true;
         },
         args->claim.empty() ? std::nullopt : std::optional<std::string>(args->claim));
-    if (args->json) std::cout << (first ? "]\n" : "\n]\n");
-    std::cout.flush();
     fail_unless_ok(status);
+    if (first && !args->claim.empty()) {
+      // A claim id with no entry at all is a mistake, not an empty history.
+      std::vector<std::string> ids;
+      for (const auto& claim : claims::ClaimRegistry(*ledger).all()) ids.push_back(claim.id);
+      throw InputError(path + ": log --claim: expected a claim id with entries in the ledger, " +
+                       "found \"" + args->claim + "\"" + did_you_mean(args->claim, ids) +
+                       " (see `proofline status`)");
+    }
+    if (args->json) std::cout << (first ? "[]\n" : "\n]\n");
+    std::cout.flush();
   });
 }
 

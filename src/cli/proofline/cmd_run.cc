@@ -81,9 +81,8 @@ std::vector<claims::RegisteredClaim> selected_claims(claims::ClaimRegistry& regi
         known += (known.empty() ? "" : ", ") + registered.id;
       std::vector<std::string> ids;
       for (const auto& registered : registry.all()) ids.push_back(registered.id);
-      throw InputError("run: expected a registered claim id, found \"" + id + "\"" +
-                       did_you_mean(id, ids) + " (registered: " + (known.empty() ? "none" : known) +
-                       ")");
+      throw InputError("run: expected a registered claim id, found \"" + id + "\" (registered: " +
+                       (known.empty() ? "none" : known) + ")" + did_you_mean(id, ids));
     }
     claims.push_back(std::move(*claim));
   }
