@@ -179,12 +179,14 @@ TEST_F(EverydayUseTest, LogOnelineAndAnUnknownClaimIsAnError) {
   ASSERT_EQ(log.status, 0) << log.err;
   EXPECT_EQ(count_of(log.out, "\n"), 2u) << log.out;
   EXPECT_TRUE(std::regex_search(
-      log.out, std::regex("^0 \\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\d claim_registered grows v1\n")))
+      log.out,
+      std::regex("^0 \\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\d claim_registered grows v1\n")))
       << log.out;
   EXPECT_NE(log.out.find("verdict grows CONFIRMED rebuild[0]\n"), std::string::npos) << log.out;
   log = proofline(dir_, "log --claim nosuch");
   EXPECT_EQ(log.status, 2);
-  EXPECT_NE(log.err.find("expected a claim id with entries in the ledger, found \"nosuch\""), std::string::npos)
+  EXPECT_NE(log.err.find("expected a claim id with entries in the ledger, found \"nosuch\""),
+            std::string::npos)
       << log.err;
   log = proofline(dir_, "log --claim grow");
   EXPECT_NE(log.err.find("did you mean 'grows'?"), std::string::npos) << log.err;
