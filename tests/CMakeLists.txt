@@ -28,9 +28,13 @@ add_library(proofline_test_pch OBJECT support/precompiled.cc)
 target_link_libraries(proofline_test_pch PUBLIC GTest::gtest nlohmann_json::nlohmann_json)
 target_precompile_headers(proofline_test_pch PUBLIC <gtest/gtest.h> <nlohmann/json.hpp>
                           <filesystem> <string> <vector>)
+# The flags of the test programs (proofline_test_options): -O1 in Release, and
+# -pthread, which librsvg's usage requirements give some of them and a precompiled
+# header must agree on (GCC and clang refuse it otherwise).
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  target_compile_options(proofline_test_pch PRIVATE -O1)  # as the test programs (below)
+  target_compile_options(proofline_test_pch PRIVATE -O1)
 endif()
+target_compile_options(proofline_test_pch PRIVATE -pthread)
 
 # proofline_test_options(TARGET): what every test program gets. The test code itself
 # needs no -O3 and compiles about a third faster at -O1; the libraries and programs
@@ -39,6 +43,7 @@ function(proofline_test_options target)
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
     target_compile_options(${target} PRIVATE -O1)
   endif()
+  target_compile_options(${target} PRIVATE -pthread)
   target_link_libraries(${target} PRIVATE proofline_test_paths GTest::gtest GTest::gtest_main
                                           nlohmann_json::nlohmann_json)
   target_precompile_headers(${target} REUSE_FROM proofline_test_pch)
