@@ -9,6 +9,7 @@ add_library(proofline_claims STATIC
   plan.cc
   report_section.cc
   verdict.cc
+  verdict_record.cc
 )
 target_include_directories(proofline_claims PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_claims PUBLIC proofline_common proofline_rules proofline_ledger

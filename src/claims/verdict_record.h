@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "src/claims/verdict.h"
@@ -28,9 +29,10 @@ struct VariantRecord {
   Verdict verdict = Verdict::kInconclusive;           // never ERROR
   std::string reason;
   nlohmann::json lets = nlohmann::json::object();  // scalar lets computed
-  /// The skeptic's refutes_if on this variant: true, false, or null (undefined, none,
-  /// or true only within resolution: then refutes_if_within_resolution says why).
-  nlohmann::json refutes_if = nullptr;
+  /// The skeptic's refutes_if on this variant: true, false, or none (undefined, not
+  /// declared, or true only within resolution: then refutes_if_within_resolution
+  /// says why). JSON: true, false or null.
+  std::optional<bool> refutes_if;
   /// Set when the rule decided CONFIRMED or BROKEN by less than the metrics' stated
   /// resolution, so `verdict` is INCONCLUSIVE: {"decision": the rule's own decision,
   /// "perturbation": the values within resolution that change it, "outcome": what
@@ -40,6 +42,25 @@ struct VariantRecord {
   /// {"perturbation", "outcome"}; refutes_if is then null.
   nlohmann::json refutes_if_within_resolution = nullptr;
 };
+
+/// Ran without confinement (`--unconfined`, the Slurm executor).
+struct Unconfined {
+  bool operator==(const Unconfined&) const { return true; }
+};
+/// The sandbox an agent ran in: sandbox::describe(), an object.
+struct SandboxDescription {
+  nlohmann::json description = nlohmann::json::object();
+  bool operator==(const SandboxDescription& other) const {
+    return description == other.description;
+  }
+};
+/// Not recorded (records written before confinement existed), unconfined, or confined.
+using Confinement = std::variant<std::monostate, Unconfined, SandboxDescription>;
+
+/// The JSON forms of a Confinement: null, "unconfined", or the description object.
+/// \throws nlohmann::json::type_error for anything else.
+Confinement confinement_from_json(const nlohmann::json& json);
+nlohmann::json confinement_json(const Confinement& confinement);
 
 struct Provenance {
   std::string agent_path;
@@ -57,10 +78,9 @@ struct Provenance {
   std::string stderr_tail;
   /// SHA-256 of the job document exactly as handed to the agent (its own copy).
   std::string job_sha256;
-  /// What the agent ran under: sandbox::describe() ({"landlock_abi": 7, "namespaces":
-  /// [...], "limits": {...}, ...}), or the string "unconfined"; null in records
-  /// written before confinement existed.
-  nlohmann::json confinement = nullptr;
+  /// What the agent ran under (JSON: sandbox::describe()'s object, the string
+  /// "unconfined", or null in records written before confinement existed).
+  Confinement confinement;
   /// What the agent declared it computes with (agents/PROTOCOL.md §4 "Computing
   /// path": engine, sampling, aggregation, mass_law, standoff, sources, other), as
   /// validated; null when it declared none (or in records written before it existed).
@@ -86,7 +106,7 @@ struct VerdictRecord {
   nlohmann::json metrics = nlohmann::json::object();
   std::vector<VariantRecord> variants;
   std::vector<CheckRecord> checks;
-  nlohmann::json refutes_if = nullptr;  // on the top-level metrics, for skeptics
+  std::optional<bool> refutes_if;  // on the top-level metrics, for skeptics
   /// As VariantRecord::within_resolution and refutes_if_within_resolution, for the
   /// top-level metrics.
   nlohmann::json within_resolution = nullptr;
@@ -97,8 +117,39 @@ struct VerdictRecord {
   /// of the decisive verdict it repeats. The ledger's schema allows one decisive
   /// verdict per (claim version, inputs_key, rerun_of), so two runs cannot record
   /// the same measurement twice (src/ledger/schema.sql).
-  nlohmann::json rerun_of = nullptr;
+  std::optional<std::uint64_t> rerun_of;  // JSON: the entry, or null
 };
+
+}  // namespace proofline::claims
+
+namespace nlohmann {
+/// Optional values of the record are null in JSON when absent.
+template <typename T>
+struct adl_serializer<std::optional<T>, std::enable_if_t<std::is_same_v<T, bool> ||
+                                                         std::is_same_v<T, std::uint64_t>>> {
+  static void to_json(json& out, const std::optional<T>& value) {
+    out = value ? json(*value) : json(nullptr);
+  }
+  static void from_json(const json& in, std::optional<T>& value) {
+    if (in.is_null()) {
+      value.reset();
+    } else {
+      value = in.get<T>();
+    }
+  }
+};
+template <>
+struct adl_serializer<proofline::claims::Confinement> {
+  static void to_json(json& out, const proofline::claims::Confinement& value) {
+    out = proofline::claims::confinement_json(value);
+  }
+  static void from_json(const json& in, proofline::claims::Confinement& value) {
+    value = proofline::claims::confinement_from_json(in);
+  }
+};
+}  // namespace nlohmann
+
+namespace proofline::claims {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CheckRecord, name, passed, detail)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VariantRecord, label, params, metrics, verdict,

@@ -23,8 +23,6 @@ json lets_json(const std::map<std::string, double>& lets) {
   return out;
 }
 
-json truth_json(const rules::Truth& truth) { return truth.value ? json(*truth.value) : json(); }
-
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
@@ -95,10 +93,10 @@ void judge_metrics(const JudgeContext& context, const ReportedMetrics& metrics, 
   }
   if (context.refutes_if) {
     const rules::Truth truth = rule.evaluate(*context.refutes_if, metrics.values);
-    judged->refutes_if = truth_json(truth);
+    judged->refutes_if = truth.value;
     if (truth.value == std::optional<bool>(true)) {
       if (const auto flip = condition_flip_within_resolution(rule, *context.refutes_if, metrics)) {
-        judged->refutes_if = nullptr;  // holds only within resolution: it does not refute
+        judged->refutes_if.reset();  // holds only within resolution: it does not refute
         judged->refutes_if_within_resolution = {{"perturbation", flip->perturbation},
                                                 {"outcome", flip->outcome}};
       }
@@ -122,7 +120,7 @@ claims::VerdictRecord error_record(std::string reason, claims::VerdictRecord rec
   record.metrics = json::object();
   record.variants.clear();
   record.checks.clear();
-  record.refutes_if = nullptr;
+  record.refutes_if.reset();
   record.within_resolution = nullptr;
   record.refutes_if_within_resolution = nullptr;
   record.notes = nullptr;

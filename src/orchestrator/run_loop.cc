@@ -129,7 +129,7 @@ void RunLoop::record(const AgentOutcome& outcome) {
   started_.erase(found);
   const Job& job = *started.planned.job;
   VerdictRecord base = record_for(job);
-  base.provenance.confinement = outcome.confinement;
+  base.provenance.confinement = claims::confinement_from_json(outcome.confinement);
   if (!outcome.host.empty()) base.provenance.host = outcome.host;
   base.provenance.job_sha256 = outcome.job_sha256;
   VerdictRecord verdict;

@@ -432,7 +432,8 @@ class Writer {
         out_ << "| " << markdown_text(variant.label) << " | " << code(variant.params.dump())
              << " | " << markdown_text(claims::to_string(variant.verdict)) << " | "
              << markdown_text(needed_reason(variant.reason, used_)) << " | "
-             << lets_text(variant.lets) << " | " << json_value_text(variant.refutes_if) << " |\n";
+             << lets_text(variant.lets) << " | "
+             << (variant.refutes_if ? (*variant.refutes_if ? "true" : "false") : "—") << " |\n";
       }
       out_ << "\n";
     }

@@ -33,7 +33,7 @@ std::vector<std::string> refutations_of(const VerdictRecord& record,
     why.push_back(std::string("its own metrics give ") + to_string(*opposite) +
                   " against the rebuilds' " + to_string(*consensus));
   }
-  if (record.refutes_if.is_boolean() && record.refutes_if.get<bool>()) {
+  if (record.refutes_if.value_or(false)) {
     why.push_back("its refutes_if holds");
   }
   for (const claims::VariantRecord& variant : record.variants) {
@@ -41,7 +41,7 @@ std::vector<std::string> refutations_of(const VerdictRecord& record,
       why.push_back("variant \"" + variant.label + "\" gives " + to_string(*opposite) +
                     " against the " + "rebuilds' " + to_string(*consensus));
     }
-    if (variant.refutes_if.is_boolean() && variant.refutes_if.get<bool>()) {
+    if (variant.refutes_if.value_or(false)) {
       why.push_back("its refutes_if holds on variant \"" + variant.label + "\"");
     }
   }

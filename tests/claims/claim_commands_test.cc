@@ -69,7 +69,8 @@ class ClaimCommandsTest : public ::testing::Test {
 
   // A verdict entry as the runner would append it for the claim's job now; a second
   // decisive verdict of the job is a forced rerun and names the entry it repeats.
-  void append_verdict(const std::string& verdict, json rerun_of = nullptr) {
+  void append_verdict(const std::string& verdict,
+                      std::optional<std::uint64_t> rerun_of = std::nullopt) {
     const claims::Claim claim = claims::load_claim_file(claim_);
     claims::PlanOptions options;
     options.default_model_sha256 = sha256_hex(models::default_model_xml());

@@ -85,5 +85,41 @@ TEST(CompiledRule, ARefutesIfIsTypeCheckedAgainstTheLetsTypes) {
   EXPECT_THROW(claim_from_document(document, "doc", "/"), InputError);
 }
 
+// The typed fields keep the stored JSON forms exactly (null or an entry; true, false or
+// null; null, "unconfined" or the sandbox's object), so old ledgers read as before.
+TEST(VerdictRecord, TypedFieldsKeepTheirJsonForms) {
+  const json stored = json::parse(R"({
+      "verdict": "CONFIRMED", "rerun_of": 7, "refutes_if": false,
+      "variants": [{"label": "a", "refutes_if": true}, {"label": "b", "refutes_if": null}],
+      "provenance": {"confinement": {"landlock_abi": 7, "namespaces": ["user", "pid"]}}})");
+  const VerdictRecord record = stored.get<VerdictRecord>();
+  EXPECT_EQ(record.rerun_of, std::optional<std::uint64_t>(7));
+  EXPECT_EQ(record.refutes_if, std::optional<bool>(false));
+  EXPECT_EQ(record.variants[0].refutes_if, std::optional<bool>(true));
+  EXPECT_FALSE(record.variants[1].refutes_if.has_value());
+  ASSERT_TRUE(std::holds_alternative<SandboxDescription>(record.provenance.confinement));
+  const json back = record;
+  EXPECT_EQ(back["rerun_of"], 7);
+  EXPECT_EQ(back["refutes_if"], false);
+  EXPECT_EQ(back["variants"][1]["refutes_if"], nullptr);
+  EXPECT_EQ(back["provenance"]["confinement"], stored["provenance"]["confinement"]);
+
+  const VerdictRecord plain = json::parse(R"({"verdict": "BROKEN",
+      "provenance": {"confinement": "unconfined"}})")
+                                  .get<VerdictRecord>();
+  EXPECT_FALSE(plain.rerun_of.has_value());
+  EXPECT_TRUE(std::holds_alternative<Unconfined>(plain.provenance.confinement));
+  EXPECT_EQ(json(plain)["rerun_of"], nullptr);
+  EXPECT_EQ(json(plain)["provenance"]["confinement"], "unconfined");
+  // Written before confinement existed: null, and null again when written back.
+  const VerdictRecord old = json::parse(R"({"verdict": "BROKEN"})").get<VerdictRecord>();
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(old.provenance.confinement));
+  EXPECT_EQ(json(old)["provenance"]["confinement"], nullptr);
+  // Anything else is refused where payloads are parsed.
+  EXPECT_THROW(json::parse(R"({"provenance": {"confinement": "sandboxed"}})").get<VerdictRecord>(),
+               json::exception);
+  EXPECT_THROW(json::parse(R"({"rerun_of": "7"})").get<VerdictRecord>(), json::exception);
+}
+
 }  // namespace
 }  // namespace proofline::claims

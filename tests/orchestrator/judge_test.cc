@@ -97,11 +97,11 @@ TEST_F(JudgeTest, SkepticVariantsAreEachJudgedWithRefutesIf) {
             "INCONCLUSIVE");
   ASSERT_EQ(record.variants.size(), 2u);
   EXPECT_EQ(record.variants[0].label, "steep");
-  EXPECT_EQ(record.variants[0].verdict, claims::Verdict::kConfirmed);  // 3.0 >= 2
-  EXPECT_EQ(record.variants[0].refutes_if, false);                     // 3.0 < 1.5 is false
-  EXPECT_EQ(record.variants[1].verdict, claims::Verdict::kBroken);     // 1.2 < 2
-  EXPECT_EQ(record.variants[1].refutes_if, true);                      // 1.2 < 1.5
-  EXPECT_TRUE(record.refutes_if.is_null());                            // no top-level metrics
+  EXPECT_EQ(record.variants[0].verdict, claims::Verdict::kConfirmed);    // 3.0 >= 2
+  EXPECT_EQ(record.variants[0].refutes_if, std::optional<bool>(false));  // 3.0 < 1.5 is false
+  EXPECT_EQ(record.variants[1].verdict, claims::Verdict::kBroken);       // 1.2 < 2
+  EXPECT_EQ(record.variants[1].refutes_if, std::optional<bool>(true));   // 1.2 < 1.5
+  EXPECT_FALSE(record.refutes_if.has_value());                           // no top-level metrics
   ASSERT_EQ(record.checks.size(), 1u);
   EXPECT_FALSE(record.checks[0].passed);
 }
@@ -110,7 +110,7 @@ TEST_F(JudgeTest, SkepticTopLevelMetricsGetRuleAndRefutesIf) {
   const claims::VerdictRecord record =
       judge_run(context(true), exited(document(R"({"y": )" + series(1.0, "1.4") + "}")), {});
   EXPECT_EQ(record.verdict, claims::Verdict::kBroken);
-  EXPECT_EQ(record.refutes_if, true);  // 1.4 < 1.5
+  EXPECT_EQ(record.refutes_if, std::optional<bool>(true));  // 1.4 < 1.5
 }
 
 TEST_F(JudgeTest, NonZeroExitIsAnErrorEvenWithAValidDocument) {
@@ -241,13 +241,13 @@ TEST_F(ResolutionTest, ARefutesIfThatHoldsOnlyWithinResolutionDoesNotHold) {
   // peak > 1.39 with peak = 1.39005 ± 1e-4: at 1.38995 it is false.
   const claims::VerdictRecord record =
       judge(scalar_rule_, R"({"peak": {"value": 1.39005, "tolerance": 1e-4}})", true);
-  EXPECT_TRUE(record.refutes_if.is_null());
+  EXPECT_FALSE(record.refutes_if.has_value());
   EXPECT_EQ(record.refutes_if_within_resolution["perturbation"], "peak − 0.0001 (tolerance)");
   EXPECT_EQ(record.refutes_if_within_resolution["outcome"], "false");
   // Well above the threshold it holds.
   EXPECT_EQ(
       judge(scalar_rule_, R"({"peak": {"value": 1.395, "tolerance": 1e-4}})", true).refutes_if,
-      json(true));
+      std::optional<bool>(true));
 }
 
 TEST_F(ResolutionTest, BeyondEightQuantitiesEachIsMovedAlone) {

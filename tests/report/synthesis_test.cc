@@ -51,7 +51,7 @@ class SynthesisTest : public ::testing::Test {
   }
 
   static claims::VariantRecord variant(const std::string& label, const std::string& verdict,
-                                       json refutes_if = nullptr) {
+                                       std::optional<bool> refutes_if = std::nullopt) {
     claims::VariantRecord v;
     v.label = label;
     v.verdict = *claims::parse_verdict(verdict);
@@ -195,8 +195,8 @@ TEST_F(SynthesisTest, RefutesIfTrueOnAVariantRefutes) {
 TEST_F(SynthesisTest, UndefinedRefutesIfDoesNotRefute) {
   const ClaimInput c = claim("c", 1, 1, 1);
   RecordedVerdict skeptic = record(c, "skeptic", 0, "INCONCLUSIVE");
-  skeptic.record.refutes_if = nullptr;
-  skeptic.record.variants = {variant("a", "INCONCLUSIVE", nullptr)};
+  skeptic.record.refutes_if.reset();
+  skeptic.record.variants = {variant("a", "INCONCLUSIVE", std::nullopt)};
   EXPECT_EQ(only(c, {record(c, "rebuild", 0, "CONFIRMED"), skeptic}).status,
             claims::ClaimState::kConfirmed);
 }
