@@ -72,6 +72,25 @@ Aspect compare_sources(const json& a, const json& b) {
   return aspect;
 }
 
+// The job params (study and agent params merged): the same, or the keys that differ.
+Aspect compare_params(const json& a, const json& b) {
+  if (a == b) return {"params", Sharing::kShared, a.dump()};
+  std::set<std::string> keys;
+  for (const json* params : {&a, &b}) {
+    if (!params->is_object()) continue;
+    for (const auto& item : params->items()) keys.insert(item.key());
+  }
+  std::string differing;
+  for (const std::string& key : keys) {
+    if (a.value(key, json()) != b.value(key, json())) {
+      differing += (differing.empty() ? "" : ", ") + key + " " + a.value(key, json()).dump() +
+                   " / " + b.value(key, json()).dump();
+    }
+  }
+  return {"params", Sharing::kDifferent,
+          differing.empty() ? a.dump() + " / " + b.dump() : differing};
+}
+
 RebuildPair pair_of(const JobStatus& a, const JobStatus& b) {
   RebuildPair pair;
   pair.first = label_of(a);
@@ -82,6 +101,7 @@ RebuildPair pair_of(const JobStatus& a, const JobStatus& b) {
   const std::string ma = short_hash(pa.model_sha256), mb = short_hash(pb.model_sha256);
   pair.aspects.push_back(compare("executable", &ea, &eb));
   pair.aspects.push_back(compare("model", &ma, &mb));
+  pair.aspects.push_back(compare_params(a.verdict->record.params, b.verdict->record.params));
   const json& ca = pa.computing_path;
   const json& cb = pb.computing_path;
   for (const std::string& key : kDimensions) {
@@ -105,7 +125,11 @@ RebuildPair pair_of(const JobStatus& a, const JobStatus& b) {
   if (a_declares && b_declares) {
     pair.label_only = same_model && ca == cb;
   } else if (!a_declares && !b_declares) {
-    pair.label_only = same_model && !pa.agent_sha256.empty() && pa.agent_sha256 == pb.agent_sha256;
+    // One executable can run different paths by its params (ffsm-study's "engine"):
+    // only the same params make it the same computation.
+    pair.label_only = same_model && !pa.agent_sha256.empty() &&
+                      pa.agent_sha256 == pb.agent_sha256 &&
+                      a.verdict->record.params == b.verdict->record.params;
   }
   return pair;
 }

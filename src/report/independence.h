@@ -5,7 +5,8 @@
 // computation gets wrong, so the quorum they make is one measurement, not two.
 //
 // What is compared: the executable and the model each job ran (their SHA-256 in the
-// verdict's provenance, known to Proofline) and each dimension of the computing path
+// verdict's provenance, known to Proofline), the job's params, and each dimension of
+// the computing path
 // the agents declared (engine, sampling, aggregation, mass_law, standoff, sources,
 // other.NAME). A pure function of the verdict records.
 
@@ -27,7 +28,7 @@ const char* to_string(Sharing sharing);
 
 /// One compared dimension of a pair.
 struct Aspect {
-  std::string name;  ///< "executable", "model", "engine", ..., "sources", "other.ik"
+  std::string name;  ///< "executable", "model", "params", "engine", ..., "sources", "other.ik"
   Sharing sharing = Sharing::kUndeclared;
   /// The value(s): "mujoco" when shared, "mujoco / src/ffsm" when different; for
   /// sources the shared files ("2 of 3 shared: a.cc, b.cc").
@@ -41,7 +42,7 @@ struct RebuildPair {
   /// They share everything but a label: on the same model, both declare the same
   /// computing path (the same keys with the same values; their executables may
   /// differ, as two builds of one source do), or neither declares one and they run
-  /// the same executable.
+  /// the same executable with the same params.
   bool label_only = false;
 };
 

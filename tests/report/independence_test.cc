@@ -59,6 +59,18 @@ TEST(Independence, TwoLabelsOfOneComputationAreWarnedAbout) {
       independence_of({rebuild(0, "sha-a", nullptr), rebuild(1, "sha-a", nullptr)});
   EXPECT_TRUE(undeclared.pairs[0].label_only);
   EXPECT_EQ(aspect(undeclared.pairs[0], "executable").sharing, Sharing::kShared);
+  EXPECT_EQ(aspect(undeclared.pairs[0], "params").sharing, Sharing::kShared);
+
+  // One executable run with different params (ffsm-study's engine) may take two
+  // paths: not a label-only pair, and the differing key is named.
+  JobStatus ffsm = rebuild(0, "sha-a", nullptr), mujoco = rebuild(1, "sha-a", nullptr);
+  ffsm.verdict->record.params = {{"engine", "ffsm"}, {"study", "elbow"}};
+  mujoco.verdict->record.params = {{"engine", "mujoco"}, {"study", "elbow"}};
+  const Independence engines = independence_of({ffsm, mujoco});
+  EXPECT_FALSE(engines.pairs[0].label_only);
+  EXPECT_TRUE(engines.warnings.empty());
+  EXPECT_EQ(aspect(engines.pairs[0], "params").sharing, Sharing::kDifferent);
+  EXPECT_EQ(aspect(engines.pairs[0], "params").detail, "engine \"ffsm\" / \"mujoco\"");
 }
 
 TEST(Independence, ADifferentEngineOrModelIsIndependentAndSharedFilesAreListed) {
