@@ -520,7 +520,7 @@ class Writer {
              << " | " << markdown_text(claims::to_string(variant.verdict)) << " | "
              << markdown_text(needed_reason(variant.reason, used_)) << " | "
              << key_values(variant.lets, variant.metrics) << " | "
-             << json_value_text(variant.refutes_if) << " |\n";
+             << (variant.refutes_if ? (*variant.refutes_if ? "true" : "false") : "—") << " |\n";
       }
       out_ << "\n";
     }
