@@ -109,6 +109,20 @@ TEST_F(DemoTest, EveryShippedClaimGetsADecisiveStatusAndTheReportShowsIt) {
   ASSERT_EQ(com["mechanism"].size(), 1u) << com.dump();
   EXPECT_EQ(com["mechanism"][0]["id"], "jvbar-ceiling");
   EXPECT_EQ(com["mechanism"][0]["status"], by_id["jvbar-ceiling"]["status"]);
+  // The demo's summary and plain `status` show both parts on the claim's line.
+  const std::string mechanism =
+      "stated mechanism: " + by_id["jvbar-ceiling"]["status"].get<std::string>() +
+      " (jvbar-ceiling)";
+  EXPECT_EQ(com["mechanism_text"], mechanism) << com.dump();
+  const auto line_of = [](const std::string& text, const std::string& prefix) {
+    const std::size_t at = text.find(prefix);
+    return at == std::string::npos ? std::string() : text.substr(at, text.find('\n', at) - at);
+  };
+  EXPECT_NE(line_of(demo.out, "  com-cancellation: ").find(" · " + mechanism), std::string::npos)
+      << demo.out;
+  const Outcome plain = run("proofline", {"status", "--ledger", ledger}, scratch_);
+  EXPECT_NE(line_of(plain.out, "com-cancellation: ").find(" · " + mechanism), std::string::npos)
+      << plain.out;
   // Every shipped claim but the toy declares what was known when it was registered.
   for (const std::string& id : shipped_claim_ids()) {
     if (id == "toy-growth") continue;

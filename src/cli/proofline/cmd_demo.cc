@@ -182,7 +182,7 @@ void run_demo(const DemoArgs& args) {
               << (status.rebuilds.verdict_name().empty() ? "-" : status.rebuilds.verdict_name())
               << " " << status.rebuilds.agree << "/" << status.rebuilds.total
               << ", skeptics refuting " << status.skeptics.refuted << "/" << status.skeptics.total
-              << ")\n";
+              << ")" << (status.mechanism.empty() ? "" : " · " + status.mechanism_text()) << "\n";
   }
   std::cout << "\nReport: " << report_path << " (plots in " << args.directory << "/plots/)\n"
             << "Ledger: " << ledger_path << ", head " << input.head.size << ":"

@@ -51,7 +51,7 @@ void print_text(const report::LedgerContents& contents,
               << status.skeptics.refuted << "/" << status.skeptics.total << " refute"
               << (status.stale ? "; STALE" : "")
               << (status.stale_agent ? " (an agent moved or changed since registration)" : "")
-              << "\n";
+              << (status.mechanism.empty() ? "" : " · " + status.mechanism_text()) << "\n";
     for (const std::string& reason : status.reasons)
       std::cout << "  why: " << visible_text(reason) << "\n";
     for (const std::string& id : status.unknown_ancestors) {
