@@ -18,8 +18,10 @@ add_library(proofline_ledger
   merkle.cc
   schema_check.cc
   note.cc
+  signer_state.cc
   signing.cc
   slot.cc
+  small_file.cc
   sqlite_checkpoints.cc
   sqlite_ledger.cc
   sqlite_tree.cc

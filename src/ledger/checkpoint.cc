@@ -1,7 +1,6 @@
 #include "src/ledger/checkpoint.h"
 
-#include <fstream>
-#include <sstream>
+#include "src/ledger/small_file.h"
 
 namespace proofline::ledger {
 
@@ -68,11 +67,9 @@ Status parse_signed_checkpoint(std::string_view note_text, const std::string& wh
 }
 
 Status read_checkpoint_file(const std::string& path, SignedCheckpoint* checkpoint) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::InvalidArgument(path + ": cannot read the checkpoint file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_signed_checkpoint(buffer.str(), path, checkpoint);
+  std::string text;
+  Status status = read_small_file(path, kMaxCheckpointFileBytes, "a checkpoint file", &text);
+  return status.ok() ? parse_signed_checkpoint(text, path, checkpoint) : status;
 }
 
 Status check_log_signature(const SignedCheckpoint& checkpoint, const note::Verifier& key,

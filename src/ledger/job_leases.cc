@@ -39,16 +39,10 @@ std::string process_start(long pid) {
   return "";
 }
 
-// This process's identity, read again only in a forked child.
-const std::string& own_process_start() {
-  static long pid = -1;
-  static std::string start;
-  if (pid != static_cast<long>(::getpid()) || start.empty()) {
-    pid = static_cast<long>(::getpid());
-    start = process_start(pid);
-  }
-  return start;
-}
+// This process's identity. Read for every call: a forked child has its own, and a
+// cache shared by threads would need a lock for the few microseconds one read costs
+// beside the transaction the lease takes.
+std::string own_process_start() { return process_start(static_cast<long>(::getpid())); }
 
 // Read once: a process does not change hosts.
 const std::string& this_host() {
@@ -93,16 +87,21 @@ std::pair<std::string, std::string> decisive_key_range(const JobKey& job) {
 // holder is gone too), so its transactions skip the fsync that synchronous=FULL
 // gives every entry. In WAL mode that keeps the file consistent; the next entry's
 // commit syncs the lease rows along with it.
-class SqliteLedger::LeaseDurability {
- public:
-  explicit LeaseDurability(SqliteLedger* ledger) : ledger_(ledger) {
-    ledger_->Exec("PRAGMA synchronous=NORMAL", "cannot configure");
-  }
-  ~LeaseDurability() { ledger_->Exec("PRAGMA synchronous=FULL", "cannot configure"); }
+Status SqliteLedger::WithLeaseDurability(const std::function<Status()>& body) {
+  Status status = Exec("PRAGMA synchronous=NORMAL", "cannot configure");
+  if (!status.ok()) return status;
+  synchronous_full_ = false;
+  status = body();
+  const Status restored = RestoreFullSync();
+  return status.ok() ? restored : status;
+}
 
- private:
-  SqliteLedger* ledger_;
-};
+Status SqliteLedger::RestoreFullSync() {
+  if (synchronous_full_) return Status::OK();
+  Status status = Exec("PRAGMA synchronous=FULL", "cannot restore synchronous=FULL");
+  if (status.ok()) synchronous_full_ = true;
+  return status;
+}
 
 Status SqliteLedger::PrepareLeases() {
   struct {
@@ -142,7 +141,11 @@ Status SqliteLedger::TakeJobLease(const JobKey& job, const LeaseRequest& request
                                    "read-only");
   }
   *grant = LeaseGrant{};
-  const LeaseDurability lease_durability(this);
+  return WithLeaseDurability([&] { return TakeLeaseInTransaction(job, request, grant); });
+}
+
+Status SqliteLedger::TakeLeaseInTransaction(const JobKey& job, const LeaseRequest& request,
+                                            LeaseGrant* grant) {
   const std::string what = "cannot take the lease of job " + job.inputs_key.substr(0, 12);
   Status status = BeginImmediate(what);
   if (!status.ok()) return status;
@@ -220,8 +223,7 @@ Status SqliteLedger::DeleteLease(const JobKey& job) {
 
 Status SqliteLedger::ReleaseJobLease(const JobKey& job) {
   if (options_.read_only) return Status::OK();
-  const LeaseDurability lease_durability(this);
-  return DeleteLease(job);
+  return WithLeaseDurability([&] { return DeleteLease(job); });
 }
 
 Status SqliteLedger::AppendVerdictReleasingLease(const JobKey& job, const NewEntry& verdict,

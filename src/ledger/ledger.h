@@ -42,7 +42,7 @@ struct Verifier;
 ///       SQLITE_READONLY, SQLITE_PERM, SQLITE_CANTOPEN on an existing file, a busy
 ///       timeout, a read-only file or directory, an OS call's errno;
 ///   kConflict  another writer got there first (SQLITE_CONSTRAINT): re-read, decide again.
-class Status {
+class [[nodiscard]] Status {
  public:
   enum class Code {
     kOk,
@@ -158,10 +158,27 @@ struct Options {
   /// as on a full disk; used for quotas and to test that nothing is half-written.
   std::int64_t max_page_count = 0;
   /// When set, every append transaction ends by signing a C2SP checkpoint of the
-  /// new tree with this key (stored in the checkpoints table), after checking that
-  /// the last stored checkpoint verifies under it and covers every entry: an entry
-  /// slipped in by someone without the key is never signed over.
+  /// new tree with this key (stored in the checkpoints table). It signs only over
+  /// entries it has verified: before the first insert it checks every entry since
+  /// the last checkpoint it trusts (its own record, `signer_state`, else the
+  /// latest stored checkpoint; for a ledger it never signed, every entry) against
+  /// its payload, rebuilds the tree from that checkpoint through them, and refuses
+  /// (Corruption naming the first entry it cannot verify, nothing appended) unless
+  /// the latest stored checkpoint verifies under the key and covers every entry.
   std::shared_ptr<const note::Signer> signer;
+  /// The signer's own record of the last checkpoint it signed (signer_state.h;
+  /// the CLI uses KEY.state). When set, an append refuses a ledger that lost
+  /// entries, checkpoints or its history against the record, and each signed
+  /// append updates it after the commit.
+  std::string signer_state;
+  /// Trust the ledger's own latest checkpoint instead of `signer_state`, and
+  /// replace the record with the next checkpoint signed: a restore from a backup
+  /// made on purpose (the caller says first what is given up).
+  bool accept_rollback = false;
+  /// Checks each entry Get and ForEach return against its stored leaf hash (the
+  /// payload and fields hash to it), O(bytes read): an edited payload is a
+  /// Corruption naming the entry. Off only for a reader told to read anyway.
+  bool check_leaves = true;
   /// The log's verifier key, for Verify and CheckLatestCheckpoint (default: the
   /// signer's). Without either, stored checkpoints' signatures are not checked.
   std::shared_ptr<const note::Verifier> verifier;

@@ -134,22 +134,9 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
                                   seq);
       break;
     }
-    status = ReadEntryRow(rows, &entry);
+    status = ReadEntryRow(rows, &entry, /*check_leaf=*/true);
     if (!status.ok()) break;
     auto where = [&file, seq] { return file + ": entry " + std::to_string(seq); };
-    Hash recomputed{};
-    try {
-      recomputed = merkle::leaf_hash(
-          entry_bytes(seq, entry.kind, entry.claim_id, entry.time, entry.payload));
-    } catch (const std::invalid_argument&) {
-      status = Status::Corruption(where() + ": fields are not valid UTF-8 (edited)", seq);
-      break;
-    }
-    if (recomputed != entry.leaf_hash) {
-      status = Status::Corruption(
-          where() + ": leaf hash does not match its contents (payload or fields edited)", seq);
-      break;
-    }
     if (entry.kind == EntryKind::kTreeHead) {
       // A tree_head entry records the head of the entries before it.
       nlohmann::json recorded = nlohmann::json::parse(entry.payload, nullptr, false);

@@ -2,6 +2,7 @@
 
 #include <openssl/evp.h>
 #include <openssl/rand.h>
+#include <sys/stat.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "src/common/sha256.h"
+#include "src/ledger/small_file.h"
 
 namespace proofline::ledger::note {
 namespace {
@@ -108,21 +110,7 @@ std::string public_key_of_seed(std::string_view seed) {
 }
 
 Status read_whole(const std::string& path, std::string* text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    // A key file that is not there is a wrong --key (the caller's NotFound means
-    // "no key at all", which a reader may accept); any other failure is the system's.
-    const int errnum = errno;
-    const std::string message = path + ": cannot read the key file: " + std::strerror(errnum);
-    if (errnum == ENOENT || errnum == ENOTDIR || errnum == EISDIR) {
-      return Status::InvalidArgument(message);
-    }
-    return Status::IoError(message);
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  *text = buffer.str();
-  return Status::OK();
+  return read_small_file(path, kMaxSmallFileBytes, "a key file", text);
 }
 
 // Splits "NAME+HASH+BASE64" (the name holds no '+', the base64 may) and decodes
@@ -320,6 +308,15 @@ Status parse_verifier(std::string_view raw, const std::string& where, Verifier* 
 Status read_signer_file(const std::string& path, Signer* signer) {
   std::string text;
   Status status = read_whole(path, &text);
+  struct stat info {};
+  // As ssh does: a private key others may read is no longer only its owner's.
+  if (status.ok() && ::stat(path.c_str(), &info) == 0 && (info.st_mode & 077) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(info.st_mode & 07777));
+    return Status::InvalidArgument(
+        path + ": the private key is readable by group or others (mode " + mode +
+        "); run chmod 600 " + path + " (and consider it compromised if others could read it)");
+  }
   return status.ok() ? parse_signer(text, path, signer) : status;
 }
 

@@ -11,6 +11,7 @@
 
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
+#include "src/ledger/signer_state.h"
 
 namespace proofline::ledger {
 namespace {
@@ -26,6 +27,21 @@ std::string sanitized(std::string text) {
       c = '_';
   }
   return text.empty() ? "_" : text;
+}
+
+// A new ledger that --key signs, or one without LEDGER.vkey, gets LEDGER.vkey,
+// where readers look for its verifier key; another ledger's is left as it is
+// (readers then refuse checkpoints it does not verify).
+Status publish_verifier_if_new(Ledger& ledger, const note::Signer& signer) {
+  std::uint64_t size = 0;
+  Status status = ledger.Size(&size);
+  if (!status.ok() || (size > 0 && exists(ledger.path() + ".vkey"))) return status;
+  try {
+    write_file_atomically(ledger.path() + ".vkey", signer.verifier().text() + "\n");
+  } catch (const std::exception& error) {
+    return Status::IoError(error.what());
+  }
+  return Status::OK();
 }
 
 }  // namespace
@@ -89,7 +105,10 @@ Status open_signed(const std::string& ledger_path, const std::string& key_flag, 
       Status status = note::read_signer_file(key_path, signer.get());
       if (!status.ok()) return status;
       options.signer = signer;
-      return Ledger::Open(ledger_path, options, ledger);
+      options.signer_state = signer_state_path(key_path);
+      status = Ledger::Open(ledger_path, options, ledger);
+      if (status.ok() && !default_key) status = publish_verifier_if_new(**ledger, *signer);
+      return status;
     }
     std::unique_ptr<Ledger> unsigned_ledger;
     Status status = Ledger::Open(ledger_path, options, &unsigned_ledger);
@@ -111,6 +130,7 @@ Status open_signed(const std::string& ledger_path, const std::string& key_flag, 
     if (!status.ok()) return status;
     if (generated != nullptr) *generated = key_path;
     options.signer = signer;
+    options.signer_state = signer_state_path(key_path);
     return Ledger::Open(ledger_path, options, ledger);
   }
 }

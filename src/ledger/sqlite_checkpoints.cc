@@ -2,6 +2,8 @@
 // transaction, the refusal to sign over entries nobody signed, and the cheap
 // check reports run before they trust the ledger.
 #include "src/ledger/checkpoint.h"
+#include "src/ledger/merkle.h"
+#include "src/ledger/signer_state.h"
 #include "src/ledger/sqlite_ledger.h"
 #include "src/ledger/utc_time.h"
 
@@ -56,14 +58,11 @@ Status SqliteLedger::LatestCheckpoint(std::optional<StoredCheckpoint>* latest) {
   return Status::OK();
 }
 
-// Checks `stored` against `key` (unless its note is `trusted_note`, whose bytes
-// are known to verify under it) and the tree of `size` entries whose root (at the
-// checkpoint's size) `root_at` gives.
-static Status check_stored(const std::string& path, const StoredCheckpoint& stored,
-                           const note::Verifier& key, const std::string& trusted_note,
-                           std::uint64_t size,
-                           const std::function<Status(std::uint64_t, Hash*)>& root_at,
-                           const std::string& consequence) {
+// Checks the latest stored checkpoint's note: it parses, `key` signed it (unless
+// its bytes are `trusted_note`, known to verify under it), and its size and root
+// columns are the note's.
+static Status check_note(const std::string& path, const StoredCheckpoint& stored,
+                         const note::Verifier& key, const std::string& trusted_note) {
   const std::string name = path + ": the latest signed checkpoint (size " +
                            std::to_string(stored.size) + ", " + stored.time + ")";
   SignedCheckpoint parsed;
@@ -71,22 +70,32 @@ static Status check_stored(const std::string& path, const StoredCheckpoint& stor
   if (status.ok() && (trusted_note.empty() || stored.note != trusted_note)) {
     status = check_log_signature(parsed, key, name);
   }
-  if (!status.ok()) return Status::Corruption(status.message() + consequence);
+  if (!status.ok()) return Status::Corruption(status.message());
   if (parsed.body.size != stored.size || parsed.body.root != stored.root) {
-    return Status::Corruption(name + ": its size or root column differs from the signed note" +
-                              consequence);
+    return Status::Corruption(name + ": its size or root column differs from the signed note");
   }
+  return Status::OK();
+}
+
+// check_note, then the tree of `size` entries whose root (at the checkpoint's size)
+// `root_at` gives.
+static Status check_stored(const std::string& path, const StoredCheckpoint& stored,
+                           const note::Verifier& key, std::uint64_t size,
+                           const std::function<Status(std::uint64_t, Hash*)>& root_at) {
+  const std::string name = path + ": the latest signed checkpoint (size " +
+                           std::to_string(stored.size) + ", " + stored.time + ")";
+  Status status = check_note(path, stored, key, "");
+  if (!status.ok()) return status;
   if (stored.size > size) {
     return Status::Corruption(name + " covers " + std::to_string(stored.size) +
                                   " entries but the ledger has " + std::to_string(size) +
-                                  ": entries were deleted" + consequence,
+                                  ": entries were deleted",
                               size);
   }
   if (stored.size < size) {
     return Status::Corruption(path + ": entries " + range_text(stored.size, size) +
                                   " are not covered by a signed checkpoint (proofline did not "
-                                  "write them)" +
-                                  consequence,
+                                  "write them)",
                               stored.size);
   }
   Hash root{};
@@ -95,29 +104,134 @@ static Status check_stored(const std::string& path, const StoredCheckpoint& stor
   if (root != stored.root) {
     return Status::Corruption(name + ": the stored tree's root at that size is " + to_hex(root) +
                               ", not the signed " + to_hex(stored.root) +
-                              ": entries or subtree hashes were rewritten" + consequence);
+                              ": entries or subtree hashes were rewritten");
   }
   return Status::OK();
 }
 
-Status SqliteLedger::CheckSignedUpTo(const note::Signer& signer, const merkle::Frontier& now) {
-  std::optional<StoredCheckpoint> latest;
-  Status status = LatestCheckpoint(&latest);
-  // The first checkpoint vouches for what the ledger holds when it is signed.
-  if (!status.ok() || !latest) return status;
-  const Hash root_now = now.Root();
+Status SqliteLedger::CheckStoredNote(const StoredCheckpoint& stored, const note::Verifier& key) {
   // Ed25519 verification is most of an append's CPU time when it is one entry:
   // a note whose bytes this object signed or verified before is not verified again.
-  status = check_stored(
-      path_, *latest, signer.verifier(), trusted_note_, now.size(),
-      [&](std::uint64_t size, Hash* root) {
-        *root = root_now;
-        (void)size;
-        return Status::OK();
-      },
-      "; refusing to sign (run proofline verify)");
-  if (status.ok()) trusted_note_ = latest->note;
+  Status status = check_note(path_, stored, key, trusted_note_);
+  if (status.ok()) trusted_note_ = stored.note;
   return status;
+}
+
+Status SqliteLedger::RehashEntries(std::uint64_t size, merkle::Frontier* tree) {
+  const std::uint64_t begin = tree->size();
+  if (begin >= size) return Status::OK();
+  StatementReset reset(&select_range_);
+  select_range_.BindInt64(1, static_cast<std::int64_t>(begin));
+  select_range_.BindInt64(2, static_cast<std::int64_t>(size));
+  Entry entry;
+  int rc;
+  while ((rc = select_range_.Step()) == SQLITE_ROW) {
+    const std::uint64_t expected = tree->size();
+    Status status = ReadEntryRow(select_range_, &entry, /*check_leaf=*/true);
+    if (status.ok() && entry.seq != expected) {
+      status = Status::Corruption(path_ + ": entry " + std::to_string(expected) + " is missing",
+                                  expected);
+    }
+    if (!status.ok()) return status;
+    tree->Add(entry.leaf_hash);
+  }
+  if (rc != SQLITE_DONE) return Error("cannot read entry " + std::to_string(tree->size()), rc);
+  if (tree->size() != size) {
+    return Status::Corruption(path_ + ": entry " + std::to_string(tree->size()) + " is missing",
+                              tree->size());
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::VerifyBeforeSigning(const note::Signer& signer, const merkle::Frontier& now) {
+  const std::string refusing = "; refusing to sign, nothing was appended (run proofline verify)";
+  const std::uint64_t size = now.size();
+  const note::Verifier key = signer.verifier();
+  std::optional<StoredCheckpoint> latest;
+  Status status = LatestCheckpoint(&latest);
+  if (status.ok() && latest) status = CheckStoredNote(*latest, key);
+  if (!status.ok()) return Status::Corruption(status.message() + refusing, status.bad_seq());
+  if (latest && latest->size > size) {
+    return Status::Corruption(path_ + ": the latest signed checkpoint covers " +
+                                  std::to_string(latest->size) + " entries but the ledger has " +
+                                  std::to_string(size) + ": entries were deleted" + refusing,
+                              size);
+  }
+  // The signer's own record, unless a restore from a backup is being accepted.
+  std::optional<SignedCheckpoint> state;
+  if (!options_.signer_state.empty() && !options_.accept_rollback) {
+    status = read_signer_state(options_.signer_state, key, &state);
+    if (!status.ok()) return Status::Corruption(status.message() + refusing);
+  }
+  if (state) {
+    const std::string disagreement = disagreement_with_state(
+        *state, options_.signer_state, size,
+        [this](std::uint64_t at, Hash* root) { return RootInTransaction(at, root); },
+        latest ? std::optional<std::uint64_t>(latest->size) : std::nullopt);
+    if (!disagreement.empty()) {
+      return Status::Corruption(path_ + ": " + disagreement + refusing + rollback_remedy(),
+                                std::min(size, state->body.size));
+    }
+  }
+  // The tree the key last vouched for: its own record, else the ledger's latest
+  // checkpoint; a ledger it never signed is verified from its first entry.
+  std::uint64_t base_size = 0;
+  Hash base_root = merkle::root({});
+  if (state) {
+    base_size = state->body.size;
+    base_root = state->body.root;
+  } else if (latest) {
+    base_size = latest->size;
+    base_root = latest->root;
+  }
+  merkle::Frontier verified;
+  status = LoadFrontier(base_size, &verified);
+  if (status.ok() && verified.Root() != base_root) {
+    status =
+        Status::Corruption(path_ + ": the stored tree's root at size " + std::to_string(base_size) +
+                           " is " + to_hex(verified.Root()) + ", not the signed " +
+                           to_hex(base_root) + ": entries or subtree hashes were rewritten");
+  }
+  if (status.ok()) status = RehashEntries(size, &verified);
+  if (status.ok() && verified.Root() != now.Root()) {
+    status = Status::Corruption(path_ + ": the stored subtree hashes of entries " +
+                                    range_text(base_size, size) +
+                                    " do not match the entries: subtree hashes were rewritten",
+                                base_size);
+  }
+  if (!status.ok()) return Status::Corruption(status.message() + refusing, status.bad_seq());
+  if (!state && !latest) return Status::OK();  // the first checkpoint vouches for them
+  if (!latest || latest->size < size) {
+    const std::uint64_t first = latest ? latest->size : 0;
+    return Status::Corruption(path_ + ": entries " + range_text(first, size) +
+                                  " are not covered by a signed checkpoint (proofline did not "
+                                  "write them, or its checkpoints were deleted)" +
+                                  refusing,
+                              first);
+  }
+  if (latest->root != verified.Root()) {
+    return Status::Corruption(path_ + ": the latest signed checkpoint's root " +
+                                  to_hex(latest->root) + " is not the root " +
+                                  to_hex(verified.Root()) + " of the entries" + refusing,
+                              base_size);
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::RecordSigned() {
+  if (stored_note_.empty() || options_.signer_state.empty()) return Status::OK();
+  SignedCheckpoint checkpoint;
+  Status status = parse_signed_checkpoint(stored_note_, options_.signer_state, &checkpoint);
+  stored_note_.clear();
+  if (status.ok()) {
+    status = record_signer_state(options_.signer_state, checkpoint, options_.accept_rollback);
+  }
+  if (!status.ok()) {
+    return Status::IoError(status.message() +
+                           " (the entries are appended and signed in the ledger; the signer's "
+                           "record of them was not updated)");
+  }
+  return Status::OK();
 }
 
 Status SqliteLedger::StoreCheckpoint(const note::Signer& signer, const merkle::Frontier& frontier,
@@ -129,6 +243,7 @@ Status SqliteLedger::StoreCheckpoint(const note::Signer& signer, const merkle::F
   checkpoint.time = time;
   // Signed by this key whether or not the transaction commits.
   trusted_note_ = checkpoint.note;
+  stored_note_ = checkpoint.note;
   StatementReset reset(&insert_checkpoint_);
   insert_checkpoint_.BindInt64(1, static_cast<std::int64_t>(checkpoint.size));
   insert_checkpoint_.BindHash(2, checkpoint.root);
@@ -149,26 +264,31 @@ Status SqliteLedger::SignCheckpoint(StoredCheckpoint* checkpoint) {
     return Status::InvalidArgument(path_ +
                                    ": cannot sign a checkpoint: the ledger was opened read-only");
   }
-  Status status = BeginImmediate("cannot sign a checkpoint");
+  Status status = RestoreFullSync();
+  if (status.ok()) status = BeginImmediate("cannot sign a checkpoint");
   if (!status.ok()) return status;
   std::uint64_t size = 0;
   merkle::Frontier frontier;
   std::optional<StoredCheckpoint> latest;
   status = NextSeq(&size);
   if (status.ok()) status = LoadFrontier(size, &frontier);
-  if (status.ok()) status = CheckSignedUpTo(*options_.signer, frontier);
+  if (status.ok()) status = VerifyBeforeSigning(*options_.signer, frontier);
   if (status.ok()) status = LatestCheckpoint(&latest);
-  if (status.ok() && latest && latest->size == size) {
-    // Already signed (CheckSignedUpTo verified it under this key).
+  if (status.ok() && latest && latest->size == size && !options_.accept_rollback) {
+    // Already signed (VerifyBeforeSigning verified it under this key).
     Rollback();
     *checkpoint = *latest;
-    return Status::OK();
+    stored_note_ = latest->note;  // the record may lag a concurrent writer's commit
+    return RecordSigned();
   }
   if (status.ok())
     status = StoreCheckpoint(*options_.signer, frontier, utc_now_iso8601(), checkpoint);
   if (status.ok()) status = Commit("cannot sign a checkpoint");
-  if (!status.ok()) Rollback();
-  return status;
+  if (!status.ok()) {
+    Rollback();
+    return status;
+  }
+  return RecordSigned();
 }
 
 Status SqliteLedger::CheckLatestCheckpoint(StoredCheckpoint* latest_out) {
@@ -201,15 +321,9 @@ Status SqliteLedger::CheckLatestCheckpoint(StoredCheckpoint* latest_out) {
                                   " are not covered by a signed checkpoint",
                               0);
   }
-  status = check_stored(
-      path_, *latest, *key, /*trusted_note=*/"", size,
-      [this](std::uint64_t at, Hash* root) {
-        TreeHead head;
-        Status computed = HeadInTransaction(at, &head);
-        *root = head.root;
-        return computed;
-      },
-      "");
+  status = check_stored(path_, *latest, *key, size, [this](std::uint64_t at, Hash* root) {
+    return RootInTransaction(at, root);
+  });
   if (status.ok() && latest_out != nullptr) *latest_out = *latest;
   return status;
 }

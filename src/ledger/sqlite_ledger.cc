@@ -354,7 +354,8 @@ Status SqliteLedger::Prepare() {
            (version_2 ? "(kind <> 'verdict' OR json_extract(payload, '$.inputs_key') IS NOT NULL)"
                       : "slot IS NOT NULL") +
            " ORDER BY seq"},
-      {&select_leaves_, "SELECT seq, leaf_hash FROM entries ORDER BY seq LIMIT ?1"},
+      {&select_range_,
+       "SELECT " + columns + " FROM entries WHERE seq >= ?1 AND seq < ?2 ORDER BY seq"},
       {&insert_head_, "INSERT INTO tree_heads (size, root, time) VALUES (?1, ?2, ?3)"},
       {&select_heads_, "SELECT size, root, time FROM tree_heads ORDER BY size"},
   };
@@ -467,13 +468,15 @@ Status SqliteLedger::AppendCanonical(const std::vector<Prepared>& entries,
   if (options_.read_only) {
     return Status::InvalidArgument(path_ + ": cannot append: the ledger was opened read-only");
   }
-  Status status = BeginImmediate("cannot append");
+  Status status = RestoreFullSync();
+  if (!status.ok()) return status;
+  status = BeginImmediate("cannot append");
   if (!status.ok()) return status;
   std::uint64_t next = 0;
   status = NextSeq(&next);
   merkle::Frontier tree;
   if (status.ok()) status = LoadFrontier(next, &tree);
-  if (status.ok() && options_.signer) status = CheckSignedUpTo(*options_.signer, tree);
+  if (status.ok() && options_.signer) status = VerifyBeforeSigning(*options_.signer, tree);
   std::vector<std::uint64_t> assigned;
   assigned.reserve(entries.size());
   // One transaction is one instant: every entry of a batch gets the same time.
@@ -492,6 +495,8 @@ Status SqliteLedger::AppendCanonical(const std::vector<Prepared>& entries,
     Rollback();
     return status;
   }
+  status = RecordSigned();
+  if (!status.ok()) return status;
   if (seqs != nullptr) *seqs = std::move(assigned);
   return Status::OK();
 }
@@ -542,7 +547,23 @@ Status SqliteLedger::AppendBatch(const std::vector<NewEntry>& entries,
   return AppendCanonical(prepared, seqs);
 }
 
-Status SqliteLedger::ReadEntryRow(const Statement& row, Entry* entry) const {
+Status SqliteLedger::CheckLeaf(const Entry& entry) const {
+  const std::string where = path_ + ": entry " + std::to_string(entry.seq);
+  Hash recomputed{};
+  try {
+    recomputed = merkle::leaf_hash(
+        entry_bytes(entry.seq, entry.kind, entry.claim_id, entry.time, entry.payload));
+  } catch (const std::invalid_argument&) {
+    return Status::Corruption(where + ": fields are not valid UTF-8 (edited)", entry.seq);
+  }
+  if (recomputed != entry.leaf_hash) {
+    return Status::Corruption(
+        where + ": leaf hash does not match its contents (payload or fields edited)", entry.seq);
+  }
+  return Status::OK();
+}
+
+Status SqliteLedger::ReadEntryRow(const Statement& row, Entry* entry, bool check_leaf) const {
   entry->seq = static_cast<std::uint64_t>(row.ColumnInt64(0));
   const std::string_view kind = row.ColumnText(1);
   const std::optional<EntryKind> parsed = parse_entry_kind(std::string(kind));
@@ -561,7 +582,7 @@ Status SqliteLedger::ReadEntryRow(const Statement& row, Entry* entry) const {
         path_ + ": entry " + std::to_string(entry->seq) + ": stored leaf hash is not 32 bytes",
         entry->seq);
   }
-  return Status::OK();
+  return check_leaf ? CheckLeaf(*entry) : Status::OK();
 }
 
 Status SqliteLedger::Get(std::uint64_t seq, Entry* entry) {
@@ -572,7 +593,7 @@ Status SqliteLedger::Get(std::uint64_t seq, Entry* entry) {
     return Status::NotFound(path_ + ": no entry " + std::to_string(seq));
   }
   if (rc != SQLITE_ROW) return Error("cannot read entry " + std::to_string(seq), rc);
-  return ReadEntryRow(select_entry_, entry);
+  return ReadEntryRow(select_entry_, entry, options_.check_leaves);
 }
 
 Status SqliteLedger::ForEach(const std::function<bool(const Entry&)>& visit,
@@ -585,7 +606,7 @@ Status SqliteLedger::ForEach(const std::function<bool(const Entry&)>& visit,
   Entry entry;
   int rc;
   while ((rc = query.Step()) == SQLITE_ROW) {
-    Status status = ReadEntryRow(query, &entry);
+    Status status = ReadEntryRow(query, &entry, options_.check_leaves);
     if (!status.ok()) return status;
     if (!visit(entry)) return Status::OK();
   }
@@ -595,47 +616,19 @@ Status SqliteLedger::ForEach(const std::function<bool(const Entry&)>& visit,
 
 Status SqliteLedger::Size(std::uint64_t* size) { return NextSeq(size); }
 
-Status SqliteLedger::StreamLeafHashes(std::uint64_t limit,
-                                      const std::function<void(const Hash&)>& visit,
-                                      std::uint64_t* count) {
-  StatementReset reset(&select_leaves_);
-  select_leaves_.BindInt64(
-      1, limit > static_cast<std::uint64_t>(INT64_MAX) ? -1 : static_cast<std::int64_t>(limit));
-  std::uint64_t expected = 0;
-  Hash leaf{};
-  int rc;
-  while ((rc = select_leaves_.Step()) == SQLITE_ROW) {
-    const std::int64_t seq = select_leaves_.ColumnInt64(0);
-    if (seq != static_cast<std::int64_t>(expected)) {
-      return Status::Corruption(
-          path_ + ": entry " + std::to_string(expected) + " is missing (run proofline verify)",
-          expected);
-    }
-    if (!select_leaves_.ColumnHash(1, &leaf)) {
-      return Status::Corruption(
-          path_ + ": entry " + std::to_string(expected) + ": stored leaf hash is not 32 bytes",
-          expected);
-    }
-    visit(leaf);
-    ++expected;
-  }
-  if (rc != SQLITE_DONE) return Error("cannot read entry " + std::to_string(expected), rc);
-  *count = expected;
-  return Status::OK();
-}
-
 Status SqliteLedger::PublishHead(TreeHead* head) {
   if (options_.read_only) {
     return Status::InvalidArgument(path_ +
                                    ": cannot publish a head: the ledger was opened read-only");
   }
-  Status status = BeginImmediate("cannot publish a head");
+  Status status = RestoreFullSync();
+  if (status.ok()) status = BeginImmediate("cannot publish a head");
   if (!status.ok()) return status;
   TreeHead computed;
   merkle::Frontier tree;
   status = NextSeq(&computed.size);
   if (status.ok()) status = LoadFrontier(computed.size, &tree);
-  if (status.ok() && options_.signer) status = CheckSignedUpTo(*options_.signer, tree);
+  if (status.ok() && options_.signer) status = VerifyBeforeSigning(*options_.signer, tree);
   if (status.ok()) {
     computed.root = tree.Root();
     computed.time = utc_now_iso8601();
@@ -659,6 +652,8 @@ Status SqliteLedger::PublishHead(TreeHead* head) {
     Rollback();
     return status;
   }
+  status = RecordSigned();
+  if (!status.ok()) return status;
   *head = computed;
   return Status::OK();
 }

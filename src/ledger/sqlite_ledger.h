@@ -104,19 +104,25 @@ class SqliteLedger final : public Ledger {
   Status AppendCanonical(const std::vector<Prepared>& entries, std::vector<std::uint64_t>* seqs,
                          const std::function<Status()>& also = nullptr);
   Status NextSeq(std::uint64_t* seq);
-  /// Calls `visit` with the leaf hashes of entries 0, 1, ... (at most `limit`),
-  /// checking that their sequence numbers have no gaps.
-  Status StreamLeafHashes(std::uint64_t limit, const std::function<void(const Hash&)>& visit,
-                          std::uint64_t* count);
-  Status ReadEntryRow(const Statement& row, Entry* entry) const;
+  /// Reads one row of kEntryColumns; with `check_leaf`, also that its fields hash
+  /// to its stored leaf hash (CheckLeaf).
+  Status ReadEntryRow(const Statement& row, Entry* entry, bool check_leaf) const;
+  /// The entry's fields and payload hash to its stored leaf hash, else a Corruption
+  /// naming it.
+  Status CheckLeaf(const Entry& entry) const;
   /// Verify's check of the schema itself (schema_check.cc): every table, index and
   /// trigger in sqlite_master has exactly the SQL text schema.sql creates, and no
   /// other object exists, so a constraint neutered through writable_schema is found.
   Status CheckSchemaText();
   /// Like CheckSchemaText, against `schema_sql` (schema.sql or schema_v2.sql).
   Status CheckSchemaTextOf(const char* schema_sql);
-  /// Lowers synchronous to NORMAL for the lifetime of a lease transaction (job_leases.cc).
-  class LeaseDurability;
+  /// Runs `body` (a lease transaction) with synchronous=NORMAL, then restores FULL
+  /// (job_leases.cc). A failure to restore it is returned, and every later append
+  /// first restores it again (RestoreFullSync), refusing to write while it cannot:
+  /// an entry is never committed without its fsync.
+  Status WithLeaseDurability(const std::function<Status()>& body);
+  Status RestoreFullSync();
+  Status TakeLeaseInTransaction(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant);
   Status PrepareLeases();
   /// Deletes this process's lease row of `job`, inside the caller's transaction or alone.
   Status DeleteLease(const JobKey& job);
@@ -130,12 +136,23 @@ class SqliteLedger final : public Ledger {
   /// Adds a leaf to `frontier`, storing every subtree of stored height it completes.
   Status AddLeaf(merkle::Frontier* frontier, const Hash& leaf);
   Status HeadInTransaction(std::uint64_t size, TreeHead* head);
+  /// The root of the first `size` entries, inside the caller's transaction.
+  Status RootInTransaction(std::uint64_t size, Hash* root);
   /// Inside a read snapshot: the ledger holds at least `size` entries, else an
   /// InvalidArgument whose message starts "PATH: WHAT".
   Status HoldsAtLeast(std::uint64_t size, const std::string& what);
-  /// Inside an append transaction, before any insert: the last stored checkpoint
-  /// verifies under `signer`, and its size and root are those of the tree now.
-  Status CheckSignedUpTo(const note::Signer& signer, const merkle::Frontier& now);
+  /// Inside an append transaction, before any insert: the checks Options::signer
+  /// describes, against the tree `now` loaded from the stored subtrees.
+  Status VerifyBeforeSigning(const note::Signer& signer, const merkle::Frontier& now);
+  /// Checks `stored` (a stored checkpoint) under `key`, skipping the signature when
+  /// its bytes are trusted_note_; its size and root columns must be the note's.
+  Status CheckStoredNote(const StoredCheckpoint& stored, const note::Verifier& key);
+  /// Rehashes entries [base, size) from their payloads onto `tree` (the verified
+  /// tree of the first `base` entries), each checked against its stored leaf hash.
+  Status RehashEntries(std::uint64_t size, merkle::Frontier* tree);
+  /// After a COMMIT that stored a signed checkpoint: records it in
+  /// Options::signer_state (a no-op without one).
+  Status RecordSigned();
   /// Signs and stores the checkpoint of `frontier` inside the caller's transaction.
   Status StoreCheckpoint(const note::Signer& signer, const merkle::Frontier& frontier,
                          const std::string& time, StoredCheckpoint* stored);
@@ -165,7 +182,7 @@ class SqliteLedger final : public Ledger {
   Statement select_all_;
   Statement select_by_claim_;        // every entry of a claim (a scan)
   Statement select_claim_and_jobs_;  // ClaimEntries::kClaimAndJobs (the claim index)
-  Statement select_leaves_;
+  Statement select_range_;           // entries [?1, ?2), for VerifyBeforeSigning
   Statement insert_head_;
   Statement select_heads_;
   Statement select_leaf_;
@@ -183,6 +200,11 @@ class SqliteLedger final : public Ledger {
   /// object signed or checked it): CheckSignedUpTo checks the signature of a stored
   /// note only when its bytes differ from these.
   std::string trusted_note_;
+  /// False while a lease transaction has lowered synchronous to NORMAL and it was
+  /// not yet restored to FULL.
+  bool synchronous_full_ = true;
+  /// The checkpoint the transaction now ending stored, for RecordSigned.
+  std::string stored_note_;
 };
 
 }  // namespace proofline::ledger::internal

@@ -151,6 +151,12 @@ Status SqliteLedger::HeadInTransaction(std::uint64_t size, TreeHead* head) {
   return Status::OK();
 }
 
+Status SqliteLedger::RootInTransaction(std::uint64_t size, Hash* root) {
+  Status status;
+  merkle::tree_root(size, Subtrees(&status), root);
+  return status;
+}
+
 Status SqliteLedger::CurrentHead(TreeHead* head) {
   ReadSnapshot snapshot(db_.get());
   std::uint64_t size = 0;

@@ -3,12 +3,9 @@
 #include <sys/stat.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
-#include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
 #include "src/ledger/merkle.h"
+#include "src/ledger/small_file.h"
 
 namespace proofline::ledger::witness {
 
@@ -25,12 +22,23 @@ Status cosign(const Request& request, std::string* cosigned) {
   if (!status.ok()) return Status::Corruption(status.message() + "; not cosigned");
 
   const std::string state = state_path(request.state_dir, incoming.body.origin);
-  std::ifstream in(state, std::ios::binary);
-  if (in) {
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
+  // The decision and the write are one step: under an flock of the state
+  // directory the last cosigned checkpoint is read, compared and replaced, so two
+  // concurrent cosignings of a split view cannot both pass (the second one reads
+  // what the first wrote: compare-and-swap on the stored size and root).
+  std::error_code created;
+  std::filesystem::create_directories(request.state_dir, created);
+  DirectoryLock lock;
+  status = lock.Acquire(request.state_dir);
+  if (!status.ok()) return status;
+  struct stat info {};
+  if (::lstat(state.c_str(), &info) == 0) {
+    std::string text;
+    status = read_small_file(state, kMaxCheckpointFileBytes,
+                             "the last checkpoint this witness cosigned", &text);
+    if (!status.ok()) return status;
     SignedCheckpoint last;
-    status = parse_signed_checkpoint(buffer.str(), state, &last);
+    status = parse_signed_checkpoint(text, state, &last);
     if (!status.ok()) return status;
     const std::string before = " (last cosigned: size " + std::to_string(last.body.size) + ")";
     if (incoming.body.size < last.body.size) {
@@ -46,9 +54,9 @@ Status cosign(const Request& request, std::string* cosigned) {
       }
     } else {
       if (!request.proof) {
-        return Status::InvalidArgument(where + ": a consistency proof from size " +
-                                       std::to_string(last.body.size) + " is needed (--proof)" +
-                                       before + "; not cosigned");
+        return Status::Corruption(where + ": a consistency proof from size " +
+                                  std::to_string(last.body.size) + " is needed (--proof)" + before +
+                                  "; not cosigned");
       }
       if (!merkle::verify_consistency(last.body.size, incoming.body.size, last.body.root,
                                       incoming.body.root, *request.proof)) {
@@ -63,13 +71,8 @@ Status cosign(const Request& request, std::string* cosigned) {
   const note::Signer& key = request.witness_key;
   out += note::signature_line(key.name, key.id, key.sign_raw(incoming.note.text));
   out += note::cosignature_line(incoming.note.text, key, request.timestamp);
-  try {
-    std::error_code error;
-    std::filesystem::create_directories(request.state_dir, error);
-    write_file_atomically(state, request.checkpoint_note);
-  } catch (const InputError& error) {
-    return Status::IoError(error.what());
-  }
+  status = write_private_file_atomically(state, request.checkpoint_note);
+  if (!status.ok()) return status;
   *cosigned = std::move(out);
   return Status::OK();
 }

@@ -34,8 +34,11 @@ struct Request {
 };
 
 /// Cosigns or refuses. On success *cosigned is the note with the witness's lines,
-/// and the state holds it; on refusal (Corruption or InvalidArgument naming why)
-/// nothing is written.
+/// and the state holds it. A refusal (the checkpoint not signed by the log key, a
+/// split view, a smaller size, a missing or bad proof) is a Corruption naming why;
+/// a malformed checkpoint or state file InvalidArgument, a failing system IoError;
+/// in every case nothing is written. The state is read, compared and replaced
+/// under an flock of `state_dir`, so concurrent cosignings are serialised.
 Status cosign(const Request& request, std::string* cosigned);
 
 /// The state file of `origin` in `state_dir`.

@@ -169,7 +169,9 @@ void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_
 void RunLoop::abandon_started() {
   executor_.cancel();
   for (const auto& [ticket, started] : started_) {
-    if (started.leased) ledger_.ReleaseJobLease(job_key(*started.planned.job));
+    // Best effort while stopping: a lease not given back is lost by this process's
+    // exit on this host, and expires after its ttl on another.
+    if (started.leased) static_cast<void>(ledger_.ReleaseJobLease(job_key(*started.planned.job)));
   }
   started_.clear();
 }

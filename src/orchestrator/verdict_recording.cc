@@ -92,10 +92,12 @@ bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& j
   const ledger::Status status =
       ledger.AppendVerdictReleasingLease(job_key(job), verdict_entry(job, verdict), &seq);
   if (status.ok()) return true;
-  // Nothing was written and the lease is still held.
-  ledger.ReleaseJobLease(job_key(job));
-  if (status.IsConflict()) return false;
-  throw ledger::StatusError(status);
+  // Nothing was written and the lease is still held: give it back, and say so when
+  // that fails too (the append's own failure comes first).
+  const ledger::Status released = ledger.ReleaseJobLease(job_key(job));
+  if (!status.IsConflict()) throw ledger::StatusError(status);
+  if (!released.ok()) throw ledger::StatusError(released);
+  return false;
 }
 
 ledger::JobKey job_key(const claims::Job& job) {

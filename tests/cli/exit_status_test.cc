@@ -118,7 +118,9 @@ TEST(LedgerExitStatus, RegisterIntoAReadOnlyLedgerFileExits4NamingIt) {
   write_claim(dir, "second", "doubles.sh");
   const std::string before = read_file(dir.file("l.db"));
   ASSERT_EQ(::chmod(dir.file("l.db").c_str(), 0444), 0);
-  ASSERT_EQ(::chmod(dir.file("l.db.key").c_str(), 0644), 0);  // the key is not the point here
+  // The key is not the point here: it is made the unprivileged writer's own (a
+  // private key others can read is refused).
+  if (::geteuid() == 0) ASSERT_EQ(::chown(dir.file("l.db.key").c_str(), 65534, 65534), 0);
   const Outcome run = register_unprivileged(dir, "second.json --ledger l.db");
   EXPECT_EQ(run.status, 4) << run.err;
   expect_one_line_naming(run, "l.db: cannot write to the ledger: the file is read-only");

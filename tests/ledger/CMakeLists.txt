@@ -22,3 +22,7 @@ add_dependencies(ledger_tlog_cli_test proofline)
 proofline_test(ledger_job_end_test SOURCES job_end_test.cc LIBS ${ledger_test_libs})
 # Schema 2 files, built from the shipped src/ledger/schema_v2.sql, read and migrated.
 proofline_test(ledger_migration_test SOURCES migration_test.cc LIBS ${ledger_test_libs})
+# Issue 21's attacks on signing, run with the proofline program: forgeries by a
+# co-researcher without the key, rollbacks, the witness's race, keys, small files.
+proofline_test(ledger_laundering_test SOURCES laundering_test.cc LIBS ${ledger_test_libs})
+add_dependencies(ledger_laundering_test proofline)

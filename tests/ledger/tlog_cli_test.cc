@@ -182,6 +182,12 @@ TEST_F(TlogCliTest, HistoryRewrittenAndResignedWithTheSameKeyIsCaughtByAnOldChec
   for (const char* file : {"proofline.db", "proofline.db-wal", "proofline.db-shm"}) {
     std::filesystem::remove(dir_.file(file));
   }
+  // The key's own record (proofline.db.key.state) knows the tree it signed: starting
+  // over is refused until it is done on purpose, which says what is given up.
+  EXPECT_EQ(run("register toy-b.json toy-a.json toy-c.json").status, 1);
+  const CommandResult accepted = run("checkpoint --accept-rollback");
+  ASSERT_EQ(accepted.status, 0) << accepted.err;
+  EXPECT_NE(accepted.err.find("entries 0..1 (2) were removed"), std::string::npos) << accepted.err;
   ASSERT_EQ(run("register toy-b.json toy-a.json toy-c.json").status, 0);
   ASSERT_EQ(run("checkpoint --out new.txt").status, 0);
   ASSERT_EQ(run("verify").status, 0);  // self-consistent, every entry signed

@@ -78,7 +78,7 @@ TEST_F(WitnessTest, LargerCheckpointNeedsAGoodConsistencyProof) {
   std::string out;
   ASSERT_LEDGER_OK(cosign(first, std::nullopt, &out));
   const std::string second = grow(5);
-  EXPECT_TRUE(cosign(second, std::nullopt, &out).IsInvalidArgument());
+  EXPECT_TRUE(cosign(second, std::nullopt, &out).IsCorruption());  // a refusal
   std::vector<Hash> proof;
   ASSERT_LEDGER_OK(ledger_->ConsistencyProof(3, 8, &proof));
   std::vector<Hash> bad = proof;

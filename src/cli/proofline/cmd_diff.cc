@@ -26,13 +26,15 @@ struct DiffArgs {
   int to_version = 0;    // 0: the latest
   // ledger
   std::string from_state;
-  std::string to_state;  // empty: the ledger now
+  std::string to_state;     // empty: the ledger now
+  bool unverified = false;  // read entries whose leaf hash does not check out
 };
 
 std::string value_text(const json& value) { return value.is_null() ? "—" : value.dump(); }
 
 void run_claim_diff(const DiffArgs& args) {
-  auto ledger = open_existing(ledger::resolve_ledger_path(args.ledger));
+  auto ledger =
+      open_existing(ledger::resolve_ledger_path(args.ledger), reader_options(args.unverified));
   const std::optional<claims::RegisteredClaim> claim = claims::ClaimRegistry(*ledger).find(args.id);
   if (!claim) throw InputError("diff claim: no claim \"" + args.id + "\" is registered");
   const int latest = claim->latest().version;
@@ -95,7 +97,8 @@ std::uint64_t state_size(const std::string& text, const char* option, std::uint6
 }
 
 void run_ledger_diff(const DiffArgs& args) {
-  auto ledger = open_existing(ledger::resolve_ledger_path(args.ledger));
+  auto ledger =
+      open_existing(ledger::resolve_ledger_path(args.ledger), reader_options(args.unverified));
   ledger::TreeHead head;
   fail_unless_ok(ledger->CurrentHead(&head));
   const std::uint64_t from = state_size(args.from_state, "--from", head.size);
@@ -137,6 +140,7 @@ void add_diff(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   add_ledger_option(*claim, &args->ledger);
   claim->add_flag("--json", args->json, "Machine-readable output");
+  add_unverified_option(*claim, &args->unverified);
   claim->callback([args] { run_claim_diff(*args); });
 
   CLI::App* states = command->add_subcommand(
@@ -146,6 +150,7 @@ void add_diff(CLI::App& app) {
   states->add_option("--to", args->to_state, "Ledger size of the later state (default: now)");
   add_ledger_option(*states, &args->ledger);
   states->add_flag("--json", args->json, "Machine-readable output");
+  add_unverified_option(*states, &args->unverified);
   states->callback([args] { run_ledger_diff(*args); });
 }
 

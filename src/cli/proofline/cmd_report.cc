@@ -18,6 +18,7 @@ struct ReportArgs {
   std::string output = "CLAIMS.md";
   bool no_plots = false;
   bool unverified = false;
+  std::string key;  // --key VKEY
   bool json = false;
   bool html = false;
 };
@@ -25,8 +26,8 @@ struct ReportArgs {
 void run_report(ReportArgs args) {
   if (args.html && args.output == "CLAIMS.md") args.output = "CLAIMS.html";
   std::string checkpoint;
-  std::unique_ptr<ledger::Ledger> ledger =
-      open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified, &checkpoint);
+  std::unique_ptr<ledger::Ledger> ledger = open_verified(ledger::resolve_ledger_path(args.ledger),
+                                                         args.unverified, &checkpoint, args.key);
   report::ReportOptions report_options;
   report_options.plots = !args.no_plots;
   report::ReportInput input = report::gather_report_input(*ledger, claims::PlanOptions{});
@@ -59,7 +60,7 @@ void add_report(CLI::App& app) {
   CLI::App* command =
       app.add_subcommand("report", "Write CLAIMS.md (and plots/ beside it) from the ledger");
   add_ledger_option(*command, &args->ledger);
-  add_unverified_option(*command, &args->unverified);
+  add_reader_options(*command, &args->unverified, &args->key);
   command->add_option("-o,--output", args->output,
                       "Report file (default CLAIMS.md, with --html CLAIMS.html)");
   command->add_flag("--html", args->html,

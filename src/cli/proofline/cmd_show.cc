@@ -21,6 +21,7 @@ struct ShowArgs {
   std::string ledger;
   bool json = false;
   bool unverified = false;
+  std::string key;  // --key VKEY
 };
 
 json version_json(const claims::RegisteredVersion& version) {
@@ -92,7 +93,7 @@ void print_text(const claims::RegisteredClaim& claim,
 
 void run_show(const ShowArgs& args) {
   const std::string path = ledger::resolve_ledger_path(args.ledger);
-  std::unique_ptr<ledger::Ledger> ledger = open_verified(path, args.unverified);
+  std::unique_ptr<ledger::Ledger> ledger = open_verified(path, args.unverified, nullptr, args.key);
   const report::LedgerContents contents = report::read_ledger_contents(*ledger);
   const claims::RegisteredClaim* claim = nullptr;
   for (const auto& candidate : contents.claims) {
@@ -136,7 +137,7 @@ void add_show(CLI::App& app) {
       "show", "A claim's frozen rule, hash, versions and amendments, and every verdict recorded");
   command->add_option("CLAIM", args->claim, "Claim id")->required();
   add_ledger_option(*command, &args->ledger);
-  add_unverified_option(*command, &args->unverified);
+  add_reader_options(*command, &args->unverified, &args->key);
   command->add_flag("--json", args->json, "Machine-readable output");
   command->callback([args] { run_show(*args); });
 }

@@ -21,6 +21,7 @@ struct StatusArgs {
   std::string ledger;
   bool json = false;
   bool unverified = false;
+  std::string key;                   // --key VKEY
   std::vector<std::string> fail_on;  // gate states (report/gating.h)
   std::string junit;                 // JUnit XML file, if asked
 };
@@ -68,7 +69,7 @@ void apply_gate(const StatusArgs& args, const std::vector<report::ClaimStatus>& 
 void run_status(const StatusArgs& args) {
   report::parse_gate(args.fail_on);  // a bad --fail-on is exit 2 before any work
   std::unique_ptr<ledger::Ledger> ledger =
-      open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified);
+      open_verified(ledger::resolve_ledger_path(args.ledger), args.unverified, nullptr, args.key);
   const std::vector<report::ClaimStatus> statuses =
       report::current_statuses(*ledger, claims::PlanOptions{});
   if (!args.json) {
@@ -89,7 +90,7 @@ void add_status(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "status", "Per claim: status, rebuild agreement, skeptic refutations, staleness and why");
   add_ledger_option(*command, &args->ledger);
-  add_unverified_option(*command, &args->unverified);
+  add_reader_options(*command, &args->unverified, &args->key);
   command->add_flag("--json", args->json, "Machine-readable output");
   command
       ->add_option("--fail-on", args->fail_on,

@@ -1,17 +1,14 @@
 // proofline witness cosign: cosign a log's checkpoint only if consistent with the
 // last one this witness cosigned (src/ledger/witness.h).
 #include <CLI/CLI.hpp>
-#include <cerrno>
 #include <chrono>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/ledger/small_file.h"
 #include "src/ledger/witness.h"
 
 namespace proofline::cli {
@@ -26,23 +23,19 @@ struct WitnessArgs {
   std::string out;
 };
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_os_error(path + ": cannot read", errno);
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 void run_cosign(const WitnessArgs& args) {
   ledger::witness::Request request;
   request.checkpoint_path = args.checkpoint;
-  request.checkpoint_note = read_text(args.checkpoint);
-  ledger::Status status = ledger::note::read_verifier_file(args.log_key, &request.log_key);
+  ledger::Status status = ledger::read_small_file(args.checkpoint, ledger::kMaxCheckpointFileBytes,
+                                                  "a signed checkpoint", &request.checkpoint_note);
+  if (status.ok()) status = ledger::note::read_verifier_file(args.log_key, &request.log_key);
   if (status.ok()) status = ledger::note::read_signer_file(args.key, &request.witness_key);
   if (status.ok() && !args.proof.empty()) {
+    std::string text;
     std::vector<ledger::Hash> proof;
-    status = ledger::parse_proof(read_text(args.proof), args.proof, &proof);
+    status = ledger::read_small_file(args.proof, ledger::kMaxSmallFileBytes, "a consistency proof",
+                                     &text);
+    if (status.ok()) status = ledger::parse_proof(text, args.proof, &proof);
     request.proof = proof;
   }
   fail_unless_ok(status);
@@ -53,8 +46,9 @@ void run_cosign(const WitnessArgs& args) {
                                      .count());
   std::string cosigned;
   status = ledger::witness::cosign(request, &cosigned);
-  // Every refusal is a negative result: exit 1, nothing written.
-  if (!status.ok()) fail(ledger::Status::Corruption(status.message()), "witness: ");
+  // A refusal is a negative result (Corruption, exit 1); an unreadable state is
+  // bad input or the system's failure; nothing is written either way.
+  if (!status.ok()) fail(status, "witness: ");
   write_file_atomically(args.out, cosigned);
   std::cout << args.out << ": cosigned by " << request.witness_key.name << "\n";
 }

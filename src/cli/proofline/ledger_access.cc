@@ -2,10 +2,13 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "src/cli/command_registry.h"
 #include "src/common/input_error.h"
+#include "src/ledger/signer_state.h"
 #include "src/ledger/signing.h"
 #include "src/ledger/status_error.h"
 
@@ -61,10 +64,11 @@ void convert_status_error(const std::exception& error) {
   }
 }
 
-ledger::Options reader_options() {
+ledger::Options reader_options(bool unverified) {
   ledger::Options options;
   options.read_only = true;
   options.create_if_missing = false;
+  options.check_leaves = !unverified;
   return options;
 }
 
@@ -77,20 +81,58 @@ std::unique_ptr<ledger::Ledger> open_existing(const std::string& ledger_path,
 
 void add_unverified_option(CLI::App& command, bool* unverified) {
   command.add_flag("--unverified", *unverified,
-                   "Read the ledger even if its latest signed checkpoint does not check out");
+                   "Read the ledger even if its latest signed checkpoint, the signer's record of "
+                   "it or an entry's leaf hash does not check out");
 }
 
+void add_reader_options(CLI::App& command, bool* unverified, std::string* vkey) {
+  add_unverified_option(command, unverified);
+  command.add_option("--key", *vkey, "The log's verifier key (default: LEDGER.vkey)");
+}
+
+namespace {
+
+// The signer's records a reader can check: beside the signing key the writers
+// use ($PROOFLINE_KEY, else LEDGER.key), and beside NAME.key for `--key NAME.vkey`.
+std::vector<std::string> signer_state_paths(const std::string& ledger_path,
+                                            const std::string& vkey) {
+  std::vector<std::string> paths = {
+      ledger::signer_state_path(ledger::resolve_key_path(ledger_path, ""))};
+  const std::string suffix = ".vkey";
+  if (vkey.size() > suffix.size() &&
+      vkey.compare(vkey.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    const std::string sibling =
+        ledger::signer_state_path(vkey.substr(0, vkey.size() - suffix.size()) + ".key");
+    if (sibling != paths.front()) paths.push_back(sibling);
+  }
+  return paths;
+}
+
+}  // namespace
+
 std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bool unverified,
-                                              std::string* checkpoint_note) {
-  ledger::Options options = reader_options();
+                                              std::string* checkpoint_note,
+                                              const std::string& vkey) {
+  ledger::Options options = reader_options(unverified);
   std::shared_ptr<const ledger::note::Verifier> key;
-  const ledger::Status key_status = ledger::resolve_verifier(ledger_path, "", &key);
+  const ledger::Status key_status = ledger::resolve_verifier(ledger_path, vkey, &key);
   if (!key_status.ok() && !key_status.IsNotFound()) fail(key_status);
   options.verifier = key;
   std::unique_ptr<ledger::Ledger> ledger = open_existing(ledger_path, options);
   ledger::StoredCheckpoint latest;
-  const ledger::Status status = key ? ledger->CheckLatestCheckpoint(&latest) : key_status;
+  ledger::Status status = key ? ledger->CheckLatestCheckpoint(&latest) : key_status;
   if (checkpoint_note != nullptr) *checkpoint_note = status.ok() ? latest.note : "";
+  if (status.ok() && key) {
+    const std::optional<std::uint64_t> latest_size =
+        latest.note.empty() ? std::nullopt : std::optional<std::uint64_t>(latest.size);
+    for (const std::string& state : signer_state_paths(ledger_path, vkey)) {
+      status = ledger::check_signer_state(*ledger, state, *key, latest_size);
+      // A record this user may not read cannot be checked here (its writer's
+      // appends still check it).
+      if (status.IsIoError()) status = ledger::Status::OK();
+      if (!status.ok()) break;
+    }
+  }
   if (!status.ok() && !unverified) {
     std::cerr << "proofline: " << status.message()
               << " (run proofline verify; --unverified reads it anyway)\n";

@@ -44,22 +44,30 @@ void fail_unless_ok(const ledger::Status& status);
 /// exception is left as it is.
 void convert_status_error(const std::exception& error);
 
-/// Options of a reader: read-only, never creating the file.
-ledger::Options reader_options();
+/// Options of a reader: read-only, never creating the file, every entry read
+/// checked against its leaf hash unless `unverified`.
+ledger::Options reader_options(bool unverified = false);
 
 /// Opens the existing ledger at `ledger_path` with `options` (default: a reader's),
 /// fail()ing when it cannot: no file is bad input, a damaged one exits 1.
 std::unique_ptr<ledger::Ledger> open_existing(const std::string& ledger_path,
                                               const ledger::Options& options = reader_options());
 
-/// Adds `--unverified`: read the ledger even if its latest checkpoint does not check out.
+/// Adds `--unverified`: read the ledger even if its latest checkpoint, the signer's
+/// record or an entry's leaf hash does not check out.
 void add_unverified_option(CLI::App& command, bool* unverified);
+/// Adds `--unverified` and `--key VKEY` (the log's verifier key, default LEDGER.vkey).
+void add_reader_options(CLI::App& command, bool* unverified, std::string* vkey);
 
 /// Opens the ledger read-only after checking its latest signed checkpoint under the
-/// log key (LEDGER.vkey); on failure prints why and exits 1, unless `unverified`.
-/// *checkpoint_note receives the latest checkpoint (empty when none).
+/// log key (`vkey`, else LEDGER.vkey) and the ledger against the signer's record
+/// (KEY.state, signer_state.h, where this user can read it); every entry read is
+/// then checked against its leaf hash. On failure prints why and exits 1, unless
+/// `unverified` (which also turns the leaf checks off). *checkpoint_note receives
+/// the latest checkpoint (empty when none).
 std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bool unverified,
-                                              std::string* checkpoint_note = nullptr);
+                                              std::string* checkpoint_note = nullptr,
+                                              const std::string& vkey = "");
 
 /// Reads the checkpoint `file` (unreadable or malformed: bad input, exit 2) and
 /// checks its signature under `key` (when one is known) and that `ledger`'s tree at

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "src/cli/proofline/ledger_access.h"
+#include "src/ledger/signer_state.h"
 #include "src/ledger/signing.h"
 
 namespace proofline::cli {
@@ -68,10 +69,14 @@ void apply_run_flags(const RunFlags& flags, const std::string& ledger_path,
   options->limits.max_processes = flags.max_processes;
   options->limits.file_size_bytes = flags.file_size_limit;
   options->protected_paths = orchestrator::ledger_protected_paths(ledger_path);
-  // The signing key, wherever it is (the second integrity issue's --key, $PROOFLINE_KEY).
-  if (const char* key = std::getenv("PROOFLINE_KEY"); key && *key)
+  // The signing key and the signer's record beside it, wherever they are (--key,
+  // else $PROOFLINE_KEY, else LEDGER.key; an environment key is protected as well
+  // when --key names another).
+  for (const std::string& key : {ledger::resolve_key_path(ledger_path, flags.key),
+                                 ledger::resolve_key_path(ledger_path, "")}) {
     options->protected_paths.push_back(key);
-  options->protected_paths.push_back(ledger::resolve_key_path(ledger_path, flags.key));
+    options->protected_paths.push_back(ledger::signer_state_path(key));
+  }
 }
 
 }  // namespace proofline::cli

@@ -33,8 +33,9 @@ struct RunFlags {
 void add_run_flags(CLI::App& command, RunFlags* flags);
 
 /// Sets options' jobs, timeout, confine and limits from the flags, and its protected
-/// paths: the ledger's files (ledger_protected_paths), $PROOFLINE_KEY when set, and
-/// the signing key the flags resolve to (ledger::resolve_key_path).
+/// paths: the ledger's files (ledger_protected_paths), the signing key the flags
+/// resolve to and the one $PROOFLINE_KEY names (ledger::resolve_key_path), each
+/// with the signer's record beside it (ledger::signer_state_path).
 void apply_run_flags(const RunFlags& flags, const std::string& ledger_path,
                      orchestrator::RunOptions* options);
 

@@ -1,0 +1,112 @@
+#include "src/ledger/signer_state.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+
+#include "src/ledger/small_file.h"
+
+namespace proofline::ledger {
+
+std::string signer_state_path(const std::string& key_path) { return key_path + ".state"; }
+
+Status read_signer_state(const std::string& path, const note::Verifier& key,
+                         std::optional<SignedCheckpoint>* state) {
+  state->reset();
+  struct stat info {};
+  if (::lstat(path.c_str(), &info) != 0 && errno == ENOENT) return Status::OK();
+  std::string text;
+  Status status = read_small_file(path, kMaxSmallFileBytes,
+                                  "the signer's record of its last checkpoint", &text);
+  if (!status.ok()) return status;
+  SignedCheckpoint parsed;
+  status = parse_signed_checkpoint(text, path, &parsed);
+  if (status.ok()) status = check_log_signature(parsed, key, path);
+  if (!status.ok()) {
+    return Status::Corruption(status.message() +
+                              " (the signer's record of its last checkpoint; it is written only "
+                              "by proofline beside the signing key)");
+  }
+  *state = std::move(parsed);
+  return Status::OK();
+}
+
+Status record_signer_state(const std::string& path, const SignedCheckpoint& checkpoint,
+                           bool replace) {
+  DirectoryLock lock;
+  Status status = lock.Acquire(directory_of(path));
+  if (!status.ok()) return status;
+  if (!replace) {
+    std::string text;
+    SignedCheckpoint recorded;
+    struct stat info {};
+    if (::lstat(path.c_str(), &info) == 0 &&
+        read_small_file(path, kMaxSmallFileBytes, "a state", &text).ok() &&
+        parse_signed_checkpoint(text, path, &recorded).ok() &&
+        recorded.body.size >= checkpoint.body.size) {
+      return Status::OK();  // a concurrent writer with this key recorded a larger tree
+    }
+  }
+  return write_private_file_atomically(path, checkpoint.note_text);
+}
+
+std::string rollback_remedy() {
+  return "; if an older copy was put back on purpose, `proofline checkpoint --accept-rollback` "
+         "accepts it and says what is given up";
+}
+
+std::string disagreement_with_state(const SignedCheckpoint& state, const std::string& state_path,
+                                    std::uint64_t size,
+                                    const std::function<Status(std::uint64_t, Hash*)>& root_at,
+                                    std::optional<std::uint64_t> latest_size) {
+  const std::uint64_t recorded = state.body.size;
+  const std::string record = state_path + " records that this key signed a tree of " +
+                             std::to_string(recorded) + " entries";
+  if (recorded > size) {
+    return record + ", but the ledger holds " + std::to_string(size) + ": entries " +
+           std::to_string(size) + ".." + std::to_string(recorded - 1) + " (" +
+           std::to_string(recorded - size) +
+           ") were removed (the file truncated, or an older copy put back)";
+  }
+  Hash root{};
+  const Status computed = root_at(recorded, &root);
+  if (!computed.ok())
+    return record + ", but the ledger's tree at that size cannot be read: " + computed.message();
+  if (root != state.body.root) {
+    return record + " with root " + to_hex(state.body.root) + ", but the ledger's entries 0.." +
+           std::to_string(recorded - 1) + " give " + to_hex(root) +
+           ": entries or subtree hashes were rewritten, or another history was put in its place";
+  }
+  if (!latest_size || *latest_size < recorded) {
+    return record + ", but the ledger's latest stored checkpoint " +
+           (latest_size ? "covers only " + std::to_string(*latest_size) + " entries"
+                        : std::string("is missing")) +
+           ": signed checkpoints were deleted";
+  }
+  return "";
+}
+
+Status check_signer_state(Ledger& ledger, const std::string& path, const note::Verifier& key,
+                          std::optional<std::uint64_t> latest) {
+  std::optional<SignedCheckpoint> state;
+  Status status = read_signer_state(path, key, &state);
+  if (!status.ok() || !state) return status;
+  std::uint64_t size = 0;
+  status = ledger.Size(&size);
+  if (!status.ok()) return status;
+  const std::string disagreement = disagreement_with_state(
+      *state, path, size,
+      [&](std::uint64_t at, Hash* root) {
+        TreeHead head;
+        Status read = ledger.HeadAt(at, &head);
+        *root = head.root;
+        return read;
+      },
+      latest);
+  if (disagreement.empty()) return Status::OK();
+  return Status::Corruption(ledger.path() + ": " + disagreement + rollback_remedy(),
+                            std::min(size, state->body.size));
+}
+
+}  // namespace proofline::ledger
