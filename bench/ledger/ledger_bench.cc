@@ -347,6 +347,49 @@ BENCHMARK(BM_AppendBatchedSigned)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// One signed entry a transaction, as `run` appends a job's verdict: the baseline
+// (Arg 0) without the signer's record, Arg 1 with it (KEY.state written whole,
+// fsync and rename, under an flock, after each commit; signer_state.h).
+void BM_AppendOneSigned(benchmark::State& state) {
+  const bool record = state.range(0) != 0;
+  const std::string path = bench_dir() + "/append-one-signed-" + std::to_string(record) + ".db";
+  Options options = signed_options();
+  if (record) options.signer_state = path + ".key.state";
+  auto ledger = must_open(path, options);
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    if (!ledger->Append(bench_entry(i++), nullptr).ok()) state.SkipWithError("append failed");
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AppendOneSigned)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
+
+// A reader's scan of every entry (status, report): the baseline (Arg 0) without the
+// leaf checks, Arg 1 with every entry's leaf hash recomputed (Options::check_leaves).
+void BM_ReadAllEntries(benchmark::State& state) {
+  const std::string& path = ledger_of_size(100000);
+  Options options;
+  options.read_only = true;
+  options.create_if_missing = false;
+  options.check_leaves = state.range(0) != 0;
+  auto ledger = must_open(path, options);
+  for (auto _ : state) {
+    std::uint64_t seen = 0;
+    const Status status = ledger->ForEach([&](const Entry&) {
+      ++seen;
+      return true;
+    });
+    if (!status.ok() || seen != 100000) state.SkipWithError("read failed");
+  }
+  state.SetItemsProcessed(state.iterations() * 100000);
+}
+BENCHMARK(BM_ReadAllEntries)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The per-job work `proofline run` does in the ledger (src/orchestrator/runner.cc):
 // take the job's lease before the launch, then append its verdict (one signed
 // transaction) and give the lease back. The ledger already holds

@@ -24,9 +24,11 @@ Status read_signer_state(const std::string& path, const note::Verifier& key,
   status = parse_signed_checkpoint(text, path, &parsed);
   if (status.ok()) status = check_log_signature(parsed, key, path);
   if (!status.ok()) {
-    return Status::Corruption(status.message() +
-                              " (the signer's record of its last checkpoint; it is written only "
-                              "by proofline beside the signing key)");
+    const std::string message = status.message() +
+                                " (the signer's record of its last checkpoint; it is written only "
+                                "by proofline beside the signing key)";
+    // A bad signature is tampering; a record of another key (or none) is not this log's.
+    return status.IsCorruption() ? Status::Corruption(message) : Status::InvalidArgument(message);
   }
   *state = std::move(parsed);
   return Status::OK();

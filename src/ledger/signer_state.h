@@ -24,7 +24,9 @@ namespace proofline::ledger {
 std::string signer_state_path(const std::string& key_path);
 
 /// Reads the record at `path`; *state is empty (and OK) when there is none. A
-/// record not signed by `key`, malformed or larger than a small file is refused.
+/// record with a bad signature is a Corruption; one not signed by `key` (another
+/// key's), malformed, or not a regular file within the small-file bound is
+/// InvalidArgument; a failing read IoError.
 Status read_signer_state(const std::string& path, const note::Verifier& key,
                          std::optional<SignedCheckpoint>* state);
 

@@ -128,6 +128,11 @@ Status open_signed(const std::string& ledger_path, const std::string& key_flag, 
     if (status.ok()) status = write_key_files(*signer, ledger_path);
     if (status.IsConflict()) continue;  // another writer's key won: use it
     if (!status.ok()) return status;
+    // A record left by an earlier key of this name speaks for that key, not this one.
+    if (::unlink(signer_state_path(key_path).c_str()) != 0 && errno != ENOENT) {
+      return Status::IoError(signer_state_path(key_path) +
+                             ": cannot remove: " + std::strerror(errno));
+    }
     if (generated != nullptr) *generated = key_path;
     options.signer = signer;
     options.signer_state = signer_state_path(key_path);

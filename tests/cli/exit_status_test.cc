@@ -120,7 +120,9 @@ TEST(LedgerExitStatus, RegisterIntoAReadOnlyLedgerFileExits4NamingIt) {
   ASSERT_EQ(::chmod(dir.file("l.db").c_str(), 0444), 0);
   // The key is not the point here: it is made the unprivileged writer's own (a
   // private key others can read is refused).
-  if (::geteuid() == 0) ASSERT_EQ(::chown(dir.file("l.db.key").c_str(), 65534, 65534), 0);
+  if (::geteuid() == 0) {
+    ASSERT_EQ(::chown(dir.file("l.db.key").c_str(), 65534, 65534), 0);
+  }
   const Outcome run = register_unprivileged(dir, "second.json --ledger l.db");
   EXPECT_EQ(run.status, 4) << run.err;
   expect_one_line_naming(run, "l.db: cannot write to the ledger: the file is read-only");
@@ -238,7 +240,8 @@ TEST(LedgerExitStatus, AStoredClaimEditedInTheLedgerExits1NamingTheEntry) {
   ASSERT_EQ(edit.status, 0) << edit.err;
   const Outcome run = proofline(dir, "status --ledger l.db");
   EXPECT_EQ(run.status, 1) << run.err;
-  expect_one_line_naming(run, "l.db: ledger entry 0 (claim \"grows\"): expected the stored hash");
+  // The ledger refuses the entry before the claim registry reads it (its leaf hash).
+  expect_one_line_naming(run, "l.db: entry 0: leaf hash does not match its contents");
   EXPECT_EQ(proofline(dir, "verify --ledger l.db").status, 1);
 }
 

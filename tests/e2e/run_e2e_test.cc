@@ -95,10 +95,11 @@ std::vector<json> verdicts(const std::string& ledger_path) {
   options.create_if_missing = false;
   std::vector<json> out;
   if (!ledger::Ledger::Open(ledger_path, options, &ledger).ok()) return out;
-  ledger->ForEach([&](const ledger::Entry& entry) {
+  const ledger::Status read = ledger->ForEach([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kVerdict) out.push_back(entry.payload_json());
     return true;
   });
+  EXPECT_TRUE(read.ok()) << read.ToString();
   return out;
 }
 

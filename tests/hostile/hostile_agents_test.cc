@@ -111,10 +111,11 @@ class HostileAgentTest : public ::testing::Test {
     options.create_if_missing = false;
     std::map<std::string, json> out;
     if (!ledger::Ledger::Open(ledger_, options, &ledger).ok()) return out;
-    ledger->ForEach([&](const ledger::Entry& entry) {
+    const ledger::Status read = ledger->ForEach([&](const ledger::Entry& entry) {
       if (entry.kind == ledger::EntryKind::kVerdict) out[entry.claim_id] = entry.payload_json();
       return true;
     });
+    EXPECT_TRUE(read.ok()) << read.ToString();
     return out;
   }
 

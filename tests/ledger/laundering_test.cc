@@ -177,6 +177,9 @@ TEST_F(LaunderingTest, OlderCopyPutBackIsCaughtUntilTheRollbackIsAcceptedOnPurpo
   EXPECT_EQ(status.status, 1);
   EXPECT_NE(status.err.find("were removed"), std::string::npos) << status.err;
   EXPECT_EQ(run("status --unverified").status, 0);
+  const CommandResult verify = run("verify");
+  EXPECT_EQ(verify.status, 1);
+  EXPECT_NE(verify.err.find("were removed"), std::string::npos) << verify.err;
 
   // Truncation (every entry gone) is the same case.
   const CommandResult accepted = run("checkpoint --accept-rollback");

@@ -51,10 +51,11 @@ std::vector<json> verdicts(const std::string& path) {
   std::vector<json> out;
   EXPECT_TRUE(ledger::Ledger::Open(path, options, &ledger).ok());
   if (!ledger) return out;
-  ledger->ForEach([&](const ledger::Entry& entry) {
+  const ledger::Status read = ledger->ForEach([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kVerdict) out.push_back(entry.payload_json());
     return true;
   });
+  EXPECT_TRUE(read.ok()) << read.ToString();
   return out;
 }
 

@@ -138,11 +138,12 @@ class RunLoopTest : public ::testing::Test {
   // Every verdict entry: (seq, payload).
   std::vector<std::pair<std::uint64_t, json>> verdicts() {
     std::vector<std::pair<std::uint64_t, json>> out;
-    ledger_->ForEach([&](const ledger::Entry& entry) {
+    const ledger::Status read = ledger_->ForEach([&](const ledger::Entry& entry) {
       if (entry.kind == ledger::EntryKind::kVerdict)
         out.emplace_back(entry.seq, entry.payload_json());
       return true;
     });
+    EXPECT_TRUE(read.ok()) << read.ToString();
     return out;
   }
 

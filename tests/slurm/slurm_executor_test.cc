@@ -39,10 +39,11 @@ std::unique_ptr<ledger::Ledger> open_ledger(const std::string& path) {
 // Every verdict payload in the ledger, in order.
 std::vector<json> verdicts(ledger::Ledger& ledger) {
   std::vector<json> out;
-  ledger.ForEach([&](const ledger::Entry& entry) {
+  const ledger::Status read = ledger.ForEach([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kVerdict) out.push_back(entry.payload_json());
     return true;
   });
+  EXPECT_TRUE(read.ok()) << read.ToString();
   return out;
 }
 

@@ -132,6 +132,14 @@ void run_verify(const VerifyArgs& args) {
     report = ledger->Verify(expected);
     status = report.status;
   }
+  // An intact ledger that lost what its signer last signed (truncated, an older
+  // copy, checkpoints deleted) is still not the signed history.
+  if (status.ok() && key) {
+    status = check_signer_records(*ledger, args.key, *key,
+                                  report.checkpoints_checked > 0
+                                      ? std::optional<std::uint64_t>(report.covered)
+                                      : std::nullopt);
+  }
   if (!status.ok() && !status.IsCorruption()) fail(status);
   finish(args, path, report, status, expected);
 }

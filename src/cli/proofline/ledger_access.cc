@@ -110,6 +110,18 @@ std::vector<std::string> signer_state_paths(const std::string& ledger_path,
 
 }  // namespace
 
+ledger::Status check_signer_records(ledger::Ledger& ledger, const std::string& vkey,
+                                    const ledger::note::Verifier& key,
+                                    std::optional<std::uint64_t> latest_size) {
+  for (const std::string& state : signer_state_paths(ledger.path(), vkey)) {
+    ledger::Status status = ledger::check_signer_state(ledger, state, key, latest_size);
+    // A record this user may not read, or another key's, cannot be checked here
+    // (its writer's appends refuse it).
+    if (!status.ok() && !status.IsIoError() && !status.IsInvalidArgument()) return status;
+  }
+  return ledger::Status::OK();
+}
+
 std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bool unverified,
                                               std::string* checkpoint_note,
                                               const std::string& vkey) {
@@ -123,15 +135,9 @@ std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bo
   ledger::Status status = key ? ledger->CheckLatestCheckpoint(&latest) : key_status;
   if (checkpoint_note != nullptr) *checkpoint_note = status.ok() ? latest.note : "";
   if (status.ok() && key) {
-    const std::optional<std::uint64_t> latest_size =
-        latest.note.empty() ? std::nullopt : std::optional<std::uint64_t>(latest.size);
-    for (const std::string& state : signer_state_paths(ledger_path, vkey)) {
-      status = ledger::check_signer_state(*ledger, state, *key, latest_size);
-      // A record this user may not read cannot be checked here (its writer's
-      // appends still check it).
-      if (status.IsIoError()) status = ledger::Status::OK();
-      if (!status.ok()) break;
-    }
+    status = check_signer_records(
+        *ledger, vkey, *key,
+        latest.note.empty() ? std::nullopt : std::optional<std::uint64_t>(latest.size));
   }
   if (!status.ok() && !unverified) {
     std::cerr << "proofline: " << status.message()

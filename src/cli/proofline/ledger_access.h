@@ -4,6 +4,7 @@
 
 #include <exception>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "src/ledger/checkpoint.h"
@@ -68,6 +69,14 @@ void add_reader_options(CLI::App& command, bool* unverified, std::string* vkey);
 std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bool unverified,
                                               std::string* checkpoint_note = nullptr,
                                               const std::string& vkey = "");
+
+/// Checks `ledger` against the signer's records (signer_state.h) this user can
+/// read: KEY.state beside $PROOFLINE_KEY or LEDGER.key, and beside NAME.key for a
+/// `vkey` NAME.vkey. `latest_size` is the size of the ledger's latest stored
+/// checkpoint (empty: none). O(log n).
+ledger::Status check_signer_records(ledger::Ledger& ledger, const std::string& vkey,
+                                    const ledger::note::Verifier& key,
+                                    std::optional<std::uint64_t> latest_size);
 
 /// Reads the checkpoint `file` (unreadable or malformed: bad input, exit 2) and
 /// checks its signature under `key` (when one is known) and that `ledger`'s tree at
