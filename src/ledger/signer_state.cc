@@ -1,9 +1,13 @@
 #include "src/ledger/signer_state.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 
 #include "src/ledger/small_file.h"
 
@@ -12,7 +16,7 @@ namespace proofline::ledger {
 std::string signer_state_path(const std::string& key_path) { return key_path + ".state"; }
 
 Status read_signer_state(const std::string& path, const note::Verifier& key,
-                         std::optional<SignedCheckpoint>* state) {
+                         std::optional<SignedCheckpoint>* state, const std::string& trusted_note) {
   state->reset();
   struct stat info {};
   if (::lstat(path.c_str(), &info) != 0 && errno == ENOENT) return Status::OK();
@@ -21,8 +25,10 @@ Status read_signer_state(const std::string& path, const note::Verifier& key,
                                   "the signer's record of its last checkpoint", &text);
   if (!status.ok()) return status;
   SignedCheckpoint parsed;
-  status = parse_signed_checkpoint(text, path, &parsed);
-  if (status.ok()) status = check_log_signature(parsed, key, path);
+  if (!parse_signed_checkpoint(text, path, &parsed).ok()) return Status::OK();  // torn
+  if (trusted_note.empty() || text != trusted_note) {
+    status = check_log_signature(parsed, key, path);
+  }
   if (!status.ok()) {
     const std::string message = status.message() +
                                 " (the signer's record of its last checkpoint; it is written only "
@@ -36,21 +42,38 @@ Status read_signer_state(const std::string& path, const note::Verifier& key,
 
 Status record_signer_state(const std::string& path, const SignedCheckpoint& checkpoint,
                            bool replace) {
-  DirectoryLock lock;
-  Status status = lock.Acquire(directory_of(path));
-  if (!status.ok()) return status;
-  if (!replace) {
-    std::string text;
+  // Rewritten in place under an flock of the file itself: a rename would allocate
+  // new blocks, which the ledger's next fsync then has to write too (ext4
+  // data=ordered), and costs an append about as much as its own commit.
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0600);
+  if (fd < 0) return Status::IoError(path + ": cannot open: " + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }  // releases the lock
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
+    return Status::InvalidArgument(path + ": expected a regular file (the signer's record)");
+  }
+  while (::flock(fd, LOCK_EX) != 0) {
+    if (errno != EINTR) return Status::IoError(path + ": cannot lock: " + std::strerror(errno));
+  }
+  if (!replace && ::fstat(fd, &info) == 0 && info.st_size > 0 &&
+      static_cast<std::size_t>(info.st_size) <= kMaxSmallFileBytes) {
+    std::string text(static_cast<std::size_t>(info.st_size), '\0');
     SignedCheckpoint recorded;
-    struct stat info {};
-    if (::lstat(path.c_str(), &info) == 0 &&
-        read_small_file(path, kMaxSmallFileBytes, "a state", &text).ok() &&
+    if (::pread(fd, text.data(), text.size(), 0) == static_cast<ssize_t>(text.size()) &&
         parse_signed_checkpoint(text, path, &recorded).ok() &&
         recorded.body.size >= checkpoint.body.size) {
       return Status::OK();  // a concurrent writer with this key recorded a larger tree
     }
   }
-  return write_private_file_atomically(path, checkpoint.note_text);
+  const std::string& note = checkpoint.note_text;
+  if (::pwrite(fd, note.data(), note.size(), 0) != static_cast<ssize_t>(note.size()) ||
+      ::ftruncate(fd, static_cast<off_t>(note.size())) != 0) {
+    return Status::IoError(path + ": cannot write: " + std::strerror(errno));
+  }
+  return Status::OK();
 }
 
 std::string rollback_remedy() {

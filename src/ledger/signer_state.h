@@ -5,8 +5,9 @@
 // delete checkpoints, truncate the file or put an older copy back, and the next
 // append (and `status`) still knows which tree the key last vouched for.
 //
-// The record only grows: a writer records a checkpoint unless the record already
-// holds a larger one (concurrent writers with one key finish in any order). A
+// The record only grows: a writer records a checkpoint (after its commit, in
+// place, not flushed: the commit's fsync is the durable one) unless the record
+// already holds a larger one (concurrent writers with one key finish in any order). A
 // deliberate restore from a backup replaces it (`proofline checkpoint
 // --accept-rollback`), which first says what is given up.
 
@@ -23,15 +24,22 @@ namespace proofline::ledger {
 /// KEY.state.
 std::string signer_state_path(const std::string& key_path);
 
-/// Reads the record at `path`; *state is empty (and OK) when there is none. A
-/// record with a bad signature is a Corruption; one not signed by `key` (another
-/// key's), malformed, or not a regular file within the small-file bound is
-/// InvalidArgument; a failing read IoError.
+/// Reads the record at `path`; *state is empty (and OK) when there is none, or when
+/// it is not a checkpoint note at all (torn by a crash or a racing rewrite; an older
+/// record only lags): the ledger's own latest checkpoint is then trusted, as before
+/// the first record. A record with a
+/// bad signature is a Corruption; one not signed by `key` (another key's), or not a
+/// regular file within the small-file bound, InvalidArgument; a failing read
+/// IoError. A record whose bytes are `trusted_note` (one this process signed) is
+/// not verified again.
 Status read_signer_state(const std::string& path, const note::Verifier& key,
-                         std::optional<SignedCheckpoint>* state);
+                         std::optional<SignedCheckpoint>* state,
+                         const std::string& trusted_note = "");
 
-/// Records `checkpoint` at `path` unless the record holds a larger size (or
-/// `replace`), under an flock of the directory, written whole.
+/// Records `checkpoint` at `path` (mode 0600) unless the record holds a larger
+/// size (or `replace`): rewritten in place under an flock of the file, not flushed.
+/// A reader that races the rewrite, or a crash during it, sees a torn record,
+/// which read_signer_state counts as none.
 Status record_signer_state(const std::string& path, const SignedCheckpoint& checkpoint,
                            bool replace = false);
 

@@ -60,11 +60,4 @@ Status DirectoryLock::Acquire(const std::string& directory) {
   return Status::OK();
 }
 
-std::string directory_of(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  if (slash == std::string::npos) return ".";
-  if (slash == 0) return "/";
-  return path.substr(0, slash);
-}
-
 }  // namespace proofline::ledger

@@ -43,7 +43,4 @@ class DirectoryLock {
   int fd_ = -1;
 };
 
-/// The directory part of `path` ("." when it has none).
-std::string directory_of(const std::string& path);
-
 }  // namespace proofline::ledger

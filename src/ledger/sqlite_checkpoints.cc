@@ -160,7 +160,7 @@ Status SqliteLedger::VerifyBeforeSigning(const note::Signer& signer, const merkl
   // The signer's own record, unless a restore from a backup is being accepted.
   std::optional<SignedCheckpoint> state;
   if (!options_.signer_state.empty() && !options_.accept_rollback) {
-    status = read_signer_state(options_.signer_state, key, &state);
+    status = read_signer_state(options_.signer_state, key, &state, trusted_note_);
     if (!status.ok()) return Status::Corruption(status.message() + refusing);
   }
   if (state) {
