@@ -194,6 +194,38 @@ TEST_F(LaunderingTest, OlderCopyPutBackIsCaughtUntilTheRollbackIsAcceptedOnPurpo
   EXPECT_EQ(run("verify").status, 0);
 }
 
+TEST_F(LaunderingTest, TheSignersRecordIsSignedAndATornOneCountsAsNone) {
+  ASSERT_EQ(run("register c.json").status, 0);
+  const std::string record = dir_.file("proofline.db.key.state");
+  struct stat info {};
+  ASSERT_EQ(::stat(record.c_str(), &info), 0);
+  EXPECT_EQ(info.st_mode & 0777, 0600u);
+  SignedCheckpoint recorded;
+  ASSERT_TRUE(read_checkpoint_file(record, &recorded).ok());
+  EXPECT_EQ(recorded.body.size, 1u);
+  // A crash may leave it empty: the ledger's own latest checkpoint is trusted then.
+  std::ofstream(record, std::ios::trunc).flush();
+  EXPECT_EQ(run("register d.json").status, 0);
+  ASSERT_TRUE(read_checkpoint_file(record, &recorded).ok());
+  EXPECT_EQ(recorded.body.size, 2u);
+  // A record whose signature is not the key's is tampering, refused.
+  std::string text = slurp(record);
+  const std::size_t line = text.find("\n\u2014 ");
+  ASSERT_NE(line, std::string::npos) << text;
+  text[text.size() - 3] = text[text.size() - 3] == 'A' ? 'B' : 'A';
+  std::ofstream(record, std::ios::trunc) << text;
+  const CommandResult forged = run("register e.json");
+  EXPECT_EQ(forged.status, 1) << forged.err;
+  EXPECT_EQ(entries(), "2");
+  // A FIFO in its place is one line, not a hang.
+  std::filesystem::remove(record);
+  ASSERT_EQ(::mkfifo(record.c_str(), 0600), 0);
+  const CommandResult fifo = run("register e.json");
+  EXPECT_EQ(fifo.status, 1) << fifo.err;
+  EXPECT_EQ(std::count(fifo.err.begin(), fifo.err.end(), '\n'), 1) << fifo.err;
+  EXPECT_EQ(entries(), "2");
+}
+
 TEST_F(LaunderingTest, ReadersRefuseAnEditedPayloadUnlessToldToReadItUnverified) {
   ASSERT_EQ(run("register c.json").status, 0);
   ASSERT_EQ(run("run --all").status, 0);
