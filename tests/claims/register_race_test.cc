@@ -48,12 +48,13 @@ std::vector<std::pair<ledger::EntryKind, int>> claim_entries(const std::string& 
   std::vector<std::pair<ledger::EntryKind, int>> entries;
   EXPECT_TRUE(ledger::Ledger::Open(path, options, &ledger).ok());
   if (!ledger) return entries;
-  ledger->ForEach([&](const ledger::Entry& entry) {
+  const ledger::Status read = ledger->ForEach([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kClaimRegistered ||
         entry.kind == ledger::EntryKind::kClaimAmended)
       entries.emplace_back(entry.kind, entry.payload_json().at("version").get<int>());
     return true;
   });
+  EXPECT_TRUE(read.ok()) << read.ToString();
   return entries;
 }
 
