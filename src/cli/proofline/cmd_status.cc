@@ -25,6 +25,7 @@ struct StatusArgs {
   std::string ledger;
   bool json = false;
   bool unverified = false;
+  std::string key;                   // --key VKEY
   std::vector<std::string> fail_on;  // gate states (report/gating.h)
   std::string junit;                 // JUnit XML file, if asked
   bool verify = false;               // recompute the whole ledger first
@@ -106,7 +107,8 @@ void run_status(const StatusArgs& args) {
       std::cout << claim.id << "\n";
     return;
   }
-  std::unique_ptr<ledger::Ledger> ledger = open_verified(path, args.unverified);
+  std::unique_ptr<ledger::Ledger> ledger =
+      open_verified(path, args.unverified, nullptr, args.key);
   if (args.verify) {
     // As `proofline verify`: every leaf, subtree, head and signed checkpoint recomputed.
     const ledger::VerifyReport report = ledger->Verify(std::nullopt);
@@ -138,7 +140,7 @@ void add_status(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "status", "Per claim: status, rebuild agreement, skeptic refutations, staleness and why");
   add_ledger_option(*command, &args->ledger);
-  add_unverified_option(*command, &args->unverified);
+  add_reader_options(*command, &args->unverified, &args->key);
   command->add_flag("--json", args->json, "Machine-readable output");
   command
       ->add_option("--fail-on", args->fail_on,
