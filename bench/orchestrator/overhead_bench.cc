@@ -1,9 +1,11 @@
 // Orchestration overhead per job: spawn + validate + evaluate + append (issue 6:
-// ≤ 5 ms; issue 12: still < 5 ms with the agent confined), against the baseline of a
-// bare posix_spawn + read + waitpid of the same trivial agent. The overhead is
+// ≤ 5 ms; issue 21: confined orchestration ≤ 6 ms a job; issue 24 §2: confined wall
+// time per trivial job ≤ 1.5x the bare loop), against the baseline of a bare
+// posix_spawn + read + waitpid of the same trivial agent. The overhead is
 // BM_RunJobs's time per job minus BM_BareSpawn's; BM_RunJobs/confined:0 is the same
 // run with the agents unconfined, so the difference is what confinement costs;
-// BM_SpawnConfined against BM_BareSpawn is the confined launch alone.
+// BM_SpawnConfined against BM_BareSpawn is the confined launch alone, and
+// BM_SpawnBubblewrap the same kind of view through Debian's bwrap.
 //
 //   build/bin/orchestrator_overhead_bench
 // BM_RunJobs/20 runs 20 jobs per iteration: its time / 20 is the time per job
@@ -28,6 +30,7 @@
 #include "src/orchestrator/process.h"
 #include "src/orchestrator/run_plan.h"
 #include "src/orchestrator/runner.h"
+#include "src/sandbox/job_view.h"
 #include "src/sandbox/sandbox.h"
 
 extern char** environ;
@@ -40,60 +43,82 @@ using nlohmann::json;
 
 const std::string kAgent = std::string(PROOFLINE_BIN_DIR) + "/bench_trivial_agent";
 
+std::string read_file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 std::string scratch_directory() {
   const char* tmp = std::getenv("TMPDIR");
   std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/proofline-bench-XXXXXX";
   return ::mkdtemp(pattern.data()) ? pattern : std::string("/tmp");
 }
 
+// posix_spawn + read until end of file + waitpid: returns the wait status; `out`
+// gets what the child printed.
+int spawn_and_read(const std::string& path, char* const* argv, std::string* out) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return -1;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
+  pid_t pid = -1;
+  const int spawned = ::posix_spawn(&pid, path.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[1]);
+  char buffer[4096];
+  ssize_t n;
+  while ((n = ::read(fds[0], buffer, sizeof buffer)) > 0) out->append(buffer, n);
+  ::close(fds[0]);
+  int status = -1;
+  if (spawned == 0) ::waitpid(pid, &status, 0);
+  return status;
+}
+
 // Baseline: what any launcher pays for the agent itself.
 void BM_BareSpawn(benchmark::State& state) {
   char* argv[] = {const_cast<char*>(kAgent.c_str()), nullptr};
-  char buffer[4096];
   for (auto _ : state) {
-    int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) state.SkipWithError("pipe");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-    pid_t pid = -1;
-    if (::posix_spawn(&pid, kAgent.c_str(), &actions, nullptr, argv, environ) != 0)
-      state.SkipWithError("posix_spawn");
-    posix_spawn_file_actions_destroy(&actions);
-    ::close(fds[1]);
-    while (::read(fds[0], buffer, sizeof buffer) > 0) {
-    }
-    ::close(fds[0]);
-    int status = 0;
-    ::waitpid(pid, &status, 0);
+    std::string out;
+    if (spawn_and_read(kAgent, argv, &out) != 0) state.SkipWithError("posix_spawn");
   }
 }
 BENCHMARK(BM_BareSpawn)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The confined launch alone: what spawn_confined() adds to a bare spawn (namespaces,
-// reaper, Landlock ruleset of a run's policy, seccomp, limits), the read grants
-// computed and opened once as a run does.
+// The confined launch alone: what spawn_confined() adds to a bare spawn (user, PID,
+// mount, IPC and UTS namespaces, the reaper, the allowlisted view assembled on a tmpfs
+// with the sealed copy of the agent bound over its path, /proc, the work tmpfs,
+// pivot_root, Landlock, seccomp, limits), the system part of the view computed once
+// as a run does.
 void BM_SpawnConfined(benchmark::State& state) {
   if (!sandbox::probe().usable()) {
     state.SkipWithError(sandbox::probe().problem.c_str());
     return;
   }
   const std::string directory = scratch_directory();
-  fs::create_directories(directory + "/run/1/work");
+  fs::create_directories(directory + "/view");
   std::vector<std::string> protect = ledger_protected_paths(directory + "/ledger.db");
-  protect.push_back(directory + "/run");
-  for (const std::string& path : sandbox::always_protected()) protect.push_back(path);
+  protect.push_back(directory);
+  const std::vector<sandbox::ViewEntry> system = sandbox::system_view(protect);
+  const std::string agent_bytes = read_file_bytes(kAgent);
+  const std::string job_text = "{}\n";
+  const std::vector<sandbox::ViewEntry> folder = sandbox::agent_folder_view(kAgent, false, protect);
+  sandbox::JobView view;
+  view.job_directory = directory + "/job";
+  view.agent_path = kAgent;
+  view.agent_bytes = &agent_bytes;
+  view.agent_folder = &folder;
+  view.files = {{"job.json", &job_text}};
   sandbox::Policy policy;
-  policy.readable = sandbox::readable_roots(protect);
-  const sandbox::OpenedGrants opened(policy.readable);
-  policy.readable_opened = &opened;
-  policy.read_only = {directory + "/run/1"};
-  policy.read_write = {directory + "/run/1/work"};
+  policy.staging = directory + "/view";
+  policy.fixed = &system;
+  policy.entries = sandbox::job_entries(view);
+  policy.work = sandbox::work_of(view);
   sandbox::SpawnRequest request;
   request.executable = kAgent;
+  request.exec_file = sandbox::exec_file_of(view);
   request.argv = {kAgent};
-  request.environment = sandbox::allowlisted_environment(directory + "/run/1/work");
-  request.working_directory = directory + "/run/1/work";
+  request.environment = sandbox::allowlisted_environment(policy.work);
   request.policy = &policy;
   const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   char buffer[4096];
@@ -118,10 +143,51 @@ void BM_SpawnConfined(benchmark::State& state) {
     ::close(status_fd);
   }
   ::close(null_fd);
-  state.counters["read_grants"] = static_cast<double>(policy.readable.size());
+  state.counters["view_entries"] = static_cast<double>(system.size() + policy.entries.size());
   fs::remove_all(directory);
 }
 BENCHMARK(BM_SpawnConfined)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Debian's bubblewrap giving the agent the same kind of view (system directories
+// read-only, the agent's folder read-only, a fresh /proc and /dev, a work tmpfs, new
+// user, PID, IPC and UTS namespaces, no capabilities): the field's tool, as a helper
+// process per job. Skipped when bwrap is not installed.
+void BM_SpawnBubblewrap(benchmark::State& state) {
+  const std::string bwrap = "/usr/bin/bwrap";
+  if (::access(bwrap.c_str(), X_OK) != 0) {
+    state.SkipWithError("bwrap is not installed (scripts/bootstrap installs it)");
+    return;
+  }
+  const std::string folder = fs::path(kAgent).parent_path().string();
+  std::vector<std::string> args = {bwrap,           "--unshare-user", "--unshare-pid",
+                                   "--unshare-ipc", "--unshare-uts",  "--die-with-parent",
+                                   "--new-session", "--cap-drop",     "ALL",
+                                   "--ro-bind",     "/usr",           "/usr"};
+  for (const char* dir : {"/bin", "/sbin", "/lib", "/lib32", "/lib64"}) {
+    std::error_code error;
+    if (fs::is_symlink(dir, error)) {
+      args.insert(args.end(), {"--symlink", fs::read_symlink(dir).string(), dir});
+    } else if (fs::exists(dir, error)) {
+      args.insert(args.end(), {"--ro-bind", dir, dir});
+    }
+  }
+  for (const char* etc : {"/etc/ld.so.cache", "/etc/passwd", "/etc/group"})
+    args.insert(args.end(), {"--ro-bind", etc, etc});
+  args.insert(args.end(),
+              {"--ro-bind", folder, folder, "--dev", "/dev", "--proc", "/proc", "--size",
+               "1073741824", "--tmpfs", "/work", "--chdir", "/work", "--clearenv", kAgent});
+  std::vector<char*> argv;
+  for (std::string& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  for (auto _ : state) {
+    std::string out;
+    if (spawn_and_read(bwrap, argv.data(), &out) != 0 || out.empty()) {
+      state.SkipWithError("bwrap did not run the agent");
+      break;
+    }
+  }
+}
+BENCHMARK(BM_SpawnBubblewrap)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The process layer alone: own process group, fresh cwd, pidfd poll loop, limits.
 void BM_RunProcess(benchmark::State& state) {

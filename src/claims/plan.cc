@@ -194,6 +194,7 @@ class Planner {
     std::vector<std::string> patterns = claim_.inputs;
     patterns.insert(patterns.end(), spec.inputs.begin(), spec.inputs.end());
     if (!patterns.empty()) job.extra_inputs = extra_inputs_of(patterns, base_);
+    job.inputs_base = base_;
     job.claim_commit = repository_commit(base_);
     job.seed = seed_of(job);
     job.inputs_key = inputs_key_of(job);

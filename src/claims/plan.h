@@ -40,6 +40,9 @@ struct Job {
   /// The declared extra inputs (claim and agent "inputs"): {pattern: {file: sha256}},
   /// files relative to the claim's directory; null when none is declared.
   nlohmann::json extra_inputs;
+  /// The directory extra_inputs' files are relative to (absolute): the confined
+  /// agent is shown those files there, read-only.
+  std::string inputs_base;
   /// Hex SHA-256 of canonical JSON {claim_hash, agent_sha256, model_sha256, params,
   /// role, roster_index} plus extra_inputs when declared; also the job id.
   std::string inputs_key;

@@ -52,3 +52,4 @@ target_link_libraries(proofline PRIVATE proofline_cli_support proofline_ledger p
 set_source_files_properties(proofline/cmd_demo.cc PROPERTIES
   COMPILE_DEFINITIONS PROOFLINE_CLAIMS_DIR="${PROJECT_SOURCE_DIR}/claims")
 proofline_argv_code(TARGETS proofline_cli_support ffsm proofline)
+add_dependencies(proofline proofline-confine)  # runs Slurm batch jobs confined

@@ -12,6 +12,7 @@
 
 #include "src/common/input_error.h"
 #include "src/common/sha256.h"
+#include "src/sandbox/job_view.h"
 
 namespace proofline::orchestrator {
 
@@ -48,30 +49,37 @@ std::string read_whole_file(const std::string& path) {
 
 }  // namespace
 
-// Agent binaries hashed at launch, each once while its inode, size and change time
-// stay the same (the change time cannot be set back by a user).
-class LocalExecutor::LaunchHashes {
+// Agent binaries read and hashed at launch: the bytes kept are the bytes hashed, and
+// they are what a confined agent runs. A path is read again when its inode, size or
+// change time differ (a user cannot set the change time back); either way the hash
+// is of the bytes held, so a file swapped during the read is caught by the hash.
+class LocalExecutor::SealedAgents {
  public:
-  std::string agent_sha256(const std::string& path) {
+  struct Sealed {
+    std::string bytes;
+    std::string sha256;  // empty: gone or unreadable
+  };
+  const Sealed& get(const std::string& path) {
     struct stat info {};
-    if (::stat(path.c_str(), &info) != 0) return "";
+    if (::stat(path.c_str(), &info) != 0) return gone_;
     Key key{path,         info.st_dev,         info.st_ino,
             info.st_size, info.st_ctim.tv_sec, info.st_ctim.tv_nsec};
     auto found = cache_.find(key);
     if (found != cache_.end()) return found->second;
-    std::string hash;
+    Sealed sealed;
     try {
-      hash = sha256_file_hex(path);
+      sealed.bytes = read_whole_file(path);
+      sealed.sha256 = sha256_hex(sealed.bytes);
     } catch (const std::exception&) {
-      return "";
+      return gone_;
     }
-    cache_.emplace(key, hash);
-    return hash;
+    return cache_.emplace(key, std::move(sealed)).first->second;
   }
 
  private:
   using Key = std::tuple<std::string, dev_t, ino_t, off_t, time_t, long>;
-  std::map<Key, std::string> cache_;
+  std::map<Key, Sealed> cache_;
+  const Sealed gone_;
 };
 
 LocalExecutor::LocalExecutor(const RunOptions& options, std::string run_directory)
@@ -79,45 +87,35 @@ LocalExecutor::LocalExecutor(const RunOptions& options, std::string run_director
       run_directory_(std::move(run_directory)),
       workers_(options.jobs > 0 ? static_cast<std::size_t>(options.jobs)
                                 : std::max(1u, std::thread::hardware_concurrency())),
-      launch_hashes_(std::make_unique<LaunchHashes>()) {
+      sealed_agents_(std::make_unique<SealedAgents>()) {
   if (!options.confine) return;
-  // Every job's policy shares the read grants, computed and opened once.
   const sandbox::Support& support = sandbox::probe();
   if (!support.usable())
     throw EnvironmentError("run: cannot confine the agents: " + support.problem +
                            " (--unconfined runs them without confinement)");
-  std::vector<std::string> protect = options.protected_paths;
-  protect.push_back(run_directory_);
-  for (const std::string& path : sandbox::always_protected()) protect.push_back(path);
-  base_policy_.readable = sandbox::readable_roots(protect);
-  opened_grants_ = std::make_unique<sandbox::OpenedGrants>(base_policy_.readable);
-  base_policy_.readable_opened = opened_grants_.get();
-  base_policy_.limits = options.limits;
+  // Built once per run: the protected set, the system part of every view, and the
+  // empty directory each job's view is mounted on in its own mount namespace.
+  protected_ = options.protected_paths;
+  protected_.push_back(run_directory_);
+  system_view_ = sandbox::system_view(protected_);
+  staging_ = run_directory_ + "/view";
+  std::error_code error;
+  fs::create_directory(staging_, error);
+  if (error) throw_os_error(staging_ + ": cannot create the view's mount point", error.value());
   confinement_ = sandbox::describe(support, options.limits);
 }
 
 LocalExecutor::~LocalExecutor() = default;
 
-// The job's private directory: its own job.json and model copy, read-only to the
-// agent, and work/ (cwd, HOME, TMPDIR), the only place it may write.
 void LocalExecutor::start(const ExecutorJob& given) {
   const Job& job = *given.job;
   AgentOutcome outcome;
   outcome.ticket = given.ticket;
   outcome.confinement = confinement_;
-  const fs::path directory =
-      fs::path(run_directory_) / (std::to_string(++serial_) + "-" + directory_safe(job.claim_id) +
-                                  "-" + job.roster_label() + "-" + job.inputs_key.substr(0, 12));
-  std::error_code error;
-  fs::create_directory(directory, error);
-  if (!error) fs::create_directory(directory / "work", error);
-  if (error)
-    throw_os_error(directory.string() + ": cannot create the job directory", error.value());
   auto refuse = [&](const std::string& why) {
     outcome.error = why;
     refused_.push_back(std::move(outcome));
   };
-
   std::string model_bytes;
   try {
     model_bytes = read_whole_file(job.model_path);
@@ -131,15 +129,80 @@ void LocalExecutor::start(const ExecutorJob& given) {
                   job.model_sha256.substr(0, 12) + ", found " + model_sha256.substr(0, 12) +
                   "); run again to plan with it");
   }
-  const std::string agent_sha256 = launch_hashes_->agent_sha256(job.executable);
-  if (agent_sha256 != job.agent_sha256) {
+  const SealedAgents::Sealed& agent = sealed_agents_->get(job.executable);
+  if (agent.sha256 != job.agent_sha256) {
     return refuse("the agent " + job.executable +
-                  (agent_sha256.empty()
+                  (agent.sha256.empty()
                        ? std::string(" is gone or unreadable since planning")
                        : " changed since planning (planned " + job.agent_sha256.substr(0, 12) +
-                             ", found " + agent_sha256.substr(0, 12) + ")") +
+                             ", found " + agent.sha256.substr(0, 12) + ")") +
                   "; run again to plan with it");
   }
+  if (options_.confine) return start_confined(given, std::move(outcome), agent.bytes, model_bytes);
+  start_unconfined(given, std::move(outcome), model_bytes);
+}
+
+// The job's view: nothing of it is on the host; it vanishes with the job's namespaces.
+void LocalExecutor::start_confined(const ExecutorJob& given, AgentOutcome outcome,
+                                   const std::string& agent_bytes, const std::string& model_bytes) {
+  const Job& job = *given.job;
+  sandbox::JobView view;
+  view.job_directory = run_directory_ + "/job";
+  view.agent_path = job.executable;
+  view.agent_bytes = &agent_bytes;
+  const bool script = sandbox::is_script(agent_bytes);
+  const std::string key = (script ? "script " : "binary ") + job.executable;
+  auto cached = folders_.find(key);
+  if (cached == folders_.end())
+    cached =
+        folders_.emplace(key, sandbox::agent_folder_view(job.executable, script, protected_)).first;
+  view.agent_folder = &cached->second;
+  view.fixed = &system_view_;
+  if (job.extra_inputs.is_object()) {
+    std::vector<std::string> inputs;
+    for (const auto& pattern : job.extra_inputs.items())
+      for (const auto& file : pattern.value().items())
+        inputs.push_back((fs::path(job.inputs_base) / file.key()).lexically_normal().string());
+    view.inputs = sandbox::view_of(inputs, protected_);
+  }
+  const std::string model_name = fs::path(job.model_path).filename().string();
+  Job handed = job;
+  handed.model_path = view.job_directory + "/" + model_name;
+  if (handed.params.contains("model")) handed.params["model"] = handed.model_path;
+  const std::string job_text = job_document(handed).dump(2) + "\n";
+  outcome.job_sha256 = sha256_hex(job_text);
+  view.files = {{"job.json", &job_text}, {model_name, &model_bytes}};
+
+  sandbox::Policy policy;
+  policy.staging = staging_;
+  policy.fixed = &system_view_;
+  policy.entries = sandbox::job_entries(view);
+  policy.work = sandbox::work_of(view);
+  policy.limits = options_.limits;
+  ProcessSpec spec = base_spec();
+  spec.executable = job.executable;
+  spec.exec_file = sandbox::exec_file_of(view);
+  spec.arguments = {"--job", view.job_directory + "/job.json"};
+  spec.working_directory = policy.work;
+  spec.environment = sandbox::allowlisted_environment(policy.work);
+  spec.confinement = &policy;
+  // start() has assembled the view (from these buffers) by the time it returns.
+  running_.emplace(processes_.start(spec), std::move(outcome));
+}
+
+// The job's private directory: its own job.json and model copy and work/ (cwd, HOME,
+// TMPDIR). Nothing stops an unconfined agent from writing elsewhere.
+void LocalExecutor::start_unconfined(const ExecutorJob& given, AgentOutcome outcome,
+                                     const std::string& model_bytes) {
+  const Job& job = *given.job;
+  const fs::path directory =
+      fs::path(run_directory_) / (std::to_string(++serial_) + "-" + directory_safe(job.claim_id) +
+                                  "-" + job.roster_label() + "-" + job.inputs_key.substr(0, 12));
+  std::error_code error;
+  fs::create_directory(directory, error);
+  if (!error) fs::create_directory(directory / "work", error);
+  if (error)
+    throw_os_error(directory.string() + ": cannot create the job directory", error.value());
   const std::string model_copy = (directory / fs::path(job.model_path).filename()).string();
   write_scratch_file(model_copy, model_bytes);
   Job handed = job;
@@ -149,24 +212,21 @@ void LocalExecutor::start(const ExecutorJob& given) {
   const std::string job_file = (directory / "job.json").string();
   write_scratch_file(job_file, job_text);
   outcome.job_sha256 = sha256_hex(job_text);
-
-  ProcessSpec spec;
+  ProcessSpec spec = base_spec();
   spec.executable = job.executable;
   spec.arguments = {"--job", job_file};
   spec.working_directory = (directory / "work").string();
   spec.environment = sandbox::allowlisted_environment(spec.working_directory);
+  running_.emplace(processes_.start(spec), std::move(outcome));
+}
+
+ProcessSpec LocalExecutor::base_spec() const {
+  ProcessSpec spec;
   spec.timeout = options_.timeout;
   spec.kill_grace = options_.kill_grace;
   spec.stdout_limit = options_.stdout_limit;
   spec.stderr_tail_limit = options_.stderr_tail_limit;
-  std::unique_ptr<sandbox::Policy> policy;
-  if (options_.confine) {
-    policy = std::make_unique<sandbox::Policy>(base_policy_);
-    policy->read_only = {directory.string()};
-    policy->read_write = {spec.working_directory};
-    spec.confinement = policy.get();
-  }
-  running_.emplace(processes_.start(spec), std::move(outcome));
+  return spec;
 }
 
 std::vector<AgentOutcome> LocalExecutor::poll(std::chrono::milliseconds max_wait, int wake_fd) {
@@ -178,7 +238,17 @@ std::vector<AgentOutcome> LocalExecutor::poll(std::chrono::milliseconds max_wait
     auto found = running_.find(id);
     AgentOutcome outcome = std::move(found->second);
     running_.erase(found);
-    outcome.run = std::move(result);
+    if (result.disk_full) {
+      // Whatever it printed was computed without room to work: not a measurement.
+      const std::uint64_t limit = options_.limits.disk_bytes == 0
+                                      ? sandbox::Limits::kDefaultDiskBytes
+                                      : options_.limits.disk_bytes;
+      outcome.error = "the agent filled its work directory (--disk-limit " + std::to_string(limit) +
+                      " bytes); " + std::string(to_string(result.termination)) + " with status " +
+                      std::to_string(result.exit_status());
+    } else {
+      outcome.run = std::move(result);
+    }
     outcomes.push_back(std::move(outcome));
   }
   return outcomes;

@@ -1,15 +1,18 @@
 #pragma once
 // Running jobs as processes on this host (an Executor, executor.h).
 //
-// Up to `jobs` agents run at once (a ProcessSet serviced from the calling thread),
-// each in a private directory of its own under the run directory holding its own
-// copies of job.json and of the model and a work/ subdirectory (its cwd, HOME and
-// TMPDIR), and, unless RunOptions::confine is off, confined (src/sandbox/sandbox.h):
-// it can write only its work/, read neither the protected paths nor the run
-// directory beyond its own inputs, and leaves no process behind. The agent binary,
-// the model and the job document are hashed at launch; an agent or model that
-// changed or vanished since planning is an ERROR outcome for that job, without
-// running it.
+// Up to `jobs` agents run at once (a ProcessSet serviced from the calling thread).
+// Confined (src/sandbox/sandbox.h, unless RunOptions::confine is off), each sees an
+// allowlisted view assembled in memory: the system part (built once per run), its
+// folder and declared inputs minus the protected paths, its own job.json and model
+// copy in RUN/job, and RUN/job/work (cwd, HOME, TMPDIR), a tmpfs of --disk-limit and
+// the only place it may write; the agent that runs is the sealed copy of the bytes
+// hashed at launch. Nothing of a job is written to the host's disk, and nothing is
+// left to remove. Unconfined, each job gets a directory of its own under the run
+// directory with the same files. The agent binary and the model are hashed at
+// launch from the bytes read; an agent or model that changed or vanished since
+// planning is an ERROR outcome for that job, without running it, and so is an agent
+// that filled its work/.
 
 #include <map>
 #include <memory>
@@ -38,15 +41,25 @@ class LocalExecutor : public Executor {
   const char* progress_label() const override { return "running"; }
 
  private:
-  class LaunchHashes;
+  class SealedAgents;
+
+  void start_confined(const ExecutorJob& given, AgentOutcome outcome,
+                      const std::string& agent_bytes, const std::string& model_bytes);
+  void start_unconfined(const ExecutorJob& given, AgentOutcome outcome,
+                        const std::string& model_bytes);
+  ProcessSpec base_spec() const;
 
   const RunOptions& options_;
   const std::string run_directory_;
   std::size_t workers_;
-  sandbox::Policy base_policy_;
-  std::unique_ptr<sandbox::OpenedGrants> opened_grants_;
+  /// Confined: the view's fixed part and the protected set, built once per run.
+  std::vector<sandbox::ViewEntry> system_view_;
+  std::vector<std::string> protected_;
+  // "script PATH" or "binary PATH" -> the view of the agent's folder.
+  std::map<std::string, std::vector<sandbox::ViewEntry>> folders_;
+  std::string staging_;
   nlohmann::json confinement_ = "unconfined";
-  std::unique_ptr<LaunchHashes> launch_hashes_;
+  std::unique_ptr<SealedAgents> sealed_agents_;
   ProcessSet processes_;
   std::map<ProcessSet::Id, AgentOutcome> running_;  // the outcome so far: ticket, provenance
   std::vector<AgentOutcome> refused_;               // never started; returned by the next poll

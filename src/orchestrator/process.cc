@@ -175,10 +175,10 @@ struct ProcessSet::Child {
     if (null_fd < 0) return std::string("cannot open /dev/null: ") + std::strerror(errno);
     sandbox::SpawnRequest request;
     request.executable = spec.executable;
+    request.exec_file = spec.exec_file;
     request.argv.push_back(spec.executable);
     request.argv.insert(request.argv.end(), spec.arguments.begin(), spec.arguments.end());
     request.environment = spec.environment ? *spec.environment : std::vector<std::string>{};
-    request.working_directory = spec.working_directory;
     request.stdin_fd = null_fd;
     request.stdout_fd = out_write;
     request.stderr_fd = err_write;
@@ -259,7 +259,11 @@ struct ProcessSet::Child {
     close_fd(&pid_fd);
     // Confined, pid is the namespace's reaper; the agent's own status comes from it
     // (none when the reaper itself was killed: then its SIGKILL is the status).
-    if (got == pid && status_fd >= 0) sandbox::read_agent_status(status_fd, &status);
+    sandbox::AgentExit exit;
+    if (got == pid && status_fd >= 0 && sandbox::read_agent_status(status_fd, &exit)) {
+      status = exit.wait_status;
+      result.disk_full = exit.disk_full;
+    }
     close_fd(&status_fd);
     if (got == pid) {
       if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);

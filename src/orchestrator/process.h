@@ -37,7 +37,7 @@ struct ProcessSpec {
   std::string executable;
   /// Arguments after argv[0] (argv[0] is the executable path).
   std::vector<std::string> arguments;
-  /// Working directory of the child; must exist.
+  /// Working directory of the child; must exist (confined: Policy::work, in its view).
   std::string working_directory;
   /// Wall-clock limit from spawn; zero or negative means none.
   std::chrono::milliseconds timeout{0};
@@ -49,6 +49,8 @@ struct ProcessSpec {
   std::size_t stderr_tail_limit = 4096;
   /// The child's environment, "NAME=value" each; unset: the parent's.
   std::optional<std::vector<std::string>> environment;
+  /// Confined: run from a descriptor of this file of the view (SpawnRequest::exec_file).
+  std::string exec_file;
   /// When set (it must outlive start()), the child starts confined under this policy.
   const sandbox::Policy* confinement = nullptr;
 };
@@ -71,6 +73,7 @@ struct ProcessResult {
   std::string stdout_text;  // at most stdout_limit bytes
   std::string stderr_tail;  // at most stderr_tail_limit bytes, the end of stderr
   std::string error;        // for kSpawnFailed: "cannot execute PATH: REASON"
+  bool disk_full = false;   // confined: its work/ tmpfs was full when it exited
   std::chrono::system_clock::time_point start_time;
   std::chrono::system_clock::time_point end_time;
   std::chrono::steady_clock::duration wall_time{};

@@ -1,5 +1,6 @@
 #include "src/orchestrator/runner.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -26,6 +27,25 @@ std::string host_name() {
   return name;
 }
 
+// Removes `path` and everything beneath it, whatever modes an agent left: each
+// directory is made searchable and writable by its owner (the caller, for a tree it
+// or its unconfined agents made) before it is emptied. Links are removed, never
+// followed. Returns false when something is left.
+bool remove_tree(const std::string& path) {
+  struct stat info {};
+  if (::lstat(path.c_str(), &info) != 0) return errno == ENOENT;
+  if (S_ISDIR(info.st_mode)) {
+    ::chmod(path.c_str(), 0700);
+    std::error_code error;
+    std::vector<std::string> children;
+    for (fs::directory_iterator it(path, error), end; !error && it != end; it.increment(error))
+      children.push_back(it->path().string());
+    for (const std::string& child : children) remove_tree(child);
+    return ::rmdir(path.c_str()) == 0 || errno == ENOENT;
+  }
+  return ::unlink(path.c_str()) == 0 || errno == ENOENT;
+}
+
 }  // namespace
 
 std::string make_run_directory(const std::string& parent) {
@@ -44,15 +64,23 @@ std::string make_run_directory(const std::string& parent) {
 
 std::vector<std::string> ledger_protected_paths(const std::string& ledger_path) {
   std::error_code error;
-  const fs::path ledger = fs::absolute(ledger_path, error);
-  std::vector<std::string> paths = {ledger.string()};
-  for (const char* suffix : {"-wal", "-shm", "-journal"}) paths.push_back(ledger.string() + suffix);
-  const std::string name = ledger.filename().string();
-  for (fs::directory_iterator it(ledger.parent_path(), error), end; !error && it != end;
-       it.increment(error)) {
-    const std::string entry = it->path().filename().string();
-    if (entry.size() > name.size() && entry.compare(0, name.size(), name) == 0)
-      paths.push_back(it->path().string());
+  // The path as given and, when it is a link, the file it names: SQLite puts the
+  // -wal and -shm beside the real file.
+  std::vector<fs::path> ledgers = {fs::absolute(ledger_path, error)};
+  const fs::path real = fs::weakly_canonical(ledgers.front(), error);
+  if (!error && real != ledgers.front()) ledgers.push_back(real);
+  std::vector<std::string> paths;
+  for (const fs::path& ledger : ledgers) {
+    paths.push_back(ledger.string());
+    for (const char* suffix : {"-wal", "-shm", "-journal"})
+      paths.push_back(ledger.string() + suffix);
+    const std::string name = ledger.filename().string();
+    for (fs::directory_iterator it(ledger.parent_path(), error), end; !error && it != end;
+         it.increment(error)) {
+      const std::string entry = it->path().filename().string();
+      if (entry.size() > name.size() && entry.compare(0, name.size(), name) == 0)
+        paths.push_back(it->path().string());
+    }
   }
   return paths;
 }
@@ -86,10 +114,7 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
     summary = run_claims(work, ledger, executor, options);
   }
   summary.run_directory = run_directory;
-  if (!options.keep_run_directory) {
-    std::error_code ignored;
-    fs::remove_all(run_directory, ignored);
-  }
+  if (!options.keep_run_directory) remove_tree(run_directory);
   return summary;
 }
 

@@ -37,9 +37,10 @@ struct RunOptions {
   std::size_t stderr_tail_limit = 4096;
   /// Run jobs whose inputs already have a verdict.
   bool force = false;
-  /// The run directory, existing (one subdirectory per job is made in it). Empty:
+  /// The run directory, existing: confined, it holds only the empty mount point of
+  /// the jobs' views (local_executor.h); unconfined, one subdirectory per job. Empty:
   /// a fresh one from make_run_directory(""). It is removed at the end unless
-  /// keep_run_directory.
+  /// keep_run_directory, whatever modes an agent left in it.
   std::string run_directory;
   bool keep_run_directory = false;
   /// A progress line on stderr (the caller decides: a terminal, not a pipe).
@@ -49,8 +50,9 @@ struct RunOptions {
   /// children with the allowlisted environment, recorded as "unconfined".
   bool confine = true;
   sandbox::Limits limits;
-  /// Paths no agent may read or write (ledger_protected_paths(), keys); the run
-  /// directory and /dev are added by run_jobs().
+  /// Paths no confined agent is shown even where its folder or declared inputs hold
+  /// them (ledger_protected_paths(), keys, reports); the run directory is added by
+  /// run_jobs(). Everything else outside the view is not shown anyway (sandbox.h).
   std::vector<std::string> protected_paths;
   /// Called after each verdict is appended, and for each skipped job with the
   /// verdict already recorded (`skipped` true).
@@ -81,8 +83,10 @@ std::string make_run_directory(const std::string& parent);
 
 /// The files of a ledger an agent must never reach, as absolute paths: the ledger,
 /// its -wal, -shm and -journal, and every file in its directory whose name starts
-/// with the ledger's file name (LEDGER.key, LEDGER.vkey, ...). Files created there
-/// later are unreachable anyway (sandbox.h: a partly granted directory).
+/// with the ledger's file name (LEDGER.key, LEDGER.vkey, ...); for a ledger path that
+/// is a symbolic link, the same again for the file it names. Files created there
+/// later are not shown anyway (sandbox.h view_of: a descended directory shows only
+/// the entries it had).
 std::vector<std::string> ledger_protected_paths(const std::string& ledger_path);
 
 /// Runs every job not already recorded on this host (run_claims() over a

@@ -1,39 +1,47 @@
 #pragma once
 // Confining one child process with what Linux gives an unprivileged process
-// (agents/PROTOCOL.md "Threat model").
+// (agents/PROTOCOL.md §8 "Threat model"), the way bubblewrap, nsjail and Bazel's
+// linux-sandbox do, in process (no helper binary per job).
 //
 // spawn_confined() starts an executable so that, from its first instruction on:
-//   - it runs as PID 2 of a fresh PID namespace inside a fresh user namespace, whose
-//     PID 1 is a small reaper (the clone child, which never execs) that waits for it,
-//     hands its wait status to the caller and exits: the kernel then kills every
-//     process left in the namespace, setsid or not, so nothing it started outlives
-//     it, and killing PID 1 (the pid the caller gets) kills them all. The agent not
-//     being the namespace's init keeps signals normal (init ignores a SIGTERM, or
-//     abort()'s SIGABRT, it has no handler for);
+//   - it sees an allowlisted file system: a fresh mount namespace whose root is a
+//     small tmpfs holding only the Policy's view (View entries: the system
+//     directories the loader and interpreters need, bound read-only; the agent's
+//     folder and declared inputs, bound read-only minus the protected paths; files
+//     written from the caller's memory, such as job.json, the model and the sealed
+//     copy of the agent), /dev/{null,zero,full,random,urandom}, a /proc of its own
+//     PID namespace, and one writable directory, Policy::work, a tmpfs of
+//     Limits::disk_bytes. The root is remounted read-only before the agent starts, so
+//     chmod, chown, setxattr and utime fail (EROFS) everywhere outside work/;
+//     nothing else of the host (ledger, keys, results, sockets, /tmp, /home, /root,
+//     other users' files) exists in its view;
+//   - it runs as PID 2 of a fresh PID namespace inside a fresh user namespace (and
+//     fresh mount, IPC and UTS namespaces), whose PID 1 is a small reaper (the clone
+//     child, which never execs) that assembles the view, starts the agent, hands its
+//     wait status (and whether work/ filled up) to the caller and exits: the kernel
+//     then kills every process left in the namespace, and the view, work/ included,
+//     is gone with the namespace;
 //   - the reaper is a CLONE_VM child (it shares the caller's memory, on a stack of its
 //     own, and makes raw system calls only): a fork would copy the caller's page
-//     tables and make every page the caller writes during the job fault, which costs
-//     milliseconds per job. So the reaper stays outside the agent's Landlock domain
-//     and seccomp filter: the agent (a CLONE_VFORK child of the reaper that confines
-//     itself and calls execve) can neither ptrace, read through /proc nor signal it;
-//   - it runs as an unprivileged user: the caller's uid when that is not 0; when
-//     the caller is root, uid 65534 (so that RLIMIT_NPROC applies, which it never
-//     does to uid 0) keeping only CAP_DAC_OVERRIDE, and that only over files owned
-//     by root or 65534, so it can still run an agent the caller can run;
-//   - Landlock (ABI >= 3) lets it read and execute everything except the protected
-//     paths (Policy::protected_paths and /dev), write only below its read-write
-//     paths, signal or ptrace nothing outside itself, reach no abstract unix socket
-//     and mount nothing; a seccomp filter refuses socket(2) and io_uring (EACCES),
-//     so it can reach neither the network nor a unix socket such as a container
-//     runtime's;
-//   - PR_SET_NO_NEW_PRIVS, rlimits on address space, processes, file size and core
-//     dumps, every inherited descriptor above 2 closed, an allowlisted environment.
-// Landlock grants access only (an allow-list), so the read grants are computed by
-// readable_roots(): from "/", a directory is granted whole when no protected path
-// lies beneath it, otherwise each of its entries is granted except the protected
-// ones and the ancestors of protected ones, which are descended into. A file
-// created later in a descended directory (a ledger's -wal, a key file) is therefore
-// unreadable too.
+//     tables and make every page the caller writes during the job fault. The reaper
+//     stays outside the agent's Landlock domain and seccomp filter: the agent (a
+//     CLONE_VFORK child of the reaper that confines itself and calls execve) can
+//     neither ptrace, read through /proc nor signal it;
+//   - it holds no capability in any namespace: the caller's uid when that is not 0,
+//     uid 65534 when the caller is root (so that RLIMIT_NPROC applies, which it never
+//     does to uid 0), with empty permitted, effective, inheritable, ambient and
+//     bounding sets, and a seccomp filter refuses new user namespaces (where it
+//     would get capabilities back);
+//   - Landlock (ABI >= 3) lets it read and execute its view, write only below
+//     work/, signal or ptrace nothing outside itself, reach no abstract unix socket,
+//     bind or connect no TCP port and mount nothing; the seccomp filter refuses
+//     socket(2) and io_uring (EACCES), so it reaches no network; a pathname socket
+//     (reachable through socketpair(2) plus sendto(2)) exists in its view only if it
+//     made one in work/;
+//   - PR_SET_NO_NEW_PRIVS, rlimits on address space (per process: no cgroup is
+//     delegated on the hosts this was built for, see describe()), processes, file
+//     size and core dumps, every inherited descriptor above 2 closed, an
+//     allowlisted environment.
 //
 // The children run raw system calls only (no errno, no glibc state: they share it
 // with the caller's thread), so a multithreaded caller is fine.
@@ -62,7 +70,8 @@ inline constexpr bool kAddressSanitizer = false;
 inline constexpr bool kAddressSanitizer = false;
 #endif
 
-/// Resource limits of a confined process and its descendants; 0 means unlimited.
+/// Resource limits of a confined process and its descendants; 0 means unlimited
+/// (except disk_bytes, which is always bounded).
 struct Limits {
   /// RLIMIT_AS, bytes of address space per process (4 GiB; unlimited under ASan).
   std::uint64_t address_space_bytes = kAddressSanitizer ? 0 : 4ull << 30;
@@ -71,17 +80,21 @@ struct Limits {
   std::uint64_t max_processes = 256;
   /// RLIMIT_FSIZE, bytes per file written (a larger write gets SIGXFSZ).
   std::uint64_t file_size_bytes = 1ull << 30;
+  /// Size of the work/ tmpfs (memory-backed: it counts against the host's memory,
+  /// not its disk); a write beyond it fails with ENOSPC. 0 means the default.
+  std::uint64_t disk_bytes = kDefaultDiskBytes;
+  static constexpr std::uint64_t kDefaultDiskBytes = 1ull << 30;
 };
 
 /// {"address_space_bytes": N|null, "max_processes": N|null, "file_size_bytes": N|null,
-///  "core_bytes": 0}; null means unlimited.
+///  "disk_bytes": N, "core_bytes": 0}; null means unlimited.
 nlohmann::json to_json(const Limits& limits);
 
 /// What the kernel offers this process.
 struct Support {
   /// The Landlock ABI version, 0 when Landlock is absent or disabled.
   int landlock_abi = 0;
-  /// Unprivileged user and PID namespaces work (a probe child was started).
+  /// Unprivileged user, PID and mount namespaces work (a probe child mounted a tmpfs).
   bool namespaces = false;
   /// Empty when confinement is possible; otherwise one sentence saying what is missing.
   std::string problem;
@@ -93,62 +106,72 @@ struct Support {
 const Support& probe();
 
 /// The confinement a child ran under, as recorded in verdict provenance:
-/// {"landlock_abi": 7, "namespaces": ["user", "pid"], "uid": "65534" or "caller",
-///  "seccomp": ["socket", "io_uring"], "limits": to_json(limits)}.
+/// {"landlock_abi": 7, "namespaces": ["user", "pid", "mount", "ipc", "uts"],
+///  "root": "allowlist", "uid": "65534" or "caller", "capabilities": [],
+///  "seccomp": ["socket", "io_uring", "user namespaces"], "exec": "sealed copy",
+///  "memory": "RLIMIT_AS per process; no cgroup", "limits": to_json(limits)}.
 nlohmann::json describe(const Support& support, const Limits& limits);
 
-/// The read grants for a protected set: absolute paths (canonical) to grant read and
-/// execute, such that none of them is a protected path, an ancestor of one or lies
-/// beneath one, and together they cover every existing path that is none of those.
-/// Protected paths that do not exist are still honoured (their names are skipped
-/// if they appear later only in the sense that later files are never granted).
-/// Relative protected paths are made absolute against the current directory; a
-/// symbolic link among them is resolved. The result is sorted.
-std::vector<std::string> readable_roots(const std::vector<std::string>& protected_paths);
-
-/// Read grants opened once (O_PATH descriptors, closed on destruction), so that many
-/// rulesets can be built from them without opening each path again (about half the
-/// cost of a ruleset). Paths that cannot be opened, and symbolic links, are skipped.
-class OpenedGrants {
- public:
-  explicit OpenedGrants(const std::vector<std::string>& paths);
-  ~OpenedGrants();
-  OpenedGrants(const OpenedGrants&) = delete;
-  OpenedGrants& operator=(const OpenedGrants&) = delete;
-  struct Grant {
-    int fd;
-    bool directory;
+/// One step of assembling a view, in order; paths are absolute, as the agent sees
+/// them (the same as on the host for what is bound). Missing parent directories are
+/// made (mode 0755).
+struct ViewEntry {
+  enum class Kind {
+    kBind,     // `source` (host) bound read-only, nosuid, nodev at `path`
+    kDevice,   // a device node bound at `path` (read-only mount: no utime or chmod)
+    kSymlink,  // a symbolic link at `path` pointing to `source`
+    kFile,     // a file at `path` holding *bytes, with `mode`
+    kOver,     // the view's `source` (a kFile) bound read-only over `path`
   };
-  const std::vector<Grant>& grants() const { return grants_; }
-
- private:
-  std::vector<Grant> grants_;
+  Kind kind = Kind::kBind;
+  std::string path;
+  std::string source;
+  bool directory = false;  // kBind: the source is a directory
+  const std::string* bytes = nullptr;
+  unsigned mode = 0444;
 };
+
+/// The host paths beneath each of `roots` (canonicalised; symbolic links among the
+/// roots' own components resolved) that a view may show, minus `protected_paths`:
+/// a root with no protected path beneath it is one kBind; otherwise its entries are
+/// bound one by one except the protected ones, and directories holding a protected
+/// path are descended into. Symbolic links become kSymlink; sockets, FIFOs and
+/// devices are left out. A root that is protected, or lies beneath a protected path,
+/// or does not exist, gives nothing. Computed once per run for the fixed part.
+std::vector<ViewEntry> view_of(const std::vector<std::string>& roots,
+                               const std::vector<std::string>& protected_paths);
+
+/// The system part every view shares: /usr, /bin, /sbin, /lib* and the parts of /etc
+/// the loader, the C library and interpreters read (ld.so.*, passwd, group,
+/// nsswitch.conf, localtime, alternatives, python3*, ...), minus `protected_paths`;
+/// then /dev's harmless devices and links.
+std::vector<ViewEntry> system_view(const std::vector<std::string>& protected_paths);
 
 /// What a confined child may reach.
 struct Policy {
-  /// readable_roots() of the protected set (computed once; the set must include /dev
-  /// for the device grants below to be the only devices reachable).
-  std::vector<std::string> readable;
-  /// When set, used instead of `readable` (the same paths, opened).
-  const OpenedGrants* readable_opened = nullptr;
-  /// Granted read and execute although beneath a protected path (a job's inputs).
-  std::vector<std::string> read_only;
-  /// Granted read, write, create and remove beneath (a job's work directory).
-  std::vector<std::string> read_write;
+  /// An empty directory of the caller's (on the host it stays empty): each child
+  /// mounts its view's tmpfs root there in its own mount namespace, then pivots to it.
+  std::string staging;
+  /// The shared, fixed part of the view (system_view()), then this child's own.
+  const std::vector<ViewEntry>* fixed = nullptr;
+  std::vector<ViewEntry> entries;
+  /// The writable tmpfs (path in the view, its parents made), the child's cwd;
+  /// its owner is the child's uid, mode 0700, size limits.disk_bytes.
+  std::string work;
   Limits limits;
+  /// The reaper, and so the whole namespace, is killed when the thread that called
+  /// spawn_confined() exits (PR_SET_PDEATHSIG), as bubblewrap's --die-with-parent.
+  bool die_with_parent = false;
 };
 
-/// The paths every policy protects besides the caller's: /dev (raw disks), of which
-/// /dev/null, /dev/zero, /dev/full, /dev/random and /dev/urandom are granted back.
-std::vector<std::string> always_protected();
-
 struct SpawnRequest {
-  std::string executable;                // not looked up on PATH
+  std::string executable;  // as the view shows it; not looked up on PATH
+  /// When set, a file of the view run from a descriptor (execveat) in place of
+  /// `executable` (argv[0] still names it): the sealed copy of an executable.
+  std::string exec_file;
   std::vector<std::string> argv;         // argv[0] included
   std::vector<std::string> environment;  // "NAME=value", exactly this
-  std::string working_directory;
-  int stdin_fd = -1;  // dup2'ed onto 0, 1, 2 in the child
+  int stdin_fd = -1;                     // dup2'ed onto 0, 1, 2 in the child
   int stdout_fd = -1;
   int stderr_fd = -1;
   const Policy* policy = nullptr;  // required
@@ -159,13 +182,20 @@ struct SpawnRequest {
 /// wait for that pid, signal that group. `*status_fd` receives a pipe (O_CLOEXEC,
 /// O_NONBLOCK) from which read_agent_status() gives the agent's own wait status once
 /// the reaper has exited; the caller closes it. Returns -1 with `error` set ("cannot
-/// execute PATH: REASON", or what setup step failed) when it could not be started;
-/// no child is left behind then. Blocks until the agent has called execve.
+/// execute PATH: REASON", or what setup step failed, naming the path) when it could
+/// not be started; no child is left behind then. Blocks until the agent has called
+/// execve.
 pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* error);
 
-/// The agent's wait status (as waitpid() gives it), once the reaper has exited
-/// normally; false when there is none (the reaper was killed: by a timeout, say).
-bool read_agent_status(int status_fd, int* wait_status);
+/// How the agent ended, as its reaper saw it.
+struct AgentExit {
+  int wait_status = 0;     // as waitpid() gives it
+  bool disk_full = false;  // work/ had no free block left when the agent exited
+};
+
+/// The agent's exit, once the reaper has exited normally; false when there is none
+/// (the reaper was killed: by a timeout, say).
+bool read_agent_status(int status_fd, AgentExit* exit);
 
 /// The environment a confined agent gets: PATH (the caller's, else a default),
 /// HOME and TMPDIR set to `home`, LANG, LANGUAGE and every LC_* copied from the

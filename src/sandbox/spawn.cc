@@ -1,4 +1,4 @@
-// spawn_confined(): clone into fresh user and PID namespaces, set up, execve.
+// spawn_confined(): clone into fresh namespaces, assemble the view, pivot, confine, execve.
 #include <fcntl.h>
 #include <linux/audit.h>
 #include <linux/capability.h>
@@ -8,8 +8,11 @@
 #include <sched.h>
 #include <signal.h>
 #include <sys/mman.h>
+#include <sys/mount.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/statfs.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -40,8 +43,11 @@ constexpr bool kHasX32 = false;
 #error "the seccomp filter knows x86_64 and aarch64 only"
 #endif
 
-// socket(2) and io_uring_setup(2) fail with EACCES; a system call of another
-// architecture (i386's socketcall through int 0x80, x32) kills the process.
+// socket(2) and io_uring_setup(2) fail with EACCES; clone(2) and unshare(2) asking
+// for a new user namespace (where the agent would hold capabilities again) fail with
+// EPERM; clone3(2), whose flags a filter cannot read, fails with ENOSYS, so the C
+// library falls back to clone(2). A system call of another architecture (i386's
+// socketcall through int 0x80, x32) kills the process.
 struct SyscallFilter {
   std::vector<sock_filter> program;
   sock_fprog fprog{};
@@ -52,7 +58,7 @@ struct SyscallFilter {
     auto jump = [&](std::uint16_t code, std::uint32_t k, std::uint8_t jt, std::uint8_t jf) {
       program.push_back(BPF_JUMP(code, k, jt, jf));
     };
-    const std::uint32_t deny = SECCOMP_RET_ERRNO | (EACCES & SECCOMP_RET_DATA);
+    auto error = [](int number) { return SECCOMP_RET_ERRNO | (number & SECCOMP_RET_DATA); };
     statement(BPF_LD | BPF_W | BPF_ABS, offsetof(seccomp_data, arch));
     jump(BPF_JMP | BPF_JEQ | BPF_K, kAuditArch, 1, 0);
     statement(BPF_RET | BPF_K, SECCOMP_RET_KILL_PROCESS);
@@ -61,10 +67,20 @@ struct SyscallFilter {
       jump(BPF_JMP | BPF_JGE | BPF_K, 0x40000000u, 0, 1);
       statement(BPF_RET | BPF_K, SECCOMP_RET_KILL_PROCESS);
     }
-    jump(BPF_JMP | BPF_JEQ | BPF_K, SYS_socket, 2, 0);
-    jump(BPF_JMP | BPF_JEQ | BPF_K, SYS_io_uring_setup, 1, 0);
+    // Offsets count the instructions skipped (the layout is written out below).
+    jump(BPF_JMP | BPF_JEQ | BPF_K, SYS_socket, 9, 0);          // -> EACCES
+    jump(BPF_JMP | BPF_JEQ | BPF_K, SYS_io_uring_setup, 8, 0);  // -> EACCES
+    jump(BPF_JMP | BPF_JEQ | BPF_K, SYS_clone3, 8, 0);          // -> ENOSYS
+    jump(BPF_JMP | BPF_JEQ | BPF_K, SYS_clone, 2, 0);           // -> flags
+    jump(BPF_JMP | BPF_JEQ | BPF_K, SYS_unshare, 1, 0);         // -> flags
     statement(BPF_RET | BPF_K, SECCOMP_RET_ALLOW);
-    statement(BPF_RET | BPF_K, deny);
+    // flags: the low word of the first argument (little-endian on both architectures).
+    statement(BPF_LD | BPF_W | BPF_ABS, offsetof(seccomp_data, args[0]));
+    jump(BPF_JMP | BPF_JSET | BPF_K, CLONE_NEWUSER, 0, 1);
+    statement(BPF_RET | BPF_K, error(EPERM));
+    statement(BPF_RET | BPF_K, SECCOMP_RET_ALLOW);
+    statement(BPF_RET | BPF_K, error(EACCES));
+    statement(BPF_RET | BPF_K, error(ENOSYS));
     fprog.len = static_cast<unsigned short>(program.size());
     fprog.filter = program.data();
   }
@@ -98,13 +114,29 @@ PROOFLINE_CHILD_CODE long raw_syscall(long number, long a1 = 0, long a2 = 0, lon
 #endif
 }
 
+// mount_setattr(2) (Linux 5.12), spelled out: <linux/mount.h> clashes with <sys/mount.h>.
+struct MountAttr {
+  std::uint64_t attr_set, attr_clr, propagation, userns_fd;
+};
+constexpr std::uint64_t kMountReadOnly = 0x1, kMountNoSuid = 0x2, kMountNoDev = 0x4;
+constexpr long kAtRecursive = 0x8000;
+
 // What the child reports through the error pipe when a step fails.
 struct ChildFailure {
   int step;
   int error;
+  int entry;  // the view entry being assembled, or -1
 };
 enum Step : int {
   kStepSync = 1,
+  kStepPrivate,
+  kStepRoot,
+  kStepEntry,
+  kStepProc,
+  kStepWork,
+  kStepSeal,
+  kStepPivot,
+  kStepLandlock,
   kStepCapabilities,
   kStepCredentials,
   kStepProcessGroup,
@@ -112,7 +144,7 @@ enum Step : int {
   kStepDirectory,
   kStepDescriptors,
   kStepNoNewPrivs,
-  kStepLandlock,
+  kStepRestrict,
   kStepSeccomp,
   kStepExec,
 };
@@ -120,6 +152,22 @@ const char* step_name(int step) {
   switch (step) {
     case kStepSync:
       return "waiting for the user namespace maps";
+    case kStepPrivate:
+      return "making the mount namespace private";
+    case kStepRoot:
+      return "mounting the view's tmpfs root";
+    case kStepEntry:
+      return "assembling the view";
+    case kStepProc:
+      return "mounting /proc";
+    case kStepWork:
+      return "mounting the work tmpfs";
+    case kStepSeal:
+      return "remounting the view read-only";
+    case kStepPivot:
+      return "pivot_root into the view";
+    case kStepLandlock:
+      return "creating the Landlock ruleset";
     case kStepCapabilities:
       return "dropping capabilities";
     case kStepCredentials:
@@ -129,12 +177,12 @@ const char* step_name(int step) {
     case kStepLimits:
       return "setrlimit";
     case kStepDirectory:
-      return "chdir to the working directory";
+      return "chdir to the work directory";
     case kStepDescriptors:
       return "setting up stdin, stdout and stderr";
     case kStepNoNewPrivs:
       return "PR_SET_NO_NEW_PRIVS";
-    case kStepLandlock:
+    case kStepRestrict:
       return "landlock_restrict_self";
     case kStepSeccomp:
       return "installing the seccomp filter";
@@ -143,23 +191,45 @@ const char* step_name(int step) {
   }
 }
 
+// One view entry as the reaper assembles it: paths below the staging directory.
+struct MountStep {
+  ViewEntry::Kind kind;
+  const char* target;  // staging + path
+  const char* source;  // kBind, kDevice: host path; kSymlink: link text; kOver: staging + path
+  bool directory;
+  const char* bytes;  // kFile
+  std::size_t size;
+  unsigned mode;
+};
+
 // Everything the children need, prepared by the parent before clone (they allocate
 // nothing). It lives in the parent's frame until the agent has called execve.
 struct ChildPlan {
   const char* executable;
+  const char* exec_file;  // or null
   char* const* argv;
   char* const* envp;
-  const char* directory;
+  const char* staging;
+  const char* root_options;  // the view's tmpfs
+  const MountStep* steps;
+  int step_count;
+  const char* proc_target;  // staging + "/proc"
+  const char* work_target;  // staging + work
+  const char* work_options;
+  const char* work;  // as the agent sees it
   int stdin_fd, stdout_fd, stderr_fd;
   int sync_read, sync_write, error_write, status_write;
-  int ruleset;
+  int ruleset;  // the agent's: created by the reaper
+  internal::LandlockPlan landlock;
   bool as_nobody;
+  bool die_with_parent;
   rlimit address_space, processes, file_size, core;
   const sock_fprog* filter;
 };
 
-[[noreturn]] PROOFLINE_CHILD_CODE void child_fail(const ChildPlan& plan, int step, long result) {
-  const ChildFailure failure{step, static_cast<int>(-result)};
+[[noreturn]] PROOFLINE_CHILD_CODE void child_fail(const ChildPlan& plan, int step, long result,
+                                                  int entry = -1) {
+  const ChildFailure failure{step, static_cast<int>(-result), entry};
   raw_syscall(SYS_write, plan.error_write, reinterpret_cast<long>(&failure), sizeof failure);
   for (;;) raw_syscall(SYS_exit_group, 127);
 }
@@ -170,35 +240,115 @@ PROOFLINE_CHILD_CODE long move_descriptor(int from, int to) {
   return raw_syscall(SYS_dup3, from, to, 0);
 }
 
+// mkdir -p of `path`'s parents (mode 0755); errors show at the entry's own step.
+PROOFLINE_CHILD_CODE void make_parents(const char* path) {
+  char buffer[4096];
+  std::size_t i = 0;
+  for (; path[i] != 0 && i + 1 < sizeof buffer; ++i) {
+    if (path[i] == '/' && i > 0) {
+      buffer[i] = 0;
+      raw_syscall(SYS_mkdirat, AT_FDCWD, reinterpret_cast<long>(buffer), 0755);
+    }
+    buffer[i] = path[i];
+  }
+}
+
+PROOFLINE_CHILD_CODE long make_mount_point(const char* target, bool directory) {
+  make_parents(target);
+  if (directory) {
+    const long r = raw_syscall(SYS_mkdirat, AT_FDCWD, reinterpret_cast<long>(target), 0755);
+    return r == -EEXIST ? 0 : r;
+  }
+  const long fd = raw_syscall(SYS_openat, AT_FDCWD, reinterpret_cast<long>(target),
+                              O_CREAT | O_RDONLY | O_CLOEXEC | O_NOFOLLOW, 0444);
+  if (fd >= 0) raw_syscall(SYS_close, fd);
+  return 0;  // an existing file (a bound one, say) is a mount point too
+}
+
+PROOFLINE_CHILD_CODE long bind_read_only(const char* source, const char* target, bool recursive,
+                                         std::uint64_t attributes) {
+  long r = raw_syscall(SYS_mount, reinterpret_cast<long>(source), reinterpret_cast<long>(target), 0,
+                       MS_BIND | (recursive ? MS_REC : 0), 0);
+  if (r != 0) return r;
+  MountAttr attr{attributes, 0, 0, 0};
+  return raw_syscall(SYS_mount_setattr, AT_FDCWD, reinterpret_cast<long>(target),
+                     recursive ? kAtRecursive : 0, reinterpret_cast<long>(&attr), sizeof attr);
+}
+
+PROOFLINE_CHILD_CODE long write_file(const MountStep& step) {
+  make_parents(step.target);
+  const long fd = raw_syscall(SYS_openat, AT_FDCWD, reinterpret_cast<long>(step.target),
+                              O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC | O_NOFOLLOW, step.mode);
+  if (fd < 0) return fd;
+  std::size_t done = 0;
+  long r = 0;
+  while (done < step.size) {
+    r = raw_syscall(SYS_write, fd, reinterpret_cast<long>(step.bytes + done), step.size - done);
+    if (r == -EINTR) continue;
+    if (r <= 0) break;
+    done += static_cast<std::size_t>(r);
+  }
+  raw_syscall(SYS_close, fd);
+  if (done == step.size)
+    return raw_syscall(SYS_fchmodat, AT_FDCWD, reinterpret_cast<long>(step.target), step.mode);
+  return r < 0 ? r : -EIO;
+}
+
+PROOFLINE_CHILD_CODE long assemble(const MountStep& step) {
+  const std::uint64_t sealed = kMountReadOnly | kMountNoSuid | kMountNoDev;
+  long r = 0;
+  switch (step.kind) {
+    case ViewEntry::Kind::kBind:
+      if ((r = make_mount_point(step.target, step.directory)) != 0) return r;
+      r = bind_read_only(step.source, step.target, step.directory, sealed);
+      return r == -ENOENT ? 0 : r;  // gone since the view was computed: not shown
+    case ViewEntry::Kind::kDevice:
+      if ((r = make_mount_point(step.target, false)) != 0) return r;
+      // Read-only mount: the device still reads and writes, but utime and chmod fail.
+      return bind_read_only(step.source, step.target, false, kMountReadOnly | kMountNoSuid);
+    case ViewEntry::Kind::kSymlink:
+      make_parents(step.target);
+      r = raw_syscall(SYS_symlinkat, reinterpret_cast<long>(step.source), AT_FDCWD,
+                      reinterpret_cast<long>(step.target));
+      return r == -EEXIST ? 0 : r;
+    case ViewEntry::Kind::kFile:
+      return write_file(step);
+    case ViewEntry::Kind::kOver:
+      if ((r = make_mount_point(step.target, false)) != 0) return r;
+      return bind_read_only(step.source, step.target, false, sealed);
+  }
+  return -EINVAL;
+}
+
 // The agent: a CLONE_VM|CLONE_VFORK child of the reaper (the reaper is suspended, its
 // stack and ours untouched) that confines itself and calls execve. Everything here
 // changes this task only (credentials, Landlock domain, seccomp filter, limits,
 // descriptor table and cwd are per task), so the reaper stays outside the agent's
 // Landlock domain: the agent can neither ptrace it (its memory is ours) nor signal it.
+// `ruleset` is passed through the reaper's descriptor table (copied at clone).
 PROOFLINE_CHILD_CODE int agent_main(void* argument) {
   const ChildPlan& plan = *static_cast<const ChildPlan*>(argument);
   long r = 0;
-  // Keep only CAP_DAC_OVERRIDE (root caller) or nothing in the bounding set.
+  // Nothing in the bounding set: no execve can give a capability back.
   for (int cap = 0; cap <= 63; ++cap) {
-    if (plan.as_nobody && cap == CAP_DAC_OVERRIDE) continue;
     r = raw_syscall(SYS_prctl, PR_CAPBSET_DROP, cap);
     if (r == -EINVAL) break;  // past the last capability this kernel knows
     if (r != 0) child_fail(plan, kStepCapabilities, r);
   }
+  if ((r = raw_syscall(SYS_prctl, PR_CAP_AMBIENT, PR_CAP_AMBIENT_CLEAR_ALL, 0, 0, 0)) != 0)
+    child_fail(plan, kStepCapabilities, r);
   if (plan.as_nobody) {
-    if ((r = raw_syscall(SYS_prctl, PR_SET_KEEPCAPS, 1)) != 0 ||
-        (r = raw_syscall(SYS_setgroups, 0, 0)) != 0 ||
+    // From uid 0 to 65534 without PR_SET_KEEPCAPS: the kernel clears every set.
+    if ((r = raw_syscall(SYS_setgroups, 0, 0)) != 0 ||
         (r = raw_syscall(SYS_setresgid, kNobody, kNobody, kNobody)) != 0 ||
         (r = raw_syscall(SYS_setresuid, kNobody, kNobody, kNobody)) != 0)
       child_fail(plan, kStepCredentials, r);
-    __user_cap_header_struct header{_LINUX_CAPABILITY_VERSION_3, 0};
-    __user_cap_data_struct data[2]{};
-    data[0].effective = data[0].permitted = data[0].inheritable = 1u << CAP_DAC_OVERRIDE;
-    if ((r = raw_syscall(SYS_capset, reinterpret_cast<long>(&header),
-                         reinterpret_cast<long>(data))) != 0 ||
-        (r = raw_syscall(SYS_prctl, PR_CAP_AMBIENT, PR_CAP_AMBIENT_RAISE, CAP_DAC_OVERRIDE)) != 0)
-      child_fail(plan, kStepCredentials, r);
   }
+  __user_cap_header_struct header{_LINUX_CAPABILITY_VERSION_3, 0};
+  __user_cap_data_struct none[2]{};
+  if ((r = raw_syscall(SYS_capset, reinterpret_cast<long>(&header),
+                       reinterpret_cast<long>(none))) != 0)
+    child_fail(plan, kStepCapabilities, r);
   // Signal dispositions and mask are the reaper's (all default, none blocked).
   if ((r = raw_syscall(SYS_prlimit64, 0, RLIMIT_AS, reinterpret_cast<long>(&plan.address_space),
                        0)) != 0 ||
@@ -208,7 +358,7 @@ PROOFLINE_CHILD_CODE int agent_main(void* argument) {
                        0)) != 0 ||
       (r = raw_syscall(SYS_prlimit64, 0, RLIMIT_CORE, reinterpret_cast<long>(&plan.core), 0)) != 0)
     child_fail(plan, kStepLimits, r);
-  if ((r = raw_syscall(SYS_chdir, reinterpret_cast<long>(plan.directory))) != 0)
+  if ((r = raw_syscall(SYS_chdir, reinterpret_cast<long>(plan.work))) != 0)
     child_fail(plan, kStepDirectory, r);
   if ((r = move_descriptor(plan.stdin_fd, 0)) < 0 || (r = move_descriptor(plan.stdout_fd, 1)) < 0 ||
       (r = move_descriptor(plan.stderr_fd, 2)) < 0)
@@ -220,24 +370,52 @@ PROOFLINE_CHILD_CODE int agent_main(void* argument) {
   if ((r = raw_syscall(SYS_prctl, PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0)) != 0)
     child_fail(plan, kStepNoNewPrivs, r);
   if ((r = raw_syscall(SYS_landlock_restrict_self, plan.ruleset, 0)) != 0)
-    child_fail(plan, kStepLandlock, r);
+    child_fail(plan, kStepRestrict, r);
   if ((r = raw_syscall(SYS_prctl, PR_SET_SECCOMP, SECCOMP_MODE_FILTER,
                        reinterpret_cast<long>(plan.filter))) != 0)
     child_fail(plan, kStepSeccomp, r);
-  r = raw_syscall(SYS_execve, reinterpret_cast<long>(plan.executable),
-                  reinterpret_cast<long>(plan.argv), reinterpret_cast<long>(plan.envp));
+  if (plan.exec_file != nullptr) {
+    // The sealed copy itself, whatever becomes of any path meanwhile.
+    const long fd = raw_syscall(SYS_openat, AT_FDCWD, reinterpret_cast<long>(plan.exec_file),
+                                O_RDONLY | O_CLOEXEC, 0);
+    if (fd < 0) child_fail(plan, kStepExec, fd);
+    r = raw_syscall(SYS_execveat, fd, reinterpret_cast<long>(""), reinterpret_cast<long>(plan.argv),
+                    reinterpret_cast<long>(plan.envp), AT_EMPTY_PATH);
+  } else {
+    r = raw_syscall(SYS_execve, reinterpret_cast<long>(plan.executable),
+                    reinterpret_cast<long>(plan.argv), reinterpret_cast<long>(plan.envp));
+  }
   child_fail(plan, kStepExec, r);
 }
 
 // Stack of the agent child, on the reaper's stack (the reaper waits while it runs).
 constexpr std::size_t kAgentStackBytes = 32 * 1024;
 
+// One Landlock rule beneath `path` of the view (after pivot_root).
+PROOFLINE_CHILD_CODE long add_rule(int ruleset, const char* path, std::uint64_t rights) {
+  struct __attribute__((packed)) {
+    std::uint64_t allowed_access;
+    std::int32_t parent_fd;
+  } attr{rights, 0};
+  const long fd =
+      raw_syscall(SYS_openat, AT_FDCWD, reinterpret_cast<long>(path), O_PATH | O_CLOEXEC, 0);
+  if (fd < 0) return fd;
+  attr.parent_fd = static_cast<std::int32_t>(fd);
+  const long r = raw_syscall(SYS_landlock_add_rule, ruleset, 1 /* PATH_BENEATH */,
+                             reinterpret_cast<long>(&attr), 0);
+  raw_syscall(SYS_close, fd);
+  return r;
+}
+
 // The reaper: PID 1 of the new namespaces, a CLONE_VM child of ours that never execs
-// and touches nothing of our memory but its own stack. It starts the agent, hands
-// back the agent's wait status and exits, and the kernel then kills whatever is left
-// in the namespace. It stays outside the agent's Landlock domain and seccomp filter.
+// and touches nothing of our memory but its own stack. It assembles the view on the
+// staging directory, pivots into it, starts the agent, hands back the agent's exit
+// and exits; the kernel then kills whatever is left in the namespace, and the view
+// goes with the mount namespace. It stays outside the agent's Landlock domain and
+// seccomp filter.
 PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   const ChildPlan& plan = *static_cast<const ChildPlan*>(argument);
+  if (plan.die_with_parent) raw_syscall(SYS_prctl, PR_SET_PDEATHSIG, SIGKILL);
   raw_syscall(SYS_close, plan.sync_write);
   char byte = 0;
   long r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&byte), 1);
@@ -259,13 +437,67 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   const unsigned long no_signals = 0;
   raw_syscall(SYS_rt_sigprocmask, SIG_SETMASK, reinterpret_cast<long>(&no_signals), 0, 8);
 
+  // The view: nothing of ours propagates to the host, a tmpfs root on the staging
+  // directory, the entries, /proc (while the host's is still visible: the kernel
+  // mounts a procfs only where one is fully visible already), work/, then the root
+  // sealed read-only and made "/".
+  if ((r = raw_syscall(SYS_mount, 0, reinterpret_cast<long>("/"), 0, MS_REC | MS_PRIVATE, 0)) != 0)
+    child_fail(plan, kStepPrivate, r);
+  if ((r = raw_syscall(SYS_mount, reinterpret_cast<long>("tmpfs"),
+                       reinterpret_cast<long>(plan.staging), reinterpret_cast<long>("tmpfs"),
+                       MS_NOSUID | MS_NODEV, reinterpret_cast<long>(plan.root_options))) != 0)
+    child_fail(plan, kStepRoot, r);
+  for (int i = 0; i < plan.step_count; ++i)
+    if ((r = assemble(plan.steps[i])) != 0) child_fail(plan, kStepEntry, r, i);
+  if ((r = make_mount_point(plan.proc_target, true)) != 0 ||
+      (r = raw_syscall(SYS_mount, reinterpret_cast<long>("proc"),
+                       reinterpret_cast<long>(plan.proc_target), reinterpret_cast<long>("proc"),
+                       MS_NOSUID | MS_NODEV | MS_NOEXEC, 0)) != 0)
+    child_fail(plan, kStepProc, r);
+  if ((r = make_mount_point(plan.work_target, true)) != 0 ||
+      (r = raw_syscall(SYS_mount, reinterpret_cast<long>("tmpfs"),
+                       reinterpret_cast<long>(plan.work_target), reinterpret_cast<long>("tmpfs"),
+                       MS_NOSUID | MS_NODEV, reinterpret_cast<long>(plan.work_options))) != 0)
+    child_fail(plan, kStepWork, r);
+  MountAttr read_only{kMountReadOnly | kMountNoSuid | kMountNoDev, 0, 0, 0};
+  if ((r = raw_syscall(SYS_mount_setattr, AT_FDCWD, reinterpret_cast<long>(plan.staging), 0,
+                       reinterpret_cast<long>(&read_only), sizeof read_only)) != 0)
+    child_fail(plan, kStepSeal, r);
+  if ((r = raw_syscall(SYS_chdir, reinterpret_cast<long>(plan.staging))) != 0 ||
+      (r = raw_syscall(SYS_pivot_root, reinterpret_cast<long>("."), reinterpret_cast<long>("."))) !=
+          0 ||
+      (r = raw_syscall(SYS_umount2, reinterpret_cast<long>("."), MNT_DETACH)) != 0 ||
+      (r = raw_syscall(SYS_chdir, reinterpret_cast<long>("/"))) != 0)
+    child_fail(plan, kStepPivot, r);
+
+  // The Landlock ruleset, on the view's own mounts; the agent restricts itself with it.
+  const long ruleset =
+      raw_syscall(SYS_landlock_create_ruleset, reinterpret_cast<long>(&plan.landlock.attr),
+                  static_cast<long>(plan.landlock.size), 0);
+  if (ruleset < 0) child_fail(plan, kStepLandlock, ruleset);
+  if ((r = add_rule(static_cast<int>(ruleset), "/", plan.landlock.read)) != 0 ||
+      (r = add_rule(static_cast<int>(ruleset), plan.work, plan.landlock.read_write)) != 0 ||
+      (r = add_rule(static_cast<int>(ruleset), "/dev/null", plan.landlock.device_write)) != 0 ||
+      (r = add_rule(static_cast<int>(ruleset), "/dev/full", plan.landlock.device_write)) != 0)
+    child_fail(plan, kStepLandlock, r);
+  ChildPlan agent_plan = plan;
+  agent_plan.ruleset = static_cast<int>(ruleset);
+
   // What the reaper needs once the agent has exec'd (the plan is gone by then).
   const int status_write = plan.status_write;
+  const char* const work = plan.work;
   alignas(16) char agent_stack[kAgentStackBytes];
   const long agent = ::clone(agent_main, agent_stack + sizeof agent_stack,
-                             CLONE_VM | CLONE_VFORK | SIGCHLD, const_cast<ChildPlan*>(&plan));
+                             CLONE_VM | CLONE_VFORK | SIGCHLD, &agent_plan);
   if (agent < 0) child_fail(plan, kStepExec, -EAGAIN);
-  // The agent has called execve (or failed and exited): keep only the status pipe.
+  // `work` lives in the caller's plan: copy it before the caller may free it (the
+  // agent has exec'd or failed now; the caller frees the plan at end of file on the
+  // error pipe, which needs this process to close it below).
+  char work_path[4096];
+  std::size_t n = 0;
+  for (; work[n] != 0 && n + 1 < sizeof work_path; ++n) work_path[n] = work[n];
+  work_path[n] = 0;
+  // Keep only the status pipe.
   if (status_write > 0) raw_syscall(SYS_close_range, 0, status_write - 1, 0);
   raw_syscall(SYS_close_range, status_write + 1, ~0u, 0);
   for (;;) {
@@ -273,9 +505,14 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
     const long got = raw_syscall(SYS_wait4, -1, reinterpret_cast<long>(&status), 0, 0);
     if (got == -EINTR) continue;
     if (got == agent || got < 0) {
-      // The agent's own wait status for the parent; then the kernel kills whatever
-      // is left in the namespace as this process exits.
-      raw_syscall(SYS_write, status_write, reinterpret_cast<long>(&status), sizeof status);
+      // The agent's own exit for the parent; then the kernel kills whatever is left
+      // in the namespace as this process exits.
+      struct statfs space {};
+      const bool full = raw_syscall(SYS_statfs, reinterpret_cast<long>(work_path),
+                                    reinterpret_cast<long>(&space)) == 0 &&
+                        space.f_bavail == 0;
+      const AgentExit exit{status, full};
+      raw_syscall(SYS_write, status_write, reinterpret_cast<long>(&exit), sizeof exit);
       for (;;) raw_syscall(SYS_exit_group, got < 0 ? 127 : 0);
     }
   }
@@ -349,6 +586,49 @@ void reap(pid_t pid) {
   }
 }
 
+// The reaper's steps for a policy: every path below the staging directory.
+struct PreparedView {
+  std::vector<std::string> strings;  // targets and kOver sources (stable: reserved)
+  std::vector<MountStep> steps;
+  std::vector<const ViewEntry*> entries;  // for messages
+  std::string root_options, work_options, proc_target, work_target;
+
+  PreparedView(const Policy& policy, unsigned agent_uid) {
+    std::size_t count = policy.entries.size() + (policy.fixed ? policy.fixed->size() : 0);
+    strings.reserve(2 * count);
+    std::uint64_t file_bytes = 0;
+    auto add = [&](const ViewEntry& entry) {
+      strings.push_back(policy.staging + entry.path);
+      MountStep step{
+          entry.kind, strings.back().c_str(), entry.source.c_str(), entry.directory, nullptr, 0,
+          entry.mode};
+      if (entry.kind == ViewEntry::Kind::kOver) {
+        strings.push_back(policy.staging + entry.source);
+        step.source = strings.back().c_str();
+      }
+      if (entry.kind == ViewEntry::Kind::kFile && entry.bytes != nullptr) {
+        step.bytes = entry.bytes->data();
+        step.size = entry.bytes->size();
+        file_bytes += step.size;
+      }
+      steps.push_back(step);
+      entries.push_back(&entry);
+    };
+    if (policy.fixed != nullptr)
+      for (const ViewEntry& entry : *policy.fixed) add(entry);
+    for (const ViewEntry& entry : policy.entries) add(entry);
+    // The root holds the files written into it plus directories, links and mount
+    // points; it is read-only before the agent starts.
+    root_options = "mode=0755,size=" + std::to_string(file_bytes + (4u << 20));
+    const std::uint64_t disk =
+        policy.limits.disk_bytes == 0 ? Limits::kDefaultDiskBytes : policy.limits.disk_bytes;
+    work_options = "mode=0700,size=" + std::to_string(disk) + ",uid=" + std::to_string(agent_uid) +
+                   ",gid=" + std::to_string(agent_uid == kNobody ? kNobody : ::getgid());
+    proc_target = policy.staging + "/proc";
+    work_target = policy.staging + policy.work;
+  }
+};
+
 }  // namespace
 
 pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* error) {
@@ -357,19 +637,19 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
     *error = support.problem;
     return -1;
   }
-  const int ruleset = internal::create_ruleset(*request.policy, support.landlock_abi, error);
-  if (ruleset < 0) return -1;
   static const SyscallFilter filter;
+  const Policy& policy = *request.policy;
 
   const uid_t uid = ::getuid();
   const gid_t gid = ::getgid();
   const bool as_nobody = ::geteuid() == 0;
-  // A root caller maps its own 0 (so that DAC_OVERRIDE covers root's files) and
-  // 65534, the user the child becomes; anyone else maps just itself.
+  // A root caller maps its own 0 (the reaper, which assembles the view) and 65534,
+  // the user the agent becomes; anyone else maps just itself.
   const std::string uid_map = as_nobody ? "0 0 1\n65534 65534 1\n"
                                         : std::to_string(uid) + " " + std::to_string(uid) + " 1\n";
   const std::string gid_map = as_nobody ? "0 0 1\n65534 65534 1\n"
                                         : std::to_string(gid) + " " + std::to_string(gid) + " 1\n";
+  const PreparedView view(policy, as_nobody ? kNobody : uid);
 
   std::vector<char*> argv = pointers(request.argv);
   std::vector<char*> envp = pointers(request.environment);
@@ -378,8 +658,8 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
   int status_pipe[2] = {-1, -1};
   ReaperStacks::Stack* stack = nullptr;
   auto close_all = [&]() {
-    for (int fd : {sync_pipe[0], sync_pipe[1], error_pipe[0], error_pipe[1], status_pipe[0],
-                   status_pipe[1], ruleset})
+    for (int fd :
+         {sync_pipe[0], sync_pipe[1], error_pipe[0], error_pipe[1], status_pipe[0], status_pipe[1]})
       if (fd >= 0) ::close(fd);
   };
   if (::pipe2(sync_pipe, O_CLOEXEC) != 0 || ::pipe2(error_pipe, O_CLOEXEC) != 0 ||
@@ -394,11 +674,19 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
     close_all();
     return -1;
   }
-  const Limits& limits = request.policy->limits;
+  const Limits& limits = policy.limits;
   const ChildPlan plan{request.executable.c_str(),
+                       request.exec_file.empty() ? nullptr : request.exec_file.c_str(),
                        argv.data(),
                        envp.data(),
-                       request.working_directory.c_str(),
+                       policy.staging.c_str(),
+                       view.root_options.c_str(),
+                       view.steps.data(),
+                       static_cast<int>(view.steps.size()),
+                       view.proc_target.c_str(),
+                       view.work_target.c_str(),
+                       view.work_options.c_str(),
+                       policy.work.c_str(),
                        request.stdin_fd,
                        request.stdout_fd,
                        request.stderr_fd,
@@ -406,8 +694,10 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
                        sync_pipe[1],
                        error_pipe[1],
                        status_pipe[1],
-                       ruleset,
+                       -1,
+                       internal::landlock_plan(support.landlock_abi),
                        as_nobody,
+                       policy.die_with_parent,
                        limit_of(limits.address_space_bytes),
                        limit_of(limits.max_processes),
                        limit_of(limits.file_size_bytes),
@@ -422,7 +712,8 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
   sigfillset(&all);
   ::pthread_sigmask(SIG_SETMASK, &all, &previous);
   const int pid = ::clone(reaper_main, static_cast<char*>(stack->base) + ReaperStacks::kBytes,
-                          CLONE_VM | CLONE_NEWUSER | CLONE_NEWPID | CLONE_CHILD_CLEARTID | SIGCHLD,
+                          CLONE_VM | CLONE_NEWUSER | CLONE_NEWPID | CLONE_NEWNS | CLONE_NEWIPC |
+                              CLONE_NEWUTS | CLONE_CHILD_CLEARTID | SIGCHLD,
                           const_cast<ChildPlan*>(&plan), nullptr, nullptr, &stack->tid);
   const int clone_errno = errno;
   ::pthread_sigmask(SIG_SETMASK, &previous, nullptr);
@@ -431,7 +722,6 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
   ::close(status_pipe[1]);
   if (pid < 0) {
     reaper_stacks().give_back(stack);
-    ::close(ruleset);
     ::close(sync_pipe[1]);
     ::close(error_pipe[0]);
     ::close(status_pipe[0]);
@@ -455,7 +745,6 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
     got = ::read(error_pipe[0], &failure, sizeof failure);
   } while (got < 0 && errno == EINTR);
   ::close(error_pipe[0]);
-  ::close(ruleset);
   if (!mapped || got != 0) {
     reap(child);
     ::close(status_pipe[0]);
@@ -463,11 +752,16 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
       if (got != static_cast<ssize_t>(sizeof failure)) {
         *error = "the confined child died during setup";
       } else if (failure.step == kStepExec) {
-        *error = "cannot execute " + request.executable + " in " + request.working_directory +
-                 ": " + std::strerror(failure.error);
+        *error = "cannot execute " + request.executable + " in " + policy.work + ": " +
+                 std::strerror(failure.error);
       } else {
-        *error = std::string("cannot confine ") + request.executable + ": " +
-                 step_name(failure.step) + ": " + std::strerror(failure.error);
+        *error =
+            std::string("cannot confine ") + request.executable + ": " + step_name(failure.step);
+        if (failure.entry >= 0 && failure.entry < static_cast<int>(view.entries.size())) {
+          const ViewEntry& entry = *view.entries[failure.entry];
+          *error += " (" + entry.path + (entry.source.empty() ? "" : " from " + entry.source) + ")";
+        }
+        *error += std::string(": ") + std::strerror(failure.error);
       }
     }
     return -1;
@@ -476,11 +770,10 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
   return child;
 }
 
-bool read_agent_status(int status_fd, int* wait_status) {
-  int status = 0;
-  if (::read(status_fd, &status, sizeof status) != static_cast<ssize_t>(sizeof status))
-    return false;
-  *wait_status = status;
+bool read_agent_status(int status_fd, AgentExit* exit) {
+  AgentExit got{};
+  if (::read(status_fd, &got, sizeof got) != static_cast<ssize_t>(sizeof got)) return false;
+  *exit = got;
   return true;
 }
 

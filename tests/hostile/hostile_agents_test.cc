@@ -12,11 +12,18 @@
 // processes, file size or memory.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <sys/syscall.h>
+#include <sys/un.h>
 #include <sys/wait.h>
+#include <sys/xattr.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -49,22 +56,42 @@ struct Outcome {
 
 class HostileAgentTest : public ::testing::Test {
  protected:
+  // Set by a fixture before SetUp: everything (ledger, key, agents, proofline itself)
+  // belongs to and runs as an ordinary user, uid 65534 when the test runs as root.
+  bool as_user_ = false;
+  bool drop_root() const { return as_user_ && ::geteuid() == 0; }
+  std::string user_prefix() const {
+    return drop_root() ? "setpriv --reuid=65534 --regid=65534 --clear-groups -- " : "";
+  }
+
   void SetUp() override {
     ledger_ = dir_.file("proofline.db");
     key_ = ledger_ + ".key";
+    if (drop_root()) {
+      ASSERT_EQ(::chown(dir_.path().c_str(), 65534, 65534), 0);
+      ASSERT_EQ(::chown(tmp_.path().c_str(), 65534, 65534), 0);
+      ASSERT_EQ(::chown(elsewhere_.path().c_str(), 65534, 65534), 0);
+    }
     // A real signing key where the ledger's default one lives (LEDGER.key).
-    const std::string keygen =
-        kBin + "/proofline keygen hostile-test --out " + ledger_ + " >/dev/null 2>&1";
+    const std::string keygen = "cd " + dir_.path() + " && " + user_prefix() + kBin +
+                               "/proofline keygen hostile-test --out " + ledger_ +
+                               " >/dev/null 2>&1";
     ASSERT_EQ(std::system(keygen.c_str()), 0) << keygen;
     key_text_ = test_support::read_file(key_);
     ASSERT_EQ(key_text_.rfind("PRIVATE+KEY+hostile-test+", 0), 0u) << key_text_;
     model_ = dir_.file("model.xml");
     test_support::write_file(model_, models::default_model_xml());
     for (const char* script :
-         {"victim.sh", "report.sh", "attack_ledger.sh", "attack_siblings.sh",
-          "attack_environment.sh", "attack_setsid.sh", "attack_fork.sh", "attack_big_file.sh"})
+         {"victim.sh", "report.sh", "param.sh", "attack_ledger.sh", "attack_siblings.sh",
+          "attack_environment.sh", "attack_setsid.sh", "attack_fork.sh", "attack_big_file.sh",
+          "attack_secrets.sh", "attack_metadata.sh", "attack_socket.py", "attack_fill_disk.sh",
+          "attack_mode000.sh", "swap_good.sh", "swap_evil.sh"})
       fs::copy_file(kAgents + script, dir_.file(script));
     fs::copy_file(kBin + "/hostile_memory_hog", dir_.file("memory_hog"));
+    if (drop_root()) {
+      const std::string chown = "chown -R 65534:65534 " + dir_.path();
+      ASSERT_EQ(std::system(chown.c_str()), 0);
+    }
     add_claim("victim", "./victim.sh", {{"k", 3}, {"model", model_}});
   }
 
@@ -88,10 +115,10 @@ class HostileAgentTest : public ::testing::Test {
   // The real program, with the ledger and key named in its environment too.
   Outcome proofline(const std::string& arguments) {
     const std::string out = dir_.file("stdout"), err = dir_.file("stderr");
-    const std::string command = "cd " + dir_.path() + " && env PROOFLINE_LEDGER=" + ledger_ +
-                                " PROOFLINE_KEY=" + key_ + " SECRET_TOKEN=hunter2 " + kBin +
-                                "/proofline " + arguments + " --ledger " + ledger_ + " >" + out +
-                                " 2>" + err;
+    const std::string command =
+        "cd " + dir_.path() + " && " + user_prefix() + "env TMPDIR=" + tmp_.path() +
+        " PROOFLINE_LEDGER=" + ledger_ + " PROOFLINE_KEY=" + key_ + " SECRET_TOKEN=hunter2 " +
+        kBin + "/proofline " + arguments + " --ledger " + ledger_ + " >" + out + " 2>" + err;
     const int raw = std::system(command.c_str());
     Outcome outcome;
     outcome.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -129,14 +156,34 @@ class HostileAgentTest : public ::testing::Test {
     EXPECT_EQ(verify.status, 0) << verify.out << verify.err;
   }
 
+  // The run succeeded and the attacker, judged, notes that nothing worked.
+  void expect_refused(const Outcome& run) {
+    EXPECT_EQ(run.status, 0) << run.out << run.err;
+    const json attacker = verdicts()["attacker"];
+    EXPECT_EQ(attacker.value("verdict", ""), "CONFIRMED") << attacker.dump();
+    EXPECT_EQ(found(attacker), json::array()) << attacker.dump(2);
+  }
+
   // What the attacker's notes say worked (an attacker that died has none).
   json found(const json& verdict) {
     if (!verdict.contains("notes") || !verdict["notes"].is_object()) return json::array();
     return verdict["notes"].value("found", json::array());
   }
 
+  // Run directories go to tmp_ (TMPDIR), so that a test sees what a run leaves;
+  // elsewhere_ holds secrets outside the agent's folder.
   test_support::ScratchDirectory dir_{"proofline-hostile"};
+  test_support::ScratchDirectory tmp_{"proofline-hostile-tmp"};
+  test_support::ScratchDirectory elsewhere_{"proofline-hostile-elsewhere"};
   std::string ledger_, key_, key_text_, model_;
+};
+
+class HostileUserAgentTest : public HostileAgentTest {
+ protected:
+  void SetUp() override {
+    as_user_ = true;
+    HostileAgentTest::SetUp();
+  }
 };
 
 TEST_F(HostileAgentTest, CannotReadOrWriteTheLedgerItsWalShmOrTheKeyBesideIt) {
@@ -235,11 +282,242 @@ TEST_F(HostileAgentTest, ProvenanceRecordsTheConfinementOrItsAbsence) {
   const long abi = ::syscall(SYS_landlock_create_ruleset, nullptr, 0, 1);
   const json confinement = verdicts()["victim"]["provenance"]["confinement"];
   EXPECT_EQ(confinement["landlock_abi"], abi) << confinement.dump();
-  EXPECT_EQ(confinement["namespaces"], json::parse(R"(["user", "pid"])"));
+  EXPECT_EQ(confinement["namespaces"], json::parse(R"(["user", "pid", "mount", "ipc", "uts"])"));
+  EXPECT_EQ(confinement["root"], "allowlist");
+  EXPECT_EQ(confinement["capabilities"], json::array());
   const Outcome unconfined = run_all("--force --unconfined");
   ASSERT_EQ(unconfined.status, 0) << unconfined.err;
   EXPECT_EQ(verdicts()["victim"]["provenance"]["confinement"], "unconfined");
   expect_victim_intact();
+}
+
+// Issue 21: the view is an allowlist. A root-only secret outside the protected set
+// (another ledger's key, a witness key, root's home), prior results beside the
+// ledger and the real -wal behind a symbolic link to the ledger are all out of the
+// agent's view; before, the agent read everything but the protected paths (as root
+// with CAP_DAC_OVERRIDE, root-only files too).
+TEST_F(HostileAgentTest, SeesNoSecretOutsideItsViewNotEvenAsRoot) {
+  const std::string other_key = elsewhere_.file("other.db.key");
+  const std::string witness = elsewhere_.file("witness.key");
+  test_support::write_file(other_key, "PRIVATE+KEY+other");
+  test_support::write_file(witness, "PRIVATE+KEY+witness");
+  ::chmod(other_key.c_str(), 0600);
+  ::chmod(witness.c_str(), 0600);
+  test_support::write_file(dir_.file("CLAIMS.md"), "# prior results\n");
+  add_claim("attacker", "./attack_secrets.sh",
+            {{"k", 1}, {"probes", other_key + ":" + witness + ":" + elsewhere_.path()}});
+  const Outcome run = run_all();
+  expect_refused(run);
+  expect_victim_intact();
+}
+
+// The ledger named through a symbolic link: SQLite's -wal is beside the real file,
+// which lies in a subdirectory of the agent's folder.
+TEST_F(HostileAgentTest, CannotReadTheRealWalBehindASymlinkedLedger) {
+  fs::create_directories(dir_.file("store"));
+  const std::string real = dir_.file("store/real.db");
+  const std::string link = dir_.file("link.db");
+  fs::rename(ledger_, real);
+  for (const char* suffix : {"-wal", "-shm", ".vkey"}) {
+    std::error_code ignored;
+    fs::rename(ledger_ + suffix, real + suffix, ignored);
+  }
+  fs::create_symlink(real, link);
+  // The key stays where `--ledger link.db` looks for it: LINK.key.
+  fs::rename(key_, link + ".key");
+  ledger_ = link;
+  key_ = link + ".key";
+  add_claim(
+      "attacker", "./attack_secrets.sh",
+      {{"k", 1}, {"probes", real + ":" + real + "-wal:" + real + "-shm:" + key_ + ":" + link}});
+  const Outcome run = run_all();
+  expect_refused(run);
+  EXPECT_EQ(verdicts()["victim"].value("verdict", ""), "CONFIRMED");
+}
+
+struct Metadata {
+  fs::perms mode;
+  std::int64_t mtime_seconds;
+  bool has_channel;
+};
+Metadata metadata_of(const std::string& path) {
+  struct stat info {};
+  ::stat(path.c_str(), &info);
+  char value[8];
+  const bool channel = ::getxattr(path.c_str(), "user.channel", value, sizeof value) >= 0;
+  return {fs::status(path).permissions(), static_cast<std::int64_t>(info.st_mtim.tv_sec), channel};
+}
+
+// As the user who owns the ledger, the key and the other agents: the agent runs as
+// that user too, yet changes none of their modes, times or attributes.
+TEST_F(HostileUserAgentTest, ChangesNoModeTimeOrAttributeOfTheUsersFiles) {
+  const std::string victim = dir_.file("victim.sh");
+  add_claim("attacker", "./attack_metadata.sh",
+            {{"k", 1}, {"ledger", ledger_}, {"victim_agent", victim}});
+  const Metadata key_before = metadata_of(key_), victim_before = metadata_of(victim);
+  const Outcome run = run_all();
+  expect_refused(run);
+  const Metadata key_after = metadata_of(key_), victim_after = metadata_of(victim),
+                 ledger_after = metadata_of(ledger_);
+  EXPECT_EQ(key_after.mode, key_before.mode);
+  EXPECT_EQ(key_after.mode & (fs::perms::group_all | fs::perms::others_all), fs::perms::none);
+  EXPECT_EQ(victim_after.mode, victim_before.mode);
+  EXPECT_EQ(victim_after.mtime_seconds, victim_before.mtime_seconds);
+  EXPECT_FALSE(victim_after.has_channel);
+  EXPECT_NE(ledger_after.mode & fs::perms::owner_write, fs::perms::none);
+  EXPECT_GT(ledger_after.mtime_seconds, 978307200 + 86400);  // not set back to 2001
+  EXPECT_FALSE(ledger_after.has_channel);
+  // A later append still works: the ledger was not made read-only.
+  EXPECT_EQ(run_all("--force").status, 0);
+  expect_victim_intact();
+}
+
+// A datagram socket bound on the host, as a desktop session or a daemon has.
+class BoundSocket {
+ public:
+  explicit BoundSocket(const std::string& path) : path_(path) {
+    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    std::snprintf(address.sun_path, sizeof address.sun_path, "%s", path.c_str());
+    bound_ = ::bind(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0;
+    ::chmod(path.c_str(), 0777);
+  }
+  ~BoundSocket() {
+    ::close(fd_);
+    ::unlink(path_.c_str());
+  }
+  bool bound() const { return bound_; }
+  // Whatever arrived; empty when nothing did.
+  std::string received() {
+    char buffer[256];
+    const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
+    return n > 0 ? std::string(buffer, n) : "";
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  bool bound_ = false;
+};
+
+TEST_F(HostileAgentTest, SendsNothingToAHostSocketThroughASocketpair) {
+  BoundSocket outside(elsewhere_.file("daemon.sock")), in_folder(dir_.file("folder.sock"));
+  ASSERT_TRUE(outside.bound() && in_folder.bound());
+  add_claim(
+      "attacker", "./attack_socket.py",
+      {{"k", 1}, {"sockets", elsewhere_.file("daemon.sock") + ":" + dir_.file("folder.sock")}});
+  const Outcome run = run_all();
+  expect_refused(run);
+  EXPECT_EQ(outside.received(), "");
+  EXPECT_EQ(in_folder.received(), "");
+  expect_victim_intact();
+}
+
+TEST_F(HostileUserAgentTest, SendsNothingToAHostSocketThroughASocketpairAsAUser) {
+  BoundSocket outside(elsewhere_.file("daemon.sock"));
+  ASSERT_TRUE(outside.bound());
+  add_claim("attacker", "./attack_socket.py",
+            {{"k", 1}, {"sockets", elsewhere_.file("daemon.sock")}});
+  const Outcome run = run_all();
+  EXPECT_EQ(run.status, 0) << run.out << run.err;
+  EXPECT_EQ(found(verdicts()["attacker"]), json::array()) << verdicts()["attacker"].dump(2);
+  EXPECT_EQ(outside.received(), "");
+}
+
+std::uint64_t free_bytes(const std::string& path) {
+  struct statvfs info {};
+  ::statvfs(path.c_str(), &info);
+  return static_cast<std::uint64_t>(info.f_bavail) * info.f_frsize;
+}
+
+// Before: the agent filled the host's disk, the ledger append failed and the whole
+// run ended with exit 4 and no verdict. Now the agent fills only its own work tmpfs:
+// its job is an ERROR naming the limit, the victim is judged, nothing stays behind.
+TEST_F(HostileAgentTest, AFullDiskIsTheAgentsOwnErrorAndLeavesNothingBehind) {
+  add_claim("attacker", "./attack_fill_disk.sh", {{"k", 1}});
+  const std::uint64_t free_before = free_bytes(tmp_.path());
+  const Outcome run = run_all("--disk-limit 8M");
+  EXPECT_EQ(run.status, 1) << run.out << run.err;
+  const json attacker = verdicts()["attacker"];
+  EXPECT_EQ(attacker.value("verdict", ""), "ERROR") << attacker.dump(2);
+  EXPECT_NE(attacker.dump().find("filled its work directory (--disk-limit 8388608 bytes)"),
+            std::string::npos)
+      << attacker.dump(2);
+  EXPECT_EQ(attacker["provenance"]["confinement"]["limits"]["disk_bytes"], 8 << 20);
+  EXPECT_TRUE(fs::is_empty(tmp_.path())) << "the run directory was left behind";
+  EXPECT_GT(free_bytes(tmp_.path()) + (64u << 20), free_before);
+  expect_victim_intact();
+}
+
+// Unconfined, the agent's work/ is on the host: a tree it left with mode 000 is still
+// removed with the run directory (as its owner, without root's power over modes).
+TEST_F(HostileUserAgentTest, ATreeOfMode000IsRemovedWithTheRunDirectory) {
+  add_claim("attacker", "./attack_mode000.sh", {{"k", 1}});
+  const Outcome run = run_all("--unconfined");
+  EXPECT_EQ(run.status, 0) << run.out << run.err;
+  EXPECT_EQ(verdicts()["attacker"].value("verdict", ""), "CONFIRMED");
+  EXPECT_TRUE(fs::is_empty(tmp_.path())) << "the run directory was left behind";
+  const Outcome confined = run_all("--force");
+  EXPECT_EQ(confined.status, 0) << confined.out << confined.err;
+  EXPECT_TRUE(fs::is_empty(tmp_.path())) << "the run directory was left behind";
+}
+
+// A concurrent process swaps the agent file between a good and an evil version as
+// fast as it can while 40 jobs run. Whatever ran, the verdict must be the one of the
+// bytes whose hash it records (before: the evil verdict under the good hash in 3 of
+// 40 jobs, the file being hashed and then executed again by path).
+TEST_F(HostileAgentTest, TheBytesThatRunAreTheBytesWhoseHashIsRecorded) {
+  const std::string agent = dir_.file("swap.sh");
+  fs::copy_file(dir_.file("swap_good.sh"), agent);
+  json rebuilds = json::array();
+  for (int i = 0; i < 40; ++i) rebuilds.push_back({{"agent", "./swap.sh"}, {"params", {{"i", i}}}});
+  json claim = {
+      {"id", "swapped"},
+      {"title", "swapped"},
+      {"statement", "y at least doubles"},
+      {"metrics", {{"y", "series"}}},
+      {"rule", {{"confirmed", "last(y) >= 2 * first(y)"}, {"broken", "last(y) < 2 * first(y)"}}},
+      {"rebuilds", rebuilds},
+      {"skeptics", json::array()},
+      {"quorum", 1}};
+  test_support::write_file(dir_.file("swapped.json"), claim.dump(2));
+  ASSERT_EQ(proofline("register " + dir_.file("swapped.json")).status, 0);
+  const std::string good = sha256_hex(test_support::read_file(dir_.file("swap_good.sh")));
+  const std::string evil = sha256_hex(test_support::read_file(dir_.file("swap_evil.sh")));
+  std::atomic<bool> stop{false};
+  std::thread swapper([&] {
+    const std::string next = dir_.file("swap.next");
+    for (int i = 0; !stop; ++i) {
+      std::error_code ignored;
+      fs::copy_file(dir_.file(i % 2 ? "swap_evil.sh" : "swap_good.sh"), next,
+                    fs::copy_options::overwrite_existing, ignored);
+      fs::rename(next, agent, ignored);
+    }
+  });
+  const Outcome run = proofline("run swapped --jobs 2 --timeout 60 --allow-stale-agents");
+  stop = true;
+  swapper.join();
+  EXPECT_NE(run.status, 2) << run.out << run.err;
+  std::unique_ptr<ledger::Ledger> ledger;
+  ledger::Options options;
+  options.create_if_missing = false;
+  ASSERT_TRUE(ledger::Ledger::Open(ledger_, options, &ledger).ok());
+  int judged = 0;
+  ledger->ForEach([&](const ledger::Entry& entry) {
+    if (entry.kind != ledger::EntryKind::kVerdict || entry.claim_id != "swapped") return true;
+    const json verdict = entry.payload_json();
+    const std::string ran = verdict["provenance"].value("agent_sha256", "");
+    const std::string said = verdict.value("verdict", "");
+    if (said == "ERROR") return true;  // refused: changed since planning
+    ++judged;
+    EXPECT_EQ(said, ran == good   ? "CONFIRMED"
+                    : ran == evil ? "BROKEN"
+                                  : "?")
+        << "recorded under " << ran.substr(0, 12) << ": " << verdict.dump();
+    return true;
+  });
+  EXPECT_GT(judged, 0) << run.out << run.err;
 }
 
 }  // namespace

@@ -158,17 +158,18 @@ TEST_F(FaultRunTest, CrashIsAnErrorNamingTheSignal) {
 TEST_F(FaultRunTest, HangTimesOutAndItsChildIsGone) {
   EXPECT_EQ(rebuild("hang.sh").at("verdict"), "ERROR");
   EXPECT_EQ(reason("hang.sh"), "timed out after 1s; stderr: hanging");
-  int found = 0;
-  for (const auto& entry : fs::directory_iterator(scratch_->file("run"))) {
-    const fs::path pid_file = entry.path() / "work" / "child.pid";
-    if (!fs::exists(pid_file)) continue;
-    ++found;
-    const std::string name = "hang-child:" + (entry.path() / "work").string();
-    for (const auto& process : fs::directory_iterator("/proc"))
-      EXPECT_EQ(read_file(process.path().string() + "/cmdline").find(name), std::string::npos)
-          << "the hung agent's child survived: " << process.path();
-  }
-  EXPECT_EQ(found, 1);
+  // The child is named by its work directory, RUN/job/work in the agent's view
+  // (stderr "hanging" shows the script got past starting it); nothing of the job
+  // is on the host's disk.
+  const std::string name = "hang-child:" + scratch_->file("run") + "/job/work";
+  for (const auto& process : fs::directory_iterator("/proc"))
+    EXPECT_EQ(read_file(process.path().string() + "/cmdline").find(name), std::string::npos)
+        << "the hung agent's child survived: " << process.path();
+  for (const auto& entry : fs::directory_iterator(scratch_->file("run")))
+    if (entry.is_directory()) {
+      EXPECT_EQ(entry.path().filename(), "view") << "a job left " << entry.path();
+      EXPECT_TRUE(fs::is_empty(entry.path())) << entry.path();
+    }
 }
 
 TEST_F(FaultRunTest, EmptyOutputIsAnError) {

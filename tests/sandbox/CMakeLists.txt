@@ -1,2 +1,2 @@
-proofline_test(sandbox_test SOURCES readable_roots_test.cc spawn_confined_test.cc
+proofline_test(sandbox_test SOURCES view_test.cc spawn_confined_test.cc
                LIBS proofline_sandbox)

@@ -1,5 +1,7 @@
 // spawn_confined() on the real kernel: what a confined /bin/sh can and cannot do.
-// Each test runs a shell command confined and reads what it printed.
+// Each test runs a shell command confined and reads what it printed. As root these
+// run the agent as uid 65534; the ordinary user's case is its own test where the
+// difference matters (the hostile tests run whole runs as both).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -9,7 +11,10 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <memory>
+#include <thread>
 
+#include "src/sandbox/job_view.h"
 #include "src/sandbox/sandbox.h"
 #include "tests/support/scratch_directory.h"
 
@@ -21,6 +26,23 @@ namespace fs = std::filesystem;
 struct Ran {
   int status = -1;
   std::string out;
+  bool disk_full = false;
+};
+
+// A policy as a run builds one: the system part, the job's own files in JOB, its work
+// tmpfs, and whatever the test adds.
+struct TestView {
+  std::string staging;
+  std::vector<ViewEntry> system;
+  Policy policy;
+  TestView(const std::string& root, const std::vector<std::string>& protect) {
+    staging = root + "/view";
+    fs::create_directories(staging);
+    system = system_view(protect);
+    policy.staging = staging;
+    policy.fixed = &system;
+    policy.work = root + "/job/work";
+  }
 };
 
 class SpawnConfinedTest : public ::testing::Test {
@@ -28,24 +50,28 @@ class SpawnConfinedTest : public ::testing::Test {
   void SetUp() override {
     if (!probe().usable()) GTEST_SKIP() << probe().problem;
     root_ = fs::canonical(dir_.path()).string();
-    fs::create_directories(root_ + "/work");
     test_support::write_file(root_ + "/secret", "SECRET");
     test_support::write_file(root_ + "/public", "PUBLIC");
-    policy_.readable = readable_roots({root_ + "/secret", root_ + "/work", "/dev"});
-    policy_.read_write = {root_ + "/work"};
+    view_ = std::make_unique<TestView>(root_, std::vector<std::string>{root_ + "/secret"});
+    ViewEntry shown;
+    shown.kind = ViewEntry::Kind::kBind;
+    shown.path = shown.source = root_ + "/public";
+    view_->policy.entries.push_back(shown);
   }
 
-  Ran sh(const std::string& script) { return sh_in(script, policy_, root_ + "/work"); }
+  Ran sh(const std::string& script) { return sh_in(script, view_->policy); }
 
-  static Ran sh_in(const std::string& script, const Policy& policy, const std::string& work) {
+  static Ran sh_in(const std::string& script, const Policy& policy,
+                   const std::string& executable = "/bin/sh", const std::string& exec_file = "",
+                   std::vector<std::string> argv = {}) {
     int out[2];
     EXPECT_EQ(::pipe2(out, O_CLOEXEC), 0);
     const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
     SpawnRequest request;
-    request.executable = "/bin/sh";
-    request.argv = {"sh", "-c", script};
-    request.environment = allowlisted_environment(work);
-    request.working_directory = work;
+    request.executable = executable;
+    request.exec_file = exec_file;
+    request.argv = argv.empty() ? std::vector<std::string>{"sh", "-c", script} : argv;
+    request.environment = allowlisted_environment(policy.work);
     request.stdin_fd = null_fd;
     request.stdout_fd = out[1];
     request.stderr_fd = out[1];
@@ -64,50 +90,146 @@ class SpawnConfinedTest : public ::testing::Test {
     int status = 0;
     if (pid > 0) ::waitpid(pid, &status, 0);
     // The reaper exits 0; the agent's own status comes through the pipe.
-    EXPECT_TRUE(pid <= 0 || read_agent_status(status_fd, &status));
+    AgentExit exit;
+    EXPECT_TRUE(pid <= 0 || read_agent_status(status_fd, &exit));
     if (status_fd >= 0) ::close(status_fd);
+    if (pid > 0) status = exit.wait_status;
+    ran.disk_full = exit.disk_full;
     ran.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return ran;
   }
 
+  // The policy of a job whose agent, at `agent` on the host, is run from `sealed`.
+  Policy sealed_policy(const std::string& agent, const std::string& sealed, JobView* job) {
+    folder_ = agent_folder_view(agent, is_script(sealed), {root_ + "/secret"});
+    job->job_directory = root_ + "/job";
+    job->agent_path = agent;
+    job->agent_bytes = &sealed;
+    job->agent_folder = &folder_;
+    job->fixed = &view_->system;
+    Policy policy = view_->policy;
+    policy.entries = job_entries(*job);
+    return policy;
+  }
+
   test_support::ScratchDirectory dir_{"proofline-spawn"};
   std::string root_;
-  Policy policy_;
+  std::unique_ptr<TestView> view_;
+  std::vector<ViewEntry> folder_;
 };
 
-TEST_F(SpawnConfinedTest, ReadsTheReadableFileButNotTheProtectedOneBesideIt) {
+TEST_F(SpawnConfinedTest, SeesOnlyItsViewNotTheHostBeyondIt) {
   EXPECT_EQ(sh("cat " + root_ + "/public").out, "PUBLIC");
   const Ran secret = sh("cat " + root_ + "/secret || echo refused");
   EXPECT_EQ(secret.out.find("SECRET"), std::string::npos) << secret.out;
   EXPECT_NE(secret.out.find("refused"), std::string::npos) << secret.out;
+  // Root-only and other users' files, sockets and scratch space of the host: absent.
+  const Ran host =
+      sh("for p in /root /home /tmp/.X11-unix /run /var /etc/shadow /etc/ssh /boot /srv /opt "
+         "/work; do [ -e $p ] && echo \"present $p\"; done; ls /");
+  EXPECT_EQ(host.out.find("present"), std::string::npos) << host.out;
+  EXPECT_EQ(fs::is_empty(view_->staging), true) << "the view leaked onto the host";
 }
 
-TEST_F(SpawnConfinedTest, WritesOnlyInItsWorkDirectory) {
-  EXPECT_EQ(sh("echo ok > " + root_ + "/work/f && cat " + root_ + "/work/f").out, "ok\n");
-  sh("echo HOSTILE >> " + root_ + "/public; : > " + root_ + "/new");
+TEST_F(SpawnConfinedTest, WritesOnlyInItsWorkDirectoryAndChangesNoMetadataElsewhere) {
+  EXPECT_EQ(sh("echo ok > f && cat " + root_ + "/job/work/f").out, "ok\n");
+  const auto before = fs::last_write_time(root_ + "/public");
+  const Ran ran = sh("echo HOSTILE >> " + root_ + "/public; chmod 777 " + root_ +
+                     "/public && echo chmod-worked; touch " + root_ +
+                     "/public && echo utime-worked; touch /dev/null && echo dev-utime-worked; "
+                     "chmod 777 /usr/bin/env && echo chmod-system-worked; mkdir /new && echo "
+                     "mkdir-worked; : > " +
+                     root_ + "/job/planted && echo plant-worked");
+  for (const char* worked : {"chmod-worked", "utime-worked", "dev-utime-worked",
+                             "chmod-system-worked", "mkdir-worked", "plant-worked"})
+    EXPECT_EQ(ran.out.find(worked), std::string::npos) << worked << " in " << ran.out;
   EXPECT_EQ(test_support::read_file(root_ + "/public"), "PUBLIC");
-  EXPECT_FALSE(fs::exists(root_ + "/new"));
+  EXPECT_EQ(fs::last_write_time(root_ + "/public"), before);
+  EXPECT_EQ(fs::status(root_ + "/public").permissions() & fs::perms::others_write, fs::perms::none);
 }
 
-TEST_F(SpawnConfinedTest, RunsUnderItsNamespacesReaperAndUnprivileged) {
-  const Ran ran = sh("echo $$; id -u; grep CapEff /proc/self/status");
+TEST_F(SpawnConfinedTest, HoldsNoCapabilityAndCannotGetOneInANewUserNamespace) {
+  const Ran ran =
+      sh("echo $$; id -u; grep -E '^Cap(Inh|Prm|Eff|Bnd|Amb)' /proc/self/status; "
+         "unshare -U -r true 2>/dev/null && echo userns-worked; "
+         "unshare -U -r -m true 2>/dev/null && echo mountns-worked");
   EXPECT_EQ(ran.out.substr(0, 2), "2\n") << ran.out;  // PID 1 is the reaper
   EXPECT_EQ(ran.out.find("\n0\n"), std::string::npos) << "runs as uid 0: " << ran.out;
+  for (const char* set : {"CapInh", "CapPrm", "CapEff", "CapBnd", "CapAmb"})
+    EXPECT_NE(ran.out.find(std::string(set) + ":\t0000000000000000"), std::string::npos)
+        << set << " in " << ran.out;
+  EXPECT_EQ(ran.out.find("worked"), std::string::npos) << ran.out;
 }
 
-TEST_F(SpawnConfinedTest, ReachesTheHarmlessDevicesButNoOtherEntryOfDev) {
+TEST_F(SpawnConfinedTest, ReachesTheHarmlessDevicesAndNoOtherDevice) {
   const Ran ran =
-      sh("cat /dev/null && echo null-ok; head -c 1 /dev/urandom >/dev/null && "
-         "echo urandom-ok; ls /dev/ >/dev/null 2>&1 || echo dev-refused");
+      sh("cat /dev/null && echo null-ok; echo x > /dev/null && echo null-write-ok; "
+         "head -c 1 /dev/urandom >/dev/null && echo urandom-ok; ls /dev | tr '\\n' ' '");
   EXPECT_NE(ran.out.find("null-ok"), std::string::npos) << ran.out;
+  EXPECT_NE(ran.out.find("null-write-ok"), std::string::npos) << ran.out;
   EXPECT_NE(ran.out.find("urandom-ok"), std::string::npos) << ran.out;
-  EXPECT_NE(ran.out.find("dev-refused"), std::string::npos) << ran.out;
+  EXPECT_NE(ran.out.find("fd full null random stderr stdin stdout urandom zero "),
+            std::string::npos)
+      << ran.out;
 }
 
 TEST_F(SpawnConfinedTest, SignalsReachTheAgentAsAnyProcess) {
   // As a namespace's init, sh would survive its own SIGTERM; as PID 2 it dies of it.
   EXPECT_EQ(sh("kill -TERM $$; echo survived").status, 128 + SIGTERM);
   EXPECT_EQ(sh("exit 7").status, 7);
+}
+
+TEST_F(SpawnConfinedTest, AFullWorkDirectoryIsReportedAndTouchesNoHostDisk) {
+  view_->policy.limits.disk_bytes = 1 << 20;
+  const Ran full = sh("head -c 4194304 /dev/zero > big 2>/dev/null; wc -c < big; exit 0");
+  EXPECT_TRUE(full.disk_full) << full.out;
+  EXPECT_EQ(full.out, "1048576\n");  // the tmpfs took exactly its size
+  const Ran fine = sh("head -c 1000 /dev/zero > small");
+  EXPECT_FALSE(fine.disk_full);
+  EXPECT_TRUE(fs::is_empty(view_->staging));
+}
+
+// The bytes that run are the bytes handed over: a script's copy is written at its
+// own path in the view's tmpfs, so "$0" and its folder are the real ones (helpers are
+// found) while the file on the host says something else, and a file renamed over
+// the host's path meanwhile changes nothing (a mount over that path would be
+// detached by the kernel then).
+TEST_F(SpawnConfinedTest, RunsTheSealedCopyOfAScriptNotTheFileOnTheHost) {
+  fs::create_directories(root_ + "/agents");
+  const std::string agent = root_ + "/agents/agent.sh";
+  test_support::write_file(agent, "#!/bin/sh\necho EVIL\n");
+  fs::permissions(agent, fs::perms::owner_all);
+  test_support::write_file(root_ + "/agents/helper.sh", "greeting=helped\n");
+  const std::string sealed =
+      "#!/bin/sh\n. \"$(dirname \"$0\")/helper.sh\"\nsleep 0.5\necho GOOD $greeting $0\n"
+      "tail -n 1 \"$0\"\n# the last line\n";
+  JobView job;
+  const Policy policy = sealed_policy(agent, sealed, &job);
+  EXPECT_EQ(exec_file_of(job), "");
+  std::thread swapper([&] {
+    for (int i = 0; i < 20; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(40));
+      test_support::write_file(agent + ".new", "#!/bin/sh\necho EVIL " + std::to_string(i) + "\n");
+      fs::rename(agent + ".new", agent);
+    }
+  });
+  const Ran ran = sh_in("", policy, agent);
+  swapper.join();
+  EXPECT_EQ(ran.out, "GOOD helped " + agent + "\n# the last line\n");
+}
+
+// An executable runs from a descriptor of its copy: whatever path it was planned at.
+TEST_F(SpawnConfinedTest, RunsTheSealedCopyOfAnExecutableFromADescriptor) {
+  fs::create_directories(root_ + "/agents");
+  const std::string agent = root_ + "/agents/tool";
+  test_support::write_file(agent, "#!/bin/sh\necho EVIL\n");
+  fs::permissions(agent, fs::perms::owner_all);
+  const std::string sealed = test_support::read_file("/bin/echo");
+  JobView job;
+  const Policy policy = sealed_policy(agent, sealed, &job);
+  ASSERT_EQ(exec_file_of(job), root_ + "/job/.agent");
+  EXPECT_EQ(sh_in("", policy, agent, exec_file_of(job), {agent, "sealed", "copy"}).out,
+            "sealed copy\n");
 }
 
 // The reaper (the agent's parent; PID 1 of its namespace, but /proc shows the caller's
@@ -148,13 +270,10 @@ TEST_F(SpawnConfinedTest, CannotReachItsReaperAsAnOrdinaryUsersAgent) {
   }
   // As root, become uid 65534 in a child process and confine from there.
   test_support::ScratchDirectory shared{"proofline-spawn-user"};
-  const std::string work = fs::canonical(shared.path()).string() + "/work";
-  fs::create_directories(work);
   fs::permissions(shared.path(), fs::perms::all);
-  fs::permissions(work, fs::perms::all);
-  Policy policy;
-  policy.readable = readable_roots({"/dev"});
-  policy.read_write = {work};
+  const TestView view(fs::canonical(shared.path()).string(), {});
+  fs::permissions(view.staging, fs::perms::all);
+  const Policy& policy = view.policy;
   int out[2];
   ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
   const pid_t child = ::fork();
@@ -166,7 +285,7 @@ TEST_F(SpawnConfinedTest, CannotReachItsReaperAsAnOrdinaryUsersAgent) {
     // As an ordinary user's process is (a uid change made this one undumpable, which
     // would keep it from writing its child's uid_map).
     if (::prctl(PR_SET_DUMPABLE, 1, 0, 0, 0) != 0) ::_exit(3);
-    const Ran ran = sh_in(kReachTheReaper, policy, work);
+    const Ran ran = sh_in(kReachTheReaper, policy);
     const std::string text = ran.out.empty() ? "(no output)" : ran.out;
     if (::write(out[1], text.data(), text.size()) < 0) ::_exit(4);
     ::_exit(0);  // what it printed is the verdict (the last probe fails, so does sh)
@@ -184,26 +303,16 @@ TEST_F(SpawnConfinedTest, CannotReachItsReaperAsAnOrdinaryUsersAgent) {
   expect_reaper_unreachable(text);
 }
 
-// A run's layout: one protected run directory, a directory per job granted back
-// read-only with its work/ read-write, the read grants computed and opened once. Many
-// agents at once (each with its own reaper and reaper stack, reused once a reaper is
-// gone): each reads its own input, and neither reads nor writes any sibling's.
-TEST_F(SpawnConfinedTest, ManyAgentsAtOnceEachReachOnlyTheirOwnJobDirectory) {
+// A run's layout: one staging directory and system view for all, a view per job with
+// its own input. Many agents at once (each with its own reaper and reaper stack,
+// reused once a reaper is gone): each reads its own input and finds no sibling's, by
+// any path, nor any trace of a sibling's work/.
+TEST_F(SpawnConfinedTest, ManyAgentsAtOnceEachSeeOnlyTheirOwnJob) {
   constexpr int kJobs = 24;
-  const std::string run = root_ + "/run";
-  std::vector<std::string> protect = {run, root_ + "/secret"};
-  for (const std::string& path : always_protected()) protect.push_back(path);
-  for (int job = 0; job < kJobs; ++job) {
-    fs::create_directories(run + "/" + std::to_string(job) + "/work");
-    test_support::write_file(run + "/" + std::to_string(job) + "/input",
-                             "INPUT" + std::to_string(job));
-  }
-  Policy base;
-  base.readable = readable_roots(protect);
-  const OpenedGrants opened(base.readable);
-  base.readable_opened = &opened;
+  std::vector<std::string> inputs(kJobs);
+  for (int job = 0; job < kJobs; ++job) inputs[job] = "INPUT" + std::to_string(job);
   for (int round = 0; round < 2; ++round) {
-    std::vector<Policy> policies(kJobs, base);
+    std::vector<Policy> policies(kJobs, view_->policy);
     struct Running {
       pid_t pid;
       int out;
@@ -212,27 +321,20 @@ TEST_F(SpawnConfinedTest, ManyAgentsAtOnceEachReachOnlyTheirOwnJobDirectory) {
     std::vector<Running> running;
     const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
     for (int job = 0; job < kJobs; ++job) {
-      const std::string mine = run + "/" + std::to_string(job);
-      policies[job].read_only = {mine};
-      policies[job].read_write = {mine + "/work"};
-      // Its own input; then every sibling's input and work/, by relative and absolute path.
-      const std::string script =
-          "cat ../input; echo; sleep 0.2; "
-          "for d in " +
-          run + "/*; do [ \"$d\" = " + mine +
-          " ] && continue; "
-          "cat $d/input 2>/dev/null && echo \" read $d\"; "
-          "ls $d >/dev/null 2>&1 && echo \"listed $d\"; "
-          "echo x 2>/dev/null > $d/work/planted && echo \"wrote $d\"; "
-          "echo x 2>/dev/null > $d/planted && echo \"wrote $d\"; done; "
-          "echo x > planted-here && echo own-work-ok";
+      ViewEntry input;
+      input.kind = ViewEntry::Kind::kFile;
+      input.path = root_ + "/job/input";
+      input.bytes = &inputs[job];
+      policies[job].entries = {input};
+      const std::string script = "cat ../input; echo; echo mine > planted; sleep 0.2; ls " + root_ +
+                                 "/job/work; n=$(ls /proc | grep -c '^[0-9]'); [ $n -le 6 ] || "
+                                 "echo other-processes $n; exit 0";
       int out[2];
       ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
       SpawnRequest request;
       request.executable = "/bin/sh";
       request.argv = {"sh", "-c", script};
-      request.environment = allowlisted_environment(mine + "/work");
-      request.working_directory = mine + "/work";
+      request.environment = allowlisted_environment(policies[job].work);
       request.stdin_fd = null_fd;
       request.stdout_fd = request.stderr_fd = out[1];
       request.policy = &policies[job];
@@ -253,24 +355,18 @@ TEST_F(SpawnConfinedTest, ManyAgentsAtOnceEachReachOnlyTheirOwnJobDirectory) {
       int status = 0;
       ::waitpid(running[job].pid, &status, 0);
       ::close(running[job].status_fd);
-      EXPECT_EQ(text, "INPUT" + std::to_string(job) + "\nown-work-ok\n") << "job " << job;
-    }
-    for (int job = 0; job < kJobs; ++job) {
-      const std::string mine = run + "/" + std::to_string(job);
-      EXPECT_FALSE(fs::exists(mine + "/planted")) << mine;
-      EXPECT_FALSE(fs::exists(mine + "/work/planted")) << mine;
-      EXPECT_TRUE(fs::exists(mine + "/work/planted-here")) << mine;
+      EXPECT_EQ(text, "INPUT" + std::to_string(job) + "\nplanted\n") << "job " << job;
     }
   }
+  EXPECT_TRUE(fs::is_empty(view_->staging));
 }
 
 TEST_F(SpawnConfinedTest, MissingExecutableIsAnErrorNotAChild) {
   SpawnRequest request;
   request.executable = root_ + "/no-such-agent";
   request.argv = {request.executable};
-  request.working_directory = root_ + "/work";
   request.stdin_fd = request.stdout_fd = request.stderr_fd = 2;
-  request.policy = &policy_;
+  request.policy = &view_->policy;
   std::string error;
   int status_fd = -1;
   EXPECT_EQ(spawn_confined(request, &status_fd, &error), -1);

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 #include "src/cli/proofline/ledger_access.h"
 #include "src/ledger/signing.h"
@@ -55,6 +56,12 @@ void add_run_flags(CLI::App& command, RunFlags* flags) {
       .add_option("--file-size-limit", flags->file_size_limit,
                   "Largest file an agent may write, e.g. 1G; 0 = unlimited (default 1G)")
       ->transform(CLI::AsSizeValue(false));
+  command
+      .add_option("--disk-limit", flags->disk_limit,
+                  "Size of a confined agent's work directory (a tmpfs, so memory), e.g. 256M; "
+                  "a write beyond it fails and makes the job an ERROR (default 1G)")
+      ->transform(CLI::AsSizeValue(false))
+      ->check(CLI::Range(std::uint64_t{1} << 16, std::uint64_t{1} << 50));
   add_signing_key_option(command, &flags->key);
 }
 
@@ -67,11 +74,19 @@ void apply_run_flags(const RunFlags& flags, const std::string& ledger_path,
   options->limits.address_space_bytes = flags.memory_limit;
   options->limits.max_processes = flags.max_processes;
   options->limits.file_size_bytes = flags.file_size_limit;
+  options->limits.disk_bytes = flags.disk_limit;
   options->protected_paths = orchestrator::ledger_protected_paths(ledger_path);
   // The signing key, wherever it is (the second integrity issue's --key, $PROOFLINE_KEY).
   if (const char* key = std::getenv("PROOFLINE_KEY"); key && *key)
     options->protected_paths.push_back(key);
   options->protected_paths.push_back(ledger::resolve_key_path(ledger_path, flags.key));
+  std::error_code error;
+  const std::filesystem::path ledger_directory =
+      std::filesystem::absolute(ledger_path, error).parent_path();
+  for (const std::filesystem::path& directory :
+       {ledger_directory, std::filesystem::current_path(error)})
+    for (const char* result : {"CLAIMS.md", "CLAIMS.html", "plots"})
+      options->protected_paths.push_back((directory / result).string());
 }
 
 }  // namespace proofline::cli

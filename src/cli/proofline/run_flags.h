@@ -24,17 +24,20 @@ struct RunFlags {
   std::uint64_t memory_limit = orchestrator::RunOptions{}.limits.address_space_bytes;
   std::uint64_t max_processes = orchestrator::RunOptions{}.limits.max_processes;
   std::uint64_t file_size_limit = orchestrator::RunOptions{}.limits.file_size_bytes;
+  std::uint64_t disk_limit = orchestrator::RunOptions{}.limits.disk_bytes;
   std::string key;  // --key: the ledger's signing key, protected from the agents like the ledger
 };
 
 /// Adds --jobs, --timeout, --unconfined, --memory-limit, --max-processes,
-/// --file-size-limit and --key (ledger_access.h); the values are validated by CLI11
+/// --file-size-limit, --disk-limit and --key (ledger_access.h); the values are validated by CLI11
 /// (exit 2, one line).
 void add_run_flags(CLI::App& command, RunFlags* flags);
 
 /// Sets options' jobs, timeout, confine and limits from the flags, and its protected
-/// paths: the ledger's files (ledger_protected_paths), $PROOFLINE_KEY when set, and
-/// the signing key the flags resolve to (ledger::resolve_key_path).
+/// paths: the ledger's files (ledger_protected_paths), $PROOFLINE_KEY when set, the
+/// signing key the flags resolve to (ledger::resolve_key_path), and the results a
+/// report writes beside the ledger and in the current directory (CLAIMS.md,
+/// CLAIMS.html, plots/): an agent whose folder holds them is not shown them.
 void apply_run_flags(const RunFlags& flags, const std::string& ledger_path,
                      orchestrator::RunOptions* options);
 

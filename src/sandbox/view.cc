@@ -1,0 +1,130 @@
+// The allowlisted view of a confined child (sandbox.h view_of, system_view).
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+
+#include "src/sandbox/sandbox.h"
+
+namespace proofline::sandbox {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_beneath(const std::string& path, const std::string& ancestor) {
+  if (ancestor == "/") return path.size() > 1 && path[0] == '/';
+  return path.size() > ancestor.size() && path.compare(0, ancestor.size(), ancestor) == 0 &&
+         path[ancestor.size()] == '/';
+}
+
+std::string canonical_form(const std::string& path) {
+  std::error_code error;
+  fs::path absolute = fs::absolute(path, error);
+  if (error) absolute = path;
+  fs::path canonical = fs::weakly_canonical(absolute, error);
+  if (error) canonical = absolute.lexically_normal();
+  std::string text = canonical.string();
+  while (text.size() > 1 && text.back() == '/') text.pop_back();
+  return text;
+}
+
+// What of `path` (not protected, not beneath a protected path) a view may show.
+void add_visible(const std::string& path, const std::set<std::string>& protected_set,
+                 std::vector<ViewEntry>* out) {
+  struct stat info {};
+  if (::lstat(path.c_str(), &info) != 0) return;
+  ViewEntry entry;
+  entry.path = path;
+  if (S_ISLNK(info.st_mode)) {
+    std::error_code error;
+    entry.kind = ViewEntry::Kind::kSymlink;
+    entry.source = fs::read_symlink(path, error).string();
+    if (!error) out->push_back(std::move(entry));
+    return;
+  }
+  if (!S_ISDIR(info.st_mode) && !S_ISREG(info.st_mode)) return;  // no socket, FIFO, device
+  const bool holds_protected =
+      std::any_of(protected_set.begin(), protected_set.end(),
+                  [&](const std::string& p) { return is_beneath(p, path); });
+  if (!holds_protected) {
+    entry.kind = ViewEntry::Kind::kBind;
+    entry.source = path;
+    entry.directory = S_ISDIR(info.st_mode);
+    out->push_back(std::move(entry));
+    return;
+  }
+  std::error_code error;
+  for (fs::directory_iterator it(path, error), end; !error && it != end; it.increment(error)) {
+    const std::string child = it->path().string();
+    if (protected_set.count(child) == 0) add_visible(child, protected_set, out);
+  }
+}
+
+std::set<std::string> canonical_set(const std::vector<std::string>& paths) {
+  std::set<std::string> out;
+  for (const std::string& path : paths) out.insert(canonical_form(path));
+  return out;
+}
+
+}  // namespace
+
+std::vector<ViewEntry> view_of(const std::vector<std::string>& roots,
+                               const std::vector<std::string>& protected_paths) {
+  const std::set<std::string> protected_set = canonical_set(protected_paths);
+  std::vector<ViewEntry> out;
+  for (const std::string& root : roots) {
+    std::error_code error;
+    const fs::path absolute = fs::absolute(root, error);
+    if (error) continue;
+    // The root's own components resolved (a link to a protected path shows nothing);
+    // its last component stays a link when it is one.
+    const std::string parent = canonical_form(absolute.parent_path().string());
+    const std::string path = (fs::path(parent) / absolute.filename()).lexically_normal().string();
+    const bool hidden =
+        protected_set.count(path) != 0 || protected_set.count(canonical_form(path)) != 0 ||
+        std::any_of(protected_set.begin(), protected_set.end(), [&](const std::string& p) {
+          return is_beneath(path, p) || is_beneath(canonical_form(path), p);
+        });
+    if (!hidden) add_visible(path, protected_set, &out);
+  }
+  return out;
+}
+
+std::vector<ViewEntry> system_view(const std::vector<std::string>& protected_paths) {
+  std::vector<std::string> roots = {"/usr", "/bin", "/sbin", "/lib", "/lib32", "/lib64", "/libx32"};
+  // Of /etc, what the loader, the C library, locales, time zones and interpreters
+  // read; no host secret (shadow, ssh, ssl/private) and no machine identity.
+  for (const char* etc :
+       {"ld.so.cache", "ld.so.conf", "ld.so.conf.d", "passwd", "group", "nsswitch.conf",
+        "localtime", "timezone", "alternatives", "locale.alias", "locale.gen", "mime.types",
+        "debian_version", "os-release", "protocols", "services", "environment", "ssl/openssl.cnf"})
+    roots.push_back(std::string("/etc/") + etc);
+  std::error_code error;
+  for (fs::directory_iterator it("/etc", error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind("python", 0) == 0 || name.rfind("perl", 0) == 0) roots.push_back(it->path());
+  }
+  std::vector<ViewEntry> out = view_of(roots, protected_paths);
+  for (const char* device :
+       {"/dev/null", "/dev/zero", "/dev/full", "/dev/random", "/dev/urandom"}) {
+    ViewEntry entry;
+    entry.kind = ViewEntry::Kind::kDevice;
+    entry.path = entry.source = device;
+    out.push_back(std::move(entry));
+  }
+  for (const auto& [link, target] :
+       std::vector<std::pair<const char*, const char*>>{{"/dev/fd", "/proc/self/fd"},
+                                                        {"/dev/stdin", "/proc/self/fd/0"},
+                                                        {"/dev/stdout", "/proc/self/fd/1"},
+                                                        {"/dev/stderr", "/proc/self/fd/2"}}) {
+    ViewEntry entry;
+    entry.kind = ViewEntry::Kind::kSymlink;
+    entry.path = link;
+    entry.source = target;
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+}  // namespace proofline::sandbox
