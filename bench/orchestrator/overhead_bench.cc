@@ -158,7 +158,8 @@ void BM_SpawnBubblewrap(benchmark::State& state) {
     state.SkipWithError("bwrap is not installed (scripts/bootstrap installs it)");
     return;
   }
-  const std::string folder = fs::path(kAgent).parent_path().string();
+  const std::string agent = fs::absolute(kAgent).lexically_normal().string();
+  const std::string folder = fs::path(agent).parent_path().string();
   std::vector<std::string> args = {bwrap,           "--unshare-user", "--unshare-pid",
                                    "--unshare-ipc", "--unshare-uts",  "--die-with-parent",
                                    "--new-session", "--cap-drop",     "ALL",
@@ -173,9 +174,9 @@ void BM_SpawnBubblewrap(benchmark::State& state) {
   }
   for (const char* etc : {"/etc/ld.so.cache", "/etc/passwd", "/etc/group"})
     args.insert(args.end(), {"--ro-bind", etc, etc});
-  args.insert(args.end(),
-              {"--ro-bind", folder, folder, "--dev", "/dev", "--proc", "/proc", "--size",
-               "1073741824", "--tmpfs", "/work", "--chdir", "/work", "--clearenv", kAgent});
+  args.insert(args.end(), {"--ro-bind", folder, folder, "--dev", "/dev", "--proc", "/proc",
+                           "--size", "1073741824", "--tmpfs", "/.proofline-work", "--chdir",
+                           "/.proofline-work", "--clearenv", agent});
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
   argv.push_back(nullptr);

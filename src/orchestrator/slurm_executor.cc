@@ -97,7 +97,44 @@ std::size_t max_array_size_of(const std::string& config) {
   return 1001;  // Slurm's default
 }
 
+// The confining launcher beside this program (src/sandbox/launcher_main.cc).
+std::string launcher_path() {
+  std::error_code error;
+  const fs::path self = fs::read_symlink("/proc/self/exe", error);
+  if (error) return "";
+  return (self.parent_path() / "proofline-confine").string();
+}
+
 }  // namespace
+
+// The launcher's options for one job: its planned hash, the limits, the protected
+// paths and its declared inputs (empty when the run is unconfined).
+std::vector<std::string> SlurmExecutor::launch_arguments(const Job& job) const {
+  if (!options_.confine) return {};
+  const sandbox::Limits& limits = options_.limits;
+  std::vector<std::string> args = {launcher_,
+                                   "--sha256",
+                                   job.agent_sha256,
+                                   "--disk-limit",
+                                   std::to_string(limits.disk_bytes),
+                                   "--memory-limit",
+                                   std::to_string(limits.address_space_bytes),
+                                   "--max-processes",
+                                   std::to_string(limits.max_processes),
+                                   "--file-size-limit",
+                                   std::to_string(limits.file_size_bytes),
+                                   "--protect",
+                                   spool_.directory()};
+  for (const std::string& path : options_.protected_paths)
+    args.insert(args.end(), {"--protect", path});
+  if (job.extra_inputs.is_object())
+    for (const auto& pattern : job.extra_inputs.items())
+      for (const auto& file : pattern.value().items())
+        args.insert(
+            args.end(),
+            {"--input", (fs::path(job.inputs_base) / file.key()).lexically_normal().string()});
+  return args;
+}
 
 // One job as the run follows it.
 struct SlurmExecutor::Tracked {
@@ -113,6 +150,14 @@ SlurmExecutor::SlurmExecutor(const RunOptions& options, const SlurmOptions& slur
       slurm_(slurm),
       tools_(std::move(tools)),
       spool_(slurm_spool_directory(slurm)) {
+  if (options.confine) {
+    launcher_ = launcher_path();
+    if (launcher_.empty() || ::access(launcher_.c_str(), X_OK) != 0)
+      throw EnvironmentError(
+          "run: cannot confine batch jobs: no launcher at " +
+          (launcher_.empty() ? std::string("/proc/self/exe's folder") : launcher_) +
+          " (build proofline-confine; --unconfined runs them without it)");
+  }
   for (const ArraySubmission& array : spool_.array_submissions()) {
     for (std::size_t i = 0; i < array.inputs_keys.size(); ++i) {
       Attempts& attempts = attempts_[array.inputs_keys[i]];
@@ -204,7 +249,7 @@ void SlurmExecutor::submit_array(const std::vector<std::uint64_t>& tickets) {
   ArraySubmission array;
   for (std::uint64_t ticket : tickets) {
     const Job& job = *tracked_.at(ticket)->given.job;
-    spool_.stage_job(job.inputs_key, job_document(job), job.executable);
+    spool_.stage_job(job.inputs_key, job_document(job), job.executable, launch_arguments(job));
     array.inputs_keys.push_back(job.inputs_key);
   }
   array.submitted_ns = now_ns();
@@ -384,12 +429,16 @@ std::string SlurmExecutor::batch_output_line(const TaskId& task) const {
   return last.size() > 200 ? last.substr(0, 200) + "..." : last;
 }
 
-// proofline-batch.sh confines nothing; `run` demands --unconfined for Slurm.
+// The confinement is what the launcher on the compute node recorded, not what this
+// process asked for.
 void SlurmExecutor::ingest(Tracked& tracked, const SpoolResult& result) {
+  if (!result.damage.empty())
+    return fail(tracked, "the spool's result is damaged: " + result.damage);
   AgentOutcome outcome;
   outcome.ticket = tracked.given.ticket;
   outcome.run = result.run;
   outcome.host = result.host;
+  outcome.confinement = result.confinement;
   const std::uint64_t ticket = tracked.given.ticket;
   ready_.push_back(std::move(outcome));
   tracked_.erase(ticket);

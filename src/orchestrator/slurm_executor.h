@@ -18,9 +18,13 @@
 //   FAILED, anything else
 // An interrupted run (SIGINT, SIGTERM) leaves its batch jobs queued or running: a
 // rerun with the same spool ingests what finished meanwhile (each result at most
-// once), adopts tasks still in the queue, and submits only what is missing. Batch
-// jobs run unconfined (`run` demands --unconfined), and are not leased: the spool is
-// the record of who runs them.
+// once), adopts tasks still in the queue, and submits only what is missing. Unless
+// RunOptions::confine is off, the batch script runs each agent through
+// proofline-confine (src/sandbox/launcher_main.cc, beside this program) on the
+// compute node, which confines it as a local run does and records the confinement
+// that ran in the result; batch jobs are not leased: the spool is the record of who
+// runs them. A damaged result (a file vanished, or a FIFO: read without blocking)
+// is that job's ERROR.
 
 #include <chrono>
 #include <cstdint>
@@ -91,7 +95,9 @@ std::string slurm_run_directory(const SlurmOptions& slurm);
 class SlurmExecutor : public Executor {
  public:
   /// Opens the spool (creating it) and reads what previous runs submitted through
-  /// it. Of `options` it reads timeout, kill_grace and the output limits.
+  /// it. Of `options` it reads timeout, kill_grace, the output limits, confine,
+  /// limits and protected_paths. Throws EnvironmentError when confinement is asked
+  /// for and the launcher is missing.
   SlurmExecutor(const RunOptions& options, const SlurmOptions& slurm, SlurmTools tools);
   ~SlurmExecutor() override;
 
@@ -121,11 +127,13 @@ class SlurmExecutor : public Executor {
   void ingest(Tracked& tracked, const SpoolResult& result);
   void fail(Tracked& tracked, const std::string& reason);
   std::string batch_output_line(const TaskId& task) const;
+  std::vector<std::string> launch_arguments(const claims::Job& job) const;
 
   const RunOptions& options_;
   const SlurmOptions& slurm_;
   const SlurmTools tools_;
   const Spool spool_;
+  std::string launcher_;                      // proofline-confine, when confined
   std::map<std::string, Attempts> attempts_;  // by inputs_key, from the spool
   std::map<std::uint64_t, std::unique_ptr<Tracked>> tracked_;
   std::vector<std::uint64_t> waiting_;  // tickets to submit at the next poll

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <tuple>
@@ -35,6 +36,9 @@ constexpr const char* kBatchScript = R"SCRIPT(#!/bin/bash
 # NUL-terminated path in SPOOL/jobs/INPUTS_KEY/agent).
 # Runs AGENT --job WORK/job.json in a fresh working directory WORK that holds a copy
 # of SPOOL/jobs/KEY/job.json (the local executor's layout), stdin from /dev/null,
+# through the confining launcher when SPOOL/jobs/KEY/launch names one (its argv,
+# NUL-separated: proofline-confine and its options; it records the confinement that
+# ran in the result's "confinement"),
 # under a wall-clock limit (TIMEOUT_MS, 0 = none: SIGTERM to the agent's process
 # group, SIGKILL KILL_GRACE_MS later), then commits its stdout, stderr and exit
 # status as SPOOL/results/KEY with a single rename.
@@ -63,6 +67,15 @@ seconds() { printf '%d.%03d' $(($1 / 1000)) $(($1 % 1000)); }
 rm -rf "$staging" "$work"
 mkdir -p "$staging" "$work" || exit 1
 cp "$spool/jobs/$key/job.json" "$work/job.json" || exit 1
+launch=()
+if [ -f "$spool/jobs/$key/launch" ]; then
+  mapfile -d '' -t launch <"$spool/jobs/$key/launch" || exit 1
+fi
+if [ ${#launch[@]} -gt 0 ]; then
+  run=("${launch[@]}" --record "$staging/confinement" -- "$agent" --job "$work/job.json")
+else
+  run=("$agent" --job "$work/job.json")
+fi
 printf '%s\n' "$id" >"$staging/slurm_job_id"
 hostname >"$staging/host"
 printf '%s\n' "$timeout_ms" >"$staging/timeout_ms"
@@ -70,9 +83,9 @@ date +%s%N >"$staging/start_ns"
 cd "$work" || exit 1
 if [ "$timeout_ms" -gt 0 ]; then
   timeout --kill-after="$(seconds "$grace_ms")" "$(seconds "$timeout_ms")" \
-    "$agent" --job "$work/job.json" </dev/null >"$staging/stdout" 2>"$staging/stderr"
+    "${run[@]}" </dev/null >"$staging/stdout" 2>"$staging/stderr"
 else
-  "$agent" --job "$work/job.json" </dev/null >"$staging/stdout" 2>"$staging/stderr"
+  "${run[@]}" </dev/null >"$staging/stdout" 2>"$staging/stderr"
 fi
 status=$?
 date +%s%N >"$staging/end_ns"
@@ -105,9 +118,60 @@ void make_directory(const std::string& path) {
   if (error) throw_os_error(path + ": cannot create the spool directory", error.value());
 }
 
+// A file of a result, opened without blocking and only if it is a regular file: a
+// FIFO or a device put there would otherwise hang the run, and a file that vanished
+// is this result's damage, not the run's. Throws SpoolDamage naming the file.
+class SpoolDamage : public EnvironmentError {
+ public:
+  using EnvironmentError::EnvironmentError;
+};
+
+int open_result_file(const std::string& path, struct stat* info) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0)
+    throw SpoolDamage(path + ": cannot open: " + std::strerror(errno) +
+                      (errno == ENOENT ? " (it vanished from the committed result)" : ""));
+  if (::fstat(fd, info) != 0 || !S_ISREG(info->st_mode)) {
+    ::close(fd);
+    throw SpoolDamage(path + ": expected a regular file, found " +
+                      (S_ISFIFO(info->st_mode)   ? "a FIFO"
+                       : S_ISSOCK(info->st_mode) ? "a socket"
+                       : S_ISDIR(info->st_mode)  ? "a directory"
+                                                 : "a special file"));
+  }
+  return fd;
+}
+
+// `limit` bytes from `offset` of a regular result file.
+std::string read_result_bytes(const std::string& path, std::size_t limit, bool from_end,
+                              bool* longer = nullptr) {
+  struct stat info {};
+  const int fd = open_result_file(path, &info);
+  const auto size = static_cast<std::size_t>(info.st_size);
+  const std::size_t offset = from_end && size > limit ? size - limit : 0;
+  std::string text(std::min(size - offset, limit + 1), '\0');
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n =
+        ::pread(fd, text.data() + done, text.size() - done, static_cast<off_t>(offset + done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  text.resize(done);
+  if (longer != nullptr) *longer = text.size() > limit;
+  if (text.size() > limit) text.resize(limit);
+  return text;
+}
+
+std::string read_result_text(const std::string& path) {
+  return read_result_bytes(path, 1 << 20, false);
+}
+
 // Reads a one-line integer file of a committed result.
 std::int64_t read_integer(const std::string& path) {
-  const std::string text = read_text_file(path);
+  const std::string text = read_result_text(path);
   std::size_t used = 0;
   std::int64_t value = 0;
   try {
@@ -126,33 +190,18 @@ std::int64_t read_integer(const std::string& path) {
 }
 
 std::string read_line(const std::string& path) {
-  std::string text = read_text_file(path);
+  std::string text = read_result_text(path);
   text.erase(text.find_last_not_of(" \t\r\n") + 1);
   return text;
 }
 
 // At most `limit` bytes from the start of the file, and whether there were more.
 std::string read_head(const std::string& path, std::size_t limit, bool* longer) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_os_error(path + ": cannot open", errno);
-  std::string text(limit + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(limit + 1));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  *longer = text.size() > limit;
-  if (*longer) text.resize(limit);
-  return text;
+  return read_result_bytes(path, limit, false, longer);
 }
 
 std::string read_tail(const std::string& path, std::size_t limit) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw_os_error(path + ": cannot open", errno);
-  const std::streamoff size = in.tellg();
-  const std::streamoff start =
-      std::max<std::streamoff>(0, size - static_cast<std::streamoff>(limit));
-  in.seekg(start);
-  std::string text(static_cast<std::size_t>(size - start), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  return text;
+  return read_result_bytes(path, limit, true);
 }
 
 std::chrono::system_clock::time_point from_epoch_ns(std::int64_t ns) {
@@ -198,14 +247,36 @@ ProcessResult process_result(const std::string& dir, std::size_t stdout_limit,
   return run;
 }
 
-SpoolResult spool_result(const std::string& dir, const std::string& inputs_key,
-                         std::size_t stdout_limit, std::size_t stderr_tail_limit) {
+SpoolResult read_spool_result(const std::string& dir, const std::string& inputs_key,
+                              std::size_t stdout_limit, std::size_t stderr_tail_limit) {
   SpoolResult result;
   result.inputs_key = inputs_key;
   result.slurm_job_id = read_integer(dir + "/slurm_job_id");
   result.host = read_line(dir + "/host");
   result.run = process_result(dir, stdout_limit, stderr_tail_limit);
+  // The launcher's record of the confinement that ran; none: the agent ran bare.
+  struct stat info {};
+  if (::lstat((dir + "/confinement").c_str(), &info) == 0) {
+    try {
+      result.confinement = json::parse(read_result_text(dir + "/confinement"));
+    } catch (const json::exception& error) {
+      throw SpoolDamage(dir + "/confinement: expected JSON: " + error.what());
+    }
+  }
   return result;
+}
+
+// A damaged result is that job's outcome (SpoolResult::damage), never the run's end.
+SpoolResult spool_result(const std::string& dir, const std::string& inputs_key,
+                         std::size_t stdout_limit, std::size_t stderr_tail_limit) {
+  try {
+    return read_spool_result(dir, inputs_key, stdout_limit, stderr_tail_limit);
+  } catch (const SpoolDamage& damage) {
+    SpoolResult result;
+    result.inputs_key = inputs_key;
+    result.damage = damage.what();
+    return result;
+  }
 }
 
 // Whole or absent (a rename), but not flushed: Spool::flush() flushes many at once.
@@ -256,10 +327,18 @@ void Spool::write_job_document(const std::string& inputs_key, const json& docume
 }
 
 void Spool::stage_job(const std::string& inputs_key, const json& document,
-                      const std::string& agent_path) const {
+                      const std::string& agent_path, const std::vector<std::string>& launch) const {
   make_directory(directory_ + "/jobs/" + inputs_key);
   write_unflushed(job_document_path(inputs_key), document.dump(2) + "\n");
   write_unflushed(directory_ + "/jobs/" + inputs_key + "/agent", agent_path + std::string(1, '\0'));
+  const std::string launch_path = directory_ + "/jobs/" + inputs_key + "/launch";
+  if (launch.empty()) {
+    ::unlink(launch_path.c_str());
+    return;
+  }
+  std::string text;
+  for (const std::string& arg : launch) text += arg + std::string(1, '\0');
+  write_unflushed(launch_path, text);
 }
 
 std::string Spool::write_manifest(const std::string& name,
@@ -337,7 +416,11 @@ std::optional<SpoolResult> Spool::take_result(const std::string& inputs_key,
                                               std::size_t stderr_tail_limit) const {
   const std::string dir = directory_ + "/results/" + inputs_key;
   if (!is_directory(dir)) return std::nullopt;
-  const std::int64_t slurm_job_id = read_integer(dir + "/slurm_job_id");
+  std::int64_t slurm_job_id = 0;  // unknown: the damage is reported by spool_result
+  try {
+    slurm_job_id = read_integer(dir + "/slurm_job_id");
+  } catch (const SpoolDamage&) {
+  }
   const std::string target =
       directory_ + "/ingested/" + inputs_key + "." + std::to_string(slurm_job_id);
   if (::rename(dir.c_str(), target.c_str()) != 0) {

@@ -18,8 +18,10 @@
 //   arrays/NAME.json             the array as submitted (ArraySubmission)
 //   slurm/ARRAYID_I.out          Slurm's own output of the batch script of task I
 //   results/.KEY.SLURMID/        a result being written (never read)
+//   jobs/KEY/launch              the confining launcher's argv, NUL-separated
 //   results/KEY/                 a committed result: stdout, stderr, exit_status,
-//                                start_ns, end_ns, host, slurm_job_id, timeout_ms
+//                                start_ns, end_ns, host, slurm_job_id, timeout_ms,
+//                                confinement (when the launcher ran)
 //   ingested/KEY.SLURMID/        a result taken by the writer
 // KEY is the job's inputs_key. A result is committed by renaming its finished
 // directory to results/KEY, which is atomic and fails if one is already there, so
@@ -50,6 +52,13 @@ struct SpoolResult {
   std::int64_t slurm_job_id = 0;
   std::string host;  // the compute node that ran the agent
   ProcessResult run;
+  /// What the launcher recorded (sandbox::describe()), or "unconfined" when the
+  /// agent ran without it.
+  nlohmann::json confinement = "unconfined";
+  /// Not empty when a file of the result vanished, or is not a regular file (a
+  /// FIFO, say: it is opened without blocking), or does not parse: one line naming
+  /// it. The result is then that job's ERROR; `run` is not meaningful.
+  std::string damage;
 };
 
 /// One `sbatch --array` submission: task I runs inputs_keys[I].
@@ -85,11 +94,12 @@ class Spool {
   /// Writes the job document atomically (whole or absent).
   void write_job_document(const std::string& inputs_key, const nlohmann::json& document) const;
 
-  /// Writes what an array task needs to run the job: its job document and its
-  /// agent's path, each whole or absent but not flushed to disk; flush() before
-  /// submitting.
+  /// Writes what an array task needs to run the job: its job document, its
+  /// agent's path and, unless `launch` is empty, the confining launcher's argv that
+  /// the batch script runs the agent through, each whole or absent but not flushed
+  /// to disk; flush() before submitting.
   void stage_job(const std::string& inputs_key, const nlohmann::json& document,
-                 const std::string& agent_path) const;
+                 const std::string& agent_path, const std::vector<std::string>& launch = {}) const;
   /// Writes an array's manifest (one key per line, task I on line I+1), unflushed,
   /// and returns its path.
   std::string write_manifest(const std::string& name, const std::vector<std::string>& keys) const;
@@ -108,9 +118,10 @@ class Spool {
 
   /// The committed result of a key, or nothing. `stdout_limit` bytes of stdout are
   /// read; a longer stdout is kOutputLimit; the last `stderr_tail_limit` bytes of
-  /// stderr are kept. A committed result with a missing or malformed file is an
-  /// InputError naming it (a committed result is complete by construction, so
-  /// that means someone edited the spool).
+  /// stderr are kept. A committed result with a file missing, not regular (a FIFO)
+  /// or unreadable has SpoolResult::damage set (a committed result is complete by
+  /// construction, so that means someone edited the spool); one whose integers do
+  /// not parse is an EnvironmentError naming the file.
   std::optional<SpoolResult> read_result(const std::string& inputs_key,
                                          std::size_t stdout_limit = 16u << 20,
                                          std::size_t stderr_tail_limit = 4096) const;

@@ -13,3 +13,6 @@ target_link_libraries(slurm_executor_test PRIVATE proofline_orchestrator proofli
                                                   GTest::gtest GTest::gtest_main)
 gtest_discover_tests(slurm_executor_test DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600 RESOURCE_LOCK proofline_slurm_cluster)
+# Batch jobs run their agents through the confining launcher.
+add_dependencies(slurm_executor_test proofline-confine)
+add_dependencies(slurm_spool_test proofline-confine)

@@ -118,9 +118,20 @@ TEST_F(SlurmExecutorTest, ToyClaimsGiveExactlyTheLocalExecutorsVerdicts) {
   EXPECT_EQ(verdict_of_agent[agent("good.sh")], claims::to_string(claims::Verdict::kConfirmed));
   EXPECT_EQ(verdict_of_agent[agent("weak.sh")], claims::to_string(claims::Verdict::kBroken));
   EXPECT_EQ(verdict_of_agent[agent("failing.sh")], claims::to_string(claims::Verdict::kError));
+  // Both ran confined, and each verdict records the confinement the launcher on the
+  // compute node reported, not what was asked for.
+  for (const json& verdict : from_slurm) {
+    const json& confinement = verdict["provenance"]["confinement"];
+    EXPECT_EQ(confinement.value("root", ""), "allowlist") << verdict.dump();
+    EXPECT_EQ(confinement["limits"],
+              verdicts(*local_ledger)[0]["provenance"]["confinement"]["limits"]);
+  }
 }
 
 TEST_F(SlurmExecutorTest, ScancelledJobIsRecordedAsErrorWithTheReason) {
+  // sleepy.sh is driven through PROOFLINE_TEST_* variables and a file outside any
+  // view, which a confined agent never gets: this test is about scheduling.
+  options_.confine = false;
   const std::string started = scratch_.file("started");
   ::setenv("PROOFLINE_TEST_STARTED", started.c_str(), 1);
   ::setenv("PROOFLINE_TEST_SLEEP", "120", 1);
@@ -147,6 +158,9 @@ TEST_F(SlurmExecutorTest, ScancelledJobIsRecordedAsErrorWithTheReason) {
 }
 
 TEST_F(SlurmExecutorTest, RerunAfterAnInterruptionIngestsEachResultOnceAndSubmitsNothingTwice) {
+  // sleepy.sh is driven through PROOFLINE_TEST_* variables and a file outside any
+  // view, which a confined agent never gets: this test is about scheduling.
+  options_.confine = false;
   ::setenv("PROOFLINE_TEST_SLEEP", "4", 1);
   std::vector<ClaimJobs> work = {
       planned(toy_claim(scratch_.path(), "toy-rerun",
@@ -247,6 +261,9 @@ TEST_F(SlurmExecutorTest, UnknownPartitionIsRefusedBeforeAnythingIsSubmitted) {
 // NODE_FAIL; the executor submits it again and records the second attempt's verdict.
 // Only on the cluster scripts/slurm-local made, never on a real one.
 TEST_F(SlurmExecutorTest, JobOfAFailedNodeIsSubmittedAgain) {
+  // sleepy.sh is driven through PROOFLINE_TEST_* variables and a file outside any
+  // view, which a confined agent never gets: this test is about scheduling.
+  options_.confine = false;
   const ProcessResult config = run_tool("scontrol", {"show", "config"});
   if (config.stdout_text.find("ClusterName             = proofline") == std::string::npos) {
     GTEST_SKIP() << "SKIPPED: downs a node, so it runs only on scripts/slurm-local's cluster";

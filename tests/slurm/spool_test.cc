@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -12,6 +13,8 @@
 #include <thread>
 
 #include "src/common/input_error.h"
+#include "src/common/sha256.h"
+#include "src/sandbox/sandbox.h"
 #include "tests/slurm/slurm_test_support.h"
 
 namespace proofline::orchestrator {
@@ -287,6 +290,70 @@ TEST(SpoolPathTest, RelativeSpoolPathIsMadeAbsolute) {
   fs::current_path(before);
   EXPECT_EQ(spool.directory(), (fs::path(scratch.path()) / "relative-spool").string());
   EXPECT_TRUE(fs::exists(spool.batch_script_path()));
+}
+
+// Issue 21: a result file that is a FIFO (whose open would block for ever) or that
+// vanished is that job's damage, named, and reading it returns at once.
+TEST_F(SpoolTest, AResultFileThatIsAFifoOrVanishedIsDamageNotAHang) {
+  run_batch(spool_, agent("good.sh"), 5);
+  const std::string dir = spool_.directory() + "/results/" + kKey;
+  ASSERT_EQ(::unlink((dir + "/stdout").c_str()), 0);
+  ASSERT_EQ(::mkfifo((dir + "/stdout").c_str(), 0600), 0);
+  const auto begin = std::chrono::steady_clock::now();
+  const std::optional<SpoolResult> fifo = spool_.read_result(kKey);
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(5));
+  ASSERT_TRUE(fifo);
+  EXPECT_EQ(fifo->damage, dir + "/stdout: expected a regular file, found a FIFO");
+  ASSERT_EQ(::unlink((dir + "/stdout").c_str()), 0);
+  const std::optional<SpoolResult> gone = spool_.take_result(kKey);
+  ASSERT_TRUE(gone);
+  EXPECT_NE(gone->damage.find("/stdout: cannot open: No such file or directory (it vanished"),
+            std::string::npos)
+      << gone->damage;
+}
+
+// With a launch file the batch script runs the agent through proofline-confine: the
+// result is the local executor's, and records the confinement that ran; an agent
+// whose bytes are not the planned ones does not run.
+class ConfinedSpoolTest : public SpoolTest {
+ protected:
+  void SetUp() override {
+    if (!sandbox::probe().usable()) GTEST_SKIP() << sandbox::probe().problem;
+    write_file(scratch_.file("model.xml"), "<mujoco/>");
+    document_ = {{"protocol", 1},
+                 {"job_id", kKey},
+                 {"model_path", scratch_.file("model.xml")},
+                 {"model_sha256", sha256_hex(std::string("<mujoco/>"))}};
+  }
+  void stage(const std::string& agent_path, const std::string& sha256) {
+    spool_.stage_job(kKey, document_, agent_path,
+                     {std::string(test_paths::bin_dir()) + "/proofline-confine", "--sha256", sha256,
+                      "--disk-limit", "1048576", "--protect", spool_.directory()});
+  }
+  nlohmann::json document_;
+};
+
+TEST_F(ConfinedSpoolTest, TheLauncherRunsTheAgentConfinedAndRecordsIt) {
+  stage(agent("good.sh"), sha256_hex(read_file(agent("good.sh"))));
+  ASSERT_EQ(run_batch(spool_, agent("good.sh"), 11).exit_status(), 0);
+  const SpoolResult result = *spool_.read_result(kKey);
+  EXPECT_EQ(result.damage, "");
+  fs::create_directory(scratch_.file("local"));
+  const ProcessResult local = run_locally(agent("good.sh"), scratch_.file("local"));
+  EXPECT_EQ(result.run.exit_status(), 0) << result.run.stderr_tail;
+  EXPECT_EQ(result.run.stdout_text, local.stdout_text);
+  EXPECT_EQ(result.confinement.value("root", ""), "allowlist") << result.confinement.dump();
+  EXPECT_EQ(result.confinement["limits"]["disk_bytes"], 1048576);
+}
+
+TEST_F(ConfinedSpoolTest, AnAgentThatIsNotThePlannedOneDoesNotRun) {
+  stage(agent("good.sh"), sha256_hex(read_file(agent("weak.sh"))));
+  run_batch(spool_, agent("good.sh"), 12);
+  const SpoolResult result = *spool_.read_result(kKey);
+  EXPECT_EQ(result.run.exit_code, 125);
+  EXPECT_EQ(result.run.stdout_text, "");
+  EXPECT_NE(result.run.stderr_tail.find("changed since planning"), std::string::npos)
+      << result.run.stderr_tail;
 }
 
 }  // namespace

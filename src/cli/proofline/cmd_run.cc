@@ -88,12 +88,6 @@ const char* stop_signal_name(int sig) {
 void run_run(const RunArgs& args) {
   if (args.all == !args.claims.empty())
     throw InputError("run: expected claim ids or --all (exactly one of them)");
-  // A batch job runs its agent through proofline-batch.sh, which confines nothing.
-  if (args.executor == "slurm" && !args.flags.unconfined)
-    throw InputError(
-        "run: --executor slurm runs agents unconfined on the compute nodes; pass --unconfined "
-        "to accept that (it is recorded in every verdict)");
-
   ledger::Options ledger_options;
   ledger_options.create_if_missing = false;
   const std::string ledger_path = ledger::resolve_ledger_path(args.ledger);
