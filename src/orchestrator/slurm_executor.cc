@@ -161,7 +161,7 @@ SlurmExecutor::SlurmExecutor(const RunOptions& options, const SlurmOptions& slur
   for (const ArraySubmission& array : spool_.array_submissions()) {
     for (std::size_t i = 0; i < array.inputs_keys.size(); ++i) {
       Attempts& attempts = attempts_[array.inputs_keys[i]];
-      attempts.task = TaskId{array.array_job_id, static_cast<int>(i)};
+      attempts.task = TaskId{array.array_job_id, array.task_of(i)};
       attempts.name = array.name;
       ++attempts.count;
     }
@@ -235,7 +235,8 @@ std::size_t SlurmExecutor::array_size_limit() {
 
 void SlurmExecutor::submit_waiting() {
   if (waiting_.empty()) return;
-  const std::size_t chunk = array_size_limit();
+  // MaxArraySize bounds the tasks of an array, each running jobs_per_task jobs.
+  const std::size_t chunk = array_size_limit() * std::max<std::size_t>(1, slurm_.jobs_per_task);
   for (std::size_t first = 0; first < waiting_.size(); first += chunk) {
     const std::size_t last = std::min(waiting_.size(), first + chunk);
     submit_array(std::vector<std::uint64_t>(waiting_.begin() + first, waiting_.begin() + last));
@@ -247,6 +248,7 @@ void SlurmExecutor::submit_waiting() {
 // task I runs the I-th.
 void SlurmExecutor::submit_array(const std::vector<std::uint64_t>& tickets) {
   ArraySubmission array;
+  array.jobs_per_task = std::max<std::size_t>(1, slurm_.jobs_per_task);
   for (std::uint64_t ticket : tickets) {
     const Job& job = *tracked_.at(ticket)->given.job;
     spool_.stage_job(job.inputs_key, job_document(job), job.executable, launch_arguments(job));
@@ -261,19 +263,22 @@ void SlurmExecutor::submit_array(const std::vector<std::uint64_t>& tickets) {
 
   std::vector<std::string> args = {"--parsable",
                                    "--job-name=" + array.name,
-                                   "--array=0-" + std::to_string(tickets.size() - 1),
+                                   "--array=0-" + std::to_string(array.task_count() - 1),
                                    "--output=" + spool_.slurm_output_pattern(),
                                    "--chdir=" + spool_.directory(),
                                    "--no-requeue",
                                    "--ntasks=1"};
-  const std::int64_t minutes = slurm_time_limit_minutes(options_.timeout, options_.kill_grace);
+  // A task runs its jobs one after another: its limit is theirs together.
+  const auto per_task = static_cast<long>(array.jobs_per_task);
+  const std::int64_t minutes =
+      slurm_time_limit_minutes(options_.timeout * per_task, options_.kill_grace * per_task);
   if (minutes > 0) args.push_back("--time=" + std::to_string(minutes));
   if (!slurm_.partition.empty()) args.push_back("--partition=" + slurm_.partition);
   for (const std::string& arg : slurm_.sbatch_arguments) args.push_back(arg);
   const long long timeout_ms = options_.timeout.count() > 0 ? options_.timeout.count() : 0;
-  args.insert(args.end(),
-              {spool_.batch_script_path(), spool_.directory(), "--array", manifest,
-               std::to_string(timeout_ms), std::to_string(options_.kill_grace.count())});
+  args.insert(args.end(), {spool_.batch_script_path(), spool_.directory(), "--array", manifest,
+                           std::to_string(timeout_ms), std::to_string(options_.kill_grace.count()),
+                           std::to_string(array.jobs_per_task)});
 
   const ProcessResult run = run_client(tools_.sbatch, args);
   ++submissions_;
@@ -290,7 +295,7 @@ void SlurmExecutor::submit_array(const std::vector<std::uint64_t>& tickets) {
   spool_.write_array_submission(array);
   for (std::size_t i = 0; i < tickets.size(); ++i) {
     Tracked& tracked = *tracked_.at(tickets[i]);
-    tracked.task = TaskId{array.array_job_id, static_cast<int>(i)};
+    tracked.task = TaskId{array.array_job_id, array.task_of(i)};
     tracked.name = array.name;
     ++tracked.attempts;
     tracked.gone_since.reset();

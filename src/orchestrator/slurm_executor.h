@@ -3,9 +3,10 @@
 // an Executor (executor.h) for the run loop (run_loop.h).
 //
 // The jobs a run starts are submitted together at its next poll, as one
-// `sbatch --array` per MaxArraySize jobs (the cluster's limit, read with scontrol),
-// so 10^4 jobs take 10 submissions. Each array task runs the batch script, which runs
-// the agent exactly as the local executor does and leaves its outcome in a spool
+// `sbatch --array` per MaxArraySize tasks (the cluster's limit, read with scontrol),
+// so 10^4 jobs take at most 10 submissions; a task runs SlurmOptions::jobs_per_task
+// jobs one after another, each committed to the spool on its own. Each array task runs the batch
+// script, which runs the agent exactly as the local executor does and leaves its outcome in a spool
 // directory (spool.h). This process stays the single writer: it polls the spool and
 // the tasks' states (squeue; sacct for tasks squeue no longer lists, where the
 // cluster keeps accounting), and the run loop judges each finished result with the
@@ -53,8 +54,12 @@ struct SlurmOptions {
   std::vector<std::string> sbatch_arguments;
   /// Resubmissions of a job whose node failed (NODE_FAIL, BOOT_FAIL, PREEMPTED).
   int max_retries = 2;
-  /// Jobs per sbatch --array; 0: the cluster's MaxArraySize.
+  /// Tasks per sbatch --array; 0: the cluster's MaxArraySize.
   std::size_t max_array_size = 0;
+  /// Jobs one array task runs one after another, each confined and each with its
+  /// own result, time limit and verdict (a failure or timeout stays that job's):
+  /// fewer, longer Slurm steps for cheap jobs. At least 1.
+  std::size_t jobs_per_task = 1;
   /// How often the spool and the queue are polled.
   std::chrono::milliseconds poll_interval{1000};
   /// How long a job that left the queue may take for its result to show in the

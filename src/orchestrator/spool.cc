@@ -31,8 +31,9 @@ using nlohmann::json;
 constexpr const char* kBatchScript = R"SCRIPT(#!/bin/bash
 # Written by proofline (src/orchestrator/spool.cc) at every Slurm run; do not edit.
 # Usage: proofline-batch.sh SPOOL INPUTS_KEY AGENT TIMEOUT_MS KILL_GRACE_MS
-#        proofline-batch.sh SPOOL --array MANIFEST TIMEOUT_MS KILL_GRACE_MS
-# (an array task: INPUTS_KEY is line SLURM_ARRAY_TASK_ID + 1 of MANIFEST, AGENT the
+#        proofline-batch.sh SPOOL --array MANIFEST TIMEOUT_MS KILL_GRACE_MS [PER_TASK]
+# (an array task runs the PER_TASK (default 1) keys on lines T*PER_TASK + 1 ... of
+# MANIFEST, T being SLURM_ARRAY_TASK_ID, one after another; AGENT is the
 # NUL-terminated path in SPOOL/jobs/INPUTS_KEY/agent).
 # Runs AGENT --job WORK/job.json in a fresh working directory WORK that holds a copy
 # of SPOOL/jobs/KEY/job.json (the local executor's layout), stdin from /dev/null,
@@ -41,64 +42,82 @@ constexpr const char* kBatchScript = R"SCRIPT(#!/bin/bash
 # ran in the result's "confinement"),
 # under a wall-clock limit (TIMEOUT_MS, 0 = none: SIGTERM to the agent's process
 # group, SIGKILL KILL_GRACE_MS later), then commits its stdout, stderr and exit
-# status as SPOOL/results/KEY with a single rename.
+# status as SPOOL/results/KEY with a single rename: each job of a task separately.
 set -u
-if [ "$2" = --array ]; then
-  spool=$1 manifest=$3 timeout_ms=$4 grace_ms=$5
-  line=$((${SLURM_ARRAY_TASK_ID:?proofline-batch.sh --array runs as an array task} + 1))
-  key=$(sed -n "${line}p" "$manifest")
-  case $key in
-    '' | *[!0-9a-f]*)
-      echo "proofline-batch.sh: $manifest: line $line: expected an inputs_key, found '$key'" >&2
-      exit 1 ;;
-  esac
-  agent=
-  IFS= read -r -d '' agent <"$spool/jobs/$key/agent" || [ -n "$agent" ] || exit 1
-else
-  spool=$1 key=$2 agent=$3 timeout_ms=$4 grace_ms=$5
-fi
 id=${SLURM_JOB_ID:?proofline-batch.sh runs under sbatch}
-staging=$spool/results/.$key.$id
-work=$spool/jobs/$key/work.$id
 cancelled=0
 trap 'cancelled=1' TERM INT HUP
 seconds() { printf '%d.%03d' $(($1 / 1000)) $(($1 % 1000)); }
 
-rm -rf "$staging" "$work"
-mkdir -p "$staging" "$work" || exit 1
-cp "$spool/jobs/$key/job.json" "$work/job.json" || exit 1
-launch=()
-if [ -f "$spool/jobs/$key/launch" ]; then
-  mapfile -d '' -t launch <"$spool/jobs/$key/launch" || exit 1
-fi
-if [ ${#launch[@]} -gt 0 ]; then
-  run=("${launch[@]}" --record "$staging/confinement" -- "$agent" --job "$work/job.json")
+# run_one KEY AGENT: runs one job and commits its result; 143 when signalled.
+run_one() {
+  local key=$1 agent=$2
+  local staging=$spool/results/.$key.$id
+  local work=$spool/jobs/$key/work.$id
+  rm -rf "$staging" "$work"
+  mkdir -p "$staging" "$work" || return 1
+  cp "$spool/jobs/$key/job.json" "$work/job.json" || return 1
+  local launch=() run=()
+  if [ -f "$spool/jobs/$key/launch" ]; then
+    mapfile -d '' -t launch <"$spool/jobs/$key/launch" || return 1
+  fi
+  if [ ${#launch[@]} -gt 0 ]; then
+    run=("${launch[@]}" --record "$staging/confinement" -- "$agent" --job "$work/job.json")
+  else
+    run=("$agent" --job "$work/job.json")
+  fi
+  printf '%s\n' "$id" >"$staging/slurm_job_id"
+  hostname >"$staging/host"
+  printf '%s\n' "$timeout_ms" >"$staging/timeout_ms"
+  date +%s%N >"$staging/start_ns"
+  if [ "$timeout_ms" -gt 0 ]; then
+    (cd "$work" && exec timeout --kill-after="$(seconds "$grace_ms")" "$(seconds "$timeout_ms")" \
+      "${run[@]}" </dev/null >"$staging/stdout" 2>"$staging/stderr")
+  else
+    (cd "$work" && exec "${run[@]}" </dev/null >"$staging/stdout" 2>"$staging/stderr")
+  fi
+  local status=$?
+  date +%s%N >"$staging/end_ns"
+  if [ "$cancelled" -ne 0 ]; then
+    rm -rf "$staging"
+    echo "proofline-batch.sh: job $id was signalled; no result committed for $key" >&2
+    return 143
+  fi
+  printf '%s\n' "$status" >"$staging/exit_status"
+  sync "$staging"/* 2>/dev/null
+  if ! mv -T "$staging" "$spool/results/$key" 2>/dev/null; then
+    rm -rf "$staging"
+    echo "proofline-batch.sh: $spool/results/$key already holds a result; this one is dropped" >&2
+  fi
+  return 0
+}
+
+if [ "$2" = --array ]; then
+  spool=$1 manifest=$3 timeout_ms=$4 grace_ms=$5 per_task=${6:-1}
+  task=${SLURM_ARRAY_TASK_ID:?proofline-batch.sh --array runs as an array task}
+  first=$((task * per_task + 1))
+  last=$((first + per_task - 1))
+  total=$(wc -l <"$manifest")
+  [ "$last" -le "$total" ] || last=$total
+  [ "$last" -ge "$first" ] || last=$first  # beyond the manifest: said below
+  for ((line = first; line <= last; line++)); do
+    key=$(sed -n "${line}p" "$manifest")
+    case $key in
+      '' | *[!0-9a-f]*)
+        echo "proofline-batch.sh: $manifest: line $line: expected an inputs_key, found '$key'" >&2
+        exit 1 ;;
+    esac
+    agent=
+    IFS= read -r -d '' agent <"$spool/jobs/$key/agent" || [ -n "$agent" ] || exit 1
+    run_one "$key" "$agent"
+    [ $? -eq 143 ] && exit 143
+  done
 else
-  run=("$agent" --job "$work/job.json")
-fi
-printf '%s\n' "$id" >"$staging/slurm_job_id"
-hostname >"$staging/host"
-printf '%s\n' "$timeout_ms" >"$staging/timeout_ms"
-date +%s%N >"$staging/start_ns"
-cd "$work" || exit 1
-if [ "$timeout_ms" -gt 0 ]; then
-  timeout --kill-after="$(seconds "$grace_ms")" "$(seconds "$timeout_ms")" \
-    "${run[@]}" </dev/null >"$staging/stdout" 2>"$staging/stderr"
-else
-  "${run[@]}" </dev/null >"$staging/stdout" 2>"$staging/stderr"
-fi
-status=$?
-date +%s%N >"$staging/end_ns"
-if [ "$cancelled" -ne 0 ]; then
-  rm -rf "$staging"
-  echo "proofline-batch.sh: job $id was signalled; no result committed" >&2
-  exit 143
-fi
-printf '%s\n' "$status" >"$staging/exit_status"
-sync "$staging"/* 2>/dev/null
-if ! mv -T "$staging" "$spool/results/$key" 2>/dev/null; then
-  rm -rf "$staging"
-  echo "proofline-batch.sh: $spool/results/$key already holds a result; this one is dropped" >&2
+  spool=$1 timeout_ms=$4 grace_ms=$5
+  run_one "$2" "$3"
+  status=$?
+  [ $status -eq 143 ] && exit 143
+  [ $status -eq 0 ] || exit 1
 fi
 exit 0
 )SCRIPT";
@@ -361,6 +380,7 @@ void Spool::flush() const {
 void Spool::write_array_submission(const ArraySubmission& array) const {
   const json document = {{"name", array.name},
                          {"array_job_id", array.array_job_id},
+                         {"jobs_per_task", array.jobs_per_task},
                          {"submitted_ns", array.submitted_ns},
                          {"inputs_keys", array.inputs_keys}};
   write_file_atomically(directory_ + "/arrays/" + array.name + ".json", document.dump() + "\n");
@@ -378,10 +398,13 @@ std::vector<ArraySubmission> Spool::array_submissions() const {
       array.array_job_id = document.at("array_job_id").get<std::int64_t>();
       array.submitted_ns = document.at("submitted_ns").get<std::int64_t>();
       array.inputs_keys = document.at("inputs_keys").get<std::vector<std::string>>();
+      array.jobs_per_task = document.value("jobs_per_task", std::size_t{1});
     } catch (const json::exception& error) {
       throw EnvironmentError(
           path + ": expected {name, array_job_id, submitted_ns, inputs_keys}: " + error.what());
     }
+    if (array.jobs_per_task == 0)
+      throw EnvironmentError(path + ": expected jobs_per_task >= 1, found 0");
     arrays.push_back(std::move(array));
   }
   std::sort(arrays.begin(), arrays.end(), [](const ArraySubmission& a, const ArraySubmission& b) {
@@ -396,7 +419,7 @@ std::optional<Submission> Spool::read_submission(const std::string& inputs_key) 
     for (std::size_t i = 0; i < array.inputs_keys.size(); ++i) {
       if (array.inputs_keys[i] == inputs_key)
         submission.slurm_job_ids.push_back(std::to_string(array.array_job_id) + "_" +
-                                           std::to_string(i));
+                                           std::to_string(array.task_of(i)));
     }
   }
   if (submission.slurm_job_ids.empty()) return std::nullopt;

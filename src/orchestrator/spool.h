@@ -14,7 +14,8 @@
 //   jobs/KEY/job.json            the job document the agent reads
 //   jobs/KEY/agent               the agent's path, NUL-terminated
 //   jobs/KEY/work.SLURMID/       the agent's working directory for one attempt
-//   arrays/NAME.keys             an array's manifest: task I runs the key on line I+1
+//   arrays/NAME.keys             an array's manifest: task T runs the keys on lines
+//                                T*P+1 .. T*P+P (P jobs per task, ArraySubmission)
 //   arrays/NAME.json             the array as submitted (ArraySubmission)
 //   slurm/ARRAYID_I.out          Slurm's own output of the batch script of task I
 //   results/.KEY.SLURMID/        a result being written (never read)
@@ -61,12 +62,20 @@ struct SpoolResult {
   std::string damage;
 };
 
-/// One `sbatch --array` submission: task I runs inputs_keys[I].
+/// One `sbatch --array` submission: task T runs inputs_keys[T * jobs_per_task] and
+/// the jobs_per_task - 1 after it, one after another, each committed on its own.
 struct ArraySubmission {
   std::string name;  // its Slurm job name
   std::int64_t array_job_id = 0;
   std::int64_t submitted_ns = 0;  // since the epoch: orders a key's attempts
   std::vector<std::string> inputs_keys;
+  std::size_t jobs_per_task = 1;  // a record without it (older runs): 1
+  /// The task that runs inputs_keys[i].
+  int task_of(std::size_t i) const { return static_cast<int>(i / jobs_per_task); }
+  /// How many tasks the array has.
+  std::size_t task_count() const {
+    return (inputs_keys.size() + jobs_per_task - 1) / jobs_per_task;
+  }
 };
 
 /// Every Slurm array task one inputs_key was submitted as, oldest first (a retry

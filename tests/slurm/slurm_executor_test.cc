@@ -73,6 +73,24 @@ class SlurmExecutorTest : public ::testing::Test {
     ::unsetenv("PROOFLINE_TEST_STARTED");
   }
 
+  // One claim whose rebuilds are these test agents, run on Slurm into ledger_.
+  RunSummary run_rebuilds(const std::string& id, const std::vector<std::string>& names) {
+    std::vector<std::string> agents;
+    for (const std::string& name : names) agents.push_back(agent(name));
+    const std::vector<ClaimJobs> work = {
+        planned(toy_claim(scratch_.path(), id, agents), scratch_.file("spool/run"))};
+    ledger_ = open_ledger(scratch_.file("ledger.db"));
+    return run_jobs_on_slurm(work, *ledger_, options_, slurm_);
+  }
+
+  // The verdict of each rebuild by roster index.
+  std::map<int, std::string> verdicts_by_roster() {
+    std::map<int, std::string> by_roster;
+    for (const json& verdict : verdicts(*ledger_))
+      by_roster[verdict["roster_index"].get<int>()] = verdict["verdict"].get<std::string>();
+    return by_roster;
+  }
+
   std::string slurm_id_of(const std::string& inputs_key) {
     const std::optional<Submission> submission =
         Spool(slurm_.spool_directory).read_submission(inputs_key);
@@ -82,6 +100,7 @@ class SlurmExecutorTest : public ::testing::Test {
   ScratchDirectory scratch_;
   SlurmOptions slurm_;
   RunOptions options_;
+  std::unique_ptr<ledger::Ledger> ledger_;
 };
 
 TEST_F(SlurmExecutorTest, ToyClaimsGiveExactlyTheLocalExecutorsVerdicts) {
@@ -215,13 +234,8 @@ TEST_F(SlurmExecutorTest, RerunAfterAnInterruptionIngestsEachResultOnceAndSubmit
 // every task running its own job.
 TEST_F(SlurmExecutorTest, JobsAreSubmittedAsArraysOfAtMostTheLimit) {
   slurm_.max_array_size = 2;
-  std::vector<ClaimJobs> work = {
-      planned(toy_claim(scratch_.path(), "toy-arrays",
-                        {agent("good.sh"), agent("good.sh"), agent("weak.sh"), agent("good.sh"),
-                         agent("weak.sh")}),
-              scratch_.file("spool/run"))};
-  auto ledger = open_ledger(scratch_.file("ledger.db"));
-  const RunSummary summary = run_jobs_on_slurm(work, *ledger, options_, slurm_);
+  const RunSummary summary =
+      run_rebuilds("toy-arrays", {"good.sh", "good.sh", "weak.sh", "good.sh", "weak.sh"});
   EXPECT_EQ(summary.recorded, 5u);
   EXPECT_EQ(summary.errors, 0u);
   const std::vector<ArraySubmission> arrays = Spool(slurm_.spool_directory).array_submissions();
@@ -230,13 +244,39 @@ TEST_F(SlurmExecutorTest, JobsAreSubmittedAsArraysOfAtMostTheLimit) {
   EXPECT_EQ(arrays[1].inputs_keys.size(), 2u);
   EXPECT_EQ(arrays[2].inputs_keys.size(), 1u);
   // good.sh's gain is 2.5, weak.sh's 1.5 (tests/slurm/agents): the toy rule's verdicts.
-  std::map<int, std::string> by_roster;
-  for (const json& verdict : verdicts(*ledger))
-    by_roster[verdict["roster_index"].get<int>()] = verdict["verdict"].get<std::string>();
   EXPECT_EQ(
-      by_roster,
+      verdicts_by_roster(),
       (std::map<int, std::string>{
           {0, "CONFIRMED"}, {1, "CONFIRMED"}, {2, "BROKEN"}, {3, "CONFIRMED"}, {4, "BROKEN"}}));
+}
+
+// Issue 24 §3: tasks of three jobs each, two tasks per array; every job still gets
+// its own verdict, a crash or a failure staying that job's alone.
+TEST_F(SlurmExecutorTest, PackedTasksJudgeEachJobOnItsOwn) {
+  slurm_.max_array_size = 2;
+  slurm_.jobs_per_task = 3;
+  const RunSummary summary = run_rebuilds(
+      "toy-packed",
+      {"good.sh", "crash.sh", "weak.sh", "good.sh", "failing.sh", "good.sh", "weak.sh"});
+  EXPECT_EQ(summary.recorded, 7u);
+  EXPECT_EQ(summary.errors, 2u);
+  const std::vector<ArraySubmission> arrays = Spool(slurm_.spool_directory).array_submissions();
+  ASSERT_EQ(arrays.size(), 2u);  // 6 jobs in 2 tasks, then 1 job in 1 task
+  EXPECT_EQ(arrays[0].inputs_keys.size(), 6u);
+  EXPECT_EQ(arrays[0].task_count(), 2u);
+  EXPECT_EQ(arrays[1].task_count(), 1u);
+  for (const json& verdict : verdicts(*ledger_)) {
+    if (verdict["verdict"] != "ERROR") {
+      EXPECT_EQ(verdict["provenance"]["confinement"].value("root", ""), "allowlist");
+    }
+  }
+  EXPECT_EQ(verdicts_by_roster(), (std::map<int, std::string>{{0, "CONFIRMED"},
+                                                              {1, "ERROR"},
+                                                              {2, "BROKEN"},
+                                                              {3, "CONFIRMED"},
+                                                              {4, "ERROR"},
+                                                              {5, "CONFIRMED"},
+                                                              {6, "BROKEN"}}));
 }
 
 TEST_F(SlurmExecutorTest, UnknownPartitionIsRefusedBeforeAnythingIsSubmitted) {

@@ -49,11 +49,12 @@ ProcessResult run_batch(const Spool& spool, const std::string& agent_path, int j
 }
 
 // Runs the batch script as task `task` of an array, Slurm job `job_id`.
-ProcessResult run_array_task(const Spool& spool, const std::string& manifest, int job_id,
-                             int task) {
+ProcessResult run_array_task(const Spool& spool, const std::string& manifest, int job_id, int task,
+                             int jobs_per_task = 1) {
   ProcessSpec spec;
   spec.executable = spool.batch_script_path();
-  spec.arguments = {spool.directory(), "--array", manifest, "0", "500"};
+  spec.arguments = {
+      spool.directory(), "--array", manifest, "0", "500", std::to_string(jobs_per_task)};
   spec.working_directory = spool.directory();
   spec.timeout = std::chrono::seconds(60);
   ::setenv("SLURM_JOB_ID", std::to_string(job_id).c_str(), 1);
@@ -254,6 +255,31 @@ TEST_F(SpoolTest, ArrayTaskRunsTheKeyOnItsManifestLine) {
   EXPECT_EQ(result->run.termination, Termination::kExited);
   EXPECT_EQ(result->run.exit_code, local.exit_code);
   EXPECT_EQ(result->run.stdout_text, local.stdout_text);
+}
+
+// Issue 24 §3: a task of P jobs runs the keys on lines T*P+1 .. T*P+P one after
+// another and commits each one's result on its own: a failing job stays its own.
+TEST_F(SpoolTest, ATaskOfSeveralJobsCommitsEachJobsResultOnItsOwn) {
+  std::vector<std::string> keys;
+  for (char c : {'a', 'b', 'c', 'd', 'e'}) keys.push_back(std::string(64, c));
+  const std::vector<std::string> agents = {"good.sh", "good.sh", "failing.sh", "good.sh",
+                                           "crash.sh"};
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    spool_.stage_job(keys[i], {{"protocol", 1}, {"job_id", keys[i]}}, agent(agents[i]));
+  const std::string manifest = spool_.write_manifest("proofline-packed", keys);
+  spool_.flush();
+  EXPECT_EQ(run_array_task(spool_, manifest, 50, 1, 2).exit_status(), 0);  // lines 3, 4
+  EXPECT_FALSE(spool_.read_result(keys[0]));
+  EXPECT_FALSE(spool_.read_result(keys[1]));
+  EXPECT_EQ(spool_.read_result(keys[2])->run.exit_code, 3);
+  EXPECT_EQ(spool_.read_result(keys[3])->run.exit_code, 0);
+  EXPECT_FALSE(spool_.read_result(keys[4]));
+  EXPECT_EQ(run_array_task(spool_, manifest, 51, 2, 2).exit_status(), 0);  // line 5 only
+  EXPECT_EQ(spool_.read_result(keys[4])->run.signal, SIGSEGV);
+  EXPECT_EQ(spool_.read_result(keys[4])->slurm_job_id, 51);
+  const ArraySubmission array{"proofline-packed", 50, 1, keys, 2};
+  EXPECT_EQ(array.task_count(), 3u);
+  EXPECT_EQ(array.task_of(3), 1);
 }
 
 TEST_F(SpoolTest, ArrayTaskBeyondTheManifestCommitsNothingAndSaysWhy) {

@@ -43,6 +43,7 @@ struct RunArgs {
   std::string partition;
   std::string spool;
   std::vector<std::string> sbatch_args;
+  std::size_t jobs_per_task = 1;
 };
 
 std::string job_label(const claims::Job& job) {
@@ -105,6 +106,7 @@ void run_run(const RunArgs& args) {
   slurm.partition = args.partition;
   slurm.spool_directory = args.spool;
   slurm.sbatch_arguments = args.sbatch_args;
+  slurm.jobs_per_task = args.jobs_per_task;
   // Slurm must answer before anything is planned, written or submitted.
   if (on_slurm) orchestrator::check_slurm(slurm.partition);
   // On Slurm the run directory (where the default model is written) must be on the
@@ -229,6 +231,11 @@ void add_run(CLI::App& app) {
       ->add_option("--sbatch-arg", args->sbatch_args,
                    "Extra sbatch option, repeatable; write --sbatch-arg=--account=NAME")
       ->allow_extra_args(false);
+  command
+      ->add_option("--jobs-per-task", args->jobs_per_task,
+                   "Slurm: jobs one array task runs one after another, each confined and "
+                   "judged on its own (default 1); for many cheap jobs")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
   command->callback([args] { run_run(*args); });
 }
 
