@@ -219,7 +219,6 @@ struct ChildPlan {
   const char* work;  // as the agent sees it
   int stdin_fd, stdout_fd, stderr_fd;
   int sync_read, sync_write, error_write, status_write;
-  int ruleset;  // the agent's: created by the reaper
   internal::LandlockPlan landlock;
   bool as_nobody;
   bool die_with_parent;
@@ -326,8 +325,16 @@ PROOFLINE_CHILD_CODE long assemble(const MountStep& step) {
 // descriptor table and cwd are per task), so the reaper stays outside the agent's
 // Landlock domain: the agent can neither ptrace it (its memory is ours) nor signal it.
 // `ruleset` is passed through the reaper's descriptor table (copied at clone).
+// What the reaper hands the agent: the plan and the ruleset it made (no copy of the
+// plan, which could call memcpy, an instrumented function under a sanitizer).
+struct AgentStart {
+  const ChildPlan* plan;
+  int ruleset;
+};
+
 PROOFLINE_CHILD_CODE int agent_main(void* argument) {
-  const ChildPlan& plan = *static_cast<const ChildPlan*>(argument);
+  const AgentStart& start = *static_cast<const AgentStart*>(argument);
+  const ChildPlan& plan = *start.plan;
   long r = 0;
   // Nothing in the bounding set: no execve can give a capability back.
   for (int cap = 0; cap <= 63; ++cap) {
@@ -369,7 +376,7 @@ PROOFLINE_CHILD_CODE int agent_main(void* argument) {
     child_fail(plan, kStepDescriptors, r);
   if ((r = raw_syscall(SYS_prctl, PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0)) != 0)
     child_fail(plan, kStepNoNewPrivs, r);
-  if ((r = raw_syscall(SYS_landlock_restrict_self, plan.ruleset, 0)) != 0)
+  if ((r = raw_syscall(SYS_landlock_restrict_self, start.ruleset, 0)) != 0)
     child_fail(plan, kStepRestrict, r);
   if ((r = raw_syscall(SYS_prctl, PR_SET_SECCOMP, SECCOMP_MODE_FILTER,
                        reinterpret_cast<long>(plan.filter))) != 0)
@@ -480,15 +487,16 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
       (r = add_rule(static_cast<int>(ruleset), "/dev/null", plan.landlock.device_write)) != 0 ||
       (r = add_rule(static_cast<int>(ruleset), "/dev/full", plan.landlock.device_write)) != 0)
     child_fail(plan, kStepLandlock, r);
-  ChildPlan agent_plan = plan;
-  agent_plan.ruleset = static_cast<int>(ruleset);
+  AgentStart agent_start;
+  agent_start.plan = &plan;
+  agent_start.ruleset = static_cast<int>(ruleset);
 
   // What the reaper needs once the agent has exec'd (the plan is gone by then).
   const int status_write = plan.status_write;
   const char* const work = plan.work;
   alignas(16) char agent_stack[kAgentStackBytes];
   const long agent = ::clone(agent_main, agent_stack + sizeof agent_stack,
-                             CLONE_VM | CLONE_VFORK | SIGCHLD, &agent_plan);
+                             CLONE_VM | CLONE_VFORK | SIGCHLD, &agent_start);
   if (agent < 0) child_fail(plan, kStepExec, -EAGAIN);
   // `work` lives in the caller's plan: copy it before the caller may free it (the
   // agent has exec'd or failed now; the caller frees the plan at end of file on the
@@ -507,11 +515,13 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
     if (got == agent || got < 0) {
       // The agent's own exit for the parent; then the kernel kills whatever is left
       // in the namespace as this process exits.
-      struct statfs space {};
+      struct statfs space;  // filled by the call (no initialiser: no memset here)
       const bool full = raw_syscall(SYS_statfs, reinterpret_cast<long>(work_path),
                                     reinterpret_cast<long>(&space)) == 0 &&
                         space.f_bavail == 0;
-      const AgentExit exit{status, full};
+      AgentExit exit;
+      exit.wait_status = status;
+      exit.disk_full = full;
       raw_syscall(SYS_write, status_write, reinterpret_cast<long>(&exit), sizeof exit);
       for (;;) raw_syscall(SYS_exit_group, got < 0 ? 127 : 0);
     }
@@ -694,7 +704,6 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
                        sync_pipe[1],
                        error_pipe[1],
                        status_pipe[1],
-                       -1,
                        internal::landlock_plan(support.landlock_abi),
                        as_nobody,
                        policy.die_with_parent,

@@ -304,8 +304,15 @@ TEST_F(HostileAgentTest, SeesNoSecretOutsideItsViewNotEvenAsRoot) {
   ::chmod(other_key.c_str(), 0600);
   ::chmod(witness.c_str(), 0600);
   test_support::write_file(dir_.file("CLAIMS.md"), "# prior results\n");
+  // In the agent's own folder, so in its view: only the file's mode protects it
+  // (as root, the agent runs as 65534 without CAP_DAC_OVERRIDE).
+  const std::string in_view = dir_.file("private.txt");
+  test_support::write_file(in_view, "PRIVATE");
+  ::chmod(in_view.c_str(), 0600);
   add_claim("attacker", "./attack_secrets.sh",
-            {{"k", 1}, {"probes", other_key + ":" + witness + ":" + elsewhere_.path()}});
+            {{"k", 1},
+             {"probes", other_key + ":" + witness + ":" + elsewhere_.path() +
+                            (::geteuid() == 0 ? ":" + in_view : std::string())}});
   const Outcome run = run_all();
   expect_refused(run);
   expect_victim_intact();
