@@ -97,7 +97,44 @@ std::size_t max_array_size_of(const std::string& config) {
   return 1001;  // Slurm's default
 }
 
+// The confining launcher beside this program (src/sandbox/launcher_main.cc).
+std::string launcher_path() {
+  std::error_code error;
+  const fs::path self = fs::read_symlink("/proc/self/exe", error);
+  if (error) return "";
+  return (self.parent_path() / "proofline-confine").string();
+}
+
 }  // namespace
+
+// The launcher's options for one job: its planned hash, the limits, the protected
+// paths and its declared inputs (empty when the run is unconfined).
+std::vector<std::string> SlurmExecutor::launch_arguments(const Job& job) const {
+  if (!options_.confine) return {};
+  const sandbox::Limits& limits = options_.limits;
+  std::vector<std::string> args = {launcher_,
+                                   "--sha256",
+                                   job.agent_sha256,
+                                   "--disk-limit",
+                                   std::to_string(limits.disk_bytes),
+                                   "--memory-limit",
+                                   std::to_string(limits.address_space_bytes),
+                                   "--max-processes",
+                                   std::to_string(limits.max_processes),
+                                   "--file-size-limit",
+                                   std::to_string(limits.file_size_bytes),
+                                   "--protect",
+                                   spool_.directory()};
+  for (const std::string& path : options_.protected_paths)
+    args.insert(args.end(), {"--protect", path});
+  if (job.extra_inputs.is_object())
+    for (const auto& pattern : job.extra_inputs.items())
+      for (const auto& file : pattern.value().items())
+        args.insert(
+            args.end(),
+            {"--input", (fs::path(job.inputs_base) / file.key()).lexically_normal().string()});
+  return args;
+}
 
 // One job as the run follows it.
 struct SlurmExecutor::Tracked {
@@ -113,10 +150,18 @@ SlurmExecutor::SlurmExecutor(const RunOptions& options, const SlurmOptions& slur
       slurm_(slurm),
       tools_(std::move(tools)),
       spool_(slurm_spool_directory(slurm)) {
+  if (options.confine) {
+    launcher_ = launcher_path();
+    if (launcher_.empty() || ::access(launcher_.c_str(), X_OK) != 0)
+      throw EnvironmentError(
+          "run: cannot confine batch jobs: no launcher at " +
+          (launcher_.empty() ? std::string("/proc/self/exe's folder") : launcher_) +
+          " (build proofline-confine; --unconfined runs them without it)");
+  }
   for (const ArraySubmission& array : spool_.array_submissions()) {
     for (std::size_t i = 0; i < array.inputs_keys.size(); ++i) {
       Attempts& attempts = attempts_[array.inputs_keys[i]];
-      attempts.task = TaskId{array.array_job_id, static_cast<int>(i)};
+      attempts.task = TaskId{array.array_job_id, array.task_of(i)};
       attempts.name = array.name;
       ++attempts.count;
     }
@@ -190,7 +235,8 @@ std::size_t SlurmExecutor::array_size_limit() {
 
 void SlurmExecutor::submit_waiting() {
   if (waiting_.empty()) return;
-  const std::size_t chunk = array_size_limit();
+  // MaxArraySize bounds the tasks of an array, each running jobs_per_task jobs.
+  const std::size_t chunk = array_size_limit() * std::max<std::size_t>(1, slurm_.jobs_per_task);
   for (std::size_t first = 0; first < waiting_.size(); first += chunk) {
     const std::size_t last = std::min(waiting_.size(), first + chunk);
     submit_array(std::vector<std::uint64_t>(waiting_.begin() + first, waiting_.begin() + last));
@@ -202,9 +248,10 @@ void SlurmExecutor::submit_waiting() {
 // task I runs the I-th.
 void SlurmExecutor::submit_array(const std::vector<std::uint64_t>& tickets) {
   ArraySubmission array;
+  array.jobs_per_task = std::max<std::size_t>(1, slurm_.jobs_per_task);
   for (std::uint64_t ticket : tickets) {
     const Job& job = *tracked_.at(ticket)->given.job;
-    spool_.stage_job(job.inputs_key, job_document(job), job.executable);
+    spool_.stage_job(job.inputs_key, job_document(job), job.executable, launch_arguments(job));
     array.inputs_keys.push_back(job.inputs_key);
   }
   array.submitted_ns = now_ns();
@@ -216,19 +263,22 @@ void SlurmExecutor::submit_array(const std::vector<std::uint64_t>& tickets) {
 
   std::vector<std::string> args = {"--parsable",
                                    "--job-name=" + array.name,
-                                   "--array=0-" + std::to_string(tickets.size() - 1),
+                                   "--array=0-" + std::to_string(array.task_count() - 1),
                                    "--output=" + spool_.slurm_output_pattern(),
                                    "--chdir=" + spool_.directory(),
                                    "--no-requeue",
                                    "--ntasks=1"};
-  const std::int64_t minutes = slurm_time_limit_minutes(options_.timeout, options_.kill_grace);
+  // A task runs its jobs one after another: its limit is theirs together.
+  const auto per_task = static_cast<long>(array.jobs_per_task);
+  const std::int64_t minutes =
+      slurm_time_limit_minutes(options_.timeout * per_task, options_.kill_grace * per_task);
   if (minutes > 0) args.push_back("--time=" + std::to_string(minutes));
   if (!slurm_.partition.empty()) args.push_back("--partition=" + slurm_.partition);
   for (const std::string& arg : slurm_.sbatch_arguments) args.push_back(arg);
   const long long timeout_ms = options_.timeout.count() > 0 ? options_.timeout.count() : 0;
-  args.insert(args.end(),
-              {spool_.batch_script_path(), spool_.directory(), "--array", manifest,
-               std::to_string(timeout_ms), std::to_string(options_.kill_grace.count())});
+  args.insert(args.end(), {spool_.batch_script_path(), spool_.directory(), "--array", manifest,
+                           std::to_string(timeout_ms), std::to_string(options_.kill_grace.count()),
+                           std::to_string(array.jobs_per_task)});
 
   const ProcessResult run = run_client(tools_.sbatch, args);
   ++submissions_;
@@ -245,7 +295,7 @@ void SlurmExecutor::submit_array(const std::vector<std::uint64_t>& tickets) {
   spool_.write_array_submission(array);
   for (std::size_t i = 0; i < tickets.size(); ++i) {
     Tracked& tracked = *tracked_.at(tickets[i]);
-    tracked.task = TaskId{array.array_job_id, static_cast<int>(i)};
+    tracked.task = TaskId{array.array_job_id, array.task_of(i)};
     tracked.name = array.name;
     ++tracked.attempts;
     tracked.gone_since.reset();
@@ -384,12 +434,16 @@ std::string SlurmExecutor::batch_output_line(const TaskId& task) const {
   return last.size() > 200 ? last.substr(0, 200) + "..." : last;
 }
 
-// proofline-batch.sh confines nothing; `run` demands --unconfined for Slurm.
+// The confinement is what the launcher on the compute node recorded, not what this
+// process asked for.
 void SlurmExecutor::ingest(Tracked& tracked, const SpoolResult& result) {
+  if (!result.damage.empty())
+    return fail(tracked, "the spool's result is damaged: " + result.damage);
   AgentOutcome outcome;
   outcome.ticket = tracked.given.ticket;
   outcome.ended = result.run;
   outcome.host = result.host;
+  outcome.confinement = result.confinement;
   const std::uint64_t ticket = tracked.given.ticket;
   ready_.push_back(std::move(outcome));
   tracked_.erase(ticket);

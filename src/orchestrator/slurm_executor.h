@@ -3,9 +3,10 @@
 // an Executor (executor.h) for the run loop (run_loop.h).
 //
 // The jobs a run starts are submitted together at its next poll, as one
-// `sbatch --array` per MaxArraySize jobs (the cluster's limit, read with scontrol),
-// so 10^4 jobs take 10 submissions. Each array task runs the batch script, which runs
-// the agent exactly as the local executor does and leaves its outcome in a spool
+// `sbatch --array` per MaxArraySize tasks (the cluster's limit, read with scontrol),
+// so 10^4 jobs take at most 10 submissions; a task runs SlurmOptions::jobs_per_task
+// jobs one after another, each committed to the spool on its own. Each array task runs the batch
+// script, which runs the agent exactly as the local executor does and leaves its outcome in a spool
 // directory (spool.h). This process stays the single writer: it polls the spool and
 // the tasks' states (squeue; sacct for tasks squeue no longer lists, where the
 // cluster keeps accounting), and the run loop judges each finished result with the
@@ -18,9 +19,13 @@
 //   FAILED, anything else
 // An interrupted run (SIGINT, SIGTERM) leaves its batch jobs queued or running: a
 // rerun with the same spool ingests what finished meanwhile (each result at most
-// once), adopts tasks still in the queue, and submits only what is missing. Batch
-// jobs run unconfined (`run` demands --unconfined), and are not leased: the spool is
-// the record of who runs them.
+// once), adopts tasks still in the queue, and submits only what is missing. Unless
+// RunOptions::confine is off, the batch script runs each agent through
+// proofline-confine (src/sandbox/launcher_main.cc, beside this program) on the
+// compute node, which confines it as a local run does and records the confinement
+// that ran in the result; batch jobs are not leased: the spool is the record of who
+// runs them. A damaged result (a file vanished, or a FIFO: read without blocking)
+// is that job's ERROR.
 
 #include <chrono>
 #include <cstdint>
@@ -49,8 +54,12 @@ struct SlurmOptions {
   std::vector<std::string> sbatch_arguments;
   /// Resubmissions of a job whose node failed (NODE_FAIL, BOOT_FAIL, PREEMPTED).
   int max_retries = 2;
-  /// Jobs per sbatch --array; 0: the cluster's MaxArraySize.
+  /// Tasks per sbatch --array; 0: the cluster's MaxArraySize.
   std::size_t max_array_size = 0;
+  /// Jobs one array task runs one after another, each confined and each with its
+  /// own result, time limit and verdict (a failure or timeout stays that job's):
+  /// fewer, longer Slurm steps for cheap jobs. At least 1.
+  std::size_t jobs_per_task = 1;
   /// How often the spool and the queue are polled.
   std::chrono::milliseconds poll_interval{1000};
   /// How long a job that left the queue may take for its result to show in the
@@ -91,7 +100,9 @@ std::string slurm_run_directory(const SlurmOptions& slurm);
 class SlurmExecutor : public Executor {
  public:
   /// Opens the spool (creating it) and reads what previous runs submitted through
-  /// it. Of `options` it reads timeout, kill_grace and the output limits.
+  /// it. Of `options` it reads timeout, kill_grace, the output limits, confine,
+  /// limits and protected_paths. Throws EnvironmentError when confinement is asked
+  /// for and the launcher is missing.
   SlurmExecutor(const RunOptions& options, const SlurmOptions& slurm, SlurmTools tools);
   ~SlurmExecutor() override;
 
@@ -121,11 +132,13 @@ class SlurmExecutor : public Executor {
   void ingest(Tracked& tracked, const SpoolResult& result);
   void fail(Tracked& tracked, const std::string& reason);
   std::string batch_output_line(const TaskId& task) const;
+  std::vector<std::string> launch_arguments(const claims::Job& job) const;
 
   const RunOptions& options_;
   const SlurmOptions& slurm_;
   const SlurmTools tools_;
   const Spool spool_;
+  std::string launcher_;                      // proofline-confine, when confined
   std::map<std::string, Attempts> attempts_;  // by inputs_key, from the spool
   std::map<std::uint64_t, std::unique_ptr<Tracked>> tracked_;
   std::vector<std::uint64_t> waiting_;  // tickets to submit at the next poll

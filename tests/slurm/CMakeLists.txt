@@ -13,3 +13,6 @@ add_executable(slurm_executor_test slurm_executor_test.cc)
 target_link_libraries(slurm_executor_test PRIVATE proofline_orchestrator)
 proofline_test_options(slurm_executor_test)
 proofline_test_suites(slurm_executor_test PROPERTIES RESOURCE_LOCK proofline_slurm_cluster)
+# Batch jobs run their agents through the confining launcher.
+add_dependencies(slurm_executor_test proofline-confine)
+add_dependencies(slurm_spool_test proofline-confine)

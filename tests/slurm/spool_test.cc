@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -12,6 +13,8 @@
 #include <thread>
 
 #include "src/common/input_error.h"
+#include "src/common/sha256.h"
+#include "src/sandbox/sandbox.h"
 #include "tests/slurm/slurm_test_support.h"
 
 namespace proofline::orchestrator {
@@ -46,11 +49,12 @@ ProcessResult run_batch(const Spool& spool, const std::string& agent_path, int j
 }
 
 // Runs the batch script as task `task` of an array, Slurm job `job_id`.
-ProcessResult run_array_task(const Spool& spool, const std::string& manifest, int job_id,
-                             int task) {
+ProcessResult run_array_task(const Spool& spool, const std::string& manifest, int job_id, int task,
+                             int jobs_per_task = 1) {
   ProcessSpec spec;
   spec.executable = spool.batch_script_path();
-  spec.arguments = {spool.directory(), "--array", manifest, "0", "500"};
+  spec.arguments = {
+      spool.directory(), "--array", manifest, "0", "500", std::to_string(jobs_per_task)};
   spec.working_directory = spool.directory();
   spec.timeout = std::chrono::seconds(60);
   ::setenv("SLURM_JOB_ID", std::to_string(job_id).c_str(), 1);
@@ -253,6 +257,31 @@ TEST_F(SpoolTest, ArrayTaskRunsTheKeyOnItsManifestLine) {
   EXPECT_EQ(result->run.stdout_text, local.stdout_text);
 }
 
+// Issue 24 §3: a task of P jobs runs the keys on lines T*P+1 .. T*P+P one after
+// another and commits each one's result on its own: a failing job stays its own.
+TEST_F(SpoolTest, ATaskOfSeveralJobsCommitsEachJobsResultOnItsOwn) {
+  std::vector<std::string> keys;
+  for (char c : {'a', 'b', 'c', 'd', 'e'}) keys.push_back(std::string(64, c));
+  const std::vector<std::string> agents = {"good.sh", "good.sh", "failing.sh", "good.sh",
+                                           "crash.sh"};
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    spool_.stage_job(keys[i], {{"protocol", 1}, {"job_id", keys[i]}}, agent(agents[i]));
+  const std::string manifest = spool_.write_manifest("proofline-packed", keys);
+  spool_.flush();
+  EXPECT_EQ(run_array_task(spool_, manifest, 50, 1, 2).exit_status(), 0);  // lines 3, 4
+  EXPECT_FALSE(spool_.read_result(keys[0]));
+  EXPECT_FALSE(spool_.read_result(keys[1]));
+  EXPECT_EQ(spool_.read_result(keys[2])->run.exit_code, 3);
+  EXPECT_EQ(spool_.read_result(keys[3])->run.exit_code, 0);
+  EXPECT_FALSE(spool_.read_result(keys[4]));
+  EXPECT_EQ(run_array_task(spool_, manifest, 51, 2, 2).exit_status(), 0);  // line 5 only
+  EXPECT_EQ(spool_.read_result(keys[4])->run.signal, SIGSEGV);
+  EXPECT_EQ(spool_.read_result(keys[4])->slurm_job_id, 51);
+  const ArraySubmission array{"proofline-packed", 50, 1, keys, 2};
+  EXPECT_EQ(array.task_count(), 3u);
+  EXPECT_EQ(array.task_of(3), 1);
+}
+
 TEST_F(SpoolTest, ArrayTaskBeyondTheManifestCommitsNothingAndSaysWhy) {
   const std::string manifest = spool_.write_manifest("proofline-short", {kKey});
   const ProcessResult script = run_array_task(spool_, manifest, 42, 1);
@@ -287,6 +316,70 @@ TEST(SpoolPathTest, RelativeSpoolPathIsMadeAbsolute) {
   fs::current_path(before);
   EXPECT_EQ(spool.directory(), (fs::path(scratch.path()) / "relative-spool").string());
   EXPECT_TRUE(fs::exists(spool.batch_script_path()));
+}
+
+// Issue 21: a result file that is a FIFO (whose open would block for ever) or that
+// vanished is that job's damage, named, and reading it returns at once.
+TEST_F(SpoolTest, AResultFileThatIsAFifoOrVanishedIsDamageNotAHang) {
+  run_batch(spool_, agent("good.sh"), 5);
+  const std::string dir = spool_.directory() + "/results/" + kKey;
+  ASSERT_EQ(::unlink((dir + "/stdout").c_str()), 0);
+  ASSERT_EQ(::mkfifo((dir + "/stdout").c_str(), 0600), 0);
+  const auto begin = std::chrono::steady_clock::now();
+  const std::optional<SpoolResult> fifo = spool_.read_result(kKey);
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(5));
+  ASSERT_TRUE(fifo);
+  EXPECT_EQ(fifo->damage, dir + "/stdout: expected a regular file, found a FIFO");
+  ASSERT_EQ(::unlink((dir + "/stdout").c_str()), 0);
+  const std::optional<SpoolResult> gone = spool_.take_result(kKey);
+  ASSERT_TRUE(gone);
+  EXPECT_NE(gone->damage.find("/stdout: cannot open: No such file or directory (it vanished"),
+            std::string::npos)
+      << gone->damage;
+}
+
+// With a launch file the batch script runs the agent through proofline-confine: the
+// result is the local executor's, and records the confinement that ran; an agent
+// whose bytes are not the planned ones does not run.
+class ConfinedSpoolTest : public SpoolTest {
+ protected:
+  void SetUp() override {
+    if (!sandbox::probe().usable()) GTEST_SKIP() << sandbox::probe().problem;
+    write_file(scratch_.file("model.xml"), "<mujoco/>");
+    document_ = {{"protocol", 1},
+                 {"job_id", kKey},
+                 {"model_path", scratch_.file("model.xml")},
+                 {"model_sha256", sha256_hex(std::string("<mujoco/>"))}};
+  }
+  void stage(const std::string& agent_path, const std::string& sha256) {
+    spool_.stage_job(kKey, document_, agent_path,
+                     {std::string(test_paths::bin_dir()) + "/proofline-confine", "--sha256", sha256,
+                      "--disk-limit", "1048576", "--protect", spool_.directory()});
+  }
+  nlohmann::json document_;
+};
+
+TEST_F(ConfinedSpoolTest, TheLauncherRunsTheAgentConfinedAndRecordsIt) {
+  stage(agent("good.sh"), sha256_hex(read_file(agent("good.sh"))));
+  ASSERT_EQ(run_batch(spool_, agent("good.sh"), 11).exit_status(), 0);
+  const SpoolResult result = *spool_.read_result(kKey);
+  EXPECT_EQ(result.damage, "");
+  fs::create_directory(scratch_.file("local"));
+  const ProcessResult local = run_locally(agent("good.sh"), scratch_.file("local"));
+  EXPECT_EQ(result.run.exit_status(), 0) << result.run.stderr_tail;
+  EXPECT_EQ(result.run.stdout_text, local.stdout_text);
+  EXPECT_EQ(result.confinement.value("root", ""), "allowlist") << result.confinement.dump();
+  EXPECT_EQ(result.confinement["limits"]["disk_bytes"], 1048576);
+}
+
+TEST_F(ConfinedSpoolTest, AnAgentThatIsNotThePlannedOneDoesNotRun) {
+  stage(agent("good.sh"), sha256_hex(read_file(agent("weak.sh"))));
+  run_batch(spool_, agent("good.sh"), 12);
+  const SpoolResult result = *spool_.read_result(kKey);
+  EXPECT_EQ(result.run.exit_code, 125);
+  EXPECT_EQ(result.run.stdout_text, "");
+  EXPECT_NE(result.run.stderr_tail.find("changed since planning"), std::string::npos)
+      << result.run.stderr_tail;
 }
 
 }  // namespace
