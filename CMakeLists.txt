@@ -83,7 +83,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 enable_testing()
 
 # Each concept is its own folder and library (README "Which library may use which").
-foreach(dir src/common src/build_info src/sandbox src/models src/ffsm src/plot src/ledger src/rules src/claims
+foreach(dir src/common src/build_info src/sandbox src/models src/mjcf src/ffsm src/plot src/ledger src/rules src/claims
             src/orchestrator src/report agents src/cli tests bench fuzz)
   add_subdirectory(${dir})
 endforeach()

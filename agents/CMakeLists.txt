@@ -31,7 +31,7 @@ add_library(proofline_agent_mujoco STATIC
   common/mujoco_scaled_model.cc
 )
 target_link_libraries(proofline_agent_mujoco PUBLIC proofline_agent_support mujoco::mujoco
-                                                    Eigen3::Eigen)
+                                                    Eigen3::Eigen proofline_mjcf)
 
 add_executable(rebuild-mujoco rebuild_mujoco.cc)
 target_link_libraries(rebuild-mujoco PRIVATE proofline_agent_mujoco)

@@ -16,8 +16,8 @@
 namespace proofline::agents::ffsm_path {
 
 ffsm::JointVector joint_vector(const JointAngles& q) {
-  ffsm::JointVector v;
-  for (int i = 0; i < 6; ++i) v[i] = q[i];
+  ffsm::JointVector v(static_cast<int>(q.size()));
+  for (int i = 0; i < v.size(); ++i) v[i] = q[i];
   return v;
 }
 
@@ -57,7 +57,8 @@ ffsm::ScaleOptions scale_options(const Job& job) {
   ffsm::ScaleOptions options;
   if (!job.has("scaled_links")) return options;
   const mujoco_path::MujocoArm live = mujoco_path::live_arm(job);
-  options.scaled_links = mujoco_path::scaled_links_of(job, live);
+  const auto links = mujoco_path::scaled_links_of(job, live);
+  options.scaled_links = std::vector<bool>(links.begin(), links.end());
   return options;
 }
 

@@ -6,20 +6,13 @@
 #include <fstream>
 #include <vector>
 
+#include "src/common/angles.h"
 #include "src/common/input_error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {
 
 constexpr double kShapeTolerance = 1e-9;
-
-std::string one_line(std::string text) {
-  for (char& c : text) {
-    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-  }
-  while (!text.empty() && text.back() == ' ') text.pop_back();
-  return text;
-}
 
 std::string body_label(const mjModel& m, int body) {
   const char* name = mj_id2name(&m, mjOBJ_BODY, body);
@@ -42,8 +35,8 @@ DhRow dh_row(const mjtNum* pos, const mjtNum* quat, const std::string& source,
   row.a = pos[0];
   row.d = pos[2];
   row.alpha = 2.0 * std::atan2(quat[1], quat[0]);
-  if (row.alpha > M_PI) row.alpha -= 2.0 * M_PI;
-  if (row.alpha <= -M_PI) row.alpha += 2.0 * M_PI;
+  if (row.alpha > kPi) row.alpha -= 2.0 * kPi;
+  if (row.alpha <= -kPi) row.alpha += 2.0 * kPi;
   return row;
 }
 
@@ -59,18 +52,6 @@ Inertial inertial_of(const mjModel& m, int body) {
 }
 
 }  // namespace
-
-MjModelPtr compile_mjcf_file(const std::string& path) {
-  if (!std::ifstream(path, std::ios::binary)) {
-    throw InputError(path + ": cannot open the model file");
-  }
-  std::array<char, 1024> error{};
-  mjModel* model = mj_loadXML(path.c_str(), nullptr, error.data(), static_cast<int>(error.size()));
-  if (model == nullptr) {
-    throw InputError(path + ": MuJoCo could not compile the MJCF: " + one_line(error.data()));
-  }
-  return MjModelPtr(model);
-}
 
 ArmDescription describe_arm(const mjModel& m, const std::string& source) {
   ArmDescription arm;

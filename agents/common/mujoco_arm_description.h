@@ -24,6 +24,7 @@
 #include <string>
 
 #include "src/common/mujoco_handles.h"
+#include "src/mjcf/compile.h"
 
 namespace proofline::agents::mujoco_path {
 
@@ -33,8 +34,9 @@ using proofline::MjModelPtr;
 /// The camera site's name in every model the agents read.
 inline constexpr const char* kCameraSite = "cam";
 
-/// Compiles an MJCF file with mj_loadXML. Throws InputError naming `path`.
-MjModelPtr compile_mjcf_file(const std::string& path);
+/// The guarded compile of src/mjcf/compile.h (NaN and out-of-bounds geometry refused,
+/// MuJoCo's warnings to stderr); InputError naming `path`.
+using mjcf::compile_mjcf_file;
 
 /// An inertial as MuJoCo stores it: mass, CoM and principal axes in the body frame.
 struct Inertial {

@@ -134,27 +134,4 @@ std::string scaled_mjcf(const ArmDescription& arm, double alpha, const ScaledArm
   return xml.str();
 }
 
-MjModelPtr compile_mjcf_text(const std::string& xml, const std::string& name) {
-  // mjVFS holds fixed arrays of a few MB: one per thread, off the stack, reused.
-  thread_local std::unique_ptr<mjVFS> vfs;
-  if (!vfs) {
-    vfs = std::make_unique<mjVFS>();
-    mj_defaultVFS(vfs.get());
-  }
-  if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(xml.size())) != 0) {
-    throw std::runtime_error(name + ": MuJoCo's virtual file system refused the file");
-  }
-  const int index = mj_findFileVFS(vfs.get(), name.c_str());
-  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
-  std::array<char, 1024> error{};
-  mjModel* model =
-      mj_loadXML(name.c_str(), vfs.get(), error.data(), static_cast<int>(error.size()));
-  mj_deleteFileVFS(vfs.get(), name.c_str());
-  if (model == nullptr) {
-    throw std::runtime_error(
-        name + ": MuJoCo could not compile the written MJCF: " + std::string(error.data()));
-  }
-  return MjModelPtr(model);
-}
-
 }  // namespace proofline::agents::mujoco_path

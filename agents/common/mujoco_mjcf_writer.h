@@ -20,6 +20,7 @@
 #include <string>
 
 #include "agents/common/mujoco_arm_description.h"
+#include "src/mjcf/compile.h"
 
 namespace proofline::agents::mujoco_path {
 
@@ -47,7 +48,7 @@ struct ScaledArmOptions {
 /// \throws std::invalid_argument "expected α > 0 and finite, got …".
 std::string scaled_mjcf(const ArmDescription& arm, double alpha, const ScaledArmOptions& options);
 
-/// Compiles MJCF text through MuJoCo's virtual file system; `name` appears in errors.
-MjModelPtr compile_mjcf_text(const std::string& xml, const std::string& name);
+/// Compiles MJCF text through the guarded src/mjcf compile (InputError naming `name`).
+using mjcf::compile_mjcf_text;
 
 }  // namespace proofline::agents::mujoco_path

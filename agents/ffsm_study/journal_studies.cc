@@ -35,7 +35,7 @@ Measurement neutral_cause(const Job& job, const SigmaAt& sigma,
   const int steps = job.positive_int_param("walk_steps", 50);
   const double step = job.number_param("walk_step_rad");
   std::mt19937_64 generator(job.seed());
-  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
   auto random_q = [&] {
     JointAngles q{};
     for (double& v : q) v = angle(generator);
@@ -110,7 +110,7 @@ Measurement neutral_cause(const Job& job, const SigmaAt& sigma,
 void journal_determinant(const Job& job, const SigmaAt& det, Measurement& out) {
   const int samples = job.positive_int_param("samples", 200);
   std::mt19937_64 generator(job.seed());
-  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
   Eigen::MatrixXd features(samples, 3);
   Eigen::VectorXd quotient(samples);
   int used = 0;

@@ -57,18 +57,18 @@ ffsm::DeterminantFactors determinant_fit_any_model(const ffsm::Model& model,
   for (double alpha : p.alphas) {
     const ffsm::Model scaled = ffsm::scale(model, alpha, p.family.mass_law, p.family.options);
     std::mt19937_64 generator(p.seed);
-    std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+    std::uniform_real_distribution<double> angle(-kPi, kPi);
     Eigen::MatrixXd x(p.samples, 3);
     Eigen::VectorXd y(p.samples);
     int used = 0;
     ffsm::Data data;
     for (int s = 0; s < p.samples; ++s) {
-      ffsm::JointVector q;
-      for (int k = 0; k < ffsm::kJoints; ++k) q[k] = angle(generator);
+      ffsm::JointVector q(6);
+      for (int k = 0; k < 6; ++k) q[k] = angle(generator);
       const double s3_s5 = std::sin(q[2]) * std::sin(q[4]);
       if (std::abs(s3_s5) < p.min_abs_s3_s5) continue;
       x.row(used) << std::cos(q[1]), std::cos(q[1] + q[2]), std::sin(q[1] + q[2] + q[3]);
-      y[used] = ffsm::evaluate_conditioning(scaled, data, ffsm::Pose::identity(), q).det_J / s3_s5;
+      y[used] = *ffsm::evaluate_conditioning(scaled, data, ffsm::Pose::identity(), q).det_J / s3_s5;
       ++used;
     }
     const Eigen::MatrixXd xs = x.topRows(used);
@@ -250,7 +250,7 @@ Measurement elbow_constant(const Job& job, const ffsm::Model& model) {
         ffsm::Data data;
         return ffsm::evaluate_conditioning(model, data, ffsm::Pose::identity(),
                                            ffsm_path::joint_vector(q))
-            .det_J;
+            .det_J.value_or(std::numeric_limits<double>::quiet_NaN());
       },
       out);
   return out;

@@ -90,7 +90,7 @@ Measurement determinant(const Job& job) {
   LiveModel live(job);
   MujocoFamily family = family_of(job, live, study_mass_law(job));
   std::mt19937_64 generator(job.seed());
-  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  std::uniform_real_distribution<double> angle(-kPi, kPi);
   constexpr double kMinAbsS3S5 = 0.05;  // the quotient is 0/0 where s3·s5 vanishes
 
   std::vector<double> residual, error, constant, expected_constant, c23, s234;
@@ -166,7 +166,7 @@ double floor_crossing(MujocoArm& arm, const JointAngles& posture, double floor, 
   if (excess(arm, posture, 0.0, floor) >= 0.0) return 0.0;
   const double step = 0.25 * kDegree * direction;
   double below = 0.0;
-  for (int k = 1; std::abs(k * step) <= M_PI; ++k) {
+  for (int k = 1; std::abs(k * step) <= kPi; ++k) {
     double above = k * step;
     if (excess(arm, posture, above, floor) < 0.0) {
       below = above;

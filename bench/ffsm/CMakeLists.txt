@@ -1,1 +1,2 @@
-proofline_bench(ffsm_conditioning_bench SOURCES conditioning_bench.cc LIBS proofline_ffsm)
+proofline_bench(ffsm_conditioning_bench SOURCES conditioning_bench.cc fixed6_baseline.cc
+                LIBS proofline_ffsm)

@@ -4,12 +4,20 @@
 // same code for both; the σ_min step is either the fast method of sigma_min.h or
 // a plain Eigen::JacobiSVD, so the four combinations separate kinematics from
 // linear algebra. The headline ratio: MujocoJacobiSvd / OursFastSigma.
+//
+// Baseline6FastSigma and Baseline6JacobiSvd run the fixed-six-joint code as it was
+// before the chain length became a model parameter (fixed6_baseline.h), on the same
+// configurations: OursFastSigma / Baseline6FastSigma is the cost of generality for n = 6.
+// Seven-joint rows (Ours7...) time the same pipeline on the default arm with one more
+// hinge (the thin-SVD path).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/SVD>
 #include <random>
 #include <vector>
 
+#include "bench/ffsm/fixed6_baseline.h"
+#include "src/common/angles.h"
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/free_flyer.h"
 #include "src/ffsm/kinematics.h"
@@ -30,12 +38,14 @@ struct Fixture {
         jacp(3 * mj_model->nv),
         jacr(3 * mj_model->nv) {
     std::mt19937 engine(1);
-    std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+    std::uniform_real_distribution<double> angle(-kPi, kPi);
     for (int k = 0; k < kConfigurations; ++k) {
-      JointVector q;
-      for (int i = 0; i < kJoints; ++i) q[i] = angle(engine);
+      JointVector q(6);
+      for (int i = 0; i < 6; ++i) q[i] = angle(engine);
       configurations.push_back(q);
+      configurations6.push_back(fixed6::Vector6j(q));
     }
+    model6 = fixed6::to_fixed6(model);
   }
 
   // MuJoCo's kinematics, converted into the fields Γ's assembly reads.
@@ -44,7 +54,7 @@ struct Fixture {
     d->qpos[0] = d->qpos[1] = d->qpos[2] = 0.0;
     d->qpos[3] = 1.0;
     d->qpos[4] = d->qpos[5] = d->qpos[6] = 0.0;
-    for (int i = 0; i < kJoints; ++i) d->qpos[7 + i] = q[i];
+    for (int i = 0; i < 6; ++i) d->qpos[7 + i] = q[i];
     mj_kinematics(mj_model.get(), d);
     mj_comPos(mj_model.get(), d);
     mj_jacSite(mj_model.get(), d, jacp.data(), jacr.data(), site);
@@ -54,16 +64,17 @@ struct Fixture {
       frame.translation[r] = d->site_xpos[3 * site + r];
       for (int c = 0; c < 3; ++c) frame.rotation(r, c) = d->site_xmat[9 * site + 3 * r + c];
     }
-    ArmJacobian world;
+    ArmJacobian world(6, 6);
+    data.Jv_bar.resize(3, 6);
     for (int r = 0; r < 3; ++r) {
-      for (int i = 0; i < kJoints; ++i) {
+      for (int i = 0; i < 6; ++i) {
         world(r, i) = jacp[r * nv + 6 + i];
         world(3 + r, i) = jacr[r * nv + 6 + i];
       }
     }
     mj_jacSubtreeCom(mj_model.get(), d, jacp.data(), base_body);
     for (int r = 0; r < 3; ++r) {
-      for (int i = 0; i < kJoints; ++i) data.Jv_bar(r, i) = jacp[r * nv + 6 + i];  // R_tb = I
+      for (int i = 0; i < 6; ++i) data.Jv_bar(r, i) = jacp[r * nv + 6 + i];  // R_tb = I
     }
     data.base_pose = Pose::identity();
     data.frame_pose = frame;
@@ -90,6 +101,8 @@ struct Fixture {
   int base_body;
   std::vector<mjtNum> jacp, jacr;
   std::vector<JointVector> configurations;
+  std::vector<fixed6::Vector6j> configurations6;
+  fixed6::Model6 model6;
 };
 
 Fixture& fixture() {
@@ -100,8 +113,8 @@ Fixture& fixture() {
 SigmaMinima jacobi_sigma_min(const Model& model, Data& data) {
   gamma(model, data);
   SigmaMinima s;
-  s.J = Eigen::JacobiSVD<Matrix6>(data.J).singularValues()(5);
-  s.J_plus = Eigen::JacobiSVD<Matrix6>(data.J_plus).singularValues()(5);
+  s.J = Eigen::JacobiSVD<Matrix6>(Matrix6(data.J)).singularValues()(5);
+  s.J_plus = Eigen::JacobiSVD<Matrix6>(Matrix6(data.J_plus)).singularValues()(5);
   s.gamma = Eigen::JacobiSVD<Matrix12>(Matrix12(data.gamma)).singularValues()(11);
   return s;
 }
@@ -185,7 +198,7 @@ void SigmaMinSixBySix(benchmark::State& state) {
   Fixture& f = fixture();
   Data data;
   f.ours_pipeline(f.configurations[0], data);
-  Matrix6 j = data.J_plus;
+  Matrix6 j = Matrix6(data.J_plus);
   for (auto _ : state) {
     benchmark::DoNotOptimize(sigma_min(j));
     j(0, 0) += 1e-12;
@@ -204,7 +217,66 @@ void SigmaMinGammaFromInverse(benchmark::State& state) {
   }
 }
 
+void Baseline6FastSigma(benchmark::State& state) {
+  Fixture& f = fixture();
+  fixed6::Data6 data;
+  size_t k = 0;
+  for (auto _ : state) {
+    const fixed6::Minima s = fixed6::evaluate_sigma_min(f.model6, data, Pose::identity(),
+                                                        f.configurations6[k++ % kConfigurations]);
+    benchmark::DoNotOptimize(s);
+  }
+}
+
+void Baseline6JacobiSvd(benchmark::State& state) {
+  Fixture& f = fixture();
+  fixed6::Data6 data;
+  size_t k = 0;
+  for (auto _ : state) {
+    const fixed6::Minima s = fixed6::evaluate_svd(f.model6, data, Pose::identity(),
+                                                  f.configurations6[k++ % kConfigurations]);
+    benchmark::DoNotOptimize(s);
+  }
+}
+
+// The whole `ffsm conditioning` evaluation (every spectrum, H and J*), new code.
+void OursFullConditioning(benchmark::State& state) {
+  Fixture& f = fixture();
+  Data data;
+  size_t k = 0;
+  for (auto _ : state) {
+    const Conditioning c = evaluate_conditioning(f.model, data, Pose::identity(),
+                                                 f.configurations[k++ % kConfigurations]);
+    benchmark::DoNotOptimize(c);
+  }
+}
+
+// A seven-joint chain: the default arm with a hinge about the camera axis inserted
+// before the frame (the thin-SVD path of conditioning.h).
+void Ours7FastSigma(benchmark::State& state) {
+  Fixture& f = fixture();
+  Model seven = f.model;
+  seven.joint_placement.push_back(seven.frame_placement);
+  seven.joint_axis.push_back(Vector3::UnitX());
+  seven.link.push_back(LinkInertia{0.1, Vector3::Zero(), 1e-4 * Matrix3::Identity()});
+  seven.joint_names.push_back("extra");
+  seven.frame_placement = Pose::identity();
+  Data data;
+  size_t k = 0;
+  JointVector q(7);
+  for (auto _ : state) {
+    q.head(6) = f.configurations[k++ % kConfigurations];
+    q[6] = 0.3;
+    const SigmaMinima s = evaluate_sigma_min(seven, data, Pose::identity(), q);
+    benchmark::DoNotOptimize(s);
+  }
+}
+
 BENCHMARK(OursFastSigma);
+BENCHMARK(Baseline6FastSigma);
+BENCHMARK(Baseline6JacobiSvd);
+BENCHMARK(OursFullConditioning);
+BENCHMARK(Ours7FastSigma);
 BENCHMARK(MujocoJacobiSvd);
 BENCHMARK(MujocoFastSigma);
 BENCHMARK(OursJacobiSvd);

@@ -33,8 +33,8 @@ struct Fixture {
     std::uniform_real_distribution<double> angle(-kPi, kPi);
     ff::Data data;
     for (int i = 0; i < kPoses; ++i) {
-      ff::JointVector x;
-      for (int j = 0; j < ff::kJoints; ++j) x[j] = angle(rng);
+      ff::JointVector x(6);
+      for (int j = 0; j < 6; ++j) x[j] = angle(rng);
       ff::forward_kinematics(model, data, ff::Pose::identity(), x);
       q.push_back(x);
       poses.push_back(data.frame_pose);
@@ -91,7 +91,7 @@ void BM_IkNumerical(benchmark::State& state) {
   std::vector<ff::JointVector> seeds;
   for (int k = 0; k < kPoses; ++k) {
     ff::JointVector seed = f.q[k];
-    for (int j = 0; j < ff::kJoints; ++j) seed[j] += noise(rng);
+    for (int j = 0; j < seed.size(); ++j) seed[j] += noise(rng);
     seeds.push_back(state.range(0) == 0 ? seed : ff::default_posture());
   }
   ff::Data data;

@@ -177,7 +177,7 @@ class Planner {
           job.model_sha256 = sha256_file_hex(job.model_path);
         }
       }
-    } else {
+    } else if (!claim_.study.empty()) {  // no study and no model: no robot for the job
       job.model_path = options_.default_model_path;
       job.model_sha256 = options_.default_model_sha256;
       if (job.model_sha256.empty()) {

@@ -12,5 +12,5 @@ add_library(proofline_ffsm
   ur_ik.cc
 )
 target_include_directories(proofline_ffsm PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(proofline_ffsm PUBLIC Eigen3::Eigen mujoco::mujoco proofline_common
+target_link_libraries(proofline_ffsm PUBLIC Eigen3::Eigen mujoco::mujoco proofline_common proofline_mjcf
                                             proofline_models)

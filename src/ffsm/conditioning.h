@@ -1,11 +1,18 @@
 #pragma once
-// Conditioning of the free flyer at one configuration: det J, singular values of
-// J_nu_e, J⊕ and Γ, their minima and norms. Two entry points:
-// - evaluate_conditioning: every number (full descending spectra by Jacobi SVD);
-//   for reports and the `ffsm conditioning` command.
-// - evaluate_sigma_min: only the three σ_min, fast (no SVD); for sweeps and maps.
+// Conditioning of the free flyer at one configuration, for a chain of n hinges:
+// singular values of J_nu_e (6×n), J⊕ (6×n), Γ (12×(6+n)) and J* (6×n), their minima
+// and norms, det J (n = 6 only) and Yoshikawa's manipulability. Two entry points:
+// - evaluate_conditioning: every number (full descending spectra by a thin Jacobi
+//   SVD); for reports and the `ffsm conditioning` command.
+// - evaluate_sigma_min: only the σ_min, fast; for sweeps and maps.
 //
-// The fast method and its accuracy argument: sigma_min.h.
+// A 6×n matrix has min(6, n) singular values and σ_min is the smallest of them; Γ has
+// min(12, 6 + n). For n = 6 the fast method of sigma_min.h runs (square J, J⊕ and Γ,
+// Γ⁻¹ in closed form); for any other n the matrices are not square and σ_min comes
+// from Eigen::JacobiSVD on the thin matrix (two-sided Jacobi keeps small σ accurate
+// to O(ε·σ_max); the squared-Gram shortcut would not).
+
+#include <optional>
 
 #include "src/ffsm/data.h"
 #include "src/ffsm/model.h"
@@ -15,25 +22,31 @@ namespace proofline::ffsm {
 
 using SingularValues6 = Eigen::Matrix<double, 6, 1>;
 using SingularValues12 = Eigen::Matrix<double, 12, 1>;
+/// Up to 12 descending singular values (min(rows, cols) of the matrix they belong to).
+using SingularValues = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 12, 1>;
 
 /// Everything `ffsm conditioning` prints. Singular values are descending.
 struct Conditioning {
-  double det_J = 0.0;                                       ///< det J_nu_e (m³)
-  SingularValues6 sigma_J = SingularValues6::Zero();        ///< σ(J_nu_e)
-  SingularValues6 sigma_J_plus = SingularValues6::Zero();   ///< σ(J⊕)
-  SingularValues12 sigma_gamma = SingularValues12::Zero();  ///< σ(Γ)
+  int joints = 0;               ///< n
+  std::optional<double> det_J;  ///< det J_nu_e (m³); only for n = 6 (square J)
+  /// Yoshikawa's manipulability √det(J Jᵀ) for n ≥ 6 (√det(Jᵀ J) for n < 6): the
+  /// product of σ(J). Equals |det J| for n = 6.
+  double manipulability = 0.0;
+  SingularValues sigma_J;       ///< σ(J_nu_e), min(6, n) values
+  SingularValues sigma_J_plus;  ///< σ(J⊕), min(6, n)
+  SingularValues sigma_gamma;   ///< σ(Γ), min(12, 6 + n)
   double sigma_min_J = 0.0;
   double sigma_min_J_plus = 0.0;
   double sigma_min_gamma = 0.0;
   /// σ(J*) of the free-floating system (dynamics.h: base unactuated, zero momentum).
-  SingularValues6 sigma_J_star = SingularValues6::Zero();
+  SingularValues sigma_J_star;
   double sigma_min_J_star = 0.0;
   double norm_J = 0.0;       ///< spectral norm ‖J_nu_e‖₂ = σ_max
   double norm_Jv_bar = 0.0;  ///< spectral norm ‖Jv_bar‖₂
   double total_mass = 0.0;   ///< kg
 };
 
-/// The three minima, all a sweep needs.
+/// The minima, all a sweep needs.
 struct SigmaMinima {
   double J = 0.0;       ///< σ_min(J_nu_e)
   double J_plus = 0.0;  ///< σ_min(J⊕)
@@ -42,21 +55,26 @@ struct SigmaMinima {
 };
 
 /// Runs the whole pipeline (FK, J, Jv_bar, J⊕, Γ, H and J*) and the SVDs.
+/// \throws std::invalid_argument when q does not have model.joints() entries.
 Conditioning evaluate_conditioning(const Model& model, Data& data, const Pose& base_pose,
                                    const JointVector& q);
 
-/// Runs the pipeline and the fast σ_min method of sigma_min.h (no Γ⁻¹ failure: a singular
-/// J⊕ gives σ_min(J⊕) = σ_min(Γ) = 0). Allocation-free.
+/// Runs the pipeline and the fast σ_min (n = 6: sigma_min.h, where a singular J⊕ gives
+/// σ_min(J⊕) = σ_min(Γ) = 0; other n: thin Jacobi SVD). Allocation-free.
 SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_pose,
                                const JointVector& q);
 
-/// evaluate_sigma_min plus σ_min(J*) (mass matrix, generalized Jacobian, fast σ_min of
-/// sigma_min.h on J*). For `ffsm map --quantity J_star`.
+/// evaluate_sigma_min plus σ_min(J*) (mass matrix, generalized Jacobian). For
+/// `ffsm map --quantity J_star`.
 SigmaMinima evaluate_sigma_min_with_star(const Model& model, Data& data, const Pose& base_pose,
                                          const JointVector& q);
 
 /// Descending singular values (Eigen::JacobiSVD, values only).
 SingularValues6 singular_values(const Matrix6& a);
 SingularValues12 singular_values(const Matrix12& a);
+/// Of a 6×n arm Jacobian: min(6, n) values.
+SingularValues singular_values(const ArmJacobian& a);
+/// Of Γ: min(12, 6 + n) values.
+SingularValues singular_values(const Gamma& a);
 
 }  // namespace proofline::ffsm

@@ -24,11 +24,12 @@ Matrix6 spatial_inertia(double mass, const Vector3& c, const Matrix3& inertia_ab
 const MassMatrix& mass_matrix(const Model& model, Data& data) {
   // Composite-rigid-body algorithm about the base origin p_tb, world axes, so that a
   // base far from the world origin loses no precision.
+  const int n = model.joints();
   const Vector3& p_tb = data.base_pose.translation;
   const Matrix3& r_tb = data.base_pose.rotation;
-  std::array<Matrix6, kJoints> composite;  // links j..n
+  std::array<Matrix6, kMaxJoints> composite;  // links j..n
   Matrix6 accumulated = Matrix6::Zero();
-  for (int j = kJoints - 1; j >= 0; --j) {
+  for (int j = n - 1; j >= 0; --j) {
     const Matrix3& r = data.link_pose[j].rotation;
     accumulated += spatial_inertia(model.link[j].mass, data.link_com[j] - p_tb,
                                    r * model.link[j].inertia * r.transpose());
@@ -42,30 +43,32 @@ const MassMatrix& mass_matrix(const Model& model, Data& data) {
   Matrix6 base_subspace = Matrix6::Zero();
   base_subspace.topLeftCorner<3, 3>() = r_tb;
   base_subspace.bottomRightCorner<3, 3>() = r_tb;
-  Eigen::Matrix<double, 6, kJoints> joint_subspace;
-  for (int j = 0; j < kJoints; ++j) {
+  ArmJacobian joint_subspace(6, n);
+  for (int j = 0; j < n; ++j) {
     joint_subspace.col(j).head<3>() = data.axis[j].cross(p_tb - data.link_pose[j].translation);
     joint_subspace.col(j).tail<3>() = data.axis[j];
   }
 
   MassMatrix& m = data.M;
+  m.resize(6 + n, 6 + n);
   m.topLeftCorner<6, 6>() = base_subspace.transpose() * whole * base_subspace;
-  for (int j = 0; j < kJoints; ++j) {
+  for (int j = 0; j < n; ++j) {
     // Force that the subtree j..n, moving with joint j alone, exerts on each ancestor.
     const Vector6 momentum = composite[j] * joint_subspace.col(j);
     m.block<6, 1>(0, 6 + j) = base_subspace.transpose() * momentum;
     for (int i = 0; i <= j; ++i) m(6 + i, 6 + j) = joint_subspace.col(i).dot(momentum);
   }
-  m.bottomLeftCorner<kJoints, 6>() = m.topRightCorner<6, kJoints>().transpose();
-  for (int j = 0; j < kJoints; ++j) {
-    for (int i = j + 1; i < kJoints; ++i) m(6 + i, 6 + j) = m(6 + j, 6 + i);
+  m.bottomLeftCorner(n, 6) = m.topRightCorner(6, n).transpose();
+  for (int j = 0; j < n; ++j) {
+    for (int i = j + 1; i < n; ++i) m(6 + i, 6 + j) = m(6 + j, 6 + i);
   }
   return m;
 }
 
 const ArmJacobian& generalized_jacobian(const Model& model, Data& data) {
+  const int n = model.joints();
   const Matrix6 h_b = data.M.topLeftCorner<6, 6>();
-  const Eigen::Matrix<double, 6, kJoints> h_bm = data.M.topRightCorner<6, kJoints>();
+  const ArmJacobian h_bm = data.M.topRightCorner(6, n);
   const Matrix6 j_b = frame_base_jacobian(model, data, ReferenceFrame::LOCAL);
   const ArmJacobian j_m = frame_jacobian(model, data, ReferenceFrame::LOCAL);
   data.J_star = j_m - j_b * Eigen::LLT<Matrix6>(h_b).solve(h_bm);

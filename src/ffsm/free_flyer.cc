@@ -14,13 +14,14 @@ constexpr double kSingularRcond = 4.0 * std::numeric_limits<double>::epsilon();
 }  // namespace
 
 void gamma_inverse_from(const Data& data, const Matrix6& k, Matrix12& inv) {
+  const Eigen::Matrix<double, 3, 6> jv_bar = data.Jv_bar;
   const Matrix3& r_tb = data.base_pose.rotation;
   const Vector3 p_bc = r_tb.transpose() * (data.com - data.base_pose.translation);
   const Eigen::Matrix<double, 6, 3> k_g = k * omega_coupling(data);
   inv.setZero();
   inv.block<3, 3>(0, 0) = r_tb.transpose();
-  inv.block<3, 3>(0, 3) = skew(p_bc) + data.Jv_bar * k_g;
-  inv.block<3, 6>(0, 6) = -data.Jv_bar * k;
+  inv.block<3, 3>(0, 3) = skew(p_bc) + jv_bar * k_g;
+  inv.block<3, 6>(0, 6) = -jv_bar * k;
   inv.block<3, 3>(3, 3).setIdentity();
   inv.block<6, 3>(6, 3) = -k_g;
   inv.block<6, 6>(6, 6) = k;
@@ -44,22 +45,24 @@ const ArmJacobian& circumcentroidal_jacobian(const Model& model, Data& data) {
   return data.J_plus;
 }
 
-const Gamma& gamma(const Model&, Data& data) {
+const Gamma& gamma(const Model& model, Data& data) {
+  const int n = model.joints();
   const Matrix3& r_tb = data.base_pose.rotation;
   const Vector3 p_bc = r_tb.transpose() * (data.com - data.base_pose.translation);
   Gamma& g = data.gamma;
-  g.setZero();
+  g.setZero(12, 6 + n);
   g.block<3, 3>(0, 0) = r_tb;
   g.block<3, 3>(0, 3) = -r_tb * skew(p_bc);
-  g.block<3, kJoints>(0, 6) = r_tb * data.Jv_bar;
+  g.block(0, 6, 3, n) = r_tb * data.Jv_bar;
   g.block<3, 3>(3, 3).setIdentity();
   g.block<6, 3>(6, 3) = omega_coupling(data);
-  g.block<6, kJoints>(6, 6) = data.J_plus;
+  g.block(6, 6, 6, n) = data.J_plus;
   return g;
 }
 
-bool gamma_inverse(const Model&, Data& data) {
-  const Eigen::PartialPivLU<Matrix6> lu(data.J_plus);
+bool gamma_inverse(const Model& model, Data& data) {
+  if (model.joints() != 6) return false;
+  const Eigen::PartialPivLU<Matrix6> lu(Matrix6(data.J_plus));
   if (!(lu.rcond() >= kSingularRcond)) return false;
   const Matrix6 k = lu.inverse();  // J⊕⁻¹
   if (!k.allFinite()) return false;

@@ -28,12 +28,13 @@ const Gamma& gamma(const Model& model, Data& data);
 ///   [ 0      I₃                           0            ]
 ///   [ 0      −J⊕⁻¹ G_ωb                   J⊕⁻¹         ]
 /// \pre circumcentroidal_jacobian ran (Γ itself is not needed).
-/// \return false, leaving data.gamma_inv unspecified, when J⊕ is singular to working
+/// Γ is square only for n = 6; for any other n this returns false.
+/// \return false, leaving data.gamma_inv unspecified, when n ≠ 6 or J⊕ is singular to working
 /// precision (a zero LU pivot or a non-finite inverse); true and data.gamma_inv otherwise.
 bool gamma_inverse(const Model& model, Data& data);
 
 /// The closed form of gamma_inverse from a J⊕⁻¹ the caller already has, into `out`.
-/// \pre circumcentroidal_jacobian ran; `j_plus_inverse` is J⊕⁻¹.
+/// \pre n = 6, circumcentroidal_jacobian ran; `j_plus_inverse` is J⊕⁻¹.
 void gamma_inverse_from(const Data& data, const Matrix6& j_plus_inverse, Matrix12& out);
 
 /// G_ωb = [[p_ec]× R_eb ; R_eb] (6×3). \pre center_of_mass ran.

@@ -1,5 +1,6 @@
 #include "src/ffsm/ik.h"
 
+#include <Eigen/QR>
 #include <cmath>
 #include <cstdio>
 
@@ -15,6 +16,40 @@ std::string format(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.3g", value);
   return buffer;
+}
+
+using JointMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
+
+// One damped-least-squares step. n ≤ 6: (JᵀJ + λI)·δ = Jᵀe (Levenberg–Marquardt).
+// n > 6 (redundant): δ = Jᵀ(JJᵀ + λI)⁻¹e, the damped minimum-norm step, plus the
+// posture term P·k·(posture − q) with P = I − J⁺J the projector onto J's null space
+// (J⁺ by a complete orthogonal decomposition, rank-revealing at a singularity), so
+// the posture pull changes the camera pose only at second order.
+// The posture term is returned apart (zero for n ≤ 6): a trial with it that does not
+// lower the residual is retried without it, so the term can never stall convergence.
+JointVector ik_step(const ArmJacobian& jacobian, const Vector6& error, double damping,
+                    const JointVector& q, const JointVector& posture, const IkOptions& options,
+                    JointVector& posture_step) {
+  const int n = static_cast<int>(jacobian.cols());
+  posture_step = JointVector::Zero(n);
+  if (n <= 6) {
+    JointMatrix normal = jacobian.transpose() * jacobian;
+    normal.diagonal().array() += damping;
+    return normal.ldlt().solve(jacobian.transpose() * error);
+  }
+  Matrix6 normal = jacobian * jacobian.transpose();
+  normal.diagonal().array() += damping;
+  const JointVector step = jacobian.transpose() * normal.ldlt().solve(error);
+  if (options.posture_gain > 0.0) {
+    const Eigen::MatrixXd pseudo_inverse =
+        Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(Eigen::MatrixXd(jacobian))
+            .pseudoInverse();
+    const JointMatrix projector =
+        JointMatrix::Identity(n, n) - JointMatrix(pseudo_inverse * jacobian);
+    posture_step = projector * (options.posture_gain * (posture - q));
+  }
+  return step;
 }
 
 }  // namespace
@@ -44,6 +79,14 @@ IkSummary solve_ik(const Model& model, Data& data, const Pose& target, const Joi
     return summary;
   }
   JointVector q = seed;
+  const JointVector posture = options.posture ? *options.posture : seed;
+  if (posture.size() != seed.size() || !posture.allFinite()) {
+    summary.termination = IkTermination::kInvalidInput;
+    summary.reason =
+        "the posture does not have " + std::to_string(seed.size()) + " finite joint angles";
+    summary.residual = summary.initial_residual = NAN;
+    return summary;
+  }
   forward_kinematics(model, data, Pose::identity(), q);
   Vector6 error = pose_error(data.frame_pose, target);
   double residual = error.norm();
@@ -66,13 +109,19 @@ IkSummary solve_ik(const Model& model, Data& data, const Pose& target, const Joi
     }
     summary.iterations = iteration + 1;
     const ArmJacobian jacobian = frame_jacobian(model, data, ReferenceFrame::LOCAL);
-    Matrix6 normal = jacobian.transpose() * jacobian;
-    normal.diagonal().array() += damping;
-    const JointVector step = normal.ldlt().solve(jacobian.transpose() * error);
-    const JointVector trial = q + step;
+    JointVector posture_step;
+    const JointVector task_step =
+        ik_step(jacobian, error, damping, q, posture, options, posture_step);
+    JointVector trial = q + task_step + posture_step;
     forward_kinematics(model, data, Pose::identity(), trial);
-    const Vector6 trial_error = pose_error(data.frame_pose, target);
-    const double trial_residual = trial_error.norm();
+    Vector6 trial_error = pose_error(data.frame_pose, target);
+    double trial_residual = trial_error.norm();
+    if (!(trial_residual < residual) && !posture_step.isZero(0.0)) {
+      trial = q + task_step;
+      forward_kinematics(model, data, Pose::identity(), trial);
+      trial_error = pose_error(data.frame_pose, target);
+      trial_residual = trial_error.norm();
+    }
     if (trial_residual < residual) {
       const bool stalled = residual - trial_residual < options.function_tolerance * residual &&
                            trial_residual > options.tolerance;
@@ -94,7 +143,7 @@ IkSummary solve_ik(const Model& model, Data& data, const Pose& target, const Joi
   }
   summary.converged = summary.termination == IkTermination::kConverged;
   summary.residual = residual;
-  for (int j = 0; j < kJoints; ++j) summary.q[j] = wrap_angle(q[j]);
+  for (int j = 0; j < q.size(); ++j) summary.q[j] = wrap_angle(q[j]);
   return summary;
 }
 

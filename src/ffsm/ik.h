@@ -5,10 +5,14 @@
 // The target is the camera pose in the base frame (the standoff of docs/design.md §3); the
 // base is held at the identity. The residual is the camera-frame pose error
 // e = (R_eᵀ(p* − p_e), log(R_eᵀ R*)) (m, rad), linear-first like every twist, and the
-// step solves (JᵀJ + λ·I)·δq = Jᵀe with J the LOCAL camera Jacobian. λ shrinks after
+// step solves (JᵀJ + λ·I)·δq = Jᵀe with J the LOCAL camera Jacobian (n ≤ 6). For a
+// redundant chain (n > 6) the step is the damped minimum-norm δq = Jᵀ(JJᵀ + λ·I)⁻¹e plus
+// a null-space posture term (I − J⁺J)·k·(q_posture − q), which pulls the free joints
+// toward a posture without moving the camera to first order. λ shrinks after
 // an accepted step and grows after a rejected one, so the solver behaves like
 // Gauss–Newton near a solution and like gradient descent far from one.
 
+#include <optional>
 #include <string>
 
 #include "src/ffsm/data.h"
@@ -18,8 +22,13 @@ namespace proofline::ffsm {
 
 struct IkOptions {
   int max_iterations = 100;
-  /// Converged when ‖e‖ ≤ tolerance (position m and rotation rad, joint norm).
+  /// Converged when ‖e‖ ≤ tolerance (position m and rotation rad, joint norm). The
+  /// same for every n: the posture term does not enter it.
   double tolerance = 1e-12;
+  /// Redundant chains (n > 6): the posture the null-space term pulls toward
+  /// (default: the seed) and its gain k per iteration (0 turns it off).
+  std::optional<JointVector> posture;
+  double posture_gain = 0.1;
   /// Initial damping λ (m², relative to ‖J‖² ≈ 1 for a UR3-sized arm).
   double initial_damping = 1e-3;
   /// Give up when λ exceeds this: no step lowers the residual any more.
@@ -42,10 +51,10 @@ struct IkSummary {
   IkTermination termination = IkTermination::kInvalidInput;
   bool converged = false;
   int iterations = 0;
-  double initial_residual = 0.0;        ///< ‖e‖ at the seed
-  double residual = 0.0;                ///< ‖e‖ at the returned q
-  JointVector q = JointVector::Zero();  ///< best configuration found (rad, wrapped into (−π, π])
-  std::string reason;                   ///< one line: why it stopped
+  double initial_residual = 0.0;  ///< ‖e‖ at the seed
+  double residual = 0.0;          ///< ‖e‖ at the returned q
+  JointVector q;                  ///< best configuration found (rad, wrapped into (−π, π])
+  std::string reason;             ///< one line: why it stopped
 
   /// One line, e.g. "IK converged: 6 iterations, residual 3.1e-15 (from 0.42)".
   std::string brief_report() const;

@@ -1,6 +1,8 @@
 #include "src/ffsm/kinematics.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace proofline::ffsm {
 namespace {
@@ -21,11 +23,16 @@ Matrix3 hinge_rotation(const Vector3& a, double angle) {
 
 void forward_kinematics(const Model& model, Data& data, const Pose& base_pose,
                         const JointVector& q) {
+  const int n = model.joints();
+  if (q.size() != n) {
+    throw std::invalid_argument("expected " + std::to_string(n) + " joint angles, got " +
+                                std::to_string(q.size()));
+  }
   data.base_pose = base_pose;
   data.q = q;
   data.base_com = base_pose.act(model.base.com);
   Pose x = base_pose;
-  for (int i = 0; i < kJoints; ++i) {
+  for (int i = 0; i < n; ++i) {
     x = x * model.joint_placement[i];
     data.axis[i] = x.rotation * model.joint_axis[i];
     x.rotation = x.rotation * hinge_rotation(model.joint_axis[i], q[i]);
@@ -35,10 +42,11 @@ void forward_kinematics(const Model& model, Data& data, const Pose& base_pose,
   data.frame_pose = x * model.frame_placement;
 }
 
-ArmJacobian frame_jacobian(const Model&, const Data& data, ReferenceFrame frame) {
-  ArmJacobian jacobian;
+ArmJacobian frame_jacobian(const Model& model, const Data& data, ReferenceFrame frame) {
+  const int n = model.joints();
+  ArmJacobian jacobian(6, n);
   const Vector3& p_te = data.frame_pose.translation;
-  for (int j = 0; j < kJoints; ++j) {
+  for (int j = 0; j < n; ++j) {
     const Vector3& axis = data.axis[j];
     const Vector3& anchor = data.link_pose[j].translation;
     // Angular velocity `axis` about the line through `anchor`; the linear part is the
@@ -77,7 +85,7 @@ Matrix6 frame_base_jacobian(const Model&, const Data& data, ReferenceFrame frame
 const Vector3& center_of_mass(const Model& model, Data& data) {
   double mass = 0.0;
   Vector3 moment = Vector3::Zero();  // Σ m·c over the subtree, in T
-  for (int i = kJoints - 1; i >= 0; --i) {
+  for (int i = model.joints() - 1; i >= 0; --i) {
     mass += model.link[i].mass;
     moment += model.link[i].mass * data.link_com[i];
     data.subtree_mass[i] = mass;
@@ -88,10 +96,12 @@ const Vector3& center_of_mass(const Model& model, Data& data) {
   return data.com;
 }
 
-const ComJacobian& com_jacobian(const Model&, Data& data) {
+const ComJacobian& com_jacobian(const Model& model, Data& data) {
   // Turning joint j moves the CoM of links j..n rigidly about joint j's axis.
+  const int n = model.joints();
   const Matrix3 r_bt = data.base_pose.rotation.transpose();
-  for (int j = 0; j < kJoints; ++j) {
+  data.Jv_bar.resize(3, n);
+  for (int j = 0; j < n; ++j) {
     const Vector3 lever = data.subtree_com[j] - data.link_pose[j].translation;
     data.Jv_bar.col(j) =
         r_bt * (data.axis[j].cross(lever) * (data.subtree_mass[j] / data.total_mass));

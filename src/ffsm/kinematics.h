@@ -2,7 +2,7 @@
 // Forward kinematics, frame Jacobians and the centre of mass of the free flyer.
 //
 // Configuration: the base pose (R_tb, p_tb) in the world/target frame T and the
-// joint angles q (rad, dim kJoints). Algorithms run in order: forward_kinematics,
+// joint angles q (rad, dim n = model.joints()). Algorithms run in order: forward_kinematics,
 // then any of frame_jacobian / center_of_mass, then com_jacobian. Each states what
 // it needs; none allocates.
 
@@ -13,7 +13,8 @@ namespace proofline::ffsm {
 
 /// Places every link, the camera frame and every link CoM in T.
 /// \param[in] base_pose R_tb, p_tb (rotation must be orthonormal).
-/// \param[in] q The joint angles (dim kJoints, rad), MuJoCo qpos of the hinges.
+/// \param[in] q The joint angles (dim n, rad), MuJoCo qpos of the hinges.
+/// \throws std::invalid_argument when q does not have n entries.
 /// Fills data.base_pose, q, link_pose, axis, frame_pose, base_com, link_com.
 void forward_kinematics(const Model& model, Data& data, const Pose& base_pose,
                         const JointVector& q);

@@ -9,46 +9,11 @@
 #include <vector>
 
 #include "src/common/input_error.h"
+#include "src/mjcf/compile.h"
 #include "src/models/default_model.h"
 
 namespace proofline::ffsm {
 namespace {
-
-// MuJoCo's messages may span lines; ours are one line.
-std::string one_line(std::string text) {
-  for (char& c : text) {
-    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-  }
-  while (!text.empty() && text.back() == ' ') text.pop_back();
-  return text;
-}
-
-// MuJoCo's XML reader turns a `nan` it reads into 0 and only warns (through the
-// global mju_user_warning); the warning is caught here so that the model is refused.
-thread_local std::string* compile_warnings = nullptr;
-void collect_warning(const char* message) {
-  if (compile_warnings != nullptr) *compile_warnings += std::string(message) + " ";
-}
-
-MjModelPtr compile(const std::string& filename, const mjVFS* vfs, const std::string& shown) {
-  std::array<char, 1024> error{};
-  std::string warnings;
-  void (*previous)(const char*) = mju_user_warning;
-  compile_warnings = &warnings;
-  mju_user_warning = collect_warning;
-  mjModel* model = mj_loadXML(filename.c_str(), vfs, error.data(), static_cast<int>(error.size()));
-  mju_user_warning = previous;
-  compile_warnings = nullptr;
-  if (model == nullptr) {
-    throw InputError(shown + ": MuJoCo could not compile the MJCF: " + one_line(error.data()));
-  }
-  if (warnings.find("NaN") != std::string::npos) {
-    mj_deleteModel(model);
-    throw InputError(shown + ": expected finite numbers, found NaN (MuJoCo: " + one_line(warnings) +
-                     ")");
-  }
-  return MjModelPtr(model);
-}
 
 Pose mj_pose(const mjtNum* pos, const mjtNum* quat) {
   Pose pose;
@@ -81,77 +46,12 @@ std::string body_name(const mjModel& m, int body) {
   return name != nullptr ? std::string(name) : "#" + std::to_string(body);
 }
 
-// The model's numbers, before any is used: MuJoCo compiles `nan`, 1e300 and a
-// zero quaternion without complaint, and the physics would turn them into results.
-void check_geometry(const mjModel& m, const std::string& source) {
-  auto fail = [&source](const std::string& what) { throw InputError(source + ": " + what); };
-  if (m.nbody - 1 > kMaxBodies) {
-    fail("expected at most " + std::to_string(kMaxBodies) + " bodies, found " +
-         std::to_string(m.nbody - 1));
-  }
-  auto check_vector = [&](const mjtNum* v, int n, double bound, const std::string& what) {
-    for (int i = 0; i < n; ++i) {
-      if (!std::isfinite(v[i]))
-        fail(what + ": expected finite numbers, found " + std::to_string(v[i]));
-      if (std::abs(v[i]) > bound) {
-        fail(what + ": expected values within ±" + std::to_string(static_cast<long>(bound)) +
-             ", found " + std::to_string(v[i]));
-      }
-    }
-  };
-  auto check_quaternion = [&](const mjtNum* q, const std::string& what) {
-    check_vector(q, 4, 2.0, what);
-    const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    if (std::abs(norm - 1.0) > 1e-6)
-      fail(what + ": expected a non-zero quaternion, found a zero one");
-  };
-  for (int b = 1; b < m.nbody; ++b) {
-    const std::string body = "body '" + body_name(m, b) + "'";
-    check_vector(m.body_pos + 3 * b, 3, kMaxLength, body + " pos (m)");
-    check_quaternion(m.body_quat + 4 * b, body + " quat");
-    check_vector(m.body_ipos + 3 * b, 3, kMaxLength, body + " inertial pos (m)");
-    check_quaternion(m.body_iquat + 4 * b, body + " inertial quat");
-    check_vector(m.body_mass + b, 1, kMaxMass, body + " mass (kg)");
-    check_vector(m.body_inertia + 3 * b, 3, kMaxMass * kMaxLength * kMaxLength,
-                 body + " inertia (kg m²)");
-  }
-  for (int j = 0; j < m.njnt; ++j) {
-    const std::string joint = "joint #" + std::to_string(j);
-    check_vector(m.jnt_pos + 3 * j, 3, kMaxLength, joint + " pos (m)");
-    check_vector(m.jnt_axis + 3 * j, 3, 2.0, joint + " axis");
-  }
-  for (int s = 0; s < m.nsite; ++s) {
-    const std::string site = "site #" + std::to_string(s);
-    check_vector(m.site_pos + 3 * s, 3, kMaxLength, site + " pos (m)");
-    check_quaternion(m.site_quat + 4 * s, site + " quat");
-  }
-}
-
 }  // namespace
 
-MjModelPtr compile_mjcf_file(const std::string& path) {
-  std::ifstream probe(path, std::ios::binary);
-  if (!probe) throw InputError(path + ": cannot open the file (" + std::strerror(errno) + ")");
-  return compile(path, nullptr, path);
-}
+MjModelPtr compile_mjcf_file(const std::string& path) { return mjcf::compile_mjcf_file(path); }
 
 MjModelPtr compile_mjcf_text(const std::string& xml, const std::string& name) {
-  // mjVFS is about 2 MB of fixed arrays: keep it off the stack.
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(xml.size())) != 0) {
-    throw InputError(name + ": MuJoCo's virtual file system refused the file");
-  }
-  const int index = mj_findFileVFS(vfs.get(), name.c_str());
-  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
-  try {
-    MjModelPtr model = compile(name, vfs.get(), name);
-    mj_deleteVFS(vfs.get());
-    return model;
-  } catch (...) {
-    mj_deleteVFS(vfs.get());
-    throw;
-  }
+  return mjcf::compile_mjcf_text(xml, name);
 }
 
 MjModelPtr compile_default_mjcf() {
@@ -160,7 +60,7 @@ MjModelPtr compile_default_mjcf() {
 
 Model model_from_mujoco(const mjModel& m, const std::string& frame, const std::string& source) {
   auto fail = [&source](const std::string& what) { throw InputError(source + ": " + what); };
-  check_geometry(m, source);
+  mjcf::check_geometry(m, source);
 
   // The base: the one body carrying the one free joint.
   int base = -1;
@@ -228,26 +128,26 @@ Model model_from_mujoco(const mjModel& m, const std::string& frame, const std::s
   if (link_of[site_body] < 0) fail("expected site '" + frame + "' on the base's tree");
   std::vector<int> chain;
   for (int l = link_of[site_body]; l > 0; l = link_parent[l]) chain.insert(chain.begin(), l);
-  if (static_cast<int>(chain.size()) != kJoints) {
-    fail("expected " + std::to_string(kJoints) + " hinge joints from base '" + body_name(m, base) +
-         "' to site '" + frame + "', found " + std::to_string(chain.size()));
+  const int n = static_cast<int>(chain.size());
+  if (n < 1 || n > kMaxJoints) {
+    fail("expected 1 to " + std::to_string(kMaxJoints) + " hinge joints from base '" +
+         body_name(m, base) + "' to site '" + frame + "', found " + std::to_string(n));
   }
-  if (m.njnt != kJoints + 1 || m.nv != 6 + kJoints) {
-    fail("expected only the free joint and the " + std::to_string(kJoints) +
-         " hinges of the chain, found " + std::to_string(m.njnt) + " joints (nv " +
-         std::to_string(m.nv) + ")");
+  if (m.njnt != n + 1 || m.nv != 6 + n) {
+    fail("expected only the free joint and the " + std::to_string(n) +
+         " hinges of the chain from base '" + body_name(m, base) + "' to site '" + frame +
+         "', found " + std::to_string(m.njnt) + " joints (nv " + std::to_string(m.nv) + ")");
   }
-  // With exactly kJoints hinges all on the chain, chain[i] == i + 1.
+  // With exactly n hinges all on the chain, chain[i] == i + 1.
 
   model.name = m.names;  // MuJoCo stores the model name first in the names buffer
   model.source = source;
   model.base_name = body_name(m, base);
   model.frame_name = frame;
-  for (int i = 0; i < kJoints; ++i) {
-    model.joint_placement[i] = placements[i + 1];
-    model.joint_axis[i] = axes[i + 1];
-    model.joint_names[i] = names[i + 1];
-  }
+  model.joint_placement.assign(placements.begin() + 1, placements.end());
+  model.joint_axis.assign(axes.begin() + 1, axes.end());
+  model.joint_names.assign(names.begin() + 1, names.end());
+  model.link.assign(n, LinkInertia{});
   for (int b = base; b < m.nbody; ++b) {
     if (link_of[b] < 0) continue;
     const Pose body = link_from_body[b];

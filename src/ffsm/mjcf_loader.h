@@ -6,8 +6,8 @@
 // Shape a model must have (else InputError naming the file and the problem):
 // - exactly one free joint, on a child of the world body: that body is the base;
 // - a site named `frame` (default "cam");
-// - from the base to the site's body, a chain of exactly kJoints bodies carrying
-//   one hinge each (bodies without joints may sit anywhere: they are welded to
+// - from the base to the site's body, a chain of n bodies (1 ≤ n ≤ kMaxJoints)
+//   carrying one hinge each (bodies without joints may sit anywhere: they are welded to
 //   their parent and their inertia is merged into it);
 // - no other joints (slide, ball or hinges off the chain).
 // - finite geometry within bounds: every position and offset within ±kMaxLength
@@ -24,21 +24,22 @@
 
 #include "src/common/mujoco_handles.h"
 #include "src/ffsm/model.h"
+#include "src/mjcf/compile.h"
 
 namespace proofline::ffsm {
 
 inline constexpr const char* kDefaultFrame = "cam";
-/// Bounds on a model's geometry (see above): a space manipulator is metres across,
-/// not kilometres, and has tens of bodies, not thousands.
-inline constexpr double kMaxLength = 1e3;  // m
-inline constexpr double kMaxMass = 1e6;    // kg
-inline constexpr int kMaxBodies = 1000;
+/// Bounds on a model's geometry (src/mjcf/compile.h, which applies them).
+inline constexpr double kMaxLength = mjcf::kMaxLength;  // m
+inline constexpr double kMaxMass = mjcf::kMaxMass;      // kg
+inline constexpr int kMaxBodies = mjcf::kMaxBodies;
 
 using proofline::MjDataPtr;
 using proofline::MjModelPtr;
 
-/// Compiles an MJCF file with MuJoCo. Throws InputError (one line, naming `path`)
-/// when the file cannot be read or MuJoCo rejects it.
+/// Compiles an MJCF file with MuJoCo through the guarded mjcf::compile_mjcf_file
+/// (src/mjcf/compile.h: NaN and bounds refused, warnings to stderr). Throws InputError
+/// (one line, naming `path`).
 MjModelPtr compile_mjcf_file(const std::string& path);
 
 /// Compiles MJCF text held in memory through MuJoCo's virtual file system;

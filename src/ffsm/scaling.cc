@@ -6,12 +6,12 @@
 namespace proofline::ffsm {
 namespace {
 
-// Scales the segment of `link_number` (1..kJoints): its end placement, its CoM and
+// Scales the segment of `link_number` (1..n): its end placement, its CoM and
 // its inertia, under `law`.
 void scale_link(Model& model, int link_number, double alpha, MassLaw law,
                 const ScaleOptions& options) {
-  Vector3& segment = link_number < kJoints ? model.joint_placement[link_number].translation
-                                           : model.frame_placement.translation;
+  Vector3& segment = link_number < model.joints() ? model.joint_placement[link_number].translation
+                                                  : model.frame_placement.translation;
   LinkInertia& link = model.link[link_number - 1];
 
   const double length = segment.norm();
@@ -79,13 +79,22 @@ Model scale(const Model& model, double alpha, MassLaw law, const ScaleOptions& o
                                 std::to_string(*options.base_mass));
   }
   Model scaled = model;
+  const int n = model.joints();
   if (options.scaled_links) {
-    for (int link = 1; link <= kJoints; ++link) {
+    if (static_cast<int>(options.scaled_links->size()) != n) {
+      throw std::invalid_argument("expected scaled_links for " + std::to_string(n) +
+                                  " links, got " + std::to_string(options.scaled_links->size()));
+    }
+    for (int link = 1; link <= n; ++link) {
       if ((*options.scaled_links)[link - 1]) scale_link(scaled, link, alpha, law, options);
     }
   } else if (options.every_length) {
-    for (int link = 1; link <= kJoints; ++link) scale_link(scaled, link, alpha, law, options);
+    for (int link = 1; link <= n; ++link) scale_link(scaled, link, alpha, law, options);
   } else {
+    if (n < 3) {
+      throw std::invalid_argument("expected scaled_links for a chain of " + std::to_string(n) +
+                                  " links (the default scales links 2 and 3)");
+    }
     scale_link(scaled, 2, alpha, law, options);
     scale_link(scaled, 3, alpha, law, options);
   }

@@ -3,8 +3,8 @@
 // law and get a new, self-consistent Model.
 //
 // What α changes (link k's segment runs from its joint origin to the next joint
-// origin, i.e. joint_placement[k].translation, or frame_placement for link 6):
-// - the segments of links 2 and 3 (A2, A3), or, with `every_length`, of links 1–6
+// origin, i.e. joint_placement[k].translation, or frame_placement for link n):
+// - the segments of links 2 and 3 (A2, A3), or, with `every_length`, of links 1–n
 //   (d1, A2, A3, d4, d5, d6) — the shoulder mount on the base never changes;
 // - the centre of mass of every scaled link, scaled with its segment (it lies along it);
 // - the mass of every scaled link, ∝ α^k, and its inertia, recomputed from a solid
@@ -21,9 +21,9 @@
 //   linear k = 1, p = 0   constant cross-section;
 //   cubic  k = 3, p = 1   geometric similarity.
 
-#include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "src/ffsm/model.h"
 
@@ -43,9 +43,9 @@ std::optional<MassLaw> parse_mass_law(const std::string& name);
 struct ScaleOptions {
   /// Scale every arm length (d1, A2, A3, d4, d5, d6), not only A2 and A3.
   bool every_length = false;
-  /// When set, exactly these links (1..kJoints at 0..kJoints−1) are scaled, whatever
+  /// When set (n entries), exactly these links (1..n at 0..n−1) are scaled, whatever
   /// every_length says (a claim's "scaled_links"). The default {2, 3} is the same as unset.
-  std::optional<std::array<bool, kJoints>> scaled_links;
+  std::optional<std::vector<bool>> scaled_links;
   /// Replace the base mass (kg, > 0); its inertia scales with it (same shape).
   std::optional<double> base_mass;
   /// Radius of the links' cylinders at α = 1 (m), as in the default model.

@@ -22,12 +22,12 @@ std::string number_text(double value) {
 }
 
 void push_sigma(LegSeries& leg, double alpha, const Model& scaled, const JointVector& q,
-                const SigmaMinima& sigma, bool ok, std::string note) {
+                int elbow_joint, const SigmaMinima& sigma, bool ok, std::string note) {
   leg.alpha.push_back(alpha);
   leg.ok.push_back(ok);
   leg.note.push_back(std::move(note));
   leg.q.push_back(q);
-  leg.abs_sin_theta3.push_back(std::abs(std::sin(q[2])));
+  leg.abs_sin_theta3.push_back(std::abs(std::sin(q[elbow_joint])));
   leg.sigma_min_J.push_back(ok ? sigma.J : kNan);
   leg.sigma_min_J_plus.push_back(ok ? sigma.J_plus : kNan);
   leg.sigma_min_gamma.push_back(ok ? sigma.gamma : kNan);
@@ -37,14 +37,18 @@ void push_sigma(LegSeries& leg, double alpha, const Model& scaled, const JointVe
 
 double sigma_min_arm(const Model& model, Data& data, const JointVector& q) {
   forward_kinematics(model, data, Pose::identity(), q);
-  return sigma_min(Matrix6(frame_jacobian(model, data, ReferenceFrame::LOCAL)));
+  const ArmJacobian j = frame_jacobian(model, data, ReferenceFrame::LOCAL);
+  if (model.joints() == 6) return sigma_min(Matrix6(j));
+  const SingularValues s = singular_values(j);
+  return s(s.size() - 1);
 }
 
 // The first θ3 (stepping from 0 by `step`, sign of step) where σ_min(J) reaches
 // `floor`, refined by bisection; NaN when it never does within π.
-double floor_crossing(const Model& model, Data& data, JointVector q, double floor, double step) {
+double floor_crossing(const Model& model, Data& data, JointVector q, int elbow, double floor,
+                      double step) {
   auto excess = [&](double theta3) {
-    q[2] = theta3;
+    q[elbow] = theta3;
     return sigma_min_arm(model, data, q) - floor;
   };
   if (excess(0.0) >= 0.0) return 0.0;
@@ -74,9 +78,25 @@ UrGeometry require_ur_geometry(const Model& model, const char* what) {
 std::vector<double> default_alpha_grid() { return {1.0, 1.18, 1.4, 1.7, 2.0}; }
 
 JointVector default_posture() {
-  JointVector q;
+  JointVector q(6);
   q << 0.0, -1.0, std::asin(0.343), -1.0, 1.2, 0.0;
   return q;
+}
+
+JointVector default_posture(int joints) {
+  if (joints == 6) return default_posture();
+  const double pattern[6] = {0.0, -1.0, std::asin(0.343), -1.0, 1.2, 0.0};
+  JointVector q(joints);
+  for (int j = 0; j < joints; ++j) q[j] = j < 6 ? pattern[j] : 0.3 * (j % 2 == 0 ? 1.0 : -1.0);
+  return q;
+}
+
+void check_joint_index(const Model& model, int joint, const std::string& what) {
+  if (joint < 0 || joint >= model.joints()) {
+    throw std::invalid_argument("expected " + what + " to be a joint index 0.." +
+                                std::to_string(model.joints() - 1) + ", got " +
+                                std::to_string(joint));
+  }
 }
 
 std::vector<JointVector> default_standoff_postures() {
@@ -106,18 +126,21 @@ Pose standoff_of(const Model& model, const JointVector& q) {
 
 LegSeries fixed_bend_leg(const Model& model, const FixedBendParameters& parameters) {
   check_alpha_grid(parameters.alphas);
+  check_joint_index(model, parameters.elbow_joint, "the elbow joint");
   LegSeries leg;
   Data data;
   for (double alpha : parameters.alphas) {
     const Model scaled = scale(model, alpha, parameters.family.mass_law, parameters.family.options);
     const SigmaMinima sigma = evaluate_sigma_min(scaled, data, Pose::identity(), parameters.q);
-    push_sigma(leg, alpha, scaled, parameters.q, sigma, true, "joint angles held");
+    push_sigma(leg, alpha, scaled, parameters.q, parameters.elbow_joint, sigma, true,
+               "joint angles held");
   }
   return leg;
 }
 
 LegSeries fixed_standoff_leg(const Model& model, const FixedStandoffParameters& parameters) {
   check_alpha_grid(parameters.alphas);
+  check_joint_index(model, parameters.elbow_joint, "the elbow joint");
   bool closed_form = false;
   if (parameters.method != IkMethod::kNumerical) {
     const UrGeometryRecovery recovery = ur_geometry_from_model(model);
@@ -157,7 +180,7 @@ LegSeries fixed_standoff_leg(const Model& model, const FixedStandoffParameters& 
       sigma = evaluate_sigma_min(scaled, data, Pose::identity(), q);
       previous = q;
     }
-    push_sigma(leg, alpha, scaled, q, sigma, ok, std::move(note));
+    push_sigma(leg, alpha, scaled, q, parameters.elbow_joint, sigma, ok, std::move(note));
   }
   return leg;
 }
@@ -167,6 +190,7 @@ ElbowStudy elbow_study(const Model& model, const ElbowStudyParameters& parameter
     throw std::invalid_argument("expected a σ floor > 0 and finite, got " +
                                 number_text(parameters.sigma_floor));
   }
+  check_joint_index(model, parameters.elbow_joint, "the elbow joint");
   ElbowStudy sweep;
   sweep.theta3 = parameters.theta3;
   if (sweep.theta3.empty()) {
@@ -185,7 +209,7 @@ ElbowStudy elbow_study(const Model& model, const ElbowStudyParameters& parameter
     if (!std::isfinite(theta3)) {
       throw std::invalid_argument("expected finite θ3 samples, got " + number_text(theta3));
     }
-    q[2] = theta3;
+    q[parameters.elbow_joint] = theta3;
     const double sigma = sigma_min_arm(model, data, q);
     const double abs_sin = std::abs(std::sin(theta3));
     sweep.sigma_min_J.push_back(sigma);
@@ -201,10 +225,10 @@ ElbowStudy elbow_study(const Model& model, const ElbowStudyParameters& parameter
   sweep.k = counted > 0 ? sum / counted : kNan;
   sweep.spread = counted > 0 ? (sweep.k_max - sweep.k_min) / sweep.k : kNan;
   constexpr double kScanStep = kPi / 720.0;
-  sweep.theta3_floor_positive =
-      floor_crossing(model, data, parameters.q, parameters.sigma_floor, kScanStep);
-  sweep.theta3_floor_negative =
-      floor_crossing(model, data, parameters.q, parameters.sigma_floor, -kScanStep);
+  sweep.theta3_floor_positive = floor_crossing(model, data, parameters.q, parameters.elbow_joint,
+                                               parameters.sigma_floor, kScanStep);
+  sweep.theta3_floor_negative = floor_crossing(model, data, parameters.q, parameters.elbow_joint,
+                                               parameters.sigma_floor, -kScanStep);
   sweep.abs_theta3_floor =
       std::max(sweep.theta3_floor_positive, -sweep.theta3_floor_negative);  // NaN propagates
   if (std::isnan(sweep.theta3_floor_positive) || std::isnan(sweep.theta3_floor_negative)) {
@@ -223,10 +247,10 @@ NeutralStudy neutral_study(const Model& model, const NeutralStudyParameters& par
     for (double alpha : parameters.alphas) {
       const Model scaled = scale(model, alpha, law, parameters.options);
       const Conditioning c =
-          evaluate_conditioning(scaled, data, Pose::identity(), JointVector::Zero());
+          evaluate_conditioning(scaled, data, Pose::identity(), JointVector::Zero(model.joints()));
       scan.law.push_back(law);
       scan.alpha.push_back(alpha);
-      scan.det_J.push_back(c.det_J);
+      scan.det_J.push_back(c.det_J.value_or(kNan));
       scan.sigma_min_J.push_back(c.sigma_min_J);
       scan.sigma_min_J_plus.push_back(c.sigma_min_J_plus);
       scan.sigma_min_gamma.push_back(c.sigma_min_gamma);
@@ -253,8 +277,8 @@ DeterminantFactors determinant_factors(const Model& model,
     Eigen::VectorXd quotient(parameters.samples);
     int used = 0;
     for (int s = 0; s < parameters.samples; ++s) {
-      JointVector q;
-      for (int j = 0; j < kJoints; ++j) q[j] = angle(rng);
+      JointVector q(6);
+      for (int j = 0; j < 6; ++j) q[j] = angle(rng);
       const double s3_s5 = std::sin(q[2]) * std::sin(q[4]);
       if (std::abs(s3_s5) < parameters.min_abs_s3_s5) continue;
       forward_kinematics(scaled, data, Pose::identity(), q);

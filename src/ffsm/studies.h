@@ -43,6 +43,13 @@ std::vector<double> default_alpha_grid();
 /// project's choice; the journal does not state them.
 JointVector default_posture();
 
+/// default_posture() for n = 6; for another n its six angles, cut or continued with
+/// ±0.3 rad, so that every joint is off its zero.
+JointVector default_posture(int joints);
+
+/// Throws std::invalid_argument unless 0 ≤ joint < model.joints() (`what` names it).
+void check_joint_index(const Model& model, int joint, const std::string& what);
+
 /// How the arm varies with α.
 struct ScalingFamily {
   MassLaw mass_law = MassLaw::kLinear;
@@ -57,7 +64,7 @@ struct LegSeries {
   std::vector<bool> ok;
   std::vector<std::string> note;       ///< IK solver, branch, or why it failed
   std::vector<JointVector> q;          ///< joint angles used (rad)
-  std::vector<double> abs_sin_theta3;  ///< |sin θ3|
+  std::vector<double> abs_sin_theta3;  ///< |sin q_e| of the elbow joint e (θ3 by default)
   std::vector<double> sigma_min_J;
   std::vector<double> sigma_min_J_plus;
   std::vector<double> sigma_min_gamma;
@@ -71,6 +78,7 @@ struct FixedBendParameters {
   ScalingFamily family;
   std::vector<double> alphas = default_alpha_grid();
   JointVector q = default_posture();  ///< held at every α
+  int elbow_joint = 2;                ///< index of the joint whose |sin| is recorded
 };
 
 LegSeries fixed_bend_leg(const Model& model, const FixedBendParameters& parameters);
@@ -94,6 +102,7 @@ struct FixedStandoffParameters {
   JointVector reference = default_posture();
   IkMethod method = IkMethod::kAuto;
   IkOptions ik_options;
+  int elbow_joint = 2;  ///< index of the joint whose |sin| is recorded
 };
 
 /// The camera pose of `q` on `model` (base at the identity): a standoff.
@@ -106,7 +115,9 @@ LegSeries fixed_standoff_leg(const Model& model, const FixedStandoffParameters& 
 // c. elbow sweep
 
 struct ElbowStudyParameters {
-  JointVector q = default_posture();  ///< every joint but θ3 held
+  JointVector q = default_posture();  ///< every joint but the elbow held
+  /// Index of the swept (elbow) joint; the fields named theta3 hold its angle.
+  int elbow_joint = 2;
   /// θ3 samples (rad); empty means 241 points over [−π/6, π/6]. The linear law is
   /// a statement about the neighbourhood of the straight elbow: farther out the
   /// reach factor of det J can vanish too (for default_posture() near θ3 ≈ −70°),
@@ -154,7 +165,7 @@ struct NeutralStudyParameters : LawGrid {};
 struct NeutralStudy {
   std::vector<MassLaw> law;
   std::vector<double> alpha;
-  std::vector<double> det_J;
+  std::vector<double> det_J;  ///< NaN unless n = 6
   std::vector<double> sigma_min_J;
   std::vector<double> sigma_min_J_plus;
   std::vector<double> sigma_min_gamma;

@@ -39,16 +39,19 @@ void split_dh_row(const Pose& placement, const std::string& what, double& d, dou
 }  // namespace
 
 DhTable dh_table_from_model(const Model& model) {
+  if (model.joints() != 6) {
+    throw std::invalid_argument("expected 6 joints, got " + std::to_string(model.joints()));
+  }
   DhTable table;
   table.mount = model.joint_placement[0];
-  for (int i = 0; i < kJoints; ++i) {
+  for (int i = 0; i < 6; ++i) {
     if ((model.joint_axis[i] - Vector3::UnitZ()).norm() > kTolerance) {
       throw std::invalid_argument("DH form: expected joint '" + model.joint_names[i] +
                                   "' axis (0, 0, 1), got " + vector_text(model.joint_axis[i]));
     }
   }
-  for (int i = 0; i < kJoints; ++i) {
-    const bool last = i == kJoints - 1;
+  for (int i = 0; i < 6; ++i) {
+    const bool last = i == 5;
     const Pose& placement = last ? model.frame_placement : model.joint_placement[i + 1];
     const std::string what =
         last ? "frame '" + model.frame_name + "'" : "joint '" + model.joint_names[i + 1] + "'";

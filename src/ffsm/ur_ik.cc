@@ -176,7 +176,7 @@ int nearest_solution(const std::array<UrIkSolution, 8>& solutions, const JointVe
   for (int i = 0; i < 8; ++i) {
     if (!solutions[i].valid) continue;
     double squared = 0.0;
-    for (int j = 0; j < kJoints; ++j) {
+    for (int j = 0; j < 6; ++j) {
       const double d = wrap_angle(solutions[i].q[j] - reference[j]);
       squared += d * d;
     }
@@ -238,8 +238,8 @@ UrGeometryRecovery ur_geometry_from_model(const Model& model) {
   std::mt19937_64 rng(0x5eed);
   std::uniform_real_distribution<double> angle(-kPi, kPi);
   for (int trial = 0; trial < 64; ++trial) {
-    JointVector q;
-    for (int j = 0; j < kJoints; ++j) q[j] = trial == 0 ? 0.0 : angle(rng);
+    JointVector q(6);
+    for (int j = 0; j < 6; ++j) q[j] = trial == 0 ? 0.0 : angle(rng);
     forward_kinematics(model, data, Pose::identity(), q);
     const double error =
         pose_difference(data.frame_pose, geometry.mount * ur_forward(geometry.dh, q));

@@ -68,7 +68,7 @@ struct UrGeometryRecovery {
   double max_fk_error = 0.0;  ///< largest pose difference found by the FK check (m or rad)
 };
 
-/// Recognises `model` as a UR-family arm: its DH table (dh_table_from_model) must
+/// Recognises `model` as a UR-family arm: six joints, its DH table (dh_table_from_model) must
 /// have the family's zero entries and twist angles (tolerance 1e-9), and the DH
 /// chain must reproduce the model's forward kinematics (forward_kinematics) at 64
 /// pseudo-random configurations to 1e-9 (position in m, rotation entries). Never throws
@@ -82,7 +82,7 @@ Pose ur_forward(const UrDhParameters& dh, const JointVector& theta);
 struct UrIkSolution {
   UrBranch branch;
   bool valid = false;
-  JointVector q = JointVector::Zero();  ///< rad, wrapped into (−π, π]
+  JointVector q = JointVector::Zero(6);  ///< rad, wrapped into (−π, π]
   std::string reason;
 };
 

@@ -119,13 +119,14 @@ void LocalExecutor::start(const ExecutorJob& given) {
   };
 
   std::string model_bytes;
+  const bool has_model = !job.model_path.empty();  // a claim with no study has no robot
   try {
-    model_bytes = read_whole_file(job.model_path);
+    if (has_model) model_bytes = read_whole_file(job.model_path);
   } catch (const std::runtime_error& failure) {
     // Gone (InputError) or unreadable (EnvironmentError): this job's ERROR alone.
     return refuse(std::string("the model is gone since planning: ") + failure.what());
   }
-  const std::string model_sha256 = sha256_hex(model_bytes);
+  const std::string model_sha256 = has_model ? sha256_hex(model_bytes) : std::string();
   if (model_sha256 != job.model_sha256) {
     return refuse("the model " + job.model_path + " changed since planning (planned " +
                   job.model_sha256.substr(0, 12) + ", found " + model_sha256.substr(0, 12) +
@@ -140,11 +141,13 @@ void LocalExecutor::start(const ExecutorJob& given) {
                              ", found " + agent_sha256.substr(0, 12) + ")") +
                   "; run again to plan with it");
   }
-  const std::string model_copy = (directory / fs::path(job.model_path).filename()).string();
-  write_scratch_file(model_copy, model_bytes);
   Job handed = job;
-  handed.model_path = model_copy;
-  if (handed.params.contains("model")) handed.params["model"] = model_copy;
+  if (has_model) {
+    const std::string model_copy = (directory / fs::path(job.model_path).filename()).string();
+    write_scratch_file(model_copy, model_bytes);
+    handed.model_path = model_copy;
+  }
+  if (handed.params.contains("model")) handed.params["model"] = handed.model_path;
   const std::string job_text = job_document(handed).dump(2) + "\n";
   const std::string job_file = (directory / "job.json").string();
   write_scratch_file(job_file, job_text);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -195,6 +196,76 @@ TEST(FreeFloatingSimulation, AgreesWithJStarAndNotWithTheBareArmJacobian) {
   Eigen::Matrix<double, 6, 1> rates;
   for (int i = 0; i < 6; ++i) rates[i] = qdot[i];
   EXPECT_GT((J * rates - J_star * rates).norm() / (J_star * rates).norm(), 1e-3);
+}
+
+// Registration checks the claim against its robot (src/claims/model_check.h): an
+// impossible claim on a published seven-joint arm exits 2 with one line naming the
+// JSON path, and nothing is appended (the ledger file is not even created).
+struct Impossible {
+  const char* what;
+  const char* key;    // study key set to `value`
+  const char* value;  // JSON
+  const char* path;   // expected in the message
+  const char* found;  // expected in the message
+};
+
+TEST(RegisterChecksTheModel, ImpossibleClaimsOnASevenJointArmAreRefused) {
+  const ScratchDirectory scratch("register-model-check");
+  const fs::path dir = scratch.path();
+  fs::copy_file(
+      std::string(proofline::test_paths::source_dir()) + "/tests/arms/iiwa14_free_flyer.xml",
+      dir / "iiwa14.xml");
+  nlohmann::json claim = read_json(std::string(proofline::test_paths::source_dir()) +
+                                   "/claims/lengthening-never-helps.json");
+  claim["id"] = "iiwa-lengthening";
+  claim["study"]["model"] = "iiwa14.xml";
+  claim["study"]["scaled_links"] = {"link3", "link5"};
+  claim["study"]["elbow_joint"] = "joint4";
+  const Impossible cases[] = {
+      {"no such site", "frame", "\"tool\"", "$.study.frame", "'tool'"},
+      {"no such body", "scaled_links", "[\"link3\", \"wing\"]", "$.study.scaled_links[1]",
+       "'wing'"},
+      {"a body off the chain", "scaled_links", "[\"base\"]", "$.study.scaled_links[0]", "'base'"},
+      {"no such joint", "elbow_joint", "\"joint9\"", "$.study.elbow_joint", "joint9"},
+      {"a six-angle posture", "standoffs", "[{\"q_ref\": [0, -1, 0.3, -1, 1.2, 0]}]",
+       "$.study.standoffs[0].q_ref", "found 6"},
+      {"a model that does not parse", "model", "\"broken.xml\"", "$.study.model", "broken.xml"},
+  };
+  std::ofstream(dir / "broken.xml") << "<mujoco><worldbody><body></mujoco>";
+  for (const Impossible& c : cases) {
+    nlohmann::json bad = claim;
+    bad["study"][c.key] = nlohmann::json::parse(c.value);
+    const fs::path file = dir / "claim.json";
+    std::ofstream(file) << bad.dump(2);
+    const std::string ledger = (dir / "ledger.db").string();
+    const AgentRun run =
+        run_agent_args("proofline", {"register", file.string(), "--ledger", ledger});
+    EXPECT_EQ(run.exit_status, 2) << c.what << ": " << run.out << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << c.what << ": " << run.err;
+    EXPECT_NE(run.err.find(std::string(c.path) + ":"), std::string::npos)
+        << c.what << ": " << run.err;
+    EXPECT_NE(run.err.find(c.found), std::string::npos) << c.what << ": " << run.err;
+    EXPECT_FALSE(fs::exists(ledger)) << c.what << ": a ledger was written";
+  }
+  // The possible claim registers.
+  const std::vector<double> q_ref = {0.1, -0.8, 0.2, 1.2, -0.3, 0.9, 0.1};
+  // Its shipped six-angle standoffs are refused too, at the agent's params.
+  {
+    const fs::path file = dir / "claim.json";
+    std::ofstream(file) << claim.dump(2);
+    const AgentRun run = run_agent_args(
+        "proofline", {"register", file.string(), "--ledger", (dir / "ledger.db").string()});
+    EXPECT_EQ(run.exit_status, 2) << run.err;
+    EXPECT_NE(run.err.find("$.rebuilds[0].params.standoff.q_ref: expected 7 joint angles"),
+              std::string::npos)
+        << run.err;
+  }
+  for (nlohmann::json& rebuild : claim["rebuilds"]) rebuild["params"]["standoff"]["q_ref"] = q_ref;
+  const fs::path file = dir / "claim.json";
+  std::ofstream(file) << claim.dump(2);
+  const AgentRun ok = run_agent_args(
+      "proofline", {"register", file.string(), "--ledger", (dir / "ledger.db").string()});
+  EXPECT_EQ(ok.exit_status, 0) << ok.out << ok.err;
 }
 
 }  // namespace

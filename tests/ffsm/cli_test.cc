@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "src/common/angles.h"
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/mjcf_loader.h"
 #include "tests/ffsm/mujoco_reference.h"
@@ -60,7 +62,7 @@ class Cli : public ::testing::Test {
 const char* kQ = "0.3,-1.2,0.8,-0.9,1.1,0.2";
 
 JointVector q_value() {
-  JointVector q;
+  JointVector q(6);
   q << 0.3, -1.2, 0.8, -0.9, 1.1, 0.2;
   return q;
 }
@@ -75,7 +77,9 @@ TEST_F(Cli, ConditioningJsonHasTheDocumentedKeysAndValues) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   std::vector<std::string> keys;
   for (const auto& item : j.items()) keys.push_back(item.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{"det_J", "norm", "sigma", "sigma_min", "total_mass"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"det_J", "joints", "manipulability", "norm", "sigma",
+                                            "sigma_min", "total_mass"}));
+  EXPECT_EQ(j["joints"].get<int>(), 6);
   EXPECT_EQ(j["sigma"]["J"].size(), 6u);
   EXPECT_EQ(j["sigma"]["J_plus"].size(), 6u);
   EXPECT_EQ(j["sigma"]["Gamma"].size(), 12u);
@@ -88,6 +92,7 @@ TEST_F(Cli, ConditioningJsonHasTheDocumentedKeysAndValues) {
               Eigen::JacobiSVD<Matrix12>(Matrix12(data.gamma)).singularValues()(11), 1e-15);
   EXPECT_NEAR(j["total_mass"].get<double>(), 18.63, 1e-12);
   EXPECT_NEAR(j["norm"]["J"].get<double>(), c.sigma_J(0), 1e-15);
+  EXPECT_NEAR(j["manipulability"].get<double>(), std::abs(Matrix6(data.J).determinant()), 1e-12);
 }
 
 TEST_F(Cli, ConditioningTextNamesTheModelAndPrintsEveryQuantity) {
@@ -171,8 +176,8 @@ TEST_F(Cli, MapSummaryEqualsAJacobiSvdSweepOfTheSameGrid) {
   for (int a = 0; a < kN; ++a) {
     for (int b = 0; b < kN; ++b) {
       JointVector q = q_value();
-      q[2] = -M_PI + 2 * M_PI * (a + 0.5) / kN;
-      q[4] = -M_PI + 2 * M_PI * (b + 0.5) / kN;
+      q[2] = -kPi + 2 * kPi * (a + 0.5) / kN;
+      q[4] = -kPi + 2 * kPi * (b + 0.5) / kN;
       const double s = evaluate_conditioning(model, data, Pose::identity(), q).sigma_min_gamma;
       min = std::min(min, s);
       sum += s;
@@ -210,8 +215,8 @@ TEST_F(Cli, MapOfJStarSummarisesTheSigmaMinOfJStarOverTheGrid) {
   for (int a = 0; a < kN; ++a) {
     for (int b = 0; b < kN; ++b) {
       JointVector q = q_value();
-      q[2] = -M_PI + 2 * M_PI * (a + 0.5) / kN;
-      q[4] = -M_PI + 2 * M_PI * (b + 0.5) / kN;
+      q[2] = -kPi + 2 * kPi * (a + 0.5) / kN;
+      q[4] = -kPi + 2 * kPi * (b + 0.5) / kN;
       reference.set_state(Pose::identity(), q);
       min = std::min(min, Eigen::JacobiSVD<ArmJacobian>(reference.generalized_jacobian_mujoco())
                               .singularValues()(5));
@@ -290,6 +295,114 @@ TEST_F(Cli, MapRefusesTheSameAxisTwiceAndABadResolution) {
   const Result r = run(std::string("map --axes 3,5 --resolution 2.5 --q ") + kQ);
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--resolution"), std::string::npos) << r.err;
+}
+
+// The published arms (tests/arms) through every ffsm command, as processes.
+
+std::string joints_text(const JointVector& q) {
+  std::string text;
+  char buffer[40];
+  for (int i = 0; i < q.size(); ++i) {
+    std::snprintf(buffer, sizeof buffer, "%s%.17g", i ? "," : "", q[i]);
+    text += buffer;
+  }
+  return text;
+}
+
+TEST_F(Cli, ConditioningOnEveryPublishedArmMatchesMujoco) {
+  for (const char* arm : {"ur5e_free_flyer.xml", "iiwa14_free_flyer.xml", "gen3_free_flyer.xml",
+                          "xarm7_free_flyer.xml"}) {
+    testing::MujocoReference reference(testing::arm_path(arm), "cam");
+    const int n = reference.model().joints();
+    testing::RandomConfigurations random(5);
+    const JointVector q = random.joints(n);
+    const Result r =
+        run("conditioning --json --model " + testing::arm_path(arm) + " --q " + joints_text(q));
+    ASSERT_EQ(r.status, 0) << arm << ": " << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["joints"].get<int>(), n) << arm;
+    EXPECT_EQ(j["det_J"].is_null(), n != 6) << arm;
+    // Independent: MuJoCo's mj_jacSite, rotated into the site frame, Jacobi SVD.
+    reference.set_state(Pose::identity(), q);
+    const Matrix3 r_et = reference.site_pose().rotation.transpose();
+    const ArmJacobian world = reference.site_jacobian_world_aligned();
+    Eigen::MatrixXd local(6, n);
+    local.topRows(3) = r_et * world.topRows<3>();
+    local.bottomRows(3) = r_et * world.bottomRows<3>();
+    const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(local).singularValues();
+    const double sigma_min = s(s.size() - 1);
+    EXPECT_NEAR(j["sigma_min"]["J"].get<double>(), sigma_min, 1e-9 * sigma_min) << arm;
+    EXPECT_EQ(j["sigma"]["J"].size(), static_cast<std::size_t>(std::min(6, n))) << arm;
+    EXPECT_EQ(j["sigma"]["Gamma"].size(), 12u) << arm;
+  }
+}
+
+TEST_F(Cli, WrongJointCountNamesTheExpectedCount) {
+  const Result r =
+      run("conditioning --model " + testing::arm_path("iiwa14_free_flyer.xml") + " --q " + kQ);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(one_line(r.err)) << r.err;
+  EXPECT_NE(r.err.find("--q: expected 7 comma-separated joint angles"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST_F(Cli, MapOnASevenJointArmWritesNoMujocoLog) {
+  const std::string csv = path("map.csv");
+  const std::string args = "map --model " + testing::arm_path("gen3_free_flyer.xml") +
+                           " --q 0.1,0.2,0.3,0.4,0.5,0.6,0.7 --joints 2,7 --resolution 8 --out " +
+                           csv;
+  const std::string before = std::filesystem::current_path().string();
+  const Result r = run(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("theta2 x theta7"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::path(before) / "MUJOCO_LOG.TXT"));
+  // Not a terminal: --quiet changes nothing, on stdout or stderr.
+  const Result quiet = run(args + " --quiet");
+  EXPECT_EQ(quiet.out, r.out);
+  EXPECT_EQ(quiet.err, r.err);
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  // Row count: 8 × 8 cells plus the header.
+  const std::string text = slurp(csv);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 65);
+  const Result bad = run("map --model " + testing::arm_path("gen3_free_flyer.xml") +
+                         " --q 0.1,0.2,0.3,0.4,0.5,0.6,0.7 --joints 2,8 --resolution 8");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("expected a joint number 1..7"), std::string::npos) << bad.err;
+}
+
+TEST_F(Cli, SweepIkAndFactorizeOnASevenJointArm) {
+  const std::string model = " --model " + testing::arm_path("iiwa14_free_flyer.xml");
+  const std::string q = " --q 0.1,-0.8,0.2,1.2,-0.3,0.9,0.1";
+  const Result elbow = run("sweep --study elbow --json --elbow-joint 4 --points 21" + model + q);
+  ASSERT_EQ(elbow.status, 0) << elbow.err;
+  EXPECT_EQ(nlohmann::json::parse(elbow.out)["rows"].size(), 21u);
+  const Result bend =
+      run("sweep --study fixed-bend --json --elbow-joint 4" + model + q + " --every-length");
+  ASSERT_EQ(bend.status, 0) << bend.err;
+
+  const Result ik = run("ik --json --solver auto" + model +
+                        " --from-q 0.1,-0.8,0.2,1.2,-0.3,0.9,0.1"
+                        " --seed-q 0.2,-0.7,0.1,1.1,-0.2,1.0,0.0");
+  // "auto" is not a solver name: refused with one line.
+  EXPECT_EQ(ik.status, 2) << ik.err;
+  const Result numerical =
+      run("ik --json --solver numerical" + model +
+          " --from-q 0.1,-0.8,0.2,1.2,-0.3,0.9,0.1 --seed-q 0.2,-0.7,0.1,1.1,-0.2,1.0,0.0");
+  ASSERT_EQ(numerical.status, 0) << numerical.err;
+  const nlohmann::json n = nlohmann::json::parse(numerical.out);
+  EXPECT_TRUE(n["numerical"]["converged"].get<bool>()) << numerical.out;
+  EXPECT_LT(n["numerical"]["fk_error"].get<double>(), 1e-9);
+  EXPECT_EQ(n["numerical"]["q"].size(), 7u);
+  const Result both = run("ik --json" + model + " --from-q 0.1,-0.8,0.2,1.2,-0.3,0.9,0.1");
+  ASSERT_EQ(both.status, 0) << both.err;
+  EXPECT_NE(nlohmann::json::parse(both.out)["closed_form"]["refused"].get<std::string>().find(
+                "not a UR-family arm"),
+            std::string::npos);
+
+  const Result factorize = run("factorize" + model);
+  EXPECT_EQ(factorize.status, 2);
+  EXPECT_TRUE(one_line(factorize.err)) << factorize.err;
+  EXPECT_NE(factorize.err.find("expected a 6-joint arm"), std::string::npos) << factorize.err;
 }
 
 }  // namespace

@@ -51,7 +51,7 @@ TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdOnTheScaledModelCaseThatOnce
   // model, where an earlier λ_max iteration converged to an inner eigenvalue
   // (0.2512 instead of 0.1356 for σ_min(J)).
   const Model scaled = scale(model_, 1.18, MassLaw::kLinear);
-  JointVector q;
+  JointVector q(6);
   q << -5.34e-14, -1.57763989659616, 1.16981607958601, -1.34217618298988, 1.30000000000001,
       5.64e-14;
   const SigmaMinima fast = evaluate_sigma_min(scaled, data_, Pose::identity(), q);
@@ -66,7 +66,7 @@ TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdOnTheScaledModelCaseThatOnce
 
 TEST_F(ConditioningTest, FastSigmaMinStaysAccurateApproachingTheElbowSingularity) {
   // σ_min ∝ |sin θ3|: walk θ3 down to 1e-9 rad; both methods must agree to ~ε·‖A‖.
-  JointVector q;
+  JointVector q(6);
   q << 0.4, -1.1, 0.0, -0.7, 1.2, 0.3;
   for (double theta3 = 1e-1; theta3 > 1e-9; theta3 /= 10.0) {
     q[2] = theta3;
@@ -78,21 +78,45 @@ TEST_F(ConditioningTest, FastSigmaMinStaysAccurateApproachingTheElbowSingularity
   }
 }
 
-TEST_F(ConditioningTest, ConditioningFieldsFollowTheirDefinitions) {
-  const Pose base = random_.base_pose();
-  const JointVector q = random_.joints();
-  const Conditioning c = evaluate_conditioning(model_, data_, base, q);
-  EXPECT_NEAR(c.det_J, Matrix6(data_.J).determinant(), 1e-15);
-  EXPECT_EQ(c.sigma_min_J, c.sigma_J(5));
-  EXPECT_EQ(c.sigma_min_J_plus, c.sigma_J_plus(5));
-  EXPECT_EQ(c.sigma_min_gamma, c.sigma_gamma(11));
-  EXPECT_NEAR(c.norm_J, data_.J.operatorNorm(), 1e-12);
-  EXPECT_NEAR(c.norm_Jv_bar, Eigen::JacobiSVD<ComJacobian>(data_.Jv_bar).singularValues()(0),
-              1e-15);
-  EXPECT_NEAR(c.total_mass, model_.total_mass(), 1e-12);
-  for (int i = 0; i + 1 < 12; ++i) EXPECT_GE(c.sigma_gamma(i), c.sigma_gamma(i + 1));
-  // |det J| is the product of J's singular values.
-  EXPECT_NEAR(std::abs(c.det_J), c.sigma_J.prod(), 1e-13);
+TEST_F(ConditioningTest, ConditioningSpectraMatchMujocosMatrices) {
+  // The independent matrices: MuJoCo's mj_jacSite (rotated into the camera frame) and
+  // mj_jacSubtreeCom; the spectra are checked through invariants that need no SVD:
+  // Σσ² = ‖A‖_F², ∏σ = |det A|, and σ_max² = λ_max(AᵀA) by a self-adjoint eigen solve.
+  testing::MujocoReference reference(testing::default_model_path(), "cam");
+  for (int s = 0; s < 20; ++s) {
+    const Pose base = random_.base_pose();
+    const JointVector q = random_.joints();
+    reference.set_state(base, q);
+    const Matrix3 r_et = reference.site_pose().rotation.transpose();
+    const ArmJacobian world = reference.site_jacobian_world_aligned();
+    Matrix6 j;
+    j.topRows<3>() = r_et * world.topRows<3>();
+    j.bottomRows<3>() = r_et * world.bottomRows<3>();
+    const Eigen::Matrix<double, 3, 6> jv_bar =
+        base.rotation.transpose() * reference.com_jacobian_world();
+    const Conditioning c = evaluate_conditioning(model_, data_, base, q);
+    ASSERT_TRUE(c.det_J.has_value());
+    EXPECT_NEAR(*c.det_J, j.determinant(), 1e-12) << s;
+    EXPECT_NEAR(c.sigma_J.prod(), std::abs(j.determinant()), 1e-12) << s;
+    EXPECT_NEAR(c.manipulability, std::abs(j.determinant()), 1e-12) << s;
+    EXPECT_NEAR(c.sigma_J.squaredNorm(), j.squaredNorm(), 1e-12 * j.squaredNorm()) << s;
+    const double largest =
+        Eigen::SelfAdjointEigenSolver<Matrix6>(j.transpose() * j).eigenvalues()(5);
+    EXPECT_NEAR(c.norm_J * c.norm_J, largest, 1e-12 * largest) << s;
+    const double largest_com =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(jv_bar * jv_bar.transpose())
+            .eigenvalues()(2);
+    EXPECT_NEAR(c.norm_Jv_bar * c.norm_Jv_bar, largest_com, 1e-12 * largest_com + 1e-15) << s;
+    EXPECT_NEAR(c.total_mass, 18.63, 1e-12);
+    for (int i = 0; i + 1 < 12; ++i) EXPECT_GE(c.sigma_gamma(i), c.sigma_gamma(i + 1));
+    // Γ is block triangular with an identity block: |det Γ| = |det J⊕|, and
+    // ∏σ(Γ) = |det Γ|, ∏σ(J⊕) = |det J⊕| with J⊕ from MuJoCo's matrices.
+    Matrix6 j_plus = j;
+    j_plus.topRows<3>() -= r_et * base.rotation * jv_bar;
+    const double det_plus = std::abs(j_plus.determinant());
+    EXPECT_NEAR(c.sigma_J_plus.prod(), det_plus, 1e-12 + 1e-9 * det_plus) << s;
+    EXPECT_NEAR(c.sigma_gamma.prod(), det_plus, 1e-12 + 1e-9 * det_plus) << s;
+  }
 }
 
 TEST_F(ConditioningTest, SingularValuesDoNotDependOnTheBasePose) {

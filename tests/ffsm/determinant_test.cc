@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "src/common/angles.h"
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/kinematics.h"
 #include "src/ffsm/ur_dh.h"
@@ -39,9 +40,9 @@ struct UrLengths {
 };
 
 UrLengths lengths_from_mujoco(MujocoReference& reference) {
-  reference.set_state(Pose::identity(), JointVector::Zero());
-  std::array<Line, kJoints> axis;
-  for (int i = 0; i < kJoints; ++i) {
+  reference.set_state(Pose::identity(), JointVector::Zero(6));
+  std::array<Line, 6> axis;
+  for (int i = 0; i < 6; ++i) {
     axis[i] = Line{reference.hinge_anchor(i), reference.hinge_axis(i).normalized()};
   }
   UrLengths l;
@@ -105,19 +106,19 @@ TEST_F(Determinant, DhTableOfTheDefaultModelMatchesMujocoGeometry) {
   EXPECT_NEAR(std::abs(dh.a[1]), l.a2, 1e-12);
   EXPECT_NEAR(std::abs(dh.a[2]), l.a3, 1e-12);
   EXPECT_NEAR(std::abs(dh.d[4]), l.d5, 1e-12);
-  EXPECT_NEAR(dh.alpha[0], M_PI / 2, 1e-12);
-  EXPECT_NEAR(dh.alpha[3], M_PI / 2, 1e-12);
-  EXPECT_NEAR(dh.alpha[4], -M_PI / 2, 1e-12);
+  EXPECT_NEAR(dh.alpha[0], kPi / 2, 1e-12);
+  EXPECT_NEAR(dh.alpha[3], kPi / 2, 1e-12);
+  EXPECT_NEAR(dh.alpha[4], -kPi / 2, 1e-12);
 }
 
 TEST_F(Determinant, NeutralConfigurationIsSingular) {
   Data data;
   const Conditioning c =
-      evaluate_conditioning(reference_.model(), data, Pose::identity(), JointVector::Zero());
+      evaluate_conditioning(reference_.model(), data, Pose::identity(), JointVector::Zero(6));
   EXPECT_LT(c.sigma_min_gamma, 1e-10);
   EXPECT_LT(c.sigma_min_J, 1e-10);
   const SigmaMinima fast =
-      evaluate_sigma_min(reference_.model(), data, Pose::identity(), JointVector::Zero());
+      evaluate_sigma_min(reference_.model(), data, Pose::identity(), JointVector::Zero(6));
   EXPECT_LT(fast.gamma, 1e-10);
   EXPECT_LT(fast.J_plus, 1e-10);
 }

@@ -49,7 +49,7 @@ TEST_F(FreeFlyer, GammaTimesClosedFormInverseIsIdentityAwayFromSingularities) {
 }
 
 TEST_F(FreeFlyer, GammaInverseReportsFailureAtTheNeutralConfiguration) {
-  evaluate(Pose::identity(), JointVector::Zero());
+  evaluate(Pose::identity(), JointVector::Zero(6));
   EXPECT_FALSE(gamma_inverse(model_, data_));
 }
 
@@ -70,7 +70,7 @@ TEST_F(FreeFlyer, CircumcentroidalTranslationRowsAreCameraVelocityRelativeToCom)
   const Matrix3 r_et = data_.frame_pose.rotation.transpose();
   const ArmJacobian j_plus = data_.J_plus;
   Data plus, minus;
-  for (int j = 0; j < kJoints; ++j) {
+  for (int j = 0; j < 6; ++j) {
     JointVector qp = q, qm = q;
     qp[j] += kStep;
     qm[j] -= kStep;
@@ -99,7 +99,7 @@ TEST_F(FreeFlyer, GammaMapsGeneralizedVelocityToComVelocity) {
     moved.rotation = base.rotation * axis_angle_rotation(nu.segment<3>(3).normalized(),
                                                          nu.segment<3>(3).norm() * t);
     Data d;
-    forward_kinematics(model_, d, moved, q + nu.tail<kJoints>() * t);
+    forward_kinematics(model_, d, moved, q + nu.tail<6>() * t);
     return center_of_mass(model_, d);
   };
   const Vector3 expected = (com_after(kStep) - com_after(-kStep)) / (2.0 * kStep);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "src/common/angles.h"
 #include "src/ffsm/kinematics.h"
 #include "src/ffsm/mjcf_loader.h"
 #include "src/ffsm/ur_ik.h"
@@ -12,12 +13,10 @@
 namespace proofline::ffsm {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 JointVector random_q(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> angle(-kPi, kPi);
-  JointVector q;
-  for (int j = 0; j < kJoints; ++j) q[j] = angle(rng);
+  JointVector q(6);
+  for (int j = 0; j < 6; ++j) q[j] = angle(rng);
   return q;
 }
 
@@ -28,7 +27,7 @@ double pose_difference(const Pose& a, const Pose& b) {
 
 double angle_distance(const JointVector& a, const JointVector& b) {
   double worst = 0.0;
-  for (int j = 0; j < kJoints; ++j) worst = std::max(worst, std::abs(wrap_angle(a[j] - b[j])));
+  for (int j = 0; j < 6; ++j) worst = std::max(worst, std::abs(wrap_angle(a[j] - b[j])));
   return worst;
 }
 
@@ -70,7 +69,7 @@ TEST_F(IkOnDefaultModel, NumericalRoundTripReachesThousandRandomReachablePoses) 
     const JointVector q = random_q(rng);
     const Pose target = camera_pose(model_, data_, q);
     JointVector seed = q;
-    for (int j = 0; j < kJoints; ++j) seed[j] += noise(rng);
+    for (int j = 0; j < 6; ++j) seed[j] += noise(rng);
     const IkSummary summary = solve_ik(model_, data_, target, seed);
     ASSERT_TRUE(summary.converged) << summary.brief_report();
     ASSERT_LE(pose_difference(camera_pose(model_, data_, summary.q), target), 1e-10);
@@ -95,7 +94,7 @@ TEST_F(IkOnDefaultModel, BothSolversAgreeOnTheRequestedBranch) {
       }
       if (separation < 0.5) continue;
       JointVector seed = s.q;
-      for (int j = 0; j < kJoints; ++j) seed[j] += noise(rng);
+      for (int j = 0; j < 6; ++j) seed[j] += noise(rng);
       const IkSummary summary = solve_ik(model_, data_, target, seed);
       ASSERT_TRUE(summary.converged) << summary.brief_report();
       EXPECT_EQ(ur_branch_of(geometry_.dh, summary.q), s.branch);
@@ -109,7 +108,7 @@ TEST_F(IkOnDefaultModel, BothSolversAgreeOnTheRequestedBranch) {
 TEST_F(IkOnDefaultModel, UnreachablePoseEndsWithAReasonNotACrash) {
   Pose far;
   far.translation << 2.5, 0.0, 0.3;
-  const IkSummary summary = solve_ik(model_, data_, far, JointVector::Zero());
+  const IkSummary summary = solve_ik(model_, data_, far, JointVector::Zero(6));
   EXPECT_FALSE(summary.converged);
   EXPECT_EQ(summary.termination, IkTermination::kNoProgress);
   EXPECT_NE(summary.reason.find("out of reach"), std::string::npos) << summary.reason;
@@ -120,7 +119,7 @@ TEST_F(IkOnDefaultModel, UnreachablePoseEndsWithAReasonNotACrash) {
 TEST_F(IkOnDefaultModel, NonFiniteTargetIsReportedAsInvalidInput) {
   Pose target;
   target.translation.x() = NAN;
-  const IkSummary summary = solve_ik(model_, data_, target, JointVector::Zero());
+  const IkSummary summary = solve_ik(model_, data_, target, JointVector::Zero(6));
   EXPECT_FALSE(summary.converged);
   EXPECT_EQ(summary.termination, IkTermination::kInvalidInput);
 }
@@ -129,13 +128,13 @@ TEST(PoseError, IsZeroAtTheTargetAndFirstOrderInTheJacobian) {
   // e(q + δ) ≈ −J·δ... checked against a finite difference of FK through the LOCAL Jacobian.
   const Model model = load_default_model();
   Data data;
-  JointVector q;
+  JointVector q(6);
   q << 0.2, -0.9, 0.7, -0.4, 1.1, 0.3;
   const Pose target = camera_pose(model, data, q);
   EXPECT_LE(pose_error(target, target).norm(), 1e-15);
   forward_kinematics(model, data, Pose::identity(), q);
   const ArmJacobian jacobian = frame_jacobian(model, data, ReferenceFrame::LOCAL);
-  JointVector delta;
+  JointVector delta(6);
   delta << 1e-6, -2e-6, 1.5e-6, 0.5e-6, -1e-6, 2e-6;
   const Pose moved = camera_pose(model, data, q + delta);
   // Seen from the unmoved pose, the moved target is J·δ away.

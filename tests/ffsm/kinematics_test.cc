@@ -77,7 +77,7 @@ TEST_P(AgainstMujoco, LocalJacobianIsJacSiteInSiteAxes) {
     const ArmJacobian ours = frame_jacobian(model(), data_, ReferenceFrame::LOCAL);
     const ArmJacobian world = reference_->site_jacobian_world_aligned();
     const Matrix3 r_et = reference_->site_pose().rotation.transpose();
-    ArmJacobian theirs;
+    ArmJacobian theirs(6, 6);
     theirs.topRows<3>() = r_et * world.topRows<3>();
     theirs.bottomRows<3>() = r_et * world.bottomRows<3>();
     EXPECT_LT((ours - theirs).cwiseAbs().maxCoeff(), kTolerance) << "sample " << s;
@@ -90,7 +90,7 @@ TEST_P(AgainstMujoco, WorldJacobianIsVelocityOfThePointAtTheWorldOrigin) {
     const ArmJacobian ours = frame_jacobian(model(), data_, ReferenceFrame::WORLD);
     ArmJacobian theirs = reference_->site_jacobian_world_aligned();
     const Vector3 p_te = reference_->site_pose().translation;
-    for (int j = 0; j < kJoints; ++j) {
+    for (int j = 0; j < 6; ++j) {
       // v(0) = v(p) + ω × (0 − p)
       theirs.col(j).head<3>() += Vector3(theirs.col(j).tail<3>()).cross(-p_te);
     }
@@ -139,7 +139,7 @@ TEST_P(AgainstMujoco, MassMatrixCouplingIsTotalMassTimesComJacobian) {
     next_configuration();
     com_jacobian(model(), data_);
     const MassMatrix& m = mass_matrix(model(), data_);
-    const ComJacobian from_m = m.block<3, kJoints>(0, 6) / data_.total_mass;
+    const ComJacobian from_m = m.block<3, 6>(0, 6) / data_.total_mass;
     EXPECT_LT((from_m - data_.Jv_bar).cwiseAbs().maxCoeff(), kTolerance);
   }
 }
@@ -151,7 +151,7 @@ TEST_P(AgainstMujoco, ForwardKinematicsFiniteDifferencesAgreeWithJacobian) {
     const ArmJacobian jacobian =
         frame_jacobian(model(), data_, ReferenceFrame::LOCAL_WORLD_ALIGNED);
     Data plus, minus;
-    for (int j = 0; j < kJoints; ++j) {
+    for (int j = 0; j < 6; ++j) {
       JointVector qp = q_, qm = q_;
       qp[j] += kStep;
       qm[j] -= kStep;

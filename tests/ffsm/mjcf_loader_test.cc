@@ -61,7 +61,7 @@ TEST_F(Loader, EmbeddedDefaultEqualsTheShippedFile) {
   const Model file = load_model(testing::default_model_path());
   EXPECT_EQ(embedded.name, "free_flyer_ur3_x118");
   EXPECT_EQ(embedded.total_mass(), file.total_mass());
-  for (int i = 0; i < kJoints; ++i) {
+  for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(embedded.joint_placement[i].translation, file.joint_placement[i].translation);
     EXPECT_EQ(embedded.link[i].inertia, file.link[i].inertia);
   }

@@ -9,12 +9,18 @@
 #include <string>
 #include <vector>
 
+#include "src/common/angles.h"
 #include "src/ffsm/data.h"
 #include "src/ffsm/mjcf_loader.h"
 #include "src/ffsm/model.h"
 #include "tests/support/build_paths.h"
 
 namespace proofline::ffsm::testing {
+
+/// A published arm of tests/arms (README there: source and licence).
+inline std::string arm_path(const std::string& name) {
+  return std::string(proofline::test_paths::source_dir()) + "/tests/arms/" + name;
+}
 
 inline std::string testdata(const std::string& name) {
   return std::string(proofline::test_paths::source_dir()) + "/tests/ffsm/testdata/" + name;
@@ -37,7 +43,8 @@ class MujocoReference {
         base_body_ = mj_model_->jnt_bodyid[j];
       }
     }
-    for (int i = 0; i < kJoints; ++i) {
+    n_ = model_.joints();
+    for (int i = 0; i < n_; ++i) {
       const int joint = mj_name2id(mj_model_.get(), mjOBJ_JOINT, model_.joint_names[i].c_str());
       hinge_qpos_[i] = mj_model_->jnt_qposadr[joint];
       hinge_dof_[i] = mj_model_->jnt_dofadr[joint];
@@ -59,7 +66,7 @@ class MujocoReference {
     d->qpos[free_qpos_ + 4] = quat.x();
     d->qpos[free_qpos_ + 5] = quat.y();
     d->qpos[free_qpos_ + 6] = quat.z();
-    for (int i = 0; i < kJoints; ++i) d->qpos[hinge_qpos_[i]] = q[i];
+    for (int i = 0; i < n_; ++i) d->qpos[hinge_qpos_[i]] = q[i];
     mj_kinematics(mj_model_.get(), d);
     mj_comPos(mj_model_.get(), d);
   }
@@ -77,8 +84,8 @@ class MujocoReference {
   ArmJacobian site_jacobian_world_aligned() const {
     std::vector<mjtNum> jacp(3 * mj_model_->nv), jacr(3 * mj_model_->nv);
     mj_jacSite(mj_model_.get(), mj_data_.get(), jacp.data(), jacr.data(), site_);
-    ArmJacobian j;
-    for (int i = 0; i < kJoints; ++i) {
+    ArmJacobian j(6, n_);
+    for (int i = 0; i < n_; ++i) {
       for (int r = 0; r < 3; ++r) {
         j(r, i) = jacp[r * mj_model_->nv + hinge_dof_[i]];
         j(3 + r, i) = jacr[r * mj_model_->nv + hinge_dof_[i]];
@@ -91,8 +98,8 @@ class MujocoReference {
   ComJacobian com_jacobian_world() const {
     std::vector<mjtNum> jacp(3 * mj_model_->nv);
     mj_jacSubtreeCom(mj_model_.get(), mj_data_.get(), jacp.data(), base_body_);
-    ComJacobian j;
-    for (int i = 0; i < kJoints; ++i) {
+    ComJacobian j(3, n_);
+    for (int i = 0; i < n_; ++i) {
       for (int r = 0; r < 3; ++r) j(r, i) = jacp[r * mj_model_->nv + hinge_dof_[i]];
     }
     return j;
@@ -109,12 +116,10 @@ class MujocoReference {
     const int nv = mj_model_->nv;
     std::vector<mjtNum> full(nv * nv);
     mj_fullM(mj_model_.get(), full.data(), mj_data_->qM);
-    std::vector<int> dof(6 + kJoints);
-    for (int k = 0; k < 6; ++k) dof[k] = mj_model_->jnt_dofadr[free_joint()] + k;
-    for (int i = 0; i < kJoints; ++i) dof[6 + i] = hinge_dof_[i];
-    MassMatrix m;
-    for (int r = 0; r < 6 + kJoints; ++r) {
-      for (int c = 0; c < 6 + kJoints; ++c) m(r, c) = full[dof[r] * nv + dof[c]];
+    const std::vector<int> dof = dofs();
+    MassMatrix m(6 + n_, 6 + n_);
+    for (int r = 0; r < 6 + n_; ++r) {
+      for (int c = 0; c < 6 + n_; ++c) m(r, c) = full[dof[r] * nv + dof[c]];
     }
     return m;
   }
@@ -127,22 +132,20 @@ class MujocoReference {
     const int nv = mj_model_->nv;
     std::vector<mjtNum> jacp(3 * nv), jacr(3 * nv);
     mj_jacSite(mj_model_.get(), mj_data_.get(), jacp.data(), jacr.data(), site_);
-    std::vector<int> dof(6 + kJoints);
-    for (int k = 0; k < 6; ++k) dof[k] = mj_model_->jnt_dofadr[free_joint()] + k;
-    for (int i = 0; i < kJoints; ++i) dof[6 + i] = hinge_dof_[i];
-    Eigen::Matrix<double, 6, 6 + kJoints> j_full;
+    const std::vector<int> dof = dofs();
+    Eigen::MatrixXd j_full(6, 6 + n_);
     for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 6 + kJoints; ++c) {
+      for (int c = 0; c < 6 + n_; ++c) {
         j_full(r, c) = jacp[r * nv + dof[c]];
         j_full(3 + r, c) = jacr[r * nv + dof[c]];
       }
     }
     const Matrix6 h_b = h.topLeftCorner<6, 6>();
-    const Eigen::Matrix<double, 6, kJoints> h_bm = h.topRightCorner<6, kJoints>();
+    const Eigen::MatrixXd h_bm = h.topRightCorner(6, n_);
     const ArmJacobian world =
-        j_full.rightCols<kJoints>() - j_full.leftCols<6>() * Eigen::LLT<Matrix6>(h_b).solve(h_bm);
+        j_full.rightCols(n_) - j_full.leftCols<6>() * Eigen::LLT<Matrix6>(h_b).solve(h_bm);
     const Matrix3 r_et = site_pose().rotation.transpose();
-    ArmJacobian local;
+    ArmJacobian local(6, n_);
     local.topRows<3>() = r_et * world.topRows<3>();
     local.bottomRows<3>() = r_et * world.bottomRows<3>();
     return local;
@@ -161,6 +164,13 @@ class MujocoReference {
 
  private:
   int free_joint() const { return mj_model_->body_jntadr[base_body_]; }
+  // The free joint's six dofs, then the hinges in chain order.
+  std::vector<int> dofs() const {
+    std::vector<int> dof(6 + n_);
+    for (int k = 0; k < 6; ++k) dof[k] = mj_model_->jnt_dofadr[free_joint()] + k;
+    for (int i = 0; i < n_; ++i) dof[6 + i] = hinge_dof_[i];
+    return dof;
+  }
 
   MjModelPtr mj_model_;
   MjDataPtr mj_data_;
@@ -168,9 +178,10 @@ class MujocoReference {
   int site_ = -1;
   int free_qpos_ = 0;
   int base_body_ = -1;
-  int hinge_qpos_[kJoints] = {};
-  int hinge_dof_[kJoints] = {};
-  int hinge_joint_[kJoints] = {};
+  int n_ = 0;
+  int hinge_qpos_[kMaxJoints] = {};
+  int hinge_dof_[kMaxJoints] = {};
+  int hinge_joint_[kMaxJoints] = {};
 };
 
 /// Random configurations from a fixed seed: q uniform in (−π, π), base position in
@@ -178,10 +189,11 @@ class MujocoReference {
 class RandomConfigurations {
  public:
   explicit RandomConfigurations(unsigned seed) : engine_(seed) {}
-  JointVector joints() {
-    std::uniform_real_distribution<double> angle(-M_PI, M_PI);
-    JointVector q;
-    for (int i = 0; i < kJoints; ++i) q[i] = angle(engine_);
+  /// n joint angles (default 6, the default model's).
+  JointVector joints(int n = 6) {
+    std::uniform_real_distribution<double> angle(-kPi, kPi);
+    JointVector q(n);
+    for (int i = 0; i < n; ++i) q[i] = angle(engine_);
     return q;
   }
   Pose base_pose() {

@@ -35,7 +35,7 @@ TEST_P(ScaleIdentity, AlphaOneReturnsTheModelUnchangedInEveryField) {
     EXPECT_EQ(same.base_name, model.base_name);
     EXPECT_EQ(same.frame_name, model.frame_name);
     expect_same_inertia(same.base, model.base, "base");
-    for (int i = 0; i < kJoints; ++i) {
+    for (int i = 0; i < 6; ++i) {
       const std::string index = std::to_string(i);
       expect_same_pose(same.joint_placement[i], model.joint_placement[i], "placement " + index);
       EXPECT_EQ(same.joint_axis[i], model.joint_axis[i]) << index;

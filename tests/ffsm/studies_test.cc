@@ -114,7 +114,7 @@ TEST(FixedStandoffLeg, BranchContinuationStaysOnOneBranchAndBothSolversAgree) {
     scaled.a2 *= closed.alpha[i];
     scaled.a3 *= closed.alpha[i];
     EXPECT_EQ(ur_branch_of(scaled, closed.q[i]), first) << "α = " << closed.alpha[i];
-    for (int j = 0; j < kJoints; ++j) {
+    for (int j = 0; j < 6; ++j) {
       EXPECT_NEAR(wrap_angle(closed.q[i][j] - numerical.q[i][j]), 0.0, 1e-8);
     }
   }

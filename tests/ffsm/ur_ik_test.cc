@@ -6,12 +6,11 @@
 #include <cmath>
 #include <random>
 
+#include "src/common/angles.h"
 #include "src/ffsm/mjcf_loader.h"
 
 namespace proofline::ffsm {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // The default model's table as docs/design.md §3 states it (UR3 with A2, A3 × 1.18).
 UrDhParameters design_dh() {
@@ -20,8 +19,8 @@ UrDhParameters design_dh() {
 
 JointVector random_q(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> angle(-kPi, kPi);
-  JointVector q;
-  for (int j = 0; j < kJoints; ++j) q[j] = angle(rng);
+  JointVector q(6);
+  for (int j = 0; j < 6; ++j) q[j] = angle(rng);
   return q;
 }
 
@@ -32,7 +31,7 @@ double pose_error(const Pose& a, const Pose& b) {
 
 double angle_distance(const JointVector& a, const JointVector& b) {
   double worst = 0.0;
-  for (int j = 0; j < kJoints; ++j) worst = std::max(worst, std::abs(wrap_angle(a[j] - b[j])));
+  for (int j = 0; j < 6; ++j) worst = std::max(worst, std::abs(wrap_angle(a[j] - b[j])));
   return worst;
 }
 
@@ -65,7 +64,7 @@ TEST(UrIk, GeneratingConfigurationIsRecoveredOnItsOwnBranch) {
 
 TEST(UrIk, GenericPoseHasEightDistinctBranchesEachLabelledAsRequested) {
   const UrDhParameters dh = design_dh();
-  JointVector q;
+  JointVector q(6);
   q << 0.3, -1.1, 1.2, -0.7, 1.0, 0.4;
   const auto solutions = ur_inverse(dh, ur_forward(dh, q));
   for (int i = 0; i < 8; ++i) {
@@ -103,7 +102,7 @@ TEST(UrIk, NonFinitePoseIsRefused) {
 
 TEST(UrIk, NearestSolutionFollowsTheReference) {
   const UrDhParameters dh = design_dh();
-  JointVector q;
+  JointVector q(6);
   q << -0.4, -1.6, 0.9, 0.2, -1.3, 2.0;
   const auto solutions = ur_inverse(dh, ur_forward(dh, q));
   JointVector nudged = q;
@@ -129,7 +128,7 @@ TEST(UrGeometry, DefaultModelYieldsTheDesignTable) {
 // MuJoCo's own kinematics of the default MJCF, base at the world origin.
 Pose mujoco_site_pose(const mjModel& m, mjData& d, const JointVector& q) {
   mj_resetData(&m, &d);
-  for (int j = 0; j < kJoints; ++j) d.qpos[7 + j] = q[j];
+  for (int j = 0; j < 6; ++j) d.qpos[7 + j] = q[j];
   mj_kinematics(&m, &d);
   const int site = mj_name2id(&m, mjOBJ_SITE, "cam");
   Pose pose;

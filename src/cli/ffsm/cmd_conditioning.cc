@@ -39,13 +39,15 @@ std::string row(const Vector& v) {
 }
 
 void run(const Options& options) {
-  const ffsm::JointVector q = ffsm_args::parse_joints(options.q, "--q");
   const ffsm::Pose base = ffsm_args::parse_base_pose(options.base_pose, "--base-pose");
   const ffsm::Model model = ffsm_args::load(options.model);
+  const ffsm::JointVector q = ffsm_args::parse_joints(options.q, "--q", model.joints());
   ffsm::Data data;
   const ffsm::Conditioning c = ffsm::evaluate_conditioning(model, data, base, q);
   if (options.json) {
-    const nlohmann::json out = {{"det_J", c.det_J},
+    const nlohmann::json out = {{"joints", c.joints},
+                                {"det_J", c.det_J ? nlohmann::json(*c.det_J) : nlohmann::json()},
+                                {"manipulability", c.manipulability},
                                 {"sigma",
                                  {{"J", to_vector(c.sigma_J)},
                                   {"J_plus", to_vector(c.sigma_J_plus)},
@@ -64,7 +66,15 @@ void run(const Options& options) {
   char line[160];
   std::cout << "model        " << ffsm_args::describe(model) << "\n";
   std::cout << "q (rad)      " << row(q) << "\n";
-  std::snprintf(line, sizeof line, "det J        %.6g m^3\n", unsigned_zero(c.det_J));
+  if (c.det_J) {
+    std::snprintf(line, sizeof line, "det J        %.6g m^3\n", unsigned_zero(*c.det_J));
+  } else {
+    std::snprintf(line, sizeof line, "det J        undefined (J is 6 x %d, not square)\n",
+                  c.joints);
+  }
+  std::cout << line;
+  std::snprintf(line, sizeof line, "manipulab.   %.6g   (Yoshikawa, product of sigma(J))\n",
+                unsigned_zero(c.manipulability));
   std::cout << line;
   std::cout << "sigma(J)     " << row(c.sigma_J) << "\n";
   std::cout << "sigma(J+)    " << row(c.sigma_J_plus) << "\n";
@@ -88,11 +98,15 @@ void add_conditioning(CLI::App& app) {
       "det J and the singular values of J, J+ (circumcentroidal), Gamma and the free-floating "
       "J* at one configuration");
   ffsm_args::add_model_options(*cmd, options->model);
-  cmd->add_option("--q", options->q, "Joint angles q1,...,q6 (rad)")->required()->delimiter(',');
+  cmd->add_option("--q", options->q, "Joint angles q1,...,qn (rad), one per joint of the model")
+      ->required()
+      ->delimiter(',');
   cmd->add_option("--base-pose", options->base_pose,
                   "Base pose x,y,z,qw,qx,qy,qz in the target frame (default: identity)")
       ->delimiter(',');
-  cmd->add_flag("--json", options->json, "Print JSON (det_J, sigma, sigma_min, norm, total_mass)");
+  cmd->add_flag("--json", options->json,
+                "Print JSON (joints, det_J (null unless 6 joints), manipulability, sigma, "
+                "sigma_min, norm, total_mass)");
   cmd->callback([options] { run(*options); });
 }
 

@@ -32,6 +32,12 @@ void run_factorize(const FactorizeArgs& args) {
   p.samples = args.samples;
   p.seed = args.seed;
   const ff::Model model = ffsm_study::load_model_arg(args.family);
+  if (model.joints() != 6) {
+    throw InputError(
+        "factorize: expected a 6-joint arm (det J is defined only for a square J), "
+        "found " +
+        std::to_string(model.joints()) + " joints in " + model.source);
+  }
   ff::DeterminantFactors f;
   try {
     f = ff::determinant_factors(model, p);

@@ -29,7 +29,7 @@ struct IkArgs {
 
 json q_json(const ff::JointVector& q) {
   json out = json::array();
-  for (int j = 0; j < ff::kJoints; ++j) out.push_back(q[j]);
+  for (int j = 0; j < q.size(); ++j) out.push_back(q[j]);
   return out;
 }
 
@@ -54,7 +54,8 @@ void run_ik(const IkArgs& args) {
                                     ffsm_study::scale_options_arg(args.family));
   ff::Pose target;
   if (!args.from_q.empty()) {
-    target = ff::standoff_of(model, ffsm_study::joints_arg(args.from_q, "--from-q"));
+    target =
+        ff::standoff_of(model, ffsm_study::joints_arg(args.from_q, "--from-q", model.joints()));
   } else {
     if (args.pose.size() != 7) {
       throw InputError("--pose: expected 7 numbers x,y,z,qw,qx,qy,qz, got " +
@@ -68,8 +69,9 @@ void run_ik(const IkArgs& args) {
     target.translation << args.pose[0], args.pose[1], args.pose[2];
     if (!target.translation.allFinite()) throw InputError("--pose: expected finite numbers");
   }
-  const ff::JointVector seed =
-      args.seed.empty() ? ff::default_posture() : ffsm_study::joints_arg(args.seed, "--seed-q");
+  const ff::JointVector seed = args.seed.empty()
+                                   ? ff::default_posture(model.joints())
+                                   : ffsm_study::joints_arg(args.seed, "--seed-q", model.joints());
 
   ff::Data data;
   json out = {{"alpha", args.alpha}, {"law", args.family.law}};
@@ -142,6 +144,8 @@ void add_ik(CLI::App& app) {
       "ik", "Inverse kinematics of the camera pose (closed form for UR arms, and numerical)");
   command->add_option("--model", args->family.model_path,
                       "MJCF model (default: the embedded default)");
+  command->add_option("--frame", args->family.frame, "Camera site at the end of the arm")
+      ->capture_default_str();
   command->add_option("--law", args->family.law, "Mass law of --alpha")->capture_default_str();
   command->add_option("--alpha", args->alpha, "Length scale α of the arm")->capture_default_str();
   command->add_flag("--every-length", args->family.every_length, "Scale every arm length");

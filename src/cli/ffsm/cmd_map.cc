@@ -14,8 +14,10 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/ffsm/ffsm_args.h"
 #include "src/cli/ffsm/map_image.h"
+#include "src/cli/ffsm/progress.h"
 #include "src/cli/ffsm/svg_to_png.h"
 #include "src/cli/ffsm/unsigned_zero.h"
+#include "src/common/angles.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
 #include "src/ffsm/conditioning.h"
@@ -35,6 +37,7 @@ struct Options {
   std::string image;
   std::string quantity = "Gamma";
   bool json = false;
+  bool quiet = false;
 };
 
 // The mapped quantity: which σ_min the summary, --json and --image describe.
@@ -83,19 +86,20 @@ struct Grid {
   std::vector<ffsm::SigmaMinima> cells;  // row-major: index = j·n + i
 };
 
-double cell_centre(int k, int n) { return -M_PI + 2.0 * M_PI * (k + 0.5) / n; }
+double cell_centre(int k, int n) { return -kPi + 2.0 * kPi * (k + 0.5) / n; }
 
-int parse_axis(const std::string& text, int position) {
-  const std::string what = "--axes value " + std::to_string(position);
+int parse_axis(const std::string& text, int position, int joints) {
+  const std::string what = "--joints value " + std::to_string(position);
   const double v = ffsm_args::parse_finite(text, what);
-  if (v != std::floor(v) || v < 1 || v > ffsm::kJoints) {
-    throw InputError(what + ": expected a joint number 1.." + std::to_string(ffsm::kJoints) +
-                     ", found '" + text + "'");
+  if (v != std::floor(v) || v < 1 || v > joints) {
+    throw InputError(what + ": expected a joint number 1.." + std::to_string(joints) + ", found '" +
+                     text + "'");
   }
   return static_cast<int>(v) - 1;
 }
 
-void compute(const ffsm::Model& model, const ffsm::JointVector& q, bool with_star, Grid& grid) {
+void compute(const ffsm::Model& model, const ffsm::JointVector& q, bool with_star, Grid& grid,
+             Progress& progress) {
   const int n = grid.n;
   grid.cells.resize(static_cast<size_t>(n) * n);
   const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
@@ -110,12 +114,14 @@ void compute(const ffsm::Model& model, const ffsm::JointVector& q, bool with_sta
             with_star ? ffsm::evaluate_sigma_min_with_star(model, data, ffsm::Pose::identity(), x)
                       : ffsm::evaluate_sigma_min(model, data, ffsm::Pose::identity(), x);
       }
+      progress.advance();
     }
   };
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(rows, t);
   rows(0);
   for (std::thread& thread : pool) thread.join();
+  progress.finish();
 }
 
 void append_number(std::string& out, double v) {
@@ -153,16 +159,17 @@ std::string csv(const Grid& grid, bool with_star) {
 }
 
 void run(const Options& options) {
-  const ffsm::JointVector q = ffsm_args::parse_joints(options.q, "--q");
+  const ffsm::Model model = ffsm_args::load(options.model);
+  const ffsm::JointVector q = ffsm_args::parse_joints(options.q, "--q", model.joints());
   if (options.axes.size() != 2) {
-    throw InputError("--axes: expected two joint numbers I,J, found " +
+    throw InputError("--joints: expected two joint numbers I,J, found " +
                      std::to_string(options.axes.size()) + " values");
   }
   Grid grid;
-  grid.axis_i = parse_axis(options.axes[0], 1);
-  grid.axis_j = parse_axis(options.axes[1], 2);
+  grid.axis_i = parse_axis(options.axes[0], 1, model.joints());
+  grid.axis_j = parse_axis(options.axes[1], 2, model.joints());
   if (grid.axis_i == grid.axis_j)
-    throw InputError("--axes: expected two different joints, found " +
+    throw InputError("--joints: expected two different joints, found " +
                      std::to_string(grid.axis_i + 1) + " twice");
   const double resolution = ffsm_args::parse_finite(options.resolution, "--resolution");
   if (resolution != std::floor(resolution) || resolution < 1 || resolution > kMaxResolution) {
@@ -183,9 +190,9 @@ void run(const Options& options) {
   }
   const Quantity quantity = parse_quantity(options.quantity);
   const bool with_star = quantity == Quantity::kJStar;
-  const ffsm::Model model = ffsm_args::load(options.model);
 
-  compute(model, q, with_star, grid);
+  Progress progress("ffsm map", grid.n, options.quiet);
+  compute(model, q, with_star, grid, progress);
 
   double min_gamma = std::numeric_limits<double>::infinity(), sum = 0.0;
   long long below = 0;
@@ -251,10 +258,10 @@ void add_map(CLI::App& app) {
       "map", "sigma_min of J, J+ and Gamma on an N x N grid of two joints (others at --q)");
   ffsm_args::add_model_options(*cmd, options->model);
   cmd->add_option("--q", options->q,
-                  "Joint angles q1,...,q6 (rad); the two mapped ones are ignored")
+                  "Joint angles q1,...,qn (rad), one per joint; the two mapped ones are ignored")
       ->required()
       ->delimiter(',');
-  cmd->add_option("--axes", options->axes, "The two mapped joints I,J (1-based)")
+  cmd->add_option("--joints,--axes", options->axes, "The two mapped joints I,J (1-based)")
       ->required()
       ->delimiter(',');
   cmd->add_option("--resolution", options->resolution, "N: cells per axis")->required();
@@ -270,6 +277,7 @@ void add_map(CLI::App& app) {
   cmd->add_flag("--json", options->json,
                 "Print JSON (cells, min_sigma_Q, mean_sigma_Q, below_floor; Q = gamma for the "
                 "default quantity, else the quantity, also named in \"quantity\")");
+  cmd->add_flag("--quiet", options->quiet, "No progress line on a terminal's stderr");
   cmd->callback([options] { run(*options); });
 }
 

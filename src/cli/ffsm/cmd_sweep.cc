@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "src/cli/command_registry.h"
+#include "src/cli/ffsm/progress.h"
 #include "src/cli/ffsm/study_cli.h"
 #include "src/common/angles.h"
 #include "src/common/input_error.h"
@@ -31,6 +32,8 @@ struct SweepArgs {
   std::string method = "auto";
   double floor = 0.025;
   std::vector<double> theta3_range = {-kPi / 6, kPi / 6};
+  int elbow_joint = 3;  // 1-based
+  bool quiet = false;
   int points = 241;
   int samples = 200;
   unsigned seed = 1;
@@ -72,7 +75,7 @@ ff::Pose pose_arg(const std::vector<double>& v) {
 
 json q_cell(const ff::JointVector& q) {
   json cell = json::array();
-  for (int j = 0; j < ff::kJoints; ++j) cell.push_back(q[j]);
+  for (int j = 0; j < q.size(); ++j) cell.push_back(q[j]);
   return cell.dump();
 }
 
@@ -122,10 +125,17 @@ void run_sweep(const SweepArgs& args) {
   ffsm_study::check_alphas(args.family.alphas);
   const ff::MassLaw law = ffsm_study::law_arg(args.family.law);
   const ff::ScaleOptions options = ffsm_study::scale_options_arg(args.family);
-  const ff::JointVector q =
-      args.q.empty() ? ff::default_posture() : ffsm_study::joints_arg(args.q, "--q");
   const ff::IkMethod method = method_arg(args.method);
   const ff::Model model = ffsm_study::load_model_arg(args.family);
+  const ff::JointVector q = args.q.empty() ? ff::default_posture(model.joints())
+                                           : ffsm_study::joints_arg(args.q, "--q", model.joints());
+  if (args.elbow_joint < 1 || args.elbow_joint > model.joints()) {
+    throw InputError("--elbow-joint: expected a joint number 1.." + std::to_string(model.joints()) +
+                     ", got " + std::to_string(args.elbow_joint));
+  }
+  const int elbow = args.elbow_joint - 1;
+  Progress progress("ffsm sweep " + args.study, 1, args.quiet);
+  progress.advance(0);  // the studies report no steps: the line says the sweep is running
   const ffsm_study::Format format = args.json  ? ffsm_study::Format::kJson
                                     : args.csv ? ffsm_study::Format::kCsv
                                                : ffsm_study::Format::kText;
@@ -137,6 +147,7 @@ void run_sweep(const SweepArgs& args) {
       p.family = {law, options};
       p.alphas = args.family.alphas;
       p.q = q;
+      p.elbow_joint = elbow;
       const ff::LegSeries leg = ff::fixed_bend_leg(model, p);
       table = leg_table(leg, {{"law", args.family.law}});
       figure = leg_figure("Fixed-bend leg (" + args.family.law + " mass law)", leg);
@@ -145,6 +156,7 @@ void run_sweep(const SweepArgs& args) {
       p.family = {law, options};
       p.alphas = args.family.alphas;
       p.reference = q;
+      p.elbow_joint = elbow;
       p.standoff = args.standoff.empty() ? ff::standoff_of(model, q) : pose_arg(args.standoff);
       p.method = method;
       const ff::LegSeries leg = ff::fixed_standoff_leg(model, p);
@@ -163,6 +175,7 @@ void run_sweep(const SweepArgs& args) {
       }
       ff::ElbowStudyParameters p;
       p.q = q;
+      p.elbow_joint = elbow;
       p.sigma_floor = args.floor;
       for (int i = 0; i < args.points; ++i) {
         p.theta3.push_back(args.theta3_range[0] +
@@ -290,6 +303,7 @@ void run_sweep(const SweepArgs& args) {
     throw InputError(args.study + ": " + error.what());
   }
   if (!args.plot.empty()) plot::write_svg(args.plot, figure);
+  progress.finish();
   ffsm_study::print_table(args.study, table, format);
 }
 
@@ -303,7 +317,7 @@ void add_sweep(CLI::App& app) {
       ->delimiter(',');
   command
       ->add_option("--q", args->q,
-                   "Joint angles q1..q6 (rad): held posture, or the standoff's posture")
+                   "Joint angles q1..qn (rad), one per joint: held posture, or the standoff's")
       ->delimiter(',');
   command
       ->add_option("--standoff", args->standoff,
@@ -321,6 +335,11 @@ void add_sweep(CLI::App& app) {
   command->add_flag("--json", args->json, "Print one JSON document");
   command->add_flag("--csv", args->csv, "Print CSV");
   command->add_option("--plot", args->plot, "Also write an SVG plot to this file");
+  command
+      ->add_option("--elbow-joint", args->elbow_joint,
+                   "The elbow joint (1-based): swept by elbow, |sin| recorded by the legs")
+      ->capture_default_str();
+  command->add_flag("--quiet", args->quiet, "No progress line on a terminal's stderr");
   command->callback([args] { run_sweep(*args); });
 }
 

@@ -36,13 +36,15 @@ double parse_finite(const std::string& text, const std::string& what) {
   return value;
 }
 
-ffsm::JointVector parse_joints(const std::vector<std::string>& values, const std::string& option) {
-  if (static_cast<int>(values.size()) != ffsm::kJoints) {
-    throw InputError(option + ": expected " + std::to_string(ffsm::kJoints) +
-                     " comma-separated joint angles (rad), found " + std::to_string(values.size()));
+ffsm::JointVector parse_joints(const std::vector<std::string>& values, const std::string& option,
+                               int expected) {
+  if (static_cast<int>(values.size()) != expected) {
+    throw InputError(option + ": expected " + std::to_string(expected) +
+                     " comma-separated joint angles (rad), one per joint of the model, found " +
+                     std::to_string(values.size()));
   }
-  ffsm::JointVector q;
-  for (int i = 0; i < ffsm::kJoints; ++i) {
+  ffsm::JointVector q(expected);
+  for (int i = 0; i < expected; ++i) {
     q[i] = parse_finite(values[i], option + " value " + std::to_string(i + 1));
   }
   return q;

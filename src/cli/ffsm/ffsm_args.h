@@ -29,8 +29,10 @@ ffsm::Model load(const ModelOptions& options);
 /// Parses one finite number; `what` names it in the error ("--q value 3").
 double parse_finite(const std::string& text, const std::string& what);
 
-/// Exactly kJoints finite values (rad) of the option `option`.
-ffsm::JointVector parse_joints(const std::vector<std::string>& values, const std::string& option);
+/// Exactly `expected` finite values (rad) of the option `option`; the error names the
+/// expected count (the model's joints).
+ffsm::JointVector parse_joints(const std::vector<std::string>& values, const std::string& option,
+                               int expected);
 
 /// x,y,z,qw,qx,qy,qz: position (m) and a non-zero quaternion, normalized. Empty: identity.
 ffsm::Pose parse_base_pose(const std::vector<std::string>& values, const std::string& option);

@@ -37,6 +37,8 @@ std::string csv_field(const std::string& text) {
 
 void add_family_options(CLI::App& command, FamilyArgs* args) {
   command.add_option("--model", args->model_path, "MJCF model (default: the embedded default)");
+  command.add_option("--frame", args->frame, "Camera site at the end of the arm")
+      ->capture_default_str();
   command.add_option("--law", args->law, "Mass law: fixed, linear or cubic")->capture_default_str();
   command.add_option("--alpha", args->alphas, "Length scales α, comma-separated")
       ->delimiter(',')
@@ -47,8 +49,8 @@ void add_family_options(CLI::App& command, FamilyArgs* args) {
 }
 
 proofline::ffsm::Model load_model_arg(const FamilyArgs& args) {
-  return args.model_path.empty() ? proofline::ffsm::load_default_model()
-                                 : proofline::ffsm::load_model(args.model_path);
+  return args.model_path.empty() ? proofline::ffsm::load_default_model(args.frame)
+                                 : proofline::ffsm::load_model(args.model_path, args.frame);
 }
 
 proofline::ffsm::MassLaw law_arg(const std::string& text, const std::string& option) {
@@ -79,13 +81,14 @@ proofline::ffsm::ScaleOptions scale_options_arg(const FamilyArgs& args) {
 }
 
 proofline::ffsm::JointVector joints_arg(const std::vector<double>& values,
-                                        const std::string& option) {
-  if (values.size() != static_cast<std::size_t>(proofline::ffsm::kJoints)) {
-    throw InputError(option + ": expected " + std::to_string(proofline::ffsm::kJoints) +
-                     " joint angles (rad), got " + std::to_string(values.size()));
+                                        const std::string& option, int expected) {
+  if (values.size() != static_cast<std::size_t>(expected)) {
+    throw InputError(option + ": expected " + std::to_string(expected) +
+                     " joint angles (rad), one per joint of the model, got " +
+                     std::to_string(values.size()));
   }
-  proofline::ffsm::JointVector q;
-  for (int j = 0; j < proofline::ffsm::kJoints; ++j) {
+  proofline::ffsm::JointVector q(expected);
+  for (int j = 0; j < expected; ++j) {
     if (!std::isfinite(values[j])) {
       throw InputError(option + ": expected finite joint angles, got " + std::to_string(values[j]) +
                        " at index " + std::to_string(j));

@@ -14,9 +14,10 @@
 
 namespace proofline::cli::ffsm_study {
 
-/// --model, --law, --alpha, --base-mass, --every-length.
+/// --model, --frame, --law, --alpha, --base-mass, --every-length.
 struct FamilyArgs {
-  std::string model_path;  ///< empty: the embedded default model
+  std::string model_path;     ///< empty: the embedded default model
+  std::string frame = "cam";  ///< the site at the end of the chain
   std::string law = "linear";
   std::vector<double> alphas = proofline::ffsm::default_alpha_grid();
   double base_mass = 0.0;  ///< 0: keep the model's
@@ -32,9 +33,10 @@ proofline::ffsm::MassLaw law_arg(const std::string& text, const std::string& opt
 /// --alpha checked: every α finite and > 0 (InputError naming the option and index).
 void check_alphas(const std::vector<double>& alphas, const std::string& option = "--alpha");
 proofline::ffsm::ScaleOptions scale_options_arg(const FamilyArgs& args);
-/// A joint vector from exactly six numbers (InputError naming `option` otherwise).
+/// A joint vector from exactly `expected` numbers (InputError naming `option` and the
+/// expected count otherwise).
 proofline::ffsm::JointVector joints_arg(const std::vector<double>& values,
-                                        const std::string& option);
+                                        const std::string& option, int expected);
 
 /// Output format chosen by --json / --csv (text otherwise).
 enum class Format { kText, kCsv, kJson };

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "src/claims/claim_registry.h"
+#include "src/claims/model_check.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/common/input_error.h"
@@ -23,6 +24,7 @@ struct AmendArgs {
 void run_amend(const AmendArgs& args) {
   const claims::Claim claim = claims::load_claim_file(args.file);
   claims::require_runnable(claim);
+  claims::require_models_fit(claim);
   ledger::Options options;
   options.create_if_missing = false;  // nothing can be amended in a ledger that does not exist
   std::unique_ptr<ledger::Ledger> ledger =

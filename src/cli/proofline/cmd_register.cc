@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "src/claims/claim_registry.h"
+#include "src/claims/model_check.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/common/input_error.h"
@@ -23,7 +24,10 @@ void run_register(const RegisterArgs& args) {
   // Every file is validated before the ledger is opened: one bad file leaves it untouched.
   std::vector<claims::Claim> claims;
   for (const std::string& file : args.files) claims.push_back(claims::load_claim_file(file));
-  for (const claims::Claim& claim : claims) claims::require_runnable(claim);
+  for (const claims::Claim& claim : claims) {
+    claims::require_runnable(claim);
+    claims::require_models_fit(claim);
+  }
 
   std::unique_ptr<ledger::Ledger> ledger =
       open_for_append(ledger::resolve_ledger_path(args.ledger), args.key, ledger::Options{});
