@@ -2,6 +2,7 @@
 // One variant per (standoff, leg), on src/ffsm (agents/README.md).
 
 #include <cstdio>
+#include <string>
 
 #include "agents/common/agent_main.h"
 #include "agents/common/configurations.h"
@@ -39,9 +40,14 @@ Measurement measure(const Job& job) {
       nlohmann::json metrics = nlohmann::json::object();
       add_leg_metrics(metrics, leg, "");
       const JointAngles& q = standoffs[s];
-      char label[160];
-      std::snprintf(label, sizeof label, "standoff %zu (q_ref %g %g %g %g %g %g), %s", s + 1, q[0],
-                    q[1], q[2], q[3], q[4], q[5], leg_name(leg_kind));
+      std::string angles;
+      for (double angle : q) {
+        char number[32];
+        std::snprintf(number, sizeof number, "%s%g", angles.empty() ? "" : " ", angle);
+        angles += number;
+      }
+      const std::string label =
+          "standoff " + std::to_string(s + 1) + " (q_ref " + angles + "), " + leg_name(leg_kind);
       out.variants.push_back({{"label", label},
                               {"params",
                                {{"standoff", {{"q_ref", standoffs[s]}}},

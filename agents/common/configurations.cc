@@ -7,13 +7,34 @@
 
 namespace proofline::agents {
 
+int elbow_joint_index(const Job& job, const std::vector<std::string>& joint_names) {
+  const int n = static_cast<int>(joint_names.size());
+  if (!job.has("elbow_joint")) {
+    if (n < 3) job.fail_param("elbow_joint", "expected a joint name: the chain has no joint 3");
+    return 2;
+  }
+  std::string names;
+  for (const std::string& name : joint_names) names += (names.empty() ? "" : ", ") + name;
+  const nlohmann::json& value = job.params().at("elbow_joint");
+  if (value.is_number_integer()) {
+    const long long number = value.get<long long>();
+    if (number >= 1 && number <= n) return static_cast<int>(number - 1);
+  } else if (value.is_string()) {
+    for (int i = 0; i < n; ++i) {
+      if (joint_names[i] == value.get<std::string>()) return i;
+    }
+  }
+  job.fail_param("elbow_joint", "expected one of the chain's joints (" + names +
+                                    ") or a number 1.." + std::to_string(n));
+}
+
 std::vector<JointAngles> check_configurations(const JointAngles& reference, unsigned seed,
                                               int count) {
   std::vector<JointAngles> configurations = {reference};
   std::mt19937 generator(seed);
   std::uniform_real_distribution<double> angle(-kPi, kPi);
   for (int k = 0; k < count; ++k) {
-    JointAngles q{};
+    JointAngles q(reference.size());
     for (double& value : q) value = angle(generator);
     configurations.push_back(q);
   }

@@ -1,15 +1,24 @@
 #pragma once
-// Configurations for the outcome-neutral α = 1 checks.
+// Configurations for the outcome-neutral α = 1 checks, and the joint a study treats
+// as the elbow.
 
+#include <string>
 #include <vector>
 
 #include "agents/common/job.h"
 
 namespace proofline::agents {
 
-/// `reference` followed by `count` configurations uniform in (−π, π]⁶ drawn from
-/// std::mt19937(seed), so a job's check is reproducible from its seed.
+/// `reference` followed by `count` configurations uniform in (−π, π]ⁿ (n =
+/// reference.size()) drawn from std::mt19937(seed), so a job's check is reproducible
+/// from its seed.
 std::vector<JointAngles> check_configurations(const JointAngles& reference, unsigned seed,
                                               int count = 4);
+
+/// The joint a study treats as the elbow, as an index 0..n−1 into the chain whose
+/// hinges are `joint_names` (base to frame): params.elbow_joint names it (a joint name
+/// such as "joint4", or a 1-based number); without it, joint 3 (index 2), the shipped
+/// claims' θ3. Throws InputError naming $.params.elbow_joint otherwise.
+int elbow_joint_index(const Job& job, const std::vector<std::string>& joint_names);
 
 }  // namespace proofline::agents

@@ -22,8 +22,8 @@ ffsm::JointVector joint_vector(const JointAngles& q) {
 }
 
 JointAngles joint_angles(const ffsm::JointVector& q) {
-  JointAngles a{};
-  for (int i = 0; i < 6; ++i) a[i] = q[i];
+  JointAngles a(q.size());
+  for (int i = 0; i < q.size(); ++i) a[i] = q[i];
   return a;
 }
 
@@ -57,8 +57,7 @@ ffsm::ScaleOptions scale_options(const Job& job) {
   ffsm::ScaleOptions options;
   if (!job.has("scaled_links")) return options;
   const mujoco_path::MujocoArm live = mujoco_path::live_arm(job);
-  const auto links = mujoco_path::scaled_links_of(job, live);
-  options.scaled_links = std::vector<bool>(links.begin(), links.end());
+  options.scaled_links = mujoco_path::scaled_links_of(job, live);
   return options;
 }
 

@@ -104,11 +104,12 @@ std::vector<std::string> Job::string_list_param(const std::string& key) const {
 }
 
 JointAngles Job::joint_angles_from_json(const JsonReader& value) {
-  if (!value.json().is_array() || value.size() != 6) {
-    value.fail_expected("an array of 6 joint angles");
+  if (!value.json().is_array() || value.size() < 1 || value.size() > kMaxJointAngles) {
+    value.fail_expected("an array of 1 to " + std::to_string(kMaxJointAngles) +
+                        " joint angles (one per hinge)");
   }
-  JointAngles q{};
-  for (std::size_t i = 0; i < 6; ++i) q[i] = value[i].get<double>();
+  JointAngles q(value.size());
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = value[i].get<double>();
   return q;
 }
 
@@ -117,7 +118,7 @@ JointAngles Job::joint_angles_param(const std::string& key) const {
 }
 
 JointAngles Job::standoff_from_json(const JsonReader& value) {
-  value.expect_object("a standoff object {\"q_ref\": [6 angles]}");
+  value.expect_object("a standoff object {\"q_ref\": [n angles]}");
   return joint_angles_from_json(value.at("q_ref"));
 }
 

@@ -17,8 +17,11 @@
 
 namespace proofline::agents {
 
-/// Six joint angles (rad), the arm's configuration.
-using JointAngles = std::array<double, 6>;
+/// The arm's configuration: one angle (rad) per hinge of the job's model, base to
+/// frame (registration checks the count against the model, src/claims/model_check.h).
+using JointAngles = std::vector<double>;
+/// The longest chain a job may name (src/ffsm's kMaxJoints).
+inline constexpr std::size_t kMaxJointAngles = 16;
 
 class Job {
  public:

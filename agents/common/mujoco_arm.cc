@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <limits>
 #include <utility>
 
 #include "agents/common/mujoco_free_floating.h"
@@ -69,15 +70,17 @@ MujocoArm::MujocoArm(MjModelPtr model, std::string source, std::string frame)
       hinges.push_back(joint);
     }
   }
-  if (hinges.size() != 6) {
-    throw InputError(source_ + ": expected 6 hinges from the base to \"" + frame_ + "\", found " +
-                     std::to_string(hinges.size()));
+  if (hinges.empty() || hinges.size() > 16) {
+    throw InputError(source_ + ": expected 1 to 16 hinges from the base to \"" + frame_ +
+                     "\", found " + std::to_string(hinges.size()));
   }
-  for (int i = 0; i < 6; ++i) {
-    const int joint = hinges[5 - i];
-    hinge_qpos_[i] = m.jnt_qposadr[joint];
-    hinge_dof_[i] = m.jnt_dofadr[joint];
-    link_body_[i] = m.jnt_bodyid[joint];
+  const int n = static_cast<int>(hinges.size());
+  for (int i = 0; i < n; ++i) {
+    const int joint = hinges[n - 1 - i];
+    hinge_qpos_.push_back(m.jnt_qposadr[joint]);
+    hinge_dof_.push_back(m.jnt_dofadr[joint]);
+    hinge_joint_.push_back(joint);
+    link_body_.push_back(m.jnt_bodyid[joint]);
   }
   data_.reset(mj_makeData(&m));
   jacp_.assign(3 * m.nv, 0.0);
@@ -85,14 +88,23 @@ MujocoArm::MujocoArm(MjModelPtr model, std::string source, std::string frame)
   full_mass_.assign(m.nv * m.nv, 0.0);
 }
 
+std::string MujocoArm::joint_name(int i) const {
+  const char* name = mj_id2name(model_.get(), mjOBJ_JOINT, hinge_joint_[i]);
+  return name != nullptr ? std::string(name) : "#" + std::to_string(hinge_joint_[i]);
+}
+
 void MujocoArm::run_kinematics(const JointAngles& q) {
   const mjModel& m = *model_;
   mjData& d = *data_;
+  if (static_cast<int>(q.size()) != joints()) {
+    throw InputError(source_ + ": expected " + std::to_string(joints()) +
+                     " joint angles (one per hinge), found " + std::to_string(q.size()));
+  }
   for (int k = 0; k < m.nq; ++k) d.qpos[k] = m.qpos0[k];
   for (int k = 0; k < 3; ++k) d.qpos[free_qpos_ + k] = 0.0;
   d.qpos[free_qpos_ + 3] = 1.0;
   for (int k = 4; k < 7; ++k) d.qpos[free_qpos_ + k] = 0.0;
-  for (int i = 0; i < 6; ++i) d.qpos[hinge_qpos_[i]] = q[i];
+  for (int i = 0; i < joints(); ++i) d.qpos[hinge_qpos_[i]] = q[i];
   mj_kinematics(&m, &d);
   mj_comPos(&m, &d);
 }
@@ -112,14 +124,15 @@ Matrix6 MujocoArm::camera_jacobian() {
   mjData& d = *data_;
   mj_jacSite(&m, &d, jacp_.data(), jacr_.data(), site_);
   const Eigen::Matrix3d R_te = rotation_from(d.site_xmat + 9 * site_);
-  Matrix6 world;
-  for (int i = 0; i < 6; ++i) {
+  const int n = joints();
+  Matrix6 world(6, n);
+  for (int i = 0; i < n; ++i) {
     for (int row = 0; row < 3; ++row) {
       world(row, i) = jacp_[row * m.nv + hinge_dof_[i]];
       world(row + 3, i) = jacr_[row * m.nv + hinge_dof_[i]];
     }
   }
-  Matrix6 local;
+  Matrix6 local(6, n);
   local.topRows<3>() = R_te.transpose() * world.topRows<3>();
   local.bottomRows<3>() = R_te.transpose() * world.bottomRows<3>();
   return local;
@@ -141,8 +154,9 @@ ArmQuantities MujocoArm::evaluate(const JointAngles& q) {
 
   mj_jacSubtreeCom(&m, &d, jacp_.data(), base_);
   const Eigen::Matrix3d R_tb = rotation_from(d.xmat + 9 * base_);
-  Matrix3x6 com_world;
-  for (int i = 0; i < 6; ++i) {
+  const int n = joints();
+  Matrix3x6 com_world(3, n);
+  for (int i = 0; i < n; ++i) {
     for (int row = 0; row < 3; ++row) com_world(row, i) = jacp_[row * m.nv + hinge_dof_[i]];
   }
   out.Jv_bar = R_tb.transpose() * com_world;
@@ -162,21 +176,21 @@ ArmQuantities MujocoArm::evaluate(const JointAngles& q) {
   Eigen::Matrix<double, 6, 3> G;
   G.topRows<3>() = skew(p_ec) * R_eb;
   G.bottomRows<3>() = R_eb;
-  out.gamma.setZero();
+  out.gamma.setZero(12, 6 + n);
   out.gamma.block<3, 3>(0, 0) = R_tb;
   out.gamma.block<3, 3>(0, 3) = -R_tb * skew(p_bc);
-  out.gamma.block<3, 6>(0, 6) = R_tb * out.Jv_bar;
+  out.gamma.block(0, 6, 3, n) = R_tb * out.Jv_bar;
   out.gamma.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity();
   out.gamma.block<6, 3>(6, 3) = G;
-  out.gamma.block<6, 6>(6, 6) = out.J_plus;
+  out.gamma.block(6, 6, 6, n) = out.J_plus;
 
-  out.det_J = out.J.determinant();
-  const Eigen::Matrix<double, 6, 1> s_J = Eigen::JacobiSVD<Matrix6>(out.J).singularValues();
-  out.sigma_min_J = s_J[5];
-  out.norm_J = s_J[0];
-  out.sigma_min_J_plus = Eigen::JacobiSVD<Matrix6>(out.J_plus).singularValues()[5];
-  out.sigma_min_gamma = Eigen::JacobiSVD<Matrix12>(out.gamma).singularValues()[11];
-  out.norm_Jv_bar = Eigen::JacobiSVD<Matrix3x6>(out.Jv_bar).singularValues()[0];
+  out.det_J = n == 6 ? Eigen::Matrix<double, 6, 6>(out.J).determinant()
+                     : std::numeric_limits<double>::quiet_NaN();
+  out.sigma_min_J = smallest_singular_value(out.J);
+  out.norm_J = largest_singular_value(out.J);
+  out.sigma_min_J_plus = smallest_singular_value(out.J_plus);
+  out.sigma_min_gamma = smallest_singular_value(out.gamma);
+  out.norm_Jv_bar = largest_singular_value(out.Jv_bar);
   return out;
 }
 
@@ -187,8 +201,8 @@ Matrix3x6 MujocoArm::com_jacobian_from_mass_matrix(const JointAngles& q) {
   mj_crb(&m, &d);
   mj_fullM(&m, full_mass_.data(), d.qM);
   const Eigen::Matrix3d R_tb = rotation_from(d.xmat + 9 * base_);
-  Matrix3x6 coupling;
-  for (int i = 0; i < 6; ++i) {
+  Matrix3x6 coupling(3, joints());
+  for (int i = 0; i < joints(); ++i) {
     for (int row = 0; row < 3; ++row) {
       coupling(row, i) = full_mass_[(free_dof_ + row) * m.nv + hinge_dof_[i]];
     }

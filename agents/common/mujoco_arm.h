@@ -22,9 +22,10 @@
 
 namespace proofline::agents::mujoco_path {
 
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
-using Matrix3x6 = Eigen::Matrix<double, 3, 6>;
-using Matrix12 = Eigen::Matrix<double, 12, 12>;
+/// 6×n (J, J⊕, J*), 3×n (Jv_bar) and 12×(6+n) (Γ), n the chain's hinges.
+using Matrix6 = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+using Matrix3x6 = Eigen::Matrix<double, 3, Eigen::Dynamic>;
+using Matrix12 = Eigen::Matrix<double, 12, Eigen::Dynamic>;
 
 /// The camera pose in the base frame.
 struct CameraPose {
@@ -33,11 +34,11 @@ struct CameraPose {
 };
 
 struct ArmQuantities {
-  Matrix6 J = Matrix6::Zero();           ///< J_nu_e, camera frame
-  Matrix3x6 Jv_bar = Matrix3x6::Zero();  ///< base frame
-  Matrix6 J_plus = Matrix6::Zero();      ///< J⊕, camera frame
-  Matrix12 gamma = Matrix12::Zero();     ///< Γ
-  double det_J = 0.0;
+  Matrix6 J;           ///< J_nu_e, camera frame
+  Matrix3x6 Jv_bar;    ///< base frame
+  Matrix6 J_plus;      ///< J⊕, camera frame
+  Matrix12 gamma;      ///< Γ
+  double det_J = 0.0;  ///< NaN unless n = 6 (J square)
   double sigma_min_J = 0.0;
   double sigma_min_J_plus = 0.0;
   double sigma_min_gamma = 0.0;
@@ -50,8 +51,8 @@ struct ArmQuantities {
 /// One compiled model with its workspace. Not copyable; one per thread.
 class MujocoArm {
  public:
-  /// Finds the free-joint base, the site `frame` and the six hinges from the base to
-  /// it. Throws InputError naming `source` when the model lacks them.
+  /// Finds the free-joint base, the site `frame` and the n hinges (1 ≤ n ≤ 16) from
+  /// the base to it. Throws InputError naming `source` when the model lacks them.
   MujocoArm(MjModelPtr model, std::string source, std::string frame = kCameraSite);
 
   /// The quantities at joint angles q (rad), base at the identity.
@@ -70,9 +71,13 @@ class MujocoArm {
   int site() const { return site_; }
   int free_qpos() const { return free_qpos_; }
   int free_dof() const { return free_dof_; }
-  const std::array<int, 6>& hinge_qpos() const { return hinge_qpos_; }
-  const std::array<int, 6>& hinge_dof() const { return hinge_dof_; }
-  /// The body carrying hinge i (0..5), link i+1.
+  /// n, the hinges of the chain.
+  int joints() const { return static_cast<int>(hinge_qpos_.size()); }
+  const std::vector<int>& hinge_qpos() const { return hinge_qpos_; }
+  const std::vector<int>& hinge_dof() const { return hinge_dof_; }
+  /// The MJCF name of hinge i (0..n−1).
+  std::string joint_name(int i) const;
+  /// The body carrying hinge i (0..n−1), link i+1.
   int link_body(int i) const { return link_body_[i]; }
   const std::string& frame() const { return frame_; }
   const std::string& source() const { return source_; }
@@ -86,13 +91,14 @@ class MujocoArm {
   MjDataPtr data_;
   std::string source_;
   std::string frame_;
-  std::array<int, 6> link_body_{};
+  std::vector<int> link_body_;
   int base_ = -1;
   int site_ = -1;
   int free_qpos_ = -1;
   int free_dof_ = -1;
-  std::array<int, 6> hinge_qpos_{};
-  std::array<int, 6> hinge_dof_{};
+  std::vector<int> hinge_qpos_;
+  std::vector<int> hinge_dof_;
+  std::vector<int> hinge_joint_;
   std::vector<mjtNum> jacp_;
   std::vector<mjtNum> jacr_;
   std::vector<mjtNum> full_mass_;

@@ -25,7 +25,8 @@ ComHeldTwist com_held_twists(const MujocoArm& arm, const JointAngles& q) {
   ComHeldTwist out;
   const int base = arm.base_body();
   const int fv = arm.free_dof();
-  for (int i = 0; i < 6; ++i) {
+  out.twists.setZero(6, arm.joints());
+  for (int i = 0; i < arm.joints(); ++i) {
     mju_zero(d.qvel, m.nv);
     d.qvel[arm.hinge_dof()[i]] = 1.0;
     velocities(m, d);

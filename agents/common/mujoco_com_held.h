@@ -11,8 +11,8 @@
 namespace proofline::agents::mujoco_path {
 
 struct ComHeldTwist {
-  Matrix6 twists = Matrix6::Zero();  ///< column i: the camera twist (v, ω; LOCAL) for q̇ = e_i
-  double com_speed = 0.0;            ///< largest |CoM velocity| left after the base correction
+  Matrix6 twists;          ///< column i: the camera twist (v, ω; LOCAL) for q̇ = e_i
+  double com_speed = 0.0;  ///< largest |CoM velocity| left after the base correction
 };
 
 /// The six unit-rate camera twists at q (base at the identity, ω_b = 0, CoM held).

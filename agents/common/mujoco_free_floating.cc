@@ -50,7 +50,7 @@ void place_at_rest(const MujocoArm& arm, mjData& d, const JointAngles& q) {
   for (int k = 0; k < m.nq; ++k) d.qpos[k] = m.qpos0[k];
   const int fq = arm.free_qpos();
   for (int k = 0; k < 7; ++k) d.qpos[fq + k] = k == 3 ? 1.0 : 0.0;
-  for (int i = 0; i < 6; ++i) d.qpos[arm.hinge_qpos()[i]] = q[i];
+  for (int i = 0; i < arm.joints(); ++i) d.qpos[arm.hinge_qpos()[i]] = q[i];
   mju_zero(d.qvel, m.nv);
 }
 
@@ -62,10 +62,11 @@ Matrix6 generalized_jacobian_of_state(const MujocoArm& arm, mjData& d) {
   const Eigen::MatrixXd H = full_mass(m, d);
   const Eigen::MatrixXd J = local_camera_jacobian(m, d, arm.site());
   const int b = arm.free_dof();
+  const int n = arm.joints();
   Eigen::Matrix<double, 6, 6> h_b = H.block(b, b, 6, 6);
-  Eigen::Matrix<double, 6, 6> h_bm, j_m;
+  Eigen::MatrixXd h_bm(6, n), j_m(6, n);
   const Eigen::Matrix<double, 6, 6> j_b = J.block(0, b, 6, 6);
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < n; ++i) {
     const int dof = arm.hinge_dof()[i];
     h_bm.col(i) = H.block(b, dof, 6, 1);
     j_m.col(i) = J.col(dof);
@@ -87,27 +88,28 @@ FreeFloatingSimulation free_floating_simulation(const MujocoArm& arm, const Join
   mj_forward(&m, &d);
 
   // The hinge torque τ with (M⁻¹)_hh τ = qdot / T at rest: columns of M⁻¹ by mj_solveM.
-  Eigen::Matrix<double, 6, 6> inverse_hh;
+  const int n = arm.joints();
+  Eigen::MatrixXd inverse_hh(n, n);
   std::vector<mjtNum> unit(m.nv), column(m.nv);
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < n; ++i) {
     std::fill(unit.begin(), unit.end(), 0.0);
     unit[arm.hinge_dof()[i]] = 1.0;
     mj_solveM(&m, &d, column.data(), unit.data(), 1);
-    for (int r = 0; r < 6; ++r) inverse_hh(r, i) = column[arm.hinge_dof()[r]];
+    for (int r = 0; r < n; ++r) inverse_hh(r, i) = column[arm.hinge_dof()[r]];
   }
-  Eigen::Matrix<double, 6, 1> rates;
-  for (int i = 0; i < 6; ++i) rates[i] = qdot[i];
-  const Eigen::Matrix<double, 6, 1> torque = inverse_hh.lu().solve(rates / (steps * dt));
+  Eigen::VectorXd rates(n);
+  for (int i = 0; i < n; ++i) rates[i] = qdot[i];
+  const Eigen::VectorXd torque = inverse_hh.lu().solve(rates / (steps * dt));
   for (int s = 0; s < steps; ++s) {
     mju_zero(d.qfrc_applied, m.nv);
-    for (int i = 0; i < 6; ++i) d.qfrc_applied[arm.hinge_dof()[i]] = torque[i];
+    for (int i = 0; i < n; ++i) d.qfrc_applied[arm.hinge_dof()[i]] = torque[i];
     mj_step(&m, &d);
   }
   mju_zero(d.qfrc_applied, m.nv);
   mj_forward(&m, &d);
 
-  Eigen::Matrix<double, 6, 1> reached;
-  for (int i = 0; i < 6; ++i) reached[i] = d.qvel[arm.hinge_dof()[i]];
+  Eigen::VectorXd reached(n);
+  for (int i = 0; i < n; ++i) reached[i] = d.qvel[arm.hinge_dof()[i]];
   mjtNum velocity[6];  // [ω; v] in the site frame
   mj_objectVelocity(&m, &d, mjOBJ_SITE, arm.site(), velocity, 1);
   Eigen::Matrix<double, 6, 1> twist;

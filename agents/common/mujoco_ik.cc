@@ -46,10 +46,11 @@ DlsResult solve_camera_pose(MujocoArm& arm, const CameraPose& target, const Join
     ++result.iterations;
     bool accepted = false;
     while (!accepted) {
-      const Matrix6 normal = J.transpose() * J + damping * Matrix6::Identity();
-      const Vector6 step = normal.ldlt().solve(J.transpose() * e);
+      const Eigen::MatrixXd normal =
+          J.transpose() * J + damping * Eigen::MatrixXd::Identity(J.cols(), J.cols());
+      const Eigen::VectorXd step = normal.ldlt().solve(J.transpose() * e);
       JointAngles trial = result.q;
-      for (int i = 0; i < 6; ++i) trial[i] += step[i];
+      for (int i = 0; i < step.size(); ++i) trial[i] += step[i];
       CameraPose trial_camera;
       Matrix6 trial_J;
       arm.camera_and_jacobian(trial, trial_camera, trial_J);

@@ -5,15 +5,16 @@
 #include <cstdio>
 #include <map>
 
+#include "agents/common/configurations.h"
 #include "agents/common/mujoco_scaled_model.h"
 #include "src/common/input_error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {
 
-void add_point(LegMeasurement& leg, double alpha, bool ok, const std::string& note,
+void add_point(LegMeasurement& leg, int elbow, double alpha, bool ok, const std::string& note,
                const JointAngles& q, const ArmQuantities& quantities) {
-  leg.add(alpha, ok, note, q, std::abs(std::sin(q[2])), quantities.sigma_min_J,
+  leg.add(alpha, ok, note, q, std::abs(std::sin(q[elbow])), quantities.sigma_min_J,
           quantities.sigma_min_J_plus, quantities.sigma_min_gamma);
 }
 
@@ -41,7 +42,22 @@ const char* MujocoFamily::method() const {
                           : "DH writer (mujoco_mjcf_writer.h)";
 }
 
+// The family before its elbow joint is set (family_for_job's first step).
+MujocoFamily family_for_model(const Job& job, const MujocoArm& live, ScaledArmOptions options);
+
 MujocoFamily family_for_job(const Job& job, const MujocoArm& live, ScaledArmOptions options) {
+  MujocoFamily family = family_for_model(job, live, std::move(options));
+  if (job.has("elbow_joint") || live.joints() >= 3) {
+    std::vector<std::string> names;
+    for (int i = 0; i < live.joints(); ++i) names.push_back(live.joint_name(i));
+    family.set_elbow_joint(elbow_joint_index(job, names));
+  } else {
+    family.set_elbow_joint(0);
+  }
+  return family;
+}
+
+MujocoFamily family_for_model(const Job& job, const MujocoArm& live, ScaledArmOptions options) {
   options.scaled_links = scaled_links_of(job, live);
   if (!job.has("scaled_links") && !job.has("frame")) {
     try {
@@ -58,7 +74,7 @@ LegMeasurement fixed_bend_leg(MujocoFamily& family, const std::vector<double>& a
   LegMeasurement leg;
   for (double alpha : alphas) {
     MujocoArm& arm = family.at(alpha);
-    add_point(leg, alpha, true, "", q, arm.evaluate(q));
+    add_point(leg, family.elbow_joint(), alpha, true, "", q, arm.evaluate(q));
   }
   return leg;
 }
@@ -101,7 +117,7 @@ LegMeasurement fixed_standoff_leg(MujocoFamily& family, const std::vector<double
   LegMeasurement leg;
   for (double alpha : alphas) {
     const Solved& point = solved.at(alpha);
-    add_point(leg, alpha, point.result.converged,
+    add_point(leg, family.elbow_joint(), alpha, point.result.converged,
               point.result.converged ? point.result.reason : "IK failed: " + point.result.reason,
               point.result.q, point.quantities);
   }

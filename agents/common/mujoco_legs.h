@@ -34,12 +34,16 @@ class MujocoFamily {
   const ScaledArmOptions& options() const { return options_; }
   /// "DH writer" or "in-place edit of the compiled model", for notes.
   const char* method() const;
+  /// The joint whose |sin| the legs record (index; configurations.h elbow_joint_index).
+  int elbow_joint() const { return elbow_joint_; }
+  void set_elbow_joint(int joint) { elbow_joint_ = joint; }
 
  private:
   ArmDescription arm_;
   const MujocoArm* live_ = nullptr;  ///< set: in-place mode
   ScaledArmOptions options_;
   std::map<double, std::unique_ptr<MujocoArm>> compiled_;
+  int elbow_joint_ = 2;
 };
 
 /// The family a job asks for: the DH writer when the model is DH form and the job

@@ -18,6 +18,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "agents/common/mujoco_arm_description.h"
 #include "src/mjcf/compile.h"
@@ -41,7 +42,8 @@ struct ScaledArmOptions {
   double min_segment_length = 0.02;  ///< m, shortest cylinder length for an inertia
   /// Links (1..6 at 0..5) whose length α multiplies. The DH writer supports only the
   /// default (links 2 and 3); mujoco_scaled_model.h any set.
-  std::array<bool, 6> scaled_links{false, true, true, false, false, false};
+  /// One flag per hinge (mujoco_scaled_model.h); empty: links 2 and 3.
+  std::vector<bool> scaled_links;
 };
 
 /// The MJCF of `arm` with links 2 and 3 lengthened by `alpha` (> 0).

@@ -72,8 +72,14 @@ MjModelPtr scaled_model(const MujocoArm& live, double alpha, const ScaledArmOpti
   }
   MjModelPtr model(mj_copyModel(nullptr, &live.model()));
   mjModel& m = *model;
-  for (int link = 0; link < 6; ++link) {
-    if (options.scaled_links[link]) scale_link(m, live, link, alpha, options);
+  const std::vector<bool> links =
+      options.scaled_links.empty() ? default_scaled_links(live.joints()) : options.scaled_links;
+  if (static_cast<int>(links.size()) != live.joints()) {
+    throw std::invalid_argument("expected scaled links for " + std::to_string(live.joints()) +
+                                " hinges, got " + std::to_string(links.size()));
+  }
+  for (int link = 0; link < live.joints(); ++link) {
+    if (links[link]) scale_link(m, live, link, alpha, options);
   }
   if (options.base_mass) {
     const int base = live.base_body();
@@ -86,22 +92,28 @@ MjModelPtr scaled_model(const MujocoArm& live, double alpha, const ScaledArmOpti
   return model;
 }
 
-std::array<bool, 6> scaled_links_of(const Job& job, const MujocoArm& live) {
-  ScaledArmOptions defaults;
-  if (!job.has("scaled_links")) return defaults.scaled_links;
-  std::array<bool, 6> links{};
+std::vector<bool> default_scaled_links(int joints) {
+  std::vector<bool> links(joints, false);
+  for (int link : {1, 2}) {
+    if (link < joints) links[link] = true;
+  }
+  return links;
+}
+
+std::vector<bool> scaled_links_of(const Job& job, const MujocoArm& live) {
+  if (!job.has("scaled_links")) return default_scaled_links(live.joints());
+  std::vector<bool> links(live.joints(), false);
   const std::vector<std::string> names = job.string_list_param("scaled_links");
   for (std::size_t i = 0; i < names.size(); ++i) {
     const int body = mj_name2id(&live.model(), mjOBJ_BODY, names[i].c_str());
     int link = -1;
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < live.joints(); ++k) {
       if (body >= 0 && live.link_body(k) == body) link = k;
     }
     if (link < 0) {
       fail_at(job.origin(), job.param_path("scaled_links").index(i),
-              "expected the name of a body carrying one of the six hinges from the "
-              "base to \"" +
-                  live.frame() + "\", found \"" + names[i] + "\"");
+              "expected the name of a body carrying one of the " + std::to_string(live.joints()) +
+                  " hinges from the base to \"" + live.frame() + "\", found \"" + names[i] + "\"");
     }
     links[link] = true;
   }

@@ -28,6 +28,9 @@ MjModelPtr scaled_model(const MujocoArm& live, double alpha, const ScaledArmOpti
 
 /// params.scaled_links (body names) as link flags; the default (links 2 and 3) when
 /// absent. InputError naming the path for a name that is not a chain link's body.
-std::array<bool, 6> scaled_links_of(const Job& job, const MujocoArm& live);
+/// Links 2 and 3 (indices 1, 2), the shipped claims' default, for a chain of `joints`.
+std::vector<bool> default_scaled_links(int joints);
+
+std::vector<bool> scaled_links_of(const Job& job, const MujocoArm& live);
 
 }  // namespace proofline::agents::mujoco_path

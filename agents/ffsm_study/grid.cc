@@ -99,9 +99,9 @@ Measurement measure_grid(const Job& job, const MeasureCombination& measure) {
   } else {
     masses.emplace_back(std::nullopt);
   }
-  const std::vector<JointAngles> standoffs = job.has("standoffs")
-                                                 ? job.standoff_list_param("standoffs")
-                                                 : std::vector{job.standoff_param("standoff")};
+  const std::vector<JointAngles> standoffs =
+      job.has("standoffs") ? job.standoff_list_param("standoffs")
+                           : std::vector<JointAngles>{job.standoff_param("standoff")};
   const std::vector<Leg> legs = legs_of(job);
   const bool skeptic = job.document().value("role", std::string()) == "skeptic";
 

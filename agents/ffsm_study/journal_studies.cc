@@ -37,7 +37,7 @@ Measurement neutral_cause(const Job& job, const SigmaAt& sigma,
   std::mt19937_64 generator(job.seed());
   std::uniform_real_distribution<double> angle(-kPi, kPi);
   auto random_q = [&] {
-    JointAngles q{};
+    JointAngles q(6);  // the journal's six-joint arm
     for (double& v : q) v = angle(generator);
     return q;
   };
@@ -73,13 +73,13 @@ Measurement neutral_cause(const Job& job, const SigmaAt& sigma,
     ++off_points;
   }
 
-  JointAngles only3{}, only5{};
+  JointAngles only3(6, 0.0), only5(6, 0.0);  // the journal's six-joint arm
   only3[2] = escape;
   only5[4] = escape;
   std::normal_distribution<double> kick(0.0, step);
   std::vector<double> end, reset3, reset5;
   for (int w = 0; w < walks; ++w) {
-    JointAngles q{};
+    JointAngles q(6, 0.0);  // the journal's six-joint arm
     for (int k = 0; k < steps; ++k) {
       for (double& v : q) v += kick(generator);
     }
@@ -115,7 +115,7 @@ void journal_determinant(const Job& job, const SigmaAt& det, Measurement& out) {
   Eigen::VectorXd quotient(samples);
   int used = 0;
   for (int s = 0; s < samples; ++s) {
-    JointAngles phi{};
+    JointAngles phi(6);  // the journal's six-joint arm
     for (double& v : phi) v = angle(generator);
     const double s3_s5 = std::sin(phi[2]) * std::sin(phi[4]);
     if (std::abs(s3_s5) < 0.05) continue;

@@ -43,7 +43,8 @@ Measurement neutral(const Job& job, const ffsm::Model& model) {
         series("alpha", alpha, sigma_arm);
   }
   out.checks.push_back(ffsm_path::fidelity_check(
-      model, parameters.laws, check_configurations(JointAngles{}, job.seed()), job.model_path()));
+      model, parameters.laws, check_configurations(JointAngles(model.joints(), 0.0), job.seed()),
+      job.model_path()));
   out.notes["computing_path"] = "src/ffsm neutral_study (evaluate_conditioning, Jacobi SVD), q = 0";
   return out;
 }
@@ -114,9 +115,9 @@ Measurement determinant(const Job& job, const ffsm::Model& model) {
   out.metrics["det_constant_expected"] = series("alpha", fit.alpha, fit.expected_constant);
   out.metrics["reach_c23"] = series("alpha", fit.alpha, fit.coefficient_c23);
   out.metrics["reach_s234"] = series("alpha", fit.alpha, fit.coefficient_s234);
-  out.checks.push_back(ffsm_path::fidelity_check(model, {parameters.family.mass_law},
-                                                 check_configurations(JointAngles{}, job.seed()),
-                                                 job.model_path()));
+  out.checks.push_back(ffsm_path::fidelity_check(
+      model, {parameters.family.mass_law},
+      check_configurations(JointAngles(model.joints(), 0.0), job.seed()), job.model_path()));
   out.notes["computing_path"] =
       "src/ffsm determinant_factors (det of the LOCAL camera Jacobian, column-pivoted QR fit)";
   out.notes["samples_used"] = fit.samples_used;
@@ -132,6 +133,7 @@ Measurement elbow(const Job& job, const ffsm::Model& model) {
   parameters.q = ffsm_path::joint_vector(grid.posture);
   for (double degrees : grid.theta3_deg) parameters.theta3.push_back(degrees * kDegree);
   parameters.sigma_floor = grid.floor;
+  parameters.elbow_joint = elbow_joint_index(job, model.joint_names);
   const ffsm::ElbowStudy sweep = ffsm::elbow_study(model, parameters);
   Measurement out;
   out.metrics["elbow_ratio"] = series("theta3_deg", grid.theta3_deg, sweep.ratio);

@@ -66,7 +66,7 @@ Measurement neutral(const Job& job) {
   }
   LiveModel live(job);
   Measurement out;
-  const JointAngles zero{};
+  const JointAngles zero(live.arm.joints(), 0.0);
   for (const std::string& law : laws) {
     MujocoFamily family = family_of(job, live, law);
     std::vector<double> sigma_gamma, sigma_arm;
@@ -103,7 +103,7 @@ Measurement determinant(const Job& job) {
     CameraPose camera;
     Matrix6 J;
     for (int s = 0; s < samples; ++s) {
-      JointAngles q{};
+      JointAngles q(6);  // det J: six-joint arms only
       for (double& value : q) value = angle(generator);
       const double s3_s5 = std::sin(q[2]) * std::sin(q[4]);
       if (std::abs(s3_s5) < kMinAbsS3S5) continue;
@@ -145,7 +145,7 @@ Measurement determinant(const Job& job) {
   out.metrics["det_constant_expected"] = series("alpha", alphas, expected_constant);
   out.metrics["reach_c23"] = series("alpha", alphas, c23);
   out.metrics["reach_s234"] = series("alpha", alphas, s234);
-  out.checks.push_back(writer_check(live, family, JointAngles{}, job));
+  out.checks.push_back(writer_check(live, family, JointAngles(live.arm.joints(), 0.0), job));
   out.notes["computing_path"] =
       "det of MuJoCo's LOCAL camera Jacobian (mj_jacSite) on the self-written scaled MJCF, "
       "least squares by Eigen JacobiSVD";
@@ -155,26 +155,27 @@ Measurement determinant(const Job& job) {
 }
 
 // σ_min(J) − floor along θ3 (rad), the other joints at the posture.
-double excess(MujocoArm& arm, JointAngles q, double theta3, double floor) {
-  q[2] = theta3;
+double excess(MujocoArm& arm, JointAngles q, int elbow, double theta3, double floor) {
+  q[elbow] = theta3;
   return arm.evaluate(q).sigma_min_J - floor;
 }
 
 // The first θ3 from 0 in the direction of `direction` (±1) where σ_min(J) reaches
 // the floor: bracketed by 0.25° steps, then bisection to 1e-12 rad; NaN within π never.
-double floor_crossing(MujocoArm& arm, const JointAngles& posture, double floor, double direction) {
-  if (excess(arm, posture, 0.0, floor) >= 0.0) return 0.0;
+double floor_crossing(MujocoArm& arm, const JointAngles& posture, int elbow, double floor,
+                      double direction) {
+  if (excess(arm, posture, elbow, 0.0, floor) >= 0.0) return 0.0;
   const double step = 0.25 * kDegree * direction;
   double below = 0.0;
   for (int k = 1; std::abs(k * step) <= kPi; ++k) {
     double above = k * step;
-    if (excess(arm, posture, above, floor) < 0.0) {
+    if (excess(arm, posture, elbow, above, floor) < 0.0) {
       below = above;
       continue;
     }
     while (std::abs(above - below) > 1e-12) {
       const double middle = 0.5 * (above + below);
-      (excess(arm, posture, middle, floor) >= 0.0 ? above : below) = middle;
+      (excess(arm, posture, elbow, middle, floor) >= 0.0 ? above : below) = middle;
     }
     return above;
   }
@@ -184,17 +185,20 @@ double floor_crossing(MujocoArm& arm, const JointAngles& posture, double floor, 
 Measurement elbow(const Job& job) {
   const ElbowGrid grid = elbow_grid(job);
   LiveModel live(job);
+  std::vector<std::string> joint_names;
+  for (int i = 0; i < live.arm.joints(); ++i) joint_names.push_back(live.arm.joint_name(i));
+  const int elbow_joint = elbow_joint_index(job, joint_names);
   std::vector<double> ratio, sigma;
   for (double degrees : grid.theta3_deg) {
     JointAngles q = grid.posture;
-    q[2] = degrees * kDegree;
+    q[elbow_joint] = degrees * kDegree;
     const double s = live.arm.evaluate(q).sigma_min_J;
-    const double abs_sin = std::abs(std::sin(q[2]));
+    const double abs_sin = std::abs(std::sin(q[elbow_joint]));
     sigma.push_back(s);
     ratio.push_back(abs_sin > 1e-12 ? s / abs_sin : kNan);
   }
-  const double positive = floor_crossing(live.arm, grid.posture, grid.floor, +1.0);
-  const double negative = floor_crossing(live.arm, grid.posture, grid.floor, -1.0);
+  const double positive = floor_crossing(live.arm, grid.posture, elbow_joint, grid.floor, +1.0);
+  const double negative = floor_crossing(live.arm, grid.posture, elbow_joint, grid.floor, -1.0);
   Measurement out;
   out.metrics["elbow_ratio"] = series("theta3_deg", grid.theta3_deg, ratio);
   out.metrics["theta3_floor_deg"] = number_or_null(std::max(positive, -negative) / kDegree);
@@ -266,7 +270,7 @@ Measurement grid(const Job& job) {
       const ArmQuantities q = arm.evaluate(leg.q[i]);
       const double star = smallest_singular_value(arm.generalized_jacobian(leg.q[i]));
       points[i] = {true, q.sigma_min_J, q.sigma_min_gamma, q.norm_Jv_bar / q.norm_J, star};
-      JointAngles qdot{};
+      JointAngles qdot(leg.q[i].size());
       for (double& v : qdot) v = rate(generator);
       const FreeFloatingSimulation run = free_floating_simulation(arm, leg.q[i], qdot);
       worst_simulation = std::max(worst_simulation, run.relative_error);

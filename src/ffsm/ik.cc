@@ -11,6 +11,7 @@ namespace proofline::ffsm {
 namespace {
 
 constexpr double kMinDamping = 1e-12;
+constexpr double kPostureDecrease = 0.5;
 
 std::string format(double value) {
   char buffer[32];
@@ -27,7 +28,7 @@ using JointMatrix =
 // (J⁺ by a complete orthogonal decomposition, rank-revealing at a singularity), so
 // the posture pull changes the camera pose only at second order.
 // The posture term is returned apart (zero for n ≤ 6): a trial with it that does not
-// lower the residual is retried without it, so the term can never stall convergence.
+// halve the residual is retried without it, so the term can never stall convergence.
 JointVector ik_step(const ArmJacobian& jacobian, const Vector6& error, double damping,
                     const JointVector& q, const JointVector& posture, const IkOptions& options,
                     JointVector& posture_step) {
@@ -116,7 +117,9 @@ IkSummary solve_ik(const Model& model, Data& data, const Pose& target, const Joi
     forward_kinematics(model, data, Pose::identity(), trial);
     Vector6 trial_error = pose_error(data.frame_pose, target);
     double trial_residual = trial_error.norm();
-    if (!(trial_residual < residual) && !posture_step.isZero(0.0)) {
+    // The posture pull is kept only where the step still at least halves the residual,
+    // so that Gauss–Newton's fast final convergence is not traded for the posture.
+    if (!(trial_residual < kPostureDecrease * residual) && !posture_step.isZero(0.0)) {
       trial = q + task_step;
       forward_kinematics(model, data, Pose::identity(), trial);
       trial_error = pose_error(data.frame_pose, target);

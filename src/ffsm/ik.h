@@ -8,7 +8,9 @@
 // step solves (JᵀJ + λ·I)·δq = Jᵀe with J the LOCAL camera Jacobian (n ≤ 6). For a
 // redundant chain (n > 6) the step is the damped minimum-norm δq = Jᵀ(JJᵀ + λ·I)⁻¹e plus
 // a null-space posture term (I − J⁺J)·k·(q_posture − q), which pulls the free joints
-// toward a posture without moving the camera to first order. λ shrinks after
+// toward a posture without moving the camera to first order; a step keeps the
+// posture term only when it still halves the residual (else it is retried without),
+// so convergence to the tolerance is never traded for the posture. λ shrinks after
 // an accepted step and grows after a rejected one, so the solver behaves like
 // Gauss–Newton near a solution and like gradient descent far from one.
 

@@ -268,5 +268,123 @@ TEST(RegisterChecksTheModel, ImpossibleClaimsOnASevenJointArmAreRefused) {
   EXPECT_EQ(ok.exit_status, 0) << ok.out << ok.err;
 }
 
+// The new user's case: a scaling claim on a seven-joint arm (the published KUKA iiwa 14
+// on a free-flying base), registered, run by every agent of its roster, reported —
+// with no ERROR anywhere.
+TEST(SevenJointArm, RegisterRunReportWithNoError) {
+  const ScratchDirectory scratch("seven-joint");
+  const fs::path dir = scratch.path();
+  fs::copy_file(
+      std::string(proofline::test_paths::source_dir()) + "/tests/arms/iiwa14_free_flyer.xml",
+      dir / "iiwa14.xml");
+  nlohmann::json claim = read_json(std::string(proofline::test_paths::source_dir()) +
+                                   "/claims/lengthening-never-helps.json");
+  claim["id"] = "iiwa-lengthening";
+  claim["study"]["model"] = "iiwa14.xml";
+  claim["study"]["scaled_links"] = {"link3", "link5"};
+  claim["study"]["elbow_joint"] = "joint4";
+  const std::vector<std::vector<double>> standoffs = {{0.1, -0.8, 0.2, 1.2, -0.3, 0.9, 0.1},
+                                                      {0.4, -0.6, 0.5, 1.0, 0.2, 0.7, -0.3},
+                                                      {-0.3, -1.0, -0.2, 1.4, 0.4, 1.1, 0.2}};
+  for (std::size_t i = 0; i < claim["rebuilds"].size(); ++i) {
+    claim["rebuilds"][i]["params"]["standoff"]["q_ref"] = standoffs[i % standoffs.size()];
+  }
+  const fs::path file = dir / "iiwa-lengthening.json";
+  std::ofstream(file) << claim.dump(2);
+  const std::string ledger = (dir / "proofline.db").string();
+
+  const AgentRun reg = run_agent_args("proofline", {"register", file.string(), "--ledger", ledger});
+  ASSERT_EQ(reg.exit_status, 0) << reg.out << reg.err;
+  const AgentRun run =
+      run_agent_args("proofline", {"run", "--all", "--jobs", "2", "--ledger", ledger});
+  EXPECT_EQ(run.exit_status, 0) << run.out << run.err;
+  const AgentRun show =
+      run_agent_args("proofline", {"show", "iiwa-lengthening", "--ledger", ledger, "--json"});
+  ASSERT_EQ(show.exit_status, 0) << show.err;
+  int verdicts = 0;
+  for (const nlohmann::json& verdict : show.document.at("verdicts")) {
+    ++verdicts;
+    EXPECT_NE(verdict.at("verdict"), "ERROR") << verdict.at("reason");
+  }
+  EXPECT_EQ(verdicts, static_cast<int>(claim["rebuilds"].size()));
+  const std::string report = (dir / "CLAIMS.md").string();
+  const AgentRun written =
+      run_agent_args("proofline", {"report", "--ledger", ledger, "--output", report});
+  ASSERT_EQ(written.exit_status, 0) << written.out << written.err;
+  std::ifstream in(report);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("iiwa-lengthening"), std::string::npos);
+  EXPECT_EQ(text.str().find("ERROR"), std::string::npos) << text.str();
+}
+
+// Every q_ref in `value` cut or continued with 0.3 rad to `n` angles.
+nlohmann::json with_postures_of_length(nlohmann::json value, std::size_t n) {
+  if (value.is_object()) {
+    for (auto& item : value.items()) {
+      if (item.key() == "q_ref" && item.value().is_array()) {
+        std::vector<double> q = item.value().get<std::vector<double>>();
+        q.resize(n, 0.3);
+        item.value() = q;
+      } else {
+        item.value() = with_postures_of_length(item.value(), n);
+      }
+    }
+  } else if (value.is_array()) {
+    for (auto& element : value) element = with_postures_of_length(element, n);
+  }
+  return value;
+}
+
+// One scaling claim per published arm (com-cancellation: three rebuilds and three
+// skeptics, on src/ffsm and on MuJoCo) through every agent of its roster: no ERROR.
+TEST(PublishedArms, EveryAgentRunsAScalingClaimOnEachArm) {
+  struct Arm {
+    const char* file;
+    std::size_t joints;
+    std::vector<std::string> scaled_links;
+  };
+  const Arm arms[] = {{"ur5e_free_flyer.xml", 6, {"upper_arm_link", "forearm_link"}},
+                      {"iiwa14_free_flyer.xml", 7, {"link3", "link5"}},
+                      {"gen3_free_flyer.xml", 7, {"half_arm_2_link", "spherical_wrist_1_link"}},
+                      {"xarm7_free_flyer.xml", 7, {"link3", "link5"}}};
+  const ScratchDirectory scratch("published-arms");
+  const fs::path dir = scratch.path();
+  const nlohmann::json shipped =
+      read_json(std::string(proofline::test_paths::source_dir()) + "/claims/com-cancellation.json");
+  const std::string ledger = (dir / "proofline.db").string();
+  std::vector<std::string> ids;
+  for (const Arm& arm : arms) {
+    fs::copy_file(std::string(proofline::test_paths::source_dir()) + "/tests/arms/" + arm.file,
+                  dir / arm.file);
+    nlohmann::json claim = with_postures_of_length(shipped, arm.joints);
+    const std::string name(arm.file);
+    claim["id"] = "com-" + name.substr(0, name.find('_'));
+    claim["study"]["model"] = arm.file;
+    claim["study"]["scaled_links"] = arm.scaled_links;
+    const fs::path file = dir / (claim["id"].get<std::string>() + ".json");
+    std::ofstream(file) << claim.dump(2);
+    const AgentRun reg =
+        run_agent_args("proofline", {"register", file.string(), "--ledger", ledger});
+    ASSERT_EQ(reg.exit_status, 0) << arm.file << ": " << reg.err;
+    ids.push_back(claim["id"]);
+  }
+  const AgentRun run =
+      run_agent_args("proofline", {"run", "--all", "--jobs", "2", "--ledger", ledger});
+  EXPECT_EQ(run.exit_status, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find(" (0 ERROR)"), std::string::npos) << run.out;
+  const std::size_t roster = shipped["rebuilds"].size() + shipped["skeptics"].size();
+  for (const std::string& id : ids) {
+    const AgentRun show = run_agent_args("proofline", {"show", id, "--ledger", ledger, "--json"});
+    ASSERT_EQ(show.exit_status, 0) << show.err;
+    std::size_t jobs = 0;
+    for (const nlohmann::json& verdict : show.document.at("verdicts")) {
+      ++jobs;
+      EXPECT_NE(verdict.at("verdict"), "ERROR") << id << ": " << verdict.at("reason");
+    }
+    EXPECT_EQ(jobs, roster) << id;
+  }
+}
+
 }  // namespace
 }  // namespace proofline::agents::testing

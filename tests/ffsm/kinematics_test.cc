@@ -126,7 +126,7 @@ TEST_P(AgainstMujoco, MassMatrixEqualsFullMInLocalFreeFlyerConvention) {
     const MassMatrix ours = mass_matrix(model(), data_);
     const MassMatrix mujoco = reference_->mass_matrix_mujoco_order();
     // qvel_mujoco = T ν, T = blockdiag(R_tb, I, I)  ⇒  M_ours = Tᵀ M_mujoco T.
-    MassMatrix t = MassMatrix::Identity();
+    MassMatrix t = MassMatrix::Identity(12, 12);
     t.topLeftCorner<3, 3>() = base_.rotation;
     const MassMatrix theirs = t.transpose() * mujoco * t;
     const double scale = std::max(1.0, theirs.cwiseAbs().maxCoeff());

@@ -114,10 +114,18 @@ TEST_F(Loader, ModelWithoutTheFrameSiteIsRefused) {
   EXPECT_NE(message.find("expected a site named 'cam'"), std::string::npos) << message;
 }
 
-TEST_F(Loader, ChainOfTheWrongLengthIsRefused) {
-  const std::string message = load_error(write("five.xml", chain_xml(5)));
-  EXPECT_NE(message.find("expected 6 hinge joints"), std::string::npos) << message;
-  EXPECT_NE(message.find("found 5"), std::string::npos) << message;
+TEST_F(Loader, ChainsOfAnyLengthUpToTheBoundLoad) {
+  for (int n : {1, 5, 7, kMaxJoints}) {
+    const std::string path = write("chain" + std::to_string(n) + ".xml", chain_xml(n));
+    EXPECT_EQ(load_error(path), "") << n;
+    EXPECT_EQ(load_model(path).joints(), n);
+  }
+}
+
+TEST_F(Loader, ChainLongerThanTheBoundIsRefused) {
+  const std::string message = load_error(write("long.xml", chain_xml(kMaxJoints + 1)));
+  EXPECT_NE(message.find("expected 1 to 16 hinge joints"), std::string::npos) << message;
+  EXPECT_NE(message.find("found 17"), std::string::npos) << message;
 }
 
 TEST_F(Loader, MinimalSixHingeChainLoads) {
