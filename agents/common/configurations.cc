@@ -28,6 +28,31 @@ int elbow_joint_index(const Job& job, const std::vector<std::string>& joint_name
                                     ") or a number 1.." + std::to_string(n));
 }
 
+void check_posture_lengths(const Job& job, int joints) {
+  const nlohmann::json& params = job.params();
+  auto check = [&](const nlohmann::json& value, const JsonPath& path) {
+    if (value.is_array() && static_cast<int>(value.size()) != joints) {
+      fail_at(job.origin(), path,
+              "expected " + std::to_string(joints) +
+                  " joint angles (one per hinge of the model), " + "found " +
+                  std::to_string(value.size()));
+    }
+  };
+  if (params.contains("posture")) check(params["posture"], job.param_path("posture"));
+  if (params.contains("standoff") && params["standoff"].is_object() &&
+      params["standoff"].contains("q_ref")) {
+    check(params["standoff"]["q_ref"], job.param_path("standoff").key("q_ref"));
+  }
+  if (params.contains("standoffs") && params["standoffs"].is_array()) {
+    for (std::size_t i = 0; i < params["standoffs"].size(); ++i) {
+      const nlohmann::json& standoff = params["standoffs"][i];
+      if (standoff.is_object() && standoff.contains("q_ref")) {
+        check(standoff["q_ref"], job.param_path("standoffs").index(i).key("q_ref"));
+      }
+    }
+  }
+}
+
 std::vector<JointAngles> check_configurations(const JointAngles& reference, unsigned seed,
                                               int count) {
   std::vector<JointAngles> configurations = {reference};

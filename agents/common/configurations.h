@@ -21,4 +21,10 @@ std::vector<JointAngles> check_configurations(const JointAngles& reference, unsi
 /// claims' θ3. Throws InputError naming $.params.elbow_joint otherwise.
 int elbow_joint_index(const Job& job, const std::vector<std::string>& joint_names);
 
+/// Every posture of the job's params (`posture`, `standoff.q_ref`, `standoffs[i].q_ref`)
+/// must have `joints` angles, one per hinge of the job's model: InputError naming the
+/// JSON path otherwise. Called where the model is loaded (ffsm_path::load_job_model,
+/// mujoco_path::live_arm), since the params are read before it.
+void check_posture_lengths(const Job& job, int joints);
+
 }  // namespace proofline::agents

@@ -47,7 +47,9 @@ std::vector<ffsm::MassLaw> mass_laws_param(const Job& job, const std::string& ke
 
 ffsm::Model load_job_model(const Job& job) {
   try {
-    return ffsm::load_model(job.model_path(), job.string_param("frame", "cam"));
+    ffsm::Model model = ffsm::load_model(job.model_path(), job.string_param("frame", "cam"));
+    check_posture_lengths(job, model.joints());
+    return model;
   } catch (const std::invalid_argument& error) {
     throw InputError(job.origin() + ": $.model_path: " + error.what());
   }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <utility>
 
+#include "agents/common/configurations.h"
 #include "agents/common/mujoco_free_floating.h"
 #include "src/common/input_error.h"
 
@@ -39,8 +40,10 @@ double largest_singular_value(const Eigen::MatrixXd& a) {
 }
 
 MujocoArm live_arm(const Job& job) {
-  return MujocoArm(compile_mjcf_file(job.model_path()), job.model_path(),
-                   job.string_param("frame", kCameraSite));
+  MujocoArm arm(compile_mjcf_file(job.model_path()), job.model_path(),
+                job.string_param("frame", kCameraSite));
+  check_posture_lengths(job, arm.joints());
+  return arm;
 }
 
 MujocoArm::MujocoArm(MjModelPtr model, std::string source, std::string frame)

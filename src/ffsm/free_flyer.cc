@@ -41,7 +41,9 @@ const ArmJacobian& circumcentroidal_jacobian(const Model& model, Data& data) {
   data.J = frame_jacobian(model, data, ReferenceFrame::LOCAL);
   const Matrix3 r_eb = data.frame_pose.rotation.transpose() * data.base_pose.rotation;
   data.J_plus = data.J;
-  data.J_plus.topRows<3>() -= r_eb * data.Jv_bar;
+  for (int j = 0; j < model.joints(); ++j) {
+    data.J_plus.col(j).head<3>() -= r_eb * data.Jv_bar.col(j).head<3>();
+  }
   return data.J_plus;
 }
 

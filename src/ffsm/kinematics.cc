@@ -46,19 +46,23 @@ ArmJacobian frame_jacobian(const Model& model, const Data& data, ReferenceFrame 
   const int n = model.joints();
   ArmJacobian jacobian(6, n);
   const Vector3& p_te = data.frame_pose.translation;
+  // Angular velocity `axis` about the line through `anchor`; the linear part is the
+  // velocity of the frame origin (LOCAL, LOCAL_WORLD_ALIGNED) or of the world origin.
+  const Vector3 point = frame == ReferenceFrame::WORLD ? Vector3::Zero() : p_te;
+  // Column by column with fixed-size 3-vectors: no n-wide product for any n.
+  const Matrix3 r_et = frame == ReferenceFrame::LOCAL
+                           ? Matrix3(data.frame_pose.rotation.transpose())
+                           : Matrix3::Identity();
   for (int j = 0; j < n; ++j) {
     const Vector3& axis = data.axis[j];
-    const Vector3& anchor = data.link_pose[j].translation;
-    // Angular velocity `axis` about the line through `anchor`; the linear part is the
-    // velocity of the frame origin (LOCAL, LOCAL_WORLD_ALIGNED) or of the world origin.
-    const Vector3 point = frame == ReferenceFrame::WORLD ? Vector3::Zero() : p_te;
-    jacobian.col(j).head<3>() = axis.cross(point - anchor);
-    jacobian.col(j).tail<3>() = axis;
-  }
-  if (frame == ReferenceFrame::LOCAL) {
-    const Matrix3 r_et = data.frame_pose.rotation.transpose();
-    jacobian.topRows<3>() = r_et * jacobian.topRows<3>();
-    jacobian.bottomRows<3>() = r_et * jacobian.bottomRows<3>();
+    const Vector3 linear = axis.cross(point - data.link_pose[j].translation);
+    if (frame == ReferenceFrame::LOCAL) {
+      jacobian.col(j).head<3>() = r_et * linear;
+      jacobian.col(j).tail<3>() = r_et * axis;
+    } else {
+      jacobian.col(j).head<3>() = linear;
+      jacobian.col(j).tail<3>() = axis;
+    }
   }
   return jacobian;
 }

@@ -14,6 +14,8 @@
 
 #include "agents/common/mujoco_arm.h"
 #include "agents/common/mujoco_free_floating.h"
+#include "src/claims/claim.h"
+#include "src/claims/plan.h"
 #include "tests/agents/agent_runner.h"
 #include "tests/support/build_paths.h"
 #include "tests/support/scratch_directory.h"
@@ -384,6 +386,32 @@ TEST(PublishedArms, EveryAgentRunsAScalingClaimOnEachArm) {
     }
     EXPECT_EQ(jobs, roster) << id;
   }
+}
+
+// No robot where none is asked: a claim with no study and no model plans jobs without a
+// model file; a study alone means the default model.
+TEST(NoRobot, AClaimWithoutStudyOrModelGetsNoModel) {
+  nlohmann::json document = {{"id", "no-robot"},
+                             {"title", "t"},
+                             {"statement", "s"},
+                             {"metrics", {{"y", "scalar"}}},
+                             {"rule", {{"confirmed", "y > 1"}, {"broken", "y < 1"}}},
+                             {"rebuilds", {{{"agent", "rebuild-linear"}}}},
+                             {"skeptics", nlohmann::json::array()},
+                             {"quorum", 1}};
+  const std::string base = std::string(proofline::test_paths::source_dir()) + "/claims";
+  claims::PlanOptions options = claims::embedded_model_options();
+  options.tolerate_missing = true;  // the agent's location is not what is tested
+  const claims::Claim bare = claims::claim_from_document(document, base + "/no-robot.json", base);
+  const std::vector<claims::Job> jobs = claims::plan_jobs(bare, 1, options);
+  ASSERT_EQ(jobs.size(), 1u);
+  EXPECT_EQ(jobs[0].model_path, "");
+  EXPECT_EQ(jobs[0].model_sha256, "");
+  document["study"] = {{"alpha", {1.0, 2.0}}};
+  const claims::Claim studied =
+      claims::claim_from_document(document, base + "/no-robot.json", base);
+  EXPECT_EQ(claims::plan_jobs(studied, 1, options)[0].model_sha256,
+            claims::embedded_model_sha256());
 }
 
 }  // namespace

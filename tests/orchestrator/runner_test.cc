@@ -10,7 +10,6 @@
 #include "src/build_info/build_info.h"
 #include "src/claims/claim.h"
 #include "src/common/sha256.h"
-#include "src/models/default_model.h"
 #include "src/orchestrator/run_plan.h"
 #include "tests/orchestrator/test_support.h"
 #include "tests/support/build_paths.h"
@@ -215,8 +214,9 @@ TEST_F(FaultRunTest, ProvenanceNamesAgentModelHostAndTimes) {
   const json& provenance = good.at("provenance");
   EXPECT_EQ(provenance.at("agent_path"), agents_directory() + "/good.sh");
   EXPECT_EQ(provenance.at("agent_sha256"), sha256_file_hex(agents_directory() + "/good.sh"));
-  EXPECT_EQ(provenance.at("model_sha256"), sha256_hex(models::default_model_xml()));
-  EXPECT_EQ(read_file(provenance.at("model_path").get<std::string>()), models::default_model_xml());
+  // The toy claim has no study and no model: no robot is copied into its jobs.
+  EXPECT_EQ(provenance.at("model_sha256"), "");
+  EXPECT_EQ(provenance.at("model_path"), "");
   char host[256] = {0};
   ::gethostname(host, sizeof host - 1);
   EXPECT_EQ(provenance.at("host"), host);
