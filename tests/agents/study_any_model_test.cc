@@ -200,6 +200,21 @@ TEST(FreeFloatingSimulation, AgreesWithJStarAndNotWithTheBareArmJacobian) {
   EXPECT_GT((J * rates - J_star * rates).norm() / (J_star * rates).norm(), 1e-3);
 }
 
+// lengthening-never-helps on the published KUKA iiwa 14 (seven joints), the arm copied
+// into `dir` beside the claim; its rebuilds' standoffs still have the shipped six angles.
+nlohmann::json iiwa_lengthening_claim(const fs::path& dir) {
+  fs::copy_file(
+      std::string(proofline::test_paths::source_dir()) + "/tests/arms/iiwa14_free_flyer.xml",
+      dir / "iiwa14.xml");
+  nlohmann::json claim = read_json(std::string(proofline::test_paths::source_dir()) +
+                                   "/claims/lengthening-never-helps.json");
+  claim["id"] = "iiwa-lengthening";
+  claim["study"]["model"] = "iiwa14.xml";
+  claim["study"]["scaled_links"] = {"link3", "link5"};
+  claim["study"]["elbow_joint"] = "joint4";
+  return claim;
+}
+
 // Registration checks the claim against its robot (src/claims/model_check.h): an
 // impossible claim on a published seven-joint arm exits 2 with one line naming the
 // JSON path, and nothing is appended (the ledger file is not even created).
@@ -214,15 +229,7 @@ struct Impossible {
 TEST(RegisterChecksTheModel, ImpossibleClaimsOnASevenJointArmAreRefused) {
   const ScratchDirectory scratch("register-model-check");
   const fs::path dir = scratch.path();
-  fs::copy_file(
-      std::string(proofline::test_paths::source_dir()) + "/tests/arms/iiwa14_free_flyer.xml",
-      dir / "iiwa14.xml");
-  nlohmann::json claim = read_json(std::string(proofline::test_paths::source_dir()) +
-                                   "/claims/lengthening-never-helps.json");
-  claim["id"] = "iiwa-lengthening";
-  claim["study"]["model"] = "iiwa14.xml";
-  claim["study"]["scaled_links"] = {"link3", "link5"};
-  claim["study"]["elbow_joint"] = "joint4";
+  nlohmann::json claim = iiwa_lengthening_claim(dir);
   const Impossible cases[] = {
       {"no such site", "frame", "\"tool\"", "$.study.frame", "'tool'"},
       {"no such body", "scaled_links", "[\"link3\", \"wing\"]", "$.study.scaled_links[1]",
@@ -276,15 +283,7 @@ TEST(RegisterChecksTheModel, ImpossibleClaimsOnASevenJointArmAreRefused) {
 TEST(SevenJointArm, RegisterRunReportWithNoError) {
   const ScratchDirectory scratch("seven-joint");
   const fs::path dir = scratch.path();
-  fs::copy_file(
-      std::string(proofline::test_paths::source_dir()) + "/tests/arms/iiwa14_free_flyer.xml",
-      dir / "iiwa14.xml");
-  nlohmann::json claim = read_json(std::string(proofline::test_paths::source_dir()) +
-                                   "/claims/lengthening-never-helps.json");
-  claim["id"] = "iiwa-lengthening";
-  claim["study"]["model"] = "iiwa14.xml";
-  claim["study"]["scaled_links"] = {"link3", "link5"};
-  claim["study"]["elbow_joint"] = "joint4";
+  nlohmann::json claim = iiwa_lengthening_claim(dir);
   const std::vector<std::vector<double>> standoffs = {{0.1, -0.8, 0.2, 1.2, -0.3, 0.9, 0.1},
                                                       {0.4, -0.6, 0.5, 1.0, 0.2, 0.7, -0.3},
                                                       {-0.3, -1.0, -0.2, 1.4, 0.4, 1.1, 0.2}};
