@@ -93,7 +93,7 @@ enable_testing()
 # The physics folders are built without the sanitizers (see proofline_sanitize_options).
 set(proofline_uninstrumented_dirs src/ffsm agents)
 get_directory_property(proofline_compile_options COMPILE_OPTIONS)
-foreach(dir src/common src/build_info src/sandbox src/models src/ffsm src/plot src/ledger src/rules src/claims
+foreach(dir src/common src/build_info src/sandbox src/models src/mjcf src/ffsm src/plot src/ledger src/rules src/claims
             src/orchestrator src/report agents src/cli tests bench fuzz)
   if(dir IN_LIST proofline_uninstrumented_dirs)
     set_directory_properties(PROPERTIES COMPILE_OPTIONS "${proofline_compile_options}")

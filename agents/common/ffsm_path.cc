@@ -16,14 +16,14 @@
 namespace proofline::agents::ffsm_path {
 
 ffsm::JointVector joint_vector(const JointAngles& q) {
-  ffsm::JointVector v;
-  for (int i = 0; i < 6; ++i) v[i] = q[i];
+  ffsm::JointVector v(static_cast<int>(q.size()));
+  for (int i = 0; i < v.size(); ++i) v[i] = q[i];
   return v;
 }
 
 JointAngles joint_angles(const ffsm::JointVector& q) {
-  JointAngles a{};
-  for (int i = 0; i < 6; ++i) a[i] = q[i];
+  JointAngles a(q.size());
+  for (int i = 0; i < q.size(); ++i) a[i] = q[i];
   return a;
 }
 
@@ -47,7 +47,9 @@ std::vector<ffsm::MassLaw> mass_laws_param(const Job& job, const std::string& ke
 
 ffsm::Model load_job_model(const Job& job) {
   try {
-    return ffsm::load_model(job.model_path(), job.string_param("frame", "cam"));
+    ffsm::Model model = ffsm::load_model(job.model_path(), job.string_param("frame", "cam"));
+    check_posture_lengths(job, model.joints());
+    return model;
   } catch (const std::invalid_argument& error) {
     throw InputError(job.origin() + ": $.model_path: " + error.what());
   }

@@ -18,8 +18,10 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "agents/common/mujoco_arm_description.h"
+#include "src/mjcf/compile.h"
 
 namespace proofline::agents::mujoco_path {
 
@@ -40,14 +42,15 @@ struct ScaledArmOptions {
   double min_segment_length = 0.02;  ///< m, shortest cylinder length for an inertia
   /// Links (1..6 at 0..5) whose length α multiplies. The DH writer supports only the
   /// default (links 2 and 3); mujoco_scaled_model.h any set.
-  std::array<bool, 6> scaled_links{false, true, true, false, false, false};
+  /// One flag per hinge (mujoco_scaled_model.h); empty: links 2 and 3.
+  std::vector<bool> scaled_links;
 };
 
 /// The MJCF of `arm` with links 2 and 3 lengthened by `alpha` (> 0).
 /// \throws std::invalid_argument "expected α > 0 and finite, got …".
 std::string scaled_mjcf(const ArmDescription& arm, double alpha, const ScaledArmOptions& options);
 
-/// Compiles MJCF text through MuJoCo's virtual file system; `name` appears in errors.
-MjModelPtr compile_mjcf_text(const std::string& xml, const std::string& name);
+/// Compiles MJCF text through the guarded src/mjcf compile (InputError naming `name`).
+using mjcf::compile_mjcf_text;
 
 }  // namespace proofline::agents::mujoco_path

@@ -45,7 +45,8 @@ Measurement neutral(const Job& job, const ffsm::Model& model) {
         series("alpha", alpha, sigma_arm);
   }
   out.checks.push_back(ffsm_path::fidelity_check(
-      model, parameters.laws, check_configurations(JointAngles{}, job.seed()), job.model_path()));
+      model, parameters.laws, check_configurations(JointAngles(model.joints(), 0.0), job.seed()),
+      job.model_path()));
   out.notes["computing_path"] = "src/ffsm neutral_study (evaluate_conditioning, Jacobi SVD), q = 0";
   return out;
 }
@@ -59,18 +60,18 @@ ffsm::DeterminantFactors determinant_fit_any_model(const ffsm::Model& model,
   for (double alpha : p.alphas) {
     const ffsm::Model scaled = ffsm::scale(model, alpha, p.family.mass_law, p.family.options);
     std::mt19937_64 generator(p.seed);
-    std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+    std::uniform_real_distribution<double> angle(-kPi, kPi);
     Eigen::MatrixXd x(p.samples, 3);
     Eigen::VectorXd y(p.samples);
     int used = 0;
     ffsm::Data data;
     for (int s = 0; s < p.samples; ++s) {
-      ffsm::JointVector q;
-      for (int k = 0; k < ffsm::kJoints; ++k) q[k] = angle(generator);
+      ffsm::JointVector q(6);
+      for (int k = 0; k < 6; ++k) q[k] = angle(generator);
       const double s3_s5 = std::sin(q[2]) * std::sin(q[4]);
       if (std::abs(s3_s5) < p.min_abs_s3_s5) continue;
       x.row(used) << std::cos(q[1]), std::cos(q[1] + q[2]), std::sin(q[1] + q[2] + q[3]);
-      y[used] = ffsm::evaluate_conditioning(scaled, data, ffsm::Pose::identity(), q).det_J / s3_s5;
+      y[used] = *ffsm::evaluate_conditioning(scaled, data, ffsm::Pose::identity(), q).det_J / s3_s5;
       ++used;
     }
     const Eigen::MatrixXd xs = x.topRows(used);
@@ -116,9 +117,9 @@ Measurement determinant(const Job& job, const ffsm::Model& model) {
   out.metrics["det_constant_expected"] = series("alpha", fit.alpha, fit.expected_constant);
   out.metrics["reach_c23"] = series("alpha", fit.alpha, fit.coefficient_c23);
   out.metrics["reach_s234"] = series("alpha", fit.alpha, fit.coefficient_s234);
-  out.checks.push_back(ffsm_path::fidelity_check(model, {parameters.family.mass_law},
-                                                 check_configurations(JointAngles{}, job.seed()),
-                                                 job.model_path()));
+  out.checks.push_back(ffsm_path::fidelity_check(
+      model, {parameters.family.mass_law},
+      check_configurations(JointAngles(model.joints(), 0.0), job.seed()), job.model_path()));
   out.notes["computing_path"] =
       "src/ffsm determinant_factors (det of the LOCAL camera Jacobian, column-pivoted QR fit)";
   out.notes["samples_used"] = fit.samples_used;
@@ -136,6 +137,7 @@ Measurement elbow(const Job& job, const ffsm::Model& model) {
   parameters.q = ffsm_path::joint_vector(grid.posture);
   for (double degrees : grid.theta3_deg) parameters.theta3.push_back(degrees * kDegree);
   parameters.sigma_floor = grid.floor;
+  parameters.elbow_joint = elbow_joint_index(job, model.joint_names);
   const ffsm::ElbowStudy sweep = ffsm::elbow_study(model, parameters);
   Measurement out;
   out.metrics["elbow_ratio"] = series("theta3_deg", grid.theta3_deg, sweep.ratio);
@@ -428,7 +430,7 @@ Measurement elbow_constant(const Job& job, const ffsm::Model& model) {
         ffsm::Data data;
         return ffsm::evaluate_conditioning(model, data, ffsm::Pose::identity(),
                                            ffsm_path::joint_vector(q))
-            .det_J;
+            .det_J.value_or(std::numeric_limits<double>::quiet_NaN());
       },
       out);
   return out;

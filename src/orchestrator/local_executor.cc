@@ -117,13 +117,14 @@ void LocalExecutor::start(const ExecutorJob& given) {
     refused_.push_back(std::move(outcome));
   };
   std::string model_bytes;
+  const bool has_model = !job.model_path.empty();  // a claim with no study has no robot
   try {
-    model_bytes = read_whole_file(job.model_path);
+    if (has_model) model_bytes = read_whole_file(job.model_path);
   } catch (const std::runtime_error& failure) {
     // Gone (InputError) or unreadable (EnvironmentError): this job's ERROR alone.
     return refuse(std::string("the model is gone since planning: ") + failure.what());
   }
-  const std::string model_sha256 = sha256_hex(model_bytes);
+  const std::string model_sha256 = has_model ? sha256_hex(model_bytes) : std::string();
   if (model_sha256 != job.model_sha256) {
     return refuse("the model " + job.model_path + " changed since planning (planned " +
                   job.model_sha256.substr(0, 12) + ", found " + model_sha256.substr(0, 12) +
@@ -165,13 +166,16 @@ void LocalExecutor::start_confined(const ExecutorJob& given, AgentOutcome outcom
         inputs.push_back((fs::path(job.inputs_base) / file.key()).lexically_normal().string());
     view.inputs = sandbox::view_of(inputs, protected_);
   }
+  // A claim with no study has no robot: no model file in its view.
+  const bool has_model = !job.model_path.empty();
   const std::string model_name = fs::path(job.model_path).filename().string();
   Job handed = job;
-  handed.model_path = view.job_directory + "/" + model_name;
+  if (has_model) handed.model_path = view.job_directory + "/" + model_name;
   if (handed.params.contains("model")) handed.params["model"] = handed.model_path;
   const std::string job_text = job_document(handed).dump(2) + "\n";
   outcome.job_sha256 = sha256_hex(job_text);
-  view.files = {{"job.json", &job_text}, {model_name, &model_bytes}};
+  view.files = {{"job.json", &job_text}};
+  if (has_model) view.files.push_back({model_name, &model_bytes});
 
   sandbox::Policy policy;
   policy.staging = staging_;
@@ -203,11 +207,13 @@ void LocalExecutor::start_unconfined(const ExecutorJob& given, AgentOutcome outc
   if (!error) fs::create_directory(directory / "work", error);
   if (error)
     throw_os_error(directory.string() + ": cannot create the job directory", error.value());
-  const std::string model_copy = (directory / fs::path(job.model_path).filename()).string();
-  write_scratch_file(model_copy, model_bytes);
   Job handed = job;
-  handed.model_path = model_copy;
-  if (handed.params.contains("model")) handed.params["model"] = model_copy;
+  if (has_model) {
+    const std::string model_copy = (directory / fs::path(job.model_path).filename()).string();
+    write_scratch_file(model_copy, model_bytes);
+    handed.model_path = model_copy;
+  }
+  if (handed.params.contains("model")) handed.params["model"] = handed.model_path;
   const std::string job_text = job_document(handed).dump(2) + "\n";
   const std::string job_file = (directory / "job.json").string();
   write_scratch_file(job_file, job_text);

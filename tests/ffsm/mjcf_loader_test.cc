@@ -61,7 +61,7 @@ TEST_F(Loader, EmbeddedDefaultEqualsTheShippedFile) {
   const Model file = load_model(testing::default_model_path());
   EXPECT_EQ(embedded.name, "free_flyer_ur3_x118");
   EXPECT_EQ(embedded.total_mass(), file.total_mass());
-  for (int i = 0; i < kJoints; ++i) {
+  for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(embedded.joint_placement[i].translation, file.joint_placement[i].translation);
     EXPECT_EQ(embedded.link[i].inertia, file.link[i].inertia);
   }
@@ -114,10 +114,18 @@ TEST_F(Loader, ModelWithoutTheFrameSiteIsRefused) {
   EXPECT_NE(message.find("expected a site named 'cam'"), std::string::npos) << message;
 }
 
-TEST_F(Loader, ChainOfTheWrongLengthIsRefused) {
-  const std::string message = load_error(write("five.xml", chain_xml(5)));
-  EXPECT_NE(message.find("expected 6 hinge joints"), std::string::npos) << message;
-  EXPECT_NE(message.find("found 5"), std::string::npos) << message;
+TEST_F(Loader, ChainsOfAnyLengthUpToTheBoundLoad) {
+  for (int n : {1, 5, 7, kMaxJoints}) {
+    const std::string path = write("chain" + std::to_string(n) + ".xml", chain_xml(n));
+    EXPECT_EQ(load_error(path), "") << n;
+    EXPECT_EQ(load_model(path).joints(), n);
+  }
+}
+
+TEST_F(Loader, ChainLongerThanTheBoundIsRefused) {
+  const std::string message = load_error(write("long.xml", chain_xml(kMaxJoints + 1)));
+  EXPECT_NE(message.find("expected 1 to 16 hinge joints"), std::string::npos) << message;
+  EXPECT_NE(message.find("found 17"), std::string::npos) << message;
 }
 
 TEST_F(Loader, MinimalSixHingeChainLoads) {

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "src/claims/claim_registry.h"
+#include "src/claims/model_check.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
@@ -24,6 +25,7 @@ struct AmendArgs {
 void run_amend(const AmendArgs& args) {
   const claims::Claim claim = claims::load_claim_file(args.file);
   claims::require_runnable(claim);
+  claims::require_models_fit(claim);
   ledger::Options options;
   options.create_if_missing = false;  // nothing can be amended in a ledger that does not exist
   const LedgerLocation location = locate_ledger(args.ledger);

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "src/claims/claim_registry.h"
+#include "src/claims/model_check.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
@@ -40,6 +41,7 @@ void run_register(const RegisterArgs& args) {
     try {
       claims::Claim claim = load_claim(file);
       claims::require_runnable(claim);
+      claims::require_models_fit(claim);
       claims.push_back(std::move(claim));
     } catch (const InputError& error) {
       if (!args.keep_going) throw;
