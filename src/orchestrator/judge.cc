@@ -15,8 +15,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::size_t kStderrLineInReason = 200;
-
 json lets_json(const std::map<std::string, double>& lets) {
   json out = json::object();
   for (const auto& [name, value] : lets) out[name] = std::isfinite(value) ? json(value) : json();
@@ -47,15 +45,10 @@ std::string seconds_text(std::chrono::milliseconds duration) {
   return out.str();
 }
 
-// The last non-empty line of the stderr tail, shortened, for one-line reasons.
-std::string short_last_line(const std::string& text) {
-  std::string line = last_line(text);
-  if (line.size() > kStderrLineInReason) line = line.substr(0, kStderrLineInReason) + "...";
-  return line;
-}
-
+// The reason names the last non-empty line of the stderr tail whole: the tail the
+// runner keeps (ProcessSpec::stderr_tail_limit) is what bounds it.
 std::string with_stderr(std::string reason, const ProcessResult& run) {
-  const std::string line = short_last_line(run.stderr_tail);
+  const std::string line = last_line(run.stderr_tail);
   return line.empty() ? reason : reason + "; stderr: " + line;
 }
 

@@ -431,7 +431,7 @@ std::string SlurmExecutor::batch_output_line(const TaskId& task) const {
   while (std::getline(in, line)) {
     if (!trimmed(line).empty()) last = trimmed(line);
   }
-  return last.size() > 200 ? last.substr(0, 200) + "..." : last;
+  return whole_words(last, 4096);
 }
 
 // The confinement is what the launcher on the compute node recorded, not what this

@@ -22,3 +22,18 @@ TEST(LastLine, OfBlankTextIsEmpty) {
 
 }  // namespace
 }  // namespace proofline
+
+TEST(WholeWords, KeepsALineWithinTheLimitWhole) {
+  const std::string line(300, 'x');
+  EXPECT_EQ(whole_words(line, 300), line);
+}
+
+TEST(WholeWords, CutsBeforeAWordAndSaysHowMuchWasLeftOut) {
+  // "alpha beta gamma": a limit inside "gamma" keeps "alpha beta" and counts the rest.
+  EXPECT_EQ(whole_words("alpha beta gamma", 13), "alpha beta ... (6 more bytes)");
+}
+
+TEST(WholeWords, NeverCutsInsideAUtf8Character) {
+  // "σσσσ" is 8 bytes; a limit of 3 falls inside the second σ.
+  EXPECT_EQ(whole_words("\xcf\x83\xcf\x83\xcf\x83\xcf\x83", 3), "\xcf\x83 ... (6 more bytes)");
+}

@@ -124,6 +124,19 @@ TEST_F(JudgeTest, NonZeroExitIsAnErrorEvenWithAValidDocument) {
   EXPECT_EQ(record.provenance.stderr_tail, run.stderr_tail);
 }
 
+TEST_F(JudgeTest, ErrorReasonKeepsTheAgentsWholeLastLine) {
+  // A 300-byte explanation (longer than the 200 bytes reasons were once cut to) ends
+  // the reason whole, its last word included.
+  std::string why;
+  while (why.size() < 300) why += "the inverse kinematics diverged at alpha 1.7 ";
+  why += "finally";
+  ProcessResult run = exited("{}", 2);
+  run.stderr_tail = "progress\n" + why + "\n";
+  const claims::VerdictRecord record = judge_run(context(), run, {});
+  EXPECT_EQ(record.verdict, claims::Verdict::kError);
+  EXPECT_EQ(record.reason, "exited with status 2; stderr: " + why);
+}
+
 TEST_F(JudgeTest, TimeoutIsAnErrorNamingTheLimit) {
   ProcessResult run = exited("");
   run.termination = Termination::kTimedOut;
