@@ -415,9 +415,9 @@ double sigma_min_J(const ffsm::Model& model, const JointAngles& q) {
 Measurement neutral_cause_ffsm(const Job& job, const ffsm::Model& model) {
   Measurement out = neutral_cause(
       job, [&](const JointAngles& q) { return sigma_min_J(model, q); }, reach_coefficients(model));
-  out.checks.push_back(ffsm_path::fidelity_check(model, {ffsm::MassLaw::kLinear},
-                                                 check_configurations(JointAngles{}, job.seed()),
-                                                 job.model_path()));
+  out.checks.push_back(ffsm_path::fidelity_check(
+      model, {ffsm::MassLaw::kLinear},
+      check_configurations(JointAngles(model.joints(), 0.0), job.seed()), job.model_path()));
   out.notes["computing_path"] = "src/ffsm evaluate_conditioning on the job's model (Jacobi SVD)";
   return out;
 }

@@ -499,7 +499,7 @@ Measurement neutral_cause_mujoco(const Job& job) {
   Measurement out = neutral_cause(
       job, [&](const JointAngles& q) { return live.arm.evaluate(q).sigma_min_J; },
       reach_of(live.description));
-  out.checks.push_back(jacobian_check(live.arm, JointAngles{}, job));
+  out.checks.push_back(jacobian_check(live.arm, JointAngles(live.arm.joints(), 0.0), job));
   out.notes["computing_path"] = "MuJoCo mj_jacSite on the job's model, Eigen JacobiSVD";
   return out;
 }

@@ -79,7 +79,7 @@ class LocalExecutor::SealedAgents {
  private:
   using Key = std::tuple<std::string, dev_t, ino_t, off_t, time_t, long>;
   std::map<Key, Sealed> cache_;
-  const Sealed gone_;
+  const Sealed gone_{};
 };
 
 LocalExecutor::LocalExecutor(const RunOptions& options, std::string run_directory)
@@ -208,7 +208,7 @@ void LocalExecutor::start_unconfined(const ExecutorJob& given, AgentOutcome outc
   if (error)
     throw_os_error(directory.string() + ": cannot create the job directory", error.value());
   Job handed = job;
-  if (has_model) {
+  if (!job.model_path.empty()) {  // a claim with no study has no robot
     const std::string model_copy = (directory / fs::path(job.model_path).filename()).string();
     write_scratch_file(model_copy, model_bytes);
     handed.model_path = model_copy;

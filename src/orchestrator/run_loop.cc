@@ -3,6 +3,7 @@
 #include <deque>
 #include <map>
 
+#include "src/ledger/status_error.h"
 #include "src/orchestrator/judge.h"
 #include "src/orchestrator/progress_line.h"
 #include "src/orchestrator/stop_signals.h"
@@ -152,7 +153,10 @@ void RunLoop::record(const AgentOutcome& outcome) {
 void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_lease) {
   if (verdict.verdict == Verdict::kError && !options_.record_errors) {
     // A development loop: the ERROR is reported, not recorded, and the job stays to do.
-    if (release_lease) ledger_.ReleaseJobLease(job_key(job));
+    if (release_lease) {
+      const ledger::Status released = ledger_.ReleaseJobLease(job_key(job));
+      if (!released.ok()) throw ledger::StatusError(released);
+    }
     ++summary_.errors;
     ++summary_.unrecorded_errors;
     if (options_.on_job) {

@@ -277,7 +277,8 @@ class Synthesis {
       status.stale_reasons.push_back(name + " params changed since its verdict");
       explained = true;
     }
-    if (!explained && model_known && planned->inputs_key != record.inputs_key) {
+    // A claim with no study has no model (and no model hash) but still an inputs key.
+    if (!explained && !planned->inputs_key.empty() && planned->inputs_key != record.inputs_key) {
       std::string declared;  // the extra inputs are the usual cause when there are any
       if (planned->extra_inputs.is_object()) {
         for (const auto& item : planned->extra_inputs.items()) {

@@ -119,9 +119,11 @@ int main(int argc, char** argv) {
   } catch (const json::exception& error) {
     fail(job_path + ": expected a job document: " + error.what());
   }
+  // A claim with no study has no robot: its job names no model, and none is shown.
   const std::string model_path = document.value("model_path", "");
-  const std::string model_bytes = read_regular_file(model_path);
-  if (proofline::sha256_hex(model_bytes) != document.value("model_sha256", ""))
+  const bool has_model = !model_path.empty();
+  const std::string model_bytes = has_model ? read_regular_file(model_path) : std::string();
+  if (has_model && proofline::sha256_hex(model_bytes) != document.value("model_sha256", ""))
     fail("the model " + model_path + " changed since planning");
 
   const std::string staging = make_staging();
@@ -139,13 +141,14 @@ int main(int argc, char** argv) {
   view.fixed = &system;
   view.inputs = proofline::sandbox::view_of(inputs, protect);
   const std::string model_name = fs::path(model_path).filename().string();
-  const std::string model_copy = view.job_directory + "/" + model_name;
+  const std::string model_copy = has_model ? view.job_directory + "/" + model_name : "";
   document["model_path"] = model_copy;
-  if (document.contains("params") && document["params"].is_object() &&
+  if (has_model && document.contains("params") && document["params"].is_object() &&
       document["params"].value("model", "") == model_path)
     document["params"]["model"] = model_copy;
   const std::string job_text = document.dump(2) + "\n";
-  view.files = {{"job.json", &job_text}, {model_name, &model_bytes}};
+  view.files = {{"job.json", &job_text}};
+  if (has_model) view.files.push_back({model_name, &model_bytes});
 
   proofline::sandbox::Policy policy;
   policy.staging = staging;

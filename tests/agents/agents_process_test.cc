@@ -75,17 +75,11 @@ TEST_P(ShippedClaim, EveryCheckPassesOnTheDefaultModel) {
     SCOPED_TRACE(planned.agent);
     ASSERT_TRUE(planned.run.document.is_object());
     // Every built agent checks its model against the live one at α = 1: a document
-    // with no checks (or no "checks" key) must fail here, not pass vacuously. The one
-    // known exception, ffsm-study's elbow study (elbow-law: its sweep compares no
-    // model at α = 1), is listed so that it stays visible and fails here once fixed.
+    // with no checks (or no "checks" key) must fail here, not pass vacuously.
     ASSERT_TRUE(planned.run.document.contains("checks"));
     const nlohmann::json& checks = planned.run.document.at("checks");
     ASSERT_TRUE(checks.is_array());
-    if (GetParam() == "elbow-law" && planned.agent == "ffsm-study") {
-      EXPECT_EQ(checks.size(), 0u) << "the elbow study now reports checks: drop the exception";
-    } else {
-      EXPECT_GE(checks.size(), 1u);
-    }
+    EXPECT_GE(checks.size(), 1u);
     std::size_t passed = 0;
     for (const nlohmann::json& check : checks) {
       EXPECT_TRUE(check.at("passed").get<bool>()) << check.dump();

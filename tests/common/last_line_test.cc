@@ -20,9 +20,6 @@ TEST(LastLine, OfBlankTextIsEmpty) {
   EXPECT_EQ(last_line(" \n\t\r\n"), "");
 }
 
-}  // namespace
-}  // namespace proofline
-
 TEST(WholeWords, KeepsALineWithinTheLimitWhole) {
   const std::string line(300, 'x');
   EXPECT_EQ(whole_words(line, 300), line);
@@ -37,3 +34,6 @@ TEST(WholeWords, NeverCutsInsideAUtf8Character) {
   // "σσσσ" is 8 bytes; a limit of 3 falls inside the second σ.
   EXPECT_EQ(whole_words("\xcf\x83\xcf\x83\xcf\x83\xcf\x83", 3), "\xcf\x83 ... (6 more bytes)");
 }
+
+}  // namespace
+}  // namespace proofline

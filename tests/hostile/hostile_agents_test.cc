@@ -512,7 +512,7 @@ TEST_F(HostileAgentTest, TheBytesThatRunAreTheBytesWhoseHashIsRecorded) {
   options.create_if_missing = false;
   ASSERT_TRUE(ledger::Ledger::Open(ledger_, options, &ledger).ok());
   int judged = 0;
-  ledger->ForEach([&](const ledger::Entry& entry) {
+  const ledger::Status read = ledger->ForEach([&](const ledger::Entry& entry) {
     if (entry.kind != ledger::EntryKind::kVerdict || entry.claim_id != "swapped") return true;
     const json verdict = entry.payload_json();
     const std::string ran = verdict["provenance"].value("agent_sha256", "");
@@ -525,6 +525,7 @@ TEST_F(HostileAgentTest, TheBytesThatRunAreTheBytesWhoseHashIsRecorded) {
         << "recorded under " << ran.substr(0, 12) << ": " << verdict.dump();
     return true;
   });
+  ASSERT_TRUE(read.ok()) << read.message();
   EXPECT_GT(judged, 0) << run.out << run.err;
 }
 

@@ -186,7 +186,11 @@ TEST(ClaimsReport, TheStatedMechanismIsShownBesideTheVerdict) {
   ASSERT_NE(section, std::string::npos);
   EXPECT_NE(markdown.find("| " + both, summary), std::string::npos) << markdown;
   EXPECT_LT(markdown.find("| " + both, summary), section);
-  EXPECT_NE(markdown.find(both + " — rebuilds BROKEN 2/2", section), std::string::npos);
+  // The section's state line carries the status badge, then the same mechanism.
+  EXPECT_NE(markdown.find(both.substr(std::string("**BROKEN**").size()) + " — rebuilds BROKEN 2/2",
+                          section),
+            std::string::npos)
+      << markdown.substr(section);
   // Without explained_by there is no mechanism text at all.
   EXPECT_EQ(render_claims_report(sample_input("c", "T", "S")).markdown.find("stated mechanism"),
             std::string::npos);
