@@ -65,9 +65,9 @@ NewEntry bench_entry(std::int64_t i) {
 
 std::unique_ptr<Ledger> must_open(const std::string& path, const Options& options) {
   std::unique_ptr<Ledger> ledger;
-  const Status status = Ledger::Open(path, options, &ledger);
+  const Status status = Ledger::open(path, options, &ledger);
   if (!status.ok()) {
-    std::fprintf(stderr, "%s\n", status.ToString().c_str());
+    std::fprintf(stderr, "%s\n", status.to_string().c_str());
     std::abort();
   }
   return ledger;
@@ -101,7 +101,7 @@ const std::string& ledger_of_size(std::int64_t size) {
   for (std::int64_t i = 0; i < size; i += kBatch) {
     batch.clear();
     for (std::int64_t j = i; j < std::min(size, i + kBatch); ++j) batch.push_back(bench_entry(j));
-    if (!ledger->AppendBatch(batch, nullptr).ok()) std::abort();
+    if (!ledger->append_batch(batch, nullptr).ok()) std::abort();
   }
   return built.emplace(size, path).first->second;
 }
@@ -111,7 +111,7 @@ void BM_AppendOneTransactionPerEntry(benchmark::State& state) {
   auto ledger = must_open(path, Options());
   std::int64_t i = 0;
   for (auto _ : state) {
-    if (!ledger->Append(bench_entry(i++), nullptr).ok()) state.SkipWithError("append failed");
+    if (!ledger->append(bench_entry(i++), nullptr).ok()) state.SkipWithError("append failed");
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -147,7 +147,7 @@ void append_batches(benchmark::State& state, Ledger& ledger) {
     state.PauseTiming();
     const std::vector<NewEntry> batch = bench_batch(batch_size, state.range(1) == 1, &i);
     state.ResumeTiming();
-    if (!ledger.AppendBatch(batch, nullptr).ok()) {
+    if (!ledger.append_batch(batch, nullptr).ok()) {
       state.SkipWithError("append failed");
       break;
     }
@@ -358,7 +358,7 @@ void BM_AppendOneSigned(benchmark::State& state) {
   auto ledger = must_open(path, options);
   std::int64_t i = 0;
   for (auto _ : state) {
-    if (!ledger->Append(bench_entry(i++), nullptr).ok()) state.SkipWithError("append failed");
+    if (!ledger->append(bench_entry(i++), nullptr).ok()) state.SkipWithError("append failed");
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -380,7 +380,7 @@ void BM_ReadAllEntries(benchmark::State& state) {
   auto ledger = must_open(path, options);
   for (auto _ : state) {
     std::uint64_t seen = 0;
-    const Status status = ledger->ForEach([&](const Entry&) {
+    const Status status = ledger->for_each([&](const Entry&) {
       ++seen;
       return true;
     });
@@ -442,7 +442,7 @@ std::string job_ledger(std::int64_t prior, const std::string& name) {
     for (std::int64_t i = 0; i < prior; ++i) {
       batch.push_back(job_verdict(-1 - i));
       if (batch.size() == 1000 || i + 1 == prior) {
-        if (!ledger->AppendBatch(batch, nullptr).ok()) std::abort();
+        if (!ledger->append_batch(batch, nullptr).ok()) std::abort();
         batch.clear();
       }
     }
@@ -463,12 +463,12 @@ void run_job_cycles(benchmark::State& state, const std::string& name, bool in_on
     const NewEntry verdict = job_verdict(i++);
     const JobKey job = job_key_of(verdict);
     LeaseGrant grant;
-    bool done = ledger->TakeJobLease(job, LeaseRequest{}, &grant).ok() &&
+    bool done = ledger->take_job_lease(job, LeaseRequest{}, &grant).ok() &&
                 grant.outcome == LeaseGrant::Outcome::kTaken;
     if (done && in_one_transaction) {
-      done = ledger->AppendVerdictReleasingLease(job, verdict, nullptr).ok();
+      done = ledger->append_verdict_releasing_lease(job, verdict, nullptr).ok();
     } else if (done) {
-      done = ledger->Append(verdict, nullptr).ok() && ledger->ReleaseJobLease(job).ok();
+      done = ledger->append(verdict, nullptr).ok() && ledger->release_job_lease(job).ok();
     }
     if (!done) {
       state.SkipWithError("job cycle failed");
@@ -510,10 +510,10 @@ void BM_CheckpointOfMillion(benchmark::State& state) {
   options.read_only = true;
   auto ledger = must_open(path, options);
   std::vector<StoredCheckpoint> stored;
-  if (!ledger->StoredCheckpoints(&stored).ok()) std::abort();
+  if (!ledger->stored_checkpoints(&stored).ok()) std::abort();
   for (auto _ : state) {
     TreeHead head;
-    if (!ledger->CurrentHead(&head).ok()) state.SkipWithError("head failed");
+    if (!ledger->current_head(&head).ok()) state.SkipWithError("head failed");
     SignedCheckpoint last;
     if (!parse_signed_checkpoint(stored.back().note, "last", &last).ok() ||
         !check_log_signature(last, bench_key()->verifier(), "last").ok()) {
@@ -530,7 +530,7 @@ void BM_AppendOneSignedOnMillion(benchmark::State& state) {
   auto ledger = must_open(path, signed_options());
   std::int64_t i = kMillion;
   for (auto _ : state) {
-    if (!ledger->Append(bench_entry(i++), nullptr).ok()) state.SkipWithError("append failed");
+    if (!ledger->append(bench_entry(i++), nullptr).ok()) state.SkipWithError("append failed");
   }
 }
 BENCHMARK(BM_AppendOneSignedOnMillion)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -570,7 +570,7 @@ void BM_InclusionProofOfMillion(benchmark::State& state) {
   for (auto _ : state) {
     std::vector<Hash> proof;
     index = (index * 2654435761u + 1) % kMillion;
-    if (!ledger->InclusionProof(index, kMillion - 3, &proof).ok()) state.SkipWithError("failed");
+    if (!ledger->inclusion_proof(index, kMillion - 3, &proof).ok()) state.SkipWithError("failed");
     benchmark::DoNotOptimize(proof);
   }
 }
@@ -585,7 +585,7 @@ void BM_ConsistencyProofOfMillion(benchmark::State& state) {
   for (auto _ : state) {
     std::vector<Hash> proof;
     old_size = (old_size * 2654435761u + 1) % (kMillion - 1) + 1;
-    if (!ledger->ConsistencyProof(old_size, kMillion - 3, &proof).ok())
+    if (!ledger->consistency_proof(old_size, kMillion - 3, &proof).ok())
       state.SkipWithError("failed");
     benchmark::DoNotOptimize(proof);
   }
@@ -610,7 +610,7 @@ void BM_ExportTilesOfMillion(benchmark::State& state) {
   options.read_only = true;
   auto ledger = must_open(path, options);
   std::vector<StoredCheckpoint> stored;
-  if (!ledger->StoredCheckpoints(&stored).ok()) std::abort();
+  if (!ledger->stored_checkpoints(&stored).ok()) std::abort();
   SignedCheckpoint checkpoint;
   if (!parse_signed_checkpoint(stored.back().note, "c", &checkpoint).ok()) std::abort();
   int run = 0;
@@ -618,7 +618,7 @@ void BM_ExportTilesOfMillion(benchmark::State& state) {
     const std::string dir = bench_dir() + "/tiles-" + std::to_string(run++);
     tiles::ExportReport report;
     const Status status = tiles::export_tiles(*ledger, checkpoint, dir, &report);
-    if (!status.ok()) state.SkipWithError(status.ToString().c_str());
+    if (!status.ok()) state.SkipWithError(status.to_string().c_str());
     state.PauseTiming();
     std::error_code ignored;
     std::filesystem::remove_all(dir, ignored);
@@ -634,8 +634,8 @@ void BM_Verify(benchmark::State& state) {
   options.verifier = std::make_shared<note::Verifier>(bench_key()->verifier());
   for (auto _ : state) {
     auto ledger = must_open(path, options);
-    const VerifyReport report = ledger->Verify();
-    if (!report.status.ok()) state.SkipWithError(report.status.ToString().c_str());
+    const VerifyReport report = ledger->verify();
+    if (!report.status.ok()) state.SkipWithError(report.status.to_string().c_str());
     benchmark::DoNotOptimize(report.head.root);
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));

@@ -224,7 +224,7 @@ BENCHMARK(BM_JudgeToyResult)->Unit(benchmark::kMicrosecond);
 void BM_AppendVerdict(benchmark::State& state) {
   const std::string directory = scratch_directory();
   std::unique_ptr<ledger::Ledger> ledger;
-  if (!ledger::Ledger::Open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
+  if (!ledger::Ledger::open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
     state.SkipWithError("cannot open the ledger");
   claims::VerdictRecord record;
   record.verdict = claims::Verdict::kConfirmed;
@@ -235,7 +235,7 @@ void BM_AppendVerdict(benchmark::State& state) {
   for (auto _ : state) {
     // Each a different job: the schema allows one decisive verdict per job.
     entry.payload["inputs_key"] = std::to_string(job++);
-    if (!ledger->Append(entry, &seq).ok()) state.SkipWithError("append failed");
+    if (!ledger->append(entry, &seq).ok()) state.SkipWithError("append failed");
   }
   ledger.reset();
   fs::remove_all(directory);
@@ -257,7 +257,7 @@ void BM_RunJobs(benchmark::State& state) {
   const claims::Claim claim = claims::claim_from_document(
       document, std::string(PROOFLINE_BIN_DIR) + "/bench.json", PROOFLINE_BIN_DIR);
   std::unique_ptr<ledger::Ledger> ledger;
-  if (!ledger::Ledger::Open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
+  if (!ledger::Ledger::open(directory + "/ledger.db", ledger::Options(), &ledger).ok())
     state.SkipWithError("cannot open the ledger");
   // Each iteration has its own run directory, so the planned model is this file,
   // which each job copies at launch.

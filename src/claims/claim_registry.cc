@@ -28,7 +28,7 @@ RegisteredVersion version_from_entry(const ledger::Entry& entry, const std::stri
   const std::string where =
       file + ": ledger entry " + std::to_string(entry.seq) + " (claim \"" + entry.claim_id + "\")";
   auto damaged = [&](const std::string& what) {
-    return ledger::StatusError(ledger::Status::Corruption(where + ": " + what, entry.seq));
+    return ledger::StatusError(ledger::Status::corruption(where + ": " + what, entry.seq));
   };
   json payload;
   try {
@@ -62,7 +62,7 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
                                                    const std::optional<std::string>& only) {
   std::map<std::string, RegisteredClaim> claims;
   std::optional<ledger::StatusError> failure;
-  throw_unless_ok(ledger.ForEach(
+  throw_unless_ok(ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind != ledger::EntryKind::kClaimRegistered &&
             entry.kind != ledger::EntryKind::kClaimAmended) {
@@ -136,7 +136,7 @@ std::vector<RegisterResult> ClaimRegistry::register_claims(const std::vector<Cla
     if (status.ok()) return results;
     // The schema refused the batch because another writer registered one of these
     // ids meanwhile: decide again on what it wrote (unchanged, or refused as changed).
-    if (!status.IsConflict() || attempt == kConflictAttempts) throw_unless_ok(status);
+    if (!status.is_conflict() || attempt == kConflictAttempts) throw_unless_ok(status);
   }
 }
 
@@ -189,14 +189,14 @@ ledger::Status ClaimRegistry::try_register(const std::vector<Claim>& claims,
   for (const auto& [id, claim] : pending) check_explained_by(*claim, graph);
   if (!entries.empty()) {
     std::vector<std::uint64_t> seqs;
-    const ledger::Status status = ledger_.AppendBatch(entries, &seqs);
+    const ledger::Status status = ledger_.append_batch(entries, &seqs);
     if (!status.ok()) return status;
     for (std::size_t i = 0; i < appended.size() && i < seqs.size(); ++i) {
       results[appended[i]].seq = seqs[i];
     }
   }
   *out = std::move(results);
-  return ledger::Status::OK();
+  return ledger::Status::success();
 }
 
 RegisterResult ClaimRegistry::amend_claim(const Claim& claim, const std::string& reason) {
@@ -211,7 +211,7 @@ RegisterResult ClaimRegistry::amend_claim(const Claim& claim, const std::string&
     const ledger::Status status = try_amend(claim, reason, agents, &result);
     if (status.ok()) return result;
     // Another amendment took this version number meanwhile: amend what it made.
-    if (!status.IsConflict() || attempt == kConflictAttempts) throw_unless_ok(status);
+    if (!status.is_conflict() || attempt == kConflictAttempts) throw_unless_ok(status);
   }
 }
 
@@ -239,19 +239,19 @@ ledger::Status ClaimRegistry::try_amend(const Claim& claim, const std::string& r
     result.outcome = RegisterOutcome::kUnchanged;
     result.version = current.version;
     *out = std::move(result);
-    return ledger::Status::OK();
+    return ledger::Status::success();
   }
   result.outcome = RegisterOutcome::kAmended;
   result.version = current.version + 1;
   std::uint64_t seq = 0;
   const ledger::Status status =
-      ledger_.Append({ledger::EntryKind::kClaimAmended, claim.id,
+      ledger_.append({ledger::EntryKind::kClaimAmended, claim.id,
                       payload_of(claim, result.version, reason, current.hash, agents)},
                      &seq);
   if (!status.ok()) return status;
   result.seq = seq;
   *out = std::move(result);
-  return ledger::Status::OK();
+  return ledger::Status::success();
 }
 
 void require_runnable(const Claim& claim) { plan_jobs(claim, 1, embedded_model_options()); }

@@ -20,17 +20,17 @@ Status parse_checkpoint_text(std::string_view text, const std::string& where,
   while (start < text.size()) {
     const std::size_t end = text.find('\n', start);
     if (end == std::string_view::npos) {
-      return Status::InvalidArgument(where + ": checkpoint text does not end in a newline");
+      return Status::invalid_argument(where + ": checkpoint text does not end in a newline");
     }
     lines.emplace_back(text.substr(start, end - start));
     start = end + 1;
   }
   auto bad = [&](std::size_t line, const std::string& what) {
-    return Status::InvalidArgument(where + ":" + std::to_string(line) + ": " + what);
+    return Status::invalid_argument(where + ":" + std::to_string(line) + ": " + what);
   };
   if (lines.size() < 3) {
-    return Status::InvalidArgument(where +
-                                   ": expected a checkpoint: origin, tree size and root lines");
+    return Status::invalid_argument(where +
+                                    ": expected a checkpoint: origin, tree size and root lines");
   }
   CheckpointBody parsed;
   parsed.origin = lines[0];
@@ -53,7 +53,7 @@ Status parse_checkpoint_text(std::string_view text, const std::string& where,
     parsed.extensions.push_back(lines[i]);
   }
   *body = std::move(parsed);
-  return Status::OK();
+  return Status::success();
 }
 
 Status parse_signed_checkpoint(std::string_view note_text, const std::string& where,
@@ -76,19 +76,19 @@ Status check_log_signature(const SignedCheckpoint& checkpoint, const note::Verif
                            const std::string& where) {
   switch (note::check(checkpoint.note, key)) {
     case note::Check::kNoSignature:
-      return Status::InvalidArgument(where + ": not signed by the key " + key.name + "+" +
-                                     key.text().substr(key.name.size() + 1, 8));
+      return Status::invalid_argument(where + ": not signed by the key " + key.name + "+" +
+                                      key.text().substr(key.name.size() + 1, 8));
     case note::Check::kBadSignature:
-      return Status::Corruption(where + ": the signature by " + key.name +
+      return Status::corruption(where + ": the signature by " + key.name +
                                 " does not verify: the checkpoint was altered or forged");
     case note::Check::kVerified:
       break;
   }
   if (checkpoint.body.origin != key.name) {
-    return Status::Corruption(where + ": origin '" + checkpoint.body.origin +
+    return Status::corruption(where + ": origin '" + checkpoint.body.origin +
                               "' is not the log key's name '" + key.name + "'");
   }
-  return Status::OK();
+  return Status::success();
 }
 
 std::string sign_checkpoint(const note::Signer& signer, std::uint64_t size, const Hash& root) {
@@ -120,14 +120,14 @@ Status parse_proof(std::string_view text, const std::string& where, std::vector<
     if (line.empty()) continue;
     std::string bytes;
     if (!note::base64_decode(line, &bytes) || bytes.size() != 32) {
-      return Status::InvalidArgument(where + ":" + std::to_string(line_number) +
-                                     ": expected the base64 of a 32-byte hash");
+      return Status::invalid_argument(where + ":" + std::to_string(line_number) +
+                                      ": expected the base64 of a 32-byte hash");
     }
     Hash hash{};
     std::copy(bytes.begin(), bytes.end(), hash.begin());
     proof->push_back(hash);
   }
-  return Status::OK();
+  return Status::success();
 }
 
 }  // namespace proofline::ledger

@@ -86,7 +86,7 @@ void check_leaf_text(const std::string& text) {
   if (!is_plain(text)) json_string(text);
 }
 
-std::string Status::ToString() const {
+std::string Status::to_string() const {
   const char* prefix = "OK";
   switch (code_) {
     case Code::kOk:

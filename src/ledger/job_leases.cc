@@ -62,9 +62,9 @@ std::int64_t unix_now() {
 
 // Binds the job's three key columns to parameters 1, 2 and 3.
 void bind_job(Statement* statement, const JobKey& job) {
-  statement->BindText(1, job.claim_id);
-  statement->BindInt64(2, job.claim_version);
-  statement->BindText(3, job.inputs_key);
+  statement->bind_text(1, job.claim_id);
+  statement->bind_int64(2, job.claim_version);
+  statement->bind_text(3, job.inputs_key);
 }
 
 // A decisive verdict's slot in the unique index entries_by_claim_slot is the JSON
@@ -87,23 +87,23 @@ std::pair<std::string, std::string> decisive_key_range(const JobKey& job) {
 // holder is gone too), so its transactions skip the fsync that synchronous=FULL
 // gives every entry. In WAL mode that keeps the file consistent; the next entry's
 // commit syncs the lease rows along with it.
-Status SqliteLedger::WithLeaseDurability(const std::function<Status()>& body) {
-  Status status = Exec("PRAGMA synchronous=NORMAL", "cannot configure");
+Status SqliteLedger::with_lease_durability(const std::function<Status()>& body) {
+  Status status = exec("PRAGMA synchronous=NORMAL", "cannot configure");
   if (!status.ok()) return status;
   synchronous_full_ = false;
   status = body();
-  const Status restored = RestoreFullSync();
+  const Status restored = restore_full_sync();
   return status.ok() ? restored : status;
 }
 
-Status SqliteLedger::RestoreFullSync() {
-  if (synchronous_full_) return Status::OK();
-  Status status = Exec("PRAGMA synchronous=FULL", "cannot restore synchronous=FULL");
+Status SqliteLedger::restore_full_sync() {
+  if (synchronous_full_) return Status::success();
+  Status status = exec("PRAGMA synchronous=FULL", "cannot restore synchronous=FULL");
   if (status.ok()) synchronous_full_ = true;
   return status;
 }
 
-Status SqliteLedger::PrepareLeases() {
+Status SqliteLedger::prepare_leases() {
   struct {
     Statement* statement;
     const char* sql;
@@ -126,28 +126,28 @@ Status SqliteLedger::PrepareLeases() {
   };
   for (const auto& [statement, sql] : statements) {
     if (sql == nullptr) continue;
-    if (statement->Prepare(db_.get(), sql) != SQLITE_OK) {
-      return Status::Corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
+    if (statement->prepare(db_.get(), sql) != SQLITE_OK) {
+      return Status::corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
     }
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::TakeJobLease(const JobKey& job, const LeaseRequest& request,
-                                  LeaseGrant* grant) {
+Status SqliteLedger::take_job_lease(const JobKey& job, const LeaseRequest& request,
+                                    LeaseGrant* grant) {
   if (options_.read_only) {
-    return Status::InvalidArgument(path_ +
-                                   ": cannot take a job lease: the ledger was opened "
-                                   "read-only");
+    return Status::invalid_argument(path_ +
+                                    ": cannot take a job lease: the ledger was opened "
+                                    "read-only");
   }
   *grant = LeaseGrant{};
-  return WithLeaseDurability([&] { return TakeLeaseInTransaction(job, request, grant); });
+  return with_lease_durability([&] { return take_lease_in_transaction(job, request, grant); });
 }
 
-Status SqliteLedger::TakeLeaseInTransaction(const JobKey& job, const LeaseRequest& request,
-                                            LeaseGrant* grant) {
+Status SqliteLedger::take_lease_in_transaction(const JobKey& job, const LeaseRequest& request,
+                                               LeaseGrant* grant) {
   const std::string what = "cannot take the lease of job " + job.inputs_key.substr(0, 12);
-  Status status = BeginImmediate(what);
+  Status status = begin_immediate(what);
   if (!status.ok()) return status;
   const RollbackOnExit end{this};
 
@@ -155,18 +155,18 @@ Status SqliteLedger::TakeLeaseInTransaction(const JobKey& job, const LeaseReques
   {
     const auto [low, high] = decisive_key_range(job);
     StatementReset reset(&lease_decided_);
-    lease_decided_.BindText(1, job.claim_id);
-    lease_decided_.BindText(4, low);
-    lease_decided_.BindText(5, high);
-    rc = lease_decided_.Step();
+    lease_decided_.bind_text(1, job.claim_id);
+    lease_decided_.bind_text(4, low);
+    lease_decided_.bind_text(5, high);
+    rc = lease_decided_.step();
     if (rc == SQLITE_ROW)
-      grant->decided_seq = static_cast<std::uint64_t>(lease_decided_.ColumnInt64(0));
+      grant->decided_seq = static_cast<std::uint64_t>(lease_decided_.column_int64(0));
     else if (rc != SQLITE_DONE)
-      return Error(what, rc);
+      return error(what, rc);
   }
   if (grant->decided_seq && !request.even_if_decided) {
     grant->outcome = LeaseGrant::Outcome::kDecided;
-    return Status::OK();
+    return Status::success();
   }
 
   const std::string& host = this_host();
@@ -176,58 +176,58 @@ Status SqliteLedger::TakeLeaseInTransaction(const JobKey& job, const LeaseReques
   {
     StatementReset reset(&lease_holder_);
     bind_job(&lease_holder_, job);
-    rc = lease_holder_.Step();
+    rc = lease_holder_.step();
     if (rc == SQLITE_ROW) {
-      const std::string held_host(lease_holder_.ColumnText(0));
-      const long held_pid = static_cast<long>(lease_holder_.ColumnInt64(1));
-      const std::string held_start(lease_holder_.ColumnText(2));
-      const std::int64_t expires = lease_holder_.ColumnInt64(3);
+      const std::string held_host(lease_holder_.column_text(0));
+      const long held_pid = static_cast<long>(lease_holder_.column_int64(1));
+      const std::string held_start(lease_holder_.column_text(2));
+      const std::int64_t expires = lease_holder_.column_int64(3);
       const bool mine = held_host == host && held_pid == pid && held_start == start;
       // On this host the holder's liveness is known; elsewhere only the expiry tells.
       const bool alive = held_host == host ? process_start(held_pid) == held_start : expires > now;
       if (!mine && alive) {
         grant->outcome = LeaseGrant::Outcome::kHeld;
         grant->holder = "pid " + std::to_string(held_pid) + " on " + held_host;
-        return Status::OK();
+        return Status::success();
       }
     } else if (rc != SQLITE_DONE) {
-      return Error(what, rc);
+      return error(what, rc);
     }
   }
 
   {
     StatementReset reset(&lease_take_);
     bind_job(&lease_take_, job);
-    lease_take_.BindText(4, host);
-    lease_take_.BindInt64(5, pid);
-    lease_take_.BindText(6, start);
-    lease_take_.BindInt64(7, now + request.ttl_seconds);
-    rc = lease_take_.Step();
-    if (rc != SQLITE_DONE) return Error(what, rc);
+    lease_take_.bind_text(4, host);
+    lease_take_.bind_int64(5, pid);
+    lease_take_.bind_text(6, start);
+    lease_take_.bind_int64(7, now + request.ttl_seconds);
+    rc = lease_take_.step();
+    if (rc != SQLITE_DONE) return error(what, rc);
   }
-  status = Commit(what);
+  status = commit(what);
   if (!status.ok()) return status;
   grant->outcome = LeaseGrant::Outcome::kTaken;
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::DeleteLease(const JobKey& job) {
+Status SqliteLedger::delete_lease(const JobKey& job) {
   StatementReset reset(&lease_release_);
   bind_job(&lease_release_, job);
-  lease_release_.BindText(4, this_host());
-  lease_release_.BindInt64(5, static_cast<std::int64_t>(::getpid()));
-  const int rc = lease_release_.Step();
-  if (rc != SQLITE_DONE) return Error("cannot release a job lease", rc);
-  return Status::OK();
+  lease_release_.bind_text(4, this_host());
+  lease_release_.bind_int64(5, static_cast<std::int64_t>(::getpid()));
+  const int rc = lease_release_.step();
+  if (rc != SQLITE_DONE) return error("cannot release a job lease", rc);
+  return Status::success();
 }
 
-Status SqliteLedger::ReleaseJobLease(const JobKey& job) {
-  if (options_.read_only) return Status::OK();
-  return WithLeaseDurability([&] { return DeleteLease(job); });
+Status SqliteLedger::release_job_lease(const JobKey& job) {
+  if (options_.read_only) return Status::success();
+  return with_lease_durability([&] { return delete_lease(job); });
 }
 
-Status SqliteLedger::AppendVerdictReleasingLease(const JobKey& job, const NewEntry& verdict,
-                                                 std::uint64_t* seq) {
+Status SqliteLedger::append_verdict_releasing_lease(const JobKey& job, const NewEntry& verdict,
+                                                    std::uint64_t* seq) {
   const std::string where = path_ + ": cannot append the verdict of job " +
                             job.inputs_key.substr(0, 12) + " of claim " + job.claim_id;
   // The lease released must be the verdict's own job's.
@@ -238,16 +238,16 @@ Status SqliteLedger::AppendVerdictReleasingLease(const JobKey& job, const NewEnt
       version == payload.end() || !version->is_number_integer() ||
       version->get<std::int64_t>() != job.claim_version || key == payload.end() ||
       !key->is_string() || key->get_ref<const std::string&>() != job.inputs_key) {
-    return Status::InvalidArgument(where +
-                                   ": expected a verdict entry whose claim_id, "
-                                   "payload.claim_version and payload.inputs_key are the job's");
+    return Status::invalid_argument(where +
+                                    ": expected a verdict entry whose claim_id, "
+                                    "payload.claim_version and payload.inputs_key are the job's");
   }
   const std::vector<NewEntry> batch = {verdict};
   std::vector<Prepared> entries;
-  Status status = CanonicalizeBatch(batch, &entries);
+  Status status = canonicalize_batch(batch, &entries);
   if (!status.ok()) return status;
   std::vector<std::uint64_t> seqs;
-  status = AppendCanonical(entries, &seqs, [&] { return DeleteLease(job); });
+  status = append_canonical(entries, &seqs, [&] { return delete_lease(job); });
   if (status.ok() && seq != nullptr) *seq = seqs.front();
   return status;
 }

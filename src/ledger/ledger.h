@@ -55,43 +55,43 @@ class [[nodiscard]] Status {
   };
 
   Status() = default;
-  static Status OK() { return Status(); }
-  static Status NotFound(std::string message) {
+  static Status success() { return Status(); }
+  static Status not_found(std::string message) {
     return Status(Code::kNotFound, std::move(message));
   }
-  static Status Corruption(std::string message, std::optional<std::uint64_t> seq = std::nullopt) {
+  static Status corruption(std::string message, std::optional<std::uint64_t> seq = std::nullopt) {
     Status s(Code::kCorruption, std::move(message));
     s.bad_seq_ = seq;
     return s;
   }
-  static Status IoError(std::string message) { return Status(Code::kIoError, std::move(message)); }
-  static Status InvalidArgument(std::string message) {
+  static Status io_error(std::string message) { return Status(Code::kIoError, std::move(message)); }
+  static Status invalid_argument(std::string message) {
     return Status(Code::kInvalidArgument, std::move(message));
   }
-  static Status NotSupported(std::string message) {
+  static Status not_supported(std::string message) {
     return Status(Code::kNotSupported, std::move(message));
   }
 
   /// An append the schema's integrity constraints refused (a second version 1 of a
   /// claim, a version out of order, a second decisive verdict of one job): another
   /// writer got there first; re-read and decide again.
-  static Status Conflict(std::string message) {
+  static Status conflict(std::string message) {
     return Status(Code::kConflict, std::move(message));
   }
 
   bool ok() const { return code_ == Code::kOk; }
-  bool IsConflict() const { return code_ == Code::kConflict; }
-  bool IsNotFound() const { return code_ == Code::kNotFound; }
-  bool IsCorruption() const { return code_ == Code::kCorruption; }
-  bool IsIoError() const { return code_ == Code::kIoError; }
-  bool IsInvalidArgument() const { return code_ == Code::kInvalidArgument; }
-  bool IsNotSupported() const { return code_ == Code::kNotSupported; }
+  bool is_conflict() const { return code_ == Code::kConflict; }
+  bool is_not_found() const { return code_ == Code::kNotFound; }
+  bool is_corruption() const { return code_ == Code::kCorruption; }
+  bool is_io_error() const { return code_ == Code::kIoError; }
+  bool is_invalid_argument() const { return code_ == Code::kInvalidArgument; }
+  bool is_not_supported() const { return code_ == Code::kNotSupported; }
   Code code() const { return code_; }
   /// One line naming the file, the entry and what is wrong.
   const std::string& message() const { return message_; }
   /// For a corruption: the sequence number of the first bad entry, when one is to blame.
   std::optional<std::uint64_t> bad_seq() const { return bad_seq_; }
-  std::string ToString() const;
+  std::string to_string() const;
 
  private:
   Status(Code code, std::string message) : code_(code), message_(std::move(message)) {}
@@ -179,7 +179,7 @@ struct Options {
   /// payload and fields hash to it), O(bytes read): an edited payload is a
   /// Corruption naming the entry. Off only for a reader told to read anyway.
   bool check_leaves = true;
-  /// The log's verifier key, for Verify and CheckLatestCheckpoint (default: the
+  /// The log's verifier key, for Verify and check_latest_checkpoint (default: the
   /// signer's). Without either, stored checkpoints' signatures are not checked.
   std::shared_ptr<const note::Verifier> verifier;
 };
@@ -255,68 +255,68 @@ class Ledger {
 
   /// Opens (and creates, unless options say otherwise) the ledger at `path`.
   /// A file that is not a ledger, or of a newer schema, is refused with a message.
-  static Status Open(const std::string& path, const Options& options,
+  static Status open(const std::string& path, const Options& options,
                      std::unique_ptr<Ledger>* ledger);
 
   virtual ~Ledger() = default;
 
   /// Appends one entry in its own transaction; stores its seq in *seq.
-  virtual Status Append(const NewEntry& entry, std::uint64_t* seq) = 0;
+  virtual Status append(const NewEntry& entry, std::uint64_t* seq) = 0;
   /// Appends all entries in one transaction: all are stored or none.
-  virtual Status AppendBatch(const std::vector<NewEntry>& entries,
-                             std::vector<std::uint64_t>* seqs) = 0;
+  virtual Status append_batch(const std::vector<NewEntry>& entries,
+                              std::vector<std::uint64_t>* seqs) = 0;
 
-  virtual Status Get(std::uint64_t seq, Entry* entry) = 0;
+  virtual Status get(std::uint64_t seq, Entry* entry) = 0;
   /// Calls `visit` for each entry in seq order (optionally only those of one
   /// claim, as `which` says); stops early when it returns false.
-  virtual Status ForEach(const std::function<bool(const Entry&)>& visit,
-                         const std::optional<std::string>& claim_id = std::nullopt,
-                         ClaimEntries which = ClaimEntries::kAll) = 0;
-  virtual Status Size(std::uint64_t* size) = 0;
+  virtual Status for_each(const std::function<bool(const Entry&)>& visit,
+                          const std::optional<std::string>& claim_id = std::nullopt,
+                          ClaimEntries which = ClaimEntries::kAll) = 0;
+  virtual Status size(std::uint64_t* size) = 0;
 
   /// The Merkle tree head over every entry now in the ledger.
-  virtual Status CurrentHead(TreeHead* head) = 0;
+  virtual Status current_head(TreeHead* head) = 0;
   /// Computes the current head, stores it in the heads table and appends a
   /// tree_head entry recording it. Returns the stored head.
-  virtual Status PublishHead(TreeHead* head) = 0;
+  virtual Status publish_head(TreeHead* head) = 0;
   /// Stored heads, oldest first.
-  virtual Status StoredHeads(std::vector<TreeHead>* heads) = 0;
+  virtual Status stored_heads(std::vector<TreeHead>* heads) = 0;
 
   /// The tree head of the first `size` entries, from the stored subtree hashes (O(log n)).
-  virtual Status HeadAt(std::uint64_t size, TreeHead* head) = 0;
+  virtual Status head_at(std::uint64_t size, TreeHead* head) = 0;
   /// MTH of perfect subtree (height, index): leaves [index·2^height, (index+1)·2^height).
-  virtual Status SubtreeHash(int height, std::uint64_t index, Hash* hash) = 0;
+  virtual Status subtree_hash(int height, std::uint64_t index, Hash* hash) = 0;
 
   /// Signs the current tree head with the Options signer (same checks as an
   /// append), stores the checkpoint unless the latest one already says the same,
   /// and returns it.
-  virtual Status SignCheckpoint(StoredCheckpoint* checkpoint) = 0;
+  virtual Status sign_checkpoint(StoredCheckpoint* checkpoint) = 0;
   /// Stored signed checkpoints, oldest first.
-  virtual Status StoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints) = 0;
+  virtual Status stored_checkpoints(std::vector<StoredCheckpoint>* checkpoints) = 0;
   /// The cheap check reports run first: the latest stored checkpoint verifies under
   /// the log key, covers every entry, and its root is the root recomputed from the
   /// stored subtree hashes. O(log n); does not rehash the entries (Verify does).
-  virtual Status CheckLatestCheckpoint(StoredCheckpoint* latest) = 0;
+  virtual Status check_latest_checkpoint(StoredCheckpoint* latest) = 0;
 
   /// RFC 6962 §2.1.1 audit path of leaf `index` in the tree of the first `tree_size` leaves.
-  virtual Status InclusionProof(std::uint64_t index, std::uint64_t tree_size,
-                                std::vector<Hash>* proof) = 0;
+  virtual Status inclusion_proof(std::uint64_t index, std::uint64_t tree_size,
+                                 std::vector<Hash>* proof) = 0;
   /// RFC 6962 §2.1.2 consistency proof between the trees of sizes `old_size` <= `new_size`.
-  virtual Status ConsistencyProof(std::uint64_t old_size, std::uint64_t new_size,
-                                  std::vector<Hash>* proof) = 0;
+  virtual Status consistency_proof(std::uint64_t old_size, std::uint64_t new_size,
+                                   std::vector<Hash>* proof) = 0;
 
   /// Recomputes every leaf hash from the stored fields, checks sequence numbers,
   /// every stored head and tree_head entry against the recomputed tree, and (when
   /// given) that `expected` is consistent with the current tree.
-  virtual VerifyReport Verify(const std::optional<TreeHead>& expected = std::nullopt) = 0;
+  virtual VerifyReport verify(const std::optional<TreeHead>& expected = std::nullopt) = 0;
 
   /// Takes the lease on one job before it is launched (BEGIN IMMEDIATE), so that
   /// concurrent runs on one ledger never run a job twice. See JobLease.
-  virtual Status TakeJobLease(const JobKey& job, const LeaseRequest& request,
-                              LeaseGrant* grant) = 0;
+  virtual Status take_job_lease(const JobKey& job, const LeaseRequest& request,
+                                LeaseGrant* grant) = 0;
   /// Gives back a lease this process holds (after the verdict is appended, or when
   /// the job is abandoned). Releasing a lease not held is not an error.
-  virtual Status ReleaseJobLease(const JobKey& job) = 0;
+  virtual Status release_job_lease(const JobKey& job) = 0;
   /// The end of a job in one transaction: appends `verdict` as Append does (with
   /// the signed checkpoint when a signer is set) and gives back this process's
   /// lease on `job`, with one BEGIN IMMEDIATE ... COMMIT and one fsync, where
@@ -326,8 +326,8 @@ class Ledger {
   /// any error (a Conflict included: the schema refused the verdict) neither the
   /// entry nor the release is written and the lease is still held; the caller
   /// then calls ReleaseJobLease if it abandons the job.
-  virtual Status AppendVerdictReleasingLease(const JobKey& job, const NewEntry& verdict,
-                                             std::uint64_t* seq) = 0;
+  virtual Status append_verdict_releasing_lease(const JobKey& job, const NewEntry& verdict,
+                                                std::uint64_t* seq) = 0;
 
   /// The file this ledger lives in.
   virtual const std::string& path() const = 0;

@@ -24,23 +24,23 @@ std::string head_text(const TreeHead& head) {
 
 }  // namespace
 
-VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
+VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
   VerifyReport report;
   const std::string& file = path_;
   // One read transaction: the entries and the heads are the same snapshot even
   // while other processes append.
-  Status status = Exec("BEGIN", "cannot read");
+  Status status = exec("BEGIN", "cannot read");
   if (!status.ok()) {
     report.status = status;
     return report;
   }
   struct EndRead {
     SqliteLedger* ledger;
-    ~EndRead() { ledger->Rollback(); }
+    ~EndRead() { ledger->rollback(); }
   } end_read{this};
 
   std::vector<TreeHead> stored;
-  status = StoredHeads(&stored);
+  status = stored_heads(&stored);
   if (!status.ok()) {
     report.status = status;
     return report;
@@ -54,7 +54,7 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
   }
   // Signed checkpoints: each signature (when a log key is known), then each root below.
   std::vector<StoredCheckpoint> signed_checkpoints;
-  status = CheckStoredCheckpoints(&signed_checkpoints, &report);
+  status = check_stored_checkpoints(&signed_checkpoints, &report);
   if (!status.ok()) {
     report.status = status;
     return report;
@@ -68,7 +68,7 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
   }
   // The stored subtree hashes, each compared below with the one the leaves give.
   std::vector<std::vector<Hash>> stored_subtrees;
-  status = LoadStoredSubtrees(&stored_subtrees);
+  status = load_stored_subtrees(&stored_subtrees);
   if (!status.ok()) {
     report.status = status;
     return report;
@@ -86,7 +86,7 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
         }
         if (subtree.index >= level.size() || level[subtree.index] != subtree.hash) {
           const std::uint64_t first = subtree.index << subtree.height;
-          subtree_status = Status::Corruption(
+          subtree_status = Status::corruption(
               file + ": stored subtree hash (height " + std::to_string(subtree.height) +
                   ", entries " + std::to_string(first) + ".." +
                   std::to_string(first + (std::uint64_t{1} << subtree.height) - 1) +
@@ -107,34 +107,34 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
     while (next_checkpoint < checkpoints.size() &&
            checkpoints[next_checkpoint].head.size == tree.size()) {
       const Checkpoint& checkpoint = checkpoints[next_checkpoint++];
-      const Hash root = tree.Root();
+      const Hash root = tree.root();
       if (root != checkpoint.head.root) {
-        return Status::Corruption(file + ": " + checkpoint.name + " does not match entries 0.." +
+        return Status::corruption(file + ": " + checkpoint.name + " does not match entries 0.." +
                                   std::to_string(tree.size()) + " (their root is " + to_hex(root) +
                                   "): the head or earlier entries were rewritten");
       }
       if (!checkpoint.is_signed) ++report.heads_checked;
     }
-    return Status::OK();
+    return Status::success();
   };
 
   Statement& rows = select_all_;
   StatementReset reset(&rows);
   Entry entry;
   int rc;
-  while ((rc = rows.Step()) == SQLITE_ROW) {
+  while ((rc = rows.step()) == SQLITE_ROW) {
     const std::uint64_t seq = tree.size();
     status = check_checkpoints();
     if (!status.ok()) break;
-    const std::int64_t stored_seq = rows.ColumnInt64(0);
+    const std::int64_t stored_seq = rows.column_int64(0);
     if (stored_seq != static_cast<std::int64_t>(seq)) {
-      status = Status::Corruption(file + ": entry " + std::to_string(seq) +
+      status = Status::corruption(file + ": entry " + std::to_string(seq) +
                                       " is missing (the next stored entry is " +
                                       std::to_string(stored_seq) + "): entries were deleted",
                                   seq);
       break;
     }
-    status = ReadEntryRow(rows, &entry, /*check_leaf=*/true);
+    status = read_entry_row(rows, &entry, /*verify_leaf=*/true);
     if (!status.ok()) break;
     auto where = [&file, seq] { return file + ": entry " + std::to_string(seq); };
     if (entry.kind == EntryKind::kTreeHead) {
@@ -146,14 +146,14 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
                                recorded["root"].is_string() &&
                                from_hex(recorded["root"].get<std::string>(), &recorded_root);
       if (!well_formed || recorded["size"].get<std::uint64_t>() != seq) {
-        status = Status::Corruption(
+        status = Status::corruption(
             where() + ": tree_head payload is not {size: " + std::to_string(seq) + ", root: HEX}",
             seq);
         break;
       }
-      const Hash root = tree.Root();
+      const Hash root = tree.root();
       if (root != recorded_root) {
-        status = Status::Corruption(where() + ": tree_head records root " + to_hex(recorded_root) +
+        status = Status::corruption(where() + ": tree_head records root " + to_hex(recorded_root) +
                                         " but entries 0.." + std::to_string(seq) + " give " +
                                         to_hex(root) + ": earlier entries were rewritten",
                                     seq);
@@ -161,7 +161,7 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
       }
       ++report.heads_checked;
     }
-    tree.Add(entry.leaf_hash, check_subtree);
+    tree.add(entry.leaf_hash, check_subtree);
     if (!subtree_status.ok()) {
       status = subtree_status;
       break;
@@ -169,7 +169,7 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
   }
   if (status.ok() && rc != SQLITE_DONE) {
     const std::uint64_t seq = tree.size();
-    status = Status::Corruption(file + ": entry " + std::to_string(seq) +
+    status = Status::corruption(file + ": entry " + std::to_string(seq) +
                                     ": cannot be read: " + sqlite3_errmsg(db_.get()) +
                                     " (the file is damaged or truncated)",
                                 seq);
@@ -178,20 +178,20 @@ VerifyReport SqliteLedger::Verify(const std::optional<TreeHead>& expected) {
   if (status.ok()) status = check_checkpoints();
   if (status.ok() && next_checkpoint < checkpoints.size()) {
     const Checkpoint& beyond = checkpoints[next_checkpoint];
-    status = Status::Corruption(
+    status = Status::corruption(
         file + ": " + beyond.name + " covers " + std::to_string(beyond.head.size) +
             " entries but the ledger has " + std::to_string(tree.size()) + ": entries from " +
             std::to_string(tree.size()) + " on were deleted or the file was truncated",
         tree.size());
   }
-  if (status.ok()) status = CheckCoverage(tree.size(), stored_subtrees, &report);
+  if (status.ok()) status = check_coverage(tree.size(), stored_subtrees, &report);
   // Everything the hashes cover is intact; an altered constraint or trigger is
   // still tampering.
-  if (status.ok()) status = CheckSchemaText();
+  if (status.ok()) status = check_schema_text();
   report.status = status;
   if (status.ok()) {
     report.head.size = tree.size();
-    report.head.root = tree.Root();
+    report.head.root = tree.root();
     report.head.time = utc_now_iso8601();
   }
   return report;

@@ -63,7 +63,7 @@ Hash node_hash(const Hash& left, const Hash& right) {
   return sha256(kNodePrefix, bytes_of(left), bytes_of(right));
 }
 
-void RootBuilder::Add(const Hash& leaf) {
+void RootBuilder::add(const Hash& leaf) {
   perfect_subtrees_.push_back(leaf);
   ++size_;
   // Each trailing zero bit of the new size is a pair of equal subtrees to merge.
@@ -74,7 +74,7 @@ void RootBuilder::Add(const Hash& leaf) {
   }
 }
 
-Hash RootBuilder::Root() const {
+Hash RootBuilder::root() const {
   if (perfect_subtrees_.empty()) return empty_root();
   Hash acc = perfect_subtrees_.back();
   for (std::size_t i = perfect_subtrees_.size() - 1; i-- > 0;) {
@@ -85,8 +85,8 @@ Hash RootBuilder::Root() const {
 
 Hash root(const Hash* first, std::size_t count) {
   RootBuilder builder;
-  for (std::size_t i = 0; i < count; ++i) builder.Add(first[i]);
-  return builder.Root();
+  for (std::size_t i = 0; i < count; ++i) builder.add(first[i]);
+  return builder.root();
 }
 
 Hash root(const std::vector<Hash>& leaves) { return root(leaves.data(), leaves.size()); }

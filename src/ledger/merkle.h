@@ -32,15 +32,15 @@ Hash node_hash(const Hash& left, const Hash& right);
 
 /// The root of a tree that grows one leaf at a time, in O(1) amortised hashing
 /// per leaf and O(log n) memory: it keeps the roots of the perfect subtrees that
-/// a binary counter of the size would show (largest first). Root() folds them
+/// a binary counter of the size would show (largest first). root() folds them
 /// from the right, which is the RFC 6962 split at the largest power of two.
 class RootBuilder {
  public:
-  void Add(const Hash& leaf);
+  void add(const Hash& leaf);
   /// Number of leaves added.
   std::uint64_t size() const { return size_; }
   /// MTH of the leaves added so far; O(log n) node hashes.
-  Hash Root() const;
+  Hash root() const;
 
  private:
   std::vector<Hash> perfect_subtrees_;

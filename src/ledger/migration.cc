@@ -60,26 +60,26 @@ int schema3_entries_objects(std::vector<std::string>* statements) {
 
 }  // namespace
 
-Status SqliteLedger::MigrateFromV2() {
+Status SqliteLedger::migrate_from_v2() {
   const std::string what = "cannot migrate the ledger from schema version 2 to 3";
-  Status status = BeginImmediate(what);
+  Status status = begin_immediate(what);
   if (!status.ok()) return status;
   const RollbackOnExit end{this};
   // Another writer may have migrated the file since CheckSchema read it.
   std::vector<std::string> version;
   int rc = texts_of(db_.get(), "SELECT value FROM meta WHERE key = 'schema_version'", &version);
-  if (rc != SQLITE_OK) return Error(what, rc);
+  if (rc != SQLITE_OK) return error(what, rc);
   if (version.size() == 1 && version[0] == std::to_string(kSchemaVersion)) {
     schema_version_ = kSchemaVersion;
-    return Commit(what);
+    return commit(what);
   }
   // A version-2 file whose constraints were altered is not rebuilt into a clean
   // one: verify names what was altered.
-  status = CheckSchemaTextOf(kSchemaV2Sql);
+  status = check_schema_text_of(kSchemaV2Sql);
   if (!status.ok()) {
     std::string why = status.message();
     if (why.rfind(path_ + ": ", 0) == 0) why.erase(0, path_.size() + 2);
-    return Status::Corruption(path_ + ": " + what + ": " + why + " (run proofline verify)");
+    return Status::corruption(path_ + ": " + what + ": " + why + " (run proofline verify)");
   }
   std::vector<std::string> old_objects;
   rc = texts_of(db_.get(),
@@ -88,7 +88,7 @@ Status SqliteLedger::MigrateFromV2() {
                 &old_objects);
   std::vector<std::string> new_objects;
   if (rc == SQLITE_OK) rc = schema3_entries_objects(&new_objects);
-  if (rc != SQLITE_OK) return Error(what, rc);
+  if (rc != SQLITE_OK) return error(what, rc);
 
   std::vector<std::string> steps = std::move(old_objects);
   steps.emplace_back("ALTER TABLE entries RENAME TO entries_v2");
@@ -99,15 +99,15 @@ Status SqliteLedger::MigrateFromV2() {
   for (const std::string& step : steps) {
     rc = sqlite3_exec(db_.get(), step.c_str(), nullptr, nullptr, nullptr);
     if (rc != SQLITE_OK) {
-      Status failed = Error(what, rc);
+      Status failed = error(what, rc);
       // An entry the constraints refuse is the file's fault, not the disk's.
       if ((rc & 0xff) == SQLITE_CONSTRAINT) {
-        return Status::Corruption(failed.message() + ": an entry breaks the integrity constraints");
+        return Status::corruption(failed.message() + ": an entry breaks the integrity constraints");
       }
       return failed;
     }
   }
-  status = Commit(what);
+  status = commit(what);
   if (status.ok()) schema_version_ = kSchemaVersion;
   return status;
 }

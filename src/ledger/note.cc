@@ -85,7 +85,7 @@ bool valid_utf8(std::string_view text) {
 }
 
 Status bad(const std::string& where, const std::string& what) {
-  return Status::InvalidArgument(where + ": " + what);
+  return Status::invalid_argument(where + ": " + what);
 }
 
 std::string trimmed(std::string_view text) {
@@ -246,19 +246,19 @@ std::string Signer::sign_raw(std::string_view message) const {
 
 Status generate_signer(const std::string& name, Signer* signer) {
   if (!valid_key_name(name)) {
-    return Status::InvalidArgument("key name '" + name +
-                                   "': expected a non-empty name without spaces or '+'");
+    return Status::invalid_argument("key name '" + name +
+                                    "': expected a non-empty name without spaces or '+'");
   }
   std::string seed(32, '\0');
   if (RAND_bytes(reinterpret_cast<unsigned char*>(seed.data()), 32) != 1) {
-    return Status::IoError("OpenSSL: cannot draw a random Ed25519 key");
+    return Status::io_error("OpenSSL: cannot draw a random Ed25519 key");
   }
   signer->name = name;
   signer->seed = seed;
   signer->public_key = public_key_of_seed(seed);
-  if (signer->public_key.empty()) return Status::IoError("OpenSSL: cannot derive an Ed25519 key");
+  if (signer->public_key.empty()) return Status::io_error("OpenSSL: cannot derive an Ed25519 key");
   signer->id = key_id(name, kEd25519, signer->public_key);
-  return Status::OK();
+  return Status::success();
 }
 
 Status parse_signer(std::string_view raw, const std::string& where, Signer* signer) {
@@ -281,7 +281,7 @@ Status parse_signer(std::string_view raw, const std::string& where, Signer* sign
                           hex8(key_id(parsed.name, kEd25519, parsed.public_key)) + ")");
   }
   *signer = std::move(parsed);
-  return Status::OK();
+  return Status::success();
 }
 
 Status parse_verifier(std::string_view raw, const std::string& where, Verifier* verifier) {
@@ -302,7 +302,7 @@ Status parse_verifier(std::string_view raw, const std::string& where, Verifier* 
     return bad(where, "key hash " + hex8(parsed.id) + " does not match the key");
   }
   *verifier = std::move(parsed);
-  return Status::OK();
+  return Status::success();
 }
 
 Status read_signer_file(const std::string& path, Signer* signer) {
@@ -313,7 +313,7 @@ Status read_signer_file(const std::string& path, Signer* signer) {
   if (status.ok() && ::stat(path.c_str(), &info) == 0 && (info.st_mode & 077) != 0) {
     char mode[8];
     std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(info.st_mode & 07777));
-    return Status::InvalidArgument(
+    return Status::invalid_argument(
         path + ": the private key is readable by group or others (mode " + mode +
         "); run chmod 600 " + path + " (and consider it compromised if others could read it)");
   }
@@ -373,7 +373,7 @@ Status parse_note(std::string_view note, const std::string& where, Note* parsed)
   }
   if (out.signatures.empty()) return bad(where, "expected at least one signature line");
   *parsed = std::move(out);
-  return Status::OK();
+  return Status::success();
 }
 
 std::string signature_line(const std::string& name, std::uint32_t id, std::string_view bytes) {

@@ -30,12 +30,12 @@ int read_schema_objects(sqlite3* db, SchemaObjects* objects) {
 
 }  // namespace
 
-Status SqliteLedger::CheckSchemaText() {
+Status SqliteLedger::check_schema_text() {
   // A version-2 file (read-only: a writer migrates it) is held to the schema it was made with.
-  return CheckSchemaTextOf(schema_version_ == 2 ? kSchemaV2Sql : kSchemaSql);
+  return check_schema_text_of(schema_version_ == 2 ? kSchemaV2Sql : kSchemaSql);
 }
 
-Status SqliteLedger::CheckSchemaTextOf(const char* schema_sql) {
+Status SqliteLedger::check_schema_text_of(const char* schema_sql) {
   sqlite3* raw = nullptr;
   int rc = sqlite3_open_v2(":memory:", &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_MEMORY, nullptr);
   std::unique_ptr<sqlite3, DatabaseCloser> reference(raw);
@@ -43,33 +43,33 @@ Status SqliteLedger::CheckSchemaTextOf(const char* schema_sql) {
   SchemaObjects expected;
   if (rc == SQLITE_OK) rc = read_schema_objects(reference.get(), &expected);
   if (rc != SQLITE_OK) {
-    return Status::IoError(
+    return Status::io_error(
         path_ + ": cannot build the reference schema: " + sqlite3_errmsg(reference.get()));
   }
   SchemaObjects found;
   rc = read_schema_objects(db_.get(), &found);
-  if (rc != SQLITE_OK) return Error("cannot read the schema", rc);
+  if (rc != SQLITE_OK) return error("cannot read the schema", rc);
 
   for (const auto& [key, sql] : expected) {
     const auto& [type, name] = key;
     const auto it = found.find(key);
     if (it == found.end()) {
-      return Status::Corruption(path_ + ": the " + type + " " + name +
+      return Status::corruption(path_ + ": the " + type + " " + name +
                                 " is missing: the schema was altered (its integrity "
                                 "constraints no longer hold)");
     }
     if (it->second != sql) {
-      return Status::Corruption(path_ + ": the " + type + " " + name +
+      return Status::corruption(path_ + ": the " + type + " " + name +
                                 " differs from the one proofline creates: the schema was altered");
     }
   }
   for (const auto& [key, sql] : found) {
     if (expected.count(key) == 0) {
-      return Status::Corruption(path_ + ": an unexpected " + key.first + " " + key.second +
+      return Status::corruption(path_ + ": an unexpected " + key.first + " " + key.second +
                                 " is in the schema: the schema was altered");
     }
   }
-  return Status::OK();
+  return Status::success();
 }
 
 }  // namespace proofline::ledger::internal

@@ -19,13 +19,13 @@ Status read_signer_state(const std::string& path, const note::Verifier& key,
                          std::optional<SignedCheckpoint>* state, const std::string& trusted_note) {
   state->reset();
   struct stat info {};
-  if (::lstat(path.c_str(), &info) != 0 && errno == ENOENT) return Status::OK();
+  if (::lstat(path.c_str(), &info) != 0 && errno == ENOENT) return Status::success();
   std::string text;
   Status status = read_small_file(path, kMaxSmallFileBytes,
                                   "the signer's record of its last checkpoint", &text);
   if (!status.ok()) return status;
   SignedCheckpoint parsed;
-  if (!parse_signed_checkpoint(text, path, &parsed).ok()) return Status::OK();  // torn
+  if (!parse_signed_checkpoint(text, path, &parsed).ok()) return Status::success();  // torn
   if (trusted_note.empty() || text != trusted_note) {
     status = check_log_signature(parsed, key, path);
   }
@@ -34,10 +34,10 @@ Status read_signer_state(const std::string& path, const note::Verifier& key,
                                 " (the signer's record of its last checkpoint; it is written only "
                                 "by proofline beside the signing key)";
     // A bad signature is tampering; a record of another key (or none) is not this log's.
-    return status.IsCorruption() ? Status::Corruption(message) : Status::InvalidArgument(message);
+    return status.is_corruption() ? Status::corruption(message) : Status::invalid_argument(message);
   }
   *state = std::move(parsed);
-  return Status::OK();
+  return Status::success();
 }
 
 Status record_signer_state(const std::string& path, const SignedCheckpoint& checkpoint,
@@ -46,17 +46,17 @@ Status record_signer_state(const std::string& path, const SignedCheckpoint& chec
   // new blocks, which the ledger's next fsync then has to write too (ext4
   // data=ordered), and costs an append about as much as its own commit.
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0600);
-  if (fd < 0) return Status::IoError(path + ": cannot open: " + std::strerror(errno));
+  if (fd < 0) return Status::io_error(path + ": cannot open: " + std::strerror(errno));
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }  // releases the lock
   } closer{fd};
   struct stat info {};
   if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
-    return Status::InvalidArgument(path + ": expected a regular file (the signer's record)");
+    return Status::invalid_argument(path + ": expected a regular file (the signer's record)");
   }
   while (::flock(fd, LOCK_EX) != 0) {
-    if (errno != EINTR) return Status::IoError(path + ": cannot lock: " + std::strerror(errno));
+    if (errno != EINTR) return Status::io_error(path + ": cannot lock: " + std::strerror(errno));
   }
   if (!replace && ::fstat(fd, &info) == 0 && info.st_size > 0 &&
       static_cast<std::size_t>(info.st_size) <= kMaxSmallFileBytes) {
@@ -65,15 +65,15 @@ Status record_signer_state(const std::string& path, const SignedCheckpoint& chec
     if (::pread(fd, text.data(), text.size(), 0) == static_cast<ssize_t>(text.size()) &&
         parse_signed_checkpoint(text, path, &recorded).ok() &&
         recorded.body.size >= checkpoint.body.size) {
-      return Status::OK();  // a concurrent writer with this key recorded a larger tree
+      return Status::success();  // a concurrent writer with this key recorded a larger tree
     }
   }
   const std::string& note = checkpoint.note_text;
   if (::pwrite(fd, note.data(), note.size(), 0) != static_cast<ssize_t>(note.size()) ||
       ::ftruncate(fd, static_cast<off_t>(note.size())) != 0) {
-    return Status::IoError(path + ": cannot write: " + std::strerror(errno));
+    return Status::io_error(path + ": cannot write: " + std::strerror(errno));
   }
-  return Status::OK();
+  return Status::success();
 }
 
 std::string rollback_remedy() {
@@ -118,19 +118,19 @@ Status check_signer_state(Ledger& ledger, const std::string& path, const note::V
   Status status = read_signer_state(path, key, &state);
   if (!status.ok() || !state) return status;
   std::uint64_t size = 0;
-  status = ledger.Size(&size);
+  status = ledger.size(&size);
   if (!status.ok()) return status;
   const std::string disagreement = disagreement_with_state(
       *state, path, size,
       [&](std::uint64_t at, Hash* root) {
         TreeHead head;
-        Status read = ledger.HeadAt(at, &head);
+        Status read = ledger.head_at(at, &head);
         *root = head.root;
         return read;
       },
       latest);
-  if (disagreement.empty()) return Status::OK();
-  return Status::Corruption(ledger.path() + ": " + disagreement + rollback_remedy(),
+  if (disagreement.empty()) return Status::success();
+  return Status::corruption(ledger.path() + ": " + disagreement + rollback_remedy(),
                             std::min(size, state->body.size));
 }
 

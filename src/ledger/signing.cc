@@ -34,14 +34,14 @@ std::string sanitized(std::string text) {
 // (readers then refuse checkpoints it does not verify).
 Status publish_verifier_if_new(Ledger& ledger, const note::Signer& signer) {
   std::uint64_t size = 0;
-  Status status = ledger.Size(&size);
+  Status status = ledger.size(&size);
   if (!status.ok() || (size > 0 && exists(ledger.path() + ".vkey"))) return status;
   try {
     write_file_atomically(ledger.path() + ".vkey", signer.verifier().text() + "\n");
   } catch (const std::exception& error) {
-    return Status::IoError(error.what());
+    return Status::io_error(error.what());
   }
-  return Status::OK();
+  return Status::success();
 }
 
 }  // namespace
@@ -68,7 +68,7 @@ Status write_key_files(const note::Signer& signer, const std::string& prefix) {
   std::string temporary = key_path + ".tmp-XXXXXX";
   const int fd = ::mkostemp(temporary.data(), O_CLOEXEC);  // mode 0600
   if (fd < 0) {
-    return Status::IoError(key_path + ": cannot create the key file: " + std::strerror(errno));
+    return Status::io_error(key_path + ": cannot create the key file: " + std::strerror(errno));
   }
   const std::string text = signer.text() + "\n";
   const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) &&
@@ -77,19 +77,19 @@ Status write_key_files(const note::Signer& signer, const std::string& prefix) {
   const int linked = written ? ::link(temporary.c_str(), key_path.c_str()) : -1;
   const int link_errno = errno;
   ::unlink(temporary.c_str());
-  if (!written) return Status::IoError(key_path + ": cannot write the key file");
+  if (!written) return Status::io_error(key_path + ": cannot write the key file");
   if (linked != 0) {
     const std::string message = key_path +
                                 ": cannot create the key file: " + std::strerror(link_errno) +
                                 (link_errno == EEXIST ? " (a key is never overwritten)" : "");
-    return link_errno == EEXIST ? Status::Conflict(message) : Status::IoError(message);
+    return link_errno == EEXIST ? Status::conflict(message) : Status::io_error(message);
   }
   try {
     write_file_atomically(prefix + ".vkey", signer.verifier().text() + "\n");
   } catch (const InputError& error) {
-    return Status::IoError(error.what());
+    return Status::io_error(error.what());
   }
-  return Status::OK();
+  return Status::success();
 }
 
 Status open_signed(const std::string& ledger_path, const std::string& key_flag, Options options,
@@ -106,37 +106,37 @@ Status open_signed(const std::string& ledger_path, const std::string& key_flag, 
       if (!status.ok()) return status;
       options.signer = signer;
       options.signer_state = signer_state_path(key_path);
-      status = Ledger::Open(ledger_path, options, ledger);
+      status = Ledger::open(ledger_path, options, ledger);
       if (status.ok() && !default_key) status = publish_verifier_if_new(**ledger, *signer);
       return status;
     }
     std::unique_ptr<Ledger> unsigned_ledger;
-    Status status = Ledger::Open(ledger_path, options, &unsigned_ledger);
+    Status status = Ledger::open(ledger_path, options, &unsigned_ledger);
     if (!status.ok()) return status;
     std::vector<StoredCheckpoint> checkpoints;
-    status = unsigned_ledger->StoredCheckpoints(&checkpoints);
+    status = unsigned_ledger->stored_checkpoints(&checkpoints);
     if (!status.ok()) return status;
     unsigned_ledger.reset();
     if (!checkpoints.empty()) {
       if (exists(key_path)) continue;
-      return Status::InvalidArgument(
+      return Status::invalid_argument(
           ledger_path + ": no signing key: the ledger has signed checkpoints but " + key_path +
           " is missing (give --key or $PROOFLINE_KEY); nothing was appended");
     }
     auto signer = std::make_shared<note::Signer>();
     status = note::generate_signer(default_key_name(ledger_path), signer.get());
     if (status.ok()) status = write_key_files(*signer, ledger_path);
-    if (status.IsConflict()) continue;  // another writer's key won: use it
+    if (status.is_conflict()) continue;  // another writer's key won: use it
     if (!status.ok()) return status;
     // A record left by an earlier key of this name speaks for that key, not this one.
     if (::unlink(signer_state_path(key_path).c_str()) != 0 && errno != ENOENT) {
-      return Status::IoError(signer_state_path(key_path) +
-                             ": cannot remove: " + std::strerror(errno));
+      return Status::io_error(signer_state_path(key_path) +
+                              ": cannot remove: " + std::strerror(errno));
     }
     if (generated != nullptr) *generated = key_path;
     options.signer = signer;
     options.signer_state = signer_state_path(key_path);
-    return Ledger::Open(ledger_path, options, ledger);
+    return Ledger::open(ledger_path, options, ledger);
   }
 }
 
@@ -156,8 +156,8 @@ Status resolve_verifier(const std::string& ledger_path, const std::string& vkey_
     if (status.ok()) *verifier = std::make_shared<note::Verifier>(signer.verifier());
     return status;
   }
-  return Status::NotFound(ledger_path + ": no verifier key: expected --key VKEY or " + ledger_path +
-                          ".vkey");
+  return Status::not_found(ledger_path + ": no verifier key: expected --key VKEY or " +
+                           ledger_path + ".vkey");
 }
 
 }  // namespace proofline::ledger

@@ -16,18 +16,18 @@ Status read_small_file(const std::string& path, std::size_t max_bytes, const std
                        std::string* text) {
   try {
     *text = read_text_file(path, max_bytes);
-    return Status::OK();
+    return Status::success();
   } catch (const InputError& error) {
-    return Status::InvalidArgument(std::string(error.what()) + " (expected " + what + ")");
+    return Status::invalid_argument(std::string(error.what()) + " (expected " + what + ")");
   } catch (const EnvironmentError& error) {
-    return Status::IoError(error.what());
+    return Status::io_error(error.what());
   }
 }
 
 Status write_private_file_atomically(const std::string& path, std::string_view contents) {
   std::string temporary = path + ".tmp-XXXXXX";
   const int fd = ::mkostemp(temporary.data(), O_CLOEXEC);  // mode 0600
-  if (fd < 0) return Status::IoError(path + ": cannot create: " + std::strerror(errno));
+  if (fd < 0) return Status::io_error(path + ": cannot create: " + std::strerror(errno));
   std::size_t done = 0;
   bool ok = true;
   while (ok && done < contents.size()) {
@@ -39,25 +39,26 @@ Status write_private_file_atomically(const std::string& path, std::string_view c
   ok = ok && ::fsync(fd) == 0;
   const int saved = errno;
   ok = ::close(fd) == 0 && ok;
-  if (ok && ::rename(temporary.c_str(), path.c_str()) == 0) return Status::OK();
+  if (ok && ::rename(temporary.c_str(), path.c_str()) == 0) return Status::success();
   const int failed = ok ? errno : saved;
   ::unlink(temporary.c_str());
-  return Status::IoError(path + ": cannot write: " + std::strerror(failed));
+  return Status::io_error(path + ": cannot write: " + std::strerror(failed));
 }
 
 DirectoryLock::~DirectoryLock() {
   if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the lock
 }
 
-Status DirectoryLock::Acquire(const std::string& directory) {
+Status DirectoryLock::acquire(const std::string& directory) {
   if (fd_ >= 0) ::close(fd_);
   fd_ = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd_ < 0) return Status::IoError(directory + ": cannot open to lock: " + std::strerror(errno));
+  if (fd_ < 0)
+    return Status::io_error(directory + ": cannot open to lock: " + std::strerror(errno));
   while (::flock(fd_, LOCK_EX) != 0) {
     if (errno == EINTR) continue;
-    return Status::IoError(directory + ": cannot lock: " + std::strerror(errno));
+    return Status::io_error(directory + ": cannot lock: " + std::strerror(errno));
   }
-  return Status::OK();
+  return Status::success();
 }
 
 }  // namespace proofline::ledger

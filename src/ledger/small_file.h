@@ -37,7 +37,7 @@ class DirectoryLock {
   DirectoryLock& operator=(const DirectoryLock&) = delete;
   ~DirectoryLock();
   /// Waits for the lock on `directory` (which must exist).
-  [[nodiscard]] Status Acquire(const std::string& directory);
+  [[nodiscard]] Status acquire(const std::string& directory);
 
  private:
   int fd_ = -1;

@@ -16,46 +16,46 @@ std::string range_text(std::uint64_t first, std::uint64_t end) {
 
 }  // namespace
 
-std::optional<note::Verifier> SqliteLedger::LogKey() const {
+std::optional<note::Verifier> SqliteLedger::log_key() const {
   if (options_.verifier) return *options_.verifier;
   if (options_.signer) return options_.signer->verifier();
   return std::nullopt;
 }
 
-Status SqliteLedger::StoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints) {
+Status SqliteLedger::stored_checkpoints(std::vector<StoredCheckpoint>* checkpoints) {
   checkpoints->clear();
   StatementReset reset(&select_checkpoints_);
   int rc;
-  while ((rc = select_checkpoints_.Step()) == SQLITE_ROW) {
+  while ((rc = select_checkpoints_.step()) == SQLITE_ROW) {
     StoredCheckpoint checkpoint;
-    checkpoint.id = select_checkpoints_.ColumnInt64(0);
-    checkpoint.size = static_cast<std::uint64_t>(select_checkpoints_.ColumnInt64(1));
-    if (!select_checkpoints_.ColumnHash(2, &checkpoint.root)) {
-      return Status::Corruption(path_ + ": stored checkpoint " + std::to_string(checkpoint.id) +
+    checkpoint.id = select_checkpoints_.column_int64(0);
+    checkpoint.size = static_cast<std::uint64_t>(select_checkpoints_.column_int64(1));
+    if (!select_checkpoints_.column_hash(2, &checkpoint.root)) {
+      return Status::corruption(path_ + ": stored checkpoint " + std::to_string(checkpoint.id) +
                                 ": root is not 32 bytes");
     }
-    checkpoint.note = std::string(select_checkpoints_.ColumnText(3));
-    checkpoint.time = std::string(select_checkpoints_.ColumnText(4));
+    checkpoint.note = std::string(select_checkpoints_.column_text(3));
+    checkpoint.time = std::string(select_checkpoints_.column_text(4));
     checkpoints->push_back(std::move(checkpoint));
   }
-  if (rc != SQLITE_DONE) return Error("cannot read the stored checkpoints", rc);
-  return Status::OK();
+  if (rc != SQLITE_DONE) return error("cannot read the stored checkpoints", rc);
+  return Status::success();
 }
 
-Status SqliteLedger::LatestCheckpoint(std::optional<StoredCheckpoint>* latest) {
+Status SqliteLedger::latest_checkpoint(std::optional<StoredCheckpoint>* latest) {
   latest->reset();
   StatementReset reset(&select_last_checkpoint_);
-  const int rc = select_last_checkpoint_.Step();
-  if (rc == SQLITE_DONE) return Status::OK();
-  if (rc != SQLITE_ROW) return Error("cannot read the stored checkpoints", rc);
+  const int rc = select_last_checkpoint_.step();
+  if (rc == SQLITE_DONE) return Status::success();
+  if (rc != SQLITE_ROW) return error("cannot read the stored checkpoints", rc);
   StoredCheckpoint checkpoint;
-  checkpoint.id = select_last_checkpoint_.ColumnInt64(0);
-  checkpoint.size = static_cast<std::uint64_t>(select_last_checkpoint_.ColumnInt64(1));
-  select_last_checkpoint_.ColumnHash(2, &checkpoint.root);
-  checkpoint.note = std::string(select_last_checkpoint_.ColumnText(3));
-  checkpoint.time = std::string(select_last_checkpoint_.ColumnText(4));
+  checkpoint.id = select_last_checkpoint_.column_int64(0);
+  checkpoint.size = static_cast<std::uint64_t>(select_last_checkpoint_.column_int64(1));
+  select_last_checkpoint_.column_hash(2, &checkpoint.root);
+  checkpoint.note = std::string(select_last_checkpoint_.column_text(3));
+  checkpoint.time = std::string(select_last_checkpoint_.column_text(4));
   *latest = std::move(checkpoint);
-  return Status::OK();
+  return Status::success();
 }
 
 // Checks the latest stored checkpoint's note: it parses, `key` signed it (unless
@@ -70,11 +70,11 @@ static Status check_note(const std::string& path, const StoredCheckpoint& stored
   if (status.ok() && (trusted_note.empty() || stored.note != trusted_note)) {
     status = check_log_signature(parsed, key, name);
   }
-  if (!status.ok()) return Status::Corruption(status.message());
+  if (!status.ok()) return Status::corruption(status.message());
   if (parsed.body.size != stored.size || parsed.body.root != stored.root) {
-    return Status::Corruption(name + ": its size or root column differs from the signed note");
+    return Status::corruption(name + ": its size or root column differs from the signed note");
   }
-  return Status::OK();
+  return Status::success();
 }
 
 // check_note, then the tree of `size` entries whose root (at the checkpoint's size)
@@ -87,13 +87,13 @@ static Status check_stored(const std::string& path, const StoredCheckpoint& stor
   Status status = check_note(path, stored, key, "");
   if (!status.ok()) return status;
   if (stored.size > size) {
-    return Status::Corruption(name + " covers " + std::to_string(stored.size) +
+    return Status::corruption(name + " covers " + std::to_string(stored.size) +
                                   " entries but the ledger has " + std::to_string(size) +
                                   ": entries were deleted",
                               size);
   }
   if (stored.size < size) {
-    return Status::Corruption(path + ": entries " + range_text(stored.size, size) +
+    return Status::corruption(path + ": entries " + range_text(stored.size, size) +
                                   " are not covered by a signed checkpoint (proofline did not "
                                   "write them)",
                               stored.size);
@@ -102,14 +102,14 @@ static Status check_stored(const std::string& path, const StoredCheckpoint& stor
   status = root_at(stored.size, &root);
   if (!status.ok()) return status;
   if (root != stored.root) {
-    return Status::Corruption(name + ": the stored tree's root at that size is " + to_hex(root) +
+    return Status::corruption(name + ": the stored tree's root at that size is " + to_hex(root) +
                               ", not the signed " + to_hex(stored.root) +
                               ": entries or subtree hashes were rewritten");
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::CheckStoredNote(const StoredCheckpoint& stored, const note::Verifier& key) {
+Status SqliteLedger::check_stored_note(const StoredCheckpoint& stored, const note::Verifier& key) {
   // Ed25519 verification is most of an append's CPU time when it is one entry:
   // a note whose bytes this object signed or verified before is not verified again.
   Status status = check_note(path_, stored, key, trusted_note_);
@@ -117,42 +117,43 @@ Status SqliteLedger::CheckStoredNote(const StoredCheckpoint& stored, const note:
   return status;
 }
 
-Status SqliteLedger::RehashEntries(std::uint64_t size, merkle::Frontier* tree) {
+Status SqliteLedger::rehash_entries(std::uint64_t size, merkle::Frontier* tree) {
   const std::uint64_t begin = tree->size();
-  if (begin >= size) return Status::OK();
+  if (begin >= size) return Status::success();
   StatementReset reset(&select_range_);
-  select_range_.BindInt64(1, static_cast<std::int64_t>(begin));
-  select_range_.BindInt64(2, static_cast<std::int64_t>(size));
+  select_range_.bind_int64(1, static_cast<std::int64_t>(begin));
+  select_range_.bind_int64(2, static_cast<std::int64_t>(size));
   Entry entry;
   int rc;
-  while ((rc = select_range_.Step()) == SQLITE_ROW) {
+  while ((rc = select_range_.step()) == SQLITE_ROW) {
     const std::uint64_t expected = tree->size();
-    Status status = ReadEntryRow(select_range_, &entry, /*check_leaf=*/true);
+    Status status = read_entry_row(select_range_, &entry, /*verify_leaf=*/true);
     if (status.ok() && entry.seq != expected) {
-      status = Status::Corruption(path_ + ": entry " + std::to_string(expected) + " is missing",
+      status = Status::corruption(path_ + ": entry " + std::to_string(expected) + " is missing",
                                   expected);
     }
     if (!status.ok()) return status;
-    tree->Add(entry.leaf_hash);
+    tree->add(entry.leaf_hash);
   }
-  if (rc != SQLITE_DONE) return Error("cannot read entry " + std::to_string(tree->size()), rc);
+  if (rc != SQLITE_DONE) return error("cannot read entry " + std::to_string(tree->size()), rc);
   if (tree->size() != size) {
-    return Status::Corruption(path_ + ": entry " + std::to_string(tree->size()) + " is missing",
+    return Status::corruption(path_ + ": entry " + std::to_string(tree->size()) + " is missing",
                               tree->size());
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::VerifyBeforeSigning(const note::Signer& signer, const merkle::Frontier& now) {
+Status SqliteLedger::verify_before_signing(const note::Signer& signer,
+                                           const merkle::Frontier& now) {
   const std::string refusing = "; refusing to sign, nothing was appended (run proofline verify)";
   const std::uint64_t size = now.size();
   const note::Verifier key = signer.verifier();
   std::optional<StoredCheckpoint> latest;
-  Status status = LatestCheckpoint(&latest);
-  if (status.ok() && latest) status = CheckStoredNote(*latest, key);
-  if (!status.ok()) return Status::Corruption(status.message() + refusing, status.bad_seq());
+  Status status = latest_checkpoint(&latest);
+  if (status.ok() && latest) status = check_stored_note(*latest, key);
+  if (!status.ok()) return Status::corruption(status.message() + refusing, status.bad_seq());
   if (latest && latest->size > size) {
-    return Status::Corruption(path_ + ": the latest signed checkpoint covers " +
+    return Status::corruption(path_ + ": the latest signed checkpoint covers " +
                                   std::to_string(latest->size) + " entries but the ledger has " +
                                   std::to_string(size) + ": entries were deleted" + refusing,
                               size);
@@ -161,15 +162,15 @@ Status SqliteLedger::VerifyBeforeSigning(const note::Signer& signer, const merkl
   std::optional<SignedCheckpoint> state;
   if (!options_.signer_state.empty() && !options_.accept_rollback) {
     status = read_signer_state(options_.signer_state, key, &state, trusted_note_);
-    if (!status.ok()) return Status::Corruption(status.message() + refusing);
+    if (!status.ok()) return Status::corruption(status.message() + refusing);
   }
   if (state) {
     const std::string disagreement = disagreement_with_state(
         *state, options_.signer_state, size,
-        [this](std::uint64_t at, Hash* root) { return RootInTransaction(at, root); },
+        [this](std::uint64_t at, Hash* root) { return root_in_transaction(at, root); },
         latest ? std::optional<std::uint64_t>(latest->size) : std::nullopt);
     if (!disagreement.empty()) {
-      return Status::Corruption(path_ + ": " + disagreement + refusing + rollback_remedy(),
+      return Status::corruption(path_ + ": " + disagreement + refusing + rollback_remedy(),
                                 std::min(size, state->body.size));
     }
   }
@@ -185,41 +186,41 @@ Status SqliteLedger::VerifyBeforeSigning(const note::Signer& signer, const merkl
     base_root = latest->root;
   }
   merkle::Frontier verified;
-  status = LoadFrontier(base_size, &verified);
-  if (status.ok() && verified.Root() != base_root) {
+  status = load_frontier(base_size, &verified);
+  if (status.ok() && verified.root() != base_root) {
     status =
-        Status::Corruption(path_ + ": the stored tree's root at size " + std::to_string(base_size) +
-                           " is " + to_hex(verified.Root()) + ", not the signed " +
+        Status::corruption(path_ + ": the stored tree's root at size " + std::to_string(base_size) +
+                           " is " + to_hex(verified.root()) + ", not the signed " +
                            to_hex(base_root) + ": entries or subtree hashes were rewritten");
   }
-  if (status.ok()) status = RehashEntries(size, &verified);
-  if (status.ok() && verified.Root() != now.Root()) {
-    status = Status::Corruption(path_ + ": the stored subtree hashes of entries " +
+  if (status.ok()) status = rehash_entries(size, &verified);
+  if (status.ok() && verified.root() != now.root()) {
+    status = Status::corruption(path_ + ": the stored subtree hashes of entries " +
                                     range_text(base_size, size) +
                                     " do not match the entries: subtree hashes were rewritten",
                                 base_size);
   }
-  if (!status.ok()) return Status::Corruption(status.message() + refusing, status.bad_seq());
-  if (!state && !latest) return Status::OK();  // the first checkpoint vouches for them
+  if (!status.ok()) return Status::corruption(status.message() + refusing, status.bad_seq());
+  if (!state && !latest) return Status::success();  // the first checkpoint vouches for them
   if (!latest || latest->size < size) {
     const std::uint64_t first = latest ? latest->size : 0;
-    return Status::Corruption(path_ + ": entries " + range_text(first, size) +
+    return Status::corruption(path_ + ": entries " + range_text(first, size) +
                                   " are not covered by a signed checkpoint (proofline did not "
                                   "write them, or its checkpoints were deleted)" +
                                   refusing,
                               first);
   }
-  if (latest->root != verified.Root()) {
-    return Status::Corruption(path_ + ": the latest signed checkpoint's root " +
+  if (latest->root != verified.root()) {
+    return Status::corruption(path_ + ": the latest signed checkpoint's root " +
                                   to_hex(latest->root) + " is not the root " +
-                                  to_hex(verified.Root()) + " of the entries" + refusing,
+                                  to_hex(verified.root()) + " of the entries" + refusing,
                               base_size);
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::RecordSigned() {
-  if (stored_note_.empty() || options_.signer_state.empty()) return Status::OK();
+Status SqliteLedger::record_signed() {
+  if (stored_note_.empty() || options_.signer_state.empty()) return Status::success();
   SignedCheckpoint checkpoint;
   Status status = parse_signed_checkpoint(stored_note_, options_.signer_state, &checkpoint);
   stored_note_.clear();
@@ -227,75 +228,75 @@ Status SqliteLedger::RecordSigned() {
     status = record_signer_state(options_.signer_state, checkpoint, options_.accept_rollback);
   }
   if (!status.ok()) {
-    return Status::IoError(status.message() +
-                           " (the entries are appended and signed in the ledger; the signer's "
-                           "record of them was not updated)");
+    return Status::io_error(status.message() +
+                            " (the entries are appended and signed in the ledger; the signer's "
+                            "record of them was not updated)");
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::StoreCheckpoint(const note::Signer& signer, const merkle::Frontier& frontier,
-                                     const std::string& time, StoredCheckpoint* stored) {
+Status SqliteLedger::store_checkpoint(const note::Signer& signer, const merkle::Frontier& frontier,
+                                      const std::string& time, StoredCheckpoint* stored) {
   StoredCheckpoint checkpoint;
   checkpoint.size = frontier.size();
-  checkpoint.root = frontier.Root();
-  checkpoint.note = sign_checkpoint(signer, checkpoint.size, checkpoint.root);
+  checkpoint.root = frontier.root();
+  checkpoint.note = ledger::sign_checkpoint(signer, checkpoint.size, checkpoint.root);
   checkpoint.time = time;
   // Signed by this key whether or not the transaction commits.
   trusted_note_ = checkpoint.note;
   stored_note_ = checkpoint.note;
   StatementReset reset(&insert_checkpoint_);
-  insert_checkpoint_.BindInt64(1, static_cast<std::int64_t>(checkpoint.size));
-  insert_checkpoint_.BindHash(2, checkpoint.root);
-  insert_checkpoint_.BindText(3, checkpoint.note);
-  insert_checkpoint_.BindText(4, checkpoint.time);
-  const int rc = insert_checkpoint_.Step();
-  if (rc != SQLITE_DONE) return Error("cannot store the signed checkpoint", rc);
+  insert_checkpoint_.bind_int64(1, static_cast<std::int64_t>(checkpoint.size));
+  insert_checkpoint_.bind_hash(2, checkpoint.root);
+  insert_checkpoint_.bind_text(3, checkpoint.note);
+  insert_checkpoint_.bind_text(4, checkpoint.time);
+  const int rc = insert_checkpoint_.step();
+  if (rc != SQLITE_DONE) return error("cannot store the signed checkpoint", rc);
   checkpoint.id = sqlite3_last_insert_rowid(db_.get());
   if (stored != nullptr) *stored = std::move(checkpoint);
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::SignCheckpoint(StoredCheckpoint* checkpoint) {
+Status SqliteLedger::sign_checkpoint(StoredCheckpoint* checkpoint) {
   if (!options_.signer) {
-    return Status::InvalidArgument(path_ + ": cannot sign a checkpoint: no signing key given");
+    return Status::invalid_argument(path_ + ": cannot sign a checkpoint: no signing key given");
   }
   if (options_.read_only) {
-    return Status::InvalidArgument(path_ +
-                                   ": cannot sign a checkpoint: the ledger was opened read-only");
+    return Status::invalid_argument(path_ +
+                                    ": cannot sign a checkpoint: the ledger was opened read-only");
   }
-  Status status = RestoreFullSync();
-  if (status.ok()) status = BeginImmediate("cannot sign a checkpoint");
+  Status status = restore_full_sync();
+  if (status.ok()) status = begin_immediate("cannot sign a checkpoint");
   if (!status.ok()) return status;
   std::uint64_t size = 0;
   merkle::Frontier frontier;
   std::optional<StoredCheckpoint> latest;
-  status = NextSeq(&size);
-  if (status.ok()) status = LoadFrontier(size, &frontier);
-  if (status.ok()) status = VerifyBeforeSigning(*options_.signer, frontier);
-  if (status.ok()) status = LatestCheckpoint(&latest);
+  status = next_seq(&size);
+  if (status.ok()) status = load_frontier(size, &frontier);
+  if (status.ok()) status = verify_before_signing(*options_.signer, frontier);
+  if (status.ok()) status = latest_checkpoint(&latest);
   if (status.ok() && latest && latest->size == size && !options_.accept_rollback) {
     // Already signed (VerifyBeforeSigning verified it under this key).
-    Rollback();
+    rollback();
     *checkpoint = *latest;
     stored_note_ = latest->note;  // the record may lag a concurrent writer's commit
-    return RecordSigned();
+    return record_signed();
   }
   if (status.ok())
-    status = StoreCheckpoint(*options_.signer, frontier, utc_now_iso8601(), checkpoint);
-  if (status.ok()) status = Commit("cannot sign a checkpoint");
+    status = store_checkpoint(*options_.signer, frontier, utc_now_iso8601(), checkpoint);
+  if (status.ok()) status = commit("cannot sign a checkpoint");
   if (!status.ok()) {
-    Rollback();
+    rollback();
     return status;
   }
-  return RecordSigned();
+  return record_signed();
 }
 
-Status SqliteLedger::CheckLatestCheckpoint(StoredCheckpoint* latest_out) {
-  const std::optional<note::Verifier> key = LogKey();
+Status SqliteLedger::check_latest_checkpoint(StoredCheckpoint* latest_out) {
+  const std::optional<note::Verifier> key = log_key();
   if (!key) {
-    return Status::InvalidArgument(path_ +
-                                   ": no log key to check the ledger's signed checkpoint with");
+    return Status::invalid_argument(path_ +
+                                    ": no log key to check the ledger's signed checkpoint with");
   }
   struct Snapshot {
     sqlite3* db;
@@ -308,21 +309,21 @@ Status SqliteLedger::CheckLatestCheckpoint(StoredCheckpoint* latest_out) {
                  sqlite3_exec(db_.get(), "BEGIN", nullptr, nullptr, nullptr) == SQLITE_OK};
   std::optional<StoredCheckpoint> latest;
   std::uint64_t size = 0;
-  Status status = LatestCheckpoint(&latest);
-  if (status.ok()) status = NextSeq(&size);
+  Status status = latest_checkpoint(&latest);
+  if (status.ok()) status = next_seq(&size);
   if (!status.ok()) return status;
   if (!latest && size == 0) {
     if (latest_out != nullptr) *latest_out = StoredCheckpoint{};
-    return Status::OK();
+    return Status::success();
   }
   if (!latest) {
-    return Status::Corruption(path_ + ": no signed checkpoint: entries 0.." +
+    return Status::corruption(path_ + ": no signed checkpoint: entries 0.." +
                                   std::to_string(size - 1) +
                                   " are not covered by a signed checkpoint",
                               0);
   }
   status = check_stored(path_, *latest, *key, size, [this](std::uint64_t at, Hash* root) {
-    return RootInTransaction(at, root);
+    return root_in_transaction(at, root);
   });
   if (status.ok() && latest_out != nullptr) *latest_out = *latest;
   return status;
@@ -332,11 +333,11 @@ Status SqliteLedger::CheckLatestCheckpoint(StoredCheckpoint* latest_out) {
 
 namespace proofline::ledger::internal {
 
-Status SqliteLedger::CheckStoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints,
-                                            VerifyReport* report) {
-  Status status = StoredCheckpoints(checkpoints);
+Status SqliteLedger::check_stored_checkpoints(std::vector<StoredCheckpoint>* checkpoints,
+                                              VerifyReport* report) {
+  Status status = stored_checkpoints(checkpoints);
   if (!status.ok()) return status;
-  const std::optional<note::Verifier> key = LogKey();
+  const std::optional<note::Verifier> key = log_key();
   report->signatures_checked = key.has_value();
   for (const StoredCheckpoint& stored : *checkpoints) {
     const std::string name = path_ + ": signed checkpoint " + std::to_string(stored.id) +
@@ -345,41 +346,41 @@ Status SqliteLedger::CheckStoredCheckpoints(std::vector<StoredCheckpoint>* check
     status = parse_signed_checkpoint(stored.note, name, &parsed);
     if (status.ok() && key) status = check_log_signature(parsed, *key, name);
     if (status.ok() && (parsed.body.size != stored.size || parsed.body.root != stored.root)) {
-      status = Status::Corruption(name + ": its size or root column differs from the signed note");
+      status = Status::corruption(name + ": its size or root column differs from the signed note");
     }
     if (!status.ok()) {
-      return Status::Corruption(status.message() + " (a checkpoint not signed by the log key)");
+      return Status::corruption(status.message() + " (a checkpoint not signed by the log key)");
     }
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::CheckCoverage(std::uint64_t size,
-                                   const std::vector<std::vector<Hash>>& by_height,
-                                   VerifyReport* report) {
+Status SqliteLedger::check_coverage(std::uint64_t size,
+                                    const std::vector<std::vector<Hash>>& by_height,
+                                    VerifyReport* report) {
   for (std::size_t height = 0; height < by_height.size(); ++height) {
     const std::uint64_t complete = height >= 64 ? 0 : size >> height;
     if (by_height[height].size() > complete) {
-      return Status::Corruption(path_ + ": a stored subtree hash of height " +
+      return Status::corruption(path_ + ": a stored subtree hash of height " +
                                 std::to_string(height) + " covers entries beyond the last one (" +
                                 std::to_string(size) + "): entries were deleted");
     }
   }
   std::vector<StoredCheckpoint> checkpoints;
-  Status status = StoredCheckpoints(&checkpoints);
+  Status status = stored_checkpoints(&checkpoints);
   if (!status.ok()) return status;
   std::uint64_t covered = 0;
   for (const StoredCheckpoint& checkpoint : checkpoints)
     covered = std::max(covered, checkpoint.size);
   report->checkpoints_checked = checkpoints.size();
   report->covered = covered;
-  if (covered < size && (!checkpoints.empty() || LogKey())) {
-    return Status::Corruption(path_ + ": entries " + range_text(covered, size) +
+  if (covered < size && (!checkpoints.empty() || log_key())) {
+    return Status::corruption(path_ + ": entries " + range_text(covered, size) +
                                   " are not covered by a signed checkpoint (proofline did not "
                                   "write them, or wrote them without the log key)",
                               covered);
   }
-  return Status::OK();
+  return Status::success();
 }
 
 }  // namespace proofline::ledger::internal

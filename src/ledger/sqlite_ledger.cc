@@ -25,16 +25,16 @@ constexpr char kEntryColumns[] = "seq, kind, claim_id, time, payload, leaf_hash"
 void bind_slot(Statement* statement, int index, const Slot& slot, std::uint64_t seq) {
   switch (slot.type) {
     case Slot::Type::kNull:
-      statement->BindNull(index);
+      statement->bind_null(index);
       return;
     case Slot::Type::kVersion:
-      statement->BindInt64(index, slot.version);
+      statement->bind_int64(index, slot.version);
       return;
     case Slot::Type::kJobKey:
-      statement->BindText(index, slot.job_key);
+      statement->bind_text(index, slot.job_key);
       return;
     case Slot::Type::kMinusSeq:
-      statement->BindInt64(index, -1 - static_cast<std::int64_t>(seq));
+      statement->bind_int64(index, -1 - static_cast<std::int64_t>(seq));
       return;
   }
 }
@@ -67,8 +67,8 @@ std::string file_uri(const std::string& path, const char* query) {
 // EROFS, ...) is the system failing, IoError.
 Status os_error(const std::string& what, int errnum) {
   const std::string message = what + ": " + std::strerror(errnum);
-  if (errnum == ENOENT || errnum == ENOTDIR) return Status::NotFound(message);
-  return Status::IoError(message);
+  if (errnum == ENOENT || errnum == ENOTDIR) return Status::not_found(message);
+  return Status::io_error(message);
 }
 
 bool is_busy(int rc) {
@@ -94,7 +94,7 @@ Status create_atomically(const std::string& path) {
   db.reset();
   Status status;
   if (rc != SQLITE_OK) {
-    status = Status::IoError(path + ": cannot create the ledger: " + error);
+    status = Status::io_error(path + ": cannot create the ledger: " + error);
   } else if (::link(temp.c_str(), path.c_str()) != 0 && errno != EEXIST) {
     status = os_error(path + ": cannot create the ledger", errno);
   }
@@ -107,84 +107,85 @@ Status create_atomically(const std::string& path) {
 SqliteLedger::SqliteLedger(std::string path, const Options& options)
     : path_(std::move(path)), options_(options) {}
 
-Status SqliteLedger::Open(const std::string& path, const Options& options,
+Status SqliteLedger::open(const std::string& path, const Options& options,
                           std::unique_ptr<Ledger>* ledger) {
   struct stat info {};
   const bool exists = ::stat(path.c_str(), &info) == 0;
   if (exists && S_ISDIR(info.st_mode)) {
-    return Status::InvalidArgument(path + ": not a proofline ledger (it is a directory)");
+    return Status::invalid_argument(path + ": not a proofline ledger (it is a directory)");
   }
   // SQLite would take an empty file for a new database and write a fresh ledger
   // into it: a ledger truncated to nothing must not quietly start again.
   if (exists && S_ISREG(info.st_mode) && info.st_size == 0) {
-    return Status::InvalidArgument(path +
-                                   ": not a proofline ledger (an empty file, 0 bytes): a truncated "
-                                   "ledger is not re-created; restore it from a copy, or move it "
-                                   "away to start a new ledger");
+    return Status::invalid_argument(
+        path +
+        ": not a proofline ledger (an empty file, 0 bytes): a truncated "
+        "ledger is not re-created; restore it from a copy, or move it "
+        "away to start a new ledger");
   }
   if (!exists && (options.read_only || !options.create_if_missing)) {
-    return Status::NotFound(path + ": no ledger here (the file does not exist)");
+    return Status::not_found(path + ": no ledger here (the file does not exist)");
   }
   std::unique_ptr<SqliteLedger> opened(new SqliteLedger(path, options));
   if (!options.read_only) {
-    Status writable = opened->CheckWritable();
+    Status writable = opened->check_writable();
     if (!writable.ok()) return writable;
   }
   if (!exists) {
     Status created = create_atomically(path);
     if (!created.ok()) return created;
   }
-  Status status = opened->Connect(/*immutable=*/false);
+  Status status = opened->connect(/*immutable=*/false);
   // A reader of a WAL file needs its -shm beside it; in a directory it cannot
   // write, nobody can be writing either, so the file is read as immutable.
-  if (!status.ok() && options.read_only && status.IsIoError()) {
-    status = opened->Connect(/*immutable=*/true);
+  if (!status.ok() && options.read_only && status.is_io_error()) {
+    status = opened->connect(/*immutable=*/true);
   }
   if (!status.ok()) return status;
   // Nothing is written to a file until it is known to be an empty database or
   // a ledger: another program's database is refused untouched.
   std::int64_t objects = 0;
-  status = opened->CountSchemaObjects(&objects);
+  status = opened->count_schema_objects(&objects);
   if (!status.ok()) return status;
   if (objects == 0) {
     if (options.read_only || !options.create_if_missing) {
-      return Status::InvalidArgument(path + ": not a proofline ledger (an empty database)");
+      return Status::invalid_argument(path + ": not a proofline ledger (an empty database)");
     }
-    status = opened->CreateSchemaIfEmpty();
+    status = opened->create_schema_if_empty();
     if (!status.ok()) return status;
   }
-  status = opened->CheckSchema();
+  status = opened->check_schema();
   if (!status.ok()) return status;
   if (!options.read_only) {
-    status = opened->Exec("PRAGMA journal_mode=WAL", "cannot switch to WAL");
+    status = opened->exec("PRAGMA journal_mode=WAL", "cannot switch to WAL");
     if (!status.ok()) return status;
-    if (opened->schema_version_ < kSchemaVersion) status = opened->MigrateFromV2();
+    if (opened->schema_version_ < kSchemaVersion) status = opened->migrate_from_v2();
     if (!status.ok()) return status;
   }
-  status = opened->Prepare();
+  status = opened->prepare();
   if (!status.ok()) return status;
   *ledger = std::move(opened);
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::CheckWritable() const {
+Status SqliteLedger::check_writable() const {
   if (::access(path_.c_str(), F_OK) == 0) {
     if (::access(path_.c_str(), W_OK) != 0) {
-      return Status::IoError(path_ + ": cannot write to the ledger: the file is read-only");
+      return Status::io_error(path_ + ": cannot write to the ledger: the file is read-only");
     }
   }
   const std::string directory = directory_of(path_);
   if (::access(directory.c_str(), W_OK) != 0) {
     if (errno == ENOENT || errno == ENOTDIR) {
-      return Status::NotFound(path_ + ": no directory " + directory + " to create the ledger in");
+      return Status::not_found(path_ + ": no directory " + directory + " to create the ledger in");
     }
-    return Status::IoError(path_ + ": cannot write to the ledger: directory " + directory +
-                           " is not writable (the journal lives beside the file)");
+    return Status::io_error(path_ + ": cannot write to the ledger: directory " + directory +
+                            " is not writable (the journal lives beside the file)");
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::Connect(bool immutable) {
+Status SqliteLedger::connect(bool immutable) {
   db_.reset();
   // A Ledger object is not shared between threads, so SQLite's own mutexes
   // would only cost time.
@@ -198,7 +199,7 @@ Status SqliteLedger::Connect(bool immutable) {
                             SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX, nullptr)
           : sqlite3_open_v2(path_.c_str(), &raw, flags, nullptr);
   db_.reset(raw);
-  if (rc != SQLITE_OK) return Error("cannot open", rc);
+  if (rc != SQLITE_OK) return error("cannot open", rc);
   sqlite3_extended_result_codes(db_.get(), 1);
   sqlite3_busy_timeout(db_.get(), options_.busy_timeout_ms);
 
@@ -213,30 +214,30 @@ Status SqliteLedger::Connect(bool immutable) {
   }
   sqlite3_finalize(probe);
   if ((probe_rc & 0xff) == SQLITE_NOTADB) {
-    return Status::InvalidArgument(path_ + ": not a proofline ledger (not an SQLite database)");
+    return Status::invalid_argument(path_ + ": not a proofline ledger (not an SQLite database)");
   }
-  if (probe_rc != SQLITE_OK) return Error("cannot read", probe_rc);
+  if (probe_rc != SQLITE_OK) return error("cannot read", probe_rc);
 
   if (!options_.read_only && sqlite3_db_readonly(db_.get(), "main") == 1) {
-    return Status::IoError(path_ + ": cannot write to the ledger: the file is read-only");
+    return Status::io_error(path_ + ": cannot write to the ledger: the file is read-only");
   }
   if (!options_.read_only) {
-    Status status = Exec("PRAGMA synchronous=FULL", "cannot configure");
+    Status status = exec("PRAGMA synchronous=FULL", "cannot configure");
     // The default page cache (2 MiB) holds less than a batch of appends touches in
     // the entries table and its indexes (a miss is a read, an overflow a spill into
     // the WAL mid-transaction). Readers keep the default: a scan gains nothing.
-    if (status.ok()) status = Exec("PRAGMA cache_size=-32768", "cannot configure");
+    if (status.ok()) status = exec("PRAGMA cache_size=-32768", "cannot configure");
     if (!status.ok()) return status;
     if (options_.max_page_count > 0) {
       const std::string pragma = "PRAGMA max_page_count=" + std::to_string(options_.max_page_count);
-      status = Exec(pragma.c_str(), "cannot configure");
+      status = exec(pragma.c_str(), "cannot configure");
       if (!status.ok()) return status;
     }
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::CountSchemaObjects(std::int64_t* objects) {
+Status SqliteLedger::count_schema_objects(std::int64_t* objects) {
   sqlite3_stmt* count = nullptr;
   int rc = sqlite3_prepare_v2(db_.get(), "SELECT count(*) FROM sqlite_master", -1, &count, nullptr);
   if (rc == SQLITE_OK && (rc = sqlite3_step(count)) == SQLITE_ROW) {
@@ -244,34 +245,34 @@ Status SqliteLedger::CountSchemaObjects(std::int64_t* objects) {
     rc = SQLITE_OK;
   }
   sqlite3_finalize(count);
-  return rc == SQLITE_OK ? Status::OK() : Error("cannot read", rc);
+  return rc == SQLITE_OK ? Status::success() : error("cannot read", rc);
 }
 
-Status SqliteLedger::CreateSchemaIfEmpty() {
+Status SqliteLedger::create_schema_if_empty() {
   // WAL must be chosen outside a transaction, and before the first table.
-  Status status = Exec("PRAGMA journal_mode=WAL", "cannot switch to WAL");
+  Status status = exec("PRAGMA journal_mode=WAL", "cannot switch to WAL");
   if (!status.ok()) return status;
-  status = BeginImmediate("cannot create the ledger");
+  status = begin_immediate("cannot create the ledger");
   if (!status.ok()) return status;
   // Several processes may create the same new file at once; the one that takes
   // the write lock first writes the schema, the others find it there.
   std::int64_t objects = -1;
-  status = CountSchemaObjects(&objects);
+  status = count_schema_objects(&objects);
   if (!status.ok()) {
-    Rollback();
+    rollback();
     return status;
   }
   if (objects == 0) {
-    status = Exec(kSchemaSql, "cannot create the ledger");
+    status = exec(kSchemaSql, "cannot create the ledger");
     if (!status.ok()) {
-      Rollback();
+      rollback();
       return status;
     }
   }
-  return Commit("cannot create the ledger");
+  return commit("cannot create the ledger");
 }
 
-Status SqliteLedger::CheckSchema() {
+Status SqliteLedger::check_schema() {
   const std::string not_a_ledger = path_ + ": not a proofline ledger";
   sqlite3_stmt* query = nullptr;
   std::int64_t application_id = 0;
@@ -281,8 +282,8 @@ Status SqliteLedger::CheckSchema() {
   }
   sqlite3_finalize(query);
   if (application_id != kApplicationId) {
-    return Status::InvalidArgument(not_a_ledger +
-                                   " (an SQLite database without the proofline application id)");
+    return Status::invalid_argument(not_a_ledger +
+                                    " (an SQLite database without the proofline application id)");
   }
 
   std::string magic;
@@ -298,9 +299,9 @@ Status SqliteLedger::CheckSchema() {
     }
   }
   sqlite3_finalize(query);
-  if (rc != SQLITE_DONE && (rc & 0xff) != SQLITE_ERROR) return Error("cannot read", rc);
+  if (rc != SQLITE_DONE && (rc & 0xff) != SQLITE_ERROR) return error("cannot read", rc);
   if (magic != kMagic) {
-    return Status::InvalidArgument(not_a_ledger + " (no proofline meta table)");
+    return Status::invalid_argument(not_a_ledger + " (no proofline meta table)");
   }
   int version = 0;
   try {
@@ -311,12 +312,12 @@ Status SqliteLedger::CheckSchema() {
     version = 0;
   }
   if (version < 1) {
-    return Status::InvalidArgument(path_ +
-                                   ": damaged ledger: expected a positive schema_version, found '" +
-                                   version_text + "'");
+    return Status::invalid_argument(
+        path_ + ": damaged ledger: expected a positive schema_version, found '" + version_text +
+        "'");
   }
   if (version < kOldestReadableSchemaVersion) {
-    return Status::NotSupported(
+    return Status::not_supported(
         path_ + ": ledger schema version " + std::to_string(version) + " predates version " +
         std::to_string(kOldestReadableSchemaVersion) +
         ", whose schema enforces one registration per claim, versions in order and one "
@@ -324,15 +325,15 @@ Status SqliteLedger::CheckSchema() {
         "verifies it) and register the claims into a new ledger");
   }
   if (version > kSchemaVersion) {
-    return Status::NotSupported(path_ + ": ledger schema version " + std::to_string(version) +
-                                " is newer than this build reads (" +
-                                std::to_string(kSchemaVersion) + "); use a newer proofline");
+    return Status::not_supported(path_ + ": ledger schema version " + std::to_string(version) +
+                                 " is newer than this build reads (" +
+                                 std::to_string(kSchemaVersion) + "); use a newer proofline");
   }
   schema_version_ = version;
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::Prepare() {
+Status SqliteLedger::prepare() {
   const std::string columns = kEntryColumns;
   // A version-2 file is only ever read (a writer migrated it at Open): it has no
   // slot column, and ForEach of a claim selects the same entries through its own
@@ -361,45 +362,45 @@ Status SqliteLedger::Prepare() {
   };
   for (const auto& [statement, sql] : statements) {
     if (sql.empty()) continue;
-    const int rc = statement->Prepare(db_.get(), sql);
+    const int rc = statement->prepare(db_.get(), sql);
     if (rc != SQLITE_OK) {
-      return Status::Corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
+      return Status::corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
     }
   }
-  Status status = PrepareTree();
-  return status.ok() ? PrepareLeases() : status;
+  Status status = prepare_tree();
+  return status.ok() ? prepare_leases() : status;
 }
 
-Status SqliteLedger::Error(const std::string& what, int rc) const {
+Status SqliteLedger::error(const std::string& what, int rc) const {
   std::string message = path_ + ": " + what + ": ";
   message += db_ ? sqlite3_errmsg(db_.get()) : sqlite3_errstr(rc);
   switch (rc & 0xff) {
     case SQLITE_CORRUPT:
-      return Status::Corruption(message + " (the file is damaged or truncated)");
+      return Status::corruption(message + " (the file is damaged or truncated)");
     case SQLITE_NOTADB:
-      return Status::InvalidArgument(message + " (not a proofline ledger)");
+      return Status::invalid_argument(message + " (not a proofline ledger)");
     case SQLITE_CONSTRAINT:
-      return Status::Conflict(message + " (refused by the ledger's integrity constraints)");
+      return Status::conflict(message + " (refused by the ledger's integrity constraints)");
     case SQLITE_TOOBIG:
-      return Status::InvalidArgument(message + " (larger than SQLite stores)");
+      return Status::invalid_argument(message + " (larger than SQLite stores)");
     case SQLITE_FULL:
-      return Status::IoError(message + "; nothing was written");
+      return Status::io_error(message + "; nothing was written");
     case SQLITE_READONLY:
-      return Status::IoError(message + " (the ledger is read-only)");
+      return Status::io_error(message + " (the ledger is read-only)");
     default:
       // SQLITE_IOERR_*, SQLITE_PERM, SQLITE_CANTOPEN (the file exists: Open says
       // NotFound before SQLite sees a missing one), SQLITE_BUSY after the timeout,
       // SQLITE_NOMEM and anything else: the system failed, not the caller.
-      return Status::IoError(message);
+      return Status::io_error(message);
   }
 }
 
-Status SqliteLedger::Exec(const char* sql, const std::string& what) {
+Status SqliteLedger::exec(const char* sql, const std::string& what) {
   const int rc = sqlite3_exec(db_.get(), sql, nullptr, nullptr, nullptr);
-  return rc == SQLITE_OK ? Status::OK() : Error(what, rc);
+  return rc == SQLITE_OK ? Status::success() : error(what, rc);
 }
 
-Status SqliteLedger::BeginImmediate(const std::string& what) {
+Status SqliteLedger::begin_immediate(const std::string& what) {
   // The busy handler covers most waits, but SQLite returns SQLITE_BUSY without
   // calling it in some WAL states (e.g. while another connection recovers the
   // WAL index), so a busy result is retried here until the timeout is spent.
@@ -410,106 +411,106 @@ Status SqliteLedger::BeginImmediate(const std::string& what) {
   int delay_us = 200;
   for (;;) {
     const int rc = sqlite3_exec(db_.get(), "BEGIN IMMEDIATE", nullptr, nullptr, nullptr);
-    if (rc == SQLITE_OK) return Status::OK();
-    if (!is_busy(rc) || Clock::now() >= deadline) return Error(what, rc);
+    if (rc == SQLITE_OK) return Status::success();
+    if (!is_busy(rc) || Clock::now() >= deadline) return error(what, rc);
     std::this_thread::sleep_for(std::chrono::microseconds(delay_us / 2 + jitter() % delay_us));
     delay_us = std::min(delay_us * 2, 20000);
   }
 }
 
-Status SqliteLedger::Commit(const std::string& what) {
+Status SqliteLedger::commit(const std::string& what) {
   for (int attempt = 0;; ++attempt) {
     const int rc = sqlite3_exec(db_.get(), "COMMIT", nullptr, nullptr, nullptr);
-    if (rc == SQLITE_OK) return Status::OK();
+    if (rc == SQLITE_OK) return Status::success();
     // A busy COMMIT leaves the transaction open and may be retried.
     if (!is_busy(rc) || attempt >= 1000) {
-      Status status = Error(what, rc);
-      Rollback();
+      Status status = error(what, rc);
+      rollback();
       return status;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
 
-void SqliteLedger::Rollback() {
+void SqliteLedger::rollback() {
   if (sqlite3_get_autocommit(db_.get()) == 0) {
     sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
   }
 }
 
-Status SqliteLedger::NextSeq(std::uint64_t* seq) {
+Status SqliteLedger::next_seq(std::uint64_t* seq) {
   StatementReset reset(&next_seq_);
-  const int rc = next_seq_.Step();
-  if (rc != SQLITE_ROW) return Error("cannot read the last entry", rc);
-  *seq = static_cast<std::uint64_t>(next_seq_.ColumnInt64(0));
-  return Status::OK();
+  const int rc = next_seq_.step();
+  if (rc != SQLITE_ROW) return error("cannot read the last entry", rc);
+  *seq = static_cast<std::uint64_t>(next_seq_.column_int64(0));
+  return Status::success();
 }
 
-Status SqliteLedger::InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
-                                 const std::string& time, const std::string& canonical_payload,
-                                 const Slot& slot, merkle::Frontier* tree) {
+Status SqliteLedger::insert_entry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
+                                  const std::string& time, const std::string& canonical_payload,
+                                  const Slot& slot, merkle::Frontier* tree) {
   const Hash leaf = merkle::leaf_hash(entry_bytes(seq, kind, claim_id, time, canonical_payload));
   StatementReset reset(&insert_entry_);
-  insert_entry_.BindInt64(1, static_cast<std::int64_t>(seq));
-  insert_entry_.BindText(2, to_string(kind));
-  insert_entry_.BindText(3, claim_id);
-  insert_entry_.BindText(4, time);
-  insert_entry_.BindText(5, canonical_payload);
-  insert_entry_.BindHash(6, leaf);
+  insert_entry_.bind_int64(1, static_cast<std::int64_t>(seq));
+  insert_entry_.bind_text(2, to_string(kind));
+  insert_entry_.bind_text(3, claim_id);
+  insert_entry_.bind_text(4, time);
+  insert_entry_.bind_text(5, canonical_payload);
+  insert_entry_.bind_hash(6, leaf);
   bind_slot(&insert_entry_, 7, slot, seq);
-  const int rc = insert_entry_.Step();
-  if (rc != SQLITE_DONE) return Error("cannot append entry " + std::to_string(seq), rc);
-  return AddLeaf(tree, leaf);
+  const int rc = insert_entry_.step();
+  if (rc != SQLITE_DONE) return error("cannot append entry " + std::to_string(seq), rc);
+  return add_leaf(tree, leaf);
 }
 
-Status SqliteLedger::AppendCanonical(const std::vector<Prepared>& entries,
-                                     std::vector<std::uint64_t>* seqs,
-                                     const std::function<Status()>& also) {
+Status SqliteLedger::append_canonical(const std::vector<Prepared>& entries,
+                                      std::vector<std::uint64_t>* seqs,
+                                      const std::function<Status()>& also) {
   if (options_.read_only) {
-    return Status::InvalidArgument(path_ + ": cannot append: the ledger was opened read-only");
+    return Status::invalid_argument(path_ + ": cannot append: the ledger was opened read-only");
   }
-  Status status = RestoreFullSync();
+  Status status = restore_full_sync();
   if (!status.ok()) return status;
-  status = BeginImmediate("cannot append");
+  status = begin_immediate("cannot append");
   if (!status.ok()) return status;
   std::uint64_t next = 0;
-  status = NextSeq(&next);
+  status = next_seq(&next);
   merkle::Frontier tree;
-  if (status.ok()) status = LoadFrontier(next, &tree);
-  if (status.ok() && options_.signer) status = VerifyBeforeSigning(*options_.signer, tree);
+  if (status.ok()) status = load_frontier(next, &tree);
+  if (status.ok() && options_.signer) status = verify_before_signing(*options_.signer, tree);
   std::vector<std::uint64_t> assigned;
   assigned.reserve(entries.size());
   // One transaction is one instant: every entry of a batch gets the same time.
   const std::string time = utc_now_iso8601();
   for (std::size_t i = 0; status.ok() && i < entries.size(); ++i) {
     const Prepared& entry = entries[i];
-    status = InsertEntry(next, entry.entry->kind, entry.entry->claim_id, time, entry.payload,
-                         entry.slot, &tree);
+    status = insert_entry(next, entry.entry->kind, entry.entry->claim_id, time, entry.payload,
+                          entry.slot, &tree);
     assigned.push_back(next++);
   }
   if (status.ok() && also) status = also();
   if (status.ok() && options_.signer)
-    status = StoreCheckpoint(*options_.signer, tree, time, nullptr);
-  if (status.ok()) status = Commit("cannot append");
+    status = store_checkpoint(*options_.signer, tree, time, nullptr);
+  if (status.ok()) status = commit("cannot append");
   if (!status.ok()) {
-    Rollback();
+    rollback();
     return status;
   }
-  status = RecordSigned();
+  status = record_signed();
   if (!status.ok()) return status;
   if (seqs != nullptr) *seqs = std::move(assigned);
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::Append(const NewEntry& entry, std::uint64_t* seq) {
+Status SqliteLedger::append(const NewEntry& entry, std::uint64_t* seq) {
   std::vector<std::uint64_t> seqs;
-  Status status = AppendBatch({entry}, &seqs);
+  Status status = append_batch({entry}, &seqs);
   if (status.ok() && seq != nullptr) *seq = seqs.front();
   return status;
 }
 
-Status SqliteLedger::CanonicalizeBatch(const std::vector<NewEntry>& entries,
-                                       std::vector<Prepared>* prepared) const {
+Status SqliteLedger::canonicalize_batch(const std::vector<NewEntry>& entries,
+                                        std::vector<Prepared>* prepared) const {
   prepared->reserve(entries.size());
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const NewEntry& entry = entries[i];
@@ -517,170 +518,170 @@ Status SqliteLedger::CanonicalizeBatch(const std::vector<NewEntry>& entries,
       return path_ + ": cannot append entry " + std::to_string(i) + " of the batch";
     };
     if (entry.kind == EntryKind::kTreeHead) {
-      return Status::InvalidArgument(where() + ": tree_head entries are written by PublishHead");
+      return Status::invalid_argument(where() + ": tree_head entries are written by PublishHead");
     }
     // A tile entry is at most 65 535 bytes (c2sp.org/tlog-tiles); the leaf holds
     // the claim id and fixed-size fields, so the claim id bounds it.
     if (entry.claim_id.size() > 64000) {
-      return Status::InvalidArgument(where() + ": claim id longer than 64 000 bytes");
+      return Status::invalid_argument(where() + ": claim id longer than 64 000 bytes");
     }
     try {
       check_leaf_text(entry.claim_id);
       prepared->push_back({&entry, canonical_json(entry.payload), slot_of(entry)});
     } catch (const std::invalid_argument& error) {
-      return Status::InvalidArgument(where() + ": " + error.what());
+      return Status::invalid_argument(where() + ": " + error.what());
     }
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::AppendBatch(const std::vector<NewEntry>& entries,
-                                 std::vector<std::uint64_t>* seqs) {
+Status SqliteLedger::append_batch(const std::vector<NewEntry>& entries,
+                                  std::vector<std::uint64_t>* seqs) {
   std::vector<Prepared> prepared;
   // Bad input is refused before the transaction starts, so nothing is half-written.
-  Status status = CanonicalizeBatch(entries, &prepared);
+  Status status = canonicalize_batch(entries, &prepared);
   if (!status.ok()) return status;
   if (entries.empty()) {
     if (seqs != nullptr) seqs->clear();
-    return Status::OK();
+    return Status::success();
   }
-  return AppendCanonical(prepared, seqs);
+  return append_canonical(prepared, seqs);
 }
 
-Status SqliteLedger::CheckLeaf(const Entry& entry) const {
+Status SqliteLedger::check_leaf(const Entry& entry) const {
   const std::string where = path_ + ": entry " + std::to_string(entry.seq);
   Hash recomputed{};
   try {
     recomputed = merkle::leaf_hash(
         entry_bytes(entry.seq, entry.kind, entry.claim_id, entry.time, entry.payload));
   } catch (const std::invalid_argument&) {
-    return Status::Corruption(where + ": fields are not valid UTF-8 (edited)", entry.seq);
+    return Status::corruption(where + ": fields are not valid UTF-8 (edited)", entry.seq);
   }
   if (recomputed != entry.leaf_hash) {
-    return Status::Corruption(
+    return Status::corruption(
         where + ": leaf hash does not match its contents (payload or fields edited)", entry.seq);
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::ReadEntryRow(const Statement& row, Entry* entry, bool check_leaf) const {
-  entry->seq = static_cast<std::uint64_t>(row.ColumnInt64(0));
-  const std::string_view kind = row.ColumnText(1);
+Status SqliteLedger::read_entry_row(const Statement& row, Entry* entry, bool verify_leaf) const {
+  entry->seq = static_cast<std::uint64_t>(row.column_int64(0));
+  const std::string_view kind = row.column_text(1);
   const std::optional<EntryKind> parsed = parse_entry_kind(std::string(kind));
   if (!parsed) {
-    return Status::Corruption(path_ + ": entry " + std::to_string(entry->seq) + ": unknown kind '" +
+    return Status::corruption(path_ + ": entry " + std::to_string(entry->seq) + ": unknown kind '" +
                                   std::string(kind) + "'",
                               entry->seq);
   }
   entry->kind = *parsed;
   // assign() reuses the strings' capacity when one Entry visits many rows.
-  entry->claim_id.assign(row.ColumnText(2));
-  entry->time.assign(row.ColumnText(3));
-  entry->payload.assign(row.ColumnText(4));
-  if (!row.ColumnHash(5, &entry->leaf_hash)) {
-    return Status::Corruption(
+  entry->claim_id.assign(row.column_text(2));
+  entry->time.assign(row.column_text(3));
+  entry->payload.assign(row.column_text(4));
+  if (!row.column_hash(5, &entry->leaf_hash)) {
+    return Status::corruption(
         path_ + ": entry " + std::to_string(entry->seq) + ": stored leaf hash is not 32 bytes",
         entry->seq);
   }
-  return check_leaf ? CheckLeaf(*entry) : Status::OK();
+  return verify_leaf ? check_leaf(*entry) : Status::success();
 }
 
-Status SqliteLedger::Get(std::uint64_t seq, Entry* entry) {
+Status SqliteLedger::get(std::uint64_t seq, Entry* entry) {
   StatementReset reset(&select_entry_);
-  select_entry_.BindInt64(1, static_cast<std::int64_t>(seq));
-  const int rc = select_entry_.Step();
+  select_entry_.bind_int64(1, static_cast<std::int64_t>(seq));
+  const int rc = select_entry_.step();
   if (rc == SQLITE_DONE) {
-    return Status::NotFound(path_ + ": no entry " + std::to_string(seq));
+    return Status::not_found(path_ + ": no entry " + std::to_string(seq));
   }
-  if (rc != SQLITE_ROW) return Error("cannot read entry " + std::to_string(seq), rc);
-  return ReadEntryRow(select_entry_, entry, options_.check_leaves);
+  if (rc != SQLITE_ROW) return error("cannot read entry " + std::to_string(seq), rc);
+  return read_entry_row(select_entry_, entry, options_.check_leaves);
 }
 
-Status SqliteLedger::ForEach(const std::function<bool(const Entry&)>& visit,
-                             const std::optional<std::string>& claim_id, ClaimEntries which) {
+Status SqliteLedger::for_each(const std::function<bool(const Entry&)>& visit,
+                              const std::optional<std::string>& claim_id, ClaimEntries which) {
   Statement& query = !claim_id                              ? select_all_
                      : which == ClaimEntries::kClaimAndJobs ? select_claim_and_jobs_
                                                             : select_by_claim_;
   StatementReset reset(&query);
-  if (claim_id) query.BindText(1, *claim_id);
+  if (claim_id) query.bind_text(1, *claim_id);
   Entry entry;
   int rc;
-  while ((rc = query.Step()) == SQLITE_ROW) {
-    Status status = ReadEntryRow(query, &entry, options_.check_leaves);
+  while ((rc = query.step()) == SQLITE_ROW) {
+    Status status = read_entry_row(query, &entry, options_.check_leaves);
     if (!status.ok()) return status;
-    if (!visit(entry)) return Status::OK();
+    if (!visit(entry)) return Status::success();
   }
-  if (rc != SQLITE_DONE) return Error("cannot read the entries", rc);
-  return Status::OK();
+  if (rc != SQLITE_DONE) return error("cannot read the entries", rc);
+  return Status::success();
 }
 
-Status SqliteLedger::Size(std::uint64_t* size) { return NextSeq(size); }
+Status SqliteLedger::size(std::uint64_t* size) { return next_seq(size); }
 
-Status SqliteLedger::PublishHead(TreeHead* head) {
+Status SqliteLedger::publish_head(TreeHead* head) {
   if (options_.read_only) {
-    return Status::InvalidArgument(path_ +
-                                   ": cannot publish a head: the ledger was opened read-only");
+    return Status::invalid_argument(path_ +
+                                    ": cannot publish a head: the ledger was opened read-only");
   }
-  Status status = RestoreFullSync();
-  if (status.ok()) status = BeginImmediate("cannot publish a head");
+  Status status = restore_full_sync();
+  if (status.ok()) status = begin_immediate("cannot publish a head");
   if (!status.ok()) return status;
   TreeHead computed;
   merkle::Frontier tree;
-  status = NextSeq(&computed.size);
-  if (status.ok()) status = LoadFrontier(computed.size, &tree);
-  if (status.ok() && options_.signer) status = VerifyBeforeSigning(*options_.signer, tree);
+  status = next_seq(&computed.size);
+  if (status.ok()) status = load_frontier(computed.size, &tree);
+  if (status.ok() && options_.signer) status = verify_before_signing(*options_.signer, tree);
   if (status.ok()) {
-    computed.root = tree.Root();
+    computed.root = tree.root();
     computed.time = utc_now_iso8601();
     StatementReset reset(&insert_head_);
-    insert_head_.BindInt64(1, static_cast<std::int64_t>(computed.size));
-    insert_head_.BindHash(2, computed.root);
-    insert_head_.BindText(3, computed.time);
-    const int rc = insert_head_.Step();
-    if (rc != SQLITE_DONE) status = Error("cannot publish a head", rc);
+    insert_head_.bind_int64(1, static_cast<std::int64_t>(computed.size));
+    insert_head_.bind_hash(2, computed.root);
+    insert_head_.bind_text(3, computed.time);
+    const int rc = insert_head_.step();
+    if (rc != SQLITE_DONE) status = error("cannot publish a head", rc);
   }
   if (status.ok()) {
     const nlohmann::json payload = {{"size", computed.size}, {"root", to_hex(computed.root)}};
-    status = InsertEntry(computed.size, EntryKind::kTreeHead, "", computed.time,
-                         canonical_json(payload), Slot{}, &tree);
+    status = insert_entry(computed.size, EntryKind::kTreeHead, "", computed.time,
+                          canonical_json(payload), Slot{}, &tree);
   }
   if (status.ok() && options_.signer) {
-    status = StoreCheckpoint(*options_.signer, tree, computed.time, nullptr);
+    status = store_checkpoint(*options_.signer, tree, computed.time, nullptr);
   }
-  if (status.ok()) status = Commit("cannot publish a head");
+  if (status.ok()) status = commit("cannot publish a head");
   if (!status.ok()) {
-    Rollback();
+    rollback();
     return status;
   }
-  status = RecordSigned();
+  status = record_signed();
   if (!status.ok()) return status;
   *head = computed;
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::StoredHeads(std::vector<TreeHead>* heads) {
+Status SqliteLedger::stored_heads(std::vector<TreeHead>* heads) {
   heads->clear();
   StatementReset reset(&select_heads_);
   int rc;
-  while ((rc = select_heads_.Step()) == SQLITE_ROW) {
+  while ((rc = select_heads_.step()) == SQLITE_ROW) {
     TreeHead head;
-    head.size = static_cast<std::uint64_t>(select_heads_.ColumnInt64(0));
-    if (!select_heads_.ColumnHash(1, &head.root)) {
-      return Status::Corruption(path_ + ": stored head of size " + std::to_string(head.size) +
+    head.size = static_cast<std::uint64_t>(select_heads_.column_int64(0));
+    if (!select_heads_.column_hash(1, &head.root)) {
+      return Status::corruption(path_ + ": stored head of size " + std::to_string(head.size) +
                                 ": root is not 32 bytes");
     }
-    head.time = std::string(select_heads_.ColumnText(2));
+    head.time = std::string(select_heads_.column_text(2));
     heads->push_back(std::move(head));
   }
-  if (rc != SQLITE_DONE) return Error("cannot read the stored heads", rc);
-  return Status::OK();
+  if (rc != SQLITE_DONE) return error("cannot read the stored heads", rc);
+  return Status::success();
 }
 
 }  // namespace internal
 
-Status Ledger::Open(const std::string& path, const Options& options,
+Status Ledger::open(const std::string& path, const Options& options,
                     std::unique_ptr<Ledger>* ledger) {
-  return internal::SqliteLedger::Open(path, options, ledger);
+  return internal::SqliteLedger::open(path, options, ledger);
 }
 
 }  // namespace proofline::ledger

@@ -23,72 +23,72 @@ inline constexpr char kMagic[] = "proofline-ledger";
 
 class SqliteLedger final : public Ledger {
  public:
-  static Status Open(const std::string& path, const Options& options,
+  static Status open(const std::string& path, const Options& options,
                      std::unique_ptr<Ledger>* ledger);
 
-  Status Append(const NewEntry& entry, std::uint64_t* seq) override;
-  Status AppendBatch(const std::vector<NewEntry>& entries,
-                     std::vector<std::uint64_t>* seqs) override;
-  Status Get(std::uint64_t seq, Entry* entry) override;
-  Status ForEach(const std::function<bool(const Entry&)>& visit,
-                 const std::optional<std::string>& claim_id, ClaimEntries which) override;
-  Status Size(std::uint64_t* size) override;
-  Status CurrentHead(TreeHead* head) override;
-  Status PublishHead(TreeHead* head) override;
-  Status StoredHeads(std::vector<TreeHead>* heads) override;
-  Status InclusionProof(std::uint64_t index, std::uint64_t tree_size,
-                        std::vector<Hash>* proof) override;
-  Status ConsistencyProof(std::uint64_t old_size, std::uint64_t new_size,
-                          std::vector<Hash>* proof) override;
-  Status HeadAt(std::uint64_t size, TreeHead* head) override;
-  Status SubtreeHash(int height, std::uint64_t index, Hash* hash) override;
-  Status SignCheckpoint(StoredCheckpoint* checkpoint) override;
-  Status StoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints) override;
-  Status CheckLatestCheckpoint(StoredCheckpoint* latest) override;
-  VerifyReport Verify(const std::optional<TreeHead>& expected) override;
-  Status TakeJobLease(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) override;
-  Status ReleaseJobLease(const JobKey& job) override;
-  Status AppendVerdictReleasingLease(const JobKey& job, const NewEntry& verdict,
-                                     std::uint64_t* seq) override;
+  Status append(const NewEntry& entry, std::uint64_t* seq) override;
+  Status append_batch(const std::vector<NewEntry>& entries,
+                      std::vector<std::uint64_t>* seqs) override;
+  Status get(std::uint64_t seq, Entry* entry) override;
+  Status for_each(const std::function<bool(const Entry&)>& visit,
+                  const std::optional<std::string>& claim_id, ClaimEntries which) override;
+  Status size(std::uint64_t* size) override;
+  Status current_head(TreeHead* head) override;
+  Status publish_head(TreeHead* head) override;
+  Status stored_heads(std::vector<TreeHead>* heads) override;
+  Status inclusion_proof(std::uint64_t index, std::uint64_t tree_size,
+                         std::vector<Hash>* proof) override;
+  Status consistency_proof(std::uint64_t old_size, std::uint64_t new_size,
+                           std::vector<Hash>* proof) override;
+  Status head_at(std::uint64_t size, TreeHead* head) override;
+  Status subtree_hash(int height, std::uint64_t index, Hash* hash) override;
+  Status sign_checkpoint(StoredCheckpoint* checkpoint) override;
+  Status stored_checkpoints(std::vector<StoredCheckpoint>* checkpoints) override;
+  Status check_latest_checkpoint(StoredCheckpoint* latest) override;
+  VerifyReport verify(const std::optional<TreeHead>& expected) override;
+  Status take_job_lease(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) override;
+  Status release_job_lease(const JobKey& job) override;
+  Status append_verdict_releasing_lease(const JobKey& job, const NewEntry& verdict,
+                                        std::uint64_t* seq) override;
   const std::string& path() const override { return path_; }
 
  private:
   SqliteLedger(std::string path, const Options& options);
 
-  Status Connect(bool immutable);
-  Status CheckWritable() const;
-  Status CountSchemaObjects(std::int64_t* objects);
-  Status CreateSchemaIfEmpty();
+  Status connect(bool immutable);
+  Status check_writable() const;
+  Status count_schema_objects(std::int64_t* objects);
+  Status create_schema_if_empty();
   /// Reads the file's schema_version into schema_version_; refuses versions
   /// this build does not read.
-  Status CheckSchema();
+  Status check_schema();
   /// Rebuilds a version-2 file's entries table as schema.sql's, in one IMMEDIATE
   /// transaction, and sets schema_version 3 (migration.cc). A no-op if another
   /// process migrated it first.
-  Status MigrateFromV2();
-  Status Prepare();
+  Status migrate_from_v2();
+  Status prepare();
 
   /// "PATH: WHAT: sqlite's message" with the code ledger.h's Status documents for
   /// SQLite result `rc`: CORRUPT Corruption, NOTADB and TOOBIG InvalidArgument,
   /// CONSTRAINT Conflict, everything else (FULL, IOERR_*, READONLY, PERM, CANTOPEN,
   /// BUSY, NOMEM) IoError.
-  Status Error(const std::string& what, int rc) const;
-  Status Exec(const char* sql, const std::string& what);
+  Status error(const std::string& what, int rc) const;
+  Status exec(const char* sql, const std::string& what);
   /// BEGIN IMMEDIATE, retried with backoff while another process holds the lock.
-  Status BeginImmediate(const std::string& what);
-  Status Commit(const std::string& what);
-  void Rollback();
+  Status begin_immediate(const std::string& what);
+  Status commit(const std::string& what);
+  void rollback();
   /// Rolls the open transaction back when it leaves scope, so that every early return
   /// leaves the file as it was; after a COMMIT there is no transaction and it does nothing.
   struct RollbackOnExit {
     SqliteLedger* ledger;
-    ~RollbackOnExit() { ledger->Rollback(); }
+    ~RollbackOnExit() { ledger->rollback(); }
   };
 
   /// Inserts one entry at `seq` inside the caller's transaction.
-  Status InsertEntry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
-                     const std::string& time, const std::string& canonical_payload,
-                     const Slot& slot, merkle::Frontier* tree);
+  Status insert_entry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
+                      const std::string& time, const std::string& canonical_payload,
+                      const Slot& slot, merkle::Frontier* tree);
   /// An entry ready to insert: its canonical payload and its slot.
   struct Prepared {
     const NewEntry* entry;
@@ -97,78 +97,79 @@ class SqliteLedger final : public Ledger {
   };
   /// Refuses bad entries (tree heads, non-finite payloads, overlong claim ids)
   /// before any transaction; gives the canonical payloads and slots.
-  Status CanonicalizeBatch(const std::vector<NewEntry>& entries,
-                           std::vector<Prepared>* prepared) const;
+  Status canonicalize_batch(const std::vector<NewEntry>& entries,
+                            std::vector<Prepared>* prepared) const;
   /// One append transaction: the entries, then `also` (when set) in the same
   /// transaction, then the signed checkpoint; all or nothing.
-  Status AppendCanonical(const std::vector<Prepared>& entries, std::vector<std::uint64_t>* seqs,
-                         const std::function<Status()>& also = nullptr);
-  Status NextSeq(std::uint64_t* seq);
-  /// Reads one row of kEntryColumns; with `check_leaf`, also that its fields hash
+  Status append_canonical(const std::vector<Prepared>& entries, std::vector<std::uint64_t>* seqs,
+                          const std::function<Status()>& also = nullptr);
+  Status next_seq(std::uint64_t* seq);
+  /// Reads one row of kEntryColumns; with `verify_leaf`, also that its fields hash
   /// to its stored leaf hash (CheckLeaf).
-  Status ReadEntryRow(const Statement& row, Entry* entry, bool check_leaf) const;
+  Status read_entry_row(const Statement& row, Entry* entry, bool verify_leaf) const;
   /// The entry's fields and payload hash to its stored leaf hash, else a Corruption
   /// naming it.
-  Status CheckLeaf(const Entry& entry) const;
+  Status check_leaf(const Entry& entry) const;
   /// Verify's check of the schema itself (schema_check.cc): every table, index and
   /// trigger in sqlite_master has exactly the SQL text schema.sql creates, and no
   /// other object exists, so a constraint neutered through writable_schema is found.
-  Status CheckSchemaText();
+  Status check_schema_text();
   /// Like CheckSchemaText, against `schema_sql` (schema.sql or schema_v2.sql).
-  Status CheckSchemaTextOf(const char* schema_sql);
+  Status check_schema_text_of(const char* schema_sql);
   /// Runs `body` (a lease transaction) with synchronous=NORMAL, then restores FULL
   /// (job_leases.cc). A failure to restore it is returned, and every later append
   /// first restores it again (RestoreFullSync), refusing to write while it cannot:
   /// an entry is never committed without its fsync.
-  Status WithLeaseDurability(const std::function<Status()>& body);
-  Status RestoreFullSync();
-  Status TakeLeaseInTransaction(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant);
-  Status PrepareLeases();
+  Status with_lease_durability(const std::function<Status()>& body);
+  Status restore_full_sync();
+  Status take_lease_in_transaction(const JobKey& job, const LeaseRequest& request,
+                                   LeaseGrant* grant);
+  Status prepare_leases();
   /// Deletes this process's lease row of `job`, inside the caller's transaction or alone.
-  Status DeleteLease(const JobKey& job);
+  Status delete_lease(const JobKey& job);
 
   // Stored subtrees and signed checkpoints (sqlite_tree.cc, sqlite_checkpoints.cc).
-  Status PrepareTree();
+  Status prepare_tree();
   /// A SubtreeSource over the stored hashes; the first failure lands in *status.
-  merkle::SubtreeSource Subtrees(Status* status);
+  merkle::SubtreeSource subtrees(Status* status);
   /// The right edge of the first `size` entries, inside the caller's transaction.
-  Status LoadFrontier(std::uint64_t size, merkle::Frontier* frontier);
+  Status load_frontier(std::uint64_t size, merkle::Frontier* frontier);
   /// Adds a leaf to `frontier`, storing every subtree of stored height it completes.
-  Status AddLeaf(merkle::Frontier* frontier, const Hash& leaf);
-  Status HeadInTransaction(std::uint64_t size, TreeHead* head);
+  Status add_leaf(merkle::Frontier* frontier, const Hash& leaf);
+  Status head_in_transaction(std::uint64_t size, TreeHead* head);
   /// The root of the first `size` entries, inside the caller's transaction.
-  Status RootInTransaction(std::uint64_t size, Hash* root);
+  Status root_in_transaction(std::uint64_t size, Hash* root);
   /// Inside a read snapshot: the ledger holds at least `size` entries, else an
   /// InvalidArgument whose message starts "PATH: WHAT".
-  Status HoldsAtLeast(std::uint64_t size, const std::string& what);
+  Status holds_at_least(std::uint64_t size, const std::string& what);
   /// Inside an append transaction, before any insert: the checks Options::signer
   /// describes, against the tree `now` loaded from the stored subtrees.
-  Status VerifyBeforeSigning(const note::Signer& signer, const merkle::Frontier& now);
+  Status verify_before_signing(const note::Signer& signer, const merkle::Frontier& now);
   /// Checks `stored` (a stored checkpoint) under `key`, skipping the signature when
   /// its bytes are trusted_note_; its size and root columns must be the note's.
-  Status CheckStoredNote(const StoredCheckpoint& stored, const note::Verifier& key);
+  Status check_stored_note(const StoredCheckpoint& stored, const note::Verifier& key);
   /// Rehashes entries [base, size) from their payloads onto `tree` (the verified
   /// tree of the first `base` entries), each checked against its stored leaf hash.
-  Status RehashEntries(std::uint64_t size, merkle::Frontier* tree);
+  Status rehash_entries(std::uint64_t size, merkle::Frontier* tree);
   /// After a COMMIT that stored a signed checkpoint: records it in
   /// Options::signer_state (a no-op without one).
-  Status RecordSigned();
+  Status record_signed();
   /// Signs and stores the checkpoint of `frontier` inside the caller's transaction.
-  Status StoreCheckpoint(const note::Signer& signer, const merkle::Frontier& frontier,
-                         const std::string& time, StoredCheckpoint* stored);
-  Status LatestCheckpoint(std::optional<StoredCheckpoint>* latest);
+  Status store_checkpoint(const note::Signer& signer, const merkle::Frontier& frontier,
+                          const std::string& time, StoredCheckpoint* stored);
+  Status latest_checkpoint(std::optional<StoredCheckpoint>* latest);
   // Verify's parts for the signed tree (sqlite_checkpoints.cc, sqlite_tree.cc).
   /// Reads the stored checkpoints and checks every signature under the log key.
-  Status CheckStoredCheckpoints(std::vector<StoredCheckpoint>* checkpoints, VerifyReport* report);
+  Status check_stored_checkpoints(std::vector<StoredCheckpoint>* checkpoints, VerifyReport* report);
   /// Stored subtree hashes by height, each level checked for gaps.
-  Status LoadStoredSubtrees(std::vector<std::vector<Hash>>* by_height);
+  Status load_stored_subtrees(std::vector<std::vector<Hash>>* by_height);
   /// After the leaves of a `size`-entry tree were checked: no stored subtree lies
   /// beyond them, and every entry is under a signed checkpoint (when the ledger has
   /// one or a log key is known).
-  Status CheckCoverage(std::uint64_t size, const std::vector<std::vector<Hash>>& by_height,
-                       VerifyReport* report);
+  Status check_coverage(std::uint64_t size, const std::vector<std::vector<Hash>>& by_height,
+                        VerifyReport* report);
   /// The log key checkpoints are checked with: Options verifier, else the signer's.
-  std::optional<note::Verifier> LogKey() const;
+  std::optional<note::Verifier> log_key() const;
 
   std::string path_;
   Options options_;

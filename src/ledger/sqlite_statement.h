@@ -16,7 +16,7 @@ struct DatabaseCloser {
   void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
 };
 
-/// A prepared statement, finalized on destruction. Step() leaves the statement
+/// A prepared statement, finalized on destruction. step() leaves the statement
 /// reset only when it returns something other than SQLITE_ROW; a StatementReset
 /// guard resets it on every path, so no read transaction outlives its use.
 class Statement {
@@ -27,30 +27,30 @@ class Statement {
   ~Statement() { sqlite3_finalize(stmt_); }
 
   /// Prepares `sql` on `db` as a persistent statement; returns the SQLite code.
-  int Prepare(sqlite3* db, std::string_view sql);
+  int prepare(sqlite3* db, std::string_view sql);
 
-  // Bound text and blobs are not copied: they must outlive the Step() that uses them.
-  void BindInt64(int index, std::int64_t value) { sqlite3_bind_int64(stmt_, index, value); }
-  void BindNull(int index) { sqlite3_bind_null(stmt_, index); }
-  void BindText(int index, std::string_view text) {
+  // Bound text and blobs are not copied: they must outlive the step() that uses them.
+  void bind_int64(int index, std::int64_t value) { sqlite3_bind_int64(stmt_, index, value); }
+  void bind_null(int index) { sqlite3_bind_null(stmt_, index); }
+  void bind_text(int index, std::string_view text) {
     sqlite3_bind_text(stmt_, index, text.data(), static_cast<int>(text.size()), SQLITE_STATIC);
   }
-  void BindHash(int index, const Sha256Digest& hash) {
+  void bind_hash(int index, const Sha256Digest& hash) {
     sqlite3_bind_blob(stmt_, index, hash.data(), static_cast<int>(hash.size()), SQLITE_STATIC);
   }
 
-  int Step() { return sqlite3_step(stmt_); }
-  void Reset() {
+  int step() { return sqlite3_step(stmt_); }
+  void reset() {
     sqlite3_reset(stmt_);
     sqlite3_clear_bindings(stmt_);
   }
 
-  std::int64_t ColumnInt64(int column) const { return sqlite3_column_int64(stmt_, column); }
+  std::int64_t column_int64(int column) const { return sqlite3_column_int64(stmt_, column); }
   /// The column as text (SQLite converts other types); empty for NULL.
-  std::string_view ColumnText(int column) const;
+  std::string_view column_text(int column) const;
   /// The column as bytes; false unless it is a BLOB of exactly 32 bytes.
-  bool ColumnHash(int column, Sha256Digest* hash) const;
-  int ColumnBytes(int column) const { return sqlite3_column_bytes(stmt_, column); }
+  bool column_hash(int column, Sha256Digest* hash) const;
+  int column_bytes(int column) const { return sqlite3_column_bytes(stmt_, column); }
 
  private:
   sqlite3_stmt* stmt_ = nullptr;
@@ -62,7 +62,7 @@ class StatementReset {
   explicit StatementReset(Statement* statement) : statement_(statement) {}
   StatementReset(const StatementReset&) = delete;
   StatementReset& operator=(const StatementReset&) = delete;
-  ~StatementReset() { statement_->Reset(); }
+  ~StatementReset() { statement_->reset(); }
 
  private:
   Statement* statement_;

@@ -26,7 +26,7 @@ class ReadSnapshot {
 
 }  // namespace
 
-Status SqliteLedger::PrepareTree() {
+Status SqliteLedger::prepare_tree() {
   struct {
     Statement* statement;
     const char* sql;
@@ -43,164 +43,165 @@ Status SqliteLedger::PrepareTree() {
        "SELECT id, size, root, note, time FROM checkpoints ORDER BY id DESC LIMIT 1"},
   };
   for (const auto& [statement, sql] : statements) {
-    if (statement->Prepare(db_.get(), sql) != SQLITE_OK) {
-      return Status::Corruption(
+    if (statement->prepare(db_.get(), sql) != SQLITE_OK) {
+      return Status::corruption(
           path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()) +
           " (a ledger of schema 1 has no stored subtrees: see src/ledger/schema.sql)");
     }
   }
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::SubtreeHash(int height, std::uint64_t index, Hash* hash) {
+Status SqliteLedger::subtree_hash(int height, std::uint64_t index, Hash* hash) {
   const std::string name =
       "subtree (height " + std::to_string(height) + ", index " + std::to_string(index) + ")";
   if (height < 0 || height > 62 || index > (std::uint64_t{1} << (62 - height))) {
-    return Status::InvalidArgument(path_ + ": no " + name);
+    return Status::invalid_argument(path_ + ": no " + name);
   }
   const std::uint64_t begin = index << height;
   const std::uint64_t end = (index + 1) << height;
   if (height == 0) {
     StatementReset reset(&select_leaf_);
-    select_leaf_.BindInt64(1, static_cast<std::int64_t>(index));
-    const int rc = select_leaf_.Step();
-    if (rc == SQLITE_DONE) return Status::NotFound(path_ + ": no entry " + std::to_string(index));
-    if (rc != SQLITE_ROW) return Error("cannot read entry " + std::to_string(index), rc);
-    if (!select_leaf_.ColumnHash(0, hash)) {
-      return Status::Corruption(
+    select_leaf_.bind_int64(1, static_cast<std::int64_t>(index));
+    const int rc = select_leaf_.step();
+    if (rc == SQLITE_DONE) return Status::not_found(path_ + ": no entry " + std::to_string(index));
+    if (rc != SQLITE_ROW) return error("cannot read entry " + std::to_string(index), rc);
+    if (!select_leaf_.column_hash(0, hash)) {
+      return Status::corruption(
           path_ + ": entry " + std::to_string(index) + ": stored leaf hash is not 32 bytes", index);
     }
-    return Status::OK();
+    return Status::success();
   }
   if (height < merkle::kStoredMinHeight) {
     StatementReset reset(&select_leaf_range_);
-    select_leaf_range_.BindInt64(1, static_cast<std::int64_t>(begin));
-    select_leaf_range_.BindInt64(2, static_cast<std::int64_t>(end));
+    select_leaf_range_.bind_int64(1, static_cast<std::int64_t>(begin));
+    select_leaf_range_.bind_int64(2, static_cast<std::int64_t>(end));
     std::vector<Hash> leaves;
     int rc;
-    while ((rc = select_leaf_range_.Step()) == SQLITE_ROW) {
+    while ((rc = select_leaf_range_.step()) == SQLITE_ROW) {
       const std::uint64_t seq = begin + leaves.size();
       Hash leaf{};
-      if (select_leaf_range_.ColumnInt64(0) != static_cast<std::int64_t>(seq) ||
-          !select_leaf_range_.ColumnHash(1, &leaf)) {
-        return Status::Corruption(path_ + ": entry " + std::to_string(seq) +
+      if (select_leaf_range_.column_int64(0) != static_cast<std::int64_t>(seq) ||
+          !select_leaf_range_.column_hash(1, &leaf)) {
+        return Status::corruption(path_ + ": entry " + std::to_string(seq) +
                                       " is missing or damaged (run proofline verify)",
                                   seq);
       }
       leaves.push_back(leaf);
     }
-    if (rc != SQLITE_DONE) return Error("cannot read entries", rc);
+    if (rc != SQLITE_DONE) return error("cannot read entries", rc);
     if (leaves.size() != end - begin) {
-      return Status::NotFound(path_ + ": " + name + " is not complete: the ledger has fewer than " +
-                              std::to_string(end) + " entries");
+      return Status::not_found(path_ + ": " + name +
+                               " is not complete: the ledger has fewer than " +
+                               std::to_string(end) + " entries");
     }
     *hash = merkle::root(leaves);
-    return Status::OK();
+    return Status::success();
   }
   StatementReset reset(&select_node_);
-  select_node_.BindInt64(1, height);
-  select_node_.BindInt64(2, static_cast<std::int64_t>(index));
-  const int rc = select_node_.Step();
+  select_node_.bind_int64(1, height);
+  select_node_.bind_int64(2, static_cast<std::int64_t>(index));
+  const int rc = select_node_.step();
   if (rc == SQLITE_DONE) {
-    return Status::NotFound(
+    return Status::not_found(
         path_ + ": " + name + " is not stored (leaves " + std::to_string(begin) + ".." +
         std::to_string(end - 1) +
         "): entries were added without the ledger's writer (run proofline verify)");
   }
-  if (rc != SQLITE_ROW) return Error("cannot read the " + name, rc);
-  if (!select_node_.ColumnHash(0, hash)) {
-    return Status::Corruption(path_ + ": stored " + name + " is not 32 bytes");
+  if (rc != SQLITE_ROW) return error("cannot read the " + name, rc);
+  if (!select_node_.column_hash(0, hash)) {
+    return Status::corruption(path_ + ": stored " + name + " is not 32 bytes");
   }
-  return Status::OK();
+  return Status::success();
 }
 
-merkle::SubtreeSource SqliteLedger::Subtrees(Status* status) {
+merkle::SubtreeSource SqliteLedger::subtrees(Status* status) {
   return [this, status](int height, std::uint64_t index, Hash* hash) {
-    *status = SubtreeHash(height, index, hash);
+    *status = subtree_hash(height, index, hash);
     return status->ok();
   };
 }
 
-Status SqliteLedger::LoadFrontier(std::uint64_t size, merkle::Frontier* frontier) {
+Status SqliteLedger::load_frontier(std::uint64_t size, merkle::Frontier* frontier) {
   Status status;
-  merkle::Frontier::Load(size, Subtrees(&status), frontier);
+  merkle::Frontier::load(size, subtrees(&status), frontier);
   return status;
 }
 
-Status SqliteLedger::AddLeaf(merkle::Frontier* frontier, const Hash& leaf) {
+Status SqliteLedger::add_leaf(merkle::Frontier* frontier, const Hash& leaf) {
   Status status;
-  frontier->Add(leaf, [this, &status](const merkle::Subtree& subtree) {
+  frontier->add(leaf, [this, &status](const merkle::Subtree& subtree) {
     if (!status.ok() || subtree.height < merkle::kStoredMinHeight) return;
     StatementReset reset(&insert_node_);
-    insert_node_.BindInt64(1, subtree.height);
-    insert_node_.BindInt64(2, static_cast<std::int64_t>(subtree.index));
-    insert_node_.BindHash(3, subtree.hash);
-    const int rc = insert_node_.Step();
-    if (rc != SQLITE_DONE) status = Error("cannot store a subtree hash", rc);
+    insert_node_.bind_int64(1, subtree.height);
+    insert_node_.bind_int64(2, static_cast<std::int64_t>(subtree.index));
+    insert_node_.bind_hash(3, subtree.hash);
+    const int rc = insert_node_.step();
+    if (rc != SQLITE_DONE) status = error("cannot store a subtree hash", rc);
   });
   return status;
 }
 
-Status SqliteLedger::HeadInTransaction(std::uint64_t size, TreeHead* head) {
+Status SqliteLedger::head_in_transaction(std::uint64_t size, TreeHead* head) {
   Status status;
   Hash root{};
-  if (!merkle::tree_root(size, Subtrees(&status), &root)) return status;
+  if (!merkle::tree_root(size, subtrees(&status), &root)) return status;
   head->size = size;
   head->root = root;
   head->time = utc_now_iso8601();
-  return Status::OK();
+  return Status::success();
 }
 
-Status SqliteLedger::RootInTransaction(std::uint64_t size, Hash* root) {
+Status SqliteLedger::root_in_transaction(std::uint64_t size, Hash* root) {
   Status status;
-  merkle::tree_root(size, Subtrees(&status), root);
+  merkle::tree_root(size, subtrees(&status), root);
   return status;
 }
 
-Status SqliteLedger::CurrentHead(TreeHead* head) {
+Status SqliteLedger::current_head(TreeHead* head) {
   ReadSnapshot snapshot(db_.get());
   std::uint64_t size = 0;
-  Status status = NextSeq(&size);
-  return status.ok() ? HeadInTransaction(size, head) : status;
+  Status status = next_seq(&size);
+  return status.ok() ? head_in_transaction(size, head) : status;
 }
 
-Status SqliteLedger::HoldsAtLeast(std::uint64_t size, const std::string& what) {
+Status SqliteLedger::holds_at_least(std::uint64_t size, const std::string& what) {
   std::uint64_t count = 0;
-  Status status = NextSeq(&count);
+  Status status = next_seq(&count);
   if (!status.ok() || count >= size) return status;
-  return Status::InvalidArgument(path_ + ": " + what + "the ledger has " + std::to_string(count) +
-                                 " entries, fewer than the tree size " + std::to_string(size));
+  return Status::invalid_argument(path_ + ": " + what + "the ledger has " + std::to_string(count) +
+                                  " entries, fewer than the tree size " + std::to_string(size));
 }
 
-Status SqliteLedger::HeadAt(std::uint64_t size, TreeHead* head) {
+Status SqliteLedger::head_at(std::uint64_t size, TreeHead* head) {
   ReadSnapshot snapshot(db_.get());
-  const Status status = HoldsAtLeast(size, "");
-  return status.ok() ? HeadInTransaction(size, head) : status;
+  const Status status = holds_at_least(size, "");
+  return status.ok() ? head_in_transaction(size, head) : status;
 }
 
-Status SqliteLedger::InclusionProof(std::uint64_t index, std::uint64_t tree_size,
-                                    std::vector<Hash>* proof) {
+Status SqliteLedger::inclusion_proof(std::uint64_t index, std::uint64_t tree_size,
+                                     std::vector<Hash>* proof) {
   if (index >= tree_size) {
-    return Status::InvalidArgument(path_ +
-                                   ": inclusion proof: expected an index below the tree size " +
-                                   std::to_string(tree_size) + ", got " + std::to_string(index));
+    return Status::invalid_argument(path_ +
+                                    ": inclusion proof: expected an index below the tree size " +
+                                    std::to_string(tree_size) + ", got " + std::to_string(index));
   }
   ReadSnapshot snapshot(db_.get());
-  Status status = HoldsAtLeast(tree_size, "inclusion proof: ");
-  if (status.ok()) merkle::inclusion_proof(index, tree_size, Subtrees(&status), proof);
+  Status status = holds_at_least(tree_size, "inclusion proof: ");
+  if (status.ok()) merkle::inclusion_proof(index, tree_size, subtrees(&status), proof);
   return status;
 }
 
-Status SqliteLedger::ConsistencyProof(std::uint64_t old_size, std::uint64_t new_size,
-                                      std::vector<Hash>* proof) {
+Status SqliteLedger::consistency_proof(std::uint64_t old_size, std::uint64_t new_size,
+                                       std::vector<Hash>* proof) {
   if (old_size > new_size) {
-    return Status::InvalidArgument(path_ +
-                                   ": consistency proof: expected old size <= new size, got " +
-                                   std::to_string(old_size) + " > " + std::to_string(new_size));
+    return Status::invalid_argument(path_ +
+                                    ": consistency proof: expected old size <= new size, got " +
+                                    std::to_string(old_size) + " > " + std::to_string(new_size));
   }
   ReadSnapshot snapshot(db_.get());
-  Status status = HoldsAtLeast(new_size, "consistency proof: ");
-  if (status.ok()) merkle::consistency_proof(old_size, new_size, Subtrees(&status), proof);
+  Status status = holds_at_least(new_size, "consistency proof: ");
+  if (status.ok()) merkle::consistency_proof(old_size, new_size, subtrees(&status), proof);
   return status;
 }
 
@@ -208,35 +209,35 @@ Status SqliteLedger::ConsistencyProof(std::uint64_t old_size, std::uint64_t new_
 
 namespace proofline::ledger::internal {
 
-Status SqliteLedger::LoadStoredSubtrees(std::vector<std::vector<Hash>>* by_height) {
+Status SqliteLedger::load_stored_subtrees(std::vector<std::vector<Hash>>* by_height) {
   by_height->assign(64, {});
   Statement rows;
-  if (rows.Prepare(db_.get(), "SELECT height, idx, hash FROM tree_nodes ORDER BY height, idx") !=
+  if (rows.prepare(db_.get(), "SELECT height, idx, hash FROM tree_nodes ORDER BY height, idx") !=
       SQLITE_OK) {
-    return Error("cannot read the stored subtree hashes", SQLITE_ERROR);
+    return error("cannot read the stored subtree hashes", SQLITE_ERROR);
   }
   int rc;
-  while ((rc = rows.Step()) == SQLITE_ROW) {
-    const std::int64_t height = rows.ColumnInt64(0);
-    const std::int64_t index = rows.ColumnInt64(1);
+  while ((rc = rows.step()) == SQLITE_ROW) {
+    const std::int64_t height = rows.column_int64(0);
+    const std::int64_t index = rows.column_int64(1);
     Hash hash{};
-    if (height < merkle::kStoredMinHeight || height > 63 || !rows.ColumnHash(2, &hash)) {
-      return Status::Corruption(path_ + ": stored subtree hash (height " + std::to_string(height) +
+    if (height < merkle::kStoredMinHeight || height > 63 || !rows.column_hash(2, &hash)) {
+      return Status::corruption(path_ + ": stored subtree hash (height " + std::to_string(height) +
                                 ", index " + std::to_string(index) +
                                 ") is malformed: subtree hashes were written by hand");
     }
     auto& level = (*by_height)[static_cast<std::size_t>(height)];
     if (index != static_cast<std::int64_t>(level.size())) {
       const std::uint64_t first = level.size() << height;
-      return Status::Corruption(path_ + ": stored subtree hash (height " + std::to_string(height) +
+      return Status::corruption(path_ + ": stored subtree hash (height " + std::to_string(height) +
                                     ", entries from " + std::to_string(first) +
                                     ") is missing: subtree hashes were deleted",
                                 first);
     }
     level.push_back(hash);
   }
-  if (rc != SQLITE_DONE) return Error("cannot read the stored subtree hashes", rc);
-  return Status::OK();
+  if (rc != SQLITE_DONE) return error("cannot read the stored subtree hashes", rc);
+  return Status::success();
 }
 
 }  // namespace proofline::ledger::internal

@@ -59,7 +59,7 @@ Frontier::Frontier(std::uint64_t size, std::vector<Hash> edge)
   }
 }
 
-bool Frontier::Load(std::uint64_t size, const SubtreeSource& source, Frontier* frontier) {
+bool Frontier::load(std::uint64_t size, const SubtreeSource& source, Frontier* frontier) {
   std::vector<Hash> edge;
   std::uint64_t begin = 0;
   for (int bit = 63; bit >= 0; --bit) {
@@ -73,7 +73,7 @@ bool Frontier::Load(std::uint64_t size, const SubtreeSource& source, Frontier* f
   return true;
 }
 
-void Frontier::Add(const Hash& leaf, const std::function<void(const Subtree&)>& completed) {
+void Frontier::add(const Hash& leaf, const std::function<void(const Subtree&)>& completed) {
   edge_.push_back(leaf);
   heights_.push_back(0);
   ++size_;
@@ -88,7 +88,7 @@ void Frontier::Add(const Hash& leaf, const std::function<void(const Subtree&)>& 
   }
 }
 
-Hash Frontier::Root() const {
+Hash Frontier::root() const {
   if (edge_.empty()) return empty_root();
   Hash root = edge_.back();
   for (std::size_t i = edge_.size() - 1; i-- > 0;) root = node_hash(edge_[i], root);

@@ -32,7 +32,7 @@ struct Subtree {
 using SubtreeSource = std::function<bool(int height, std::uint64_t index, Hash* hash)>;
 
 /// The right edge of a growing tree: the perfect subtrees a binary counter of
-/// the size shows, largest first. Add() reports each subtree it completes.
+/// the size shows, largest first. add() reports each subtree it completes.
 class Frontier {
  public:
   Frontier() = default;
@@ -40,14 +40,14 @@ class Frontier {
   /// (largest first, one per set bit of size).
   Frontier(std::uint64_t size, std::vector<Hash> edge);
   /// Builds the edge of a tree of `size` leaves from `source`.
-  static bool Load(std::uint64_t size, const SubtreeSource& source, Frontier* frontier);
+  static bool load(std::uint64_t size, const SubtreeSource& source, Frontier* frontier);
 
   /// Adds a leaf; `completed` (when set) is called for every subtree of height >= 1
   /// that this leaf completes, smallest first.
-  void Add(const Hash& leaf, const std::function<void(const Subtree&)>& completed = nullptr);
+  void add(const Hash& leaf, const std::function<void(const Subtree&)>& completed = nullptr);
   std::uint64_t size() const { return size_; }
   /// MTH of the tree so far (the empty root for size 0).
-  Hash Root() const;
+  Hash root() const;
 
  private:
   std::vector<Hash> edge_;

@@ -25,8 +25,8 @@ Status write_file(const std::string& dir, const std::string& relative, const std
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   out.close();
-  if (!out) return Status::IoError(path.string() + ": cannot write the tile");
-  return Status::OK();
+  if (!out) return Status::io_error(path.string() + ": cannot write the tile");
+  return Status::success();
 }
 
 void append_hash(const Hash& hash, std::string* out) {
@@ -87,7 +87,7 @@ Status export_tiles(Ledger& ledger, const SignedCheckpoint& checkpoint, const st
     ++tile_index;
   };
   if (size > 0) {
-    Status visit_status = ledger.ForEach([&](const Entry& entry) {
+    Status visit_status = ledger.for_each([&](const Entry& entry) {
       if (entry.seq >= size) return false;
       ++visited;
       const std::string bytes =
@@ -104,7 +104,7 @@ Status export_tiles(Ledger& ledger, const SignedCheckpoint& checkpoint, const st
     flush();
     if (!status.ok()) return status;
     if (visited != size) {
-      return Status::Corruption(ledger.path() + ": fewer entries than the checkpoint's size " +
+      return Status::corruption(ledger.path() + ": fewer entries than the checkpoint's size " +
                                 std::to_string(size));
     }
   }
@@ -114,7 +114,7 @@ Status export_tiles(Ledger& ledger, const SignedCheckpoint& checkpoint, const st
     std::string tile;
     for (std::uint64_t i = 0; i < count; ++i) {
       Hash hash{};
-      status = ledger.SubtreeHash(kHeight * level, i, &hash);
+      status = ledger.subtree_hash(kHeight * level, i, &hash);
       if (!status.ok()) return status;
       append_hash(hash, &tile);
       const std::uint64_t width = i % kWidth + 1;

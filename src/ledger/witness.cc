@@ -19,7 +19,7 @@ Status cosign(const Request& request, std::string* cosigned) {
   Status status = parse_signed_checkpoint(request.checkpoint_note, where, &incoming);
   if (!status.ok()) return status;
   status = check_log_signature(incoming, request.log_key, where);
-  if (!status.ok()) return Status::Corruption(status.message() + "; not cosigned");
+  if (!status.ok()) return Status::corruption(status.message() + "; not cosigned");
 
   const std::string state = state_path(request.state_dir, incoming.body.origin);
   // The decision and the write are one step: under an flock of the state
@@ -29,7 +29,7 @@ Status cosign(const Request& request, std::string* cosigned) {
   std::error_code created;
   std::filesystem::create_directories(request.state_dir, created);
   DirectoryLock lock;
-  status = lock.Acquire(request.state_dir);
+  status = lock.acquire(request.state_dir);
   if (!status.ok()) return status;
   struct stat info {};
   if (::lstat(state.c_str(), &info) == 0) {
@@ -42,25 +42,25 @@ Status cosign(const Request& request, std::string* cosigned) {
     if (!status.ok()) return status;
     const std::string before = " (last cosigned: size " + std::to_string(last.body.size) + ")";
     if (incoming.body.size < last.body.size) {
-      return Status::Corruption(where + ": size " + std::to_string(incoming.body.size) +
+      return Status::corruption(where + ": size " + std::to_string(incoming.body.size) +
                                 " is smaller than the last cosigned checkpoint's" + before +
                                 ": a log only grows; not cosigned");
     }
     if (incoming.body.size == last.body.size) {
       if (incoming.body.root != last.body.root) {
-        return Status::Corruption(
+        return Status::corruption(
             where + ": split view: size " + std::to_string(incoming.body.size) +
             " with another root than the checkpoint cosigned before" + before + "; not cosigned");
       }
     } else {
       if (!request.proof) {
-        return Status::Corruption(where + ": a consistency proof from size " +
+        return Status::corruption(where + ": a consistency proof from size " +
                                   std::to_string(last.body.size) + " is needed (--proof)" + before +
                                   "; not cosigned");
       }
       if (!merkle::verify_consistency(last.body.size, incoming.body.size, last.body.root,
                                       incoming.body.root, *request.proof)) {
-        return Status::Corruption(where + ": the proof does not show size " +
+        return Status::corruption(where + ": the proof does not show size " +
                                   std::to_string(incoming.body.size) +
                                   " extends the last cosigned checkpoint" + before +
                                   " (a bad proof, or a split view); not cosigned");
@@ -74,7 +74,7 @@ Status cosign(const Request& request, std::string* cosigned) {
   status = write_private_file_atomically(state, request.checkpoint_note);
   if (!status.ok()) return status;
   *cosigned = std::move(out);
-  return Status::OK();
+  return Status::success();
 }
 
 }  // namespace proofline::ledger::witness

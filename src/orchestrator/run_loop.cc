@@ -154,7 +154,7 @@ void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_
   if (verdict.verdict == Verdict::kError && !options_.record_errors) {
     // A development loop: the ERROR is reported, not recorded, and the job stays to do.
     if (release_lease) {
-      const ledger::Status released = ledger_.ReleaseJobLease(job_key(job));
+      const ledger::Status released = ledger_.release_job_lease(job_key(job));
       if (!released.ok()) throw ledger::StatusError(released);
     }
     ++summary_.errors;
@@ -186,7 +186,7 @@ void RunLoop::abandon_started() {
   for (const auto& [ticket, started] : started_) {
     // Best effort while stopping: a lease not given back is lost by this process's
     // exit on this host, and expires after its ttl on another.
-    if (started.leased) static_cast<void>(ledger_.ReleaseJobLease(job_key(*started.planned.job)));
+    if (started.leased) static_cast<void>(ledger_.release_job_lease(job_key(*started.planned.job)));
   }
   started_.clear();
 }

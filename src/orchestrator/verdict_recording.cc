@@ -22,7 +22,7 @@ JudgeContext judge_context(const claims::Claim& claim, const claims::Job& job) {
 
 PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id) {
   PriorVerdicts priors;
-  const ledger::Status status = ledger.ForEach(
+  const ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind != ledger::EntryKind::kVerdict) return true;
         try {
@@ -80,8 +80,8 @@ ledger::NewEntry verdict_entry(const claims::Job& job, const claims::VerdictReco
 bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
                     const claims::VerdictRecord& verdict) {
   std::uint64_t seq = 0;
-  const ledger::Status status = ledger.Append(verdict_entry(job, verdict), &seq);
-  if (status.IsConflict()) return false;
+  const ledger::Status status = ledger.append(verdict_entry(job, verdict), &seq);
+  if (status.is_conflict()) return false;
   if (!status.ok()) throw ledger::StatusError(status);
   return true;
 }
@@ -90,12 +90,12 @@ bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& j
                                     const claims::VerdictRecord& verdict) {
   std::uint64_t seq = 0;
   const ledger::Status status =
-      ledger.AppendVerdictReleasingLease(job_key(job), verdict_entry(job, verdict), &seq);
+      ledger.append_verdict_releasing_lease(job_key(job), verdict_entry(job, verdict), &seq);
   if (status.ok()) return true;
   // Nothing was written and the lease is still held: give it back, and say so when
   // that fails too (the append's own failure comes first).
-  const ledger::Status released = ledger.ReleaseJobLease(job_key(job));
-  if (!status.IsConflict()) throw ledger::StatusError(status);
+  const ledger::Status released = ledger.release_job_lease(job_key(job));
+  if (!status.is_conflict()) throw ledger::StatusError(status);
   if (!released.ok()) throw ledger::StatusError(released);
   return false;
 }
@@ -110,7 +110,7 @@ ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const claims::Job& job, boo
   request.ttl_seconds = ttl_seconds;
   request.even_if_decided = force;
   ledger::LeaseGrant grant;
-  const ledger::Status status = ledger.TakeJobLease(job_key(job), request, &grant);
+  const ledger::Status status = ledger.take_job_lease(job_key(job), request, &grant);
   if (!status.ok()) throw ledger::StatusError(status);
   return grant;
 }
@@ -120,7 +120,7 @@ claims::VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const clai
   if (grant.outcome == ledger::LeaseGrant::Outcome::kDecided && grant.decided_seq) {
     PriorVerdict prior{true, true, std::nullopt, *grant.decided_seq};
     ledger::Entry entry;
-    if (ledger.Get(*grant.decided_seq, &entry).ok()) {
+    if (ledger.get(*grant.decided_seq, &entry).ok()) {
       const json payload = json::parse(entry.payload, nullptr, false);
       if (payload.is_object() && payload.contains("verdict") && payload["verdict"].is_string())
         prior.verdict = claims::parse_verdict(payload["verdict"].get<std::string>());

@@ -12,7 +12,7 @@ ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOption
   const std::vector<ClaimInput> claims = claim_inputs(input.contents, options);
   input.statuses = synthesize(claims, input.contents.verdicts);
   for (const ClaimInput& claim : claims) input.claims.emplace(claim.claim.id, claim.claim);
-  claims::throw_unless_ok(ledger.CurrentHead(&input.head));
+  claims::throw_unless_ok(ledger.current_head(&input.head));
   input.ledger_path = ledger.path();
   input.generated_time = utc_iso8601(std::chrono::system_clock::now(), UtcPrecision::kSeconds);
   input.project_commit = proofline::project_commit();

@@ -26,7 +26,7 @@ std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry,
     return std::nullopt;
   } catch (const nlohmann::json::exception& error) {
     // The ledger is damaged there (verify names the entry too): exit 1, not bad input.
-    throw ledger::StatusError(ledger::Status::Corruption(
+    throw ledger::StatusError(ledger::Status::corruption(
         file + ": ledger entry " + std::to_string(entry.seq) + " (verdict of claim \"" +
             entry.claim_id + "\"): expected a verdict record, found " + error.what(),
         entry.seq));
@@ -50,7 +50,7 @@ LedgerContents read_ledger_contents(ledger::Ledger& ledger) {
   LedgerContents contents;
   contents.claims = claims::ClaimRegistry(ledger).all();
   std::optional<ledger::StatusError> failure;
-  claims::throw_unless_ok(ledger.ForEach([&](const ledger::Entry& entry) {
+  claims::throw_unless_ok(ledger.for_each([&](const ledger::Entry& entry) {
     if (entry.kind != ledger::EntryKind::kVerdict) return true;
     try {
       if (auto verdict = verdict_from_entry(entry, ledger.path())) {

@@ -95,10 +95,10 @@ class AgentIdentityTest : public ::testing::Test {
     ledger::Options options;
     options.read_only = true;
     std::vector<ledger::Entry> out;
-    EXPECT_TRUE(ledger::Ledger::Open(ledger_, options, &ledger).ok());
+    EXPECT_TRUE(ledger::Ledger::open(ledger_, options, &ledger).ok());
     if (!ledger) return out;
     EXPECT_TRUE(ledger
-                    ->ForEach([&](const ledger::Entry& entry) {
+                    ->for_each([&](const ledger::Entry& entry) {
                       out.push_back(entry);
                       return true;
                     })
@@ -272,7 +272,7 @@ TEST_F(AgentIdentityTest, ALedgerWithoutIdentitiesLoadsAndSaysIdentityNotRecorde
                                       {"document", document},
                                       {"source_path", claim_}}};
     std::uint64_t seq = 0;
-    ASSERT_TRUE(ledger->Append(entry, &seq).ok());
+    ASSERT_TRUE(ledger->append(entry, &seq).ok());
   }
   const json claim = status_of_claim();
   EXPECT_EQ(claim["stale"], true);

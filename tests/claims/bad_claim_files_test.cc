@@ -40,10 +40,10 @@ class BadClaimFilesTest : public ::testing::Test {
     std::unique_ptr<ledger::Ledger> ledger;
     ledger::Options options;
     options.read_only = true;
-    EXPECT_TRUE(ledger::Ledger::Open(ledger_, options, &ledger).ok());
+    EXPECT_TRUE(ledger::Ledger::open(ledger_, options, &ledger).ok());
     std::uint64_t size = 0;
     if (ledger) {
-      EXPECT_TRUE(ledger->Size(&size).ok());
+      EXPECT_TRUE(ledger->size(&size).ok());
     }
     return size;
   }

@@ -55,9 +55,9 @@ class ClaimCommandsTest : public ::testing::Test {
 
   std::uint64_t ledger_size() {
     std::unique_ptr<ledger::Ledger> ledger;
-    EXPECT_TRUE(ledger::Ledger::Open(ledger_, {}, &ledger).ok());
+    EXPECT_TRUE(ledger::Ledger::open(ledger_, {}, &ledger).ok());
     std::uint64_t size = 0;
-    EXPECT_TRUE(ledger->Size(&size).ok());
+    EXPECT_TRUE(ledger->size(&size).ok());
     return size;
   }
 
@@ -92,7 +92,7 @@ class ClaimCommandsTest : public ::testing::Test {
     std::unique_ptr<ledger::Ledger> ledger;
     ASSERT_TRUE(ledger::open_signed(ledger_, "", {}, &ledger, nullptr).ok());
     std::uint64_t seq = 0;
-    ASSERT_TRUE(ledger->Append({ledger::EntryKind::kVerdict, "toy-growth", record}, &seq).ok());
+    ASSERT_TRUE(ledger->append({ledger::EntryKind::kVerdict, "toy-growth", record}, &seq).ok());
   }
 
   testing::TempDirectory directory_;

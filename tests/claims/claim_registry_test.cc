@@ -23,13 +23,13 @@ const std::string kToyGrowth =
 class ClaimRegistryTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(ledger::Ledger::Open(directory_.file("ledger.db"), {}, &ledger_).ok());
+    ASSERT_TRUE(ledger::Ledger::open(directory_.file("ledger.db"), {}, &ledger_).ok());
     document_ = read_json_file(kToyGrowth);
   }
 
   std::uint64_t size() {
     std::uint64_t n = 0;
-    EXPECT_TRUE(ledger_->Size(&n).ok());
+    EXPECT_TRUE(ledger_->size(&n).ok());
     return n;
   }
 
@@ -62,7 +62,7 @@ TEST_F(ClaimRegistryTest, FirstRegistrationAppendsVersionOne) {
   EXPECT_EQ(size(), 1u);
 
   ledger::Entry entry;
-  ASSERT_TRUE(ledger_->Get(*results[0].seq, &entry).ok());
+  ASSERT_TRUE(ledger_->get(*results[0].seq, &entry).ok());
   EXPECT_EQ(entry.kind, ledger::EntryKind::kClaimRegistered);
   EXPECT_EQ(entry.claim_id, "toy-growth");
   const json payload = entry.payload_json();
@@ -213,7 +213,7 @@ TEST_F(ClaimRegistryTest, AmendAppendsTheNextVersionAndKeepsTheOld) {
   EXPECT_EQ(found->latest().version, 2);
 
   ledger::Entry entry;
-  ASSERT_TRUE(ledger_->Get(*result.seq, &entry).ok());
+  ASSERT_TRUE(ledger_->get(*result.seq, &entry).ok());
   EXPECT_EQ(entry.kind, ledger::EntryKind::kClaimAmended);
 }
 

@@ -46,15 +46,15 @@ std::vector<std::pair<ledger::EntryKind, int>> claim_entries(const std::string& 
   ledger::Options options;
   options.read_only = true;
   std::vector<std::pair<ledger::EntryKind, int>> entries;
-  EXPECT_TRUE(ledger::Ledger::Open(path, options, &ledger).ok());
+  EXPECT_TRUE(ledger::Ledger::open(path, options, &ledger).ok());
   if (!ledger) return entries;
-  const ledger::Status read = ledger->ForEach([&](const ledger::Entry& entry) {
+  const ledger::Status read = ledger->for_each([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kClaimRegistered ||
         entry.kind == ledger::EntryKind::kClaimAmended)
       entries.emplace_back(entry.kind, entry.payload_json().at("version").get<int>());
     return true;
   });
-  EXPECT_TRUE(read.ok()) << read.ToString();
+  EXPECT_TRUE(read.ok()) << read.to_string();
   return entries;
 }
 

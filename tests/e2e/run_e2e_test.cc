@@ -76,12 +76,12 @@ std::vector<json> verdicts(const std::string& ledger_path) {
   ledger::Options options;
   options.create_if_missing = false;
   std::vector<json> out;
-  if (!ledger::Ledger::Open(ledger_path, options, &ledger).ok()) return out;
-  const ledger::Status read = ledger->ForEach([&](const ledger::Entry& entry) {
+  if (!ledger::Ledger::open(ledger_path, options, &ledger).ok()) return out;
+  const ledger::Status read = ledger->for_each([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kVerdict) out.push_back(entry.payload_json());
     return true;
   });
-  EXPECT_TRUE(read.ok()) << read.ToString();
+  EXPECT_TRUE(read.ok()) << read.to_string();
   return out;
 }
 

@@ -137,12 +137,12 @@ class HostileAgentTest : public ::testing::Test {
     ledger::Options options;
     options.create_if_missing = false;
     std::map<std::string, json> out;
-    if (!ledger::Ledger::Open(ledger_, options, &ledger).ok()) return out;
-    const ledger::Status read = ledger->ForEach([&](const ledger::Entry& entry) {
+    if (!ledger::Ledger::open(ledger_, options, &ledger).ok()) return out;
+    const ledger::Status read = ledger->for_each([&](const ledger::Entry& entry) {
       if (entry.kind == ledger::EntryKind::kVerdict) out[entry.claim_id] = entry.payload_json();
       return true;
     });
-    EXPECT_TRUE(read.ok()) << read.ToString();
+    EXPECT_TRUE(read.ok()) << read.to_string();
     return out;
   }
 
@@ -510,9 +510,9 @@ TEST_F(HostileAgentTest, TheBytesThatRunAreTheBytesWhoseHashIsRecorded) {
   std::unique_ptr<ledger::Ledger> ledger;
   ledger::Options options;
   options.create_if_missing = false;
-  ASSERT_TRUE(ledger::Ledger::Open(ledger_, options, &ledger).ok());
+  ASSERT_TRUE(ledger::Ledger::open(ledger_, options, &ledger).ok());
   int judged = 0;
-  const ledger::Status read = ledger->ForEach([&](const ledger::Entry& entry) {
+  const ledger::Status read = ledger->for_each([&](const ledger::Entry& entry) {
     if (entry.kind != ledger::EntryKind::kVerdict || entry.claim_id != "swapped") return true;
     const json verdict = entry.payload_json();
     const std::string ran = verdict["provenance"].value("agent_sha256", "");

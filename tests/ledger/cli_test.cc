@@ -31,11 +31,11 @@ class CliTest : public ::testing::Test {
     auto ledger = testing::open_ledger(path_);
     ASSERT_TRUE(ledger);
     for (int i = 0; i < 6; ++i) {
-      ASSERT_LEDGER_OK(ledger->Append(testing::verdict(i % 2 ? "odd" : "even", i), nullptr));
+      ASSERT_LEDGER_OK(ledger->append(testing::verdict(i % 2 ? "odd" : "even", i), nullptr));
     }
     TreeHead head;
-    ASSERT_LEDGER_OK(ledger->PublishHead(&head));
-    ASSERT_LEDGER_OK(ledger->Append(testing::verdict("even", 7), nullptr));
+    ASSERT_LEDGER_OK(ledger->publish_head(&head));
+    ASSERT_LEDGER_OK(ledger->append(testing::verdict("even", 7), nullptr));
   }
 
   // The root recomputed from the stored fields without the ledger's verify.
@@ -44,7 +44,7 @@ class CliTest : public ::testing::Test {
     std::vector<Hash> leaves;
     EXPECT_TRUE(
         ledger
-            ->ForEach([&](const Entry& entry) {
+            ->for_each([&](const Entry& entry) {
               leaves.push_back(testing::independent_leaf_hash(
                   entry.seq, to_string(entry.kind), entry.claim_id, entry.time, entry.payload));
               return true;
@@ -159,7 +159,7 @@ TEST_F(CliTest, HeadPublishStoresAHeadThatVerifyThenChecks) {
   ASSERT_EQ(publish.status, 0) << publish.err;
   auto ledger = testing::open_reader(path_);
   std::vector<TreeHead> heads;
-  ASSERT_LEDGER_OK(ledger->StoredHeads(&heads));
+  ASSERT_LEDGER_OK(ledger->stored_heads(&heads));
   ASSERT_EQ(heads.size(), 2u);
   EXPECT_EQ(publish.out, std::to_string(heads[1].size) + ":" + to_hex(heads[1].root) + "\n");
   const CommandResult run = proofline(dir_, "verify");

@@ -21,16 +21,16 @@ constexpr int kAppendsPerWriter = 1000;
   char go;
   if (::read(start_gate, &go, 1) < 0) ::_exit(2);  // returns 0 when the parent opens the gate
   std::unique_ptr<Ledger> ledger;
-  Status status = Ledger::Open(path, Options(), &ledger);
+  Status status = Ledger::open(path, Options(), &ledger);
   for (int i = 0; status.ok() && i < kAppendsPerWriter; ++i) {
     NewEntry entry;
     entry.kind = EntryKind::kVerdict;
     entry.claim_id = "writer-" + std::to_string(writer);
     entry.payload = {{"writer", writer}, {"i", i}};
-    status = ledger->Append(entry, nullptr);
+    status = ledger->append(entry, nullptr);
   }
   if (!status.ok()) {
-    std::cerr << "writer " << writer << ": " << status.ToString() << "\n";
+    std::cerr << "writer " << writer << ": " << status.to_string() << "\n";
     ::_exit(1);
   }
   ::_exit(0);
@@ -62,13 +62,13 @@ TEST(ConcurrencyTest, EightProcessesAppendingAThousandEachLoseAndDuplicateNothin
   }
 
   auto ledger = testing::open_reader(path);
-  const VerifyReport report = ledger->Verify();
-  ASSERT_TRUE(report.status.ok()) << report.status.ToString();
+  const VerifyReport report = ledger->verify();
+  ASSERT_TRUE(report.status.ok()) << report.status.to_string();
   EXPECT_EQ(report.entries_checked, std::uint64_t{kWriters} * kAppendsPerWriter);
   std::set<std::pair<int, int>> seen;
   std::vector<int> last_i(kWriters, -1);
   std::uint64_t expected_seq = 0;
-  ASSERT_LEDGER_OK(ledger->ForEach([&](const Entry& entry) {
+  ASSERT_LEDGER_OK(ledger->for_each([&](const Entry& entry) {
     EXPECT_EQ(entry.seq, expected_seq++);
     const nlohmann::json payload = entry.payload_json();
     const int writer = payload["writer"].get<int>();

@@ -29,28 +29,28 @@ class CorruptionTest : public ::testing::Test {
     ASSERT_TRUE(ledger);
     for (std::uint64_t i = 0; i < kPublishedAt; ++i) {
       ASSERT_LEDGER_OK(
-          ledger->Append(testing::verdict("c" + std::to_string(i % 3), int(i)), nullptr));
+          ledger->append(testing::verdict("c" + std::to_string(i % 3), int(i)), nullptr));
     }
     TreeHead published;
-    ASSERT_LEDGER_OK(ledger->PublishHead(&published));
+    ASSERT_LEDGER_OK(ledger->publish_head(&published));
     for (std::uint64_t i = kPublishedAt + 1; i < kEntries; ++i) {
       ASSERT_LEDGER_OK(
-          ledger->Append(testing::verdict("c" + std::to_string(i % 3), int(i)), nullptr));
+          ledger->append(testing::verdict("c" + std::to_string(i % 3), int(i)), nullptr));
     }
-    ASSERT_LEDGER_OK(ledger->CurrentHead(&final_head_));
+    ASSERT_LEDGER_OK(ledger->current_head(&final_head_));
     ASSERT_EQ(final_head_.size, kEntries);
   }
 
   VerifyReport verify(const std::optional<TreeHead>& expected = std::nullopt) {
     auto ledger = testing::open_reader(path_);
-    if (!ledger) return VerifyReport{Status::IoError("cannot open"), 0, 0, {}};
-    return ledger->Verify(expected);
+    if (!ledger) return VerifyReport{Status::io_error("cannot open"), 0, 0, {}};
+    return ledger->verify(expected);
   }
 
   void expect_bad_entry(const VerifyReport& report, std::uint64_t seq, const std::string& why) {
-    EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+    EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
     EXPECT_EQ(report.status.bad_seq(), std::optional<std::uint64_t>(seq))
-        << report.status.ToString();
+        << report.status.to_string();
     const std::string& message = report.status.message();
     EXPECT_EQ(message.rfind(path_ + ": entry " + std::to_string(seq), 0), 0u) << message;
     EXPECT_NE(message.find(why), std::string::npos) << message;
@@ -72,7 +72,7 @@ class CorruptionTest : public ::testing::Test {
 
 TEST_F(CorruptionTest, IntactLedgerVerifiesAndReportsItsHead) {
   const VerifyReport report = verify(final_head_);
-  ASSERT_TRUE(report.status.ok()) << report.status.ToString();
+  ASSERT_TRUE(report.status.ok()) << report.status.to_string();
   EXPECT_EQ(report.entries_checked, kEntries);
   EXPECT_EQ(report.heads_checked, 3u);  // the stored head, its tree_head entry, the given head
   EXPECT_EQ(report.head.size, kEntries);
@@ -138,7 +138,7 @@ TEST_F(CorruptionTest, DeletedLastEntryIsNamedAgainstAHeadTheReaderKept) {
       raw_sql(path_, std::string(testing::kDropTriggers) + "DELETE FROM entries WHERE seq = 19"),
       "");
   const VerifyReport report = verify(final_head_);
-  EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
   EXPECT_EQ(report.status.bad_seq(), std::optional<std::uint64_t>(19));
   EXPECT_NE(report.status.message().find("the given head 20:" + to_hex(final_head_.root)),
             std::string::npos)
@@ -186,7 +186,7 @@ TEST_F(CorruptionTest, ConsistentlyRehashedEditIsCaughtByTheStoredHead) {
                   forged_row(2, "{}")),
       "");
   const VerifyReport report = verify();
-  EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
   EXPECT_NE(report.status.message().find("stored head 10:"), std::string::npos)
       << report.status.message();
 }
@@ -208,7 +208,7 @@ TEST_F(CorruptionTest, ConsistentlyRehashedEditAfterTheLastHeadIsCaughtByAKeptHe
       << verify().status.message();
   // So the attacker rewrites it too, from the leaf hashes now stored.
   std::vector<Hash> leaves;
-  ASSERT_LEDGER_OK(testing::open_reader(path_)->ForEach([&leaves](const Entry& entry) {
+  ASSERT_LEDGER_OK(testing::open_reader(path_)->for_each([&leaves](const Entry& entry) {
     leaves.push_back(entry.leaf_hash);
     return leaves.size() < 16;
   }));
@@ -217,7 +217,7 @@ TEST_F(CorruptionTest, ConsistentlyRehashedEditAfterTheLastHeadIsCaughtByAKeptHe
             "");
   EXPECT_TRUE(verify().status.ok()) << "undetectable without a head from before the edit";
   const VerifyReport report = verify(final_head_);
-  EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
   EXPECT_NE(report.status.message().find("the given head 20:"), std::string::npos)
       << report.status.message();
 }
@@ -227,7 +227,7 @@ TEST_F(CorruptionTest, EditedStoredHeadIsNamed) {
                                "UPDATE tree_heads SET root = zeroblob(32) WHERE size = 10"),
             "");
   const VerifyReport report = verify();
-  EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
   EXPECT_NE(report.status.message().find(path_ + ": stored head 10:" + std::string(64, '0')),
             std::string::npos)
       << report.status.message();
@@ -238,7 +238,7 @@ TEST_F(CorruptionTest, DeletedEntriesBelowAStoredHeadAreNamed) {
       raw_sql(path_, std::string(testing::kDropTriggers) + "DELETE FROM entries WHERE seq >= 5"),
       "");
   const VerifyReport report = verify();
-  EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
   EXPECT_EQ(report.status.bad_seq(), std::optional<std::uint64_t>(5));
   EXPECT_NE(report.status.message().find("stored head 10:"), std::string::npos)
       << report.status.message();
@@ -247,7 +247,7 @@ TEST_F(CorruptionTest, DeletedEntriesBelowAStoredHeadAreNamed) {
 TEST_F(CorruptionTest, DroppedTriggersAloneAreReported) {
   ASSERT_EQ(raw_sql(path_, testing::kDropTriggers), "");
   const VerifyReport report = verify();
-  EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
   EXPECT_NE(report.status.message().find("trigger"), std::string::npos) << report.status.message();
 }
 
@@ -257,7 +257,7 @@ TEST_F(CorruptionTest, TruncatedFileIsReportedAsDamaged) {
     auto ledger = testing::open_ledger(path_);
     std::vector<NewEntry> batch;
     for (int i = 0; i < 400; ++i) batch.push_back(testing::verdict("bulk", i));
-    ASSERT_LEDGER_OK(ledger->AppendBatch(batch, nullptr));
+    ASSERT_LEDGER_OK(ledger->append_batch(batch, nullptr));
   }
   const auto size = std::filesystem::file_size(path_);
   ASSERT_EQ(::truncate(path_.c_str(), static_cast<off_t>(size / 2)), 0);
@@ -265,9 +265,9 @@ TEST_F(CorruptionTest, TruncatedFileIsReportedAsDamaged) {
   Options options;
   options.read_only = true;
   options.create_if_missing = false;
-  Status status = Ledger::Open(path_, options, &ledger);
-  if (status.ok()) status = ledger->Verify().status;
-  EXPECT_TRUE(status.IsCorruption()) << status.ToString();
+  Status status = Ledger::open(path_, options, &ledger);
+  if (status.ok()) status = ledger->verify().status;
+  EXPECT_TRUE(status.is_corruption()) << status.to_string();
   EXPECT_EQ(status.message().rfind(path_ + ": ", 0), 0u) << status.message();
 }
 

@@ -69,7 +69,7 @@ void make_ledger(const std::string& path, int entries) {
   auto ledger = testing::open_ledger(path);
   ASSERT_TRUE(ledger);
   for (int i = 0; i < entries; ++i)
-    ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", i), nullptr));
+    ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", i), nullptr));
 }
 
 TEST(FaultInjectionTest, FullDiskRefusesTheBatchAndLeavesTheLedgerAsItWas) {
@@ -86,16 +86,16 @@ TEST(FaultInjectionTest, FullDiskRefusesTheBatchAndLeavesTheLedgerAsItWas) {
     entry.payload["padding"] = std::string(400, 'p');
     batch.push_back(std::move(entry));
   }
-  const Status status = ledger->AppendBatch(batch, nullptr);
-  EXPECT_TRUE(status.IsIoError()) << status.ToString();
+  const Status status = ledger->append_batch(batch, nullptr);
+  EXPECT_TRUE(status.is_io_error()) << status.to_string();
   expect_one_line_about(status, path, "full");
   ledger.reset();
 
   auto reader = testing::open_reader(path);
   std::uint64_t size = 0;
-  ASSERT_LEDGER_OK(reader->Size(&size));
+  ASSERT_LEDGER_OK(reader->size(&size));
   EXPECT_EQ(size, 5u);
-  EXPECT_TRUE(reader->Verify().status.ok());
+  EXPECT_TRUE(reader->verify().status.ok());
   EXPECT_EQ(testing::raw_query(path, "PRAGMA integrity_check"), "ok");
 }
 
@@ -108,8 +108,8 @@ TEST(FaultInjectionTest, ReadOnlyFileIsRefusedForWritingAndStillVerifies) {
   const std::string before = file_bytes(path);
   run_unprivileged([&]() -> std::string {
     std::unique_ptr<Ledger> ledger;
-    Status status = Ledger::Open(path, Options(), &ledger);
-    std::string failure = check(status.IsIoError(), "writable open: " + status.ToString());
+    Status status = Ledger::open(path, Options(), &ledger);
+    std::string failure = check(status.is_io_error(), "writable open: " + status.to_string());
     if (failure.empty()) {
       failure =
           check(status.message() == path + ": cannot write to the ledger: the file is read-only",
@@ -117,10 +117,10 @@ TEST(FaultInjectionTest, ReadOnlyFileIsRefusedForWritingAndStillVerifies) {
     }
     Options read_only;
     read_only.read_only = true;
-    status = Ledger::Open(path, read_only, &ledger);
-    if (failure.empty()) failure = check(status.ok(), "read-only open: " + status.ToString());
+    status = Ledger::open(path, read_only, &ledger);
+    if (failure.empty()) failure = check(status.ok(), "read-only open: " + status.to_string());
     if (failure.empty())
-      failure = check(ledger->Verify().status.ok(), "verify of a read-only file");
+      failure = check(ledger->verify().status.ok(), "verify of a read-only file");
     return failure;
   });
   EXPECT_EQ(file_bytes(path), before);
@@ -138,8 +138,8 @@ TEST(FaultInjectionTest, ReadOnlyDirectoryIsRefusedForWritingAndStillVerifies) {
   const std::string before = file_bytes(path);
   run_unprivileged([&]() -> std::string {
     std::unique_ptr<Ledger> ledger;
-    Status status = Ledger::Open(path, Options(), &ledger);
-    std::string failure = check(status.IsIoError(), "writable open: " + status.ToString());
+    Status status = Ledger::open(path, Options(), &ledger);
+    std::string failure = check(status.is_io_error(), "writable open: " + status.to_string());
     if (failure.empty()) {
       failure = check(
           status.message().find("directory " + sealed + " is not writable") != std::string::npos,
@@ -147,12 +147,12 @@ TEST(FaultInjectionTest, ReadOnlyDirectoryIsRefusedForWritingAndStillVerifies) {
     }
     Options read_only;
     read_only.read_only = true;
-    status = Ledger::Open(path, read_only, &ledger);
-    if (failure.empty()) failure = check(status.ok(), "read-only open: " + status.ToString());
+    status = Ledger::open(path, read_only, &ledger);
+    if (failure.empty()) failure = check(status.ok(), "read-only open: " + status.to_string());
     if (failure.empty()) {
-      const VerifyReport report = ledger->Verify();
+      const VerifyReport report = ledger->verify();
       failure = check(report.status.ok() && report.entries_checked == 3,
-                      "verify in a read-only directory: " + report.status.ToString());
+                      "verify in a read-only directory: " + report.status.to_string());
     }
     return failure;
   });
@@ -168,8 +168,8 @@ TEST(FaultInjectionTest, TextFileIsNotALedgerAndIsLeftUntouched) {
     Options options;
     options.read_only = read_only;
     std::unique_ptr<Ledger> ledger;
-    const Status status = Ledger::Open(path, options, &ledger);
-    EXPECT_TRUE(status.IsInvalidArgument()) << status.ToString();
+    const Status status = Ledger::open(path, options, &ledger);
+    EXPECT_TRUE(status.is_invalid_argument()) << status.to_string();
     expect_one_line_about(status, path, "not a proofline ledger");
   }
   EXPECT_EQ(file_bytes(path), before);
@@ -182,8 +182,8 @@ TEST(FaultInjectionTest, OtherSqliteDatabaseIsNotALedgerAndIsLeftUntouched) {
   ASSERT_EQ(testing::raw_sql(path, "CREATE TABLE photos (id INTEGER PRIMARY KEY, name TEXT)"), "");
   const std::string before = file_bytes(path);
   std::unique_ptr<Ledger> ledger;
-  const Status status = Ledger::Open(path, Options(), &ledger);
-  EXPECT_TRUE(status.IsInvalidArgument()) << status.ToString();
+  const Status status = Ledger::open(path, Options(), &ledger);
+  EXPECT_TRUE(status.is_invalid_argument()) << status.to_string();
   expect_one_line_about(status, path, "not a proofline ledger");
   EXPECT_EQ(file_bytes(path), before);
   EXPECT_EQ(testing::raw_query(path, "PRAGMA journal_mode"), "delete");
@@ -192,8 +192,8 @@ TEST(FaultInjectionTest, OtherSqliteDatabaseIsNotALedgerAndIsLeftUntouched) {
 TEST(FaultInjectionTest, DirectoryIsNotALedger) {
   TempDir dir;
   std::unique_ptr<Ledger> ledger;
-  const Status status = Ledger::Open(dir.path(), Options(), &ledger);
-  EXPECT_TRUE(status.IsInvalidArgument()) << status.ToString();
+  const Status status = Ledger::open(dir.path(), Options(), &ledger);
+  EXPECT_TRUE(status.is_invalid_argument()) << status.to_string();
   expect_one_line_about(status, dir.path(), "directory");
 }
 
@@ -206,8 +206,8 @@ TEST(FaultInjectionTest, NewerSchemaIsRefusedWithTheVersions) {
     Options options;
     options.read_only = read_only;
     std::unique_ptr<Ledger> ledger;
-    const Status status = Ledger::Open(path, options, &ledger);
-    EXPECT_TRUE(status.IsNotSupported()) << status.ToString();
+    const Status status = Ledger::open(path, options, &ledger);
+    EXPECT_TRUE(status.is_not_supported()) << status.to_string();
     expect_one_line_about(status, path, "schema version 4 is newer than this build reads (3)");
   }
 }
@@ -220,9 +220,9 @@ TEST(FaultInjectionTest, MissingFileIsNotCreatedWhenCreationIsOff) {
     options.read_only = read_only;
     options.create_if_missing = false;
     std::unique_ptr<Ledger> ledger;
-    const Status status = Ledger::Open(path, options, &ledger);
+    const Status status = Ledger::open(path, options, &ledger);
     // The caller named a path with no ledger: NotFound, not the system failing.
-    EXPECT_TRUE(status.IsNotFound()) << status.ToString();
+    EXPECT_TRUE(status.is_not_found()) << status.to_string();
     expect_one_line_about(status, path, "does not exist");
   }
   EXPECT_FALSE(std::filesystem::exists(path));
@@ -232,8 +232,8 @@ TEST(FaultInjectionTest, ALedgerInADirectoryThatIsNotThereIsNotFound) {
   TempDir dir;
   const std::string path = dir.file("missing/proofline.db");
   std::unique_ptr<Ledger> ledger;
-  const Status status = Ledger::Open(path, Options(), &ledger);
-  EXPECT_TRUE(status.IsNotFound()) << status.ToString();
+  const Status status = Ledger::open(path, Options(), &ledger);
+  EXPECT_TRUE(status.is_not_found()) << status.to_string();
   expect_one_line_about(status, path, "no directory " + dir.file("missing"));
   EXPECT_FALSE(std::filesystem::exists(dir.file("missing")));
 }

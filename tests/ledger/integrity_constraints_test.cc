@@ -37,7 +37,7 @@ NewEntry verdict_entry(const std::string& id, int version, const std::string& ke
 
 std::uint64_t size_of(Ledger& ledger) {
   std::uint64_t size = 0;
-  EXPECT_TRUE(ledger.Size(&size).ok());
+  EXPECT_TRUE(ledger.size(&size).ok());
   return size;
 }
 
@@ -46,8 +46,8 @@ TEST(IntegrityConstraintsTest, ZeroByteLedgerIsRefusedNotRecreated) {
   const std::string path = dir.file("ledger.db");
   std::ofstream(path).close();  // truncated to nothing
   std::unique_ptr<Ledger> ledger;
-  const Status status = Ledger::Open(path, Options{}, &ledger);
-  EXPECT_TRUE(status.IsInvalidArgument()) << status.ToString();
+  const Status status = Ledger::open(path, Options{}, &ledger);
+  EXPECT_TRUE(status.is_invalid_argument()) << status.to_string();
   EXPECT_NE(status.message().find("0 bytes"), std::string::npos) << status.message();
   std::ifstream file(path, std::ios::ate);
   EXPECT_EQ(file.tellg(), 0) << "the empty file was written to";
@@ -57,41 +57,41 @@ TEST(IntegrityConstraintsTest, SecondRegistrationOfAnIdIsAConflict) {
   TempDir dir;
   auto ledger = open_ledger(dir.file("ledger.db"));
   ASSERT_LEDGER_OK(
-      ledger->Append(claim_entry(EntryKind::kClaimRegistered, "c", 1, "rule-a"), nullptr));
+      ledger->append(claim_entry(EntryKind::kClaimRegistered, "c", 1, "rule-a"), nullptr));
   const Status status =
-      ledger->Append(claim_entry(EntryKind::kClaimRegistered, "c", 1, "rule-b"), nullptr);
-  EXPECT_TRUE(status.IsConflict()) << status.ToString();
+      ledger->append(claim_entry(EntryKind::kClaimRegistered, "c", 1, "rule-b"), nullptr);
+  EXPECT_TRUE(status.is_conflict()) << status.to_string();
   EXPECT_EQ(size_of(*ledger), 1u);
 }
 
 TEST(IntegrityConstraintsTest, AmendmentVersionsMustBeConsecutive) {
   TempDir dir;
   auto ledger = open_ledger(dir.file("ledger.db"));
-  ASSERT_LEDGER_OK(ledger->Append(claim_entry(EntryKind::kClaimRegistered, "c", 1, "a"), nullptr));
-  EXPECT_TRUE(ledger->Append(claim_entry(EntryKind::kClaimAmended, "c", 3, "b"), nullptr)
-                  .IsConflict());  // a gap
-  ASSERT_LEDGER_OK(ledger->Append(claim_entry(EntryKind::kClaimAmended, "c", 2, "b"), nullptr));
-  EXPECT_TRUE(ledger->Append(claim_entry(EntryKind::kClaimAmended, "c", 2, "c"), nullptr)
-                  .IsConflict());  // a duplicate
-  EXPECT_TRUE(ledger->Append(claim_entry(EntryKind::kClaimAmended, "other", 1, "x"), nullptr)
-                  .IsConflict());  // an amendment of nothing
+  ASSERT_LEDGER_OK(ledger->append(claim_entry(EntryKind::kClaimRegistered, "c", 1, "a"), nullptr));
+  EXPECT_TRUE(ledger->append(claim_entry(EntryKind::kClaimAmended, "c", 3, "b"), nullptr)
+                  .is_conflict());  // a gap
+  ASSERT_LEDGER_OK(ledger->append(claim_entry(EntryKind::kClaimAmended, "c", 2, "b"), nullptr));
+  EXPECT_TRUE(ledger->append(claim_entry(EntryKind::kClaimAmended, "c", 2, "c"), nullptr)
+                  .is_conflict());  // a duplicate
+  EXPECT_TRUE(ledger->append(claim_entry(EntryKind::kClaimAmended, "other", 1, "x"), nullptr)
+                  .is_conflict());  // an amendment of nothing
   EXPECT_EQ(size_of(*ledger), 2u);
 }
 
 TEST(IntegrityConstraintsTest, OneDecisiveVerdictPerJobAndRerun) {
   TempDir dir;
   auto ledger = open_ledger(dir.file("ledger.db"));
-  ASSERT_LEDGER_OK(ledger->Append(verdict_entry("c", 1, "k", "ERROR"), nullptr));
-  ASSERT_LEDGER_OK(ledger->Append(verdict_entry("c", 1, "k", "ERROR"), nullptr));  // retried
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k", "ERROR"), nullptr));
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k", "ERROR"), nullptr));  // retried
   std::uint64_t first = 0;
-  ASSERT_LEDGER_OK(ledger->Append(verdict_entry("c", 1, "k", "CONFIRMED"), &first));
-  EXPECT_TRUE(ledger->Append(verdict_entry("c", 1, "k", "BROKEN"), nullptr).IsConflict());
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k", "CONFIRMED"), &first));
+  EXPECT_TRUE(ledger->append(verdict_entry("c", 1, "k", "BROKEN"), nullptr).is_conflict());
   // A forced rerun names what it repeats; the same rerun twice is refused.
-  ASSERT_LEDGER_OK(ledger->Append(verdict_entry("c", 1, "k", "BROKEN", first), nullptr));
-  EXPECT_TRUE(ledger->Append(verdict_entry("c", 1, "k", "BROKEN", first), nullptr).IsConflict());
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k", "BROKEN", first), nullptr));
+  EXPECT_TRUE(ledger->append(verdict_entry("c", 1, "k", "BROKEN", first), nullptr).is_conflict());
   // Other versions and keys are other jobs.
-  ASSERT_LEDGER_OK(ledger->Append(verdict_entry("c", 2, "k", "CONFIRMED"), nullptr));
-  ASSERT_LEDGER_OK(ledger->Append(verdict_entry("c", 1, "k2", "CONFIRMED"), nullptr));
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 2, "k", "CONFIRMED"), nullptr));
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k2", "CONFIRMED"), nullptr));
   EXPECT_EQ(size_of(*ledger), 6u);
 }
 
@@ -115,7 +115,7 @@ TEST(IntegrityConstraintsTest, VerifyFindsATriggerNeuteredThroughWritableSchema)
   const std::string path = dir.file("ledger.db");
   {
     auto ledger = open_ledger(path);
-    ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", 1), nullptr));
+    ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", 1), nullptr));
   }
   // Same name, no body: a check of the names alone passes this.
   ASSERT_EQ(raw_sql(path,
@@ -126,8 +126,8 @@ TEST(IntegrityConstraintsTest, VerifyFindsATriggerNeuteredThroughWritableSchema)
   // The neutered trigger lets an UPDATE through (this one changes nothing hashed).
   EXPECT_EQ(raw_sql(path, "UPDATE entries SET claim_id = claim_id"), "");
   auto ledger = testing::open_reader(path);
-  const VerifyReport report = ledger->Verify();
-  EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  const VerifyReport report = ledger->verify();
+  EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
   EXPECT_NE(report.status.message().find("entries_no_update"), std::string::npos)
       << report.status.message();
 }
@@ -191,13 +191,13 @@ TEST(IntegrityConstraintsTest, SlotsOfTheWriterMatchTheFilesRule) {
   auto ledger = open_ledger(path);
   // Claim ids and keys that JSON must escape: the CHECK compares JSON texts.
   const std::string id = "q\"\\\x01\u00e9/";
-  ASSERT_LEDGER_OK(ledger->Append(claim_entry(EntryKind::kClaimRegistered, id, 1, "r"), nullptr));
-  ASSERT_LEDGER_OK(ledger->Append(verdict_entry(id, 1, "k\"\t\u00e9", "CONFIRMED"), nullptr));
-  ASSERT_LEDGER_OK(ledger->Append(verdict_entry(id, 1, "k", "ERROR", 1.5), nullptr));
-  ASSERT_LEDGER_OK(ledger->Append(
+  ASSERT_LEDGER_OK(ledger->append(claim_entry(EntryKind::kClaimRegistered, id, 1, "r"), nullptr));
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry(id, 1, "k\"\t\u00e9", "CONFIRMED"), nullptr));
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry(id, 1, "k", "ERROR", 1.5), nullptr));
+  ASSERT_LEDGER_OK(ledger->append(
       {EntryKind::kVerdict, id, {{"inputs_key", {{"nested", {1, 2.5, "x"}}}}, {"verdict", 7}}},
       nullptr));
-  ASSERT_LEDGER_OK(ledger->Append({EntryKind::kVerdict, id, {{"verdict", "BROKEN"}}}, nullptr));
+  ASSERT_LEDGER_OK(ledger->append({EntryKind::kVerdict, id, {{"verdict", "BROKEN"}}}, nullptr));
   // The slots, recomputed from the payloads by SQLite itself.
   EXPECT_EQ(raw_query(path,
                       "SELECT group_concat(quote(slot), ' ') FROM (SELECT slot FROM entries "
@@ -216,8 +216,8 @@ TEST(IntegrityConstraintsTest, AClaimEntryWithoutAnIntegerVersionIsAOneLineConfl
   const std::string path = dir.file("ledger.db");
   auto ledger = open_ledger(path);
   const Status status =
-      ledger->Append({EntryKind::kClaimRegistered, "c", {{"id", "c"}, {"version", "1"}}}, nullptr);
-  EXPECT_TRUE(status.IsConflict()) << status.ToString();
+      ledger->append({EntryKind::kClaimRegistered, "c", {{"id", "c"}, {"version", "1"}}}, nullptr);
+  EXPECT_TRUE(status.is_conflict()) << status.to_string();
   EXPECT_EQ(status.message().rfind(path + ": ", 0), 0u) << status.message();
   EXPECT_NE(status.message().find("slot_matches_payload"), std::string::npos) << status.message();
   EXPECT_EQ(status.message().find('\n'), std::string::npos) << status.message();
@@ -230,7 +230,7 @@ TEST(IntegrityConstraintsTest, VerifyFindsACheckRemovedThroughWritableSchema) {
   {
     auto ledger = open_ledger(path);
     ASSERT_LEDGER_OK(
-        ledger->Append(claim_entry(EntryKind::kClaimRegistered, "c", 1, "rule"), nullptr));
+        ledger->append(claim_entry(EntryKind::kClaimRegistered, "c", 1, "rule"), nullptr));
   }
   // The entries table without its CHECK: a slot that disagrees with its payload
   // then gets in (a second registration of c, under slot 7), with a leaf hash
@@ -248,8 +248,8 @@ TEST(IntegrityConstraintsTest, VerifyFindsACheckRemovedThroughWritableSchema) {
             "");
   EXPECT_EQ(raw_query(path, "SELECT count(*) FROM entries WHERE kind = 'claim_registered'"), "2");
   auto ledger = testing::open_reader(path);
-  const VerifyReport report = ledger->Verify();
-  EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  const VerifyReport report = ledger->verify();
+  EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
   EXPECT_NE(report.status.message().find("table entries differs"), std::string::npos)
       << report.status.message();
 }
@@ -261,8 +261,8 @@ TEST(IntegrityConstraintsTest, VerifyFindsADroppedConstraint) {
     { auto ledger = open_ledger(path); }
     ASSERT_EQ(raw_sql(path, std::string("DROP ") + object), "");
     auto ledger = testing::open_reader(path);
-    const VerifyReport report = ledger->Verify();
-    EXPECT_TRUE(report.status.IsCorruption()) << object;
+    const VerifyReport report = ledger->verify();
+    EXPECT_TRUE(report.status.is_corruption()) << object;
     EXPECT_NE(
         report.status.message().find(std::string(object).substr(std::string(object).find(' ') + 1)),
         std::string::npos)
@@ -276,8 +276,8 @@ TEST(IntegrityConstraintsTest, SchemaVersionOneIsRefusedWithOneLine) {
   { auto ledger = open_ledger(path); }
   ASSERT_EQ(raw_sql(path, "UPDATE meta SET value = '1' WHERE key = 'schema_version'"), "");
   std::unique_ptr<Ledger> ledger;
-  const Status status = Ledger::Open(path, Options{}, &ledger);
-  EXPECT_TRUE(status.IsNotSupported()) << status.ToString();
+  const Status status = Ledger::open(path, Options{}, &ledger);
+  EXPECT_TRUE(status.is_not_supported()) << status.to_string();
   EXPECT_NE(status.message().find(path + ": ledger schema version 1 predates version 2"),
             std::string::npos)
       << status.message();
@@ -295,7 +295,7 @@ TEST(IntegrityConstraintsTest, LeaseOfALiveHolderIsNotGrantedAndADeadOnesIs) {
   if (holder == 0) {
     auto ledger = open_ledger(path);
     LeaseGrant grant;
-    const bool taken = ledger->TakeJobLease(job, LeaseRequest{}, &grant).ok() &&
+    const bool taken = ledger->take_job_lease(job, LeaseRequest{}, &grant).ok() &&
                        grant.outcome == LeaseGrant::Outcome::kTaken;
     const char byte = taken ? 'y' : 'n';
     (void)!::write(ready[1], &byte, 1);
@@ -307,13 +307,13 @@ TEST(IntegrityConstraintsTest, LeaseOfALiveHolderIsNotGrantedAndADeadOnesIs) {
   ASSERT_EQ(byte, 'y');
   auto ledger = open_ledger(path);
   LeaseGrant grant;
-  ASSERT_LEDGER_OK(ledger->TakeJobLease(job, LeaseRequest{}, &grant));
+  ASSERT_LEDGER_OK(ledger->take_job_lease(job, LeaseRequest{}, &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kHeld);
   EXPECT_NE(grant.holder.find(std::to_string(holder)), std::string::npos) << grant.holder;
 
   ::kill(holder, SIGKILL);
   ::waitpid(holder, nullptr, 0);
-  ASSERT_LEDGER_OK(ledger->TakeJobLease(job, LeaseRequest{}, &grant));
+  ASSERT_LEDGER_OK(ledger->take_job_lease(job, LeaseRequest{}, &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken) << "a dead holder keeps the job";
   ::close(ready[0]);
   ::close(ready[1]);
@@ -323,18 +323,18 @@ TEST(IntegrityConstraintsTest, LeaseIsRefusedOnceADecisiveVerdictIsRecorded) {
   TempDir dir;
   auto ledger = open_ledger(dir.file("ledger.db"));
   std::uint64_t seq = 0;
-  ASSERT_LEDGER_OK(ledger->Append(verdict_entry("c", 1, "key", "BROKEN"), &seq));
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "key", "BROKEN"), &seq));
   LeaseGrant grant;
-  ASSERT_LEDGER_OK(ledger->TakeJobLease({"c", 1, "key"}, LeaseRequest{}, &grant));
+  ASSERT_LEDGER_OK(ledger->take_job_lease({"c", 1, "key"}, LeaseRequest{}, &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kDecided);
   EXPECT_EQ(grant.decided_seq, seq);
   LeaseRequest force;
   force.even_if_decided = true;
-  ASSERT_LEDGER_OK(ledger->TakeJobLease({"c", 1, "key"}, force, &grant));
+  ASSERT_LEDGER_OK(ledger->take_job_lease({"c", 1, "key"}, force, &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken);
   EXPECT_EQ(grant.decided_seq, seq);
   // The lease table is outside the Merkle log: the ledger still verifies.
-  EXPECT_TRUE(ledger->Verify().status.ok());
+  EXPECT_TRUE(ledger->verify().status.ok());
 }
 
 }  // namespace

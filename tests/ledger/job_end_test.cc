@@ -38,7 +38,7 @@ std::string checkpoints_in(const std::string& path) {
 
 std::uint64_t size_of(Ledger& ledger) {
   std::uint64_t size = 0;
-  EXPECT_TRUE(ledger.Size(&size).ok());
+  EXPECT_TRUE(ledger.size(&size).ok());
   return size;
 }
 
@@ -46,7 +46,7 @@ void take(Ledger& ledger, const JobKey& job, bool force = false) {
   LeaseRequest request;
   request.even_if_decided = force;
   LeaseGrant grant;
-  ASSERT_LEDGER_OK(ledger.TakeJobLease(job, request, &grant));
+  ASSERT_LEDGER_OK(ledger.take_job_lease(job, request, &grant));
   ASSERT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken);
 }
 
@@ -59,23 +59,24 @@ TEST(JobEndTest, VerdictIsAppendedSignedAndTheLeaseReleasedTogether) {
   take(*ledger, job);
   ASSERT_EQ(leases_in(path), "1");
   std::uint64_t seq = 99;
-  ASSERT_LEDGER_OK(ledger->AppendVerdictReleasingLease(job, job_verdict(job, "CONFIRMED"), &seq));
+  ASSERT_LEDGER_OK(
+      ledger->append_verdict_releasing_lease(job, job_verdict(job, "CONFIRMED"), &seq));
   EXPECT_EQ(seq, 0u);
   EXPECT_EQ(leases_in(path), "0");
   Entry entry;
-  ASSERT_LEDGER_OK(ledger->Get(0, &entry));
+  ASSERT_LEDGER_OK(ledger->get(0, &entry));
   EXPECT_EQ(entry.payload_json()["verdict"], "CONFIRMED");
   // The checkpoint signed in the same transaction covers the verdict.
   StoredCheckpoint latest;
-  ASSERT_LEDGER_OK(ledger->CheckLatestCheckpoint(&latest));
+  ASSERT_LEDGER_OK(ledger->check_latest_checkpoint(&latest));
   EXPECT_EQ(latest.size, 1u);
   EXPECT_EQ(latest.root, merkle::root(std::vector<Hash>{entry.leaf_hash}));
   // The job is decided now: nobody is granted it again.
   LeaseGrant grant;
-  ASSERT_LEDGER_OK(ledger->TakeJobLease(job, LeaseRequest{}, &grant));
+  ASSERT_LEDGER_OK(ledger->take_job_lease(job, LeaseRequest{}, &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kDecided);
   EXPECT_EQ(grant.decided_seq, 0u);
-  EXPECT_TRUE(ledger->Verify().status.ok());
+  EXPECT_TRUE(ledger->verify().status.ok());
 }
 
 TEST(JobEndTest, VerdictOfAnotherJobIsRefusedAndNothingIsWritten) {
@@ -89,8 +90,8 @@ TEST(JobEndTest, VerdictOfAnotherJobIsRefusedAndNothingIsWritten) {
        {job_verdict({"c", 1, "other"}, "CONFIRMED"), job_verdict({"c", 2, "k"}, "CONFIRMED"),
         job_verdict({"d", 1, "k"}, "CONFIRMED"),
         NewEntry{EntryKind::kVerdict, "c", {{"verdict", "CONFIRMED"}}}}) {
-    const Status status = ledger->AppendVerdictReleasingLease(job, wrong, nullptr);
-    EXPECT_TRUE(status.IsInvalidArgument()) << status.ToString();
+    const Status status = ledger->append_verdict_releasing_lease(job, wrong, nullptr);
+    EXPECT_TRUE(status.is_invalid_argument()) << status.to_string();
     EXPECT_NE(status.message().find("the job's"), std::string::npos) << status.message();
   }
   EXPECT_EQ(size_of(*ledger), 0u);
@@ -104,24 +105,24 @@ TEST(JobEndTest, VerdictRefusedByTheSchemaLeavesTheLeaseHeldAndNothingWritten) {
   auto ledger = testing::open_ledger(path, signed_by(new_key()));
   const JobKey job{"c", 1, "k"};
   std::uint64_t first = 0;
-  ASSERT_LEDGER_OK(ledger->Append(job_verdict(job, "CONFIRMED"), &first));
+  ASSERT_LEDGER_OK(ledger->append(job_verdict(job, "CONFIRMED"), &first));
   // A forced run that forgets to name what it repeats is a second decisive
   // verdict of the same job and rerun: verdicts_decisive_once refuses it.
   take(*ledger, job, /*force=*/true);
   const std::string checkpoints = checkpoints_in(path);
   const Status status =
-      ledger->AppendVerdictReleasingLease(job, job_verdict(job, "BROKEN"), nullptr);
-  EXPECT_TRUE(status.IsConflict()) << status.ToString();
+      ledger->append_verdict_releasing_lease(job, job_verdict(job, "BROKEN"), nullptr);
+  EXPECT_TRUE(status.is_conflict()) << status.to_string();
   EXPECT_EQ(size_of(*ledger), 1u);
   EXPECT_EQ(leases_in(path), "1") << "the release is undone with the verdict";
   EXPECT_EQ(checkpoints_in(path), checkpoints);
   // Named as a rerun, it is recorded and the lease is given back.
   std::uint64_t rerun = 0;
   ASSERT_LEDGER_OK(
-      ledger->AppendVerdictReleasingLease(job, job_verdict(job, "BROKEN", first), &rerun));
+      ledger->append_verdict_releasing_lease(job, job_verdict(job, "BROKEN", first), &rerun));
   EXPECT_EQ(rerun, 1u);
   EXPECT_EQ(leases_in(path), "0");
-  EXPECT_TRUE(ledger->Verify().status.ok());
+  EXPECT_TRUE(ledger->verify().status.ok());
 }
 
 TEST(JobEndTest, FullDiskLeavesTheLeaseHeldAndTheLedgerUnchanged) {
@@ -131,7 +132,7 @@ TEST(JobEndTest, FullDiskLeavesTheLeaseHeldAndTheLedgerUnchanged) {
   const JobKey job{"c", 1, "k"};
   {
     auto ledger = testing::open_ledger(path, signed_by(key));
-    ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", 0), nullptr));
+    ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", 0), nullptr));
     take(*ledger, job);
   }
   Options capped = signed_by(key);
@@ -139,14 +140,14 @@ TEST(JobEndTest, FullDiskLeavesTheLeaseHeldAndTheLedgerUnchanged) {
   auto ledger = testing::open_ledger(path, capped);
   NewEntry big = job_verdict(job, "CONFIRMED");
   big.payload["padding"] = std::string(200000, 'p');
-  const Status status = ledger->AppendVerdictReleasingLease(job, big, nullptr);
-  EXPECT_TRUE(status.IsIoError()) << status.ToString();
+  const Status status = ledger->append_verdict_releasing_lease(job, big, nullptr);
+  EXPECT_TRUE(status.is_io_error()) << status.to_string();
   EXPECT_NE(status.message().find("full"), std::string::npos) << status.message();
   ledger.reset();
   auto reader = testing::open_ledger(path, signed_by(key));
   EXPECT_EQ(size_of(*reader), 1u);
   EXPECT_EQ(leases_in(path), "1");
-  EXPECT_TRUE(reader->Verify().status.ok());
+  EXPECT_TRUE(reader->verify().status.ok());
   EXPECT_EQ(testing::raw_query(path, "PRAGMA integrity_check"), "ok");
 }
 
@@ -156,11 +157,11 @@ TEST(JobEndTest, LeaseLookupFindsExactlyTheJobsOwnDecisiveVerdicts) {
   // Neighbours of job {c, 1, "k"} in the index's key order, none of them its own.
   for (const JobKey& other : {JobKey{"c", 10, "k"}, JobKey{"c", 1, "k2"}, JobKey{"c", 1, "k\""},
                               JobKey{"c", 2, "k"}, JobKey{"d", 1, "k"}, JobKey{"c", 1, "j"}}) {
-    ASSERT_LEDGER_OK(ledger->Append(job_verdict(other, "CONFIRMED"), nullptr));
+    ASSERT_LEDGER_OK(ledger->append(job_verdict(other, "CONFIRMED"), nullptr));
   }
-  ASSERT_LEDGER_OK(ledger->Append(job_verdict({"c", 1, "k"}, "ERROR"), nullptr));
+  ASSERT_LEDGER_OK(ledger->append(job_verdict({"c", 1, "k"}, "ERROR"), nullptr));
   LeaseGrant grant;
-  ASSERT_LEDGER_OK(ledger->TakeJobLease({"c", 1, "k"}, LeaseRequest{}, &grant));
+  ASSERT_LEDGER_OK(ledger->take_job_lease({"c", 1, "k"}, LeaseRequest{}, &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken);
   EXPECT_FALSE(grant.decided_seq.has_value());
 
@@ -170,12 +171,12 @@ TEST(JobEndTest, LeaseLookupFindsExactlyTheJobsOwnDecisiveVerdicts) {
     const JobKey job{"c", 3, key};
     std::uint64_t first = 0;
     std::uint64_t rerun = 0;
-    ASSERT_LEDGER_OK(ledger->Append(job_verdict(job, "CONFIRMED"), &first));
-    ASSERT_LEDGER_OK(ledger->TakeJobLease(job, LeaseRequest{}, &grant));
+    ASSERT_LEDGER_OK(ledger->append(job_verdict(job, "CONFIRMED"), &first));
+    ASSERT_LEDGER_OK(ledger->take_job_lease(job, LeaseRequest{}, &grant));
     EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kDecided) << key;
     EXPECT_EQ(grant.decided_seq, first) << key;
-    ASSERT_LEDGER_OK(ledger->Append(job_verdict(job, "BROKEN", first), &rerun));
-    ASSERT_LEDGER_OK(ledger->TakeJobLease(job, LeaseRequest{}, &grant));
+    ASSERT_LEDGER_OK(ledger->append(job_verdict(job, "BROKEN", first), &rerun));
+    ASSERT_LEDGER_OK(ledger->take_job_lease(job, LeaseRequest{}, &grant));
     EXPECT_EQ(grant.decided_seq, rerun) << key;
   }
 }
@@ -185,9 +186,9 @@ TEST(JobEndTest, CheckpointForgedAfterThisWritersOwnAppendIsStillRefused) {
   const std::string path = dir.file("l.db");
   auto key = new_key();
   auto ledger = testing::open_ledger(path, signed_by(key));
-  ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", 0), nullptr));
+  ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", 0), nullptr));
   Entry entry;
-  ASSERT_LEDGER_OK(ledger->Get(0, &entry));
+  ASSERT_LEDGER_OK(ledger->get(0, &entry));
   // Same size and root as the checkpoint this writer just signed, another key.
   const Hash root = merkle::root(std::vector<Hash>{entry.leaf_hash});
   const std::string forged = sign_checkpoint(*new_key(key->name), 1, root);
@@ -196,8 +197,8 @@ TEST(JobEndTest, CheckpointForgedAfterThisWritersOwnAppendIsStillRefused) {
                                  to_hex(root) + "', '" + forged + "', 'now')"),
       "");
   // The writer that trusts its own note does not trust these bytes.
-  const Status status = ledger->Append(testing::verdict("c", 1), nullptr);
-  EXPECT_TRUE(status.IsCorruption()) << status.ToString();
+  const Status status = ledger->append(testing::verdict("c", 1), nullptr);
+  EXPECT_TRUE(status.is_corruption()) << status.to_string();
   EXPECT_EQ(size_of(*ledger), 1u);
 }
 

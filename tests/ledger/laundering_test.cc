@@ -73,7 +73,7 @@ int forge_verdicts(const std::string& db, const std::string& from, const std::st
     const Hash leaf =
         testing::independent_leaf_hash(std::stoull(row[0]), row[1], row[2], row[3], row[4]);
     rewrite += "UPDATE entries SET leaf_hash = X'" + to_hex(leaf) + "' WHERE seq = " + row[0] + ";";
-    tree.Add(leaf, [&](const merkle::Subtree& subtree) {
+    tree.add(leaf, [&](const merkle::Subtree& subtree) {
       if (subtree.height < merkle::kStoredMinHeight) return;
       rewrite += "INSERT INTO tree_nodes (height, idx, hash) VALUES (" +
                  std::to_string(subtree.height) + ", " + std::to_string(subtree.index) + ", X'" +

@@ -21,12 +21,12 @@ using testing::verdict;
 // Leaf hashes recomputed from what ForEach returns, without entry_bytes().
 std::vector<Hash> independent_leaves(Ledger& ledger) {
   std::vector<Hash> leaves;
-  const Status status = ledger.ForEach([&](const Entry& entry) {
+  const Status status = ledger.for_each([&](const Entry& entry) {
     leaves.push_back(testing::independent_leaf_hash(entry.seq, to_string(entry.kind),
                                                     entry.claim_id, entry.time, entry.payload));
     return true;
   });
-  EXPECT_TRUE(status.ok()) << status.ToString();
+  EXPECT_TRUE(status.ok()) << status.to_string();
   return leaves;
 }
 
@@ -35,14 +35,14 @@ TEST(LedgerTest, AppendAssignsConsecutiveSequenceNumbersFromZero) {
   auto ledger = open_ledger(dir.file("l.db"));
   for (std::uint64_t i = 0; i < 5; ++i) {
     std::uint64_t seq = 99;
-    ASSERT_LEDGER_OK(ledger->Append(verdict("c1", static_cast<int>(i)), &seq));
+    ASSERT_LEDGER_OK(ledger->append(verdict("c1", static_cast<int>(i)), &seq));
     EXPECT_EQ(seq, i);
   }
   std::vector<std::uint64_t> seqs;
-  ASSERT_LEDGER_OK(ledger->AppendBatch({verdict("c2", 1), verdict("c2", 2)}, &seqs));
+  ASSERT_LEDGER_OK(ledger->append_batch({verdict("c2", 1), verdict("c2", 2)}, &seqs));
   EXPECT_EQ(seqs, (std::vector<std::uint64_t>{5, 6}));
   std::uint64_t size = 0;
-  ASSERT_LEDGER_OK(ledger->Size(&size));
+  ASSERT_LEDGER_OK(ledger->size(&size));
   EXPECT_EQ(size, 7u);
 }
 
@@ -50,11 +50,11 @@ TEST(LedgerTest, ReopenedLedgerContinuesTheSequence) {
   TempDir dir(/*prefer_memory=*/true);
   {
     auto ledger = open_ledger(dir.file("l.db"));
-    ASSERT_LEDGER_OK(ledger->AppendBatch({verdict("c", 0), verdict("c", 1)}, nullptr));
+    ASSERT_LEDGER_OK(ledger->append_batch({verdict("c", 0), verdict("c", 1)}, nullptr));
   }
   auto ledger = open_ledger(dir.file("l.db"));
   std::uint64_t seq = 0;
-  ASSERT_LEDGER_OK(ledger->Append(verdict("c", 2), &seq));
+  ASSERT_LEDGER_OK(ledger->append(verdict("c", 2), &seq));
   EXPECT_EQ(seq, 2u);
 }
 
@@ -67,9 +67,9 @@ TEST(LedgerTest, PayloadIsStoredInCanonicalForm) {
   entry.claim_id = "claim-α";
   entry.payload = nlohmann::json::parse(R"({"z": [1, 2.5, "x"], "a": {"y": true, "b": null}})");
   std::uint64_t seq = 0;
-  ASSERT_LEDGER_OK(ledger->Append(entry, &seq));
+  ASSERT_LEDGER_OK(ledger->append(entry, &seq));
   Entry stored;
-  ASSERT_LEDGER_OK(ledger->Get(seq, &stored));
+  ASSERT_LEDGER_OK(ledger->get(seq, &stored));
   EXPECT_EQ(stored.payload, R"({"a":{"b":null,"y":true},"z":[1,2.5,"x"]})");
   EXPECT_EQ(stored.kind, EntryKind::kVerdict);
   EXPECT_EQ(stored.claim_id, "claim-α");
@@ -79,9 +79,9 @@ TEST(LedgerTest, PayloadIsStoredInCanonicalForm) {
 TEST(LedgerTest, TimeIsUtcIso8601WithMicroseconds) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
-  ASSERT_LEDGER_OK(ledger->Append(verdict("c", 0), nullptr));
+  ASSERT_LEDGER_OK(ledger->append(verdict("c", 0), nullptr));
   Entry stored;
-  ASSERT_LEDGER_OK(ledger->Get(0, &stored));
+  ASSERT_LEDGER_OK(ledger->get(0, &stored));
   EXPECT_TRUE(
       std::regex_match(stored.time, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{6}Z)")))
       << stored.time;
@@ -108,8 +108,8 @@ TEST(LedgerTest, EntryBytesAreTheCanonicalJsonOfTheEntryWithItsPayloadHash) {
 TEST(LedgerTest, StoredLeafHashIsSha256OfZeroByteAndTheEntry) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
-  ASSERT_LEDGER_OK(ledger->AppendBatch({verdict("c", 0), verdict("d", 1)}, nullptr));
-  ASSERT_LEDGER_OK(ledger->ForEach([](const Entry& entry) {
+  ASSERT_LEDGER_OK(ledger->append_batch({verdict("c", 0), verdict("d", 1)}, nullptr));
+  ASSERT_LEDGER_OK(ledger->for_each([](const Entry& entry) {
     EXPECT_EQ(entry.leaf_hash,
               testing::independent_leaf_hash(entry.seq, to_string(entry.kind), entry.claim_id,
                                              entry.time, entry.payload));
@@ -121,7 +121,7 @@ TEST(LedgerTest, EmptyLedgerHeadIsTheEmptyRoot) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
   TreeHead head;
-  ASSERT_LEDGER_OK(ledger->CurrentHead(&head));
+  ASSERT_LEDGER_OK(ledger->current_head(&head));
   EXPECT_EQ(head.size, 0u);
   EXPECT_EQ(to_hex(head.root), sha256_hex(""));
 }
@@ -129,9 +129,9 @@ TEST(LedgerTest, EmptyLedgerHeadIsTheEmptyRoot) {
 TEST(LedgerTest, CurrentHeadIsTheRfc6962RootOfTheEntries) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
-  for (int i = 0; i < 11; ++i) ASSERT_LEDGER_OK(ledger->Append(verdict("c", i), nullptr));
+  for (int i = 0; i < 11; ++i) ASSERT_LEDGER_OK(ledger->append(verdict("c", i), nullptr));
   TreeHead head;
-  ASSERT_LEDGER_OK(ledger->CurrentHead(&head));
+  ASSERT_LEDGER_OK(ledger->current_head(&head));
   const std::vector<Hash> leaves = independent_leaves(*ledger);
   EXPECT_EQ(head.size, 11u);
   EXPECT_EQ(head.root, merkle::root(leaves));
@@ -140,18 +140,18 @@ TEST(LedgerTest, CurrentHeadIsTheRfc6962RootOfTheEntries) {
 TEST(LedgerTest, PublishHeadStoresTheHeadAndAppendsATreeHeadEntry) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
-  for (int i = 0; i < 3; ++i) ASSERT_LEDGER_OK(ledger->Append(verdict("c", i), nullptr));
+  for (int i = 0; i < 3; ++i) ASSERT_LEDGER_OK(ledger->append(verdict("c", i), nullptr));
   TreeHead published;
-  ASSERT_LEDGER_OK(ledger->PublishHead(&published));
+  ASSERT_LEDGER_OK(ledger->publish_head(&published));
   EXPECT_EQ(published.size, 3u);
   std::vector<Hash> leaves = independent_leaves(*ledger);
   EXPECT_EQ(published.root, merkle::root(leaves.data(), 3));
   std::vector<TreeHead> stored;
-  ASSERT_LEDGER_OK(ledger->StoredHeads(&stored));
+  ASSERT_LEDGER_OK(ledger->stored_heads(&stored));
   ASSERT_EQ(stored.size(), 1u);
   EXPECT_EQ(stored[0].root, published.root);
   Entry entry;
-  ASSERT_LEDGER_OK(ledger->Get(3, &entry));
+  ASSERT_LEDGER_OK(ledger->get(3, &entry));
   EXPECT_EQ(entry.kind, EntryKind::kTreeHead);
   EXPECT_EQ(entry.payload_json(), (nlohmann::json{{"size", 3}, {"root", to_hex(published.root)}}));
 }
@@ -159,35 +159,35 @@ TEST(LedgerTest, PublishHeadStoresTheHeadAndAppendsATreeHeadEntry) {
 TEST(LedgerTest, EveryInclusionProofVerifiesAgainstTheCurrentHead) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
-  for (int i = 0; i < 13; ++i) ASSERT_LEDGER_OK(ledger->Append(verdict("c", i), nullptr));
+  for (int i = 0; i < 13; ++i) ASSERT_LEDGER_OK(ledger->append(verdict("c", i), nullptr));
   TreeHead head;
-  ASSERT_LEDGER_OK(ledger->CurrentHead(&head));
+  ASSERT_LEDGER_OK(ledger->current_head(&head));
   const std::vector<Hash> leaves = independent_leaves(*ledger);
   for (std::uint64_t index = 0; index < head.size; ++index) {
     std::vector<Hash> proof;
-    ASSERT_LEDGER_OK(ledger->InclusionProof(index, head.size, &proof));
+    ASSERT_LEDGER_OK(ledger->inclusion_proof(index, head.size, &proof));
     EXPECT_TRUE(merkle::verify_inclusion(index, head.size, leaves[index], proof, head.root))
         << index;
   }
   std::vector<Hash> proof;
-  EXPECT_TRUE(ledger->InclusionProof(13, 13, &proof).IsInvalidArgument());
-  EXPECT_TRUE(ledger->InclusionProof(0, 14, &proof).IsInvalidArgument());
+  EXPECT_TRUE(ledger->inclusion_proof(13, 13, &proof).is_invalid_argument());
+  EXPECT_TRUE(ledger->inclusion_proof(0, 14, &proof).is_invalid_argument());
 }
 
 TEST(LedgerTest, ConsistencyProofLinksAnOldPublishedHeadToTheCurrentOne) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
-  for (int i = 0; i < 6; ++i) ASSERT_LEDGER_OK(ledger->Append(verdict("c", i), nullptr));
+  for (int i = 0; i < 6; ++i) ASSERT_LEDGER_OK(ledger->append(verdict("c", i), nullptr));
   TreeHead old_head;
-  ASSERT_LEDGER_OK(ledger->PublishHead(&old_head));
-  for (int i = 0; i < 9; ++i) ASSERT_LEDGER_OK(ledger->Append(verdict("d", i), nullptr));
+  ASSERT_LEDGER_OK(ledger->publish_head(&old_head));
+  for (int i = 0; i < 9; ++i) ASSERT_LEDGER_OK(ledger->append(verdict("d", i), nullptr));
   TreeHead new_head;
-  ASSERT_LEDGER_OK(ledger->CurrentHead(&new_head));
+  ASSERT_LEDGER_OK(ledger->current_head(&new_head));
   std::vector<Hash> proof;
-  ASSERT_LEDGER_OK(ledger->ConsistencyProof(old_head.size, new_head.size, &proof));
+  ASSERT_LEDGER_OK(ledger->consistency_proof(old_head.size, new_head.size, &proof));
   EXPECT_TRUE(merkle::verify_consistency(old_head.size, new_head.size, old_head.root, new_head.root,
                                          proof));
-  EXPECT_TRUE(ledger->ConsistencyProof(5, 4, &proof).IsInvalidArgument());
+  EXPECT_TRUE(ledger->consistency_proof(5, 4, &proof).is_invalid_argument());
 }
 
 // A verdict of a job: one with an inputs_key.
@@ -203,14 +203,14 @@ TEST(LedgerTest, ForEachFiltersByClaimAndStopsWhenAsked) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
   ASSERT_LEDGER_OK(
-      ledger->AppendBatch({job_verdict("a", 0, "CONFIRMED"),
-                           job_verdict("b", 1, "CONFIRMED"),
-                           job_verdict("a", 2, "ERROR"),
-                           job_verdict("b", 3, "REFUTED"),
-                           {EntryKind::kClaimRegistered, "a", {{"id", "a"}, {"version", 1}}}},
-                          nullptr));
+      ledger->append_batch({job_verdict("a", 0, "CONFIRMED"),
+                            job_verdict("b", 1, "CONFIRMED"),
+                            job_verdict("a", 2, "ERROR"),
+                            job_verdict("b", 3, "REFUTED"),
+                            {EntryKind::kClaimRegistered, "a", {{"id", "a"}, {"version", 1}}}},
+                           nullptr));
   std::vector<std::uint64_t> seen;
-  ASSERT_LEDGER_OK(ledger->ForEach(
+  ASSERT_LEDGER_OK(ledger->for_each(
       [&](const Entry& entry) {
         seen.push_back(entry.seq);
         return true;
@@ -218,7 +218,7 @@ TEST(LedgerTest, ForEachFiltersByClaimAndStopsWhenAsked) {
       std::string("a")));
   EXPECT_EQ(seen, (std::vector<std::uint64_t>{0, 2, 4}));
   seen.clear();
-  ASSERT_LEDGER_OK(ledger->ForEach([&](const Entry& entry) {
+  ASSERT_LEDGER_OK(ledger->for_each([&](const Entry& entry) {
     seen.push_back(entry.seq);
     return seen.size() < 2;
   }));
@@ -229,13 +229,13 @@ TEST(LedgerTest, ForEachOfAClaimAndItsJobsSkipsVerdictsOfNoJob) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
   ASSERT_LEDGER_OK(
-      ledger->AppendBatch({verdict("a", 0), job_verdict("a", 1, "CONFIRMED"), verdict("b", 2),
-                           job_verdict("a", 3, "ERROR"), verdict("a", 4)},
-                          nullptr));
+      ledger->append_batch({verdict("a", 0), job_verdict("a", 1, "CONFIRMED"), verdict("b", 2),
+                            job_verdict("a", 3, "ERROR"), verdict("a", 4)},
+                           nullptr));
   const auto seqs = [&](ClaimEntries which) {
     std::vector<std::uint64_t> seen;
     EXPECT_TRUE(ledger
-                    ->ForEach(
+                    ->for_each(
                         [&](const Entry& entry) {
                           seen.push_back(entry.seq);
                           return true;
@@ -253,11 +253,11 @@ TEST(LedgerTest, BatchWithANonFinitePayloadStoresNothing) {
   auto ledger = open_ledger(dir.file("l.db"));
   std::vector<NewEntry> batch = {verdict("c", 0), verdict("c", 1), verdict("c", 2)};
   batch[2].payload["value"] = std::nan("");
-  const Status status = ledger->AppendBatch(batch, nullptr);
-  EXPECT_TRUE(status.IsInvalidArgument()) << status.ToString();
+  const Status status = ledger->append_batch(batch, nullptr);
+  EXPECT_TRUE(status.is_invalid_argument()) << status.to_string();
   EXPECT_NE(status.message().find("entry 2 of the batch"), std::string::npos) << status.message();
   std::uint64_t size = 1;
-  ASSERT_LEDGER_OK(ledger->Size(&size));
+  ASSERT_LEDGER_OK(ledger->size(&size));
   EXPECT_EQ(size, 0u);
 }
 
@@ -267,14 +267,14 @@ TEST(LedgerTest, TreeHeadEntriesCannotBeAppendedDirectly) {
   NewEntry entry;
   entry.kind = EntryKind::kTreeHead;
   entry.payload = {{"size", 0}, {"root", sha256_hex("")}};
-  EXPECT_TRUE(ledger->Append(entry, nullptr).IsInvalidArgument());
+  EXPECT_TRUE(ledger->append(entry, nullptr).is_invalid_argument());
 }
 
 TEST(LedgerTest, GetOfAnAbsentEntryIsNotFound) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
   Entry entry;
-  EXPECT_TRUE(ledger->Get(0, &entry).IsNotFound());
+  EXPECT_TRUE(ledger->get(0, &entry).is_not_found());
 }
 
 TEST(LedgerTest, TriggersRefuseUpdateAndDeleteOfEntriesAndHeads) {
@@ -282,9 +282,9 @@ TEST(LedgerTest, TriggersRefuseUpdateAndDeleteOfEntriesAndHeads) {
   const std::string path = dir.file("l.db");
   {
     auto ledger = open_ledger(path);
-    ASSERT_LEDGER_OK(ledger->Append(verdict("c", 0), nullptr));
+    ASSERT_LEDGER_OK(ledger->append(verdict("c", 0), nullptr));
     TreeHead head;
-    ASSERT_LEDGER_OK(ledger->PublishHead(&head));
+    ASSERT_LEDGER_OK(ledger->publish_head(&head));
   }
   EXPECT_NE(
       testing::raw_sql(path, "UPDATE entries SET payload = '{}' WHERE seq = 0").find("append-only"),

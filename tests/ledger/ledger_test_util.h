@@ -26,7 +26,7 @@ namespace proofline::ledger::testing {
 #define ASSERT_LEDGER_OK(expression)                     \
   do {                                                   \
     const ::proofline::ledger::Status s_ = (expression); \
-    ASSERT_TRUE(s_.ok()) << s_.ToString();               \
+    ASSERT_TRUE(s_.ok()) << s_.to_string();              \
   } while (0)
 
 /// A fresh directory, removed with its contents at the end of the test. Tests
@@ -66,8 +66,8 @@ inline Options signed_by(std::shared_ptr<note::Signer> signer) {
 
 inline std::unique_ptr<Ledger> open_ledger(const std::string& path, Options options = Options()) {
   std::unique_ptr<Ledger> ledger;
-  const Status status = Ledger::Open(path, options, &ledger);
-  EXPECT_TRUE(status.ok()) << status.ToString();
+  const Status status = Ledger::open(path, options, &ledger);
+  EXPECT_TRUE(status.ok()) << status.to_string();
   return ledger;
 }
 

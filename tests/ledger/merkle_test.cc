@@ -115,7 +115,7 @@ TEST(MerkleTest, EmptyRootIsSha256OfTheEmptyString) {
   EXPECT_EQ(to_hex(empty_root()),
             "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   EXPECT_EQ(root(std::vector<Hash>{}), empty_root());
-  EXPECT_EQ(RootBuilder().Root(), empty_root());
+  EXPECT_EQ(RootBuilder().root(), empty_root());
 }
 
 TEST(MerkleTest, RootsMatchCertificateTransparencyReferenceVectors) {
@@ -149,9 +149,9 @@ TEST(MerkleTest, RootBuilderMatchesTheRecursiveDefinitionAtEverySize) {
   const Data data = make_data(kMaxSize);
   RootBuilder builder;
   for (std::size_t n = 1; n <= kMaxSize; ++n) {
-    builder.Add(leaf_hash(data[n - 1]));
+    builder.add(leaf_hash(data[n - 1]));
     ASSERT_EQ(builder.size(), n);
-    EXPECT_EQ(builder.Root(), as_hash(naive_mth(slice(data, 0, n)))) << "size " << n;
+    EXPECT_EQ(builder.root(), as_hash(naive_mth(slice(data, 0, n)))) << "size " << n;
   }
 }
 

@@ -99,7 +99,7 @@ TEST(MigrationTest, AReaderLeavesAVersion2FileAsItIsAndVerifiesIt) {
   write_version_2_ledger(path, version_2_rows(), *key);
   auto reader = open_ledger(path, verifying(key));
   ASSERT_NE(reader, nullptr);
-  const VerifyReport report = reader->Verify();
+  const VerifyReport report = reader->verify();
   ASSERT_LEDGER_OK(report.status);
   EXPECT_EQ(report.entries_checked, 5u);
   EXPECT_EQ(report.checkpoints_checked, 1u);
@@ -108,7 +108,7 @@ TEST(MigrationTest, AReaderLeavesAVersion2FileAsItIsAndVerifiesIt) {
        {std::pair{ClaimEntries::kClaimAndJobs, std::vector<std::uint64_t>{0, 1, 2, 4}},
         std::pair{ClaimEntries::kAll, std::vector<std::uint64_t>{0, 1, 2, 3, 4}}}) {
     std::vector<std::uint64_t> seen;
-    ASSERT_LEDGER_OK(reader->ForEach(
+    ASSERT_LEDGER_OK(reader->for_each(
         [&](const Entry& entry) {
           seen.push_back(entry.seq);
           return true;
@@ -148,7 +148,7 @@ TEST(MigrationTest, AWriterMigratesInPlaceKeepingLeavesAndSignedCheckpoints) {
   // file is schema.sql's to the text of every object.
   {
     auto reader = open_ledger(path, verifying(key));
-    const VerifyReport report = reader->Verify();
+    const VerifyReport report = reader->verify();
     ASSERT_LEDGER_OK(report.status);
     EXPECT_EQ(report.checkpoints_checked, 1u);
     EXPECT_EQ(report.covered, 5u);
@@ -159,22 +159,22 @@ TEST(MigrationTest, AWriterMigratesInPlaceKeepingLeavesAndSignedCheckpoints) {
       EntryKind::kVerdict,
       "c",
       {{"claim_version", 1}, {"inputs_key", "k1"}, {"verdict", "REFUTED"}, {"rerun_of", nullptr}}};
-  EXPECT_TRUE(writer->Append(second_decisive, nullptr).IsConflict());
+  EXPECT_TRUE(writer->append(second_decisive, nullptr).is_conflict());
   const NewEntry decisive_k2{
       EntryKind::kVerdict,
       "c",
       {{"claim_version", 1}, {"inputs_key", "k2"}, {"verdict", "REFUTED"}, {"rerun_of", nullptr}}};
-  ASSERT_LEDGER_OK(writer->Append(decisive_k2, nullptr));
+  ASSERT_LEDGER_OK(writer->append(decisive_k2, nullptr));
   EXPECT_TRUE(
-      writer->Append({EntryKind::kClaimAmended, "c", {{"id", "c"}, {"version", 4}}}, nullptr)
-          .IsConflict());
+      writer->append({EntryKind::kClaimAmended, "c", {{"id", "c"}, {"version", 4}}}, nullptr)
+          .is_conflict());
   EXPECT_TRUE(
-      writer->Append({EntryKind::kClaimRegistered, "c", {{"id", "c"}, {"version", 1}}}, nullptr)
-          .IsConflict());
+      writer->append({EntryKind::kClaimRegistered, "c", {{"id", "c"}, {"version", 1}}}, nullptr)
+          .is_conflict());
   ASSERT_LEDGER_OK(
-      writer->Append({EntryKind::kClaimAmended, "c", {{"id", "c"}, {"version", 3}}}, nullptr));
+      writer->append({EntryKind::kClaimAmended, "c", {{"id", "c"}, {"version", 3}}}, nullptr));
   auto reader = open_ledger(path, verifying(key));
-  const VerifyReport report = reader->Verify();
+  const VerifyReport report = reader->verify();
   ASSERT_LEDGER_OK(report.status);
   EXPECT_EQ(report.entries_checked, 7u);
   EXPECT_EQ(report.checkpoints_checked, 3u);
@@ -191,9 +191,9 @@ TEST(MigrationTest, VerifyStillFindsARowForgedAfterTheMigration) {
                               "'REFUTED') WHERE seq = 1"),
             "");
   auto reader = open_ledger(path, verifying(key));
-  const VerifyReport report = reader->Verify();
-  EXPECT_TRUE(report.status.IsCorruption()) << report.status.ToString();
-  EXPECT_EQ(report.status.bad_seq(), std::optional<std::uint64_t>(1)) << report.status.ToString();
+  const VerifyReport report = reader->verify();
+  EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
+  EXPECT_EQ(report.status.bad_seq(), std::optional<std::uint64_t>(1)) << report.status.to_string();
 }
 
 TEST(MigrationTest, AVersion2FileWithAlteredConstraintsIsNotMigrated) {
@@ -207,8 +207,8 @@ TEST(MigrationTest, AVersion2FileWithAlteredConstraintsIsNotMigrated) {
                          "DROP INDEX claims_registered_once; DROP INDEX claims_version_once; "
                          "DROP TRIGGER claims_version_next;");
   std::unique_ptr<Ledger> writer;
-  const Status status = Ledger::Open(path, testing::signed_by(key), &writer);
-  EXPECT_TRUE(status.IsCorruption()) << status.ToString();
+  const Status status = Ledger::open(path, testing::signed_by(key), &writer);
+  EXPECT_TRUE(status.is_corruption()) << status.to_string();
   EXPECT_EQ(status.message().rfind(path + ": cannot migrate", 0), 0u) << status.message();
   EXPECT_NE(status.message().find("claims_registered_once"), std::string::npos) << status.message();
   EXPECT_EQ(status.message().find('\n'), std::string::npos);
@@ -228,15 +228,15 @@ TEST(MigrationTest, AVersion2EntrySchema3RefusesStopsTheMigrationAndChangesNothi
   const std::string schema_before =
       raw_query(path, "SELECT group_concat(sql, ';') FROM sqlite_master");
   std::unique_ptr<Ledger> writer;
-  const Status status = Ledger::Open(path, testing::signed_by(key), &writer);
-  EXPECT_TRUE(status.IsCorruption()) << status.ToString();
+  const Status status = Ledger::open(path, testing::signed_by(key), &writer);
+  EXPECT_TRUE(status.is_corruption()) << status.to_string();
   EXPECT_EQ(status.message().rfind(path + ": cannot migrate", 0), 0u) << status.message();
   EXPECT_EQ(status.message().find('\n'), std::string::npos);
   EXPECT_EQ(raw_query(path, "SELECT value FROM meta WHERE key = 'schema_version'"), "2");
   EXPECT_EQ(raw_query(path, "SELECT group_concat(sql, ';') FROM sqlite_master"), schema_before);
   // Still readable, and intact.
   auto reader = open_ledger(path, verifying(key));
-  ASSERT_LEDGER_OK(reader->Verify().status);
+  ASSERT_LEDGER_OK(reader->verify().status);
 }
 
 TEST(MigrationTest, WritersOpeningAVersion2FileAtOnceMigrateItOnce) {
@@ -251,9 +251,9 @@ TEST(MigrationTest, WritersOpeningAVersion2FileAtOnceMigrateItOnce) {
     if (child == 0) {
       std::unique_ptr<Ledger> writer;
       Options options = testing::signed_by(key);
-      bool ok = Ledger::Open(path, options, &writer).ok();
+      bool ok = Ledger::open(path, options, &writer).ok();
       ok = ok && writer
-                     ->Append({EntryKind::kVerdict,
+                     ->append({EntryKind::kVerdict,
                                "c",
                                {{"claim_version", 2},
                                 {"inputs_key", "w" + std::to_string(i)},
@@ -271,7 +271,7 @@ TEST(MigrationTest, WritersOpeningAVersion2FileAtOnceMigrateItOnce) {
     EXPECT_TRUE(WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0);
   }
   auto reader = open_ledger(path, verifying(key));
-  const VerifyReport report = reader->Verify();
+  const VerifyReport report = reader->verify();
   ASSERT_LEDGER_OK(report.status);
   EXPECT_EQ(report.entries_checked, 5u + kWriters);
 }

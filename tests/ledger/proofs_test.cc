@@ -143,10 +143,10 @@ TEST(ProofsTest, LedgerHeadsAndProofsMatchTheDefinitionsOverItsLeaves) {
   for (int batch : {1, 7, 3, 30, 64, 1, 99, 2}) {
     std::vector<NewEntry> entries;
     for (int i = 0; i < batch; ++i) entries.push_back(testing::verdict("c", next++));
-    ASSERT_LEDGER_OK(ledger->AppendBatch(entries, nullptr));
+    ASSERT_LEDGER_OK(ledger->append_batch(entries, nullptr));
   }
   Leaves d;
-  ASSERT_LEDGER_OK(ledger->ForEach([&d](const Entry& entry) {
+  ASSERT_LEDGER_OK(ledger->for_each([&d](const Entry& entry) {
     d.push_back(testing::independent_leaf_hash(entry.seq, to_string(entry.kind), entry.claim_id,
                                                entry.time, entry.payload));
     return true;
@@ -154,29 +154,30 @@ TEST(ProofsTest, LedgerHeadsAndProofsMatchTheDefinitionsOverItsLeaves) {
   ASSERT_EQ(d.size(), 207u);
   for (std::uint64_t n : {1u, 2u, 15u, 16u, 17u, 128u, 200u, 207u}) {
     TreeHead head;
-    ASSERT_LEDGER_OK(ledger->HeadAt(n, &head));
+    ASSERT_LEDGER_OK(ledger->head_at(n, &head));
     EXPECT_EQ(head.root, mth(d, 0, n)) << n;
     for (std::uint64_t m : {0u, 1u, 7u, 16u, 100u, 199u, 206u}) {
       if (m >= n) continue;
       Leaves proof;
-      ASSERT_LEDGER_OK(ledger->InclusionProof(m, n, &proof));
+      ASSERT_LEDGER_OK(ledger->inclusion_proof(m, n, &proof));
       EXPECT_EQ(proof, path(m, d, 0, n)) << m << " in " << n;
       if (m == 0) continue;
-      ASSERT_LEDGER_OK(ledger->ConsistencyProof(m, n, &proof));
+      ASSERT_LEDGER_OK(ledger->consistency_proof(m, n, &proof));
       EXPECT_EQ(proof, subproof(m, d, 0, n, true)) << m << " to " << n;
     }
   }
   TreeHead current;
-  ASSERT_LEDGER_OK(ledger->CurrentHead(&current));
+  ASSERT_LEDGER_OK(ledger->current_head(&current));
   EXPECT_EQ(current.size, 207u);
   EXPECT_EQ(current.root, mth(d, 0, 207));
   // Every stored subtree is the MTH of its leaves.
   const std::string count = testing::raw_query(dir.file("l.db"), "SELECT count(*) FROM tree_nodes");
   EXPECT_EQ(count, std::to_string(207 / 16 + 207 / 32 + 207 / 64 + 207 / 128));
   Hash stored{};
-  ASSERT_LEDGER_OK(ledger->SubtreeHash(6, 2, &stored));
+  ASSERT_LEDGER_OK(ledger->subtree_hash(6, 2, &stored));
   EXPECT_EQ(stored, mth(d, 128, 192));
-  EXPECT_TRUE(ledger->SubtreeHash(7, 1, &stored).IsNotFound());  // leaves 128..255: not all there
+  EXPECT_TRUE(
+      ledger->subtree_hash(7, 1, &stored).is_not_found());  // leaves 128..255: not all there
 }
 
 }  // namespace

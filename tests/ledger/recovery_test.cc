@@ -27,7 +27,7 @@ constexpr int kBatchSize = 5;
 // first seq of each acknowledged append to `acks` (a pipe) after it returns.
 [[noreturn]] void append_until_killed(const std::string& path, int trial, int acks) {
   std::unique_ptr<Ledger> ledger;
-  if (!Ledger::Open(path, Options(), &ledger).ok()) ::_exit(3);
+  if (!Ledger::open(path, Options(), &ledger).ok()) ::_exit(3);
   for (int round = 0;; ++round) {
     std::vector<NewEntry> batch;
     const int size = round % 2 == 0 ? kBatchSize : 1;
@@ -38,7 +38,7 @@ constexpr int kBatchSize = 5;
       batch.push_back(std::move(entry));
     }
     std::vector<std::uint64_t> seqs;
-    if (!ledger->AppendBatch(batch, &seqs).ok()) ::_exit(4);
+    if (!ledger->append_batch(batch, &seqs).ok()) ::_exit(4);
     const std::uint64_t first = seqs.front();
     if (::write(acks, &first, sizeof first) != sizeof first) ::_exit(5);
   }
@@ -78,11 +78,11 @@ TEST(RecoveryTest, SigkillAtRandomPointsLeavesEveryEntryWholeOrAbsent) {
     ASSERT_EQ(testing::raw_query(path, "PRAGMA integrity_check"), "ok") << "trial " << trial;
     auto ledger = testing::open_reader(path);
     ASSERT_TRUE(ledger);
-    const VerifyReport report = ledger->Verify();
-    ASSERT_TRUE(report.status.ok()) << "trial " << trial << ": " << report.status.ToString();
+    const VerifyReport report = ledger->verify();
+    ASSERT_TRUE(report.status.ok()) << "trial " << trial << ": " << report.status.to_string();
 
     std::map<std::string, std::pair<int, int>> batches;  // batch -> (entries seen, size)
-    ASSERT_LEDGER_OK(ledger->ForEach([&](const Entry& entry) {
+    ASSERT_LEDGER_OK(ledger->for_each([&](const Entry& entry) {
       const nlohmann::json payload = entry.payload_json();
       auto& [seen, size] = batches[payload["batch"].get<std::string>()];
       ++seen;
@@ -94,7 +94,7 @@ TEST(RecoveryTest, SigkillAtRandomPointsLeavesEveryEntryWholeOrAbsent) {
     }
     for (std::uint64_t seq : acknowledged_now) {
       Entry entry;
-      EXPECT_TRUE(ledger->Get(seq, &entry).ok()) << "acknowledged entry " << seq << " was lost";
+      EXPECT_TRUE(ledger->get(seq, &entry).ok()) << "acknowledged entry " << seq << " was lost";
       acknowledged.insert(seq);
     }
   }

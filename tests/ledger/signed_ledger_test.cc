@@ -44,11 +44,11 @@ TEST(SignedLedgerTest, EveryAppendEndsWithACheckpointOfTheNewTree) {
   for (int batch : {1, 3, 20}) {
     std::vector<NewEntry> entries;
     for (int i = 0; i < batch; ++i) entries.push_back(testing::verdict("c", i));
-    ASSERT_LEDGER_OK(ledger->AppendBatch(entries, nullptr));
+    ASSERT_LEDGER_OK(ledger->append_batch(entries, nullptr));
     std::vector<StoredCheckpoint> checkpoints;
-    ASSERT_LEDGER_OK(ledger->StoredCheckpoints(&checkpoints));
+    ASSERT_LEDGER_OK(ledger->stored_checkpoints(&checkpoints));
     TreeHead head;
-    ASSERT_LEDGER_OK(ledger->CurrentHead(&head));
+    ASSERT_LEDGER_OK(ledger->current_head(&head));
     const StoredCheckpoint& last = checkpoints.back();
     EXPECT_EQ(last.size, head.size);
     SignedCheckpoint parsed;
@@ -58,7 +58,7 @@ TEST(SignedLedgerTest, EveryAppendEndsWithACheckpointOfTheNewTree) {
     EXPECT_EQ(parsed.body.size, head.size);
     EXPECT_EQ(parsed.body.root, head.root);
   }
-  const VerifyReport report = ledger->Verify();
+  const VerifyReport report = ledger->verify();
   ASSERT_LEDGER_OK(report.status);
   EXPECT_EQ(report.checkpoints_checked, 3u);
   EXPECT_EQ(report.covered, 24u);
@@ -71,25 +71,25 @@ TEST(SignedLedgerTest, RowSlippedInByAnotherProcessIsNamedAndNeverSignedOver) {
   auto key = new_key();
   {
     auto ledger = testing::open_ledger(path, signed_by(key));
-    for (int i = 0; i < 5; ++i) ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", i), nullptr));
+    for (int i = 0; i < 5; ++i) ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", i), nullptr));
   }
   insert_from_another_process(path, 5);
   auto ledger = testing::open_ledger(path, signed_by(key));
-  const VerifyReport report = ledger->Verify();
-  ASSERT_TRUE(report.status.IsCorruption()) << report.status.ToString();
+  const VerifyReport report = ledger->verify();
+  ASSERT_TRUE(report.status.is_corruption()) << report.status.to_string();
   EXPECT_NE(report.status.message().find("entries 5..5 are not covered by a signed checkpoint"),
             std::string::npos)
       << report.status.message();
   EXPECT_EQ(report.status.bad_seq(), 5u) << report.status.message();
   // The writer refuses to sign over it, and appends nothing.
-  const Status appended = ledger->Append(testing::verdict("c", 9), nullptr);
-  EXPECT_TRUE(appended.IsCorruption()) << appended.ToString();
+  const Status appended = ledger->append(testing::verdict("c", 9), nullptr);
+  EXPECT_TRUE(appended.is_corruption()) << appended.to_string();
   EXPECT_NE(appended.message().find("entries 5..5 are not covered"), std::string::npos);
   std::uint64_t size = 0;
-  ASSERT_LEDGER_OK(ledger->Size(&size));
+  ASSERT_LEDGER_OK(ledger->size(&size));
   EXPECT_EQ(size, 6u);
   StoredCheckpoint latest;
-  EXPECT_TRUE(ledger->CheckLatestCheckpoint(&latest).IsCorruption());
+  EXPECT_TRUE(ledger->check_latest_checkpoint(&latest).is_corruption());
 }
 
 TEST(SignedLedgerTest, CheckpointRowForgedWithoutTheKeyIsRefused) {
@@ -98,14 +98,14 @@ TEST(SignedLedgerTest, CheckpointRowForgedWithoutTheKeyIsRefused) {
   auto key = new_key();
   {
     auto ledger = testing::open_ledger(path, signed_by(key));
-    for (int i = 0; i < 3; ++i) ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", i), nullptr));
+    for (int i = 0; i < 3; ++i) ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", i), nullptr));
   }
   insert_from_another_process(path, 3);
   // The attacker covers the row with a checkpoint signed by a key of the same name.
   auto forger = new_key(key->name);
   auto reader = testing::open_ledger(path);
   std::vector<Hash> leaves;
-  ASSERT_LEDGER_OK(reader->ForEach([&](const Entry& entry) {
+  ASSERT_LEDGER_OK(reader->for_each([&](const Entry& entry) {
     leaves.push_back(entry.leaf_hash);
     return true;
   }));
@@ -115,11 +115,11 @@ TEST(SignedLedgerTest, CheckpointRowForgedWithoutTheKeyIsRefused) {
                                  to_hex(merkle::root(leaves)) + "', '" + forged + "', 'now')"),
       "");
   auto ledger = testing::open_ledger(path, signed_by(key));
-  const VerifyReport report = ledger->Verify();
-  EXPECT_TRUE(report.status.IsCorruption());
+  const VerifyReport report = ledger->verify();
+  EXPECT_TRUE(report.status.is_corruption());
   EXPECT_NE(report.status.message().find("not signed by the key"), std::string::npos)
       << report.status.message();
-  EXPECT_TRUE(ledger->Append(testing::verdict("c", 9), nullptr).IsCorruption());
+  EXPECT_TRUE(ledger->append(testing::verdict("c", 9), nullptr).is_corruption());
 }
 
 TEST(SignedLedgerTest, HistoryRewrittenAndResignedWithTheSameKeyFailsAgainstAnOldCheckpoint) {
@@ -129,9 +129,9 @@ TEST(SignedLedgerTest, HistoryRewrittenAndResignedWithTheSameKeyFailsAgainstAnOl
   {
     auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(key));
     for (int i = 0; i < 10; ++i)
-      ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", i), nullptr));
+      ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", i), nullptr));
     StoredCheckpoint checkpoint;
-    ASSERT_LEDGER_OK(ledger->SignCheckpoint(&checkpoint));
+    ASSERT_LEDGER_OK(ledger->sign_checkpoint(&checkpoint));
     ASSERT_LEDGER_OK(parse_signed_checkpoint(checkpoint.note, "old", &published));
   }
   // The key's holder rebuilds the ledger from scratch with entry 4 changed.
@@ -140,12 +140,12 @@ TEST(SignedLedgerTest, HistoryRewrittenAndResignedWithTheSameKeyFailsAgainstAnOl
   ::unlink(dir.file("l.db-shm").c_str());
   auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(key));
   for (int i = 0; i < 12; ++i) {
-    ASSERT_LEDGER_OK(ledger->Append(testing::verdict(i == 4 ? "rewritten" : "c", i), nullptr));
+    ASSERT_LEDGER_OK(ledger->append(testing::verdict(i == 4 ? "rewritten" : "c", i), nullptr));
   }
-  ASSERT_LEDGER_OK(ledger->Verify().status);  // self-consistent and fully signed
+  ASSERT_LEDGER_OK(ledger->verify().status);  // self-consistent and fully signed
   const VerifyReport report =
-      ledger->Verify(TreeHead{published.body.size, published.body.root, ""});
-  ASSERT_TRUE(report.status.IsCorruption());
+      ledger->verify(TreeHead{published.body.size, published.body.root, ""});
+  ASSERT_TRUE(report.status.is_corruption());
   EXPECT_NE(report.status.message().find("does not match entries 0..10"), std::string::npos)
       << report.status.message();
 }
@@ -154,13 +154,13 @@ TEST(SignedLedgerTest, SignCheckpointTwiceStoresOne) {
   TempDir dir(/*prefer_memory=*/true);
   auto key = new_key();
   auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(key));
-  ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", 0), nullptr));
+  ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", 0), nullptr));
   StoredCheckpoint first, second;
-  ASSERT_LEDGER_OK(ledger->SignCheckpoint(&first));
-  ASSERT_LEDGER_OK(ledger->SignCheckpoint(&second));
+  ASSERT_LEDGER_OK(ledger->sign_checkpoint(&first));
+  ASSERT_LEDGER_OK(ledger->sign_checkpoint(&second));
   EXPECT_EQ(first.id, second.id);
   std::vector<StoredCheckpoint> all;
-  ASSERT_LEDGER_OK(ledger->StoredCheckpoints(&all));
+  ASSERT_LEDGER_OK(ledger->stored_checkpoints(&all));
   EXPECT_EQ(all.size(), 1u);
 }
 
@@ -168,13 +168,13 @@ TEST(SignedLedgerTest, AnotherKeyCannotContinueASignedLedger) {
   TempDir dir(/*prefer_memory=*/true);
   {
     auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(new_key()));
-    ASSERT_LEDGER_OK(ledger->Append(testing::verdict("c", 0), nullptr));
+    ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", 0), nullptr));
   }
   auto ledger = testing::open_ledger(dir.file("l.db"), signed_by(new_key("example.org/other")));
-  const Status status = ledger->Append(testing::verdict("c", 1), nullptr);
-  EXPECT_TRUE(status.IsCorruption()) << status.ToString();
+  const Status status = ledger->append(testing::verdict("c", 1), nullptr);
+  EXPECT_TRUE(status.is_corruption()) << status.to_string();
   std::uint64_t size = 0;
-  ASSERT_LEDGER_OK(ledger->Size(&size));
+  ASSERT_LEDGER_OK(ledger->size(&size));
   EXPECT_EQ(size, 1u);
 }
 

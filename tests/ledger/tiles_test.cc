@@ -55,10 +55,10 @@ TEST(TilesTest, TreeOfSeventyThousandHasTheSpecsTiles) {
   for (int start = 0; start < kSize; start += 10000) {
     std::vector<NewEntry> batch;
     for (int i = start; i < start + 10000; ++i) batch.push_back(testing::verdict("c", i));
-    ASSERT_LEDGER_OK(ledger->AppendBatch(batch, nullptr));
+    ASSERT_LEDGER_OK(ledger->append_batch(batch, nullptr));
   }
   StoredCheckpoint stored;
-  ASSERT_LEDGER_OK(ledger->SignCheckpoint(&stored));
+  ASSERT_LEDGER_OK(ledger->sign_checkpoint(&stored));
   SignedCheckpoint checkpoint;
   ASSERT_LEDGER_OK(parse_signed_checkpoint(stored.note, "c", &checkpoint));
   const fs::path out = dir.file("tiles");

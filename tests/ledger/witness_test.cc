@@ -29,10 +29,10 @@ class WitnessTest : public ::testing::Test {
   // Appends `count` entries (claim `claim`) and returns the signed checkpoint.
   std::string grow(int count, const std::string& claim = "c") {
     for (int i = 0; i < count; ++i) {
-      EXPECT_TRUE(ledger_->Append(testing::verdict(claim, i), nullptr).ok());
+      EXPECT_TRUE(ledger_->append(testing::verdict(claim, i), nullptr).ok());
     }
     StoredCheckpoint checkpoint;
-    EXPECT_TRUE(ledger_->SignCheckpoint(&checkpoint).ok());
+    EXPECT_TRUE(ledger_->sign_checkpoint(&checkpoint).ok());
     return checkpoint.note;
   }
 
@@ -78,14 +78,14 @@ TEST_F(WitnessTest, LargerCheckpointNeedsAGoodConsistencyProof) {
   std::string out;
   ASSERT_LEDGER_OK(cosign(first, std::nullopt, &out));
   const std::string second = grow(5);
-  EXPECT_TRUE(cosign(second, std::nullopt, &out).IsCorruption());  // a refusal
+  EXPECT_TRUE(cosign(second, std::nullopt, &out).is_corruption());  // a refusal
   std::vector<Hash> proof;
-  ASSERT_LEDGER_OK(ledger_->ConsistencyProof(3, 8, &proof));
+  ASSERT_LEDGER_OK(ledger_->consistency_proof(3, 8, &proof));
   std::vector<Hash> bad = proof;
   bad[0][0] ^= 1;
   out.clear();
   const Status refused = cosign(second, bad, &out);
-  EXPECT_TRUE(refused.IsCorruption()) << refused.ToString();
+  EXPECT_TRUE(refused.is_corruption()) << refused.to_string();
   EXPECT_NE(refused.message().find("bad proof"), std::string::npos);
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(state(), first);  // nothing written
@@ -97,13 +97,13 @@ TEST_F(WitnessTest, SmallerSizeIsRefused) {
   const std::string first = grow(3);
   const std::string second = grow(2);
   std::vector<Hash> proof;
-  ASSERT_LEDGER_OK(ledger_->ConsistencyProof(3, 5, &proof));
+  ASSERT_LEDGER_OK(ledger_->consistency_proof(3, 5, &proof));
   std::string out;
   ASSERT_LEDGER_OK(cosign(first, std::nullopt, &out));
   ASSERT_LEDGER_OK(cosign(second, proof, &out));
   out.clear();
   const Status refused = cosign(first, std::nullopt, &out);
-  EXPECT_TRUE(refused.IsCorruption());
+  EXPECT_TRUE(refused.is_corruption());
   EXPECT_NE(refused.message().find("smaller"), std::string::npos) << refused.message();
   EXPECT_TRUE(out.empty());
   EXPECT_EQ(state(), second);
@@ -117,20 +117,20 @@ TEST_F(WitnessTest, SplitViewOfTheSameSizeIsRefused) {
   Options options;
   options.signer = log_key_;
   auto fork = testing::open_ledger(dir_.file("fork.db"), options);
-  for (int i = 0; i < 4; ++i) ASSERT_LEDGER_OK(fork->Append(testing::verdict("fork", i), nullptr));
+  for (int i = 0; i < 4; ++i) ASSERT_LEDGER_OK(fork->append(testing::verdict("fork", i), nullptr));
   StoredCheckpoint other;
-  ASSERT_LEDGER_OK(fork->SignCheckpoint(&other));
+  ASSERT_LEDGER_OK(fork->sign_checkpoint(&other));
   out.clear();
   const Status refused = cosign(other.note, std::vector<Hash>{}, &out);
-  EXPECT_TRUE(refused.IsCorruption());
+  EXPECT_TRUE(refused.is_corruption());
   EXPECT_NE(refused.message().find("split view"), std::string::npos) << refused.message();
   EXPECT_TRUE(out.empty());
   // And a larger fork with a proof from its own history is refused too.
-  for (int i = 4; i < 9; ++i) ASSERT_LEDGER_OK(fork->Append(testing::verdict("fork", i), nullptr));
-  ASSERT_LEDGER_OK(fork->SignCheckpoint(&other));
+  for (int i = 4; i < 9; ++i) ASSERT_LEDGER_OK(fork->append(testing::verdict("fork", i), nullptr));
+  ASSERT_LEDGER_OK(fork->sign_checkpoint(&other));
   std::vector<Hash> fork_proof;
-  ASSERT_LEDGER_OK(fork->ConsistencyProof(4, 9, &fork_proof));
-  EXPECT_TRUE(cosign(other.note, fork_proof, &out).IsCorruption());
+  ASSERT_LEDGER_OK(fork->consistency_proof(4, 9, &fork_proof));
+  EXPECT_TRUE(cosign(other.note, fork_proof, &out).is_corruption());
   EXPECT_EQ(state(), first);
 }
 

@@ -49,13 +49,13 @@ std::vector<json> verdicts(const std::string& path) {
   ledger::Options options;
   options.read_only = true;
   std::vector<json> out;
-  EXPECT_TRUE(ledger::Ledger::Open(path, options, &ledger).ok());
+  EXPECT_TRUE(ledger::Ledger::open(path, options, &ledger).ok());
   if (!ledger) return out;
-  const ledger::Status read = ledger->ForEach([&](const ledger::Entry& entry) {
+  const ledger::Status read = ledger->for_each([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kVerdict) out.push_back(entry.payload_json());
     return true;
   });
-  EXPECT_TRUE(read.ok()) << read.ToString();
+  EXPECT_TRUE(read.ok()) << read.to_string();
   return out;
 }
 

@@ -116,7 +116,7 @@ class RunLoopTest : public ::testing::Test {
  protected:
   RunLoopTest() {
     const ledger::Status status =
-        ledger::Ledger::Open(scratch_.file("ledger.db"), ledger::Options(), &ledger_);
+        ledger::Ledger::open(scratch_.file("ledger.db"), ledger::Options(), &ledger_);
     EXPECT_TRUE(status.ok()) << status.message();
   }
 
@@ -138,12 +138,12 @@ class RunLoopTest : public ::testing::Test {
   // Every verdict entry: (seq, payload).
   std::vector<std::pair<std::uint64_t, json>> verdicts() {
     std::vector<std::pair<std::uint64_t, json>> out;
-    const ledger::Status read = ledger_->ForEach([&](const ledger::Entry& entry) {
+    const ledger::Status read = ledger_->for_each([&](const ledger::Entry& entry) {
       if (entry.kind == ledger::EntryKind::kVerdict)
         out.emplace_back(entry.seq, entry.payload_json());
       return true;
     });
-    EXPECT_TRUE(read.ok()) << read.ToString();
+    EXPECT_TRUE(read.ok()) << read.to_string();
     return out;
   }
 

@@ -43,7 +43,7 @@ claims::Claim toy_claim(const std::vector<std::string>& rebuilds,
 
 std::unique_ptr<ledger::Ledger> open_ledger(const std::string& path) {
   std::unique_ptr<ledger::Ledger> ledger;
-  const ledger::Status status = ledger::Ledger::Open(path, ledger::Options(), &ledger);
+  const ledger::Status status = ledger::Ledger::open(path, ledger::Options(), &ledger);
   EXPECT_TRUE(status.ok()) << status.message();
   return ledger;
 }
@@ -51,7 +51,7 @@ std::unique_ptr<ledger::Ledger> open_ledger(const std::string& path) {
 // Every verdict payload in the ledger, in order.
 std::vector<json> verdicts_in(ledger::Ledger& ledger) {
   std::vector<json> out;
-  const ledger::Status status = ledger.ForEach([&](const ledger::Entry& entry) {
+  const ledger::Status status = ledger.for_each([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kVerdict) out.push_back(entry.payload_json());
     return true;
   });

@@ -31,7 +31,7 @@ using slurm_testing::toy_claim;
 
 std::unique_ptr<ledger::Ledger> open_ledger(const std::string& path) {
   std::unique_ptr<ledger::Ledger> ledger;
-  const ledger::Status status = ledger::Ledger::Open(path, ledger::Options{}, &ledger);
+  const ledger::Status status = ledger::Ledger::open(path, ledger::Options{}, &ledger);
   EXPECT_TRUE(status.ok()) << status.message();
   return ledger;
 }
@@ -39,11 +39,11 @@ std::unique_ptr<ledger::Ledger> open_ledger(const std::string& path) {
 // Every verdict payload in the ledger, in order.
 std::vector<json> verdicts(ledger::Ledger& ledger) {
   std::vector<json> out;
-  const ledger::Status read = ledger.ForEach([&](const ledger::Entry& entry) {
+  const ledger::Status read = ledger.for_each([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kVerdict) out.push_back(entry.payload_json());
     return true;
   });
-  EXPECT_TRUE(read.ok()) << read.ToString();
+  EXPECT_TRUE(read.ok()) << read.to_string();
   return out;
 }
 

@@ -42,13 +42,13 @@ void explain_rollback(const std::string& ledger_path, const std::string& key_fla
     ledger::Options options = reader_options();
     options.verifier = std::make_shared<ledger::note::Verifier>(key);
     ledger = open_existing(ledger_path, options);
-    const ledger::VerifyReport report = ledger->Verify();
+    const ledger::VerifyReport report = ledger->verify();
     if (!report.status.ok()) {
       fail(report.status, "not accepting a rollback to a ledger that does not verify: ");
     }
     size = report.entries_checked;
     std::vector<ledger::StoredCheckpoint> checkpoints;
-    fail_unless_ok(ledger->StoredCheckpoints(&checkpoints));
+    fail_unless_ok(ledger->stored_checkpoints(&checkpoints));
     if (!checkpoints.empty()) latest = checkpoints.back().size;
   }
   std::string given_up;
@@ -58,9 +58,9 @@ void explain_rollback(const std::string& ledger_path, const std::string& key_fla
     given_up = ledger::disagreement_with_state(
         *state, state_path, size,
         [&](std::uint64_t at, ledger::Hash* root) {
-          if (!ledger) return ledger::Status::NotFound(ledger_path + ": no ledger");
+          if (!ledger) return ledger::Status::not_found(ledger_path + ": no ledger");
           ledger::TreeHead head;
-          ledger::Status read = ledger->HeadAt(at, &head);
+          ledger::Status read = ledger->head_at(at, &head);
           *root = head.root;
           return read;
         },
@@ -94,7 +94,7 @@ void add_checkpoint(CLI::App& app) {
     }
     auto ledger = open_for_append(path, args->key, options);
     ledger::StoredCheckpoint checkpoint;
-    const ledger::Status status = ledger->SignCheckpoint(&checkpoint);
+    const ledger::Status status = ledger->sign_checkpoint(&checkpoint);
     if (!status.ok()) fail(status);
     if (!args->out.empty()) write_file_atomically(args->out, checkpoint.note);
     std::cout << checkpoint.note;

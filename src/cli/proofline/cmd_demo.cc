@@ -147,13 +147,13 @@ void run_demo(const DemoArgs& args) {
   // The checkpoint of this head is published beside CLAIMS.md: the one stored when
   // it covers the head already (a rerun that appended nothing), else a new one.
   std::vector<ledger::StoredCheckpoint> stored;
-  fail_unless_ok(ledger->StoredCheckpoints(&stored));
+  fail_unless_ok(ledger->stored_checkpoints(&stored));
   ledger::StoredCheckpoint checkpoint;
   if (!stored.empty() && stored.back().size == input.head.size &&
       stored.back().root == input.head.root) {
     checkpoint = stored.back();
   } else {
-    fail_unless_ok(ledger->SignCheckpoint(&checkpoint));
+    fail_unless_ok(ledger->sign_checkpoint(&checkpoint));
   }
   input.checkpoint_note = checkpoint.note;
   write_file_atomically(checkpoint_path, checkpoint.note);

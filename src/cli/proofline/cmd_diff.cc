@@ -35,8 +35,7 @@ struct DiffArgs {
 std::string value_text(const json& value) { return value.is_null() ? "—" : value.dump(); }
 
 void run_claim_diff(const DiffArgs& args) {
-  auto ledger =
-      open_existing(ledger_path(args.ledger), reader_options(args.unverified));
+  auto ledger = open_existing(ledger_path(args.ledger), reader_options(args.unverified));
   const std::optional<claims::RegisteredClaim> claim = claims::ClaimRegistry(*ledger).find(args.id);
   if (!claim) throw InputError("diff claim: no claim \"" + args.id + "\" is registered");
   const int latest = claim->latest().version;
@@ -100,10 +99,9 @@ std::uint64_t state_size(const std::string& text, const char* option, std::uint6
 }
 
 void run_ledger_diff(const DiffArgs& args) {
-  auto ledger =
-      open_existing(ledger_path(args.ledger), reader_options(args.unverified));
+  auto ledger = open_existing(ledger_path(args.ledger), reader_options(args.unverified));
   ledger::TreeHead head;
-  fail_unless_ok(ledger->CurrentHead(&head));
+  fail_unless_ok(ledger->current_head(&head));
   const std::uint64_t from = state_size(args.from_state, "--from", head.size);
   const std::uint64_t to =
       args.to_state.empty() ? head.size : state_size(args.to_state, "--to", head.size);

@@ -38,7 +38,7 @@ void add_head(CLI::App& app) {
     std::unique_ptr<ledger::Ledger> ledger =
         args->publish ? open_for_append(path, args->key, options) : open_existing(path, options);
     ledger::TreeHead head;
-    fail_unless_ok(args->publish ? ledger->PublishHead(&head) : ledger->CurrentHead(&head));
+    fail_unless_ok(args->publish ? ledger->publish_head(&head) : ledger->current_head(&head));
     if (args->json) {
       const nlohmann::json document = {
           {"size", head.size}, {"root", to_hex(head.root)}, {"time", head.time}};

@@ -31,7 +31,7 @@ void add_keygen(CLI::App& app) {
     ledger::Status status = ledger::note::generate_signer(args->name, &signer);
     if (status.ok()) status = ledger::write_key_files(signer, args->prefix);
     // An existing key at the prefix is the user's to move: never overwritten.
-    if (status.IsConflict()) throw InputError(status.message());
+    if (status.is_conflict()) throw InputError(status.message());
     fail_unless_ok(status);
     std::cout << signer.verifier().text() << "\n";
   });

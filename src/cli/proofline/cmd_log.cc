@@ -70,7 +70,7 @@ void add_log(CLI::App& app) {
     std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
     // Entries are streamed, so a long ledger is never held in memory whole.
     bool first = true;
-    const ledger::Status status = ledger->ForEach(
+    const ledger::Status status = ledger->for_each(
         [&](const ledger::Entry& entry) {
           if (args->json) {
             std::cout << (first ? "[\n  " : ",\n  ") << entry_json(entry).dump();

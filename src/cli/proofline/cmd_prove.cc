@@ -28,14 +28,14 @@ struct ProveArgs {
 };
 
 [[noreturn]] void cannot_prove(const std::string& message) {
-  fail(ledger::Status::Corruption(message));
+  fail(ledger::Status::corruption(message));
 }
 
 std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
                                             std::shared_ptr<const ledger::note::Verifier>* key) {
   const std::string path = ledger_path(args.ledger);
   const ledger::Status key_status = ledger::resolve_verifier(path, args.key, key);
-  if (!key_status.ok() && !key_status.IsNotFound()) fail(key_status);
+  if (!key_status.ok() && !key_status.is_not_found()) fail(key_status);
   return open_existing(path);
 }
 
@@ -50,9 +50,9 @@ void run_inclusion(const ProveArgs& args) {
                  std::to_string(size) + " entries that " + args.checkpoint + " signs");
   }
   std::vector<ledger::Hash> proof;
-  ledger::Status status = ledger->InclusionProof(args.entry, size, &proof);
+  ledger::Status status = ledger->inclusion_proof(args.entry, size, &proof);
   ledger::Entry entry;
-  if (status.ok()) status = ledger->Get(args.entry, &entry);
+  if (status.ok()) status = ledger->get(args.entry, &entry);
   if (!status.ok()) cannot_prove(status.message());
   const std::string leaf_bytes =
       ledger::entry_bytes(entry.seq, entry.kind, entry.claim_id, entry.time, entry.payload);
@@ -81,7 +81,7 @@ void run_consistency(const ProveArgs& args) {
   }
   std::vector<ledger::Hash> proof;
   const ledger::Status status =
-      ledger->ConsistencyProof(old_checkpoint.body.size, new_checkpoint.body.size, &proof);
+      ledger->consistency_proof(old_checkpoint.body.size, new_checkpoint.body.size, &proof);
   if (!status.ok()) cannot_prove(status.message());
   if (!ledger::merkle::verify_consistency(old_checkpoint.body.size, new_checkpoint.body.size,
                                           old_checkpoint.body.root, new_checkpoint.body.root,

@@ -81,7 +81,7 @@ void apply_gate(const StatusArgs& args, ledger::Ledger& ledger,
     context.version = program_version();
     context.timestamp = utc_iso8601(std::chrono::system_clock::now(), UtcPrecision::kSeconds);
     ledger::TreeHead head;
-    fail_unless_ok(ledger.CurrentHead(&head));
+    fail_unless_ok(ledger.current_head(&head));
     context.ledger_head = std::to_string(head.size) + ":" + to_hex(head.root);
     for (const claims::RegisteredClaim& claim : contents.claims)
       context.claim_hashes[claim.id] = claim.latest().hash;
@@ -107,13 +107,12 @@ void run_status(const StatusArgs& args) {
       std::cout << claim.id << "\n";
     return;
   }
-  std::unique_ptr<ledger::Ledger> ledger =
-      open_verified(path, args.unverified, nullptr, args.key);
+  std::unique_ptr<ledger::Ledger> ledger = open_verified(path, args.unverified, nullptr, args.key);
   if (args.verify) {
     // As `proofline verify`: every leaf, subtree, head and signed checkpoint recomputed.
-    const ledger::VerifyReport report = ledger->Verify(std::nullopt);
+    const ledger::VerifyReport report = ledger->verify(std::nullopt);
     if (!report.status.ok()) {
-      if (!report.status.IsCorruption()) fail(report.status);
+      if (!report.status.is_corruption()) fail(report.status);
       std::cerr << "proofline status: " << path << " does not verify: " << report.status.message()
                 << "\n";
       throw Exit{kExitNegative};

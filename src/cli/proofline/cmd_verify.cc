@@ -92,10 +92,10 @@ void run_verify(const VerifyArgs& args) {
   ledger::Options options = reader_options();
   std::shared_ptr<const ledger::note::Verifier> key;
   ledger::Status key_status = ledger::resolve_verifier(path, args.key, &key);
-  if (!key_status.ok() && !(key_status.IsNotFound() && args.checkpoint.empty())) {
-    fail(key_status.IsNotFound()
-             ? ledger::Status::NotFound(key_status.message() +
-                                        " (--checkpoint needs the log's --key VKEY)")
+  if (!key_status.ok() && !(key_status.is_not_found() && args.checkpoint.empty())) {
+    fail(key_status.is_not_found()
+             ? ledger::Status::not_found(key_status.message() +
+                                         " (--checkpoint needs the log's --key VKEY)")
              : key_status);
   }
   options.verifier = key;
@@ -113,7 +113,7 @@ void run_verify(const VerifyArgs& args) {
       fail_unless_ok(read);
       const ledger::note::Check check = ledger::note::check(checkpoint.note, witness);
       if (check != ledger::note::Check::kVerified) {
-        status = ledger::Status::Corruption(args.checkpoint + ": " +
+        status = ledger::Status::corruption(args.checkpoint + ": " +
                                             (check == ledger::note::Check::kNoSignature
                                                  ? "not cosigned by the witness "
                                                  : "a bad signature by the witness ") +
@@ -127,10 +127,10 @@ void run_verify(const VerifyArgs& args) {
     }
   }
   std::unique_ptr<ledger::Ledger> ledger;
-  ledger::Status status = ledger::Ledger::Open(path, options, &ledger);
-  if (!status.ok() && !status.IsCorruption()) fail(status);
+  ledger::Status status = ledger::Ledger::open(path, options, &ledger);
+  if (!status.ok() && !status.is_corruption()) fail(status);
   if (status.ok()) {
-    report = ledger->Verify(expected);
+    report = ledger->verify(expected);
     status = report.status;
   }
   // An intact ledger that lost what its signer last signed (truncated, an older
@@ -141,7 +141,7 @@ void run_verify(const VerifyArgs& args) {
                                       ? std::optional<std::uint64_t>(report.covered)
                                       : std::nullopt);
   }
-  if (!status.ok() && !status.IsCorruption()) fail(status);
+  if (!status.ok() && !status.is_corruption()) fail(status);
   finish(args, path, report, status, expected);
 }
 

@@ -51,7 +51,7 @@ void fail(const ledger::Status& status, const std::string& prefix) {
     case Code::kOk:
       break;
   }
-  throw std::logic_error("fail() called with " + status.ToString());
+  throw std::logic_error("fail() called with " + status.to_string());
 }
 
 void fail_unless_ok(const ledger::Status& status) {
@@ -75,7 +75,7 @@ ledger::Options reader_options(bool unverified) {
 std::unique_ptr<ledger::Ledger> open_existing(const std::string& ledger_path,
                                               const ledger::Options& options) {
   std::unique_ptr<ledger::Ledger> ledger;
-  fail_unless_ok(ledger::Ledger::Open(ledger_path, options, &ledger));
+  fail_unless_ok(ledger::Ledger::open(ledger_path, options, &ledger));
   return ledger;
 }
 
@@ -117,9 +117,9 @@ ledger::Status check_signer_records(ledger::Ledger& ledger, const std::string& v
     ledger::Status status = ledger::check_signer_state(ledger, state, key, latest_size);
     // A record this user may not read, or another key's, cannot be checked here
     // (its writer's appends refuse it).
-    if (!status.ok() && !status.IsIoError() && !status.IsInvalidArgument()) return status;
+    if (!status.ok() && !status.is_io_error() && !status.is_invalid_argument()) return status;
   }
-  return ledger::Status::OK();
+  return ledger::Status::success();
 }
 
 std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bool unverified,
@@ -128,11 +128,11 @@ std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bo
   ledger::Options options = reader_options(unverified);
   std::shared_ptr<const ledger::note::Verifier> key;
   const ledger::Status key_status = ledger::resolve_verifier(ledger_path, vkey, &key);
-  if (!key_status.ok() && !key_status.IsNotFound()) fail(key_status);
+  if (!key_status.ok() && !key_status.is_not_found()) fail(key_status);
   options.verifier = key;
   std::unique_ptr<ledger::Ledger> ledger = open_existing(ledger_path, options);
   ledger::StoredCheckpoint latest;
-  ledger::Status status = key ? ledger->CheckLatestCheckpoint(&latest) : key_status;
+  ledger::Status status = key ? ledger->check_latest_checkpoint(&latest) : key_status;
   if (checkpoint_note != nullptr) *checkpoint_note = status.ok() ? latest.note : "";
   if (status.ok() && key) {
     status = check_signer_records(
@@ -154,15 +154,15 @@ ledger::SignedCheckpoint checked_checkpoint(ledger::Ledger& ledger, const std::s
   ledger::Status status;
   if (key != nullptr) {
     status = ledger::check_log_signature(checkpoint, *key, file);
-    if (!status.ok()) fail(ledger::Status::Corruption(status.message()));
+    if (!status.ok()) fail(ledger::Status::corruption(status.message()));
   }
   ledger::TreeHead head;
-  status = ledger.HeadAt(checkpoint.body.size, &head);
+  status = ledger.head_at(checkpoint.body.size, &head);
   if (!status.ok()) {
-    fail(ledger::Status::Corruption(status.message() + ": cannot prove anything about " + file));
+    fail(ledger::Status::corruption(status.message() + ": cannot prove anything about " + file));
   }
   if (head.root != checkpoint.body.root) {
-    fail(ledger::Status::Corruption(ledger.path() +
+    fail(ledger::Status::corruption(ledger.path() +
                                     ": holds a different history: its tree at size " +
                                     std::to_string(head.size) + " has root " + to_hex(head.root) +
                                     ", " + file + " says " + to_hex(checkpoint.body.root)));
