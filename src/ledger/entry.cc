@@ -113,11 +113,4 @@ std::string Status::to_string() const {
   return prefix + message_;
 }
 
-std::string resolve_ledger_path(const std::string& flag) {
-  if (!flag.empty()) return flag;
-  const char* from_environment = std::getenv("PROOFLINE_LEDGER");
-  if (from_environment != nullptr && *from_environment != '\0') return from_environment;
-  return "proofline.db";
-}
-
 }  // namespace proofline::ledger

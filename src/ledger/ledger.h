@@ -333,7 +333,4 @@ class Ledger {
   virtual const std::string& path() const = 0;
 };
 
-/// Resolves the ledger path: `flag` if non-empty, else $PROOFLINE_LEDGER, else "proofline.db".
-std::string resolve_ledger_path(const std::string& flag);
-
 }  // namespace proofline::ledger

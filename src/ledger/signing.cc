@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -46,10 +45,10 @@ Status publish_verifier_if_new(Ledger& ledger, const note::Signer& signer) {
 
 }  // namespace
 
-std::string resolve_key_path(const std::string& ledger_path, const std::string& flag) {
+std::string key_path_for(const std::string& ledger_path, const std::string& flag,
+                         const std::string& environment_key) {
   if (!flag.empty()) return flag;
-  const char* from_environment = std::getenv("PROOFLINE_KEY");
-  if (from_environment != nullptr && *from_environment != '\0') return from_environment;
+  if (!environment_key.empty()) return environment_key;
   return ledger_path + ".key";
 }
 
@@ -92,10 +91,9 @@ Status write_key_files(const note::Signer& signer, const std::string& prefix) {
   return Status::success();
 }
 
-Status open_signed(const std::string& ledger_path, const std::string& key_flag, Options options,
+Status open_signed(const std::string& ledger_path, const std::string& key_path, Options options,
                    std::unique_ptr<Ledger>* ledger, std::string* generated) {
   if (generated != nullptr) generated->clear();
-  const std::string key_path = resolve_key_path(ledger_path, key_flag);
   const bool default_key = key_path == ledger_path + ".key";
   // Two rounds: a concurrent first writer may create the default key between our look
   // and our own attempt, and then its key is the ledger's.
@@ -141,6 +139,7 @@ Status open_signed(const std::string& ledger_path, const std::string& key_flag, 
 }
 
 Status resolve_verifier(const std::string& ledger_path, const std::string& vkey_flag,
+                        const std::string& key_path,
                         std::shared_ptr<const note::Verifier>* verifier) {
   auto key = std::make_shared<note::Verifier>();
   if (!vkey_flag.empty() || exists(ledger_path + ".vkey")) {
@@ -149,7 +148,6 @@ Status resolve_verifier(const std::string& ledger_path, const std::string& vkey_
     if (status.ok()) *verifier = key;
     return status;
   }
-  const std::string key_path = resolve_key_path(ledger_path, "");
   if (exists(key_path) && ::access(key_path.c_str(), R_OK) == 0) {
     note::Signer signer;
     Status status = note::read_signer_file(key_path, &signer);

@@ -264,7 +264,9 @@ TEST_F(AgentIdentityTest, ALedgerWithoutIdentitiesLoadsAndSaysIdentityNotRecorde
   {  // a registration as Proofline wrote it before identities were recorded
     const json document = read_json_file(claim_);
     std::unique_ptr<ledger::Ledger> ledger;
-    ASSERT_TRUE(ledger::open_signed(ledger_, "", {}, &ledger, nullptr).ok());
+    ASSERT_TRUE(
+        ledger::open_signed(ledger_, ledger::key_path_for(ledger_, "", ""), {}, &ledger, nullptr)
+            .ok());
     const ledger::NewEntry entry{ledger::EntryKind::kClaimRegistered, "toy-growth",
                                  json{{"id", "toy-growth"},
                                       {"version", 1},

@@ -90,7 +90,9 @@ class ClaimCommandsTest : public ::testing::Test {
     record.provenance.model_sha256 = job.model_sha256;
     record.rerun_of = rerun_of;
     std::unique_ptr<ledger::Ledger> ledger;
-    ASSERT_TRUE(ledger::open_signed(ledger_, "", {}, &ledger, nullptr).ok());
+    ASSERT_TRUE(
+        ledger::open_signed(ledger_, ledger::key_path_for(ledger_, "", ""), {}, &ledger, nullptr)
+            .ok());
     std::uint64_t seq = 0;
     ASSERT_TRUE(ledger->append({ledger::EntryKind::kVerdict, "toy-growth", record}, &seq).ok());
   }

@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "src/ledger/merkle.h"
+#include "src/ledger/signing.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {
@@ -308,13 +309,13 @@ TEST(LedgerTest, JournalIsWalAndTheFileCarriesTheApplicationId) {
             std::to_string(Ledger::kSchemaVersion));
 }
 
-TEST(LedgerTest, LedgerPathComesFromTheFlagThenTheEnvironmentThenTheDefault) {
-  ::unsetenv("PROOFLINE_LEDGER");
-  EXPECT_EQ(resolve_ledger_path(""), "proofline.db");
-  ::setenv("PROOFLINE_LEDGER", "/tmp/from-env.db", 1);
-  EXPECT_EQ(resolve_ledger_path(""), "/tmp/from-env.db");
-  EXPECT_EQ(resolve_ledger_path("flag.db"), "flag.db");
-  ::unsetenv("PROOFLINE_LEDGER");
+TEST(LedgerTest, SigningKeyIsTheFlagThenTheEnvironmentsValueThenBesideTheLedger) {
+  // The library reads no environment: the value given is what main() read.
+  ::setenv("PROOFLINE_KEY", "/tmp/ignored.key", 1);
+  EXPECT_EQ(key_path_for("/l/p.db", "", ""), "/l/p.db.key");
+  EXPECT_EQ(key_path_for("/l/p.db", "", "/k/env.key"), "/k/env.key");
+  EXPECT_EQ(key_path_for("/l/p.db", "/k/flag.key", "/k/env.key"), "/k/flag.key");
+  ::unsetenv("PROOFLINE_KEY");
 }
 
 }  // namespace

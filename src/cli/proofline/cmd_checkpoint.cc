@@ -27,12 +27,12 @@ struct CheckpointArgs {
 // rehashed, every checkpoint's signature); then what the signer's record has and
 // the ledger no longer has is said on stderr before the record is replaced.
 void explain_rollback(const std::string& ledger_path, const std::string& key_flag) {
-  const std::string key_path = ledger::resolve_key_path(ledger_path, key_flag);
+  const std::string signing_key = key_path(ledger_path, key_flag);
   ledger::note::Signer signer;
-  fail_unless_ok(ledger::note::read_signer_file(key_path, &signer));
+  fail_unless_ok(ledger::note::read_signer_file(signing_key, &signer));
   const ledger::note::Verifier key = signer.verifier();
   std::optional<ledger::SignedCheckpoint> state;
-  const std::string state_path = ledger::signer_state_path(key_path);
+  const std::string state_path = ledger::signer_state_path(signing_key);
   fail_unless_ok(ledger::read_signer_state(state_path, key, &state));
   struct stat info {};
   std::uint64_t size = 0;

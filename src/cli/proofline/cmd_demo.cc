@@ -17,6 +17,7 @@
 #include "src/claims/plan.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/cli/proofline/run_flags.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
@@ -141,7 +142,7 @@ void run_demo(const DemoArgs& args) {
        << " ERROR), " << summary.skipped << " already recorded, in " << seconds_text(seconds)
        << "\n";
   if (summary.interrupted) throw Exit{128 + summary.signal};
-  const std::string key_path = ledger::resolve_key_path(ledger_path, args.flags.key);
+  const std::string signing_key = key_path(ledger_path, args.flags.key);
 
   report::ReportInput input = report::gather_report_input(*ledger, claims::PlanOptions{});
   // The checkpoint of this head is published beside CLAIMS.md: the one stored when
@@ -187,9 +188,9 @@ void run_demo(const DemoArgs& args) {
   std::cout << "\nReport: " << report_path << " (plots in " << args.directory << "/plots/)\n"
             << "Ledger: " << ledger_path << ", head " << input.head.size << ":"
             << to_hex(input.head.root) << "\n"
-            << "Checkpoint: " << checkpoint_path << " (signed by " << key_path << ")\n"
+            << "Checkpoint: " << checkpoint_path << " (signed by " << signing_key << ")\n"
             << "Check it: proofline verify --ledger " << ledger_path << " --checkpoint "
-            << checkpoint_path << " --key " << verifier_key_path(key_path, ledger_path) << "\n";
+            << checkpoint_path << " --key " << verifier_key_path(signing_key, ledger_path) << "\n";
 }
 
 void add_demo(CLI::App& app) {

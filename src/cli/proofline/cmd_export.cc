@@ -24,7 +24,7 @@ struct ExportArgs {
 void run_export(const ExportArgs& args) {
   const std::string path = ledger_path(args.ledger);
   std::shared_ptr<const ledger::note::Verifier> key;
-  fail_unless_ok(ledger::resolve_verifier(path, args.key, &key));
+  fail_unless_ok(ledger::resolve_verifier(path, args.key, key_path(path, ""), &key));
   std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
   const ledger::SignedCheckpoint checkpoint =
       checked_checkpoint(*ledger, args.checkpoint, key.get());

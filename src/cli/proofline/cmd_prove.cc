@@ -34,7 +34,8 @@ struct ProveArgs {
 std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
                                             std::shared_ptr<const ledger::note::Verifier>* key) {
   const std::string path = ledger_path(args.ledger);
-  const ledger::Status key_status = ledger::resolve_verifier(path, args.key, key);
+  const ledger::Status key_status =
+      ledger::resolve_verifier(path, args.key, key_path(path, ""), key);
   if (!key_status.ok() && !key_status.is_not_found()) fail(key_status);
   return open_existing(path);
 }

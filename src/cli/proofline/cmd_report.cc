@@ -56,8 +56,8 @@ std::optional<std::uint64_t> previous_report_size(const std::string& path) {
 void run_report(ReportArgs args) {
   if (args.html && args.output == "CLAIMS.md") args.output = "CLAIMS.html";
   std::string checkpoint;
-  std::unique_ptr<ledger::Ledger> ledger = open_verified(ledger_path(args.ledger),
-                                                         args.unverified, &checkpoint, args.key);
+  std::unique_ptr<ledger::Ledger> ledger =
+      open_verified(ledger_path(args.ledger), args.unverified, &checkpoint, args.key);
   report::ReportOptions report_options;
   report_options.plots = !args.no_plots;
   report::ReportInput input = report::gather_report_input(*ledger, claims::PlanOptions{});

@@ -91,7 +91,7 @@ void run_verify(const VerifyArgs& args) {
   const std::string path = ledger_path(args.ledger);
   ledger::Options options = reader_options();
   std::shared_ptr<const ledger::note::Verifier> key;
-  ledger::Status key_status = ledger::resolve_verifier(path, args.key, &key);
+  ledger::Status key_status = ledger::resolve_verifier(path, args.key, key_path(path, ""), &key);
   if (!key_status.ok() && !(key_status.is_not_found() && args.checkpoint.empty())) {
     fail(key_status.is_not_found()
              ? ledger::Status::not_found(key_status.message() +

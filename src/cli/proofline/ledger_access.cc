@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "src/cli/command_registry.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/common/input_error.h"
 #include "src/ledger/signer_state.h"
 #include "src/ledger/signing.h"
@@ -25,8 +26,8 @@ std::unique_ptr<ledger::Ledger> open_for_append(const std::string& ledger_path,
                                                 ledger::Options options) {
   std::unique_ptr<ledger::Ledger> ledger;
   std::string generated;
-  const ledger::Status status =
-      ledger::open_signed(ledger_path, key_flag, options, &ledger, &generated);
+  const ledger::Status status = ledger::open_signed(ledger_path, key_path(ledger_path, key_flag),
+                                                    options, &ledger, &generated);
   fail_unless_ok(status);
   if (!generated.empty()) {
     std::cerr << "proofline: new signing key " << generated << " (verifier key " << ledger_path
@@ -96,8 +97,7 @@ namespace {
 // use ($PROOFLINE_KEY, else LEDGER.key), and beside NAME.key for `--key NAME.vkey`.
 std::vector<std::string> signer_state_paths(const std::string& ledger_path,
                                             const std::string& vkey) {
-  std::vector<std::string> paths = {
-      ledger::signer_state_path(ledger::resolve_key_path(ledger_path, ""))};
+  std::vector<std::string> paths = {ledger::signer_state_path(key_path(ledger_path, ""))};
   const std::string suffix = ".vkey";
   if (vkey.size() > suffix.size() &&
       vkey.compare(vkey.size() - suffix.size(), suffix.size(), suffix) == 0) {
@@ -127,7 +127,8 @@ std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bo
                                               const std::string& vkey) {
   ledger::Options options = reader_options(unverified);
   std::shared_ptr<const ledger::note::Verifier> key;
-  const ledger::Status key_status = ledger::resolve_verifier(ledger_path, vkey, &key);
+  const ledger::Status key_status =
+      ledger::resolve_verifier(ledger_path, vkey, key_path(ledger_path, ""), &key);
   if (!key_status.ok() && !key_status.is_not_found()) fail(key_status);
   options.verifier = key;
   std::unique_ptr<ledger::Ledger> ledger = open_existing(ledger_path, options);

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "src/ledger/signing.h"
+
 namespace proofline::cli {
 namespace {
 
@@ -39,6 +41,7 @@ std::string search_upward(const std::filesystem::path& start) {
 ProgramEnvironment read_program_environment() {
   ProgramEnvironment environment;
   if (const char* value = std::getenv("PROOFLINE_LEDGER")) environment.ledger_variable = value;
+  if (const char* value = std::getenv("PROOFLINE_KEY")) environment.key_variable = value;
   std::error_code error;
   environment.working_directory = std::filesystem::current_path(error).string();
   return environment;
@@ -47,6 +50,11 @@ ProgramEnvironment read_program_environment() {
 ProgramEnvironment& program_environment() {
   static ProgramEnvironment environment;
   return environment;
+}
+
+std::string key_path(const std::string& ledger_path, const std::string& flag,
+                     const ProgramEnvironment& environment) {
+  return ledger::key_path_for(ledger_path, flag, environment.key_variable);
 }
 
 LedgerLocation locate_ledger(const std::string& flag, const ProgramEnvironment& environment) {

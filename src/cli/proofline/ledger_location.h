@@ -1,7 +1,8 @@
 #pragma once
-// Which ledger a command uses. The environment is read once, by main(), into a
-// ProgramEnvironment; commands ask ledger_path() and never read $PROOFLINE_LEDGER
-// themselves, so the global `--ledger` reaches them as a value, not through setenv.
+// Which ledger, and which signing key, a command uses. The environment is read once,
+// by main(), into a ProgramEnvironment; commands ask ledger_path() and key_path() and
+// never read $PROOFLINE_LEDGER or $PROOFLINE_KEY themselves (no library does), so the
+// global `--ledger` reaches them as a value, not through setenv.
 //
 // A command's ledger is, first found:
 //   1. the command's own --ledger FILE;
@@ -20,10 +21,11 @@ namespace proofline::cli {
 struct ProgramEnvironment {
   std::string global_ledger;      // the global --ledger, empty when not given
   std::string ledger_variable;    // $PROOFLINE_LEDGER as read at start, empty when unset
+  std::string key_variable;       // $PROOFLINE_KEY as read at start, empty when unset
   std::string working_directory;  // absolute
 };
 
-/// Reads $PROOFLINE_LEDGER and the working directory (main(), once).
+/// Reads $PROOFLINE_LEDGER, $PROOFLINE_KEY and the working directory (main(), once).
 ProgramEnvironment read_program_environment();
 
 /// The environment commands resolve against; set once by main() before parsing (the
@@ -44,6 +46,11 @@ LedgerLocation locate_ledger(const std::string& flag,
 
 /// locate_ledger(flag).path.
 std::string ledger_path(const std::string& flag);
+
+/// The signing key of `ledger_path` for a command whose own --key is `flag`: the flag,
+/// else $PROOFLINE_KEY, else LEDGER.key (ledger::key_path_for).
+std::string key_path(const std::string& ledger_path, const std::string& flag,
+                     const ProgramEnvironment& environment = program_environment());
 
 /// For a writer: one stderr line naming a ledger found above the working directory,
 /// so that `register` in a subfolder says which ledger it appends to.

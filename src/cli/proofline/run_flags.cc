@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "src/cli/proofline/ledger_access.h"
+#include "src/cli/proofline/ledger_location.h"
 #include "src/ledger/signer_state.h"
 #include "src/ledger/signing.h"
 
@@ -80,8 +81,7 @@ void apply_run_flags(const RunFlags& flags, const std::string& ledger_path,
   // The signing key and the signer's record beside it, wherever they are (--key,
   // else $PROOFLINE_KEY, else LEDGER.key; an environment key is protected as well
   // when --key names another).
-  for (const std::string& key : {ledger::resolve_key_path(ledger_path, flags.key),
-                                 ledger::resolve_key_path(ledger_path, "")}) {
+  for (const std::string& key : {key_path(ledger_path, flags.key), key_path(ledger_path, "")}) {
     options->protected_paths.push_back(key);
     options->protected_paths.push_back(ledger::signer_state_path(key));
   }
