@@ -1,8 +1,12 @@
 #include "src/ffsm/conditioning.h"
 
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
+#include "src/ffsm/chain_kernels.h"
 #include "src/ffsm/dynamics.h"
 #include "src/ffsm/free_flyer.h"
 #include "src/ffsm/kinematics.h"
@@ -23,6 +27,67 @@ SingularValues thin_singular_values(const Matrix& a) {
 }
 
 double smallest(const SingularValues& s) { return s.size() > 0 ? s(s.size() - 1) : 0.0; }
+
+void check_joint_count(const Model& model, const JointVector& q) {
+  if (q.size() != model.joints()) {
+    throw std::invalid_argument("expected " + std::to_string(model.joints()) +
+                                " joint angles, got " + std::to_string(q.size()));
+  }
+}
+
+// σ_min of a non-square Rows×c matrix (Rows = 6 for the arm Jacobians, 12 for Γ) from
+// the triangular factor of a Householder QR: σ(R) = σ(A), and QR is backward stable,
+// so σ_min keeps the O(ε·‖A‖) absolute accuracy of an SVD. A wide A (c > Rows, a
+// redundant arm) factors Aᵀ into a Rows×Rows R, whose σ_min is sigma_min.h's (R⁻¹ by
+// back substitution for Γ); a tall A (c < Rows) factors into a c×c R, small enough
+// for Jacobi. Fixed maximum sizes: no allocation.
+template <int Rows, int MaxCols>
+double thin_sigma_min(const Eigen::Matrix<double, Rows, Eigen::Dynamic, 0, Rows, MaxCols>& a) {
+  using Square = Eigen::Matrix<double, Rows, Rows>;
+  if (a.cols() > Rows) {
+    using Tall = Eigen::Matrix<double, Eigen::Dynamic, Rows, 0, MaxCols, Rows>;
+    const Eigen::HouseholderQR<Tall> qr(a.transpose());
+    const Square r = qr.matrixQR().template topRows<Rows>().template triangularView<Eigen::Upper>();
+    if constexpr (Rows == 6) {
+      return sigma_min(r);
+    } else {
+      Square inverse = Square::Identity();
+      r.template triangularView<Eigen::Upper>().solveInPlace(inverse);
+      return sigma_min_from_inverse(inverse);
+    }
+  }
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, Rows, Rows>;
+  const Eigen::HouseholderQR<Eigen::Matrix<double, Rows, Eigen::Dynamic, 0, Rows, MaxCols>> qr(a);
+  const Small r = qr.matrixQR().topRows(a.cols()).template triangularView<Eigen::Upper>();
+  return smallest(Eigen::JacobiSVD<Small>(r).singularValues());
+}
+
+// n = 6: the whole pipeline on compile-time 6×6 matrices, then the square method of
+// sigma_min.h (J⊕⁻¹ shared by σ_min(J⊕) and the closed-form Γ⁻¹).
+SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_pose,
+                             const JointVector& q) {
+  kernels::place_links<6>(model, data, base_pose, q);
+  kernels::place_masses<6>(model, data);
+  kernels::Com<6> jv_bar;
+  kernels::com_jacobian_into<6>(model, data, jv_bar);
+  Matrix6 j, j_plus;
+  kernels::arm_jacobians_into<6>(model, data, jv_bar, j, j_plus);
+  data.Jv_bar = jv_bar;
+  data.J = j;
+  data.J_plus = j_plus;
+  SigmaMinima s;
+  s.J = sigma_min(j);
+  Matrix6 k;                         // J⊕⁻¹
+  if (!invert(j_plus, k)) return s;  // J⊕ exactly singular: Γ is too
+  s.J_plus = sigma_min_from_inverse(k);
+  // Γ⁻¹ in closed form (free_flyer.h), times blockdiag(R_tb, I₃, I₆) on the right: an
+  // orthogonal factor, so the singular values are Γ⁻¹'s, and the R_tbᵀ block becomes I₃.
+  Matrix12 inv;
+  gamma_inverse_from(data, k, inv);
+  inv.block<3, 3>(0, 0).setIdentity();
+  s.gamma = sigma_min_from_inverse(inv);
+  return s;
+}
 
 }  // namespace
 
@@ -69,25 +134,14 @@ Conditioning evaluate_conditioning(const Model& model, Data& data, const Pose& b
 
 SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_pose,
                                const JointVector& q) {
+  check_joint_count(model, q);
+  if (model.joints() == 6) return sigma_minima_six(model, data, base_pose, q);
   run_pipeline(model, data, base_pose, q);
+  gamma(model, data);
   SigmaMinima s;
-  if (model.joints() != 6) {
-    gamma(model, data);
-    s.J = smallest(thin_singular_values(data.J));
-    s.J_plus = smallest(thin_singular_values(data.J_plus));
-    s.gamma = smallest(thin_singular_values(data.gamma));
-    return s;
-  }
-  s.J = sigma_min(Matrix6(data.J));
-  Matrix6 k;                                       // J⊕⁻¹
-  if (!invert(Matrix6(data.J_plus), k)) return s;  // J⊕ exactly singular: Γ is too
-  s.J_plus = sigma_min_from_inverse(k);
-  // Γ⁻¹ in closed form (free_flyer.h), times blockdiag(R_tb, I₃, I₆) on the right: an
-  // orthogonal factor, so the singular values are Γ⁻¹'s, and the R_tbᵀ block becomes I₃.
-  Matrix12 inv;
-  gamma_inverse_from(data, k, inv);
-  inv.block<3, 3>(0, 0).setIdentity();
-  s.gamma = sigma_min_from_inverse(inv);
+  s.J = thin_sigma_min(data.J);
+  s.J_plus = thin_sigma_min(data.J_plus);
+  s.gamma = thin_sigma_min(data.gamma);
   return s;
 }
 
@@ -96,8 +150,7 @@ SigmaMinima evaluate_sigma_min_with_star(const Model& model, Data& data, const P
   SigmaMinima s = evaluate_sigma_min(model, data, base_pose, q);
   mass_matrix(model, data);
   const ArmJacobian& j_star = generalized_jacobian(model, data);
-  s.J_star =
-      model.joints() == 6 ? sigma_min(Matrix6(j_star)) : smallest(thin_singular_values(j_star));
+  s.J_star = model.joints() == 6 ? sigma_min(Matrix6(j_star)) : thin_sigma_min(j_star);
   return s;
 }
 

@@ -7,10 +7,13 @@
 // - evaluate_sigma_min: only the σ_min, fast; for sweeps and maps.
 //
 // A 6×n matrix has min(6, n) singular values and σ_min is the smallest of them; Γ has
-// min(12, 6 + n). For n = 6 the fast method of sigma_min.h runs (square J, J⊕ and Γ,
-// Γ⁻¹ in closed form); for any other n the matrices are not square and σ_min comes
-// from Eigen::JacobiSVD on the thin matrix (two-sided Jacobi keeps small σ accurate
-// to O(ε·σ_max); the squared-Gram shortcut would not).
+// min(12, 6 + n). For n = 6 the pipeline runs on compile-time 6×6 matrices
+// (chain_kernels.h) and the fast method of sigma_min.h takes σ_min (square J, J⊕ and
+// Γ, Γ⁻¹ in closed form). For any other n the matrices are not square: a Householder
+// QR reduces each to its triangular factor R (σ(R) = σ(A), backward stable), and
+// σ_min(R) comes from sigma_min.h when R is 6×6 or 12×12 (a redundant arm) or from
+// Jacobi for the small R of n < 6. Both keep small σ accurate to O(ε·‖A‖); the
+// squared-Gram shortcut would not.
 
 #include <optional>
 
@@ -60,7 +63,8 @@ Conditioning evaluate_conditioning(const Model& model, Data& data, const Pose& b
                                    const JointVector& q);
 
 /// Runs the pipeline and the fast σ_min (n = 6: sigma_min.h, where a singular J⊕ gives
-/// σ_min(J⊕) = σ_min(Γ) = 0; other n: thin Jacobi SVD). Allocation-free.
+/// σ_min(J⊕) = σ_min(Γ) = 0; other n: QR, then sigma_min.h or Jacobi on R).
+/// Allocation-free. \throws std::invalid_argument when q does not have n entries.
 SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_pose,
                                const JointVector& q);
 

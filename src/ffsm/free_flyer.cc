@@ -3,7 +3,7 @@
 #include <Eigen/LU>
 #include <limits>
 
-#include "src/ffsm/kinematics.h"
+#include "src/ffsm/chain_kernels.h"
 
 namespace proofline::ffsm {
 namespace {
@@ -38,12 +38,7 @@ Eigen::Matrix<double, 6, 3> omega_coupling(const Data& data) {
 }
 
 const ArmJacobian& circumcentroidal_jacobian(const Model& model, Data& data) {
-  data.J = frame_jacobian(model, data, ReferenceFrame::LOCAL);
-  const Matrix3 r_eb = data.frame_pose.rotation.transpose() * data.base_pose.rotation;
-  data.J_plus = data.J;
-  for (int j = 0; j < model.joints(); ++j) {
-    data.J_plus.col(j).head<3>() -= r_eb * data.Jv_bar.col(j).head<3>();
-  }
+  kernels::arm_jacobians_into<Eigen::Dynamic>(model, data, data.Jv_bar, data.J, data.J_plus);
   return data.J_plus;
 }
 
