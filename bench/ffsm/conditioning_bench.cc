@@ -5,15 +5,22 @@
 // a plain Eigen::JacobiSVD, so the four combinations separate kinematics from
 // linear algebra. The headline ratio: MujocoJacobiSvd / OursFastSigma.
 //
-// Baseline6FastSigma and Baseline6JacobiSvd run the fixed-six-joint code as it was
-// before the chain length became a model parameter (fixed6_baseline.h), on the same
-// configurations: OursFastSigma / Baseline6FastSigma is the cost of generality for n = 6.
-// Seven-joint rows (Ours7...) time the same pipeline on the default arm with one more
-// hinge (the thin-SVD path).
+// Baseline6* rows run today's code frozen: the fixed-six-joint pipeline as it was
+// before the chain length became a model parameter (fixed6_baseline.h) with the σ_min
+// kernels as they were before the n = 6 fast path (fixed6_sigma_min.cc), on the same
+// configurations. OursFastSigma / Baseline6FastSigma is the speed of the new n = 6
+// path against today's; the fixture refuses to run unless both give the same σ_min to
+// 1e-12 relative at every configuration. Seven-joint rows (Ours7...) time the same
+// pipeline on the default arm with one more hinge (the QR path of conditioning.h).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "bench/ffsm/fixed6_baseline.h"
@@ -46,6 +53,27 @@ struct Fixture {
       configurations6.push_back(fixed6::Vector6j(q));
     }
     model6 = fixed6::to_fixed6(model);
+    check_against_baseline();
+  }
+
+  // The new code must give today's numbers: every configuration's three σ_min agree
+  // with the frozen baseline's to 1e-12 relative, or the benchmark refuses to run.
+  void check_against_baseline() {
+    Data data;
+    fixed6::Data6 data6;
+    double worst = 0.0;
+    for (int k = 0; k < kConfigurations; ++k) {
+      const SigmaMinima ours = evaluate_sigma_min(model, data, Pose::identity(), configurations[k]);
+      const fixed6::Minima old =
+          fixed6::evaluate_sigma_min(model6, data6, Pose::identity(), configurations6[k]);
+      for (const auto& [a, b] : {std::pair{ours.J, old.J}, std::pair{ours.J_plus, old.J_plus},
+                                 std::pair{ours.gamma, old.gamma}}) {
+        worst = std::max(worst, std::abs(a - b) / std::max(std::abs(b), 1e-300));
+      }
+    }
+    std::fprintf(stderr, "largest relative difference from the baseline's sigma_min: %.3g\n",
+                 worst);
+    if (!(worst <= 1e-12)) std::abort();
   }
 
   // MuJoCo's kinematics, converted into the fields Γ's assembly reads.
@@ -194,17 +222,25 @@ void MujocoKinematicsOnly(benchmark::State& state) {
 }
 
 // The σ_min steps alone, on the matrices of one configuration.
+template <bool kBaseline>
 void SigmaMinSixBySix(benchmark::State& state) {
   Fixture& f = fixture();
   Data data;
   f.ours_pipeline(f.configurations[0], data);
   Matrix6 j = Matrix6(data.J_plus);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(sigma_min(j));
+    if constexpr (kBaseline) {
+      benchmark::DoNotOptimize(fixed6::sigma_min(j));
+    } else {
+      benchmark::DoNotOptimize(sigma_min(j));
+    }
     j(0, 0) += 1e-12;
   }
 }
 
+// Γ's σ_min from its closed-form inverse (identity base: R_tb = I, the structured
+// shape sigma_min_from_gamma_inverse needs), new kernel and the frozen one.
+template <bool kBaseline>
 void SigmaMinGammaFromInverse(benchmark::State& state) {
   Fixture& f = fixture();
   Data data;
@@ -212,8 +248,12 @@ void SigmaMinGammaFromInverse(benchmark::State& state) {
   gamma_inverse(f.model, data);
   Matrix12 inverse = data.gamma_inv;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(sigma_min_from_inverse(inverse));
-    inverse(0, 0) += 1e-12;
+    if constexpr (kBaseline) {
+      benchmark::DoNotOptimize(fixed6::sigma_min_from_inverse(inverse));
+    } else {
+      benchmark::DoNotOptimize(sigma_min_from_gamma_inverse(inverse));
+    }
+    inverse(6, 6) += 1e-12;
   }
 }
 
@@ -282,8 +322,10 @@ BENCHMARK(MujocoFastSigma);
 BENCHMARK(OursJacobiSvd);
 BENCHMARK(OursKinematicsOnly);
 BENCHMARK(MujocoKinematicsOnly);
-BENCHMARK(SigmaMinSixBySix);
-BENCHMARK(SigmaMinGammaFromInverse);
+BENCHMARK(SigmaMinSixBySix<false>)->Name("SigmaMinSixBySix");
+BENCHMARK(SigmaMinSixBySix<true>)->Name("Baseline6SigmaMinSixBySix");
+BENCHMARK(SigmaMinGammaFromInverse<false>)->Name("SigmaMinGammaFromInverse");
+BENCHMARK(SigmaMinGammaFromInverse<true>)->Name("Baseline6SigmaMinGammaFromInverse");
 
 }  // namespace
 }  // namespace proofline::ffsm

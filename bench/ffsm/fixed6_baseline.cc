@@ -3,8 +3,6 @@
 #include <Eigen/SVD>
 #include <cmath>
 
-#include "src/ffsm/sigma_min.h"
-
 namespace proofline::ffsm::fixed6 {
 namespace {
 

@@ -43,6 +43,12 @@ struct Minima {
   double J = 0.0, J_plus = 0.0, gamma = 0.0;
 };
 
+/// Today's σ_min kernels (src/ffsm/sigma_min.h's contracts), frozen in fixed6_sigma_min.cc.
+double sigma_min(const Matrix6& a);
+double sigma_min_from_inverse(const Matrix6& a_inverse);
+double sigma_min_from_inverse(const Matrix12& a_inverse);
+bool invert(const Matrix6& a, Matrix6& inverse);
+
 /// The six-joint model's fields copied into the old fixed-size layout.
 Model6 to_fixed6(const Model& model);
 

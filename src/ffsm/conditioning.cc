@@ -85,7 +85,7 @@ SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_po
   Matrix12 inv;
   gamma_inverse_from(data, k, inv);
   inv.block<3, 3>(0, 0).setIdentity();
-  s.gamma = sigma_min_from_inverse(inv);
+  s.gamma = sigma_min_from_gamma_inverse(inv);
   return s;
 }
 

@@ -92,6 +92,7 @@ double largest_tridiagonal_eigenvalue(const double (&d)[N], const double (&e)[N 
   double x =
       std::min(gershgorin, trace * (1.0 + 64.0 * N * std::numeric_limits<double>::epsilon()));
   if (!(x > 0.0)) return 0.0;
+  double previous = std::numeric_limits<double>::quiet_NaN();  // the last step
   for (int iteration = 0; iteration < 50; ++iteration) {
     double p0 = 1.0, p0d = 0.0, p0dd = 0.0;     // p_{k-1} and its derivatives
     double p = a[0] - x, pd = -1.0, pdd = 0.0;  // p_k
@@ -113,7 +114,14 @@ double largest_tridiagonal_eigenvalue(const double (&d)[N], const double (&e)[N 
     const double step = N / (g + std::copysign(root, g));
     if (!std::isfinite(step)) break;  // p = 0: x is an eigenvalue
     x -= step;
-    if (std::abs(step) <= 1e-14 * x) break;
+    // Near a simple root the error cubes each step, so the next step would be about
+    // |step|·(step/previous)²: below 1e-16·x the root is found to working precision and
+    // that step is not taken. (Where convergence is only linear, at a repeated root
+    // with ratio c, the error left is 1/(c(1 − c)) ≥ 4 times the estimate.
+    // tests/ffsm/sigma_min_test.cc checks repeated and clustered spectra.)
+    const double ratio = step / previous;
+    if (std::abs(step) <= 1e-14 * x || std::abs(step) * ratio * ratio <= 1e-16 * x) break;
+    previous = step;
   }
   return x * scale;
 }
@@ -166,7 +174,64 @@ double sigma_min_of_inverse(const Eigen::Matrix<double, N, N>& inverse) {
   return norm_squared > 0.0 ? std::ldexp(1.0 / std::sqrt(norm_squared), exponent) : 0.0;
 }
 
+// XXᵀ of X = [[I₃, A, B], [0, I₃, 0], [0, C, K]] (blocks 3, 3, 6) from its blocks:
+//   [[I + AAᵀ + BBᵀ, A, ACᵀ + BKᵀ], [Aᵀ, I, Cᵀ], [CAᵀ + KBᵀ, C, CCᵀ + KKᵀ]],
+// a third of the multiplications of the dense product.
+void gamma_inverse_gram(const Matrix12& x, Matrix12& gram) {
+  const auto a = x.block<3, 3>(0, 3);
+  const auto b = x.block<3, 6>(0, 6);
+  const auto c = x.block<6, 3>(6, 3);
+  const auto k = x.block<6, 6>(6, 6);
+  gram.block<3, 3>(0, 0).noalias() = a.lazyProduct(a.transpose()) + b.lazyProduct(b.transpose());
+  gram.block<3, 3>(0, 0).diagonal().array() += 1.0;
+  gram.block<3, 3>(3, 0) = a.transpose();
+  gram.block<3, 3>(0, 3) = a;
+  gram.block<6, 3>(6, 0).noalias() = c.lazyProduct(a.transpose()) + k.lazyProduct(b.transpose());
+  gram.block<3, 6>(0, 6) = gram.block<6, 3>(6, 0).transpose();
+  gram.block<3, 3>(3, 3).setIdentity();
+  gram.block<6, 3>(6, 3) = c;
+  gram.block<3, 6>(3, 6) = c.transpose();
+  gram.block<6, 6>(6, 6).noalias() = c.lazyProduct(c.transpose()) + k.lazyProduct(k.transpose());
+}
+
+// Step K of the forward elimination of invert() on the augmented rows [A | I]; one
+// instantiation per step, so that the row updates have compile-time lengths.
+// \return false at an exactly zero pivot.
+template <int K>
+bool eliminate(double (&row)[6][12], double (&inv_pivot)[6]) {
+  if constexpr (K == 6) {
+    return true;
+  } else {
+    int pivot = K;
+    for (int i = K + 1; i < 6; ++i) {
+      if (std::abs(row[i][K]) > std::abs(row[pivot][K])) pivot = i;
+    }
+    if (row[pivot][K] == 0.0) return false;
+    if (pivot != K) std::swap(row[K], row[pivot]);
+    inv_pivot[K] = 1.0 / row[K][K];
+    for (int i = K + 1; i < 6; ++i) {
+      const double l = row[i][K] * inv_pivot[K];
+      for (int j = K + 1; j < 12; ++j) row[i][j] -= l * row[K][j];
+    }
+    return eliminate<K + 1>(row, inv_pivot);
+  }
+}
+
 }  // namespace
+
+double sigma_min_from_gamma_inverse(const Matrix12& x) {
+  if (!x.allFinite()) return 0.0;
+  Matrix12 gram;
+  gamma_inverse_gram(x, gram);
+  const double largest = gram.diagonal().maxCoeff();
+  // Outside this range the dense path rescales X (sigma_min_of_inverse); the
+  // identity blocks make the Gram's diagonal ≥ 1, so only a huge X gets there.
+  if (!(largest <= 0x1p500)) return sigma_min_of_inverse<12>(x);
+  double d[12], e[11];
+  tridiagonalize<12>(gram.data(), d, e);
+  const double norm_squared = largest_tridiagonal_eigenvalue<12>(d, e);
+  return norm_squared > 0.0 ? 1.0 / std::sqrt(norm_squared) : 0.0;
+}
 
 bool invert(const Matrix6& a, Matrix6& inverse) {
   // Gaussian elimination with partial pivoting on the augmented rows [A | I], stored
@@ -182,19 +247,7 @@ bool invert(const Matrix6& a, Matrix6& inverse) {
     }
   }
   double inv_pivot[N];
-  for (int k = 0; k < N; ++k) {
-    int pivot = k;
-    for (int i = k + 1; i < N; ++i) {
-      if (std::abs(row[i][k]) > std::abs(row[pivot][k])) pivot = i;
-    }
-    if (row[pivot][k] == 0.0) return false;
-    if (pivot != k) std::swap(row[k], row[pivot]);
-    inv_pivot[k] = 1.0 / row[k][k];
-    for (int i = k + 1; i < N; ++i) {
-      const double l = row[i][k] * inv_pivot[k];
-      for (int j = k + 1; j < W; ++j) row[i][j] -= l * row[k][j];
-    }
-  }
+  if (!eliminate<0>(row, inv_pivot)) return false;
   for (int i = N - 1; i >= 0; --i) {
     double* x = row[i] + N;
     for (int k = i + 1; k < N; ++k) {

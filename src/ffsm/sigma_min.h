@@ -29,6 +29,12 @@ double sigma_min(const Matrix6& a);
 double sigma_min_from_inverse(const Matrix6& a_inverse);
 double sigma_min_from_inverse(const Matrix12& a_inverse);
 
+/// σ_min(Γ) = 1/‖X‖₂ for X = Γ⁻¹·blockdiag(R_tb, I₃, I₆), which has the shape
+/// [[I₃, A, B], [0, I₃, 0], [0, C, K]] (block sizes 3, 3, 6; conditioning.cc builds it
+/// from free_flyer.h's closed form): sigma_min_from_inverse(X) with the Gram matrix
+/// XXᵀ assembled from A, B, C and K. \pre the identity and zero blocks are exact.
+double sigma_min_from_gamma_inverse(const Matrix12& x);
+
 /// A⁻¹ by LU with partial pivoting. \return false, leaving `inverse` unspecified, for
 /// an exactly zero pivot or a non-finite result.
 bool invert(const Matrix6& a, Matrix6& inverse);

@@ -1,0 +1,220 @@
+// Today's σ_min kernels (src/ffsm/sigma_min.cc at commit 516a966), frozen as the
+// benchmark's baseline: the fixed6 pipeline calls these, so Baseline6* times the code
+// as it stood before the n = 6 fast path and the faster kernels. Not used by the project.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "bench/ffsm/fixed6_baseline.h"
+
+namespace proofline::ffsm::fixed6 {
+namespace {
+
+// Householder reduction of the symmetric N×N matrix `s` (full storage, column-major
+// like Eigen's: element (i, j) at s[i + N·j]; destroyed) to
+// tridiagonal form: diagonal `d` (N) and subdiagonal `e` (N − 1). Step K reflects
+// column K below the diagonal onto its first entry, H = I − τvvᵀ, and applies H from
+// both sides to the trailing block S: S ← S − vwᵀ − wvᵀ with p = τSv, w = p − ½τ(vᵀp)v.
+// Each step is its own instantiation, so every loop has a compile-time trip count
+// and unrolls.
+template <int N, int K>
+void householder_step(double* s, double (&e)[N - 1]) {
+  if constexpr (K + 2 < N) {
+    constexpr int m = N - K - 1;  // length of the column below the diagonal
+    const double* x = s + K * N + K + 1;
+    double tail = 0.0;
+    for (int i = 1; i < m; ++i) tail += x[i] * x[i];
+    if (tail == 0.0) {  // already tridiagonal in this column
+      e[K] = x[0];
+    } else {
+      const double norm = std::sqrt(x[0] * x[0] + tail);
+      const double alpha = x[0] > 0.0 ? -norm : norm;  // no cancellation in v₀ = x₀ − α
+      double v[m];
+      v[0] = x[0] - alpha;
+      for (int i = 1; i < m; ++i) v[i] = x[i];
+      const double tau = 1.0 / (norm * norm - x[0] * alpha);  // 2 / vᵀv
+      e[K] = alpha;
+
+      double* block = s + (K + 1) * N + K + 1;  // S(0, 0); column j starts at block + j·N
+      double p[m] = {};
+      for (int j = 0; j < m; ++j) {
+        const double* column = block + j * N;
+        const double vj = tau * v[j];
+        for (int i = 0; i < m; ++i) p[i] += column[i] * vj;
+      }
+      double vp = 0.0;
+      for (int i = 0; i < m; ++i) vp += v[i] * p[i];
+      const double half = 0.5 * tau * vp;
+      double w[m];
+      for (int i = 0; i < m; ++i) w[i] = p[i] - half * v[i];
+      for (int j = 0; j < m; ++j) {
+        double* column = block + j * N;
+        const double vj = v[j], wj = w[j];
+        for (int i = 0; i < m; ++i) column[i] -= v[i] * wj + w[i] * vj;
+      }
+    }
+    householder_step<N, K + 1>(s, e);
+  }
+}
+
+template <int N>
+void tridiagonalize(double* s, double (&d)[N], double (&e)[N - 1]) {
+  householder_step<N, 0>(s, e);
+  for (int i = 0; i < N; ++i) d[i] = s[i * N + i];
+  e[N - 2] = s[(N - 2) * N + N - 1];
+}
+
+// The largest root of p(x) = det(T − xI) for the symmetric tridiagonal T = (d, e) with
+// non-negative eigenvalues, by Laguerre's method from above: for x over every
+// eigenvalue its iterates decrease monotonically to the largest one and converge
+// cubically (3-4 steps here). Start: the smaller of Gershgorin's bound and the trace,
+// both upper bounds for a positive semi-definite T; the trace is tight when one
+// eigenvalue dominates, the usual case for the Gram matrix of a near-singular A⁻¹.
+// p, p' and p'' come from the three-term recurrence of T's leading minors, which
+// needs no division (the pivot form needs one per row, a long dependency chain). T
+// is first divided by its largest |entry|, which bounds every minor by 5ᴺ: no
+// overflow, and no underflow either, since λ_max ≥ 1/N after scaling.
+template <int N>
+double largest_tridiagonal_eigenvalue(const double (&d)[N], const double (&e)[N - 1]) {
+  double scale = 0.0;
+  for (int k = 0; k < N; ++k) scale = std::max(scale, std::abs(d[k]));
+  for (int k = 0; k + 1 < N; ++k) scale = std::max(scale, std::abs(e[k]));
+  if (!(scale > 0.0) || !std::isfinite(scale)) return 0.0;
+  const double inv_scale = 1.0 / scale;
+  double a[N], beta[N - 1];
+  for (int k = 0; k < N; ++k) a[k] = d[k] * inv_scale;
+  for (int k = 0; k + 1 < N; ++k) beta[k] = (e[k] * inv_scale) * (e[k] * inv_scale);
+  double gershgorin = 0.0, trace = 0.0;
+  for (int k = 0; k < N; ++k) {
+    const double radius =
+        (k > 0 ? std::sqrt(beta[k - 1]) : 0.0) + (k < N - 1 ? std::sqrt(beta[k]) : 0.0);
+    gershgorin = std::max(gershgorin, a[k] + radius);
+    trace += a[k];
+  }
+  // The trace is exact up to O(Nε) rounding, which could put it a hair below λ_max.
+  double x =
+      std::min(gershgorin, trace * (1.0 + 64.0 * N * std::numeric_limits<double>::epsilon()));
+  if (!(x > 0.0)) return 0.0;
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    double p0 = 1.0, p0d = 0.0, p0dd = 0.0;     // p_{k-1} and its derivatives
+    double p = a[0] - x, pd = -1.0, pdd = 0.0;  // p_k
+    for (int k = 1; k < N; ++k) {
+      const double c = a[k] - x;
+      const double next = c * p - beta[k - 1] * p0;
+      const double next_d = c * pd - p - beta[k - 1] * p0d;
+      const double next_dd = c * pdd - 2.0 * pd - beta[k - 1] * p0dd;
+      p0 = p, p0d = pd, p0dd = pdd;
+      p = next, pd = next_d, pdd = next_dd;
+    }
+    // g = p'/p = Σ 1/(x − λ_i) and H = g² − p''/p = Σ 1/(x − λ_i)². Above the spectrum
+    // g > 0; once rounding puts x a hair below λ_max, g < 0 and the step changes sign:
+    // taking the denominator's sign from g keeps Laguerre on the nearest (largest) root.
+    const double inv_p = 1.0 / p;
+    const double g = pd * inv_p;
+    const double h = g * g - pdd * inv_p;
+    const double root = std::sqrt(std::max(0.0, (N - 1) * (N * h - g * g)));
+    const double step = N / (g + std::copysign(root, g));
+    if (!std::isfinite(step)) break;  // p = 0: x is an eigenvalue
+    x -= step;
+    if (std::abs(step) <= 1e-14 * x) break;
+  }
+  return x * scale;
+}
+
+// XXᵀ (same non-zero eigenvalues as XᵀX), times 2^(2·exponent) (a power of two:
+// exact). Eigen's coefficient-based product, unrolled and vectorized for fixed sizes.
+template <int N>
+void scaled_gram(const Eigen::Matrix<double, N, N>& x, int exponent,
+                 Eigen::Matrix<double, N, N>& gram) {
+  if (exponent == 0) {
+    gram.noalias() = x.lazyProduct(x.transpose());
+  } else {
+    const Eigen::Matrix<double, N, N> scaled = x * std::ldexp(1.0, exponent);
+    gram.noalias() = scaled.lazyProduct(scaled.transpose());
+  }
+}
+
+// 1/‖X‖₂ with ‖X‖₂² = λ_max(XXᵀ). Every |entry| of XXᵀ is at most its largest
+// diagonal entry D (Cauchy-Schwarz). Outside [2⁻⁵⁰⁰, 2⁵⁰⁰] (X from a nearly singular
+// or badly scaled A) the squares inside the Householder steps could overflow or
+// underflow, so X is then rescaled by a power of two, which is exact, and ‖X‖₂
+// scaled back.
+template <int N>
+double sigma_min_of_inverse(const Eigen::Matrix<double, N, N>& inverse) {
+  if (!inverse.allFinite()) return 0.0;
+  Eigen::Matrix<double, N, N> gram;
+  scaled_gram<N>(inverse, 0, gram);
+  const double largest = gram.diagonal().maxCoeff();
+  if (largest == 0.0) return 0.0;
+  int exponent = 0;
+  if (!(largest >= 0x1p-500 && largest <= 0x1p500)) {
+    if (std::isfinite(largest)) {
+      exponent = -std::ilogb(largest) / 2;
+    } else {  // XXᵀ overflowed: rescale by X's largest entry instead
+      exponent = -std::ilogb(inverse.cwiseAbs().maxCoeff());
+    }
+    scaled_gram<N>(inverse, exponent, gram);
+  }
+  double d[N], e[N - 1];
+  tridiagonalize<N>(gram.data(), d, e);
+  const double norm_squared = largest_tridiagonal_eigenvalue<N>(d, e);
+  return norm_squared > 0.0 ? std::ldexp(1.0 / std::sqrt(norm_squared), exponent) : 0.0;
+}
+
+}  // namespace
+
+bool invert(const Matrix6& a, Matrix6& inverse) {
+  // Gaussian elimination with partial pivoting on the augmented rows [A | I], stored
+  // row-major so that every row operation runs over contiguous memory: forward
+  // elimination gives [U | L⁻¹P], back substitution then gives [I | A⁻¹]. The same
+  // arithmetic as PA = LU followed by solves with every column of P.
+  constexpr int N = 6, W = 2 * N;
+  double row[N][W];
+  for (int i = 0; i < N; ++i) {
+    for (int j = 0; j < N; ++j) {
+      row[i][j] = a(i, j);
+      row[i][N + j] = i == j ? 1.0 : 0.0;
+    }
+  }
+  double inv_pivot[N];
+  for (int k = 0; k < N; ++k) {
+    int pivot = k;
+    for (int i = k + 1; i < N; ++i) {
+      if (std::abs(row[i][k]) > std::abs(row[pivot][k])) pivot = i;
+    }
+    if (row[pivot][k] == 0.0) return false;
+    if (pivot != k) std::swap(row[k], row[pivot]);
+    inv_pivot[k] = 1.0 / row[k][k];
+    for (int i = k + 1; i < N; ++i) {
+      const double l = row[i][k] * inv_pivot[k];
+      for (int j = k + 1; j < W; ++j) row[i][j] -= l * row[k][j];
+    }
+  }
+  for (int i = N - 1; i >= 0; --i) {
+    double* x = row[i] + N;
+    for (int k = i + 1; k < N; ++k) {
+      const double u = row[i][k];
+      for (int j = 0; j < N; ++j) x[j] -= u * row[k][N + j];
+    }
+    for (int j = 0; j < N; ++j) x[j] *= inv_pivot[i];
+  }
+  for (int i = 0; i < N; ++i) {
+    for (int j = 0; j < N; ++j) inverse(i, j) = row[i][N + j];
+  }
+  return inverse.allFinite();
+}
+
+double sigma_min_from_inverse(const Matrix6& a_inverse) {
+  return sigma_min_of_inverse<6>(a_inverse);
+}
+
+double sigma_min_from_inverse(const Matrix12& a_inverse) {
+  return sigma_min_of_inverse<12>(a_inverse);
+}
+
+double sigma_min(const Matrix6& a) {
+  Matrix6 inverse;
+  return invert(a, inverse) ? sigma_min_of_inverse<6>(inverse) : 0.0;
+}
+
+}  // namespace proofline::ffsm::fixed6
