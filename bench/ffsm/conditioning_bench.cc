@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -29,6 +30,7 @@
 #include "src/ffsm/free_flyer.h"
 #include "src/ffsm/kinematics.h"
 #include "src/ffsm/mjcf_loader.h"
+#include "src/ffsm/sigma_map.h"
 
 namespace proofline::ffsm {
 namespace {
@@ -312,6 +314,55 @@ void Ours7FastSigma(benchmark::State& state) {
   }
 }
 
+// `ffsm map` at 10⁶ cells (1000 × 1000, joints 3 and 5, two threads): the library's
+// compute_sigma_map against the same grid, row split and thread count run through
+// today's frozen path (fixed6::evaluate_sigma_min). Wall time.
+constexpr int kMapResolution = 1000;
+constexpr unsigned kMapThreads = 2;
+
+JointVector map_posture() {
+  JointVector q(6);
+  q << 0.4, -1.1, 0.7, -0.7, 1.2, 0.3;
+  return q;
+}
+
+void MapMillionCells(benchmark::State& state) {
+  Fixture& f = fixture();
+  SigmaMapRequest request;
+  request.axis_i = 2;
+  request.axis_j = 4;
+  request.resolution = kMapResolution;
+  request.threads = kMapThreads;
+  for (auto _ : state) {
+    const SigmaMap map = compute_sigma_map(f.model, map_posture(), request);
+    benchmark::DoNotOptimize(map.cells.data());
+  }
+}
+
+void Baseline6MapMillionCells(benchmark::State& state) {
+  Fixture& f = fixture();
+  const fixed6::Vector6j q = fixed6::Vector6j(map_posture());
+  std::vector<fixed6::Minima> cells(static_cast<size_t>(kMapResolution) * kMapResolution);
+  for (auto _ : state) {
+    auto rows = [&](unsigned t) {
+      fixed6::Data6 data;
+      fixed6::Vector6j x = q;
+      for (int j = static_cast<int>(t); j < kMapResolution; j += kMapThreads) {
+        x[4] = map_cell_centre(j, kMapResolution);
+        for (int i = 0; i < kMapResolution; ++i) {
+          x[2] = map_cell_centre(i, kMapResolution);
+          cells[static_cast<size_t>(j) * kMapResolution + i] =
+              fixed6::evaluate_sigma_min(f.model6, data, Pose::identity(), x);
+        }
+      }
+    };
+    std::thread second(rows, 1u);
+    rows(0);
+    second.join();
+    benchmark::DoNotOptimize(cells.data());
+  }
+}
+
 BENCHMARK(OursFastSigma);
 BENCHMARK(Baseline6FastSigma);
 BENCHMARK(Baseline6JacobiSvd);
@@ -322,6 +373,8 @@ BENCHMARK(MujocoFastSigma);
 BENCHMARK(OursJacobiSvd);
 BENCHMARK(OursKinematicsOnly);
 BENCHMARK(MujocoKinematicsOnly);
+BENCHMARK(MapMillionCells)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(Baseline6MapMillionCells)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(SigmaMinSixBySix<false>)->Name("SigmaMinSixBySix");
 BENCHMARK(SigmaMinSixBySix<true>)->Name("Baseline6SigmaMinSixBySix");
 BENCHMARK(SigmaMinGammaFromInverse<false>)->Name("SigmaMinGammaFromInverse");

@@ -1,6 +1,7 @@
 add_library(proofline_ffsm
   conditioning.cc
   sigma_min.cc
+  sigma_map.cc
   dynamics.cc
   free_flyer.cc
   kinematics.cc
@@ -13,4 +14,4 @@ add_library(proofline_ffsm
 )
 target_include_directories(proofline_ffsm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_ffsm PUBLIC Eigen3::Eigen mujoco::mujoco proofline_common proofline_mjcf
-                                            proofline_models)
+                                            proofline_models Threads::Threads)

@@ -17,10 +17,10 @@
 #include "src/cli/ffsm/progress.h"
 #include "src/cli/ffsm/svg_to_png.h"
 #include "src/cli/ffsm/unsigned_zero.h"
-#include "src/common/angles.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
 #include "src/ffsm/conditioning.h"
+#include "src/ffsm/sigma_map.h"
 
 namespace proofline::cli {
 namespace {
@@ -80,13 +80,9 @@ std::string symbol_of(Quantity quantity) {
   return "Γ";
 }
 
-struct Grid {
-  int n = 0;
-  int axis_i = 0, axis_j = 0;            // 0-based joints
-  std::vector<ffsm::SigmaMinima> cells;  // row-major: index = j·n + i
-};
+using Grid = ffsm::SigmaMap;
 
-double cell_centre(int k, int n) { return -kPi + 2.0 * kPi * (k + 0.5) / n; }
+double cell_centre(int k, int n) { return ffsm::map_cell_centre(k, n); }
 
 int parse_axis(const std::string& text, int position, int joints) {
   const std::string what = "--joints value " + std::to_string(position);
@@ -96,32 +92,6 @@ int parse_axis(const std::string& text, int position, int joints) {
                      text + "'");
   }
   return static_cast<int>(v) - 1;
-}
-
-void compute(const ffsm::Model& model, const ffsm::JointVector& q, bool with_star, Grid& grid,
-             Progress& progress) {
-  const int n = grid.n;
-  grid.cells.resize(static_cast<size_t>(n) * n);
-  const unsigned threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
-  auto rows = [&](unsigned t) {
-    ffsm::Data data;  // one workspace per thread, reused for every cell
-    ffsm::JointVector x = q;
-    for (int j = static_cast<int>(t); j < n; j += static_cast<int>(threads)) {
-      x[grid.axis_j] = cell_centre(j, n);
-      for (int i = 0; i < n; ++i) {
-        x[grid.axis_i] = cell_centre(i, n);
-        grid.cells[static_cast<size_t>(j) * n + i] =
-            with_star ? ffsm::evaluate_sigma_min_with_star(model, data, ffsm::Pose::identity(), x)
-                      : ffsm::evaluate_sigma_min(model, data, ffsm::Pose::identity(), x);
-      }
-      progress.advance();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(rows, t);
-  rows(0);
-  for (std::thread& thread : pool) thread.join();
-  progress.finish();
 }
 
 void append_number(std::string& out, double v) {
@@ -136,12 +106,12 @@ std::string csv(const Grid& grid, bool with_star) {
   std::string out = ti + "," + tj + ",sigma_min_J,sigma_min_J_plus,sigma_min_Gamma" +
                     (with_star ? ",sigma_min_J_star\n" : "\n");
   out.reserve(out.size() + grid.cells.size() * 90);
-  for (int j = 0; j < grid.n; ++j) {
-    for (int i = 0; i < grid.n; ++i) {
-      const ffsm::SigmaMinima& c = grid.cells[static_cast<size_t>(j) * grid.n + i];
-      append_number(out, cell_centre(i, grid.n));
+  for (int j = 0; j < grid.resolution; ++j) {
+    for (int i = 0; i < grid.resolution; ++i) {
+      const ffsm::SigmaMinima& c = grid.cells[static_cast<size_t>(j) * grid.resolution + i];
+      append_number(out, cell_centre(i, grid.resolution));
       out += ',';
-      append_number(out, cell_centre(j, grid.n));
+      append_number(out, cell_centre(j, grid.resolution));
       out += ',';
       append_number(out, c.J);
       out += ',';
@@ -165,18 +135,18 @@ void run(const Options& options) {
     throw InputError("--joints: expected two joint numbers I,J, found " +
                      std::to_string(options.axes.size()) + " values");
   }
-  Grid grid;
-  grid.axis_i = parse_axis(options.axes[0], 1, model.joints());
-  grid.axis_j = parse_axis(options.axes[1], 2, model.joints());
-  if (grid.axis_i == grid.axis_j)
+  ffsm::SigmaMapRequest request;
+  request.axis_i = parse_axis(options.axes[0], 1, model.joints());
+  request.axis_j = parse_axis(options.axes[1], 2, model.joints());
+  if (request.axis_i == request.axis_j)
     throw InputError("--joints: expected two different joints, found " +
-                     std::to_string(grid.axis_i + 1) + " twice");
+                     std::to_string(request.axis_i + 1) + " twice");
   const double resolution = ffsm_args::parse_finite(options.resolution, "--resolution");
   if (resolution != std::floor(resolution) || resolution < 1 || resolution > kMaxResolution) {
     throw InputError("--resolution: expected an integer 1.." + std::to_string(kMaxResolution) +
                      ", found '" + options.resolution + "'");
   }
-  grid.n = static_cast<int>(resolution);
+  request.resolution = static_cast<int>(resolution);
   const double floor = ffsm_args::parse_finite(options.floor, "--floor");
   if (floor < 0) throw InputError("--floor: expected a number >= 0, found '" + options.floor + "'");
   auto ends_with = [](const std::string& text, const std::string& suffix) {
@@ -191,8 +161,12 @@ void run(const Options& options) {
   const Quantity quantity = parse_quantity(options.quantity);
   const bool with_star = quantity == Quantity::kJStar;
 
-  Progress progress("ffsm map", grid.n, options.quiet);
-  compute(model, q, with_star, grid, progress);
+  Progress progress("ffsm map", request.resolution, options.quiet);
+  request.with_star = with_star;
+  request.threads = std::max(1u, std::min(std::thread::hardware_concurrency(), 8u));
+  request.row_done = [&progress] { progress.advance(); };
+  const Grid grid = ffsm::compute_sigma_map(model, q, request);
+  progress.finish();
 
   double min_gamma = std::numeric_limits<double>::infinity(), sum = 0.0;
   long long below = 0;
@@ -208,7 +182,7 @@ void run(const Options& options) {
   if (!options.out.empty()) write_file_atomically(options.out, csv(grid, with_star));
   if (!options.image.empty()) {
     HeatMap map;
-    map.resolution = grid.n;
+    map.resolution = grid.resolution;
     map.values.reserve(grid.cells.size());
     for (const ffsm::SigmaMinima& c : grid.cells) map.values.push_back(value_of(c, quantity));
     map.x_label = "θ" + std::to_string(grid.axis_i + 1) + " (rad)";
@@ -231,18 +205,19 @@ void run(const Options& options) {
     std::cout << json_text(out) << "\n";
     return;
   }
-  const int ai = static_cast<int>(argmin % grid.n), aj = static_cast<int>(argmin / grid.n);
+  const int ai = static_cast<int>(argmin % grid.resolution),
+            aj = static_cast<int>(argmin / grid.resolution);
   char line[200];
   std::cout << "model        " << ffsm_args::describe(model) << "\n";
   std::snprintf(line, sizeof line,
                 "grid         theta%d x theta%d, %d x %d cell centres over (-pi, pi)\n",
-                grid.axis_i + 1, grid.axis_j + 1, grid.n, grid.n);
+                grid.axis_i + 1, grid.axis_j + 1, grid.resolution, grid.resolution);
   std::cout << line << "cells        " << cells << "\n";
   std::snprintf(line, sizeof line,
                 "sigma_min(%s): min %.6g at (theta%d, theta%d) = (%.6g, %.6g), mean %.6g\n",
                 options.quantity.c_str(), unsigned_zero(min_gamma), grid.axis_i + 1,
-                grid.axis_j + 1, unsigned_zero(cell_centre(ai, grid.n)),
-                unsigned_zero(cell_centre(aj, grid.n)), unsigned_zero(mean));
+                grid.axis_j + 1, unsigned_zero(cell_centre(ai, grid.resolution)),
+                unsigned_zero(cell_centre(aj, grid.resolution)), unsigned_zero(mean));
   std::cout << line;
   std::snprintf(line, sizeof line, "below floor  %lld cells (%.4g %%) with sigma_min(%s) < %g\n",
                 below, 100.0 * static_cast<double>(below) / static_cast<double>(cells),
