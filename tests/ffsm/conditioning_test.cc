@@ -1,11 +1,15 @@
-// The fast σ_min method (inverse + largest Gram eigenvalue) against a plain
-// Eigen::JacobiSVD, and evaluate_conditioning's fields against their definitions.
+// The fast σ_min methods (n = 6: inverse + largest Gram eigenvalue; other n: QR first)
+// against Eigen::JacobiSVD of the matrices assembled from MuJoCo's own Jacobians (or,
+// where a model has no MJCF file, of ffsm's, checked against MuJoCo elsewhere), and
+// evaluate_conditioning's spectra against invariants of MuJoCo's matrices.
 #include "src/ffsm/conditioning.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include <algorithm>
+#include <string>
 
 #include "src/ffsm/free_flyer.h"
 #include "src/ffsm/kinematics.h"
@@ -31,15 +35,42 @@ double jacobi_sigma_min(const Matrix6& a) {
   return Eigen::JacobiSVD<Matrix6>(a).singularValues()(5);
 }
 
-TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdAtRandomConfigurations) {
+// The default model with its chain cut after `joints` hinges (the frame at the next
+// joint's anchor) or grown by hinges about alternating axes before the frame: the
+// n ≠ 6 paths of conditioning.h on a realistic arm.
+Model with_joints(const Model& six, int joints) {
+  Model m = six;
+  if (joints < 6) {
+    m.frame_placement = m.joint_placement[joints];
+    m.joint_placement.resize(joints);
+    m.joint_axis.resize(joints);
+    m.link.resize(joints);
+    m.joint_names.resize(joints);
+  }
+  for (int extra = 6; extra < joints; ++extra) {
+    m.joint_placement.push_back(m.frame_placement);
+    m.joint_axis.push_back(extra % 2 == 0 ? Vector3::UnitX() : Vector3::UnitY());
+    m.link.push_back(LinkInertia{0.1, Vector3(0.0, 0.0, 0.01), 1e-4 * Matrix3::Identity()});
+    m.joint_names.push_back("extra" + std::to_string(extra));
+    m.frame_placement = Pose::identity();
+    m.frame_placement.translation.z() = 0.05;
+  }
+  return m;
+}
+
+TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdOfMujocosMatrices) {
+  // The reference: J, J⊕ and Γ assembled from MuJoCo's mj_jacSite, mj_jacSubtreeCom and
+  // subtree CoM (mujoco_reference.h), their σ_min by Eigen::JacobiSVD.
+  testing::MujocoReference reference(testing::default_model_path(), "cam");
   for (int s = 0; s < 100; ++s) {
     const Pose base = random_.base_pose();
     const JointVector q = random_.joints();
+    reference.set_state(base, q);
+    const testing::MujocoMatrices theirs = testing::mujoco_matrices(reference, base);
+    const double j = testing::smallest_singular_value(theirs.J);
+    const double j_plus = testing::smallest_singular_value(theirs.J_plus);
+    const double g = testing::smallest_singular_value(theirs.gamma);
     const SigmaMinima fast = evaluate_sigma_min(model_, data_, base, q);
-    gamma(model_, data_);
-    const double j = jacobi_sigma_min(Matrix6(data_.J));
-    const double j_plus = jacobi_sigma_min(Matrix6(data_.J_plus));
-    const double g = jacobi_sigma_min(Matrix12(data_.gamma));
     EXPECT_NEAR(fast.J, j, 1e-13 + 1e-10 * j) << "sample " << s;
     EXPECT_NEAR(fast.J_plus, j_plus, 1e-13 + 1e-10 * j_plus) << "sample " << s;
     EXPECT_NEAR(fast.gamma, g, 1e-13 + 1e-10 * g) << "sample " << s;
@@ -49,7 +80,8 @@ TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdAtRandomConfigurations) {
 TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdOnTheScaledModelCaseThatOnceDisagreed) {
   // rebuild-cubic's fixed-standoff leg met this configuration of the α = 1.18 linear
   // model, where an earlier λ_max iteration converged to an inner eigenvalue
-  // (0.2512 instead of 0.1356 for σ_min(J)).
+  // (0.2512 instead of 0.1356 for σ_min(J)). The scaled model has no MJCF file, so the
+  // reference is Jacobi on the matrices ffsm built (checked against MuJoCo above).
   const Model scaled = scale(model_, 1.18, MassLaw::kLinear);
   JointVector q(6);
   q << -5.34e-14, -1.57763989659616, 1.16981607958601, -1.34217618298988, 1.30000000000001,
@@ -65,16 +97,60 @@ TEST_F(ConditioningTest, FastSigmaMinEqualsJacobiSvdOnTheScaledModelCaseThatOnce
 }
 
 TEST_F(ConditioningTest, FastSigmaMinStaysAccurateApproachingTheElbowSingularity) {
-  // σ_min ∝ |sin θ3|: walk θ3 down to 1e-9 rad; both methods must agree to ~ε·‖A‖.
+  // σ_min ∝ |sin θ3|: walk θ3 down to 1e-9 rad; the fast method and Jacobi on MuJoCo's
+  // matrices must agree to ~ε·‖A‖.
+  testing::MujocoReference reference(testing::default_model_path(), "cam");
   JointVector q(6);
   q << 0.4, -1.1, 0.0, -0.7, 1.2, 0.3;
   for (double theta3 = 1e-1; theta3 > 1e-9; theta3 /= 10.0) {
     q[2] = theta3;
+    reference.set_state(Pose::identity(), q);
+    const double g = testing::smallest_singular_value(
+        testing::mujoco_matrices(reference, Pose::identity()).gamma);
     const SigmaMinima fast = evaluate_sigma_min(model_, data_, Pose::identity(), q);
-    gamma(model_, data_);
-    const double g = jacobi_sigma_min(Matrix12(data_.gamma));
     EXPECT_NEAR(fast.gamma, g, 1e-14 + 1e-8 * g) << "theta3 " << theta3;
     EXPECT_LT(fast.gamma, 10.0 * theta3);
+  }
+}
+
+TEST_F(ConditioningTest, QrSigmaMinEqualsJacobiSvdOnShortAndLongChains) {
+  // n ≠ 6: σ_min through Householder QR (and sigma_min.h or Jacobi on R) against Jacobi
+  // on the whole thin matrix, J (6×n), J⊕ and Γ (12×(6+n)), at random postures.
+  int compared = 0;
+  for (int n : {1, 3, 5, 7, 8, 12}) {
+    const Model m = with_joints(model_, n);
+    ASSERT_EQ(m.joints(), n);
+    for (int s = 0; s < 30; ++s) {
+      const Pose base = random_.base_pose();
+      const JointVector q = random_.joints(n);
+      const SigmaMinima fast = evaluate_sigma_min(m, data_, base, q);
+      gamma(m, data_);
+      const double j = testing::smallest_singular_value(Eigen::MatrixXd(data_.J));
+      const double j_plus = testing::smallest_singular_value(Eigen::MatrixXd(data_.J_plus));
+      const double g = testing::smallest_singular_value(Eigen::MatrixXd(data_.gamma));
+      EXPECT_NEAR(fast.J, j, 1e-13 + 1e-10 * j) << "n " << n << " sample " << s;
+      EXPECT_NEAR(fast.J_plus, j_plus, 1e-13 + 1e-10 * j_plus) << "n " << n << " sample " << s;
+      EXPECT_NEAR(fast.gamma, g, 1e-13 + 1e-10 * g) << "n " << n << " sample " << s;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 6 * 30);
+}
+
+TEST_F(ConditioningTest, QrSigmaMinStaysAccurateAtTheElbowSingularityOfASevenJointArm) {
+  // A seventh hinge before the frame; θ3 walks down to the elbow. Whatever σ_min does
+  // there, the QR path must agree with Jacobi on the thin matrix to ~ε·‖A‖.
+  const Model seven = with_joints(model_, 7);
+  JointVector q(7);
+  q << 0.4, -1.1, 0.0, -0.7, 1.2, 0.3, 0.5;
+  for (double theta3 = 1e-1; theta3 > 1e-9; theta3 /= 10.0) {
+    q[2] = theta3;
+    const SigmaMinima fast = evaluate_sigma_min(seven, data_, Pose::identity(), q);
+    gamma(seven, data_);
+    const double j = testing::smallest_singular_value(Eigen::MatrixXd(data_.J));
+    const double g = testing::smallest_singular_value(Eigen::MatrixXd(data_.gamma));
+    EXPECT_NEAR(fast.J, j, 1e-14 + 1e-8 * j) << "theta3 " << theta3;
+    EXPECT_NEAR(fast.gamma, g, 1e-14 + 1e-8 * g) << "theta3 " << theta3;
   }
 }
 
@@ -109,6 +185,26 @@ TEST_F(ConditioningTest, ConditioningSpectraMatchMujocosMatrices) {
     EXPECT_NEAR(c.norm_Jv_bar * c.norm_Jv_bar, largest_com, 1e-12 * largest_com + 1e-15) << s;
     EXPECT_NEAR(c.total_mass, 18.63, 1e-12);
     for (int i = 0; i + 1 < 12; ++i) EXPECT_GE(c.sigma_gamma(i), c.sigma_gamma(i + 1));
+    // Every singular value, against the square roots of the Gram eigenvalues of
+    // MuJoCo's matrices (a self-adjoint eigen solve, not an SVD): agree to ~ε·σ_max².
+    const testing::MujocoMatrices theirs = testing::mujoco_matrices(reference, base);
+    const auto gram_sigma = [](const Eigen::MatrixXd& a) {
+      const Eigen::VectorXd l =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(a.transpose() * a).eigenvalues();
+      return Eigen::VectorXd(l.reverse().cwiseMax(0.0).cwiseSqrt());
+    };
+    const Eigen::VectorXd sigma_j = gram_sigma(theirs.J);
+    const Eigen::VectorXd sigma_gamma = gram_sigma(theirs.gamma);
+    ASSERT_EQ(c.sigma_J.size(), 6);
+    ASSERT_EQ(c.sigma_gamma.size(), 12);
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_NEAR(c.sigma_J(i), sigma_j(i), 1e-9 * sigma_j(0) / std::max(sigma_j(i), 1e-3)) << s;
+    }
+    for (int i = 0; i < 12; ++i) {
+      EXPECT_NEAR(c.sigma_gamma(i), sigma_gamma(i),
+                  1e-9 * sigma_gamma(0) / std::max(sigma_gamma(i), 1e-3))
+          << s;
+    }
     // Γ is block triangular with an identity block: |det Γ| = |det J⊕|, and
     // ∏σ(Γ) = |det Γ|, ∏σ(J⊕) = |det J⊕| with J⊕ from MuJoCo's matrices.
     Matrix6 j_plus = j;

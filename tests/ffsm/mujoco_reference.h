@@ -5,6 +5,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/SVD>
 #include <random>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "src/ffsm/data.h"
 #include "src/ffsm/mjcf_loader.h"
 #include "src/ffsm/model.h"
+#include "src/ffsm/spatial.h"
 #include "tests/support/build_paths.h"
 
 namespace proofline::ffsm::testing {
@@ -209,5 +211,45 @@ class RandomConfigurations {
  private:
   std::mt19937 engine_;
 };
+
+/// σ_min by Eigen::JacobiSVD (values only).
+inline double smallest_singular_value(const Eigen::MatrixXd& a) {
+  const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(a).singularValues();
+  return s(s.size() - 1);
+}
+
+/// Γ, J⊕ and J (LOCAL) from MuJoCo's site pose, Jacobians and subtree CoM alone, by
+/// the formulas of docs/design.md §3. \pre ref.set_state(base, q) ran.
+struct MujocoMatrices {
+  Eigen::MatrixXd J, J_plus, gamma;
+};
+
+inline MujocoMatrices mujoco_matrices(MujocoReference& ref, const Pose& base) {
+  const int n = ref.model().joints();
+  const Pose site = ref.site_pose();
+  const Matrix3 r_et = site.rotation.transpose();
+  const ArmJacobian world = ref.site_jacobian_world_aligned();
+  MujocoMatrices m;
+  m.J.resize(6, n);
+  m.J.topRows(3) = r_et * world.topRows<3>();
+  m.J.bottomRows(3) = r_et * world.bottomRows<3>();
+  const Matrix3& r_tb = base.rotation;
+  const Eigen::MatrixXd jv_bar = r_tb.transpose() * ref.com_jacobian_world();
+  const Matrix3 r_eb = r_et * r_tb;
+  m.J_plus = m.J;
+  m.J_plus.topRows(3) -= r_eb * jv_bar;
+  const Vector3 p_tc = ref.subtree_com();
+  const Vector3 p_bc = r_tb.transpose() * (p_tc - base.translation);
+  const Vector3 p_ec = r_et * (p_tc - site.translation);
+  m.gamma = Eigen::MatrixXd::Zero(12, 6 + n);
+  m.gamma.block<3, 3>(0, 0) = r_tb;
+  m.gamma.block<3, 3>(0, 3) = -r_tb * skew(p_bc);
+  m.gamma.block(0, 6, 3, n) = r_tb * jv_bar;
+  m.gamma.block<3, 3>(3, 3).setIdentity();
+  m.gamma.block<3, 3>(6, 3) = skew(p_ec) * r_eb;
+  m.gamma.block<3, 3>(9, 3) = r_eb;
+  m.gamma.block(6, 6, 6, n) = m.J_plus;
+  return m;
+}
 
 }  // namespace proofline::ffsm::testing

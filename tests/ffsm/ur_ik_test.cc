@@ -145,13 +145,16 @@ TEST(UrGeometry, ClosedFormSolutionsReachTheCameraPoseInMujoco) {
   const UrGeometryRecovery recovery = ur_geometry_from_model(load_default_model());
   ASSERT_TRUE(recovery.ok) << recovery.reason;
   std::mt19937_64 rng(3);
+  int valid = 0;
   for (int trial = 0; trial < 50; ++trial) {
     const Pose target = mujoco_site_pose(*mj, *data, random_q(rng));
     for (const UrIkSolution& s : ur_inverse(recovery.geometry, target)) {
       if (!s.valid) continue;
+      ++valid;
       EXPECT_LE(pose_error(mujoco_site_pose(*mj, *data, s.q), target), 1e-10) << s.branch.name();
     }
   }
+  EXPECT_GE(valid, 50);  // every target came from a posture, so each has a solution
 }
 
 TEST(UrGeometry, WrongTwistIsRefusedWithTheEntryNamed) {
