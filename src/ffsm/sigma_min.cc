@@ -13,9 +13,11 @@ namespace {
 // column K below the diagonal onto its first entry, H = I − τvvᵀ, and applies H from
 // both sides to the trailing block S: S ← S − vwᵀ − wvᵀ with p = τSv, w = p − ½τ(vᵀp)v.
 // Each step is its own instantiation, so every loop has a compile-time trip count
-// and unrolls.
+// and unrolls; the kernels are inlined into each σ_min entry point (GCC would
+// otherwise keep one out-of-line copy once two callers share them, which measured
+// slower).
 template <int N, int K>
-void householder_step(double* s, double (&e)[N - 1]) {
+[[gnu::always_inline]] inline void householder_step(double* s, double (&e)[N - 1]) {
   if constexpr (K + 2 < N) {
     constexpr int m = N - K - 1;  // length of the column below the diagonal
     const double* x = s + K * N + K + 1;
@@ -55,7 +57,7 @@ void householder_step(double* s, double (&e)[N - 1]) {
 }
 
 template <int N>
-void tridiagonalize(double* s, double (&d)[N], double (&e)[N - 1]) {
+[[gnu::always_inline]] inline void tridiagonalize(double* s, double (&d)[N], double (&e)[N - 1]) {
   householder_step<N, 0>(s, e);
   for (int i = 0; i < N; ++i) d[i] = s[i * N + i];
   e[N - 2] = s[(N - 2) * N + N - 1];
@@ -72,7 +74,8 @@ void tridiagonalize(double* s, double (&d)[N], double (&e)[N - 1]) {
 // is first divided by its largest |entry|, which bounds every minor by 5ᴺ: no
 // overflow, and no underflow either, since λ_max ≥ 1/N after scaling.
 template <int N>
-double largest_tridiagonal_eigenvalue(const double (&d)[N], const double (&e)[N - 1]) {
+[[gnu::always_inline]] inline double largest_tridiagonal_eigenvalue(const double (&d)[N],
+                                                                    const double (&e)[N - 1]) {
   double scale = 0.0;
   for (int k = 0; k < N; ++k) scale = std::max(scale, std::abs(d[k]));
   for (int k = 0; k + 1 < N; ++k) scale = std::max(scale, std::abs(e[k]));
