@@ -3,6 +3,7 @@ proofline_test(ffsm_free_flyer_test SOURCES free_flyer_test.cc LIBS proofline_ff
 proofline_test(ffsm_determinant_test SOURCES determinant_test.cc LIBS proofline_ffsm)
 proofline_test(ffsm_conditioning_test SOURCES conditioning_test.cc LIBS proofline_ffsm)
 proofline_test(ffsm_sigma_min_test SOURCES sigma_min_test.cc LIBS proofline_ffsm)
+proofline_test(ffsm_sigma_map_test SOURCES sigma_map_test.cc LIBS proofline_ffsm)
 proofline_test(ffsm_mjcf_loader_test SOURCES mjcf_loader_test.cc LIBS proofline_ffsm)
 proofline_test(ffsm_cli_test SOURCES cli_test.cc LIBS proofline_ffsm)
 add_dependencies(ffsm_cli_test ffsm)
