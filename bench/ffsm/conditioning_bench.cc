@@ -5,15 +5,23 @@
 // a plain Eigen::JacobiSVD, so the four combinations separate kinematics from
 // linear algebra. The headline ratio: MujocoJacobiSvd / OursFastSigma.
 //
-// Baseline6FastSigma and Baseline6JacobiSvd run the fixed-six-joint code as it was
-// before the chain length became a model parameter (fixed6_baseline.h), on the same
-// configurations: OursFastSigma / Baseline6FastSigma is the cost of generality for n = 6.
-// Seven-joint rows (Ours7...) time the same pipeline on the default arm with one more
-// hinge (the thin-SVD path).
+// Baseline6* rows run today's code frozen: the fixed-six-joint pipeline as it was
+// before the chain length became a model parameter (fixed6_baseline.h) with the σ_min
+// kernels as they were before the n = 6 fast path (fixed6_sigma_min.cc), on the same
+// configurations. OursFastSigma / Baseline6FastSigma is the speed of the new n = 6
+// path against today's; the fixture refuses to run unless both give the same σ_min to
+// 1e-12 relative at every configuration. Seven-joint rows (Ours7...) time the same
+// pipeline on the default arm with one more hinge (the QR path of conditioning.h).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
+#include <thread>
+#include <utility>
 #include <vector>
 
 #include "bench/ffsm/fixed6_baseline.h"
@@ -22,6 +30,7 @@
 #include "src/ffsm/free_flyer.h"
 #include "src/ffsm/kinematics.h"
 #include "src/ffsm/mjcf_loader.h"
+#include "src/ffsm/sigma_map.h"
 
 namespace proofline::ffsm {
 namespace {
@@ -46,6 +55,27 @@ struct Fixture {
       configurations6.push_back(fixed6::Vector6j(q));
     }
     model6 = fixed6::to_fixed6(model);
+    check_against_baseline();
+  }
+
+  // The new code must give today's numbers: every configuration's three σ_min agree
+  // with the frozen baseline's to 1e-12 relative, or the benchmark refuses to run.
+  void check_against_baseline() {
+    Data data;
+    fixed6::Data6 data6;
+    double worst = 0.0;
+    for (int k = 0; k < kConfigurations; ++k) {
+      const SigmaMinima ours = evaluate_sigma_min(model, data, Pose::identity(), configurations[k]);
+      const fixed6::Minima old =
+          fixed6::evaluate_sigma_min(model6, data6, Pose::identity(), configurations6[k]);
+      for (const auto& [a, b] : {std::pair{ours.J, old.J}, std::pair{ours.J_plus, old.J_plus},
+                                 std::pair{ours.gamma, old.gamma}}) {
+        worst = std::max(worst, std::abs(a - b) / std::max(std::abs(b), 1e-300));
+      }
+    }
+    std::fprintf(stderr, "largest relative difference from the baseline's sigma_min: %.3g\n",
+                 worst);
+    if (!(worst <= 1e-12)) std::abort();
   }
 
   // MuJoCo's kinematics, converted into the fields Γ's assembly reads.
@@ -194,17 +224,25 @@ void MujocoKinematicsOnly(benchmark::State& state) {
 }
 
 // The σ_min steps alone, on the matrices of one configuration.
+template <bool kBaseline>
 void SigmaMinSixBySix(benchmark::State& state) {
   Fixture& f = fixture();
   Data data;
   f.ours_pipeline(f.configurations[0], data);
   Matrix6 j = Matrix6(data.J_plus);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(sigma_min(j));
+    if constexpr (kBaseline) {
+      benchmark::DoNotOptimize(fixed6::sigma_min(j));
+    } else {
+      benchmark::DoNotOptimize(sigma_min(j));
+    }
     j(0, 0) += 1e-12;
   }
 }
 
+// Γ's σ_min from its closed-form inverse (identity base: R_tb = I, the structured
+// shape sigma_min_from_gamma_inverse needs), new kernel and the frozen one.
+template <bool kBaseline>
 void SigmaMinGammaFromInverse(benchmark::State& state) {
   Fixture& f = fixture();
   Data data;
@@ -212,8 +250,12 @@ void SigmaMinGammaFromInverse(benchmark::State& state) {
   gamma_inverse(f.model, data);
   Matrix12 inverse = data.gamma_inv;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(sigma_min_from_inverse(inverse));
-    inverse(0, 0) += 1e-12;
+    if constexpr (kBaseline) {
+      benchmark::DoNotOptimize(fixed6::sigma_min_from_inverse(inverse));
+    } else {
+      benchmark::DoNotOptimize(sigma_min_from_gamma_inverse(inverse));
+    }
+    inverse(6, 6) += 1e-12;
   }
 }
 
@@ -272,6 +314,55 @@ void Ours7FastSigma(benchmark::State& state) {
   }
 }
 
+// `ffsm map` at 10⁶ cells (1000 × 1000, joints 3 and 5, two threads): the library's
+// compute_sigma_map against the same grid, row split and thread count run through
+// today's frozen path (fixed6::evaluate_sigma_min). Wall time.
+constexpr int kMapResolution = 1000;
+constexpr unsigned kMapThreads = 2;
+
+JointVector map_posture() {
+  JointVector q(6);
+  q << 0.4, -1.1, 0.7, -0.7, 1.2, 0.3;
+  return q;
+}
+
+void MapMillionCells(benchmark::State& state) {
+  Fixture& f = fixture();
+  SigmaMapRequest request;
+  request.axis_i = 2;
+  request.axis_j = 4;
+  request.resolution = kMapResolution;
+  request.threads = kMapThreads;
+  for (auto _ : state) {
+    const SigmaMap map = compute_sigma_map(f.model, map_posture(), request);
+    benchmark::DoNotOptimize(map.cells.data());
+  }
+}
+
+void Baseline6MapMillionCells(benchmark::State& state) {
+  Fixture& f = fixture();
+  const fixed6::Vector6j q = fixed6::Vector6j(map_posture());
+  std::vector<fixed6::Minima> cells(static_cast<size_t>(kMapResolution) * kMapResolution);
+  for (auto _ : state) {
+    auto rows = [&](unsigned t) {
+      fixed6::Data6 data;
+      fixed6::Vector6j x = q;
+      for (int j = static_cast<int>(t); j < kMapResolution; j += kMapThreads) {
+        x[4] = map_cell_centre(j, kMapResolution);
+        for (int i = 0; i < kMapResolution; ++i) {
+          x[2] = map_cell_centre(i, kMapResolution);
+          cells[static_cast<size_t>(j) * kMapResolution + i] =
+              fixed6::evaluate_sigma_min(f.model6, data, Pose::identity(), x);
+        }
+      }
+    };
+    std::thread second(rows, 1u);
+    rows(0);
+    second.join();
+    benchmark::DoNotOptimize(cells.data());
+  }
+}
+
 BENCHMARK(OursFastSigma);
 BENCHMARK(Baseline6FastSigma);
 BENCHMARK(Baseline6JacobiSvd);
@@ -282,8 +373,12 @@ BENCHMARK(MujocoFastSigma);
 BENCHMARK(OursJacobiSvd);
 BENCHMARK(OursKinematicsOnly);
 BENCHMARK(MujocoKinematicsOnly);
-BENCHMARK(SigmaMinSixBySix);
-BENCHMARK(SigmaMinGammaFromInverse);
+BENCHMARK(MapMillionCells)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(Baseline6MapMillionCells)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(SigmaMinSixBySix<false>)->Name("SigmaMinSixBySix");
+BENCHMARK(SigmaMinSixBySix<true>)->Name("Baseline6SigmaMinSixBySix");
+BENCHMARK(SigmaMinGammaFromInverse<false>)->Name("SigmaMinGammaFromInverse");
+BENCHMARK(SigmaMinGammaFromInverse<true>)->Name("Baseline6SigmaMinGammaFromInverse");
 
 }  // namespace
 }  // namespace proofline::ffsm
