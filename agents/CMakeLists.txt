@@ -72,3 +72,14 @@ add_executable(ffsm-study ffsm_study/main.cc ffsm_study/study_ffsm.cc ffsm_study
                           ffsm_study/study_params.cc ffsm_study/grid.cc
                           ffsm_study/journal_studies.cc)
 target_link_libraries(ffsm-study PRIVATE proofline_agent_ffsm proofline_agent_mujoco)
+
+# The closed-loop resolved-rate study (agents/resolved_rate/closed_loop.h): the
+# controller and the aggregation shared, each engine's dynamics its own.
+add_library(proofline_agent_resolved_rate STATIC resolved_rate/closed_loop.cc)
+target_link_libraries(proofline_agent_resolved_rate PUBLIC proofline_agent_support Eigen3::Eigen)
+add_executable(resolved-rate-mujoco resolved_rate/mujoco_main.cc)
+target_link_libraries(resolved-rate-mujoco PRIVATE proofline_agent_resolved_rate
+                                                   proofline_agent_mujoco)
+add_executable(resolved-rate-ffsm resolved_rate/ffsm_main.cc)
+target_link_libraries(resolved-rate-ffsm PRIVATE proofline_agent_resolved_rate
+                                                 proofline_agent_ffsm)

@@ -74,14 +74,20 @@ Matrix6 generalized_jacobian_of_state(const MujocoArm& arm, mjData& d) {
   return j_m - j_b * h_b.ldlt().solve(h_bm);
 }
 
-FreeFloatingSimulation free_floating_simulation(const MujocoArm& arm, const JointAngles& q,
-                                                const JointAngles& qdot, int steps, double dt) {
+MjModelPtr free_floating_model(const MujocoArm& arm, double dt) {
   MjModelPtr model(mj_copyModel(nullptr, &arm.model()));
   mjModel& m = *model;
   m.opt.gravity[0] = m.opt.gravity[1] = m.opt.gravity[2] = 0.0;
   m.opt.disableflags |= mjDSBL_CONTACT | mjDSBL_CONSTRAINT | mjDSBL_GRAVITY | mjDSBL_ACTUATION;
   m.opt.integrator = mjINT_RK4;
   m.opt.timestep = dt;
+  return model;
+}
+
+FreeFloatingSimulation free_floating_simulation(const MujocoArm& arm, const JointAngles& q,
+                                                const JointAngles& qdot, int steps, double dt) {
+  MjModelPtr model = free_floating_model(arm, dt);
+  mjModel& m = *model;
   MjDataPtr data(mj_makeData(&m));
   mjData& d = *data;
   place_at_rest(arm, d, q);

@@ -23,6 +23,10 @@ void place_at_rest(const MujocoArm& arm, mjData& d, const JointAngles& q);
 /// mj_crb on it. `arm` supplies the model and the indices.
 Matrix6 generalized_jacobian_of_state(const MujocoArm& arm, mjData& data);
 
+/// A copy of `arm`'s model set up for free-floating simulation: zero gravity, no
+/// contacts, constraints or actuators, RK4 with time step `dt` (s).
+MjModelPtr free_floating_model(const MujocoArm& arm, double dt);
+
 /// The outcome of one simulation (free_floating_simulation).
 struct FreeFloatingSimulation {
   double relative_error = 0.0;  ///< ‖twist − J*·q̇‖ / ‖J*·q̇‖ at the end
