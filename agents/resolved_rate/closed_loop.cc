@@ -76,8 +76,9 @@ std::vector<JointAngles> initial_postures(const Job& job, int joints) {
 
 std::string sampling_description(const Job& job, std::size_t runs) {
   return std::to_string(runs) +
-         (job.has("initial_postures") ? " given initial postures"
-                                      : " random walks from q = 0 (the job's seed)") +
+         (job.has("initial_postures")
+              ? " given initial postures"
+              : " random walks from q = 0 (seed " + std::to_string(job.seed()) + ")") +
          "; the state sampled every params.sample_every s of simulated time";
 }
 

@@ -144,6 +144,7 @@ Measurement measure(const Job& job) {
                               "src/ffsm's zero-momentum base motion, integrated by RK4, keeps "
                               "the system's CoM (center_of_mass) in place");
   out.notes["elbow_joint"] = model.joint_names[elbow];
+  out.notes["time_step"] = kDt;
   out.notes["integrator"] = "classical RK4, dt 2e-3 s, controller evaluated at every stage";
   out.computing_path = computing_path_of(
       job, "src/ffsm", sampling_description(job, starts.size()),

@@ -111,6 +111,8 @@ Measurement measure(const Job& job) {
                               "MuJoCo's free-base dynamics keep the system's CoM in place "
                               "(no external force; the servo acts on the hinges only)");
   out.notes["elbow_joint"] = names[elbow];
+  out.notes["servo_time_constant"] = kServo;
+  out.notes["time_step"] = kDt;
   out.notes["integrator"] = "mj_step, RK4, dt 2e-3 s; hinge-rate servo time constant 0.02 s";
   out.computing_path = computing_path_of(
       job, "MuJoCo", sampling_description(job, starts.size()),

@@ -19,3 +19,7 @@ add_dependencies(study_any_model_test proofline rebuild-linear rebuild-cubic reb
 proofline_test(agents_continuous_metrics_test SOURCES continuous_metrics_test.cc agent_runner.cc
                LIBS proofline_orchestrator)
 add_dependencies(agents_continuous_metrics_test ffsm-study)
+# The closed-loop resolved-rate agents of elbow-parks-near-zero, MuJoCo and src/ffsm.
+proofline_test(agents_resolved_rate_test SOURCES resolved_rate_test.cc agent_runner.cc
+               LIBS proofline_orchestrator)
+add_dependencies(agents_resolved_rate_test resolved-rate-mujoco resolved-rate-ffsm)
