@@ -1,19 +1,24 @@
 # The agent executables (agents/README.md). Each is its own program; they land in
 # BUILD/bin beside `proofline`, where the agent locator finds built agents.
 #
-# Three small libraries:
-#   proofline_agent_support  job document, result document, the shared main;
-#   proofline_agent_mujoco   the MuJoCo path; it never links proofline_ffsm, so no number
-#                            of rebuild-mujoco or of ffsm-study's engine mujoco can come
-#                            from src/ffsm;
-#   proofline_agent_ffsm     the src/ffsm path (studies.h, scaling.h, ...). It does link
-#                            proofline_agent_mujoco, for two things that are not its
-#                            measurements: the α = 1 check compares its model with the
-#                            job's file compiled by MuJoCo (ffsm_path::fidelity_check), and
-#                            params.scaled_links body names are resolved on MuJoCo's compiled
-#                            model (ffsm_path::scale_options). Every number it reports is
-#                            computed by src/ffsm; each agent's computing_path declaration
-#                            (agents/README.md) lists the MuJoCo files it loads for the check.
+# Four small libraries. What keeps the two computing paths apart is stated exactly,
+# because it is not "nothing shared":
+#   proofline_agent_support  job document, result document, the shared main (both paths);
+#   proofline_agent_mujoco   the MuJoCo path. It never links proofline_ffsm, so no number
+#                            of rebuild-mujoco, resolved-rate-mujoco or ffsm-study's engine
+#                            mujoco can come from src/ffsm;
+#   proofline_agent_ffsm     the src/ffsm path. It is NOT MuJoCo-free: src/ffsm itself reads
+#                            the job's MJCF through MuJoCo's compiler (src/ffsm/mjcf_loader.cc,
+#                            so both paths start from MuJoCo's compiled model), and this
+#                            library links proofline_agent_mujoco for two things that report
+#                            no number: the α = 1 check's reference (the job's file compiled
+#                            and evaluated by MuJoCo, ffsm_path::fidelity_check) and the body
+#                            names of params.scaled_links (ffsm_path::scale_options). Every
+#                            Jacobian, mass matrix, IK solution and integration step it reports
+#                            is src/ffsm's. Its computing_path sources list mjcf_loader.cc and
+#                            the src/ffsm files; the check's MuJoCo files are not listed;
+#   proofline_agent_resolved_rate  the closed-loop study's controller and aggregation, shared
+#                            by resolved-rate-mujoco and resolved-rate-ffsm (each lists it).
 
 add_library(proofline_agent_support STATIC
   common/agent_main.cc

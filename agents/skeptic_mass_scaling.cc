@@ -19,12 +19,13 @@ Measurement measure(const Job& job) {
   const JointAngles q_ref = job.standoff_param("standoff");
   const std::vector<double> alphas = job.positive_list_param("alpha");
   const ffsm::Model model = ffsm_path::load_job_model(job);
+  const int elbow = ffsm_path::leg_elbow_joint(job, model);
 
   Measurement out;
   for (ffsm::MassLaw law : laws) {
     for (double base_mass : base_masses) {
       const ffsm::ScalingFamily family = ffsm_path::family_with_base_mass(job, law, base_mass);
-      const LegMeasurement leg = ffsm_path::fixed_bend(model, family, alphas, q_ref);
+      const LegMeasurement leg = ffsm_path::fixed_bend(model, family, alphas, q_ref, elbow);
       nlohmann::json metrics = nlohmann::json::object();
       add_leg_metrics(metrics, leg, "");
       metrics.erase("sin_theta3");  // held by construction on this leg

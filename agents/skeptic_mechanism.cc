@@ -192,6 +192,7 @@ Measurement measure(const Job& job) {
     return out;
   }
   const ffsm::Model model = ffsm_path::load_job_model(job);
+  const int elbow = ffsm_path::leg_elbow_joint(job, model);
 
   Mechanism all(alphas.size());
   Mechanism bend(alphas.size());
@@ -203,9 +204,9 @@ Measurement measure(const Job& job) {
         for (Leg leg_kind : {Leg::kFixedBend, Leg::kFixedStandoff}) {
           const LegMeasurement leg =
               leg_kind == Leg::kFixedBend
-                  ? ffsm_path::fixed_bend(model, family, alphas, standoff)
+                  ? ffsm_path::fixed_bend(model, family, alphas, standoff, elbow)
                   : ffsm_path::fixed_standoff(model, family, alphas, standoff,
-                                              ffsm::IkMethod::kAuto);
+                                              ffsm::IkMethod::kAuto, elbow);
           Mechanism& own = leg_kind == Leg::kFixedBend ? bend : held;
           for (std::size_t i = 0; i < alphas.size(); ++i) {
             if (!leg.ok[i]) {

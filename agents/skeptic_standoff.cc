@@ -23,6 +23,7 @@ Measurement measure(const Job& job) {
   const std::vector<JointAngles> standoffs = job.standoff_list_param("standoffs");
   const std::vector<double> alphas = job.positive_list_param("alpha");
   const ffsm::Model model = ffsm_path::load_job_model(job);
+  const int elbow = ffsm_path::leg_elbow_joint(job, model);
   ffsm::ScalingFamily family;
   family.mass_law = law;
   family.options = ffsm_path::scale_options(job);
@@ -34,21 +35,15 @@ Measurement measure(const Job& job) {
     for (Leg leg_kind : legs) {
       const LegMeasurement leg =
           leg_kind == Leg::kFixedBend
-              ? ffsm_path::fixed_bend(model, family, alphas, standoffs[s])
+              ? ffsm_path::fixed_bend(model, family, alphas, standoffs[s], elbow)
               : ffsm_path::fixed_standoff(model, family, alphas, standoffs[s],
-                                          ffsm::IkMethod::kAuto);
+                                          ffsm::IkMethod::kAuto, elbow);
       all_ok = all_ok && leg.all_ok();
       nlohmann::json metrics = nlohmann::json::object();
       add_leg_metrics(metrics, leg, "");
       const JointAngles& q = standoffs[s];
-      std::string angles;
-      for (double angle : q) {
-        char number[32];
-        std::snprintf(number, sizeof number, "%s%g", angles.empty() ? "" : " ", angle);
-        angles += number;
-      }
-      const std::string label =
-          "standoff " + std::to_string(s + 1) + " (q_ref " + angles + "), " + leg_name(leg_kind);
+      const std::string label = "standoff " + std::to_string(s + 1) + " (q_ref " +
+                                angles_text(q, " ") + "), " + leg_name(leg_kind);
       out.variants.push_back({{"label", label},
                               {"params",
                                {{"standoff", {{"q_ref", standoffs[s]}}},

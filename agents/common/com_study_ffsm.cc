@@ -29,8 +29,9 @@ Measurement measure_com_cancellation(const Job& job, const RebuildAssumptions& a
   family.mass_law = assumptions.mass_law;
   family.options = scale_options(job);
   const ffsm::IkMethod ik = ik_for_model(model, assumptions.ik);
-  const LegMeasurement bend = fixed_bend(model, family, alphas, q_ref);
-  const LegMeasurement held = fixed_standoff(model, family, alphas, q_ref, ik);
+  const int elbow = leg_elbow_joint(job, model);
+  const LegMeasurement bend = fixed_bend(model, family, alphas, q_ref, elbow);
+  const LegMeasurement held = fixed_standoff(model, family, alphas, q_ref, ik, elbow);
 
   Measurement out;
   add_leg_metrics(out.metrics, leg == Leg::kFixedBend ? bend : held, "");

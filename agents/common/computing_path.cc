@@ -1,16 +1,11 @@
 #include "agents/common/computing_path.h"
 
-#include <cstdio>
+#include "agents/common/configurations.h"
 
 namespace proofline::agents {
 namespace {
 
-std::string q_ref_text(const JointAngles& q) {
-  char text[160];
-  std::snprintf(text, sizeof text, "q_ref (%g, %g, %g, %g, %g, %g)", q[0], q[1], q[2], q[3], q[4],
-                q[5]);
-  return text;
-}
+std::string q_ref_text(const JointAngles& q) { return "q_ref (" + angles_text(q, ", ") + ")"; }
 
 std::string joined(const std::vector<std::string>& parts, const char* separator) {
   std::string out;

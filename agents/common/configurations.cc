@@ -1,11 +1,22 @@
 #include "agents/common/configurations.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "src/common/angles.h"
 
 namespace proofline::agents {
+
+std::string angles_text(const JointAngles& q, const std::string& separator) {
+  std::string out;
+  for (double angle : q) {
+    char number[32];
+    std::snprintf(number, sizeof number, "%g", angle);
+    out += (out.empty() ? "" : separator) + number;
+  }
+  return out;
+}
 
 int elbow_joint_index(const Job& job, const std::vector<std::string>& joint_names) {
   const int n = static_cast<int>(joint_names.size());

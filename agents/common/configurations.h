@@ -21,6 +21,10 @@ std::vector<JointAngles> check_configurations(const JointAngles& reference, unsi
 /// claims' θ3. Throws InputError naming $.params.elbow_joint otherwise.
 int elbow_joint_index(const Job& job, const std::vector<std::string>& joint_names);
 
+/// The angles of `q` as "%g" numbers between `separator`s ("0 -1.2 0.35"), one per
+/// hinge, for labels and declarations.
+std::string angles_text(const JointAngles& q, const std::string& separator);
+
 /// Every posture of the job's params (`posture`, `standoff.q_ref`, `standoffs[i].q_ref`)
 /// must have `joints` angles, one per hinge of the job's model: InputError naming the
 /// JSON path otherwise. Called where the model is loaded (ffsm_path::load_job_model,

@@ -88,9 +88,15 @@ LegMeasurement from_leg_series(const ffsm::Model& model, const ffsm::ScalingFami
   return leg;
 }
 
+int leg_elbow_joint(const Job& job, const ffsm::Model& model) {
+  if (!job.has("elbow_joint") && model.joints() < 3) return 0;
+  return elbow_joint_index(job, model.joint_names);
+}
+
 LegMeasurement fixed_bend(const ffsm::Model& model, const ffsm::ScalingFamily& family,
-                          const std::vector<double>& alphas, const JointAngles& q) {
+                          const std::vector<double>& alphas, const JointAngles& q, int elbow) {
   ffsm::FixedBendParameters parameters;
+  parameters.elbow_joint = elbow;
   parameters.family = family;
   parameters.alphas = alphas;
   parameters.q = joint_vector(q);
@@ -99,8 +105,9 @@ LegMeasurement fixed_bend(const ffsm::Model& model, const ffsm::ScalingFamily& f
 
 LegMeasurement fixed_standoff(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                               const std::vector<double>& alphas, const JointAngles& q_ref,
-                              ffsm::IkMethod method) {
+                              ffsm::IkMethod method, int elbow) {
   ffsm::FixedStandoffParameters parameters;
+  parameters.elbow_joint = elbow;
   parameters.family = family;
   parameters.alphas = alphas;
   parameters.reference = joint_vector(q_ref);

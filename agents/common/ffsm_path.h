@@ -47,15 +47,20 @@ ffsm::ScalingFamily family_with_base_mass(const Job& job, ffsm::MassLaw law, dou
 LegMeasurement from_leg_series(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                                const ffsm::LegSeries& series);
 
-/// The fixed-bend leg: q held at every α.
+/// The joint whose |sin| the legs record (index): the job's elbow_joint
+/// (configurations.h elbow_joint_index; joint 3 when none is named), or the first joint
+/// of a chain shorter than three that names none, as the MuJoCo path's family_for_job.
+int leg_elbow_joint(const Job& job, const ffsm::Model& model);
+
+/// The fixed-bend leg: q held at every α; |sin| recorded of joint `elbow` (index).
 LegMeasurement fixed_bend(const ffsm::Model& model, const ffsm::ScalingFamily& family,
-                          const std::vector<double>& alphas, const JointAngles& q);
+                          const std::vector<double>& alphas, const JointAngles& q, int elbow);
 
 /// The fixed-standoff leg: the camera pose of `q_ref` on `model` (α = 1) held by IK
-/// (`method`), branch continuation from q_ref.
+/// (`method`), branch continuation from q_ref; |sin| recorded of joint `elbow` (index).
 LegMeasurement fixed_standoff(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                               const std::vector<double>& alphas, const JointAngles& q_ref,
-                              ffsm::IkMethod method);
+                              ffsm::IkMethod method, int elbow);
 
 /// Largest absolute difference between the two models' J, Jv_bar, J⊕, Γ, σ_min of
 /// J, J⊕ and Γ, and total mass, over `configurations` (base at the identity).

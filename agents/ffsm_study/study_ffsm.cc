@@ -182,7 +182,7 @@ constexpr double kPeakReportedTolerance = 1e-6;
 
 Peak refine_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                  const std::vector<double>& alphas, const JointAngles& q_ref, ffsm::IkMethod method,
-                 const LegMeasurement& leg) {
+                 int elbow, const LegMeasurement& leg) {
   std::size_t k = alphas.size();
   for (std::size_t i = 0; i < alphas.size(); ++i) {
     if (std::isfinite(leg.abs_sin_theta3[i]) &&
@@ -205,7 +205,8 @@ Peak refine_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family,
     std::vector<double> path = prefix;
     path.push_back(alpha);
     ++peak.evaluations;
-    const LegMeasurement walk = ffsm_path::fixed_standoff(model, family, path, q_ref, method);
+    const LegMeasurement walk =
+        ffsm_path::fixed_standoff(model, family, path, q_ref, method, elbow);
     return walk.ok.back() ? walk.abs_sin_theta3.back() : -1.0;
   };
   const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
@@ -243,7 +244,7 @@ Peak refine_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family,
 // when the peak is not interior (there is no "beyond the peak" on the grid's range).
 void add_beyond_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                      const std::vector<double>& alphas, const JointAngles& q_ref,
-                     ffsm::IkMethod method, const Peak& peak, nlohmann::json& metrics) {
+                     ffsm::IkMethod method, int elbow, const Peak& peak, nlohmann::json& metrics) {
   if (!peak.interior) {
     metrics["beyond_peak_sigma_arm"] = nullptr;
     metrics["beyond_peak_sigma_gamma"] = nullptr;
@@ -258,7 +259,7 @@ void add_beyond_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family
   for (double alpha : alphas) {
     if (alpha > peak.alpha) path.push_back(alpha);
   }
-  const LegMeasurement walk = ffsm_path::fixed_standoff(model, family, path, q_ref, method);
+  const LegMeasurement walk = ffsm_path::fixed_standoff(model, family, path, q_ref, method, elbow);
   const std::vector<double> x(walk.alpha.begin() + static_cast<long>(first), walk.alpha.end());
   const std::vector<double> arm(walk.sigma_arm.begin() + static_cast<long>(first),
                                 walk.sigma_arm.end());
@@ -277,16 +278,16 @@ struct OverfoldAt {
 
 OverfoldAt overfold_at(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                        const std::vector<double>& alphas, const JointAngles& q_ref,
-                       ffsm::IkMethod method) {
+                       ffsm::IkMethod method, int elbow) {
   OverfoldAt out;
-  out.leg = ffsm_path::fixed_standoff(model, family, alphas, q_ref, method);
+  out.leg = ffsm_path::fixed_standoff(model, family, alphas, q_ref, method, elbow);
   add_leg_metrics(out.metrics, out.leg, "standoff_");
-  const Peak peak = refine_peak(model, family, alphas, q_ref, method, out.leg);
+  const Peak peak = refine_peak(model, family, alphas, q_ref, method, elbow, out.leg);
   out.metrics["standoff_peak_alpha"] =
       peak.interior ? scalar_with_tolerance(peak.alpha, kPeakReportedTolerance)
                     : number_or_null(peak.alpha);
   out.metrics["standoff_peak_sin_theta3"] = number_or_null(peak.abs_sin_theta3);
-  add_beyond_peak(model, family, alphas, q_ref, method, peak, out.metrics);
+  add_beyond_peak(model, family, alphas, q_ref, method, elbow, peak, out.metrics);
   out.peak_notes = {
       {"method", peak.interior ? "golden-section search on |sin theta3|(alpha) in the grid "
                                  "bracket around the grid argmax, IK continued along the grid"
@@ -300,6 +301,7 @@ OverfoldAt overfold_at(const ffsm::Model& model, const ffsm::ScalingFamily& fami
 // params.standoff, or with params.standoffs (a skeptic) one variant per standoff.
 Measurement overfold(const Job& job, const ffsm::Model& model) {
   const std::vector<double> alphas = job.positive_list_param("alpha");
+  const int elbow = ffsm_path::leg_elbow_joint(job, model);
   const std::string ik = job.string_param("ik", "closed-form");
   ffsm::IkMethod method;
   if (ik == "closed-form") {
@@ -325,11 +327,10 @@ Measurement overfold(const Job& job, const ffsm::Model& model) {
     nlohmann::json peaks = nlohmann::json::array();
     for (std::size_t s = 0; s < standoffs.size(); ++s) {
       const JointAngles& q = standoffs[s];
-      const OverfoldAt at = overfold_at(model, family, alphas, q, method);
+      const OverfoldAt at = overfold_at(model, family, alphas, q, method, elbow);
       all_ok = all_ok && at.leg.all_ok();
-      char label[128];
-      std::snprintf(label, sizeof label, "standoff %zu (q_ref %g %g %g %g %g %g)", s + 1, q[0],
-                    q[1], q[2], q[3], q[4], q[5]);
+      const std::string label =
+          "standoff " + std::to_string(s + 1) + " (q_ref " + angles_text(q, " ") + ")";
       out.variants.push_back(
           {{"label", label}, {"params", {{"standoff", {{"q_ref", q}}}}}, {"metrics", at.metrics}});
       nlohmann::json detail = at.peak_notes;
@@ -339,7 +340,7 @@ Measurement overfold(const Job& job, const ffsm::Model& model) {
     out.notes["peak"] = peaks;
   } else {
     reference = job.standoff_param("standoff");
-    const OverfoldAt at = overfold_at(model, family, alphas, reference, method);
+    const OverfoldAt at = overfold_at(model, family, alphas, reference, method, elbow);
     all_ok = at.leg.all_ok();
     out.metrics = at.metrics;
     out.notes["peak"] = at.peak_notes;
@@ -355,6 +356,7 @@ Measurement overfold(const Job& job, const ffsm::Model& model) {
 
 Measurement grid(const Job& job, const ffsm::Model& model) {
   std::vector<std::string> laws;
+  const int elbow = ffsm_path::leg_elbow_joint(job, model);
   const ffsm::ScaleOptions options = ffsm_path::scale_options(job);
   auto measure = [&](const GridCombination& combination, const std::vector<double>& alphas) {
     ffsm::ScalingFamily family;
@@ -366,9 +368,9 @@ Measurement grid(const Job& job, const ffsm::Model& model) {
     }
     const LegMeasurement leg =
         combination.leg == Leg::kFixedBend
-            ? ffsm_path::fixed_bend(model, family, alphas, combination.standoff)
+            ? ffsm_path::fixed_bend(model, family, alphas, combination.standoff, elbow)
             : ffsm_path::fixed_standoff(model, family, alphas, combination.standoff,
-                                        ffsm::IkMethod::kAuto);
+                                        ffsm::IkMethod::kAuto, elbow);
     std::vector<GridPoint> points(alphas.size());
     for (std::size_t i = 0; i < alphas.size(); ++i) {
       if (!leg.ok[i]) continue;

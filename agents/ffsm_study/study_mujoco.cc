@@ -281,12 +281,13 @@ constexpr double kPeakReportedTolerance = 1e-6;
 Peak continuation_peak(MujocoFamily& family, const CameraPose& target, const JointAngles& q_ref,
                        double alpha_end) {
   Peak peak;
+  const int elbow = family.elbow_joint();
   MujocoArm& unscaled = family.at(1.0);
   DlsResult solved = solve_camera_pose(unscaled, target, q_ref);
   ++peak.solves;
   std::vector<double> walk_alpha{1.0}, walk_value;
   std::vector<JointAngles> walk_q{solved.q};
-  walk_value.push_back(solved.converged ? std::abs(std::sin(solved.q[2])) : kNan);
+  walk_value.push_back(solved.converged ? std::abs(std::sin(solved.q[elbow])) : kNan);
   const int steps = std::max(1, static_cast<int>(std::ceil((alpha_end - 1.0) / kWalkStep)));
   for (int i = 1; i <= steps && solved.converged; ++i) {
     const double alpha = 1.0 + (alpha_end - 1.0) * i / steps;
@@ -294,7 +295,7 @@ Peak continuation_peak(MujocoFamily& family, const CameraPose& target, const Joi
     ++peak.solves;
     walk_alpha.push_back(alpha);
     walk_q.push_back(solved.q);
-    walk_value.push_back(solved.converged ? std::abs(std::sin(solved.q[2])) : kNan);
+    walk_value.push_back(solved.converged ? std::abs(std::sin(solved.q[elbow])) : kNan);
   }
   std::size_t k = walk_value.size();
   for (std::size_t i = 0; i < walk_value.size(); ++i) {
@@ -315,7 +316,7 @@ Peak continuation_peak(MujocoFamily& family, const CameraPose& target, const Joi
     ++peak.solves;
     ok = ok && result.converged;
     last_q = result.q;
-    return std::abs(std::sin(result.q[2]));
+    return std::abs(std::sin(result.q[elbow]));
   };
   double low = walk_alpha[k - 1], high = walk_alpha[k + 1];
   bool ok = true;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "tests/agents/agent_runner.h"
@@ -123,6 +124,44 @@ TEST(StudyEngines, OverfoldAgreesAcrossNumericalClosedFormAndMujoco) {
                        "standoff_sin_theta3", 1e-9);
     expect_series_near(closed.document.at("metrics"), other->document.at("metrics"),
                        "standoff_sigma_arm", 1e-9);
+  }
+}
+
+// params.elbow_joint chooses the joint whose |sin| the legs record, on both paths: on
+// the fixed-bend leg it is |sin| of that joint of q_ref at every α (joint 5 here, not
+// the default joint 3), and the MuJoCo path and src/ffsm report the same.
+TEST(Rebuilds, ElbowJointChoosesTheRecordedJointOnBothPaths) {
+  nlohmann::json params = with_law(shipped_params("com-cancellation", "rebuilds", 0), "linear");
+  params["elbow_joint"] = 5;
+  const double expected = std::abs(std::sin(params["standoff"]["q_ref"][4].get<double>()));
+  ASSERT_GT(std::abs(expected - std::abs(std::sin(params["standoff"]["q_ref"][2].get<double>()))),
+            0.1);
+  const AgentRun linear = measured("rebuild-linear", params);
+  const AgentRun mujoco = measured("rebuild-mujoco", params);
+  for (const AgentRun* run : {&linear, &mujoco}) {
+    for (double y : series_y(run->document.at("metrics"), "sin_theta3")) {
+      EXPECT_NEAR(y, expected, 1e-12);
+    }
+  }
+  expect_series_near(linear.document.at("metrics"), mujoco.document.at("metrics"),
+                     "standoff_sin_theta3", 1e-9);
+}
+
+// The over-fold peak is located on the elbow_joint's |sin| by both engines.
+TEST(StudyEngines, OverfoldPeakFollowsTheElbowJoint) {
+  nlohmann::json params = shipped_params("overfold", "rebuilds", 0);
+  params["elbow_joint"] = "joint5";
+  const AgentRun ffsm = measured("ffsm-study", engine(params, "ffsm"));
+  params["ik"] = "numerical";
+  const AgentRun mujoco = measured("ffsm-study", engine(params, "mujoco"));
+  const nlohmann::json& f = ffsm.document.at("metrics");
+  const nlohmann::json& m = mujoco.document.at("metrics");
+  expect_series_near(f, m, "standoff_sin_theta3", 1e-9);
+  const std::vector<double> y = series_y(f, "standoff_sin_theta3");
+  const double grid_max = *std::max_element(y.begin(), y.end());
+  for (const nlohmann::json* metrics : {&f, &m}) {
+    // The refined peak value is |sin θ5| there: at least the grid's largest |sin θ5|.
+    EXPECT_GE(metrics->at("standoff_peak_sin_theta3").get<double>(), grid_max - 1e-12);
   }
 }
 
