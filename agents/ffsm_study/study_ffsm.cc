@@ -450,8 +450,8 @@ ComputingPath computing_path(const Job& job, Study study) {
     case Study::kDeterminant:
       return computing_path_of(
           job, "src/ffsm",
-          "params.samples configurations uniform in (-pi, pi]^6 per alpha (mt19937_64 of the "
-          "job's seed), |s3 s5| >= 0.05",
+          "params.samples configurations uniform in (-pi, pi]^6 per alpha (mt19937_64, seed " +
+              std::to_string(job.seed()) + "), |s3 s5| >= 0.05",
           "least squares of det J/(s3 s5) on (c2, c23, s234), column-pivoted QR "
           "(src/ffsm determinant_factors)",
           ffsm_path::computing_sources(IkMethod::kClosedForm, {self, "src/ffsm/ur_dh.cc"}),
@@ -499,7 +499,8 @@ ComputingPath computing_path(const Job& job, Study study) {
       return computing_path_of(
           job, "src/ffsm",
           "random configurations of each zero family and off it, random walks from q = 0 "
-          "(mt19937_64 of the job's seed)",
+          "(mt19937_64, seed " +
+              std::to_string(job.seed()) + ")",
           "max, min, medians and rank correlations (agents/ffsm_study/journal_studies.cc)",
           ffsm_path::computing_sources(IkMethod::kClosedForm,
                                        {self, "agents/ffsm_study/journal_studies.cc"}),

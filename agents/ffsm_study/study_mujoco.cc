@@ -199,7 +199,9 @@ double excess(MujocoArm& arm, JointAngles q, int elbow, double theta3, double fl
 }
 
 // The first θ3 from 0 in the direction of `direction` (±1) where σ_min(J) reaches
-// the floor: bracketed by 0.25° steps, then bisection to 1e-12 rad; NaN within π never.
+// the floor: bracketed by 0.25° steps, then the Illinois method (regula falsi with the
+// retained end's value halved, Dowell & Jarratt 1971) to a bracket of 1e-12 rad — a
+// root finder of its own, not src/ffsm's bisection; NaN when π is reached first.
 double floor_crossing(MujocoArm& arm, const JointAngles& posture, int elbow, double floor,
                       double direction) {
   if (excess(arm, posture, elbow, 0.0, floor) >= 0.0) return 0.0;
@@ -211,9 +213,27 @@ double floor_crossing(MujocoArm& arm, const JointAngles& posture, int elbow, dou
       below = above;
       continue;
     }
-    while (std::abs(above - below) > 1e-12) {
-      const double middle = 0.5 * (above + below);
-      (excess(arm, posture, elbow, middle, floor) >= 0.0 ? above : below) = middle;
+    double f_below = excess(arm, posture, elbow, below, floor);
+    double f_above = excess(arm, posture, elbow, above, floor);
+    int retained = 0;  // +1: `above` was kept last time, −1: `below`
+    for (int iteration = 0; std::abs(above - below) > 1e-12 && iteration < 200; ++iteration) {
+      double x = (below * f_above - above * f_below) / (f_above - f_below);
+      // A bracket shrinking on one side only falls back to its midpoint.
+      if (!(x > std::min(below, above) && x < std::max(below, above)) || iteration % 20 == 19) {
+        x = 0.5 * (below + above);
+      }
+      const double f = excess(arm, posture, elbow, x, floor);
+      if (f >= 0.0) {
+        above = x;
+        f_above = f;
+        if (retained == -1) f_below *= 0.5;
+        retained = -1;
+      } else {
+        below = x;
+        f_below = f;
+        if (retained == 1) f_above *= 0.5;
+        retained = 1;
+      }
     }
     return above;
   }
@@ -524,8 +544,8 @@ ComputingPath computing_path(const Job& job, Study study) {
     case Study::kDeterminant:
       return computing_path_of(
           job, engine,
-          "params.samples configurations uniform in (-pi, pi]^6 per alpha (mt19937_64 of the "
-          "job's seed), |s3 s5| >= 0.05",
+          "params.samples configurations uniform in (-pi, pi]^6 per alpha (mt19937_64, seed " +
+              std::to_string(job.seed()) + "), |s3 s5| >= 0.05",
           "least squares of det J/(s3 s5) on (c2, c23, s234) by Eigen JacobiSVD",
           computing_sources({self}), "linear (lengths alone decide det J)");
     case Study::kElbow:
@@ -533,7 +553,8 @@ ComputingPath computing_path(const Job& job, Study study) {
       ComputingPath path = computing_path_of(
           job, engine,
           "theta3 grid of params (deg), other joints at params.posture; floor crossings by "
-          "0.25 deg bracketing and bisection to 1e-12 rad on sigma_min(J)",
+          "0.25 deg bracketing and the Illinois method (modified regula falsi) to a bracket of "
+          "1e-12 rad on sigma_min(J)",
           study == Study::kElbow ? "none; floor = max over both sides"
                                  : "none; floor = max over both sides; determinant in the "
                                    "journal's angles by least squares (journal_studies.cc)",
@@ -568,7 +589,8 @@ ComputingPath computing_path(const Job& job, Study study) {
       return computing_path_of(
           job, engine,
           "random configurations of each zero family and off it, random walks from q = 0 "
-          "(mt19937_64 of the job's seed)",
+          "(mt19937_64, seed " +
+              std::to_string(job.seed()) + ")",
           "max, min, medians and rank correlations (agents/ffsm_study/journal_studies.cc)",
           computing_sources({self, "agents/ffsm_study/journal_studies.cc"}),
           "not used (the job's model, alpha = 1)");
