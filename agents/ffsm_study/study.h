@@ -41,6 +41,13 @@ struct ElbowGrid {
 };
 ElbowGrid elbow_grid(const Job& job);
 
+/// The determinant study's refusal of any arm outside the UR family, both engines
+/// (the factorization and its joint indices 2 to 5 are that family's).
+inline constexpr const char* kUrOnly =
+    "expected a six-joint UR-family arm in Denavit-Hartenberg form (the determinant study "
+    "fits det J / (sin theta3 sin theta5) on the UR reach factor of joints 2 to 4, a "
+    "statement about that family only)";
+
 /// The mass law of a study that needs one to write a model (determinant, overfold):
 /// params.mass_law, "linear" when absent (lengths alone decide these quantities).
 std::string study_mass_law(const Job& job);

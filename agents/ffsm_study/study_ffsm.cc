@@ -20,6 +20,7 @@
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/studies.h"
 #include "src/ffsm/ur_dh.h"
+#include "src/ffsm/ur_ik.h"
 
 namespace proofline::agents::study {
 namespace {
@@ -51,45 +52,6 @@ Measurement neutral(const Job& job, const ffsm::Model& model) {
   return out;
 }
 
-// determinant_factors' fit for a model with no DH table: det J/(s3·s5) on (c2, c23,
-// s234) over the same samples, expected values NaN.
-ffsm::DeterminantFactors determinant_fit_any_model(const ffsm::Model& model,
-                                                   const ffsm::DeterminantParameters& p) {
-  ffsm::DeterminantFactors fit;
-  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-  for (double alpha : p.alphas) {
-    const ffsm::Model scaled = ffsm::scale(model, alpha, p.family.mass_law, p.family.options);
-    std::mt19937_64 generator(p.seed);
-    std::uniform_real_distribution<double> angle(-kPi, kPi);
-    Eigen::MatrixXd x(p.samples, 3);
-    Eigen::VectorXd y(p.samples);
-    int used = 0;
-    ffsm::Data data;
-    for (int s = 0; s < p.samples; ++s) {
-      ffsm::JointVector q(6);
-      for (int k = 0; k < 6; ++k) q[k] = angle(generator);
-      const double s3_s5 = std::sin(q[2]) * std::sin(q[4]);
-      if (std::abs(s3_s5) < p.min_abs_s3_s5) continue;
-      x.row(used) << std::cos(q[1]), std::cos(q[1] + q[2]), std::sin(q[1] + q[2] + q[3]);
-      y[used] = *ffsm::evaluate_conditioning(scaled, data, ffsm::Pose::identity(), q).det_J / s3_s5;
-      ++used;
-    }
-    const Eigen::MatrixXd xs = x.topRows(used);
-    const Eigen::VectorXd ys = y.head(used);
-    const Eigen::Vector3d beta = xs.colPivHouseholderQr().solve(ys);
-    fit.alpha.push_back(alpha);
-    fit.relative_residual.push_back((xs * beta - ys).norm() / ys.norm());
-    fit.constant.push_back(beta[0]);
-    fit.coefficient_c23.push_back(beta[1] / beta[0]);
-    fit.coefficient_s234.push_back(beta[2] / beta[0]);
-    fit.expected_constant.push_back(kNan);
-    fit.expected_c23.push_back(kNan);
-    fit.expected_s234.push_back(kNan);
-    fit.samples_used.push_back(used);
-  }
-  return fit;
-}
-
 Measurement determinant(const Job& job, const ffsm::Model& model) {
   ffsm::DeterminantParameters parameters;
   parameters.alphas = job.positive_list_param("alpha");
@@ -97,14 +59,13 @@ Measurement determinant(const Job& job, const ffsm::Model& model) {
   parameters.seed = job.seed();
   parameters.family.mass_law = *ffsm::parse_mass_law(study_mass_law(job));
   parameters.family.options = ffsm_path::scale_options(job);
-  ffsm::DeterminantFactors fit;
-  bool dh_form = true;
-  try {
-    fit = ffsm::determinant_factors(model, parameters);
-  } catch (const std::invalid_argument&) {
-    dh_form = false;  // no DH table: the same fit here, with no expected coefficients
-    fit = determinant_fit_any_model(model, parameters);
+  // det J = c·(c2 + (A3/A2)·c23 + (D5/A2)·s234)·s3·s5 is a statement about the UR
+  // family, read in that family's joints 2 to 5: any other arm is refused, not fitted.
+  const ffsm::UrGeometryRecovery ur = ffsm::ur_geometry_from_model(model);
+  if (!ur.ok) {
+    throw InputError(job.model_path() + ": " + kUrOnly + ", found " + ur.reason);
   }
+  const ffsm::DeterminantFactors fit = ffsm::determinant_factors(model, parameters);
   std::vector<double> error;
   for (std::size_t i = 0; i < fit.alpha.size(); ++i) {
     error.push_back(std::max(std::abs(fit.coefficient_c23[i] - fit.expected_c23[i]),
@@ -123,9 +84,7 @@ Measurement determinant(const Job& job, const ffsm::Model& model) {
   out.notes["computing_path"] =
       "src/ffsm determinant_factors (det of the LOCAL camera Jacobian, column-pivoted QR fit)";
   out.notes["samples_used"] = fit.samples_used;
-  out.notes["expected"] =
-      dh_form ? "reach coefficients A3/A2 and D5/A2 with the signed DH lengths"
-              : "none: the model is not in DH form, so A2, A3, D5 are undefined (null)";
+  out.notes["expected"] = "reach coefficients A3/A2 and D5/A2 with the signed DH lengths";
   return out;
 }
 

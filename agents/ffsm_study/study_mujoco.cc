@@ -86,10 +86,32 @@ Measurement neutral(const Job& job) {
   return out;
 }
 
+// The UR family as the DH table read from MuJoCo's model shows it: six rows with the
+// twists (π/2, 0, 0, π/2, −π/2, 0) and a1 = a4 = a5 = a6 = 0 (1e-9).
+void require_ur_family(const LiveModel& live, const Job& job) {
+  if (!live.description) {
+    throw InputError(job.model_path() + ": " + kUrOnly +
+                     ", found a model that is not in DH form (no DH table)");
+  }
+  constexpr double kTolerance = 1e-9;
+  const double twist[6] = {kPi / 2, 0.0, 0.0, kPi / 2, -kPi / 2, 0.0};
+  const bool zero_a[6] = {true, false, false, true, true, true};
+  for (int i = 0; i < 6; ++i) {
+    const DhRow& row = live.description->dh[i];
+    const double dt = std::abs(std::remainder(row.alpha - twist[i], 2.0 * kPi));
+    if (dt > kTolerance || (zero_a[i] && std::abs(row.a) > kTolerance)) {
+      throw InputError(job.model_path() + ": " + kUrOnly + ", found DH row " +
+                       std::to_string(i + 1) + " with alpha " + short_number(row.alpha) +
+                       " rad and a " + short_number(row.a) + " m");
+    }
+  }
+}
+
 Measurement determinant(const Job& job) {
   const std::vector<double> alphas = job.positive_list_param("alpha");
   const int samples = job.positive_int_param("samples", 200);
   LiveModel live(job);
+  require_ur_family(live, job);
   MujocoFamily family = family_of(job, live, study_mass_law(job));
   std::mt19937_64 generator(job.seed());
   std::uniform_real_distribution<double> angle(-kPi, kPi);

@@ -78,7 +78,9 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
   const AgentRun run = run_agent_args(
       "proofline", {"demo", "--claims", claims.string(), "--dir", out, "--jobs", "2"});
   ASSERT_EQ(run.exit_status, 0) << run.out << run.err;
-  EXPECT_NE(run.out.find(" (0 ERROR)"), std::string::npos) << run.out;
+  // The determinant study is the UR family's and refuses this arm: exactly the two
+  // rebuilds of determinant-factorization are ERROR, with that reason (checked below).
+  EXPECT_NE(run.out.find(" (2 ERROR)"), std::string::npos) << run.out;
   // Every job of the latest version of every claim measured what the rule needs: a
   // rebuild is CONFIRMED or BROKEN, or INCONCLUSIVE only because its (defined) numbers
   // fall between the frozen rule's two branches — never because a metric is missing or
@@ -89,7 +91,9 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
   int decisive = 0, rebuilds = 0, no_peak = 0;
   for (const fs::directory_entry& entry : fs::directory_iterator(claims)) {
     if (entry.path().extension() != ".json") continue;
-    const std::string id = read_json(entry.path()).at("id");
+    const nlohmann::json document = read_json(entry.path());
+    const std::string id = document.at("id");
+    const bool ur_only = document.at("study").value("study", "") == "determinant";
     const AgentRun show =
         run_agent_args("proofline", {"show", id, "--ledger", out + "/proofline.db", "--json"});
     ASSERT_EQ(show.exit_status, 0) << show.err;
@@ -99,6 +103,11 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
       if (verdict.at("claim_version") != claim.at("version")) continue;
       ++jobs;
       const std::string v = verdict.at("verdict"), reason = verdict.at("reason");
+      if (ur_only) {
+        EXPECT_EQ(v, "ERROR") << id << ": " << reason;
+        EXPECT_NE(reason.find("expected a six-joint UR-family arm"), std::string::npos) << reason;
+        continue;
+      }
       EXPECT_NE(v, "ERROR") << id << ": " << reason;
       if (verdict.at("role") != "rebuild") continue;
       ++rebuilds;
@@ -112,12 +121,15 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
     }
     EXPECT_GT(jobs, 0) << id << ": no verdict of version " << claim.at("version");
   }
-  EXPECT_GE(rebuilds, 2 * count);
+  EXPECT_GE(rebuilds, 2 * (count - 1));
   RecordProperty("rebuilds", rebuilds);
   RecordProperty("decisive", decisive);
   RecordProperty("no_interior_peak", no_peak);
   EXPECT_LE(no_peak, 4);  // the two beyond-peak claims' two rebuilds
-  EXPECT_GE(decisive, rebuilds - 3 - no_peak) << run.out;
+  // The frozen rules' gaps on this arm (README, "The study on your robot"): three
+  // CoM-cancellation jobs, and elbow-parks-near-zero's MuJoCo run, whose median elbow
+  // is still moving at t = 30 s (not "settled").
+  EXPECT_GE(decisive, rebuilds - 4 - no_peak) << run.out;
 }
 
 TEST(SecondModel, TheFfsmAndMujocoEnginesAgreeOnItsGrid) {
