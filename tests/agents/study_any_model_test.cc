@@ -132,6 +132,29 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
   EXPECT_GE(decisive, rebuilds - 4 - no_peak) << run.out;
 }
 
+// The determinant study is the UR family's: an arm outside it (the second model, not
+// in DH form; the seven-joint iiwa 14) is refused by both engines in one line naming
+// the model, exit status 2, nothing on stdout.
+TEST(SecondModel, TheDeterminantStudyRefusesAnArmOutsideTheUrFamily) {
+  const std::string iiwa =
+      std::string(proofline::test_paths::source_dir()) + "/tests/arms/iiwa14_free_flyer.xml";
+  for (const std::string& model : {second_model_path(), iiwa}) {
+    for (const char* engine : {"ffsm", "mujoco"}) {
+      nlohmann::json params = {
+          {"study", "determinant"}, {"engine", engine}, {"alpha", {1.0, 1.2}}, {"samples", 50}};
+      if (model != iiwa) params["frame"] = "tool";
+      nlohmann::json job = job_with(params);
+      job["model_path"] = model;
+      const AgentRun run = run_agent_on("ffsm-study", job);
+      EXPECT_EQ(run.exit_status, 2) << model << " " << engine << ": " << run.err;
+      EXPECT_NE(run.err.find(model + ": expected a six-joint UR-family arm"), std::string::npos)
+          << run.err;
+      EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+      EXPECT_TRUE(run.out.empty()) << run.out;
+    }
+  }
+}
+
 TEST(SecondModel, TheFfsmAndMujocoEnginesAgreeOnItsGrid) {
   nlohmann::json params =
       on_second_model(read_json(std::string(proofline::test_paths::source_dir()) +
