@@ -53,6 +53,7 @@ target_link_libraries(rebuild-mujoco PRIVATE proofline_agent_mujoco)
 
 add_library(proofline_agent_ffsm STATIC
   common/com_study_ffsm.cc
+  common/ffsm_differences.cc
   common/ffsm_path.cc
 )
 # The α = 1 check's reference and the scaled_links names (above); no measurement.

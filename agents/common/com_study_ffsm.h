@@ -13,10 +13,14 @@
 namespace proofline::agents::ffsm_path {
 
 /// What distinguishes one ffsm rebuild from another: its own mass law (params must
-/// name the same law or none) and its IK on the fixed-standoff leg.
+/// name the same law or none), its IK on the fixed-standoff leg, and how σ_min is
+/// computed from the legs' joint angles: src/ffsm's analytic Jacobians and Jacobi SVD
+/// (evaluate_conditioning), or central differences of its forward kinematics and
+/// centre of mass with BDCSVD (ffsm_differences.h).
 struct RebuildAssumptions {
   ffsm::MassLaw mass_law = ffsm::MassLaw::kLinear;
   ffsm::IkMethod ik = ffsm::IkMethod::kClosedForm;
+  bool difference_jacobians = false;
 };
 
 /// InputError when params.mass_law names a different law than the agent's own.

@@ -70,6 +70,27 @@ TEST(Rebuilds, LinearAndMujocoAgreeOnBothLegsOverTheWholeGrid) {
   }
 }
 
+// rebuild-cubic takes its σ_min from Jacobians by central differences of src/ffsm's
+// forward kinematics (ffsm_differences.h), rebuild-mujoco from MuJoCo's analytic ones:
+// under the same (cubic) law and standoff they agree over the whole grid on both legs
+// to the differences' accuracy (1e-7).
+TEST(Rebuilds, CubicByDifferencesAndMujocoAgreeOverTheWholeGrid) {
+  const nlohmann::json params =
+      with_law(shipped_params("com-cancellation", "rebuilds", 1), "cubic");
+  const AgentRun cubic = measured("rebuild-cubic", params);
+  const AgentRun mujoco = measured("rebuild-mujoco", params);
+  EXPECT_NE(cubic.document.at("agent")
+                .at("computing_path")
+                .at("engine")
+                .get<std::string>()
+                .find("central differences"),
+            std::string::npos);
+  for (const char* name : {"sigma_arm", "sigma_plus", "sigma_gamma", "standoff_sigma_arm",
+                           "standoff_sigma_plus", "standoff_sigma_gamma"}) {
+    expect_series_near(cubic.document.at("metrics"), mujoco.document.at("metrics"), name, 1e-7);
+  }
+}
+
 nlohmann::json engine(nlohmann::json params, const std::string& name) {
   params["engine"] = name;
   return params;
