@@ -20,6 +20,7 @@
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/studies.h"
 #include "src/ffsm/ur_dh.h"
+#include "src/ffsm/ur_ik.h"
 
 namespace proofline::agents::study {
 namespace {
@@ -51,45 +52,6 @@ Measurement neutral(const Job& job, const ffsm::Model& model) {
   return out;
 }
 
-// determinant_factors' fit for a model with no DH table: det J/(s3·s5) on (c2, c23,
-// s234) over the same samples, expected values NaN.
-ffsm::DeterminantFactors determinant_fit_any_model(const ffsm::Model& model,
-                                                   const ffsm::DeterminantParameters& p) {
-  ffsm::DeterminantFactors fit;
-  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-  for (double alpha : p.alphas) {
-    const ffsm::Model scaled = ffsm::scale(model, alpha, p.family.mass_law, p.family.options);
-    std::mt19937_64 generator(p.seed);
-    std::uniform_real_distribution<double> angle(-kPi, kPi);
-    Eigen::MatrixXd x(p.samples, 3);
-    Eigen::VectorXd y(p.samples);
-    int used = 0;
-    ffsm::Data data;
-    for (int s = 0; s < p.samples; ++s) {
-      ffsm::JointVector q(6);
-      for (int k = 0; k < 6; ++k) q[k] = angle(generator);
-      const double s3_s5 = std::sin(q[2]) * std::sin(q[4]);
-      if (std::abs(s3_s5) < p.min_abs_s3_s5) continue;
-      x.row(used) << std::cos(q[1]), std::cos(q[1] + q[2]), std::sin(q[1] + q[2] + q[3]);
-      y[used] = *ffsm::evaluate_conditioning(scaled, data, ffsm::Pose::identity(), q).det_J / s3_s5;
-      ++used;
-    }
-    const Eigen::MatrixXd xs = x.topRows(used);
-    const Eigen::VectorXd ys = y.head(used);
-    const Eigen::Vector3d beta = xs.colPivHouseholderQr().solve(ys);
-    fit.alpha.push_back(alpha);
-    fit.relative_residual.push_back((xs * beta - ys).norm() / ys.norm());
-    fit.constant.push_back(beta[0]);
-    fit.coefficient_c23.push_back(beta[1] / beta[0]);
-    fit.coefficient_s234.push_back(beta[2] / beta[0]);
-    fit.expected_constant.push_back(kNan);
-    fit.expected_c23.push_back(kNan);
-    fit.expected_s234.push_back(kNan);
-    fit.samples_used.push_back(used);
-  }
-  return fit;
-}
-
 Measurement determinant(const Job& job, const ffsm::Model& model) {
   ffsm::DeterminantParameters parameters;
   parameters.alphas = job.positive_list_param("alpha");
@@ -97,14 +59,13 @@ Measurement determinant(const Job& job, const ffsm::Model& model) {
   parameters.seed = job.seed();
   parameters.family.mass_law = *ffsm::parse_mass_law(study_mass_law(job));
   parameters.family.options = ffsm_path::scale_options(job);
-  ffsm::DeterminantFactors fit;
-  bool dh_form = true;
-  try {
-    fit = ffsm::determinant_factors(model, parameters);
-  } catch (const std::invalid_argument&) {
-    dh_form = false;  // no DH table: the same fit here, with no expected coefficients
-    fit = determinant_fit_any_model(model, parameters);
+  // det J = c·(c2 + (A3/A2)·c23 + (D5/A2)·s234)·s3·s5 is a statement about the UR
+  // family, read in that family's joints 2 to 5: any other arm is refused, not fitted.
+  const ffsm::UrGeometryRecovery ur = ffsm::ur_geometry_from_model(model);
+  if (!ur.ok) {
+    throw InputError(job.model_path() + ": " + kUrOnly + ", found " + ur.reason);
   }
+  const ffsm::DeterminantFactors fit = ffsm::determinant_factors(model, parameters);
   std::vector<double> error;
   for (std::size_t i = 0; i < fit.alpha.size(); ++i) {
     error.push_back(std::max(std::abs(fit.coefficient_c23[i] - fit.expected_c23[i]),
@@ -123,9 +84,7 @@ Measurement determinant(const Job& job, const ffsm::Model& model) {
   out.notes["computing_path"] =
       "src/ffsm determinant_factors (det of the LOCAL camera Jacobian, column-pivoted QR fit)";
   out.notes["samples_used"] = fit.samples_used;
-  out.notes["expected"] =
-      dh_form ? "reach coefficients A3/A2 and D5/A2 with the signed DH lengths"
-              : "none: the model is not in DH form, so A2, A3, D5 are undefined (null)";
+  out.notes["expected"] = "reach coefficients A3/A2 and D5/A2 with the signed DH lengths";
   return out;
 }
 
@@ -182,7 +141,7 @@ constexpr double kPeakReportedTolerance = 1e-6;
 
 Peak refine_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                  const std::vector<double>& alphas, const JointAngles& q_ref, ffsm::IkMethod method,
-                 const LegMeasurement& leg) {
+                 int elbow, const LegMeasurement& leg) {
   std::size_t k = alphas.size();
   for (std::size_t i = 0; i < alphas.size(); ++i) {
     if (std::isfinite(leg.abs_sin_theta3[i]) &&
@@ -205,7 +164,8 @@ Peak refine_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family,
     std::vector<double> path = prefix;
     path.push_back(alpha);
     ++peak.evaluations;
-    const LegMeasurement walk = ffsm_path::fixed_standoff(model, family, path, q_ref, method);
+    const LegMeasurement walk =
+        ffsm_path::fixed_standoff(model, family, path, q_ref, method, elbow);
     return walk.ok.back() ? walk.abs_sin_theta3.back() : -1.0;
   };
   const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
@@ -243,7 +203,7 @@ Peak refine_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family,
 // when the peak is not interior (there is no "beyond the peak" on the grid's range).
 void add_beyond_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                      const std::vector<double>& alphas, const JointAngles& q_ref,
-                     ffsm::IkMethod method, const Peak& peak, nlohmann::json& metrics) {
+                     ffsm::IkMethod method, int elbow, const Peak& peak, nlohmann::json& metrics) {
   if (!peak.interior) {
     metrics["beyond_peak_sigma_arm"] = nullptr;
     metrics["beyond_peak_sigma_gamma"] = nullptr;
@@ -258,7 +218,7 @@ void add_beyond_peak(const ffsm::Model& model, const ffsm::ScalingFamily& family
   for (double alpha : alphas) {
     if (alpha > peak.alpha) path.push_back(alpha);
   }
-  const LegMeasurement walk = ffsm_path::fixed_standoff(model, family, path, q_ref, method);
+  const LegMeasurement walk = ffsm_path::fixed_standoff(model, family, path, q_ref, method, elbow);
   const std::vector<double> x(walk.alpha.begin() + static_cast<long>(first), walk.alpha.end());
   const std::vector<double> arm(walk.sigma_arm.begin() + static_cast<long>(first),
                                 walk.sigma_arm.end());
@@ -277,16 +237,16 @@ struct OverfoldAt {
 
 OverfoldAt overfold_at(const ffsm::Model& model, const ffsm::ScalingFamily& family,
                        const std::vector<double>& alphas, const JointAngles& q_ref,
-                       ffsm::IkMethod method) {
+                       ffsm::IkMethod method, int elbow) {
   OverfoldAt out;
-  out.leg = ffsm_path::fixed_standoff(model, family, alphas, q_ref, method);
+  out.leg = ffsm_path::fixed_standoff(model, family, alphas, q_ref, method, elbow);
   add_leg_metrics(out.metrics, out.leg, "standoff_");
-  const Peak peak = refine_peak(model, family, alphas, q_ref, method, out.leg);
+  const Peak peak = refine_peak(model, family, alphas, q_ref, method, elbow, out.leg);
   out.metrics["standoff_peak_alpha"] =
       peak.interior ? scalar_with_tolerance(peak.alpha, kPeakReportedTolerance)
                     : number_or_null(peak.alpha);
   out.metrics["standoff_peak_sin_theta3"] = number_or_null(peak.abs_sin_theta3);
-  add_beyond_peak(model, family, alphas, q_ref, method, peak, out.metrics);
+  add_beyond_peak(model, family, alphas, q_ref, method, elbow, peak, out.metrics);
   out.peak_notes = {
       {"method", peak.interior ? "golden-section search on |sin theta3|(alpha) in the grid "
                                  "bracket around the grid argmax, IK continued along the grid"
@@ -300,6 +260,7 @@ OverfoldAt overfold_at(const ffsm::Model& model, const ffsm::ScalingFamily& fami
 // params.standoff, or with params.standoffs (a skeptic) one variant per standoff.
 Measurement overfold(const Job& job, const ffsm::Model& model) {
   const std::vector<double> alphas = job.positive_list_param("alpha");
+  const int elbow = ffsm_path::leg_elbow_joint(job, model);
   const std::string ik = job.string_param("ik", "closed-form");
   ffsm::IkMethod method;
   if (ik == "closed-form") {
@@ -325,11 +286,10 @@ Measurement overfold(const Job& job, const ffsm::Model& model) {
     nlohmann::json peaks = nlohmann::json::array();
     for (std::size_t s = 0; s < standoffs.size(); ++s) {
       const JointAngles& q = standoffs[s];
-      const OverfoldAt at = overfold_at(model, family, alphas, q, method);
+      const OverfoldAt at = overfold_at(model, family, alphas, q, method, elbow);
       all_ok = all_ok && at.leg.all_ok();
-      char label[128];
-      std::snprintf(label, sizeof label, "standoff %zu (q_ref %g %g %g %g %g %g)", s + 1, q[0],
-                    q[1], q[2], q[3], q[4], q[5]);
+      const std::string label =
+          "standoff " + std::to_string(s + 1) + " (q_ref " + angles_text(q, " ") + ")";
       out.variants.push_back(
           {{"label", label}, {"params", {{"standoff", {{"q_ref", q}}}}}, {"metrics", at.metrics}});
       nlohmann::json detail = at.peak_notes;
@@ -339,7 +299,7 @@ Measurement overfold(const Job& job, const ffsm::Model& model) {
     out.notes["peak"] = peaks;
   } else {
     reference = job.standoff_param("standoff");
-    const OverfoldAt at = overfold_at(model, family, alphas, reference, method);
+    const OverfoldAt at = overfold_at(model, family, alphas, reference, method, elbow);
     all_ok = at.leg.all_ok();
     out.metrics = at.metrics;
     out.notes["peak"] = at.peak_notes;
@@ -355,6 +315,7 @@ Measurement overfold(const Job& job, const ffsm::Model& model) {
 
 Measurement grid(const Job& job, const ffsm::Model& model) {
   std::vector<std::string> laws;
+  const int elbow = ffsm_path::leg_elbow_joint(job, model);
   const ffsm::ScaleOptions options = ffsm_path::scale_options(job);
   auto measure = [&](const GridCombination& combination, const std::vector<double>& alphas) {
     ffsm::ScalingFamily family;
@@ -366,9 +327,9 @@ Measurement grid(const Job& job, const ffsm::Model& model) {
     }
     const LegMeasurement leg =
         combination.leg == Leg::kFixedBend
-            ? ffsm_path::fixed_bend(model, family, alphas, combination.standoff)
+            ? ffsm_path::fixed_bend(model, family, alphas, combination.standoff, elbow)
             : ffsm_path::fixed_standoff(model, family, alphas, combination.standoff,
-                                        ffsm::IkMethod::kAuto);
+                                        ffsm::IkMethod::kAuto, elbow);
     std::vector<GridPoint> points(alphas.size());
     for (std::size_t i = 0; i < alphas.size(); ++i) {
       if (!leg.ok[i]) continue;
@@ -448,8 +409,8 @@ ComputingPath computing_path(const Job& job, Study study) {
     case Study::kDeterminant:
       return computing_path_of(
           job, "src/ffsm",
-          "params.samples configurations uniform in (-pi, pi]^6 per alpha (mt19937_64 of the "
-          "job's seed), |s3 s5| >= 0.05",
+          "params.samples configurations uniform in (-pi, pi]^6 per alpha (mt19937_64, seed " +
+              std::to_string(job.seed()) + "), |s3 s5| >= 0.05",
           "least squares of det J/(s3 s5) on (c2, c23, s234), column-pivoted QR "
           "(src/ffsm determinant_factors)",
           ffsm_path::computing_sources(IkMethod::kClosedForm, {self, "src/ffsm/ur_dh.cc"}),
@@ -497,7 +458,8 @@ ComputingPath computing_path(const Job& job, Study study) {
       return computing_path_of(
           job, "src/ffsm",
           "random configurations of each zero family and off it, random walks from q = 0 "
-          "(mt19937_64 of the job's seed)",
+          "(mt19937_64, seed " +
+              std::to_string(job.seed()) + ")",
           "max, min, medians and rank correlations (agents/ffsm_study/journal_studies.cc)",
           ffsm_path::computing_sources(IkMethod::kClosedForm,
                                        {self, "agents/ffsm_study/journal_studies.cc"}),

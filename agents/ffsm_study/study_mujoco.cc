@@ -86,10 +86,32 @@ Measurement neutral(const Job& job) {
   return out;
 }
 
+// The UR family as the DH table read from MuJoCo's model shows it: six rows with the
+// twists (π/2, 0, 0, π/2, −π/2, 0) and a1 = a4 = a5 = a6 = 0 (1e-9).
+void require_ur_family(const LiveModel& live, const Job& job) {
+  if (!live.description) {
+    throw InputError(job.model_path() + ": " + kUrOnly +
+                     ", found a model that is not in DH form (no DH table)");
+  }
+  constexpr double kTolerance = 1e-9;
+  const double twist[6] = {kPi / 2, 0.0, 0.0, kPi / 2, -kPi / 2, 0.0};
+  const bool zero_a[6] = {true, false, false, true, true, true};
+  for (int i = 0; i < 6; ++i) {
+    const DhRow& row = live.description->dh[i];
+    const double dt = std::abs(std::remainder(row.alpha - twist[i], 2.0 * kPi));
+    if (dt > kTolerance || (zero_a[i] && std::abs(row.a) > kTolerance)) {
+      throw InputError(job.model_path() + ": " + kUrOnly + ", found DH row " +
+                       std::to_string(i + 1) + " with alpha " + short_number(row.alpha) +
+                       " rad and a " + short_number(row.a) + " m");
+    }
+  }
+}
+
 Measurement determinant(const Job& job) {
   const std::vector<double> alphas = job.positive_list_param("alpha");
   const int samples = job.positive_int_param("samples", 200);
   LiveModel live(job);
+  require_ur_family(live, job);
   MujocoFamily family = family_of(job, live, study_mass_law(job));
   std::mt19937_64 generator(job.seed());
   std::uniform_real_distribution<double> angle(-kPi, kPi);
@@ -199,7 +221,9 @@ double excess(MujocoArm& arm, JointAngles q, int elbow, double theta3, double fl
 }
 
 // The first θ3 from 0 in the direction of `direction` (±1) where σ_min(J) reaches
-// the floor: bracketed by 0.25° steps, then bisection to 1e-12 rad; NaN within π never.
+// the floor: bracketed by 0.25° steps, then the Illinois method (regula falsi with the
+// retained end's value halved, Dowell & Jarratt 1971) to a bracket of 1e-12 rad — a
+// root finder of its own, not src/ffsm's bisection; NaN when π is reached first.
 double floor_crossing(MujocoArm& arm, const JointAngles& posture, int elbow, double floor,
                       double direction) {
   if (excess(arm, posture, elbow, 0.0, floor) >= 0.0) return 0.0;
@@ -211,9 +235,27 @@ double floor_crossing(MujocoArm& arm, const JointAngles& posture, int elbow, dou
       below = above;
       continue;
     }
-    while (std::abs(above - below) > 1e-12) {
-      const double middle = 0.5 * (above + below);
-      (excess(arm, posture, elbow, middle, floor) >= 0.0 ? above : below) = middle;
+    double f_below = excess(arm, posture, elbow, below, floor);
+    double f_above = excess(arm, posture, elbow, above, floor);
+    int retained = 0;  // +1: `above` was kept last time, −1: `below`
+    for (int iteration = 0; std::abs(above - below) > 1e-12 && iteration < 200; ++iteration) {
+      double x = (below * f_above - above * f_below) / (f_above - f_below);
+      // A bracket shrinking on one side only falls back to its midpoint.
+      if (!(x > std::min(below, above) && x < std::max(below, above)) || iteration % 20 == 19) {
+        x = 0.5 * (below + above);
+      }
+      const double f = excess(arm, posture, elbow, x, floor);
+      if (f >= 0.0) {
+        above = x;
+        f_above = f;
+        if (retained == -1) f_below *= 0.5;
+        retained = -1;
+      } else {
+        below = x;
+        f_below = f;
+        if (retained == 1) f_above *= 0.5;
+        retained = 1;
+      }
     }
     return above;
   }
@@ -281,12 +323,13 @@ constexpr double kPeakReportedTolerance = 1e-6;
 Peak continuation_peak(MujocoFamily& family, const CameraPose& target, const JointAngles& q_ref,
                        double alpha_end) {
   Peak peak;
+  const int elbow = family.elbow_joint();
   MujocoArm& unscaled = family.at(1.0);
   DlsResult solved = solve_camera_pose(unscaled, target, q_ref);
   ++peak.solves;
   std::vector<double> walk_alpha{1.0}, walk_value;
   std::vector<JointAngles> walk_q{solved.q};
-  walk_value.push_back(solved.converged ? std::abs(std::sin(solved.q[2])) : kNan);
+  walk_value.push_back(solved.converged ? std::abs(std::sin(solved.q[elbow])) : kNan);
   const int steps = std::max(1, static_cast<int>(std::ceil((alpha_end - 1.0) / kWalkStep)));
   for (int i = 1; i <= steps && solved.converged; ++i) {
     const double alpha = 1.0 + (alpha_end - 1.0) * i / steps;
@@ -294,7 +337,7 @@ Peak continuation_peak(MujocoFamily& family, const CameraPose& target, const Joi
     ++peak.solves;
     walk_alpha.push_back(alpha);
     walk_q.push_back(solved.q);
-    walk_value.push_back(solved.converged ? std::abs(std::sin(solved.q[2])) : kNan);
+    walk_value.push_back(solved.converged ? std::abs(std::sin(solved.q[elbow])) : kNan);
   }
   std::size_t k = walk_value.size();
   for (std::size_t i = 0; i < walk_value.size(); ++i) {
@@ -315,7 +358,7 @@ Peak continuation_peak(MujocoFamily& family, const CameraPose& target, const Joi
     ++peak.solves;
     ok = ok && result.converged;
     last_q = result.q;
-    return std::abs(std::sin(result.q[2]));
+    return std::abs(std::sin(result.q[elbow]));
   };
   double low = walk_alpha[k - 1], high = walk_alpha[k + 1];
   bool ok = true;
@@ -523,8 +566,8 @@ ComputingPath computing_path(const Job& job, Study study) {
     case Study::kDeterminant:
       return computing_path_of(
           job, engine,
-          "params.samples configurations uniform in (-pi, pi]^6 per alpha (mt19937_64 of the "
-          "job's seed), |s3 s5| >= 0.05",
+          "params.samples configurations uniform in (-pi, pi]^6 per alpha (mt19937_64, seed " +
+              std::to_string(job.seed()) + "), |s3 s5| >= 0.05",
           "least squares of det J/(s3 s5) on (c2, c23, s234) by Eigen JacobiSVD",
           computing_sources({self}), "linear (lengths alone decide det J)");
     case Study::kElbow:
@@ -532,7 +575,8 @@ ComputingPath computing_path(const Job& job, Study study) {
       ComputingPath path = computing_path_of(
           job, engine,
           "theta3 grid of params (deg), other joints at params.posture; floor crossings by "
-          "0.25 deg bracketing and bisection to 1e-12 rad on sigma_min(J)",
+          "0.25 deg bracketing and the Illinois method (modified regula falsi) to a bracket of "
+          "1e-12 rad on sigma_min(J)",
           study == Study::kElbow ? "none; floor = max over both sides"
                                  : "none; floor = max over both sides; determinant in the "
                                    "journal's angles by least squares (journal_studies.cc)",
@@ -567,7 +611,8 @@ ComputingPath computing_path(const Job& job, Study study) {
       return computing_path_of(
           job, engine,
           "random configurations of each zero family and off it, random walks from q = 0 "
-          "(mt19937_64 of the job's seed)",
+          "(mt19937_64, seed " +
+              std::to_string(job.seed()) + ")",
           "max, min, medians and rank correlations (agents/ffsm_study/journal_studies.cc)",
           computing_sources({self, "agents/ffsm_study/journal_studies.cc"}),
           "not used (the job's model, alpha = 1)");

@@ -78,7 +78,9 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
   const AgentRun run = run_agent_args(
       "proofline", {"demo", "--claims", claims.string(), "--dir", out, "--jobs", "2"});
   ASSERT_EQ(run.exit_status, 0) << run.out << run.err;
-  EXPECT_NE(run.out.find(" (0 ERROR)"), std::string::npos) << run.out;
+  // The determinant study is the UR family's and refuses this arm: exactly the two
+  // rebuilds of determinant-factorization are ERROR, with that reason (checked below).
+  EXPECT_NE(run.out.find(" (2 ERROR)"), std::string::npos) << run.out;
   // Every job of the latest version of every claim measured what the rule needs: a
   // rebuild is CONFIRMED or BROKEN, or INCONCLUSIVE only because its (defined) numbers
   // fall between the frozen rule's two branches — never because a metric is missing or
@@ -89,7 +91,9 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
   int decisive = 0, rebuilds = 0, no_peak = 0;
   for (const fs::directory_entry& entry : fs::directory_iterator(claims)) {
     if (entry.path().extension() != ".json") continue;
-    const std::string id = read_json(entry.path()).at("id");
+    const nlohmann::json document = read_json(entry.path());
+    const std::string id = document.at("id");
+    const bool ur_only = document.at("study").value("study", "") == "determinant";
     const AgentRun show =
         run_agent_args("proofline", {"show", id, "--ledger", out + "/proofline.db", "--json"});
     ASSERT_EQ(show.exit_status, 0) << show.err;
@@ -99,6 +103,11 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
       if (verdict.at("claim_version") != claim.at("version")) continue;
       ++jobs;
       const std::string v = verdict.at("verdict"), reason = verdict.at("reason");
+      if (ur_only) {
+        EXPECT_EQ(v, "ERROR") << id << ": " << reason;
+        EXPECT_NE(reason.find("expected a six-joint UR-family arm"), std::string::npos) << reason;
+        continue;
+      }
       EXPECT_NE(v, "ERROR") << id << ": " << reason;
       if (verdict.at("role") != "rebuild") continue;
       ++rebuilds;
@@ -112,12 +121,38 @@ TEST(SecondModel, EveryShippedClaimRunsDecisivelyWithNoError) {
     }
     EXPECT_GT(jobs, 0) << id << ": no verdict of version " << claim.at("version");
   }
-  EXPECT_GE(rebuilds, 2 * count);
+  EXPECT_GE(rebuilds, 2 * (count - 1));
   RecordProperty("rebuilds", rebuilds);
   RecordProperty("decisive", decisive);
   RecordProperty("no_interior_peak", no_peak);
   EXPECT_LE(no_peak, 4);  // the two beyond-peak claims' two rebuilds
-  EXPECT_GE(decisive, rebuilds - 3 - no_peak) << run.out;
+  // The frozen rules' gaps on this arm (README, "The study on your robot"): three
+  // CoM-cancellation jobs, and elbow-parks-near-zero's MuJoCo run, whose median elbow
+  // is still moving at t = 30 s (not "settled").
+  EXPECT_GE(decisive, rebuilds - 4 - no_peak) << run.out;
+}
+
+// The determinant study is the UR family's: an arm outside it (the second model, not
+// in DH form; the seven-joint iiwa 14) is refused by both engines in one line naming
+// the model, exit status 2, nothing on stdout.
+TEST(SecondModel, TheDeterminantStudyRefusesAnArmOutsideTheUrFamily) {
+  const std::string iiwa =
+      std::string(proofline::test_paths::source_dir()) + "/tests/arms/iiwa14_free_flyer.xml";
+  for (const std::string& model : {second_model_path(), iiwa}) {
+    for (const char* engine : {"ffsm", "mujoco"}) {
+      nlohmann::json params = {
+          {"study", "determinant"}, {"engine", engine}, {"alpha", {1.0, 1.2}}, {"samples", 50}};
+      if (model != iiwa) params["frame"] = "tool";
+      nlohmann::json job = job_with(params);
+      job["model_path"] = model;
+      const AgentRun run = run_agent_on("ffsm-study", job);
+      EXPECT_EQ(run.exit_status, 2) << model << " " << engine << ": " << run.err;
+      EXPECT_NE(run.err.find(model + ": expected a six-joint UR-family arm"), std::string::npos)
+          << run.err;
+      EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+      EXPECT_TRUE(run.out.empty()) << run.out;
+    }
+  }
 }
 
 TEST(SecondModel, TheFfsmAndMujocoEnginesAgreeOnItsGrid) {
