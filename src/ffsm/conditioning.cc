@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -76,10 +77,14 @@ SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_po
   data.J = j;
   data.J_plus = j_plus;
   SigmaMinima s;
-  s.J = sigma_min(j);
-  Matrix6 k;                         // J⊕⁻¹
-  if (!invert(j_plus, k)) return s;  // J⊕ exactly singular: Γ is too
-  s.J_plus = sigma_min_from_inverse(k);
+  Matrix6 j_inverse, k;  // J⁻¹, J⊕⁻¹
+  const bool j_regular = invert(j, j_inverse);
+  if (!invert(j_plus, k)) {  // J⊕ exactly singular: Γ is too
+    if (j_regular) s.J = sigma_min_from_inverse(j_inverse);
+    return s;
+  }
+  if (!j_regular) j_inverse.setConstant(std::numeric_limits<double>::quiet_NaN());  // σ = 0
+  sigma_min_from_inverses(j_inverse, k, s.J, s.J_plus);
   // Γ⁻¹ in closed form (free_flyer.h), times blockdiag(R_tb, I₃, I₆) on the right: an
   // orthogonal factor, so the singular values are Γ⁻¹'s, and the R_tbᵀ block becomes I₃.
   Matrix12 inv;

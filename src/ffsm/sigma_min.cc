@@ -72,38 +72,45 @@ template <int N>
 // p, p' and p'' come from the three-term recurrence of T's leading minors, which
 // needs no division (the pivot form needs one per row, a long dependency chain). T
 // is first divided by its largest |entry|, which bounds every minor by 5ᴺ: no
-// overflow, and no underflow either, since λ_max ≥ 1/N after scaling.
+// overflow, and no underflow either, since λ_max ≥ 1/N after scaling. A Laguerre
+// object holds one such solve, so that two can advance in the same loop
+// (sigma_min_from_inverses): each alone is a latency-bound chain.
 template <int N>
-[[gnu::always_inline]] inline double largest_tridiagonal_eigenvalue(const double (&d)[N],
-                                                                    const double (&e)[N - 1]) {
-  double scale = 0.0;
-  for (int k = 0; k < N; ++k) scale = std::max(scale, std::abs(d[k]));
-  for (int k = 0; k + 1 < N; ++k) scale = std::max(scale, std::abs(e[k]));
-  if (!(scale > 0.0) || !std::isfinite(scale)) return 0.0;
-  const double inv_scale = 1.0 / scale;
-  double a[N], beta[N - 1];
-  for (int k = 0; k < N; ++k) a[k] = d[k] * inv_scale;
-  for (int k = 0; k + 1 < N; ++k) beta[k] = (e[k] * inv_scale) * (e[k] * inv_scale);
-  double gershgorin = 0.0, trace = 0.0;
-  for (int k = 0; k < N; ++k) {
-    const double radius =
-        (k > 0 ? std::sqrt(beta[k - 1]) : 0.0) + (k < N - 1 ? std::sqrt(beta[k]) : 0.0);
-    gershgorin = std::max(gershgorin, a[k] + radius);
-    trace += a[k];
+class Laguerre {
+ public:
+  /// Scales T and picks the start; a zero or non-finite T is done at once with λ = 0.
+  [[gnu::always_inline]] Laguerre(const double (&d)[N], const double (&e)[N - 1]) {
+    for (int k = 0; k < N; ++k) scale_ = std::max(scale_, std::abs(d[k]));
+    for (int k = 0; k + 1 < N; ++k) scale_ = std::max(scale_, std::abs(e[k]));
+    if (!(scale_ > 0.0) || !std::isfinite(scale_)) return;
+    const double inv_scale = 1.0 / scale_;
+    for (int k = 0; k < N; ++k) a_[k] = d[k] * inv_scale;
+    for (int k = 0; k + 1 < N; ++k) beta_[k] = (e[k] * inv_scale) * (e[k] * inv_scale);
+    double gershgorin = 0.0, trace = 0.0;
+    for (int k = 0; k < N; ++k) {
+      const double radius =
+          (k > 0 ? std::sqrt(beta_[k - 1]) : 0.0) + (k < N - 1 ? std::sqrt(beta_[k]) : 0.0);
+      gershgorin = std::max(gershgorin, a_[k] + radius);
+      trace += a_[k];
+    }
+    // The trace is exact up to O(Nε) rounding, which could put it a hair below λ_max.
+    const double x =
+        std::min(gershgorin, trace * (1.0 + 64.0 * N * std::numeric_limits<double>::epsilon()));
+    if (x > 0.0) x_ = x, done_ = false;
   }
-  // The trace is exact up to O(Nε) rounding, which could put it a hair below λ_max.
-  double x =
-      std::min(gershgorin, trace * (1.0 + 64.0 * N * std::numeric_limits<double>::epsilon()));
-  if (!(x > 0.0)) return 0.0;
-  double previous = std::numeric_limits<double>::quiet_NaN();  // the last step
-  for (int iteration = 0; iteration < 50; ++iteration) {
-    double p0 = 1.0, p0d = 0.0, p0dd = 0.0;     // p_{k-1} and its derivatives
-    double p = a[0] - x, pd = -1.0, pdd = 0.0;  // p_k
+
+  bool done() const { return done_; }
+  double value() const { return x_ * scale_; }
+
+  /// One Laguerre step. \pre !done().
+  [[gnu::always_inline]] void step() {
+    double p0 = 1.0, p0d = 0.0, p0dd = 0.0;       // p_{k-1} and its derivatives
+    double p = a_[0] - x_, pd = -1.0, pdd = 0.0;  // p_k
     for (int k = 1; k < N; ++k) {
-      const double c = a[k] - x;
-      const double next = c * p - beta[k - 1] * p0;
-      const double next_d = c * pd - p - beta[k - 1] * p0d;
-      const double next_dd = c * pdd - 2.0 * pd - beta[k - 1] * p0dd;
+      const double c = a_[k] - x_;
+      const double next = c * p - beta_[k - 1] * p0;
+      const double next_d = c * pd - p - beta_[k - 1] * p0d;
+      const double next_dd = c * pdd - 2.0 * pd - beta_[k - 1] * p0dd;
       p0 = p, p0d = pd, p0dd = pdd;
       p = next, pd = next_d, pdd = next_dd;
     }
@@ -115,18 +122,35 @@ template <int N>
     const double h = g * g - pdd * inv_p;
     const double root = std::sqrt(std::max(0.0, (N - 1) * (N * h - g * g)));
     const double step = N / (g + std::copysign(root, g));
-    if (!std::isfinite(step)) break;  // p = 0: x is an eigenvalue
-    x -= step;
+    if (!std::isfinite(step) || ++iterations_ == 50) {  // p = 0: x is an eigenvalue
+      done_ = true;
+      if (!std::isfinite(step)) return;
+    }
+    x_ -= step;
     // Near a simple root the error cubes each step, so the next step would be about
     // |step|·(step/previous)²: below 1e-16·x the root is found to working precision and
     // that step is not taken. (Where convergence is only linear, at a repeated root
     // with ratio c, the error left is 1/(c(1 − c)) ≥ 4 times the estimate.
     // tests/ffsm/sigma_min_test.cc checks repeated and clustered spectra.)
-    const double ratio = step / previous;
-    if (std::abs(step) <= 1e-14 * x || std::abs(step) * ratio * ratio <= 1e-16 * x) break;
-    previous = step;
+    const double ratio = step / previous_;
+    if (std::abs(step) <= 1e-14 * x_ || std::abs(step) * ratio * ratio <= 1e-16 * x_) done_ = true;
+    previous_ = step;
   }
-  return x * scale;
+
+ private:
+  double a_[N] = {}, beta_[N - 1] = {};
+  double scale_ = 0.0, x_ = 0.0;
+  double previous_ = std::numeric_limits<double>::quiet_NaN();  // the last step
+  int iterations_ = 0;
+  bool done_ = true;
+};
+
+template <int N>
+[[gnu::always_inline]] inline double largest_tridiagonal_eigenvalue(const double (&d)[N],
+                                                                    const double (&e)[N - 1]) {
+  Laguerre<N> laguerre(d, e);
+  while (!laguerre.done()) laguerre.step();
+  return laguerre.value();
 }
 
 template <int N>
@@ -155,14 +179,18 @@ void scaled_gram(const Eigen::Matrix<double, N, N>& x, int exponent,
 // or badly scaled A) the squares inside the Householder steps could overflow or
 // underflow, so X is then rescaled by a power of two, which is exact, and ‖X‖₂
 // scaled back.
+// The tridiagonal of X's (rescaled) Gram matrix. \return false when σ_min is 0 (X
+// not finite, or zero); `exponent` is the power of two X was scaled by.
 template <int N>
-double sigma_min_of_inverse(const Eigen::Matrix<double, N, N>& inverse) {
-  if (!inverse.allFinite()) return 0.0;
+[[gnu::always_inline]] inline bool gram_tridiagonal(const Eigen::Matrix<double, N, N>& inverse,
+                                                    double (&d)[N], double (&e)[N - 1],
+                                                    int& exponent) {
+  if (!inverse.allFinite()) return false;
   Eigen::Matrix<double, N, N> gram;
   scaled_gram<N>(inverse, 0, gram);
   const double largest = gram.diagonal().maxCoeff();
-  if (largest == 0.0) return 0.0;
-  int exponent = 0;
+  if (largest == 0.0) return false;
+  exponent = 0;
   if (!(largest >= 0x1p-500 && largest <= 0x1p500)) {
     if (std::isfinite(largest)) {
       exponent = -std::ilogb(largest) / 2;
@@ -171,10 +199,20 @@ double sigma_min_of_inverse(const Eigen::Matrix<double, N, N>& inverse) {
     }
     scaled_gram<N>(inverse, exponent, gram);
   }
-  double d[N], e[N - 1];
   tridiagonalize<N>(gram.data(), d, e);
-  const double norm_squared = largest_tridiagonal_eigenvalue<N>(d, e);
+  return true;
+}
+
+double sigma_from_norm_squared(double norm_squared, int exponent) {
   return norm_squared > 0.0 ? std::ldexp(1.0 / std::sqrt(norm_squared), exponent) : 0.0;
+}
+
+template <int N>
+double sigma_min_of_inverse(const Eigen::Matrix<double, N, N>& inverse) {
+  double d[N], e[N - 1];
+  int exponent = 0;
+  if (!gram_tridiagonal<N>(inverse, d, e, exponent)) return 0.0;
+  return sigma_from_norm_squared(largest_tridiagonal_eigenvalue<N>(d, e), exponent);
 }
 
 // XXᵀ of X = [[I₃, A, B], [0, I₃, 0], [0, C, K]] (blocks 3, 3, 6) from its blocks:
@@ -221,6 +259,21 @@ bool eliminate(double (&row)[6][12], double (&inv_pivot)[6]) {
 }
 
 }  // namespace
+
+void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse, double& a_sigma,
+                             double& b_sigma) {
+  double d[2][6] = {}, e[2][5] = {};  // a zero tridiagonal where σ_min is 0
+  int exponent[2] = {0, 0};
+  const bool a_ok = gram_tridiagonal<6>(a_inverse, d[0], e[0], exponent[0]);
+  const bool b_ok = gram_tridiagonal<6>(b_inverse, d[1], e[1], exponent[1]);
+  Laguerre<6> a(d[0], e[0]), b(d[1], e[1]);
+  while (!a.done() || !b.done()) {  // two independent chains in one loop: they overlap
+    if (!a.done()) a.step();
+    if (!b.done()) b.step();
+  }
+  a_sigma = a_ok ? sigma_from_norm_squared(a.value(), exponent[0]) : 0.0;
+  b_sigma = b_ok ? sigma_from_norm_squared(b.value(), exponent[1]) : 0.0;
+}
 
 double sigma_min_from_gamma_inverse(const Matrix12& x) {
   if (!x.allFinite()) return 0.0;

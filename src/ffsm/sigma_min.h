@@ -29,6 +29,10 @@ double sigma_min(const Matrix6& a);
 double sigma_min_from_inverse(const Matrix6& a_inverse);
 double sigma_min_from_inverse(const Matrix12& a_inverse);
 
+/// sigma_min_from_inverse of two matrices at once (their Laguerre iterations overlap).
+void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse, double& a_sigma,
+                             double& b_sigma);
+
 /// σ_min(Γ) = 1/‖X‖₂ for X = Γ⁻¹·blockdiag(R_tb, I₃, I₆), which has the shape
 /// [[I₃, A, B], [0, I₃, 0], [0, C, K]] (block sizes 3, 3, 6; conditioning.cc builds it
 /// from free_flyer.h's closed form): sigma_min_from_inverse(X) with the Gram matrix
