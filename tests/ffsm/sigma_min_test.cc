@@ -155,5 +155,34 @@ TEST_F(SigmaMinTest, NonFiniteInverseGivesZero) {
   EXPECT_EQ(sigma_min_from_inverse(inverse), 0.0);
 }
 
+TEST_F(SigmaMinTest, TwoInversesAtOnceGiveEachPrescribedSmallestSingularValue) {
+  // sigma_min_from_inverses against the prescribed spectra of A and B, including a pair
+  // where one matrix is far worse conditioned than the other (different iteration
+  // counts) and one where an inverse is not finite (σ_min 0, the other unaffected).
+  int compared = 0;
+  for (double smallest_a : {1e-1, 1e-6, 1e-13}) {
+    for (double smallest_b : {3e-1, 1e-9}) {
+      const Matrix6 a =
+          with_singular_values<6>(log_uniform_spectrum<6>(smallest_a, engine_), engine_);
+      const Matrix6 b =
+          with_singular_values<6>(log_uniform_spectrum<6>(smallest_b, engine_), engine_);
+      const Matrix6 a_inverse = Eigen::PartialPivLU<Matrix6>(a).inverse();
+      const Matrix6 b_inverse = Eigen::PartialPivLU<Matrix6>(b).inverse();
+      double sa = -1.0, sb = -1.0;
+      sigma_min_from_inverses(a_inverse, b_inverse, sa, sb);
+      EXPECT_NEAR(sa, smallest_a, 1e-14 + 1e-8 * smallest_a) << smallest_a << " " << smallest_b;
+      EXPECT_NEAR(sb, smallest_b, 1e-14 + 1e-8 * smallest_b) << smallest_a << " " << smallest_b;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 6);
+  Matrix6 bad = Matrix6::Identity();
+  bad(2, 4) = std::numeric_limits<double>::quiet_NaN();
+  double s_bad = -1.0, s_good = -1.0;
+  sigma_min_from_inverses(bad, 0.5 * Matrix6::Identity(), s_bad, s_good);
+  EXPECT_EQ(s_bad, 0.0);
+  EXPECT_DOUBLE_EQ(s_good, 2.0);
+}
+
 }  // namespace
 }  // namespace proofline::ffsm
