@@ -1,5 +1,6 @@
 #include "src/ffsm/studies.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -99,12 +100,17 @@ void check_joint_index(const Model& model, int joint, const std::string& what) {
   }
 }
 
-std::vector<JointVector> default_standoff_postures() {
-  JointVector folded = default_posture();
-  folded[2] = 1.2;
-  JointVector extended = default_posture();
-  extended[2] = 0.15;
-  return {default_posture(), folded, extended};
+std::vector<JointVector> default_standoff_postures(int joints, int elbow_joint) {
+  if (elbow_joint < 0 || elbow_joint >= joints) {
+    throw std::invalid_argument("expected the elbow joint to be a joint index 0.." +
+                                std::to_string(joints - 1) + ", got " +
+                                std::to_string(elbow_joint));
+  }
+  JointVector folded = default_posture(joints);
+  folded[elbow_joint] = 1.2;
+  JointVector extended = default_posture(joints);
+  extended[elbow_joint] = 0.15;
+  return {default_posture(joints), folded, extended};
 }
 
 void check_alpha_grid(const std::vector<double>& alphas, const std::string& what) {
@@ -314,9 +320,10 @@ DeterminantFactors determinant_factors(const Model& model,
 
 ComBound com_bound(const Model& model, const ComBoundParameters& parameters) {
   check_alpha_grid(parameters.alphas);
-  const std::vector<JointVector> postures = parameters.standoff_postures.empty()
-                                                ? default_standoff_postures()
-                                                : parameters.standoff_postures;
+  const std::vector<JointVector> postures =
+      parameters.standoff_postures.empty()
+          ? default_standoff_postures(model.joints(), std::min(2, model.joints() - 1))
+          : parameters.standoff_postures;
   ComBound bound;
   bound.min_gamma_ratio = std::numeric_limits<double>::infinity();
   bound.max_gamma_ratio = -std::numeric_limits<double>::infinity();

@@ -230,9 +230,11 @@ struct ComBound {
 
 ComBound com_bound(const Model& model, const ComBoundParameters& parameters);
 
-/// The three built-in standoff postures of com_bound: default_posture() and two
-/// others (a more folded and a more extended elbow).
-std::vector<JointVector> default_standoff_postures();
+/// The three built-in standoff postures of com_bound for a chain of `joints` hinges:
+/// default_posture(joints) and two others with joint `elbow_joint` (index) more folded
+/// (1.2 rad) and more extended (0.15 rad).
+/// \throws std::invalid_argument when elbow_joint is not an index 0..joints−1.
+std::vector<JointVector> default_standoff_postures(int joints = 6, int elbow_joint = 2);
 
 /// Throws std::invalid_argument unless every α is finite and > 0 and the grid is
 /// not empty (shared by every study; `what` names the parameter in the message).

@@ -10,6 +10,7 @@
 #include "src/ffsm/kinematics.h"
 #include "src/ffsm/mjcf_loader.h"
 #include "src/ffsm/ur_ik.h"
+#include "tests/ffsm/mujoco_reference.h"
 
 namespace proofline::ffsm {
 namespace {
@@ -212,6 +213,25 @@ TEST(ComBound, GridCoversEveryStandoffLawAndAlphaWithBoundedRatios) {
     EXPECT_GT(bound.gamma_ratio[i], 0.0);
   }
   EXPECT_LE(bound.min_gamma_ratio, bound.max_gamma_ratio);
+}
+
+// The built-in standoffs take their length from the model and fold the named elbow:
+// com_bound runs on the seven-joint iiwa 14 (default scaled links 2 and 3).
+TEST(ComBound, BuiltInStandoffsFollowTheModelsJointCount) {
+  const std::vector<JointVector> postures = default_standoff_postures(7, 3);
+  ASSERT_EQ(postures.size(), 3u);
+  for (const JointVector& q : postures) ASSERT_EQ(q.size(), 7);
+  EXPECT_EQ(postures[1][3], 1.2);
+  EXPECT_EQ(postures[2][3], 0.15);
+  EXPECT_EQ(postures[1][2], postures[0][2]);
+  EXPECT_THROW(default_standoff_postures(7, 7), std::invalid_argument);
+
+  const Model iiwa = load_model(testing::arm_path("iiwa14_free_flyer.xml"));
+  ComBoundParameters parameters;
+  parameters.alphas = {1.0, 1.2};
+  parameters.laws = {MassLaw::kLinear};
+  const ComBound bound = com_bound(iiwa, parameters);
+  EXPECT_EQ(bound.alpha.size(), 3u * 2u);
 }
 
 TEST(Studies, NonPositiveOrNanAlphaIsRejectedByEveryStudy) {
