@@ -8,9 +8,19 @@
 #include <vector>
 
 #include "src/common/angles.h"
+#include "src/common/input_error.h"
 
 namespace proofline::agents::study {
 namespace {
+
+void require_six_joints(const Job& job, int joints, const std::string& what) {
+  if (joints != 6) {
+    throw InputError(job.model_path() + ": expected a six-joint arm (" + what +
+                     " reads theta3 and theta5 as joints 3 and 5 of the journal's six-joint "
+                     "arm), found " +
+                     std::to_string(joints) + " joints");
+  }
+}
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
@@ -58,8 +68,9 @@ double reach_factor(const JointAngles& q, const std::array<double, 2>& r) {
 
 }  // namespace
 
-Measurement neutral_cause(const Job& job, const SigmaAt& sigma,
+Measurement neutral_cause(const Job& job, int joints, const SigmaAt& sigma,
                           const std::optional<std::array<double, 2>>& reach) {
+  require_six_joints(job, joints, "the neutral-cause study");
   const int samples = job.positive_int_param("samples", 200);
   const double escape = job.number_param("escape_deg") * kDegree;
   const int walks = job.positive_int_param("walks", 200);
@@ -142,7 +153,8 @@ Measurement neutral_cause(const Job& job, const SigmaAt& sigma,
   return out;
 }
 
-void journal_determinant(const Job& job, const SigmaAt& det, Measurement& out) {
+void journal_determinant(const Job& job, int joints, const SigmaAt& det, Measurement& out) {
+  require_six_joints(job, joints, "the elbow-constant study's determinant");
   const int samples = job.positive_int_param("samples", 200);
   std::mt19937_64 generator(job.seed());
   std::uniform_real_distribution<double> angle(-kPi, kPi);

@@ -37,12 +37,15 @@ namespace proofline::agents::study {
 
 using SigmaAt = std::function<double(const JointAngles&)>;
 
-/// The neutral-cause metrics. `reach` is (r3, r5) for a UR-DH model, else nullopt.
-Measurement neutral_cause(const Job& job, const SigmaAt& sigma_min_J,
+/// The neutral-cause metrics on a chain of `joints` hinges, which must be six (θ3 and
+/// θ5 are joints 3 and 5 of the journal's six-joint arm): InputError naming the model
+/// otherwise. `reach` is (r3, r5) for a UR-DH model, else nullopt.
+Measurement neutral_cause(const Job& job, int joints, const SigmaAt& sigma_min_J,
                           const std::optional<std::array<double, 2>>& reach);
 
 /// The elbow-constant determinant metrics (added to `out.metrics`; the fit's relative
 /// residual and sample count to `out.notes`).
-void journal_determinant(const Job& job, const SigmaAt& det_J, Measurement& out);
+/// `joints` must be six, as for neutral_cause.
+void journal_determinant(const Job& job, int joints, const SigmaAt& det_J, Measurement& out);
 
 }  // namespace proofline::agents::study

@@ -375,7 +375,8 @@ double sigma_min_J(const ffsm::Model& model, const JointAngles& q) {
 
 Measurement neutral_cause_ffsm(const Job& job, const ffsm::Model& model) {
   Measurement out = neutral_cause(
-      job, [&](const JointAngles& q) { return sigma_min_J(model, q); }, reach_coefficients(model));
+      job, model.joints(), [&](const JointAngles& q) { return sigma_min_J(model, q); },
+      reach_coefficients(model));
   out.checks.push_back(ffsm_path::fidelity_check(
       model, {ffsm::MassLaw::kLinear},
       check_configurations(JointAngles(model.joints(), 0.0), job.seed()), job.model_path()));
@@ -386,7 +387,7 @@ Measurement neutral_cause_ffsm(const Job& job, const ffsm::Model& model) {
 Measurement elbow_constant(const Job& job, const ffsm::Model& model) {
   Measurement out = elbow(job, model);
   journal_determinant(
-      job,
+      job, model.joints(),
       [&](const JointAngles& q) {
         ffsm::Data data;
         return ffsm::evaluate_conditioning(model, data, ffsm::Pose::identity(),

@@ -540,7 +540,8 @@ std::optional<std::array<double, 2>> reach_of(const std::optional<ArmDescription
 Measurement neutral_cause_mujoco(const Job& job) {
   LiveModel live(job);
   Measurement out = neutral_cause(
-      job, [&](const JointAngles& q) { return live.arm.evaluate(q).sigma_min_J; },
+      job, live.arm.joints(),
+      [&](const JointAngles& q) { return live.arm.evaluate(q).sigma_min_J; },
       reach_of(live.description));
   out.checks.push_back(jacobian_check(live.arm, JointAngles(live.arm.joints(), 0.0), job));
   out.notes["computing_path"] = "MuJoCo mj_jacSite on the job's model, Eigen JacobiSVD";
@@ -551,7 +552,8 @@ Measurement elbow_constant_mujoco(const Job& job) {
   Measurement out = elbow(job);
   LiveModel live(job);
   journal_determinant(
-      job, [&](const JointAngles& q) { return live.arm.evaluate(q).det_J; }, out);
+      job, live.arm.joints(), [&](const JointAngles& q) { return live.arm.evaluate(q).det_J; },
+      out);
   return out;
 }
 

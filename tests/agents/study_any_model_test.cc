@@ -155,6 +155,36 @@ TEST(SecondModel, TheDeterminantStudyRefusesAnArmOutsideTheUrFamily) {
   }
 }
 
+// neutral-cause and elbow-constant read θ3 and θ5 as joints 3 and 5 of a six-joint
+// arm: the iiwa 14 (seven joints) is refused in one line saying so, on both engines.
+TEST(SecondModel, TheSixJointJournalStudiesRefuseASevenJointArm) {
+  const std::string iiwa =
+      std::string(proofline::test_paths::source_dir()) + "/tests/arms/iiwa14_free_flyer.xml";
+  for (const char* study : {"neutral-cause", "elbow-constant"}) {
+    for (const char* engine : {"ffsm", "mujoco"}) {
+      const nlohmann::json params = {{"study", study},
+                                     {"engine", engine},
+                                     {"samples", 20},
+                                     {"escape_deg", 20.0},
+                                     {"walks", 5},
+                                     {"walk_steps", 5},
+                                     {"walk_step_rad", 0.05},
+                                     {"posture", {0.0, -1.0, 0.3, -1.0, 1.2, 0.0, 0.3}},
+                                     {"theta3_deg_min", -30},
+                                     {"theta3_deg_max", 30},
+                                     {"theta3_deg_step", 10},
+                                     {"floor", 0.025}};
+      nlohmann::json job = job_with(params);
+      job["model_path"] = iiwa;
+      const AgentRun run = run_agent_on("ffsm-study", job);
+      EXPECT_EQ(run.exit_status, 2) << study << " " << engine << ": " << run.err;
+      EXPECT_NE(run.err.find(iiwa + ": expected a six-joint arm"), std::string::npos) << run.err;
+      EXPECT_NE(run.err.find("found 7 joints"), std::string::npos) << run.err;
+      EXPECT_TRUE(run.out.empty()) << run.out;
+    }
+  }
+}
+
 TEST(SecondModel, TheFfsmAndMujocoEnginesAgreeOnItsGrid) {
   nlohmann::json params =
       on_second_model(read_json(std::string(proofline::test_paths::source_dir()) +
