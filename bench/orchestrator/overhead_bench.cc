@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -244,7 +245,10 @@ BENCHMARK(BM_AppendVerdict)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The whole job path: job directory and job.json, spawn, validate, evaluate, and
 // one ledger append (BEGIN IMMEDIATE, synchronous=FULL) per job; `--jobs 1` so
-// the jobs run one after another and the time per job is the latency.
+// the jobs run one after another and the time per job is the latency. Each
+// iteration also times a bare posix_spawn loop of as many jobs (outside the
+// benchmark's time): ratio_to_bare is the run's wall time over that loop's, under
+// the same load (issue 24 §2: <= 1.5 confined).
 void BM_RunJobs(benchmark::State& state) {
   const int jobs_per_run = static_cast<int>(state.range(0));
   const bool confined = state.range(1) != 0;
@@ -270,16 +274,38 @@ void BM_RunJobs(benchmark::State& state) {
   options.timeout = std::chrono::seconds(10);
   options.confine = confined;
   options.protected_paths = ledger_protected_paths(directory + "/ledger.db");
+  // The baseline in the same iteration, under the same load: a bare posix_spawn loop
+  // of as many runs of the same agent (not counted in the benchmark's own time).
+  char* argv[] = {const_cast<char*>(kAgent.c_str()), nullptr};
+  using Clock = std::chrono::steady_clock;
+  Clock::duration bare{}, whole{};
   int serial = 0;
   for (auto _ : state) {
+    state.PauseTiming();
+    const Clock::time_point bare_start = Clock::now();
+    for (int i = 0; i < jobs_per_run; ++i) {
+      std::string out;
+      if (spawn_and_read(kAgent, argv, &out) != 0) state.SkipWithError("posix_spawn");
+    }
+    bare += Clock::now() - bare_start;
+    state.ResumeTiming();
+    const Clock::time_point start = Clock::now();
     options.run_directory = directory + "/run" + std::to_string(++serial);
     fs::create_directory(options.run_directory);
     const RunSummary summary = run_jobs(work, *ledger, options);
+    whole += Clock::now() - start;
     if (summary.recorded != static_cast<std::size_t>(jobs_per_run))
       state.SkipWithError("a job was not recorded");
     if (summary.errors != 0) state.SkipWithError("a job ended in ERROR");
   }
   state.SetItemsProcessed(state.iterations() * jobs_per_run);
+  const double jobs = static_cast<double>(state.iterations()) * jobs_per_run;
+  const auto ms = [](Clock::duration d) {
+    return std::chrono::duration<double, std::milli>(d).count();
+  };
+  state.counters["ms_per_job"] = ms(whole) / jobs;
+  state.counters["bare_ms_per_job"] = ms(bare) / jobs;
+  state.counters["ratio_to_bare"] = ms(whole) / ms(bare);
   ledger.reset();
   fs::remove_all(directory);
 }

@@ -166,16 +166,12 @@ void LocalExecutor::start_confined(const ExecutorJob& given, AgentOutcome outcom
         inputs.push_back((fs::path(job.inputs_base) / file.key()).lexically_normal().string());
     view.inputs = sandbox::view_of(inputs, protected_);
   }
-  // A claim with no study has no robot: no model file in its view.
-  const bool has_model = !job.model_path.empty();
-  const std::string model_name = fs::path(job.model_path).filename().string();
-  Job handed = job;
-  if (has_model) handed.model_path = view.job_directory + "/" + model_name;
-  if (handed.params.contains("model")) handed.params["model"] = handed.model_path;
-  const std::string job_text = job_document(handed).dump(2) + "\n";
+  nlohmann::json document = job_document(job);
+  const std::string model_name = sandbox::point_at_model_copy(view.job_directory, &document);
+  const std::string job_text = document.dump(2) + "\n";
   outcome.job_sha256 = sha256_hex(job_text);
   view.files = {{"job.json", &job_text}};
-  if (has_model) view.files.push_back({model_name, &model_bytes});
+  if (!model_name.empty()) view.files.push_back({model_name, &model_bytes});
 
   sandbox::Policy policy;
   policy.staging = staging_;
@@ -207,14 +203,10 @@ void LocalExecutor::start_unconfined(const ExecutorJob& given, AgentOutcome outc
   if (!error) fs::create_directory(directory / "work", error);
   if (error)
     throw_os_error(directory.string() + ": cannot create the job directory", error.value());
-  Job handed = job;
-  if (!job.model_path.empty()) {  // a claim with no study has no robot
-    const std::string model_copy = (directory / fs::path(job.model_path).filename()).string();
-    write_scratch_file(model_copy, model_bytes);
-    handed.model_path = model_copy;
-  }
-  if (handed.params.contains("model")) handed.params["model"] = handed.model_path;
-  const std::string job_text = job_document(handed).dump(2) + "\n";
+  nlohmann::json document = job_document(job);
+  const std::string model_name = sandbox::point_at_model_copy(directory.string(), &document);
+  if (!model_name.empty()) write_scratch_file((directory / model_name).string(), model_bytes);
+  const std::string job_text = document.dump(2) + "\n";
   const std::string job_file = (directory / "job.json").string();
   write_scratch_file(job_file, job_text);
   outcome.job_sha256 = sha256_hex(job_text);

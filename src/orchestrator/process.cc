@@ -254,9 +254,6 @@ struct ProcessSet::Child {
     do {
       got = ::waitpid(pid, &status, 0);
     } while (got < 0 && errno == EINTR);
-    reaped = true;
-    reaped_at = Clock::now();
-    close_fd(&pid_fd);
     // Confined, pid is the namespace's reaper; the agent's own status comes from it
     // (none when the reaper itself was killed: then its SIGKILL is the status).
     sandbox::AgentExit exit;
@@ -264,8 +261,31 @@ struct ProcessSet::Child {
       status = exit.wait_status;
       result.disk_full = exit.disk_full;
     }
+    ended(got == pid, status);
+  }
+
+  // Confined: the reaper handed over the agent's exit, so nothing of the job runs any
+  // more. The reaper's own exit (the namespaces' teardown) is left to reap later:
+  // returns true when this ended the child, whose pid the caller then owns.
+  bool take_agent_status() {
+    sandbox::AgentExit exit;
+    if (sandbox::read_agent_status(status_fd, &exit)) {
+      result.disk_full = exit.disk_full;
+      ended(true, exit.wait_status);
+      return true;
+    }
+    char byte;
+    const ssize_t n = ::read(status_fd, &byte, 1);
+    if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) close_fd(&status_fd);  // killed
+    return false;
+  }
+
+  void ended(bool known, int status) {
+    reaped = true;
+    reaped_at = Clock::now();
+    close_fd(&pid_fd);
     close_fd(&status_fd);
-    if (got == pid) {
+    if (known) {
       if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
       if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
     }
@@ -312,7 +332,21 @@ struct ProcessSet::Child {
 
 ProcessSet::ProcessSet() = default;
 
-ProcessSet::~ProcessSet() { kill_all(); }
+ProcessSet::~ProcessSet() {
+  kill_all();
+  reap_exiting(true);
+}
+
+void ProcessSet::reap_exiting(bool blocking) {
+  for (auto it = exiting_.begin(); it != exiting_.end();) {
+    int status = 0;
+    pid_t got;
+    do {
+      got = ::waitpid(*it, &status, blocking ? 0 : WNOHANG);
+    } while (got < 0 && errno == EINTR);
+    it = got == 0 ? it + 1 : exiting_.erase(it);
+  }
+}
 
 ProcessSet::Id ProcessSet::start(const ProcessSpec& spec) {
   auto child = std::make_unique<Child>();
@@ -330,7 +364,8 @@ std::vector<std::pair<ProcessSet::Id, ProcessResult>> ProcessSet::wait(
   std::vector<std::pair<Id, ProcessResult>> finished;
   const Clock::time_point wait_until = Clock::now() + max_wait;
   std::vector<pollfd> fds;
-  std::vector<std::pair<Child*, int>> owners;  // which child and which stream (0 out, 1 err, 2 pid)
+  // Which child and which stream (0 out, 1 err, 2 pid, 3 the confined agent's status).
+  std::vector<std::pair<Child*, int>> owners;
 
   // Moves finished children into `finished`; returns when the next one needs a look.
   auto collect = [&](Clock::time_point now) {
@@ -363,8 +398,9 @@ std::vector<std::pair<ProcessSet::Id, ProcessResult>> ProcessSet::wait(
       owners.emplace_back(nullptr, -1);
     }
     for (auto& [id, child] : children_) {
-      const int streams[3] = {child->out_fd, child->err_fd, child->reaped ? -1 : child->pid_fd};
-      for (int stream = 0; stream < 3; ++stream) {
+      const int streams[4] = {child->out_fd, child->err_fd, child->reaped ? -1 : child->pid_fd,
+                              child->reaped ? -1 : child->status_fd};
+      for (int stream = 0; stream < 4; ++stream) {
         if (streams[stream] < 0) continue;
         fds.push_back({streams[stream], POLLIN, 0});
         owners.emplace_back(child.get(), stream);
@@ -388,8 +424,11 @@ std::vector<std::pair<ProcessSet::Id, ProcessResult>> ProcessSet::wait(
       }
       if (stream == 0) child->drain(&child->out_fd, true);
       if (stream == 1) child->drain(&child->err_fd, false);
-      if (stream == 2) child->reap(true);
+      if (stream == 2 && !child->reaped) child->reap(true);
+      if (stream == 3 && !child->reaped && child->status_fd >= 0 && child->take_agent_status())
+        exiting_.push_back(child->pid);
     }
+    reap_exiting(false);
     if (woken) {
       // Report what finished meanwhile, then let the caller handle the wake-up.
       collect(Clock::now());

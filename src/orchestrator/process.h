@@ -116,8 +116,13 @@ class ProcessSet {
 
  private:
   struct Child;
+  void reap_exiting(bool blocking);
+
   Id next_id_ = 1;
   std::map<Id, std::unique_ptr<Child>> children_;
+  /// Confined children whose agent has ended (sandbox.h: nothing of the job runs)
+  /// and whose reaper, still tearing its namespaces down, is reaped when it is done.
+  std::vector<pid_t> exiting_;
 };
 
 /// Runs one child to completion (a ProcessSet of one).

@@ -34,7 +34,8 @@ constexpr const char* kBatchScript = R"SCRIPT(#!/bin/bash
 #        proofline-batch.sh SPOOL --array MANIFEST TIMEOUT_MS KILL_GRACE_MS [PER_TASK]
 # (an array task runs the PER_TASK (default 1) keys on lines T*PER_TASK + 1 ... of
 # MANIFEST, T being SLURM_ARRAY_TASK_ID, one after another; AGENT is the
-# NUL-terminated path in SPOOL/jobs/INPUTS_KEY/agent).
+# NUL-terminated path in SPOOL/jobs/INPUTS_KEY/agent; when the jobs are confined,
+# the launcher does all of what follows for each of them: proofline-confine --batch).
 # Runs AGENT --job WORK/job.json in a fresh working directory WORK that holds a copy
 # of SPOOL/jobs/KEY/job.json (the local executor's layout), stdin from /dev/null,
 # through the confining launcher when SPOOL/jobs/KEY/launch names one (its argv,
@@ -100,6 +101,21 @@ if [ "$2" = --array ]; then
   total=$(wc -l <"$manifest")
   [ "$last" -le "$total" ] || last=$total
   [ "$last" -ge "$first" ] || last=$first  # beyond the manifest: said below
+  # Confined: one launcher runs the task's jobs, each confined, timed and committed
+  # on its own (proofline-confine --batch), with what every job's views share built
+  # once for the task.
+  key=$(sed -n "${first}p" "$manifest")
+  launcher=
+  case $key in
+    '' | *[!0-9a-f]*) ;;
+    *) [ -f "$spool/jobs/$key/launch" ] && { IFS= read -r -d '' launcher <"$spool/jobs/$key/launch" || true; } ;;
+  esac
+  if [ -n "$launcher" ]; then
+    "$launcher" --batch "$spool" "$manifest" "$first" "$last" "$timeout_ms" "$grace_ms" </dev/null
+    status=$?
+    [ "$cancelled" -ne 0 ] && exit 143
+    exit $status
+  fi
   for ((line = first; line <= last; line++)); do
     key=$(sed -n "${line}p" "$manifest")
     case $key in

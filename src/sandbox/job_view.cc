@@ -15,6 +15,17 @@ bool covers(const ViewEntry& entry, const std::string& path) {
 
 }  // namespace
 
+std::string point_at_model_copy(const std::string& job_directory, nlohmann::json* document) {
+  nlohmann::json& model = (*document)["model_path"];
+  const std::string path = model.is_string() ? model.get<std::string>() : std::string();
+  const std::string name = std::filesystem::path(path).filename().string();
+  const std::string copy = path.empty() ? std::string() : job_directory + "/" + name;
+  model = copy;
+  nlohmann::json& params = (*document)["params"];
+  if (params.is_object() && params.contains("model")) params["model"] = copy;
+  return path.empty() ? std::string() : name;
+}
+
 std::string work_of(const JobView& view) { return view.job_directory + "/work"; }
 
 bool is_script(const std::string& bytes) { return bytes.compare(0, 2, "#!") == 0; }

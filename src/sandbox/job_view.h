@@ -2,6 +2,7 @@
 // The per-job part of a confined agent's view (sandbox.h), shared by the local
 // executor and the Slurm launcher: what one job's agent is shown besides the system.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,6 +49,14 @@ std::vector<ViewEntry> job_entries(const JobView& view);
 /// The file in the view to run from a descriptor (SpawnRequest::exec_file): the
 /// copy in JOB/.agent for an executable, "" for a script (run by its path).
 std::string exec_file_of(const JobView& view);
+
+/// Points a job document at the model copy a view shows in `job_directory`:
+/// "model_path", and "params"."model" when there is one, become JOB/NAME, NAME being
+/// the model file's name. A document whose model_path is empty (a claim with no
+/// study has no robot) gets no model file, and a params.model is emptied too.
+/// Returns NAME, which the caller writes into the view (JobView::files) with the
+/// model's bytes, or "" when the view shows no model.
+std::string point_at_model_copy(const std::string& job_directory, nlohmann::json* document);
 
 /// The view path of the work directory of a JobView.
 std::string work_of(const JobView& view);

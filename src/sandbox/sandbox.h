@@ -17,10 +17,10 @@
 //     other users' files) exists in its view;
 //   - it runs as PID 2 of a fresh PID namespace inside a fresh user namespace (and
 //     fresh mount, IPC and UTS namespaces), whose PID 1 is a small reaper (the clone
-//     child, which never execs) that assembles the view, starts the agent, hands its
-//     wait status (and whether work/ filled up) to the caller and exits: the kernel
-//     then kills every process left in the namespace, and the view, work/ included,
-//     is gone with the namespace;
+//     child, which never execs) that assembles the view, starts the agent and, once
+//     the agent has exited, kills and reaps every process left in the namespace,
+//     hands the agent's wait status (and whether work/ filled up) to the caller and
+//     exits; the view, work/ included, is gone with the namespace;
 //   - the reaper is a CLONE_VM child (it shares the caller's memory, on a stack of its
 //     own, and makes raw system calls only): a fork would copy the caller's page
 //     tables and make every page the caller writes during the job fault. The reaper
@@ -49,6 +49,7 @@
 #include <sys/types.h>
 
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -129,6 +130,9 @@ struct ViewEntry {
   bool directory = false;  // kBind: the source is a directory
   const std::string* bytes = nullptr;
   unsigned mode = 0444;
+  /// kFile: the bytes when the entry owns them (`bytes` then points here): a copy
+  /// taken once per run, shared by every view that shows it.
+  std::shared_ptr<const std::string> held;
 };
 
 /// The host paths beneath each of `roots` (canonicalised; symbolic links among the
@@ -144,7 +148,11 @@ std::vector<ViewEntry> view_of(const std::vector<std::string>& roots,
 /// The system part every view shares: /usr, /bin, /sbin, /lib* and the parts of /etc
 /// the loader, the C library and interpreters read (ld.so.*, passwd, group,
 /// nsswitch.conf, localtime, alternatives, python3*, ...), minus `protected_paths`;
-/// then /dev's harmless devices and links.
+/// then /dev's harmless devices and links. The regular files of /etc that everyone
+/// may read (up to 1 MiB each) are copied once, here, and written into each view's
+/// root (kFile, the same mode less the write bits) instead of being bound: a mount
+/// per file would cost each job a mount and its teardown. Any other file stays bound,
+/// so the host's permissions still decide who reads it.
 std::vector<ViewEntry> system_view(const std::vector<std::string>& protected_paths);
 
 /// What a confined child may reach.
@@ -180,11 +188,12 @@ struct SpawnRequest {
 /// Starts the child confined and returns the pid of its namespace's reaper (PID 1,
 /// in the caller's PID namespace), the leader of the process group the agent is in:
 /// wait for that pid, signal that group. `*status_fd` receives a pipe (O_CLOEXEC,
-/// O_NONBLOCK) from which read_agent_status() gives the agent's own wait status once
-/// the reaper has exited; the caller closes it. Returns -1 with `error` set ("cannot
-/// execute PATH: REASON", or what setup step failed, naming the path) when it could
-/// not be started; no child is left behind then. Blocks until the agent has called
-/// execve.
+/// O_NONBLOCK) from which read_agent_status() gives the agent's own wait status; it
+/// becomes readable once nothing of the job runs any more, before the reaper itself
+/// has exited (its exit, the namespaces' teardown, may be reaped later), and shows
+/// end of file without a status when the reaper was killed. The caller closes it. Returns -1 with
+/// `error` set ("cannot execute PATH: REASON", or what setup step failed, naming the path) when it
+/// could not be started; no child is left behind then. Blocks until the agent has called execve.
 pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* error);
 
 /// How the agent ended, as its reaper saw it.
@@ -193,8 +202,9 @@ struct AgentExit {
   bool disk_full = false;  // work/ had no free block left when the agent exited
 };
 
-/// The agent's exit, once the reaper has exited normally; false when there is none
-/// (the reaper was killed: by a timeout, say).
+/// The agent's exit, once the reaper has handed it over; false when there is none
+/// yet (the pipe is non-blocking) or none at all (the reaper was killed: by a
+/// timeout, say).
 bool read_agent_status(int status_fd, AgentExit* exit);
 
 /// The environment a confined agent gets: PATH (the caller's, else a default),

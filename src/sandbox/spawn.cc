@@ -513,8 +513,18 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
     const long got = raw_syscall(SYS_wait4, -1, reinterpret_cast<long>(&status), 0, 0);
     if (got == -EINTR) continue;
     if (got == agent || got < 0) {
-      // The agent's own exit for the parent; then the kernel kills whatever is left
-      // in the namespace as this process exits.
+      // Whatever the agent left in the namespace is killed and reaped before its exit
+      // is handed over: from then on nothing of the job runs, and the caller need not
+      // wait for this process's own exit (the namespaces' teardown) to go on.
+      if (got == agent) {
+        raw_syscall(SYS_kill, -1, SIGKILL);
+        for (;;) {
+          int ignored = 0;
+          const long left = raw_syscall(SYS_wait4, -1, reinterpret_cast<long>(&ignored), 0, 0);
+          if (left == -EINTR) continue;
+          if (left < 0) break;  // ECHILD: no process is left
+        }
+      }
       struct statfs space;  // filled by the call (no initialiser: no memset here)
       const bool full = raw_syscall(SYS_statfs, reinterpret_cast<long>(work_path),
                                     reinterpret_cast<long>(&space)) == 0 &&

@@ -1,7 +1,10 @@
 // The allowlisted view of a confined child (sandbox.h view_of, system_view).
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <filesystem>
 #include <set>
 
@@ -61,6 +64,35 @@ void add_visible(const std::string& path, const std::set<std::string>& protected
   }
 }
 
+// A bound regular file that everyone may read, small enough to copy, becomes a kFile
+// holding its bytes (read through a descriptor of the file checked).
+void copy_if_public(ViewEntry* entry) {
+  constexpr off_t kLargest = 1 << 20;
+  const int fd = ::open(entry->source.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return;
+  struct stat info {};
+  auto bytes = std::make_shared<std::string>();
+  bool whole = ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode) && (info.st_mode & S_IROTH) &&
+               info.st_size <= kLargest;
+  if (whole) {
+    bytes->resize(static_cast<std::size_t>(info.st_size));
+    std::size_t done = 0;
+    while (whole && done < bytes->size()) {
+      const ssize_t n = ::pread(fd, bytes->data() + done, bytes->size() - done, done);
+      if (n < 0 && errno == EINTR) continue;
+      whole = n > 0;
+      if (whole) done += static_cast<std::size_t>(n);
+    }
+  }
+  ::close(fd);
+  if (!whole) return;
+  entry->kind = ViewEntry::Kind::kFile;
+  entry->mode = info.st_mode & 0555;
+  entry->held = std::move(bytes);
+  entry->bytes = entry->held.get();
+  entry->source.clear();
+}
+
 std::set<std::string> canonical_set(const std::vector<std::string>& paths) {
   std::set<std::string> out;
   for (const std::string& path : paths) out.insert(canonical_form(path));
@@ -106,6 +138,9 @@ std::vector<ViewEntry> system_view(const std::vector<std::string>& protected_pat
     if (name.rfind("python", 0) == 0 || name.rfind("perl", 0) == 0) roots.push_back(it->path());
   }
   std::vector<ViewEntry> out = view_of(roots, protected_paths);
+  for (ViewEntry& entry : out)
+    if (entry.kind == ViewEntry::Kind::kBind && !entry.directory && is_beneath(entry.path, "/etc"))
+      copy_if_public(&entry);
   for (const char* device :
        {"/dev/null", "/dev/zero", "/dev/full", "/dev/random", "/dev/urandom"}) {
     ViewEntry entry;

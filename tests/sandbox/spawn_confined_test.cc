@@ -4,12 +4,14 @@
 // difference matters (the hostile tests run whole runs as both).
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <thread>
@@ -359,6 +361,51 @@ TEST_F(SpawnConfinedTest, ManyAgentsAtOnceEachSeeOnlyTheirOwnJob) {
     }
   }
   EXPECT_TRUE(fs::is_empty(view_->staging));
+}
+
+// The agent's exit is handed over only once nothing of the job runs: a child it left
+// behind (here holding the stdout pipe, in a session of its own) is already dead,
+// its end of the pipe closed, when the status can be read, before the reaper's own
+// exit is waited for.
+TEST_F(SpawnConfinedTest, TheAgentsExitIsHandedOverOnlyOnceNothingOfTheJobRuns) {
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    int out[2];
+    ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
+    const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    SpawnRequest request;
+    request.executable = "/bin/sh";
+    request.argv = {"sh", "-c", "setsid sleep 600 & echo started; exit 7"};
+    request.environment = allowlisted_environment(view_->policy.work);
+    request.stdin_fd = null_fd;
+    request.stdout_fd = request.stderr_fd = out[1];
+    request.policy = &view_->policy;
+    std::string error;
+    int status_fd = -1;
+    const pid_t pid = spawn_confined(request, &status_fd, &error);
+    ::close(out[1]);
+    ::close(null_fd);
+    ASSERT_GT(pid, 0) << error;
+    struct pollfd ready {
+      status_fd, POLLIN, 0
+    };
+    ASSERT_EQ(::poll(&ready, 1, 30000), 1);
+    AgentExit exit;
+    ASSERT_TRUE(read_agent_status(status_fd, &exit));
+    EXPECT_TRUE(WIFEXITED(exit.wait_status) && WEXITSTATUS(exit.wait_status) == 7);
+    // Without waiting: the pipe holds what was printed, then its end (no writer left).
+    ::fcntl(out[0], F_SETFL, O_NONBLOCK);
+    std::string text;
+    char buffer[256];
+    ssize_t n;
+    while ((n = ::read(out[0], buffer, sizeof buffer)) > 0) text.append(buffer, n);
+    EXPECT_EQ(n, 0) << "a process of the job still holds its stdout (" << std::strerror(errno)
+                    << ")";
+    EXPECT_EQ(text, "started\n");
+    ::close(out[0]);
+    ::close(status_fd);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  }
 }
 
 TEST_F(SpawnConfinedTest, MissingExecutableIsAnErrorNotAChild) {

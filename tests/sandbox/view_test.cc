@@ -97,5 +97,28 @@ TEST_F(ViewTest, TheSystemViewHoldsNoSecretOfEtcAndTheHarmlessDevicesOnly) {
     }
 }
 
+// The files of /etc everyone may read are copies taken once, with the host's mode less
+// its write bits; a file of the view is never one the agent may not read on the host.
+TEST_F(ViewTest, TheSystemViewCopiesTheFilesOfEtcEveryoneMayRead) {
+  const auto view = system_view({});
+  std::size_t copies = 0;
+  for (const ViewEntry& entry : view) {
+    if (entry.kind != ViewEntry::Kind::kFile) continue;
+    ++copies;
+    ASSERT_NE(entry.bytes, nullptr) << entry.path;
+    EXPECT_EQ(entry.path.rfind("/etc/", 0), 0u) << entry.path;
+    struct stat info {};
+    ASSERT_EQ(::stat(entry.path.c_str(), &info), 0) << entry.path;
+    EXPECT_TRUE(info.st_mode & S_IROTH) << entry.path;
+    EXPECT_EQ(entry.mode, info.st_mode & 0555) << entry.path;
+    EXPECT_EQ(*entry.bytes, test_support::read_file(entry.path)) << entry.path;
+  }
+  struct stat passwd {};
+  if (::lstat("/etc/passwd", &passwd) == 0 && S_ISREG(passwd.st_mode) &&
+      (passwd.st_mode & S_IROTH)) {
+    EXPECT_GT(copies, 0u);
+  }
+}
+
 }  // namespace
 }  // namespace proofline::sandbox

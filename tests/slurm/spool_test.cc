@@ -10,6 +10,7 @@
 
 #include <csignal>
 #include <filesystem>
+#include <map>
 #include <thread>
 
 #include "src/common/input_error.h"
@@ -50,11 +51,11 @@ ProcessResult run_batch(const Spool& spool, const std::string& agent_path, int j
 
 // Runs the batch script as task `task` of an array, Slurm job `job_id`.
 ProcessResult run_array_task(const Spool& spool, const std::string& manifest, int job_id, int task,
-                             int jobs_per_task = 1) {
+                             int jobs_per_task = 1, long timeout_ms = 0) {
   ProcessSpec spec;
   spec.executable = spool.batch_script_path();
-  spec.arguments = {
-      spool.directory(), "--array", manifest, "0", "500", std::to_string(jobs_per_task)};
+  spec.arguments = {spool.directory(),          "--array", manifest,
+                    std::to_string(timeout_ms), "500",     std::to_string(jobs_per_task)};
   spec.working_directory = spool.directory();
   spec.timeout = std::chrono::seconds(60);
   ::setenv("SLURM_JOB_ID", std::to_string(job_id).c_str(), 1);
@@ -351,8 +352,11 @@ class ConfinedSpoolTest : public SpoolTest {
                  {"model_path", scratch_.file("model.xml")},
                  {"model_sha256", sha256_hex(std::string("<mujoco/>"))}};
   }
-  void stage(const std::string& agent_path, const std::string& sha256) {
-    spool_.stage_job(kKey, document_, agent_path,
+  void stage(const std::string& agent_path, const std::string& sha256,
+             const std::string& key = kKey) {
+    nlohmann::json document = document_;
+    document["job_id"] = key;
+    spool_.stage_job(key, document, agent_path,
                      {std::string(test_paths::bin_dir()) + "/proofline-confine", "--sha256", sha256,
                       "--disk-limit", "1048576", "--protect", spool_.directory()});
   }
@@ -380,6 +384,69 @@ TEST_F(ConfinedSpoolTest, AnAgentThatIsNotThePlannedOneDoesNotRun) {
   EXPECT_EQ(result.run.stdout_text, "");
   EXPECT_NE(result.run.stderr_tail.find("changed since planning"), std::string::npos)
       << result.run.stderr_tail;
+}
+
+// An array task of confined jobs runs them all in one launcher (proofline-confine
+// --batch), each confined, judged and committed on its own: a crash or a time-out
+// stays that job's, and the jobs after it still run.
+TEST_F(ConfinedSpoolTest, AnArrayTaskRunsEachJobConfinedAndCommitsEachOnItsOwn) {
+  const std::vector<std::pair<std::string, std::string>> jobs = {
+      {std::string(63, 'a') + "1", "good.sh"},
+      {std::string(63, 'a') + "2", "hang.sh"},
+      {std::string(63, 'a') + "3", "crash.sh"},
+      {std::string(63, 'a') + "4", "weak.sh"}};
+  std::vector<std::string> keys;
+  for (const auto& [key, name] : jobs) {
+    stage(agent(name), sha256_hex(read_file(agent(name))), key);
+    keys.push_back(key);
+  }
+  const std::string manifest = spool_.write_manifest("confined", keys);
+  const auto begin = std::chrono::steady_clock::now();
+  const ProcessResult task = run_array_task(spool_, manifest, 21, 0, 4, 1000);
+  EXPECT_EQ(task.exit_status(), 0) << task.stderr_tail;
+  // hang.sh alone takes its whole limit (1 s, then SIGTERM ends its sleep).
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(20));
+  fs::create_directory(scratch_.file("local"));
+  std::map<std::string, SpoolResult> results;
+  for (const std::string& key : keys) {
+    const std::optional<SpoolResult> result = spool_.read_result(key);
+    ASSERT_TRUE(result) << key;
+    EXPECT_EQ(result->damage, "");
+    EXPECT_EQ(result->slurm_job_id, 21);
+    EXPECT_EQ(result->confinement.value("root", ""), "allowlist") << result->confinement.dump();
+    results.emplace(key, *result);
+  }
+  const ProcessResult good = run_locally(agent("good.sh"), scratch_.file("local"));
+  const ProcessResult weak = run_locally(agent("weak.sh"), scratch_.file("local"));
+  EXPECT_EQ(results[keys[0]].run.termination, Termination::kExited);
+  EXPECT_EQ(results[keys[0]].run.stdout_text, good.stdout_text);
+  EXPECT_EQ(results[keys[1]].run.termination, Termination::kTimedOut);
+  EXPECT_EQ(results[keys[1]].run.signal, SIGTERM);
+  EXPECT_NE(results[keys[1]].run.stderr_tail.find("waiting forever"), std::string::npos);
+  EXPECT_EQ(results[keys[2]].run.termination, Termination::kSignaled);
+  EXPECT_EQ(results[keys[2]].run.signal, SIGSEGV);
+  EXPECT_EQ(results[keys[3]].run.termination, Termination::kExited);
+  EXPECT_EQ(results[keys[3]].run.stdout_text, weak.stdout_text);
+  // Nothing is left in the spool's staging names.
+  for (const auto& entry : fs::directory_iterator(spool_.directory() + "/results"))
+    EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
+}
+
+// A job of the batch whose agent is not the planned one gets its own refusal; the
+// next job runs.
+TEST_F(ConfinedSpoolTest, AnArrayTasksChangedAgentIsRefusedAloneAndTheNextJobRuns) {
+  const std::string changed = std::string(63, 'b') + "1", fine = std::string(63, 'b') + "2";
+  stage(agent("good.sh"), sha256_hex(read_file(agent("weak.sh"))), changed);
+  stage(agent("good.sh"), sha256_hex(read_file(agent("good.sh"))), fine);
+  const std::string manifest = spool_.write_manifest("refused", {changed, fine});
+  ASSERT_EQ(run_array_task(spool_, manifest, 22, 0, 2).exit_status(), 0);
+  const SpoolResult refused = *spool_.read_result(changed);
+  EXPECT_EQ(refused.run.exit_code, 125);
+  EXPECT_EQ(refused.run.stdout_text, "");
+  EXPECT_NE(refused.run.stderr_tail.find("changed since planning"), std::string::npos)
+      << refused.run.stderr_tail;
+  EXPECT_EQ(spool_.read_result(fine)->run.exit_status(), 0)
+      << spool_.read_result(fine)->run.stderr_tail;
 }
 
 }  // namespace
