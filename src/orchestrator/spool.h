@@ -6,7 +6,9 @@
 // system. A batch job runs the agent exactly as the local executor does
 // (`AGENT --job JOB.json`, no shell between, a fresh working directory, a time
 // limit that kills the agent's whole process group) and leaves what the agent
-// printed in the spool; the submit host turns that into a verdict.
+// printed in the spool; the submit host turns that into a verdict. Confined, an
+// array task's jobs all run through one `proofline-confine --batch`
+// (src/sandbox/batch_task.h), which writes each job's result in this layout itself.
 //
 // Layout, under the spool directory (which must be visible at the same path on the
 // submit host and on every compute node):

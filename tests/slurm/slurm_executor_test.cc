@@ -280,6 +280,63 @@ TEST_F(SlurmExecutorTest, PackedTasksJudgeEachJobOnItsOwn) {
                                                               {6, "BROKEN"}}));
 }
 
+// A packed task's job that outlives its time limit is that job's ERROR (timed out);
+// the jobs before and after it in the same task are judged as usual.
+TEST_F(SlurmExecutorTest, APackedJobsTimeOutIsThatJobsErrorAlone) {
+  slurm_.jobs_per_task = 3;
+  options_.timeout = std::chrono::seconds(2);
+  options_.kill_grace = std::chrono::milliseconds(500);
+  const RunSummary summary = run_rebuilds("toy-packed-timeout", {"good.sh", "hang.sh", "weak.sh"});
+  EXPECT_EQ(summary.recorded, 3u);
+  EXPECT_EQ(summary.errors, 1u);
+  EXPECT_EQ(verdicts_by_roster(),
+            (std::map<int, std::string>{{0, "CONFIRMED"}, {1, "ERROR"}, {2, "BROKEN"}}));
+  for (const json& verdict : verdicts(*ledger_)) {
+    EXPECT_EQ(verdict["provenance"]["confinement"].value("root", ""), "allowlist")
+        << verdict.dump();
+    if (verdict["verdict"] == "ERROR") {
+      EXPECT_EQ(verdict["reason"].get<std::string>().rfind("timed out after 2", 0), 0u)
+          << verdict.dump();
+    }
+  }
+}
+
+// scancel of a confined task while its batch launcher runs an agent: nothing is
+// committed for that job, which is recorded as cancelled.
+TEST_F(SlurmExecutorTest, ScancelOfAConfinedBatchCommitsNothingAndIsRecordedAsCancelled) {
+  std::vector<ClaimJobs> work = {
+      planned(toy_claim(scratch_.path(), "toy-cancel-confined", {agent("hang.sh")}),
+              scratch_.file("spool/run"))};
+  const std::string key = work[0].jobs[0].inputs_key;
+  std::atomic<bool> cancelled{false};
+  std::thread canceller([&] {
+    // The launcher makes results/.KEY.SLURMID before it starts the agent.
+    for (int i = 0; i < 600 && !cancelled; ++i) {
+      std::error_code error;
+      for (const auto& entry : fs::directory_iterator(slurm_.spool_directory + "/results", error)) {
+        if (entry.path().filename().string().rfind("." + key + ".", 0) == 0) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(500));
+          cancelled = run_tool("scancel", {slurm_id_of(key)}).exit_status() == 0;
+          break;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  auto ledger = open_ledger(scratch_.file("ledger.db"));
+  const RunSummary summary = run_jobs_on_slurm(work, *ledger, options_, slurm_);
+  canceller.join();
+  ASSERT_TRUE(cancelled);
+  EXPECT_EQ(summary.errors, 1u);
+  const std::vector<json> recorded = verdicts(*ledger);
+  ASSERT_EQ(recorded.size(), 1u);
+  EXPECT_EQ(recorded[0]["reason"],
+            "Slurm job " + slurm_id_of(key) + " was cancelled (scancel) before the agent finished");
+  const Spool spool(slurm_.spool_directory);
+  EXPECT_FALSE(spool.read_result(key));
+  EXPECT_FALSE(spool.ingested_result(key));
+}
+
 TEST_F(SlurmExecutorTest, UnknownPartitionIsRefusedBeforeAnythingIsSubmitted) {
   slurm_.partition = "no-such-partition";
   // Planned outside the spool, so that the spool's absence afterwards shows the
