@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <thread>
 
@@ -98,6 +99,25 @@ class SlurmExecutorTest : public ::testing::Test {
     return submission ? submission->slurm_job_ids.back() : "";
   }
 
+  // Runs `work`, one job, while `cancel` (on a thread of its own) scancels it, and
+  // checks that the job is recorded as that cancellation's ERROR.
+  void expect_recorded_as_cancelled(const std::vector<ClaimJobs>& work,
+                                    const std::function<bool()>& cancel) {
+    const std::string key = work[0].jobs[0].inputs_key;
+    std::atomic<bool> cancelled{false};
+    std::thread canceller([&] { cancelled = cancel(); });
+    auto ledger = open_ledger(scratch_.file("ledger.db"));
+    const RunSummary summary = run_jobs_on_slurm(work, *ledger, options_, slurm_);
+    canceller.join();
+    ASSERT_TRUE(cancelled);
+    EXPECT_EQ(summary.errors, 1u);
+    const std::vector<json> recorded = verdicts(*ledger);
+    ASSERT_EQ(recorded.size(), 1u);
+    EXPECT_EQ(recorded[0]["verdict"], claims::to_string(claims::Verdict::kError));
+    EXPECT_EQ(recorded[0]["reason"], "Slurm job " + slurm_id_of(key) +
+                                         " was cancelled (scancel) before the agent finished");
+  }
+
   ScratchDirectory scratch_;
   SlurmOptions slurm_;
   RunOptions options_;
@@ -158,23 +178,12 @@ TEST_F(SlurmExecutorTest, ScancelledJobIsRecordedAsErrorWithTheReason) {
   std::vector<ClaimJobs> work = {planned(
       toy_claim(scratch_.path(), "toy-sleepy", {agent("sleepy.sh")}), scratch_.file("spool/run"))};
   const std::string key = work[0].jobs[0].inputs_key;
-  std::atomic<bool> cancelled{false};
-  std::thread canceller([&] {
+  expect_recorded_as_cancelled(work, [&] {
     for (int i = 0; i < 600 && !fs::exists(started); ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const std::string id = slurm_id_of(key);
-    if (!id.empty()) cancelled = run_tool("scancel", {id}).exit_status() == 0;
+    return !id.empty() && run_tool("scancel", {id}).exit_status() == 0;
   });
-  auto ledger = open_ledger(scratch_.file("ledger.db"));
-  const RunSummary summary = run_jobs_on_slurm(work, *ledger, options_, slurm_);
-  canceller.join();
-  ASSERT_TRUE(cancelled);
-  EXPECT_EQ(summary.errors, 1u);
-  const std::vector<json> recorded = verdicts(*ledger);
-  ASSERT_EQ(recorded.size(), 1u);
-  EXPECT_EQ(recorded[0]["verdict"], claims::to_string(claims::Verdict::kError));
-  EXPECT_EQ(recorded[0]["reason"],
-            "Slurm job " + slurm_id_of(key) + " was cancelled (scancel) before the agent finished");
 }
 
 TEST_F(SlurmExecutorTest, RerunAfterAnInterruptionIngestsEachResultOnceAndSubmitsNothingTwice) {
@@ -308,30 +317,20 @@ TEST_F(SlurmExecutorTest, ScancelOfAConfinedBatchCommitsNothingAndIsRecordedAsCa
       planned(toy_claim(scratch_.path(), "toy-cancel-confined", {agent("hang.sh")}),
               scratch_.file("spool/run"))};
   const std::string key = work[0].jobs[0].inputs_key;
-  std::atomic<bool> cancelled{false};
-  std::thread canceller([&] {
+  expect_recorded_as_cancelled(work, [&] {
     // The launcher makes results/.KEY.SLURMID before it starts the agent.
-    for (int i = 0; i < 600 && !cancelled; ++i) {
+    for (int i = 0; i < 600; ++i) {
       std::error_code error;
       for (const auto& entry : fs::directory_iterator(slurm_.spool_directory + "/results", error)) {
         if (entry.path().filename().string().rfind("." + key + ".", 0) == 0) {
           std::this_thread::sleep_for(std::chrono::milliseconds(500));
-          cancelled = run_tool("scancel", {slurm_id_of(key)}).exit_status() == 0;
-          break;
+          return run_tool("scancel", {slurm_id_of(key)}).exit_status() == 0;
         }
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
+    return false;
   });
-  auto ledger = open_ledger(scratch_.file("ledger.db"));
-  const RunSummary summary = run_jobs_on_slurm(work, *ledger, options_, slurm_);
-  canceller.join();
-  ASSERT_TRUE(cancelled);
-  EXPECT_EQ(summary.errors, 1u);
-  const std::vector<json> recorded = verdicts(*ledger);
-  ASSERT_EQ(recorded.size(), 1u);
-  EXPECT_EQ(recorded[0]["reason"],
-            "Slurm job " + slurm_id_of(key) + " was cancelled (scancel) before the agent finished");
   const Spool spool(slurm_.spool_directory);
   EXPECT_FALSE(spool.read_result(key));
   EXPECT_FALSE(spool.ingested_result(key));
