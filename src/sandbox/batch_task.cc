@@ -201,8 +201,8 @@ class TaskRunner {
       failure = jobs + "/launch: cannot read the confinement options";
     } else if (!parse_launch_options(split_nul(*launch), &options, &failure)) {
       failure = jobs + "/launch: " + failure;
-    } else if (launcher_.prepare(options, split_nul(*agent).front(), jobs + "/job.json", {jobs},
-                                 &job, &failure)) {
+    } else if (launcher_.prepare(options, split_nul(*agent).front(), jobs + "/job.json",
+                                 {task_.spool}, &job, &failure)) {
       written =
           written && files.write("confinement", describe(probe(), options.limits).dump() + "\n");
       int status_fd = -1;

@@ -62,8 +62,10 @@ class Launcher {
   /// `job_path` with the model it names (whose SHA-256 must be its model_sha256), and
   /// prepares the view: the system part minus the protected paths, the agent's
   /// folder, the inputs, its own job.json and model copy, a work tmpfs. `hidden` are
-  /// protected too (the job document's folder). False with `error` set (one line)
-  /// when the agent or model is not what was planned or a file cannot be read.
+  /// protected too (the job document's folder, or the whole spool); the computed
+  /// parts are shared by the jobs whose protected paths and `hidden` are the same. False with
+  /// `error` set (one line) when the agent or model is not what was planned or a file cannot be
+  /// read.
   bool prepare(const LaunchOptions& options, const std::string& agent, const std::string& job_path,
                const std::vector<std::string>& hidden, PreparedJob* job, std::string* error) const;
 
