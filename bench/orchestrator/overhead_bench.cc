@@ -12,6 +12,7 @@
 // (also 1 / items_per_second).
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -123,6 +124,7 @@ void BM_SpawnConfined(benchmark::State& state) {
   request.policy = &policy;
   const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   char buffer[4096];
+  std::chrono::steady_clock::duration teardown{};
   for (auto _ : state) {
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) state.SkipWithError("pipe");
@@ -139,12 +141,30 @@ void BM_SpawnConfined(benchmark::State& state) {
     while (::read(fds[0], buffer, sizeof buffer) > 0) {
     }
     ::close(fds[0]);
+    // The agent's exit is handed over before the reaper's own exit (the namespaces'
+    // teardown), which a run no longer waits for: that part is timed apart.
+    struct pollfd handed {
+      status_fd, POLLIN, 0
+    };
+    ::poll(&handed, 1, -1);
+    const auto handed_over = std::chrono::steady_clock::now();
     int status = 0;
     ::waitpid(pid, &status, 0);
+    teardown += std::chrono::steady_clock::now() - handed_over;
     ::close(status_fd);
   }
   ::close(null_fd);
+  std::size_t mounts = 0;
+  const std::vector<sandbox::ViewEntry>* parts[] = {&system, &policy.entries};
+  for (const std::vector<sandbox::ViewEntry>* part : parts)
+    for (const sandbox::ViewEntry& entry : *part)
+      mounts += entry.kind == sandbox::ViewEntry::Kind::kBind ||
+                entry.kind == sandbox::ViewEntry::Kind::kDevice ||
+                entry.kind == sandbox::ViewEntry::Kind::kOver;
   state.counters["view_entries"] = static_cast<double>(system.size() + policy.entries.size());
+  state.counters["view_mounts"] = static_cast<double>(mounts);
+  state.counters["teardown_ms"] =
+      std::chrono::duration<double, std::milli>(teardown).count() / state.iterations();
   fs::remove_all(directory);
 }
 BENCHMARK(BM_SpawnConfined)->Unit(benchmark::kMillisecond)->UseRealTime();
