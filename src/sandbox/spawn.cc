@@ -424,12 +424,9 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   const ChildPlan& plan = *static_cast<const ChildPlan*>(argument);
   if (plan.die_with_parent) raw_syscall(SYS_prctl, PR_SET_PDEATHSIG, SIGKILL);
   raw_syscall(SYS_close, plan.sync_write);
-  char byte = 0;
-  long r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&byte), 1);
-  if (r != 1) child_fail(plan, kStepSync, r < 0 ? r : -EPIPE);
-  raw_syscall(SYS_close, plan.sync_read);
   // The agent's process group is this process's (the caller signals the group).
-  if ((r = raw_syscall(SYS_setpgid, 0, 0)) != 0) child_fail(plan, kStepProcessGroup, r);
+  long r = raw_syscall(SYS_setpgid, 0, 0);
+  if (r != 0) child_fail(plan, kStepProcessGroup, r);
   // Signals at their defaults: the caller's handlers are not ours to run.
   struct kernel_sigaction {
     long handler;
@@ -454,6 +451,12 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
                        reinterpret_cast<long>(plan.staging), reinterpret_cast<long>("tmpfs"),
                        MS_NOSUID | MS_NODEV, reinterpret_cast<long>(plan.root_options))) != 0)
     child_fail(plan, kStepRoot, r);
+  // Everything above needs no user or group map; creating files does. Doing it first
+  // lets the caller write the maps meanwhile, so that this read seldom has to wait.
+  char byte = 0;
+  r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&byte), 1);
+  if (r != 1) child_fail(plan, kStepSync, r < 0 ? r : -EPIPE);
+  raw_syscall(SYS_close, plan.sync_read);
   for (int i = 0; i < plan.step_count; ++i)
     if ((r = assemble(plan.steps[i])) != 0) child_fail(plan, kStepEntry, r, i);
   if ((r = make_mount_point(plan.proc_target, true)) != 0 ||
