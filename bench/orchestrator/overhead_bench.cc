@@ -12,10 +12,12 @@
 // (also 1 / items_per_second).
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -122,6 +124,7 @@ void BM_SpawnConfined(benchmark::State& state) {
   request.policy = &policy;
   const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   char buffer[4096];
+  std::chrono::steady_clock::duration teardown{};
   for (auto _ : state) {
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) state.SkipWithError("pipe");
@@ -138,12 +141,30 @@ void BM_SpawnConfined(benchmark::State& state) {
     while (::read(fds[0], buffer, sizeof buffer) > 0) {
     }
     ::close(fds[0]);
+    // The agent's exit is handed over before the reaper's own exit (the namespaces'
+    // teardown), which a run no longer waits for: that part is timed apart.
+    struct pollfd handed {
+      status_fd, POLLIN, 0
+    };
+    ::poll(&handed, 1, -1);
+    const auto handed_over = std::chrono::steady_clock::now();
     int status = 0;
     ::waitpid(pid, &status, 0);
+    teardown += std::chrono::steady_clock::now() - handed_over;
     ::close(status_fd);
   }
   ::close(null_fd);
+  std::size_t mounts = 0;
+  const std::vector<sandbox::ViewEntry>* parts[] = {&system, &policy.entries};
+  for (const std::vector<sandbox::ViewEntry>* part : parts)
+    for (const sandbox::ViewEntry& entry : *part)
+      mounts += entry.kind == sandbox::ViewEntry::Kind::kBind ||
+                entry.kind == sandbox::ViewEntry::Kind::kDevice ||
+                entry.kind == sandbox::ViewEntry::Kind::kOver;
   state.counters["view_entries"] = static_cast<double>(system.size() + policy.entries.size());
+  state.counters["view_mounts"] = static_cast<double>(mounts);
+  state.counters["teardown_ms"] =
+      std::chrono::duration<double, std::milli>(teardown).count() / state.iterations();
   fs::remove_all(directory);
 }
 BENCHMARK(BM_SpawnConfined)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -244,7 +265,10 @@ BENCHMARK(BM_AppendVerdict)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The whole job path: job directory and job.json, spawn, validate, evaluate, and
 // one ledger append (BEGIN IMMEDIATE, synchronous=FULL) per job; `--jobs 1` so
-// the jobs run one after another and the time per job is the latency.
+// the jobs run one after another and the time per job is the latency. Each
+// iteration also times a bare posix_spawn loop of as many jobs (outside the
+// benchmark's time): ratio_to_bare is the run's wall time over that loop's, under
+// the same load (issue 24 §2: <= 1.5 confined).
 void BM_RunJobs(benchmark::State& state) {
   const int jobs_per_run = static_cast<int>(state.range(0));
   const bool confined = state.range(1) != 0;
@@ -270,16 +294,38 @@ void BM_RunJobs(benchmark::State& state) {
   options.timeout = std::chrono::seconds(10);
   options.confine = confined;
   options.protected_paths = ledger_protected_paths(directory + "/ledger.db");
+  // The baseline in the same iteration, under the same load: a bare posix_spawn loop
+  // of as many runs of the same agent (not counted in the benchmark's own time).
+  char* argv[] = {const_cast<char*>(kAgent.c_str()), nullptr};
+  using Clock = std::chrono::steady_clock;
+  Clock::duration bare{}, whole{};
   int serial = 0;
   for (auto _ : state) {
+    state.PauseTiming();
+    const Clock::time_point bare_start = Clock::now();
+    for (int i = 0; i < jobs_per_run; ++i) {
+      std::string out;
+      if (spawn_and_read(kAgent, argv, &out) != 0) state.SkipWithError("posix_spawn");
+    }
+    bare += Clock::now() - bare_start;
+    state.ResumeTiming();
+    const Clock::time_point start = Clock::now();
     options.run_directory = directory + "/run" + std::to_string(++serial);
     fs::create_directory(options.run_directory);
     const RunSummary summary = run_jobs(work, *ledger, options);
+    whole += Clock::now() - start;
     if (summary.recorded != static_cast<std::size_t>(jobs_per_run))
       state.SkipWithError("a job was not recorded");
     if (summary.errors != 0) state.SkipWithError("a job ended in ERROR");
   }
   state.SetItemsProcessed(state.iterations() * jobs_per_run);
+  const double jobs = static_cast<double>(state.iterations()) * jobs_per_run;
+  const auto ms = [](Clock::duration d) {
+    return std::chrono::duration<double, std::milli>(d).count();
+  };
+  state.counters["ms_per_job"] = ms(whole) / jobs;
+  state.counters["bare_ms_per_job"] = ms(bare) / jobs;
+  state.counters["ratio_to_bare"] = ms(whole) / ms(bare);
   ledger.reset();
   fs::remove_all(directory);
 }
