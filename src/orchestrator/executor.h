@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -52,6 +53,11 @@ struct AgentOutcome {
   std::string host;
   nlohmann::json confinement = "unconfined";
   std::string job_sha256;
+  /// Paths that exist only while the job runs (its job directory, in the agent's view
+  /// or on the host), each with the name a reader of the verdict is shown instead: an
+  /// ERROR's reason quotes the agent's stderr, which names them, and they are gone by
+  /// the time anyone reads it. Longest first, so that a file is named before its folder.
+  std::vector<std::pair<std::string, std::string>> job_paths;
 };
 
 class Executor {

@@ -199,4 +199,15 @@ claims::VerdictRecord judge_run(const JudgeContext& context, const ProcessResult
   }
 }
 
+std::string with_job_paths_named(
+    std::string reason, const std::vector<std::pair<std::string, std::string>>& job_paths) {
+  for (const auto& [path, shown] : job_paths) {
+    if (path.empty()) continue;
+    for (std::size_t at = reason.find(path); at != std::string::npos;
+         at = reason.find(path, at + shown.size()))
+      reason.replace(at, path.size(), shown);
+  }
+  return reason;
+}
+
 }  // namespace proofline::orchestrator

@@ -10,6 +10,8 @@
 // output) gives ERROR with the reason — never a decisive verdict.
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "src/claims/verdict_record.h"
 #include "src/orchestrator/process.h"
@@ -45,5 +47,10 @@ std::string failure_reason(const ProcessResult& run);
 /// status, times and stderr tail in the record's provenance.
 claims::VerdictRecord judge_run(const JudgeContext& context, const ProcessResult& run,
                                 claims::VerdictRecord record);
+
+/// `reason` with each of `job_paths` (AgentOutcome::job_paths: a path that is gone once
+/// the job ends, and the name to show instead) replaced, in the order given.
+std::string with_job_paths_named(std::string reason,
+                                 const std::vector<std::pair<std::string, std::string>>& job_paths);
 
 }  // namespace proofline::orchestrator

@@ -12,6 +12,7 @@
 
 #include "src/common/input_error.h"
 #include "src/common/sha256.h"
+#include "src/models/default_model.h"
 #include "src/sandbox/job_view.h"
 
 namespace proofline::orchestrator {
@@ -143,6 +144,24 @@ void LocalExecutor::start(const ExecutorJob& given) {
   start_unconfined(given, std::move(outcome), model_bytes);
 }
 
+// What a reason names instead of the job directory's paths, which are gone once the
+// job ends: the model copy is named by the file it was copied from (the embedded
+// model by its own name: its file is the run's temporary copy), the directory's other
+// files by their names in it (job.json, work/...).
+std::vector<std::pair<std::string, std::string>> LocalExecutor::shown_job_paths(
+    const std::string& job_directory, const std::string& model_name, const Job& job) const {
+  std::vector<std::pair<std::string, std::string>> paths;
+  if (!model_name.empty()) {
+    const bool embedded = !job.params.contains("model");
+    paths.emplace_back(job_directory + "/" + model_name,
+                       embedded ? "the embedded model " + models::default_model_name()
+                                : job.model_path);
+  }
+  paths.emplace_back(job_directory + "/", "");
+  paths.emplace_back(job_directory, "the job directory");
+  return paths;
+}
+
 // The job's view: nothing of it is on the host; it vanishes with the job's namespaces.
 void LocalExecutor::start_confined(const ExecutorJob& given, AgentOutcome outcome,
                                    const std::string& agent_bytes, const std::string& model_bytes) {
@@ -172,6 +191,7 @@ void LocalExecutor::start_confined(const ExecutorJob& given, AgentOutcome outcom
   outcome.job_sha256 = sha256_hex(job_text);
   view.files = {{"job.json", &job_text}};
   if (!model_name.empty()) view.files.push_back({model_name, &model_bytes});
+  outcome.job_paths = shown_job_paths(view.job_directory, model_name, job);
 
   sandbox::Policy policy;
   policy.staging = staging_;
@@ -210,6 +230,7 @@ void LocalExecutor::start_unconfined(const ExecutorJob& given, AgentOutcome outc
   const std::string job_file = (directory / "job.json").string();
   write_scratch_file(job_file, job_text);
   outcome.job_sha256 = sha256_hex(job_text);
+  outcome.job_paths = shown_job_paths(directory.string(), model_name, job);
   ProcessSpec spec = base_spec();
   spec.executable = job.executable;
   spec.arguments = {"--job", job_file};

@@ -140,6 +140,8 @@ void RunLoop::record(const AgentOutcome& outcome) {
   } else {
     verdict = error_record(std::get<AgentError>(outcome.ended).reason, std::move(base));
   }
+  if (verdict.verdict == Verdict::kError)
+    verdict.reason = with_job_paths_named(std::move(verdict.reason), outcome.job_paths);
   if (started.rerun_of) verdict.rerun_of = *started.rerun_of;
   try {
     append(job, verdict, started.leased);

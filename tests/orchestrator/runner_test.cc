@@ -319,5 +319,37 @@ TEST(RunnerTest, RunDirectoryIsRemovedUnlessKept) {
   EXPECT_FALSE(fs::exists(scratch.file("run")));
 }
 
+
+// An agent's error names the paths it was handed; they are gone once the job ends, so
+// the recorded reason names the model by the file it was copied from and the job
+// directory's files by their names in it, confined and not.
+TEST(RunnerTest, AnErrorsReasonNamesNoPathOfTheVanishedJobDirectory) {
+  for (const bool confine : {true, false}) {
+    SCOPED_TRACE(confine ? "confined" : "unconfined");
+    ScratchDirectory scratch;
+    auto ledger = open_ledger(scratch.file("ledger.db"));
+    fs::create_directory(scratch.file("run"));
+    const std::string model = scratch.file("arm.xml");
+    std::FILE* file = std::fopen(model.c_str(), "w");
+    ASSERT_NE(file, nullptr);
+    std::fputs("<mujoco/>\n", file);
+    std::fclose(file);
+    json document = test_support::toy_claim_document();
+    document["rebuilds"].push_back(
+        {{"agent", "./model-unreadable.sh"}, {"params", {{"k", 2}, {"model", model}}}});
+    const claims::Claim claim = claims::claim_from_document(
+        document, agents_directory() + "/toy-growth.json", agents_directory());
+    RunOptions options = fast_options(scratch.file("run"));
+    options.confine = confine;
+    run_claim(claim, *ledger, options);
+    const std::vector<json> verdicts = verdicts_in(*ledger);
+    ASSERT_EQ(verdicts.size(), 1u);
+    const std::string reason = verdicts[0].at("reason").get<std::string>();
+    EXPECT_EQ(reason, "exited with status 1; stderr: cannot parse " + model +
+                          " (job job.json, cwd work)");
+    EXPECT_EQ(reason.find(scratch.file("run")), std::string::npos) << reason;
+  }
+}
+
 }  // namespace
 }  // namespace proofline::orchestrator
