@@ -1,11 +1,16 @@
 #include "src/claims/plan.h"
 
 #include <glob.h>
+#include <sys/stat.h>
+#include <time.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <tuple>
 
 #include "src/claims/agent_locator.h"
 #include "src/common/canonical_json.h"
@@ -26,6 +31,52 @@ std::string claim_directory(const Claim& claim) {
   if (error) path = claim.source_path;
   return path.lexically_normal().parent_path().string();
 }
+
+// The hashes file_sha256 remembers (plan.h).
+class FileHashCache {
+ public:
+  std::string sha256_of(const std::string& path) {
+    struct stat before {};
+    if (::stat(path.c_str(), &before) != 0) return sha256_file_hex(path);  // it names the error
+    const Key key = key_of(path, before);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (auto it = known_.find(key); it != known_.end()) return it->second;
+    }
+    std::string hash = sha256_file_hex(path);
+    struct stat after {};
+    // Kept only when the file stood still while it was read, and its last change is
+    // older than a tick of the file system's clock could hide (a second).
+    if (::stat(path.c_str(), &after) == 0 && key_of(path, after) == key && settled(after)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      known_.emplace(key, hash);
+    }
+    return hash;
+  }
+
+ private:
+  using Key = std::tuple<std::string, dev_t, ino_t, off_t, std::int64_t, std::int64_t>;
+  static std::int64_t nanoseconds(const timespec& t) {
+    return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+  }
+  static Key key_of(const std::string& path, const struct stat& info) {
+    return Key{path,
+               info.st_dev,
+               info.st_ino,
+               info.st_size,
+               nanoseconds(info.st_mtim),
+               nanoseconds(info.st_ctim)};
+  }
+  static bool settled(const struct stat& info) {
+    timespec now{};
+    ::clock_gettime(CLOCK_REALTIME, &now);
+    const std::int64_t newest = std::max(nanoseconds(info.st_mtim), nanoseconds(info.st_ctim));
+    return nanoseconds(now) - newest >= kSettledNanoseconds;
+  }
+  static constexpr std::int64_t kSettledNanoseconds = 1000000000;
+  std::mutex mutex_;
+  std::map<Key, std::string> known_;
+};
 
 json merged_params(const json& study, const json& agent_params) {
   json params = study.is_object() ? study : json::object();
@@ -101,7 +152,7 @@ json extra_inputs_of(const std::vector<std::string>& patterns, const std::string
       for (std::size_t i = 0; i < matches.gl_pathc; ++i) {
         const std::string path = matches.gl_pathv[i];
         if (!is_readable_file(path)) continue;
-        files[fs::path(path).lexically_relative(base).string()] = sha256_file_hex(path);
+        files[fs::path(path).lexically_relative(base).string()] = file_sha256(path);
       }
     }
     ::globfree(&matches);
@@ -110,13 +161,26 @@ json extra_inputs_of(const std::vector<std::string>& patterns, const std::string
   return inputs;
 }
 
+// default_agent_directories() once per process and $PROOFLINE_AGENT_PATH value: it
+// reads /proc/self/exe, which cost more than the rest of a cheap claim's plan.
+std::vector<std::string> cached_default_agent_directories() {
+  static std::mutex mutex;
+  static std::map<std::string, std::vector<std::string>> known;
+  const char* extra = std::getenv("PROOFLINE_AGENT_PATH");
+  const std::string key = extra ? std::string("=") + extra : std::string();
+  std::lock_guard<std::mutex> lock(mutex);
+  auto found = known.find(key);
+  if (found == known.end()) found = known.emplace(key, default_agent_directories()).first;
+  return found->second;
+}
+
 class Planner {
  public:
   Planner(const Claim& claim, int version, const PlanOptions& options)
       : claim_(claim), version_(version), options_(options), base_(claim_directory(claim)) {
     directories_ = options.agent_directories;
     if (options.use_default_agent_directories) {
-      for (const std::string& d : default_agent_directories()) directories_.push_back(d);
+      for (const std::string& d : cached_default_agent_directories()) directories_.push_back(d);
     }
   }
 
@@ -150,7 +214,7 @@ class Planner {
 
     try {
       job.executable = locate_agent(spec, claim_.source_path, at + ".agent", directories_);
-      job.agent_sha256 = sha256_file_hex(job.executable);
+      job.agent_sha256 = file_sha256(job.executable);
     } catch (const InputError& error) {
       problem(job, error.what());
     }
@@ -174,7 +238,7 @@ class Planner {
                            job.model_path + ", found none");
           job.model_path.clear();
         } else {
-          job.model_sha256 = sha256_file_hex(job.model_path);
+          job.model_sha256 = file_sha256(job.model_path);
         }
       }
     } else if (!claim_.study.empty()) {  // no study and no model: no robot for the job
@@ -182,7 +246,7 @@ class Planner {
       job.model_sha256 = options_.default_model_sha256;
       if (job.model_sha256.empty()) {
         if (!job.model_path.empty() && is_readable_file(job.model_path)) {
-          job.model_sha256 = sha256_file_hex(job.model_path);
+          job.model_sha256 = file_sha256(job.model_path);
         } else {
           problem(job, claim_.source_path + ": " + at +
                            ": expected the default model file, found " +
@@ -231,6 +295,11 @@ json job_document(const Job& job) {
           {"model_path", job.model_path},
           {"model_sha256", job.model_sha256},
           {"seed", job.seed}};
+}
+
+std::string file_sha256(const std::string& path) {
+  static FileHashCache cache;
+  return cache.sha256_of(path);
 }
 
 const std::string& embedded_model_sha256() {

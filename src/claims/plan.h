@@ -4,7 +4,7 @@
 // A Job carries everything that determines its result, so two jobs with the same
 // inputs_key are the same measurement and a verdict already recorded under that
 // key need not be computed again. Planning reads files (agent binaries, models)
-// only to hash them; it runs nothing.
+// only to hash them (file_sha256, once per file and process); it runs nothing.
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -67,6 +67,21 @@ struct PlanOptions {
   /// `problem` set and the missing hashes empty (for `proofline status`).
   bool tolerate_missing = false;
 };
+
+/// The hex SHA-256 of the file at `path` (as sha256_file_hex, which names the
+/// error), remembered for the rest of the process while the file's (device, inode,
+/// size, mtime, ctime) stay as they were: planning hashes an agent, model or
+/// declared input that many jobs share once, not once per job. The change time is
+/// in the key because no user can set it back, so bytes swapped with the size and
+/// mtime restored (`touch -r`) are hashed again; a file changed less than a second
+/// before it was hashed, or while it was read, is not remembered (a second write
+/// within one tick of the file system's clock could leave every field as it was).
+/// The cache is per process by design, never a file another process could write:
+/// it can only make planning cheaper, never make a changed file look unchanged to
+/// another command. A real run still hashes the bytes it launches (the local
+/// executor's sealed agents, proofline-confine --sha256) and refuses a job whose
+/// agent or model changed since planning.
+std::string file_sha256(const std::string& path);
 
 /// The SHA-256 (hex) of the embedded default model (src/models/default_model.h), computed
 /// once per process.

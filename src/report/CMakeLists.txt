@@ -7,8 +7,10 @@ add_library(proofline_report STATIC
   gating.cc
   html_report.cc
   independence.cc
+  parallel_for.cc
   prior_knowledge.cc
   report_figures.cc
+  report_files.cc
   report_input.cc
   synthesis.cc
   synthesis_input.cc
@@ -16,7 +18,7 @@ add_library(proofline_report STATIC
 target_include_directories(proofline_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(proofline_report PUBLIC proofline_claims proofline_ledger proofline_rules
                                               proofline_plot proofline_common proofline_build_info
-                                              proofline_models)
+                                              proofline_models Threads::Threads)
 # The HTML view renders CLAIMS.md with cmark-gfm and its table extension (Debian
 # libcmark-gfm-dev, libcmark-gfm-extensions-dev).
 pkg_check_modules(CMARK_GFM REQUIRED IMPORTED_TARGET libcmark-gfm)

@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <unordered_map>
 
 #include "src/build_info/build_info.h"
 #include "src/common/atomic_file.h"
@@ -16,7 +17,9 @@
 #include "src/plot/svg_plot.h"
 #include "src/report/claims_report_facts.h"
 #include "src/report/explanation.h"
+#include "src/report/parallel_for.h"
 #include "src/report/report_figures.h"
+#include "src/report/report_files.h"
 
 namespace proofline::report {
 namespace {
@@ -104,21 +107,29 @@ std::string anchor_of(const std::string& id) { return "claim-" + id; }
 // Params longer than this leave the agents table for a line under it.
 constexpr std::size_t kLongParams = 40;
 
-const RegisteredClaim* find_claim(const LedgerContents& contents, const std::string& id) {
-  for (const RegisteredClaim& claim : contents.claims) {
-    if (claim.id == id) return &claim;
-  }
-  return nullptr;
+// Each registered claim by id, built once per report: the sections look claims up
+// many times, and a scan per look-up made the report quadratic in the claims.
+using ClaimIndex = std::unordered_map<std::string, const RegisteredClaim*>;
+
+ClaimIndex index_claims(const LedgerContents& contents) {
+  ClaimIndex index;
+  for (const RegisteredClaim& claim : contents.claims) index.emplace(claim.id, &claim);
+  return index;
 }
+
+// How many claim sections are rendered ahead of the one written, per thread.
+constexpr std::size_t kWindowPerThread = 64;
 
 // ----------------------------------------------------------------- sections
 
 class Writer {
  public:
-  Writer(const ReportInput& input, const ReportOptions& options)
-      : input_(input), options_(options) {}
+  Writer(const ReportInput& input, const ReportOptions& options, const ClaimIndex& index,
+         std::size_t claim_number = 0)
+      : input_(input), options_(options), index_(index), claim_number_(claim_number) {}
 
-  RenderedReport render() {
+  // The title, the counts and the summary table.
+  ReportPart head() {
     out_ << "# Claims report\n\n";
     out_ << "Generated " << markdown_text(input_.generated_time) << " from the ledger "
          << code(input_.ledger_path) << " (" << input_.head.size << " entries) at project commit "
@@ -133,12 +144,34 @@ class Writer {
     out_ << "<!-- proofline-ledger-size: " << input_.head.size << " -->\n\n";
     at_a_glance();
     summary();
-    for (const ClaimStatus& status : input_.statuses) claim_section(status);
+    return take();
+  }
+
+  // The section of one claim, with its plots.
+  ReportPart claim(const ClaimStatus& status) {
+    claim_section(status);
+    return take();
+  }
+
+  // The tree head and how to check it.
+  ReportPart ledger() {
     ledger_section();
-    return RenderedReport{out_.str(), std::move(plots_)};
+    return take();
   }
 
  private:
+  ReportPart take() {
+    ReportPart part{out_.str(), std::move(plots_)};
+    out_.str("");
+    plots_.clear();
+    return part;
+  }
+
+  const RegisteredClaim* find_claim(const LedgerContents&, const std::string& id) const {
+    const auto found = index_.find(id);
+    return found == index_.end() ? nullptr : found->second;
+  }
+
   // Counts by status, and the claims whose status changed since the previous report.
   void at_a_glance() {
     std::map<std::string, int> counts;
@@ -184,8 +217,7 @@ class Writer {
       }
       out_ << "| [" << markdown_text(status.id) << "](#" << anchor_of(status.id) << ") | "
            << "**" << status.status << "**" << mechanism_suffix(status) << amended_marker(status)
-           << " | "
-           << (any_ancestors ? ancestors_cell(status) + " | " : "")
+           << " | " << (any_ancestors ? ancestors_cell(status) + " | " : "")
            << markdown_text(status.rebuilds.verdict_name().empty() ? "—"
                                                                    : status.rebuilds.verdict_name())
            << " " << status.rebuilds.agree << "/" << status.rebuilds.total << " | "
@@ -335,7 +367,13 @@ class Writer {
         out_ << "; " << markdown_text(id) << " is not registered";
       out_ << ".\n\n";
     }
-    rule_ = claim ? rule_of(*claim, claim->latest()) : std::nullopt;
+    // The rule the claim loader compiled for the input, else compiled from the ledger.
+    const auto compiled = input_.claims.find(status.id);
+    if (compiled != input_.claims.end() && compiled->second.compiled) {
+      rule_ = compiled->second.compiled->rule;
+    } else {
+      rule_ = claim ? rule_of(*claim, claim->latest()) : std::nullopt;
+    }
     used_ = rule_ ? rule_->metrics_used() : std::vector<std::string>{};
     if (claim) rule_section(*claim);
     out_ << prior_knowledge_section(status);
@@ -550,7 +588,8 @@ class Writer {
         std::string compact;  // no blank line may end the block early
         for (char c : svg) compact += c == '\n' ? ' ' : c;
         // Ids are per document in HTML: each plot's get a prefix of their own.
-        const std::string prefix = "plot" + std::to_string(++inline_plot_count_) + "-";
+        const std::string prefix = "plot" + std::to_string(claim_number_) + "-" +
+                                   std::to_string(++inline_plot_count_) + "-";
         for (const std::string& from : {std::string("id=\""), std::string("url(#")}) {
           for (std::size_t at = compact.find(from); at != std::string::npos;
                at = compact.find(from, at + from.size() + prefix.size())) {
@@ -633,6 +672,8 @@ class Writer {
 
   const ReportInput& input_;
   const ReportOptions& options_;
+  const ClaimIndex& index_;
+  std::size_t claim_number_;  // 1-based place of the claim written; its plots' id prefix
   std::ostringstream out_;
   std::vector<std::pair<std::string, std::string>> plots_;
   int inline_plot_count_ = 0;
@@ -686,24 +727,57 @@ std::string markdown_text(const std::string& raw) {
   return safe;
 }
 
-RenderedReport render_claims_report(const ReportInput& input, const ReportOptions& options) {
-  return Writer(input, options).render();
+void render_report_parts(const ReportInput& input, const ReportOptions& options,
+                         const std::function<void(ReportPart&)>& emit,
+                         const std::function<void(ReportPart&)>& convert) {
+  const ClaimIndex index = index_claims(input.contents);
+  ReportPart head = Writer(input, options, index).head();
+  if (convert) convert(head);
+  emit(head);
+  const std::size_t threads = thread_count(options.threads);
+  const std::vector<ClaimStatus>& statuses = input.statuses;
+  const std::size_t window = threads * kWindowPerThread;
+  std::vector<ReportPart> parts;
+  for (std::size_t begin = 0; begin < statuses.size(); begin += window) {
+    const std::size_t end = std::min(statuses.size(), begin + window);
+    parts.assign(end - begin, ReportPart{});
+    parallel_for(begin, end, threads, [&](std::size_t i) {
+      ReportPart part = Writer(input, options, index, i + 1).claim(statuses[i]);
+      if (convert) convert(part);
+      parts[i - begin] = std::move(part);
+    });
+    for (ReportPart& part : parts) emit(part);
+  }
+  ReportPart ledger = Writer(input, options, index).ledger();
+  if (convert) convert(ledger);
+  emit(ledger);
 }
 
-void write_claims_report(const std::string& path, const ReportInput& input,
-                         const ReportOptions& options) {
-  const RenderedReport report = render_claims_report(input, options);
+RenderedReport render_claims_report(const ReportInput& input, const ReportOptions& options) {
+  RenderedReport report;
+  render_report_parts(input, options, [&](ReportPart& part) {
+    report.markdown += part.markdown;
+    for (auto& plot : part.plots) report.plots.push_back(std::move(plot));
+  });
+  return report;
+}
+
+ReportFiles write_claims_report(const std::string& path, const ReportInput& input,
+                                const ReportOptions& options) {
   const std::filesystem::path directory = std::filesystem::path(path).parent_path();
-  for (const auto& [relative, svg] : report.plots) {
-    const std::filesystem::path plot_path = directory / relative;
-    std::error_code error;
-    std::filesystem::create_directories(plot_path.parent_path(), error);
-    if (error) {
-      throw_os_error(plot_path.parent_path().string() + ": cannot create", error.value());
+  OutputFiles files;
+  files.open_main(path);
+  ReportFiles counts;
+  render_report_parts(input, options, [&](ReportPart& part) {
+    files.write_main(part.markdown);
+    for (const auto& [relative, svg] : part.plots) {
+      ++counts.plots;
+      files.stage((directory / relative).string(), svg);
     }
-    write_file_atomically(plot_path.string(), svg);
-  }
-  write_file_atomically(path, report.markdown);
+  });
+  counts.plots_written = files.written();
+  files.commit();
+  return counts;
 }
 
 }  // namespace proofline::report

@@ -151,8 +151,12 @@ std::string needed_reason(const std::string& reason, const std::vector<std::stri
 
 std::vector<std::string> margin_lines(const claims::RegisteredClaim& claim,
                                       const ClaimStatus& status) {
-  std::vector<std::string> lines;
   const std::optional<rules::Rule> rule = rule_of(claim, claim.latest());
+  return margin_lines(rule ? &*rule : nullptr, status);
+}
+
+std::vector<std::string> margin_lines(const rules::Rule* rule, const ClaimStatus& status) {
+  std::vector<std::string> lines;
   const std::vector<std::string> used = rule ? rule->metrics_used() : std::vector<std::string>{};
   for (const JobStatus& job : status.jobs) {
     if (!job.verdict) continue;

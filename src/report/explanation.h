@@ -47,6 +47,10 @@ std::vector<std::string> branch_texts(const rules::Rule& rule, const nlohmann::j
 std::vector<std::string> margin_lines(const claims::RegisteredClaim& claim,
                                       const ClaimStatus& status);
 
+/// The same lines with the latest version's rule already compiled (null: the rule does
+/// not compile, and no margins are shown), for callers that hold it.
+std::vector<std::string> margin_lines(const rules::Rule* rule, const ClaimStatus& status);
+
 /// "9/9 variants BROKEN", "7/9 variants BROKEN, 2 INCONCLUSIVE"; empty without variants.
 std::string variants_summary(const claims::VerdictRecord& record);
 

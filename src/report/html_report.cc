@@ -6,11 +6,12 @@
 
 #include <cctype>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 
-#include "src/common/atomic_file.h"
 #include "src/plot/svg_plot.h"
+#include "src/report/report_files.h"
 
 namespace proofline::report {
 namespace {
@@ -101,22 +102,46 @@ std::string markdown_to_html(const std::string& markdown) {
   return out;
 }
 
-}  // namespace
-
-std::string render_html_report(const ReportInput& input, ReportOptions options) {
-  options.inline_plots = true;
-  // A report's tables come only from claims_report, whose cells escape "<": the only
-  // "<table" and "</table>" in the HTML are the ones cmark writes.
-  const RenderedReport report = render_claims_report(input, options);
+std::string html_head() {
   return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
          "<meta name=\"generator\" content=\"proofline report --html\">\n"
          "<title>Claims report</title>\n<style>" +
-         std::string(kStyle) + "</style>\n</head>\n<body>\n" +
-         wrap_tables(classify_statuses(markdown_to_html(report.markdown))) + "</body>\n</html>\n";
+         std::string(kStyle) + "</style>\n</head>\n<body>\n";
+}
+
+constexpr const char* kTail = "</body>\n</html>\n";
+
+// The report part by part as HTML: each part's Markdown is converted on the thread
+// that rendered it. A report's tables come only from claims_report, whose cells
+// escape "<": the only "<table" and "</table>" in the HTML are the ones cmark writes,
+// and no table (nor any other block) runs from one part into the next.
+void render_html_parts(const ReportInput& input, ReportOptions options,
+                       const std::function<void(const std::string&)>& emit) {
+  options.inline_plots = true;
+  cmark_gfm_core_extensions_ensure_registered();  // once, before any thread parses
+  render_report_parts(
+      input, options, [&](ReportPart& part) { emit(part.markdown); },
+      [](ReportPart& part) {
+        part.markdown = wrap_tables(classify_statuses(markdown_to_html(part.markdown)));
+      });
+}
+
+}  // namespace
+
+std::string render_html_report(const ReportInput& input, ReportOptions options) {
+  std::string html = html_head();
+  render_html_parts(input, std::move(options), [&](const std::string& part) { html += part; });
+  return html + kTail;
 }
 
 void write_html_report(const std::string& path, const ReportInput& input, ReportOptions options) {
-  write_file_atomically(path, render_html_report(input, std::move(options)));
+  OutputFiles files;
+  files.open_main(path);
+  files.write_main(html_head());
+  render_html_parts(input, std::move(options),
+                    [&](const std::string& part) { files.write_main(part); });
+  files.write_main(kTail);
+  files.commit();
 }
 
 }  // namespace proofline::report

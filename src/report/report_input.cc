@@ -6,10 +6,11 @@
 
 namespace proofline::report {
 
-ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOptions& options) {
+ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOptions& options,
+                                int threads) {
   ReportInput input;
   input.contents = read_ledger_contents(ledger);
-  const std::vector<ClaimInput> claims = claim_inputs(input.contents, options);
+  const std::vector<ClaimInput> claims = claim_inputs(input.contents, options, threads);
   input.statuses = synthesize(claims, input.contents.verdicts);
   for (const ClaimInput& claim : claims) input.claims.emplace(claim.claim.id, claim.claim);
   claims::throw_unless_ok(ledger.current_head(&input.head));

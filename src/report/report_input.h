@@ -38,7 +38,9 @@ struct ReportInput {
 };
 
 /// Gathers a ReportInput from an open ledger (claims, verdicts, statuses, head), with
-/// the current UTC time and this build's project commit.
-ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOptions& options);
+/// the current UTC time and this build's project commit; the claims are prepared on
+/// `threads` threads (claim_inputs).
+ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOptions& options,
+                                int threads = 0);
 
 }  // namespace proofline::report

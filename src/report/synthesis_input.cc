@@ -3,8 +3,12 @@
 #include <filesystem>
 #include <optional>
 
+#include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
+#include "src/common/json_file.h"
+#include "src/common/sha256.h"
 #include "src/ledger/status_error.h"
+#include "src/report/parallel_for.h"
 
 namespace proofline::report {
 namespace {
@@ -74,31 +78,48 @@ std::vector<RecordedVerdict> verdicts_of(const LedgerContents& contents, const s
   return verdicts;
 }
 
-std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::PlanOptions options) {
+namespace {
+
+// The hash of the claim file now at `path`: a file whose document hashes to the
+// registered version's is that version, which claim_from_registered has validated
+// already, so only a file that differs is validated again (for its problem).
+std::string disk_hash_of(const std::string& path, const std::string& registered_hash) {
+  const std::string hash = sha256_hex(canonical_json(read_json_file(path)));
+  return hash == registered_hash ? hash : claims::load_claim_file(path).hash;
+}
+
+ClaimInput claim_input(const claims::RegisteredClaim& registered,
+                       const claims::PlanOptions& options) {
+  const claims::RegisteredVersion& latest = registered.latest();
+  ClaimInput input;
+  input.claim = claims::claim_from_registered(registered, latest);
+  input.version = latest.version;
+  std::error_code error;
+  if (!latest.source_path.empty() && fs::exists(latest.source_path, error)) {
+    try {
+      input.disk_hash = disk_hash_of(latest.source_path, latest.hash);
+    } catch (const InputError& problem) {
+      input.disk_problem = problem.what();
+    }
+  }
+  input.planned = claims::plan_jobs(input.claim, input.version, options);
+  input.check_agents = true;
+  input.registered_agents = latest.agents;
+  input.rule_frozen = rule_frozen_of(registered);
+  return input;
+}
+
+}  // namespace
+
+std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::PlanOptions options,
+                                     int threads) {
   options.tolerate_missing = true;
   if (options.default_model_path.empty() && options.default_model_sha256.empty()) {
     options.default_model_sha256 = claims::embedded_model_sha256();
   }
-  std::vector<ClaimInput> inputs;
-  for (const claims::RegisteredClaim& registered : contents.claims) {
-    const claims::RegisteredVersion& latest = registered.latest();
-    ClaimInput input;
-    input.claim = claims::claim_from_registered(registered, latest);
-    input.version = latest.version;
-    std::error_code error;
-    if (!latest.source_path.empty() && fs::exists(latest.source_path, error)) {
-      try {
-        input.disk_hash = claims::load_claim_file(latest.source_path).hash;
-      } catch (const InputError& problem) {
-        input.disk_problem = problem.what();
-      }
-    }
-    input.planned = claims::plan_jobs(input.claim, input.version, options);
-    input.check_agents = true;
-    input.registered_agents = latest.agents;
-    input.rule_frozen = rule_frozen_of(registered);
-    inputs.push_back(std::move(input));
-  }
+  std::vector<ClaimInput> inputs(contents.claims.size());
+  parallel_for(0, inputs.size(), thread_count(threads),
+               [&](std::size_t i) { inputs[i] = claim_input(contents.claims[i], options); });
   return inputs;
 }
 

@@ -26,8 +26,10 @@ std::vector<RecordedVerdict> verdicts_of(const LedgerContents& contents, const s
 /// One ClaimInput per registered claim: its latest version compiled, the hash of its
 /// file on disk now, and its jobs planned with `options` (tolerate_missing is forced on).
 /// When options has no default model, the embedded default's hash is used if this
-/// build has it.
-std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::PlanOptions options);
+/// build has it. Claims are prepared on `threads` threads (0: one per core); the
+/// result is in the order of contents.claims either way.
+std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::PlanOptions options,
+                                     int threads = 0);
 
 /// read_ledger_contents, claim_inputs and synthesize in one call.
 std::vector<ClaimStatus> current_statuses(ledger::Ledger& ledger,

@@ -32,18 +32,12 @@ struct StatusArgs {
   bool ids = false;                  // only the claim ids (shell completion)
 };
 
-const claims::RegisteredClaim* find_claim(const report::LedgerContents& contents,
-                                          const std::string& id) {
-  for (const claims::RegisteredClaim& claim : contents.claims) {
-    if (claim.id == id) return &claim;
-  }
-  return nullptr;
-}
-
-void print_text(const report::LedgerContents& contents,
+// `statuses` are those of `inputs`, in the same order (synthesize).
+void print_text(const std::vector<report::ClaimInput>& inputs,
                 const std::vector<report::ClaimStatus>& statuses) {
   if (statuses.empty()) std::cout << "no claims registered\n";
-  for (const report::ClaimStatus& status : statuses) {
+  for (std::size_t i = 0; i < statuses.size(); ++i) {
+    const report::ClaimStatus& status = statuses[i];
     std::cout << status.id << ": " << status.status << " (version " << status.version
               << "); rebuilds "
               << (status.rebuilds.verdict_name().empty() ? std::string("-")
@@ -64,10 +58,10 @@ void print_text(const report::LedgerContents& contents,
     for (const std::string& reason : status.stale_reasons) {
       std::cout << "  stale: " << visible_text(reason) << "\n";
     }
-    if (const claims::RegisteredClaim* claim = find_claim(contents, status.id)) {
-      for (const std::string& line : report::margin_lines(*claim, status))
-        std::cout << "  " << visible_text(line) << "\n";
-    }
+    const claims::Claim& claim = inputs[i].claim;
+    for (const std::string& line :
+         report::margin_lines(claim.compiled ? &claim.compiled->rule : nullptr, status))
+      std::cout << "  " << visible_text(line) << "\n";
   }
 }
 
@@ -119,10 +113,11 @@ void run_status(const StatusArgs& args) {
     }
   }
   const report::LedgerContents contents = report::read_ledger_contents(*ledger);
-  const std::vector<report::ClaimStatus> statuses =
-      report::synthesize(report::claim_inputs(contents, claims::PlanOptions{}), contents.verdicts);
+  const std::vector<report::ClaimInput> inputs =
+      report::claim_inputs(contents, claims::PlanOptions{});
+  const std::vector<report::ClaimStatus> statuses = report::synthesize(inputs, contents.verdicts);
   if (!args.json) {
-    print_text(contents, statuses);
+    print_text(inputs, statuses);
     apply_gate(args, *ledger, contents, statuses);
     return;
   }

@@ -1,0 +1,56 @@
+#!/bin/bash
+# The ledger-scale goals of issue 24 §1, timed on the real binary: `status`,
+# `run --all` with nothing to do, `report` (with plots, then again unchanged) and
+# `report --html`, each on a small ledger (the baseline, default 100 claims) and a
+# large one (default 10 000), built by scale_ledger in the same run. Prints wall
+# seconds and peak RSS (GNU time) and the large/small ratio, with the load.
+#
+#   bench/report/scale_bench.sh [BUILD_BIN] [SMALL] [LARGE] [AGENT_BYTES]
+set -euo pipefail
+bin=${1:-build/bin}
+small=${2:-100}
+large=${3:-10000}
+agent_bytes=${4:-1048576}
+work=$(mktemp -d "${TMPDIR:-/tmp}/proofline-scale.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+
+# wall seconds and peak RSS (MB) of one command, run in directory $1
+measure() {
+  local dir=$1
+  shift
+  (cd "$dir" && /usr/bin/time -f '%e %M' -o "$work/time" "$@" >/dev/null 2>"$work/err") || {
+    echo "failed: $*" >&2
+    cat "$work/err" >&2
+    exit 1
+  }
+  awk '{printf "%s %.0f", $1, $2 / 1024}' "$work/time"
+}
+
+declare -A result
+for n in "$small" "$large"; do
+  dir="$work/n$n"
+  "$bin/scale_ledger" --dir "$dir" --claims "$n" --agent-bytes "$agent_bytes" \
+    --claims-per-agent "$n" >/dev/null
+  export PROOFLINE_LEDGER="$dir/proofline.db"
+  result[status,$n]=$(measure "$dir" "$bin/proofline" status)
+  result[run,$n]=$(measure "$dir" "$bin/proofline" run --all --unconfined)
+  result[report,$n]=$(measure "$dir" "$bin/proofline" report)
+  result[again,$n]=$(measure "$dir" "$bin/proofline" report)
+  result[html,$n]=$(measure "$dir" "$bin/proofline" report --html)
+done
+
+echo "load: $(uptime | sed 's/.*load average: //')  (agent ${agent_bytes} bytes, shared by all claims)"
+printf '%-34s %16s %16s %8s\n' command "N=$small s / MB" "N=$large s / MB" ratio
+for key in status run report again html; do
+  case $key in
+    status) name='status' ;;
+    run) name='run --all (nothing to do)' ;;
+    report) name='report (plots written)' ;;
+    again) name='report again (plots unchanged)' ;;
+    html) name='report --html' ;;
+  esac
+  read -r s_small m_small <<<"${result[$key,$small]}"
+  read -r s_large m_large <<<"${result[$key,$large]}"
+  ratio=$(awk -v a="$s_large" -v b="$s_small" 'BEGIN { printf "%.1f", (b > 0 ? a / b : 0) }')
+  printf '%-34s %9s / %4s %9s / %4s %7sx\n' "$name" "$s_small" "$m_small" "$s_large" "$m_large" "$ratio"
+done
