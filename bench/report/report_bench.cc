@@ -1,5 +1,6 @@
 // CLAIMS.md over many synthetic claims (target: 1000 claims in <= 1 s). Baseline:
-// serialising the same verdict records to JSON, the least any report must do.
+// serialising the same verdict records to JSON, the least any report must do. The
+// whole command on a real ledger of 10^4 claims: bench/report/scale_bench.sh.
 #include <benchmark/benchmark.h>
 
 #include "tests/support/report_fixture.h"
@@ -16,6 +17,23 @@ void BM_RenderReportWithPlots(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_RenderReportWithPlots)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// The same on 1 and 2 threads, 100 and 10 000 claims: the small size is the baseline
+// the growth is read against, the one thread the baseline of the parallel speed-up.
+void BM_RenderReportThreads(benchmark::State& state) {
+  const ReportInput input = many_claims(static_cast<int>(state.range(0)));
+  ReportOptions options;
+  options.threads = static_cast<int>(state.range(1));
+  for (auto _ : state) {
+    RenderedReport report = render_claims_report(input, options);
+    benchmark::DoNotOptimize(report.markdown.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_RenderReportThreads)
+    ->ArgsProduct({{100, 10000}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_RenderReportWithoutPlots(benchmark::State& state) {
   const ReportInput input = many_claims(static_cast<int>(state.range(0)));

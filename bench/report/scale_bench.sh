@@ -6,24 +6,29 @@
 # seconds and peak RSS (GNU time) and the large/small ratio, with the load.
 #
 #   bench/report/scale_bench.sh [BUILD_BIN] [SMALL] [LARGE] [AGENT_BYTES]
+#
+# $PROOFLINE, when set, is the proofline binary timed (another build's, to compare);
+# the ledgers are built by BUILD_BIN/scale_ledger either way.
 set -euo pipefail
-bin=${1:-build/bin}
+bin=$(cd "${1:-build/bin}" && pwd)
 small=${2:-100}
 large=${3:-10000}
 agent_bytes=${4:-1048576}
+proofline=${PROOFLINE:-$bin/proofline}
 work=$(mktemp -d "${TMPDIR:-/tmp}/proofline-scale.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
-# wall seconds and peak RSS (MB) of one command, run in directory $1
+# wall seconds, CPU seconds (user + system) and peak RSS (MB) of one command, run
+# in directory $1
 measure() {
   local dir=$1
   shift
-  (cd "$dir" && /usr/bin/time -f '%e %M' -o "$work/time" "$@" >/dev/null 2>"$work/err") || {
+  (cd "$dir" && /usr/bin/time -f '%e %U %S %M' -o "$work/time" "$@" >/dev/null 2>"$work/err") || {
     echo "failed: $*" >&2
     cat "$work/err" >&2
     exit 1
   }
-  awk '{printf "%s %.0f", $1, $2 / 1024}' "$work/time"
+  awk '{printf "%s %.2f %.0f", $1, $2 + $3, $4 / 1024}' "$work/time"
 }
 
 declare -A result
@@ -32,15 +37,17 @@ for n in "$small" "$large"; do
   "$bin/scale_ledger" --dir "$dir" --claims "$n" --agent-bytes "$agent_bytes" \
     --claims-per-agent "$n" >/dev/null
   export PROOFLINE_LEDGER="$dir/proofline.db"
-  result[status,$n]=$(measure "$dir" "$bin/proofline" status)
-  result[run,$n]=$(measure "$dir" "$bin/proofline" run --all --unconfined)
-  result[report,$n]=$(measure "$dir" "$bin/proofline" report)
-  result[again,$n]=$(measure "$dir" "$bin/proofline" report)
-  result[html,$n]=$(measure "$dir" "$bin/proofline" report --html)
+  result[status,$n]=$(measure "$dir" "$proofline" status)
+  result[run,$n]=$(measure "$dir" "$proofline" run --all --unconfined)
+  result[report,$n]=$(measure "$dir" "$proofline" report)
+  result[again,$n]=$(measure "$dir" "$proofline" report)
+  result[html,$n]=$(measure "$dir" "$proofline" report --html)
 done
 
+echo "$proofline"
 echo "load: $(uptime | sed 's/.*load average: //')  (agent ${agent_bytes} bytes, shared by all claims)"
-printf '%-34s %16s %16s %8s\n' command "N=$small s / MB" "N=$large s / MB" ratio
+printf '%-32s %22s %22s %10s\n' command "N=$small wall/CPU s, MB" "N=$large wall/CPU s, MB" \
+  "ratio wall/CPU"
 for key in status run report again html; do
   case $key in
     status) name='status' ;;
@@ -49,8 +56,10 @@ for key in status run report again html; do
     again) name='report again (plots unchanged)' ;;
     html) name='report --html' ;;
   esac
-  read -r s_small m_small <<<"${result[$key,$small]}"
-  read -r s_large m_large <<<"${result[$key,$large]}"
-  ratio=$(awk -v a="$s_large" -v b="$s_small" 'BEGIN { printf "%.1f", (b > 0 ? a / b : 0) }')
-  printf '%-34s %9s / %4s %9s / %4s %7sx\n' "$name" "$s_small" "$m_small" "$s_large" "$m_large" "$ratio"
+  read -r s_small c_small m_small <<<"${result[$key,$small]}"
+  read -r s_large c_large m_large <<<"${result[$key,$large]}"
+  ratio=$(awk -v a="$s_large" -v b="$s_small" -v c="$c_large" -v d="$c_small" \
+    'BEGIN { printf "%.0f/%.0f", (b > 0 ? a / b : 0), (d > 0 ? c / d : 0) }')
+  printf '%-32s %8s / %5s, %4s %8s / %5s, %4s %9sx\n' "$name" "$s_small" "$c_small" "$m_small" \
+    "$s_large" "$c_large" "$m_large" "$ratio"
 done

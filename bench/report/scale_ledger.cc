@@ -25,6 +25,7 @@
 #include "src/common/json_file.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/signing.h"
+#include "src/orchestrator/runner.h"
 
 namespace {
 
@@ -81,23 +82,15 @@ int run(const fs::path& dir, int claims_count, std::size_t agent_bytes, int per_
   };
   for (const claims::Claim& claim : claims) {
     for (const claims::Job& job : claims::plan_jobs(claim, 1, options)) {
-      claims::VerdictRecord record;
-      record.claim_hash = job.claim_hash;
-      record.claim_version = job.claim_version;
-      record.role = job.role;
-      record.roster_index = job.roster_index;
-      record.agent = job.agent.agent;
-      record.params = job.params;
-      record.inputs_key = job.inputs_key;
+      // The record the runner starts from for this job, judged as the toy agent's
+      // result would be.
+      claims::VerdictRecord record = orchestrator::record_for(job);
       record.verdict = claims::Verdict::kConfirmed;
       record.reason = "confirmed holds: gain >= 2";
       record.lets = {{"gain", 2.5}};
       record.metrics = {{"y", {{"x_name", "alpha"}, {"x", {1, 2}}, {"y", {1.0, 2.5}}}}};
-      record.provenance.agent_path = job.executable;
-      record.provenance.agent_sha256 = job.agent_sha256;
       record.provenance.agent_name = "toy";
       record.provenance.agent_version = "1";
-      record.provenance.host = "scale-bench";
       record.provenance.start_time = "2026-12-22T00:00:00.000000Z";
       record.provenance.end_time = "2026-12-22T00:00:00.010000Z";
       record.provenance.confinement = claims::Unconfined{};

@@ -1,5 +1,8 @@
 #include "src/report/report_input.h"
 
+#include <string>
+#include <utility>
+
 #include "src/build_info/build_info.h"
 #include "src/claims/claim_registry.h"
 #include "src/common/utc_time.h"
@@ -10,9 +13,14 @@ ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOption
                                 int threads) {
   ReportInput input;
   input.contents = read_ledger_contents(ledger);
-  const std::vector<ClaimInput> claims = claim_inputs(input.contents, options, threads);
+  std::vector<ClaimInput> claims = claim_inputs(input.contents, options, threads);
   input.statuses = synthesize(claims, input.contents.verdicts);
-  for (const ClaimInput& claim : claims) input.claims.emplace(claim.claim.id, claim.claim);
+  // Moved, not copied: the statuses hold what they need, and at 10^4 claims a copy
+  // of every compiled claim was tens of megabytes.
+  for (ClaimInput& claim : claims) {
+    std::string id = claim.claim.id;
+    input.claims.emplace(std::move(id), std::move(claim.claim));
+  }
   claims::throw_unless_ok(ledger.current_head(&input.head));
   input.ledger_path = ledger.path();
   input.generated_time = utc_iso8601(std::chrono::system_clock::now(), UtcPrecision::kSeconds);

@@ -2,6 +2,9 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
@@ -53,20 +56,22 @@ RuleFrozen rule_frozen_of(const claims::RegisteredClaim& claim) {
 LedgerContents read_ledger_contents(ledger::Ledger& ledger) {
   LedgerContents contents;
   contents.claims = claims::ClaimRegistry(ledger).all();
-  std::optional<ledger::StatusError> failure;
+  // The scan reads (and checks) the entries; their payloads are parsed afterwards on
+  // every core, and the first bad one in ledger order is the one named.
+  std::vector<ledger::Entry> entries;
   claims::throw_unless_ok(ledger.for_each([&](const ledger::Entry& entry) {
-    if (entry.kind != ledger::EntryKind::kVerdict) return true;
-    try {
-      if (auto verdict = verdict_from_entry(entry, ledger.path())) {
-        contents.verdicts.push_back(*verdict);
-      }
-    } catch (const ledger::StatusError& error) {
-      failure = error;
-      return false;
-    }
+    if (entry.kind == ledger::EntryKind::kVerdict) entries.push_back(entry);
     return true;
   }));
-  if (failure) throw *failure;
+  std::vector<std::optional<RecordedVerdict>> parsed(entries.size());
+  parallel_for(0, entries.size(), thread_count(0), [&](std::size_t i) {
+    parsed[i] = verdict_from_entry(entries[i], ledger.path());
+    entries[i].payload = std::string();
+  });
+  contents.verdicts.reserve(parsed.size());
+  for (std::optional<RecordedVerdict>& verdict : parsed) {
+    if (verdict) contents.verdicts.push_back(std::move(*verdict));
+  }
   return contents;
 }
 
