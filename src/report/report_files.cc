@@ -29,9 +29,10 @@ void write_all(int fd, std::string_view text, const std::string& path) {
   }
 }
 
-// Whether the regular file at `path` holds exactly `contents` (false when absent).
+// Whether the regular file at `path` holds exactly `contents` (false when absent, or
+// anything but a regular file: a link, or a FIFO, which O_NONBLOCK keeps from blocking).
 bool holds_exactly(const std::string& path, std::string_view contents) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
   if (fd < 0) return false;
   struct stat info {};
   bool same = ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode) &&

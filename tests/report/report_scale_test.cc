@@ -2,8 +2,8 @@
 // written again it leaves every unchanged plot file alone (bytes and modification
 // time) and rewrites only a changed claim's plot; and planning's per-process file
 // hashes follow a file whose bytes change, however its size and mtime are kept.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -147,6 +147,13 @@ TEST(ReportScaleTest, AFileReplacedByAnotherKindIsRewritten) {
   struct stat info {};
   ASSERT_EQ(::lstat(plot.c_str(), &info), 0);
   EXPECT_TRUE(S_ISREG(info.st_mode)) << "the link was left in place of the plot";
+  EXPECT_EQ(read_file(plot), rendered.plots.front().second);
+  // A FIFO in the plot's place neither blocks the report nor stays.
+  ASSERT_EQ(::unlink(plot.c_str()), 0);
+  ASSERT_EQ(::mkfifo(plot.c_str(), 0644), 0);
+  write_claims_report(dir.file("CLAIMS.md"), input, with_threads(1));
+  ASSERT_EQ(::lstat(plot.c_str(), &info), 0);
+  EXPECT_TRUE(S_ISREG(info.st_mode)) << "the FIFO was left in place of the plot";
   EXPECT_EQ(read_file(plot), rendered.plots.front().second);
 }
 
