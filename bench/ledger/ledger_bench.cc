@@ -674,6 +674,99 @@ BENCHMARK(BM_ScanRowsBaseline)
     ->Iterations(3)
     ->UseRealTime();
 
+// A ledger of `size` entries with a checkpoint per entry, as `proofline run` signs
+// one per job (issue 24 §1: verify grew with the number of checkpoints). The
+// entries are appended in batches and the checkpoints signed and stored beside
+// them directly, so that building 10^6 costs one signature each and no fsync.
+// $PROOFLINE_BENCH_KEEP_LEDGER=FILE copies the 10^6 ledger (if built) to FILE with
+// FILE.vkey, for `/usr/bin/time -v proofline verify --ledger FILE`.
+const std::string& ledger_with_checkpoint_per_entry(std::int64_t size) {
+  static std::map<std::int64_t, std::string> built;
+  auto it = built.find(size);
+  if (it != built.end()) return it->second;
+  const std::string path = bench_dir() + "/per-job-" + std::to_string(size) + ".db";
+  {
+    auto ledger = must_open(path, Options());
+    constexpr std::int64_t kBatch = 10000;
+    std::vector<NewEntry> batch;
+    for (std::int64_t i = 0; i < size; i += kBatch) {
+      batch.clear();
+      for (std::int64_t j = i; j < std::min(size, i + kBatch); ++j) batch.push_back(job_verdict(j));
+      if (!ledger->append_batch(batch, nullptr).ok()) std::abort();
+    }
+  }
+  sqlite3* db = nullptr;
+  if (sqlite3_open(path.c_str(), &db) != SQLITE_OK) std::abort();
+  sqlite3_exec(db, "BEGIN", nullptr, nullptr, nullptr);
+  sqlite3_stmt* leaves = nullptr;
+  sqlite3_stmt* insert = nullptr;
+  sqlite3_prepare_v2(db, "SELECT leaf_hash FROM entries ORDER BY seq", -1, &leaves, nullptr);
+  sqlite3_prepare_v2(db, "INSERT INTO checkpoints (size, root, note, time) VALUES (?1, ?2, ?3, ?4)",
+                     -1, &insert, nullptr);
+  merkle::RootBuilder tree;
+  while (sqlite3_step(leaves) == SQLITE_ROW) {
+    Hash leaf{};
+    std::memcpy(leaf.data(), sqlite3_column_blob(leaves, 0), leaf.size());
+    tree.add(leaf);
+    const Hash root = tree.root();
+    const std::string note = sign_checkpoint(*bench_key(), tree.size(), root);
+    sqlite3_bind_int64(insert, 1, static_cast<std::int64_t>(tree.size()));
+    sqlite3_bind_blob(insert, 2, root.data(), static_cast<int>(root.size()), SQLITE_STATIC);
+    sqlite3_bind_text(insert, 3, note.c_str(), static_cast<int>(note.size()), SQLITE_STATIC);
+    sqlite3_bind_text(insert, 4, "2026-12-22T00:00:00.000000Z", -1, SQLITE_STATIC);
+    if (sqlite3_step(insert) != SQLITE_DONE) std::abort();
+    sqlite3_reset(insert);
+  }
+  sqlite3_finalize(leaves);
+  sqlite3_finalize(insert);
+  sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  const char* keep = std::getenv("PROOFLINE_BENCH_KEEP_LEDGER");
+  if (keep != nullptr && *keep != '\0' && size == 1000000) {
+    std::filesystem::copy_file(path, keep, std::filesystem::copy_options::overwrite_existing);
+    std::ofstream(std::string(keep) + ".vkey") << bench_key()->verifier().text() << "\n";
+  }
+  return built.emplace(size, path).first->second;
+}
+
+// verify of a ledger with a checkpoint per entry: Arg 1 checks every checkpoint's
+// signature (Options::verify_all_signatures: the cost of every verify before), the
+// baseline; Arg 0 the latest, the first and a random sample, every root checked
+// against the tree either way. Sizes 10^4 and 10^5 show the growth;
+// $PROOFLINE_BENCH_LARGE=1 adds 10^6.
+void BM_VerifyCheckpointPerEntry(benchmark::State& state) {
+  const std::string& path = ledger_with_checkpoint_per_entry(state.range(0));
+  Options options;
+  options.read_only = true;
+  options.create_if_missing = false;
+  options.verifier = std::make_shared<note::Verifier>(bench_key()->verifier());
+  options.verify_all_signatures = state.range(1) != 0;
+  for (auto _ : state) {
+    auto ledger = must_open(path, options);
+    const VerifyReport report = ledger->verify(std::nullopt);
+    if (!report.status.ok() ||
+        report.entries_checked != static_cast<std::uint64_t>(state.range(0)) ||
+        report.checkpoints_checked != report.entries_checked) {
+      state.SkipWithError(report.status.to_string().c_str());
+    }
+    state.counters["signatures"] = static_cast<double>(report.signatures_verified);
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+void verify_sizes(benchmark::internal::Benchmark* benchmark) {
+  std::vector<std::int64_t> sizes = {10000, 100000};
+  const char* large = std::getenv("PROOFLINE_BENCH_LARGE");
+  if (large != nullptr && std::string(large) == "1") sizes.push_back(1000000);
+  for (std::int64_t size : sizes) {
+    for (std::int64_t all : {0, 1}) benchmark->Args({size, all});
+  }
+}
+BENCHMARK(BM_VerifyCheckpointPerEntry)
+    ->Apply(verify_sizes)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
 }  // namespace
 }  // namespace proofline::ledger
 

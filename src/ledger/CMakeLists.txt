@@ -24,6 +24,7 @@ add_library(proofline_ledger
   small_file.cc
   sqlite_checkpoints.cc
   sqlite_ledger.cc
+  sqlite_read_checks.cc
   sqlite_tree.cc
   sqlite_statement.cc
   subtrees.cc

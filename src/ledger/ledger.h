@@ -175,10 +175,21 @@ struct Options {
   /// replace the record with the next checkpoint signed: a restore from a backup
   /// made on purpose (the caller says first what is given up).
   bool accept_rollback = false;
-  /// Checks each entry Get and ForEach return against its stored leaf hash (the
-  /// payload and fields hash to it), O(bytes read): an edited payload is a
-  /// Corruption naming the entry. Off only for a reader told to read anyway.
+  /// Checks each entry get() and for_each() return against its stored leaf hash
+  /// (the payload and fields hash to it) and that leaf hash against the latest
+  /// signed checkpoint, so that an entry rewritten together with its leaf hash
+  /// (and any stored subtree or head) is refused: a whole read recomputes the root
+  /// of the leaves it read once (O(n)); a read of one claim or one entry checks an
+  /// RFC 9162 inclusion proof per entry (O(log n) each). The checkpoint's
+  /// signature is checked under the log key when one is known. An entry no
+  /// checkpoint covers is refused when the ledger has a checkpoint or `verifier`
+  /// is set. Each failure is a Corruption naming the entry. Off only for a reader
+  /// told to read anyway.
   bool check_leaves = true;
+  /// verify() checks the signature of every stored checkpoint, not only the
+  /// latest's, the first's and a fresh random sample's (every root is checked
+  /// either way): for an auditor, at about 50 µs a checkpoint.
+  bool verify_all_signatures = false;
   /// The log's verifier key, for Verify and check_latest_checkpoint (default: the
   /// signer's). Without either, stored checkpoints' signatures are not checked.
   std::shared_ptr<const note::Verifier> verifier;
@@ -201,6 +212,7 @@ struct VerifyReport {
   TreeHead head;                          // recomputed head of the whole ledger (when intact)
   std::uint64_t checkpoints_checked = 0;  // stored signed checkpoints matched
   bool signatures_checked = false;        // whether a log key checked their signatures
+  std::uint64_t signatures_verified = 0;  // how many notes were parsed and checked
   std::uint64_t covered = 0;              // entries [0, covered) lie under a signed checkpoint
 };
 
@@ -268,7 +280,9 @@ class Ledger {
 
   virtual Status get(std::uint64_t seq, Entry* entry) = 0;
   /// Calls `visit` for each entry in seq order (optionally only those of one
-  /// claim, as `which` says); stops early when it returns false.
+  /// claim, as `which` says); stops early when it returns false. A whole read's
+  /// root is checked against the signed checkpoint after the last visit
+  /// (Options::check_leaves): what was visited counts only when it returns OK.
   virtual Status for_each(const std::function<bool(const Entry&)>& visit,
                           const std::optional<std::string>& claim_id = std::nullopt,
                           ClaimEntries which = ClaimEntries::kAll) = 0;

@@ -14,8 +14,7 @@ namespace {
 // A head the recomputed tree must reproduce when it reaches `head.size` leaves.
 struct Checkpoint {
   TreeHead head;
-  std::string name;        // how the message refers to it
-  bool is_signed = false;  // a signed checkpoint (counted apart from the heads)
+  std::string name;  // how the message refers to it
 };
 
 std::string head_text(const TreeHead& head) {
@@ -47,24 +46,19 @@ VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
   }
   std::vector<Checkpoint> checkpoints;
   for (const TreeHead& head : stored) {
-    checkpoints.push_back({head, "stored head " + head_text(head) + " (" + head.time + ")", false});
+    checkpoints.push_back({head, "stored head " + head_text(head) + " (" + head.time + ")"});
   }
   if (expected) {
-    checkpoints.push_back({*expected, "the given head " + head_text(*expected), false});
+    checkpoints.push_back({*expected, "the given head " + head_text(*expected)});
   }
-  // Signed checkpoints: each signature (when a log key is known), then each root below.
-  std::vector<StoredCheckpoint> signed_checkpoints;
-  status = check_stored_checkpoints(&signed_checkpoints, &report);
+  // Signed checkpoints, streamed in size order beside the entries: each one's
+  // root against the tree at its size, the signatures of those sampled_signatures
+  // picks (every one with Options::verify_all_signatures).
+  SignedCheckpointScan signed_checkpoints;
+  status = start_checkpoint_scan(&signed_checkpoints, &report);
   if (!status.ok()) {
     report.status = status;
     return report;
-  }
-  for (const StoredCheckpoint& signed_checkpoint : signed_checkpoints) {
-    checkpoints.push_back({TreeHead{signed_checkpoint.size, signed_checkpoint.root, ""},
-                           "signed checkpoint " + std::to_string(signed_checkpoint.id) + " (" +
-                               head_text({signed_checkpoint.size, signed_checkpoint.root, ""}) +
-                               ", " + signed_checkpoint.time + ")",
-                           true});
   }
   // The stored subtree hashes, each compared below with the one the leaves give.
   std::vector<std::vector<Hash>> stored_subtrees;
@@ -80,8 +74,8 @@ VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
         const auto& level = stored_subtrees[static_cast<std::size_t>(subtree.height)];
         // Past the last signed checkpoint a missing subtree is an unsigned entry,
         // which the coverage check below names.
-        if (subtree.index >= level.size() && !signed_checkpoints.empty() &&
-            ((subtree.index + 1) << subtree.height) > signed_checkpoints.back().size) {
+        if (subtree.index >= level.size() && signed_checkpoints.count > 0 &&
+            ((subtree.index + 1) << subtree.height) > signed_checkpoints.latest_size) {
           return;
         }
         if (subtree.index >= level.size() || level[subtree.index] != subtree.hash) {
@@ -113,9 +107,9 @@ VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
                                   std::to_string(tree.size()) + " (their root is " + to_hex(root) +
                                   "): the head or earlier entries were rewritten");
       }
-      if (!checkpoint.is_signed) ++report.heads_checked;
+      ++report.heads_checked;
     }
-    return Status::success();
+    return check_checkpoints_at(tree, &signed_checkpoints);
   };
 
   Statement& rows = select_all_;
@@ -176,6 +170,14 @@ VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
   }
   report.entries_checked = tree.size();
   if (status.ok()) status = check_checkpoints();
+  if (status.ok() && signed_checkpoints.has_row) {
+    status = Status::corruption(
+        file + ": signed checkpoint " + std::to_string(signed_checkpoints.row.id) + " covers " +
+            std::to_string(signed_checkpoints.row.size) + " entries but the ledger has " +
+            std::to_string(tree.size()) + ": entries from " + std::to_string(tree.size()) +
+            " on were deleted or the file was truncated",
+        tree.size());
+  }
   if (status.ok() && next_checkpoint < checkpoints.size()) {
     const Checkpoint& beyond = checkpoints[next_checkpoint];
     status = Status::corruption(
@@ -184,7 +186,8 @@ VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
             std::to_string(tree.size()) + " on were deleted or the file was truncated",
         tree.size());
   }
-  if (status.ok()) status = check_coverage(tree.size(), stored_subtrees, &report);
+  if (status.ok())
+    status = check_coverage(tree.size(), stored_subtrees, signed_checkpoints, &report);
   // Everything the hashes cover is intact; an altered constraint or trigger is
   // still tampering.
   if (status.ok()) status = check_schema_text();

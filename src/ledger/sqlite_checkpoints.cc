@@ -1,6 +1,8 @@
 // Signed checkpoints (table checkpoints): signing at the end of an append
 // transaction, the refusal to sign over entries nobody signed, and the cheap
 // check reports run before they trust the ledger.
+#include <random>
+
 #include "src/ledger/checkpoint.h"
 #include "src/ledger/merkle.h"
 #include "src/ledger/signer_state.h"
@@ -333,31 +335,107 @@ Status SqliteLedger::check_latest_checkpoint(StoredCheckpoint* latest_out) {
 
 namespace proofline::ledger::internal {
 
-Status SqliteLedger::check_stored_checkpoints(std::vector<StoredCheckpoint>* checkpoints,
-                                              VerifyReport* report) {
-  Status status = stored_checkpoints(checkpoints);
-  if (!status.ok()) return status;
+Status SqliteLedger::start_checkpoint_scan(SignedCheckpointScan* scan, VerifyReport* report) {
   const std::optional<note::Verifier> key = log_key();
   report->signatures_checked = key.has_value();
-  for (const StoredCheckpoint& stored : *checkpoints) {
-    const std::string name = path_ + ": signed checkpoint " + std::to_string(stored.id) +
-                             " (size " + std::to_string(stored.size) + ", " + stored.time + ")";
-    SignedCheckpoint parsed;
-    status = parse_signed_checkpoint(stored.note, name, &parsed);
-    if (status.ok() && key) status = check_log_signature(parsed, *key, name);
-    if (status.ok() && (parsed.body.size != stored.size || parsed.body.root != stored.root)) {
-      status = Status::corruption(name + ": its size or root column differs from the signed note");
+  Statement summary;
+  int rc = summary.prepare(db_.get(),
+                           "SELECT count(*), coalesce(max(size), 0), "
+                           "(SELECT id FROM checkpoints ORDER BY id DESC LIMIT 1), "
+                           "(SELECT size FROM checkpoints ORDER BY id DESC LIMIT 1), "
+                           "(SELECT id FROM checkpoints ORDER BY id LIMIT 1) FROM checkpoints");
+  if (rc == SQLITE_OK && (rc = summary.step()) == SQLITE_ROW) rc = SQLITE_OK;
+  if (rc != SQLITE_OK) return error("cannot read the stored checkpoints", rc);
+  scan->count = static_cast<std::uint64_t>(summary.column_int64(0));
+  scan->covered = static_cast<std::uint64_t>(summary.column_int64(1));
+  scan->latest_id = summary.column_int64(2);
+  scan->latest_size = static_cast<std::uint64_t>(summary.column_int64(3));
+  scan->first_id = summary.column_int64(4);
+  // The signatures checked: the latest and the first stored checkpoint, and
+  // kSampledSignatures others drawn afresh by each verify, unpredictable to whoever
+  // wrote the file; every one with Options::verify_all_signatures. Every
+  // checkpoint's root is checked against the tree whatever its signature, so an
+  // unsampled row with a bad signature asserts only what the tree shows; the
+  // latest signature vouches for the whole tree (docs/design.md, "Verify").
+  scan->all_signatures = options_.verify_all_signatures;
+  if (!scan->all_signatures && scan->count > 0) {
+    std::random_device seed;
+    std::mt19937_64 draw((static_cast<std::uint64_t>(seed()) << 32) ^ seed());
+    std::uniform_int_distribution<std::uint64_t> position(0, scan->count - 1);
+    for (int i = 0; i < kSampledSignatures; ++i) scan->sampled.insert(position(draw));
+  }
+  rc = scan->rows.prepare(db_.get(),
+                          "SELECT id, size, root, note, time FROM checkpoints ORDER BY size, id");
+  if (rc != SQLITE_OK) return error("cannot read the stored checkpoints", rc);
+  return next_checkpoint_row(scan);
+}
+
+Status SqliteLedger::next_checkpoint_row(SignedCheckpointScan* scan) {
+  const int rc = scan->rows.step();
+  scan->has_row = rc == SQLITE_ROW;
+  if (rc == SQLITE_DONE) return Status::success();
+  if (rc != SQLITE_ROW) return error("cannot read the stored checkpoints", rc);
+  StoredCheckpoint& row = scan->row;
+  row.id = scan->rows.column_int64(0);
+  row.size = static_cast<std::uint64_t>(scan->rows.column_int64(1));
+  if (!scan->rows.column_hash(2, &row.root)) {
+    return Status::corruption(path_ + ": stored checkpoint " + std::to_string(row.id) +
+                              ": root is not 32 bytes");
+  }
+  const bool check_signature = scan->all_signatures || row.id == scan->latest_id ||
+                               row.id == scan->first_id || scan->sampled.count(scan->position) > 0;
+  ++scan->position;
+  if (!check_signature) return Status::success();
+  row.note.assign(scan->rows.column_text(3));
+  row.time.assign(scan->rows.column_text(4));
+  const std::string name = path_ + ": signed checkpoint " + std::to_string(row.id) + " (size " +
+                           std::to_string(row.size) + ", " + row.time + ")";
+  SignedCheckpoint parsed;
+  Status status = parse_signed_checkpoint(row.note, name, &parsed);
+  const std::optional<note::Verifier> key = log_key();
+  if (status.ok() && key) status = check_log_signature(parsed, *key, name);
+  if (status.ok() && (parsed.body.size != row.size || parsed.body.root != row.root)) {
+    status = Status::corruption(name + ": its size or root column differs from the signed note");
+  }
+  if (!status.ok()) {
+    return Status::corruption(status.message() + " (a checkpoint not signed by the log key)");
+  }
+  ++scan->signatures;
+  return Status::success();
+}
+
+Status SqliteLedger::check_checkpoints_at(const merkle::Frontier& tree,
+                                          SignedCheckpointScan* scan) {
+  bool have_root = false;
+  Hash root{};
+  while (scan->has_row && scan->row.size <= tree.size()) {
+    if (scan->row.size < tree.size()) {
+      // Sizes are visited in order, so this one was passed over: impossible for a
+      // well-formed size, but a negative one (written by hand) lands here.
+      return Status::corruption(path_ + ": signed checkpoint " + std::to_string(scan->row.id) +
+                                " has a size no tree has: checkpoints were written by hand");
     }
-    if (!status.ok()) {
-      return Status::corruption(status.message() + " (a checkpoint not signed by the log key)");
+    if (!have_root) {
+      root = tree.root();
+      have_root = true;
     }
+    if (root != scan->row.root) {
+      return Status::corruption(
+          path_ + ": signed checkpoint " + std::to_string(scan->row.id) + " (" +
+              std::to_string(scan->row.size) + ":" + to_hex(scan->row.root) +
+              ") does not match entries 0.." + std::to_string(tree.size()) + " (their root is " +
+              to_hex(root) + "): the checkpoint or earlier entries were rewritten",
+          tree.size() == 0 ? 0 : tree.size() - 1);
+    }
+    Status status = next_checkpoint_row(scan);
+    if (!status.ok()) return status;
   }
   return Status::success();
 }
 
 Status SqliteLedger::check_coverage(std::uint64_t size,
                                     const std::vector<std::vector<Hash>>& by_height,
-                                    VerifyReport* report) {
+                                    const SignedCheckpointScan& scan, VerifyReport* report) {
   for (std::size_t height = 0; height < by_height.size(); ++height) {
     const std::uint64_t complete = height >= 64 ? 0 : size >> height;
     if (by_height[height].size() > complete) {
@@ -366,19 +444,14 @@ Status SqliteLedger::check_coverage(std::uint64_t size,
                                 std::to_string(size) + "): entries were deleted");
     }
   }
-  std::vector<StoredCheckpoint> checkpoints;
-  Status status = stored_checkpoints(&checkpoints);
-  if (!status.ok()) return status;
-  std::uint64_t covered = 0;
-  for (const StoredCheckpoint& checkpoint : checkpoints)
-    covered = std::max(covered, checkpoint.size);
-  report->checkpoints_checked = checkpoints.size();
-  report->covered = covered;
-  if (covered < size && (!checkpoints.empty() || log_key())) {
-    return Status::corruption(path_ + ": entries " + range_text(covered, size) +
+  report->checkpoints_checked = scan.count;
+  report->signatures_verified = scan.signatures;
+  report->covered = scan.covered;
+  if (scan.covered < size && (scan.count > 0 || log_key())) {
+    return Status::corruption(path_ + ": entries " + range_text(scan.covered, size) +
                                   " are not covered by a signed checkpoint (proofline did not "
                                   "write them, or wrote them without the log key)",
-                              covered);
+                              scan.covered);
   }
   return Status::success();
 }

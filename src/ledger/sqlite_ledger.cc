@@ -587,6 +587,10 @@ Status SqliteLedger::read_entry_row(const Statement& row, Entry* entry, bool ver
 }
 
 Status SqliteLedger::get(std::uint64_t seq, Entry* entry) {
+  ReadSnapshot snapshot(db_.get());
+  ReadAnchor anchor;
+  Status status = load_read_anchor(&anchor);
+  if (!status.ok()) return status;
   StatementReset reset(&select_entry_);
   select_entry_.bind_int64(1, static_cast<std::int64_t>(seq));
   const int rc = select_entry_.step();
@@ -594,25 +598,46 @@ Status SqliteLedger::get(std::uint64_t seq, Entry* entry) {
     return Status::not_found(path_ + ": no entry " + std::to_string(seq));
   }
   if (rc != SQLITE_ROW) return error("cannot read entry " + std::to_string(seq), rc);
-  return read_entry_row(select_entry_, entry, options_.check_leaves);
+  status = read_entry_row(select_entry_, entry, options_.check_leaves);
+  return status.ok() ? check_included(*entry, anchor) : status;
 }
 
 Status SqliteLedger::for_each(const std::function<bool(const Entry&)>& visit,
                               const std::optional<std::string>& claim_id, ClaimEntries which) {
+  // The anchor and the entries are one snapshot, whoever appends meanwhile.
+  ReadSnapshot snapshot(db_.get());
+  ReadAnchor anchor;
+  Status status = load_read_anchor(&anchor);
+  if (!status.ok()) return status;
   Statement& query = !claim_id                              ? select_all_
                      : which == ClaimEntries::kClaimAndJobs ? select_claim_and_jobs_
                                                             : select_by_claim_;
   StatementReset reset(&query);
   if (claim_id) query.bind_text(1, *claim_id);
+  // A whole read hashes its leaves into one tree, checked against the anchor once
+  // at the end; a claim's entries are each proved included as they are read.
+  const bool whole = !claim_id && anchor.checked;
+  merkle::Frontier tree;
   Entry entry;
+  bool to_the_end = true;
   int rc;
   while ((rc = query.step()) == SQLITE_ROW) {
-    Status status = read_entry_row(query, &entry, options_.check_leaves);
+    status = read_entry_row(query, &entry, options_.check_leaves);
+    if (status.ok() && whole && entry.seq != tree.size()) {
+      status = Status::corruption(
+          path_ + ": entry " + std::to_string(tree.size()) + " is missing: entries were deleted",
+          tree.size());
+    }
+    if (status.ok()) status = whole ? check_covered(entry, anchor) : check_included(entry, anchor);
     if (!status.ok()) return status;
-    if (!visit(entry)) return Status::success();
+    if (whole) tree.add(entry.leaf_hash);
+    if (!visit(entry)) {
+      to_the_end = false;
+      break;
+    }
   }
-  if (rc != SQLITE_DONE) return error("cannot read the entries", rc);
-  return Status::success();
+  if (to_the_end && rc != SQLITE_DONE) return error("cannot read the entries", rc);
+  return whole ? check_read_prefix(tree, anchor, to_the_end) : Status::success();
 }
 
 Status SqliteLedger::size(std::uint64_t* size) { return next_seq(size); }

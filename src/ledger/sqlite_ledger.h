@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -159,17 +160,66 @@ class SqliteLedger final : public Ledger {
                           const std::string& time, StoredCheckpoint* stored);
   Status latest_checkpoint(std::optional<StoredCheckpoint>* latest);
   // Verify's parts for the signed tree (sqlite_checkpoints.cc, sqlite_tree.cc).
-  /// Reads the stored checkpoints and checks every signature under the log key.
-  Status check_stored_checkpoints(std::vector<StoredCheckpoint>* checkpoints, VerifyReport* report);
+  /// Signatures verify checks besides the latest and the first checkpoint's.
+  static constexpr int kSampledSignatures = 16;
+  /// The stored checkpoints as verify streams them, in size order.
+  struct SignedCheckpointScan {
+    Statement rows;
+    bool has_row = false;
+    StoredCheckpoint row;        // the current row (note and time read only when its signature is)
+    std::uint64_t position = 0;  // of the current row's successor in size order
+    std::uint64_t count = 0;
+    std::uint64_t covered = 0;      // the largest size
+    std::uint64_t latest_size = 0;  // the size of the latest (largest id)
+    std::int64_t latest_id = -1;
+    std::int64_t first_id = -1;
+    bool all_signatures = false;
+    std::set<std::uint64_t> sampled;  // positions whose signatures are checked
+    std::uint64_t signatures = 0;     // signatures checked so far
+  };
+  Status start_checkpoint_scan(SignedCheckpointScan* scan, VerifyReport* report);
+  /// Reads the next row; checks its note and signature when it is one to check.
+  Status next_checkpoint_row(SignedCheckpointScan* scan);
+  /// Every checkpoint of the size `tree` has reached has its root: O(log n) once per size.
+  Status check_checkpoints_at(const merkle::Frontier& tree, SignedCheckpointScan* scan);
   /// Stored subtree hashes by height, each level checked for gaps.
   Status load_stored_subtrees(std::vector<std::vector<Hash>>* by_height);
   /// After the leaves of a `size`-entry tree were checked: no stored subtree lies
   /// beyond them, and every entry is under a signed checkpoint (when the ledger has
   /// one or a log key is known).
   Status check_coverage(std::uint64_t size, const std::vector<std::vector<Hash>>& by_height,
-                        VerifyReport* report);
+                        const SignedCheckpointScan& scan, VerifyReport* report);
   /// The log key checkpoints are checked with: Options verifier, else the signer's.
   std::optional<note::Verifier> log_key() const;
+
+  // Reads tied to the signed root (sqlite_read_checks.cc), with Options::check_leaves.
+  /// What the entries a read returns are checked against, in the read's snapshot.
+  struct ReadAnchor {
+    /// False: nothing to check against (leaf checks off, or an unsigned ledger
+    /// read without a log key); only the leaf hashes are checked then.
+    bool checked = false;
+    std::uint64_t size = 0;  // entries [0, size) lie under the signed root
+    Hash root{};
+    std::string name;  // how messages refer to it
+  };
+  /// The latest stored checkpoint, its note parsed and (under the log key, when
+  /// one is known) its signature checked; a reader given a log key and a ledger
+  /// without checkpoints gets an anchor of size 0, under which nothing is covered.
+  Status load_read_anchor(ReadAnchor* anchor);
+  /// An entry at or beyond the anchor's size is a Corruption naming it.
+  Status check_covered(const Entry& entry, const ReadAnchor& anchor) const;
+  /// check_covered, then an inclusion proof of the entry's (checked) leaf hash in
+  /// the anchor's tree from the stored subtree hashes: O(log n).
+  Status check_included(const Entry& entry, const ReadAnchor& anchor);
+  /// After reading entries [0, tree.size()) in order and checking each leaf: their
+  /// root is the anchor's (or, for a read that stopped early, consistent with it).
+  /// `read_to_the_end`: the read saw every entry, so fewer than the anchor's size
+  /// means entries were deleted.
+  Status check_read_prefix(const merkle::Frontier& tree, const ReadAnchor& anchor,
+                           bool read_to_the_end);
+  /// The Corruption of a whole read whose leaves do not give the anchor's root,
+  /// naming the entries between the older checkpoints that bracket the rewrite.
+  Status locate_rewritten(const ReadAnchor& anchor);
 
   std::string path_;
   Options options_;
@@ -201,6 +251,8 @@ class SqliteLedger final : public Ledger {
   /// object signed or checked it): CheckSignedUpTo checks the signature of a stored
   /// note only when its bytes differ from these.
   std::string trusted_note_;
+  /// The latest checkpoint note a read checked under log_key() (load_read_anchor).
+  std::string read_trusted_note_;
   /// False while a lease transaction has lowered synchronous to NORMAL and it was
   /// not yet restored to FULL.
   bool synchronous_full_ = true;

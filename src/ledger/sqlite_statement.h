@@ -68,4 +68,25 @@ class StatementReset {
   Statement* statement_;
 };
 
+/// Runs the reads of its scope as one snapshot: BEGIN unless a transaction is
+/// already open, ROLLBACK at the end of the scope (declare it before the
+/// StatementReset guards of the statements it covers).
+class ReadSnapshot {
+ public:
+  explicit ReadSnapshot(sqlite3* db) : db_(db) {
+    if (sqlite3_get_autocommit(db_) != 0) {
+      began_ = sqlite3_exec(db_, "BEGIN", nullptr, nullptr, nullptr) == SQLITE_OK;
+    }
+  }
+  ReadSnapshot(const ReadSnapshot&) = delete;
+  ReadSnapshot& operator=(const ReadSnapshot&) = delete;
+  ~ReadSnapshot() {
+    if (began_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+
+ private:
+  sqlite3* db_;
+  bool began_ = false;
+};
+
 }  // namespace proofline::ledger::internal

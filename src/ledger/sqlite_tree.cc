@@ -5,26 +5,6 @@
 #include "src/ledger/utc_time.h"
 
 namespace proofline::ledger::internal {
-namespace {
-
-// Runs reads as one snapshot: BEGIN unless a transaction is already open.
-class ReadSnapshot {
- public:
-  explicit ReadSnapshot(sqlite3* db) : db_(db) {
-    if (sqlite3_get_autocommit(db_) != 0) {
-      began_ = sqlite3_exec(db_, "BEGIN", nullptr, nullptr, nullptr) == SQLITE_OK;
-    }
-  }
-  ~ReadSnapshot() {
-    if (began_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-  }
-
- private:
-  sqlite3* db_;
-  bool began_ = false;
-};
-
-}  // namespace
 
 Status SqliteLedger::prepare_tree() {
   struct {

@@ -26,3 +26,7 @@ proofline_test(ledger_migration_test SOURCES migration_test.cc LIBS ${ledger_tes
 # co-researcher without the key, rollbacks, the witness's race, keys, small files.
 proofline_test(ledger_laundering_test SOURCES laundering_test.cc LIBS ${ledger_test_libs})
 add_dependencies(ledger_laundering_test proofline)
+# Readers check what they read against the signed root (issue 21 §2): forgeries
+# without the key that no append follows, run with the proofline program.
+proofline_test(ledger_reader_forgery_test SOURCES reader_forgery_test.cc LIBS ${ledger_test_libs})
+add_dependencies(ledger_reader_forgery_test proofline)

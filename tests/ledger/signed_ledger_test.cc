@@ -103,7 +103,10 @@ TEST(SignedLedgerTest, CheckpointRowForgedWithoutTheKeyIsRefused) {
   insert_from_another_process(path, 3);
   // The attacker covers the row with a checkpoint signed by a key of the same name.
   auto forger = new_key(key->name);
-  auto reader = testing::open_ledger(path);
+  // The attacker reads the leaves as they are: a checked read refuses the row.
+  Options raw;
+  raw.check_leaves = false;
+  auto reader = testing::open_ledger(path, raw);
   std::vector<Hash> leaves;
   ASSERT_LEDGER_OK(reader->for_each([&](const Entry& entry) {
     leaves.push_back(entry.leaf_hash);

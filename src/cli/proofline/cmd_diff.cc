@@ -30,12 +30,13 @@ struct DiffArgs {
   std::string from_state;
   std::string to_state;     // empty: the ledger now
   bool unverified = false;  // read entries whose leaf hash does not check out
+  std::string key;          // --key VKEY
 };
 
 std::string value_text(const json& value) { return value.is_null() ? "—" : value.dump(); }
 
 void run_claim_diff(const DiffArgs& args) {
-  auto ledger = open_existing(ledger_path(args.ledger), reader_options(args.unverified));
+  auto ledger = open_verified(ledger_path(args.ledger), args.unverified, nullptr, args.key);
   const std::optional<claims::RegisteredClaim> claim = claims::ClaimRegistry(*ledger).find(args.id);
   if (!claim) throw InputError("diff claim: no claim \"" + args.id + "\" is registered");
   const int latest = claim->latest().version;
@@ -99,7 +100,7 @@ std::uint64_t state_size(const std::string& text, const char* option, std::uint6
 }
 
 void run_ledger_diff(const DiffArgs& args) {
-  auto ledger = open_existing(ledger_path(args.ledger), reader_options(args.unverified));
+  auto ledger = open_verified(ledger_path(args.ledger), args.unverified, nullptr, args.key);
   ledger::TreeHead head;
   fail_unless_ok(ledger->current_head(&head));
   const std::uint64_t from = state_size(args.from_state, "--from", head.size);
@@ -141,7 +142,7 @@ void add_diff(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   add_ledger_option(*claim, &args->ledger);
   claim->add_flag("--json", args->json, "Machine-readable output");
-  add_unverified_option(*claim, &args->unverified);
+  add_reader_options(*claim, &args->unverified, &args->key);
   claim->callback([args] { run_claim_diff(*args); });
 
   CLI::App* states = command->add_subcommand(
@@ -151,7 +152,7 @@ void add_diff(CLI::App& app) {
   states->add_option("--to", args->to_state, "Ledger size of the later state (default: now)");
   add_ledger_option(*states, &args->ledger);
   states->add_flag("--json", args->json, "Machine-readable output");
-  add_unverified_option(*states, &args->unverified);
+  add_reader_options(*states, &args->unverified, &args->key);
   states->callback([args] { run_ledger_diff(*args); });
 }
 

@@ -41,6 +41,7 @@ struct VerifyArgs {
   std::string key;
   std::vector<std::string> witnesses;
   bool json = false;
+  bool all_signatures = false;
 };
 
 // Prints the outcome (text or JSON) and exits 1 on a negative one.
@@ -53,6 +54,7 @@ void finish(const VerifyArgs& args, const std::string& path, const ledger::Verif
                           {"heads_checked", report.heads_checked},
                           {"checkpoints_checked", report.checkpoints_checked},
                           {"signatures_checked", report.signatures_checked},
+                          {"signatures_verified", report.signatures_verified},
                           {"covered", report.covered}};
     if (status.ok()) {
       out["head"] = {{"size", report.head.size}, {"root", to_hex(report.head.root)}};
@@ -74,7 +76,9 @@ void finish(const VerifyArgs& args, const std::string& path, const ledger::Verif
             << to_hex(report.head.root);
   if (report.checkpoints_checked > 0) {
     std::cout << "; " << report.checkpoints_checked << " signed checkpoints"
-              << (report.signatures_checked ? "" : " (signatures NOT checked: no verifier key)")
+              << (report.signatures_checked
+                      ? " (" + std::to_string(report.signatures_verified) + " signatures checked)"
+                      : " (signatures NOT checked: no verifier key)")
               << ", every entry covered";
   }
   if (expected) {
@@ -99,6 +103,7 @@ void run_verify(const VerifyArgs& args) {
              : key_status);
   }
   options.verifier = key;
+  options.verify_all_signatures = args.all_signatures;
   ledger::VerifyReport report;
   if (!args.checkpoint.empty()) {
     if (expected) throw InputError("verify: expected --head or --checkpoint, not both");
@@ -148,8 +153,10 @@ void run_verify(const VerifyArgs& args) {
 void add_verify(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "verify",
-      "Recompute every leaf hash, stored subtree hash, tree head and signed checkpoint of the "
-      "ledger (exit 0 intact, 1 tampered, 2 unreadable)");
+      "Recompute every leaf hash, stored subtree hash and tree head of the ledger, and check "
+      "every signed checkpoint's root against the tree; signatures are checked for the latest "
+      "and the first checkpoint and 16 drawn at random each run (--all-signatures: every one) "
+      "(exit 0 intact, 1 tampered, 2 unreadable)");
   auto args = std::make_shared<VerifyArgs>();
   add_ledger_option(*cmd, &args->ledger);
   cmd->add_option("--head", args->head,
@@ -162,6 +169,9 @@ void add_verify(CLI::App& app) {
   cmd->add_option("--witness", args->witnesses,
                   "A witness's verifier key whose cosignature the checkpoint must carry");
   cmd->add_flag("--json", args->json, "Machine-readable outcome");
+  cmd->add_flag("--all-signatures", args->all_signatures,
+                "Check the signature of every stored checkpoint (about 50 us each), not only the "
+                "latest's, the first's and a random sample's");
   cmd->callback([args]() { run_verify(*args); });
 }
 
