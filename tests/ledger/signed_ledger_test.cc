@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "src/ledger/checkpoint.h"
@@ -151,6 +152,74 @@ TEST(SignedLedgerTest, HistoryRewrittenAndResignedWithTheSameKeyFailsAgainstAnOl
   ASSERT_TRUE(report.status.is_corruption());
   EXPECT_NE(report.status.message().find("does not match entries 0..10"), std::string::npos)
       << report.status.message();
+}
+
+// With a checkpoint per append, verify checks every checkpoint's root but only
+// some signatures (docs/design.md, "Verify"): an old checkpoint the log key signed
+// over a root the entries do not give is refused whether or not its signature is
+// among those checked; one with the entries' root but another key's signature is
+// found by --all-signatures (Options::verify_all_signatures).
+TEST(SignedLedgerTest, VerifyChecksEveryCheckpointsRootAndSamplesTheirSignatures) {
+  TempDir dir(/*prefer_memory=*/true);
+  const std::string path = dir.file("l.db");
+  auto key = new_key();
+  constexpr int kAppends = 60;
+  std::vector<Hash> leaves;
+  {
+    auto ledger = testing::open_ledger(path, signed_by(key));
+    for (int i = 0; i < kAppends; ++i) {
+      ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", i), nullptr));
+    }
+    ASSERT_LEDGER_OK(ledger->for_each([&](const Entry& entry) {
+      leaves.push_back(entry.leaf_hash);
+      return true;
+    }));
+  }
+  auto verify_with = [&](bool all_signatures) {
+    Options options;
+    options.read_only = true;
+    options.verifier = std::make_shared<note::Verifier>(key->verifier());
+    options.verify_all_signatures = all_signatures;
+    return testing::open_ledger(path, options)->verify();
+  };
+  const VerifyReport sampled = verify_with(false);
+  ASSERT_LEDGER_OK(sampled.status);
+  EXPECT_EQ(sampled.checkpoints_checked, static_cast<std::uint64_t>(kAppends));
+  EXPECT_LT(sampled.signatures_verified, static_cast<std::uint64_t>(kAppends));
+  EXPECT_GE(sampled.signatures_verified, 2u);
+  EXPECT_EQ(verify_with(true).signatures_verified, static_cast<std::uint64_t>(kAppends));
+
+  const std::string pristine = dir.file("pristine.db");
+  ASSERT_EQ(testing::raw_sql(path, "VACUUM INTO '" + pristine + "'"), "");
+  // Signed by the log key, but over leaves 0..9 with leaf 3 replaced.
+  std::vector<Hash> other(leaves.begin(), leaves.begin() + 10);
+  other[3] = merkle::leaf_hash("not the entry");
+  const Hash wrong = merkle::root(other);
+  const std::string equivocation = sign_checkpoint(*key, 10, wrong);
+  ASSERT_EQ(
+      testing::raw_sql(path, "INSERT INTO checkpoints (size, root, note, time) VALUES (10, X'" +
+                                 to_hex(wrong) + "', '" + equivocation + "', 'now')"),
+      "");
+  for (bool all : {false, true}) {
+    const VerifyReport report = verify_with(all);
+    EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
+    EXPECT_NE(report.status.message().find("does not match entries 0..10"), std::string::npos)
+        << report.status.message();
+  }
+  // The entries' own root at size 20, signed by a key of the same name.
+  const Hash right = merkle::root(std::vector<Hash>(leaves.begin(), leaves.begin() + 20));
+  const std::string forged = sign_checkpoint(*new_key(key->name), 20, right);
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+  std::filesystem::copy_file(pristine, path);
+  ASSERT_LEDGER_OK(verify_with(false).status);
+  ASSERT_EQ(
+      testing::raw_sql(path, "INSERT INTO checkpoints (size, root, note, time) VALUES (20, X'" +
+                                 to_hex(right) + "', '" + forged + "', 'now')"),
+      "");
+  const VerifyReport every = verify_with(true);
+  EXPECT_TRUE(every.status.is_corruption());
+  EXPECT_NE(every.status.message().find("not signed by the log key"), std::string::npos)
+      << every.status.message();
 }
 
 TEST(SignedLedgerTest, SignCheckpointTwiceStoresOne) {
