@@ -88,6 +88,17 @@ Options signed_options() {
   return options;
 }
 
+// Appends make(0), ..., make(size - 1) to `ledger`, 10 000 to a transaction.
+void append_in_batches(Ledger& ledger, std::int64_t size, NewEntry (*make)(std::int64_t)) {
+  constexpr std::int64_t kBatch = 10000;
+  std::vector<NewEntry> batch;
+  for (std::int64_t i = 0; i < size; i += kBatch) {
+    batch.clear();
+    for (std::int64_t j = i; j < std::min(size, i + kBatch); ++j) batch.push_back(make(j));
+    if (!ledger.append_batch(batch, nullptr).ok()) std::abort();
+  }
+}
+
 // A ledger of `size` entries, built once per size and reused; every batch of
 // 10 000 is signed by a checkpoint, as the writer does.
 const std::string& ledger_of_size(std::int64_t size) {
@@ -95,14 +106,7 @@ const std::string& ledger_of_size(std::int64_t size) {
   auto it = built.find(size);
   if (it != built.end()) return it->second;
   const std::string path = bench_dir() + "/verify-" + std::to_string(size) + ".db";
-  auto ledger = must_open(path, signed_options());
-  constexpr std::int64_t kBatch = 10000;
-  std::vector<NewEntry> batch;
-  for (std::int64_t i = 0; i < size; i += kBatch) {
-    batch.clear();
-    for (std::int64_t j = i; j < std::min(size, i + kBatch); ++j) batch.push_back(bench_entry(j));
-    if (!ledger->append_batch(batch, nullptr).ok()) std::abort();
-  }
+  append_in_batches(*must_open(path, signed_options()), size, bench_entry);
   return built.emplace(size, path).first->second;
 }
 
@@ -685,16 +689,7 @@ const std::string& ledger_with_checkpoint_per_entry(std::int64_t size) {
   auto it = built.find(size);
   if (it != built.end()) return it->second;
   const std::string path = bench_dir() + "/per-job-" + std::to_string(size) + ".db";
-  {
-    auto ledger = must_open(path, Options());
-    constexpr std::int64_t kBatch = 10000;
-    std::vector<NewEntry> batch;
-    for (std::int64_t i = 0; i < size; i += kBatch) {
-      batch.clear();
-      for (std::int64_t j = i; j < std::min(size, i + kBatch); ++j) batch.push_back(job_verdict(j));
-      if (!ledger->append_batch(batch, nullptr).ok()) std::abort();
-    }
-  }
+  append_in_batches(*must_open(path, Options()), size, job_verdict);
   sqlite3* db = nullptr;
   if (sqlite3_open(path.c_str(), &db) != SQLITE_OK) std::abort();
   sqlite3_exec(db, "BEGIN", nullptr, nullptr, nullptr);
