@@ -504,6 +504,47 @@ BENCHMARK(BM_JobCycleLeaseThenAppendReleasing)
     ->MinTime(2.0)
     ->UseRealTime();
 
+// Group commit (issue 24 §2): state.range(0) jobs that finished together, each
+// leased first; Arg 1 = 0 records them one by one (append_verdict_releasing_lease:
+// a signed transaction and an fsync each), the baseline; 1 in one transaction
+// (append_verdicts_releasing_leases: one checkpoint, one fsync). Time per job.
+void BM_RecordFinishedJobs(benchmark::State& state) {
+  const std::int64_t jobs = state.range(0);
+  const bool grouped = state.range(1) != 0;
+  auto ledger = must_open(job_ledger(0, grouped ? "group-1" : "group-0"), signed_options());
+  std::int64_t next = 0;
+  for (auto _ : state) {
+    std::vector<JobVerdict> group;
+    for (std::int64_t i = 0; i < jobs; ++i) {
+      NewEntry verdict = job_verdict(next++);
+      const JobKey job = job_key_of(verdict);
+      LeaseGrant grant;
+      if (!ledger->take_job_lease(job, LeaseRequest{}, &grant).ok()) std::abort();
+      group.push_back({job, std::move(verdict)});
+    }
+    bool done = true;
+    if (grouped) {
+      std::vector<std::uint64_t> seqs;
+      done = ledger->append_verdicts_releasing_leases(group, &seqs).ok();
+    } else {
+      for (const JobVerdict& finished : group) {
+        done = done &&
+               ledger->append_verdict_releasing_lease(finished.job, finished.verdict, nullptr).ok();
+      }
+    }
+    if (!done) {
+      state.SkipWithError("recording failed");
+      break;
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * jobs);
+}
+BENCHMARK(BM_RecordFinishedJobs)
+    ->ArgsProduct({{8}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
+
 constexpr std::int64_t kMillion = 1000000;
 
 // What `proofline checkpoint` computes on 1e6 entries: the head from the stored

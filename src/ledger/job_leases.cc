@@ -228,28 +228,49 @@ Status SqliteLedger::release_job_lease(const JobKey& job) {
 
 Status SqliteLedger::append_verdict_releasing_lease(const JobKey& job, const NewEntry& verdict,
                                                     std::uint64_t* seq) {
-  const std::string where = path_ + ": cannot append the verdict of job " +
-                            job.inputs_key.substr(0, 12) + " of claim " + job.claim_id;
-  // The lease released must be the verdict's own job's.
-  const nlohmann::json& payload = verdict.payload;
-  const auto version = payload.is_object() ? payload.find("claim_version") : payload.end();
-  const auto key = payload.is_object() ? payload.find("inputs_key") : payload.end();
-  if (verdict.kind != EntryKind::kVerdict || verdict.claim_id != job.claim_id ||
-      version == payload.end() || !version->is_number_integer() ||
-      version->get<std::int64_t>() != job.claim_version || key == payload.end() ||
-      !key->is_string() || key->get_ref<const std::string&>() != job.inputs_key) {
-    return Status::invalid_argument(where +
-                                    ": expected a verdict entry whose claim_id, "
-                                    "payload.claim_version and payload.inputs_key are the job's");
+  std::vector<std::uint64_t> seqs;
+  Status status = append_verdicts_releasing_leases({JobVerdict{job, verdict}}, &seqs);
+  if (status.ok() && seq != nullptr) *seq = seqs.front();
+  return status;
+}
+
+Status SqliteLedger::append_verdicts_releasing_leases(const std::vector<JobVerdict>& verdicts,
+                                                      std::vector<std::uint64_t>* seqs) {
+  std::vector<NewEntry> batch;
+  batch.reserve(verdicts.size());
+  for (const JobVerdict& job_verdict : verdicts) {
+    const JobKey& job = job_verdict.job;
+    const NewEntry& verdict = job_verdict.verdict;
+    const std::string where = path_ + ": cannot append the verdict of job " +
+                              job.inputs_key.substr(0, 12) + " of claim " + job.claim_id;
+    // The lease released must be the verdict's own job's.
+    const nlohmann::json& payload = verdict.payload;
+    const auto version = payload.is_object() ? payload.find("claim_version") : payload.end();
+    const auto key = payload.is_object() ? payload.find("inputs_key") : payload.end();
+    if (verdict.kind != EntryKind::kVerdict || verdict.claim_id != job.claim_id ||
+        version == payload.end() || !version->is_number_integer() ||
+        version->get<std::int64_t>() != job.claim_version || key == payload.end() ||
+        !key->is_string() || key->get_ref<const std::string&>() != job.inputs_key) {
+      return Status::invalid_argument(where +
+                                      ": expected a verdict entry whose claim_id, "
+                                      "payload.claim_version and payload.inputs_key are the job's");
+    }
+    batch.push_back(verdict);
   }
-  const std::vector<NewEntry> batch = {verdict};
   std::vector<Prepared> entries;
   Status status = canonicalize_batch(batch, &entries);
   if (!status.ok()) return status;
-  std::vector<std::uint64_t> seqs;
-  status = append_canonical(entries, &seqs, [&] { return delete_lease(job); });
-  if (status.ok() && seq != nullptr) *seq = seqs.front();
-  return status;
+  if (entries.empty()) {
+    if (seqs != nullptr) seqs->clear();
+    return Status::success();
+  }
+  return append_canonical(entries, seqs, [&] {
+    for (const JobVerdict& job_verdict : verdicts) {
+      Status released = delete_lease(job_verdict.job);
+      if (!released.ok()) return released;
+    }
+    return Status::success();
+  });
 }
 
 }  // namespace proofline::ledger::internal

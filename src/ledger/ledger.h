@@ -224,6 +224,12 @@ struct JobKey {
   std::string inputs_key;
 };
 
+/// A job's verdict entry, for Ledger::append_verdicts_releasing_leases.
+struct JobVerdict {
+  JobKey job;
+  NewEntry verdict;
+};
+
 struct LeaseRequest {
   /// How long the lease holds if its holder is on another host (or its liveness
   /// cannot be told); on this host a holder that has exited loses it at once.
@@ -342,6 +348,15 @@ class Ledger {
   /// then calls ReleaseJobLease if it abandons the job.
   virtual Status append_verdict_releasing_lease(const JobKey& job, const NewEntry& verdict,
                                                 std::uint64_t* seq) = 0;
+  /// Group commit: the verdicts of several jobs that finished together, appended
+  /// and their leases released in ONE transaction with one signed checkpoint and
+  /// one fsync, committed (durable) before it returns, so that none of them is
+  /// reported as recorded before all are on disk. Each verdict is checked as
+  /// append_verdict_releasing_lease checks it; all or nothing as it is (on any
+  /// error, a Conflict included, nothing is written and every lease is still
+  /// held). *seqs gets the entries' seqs in the order given.
+  virtual Status append_verdicts_releasing_leases(const std::vector<JobVerdict>& verdicts,
+                                                  std::vector<std::uint64_t>* seqs) = 0;
 
   /// The file this ledger lives in.
   virtual const std::string& path() const = 0;

@@ -51,6 +51,8 @@ class SqliteLedger final : public Ledger {
   Status release_job_lease(const JobKey& job) override;
   Status append_verdict_releasing_lease(const JobKey& job, const NewEntry& verdict,
                                         std::uint64_t* seq) override;
+  Status append_verdicts_releasing_leases(const std::vector<JobVerdict>& verdicts,
+                                          std::vector<std::uint64_t>* seqs) override;
   const std::string& path() const override { return path_; }
 
  private:

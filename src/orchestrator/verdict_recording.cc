@@ -100,6 +100,40 @@ bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& j
   return false;
 }
 
+std::vector<bool> append_verdicts_releasing_leases(ledger::Ledger& ledger,
+                                                   const std::vector<FinishedJob>& jobs) {
+  std::vector<ledger::JobVerdict> group;
+  group.reserve(jobs.size());
+  for (const FinishedJob& finished : jobs) {
+    group.push_back({job_key(*finished.job), verdict_entry(*finished.job, finished.verdict)});
+  }
+  std::vector<std::uint64_t> seqs;
+  const ledger::Status status = ledger.append_verdicts_releasing_leases(group, &seqs);
+  if (status.ok()) return std::vector<bool>(jobs.size(), true);
+  if (status.is_conflict()) {
+    // One of them was recorded by another run meanwhile: each on its own decides.
+    std::vector<bool> recorded;
+    recorded.reserve(jobs.size());
+    for (const FinishedJob& finished : jobs) {
+      recorded.push_back(append_verdict_releasing_lease(ledger, *finished.job, finished.verdict));
+    }
+    return recorded;
+  }
+  // Nothing was written and every lease is still held: give them back. The
+  // append's failure is the one thrown; a release that fails too is said in it.
+  std::string also;
+  for (const ledger::JobVerdict& job : group) {
+    const ledger::Status released = ledger.release_job_lease(job.job);
+    if (!released.ok() && also.empty())
+      also = "; releasing the leases failed too: " + released.message();
+  }
+  if (also.empty()) throw ledger::StatusError(status);
+  throw ledger::StatusError(
+      status.is_corruption() ? ledger::Status::corruption(status.message() + also, status.bad_seq())
+      : status.is_io_error() ? ledger::Status::io_error(status.message() + also)
+                             : status);
+}
+
 ledger::JobKey job_key(const claims::Job& job) {
   return {job.claim_id, job.claim_version, job.inputs_key};
 }

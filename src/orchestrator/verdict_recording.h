@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
@@ -56,6 +57,23 @@ bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
 /// ledger::StatusError.
 bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& job,
                                     const claims::VerdictRecord& verdict);
+
+/// A job that has finished, with the verdict to record for it.
+struct FinishedJob {
+  const claims::Job* job = nullptr;
+  claims::VerdictRecord verdict;
+};
+
+/// Group commit of jobs that finished together (ledger.h,
+/// append_verdicts_releasing_leases): their verdicts appended and their leases
+/// released in one transaction with one signed checkpoint, durable before this
+/// returns. Element i says whether jobs[i]'s verdict was recorded (false: another
+/// run recorded that job first). When the schema refuses the group because one of
+/// them was recorded meanwhile, each is recorded on its own, as
+/// append_verdict_releasing_lease() does. On any other failure no verdict is
+/// written, every lease is given back, and ledger::StatusError is thrown.
+std::vector<bool> append_verdicts_releasing_leases(ledger::Ledger& ledger,
+                                                   const std::vector<FinishedJob>& jobs);
 
 /// `job`'s key in the ledger's verdict index and lease table.
 ledger::JobKey job_key(const claims::Job& job);

@@ -151,6 +151,56 @@ TEST(JobEndTest, FullDiskLeavesTheLeaseHeldAndTheLedgerUnchanged) {
   EXPECT_EQ(testing::raw_query(path, "PRAGMA integrity_check"), "ok");
 }
 
+// Group commit: jobs that finished together end in one transaction, with one
+// signed checkpoint over all of them; a verdict the schema refuses refuses the
+// group, and then nothing is written and every lease is still held.
+TEST(JobEndTest, VerdictsOfJobsThatFinishedTogetherAreOneSignedTransaction) {
+  TempDir dir;
+  const std::string path = dir.file("l.db");
+  auto key = new_key();
+  auto ledger = testing::open_ledger(path, signed_by(key));
+  std::vector<JobVerdict> group;
+  for (const char* inputs : {"k1", "k2", "k3"}) {
+    const JobKey job{"c", 1, inputs};
+    take(*ledger, job);
+    group.push_back({job, job_verdict(job, "CONFIRMED")});
+  }
+  ASSERT_EQ(leases_in(path), "3");
+  std::vector<std::uint64_t> seqs;
+  ASSERT_LEDGER_OK(ledger->append_verdicts_releasing_leases(group, &seqs));
+  EXPECT_EQ(seqs, (std::vector<std::uint64_t>{0, 1, 2}));
+  EXPECT_EQ(leases_in(path), "0");
+  EXPECT_EQ(checkpoints_in(path), "1");
+  std::vector<Hash> leaves;
+  for (std::uint64_t seq : seqs) {
+    Entry entry;
+    ASSERT_LEDGER_OK(ledger->get(seq, &entry));
+    EXPECT_EQ(entry.payload_json()["inputs_key"], group[seq].job.inputs_key);
+    leaves.push_back(entry.leaf_hash);
+  }
+  StoredCheckpoint latest;
+  ASSERT_LEDGER_OK(ledger->check_latest_checkpoint(&latest));
+  EXPECT_EQ(latest.size, 3u);
+  EXPECT_EQ(latest.root, merkle::root(leaves));
+
+  // k2 is decided now; a group holding a second decisive verdict of it is refused whole.
+  std::vector<JobVerdict> again;
+  for (const char* inputs : {"k4", "k2"}) {
+    const JobKey job{"c", 1, inputs};
+    take(*ledger, job, /*force=*/true);
+    again.push_back({job, job_verdict(job, "BROKEN")});
+  }
+  EXPECT_TRUE(ledger->append_verdicts_releasing_leases(again, &seqs).is_conflict());
+  EXPECT_EQ(size_of(*ledger), 3u);
+  EXPECT_EQ(leases_in(path), "2");
+  EXPECT_EQ(checkpoints_in(path), "1");
+  // A verdict of another job than its lease's is refused before anything is written.
+  std::vector<JobVerdict> wrong = {{JobKey{"c", 1, "k4"}, job_verdict(JobKey{"c", 1, "k5"}, "OK")}};
+  EXPECT_TRUE(ledger->append_verdicts_releasing_leases(wrong, &seqs).is_invalid_argument());
+  EXPECT_EQ(size_of(*ledger), 3u);
+  EXPECT_TRUE(ledger->verify().status.ok());
+}
+
 TEST(JobEndTest, LeaseLookupFindsExactlyTheJobsOwnDecisiveVerdicts) {
   TempDir dir;
   auto ledger = testing::open_ledger(dir.file("l.db"));
