@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "src/ledger/ledger.h"
+#include "src/ledger/note.h"
 #include "tests/ledger/ledger_test_util.h"
 
 namespace proofline::ledger {
@@ -100,6 +101,102 @@ TEST(RecoveryTest, SigkillAtRandomPointsLeavesEveryEntryWholeOrAbsent) {
   }
   EXPECT_GE(acknowledged.size(), static_cast<std::size_t>(kTrials));
   std::cout << acknowledged.size() << " appends acknowledged over " << kTrials << " trials\n";
+}
+
+constexpr int kGroupSize = 4;
+
+// The child of the group-commit trials: leases kGroupSize jobs, then records their
+// verdicts in one signed transaction (append_verdicts_releasing_leases), until
+// killed, writing the first seq of each acknowledged group to `acks`.
+[[noreturn]] void record_groups_until_killed(const std::string& path,
+                                             std::shared_ptr<note::Signer> key, int trial,
+                                             int acks) {
+  std::unique_ptr<Ledger> ledger;
+  if (!Ledger::open(path, testing::signed_by(std::move(key)), &ledger).ok()) ::_exit(3);
+  for (int round = 0;; ++round) {
+    std::vector<JobVerdict> group;
+    for (int i = 0; i < kGroupSize; ++i) {
+      const std::string group_name = std::to_string(trial) + "/" + std::to_string(round);
+      const JobKey job{"group-claim", 1, group_name + "/" + std::to_string(i)};
+      LeaseGrant grant;
+      if (!ledger->take_job_lease(job, LeaseRequest{}, &grant).ok()) ::_exit(4);
+      NewEntry verdict{EntryKind::kVerdict,
+                       job.claim_id,
+                       {{"claim_version", 1},
+                        {"inputs_key", job.inputs_key},
+                        {"verdict", "CONFIRMED"},
+                        {"rerun_of", nullptr},
+                        {"group", group_name}}};
+      group.push_back({job, std::move(verdict)});
+    }
+    std::vector<std::uint64_t> seqs;
+    if (!ledger->append_verdicts_releasing_leases(group, &seqs).ok()) ::_exit(5);
+    const std::uint64_t first = seqs.front();
+    if (::write(acks, &first, sizeof first) != sizeof first) ::_exit(6);
+  }
+}
+
+// Group commit under SIGKILL: every group of verdicts is whole or absent, with its
+// signed checkpoint; an acknowledged group is never lost; a recorded job's lease is
+// never left behind.
+TEST(RecoveryTest, SigkillDuringGroupCommitsLosesNoAcknowledgedVerdict) {
+  testing::TempDir dir(/*prefer_memory=*/true);
+  const std::string path = dir.file("proofline.db");
+  auto key = testing::new_key();
+  testing::open_ledger(path, testing::signed_by(key));
+  std::mt19937 random(20261222);
+  std::size_t acknowledged = 0;
+  for (int trial = 0; trial < kTrials / 2; ++trial) {
+    int pipe_ends[2];
+    ASSERT_EQ(::pipe(pipe_ends), 0);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      ::close(pipe_ends[0]);
+      record_groups_until_killed(path, key, trial, pipe_ends[1]);
+    }
+    ::close(pipe_ends[1]);
+    std::vector<std::uint64_t> acknowledged_now;
+    std::uint64_t first = 0;
+    if (::read(pipe_ends[0], &first, sizeof first) == sizeof first)
+      acknowledged_now.push_back(first);
+    std::this_thread::sleep_for(std::chrono::microseconds(random() % 3000));
+    ASSERT_EQ(::kill(child, SIGKILL), 0);
+    int wait_status = 0;
+    ASSERT_EQ(::waitpid(child, &wait_status, 0), child);
+    ASSERT_TRUE(WIFSIGNALED(wait_status)) << "the child stopped by itself, status " << wait_status;
+    while (::read(pipe_ends[0], &first, sizeof first) == sizeof first) {
+      acknowledged_now.push_back(first);
+    }
+    ::close(pipe_ends[0]);
+
+    ASSERT_EQ(testing::raw_query(path, "PRAGMA integrity_check"), "ok") << "trial " << trial;
+    Options options;
+    options.read_only = true;
+    options.verifier = std::make_shared<note::Verifier>(key->verifier());
+    auto ledger = testing::open_ledger(path, options);
+    ASSERT_TRUE(ledger);
+    const VerifyReport report = ledger->verify();
+    ASSERT_TRUE(report.status.ok()) << "trial " << trial << ": " << report.status.to_string();
+    std::map<std::string, int> groups;
+    ASSERT_LEDGER_OK(ledger->for_each([&](const Entry& entry) {
+      ++groups[entry.payload_json()["group"].get<std::string>()];
+      return true;
+    }));
+    for (const auto& [group, seen] : groups) {
+      EXPECT_EQ(seen, kGroupSize) << "group " << group << " is partly present";
+      EXPECT_EQ(testing::raw_query(path, "SELECT count(*) FROM job_leases WHERE inputs_key LIKE '" +
+                                             group + "/%'"),
+                "0")
+          << "a recorded job of group " << group << " kept its lease";
+    }
+    for (std::uint64_t seq : acknowledged_now) {
+      Entry entry;
+      EXPECT_TRUE(ledger->get(seq, &entry).ok()) << "acknowledged verdict " << seq << " was lost";
+    }
+    acknowledged += acknowledged_now.size();
+  }
+  EXPECT_GE(acknowledged, static_cast<std::size_t>(kTrials / 2));
 }
 
 }  // namespace
