@@ -88,6 +88,17 @@ Options signed_options() {
   return options;
 }
 
+// Appends make(0), ..., make(size - 1) to `ledger`, 10 000 to a transaction.
+void append_in_batches(Ledger& ledger, std::int64_t size, NewEntry (*make)(std::int64_t)) {
+  constexpr std::int64_t kBatch = 10000;
+  std::vector<NewEntry> batch;
+  for (std::int64_t i = 0; i < size; i += kBatch) {
+    batch.clear();
+    for (std::int64_t j = i; j < std::min(size, i + kBatch); ++j) batch.push_back(make(j));
+    if (!ledger.append_batch(batch, nullptr).ok()) std::abort();
+  }
+}
+
 // A ledger of `size` entries, built once per size and reused; every batch of
 // 10 000 is signed by a checkpoint, as the writer does.
 const std::string& ledger_of_size(std::int64_t size) {
@@ -95,14 +106,7 @@ const std::string& ledger_of_size(std::int64_t size) {
   auto it = built.find(size);
   if (it != built.end()) return it->second;
   const std::string path = bench_dir() + "/verify-" + std::to_string(size) + ".db";
-  auto ledger = must_open(path, signed_options());
-  constexpr std::int64_t kBatch = 10000;
-  std::vector<NewEntry> batch;
-  for (std::int64_t i = 0; i < size; i += kBatch) {
-    batch.clear();
-    for (std::int64_t j = i; j < std::min(size, i + kBatch); ++j) batch.push_back(bench_entry(j));
-    if (!ledger->append_batch(batch, nullptr).ok()) std::abort();
-  }
+  append_in_batches(*must_open(path, signed_options()), size, bench_entry);
   return built.emplace(size, path).first->second;
 }
 
@@ -500,6 +504,47 @@ BENCHMARK(BM_JobCycleLeaseThenAppendReleasing)
     ->MinTime(2.0)
     ->UseRealTime();
 
+// Group commit (issue 24 §2): state.range(0) jobs that finished together, each
+// leased first; Arg 1 = 0 records them one by one (append_verdict_releasing_lease:
+// a signed transaction and an fsync each), the baseline; 1 in one transaction
+// (append_verdicts_releasing_leases: one checkpoint, one fsync). Time per job.
+void BM_RecordFinishedJobs(benchmark::State& state) {
+  const std::int64_t jobs = state.range(0);
+  const bool grouped = state.range(1) != 0;
+  auto ledger = must_open(job_ledger(0, grouped ? "group-1" : "group-0"), signed_options());
+  std::int64_t next = 0;
+  for (auto _ : state) {
+    std::vector<JobVerdict> group;
+    for (std::int64_t i = 0; i < jobs; ++i) {
+      NewEntry verdict = job_verdict(next++);
+      const JobKey job = job_key_of(verdict);
+      LeaseGrant grant;
+      if (!ledger->take_job_lease(job, LeaseRequest{}, &grant).ok()) std::abort();
+      group.push_back({job, std::move(verdict)});
+    }
+    bool done = true;
+    if (grouped) {
+      std::vector<std::uint64_t> seqs;
+      done = ledger->append_verdicts_releasing_leases(group, &seqs).ok();
+    } else {
+      for (const JobVerdict& finished : group) {
+        done = done &&
+               ledger->append_verdict_releasing_lease(finished.job, finished.verdict, nullptr).ok();
+      }
+    }
+    if (!done) {
+      state.SkipWithError("recording failed");
+      break;
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * jobs);
+}
+BENCHMARK(BM_RecordFinishedJobs)
+    ->ArgsProduct({{8}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
+
 constexpr std::int64_t kMillion = 1000000;
 
 // What `proofline checkpoint` computes on 1e6 entries: the head from the stored
@@ -672,6 +717,90 @@ BENCHMARK(BM_ScanRowsBaseline)
     ->Arg(1000000)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
+    ->UseRealTime();
+
+// A ledger of `size` entries with a checkpoint per entry, as `proofline run` signs
+// one per job (issue 24 §1: verify grew with the number of checkpoints). The
+// entries are appended in batches and the checkpoints signed and stored beside
+// them directly, so that building 10^6 costs one signature each and no fsync.
+// $PROOFLINE_BENCH_KEEP_LEDGER=FILE copies the 10^6 ledger (if built) to FILE with
+// FILE.vkey, for `/usr/bin/time -v proofline verify --ledger FILE`.
+const std::string& ledger_with_checkpoint_per_entry(std::int64_t size) {
+  static std::map<std::int64_t, std::string> built;
+  auto it = built.find(size);
+  if (it != built.end()) return it->second;
+  const std::string path = bench_dir() + "/per-job-" + std::to_string(size) + ".db";
+  append_in_batches(*must_open(path, Options()), size, job_verdict);
+  sqlite3* db = nullptr;
+  if (sqlite3_open(path.c_str(), &db) != SQLITE_OK) std::abort();
+  sqlite3_exec(db, "BEGIN", nullptr, nullptr, nullptr);
+  sqlite3_stmt* leaves = nullptr;
+  sqlite3_stmt* insert = nullptr;
+  sqlite3_prepare_v2(db, "SELECT leaf_hash FROM entries ORDER BY seq", -1, &leaves, nullptr);
+  sqlite3_prepare_v2(db, "INSERT INTO checkpoints (size, root, note, time) VALUES (?1, ?2, ?3, ?4)",
+                     -1, &insert, nullptr);
+  merkle::RootBuilder tree;
+  while (sqlite3_step(leaves) == SQLITE_ROW) {
+    Hash leaf{};
+    std::memcpy(leaf.data(), sqlite3_column_blob(leaves, 0), leaf.size());
+    tree.add(leaf);
+    const Hash root = tree.root();
+    const std::string note = sign_checkpoint(*bench_key(), tree.size(), root);
+    sqlite3_bind_int64(insert, 1, static_cast<std::int64_t>(tree.size()));
+    sqlite3_bind_blob(insert, 2, root.data(), static_cast<int>(root.size()), SQLITE_STATIC);
+    sqlite3_bind_text(insert, 3, note.c_str(), static_cast<int>(note.size()), SQLITE_STATIC);
+    sqlite3_bind_text(insert, 4, "2026-12-22T00:00:00.000000Z", -1, SQLITE_STATIC);
+    if (sqlite3_step(insert) != SQLITE_DONE) std::abort();
+    sqlite3_reset(insert);
+  }
+  sqlite3_finalize(leaves);
+  sqlite3_finalize(insert);
+  sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr);
+  sqlite3_close(db);
+  const char* keep = std::getenv("PROOFLINE_BENCH_KEEP_LEDGER");
+  if (keep != nullptr && *keep != '\0' && size == 1000000) {
+    std::filesystem::copy_file(path, keep, std::filesystem::copy_options::overwrite_existing);
+    std::ofstream(std::string(keep) + ".vkey") << bench_key()->verifier().text() << "\n";
+  }
+  return built.emplace(size, path).first->second;
+}
+
+// verify of a ledger with a checkpoint per entry: Arg 1 checks every checkpoint's
+// signature (Options::verify_all_signatures: the cost of every verify before), the
+// baseline; Arg 0 the latest, the first and a random sample, every root checked
+// against the tree either way. Sizes 10^4 and 10^5 show the growth;
+// $PROOFLINE_BENCH_LARGE=1 adds 10^6.
+void BM_VerifyCheckpointPerEntry(benchmark::State& state) {
+  const std::string& path = ledger_with_checkpoint_per_entry(state.range(0));
+  Options options;
+  options.read_only = true;
+  options.create_if_missing = false;
+  options.verifier = std::make_shared<note::Verifier>(bench_key()->verifier());
+  options.verify_all_signatures = state.range(1) != 0;
+  for (auto _ : state) {
+    auto ledger = must_open(path, options);
+    const VerifyReport report = ledger->verify(std::nullopt);
+    if (!report.status.ok() ||
+        report.entries_checked != static_cast<std::uint64_t>(state.range(0)) ||
+        report.checkpoints_checked != report.entries_checked) {
+      state.SkipWithError(report.status.to_string().c_str());
+    }
+    state.counters["signatures"] = static_cast<double>(report.signatures_verified);
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+void verify_sizes(benchmark::internal::Benchmark* benchmark) {
+  std::vector<std::int64_t> sizes = {10000, 100000};
+  const char* large = std::getenv("PROOFLINE_BENCH_LARGE");
+  if (large != nullptr && std::string(large) == "1") sizes.push_back(1000000);
+  for (std::int64_t size : sizes) {
+    for (std::int64_t all : {0, 1}) benchmark->Args({size, all});
+  }
+}
+BENCHMARK(BM_VerifyCheckpointPerEntry)
+    ->Apply(verify_sizes)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
     ->UseRealTime();
 
 }  // namespace

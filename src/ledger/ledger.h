@@ -175,10 +175,21 @@ struct Options {
   /// replace the record with the next checkpoint signed: a restore from a backup
   /// made on purpose (the caller says first what is given up).
   bool accept_rollback = false;
-  /// Checks each entry Get and ForEach return against its stored leaf hash (the
-  /// payload and fields hash to it), O(bytes read): an edited payload is a
-  /// Corruption naming the entry. Off only for a reader told to read anyway.
+  /// Checks each entry get() and for_each() return against its stored leaf hash
+  /// (the payload and fields hash to it) and that leaf hash against the latest
+  /// signed checkpoint, so that an entry rewritten together with its leaf hash
+  /// (and any stored subtree or head) is refused: a whole read recomputes the root
+  /// of the leaves it read once (O(n)); a read of one claim or one entry checks an
+  /// RFC 9162 inclusion proof per entry (O(log n) each). The checkpoint's
+  /// signature is checked under the log key when one is known. An entry no
+  /// checkpoint covers is refused when the ledger has a checkpoint or `verifier`
+  /// is set. Each failure is a Corruption naming the entry. Off only for a reader
+  /// told to read anyway.
   bool check_leaves = true;
+  /// verify() checks the signature of every stored checkpoint, not only the
+  /// latest's, the first's and a fresh random sample's (every root is checked
+  /// either way): for an auditor, at about 50 µs a checkpoint.
+  bool verify_all_signatures = false;
   /// The log's verifier key, for Verify and check_latest_checkpoint (default: the
   /// signer's). Without either, stored checkpoints' signatures are not checked.
   std::shared_ptr<const note::Verifier> verifier;
@@ -201,6 +212,7 @@ struct VerifyReport {
   TreeHead head;                          // recomputed head of the whole ledger (when intact)
   std::uint64_t checkpoints_checked = 0;  // stored signed checkpoints matched
   bool signatures_checked = false;        // whether a log key checked their signatures
+  std::uint64_t signatures_verified = 0;  // how many notes were parsed and checked
   std::uint64_t covered = 0;              // entries [0, covered) lie under a signed checkpoint
 };
 
@@ -210,6 +222,12 @@ struct JobKey {
   std::string claim_id;
   int claim_version = 1;
   std::string inputs_key;
+};
+
+/// A job's verdict entry, for Ledger::append_verdicts_releasing_leases.
+struct JobVerdict {
+  JobKey job;
+  NewEntry verdict;
 };
 
 struct LeaseRequest {
@@ -268,7 +286,9 @@ class Ledger {
 
   virtual Status get(std::uint64_t seq, Entry* entry) = 0;
   /// Calls `visit` for each entry in seq order (optionally only those of one
-  /// claim, as `which` says); stops early when it returns false.
+  /// claim, as `which` says); stops early when it returns false. A whole read's
+  /// root is checked against the signed checkpoint after the last visit
+  /// (Options::check_leaves): what was visited counts only when it returns OK.
   virtual Status for_each(const std::function<bool(const Entry&)>& visit,
                           const std::optional<std::string>& claim_id = std::nullopt,
                           ClaimEntries which = ClaimEntries::kAll) = 0;
@@ -328,6 +348,15 @@ class Ledger {
   /// then calls ReleaseJobLease if it abandons the job.
   virtual Status append_verdict_releasing_lease(const JobKey& job, const NewEntry& verdict,
                                                 std::uint64_t* seq) = 0;
+  /// Group commit: the verdicts of several jobs that finished together, appended
+  /// and their leases released in ONE transaction with one signed checkpoint and
+  /// one fsync, committed (durable) before it returns, so that none of them is
+  /// reported as recorded before all are on disk. Each verdict is checked as
+  /// append_verdict_releasing_lease checks it; all or nothing as it is (on any
+  /// error, a Conflict included, nothing is written and every lease is still
+  /// held). *seqs gets the entries' seqs in the order given.
+  virtual Status append_verdicts_releasing_leases(const std::vector<JobVerdict>& verdicts,
+                                                  std::vector<std::uint64_t>* seqs) = 0;
 
   /// The file this ledger lives in.
   virtual const std::string& path() const = 0;
