@@ -153,9 +153,9 @@ std::vector<std::pair<std::string, std::string>> LocalExecutor::shown_job_paths(
   std::vector<std::pair<std::string, std::string>> paths;
   if (!model_name.empty()) {
     const bool embedded = !job.params.contains("model");
-    paths.emplace_back(job_directory + "/" + model_name,
-                       embedded ? "the embedded model " + models::default_model_name()
-                                : job.model_path);
+    paths.emplace_back(
+        job_directory + "/" + model_name,
+        embedded ? "the embedded model " + models::default_model_name() : job.model_path);
   }
   paths.emplace_back(job_directory + "/", "");
   paths.emplace_back(job_directory, "the job directory");

@@ -50,9 +50,9 @@ class LocalExecutor : public Executor {
   void start_unconfined(const ExecutorJob& given, AgentOutcome outcome,
                         const std::string& model_bytes);
   ProcessSpec base_spec() const;
-  std::vector<std::pair<std::string, std::string>> shown_job_paths(
-      const std::string& job_directory, const std::string& model_name,
-      const claims::Job& job) const;
+  std::vector<std::pair<std::string, std::string>> shown_job_paths(const std::string& job_directory,
+                                                                   const std::string& model_name,
+                                                                   const claims::Job& job) const;
 
   const RunOptions& options_;
   const std::string run_directory_;

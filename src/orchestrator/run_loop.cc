@@ -52,8 +52,10 @@ class RunLoop {
  private:
   void plan();
   void admit(const Planned& planned);
-  void record(const AgentOutcome& outcome);
+  void record(const std::vector<AgentOutcome>& outcomes);
+  VerdictRecord judged(const AgentOutcome& outcome, const Started& started) const;
   void append(const Job& job, const VerdictRecord& verdict, bool release_lease = false);
+  void counted(const Job& job, const VerdictRecord& verdict, bool appended);
   void abandon_started();
 
   const std::vector<ClaimJobs>& work_;
@@ -123,11 +125,37 @@ void RunLoop::admit(const Planned& planned) {
   }
 }
 
-void RunLoop::record(const AgentOutcome& outcome) {
-  const auto found = started_.find(outcome.ticket);
-  if (found == started_.end()) return;  // not ours, or returned twice: never append twice
-  const Started started = found->second;
-  started_.erase(found);
+// The jobs of one poll finished together: their recorded verdicts are one group
+// commit (verdict_recording.h), durable before any of them is reported as recorded.
+// An ERROR this run does not record, and a job without a lease, go on their own.
+void RunLoop::record(const std::vector<AgentOutcome>& outcomes) {
+  std::vector<FinishedJob> group;
+  try {
+    for (const AgentOutcome& outcome : outcomes) {
+      const auto found = started_.find(outcome.ticket);
+      if (found == started_.end()) continue;  // not ours, or returned twice: never append twice
+      const Started started = found->second;
+      started_.erase(found);
+      const Job& job = *started.planned.job;
+      VerdictRecord verdict = judged(outcome, started);
+      if (started.leased && (verdict.verdict != Verdict::kError || options_.record_errors)) {
+        group.push_back({&job, std::move(verdict)});
+      } else {
+        append(job, verdict, started.leased);
+      }
+    }
+    if (group.empty()) return;
+    const std::vector<bool> recorded = append_verdicts_releasing_leases(ledger_, group);
+    for (std::size_t i = 0; i < group.size(); ++i)
+      counted(*group[i].job, group[i].verdict, recorded[i]);
+  } catch (...) {
+    // A group not recorded has given back its leases; the jobs still running go too.
+    abandon_started();
+    throw;
+  }
+}
+
+VerdictRecord RunLoop::judged(const AgentOutcome& outcome, const Started& started) const {
   const Job& job = *started.planned.job;
   VerdictRecord base = record_for(job);
   base.provenance.confinement = claims::confinement_from_json(outcome.confinement);
@@ -143,12 +171,7 @@ void RunLoop::record(const AgentOutcome& outcome) {
   if (verdict.verdict == Verdict::kError)
     verdict.reason = with_job_paths_named(std::move(verdict.reason), outcome.job_paths);
   if (started.rerun_of) verdict.rerun_of = *started.rerun_of;
-  try {
-    append(job, verdict, started.leased);
-  } catch (...) {
-    abandon_started();
-    throw;
-  }
+  return verdict;
 }
 
 // With `release_lease`, the append gives back the job's lease in its transaction.
@@ -167,8 +190,12 @@ void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_
     }
     return;
   }
-  const bool appended = release_lease ? append_verdict_releasing_lease(ledger_, job, verdict)
-                                      : append_verdict(ledger_, job, verdict);
+  counted(job, verdict,
+          release_lease ? append_verdict_releasing_lease(ledger_, job, verdict)
+                        : append_verdict(ledger_, job, verdict));
+}
+
+void RunLoop::counted(const Job& job, const VerdictRecord& verdict, bool appended) {
   if (!appended) {
     ++summary_.skipped;  // another run recorded it first
     return;
@@ -209,7 +236,7 @@ RunSummary RunLoop::run() {
     }
     if (!started_.empty() && stop.received() == 0) {
       progress_->update(summary_.recorded, started_.size(), summary_.errors, Clock::now() - begun);
-      for (const AgentOutcome& outcome : executor_.poll(tick, stop.read_fd())) record(outcome);
+      record(executor_.poll(tick, stop.read_fd()));
     }
     if (const int sig = stop.received(); sig != 0) {
       summary_.interrupted = true;

@@ -319,7 +319,6 @@ TEST(RunnerTest, RunDirectoryIsRemovedUnlessKept) {
   EXPECT_FALSE(fs::exists(scratch.file("run")));
 }
 
-
 // An agent's error names the paths it was handed; they are gone once the job ends, so
 // the recorded reason names the model by the file it was copied from and the job
 // directory's files by their names in it, confined and not.
@@ -345,8 +344,8 @@ TEST(RunnerTest, AnErrorsReasonNamesNoPathOfTheVanishedJobDirectory) {
     const std::vector<json> verdicts = verdicts_in(*ledger);
     ASSERT_EQ(verdicts.size(), 1u);
     const std::string reason = verdicts[0].at("reason").get<std::string>();
-    EXPECT_EQ(reason, "exited with status 1; stderr: cannot parse " + model +
-                          " (job job.json, cwd work)");
+    EXPECT_EQ(reason,
+              "exited with status 1; stderr: cannot parse " + model + " (job job.json, cwd work)");
     EXPECT_EQ(reason.find(scratch.file("run")), std::string::npos) << reason;
   }
 }
