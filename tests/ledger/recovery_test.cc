@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <random>
@@ -45,6 +46,42 @@ constexpr int kBatchSize = 5;
   }
 }
 
+// Forks a child running `child` (which appends until killed, writing the first seq of
+// each acknowledged append to the file descriptor it is given), SIGKILLs it at a random
+// moment within `max_delay_us` once it has acknowledged its first append, and returns
+// what it acknowledged. A failure is recorded if the child cannot be started or stops
+// by itself.
+std::vector<std::uint64_t> acknowledged_before_sigkill(const std::function<void(int)>& child,
+                                                       std::mt19937& random, int max_delay_us) {
+  std::vector<std::uint64_t> acknowledged;
+  int pipe_ends[2];
+  if (::pipe(pipe_ends) != 0) {
+    ADD_FAILURE() << "pipe failed";
+    return acknowledged;
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ADD_FAILURE() << "fork failed";
+    return acknowledged;
+  }
+  if (pid == 0) {
+    ::close(pipe_ends[0]);
+    child(pipe_ends[1]);
+    ::_exit(7);  // the child appends until killed
+  }
+  ::close(pipe_ends[1]);
+  std::uint64_t seq = 0;
+  if (::read(pipe_ends[0], &seq, sizeof seq) == sizeof seq) acknowledged.push_back(seq);
+  std::this_thread::sleep_for(std::chrono::microseconds(random() % max_delay_us));
+  EXPECT_EQ(::kill(pid, SIGKILL), 0);
+  int wait_status = 0;
+  EXPECT_EQ(::waitpid(pid, &wait_status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(wait_status)) << "the child stopped by itself, status " << wait_status;
+  while (::read(pipe_ends[0], &seq, sizeof seq) == sizeof seq) acknowledged.push_back(seq);
+  ::close(pipe_ends[0]);
+  return acknowledged;
+}
+
 TEST(RecoveryTest, SigkillAtRandomPointsLeavesEveryEntryWholeOrAbsent) {
   testing::TempDir dir(/*prefer_memory=*/true);
   const std::string path = dir.file("proofline.db");
@@ -52,29 +89,9 @@ TEST(RecoveryTest, SigkillAtRandomPointsLeavesEveryEntryWholeOrAbsent) {
   std::mt19937 random(20261213);
   std::set<std::uint64_t> acknowledged;  // over all trials
   for (int trial = 0; trial < kTrials; ++trial) {
-    int pipe_ends[2];
-    ASSERT_EQ(::pipe(pipe_ends), 0);
-    const pid_t child = ::fork();
-    ASSERT_GE(child, 0);
-    if (child == 0) {
-      ::close(pipe_ends[0]);
-      append_until_killed(path, trial, pipe_ends[1]);
-    }
-    ::close(pipe_ends[1]);
     // Kill at a random moment once the child is inside its append loop.
-    std::vector<std::uint64_t> acknowledged_now;
-    std::uint64_t first = 0;
-    if (::read(pipe_ends[0], &first, sizeof first) == sizeof first)
-      acknowledged_now.push_back(first);
-    std::this_thread::sleep_for(std::chrono::microseconds(random() % 2000));
-    ASSERT_EQ(::kill(child, SIGKILL), 0);
-    int wait_status = 0;
-    ASSERT_EQ(::waitpid(child, &wait_status, 0), child);
-    ASSERT_TRUE(WIFSIGNALED(wait_status)) << "the child stopped by itself, status " << wait_status;
-    while (::read(pipe_ends[0], &first, sizeof first) == sizeof first) {
-      acknowledged_now.push_back(first);
-    }
-    ::close(pipe_ends[0]);
+    const std::vector<std::uint64_t> acknowledged_now = acknowledged_before_sigkill(
+        [&](int acks) { append_until_killed(path, trial, acks); }, random, 2000);
 
     ASSERT_EQ(testing::raw_query(path, "PRAGMA integrity_check"), "ok") << "trial " << trial;
     auto ledger = testing::open_reader(path);
@@ -147,28 +164,8 @@ TEST(RecoveryTest, SigkillDuringGroupCommitsLosesNoAcknowledgedVerdict) {
   std::mt19937 random(20261222);
   std::size_t acknowledged = 0;
   for (int trial = 0; trial < kTrials / 2; ++trial) {
-    int pipe_ends[2];
-    ASSERT_EQ(::pipe(pipe_ends), 0);
-    const pid_t child = ::fork();
-    ASSERT_GE(child, 0);
-    if (child == 0) {
-      ::close(pipe_ends[0]);
-      record_groups_until_killed(path, key, trial, pipe_ends[1]);
-    }
-    ::close(pipe_ends[1]);
-    std::vector<std::uint64_t> acknowledged_now;
-    std::uint64_t first = 0;
-    if (::read(pipe_ends[0], &first, sizeof first) == sizeof first)
-      acknowledged_now.push_back(first);
-    std::this_thread::sleep_for(std::chrono::microseconds(random() % 3000));
-    ASSERT_EQ(::kill(child, SIGKILL), 0);
-    int wait_status = 0;
-    ASSERT_EQ(::waitpid(child, &wait_status, 0), child);
-    ASSERT_TRUE(WIFSIGNALED(wait_status)) << "the child stopped by itself, status " << wait_status;
-    while (::read(pipe_ends[0], &first, sizeof first) == sizeof first) {
-      acknowledged_now.push_back(first);
-    }
-    ::close(pipe_ends[0]);
+    const std::vector<std::uint64_t> acknowledged_now = acknowledged_before_sigkill(
+        [&](int acks) { record_groups_until_killed(path, key, trial, acks); }, random, 3000);
 
     ASSERT_EQ(testing::raw_query(path, "PRAGMA integrity_check"), "ok") << "trial " << trial;
     Options options;
