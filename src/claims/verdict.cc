@@ -86,9 +86,6 @@ const char* to_string(Role role) { return name_in(kRoles, role); }
 std::optional<Role> parse_role(std::string_view name) { return value_in(kRoles, name); }
 
 const char* to_string(ClaimState state) { return name_in(kClaimStates, state); }
-std::optional<ClaimState> parse_claim_state(std::string_view name) {
-  return value_in(kClaimStates, name);
-}
 
 ClaimState claim_state_of(Verdict verdict) {
   switch (verdict) {

@@ -40,8 +40,6 @@ std::optional<Role> parse_role(std::string_view name);
 enum class ClaimState { kConfirmed, kBroken, kInconclusive, kContested, kIncomplete };
 /// "CONFIRMED", "BROKEN", "INCONCLUSIVE", "CONTESTED", "INCOMPLETE".
 const char* to_string(ClaimState state);
-/// The state a name spells, or nothing for any other text.
-std::optional<ClaimState> parse_claim_state(std::string_view name);
 /// The claim state that a rebuild consensus on `verdict` gives (ERROR: INCOMPLETE).
 ClaimState claim_state_of(Verdict verdict);
 
