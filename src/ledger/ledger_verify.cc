@@ -24,12 +24,11 @@ std::string head_text(const TreeHead& head) {
 }  // namespace
 
 VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
-  VerifyReport report;
-  const std::string& file = path_;
   // One read transaction: the entries and the heads are the same snapshot even
   // while other processes append.
   Status status = exec("BEGIN", "cannot read");
   if (!status.ok()) {
+    VerifyReport report;
     report.status = status;
     return report;
   }
@@ -37,7 +36,21 @@ VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
     SqliteLedger* ledger;
     ~EndRead() { ledger->rollback(); }
   } end_read{this};
+  // The signed checkpoints are checked in size order. Read in id order they need no
+  // sort of every row; when sizes never decrease with id that is the same order, so
+  // a pass that succeeds is the size-order pass. Any failure (a decreasing size is
+  // one) is decided by a second pass in size order over the same snapshot, so that
+  // the error named is the one the size order meets first.
+  VerifyReport report = verify_pass(expected, /*checkpoints_in_id_order=*/true);
+  if (!report.status.ok()) report = verify_pass(expected, /*checkpoints_in_id_order=*/false);
+  return report;
+}
 
+VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected,
+                                       bool checkpoints_in_id_order) {
+  VerifyReport report;
+  const std::string& file = path_;
+  Status status;
   std::vector<TreeHead> stored;
   status = stored_heads(&stored);
   if (!status.ok()) {
@@ -55,7 +68,7 @@ VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
   // root against the tree at its size, the signatures of those sampled_signatures
   // picks (every one with Options::verify_all_signatures).
   SignedCheckpointScan signed_checkpoints;
-  status = start_checkpoint_scan(&signed_checkpoints, &report);
+  status = start_checkpoint_scan(&signed_checkpoints, &report, checkpoints_in_id_order);
   if (!status.ok()) {
     report.status = status;
     return report;

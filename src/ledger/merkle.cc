@@ -1,5 +1,7 @@
 #include "src/ledger/merkle.h"
 
+#include <array>
+#include <cstring>
 #include <string>
 
 namespace proofline::ledger::merkle {
@@ -7,10 +9,6 @@ namespace {
 
 constexpr std::uint8_t kLeafPrefix = 0x00;
 constexpr std::uint8_t kNodePrefix = 0x01;
-
-std::string_view bytes_of(const Hash& hash) {
-  return {reinterpret_cast<const char*>(hash.data()), hash.size()};
-}
 
 // The largest power of two strictly less than n; n >= 2.
 std::size_t split_point(std::size_t n) {
@@ -55,12 +53,24 @@ void append_subproof(std::size_t m, const Hash* first, std::size_t count, bool c
 
 Hash empty_root() { return sha256(std::string_view()); }
 
-// SHA-256(prefix ‖ a ‖ b) is src/common/sha256.h's, which fetches the algorithm once and
-// reuses one context per thread.
-Hash leaf_hash(std::string_view data) { return sha256(kLeafPrefix, data); }
+// SHA-256 is src/common/sha256.h's, which fetches the algorithm once and reuses one
+// context per thread. A message laid out contiguously is one digest update instead
+// of two or three: verify hashes a node for every level of every checkpoint's root,
+// and the per-update cost is a third of such a digest.
+Hash leaf_hash(std::string_view data) {
+  std::array<char, 512> message;
+  if (data.size() >= message.size()) return sha256(kLeafPrefix, data);
+  message[0] = static_cast<char>(kLeafPrefix);
+  std::memcpy(message.data() + 1, data.data(), data.size());
+  return sha256(std::string_view(message.data(), data.size() + 1));
+}
 
 Hash node_hash(const Hash& left, const Hash& right) {
-  return sha256(kNodePrefix, bytes_of(left), bytes_of(right));
+  std::array<char, 1 + 2 * sizeof(Hash)> message;
+  message[0] = static_cast<char>(kNodePrefix);
+  std::memcpy(message.data() + 1, left.data(), left.size());
+  std::memcpy(message.data() + 1 + left.size(), right.data(), right.size());
+  return sha256(std::string_view(message.data(), message.size()));
 }
 
 void RootBuilder::add(const Hash& leaf) {

@@ -335,7 +335,8 @@ Status SqliteLedger::check_latest_checkpoint(StoredCheckpoint* latest_out) {
 
 namespace proofline::ledger::internal {
 
-Status SqliteLedger::start_checkpoint_scan(SignedCheckpointScan* scan, VerifyReport* report) {
+Status SqliteLedger::start_checkpoint_scan(SignedCheckpointScan* scan, VerifyReport* report,
+                                           bool in_id_order) {
   const std::optional<note::Verifier> key = log_key();
   report->signatures_checked = key.has_value();
   Statement summary;
@@ -364,8 +365,12 @@ Status SqliteLedger::start_checkpoint_scan(SignedCheckpointScan* scan, VerifyRep
     std::uniform_int_distribution<std::uint64_t> position(0, scan->count - 1);
     for (int i = 0; i < kSampledSignatures; ++i) scan->sampled.insert(position(draw));
   }
-  rc = scan->rows.prepare(db_.get(),
-                          "SELECT id, size, root, note, time FROM checkpoints ORDER BY size, id");
+  // In id order SQLite walks the table as stored; in size order it sorts every row
+  // (note included) in a temporary b-tree first.
+  rc = scan->rows.prepare(
+      db_.get(), in_id_order
+                     ? "SELECT id, size, root, note, time FROM checkpoints ORDER BY id"
+                     : "SELECT id, size, root, note, time FROM checkpoints ORDER BY size, id");
   if (rc != SQLITE_OK) return error("cannot read the stored checkpoints", rc);
   return next_checkpoint_row(scan);
 }

@@ -179,7 +179,13 @@ class SqliteLedger final : public Ledger {
     std::set<std::uint64_t> sampled;  // positions whose signatures are checked
     std::uint64_t signatures = 0;     // signatures checked so far
   };
-  Status start_checkpoint_scan(SignedCheckpointScan* scan, VerifyReport* report);
+  /// verify() over the open read transaction, the signed checkpoints read in id
+  /// order or in size order (ledger_verify.cc).
+  VerifyReport verify_pass(const std::optional<TreeHead>& expected, bool checkpoints_in_id_order);
+  /// Starts the scan in size order, or in id order (no sort; the same order exactly
+  /// when sizes never decrease with id, and otherwise a size-order error).
+  Status start_checkpoint_scan(SignedCheckpointScan* scan, VerifyReport* report,
+                               bool in_id_order = false);
   /// Reads the next row; checks its note and signature when it is one to check.
   Status next_checkpoint_row(SignedCheckpointScan* scan);
   /// Every checkpoint of the size `tree` has reached has its root: O(log n) once per size.
