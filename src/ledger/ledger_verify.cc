@@ -2,7 +2,13 @@
 // hash and head it records. Kept apart from sqlite_ledger.cc because it changes
 // when the checks change, not when the storage does.
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "src/ledger/merkle.h"
 #include "src/ledger/sqlite_ledger.h"
@@ -21,6 +27,139 @@ std::string head_text(const TreeHead& head) {
   return std::to_string(head.size) + ":" + to_hex(head.root);
 }
 
+// The tree of the fast pass, built on a second thread that checks there every root
+// and stored subtree hash the pass expects of it, while the calling thread reads
+// and checks the rows: the node hashes of each checkpoint's root are half the work
+// at a checkpoint per entry. A failure is only flagged; verify() then decides it
+// with the sequential pass, which names it. Items go in blocks through a bounded
+// queue, so nothing is allocated per entry.
+class TreeWorker {
+ public:
+  /// `subtree_ok` runs on the worker thread for every subtree a leaf completes.
+  explicit TreeWorker(std::function<bool(const merkle::Subtree&)> subtree_ok)
+      : subtree_ok_(std::move(subtree_ok)), completed_([this](const merkle::Subtree& subtree) {
+          if (!subtree_ok_(subtree)) failed_.store(true, std::memory_order_relaxed);
+        }) {
+    free_.reserve(kBlocks);
+    filled_.reserve(kBlocks);
+    for (Block& block : blocks_) free_.push_back(&block);
+    filling_ = take_free();
+    thread_ = std::thread([this] { run(); });
+  }
+  TreeWorker(const TreeWorker&) = delete;
+  TreeWorker& operator=(const TreeWorker&) = delete;
+  ~TreeWorker() { stop(); }
+
+  /// The tree, once the leaves before are added, must have root `root`.
+  void expect_root(const Hash& root) { push(Item{root, false}); }
+  void add_leaf(const Hash& leaf) { push(Item{leaf, true}); }
+  /// Whether a check has failed so far (the rest are still pending).
+  bool failed() const { return failed_.load(std::memory_order_relaxed); }
+  /// Waits for every item; false when a check failed, else the tree's size and root.
+  bool finish(std::uint64_t* size, Hash* root) {
+    stop();
+    if (failed()) return false;
+    *size = tree_.size();
+    *root = tree_.root();
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kItems = 4096;
+  static constexpr std::size_t kBlocks = 8;
+  struct Item {
+    Hash hash;
+    bool leaf;
+  };
+  struct Block {
+    std::array<Item, kItems> items;
+    std::size_t count = 0;
+  };
+
+  void push(const Item& item) {
+    filling_->items[filling_->count++] = item;
+    if (filling_->count == kItems) {
+      hand_over(filling_);
+      filling_ = take_free();
+    }
+  }
+  void hand_over(Block* block) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    filled_.push_back(block);
+    changed_.notify_all();
+  }
+  Block* take_free() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return !free_.empty(); });
+    Block* block = free_.back();
+    free_.pop_back();
+    block->count = 0;
+    return block;
+  }
+  void stop() {
+    if (!thread_.joinable()) return;
+    hand_over(filling_);
+    filling_ = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+      changed_.notify_all();
+    }
+    thread_.join();
+  }
+  void run() {
+    for (;;) {
+      Block* block = nullptr;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait(lock, [this] { return !filled_.empty() || done_; });
+        if (filled_.empty()) return;
+        block = filled_.front();
+        filled_.erase(filled_.begin());
+      }
+      if (!failed()) process(*block);
+      std::lock_guard<std::mutex> lock(mutex_);
+      free_.push_back(block);
+      changed_.notify_all();
+    }
+  }
+  void process(const Block& block) {
+    try {
+      for (std::size_t i = 0; i < block.count; ++i) {
+        const Item& item = block.items[i];
+        if (item.leaf) {
+          tree_.add(item.hash, completed_);
+          have_root_ = false;
+          continue;
+        }
+        if (!have_root_) {
+          root_ = tree_.root();
+          have_root_ = true;
+        }
+        if (root_ != item.hash) failed_.store(true, std::memory_order_relaxed);
+      }
+    } catch (const std::exception&) {
+      // OpenSSL failed; the sequential pass meets it again and reports it.
+      failed_.store(true, std::memory_order_relaxed);
+    }
+  }
+
+  const std::function<bool(const merkle::Subtree&)> subtree_ok_;
+  const std::function<void(const merkle::Subtree&)> completed_;
+  std::array<Block, kBlocks> blocks_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<Block*> free_;    // under mutex_
+  std::vector<Block*> filled_;  // under mutex_, oldest first
+  bool done_ = false;           // under mutex_
+  Block* filling_ = nullptr;    // the calling thread's
+  std::atomic<bool> failed_{false};
+  merkle::Frontier tree_;  // the worker's until stop()
+  Hash root_{};
+  bool have_root_ = false;
+  std::thread thread_;
+};
+
 }  // namespace
 
 VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
@@ -36,18 +175,18 @@ VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
     SqliteLedger* ledger;
     ~EndRead() { ledger->rollback(); }
   } end_read{this};
-  // The signed checkpoints are checked in size order. Read in id order they need no
-  // sort of every row; when sizes never decrease with id that is the same order, so
-  // a pass that succeeds is the size-order pass. Any failure (a decreasing size is
-  // one) is decided by a second pass in size order over the same snapshot, so that
-  // the error named is the one the size order meets first.
-  VerifyReport report = verify_pass(expected, /*checkpoints_in_id_order=*/true);
-  if (!report.status.ok()) report = verify_pass(expected, /*checkpoints_in_id_order=*/false);
+  // The fast pass reads the signed checkpoints in id order, which needs no sort of
+  // every row and is the size order when sizes never decrease with id, and builds
+  // the tree on a second thread (TreeWorker). It makes every check the sequential
+  // pass makes, so a fast pass that succeeds is a sequential one that does. Any
+  // failure (a decreasing size is one) is decided by the sequential pass in size
+  // order over the same snapshot, which names the first error in that order.
+  VerifyReport report = verify_pass(expected, /*fast=*/true);
+  if (!report.status.ok()) report = verify_pass(expected, /*fast=*/false);
   return report;
 }
 
-VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected,
-                                       bool checkpoints_in_id_order) {
+VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, bool fast) {
   VerifyReport report;
   const std::string& file = path_;
   Status status;
@@ -68,7 +207,7 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected,
   // root against the tree at its size, the signatures of those sampled_signatures
   // picks (every one with Options::verify_all_signatures).
   SignedCheckpointScan signed_checkpoints;
-  status = start_checkpoint_scan(&signed_checkpoints, &report, checkpoints_in_id_order);
+  status = start_checkpoint_scan(&signed_checkpoints, &report, /*in_id_order=*/fast);
   if (!status.ok()) {
     report.status = status;
     return report;
@@ -80,49 +219,74 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected,
     report.status = status;
     return report;
   }
+  // Runs on the fast pass's worker thread: reads only what is fixed before it starts.
+  const std::uint64_t signed_count = signed_checkpoints.count;
+  const std::uint64_t latest_size = signed_checkpoints.latest_size;
+  auto subtree_check = [&stored_subtrees, &file, signed_count,
+                        latest_size](const merkle::Subtree& subtree) -> Status {
+    if (subtree.height < merkle::kStoredMinHeight) return Status::success();
+    const auto& level = stored_subtrees[static_cast<std::size_t>(subtree.height)];
+    // Past the last signed checkpoint a missing subtree is an unsigned entry,
+    // which the coverage check below names.
+    if (subtree.index >= level.size() && signed_count > 0 &&
+        ((subtree.index + 1) << subtree.height) > latest_size) {
+      return Status::success();
+    }
+    if (subtree.index >= level.size() || level[subtree.index] != subtree.hash) {
+      const std::uint64_t first = subtree.index << subtree.height;
+      return Status::corruption(
+          file + ": stored subtree hash (height " + std::to_string(subtree.height) + ", entries " +
+              std::to_string(first) + ".." +
+              std::to_string(first + (std::uint64_t{1} << subtree.height) - 1) +
+              (subtree.index >= level.size() ? ") is missing" : ") does not match the entries") +
+              ": entries were added or subtree hashes rewritten without the ledger's writer",
+          first);
+    }
+    return Status::success();
+  };
   Status subtree_status;
   const std::function<void(const merkle::Subtree&)> check_subtree =
       [&](const merkle::Subtree& subtree) {
-        if (subtree.height < merkle::kStoredMinHeight || !subtree_status.ok()) return;
-        const auto& level = stored_subtrees[static_cast<std::size_t>(subtree.height)];
-        // Past the last signed checkpoint a missing subtree is an unsigned entry,
-        // which the coverage check below names.
-        if (subtree.index >= level.size() && signed_checkpoints.count > 0 &&
-            ((subtree.index + 1) << subtree.height) > signed_checkpoints.latest_size) {
-          return;
-        }
-        if (subtree.index >= level.size() || level[subtree.index] != subtree.hash) {
-          const std::uint64_t first = subtree.index << subtree.height;
-          subtree_status = Status::corruption(
-              file + ": stored subtree hash (height " + std::to_string(subtree.height) +
-                  ", entries " + std::to_string(first) + ".." +
-                  std::to_string(first + (std::uint64_t{1} << subtree.height) - 1) +
-                  (subtree.index >= level.size() ? ") is missing"
-                                                 : ") does not match the entries") +
-                  ": entries were added or subtree hashes rewritten without the ledger's writer",
-              first);
-        }
+        if (subtree_status.ok()) subtree_status = subtree_check(subtree);
       };
   std::stable_sort(
       checkpoints.begin(), checkpoints.end(),
       [](const Checkpoint& a, const Checkpoint& b) { return a.head.size < b.head.size; });
   std::size_t next_checkpoint = 0;
 
-  merkle::Frontier tree;
+  merkle::Frontier tree;  // the sequential pass's
+  std::unique_ptr<TreeWorker> worker;
+  if (fast) {
+    worker = std::make_unique<TreeWorker>(
+        [&subtree_check](const merkle::Subtree& subtree) { return subtree_check(subtree).ok(); });
+  }
+  // Returned by the fast pass when the worker flags a failure, for the sequential
+  // pass to name.
+  const Status flagged =
+      Status::corruption(file + ": a root or subtree hash differs from the entries' tree");
+  std::uint64_t size = 0;  // leaves added
   // Checks every checkpoint of the size the tree has now reached.
   auto check_checkpoints = [&]() -> Status {
-    while (next_checkpoint < checkpoints.size() &&
-           checkpoints[next_checkpoint].head.size == tree.size()) {
+    while (next_checkpoint < checkpoints.size() && checkpoints[next_checkpoint].head.size == size) {
       const Checkpoint& checkpoint = checkpoints[next_checkpoint++];
-      const Hash root = tree.root();
-      if (root != checkpoint.head.root) {
+      if (worker) {
+        worker->expect_root(checkpoint.head.root);
+      } else if (const Hash root = tree.root(); root != checkpoint.head.root) {
         return Status::corruption(file + ": " + checkpoint.name + " does not match entries 0.." +
-                                  std::to_string(tree.size()) + " (their root is " + to_hex(root) +
+                                  std::to_string(size) + " (their root is " + to_hex(root) +
                                   "): the head or earlier entries were rewritten");
       }
       ++report.heads_checked;
     }
-    return check_checkpoints_at(tree, &signed_checkpoints);
+    if (!worker) return check_checkpoints_at(tree, &signed_checkpoints);
+    // check_checkpoints_at's loop, the roots compared on the worker.
+    while (signed_checkpoints.has_row && signed_checkpoints.row.size <= size) {
+      if (signed_checkpoints.row.size < size) return flagged;
+      worker->expect_root(signed_checkpoints.row.root);
+      Status next = next_checkpoint_row(&signed_checkpoints);
+      if (!next.ok()) return next;
+    }
+    return Status::success();
   };
 
   Statement& rows = select_all_;
@@ -130,7 +294,7 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected,
   Entry entry;
   int rc;
   while ((rc = rows.step()) == SQLITE_ROW) {
-    const std::uint64_t seq = tree.size();
+    const std::uint64_t seq = size;
     status = check_checkpoints();
     if (!status.ok()) break;
     const std::int64_t stored_seq = rows.column_int64(0);
@@ -158,8 +322,9 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected,
             seq);
         break;
       }
-      const Hash root = tree.root();
-      if (root != recorded_root) {
+      if (worker) {
+        worker->expect_root(recorded_root);
+      } else if (const Hash root = tree.root(); root != recorded_root) {
         status = Status::corruption(where() + ": tree_head records root " + to_hex(recorded_root) +
                                         " but entries 0.." + std::to_string(seq) + " give " +
                                         to_hex(root) + ": earlier entries were rewritten",
@@ -168,6 +333,15 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected,
       }
       ++report.heads_checked;
     }
+    ++size;
+    if (worker) {
+      worker->add_leaf(entry.leaf_hash);
+      if (size % 4096 == 0 && worker->failed()) {
+        status = flagged;
+        break;
+      }
+      continue;
+    }
     tree.add(entry.leaf_hash, check_subtree);
     if (!subtree_status.ok()) {
       status = subtree_status;
@@ -175,39 +349,46 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected,
     }
   }
   if (status.ok() && rc != SQLITE_DONE) {
-    const std::uint64_t seq = tree.size();
-    status = Status::corruption(file + ": entry " + std::to_string(seq) +
+    status = Status::corruption(file + ": entry " + std::to_string(size) +
                                     ": cannot be read: " + sqlite3_errmsg(db_.get()) +
                                     " (the file is damaged or truncated)",
-                                seq);
+                                size);
   }
-  report.entries_checked = tree.size();
+  report.entries_checked = size;
   if (status.ok()) status = check_checkpoints();
+  Hash root{};
+  if (worker) {
+    std::uint64_t built = 0;
+    if (!worker->finish(&built, &root) || built != size) {
+      if (status.ok()) status = flagged;
+    }
+  } else if (status.ok()) {
+    root = tree.root();
+  }
   if (status.ok() && signed_checkpoints.has_row) {
     status = Status::corruption(
         file + ": signed checkpoint " + std::to_string(signed_checkpoints.row.id) + " covers " +
             std::to_string(signed_checkpoints.row.size) + " entries but the ledger has " +
-            std::to_string(tree.size()) + ": entries from " + std::to_string(tree.size()) +
+            std::to_string(size) + ": entries from " + std::to_string(size) +
             " on were deleted or the file was truncated",
-        tree.size());
+        size);
   }
   if (status.ok() && next_checkpoint < checkpoints.size()) {
     const Checkpoint& beyond = checkpoints[next_checkpoint];
     status = Status::corruption(
         file + ": " + beyond.name + " covers " + std::to_string(beyond.head.size) +
-            " entries but the ledger has " + std::to_string(tree.size()) + ": entries from " +
-            std::to_string(tree.size()) + " on were deleted or the file was truncated",
-        tree.size());
+            " entries but the ledger has " + std::to_string(size) + ": entries from " +
+            std::to_string(size) + " on were deleted or the file was truncated",
+        size);
   }
-  if (status.ok())
-    status = check_coverage(tree.size(), stored_subtrees, signed_checkpoints, &report);
+  if (status.ok()) status = check_coverage(size, stored_subtrees, signed_checkpoints, &report);
   // Everything the hashes cover is intact; an altered constraint or trigger is
   // still tampering.
   if (status.ok()) status = check_schema_text();
   report.status = status;
   if (status.ok()) {
-    report.head.size = tree.size();
-    report.head.root = tree.root();
+    report.head.size = size;
+    report.head.root = root;
     report.head.time = utc_now_iso8601();
   }
   return report;

@@ -179,9 +179,9 @@ class SqliteLedger final : public Ledger {
     std::set<std::uint64_t> sampled;  // positions whose signatures are checked
     std::uint64_t signatures = 0;     // signatures checked so far
   };
-  /// verify() over the open read transaction, the signed checkpoints read in id
-  /// order or in size order (ledger_verify.cc).
-  VerifyReport verify_pass(const std::optional<TreeHead>& expected, bool checkpoints_in_id_order);
+  /// verify() over the open read transaction: fast (checkpoints in id order, the
+  /// tree on a second thread, a failure only flagged) or sequential (ledger_verify.cc).
+  VerifyReport verify_pass(const std::optional<TreeHead>& expected, bool fast);
   /// Starts the scan in size order, or in id order (no sort; the same order exactly
   /// when sizes never decrease with id, and otherwise a size-order error).
   Status start_checkpoint_scan(SignedCheckpointScan* scan, VerifyReport* report,
