@@ -222,6 +222,68 @@ TEST(SignedLedgerTest, VerifyChecksEveryCheckpointsRootAndSamplesTheirSignatures
       << every.status.message();
 }
 
+// verify reads the checkpoints in id order when their sizes never decrease and
+// otherwise in size order; the roots are compared with merkle::root of the leaves.
+TEST(SignedLedgerTest, CheckpointsOutOfIdOrderAreCheckedInSizeOrder) {
+  TempDir dir(/*prefer_memory=*/true);
+  auto key = new_key();
+  constexpr int kAppends = 30;
+  std::vector<Hash> leaves;
+  auto build = [&](const std::string& path) {
+    leaves.clear();
+    auto ledger = testing::open_ledger(path, signed_by(key));
+    for (int i = 0; i < kAppends; ++i) {
+      ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", i), nullptr));
+    }
+    ASSERT_LEDGER_OK(ledger->for_each([&](const Entry& entry) {
+      leaves.push_back(entry.leaf_hash);
+      return true;
+    }));
+  };
+  auto verify = [&](const std::string& path) {
+    Options options;
+    options.read_only = true;
+    options.verifier = std::make_shared<note::Verifier>(key->verifier());
+    return testing::open_ledger(path, options)->verify();
+  };
+  auto insert = [&](const std::string& path, std::uint64_t size, const Hash& root) {
+    ASSERT_EQ(testing::raw_sql(path, "INSERT INTO checkpoints (size, root, note, time) VALUES (" +
+                                         std::to_string(size) + ", X'" + to_hex(root) + "', '" +
+                                         sign_checkpoint(*key, size, root) + "', 'now')"),
+              "");
+  };
+
+  // A true checkpoint of size 10 stored after the one of size 30.
+  const std::string late = dir.file("late.db");
+  build(late);
+  insert(late, 10, merkle::root(std::vector<Hash>(leaves.begin(), leaves.begin() + 10)));
+  const VerifyReport accepted = verify(late);
+  ASSERT_LEDGER_OK(accepted.status);
+  EXPECT_EQ(accepted.checkpoints_checked, static_cast<std::uint64_t>(kAppends + 1));
+  EXPECT_EQ(accepted.head.size, static_cast<std::uint64_t>(kAppends));
+  EXPECT_EQ(accepted.head.root, merkle::root(leaves));
+  // A false one of size 20 stored after it: still named by its size.
+  std::vector<Hash> other(leaves.begin(), leaves.begin() + 20);
+  other[7] = merkle::leaf_hash("not the entry");
+  insert(late, 20, merkle::root(other));
+  const VerifyReport refused = verify(late);
+  EXPECT_TRUE(refused.status.is_corruption()) << refused.status.to_string();
+  EXPECT_NE(refused.status.message().find("does not match entries 0..20"), std::string::npos)
+      << refused.status.message();
+  EXPECT_EQ(refused.entries_checked, 20u);
+
+  // In id order, a false root at the last size: found by the tree's own check.
+  const std::string last = dir.file("last.db");
+  build(last);
+  other.assign(leaves.begin(), leaves.end());
+  other[kAppends - 1] = merkle::leaf_hash("not the entry");
+  insert(last, kAppends, merkle::root(other));
+  const VerifyReport wrong_last = verify(last);
+  EXPECT_TRUE(wrong_last.status.is_corruption()) << wrong_last.status.to_string();
+  EXPECT_NE(wrong_last.status.message().find("does not match entries 0..30"), std::string::npos)
+      << wrong_last.status.message();
+}
+
 TEST(SignedLedgerTest, SignCheckpointTwiceStoresOne) {
   TempDir dir(/*prefer_memory=*/true);
   auto key = new_key();
