@@ -797,10 +797,12 @@ void verify_sizes(benchmark::internal::Benchmark* benchmark) {
     for (std::int64_t all : {0, 1}) benchmark->Args({size, all});
   }
 }
+// CPU time is the process's: verify builds the tree on a second thread.
 BENCHMARK(BM_VerifyCheckpointPerEntry)
     ->Apply(verify_sizes)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
+    ->MeasureProcessCPUTime()
     ->UseRealTime();
 
 }  // namespace

@@ -159,22 +159,28 @@ TEST(SignedLedgerTest, HistoryRewrittenAndResignedWithTheSameKeyFailsAgainstAnOl
 // over a root the entries do not give is refused whether or not its signature is
 // among those checked; one with the entries' root but another key's signature is
 // found by --all-signatures (Options::verify_all_signatures).
+// Appends `count` verdicts to the ledger at `path`, signed by `key`; `leaves` gets
+// the leaf hashes in order.
+template <typename Key>
+void append_signed(const std::string& path, const Key& key, int count, std::vector<Hash>* leaves) {
+  leaves->clear();
+  auto ledger = testing::open_ledger(path, signed_by(key));
+  for (int i = 0; i < count; ++i) {
+    ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", i), nullptr));
+  }
+  ASSERT_LEDGER_OK(ledger->for_each([&](const Entry& entry) {
+    leaves->push_back(entry.leaf_hash);
+    return true;
+  }));
+}
+
 TEST(SignedLedgerTest, VerifyChecksEveryCheckpointsRootAndSamplesTheirSignatures) {
   TempDir dir(/*prefer_memory=*/true);
   const std::string path = dir.file("l.db");
   auto key = new_key();
   constexpr int kAppends = 60;
   std::vector<Hash> leaves;
-  {
-    auto ledger = testing::open_ledger(path, signed_by(key));
-    for (int i = 0; i < kAppends; ++i) {
-      ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", i), nullptr));
-    }
-    ASSERT_LEDGER_OK(ledger->for_each([&](const Entry& entry) {
-      leaves.push_back(entry.leaf_hash);
-      return true;
-    }));
-  }
+  append_signed(path, key, kAppends, &leaves);
   auto verify_with = [&](bool all_signatures) {
     Options options;
     options.read_only = true;
@@ -229,17 +235,6 @@ TEST(SignedLedgerTest, CheckpointsOutOfIdOrderAreCheckedInSizeOrder) {
   auto key = new_key();
   constexpr int kAppends = 30;
   std::vector<Hash> leaves;
-  auto build = [&](const std::string& path) {
-    leaves.clear();
-    auto ledger = testing::open_ledger(path, signed_by(key));
-    for (int i = 0; i < kAppends; ++i) {
-      ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", i), nullptr));
-    }
-    ASSERT_LEDGER_OK(ledger->for_each([&](const Entry& entry) {
-      leaves.push_back(entry.leaf_hash);
-      return true;
-    }));
-  };
   auto verify = [&](const std::string& path) {
     Options options;
     options.read_only = true;
@@ -255,7 +250,7 @@ TEST(SignedLedgerTest, CheckpointsOutOfIdOrderAreCheckedInSizeOrder) {
 
   // A true checkpoint of size 10 stored after the one of size 30.
   const std::string late = dir.file("late.db");
-  build(late);
+  append_signed(late, key, kAppends, &leaves);
   insert(late, 10, merkle::root(std::vector<Hash>(leaves.begin(), leaves.begin() + 10)));
   const VerifyReport accepted = verify(late);
   ASSERT_LEDGER_OK(accepted.status);
@@ -274,7 +269,7 @@ TEST(SignedLedgerTest, CheckpointsOutOfIdOrderAreCheckedInSizeOrder) {
 
   // In id order, a false root at the last size: found by the tree's own check.
   const std::string last = dir.file("last.db");
-  build(last);
+  append_signed(last, key, kAppends, &leaves);
   other.assign(leaves.begin(), leaves.end());
   other[kAppends - 1] = merkle::leaf_hash("not the entry");
   insert(last, kAppends, merkle::root(other));
