@@ -5,6 +5,7 @@
 #include <array>
 #include <atomic>
 #include <condition_variable>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -51,8 +52,38 @@ class TreeWorker {
   ~TreeWorker() { stop(); }
 
   /// The tree, once the leaves before are added, must have root `root`.
-  void expect_root(const Hash& root) { push(Item{root, false}); }
-  void add_leaf(const Hash& leaf) { push(Item{leaf, true}); }
+  void expect_root(const Hash& root) { push(Item{root, Kind::kRoot}); }
+  void add_leaf(const Hash& leaf) { push(Item{leaf, Kind::kLeaf}); }
+  /// Recomputes `entry`'s leaf hash as SqliteLedger::check_leaf does (a failure is
+  /// flagged), then adds its stored leaf hash.
+  void check_and_add(const Entry& entry) {
+    const std::size_t bytes = entry.claim_id.size() + entry.time.size() + entry.payload.size();
+    if (bytes > kArenaBytes / 4) {
+      // Rare and large: checked here, on the calling thread.
+      try {
+        const Hash recomputed = merkle::leaf_hash(
+            entry_bytes(entry.seq, entry.kind, entry.claim_id, entry.time, entry.payload));
+        if (recomputed != entry.leaf_hash) failed_.store(true, std::memory_order_relaxed);
+      } catch (const std::invalid_argument&) {
+        failed_.store(true, std::memory_order_relaxed);
+      }
+      add_leaf(entry.leaf_hash);
+      return;
+    }
+    if (filling_->arena_used + bytes > kArenaBytes) next_block();
+    Item item{entry.leaf_hash, Kind::kEntry, entry.kind, entry.seq};
+    item.at = static_cast<std::uint32_t>(filling_->arena_used);
+    item.claim_id_size = static_cast<std::uint32_t>(entry.claim_id.size());
+    item.time_size = static_cast<std::uint32_t>(entry.time.size());
+    item.payload_size = static_cast<std::uint32_t>(entry.payload.size());
+    char* out = filling_->arena.get() + filling_->arena_used;
+    for (const std::string* text : {&entry.claim_id, &entry.time, &entry.payload}) {
+      std::memcpy(out, text->data(), text->size());
+      out += text->size();
+    }
+    filling_->arena_used += bytes;
+    push(item);
+  }
   /// Whether a check has failed so far (the rest are still pending).
   bool failed() const { return failed_.load(std::memory_order_relaxed); }
   /// Waits for every item; false when a check failed, else the tree's size and root.
@@ -67,21 +98,44 @@ class TreeWorker {
  private:
   static constexpr std::size_t kItems = 4096;
   static constexpr std::size_t kBlocks = 8;
+  static constexpr std::size_t kArenaBytes = std::size_t{1} << 20;
+  // A root to expect, a leaf to add, or an entry whose leaf is to be recomputed
+  // from its fields (held in the block's arena) and then added.
+  enum class Kind : std::uint8_t { kRoot, kLeaf, kEntry };
   struct Item {
     Hash hash;
-    bool leaf;
+    Kind kind;
+    EntryKind entry_kind = EntryKind::kVerdict;
+    std::uint64_t seq = 0;
+    std::uint32_t at = 0;  // claim id, time and payload, one after another in the arena
+    std::uint32_t claim_id_size = 0, time_size = 0, payload_size = 0;
   };
   struct Block {
     std::array<Item, kItems> items;
     std::size_t count = 0;
+    std::unique_ptr<char[]> arena{new char[kArenaBytes]};
+    std::size_t arena_used = 0;
   };
 
   void push(const Item& item) {
     filling_->items[filling_->count++] = item;
-    if (filling_->count == kItems) {
-      hand_over(filling_);
-      filling_ = take_free();
-    }
+    if (filling_->count == kItems) next_block();
+  }
+  void next_block() {
+    hand_over(filling_);
+    filling_ = take_free();
+  }
+  void check_entry(const Item& item) {
+    claim_id_.assign(arena_text(item, 0, item.claim_id_size));
+    time_.assign(arena_text(item, item.claim_id_size, item.time_size));
+    payload_.assign(arena_text(item, item.claim_id_size + item.time_size, item.payload_size));
+    const Hash recomputed =
+        merkle::leaf_hash(entry_bytes(item.seq, item.entry_kind, claim_id_, time_, payload_));
+    if (recomputed != item.hash) failed_.store(true, std::memory_order_relaxed);
+    tree_.add(item.hash, completed_);
+  }
+  std::string_view arena_text(const Item& item, std::size_t offset, std::size_t size) const {
+    return {processing_->arena.get() + item.at + offset, size};
   }
   void hand_over(Block* block) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -94,6 +148,7 @@ class TreeWorker {
     Block* block = free_.back();
     free_.pop_back();
     block->count = 0;
+    block->arena_used = 0;
     return block;
   }
   void stop() {
@@ -124,11 +179,16 @@ class TreeWorker {
     }
   }
   void process(const Block& block) {
+    processing_ = &block;
     try {
       for (std::size_t i = 0; i < block.count; ++i) {
         const Item& item = block.items[i];
-        if (item.leaf) {
-          tree_.add(item.hash, completed_);
+        if (item.kind != Kind::kRoot) {
+          if (item.kind == Kind::kEntry) {
+            check_entry(item);
+          } else {
+            tree_.add(item.hash, completed_);
+          }
           have_root_ = false;
           continue;
         }
@@ -139,7 +199,8 @@ class TreeWorker {
         if (root_ != item.hash) failed_.store(true, std::memory_order_relaxed);
       }
     } catch (const std::exception&) {
-      // OpenSSL failed; the sequential pass meets it again and reports it.
+      // Fields that are not valid UTF-8 (std::invalid_argument), or OpenSSL
+      // failed: the sequential pass meets it again and reports it.
       failed_.store(true, std::memory_order_relaxed);
     }
   }
@@ -155,6 +216,8 @@ class TreeWorker {
   Block* filling_ = nullptr;    // the calling thread's
   std::atomic<bool> failed_{false};
   merkle::Frontier tree_;  // the worker's until stop()
+  const Block* processing_ = nullptr;
+  std::string claim_id_, time_, payload_;  // the worker's, reused
   Hash root_{};
   bool have_root_ = false;
   std::thread thread_;
@@ -305,7 +368,8 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, 
                                   seq);
       break;
     }
-    status = read_entry_row(rows, &entry, /*verify_leaf=*/true);
+    // The fast pass recomputes the leaf on the worker (TreeWorker::check_and_add).
+    status = read_entry_row(rows, &entry, /*verify_leaf=*/!worker);
     if (!status.ok()) break;
     auto where = [&file, seq] { return file + ": entry " + std::to_string(seq); };
     if (entry.kind == EntryKind::kTreeHead) {
@@ -335,7 +399,7 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, 
     }
     ++size;
     if (worker) {
-      worker->add_leaf(entry.leaf_hash);
+      worker->check_and_add(entry);
       if (size % 4096 == 0 && worker->failed()) {
         status = flagged;
         break;
