@@ -57,6 +57,20 @@ class CorruptionTest : public ::testing::Test {
     EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
   }
 
+  // Rewrites the byte `offset` past the first `marker` in the file, bypassing SQLite.
+  void edit_file(const std::string& marker, std::size_t offset, char byte) {
+    std::string bytes;
+    {
+      std::ifstream in(path_, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::size_t at = bytes.find(marker);
+    ASSERT_NE(at, std::string::npos) << marker;
+    bytes[at + offset] = byte;
+    std::ofstream out(path_, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+
   // A row with a correct leaf hash, as an attacker who knows the format would write.
   std::string forged_row(std::uint64_t seq, const std::string& payload) {
     const std::string time = "2026-01-01T00:00:00.000000Z";
@@ -81,19 +95,21 @@ TEST_F(CorruptionTest, IntactLedgerVerifiesAndReportsItsHead) {
 
 TEST_F(CorruptionTest, PayloadBytesEditedInTheFileAreNamed) {
   // Bypass SQLite entirely: change one digit of entry 13's marker in the file.
-  std::string bytes;
-  {
-    std::ifstream in(path_, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  const std::size_t at = bytes.find("m100013");
-  ASSERT_NE(at, std::string::npos);
-  bytes[at + 6] = '7';
-  {
-    std::ofstream out(path_, std::ios::binary | std::ios::trunc);
-    out << bytes;
-  }
+  edit_file("m100013", 6, '7');
   expect_bad_entry(verify(), 13, "leaf hash does not match its contents");
+}
+
+// An entry larger than verify's per-block arena is rechecked on the reading thread.
+TEST_F(CorruptionTest, BytesEditedInALargePayloadAreNamed) {
+  {
+    auto ledger = testing::open_ledger(path_);
+    NewEntry large = testing::verdict("c0", 1);
+    large.payload["log"] = std::string(300000, 'x') + "big-marker-4242" + std::string(1000, 'y');
+    ASSERT_LEDGER_OK(ledger->append(large, nullptr));
+  }
+  ASSERT_LEDGER_OK(verify().status);
+  edit_file("big-marker-4242", 11, '7');
+  expect_bad_entry(verify(), kEntries, "leaf hash does not match its contents");
 }
 
 TEST_F(CorruptionTest, PayloadEditedAfterDroppingTheTriggersIsNamed) {
