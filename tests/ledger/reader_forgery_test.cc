@@ -36,7 +36,9 @@ using testing::raw_sql;
 using testing::TempDir;
 
 // Eight claims registered in one batch (entries 0..7), then one verdict each
-// (entries 8..15, each signed by its own checkpoint): the 16th leaf completes the
+// (entries 8..15, each signed by its own checkpoint: one job at a time, since jobs
+// that finish together share one group commit and its checkpoint, and a forgery
+// inside a group can be named only as the group's range): the 16th leaf completes the
 // stored subtree of height 4, from which the tree's root at 16 is read in O(log n).
 class ReaderForgeryTest : public ::testing::Test {
  protected:
@@ -50,7 +52,7 @@ class ReaderForgeryTest : public ::testing::Test {
       files += " c" + std::to_string(i) + ".json";
     }
     ASSERT_EQ(run("register" + files).status, 0);
-    const CommandResult judged = run("run --all");
+    const CommandResult judged = run("run --all -j 1");
     ASSERT_EQ(judged.status, 0) << judged.err;
     ASSERT_EQ(raw_query(db(), "SELECT count(*) FROM entries"), "16");
     ASSERT_EQ(raw_query(db(), "SELECT count(*) FROM tree_nodes WHERE height = 4"), "1");
