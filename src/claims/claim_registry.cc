@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
+#include <utility>
 
 #include "src/claims/explained_by.h"
 #include "src/claims/plan.h"
@@ -57,13 +59,17 @@ RegisteredVersion version_from_entry(const ledger::Entry& entry, const std::stri
   return version;
 }
 
+// The claims of the whole ledger, or only of `only` through the claim index (with
+// the verdict entries of its jobs in *verdicts, from the same read, when given).
 std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
                                                    std::vector<std::string>* order,
-                                                   const std::optional<std::string>& only) {
+                                                   const std::optional<std::string>& only,
+                                                   std::vector<ledger::Entry>* verdicts = nullptr) {
   std::map<std::string, RegisteredClaim> claims;
   std::optional<ledger::StatusError> failure;
   throw_unless_ok(ledger.for_each(
       [&](const ledger::Entry& entry) {
+        if (entry.kind == ledger::EntryKind::kVerdict && verdicts) verdicts->push_back(entry);
         if (entry.kind != ledger::EntryKind::kClaimRegistered &&
             entry.kind != ledger::EntryKind::kClaimAmended) {
           return true;
@@ -102,11 +108,26 @@ json payload_of(const Claim& claim, int version, const std::string& reason,
   return payload;
 }
 
-// The explained_by of every registered claim's latest version.
-ExplanationGraph graph_of(const std::map<std::string, RegisteredClaim>& registered) {
-  ExplanationGraph graph;
-  for (const auto& [id, claim] : registered) graph[id] = explained_by_of(claim.latest().document);
-  return graph;
+// `graph` completed with every registered claim its explained_by lists reach, each
+// with its latest version's explained_by, read one claim at a time through the
+// claim index: check_explained_by follows only those paths, so it decides on this
+// as on the whole ledger's graph. An id that is not registered stays out.
+void add_reachable_claims(ClaimRegistry& registry, ExplanationGraph* graph) {
+  std::vector<std::string> named;
+  for (const auto& [id, explained_by] : *graph) {
+    named.insert(named.end(), explained_by.begin(), explained_by.end());
+  }
+  std::set<std::string> looked_up;
+  while (!named.empty()) {
+    const std::string id = std::move(named.back());
+    named.pop_back();
+    if (graph->count(id) || !looked_up.insert(id).second) continue;
+    const std::optional<RegisteredClaim> claim = registry.find(id);
+    if (!claim) continue;
+    std::vector<std::string> next = explained_by_of(claim->latest().document);
+    named.insert(named.end(), next.begin(), next.end());
+    (*graph)[id] = std::move(next);
+  }
 }
 
 }  // namespace
@@ -143,7 +164,15 @@ std::vector<RegisterResult> ClaimRegistry::register_claims(const std::vector<Cla
 ledger::Status ClaimRegistry::try_register(const std::vector<Claim>& claims,
                                            const std::vector<std::vector<AgentIdentity>>& agents,
                                            std::vector<RegisterResult>* out) {
-  std::map<std::string, RegisteredClaim> registered = read_claims(ledger_, nullptr, std::nullopt);
+  // Each id of the batch is looked up through the claim index: O(log n) a claim,
+  // whatever the size of the ledger.
+  std::map<std::string, RegisteredClaim> registered;
+  for (const Claim& claim : claims) {
+    if (registered.count(claim.id)) continue;
+    if (std::optional<RegisteredClaim> found = find(claim.id)) {
+      registered.emplace(claim.id, std::move(*found));
+    }
+  }
   // Claims earlier in this same batch count as registered for the later ones.
   std::map<std::string, const Claim*> pending;
   std::vector<RegisterResult> results;
@@ -184,8 +213,9 @@ ledger::Status ClaimRegistry::try_register(const std::vector<Claim>& claims,
     results.push_back(std::move(result));
   }
   // Every claim of the batch counts as registered for the others' explained_by.
-  ExplanationGraph graph = graph_of(registered);
+  ExplanationGraph graph;
   for (const Claim& claim : claims) graph[claim.id] = claim.explained_by;
+  add_reachable_claims(*this, &graph);
   for (const auto& [id, claim] : pending) check_explained_by(*claim, graph);
   if (!entries.empty()) {
     std::vector<std::uint64_t> seqs;
@@ -226,8 +256,8 @@ ledger::Status ClaimRegistry::try_amend(const Claim& claim, const std::string& r
                      claim.source_path + "` first");
   }
   if (!claim.explained_by.empty()) {
-    ExplanationGraph graph = graph_of(read_claims(ledger_, nullptr, std::nullopt));
-    graph[claim.id] = claim.explained_by;
+    ExplanationGraph graph = {{claim.id, claim.explained_by}};
+    add_reachable_claims(*this, &graph);
     check_explained_by(claim, graph);
   }
   const RegisteredVersion& current = registered->latest();
@@ -256,8 +286,9 @@ ledger::Status ClaimRegistry::try_amend(const Claim& claim, const std::string& r
 
 void require_runnable(const Claim& claim) { plan_jobs(claim, 1, embedded_model_options()); }
 
-std::optional<RegisteredClaim> ClaimRegistry::find(const std::string& id) {
-  std::map<std::string, RegisteredClaim> claims = read_claims(ledger_, nullptr, id);
+std::optional<RegisteredClaim> ClaimRegistry::find(const std::string& id,
+                                                   std::vector<ledger::Entry>* verdicts) {
+  std::map<std::string, RegisteredClaim> claims = read_claims(ledger_, nullptr, id, verdicts);
   auto it = claims.find(id);
   if (it == claims.end()) return std::nullopt;
   return std::move(it->second);

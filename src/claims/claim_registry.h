@@ -72,6 +72,8 @@ class ClaimRegistry {
   /// refused, or told "unchanged", exactly as if it had come second. Each new
   /// claim's explained_by must name claims registered before or in this batch, and
   /// close no cycle (explained_by.h); otherwise InputError and nothing is appended.
+  /// Reads only the entries of the batch's ids and of the claims their explained_by
+  /// reach, through the claim index: O(log n) a claim read in a ledger of n entries.
   std::vector<RegisterResult> register_claims(const std::vector<Claim>& claims);
 
   /// Appends the next version of a registered claim with a non-empty reason, with its
@@ -84,8 +86,12 @@ class ClaimRegistry {
   /// amendments get consecutive versions (the schema refuses a duplicate or a gap).
   RegisterResult amend_claim(const Claim& claim, const std::string& reason);
 
-  /// The claim with every version, or nothing if `id` was never registered.
-  std::optional<RegisteredClaim> find(const std::string& id);
+  /// The claim with every version, or nothing if `id` was never registered. Reads
+  /// only its entries, through the claim index (ledger::ClaimEntries::kClaimAndJobs),
+  /// each checked as the ledger's Options say; `verdicts`, when given, receives the
+  /// verdict entries of its jobs from the same read, in ledger order.
+  std::optional<RegisteredClaim> find(const std::string& id,
+                                      std::vector<ledger::Entry>* verdicts = nullptr);
   /// Every registered claim, in order of first registration.
   std::vector<RegisteredClaim> all();
 

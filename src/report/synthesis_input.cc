@@ -1,7 +1,9 @@
 #include "src/report/synthesis_input.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -71,6 +73,47 @@ LedgerContents read_ledger_contents(ledger::Ledger& ledger) {
   contents.verdicts.reserve(parsed.size());
   for (std::optional<RecordedVerdict>& verdict : parsed) {
     if (verdict) contents.verdicts.push_back(std::move(*verdict));
+  }
+  return contents;
+}
+
+LedgerContents read_claim_contents(ledger::Ledger& ledger, const std::string& id) {
+  LedgerContents contents;
+  claims::ClaimRegistry registry(ledger);
+  std::vector<ledger::Entry> entries;
+  // The synthesis of `id` follows depends_on to every ancestor, and explained_by one
+  // step (a mechanism's own status only).
+  std::set<std::string> wanted{id};
+  std::vector<std::pair<std::string, bool>> pending{{id, true}};  // (id, follow explained_by)
+  while (!pending.empty()) {
+    const auto [next, follow_explained_by] = pending.back();
+    pending.pop_back();
+    std::optional<claims::RegisteredClaim> claim = registry.find(next, &entries);
+    if (!claim) {
+      if (next == id) return LedgerContents{};
+      continue;
+    }
+    const claims::Claim latest = claims::claim_from_registered(*claim, claim->latest());
+    for (const std::string& parent : latest.depends_on) {
+      if (wanted.insert(parent).second) pending.emplace_back(parent, false);
+    }
+    if (follow_explained_by) {
+      for (const std::string& mechanism : latest.explained_by) {
+        if (wanted.insert(mechanism).second) pending.emplace_back(mechanism, false);
+      }
+    }
+    contents.claims.push_back(std::move(*claim));
+  }
+  std::sort(contents.claims.begin(), contents.claims.end(),
+            [](const claims::RegisteredClaim& a, const claims::RegisteredClaim& b) {
+              return a.versions.front().seq < b.versions.front().seq;
+            });
+  std::sort(entries.begin(), entries.end(),
+            [](const ledger::Entry& a, const ledger::Entry& b) { return a.seq < b.seq; });
+  for (const ledger::Entry& entry : entries) {
+    if (std::optional<RecordedVerdict> verdict = verdict_from_entry(entry, ledger.path())) {
+      contents.verdicts.push_back(std::move(*verdict));
+    }
   }
   return contents;
 }

@@ -1,4 +1,4 @@
-// proofline show CLAIM: a claim's frozen rule, its versions and every verdict recorded for it.
+// proofline show CLAIM: a claim's frozen rule, its versions and every verdict of its jobs.
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
@@ -101,14 +101,17 @@ void print_text(const claims::RegisteredClaim& claim,
 void run_show(const ShowArgs& args) {
   const std::string path = ledger_path(args.ledger);
   std::unique_ptr<ledger::Ledger> ledger = open_verified(path, args.unverified, nullptr, args.key);
-  const report::LedgerContents contents = report::read_ledger_contents(*ledger);
+  // Only the claim's entries and those its status depends on, through the claim
+  // index: O(log n) each in a ledger of n entries.
+  const report::LedgerContents contents = report::read_claim_contents(*ledger, args.claim);
   const claims::RegisteredClaim* claim = nullptr;
   for (const auto& candidate : contents.claims) {
     if (candidate.id == args.claim) claim = &candidate;
   }
   if (!claim) {
+    // Not registered: the whole list of ids, for the nearest one.
     std::vector<std::string> ids;
-    for (const auto& candidate : contents.claims) ids.push_back(candidate.id);
+    for (const auto& candidate : claims::ClaimRegistry(*ledger).all()) ids.push_back(candidate.id);
     throw InputError(path + ": expected a registered claim id, found \"" + args.claim + "\"" +
                      did_you_mean(args.claim, ids) + " (not registered; see `proofline status`)");
   }
