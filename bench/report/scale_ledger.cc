@@ -65,8 +65,9 @@ int run(const fs::path& dir, int claims_count, std::size_t agent_bytes, int per_
   }
 
   std::unique_ptr<ledger::Ledger> ledger;
+  const std::string path = (dir / "proofline.db").string();
   ledger::Status status =
-      ledger::open_signed((dir / "proofline.db").string(), "", {}, &ledger, nullptr);
+      ledger::open_signed(path, ledger::key_path_for(path, "", ""), {}, &ledger, nullptr);
   if (!status.ok()) {
     std::cerr << status.to_string() << "\n";
     return 1;
