@@ -67,7 +67,7 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
                                                    std::vector<ledger::Entry>* verdicts = nullptr) {
   std::map<std::string, RegisteredClaim> claims;
   std::optional<ledger::StatusError> failure;
-  throw_unless_ok(ledger.for_each(
+  ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind == ledger::EntryKind::kVerdict && verdicts) verdicts->push_back(entry);
         if (entry.kind != ledger::EntryKind::kClaimRegistered &&
@@ -88,7 +88,19 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
         }
         return true;
       },
-      only, ledger::ClaimEntries::kClaimAndJobs));
+      only, ledger::ClaimEntries::kClaimAndJobs);
+  if (only && status.is_corruption()) {
+    // Each entry of one claim is proved included in the signed tree, and a proof
+    // fails when a leaf on its audit path was rewritten as well as its own: the
+    // whole read, only on this failure, says which entries break the tree, as a
+    // reader of every entry would.
+    const ledger::Status whole = ledger.for_each([](const ledger::Entry&) { return true; });
+    if (!whole.ok()) {
+      status = ledger::Status::corruption(
+          status.message() + "; reading every entry: " + whole.message(), status.bad_seq());
+    }
+  }
+  throw_unless_ok(status);
   if (failure) throw *failure;
   return claims;
 }
