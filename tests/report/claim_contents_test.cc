@@ -4,6 +4,7 @@
 // claims whose status depends on ancestors, a mechanism, an amendment and a cycle.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,9 @@ class ClaimContentsTest : public ::testing::Test {
   void SetUp() override {
     ASSERT_TRUE(ledger::Ledger::open(dir_.file("ledger.db"), {}, &ledger_).ok());
     toy_ = read_json_file(std::string(test_paths::source_dir()) + "/claims/toy-growth.json");
+    // The claims' agent, so that their jobs plan and their identities are recorded.
+    std::filesystem::copy_file(std::string(test_paths::source_dir()) + "/claims/toy-agent.sh",
+                               dir_.file("toy-agent.sh"));
   }
 
   claims::Claim claim(const std::string& id, const json& extra, int threshold = 2) {
