@@ -212,7 +212,11 @@ TEST_F(LaunderingTest, TheSignersRecordIsSignedAndATornOneCountsAsNone) {
   std::string text = slurp(record);
   const std::size_t line = text.find("\n\u2014 ");
   ASSERT_NE(line, std::string::npos) << text;
-  text[text.size() - 3] = text[text.size() - 3] == 'A' ? 'B' : 'A';
+  // The signature's base64 ends "c0 c1 c2 =\n", c2 carrying 4 data bits and 2 padding
+  // bits that a decoder ignores; the character changed here, before that last group,
+  // carries 6 data bits, so the signature itself changes.
+  char& changed = text[text.size() - 8];
+  changed = changed == 'A' ? 'Q' : 'A';
   std::ofstream(record, std::ios::trunc) << text;
   const CommandResult forged = run("register e.json");
   EXPECT_EQ(forged.status, 1) << forged.err;
