@@ -1,8 +1,6 @@
 #include "src/orchestrator/run_plan.h"
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
@@ -13,13 +11,6 @@ namespace proofline::orchestrator {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool holds_exactly(const std::string& path, const std::string& bytes) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  const std::string found((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return found == bytes;
-}
 
 }  // namespace
 
@@ -57,7 +48,7 @@ std::string write_default_model(const std::string& directory) {
   const fs::path path =
       fs::absolute(directory, error) /
       (name.stem().string() + "-" + sha256_hex(xml).substr(0, 16) + name.extension().string());
-  if (!holds_exactly(path.string(), xml)) write_file_atomically(path.string(), xml);
+  if (!file_holds_exactly(path.string(), xml)) write_file_atomically(path.string(), xml);
   return path.string();
 }
 

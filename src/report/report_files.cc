@@ -8,51 +8,13 @@
 #include <filesystem>
 #include <set>
 
+#include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
 
 namespace proofline::report {
 namespace {
 
 namespace fs = std::filesystem;
-
-void write_all(int fd, std::string_view text, const std::string& path) {
-  const char* data = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t written = ::write(fd, data, left);
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      throw_os_error(path + ": cannot write", errno);
-    }
-    data += written;
-    left -= static_cast<std::size_t>(written);
-  }
-}
-
-// Whether the regular file at `path` holds exactly `contents` (false when absent, or
-// anything but a regular file: a link, or a FIFO, which O_NONBLOCK keeps from blocking).
-bool holds_exactly(const std::string& path, std::string_view contents) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
-  if (fd < 0) return false;
-  struct stat info {};
-  bool same = ::fstat(fd, &info) == 0 && S_ISREG(info.st_mode) &&
-              static_cast<std::uint64_t>(info.st_size) == contents.size();
-  char buffer[1 << 16];
-  std::size_t at = 0;
-  while (same) {
-    const ssize_t got = ::read(fd, buffer, sizeof buffer);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) {
-      same = got == 0 && at == contents.size();
-      break;
-    }
-    const std::size_t n = static_cast<std::size_t>(got);
-    same = at + n <= contents.size() && contents.compare(at, n, std::string_view(buffer, n)) == 0;
-    at += n;
-  }
-  ::close(fd);
-  return same;
-}
 
 void sync_path(const std::string& path, int flags, const std::string& what) {
   const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
@@ -116,7 +78,7 @@ OutputFiles::Staged OutputFiles::create_temporary(const std::string& path) {
 }
 
 bool OutputFiles::stage(const std::string& path, std::string_view contents) {
-  if (holds_exactly(path, contents)) {
+  if (file_holds_exactly(path, contents)) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++unchanged_;
     return false;
