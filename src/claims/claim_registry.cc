@@ -59,6 +59,18 @@ RegisteredVersion version_from_entry(const ledger::Entry& entry, const std::stri
   return version;
 }
 
+}  // namespace
+
+ledger::Status with_blame_of_whole_read(ledger::Ledger& ledger, const ledger::Status& status) {
+  if (!status.is_corruption()) return status;
+  const ledger::Status whole = ledger.for_each([](const ledger::Entry&) { return true; });
+  if (whole.ok()) return status;
+  return ledger::Status::corruption(status.message() + "; reading every entry: " + whole.message(),
+                                    status.bad_seq());
+}
+
+namespace {
+
 // The claims of the whole ledger, or only of `only` through the claim index (with
 // the verdict entries of its jobs in *verdicts, from the same read, when given).
 std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
@@ -89,17 +101,7 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
         return true;
       },
       only, ledger::ClaimEntries::kClaimAndJobs);
-  if (only && status.is_corruption()) {
-    // Each entry of one claim is proved included in the signed tree, and a proof
-    // fails when a leaf on its audit path was rewritten as well as its own: the
-    // whole read, only on this failure, says which entries break the tree, as a
-    // reader of every entry would.
-    const ledger::Status whole = ledger.for_each([](const ledger::Entry&) { return true; });
-    if (!whole.ok()) {
-      status = ledger::Status::corruption(
-          status.message() + "; reading every entry: " + whole.message(), status.bad_seq());
-    }
-  }
+  if (only) status = with_blame_of_whole_read(ledger, status);
   throw_unless_ok(status);
   if (failure) throw *failure;
   return claims;

@@ -123,4 +123,10 @@ void require_runnable(const Claim& claim);
 /// its code to an exit status: a full disk is not bad input).
 void throw_unless_ok(const ledger::Status& status);
 
+/// `status` of a read of one claim's entries, with what a read of every entry says
+/// when it is a Corruption: each entry of one claim is proved included in the
+/// signed tree, and a proof also fails when a leaf on its audit path was rewritten,
+/// so only the whole read names the rewritten entries. Other statuses unchanged.
+ledger::Status with_blame_of_whole_read(ledger::Ledger& ledger, const ledger::Status& status);
+
 }  // namespace proofline::claims

@@ -113,12 +113,21 @@ class ReaderForgeryTest : public ::testing::Test {
   void expect_readers_refuse(const std::string& named) {
     for (const std::string& command :
          {std::string("status"), std::string("show c3"), std::string("status --json"),
-          std::string("report -o CLAIMS.md --no-plots"), std::string("diff ledger --from 0")}) {
+          std::string("report -o CLAIMS.md --no-plots"), std::string("diff ledger --from 0"),
+          std::string("log"), std::string("log --json"), std::string("log --claim c3")}) {
       const CommandResult refused = run(command);
       EXPECT_EQ(refused.status, 1) << command << "\n" << refused.out << refused.err;
       EXPECT_NE(refused.err.find(named), std::string::npos) << command << ": " << refused.err;
       EXPECT_EQ(refused.out.find("CONFIRMED"), std::string::npos) << command << ": " << refused.out;
+      // The log lists entries as it reads them; none may reach stdout before the
+      // read has passed its checks.
+      if (command.rfind("log", 0) == 0) {
+        EXPECT_EQ(refused.out, "") << command;
+      }
     }
+    const CommandResult listed = run("log --unverified --claim c3");
+    EXPECT_EQ(listed.status, 0) << listed.err;
+    EXPECT_NE(listed.out.find("CONFIRMED"), std::string::npos) << listed.out;
     const CommandResult unverified = run("status --unverified");
     EXPECT_EQ(unverified.status, 0) << unverified.err;
     EXPECT_NE(unverified.out.find("CONFIRMED"), std::string::npos) << unverified.out;
@@ -151,8 +160,8 @@ TEST_F(ReaderForgeryTest, ForgeryWithEveryCheckpointDeletedIsRefusedAsUncovered)
   forge_payload_and_leaf();
   rebuild_subtrees_and_heads();
   ASSERT_EQ(raw_sql(db(), "DELETE FROM checkpoints"), "");
-  for (const std::string& command :
-       {std::string("status"), std::string("show c3"), std::string("diff ledger --from 0")}) {
+  for (const std::string& command : {std::string("status"), std::string("show c3"),
+                                     std::string("diff ledger --from 0"), std::string("log")}) {
     const CommandResult refused = run(command);
     EXPECT_EQ(refused.status, 1) << command << "\n" << refused.out << refused.err;
     EXPECT_EQ(refused.out.find("CONFIRMED"), std::string::npos) << command << ": " << refused.out;

@@ -1,5 +1,9 @@
 // proofline log: the ledger's entries, oldest first, as text or as JSON.
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -20,8 +24,41 @@ namespace {
 struct LogArgs {
   std::string ledger;
   std::string claim;
+  std::string key;
   bool json = false;
   bool oneline = false;
+  bool unverified = false;
+};
+
+// A temporary file that holds the listing until the read has passed its checks
+// against the signed root, so that a refused ledger prints none of its entries
+// (a whole read compares the root only after its last entry). Removed on close.
+class HeldOutput {
+ public:
+  HeldOutput() : file_(std::tmpfile()) {
+    if (file_ == nullptr) throw_os_error("log: cannot create a temporary file", errno);
+  }
+  HeldOutput(const HeldOutput&) = delete;
+  HeldOutput& operator=(const HeldOutput&) = delete;
+  ~HeldOutput() { std::fclose(file_); }
+
+  void write(const std::string& text) {
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size())
+      throw_os_error("log: cannot write a temporary file", errno);
+  }
+
+  /// Copies everything written to stdout.
+  void release() {
+    if (std::fflush(file_) != 0) throw_os_error("log: cannot write a temporary file", errno);
+    std::rewind(file_);
+    char buffer[1 << 16];
+    std::size_t got = 0;
+    while ((got = std::fread(buffer, 1, sizeof buffer, file_)) > 0) std::cout.write(buffer, got);
+    if (std::ferror(file_)) throw_os_error("log: cannot read a temporary file", errno);
+  }
+
+ private:
+  std::FILE* file_;
 };
 
 // One short line: "SEQ TIME KIND CLAIM vVERSION" for a claim entry, "... VERDICT
@@ -65,27 +102,37 @@ void add_log(CLI::App& app) {
   cmd->add_flag("--oneline", args->oneline,
                 "One short line per entry: seq, time, kind, claim, version or verdict")
       ->excludes("--json");
+  add_reader_options(*cmd, &args->unverified, &args->key);
   cmd->callback([args]() {
     const std::string path = ledger_path(args->ledger);
-    std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
-    // Entries are streamed, so a long ledger is never held in memory whole.
+    // Like every reader, each entry is checked against its leaf and the leaves
+    // against the latest signed checkpoint, under the log key when there is one; a
+    // ledger written by the library alone, with no key anywhere, is still listed.
+    const bool keyed = !args->key.empty() || std::filesystem::exists(path + ".vkey");
+    std::unique_ptr<ledger::Ledger> ledger =
+        keyed ? open_verified(path, args->unverified, nullptr, args->key)
+              : open_existing(path, reader_options(args->unverified));
+    // Entries are streamed into a held file, so a long ledger is never in memory whole.
+    HeldOutput held;
     bool first = true;
     const ledger::Status status = ledger->for_each(
         [&](const ledger::Entry& entry) {
           if (args->json) {
-            std::cout << (first ? "[\n  " : ",\n  ") << entry_json(entry).dump();
+            held.write((first ? "[\n  " : ",\n  ") + entry_json(entry).dump());
           } else if (args->oneline) {
-            std::cout << oneline_text(entry) << "\n";
+            held.write(oneline_text(entry) + "\n");
           } else {
-            std::cout << entry.seq << "  " << entry.time << "  " << ledger::to_string(entry.kind)
-                      << "  " << (entry.claim_id.empty() ? "-" : entry.claim_id) << "  "
-                      << entry.payload << "\n";
+            held.write(std::to_string(entry.seq) + "  " + entry.time + "  " +
+                       std::string(ledger::to_string(entry.kind)) + "  " +
+                       (entry.claim_id.empty() ? "-" : entry.claim_id) + "  " + entry.payload +
+                       "\n");
           }
           first = false;
           return true;
         },
         args->claim.empty() ? std::nullopt : std::optional<std::string>(args->claim));
-    fail_unless_ok(status);
+    fail_unless_ok(args->claim.empty() ? status
+                                       : claims::with_blame_of_whole_read(*ledger, status));
     if (first && !args->claim.empty()) {
       // A claim id with no entry at all is a mistake, not an empty history.
       std::vector<std::string> ids;
@@ -94,7 +141,8 @@ void add_log(CLI::App& app) {
                        "found \"" + args->claim + "\"" + did_you_mean(args->claim, ids) +
                        " (see `proofline status`)");
     }
-    if (args->json) std::cout << (first ? "[]\n" : "\n]\n");
+    if (args->json) held.write(first ? "[]\n" : "\n]\n");
+    held.release();
     std::cout.flush();
   });
 }
