@@ -28,7 +28,7 @@
 #include "agents/common/mujoco_legs.h"
 #include "agents/common/mujoco_sources.h"
 #include "agents/common/result.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ffsm/conditioning.h"
 
 namespace proofline::agents {

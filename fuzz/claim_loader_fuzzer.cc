@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "src/claims/claim.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

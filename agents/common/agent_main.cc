@@ -6,7 +6,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::agents {
 namespace {
@@ -47,9 +47,9 @@ int run_agent(int argc, char** argv, const AgentInfo& info, const std::string& d
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     std::fprintf(stderr, "%s: measured %s in %.1f ms\n", info.name.c_str(), job_path.c_str(), ms);
     return 0;
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     std::cerr << info.name << ": " << first_line(e.what()) << '\n';
-    return kExitBadInput;
+    return e.exit_status();
   } catch (const std::invalid_argument& e) {
     std::cerr << info.name << ": " << job_path << ": " << first_line(e.what()) << '\n';
     return kExitBadInput;

@@ -6,6 +6,8 @@
 //   0  measured (even when some points are null: the rule decides what that means);
 //   2  bad usage or a job the agent cannot measure (unreadable job, missing model,
 //      unknown mass law or study, parameters out of range) — one line on stderr;
+//   4  the environment failed (EnvironmentError: a file the system would not let
+//      it read, a full disk) — one line on stderr;
 //   1  an unexpected internal failure — one line on stderr.
 
 #include <functional>

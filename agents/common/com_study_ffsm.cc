@@ -5,7 +5,7 @@
 #include "agents/common/ffsm_differences.h"
 #include "agents/common/ffsm_path.h"
 #include "agents/common/leg_measurement.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::agents::ffsm_path {
 

@@ -6,7 +6,7 @@
 #include "agents/common/mujoco_arm.h"
 #include "agents/common/mujoco_scaled_model.h"
 #include "agents/common/result.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/free_flyer.h"
 #include "src/ffsm/kinematics.h"

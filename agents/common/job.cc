@@ -3,7 +3,7 @@
 #include <fstream>
 #include <limits>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 #include "src/common/json_reader.h"
 

@@ -7,7 +7,7 @@
 
 #include "agents/common/configurations.h"
 #include "agents/common/mujoco_free_floating.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {

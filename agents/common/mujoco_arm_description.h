@@ -8,12 +8,12 @@
 // (mass, CoM, principal inertia) of the base and of the six links as MuJoCo compiled
 // them. The scaled MJCF (mujoco_mjcf_writer.h) is written from this.
 //
-// Shape required (else InputError naming the model): one free joint on a child of
-// the world body (the base); a site named "cam"; from the base to the site's body a
-// chain of exactly six bodies, each with one hinge about its local +z through its
-// origin with zero reference angle; each link body (after the first) placed in its
-// parent at (a, 0, d) with a rotation about x; the site placed in link 6 the same
-// way. Bodies off the chain are not described (the α = 1 check against the job's
+// Shape required (else no description, and why, naming the model): one free joint
+// on a child of the world body (the base); a site named "cam"; from the base to the
+// site's body a chain of exactly six bodies, each with one hinge about its local +z
+// through its origin with zero reference angle; each link body (after the first)
+// placed in its parent at (a, 0, d) with a rotation about x; the site placed in
+// link 6 the same way. Bodies off the chain are not described (the α = 1 check against the job's
 // model would then expose the missing mass).
 
 #include <mujoco/mujoco.h>
@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "src/common/mujoco_handles.h"
@@ -64,8 +65,10 @@ struct ArmDescription {
   std::array<Inertial, 6> links;
 };
 
-/// Reads the description from a compiled model. Throws InputError ("SOURCE: ...")
-/// when the model does not have the shape of the file comment.
-ArmDescription describe_arm(const mjModel& model, const std::string& source);
+/// Reads the description from a compiled model, or none when the model does not
+/// have the shape of the file comment (not in DH form: the callers then scale it in
+/// place), with *why_not (when given) saying why: "SOURCE: expected ...".
+std::optional<ArmDescription> describe_arm(const mjModel& model, const std::string& source,
+                                           std::string* why_not = nullptr);
 
 }  // namespace proofline::agents::mujoco_path

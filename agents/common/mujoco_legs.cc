@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include "agents/common/configurations.h"
 #include "agents/common/mujoco_scaled_model.h"
-#include "src/common/input_error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {
@@ -60,11 +60,9 @@ MujocoFamily family_for_job(const Job& job, const MujocoArm& live, ScaledArmOpti
 MujocoFamily family_for_model(const Job& job, const MujocoArm& live, ScaledArmOptions options) {
   options.scaled_links = scaled_links_of(job, live);
   if (!job.has("scaled_links") && !job.has("frame")) {
-    try {
-      return MujocoFamily(describe_arm(live.model(), live.source()), std::move(options));
-    } catch (const InputError&) {
-      // Not DH form: the in-place edit below.
-    }
+    // Not in DH form: the in-place edit below.
+    if (std::optional<ArmDescription> description = describe_arm(live.model(), live.source()))
+      return MujocoFamily(std::move(*description), std::move(options));
   }
   return MujocoFamily(live, std::move(options));
 }

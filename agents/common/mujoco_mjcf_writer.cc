@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {

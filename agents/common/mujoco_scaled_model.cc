@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::agents::mujoco_path {
 namespace {

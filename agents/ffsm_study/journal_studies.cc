@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "src/common/angles.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::agents::study {
 namespace {

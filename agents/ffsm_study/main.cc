@@ -2,7 +2,7 @@
 
 #include "agents/common/agent_main.h"
 #include "agents/ffsm_study/study.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::agents::study {
 namespace {

@@ -16,7 +16,7 @@
 #include "agents/ffsm_study/journal_studies.h"
 #include "agents/ffsm_study/study.h"
 #include "src/common/angles.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/studies.h"
 #include "src/ffsm/ur_dh.h"

@@ -24,7 +24,7 @@
 #include "agents/ffsm_study/journal_studies.h"
 #include "agents/ffsm_study/study.h"
 #include "src/common/angles.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::agents::study {
 namespace {
@@ -36,13 +36,9 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 // The job's model through MuJoCo: the arm (with the job's frame) and, for a DH-form
 // model, its description (the DH writer's input and the determinant's expected values).
 struct LiveModel {
-  explicit LiveModel(const Job& job) : arm(live_arm(job)) {
-    try {
-      description = describe_arm(arm.model(), job.model_path());
-    } catch (const InputError&) {
-      description.reset();  // not DH form: the in-place scaling, no DH table
-    }
-  }
+  // Not in DH form: no description, the in-place scaling, no DH table.
+  explicit LiveModel(const Job& job)
+      : arm(live_arm(job)), description(describe_arm(arm.model(), job.model_path())) {}
   MujocoArm arm;
   std::optional<ArmDescription> description;
 };

@@ -1,7 +1,7 @@
 #include <cmath>
 
 #include "agents/ffsm_study/study.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::agents::study {
 

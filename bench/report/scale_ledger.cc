@@ -25,6 +25,7 @@
 #include "src/common/json_file.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/signing.h"
+#include "src/ledger/status_error.h"
 #include "src/orchestrator/runner.h"
 
 namespace {
@@ -78,7 +79,7 @@ int run(const fs::path& dir, int claims_count, std::size_t agent_bytes, int per_
   std::vector<ledger::NewEntry> batch;
   auto flush = [&] {
     std::vector<std::uint64_t> seqs;
-    claims::throw_unless_ok(ledger->append_batch(batch, &seqs));
+    ledger::throw_unless_ok(ledger->append_batch(batch, &seqs));
     batch.clear();
   };
   for (const claims::Claim& claim : claims) {

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::claims {
 namespace {

@@ -11,7 +11,7 @@
 
 #include "src/claims/report_section.h"
 #include "src/common/canonical_json.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 #include "src/common/json_reader.h"
 #include "src/common/sha256.h"

@@ -8,7 +8,7 @@
 #include "src/claims/explained_by.h"
 #include "src/claims/plan.h"
 #include "src/common/canonical_json.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/sha256.h"
 #include "src/ledger/status_error.h"
 
@@ -26,17 +26,18 @@ std::string absolute_path(const std::string& path) {
 
 // A stored version is trusted only as far as its hash matches its document; one
 // that does not is a damaged ledger `file` (a Corruption naming the entry).
-RegisteredVersion version_from_entry(const ledger::Entry& entry, const std::string& file) {
+ledger::Status version_from_entry(const ledger::Entry& entry, const std::string& file,
+                                  RegisteredVersion* out) {
   const std::string where =
       file + ": ledger entry " + std::to_string(entry.seq) + " (claim \"" + entry.claim_id + "\")";
   auto damaged = [&](const std::string& what) {
-    return ledger::StatusError(ledger::Status::corruption(where + ": " + what, entry.seq));
+    return ledger::Status::corruption(where + ": " + what, entry.seq);
   };
   json payload;
   try {
     payload = entry.payload_json();
   } catch (const json::exception& error) {
-    throw damaged("expected a JSON payload, found unparsable text");
+    return damaged("expected a JSON payload, found unparsable text");
   }
   RegisteredVersion version;
   try {
@@ -48,15 +49,16 @@ RegisteredVersion version_from_entry(const ledger::Entry& entry, const std::stri
     version.previous_hash = payload.value("previous_hash", std::string());
     if (payload.contains("agents")) version.agents = identities_from_json(payload["agents"]);
   } catch (const json::exception& error) {
-    throw damaged("expected a claim payload, found " + payload.dump());
+    return damaged("expected a claim payload, found " + payload.dump());
   }
   if (sha256_hex(canonical_json(version.document)) != version.hash) {
-    throw damaged("expected the stored hash " + version.hash +
-                  " to match the stored document, found a different digest");
+    return damaged("expected the stored hash " + version.hash +
+                   " to match the stored document, found a different digest");
   }
   version.seq = entry.seq;
   version.time = entry.time;
-  return version;
+  *out = std::move(version);
+  return ledger::Status::success();
 }
 
 // The claims of the whole ledger, or only of `only` through the claim index (with
@@ -66,7 +68,7 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
                                                    const std::optional<std::string>& only,
                                                    std::vector<ledger::Entry>* verdicts = nullptr) {
   std::map<std::string, RegisteredClaim> claims;
-  std::optional<ledger::StatusError> failure;
+  ledger::Status failure;
   ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind == ledger::EntryKind::kVerdict && verdicts) verdicts->push_back(entry);
@@ -74,18 +76,15 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
             entry.kind != ledger::EntryKind::kClaimAmended) {
           return true;
         }
-        try {
-          RegisteredVersion version = version_from_entry(entry, ledger.path());
-          auto [it, inserted] = claims.try_emplace(entry.claim_id);
-          if (inserted) {
-            it->second.id = entry.claim_id;
-            if (order) order->push_back(entry.claim_id);
-          }
-          it->second.versions.push_back(std::move(version));
-        } catch (const ledger::StatusError& error) {
-          failure = error;
-          return false;
+        RegisteredVersion version;
+        failure = version_from_entry(entry, ledger.path(), &version);
+        if (!failure.ok()) return false;
+        auto [it, inserted] = claims.try_emplace(entry.claim_id);
+        if (inserted) {
+          it->second.id = entry.claim_id;
+          if (order) order->push_back(entry.claim_id);
         }
+        it->second.versions.push_back(std::move(version));
         return true;
       },
       only, ledger::ClaimEntries::kClaimAndJobs);
@@ -100,8 +99,8 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
           status.message() + "; reading every entry: " + whole.message(), status.bad_seq());
     }
   }
-  throw_unless_ok(status);
-  if (failure) throw *failure;
+  ledger::throw_unless_ok(status);
+  ledger::throw_unless_ok(failure);
   return claims;
 }
 
@@ -156,10 +155,6 @@ const char* to_string(RegisterOutcome outcome) {
   return "";
 }
 
-void throw_unless_ok(const ledger::Status& status) {
-  if (!status.ok()) throw ledger::StatusError(status);
-}
-
 std::vector<RegisterResult> ClaimRegistry::register_claims(const std::vector<Claim>& claims) {
   std::vector<std::vector<AgentIdentity>> agents;
   for (const Claim& claim : claims) agents.push_back(resolve_identities(claim));
@@ -169,7 +164,7 @@ std::vector<RegisterResult> ClaimRegistry::register_claims(const std::vector<Cla
     if (status.ok()) return results;
     // The schema refused the batch because another writer registered one of these
     // ids meanwhile: decide again on what it wrote (unchanged, or refused as changed).
-    if (!status.is_conflict() || attempt == kConflictAttempts) throw_unless_ok(status);
+    if (!status.is_conflict() || attempt == kConflictAttempts) ledger::throw_unless_ok(status);
   }
 }
 
@@ -253,7 +248,7 @@ RegisterResult ClaimRegistry::amend_claim(const Claim& claim, const std::string&
     const ledger::Status status = try_amend(claim, reason, agents, &result);
     if (status.ok()) return result;
     // Another amendment took this version number meanwhile: amend what it made.
-    if (!status.is_conflict() || attempt == kConflictAttempts) throw_unless_ok(status);
+    if (!status.is_conflict() || attempt == kConflictAttempts) ledger::throw_unless_ok(status);
   }
 }
 

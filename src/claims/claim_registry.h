@@ -119,8 +119,4 @@ Claim claim_from_registered(const RegisteredClaim& claim, const RegisteredVersio
 /// register and amend call it before the ledger is opened, so nothing is appended.
 void require_runnable(const Claim& claim);
 
-/// Throws ledger::StatusError carrying `status` unless it is OK (the program maps
-/// its code to an exit status: a full disk is not bad input).
-void throw_unless_ok(const ledger::Status& status);
-
 }  // namespace proofline::claims

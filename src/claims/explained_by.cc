@@ -2,7 +2,7 @@
 
 #include <set>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::claims {
 namespace {

@@ -14,7 +14,7 @@
 
 #include "src/claims/agent_locator.h"
 #include "src/common/canonical_json.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
 #include "src/models/default_model.h"

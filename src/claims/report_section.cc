@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <optional>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::report {
 namespace {

@@ -9,7 +9,7 @@
 #include <iostream>
 #include <map>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/nearest_word.h"
 #include "src/common/terminal_text.h"
 
@@ -26,10 +26,21 @@ std::multimap<std::string, Registered>& registry() {
   return commands;
 }
 
+// The status the command run_program ran returned (0 when none ran: --help). A
+// command's callback runs inside app.parse(), on the thread of its run_program.
+int& command_status() {
+  thread_local int status = 0;
+  return status;
+}
+
 }  // namespace
 
 CommandRegistration::CommandRegistration(const std::string& program, int order, AddCommand add) {
   registry().emplace(program, Registered{order, std::move(add)});
+}
+
+void set_run(CLI::App& command, RunCommand run) {
+  command.callback([run = std::move(run)] { command_status() = run(); });
 }
 
 void add_registered_commands(const std::string& program, CLI::App& app) {
@@ -122,7 +133,7 @@ std::string nearest_command(const CLI::App& app, const std::string& word) {
   return nearest_word(word, names);
 }
 
-int run_program(CLI::App& app, int argc, char** argv, const ConvertError& convert) {
+int run_program(CLI::App& app, int argc, char** argv) {
   const std::string program = app.get_name();
   const UnknownWord unknown = find_unknown_word(app, argc, argv);
   if (!unknown.word.empty()) {
@@ -133,14 +144,10 @@ int run_program(CLI::App& app, int argc, char** argv, const ConvertError& conver
               << " --help)\n";
     return kExitBadInput;
   }
+  command_status() = 0;
   try {
-    try {
-      app.parse(argc, argv);
-      return 0;
-    } catch (const std::exception& error) {
-      if (convert) convert(error);
-      throw;
-    }
+    app.parse(argc, argv);
+    return command_status();
   } catch (const CLI::CallForHelp& help) {
     return app.exit(help);
   } catch (const CLI::CallForAllHelp& help) {
@@ -162,14 +169,9 @@ int run_program(CLI::App& app, int argc, char** argv, const ConvertError& conver
   } catch (const CLI::ParseError& error) {
     std::cerr << program << ": " << visible_text(error.what()) << " (see --help)\n";
     return kExitBadInput;
-  } catch (const InputError& error) {
+  } catch (const Error& error) {
     std::cerr << program << ": " << visible_text(error.what()) << "\n";
-    return kExitBadInput;
-  } catch (const EnvironmentError& error) {
-    std::cerr << program << ": " << visible_text(error.what()) << "\n";
-    return kExitEnvironment;
-  } catch (const Exit& exit) {
-    return exit.status;
+    return error.exit_status();
   } catch (const std::exception& error) {
     std::cerr << program << ": internal error: " << visible_text(error.what()) << "\n";
     return kExitInternal;

@@ -3,15 +3,19 @@
 // adding a command never edits main(). A command file does:
 //
 //   namespace {
-//   void add_verify(CLI::App& app) { auto* cmd = app.add_subcommand("verify", "..."); ... }
+//   void add_verify(CLI::App& app) {
+//     auto* cmd = app.add_subcommand("verify", "...");
+//     ...
+//     set_run(*cmd, [args] { return run_verify(*args); });
+//   }
 //   const proofline::cli::CommandRegistration kRegistration("proofline", 40, add_verify);
 //   }
 //
-// The callback set with cmd->callback() runs the command; it returns by throwing
-// proofline::cli::Exit{status} for a non-zero status, or InputError for bad input.
+// set_run says what the command does: a function that returns the command's exit
+// status as a value (0, or kExitNegative after it has printed a negative result)
+// and throws proofline::Error (src/common/error.h) for an error.
 
 #include <cstddef>
-#include <exception>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -33,21 +37,21 @@ struct CommandRegistration {
 /// Adds every command registered for `program` to `app`, in order.
 void add_registered_commands(const std::string& program, CLI::App& app);
 
-/// Thrown by a command callback to end the program with `status` (e.g. 1 for a
-/// tampered ledger) after it has printed what it had to say.
-struct Exit {
-  int status;
-};
+/// What a command does. It returns the command's exit status: 0, kExitNegative
+/// (src/common/error.h) after it has printed a negative result (a tampered ledger,
+/// a claim in a --fail-on state), 128+N for a run stopped by signal N. It throws
+/// proofline::Error for an error, with the status that error maps to.
+using RunCommand = std::function<int()>;
 
-/// Turns an exception a command let out into one run_program knows, by throwing
-/// InputError, EnvironmentError or Exit; returning leaves it as it was.
-using ConvertError = std::function<void(const std::exception&)>;
+/// Makes `run` what `command` does when it is typed; run_program returns its status.
+void set_run(CLI::App& command, RunCommand run);
 
-/// Runs `app` on argv: parse errors and InputError print one line to stderr and
-/// give status 2; EnvironmentError prints one line and gives 4; Exit{s} gives s;
-/// anything else unexpected gives 3 (common/input_error.h). An exception is offered
-/// to `convert` first (proofline's converts ledger statuses).
-int run_program(CLI::App& app, int argc, char** argv, const ConvertError& convert = {});
+/// Runs `app` on argv and returns the exit status: the status the command's
+/// RunCommand returned; for a proofline::Error it let out, its exit_status() after
+/// one line "PROGRAM: MESSAGE" on stderr; 2 with one line for a parse error (an
+/// unknown command or option gets the nearest one); 3 with "PROGRAM: internal
+/// error: ..." for any other exception (a bug).
+int run_program(CLI::App& app, int argc, char** argv);
 
 /// Adds a command that only groups subcommands (`proofline export tiles`): one of
 /// them is required.

@@ -325,13 +325,15 @@ void add_help_export_commands(CLI::App& app, const std::string& exit_status,
   completion->add_option("SHELL", *shell, "bash or zsh")
       ->required()
       ->check(CLI::IsMember({"bash", "zsh"}));
-  completion->callback([root, shell, hints] {
+  set_run(*completion, [root, shell, hints] {
     std::cout << (*shell == "bash" ? bash_completion(*root, hints) : zsh_completion(*root, hints));
+    return 0;
   });
   CLI::App* man = app.add_subcommand(
       "man", "Print the man page (roff): `" + app.get_name() + " man | man -l -`");
-  man->callback([root, exit_status, man_sections] {
+  set_run(*man, [root, exit_status, man_sections] {
     std::cout << man_page(*root, exit_status, man_sections);
+    return 0;
   });
 }
 

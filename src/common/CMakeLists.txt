@@ -1,7 +1,7 @@
 add_library(proofline_common
   atomic_file.cc
   canonical_json.cc
-  input_error.cc
+  error.cc
   last_line.cc
   nearest_word.cc
   json_file.cc

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <string>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline {
 

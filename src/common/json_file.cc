@@ -12,7 +12,7 @@
 #include <sstream>
 #include <vector>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_reader.h"
 
 namespace proofline {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 
 namespace proofline {

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline {
 namespace {

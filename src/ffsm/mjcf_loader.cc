@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/mjcf/compile.h"
 #include "src/models/default_model.h"
 

@@ -21,6 +21,7 @@ add_library(proofline_ledger
   signer_state.cc
   signing.cc
   slot.cc
+  status_error.cc
   small_file.cc
   sqlite_checkpoints.cc
   sqlite_ledger.cc

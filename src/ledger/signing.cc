@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ledger/signer_state.h"
 
 namespace proofline::ledger {
@@ -37,7 +37,9 @@ Status publish_verifier_if_new(Ledger& ledger, const note::Signer& signer) {
   if (!status.ok() || (size > 0 && exists(ledger.path() + ".vkey"))) return status;
   try {
     write_file_atomically(ledger.path() + ".vkey", signer.verifier().text() + "\n");
-  } catch (const std::exception& error) {
+  } catch (const Error& error) {
+    // Beside the ledger just opened, a file that cannot be written is the system's
+    // failure (whatever errno said); any other exception is a bug and goes on.
     return Status::io_error(error.what());
   }
   return Status::success();
@@ -85,7 +87,8 @@ Status write_key_files(const note::Signer& signer, const std::string& prefix) {
   }
   try {
     write_file_atomically(prefix + ".vkey", signer.verifier().text() + "\n");
-  } catch (const InputError& error) {
+  } catch (const Error& error) {
+    // Beside the key just linked into place: the system's failure, a full disk too.
     return Status::io_error(error.what());
   }
   return Status::success();

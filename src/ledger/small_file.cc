@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 
 namespace proofline::ledger {

@@ -9,7 +9,7 @@
 #include <memory>
 #include <mutex>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::mjcf {
 namespace {

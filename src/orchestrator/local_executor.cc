@@ -10,7 +10,7 @@
 #include <thread>
 #include <tuple>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/sha256.h"
 #include "src/models/default_model.h"
 #include "src/sandbox/job_view.h"
@@ -121,7 +121,7 @@ void LocalExecutor::start(const ExecutorJob& given) {
   const bool has_model = !job.model_path.empty();  // a claim with no study has no robot
   try {
     if (has_model) model_bytes = read_whole_file(job.model_path);
-  } catch (const std::runtime_error& failure) {
+  } catch (const Error& failure) {
     // Gone (InputError) or unreadable (EnvironmentError): this job's ERROR alone.
     return refuse(std::string("the model is gone since planning: ") + failure.what());
   }

@@ -6,7 +6,7 @@
 #include <set>
 #include <vector>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 #include "src/common/json_reader.h"
 

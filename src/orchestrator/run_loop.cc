@@ -76,7 +76,9 @@ void RunLoop::plan() {
   const bool read_priors = !options_.force || !executor_.leases_jobs();
   for (std::size_t c = 0; c < work_.size(); ++c) {
     const Claim& claim = work_[c].claim;
-    priors_.push_back(read_priors ? prior_verdicts(ledger_, claim.id) : PriorVerdicts{});
+    PriorVerdicts priors;
+    if (read_priors) ledger::throw_unless_ok(prior_verdicts(ledger_, claim.id, &priors));
+    priors_.push_back(std::move(priors));
   }
   for (std::size_t c = 0; c < work_.size(); ++c) {
     for (const Job& job : work_[c].jobs) {
@@ -103,8 +105,9 @@ void RunLoop::admit(const Planned& planned) {
   }
   Started started{planned, std::nullopt, false};
   if (executor_.leases_jobs()) {
-    const ledger::LeaseGrant lease =
-        lease_job(ledger_, job, options_.force, lease_ttl_seconds(options_));
+    ledger::LeaseGrant lease;
+    ledger::throw_unless_ok(
+        lease_job(ledger_, job, options_.force, lease_ttl_seconds(options_), &lease));
     if (lease.outcome != ledger::LeaseGrant::Outcome::kTaken) {
       ++summary_.skipped;
       if (options_.on_job) options_.on_job(job, leased_elsewhere_record(ledger_, job, lease), true);
@@ -145,7 +148,8 @@ void RunLoop::record(const std::vector<AgentOutcome>& outcomes) {
       }
     }
     if (group.empty()) return;
-    const std::vector<bool> recorded = append_verdicts_releasing_leases(ledger_, group);
+    std::vector<bool> recorded;
+    ledger::throw_unless_ok(append_verdicts_releasing_leases(ledger_, group, &recorded));
     for (std::size_t i = 0; i < group.size(); ++i)
       counted(*group[i].job, group[i].verdict, recorded[i]);
   } catch (...) {
@@ -179,8 +183,7 @@ void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_
   if (verdict.verdict == Verdict::kError && !options_.record_errors) {
     // A development loop: the ERROR is reported, not recorded, and the job stays to do.
     if (release_lease) {
-      const ledger::Status released = ledger_.release_job_lease(job_key(job));
-      if (!released.ok()) throw ledger::StatusError(released);
+      ledger::throw_unless_ok(ledger_.release_job_lease(job_key(job)));
     }
     ++summary_.errors;
     ++summary_.unrecorded_errors;
@@ -190,9 +193,11 @@ void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_
     }
     return;
   }
-  counted(job, verdict,
-          release_lease ? append_verdict_releasing_lease(ledger_, job, verdict)
-                        : append_verdict(ledger_, job, verdict));
+  bool recorded = false;
+  ledger::throw_unless_ok(release_lease
+                              ? append_verdict_releasing_lease(ledger_, job, verdict, &recorded)
+                              : append_verdict(ledger_, job, verdict, &recorded));
+  counted(job, verdict, recorded);
 }
 
 void RunLoop::counted(const Job& job, const VerdictRecord& verdict, bool appended) {

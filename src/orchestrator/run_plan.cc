@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/sha256.h"
 #include "src/models/default_model.h"
 

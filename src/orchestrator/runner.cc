@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "src/build_info/build_info.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/orchestrator/local_executor.h"
 #include "src/orchestrator/run_loop.h"
 

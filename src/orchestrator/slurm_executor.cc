@@ -12,7 +12,7 @@
 #include <limits>
 #include <sstream>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/last_line.h"
 #include "src/common/sha256.h"
 #include "src/orchestrator/process.h"

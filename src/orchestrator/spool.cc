@@ -14,7 +14,7 @@
 #include <tuple>
 
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 
 namespace proofline::orchestrator {

@@ -6,7 +6,7 @@
 #include <cerrno>
 #include <string>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::orchestrator {
 namespace {

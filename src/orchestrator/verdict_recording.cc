@@ -3,7 +3,6 @@
 #include <vector>
 
 #include "src/common/canonical_json.h"
-#include "src/ledger/status_error.h"
 #include "src/orchestrator/runner.h"
 
 namespace proofline::orchestrator {
@@ -20,7 +19,8 @@ JudgeContext judge_context(const claims::Claim& claim, const claims::Job& job) {
   return context;
 }
 
-PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id) {
+ledger::Status prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id,
+                              PriorVerdicts* priors_out) {
   PriorVerdicts priors;
   const ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
@@ -41,8 +41,8 @@ PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id
         return true;
       },
       claim_id, ledger::ClaimEntries::kClaimAndJobs);
-  if (!status.ok()) throw ledger::StatusError(status);
-  return priors;
+  if (status.ok()) *priors_out = std::move(priors);
+  return status;
 }
 
 claims::VerdictRecord skipped_record(const claims::Job& job, const PriorVerdict& prior) {
@@ -77,31 +77,31 @@ ledger::NewEntry verdict_entry(const claims::Job& job, const claims::VerdictReco
 
 }  // namespace
 
-bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
-                    const claims::VerdictRecord& verdict) {
+ledger::Status append_verdict(ledger::Ledger& ledger, const claims::Job& job,
+                              const claims::VerdictRecord& verdict, bool* recorded) {
   std::uint64_t seq = 0;
   const ledger::Status status = ledger.append(verdict_entry(job, verdict), &seq);
-  if (status.is_conflict()) return false;
-  if (!status.ok()) throw ledger::StatusError(status);
-  return true;
+  *recorded = status.ok();
+  return status.is_conflict() ? ledger::Status::success() : status;
 }
 
-bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& job,
-                                    const claims::VerdictRecord& verdict) {
+ledger::Status append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& job,
+                                              const claims::VerdictRecord& verdict,
+                                              bool* recorded) {
   std::uint64_t seq = 0;
   const ledger::Status status =
       ledger.append_verdict_releasing_lease(job_key(job), verdict_entry(job, verdict), &seq);
-  if (status.ok()) return true;
+  *recorded = status.ok();
+  if (status.ok()) return status;
   // Nothing was written and the lease is still held: give it back, and say so when
   // that fails too (the append's own failure comes first).
   const ledger::Status released = ledger.release_job_lease(job_key(job));
-  if (!status.is_conflict()) throw ledger::StatusError(status);
-  if (!released.ok()) throw ledger::StatusError(released);
-  return false;
+  return status.is_conflict() ? released : status;
 }
 
-std::vector<bool> append_verdicts_releasing_leases(ledger::Ledger& ledger,
-                                                   const std::vector<FinishedJob>& jobs) {
+ledger::Status append_verdicts_releasing_leases(ledger::Ledger& ledger,
+                                                const std::vector<FinishedJob>& jobs,
+                                                std::vector<bool>* recorded) {
   std::vector<ledger::JobVerdict> group;
   group.reserve(jobs.size());
   for (const FinishedJob& finished : jobs) {
@@ -109,44 +109,48 @@ std::vector<bool> append_verdicts_releasing_leases(ledger::Ledger& ledger,
   }
   std::vector<std::uint64_t> seqs;
   const ledger::Status status = ledger.append_verdicts_releasing_leases(group, &seqs);
-  if (status.ok()) return std::vector<bool>(jobs.size(), true);
+  if (status.ok()) {
+    recorded->assign(jobs.size(), true);
+    return status;
+  }
   if (status.is_conflict()) {
     // One of them was recorded by another run meanwhile: each on its own decides.
-    std::vector<bool> recorded;
-    recorded.reserve(jobs.size());
+    recorded->clear();
+    recorded->reserve(jobs.size());
     for (const FinishedJob& finished : jobs) {
-      recorded.push_back(append_verdict_releasing_lease(ledger, *finished.job, finished.verdict));
+      bool one = false;
+      const ledger::Status alone =
+          append_verdict_releasing_lease(ledger, *finished.job, finished.verdict, &one);
+      if (!alone.ok()) return alone;
+      recorded->push_back(one);
     }
-    return recorded;
+    return ledger::Status::success();
   }
   // Nothing was written and every lease is still held: give them back. The
-  // append's failure is the one thrown; a release that fails too is said in it.
+  // append's failure is the one returned; a release that fails too is said in it.
   std::string also;
   for (const ledger::JobVerdict& job : group) {
     const ledger::Status released = ledger.release_job_lease(job.job);
     if (!released.ok() && also.empty())
       also = "; releasing the leases failed too: " + released.message();
   }
-  if (also.empty()) throw ledger::StatusError(status);
-  throw ledger::StatusError(
-      status.is_corruption() ? ledger::Status::corruption(status.message() + also, status.bad_seq())
-      : status.is_io_error() ? ledger::Status::io_error(status.message() + also)
-                             : status);
+  if (also.empty()) return status;
+  return status.is_corruption()
+             ? ledger::Status::corruption(status.message() + also, status.bad_seq())
+         : status.is_io_error() ? ledger::Status::io_error(status.message() + also)
+                                : status;
 }
 
 ledger::JobKey job_key(const claims::Job& job) {
   return {job.claim_id, job.claim_version, job.inputs_key};
 }
 
-ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const claims::Job& job, bool force,
-                             std::int64_t ttl_seconds) {
+ledger::Status lease_job(ledger::Ledger& ledger, const claims::Job& job, bool force,
+                         std::int64_t ttl_seconds, ledger::LeaseGrant* grant) {
   ledger::LeaseRequest request;
   request.ttl_seconds = ttl_seconds;
   request.even_if_decided = force;
-  ledger::LeaseGrant grant;
-  const ledger::Status status = ledger.take_job_lease(job_key(job), request, &grant);
-  if (!status.ok()) throw ledger::StatusError(status);
-  return grant;
+  return ledger.take_job_lease(job_key(job), request, grant);
 }
 
 claims::VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const claims::Job& job,

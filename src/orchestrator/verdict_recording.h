@@ -34,10 +34,11 @@ struct PriorVerdict {
 };
 using PriorVerdicts = std::map<std::pair<int, std::string>, PriorVerdict>;
 
-/// Every verdict entry of `claim_id`, by (claim version, inputs_key). An unreadable
-/// payload does not count (that is verify's business). Throws ledger::StatusError
-/// when the ledger cannot be read.
-PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id);
+/// Every verdict entry of `claim_id`, by (claim version, inputs_key), into *priors.
+/// An unreadable payload does not count (that is verify's business). The ledger's
+/// Status when it cannot be read.
+ledger::Status prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id,
+                              PriorVerdicts* priors);
 
 /// The record RunOptions::on_job receives for a job skipped because `prior`
 /// measured it already.
@@ -45,18 +46,19 @@ claims::VerdictRecord skipped_record(const claims::Job& job, const PriorVerdict&
 
 /// Appends `verdict` as `job`'s verdict entry. A record the ledger cannot store
 /// (text that is not UTF-8, a non-finite number) is stored as an ERROR with the
-/// reason instead. Returns false when the schema refuses it as a second decisive
-/// verdict of the job (another run recorded it first). Throws ledger::StatusError
-/// when the ledger refuses it for any other reason (a full disk: kIoError).
-bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
-                    const claims::VerdictRecord& verdict);
+/// reason instead. *recorded is false when the schema refuses it as a second
+/// decisive verdict of the job (another run recorded it first; the Status is OK).
+/// The ledger's Status when it refuses it for any other reason (a full disk:
+/// kIoError).
+ledger::Status append_verdict(ledger::Ledger& ledger, const claims::Job& job,
+                              const claims::VerdictRecord& verdict, bool* recorded);
 
 /// append_verdict() and the release of this process's lease on `job` in one
-/// transaction (ledger.h, AppendVerdictReleasingLease). The lease is given back
-/// whatever happens: on false (another run recorded the job first) and before the
-/// ledger::StatusError.
-bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& job,
-                                    const claims::VerdictRecord& verdict);
+/// transaction (ledger.h, append_verdict_releasing_lease). The lease is given back
+/// whatever happens: when *recorded is false (another run recorded the job first)
+/// and before a failed Status is returned (the append's failure, else the release's).
+ledger::Status append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& job,
+                                              const claims::VerdictRecord& verdict, bool* recorded);
 
 /// A job that has finished, with the verdict to record for it.
 struct FinishedJob {
@@ -67,22 +69,25 @@ struct FinishedJob {
 /// Group commit of jobs that finished together (ledger.h,
 /// append_verdicts_releasing_leases): their verdicts appended and their leases
 /// released in one transaction with one signed checkpoint, durable before this
-/// returns. Element i says whether jobs[i]'s verdict was recorded (false: another
-/// run recorded that job first). When the schema refuses the group because one of
-/// them was recorded meanwhile, each is recorded on its own, as
+/// returns. Element i of *recorded says whether jobs[i]'s verdict was recorded
+/// (false: another run recorded that job first). When the schema refuses the group
+/// because one of them was recorded meanwhile, each is recorded on its own, as
 /// append_verdict_releasing_lease() does. On any other failure no verdict is
-/// written, every lease is given back, and ledger::StatusError is thrown.
-std::vector<bool> append_verdicts_releasing_leases(ledger::Ledger& ledger,
-                                                   const std::vector<FinishedJob>& jobs);
+/// written, every lease is given back, and the append's Status is returned (naming
+/// a release that failed too).
+ledger::Status append_verdicts_releasing_leases(ledger::Ledger& ledger,
+                                                const std::vector<FinishedJob>& jobs,
+                                                std::vector<bool>* recorded);
 
 /// `job`'s key in the ledger's verdict index and lease table.
 ledger::JobKey job_key(const claims::Job& job);
 
-/// Takes `job`'s lease before it is launched (ledger.h, TakeJobLease). `force`
-/// grants it even when a decisive verdict is recorded; `ttl_seconds` bounds how
-/// long a holder on another host keeps it. Throws ledger::StatusError when the ledger fails.
-ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const claims::Job& job, bool force,
-                             std::int64_t ttl_seconds);
+/// Takes `job`'s lease before it is launched (ledger.h, take_job_lease) and says in
+/// *grant whether it was granted. `force` grants it even when a decisive verdict is
+/// recorded; `ttl_seconds` bounds how long a holder on another host keeps it. The
+/// ledger's Status when it fails.
+ledger::Status lease_job(ledger::Ledger& ledger, const claims::Job& job, bool force,
+                         std::int64_t ttl_seconds, ledger::LeaseGrant* grant);
 
 /// The record RunOptions::on_job receives for a job this run skips because of
 /// `grant` (recorded meanwhile, or held by another live run).

@@ -12,7 +12,7 @@
 
 #include "src/build_info/build_info.h"
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/terminal_text.h"
 #include "src/plot/svg_plot.h"
 #include "src/report/claims_report_facts.h"

@@ -7,7 +7,7 @@
 #include <ctime>
 #include <sstream>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/nearest_word.h"
 #include "src/plot/svg_plot.h"
 

@@ -9,7 +9,7 @@
 #include <set>
 
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::report {
 namespace {

@@ -6,6 +6,7 @@
 #include "src/build_info/build_info.h"
 #include "src/claims/claim_registry.h"
 #include "src/common/utc_time.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::report {
 
@@ -21,7 +22,7 @@ ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOption
     std::string id = claim.claim.id;
     input.claims.emplace(std::move(id), std::move(claim.claim));
   }
-  claims::throw_unless_ok(ledger.current_head(&input.head));
+  ledger::throw_unless_ok(ledger.current_head(&input.head));
   input.ledger_path = ledger.path();
   input.generated_time = utc_iso8601(std::chrono::system_clock::now(), UtcPrecision::kSeconds);
   input.project_commit = proofline::project_commit();

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "src/common/canonical_json.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
 #include "src/ledger/status_error.h"
@@ -35,7 +35,7 @@ std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry,
     return std::nullopt;
   } catch (const nlohmann::json::exception& error) {
     // The ledger is damaged there (verify names the entry too): exit 1, not bad input.
-    throw ledger::StatusError(ledger::Status::corruption(
+    ledger::throw_error(ledger::Status::corruption(
         file + ": ledger entry " + std::to_string(entry.seq) + " (verdict of claim \"" +
             entry.claim_id + "\"): expected a verdict record, found " + error.what(),
         entry.seq));
@@ -61,7 +61,7 @@ LedgerContents read_ledger_contents(ledger::Ledger& ledger) {
   // The scan reads (and checks) the entries; their payloads are parsed afterwards on
   // every core, and the first bad one in ledger order is the one named.
   std::vector<ledger::Entry> entries;
-  claims::throw_unless_ok(ledger.for_each([&](const ledger::Entry& entry) {
+  ledger::throw_unless_ok(ledger.for_each([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kVerdict) entries.push_back(entry);
     return true;
   }));

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "tests/support/scratch_directory.h"
 
 namespace proofline::agents {

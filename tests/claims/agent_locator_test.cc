@@ -6,7 +6,7 @@
 
 #include <filesystem>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "tests/claims/temp_directory.h"
 
 namespace proofline::claims {

@@ -5,7 +5,7 @@
 
 #include "src/claims/claim.h"
 #include "src/common/canonical_json.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
 #include "tests/claims/temp_directory.h"

@@ -6,7 +6,7 @@
 #include <functional>
 #include <memory>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 #include "src/ledger/ledger.h"
 #include "tests/claims/temp_directory.h"

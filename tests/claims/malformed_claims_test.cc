@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "src/claims/claim.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/rules/rule.h"
 #include "tests/claims/temp_directory.h"
 

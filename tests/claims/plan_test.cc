@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "src/common/canonical_json.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/sha256.h"
 #include "tests/claims/temp_directory.h"
 

@@ -6,7 +6,7 @@
 
 #include "src/claims/claim.h"
 #include "src/claims/verdict_record.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::claims {
 namespace {

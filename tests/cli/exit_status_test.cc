@@ -1,23 +1,126 @@
-// The exit-status taxonomy (common/input_error.h, README "Exit status"), on real
+// The exit-status taxonomy (src/common/error.h, README "Exit status"), on real
 // processes and real OS failures: a write the kernel refuses is the environment's
 // failure (exit 4), a directory that is not there is bad input (exit 2), and neither
-// leaves a file behind. The ledger's statuses reach the same exits through the CLI's
-// one conversion (src/cli/proofline/ledger_access.h, fail()).
+// leaves a file behind. The ledger's statuses reach the same exits through the one
+// conversion (src/ledger/status_error.h, throw_error()). A command's negative result
+// is the status it returns (command_registry.h, set_run), with no error line.
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
+#include "src/cli/command_registry.h"
+#include "src/common/error.h"
 #include "tests/cli/cli_run.h"
 
 namespace proofline::cli_test {
 namespace {
 
 namespace fs = std::filesystem;
+
+// --- run_program: the two channels meet at the program's edge ----------------------
+
+struct EdgeOutcome {
+  int status = -1;
+  std::string err;
+};
+
+// `program COMMAND` through run_program, each command of the program doing what
+// its name says; stderr captured.
+EdgeOutcome run_edge(const std::string& command) {
+  CLI::App app{"edge", "edge"};
+  app.require_subcommand(1);
+  cli::set_run(*app.add_subcommand("succeeds"), [] { return 0; });
+  cli::set_run(*app.add_subcommand("negative"), [] {
+    std::cerr << "edge negative: the result is negative\n";
+    return kExitNegative;
+  });
+  cli::set_run(*app.add_subcommand("interrupted"), [] { return 128 + 15; });
+  cli::set_run(*app.add_subcommand("bad-input"), []() -> int {
+    throw InputError("claims/x.json:3:14: expected ',' or '}', found 'r'");
+  });
+  cli::set_run(*app.add_subcommand("environment"), []() -> int {
+    throw EnvironmentError("CLAIMS.md: cannot write: No space left on device");
+  });
+  cli::set_run(*app.add_subcommand("damaged"), []() -> int {
+    throw Error(kExitNegative, "l.db: entry 3: leaf hash does not match its contents");
+  });
+  cli::set_run(*app.add_subcommand("bug"), []() -> int { throw std::logic_error("unreachable"); });
+  std::string program = "edge";
+  std::vector<char*> argv = {program.data(), const_cast<char*>(command.c_str())};
+  std::ostringstream captured;
+  std::streambuf* const saved = std::cerr.rdbuf(captured.rdbuf());
+  EdgeOutcome outcome;
+  outcome.status = cli::run_program(app, static_cast<int>(argv.size()), argv.data());
+  std::cerr.rdbuf(saved);
+  outcome.err = captured.str();
+  return outcome;
+}
+
+TEST(ProgramEdge, TheStatusACommandReturnsIsTheExitStatus) {
+  EXPECT_EQ(run_edge("succeeds").status, 0);
+  EXPECT_EQ(run_edge("succeeds").err, "");
+  const EdgeOutcome negative = run_edge("negative");
+  EXPECT_EQ(negative.status, 1);
+  // Only what the command printed itself: a negative result is no error.
+  EXPECT_EQ(negative.err, "edge negative: the result is negative\n");
+  EXPECT_EQ(run_edge("interrupted").status, 143);
+  EXPECT_EQ(run_edge("interrupted").err, "");
+}
+
+TEST(ProgramEdge, AnErrorEndsWithItsStatusAndOneLine) {
+  const EdgeOutcome bad = run_edge("bad-input");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err, "edge: claims/x.json:3:14: expected ',' or '}', found 'r'\n");
+  const EdgeOutcome environment = run_edge("environment");
+  EXPECT_EQ(environment.status, 4);
+  EXPECT_EQ(environment.err, "edge: CLAIMS.md: cannot write: No space left on device\n");
+  const EdgeOutcome damaged = run_edge("damaged");
+  EXPECT_EQ(damaged.status, 1);
+  EXPECT_EQ(damaged.err, "edge: l.db: entry 3: leaf hash does not match its contents\n");
+}
+
+TEST(ProgramEdge, AnyOtherExceptionIsAnInternalErrorExit3) {
+  const EdgeOutcome bug = run_edge("bug");
+  EXPECT_EQ(bug.status, 3);
+  EXPECT_EQ(bug.err, "edge: internal error: unreachable\n");
+}
+
+// The real programs: a negative result reaches the exit status as the command's
+// returned value, with the command's own output and no error line.
+TEST(ExitStatus, AnIkWithoutASolutionExits1WithoutAnErrorLine) {
+  ScratchDirectory dir;
+  // 10 m from the base: out of reach of the default arm for both solvers.
+  const Outcome run = shell(dir, bin("ffsm") + " ik --pose 10,0,0,1,0,0,0 --solver both");
+  EXPECT_EQ(run.status, 1) << run.out << run.err;
+  EXPECT_NE(run.out.find("numerical: failed"), std::string::npos) << run.out;
+  EXPECT_EQ(run.err, "");
+  const Outcome json = shell(dir, bin("ffsm") + " ik --pose 10,0,0,1,0,0,0 --solver both --json");
+  EXPECT_EQ(json.status, 1) << json.err;
+  EXPECT_FALSE(nlohmann::json::parse(json.out)["numerical"]["converged"].get<bool>()) << json.out;
+  EXPECT_EQ(json.err, "");
+}
+
+TEST(ExitStatus, AStatusGateExits1WithOnlyItsOwnLine) {
+  ScratchDirectory dir;
+  write_agent(dir, "doubles.sh", 2.5);
+  write_claim(dir, "grows", "doubles.sh");
+  ASSERT_EQ(proofline(dir, "register grows.json --ledger l.db").status, 0);
+  // Registered, never run: INCOMPLETE.
+  const Outcome run = proofline(dir, "status --ledger l.db --fail-on incomplete");
+  EXPECT_EQ(run.status, 1) << run.err;
+  EXPECT_EQ(run.err, "proofline status: 1 claim is in a --fail-on state\n");
+  EXPECT_NE(run.out.find("grows"), std::string::npos) << run.out;
+  EXPECT_EQ(proofline(dir, "status --ledger l.db --fail-on broken").status, 0);
+}
 
 // `ffsm map` writing its CSV under a file-size limit of zero: the kernel refuses the
 // first write with EFBIG (SIGXFSZ ignored, as a shell's `trap '' XFSZ` does, so the

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline {
 namespace {

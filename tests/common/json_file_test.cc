@@ -4,7 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_reader.h"
 
 namespace proofline {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ffsm/mjcf_loader.h"
 #include "src/models/default_model.h"
 

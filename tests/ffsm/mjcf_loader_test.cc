@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "tests/ffsm/mujoco_reference.h"
 
 namespace proofline::ffsm {

@@ -9,7 +9,7 @@
 #include <regex>
 #include <sstream>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "tests/support/report_fixture.h"
 
 namespace proofline::report {

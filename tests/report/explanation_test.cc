@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/report/gating.h"
 
 namespace proofline::report {

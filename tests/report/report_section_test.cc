@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 namespace proofline::report {
 namespace {

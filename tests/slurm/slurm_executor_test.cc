@@ -14,7 +14,7 @@
 #include <map>
 #include <thread>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/orchestrator/runner.h"
 #include "src/orchestrator/spool.h"
 #include "tests/slurm/slurm_test_support.h"

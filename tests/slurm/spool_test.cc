@@ -13,7 +13,7 @@
 #include <map>
 #include <thread>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/sha256.h"
 #include "src/sandbox/sandbox.h"
 #include "tests/slurm/slurm_test_support.h"

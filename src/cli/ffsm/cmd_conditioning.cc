@@ -107,7 +107,10 @@ void add_conditioning(CLI::App& app) {
   cmd->add_flag("--json", options->json,
                 "Print JSON (joints, det_J (null unless 6 joints), manipulability, sigma, "
                 "sigma_min, norm, total_mass)");
-  cmd->callback([options] { run(*options); });
+  set_run(*cmd, [options] {
+    run(*options);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("ffsm", 10, add_conditioning);

@@ -8,7 +8,7 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/ffsm/study_cli.h"
 #include "src/cli/ffsm/unsigned_zero.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ffsm/studies.h"
 
 namespace proofline::cli {
@@ -24,7 +24,7 @@ struct FactorizeArgs {
   bool json = false;
 };
 
-void run_factorize(const FactorizeArgs& args) {
+int run_factorize(const FactorizeArgs& args) {
   ffsm_study::check_alphas(args.family.alphas);
   ff::DeterminantParameters p;
   p.alphas = args.family.alphas;
@@ -74,7 +74,7 @@ void run_factorize(const FactorizeArgs& args) {
     std::printf("coefficients %s the link-length ratios (max error %.3g, tolerance %.3g)\n",
                 holds ? "equal" : "DIFFER FROM", f.max_coefficient_error, args.tolerance);
   }
-  if (!holds) throw Exit{kExitNegative};
+  return holds ? 0 : kExitNegative;
 }
 
 void add_factorize(CLI::App& app) {
@@ -89,7 +89,7 @@ void add_factorize(CLI::App& app) {
       ->add_option("--tolerance", args->tolerance, "Largest coefficient error that counts as equal")
       ->capture_default_str();
   command->add_flag("--json", args->json, "Print one JSON document");
-  command->callback([args] { run_factorize(*args); });
+  set_run(*command, [args] { return run_factorize(*args); });
 }
 
 const CommandRegistration kRegistration("ffsm", 50, add_factorize);

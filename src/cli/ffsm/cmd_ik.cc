@@ -6,7 +6,7 @@
 
 #include "src/cli/command_registry.h"
 #include "src/cli/ffsm/study_cli.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ffsm/ik.h"
 #include "src/ffsm/kinematics.h"
 #include "src/ffsm/ur_ik.h"
@@ -40,7 +40,7 @@ double fk_error(const ff::Model& model, ff::Data& data, const ff::JointVector& q
                   (data.frame_pose.rotation - target.rotation).norm());
 }
 
-void run_ik(const IkArgs& args) {
+int run_ik(const IkArgs& args) {
   if (args.solver != "both" && args.solver != "closed-form" && args.solver != "numerical") {
     throw InputError("--solver: expected closed-form, numerical or both, got '" + args.solver +
                      "'");
@@ -135,7 +135,7 @@ void run_ik(const IkArgs& args) {
                 << "\n";
     }
   }
-  if (!found) throw Exit{kExitNegative};
+  return found ? 0 : kExitNegative;
 }
 
 void add_ik(CLI::App& app) {
@@ -157,7 +157,7 @@ void add_ik(CLI::App& app) {
   command->add_option("--solver", args->solver, "closed-form, numerical or both")
       ->capture_default_str();
   command->add_flag("--json", args->json, "Print one JSON document");
-  command->callback([args] { run_ik(*args); });
+  set_run(*command, [args] { return run_ik(*args); });
 }
 
 const CommandRegistration kRegistration("ffsm", 40, add_ik);

@@ -18,7 +18,7 @@
 #include "src/cli/ffsm/svg_to_png.h"
 #include "src/cli/ffsm/unsigned_zero.h"
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ffsm/conditioning.h"
 #include "src/ffsm/sigma_map.h"
 
@@ -253,7 +253,10 @@ void add_map(CLI::App& app) {
                 "Print JSON (cells, min_sigma_Q, mean_sigma_Q, below_floor; Q = gamma for the "
                 "default quantity, else the quantity, also named in \"quantity\")");
   cmd->add_flag("--quiet", options->quiet, "No progress line on a terminal's stderr");
-  cmd->callback([options] { run(*options); });
+  set_run(*cmd, [options] {
+    run(*options);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("ffsm", 20, add_map);

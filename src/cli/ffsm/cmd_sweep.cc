@@ -8,7 +8,7 @@
 #include "src/cli/ffsm/progress.h"
 #include "src/cli/ffsm/study_cli.h"
 #include "src/common/angles.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ffsm/studies.h"
 #include "src/plot/svg_plot.h"
 
@@ -340,7 +340,10 @@ void add_sweep(CLI::App& app) {
                    "The elbow joint (1-based): swept by elbow, |sin| recorded by the legs")
       ->capture_default_str();
   command->add_flag("--quiet", args->quiet, "No progress line on a terminal's stderr");
-  command->callback([args] { run_sweep(*args); });
+  set_run(*command, [args] {
+    run_sweep(*args);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("ffsm", 30, add_sweep);

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ffsm/mjcf_loader.h"
 
 namespace proofline::cli::ffsm_args {

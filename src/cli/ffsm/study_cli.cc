@@ -9,7 +9,7 @@
 
 #include "src/cli/command_registry.h"
 #include "src/cli/ffsm/unsigned_zero.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ffsm/mjcf_loader.h"
 
 namespace proofline::cli::ffsm_study {

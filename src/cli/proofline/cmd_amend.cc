@@ -8,7 +8,7 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ledger/ledger.h"
 
 namespace proofline::cli {
@@ -65,7 +65,10 @@ void add_amend(CLI::App& app) {
   add_ledger_option(*command, &args->ledger);
   add_signing_key_option(*command, &args->key);
   command->add_flag("--json", args->json, "Machine-readable output");
-  command->callback([args] { run_amend(*args); });
+  set_run(*command, [args] {
+    run_amend(*args);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("proofline", 20, add_amend);

@@ -9,9 +9,10 @@
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ledger/signer_state.h"
 #include "src/ledger/signing.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::cli {
 namespace {
@@ -29,11 +30,11 @@ struct CheckpointArgs {
 void explain_rollback(const std::string& ledger_path, const std::string& key_flag) {
   const std::string signing_key = key_path(ledger_path, key_flag);
   ledger::note::Signer signer;
-  fail_unless_ok(ledger::note::read_signer_file(signing_key, &signer));
+  ledger::throw_unless_ok(ledger::note::read_signer_file(signing_key, &signer));
   const ledger::note::Verifier key = signer.verifier();
   std::optional<ledger::SignedCheckpoint> state;
   const std::string state_path = ledger::signer_state_path(signing_key);
-  fail_unless_ok(ledger::read_signer_state(state_path, key, &state));
+  ledger::throw_unless_ok(ledger::read_signer_state(state_path, key, &state));
   struct stat info {};
   std::uint64_t size = 0;
   std::optional<std::uint64_t> latest;
@@ -44,11 +45,12 @@ void explain_rollback(const std::string& ledger_path, const std::string& key_fla
     ledger = open_existing(ledger_path, options);
     const ledger::VerifyReport report = ledger->verify();
     if (!report.status.ok()) {
-      fail(report.status, "not accepting a rollback to a ledger that does not verify: ");
+      ledger::throw_error(report.status,
+                          "not accepting a rollback to a ledger that does not verify: ");
     }
     size = report.entries_checked;
     std::vector<ledger::StoredCheckpoint> checkpoints;
-    fail_unless_ok(ledger->stored_checkpoints(&checkpoints));
+    ledger::throw_unless_ok(ledger->stored_checkpoints(&checkpoints));
     if (!checkpoints.empty()) latest = checkpoints.back().size;
   }
   std::string given_up;
@@ -84,7 +86,7 @@ void add_checkpoint(CLI::App& app) {
                     "The ledger was put back from a backup (or started again) on purpose: say "
                     "what the signer's record (KEY.state) has that the ledger no longer has, and "
                     "sign the ledger as it is if it verifies whole");
-  command->callback([args] {
+  set_run(*command, [args] {
     const std::string path = ledger_path(args->ledger);
     ledger::Options options;
     options.create_if_missing = args->accept_rollback;
@@ -95,9 +97,10 @@ void add_checkpoint(CLI::App& app) {
     auto ledger = open_for_append(path, args->key, options);
     ledger::StoredCheckpoint checkpoint;
     const ledger::Status status = ledger->sign_checkpoint(&checkpoint);
-    if (!status.ok()) fail(status);
+    if (!status.ok()) ledger::throw_error(status);
     if (!args->out.empty()) write_file_atomically(args->out, checkpoint.note);
     std::cout << checkpoint.note;
+    return 0;
   });
 }
 

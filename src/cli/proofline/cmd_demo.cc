@@ -20,10 +20,11 @@
 #include "src/cli/proofline/ledger_location.h"
 #include "src/cli/proofline/run_flags.h"
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/sha256.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/signing.h"
+#include "src/ledger/status_error.h"
 #include "src/orchestrator/run_plan.h"
 #include "src/orchestrator/runner.h"
 #include "src/report/claims_report.h"
@@ -110,7 +111,7 @@ std::string verifier_key_path(const std::string& key_path, const std::string& le
   return ledger_path + ".vkey";
 }
 
-void run_demo(const DemoArgs& args) {
+int run_demo(const DemoArgs& args) {
   std::vector<claims::Claim> claims;
   for (const std::string& file : claim_files_in(args.claims)) {
     claims.push_back(claims::load_claim_file(file));
@@ -141,20 +142,20 @@ void run_demo(const DemoArgs& args) {
   text << "run: " << count_text(summary.recorded, "job") << " recorded (" << summary.errors
        << " ERROR), " << summary.skipped << " already recorded, in " << seconds_text(seconds)
        << "\n";
-  if (summary.interrupted) throw Exit{128 + summary.signal};
+  if (summary.interrupted) return 128 + summary.signal;
   const std::string signing_key = key_path(ledger_path, args.flags.key);
 
   report::ReportInput input = report::gather_report_input(*ledger, claims::PlanOptions{});
   // The checkpoint of this head is published beside CLAIMS.md: the one stored when
   // it covers the head already (a rerun that appended nothing), else a new one.
   std::vector<ledger::StoredCheckpoint> stored;
-  fail_unless_ok(ledger->stored_checkpoints(&stored));
+  ledger::throw_unless_ok(ledger->stored_checkpoints(&stored));
   ledger::StoredCheckpoint checkpoint;
   if (!stored.empty() && stored.back().size == input.head.size &&
       stored.back().root == input.head.root) {
     checkpoint = stored.back();
   } else {
-    fail_unless_ok(ledger->sign_checkpoint(&checkpoint));
+    ledger::throw_unless_ok(ledger->sign_checkpoint(&checkpoint));
   }
   input.checkpoint_note = checkpoint.note;
   write_file_atomically(checkpoint_path, checkpoint.note);
@@ -175,7 +176,7 @@ void run_demo(const DemoArgs& args) {
                        {"elapsed_seconds", seconds}}},
                      {"claims", statuses}})
               << "\n";
-    return;
+    return 0;
   }
   std::cout << "\n";
   for (const report::ClaimStatus& status : input.statuses) {
@@ -191,6 +192,7 @@ void run_demo(const DemoArgs& args) {
             << "Checkpoint: " << checkpoint_path << " (signed by " << signing_key << ")\n"
             << "Check it: proofline verify --ledger " << ledger_path << " --checkpoint "
             << checkpoint_path << " --key " << verifier_key_path(signing_key, ledger_path) << "\n";
+  return 0;
 }
 
 void add_demo(CLI::App& app) {
@@ -204,7 +206,7 @@ void add_demo(CLI::App& app) {
                       "Directory of claim files (default: the shipped ones)");
   add_run_flags(*command, &args->flags);
   command->add_flag("--json", args->json, "One JSON document on stdout instead of the summary");
-  command->callback([args] { run_demo(*args); });
+  set_run(*command, [args] { return run_demo(*args); });
 }
 
 const CommandRegistration kRegistration("proofline", 5, add_demo);

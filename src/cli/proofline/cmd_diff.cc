@@ -8,9 +8,10 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/terminal_text.h"
 #include "src/ledger/ledger.h"
+#include "src/ledger/status_error.h"
 #include "src/report/diff.h"
 #include "src/report/synthesis_input.h"
 
@@ -102,7 +103,7 @@ std::uint64_t state_size(const std::string& text, const char* option, std::uint6
 void run_ledger_diff(const DiffArgs& args) {
   auto ledger = open_verified(ledger_path(args.ledger), args.unverified, nullptr, args.key);
   ledger::TreeHead head;
-  fail_unless_ok(ledger->current_head(&head));
+  ledger::throw_unless_ok(ledger->current_head(&head));
   const std::uint64_t from = state_size(args.from_state, "--from", head.size);
   const std::uint64_t to =
       args.to_state.empty() ? head.size : state_size(args.to_state, "--to", head.size);
@@ -143,7 +144,10 @@ void add_diff(CLI::App& app) {
   add_ledger_option(*claim, &args->ledger);
   claim->add_flag("--json", args->json, "Machine-readable output");
   add_reader_options(*claim, &args->unverified, &args->key);
-  claim->callback([args] { run_claim_diff(*args); });
+  set_run(*claim, [args] {
+    run_claim_diff(*args);
+    return 0;
+  });
 
   CLI::App* states = command->add_subcommand(
       "ledger", "Claim statuses and job verdicts that changed between two ledger sizes");
@@ -153,7 +157,10 @@ void add_diff(CLI::App& app) {
   add_ledger_option(*states, &args->ledger);
   states->add_flag("--json", args->json, "Machine-readable output");
   add_reader_options(*states, &args->unverified, &args->key);
-  states->callback([args] { run_ledger_diff(*args); });
+  set_run(*states, [args] {
+    run_ledger_diff(*args);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("proofline", 55, add_diff);

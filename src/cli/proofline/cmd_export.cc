@@ -6,9 +6,10 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ledger/checkpoint.h"
 #include "src/ledger/signing.h"
+#include "src/ledger/status_error.h"
 #include "src/ledger/tiles.h"
 
 namespace proofline::cli {
@@ -24,12 +25,13 @@ struct ExportArgs {
 void run_export(const ExportArgs& args) {
   const std::string path = ledger_path(args.ledger);
   std::shared_ptr<const ledger::note::Verifier> key;
-  fail_unless_ok(ledger::resolve_verifier(path, args.key, key_path(path, ""), &key));
+  ledger::throw_unless_ok(ledger::resolve_verifier(path, args.key, key_path(path, ""), &key));
   std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
   const ledger::SignedCheckpoint checkpoint =
       checked_checkpoint(*ledger, args.checkpoint, key.get());
   ledger::tiles::ExportReport report;
-  fail_unless_ok(ledger::tiles::export_tiles(*ledger, checkpoint, args.directory, &report));
+  ledger::throw_unless_ok(
+      ledger::tiles::export_tiles(*ledger, checkpoint, args.directory, &report));
   std::cout << args.directory << ": " << checkpoint.body.size << " entries in " << report.bundles
             << " entry bundles and " << report.tiles << " hash tiles (c2sp.org/tlog-tiles)\n";
 }
@@ -45,7 +47,10 @@ void add_export(CLI::App& app) {
   tiles->add_option("--checkpoint", args->checkpoint, "A checkpoint of this ledger")->required();
   tiles->add_option("--key", args->key, "The log's verifier key (default: LEDGER.vkey)");
   add_ledger_option(*tiles, &args->ledger);
-  tiles->callback([args] { run_export(*args); });
+  set_run(*tiles, [args] {
+    run_export(*args);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("proofline", 87, add_export);

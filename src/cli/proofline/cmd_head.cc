@@ -8,8 +8,9 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ledger/ledger.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::cli {
 namespace {
@@ -30,7 +31,7 @@ void add_head(CLI::App& app) {
                 "Also store the head in the ledger and append a tree_head entry recording it");
   add_signing_key_option(*cmd, &args->key);
   cmd->add_flag("--json", args->json, "Print {\"size\", \"root\", \"time\"} as JSON");
-  cmd->callback([args]() {
+  set_run(*cmd, [args] {
     const std::string path = ledger_path(args->ledger);
     ledger::Options options = reader_options();
     options.read_only = !args->publish;
@@ -38,7 +39,8 @@ void add_head(CLI::App& app) {
     std::unique_ptr<ledger::Ledger> ledger =
         args->publish ? open_for_append(path, args->key, options) : open_existing(path, options);
     ledger::TreeHead head;
-    fail_unless_ok(args->publish ? ledger->publish_head(&head) : ledger->current_head(&head));
+    ledger::throw_unless_ok(args->publish ? ledger->publish_head(&head)
+                                          : ledger->current_head(&head));
     if (args->json) {
       const nlohmann::json document = {
           {"size", head.size}, {"root", to_hex(head.root)}, {"time", head.time}};
@@ -46,6 +48,7 @@ void add_head(CLI::App& app) {
     } else {
       std::cout << head.size << ":" << to_hex(head.root) << "\n";
     }
+    return 0;
   });
 }
 

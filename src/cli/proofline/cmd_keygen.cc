@@ -5,9 +5,10 @@
 
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ledger/note.h"
 #include "src/ledger/signing.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::cli {
 namespace {
@@ -26,14 +27,15 @@ void add_keygen(CLI::App& app) {
   command->add_option("NAME", args->name, "Key name, e.g. example.com/mylog (no spaces, no '+')")
       ->required();
   command->add_option("--out", args->prefix, "Prefix of the two key files")->required();
-  command->callback([args] {
+  set_run(*command, [args] {
     ledger::note::Signer signer;
     ledger::Status status = ledger::note::generate_signer(args->name, &signer);
     if (status.ok()) status = ledger::write_key_files(signer, args->prefix);
     // An existing key at the prefix is the user's to move: never overwritten.
     if (status.is_conflict()) throw InputError(status.message());
-    fail_unless_ok(status);
+    ledger::throw_unless_ok(status);
     std::cout << signer.verifier().text() << "\n";
+    return 0;
   });
 }
 

@@ -9,10 +9,11 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/nearest_word.h"
 #include "src/common/terminal_text.h"
 #include "src/ledger/ledger.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::cli {
 namespace {
@@ -65,7 +66,7 @@ void add_log(CLI::App& app) {
   cmd->add_flag("--oneline", args->oneline,
                 "One short line per entry: seq, time, kind, claim, version or verdict")
       ->excludes("--json");
-  cmd->callback([args]() {
+  set_run(*cmd, [args] {
     const std::string path = ledger_path(args->ledger);
     std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
     // Entries are streamed, so a long ledger is never held in memory whole.
@@ -85,7 +86,7 @@ void add_log(CLI::App& app) {
           return true;
         },
         args->claim.empty() ? std::nullopt : std::optional<std::string>(args->claim));
-    fail_unless_ok(status);
+    ledger::throw_unless_ok(status);
     if (first && !args->claim.empty()) {
       // A claim id with no entry at all is a mistake, not an empty history.
       std::vector<std::string> ids;
@@ -96,6 +97,7 @@ void add_log(CLI::App& app) {
     }
     if (args->json) std::cout << (first ? "[]\n" : "\n]\n");
     std::cout.flush();
+    return 0;
   });
 }
 

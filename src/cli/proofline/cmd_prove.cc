@@ -8,11 +8,12 @@
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ledger/checkpoint.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/merkle.h"
 #include "src/ledger/signing.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::cli {
 namespace {
@@ -28,7 +29,7 @@ struct ProveArgs {
 };
 
 [[noreturn]] void cannot_prove(const std::string& message) {
-  fail(ledger::Status::corruption(message));
+  ledger::throw_error(ledger::Status::corruption(message));
 }
 
 std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
@@ -36,7 +37,7 @@ std::unique_ptr<ledger::Ledger> open_reader(const ProveArgs& args,
   const std::string path = ledger_path(args.ledger);
   const ledger::Status key_status =
       ledger::resolve_verifier(path, args.key, key_path(path, ""), key);
-  if (!key_status.ok() && !key_status.is_not_found()) fail(key_status);
+  if (!key_status.ok() && !key_status.is_not_found()) ledger::throw_error(key_status);
   return open_existing(path);
 }
 
@@ -115,8 +116,14 @@ void add_prove(CLI::App& app) {
     add_ledger_option(*sub, &args->ledger);
     sub->add_option("--key", args->key, "The log's verifier key (default: LEDGER.vkey)");
   }
-  inclusion->callback([args] { run_inclusion(*args); });
-  consistency->callback([args] { run_consistency(*args); });
+  set_run(*inclusion, [args] {
+    run_inclusion(*args);
+    return 0;
+  });
+  set_run(*consistency, [args] {
+    run_consistency(*args);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("proofline", 86, add_prove);

@@ -8,7 +8,7 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/json_file.h"
 #include "src/ledger/ledger.h"
 
@@ -102,7 +102,10 @@ void add_register(CLI::App& app) {
   command->add_flag("--json", args->json, "Machine-readable output");
   command->add_flag("-k,--keep-going", args->keep_going,
                     "Register the valid files even when others are refused (exit 2 still)");
-  command->callback([args] { run_register(*args); });
+  set_run(*command, [args] {
+    run_register(*args);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("proofline", 10, add_register);

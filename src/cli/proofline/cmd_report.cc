@@ -125,7 +125,10 @@ void add_report(CLI::App& app) {
                    "Threads preparing and rendering the claims (default: one per core); the "
                    "output is the same bytes for any number")
       ->check(CLI::Range(1, 256));
-  command->callback([args] { run_report(*args); });
+  set_run(*command, [args] {
+    run_report(*args);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("proofline", 60, add_report);

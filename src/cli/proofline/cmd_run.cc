@@ -23,7 +23,7 @@
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
 #include "src/cli/proofline/run_flags.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/nearest_word.h"
 #include "src/common/terminal_text.h"
 #include "src/ledger/ledger.h"
@@ -212,13 +212,13 @@ void dry_run(const RunArgs& args, const std::string& ledger_path) {
             << " up to date; nothing recorded\n";
 }
 
-void run_run(const RunArgs& args) {
+int run_run(const RunArgs& args) {
   if (args.all && !args.claims.empty())
     throw InputError("run: expected claim ids or --all, not both");
   const LedgerLocation location = locate_ledger(args.ledger);
   if (args.dry_run) {
     dry_run(args, location.path);
-    return;
+    return 0;
   }
 
   ledger::Options ledger_options;
@@ -231,7 +231,7 @@ void run_run(const RunArgs& args) {
   const std::vector<claims::RegisteredClaim> registered = selected_claims(registry, args);
   if (registered.empty()) {
     std::cout << "no claims registered: nothing to run\n";
-    return;
+    return 0;
   }
 
   const bool on_slurm = args.executor == "slurm";
@@ -325,16 +325,16 @@ void run_run(const RunArgs& args) {
               << summary.not_run << " batch jobs keep running in Slurm; the " << summary.recorded
               << " verdicts recorded stay, and running the same command again ingests the "
                  "results they leave in the spool\n";
-    throw Exit{128 + summary.signal};
+    return 128 + summary.signal;
   }
   if (summary.interrupted) {
     std::cerr << "proofline: run interrupted by " << stop_signal_name(summary.signal)
               << ": running agents killed, " << summary.not_run << " jobs not recorded; the "
               << summary.recorded
               << " verdicts recorded stay, and running the same command again completes the rest\n";
-    throw Exit{128 + summary.signal};
+    return 128 + summary.signal;
   }
-  if (summary.errors > 0 || claim_skipped) throw Exit{kExitNegative};
+  return summary.errors > 0 || claim_skipped ? kExitNegative : 0;
 }
 
 void add_run(CLI::App& app) {
@@ -382,7 +382,7 @@ void add_run(CLI::App& app) {
                    "Slurm: jobs one array task runs one after another, each confined and "
                    "judged on its own (default 1); for many cheap jobs")
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
-  command->callback([args] { run_run(*args); });
+  set_run(*command, [args] { return run_run(*args); });
 }
 
 const CommandRegistration kRegistration("proofline", 30, add_run);

@@ -7,7 +7,7 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/nearest_word.h"
 #include "src/common/terminal_text.h"
 #include "src/ledger/ledger.h"
@@ -151,7 +151,10 @@ void add_show(CLI::App& app) {
   add_ledger_option(*command, &args->ledger);
   add_reader_options(*command, &args->unverified, &args->key);
   command->add_flag("--json", args->json, "Machine-readable output");
-  command->callback([args] { run_show(*args); });
+  set_run(*command, [args] {
+    run_show(*args);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("proofline", 50, add_show);

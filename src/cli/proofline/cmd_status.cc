@@ -9,10 +9,11 @@
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
 #include "src/common/atomic_file.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/terminal_text.h"
 #include "src/common/utc_time.h"
 #include "src/ledger/ledger.h"
+#include "src/ledger/status_error.h"
 #include "src/report/explanation.h"
 #include "src/report/gating.h"
 #include "src/report/synthesis.h"
@@ -65,17 +66,17 @@ void print_text(const std::vector<report::ClaimInput>& inputs,
   }
 }
 
-// --fail-on and --junit: exit 1 when a claim is in a gated state.
-void apply_gate(const StatusArgs& args, ledger::Ledger& ledger,
-                const report::LedgerContents& contents,
-                const std::vector<report::ClaimStatus>& statuses) {
+// --fail-on and --junit: the exit status, 1 when a claim is in a gated state.
+int apply_gate(const StatusArgs& args, ledger::Ledger& ledger,
+               const report::LedgerContents& contents,
+               const std::vector<report::ClaimStatus>& statuses) {
   const std::set<std::string> gate = report::parse_gate(args.fail_on);
   if (!args.junit.empty()) {
     report::JunitContext context;
     context.version = program_version();
     context.timestamp = utc_iso8601(std::chrono::system_clock::now(), UtcPrecision::kSeconds);
     ledger::TreeHead head;
-    fail_unless_ok(ledger.current_head(&head));
+    ledger::throw_unless_ok(ledger.current_head(&head));
     context.ledger_head = std::to_string(head.size) + ":" + to_hex(head.root);
     for (const claims::RegisteredClaim& claim : contents.claims)
       context.claim_hashes[claim.id] = claim.latest().hash;
@@ -88,28 +89,29 @@ void apply_gate(const StatusArgs& args, ledger::Ledger& ledger,
   if (failing > 0) {
     std::cerr << "proofline status: " << failing << (failing == 1 ? " claim is" : " claims are")
               << " in a --fail-on state\n";
-    throw Exit{1};
+    return kExitNegative;
   }
+  return 0;
 }
 
-void run_status(const StatusArgs& args) {
+int run_status(const StatusArgs& args) {
   report::parse_gate(args.fail_on);  // a bad --fail-on is exit 2 before any work
   const std::string path = ledger_path(args.ledger);
   if (args.ids) {
     std::unique_ptr<ledger::Ledger> ledger = open_existing(path);
     for (const claims::RegisteredClaim& claim : claims::ClaimRegistry(*ledger).all())
       std::cout << claim.id << "\n";
-    return;
+    return 0;
   }
   std::unique_ptr<ledger::Ledger> ledger = open_verified(path, args.unverified, nullptr, args.key);
   if (args.verify) {
     // As `proofline verify`: every leaf, subtree, head and signed checkpoint recomputed.
     const ledger::VerifyReport report = ledger->verify(std::nullopt);
     if (!report.status.ok()) {
-      if (!report.status.is_corruption()) fail(report.status);
+      if (!report.status.is_corruption()) ledger::throw_error(report.status);
       std::cerr << "proofline status: " << path << " does not verify: " << report.status.message()
                 << "\n";
-      throw Exit{kExitNegative};
+      return kExitNegative;
     }
   }
   const report::LedgerContents contents = report::read_ledger_contents(*ledger);
@@ -118,15 +120,14 @@ void run_status(const StatusArgs& args) {
   const std::vector<report::ClaimStatus> statuses = report::synthesize(inputs, contents.verdicts);
   if (!args.json) {
     print_text(inputs, statuses);
-    apply_gate(args, *ledger, contents, statuses);
-    return;
+    return apply_gate(args, *ledger, contents, statuses);
   }
   nlohmann::json out = {{"claims", nlohmann::json::array()}};
   for (const report::ClaimStatus& status : statuses) {
     out["claims"].push_back(report::status_json(status));
   }
   std::cout << json_text(out) << "\n";
-  apply_gate(args, *ledger, contents, statuses);
+  return apply_gate(args, *ledger, contents, statuses);
 }
 
 void add_status(CLI::App& app) {
@@ -150,7 +151,7 @@ void add_status(CLI::App& app) {
   command->add_flag("--verify", args->verify,
                     "First recompute the whole ledger as `proofline verify` does; exit 1 when "
                     "it does not verify (for CI)");
-  command->callback([args] { run_status(*args); });
+  set_run(*command, [args] { return run_status(*args); });
 }
 
 const CommandRegistration kRegistration("proofline", 40, add_status);

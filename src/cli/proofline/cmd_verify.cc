@@ -10,10 +10,11 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ledger/checkpoint.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/signing.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::cli {
 namespace {
@@ -44,9 +45,9 @@ struct VerifyArgs {
   bool all_signatures = false;
 };
 
-// Prints the outcome (text or JSON) and exits 1 on a negative one.
-void finish(const VerifyArgs& args, const std::string& path, const ledger::VerifyReport& report,
-            const ledger::Status& status, const std::optional<ledger::TreeHead>& expected) {
+// Prints the outcome (text or JSON); the exit status, 1 for a negative one.
+int finish(const VerifyArgs& args, const std::string& path, const ledger::VerifyReport& report,
+           const ledger::Status& status, const std::optional<ledger::TreeHead>& expected) {
   if (args.json) {
     nlohmann::json out = {{"ledger", path},
                           {"intact", status.ok()},
@@ -64,12 +65,11 @@ void finish(const VerifyArgs& args, const std::string& path, const ledger::Verif
     }
     if (expected) out["checkpoint"] = {{"size", expected->size}, {"root", to_hex(expected->root)}};
     std::cout << out.dump(2) << "\n";
-    if (!status.ok()) throw Exit{kExitNegative};
-    return;
+    return status.ok() ? 0 : kExitNegative;
   }
   if (!status.ok()) {
     std::cerr << "proofline: " << status.message() << "\n";
-    throw Exit{kExitNegative};
+    return kExitNegative;
   }
   std::cout << path << ": intact: " << report.entries_checked << " entries, "
             << report.heads_checked << " recorded heads checked; head " << report.head.size << ":"
@@ -87,9 +87,10 @@ void finish(const VerifyArgs& args, const std::string& path, const ledger::Verif
               << ":" << to_hex(expected->root);
   }
   std::cout << "\n";
+  return 0;
 }
 
-void run_verify(const VerifyArgs& args) {
+int run_verify(const VerifyArgs& args) {
   std::optional<ledger::TreeHead> expected;
   if (!args.head.empty()) expected = parse_head_option(args.head);
   const std::string path = ledger_path(args.ledger);
@@ -97,10 +98,11 @@ void run_verify(const VerifyArgs& args) {
   std::shared_ptr<const ledger::note::Verifier> key;
   ledger::Status key_status = ledger::resolve_verifier(path, args.key, key_path(path, ""), &key);
   if (!key_status.ok() && !(key_status.is_not_found() && args.checkpoint.empty())) {
-    fail(key_status.is_not_found()
-             ? ledger::Status::not_found(key_status.message() +
-                                         " (--checkpoint needs the log's --key VKEY)")
-             : key_status);
+    ledger::throw_error(
+        key_status.is_not_found()
+            ? ledger::Status::not_found(key_status.message() +
+                                        " (--checkpoint needs the log's --key VKEY)")
+            : key_status);
   }
   options.verifier = key;
   options.verify_all_signatures = args.all_signatures;
@@ -109,13 +111,13 @@ void run_verify(const VerifyArgs& args) {
     if (expected) throw InputError("verify: expected --head or --checkpoint, not both");
     ledger::SignedCheckpoint checkpoint;
     ledger::Status status = ledger::read_checkpoint_file(args.checkpoint, &checkpoint);
-    fail_unless_ok(status);
+    ledger::throw_unless_ok(status);
     status = ledger::check_log_signature(checkpoint, *key, args.checkpoint);
     for (const std::string& witness_path : args.witnesses) {
       if (!status.ok()) break;
       ledger::note::Verifier witness;
       const ledger::Status read = ledger::note::read_verifier_file(witness_path, &witness);
-      fail_unless_ok(read);
+      ledger::throw_unless_ok(read);
       const ledger::note::Check check = ledger::note::check(checkpoint.note, witness);
       if (check != ledger::note::Check::kVerified) {
         status = ledger::Status::corruption(args.checkpoint + ": " +
@@ -126,14 +128,11 @@ void run_verify(const VerifyArgs& args) {
       }
     }
     expected = ledger::TreeHead{checkpoint.body.size, checkpoint.body.root, ""};
-    if (!status.ok()) {
-      finish(args, path, report, status, expected);
-      return;
-    }
+    if (!status.ok()) return finish(args, path, report, status, expected);
   }
   std::unique_ptr<ledger::Ledger> ledger;
   ledger::Status status = ledger::Ledger::open(path, options, &ledger);
-  if (!status.ok() && !status.is_corruption()) fail(status);
+  if (!status.ok() && !status.is_corruption()) ledger::throw_error(status);
   if (status.ok()) {
     report = ledger->verify(expected);
     status = report.status;
@@ -146,8 +145,8 @@ void run_verify(const VerifyArgs& args) {
                                       ? std::optional<std::uint64_t>(report.covered)
                                       : std::nullopt);
   }
-  if (!status.ok() && !status.is_corruption()) fail(status);
-  finish(args, path, report, status, expected);
+  if (!status.ok() && !status.is_corruption()) ledger::throw_error(status);
+  return finish(args, path, report, status, expected);
 }
 
 void add_verify(CLI::App& app) {
@@ -172,7 +171,7 @@ void add_verify(CLI::App& app) {
   cmd->add_flag("--all-signatures", args->all_signatures,
                 "Check the signature of every stored checkpoint (about 50 us each), not only the "
                 "latest's, the first's and a random sample's");
-  cmd->callback([args]() { run_verify(*args); });
+  set_run(*cmd, [args] { return run_verify(*args); });
 }
 
 const CommandRegistration kRegistration("proofline", 70, add_verify);

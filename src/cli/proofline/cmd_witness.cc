@@ -9,6 +9,7 @@
 #include "src/cli/proofline/ledger_access.h"
 #include "src/common/atomic_file.h"
 #include "src/ledger/small_file.h"
+#include "src/ledger/status_error.h"
 #include "src/ledger/witness.h"
 
 namespace proofline::cli {
@@ -38,7 +39,7 @@ void run_cosign(const WitnessArgs& args) {
     if (status.ok()) status = ledger::parse_proof(text, args.proof, &proof);
     request.proof = proof;
   }
-  fail_unless_ok(status);
+  ledger::throw_unless_ok(status);
   request.state_dir = args.state;
   request.timestamp =
       static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::seconds>(
@@ -48,7 +49,7 @@ void run_cosign(const WitnessArgs& args) {
   status = ledger::witness::cosign(request, &cosigned);
   // A refusal is a negative result (Corruption, exit 1); an unreadable state is
   // bad input or the system's failure; nothing is written either way.
-  if (!status.ok()) fail(status, "witness: ");
+  if (!status.ok()) ledger::throw_error(status, "witness: ");
   write_file_atomically(args.out, cosigned);
   std::cout << args.out << ": cosigned by " << request.witness_key.name << "\n";
 }
@@ -68,7 +69,10 @@ void add_witness(CLI::App& app) {
                      "Consistency proof from the last cosigned checkpoint (proofline prove "
                      "consistency)");
   cosign->add_option("--out", args->out, "The cosigned checkpoint")->required();
-  cosign->callback([args] { run_cosign(*args); });
+  set_run(*cosign, [args] {
+    run_cosign(*args);
+    return 0;
+  });
 }
 
 const CommandRegistration kRegistration("proofline", 88, add_witness);

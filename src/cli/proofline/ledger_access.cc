@@ -3,12 +3,10 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <optional>
-#include <stdexcept>
 #include <vector>
 
-#include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_location.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/ledger/signer_state.h"
 #include "src/ledger/signing.h"
 #include "src/ledger/status_error.h"
@@ -28,41 +26,12 @@ std::unique_ptr<ledger::Ledger> open_for_append(const std::string& ledger_path,
   std::string generated;
   const ledger::Status status = ledger::open_signed(ledger_path, key_path(ledger_path, key_flag),
                                                     options, &ledger, &generated);
-  fail_unless_ok(status);
+  ledger::throw_unless_ok(status);
   if (!generated.empty()) {
     std::cerr << "proofline: new signing key " << generated << " (verifier key " << ledger_path
               << ".vkey): publish the .vkey, keep the .key secret\n";
   }
   return ledger;
-}
-
-void fail(const ledger::Status& status, const std::string& prefix) {
-  using Code = ledger::Status::Code;
-  switch (status.code()) {
-    case Code::kCorruption:
-      std::cerr << "proofline: " << prefix << status.message() << "\n";
-      throw Exit{kExitNegative};
-    case Code::kNotFound:
-    case Code::kInvalidArgument:
-    case Code::kNotSupported:
-      throw InputError(prefix + status.message());
-    case Code::kIoError:
-    case Code::kConflict:
-      throw EnvironmentError(prefix + status.message());
-    case Code::kOk:
-      break;
-  }
-  throw std::logic_error("fail() called with " + status.to_string());
-}
-
-void fail_unless_ok(const ledger::Status& status) {
-  if (!status.ok()) fail(status);
-}
-
-void convert_status_error(const std::exception& error) {
-  if (const auto* carried = dynamic_cast<const ledger::StatusError*>(&error)) {
-    fail(carried->status());
-  }
 }
 
 ledger::Options reader_options(bool unverified) {
@@ -76,7 +45,7 @@ ledger::Options reader_options(bool unverified) {
 std::unique_ptr<ledger::Ledger> open_existing(const std::string& ledger_path,
                                               const ledger::Options& options) {
   std::unique_ptr<ledger::Ledger> ledger;
-  fail_unless_ok(ledger::Ledger::open(ledger_path, options, &ledger));
+  ledger::throw_unless_ok(ledger::Ledger::open(ledger_path, options, &ledger));
   return ledger;
 }
 
@@ -129,7 +98,7 @@ std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bo
   std::shared_ptr<const ledger::note::Verifier> key;
   const ledger::Status key_status =
       ledger::resolve_verifier(ledger_path, vkey, key_path(ledger_path, ""), &key);
-  if (!key_status.ok() && !key_status.is_not_found()) fail(key_status);
+  if (!key_status.ok() && !key_status.is_not_found()) ledger::throw_error(key_status);
   options.verifier = key;
   std::unique_ptr<ledger::Ledger> ledger = open_existing(ledger_path, options);
   ledger::StoredCheckpoint latest;
@@ -141,9 +110,8 @@ std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bo
         latest.note.empty() ? std::nullopt : std::optional<std::uint64_t>(latest.size));
   }
   if (!status.ok() && !unverified) {
-    std::cerr << "proofline: " << status.message()
-              << " (run proofline verify; --unverified reads it anyway)\n";
-    throw Exit{kExitNegative};
+    throw Error(kExitNegative,
+                status.message() + " (run proofline verify; --unverified reads it anyway)");
   }
   return ledger;
 }
@@ -151,22 +119,23 @@ std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bo
 ledger::SignedCheckpoint checked_checkpoint(ledger::Ledger& ledger, const std::string& file,
                                             const ledger::note::Verifier* key) {
   ledger::SignedCheckpoint checkpoint;
-  fail_unless_ok(ledger::read_checkpoint_file(file, &checkpoint));
+  ledger::throw_unless_ok(ledger::read_checkpoint_file(file, &checkpoint));
   ledger::Status status;
   if (key != nullptr) {
     status = ledger::check_log_signature(checkpoint, *key, file);
-    if (!status.ok()) fail(ledger::Status::corruption(status.message()));
+    if (!status.ok()) ledger::throw_error(ledger::Status::corruption(status.message()));
   }
   ledger::TreeHead head;
   status = ledger.head_at(checkpoint.body.size, &head);
   if (!status.ok()) {
-    fail(ledger::Status::corruption(status.message() + ": cannot prove anything about " + file));
+    ledger::throw_error(
+        ledger::Status::corruption(status.message() + ": cannot prove anything about " + file));
   }
   if (head.root != checkpoint.body.root) {
-    fail(ledger::Status::corruption(ledger.path() +
-                                    ": holds a different history: its tree at size " +
-                                    std::to_string(head.size) + " has root " + to_hex(head.root) +
-                                    ", " + file + " says " + to_hex(checkpoint.body.root)));
+    ledger::throw_error(ledger::Status::corruption(
+        ledger.path() + ": holds a different history: its tree at size " +
+        std::to_string(head.size) + " has root " + to_hex(head.root) + ", " + file + " says " +
+        to_hex(checkpoint.body.root)));
   }
   return checkpoint;
 }

@@ -2,7 +2,6 @@
 // How commands open the ledger once it is signed: writers with the
 // log's signing key, readers only after the cheap check of its latest checkpoint.
 
-#include <exception>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,36 +20,18 @@ void add_signing_key_option(CLI::App& command, std::string* key);
 
 /// Opens the ledger to append, every append signed by its key (src/ledger/signing.h:
 /// a new ledger gets LEDGER.key and LEDGER.vkey, which is said on stderr).
-/// fail()s when it cannot.
+/// Throws the Status's error (ledger::throw_error) when it cannot.
 std::unique_ptr<ledger::Ledger> open_for_append(const std::string& ledger_path,
                                                 const std::string& key_flag,
                                                 ledger::Options options);
-
-/// The one place a ledger Status becomes an exit status (README "Exit status"):
-///   kCorruption (tampering, a damaged file, a bad signature, a refused
-///       cosignature): `prefix` and the message are printed, exit 1;
-///   kNotFound, kInvalidArgument, kNotSupported (no ledger there, not a ledger, a
-///       wrong argument): bad input, InputError, exit 2;
-///   kIoError (a full disk, EIO, a permission, a read-only file or directory, a busy
-///       timeout) and kConflict (another writer changed the ledger first; running
-///       again decides on what it wrote): the environment, EnvironmentError, exit 4;
-///   kOk: calling fail() without a failure is a bug, exit 3.
-[[noreturn]] void fail(const ledger::Status& status, const std::string& prefix = "");
-
-/// fail()s unless `status` is OK.
-void fail_unless_ok(const ledger::Status& status);
-
-/// For run_program (command_registry.h): a ledger::StatusError a command let out
-/// (the run loop, the claim registry) ends the program as fail() would; any other
-/// exception is left as it is.
-void convert_status_error(const std::exception& error);
 
 /// Options of a reader: read-only, never creating the file, every entry read
 /// checked against its leaf hash unless `unverified`.
 ledger::Options reader_options(bool unverified = false);
 
 /// Opens the existing ledger at `ledger_path` with `options` (default: a reader's),
-/// fail()ing when it cannot: no file is bad input, a damaged one exits 1.
+/// throwing the Status's error when it cannot (ledger::throw_error): no file is bad
+/// input, a damaged one exits 1.
 std::unique_ptr<ledger::Ledger> open_existing(const std::string& ledger_path,
                                               const ledger::Options& options = reader_options());
 
@@ -63,8 +44,8 @@ void add_reader_options(CLI::App& command, bool* unverified, std::string* vkey);
 /// Opens the ledger read-only after checking its latest signed checkpoint under the
 /// log key (`vkey`, else LEDGER.vkey) and the ledger against the signer's record
 /// (KEY.state, signer_state.h, where this user can read it); every entry read is
-/// then checked against its leaf hash. On failure prints why and exits 1, unless
-/// `unverified` (which also turns the leaf checks off). *checkpoint_note receives
+/// then checked against its leaf hash. On failure throws Error(kExitNegative) saying
+/// why, unless `unverified` (which also turns the leaf checks off). *checkpoint_note receives
 /// the latest checkpoint (empty when none).
 std::unique_ptr<ledger::Ledger> open_verified(const std::string& ledger_path, bool unverified,
                                               std::string* checkpoint_note = nullptr,
@@ -80,7 +61,7 @@ ledger::Status check_signer_records(ledger::Ledger& ledger, const std::string& v
 
 /// Reads the checkpoint `file` (unreadable or malformed: bad input, exit 2) and
 /// checks its signature under `key` (when one is known) and that `ledger`'s tree at
-/// its size has its root; otherwise says why and exits 1, as for a Corruption.
+/// its size has its root; otherwise throws a Corruption's error (exit 1) saying why.
 ledger::SignedCheckpoint checked_checkpoint(ledger::Ledger& ledger, const std::string& file,
                                             const ledger::note::Verifier* key);
 

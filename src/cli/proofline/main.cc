@@ -6,7 +6,6 @@
 #include "src/claims/plan.h"
 #include "src/cli/command_registry.h"
 #include "src/cli/help_export.h"
-#include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
 #include "src/common/terminal_text.h"
 #include "src/report/gating.h"
@@ -99,5 +98,5 @@ int main(int argc, char** argv) {
   hints.id_positionals = {"CLAIM", "ID"};
   hints.ids_command = "status --ids";
   proofline::cli::add_help_export_commands(app, kExitStatus, kManSections, hints);
-  return proofline::cli::run_program(app, argc, argv, proofline::cli::convert_status_error);
+  return proofline::cli::run_program(app, argc, argv);
 }

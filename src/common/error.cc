@@ -1,4 +1,4 @@
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 
 #include <cerrno>
 #include <cstring>
