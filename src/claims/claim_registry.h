@@ -119,10 +119,6 @@ Claim claim_from_registered(const RegisteredClaim& claim, const RegisteredVersio
 /// register and amend call it before the ledger is opened, so nothing is appended.
 void require_runnable(const Claim& claim);
 
-/// Throws ledger::StatusError carrying `status` unless it is OK (the program maps
-/// its code to an exit status: a full disk is not bad input).
-void throw_unless_ok(const ledger::Status& status);
-
 /// `status` of a read of one claim's entries, with what a read of every entry says
 /// when it is a Corruption: each entry of one claim is proved included in the
 /// signed tree, and a proof also fails when a leaf on its audit path was rewritten,

@@ -13,10 +13,11 @@
 #include "src/cli/command_registry.h"
 #include "src/cli/proofline/ledger_access.h"
 #include "src/cli/proofline/ledger_location.h"
-#include "src/common/input_error.h"
+#include "src/common/error.h"
 #include "src/common/nearest_word.h"
 #include "src/common/terminal_text.h"
 #include "src/ledger/ledger.h"
+#include "src/ledger/status_error.h"
 
 namespace proofline::cli {
 namespace {
@@ -103,7 +104,7 @@ void add_log(CLI::App& app) {
                 "One short line per entry: seq, time, kind, claim, version or verdict")
       ->excludes("--json");
   add_reader_options(*cmd, &args->unverified, &args->key);
-  cmd->callback([args]() {
+  set_run(*cmd, [args] {
     const std::string path = ledger_path(args->ledger);
     // Like every reader, each entry is checked against its leaf and the leaves
     // against the latest signed checkpoint, under the log key when there is one; a
@@ -131,8 +132,8 @@ void add_log(CLI::App& app) {
           return true;
         },
         args->claim.empty() ? std::nullopt : std::optional<std::string>(args->claim));
-    fail_unless_ok(args->claim.empty() ? status
-                                       : claims::with_blame_of_whole_read(*ledger, status));
+    ledger::throw_unless_ok(
+        args->claim.empty() ? status : claims::with_blame_of_whole_read(*ledger, status));
     if (first && !args->claim.empty()) {
       // A claim id with no entry at all is a mistake, not an empty history.
       std::vector<std::string> ids;
@@ -144,6 +145,7 @@ void add_log(CLI::App& app) {
     if (args->json) held.write(first ? "[]\n" : "\n]\n");
     held.release();
     std::cout.flush();
+    return 0;
   });
 }
 
