@@ -52,6 +52,7 @@ class RunLoop {
  private:
   void plan();
   void admit(const Planned& planned);
+  void admit_pending();
   void record(const std::vector<AgentOutcome>& outcomes);
   VerdictRecord judged(const AgentOutcome& outcome, const Started& started) const;
   void append(const Job& job, const VerdictRecord& verdict, bool release_lease = false);
@@ -67,6 +68,7 @@ class RunLoop {
   std::map<std::uint64_t, Started> started_;
   std::uint64_t next_ticket_ = 1;
   std::optional<ProgressLine> progress_;
+  StopSignals* stop_ = nullptr;
   RunSummary summary_;
 };
 
@@ -145,6 +147,10 @@ void RunLoop::record(const std::vector<AgentOutcome>& outcomes) {
       }
     }
     if (group.empty()) return;
+    // The next jobs start before the group's commit (its fsync), so that their agents
+    // run while it waits for the disk. Nothing is reported as recorded before it is
+    // durable, and the group's jobs are no longer running.
+    admit_pending();
     const std::vector<bool> recorded = append_verdicts_releasing_leases(ledger_, group);
     for (std::size_t i = 0; i < group.size(); ++i)
       counted(*group[i].job, group[i].verdict, recorded[i]);
@@ -220,20 +226,27 @@ void RunLoop::abandon_started() {
   started_.clear();
 }
 
+// Starts pending jobs while there is room, unless the run is stopping.
+void RunLoop::admit_pending() {
+  while (!summary_.interrupted && !pending_.empty() && started_.size() < executor_.capacity()) {
+    if (stop_ != nullptr && stop_->received() != 0) return;
+    const Planned next = pending_.front();
+    pending_.pop_front();
+    admit(next);
+    if (stop_ != nullptr && stop_->received() != 0) return;
+  }
+}
+
 RunSummary RunLoop::run() {
   const Clock::time_point begun = Clock::now();
   plan();
   StopSignals stop;
+  stop_ = &stop;
   progress_.emplace(options_.progress, summary_.planned - summary_.skipped,
                     executor_.progress_label());
   const auto tick = options_.progress ? std::chrono::milliseconds(250) : std::chrono::hours(1);
   while (!pending_.empty() || !started_.empty()) {
-    while (!summary_.interrupted && !pending_.empty() && started_.size() < executor_.capacity()) {
-      const Planned next = pending_.front();
-      pending_.pop_front();
-      admit(next);
-      if (stop.received() != 0) break;
-    }
+    admit_pending();
     if (!started_.empty() && stop.received() == 0) {
       progress_->update(summary_.recorded, started_.size(), summary_.errors, Clock::now() - begun);
       record(executor_.poll(tick, stop.read_fd()));

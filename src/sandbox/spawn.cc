@@ -20,8 +20,10 @@
 #include <cerrno>
 #include <cstddef>
 #include <cstring>
+#include <deque>
 #include <mutex>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "src/sandbox/landlock_rules.h"
@@ -191,8 +193,18 @@ const char* step_name(int step) {
   }
 }
 
+// Directories the reaper makes (mode 0755, in order) before a step: the parents of
+// its target that no earlier step made, listed by the caller, which knows them all.
+// (Making every parent of every target would cost the reaper a system call per path
+// component and entry, most of them failing with EEXIST.) Errors show at the step.
+struct Directories {
+  const char* const* paths;
+  int count;
+};
+
 // One view entry as the reaper assembles it: paths below the staging directory.
 struct MountStep {
+  Directories parents;
   ViewEntry::Kind kind;
   const char* target;  // staging + path
   const char* source;  // kBind, kDevice: host path; kSymlink: link text; kOver: staging + path
@@ -215,6 +227,7 @@ struct ChildPlan {
   int step_count;
   const char* proc_target;  // staging + "/proc"
   const char* work_target;  // staging + work
+  Directories work_parents;
   const char* work_options;
   const char* work;  // as the agent sees it
   int stdin_fd, stdout_fd, stderr_fd;
@@ -239,21 +252,13 @@ PROOFLINE_CHILD_CODE long move_descriptor(int from, int to) {
   return raw_syscall(SYS_dup3, from, to, 0);
 }
 
-// mkdir -p of `path`'s parents (mode 0755); errors show at the entry's own step.
-PROOFLINE_CHILD_CODE void make_parents(const char* path) {
-  char buffer[4096];
-  std::size_t i = 0;
-  for (; path[i] != 0 && i + 1 < sizeof buffer; ++i) {
-    if (path[i] == '/' && i > 0) {
-      buffer[i] = 0;
-      raw_syscall(SYS_mkdirat, AT_FDCWD, reinterpret_cast<long>(buffer), 0755);
-    }
-    buffer[i] = path[i];
-  }
+// The reaper's umask is 0 while it assembles the view, so these are the modes given.
+PROOFLINE_CHILD_CODE void make_directories(const Directories& directories) {
+  for (int i = 0; i < directories.count; ++i)
+    raw_syscall(SYS_mkdirat, AT_FDCWD, reinterpret_cast<long>(directories.paths[i]), 0755);
 }
 
 PROOFLINE_CHILD_CODE long make_mount_point(const char* target, bool directory) {
-  make_parents(target);
   if (directory) {
     const long r = raw_syscall(SYS_mkdirat, AT_FDCWD, reinterpret_cast<long>(target), 0755);
     return r == -EEXIST ? 0 : r;
@@ -275,7 +280,6 @@ PROOFLINE_CHILD_CODE long bind_read_only(const char* source, const char* target,
 }
 
 PROOFLINE_CHILD_CODE long write_file(const MountStep& step) {
-  make_parents(step.target);
   const long fd = raw_syscall(SYS_openat, AT_FDCWD, reinterpret_cast<long>(step.target),
                               O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC | O_NOFOLLOW, step.mode);
   if (fd < 0) return fd;
@@ -288,14 +292,14 @@ PROOFLINE_CHILD_CODE long write_file(const MountStep& step) {
     done += static_cast<std::size_t>(r);
   }
   raw_syscall(SYS_close, fd);
-  if (done == step.size)
-    return raw_syscall(SYS_fchmodat, AT_FDCWD, reinterpret_cast<long>(step.target), step.mode);
+  if (done == step.size) return 0;
   return r < 0 ? r : -EIO;
 }
 
 PROOFLINE_CHILD_CODE long assemble(const MountStep& step) {
   const std::uint64_t sealed = kMountReadOnly | kMountNoSuid | kMountNoDev;
   long r = 0;
+  make_directories(step.parents);
   switch (step.kind) {
     case ViewEntry::Kind::kBind:
       if ((r = make_mount_point(step.target, step.directory)) != 0) return r;
@@ -306,7 +310,6 @@ PROOFLINE_CHILD_CODE long assemble(const MountStep& step) {
       // Read-only mount: the device still reads and writes, but utime and chmod fail.
       return bind_read_only(step.source, step.target, false, kMountReadOnly | kMountNoSuid);
     case ViewEntry::Kind::kSymlink:
-      make_parents(step.target);
       r = raw_syscall(SYS_symlinkat, reinterpret_cast<long>(step.source), AT_FDCWD,
                       reinterpret_cast<long>(step.target));
       return r == -EEXIST ? 0 : r;
@@ -330,6 +333,7 @@ PROOFLINE_CHILD_CODE long assemble(const MountStep& step) {
 struct AgentStart {
   const ChildPlan* plan;
   int ruleset;
+  long umask;
 };
 
 PROOFLINE_CHILD_CODE int agent_main(void* argument) {
@@ -356,6 +360,7 @@ PROOFLINE_CHILD_CODE int agent_main(void* argument) {
   if ((r = raw_syscall(SYS_capset, reinterpret_cast<long>(&header),
                        reinterpret_cast<long>(none))) != 0)
     child_fail(plan, kStepCapabilities, r);
+  raw_syscall(SYS_umask, start.umask);
   // Signal dispositions and mask are the reaper's (all default, none blocked).
   if ((r = raw_syscall(SYS_prlimit64, 0, RLIMIT_AS, reinterpret_cast<long>(&plan.address_space),
                        0)) != 0 ||
@@ -440,6 +445,9 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   }
   const unsigned long no_signals = 0;
   raw_syscall(SYS_rt_sigprocmask, SIG_SETMASK, reinterpret_cast<long>(&no_signals), 0, 8);
+  // The view's files and directories get exactly their modes; the agent gets the
+  // caller's umask back.
+  const long umask = raw_syscall(SYS_umask, 0);
 
   // The view: nothing of ours propagates to the host, a tmpfs root on the staging
   // directory, the entries, /proc (while the host's is still visible: the kernel
@@ -464,6 +472,7 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
                        reinterpret_cast<long>(plan.proc_target), reinterpret_cast<long>("proc"),
                        MS_NOSUID | MS_NODEV | MS_NOEXEC, 0)) != 0)
     child_fail(plan, kStepProc, r);
+  make_directories(plan.work_parents);
   if ((r = make_mount_point(plan.work_target, true)) != 0 ||
       (r = raw_syscall(SYS_mount, reinterpret_cast<long>("tmpfs"),
                        reinterpret_cast<long>(plan.work_target), reinterpret_cast<long>("tmpfs"),
@@ -493,6 +502,7 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   AgentStart agent_start;
   agent_start.plan = &plan;
   agent_start.ruleset = static_cast<int>(ruleset);
+  agent_start.umask = umask;
 
   // What the reaper needs once the agent has exec'd (the plan is gone by then).
   const int status_write = plan.status_write;
@@ -611,20 +621,44 @@ void reap(pid_t pid) {
 
 // The reaper's steps for a policy: every path below the staging directory.
 struct PreparedView {
-  std::vector<std::string> strings;  // targets and kOver sources (stable: reserved)
+  std::vector<std::string> strings;          // targets and kOver sources (stable: reserved)
+  std::deque<std::string> directories;       // made by the reaper, in order
+  std::vector<const char*> directory_paths;  // pointers into `directories`
   std::vector<MountStep> steps;
   std::vector<const ViewEntry*> entries;  // for messages
   std::string root_options, work_options, proc_target, work_target;
+  Directories work_parents{nullptr, 0};
 
   PreparedView(const Policy& policy, unsigned agent_uid) {
     std::size_t count = policy.entries.size() + (policy.fixed ? policy.fixed->size() : 0);
     strings.reserve(2 * count);
     std::uint64_t file_bytes = 0;
+    // Paths below the staging directory that exist once the steps so far have run
+    // (those a step found in a bound directory, or failed to make, are listed again:
+    // the reaper's mkdirat then fails as it would have, harmlessly).
+    std::unordered_set<std::string> made;
+    std::vector<std::pair<std::size_t, std::size_t>> ranges;  // into directory_paths
+    auto parents_of = [&](const std::string& target) {
+      const std::size_t first = directories.size();
+      for (std::size_t slash = target.find('/', policy.staging.size() + 1);
+           slash != std::string::npos; slash = target.find('/', slash + 1)) {
+        std::string parent = target.substr(0, slash);
+        if (made.insert(parent).second) directories.push_back(std::move(parent));
+      }
+      made.insert(target);
+      ranges.emplace_back(first, directories.size() - first);
+    };
     auto add = [&](const ViewEntry& entry) {
       strings.push_back(policy.staging + entry.path);
-      MountStep step{
-          entry.kind, strings.back().c_str(), entry.source.c_str(), entry.directory, nullptr, 0,
-          entry.mode};
+      parents_of(strings.back());
+      MountStep step{{nullptr, 0},
+                     entry.kind,
+                     strings.back().c_str(),
+                     entry.source.c_str(),
+                     entry.directory,
+                     nullptr,
+                     0,
+                     entry.mode};
       if (entry.kind == ViewEntry::Kind::kOver) {
         strings.push_back(policy.staging + entry.source);
         step.source = strings.back().c_str();
@@ -649,6 +683,15 @@ struct PreparedView {
                    ",gid=" + std::to_string(agent_uid == kNobody ? kNobody : ::getgid());
     proc_target = policy.staging + "/proc";
     work_target = policy.staging + policy.work;
+    made.insert(proc_target);  // the reaper makes it, right below the root
+    parents_of(work_target);
+    for (const std::string& directory : directories) directory_paths.push_back(directory.c_str());
+    auto range = [&](std::size_t i) {
+      return Directories{directory_paths.data() + ranges[i].first,
+                         static_cast<int>(ranges[i].second)};
+    };
+    for (std::size_t i = 0; i < steps.size(); ++i) steps[i].parents = range(i);
+    work_parents = range(steps.size());
   }
 };
 
@@ -708,6 +751,7 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
                        static_cast<int>(view.steps.size()),
                        view.proc_target.c_str(),
                        view.work_target.c_str(),
+                       view.work_parents,
                        view.work_options.c_str(),
                        policy.work.c_str(),
                        request.stdin_fd,
