@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <filesystem>
@@ -81,6 +82,14 @@ class LocalExecutor::SealedAgents {
   using Key = std::tuple<std::string, dev_t, ino_t, off_t, time_t, long>;
   std::map<Key, Sealed> cache_;
   const Sealed gone_{};
+};
+
+// A confined job's own part of the view: the bytes its entries point to and the
+// policy that lists them.
+struct LocalExecutor::ConfinedView {
+  std::string job_text;
+  std::string model_bytes;
+  sandbox::Policy policy;
 };
 
 LocalExecutor::LocalExecutor(const RunOptions& options, std::string run_directory)
@@ -187,13 +196,17 @@ void LocalExecutor::start_confined(const ExecutorJob& given, AgentOutcome outcom
   }
   nlohmann::json document = job_document(job);
   const std::string model_name = sandbox::point_at_model_copy(view.job_directory, &document);
-  const std::string job_text = document.dump(2) + "\n";
-  outcome.job_sha256 = sha256_hex(job_text);
-  view.files = {{"job.json", &job_text}};
-  if (!model_name.empty()) view.files.push_back({model_name, &model_bytes});
+  auto own = std::make_unique<ConfinedView>();
+  own->job_text = document.dump(2) + "\n";
+  outcome.job_sha256 = sha256_hex(own->job_text);
+  view.files = {{"job.json", &own->job_text}};
+  if (!model_name.empty()) {
+    own->model_bytes = model_bytes;
+    view.files.push_back({model_name, &own->model_bytes});
+  }
   outcome.job_paths = shown_job_paths(view.job_directory, model_name, job);
 
-  sandbox::Policy policy;
+  sandbox::Policy& policy = own->policy;
   policy.staging = staging_;
   policy.fixed = &system_view_;
   policy.entries = sandbox::job_entries(view);
@@ -206,8 +219,21 @@ void LocalExecutor::start_confined(const ExecutorJob& given, AgentOutcome outcom
   spec.working_directory = policy.work;
   spec.environment = sandbox::allowlisted_environment(policy.work);
   spec.confinement = &policy;
-  // start() has assembled the view (from these buffers) by the time it returns.
-  running_.emplace(processes_.start(spec), std::move(outcome));
+  spec.held = true;
+  const ProcessSet::Id id = processes_.start(spec);
+  views_.emplace(id, std::move(own));
+  running_.emplace(id, std::move(outcome));
+  prepared_.push_back(id);
+  release_prepared();
+}
+
+// Starts prepared agents while fewer than `jobs` run.
+void LocalExecutor::release_prepared() {
+  while (!prepared_.empty() && agents_ < workers_) {
+    processes_.release(prepared_.front());
+    prepared_.pop_front();
+    ++agents_;
+  }
 }
 
 // The job's private directory: its own job.json and model copy and work/ (cwd, HOME,
@@ -237,6 +263,7 @@ void LocalExecutor::start_unconfined(const ExecutorJob& given, AgentOutcome outc
   spec.working_directory = (directory / "work").string();
   spec.environment = sandbox::allowlisted_environment(spec.working_directory);
   running_.emplace(processes_.start(spec), std::move(outcome));
+  ++agents_;
 }
 
 ProcessSpec LocalExecutor::base_spec() const {
@@ -253,7 +280,20 @@ std::vector<AgentOutcome> LocalExecutor::poll(std::chrono::milliseconds max_wait
   refused_.clear();
   if (running_.empty() || !outcomes.empty()) max_wait = std::chrono::milliseconds(0);
   if (running_.empty()) return outcomes;
-  for (auto& [id, result] : processes_.wait(max_wait, wake_fd)) {
+  std::vector<std::pair<ProcessSet::Id, ProcessResult>> finished =
+      processes_.wait(max_wait, wake_fd);
+  for (const auto& [id, result] : finished) {
+    const auto held = std::find(prepared_.begin(), prepared_.end(), id);
+    if (held != prepared_.end()) {
+      prepared_.erase(held);  // its setup failed before it was started
+    } else {
+      --agents_;
+    }
+    views_.erase(id);
+  }
+  // The next agents start before their predecessors' verdicts are judged and recorded.
+  release_prepared();
+  for (auto& [id, result] : finished) {
     auto found = running_.find(id);
     AgentOutcome outcome = std::move(found->second);
     running_.erase(found);
@@ -277,6 +317,9 @@ std::vector<AgentOutcome> LocalExecutor::poll(std::chrono::milliseconds max_wait
 void LocalExecutor::cancel() {
   // Agents killed by us measured nothing: they are not recorded.
   processes_.kill_all();
+  views_.clear();  // every reaper is gone
+  prepared_.clear();
+  agents_ = 0;
   running_.clear();
   refused_.clear();
 }

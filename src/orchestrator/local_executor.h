@@ -13,7 +13,13 @@
 // launch from the bytes read; an agent or model that changed or vanished since
 // planning is an ERROR outcome for that job, without running it, and so is an agent
 // that filled its work/.
+//
+// Confined, as many jobs again as run are prepared ahead: their reapers assemble the
+// views while the running agents work, and a prepared job's agent starts the moment
+// a running one ends (its time limit counts from then). So capacity() is twice
+// `jobs`, and never more than `jobs` agents run at once.
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <string>
@@ -36,7 +42,7 @@ class LocalExecutor : public Executor {
   LocalExecutor(const RunOptions& options, std::string run_directory);
   ~LocalExecutor() override;
 
-  std::size_t capacity() const override { return workers_; }
+  std::size_t capacity() const override { return options_.confine ? 2 * workers_ : workers_; }
   void start(const ExecutorJob& job) override;
   std::vector<AgentOutcome> poll(std::chrono::milliseconds max_wait, int wake_fd) override;
   void cancel() override;
@@ -44,12 +50,14 @@ class LocalExecutor : public Executor {
 
  private:
   class SealedAgents;
+  struct ConfinedView;
 
   void start_confined(const ExecutorJob& given, AgentOutcome outcome,
                       const std::string& agent_bytes, const std::string& model_bytes);
   void start_unconfined(const ExecutorJob& given, AgentOutcome outcome,
                         const std::string& model_bytes);
   ProcessSpec base_spec() const;
+  void release_prepared();
   std::vector<std::pair<std::string, std::string>> shown_job_paths(const std::string& job_directory,
                                                                    const std::string& model_name,
                                                                    const claims::Job& job) const;
@@ -65,7 +73,12 @@ class LocalExecutor : public Executor {
   std::string staging_;
   nlohmann::json confinement_ = "unconfined";
   std::unique_ptr<SealedAgents> sealed_agents_;
+  /// What a confined child's reaper reads while it assembles the view; kept until the
+  /// child is returned (declared before processes_, which outlives no reaper).
+  std::map<ProcessSet::Id, std::unique_ptr<ConfinedView>> views_;
   ProcessSet processes_;
+  std::deque<ProcessSet::Id> prepared_;             // confined, view assembled, agent not started
+  std::size_t agents_ = 0;                          // children started and not yet returned
   std::map<ProcessSet::Id, AgentOutcome> running_;  // the outcome so far: ticket, provenance
   std::vector<AgentOutcome> refused_;               // never started; returned by the next poll
   std::size_t serial_ = 0;

@@ -64,6 +64,9 @@ struct ProcessSet::Child {
   int err_fd = -1;
   int pid_fd = -1;
   int status_fd = -1;  // confined: the agent's own wait status (sandbox.h)
+  std::unique_ptr<sandbox::ConfinedChild> confined;
+  bool released = false;
+  std::string setup_error;  // confined: a setup step or execve failed (sandbox.h)
   bool reaped = false;
   bool term_sent = false;
   std::optional<Termination> forced;  // why we killed it, if we did
@@ -76,7 +79,9 @@ struct ProcessSet::Child {
   bool done() const { return reaped && out_fd < 0 && err_fd < 0; }
 
   void kill_group(int sig) {
-    if (pid > 0) ::killpg(pid, sig);
+    if (pid <= 0) return;
+    // A reaper just started may not lead its group yet; it is our unreaped child.
+    if (::killpg(pid, sig) != 0 && errno == ESRCH && !reaped) ::kill(pid, sig);
   }
 
   void force(Termination why, int sig) {
@@ -133,7 +138,27 @@ struct ProcessSet::Child {
     // glibc 2.36's <sys/pidfd.h> lacks C linkage for C++, so call the kernel directly;
     // -1 on kernels before 5.3: the leader's exit is then found by polling.
     pid_fd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
+    if (!spec.held || confined == nullptr) release();
+  }
+
+  // The agent starts (confined: the reaper has its view ready, or soon) and its time
+  // limit counts from now.
+  void release() {
+    if (released || reaped) return;
+    released = true;
+    started = Clock::now();
+    result.start_time = std::chrono::system_clock::now();
     if (spec.timeout.count() > 0) deadline = started + spec.timeout;
+    std::string error;
+    if (confined != nullptr && !confined->release(&error)) setup_error = error;
+  }
+
+  // Confined: what the reaper said of the setup, without blocking. Once the reaper has
+  // exited or handed over the agent's exit, it has said everything.
+  void settle() {
+    if (confined == nullptr) return;
+    std::string error;
+    if (confined->setup(&error) == sandbox::ConfinedChild::Setup::kFailed) setup_error = error;
   }
 
   // Returns "" on success, else the error; sets pid.
@@ -184,9 +209,12 @@ struct ProcessSet::Child {
     request.stderr_fd = err_write;
     request.policy = spec.confinement;
     std::string error;
-    pid = sandbox::spawn_confined(request, &status_fd, &error);
+    confined = sandbox::ConfinedChild::prepare(request, &error);
     ::close(null_fd);
-    return pid > 0 ? "" : error;
+    if (confined == nullptr) return error;
+    pid = confined->pid();
+    status_fd = confined->take_status_fd();
+    return "";
   }
 
   void fail(std::string message) {
@@ -256,6 +284,7 @@ struct ProcessSet::Child {
     } while (got < 0 && errno == EINTR);
     // Confined, pid is the namespace's reaper; the agent's own status comes from it
     // (none when the reaper itself was killed: then its SIGKILL is the status).
+    settle();
     sandbox::AgentExit exit;
     if (got == pid && status_fd >= 0 && sandbox::read_agent_status(status_fd, &exit)) {
       status = exit.wait_status;
@@ -270,6 +299,7 @@ struct ProcessSet::Child {
   bool take_agent_status() {
     sandbox::AgentExit exit;
     if (sandbox::read_agent_status(status_fd, &exit)) {
+      settle();
       result.disk_full = exit.disk_full;
       ended(true, exit.wait_status);
       return true;
@@ -289,7 +319,13 @@ struct ProcessSet::Child {
       if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
       if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
     }
-    if (forced) {
+    if (!setup_error.empty() && forced != Termination::kCancelled) {
+      // It never ran: the reaper's or the agent's own report of what failed.
+      result.termination = Termination::kSpawnFailed;
+      result.error = setup_error;
+      result.exit_code = -1;
+      result.signal = 0;
+    } else if (forced) {
       result.termination = *forced;
     } else {
       result.termination = result.signal != 0 ? Termination::kSignaled : Termination::kExited;
@@ -357,6 +393,11 @@ ProcessSet::Id ProcessSet::start(const ProcessSpec& spec) {
   return id;
 }
 
+void ProcessSet::release(Id id) {
+  const auto found = children_.find(id);
+  if (found != children_.end()) found->second->release();
+}
+
 std::size_t ProcessSet::size() const { return children_.size(); }
 
 std::vector<std::pair<ProcessSet::Id, ProcessResult>> ProcessSet::wait(
@@ -364,7 +405,8 @@ std::vector<std::pair<ProcessSet::Id, ProcessResult>> ProcessSet::wait(
   std::vector<std::pair<Id, ProcessResult>> finished;
   const Clock::time_point wait_until = Clock::now() + max_wait;
   std::vector<pollfd> fds;
-  // Which child and which stream (0 out, 1 err, 2 pid, 3 the confined agent's status).
+  // Which child and which stream (0 out, 1 err, 2 pid, 3 the confined agent's status,
+  // 4 its setup).
   std::vector<std::pair<Child*, int>> owners;
 
   // Moves finished children into `finished`; returns when the next one needs a look.
@@ -398,9 +440,11 @@ std::vector<std::pair<ProcessSet::Id, ProcessResult>> ProcessSet::wait(
       owners.emplace_back(nullptr, -1);
     }
     for (auto& [id, child] : children_) {
-      const int streams[4] = {child->out_fd, child->err_fd, child->reaped ? -1 : child->pid_fd,
-                              child->reaped ? -1 : child->status_fd};
-      for (int stream = 0; stream < 4; ++stream) {
+      const int setup_fd =
+          child->reaped || child->confined == nullptr ? -1 : child->confined->setup_fd();
+      const int streams[5] = {child->out_fd, child->err_fd, child->reaped ? -1 : child->pid_fd,
+                              child->reaped ? -1 : child->status_fd, setup_fd};
+      for (int stream = 0; stream < 5; ++stream) {
         if (streams[stream] < 0) continue;
         fds.push_back({streams[stream], POLLIN, 0});
         owners.emplace_back(child.get(), stream);
@@ -427,6 +471,7 @@ std::vector<std::pair<ProcessSet::Id, ProcessResult>> ProcessSet::wait(
       if (stream == 2 && !child->reaped) child->reap(true);
       if (stream == 3 && !child->reaped && child->status_fd >= 0 && child->take_agent_status())
         exiting_.push_back(child->pid);
+      if (stream == 4 && !child->reaped) child->settle();
     }
     reap_exiting(false);
     if (woken) {

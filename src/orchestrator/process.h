@@ -51,8 +51,12 @@ struct ProcessSpec {
   std::optional<std::vector<std::string>> environment;
   /// Confined: run from a descriptor of this file of the view (SpawnRequest::exec_file).
   std::string exec_file;
-  /// When set (it must outlive start()), the child starts confined under this policy.
+  /// When set, the child starts confined under this policy, which (with the bytes its
+  /// entries point to) must stay unchanged until the child is returned by wait().
   const sandbox::Policy* confinement = nullptr;
+  /// Confined only: start() has the view assembled, and the agent starts at
+  /// ProcessSet::release() (the time limit counts from then).
+  bool held = false;
 };
 
 enum class Termination {
@@ -100,6 +104,9 @@ class ProcessSet {
   /// Starts a child. A spawn failure is not thrown: the child is finished at once
   /// with kSpawnFailed and is returned by the next wait().
   Id start(const ProcessSpec& spec);
+
+  /// Lets a child started `held` run its agent; nothing for any other child.
+  void release(Id id);
 
   /// Children started and not yet returned by wait().
   std::size_t size() const;

@@ -196,6 +196,48 @@ struct SpawnRequest {
 /// could not be started; no child is left behind then. Blocks until the agent has called execve.
 pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* error);
 
+/// spawn_confined() in two steps, so that a caller can have the next job's view
+/// assembled while other agents run: prepare() starts the reaper, which assembles the
+/// view, pivots into it, builds the Landlock ruleset and waits; release() lets it start
+/// the agent. The view, the agent's confinement and what the caller later reads from
+/// the reaper are those of spawn_confined(), which is prepare() + release() + waiting
+/// for the setup's outcome. Not thread-safe; one owner.
+class ConfinedChild {
+ public:
+  /// Starts the reaper without waiting for it; null with `error` set when it could not
+  /// be started (no child is left behind then). `request.policy`, its entries and the
+  /// bytes they point to must stay unchanged until setup() has said kStarted or
+  /// kFailed, or this object is destroyed.
+  static std::unique_ptr<ConfinedChild> prepare(const SpawnRequest& request, std::string* error);
+  /// Waits, if the setup's outcome is not known yet, until the reaper no longer reads
+  /// the caller's memory (killing a reaper that was never released; not reaping it).
+  ~ConfinedChild();
+  ConfinedChild(const ConfinedChild&) = delete;
+  ConfinedChild& operator=(const ConfinedChild&) = delete;
+
+  /// The reaper (spawn_confined()'s return value); the caller waits for it.
+  pid_t pid() const;
+  /// spawn_confined()'s `*status_fd`, handed over once; the caller closes it.
+  int take_status_fd();
+  /// Lets the agent start. False with `error` set when the reaper is gone.
+  bool release(std::string* error);
+
+  enum class Setup { kPending, kStarted, kFailed };
+  /// Readable (poll) when setup() has news; -1 once its outcome is known.
+  int setup_fd() const;
+  /// Without blocking: kStarted once the agent has called execve (or the reaper
+  /// ended without saying why: killed), kFailed with `error` set as spawn_confined()
+  /// sets it (a setup step or execve failed; the reaper exits by itself), kPending
+  /// before. Once the reaper has exited (or handed over the agent's exit), it is
+  /// never kPending.
+  Setup setup(std::string* error);
+
+ private:
+  struct State;
+  explicit ConfinedChild(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
 /// How the agent ended, as its reaper saw it.
 struct AgentExit {
   int wait_status = 0;     // as waitpid() gives it

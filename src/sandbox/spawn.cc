@@ -4,6 +4,7 @@
 #include <linux/capability.h>
 #include <linux/filter.h>
 #include <linux/seccomp.h>
+#include <poll.h>
 #include <pthread.h>
 #include <sched.h>
 #include <signal.h>
@@ -11,6 +12,7 @@
 #include <sys/mount.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/statfs.h>
 #include <sys/syscall.h>
@@ -21,6 +23,7 @@
 #include <cstddef>
 #include <cstring>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <unordered_set>
@@ -148,6 +151,7 @@ enum Step : int {
   kStepNoNewPrivs,
   kStepRestrict,
   kStepSeccomp,
+  kStepRelease,
   kStepExec,
 };
 const char* step_name(int step) {
@@ -188,6 +192,8 @@ const char* step_name(int step) {
       return "landlock_restrict_self";
     case kStepSeccomp:
       return "installing the seccomp filter";
+    case kStepRelease:
+      return "waiting to be released";
     default:
       return "execve";
   }
@@ -464,7 +470,6 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   char byte = 0;
   r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&byte), 1);
   if (r != 1) child_fail(plan, kStepSync, r < 0 ? r : -EPIPE);
-  raw_syscall(SYS_close, plan.sync_read);
   for (int i = 0; i < plan.step_count; ++i)
     if ((r = assemble(plan.steps[i])) != 0) child_fail(plan, kStepEntry, r, i);
   if ((r = make_mount_point(plan.proc_target, true)) != 0 ||
@@ -503,6 +508,10 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   agent_start.plan = &plan;
   agent_start.ruleset = static_cast<int>(ruleset);
   agent_start.umask = umask;
+  // The view is ready: the agent starts when the caller says so (ConfinedChild).
+  r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&byte), 1);
+  if (r != 1) child_fail(plan, kStepRelease, r < 0 ? r : -EPIPE);
+  raw_syscall(SYS_close, plan.sync_read);
 
   // What the reaper needs once the agent has exec'd (the plan is gone by then).
   const int status_write = plan.status_write;
@@ -697,11 +706,94 @@ struct PreparedView {
 
 }  // namespace
 
-pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* error) {
+// What a ConfinedChild keeps until its reaper no longer reads it: the plan, and what
+// the plan points to (the view's paths, argv, envp).
+struct ConfinedChild::State {
+  std::string executable, exec_file, work;
+  std::vector<std::string> argv_strings, environment;
+  std::vector<char*> argv, envp;
+  std::unique_ptr<PreparedView> view;
+  ChildPlan plan{};
+  pid_t pid = -1;
+  int pid_fd = -1;  // names the reaper whoever reaps it (no pid reuse)
+  int sync_write = -1, error_read = -1, status_read = -1;
+  bool released = false;
+  bool settled = false;  // the setup's outcome is known: the reaper reads nothing of ours
+
+  ~State() {
+    for (int fd : {pid_fd, sync_write, error_read, status_read})
+      if (fd >= 0) ::close(fd);
+  }
+  // The message spawn_confined() gives for a failure the reaper or the agent reported.
+  std::string message(const ChildFailure& failure) const {
+    if (failure.step == kStepExec)
+      return "cannot execute " + executable + " in " + work + ": " + std::strerror(failure.error);
+    std::string text = std::string("cannot confine ") + executable + ": " + step_name(failure.step);
+    if (failure.entry >= 0 && failure.entry < static_cast<int>(view->entries.size())) {
+      const ViewEntry& entry = *view->entries[failure.entry];
+      text += " (" + entry.path + (entry.source.empty() ? "" : " from " + entry.source) + ")";
+    }
+    return text + ": " + std::strerror(failure.error);
+  }
+};
+
+ConfinedChild::ConfinedChild(std::unique_ptr<State> state) : state_(std::move(state)) {}
+
+ConfinedChild::~ConfinedChild() {
+  if (state_->settled || state_->pid_fd < 0) return;
+  // The reaper may still read the plan: end it, and wait for its exit (not reaping it:
+  // its pid is the owner's) before the plan goes.
+  ::syscall(SYS_pidfd_send_signal, state_->pid_fd, SIGKILL, nullptr, 0);
+  struct pollfd exited {
+    state_->pid_fd, POLLIN, 0
+  };
+  while (::poll(&exited, 1, -1) < 0 && errno == EINTR) {
+  }
+}
+
+pid_t ConfinedChild::pid() const { return state_->pid; }
+
+int ConfinedChild::take_status_fd() {
+  const int fd = state_->status_read;
+  state_->status_read = -1;
+  return fd;
+}
+
+int ConfinedChild::setup_fd() const { return state_->settled ? -1 : state_->error_read; }
+
+bool ConfinedChild::release(std::string* error) {
+  if (state_->released) return true;
+  state_->released = true;
+  const char go = 1;
+  const bool sent = ::send(state_->sync_write, &go, 1, MSG_NOSIGNAL) == 1;
+  ::close(state_->sync_write);  // without the byte, the reaper exits
+  state_->sync_write = -1;
+  if (!sent) *error = std::string("cannot release the confined child: ") + std::strerror(errno);
+  return sent;
+}
+
+ConfinedChild::Setup ConfinedChild::setup(std::string* error) {
+  if (state_->settled) return Setup::kStarted;
+  ChildFailure failure{};
+  const ssize_t got = ::read(state_->error_read, &failure, sizeof failure);
+  if (got < 0 && (errno == EAGAIN || errno == EINTR)) return Setup::kPending;
+  // End of file: the agent has called execve and the reaper dropped its copy (or the
+  // reaper was killed). Either way nothing reads the plan any more.
+  state_->settled = true;
+  ::close(state_->error_read);
+  state_->error_read = -1;
+  if (got == 0) return Setup::kStarted;
+  *error = got == static_cast<ssize_t>(sizeof failure) ? state_->message(failure)
+                                                       : "the confined child died during setup";
+  return Setup::kFailed;
+}
+
+std::unique_ptr<ConfinedChild> ConfinedChild::prepare(const SpawnRequest& request,
+                                                      std::string* error) {
   const Support& support = probe();
   if (!support.usable()) {
     *error = support.problem;
-    return -1;
+    return nullptr;
   }
   static const SyscallFilter filter;
   const Policy& policy = *request.policy;
@@ -715,60 +807,69 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
                                         : std::to_string(uid) + " " + std::to_string(uid) + " 1\n";
   const std::string gid_map = as_nobody ? "0 0 1\n65534 65534 1\n"
                                         : std::to_string(gid) + " " + std::to_string(gid) + " 1\n";
-  const PreparedView view(policy, as_nobody ? kNobody : uid);
+  auto state = std::make_unique<State>();
+  state->executable = request.executable;
+  state->exec_file = request.exec_file;
+  state->work = policy.work;
+  state->argv_strings = request.argv;
+  state->environment = request.environment;
+  state->argv = pointers(state->argv_strings);
+  state->envp = pointers(state->environment);
+  state->view = std::make_unique<PreparedView>(policy, as_nobody ? kNobody : uid);
+  const PreparedView& view = *state->view;
 
-  std::vector<char*> argv = pointers(request.argv);
-  std::vector<char*> envp = pointers(request.environment);
   int sync_pipe[2] = {-1, -1};
   int error_pipe[2] = {-1, -1};
   int status_pipe[2] = {-1, -1};
-  ReaperStacks::Stack* stack = nullptr;
   auto close_all = [&]() {
     for (int fd :
          {sync_pipe[0], sync_pipe[1], error_pipe[0], error_pipe[1], status_pipe[0], status_pipe[1]})
       if (fd >= 0) ::close(fd);
   };
-  if (::pipe2(sync_pipe, O_CLOEXEC) != 0 || ::pipe2(error_pipe, O_CLOEXEC) != 0 ||
+  // The reaper's go-ahead (after the maps, then at release) goes through a socket, so
+  // that sending it to a reaper already gone is an error, not our SIGPIPE.
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sync_pipe) != 0 ||
+      ::pipe2(error_pipe, O_CLOEXEC | O_NONBLOCK) != 0 ||
       ::pipe2(status_pipe, O_CLOEXEC | O_NONBLOCK) != 0) {
     *error = std::string("cannot create pipes: ") + std::strerror(errno);
     close_all();
-    return -1;
+    return nullptr;
   }
-  stack = reaper_stacks().take();
+  ReaperStacks::Stack* stack = reaper_stacks().take();
   if (stack == nullptr) {
     *error = std::string("cannot map the reaper's stack: ") + std::strerror(errno);
     close_all();
-    return -1;
+    return nullptr;
   }
   const Limits& limits = policy.limits;
-  const ChildPlan plan{request.executable.c_str(),
-                       request.exec_file.empty() ? nullptr : request.exec_file.c_str(),
-                       argv.data(),
-                       envp.data(),
-                       policy.staging.c_str(),
-                       view.root_options.c_str(),
-                       view.steps.data(),
-                       static_cast<int>(view.steps.size()),
-                       view.proc_target.c_str(),
-                       view.work_target.c_str(),
-                       view.work_parents,
-                       view.work_options.c_str(),
-                       policy.work.c_str(),
-                       request.stdin_fd,
-                       request.stdout_fd,
-                       request.stderr_fd,
-                       sync_pipe[0],
-                       sync_pipe[1],
-                       error_pipe[1],
-                       status_pipe[1],
-                       internal::landlock_plan(support.landlock_abi),
-                       as_nobody,
-                       policy.die_with_parent,
-                       limit_of(limits.address_space_bytes),
-                       limit_of(limits.max_processes),
-                       limit_of(limits.file_size_bytes),
-                       rlimit{0, 0},
-                       &filter.fprog};
+  state->plan = ChildPlan{state->executable.c_str(),
+                          state->exec_file.empty() ? nullptr : state->exec_file.c_str(),
+                          state->argv.data(),
+                          state->envp.data(),
+                          policy.staging.c_str(),
+                          view.root_options.c_str(),
+                          view.steps.data(),
+                          static_cast<int>(view.steps.size()),
+                          view.proc_target.c_str(),
+                          view.work_target.c_str(),
+                          view.work_parents,
+                          view.work_options.c_str(),
+                          policy.work.c_str(),
+                          request.stdin_fd,
+                          request.stdout_fd,
+                          request.stderr_fd,
+                          sync_pipe[0],
+                          sync_pipe[1],
+                          error_pipe[1],
+                          status_pipe[1],
+                          internal::landlock_plan(support.landlock_abi),
+                          as_nobody,
+                          policy.die_with_parent,
+                          limit_of(limits.address_space_bytes),
+                          limit_of(limits.max_processes),
+                          limit_of(limits.file_size_bytes),
+                          rlimit{0, 0},
+                          &filter.fprog};
 
   // CLONE_VM: no copy of our page tables and no copy-on-write faults afterwards (a
   // fork of this process costs milliseconds); the reaper runs on its own stack and
@@ -780,7 +881,7 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
   const int pid = ::clone(reaper_main, static_cast<char*>(stack->base) + ReaperStacks::kBytes,
                           CLONE_VM | CLONE_NEWUSER | CLONE_NEWPID | CLONE_NEWNS | CLONE_NEWIPC |
                               CLONE_NEWUTS | CLONE_CHILD_CLEARTID | SIGCHLD,
-                          const_cast<ChildPlan*>(&plan), nullptr, nullptr, &stack->tid);
+                          &state->plan, nullptr, nullptr, &stack->tid);
   const int clone_errno = errno;
   ::pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   ::close(sync_pipe[0]);
@@ -792,48 +893,77 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
     ::close(error_pipe[0]);
     ::close(status_pipe[0]);
     *error = std::string("clone: ") + std::strerror(clone_errno);
-    return -1;
+    return nullptr;
   }
-  const pid_t child = static_cast<pid_t>(pid);
-  const bool mapped = (as_nobody || write_proc_file(child, "setgroups", "deny", error)) &&
-                      write_proc_file(child, "uid_map", uid_map, error) &&
-                      write_proc_file(child, "gid_map", gid_map, error);
+  state->pid = static_cast<pid_t>(pid);
+  state->pid_fd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
+  if (state->pid_fd < 0) {
+    // Without it the reaper could not be waited for safely (kernels before 5.3, which
+    // have no Landlock ABI 3 either).
+    *error = std::string("pidfd_open: ") + std::strerror(errno);
+    ::kill(pid, SIGKILL);
+    ::close(sync_pipe[1]);
+    ::close(error_pipe[0]);
+    ::close(status_pipe[0]);
+    reap(state->pid);
+    state->settled = true;
+    return nullptr;
+  }
+  state->sync_write = sync_pipe[1];
+  state->error_read = error_pipe[0];
+  state->status_read = status_pipe[0];
+  const pid_t child = state->pid;
+  bool mapped = (as_nobody || write_proc_file(child, "setgroups", "deny", error)) &&
+                write_proc_file(child, "uid_map", uid_map, error) &&
+                write_proc_file(child, "gid_map", gid_map, error);
   if (mapped) {
     const char go = 1;
-    if (::write(sync_pipe[1], &go, 1) != 1) *error = "cannot release the child";
+    mapped = ::send(state->sync_write, &go, 1, MSG_NOSIGNAL) == 1;
+    if (!mapped) *error = "cannot release the child";
   }
-  ::close(sync_pipe[1]);  // without the byte, the child exits
-  // The plan (in this frame) and argv/envp stay alive until here: end of file on the
-  // error pipe means the agent has called execve and the reaper dropped its copy.
-  ChildFailure failure{};
-  ssize_t got;
-  do {
-    got = ::read(error_pipe[0], &failure, sizeof failure);
-  } while (got < 0 && errno == EINTR);
-  ::close(error_pipe[0]);
-  if (!mapped || got != 0) {
+  if (!mapped) {
+    // Without the byte the reaper exits; once it has, nothing reads the plan.
+    ::close(state->sync_write);
+    state->sync_write = -1;
     reap(child);
-    ::close(status_pipe[0]);
-    if (mapped) {
-      if (got != static_cast<ssize_t>(sizeof failure)) {
-        *error = "the confined child died during setup";
-      } else if (failure.step == kStepExec) {
-        *error = "cannot execute " + request.executable + " in " + policy.work + ": " +
-                 std::strerror(failure.error);
-      } else {
-        *error =
-            std::string("cannot confine ") + request.executable + ": " + step_name(failure.step);
-        if (failure.entry >= 0 && failure.entry < static_cast<int>(view.entries.size())) {
-          const ViewEntry& entry = *view.entries[failure.entry];
-          *error += " (" + entry.path + (entry.source.empty() ? "" : " from " + entry.source) + ")";
-        }
-        *error += std::string(": ") + std::strerror(failure.error);
-      }
+    state->settled = true;
+    return nullptr;
+  }
+  return std::unique_ptr<ConfinedChild>(new ConfinedChild(std::move(state)));
+}
+
+pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* error) {
+  std::unique_ptr<ConfinedChild> child = ConfinedChild::prepare(request, error);
+  if (child == nullptr) return -1;
+  ConfinedChild::Setup setup = ConfinedChild::Setup::kPending;
+  if (child->release(error)) {
+    for (;;) {
+      setup = child->setup(error);
+      if (setup != ConfinedChild::Setup::kPending) break;
+      struct pollfd news {
+        child->setup_fd(), POLLIN, 0
+      };
+      ::poll(&news, 1, -1);
     }
+  } else {
+    std::string ignored;
+    while ((setup = child->setup(&ignored)) == ConfinedChild::Setup::kPending) {
+      struct pollfd news {
+        child->setup_fd(), POLLIN, 0
+      };
+      ::poll(&news, 1, -1);
+    }
+    setup = ConfinedChild::Setup::kFailed;
+  }
+  const pid_t pid = child->pid();
+  const int status = child->take_status_fd();
+  if (setup == ConfinedChild::Setup::kFailed) {
+    ::close(status);
+    reap(pid);
     return -1;
   }
-  *status_fd = status_pipe[0];
-  return child;
+  *status_fd = status;
+  return pid;
 }
 
 bool read_agent_status(int status_fd, AgentExit* exit) {
