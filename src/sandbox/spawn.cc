@@ -392,13 +392,22 @@ PROOFLINE_CHILD_CODE int agent_main(void* argument) {
   if ((r = raw_syscall(SYS_prctl, PR_SET_SECCOMP, SECCOMP_MODE_FILTER,
                        reinterpret_cast<long>(plan.filter))) != 0)
     child_fail(plan, kStepSeccomp, r);
+  // The sealed copy itself, whatever becomes of any path meanwhile.
+  long exec_fd = -1;
   if (plan.exec_file != nullptr) {
-    // The sealed copy itself, whatever becomes of any path meanwhile.
-    const long fd = raw_syscall(SYS_openat, AT_FDCWD, reinterpret_cast<long>(plan.exec_file),
-                                O_RDONLY | O_CLOEXEC, 0);
-    if (fd < 0) child_fail(plan, kStepExec, fd);
-    r = raw_syscall(SYS_execveat, fd, reinterpret_cast<long>(""), reinterpret_cast<long>(plan.argv),
-                    reinterpret_cast<long>(plan.envp), AT_EMPTY_PATH);
+    exec_fd = raw_syscall(SYS_openat, AT_FDCWD, reinterpret_cast<long>(plan.exec_file),
+                          O_RDONLY | O_CLOEXEC, 0);
+    if (exec_fd < 0) child_fail(plan, kStepExec, exec_fd);
+  }
+  // Confined and ready: the agent starts when the caller says so (ConfinedChild), and
+  // then only execve is left to do.
+  char go = 0;
+  r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&go), 1);
+  if (r != 1) child_fail(plan, kStepRelease, r < 0 ? r : -EPIPE);
+  if (exec_fd >= 0) {
+    r = raw_syscall(SYS_execveat, exec_fd, reinterpret_cast<long>(""),
+                    reinterpret_cast<long>(plan.argv), reinterpret_cast<long>(plan.envp),
+                    AT_EMPTY_PATH);
   } else {
     r = raw_syscall(SYS_execve, reinterpret_cast<long>(plan.executable),
                     reinterpret_cast<long>(plan.argv), reinterpret_cast<long>(plan.envp));
@@ -508,10 +517,6 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   agent_start.plan = &plan;
   agent_start.ruleset = static_cast<int>(ruleset);
   agent_start.umask = umask;
-  // The view is ready: the agent starts when the caller says so (ConfinedChild).
-  r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&byte), 1);
-  if (r != 1) child_fail(plan, kStepRelease, r < 0 ? r : -EPIPE);
-  raw_syscall(SYS_close, plan.sync_read);
 
   // What the reaper needs once the agent has exec'd (the plan is gone by then).
   const int status_write = plan.status_write;
