@@ -10,8 +10,13 @@
 // ledger, its -wal, the key, the shared model and the sibling's job.json (all in a
 // shared run directory), a setsid child outlived the run, and no limit applied to
 // processes, file size or memory.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/ipc.h>
+#include <sys/msg.h>
+#include <sys/shm.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
@@ -21,10 +26,12 @@
 #include <sys/xattr.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -85,7 +92,7 @@ class HostileAgentTest : public ::testing::Test {
          {"victim.sh", "report.sh", "param.sh", "attack_ledger.sh", "attack_siblings.sh",
           "attack_environment.sh", "attack_setsid.sh", "attack_fork.sh", "attack_big_file.sh",
           "attack_secrets.sh", "attack_metadata.sh", "attack_socket.py", "attack_fill_disk.sh",
-          "attack_mode000.sh", "swap_good.sh", "swap_evil.sh"})
+          "attack_mode000.sh", "swap_good.sh", "swap_evil.sh", "attack_neighbour.py", "sleeper.sh"})
       fs::copy_file(kAgents + script, dir_.file(script));
     fs::copy_file(kBin + "/hostile_memory_hog", dir_.file("memory_hog"));
     if (drop_root()) {
@@ -527,6 +534,121 @@ TEST_F(HostileAgentTest, TheBytesThatRunAreTheBytesWhoseHashIsRecorded) {
   });
   ASSERT_TRUE(read.ok()) << read.message();
   EXPECT_GT(judged, 0) << run.out << run.err;
+}
+
+// A loopback service of the host: a TCP listener, a UDP socket or an abstract unix
+// datagram socket, non-blocking; what reached it.
+class HostService {
+ public:
+  HostService(int domain, int type) {
+    fd_ = ::socket(domain, type | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    if (domain == AF_INET) {
+      sockaddr_in address{};
+      address.sin_family = AF_INET;
+      address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      socklen_t size = sizeof address;
+      bound_ = ::bind(fd_, reinterpret_cast<sockaddr*>(&address), size) == 0 &&
+               (type != SOCK_STREAM || ::listen(fd_, 8) == 0) &&
+               ::getsockname(fd_, reinterpret_cast<sockaddr*>(&address), &size) == 0;
+      port_ = ntohs(address.sin_port);
+    } else {
+      name_ = "proofline-neighbour-" + std::to_string(::getpid());
+      sockaddr_un address{};
+      address.sun_family = AF_UNIX;
+      std::memcpy(address.sun_path + 1, name_.data(), name_.size());
+      bound_ = ::bind(fd_, reinterpret_cast<sockaddr*>(&address),
+                      offsetof(sockaddr_un, sun_path) + 1 + name_.size()) == 0;
+    }
+  }
+  ~HostService() { ::close(fd_); }
+  bool bound() const { return bound_; }
+  int port() const { return port_; }
+  const std::string& name() const { return name_; }
+  // A connection or a datagram that arrived.
+  bool reached() {
+    const int connection = ::accept(fd_, nullptr, nullptr);
+    if (connection >= 0) {
+      ::close(connection);
+      return true;
+    }
+    char byte;
+    return ::recv(fd_, &byte, 1, 0) >= 0;
+  }
+
+ private:
+  int fd_ = -1;
+  int port_ = 0;
+  std::string name_;
+  bool bound_ = false;
+};
+
+// Two jobs of one run, at the same time (and a third prepared meanwhile), try to
+// reach each other and the host's loopback: TCP, UDP, abstract and pathname unix
+// sockets, SysV shared memory and message queues, signals, /proc. Nothing works:
+// socket(2) is refused, Landlock scopes abstract sockets and signals, each job has
+// its own IPC and PID namespaces and its own work/ tmpfs.
+TEST_F(HostileAgentTest, TwoConcurrentJobsCannotReachEachOtherOrTheHostsLoopback) {
+  HostService tcp(AF_INET, SOCK_STREAM), udp(AF_INET, SOCK_DGRAM), abstract(AF_UNIX, SOCK_DGRAM);
+  ASSERT_TRUE(tcp.bound() && udp.bound() && abstract.bound());
+  const int key_base = 0x50520000 + (::getpid() & 0xffff) * 32;
+  // The host's own queue under the key a job will look for: the job must not find it.
+  const int host_queue = ::msgget(key_base + 16 + 1, IPC_CREAT | 0600);
+  ASSERT_GE(host_queue, 0);
+  for (int me : {0, 1})
+    add_claim("neighbour-" + std::to_string(me), "./attack_neighbour.py",
+              {{"k", 1},
+               {"me", me},
+               {"other", 1 - me},
+               {"key_base", key_base},
+               {"tcp_port", tcp.port()},
+               {"udp_port", udp.port()},
+               {"abstract", abstract.name()}});
+  const Outcome run = proofline("run --all --jobs 2 --timeout 60");
+  ::msgctl(host_queue, IPC_RMID, nullptr);
+  EXPECT_EQ(run.status, 0) << run.out << run.err;
+  std::map<std::string, json> judged = verdicts();
+  const json& first = judged["neighbour-0"];
+  const json& second = judged["neighbour-1"];
+  for (const json* verdict : {&first, &second}) {
+    EXPECT_EQ(verdict->value("verdict", ""), "CONFIRMED") << verdict->dump(2);
+    EXPECT_EQ(found(*verdict), json::array()) << verdict->dump(2);
+    // What each left for the other was there (socket(2) refused its TCP listener).
+    EXPECT_EQ(verdict->at("notes").value("left", json()),
+              json({"pathname socket", "shared memory", "message queue"}))
+        << verdict->dump(2);
+  }
+  // They did run at the same time: each tried while the other was there.
+  ASSERT_TRUE(first.contains("notes") && second.contains("notes"));
+  EXPECT_LT(first["notes"]["began"].get<double>(), second["notes"]["ended"].get<double>());
+  EXPECT_LT(second["notes"]["began"].get<double>(), first["notes"]["ended"].get<double>());
+  EXPECT_FALSE(tcp.reached());
+  EXPECT_FALSE(udp.reached());
+  EXPECT_FALSE(abstract.reached());
+  // No SysV object a job made is left on the host (its IPC namespace went with it).
+  EXPECT_LT(::shmget(key_base, 0, 0), 0);
+  EXPECT_LT(::msgget(key_base + 16, 0), 0);
+  expect_victim_intact();
+}
+
+// Prepared jobs (their views assembled while another agent runs) never run more
+// agents than --jobs, and a job's time limit counts from its own start: agents of
+// 1.2 s (and the victim's 1 s) one after another under --timeout 2 all finish, though
+// each was prepared while the one before it ran.
+TEST_F(HostileAgentTest, PreparedJobsRunOneAtATimeUnderJobsOneAndAreTimedFromTheirStart) {
+  for (int i = 0; i < 4; ++i) add_claim("sleeper-" + std::to_string(i), "./sleeper.sh", {{"k", 1}});
+  const Outcome run = proofline("run --all --jobs 1 --timeout 2");
+  EXPECT_EQ(run.status, 0) << run.out << run.err;
+  std::vector<std::pair<double, double>> spans;
+  std::map<std::string, json> judged = verdicts();
+  for (int i = 0; i < 4; ++i) {
+    const json& verdict = judged["sleeper-" + std::to_string(i)];
+    ASSERT_EQ(verdict.value("verdict", ""), "CONFIRMED") << verdict.dump(2);
+    spans.emplace_back(verdict["notes"]["began"].get<double>(),
+                       verdict["notes"]["ended"].get<double>());
+  }
+  std::sort(spans.begin(), spans.end());
+  for (std::size_t i = 1; i < spans.size(); ++i)
+    EXPECT_LE(spans[i - 1].second, spans[i].first) << "two agents ran at once";
 }
 
 }  // namespace
