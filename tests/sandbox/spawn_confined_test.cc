@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -419,6 +420,117 @@ TEST_F(SpawnConfinedTest, MissingExecutableIsAnErrorNotAChild) {
   EXPECT_EQ(spawn_confined(request, &status_fd, &error), -1);
   EXPECT_NE(error.find("cannot execute"), std::string::npos) << error;
   EXPECT_NE(error.find("No such file"), std::string::npos) << error;
+}
+
+// A prepared child: the agent does not run before release() (it writes nothing until
+// then), runs once released, and its exit comes through the status pipe as before.
+TEST_F(SpawnConfinedTest, APreparedAgentRunsOnlyOnceReleased) {
+  int out[2];
+  ASSERT_EQ(::pipe2(out, O_CLOEXEC | O_NONBLOCK), 0);
+  SpawnRequest request;
+  request.executable = "/bin/sh";
+  request.argv = {"sh", "-c", "echo ran; exit 7"};
+  request.environment = allowlisted_environment(view_->policy.work);
+  request.stdin_fd = 2;
+  request.stdout_fd = request.stderr_fd = out[1];
+  request.policy = &view_->policy;
+  std::string error;
+  std::unique_ptr<ConfinedChild> child = ConfinedChild::prepare(request, &error);
+  ::close(out[1]);
+  ASSERT_NE(child, nullptr) << error;
+  // Long enough for the view to be assembled and the agent to wait at its execve.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  char buffer[64];
+  EXPECT_LT(::read(out[0], buffer, sizeof buffer), 0) << "the agent ran before its release";
+  EXPECT_EQ(errno, EAGAIN);
+  EXPECT_EQ(child->setup(&error), ConfinedChild::Setup::kPending);
+  ASSERT_TRUE(child->release(&error)) << error;
+  struct pollfd readable {
+    out[0], POLLIN, 0
+  };
+  ASSERT_EQ(::poll(&readable, 1, 10000), 1);
+  EXPECT_EQ(::read(out[0], buffer, sizeof buffer), 4);
+  EXPECT_EQ(std::string(buffer, 4), "ran\n");
+  const int status_fd = child->take_status_fd();
+  struct pollfd handed {
+    status_fd, POLLIN, 0
+  };
+  ASSERT_EQ(::poll(&handed, 1, 10000), 1);
+  AgentExit exit;
+  ASSERT_TRUE(read_agent_status(status_fd, &exit));
+  EXPECT_TRUE(WIFEXITED(exit.wait_status) && WEXITSTATUS(exit.wait_status) == 7);
+  EXPECT_EQ(child->setup(&error), ConfinedChild::Setup::kStarted);
+  const pid_t pid = child->pid();
+  child.reset();
+  int status = 0;
+  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+  ::close(status_fd);
+  ::close(out[0]);
+}
+
+// Destroyed without a release, a prepared child is killed: its agent never runs, and
+// the reaper's pid is left for its owner to reap.
+TEST_F(SpawnConfinedTest, APreparedChildNeverReleasedIsKilledUnrun) {
+  int out[2];
+  ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
+  SpawnRequest request;
+  request.executable = "/bin/sh";
+  request.argv = {"sh", "-c", "echo ran"};
+  request.stdin_fd = 2;
+  request.stdout_fd = request.stderr_fd = out[1];
+  request.policy = &view_->policy;
+  std::string error;
+  std::unique_ptr<ConfinedChild> child = ConfinedChild::prepare(request, &error);
+  ::close(out[1]);
+  ASSERT_NE(child, nullptr) << error;
+  const pid_t pid = child->pid();
+  ::close(child->take_status_fd());
+  child.reset();
+  std::string printed;
+  char buffer[64];
+  ssize_t n;
+  while ((n = ::read(out[0], buffer, sizeof buffer)) > 0) printed.append(buffer, n);
+  ::close(out[0]);
+  EXPECT_EQ(printed, "");
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
+}
+
+// A view that cannot be assembled is the setup's failure, said the way spawn_confined()
+// says it, whether or not the child was released.
+TEST_F(SpawnConfinedTest, APreparedChildsSetupFailureNamesTheStepAndEntry) {
+  Policy broken = view_->policy;
+  ViewEntry over;
+  over.kind = ViewEntry::Kind::kOver;
+  over.path = "/etc/hostname-over";
+  over.source = "/no/such/file/in/the/view";
+  broken.entries.push_back(over);
+  SpawnRequest request;
+  request.executable = "/bin/true";
+  request.argv = {"true"};
+  request.stdin_fd = request.stdout_fd = request.stderr_fd = 2;
+  request.policy = &broken;
+  std::string error;
+  std::unique_ptr<ConfinedChild> child = ConfinedChild::prepare(request, &error);
+  ASSERT_NE(child, nullptr) << error;
+  ConfinedChild::Setup setup;
+  while ((setup = child->setup(&error)) == ConfinedChild::Setup::kPending) {
+    struct pollfd news {
+      child->setup_fd(), POLLIN, 0
+    };
+    ::poll(&news, 1, 10000);
+  }
+  EXPECT_EQ(setup, ConfinedChild::Setup::kFailed);
+  EXPECT_EQ(error,
+            "cannot confine /bin/true: assembling the view (/etc/hostname-over from "
+            "/no/such/file/in/the/view): No such file or directory");
+  const pid_t pid = child->pid();
+  ::close(child->take_status_fd());
+  child.reset();
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 127) << status;
 }
 
 }  // namespace
