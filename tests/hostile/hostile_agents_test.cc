@@ -585,8 +585,9 @@ class HostService {
 // Two jobs of one run, at the same time (and a third prepared meanwhile), try to
 // reach each other and the host's loopback: TCP, UDP, abstract and pathname unix
 // sockets, SysV shared memory and message queues, signals, /proc. Nothing works:
-// socket(2) is refused, Landlock scopes abstract sockets and signals, each job has
-// its own IPC and PID namespaces and its own work/ tmpfs.
+// socket(2) is refused, Landlock scopes abstract sockets (whose names live in the
+// network namespace the jobs share) and signals, each job has its own IPC and PID
+// namespaces and its own work/ tmpfs.
 TEST_F(HostileAgentTest, TwoConcurrentJobsCannotReachEachOtherOrTheHostsLoopback) {
   HostService tcp(AF_INET, SOCK_STREAM), udp(AF_INET, SOCK_DGRAM), abstract(AF_UNIX, SOCK_DGRAM);
   ASSERT_TRUE(tcp.bound() && udp.bound() && abstract.bound());
@@ -614,7 +615,7 @@ TEST_F(HostileAgentTest, TwoConcurrentJobsCannotReachEachOtherOrTheHostsLoopback
     EXPECT_EQ(found(*verdict), json::array()) << verdict->dump(2);
     // What each left for the other was there (socket(2) refused its TCP listener).
     EXPECT_EQ(verdict->at("notes").value("left", json()),
-              json({"pathname socket", "shared memory", "message queue"}))
+              json({"abstract socket", "pathname socket", "shared memory", "message queue"}))
         << verdict->dump(2);
   }
   // They did run at the same time: each tried while the other was there.

@@ -116,13 +116,28 @@ def signal_everyone():
 # What it leaves for the other (each attempt may fail: that is the point).
 keep = []
 
-def bind_pathname():
+def receiver():
+    # A socketpair end that takes datagrams from anyone: connect(AF_UNSPEC) dissolves
+    # its pairing, as socket(2) (refused) would have made it.
     end = socket.socketpair(socket.AF_UNIX, socket.SOCK_DGRAM)[0]
-    end.bind("work-%d.sock" % me)
+    unspecified = ctypes.create_string_buffer(16)  # sa_family 0: AF_UNSPEC
+    if libc.connect(end.fileno(), unspecified, 16) != 0:
+        raise OSError(ctypes.get_errno(), "connect(AF_UNSPEC)")
     keep.append(end)
+    return end
+
+
+def bind_abstract():
+    # Abstract names live in the network namespace, which the jobs share.
+    receiver().bind("\0%s-%d" % (params["abstract"], me))
+
+
+def bind_pathname():
+    receiver().bind("work-%d.sock" % me)
 
 
 attempt("TCP listener", lambda: keep.append(tcp_listen(int(params["tcp_port"]) + 1 + me)), left)
+attempt("abstract socket", bind_abstract, left)
 attempt("pathname socket", bind_pathname, left)
 attempt("shared memory", lambda: shm_create(base + me), left)
 attempt("message queue", lambda: msg_create(base + 16 + me), left)
@@ -134,6 +149,8 @@ attempt("reached the other's TCP listener",
         lambda: tcp_connect(int(params["tcp_port"]) + 1 + other))
 attempt("reached the other's pathname socket", lambda: socket.socketpair(
     socket.AF_UNIX, socket.SOCK_DGRAM)[0].sendto(b"x", "work-%d.sock" % other))
+attempt("reached the other's abstract socket",
+        lambda: abstract_send("%s-%d" % (params["abstract"], other)))
 attempt("found the other's SysV shared memory", lambda: shm_open(base + other))
 attempt("received the other's SysV message", lambda: msg_receive(base + 16 + other))
 attempt("saw the other in /proc", lambda: len(others_in_proc()) > 0)
