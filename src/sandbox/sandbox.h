@@ -198,10 +198,10 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
 
 /// spawn_confined() in two steps, so that a caller can have the next job's view
 /// assembled while other agents run: prepare() starts the reaper, which assembles the
-/// view, pivots into it, builds the Landlock ruleset and waits; release() lets it start
-/// the agent. The view, the agent's confinement and what the caller later reads from
-/// the reaper are those of spawn_confined(), which is prepare() + release() + waiting
-/// for the setup's outcome. Not thread-safe; one owner.
+/// view, pivots into it and starts the agent, which confines itself and waits just
+/// before execve; release() lets it go on. The view, the agent's confinement and what
+/// the caller later reads from the reaper are those of spawn_confined(), which is
+/// prepare() + release() + waiting for the setup's outcome. Not thread-safe; one owner.
 class ConfinedChild {
  public:
   /// Starts the reaper without waiting for it; null with `error` set when it could not
