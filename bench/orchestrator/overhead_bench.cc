@@ -14,6 +14,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -75,6 +76,14 @@ int spawn_and_read(const std::string& path, char* const* argv, std::string* out)
   int status = -1;
   if (spawned == 0) ::waitpid(pid, &status, 0);
   return status;
+}
+
+// User + system CPU of every child reaped so far, in milliseconds.
+double children_cpu_ms() {
+  rusage usage{};
+  ::getrusage(RUSAGE_CHILDREN, &usage);
+  auto ms = [](const timeval& t) { return t.tv_sec * 1e3 + t.tv_usec / 1e3; };
+  return ms(usage.ru_utime) + ms(usage.ru_stime);
 }
 
 // Baseline: what any launcher pays for the agent itself.
@@ -268,7 +277,8 @@ BENCHMARK(BM_AppendVerdict)->Unit(benchmark::kMillisecond)->UseRealTime();
 // the jobs run one after another and the time per job is the latency. Each
 // iteration also times a bare posix_spawn loop of as many jobs (outside the
 // benchmark's time): ratio_to_bare is the run's wall time over that loop's, under
-// the same load (issue 24 §2: <= 1.5 confined).
+// the same load (issue 24 §2: <= 1.5 confined). Confined, the run prepares each job's
+// view while the previous agent runs (local_executor.h), as `proofline run` does.
 void BM_RunJobs(benchmark::State& state) {
   const int jobs_per_run = static_cast<int>(state.range(0));
   const bool confined = state.range(1) != 0;
@@ -299,21 +309,28 @@ void BM_RunJobs(benchmark::State& state) {
   char* argv[] = {const_cast<char*>(kAgent.c_str()), nullptr};
   using Clock = std::chrono::steady_clock;
   Clock::duration bare{}, whole{};
+  // CPU of the children (agents, reapers and their namespaces' teardown), which a
+  // loaded machine does not inflate the way it does wall time.
+  double bare_cpu = 0, whole_cpu = 0;
   int serial = 0;
   for (auto _ : state) {
     state.PauseTiming();
     const Clock::time_point bare_start = Clock::now();
+    const double bare_cpu_start = children_cpu_ms();
     for (int i = 0; i < jobs_per_run; ++i) {
       std::string out;
       if (spawn_and_read(kAgent, argv, &out) != 0) state.SkipWithError("posix_spawn");
     }
     bare += Clock::now() - bare_start;
+    bare_cpu += children_cpu_ms() - bare_cpu_start;
     state.ResumeTiming();
     const Clock::time_point start = Clock::now();
+    const double cpu_start = children_cpu_ms();
     options.run_directory = directory + "/run" + std::to_string(++serial);
     fs::create_directory(options.run_directory);
     const RunSummary summary = run_jobs(work, *ledger, options);
     whole += Clock::now() - start;
+    whole_cpu += children_cpu_ms() - cpu_start;
     if (summary.recorded != static_cast<std::size_t>(jobs_per_run))
       state.SkipWithError("a job was not recorded");
     if (summary.errors != 0) state.SkipWithError("a job ended in ERROR");
@@ -326,6 +343,8 @@ void BM_RunJobs(benchmark::State& state) {
   state.counters["ms_per_job"] = ms(whole) / jobs;
   state.counters["bare_ms_per_job"] = ms(bare) / jobs;
   state.counters["ratio_to_bare"] = ms(whole) / ms(bare);
+  state.counters["child_cpu_ms_per_job"] = whole_cpu / jobs;
+  state.counters["bare_child_cpu_ms_per_job"] = bare_cpu / jobs;
   ledger.reset();
   fs::remove_all(directory);
 }
