@@ -5,7 +5,8 @@
 // in its own process group, with stdin from /dev/null and its working directory set
 // to a directory the caller created. Unconfined (ProcessSpec::confinement null) it is
 // started with posix_spawn and gets the given environment or the parent's; confined,
-// with sandbox::spawn_confined() (src/sandbox/sandbox.h), which runs it in its own PID
+// with sandbox::ConfinedChild (src/sandbox/sandbox.h; `held`: its view is assembled
+// at start() and its agent runs at release()), which runs it in its own PID
 // namespace under a reaper (the pid we hold), so that when it exits or is killed the
 // kernel kills every process it left, setsid or not. Its stdout is captured up to a size limit, the
 // tail of its stderr is kept, and a wall-clock time limit kills the whole process group (SIGTERM,
