@@ -436,7 +436,8 @@ PROOFLINE_CHILD_CODE long add_rule(int ruleset, const char* path, std::uint64_t 
 
 // The reaper: PID 1 of the new namespaces, a CLONE_VM child of ours that never execs
 // and touches nothing of our memory but its own stack. It assembles the view on the
-// staging directory, pivots into it, starts the agent, hands back the agent's exit
+// staging directory, pivots into it, starts the agent (which confines itself and
+// waits for the caller's release before execve: ConfinedChild), hands back its exit
 // and exits; the kernel then kills whatever is left in the namespace, and the view
 // goes with the mount namespace. It stays outside the agent's Landlock domain and
 // seccomp filter.
