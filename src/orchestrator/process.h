@@ -5,7 +5,8 @@
 // in its own process group, with stdin from /dev/null and its working directory set
 // to a directory the caller created. Unconfined (ProcessSpec::confinement null) it is
 // started with posix_spawn and gets the given environment or the parent's; confined,
-// with sandbox::spawn_confined() (src/sandbox/sandbox.h), which runs it in its own PID
+// with sandbox::ConfinedChild (src/sandbox/sandbox.h; `held`: its view is assembled
+// at start() and its agent runs at release()), which runs it in its own PID
 // namespace under a reaper (the pid we hold), so that when it exits or is killed the
 // kernel kills every process it left, setsid or not. Its stdout is captured up to a size limit, the
 // tail of its stderr is kept, and a wall-clock time limit kills the whole process group (SIGTERM,
@@ -51,8 +52,12 @@ struct ProcessSpec {
   std::optional<std::vector<std::string>> environment;
   /// Confined: run from a descriptor of this file of the view (SpawnRequest::exec_file).
   std::string exec_file;
-  /// When set (it must outlive start()), the child starts confined under this policy.
+  /// When set, the child starts confined under this policy, which (with the bytes its
+  /// entries point to) must stay unchanged until the child is returned by wait().
   const sandbox::Policy* confinement = nullptr;
+  /// Confined only: start() has the view assembled, and the agent starts at
+  /// ProcessSet::release() (the time limit counts from then).
+  bool held = false;
 };
 
 enum class Termination {
@@ -100,6 +105,9 @@ class ProcessSet {
   /// Starts a child. A spawn failure is not thrown: the child is finished at once
   /// with kSpawnFailed and is returned by the next wait().
   Id start(const ProcessSpec& spec);
+
+  /// Lets a child started `held` run its agent; nothing for any other child.
+  void release(Id id);
 
   /// Children started and not yet returned by wait().
   std::size_t size() const;

@@ -4,6 +4,7 @@
 #include <linux/capability.h>
 #include <linux/filter.h>
 #include <linux/seccomp.h>
+#include <poll.h>
 #include <pthread.h>
 #include <sched.h>
 #include <signal.h>
@@ -11,6 +12,7 @@
 #include <sys/mount.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/statfs.h>
 #include <sys/syscall.h>
@@ -20,8 +22,11 @@
 #include <cerrno>
 #include <cstddef>
 #include <cstring>
+#include <deque>
+#include <memory>
 #include <mutex>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "src/sandbox/landlock_rules.h"
@@ -146,6 +151,7 @@ enum Step : int {
   kStepNoNewPrivs,
   kStepRestrict,
   kStepSeccomp,
+  kStepRelease,
   kStepExec,
 };
 const char* step_name(int step) {
@@ -186,13 +192,25 @@ const char* step_name(int step) {
       return "landlock_restrict_self";
     case kStepSeccomp:
       return "installing the seccomp filter";
+    case kStepRelease:
+      return "waiting to be released";
     default:
       return "execve";
   }
 }
 
+// Directories the reaper makes (mode 0755, in order) before a step: the parents of
+// its target that no earlier step made, listed by the caller, which knows them all.
+// (Making every parent of every target would cost the reaper a system call per path
+// component and entry, most of them failing with EEXIST.) Errors show at the step.
+struct Directories {
+  const char* const* paths;
+  int count;
+};
+
 // One view entry as the reaper assembles it: paths below the staging directory.
 struct MountStep {
+  Directories parents;
   ViewEntry::Kind kind;
   const char* target;  // staging + path
   const char* source;  // kBind, kDevice: host path; kSymlink: link text; kOver: staging + path
@@ -215,6 +233,7 @@ struct ChildPlan {
   int step_count;
   const char* proc_target;  // staging + "/proc"
   const char* work_target;  // staging + work
+  Directories work_parents;
   const char* work_options;
   const char* work;  // as the agent sees it
   int stdin_fd, stdout_fd, stderr_fd;
@@ -239,21 +258,13 @@ PROOFLINE_CHILD_CODE long move_descriptor(int from, int to) {
   return raw_syscall(SYS_dup3, from, to, 0);
 }
 
-// mkdir -p of `path`'s parents (mode 0755); errors show at the entry's own step.
-PROOFLINE_CHILD_CODE void make_parents(const char* path) {
-  char buffer[4096];
-  std::size_t i = 0;
-  for (; path[i] != 0 && i + 1 < sizeof buffer; ++i) {
-    if (path[i] == '/' && i > 0) {
-      buffer[i] = 0;
-      raw_syscall(SYS_mkdirat, AT_FDCWD, reinterpret_cast<long>(buffer), 0755);
-    }
-    buffer[i] = path[i];
-  }
+// The reaper's umask is 0 while it assembles the view, so these are the modes given.
+PROOFLINE_CHILD_CODE void make_directories(const Directories& directories) {
+  for (int i = 0; i < directories.count; ++i)
+    raw_syscall(SYS_mkdirat, AT_FDCWD, reinterpret_cast<long>(directories.paths[i]), 0755);
 }
 
 PROOFLINE_CHILD_CODE long make_mount_point(const char* target, bool directory) {
-  make_parents(target);
   if (directory) {
     const long r = raw_syscall(SYS_mkdirat, AT_FDCWD, reinterpret_cast<long>(target), 0755);
     return r == -EEXIST ? 0 : r;
@@ -275,7 +286,6 @@ PROOFLINE_CHILD_CODE long bind_read_only(const char* source, const char* target,
 }
 
 PROOFLINE_CHILD_CODE long write_file(const MountStep& step) {
-  make_parents(step.target);
   const long fd = raw_syscall(SYS_openat, AT_FDCWD, reinterpret_cast<long>(step.target),
                               O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC | O_NOFOLLOW, step.mode);
   if (fd < 0) return fd;
@@ -288,14 +298,14 @@ PROOFLINE_CHILD_CODE long write_file(const MountStep& step) {
     done += static_cast<std::size_t>(r);
   }
   raw_syscall(SYS_close, fd);
-  if (done == step.size)
-    return raw_syscall(SYS_fchmodat, AT_FDCWD, reinterpret_cast<long>(step.target), step.mode);
+  if (done == step.size) return 0;
   return r < 0 ? r : -EIO;
 }
 
 PROOFLINE_CHILD_CODE long assemble(const MountStep& step) {
   const std::uint64_t sealed = kMountReadOnly | kMountNoSuid | kMountNoDev;
   long r = 0;
+  make_directories(step.parents);
   switch (step.kind) {
     case ViewEntry::Kind::kBind:
       if ((r = make_mount_point(step.target, step.directory)) != 0) return r;
@@ -306,7 +316,6 @@ PROOFLINE_CHILD_CODE long assemble(const MountStep& step) {
       // Read-only mount: the device still reads and writes, but utime and chmod fail.
       return bind_read_only(step.source, step.target, false, kMountReadOnly | kMountNoSuid);
     case ViewEntry::Kind::kSymlink:
-      make_parents(step.target);
       r = raw_syscall(SYS_symlinkat, reinterpret_cast<long>(step.source), AT_FDCWD,
                       reinterpret_cast<long>(step.target));
       return r == -EEXIST ? 0 : r;
@@ -330,6 +339,7 @@ PROOFLINE_CHILD_CODE long assemble(const MountStep& step) {
 struct AgentStart {
   const ChildPlan* plan;
   int ruleset;
+  long umask;
 };
 
 PROOFLINE_CHILD_CODE int agent_main(void* argument) {
@@ -356,6 +366,7 @@ PROOFLINE_CHILD_CODE int agent_main(void* argument) {
   if ((r = raw_syscall(SYS_capset, reinterpret_cast<long>(&header),
                        reinterpret_cast<long>(none))) != 0)
     child_fail(plan, kStepCapabilities, r);
+  raw_syscall(SYS_umask, start.umask);
   // Signal dispositions and mask are the reaper's (all default, none blocked).
   if ((r = raw_syscall(SYS_prlimit64, 0, RLIMIT_AS, reinterpret_cast<long>(&plan.address_space),
                        0)) != 0 ||
@@ -381,13 +392,22 @@ PROOFLINE_CHILD_CODE int agent_main(void* argument) {
   if ((r = raw_syscall(SYS_prctl, PR_SET_SECCOMP, SECCOMP_MODE_FILTER,
                        reinterpret_cast<long>(plan.filter))) != 0)
     child_fail(plan, kStepSeccomp, r);
+  // The sealed copy itself, whatever becomes of any path meanwhile.
+  long exec_fd = -1;
   if (plan.exec_file != nullptr) {
-    // The sealed copy itself, whatever becomes of any path meanwhile.
-    const long fd = raw_syscall(SYS_openat, AT_FDCWD, reinterpret_cast<long>(plan.exec_file),
-                                O_RDONLY | O_CLOEXEC, 0);
-    if (fd < 0) child_fail(plan, kStepExec, fd);
-    r = raw_syscall(SYS_execveat, fd, reinterpret_cast<long>(""), reinterpret_cast<long>(plan.argv),
-                    reinterpret_cast<long>(plan.envp), AT_EMPTY_PATH);
+    exec_fd = raw_syscall(SYS_openat, AT_FDCWD, reinterpret_cast<long>(plan.exec_file),
+                          O_RDONLY | O_CLOEXEC, 0);
+    if (exec_fd < 0) child_fail(plan, kStepExec, exec_fd);
+  }
+  // Confined and ready: the agent starts when the caller says so (ConfinedChild), and
+  // then only execve is left to do.
+  char go = 0;
+  r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&go), 1);
+  if (r != 1) child_fail(plan, kStepRelease, r < 0 ? r : -EPIPE);
+  if (exec_fd >= 0) {
+    r = raw_syscall(SYS_execveat, exec_fd, reinterpret_cast<long>(""),
+                    reinterpret_cast<long>(plan.argv), reinterpret_cast<long>(plan.envp),
+                    AT_EMPTY_PATH);
   } else {
     r = raw_syscall(SYS_execve, reinterpret_cast<long>(plan.executable),
                     reinterpret_cast<long>(plan.argv), reinterpret_cast<long>(plan.envp));
@@ -416,7 +436,8 @@ PROOFLINE_CHILD_CODE long add_rule(int ruleset, const char* path, std::uint64_t 
 
 // The reaper: PID 1 of the new namespaces, a CLONE_VM child of ours that never execs
 // and touches nothing of our memory but its own stack. It assembles the view on the
-// staging directory, pivots into it, starts the agent, hands back the agent's exit
+// staging directory, pivots into it, starts the agent (which confines itself and
+// waits for the caller's release before execve: ConfinedChild), hands back its exit
 // and exits; the kernel then kills whatever is left in the namespace, and the view
 // goes with the mount namespace. It stays outside the agent's Landlock domain and
 // seccomp filter.
@@ -440,6 +461,9 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   }
   const unsigned long no_signals = 0;
   raw_syscall(SYS_rt_sigprocmask, SIG_SETMASK, reinterpret_cast<long>(&no_signals), 0, 8);
+  // The view's files and directories get exactly their modes; the agent gets the
+  // caller's umask back.
+  const long umask = raw_syscall(SYS_umask, 0);
 
   // The view: nothing of ours propagates to the host, a tmpfs root on the staging
   // directory, the entries, /proc (while the host's is still visible: the kernel
@@ -456,7 +480,6 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   char byte = 0;
   r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&byte), 1);
   if (r != 1) child_fail(plan, kStepSync, r < 0 ? r : -EPIPE);
-  raw_syscall(SYS_close, plan.sync_read);
   for (int i = 0; i < plan.step_count; ++i)
     if ((r = assemble(plan.steps[i])) != 0) child_fail(plan, kStepEntry, r, i);
   if ((r = make_mount_point(plan.proc_target, true)) != 0 ||
@@ -464,6 +487,7 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
                        reinterpret_cast<long>(plan.proc_target), reinterpret_cast<long>("proc"),
                        MS_NOSUID | MS_NODEV | MS_NOEXEC, 0)) != 0)
     child_fail(plan, kStepProc, r);
+  make_directories(plan.work_parents);
   if ((r = make_mount_point(plan.work_target, true)) != 0 ||
       (r = raw_syscall(SYS_mount, reinterpret_cast<long>("tmpfs"),
                        reinterpret_cast<long>(plan.work_target), reinterpret_cast<long>("tmpfs"),
@@ -493,6 +517,7 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   AgentStart agent_start;
   agent_start.plan = &plan;
   agent_start.ruleset = static_cast<int>(ruleset);
+  agent_start.umask = umask;
 
   // What the reaper needs once the agent has exec'd (the plan is gone by then).
   const int status_write = plan.status_write;
@@ -611,20 +636,44 @@ void reap(pid_t pid) {
 
 // The reaper's steps for a policy: every path below the staging directory.
 struct PreparedView {
-  std::vector<std::string> strings;  // targets and kOver sources (stable: reserved)
+  std::vector<std::string> strings;          // targets and kOver sources (stable: reserved)
+  std::deque<std::string> directories;       // made by the reaper, in order
+  std::vector<const char*> directory_paths;  // pointers into `directories`
   std::vector<MountStep> steps;
   std::vector<const ViewEntry*> entries;  // for messages
   std::string root_options, work_options, proc_target, work_target;
+  Directories work_parents{nullptr, 0};
 
   PreparedView(const Policy& policy, unsigned agent_uid) {
     std::size_t count = policy.entries.size() + (policy.fixed ? policy.fixed->size() : 0);
     strings.reserve(2 * count);
     std::uint64_t file_bytes = 0;
+    // Paths below the staging directory that exist once the steps so far have run
+    // (those a step found in a bound directory, or failed to make, are listed again:
+    // the reaper's mkdirat then fails as it would have, harmlessly).
+    std::unordered_set<std::string> made;
+    std::vector<std::pair<std::size_t, std::size_t>> ranges;  // into directory_paths
+    auto parents_of = [&](const std::string& target) {
+      const std::size_t first = directories.size();
+      for (std::size_t slash = target.find('/', policy.staging.size() + 1);
+           slash != std::string::npos; slash = target.find('/', slash + 1)) {
+        std::string parent = target.substr(0, slash);
+        if (made.insert(parent).second) directories.push_back(std::move(parent));
+      }
+      made.insert(target);
+      ranges.emplace_back(first, directories.size() - first);
+    };
     auto add = [&](const ViewEntry& entry) {
       strings.push_back(policy.staging + entry.path);
-      MountStep step{
-          entry.kind, strings.back().c_str(), entry.source.c_str(), entry.directory, nullptr, 0,
-          entry.mode};
+      parents_of(strings.back());
+      MountStep step{{nullptr, 0},
+                     entry.kind,
+                     strings.back().c_str(),
+                     entry.source.c_str(),
+                     entry.directory,
+                     nullptr,
+                     0,
+                     entry.mode};
       if (entry.kind == ViewEntry::Kind::kOver) {
         strings.push_back(policy.staging + entry.source);
         step.source = strings.back().c_str();
@@ -649,16 +698,108 @@ struct PreparedView {
                    ",gid=" + std::to_string(agent_uid == kNobody ? kNobody : ::getgid());
     proc_target = policy.staging + "/proc";
     work_target = policy.staging + policy.work;
+    made.insert(proc_target);  // the reaper makes it, right below the root
+    parents_of(work_target);
+    for (const std::string& directory : directories) directory_paths.push_back(directory.c_str());
+    auto range = [&](std::size_t i) {
+      return Directories{directory_paths.data() + ranges[i].first,
+                         static_cast<int>(ranges[i].second)};
+    };
+    for (std::size_t i = 0; i < steps.size(); ++i) steps[i].parents = range(i);
+    work_parents = range(steps.size());
   }
 };
 
 }  // namespace
 
-pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* error) {
+// What a ConfinedChild keeps until its reaper no longer reads it: the plan, and what
+// the plan points to (the view's paths, argv, envp).
+struct ConfinedChild::State {
+  std::string executable, exec_file, work;
+  std::vector<std::string> argv_strings, environment;
+  std::vector<char*> argv, envp;
+  std::unique_ptr<PreparedView> view;
+  ChildPlan plan{};
+  pid_t pid = -1;
+  int pid_fd = -1;  // names the reaper whoever reaps it (no pid reuse)
+  int sync_write = -1, error_read = -1, status_read = -1;
+  bool released = false;
+  bool settled = false;  // the setup's outcome is known: the reaper reads nothing of ours
+
+  ~State() {
+    for (int fd : {pid_fd, sync_write, error_read, status_read})
+      if (fd >= 0) ::close(fd);
+  }
+  // The message spawn_confined() gives for a failure the reaper or the agent reported.
+  std::string message(const ChildFailure& failure) const {
+    if (failure.step == kStepExec)
+      return "cannot execute " + executable + " in " + work + ": " + std::strerror(failure.error);
+    std::string text = std::string("cannot confine ") + executable + ": " + step_name(failure.step);
+    if (failure.entry >= 0 && failure.entry < static_cast<int>(view->entries.size())) {
+      const ViewEntry& entry = *view->entries[failure.entry];
+      text += " (" + entry.path + (entry.source.empty() ? "" : " from " + entry.source) + ")";
+    }
+    return text + ": " + std::strerror(failure.error);
+  }
+};
+
+ConfinedChild::ConfinedChild(std::unique_ptr<State> state) : state_(std::move(state)) {}
+
+ConfinedChild::~ConfinedChild() {
+  if (state_->settled || state_->pid_fd < 0) return;
+  // The reaper may still read the plan: end it, and wait for its exit (not reaping it:
+  // its pid is the owner's) before the plan goes.
+  ::syscall(SYS_pidfd_send_signal, state_->pid_fd, SIGKILL, nullptr, 0);
+  struct pollfd exited {
+    state_->pid_fd, POLLIN, 0
+  };
+  while (::poll(&exited, 1, -1) < 0 && errno == EINTR) {
+  }
+}
+
+pid_t ConfinedChild::pid() const { return state_->pid; }
+
+int ConfinedChild::take_status_fd() {
+  const int fd = state_->status_read;
+  state_->status_read = -1;
+  return fd;
+}
+
+int ConfinedChild::setup_fd() const { return state_->settled ? -1 : state_->error_read; }
+
+bool ConfinedChild::release(std::string* error) {
+  if (state_->released) return true;
+  state_->released = true;
+  const char go = 1;
+  const bool sent = ::send(state_->sync_write, &go, 1, MSG_NOSIGNAL) == 1;
+  ::close(state_->sync_write);  // without the byte, the reaper exits
+  state_->sync_write = -1;
+  if (!sent) *error = std::string("cannot release the confined child: ") + std::strerror(errno);
+  return sent;
+}
+
+ConfinedChild::Setup ConfinedChild::setup(std::string* error) {
+  if (state_->settled) return Setup::kStarted;
+  ChildFailure failure{};
+  const ssize_t got = ::read(state_->error_read, &failure, sizeof failure);
+  if (got < 0 && (errno == EAGAIN || errno == EINTR)) return Setup::kPending;
+  // End of file: the agent has called execve and the reaper dropped its copy (or the
+  // reaper was killed). Either way nothing reads the plan any more.
+  state_->settled = true;
+  ::close(state_->error_read);
+  state_->error_read = -1;
+  if (got == 0) return Setup::kStarted;
+  *error = got == static_cast<ssize_t>(sizeof failure) ? state_->message(failure)
+                                                       : "the confined child died during setup";
+  return Setup::kFailed;
+}
+
+std::unique_ptr<ConfinedChild> ConfinedChild::prepare(const SpawnRequest& request,
+                                                      std::string* error) {
   const Support& support = probe();
   if (!support.usable()) {
     *error = support.problem;
-    return -1;
+    return nullptr;
   }
   static const SyscallFilter filter;
   const Policy& policy = *request.policy;
@@ -672,59 +813,69 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
                                         : std::to_string(uid) + " " + std::to_string(uid) + " 1\n";
   const std::string gid_map = as_nobody ? "0 0 1\n65534 65534 1\n"
                                         : std::to_string(gid) + " " + std::to_string(gid) + " 1\n";
-  const PreparedView view(policy, as_nobody ? kNobody : uid);
+  auto state = std::make_unique<State>();
+  state->executable = request.executable;
+  state->exec_file = request.exec_file;
+  state->work = policy.work;
+  state->argv_strings = request.argv;
+  state->environment = request.environment;
+  state->argv = pointers(state->argv_strings);
+  state->envp = pointers(state->environment);
+  state->view = std::make_unique<PreparedView>(policy, as_nobody ? kNobody : uid);
+  const PreparedView& view = *state->view;
 
-  std::vector<char*> argv = pointers(request.argv);
-  std::vector<char*> envp = pointers(request.environment);
   int sync_pipe[2] = {-1, -1};
   int error_pipe[2] = {-1, -1};
   int status_pipe[2] = {-1, -1};
-  ReaperStacks::Stack* stack = nullptr;
   auto close_all = [&]() {
     for (int fd :
          {sync_pipe[0], sync_pipe[1], error_pipe[0], error_pipe[1], status_pipe[0], status_pipe[1]})
       if (fd >= 0) ::close(fd);
   };
-  if (::pipe2(sync_pipe, O_CLOEXEC) != 0 || ::pipe2(error_pipe, O_CLOEXEC) != 0 ||
+  // The reaper's go-ahead (after the maps, then at release) goes through a socket, so
+  // that sending it to a reaper already gone is an error, not our SIGPIPE.
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sync_pipe) != 0 ||
+      ::pipe2(error_pipe, O_CLOEXEC | O_NONBLOCK) != 0 ||
       ::pipe2(status_pipe, O_CLOEXEC | O_NONBLOCK) != 0) {
     *error = std::string("cannot create pipes: ") + std::strerror(errno);
     close_all();
-    return -1;
+    return nullptr;
   }
-  stack = reaper_stacks().take();
+  ReaperStacks::Stack* stack = reaper_stacks().take();
   if (stack == nullptr) {
     *error = std::string("cannot map the reaper's stack: ") + std::strerror(errno);
     close_all();
-    return -1;
+    return nullptr;
   }
   const Limits& limits = policy.limits;
-  const ChildPlan plan{request.executable.c_str(),
-                       request.exec_file.empty() ? nullptr : request.exec_file.c_str(),
-                       argv.data(),
-                       envp.data(),
-                       policy.staging.c_str(),
-                       view.root_options.c_str(),
-                       view.steps.data(),
-                       static_cast<int>(view.steps.size()),
-                       view.proc_target.c_str(),
-                       view.work_target.c_str(),
-                       view.work_options.c_str(),
-                       policy.work.c_str(),
-                       request.stdin_fd,
-                       request.stdout_fd,
-                       request.stderr_fd,
-                       sync_pipe[0],
-                       sync_pipe[1],
-                       error_pipe[1],
-                       status_pipe[1],
-                       internal::landlock_plan(support.landlock_abi),
-                       as_nobody,
-                       policy.die_with_parent,
-                       limit_of(limits.address_space_bytes),
-                       limit_of(limits.max_processes),
-                       limit_of(limits.file_size_bytes),
-                       rlimit{0, 0},
-                       &filter.fprog};
+  state->plan = ChildPlan{state->executable.c_str(),
+                          state->exec_file.empty() ? nullptr : state->exec_file.c_str(),
+                          state->argv.data(),
+                          state->envp.data(),
+                          policy.staging.c_str(),
+                          view.root_options.c_str(),
+                          view.steps.data(),
+                          static_cast<int>(view.steps.size()),
+                          view.proc_target.c_str(),
+                          view.work_target.c_str(),
+                          view.work_parents,
+                          view.work_options.c_str(),
+                          policy.work.c_str(),
+                          request.stdin_fd,
+                          request.stdout_fd,
+                          request.stderr_fd,
+                          sync_pipe[0],
+                          sync_pipe[1],
+                          error_pipe[1],
+                          status_pipe[1],
+                          internal::landlock_plan(support.landlock_abi),
+                          as_nobody,
+                          policy.die_with_parent,
+                          limit_of(limits.address_space_bytes),
+                          limit_of(limits.max_processes),
+                          limit_of(limits.file_size_bytes),
+                          rlimit{0, 0},
+                          &filter.fprog};
 
   // CLONE_VM: no copy of our page tables and no copy-on-write faults afterwards (a
   // fork of this process costs milliseconds); the reaper runs on its own stack and
@@ -736,7 +887,7 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
   const int pid = ::clone(reaper_main, static_cast<char*>(stack->base) + ReaperStacks::kBytes,
                           CLONE_VM | CLONE_NEWUSER | CLONE_NEWPID | CLONE_NEWNS | CLONE_NEWIPC |
                               CLONE_NEWUTS | CLONE_CHILD_CLEARTID | SIGCHLD,
-                          const_cast<ChildPlan*>(&plan), nullptr, nullptr, &stack->tid);
+                          &state->plan, nullptr, nullptr, &stack->tid);
   const int clone_errno = errno;
   ::pthread_sigmask(SIG_SETMASK, &previous, nullptr);
   ::close(sync_pipe[0]);
@@ -748,48 +899,77 @@ pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* e
     ::close(error_pipe[0]);
     ::close(status_pipe[0]);
     *error = std::string("clone: ") + std::strerror(clone_errno);
-    return -1;
+    return nullptr;
   }
-  const pid_t child = static_cast<pid_t>(pid);
-  const bool mapped = (as_nobody || write_proc_file(child, "setgroups", "deny", error)) &&
-                      write_proc_file(child, "uid_map", uid_map, error) &&
-                      write_proc_file(child, "gid_map", gid_map, error);
+  state->pid = static_cast<pid_t>(pid);
+  state->pid_fd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
+  if (state->pid_fd < 0) {
+    // Without it the reaper could not be waited for safely (kernels before 5.3, which
+    // have no Landlock ABI 3 either).
+    *error = std::string("pidfd_open: ") + std::strerror(errno);
+    ::kill(pid, SIGKILL);
+    ::close(sync_pipe[1]);
+    ::close(error_pipe[0]);
+    ::close(status_pipe[0]);
+    reap(state->pid);
+    state->settled = true;
+    return nullptr;
+  }
+  state->sync_write = sync_pipe[1];
+  state->error_read = error_pipe[0];
+  state->status_read = status_pipe[0];
+  const pid_t child = state->pid;
+  bool mapped = (as_nobody || write_proc_file(child, "setgroups", "deny", error)) &&
+                write_proc_file(child, "uid_map", uid_map, error) &&
+                write_proc_file(child, "gid_map", gid_map, error);
   if (mapped) {
     const char go = 1;
-    if (::write(sync_pipe[1], &go, 1) != 1) *error = "cannot release the child";
+    mapped = ::send(state->sync_write, &go, 1, MSG_NOSIGNAL) == 1;
+    if (!mapped) *error = "cannot release the child";
   }
-  ::close(sync_pipe[1]);  // without the byte, the child exits
-  // The plan (in this frame) and argv/envp stay alive until here: end of file on the
-  // error pipe means the agent has called execve and the reaper dropped its copy.
-  ChildFailure failure{};
-  ssize_t got;
-  do {
-    got = ::read(error_pipe[0], &failure, sizeof failure);
-  } while (got < 0 && errno == EINTR);
-  ::close(error_pipe[0]);
-  if (!mapped || got != 0) {
+  if (!mapped) {
+    // Without the byte the reaper exits; once it has, nothing reads the plan.
+    ::close(state->sync_write);
+    state->sync_write = -1;
     reap(child);
-    ::close(status_pipe[0]);
-    if (mapped) {
-      if (got != static_cast<ssize_t>(sizeof failure)) {
-        *error = "the confined child died during setup";
-      } else if (failure.step == kStepExec) {
-        *error = "cannot execute " + request.executable + " in " + policy.work + ": " +
-                 std::strerror(failure.error);
-      } else {
-        *error =
-            std::string("cannot confine ") + request.executable + ": " + step_name(failure.step);
-        if (failure.entry >= 0 && failure.entry < static_cast<int>(view.entries.size())) {
-          const ViewEntry& entry = *view.entries[failure.entry];
-          *error += " (" + entry.path + (entry.source.empty() ? "" : " from " + entry.source) + ")";
-        }
-        *error += std::string(": ") + std::strerror(failure.error);
-      }
+    state->settled = true;
+    return nullptr;
+  }
+  return std::unique_ptr<ConfinedChild>(new ConfinedChild(std::move(state)));
+}
+
+pid_t spawn_confined(const SpawnRequest& request, int* status_fd, std::string* error) {
+  std::unique_ptr<ConfinedChild> child = ConfinedChild::prepare(request, error);
+  if (child == nullptr) return -1;
+  ConfinedChild::Setup setup = ConfinedChild::Setup::kPending;
+  if (child->release(error)) {
+    for (;;) {
+      setup = child->setup(error);
+      if (setup != ConfinedChild::Setup::kPending) break;
+      struct pollfd news {
+        child->setup_fd(), POLLIN, 0
+      };
+      ::poll(&news, 1, -1);
     }
+  } else {
+    std::string ignored;
+    while ((setup = child->setup(&ignored)) == ConfinedChild::Setup::kPending) {
+      struct pollfd news {
+        child->setup_fd(), POLLIN, 0
+      };
+      ::poll(&news, 1, -1);
+    }
+    setup = ConfinedChild::Setup::kFailed;
+  }
+  const pid_t pid = child->pid();
+  const int status = child->take_status_fd();
+  if (setup == ConfinedChild::Setup::kFailed) {
+    ::close(status);
+    reap(pid);
     return -1;
   }
-  *status_fd = status_pipe[0];
-  return child;
+  *status_fd = status;
+  return pid;
 }
 
 bool read_agent_status(int status_fd, AgentExit* exit) {
