@@ -12,10 +12,11 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
+
+#include "src/common/error.h"
 
 namespace proofline::rules {
 
@@ -34,13 +35,14 @@ using MetricSet = std::map<std::string, MetricValue>;
 /// What the claim declares: metric name -> kind.
 using MetricDeclarations = std::map<std::string, MetricKind>;
 
-/// A syntax or static-check error at a 1-based column of one expression.
-/// what() is "WHERE:COLUMN: expected ..., found ..." where WHERE names the expression
-/// (e.g. "rule.confirmed" or "rule.let.gain").
-class RuleError : public std::invalid_argument {
+/// A syntax or static-check error at a 1-based column of one expression: bad input
+/// (src/common/error.h), whose parts let the claim loader name the file and JSON
+/// path. what() is "WHERE:COLUMN: expected ..., found ..." where WHERE names the
+/// expression (e.g. "rule.confirmed" or "rule.let.gain").
+class RuleError : public InputError {
  public:
   RuleError(const std::string& where, int column, const std::string& message)
-      : std::invalid_argument(where + ":" + std::to_string(column) + ": " + message),
+      : InputError(where + ":" + std::to_string(column) + ": " + message),
         where_(where),
         column_(column),
         detail_(message) {}
