@@ -1,1 +1,1 @@
-proofline_bench(ledger_bench SOURCES ledger_bench.cc LIBS proofline_ledger SQLite::SQLite3)
+proofline_bench(ledger_bench SOURCES ledger_bench.cc LIBS proofline_ledger proofline_claims SQLite::SQLite3)

@@ -23,9 +23,11 @@
 #include <sstream>
 #include <string>
 
+#include "src/claims/verdict_key.h"
 #include "src/common/canonical_json.h"
 #include "src/common/sha256.h"
 #include "src/ledger/checkpoint.h"
+#include "src/ledger/job_leases.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/merkle.h"
 #include "src/ledger/note.h"
@@ -137,6 +139,7 @@ std::vector<NewEntry> bench_batch(std::int64_t size, bool jobs, std::int64_t* ne
     if (jobs) {
       batch.back().payload["claim_version"] = 1;
       batch.back().payload["inputs_key"] = "key-" + std::to_string(i + 1);
+      batch.back().unique_key = claims::verdict_unique_key(batch.back().payload);
     }
   }
   return batch;
@@ -302,10 +305,10 @@ void append_batches_raw(benchmark::State& state, const std::string& schema_sql, 
       internal::Slot slot;
       if (with_slot) {
         slot = internal::slot_of(entry);
-        if (slot.type == internal::Slot::Type::kJobKey) {
-          sqlite3_bind_text(insert, 7, slot.job_key.c_str(), -1, SQLITE_STATIC);
-        } else if (slot.type == internal::Slot::Type::kMinusSeq) {
-          sqlite3_bind_int64(insert, 7, -1 - static_cast<std::int64_t>(seq));
+        if (slot.type == internal::Slot::Type::kKey) {
+          sqlite3_bind_text(insert, 7, slot.key.c_str(), -1, SQLITE_STATIC);
+        } else if (slot.type == internal::Slot::Type::kVersion) {
+          sqlite3_bind_int64(insert, 7, slot.version);
         } else {
           sqlite3_bind_null(insert, 7);
         }
@@ -333,11 +336,22 @@ BENCHMARK(BM_AppendBatchedBaselineSchema2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// Schema 3's CHECK parses the payload to check each verdict's slot; schema 4's
+// takes the writer's key as given (these entries have the same slots in both).
 void BM_AppendBatchedBaselineSchema3Raw(benchmark::State& state) {
-  static const std::string schema = read_source_file("src/ledger/schema.sql");
+  static const std::string schema = read_source_file("src/ledger/schema_v3.sql");
   append_batches_raw(state, schema, true);
 }
 BENCHMARK(BM_AppendBatchedBaselineSchema3Raw)
+    ->ArgsProduct({{1000, 10000}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_AppendBatchedBaselineSchema4Raw(benchmark::State& state) {
+  static const std::string schema = read_source_file("src/ledger/schema.sql");
+  append_batches_raw(state, schema, true);
+}
+BENCHMARK(BM_AppendBatchedBaselineSchema4Raw)
     ->ArgsProduct({{1000, 10000}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
@@ -426,6 +440,7 @@ NewEntry job_verdict(std::int64_t i) {
         {"job_sha256", sha256_hex(key)},
         {"confinement", "unconfined"}}},
       {"rerun_of", nullptr}};
+  entry.unique_key = claims::verdict_unique_key(entry.payload);
   return entry;
 }
 
@@ -458,21 +473,35 @@ std::string job_ledger(std::int64_t prior, const std::string& name) {
   return copy;
 }
 
-// One job per iteration: TakeJobLease, then either Append and ReleaseJobLease (the
-// runner's sequence before AppendVerdictReleasingLease) or that one call.
+// The lease request of `job`, decided by its decisive verdicts.
+LeaseRequest lease_request(const JobKey& job) {
+  LeaseRequest request;
+  request.decided_key_prefix = claims::decisive_key_prefix(job.claim_version, job.inputs_key);
+  return request;
+}
+
+std::unique_ptr<JobLeases> must_open_leases(Ledger& ledger) {
+  std::unique_ptr<JobLeases> leases;
+  if (!JobLeases::open(ledger, &leases).ok()) std::abort();
+  return leases;
+}
+
+// One job per iteration: JobLeases::take, then either append and release (the
+// runner's sequence before append_verdict_releasing) or that one call.
 void run_job_cycles(benchmark::State& state, const std::string& name, bool in_one_transaction) {
   auto ledger = must_open(job_ledger(state.range(0), name), signed_options());
+  auto leases = must_open_leases(*ledger);
   std::int64_t i = 0;
   for (auto _ : state) {
     const NewEntry verdict = job_verdict(i++);
     const JobKey job = job_key_of(verdict);
     LeaseGrant grant;
-    bool done = ledger->take_job_lease(job, LeaseRequest{}, &grant).ok() &&
+    bool done = leases->take(job, lease_request(job), &grant).ok() &&
                 grant.outcome == LeaseGrant::Outcome::kTaken;
     if (done && in_one_transaction) {
-      done = ledger->append_verdict_releasing_lease(job, verdict, nullptr).ok();
+      done = leases->append_verdict_releasing(job, verdict, nullptr).ok();
     } else if (done) {
-      done = ledger->append(verdict, nullptr).ok() && ledger->release_job_lease(job).ok();
+      done = ledger->append(verdict, nullptr).ok() && leases->release(job).ok();
     }
     if (!done) {
       state.SkipWithError("job cycle failed");
@@ -505,13 +534,14 @@ BENCHMARK(BM_JobCycleLeaseThenAppendReleasing)
     ->UseRealTime();
 
 // Group commit (issue 24 §2): state.range(0) jobs that finished together, each
-// leased first; Arg 1 = 0 records them one by one (append_verdict_releasing_lease:
+// leased first; Arg 1 = 0 records them one by one (append_verdict_releasing:
 // a signed transaction and an fsync each), the baseline; 1 in one transaction
-// (append_verdicts_releasing_leases: one checkpoint, one fsync). Time per job.
+// (append_verdicts_releasing: one checkpoint, one fsync). Time per job.
 void BM_RecordFinishedJobs(benchmark::State& state) {
   const std::int64_t jobs = state.range(0);
   const bool grouped = state.range(1) != 0;
   auto ledger = must_open(job_ledger(0, grouped ? "group-1" : "group-0"), signed_options());
+  auto leases = must_open_leases(*ledger);
   std::int64_t next = 0;
   for (auto _ : state) {
     std::vector<JobVerdict> group;
@@ -519,17 +549,17 @@ void BM_RecordFinishedJobs(benchmark::State& state) {
       NewEntry verdict = job_verdict(next++);
       const JobKey job = job_key_of(verdict);
       LeaseGrant grant;
-      if (!ledger->take_job_lease(job, LeaseRequest{}, &grant).ok()) std::abort();
+      if (!leases->take(job, lease_request(job), &grant).ok()) std::abort();
       group.push_back({job, std::move(verdict)});
     }
     bool done = true;
     if (grouped) {
       std::vector<std::uint64_t> seqs;
-      done = ledger->append_verdicts_releasing_leases(group, &seqs).ok();
+      done = leases->append_verdicts_releasing(group, &seqs).ok();
     } else {
       for (const JobVerdict& finished : group) {
-        done = done &&
-               ledger->append_verdict_releasing_lease(finished.job, finished.verdict, nullptr).ok();
+        done =
+            done && leases->append_verdict_releasing(finished.job, finished.verdict, nullptr).ok();
       }
     }
     if (!done) {

@@ -24,6 +24,7 @@
 
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
+#include "src/claims/verdict_key.h"
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
 #include "src/ledger/ledger.h"
@@ -250,12 +251,13 @@ void BM_AppendVerdict(benchmark::State& state) {
   claims::VerdictRecord record;
   record.verdict = claims::Verdict::kConfirmed;
   record.metrics = json::parse(R"({"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 2.5]}})");
-  ledger::NewEntry entry{ledger::EntryKind::kVerdict, "bench", record};
+  ledger::NewEntry entry = claims::verdict_entry("bench", record);
   std::uint64_t seq = 0;
   std::int64_t job = 0;
   for (auto _ : state) {
     // Each a different job: the schema allows one decisive verdict per job.
     entry.payload["inputs_key"] = std::to_string(job++);
+    entry.unique_key = claims::verdict_unique_key(entry.payload);
     if (!ledger->append(entry, &seq).ok()) state.SkipWithError("append failed");
   }
   ledger.reset();

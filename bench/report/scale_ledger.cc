@@ -21,6 +21,7 @@
 #include "src/claims/claim.h"
 #include "src/claims/claim_registry.h"
 #include "src/claims/plan.h"
+#include "src/claims/verdict_key.h"
 #include "src/claims/verdict_record.h"
 #include "src/common/json_file.h"
 #include "src/ledger/ledger.h"
@@ -95,7 +96,7 @@ int run(const fs::path& dir, int claims_count, std::size_t agent_bytes, int per_
       record.provenance.start_time = "2026-12-22T00:00:00.000000Z";
       record.provenance.end_time = "2026-12-22T00:00:00.010000Z";
       record.provenance.confinement = claims::Unconfined{};
-      batch.push_back({ledger::EntryKind::kVerdict, job.claim_id, record});
+      batch.push_back(claims::verdict_entry(job.claim_id, record));
       if (batch.size() == 1000) flush();
     }
   }

@@ -1,17 +1,18 @@
-// Job leases (schema.sql, table job_leases): the lock that keeps concurrent runs on
-// one ledger from launching the same job. Taking one is a decision and is made in
-// one BEGIN IMMEDIATE transaction: is a decisive verdict recorded, does a live
-// process hold the job, and if neither, the lease is this process's.
+// Job leases (job_leases.h) over the connection of a SqliteLedger.
+#include "src/ledger/job_leases.h"
+
 #include <unistd.h>
 
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <utility>
 
-#include "src/common/canonical_json.h"
 #include "src/ledger/sqlite_ledger.h"
 
-namespace proofline::ledger::internal {
+namespace proofline::ledger {
+namespace internal {
 namespace {
 
 // The identity of a process that survives pid reuse: the boot and the start time
@@ -67,27 +68,94 @@ void bind_job(Statement* statement, const JobKey& job) {
   statement->bind_text(3, job.inputs_key);
 }
 
-// A decisive verdict's slot in the unique index entries_by_claim_slot is the JSON
-// array [claim_version,inputs_key,rerun_of] that json_extract writes, each value
-// spelled as in the payload: canonical JSON, as canonical_json writes them. Every
-// key of the job starts with "[V,K," and is below "[V,K-" (',' + 1 = '-'), so the
-// lookup is a range of that index, O(log n), however many verdicts the claim has
-// (other slots are integers, which sort before any text).
-std::pair<std::string, std::string> decisive_key_range(const JobKey& job) {
-  std::string low = "[" + std::to_string(job.claim_version) + "," +
-                    canonical_json(nlohmann::json(job.inputs_key)) + ",";
-  std::string high = low;
-  high.back() = ',' + 1;
-  return {std::move(low), std::move(high)};
+// The range of text slots that start with `prefix`: [prefix, the least text above
+// every text that starts with it). The keys of a job are one range of the claim
+// index entries_by_claim_slot, so the lookup is O(log n) however many entries the
+// claim has (integer slots, claim versions, sort before any text). Without an
+// upper bound (a prefix of 0xff bytes only), the range is open.
+std::pair<std::string, std::optional<std::string>> prefix_range(const std::string& prefix) {
+  std::string high = prefix;
+  while (!high.empty() && static_cast<unsigned char>(high.back()) == 0xff) high.pop_back();
+  if (high.empty()) return {prefix, std::nullopt};
+  high.back() = static_cast<char>(static_cast<unsigned char>(high.back()) + 1);
+  return {prefix, std::move(high)};
 }
 
 }  // namespace
+
+class SqliteJobLeases final : public JobLeases {
+ public:
+  static Status open(SqliteLedger* ledger, std::unique_ptr<JobLeases>* leases);
+  explicit SqliteJobLeases(SqliteLedger* ledger) : ledger_(ledger) {}
+
+  Status take(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) override;
+  Status release(const JobKey& job) override;
+  Status append_verdict_releasing(const JobKey& job, const NewEntry& verdict,
+                                  std::uint64_t* seq) override;
+  Status append_verdicts_releasing(const std::vector<JobVerdict>& verdicts,
+                                   std::vector<std::uint64_t>* seqs) override;
+
+ private:
+  Status prepare();
+  Status take_in_transaction(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant);
+  /// Deletes this process's lease row of `job`, inside the caller's transaction or alone.
+  Status delete_lease(const JobKey& job);
+
+  SqliteLedger* ledger_;
+  Statement decided_;
+  Statement decided_unbounded_;
+  Statement holder_;
+  Statement take_;
+  Statement release_;
+};
+
+Status SqliteJobLeases::open(SqliteLedger* ledger, std::unique_ptr<JobLeases>* leases) {
+  if (ledger->options_.read_only) {
+    return Status::invalid_argument(ledger->path_ +
+                                    ": cannot take job leases: the ledger was opened read-only");
+  }
+  auto opened = std::make_unique<SqliteJobLeases>(ledger);
+  Status status = opened->prepare();
+  if (!status.ok()) return status;
+  *leases = std::move(opened);
+  return Status::success();
+}
+
+Status SqliteJobLeases::prepare() {
+  struct {
+    Statement* statement;
+    const char* sql;
+  } const statements[] = {
+      // A range of entries_by_claim_slot (a writer's file is of schema 4).
+      {&decided_,
+       "SELECT seq FROM entries WHERE claim_id = ?1 AND slot >= ?2 AND slot < ?3 "
+       "ORDER BY seq DESC LIMIT 1"},
+      {&decided_unbounded_,
+       "SELECT seq FROM entries WHERE claim_id = ?1 AND slot >= ?2 ORDER BY seq DESC LIMIT 1"},
+      {&holder_,
+       "SELECT host, pid, process_start, expires FROM job_leases WHERE claim_id = ?1 AND "
+       "claim_version = ?2 AND inputs_key = ?3"},
+      {&take_,
+       "INSERT OR REPLACE INTO job_leases (claim_id, claim_version, inputs_key, host, pid, "
+       "process_start, expires) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
+      {&release_,
+       "DELETE FROM job_leases WHERE claim_id = ?1 AND claim_version = ?2 AND inputs_key = ?3 "
+       "AND host = ?4 AND pid = ?5"},
+  };
+  for (const auto& [statement, sql] : statements) {
+    if (statement->prepare(ledger_->db_.get(), sql) != SQLITE_OK) {
+      return Status::corruption(ledger_->path_ +
+                                ": damaged ledger schema: " + sqlite3_errmsg(ledger_->db_.get()));
+    }
+  }
+  return Status::success();
+}
 
 // A lease is a lock, not a record: losing one to a power cut loses nothing (its
 // holder is gone too), so its transactions skip the fsync that synchronous=FULL
 // gives every entry. In WAL mode that keeps the file consistent; the next entry's
 // commit syncs the lease rows along with it.
-Status SqliteLedger::with_lease_durability(const std::function<Status()>& body) {
+Status SqliteLedger::with_relaxed_durability(const std::function<Status()>& body) {
   Status status = exec("PRAGMA synchronous=NORMAL", "cannot configure");
   if (!status.ok()) return status;
   synchronous_full_ = false;
@@ -103,66 +171,31 @@ Status SqliteLedger::restore_full_sync() {
   return status;
 }
 
-Status SqliteLedger::prepare_leases() {
-  struct {
-    Statement* statement;
-    const char* sql;
-  } const statements[] = {
-      // A range of entries_by_claim_slot. Only a writer takes leases, and a writer's
-      // file is of schema 3 (a version-2 file read-only has no slots: not prepared).
-      {&lease_decided_, schema_version_ >= 3
-                            ? "SELECT seq FROM entries WHERE claim_id = ?1 AND slot >= ?4 AND "
-                              "slot < ?5 ORDER BY seq DESC LIMIT 1"
-                            : nullptr},
-      {&lease_holder_,
-       "SELECT host, pid, process_start, expires FROM job_leases WHERE claim_id = ?1 AND "
-       "claim_version = ?2 AND inputs_key = ?3"},
-      {&lease_take_,
-       "INSERT OR REPLACE INTO job_leases (claim_id, claim_version, inputs_key, host, pid, "
-       "process_start, expires) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
-      {&lease_release_,
-       "DELETE FROM job_leases WHERE claim_id = ?1 AND claim_version = ?2 AND inputs_key = ?3 "
-       "AND host = ?4 AND pid = ?5"},
-  };
-  for (const auto& [statement, sql] : statements) {
-    if (sql == nullptr) continue;
-    if (statement->prepare(db_.get(), sql) != SQLITE_OK) {
-      return Status::corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
-    }
-  }
-  return Status::success();
-}
-
-Status SqliteLedger::take_job_lease(const JobKey& job, const LeaseRequest& request,
-                                    LeaseGrant* grant) {
-  if (options_.read_only) {
-    return Status::invalid_argument(path_ +
-                                    ": cannot take a job lease: the ledger was opened "
-                                    "read-only");
-  }
+Status SqliteJobLeases::take(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) {
   *grant = LeaseGrant{};
-  return with_lease_durability([&] { return take_lease_in_transaction(job, request, grant); });
+  return ledger_->with_relaxed_durability([&] { return take_in_transaction(job, request, grant); });
 }
 
-Status SqliteLedger::take_lease_in_transaction(const JobKey& job, const LeaseRequest& request,
-                                               LeaseGrant* grant) {
+Status SqliteJobLeases::take_in_transaction(const JobKey& job, const LeaseRequest& request,
+                                            LeaseGrant* grant) {
   const std::string what = "cannot take the lease of job " + job.inputs_key.substr(0, 12);
-  Status status = begin_immediate(what);
+  Status status = ledger_->begin_immediate(what);
   if (!status.ok()) return status;
-  const RollbackOnExit end{this};
+  const SqliteLedger::RollbackOnExit end{ledger_};
 
   int rc;
-  {
-    const auto [low, high] = decisive_key_range(job);
-    StatementReset reset(&lease_decided_);
-    lease_decided_.bind_text(1, job.claim_id);
-    lease_decided_.bind_text(4, low);
-    lease_decided_.bind_text(5, high);
-    rc = lease_decided_.step();
+  if (!request.decided_key_prefix.empty()) {
+    const auto [low, high] = prefix_range(request.decided_key_prefix);
+    Statement& decided = high ? decided_ : decided_unbounded_;
+    StatementReset reset(&decided);
+    decided.bind_text(1, job.claim_id);
+    decided.bind_text(2, low);
+    if (high) decided.bind_text(3, *high);
+    rc = decided.step();
     if (rc == SQLITE_ROW)
-      grant->decided_seq = static_cast<std::uint64_t>(lease_decided_.column_int64(0));
+      grant->decided_seq = static_cast<std::uint64_t>(decided.column_int64(0));
     else if (rc != SQLITE_DONE)
-      return error(what, rc);
+      return ledger_->error(what, rc);
   }
   if (grant->decided_seq && !request.even_if_decided) {
     grant->outcome = LeaseGrant::Outcome::kDecided;
@@ -174,14 +207,14 @@ Status SqliteLedger::take_lease_in_transaction(const JobKey& job, const LeaseReq
   const std::string& start = own_process_start();
   const std::int64_t now = unix_now();
   {
-    StatementReset reset(&lease_holder_);
-    bind_job(&lease_holder_, job);
-    rc = lease_holder_.step();
+    StatementReset reset(&holder_);
+    bind_job(&holder_, job);
+    rc = holder_.step();
     if (rc == SQLITE_ROW) {
-      const std::string held_host(lease_holder_.column_text(0));
-      const long held_pid = static_cast<long>(lease_holder_.column_int64(1));
-      const std::string held_start(lease_holder_.column_text(2));
-      const std::int64_t expires = lease_holder_.column_int64(3);
+      const std::string held_host(holder_.column_text(0));
+      const long held_pid = static_cast<long>(holder_.column_int64(1));
+      const std::string held_start(holder_.column_text(2));
+      const std::int64_t expires = holder_.column_int64(3);
       const bool mine = held_host == host && held_pid == pid && held_start == start;
       // On this host the holder's liveness is known; elsewhere only the expiry tells.
       const bool alive = held_host == host ? process_start(held_pid) == held_start : expires > now;
@@ -191,57 +224,56 @@ Status SqliteLedger::take_lease_in_transaction(const JobKey& job, const LeaseReq
         return Status::success();
       }
     } else if (rc != SQLITE_DONE) {
-      return error(what, rc);
+      return ledger_->error(what, rc);
     }
   }
 
   {
-    StatementReset reset(&lease_take_);
-    bind_job(&lease_take_, job);
-    lease_take_.bind_text(4, host);
-    lease_take_.bind_int64(5, pid);
-    lease_take_.bind_text(6, start);
-    lease_take_.bind_int64(7, now + request.ttl_seconds);
-    rc = lease_take_.step();
-    if (rc != SQLITE_DONE) return error(what, rc);
+    StatementReset reset(&take_);
+    bind_job(&take_, job);
+    take_.bind_text(4, host);
+    take_.bind_int64(5, pid);
+    take_.bind_text(6, start);
+    take_.bind_int64(7, now + request.ttl_seconds);
+    rc = take_.step();
+    if (rc != SQLITE_DONE) return ledger_->error(what, rc);
   }
-  status = commit(what);
+  status = ledger_->commit(what);
   if (!status.ok()) return status;
   grant->outcome = LeaseGrant::Outcome::kTaken;
   return Status::success();
 }
 
-Status SqliteLedger::delete_lease(const JobKey& job) {
-  StatementReset reset(&lease_release_);
-  bind_job(&lease_release_, job);
-  lease_release_.bind_text(4, this_host());
-  lease_release_.bind_int64(5, static_cast<std::int64_t>(::getpid()));
-  const int rc = lease_release_.step();
-  if (rc != SQLITE_DONE) return error("cannot release a job lease", rc);
+Status SqliteJobLeases::delete_lease(const JobKey& job) {
+  StatementReset reset(&release_);
+  bind_job(&release_, job);
+  release_.bind_text(4, this_host());
+  release_.bind_int64(5, static_cast<std::int64_t>(::getpid()));
+  const int rc = release_.step();
+  if (rc != SQLITE_DONE) return ledger_->error("cannot release a job lease", rc);
   return Status::success();
 }
 
-Status SqliteLedger::release_job_lease(const JobKey& job) {
-  if (options_.read_only) return Status::success();
-  return with_lease_durability([&] { return delete_lease(job); });
+Status SqliteJobLeases::release(const JobKey& job) {
+  return ledger_->with_relaxed_durability([&] { return delete_lease(job); });
 }
 
-Status SqliteLedger::append_verdict_releasing_lease(const JobKey& job, const NewEntry& verdict,
-                                                    std::uint64_t* seq) {
+Status SqliteJobLeases::append_verdict_releasing(const JobKey& job, const NewEntry& verdict,
+                                                 std::uint64_t* seq) {
   std::vector<std::uint64_t> seqs;
-  Status status = append_verdicts_releasing_leases({JobVerdict{job, verdict}}, &seqs);
+  Status status = append_verdicts_releasing({JobVerdict{job, verdict}}, &seqs);
   if (status.ok() && seq != nullptr) *seq = seqs.front();
   return status;
 }
 
-Status SqliteLedger::append_verdicts_releasing_leases(const std::vector<JobVerdict>& verdicts,
-                                                      std::vector<std::uint64_t>* seqs) {
+Status SqliteJobLeases::append_verdicts_releasing(const std::vector<JobVerdict>& verdicts,
+                                                  std::vector<std::uint64_t>* seqs) {
   std::vector<NewEntry> batch;
   batch.reserve(verdicts.size());
   for (const JobVerdict& job_verdict : verdicts) {
     const JobKey& job = job_verdict.job;
     const NewEntry& verdict = job_verdict.verdict;
-    const std::string where = path_ + ": cannot append the verdict of job " +
+    const std::string where = ledger_->path_ + ": cannot append the verdict of job " +
                               job.inputs_key.substr(0, 12) + " of claim " + job.claim_id;
     // The lease released must be the verdict's own job's.
     const nlohmann::json& payload = verdict.payload;
@@ -257,14 +289,14 @@ Status SqliteLedger::append_verdicts_releasing_leases(const std::vector<JobVerdi
     }
     batch.push_back(verdict);
   }
-  std::vector<Prepared> entries;
-  Status status = canonicalize_batch(batch, &entries);
+  std::vector<SqliteLedger::Prepared> entries;
+  Status status = ledger_->canonicalize_batch(batch, &entries);
   if (!status.ok()) return status;
   if (entries.empty()) {
     if (seqs != nullptr) seqs->clear();
     return Status::success();
   }
-  return append_canonical(entries, seqs, [&] {
+  return ledger_->append_canonical(entries, seqs, [&] {
     for (const JobVerdict& job_verdict : verdicts) {
       Status released = delete_lease(job_verdict.job);
       if (!released.ok()) return released;
@@ -273,4 +305,14 @@ Status SqliteLedger::append_verdicts_releasing_leases(const std::vector<JobVerdi
   });
 }
 
-}  // namespace proofline::ledger::internal
+}  // namespace internal
+
+Status JobLeases::open(Ledger& ledger, std::unique_ptr<JobLeases>* leases) {
+  auto* sqlite = dynamic_cast<internal::SqliteLedger*>(&ledger);
+  if (sqlite == nullptr) {
+    return Status::invalid_argument("job leases need a ledger opened by Ledger::open");
+  }
+  return internal::SqliteJobLeases::open(sqlite, leases);
+}
+
+}  // namespace proofline::ledger

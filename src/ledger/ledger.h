@@ -106,11 +106,33 @@ enum class EntryKind { kClaimRegistered, kClaimAmended, kVerdict, kTreeHead };
 const char* to_string(EntryKind kind);
 std::optional<EntryKind> parse_entry_kind(const std::string& text);
 
+/// What an entry is unique under within its claim (schema.sql, column slot): an
+/// append is refused (Conflict) when the entry's claim already holds an entry
+/// under the same key. The writer decides it and passes it with the entry (for a
+/// verdict: claims::verdict_unique_key, src/claims/verdict_key.h); the ledger
+/// stores and compares it and never derives it from the payload.
+///
+/// The key is not part of the leaf bytes (entry_bytes), so no leaf hash or signed
+/// checkpoint covers it: a writer with a modified binary, or a hand-edited file,
+/// can store any key. It is sound because the payload is covered and the key is a
+/// function of the payload: every reader that relies on a verdict's key (status,
+/// show, report, run) recomputes it from the payload and refuses an entry whose
+/// stored key differs, as a Corruption naming it (claims::check_verdict_key).
+struct UniqueKey {
+  std::string text;  // compared as bytes; at most kMaxBytes
+  static constexpr std::size_t kMaxBytes = 4096;
+  bool operator==(const UniqueKey& other) const { return text == other.text; }
+  bool operator!=(const UniqueKey& other) const { return text != other.text; }
+};
+
 /// What a caller appends. The ledger assigns seq and time.
 struct NewEntry {
   EntryKind kind = EntryKind::kVerdict;
   std::string claim_id;    // empty for entries that belong to no claim (tree heads)
   nlohmann::json payload;  // stored in canonical form; must be finite JSON
+  /// None: unique under nothing. Claim entries take none (InvalidArgument): the
+  /// ledger holds them unique under their payload's version itself (schema.sql).
+  std::optional<UniqueKey> unique_key = std::nullopt;
 };
 
 /// An entry as stored. Sequence numbers start at 0 and have no gaps; seq is also
@@ -122,6 +144,9 @@ struct Entry {
   std::string time;     // UTC, ISO 8601 with microseconds, e.g. 2026-12-13T11:21:28.123456Z
   std::string payload;  // canonical JSON text
   Hash leaf_hash{};
+  /// The writer's key as stored (NewEntry::unique_key); not covered by leaf_hash.
+  /// A file of schema 2 read as it is gives the key its migration would store.
+  std::optional<UniqueKey> unique_key = std::nullopt;
 
   nlohmann::json payload_json() const { return nlohmann::json::parse(payload); }
 };
@@ -216,59 +241,24 @@ struct VerifyReport {
   std::uint64_t covered = 0;              // entries [0, covered) lie under a signed checkpoint
 };
 
-/// One job of a run: a claim version and the job's inputs_key (verdict payloads
-/// carry the same three fields).
-struct JobKey {
-  std::string claim_id;
-  int claim_version = 1;
-  std::string inputs_key;
-};
-
-/// A job's verdict entry, for Ledger::append_verdicts_releasing_leases.
-struct JobVerdict {
-  JobKey job;
-  NewEntry verdict;
-};
-
-struct LeaseRequest {
-  /// How long the lease holds if its holder is on another host (or its liveness
-  /// cannot be told); on this host a holder that has exited loses it at once.
-  std::int64_t ttl_seconds = 3600;
-  /// Grant the lease even when a decisive verdict is recorded (--force).
-  bool even_if_decided = false;
-};
-
-struct LeaseGrant {
-  enum class Outcome {
-    kTaken,    // this process holds the lease now: run the job
-    kHeld,     // a live process holds it: skip the job in this run
-    kDecided,  // a decisive verdict is recorded (and even_if_decided is false)
-  };
-  Outcome outcome = Outcome::kTaken;
-  /// The latest decisive verdict of the job, if any (for kDecided and for a forced
-  /// kTaken: the entry a rerun repeats).
-  std::optional<std::uint64_t> decided_seq;
-  /// For kHeld: "pid 123 on host h since 2026-...".
-  std::string holder;
-};
-
 /// Which entries of a claim ForEach visits.
 enum class ClaimEntries {
   /// Every entry of the claim, found by reading the whole log.
   kAll,
-  /// Its registration, amendments and the verdicts of its jobs (verdicts with an
-  /// inputs_key), found through the claim index in time proportional to their
-  /// number; a verdict without an inputs_key belongs to no job and is left out.
+  /// Its entries, found through the claim index in time proportional to their
+  /// number. A file of schema 2 or 3 read as it is leaves out a verdict without
+  /// an inputs_key (it belongs to no job; no `proofline run` writes one): its
+  /// claim index does not hold it.
   kClaimAndJobs,
 };
 
 class Ledger {
  public:
   /// Schema version this build writes; a file with a newer one is refused.
-  static constexpr int kSchemaVersion = 3;
-  /// The oldest schema version this build reads: a version-2 file is read as it
-  /// is when opened read-only, and migrated in place to version 3 (one
-  /// transaction, leaf bytes unchanged) when opened for writing.
+  static constexpr int kSchemaVersion = 4;
+  /// The oldest schema version this build reads: a file of version 2 or 3 is read
+  /// as it is when opened read-only, and migrated in place to version 4 (one
+  /// transaction, leaf bytes unchanged; migration.h) when opened for writing.
   static constexpr int kOldestReadableSchemaVersion = 2;
 
   /// Opens (and creates, unless options say otherwise) the ledger at `path`.
@@ -329,34 +319,6 @@ class Ledger {
   /// every stored head and tree_head entry against the recomputed tree, and (when
   /// given) that `expected` is consistent with the current tree.
   virtual VerifyReport verify(const std::optional<TreeHead>& expected = std::nullopt) = 0;
-
-  /// Takes the lease on one job before it is launched (BEGIN IMMEDIATE), so that
-  /// concurrent runs on one ledger never run a job twice. See JobLease.
-  virtual Status take_job_lease(const JobKey& job, const LeaseRequest& request,
-                                LeaseGrant* grant) = 0;
-  /// Gives back a lease this process holds (after the verdict is appended, or when
-  /// the job is abandoned). Releasing a lease not held is not an error.
-  virtual Status release_job_lease(const JobKey& job) = 0;
-  /// The end of a job in one transaction: appends `verdict` as Append does (with
-  /// the signed checkpoint when a signer is set) and gives back this process's
-  /// lease on `job`, with one BEGIN IMMEDIATE ... COMMIT and one fsync, where
-  /// Append then ReleaseJobLease take two transactions. `verdict` must be a verdict
-  /// entry of the job: its claim_id, payload.claim_version (an integer) and
-  /// payload.inputs_key are the job's, else InvalidArgument. All or nothing: on
-  /// any error (a Conflict included: the schema refused the verdict) neither the
-  /// entry nor the release is written and the lease is still held; the caller
-  /// then calls ReleaseJobLease if it abandons the job.
-  virtual Status append_verdict_releasing_lease(const JobKey& job, const NewEntry& verdict,
-                                                std::uint64_t* seq) = 0;
-  /// Group commit: the verdicts of several jobs that finished together, appended
-  /// and their leases released in ONE transaction with one signed checkpoint and
-  /// one fsync, committed (durable) before it returns, so that none of them is
-  /// reported as recorded before all are on disk. Each verdict is checked as
-  /// append_verdict_releasing_lease checks it; all or nothing as it is (on any
-  /// error, a Conflict included, nothing is written and every lease is still
-  /// held). *seqs gets the entries' seqs in the order given.
-  virtual Status append_verdicts_releasing_leases(const std::vector<JobVerdict>& verdicts,
-                                                  std::vector<std::uint64_t>* seqs) = 0;
 
   /// The file this ledger lives in.
   virtual const std::string& path() const = 0;

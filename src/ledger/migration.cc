@@ -1,9 +1,11 @@
-// Schema 2 -> 3 in place (schema.sql, "Migration"): the entries table is rebuilt
-// with schema.sql's text, its slots computed from the stored payloads, in one
-// IMMEDIATE transaction. Every row is inserted again in seq order, so the CHECK,
-// the unique index and the version trigger of schema 3 judge each one; a file
-// they refuse is left as it was. Nothing hashed changes: the leaf bytes are
-// {claim_id, kind, payload_sha256, seq, time} in both versions.
+// Schema 2 or 3 -> 4 in place (migration.h, schema.sql "Migration"): the entries
+// table is rebuilt with schema.sql's text in one IMMEDIATE transaction, every row
+// inserted again in seq order, so that the CHECK, the unique index and the
+// version trigger of schema 4 judge each one; a file they refuse is left as it
+// was. Nothing hashed changes: the leaf bytes are {claim_id, kind,
+// payload_sha256, seq, time} in every version.
+#include "src/ledger/migration.h"
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,19 +16,22 @@
 namespace proofline::ledger::internal {
 namespace {
 
-// The slot rule of schema.sql (and slot.cc), in SQL, for rows already stored.
-constexpr char kCopyEntries[] =
-    "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash, slot) "
-    "SELECT seq, kind, claim_id, time, payload, leaf_hash, CASE kind "
-    "  WHEN 'verdict' THEN CASE "
-    "    WHEN json_extract(payload, '$.inputs_key') IS NULL THEN NULL "
-    "    WHEN json_extract(payload, '$.verdict') <> 'ERROR' "
-    "      THEN json_extract(payload, '$.claim_version', '$.inputs_key', '$.rerun_of') "
-    "    ELSE -1 - seq END "
-    "  WHEN 'claim_registered' THEN json_extract(payload, '$.version') "
-    "  WHEN 'claim_amended' THEN json_extract(payload, '$.version') "
-    "  END "
-    "FROM entries_v2 ORDER BY seq";
+// The slot of each row of the old table (entries_old), as schema 4 stores it.
+// Schema 3: its slots but -1 - seq (a verdict unique under nothing), which
+// becomes NULL; its CHECK held every text slot to the payload, so they are the
+// keys the writer computes for the same payloads. Schema 2: a claim entry's
+// version, and schema 3's key of a decisive verdict (kSchema3KeySql).
+std::string copy_entries(int from_version) {
+  const std::string slot =
+      from_version == 3 ? "CASE WHEN typeof(slot) = 'integer' AND slot < 0 THEN NULL ELSE slot END"
+                        : std::string(
+                              "CASE WHEN kind IN ('claim_registered', 'claim_amended') THEN "
+                              "json_extract(payload, '$.version') ELSE ") +
+                              kSchema3KeySql + " END";
+  return "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash, slot) "
+         "SELECT seq, kind, claim_id, time, payload, leaf_hash, " +
+         slot + " FROM entries_old ORDER BY seq";
+}
 
 // Runs `sql` on `db` and collects the first column of each row.
 int texts_of(sqlite3* db, const char* sql, std::vector<std::string>* texts) {
@@ -44,7 +49,7 @@ int texts_of(sqlite3* db, const char* sql, std::vector<std::string>* texts) {
 // The statements that create schema.sql's entries table and its indexes and
 // triggers, in an order that can run: read from schema.sql applied to an empty
 // database, so that the migrated file's objects have exactly the text verify expects.
-int schema3_entries_objects(std::vector<std::string>* statements) {
+int current_entries_objects(std::vector<std::string>* statements) {
   sqlite3* raw = nullptr;
   int rc = sqlite3_open_v2(":memory:", &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_MEMORY, nullptr);
   std::unique_ptr<sqlite3, DatabaseCloser> reference(raw);
@@ -60,12 +65,17 @@ int schema3_entries_objects(std::vector<std::string>* statements) {
 
 }  // namespace
 
-Status SqliteLedger::migrate_from_v2() {
-  const std::string what = "cannot migrate the ledger from schema version 2 to 3";
+Status SqliteLedger::migrate() {
+  const int from = schema_version_;
+  const std::string what = "cannot migrate the ledger from schema version " + std::to_string(from) +
+                           " to " + std::to_string(kSchemaVersion);
+  if (from != 2 && from != 3) {
+    return Status::not_supported(path_ + ": " + what + ": no migration from that version");
+  }
   Status status = begin_immediate(what);
   if (!status.ok()) return status;
   const RollbackOnExit end{this};
-  // Another writer may have migrated the file since CheckSchema read it.
+  // Another writer may have migrated the file since check_schema read it.
   std::vector<std::string> version;
   int rc = texts_of(db_.get(), "SELECT value FROM meta WHERE key = 'schema_version'", &version);
   if (rc != SQLITE_OK) return error(what, rc);
@@ -73,9 +83,12 @@ Status SqliteLedger::migrate_from_v2() {
     schema_version_ = kSchemaVersion;
     return commit(what);
   }
-  // A version-2 file whose constraints were altered is not rebuilt into a clean
-  // one: verify names what was altered.
-  status = check_schema_text_of(kSchemaV2Sql);
+  if (version.size() != 1 || version[0] != std::to_string(from)) {
+    return Status::corruption(path_ + ": " + what + ": its schema_version changed while opening");
+  }
+  // A file whose constraints were altered is not rebuilt into a clean one: verify
+  // names what was altered.
+  status = check_schema_text_of(from == 2 ? kSchemaV2Sql : kSchemaV3Sql);
   if (!status.ok()) {
     std::string why = status.message();
     if (why.rfind(path_ + ": ", 0) == 0) why.erase(0, path_.size() + 2);
@@ -87,15 +100,16 @@ Status SqliteLedger::migrate_from_v2() {
                 "'entries' AND type IN ('index', 'trigger') AND sql IS NOT NULL",
                 &old_objects);
   std::vector<std::string> new_objects;
-  if (rc == SQLITE_OK) rc = schema3_entries_objects(&new_objects);
+  if (rc == SQLITE_OK) rc = current_entries_objects(&new_objects);
   if (rc != SQLITE_OK) return error(what, rc);
 
   std::vector<std::string> steps = std::move(old_objects);
-  steps.emplace_back("ALTER TABLE entries RENAME TO entries_v2");
+  steps.emplace_back("ALTER TABLE entries RENAME TO entries_old");
   steps.insert(steps.end(), new_objects.begin(), new_objects.end());
-  steps.emplace_back(kCopyEntries);
-  steps.emplace_back("DROP TABLE entries_v2");
-  steps.emplace_back("UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+  steps.emplace_back(copy_entries(from));
+  steps.emplace_back("DROP TABLE entries_old");
+  steps.emplace_back("UPDATE meta SET value = '" + std::to_string(kSchemaVersion) +
+                     "' WHERE key = 'schema_version'");
   for (const std::string& step : steps) {
     rc = sqlite3_exec(db_.get(), step.c_str(), nullptr, nullptr, nullptr);
     if (rc != SQLITE_OK) {

@@ -1,4 +1,4 @@
--- Proofline ledger, schema version 3.
+-- Proofline ledger, schema version 4.
 --
 -- An append-only log: every row of `entries` is a leaf of an RFC 6962 Merkle
 -- tree whose index is `seq`. The triggers make UPDATE and DELETE fail for anyone
@@ -10,22 +10,28 @@
 -- ledger from any other SQLite file; `schema_version` lets an older build refuse
 -- a newer file instead of misreading it.
 --
--- Schema 3 against schema 2 (src/ledger/schema_v2.sql): the same entries, leaf bytes
--- and guarantees, cheaper per row. The column `slot` names what an entry is
--- unique under within its claim, written by the writer and held to the payload
--- by the table's CHECK (one JSON parse for most rows, at most two plus one of the
--- short slot for a job's verdict); one partial unique index on (claim_id, slot)
--- replaces schema 2's four indexes on entries (entries_by_claim and three
--- JSON-expression indexes), and the version trigger looks up one index key
--- instead of taking a MAX() over the payloads of a claim.
+-- Schema 4 against schema 3 (src/ledger/schema_v3.sql): the same entries, leaf
+-- bytes and tables. What a verdict is unique under is no longer derived from its
+-- payload by the schema: the writer passes it with the entry (ledger.h,
+-- NewEntry::unique_key; for verdicts, src/claims/verdict_key.h decides which are
+-- decisive and spells their key), and the ledger stores it in `slot` and compares
+-- it, never reading the payload for it. The unique index holds every entry of a
+-- claim (a NULL slot is distinct from every other), so it serves the reads of
+-- one claim's entries too.
 --
--- Migration: a version-2 file stays readable (read-only commands and verify read
--- it against schema_v2.sql). The first writer to open it migrates it in place, in
--- one IMMEDIATE transaction: the entries table is rebuilt with this file's text
--- and the slots computed from the stored payloads (every row passing the CHECK
--- and the version trigger below, in seq order), and schema_version becomes 3.
--- The leaf bytes do not change, so checkpoints, proofs and tiles of before stay
--- valid. A file whose schema_version is newer than 3 is refused.
+-- Migration: files of schema 2 and 3 stay readable as they are (read-only
+-- commands and verify read them against schema_v2.sql and schema_v3.sql). The
+-- first writer to open one migrates it in place, in one IMMEDIATE transaction
+-- (src/ledger/migration.cc): a version-2 file is first rebuilt as schema 3
+-- (schema 3's slots computed from the stored payloads by schema 3's own rule),
+-- then the entries table is rebuilt with this file's text, every slot copied but
+-- schema 3's -1 - seq (a verdict unique under nothing), which becomes NULL; every
+-- row passes this file's CHECK, index and version trigger again, in seq order,
+-- and schema_version becomes 4. The text slots so copied are the keys
+-- src/claims/verdict_key.h computes from the same payloads (schema 3's CHECK held
+-- them to the payload). The leaf bytes do not change, so checkpoints, proofs and
+-- tiles of before stay valid. A file whose schema_version is newer than 4 is
+-- refused.
 --
 -- The append-only triggers below are one statement per table and operation,
 -- alike but for their names: SQL has no way to share a trigger body.
@@ -38,7 +44,7 @@ CREATE TABLE meta (
 );
 
 INSERT INTO meta (key, value) VALUES ('magic', 'proofline-ledger');
-INSERT INTO meta (key, value) VALUES ('schema_version', '3');
+INSERT INTO meta (key, value) VALUES ('schema_version', '4');
 
 CREATE TABLE entries (
   seq       INTEGER PRIMARY KEY NOT NULL CHECK (seq >= 0),
@@ -48,31 +54,21 @@ CREATE TABLE entries (
   payload   TEXT NOT NULL,
   leaf_hash BLOB NOT NULL CHECK (length(leaf_hash) = 32),
   -- What the entry is unique under within its claim (no affinity: stored as
-  -- written): a claim entry's version (1 for a registration); a decisive verdict
-  -- of a job, the job's key, the JSON array text [claim_version,inputs_key,
-  -- rerun_of] that json_extract writes; any other verdict of a job (ERROR, or no
-  -- verdict), -1 - seq, unique by construction; NULL for a verdict without an
-  -- inputs_key (it belongs to no job) and for every other kind.
+  -- written): a claim entry's version, an integer (1 for a registration), held
+  -- to the payload by the CHECK below; for any other entry the unique key its
+  -- writer passed, text the ledger compares but never derives from the payload,
+  -- or NULL when the writer passed none (tree heads always).
   slot,
   -- A NULL result would pass a CHECK: coalesce makes it a refusal. Named, so
   -- that SQLite's message names it rather than quoting the expression.
   CONSTRAINT slot_matches_payload CHECK (coalesce(CASE kind
-    WHEN 'verdict' THEN CASE
-      WHEN typeof(slot) = 'text' THEN
-        json_extract(payload, '$.verdict') <> 'ERROR'
-        AND slot = json_extract(payload, '$.claim_version', '$.inputs_key', '$.rerun_of')
-        AND json_extract(slot, '$[1]') IS NOT NULL
-      ELSE slot IS CASE
-        WHEN json_extract(payload, '$.inputs_key') IS NULL THEN NULL
-        WHEN json_extract(payload, '$.verdict') <> 'ERROR' THEN 'the job key (text)'
-        ELSE -1 - seq END
-      END
     WHEN 'claim_registered' THEN
       slot IS 1 AND json_extract(payload, '$.id', '$.version') IS json_array(claim_id, 1)
     WHEN 'claim_amended' THEN
       typeof(slot) = 'integer' AND slot > 1
       AND json_extract(payload, '$.id', '$.version') IS json_array(claim_id, slot)
-    ELSE slot IS NULL END, 0))
+    WHEN 'tree_head' THEN slot IS NULL
+    ELSE slot IS NULL OR typeof(slot) = 'text' END, 0))
 );
 
 -- Signed-tree-head analogue: the root of the first `size` entries at `time`.
@@ -107,17 +103,18 @@ END;
 -- One writer and no races, enforced by the file itself rather than only by the
 -- code that writes it: however many processes append at once, a claim id has
 -- exactly one version 1, its versions go up by one without gaps or duplicates,
--- and a job (claim version, inputs_key) has at most one decisive verdict per
--- rerun. `proofline verify` checks that these objects exist with exactly this
+-- and no two entries of a claim carry the same writer's key (so a job, claim
+-- version and inputs_key, has at most one decisive verdict per rerun, whoever
+-- writes it with proofline's code). `proofline verify` checks that these objects exist with exactly this
 -- text (sqlite_master compared with this file applied to an empty database).
 --
 -- One entry per (claim id, slot): one registration per id (version 1), one
--- entry per version, one decisive (not ERROR) verdict per job and rerun
--- (`rerun_of` is null for the first measurement and names the decisive verdict a
--- forced rerun repeats; a null inside the key text compares equal, unlike an SQL
--- NULL). It also serves the reads of one claim's entries and the job lookups
--- (a range of job keys). Verdicts without an inputs_key are not in it.
-CREATE UNIQUE INDEX entries_by_claim_slot ON entries (claim_id, slot) WHERE slot IS NOT NULL;
+-- entry per version, and no two entries of a claim under one writer's key (a
+-- verdict's key names its job and rerun: one decisive verdict per job and rerun,
+-- src/claims/verdict_key.h). NULL slots are distinct, so entries unique under
+-- nothing are in the index too: it serves the reads of one claim's entries and
+-- the job lookups (a range of keys, src/ledger/job_leases.cc).
+CREATE UNIQUE INDEX entries_by_claim_slot ON entries (claim_id, slot);
 
 -- An amendment (version > 1, by the CHECK) follows the version before it, which
 -- with the index above makes the versions of an id 1, 2, 3, ... without gaps.

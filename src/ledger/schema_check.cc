@@ -31,8 +31,11 @@ int read_schema_objects(sqlite3* db, SchemaObjects* objects) {
 }  // namespace
 
 Status SqliteLedger::check_schema_text() {
-  // A version-2 file (read-only: a writer migrates it) is held to the schema it was made with.
-  return check_schema_text_of(schema_version_ == 2 ? kSchemaV2Sql : kSchemaSql);
+  // A file of an older version (read-only: a writer migrates it) is held to the
+  // schema it was made with.
+  return check_schema_text_of(schema_version_ == 2   ? kSchemaV2Sql
+                              : schema_version_ == 3 ? kSchemaV3Sql
+                                                     : kSchemaSql);
 }
 
 Status SqliteLedger::check_schema_text_of(const char* schema_sql) {

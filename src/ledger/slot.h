@@ -1,9 +1,9 @@
 #pragma once
 // The writer's side of the column entries.slot (schema.sql): what an entry is
-// unique under within its claim, computed from the payload in memory so that
-// SQLite parses the payload only to check it (the table's CHECK). The rule is
-// schema.sql's, written a second time here; the CHECK refuses any row where the
-// two disagree, and migration.cc computes the same slots for version-2 files.
+// unique under within its claim. A claim entry's slot is its payload's version,
+// the ledger's own rule for claim histories (the table's CHECK holds the slot to
+// the payload); any other entry's is the unique key its writer passed
+// (NewEntry::unique_key), which the ledger never derives from the payload.
 #include <cstdint>
 #include <string>
 
@@ -13,14 +13,13 @@ namespace proofline::ledger::internal {
 
 struct Slot {
   enum class Type {
-    kNull,      // a verdict without an inputs_key, a tree head
-    kVersion,   // a claim entry: its payload's version (an integer)
-    kJobKey,    // a decisive verdict of a job: [claim_version,inputs_key,rerun_of]
-    kMinusSeq,  // any other verdict of a job: -1 - seq, known once seq is
+    kNull,     // no key: unique under nothing
+    kVersion,  // a claim entry: its payload's version (an integer)
+    kKey,      // the writer's unique key (text)
   };
   Type type = Type::kNull;
   std::int64_t version = 0;
-  std::string job_key;
+  std::string key;
 };
 
 /// The slot of `entry`. A claim entry whose version is not an integer gets a NULL

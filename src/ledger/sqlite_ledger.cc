@@ -13,16 +13,23 @@
 #include "ledger_schema_sql.h"
 #include "src/common/canonical_json.h"
 #include "src/ledger/merkle.h"
+#include "src/ledger/migration.h"
 #include "src/ledger/utc_time.h"
 
 namespace proofline::ledger {
 namespace internal {
 namespace {
 
-constexpr char kEntryColumns[] = "seq, kind, claim_id, time, payload, leaf_hash";
+// The entry columns every read selects, the slot last (read_entry_row). A
+// version-2 file has no slot column: its reads compute the slot its migration
+// would store (migration.h).
+std::string entry_columns(int schema_version) {
+  return std::string("seq, kind, claim_id, time, payload, leaf_hash, ") +
+         (schema_version == 2 ? std::string(kSchema3KeySql) + " AS slot" : "slot");
+}
 
-// Binds `slot` to parameter `index` of `statement` for the entry at `seq`.
-void bind_slot(Statement* statement, int index, const Slot& slot, std::uint64_t seq) {
+// Binds `slot` to parameter `index` of `statement`.
+void bind_slot(Statement* statement, int index, const Slot& slot) {
   switch (slot.type) {
     case Slot::Type::kNull:
       statement->bind_null(index);
@@ -30,11 +37,8 @@ void bind_slot(Statement* statement, int index, const Slot& slot, std::uint64_t 
     case Slot::Type::kVersion:
       statement->bind_int64(index, slot.version);
       return;
-    case Slot::Type::kJobKey:
-      statement->bind_text(index, slot.job_key);
-      return;
-    case Slot::Type::kMinusSeq:
-      statement->bind_int64(index, -1 - static_cast<std::int64_t>(seq));
+    case Slot::Type::kKey:
+      statement->bind_text(index, slot.key);
       return;
   }
 }
@@ -159,7 +163,7 @@ Status SqliteLedger::open(const std::string& path, const Options& options,
   if (!options.read_only) {
     status = opened->exec("PRAGMA journal_mode=WAL", "cannot switch to WAL");
     if (!status.ok()) return status;
-    if (opened->schema_version_ < kSchemaVersion) status = opened->migrate_from_v2();
+    if (opened->schema_version_ < kSchemaVersion) status = opened->migrate();
     if (!status.ok()) return status;
   }
   status = opened->prepare();
@@ -334,27 +338,31 @@ Status SqliteLedger::check_schema() {
 }
 
 Status SqliteLedger::prepare() {
-  const std::string columns = kEntryColumns;
-  // A version-2 file is only ever read (a writer migrated it at Open): it has no
-  // slot column, and ForEach of a claim selects the same entries through its own
-  // claim index (entries_by_claim, every entry of every claim).
-  const bool version_2 = schema_version_ == 2;
+  const std::string columns = entry_columns(schema_version_);
+  // A file of schema 2 or 3 is only ever read (a writer migrated it at open). Its
+  // claim index holds the entries of a claim but verdicts without an inputs_key
+  // (schema 2: entries_by_claim holds every entry, and the query leaves those out).
+  std::string claim_and_jobs = "claim_id = ?1";
+  if (schema_version_ == 2) {
+    claim_and_jobs +=
+        " AND (kind <> 'verdict' OR json_extract(payload, '$.inputs_key') IS NOT NULL)";
+  } else if (schema_version_ == 3) {
+    claim_and_jobs += " AND slot IS NOT NULL";
+  }
   struct {
     Statement* statement;
     std::string sql;
   } const statements[] = {
-      {&insert_entry_, version_2 ? ""
-                                 : "INSERT INTO entries (" + columns +
-                                       ", slot) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
+      {&insert_entry_, schema_version_ < kSchemaVersion
+                           ? ""
+                           : "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash, "
+                             "slot) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
       {&next_seq_, "SELECT COALESCE(MAX(seq) + 1, 0) FROM entries"},
       {&select_entry_, "SELECT " + columns + " FROM entries WHERE seq = ?1"},
       {&select_all_, "SELECT " + columns + " FROM entries ORDER BY seq"},
       {&select_by_claim_, "SELECT " + columns + " FROM entries WHERE claim_id = ?1 ORDER BY seq"},
       {&select_claim_and_jobs_,
-       "SELECT " + columns + " FROM entries WHERE claim_id = ?1 AND " +
-           (version_2 ? "(kind <> 'verdict' OR json_extract(payload, '$.inputs_key') IS NOT NULL)"
-                      : "slot IS NOT NULL") +
-           " ORDER BY seq"},
+       "SELECT " + columns + " FROM entries WHERE " + claim_and_jobs + " ORDER BY seq"},
       {&select_range_,
        "SELECT " + columns + " FROM entries WHERE seq >= ?1 AND seq < ?2 ORDER BY seq"},
       {&insert_head_, "INSERT INTO tree_heads (size, root, time) VALUES (?1, ?2, ?3)"},
@@ -367,8 +375,7 @@ Status SqliteLedger::prepare() {
       return Status::corruption(path_ + ": damaged ledger schema: " + sqlite3_errmsg(db_.get()));
     }
   }
-  Status status = prepare_tree();
-  return status.ok() ? prepare_leases() : status;
+  return prepare_tree();
 }
 
 Status SqliteLedger::error(const std::string& what, int rc) const {
@@ -457,7 +464,7 @@ Status SqliteLedger::insert_entry(std::uint64_t seq, EntryKind kind, const std::
   insert_entry_.bind_text(4, time);
   insert_entry_.bind_text(5, canonical_payload);
   insert_entry_.bind_hash(6, leaf);
-  bind_slot(&insert_entry_, 7, slot, seq);
+  bind_slot(&insert_entry_, 7, slot);
   const int rc = insert_entry_.step();
   if (rc != SQLITE_DONE) return error("cannot append entry " + std::to_string(seq), rc);
   return add_leaf(tree, leaf);
@@ -525,6 +532,16 @@ Status SqliteLedger::canonicalize_batch(const std::vector<NewEntry>& entries,
     if (entry.claim_id.size() > 64000) {
       return Status::invalid_argument(where() + ": claim id longer than 64 000 bytes");
     }
+    if (entry.unique_key &&
+        (entry.kind == EntryKind::kClaimRegistered || entry.kind == EntryKind::kClaimAmended)) {
+      return Status::invalid_argument(where() +
+                                      ": a claim entry takes no unique key (it is unique "
+                                      "under its version)");
+    }
+    if (entry.unique_key && entry.unique_key->text.size() > UniqueKey::kMaxBytes) {
+      return Status::invalid_argument(where() + ": unique key longer than " +
+                                      std::to_string(UniqueKey::kMaxBytes) + " bytes");
+    }
     try {
       check_leaf_text(entry.claim_id);
       prepared->push_back({&entry, canonical_json(entry.payload), slot_of(entry)});
@@ -582,6 +599,14 @@ Status SqliteLedger::read_entry_row(const Statement& row, Entry* entry, bool ver
     return Status::corruption(
         path_ + ": entry " + std::to_string(entry->seq) + ": stored leaf hash is not 32 bytes",
         entry->seq);
+  }
+  // Only a text slot is a writer's key: an integer is a claim entry's version (or,
+  // in a file of schema 3, -1 - seq).
+  if (row.column_type(6) == SQLITE_TEXT) {
+    if (!entry->unique_key) entry->unique_key.emplace();
+    entry->unique_key->text.assign(row.column_text(6));
+  } else {
+    entry->unique_key.reset();
   }
   return verify_leaf ? check_leaf(*entry) : Status::success();
 }

@@ -47,12 +47,6 @@ class SqliteLedger final : public Ledger {
   Status stored_checkpoints(std::vector<StoredCheckpoint>* checkpoints) override;
   Status check_latest_checkpoint(StoredCheckpoint* latest) override;
   VerifyReport verify(const std::optional<TreeHead>& expected) override;
-  Status take_job_lease(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) override;
-  Status release_job_lease(const JobKey& job) override;
-  Status append_verdict_releasing_lease(const JobKey& job, const NewEntry& verdict,
-                                        std::uint64_t* seq) override;
-  Status append_verdicts_releasing_leases(const std::vector<JobVerdict>& verdicts,
-                                          std::vector<std::uint64_t>* seqs) override;
   const std::string& path() const override { return path_; }
 
  private:
@@ -65,10 +59,9 @@ class SqliteLedger final : public Ledger {
   /// Reads the file's schema_version into schema_version_; refuses versions
   /// this build does not read.
   Status check_schema();
-  /// Rebuilds a version-2 file's entries table as schema.sql's, in one IMMEDIATE
-  /// transaction, and sets schema_version 3 (migration.cc). A no-op if another
-  /// process migrated it first.
-  Status migrate_from_v2();
+  /// Rebuilds the entries table of a file of schema 2 or 3 as schema.sql's and
+  /// sets schema_version 4 (migration.h, migration.cc).
+  Status migrate();
   Status prepare();
 
   /// "PATH: WHAT: sqlite's message" with the code ledger.h's Status documents for
@@ -119,17 +112,14 @@ class SqliteLedger final : public Ledger {
   Status check_schema_text();
   /// Like CheckSchemaText, against `schema_sql` (schema.sql or schema_v2.sql).
   Status check_schema_text_of(const char* schema_sql);
-  /// Runs `body` (a lease transaction) with synchronous=NORMAL, then restores FULL
-  /// (job_leases.cc). A failure to restore it is returned, and every later append
-  /// first restores it again (RestoreFullSync), refusing to write while it cannot:
-  /// an entry is never committed without its fsync.
-  Status with_lease_durability(const std::function<Status()>& body);
+  /// Runs `body` (a transaction of rows outside the log: job leases) with
+  /// synchronous=NORMAL, then restores FULL. A failure to restore it is returned,
+  /// and every later append first restores it again (restore_full_sync), refusing
+  /// to write while it cannot: an entry is never committed without its fsync.
+  Status with_relaxed_durability(const std::function<Status()>& body);
   Status restore_full_sync();
-  Status take_lease_in_transaction(const JobKey& job, const LeaseRequest& request,
-                                   LeaseGrant* grant);
-  Status prepare_leases();
-  /// Deletes this process's lease row of `job`, inside the caller's transaction or alone.
-  Status delete_lease(const JobKey& job);
+  /// Job leases share this connection and its append transaction (job_leases.cc).
+  friend class SqliteJobLeases;
 
   // Stored subtrees and signed checkpoints (sqlite_tree.cc, sqlite_checkpoints.cc).
   Status prepare_tree();
@@ -232,8 +222,8 @@ class SqliteLedger final : public Ledger {
   std::string path_;
   Options options_;
   std::unique_ptr<sqlite3, DatabaseCloser> db_;
-  /// The file's schema_version: Ledger::kSchemaVersion, or 2 for a version-2 file
-  /// opened read-only.
+  /// The file's schema_version: Ledger::kSchemaVersion, or 2 or 3 for an older
+  /// file opened read-only.
   int schema_version_ = 0;
   Statement insert_entry_;
   Statement next_seq_;
@@ -251,10 +241,6 @@ class SqliteLedger final : public Ledger {
   Statement insert_checkpoint_;
   Statement select_checkpoints_;
   Statement select_last_checkpoint_;
-  Statement lease_decided_;
-  Statement lease_holder_;
-  Statement lease_take_;
-  Statement lease_release_;
   /// The text of a checkpoint note known to verify under options_.signer (this
   /// object signed or checked it): CheckSignedUpTo checks the signature of a stored
   /// note only when its bytes differ from these.

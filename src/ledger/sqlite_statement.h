@@ -46,6 +46,8 @@ class Statement {
   }
 
   std::int64_t column_int64(int column) const { return sqlite3_column_int64(stmt_, column); }
+  /// SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB or SQLITE_NULL.
+  int column_type(int column) const { return sqlite3_column_type(stmt_, column); }
   /// The column as text (SQLite converts other types); empty for NULL.
   std::string_view column_text(int column) const;
   /// The column as bytes; false unless it is a BLOB of exactly 32 bytes.

@@ -2,6 +2,7 @@
 
 #include <deque>
 #include <map>
+#include <memory>
 
 #include "src/ledger/status_error.h"
 #include "src/orchestrator/judge.h"
@@ -57,9 +58,13 @@ class RunLoop {
   void append(const Job& job, const VerdictRecord& verdict, bool release_lease = false);
   void counted(const Job& job, const VerdictRecord& verdict, bool appended);
   void abandon_started();
+  /// The job leases of ledger_, opened on first use (only an executor that leases
+  /// jobs takes them).
+  ledger::JobLeases& leases();
 
   const std::vector<ClaimJobs>& work_;
   ledger::Ledger& ledger_;
+  std::unique_ptr<ledger::JobLeases> leases_;
   Executor& executor_;
   const RunOptions& options_;
   std::vector<PriorVerdicts> priors_;
@@ -69,6 +74,14 @@ class RunLoop {
   std::optional<ProgressLine> progress_;
   RunSummary summary_;
 };
+
+ledger::JobLeases& RunLoop::leases() {
+  if (!leases_) {
+    const ledger::Status status = ledger::JobLeases::open(ledger_, &leases_);
+    if (!status.ok()) throw ledger::StatusError(status);
+  }
+  return *leases_;
+}
 
 void RunLoop::plan() {
   // A forced run that leases learns what is recorded from the lease; reading every
@@ -104,7 +117,7 @@ void RunLoop::admit(const Planned& planned) {
   Started started{planned, std::nullopt, false};
   if (executor_.leases_jobs()) {
     const ledger::LeaseGrant lease =
-        lease_job(ledger_, job, options_.force, lease_ttl_seconds(options_));
+        lease_job(leases(), job, options_.force, lease_ttl_seconds(options_));
     if (lease.outcome != ledger::LeaseGrant::Outcome::kTaken) {
       ++summary_.skipped;
       if (options_.on_job) options_.on_job(job, leased_elsewhere_record(ledger_, job, lease), true);
@@ -145,7 +158,7 @@ void RunLoop::record(const std::vector<AgentOutcome>& outcomes) {
       }
     }
     if (group.empty()) return;
-    const std::vector<bool> recorded = append_verdicts_releasing_leases(ledger_, group);
+    const std::vector<bool> recorded = append_verdicts_releasing_leases(leases(), group);
     for (std::size_t i = 0; i < group.size(); ++i)
       counted(*group[i].job, group[i].verdict, recorded[i]);
   } catch (...) {
@@ -179,7 +192,7 @@ void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_
   if (verdict.verdict == Verdict::kError && !options_.record_errors) {
     // A development loop: the ERROR is reported, not recorded, and the job stays to do.
     if (release_lease) {
-      const ledger::Status released = ledger_.release_job_lease(job_key(job));
+      const ledger::Status released = leases().release(job_key(job));
       if (!released.ok()) throw ledger::StatusError(released);
     }
     ++summary_.errors;
@@ -191,7 +204,7 @@ void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_
     return;
   }
   counted(job, verdict,
-          release_lease ? append_verdict_releasing_lease(ledger_, job, verdict)
+          release_lease ? append_verdict_releasing_lease(leases(), job, verdict)
                         : append_verdict(ledger_, job, verdict));
 }
 
@@ -215,7 +228,7 @@ void RunLoop::abandon_started() {
   for (const auto& [ticket, started] : started_) {
     // Best effort while stopping: a lease not given back is lost by this process's
     // exit on this host, and expires after its ttl on another.
-    if (started.leased) static_cast<void>(ledger_.release_job_lease(job_key(*started.planned.job)));
+    if (started.leased) static_cast<void>(leases().release(job_key(*started.planned.job)));
   }
   started_.clear();
 }

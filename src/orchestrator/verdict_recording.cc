@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "src/claims/verdict_key.h"
 #include "src/common/canonical_json.h"
 #include "src/ledger/status_error.h"
 #include "src/orchestrator/runner.h"
@@ -22,11 +23,16 @@ JudgeContext judge_context(const claims::Claim& claim, const claims::Job& job) {
 
 PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id) {
   PriorVerdicts priors;
+  ledger::Status key_status;
   const ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind != ledger::EntryKind::kVerdict) return true;
         try {
           const json payload = entry.payload_json();
+          // Whether a job is decided is read from the payload; the key the ledger
+          // holds it unique under must say the same.
+          key_status = claims::check_verdict_key(entry, payload, ledger.path());
+          if (!key_status.ok()) return false;
           PriorVerdict& prior =
               priors[{payload.value("claim_version", 0), payload.value("inputs_key", "")}];
           prior.any = true;
@@ -42,6 +48,7 @@ PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id
       },
       claim_id, ledger::ClaimEntries::kClaimAndJobs);
   if (!status.ok()) throw ledger::StatusError(status);
+  if (!key_status.ok()) throw ledger::StatusError(key_status);
   return priors;
 }
 
@@ -58,21 +65,18 @@ namespace {
 // `verdict` as `job`'s verdict entry; a record the ledger cannot store becomes an
 // ERROR with the reason.
 ledger::NewEntry verdict_entry(const claims::Job& job, const claims::VerdictRecord& verdict) {
-  ledger::NewEntry entry;
-  entry.kind = ledger::EntryKind::kVerdict;
-  entry.claim_id = job.claim_id;
-  entry.payload = verdict;
+  json payload = verdict;
   try {
-    canonical_json(entry.payload);
+    canonical_json(payload);
   } catch (const std::exception& error) {
     // Whatever an agent reported, the job gets a verdict: this one.
     claims::VerdictRecord stored = error_record(
         std::string("the result cannot be stored in the ledger: ") + error.what(), verdict);
     stored.provenance.agent_name.clear();
     stored.provenance.agent_version.clear();
-    entry.payload = stored;
+    payload = stored;
   }
-  return entry;
+  return claims::verdict_entry(job.claim_id, std::move(payload));
 }
 
 }  // namespace
@@ -86,21 +90,21 @@ bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
   return true;
 }
 
-bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& job,
+bool append_verdict_releasing_lease(ledger::JobLeases& leases, const claims::Job& job,
                                     const claims::VerdictRecord& verdict) {
   std::uint64_t seq = 0;
   const ledger::Status status =
-      ledger.append_verdict_releasing_lease(job_key(job), verdict_entry(job, verdict), &seq);
+      leases.append_verdict_releasing(job_key(job), verdict_entry(job, verdict), &seq);
   if (status.ok()) return true;
   // Nothing was written and the lease is still held: give it back, and say so when
   // that fails too (the append's own failure comes first).
-  const ledger::Status released = ledger.release_job_lease(job_key(job));
+  const ledger::Status released = leases.release(job_key(job));
   if (!status.is_conflict()) throw ledger::StatusError(status);
   if (!released.ok()) throw ledger::StatusError(released);
   return false;
 }
 
-std::vector<bool> append_verdicts_releasing_leases(ledger::Ledger& ledger,
+std::vector<bool> append_verdicts_releasing_leases(ledger::JobLeases& leases,
                                                    const std::vector<FinishedJob>& jobs) {
   std::vector<ledger::JobVerdict> group;
   group.reserve(jobs.size());
@@ -108,14 +112,14 @@ std::vector<bool> append_verdicts_releasing_leases(ledger::Ledger& ledger,
     group.push_back({job_key(*finished.job), verdict_entry(*finished.job, finished.verdict)});
   }
   std::vector<std::uint64_t> seqs;
-  const ledger::Status status = ledger.append_verdicts_releasing_leases(group, &seqs);
+  const ledger::Status status = leases.append_verdicts_releasing(group, &seqs);
   if (status.ok()) return std::vector<bool>(jobs.size(), true);
   if (status.is_conflict()) {
     // One of them was recorded by another run meanwhile: each on its own decides.
     std::vector<bool> recorded;
     recorded.reserve(jobs.size());
     for (const FinishedJob& finished : jobs) {
-      recorded.push_back(append_verdict_releasing_lease(ledger, *finished.job, finished.verdict));
+      recorded.push_back(append_verdict_releasing_lease(leases, *finished.job, finished.verdict));
     }
     return recorded;
   }
@@ -123,7 +127,7 @@ std::vector<bool> append_verdicts_releasing_leases(ledger::Ledger& ledger,
   // append's failure is the one thrown; a release that fails too is said in it.
   std::string also;
   for (const ledger::JobVerdict& job : group) {
-    const ledger::Status released = ledger.release_job_lease(job.job);
+    const ledger::Status released = leases.release(job.job);
     if (!released.ok() && also.empty())
       also = "; releasing the leases failed too: " + released.message();
   }
@@ -138,13 +142,14 @@ ledger::JobKey job_key(const claims::Job& job) {
   return {job.claim_id, job.claim_version, job.inputs_key};
 }
 
-ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const claims::Job& job, bool force,
+ledger::LeaseGrant lease_job(ledger::JobLeases& leases, const claims::Job& job, bool force,
                              std::int64_t ttl_seconds) {
   ledger::LeaseRequest request;
   request.ttl_seconds = ttl_seconds;
+  request.decided_key_prefix = claims::decisive_key_prefix(job.claim_version, job.inputs_key);
   request.even_if_decided = force;
   ledger::LeaseGrant grant;
-  const ledger::Status status = ledger.take_job_lease(job_key(job), request, &grant);
+  const ledger::Status status = leases.take(job_key(job), request, &grant);
   if (!status.ok()) throw ledger::StatusError(status);
   return grant;
 }
@@ -156,6 +161,9 @@ claims::VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const clai
     ledger::Entry entry;
     if (ledger.get(*grant.decided_seq, &entry).ok()) {
       const json payload = json::parse(entry.payload, nullptr, false);
+      // The lease found the entry by its stored key: the payload must agree.
+      const ledger::Status key = claims::check_verdict_key(entry, payload, ledger.path());
+      if (!key.ok()) throw ledger::StatusError(key);
       if (payload.is_object() && payload.contains("verdict") && payload["verdict"].is_string())
         prior.verdict = claims::parse_verdict(payload["verdict"].get<std::string>());
     }

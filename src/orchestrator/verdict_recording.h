@@ -14,6 +14,7 @@
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
 #include "src/claims/verdict_record.h"
+#include "src/ledger/job_leases.h"
 #include "src/ledger/ledger.h"
 #include "src/orchestrator/judge.h"
 #include "src/rules/rule.h"
@@ -36,14 +37,16 @@ using PriorVerdicts = std::map<std::pair<int, std::string>, PriorVerdict>;
 
 /// Every verdict entry of `claim_id`, by (claim version, inputs_key). An unreadable
 /// payload does not count (that is verify's business). Throws ledger::StatusError
-/// when the ledger cannot be read.
+/// when the ledger cannot be read, and a Corruption when an entry's stored unique
+/// key is not the one its payload gives (claims::check_verdict_key).
 PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id);
 
 /// The record RunOptions::on_job receives for a job skipped because `prior`
 /// measured it already.
 claims::VerdictRecord skipped_record(const claims::Job& job, const PriorVerdict& prior);
 
-/// Appends `verdict` as `job`'s verdict entry. A record the ledger cannot store
+/// Appends `verdict` as `job`'s verdict entry, unique under the key
+/// claims::verdict_unique_key gives it. A record the ledger cannot store
 /// (text that is not UTF-8, a non-finite number) is stored as an ERROR with the
 /// reason instead. Returns false when the schema refuses it as a second decisive
 /// verdict of the job (another run recorded it first). Throws ledger::StatusError
@@ -52,10 +55,10 @@ bool append_verdict(ledger::Ledger& ledger, const claims::Job& job,
                     const claims::VerdictRecord& verdict);
 
 /// append_verdict() and the release of this process's lease on `job` in one
-/// transaction (ledger.h, AppendVerdictReleasingLease). The lease is given back
+/// transaction (job_leases.h, append_verdict_releasing). The lease is given back
 /// whatever happens: on false (another run recorded the job first) and before the
 /// ledger::StatusError.
-bool append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& job,
+bool append_verdict_releasing_lease(ledger::JobLeases& leases, const claims::Job& job,
                                     const claims::VerdictRecord& verdict);
 
 /// A job that has finished, with the verdict to record for it.
@@ -64,24 +67,25 @@ struct FinishedJob {
   claims::VerdictRecord verdict;
 };
 
-/// Group commit of jobs that finished together (ledger.h,
-/// append_verdicts_releasing_leases): their verdicts appended and their leases
+/// Group commit of jobs that finished together (job_leases.h,
+/// append_verdicts_releasing): their verdicts appended and their leases
 /// released in one transaction with one signed checkpoint, durable before this
 /// returns. Element i says whether jobs[i]'s verdict was recorded (false: another
 /// run recorded that job first). When the schema refuses the group because one of
 /// them was recorded meanwhile, each is recorded on its own, as
 /// append_verdict_releasing_lease() does. On any other failure no verdict is
 /// written, every lease is given back, and ledger::StatusError is thrown.
-std::vector<bool> append_verdicts_releasing_leases(ledger::Ledger& ledger,
+std::vector<bool> append_verdicts_releasing_leases(ledger::JobLeases& leases,
                                                    const std::vector<FinishedJob>& jobs);
 
 /// `job`'s key in the ledger's verdict index and lease table.
 ledger::JobKey job_key(const claims::Job& job);
 
-/// Takes `job`'s lease before it is launched (ledger.h, TakeJobLease). `force`
+/// Takes `job`'s lease before it is launched (job_leases.h, take), decided by
+/// the decisive verdicts claims::decisive_key_prefix finds. `force`
 /// grants it even when a decisive verdict is recorded; `ttl_seconds` bounds how
 /// long a holder on another host keeps it. Throws ledger::StatusError when the ledger fails.
-ledger::LeaseGrant lease_job(ledger::Ledger& ledger, const claims::Job& job, bool force,
+ledger::LeaseGrant lease_job(ledger::JobLeases& leases, const claims::Job& job, bool force,
                              std::int64_t ttl_seconds);
 
 /// The record RunOptions::on_job receives for a job this run skips because of

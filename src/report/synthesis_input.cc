@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "src/claims/verdict_key.h"
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
 #include "src/common/json_file.h"
@@ -30,7 +31,11 @@ std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry,
   verdict.seq = entry.seq;
   verdict.time = entry.time;
   try {
-    verdict.record = entry.payload_json().get<claims::VerdictRecord>();
+    const nlohmann::json payload = entry.payload_json();
+    // A verdict counts for its job only under the key its payload gives it.
+    const ledger::Status key = claims::check_verdict_key(entry, payload, file);
+    if (!key.ok()) throw ledger::StatusError(key);
+    verdict.record = payload.get<claims::VerdictRecord>();
   } catch (const nlohmann::json::other_error&) {
     return std::nullopt;
   } catch (const nlohmann::json::exception& error) {

@@ -12,6 +12,7 @@
 
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
+#include "src/claims/verdict_key.h"
 #include "src/claims/verdict_record.h"
 #include "src/common/json_file.h"
 #include "src/common/sha256.h"
@@ -94,7 +95,7 @@ class ClaimCommandsTest : public ::testing::Test {
         ledger::open_signed(ledger_, ledger::key_path_for(ledger_, "", ""), {}, &ledger, nullptr)
             .ok());
     std::uint64_t seq = 0;
-    ASSERT_TRUE(ledger->append({ledger::EntryKind::kVerdict, "toy-growth", record}, &seq).ok());
+    ASSERT_TRUE(ledger->append(claims::verdict_entry("toy-growth", record), &seq).ok());
   }
 
   testing::TempDirectory directory_;

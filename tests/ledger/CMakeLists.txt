@@ -30,3 +30,8 @@ add_dependencies(ledger_laundering_test proofline)
 # without the key that no append follows, run with the proofline program.
 proofline_test(ledger_reader_forgery_test SOURCES reader_forgery_test.cc LIBS ${ledger_test_libs})
 add_dependencies(ledger_reader_forgery_test proofline)
+# Schema 3 -> 4 on a file written by the schema-3 build (tests/ledger/data/schema3),
+# with the claims library's keys, run with the proofline program.
+proofline_test(ledger_schema3_fixture_test SOURCES schema3_fixture_test.cc
+               LIBS ${ledger_test_libs} proofline_claims)
+add_dependencies(ledger_schema3_fixture_test proofline)

@@ -104,13 +104,16 @@ TEST_F(CliTest, VerifyOfAFileThatIsNotALedgerExitsTwo) {
 }
 
 TEST_F(CliTest, VerifyOfANewerSchemaExitsTwoInOneLine) {
-  ASSERT_EQ(testing::raw_sql(path_, "UPDATE meta SET value = '4' WHERE key = 'schema_version'"),
+  const std::string newer = std::to_string(Ledger::kSchemaVersion + 1);
+  ASSERT_EQ(testing::raw_sql(
+                path_, "UPDATE meta SET value = '" + newer + "' WHERE key = 'schema_version'"),
             "");
   const CommandResult run = proofline(dir_, "verify --ledger proofline.db");
   EXPECT_EQ(run.status, 2);
-  EXPECT_NE(
-      run.err.find("proofline.db: ledger schema version 4 is newer than this build reads (3)"),
-      std::string::npos)
+  EXPECT_NE(run.err.find("proofline.db: ledger schema version " + newer +
+                         " is newer than this build reads (" +
+                         std::to_string(Ledger::kSchemaVersion) + ")"),
+            std::string::npos)
       << run.err;
   EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
 }

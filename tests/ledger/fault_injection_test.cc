@@ -201,14 +201,19 @@ TEST(FaultInjectionTest, NewerSchemaIsRefusedWithTheVersions) {
   TempDir dir;
   const std::string path = dir.file("proofline.db");
   make_ledger(path, 2);
-  ASSERT_EQ(testing::raw_sql(path, "UPDATE meta SET value = '4' WHERE key = 'schema_version'"), "");
+  const std::string newer = std::to_string(Ledger::kSchemaVersion + 1);
+  ASSERT_EQ(testing::raw_sql(
+                path, "UPDATE meta SET value = '" + newer + "' WHERE key = 'schema_version'"),
+            "");
   for (bool read_only : {false, true}) {
     Options options;
     options.read_only = read_only;
     std::unique_ptr<Ledger> ledger;
     const Status status = Ledger::open(path, options, &ledger);
     EXPECT_TRUE(status.is_not_supported()) << status.to_string();
-    expect_one_line_about(status, path, "schema version 4 is newer than this build reads (3)");
+    expect_one_line_about(status, path,
+                          "schema version " + newer + " is newer than this build reads (" +
+                              std::to_string(Ledger::kSchemaVersion) + ")");
   }
 }
 

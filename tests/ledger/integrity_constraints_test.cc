@@ -1,4 +1,4 @@
-// The integrity constraints of schema version 3 (src/ledger/schema.sql, "Integrity
+// The integrity constraints of schema version 4 (src/ledger/schema.sql, "Integrity
 // constraints"): enforced by the file itself, whoever appends, and checked by
 // verify down to the text of every schema object. The rows written by hand here
 // are what a hostile writer with SQLite and write access to the file can insert.
@@ -9,6 +9,7 @@
 
 #include <fstream>
 
+#include "src/ledger/job_leases.h"
 #include "src/ledger/ledger.h"
 #include "tests/ledger/ledger_test_util.h"
 
@@ -16,9 +17,11 @@ namespace proofline::ledger {
 namespace {
 
 using nlohmann::json;
+using testing::leases_of;
 using testing::open_ledger;
 using testing::raw_query;
 using testing::raw_sql;
+using testing::request_for;
 using testing::TempDir;
 
 NewEntry claim_entry(EntryKind kind, const std::string& id, int version, const std::string& rule) {
@@ -27,12 +30,7 @@ NewEntry claim_entry(EntryKind kind, const std::string& id, int version, const s
 
 NewEntry verdict_entry(const std::string& id, int version, const std::string& key,
                        const std::string& verdict, json rerun_of = nullptr) {
-  return {EntryKind::kVerdict,
-          id,
-          {{"claim_version", version},
-           {"inputs_key", key},
-           {"verdict", verdict},
-           {"rerun_of", rerun_of}}};
+  return testing::job_verdict(id, version, key, verdict, rerun_of);
 }
 
 std::uint64_t size_of(Ledger& ledger) {
@@ -78,21 +76,66 @@ TEST(IntegrityConstraintsTest, AmendmentVersionsMustBeConsecutive) {
   EXPECT_EQ(size_of(*ledger), 2u);
 }
 
-TEST(IntegrityConstraintsTest, OneDecisiveVerdictPerJobAndRerun) {
+TEST(IntegrityConstraintsTest, OneEntryPerClaimAndUniqueKey) {
   TempDir dir;
   auto ledger = open_ledger(dir.file("ledger.db"));
   ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k", "ERROR"), nullptr));
-  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k", "ERROR"), nullptr));  // retried
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k", "ERROR"), nullptr));  // no key
   std::uint64_t first = 0;
   ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k", "CONFIRMED"), &first));
-  EXPECT_TRUE(ledger->append(verdict_entry("c", 1, "k", "BROKEN"), nullptr).is_conflict());
+  const Status second = ledger->append(verdict_entry("c", 1, "k", "BROKEN"), nullptr);
+  EXPECT_TRUE(second.is_conflict()) << second.to_string();
+  EXPECT_NE(second.message().find("UNIQUE constraint failed: entries.claim_id, entries.slot"),
+            std::string::npos)
+      << second.message();
   // A forced rerun names what it repeats; the same rerun twice is refused.
   ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k", "BROKEN", first), nullptr));
   EXPECT_TRUE(ledger->append(verdict_entry("c", 1, "k", "BROKEN", first), nullptr).is_conflict());
-  // Other versions and keys are other jobs.
+  // Other versions and keys are other jobs; the same key in another claim is another entry.
   ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 2, "k", "CONFIRMED"), nullptr));
   ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "k2", "CONFIRMED"), nullptr));
-  EXPECT_EQ(size_of(*ledger), 6u);
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("d", 1, "k", "CONFIRMED"), nullptr));
+  EXPECT_EQ(size_of(*ledger), 7u);
+}
+
+TEST(IntegrityConstraintsTest, TheLedgerNeverReadsTheKeyFromThePayload) {
+  TempDir dir;
+  const std::string path = dir.file("ledger.db");
+  auto ledger = open_ledger(path);
+  // Two decisive verdicts of one job that their writer keyed apart, and an ERROR
+  // under a job's key: the ledger holds what it is given. Readers that judge
+  // from verdicts check the keys against the payloads (src/claims/verdict_key.h).
+  NewEntry apart = verdict_entry("c", 1, "k", "CONFIRMED");
+  ASSERT_LEDGER_OK(ledger->append(apart, nullptr));
+  apart.unique_key = UniqueKey{"something else"};
+  ASSERT_LEDGER_OK(ledger->append(apart, nullptr));
+  NewEntry error = verdict_entry("c", 1, "k2", "ERROR");
+  error.unique_key = UniqueKey{"[1,\"k2\",null]"};
+  ASSERT_LEDGER_OK(ledger->append(error, nullptr));
+  EXPECT_EQ(raw_query(path,
+                      "SELECT group_concat(quote(slot), ' ') FROM (SELECT slot FROM entries "
+                      "ORDER BY seq)"),
+            "'[1,\"k\",null]' 'something else' '[1,\"k2\",null]'");
+  // Each entry reads back with its stored key.
+  std::vector<std::optional<UniqueKey>> keys;
+  ASSERT_LEDGER_OK(ledger->for_each([&](const Entry& entry) {
+    keys.push_back(entry.unique_key);
+    return true;
+  }));
+  ASSERT_EQ(keys.size(), 3u);
+  EXPECT_EQ(keys[1], std::optional<UniqueKey>(UniqueKey{"something else"}));
+}
+
+TEST(IntegrityConstraintsTest, AClaimEntryTakesNoKeyAndAnOverlongKeyIsRefused) {
+  TempDir dir;
+  auto ledger = open_ledger(dir.file("ledger.db"));
+  NewEntry claim = claim_entry(EntryKind::kClaimRegistered, "c", 1, "rule");
+  claim.unique_key = UniqueKey{"1"};
+  EXPECT_TRUE(ledger->append(claim, nullptr).is_invalid_argument());
+  NewEntry verdict = verdict_entry("c", 1, "k", "CONFIRMED");
+  verdict.unique_key = UniqueKey{std::string(UniqueKey::kMaxBytes + 1, 'x')};
+  EXPECT_TRUE(ledger->append(verdict, nullptr).is_invalid_argument());
+  EXPECT_EQ(size_of(*ledger), 0u);
 }
 
 TEST(IntegrityConstraintsTest, ConstraintsHoldForAPlainSqliteWriterToo) {
@@ -132,9 +175,10 @@ TEST(IntegrityConstraintsTest, VerifyFindsATriggerNeuteredThroughWritableSchema)
       << report.status.message();
 }
 
-// Rows whose slot disagrees with their payload, each refused by the table's CHECK
-// (or, for a slot that dodges it, by the index or trigger), written by hand.
-TEST(IntegrityConstraintsTest, ASlotThatDisagreesWithItsPayloadIsRefusedByTheFile) {
+// Rows the table's CHECK (or, for a slot that dodges it, the index or trigger)
+// refuses, written by hand: a claim entry's slot is its payload's version; any
+// other entry's is text (the writer's key) or NULL, and a tree head's NULL.
+TEST(IntegrityConstraintsTest, ASlotTheFileRefusesIsRefusedForAPlainSqliteWriter) {
   TempDir dir;
   const std::string path = dir.file("ledger.db");
   { auto ledger = open_ledger(path); }
@@ -146,7 +190,6 @@ TEST(IntegrityConstraintsTest, ASlotThatDisagreesWithItsPayloadIsRefusedByTheFil
   };
   const char* decisive =
       R"({"claim_version":1,"inputs_key":"k","rerun_of":null,"verdict":"BROKEN"})";
-  const char* error = R"({"claim_version":1,"inputs_key":"k","rerun_of":null,"verdict":"ERROR"})";
   ASSERT_EQ(insert(0, "claim_registered", "c", R"({"id":"c","version":1})", "1"), "");
   struct Case {
     const char* what;
@@ -164,51 +207,21 @@ TEST(IntegrityConstraintsTest, ASlotThatDisagreesWithItsPayloadIsRefusedByTheFil
       {"an amendment whose slot is not its version", "claim_amended", "c",
        R"({"id":"c","version":3})", "2"},
       {"an amendment with a text slot", "claim_amended", "c", R"({"id":"c","version":2})", "'2'"},
-      {"a decisive verdict without a slot", "verdict", "c", decisive, "NULL"},
-      {"a decisive verdict with an ERROR verdict's slot", "verdict", "c", decisive, "-2"},
-      {"a decisive verdict with another job's key", "verdict", "c", decisive, R"('[1,"k2",null]')"},
-      {"a decisive verdict with another rerun's key", "verdict", "c", decisive, R"('[1,"k",0]')"},
-      {"an ERROR verdict with its job's key", "verdict", "c", error, R"('[1,"k",null]')"},
-      {"an ERROR verdict without a slot", "verdict", "c", error, "NULL"},
-      {"an ERROR verdict with another seq's slot", "verdict", "c", error, "-1"},
-      {"a verdict of no job with a slot", "verdict", "c", R"({"verdict":"BROKEN"})", "-2"},
-      {"a tree head with a slot", "tree_head", "", R"({"root":"00","size":1})", "1"},
+      {"a verdict with an integer slot", "verdict", "c", decisive, "-2"},
+      {"a verdict with a real slot", "verdict", "c", decisive, "1.5"},
+      {"a verdict with a blob slot", "verdict", "c", decisive, "x'00'"},
+      {"a tree head with a slot", "tree_head", "", R"({"root":"00","size":1})", "'1'"},
   };
   for (const Case& row : refused) {
     EXPECT_NE(insert(1, row.kind, row.claim, row.payload, row.slot), "") << row.what;
   }
   EXPECT_EQ(raw_query(path, "SELECT count(*) FROM entries"), "1");
-  // The same payloads with the slots the writer gives them are accepted.
+  // Text or NULL slots of verdicts are accepted whatever the payload, once per text.
   EXPECT_EQ(insert(1, "verdict", "c", decisive, R"('[1,"k",null]')"), "");
-  EXPECT_EQ(insert(2, "verdict", "c", error, "-3"), "");
+  EXPECT_NE(insert(2, "verdict", "c", decisive, R"('[1,"k",null]')"), "");
+  EXPECT_EQ(insert(2, "verdict", "c", decisive, "NULL"), "");
   EXPECT_EQ(insert(3, "verdict", "c", R"({"verdict":"BROKEN"})", "NULL"), "");
   EXPECT_EQ(insert(4, "claim_amended", "c", R"({"id":"c","version":2})", "2"), "");
-}
-
-TEST(IntegrityConstraintsTest, SlotsOfTheWriterMatchTheFilesRule) {
-  TempDir dir;
-  const std::string path = dir.file("ledger.db");
-  auto ledger = open_ledger(path);
-  // Claim ids and keys that JSON must escape: the CHECK compares JSON texts.
-  const std::string id = "q\"\\\x01\u00e9/";
-  ASSERT_LEDGER_OK(ledger->append(claim_entry(EntryKind::kClaimRegistered, id, 1, "r"), nullptr));
-  ASSERT_LEDGER_OK(ledger->append(verdict_entry(id, 1, "k\"\t\u00e9", "CONFIRMED"), nullptr));
-  ASSERT_LEDGER_OK(ledger->append(verdict_entry(id, 1, "k", "ERROR", 1.5), nullptr));
-  ASSERT_LEDGER_OK(ledger->append(
-      {EntryKind::kVerdict, id, {{"inputs_key", {{"nested", {1, 2.5, "x"}}}}, {"verdict", 7}}},
-      nullptr));
-  ASSERT_LEDGER_OK(ledger->append({EntryKind::kVerdict, id, {{"verdict", "BROKEN"}}}, nullptr));
-  // The slots, recomputed from the payloads by SQLite itself.
-  EXPECT_EQ(raw_query(path,
-                      "SELECT group_concat(quote(slot), ' ') FROM (SELECT slot FROM entries "
-                      "ORDER BY seq)"),
-            "1 '[1,\"k\\\"\\t\u00e9\",null]' -3 '[null,{\"nested\":[1,2.5,\"x\"]},null]' NULL");
-  EXPECT_EQ(raw_query(path,
-                      "SELECT count(*) FROM entries WHERE kind = 'verdict' AND slot IS NOT "
-                      "json_extract(payload, '$.claim_version', '$.inputs_key', '$.rerun_of') AND "
-                      "json_extract(payload, '$.verdict') <> 'ERROR' AND "
-                      "json_extract(payload, '$.inputs_key') IS NOT NULL"),
-            "0");
 }
 
 TEST(IntegrityConstraintsTest, AClaimEntryWithoutAnIntegerVersionIsAOneLineConflict) {
@@ -294,8 +307,9 @@ TEST(IntegrityConstraintsTest, LeaseOfALiveHolderIsNotGrantedAndADeadOnesIs) {
   const pid_t holder = ::fork();
   if (holder == 0) {
     auto ledger = open_ledger(path);
+    auto leases = leases_of(*ledger);
     LeaseGrant grant;
-    const bool taken = ledger->take_job_lease(job, LeaseRequest{}, &grant).ok() &&
+    const bool taken = leases->take(job, request_for(job), &grant).ok() &&
                        grant.outcome == LeaseGrant::Outcome::kTaken;
     const char byte = taken ? 'y' : 'n';
     (void)!::write(ready[1], &byte, 1);
@@ -306,14 +320,15 @@ TEST(IntegrityConstraintsTest, LeaseOfALiveHolderIsNotGrantedAndADeadOnesIs) {
   ASSERT_EQ(::read(ready[0], &byte, 1), 1);
   ASSERT_EQ(byte, 'y');
   auto ledger = open_ledger(path);
+  auto leases = leases_of(*ledger);
   LeaseGrant grant;
-  ASSERT_LEDGER_OK(ledger->take_job_lease(job, LeaseRequest{}, &grant));
+  ASSERT_LEDGER_OK(leases->take(job, request_for(job), &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kHeld);
   EXPECT_NE(grant.holder.find(std::to_string(holder)), std::string::npos) << grant.holder;
 
   ::kill(holder, SIGKILL);
   ::waitpid(holder, nullptr, 0);
-  ASSERT_LEDGER_OK(ledger->take_job_lease(job, LeaseRequest{}, &grant));
+  ASSERT_LEDGER_OK(leases->take(job, request_for(job), &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken) << "a dead holder keeps the job";
   ::close(ready[0]);
   ::close(ready[1]);
@@ -322,19 +337,40 @@ TEST(IntegrityConstraintsTest, LeaseOfALiveHolderIsNotGrantedAndADeadOnesIs) {
 TEST(IntegrityConstraintsTest, LeaseIsRefusedOnceADecisiveVerdictIsRecorded) {
   TempDir dir;
   auto ledger = open_ledger(dir.file("ledger.db"));
+  auto leases = leases_of(*ledger);
+  const JobKey job{"c", 1, "key"};
   std::uint64_t seq = 0;
-  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "key", "BROKEN"), &seq));
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "key", "ERROR"), nullptr));
   LeaseGrant grant;
-  ASSERT_LEDGER_OK(ledger->take_job_lease({"c", 1, "key"}, LeaseRequest{}, &grant));
+  ASSERT_LEDGER_OK(leases->take(job, request_for(job), &grant));
+  EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken) << "an ERROR decides nothing";
+  ASSERT_LEDGER_OK(leases->release(job));
+  ASSERT_LEDGER_OK(ledger->append(verdict_entry("c", 1, "key", "BROKEN"), &seq));
+  ASSERT_LEDGER_OK(leases->take(job, request_for(job), &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kDecided);
   EXPECT_EQ(grant.decided_seq, seq);
-  LeaseRequest force;
+  LeaseRequest force = request_for(job);
   force.even_if_decided = true;
-  ASSERT_LEDGER_OK(ledger->take_job_lease({"c", 1, "key"}, force, &grant));
+  ASSERT_LEDGER_OK(leases->take(job, force, &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken);
   EXPECT_EQ(grant.decided_seq, seq);
+  // Without a prefix no entry decides the job.
+  ASSERT_LEDGER_OK(leases->take(job, LeaseRequest{}, &grant));
+  EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken);
+  EXPECT_EQ(grant.decided_seq, std::nullopt);
   // The lease table is outside the Merkle log: the ledger still verifies.
   EXPECT_TRUE(ledger->verify().status.ok());
+}
+
+TEST(IntegrityConstraintsTest, JobLeasesOfAReadOnlyLedgerAreRefused) {
+  TempDir dir;
+  const std::string path = dir.file("ledger.db");
+  { auto ledger = open_ledger(path); }
+  auto reader = testing::open_reader(path);
+  std::unique_ptr<JobLeases> leases;
+  const Status status = JobLeases::open(*reader, &leases);
+  EXPECT_TRUE(status.is_invalid_argument()) << status.to_string();
+  EXPECT_EQ(leases, nullptr);
 }
 
 }  // namespace

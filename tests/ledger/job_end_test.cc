@@ -1,11 +1,12 @@
-// The end of a job in one transaction (Ledger::AppendVerdictReleasingLease) and the
-// indexed lookup of a job's decisive verdict that TakeJobLease makes: all or
+// The end of a job in one transaction (JobLeases::append_verdict_releasing) and the
+// indexed lookup of a job's decisive verdict that JobLeases::take makes: all or
 // nothing under a refused verdict, a wrong job and a full disk; the lookup finds
 // exactly the job's own verdicts, whatever its key spells; and the append's
 // cached trust in its own checkpoints does not let a forged one through.
 #include <gtest/gtest.h>
 
 #include "src/ledger/checkpoint.h"
+#include "src/ledger/job_leases.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/merkle.h"
 #include "src/ledger/note.h"
@@ -15,17 +16,14 @@ namespace proofline::ledger {
 namespace {
 
 using nlohmann::json;
+using testing::leases_of;
 using testing::new_key;
+using testing::request_for;
 using testing::signed_by;
 using testing::TempDir;
 
 NewEntry job_verdict(const JobKey& job, const std::string& verdict, json rerun_of = nullptr) {
-  return {EntryKind::kVerdict,
-          job.claim_id,
-          {{"claim_version", job.claim_version},
-           {"inputs_key", job.inputs_key},
-           {"verdict", verdict},
-           {"rerun_of", rerun_of}}};
+  return testing::job_verdict(job.claim_id, job.claim_version, job.inputs_key, verdict, rerun_of);
 }
 
 std::string leases_in(const std::string& path) {
@@ -42,11 +40,11 @@ std::uint64_t size_of(Ledger& ledger) {
   return size;
 }
 
-void take(Ledger& ledger, const JobKey& job, bool force = false) {
-  LeaseRequest request;
+void take(JobLeases& leases, const JobKey& job, bool force = false) {
+  LeaseRequest request = request_for(job);
   request.even_if_decided = force;
   LeaseGrant grant;
-  ASSERT_LEDGER_OK(ledger.take_job_lease(job, request, &grant));
+  ASSERT_LEDGER_OK(leases.take(job, request, &grant));
   ASSERT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken);
 }
 
@@ -55,12 +53,12 @@ TEST(JobEndTest, VerdictIsAppendedSignedAndTheLeaseReleasedTogether) {
   const std::string path = dir.file("l.db");
   auto key = new_key();
   auto ledger = testing::open_ledger(path, signed_by(key));
+  auto leases = leases_of(*ledger);
   const JobKey job{"c", 1, "k"};
-  take(*ledger, job);
+  take(*leases, job);
   ASSERT_EQ(leases_in(path), "1");
   std::uint64_t seq = 99;
-  ASSERT_LEDGER_OK(
-      ledger->append_verdict_releasing_lease(job, job_verdict(job, "CONFIRMED"), &seq));
+  ASSERT_LEDGER_OK(leases->append_verdict_releasing(job, job_verdict(job, "CONFIRMED"), &seq));
   EXPECT_EQ(seq, 0u);
   EXPECT_EQ(leases_in(path), "0");
   Entry entry;
@@ -73,7 +71,7 @@ TEST(JobEndTest, VerdictIsAppendedSignedAndTheLeaseReleasedTogether) {
   EXPECT_EQ(latest.root, merkle::root(std::vector<Hash>{entry.leaf_hash}));
   // The job is decided now: nobody is granted it again.
   LeaseGrant grant;
-  ASSERT_LEDGER_OK(ledger->take_job_lease(job, LeaseRequest{}, &grant));
+  ASSERT_LEDGER_OK(leases->take(job, request_for(job), &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kDecided);
   EXPECT_EQ(grant.decided_seq, 0u);
   EXPECT_TRUE(ledger->verify().status.ok());
@@ -83,14 +81,15 @@ TEST(JobEndTest, VerdictOfAnotherJobIsRefusedAndNothingIsWritten) {
   TempDir dir;
   const std::string path = dir.file("l.db");
   auto ledger = testing::open_ledger(path, signed_by(new_key()));
+  auto leases = leases_of(*ledger);
   const JobKey job{"c", 1, "k"};
-  take(*ledger, job);
+  take(*leases, job);
   const std::string checkpoints = checkpoints_in(path);
   for (const NewEntry& wrong :
        {job_verdict({"c", 1, "other"}, "CONFIRMED"), job_verdict({"c", 2, "k"}, "CONFIRMED"),
         job_verdict({"d", 1, "k"}, "CONFIRMED"),
         NewEntry{EntryKind::kVerdict, "c", {{"verdict", "CONFIRMED"}}}}) {
-    const Status status = ledger->append_verdict_releasing_lease(job, wrong, nullptr);
+    const Status status = leases->append_verdict_releasing(job, wrong, nullptr);
     EXPECT_TRUE(status.is_invalid_argument()) << status.to_string();
     EXPECT_NE(status.message().find("the job's"), std::string::npos) << status.message();
   }
@@ -103,15 +102,15 @@ TEST(JobEndTest, VerdictRefusedByTheSchemaLeavesTheLeaseHeldAndNothingWritten) {
   TempDir dir;
   const std::string path = dir.file("l.db");
   auto ledger = testing::open_ledger(path, signed_by(new_key()));
+  auto leases = leases_of(*ledger);
   const JobKey job{"c", 1, "k"};
   std::uint64_t first = 0;
   ASSERT_LEDGER_OK(ledger->append(job_verdict(job, "CONFIRMED"), &first));
   // A forced run that forgets to name what it repeats is a second decisive
-  // verdict of the same job and rerun: verdicts_decisive_once refuses it.
-  take(*ledger, job, /*force=*/true);
+  // verdict of the same job and rerun: entries_by_claim_slot refuses it.
+  take(*leases, job, /*force=*/true);
   const std::string checkpoints = checkpoints_in(path);
-  const Status status =
-      ledger->append_verdict_releasing_lease(job, job_verdict(job, "BROKEN"), nullptr);
+  const Status status = leases->append_verdict_releasing(job, job_verdict(job, "BROKEN"), nullptr);
   EXPECT_TRUE(status.is_conflict()) << status.to_string();
   EXPECT_EQ(size_of(*ledger), 1u);
   EXPECT_EQ(leases_in(path), "1") << "the release is undone with the verdict";
@@ -119,7 +118,7 @@ TEST(JobEndTest, VerdictRefusedByTheSchemaLeavesTheLeaseHeldAndNothingWritten) {
   // Named as a rerun, it is recorded and the lease is given back.
   std::uint64_t rerun = 0;
   ASSERT_LEDGER_OK(
-      ledger->append_verdict_releasing_lease(job, job_verdict(job, "BROKEN", first), &rerun));
+      leases->append_verdict_releasing(job, job_verdict(job, "BROKEN", first), &rerun));
   EXPECT_EQ(rerun, 1u);
   EXPECT_EQ(leases_in(path), "0");
   EXPECT_TRUE(ledger->verify().status.ok());
@@ -133,16 +132,18 @@ TEST(JobEndTest, FullDiskLeavesTheLeaseHeldAndTheLedgerUnchanged) {
   {
     auto ledger = testing::open_ledger(path, signed_by(key));
     ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", 0), nullptr));
-    take(*ledger, job);
+    take(*leases_of(*ledger), job);
   }
   Options capped = signed_by(key);
   capped.max_page_count = std::stoll(testing::raw_query(path, "PRAGMA page_count")) + 1;
   auto ledger = testing::open_ledger(path, capped);
+  auto leases = leases_of(*ledger);
   NewEntry big = job_verdict(job, "CONFIRMED");
   big.payload["padding"] = std::string(200000, 'p');
-  const Status status = ledger->append_verdict_releasing_lease(job, big, nullptr);
+  const Status status = leases->append_verdict_releasing(job, big, nullptr);
   EXPECT_TRUE(status.is_io_error()) << status.to_string();
   EXPECT_NE(status.message().find("full"), std::string::npos) << status.message();
+  leases.reset();
   ledger.reset();
   auto reader = testing::open_ledger(path, signed_by(key));
   EXPECT_EQ(size_of(*reader), 1u);
@@ -159,15 +160,16 @@ TEST(JobEndTest, VerdictsOfJobsThatFinishedTogetherAreOneSignedTransaction) {
   const std::string path = dir.file("l.db");
   auto key = new_key();
   auto ledger = testing::open_ledger(path, signed_by(key));
+  auto leases = leases_of(*ledger);
   std::vector<JobVerdict> group;
   for (const char* inputs : {"k1", "k2", "k3"}) {
     const JobKey job{"c", 1, inputs};
-    take(*ledger, job);
+    take(*leases, job);
     group.push_back({job, job_verdict(job, "CONFIRMED")});
   }
   ASSERT_EQ(leases_in(path), "3");
   std::vector<std::uint64_t> seqs;
-  ASSERT_LEDGER_OK(ledger->append_verdicts_releasing_leases(group, &seqs));
+  ASSERT_LEDGER_OK(leases->append_verdicts_releasing(group, &seqs));
   EXPECT_EQ(seqs, (std::vector<std::uint64_t>{0, 1, 2}));
   EXPECT_EQ(leases_in(path), "0");
   EXPECT_EQ(checkpoints_in(path), "1");
@@ -187,16 +189,16 @@ TEST(JobEndTest, VerdictsOfJobsThatFinishedTogetherAreOneSignedTransaction) {
   std::vector<JobVerdict> again;
   for (const char* inputs : {"k4", "k2"}) {
     const JobKey job{"c", 1, inputs};
-    take(*ledger, job, /*force=*/true);
+    take(*leases, job, /*force=*/true);
     again.push_back({job, job_verdict(job, "BROKEN")});
   }
-  EXPECT_TRUE(ledger->append_verdicts_releasing_leases(again, &seqs).is_conflict());
+  EXPECT_TRUE(leases->append_verdicts_releasing(again, &seqs).is_conflict());
   EXPECT_EQ(size_of(*ledger), 3u);
   EXPECT_EQ(leases_in(path), "2");
   EXPECT_EQ(checkpoints_in(path), "1");
   // A verdict of another job than its lease's is refused before anything is written.
   std::vector<JobVerdict> wrong = {{JobKey{"c", 1, "k4"}, job_verdict(JobKey{"c", 1, "k5"}, "OK")}};
-  EXPECT_TRUE(ledger->append_verdicts_releasing_leases(wrong, &seqs).is_invalid_argument());
+  EXPECT_TRUE(leases->append_verdicts_releasing(wrong, &seqs).is_invalid_argument());
   EXPECT_EQ(size_of(*ledger), 3u);
   EXPECT_TRUE(ledger->verify().status.ok());
 }
@@ -204,6 +206,7 @@ TEST(JobEndTest, VerdictsOfJobsThatFinishedTogetherAreOneSignedTransaction) {
 TEST(JobEndTest, LeaseLookupFindsExactlyTheJobsOwnDecisiveVerdicts) {
   TempDir dir;
   auto ledger = testing::open_ledger(dir.file("l.db"));
+  auto leases = leases_of(*ledger);
   // Neighbours of job {c, 1, "k"} in the index's key order, none of them its own.
   for (const JobKey& other : {JobKey{"c", 10, "k"}, JobKey{"c", 1, "k2"}, JobKey{"c", 1, "k\""},
                               JobKey{"c", 2, "k"}, JobKey{"d", 1, "k"}, JobKey{"c", 1, "j"}}) {
@@ -211,7 +214,7 @@ TEST(JobEndTest, LeaseLookupFindsExactlyTheJobsOwnDecisiveVerdicts) {
   }
   ASSERT_LEDGER_OK(ledger->append(job_verdict({"c", 1, "k"}, "ERROR"), nullptr));
   LeaseGrant grant;
-  ASSERT_LEDGER_OK(ledger->take_job_lease({"c", 1, "k"}, LeaseRequest{}, &grant));
+  ASSERT_LEDGER_OK(leases->take({"c", 1, "k"}, request_for(JobKey{"c", 1, "k"}), &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken);
   EXPECT_FALSE(grant.decided_seq.has_value());
 
@@ -222,11 +225,11 @@ TEST(JobEndTest, LeaseLookupFindsExactlyTheJobsOwnDecisiveVerdicts) {
     std::uint64_t first = 0;
     std::uint64_t rerun = 0;
     ASSERT_LEDGER_OK(ledger->append(job_verdict(job, "CONFIRMED"), &first));
-    ASSERT_LEDGER_OK(ledger->take_job_lease(job, LeaseRequest{}, &grant));
+    ASSERT_LEDGER_OK(leases->take(job, request_for(job), &grant));
     EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kDecided) << key;
     EXPECT_EQ(grant.decided_seq, first) << key;
     ASSERT_LEDGER_OK(ledger->append(job_verdict(job, "BROKEN", first), &rerun));
-    ASSERT_LEDGER_OK(ledger->take_job_lease(job, LeaseRequest{}, &grant));
+    ASSERT_LEDGER_OK(leases->take(job, request_for(job), &grant));
     EXPECT_EQ(grant.decided_seq, rerun) << key;
   }
 }
@@ -236,6 +239,7 @@ TEST(JobEndTest, CheckpointForgedAfterThisWritersOwnAppendIsStillRefused) {
   const std::string path = dir.file("l.db");
   auto key = new_key();
   auto ledger = testing::open_ledger(path, signed_by(key));
+  auto leases = leases_of(*ledger);
   ASSERT_LEDGER_OK(ledger->append(testing::verdict("c", 0), nullptr));
   Entry entry;
   ASSERT_LEDGER_OK(ledger->get(0, &entry));

@@ -226,13 +226,21 @@ TEST(LedgerTest, ForEachFiltersByClaimAndStopsWhenAsked) {
   EXPECT_EQ(seen, (std::vector<std::uint64_t>{0, 1}));
 }
 
-TEST(LedgerTest, ForEachOfAClaimAndItsJobsSkipsVerdictsOfNoJob) {
+// Schema 4's claim index holds every entry of a claim, keyed or not (schema 3's
+// left out verdicts without an inputs_key: tests/ledger/schema3_fixture_test.cc).
+TEST(LedgerTest, ForEachOfAClaimThroughTheIndexFindsEveryEntryOfTheClaim) {
   TempDir dir(/*prefer_memory=*/true);
   auto ledger = open_ledger(dir.file("l.db"));
   ASSERT_LEDGER_OK(
       ledger->append_batch({verdict("a", 0), job_verdict("a", 1, "CONFIRMED"), verdict("b", 2),
                             job_verdict("a", 3, "ERROR"), verdict("a", 4)},
                            nullptr));
+  // Under a key, and in another claim under the same key.
+  NewEntry keyed = job_verdict("a", 5, "CONFIRMED");
+  keyed.unique_key = UniqueKey{"k"};
+  NewEntry other = job_verdict("b", 6, "CONFIRMED");
+  other.unique_key = UniqueKey{"k"};
+  ASSERT_LEDGER_OK(ledger->append_batch({keyed, other}, nullptr));
   const auto seqs = [&](ClaimEntries which) {
     std::vector<std::uint64_t> seen;
     EXPECT_TRUE(ledger
@@ -245,8 +253,8 @@ TEST(LedgerTest, ForEachOfAClaimAndItsJobsSkipsVerdictsOfNoJob) {
                     .ok());
     return seen;
   };
-  EXPECT_EQ(seqs(ClaimEntries::kClaimAndJobs), (std::vector<std::uint64_t>{1, 3}));
-  EXPECT_EQ(seqs(ClaimEntries::kAll), (std::vector<std::uint64_t>{0, 1, 3, 4}));
+  EXPECT_EQ(seqs(ClaimEntries::kClaimAndJobs), (std::vector<std::uint64_t>{0, 1, 3, 4, 5}));
+  EXPECT_EQ(seqs(ClaimEntries::kAll), (std::vector<std::uint64_t>{0, 1, 3, 4, 5}));
 }
 
 TEST(LedgerTest, BatchWithANonFinitePayloadStoresNothing) {

@@ -16,6 +16,7 @@
 
 #include "src/common/canonical_json.h"
 #include "src/common/sha256.h"
+#include "src/ledger/job_leases.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/note.h"
 #include "tests/support/scratch_directory.h"
@@ -48,6 +49,47 @@ inline NewEntry verdict(const std::string& claim_id, int index) {
                    {"marker", "m" + std::to_string(100000 + index)},
                    {"provenance", {{"host", "test"}, {"exit_status", 0}}}};
   return entry;
+}
+
+/// A verdict of job (claim_version, inputs_key) with `verdict` and `rerun_of`, the
+/// way the orchestrator writes one: unique under its job and rerun unless its
+/// verdict is ERROR. The key's spelling is the test's own; to the ledger it is
+/// opaque text (src/claims/verdict_key.h spells the orchestrator's).
+inline NewEntry job_verdict(const std::string& claim_id, int claim_version,
+                            const std::string& inputs_key, const std::string& verdict,
+                            nlohmann::json rerun_of = nullptr) {
+  NewEntry entry{EntryKind::kVerdict,
+                 claim_id,
+                 {{"claim_version", claim_version},
+                  {"inputs_key", inputs_key},
+                  {"verdict", verdict},
+                  {"rerun_of", rerun_of}}};
+  if (verdict != "ERROR") {
+    entry.unique_key =
+        UniqueKey{nlohmann::json::array({claim_version, inputs_key, rerun_of}).dump()};
+  }
+  return entry;
+}
+
+/// The key prefix of every decisive verdict of job (claim_version, inputs_key),
+/// in job_verdict's spelling.
+inline std::string job_prefix(int claim_version, const std::string& inputs_key) {
+  return "[" + std::to_string(claim_version) + "," + nlohmann::json(inputs_key).dump() + ",";
+}
+
+/// The job leases of `ledger` (a writer).
+inline std::unique_ptr<JobLeases> leases_of(Ledger& ledger) {
+  std::unique_ptr<JobLeases> leases;
+  const Status status = JobLeases::open(ledger, &leases);
+  EXPECT_TRUE(status.ok()) << status.to_string();
+  return leases;
+}
+
+/// A lease request for `job`, decided by its verdicts as job_verdict keys them.
+inline LeaseRequest request_for(const JobKey& job) {
+  LeaseRequest request;
+  request.decided_key_prefix = job_prefix(job.claim_version, job.inputs_key);
+  return request;
 }
 
 /// A fresh Ed25519 log key.

@@ -1,4 +1,4 @@
-// Schema 2 -> 3 (src/ledger/schema.sql, "Migration"). The version-2 files here are
+// Schema 2 -> 4 (src/ledger/schema.sql, "Migration"). The version-2 files here are
 // built by plain SQLite from the shipped src/ledger/schema_v2.sql, their leaf hashes
 // computed without entry_bytes() and their checkpoint signed over a root of those
 // leaves: the code under test only ever opens them.
@@ -133,12 +133,13 @@ TEST(MigrationTest, AWriterMigratesInPlaceKeepingLeavesAndSignedCheckpoints) {
     auto writer = open_ledger(path, testing::signed_by(key));
     ASSERT_NE(writer, nullptr);
   }
-  EXPECT_EQ(raw_query(path, "SELECT value FROM meta WHERE key = 'schema_version'"), "3");
+  EXPECT_EQ(raw_query(path, "SELECT value FROM meta WHERE key = 'schema_version'"), "4");
   EXPECT_EQ(leaf_hashes(path), leaves_before);
+  // Schema 3's key of the decisive verdict, no key for the ERROR and the verdict of no job.
   EXPECT_EQ(raw_query(path,
                       "SELECT group_concat(quote(slot), ' ') FROM (SELECT slot FROM entries "
                       "ORDER BY seq)"),
-            "1 '[1,\"k1\",null]' -3 NULL 2");
+            "1 '[1,\"k1\",null]' NULL NULL 2");
   EXPECT_EQ(raw_query(path,
                       "SELECT count(*) FROM sqlite_master WHERE name IN ('entries_v2', "
                       "'entries_by_claim', 'claims_registered_once', 'claims_version_once', "
@@ -155,16 +156,8 @@ TEST(MigrationTest, AWriterMigratesInPlaceKeepingLeavesAndSignedCheckpoints) {
   }
   // The migrated slots constrain the appends that follow.
   auto writer = open_ledger(path, testing::signed_by(key));
-  const NewEntry second_decisive{
-      EntryKind::kVerdict,
-      "c",
-      {{"claim_version", 1}, {"inputs_key", "k1"}, {"verdict", "REFUTED"}, {"rerun_of", nullptr}}};
-  EXPECT_TRUE(writer->append(second_decisive, nullptr).is_conflict());
-  const NewEntry decisive_k2{
-      EntryKind::kVerdict,
-      "c",
-      {{"claim_version", 1}, {"inputs_key", "k2"}, {"verdict", "REFUTED"}, {"rerun_of", nullptr}}};
-  ASSERT_LEDGER_OK(writer->append(decisive_k2, nullptr));
+  EXPECT_TRUE(writer->append(testing::job_verdict("c", 1, "k1", "REFUTED"), nullptr).is_conflict());
+  ASSERT_LEDGER_OK(writer->append(testing::job_verdict("c", 1, "k2", "REFUTED"), nullptr));
   EXPECT_TRUE(
       writer->append({EntryKind::kClaimAmended, "c", {{"id", "c"}, {"version", 4}}}, nullptr)
           .is_conflict());

@@ -15,6 +15,7 @@
 #include <set>
 #include <thread>
 
+#include "src/ledger/job_leases.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/note.h"
 #include "tests/ledger/ledger_test_util.h"
@@ -123,31 +124,30 @@ TEST(RecoveryTest, SigkillAtRandomPointsLeavesEveryEntryWholeOrAbsent) {
 constexpr int kGroupSize = 4;
 
 // The child of the group-commit trials: leases kGroupSize jobs, then records their
-// verdicts in one signed transaction (append_verdicts_releasing_leases), until
+// verdicts in one signed transaction (JobLeases::append_verdicts_releasing), until
 // killed, writing the first seq of each acknowledged group to `acks`.
 [[noreturn]] void record_groups_until_killed(const std::string& path,
                                              std::shared_ptr<note::Signer> key, int trial,
                                              int acks) {
   std::unique_ptr<Ledger> ledger;
   if (!Ledger::open(path, testing::signed_by(std::move(key)), &ledger).ok()) ::_exit(3);
+  std::unique_ptr<JobLeases> leases;
+  if (!JobLeases::open(*ledger, &leases).ok()) ::_exit(3);
   for (int round = 0;; ++round) {
     std::vector<JobVerdict> group;
     for (int i = 0; i < kGroupSize; ++i) {
       const std::string group_name = std::to_string(trial) + "/" + std::to_string(round);
       const JobKey job{"group-claim", 1, group_name + "/" + std::to_string(i)};
       LeaseGrant grant;
-      if (!ledger->take_job_lease(job, LeaseRequest{}, &grant).ok()) ::_exit(4);
-      NewEntry verdict{EntryKind::kVerdict,
-                       job.claim_id,
-                       {{"claim_version", 1},
-                        {"inputs_key", job.inputs_key},
-                        {"verdict", "CONFIRMED"},
-                        {"rerun_of", nullptr},
-                        {"group", group_name}}};
+      LeaseRequest request;
+      request.decided_key_prefix = testing::job_prefix(1, job.inputs_key);
+      if (!leases->take(job, request, &grant).ok()) ::_exit(4);
+      NewEntry verdict = testing::job_verdict(job.claim_id, 1, job.inputs_key, "CONFIRMED");
+      verdict.payload["group"] = group_name;
       group.push_back({job, std::move(verdict)});
     }
     std::vector<std::uint64_t> seqs;
-    if (!ledger->append_verdicts_releasing_leases(group, &seqs).ok()) ::_exit(5);
+    if (!leases->append_verdicts_releasing(group, &seqs).ok()) ::_exit(5);
     const std::uint64_t first = seqs.front();
     if (::write(acks, &first, sizeof first) != sizeof first) ::_exit(6);
   }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "src/claims/claim_registry.h"
+#include "src/claims/verdict_key.h"
 #include "src/common/json_file.h"
 #include "src/ledger/ledger.h"
 #include "src/report/synthesis.h"
@@ -63,7 +64,7 @@ class ClaimContentsTest : public ::testing::Test {
     record.verdict = verdict;
     record.reason = "recorded by the test";
     std::uint64_t seq = 0;
-    ASSERT_TRUE(ledger_->append({ledger::EntryKind::kVerdict, id, json(record)}, &seq).ok());
+    ASSERT_TRUE(ledger_->append(claims::verdict_entry(id, json(record)), &seq).ok());
   }
 
   ScratchDirectory dir_;
