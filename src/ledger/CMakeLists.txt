@@ -25,6 +25,7 @@ add_library(proofline_ledger
   slot.cc
   small_file.cc
   sqlite_checkpoints.cc
+  sqlite_connection.cc
   sqlite_ledger.cc
   sqlite_read_checks.cc
   sqlite_tree.cc

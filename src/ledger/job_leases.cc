@@ -86,7 +86,8 @@ std::pair<std::string, std::optional<std::string>> prefix_range(const std::strin
 class SqliteJobLeases final : public JobLeases {
  public:
   static Status open(SqliteLedger* ledger, std::unique_ptr<JobLeases>* leases);
-  explicit SqliteJobLeases(SqliteLedger* ledger) : ledger_(ledger) {}
+  explicit SqliteJobLeases(SqliteLedger* ledger)
+      : ledger_(ledger), connection_(&ledger->connection()) {}
 
   Status take(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) override;
   Status release(const JobKey& job) override;
@@ -101,7 +102,8 @@ class SqliteJobLeases final : public JobLeases {
   /// Deletes this process's lease row of `job`, inside the caller's transaction or alone.
   Status delete_lease(const JobKey& job);
 
-  SqliteLedger* ledger_;
+  SqliteLedger* ledger_;  // appends its verdicts
+  Connection* connection_;
   Statement decided_;
   Statement decided_unbounded_;
   Statement holder_;
@@ -110,8 +112,8 @@ class SqliteJobLeases final : public JobLeases {
 };
 
 Status SqliteJobLeases::open(SqliteLedger* ledger, std::unique_ptr<JobLeases>* leases) {
-  if (ledger->options_.read_only) {
-    return Status::invalid_argument(ledger->path_ +
+  if (ledger->connection().options().read_only) {
+    return Status::invalid_argument(ledger->path() +
                                     ": cannot take job leases: the ledger was opened read-only");
   }
   auto opened = std::make_unique<SqliteJobLeases>(ledger);
@@ -143,45 +145,26 @@ Status SqliteJobLeases::prepare() {
        "AND host = ?4 AND pid = ?5"},
   };
   for (const auto& [statement, sql] : statements) {
-    if (statement->prepare(ledger_->db_.get(), sql) != SQLITE_OK) {
-      return Status::corruption(ledger_->path_ +
-                                ": damaged ledger schema: " + sqlite3_errmsg(ledger_->db_.get()));
+    if (statement->prepare(connection_->db(), sql) != SQLITE_OK) {
+      return Status::corruption(connection_->path() +
+                                ": damaged ledger schema: " + sqlite3_errmsg(connection_->db()));
     }
   }
   return Status::success();
 }
 
-// A lease is a lock, not a record: losing one to a power cut loses nothing (its
-// holder is gone too), so its transactions skip the fsync that synchronous=FULL
-// gives every entry. In WAL mode that keeps the file consistent; the next entry's
-// commit syncs the lease rows along with it.
-Status SqliteLedger::with_relaxed_durability(const std::function<Status()>& body) {
-  Status status = exec("PRAGMA synchronous=NORMAL", "cannot configure");
-  if (!status.ok()) return status;
-  synchronous_full_ = false;
-  status = body();
-  const Status restored = restore_full_sync();
-  return status.ok() ? restored : status;
-}
-
-Status SqliteLedger::restore_full_sync() {
-  if (synchronous_full_) return Status::success();
-  Status status = exec("PRAGMA synchronous=FULL", "cannot restore synchronous=FULL");
-  if (status.ok()) synchronous_full_ = true;
-  return status;
-}
-
 Status SqliteJobLeases::take(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) {
   *grant = LeaseGrant{};
-  return ledger_->with_relaxed_durability([&] { return take_in_transaction(job, request, grant); });
+  return connection_->with_relaxed_durability(
+      [&] { return take_in_transaction(job, request, grant); });
 }
 
 Status SqliteJobLeases::take_in_transaction(const JobKey& job, const LeaseRequest& request,
                                             LeaseGrant* grant) {
   const std::string what = "cannot take the lease of job " + job.inputs_key.substr(0, 12);
-  Status status = ledger_->begin_immediate(what);
+  Status status = connection_->begin_immediate(what);
   if (!status.ok()) return status;
-  const SqliteLedger::RollbackOnExit end{ledger_};
+  const Connection::RollbackOnExit end{connection_};
 
   int rc;
   if (!request.decided_key_prefix.empty()) {
@@ -195,7 +178,7 @@ Status SqliteJobLeases::take_in_transaction(const JobKey& job, const LeaseReques
     if (rc == SQLITE_ROW)
       grant->decided_seq = static_cast<std::uint64_t>(decided.column_int64(0));
     else if (rc != SQLITE_DONE)
-      return ledger_->error(what, rc);
+      return connection_->error(what, rc);
   }
   if (grant->decided_seq && !request.even_if_decided) {
     grant->outcome = LeaseGrant::Outcome::kDecided;
@@ -224,7 +207,7 @@ Status SqliteJobLeases::take_in_transaction(const JobKey& job, const LeaseReques
         return Status::success();
       }
     } else if (rc != SQLITE_DONE) {
-      return ledger_->error(what, rc);
+      return connection_->error(what, rc);
     }
   }
 
@@ -236,9 +219,9 @@ Status SqliteJobLeases::take_in_transaction(const JobKey& job, const LeaseReques
     take_.bind_text(6, start);
     take_.bind_int64(7, now + request.ttl_seconds);
     rc = take_.step();
-    if (rc != SQLITE_DONE) return ledger_->error(what, rc);
+    if (rc != SQLITE_DONE) return connection_->error(what, rc);
   }
-  status = ledger_->commit(what);
+  status = connection_->commit(what);
   if (!status.ok()) return status;
   grant->outcome = LeaseGrant::Outcome::kTaken;
   return Status::success();
@@ -250,12 +233,12 @@ Status SqliteJobLeases::delete_lease(const JobKey& job) {
   release_.bind_text(4, this_host());
   release_.bind_int64(5, static_cast<std::int64_t>(::getpid()));
   const int rc = release_.step();
-  if (rc != SQLITE_DONE) return ledger_->error("cannot release a job lease", rc);
+  if (rc != SQLITE_DONE) return connection_->error("cannot release a job lease", rc);
   return Status::success();
 }
 
 Status SqliteJobLeases::release(const JobKey& job) {
-  return ledger_->with_relaxed_durability([&] { return delete_lease(job); });
+  return connection_->with_relaxed_durability([&] { return delete_lease(job); });
 }
 
 Status SqliteJobLeases::append_verdict_releasing(const JobKey& job, const NewEntry& verdict,
@@ -273,7 +256,7 @@ Status SqliteJobLeases::append_verdicts_releasing(const std::vector<JobVerdict>&
   for (const JobVerdict& job_verdict : verdicts) {
     const JobKey& job = job_verdict.job;
     const NewEntry& verdict = job_verdict.verdict;
-    const std::string where = ledger_->path_ + ": cannot append the verdict of job " +
+    const std::string where = connection_->path() + ": cannot append the verdict of job " +
                               job.inputs_key.substr(0, 12) + " of claim " + job.claim_id;
     // The lease released must be the verdict's own job's.
     const nlohmann::json& payload = verdict.payload;
@@ -289,14 +272,7 @@ Status SqliteJobLeases::append_verdicts_releasing(const std::vector<JobVerdict>&
     }
     batch.push_back(verdict);
   }
-  std::vector<SqliteLedger::Prepared> entries;
-  Status status = ledger_->canonicalize_batch(batch, &entries);
-  if (!status.ok()) return status;
-  if (entries.empty()) {
-    if (seqs != nullptr) seqs->clear();
-    return Status::success();
-  }
-  return ledger_->append_canonical(entries, seqs, [&] {
+  return ledger_->append_batch_then(batch, seqs, [&] {
     for (const JobVerdict& job_verdict : verdicts) {
       Status released = delete_lease(job_verdict.job);
       if (!released.ok()) return released;

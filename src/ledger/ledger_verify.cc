@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "src/ledger/merkle.h"
+#include "src/ledger/schema_check.h"
 #include "src/ledger/sqlite_ledger.h"
 #include "src/ledger/utc_time.h"
 
@@ -228,7 +229,7 @@ class TreeWorker {
 VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
   // One read transaction: the entries and the heads are the same snapshot even
   // while other processes append.
-  Status status = exec("BEGIN", "cannot read");
+  Status status = connection_.exec("BEGIN", "cannot read");
   if (!status.ok()) {
     VerifyReport report;
     report.status = status;
@@ -236,7 +237,7 @@ VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
   }
   struct EndRead {
     SqliteLedger* ledger;
-    ~EndRead() { ledger->rollback(); }
+    ~EndRead() { ledger->connection_.rollback(); }
   } end_read{this};
   // The fast pass reads the signed checkpoints in id order, which needs no sort of
   // every row and is the size order when sizes never decrease with id, and builds
@@ -251,7 +252,7 @@ VerifyReport SqliteLedger::verify(const std::optional<TreeHead>& expected) {
 
 VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, bool fast) {
   VerifyReport report;
-  const std::string& file = path_;
+  const std::string& file = connection_.path();
   Status status;
   std::vector<TreeHead> stored;
   status = stored_heads(&stored);
@@ -277,7 +278,7 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, 
   }
   // The stored subtree hashes, each compared below with the one the leaves give.
   std::vector<std::vector<Hash>> stored_subtrees;
-  status = load_stored_subtrees(&stored_subtrees);
+  status = tree_.load_stored(&stored_subtrees);
   if (!status.ok()) {
     report.status = status;
     return report;
@@ -414,7 +415,7 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, 
   }
   if (status.ok() && rc != SQLITE_DONE) {
     status = Status::corruption(file + ": entry " + std::to_string(size) +
-                                    ": cannot be read: " + sqlite3_errmsg(db_.get()) +
+                                    ": cannot be read: " + sqlite3_errmsg(connection_.db()) +
                                     " (the file is damaged or truncated)",
                                 size);
   }
@@ -448,7 +449,8 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, 
   if (status.ok()) status = check_coverage(size, stored_subtrees, signed_checkpoints, &report);
   // Everything the hashes cover is intact; an altered constraint or trigger is
   // still tampering.
-  if (status.ok()) status = check_schema_text();
+  if (status.ok())
+    status = check_schema_text(connection_, schema_sql_of(connection_.schema_version()));
   report.status = status;
   if (status.ok()) {
     report.head.size = size;

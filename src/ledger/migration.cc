@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "ledger_schema_sql.h"
-#include "src/ledger/sqlite_ledger.h"
+#include "src/ledger/schema_check.h"
 
 namespace proofline::ledger::internal {
 namespace {
@@ -65,43 +65,46 @@ int current_entries_objects(std::vector<std::string>* statements) {
 
 }  // namespace
 
-Status SqliteLedger::migrate() {
-  const int from = schema_version_;
+Status migrate(Connection* connection) {
+  const std::string& path = connection->path();
+  const int kSchemaVersion = Ledger::kSchemaVersion;
+  const int from = connection->schema_version();
   const std::string what = "cannot migrate the ledger from schema version " + std::to_string(from) +
                            " to " + std::to_string(kSchemaVersion);
   if (from != 2 && from != 3) {
-    return Status::not_supported(path_ + ": " + what + ": no migration from that version");
+    return Status::not_supported(path + ": " + what + ": no migration from that version");
   }
-  Status status = begin_immediate(what);
+  Status status = connection->begin_immediate(what);
   if (!status.ok()) return status;
-  const RollbackOnExit end{this};
+  const Connection::RollbackOnExit end{connection};
   // Another writer may have migrated the file since check_schema read it.
   std::vector<std::string> version;
-  int rc = texts_of(db_.get(), "SELECT value FROM meta WHERE key = 'schema_version'", &version);
-  if (rc != SQLITE_OK) return error(what, rc);
+  int rc =
+      texts_of(connection->db(), "SELECT value FROM meta WHERE key = 'schema_version'", &version);
+  if (rc != SQLITE_OK) return connection->error(what, rc);
   if (version.size() == 1 && version[0] == std::to_string(kSchemaVersion)) {
-    schema_version_ = kSchemaVersion;
-    return commit(what);
+    connection->set_schema_version(kSchemaVersion);
+    return connection->commit(what);
   }
   if (version.size() != 1 || version[0] != std::to_string(from)) {
-    return Status::corruption(path_ + ": " + what + ": its schema_version changed while opening");
+    return Status::corruption(path + ": " + what + ": its schema_version changed while opening");
   }
   // A file whose constraints were altered is not rebuilt into a clean one: verify
   // names what was altered.
-  status = check_schema_text_of(from == 2 ? kSchemaV2Sql : kSchemaV3Sql);
+  status = check_schema_text(*connection, schema_sql_of(from));
   if (!status.ok()) {
     std::string why = status.message();
-    if (why.rfind(path_ + ": ", 0) == 0) why.erase(0, path_.size() + 2);
-    return Status::corruption(path_ + ": " + what + ": " + why + " (run proofline verify)");
+    if (why.rfind(path + ": ", 0) == 0) why.erase(0, path.size() + 2);
+    return Status::corruption(path + ": " + what + ": " + why + " (run proofline verify)");
   }
   std::vector<std::string> old_objects;
-  rc = texts_of(db_.get(),
+  rc = texts_of(connection->db(),
                 "SELECT 'DROP ' || type || ' ' || name FROM sqlite_master WHERE tbl_name = "
                 "'entries' AND type IN ('index', 'trigger') AND sql IS NOT NULL",
                 &old_objects);
   std::vector<std::string> new_objects;
   if (rc == SQLITE_OK) rc = current_entries_objects(&new_objects);
-  if (rc != SQLITE_OK) return error(what, rc);
+  if (rc != SQLITE_OK) return connection->error(what, rc);
 
   std::vector<std::string> steps = std::move(old_objects);
   steps.emplace_back("ALTER TABLE entries RENAME TO entries_old");
@@ -111,9 +114,9 @@ Status SqliteLedger::migrate() {
   steps.emplace_back("UPDATE meta SET value = '" + std::to_string(kSchemaVersion) +
                      "' WHERE key = 'schema_version'");
   for (const std::string& step : steps) {
-    rc = sqlite3_exec(db_.get(), step.c_str(), nullptr, nullptr, nullptr);
+    rc = sqlite3_exec(connection->db(), step.c_str(), nullptr, nullptr, nullptr);
     if (rc != SQLITE_OK) {
-      Status failed = error(what, rc);
+      Status failed = connection->error(what, rc);
       // An entry the constraints refuse is the file's fault, not the disk's.
       if ((rc & 0xff) == SQLITE_CONSTRAINT) {
         return Status::corruption(failed.message() + ": an entry breaks the integrity constraints");
@@ -121,8 +124,8 @@ Status SqliteLedger::migrate() {
       return failed;
     }
   }
-  status = commit(what);
-  if (status.ok()) schema_version_ = kSchemaVersion;
+  status = connection->commit(what);
+  if (status.ok()) connection->set_schema_version(kSchemaVersion);
   return status;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Migrating a ledger file of an older schema in place (schema.sql, "Migration").
 // Internal to the ledger: Ledger::open runs it for a writer.
+
 //
 // Contract: one IMMEDIATE transaction, all or nothing. A file another process
 // migrated first is left as it is (success). A file whose schema text is not
@@ -9,7 +10,15 @@
 // what is wrong ("run proofline verify") and left untouched. The leaf bytes never
 // change, so checkpoints, proofs and tiles stay valid.
 
+#include "src/ledger/ledger.h"
+#include "src/ledger/sqlite_connection.h"
+
 namespace proofline::ledger::internal {
+
+/// Rebuilds the entries table of a file of schema 2 or 3 (connection's
+/// schema_version) as schema.sql's and sets schema_version 4, as said above; on
+/// success connection->schema_version() is Ledger::kSchemaVersion.
+[[nodiscard]] Status migrate(Connection* connection);
 
 /// Schema 3's slot of a decisive verdict as SQL over the columns of an entries row
 /// (kind, payload): [claim_version,inputs_key,rerun_of] as json_extract writes it,

@@ -1,11 +1,12 @@
 // Verify's schema check: the file's schema must be the one schema.sql creates,
 // object for object and text for text. Names alone prove nothing: a trigger
 // rewritten through PRAGMA writable_schema keeps its name and loses its body.
+#include "src/ledger/schema_check.h"
+
 #include <map>
 #include <utility>
 
 #include "ledger_schema_sql.h"
-#include "src/ledger/sqlite_ledger.h"
 
 namespace proofline::ledger::internal {
 namespace {
@@ -30,15 +31,12 @@ int read_schema_objects(sqlite3* db, SchemaObjects* objects) {
 
 }  // namespace
 
-Status SqliteLedger::check_schema_text() {
-  // A file of an older version (read-only: a writer migrates it) is held to the
-  // schema it was made with.
-  return check_schema_text_of(schema_version_ == 2   ? kSchemaV2Sql
-                              : schema_version_ == 3 ? kSchemaV3Sql
-                                                     : kSchemaSql);
+const char* schema_sql_of(int schema_version) {
+  return schema_version == 2 ? kSchemaV2Sql : schema_version == 3 ? kSchemaV3Sql : kSchemaSql;
 }
 
-Status SqliteLedger::check_schema_text_of(const char* schema_sql) {
+Status check_schema_text(Connection& connection, const char* schema_sql) {
+  const std::string& path = connection.path();
   sqlite3* raw = nullptr;
   int rc = sqlite3_open_v2(":memory:", &raw, SQLITE_OPEN_READWRITE | SQLITE_OPEN_MEMORY, nullptr);
   std::unique_ptr<sqlite3, DatabaseCloser> reference(raw);
@@ -47,28 +45,28 @@ Status SqliteLedger::check_schema_text_of(const char* schema_sql) {
   if (rc == SQLITE_OK) rc = read_schema_objects(reference.get(), &expected);
   if (rc != SQLITE_OK) {
     return Status::io_error(
-        path_ + ": cannot build the reference schema: " + sqlite3_errmsg(reference.get()));
+        path + ": cannot build the reference schema: " + sqlite3_errmsg(reference.get()));
   }
   SchemaObjects found;
-  rc = read_schema_objects(db_.get(), &found);
-  if (rc != SQLITE_OK) return error("cannot read the schema", rc);
+  rc = read_schema_objects(connection.db(), &found);
+  if (rc != SQLITE_OK) return connection.error("cannot read the schema", rc);
 
   for (const auto& [key, sql] : expected) {
     const auto& [type, name] = key;
     const auto it = found.find(key);
     if (it == found.end()) {
-      return Status::corruption(path_ + ": the " + type + " " + name +
+      return Status::corruption(path + ": the " + type + " " + name +
                                 " is missing: the schema was altered (its integrity "
                                 "constraints no longer hold)");
     }
     if (it->second != sql) {
-      return Status::corruption(path_ + ": the " + type + " " + name +
+      return Status::corruption(path + ": the " + type + " " + name +
                                 " differs from the one proofline creates: the schema was altered");
     }
   }
   for (const auto& [key, sql] : found) {
     if (expected.count(key) == 0) {
-      return Status::corruption(path_ + ": an unexpected " + key.first + " " + key.second +
+      return Status::corruption(path + ": an unexpected " + key.first + " " + key.second +
                                 " is in the schema: the schema was altered");
     }
   }

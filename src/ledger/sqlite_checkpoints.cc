@@ -19,8 +19,8 @@ std::string range_text(std::uint64_t first, std::uint64_t end) {
 }  // namespace
 
 std::optional<note::Verifier> SqliteLedger::log_key() const {
-  if (options_.verifier) return *options_.verifier;
-  if (options_.signer) return options_.signer->verifier();
+  if (connection_.options().verifier) return *connection_.options().verifier;
+  if (connection_.options().signer) return connection_.options().signer->verifier();
   return std::nullopt;
 }
 
@@ -33,14 +33,14 @@ Status SqliteLedger::stored_checkpoints(std::vector<StoredCheckpoint>* checkpoin
     checkpoint.id = select_checkpoints_.column_int64(0);
     checkpoint.size = static_cast<std::uint64_t>(select_checkpoints_.column_int64(1));
     if (!select_checkpoints_.column_hash(2, &checkpoint.root)) {
-      return Status::corruption(path_ + ": stored checkpoint " + std::to_string(checkpoint.id) +
-                                ": root is not 32 bytes");
+      return Status::corruption(connection_.path() + ": stored checkpoint " +
+                                std::to_string(checkpoint.id) + ": root is not 32 bytes");
     }
     checkpoint.note = std::string(select_checkpoints_.column_text(3));
     checkpoint.time = std::string(select_checkpoints_.column_text(4));
     checkpoints->push_back(std::move(checkpoint));
   }
-  if (rc != SQLITE_DONE) return error("cannot read the stored checkpoints", rc);
+  if (rc != SQLITE_DONE) return connection_.error("cannot read the stored checkpoints", rc);
   return Status::success();
 }
 
@@ -49,7 +49,7 @@ Status SqliteLedger::latest_checkpoint(std::optional<StoredCheckpoint>* latest) 
   StatementReset reset(&select_last_checkpoint_);
   const int rc = select_last_checkpoint_.step();
   if (rc == SQLITE_DONE) return Status::success();
-  if (rc != SQLITE_ROW) return error("cannot read the stored checkpoints", rc);
+  if (rc != SQLITE_ROW) return connection_.error("cannot read the stored checkpoints", rc);
   StoredCheckpoint checkpoint;
   checkpoint.id = select_last_checkpoint_.column_int64(0);
   checkpoint.size = static_cast<std::uint64_t>(select_last_checkpoint_.column_int64(1));
@@ -114,7 +114,7 @@ static Status check_stored(const std::string& path, const StoredCheckpoint& stor
 Status SqliteLedger::check_stored_note(const StoredCheckpoint& stored, const note::Verifier& key) {
   // Ed25519 verification is most of an append's CPU time when it is one entry:
   // a note whose bytes this object signed or verified before is not verified again.
-  Status status = check_note(path_, stored, key, trusted_note_);
+  Status status = check_note(connection_.path(), stored, key, trusted_note_);
   if (status.ok()) trusted_note_ = stored.note;
   return status;
 }
@@ -131,16 +131,18 @@ Status SqliteLedger::rehash_entries(std::uint64_t size, merkle::Frontier* tree) 
     const std::uint64_t expected = tree->size();
     Status status = read_entry_row(select_range_, &entry, /*verify_leaf=*/true);
     if (status.ok() && entry.seq != expected) {
-      status = Status::corruption(path_ + ": entry " + std::to_string(expected) + " is missing",
-                                  expected);
+      status = Status::corruption(
+          connection_.path() + ": entry " + std::to_string(expected) + " is missing", expected);
     }
     if (!status.ok()) return status;
     tree->add(entry.leaf_hash);
   }
-  if (rc != SQLITE_DONE) return error("cannot read entry " + std::to_string(tree->size()), rc);
+  if (rc != SQLITE_DONE)
+    return connection_.error("cannot read entry " + std::to_string(tree->size()), rc);
   if (tree->size() != size) {
-    return Status::corruption(path_ + ": entry " + std::to_string(tree->size()) + " is missing",
-                              tree->size());
+    return Status::corruption(
+        connection_.path() + ": entry " + std::to_string(tree->size()) + " is missing",
+        tree->size());
   }
   return Status::success();
 }
@@ -155,25 +157,26 @@ Status SqliteLedger::verify_before_signing(const note::Signer& signer,
   if (status.ok() && latest) status = check_stored_note(*latest, key);
   if (!status.ok()) return Status::corruption(status.message() + refusing, status.bad_seq());
   if (latest && latest->size > size) {
-    return Status::corruption(path_ + ": the latest signed checkpoint covers " +
+    return Status::corruption(connection_.path() + ": the latest signed checkpoint covers " +
                                   std::to_string(latest->size) + " entries but the ledger has " +
                                   std::to_string(size) + ": entries were deleted" + refusing,
                               size);
   }
   // The signer's own record, unless a restore from a backup is being accepted.
   std::optional<SignedCheckpoint> state;
-  if (!options_.signer_state.empty() && !options_.accept_rollback) {
-    status = read_signer_state(options_.signer_state, key, &state, trusted_note_);
+  if (!connection_.options().signer_state.empty() && !connection_.options().accept_rollback) {
+    status = read_signer_state(connection_.options().signer_state, key, &state, trusted_note_);
     if (!status.ok()) return Status::corruption(status.message() + refusing);
   }
   if (state) {
     const std::string disagreement = disagreement_with_state(
-        *state, options_.signer_state, size,
-        [this](std::uint64_t at, Hash* root) { return root_in_transaction(at, root); },
+        *state, connection_.options().signer_state, size,
+        [this](std::uint64_t at, Hash* root) { return tree_.root(at, root); },
         latest ? std::optional<std::uint64_t>(latest->size) : std::nullopt);
     if (!disagreement.empty()) {
-      return Status::corruption(path_ + ": " + disagreement + refusing + rollback_remedy(),
-                                std::min(size, state->body.size));
+      return Status::corruption(
+          connection_.path() + ": " + disagreement + refusing + rollback_remedy(),
+          std::min(size, state->body.size));
     }
   }
   // The tree the key last vouched for: its own record, else the ledger's latest
@@ -188,16 +191,16 @@ Status SqliteLedger::verify_before_signing(const note::Signer& signer,
     base_root = latest->root;
   }
   merkle::Frontier verified;
-  status = load_frontier(base_size, &verified);
+  status = tree_.load_frontier(base_size, &verified);
   if (status.ok() && verified.root() != base_root) {
-    status =
-        Status::corruption(path_ + ": the stored tree's root at size " + std::to_string(base_size) +
-                           " is " + to_hex(verified.root()) + ", not the signed " +
-                           to_hex(base_root) + ": entries or subtree hashes were rewritten");
+    status = Status::corruption(connection_.path() + ": the stored tree's root at size " +
+                                std::to_string(base_size) + " is " + to_hex(verified.root()) +
+                                ", not the signed " + to_hex(base_root) +
+                                ": entries or subtree hashes were rewritten");
   }
   if (status.ok()) status = rehash_entries(size, &verified);
   if (status.ok() && verified.root() != now.root()) {
-    status = Status::corruption(path_ + ": the stored subtree hashes of entries " +
+    status = Status::corruption(connection_.path() + ": the stored subtree hashes of entries " +
                                     range_text(base_size, size) +
                                     " do not match the entries: subtree hashes were rewritten",
                                 base_size);
@@ -206,14 +209,14 @@ Status SqliteLedger::verify_before_signing(const note::Signer& signer,
   if (!state && !latest) return Status::success();  // the first checkpoint vouches for them
   if (!latest || latest->size < size) {
     const std::uint64_t first = latest ? latest->size : 0;
-    return Status::corruption(path_ + ": entries " + range_text(first, size) +
+    return Status::corruption(connection_.path() + ": entries " + range_text(first, size) +
                                   " are not covered by a signed checkpoint (proofline did not "
                                   "write them, or its checkpoints were deleted)" +
                                   refusing,
                               first);
   }
   if (latest->root != verified.root()) {
-    return Status::corruption(path_ + ": the latest signed checkpoint's root " +
+    return Status::corruption(connection_.path() + ": the latest signed checkpoint's root " +
                                   to_hex(latest->root) + " is not the root " +
                                   to_hex(verified.root()) + " of the entries" + refusing,
                               base_size);
@@ -222,12 +225,14 @@ Status SqliteLedger::verify_before_signing(const note::Signer& signer,
 }
 
 Status SqliteLedger::record_signed() {
-  if (stored_note_.empty() || options_.signer_state.empty()) return Status::success();
+  if (stored_note_.empty() || connection_.options().signer_state.empty()) return Status::success();
   SignedCheckpoint checkpoint;
-  Status status = parse_signed_checkpoint(stored_note_, options_.signer_state, &checkpoint);
+  Status status =
+      parse_signed_checkpoint(stored_note_, connection_.options().signer_state, &checkpoint);
   stored_note_.clear();
   if (status.ok()) {
-    status = record_signer_state(options_.signer_state, checkpoint, options_.accept_rollback);
+    status = record_signer_state(connection_.options().signer_state, checkpoint,
+                                 connection_.options().accept_rollback);
   }
   if (!status.ok()) {
     return Status::io_error(status.message() +
@@ -253,42 +258,44 @@ Status SqliteLedger::store_checkpoint(const note::Signer& signer, const merkle::
   insert_checkpoint_.bind_text(3, checkpoint.note);
   insert_checkpoint_.bind_text(4, checkpoint.time);
   const int rc = insert_checkpoint_.step();
-  if (rc != SQLITE_DONE) return error("cannot store the signed checkpoint", rc);
-  checkpoint.id = sqlite3_last_insert_rowid(db_.get());
+  if (rc != SQLITE_DONE) return connection_.error("cannot store the signed checkpoint", rc);
+  checkpoint.id = sqlite3_last_insert_rowid(connection_.db());
   if (stored != nullptr) *stored = std::move(checkpoint);
   return Status::success();
 }
 
 Status SqliteLedger::sign_checkpoint(StoredCheckpoint* checkpoint) {
-  if (!options_.signer) {
-    return Status::invalid_argument(path_ + ": cannot sign a checkpoint: no signing key given");
+  if (!connection_.options().signer) {
+    return Status::invalid_argument(connection_.path() +
+                                    ": cannot sign a checkpoint: no signing key given");
   }
-  if (options_.read_only) {
-    return Status::invalid_argument(path_ +
+  if (connection_.options().read_only) {
+    return Status::invalid_argument(connection_.path() +
                                     ": cannot sign a checkpoint: the ledger was opened read-only");
   }
-  Status status = restore_full_sync();
-  if (status.ok()) status = begin_immediate("cannot sign a checkpoint");
+  Status status = connection_.restore_full_sync();
+  if (status.ok()) status = connection_.begin_immediate("cannot sign a checkpoint");
   if (!status.ok()) return status;
   std::uint64_t size = 0;
   merkle::Frontier frontier;
   std::optional<StoredCheckpoint> latest;
   status = next_seq(&size);
-  if (status.ok()) status = load_frontier(size, &frontier);
-  if (status.ok()) status = verify_before_signing(*options_.signer, frontier);
+  if (status.ok()) status = tree_.load_frontier(size, &frontier);
+  if (status.ok()) status = verify_before_signing(*connection_.options().signer, frontier);
   if (status.ok()) status = latest_checkpoint(&latest);
-  if (status.ok() && latest && latest->size == size && !options_.accept_rollback) {
+  if (status.ok() && latest && latest->size == size && !connection_.options().accept_rollback) {
     // Already signed (VerifyBeforeSigning verified it under this key).
-    rollback();
+    connection_.rollback();
     *checkpoint = *latest;
     stored_note_ = latest->note;  // the record may lag a concurrent writer's commit
     return record_signed();
   }
   if (status.ok())
-    status = store_checkpoint(*options_.signer, frontier, utc_now_iso8601(), checkpoint);
-  if (status.ok()) status = commit("cannot sign a checkpoint");
+    status =
+        store_checkpoint(*connection_.options().signer, frontier, utc_now_iso8601(), checkpoint);
+  if (status.ok()) status = connection_.commit("cannot sign a checkpoint");
   if (!status.ok()) {
-    rollback();
+    connection_.rollback();
     return status;
   }
   return record_signed();
@@ -297,7 +304,7 @@ Status SqliteLedger::sign_checkpoint(StoredCheckpoint* checkpoint) {
 Status SqliteLedger::check_latest_checkpoint(StoredCheckpoint* latest_out) {
   const std::optional<note::Verifier> key = log_key();
   if (!key) {
-    return Status::invalid_argument(path_ +
+    return Status::invalid_argument(connection_.path() +
                                     ": no log key to check the ledger's signed checkpoint with");
   }
   struct Snapshot {
@@ -306,9 +313,9 @@ Status SqliteLedger::check_latest_checkpoint(StoredCheckpoint* latest_out) {
     ~Snapshot() {
       if (began) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
     }
-  } snapshot{db_.get(),
-             sqlite3_get_autocommit(db_.get()) != 0 &&
-                 sqlite3_exec(db_.get(), "BEGIN", nullptr, nullptr, nullptr) == SQLITE_OK};
+  } snapshot{connection_.db(),
+             sqlite3_get_autocommit(connection_.db()) != 0 &&
+                 sqlite3_exec(connection_.db(), "BEGIN", nullptr, nullptr, nullptr) == SQLITE_OK};
   std::optional<StoredCheckpoint> latest;
   std::uint64_t size = 0;
   Status status = latest_checkpoint(&latest);
@@ -319,14 +326,13 @@ Status SqliteLedger::check_latest_checkpoint(StoredCheckpoint* latest_out) {
     return Status::success();
   }
   if (!latest) {
-    return Status::corruption(path_ + ": no signed checkpoint: entries 0.." +
+    return Status::corruption(connection_.path() + ": no signed checkpoint: entries 0.." +
                                   std::to_string(size - 1) +
                                   " are not covered by a signed checkpoint",
                               0);
   }
-  status = check_stored(path_, *latest, *key, size, [this](std::uint64_t at, Hash* root) {
-    return root_in_transaction(at, root);
-  });
+  status = check_stored(connection_.path(), *latest, *key, size,
+                        [this](std::uint64_t at, Hash* root) { return tree_.root(at, root); });
   if (status.ok() && latest_out != nullptr) *latest_out = *latest;
   return status;
 }
@@ -340,13 +346,13 @@ Status SqliteLedger::start_checkpoint_scan(SignedCheckpointScan* scan, VerifyRep
   const std::optional<note::Verifier> key = log_key();
   report->signatures_checked = key.has_value();
   Statement summary;
-  int rc = summary.prepare(db_.get(),
+  int rc = summary.prepare(connection_.db(),
                            "SELECT count(*), coalesce(max(size), 0), "
                            "(SELECT id FROM checkpoints ORDER BY id DESC LIMIT 1), "
                            "(SELECT size FROM checkpoints ORDER BY id DESC LIMIT 1), "
                            "(SELECT id FROM checkpoints ORDER BY id LIMIT 1) FROM checkpoints");
   if (rc == SQLITE_OK && (rc = summary.step()) == SQLITE_ROW) rc = SQLITE_OK;
-  if (rc != SQLITE_OK) return error("cannot read the stored checkpoints", rc);
+  if (rc != SQLITE_OK) return connection_.error("cannot read the stored checkpoints", rc);
   scan->count = static_cast<std::uint64_t>(summary.column_int64(0));
   scan->covered = static_cast<std::uint64_t>(summary.column_int64(1));
   scan->latest_id = summary.column_int64(2);
@@ -358,7 +364,7 @@ Status SqliteLedger::start_checkpoint_scan(SignedCheckpointScan* scan, VerifyRep
   // checkpoint's root is checked against the tree whatever its signature, so an
   // unsampled row with a bad signature asserts only what the tree shows; the
   // latest signature vouches for the whole tree (docs/design.md, "Verify").
-  scan->all_signatures = options_.verify_all_signatures;
+  scan->all_signatures = connection_.options().verify_all_signatures;
   if (!scan->all_signatures && scan->count > 0) {
     std::random_device seed;
     std::mt19937_64 draw((static_cast<std::uint64_t>(seed()) << 32) ^ seed());
@@ -368,10 +374,10 @@ Status SqliteLedger::start_checkpoint_scan(SignedCheckpointScan* scan, VerifyRep
   // In id order SQLite walks the table as stored; in size order it sorts every row
   // (note included) in a temporary b-tree first.
   rc = scan->rows.prepare(
-      db_.get(), in_id_order
-                     ? "SELECT id, size, root, note, time FROM checkpoints ORDER BY id"
-                     : "SELECT id, size, root, note, time FROM checkpoints ORDER BY size, id");
-  if (rc != SQLITE_OK) return error("cannot read the stored checkpoints", rc);
+      connection_.db(),
+      in_id_order ? "SELECT id, size, root, note, time FROM checkpoints ORDER BY id"
+                  : "SELECT id, size, root, note, time FROM checkpoints ORDER BY size, id");
+  if (rc != SQLITE_OK) return connection_.error("cannot read the stored checkpoints", rc);
   return next_checkpoint_row(scan);
 }
 
@@ -379,12 +385,12 @@ Status SqliteLedger::next_checkpoint_row(SignedCheckpointScan* scan) {
   const int rc = scan->rows.step();
   scan->has_row = rc == SQLITE_ROW;
   if (rc == SQLITE_DONE) return Status::success();
-  if (rc != SQLITE_ROW) return error("cannot read the stored checkpoints", rc);
+  if (rc != SQLITE_ROW) return connection_.error("cannot read the stored checkpoints", rc);
   StoredCheckpoint& row = scan->row;
   row.id = scan->rows.column_int64(0);
   row.size = static_cast<std::uint64_t>(scan->rows.column_int64(1));
   if (!scan->rows.column_hash(2, &row.root)) {
-    return Status::corruption(path_ + ": stored checkpoint " + std::to_string(row.id) +
+    return Status::corruption(connection_.path() + ": stored checkpoint " + std::to_string(row.id) +
                               ": root is not 32 bytes");
   }
   const bool check_signature = scan->all_signatures || row.id == scan->latest_id ||
@@ -393,8 +399,8 @@ Status SqliteLedger::next_checkpoint_row(SignedCheckpointScan* scan) {
   if (!check_signature) return Status::success();
   row.note.assign(scan->rows.column_text(3));
   row.time.assign(scan->rows.column_text(4));
-  const std::string name = path_ + ": signed checkpoint " + std::to_string(row.id) + " (size " +
-                           std::to_string(row.size) + ", " + row.time + ")";
+  const std::string name = connection_.path() + ": signed checkpoint " + std::to_string(row.id) +
+                           " (size " + std::to_string(row.size) + ", " + row.time + ")";
   SignedCheckpoint parsed;
   Status status = parse_signed_checkpoint(row.note, name, &parsed);
   const std::optional<note::Verifier> key = log_key();
@@ -417,7 +423,8 @@ Status SqliteLedger::check_checkpoints_at(const merkle::Frontier& tree,
     if (scan->row.size < tree.size()) {
       // Sizes are visited in order, so this one was passed over: impossible for a
       // well-formed size, but a negative one (written by hand) lands here.
-      return Status::corruption(path_ + ": signed checkpoint " + std::to_string(scan->row.id) +
+      return Status::corruption(connection_.path() + ": signed checkpoint " +
+                                std::to_string(scan->row.id) +
                                 " has a size no tree has: checkpoints were written by hand");
     }
     if (!have_root) {
@@ -426,7 +433,7 @@ Status SqliteLedger::check_checkpoints_at(const merkle::Frontier& tree,
     }
     if (root != scan->row.root) {
       return Status::corruption(
-          path_ + ": signed checkpoint " + std::to_string(scan->row.id) + " (" +
+          connection_.path() + ": signed checkpoint " + std::to_string(scan->row.id) + " (" +
               std::to_string(scan->row.size) + ":" + to_hex(scan->row.root) +
               ") does not match entries 0.." + std::to_string(tree.size()) + " (their root is " +
               to_hex(root) + "): the checkpoint or earlier entries were rewritten",
@@ -444,7 +451,7 @@ Status SqliteLedger::check_coverage(std::uint64_t size,
   for (std::size_t height = 0; height < by_height.size(); ++height) {
     const std::uint64_t complete = height >= 64 ? 0 : size >> height;
     if (by_height[height].size() > complete) {
-      return Status::corruption(path_ + ": a stored subtree hash of height " +
+      return Status::corruption(connection_.path() + ": a stored subtree hash of height " +
                                 std::to_string(height) + " covers entries beyond the last one (" +
                                 std::to_string(size) + "): entries were deleted");
     }
@@ -453,7 +460,7 @@ Status SqliteLedger::check_coverage(std::uint64_t size,
   report->signatures_verified = scan.signatures;
   report->covered = scan.covered;
   if (scan.covered < size && (scan.count > 0 || log_key())) {
-    return Status::corruption(path_ + ": entries " + range_text(scan.covered, size) +
+    return Status::corruption(connection_.path() + ": entries " + range_text(scan.covered, size) +
                                   " are not covered by a signed checkpoint (proofline did not "
                                   "write them, or wrote them without the log key)",
                               scan.covered);

@@ -1,6 +1,11 @@
 #pragma once
-// The Ledger of ledger.h over one SQLite file (schema.sql). Internal: callers
-// use Ledger::Open.
+// The Ledger of ledger.h over one SQLite file (schema.sql): the log (append and
+// read, sqlite_ledger.cc), its stored subtrees (sqlite_tree.cc), signed checkpoints
+// (sqlite_checkpoints.cc), reads checked against the signed root
+// (sqlite_read_checks.cc) and verification (ledger_verify.cc), over one Connection
+// (sqlite_connection.h). The migration of older files (migration.h), the schema
+// check (schema_check.h) and job leases (job_leases.h) are their own parts on the
+// same connection. Internal: callers use Ledger::open.
 
 #include <sqlite3.h>
 
@@ -13,14 +18,12 @@
 #include "src/ledger/ledger.h"
 #include "src/ledger/note.h"
 #include "src/ledger/slot.h"
+#include "src/ledger/sqlite_connection.h"
 #include "src/ledger/sqlite_statement.h"
+#include "src/ledger/sqlite_tree.h"
 #include "src/ledger/subtrees.h"
 
 namespace proofline::ledger::internal {
-
-/// "PROF": PRAGMA application_id of every ledger file.
-inline constexpr std::int32_t kApplicationId = 0x50524F46;
-inline constexpr char kMagic[] = "proofline-ledger";
 
 class SqliteLedger final : public Ledger {
  public:
@@ -47,39 +50,21 @@ class SqliteLedger final : public Ledger {
   Status stored_checkpoints(std::vector<StoredCheckpoint>* checkpoints) override;
   Status check_latest_checkpoint(StoredCheckpoint* latest) override;
   VerifyReport verify(const std::optional<TreeHead>& expected) override;
-  const std::string& path() const override { return path_; }
+  const std::string& path() const override { return connection_.path(); }
+
+  // For the other parts on this connection (job_leases.cc).
+  Connection& connection() { return connection_; }
+  /// One append transaction of `entries` (checked as append_batch checks them),
+  /// then `also` (when set) in the same transaction, then the signed checkpoint;
+  /// all or nothing.
+  [[nodiscard]] Status append_batch_then(const std::vector<NewEntry>& entries,
+                                         std::vector<std::uint64_t>* seqs,
+                                         const std::function<Status()>& also);
 
  private:
   SqliteLedger(std::string path, const Options& options);
 
-  Status connect(bool immutable);
-  Status check_writable() const;
-  Status count_schema_objects(std::int64_t* objects);
-  Status create_schema_if_empty();
-  /// Reads the file's schema_version into schema_version_; refuses versions
-  /// this build does not read.
-  Status check_schema();
-  /// Rebuilds the entries table of a file of schema 2 or 3 as schema.sql's and
-  /// sets schema_version 4 (migration.h, migration.cc).
-  Status migrate();
   Status prepare();
-
-  /// "PATH: WHAT: sqlite's message" with the code ledger.h's Status documents for
-  /// SQLite result `rc`: CORRUPT Corruption, NOTADB and TOOBIG InvalidArgument,
-  /// CONSTRAINT Conflict, everything else (FULL, IOERR_*, READONLY, PERM, CANTOPEN,
-  /// BUSY, NOMEM) IoError.
-  Status error(const std::string& what, int rc) const;
-  Status exec(const char* sql, const std::string& what);
-  /// BEGIN IMMEDIATE, retried with backoff while another process holds the lock.
-  Status begin_immediate(const std::string& what);
-  Status commit(const std::string& what);
-  void rollback();
-  /// Rolls the open transaction back when it leaves scope, so that every early return
-  /// leaves the file as it was; after a COMMIT there is no transaction and it does nothing.
-  struct RollbackOnExit {
-    SqliteLedger* ledger;
-    ~RollbackOnExit() { ledger->rollback(); }
-  };
 
   /// Inserts one entry at `seq` inside the caller's transaction.
   Status insert_entry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
@@ -106,32 +91,7 @@ class SqliteLedger final : public Ledger {
   /// The entry's fields and payload hash to its stored leaf hash, else a Corruption
   /// naming it.
   Status check_leaf(const Entry& entry) const;
-  /// Verify's check of the schema itself (schema_check.cc): every table, index and
-  /// trigger in sqlite_master has exactly the SQL text schema.sql creates, and no
-  /// other object exists, so a constraint neutered through writable_schema is found.
-  Status check_schema_text();
-  /// Like CheckSchemaText, against `schema_sql` (schema.sql or schema_v2.sql).
-  Status check_schema_text_of(const char* schema_sql);
-  /// Runs `body` (a transaction of rows outside the log: job leases) with
-  /// synchronous=NORMAL, then restores FULL. A failure to restore it is returned,
-  /// and every later append first restores it again (restore_full_sync), refusing
-  /// to write while it cannot: an entry is never committed without its fsync.
-  Status with_relaxed_durability(const std::function<Status()>& body);
-  Status restore_full_sync();
-  /// Job leases share this connection and its append transaction (job_leases.cc).
-  friend class SqliteJobLeases;
-
-  // Stored subtrees and signed checkpoints (sqlite_tree.cc, sqlite_checkpoints.cc).
-  Status prepare_tree();
-  /// A SubtreeSource over the stored hashes; the first failure lands in *status.
-  merkle::SubtreeSource subtrees(Status* status);
-  /// The right edge of the first `size` entries, inside the caller's transaction.
-  Status load_frontier(std::uint64_t size, merkle::Frontier* frontier);
-  /// Adds a leaf to `frontier`, storing every subtree of stored height it completes.
-  Status add_leaf(merkle::Frontier* frontier, const Hash& leaf);
-  Status head_in_transaction(std::uint64_t size, TreeHead* head);
-  /// The root of the first `size` entries, inside the caller's transaction.
-  Status root_in_transaction(std::uint64_t size, Hash* root);
+  // Signed checkpoints (sqlite_checkpoints.cc).
   /// Inside a read snapshot: the ledger holds at least `size` entries, else an
   /// InvalidArgument whose message starts "PATH: WHAT".
   Status holds_at_least(std::uint64_t size, const std::string& what);
@@ -180,8 +140,6 @@ class SqliteLedger final : public Ledger {
   Status next_checkpoint_row(SignedCheckpointScan* scan);
   /// Every checkpoint of the size `tree` has reached has its root: O(log n) once per size.
   Status check_checkpoints_at(const merkle::Frontier& tree, SignedCheckpointScan* scan);
-  /// Stored subtree hashes by height, each level checked for gaps.
-  Status load_stored_subtrees(std::vector<std::vector<Hash>>* by_height);
   /// After the leaves of a `size`-entry tree were checked: no stored subtree lies
   /// beyond them, and every entry is under a signed checkpoint (when the ledger has
   /// one or a log key is known).
@@ -219,12 +177,8 @@ class SqliteLedger final : public Ledger {
   /// naming the entries between the older checkpoints that bracket the rewrite.
   Status locate_rewritten(const ReadAnchor& anchor);
 
-  std::string path_;
-  Options options_;
-  std::unique_ptr<sqlite3, DatabaseCloser> db_;
-  /// The file's schema_version: Ledger::kSchemaVersion, or 2 or 3 for an older
-  /// file opened read-only.
-  int schema_version_ = 0;
+  Connection connection_;
+  SubtreeStore tree_{&connection_};
   Statement insert_entry_;
   Statement next_seq_;
   Statement select_entry_;
@@ -234,10 +188,7 @@ class SqliteLedger final : public Ledger {
   Statement select_range_;           // entries [?1, ?2), for VerifyBeforeSigning
   Statement insert_head_;
   Statement select_heads_;
-  Statement select_leaf_;
-  Statement select_leaf_range_;
-  Statement select_node_;
-  Statement insert_node_;
+  Statement select_leaf_range_;  // for locate_rewritten
   Statement insert_checkpoint_;
   Statement select_checkpoints_;
   Statement select_last_checkpoint_;
@@ -247,9 +198,6 @@ class SqliteLedger final : public Ledger {
   std::string trusted_note_;
   /// The latest checkpoint note a read checked under log_key() (load_read_anchor).
   std::string read_trusted_note_;
-  /// False while a lease transaction has lowered synchronous to NORMAL and it was
-  /// not yet restored to FULL.
-  bool synchronous_full_ = true;
   /// The checkpoint the transaction now ending stored, for RecordSigned.
   std::string stored_note_;
 };

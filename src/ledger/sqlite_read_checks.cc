@@ -28,14 +28,14 @@ std::string entries_text(std::uint64_t first, std::uint64_t end) {
 
 Status SqliteLedger::load_read_anchor(ReadAnchor* anchor) {
   *anchor = ReadAnchor{};
-  if (!options_.check_leaves) return Status::success();
+  if (!connection_.options().check_leaves) return Status::success();
   std::optional<StoredCheckpoint> latest;
   Status status = latest_checkpoint(&latest);
   if (!status.ok()) return status;
   if (!latest) {
     // A reader given the log key expects a signed ledger: none of its entries is
     // covered. Without a key, an unsigned ledger has only its leaf hashes.
-    if (options_.verifier) {
+    if (connection_.options().verifier) {
       anchor->checked = true;
       anchor->name = "a signed checkpoint (the ledger has none)";
     }
@@ -43,7 +43,7 @@ Status SqliteLedger::load_read_anchor(ReadAnchor* anchor) {
   }
   anchor->name = "the latest signed checkpoint (size " + std::to_string(latest->size) + ", " +
                  latest->time + ")";
-  const std::string where = path_ + ": " + anchor->name;
+  const std::string where = connection_.path() + ": " + anchor->name;
   SignedCheckpoint parsed;
   status = parse_signed_checkpoint(latest->note, where, &parsed);
   const std::optional<note::Verifier> key = log_key();
@@ -63,7 +63,7 @@ Status SqliteLedger::load_read_anchor(ReadAnchor* anchor) {
 
 Status SqliteLedger::check_covered(const Entry& entry, const ReadAnchor& anchor) const {
   if (!anchor.checked || entry.seq < anchor.size) return Status::success();
-  return Status::corruption(path_ + ": entry " + std::to_string(entry.seq) +
+  return Status::corruption(connection_.path() + ": entry " + std::to_string(entry.seq) +
                                 " is not covered by a signed checkpoint (" + anchor.name +
                                 "): proofline did not write it, or its checkpoints were deleted "
                                 "(run proofline verify; --unverified reads it anyway)",
@@ -77,13 +77,13 @@ Status SqliteLedger::check_included(const Entry& entry, const ReadAnchor& anchor
   std::vector<Hash> proof;
   Status source_status;
   const bool built =
-      merkle::inclusion_proof(entry.seq, anchor.size, subtrees(&source_status), &proof);
+      merkle::inclusion_proof(entry.seq, anchor.size, tree_.subtrees(&source_status), &proof);
   if (built &&
       merkle::verify_inclusion(entry.seq, anchor.size, entry.leaf_hash, proof, anchor.root)) {
     return Status::success();
   }
   const std::string why = built ? "" : " (" + source_status.message() + ")";
-  return Status::corruption(path_ + ": entry " + std::to_string(entry.seq) +
+  return Status::corruption(connection_.path() + ": entry " + std::to_string(entry.seq) +
                                 ": its leaf hash is not in the tree " + anchor.name +
                                 " signed: the entry was rewritten with its leaf hash" + why +
                                 " (run proofline verify; --unverified reads it anyway)",
@@ -95,7 +95,7 @@ Status SqliteLedger::check_read_prefix(const merkle::Frontier& tree, const ReadA
   if (!anchor.checked || anchor.size == 0) return Status::success();
   const std::uint64_t read = tree.size();
   if (read_to_the_end && read < anchor.size) {
-    return Status::corruption(path_ + ": " + anchor.name + " covers " +
+    return Status::corruption(connection_.path() + ": " + anchor.name + " covers " +
                                   std::to_string(anchor.size) + " entries but the ledger has " +
                                   std::to_string(read) + ": entries were deleted",
                               read);
@@ -106,7 +106,7 @@ Status SqliteLedger::check_read_prefix(const merkle::Frontier& tree, const ReadA
   } else {
     std::vector<Hash> proof;
     Status source_status;
-    agrees = merkle::consistency_proof(read, anchor.size, subtrees(&source_status), &proof) &&
+    agrees = merkle::consistency_proof(read, anchor.size, tree_.subtrees(&source_status), &proof) &&
              merkle::verify_consistency(read, anchor.size, tree.root(), anchor.root, proof);
   }
   return agrees ? Status::success() : locate_rewritten(anchor);
@@ -120,7 +120,7 @@ Status SqliteLedger::locate_rewritten(const ReadAnchor& anchor) {
   std::uint64_t bad = anchor.size;
   {
     Statement sizes;
-    if (sizes.prepare(db_.get(),
+    if (sizes.prepare(connection_.db(),
                       "SELECT size, root FROM checkpoints WHERE size <= ?1 ORDER BY size") ==
         SQLITE_OK) {
       sizes.bind_int64(1, static_cast<std::int64_t>(anchor.size));
@@ -151,7 +151,7 @@ Status SqliteLedger::locate_rewritten(const ReadAnchor& anchor) {
     }
   }
   if (good >= bad) good = 0;
-  return Status::corruption(path_ + ": " + entries_text(good, bad) +
+  return Status::corruption(connection_.path() + ": " + entries_text(good, bad) +
                                 ": the leaf hashes read do not give the root " + anchor.name +
                                 " signed: entries were rewritten with their leaf hashes (run "
                                 "proofline verify; --unverified reads them anyway)",
