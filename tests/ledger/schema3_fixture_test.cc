@@ -17,6 +17,7 @@
 #include "src/ledger/signing.h"
 #include "tests/ledger/ledger_test_util.h"
 #include "tests/support/build_paths.h"
+#include "tests/support/scratch_directory.h"
 
 namespace proofline::ledger {
 namespace {
@@ -221,6 +222,71 @@ TEST(Schema3FixtureTest, AfterTheMigrationASecondDecisiveVerdictIsRefusedAndAnEr
   EXPECT_NE(verify.out.find("intact: 12 entries"), std::string::npos) << verify.out;
   const testing::CommandResult status = run_proofline(dir, "--ledger ledger.db status");
   EXPECT_EQ(status.status, 0) << status.out << status.err;
+}
+
+// The orchestrator's own writes into the migrated file, as real proofline runs: a
+// new claim whose agent fails once (an ERROR, no key), is rerun (decisive, keyed),
+// skipped when decided, and forced (a rerun, keyed apart); the old jobs stay decided.
+TEST(Schema3FixtureTest, RunsOnTheMigratedFileKeyTheirVerdictsAsTheClaimsLibrarySays) {
+  TempDir dir;
+  const std::string path = copy_fixture(dir);
+  const std::string marker = dir.file("failed-once");
+  test_support::write_file(
+      dir.file("agent.sh"),
+      "#!/bin/sh\nif [ ! -e '" + marker + "' ]; then : > '" + marker +
+          "'; echo 'fails once' >&2; exit 3; fi\n"
+          R"(echo '{"protocol": 1, "agent": {"name": "a", "version": "1"}, )"
+          R"("metrics": {"y": {"x_name": "alpha", "x": [1, 2], "y": [1.0, 3.0]}}, "checks": []}')"
+          "\n");
+  fs::permissions(dir.file("agent.sh"), fs::perms::owner_all);
+  const json claim = {
+      {"id", "third"},
+      {"title", "Third"},
+      {"statement", "y doubles"},
+      {"metrics", {{"y", "series"}}},
+      {"rule",
+       {{"let", {{"gain", "last(y) / first(y)"}}},
+        {"confirmed", "gain >= 2"},
+        {"broken", "gain < 2"}}},
+      {"rebuilds", json::array({{{"agent", "./agent.sh"}, {"params", json::object()}}})},
+      {"skeptics", json::array()},
+      {"quorum", 1}};
+  test_support::write_file(dir.file("third.json"), claim.dump());
+  const std::string run = "--ledger ledger.db run --unconfined -j1 third";
+  testing::CommandResult result = run_proofline(dir, "--ledger ledger.db register third.json");
+  ASSERT_EQ(result.status, 0) << result.out << result.err;
+  EXPECT_EQ(schema_version(path), "4");
+  result = run_proofline(dir, run);
+  EXPECT_EQ(result.status, 1) << result.out << result.err;  // the ERROR
+  result = run_proofline(dir, run);
+  EXPECT_EQ(result.status, 0) << result.out << result.err;
+  EXPECT_NE(result.out.find("CONFIRMED"), std::string::npos) << result.out;
+  result = run_proofline(dir, run);
+  EXPECT_EQ(result.status, 0) << result.out << result.err;
+  EXPECT_NE(result.out.find("skipped, CONFIRMED already recorded in ledger entry 11"),
+            std::string::npos)
+      << result.out;
+  result = run_proofline(dir, run + " --force");
+  EXPECT_EQ(result.status, 0) << result.out << result.err;
+
+  auto reader = testing::open_reader(path);
+  const std::vector<ReadVerdict> verdicts = verdicts_of(*reader);
+  ASSERT_EQ(verdicts.size(), 8u);
+  for (const ReadVerdict& verdict : verdicts) {
+    EXPECT_EQ(verdict.entry.unique_key, verdict.computed) << "entry " << verdict.entry.seq;
+  }
+  // Entries 10 (ERROR), 11 (decisive) and 12 (its forced rerun) of the new claim.
+  EXPECT_EQ(verdicts[5].entry.seq, 10u);
+  const std::string inputs = verdicts[5].entry.payload_json().at("inputs_key");
+  EXPECT_EQ(verdicts[5].entry.unique_key, std::nullopt);
+  EXPECT_EQ(verdicts[6].entry.unique_key,
+            std::optional<UniqueKey>(UniqueKey{"[1,\"" + inputs + "\",null]"}));
+  EXPECT_EQ(verdicts[7].entry.unique_key,
+            std::optional<UniqueKey>(UniqueKey{"[1,\"" + inputs + "\",11]"}));
+  reader.reset();
+  result = run_proofline(dir, "--ledger ledger.db verify");
+  EXPECT_EQ(result.status, 0) << result.out << result.err;
+  EXPECT_NE(result.out.find("intact: 13 entries"), std::string::npos) << result.out;
 }
 
 // A writer with the key and a modified binary stores a second decisive verdict of
