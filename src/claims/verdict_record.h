@@ -114,9 +114,9 @@ struct VerdictRecord {
   nlohmann::json notes = nullptr;
   Provenance provenance;
   /// Null for a job's first decisive verdict; for a forced rerun, the ledger entry
-  /// of the decisive verdict it repeats. The ledger's schema allows one decisive
-  /// verdict per (claim version, inputs_key, rerun_of), so two runs cannot record
-  /// the same measurement twice (src/ledger/schema.sql).
+  /// of the decisive verdict it repeats. A decisive verdict is unique in the ledger
+  /// under (claim version, inputs_key, rerun_of), so two runs cannot record the
+  /// same measurement twice (src/claims/verdict_key.h).
   std::optional<std::uint64_t> rerun_of;  // JSON: the entry, or null
 };
 

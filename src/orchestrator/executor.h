@@ -84,7 +84,7 @@ class Executor {
   virtual void cancel() = 0;
 
   /// Whether the run loop leases each job in the ledger before starting it, so
-  /// that concurrent runs never start the same job twice (ledger.h, TakeJobLease).
+  /// that concurrent runs never start the same job twice (job_leases.h, JobLeases::take).
   virtual bool leases_jobs() const { return true; }
 
   /// The word after the count on the progress line: "running", "in Slurm".

@@ -10,7 +10,7 @@
 //     its own, appended without starting anything;
 //   - when the executor leases jobs, the job's lease is taken first: a job another
 //     live run holds, or recorded meanwhile, is skipped; a dead holder's lease is
-//     taken over (ledger.h, TakeJobLease);
+//     taken over (job_leases.h, JobLeases::take);
 //   - the executor starts it, at most Executor::capacity() at once;
 //   - its outcome is judged (judge_run) or made an ERROR (an AgentError) and
 //     appended at once, so an interrupted run loses only what was still running; a
