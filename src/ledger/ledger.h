@@ -73,8 +73,9 @@ class [[nodiscard]] Status {
   }
 
   /// An append the schema's integrity constraints refused (a second version 1 of a
-  /// claim, a version out of order, a second decisive verdict of one job): another
-  /// writer got there first; re-read and decide again.
+  /// claim, a version out of order, a unique key its claim already holds, such as a
+  /// second decisive verdict of one job): another writer got there first; re-read
+  /// and decide again.
   static Status conflict(std::string message) {
     return Status(Code::kConflict, std::move(message));
   }
