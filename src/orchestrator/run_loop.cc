@@ -2,6 +2,7 @@
 
 #include <deque>
 #include <map>
+#include <memory>
 
 #include "src/ledger/status_error.h"
 #include "src/orchestrator/judge.h"
@@ -58,9 +59,13 @@ class RunLoop {
   void append(const Job& job, const VerdictRecord& verdict, bool release_lease = false);
   void counted(const Job& job, const VerdictRecord& verdict, bool appended);
   void abandon_started();
+  /// The job leases of ledger_, opened on first use (only an executor that leases
+  /// jobs takes them).
+  ledger::JobLeases& leases();
 
   const std::vector<ClaimJobs>& work_;
   ledger::Ledger& ledger_;
+  std::unique_ptr<ledger::JobLeases> leases_;
   Executor& executor_;
   const RunOptions& options_;
   std::vector<PriorVerdicts> priors_;
@@ -71,6 +76,11 @@ class RunLoop {
   StopSignals* stop_ = nullptr;
   RunSummary summary_;
 };
+
+ledger::JobLeases& RunLoop::leases() {
+  if (!leases_) ledger::throw_unless_ok(ledger::JobLeases::open(ledger_, &leases_));
+  return *leases_;
+}
 
 void RunLoop::plan() {
   // A forced run that leases learns what is recorded from the lease; reading every
@@ -109,7 +119,7 @@ void RunLoop::admit(const Planned& planned) {
   if (executor_.leases_jobs()) {
     ledger::LeaseGrant lease;
     ledger::throw_unless_ok(
-        lease_job(ledger_, job, options_.force, lease_ttl_seconds(options_), &lease));
+        lease_job(leases(), job, options_.force, lease_ttl_seconds(options_), &lease));
     if (lease.outcome != ledger::LeaseGrant::Outcome::kTaken) {
       ++summary_.skipped;
       if (options_.on_job) options_.on_job(job, leased_elsewhere_record(ledger_, job, lease), true);
@@ -155,7 +165,7 @@ void RunLoop::record(const std::vector<AgentOutcome>& outcomes) {
     // durable, and the group's jobs are no longer running.
     admit_pending();
     std::vector<bool> recorded;
-    ledger::throw_unless_ok(append_verdicts_releasing_leases(ledger_, group, &recorded));
+    ledger::throw_unless_ok(append_verdicts_releasing_leases(leases(), group, &recorded));
     for (std::size_t i = 0; i < group.size(); ++i)
       counted(*group[i].job, group[i].verdict, recorded[i]);
   } catch (...) {
@@ -189,7 +199,7 @@ void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_
   if (verdict.verdict == Verdict::kError && !options_.record_errors) {
     // A development loop: the ERROR is reported, not recorded, and the job stays to do.
     if (release_lease) {
-      ledger::throw_unless_ok(ledger_.release_job_lease(job_key(job)));
+      ledger::throw_unless_ok(leases().release(job_key(job)));
     }
     ++summary_.errors;
     ++summary_.unrecorded_errors;
@@ -201,7 +211,7 @@ void RunLoop::append(const Job& job, const VerdictRecord& verdict, bool release_
   }
   bool recorded = false;
   ledger::throw_unless_ok(release_lease
-                              ? append_verdict_releasing_lease(ledger_, job, verdict, &recorded)
+                              ? append_verdict_releasing_lease(leases(), job, verdict, &recorded)
                               : append_verdict(ledger_, job, verdict, &recorded));
   counted(job, verdict, recorded);
 }
@@ -226,7 +236,7 @@ void RunLoop::abandon_started() {
   for (const auto& [ticket, started] : started_) {
     // Best effort while stopping: a lease not given back is lost by this process's
     // exit on this host, and expires after its ttl on another.
-    if (started.leased) static_cast<void>(ledger_.release_job_lease(job_key(*started.planned.job)));
+    if (started.leased) static_cast<void>(leases().release(job_key(*started.planned.job)));
   }
   started_.clear();
 }

@@ -14,6 +14,7 @@
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
 #include "src/claims/verdict_record.h"
+#include "src/ledger/job_leases.h"
 #include "src/ledger/ledger.h"
 #include "src/orchestrator/judge.h"
 #include "src/rules/rule.h"
@@ -36,7 +37,8 @@ using PriorVerdicts = std::map<std::pair<int, std::string>, PriorVerdict>;
 
 /// Every verdict entry of `claim_id`, by (claim version, inputs_key), into *priors.
 /// An unreadable payload does not count (that is verify's business). The ledger's
-/// Status when it cannot be read.
+/// Status when it cannot be read, and a Corruption when an entry's stored unique
+/// key is not the one its payload gives (claims::check_verdict_key).
 ledger::Status prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id,
                               PriorVerdicts* priors);
 
@@ -44,7 +46,8 @@ ledger::Status prior_verdicts(ledger::Ledger& ledger, const std::string& claim_i
 /// measured it already.
 claims::VerdictRecord skipped_record(const claims::Job& job, const PriorVerdict& prior);
 
-/// Appends `verdict` as `job`'s verdict entry. A record the ledger cannot store
+/// Appends `verdict` as `job`'s verdict entry, unique under the key
+/// claims::verdict_unique_key gives it. A record the ledger cannot store
 /// (text that is not UTF-8, a non-finite number) is stored as an ERROR with the
 /// reason instead. *recorded is false when the schema refuses it as a second
 /// decisive verdict of the job (another run recorded it first; the Status is OK).
@@ -54,10 +57,10 @@ ledger::Status append_verdict(ledger::Ledger& ledger, const claims::Job& job,
                               const claims::VerdictRecord& verdict, bool* recorded);
 
 /// append_verdict() and the release of this process's lease on `job` in one
-/// transaction (ledger.h, append_verdict_releasing_lease). The lease is given back
+/// transaction (job_leases.h, append_verdict_releasing). The lease is given back
 /// whatever happens: when *recorded is false (another run recorded the job first)
 /// and before a failed Status is returned (the append's failure, else the release's).
-ledger::Status append_verdict_releasing_lease(ledger::Ledger& ledger, const claims::Job& job,
+ledger::Status append_verdict_releasing_lease(ledger::JobLeases& leases, const claims::Job& job,
                                               const claims::VerdictRecord& verdict, bool* recorded);
 
 /// A job that has finished, with the verdict to record for it.
@@ -66,8 +69,8 @@ struct FinishedJob {
   claims::VerdictRecord verdict;
 };
 
-/// Group commit of jobs that finished together (ledger.h,
-/// append_verdicts_releasing_leases): their verdicts appended and their leases
+/// Group commit of jobs that finished together (job_leases.h,
+/// append_verdicts_releasing): their verdicts appended and their leases
 /// released in one transaction with one signed checkpoint, durable before this
 /// returns. Element i of *recorded says whether jobs[i]'s verdict was recorded
 /// (false: another run recorded that job first). When the schema refuses the group
@@ -75,18 +78,19 @@ struct FinishedJob {
 /// append_verdict_releasing_lease() does. On any other failure no verdict is
 /// written, every lease is given back, and the append's Status is returned (naming
 /// a release that failed too).
-ledger::Status append_verdicts_releasing_leases(ledger::Ledger& ledger,
+ledger::Status append_verdicts_releasing_leases(ledger::JobLeases& leases,
                                                 const std::vector<FinishedJob>& jobs,
                                                 std::vector<bool>* recorded);
 
 /// `job`'s key in the ledger's verdict index and lease table.
 ledger::JobKey job_key(const claims::Job& job);
 
-/// Takes `job`'s lease before it is launched (ledger.h, take_job_lease) and says in
-/// *grant whether it was granted. `force` grants it even when a decisive verdict is
-/// recorded; `ttl_seconds` bounds how long a holder on another host keeps it. The
-/// ledger's Status when it fails.
-ledger::Status lease_job(ledger::Ledger& ledger, const claims::Job& job, bool force,
+/// Takes `job`'s lease before it is launched (job_leases.h, take), decided by the
+/// decisive verdicts claims::decisive_key_prefix finds, and says in *grant whether
+/// it was granted. `force` grants it even when a decisive verdict is recorded;
+/// `ttl_seconds` bounds how long a holder on another host keeps it. The ledger's
+/// Status when it fails.
+ledger::Status lease_job(ledger::JobLeases& leases, const claims::Job& job, bool force,
                          std::int64_t ttl_seconds, ledger::LeaseGrant* grant);
 
 /// The record RunOptions::on_job receives for a job this run skips because of
