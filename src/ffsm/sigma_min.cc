@@ -3,61 +3,198 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+
+// The lane vectors below never cross a function boundary that is not inlined; the
+// warning about their calling convention without AVX does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace proofline::ffsm {
 namespace {
+
+// Lanes. The kernels below are written once for a "lane" type T: a double, or a GCC
+// vector of 2 or 4 doubles holding as many independent problems, one a lane. Every
+// operation is lane-wise IEEE arithmetic (+ − × ÷ √, comparisons, selects), so a
+// lane's result is bit for bit the scalar kernel's on the same input: solving two
+// matrices at once is exactly solving each alone, only faster (the kernels are
+// latency-bound chains; lanes fill the idle issue slots). No data-dependent branch
+// touches a lane: the Householder steps select instead of skipping, and Laguerre's
+// loop runs until every lane has stopped, a stopped lane no longer moving.
+using Pair = double __attribute__((vector_size(16)));
+using Quad = double __attribute__((vector_size(32)));
+using PairBits = long long __attribute__((vector_size(16)));
+using QuadBits = long long __attribute__((vector_size(32)));
+template <typename T>
+using Bits = std::conditional_t<std::is_same_v<T, Pair>, PairBits, QuadBits>;
+
+template <typename T>
+inline constexpr int kLanes = sizeof(T) / sizeof(double);
+
+template <typename T>
+[[gnu::always_inline]] inline T broadcast(double x) {
+  if constexpr (kLanes<T> == 1) {
+    return x;
+  } else {
+    return x - T{};  // every lane x (T{} is all zeros)
+  }
+}
+
+template <typename T>
+[[gnu::always_inline]] inline double lane(const T& x, int i) {
+  if constexpr (kLanes<T> == 1) {
+    return i == 0 ? x : 0.0;
+  } else {
+    return x[i];
+  }
+}
+
+template <typename T>
+[[gnu::always_inline]] inline void set_lane(T& x, int i, double value) {
+  if constexpr (kLanes<T> == 1) {
+    if (i == 0) x = value;
+  } else {
+    x[i] = value;
+  }
+}
+
+// Masks: bool for a double, GCC's integer vector (all bits set where true) otherwise.
+[[gnu::always_inline]] inline double select(bool m, double a, double b) { return m ? a : b; }
+template <typename M, typename T>
+[[gnu::always_inline]] inline T select(M m, T a, T b) {
+  return m ? a : b;
+}
+[[gnu::always_inline]] inline bool any_lane(bool m) { return m; }
+template <typename M>
+[[gnu::always_inline]] inline bool any_lane(M m) {
+  for (int i = 0; i < static_cast<int>(sizeof(M) / sizeof(m[0])); ++i) {
+    if (m[i]) return true;
+  }
+  return false;
+}
+[[gnu::always_inline]] inline bool lane_set(bool m, int) { return m; }
+template <typename M>
+[[gnu::always_inline]] inline bool lane_set(M m, int i) {
+  return m[i] != 0;
+}
+
+[[gnu::always_inline]] inline double sqrt_of(double x) { return std::sqrt(x); }
+template <typename T>
+[[gnu::always_inline]] inline T sqrt_of(T x) {
+  T r;
+#if defined(__SSE2__)
+  for (int i = 0; i < kLanes<T>; i += 2) {
+    const Pair half = __builtin_ia32_sqrtpd(Pair{x[i], x[i + 1]});
+    r[i] = half[0], r[i + 1] = half[1];
+  }
+#else
+  for (int i = 0; i < kLanes<T>; ++i) r[i] = std::sqrt(x[i]);
+#endif
+  return r;
+}
+
+template <typename T>
+[[gnu::always_inline]] inline T abs_of(T x) {
+  if constexpr (kLanes<T> == 1) {
+    return std::abs(x);
+  } else {
+    return select(x < 0.0, -x, x);  // |−0| reads −0: only ever compared
+  }
+}
+
+template <typename T>
+[[gnu::always_inline]] inline T max_of(T a, T b) {
+  return select(a < b, b, a);  // std::max's choice, lane-wise
+}
+
+template <typename T>
+[[gnu::always_inline]] inline T min_of(T a, T b) {
+  return select(b < a, b, a);  // std::min's choice, lane-wise
+}
+
+// |magnitude| with the sign bit of `sign` (std::copysign, lane-wise).
+template <typename T>
+[[gnu::always_inline]] inline T copysign_of(T magnitude, T sign) {
+  if constexpr (kLanes<T> == 1) {
+    return std::copysign(magnitude, sign);
+  } else {
+    const Bits<T> mask = Bits<T>{} + (1LL << 63);
+    return reinterpret_cast<T>((reinterpret_cast<Bits<T>>(magnitude) & ~mask) |
+                               (reinterpret_cast<Bits<T>>(sign) & mask));
+  }
+}
+
+// x − x is 0 exactly for a finite x and NaN for ±∞ or NaN.
+template <typename T>
+[[gnu::always_inline]] inline auto finite(T x) {
+  return x - x == 0.0;
+}
+
+// Σ x[B..B+C) as a balanced tree: depth ⌈log₂ C⌉ instead of a chain of C − 1 adds.
+template <int B, int C, typename T, int M>
+[[gnu::always_inline]] inline T tree_sum(const T (&x)[M]) {
+  if constexpr (C == 1) {
+    return x[B];
+  } else {
+    return tree_sum<B, C / 2>(x) + tree_sum<B + C / 2, C - C / 2>(x);
+  }
+}
 
 // Householder reduction of the symmetric N×N matrix `s` (full storage, column-major
 // like Eigen's: element (i, j) at s[i + N·j]; destroyed) to
 // tridiagonal form: diagonal `d` (N) and subdiagonal `e` (N − 1). Step K reflects
 // column K below the diagonal onto its first entry, H = I − τvvᵀ, and applies H from
 // both sides to the trailing block S: S ← S − vwᵀ − wvᵀ with p = τSv, w = p − ½τ(vᵀp)v.
+// A column already tridiagonal (zero below its first entry) gets τ = 0, so H = I.
 // Each step is its own instantiation, so every loop has a compile-time trip count
-// and unrolls; the kernels are inlined into each σ_min entry point (GCC would
-// otherwise keep one out-of-line copy once two callers share them, which measured
-// slower).
-template <int N, int K>
-[[gnu::always_inline]] inline void householder_step(double* s, double (&e)[N - 1]) {
+// and unrolls; the sums are trees and Sv two interleaved chains, because a step is a
+// chain of dependent reductions whose latency, not arithmetic, sets its time.
+template <int N, int K, typename T>
+[[gnu::always_inline]] inline void householder_step(T* s, T (&e)[N - 1]) {
   if constexpr (K + 2 < N) {
     constexpr int m = N - K - 1;  // length of the column below the diagonal
-    const double* x = s + K * N + K + 1;
-    double tail = 0.0;
-    for (int i = 1; i < m; ++i) tail += x[i] * x[i];
-    if (tail == 0.0) {  // already tridiagonal in this column
-      e[K] = x[0];
-    } else {
-      const double norm = std::sqrt(x[0] * x[0] + tail);
-      const double alpha = x[0] > 0.0 ? -norm : norm;  // no cancellation in v₀ = x₀ − α
-      double v[m];
-      v[0] = x[0] - alpha;
-      for (int i = 1; i < m; ++i) v[i] = x[i];
-      const double tau = 1.0 / (norm * norm - x[0] * alpha);  // 2 / vᵀv
-      e[K] = alpha;
+    const T* x = s + K * N + K + 1;
+    T squares[m - 1];
+    for (int i = 1; i < m; ++i) squares[i - 1] = x[i] * x[i];
+    const T tail = tree_sum<0, m - 1>(squares);
+    const T norm = sqrt_of(x[0] * x[0] + tail);
+    const T alpha = select(x[0] > 0.0, -norm, norm);  // no cancellation in v₀ = x₀ − α
+    const auto reflect = tail != 0.0;
+    T v[m];
+    v[0] = x[0] - alpha;
+    for (int i = 1; i < m; ++i) v[i] = x[i];
+    // 2 / vᵀv; where tail = 0, τ = 0 (and x₀ stays: e = x₀, which α is up to sign).
+    const T tau = select(reflect, 1.0 / select(reflect, norm * norm - x[0] * alpha, broadcast<T>(1.0)), T{});
+    e[K] = select(reflect, alpha, x[0]);
 
-      double* block = s + (K + 1) * N + K + 1;  // S(0, 0); column j starts at block + j·N
-      double p[m] = {};
-      for (int j = 0; j < m; ++j) {
-        const double* column = block + j * N;
-        const double vj = tau * v[j];
-        for (int i = 0; i < m; ++i) p[i] += column[i] * vj;
-      }
-      double vp = 0.0;
-      for (int i = 0; i < m; ++i) vp += v[i] * p[i];
-      const double half = 0.5 * tau * vp;
-      double w[m];
-      for (int i = 0; i < m; ++i) w[i] = p[i] - half * v[i];
-      for (int j = 0; j < m; ++j) {
-        double* column = block + j * N;
-        const double vj = v[j], wj = w[j];
-        for (int i = 0; i < m; ++i) column[i] -= v[i] * wj + w[i] * vj;
-      }
+    T* block = s + (K + 1) * N + K + 1;  // S(0, 0); column j starts at block + j·N
+    T even[m] = {}, odd[m] = {};
+    for (int j = 0; j < m; j += 2) {
+      const T* column = block + j * N;
+      const T vj = tau * v[j];
+      for (int i = 0; i < m; ++i) even[i] += column[i] * vj;
+    }
+    for (int j = 1; j < m; j += 2) {
+      const T* column = block + j * N;
+      const T vj = tau * v[j];
+      for (int i = 0; i < m; ++i) odd[i] += column[i] * vj;
+    }
+    T p[m], vp_terms[m];
+    for (int i = 0; i < m; ++i) p[i] = even[i] + odd[i];
+    for (int i = 0; i < m; ++i) vp_terms[i] = v[i] * p[i];
+    const T half = 0.5 * tau * tree_sum<0, m>(vp_terms);
+    T w[m];
+    for (int i = 0; i < m; ++i) w[i] = p[i] - half * v[i];
+    for (int j = 0; j < m; ++j) {
+      T* column = block + j * N;
+      const T vj = v[j], wj = w[j];
+      for (int i = 0; i < m; ++i) column[i] -= v[i] * wj + w[i] * vj;
     }
     householder_step<N, K + 1>(s, e);
   }
 }
 
-template <int N>
-[[gnu::always_inline]] inline void tridiagonalize(double* s, double (&d)[N], double (&e)[N - 1]) {
+template <int N, typename T>
+[[gnu::always_inline]] inline void tridiagonalize(T* s, T (&d)[N], T (&e)[N - 1]) {
   householder_step<N, 0>(s, e);
   for (int i = 0; i < N; ++i) d[i] = s[i * N + i];
   e[N - 2] = s[(N - 2) * N + N - 1];
@@ -72,93 +209,116 @@ template <int N>
 // p, p' and p'' come from the three-term recurrence of T's leading minors, which
 // needs no division (the pivot form needs one per row, a long dependency chain). T
 // is first divided by its largest |entry|, which bounds every minor by 5ᴺ: no
-// overflow, and no underflow either, since λ_max ≥ 1/N after scaling. A Laguerre
-// object holds one such solve, so that two can advance in the same loop
-// (sigma_min_from_inverses): each alone is a latency-bound chain.
-template <int N>
+// overflow, and no underflow either, since λ_max ≥ 1/N after scaling. One Laguerre
+// object solves one tridiagonal a lane; step() advances every lane not yet stopped.
+template <int N, typename T>
 class Laguerre {
  public:
   /// Scales T and picks the start; a zero or non-finite T is done at once with λ = 0.
-  [[gnu::always_inline]] Laguerre(const double (&d)[N], const double (&e)[N - 1]) {
-    for (int k = 0; k < N; ++k) scale_ = std::max(scale_, std::abs(d[k]));
-    for (int k = 0; k + 1 < N; ++k) scale_ = std::max(scale_, std::abs(e[k]));
-    if (!(scale_ > 0.0) || !std::isfinite(scale_)) return;
-    const double inv_scale = 1.0 / scale_;
+  [[gnu::always_inline]] Laguerre(const T (&d)[N], const T (&e)[N - 1]) {
+    for (int k = 0; k < N; ++k) scale_ = max_of(scale_, abs_of(d[k]));
+    for (int k = 0; k + 1 < N; ++k) scale_ = max_of(scale_, abs_of(e[k]));
+    const T inv_scale = 1.0 / scale_;
     for (int k = 0; k < N; ++k) a_[k] = d[k] * inv_scale;
     for (int k = 0; k + 1 < N; ++k) beta_[k] = (e[k] * inv_scale) * (e[k] * inv_scale);
-    double gershgorin = 0.0, trace = 0.0;
+    T gershgorin{}, trace{};
     for (int k = 0; k < N; ++k) {
-      const double radius =
-          (k > 0 ? std::sqrt(beta_[k - 1]) : 0.0) + (k < N - 1 ? std::sqrt(beta_[k]) : 0.0);
-      gershgorin = std::max(gershgorin, a_[k] + radius);
-      trace += a_[k];
+      T radius{};
+      if (k > 0) radius = sqrt_of(beta_[k - 1]);
+      if (k < N - 1) radius = radius + sqrt_of(beta_[k]);
+      gershgorin = max_of(gershgorin, a_[k] + radius);
+      trace = trace + a_[k];
     }
     // The trace is exact up to O(Nε) rounding, which could put it a hair below λ_max.
-    const double x =
-        std::min(gershgorin, trace * (1.0 + 64.0 * N * std::numeric_limits<double>::epsilon()));
-    if (x > 0.0) x_ = x, done_ = false;
+    const T x =
+        min_of(gershgorin, trace * (1.0 + 64.0 * N * std::numeric_limits<double>::epsilon()));
+    const auto start = (scale_ > 0.0) & finite(scale_) & (x > 0.0);
+    x_ = select(start, x, T{});
+    running_ = start;
   }
 
-  bool done() const { return done_; }
-  double value() const { return x_ * scale_; }
+  bool done() const { return !any_lane(running_); }
+  T value() const { return x_ * scale_; }
 
-  /// One Laguerre step. \pre !done().
+  /// One Laguerre step in every lane still running. \pre !done().
   [[gnu::always_inline]] void step() {
-    double p0 = 1.0, p0d = 0.0, p0dd = 0.0;       // p_{k-1} and its derivatives
-    double p = a_[0] - x_, pd = -1.0, pdd = 0.0;  // p_k
+    T p0 = broadcast<T>(1.0), p0d{}, p0dd{};                // p_{k-1} and its derivatives
+    T p = a_[0] - x_, pd = broadcast<T>(-1.0), pdd{};  // p_k
     for (int k = 1; k < N; ++k) {
-      const double c = a_[k] - x_;
-      const double next = c * p - beta_[k - 1] * p0;
-      const double next_d = c * pd - p - beta_[k - 1] * p0d;
-      const double next_dd = c * pdd - 2.0 * pd - beta_[k - 1] * p0dd;
+      const T c = a_[k] - x_;
+      const T next = c * p - beta_[k - 1] * p0;
+      const T next_d = c * pd - p - beta_[k - 1] * p0d;
+      const T next_dd = c * pdd - 2.0 * pd - beta_[k - 1] * p0dd;
       p0 = p, p0d = pd, p0dd = pdd;
       p = next, pd = next_d, pdd = next_dd;
     }
     // g = p'/p = Σ 1/(x − λ_i) and H = g² − p''/p = Σ 1/(x − λ_i)². Above the spectrum
     // g > 0; once rounding puts x a hair below λ_max, g < 0 and the step changes sign:
     // taking the denominator's sign from g keeps Laguerre on the nearest (largest) root.
-    const double inv_p = 1.0 / p;
-    const double g = pd * inv_p;
-    const double h = g * g - pdd * inv_p;
-    const double root = std::sqrt(std::max(0.0, (N - 1) * (N * h - g * g)));
-    const double step = N / (g + std::copysign(root, g));
-    if (!std::isfinite(step) || ++iterations_ == 50) {  // p = 0: x is an eigenvalue
-      done_ = true;
-      if (!std::isfinite(step)) return;
-    }
-    x_ -= step;
+    const T inv_p = 1.0 / p;
+    const T g = pd * inv_p;
+    const T h = g * g - pdd * inv_p;
+    const T root = sqrt_of(max_of(T{}, (N - 1) * (N * h - g * g)));
+    const T step = N / (g + copysign_of(root, g));
+    const auto moves = running_ & finite(step);  // p = 0: x is an eigenvalue, stop there
+    const T x = x_ - step;
     // Near a simple root the error cubes each step, so the next step would be about
     // |step|·(step/previous)²: below 1e-16·x the root is found to working precision and
     // that step is not taken. (Where convergence is only linear, at a repeated root
     // with ratio c, the error left is 1/(c(1 − c)) ≥ 4 times the estimate.
     // tests/ffsm/sigma_min_test.cc checks repeated and clustered spectra.)
-    const double ratio = step / previous_;
-    if (std::abs(step) <= 1e-14 * x_ || std::abs(step) * ratio * ratio <= 1e-16 * x_) done_ = true;
-    previous_ = step;
+    const T ratio = step / previous_;
+    const T size = abs_of(step);
+    const auto converged = (size <= 1e-14 * x) | (size * ratio * ratio <= 1e-16 * x);
+    x_ = select(moves, x, x_);
+    previous_ = select(moves, step, previous_);
+    running_ = moves & (converged == 0);
+    if (++iterations_ == 50) running_ = Mask{};
   }
 
  private:
-  double a_[N] = {}, beta_[N - 1] = {};
-  double scale_ = 0.0, x_ = 0.0;
-  double previous_ = std::numeric_limits<double>::quiet_NaN();  // the last step
+  using Mask = decltype(T{} < T{});
+  T a_[N] = {}, beta_[N - 1] = {};
+  T scale_{}, x_{};
+  T previous_ = broadcast<T>(std::numeric_limits<double>::quiet_NaN());  // the last step
+  Mask running_{};
   int iterations_ = 0;
-  bool done_ = true;
 };
 
-template <int N>
-[[gnu::always_inline]] inline double largest_tridiagonal_eigenvalue(const double (&d)[N],
-                                                                    const double (&e)[N - 1]) {
-  Laguerre<N> laguerre(d, e);
+template <int N, typename T>
+[[gnu::always_inline]] inline T largest_tridiagonal_eigenvalue(const T (&d)[N],
+                                                               const T (&e)[N - 1]) {
+  Laguerre<N, T> laguerre(d, e);
   while (!laguerre.done()) laguerre.step();
   return laguerre.value();
+}
+
+// λ_max of kLanes<T> symmetric N×N matrices (full storage), one a lane: packed into
+// lanes, tridiagonalized and solved together. A double lane works on the matrix in
+// place (it is destroyed).
+template <int N, typename T>
+void largest_eigenvalues(Eigen::Matrix<double, N, N>* const (&symmetric)[kLanes<T>],
+                         double (&out)[kLanes<T>]) {
+  T d[N], e[N - 1];
+  if constexpr (kLanes<T> == 1) {
+    tridiagonalize<N>(symmetric[0]->data(), d, e);
+  } else {
+    T s[N * N];
+    for (int k = 0; k < N * N; ++k) {
+      for (int l = 0; l < kLanes<T>; ++l) s[k][l] = symmetric[l]->data()[k];
+    }
+    tridiagonalize<N>(s, d, e);
+  }
+  const T value = largest_tridiagonal_eigenvalue<N>(d, e);
+  for (int l = 0; l < kLanes<T>; ++l) out[l] = lane(value, l);
 }
 
 template <int N>
 double largest_eigenvalue_of(const Eigen::Matrix<double, N, N>& symmetric) {
   Eigen::Matrix<double, N, N> s = symmetric.template selfadjointView<Eigen::Lower>();
-  double d[N], e[N - 1];
-  tridiagonalize<N>(s.data(), d, e);
-  return largest_tridiagonal_eigenvalue<N>(d, e);
+  double value[1];
+  largest_eigenvalues<N, double>({&s}, value);
+  return value[0];
 }
 
 // XXᵀ (same non-zero eigenvalues as XᵀX), times 2^(2·exponent) (a power of two:
@@ -179,18 +339,20 @@ void scaled_gram(const Eigen::Matrix<double, N, N>& x, int exponent,
 // or badly scaled A) the squares inside the Householder steps could overflow or
 // underflow, so X is then rescaled by a power of two, which is exact, and ‖X‖₂
 // scaled back.
-// The tridiagonal of X's (rescaled) Gram matrix. \return false when σ_min is 0 (X
-// not finite, or zero); `exponent` is the power of two X was scaled by.
+// X's (rescaled) Gram matrix. \return false when σ_min is 0 (X not finite, or zero),
+// leaving `gram` the zero matrix (whose λ_max is 0); `exponent` is the power of two X
+// was scaled by.
 template <int N>
-[[gnu::always_inline]] inline bool gram_tridiagonal(const Eigen::Matrix<double, N, N>& inverse,
-                                                    double (&d)[N], double (&e)[N - 1],
-                                                    int& exponent) {
-  if (!inverse.allFinite()) return false;
-  Eigen::Matrix<double, N, N> gram;
+bool gram_of_inverse(const Eigen::Matrix<double, N, N>& inverse, Eigen::Matrix<double, N, N>& gram,
+                     int& exponent) {
+  exponent = 0;
+  if (!inverse.allFinite()) {
+    gram.setZero();
+    return false;
+  }
   scaled_gram<N>(inverse, 0, gram);
   const double largest = gram.diagonal().maxCoeff();
   if (largest == 0.0) return false;
-  exponent = 0;
   if (!(largest >= 0x1p-500 && largest <= 0x1p500)) {
     if (std::isfinite(largest)) {
       exponent = -std::ilogb(largest) / 2;
@@ -199,7 +361,6 @@ template <int N>
     }
     scaled_gram<N>(inverse, exponent, gram);
   }
-  tridiagonalize<N>(gram.data(), d, e);
   return true;
 }
 
@@ -207,12 +368,31 @@ double sigma_from_norm_squared(double norm_squared, int exponent) {
   return norm_squared > 0.0 ? std::ldexp(1.0 / std::sqrt(norm_squared), exponent) : 0.0;
 }
 
+// sigma_min_from_inverse of kLanes<T> matrices, one a lane.
+template <int N, typename T>
+void sigma_min_of_inverses(const Eigen::Matrix<double, N, N>* const (&inverses)[kLanes<T>],
+                           double (&sigmas)[kLanes<T>]) {
+  using Matrix = Eigen::Matrix<double, N, N>;
+  Matrix grams[kLanes<T>];
+  Matrix* gram_pointers[kLanes<T>];
+  int exponents[kLanes<T>];
+  bool regular[kLanes<T>];
+  for (int l = 0; l < kLanes<T>; ++l) {
+    regular[l] = gram_of_inverse<N>(*inverses[l], grams[l], exponents[l]);
+    gram_pointers[l] = &grams[l];
+  }
+  double norms_squared[kLanes<T>];
+  largest_eigenvalues<N, T>(gram_pointers, norms_squared);
+  for (int l = 0; l < kLanes<T>; ++l) {
+    sigmas[l] = regular[l] ? sigma_from_norm_squared(norms_squared[l], exponents[l]) : 0.0;
+  }
+}
+
 template <int N>
 double sigma_min_of_inverse(const Eigen::Matrix<double, N, N>& inverse) {
-  double d[N], e[N - 1];
-  int exponent = 0;
-  if (!gram_tridiagonal<N>(inverse, d, e, exponent)) return 0.0;
-  return sigma_from_norm_squared(largest_tridiagonal_eigenvalue<N>(d, e), exponent);
+  double sigma[1];
+  sigma_min_of_inverses<N, double>({&inverse}, sigma);
+  return sigma[0];
 }
 
 // XXᵀ of X = [[I₃, A, B], [0, I₃, 0], [0, C, K]] (blocks 3, 3, 6) from its blocks:
@@ -262,31 +442,64 @@ bool eliminate(double (&row)[6][12], double (&inv_pivot)[6]) {
 
 void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse, double& a_sigma,
                              double& b_sigma) {
-  double d[2][6] = {}, e[2][5] = {};  // a zero tridiagonal where σ_min is 0
-  int exponent[2] = {0, 0};
-  const bool a_ok = gram_tridiagonal<6>(a_inverse, d[0], e[0], exponent[0]);
-  const bool b_ok = gram_tridiagonal<6>(b_inverse, d[1], e[1], exponent[1]);
-  Laguerre<6> a(d[0], e[0]), b(d[1], e[1]);
-  while (!a.done() || !b.done()) {  // two independent chains in one loop: they overlap
-    if (!a.done()) a.step();
-    if (!b.done()) b.step();
-  }
-  a_sigma = a_ok ? sigma_from_norm_squared(a.value(), exponent[0]) : 0.0;
-  b_sigma = b_ok ? sigma_from_norm_squared(b.value(), exponent[1]) : 0.0;
+  double sigmas[2];
+  sigma_min_of_inverses<6, Pair>({&a_inverse, &b_inverse}, sigmas);
+  a_sigma = sigmas[0];
+  b_sigma = sigmas[1];
 }
 
+void sigma_min_from_inverses(const std::array<const Matrix6*, 4>& inverses,
+                             std::array<double, 4>& sigmas) {
+  double out[4];
+  sigma_min_of_inverses<6, Quad>({inverses[0], inverses[1], inverses[2], inverses[3]}, out);
+  for (int l = 0; l < 4; ++l) sigmas[l] = out[l];
+}
+
+namespace {
+
+// sigma_min_from_gamma_inverse of kLanes<T> matrices, one a lane.
+template <typename T>
+void sigma_min_of_gamma_inverses(const Matrix12* const (&xs)[kLanes<T>],
+                                 double (&sigmas)[kLanes<T>]) {
+  Matrix12 grams[kLanes<T>];
+  Matrix12* gram_pointers[kLanes<T>];
+  bool structured[kLanes<T>];
+  for (int l = 0; l < kLanes<T>; ++l) {
+    gram_pointers[l] = &grams[l];
+    structured[l] = xs[l]->allFinite();
+    if (structured[l]) {
+      gamma_inverse_gram(*xs[l], grams[l]);
+      // Outside this range the dense path rescales X (sigma_min_of_inverse); the
+      // identity blocks make the Gram's diagonal ≥ 1, so only a huge X gets there.
+      structured[l] = grams[l].diagonal().maxCoeff() <= 0x1p500;
+    }
+    if (!structured[l]) grams[l].setZero();
+  }
+  double norms_squared[kLanes<T>];
+  largest_eigenvalues<12, T>(gram_pointers, norms_squared);
+  for (int l = 0; l < kLanes<T>; ++l) {
+    if (structured[l]) {
+      sigmas[l] = norms_squared[l] > 0.0 ? 1.0 / std::sqrt(norms_squared[l]) : 0.0;
+    } else {
+      sigmas[l] = xs[l]->allFinite() ? sigma_min_of_inverse<12>(*xs[l]) : 0.0;
+    }
+  }
+}
+
+}  // namespace
+
 double sigma_min_from_gamma_inverse(const Matrix12& x) {
-  if (!x.allFinite()) return 0.0;
-  Matrix12 gram;
-  gamma_inverse_gram(x, gram);
-  const double largest = gram.diagonal().maxCoeff();
-  // Outside this range the dense path rescales X (sigma_min_of_inverse); the
-  // identity blocks make the Gram's diagonal ≥ 1, so only a huge X gets there.
-  if (!(largest <= 0x1p500)) return sigma_min_of_inverse<12>(x);
-  double d[12], e[11];
-  tridiagonalize<12>(gram.data(), d, e);
-  const double norm_squared = largest_tridiagonal_eigenvalue<12>(d, e);
-  return norm_squared > 0.0 ? 1.0 / std::sqrt(norm_squared) : 0.0;
+  double sigma[1];
+  sigma_min_of_gamma_inverses<double>({&x}, sigma);
+  return sigma[0];
+}
+
+void sigma_min_from_gamma_inverses(const Matrix12& x, const Matrix12& y, double& x_sigma,
+                                   double& y_sigma) {
+  double sigmas[2];
+  sigma_min_of_gamma_inverses<Pair>({&x, &y}, sigmas);
+  x_sigma = sigmas[0];
+  y_sigma = sigmas[1];
 }
 
 bool invert(const Matrix6& a, Matrix6& inverse) {

@@ -16,6 +16,8 @@
 // Tested against Eigen::JacobiSVD and Eigen::SelfAdjointEigenSolver
 // (tests/ffsm/sigma_min_test.cc); timed in bench/ffsm/conditioning_bench.cc.
 
+#include <array>
+
 #include "src/ffsm/data.h"
 #include "src/ffsm/spatial.h"
 
@@ -29,15 +31,23 @@ double sigma_min(const Matrix6& a);
 double sigma_min_from_inverse(const Matrix6& a_inverse);
 double sigma_min_from_inverse(const Matrix12& a_inverse);
 
-/// sigma_min_from_inverse of two matrices at once (their Laguerre iterations overlap).
+/// sigma_min_from_inverse of two (four) matrices at once, one a SIMD lane: each result
+/// is bit for bit sigma_min_from_inverse's, in less time than one after the other.
 void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse, double& a_sigma,
                              double& b_sigma);
+void sigma_min_from_inverses(const std::array<const Matrix6*, 4>& inverses,
+                             std::array<double, 4>& sigmas);
 
 /// σ_min(Γ) = 1/‖X‖₂ for X = Γ⁻¹·blockdiag(R_tb, I₃, I₆), which has the shape
 /// [[I₃, A, B], [0, I₃, 0], [0, C, K]] (block sizes 3, 3, 6; conditioning.cc builds it
 /// from free_flyer.h's closed form): sigma_min_from_inverse(X) with the Gram matrix
 /// XXᵀ assembled from A, B, C and K. \pre the identity and zero blocks are exact.
 double sigma_min_from_gamma_inverse(const Matrix12& x);
+
+/// sigma_min_from_gamma_inverse of two matrices at once, one a SIMD lane (bit for bit the
+/// same results).
+void sigma_min_from_gamma_inverses(const Matrix12& x, const Matrix12& y, double& x_sigma,
+                                   double& y_sigma);
 
 /// A⁻¹ by LU with partial pivoting. \return false, leaving `inverse` unspecified, for
 /// an exactly zero pivot or a non-finite result.
