@@ -10,8 +10,8 @@
 // kernels as they were before the n = 6 fast path (fixed6_sigma_min.cc), on the same
 // configurations. OursFastSigma / Baseline6FastSigma is the speed of the new n = 6
 // path against today's; the fixture refuses to run unless both give the same σ_min to
-// 1e-12 (absolute; see check_against_baseline) at every configuration. Seven-joint rows (Ours7...) time the same
-// pipeline on the default arm with one more hinge (the QR path of conditioning.h).
+// 1e-12 (absolute; see check_against_baseline) at every configuration. Seven-joint rows (Ours7...)
+// time the same pipeline on the default arm with one more hinge (the QR path of conditioning.h).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/SVD>

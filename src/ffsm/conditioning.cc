@@ -2,6 +2,7 @@
 
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -63,10 +64,18 @@ double thin_sigma_min(const Eigen::Matrix<double, Rows, Eigen::Dynamic, 0, Rows,
   return smallest(Eigen::JacobiSVD<Small>(r).singularValues());
 }
 
-// n = 6: the whole pipeline on compile-time 6×6 matrices, then the square method of
-// sigma_min.h (J⊕⁻¹ shared by σ_min(J⊕) and the closed-form Γ⁻¹).
-SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_pose,
-                             const JointVector& q) {
+// n = 6, first half: the whole pipeline on compile-time 6×6 matrices, then J⁻¹ and
+// J⊕⁻¹ and, from J⊕⁻¹, Γ⁻¹ in closed form (free_flyer.h) times blockdiag(R_tb, I₃, I₆)
+// on the right: an orthogonal factor, so the singular values are Γ⁻¹'s, and the R_tbᵀ
+// block becomes I₃. An exactly singular J (J⊕) leaves its inverse NaN, which its σ_min
+// reads as 0; a singular J⊕ makes Γ singular too, and leaves Γ⁻¹ NaN likewise.
+struct SixInverses {
+  Matrix6 j_inverse, j_plus_inverse;
+  Matrix12 gamma_inverse;
+};
+
+void six_inverses(const Model& model, Data& data, const Pose& base_pose, const JointVector& q,
+                  SixInverses& out) {
   kernels::place_links<6>(model, data, base_pose, q);
   kernels::place_masses<6>(model, data);
   kernels::Com<6> jv_bar;
@@ -76,22 +85,42 @@ SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_po
   data.Jv_bar = jv_bar;
   data.J = j;
   data.J_plus = j_plus;
-  SigmaMinima s;
-  Matrix6 j_inverse, k;  // J⁻¹, J⊕⁻¹
-  const bool j_regular = invert(j, j_inverse);
-  if (!invert(j_plus, k)) {  // J⊕ exactly singular: Γ is too
-    if (j_regular) s.J = sigma_min_from_inverse(j_inverse);
-    return s;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (!invert(j, out.j_inverse)) out.j_inverse.setConstant(kNaN);
+  if (invert(j_plus, out.j_plus_inverse)) {
+    gamma_inverse_from(data, out.j_plus_inverse, out.gamma_inverse);
+    out.gamma_inverse.block<3, 3>(0, 0).setIdentity();
+  } else {
+    out.j_plus_inverse.setConstant(kNaN);
+    out.gamma_inverse.setConstant(kNaN);
   }
-  if (!j_regular) j_inverse.setConstant(std::numeric_limits<double>::quiet_NaN());  // σ = 0
-  sigma_min_from_inverses(j_inverse, k, s.J, s.J_plus);
-  // Γ⁻¹ in closed form (free_flyer.h), times blockdiag(R_tb, I₃, I₆) on the right: an
-  // orthogonal factor, so the singular values are Γ⁻¹'s, and the R_tbᵀ block becomes I₃.
-  Matrix12 inv;
-  gamma_inverse_from(data, k, inv);
-  inv.block<3, 3>(0, 0).setIdentity();
-  s.gamma = sigma_min_from_gamma_inverse(inv);
+}
+
+// n = 6, second half: the three σ_min by sigma_min.h, J's and J⊕'s in two SIMD lanes.
+SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_pose,
+                             const JointVector& q) {
+  SixInverses inverses;
+  six_inverses(model, data, base_pose, q, inverses);
+  SigmaMinima s;
+  sigma_min_from_inverses(inverses.j_inverse, inverses.j_plus_inverse, s.J, s.J_plus);
+  s.gamma = sigma_min_from_gamma_inverse(inverses.gamma_inverse);
   return s;
+}
+
+// Two n = 6 configurations: the same arithmetic, the four 6×6 and the two Γ sharing
+// lanes (bit for bit the two sigma_minima_six).
+void sigma_minima_six_pair(const Model& model, Data& data, const Pose& base_pose,
+                           const JointVector& q0, const JointVector& q1, SigmaMinima& s0,
+                           SigmaMinima& s1) {
+  SixInverses a, b;
+  six_inverses(model, data, base_pose, q0, a);
+  six_inverses(model, data, base_pose, q1, b);
+  std::array<double, 4> sigmas;
+  sigma_min_from_inverses({&a.j_inverse, &a.j_plus_inverse, &b.j_inverse, &b.j_plus_inverse},
+                          sigmas);
+  s0 = SigmaMinima{sigmas[0], sigmas[1], 0.0, 0.0};
+  s1 = SigmaMinima{sigmas[2], sigmas[3], 0.0, 0.0};
+  sigma_min_from_gamma_inverses(a.gamma_inverse, b.gamma_inverse, s0.gamma, s1.gamma);
 }
 
 }  // namespace
@@ -148,6 +177,16 @@ SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_
   s.J_plus = thin_sigma_min(data.J_plus);
   s.gamma = thin_sigma_min(data.gamma);
   return s;
+}
+
+void evaluate_sigma_min_pair(const Model& model, Data& data, const Pose& base_pose,
+                             const JointVector& q0, const JointVector& q1, SigmaMinima& s0,
+                             SigmaMinima& s1) {
+  check_joint_count(model, q0);
+  check_joint_count(model, q1);
+  if (model.joints() == 6) return sigma_minima_six_pair(model, data, base_pose, q0, q1, s0, s1);
+  s0 = evaluate_sigma_min(model, data, base_pose, q0);
+  s1 = evaluate_sigma_min(model, data, base_pose, q1);
 }
 
 SigmaMinima evaluate_sigma_min_with_star(const Model& model, Data& data, const Pose& base_pose,

@@ -68,6 +68,15 @@ Conditioning evaluate_conditioning(const Model& model, Data& data, const Pose& b
 SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_pose,
                                const JointVector& q);
 
+/// evaluate_sigma_min at two configurations, bit for bit the two single calls (the
+/// map's neighbouring cells): for n = 6 their kernels share SIMD lanes, which takes
+/// less time than two calls; other n evaluate one after the other. `data` holds the
+/// second configuration's pipeline afterwards. Allocation-free.
+/// \throws std::invalid_argument when q0 or q1 does not have n entries.
+void evaluate_sigma_min_pair(const Model& model, Data& data, const Pose& base_pose,
+                             const JointVector& q0, const JointVector& q1, SigmaMinima& s0,
+                             SigmaMinima& s1);
+
 /// evaluate_sigma_min plus σ_min(J*) (mass matrix, generalized Jacobian). For
 /// `ffsm map --quantity J_star`.
 SigmaMinima evaluate_sigma_min_with_star(const Model& model, Data& data, const Pose& base_pose,

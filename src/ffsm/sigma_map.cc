@@ -19,11 +19,19 @@ SigmaMap compute_sigma_map(const Model& model, const JointVector& q,
   map.cells.resize(static_cast<size_t>(n) * n);
   auto rows = [&](unsigned t) {
     Data data;  // one workspace per thread, reused for every cell
-    JointVector x = q;
+    JointVector x = q, y = q;
     for (int j = static_cast<int>(t); j < n; j += static_cast<int>(threads)) {
-      x[request.axis_j] = map_cell_centre(j, n);
+      x[request.axis_j] = y[request.axis_j] = map_cell_centre(j, n);
       SigmaMinima* row = map.cells.data() + static_cast<size_t>(j) * n;
-      for (int i = 0; i < n; ++i) {
+      int i = 0;
+      if (!request.with_star) {  // two neighbouring cells at a time (SIMD lanes)
+        for (; i + 1 < n; i += 2) {
+          x[request.axis_i] = map_cell_centre(i, n);
+          y[request.axis_i] = map_cell_centre(i + 1, n);
+          evaluate_sigma_min_pair(model, data, Pose::identity(), x, y, row[i], row[i + 1]);
+        }
+      }
+      for (; i < n; ++i) {
         x[request.axis_i] = map_cell_centre(i, n);
         row[i] = request.with_star ? evaluate_sigma_min_with_star(model, data, Pose::identity(), x)
                                    : evaluate_sigma_min(model, data, Pose::identity(), x);

@@ -163,7 +163,8 @@ template <int N, int K, typename T>
     v[0] = x[0] - alpha;
     for (int i = 1; i < m; ++i) v[i] = x[i];
     // 2 / vᵀv; where tail = 0, τ = 0 (and x₀ stays: e = x₀, which α is up to sign).
-    const T tau = select(reflect, 1.0 / select(reflect, norm * norm - x[0] * alpha, broadcast<T>(1.0)), T{});
+    const T tau =
+        select(reflect, 1.0 / select(reflect, norm * norm - x[0] * alpha, broadcast<T>(1.0)), T{});
     e[K] = select(reflect, alpha, x[0]);
 
     T* block = s + (K + 1) * N + K + 1;  // S(0, 0); column j starts at block + j·N
@@ -242,7 +243,7 @@ class Laguerre {
 
   /// One Laguerre step in every lane still running. \pre !done().
   [[gnu::always_inline]] void step() {
-    T p0 = broadcast<T>(1.0), p0d{}, p0dd{};                // p_{k-1} and its derivatives
+    T p0 = broadcast<T>(1.0), p0d{}, p0dd{};           // p_{k-1} and its derivatives
     T p = a_[0] - x_, pd = broadcast<T>(-1.0), pdd{};  // p_k
     for (int k = 1; k < N; ++k) {
       const T c = a_[k] - x_;

@@ -10,6 +10,8 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "src/ffsm/free_flyer.h"
 #include "src/ffsm/kinematics.h"
@@ -151,6 +153,78 @@ TEST_F(ConditioningTest, QrSigmaMinStaysAccurateAtTheElbowSingularityOfASevenJoi
     const double g = testing::smallest_singular_value(Eigen::MatrixXd(data_.gamma));
     EXPECT_NEAR(fast.J, j, 1e-14 + 1e-8 * j) << "theta3 " << theta3;
     EXPECT_NEAR(fast.gamma, g, 1e-14 + 1e-8 * g) << "theta3 " << theta3;
+  }
+}
+
+TEST_F(ConditioningTest, PairOfConfigurationsEqualsTwoSingleEvaluationsAndMujoco) {
+  // evaluate_sigma_min_pair (the map's neighbouring cells; n = 6: the four 6×6 and the
+  // two Γ in SIMD lanes) must give each configuration's single evaluation bit for bit,
+  // and agree with Jacobi SVD of MuJoCo's matrices: at random postures, approaching the
+  // elbow singularity in one lane only, and at the neutral pose (J⊕ exactly singular:
+  // its lane reads 0, the other unaffected).
+  testing::MujocoReference reference(testing::default_model_path(), "cam");
+  std::vector<std::pair<JointVector, JointVector>> pairs;
+  for (int s = 0; s < 40; ++s) pairs.emplace_back(random_.joints(), random_.joints());
+  JointVector elbow(6);
+  elbow << 0.4, -1.1, 0.0, -0.7, 1.2, 0.3;
+  for (double theta3 = 1e-1; theta3 > 1e-9; theta3 /= 10.0) {
+    elbow[2] = theta3;
+    pairs.emplace_back(elbow, random_.joints());
+  }
+  pairs.emplace_back(random_.joints(), joint_vector(6, 0.0));
+  int compared = 0;
+  for (const auto& [q0, q1] : pairs) {
+    for (const Pose& base : {Pose::identity(), random_.base_pose()}) {
+      SigmaMinima s0, s1;
+      evaluate_sigma_min_pair(model_, data_, base, q0, q1, s0, s1);
+      int lane = 0;
+      for (const auto& [q, s] : {std::pair{q0, s0}, std::pair{q1, s1}}) {
+        const SigmaMinima single = evaluate_sigma_min(model_, data_, base, q);
+        EXPECT_EQ(s.J, single.J) << compared << " lane " << lane;
+        EXPECT_EQ(s.J_plus, single.J_plus) << compared << " lane " << lane;
+        EXPECT_EQ(s.gamma, single.gamma) << compared << " lane " << lane;
+        reference.set_state(base, q);
+        const testing::MujocoMatrices theirs = testing::mujoco_matrices(reference, base);
+        const double j = testing::smallest_singular_value(theirs.J);
+        const double j_plus = testing::smallest_singular_value(theirs.J_plus);
+        const double g = testing::smallest_singular_value(theirs.gamma);
+        EXPECT_NEAR(s.J, j, 1e-14 + 1e-8 * j) << compared << " lane " << lane;
+        EXPECT_NEAR(s.J_plus, j_plus, 1e-14 + 1e-8 * j_plus) << compared << " lane " << lane;
+        EXPECT_NEAR(s.gamma, g, 1e-14 + 1e-8 * g) << compared << " lane " << lane;
+        ++lane;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 2 * static_cast<int>(pairs.size()));
+  EXPECT_GE(pairs.size(), 40u + 8u + 1u);
+  // The neutral pose's J⊕ has an exactly zero LU pivot: 0, as for one evaluation.
+  SigmaMinima s0, s1;
+  evaluate_sigma_min_pair(model_, data_, Pose::identity(), random_.joints(), joint_vector(6, 0.0),
+                          s0, s1);
+  EXPECT_GT(s0.gamma, 0.0);
+  EXPECT_LT(s1.gamma, 1e-15);
+}
+
+TEST_F(ConditioningTest, PairOfConfigurationsOnOtherChainLengths) {
+  // n ≠ 6 evaluates the pair one after the other: still each single result exactly.
+  for (int n : {5, 7}) {
+    const Model m = with_joints(model_, n);
+    for (int s = 0; s < 5; ++s) {
+      const JointVector q0 = random_.joints(n), q1 = random_.joints(n);
+      SigmaMinima s0, s1;
+      evaluate_sigma_min_pair(m, data_, Pose::identity(), q0, q1, s0, s1);
+      const SigmaMinima e0 = evaluate_sigma_min(m, data_, Pose::identity(), q0);
+      const SigmaMinima e1 = evaluate_sigma_min(m, data_, Pose::identity(), q1);
+      EXPECT_EQ(s0.J, e0.J);
+      EXPECT_EQ(s0.gamma, e0.gamma);
+      EXPECT_EQ(s1.J_plus, e1.J_plus);
+      EXPECT_EQ(s1.gamma, e1.gamma);
+    }
+    SigmaMinima s0, s1;
+    EXPECT_THROW(evaluate_sigma_min_pair(m, data_, Pose::identity(), random_.joints(n),
+                                         random_.joints(n + 1), s0, s1),
+                 std::invalid_argument);
   }
 }
 

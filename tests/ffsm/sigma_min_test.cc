@@ -10,6 +10,8 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <array>
+#include <limits>
 #include <random>
 
 namespace proofline::ffsm {
@@ -182,6 +184,93 @@ TEST_F(SigmaMinTest, TwoInversesAtOnceGiveEachPrescribedSmallestSingularValue) {
   sigma_min_from_inverses(bad, 0.5 * Matrix6::Identity(), s_bad, s_good);
   EXPECT_EQ(s_bad, 0.0);
   EXPECT_DOUBLE_EQ(s_good, 2.0);
+}
+
+TEST_F(SigmaMinTest, FourInversesInLanesEqualOneAtATimeAndThePrescribedSpectra) {
+  // The lane kernels: each lane is the single kernel bit for bit, whatever the other
+  // lanes hold (condition numbers from 3 to 1e13, a non-finite inverse), and both
+  // equal the prescribed smallest singular value (and Jacobi SVD) to O(ε·σ_max).
+  const double smallest[] = {3e-1, 1e-4, 1e-9, 1e-13, 2e-2, 1e-6, 1e-11, 5e-1};
+  for (int s = 0; s < 8; ++s) {
+    std::array<Matrix6, 4> a, inverse;
+    for (int l = 0; l < 4; ++l) {
+      a[l] = with_singular_values<6>(log_uniform_spectrum<6>(smallest[(s + 3 * l) % 8], engine_),
+                                     engine_);
+      inverse[l] = Eigen::PartialPivLU<Matrix6>(a[l]).inverse();
+    }
+    if (s == 5) inverse[2](1, 3) = std::numeric_limits<double>::infinity();
+    std::array<double, 4> lanes;
+    sigma_min_from_inverses({&inverse[0], &inverse[1], &inverse[2], &inverse[3]}, lanes);
+    double pair[2];
+    sigma_min_from_inverses(inverse[1], inverse[3], pair[0], pair[1]);
+    EXPECT_EQ(pair[0], sigma_min_from_inverse(inverse[1])) << s;
+    EXPECT_EQ(pair[1], sigma_min_from_inverse(inverse[3])) << s;
+    for (int l = 0; l < 4; ++l) {
+      EXPECT_EQ(lanes[l], sigma_min_from_inverse(inverse[l])) << s << " lane " << l;
+      if (s == 5 && l == 2) {
+        EXPECT_EQ(lanes[l], 0.0);
+        continue;
+      }
+      const double expected = smallest[(s + 3 * l) % 8];
+      const double svd = Eigen::JacobiSVD<Matrix6>(a[l]).singularValues()(5);
+      EXPECT_NEAR(lanes[l], expected, 1e-14 + 1e-8 * expected) << s << " lane " << l;
+      EXPECT_NEAR(lanes[l], svd, 1e-14 + 1e-8 * svd) << s << " lane " << l;
+    }
+  }
+}
+
+// Γ's shape (conditioning.h, free_flyer.h, with R_tb = I): [[I₃, P, V], [0, I₃, 0],
+// [0, G, J⊕]] with random blocks and J⊕ of a prescribed spectrum.
+Matrix12 random_gamma(double smallest, std::mt19937& engine) {
+  std::normal_distribution<double> normal;
+  Matrix12 g = Matrix12::Zero();
+  g.block<3, 3>(0, 0).setIdentity();
+  g.block<3, 3>(3, 3).setIdentity();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) g(i, 3 + j) = 0.3 * normal(engine);
+    for (int j = 0; j < 6; ++j) g(i, 6 + j) = 0.3 * normal(engine);
+  }
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 3; ++j) g(6 + i, 3 + j) = normal(engine);
+  }
+  g.block<6, 6>(6, 6) = with_singular_values<6>(log_uniform_spectrum<6>(smallest, engine), engine);
+  return g;
+}
+
+TEST_F(SigmaMinTest, TwoGammaInversesInLanesEqualOneAtATimeAndJacobiSvd) {
+  int compared = 0;
+  for (double smallest_x : {1e-1, 1e-7, 1e-12}) {
+    for (double smallest_y : {5e-1, 1e-10}) {
+      const Matrix12 gx = random_gamma(smallest_x, engine_);
+      const Matrix12 gy = random_gamma(smallest_y, engine_);
+      const Matrix12 x = Eigen::PartialPivLU<Matrix12>(gx).inverse();
+      const Matrix12 y = Eigen::PartialPivLU<Matrix12>(gy).inverse();
+      double sx = -1.0, sy = -1.0;
+      sigma_min_from_gamma_inverses(x, y, sx, sy);
+      EXPECT_EQ(sx, sigma_min_from_gamma_inverse(x));
+      EXPECT_EQ(sy, sigma_min_from_gamma_inverse(y));
+      const double svd_x = Eigen::JacobiSVD<Matrix12>(gx).singularValues()(11);
+      const double svd_y = Eigen::JacobiSVD<Matrix12>(gy).singularValues()(11);
+      EXPECT_NEAR(sx, svd_x, 1e-14 + 1e-8 * svd_x) << smallest_x << " " << smallest_y;
+      EXPECT_NEAR(sy, svd_y, 1e-14 + 1e-8 * svd_y) << smallest_x << " " << smallest_y;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 6);
+  // A non-finite lane reads 0 and leaves the other alone; a huge X takes the dense path.
+  const Matrix12 good = Eigen::PartialPivLU<Matrix12>(random_gamma(1e-3, engine_)).inverse();
+  Matrix12 bad = good;
+  bad(7, 8) = std::numeric_limits<double>::quiet_NaN();
+  double s_bad = -1.0, s_good = -1.0;
+  sigma_min_from_gamma_inverses(bad, good, s_bad, s_good);
+  EXPECT_EQ(s_bad, 0.0);
+  EXPECT_EQ(s_good, sigma_min_from_gamma_inverse(good));
+  Matrix12 huge = good;
+  huge.block<6, 6>(6, 6) *= 1e200;
+  sigma_min_from_gamma_inverses(huge, good, s_bad, s_good);
+  EXPECT_EQ(s_bad, sigma_min_from_inverse(huge));
+  EXPECT_GT(s_bad, 0.0);
+  EXPECT_EQ(s_good, sigma_min_from_gamma_inverse(good));
 }
 
 }  // namespace
