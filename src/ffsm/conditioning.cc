@@ -64,63 +64,80 @@ double thin_sigma_min(const Eigen::Matrix<double, Rows, Eigen::Dynamic, 0, Rows,
   return smallest(Eigen::JacobiSVD<Small>(r).singularValues());
 }
 
-// n = 6, first half: the whole pipeline on compile-time 6×6 matrices, then J⁻¹ and
-// J⊕⁻¹ and, from J⊕⁻¹, Γ⁻¹ in closed form (free_flyer.h) times blockdiag(R_tb, I₃, I₆)
-// on the right: an orthogonal factor, so the singular values are Γ⁻¹'s, and the R_tbᵀ
-// block becomes I₃. An exactly singular J (J⊕) leaves its inverse NaN, which its σ_min
-// reads as 0; a singular J⊕ makes Γ singular too, and leaves Γ⁻¹ NaN likewise.
-struct SixInverses {
-  Matrix6 j_inverse, j_plus_inverse;
-  Matrix12 gamma_inverse;
-};
-
-void six_inverses(const Model& model, Data& data, const Pose& base_pose, const JointVector& q,
-                  SixInverses& out) {
+// n = 6, first half: the whole pipeline on compile-time 6×6 matrices, for each
+// configuration.
+void six_pipeline(const Model& model, Data& data, const Pose& base_pose, const JointVector& q,
+                  Matrix6& j, Matrix6& j_plus, Matrix6x3& g) {
   kernels::place_links<6>(model, data, base_pose, q);
   kernels::place_masses<6>(model, data);
   kernels::Com<6> jv_bar;
   kernels::com_jacobian_into<6>(model, data, jv_bar);
-  Matrix6 j, j_plus;
   kernels::arm_jacobians_into<6>(model, data, jv_bar, j, j_plus);
   data.Jv_bar = jv_bar;
   data.J = j;
   data.J_plus = j_plus;
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  if (!invert(j, out.j_inverse)) out.j_inverse.setConstant(kNaN);
-  if (invert(j_plus, out.j_plus_inverse)) {
-    gamma_inverse_from(data, out.j_plus_inverse, out.gamma_inverse);
-    out.gamma_inverse.block<3, 3>(0, 0).setIdentity();
-  } else {
-    out.j_plus_inverse.setConstant(kNaN);
-    out.gamma_inverse.setConstant(kNaN);
-  }
+  g = omega_coupling(data);
 }
 
-// n = 6, second half: the three σ_min by sigma_min.h, J's and J⊕'s in two SIMD lanes.
+// Γ⁻¹·blockdiag(R_tb, I₃, Q) from J⊕ = QR: U = R⁻¹ and G' = QᵀG_ωb (sigma_min.h's
+// triangular_inverses) in free_flyer.h's closed form, which with J⊕⁻¹ = UQᵀ becomes
+//   [[I₃, [p_bc]× − Jv_bar C, −Jv_bar U], [0, I₃, 0], [0, C, U]],  C = −UG'.
+// The right factor is orthogonal, so the singular values are Γ⁻¹'s; it turns the
+// R_tbᵀ block into I₃ and J⊕⁻¹ into the triangular U.
+void gamma_inverse_from_qr(const Data& data, const Matrix6& u, const Matrix6x3& qt_g, Matrix12& x) {
+  const Eigen::Matrix<double, 3, 6> jv_bar = data.Jv_bar;
+  const Matrix3& r_tb = data.base_pose.rotation;
+  const Vector3 p_bc = r_tb.transpose() * (data.com - data.base_pose.translation);
+  const Matrix6x3 c = -(u * qt_g);
+  x.setZero();
+  x.block<3, 3>(0, 0).setIdentity();
+  x.block<3, 3>(0, 3) = skew(p_bc) - jv_bar * c;
+  x.block<3, 6>(0, 6) = -(jv_bar * u);
+  x.block<3, 3>(3, 3).setIdentity();
+  x.block<6, 3>(6, 3) = c;
+  x.block<6, 6>(6, 6) = u;
+}
+
+// n = 6, second half: J = Q_J R_J and J⊕ = QR by Householder in two SIMD lanes (with
+// QᵀG_ωb), σ_min(J) and σ_min(J⊕) from R_J⁻¹ and R⁻¹ in two lanes, and σ_min(Γ) from
+// gamma_inverse_from_qr. An exactly singular J⊕ (zero R_kk) leaves U non-finite,
+// which reads as σ_min(J⊕) = σ_min(Γ) = 0.
 SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_pose,
                              const JointVector& q) {
-  SixInverses inverses;
-  six_inverses(model, data, base_pose, q, inverses);
+  Matrix6 j, j_plus, u_j, u;
+  Matrix6x3 g, qt_g;
+  six_pipeline(model, data, base_pose, q, j, j_plus, g);
+  triangular_inverses(std::array<const Matrix6*, 2>{&j, &j_plus}, {nullptr, &g}, {&u_j, &u},
+                      {nullptr, &qt_g});
   SigmaMinima s;
-  sigma_min_from_inverses(inverses.j_inverse, inverses.j_plus_inverse, s.J, s.J_plus);
-  s.gamma = sigma_min_from_gamma_inverse(inverses.gamma_inverse);
+  sigma_min_from_inverses(u_j, u, s.J, s.J_plus);
+  Matrix12 x;
+  gamma_inverse_from_qr(data, u, qt_g, x);
+  s.gamma = sigma_min_from_gamma_inverse(x);
   return s;
 }
 
-// Two n = 6 configurations: the same arithmetic, the four 6×6 and the two Γ sharing
-// lanes (bit for bit the two sigma_minima_six).
+// Two n = 6 configurations: the same arithmetic, the four QRs, the four 6×6 σ_min and
+// the two Γ sharing lanes (bit for bit the two sigma_minima_six).
 void sigma_minima_six_pair(const Model& model, Data& data, const Pose& base_pose,
                            const JointVector& q0, const JointVector& q1, SigmaMinima& s0,
                            SigmaMinima& s1) {
-  SixInverses a, b;
-  six_inverses(model, data, base_pose, q0, a);
-  six_inverses(model, data, base_pose, q1, b);
+  Matrix6 j[2], j_plus[2], u_j[2], u[2];
+  Matrix6x3 g[2], qt_g[2];
+  Matrix12 x[2];
+  six_pipeline(model, data, base_pose, q0, j[0], j_plus[0], g[0]);
+  Data first = data;
+  six_pipeline(model, data, base_pose, q1, j[1], j_plus[1], g[1]);
+  triangular_inverses(std::array<const Matrix6*, 4>{&j[0], &j_plus[0], &j[1], &j_plus[1]},
+                      {nullptr, &g[0], nullptr, &g[1]}, {&u_j[0], &u[0], &u_j[1], &u[1]},
+                      {nullptr, &qt_g[0], nullptr, &qt_g[1]});
   std::array<double, 4> sigmas;
-  sigma_min_from_inverses({&a.j_inverse, &a.j_plus_inverse, &b.j_inverse, &b.j_plus_inverse},
-                          sigmas);
+  sigma_min_from_inverses({&u_j[0], &u[0], &u_j[1], &u[1]}, sigmas);
   s0 = SigmaMinima{sigmas[0], sigmas[1], 0.0, 0.0};
   s1 = SigmaMinima{sigmas[2], sigmas[3], 0.0, 0.0};
-  sigma_min_from_gamma_inverses(a.gamma_inverse, b.gamma_inverse, s0.gamma, s1.gamma);
+  gamma_inverse_from_qr(first, u[0], qt_g[0], x[0]);
+  gamma_inverse_from_qr(data, u[1], qt_g[1], x[1]);
+  sigma_min_from_gamma_inverses(x[0], x[1], s0.gamma, s1.gamma);
 }
 
 }  // namespace

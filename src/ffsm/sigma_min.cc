@@ -396,6 +396,99 @@ double sigma_min_of_inverse(const Eigen::Matrix<double, N, N>& inverse) {
   return sigma[0];
 }
 
+// Householder QR of the 6×C matrix `a` (column-major: a[j][i] is entry (i, j); the
+// first six columns are A, the others G), one problem a lane: on return the upper
+// triangle of the first six columns holds R and the other columns QᵀG. Step k
+// reflects column k from the diagonal down onto its first entry, H = I − τvvᵀ with
+// v = x − αe₁, α = −sign(x₀)‖x‖ (no cancellation), τ = 2/vᵀv, and applies H to the
+// columns on its right. A zero column gets τ = 0 and R_kk = 0. No pivoting and no
+// branch: every lane runs the same instructions.
+template <int C, int K, typename T>
+[[gnu::always_inline]] inline void householder_qr_step(T (&a)[C][6]) {
+  if constexpr (K < 6) {
+    T* x = a[K];
+    T squares[6 - K];
+    squares[0] = T{};
+    for (int i = K + 1; i < 6; ++i) squares[i - K] = x[i] * x[i];
+    const T tail = tree_sum<0, 6 - K>(squares);
+    const T norm = sqrt_of(x[K] * x[K] + tail);
+    const T alpha = select(x[K] > 0.0, -norm, norm);
+    const auto reflect = norm > 0.0;
+    const T tau =
+        select(reflect, 1.0 / select(reflect, norm * norm - x[K] * alpha, broadcast<T>(1.0)), T{});
+    x[K] = x[K] - alpha;  // v, in place from the diagonal down
+    for (int j = K + 1; j < C; ++j) {
+      T* y = a[j];
+      T products[6 - K];
+      for (int i = K; i < 6; ++i) products[i - K] = x[i] * y[i];
+      const T w = tau * tree_sum<0, 6 - K>(products);
+      for (int i = K; i < 6; ++i) y[i] = y[i] - w * x[i];
+    }
+    x[K] = alpha;  // R_KK
+    householder_qr_step<C, K + 1>(a);
+  }
+}
+
+template <int C, typename T>
+[[gnu::always_inline]] inline void householder_qr(T (&a)[C][6]) {
+  householder_qr_step<C, 0>(a);
+}
+
+// R⁻¹ of the upper triangle of r (column-major, r[j][i] = R_ij) by back substitution,
+// column by column: U_jj = 1/R_jj, U_ij = −(Σ_{i<k≤j} R_ik U_kj)/R_ii. A zero R_jj gives
+// a non-finite U, which σ_min reads as 0.
+template <int C, int J, typename T>
+[[gnu::always_inline]] inline void upper_inverse_column(const T (&r)[C][6],
+                                                        const T (&inv_diagonal)[6], T (&u)[6][6]) {
+  if constexpr (J < 6) {
+    for (int i = J + 1; i < 6; ++i) u[J][i] = T{};
+    u[J][J] = inv_diagonal[J];
+    for (int i = J - 1; i >= 0; --i) {
+      T sum{};
+      for (int k = i + 1; k <= J; ++k) sum = sum + r[k][i] * u[J][k];
+      u[J][i] = -(sum * inv_diagonal[i]);
+    }
+    upper_inverse_column<C, J + 1>(r, inv_diagonal, u);
+  }
+}
+
+template <int C, typename T>
+[[gnu::always_inline]] inline void upper_inverse(const T (&r)[C][6], T (&u)[6][6]) {
+  T inv_diagonal[6];
+  for (int i = 0; i < 6; ++i) inv_diagonal[i] = 1.0 / r[i][i];
+  upper_inverse_column<C, 0>(r, inv_diagonal, u);
+}
+
+// triangular_inverses for kLanes<T> problems, one a lane.
+template <typename T>
+void triangular_inverses_of(const Matrix6* const (&a)[kLanes<T>],
+                            const Matrix6x3* const (&g)[kLanes<T>],
+                            Matrix6* const (&r_inverse)[kLanes<T>],
+                            Matrix6x3* const (&qt_g)[kLanes<T>]) {
+  T m[9][6];
+  for (int l = 0; l < kLanes<T>; ++l) {
+    for (int j = 0; j < 6; ++j) {
+      for (int i = 0; i < 6; ++i) set_lane(m[j][i], l, (*a[l])(i, j));
+    }
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i < 6; ++i) set_lane(m[6 + j][i], l, g[l] ? (*g[l])(i, j) : 0.0);
+    }
+  }
+  householder_qr<9>(m);
+  T u[6][6];
+  upper_inverse<9>(m, u);
+  for (int l = 0; l < kLanes<T>; ++l) {
+    for (int j = 0; j < 6; ++j) {
+      for (int i = 0; i < 6; ++i) (*r_inverse[l])(i, j) = lane(u[j][i], l);
+    }
+    if (qt_g[l]) {
+      for (int j = 0; j < 3; ++j) {
+        for (int i = 0; i < 6; ++i) (*qt_g[l])(i, j) = lane(m[6 + j][i], l);
+      }
+    }
+  }
+}
+
 // XXᵀ of X = [[I₃, A, B], [0, I₃, 0], [0, C, K]] (blocks 3, 3, 6) from its blocks:
 //   [[I + AAᵀ + BBᵀ, A, ACᵀ + BKᵀ], [Aᵀ, I, Cᵀ], [CAᵀ + KBᵀ, C, CCᵀ + KKᵀ]],
 // a third of the multiplications of the dense product.
@@ -440,6 +533,23 @@ bool eliminate(double (&row)[6][12], double (&inv_pivot)[6]) {
 }
 
 }  // namespace
+
+void triangular_inverses(const std::array<const Matrix6*, 2>& a,
+                         const std::array<const Matrix6x3*, 2>& g,
+                         const std::array<Matrix6*, 2>& r_inverse,
+                         const std::array<Matrix6x3*, 2>& qt_g) {
+  triangular_inverses_of<Pair>({a[0], a[1]}, {g[0], g[1]}, {r_inverse[0], r_inverse[1]},
+                               {qt_g[0], qt_g[1]});
+}
+
+void triangular_inverses(const std::array<const Matrix6*, 4>& a,
+                         const std::array<const Matrix6x3*, 4>& g,
+                         const std::array<Matrix6*, 4>& r_inverse,
+                         const std::array<Matrix6x3*, 4>& qt_g) {
+  triangular_inverses_of<Quad>({a[0], a[1], a[2], a[3]}, {g[0], g[1], g[2], g[3]},
+                               {r_inverse[0], r_inverse[1], r_inverse[2], r_inverse[3]},
+                               {qt_g[0], qt_g[1], qt_g[2], qt_g[3]});
+}
 
 void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse, double& a_sigma,
                              double& b_sigma) {

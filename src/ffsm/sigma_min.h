@@ -49,6 +49,24 @@ double sigma_min_from_gamma_inverse(const Matrix12& x);
 void sigma_min_from_gamma_inverses(const Matrix12& x, const Matrix12& y, double& x_sigma,
                                    double& y_sigma);
 
+using Matrix6x3 = Eigen::Matrix<double, 6, 3>;
+
+/// For each of two (four) problems, one a SIMD lane: the Householder QR A = QR of the
+/// 6×6 A, then r_inverse = R⁻¹ (upper triangular, by back substitution) and, where g
+/// and qt_g are given (not null), qt_g = QᵀG. σ(R⁻¹) = σ(A⁻¹), so
+/// sigma_min_from_inverse(R⁻¹) is σ_min(A) with an SVD's O(ε·‖A‖) accuracy: QR is
+/// backward stable and the triangular solve's error is relative to ‖R⁻¹‖. Cheaper
+/// than invert() (no pivoting, half the arithmetic, no product for the Gram's
+/// orthogonal factor). r_inverse is not finite where R has a zero diagonal entry.
+void triangular_inverses(const std::array<const Matrix6*, 2>& a,
+                         const std::array<const Matrix6x3*, 2>& g,
+                         const std::array<Matrix6*, 2>& r_inverse,
+                         const std::array<Matrix6x3*, 2>& qt_g);
+void triangular_inverses(const std::array<const Matrix6*, 4>& a,
+                         const std::array<const Matrix6x3*, 4>& g,
+                         const std::array<Matrix6*, 4>& r_inverse,
+                         const std::array<Matrix6x3*, 4>& qt_g);
+
 /// A⁻¹ by LU with partial pivoting. \return false, leaving `inverse` unspecified, for
 /// an exactly zero pivot or a non-finite result.
 bool invert(const Matrix6& a, Matrix6& inverse);

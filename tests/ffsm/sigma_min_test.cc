@@ -273,5 +273,58 @@ TEST_F(SigmaMinTest, TwoGammaInversesInLanesEqualOneAtATimeAndJacobiSvd) {
   EXPECT_EQ(s_good, sigma_min_from_gamma_inverse(good));
 }
 
+TEST_F(SigmaMinTest, TriangularInversesMatchEigensQrAndSolve) {
+  // R⁻¹ and QᵀG against Eigen: R equals HouseholderQR's R up to the sign of each row,
+  // R⁻¹QᵀG equals A⁻¹G (PartialPivLU's solve), σ_min from R⁻¹ equals Jacobi SVD's and
+  // the prescribed value; the four-lane call equals the two-lane one bit for bit.
+  std::normal_distribution<double> normal;
+  const double smallest[] = {2e-1, 1e-5, 1e-10, 1e-14};
+  std::array<Matrix6, 4> a;
+  std::array<Matrix6x3, 4> g;
+  for (int l = 0; l < 4; ++l) {
+    a[l] = with_singular_values<6>(log_uniform_spectrum<6>(smallest[l], engine_), engine_);
+    for (int i = 0; i < 18; ++i) g[l].data()[i] = normal(engine_);
+  }
+  std::array<Matrix6, 4> u;
+  std::array<Matrix6x3, 4> qt_g;
+  triangular_inverses(std::array<const Matrix6*, 4>{&a[0], &a[1], &a[2], &a[3]},
+                      {&g[0], &g[1], &g[2], &g[3]}, {&u[0], &u[1], &u[2], &u[3]},
+                      {&qt_g[0], &qt_g[1], &qt_g[2], &qt_g[3]});
+  for (int l = 0; l < 4; ++l) {
+    EXPECT_EQ(u[l].triangularView<Eigen::StrictlyLower>().toDenseMatrix(), Matrix6::Zero());
+    const Matrix6 eigen_r = Eigen::HouseholderQR<Matrix6>(a[l])
+                                .matrixQR()
+                                .triangularView<Eigen::Upper>()
+                                .toDenseMatrix();
+    const Matrix6 r = u[l].inverse();
+    const double scale = a[l].norm();
+    EXPECT_LT((r.cwiseAbs() - eigen_r.cwiseAbs()).cwiseAbs().maxCoeff(), 1e-13 * scale) << l;
+    const Eigen::Matrix<double, 6, 3> solved = Eigen::PartialPivLU<Matrix6>(a[l]).solve(g[l]);
+    const Eigen::Matrix<double, 6, 3> ours = u[l] * qt_g[l];
+    // Both solves err by O(ε·κ) relative (κ = 1/smallest here): checked where that is small.
+    if (l < 3) {
+      EXPECT_LT((ours - solved).norm(), 1e-14 / smallest[l] * solved.norm()) << l;
+    }
+    const double svd = Eigen::JacobiSVD<Matrix6>(a[l]).singularValues()(5);
+    EXPECT_NEAR(sigma_min_from_inverse(u[l]), svd, 1e-14 + 1e-8 * svd) << l;
+    EXPECT_NEAR(sigma_min_from_inverse(u[l]), smallest[l], 1e-14 + 1e-8 * smallest[l]) << l;
+  }
+  Matrix6 u_pair[2];
+  Matrix6x3 qt_g_pair;
+  triangular_inverses(std::array<const Matrix6*, 2>{&a[2], &a[1]}, {nullptr, &g[1]},
+                      {&u_pair[0], &u_pair[1]}, {nullptr, &qt_g_pair});
+  EXPECT_EQ(u_pair[0], u[2]);
+  EXPECT_EQ(u_pair[1], u[1]);
+  EXPECT_EQ(qt_g_pair, qt_g[1]);
+  // An exactly singular A (a zero column) leaves R⁻¹ non-finite: σ_min 0.
+  Matrix6 singular = a[0];
+  singular.col(3).setZero();
+  triangular_inverses(std::array<const Matrix6*, 2>{&singular, &a[0]}, {nullptr, nullptr},
+                      {&u_pair[0], &u_pair[1]}, {nullptr, nullptr});
+  EXPECT_FALSE(u_pair[0].allFinite());
+  EXPECT_EQ(sigma_min_from_inverse(u_pair[0]), 0.0);
+  EXPECT_EQ(u_pair[1], u[0]);
+}
+
 }  // namespace
 }  // namespace proofline::ffsm
