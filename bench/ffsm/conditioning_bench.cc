@@ -16,7 +16,6 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -285,7 +284,7 @@ void SigmaMinGammaFromInversePair(benchmark::State& state) {
   }
 }
 
-// σ_min of two and of four 6×6 from their inverses, one a lane: the time is for all.
+// σ_min of two 6×6 from their inverses, one a lane: the time is for both.
 void SigmaMinSixFromInversesPair(benchmark::State& state) {
   Fixture& f = fixture();
   Data data;
@@ -298,22 +297,6 @@ void SigmaMinSixFromInversesPair(benchmark::State& state) {
     sigma_min_from_inverses(a, b, sa, sb);
     benchmark::DoNotOptimize(sa);
     benchmark::DoNotOptimize(sb);
-    a(0, 0) += 1e-12;
-  }
-}
-
-void SigmaMinSixFromInversesQuad(benchmark::State& state) {
-  Fixture& f = fixture();
-  Data data;
-  f.ours_pipeline(f.configurations[0], data);
-  Matrix6 a, b;
-  invert(Matrix6(data.J), a);
-  invert(Matrix6(data.J_plus), b);
-  const Matrix6 c = 2.0 * a, d = 0.5 * b;
-  for (auto _ : state) {
-    std::array<double, 4> s;
-    sigma_min_from_inverses({&a, &b, &c, &d}, s);
-    benchmark::DoNotOptimize(s);
     a(0, 0) += 1e-12;
   }
 }
@@ -440,7 +423,6 @@ BENCHMARK(SigmaMinGammaFromInverse<false>)->Name("SigmaMinGammaFromInverse");
 BENCHMARK(SigmaMinGammaFromInverse<true>)->Name("Baseline6SigmaMinGammaFromInverse");
 BENCHMARK(SigmaMinGammaFromInversePair);
 BENCHMARK(SigmaMinSixFromInversesPair);
-BENCHMARK(SigmaMinSixFromInversesQuad);
 
 }  // namespace
 }  // namespace proofline::ffsm

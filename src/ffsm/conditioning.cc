@@ -107,8 +107,7 @@ SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_po
   Matrix6 j, j_plus, u_j, u;
   Matrix6x3 g, qt_g;
   six_pipeline(model, data, base_pose, q, j, j_plus, g);
-  triangular_inverses(std::array<const Matrix6*, 2>{&j, &j_plus}, {nullptr, &g}, {&u_j, &u},
-                      {nullptr, &qt_g});
+  triangular_inverses({&j, &j_plus}, {nullptr, &g}, {&u_j, &u}, {nullptr, &qt_g});
   SigmaMinima s;
   sigma_min_from_inverses(u_j, u, s.J, s.J_plus);
   Matrix12 x;
@@ -117,26 +116,25 @@ SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_po
   return s;
 }
 
-// Two n = 6 configurations: the same arithmetic, the four QRs, the four 6×6 σ_min and
-// the two Γ sharing lanes (bit for bit the two sigma_minima_six).
+// Two n = 6 configurations: the same arithmetic (bit for bit the two
+// sigma_minima_six), the two Γ sharing SIMD lanes. (Four 6×6 problems in four lanes
+// measured slower than two pairs: without AVX a four-lane vector is two SSE2 halves,
+// and the kernel then runs out of registers.)
 void sigma_minima_six_pair(const Model& model, Data& data, const Pose& base_pose,
                            const JointVector& q0, const JointVector& q1, SigmaMinima& s0,
                            SigmaMinima& s1) {
-  Matrix6 j[2], j_plus[2], u_j[2], u[2];
-  Matrix6x3 g[2], qt_g[2];
   Matrix12 x[2];
-  six_pipeline(model, data, base_pose, q0, j[0], j_plus[0], g[0]);
-  Data first = data;
-  six_pipeline(model, data, base_pose, q1, j[1], j_plus[1], g[1]);
-  triangular_inverses(std::array<const Matrix6*, 4>{&j[0], &j_plus[0], &j[1], &j_plus[1]},
-                      {nullptr, &g[0], nullptr, &g[1]}, {&u_j[0], &u[0], &u_j[1], &u[1]},
-                      {nullptr, &qt_g[0], nullptr, &qt_g[1]});
-  std::array<double, 4> sigmas;
-  sigma_min_from_inverses({&u_j[0], &u[0], &u_j[1], &u[1]}, sigmas);
-  s0 = SigmaMinima{sigmas[0], sigmas[1], 0.0, 0.0};
-  s1 = SigmaMinima{sigmas[2], sigmas[3], 0.0, 0.0};
-  gamma_inverse_from_qr(first, u[0], qt_g[0], x[0]);
-  gamma_inverse_from_qr(data, u[1], qt_g[1], x[1]);
+  const JointVector* q[2] = {&q0, &q1};
+  SigmaMinima* s[2] = {&s0, &s1};
+  for (int c = 0; c < 2; ++c) {
+    Matrix6 j, j_plus, u_j, u;
+    Matrix6x3 g, qt_g;
+    six_pipeline(model, data, base_pose, *q[c], j, j_plus, g);
+    triangular_inverses({&j, &j_plus}, {nullptr, &g}, {&u_j, &u}, {nullptr, &qt_g});
+    *s[c] = SigmaMinima{};
+    sigma_min_from_inverses(u_j, u, s[c]->J, s[c]->J_plus);
+    gamma_inverse_from_qr(data, u, qt_g, x[c]);
+  }
   sigma_min_from_gamma_inverses(x[0], x[1], s0.gamma, s1.gamma);
 }
 

@@ -3,29 +3,22 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <type_traits>
-
-// The lane vectors below never cross a function boundary that is not inlined; the
-// warning about their calling convention without AVX does not apply.
-#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace proofline::ffsm {
 namespace {
 
 // Lanes. The kernels below are written once for a "lane" type T: a double, or a GCC
-// vector of 2 or 4 doubles holding as many independent problems, one a lane. Every
-// operation is lane-wise IEEE arithmetic (+ − × ÷ √, comparisons, selects), so a
-// lane's result is bit for bit the scalar kernel's on the same input: solving two
-// matrices at once is exactly solving each alone, only faster (the kernels are
-// latency-bound chains; lanes fill the idle issue slots). No data-dependent branch
-// touches a lane: the Householder steps select instead of skipping, and Laguerre's
-// loop runs until every lane has stopped, a stopped lane no longer moving.
+// vector of 2 doubles (one SSE2 register) holding two independent problems, one a
+// lane. Every operation is lane-wise IEEE arithmetic (+ − × ÷ √, comparisons,
+// selects), so a lane's result is bit for bit the scalar kernel's on the same input:
+// solving two matrices at once is exactly solving each alone, only faster (the
+// kernels are chains of dependent steps; a second lane rides in the same
+// instructions). No data-dependent branch touches a lane: the Householder steps
+// select instead of skipping, and Laguerre's loop runs until both lanes have
+// stopped, a stopped lane no longer moving. (Four lanes measured slower: without AVX
+// they are two SSE2 halves, and the kernels run out of registers.)
 using Pair = double __attribute__((vector_size(16)));
-using Quad = double __attribute__((vector_size(32)));
 using PairBits = long long __attribute__((vector_size(16)));
-using QuadBits = long long __attribute__((vector_size(32)));
-template <typename T>
-using Bits = std::conditional_t<std::is_same_v<T, Pair>, PairBits, QuadBits>;
 
 template <typename T>
 inline constexpr int kLanes = sizeof(T) / sizeof(double);
@@ -117,9 +110,9 @@ template <typename T>
   if constexpr (kLanes<T> == 1) {
     return std::copysign(magnitude, sign);
   } else {
-    const Bits<T> mask = Bits<T>{} + (1LL << 63);
-    return reinterpret_cast<T>((reinterpret_cast<Bits<T>>(magnitude) & ~mask) |
-                               (reinterpret_cast<Bits<T>>(sign) & mask));
+    const PairBits mask = PairBits{} + (1LL << 63);
+    return reinterpret_cast<T>((reinterpret_cast<PairBits>(magnitude) & ~mask) |
+                               (reinterpret_cast<PairBits>(sign) & mask));
   }
 }
 
@@ -542,28 +535,12 @@ void triangular_inverses(const std::array<const Matrix6*, 2>& a,
                                {qt_g[0], qt_g[1]});
 }
 
-void triangular_inverses(const std::array<const Matrix6*, 4>& a,
-                         const std::array<const Matrix6x3*, 4>& g,
-                         const std::array<Matrix6*, 4>& r_inverse,
-                         const std::array<Matrix6x3*, 4>& qt_g) {
-  triangular_inverses_of<Quad>({a[0], a[1], a[2], a[3]}, {g[0], g[1], g[2], g[3]},
-                               {r_inverse[0], r_inverse[1], r_inverse[2], r_inverse[3]},
-                               {qt_g[0], qt_g[1], qt_g[2], qt_g[3]});
-}
-
 void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse, double& a_sigma,
                              double& b_sigma) {
   double sigmas[2];
   sigma_min_of_inverses<6, Pair>({&a_inverse, &b_inverse}, sigmas);
   a_sigma = sigmas[0];
   b_sigma = sigmas[1];
-}
-
-void sigma_min_from_inverses(const std::array<const Matrix6*, 4>& inverses,
-                             std::array<double, 4>& sigmas) {
-  double out[4];
-  sigma_min_of_inverses<6, Quad>({inverses[0], inverses[1], inverses[2], inverses[3]}, out);
-  for (int l = 0; l < 4; ++l) sigmas[l] = out[l];
 }
 
 namespace {

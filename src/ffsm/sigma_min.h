@@ -31,12 +31,10 @@ double sigma_min(const Matrix6& a);
 double sigma_min_from_inverse(const Matrix6& a_inverse);
 double sigma_min_from_inverse(const Matrix12& a_inverse);
 
-/// sigma_min_from_inverse of two (four) matrices at once, one a SIMD lane: each result
-/// is bit for bit sigma_min_from_inverse's, in less time than one after the other.
+/// sigma_min_from_inverse of two matrices at once, one a SIMD lane: each result is bit
+/// for bit sigma_min_from_inverse's, in less time than one after the other.
 void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse, double& a_sigma,
                              double& b_sigma);
-void sigma_min_from_inverses(const std::array<const Matrix6*, 4>& inverses,
-                             std::array<double, 4>& sigmas);
 
 /// σ_min(Γ) = 1/‖X‖₂ for X = Γ⁻¹·blockdiag(R_tb, I₃, I₆), which has the shape
 /// [[I₃, A, B], [0, I₃, 0], [0, C, K]] (block sizes 3, 3, 6; conditioning.cc builds it
@@ -51,7 +49,7 @@ void sigma_min_from_gamma_inverses(const Matrix12& x, const Matrix12& y, double&
 
 using Matrix6x3 = Eigen::Matrix<double, 6, 3>;
 
-/// For each of two (four) problems, one a SIMD lane: the Householder QR A = QR of the
+/// For each of two problems, one a SIMD lane: the Householder QR A = QR of the
 /// 6×6 A, then r_inverse = R⁻¹ (upper triangular, by back substitution) and, where g
 /// and qt_g are given (not null), qt_g = QᵀG. σ(R⁻¹) = σ(A⁻¹), so
 /// sigma_min_from_inverse(R⁻¹) is σ_min(A) with an SVD's O(ε·‖A‖) accuracy: QR is
@@ -62,10 +60,6 @@ void triangular_inverses(const std::array<const Matrix6*, 2>& a,
                          const std::array<const Matrix6x3*, 2>& g,
                          const std::array<Matrix6*, 2>& r_inverse,
                          const std::array<Matrix6x3*, 2>& qt_g);
-void triangular_inverses(const std::array<const Matrix6*, 4>& a,
-                         const std::array<const Matrix6x3*, 4>& g,
-                         const std::array<Matrix6*, 4>& r_inverse,
-                         const std::array<Matrix6x3*, 4>& qt_g);
 
 /// A⁻¹ by LU with partial pivoting. \return false, leaving `inverse` unspecified, for
 /// an exactly zero pivot or a non-finite result.

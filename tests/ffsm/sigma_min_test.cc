@@ -186,28 +186,24 @@ TEST_F(SigmaMinTest, TwoInversesAtOnceGiveEachPrescribedSmallestSingularValue) {
   EXPECT_DOUBLE_EQ(s_good, 2.0);
 }
 
-TEST_F(SigmaMinTest, FourInversesInLanesEqualOneAtATimeAndThePrescribedSpectra) {
+TEST_F(SigmaMinTest, TwoInversesInLanesEqualOneAtATimeAndThePrescribedSpectra) {
   // The lane kernels: each lane is the single kernel bit for bit, whatever the other
-  // lanes hold (condition numbers from 3 to 1e13, a non-finite inverse), and both
+  // lane holds (condition numbers from 3 to 1e13, a non-finite inverse), and both
   // equal the prescribed smallest singular value (and Jacobi SVD) to O(ε·σ_max).
   const double smallest[] = {3e-1, 1e-4, 1e-9, 1e-13, 2e-2, 1e-6, 1e-11, 5e-1};
   for (int s = 0; s < 8; ++s) {
-    std::array<Matrix6, 4> a, inverse;
-    for (int l = 0; l < 4; ++l) {
+    std::array<Matrix6, 2> a, inverse;
+    for (int l = 0; l < 2; ++l) {
       a[l] = with_singular_values<6>(log_uniform_spectrum<6>(smallest[(s + 3 * l) % 8], engine_),
                                      engine_);
       inverse[l] = Eigen::PartialPivLU<Matrix6>(a[l]).inverse();
     }
-    if (s == 5) inverse[2](1, 3) = std::numeric_limits<double>::infinity();
-    std::array<double, 4> lanes;
-    sigma_min_from_inverses({&inverse[0], &inverse[1], &inverse[2], &inverse[3]}, lanes);
-    double pair[2];
-    sigma_min_from_inverses(inverse[1], inverse[3], pair[0], pair[1]);
-    EXPECT_EQ(pair[0], sigma_min_from_inverse(inverse[1])) << s;
-    EXPECT_EQ(pair[1], sigma_min_from_inverse(inverse[3])) << s;
-    for (int l = 0; l < 4; ++l) {
+    if (s == 5) inverse[1](1, 3) = std::numeric_limits<double>::infinity();
+    double lanes[2];
+    sigma_min_from_inverses(inverse[0], inverse[1], lanes[0], lanes[1]);
+    for (int l = 0; l < 2; ++l) {
       EXPECT_EQ(lanes[l], sigma_min_from_inverse(inverse[l])) << s << " lane " << l;
-      if (s == 5 && l == 2) {
+      if (s == 5 && l == 1) {
         EXPECT_EQ(lanes[l], 0.0);
         continue;
       }
@@ -276,20 +272,19 @@ TEST_F(SigmaMinTest, TwoGammaInversesInLanesEqualOneAtATimeAndJacobiSvd) {
 TEST_F(SigmaMinTest, TriangularInversesMatchEigensQrAndSolve) {
   // R⁻¹ and QᵀG against Eigen: R equals HouseholderQR's R up to the sign of each row,
   // R⁻¹QᵀG equals A⁻¹G (PartialPivLU's solve), σ_min from R⁻¹ equals Jacobi SVD's and
-  // the prescribed value; the four-lane call equals the two-lane one bit for bit.
+  // the prescribed value; a lane's result does not depend on the other lane.
   std::normal_distribution<double> normal;
   const double smallest[] = {2e-1, 1e-5, 1e-10, 1e-14};
-  std::array<Matrix6, 4> a;
-  std::array<Matrix6x3, 4> g;
+  std::array<Matrix6, 4> a, u;
+  std::array<Matrix6x3, 4> g, qt_g;
   for (int l = 0; l < 4; ++l) {
     a[l] = with_singular_values<6>(log_uniform_spectrum<6>(smallest[l], engine_), engine_);
     for (int i = 0; i < 18; ++i) g[l].data()[i] = normal(engine_);
   }
-  std::array<Matrix6, 4> u;
-  std::array<Matrix6x3, 4> qt_g;
-  triangular_inverses(std::array<const Matrix6*, 4>{&a[0], &a[1], &a[2], &a[3]},
-                      {&g[0], &g[1], &g[2], &g[3]}, {&u[0], &u[1], &u[2], &u[3]},
-                      {&qt_g[0], &qt_g[1], &qt_g[2], &qt_g[3]});
+  for (int l = 0; l < 4; l += 2) {
+    triangular_inverses({&a[l], &a[l + 1]}, {&g[l], &g[l + 1]}, {&u[l], &u[l + 1]},
+                        {&qt_g[l], &qt_g[l + 1]});
+  }
   for (int l = 0; l < 4; ++l) {
     EXPECT_EQ(u[l].triangularView<Eigen::StrictlyLower>().toDenseMatrix(), Matrix6::Zero());
     const Matrix6 eigen_r = Eigen::HouseholderQR<Matrix6>(a[l])
@@ -311,16 +306,16 @@ TEST_F(SigmaMinTest, TriangularInversesMatchEigensQrAndSolve) {
   }
   Matrix6 u_pair[2];
   Matrix6x3 qt_g_pair;
-  triangular_inverses(std::array<const Matrix6*, 2>{&a[2], &a[1]}, {nullptr, &g[1]},
-                      {&u_pair[0], &u_pair[1]}, {nullptr, &qt_g_pair});
+  triangular_inverses({&a[2], &a[1]}, {nullptr, &g[1]}, {&u_pair[0], &u_pair[1]},
+                      {nullptr, &qt_g_pair});
   EXPECT_EQ(u_pair[0], u[2]);
   EXPECT_EQ(u_pair[1], u[1]);
   EXPECT_EQ(qt_g_pair, qt_g[1]);
   // An exactly singular A (a zero column) leaves R⁻¹ non-finite: σ_min 0.
   Matrix6 singular = a[0];
   singular.col(3).setZero();
-  triangular_inverses(std::array<const Matrix6*, 2>{&singular, &a[0]}, {nullptr, nullptr},
-                      {&u_pair[0], &u_pair[1]}, {nullptr, nullptr});
+  triangular_inverses({&singular, &a[0]}, {nullptr, nullptr}, {&u_pair[0], &u_pair[1]},
+                      {nullptr, nullptr});
   EXPECT_FALSE(u_pair[0].allFinite());
   EXPECT_EQ(sigma_min_from_inverse(u_pair[0]), 0.0);
   EXPECT_EQ(u_pair[1], u[0]);
