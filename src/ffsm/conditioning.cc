@@ -108,11 +108,10 @@ SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_po
   Matrix6x3 g, qt_g;
   six_pipeline(model, data, base_pose, q, j, j_plus, g);
   triangular_inverses({&j, &j_plus}, {nullptr, &g}, {&u_j, &u}, {nullptr, &qt_g});
-  SigmaMinima s;
-  sigma_min_from_inverses(u_j, u, s.J, s.J_plus);
   Matrix12 x;
   gamma_inverse_from_qr(data, u, qt_g, x);
-  s.gamma = sigma_min_from_gamma_inverse(x);
+  SigmaMinima s;
+  sigma_min_of_three(u_j, u, x, s.J, s.J_plus, s.gamma);
   return s;
 }
 

@@ -287,13 +287,12 @@ template <int N, typename T>
   return laguerre.value();
 }
 
-// λ_max of kLanes<T> symmetric N×N matrices (full storage), one a lane: packed into
-// lanes, tridiagonalized and solved together. A double lane works on the matrix in
-// place (it is destroyed).
+// The tridiagonals of kLanes<T> symmetric N×N matrices (full storage), one a lane:
+// packed into lanes and reduced together. A double lane works on the matrix in place
+// (it is destroyed).
 template <int N, typename T>
-void largest_eigenvalues(Eigen::Matrix<double, N, N>* const (&symmetric)[kLanes<T>],
-                         double (&out)[kLanes<T>]) {
-  T d[N], e[N - 1];
+void tridiagonals(Eigen::Matrix<double, N, N>* const (&symmetric)[kLanes<T>], T (&d)[N],
+                  T (&e)[N - 1]) {
   if constexpr (kLanes<T> == 1) {
     tridiagonalize<N>(symmetric[0]->data(), d, e);
   } else {
@@ -303,6 +302,14 @@ void largest_eigenvalues(Eigen::Matrix<double, N, N>* const (&symmetric)[kLanes<
     }
     tridiagonalize<N>(s, d, e);
   }
+}
+
+// λ_max of kLanes<T> symmetric N×N matrices, one a lane (destroyed for a double).
+template <int N, typename T>
+void largest_eigenvalues(Eigen::Matrix<double, N, N>* const (&symmetric)[kLanes<T>],
+                         double (&out)[kLanes<T>]) {
+  T d[N], e[N - 1];
+  tridiagonals<N, T>(symmetric, d, e);
   const T value = largest_tridiagonal_eigenvalue<N>(d, e);
   for (int l = 0; l < kLanes<T>; ++l) out[l] = lane(value, l);
 }
@@ -545,6 +552,27 @@ void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse,
 
 namespace {
 
+// Γ's structured Gram (gamma_inverse_gram) of X into `gram`. \return false, leaving
+// `gram` zero, where X is not finite or too large for it (then gamma_sigma takes the
+// dense path).
+bool gamma_gram(const Matrix12& x, Matrix12& gram) {
+  bool structured = x.allFinite();
+  if (structured) {
+    gamma_inverse_gram(x, gram);
+    // Outside this range the dense path rescales X (sigma_min_of_inverse); the
+    // identity blocks make the Gram's diagonal ≥ 1, so only a huge X gets there.
+    structured = gram.diagonal().maxCoeff() <= 0x1p500;
+  }
+  if (!structured) gram.setZero();
+  return structured;
+}
+
+// σ_min(Γ) from λ_max of gamma_gram's result, or by the dense path.
+double gamma_sigma(bool structured, double norm_squared, const Matrix12& x) {
+  if (structured) return norm_squared > 0.0 ? 1.0 / std::sqrt(norm_squared) : 0.0;
+  return x.allFinite() ? sigma_min_of_inverse<12>(x) : 0.0;
+}
+
 // sigma_min_from_gamma_inverse of kLanes<T> matrices, one a lane.
 template <typename T>
 void sigma_min_of_gamma_inverses(const Matrix12* const (&xs)[kLanes<T>],
@@ -554,24 +582,12 @@ void sigma_min_of_gamma_inverses(const Matrix12* const (&xs)[kLanes<T>],
   bool structured[kLanes<T>];
   for (int l = 0; l < kLanes<T>; ++l) {
     gram_pointers[l] = &grams[l];
-    structured[l] = xs[l]->allFinite();
-    if (structured[l]) {
-      gamma_inverse_gram(*xs[l], grams[l]);
-      // Outside this range the dense path rescales X (sigma_min_of_inverse); the
-      // identity blocks make the Gram's diagonal ≥ 1, so only a huge X gets there.
-      structured[l] = grams[l].diagonal().maxCoeff() <= 0x1p500;
-    }
-    if (!structured[l]) grams[l].setZero();
+    structured[l] = gamma_gram(*xs[l], grams[l]);
   }
   double norms_squared[kLanes<T>];
   largest_eigenvalues<12, T>(gram_pointers, norms_squared);
-  for (int l = 0; l < kLanes<T>; ++l) {
-    if (structured[l]) {
-      sigmas[l] = norms_squared[l] > 0.0 ? 1.0 / std::sqrt(norms_squared[l]) : 0.0;
-    } else {
-      sigmas[l] = xs[l]->allFinite() ? sigma_min_of_inverse<12>(*xs[l]) : 0.0;
-    }
-  }
+  for (int l = 0; l < kLanes<T>; ++l)
+    sigmas[l] = gamma_sigma(structured[l], norms_squared[l], *xs[l]);
 }
 
 }  // namespace
@@ -588,6 +604,32 @@ void sigma_min_from_gamma_inverses(const Matrix12& x, const Matrix12& y, double&
   sigma_min_of_gamma_inverses<Pair>({&x, &y}, sigmas);
   x_sigma = sigmas[0];
   y_sigma = sigmas[1];
+}
+
+void sigma_min_of_three(const Matrix6& a_inverse, const Matrix6& b_inverse, const Matrix12& gamma_x,
+                        double& a_sigma, double& b_sigma, double& gamma_sigma_out) {
+  Matrix6 grams[2];
+  int exponents[2];
+  bool regular[2];
+  for (int l = 0; l < 2; ++l) {
+    regular[l] = gram_of_inverse<6>(l == 0 ? a_inverse : b_inverse, grams[l], exponents[l]);
+  }
+  Pair d6[6], e6[5];
+  tridiagonals<6, Pair>({&grams[0], &grams[1]}, d6, e6);
+  Matrix12 gram;
+  const bool structured = gamma_gram(gamma_x, gram);
+  double d12[12], e12[11];
+  tridiagonals<12, double>({&gram}, d12, e12);
+  Laguerre<6, Pair> six(d6, e6);
+  Laguerre<12, double> twelve(d12, e12);
+  while (!six.done() || !twelve.done()) {  // independent chains in one loop: they overlap
+    if (!six.done()) six.step();
+    if (!twelve.done()) twelve.step();
+  }
+  const Pair norms_squared = six.value();
+  a_sigma = regular[0] ? sigma_from_norm_squared(norms_squared[0], exponents[0]) : 0.0;
+  b_sigma = regular[1] ? sigma_from_norm_squared(norms_squared[1], exponents[1]) : 0.0;
+  gamma_sigma_out = gamma_sigma(structured, twelve.value(), gamma_x);
 }
 
 bool invert(const Matrix6& a, Matrix6& inverse) {

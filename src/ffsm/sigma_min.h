@@ -47,6 +47,12 @@ double sigma_min_from_gamma_inverse(const Matrix12& x);
 void sigma_min_from_gamma_inverses(const Matrix12& x, const Matrix12& y, double& x_sigma,
                                    double& y_sigma);
 
+/// sigma_min_from_inverses(a, b) and sigma_min_from_gamma_inverse(x) in one call, bit
+/// for bit their results: the three Laguerre solves advance in one loop, so that their
+/// dependency chains overlap (one n = 6 evaluation's σ_min step).
+void sigma_min_of_three(const Matrix6& a_inverse, const Matrix6& b_inverse, const Matrix12& gamma_x,
+                        double& a_sigma, double& b_sigma, double& gamma_sigma);
+
 using Matrix6x3 = Eigen::Matrix<double, 6, 3>;
 
 /// For each of two problems, one a SIMD lane: the Householder QR A = QR of the

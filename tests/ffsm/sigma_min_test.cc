@@ -269,6 +269,34 @@ TEST_F(SigmaMinTest, TwoGammaInversesInLanesEqualOneAtATimeAndJacobiSvd) {
   EXPECT_EQ(s_good, sigma_min_from_gamma_inverse(good));
 }
 
+TEST_F(SigmaMinTest, ThreeAtOnceEqualsEachAloneAndJacobiSvd) {
+  // sigma_min_of_three: the two 6×6 and the Γ solve in one loop give each single
+  // kernel's result exactly, at condition numbers from 10 to 1e12 and with a
+  // non-finite 6×6 inverse (0, the others unaffected).
+  for (double smallest : {1e-1, 1e-6, 1e-12}) {
+    const Matrix6 a = with_singular_values<6>(log_uniform_spectrum<6>(smallest, engine_), engine_);
+    const Matrix6 b =
+        with_singular_values<6>(log_uniform_spectrum<6>(0.5 * smallest, engine_), engine_);
+    const Matrix12 g = random_gamma(smallest, engine_);
+    const Matrix6 a_inverse = Eigen::PartialPivLU<Matrix6>(a).inverse();
+    Matrix6 b_inverse = Eigen::PartialPivLU<Matrix6>(b).inverse();
+    const Matrix12 x = Eigen::PartialPivLU<Matrix12>(g).inverse();
+    double sa = -1.0, sb = -1.0, sg = -1.0;
+    sigma_min_of_three(a_inverse, b_inverse, x, sa, sb, sg);
+    EXPECT_EQ(sa, sigma_min_from_inverse(a_inverse)) << smallest;
+    EXPECT_EQ(sb, sigma_min_from_inverse(b_inverse)) << smallest;
+    EXPECT_EQ(sg, sigma_min_from_gamma_inverse(x)) << smallest;
+    const double svd = Eigen::JacobiSVD<Matrix12>(g).singularValues()(11);
+    EXPECT_NEAR(sg, svd, 1e-14 + 1e-8 * svd) << smallest;
+    EXPECT_NEAR(sb, 0.5 * smallest, 1e-14 + 1e-8 * smallest) << smallest;
+    b_inverse(0, 0) = std::numeric_limits<double>::quiet_NaN();
+    sigma_min_of_three(a_inverse, b_inverse, x, sa, sb, sg);
+    EXPECT_EQ(sb, 0.0);
+    EXPECT_EQ(sa, sigma_min_from_inverse(a_inverse));
+    EXPECT_EQ(sg, sigma_min_from_gamma_inverse(x));
+  }
+}
+
 TEST_F(SigmaMinTest, TriangularInversesMatchEigensQrAndSolve) {
   // R⁻¹ and QᵀG against Eigen: R equals HouseholderQR's R up to the sign of each row,
   // R⁻¹QᵀG equals A⁻¹G (PartialPivLU's solve), σ_min from R⁻¹ equals Jacobi SVD's and
