@@ -118,23 +118,25 @@ SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_po
 // Two n = 6 configurations: the same arithmetic (bit for bit the two
 // sigma_minima_six), the two Γ sharing SIMD lanes. (Four 6×6 problems in four lanes
 // measured slower than two pairs: without AVX a four-lane vector is two SSE2 halves,
-// and the kernel then runs out of registers.)
+// and the kernels then run out of registers.)
 void sigma_minima_six_pair(const Model& model, Data& data, const Pose& base_pose,
                            const JointVector& q0, const JointVector& q1, SigmaMinima& s0,
                            SigmaMinima& s1) {
+  Matrix6 u_j[2], u[2];
   Matrix12 x[2];
   const JointVector* q[2] = {&q0, &q1};
-  SigmaMinima* s[2] = {&s0, &s1};
   for (int c = 0; c < 2; ++c) {
-    Matrix6 j, j_plus, u_j, u;
+    Matrix6 j, j_plus;
     Matrix6x3 g, qt_g;
     six_pipeline(model, data, base_pose, *q[c], j, j_plus, g);
-    triangular_inverses({&j, &j_plus}, {nullptr, &g}, {&u_j, &u}, {nullptr, &qt_g});
-    *s[c] = SigmaMinima{};
-    sigma_min_from_inverses(u_j, u, s[c]->J, s[c]->J_plus);
-    gamma_inverse_from_qr(data, u, qt_g, x[c]);
+    triangular_inverses({&j, &j_plus}, {nullptr, &g}, {&u_j[c], &u[c]}, {nullptr, &qt_g});
+    gamma_inverse_from_qr(data, u[c], qt_g, x[c]);
   }
-  sigma_min_from_gamma_inverses(x[0], x[1], s0.gamma, s1.gamma);
+  std::array<double, 4> six;
+  std::array<double, 2> gamma;
+  sigma_min_of_three_pair({&u_j[0], &u[0], &u_j[1], &u[1]}, {&x[0], &x[1]}, six, gamma);
+  s0 = SigmaMinima{six[0], six[1], gamma[0], 0.0};
+  s1 = SigmaMinima{six[2], six[3], gamma[1], 0.0};
 }
 
 }  // namespace

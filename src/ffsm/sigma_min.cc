@@ -208,6 +208,7 @@ template <int N, typename T>
 template <int N, typename T>
 class Laguerre {
  public:
+  Laguerre() = default;  ///< done, λ = 0
   /// Scales T and picks the start; a zero or non-finite T is done at once with λ = 0.
   [[gnu::always_inline]] Laguerre(const T (&d)[N], const T (&e)[N - 1]) {
     for (int k = 0; k < N; ++k) scale_ = max_of(scale_, abs_of(d[k]));
@@ -606,30 +607,74 @@ void sigma_min_from_gamma_inverses(const Matrix12& x, const Matrix12& y, double&
   y_sigma = sigmas[1];
 }
 
+namespace {
+
+// sigma_min_of_three for kLanes<G> evaluations (G: the Γ lanes): their 6×6 problems two
+// a lane pair, their Γ one a lane, every Laguerre solve in one loop.
+template <typename G>
+void three_of(const Matrix6* const (&six_inverses)[2 * kLanes<G>],
+              const Matrix12* const (&gamma_x)[kLanes<G>], double (&six_sigmas)[2 * kLanes<G>],
+              double (&gamma_sigmas)[kLanes<G>]) {
+  constexpr int L = kLanes<G>;
+  Matrix6 grams[2 * L];
+  int exponents[2 * L];
+  bool regular[2 * L];
+  for (int k = 0; k < 2 * L; ++k)
+    regular[k] = gram_of_inverse<6>(*six_inverses[k], grams[k], exponents[k]);
+  Laguerre<6, Pair> six[L];
+  for (int c = 0; c < L; ++c) {
+    Pair d[6], e[5];
+    tridiagonals<6, Pair>({&grams[2 * c], &grams[2 * c + 1]}, d, e);
+    six[c] = Laguerre<6, Pair>(d, e);
+  }
+  Matrix12 gamma_grams[L];
+  Matrix12* gamma_pointers[L];
+  bool structured[L];
+  for (int c = 0; c < L; ++c) {
+    structured[c] = gamma_gram(*gamma_x[c], gamma_grams[c]);
+    gamma_pointers[c] = &gamma_grams[c];
+  }
+  G d[12], e[11];
+  tridiagonals<12, G>(gamma_pointers, d, e);
+  Laguerre<12, G> twelve(d, e);
+  bool running = true;
+  while (running) {  // independent chains in one loop: they overlap
+    running = false;
+    for (int c = 0; c < L; ++c) {
+      if (!six[c].done()) six[c].step(), running = true;
+    }
+    if (!twelve.done()) twelve.step(), running = true;
+  }
+  for (int c = 0; c < L; ++c) {
+    const Pair norms_squared = six[c].value();
+    for (int l = 0; l < 2; ++l) {
+      const int k = 2 * c + l;
+      six_sigmas[k] = regular[k] ? sigma_from_norm_squared(norms_squared[l], exponents[k]) : 0.0;
+    }
+    gamma_sigmas[c] = gamma_sigma(structured[c], lane(twelve.value(), c), *gamma_x[c]);
+  }
+}
+
+}  // namespace
+
 void sigma_min_of_three(const Matrix6& a_inverse, const Matrix6& b_inverse, const Matrix12& gamma_x,
                         double& a_sigma, double& b_sigma, double& gamma_sigma_out) {
-  Matrix6 grams[2];
-  int exponents[2];
-  bool regular[2];
-  for (int l = 0; l < 2; ++l) {
-    regular[l] = gram_of_inverse<6>(l == 0 ? a_inverse : b_inverse, grams[l], exponents[l]);
-  }
-  Pair d6[6], e6[5];
-  tridiagonals<6, Pair>({&grams[0], &grams[1]}, d6, e6);
-  Matrix12 gram;
-  const bool structured = gamma_gram(gamma_x, gram);
-  double d12[12], e12[11];
-  tridiagonals<12, double>({&gram}, d12, e12);
-  Laguerre<6, Pair> six(d6, e6);
-  Laguerre<12, double> twelve(d12, e12);
-  while (!six.done() || !twelve.done()) {  // independent chains in one loop: they overlap
-    if (!six.done()) six.step();
-    if (!twelve.done()) twelve.step();
-  }
-  const Pair norms_squared = six.value();
-  a_sigma = regular[0] ? sigma_from_norm_squared(norms_squared[0], exponents[0]) : 0.0;
-  b_sigma = regular[1] ? sigma_from_norm_squared(norms_squared[1], exponents[1]) : 0.0;
-  gamma_sigma_out = gamma_sigma(structured, twelve.value(), gamma_x);
+  double six[2], gamma[1];
+  three_of<double>({&a_inverse, &b_inverse}, {&gamma_x}, six, gamma);
+  a_sigma = six[0];
+  b_sigma = six[1];
+  gamma_sigma_out = gamma[0];
+}
+
+void sigma_min_of_three_pair(const std::array<const Matrix6*, 4>& six_inverses,
+                             const std::array<const Matrix12*, 2>& gamma_x,
+                             std::array<double, 4>& six_sigmas,
+                             std::array<double, 2>& gamma_sigmas) {
+  double six[4], gamma[2];
+  three_of<Pair>({six_inverses[0], six_inverses[1], six_inverses[2], six_inverses[3]},
+                 {gamma_x[0], gamma_x[1]}, six, gamma);
+  for (int k = 0; k < 4; ++k) six_sigmas[k] = six[k];
+  for (int c = 0; c < 2; ++c) gamma_sigmas[c] = gamma[c];
 }
 
 bool invert(const Matrix6& a, Matrix6& inverse) {

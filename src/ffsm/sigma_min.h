@@ -53,6 +53,14 @@ void sigma_min_from_gamma_inverses(const Matrix12& x, const Matrix12& y, double&
 void sigma_min_of_three(const Matrix6& a_inverse, const Matrix6& b_inverse, const Matrix12& gamma_x,
                         double& a_sigma, double& b_sigma, double& gamma_sigma);
 
+/// sigma_min_of_three for two evaluations, (a₀, b₀, x₀) and (a₁, b₁, x₁): six_inverses
+/// = {a₀, b₀, a₁, b₁}, six_sigmas likewise; the two Γ share SIMD lanes. Bit for bit two
+/// sigma_min_of_three calls.
+void sigma_min_of_three_pair(const std::array<const Matrix6*, 4>& six_inverses,
+                             const std::array<const Matrix12*, 2>& gamma_x,
+                             std::array<double, 4>& six_sigmas,
+                             std::array<double, 2>& gamma_sigmas);
+
 using Matrix6x3 = Eigen::Matrix<double, 6, 3>;
 
 /// For each of two problems, one a SIMD lane: the Householder QR A = QR of the
