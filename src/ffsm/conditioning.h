@@ -9,10 +9,10 @@
 // A 6×n matrix has min(6, n) singular values and σ_min is the smallest of them; Γ has
 // min(12, 6 + n). For n = 6 the pipeline runs on compile-time 6×6 matrices
 // (chain_kernels.h) and the fast method of sigma_min.h takes σ_min (square J, J⊕ and
-// Γ, Γ⁻¹ in closed form). For any other n the matrices are not square: a Householder
-// QR reduces each to its triangular factor R (σ(R) = σ(A), backward stable), and
-// σ_min(R) comes from sigma_min.h when R is 6×6 or 12×12 (a redundant arm) or from
-// Jacobi for the small R of n < 6. Both keep small σ accurate to O(ε·‖A‖); the
+// Γ: J and J⊕ by Householder QR, σ_min from R⁻¹, Γ⁻¹ in closed form from J⊕'s QR). For any other n
+// the matrices are not square: a Householder QR reduces each to its triangular factor R (σ(R) =
+// σ(A), backward stable), and σ_min(R) comes from sigma_min.h when R is 6×6 or 12×12 (a redundant
+// arm) or from Jacobi for the small R of n < 6. Both keep small σ accurate to O(ε·‖A‖); the
 // squared-Gram shortcut would not.
 
 #include <optional>

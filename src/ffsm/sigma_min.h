@@ -2,8 +2,9 @@
 // The smallest singular value of a small square matrix, fast and without an SVD.
 //
 // Method. σ_min(A) = 1/‖A⁻¹‖₂ = 1/√λ_max(A⁻ᵀA⁻¹): A⁻¹ from an LU factorization with
-// partial pivoting (for Γ, the closed-form inverse of free_flyer.h built on J⊕'s),
-// then the largest eigenvalue of the symmetric Gram matrix by Householder
+// partial pivoting, or any X with ‖X‖₂ = ‖A⁻¹‖₂ (R⁻¹ of a QR, triangular_inverses; for
+// Γ, the closed-form inverse of free_flyer.h built on J⊕'s, conditioning.cc), then the
+// largest eigenvalue of the symmetric Gram matrix by Householder
 // tridiagonalization and Laguerre's method on the tridiagonal's characteristic
 // polynomial. Why not the eigenvalues of AᵀA: squaring loses every σ below
 // √ε·σ_max ≈ 1e-8, so a singular Γ would read 1e-8 instead of ~1e-17. The largest
@@ -13,7 +14,9 @@
 // Why hand-written kernels and not Eigen's PartialPivLU, Tridiagonalization and
 // matrix product: for 6×6 and 12×12 those dispatch to blocked, dynamic-size code
 // whose set-up costs more than the arithmetic; these loops have compile-time sizes.
-// Tested against Eigen::JacobiSVD and Eigen::SelfAdjointEigenSolver
+// The several-at-once entry points put independent problems into the two lanes of an
+// SSE2 vector (bit for bit the one-at-a-time results; sigma_min.cc says why).
+// Tested against Eigen::JacobiSVD, HouseholderQR and SelfAdjointEigenSolver
 // (tests/ffsm/sigma_min_test.cc); timed in bench/ffsm/conditioning_bench.cc.
 
 #include <array>
