@@ -64,11 +64,6 @@ template <typename M>
   }
   return false;
 }
-[[gnu::always_inline]] inline bool lane_set(bool m, int) { return m; }
-template <typename M>
-[[gnu::always_inline]] inline bool lane_set(M m, int i) {
-  return m[i] != 0;
-}
 
 [[gnu::always_inline]] inline double sqrt_of(double x) { return std::sqrt(x); }
 template <typename T>
