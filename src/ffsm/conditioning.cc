@@ -2,6 +2,7 @@
 
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -63,35 +64,79 @@ double thin_sigma_min(const Eigen::Matrix<double, Rows, Eigen::Dynamic, 0, Rows,
   return smallest(Eigen::JacobiSVD<Small>(r).singularValues());
 }
 
-// n = 6: the whole pipeline on compile-time 6×6 matrices, then the square method of
-// sigma_min.h (J⊕⁻¹ shared by σ_min(J⊕) and the closed-form Γ⁻¹).
-SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_pose,
-                             const JointVector& q) {
+// n = 6, first half: the whole pipeline on compile-time 6×6 matrices, for each
+// configuration.
+void six_pipeline(const Model& model, Data& data, const Pose& base_pose, const JointVector& q,
+                  Matrix6& j, Matrix6& j_plus, Matrix6x3& g) {
   kernels::place_links<6>(model, data, base_pose, q);
   kernels::place_masses<6>(model, data);
   kernels::Com<6> jv_bar;
   kernels::com_jacobian_into<6>(model, data, jv_bar);
-  Matrix6 j, j_plus;
   kernels::arm_jacobians_into<6>(model, data, jv_bar, j, j_plus);
   data.Jv_bar = jv_bar;
   data.J = j;
   data.J_plus = j_plus;
+  g = omega_coupling(data);
+}
+
+// Γ⁻¹·blockdiag(R_tb, I₃, Q) from J⊕ = QR: U = R⁻¹ and G' = QᵀG_ωb (sigma_min.h's
+// triangular_inverses) in free_flyer.h's closed form, which with J⊕⁻¹ = UQᵀ becomes
+//   [[I₃, [p_bc]× − Jv_bar C, −Jv_bar U], [0, I₃, 0], [0, C, U]],  C = −UG'.
+// The right factor is orthogonal, so the singular values are Γ⁻¹'s; it turns the
+// R_tbᵀ block into I₃ and J⊕⁻¹ into the triangular U.
+void gamma_inverse_from_qr(const Data& data, const Matrix6& u, const Matrix6x3& qt_g, Matrix12& x) {
+  const Eigen::Matrix<double, 3, 6> jv_bar = data.Jv_bar;
+  const Matrix3& r_tb = data.base_pose.rotation;
+  const Vector3 p_bc = r_tb.transpose() * (data.com - data.base_pose.translation);
+  const Matrix6x3 c = -(u * qt_g);
+  x.setZero();
+  x.block<3, 3>(0, 0).setIdentity();
+  x.block<3, 3>(0, 3) = skew(p_bc) - jv_bar * c;
+  x.block<3, 6>(0, 6) = -(jv_bar * u);
+  x.block<3, 3>(3, 3).setIdentity();
+  x.block<6, 3>(6, 3) = c;
+  x.block<6, 6>(6, 6) = u;
+}
+
+// n = 6, second half: J = Q_J R_J and J⊕ = QR by Householder in two SIMD lanes (with
+// QᵀG_ωb), σ_min(J) and σ_min(J⊕) from R_J⁻¹ and R⁻¹ in two lanes, and σ_min(Γ) from
+// gamma_inverse_from_qr. An exactly singular J⊕ (zero R_kk) leaves U non-finite,
+// which reads as σ_min(J⊕) = σ_min(Γ) = 0.
+SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_pose,
+                             const JointVector& q) {
+  Matrix6 j, j_plus, u_j, u;
+  Matrix6x3 g, qt_g;
+  six_pipeline(model, data, base_pose, q, j, j_plus, g);
+  triangular_inverses({&j, &j_plus}, {nullptr, &g}, {&u_j, &u}, {nullptr, &qt_g});
+  Matrix12 x;
+  gamma_inverse_from_qr(data, u, qt_g, x);
   SigmaMinima s;
-  Matrix6 j_inverse, k;  // J⁻¹, J⊕⁻¹
-  const bool j_regular = invert(j, j_inverse);
-  if (!invert(j_plus, k)) {  // J⊕ exactly singular: Γ is too
-    if (j_regular) s.J = sigma_min_from_inverse(j_inverse);
-    return s;
-  }
-  if (!j_regular) j_inverse.setConstant(std::numeric_limits<double>::quiet_NaN());  // σ = 0
-  sigma_min_from_inverses(j_inverse, k, s.J, s.J_plus);
-  // Γ⁻¹ in closed form (free_flyer.h), times blockdiag(R_tb, I₃, I₆) on the right: an
-  // orthogonal factor, so the singular values are Γ⁻¹'s, and the R_tbᵀ block becomes I₃.
-  Matrix12 inv;
-  gamma_inverse_from(data, k, inv);
-  inv.block<3, 3>(0, 0).setIdentity();
-  s.gamma = sigma_min_from_gamma_inverse(inv);
+  sigma_min_of_three(u_j, u, x, s.J, s.J_plus, s.gamma);
   return s;
+}
+
+// Two n = 6 configurations: the same arithmetic (bit for bit the two
+// sigma_minima_six), the two Γ sharing SIMD lanes. (Four 6×6 problems in four lanes
+// measured slower than two pairs: without AVX a four-lane vector is two SSE2 halves,
+// and the kernels then run out of registers.)
+void sigma_minima_six_pair(const Model& model, Data& data, const Pose& base_pose,
+                           const JointVector& q0, const JointVector& q1, SigmaMinima& s0,
+                           SigmaMinima& s1) {
+  Matrix6 u_j[2], u[2];
+  Matrix12 x[2];
+  const JointVector* q[2] = {&q0, &q1};
+  for (int c = 0; c < 2; ++c) {
+    Matrix6 j, j_plus;
+    Matrix6x3 g, qt_g;
+    six_pipeline(model, data, base_pose, *q[c], j, j_plus, g);
+    triangular_inverses({&j, &j_plus}, {nullptr, &g}, {&u_j[c], &u[c]}, {nullptr, &qt_g});
+    gamma_inverse_from_qr(data, u[c], qt_g, x[c]);
+  }
+  std::array<double, 4> six;
+  std::array<double, 2> gamma;
+  sigma_min_of_three_pair({&u_j[0], &u[0], &u_j[1], &u[1]}, {&x[0], &x[1]}, six, gamma);
+  s0 = SigmaMinima{six[0], six[1], gamma[0], 0.0};
+  s1 = SigmaMinima{six[2], six[3], gamma[1], 0.0};
 }
 
 }  // namespace
@@ -148,6 +193,16 @@ SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_
   s.J_plus = thin_sigma_min(data.J_plus);
   s.gamma = thin_sigma_min(data.gamma);
   return s;
+}
+
+void evaluate_sigma_min_pair(const Model& model, Data& data, const Pose& base_pose,
+                             const JointVector& q0, const JointVector& q1, SigmaMinima& s0,
+                             SigmaMinima& s1) {
+  check_joint_count(model, q0);
+  check_joint_count(model, q1);
+  if (model.joints() == 6) return sigma_minima_six_pair(model, data, base_pose, q0, q1, s0, s1);
+  s0 = evaluate_sigma_min(model, data, base_pose, q0);
+  s1 = evaluate_sigma_min(model, data, base_pose, q1);
 }
 
 SigmaMinima evaluate_sigma_min_with_star(const Model& model, Data& data, const Pose& base_pose,

@@ -2,8 +2,9 @@
 // The smallest singular value of a small square matrix, fast and without an SVD.
 //
 // Method. σ_min(A) = 1/‖A⁻¹‖₂ = 1/√λ_max(A⁻ᵀA⁻¹): A⁻¹ from an LU factorization with
-// partial pivoting (for Γ, the closed-form inverse of free_flyer.h built on J⊕'s),
-// then the largest eigenvalue of the symmetric Gram matrix by Householder
+// partial pivoting, or any X with ‖X‖₂ = ‖A⁻¹‖₂ (R⁻¹ of a QR, triangular_inverses; for
+// Γ, the closed-form inverse of free_flyer.h built on J⊕'s, conditioning.cc), then the
+// largest eigenvalue of the symmetric Gram matrix by Householder
 // tridiagonalization and Laguerre's method on the tridiagonal's characteristic
 // polynomial. Why not the eigenvalues of AᵀA: squaring loses every σ below
 // √ε·σ_max ≈ 1e-8, so a singular Γ would read 1e-8 instead of ~1e-17. The largest
@@ -13,8 +14,12 @@
 // Why hand-written kernels and not Eigen's PartialPivLU, Tridiagonalization and
 // matrix product: for 6×6 and 12×12 those dispatch to blocked, dynamic-size code
 // whose set-up costs more than the arithmetic; these loops have compile-time sizes.
-// Tested against Eigen::JacobiSVD and Eigen::SelfAdjointEigenSolver
+// The several-at-once entry points put independent problems into the two lanes of an
+// SSE2 vector (bit for bit the one-at-a-time results; sigma_min.cc says why).
+// Tested against Eigen::JacobiSVD, HouseholderQR and SelfAdjointEigenSolver
 // (tests/ffsm/sigma_min_test.cc); timed in bench/ffsm/conditioning_bench.cc.
+
+#include <array>
 
 #include "src/ffsm/data.h"
 #include "src/ffsm/spatial.h"
@@ -29,7 +34,8 @@ double sigma_min(const Matrix6& a);
 double sigma_min_from_inverse(const Matrix6& a_inverse);
 double sigma_min_from_inverse(const Matrix12& a_inverse);
 
-/// sigma_min_from_inverse of two matrices at once (their Laguerre iterations overlap).
+/// sigma_min_from_inverse of two matrices at once, one a SIMD lane: each result is bit
+/// for bit sigma_min_from_inverse's, in less time than one after the other.
 void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse, double& a_sigma,
                              double& b_sigma);
 
@@ -38,6 +44,39 @@ void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse,
 /// from free_flyer.h's closed form): sigma_min_from_inverse(X) with the Gram matrix
 /// XXᵀ assembled from A, B, C and K. \pre the identity and zero blocks are exact.
 double sigma_min_from_gamma_inverse(const Matrix12& x);
+
+/// sigma_min_from_gamma_inverse of two matrices at once, one a SIMD lane (bit for bit the
+/// same results).
+void sigma_min_from_gamma_inverses(const Matrix12& x, const Matrix12& y, double& x_sigma,
+                                   double& y_sigma);
+
+/// sigma_min_from_inverses(a, b) and sigma_min_from_gamma_inverse(x) in one call, bit
+/// for bit their results: the three Laguerre solves advance in one loop, so that their
+/// dependency chains overlap (one n = 6 evaluation's σ_min step).
+void sigma_min_of_three(const Matrix6& a_inverse, const Matrix6& b_inverse, const Matrix12& gamma_x,
+                        double& a_sigma, double& b_sigma, double& gamma_sigma);
+
+/// sigma_min_of_three for two evaluations, (a₀, b₀, x₀) and (a₁, b₁, x₁): six_inverses
+/// = {a₀, b₀, a₁, b₁}, six_sigmas likewise; the two Γ share SIMD lanes. Bit for bit two
+/// sigma_min_of_three calls.
+void sigma_min_of_three_pair(const std::array<const Matrix6*, 4>& six_inverses,
+                             const std::array<const Matrix12*, 2>& gamma_x,
+                             std::array<double, 4>& six_sigmas,
+                             std::array<double, 2>& gamma_sigmas);
+
+using Matrix6x3 = Eigen::Matrix<double, 6, 3>;
+
+/// For each of two problems, one a SIMD lane: the Householder QR A = QR of the
+/// 6×6 A, then r_inverse = R⁻¹ (upper triangular, by back substitution) and, where g
+/// and qt_g are given (not null), qt_g = QᵀG. σ(R⁻¹) = σ(A⁻¹), so
+/// sigma_min_from_inverse(R⁻¹) is σ_min(A) with an SVD's O(ε·‖A‖) accuracy: QR is
+/// backward stable and the triangular solve's error is relative to ‖R⁻¹‖. Cheaper
+/// than invert() (no pivoting, half the arithmetic, no product for the Gram's
+/// orthogonal factor). r_inverse is not finite where R has a zero diagonal entry.
+void triangular_inverses(const std::array<const Matrix6*, 2>& a,
+                         const std::array<const Matrix6x3*, 2>& g,
+                         const std::array<Matrix6*, 2>& r_inverse,
+                         const std::array<Matrix6x3*, 2>& qt_g);
 
 /// A⁻¹ by LU with partial pivoting. \return false, leaving `inverse` unspecified, for
 /// an exactly zero pivot or a non-finite result.

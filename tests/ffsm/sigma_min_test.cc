@@ -10,6 +10,8 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <array>
+#include <limits>
 #include <random>
 
 namespace proofline::ffsm {
@@ -182,6 +184,169 @@ TEST_F(SigmaMinTest, TwoInversesAtOnceGiveEachPrescribedSmallestSingularValue) {
   sigma_min_from_inverses(bad, 0.5 * Matrix6::Identity(), s_bad, s_good);
   EXPECT_EQ(s_bad, 0.0);
   EXPECT_DOUBLE_EQ(s_good, 2.0);
+}
+
+TEST_F(SigmaMinTest, TwoInversesInLanesEqualOneAtATimeAndThePrescribedSpectra) {
+  // The lane kernels: each lane is the single kernel bit for bit, whatever the other
+  // lane holds (condition numbers from 3 to 1e13, a non-finite inverse), and both
+  // equal the prescribed smallest singular value (and Jacobi SVD) to O(ε·σ_max).
+  const double smallest[] = {3e-1, 1e-4, 1e-9, 1e-13, 2e-2, 1e-6, 1e-11, 5e-1};
+  for (int s = 0; s < 8; ++s) {
+    std::array<Matrix6, 2> a, inverse;
+    for (int l = 0; l < 2; ++l) {
+      a[l] = with_singular_values<6>(log_uniform_spectrum<6>(smallest[(s + 3 * l) % 8], engine_),
+                                     engine_);
+      inverse[l] = Eigen::PartialPivLU<Matrix6>(a[l]).inverse();
+    }
+    if (s == 5) inverse[1](1, 3) = std::numeric_limits<double>::infinity();
+    double lanes[2];
+    sigma_min_from_inverses(inverse[0], inverse[1], lanes[0], lanes[1]);
+    for (int l = 0; l < 2; ++l) {
+      EXPECT_EQ(lanes[l], sigma_min_from_inverse(inverse[l])) << s << " lane " << l;
+      if (s == 5 && l == 1) {
+        EXPECT_EQ(lanes[l], 0.0);
+        continue;
+      }
+      const double expected = smallest[(s + 3 * l) % 8];
+      const double svd = Eigen::JacobiSVD<Matrix6>(a[l]).singularValues()(5);
+      EXPECT_NEAR(lanes[l], expected, 1e-14 + 1e-8 * expected) << s << " lane " << l;
+      EXPECT_NEAR(lanes[l], svd, 1e-14 + 1e-8 * svd) << s << " lane " << l;
+    }
+  }
+}
+
+// Γ's shape (conditioning.h, free_flyer.h, with R_tb = I): [[I₃, P, V], [0, I₃, 0],
+// [0, G, J⊕]] with random blocks and J⊕ of a prescribed spectrum.
+Matrix12 random_gamma(double smallest, std::mt19937& engine) {
+  std::normal_distribution<double> normal;
+  Matrix12 g = Matrix12::Zero();
+  g.block<3, 3>(0, 0).setIdentity();
+  g.block<3, 3>(3, 3).setIdentity();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) g(i, 3 + j) = 0.3 * normal(engine);
+    for (int j = 0; j < 6; ++j) g(i, 6 + j) = 0.3 * normal(engine);
+  }
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 3; ++j) g(6 + i, 3 + j) = normal(engine);
+  }
+  g.block<6, 6>(6, 6) = with_singular_values<6>(log_uniform_spectrum<6>(smallest, engine), engine);
+  return g;
+}
+
+TEST_F(SigmaMinTest, TwoGammaInversesInLanesEqualOneAtATimeAndJacobiSvd) {
+  int compared = 0;
+  for (double smallest_x : {1e-1, 1e-7, 1e-12}) {
+    for (double smallest_y : {5e-1, 1e-10}) {
+      const Matrix12 gx = random_gamma(smallest_x, engine_);
+      const Matrix12 gy = random_gamma(smallest_y, engine_);
+      const Matrix12 x = Eigen::PartialPivLU<Matrix12>(gx).inverse();
+      const Matrix12 y = Eigen::PartialPivLU<Matrix12>(gy).inverse();
+      double sx = -1.0, sy = -1.0;
+      sigma_min_from_gamma_inverses(x, y, sx, sy);
+      EXPECT_EQ(sx, sigma_min_from_gamma_inverse(x));
+      EXPECT_EQ(sy, sigma_min_from_gamma_inverse(y));
+      const double svd_x = Eigen::JacobiSVD<Matrix12>(gx).singularValues()(11);
+      const double svd_y = Eigen::JacobiSVD<Matrix12>(gy).singularValues()(11);
+      EXPECT_NEAR(sx, svd_x, 1e-14 + 1e-8 * svd_x) << smallest_x << " " << smallest_y;
+      EXPECT_NEAR(sy, svd_y, 1e-14 + 1e-8 * svd_y) << smallest_x << " " << smallest_y;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 6);
+  // A non-finite lane reads 0 and leaves the other alone; a huge X takes the dense path.
+  const Matrix12 good = Eigen::PartialPivLU<Matrix12>(random_gamma(1e-3, engine_)).inverse();
+  Matrix12 bad = good;
+  bad(7, 8) = std::numeric_limits<double>::quiet_NaN();
+  double s_bad = -1.0, s_good = -1.0;
+  sigma_min_from_gamma_inverses(bad, good, s_bad, s_good);
+  EXPECT_EQ(s_bad, 0.0);
+  EXPECT_EQ(s_good, sigma_min_from_gamma_inverse(good));
+  Matrix12 huge = good;
+  huge.block<6, 6>(6, 6) *= 1e200;
+  sigma_min_from_gamma_inverses(huge, good, s_bad, s_good);
+  EXPECT_EQ(s_bad, sigma_min_from_inverse(huge));
+  EXPECT_GT(s_bad, 0.0);
+  EXPECT_EQ(s_good, sigma_min_from_gamma_inverse(good));
+}
+
+TEST_F(SigmaMinTest, ThreeAtOnceEqualsEachAloneAndJacobiSvd) {
+  // sigma_min_of_three: the two 6×6 and the Γ solve in one loop give each single
+  // kernel's result exactly, at condition numbers from 10 to 1e12 and with a
+  // non-finite 6×6 inverse (0, the others unaffected).
+  for (double smallest : {1e-1, 1e-6, 1e-12}) {
+    const Matrix6 a = with_singular_values<6>(log_uniform_spectrum<6>(smallest, engine_), engine_);
+    const Matrix6 b =
+        with_singular_values<6>(log_uniform_spectrum<6>(0.5 * smallest, engine_), engine_);
+    const Matrix12 g = random_gamma(smallest, engine_);
+    const Matrix6 a_inverse = Eigen::PartialPivLU<Matrix6>(a).inverse();
+    Matrix6 b_inverse = Eigen::PartialPivLU<Matrix6>(b).inverse();
+    const Matrix12 x = Eigen::PartialPivLU<Matrix12>(g).inverse();
+    double sa = -1.0, sb = -1.0, sg = -1.0;
+    sigma_min_of_three(a_inverse, b_inverse, x, sa, sb, sg);
+    EXPECT_EQ(sa, sigma_min_from_inverse(a_inverse)) << smallest;
+    EXPECT_EQ(sb, sigma_min_from_inverse(b_inverse)) << smallest;
+    EXPECT_EQ(sg, sigma_min_from_gamma_inverse(x)) << smallest;
+    const double svd = Eigen::JacobiSVD<Matrix12>(g).singularValues()(11);
+    EXPECT_NEAR(sg, svd, 1e-14 + 1e-8 * svd) << smallest;
+    EXPECT_NEAR(sb, 0.5 * smallest, 1e-14 + 1e-8 * smallest) << smallest;
+    b_inverse(0, 0) = std::numeric_limits<double>::quiet_NaN();
+    sigma_min_of_three(a_inverse, b_inverse, x, sa, sb, sg);
+    EXPECT_EQ(sb, 0.0);
+    EXPECT_EQ(sa, sigma_min_from_inverse(a_inverse));
+    EXPECT_EQ(sg, sigma_min_from_gamma_inverse(x));
+  }
+}
+
+TEST_F(SigmaMinTest, TriangularInversesMatchEigensQrAndSolve) {
+  // R⁻¹ and QᵀG against Eigen: R equals HouseholderQR's R up to the sign of each row,
+  // R⁻¹QᵀG equals A⁻¹G (PartialPivLU's solve), σ_min from R⁻¹ equals Jacobi SVD's and
+  // the prescribed value; a lane's result does not depend on the other lane.
+  std::normal_distribution<double> normal;
+  const double smallest[] = {2e-1, 1e-5, 1e-10, 1e-14};
+  std::array<Matrix6, 4> a, u;
+  std::array<Matrix6x3, 4> g, qt_g;
+  for (int l = 0; l < 4; ++l) {
+    a[l] = with_singular_values<6>(log_uniform_spectrum<6>(smallest[l], engine_), engine_);
+    for (int i = 0; i < 18; ++i) g[l].data()[i] = normal(engine_);
+  }
+  for (int l = 0; l < 4; l += 2) {
+    triangular_inverses({&a[l], &a[l + 1]}, {&g[l], &g[l + 1]}, {&u[l], &u[l + 1]},
+                        {&qt_g[l], &qt_g[l + 1]});
+  }
+  for (int l = 0; l < 4; ++l) {
+    EXPECT_EQ(u[l].triangularView<Eigen::StrictlyLower>().toDenseMatrix(), Matrix6::Zero());
+    const Matrix6 eigen_r = Eigen::HouseholderQR<Matrix6>(a[l])
+                                .matrixQR()
+                                .triangularView<Eigen::Upper>()
+                                .toDenseMatrix();
+    const Matrix6 r = u[l].inverse();
+    const double scale = a[l].norm();
+    EXPECT_LT((r.cwiseAbs() - eigen_r.cwiseAbs()).cwiseAbs().maxCoeff(), 1e-13 * scale) << l;
+    const Eigen::Matrix<double, 6, 3> solved = Eigen::PartialPivLU<Matrix6>(a[l]).solve(g[l]);
+    const Eigen::Matrix<double, 6, 3> ours = u[l] * qt_g[l];
+    // Both solves err by O(ε·κ) relative (κ = 1/smallest here): checked where that is small.
+    if (l < 3) {
+      EXPECT_LT((ours - solved).norm(), 1e-14 / smallest[l] * solved.norm()) << l;
+    }
+    const double svd = Eigen::JacobiSVD<Matrix6>(a[l]).singularValues()(5);
+    EXPECT_NEAR(sigma_min_from_inverse(u[l]), svd, 1e-14 + 1e-8 * svd) << l;
+    EXPECT_NEAR(sigma_min_from_inverse(u[l]), smallest[l], 1e-14 + 1e-8 * smallest[l]) << l;
+  }
+  Matrix6 u_pair[2];
+  Matrix6x3 qt_g_pair;
+  triangular_inverses({&a[2], &a[1]}, {nullptr, &g[1]}, {&u_pair[0], &u_pair[1]},
+                      {nullptr, &qt_g_pair});
+  EXPECT_EQ(u_pair[0], u[2]);
+  EXPECT_EQ(u_pair[1], u[1]);
+  EXPECT_EQ(qt_g_pair, qt_g[1]);
+  // An exactly singular A (a zero column) leaves R⁻¹ non-finite: σ_min 0.
+  Matrix6 singular = a[0];
+  singular.col(3).setZero();
+  triangular_inverses({&singular, &a[0]}, {nullptr, nullptr}, {&u_pair[0], &u_pair[1]},
+                      {nullptr, nullptr});
+  EXPECT_FALSE(u_pair[0].allFinite());
+  EXPECT_EQ(sigma_min_from_inverse(u_pair[0]), 0.0);
+  EXPECT_EQ(u_pair[1], u[0]);
 }
 
 }  // namespace
