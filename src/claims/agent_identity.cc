@@ -69,8 +69,8 @@ json identities_json(const std::vector<AgentIdentity>& identities) {
 
 std::vector<AgentIdentity> identities_from_json(const json& array) {
   std::vector<AgentIdentity> identities;
-  // get<vector<json>> throws type_error unless it is an array.
-  for (const json& element : array.get<std::vector<json>>()) {
+  // get_ref throws type_error unless it is an array.
+  for (const json& element : array.get_ref<const json::array_t&>()) {
     AgentIdentity identity;
     identity.at = element.at("at").get<std::string>();
     identity.agent = element.at("agent").get<std::string>();

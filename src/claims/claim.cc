@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -36,6 +37,53 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
   for (std::size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
   return out;
 }
+
+// Rule::compile is a pure function of the rule's text and the declared metrics, and
+// claims at scale share their rules: each distinct (text, metrics) is compiled once
+// per process. The key spells every field with its length, so no two rules share one.
+// A rule that does not compile is not remembered (each claim names its own error).
+class RuleMemo {
+ public:
+  static std::shared_ptr<const CompiledRule> compiled(const rules::RuleText& text,
+                                                      const rules::MetricDeclarations& metrics) {
+    static RuleMemo memo;
+    const std::string key = key_of(text, metrics);
+    {
+      std::lock_guard<std::mutex> lock(memo.mutex_);
+      if (auto it = memo.known_.find(key); it != memo.known_.end()) return it->second;
+    }
+    auto compiled =
+        std::make_shared<const CompiledRule>(CompiledRule{rules::Rule::compile(text, metrics), {}});
+    std::lock_guard<std::mutex> lock(memo.mutex_);
+    if (memo.known_.size() >= kMaxRules) memo.known_.clear();
+    return memo.known_.emplace(key, std::move(compiled)).first->second;
+  }
+
+ private:
+  static constexpr std::size_t kMaxRules = 4096;
+  static void add(std::string& key, const std::string& field) {
+    key += std::to_string(field.size());
+    key += ':';
+    key += field;
+  }
+  static std::string key_of(const rules::RuleText& text, const rules::MetricDeclarations& metrics) {
+    std::string key;
+    for (const auto& [name, definition] : text.let) {
+      add(key, name);
+      add(key, definition);
+    }
+    key += '|';
+    add(key, text.confirmed);
+    add(key, text.broken);
+    for (const auto& [name, kind] : metrics) {
+      add(key, name);
+      key += kind == rules::MetricKind::kScalar ? 's' : 'v';
+    }
+    return key;
+  }
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const CompiledRule>> known_;
+};
 
 class Validator {
  public:
@@ -70,7 +118,8 @@ class Validator {
     }
     claim.rule = read_rule(root.at("rule"), claim.metrics);
     // Compiled first: a misspelt metric is an unknown name, not a rule without one.
-    const rules::Rule rule = compile_rule(claim.rule, claim.metrics);
+    const std::shared_ptr<const CompiledRule> shared = compile_rule(claim.rule, claim.metrics);
+    const rules::Rule& rule = shared->rule;
     require_metric(claim.rule, claim.rule.confirmed, root.at("rule").at("confirmed"),
                    claim.metrics);
     require_metric(claim.rule, claim.rule.broken, root.at("rule").at("broken"), claim.metrics);
@@ -85,7 +134,10 @@ class Validator {
                        root.at("skeptics")[i].at("refutes_if"), claim.metrics);
       }
     }
-    claim.compiled = std::make_shared<const CompiledRule>(CompiledRule{rule, refutes_if});
+    // Without a refutes_if the compiled rule is the one every claim with this rule shares.
+    claim.compiled = refutes_if.empty()
+                         ? shared
+                         : std::make_shared<const CompiledRule>(CompiledRule{rule, refutes_if});
     claim.quorum = read_quorum(root.at("quorum"), claim.rebuilds.size());
     claim.source_path = origin_;
     claim.document = document;
@@ -336,10 +388,10 @@ class Validator {
                      ": " + error.detail());
   }
 
-  rules::Rule compile_rule(const rules::RuleText& text,
-                           const rules::MetricDeclarations& metrics) const {
+  std::shared_ptr<const CompiledRule> compile_rule(const rules::RuleText& text,
+                                                   const rules::MetricDeclarations& metrics) const {
     try {
-      return rules::Rule::compile(text, metrics);
+      return RuleMemo::compiled(text, metrics);
     } catch (const rules::RuleError& error) {
       fail_rule(error);
     }

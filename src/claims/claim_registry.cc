@@ -9,6 +9,7 @@
 #include "src/claims/plan.h"
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
+#include "src/common/parallel_for.h"
 #include "src/common/sha256.h"
 #include "src/ledger/status_error.h"
 
@@ -42,11 +43,12 @@ RegisteredVersion version_from_entry(const ledger::Entry& entry, const std::stri
   try {
     version.version = payload.at("version").get<int>();
     version.hash = payload.at("hash").get<std::string>();
-    version.document = payload.at("document");
     version.source_path = payload.value("source_path", std::string());
     version.reason = payload.value("reason", std::string());
     version.previous_hash = payload.value("previous_hash", std::string());
     if (payload.contains("agents")) version.agents = identities_from_json(payload["agents"]);
+    // Moved out last, when nothing else can fail: the payload is not read again.
+    version.document = std::move(payload.at("document"));
   } catch (const json::exception& error) {
     throw damaged("expected a claim payload, found " + payload.dump());
   }
@@ -59,32 +61,25 @@ RegisteredVersion version_from_entry(const ledger::Entry& entry, const std::stri
   return version;
 }
 
+// Fewer claim entries than this are parsed on the calling thread alone.
+constexpr std::size_t kParallelEntries = 64;
+
 // The claims of the whole ledger, or only of `only` through the claim index (with
 // the verdict entries of its jobs in *verdicts, from the same read, when given).
 std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
                                                    std::vector<std::string>* order,
                                                    const std::optional<std::string>& only,
                                                    std::vector<ledger::Entry>* verdicts = nullptr) {
-  std::map<std::string, RegisteredClaim> claims;
-  std::optional<ledger::StatusError> failure;
+  // The scan reads (and checks) the entries; the claim entries' payloads are parsed
+  // and their hashes checked afterwards on every core, and the first bad one in
+  // ledger order is the one named.
+  std::vector<ledger::Entry> entries;
   ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind == ledger::EntryKind::kVerdict && verdicts) verdicts->push_back(entry);
-        if (entry.kind != ledger::EntryKind::kClaimRegistered &&
-            entry.kind != ledger::EntryKind::kClaimAmended) {
-          return true;
-        }
-        try {
-          RegisteredVersion version = version_from_entry(entry, ledger.path());
-          auto [it, inserted] = claims.try_emplace(entry.claim_id);
-          if (inserted) {
-            it->second.id = entry.claim_id;
-            if (order) order->push_back(entry.claim_id);
-          }
-          it->second.versions.push_back(std::move(version));
-        } catch (const ledger::StatusError& error) {
-          failure = error;
-          return false;
+        if (entry.kind == ledger::EntryKind::kClaimRegistered ||
+            entry.kind == ledger::EntryKind::kClaimAmended) {
+          entries.push_back(entry);
         }
         return true;
       },
@@ -101,7 +96,21 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
     }
   }
   throw_unless_ok(status);
-  if (failure) throw *failure;
+  std::vector<RegisteredVersion> versions(entries.size());
+  parallel_for(0, entries.size(), thread_count(entries.size() < kParallelEntries ? 1 : 0),
+               [&](std::size_t i) {
+                 versions[i] = version_from_entry(entries[i], ledger.path());
+                 entries[i].payload = std::string();
+               });
+  std::map<std::string, RegisteredClaim> claims;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    auto [it, inserted] = claims.try_emplace(entries[i].claim_id);
+    if (inserted) {
+      it->second.id = entries[i].claim_id;
+      if (order) order->push_back(entries[i].claim_id);
+    }
+    it->second.versions.push_back(std::move(versions[i]));
+  }
   return claims;
 }
 
@@ -306,9 +315,10 @@ std::optional<RegisteredClaim> ClaimRegistry::find(const std::string& id,
   return std::move(it->second);
 }
 
-std::vector<RegisteredClaim> ClaimRegistry::all() {
+std::vector<RegisteredClaim> ClaimRegistry::all(std::vector<ledger::Entry>* verdicts) {
   std::vector<std::string> order;
-  std::map<std::string, RegisteredClaim> claims = read_claims(ledger_, &order, std::nullopt);
+  std::map<std::string, RegisteredClaim> claims =
+      read_claims(ledger_, &order, std::nullopt, verdicts);
   std::vector<RegisteredClaim> result;
   for (const std::string& id : order) result.push_back(std::move(claims[id]));
   return result;

@@ -92,8 +92,9 @@ class ClaimRegistry {
   /// verdict entries of its jobs from the same read, in ledger order.
   std::optional<RegisteredClaim> find(const std::string& id,
                                       std::vector<ledger::Entry>* verdicts = nullptr);
-  /// Every registered claim, in order of first registration.
-  std::vector<RegisteredClaim> all();
+  /// Every registered claim, in order of first registration; `verdicts`, when given,
+  /// receives every verdict entry of the ledger from the same read, in ledger order.
+  std::vector<RegisteredClaim> all(std::vector<ledger::Entry>* verdicts = nullptr);
 
  private:
   /// Conflicts retried before giving up: each one means another writer appended,

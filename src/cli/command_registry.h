@@ -49,6 +49,19 @@ using ConvertError = std::function<void(const std::exception&)>;
 /// to `convert` first (proofline's converts ledger statuses).
 int run_program(CLI::App& app, int argc, char** argv, const ConvertError& convert = {});
 
+/// Moves `value` into storage that is never destroyed and returns it: for the large
+/// reads a command holds until it ends (10^4 claims' documents, verdicts and
+/// statuses, whose destructors took a quarter of a second, one block at a time), the
+/// memory goes back with the process instead. It stays reachable, so a leak checker
+/// does not report it. Call it once per command run, not in a loop.
+template <typename T>
+T& kept_until_exit(T&& value) {
+  static auto* kept = new std::vector<const void*>();
+  T* stored = new T(std::forward<T>(value));
+  kept->push_back(stored);
+  return *stored;
+}
+
 /// Adds a command that only groups subcommands (`proofline export tiles`): one of
 /// them is required.
 CLI::App* add_command_group(CLI::App& app, const std::string& name, const std::string& description);

@@ -4,6 +4,7 @@ add_library(proofline_common
   input_error.cc
   last_line.cc
   nearest_word.cc
+  parallel_for.cc
   json_file.cc
   json_reader.cc
   terminal_text.cc
@@ -11,4 +12,5 @@ add_library(proofline_common
   utc_time.cc
 )
 target_include_directories(proofline_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(proofline_common PUBLIC nlohmann_json::nlohmann_json OpenSSL::Crypto)
+target_link_libraries(proofline_common PUBLIC nlohmann_json::nlohmann_json OpenSSL::Crypto
+                                              Threads::Threads)

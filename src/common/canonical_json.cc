@@ -1,6 +1,7 @@
 #include "src/common/canonical_json.h"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace proofline {
@@ -31,6 +32,40 @@ std::string canonical_json(const nlohmann::json& document) {
     return document.dump(-1, ' ', false, nlohmann::json::error_handler_t::strict);
   } catch (const nlohmann::json::type_error& error) {
     throw std::invalid_argument(std::string("expected valid UTF-8 strings: ") + error.what());
+  }
+}
+
+bool identical_json(const nlohmann::json& a, const nlohmann::json& b) {
+  using Type = nlohmann::json::value_t;
+  if (a.type() != b.type()) return false;
+  switch (a.type()) {
+    case Type::object: {
+      const auto& x = a.get_ref<const nlohmann::json::object_t&>();
+      const auto& y = b.get_ref<const nlohmann::json::object_t&>();
+      if (x.size() != y.size()) return false;
+      for (auto i = x.begin(), j = y.begin(); i != x.end(); ++i, ++j) {
+        if (i->first != j->first || !identical_json(i->second, j->second)) return false;
+      }
+      return true;
+    }
+    case Type::array: {
+      const auto& x = a.get_ref<const nlohmann::json::array_t&>();
+      const auto& y = b.get_ref<const nlohmann::json::array_t&>();
+      if (x.size() != y.size()) return false;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        if (!identical_json(x[i], y[i])) return false;
+      }
+      return true;
+    }
+    case Type::number_float: {
+      const double x = a.get<double>();
+      const double y = b.get<double>();
+      return std::memcmp(&x, &y, sizeof x) == 0;
+    }
+    case Type::binary:
+      return false;
+    default:  // null, boolean, string, integers: operator== compares the values
+      return a == b;
   }
 }
 

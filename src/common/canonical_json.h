@@ -16,4 +16,9 @@ namespace proofline {
 /// or of a string that is not valid UTF-8.
 std::string canonical_json(const nlohmann::json& document);
 
+/// True only when `a` and `b` are the same document value for value, each number of
+/// the same JSON type with the same bits: then their canonical_json bytes are the
+/// same (or both refused), without forming them. False does not mean they differ.
+bool identical_json(const nlohmann::json& a, const nlohmann::json& b);
+
 }  // namespace proofline

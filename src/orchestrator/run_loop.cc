@@ -74,9 +74,12 @@ void RunLoop::plan() {
   // A forced run that leases learns what is recorded from the lease; reading every
   // verdict of the claim first would cost it a scan of the claim's history.
   const bool read_priors = !options_.force || !executor_.leases_jobs();
-  for (std::size_t c = 0; c < work_.size(); ++c) {
-    const Claim& claim = work_[c].claim;
-    priors_.push_back(read_priors ? prior_verdicts(ledger_, claim.id) : PriorVerdicts{});
+  if (read_priors) {
+    std::vector<std::string> ids;
+    for (const ClaimJobs& claim : work_) ids.push_back(claim.claim.id);
+    priors_ = prior_verdicts_of(ledger_, ids);
+  } else {
+    priors_.resize(work_.size());
   }
   for (std::size_t c = 0; c < work_.size(); ++c) {
     for (const Job& job : work_[c].jobs) {

@@ -1,9 +1,11 @@
 #include "src/orchestrator/run_plan.h"
 
 #include <filesystem>
+#include <optional>
 
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
+#include "src/common/parallel_for.h"
 #include "src/common/sha256.h"
 #include "src/models/default_model.h"
 
@@ -63,23 +65,42 @@ PlannedRun plan_registered_claims(const std::vector<claims::RegisteredClaim>& cl
                                   const std::string& run_directory, bool lenient) {
   claims::PlanOptions plan = plan_options_for_run(run_directory);
   plan.tolerate_missing = lenient;
-  PlannedRun planned;
-  for (const claims::RegisteredClaim& claim : claims) {
-    const claims::RegisteredVersion& latest = claim.latest();
+  // Each claim is planned on its own, on every core; the results are gathered in the
+  // claims' order, so the plan (and the first error when not lenient) is the same
+  // for any number of threads.
+  struct OneClaim {
+    std::optional<ClaimJobs> jobs;
+    std::vector<claims::AgentCheck> checks;
+    std::string problem;
+  };
+  std::vector<OneClaim> each(claims.size());
+  parallel_for(0, claims.size(), thread_count(0), [&](std::size_t i) {
+    const claims::RegisteredVersion& latest = claims[i].latest();
     try {
-      ClaimJobs jobs{claims::claim_from_registered(claim, latest), {}};
+      ClaimJobs jobs{claims::claim_from_registered(claims[i], latest), {}};
       jobs.jobs = claims::plan_jobs(jobs.claim, latest.version, plan);
-      for (claims::AgentCheck& check : claims::check_agents(latest.agents, jobs.jobs)) {
-        if (check.state == claims::AgentState::kFresh) continue;
-        const bool stale = check.stale();
-        AgentMismatch mismatch{claim.id, latest.version, jobs.claim.source_path, std::move(check)};
-        (stale ? planned.stale_agents : planned.unrecorded_agents).push_back(std::move(mismatch));
-      }
-      planned.work.push_back(std::move(jobs));
+      each[i].checks = claims::check_agents(latest.agents, jobs.jobs);
+      each[i].jobs = std::move(jobs);
     } catch (const InputError& error) {
       if (!lenient) throw;
-      planned.not_planned.emplace_back(claim.id, error.what());
+      each[i].problem = error.what();
     }
+  });
+  PlannedRun planned;
+  for (std::size_t i = 0; i < claims.size(); ++i) {
+    const claims::RegisteredClaim& claim = claims[i];
+    if (!each[i].jobs) {
+      planned.not_planned.emplace_back(claim.id, each[i].problem);
+      continue;
+    }
+    for (claims::AgentCheck& check : each[i].checks) {
+      if (check.state == claims::AgentState::kFresh) continue;
+      const bool stale = check.stale();
+      AgentMismatch mismatch{claim.id, claim.latest().version, each[i].jobs->claim.source_path,
+                             std::move(check)};
+      (stale ? planned.stale_agents : planned.unrecorded_agents).push_back(std::move(mismatch));
+    }
+    planned.work.push_back(std::move(*each[i].jobs));
   }
   return planned;
 }

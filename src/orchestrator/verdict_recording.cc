@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "src/common/canonical_json.h"
+#include "src/common/parallel_for.h"
 #include "src/ledger/status_error.h"
 #include "src/orchestrator/runner.h"
 
@@ -20,28 +21,76 @@ JudgeContext judge_context(const claims::Claim& claim, const claims::Job& job) {
   return context;
 }
 
+namespace {
+
+// One verdict entry's part of its claim's PriorVerdicts (entries in ledger order).
+// `job_verdicts_only`: a verdict without an inputs_key belongs to no job and is left
+// out, as the claim index leaves it out.
+void add_prior(const ledger::Entry& entry, bool job_verdicts_only, PriorVerdicts* priors) {
+  try {
+    const json payload = entry.payload_json();
+    if (job_verdicts_only && payload.value("inputs_key", json()).is_null()) return;
+    PriorVerdict& prior =
+        (*priors)[{payload.value("claim_version", 0), payload.value("inputs_key", "")}];
+    prior.any = true;
+    const std::optional<claims::Verdict> verdict =
+        claims::parse_verdict(payload.value("verdict", std::string()));
+    if (verdict && verdict != claims::Verdict::kError) {
+      prior = PriorVerdict{true, true, verdict, entry.seq};
+    }
+  } catch (const json::exception&) {
+    // An unreadable payload is verify's business; it does not count here.
+  }
+}
+
+}  // namespace
+
 PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id) {
   PriorVerdicts priors;
   const ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
-        if (entry.kind != ledger::EntryKind::kVerdict) return true;
-        try {
-          const json payload = entry.payload_json();
-          PriorVerdict& prior =
-              priors[{payload.value("claim_version", 0), payload.value("inputs_key", "")}];
-          prior.any = true;
-          const std::optional<claims::Verdict> verdict =
-              claims::parse_verdict(payload.value("verdict", std::string()));
-          if (verdict && verdict != claims::Verdict::kError) {
-            prior = PriorVerdict{true, true, verdict, entry.seq};
-          }
-        } catch (const json::exception&) {
-          // An unreadable payload is verify's business; it does not count here.
-        }
+        if (entry.kind == ledger::EntryKind::kVerdict) add_prior(entry, false, &priors);
         return true;
       },
       claim_id, ledger::ClaimEntries::kClaimAndJobs);
   if (!status.ok()) throw ledger::StatusError(status);
+  return priors;
+}
+
+std::vector<PriorVerdicts> prior_verdicts_of(ledger::Ledger& ledger,
+                                             const std::vector<std::string>& claim_ids) {
+  std::uint64_t size = 0;
+  const ledger::Status sized = ledger.size(&size);
+  if (!sized.ok()) throw ledger::StatusError(sized);
+  if (claim_ids.size() * kEntriesPerClaimRead < size) {
+    std::vector<PriorVerdicts> priors;
+    for (const std::string& id : claim_ids) priors.push_back(prior_verdicts(ledger, id));
+    return priors;
+  }
+  std::map<std::string, std::vector<std::size_t>> wanted;  // claim id -> places in claim_ids
+  for (std::size_t i = 0; i < claim_ids.size(); ++i) wanted[claim_ids[i]].push_back(i);
+  // The scan reads and checks the entries; their payloads are parsed afterwards on
+  // every core, each claim's in ledger order.
+  std::vector<ledger::Entry> entries;
+  const ledger::Status status = ledger.for_each([&](const ledger::Entry& entry) {
+    if (entry.kind == ledger::EntryKind::kVerdict && wanted.count(entry.claim_id)) {
+      entries.push_back(entry);
+    }
+    return true;
+  });
+  if (!status.ok()) throw ledger::StatusError(status);
+  std::map<std::string, std::vector<const ledger::Entry*>> by_claim;
+  for (const ledger::Entry& entry : entries) by_claim[entry.claim_id].push_back(&entry);
+  std::vector<std::pair<const std::string*, const std::vector<const ledger::Entry*>*>> claims;
+  for (const auto& [id, of_claim] : by_claim) claims.emplace_back(&id, &of_claim);
+  std::vector<PriorVerdicts> parsed(claims.size());
+  parallel_for(0, claims.size(), thread_count(0), [&](std::size_t c) {
+    for (const ledger::Entry* entry : *claims[c].second) add_prior(*entry, true, &parsed[c]);
+  });
+  std::vector<PriorVerdicts> priors(claim_ids.size());
+  for (std::size_t c = 0; c < claims.size(); ++c) {
+    for (std::size_t place : wanted.at(*claims[c].first)) priors[place] = parsed[c];
+  }
   return priors;
 }
 

@@ -39,6 +39,18 @@ using PriorVerdicts = std::map<std::pair<int, std::string>, PriorVerdict>;
 /// when the ledger cannot be read.
 PriorVerdicts prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id);
 
+/// The prior_verdicts of each claim of `claim_ids`, in the same order. When they are
+/// many for the ledger's size (at least one claim per kEntriesPerClaimRead entries),
+/// the whole ledger is read once, its root checked once (O(n)), instead of each
+/// claim through the claim index with an inclusion proof per entry; either way each
+/// entry read is checked as the ledger's Options say. Throws ledger::StatusError
+/// when the ledger cannot be read.
+std::vector<PriorVerdicts> prior_verdicts_of(ledger::Ledger& ledger,
+                                             const std::vector<std::string>& claim_ids);
+/// Where one read of the whole ledger costs about as much as this many reads of one
+/// claim (measured at 10^4 claims: about 2 µs an entry read whole, 60 µs a claim).
+inline constexpr std::uint64_t kEntriesPerClaimRead = 32;
+
 /// The record RunOptions::on_job receives for a job skipped because `prior`
 /// measured it already.
 claims::VerdictRecord skipped_record(const claims::Job& job, const PriorVerdict& prior);

@@ -7,7 +7,6 @@ add_library(proofline_report STATIC
   gating.cc
   html_report.cc
   independence.cc
-  parallel_for.cc
   prior_knowledge.cc
   report_figures.cc
   report_files.cc

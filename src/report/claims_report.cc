@@ -17,7 +17,7 @@
 #include "src/plot/svg_plot.h"
 #include "src/report/claims_report_facts.h"
 #include "src/report/explanation.h"
-#include "src/report/parallel_for.h"
+#include "src/common/parallel_for.h"
 #include "src/report/report_figures.h"
 #include "src/report/report_files.h"
 

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "src/common/parallel_for.h"
 #include "src/report/independence.h"
 
 namespace proofline::report {
@@ -59,8 +60,10 @@ class Synthesis {
   }
 
   std::vector<ClaimStatus> run() {
-    std::vector<ClaimStatus> statuses;
-    for (const ClaimInput& input : claims_) statuses.push_back(judge(input));
+    // Each claim is judged on its own, on every core, into its own slot.
+    std::vector<ClaimStatus> statuses(claims_.size());
+    parallel_for(0, claims_.size(), thread_count(0),
+                 [&](std::size_t i) { statuses[i] = judge(claims_[i]); });
     for (std::size_t i = 0; i < statuses.size(); ++i) index_[statuses[i].id] = i;
     for (ClaimStatus& status : statuses) judge_ancestors(status, statuses);
     for (ClaimStatus& status : statuses) judge_mechanism(status, statuses);

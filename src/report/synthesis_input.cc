@@ -11,9 +11,9 @@
 #include "src/common/canonical_json.h"
 #include "src/common/input_error.h"
 #include "src/common/json_file.h"
+#include "src/common/parallel_for.h"
 #include "src/common/sha256.h"
 #include "src/ledger/status_error.h"
-#include "src/report/parallel_for.h"
 
 namespace proofline::report {
 namespace {
@@ -57,14 +57,10 @@ RuleFrozen rule_frozen_of(const claims::RegisteredClaim& claim) {
 
 LedgerContents read_ledger_contents(ledger::Ledger& ledger) {
   LedgerContents contents;
-  contents.claims = claims::ClaimRegistry(ledger).all();
-  // The scan reads (and checks) the entries; their payloads are parsed afterwards on
-  // every core, and the first bad one in ledger order is the one named.
+  // One scan reads (and checks) every entry; the verdicts' payloads are parsed
+  // afterwards on every core, and the first bad one in ledger order is the one named.
   std::vector<ledger::Entry> entries;
-  claims::throw_unless_ok(ledger.for_each([&](const ledger::Entry& entry) {
-    if (entry.kind == ledger::EntryKind::kVerdict) entries.push_back(entry);
-    return true;
-  }));
+  contents.claims = claims::ClaimRegistry(ledger).all(&entries);
   std::vector<std::optional<RecordedVerdict>> parsed(entries.size());
   parallel_for(0, entries.size(), thread_count(0), [&](std::size_t i) {
     parsed[i] = verdict_from_entry(entries[i], ledger.path());
@@ -130,10 +126,14 @@ namespace {
 
 // The hash of the claim file now at `path`: a file whose document hashes to the
 // registered version's is that version, which claim_from_registered has validated
-// already, so only a file that differs is validated again (for its problem).
-std::string disk_hash_of(const std::string& path, const std::string& registered_hash) {
-  const std::string hash = sha256_hex(canonical_json(read_json_file(path)));
-  return hash == registered_hash ? hash : claims::load_claim_file(path).hash;
+// already, so only a file that differs is validated again (for its problem). A file
+// holding the registered document itself, number for number, has its hash without
+// forming its canonical bytes again.
+std::string disk_hash_of(const std::string& path, const claims::RegisteredVersion& registered) {
+  const nlohmann::json document = read_json_file(path);
+  if (identical_json(document, registered.document)) return registered.hash;
+  const std::string hash = sha256_hex(canonical_json(document));
+  return hash == registered.hash ? hash : claims::load_claim_file(path).hash;
 }
 
 ClaimInput claim_input(const claims::RegisteredClaim& registered,
@@ -145,7 +145,7 @@ ClaimInput claim_input(const claims::RegisteredClaim& registered,
   std::error_code error;
   if (!latest.source_path.empty() && fs::exists(latest.source_path, error)) {
     try {
-      input.disk_hash = disk_hash_of(latest.source_path, latest.hash);
+      input.disk_hash = disk_hash_of(latest.source_path, latest);
     } catch (const InputError& problem) {
       input.disk_problem = problem.what();
     }

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 #include <set>
+#include <sstream>
 
 #include "src/claims/claim_registry.h"
 #include "src/cli/command_registry.h"
@@ -10,6 +11,7 @@
 #include "src/cli/proofline/ledger_location.h"
 #include "src/common/atomic_file.h"
 #include "src/common/input_error.h"
+#include "src/common/parallel_for.h"
 #include "src/common/terminal_text.h"
 #include "src/common/utc_time.h"
 #include "src/ledger/ledger.h"
@@ -32,37 +34,43 @@ struct StatusArgs {
   bool ids = false;                  // only the claim ids (shell completion)
 };
 
-// `statuses` are those of `inputs`, in the same order (synthesize).
+// One claim's lines of the text output.
+std::string claim_text(const report::ClaimInput& input, const report::ClaimStatus& status) {
+  std::ostringstream out;
+  out << status.id << ": " << status.status << " (version " << status.version << "); rebuilds "
+      << (status.rebuilds.verdict_name().empty() ? std::string("-")
+                                                 : status.rebuilds.verdict_name())
+      << " " << status.rebuilds.agree << "/" << status.rebuilds.total << "; skeptics "
+      << status.skeptics.refuted << "/" << status.skeptics.total << " refute"
+      << (status.stale ? "; STALE" : "")
+      << (status.stale_agent ? " (an agent moved or changed since registration)" : "")
+      << (status.mechanism.empty() ? "" : " · " + status.mechanism_text()) << "\n";
+  for (const std::string& reason : status.reasons) out << "  why: " << visible_text(reason) << "\n";
+  for (const std::string& id : status.unknown_ancestors) {
+    out << "  depends on " << id << ", which is not registered\n";
+  }
+  for (const std::string& id : status.failing_ancestors) {
+    out << "  depends on " << id << ", which does not hold\n";
+  }
+  for (const std::string& reason : status.stale_reasons) {
+    out << "  stale: " << visible_text(reason) << "\n";
+  }
+  const claims::Claim& claim = input.claim;
+  for (const std::string& line :
+       report::margin_lines(claim.compiled ? &claim.compiled->rule : nullptr, status))
+    out << "  " << visible_text(line) << "\n";
+  return out.str();
+}
+
+// `statuses` are those of `inputs`, in the same order (synthesize). Each claim's text
+// is rendered on every core into its own slot and printed in order.
 void print_text(const std::vector<report::ClaimInput>& inputs,
                 const std::vector<report::ClaimStatus>& statuses) {
   if (statuses.empty()) std::cout << "no claims registered\n";
-  for (std::size_t i = 0; i < statuses.size(); ++i) {
-    const report::ClaimStatus& status = statuses[i];
-    std::cout << status.id << ": " << status.status << " (version " << status.version
-              << "); rebuilds "
-              << (status.rebuilds.verdict_name().empty() ? std::string("-")
-                                                         : status.rebuilds.verdict_name())
-              << " " << status.rebuilds.agree << "/" << status.rebuilds.total << "; skeptics "
-              << status.skeptics.refuted << "/" << status.skeptics.total << " refute"
-              << (status.stale ? "; STALE" : "")
-              << (status.stale_agent ? " (an agent moved or changed since registration)" : "")
-              << (status.mechanism.empty() ? "" : " · " + status.mechanism_text()) << "\n";
-    for (const std::string& reason : status.reasons)
-      std::cout << "  why: " << visible_text(reason) << "\n";
-    for (const std::string& id : status.unknown_ancestors) {
-      std::cout << "  depends on " << id << ", which is not registered\n";
-    }
-    for (const std::string& id : status.failing_ancestors) {
-      std::cout << "  depends on " << id << ", which does not hold\n";
-    }
-    for (const std::string& reason : status.stale_reasons) {
-      std::cout << "  stale: " << visible_text(reason) << "\n";
-    }
-    const claims::Claim& claim = inputs[i].claim;
-    for (const std::string& line :
-         report::margin_lines(claim.compiled ? &claim.compiled->rule : nullptr, status))
-      std::cout << "  " << visible_text(line) << "\n";
-  }
+  std::vector<std::string> texts(statuses.size());
+  parallel_for(0, statuses.size(), thread_count(0),
+               [&](std::size_t i) { texts[i] = claim_text(inputs[i], statuses[i]); });
+  for (const std::string& text : texts) std::cout << text;
 }
 
 // --fail-on and --junit: exit 1 when a claim is in a gated state.
@@ -112,10 +120,11 @@ void run_status(const StatusArgs& args) {
       throw Exit{kExitNegative};
     }
   }
-  const report::LedgerContents contents = report::read_ledger_contents(*ledger);
-  const std::vector<report::ClaimInput> inputs =
-      report::claim_inputs(contents, claims::PlanOptions{});
-  const std::vector<report::ClaimStatus> statuses = report::synthesize(inputs, contents.verdicts);
+  const report::LedgerContents& contents = kept_until_exit(report::read_ledger_contents(*ledger));
+  const std::vector<report::ClaimInput>& inputs =
+      kept_until_exit(report::claim_inputs(contents, claims::PlanOptions{}));
+  const std::vector<report::ClaimStatus>& statuses =
+      kept_until_exit(report::synthesize(inputs, contents.verdicts));
   if (!args.json) {
     print_text(inputs, statuses);
     apply_gate(args, *ledger, contents, statuses);

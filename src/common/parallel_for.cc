@@ -1,4 +1,4 @@
-#include "src/report/parallel_for.h"
+#include "src/common/parallel_for.h"
 
 #include <algorithm>
 #include <atomic>
@@ -7,7 +7,7 @@
 #include <thread>
 #include <vector>
 
-namespace proofline::report {
+namespace proofline {
 
 std::size_t thread_count(int requested) {
   if (requested > 0) return static_cast<std::size_t>(requested);
@@ -46,4 +46,4 @@ void parallel_for(std::size_t begin, std::size_t end, std::size_t threads,
   if (failure) std::rethrow_exception(failure);
 }
 
-}  // namespace proofline::report
+}  // namespace proofline

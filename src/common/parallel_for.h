@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <functional>
 
-namespace proofline::report {
+namespace proofline {
 
 /// `requested` threads, or one per core when it is 0 or less; at least 1.
 std::size_t thread_count(int requested);
@@ -17,4 +17,4 @@ std::size_t thread_count(int requested);
 void parallel_for(std::size_t begin, std::size_t end, std::size_t threads,
                   const std::function<void(std::size_t)>& work);
 
-}  // namespace proofline::report
+}  // namespace proofline
