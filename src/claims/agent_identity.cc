@@ -42,7 +42,7 @@ std::optional<AgentIdentity> identity_of(const Job& job) {
   identity.at = "$." + job.roster_label() + ".agent";
   identity.agent = job.agent.agent;
   identity.by_name = job.agent.path.empty();
-  identity.path = real_path(job.executable);
+  identity.path = job.agent_real_path.empty() ? real_path(job.executable) : job.agent_real_path;
   identity.sha256 = job.agent_sha256;
   return identity;
 }

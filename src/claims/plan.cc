@@ -213,8 +213,20 @@ class Planner {
     const std::string at = "$." + job.roster_label();
 
     try {
-      job.executable = locate_agent(spec, claim_.source_path, at + ".agent", directories_);
-      job.agent_sha256 = file_sha256(job.executable);
+      auto look = [&] {
+        AgentLookups::Found found;
+        found.executable = locate_agent(spec, claim_.source_path, at + ".agent", directories_);
+        found.sha256 = file_sha256(found.executable);
+        std::error_code error;
+        const fs::path real = fs::canonical(found.executable, error);
+        if (!error) found.real_path = real.string();
+        return found;
+      };
+      const AgentLookups::Found found =
+          options_.agent_lookups ? options_.agent_lookups->find(lookup_key(spec), look) : look();
+      job.executable = found.executable;
+      job.agent_sha256 = found.sha256;
+      job.agent_real_path = found.real_path;
     } catch (const InputError& error) {
       problem(job, error.what());
     }
@@ -265,6 +277,15 @@ class Planner {
     return job;
   }
 
+  // What an agent's lookup depends on: its path, or its name and where names are
+  // looked up.
+  std::string lookup_key(const AgentSpec& spec) const {
+    if (!spec.path.empty()) return "path\n" + spec.path;
+    std::string key = "name\n" + spec.agent;
+    for (const std::string& directory : directories_) key += "\n" + directory;
+    return key;
+  }
+
   const Claim& claim_;
   int version_;
   const PlanOptions& options_;
@@ -273,6 +294,16 @@ class Planner {
 };
 
 }  // namespace
+
+AgentLookups::Found AgentLookups::find(const std::string& key, const std::function<Found()>& look) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (auto it = known_.find(key); it != known_.end()) return it->second;
+  }
+  Found found = look();  // throws, and remembers nothing, when the agent is not found
+  std::lock_guard<std::mutex> lock(mutex_);
+  return known_.emplace(key, std::move(found)).first->second;
+}
 
 std::string Job::roster_label() const {
   return std::string(role == Role::kRebuild ? "rebuilds" : "skeptics") + "[" +

@@ -7,6 +7,10 @@
 // only to hash them (file_sha256, once per file and process); it runs nothing.
 
 #include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -27,6 +31,9 @@ struct Job {
   AgentSpec agent;           // as the claim names it
   std::string executable;    // absolute path of the agent binary
   std::string agent_sha256;  // hex SHA-256 of the binary's bytes
+  /// `executable` with every symbolic link resolved, when planning resolved it
+  /// (PlanOptions::agent_lookups); empty otherwise (identity_of resolves it then).
+  std::string agent_real_path;
   /// claim.study with the agent's params laid over it key by key (the agent wins).
   nlohmann::json params = nlohmann::json::object();
   std::string model_path;  // absolute; params["model"] or the default model
@@ -54,6 +61,28 @@ struct Job {
   std::string roster_label() const;
 };
 
+/// One command's look at the agents its plans name (PlanOptions::agent_lookups): each
+/// agent is located, hashed and resolved to its real path once, however many claims
+/// name it, so planning 10^4 claims that share an agent asks the file system about it
+/// once, not 10^4 times. A snapshot of that command: an agent changed while it plans
+/// is planned as it was first seen (a run still hashes the bytes it launches and
+/// refuses a job whose agent changed since planning). An agent that cannot be found
+/// is not remembered: each claim naming it gets its own error. Thread-safe.
+class AgentLookups {
+ public:
+  struct Found {
+    std::string executable;
+    std::string sha256;
+    std::string real_path;
+  };
+  /// The remembered lookup of `key`, or `look` called once to make it.
+  Found find(const std::string& key, const std::function<Found()>& look);
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, Found> known_;
+};
+
 struct PlanOptions {
   /// The model used when params has no "model": the runner writes the embedded
   /// default model into the run directory and passes that path here.
@@ -66,6 +95,9 @@ struct PlanOptions {
   /// When true, a missing agent or model does not throw: the job is returned with
   /// `problem` set and the missing hashes empty (for `proofline status`).
   bool tolerate_missing = false;
+  /// When set, agents are looked up once for every plan made with these options
+  /// (AgentLookups); empty: each job's agent is looked up on its own.
+  std::shared_ptr<AgentLookups> agent_lookups;
 };
 
 /// The hex SHA-256 of the file at `path` (as sha256_file_hex, which names the

@@ -65,6 +65,7 @@ PlannedRun plan_registered_claims(const std::vector<claims::RegisteredClaim>& cl
                                   const std::string& run_directory, bool lenient) {
   claims::PlanOptions plan = plan_options_for_run(run_directory);
   plan.tolerate_missing = lenient;
+  plan.agent_lookups = std::make_shared<claims::AgentLookups>();
   // Each claim is planned on its own, on every core; the results are gathered in the
   // claims' order, so the plan (and the first error when not lenient) is the same
   // for any number of threads.

@@ -162,6 +162,7 @@ ClaimInput claim_input(const claims::RegisteredClaim& registered,
 std::vector<ClaimInput> claim_inputs(const LedgerContents& contents, claims::PlanOptions options,
                                      int threads) {
   options.tolerate_missing = true;
+  if (!options.agent_lookups) options.agent_lookups = std::make_shared<claims::AgentLookups>();
   if (options.default_model_path.empty() && options.default_model_sha256.empty()) {
     options.default_model_sha256 = claims::embedded_model_sha256();
   }
