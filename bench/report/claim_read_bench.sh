@@ -1,6 +1,8 @@
 #!/bin/bash
-# The one-claim goal of issue 24 §1, timed on the real binary: `show ID` and
-# `register` of one more claim (and of an unchanged one), on a small ledger (the
+# The one-claim goal of issue 24 §1, timed on the real binary: `show ID`,
+# `register` of one more claim (and of an unchanged one), `amend` of a claim (a new
+# version each run), `run ID` with nothing to do (its one job recorded) and `diff
+# claim ID` (the amended claim's last two versions), on a small ledger (the
 # baseline, default 500 claims: 1000 entries) and a large one (default 50 000
 # claims: 10^5 entries), built by scale_ledger in the same run. Each command is run
 # REPS times on each ledger; prints the minimum and median wall milliseconds, the
@@ -62,6 +64,9 @@ for n in "$small" "$large"; do
   result[entries,$n]=$entries
   id=$(printf 'scale-%06d' $((n / 2)))
   file=$(printf 'claims/claim-%06d.json' $((n / 2)))
+  # The claim amended (a new title each run) and then diffed: the next one.
+  amended=$(printf 'scale-%06d' $((n / 2 + 1)))
+  amended_file=$(printf 'claims/claim-%06d.json' $((n / 2 + 1)))
   for b in "${!binaries[@]}"; do
     exe=${binaries[$b]}
     # One more claim per run: claim N/2's document under a new id.
@@ -72,6 +77,13 @@ for n in "$small" "$large"; do
     result[show,$n,$b]=$(measure "$dir" "$exe show $id")
     result[register,$n,$b]=$(measure "$dir" "$exe register claims/new-$b-@.json")
     result[unchanged,$n,$b]=$(measure "$dir" "$exe register $file")
+    for ((i = 0; i < reps; i++)); do
+      sed "s/\"title\": \"[^\"]*\"/\"title\": \"amended $b $i\"/" "$dir/$amended_file" \
+        >"$dir/claims/amend-$b-$i.json"
+    done
+    result[amend,$n,$b]=$(measure "$dir" "$exe amend claims/amend-$b-@.json --reason 'run @'")
+    result[run,$n,$b]=$(measure "$dir" "$exe run $id --unconfined")
+    result[diff,$n,$b]=$(measure "$dir" "$exe diff claim $amended")
   done
   if [[ -n "$baseline" ]]; then
     cmp "$work/show.0" "$work/show.1" && cmp "$work/json.0" "$work/json.1" || {
@@ -88,11 +100,14 @@ for b in "${!binaries[@]}"; do
   printf '  %-24s %26s %26s %12s\n' command \
     "${result[entries,$small]} entries min/med ms" "${result[entries,$large]} entries min/med ms" \
     "ratio (min)"
-  for key in show register unchanged; do
+  for key in show register unchanged amend run diff; do
     case $key in
       show) name='show ID' ;;
       register) name='register one more claim' ;;
       unchanged) name='register unchanged claim' ;;
+      amend) name='amend (a new version)' ;;
+      run) name='run ID (nothing to do)' ;;
+      diff) name='diff claim ID' ;;
     esac
     read -r min_s med_s cpu_s rss_s <<<"${result[$key,$small,$b]}"
     read -r min_l med_l cpu_l rss_l <<<"${result[$key,$large,$b]}"

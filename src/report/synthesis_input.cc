@@ -142,12 +142,13 @@ ClaimInput claim_input(const claims::RegisteredClaim& registered,
   ClaimInput input;
   input.claim = claims::claim_from_registered(registered, latest);
   input.version = latest.version;
-  std::error_code error;
-  if (!latest.source_path.empty() && fs::exists(latest.source_path, error)) {
+  if (!latest.source_path.empty()) {
     try {
       input.disk_hash = disk_hash_of(latest.source_path, latest);
     } catch (const InputError& problem) {
-      input.disk_problem = problem.what();
+      // A file that is gone is not checked; one that is there is a problem.
+      std::error_code error;
+      if (fs::exists(latest.source_path, error)) input.disk_problem = problem.what();
     }
   }
   input.planned = claims::plan_jobs(input.claim, input.version, options);

@@ -40,6 +40,36 @@ TEST(ClaimLoader, DesignExampleLoadsAsWritten) {
   EXPECT_EQ(claim.study, json::object());
 }
 
+// Claims that share a rule's text and metrics share its compiled form (compiled once
+// per process); any difference in either compiles its own, which judges by its own text.
+TEST(ClaimLoader, ClaimsWithTheSameRuleShareItsCompiledForm) {
+  json document = read_json_file(kToyGrowth);
+  const Claim first = claim_from_document(document, "a", "/");
+  document["id"] = "other-claim";
+  document["title"] = "Another title";
+  const Claim second = claim_from_document(document, "b", "/");
+  EXPECT_EQ(first.compiled.get(), second.compiled.get());
+
+  json stricter = document;
+  stricter["rule"]["confirmed"] = "gain >= 3";
+  const Claim third = claim_from_document(stricter, "c", "/");
+  EXPECT_NE(third.compiled.get(), first.compiled.get());
+  const rules::MetricSet doubled = {{"y", rules::Series{"alpha", {1, 2}, {1.0, 2.5}}}};
+  EXPECT_EQ(first.compiled->rule.evaluate(doubled).decision, rules::Decision::kConfirmed);
+  EXPECT_EQ(third.compiled->rule.evaluate(doubled).decision, rules::Decision::kInconclusive);
+
+  json more_metrics = document;  // the same text over other declared metrics
+  more_metrics["metrics"]["z"] = "scalar";
+  EXPECT_NE(claim_from_document(more_metrics, "d", "/").compiled.get(), first.compiled.get());
+
+  json skeptical = document;  // a refutes_if makes the claim's own compiled rule
+  skeptical["skeptics"] = {{{"agent", "skeptic-gain"}, {"refutes_if", "gain < 1"}}};
+  const Claim fourth = claim_from_document(skeptical, "f", "/");
+  EXPECT_NE(fourth.compiled.get(), first.compiled.get());
+  ASSERT_NE(fourth.compiled->refutes_if_of(0), nullptr);
+  EXPECT_EQ(first.compiled->refutes_if_of(0), nullptr);
+}
+
 TEST(ClaimLoader, RelativeAgentPathIsResolvedAgainstTheClaimFile) {
   const Claim claim = load_claim_file(kToyGrowth);
   const std::filesystem::path expected = std::filesystem::canonical(

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 namespace proofline {
 namespace {
@@ -44,6 +46,34 @@ TEST(CanonicalJson, RefusesNonFiniteNumbersNamingThePath) {
 TEST(CanonicalJson, KeepsUtf8AndRefusesInvalidUtf8) {
   EXPECT_EQ(canonical_json(nlohmann::json("σ_min(Γ)")), "\"σ_min(Γ)\"");
   EXPECT_THROW(canonical_json(nlohmann::json(std::string("\xff\xfe"))), std::invalid_argument);
+}
+
+// identical_json may say true only where the canonical bytes agree: checked against
+// canonical_json itself on pairs that agree and pairs that differ in one value.
+TEST(IdenticalJson, TrueOnlyWhereTheCanonicalBytesAgree) {
+  const nlohmann::json claim = nlohmann::json::parse(
+      R"({"id": "c", "quorum": 1, "study": {"alpha": 0.5, "k": [1, 2.5, -3]},
+          "rule": {"confirmed": "x >= 2"}, "flag": true, "none": null})");
+  EXPECT_TRUE(identical_json(claim, nlohmann::json::parse(claim.dump(2))));
+  EXPECT_EQ(canonical_json(claim), canonical_json(nlohmann::json::parse(claim.dump(2))));
+  const std::vector<std::pair<nlohmann::json, nlohmann::json>> differing = {
+      {nlohmann::json::parse("1"), nlohmann::json::parse("1.0")},  // equal by operator==
+      {nlohmann::json(0.0), nlohmann::json(-0.0)},                 // equal by operator==
+      {nlohmann::json::parse("[1, 2]"), nlohmann::json::parse("[2, 1]")},
+      {nlohmann::json::parse(R"({"a": 1})"), nlohmann::json::parse(R"({"b": 1})")},
+      {nlohmann::json::parse(R"({"a": 1})"), nlohmann::json::parse(R"({"a": 1, "b": 2})")},
+      {nlohmann::json::parse(R"({"a": {"b": "x"}})"),
+       nlohmann::json::parse(R"({"a": {"b": "y"}})")},
+      {nlohmann::json(nullptr), nlohmann::json(false)},
+  };
+  for (const auto& [a, b] : differing) {
+    EXPECT_FALSE(identical_json(a, b)) << a.dump() << " / " << b.dump();
+    if (a == b) continue;  // operator== and the canonical form disagree only on numbers
+    EXPECT_NE(canonical_json(a), canonical_json(b)) << a.dump() << " / " << b.dump();
+  }
+  // 1 and 1.0 are the same to operator== but not to the canonical form.
+  EXPECT_NE(canonical_json(nlohmann::json::parse("1")),
+            canonical_json(nlohmann::json::parse("1.0")));
 }
 
 }  // namespace
