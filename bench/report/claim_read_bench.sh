@@ -6,8 +6,8 @@
 # baseline, default 500 claims: 1000 entries) and a large one (default 50 000
 # claims: 10^5 entries), built by scale_ledger in the same run. Each command is run
 # REPS times on each ledger; prints the minimum and median wall milliseconds, the
-# CPU of the fastest run and peak RSS (GNU time), and the large/small ratio, with
-# the load.
+# CPU (user + system) of the fastest run and peak RSS (GNU time), and the large/small
+# ratio, with the load.
 #
 #   bench/report/claim_read_bench.sh [BUILD_BIN] [SMALL] [LARGE] [REPS]
 #
@@ -97,9 +97,9 @@ echo "load: $(uptime | sed 's/.*load average: //')  ($reps runs each)"
 [[ -n "$baseline" ]] && echo "show output (text and --json) byte-identical to the baseline's"
 for b in "${!binaries[@]}"; do
   echo "${binaries[$b]}"
-  printf '  %-24s %26s %26s %12s\n' command \
-    "${result[entries,$small]} entries min/med ms" "${result[entries,$large]} entries min/med ms" \
-    "ratio (min)"
+  printf '  %-24s %34s %34s %12s\n' command \
+    "${result[entries,$small]} entries min/med ms, CPU" \
+    "${result[entries,$large]} entries min/med ms, CPU" "ratio (min)"
   for key in show register unchanged amend run diff; do
     case $key in
       show) name='show ID' ;;
@@ -112,7 +112,9 @@ for b in "${!binaries[@]}"; do
     read -r min_s med_s cpu_s rss_s <<<"${result[$key,$small,$b]}"
     read -r min_l med_l cpu_l rss_l <<<"${result[$key,$large,$b]}"
     ratio=$(awk -v a="$min_l" -v b="$min_s" 'BEGIN { printf "%.1f", (b > 0 ? a / b : 0) }')
-    printf '  %-24s %9s / %6s, %4s MB %9s / %6s, %4s MB %11sx\n' "$name" "$min_s" "$med_s" \
-      "$rss_s" "$min_l" "$med_l" "$rss_l" "$ratio"
+    cpu_s=$(awk -v c="$cpu_s" 'BEGIN { printf "%.0f", c * 1000 }')
+    cpu_l=$(awk -v c="$cpu_l" 'BEGIN { printf "%.0f", c * 1000 }')
+    printf '  %-24s %9s / %6s, %4s ms, %3s MB %9s / %6s, %4s ms, %3s MB %11sx\n' "$name" \
+      "$min_s" "$med_s" "$cpu_s" "$rss_s" "$min_l" "$med_l" "$cpu_l" "$rss_l" "$ratio"
   done
 done

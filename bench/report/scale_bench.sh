@@ -8,13 +8,18 @@
 #   bench/report/scale_bench.sh [BUILD_BIN] [SMALL] [LARGE] [AGENT_BYTES]
 #
 # $PROOFLINE, when set, is the proofline binary timed (another build's, to compare);
-# the ledgers are built by BUILD_BIN/scale_ledger either way.
+# the ledgers are built by BUILD_BIN/scale_ledger either way. $BASELINE, when set, is
+# a second binary timed in the same run on the same ledgers, each command run by the
+# two in turn (each binary's reports in a directory of its own); the output of
+# `status` (text and --json) and the reports (but for their time and project commit
+# lines) must be byte-identical between them.
 set -euo pipefail
 bin=$(cd "${1:-build/bin}" && pwd)
 small=${2:-100}
 large=${3:-10000}
 agent_bytes=${4:-1048576}
 proofline=${PROOFLINE:-$bin/proofline}
+baseline=${BASELINE:-}
 work=$(mktemp -d "${TMPDIR:-/tmp}/proofline-scale.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
@@ -23,7 +28,7 @@ trap 'rm -rf "$work"' EXIT
 measure() {
   local dir=$1
   shift
-  (cd "$dir" && /usr/bin/time -f '%e %U %S %M' -o "$work/time" "$@" >/dev/null 2>"$work/err") || {
+  (cd "$dir" && /usr/bin/time -f '%e %U %S %M' -o "$work/time" "$@" >"$work/out" 2>"$work/err") || {
     echo "failed: $*" >&2
     cat "$work/err" >&2
     exit 1
@@ -31,35 +36,73 @@ measure() {
   awk '{printf "%s %.2f %.0f", $1, $2 + $3, $4 / 1024}' "$work/time"
 }
 
+# A report without the lines that differ between any two runs (when, which commit).
+steady() { grep -v -e '^Generated ' -e '^<p>Generated ' -e '^- time: ' -e '^<li>time: ' "$1"; }
+
 declare -A result
+binaries=("$proofline")
+[[ -n "$baseline" ]] && binaries+=("$baseline")
 for n in "$small" "$large"; do
   dir="$work/n$n"
   "$bin/scale_ledger" --dir "$dir" --claims "$n" --agent-bytes "$agent_bytes" \
     --claims-per-agent "$n" >/dev/null
   export PROOFLINE_LEDGER="$dir/proofline.db"
-  result[status,$n]=$(measure "$dir" "$proofline" status)
-  result[run,$n]=$(measure "$dir" "$proofline" run --all --unconfined)
-  result[report,$n]=$(measure "$dir" "$proofline" report)
-  result[again,$n]=$(measure "$dir" "$proofline" report)
-  result[html,$n]=$(measure "$dir" "$proofline" report --html)
+  for key in status json run report again html; do
+    for b in "${!binaries[@]}"; do
+      exe=${binaries[$b]}
+      mkdir -p "$dir/out$b"
+      case $key in
+        status) result[$key,$n,$b]=$(measure "$dir" "$exe" status) ;;
+        json) result[$key,$n,$b]=$(measure "$dir" "$exe" status --json) ;;
+        run) result[$key,$n,$b]=$(measure "$dir" "$exe" run --all --unconfined) ;;
+        report | again) result[$key,$n,$b]=$(measure "$dir" "$exe" report -o "out$b/CLAIMS.md") ;;
+        html) result[$key,$n,$b]=$(measure "$dir" "$exe" report --html -o "out$b/CLAIMS.html") ;;
+      esac
+      case $key in
+        status | json) cp "$work/out" "$work/$key.$b" ;;
+      esac
+    done
+  done
+  if [[ -n "$baseline" ]]; then
+    for key in status json; do
+      cmp -s "$work/$key.0" "$work/$key.1" || {
+        echo "status ($key) output differs between $proofline and $baseline at N=$n" >&2
+        exit 1
+      }
+    done
+    for file in CLAIMS.md CLAIMS.html; do
+      cmp -s <(steady "$dir/out0/$file") <(steady "$dir/out1/$file") || {
+        echo "$file differs between $proofline and $baseline at N=$n" >&2
+        exit 1
+      }
+    done
+    diff -rq "$dir/out0/plots" "$dir/out1/plots" >/dev/null || {
+      echo "the plots differ between $proofline and $baseline at N=$n" >&2
+      exit 1
+    }
+  fi
 done
 
-echo "$proofline"
 echo "load: $(uptime | sed 's/.*load average: //')  (agent ${agent_bytes} bytes, shared by all claims)"
-printf '%-32s %22s %22s %10s\n' command "N=$small wall/CPU s, MB" "N=$large wall/CPU s, MB" \
-  "ratio wall/CPU"
-for key in status run report again html; do
-  case $key in
-    status) name='status' ;;
-    run) name='run --all (nothing to do)' ;;
-    report) name='report (plots written)' ;;
-    again) name='report again (plots unchanged)' ;;
-    html) name='report --html' ;;
-  esac
-  read -r s_small c_small m_small <<<"${result[$key,$small]}"
-  read -r s_large c_large m_large <<<"${result[$key,$large]}"
-  ratio=$(awk -v a="$s_large" -v b="$s_small" -v c="$c_large" -v d="$c_small" \
-    'BEGIN { printf "%.0f/%.0f", (b > 0 ? a / b : 0), (d > 0 ? c / d : 0) }')
-  printf '%-32s %8s / %5s, %4s %8s / %5s, %4s %9sx\n' "$name" "$s_small" "$c_small" "$m_small" \
-    "$s_large" "$c_large" "$m_large" "$ratio"
+[[ -n "$baseline" ]] && echo "status, status --json, CLAIMS.md, its plots and CLAIMS.html identical to the baseline's"
+for b in "${!binaries[@]}"; do
+  echo "${binaries[$b]}"
+  printf '  %-32s %22s %22s %10s\n' command "N=$small wall/CPU s, MB" "N=$large wall/CPU s, MB" \
+    "ratio wall/CPU"
+  for key in status json run report again html; do
+    case $key in
+      status) name='status' ;;
+      json) name='status --json' ;;
+      run) name='run --all (nothing to do)' ;;
+      report) name='report (plots written)' ;;
+      again) name='report again (plots unchanged)' ;;
+      html) name='report --html' ;;
+    esac
+    read -r s_small c_small m_small <<<"${result[$key,$small,$b]}"
+    read -r s_large c_large m_large <<<"${result[$key,$large,$b]}"
+    ratio=$(awk -v a="$s_large" -v b="$s_small" -v c="$c_large" -v d="$c_small" \
+      'BEGIN { printf "%.0f/%.0f", (b > 0 ? a / b : 0), (d > 0 ? c / d : 0) }')
+    printf '  %-32s %8s / %5s, %4s %8s / %5s, %4s %9sx\n' "$name" "$s_small" "$c_small" \
+      "$m_small" "$s_large" "$c_large" "$m_large" "$ratio"
+  done
 done

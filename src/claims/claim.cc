@@ -87,8 +87,13 @@ class RuleMemo {
 
 class Validator {
  public:
-  Validator(std::string origin, std::string base_directory)
-      : origin_(std::move(origin)), base_directory_(std::move(base_directory)) {}
+  // `stored_hash`: the document's known canonical hash, for a stored document (the
+  // Claim then keeps no copy of it); null for a document read now.
+  Validator(std::string origin, std::string base_directory,
+            const std::string* stored_hash = nullptr)
+      : origin_(std::move(origin)),
+        base_directory_(std::move(base_directory)),
+        stored_hash_(stored_hash) {}
 
   Claim validate(const json& document) {
     const JsonReader root(document, origin_);
@@ -140,6 +145,10 @@ class Validator {
                          : std::make_shared<const CompiledRule>(CompiledRule{rule, refutes_if});
     claim.quorum = read_quorum(root.at("quorum"), claim.rebuilds.size());
     claim.source_path = origin_;
+    if (stored_hash_) {
+      claim.hash = *stored_hash_;
+      return claim;
+    }
     claim.document = document;
     try {
       claim.hash = sha256_hex(canonical_json(document));
@@ -478,6 +487,7 @@ class Validator {
 
   std::string origin_;
   std::string base_directory_;
+  const std::string* stored_hash_;
 };
 
 }  // namespace
@@ -498,6 +508,11 @@ Claim load_claim_file(const std::string& path) {
 Claim claim_from_document(const json& document, const std::string& origin,
                           const std::string& base_directory) {
   return Validator(origin, base_directory).validate(document);
+}
+
+Claim claim_from_stored_document(const json& document, const std::string& hash,
+                                 const std::string& origin, const std::string& base_directory) {
+  return Validator(origin, base_directory, &hash).validate(document);
 }
 
 }  // namespace proofline::claims

@@ -86,8 +86,10 @@ struct Claim {
   report::ReportSection report;
 
   std::string source_path;  // the file it was read from
-  nlohmann::json document;  // the document exactly as read
-  std::string hash;         // hex SHA-256 of canonical_json(document)
+  /// The document exactly as read; null in a Claim made from a stored document
+  /// (claim_from_stored_document: its registered version holds it).
+  nlohmann::json document;
+  std::string hash;  // hex SHA-256 of canonical_json(document)
 };
 
 /// The longest claim id: ids name job directories and ledger rows, so they stay
@@ -106,5 +108,11 @@ Claim load_claim_file(const std::string& path);
 /// and `base_directory` anchors relative agent paths.
 Claim claim_from_document(const nlohmann::json& document, const std::string& origin,
                           const std::string& base_directory);
+
+/// The same validation of a document the ledger holds, whose canonical hash `hash`
+/// is known (the claim registry checked it when it read the entry): the Claim takes
+/// that hash, and keeps no copy of the document (`document` is null).
+Claim claim_from_stored_document(const nlohmann::json& document, const std::string& hash,
+                                 const std::string& origin, const std::string& base_directory);
 
 }  // namespace proofline::claims

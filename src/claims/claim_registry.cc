@@ -328,8 +328,7 @@ Claim claim_from_registered(const RegisteredClaim& claim, const RegisteredVersio
   const std::string origin =
       version.source_path.empty() ? "ledger claim \"" + claim.id + "\"" : version.source_path;
   const std::string base = fs::path(version.source_path).parent_path().string();
-  Claim result = claim_from_document(version.document, origin, base);
-  return result;
+  return claim_from_stored_document(version.document, version.hash, origin, base);
 }
 
 }  // namespace proofline::claims

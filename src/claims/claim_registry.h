@@ -111,7 +111,8 @@ class ClaimRegistry {
 };
 
 /// The validated Claim of a registered version (its rule compiled from the frozen
-/// text, agent paths anchored at the registered file's directory).
+/// text, agent paths anchored at the registered file's directory), with the
+/// version's hash and without a copy of its document (claim_from_stored_document).
 Claim claim_from_registered(const RegisteredClaim& claim, const RegisteredVersion& version);
 
 /// Refuses a claim that could not run as registered: every agent must be an

@@ -18,9 +18,6 @@ ReportInput gather_report_input(ledger::Ledger& ledger, const claims::PlanOption
   // Moved, not copied: the statuses hold what they need, and at 10^4 claims a copy
   // of every compiled claim was tens of megabytes.
   for (ClaimInput& claim : claims) {
-    // The report reads each claim's document from its registered version
-    // (input.contents), never this copy of it.
-    claim.claim.document = nlohmann::json();
     std::string id = claim.claim.id;
     input.claims.emplace(std::move(id), std::move(claim.claim));
   }

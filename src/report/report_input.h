@@ -24,7 +24,7 @@ struct ReportInput {
   /// section included), by id. A claim missing here (hand-built input) has its
   /// registered document's section read strictly instead: a malformed section is
   /// an error either way, never a silent fall-back to the generic plots. Their
-  /// `document` is not kept (null): the registered version in `contents` has it.
+  /// `document` is null (claims::claim_from_registered): `contents` holds it.
   std::map<std::string, claims::Claim> claims;
   ledger::TreeHead head;  // the ledger's tree head when the report was made
   std::string ledger_path;

@@ -73,6 +73,30 @@ void print_text(const std::vector<report::ClaimInput>& inputs,
   for (const std::string& text : texts) std::cout << text;
 }
 
+// json_text({"claims": [status_json of each]}), each claim's element rendered on
+// every core: an element of the array is its own json_text with every line indented
+// by two levels (no string holds a line break: JSON escapes it).
+std::string claims_json_text(const std::vector<report::ClaimStatus>& statuses) {
+  if (statuses.empty()) return json_text(nlohmann::json{{"claims", nlohmann::json::array()}});
+  std::vector<std::string> elements(statuses.size());
+  parallel_for(0, statuses.size(), thread_count(0), [&](std::size_t i) {
+    const std::string text = json_text(report::status_json(statuses[i]));
+    std::string& indented = elements[i];
+    indented.reserve(text.size() + text.size() / 8);
+    indented += "    ";
+    for (char c : text) {
+      indented += c;
+      if (c == '\n') indented += "    ";
+    }
+  });
+  std::string out = "{\n  \"claims\": [\n";
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    out += elements[i];
+    out += i + 1 < elements.size() ? ",\n" : "\n";
+  }
+  return out + "  ]\n}";
+}
+
 // --fail-on and --junit: exit 1 when a claim is in a gated state.
 void apply_gate(const StatusArgs& args, ledger::Ledger& ledger,
                 const report::LedgerContents& contents,
@@ -130,11 +154,7 @@ void run_status(const StatusArgs& args) {
     apply_gate(args, *ledger, contents, statuses);
     return;
   }
-  nlohmann::json out = {{"claims", nlohmann::json::array()}};
-  for (const report::ClaimStatus& status : statuses) {
-    out["claims"].push_back(report::status_json(status));
-  }
-  std::cout << json_text(out) << "\n";
+  std::cout << claims_json_text(statuses) << "\n";
   apply_gate(args, *ledger, contents, statuses);
 }
 
