@@ -40,6 +40,9 @@ measure() {
 steady() { grep -v -e '^Generated ' -e '^<p>Generated ' -e '^- time: ' -e '^<li>time: ' "$1"; }
 
 declare -A result
+declare -A names=([status]='status' [json]='status --json' [run]='run --all (nothing to do)'
+  [report]='report (plots written)' [again]='report again (plots unchanged)'
+  [html]='report --html')
 binaries=("$proofline")
 [[ -n "$baseline" ]] && binaries+=("$baseline")
 for n in "$small" "$large"; do
@@ -90,14 +93,7 @@ for b in "${!binaries[@]}"; do
   printf '  %-32s %22s %22s %10s\n' command "N=$small wall/CPU s, MB" "N=$large wall/CPU s, MB" \
     "ratio wall/CPU"
   for key in status json run report again html; do
-    case $key in
-      status) name='status' ;;
-      json) name='status --json' ;;
-      run) name='run --all (nothing to do)' ;;
-      report) name='report (plots written)' ;;
-      again) name='report again (plots unchanged)' ;;
-      html) name='report --html' ;;
-    esac
+    name=${names[$key]}
     read -r s_small c_small m_small <<<"${result[$key,$small,$b]}"
     read -r s_large c_large m_large <<<"${result[$key,$large,$b]}"
     ratio=$(awk -v a="$s_large" -v b="$s_small" -v c="$c_large" -v d="$c_small" \
