@@ -58,6 +58,11 @@ class Synthesis {
       : claims_(claims) {
     for (const RecordedVerdict& verdict : verdicts) by_claim_[verdict.claim_id].push_back(&verdict);
   }
+  // Owning the verdicts, each job's newest one is moved into its JobStatus, not copied.
+  Synthesis(const std::vector<ClaimInput>& claims, std::vector<RecordedVerdict>&& verdicts)
+      : claims_(claims), owned_(std::move(verdicts)), consume_(true) {
+    for (const RecordedVerdict& verdict : owned_) by_claim_[verdict.claim_id].push_back(&verdict);
+  }
 
   std::vector<ClaimStatus> run() {
     // Each claim is judged on its own, on every core, into its own slot.
@@ -78,6 +83,12 @@ class Synthesis {
     status.version = input.version;
     status.rebuilds.total = static_cast<int>(claim.rebuilds.size());
     status.skeptics.total = static_cast<int>(claim.skeptics.size());
+
+    // Before collect_jobs, which may move the newest verdicts out of by_claim_.
+    static const std::vector<const RecordedVerdict*> kNone;
+    const auto verdicts = by_claim_.find(claim.id);
+    status.prior = prior_knowledge_status(claim.prior_knowledge, input.rule_frozen,
+                                          verdicts == by_claim_.end() ? kNone : verdicts->second);
 
     collect_jobs(input, status);
     check_disk(input, status);
@@ -174,10 +185,6 @@ class Synthesis {
     }
     status.holds = status.status == ClaimState::kConfirmed;
     status.stale = !status.stale_reasons.empty();
-    static const std::vector<const RecordedVerdict*> kNone;
-    const auto verdicts = by_claim_.find(claim.id);
-    status.prior = prior_knowledge_status(claim.prior_knowledge, input.rule_frozen,
-                                          verdicts == by_claim_.end() ? kNone : verdicts->second);
     return status;
   }
 
@@ -217,6 +224,7 @@ class Synthesis {
     }
 
     bool missing = false;
+    status.jobs.reserve(claim.rebuilds.size() + claim.skeptics.size());
     auto add = [&](Role role, const std::vector<claims::AgentSpec>& roster) {
       for (std::size_t i = 0; i < roster.size(); ++i) {
         JobStatus job;
@@ -225,7 +233,13 @@ class Synthesis {
         job.agent = roster[i].agent;
         const std::string name = label(role, job.roster_index) + " (" + job.agent + ")";
         if (auto it = newest.find({role, job.roster_index}); it != newest.end()) {
-          job.verdict = *it->second;
+          // Each verdict is the newest of one job at most, and no other claim's judge
+          // reads it; owned ones (owned_ is not const) are moved.
+          if (consume_) {
+            job.verdict = std::move(*const_cast<RecordedVerdict*>(it->second));
+          } else {
+            job.verdict = *it->second;
+          }
           check_inputs(input, job, name, status);
         } else {
           missing = true;
@@ -361,6 +375,8 @@ class Synthesis {
   }
 
   const std::vector<ClaimInput>& claims_;
+  std::vector<RecordedVerdict> owned_;
+  bool consume_ = false;
   std::map<std::string, std::vector<const RecordedVerdict*>> by_claim_;
   std::map<std::string, std::size_t> index_;
 };
@@ -370,6 +386,11 @@ class Synthesis {
 std::vector<ClaimStatus> synthesize(const std::vector<ClaimInput>& claims,
                                     const std::vector<RecordedVerdict>& verdicts) {
   return Synthesis(claims, verdicts).run();
+}
+
+std::vector<ClaimStatus> synthesize(const std::vector<ClaimInput>& claims,
+                                    std::vector<RecordedVerdict>&& verdicts) {
+  return Synthesis(claims, std::move(verdicts)).run();
 }
 
 std::string ClaimStatus::mechanism_text() const {

@@ -123,6 +123,10 @@ struct ClaimStatus {
 /// records of any version; those of other versions only feed staleness.
 std::vector<ClaimStatus> synthesize(const std::vector<ClaimInput>& claims,
                                     const std::vector<RecordedVerdict>& verdicts);
+/// The same statuses from verdicts the caller gives up: each job's newest verdict is
+/// moved into its JobStatus instead of copied.
+std::vector<ClaimStatus> synthesize(const std::vector<ClaimInput>& claims,
+                                    std::vector<RecordedVerdict>&& verdicts);
 
 /// The `proofline status --json` element:
 /// {"id","status","version","rebuilds":{"verdict","agree","total"},

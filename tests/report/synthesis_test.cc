@@ -80,6 +80,35 @@ TEST_F(SynthesisTest, AgreeingRebuildsGiveTheirCommonVerdict) {
   EXPECT_FALSE(s.stale);
 }
 
+// Giving the verdicts up (they move into the statuses) changes no status: checked
+// against the synthesis that copies them, with older verdicts, repeated jobs, a
+// skeptic and an ERROR among them.
+TEST_F(SynthesisTest, TakingTheVerdictsGivesTheStatusesOfCopyingThem) {
+  const std::vector<ClaimInput> claims = {claim("a", 2, 1, 1), claim("b", 1, 0, 1, {"a"}),
+                                          claim("c", 2, 0, 2)};
+  std::vector<RecordedVerdict> verdicts = {
+      record(claims[0], "rebuild", 0, "BROKEN"),    record(claims[0], "rebuild", 0, "CONFIRMED"),
+      record(claims[0], "rebuild", 1, "CONFIRMED"), record(claims[0], "skeptic", 0, "BROKEN"),
+      record(claims[1], "rebuild", 0, "CONFIRMED"), record(claims[2], "rebuild", 0, "ERROR"),
+      record(claims[2], "rebuild", 1, "CONFIRMED")};
+  for (std::size_t i = 0; i < verdicts.size(); ++i) verdicts[i].seq = 10 + i;
+  const std::vector<ClaimStatus> copied = synthesize(claims, verdicts);
+  const std::vector<ClaimStatus> taken = synthesize(claims, std::vector<RecordedVerdict>(verdicts));
+  ASSERT_EQ(taken.size(), copied.size());
+  for (std::size_t i = 0; i < copied.size(); ++i) {
+    EXPECT_EQ(status_json(taken[i]), status_json(copied[i])) << copied[i].id;
+    ASSERT_EQ(taken[i].jobs.size(), copied[i].jobs.size());
+    for (std::size_t j = 0; j < copied[i].jobs.size(); ++j) {
+      ASSERT_EQ(taken[i].jobs[j].verdict.has_value(), copied[i].jobs[j].verdict.has_value());
+      if (!copied[i].jobs[j].verdict) continue;
+      EXPECT_EQ(taken[i].jobs[j].verdict->seq, copied[i].jobs[j].verdict->seq);
+      EXPECT_EQ(nlohmann::json(taken[i].jobs[j].verdict->record),
+                nlohmann::json(copied[i].jobs[j].verdict->record));
+    }
+  }
+  EXPECT_EQ(copied[0].jobs[0].verdict->seq, 11u);  // the newest of rebuilds[0]
+}
+
 TEST_F(SynthesisTest, AgreeingBrokenRebuildsGiveBroken) {
   const ClaimInput c = claim("c", 1, 0, 1);
   const ClaimStatus s = only(c, {record(c, "rebuild", 0, "BROKEN")});

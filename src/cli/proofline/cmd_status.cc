@@ -144,11 +144,12 @@ void run_status(const StatusArgs& args) {
       throw Exit{kExitNegative};
     }
   }
-  const report::LedgerContents& contents = kept_until_exit(report::read_ledger_contents(*ledger));
+  report::LedgerContents& contents = kept_until_exit(report::read_ledger_contents(*ledger));
   const std::vector<report::ClaimInput>& inputs =
       kept_until_exit(report::claim_inputs(contents, claims::PlanOptions{}));
+  // The verdicts are not read again: the newest of each job moves into its status.
   const std::vector<report::ClaimStatus>& statuses =
-      kept_until_exit(report::synthesize(inputs, contents.verdicts));
+      kept_until_exit(report::synthesize(inputs, std::move(contents.verdicts)));
   if (!args.json) {
     print_text(inputs, statuses);
     apply_gate(args, *ledger, contents, statuses);
