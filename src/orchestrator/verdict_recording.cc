@@ -1,5 +1,7 @@
 #include "src/orchestrator/verdict_recording.h"
 
+#include <limits>
+#include <optional>
 #include <vector>
 
 #include "src/common/canonical_json.h"
@@ -26,7 +28,103 @@ namespace {
 // One verdict entry's part of its claim's PriorVerdicts (entries in ledger order).
 // `job_verdicts_only`: a verdict without an inputs_key belongs to no job and is left
 // out, as the claim index leaves it out.
+// The three top-level fields a prior needs, read by nlohmann's SAX parser without
+// building the document (at 10^4 verdicts the parse was most of a run's reading).
+// complete() only when the payload is an object holding each of them once with the
+// expected type; anything else is decided by the full parse, as before.
+class PriorFields : public json::json_sax_t {
+ public:
+  bool complete() const { return claim_version_ && inputs_key_ && verdict_ && !odd_; }
+  int claim_version() const { return *claim_version_; }
+  const std::string& inputs_key() const { return *inputs_key_; }
+  const std::string& verdict() const { return *verdict_; }
+
+  bool null() override { return other(); }
+  bool boolean(bool) override { return other(); }
+  bool number_integer(number_integer_t value) override { return integer(value); }
+  bool number_unsigned(number_unsigned_t value) override {
+    if (value > static_cast<number_unsigned_t>(std::numeric_limits<int>::max())) return other();
+    return integer(static_cast<number_integer_t>(value));
+  }
+  bool number_float(number_float_t, const string_t&) override { return other(); }
+  bool string(string_t& value) override {
+    if (depth_ == 1 && field_ == Field::kInputsKey) return take(inputs_key_, std::move(value));
+    if (depth_ == 1 && field_ == Field::kVerdict) return take(verdict_, std::move(value));
+    return other();
+  }
+  bool binary(binary_t&) override { return other(); }
+  bool start_object(std::size_t) override { return open(); }
+  bool key(string_t& name) override {
+    if (depth_ == 1) {
+      field_ = name == "claim_version" ? Field::kClaimVersion
+               : name == "inputs_key"  ? Field::kInputsKey
+               : name == "verdict"     ? Field::kVerdict
+                                       : Field::kNone;
+    }
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    odd_ = true;
+    return false;
+  }
+
+ private:
+  enum class Field { kNone, kClaimVersion, kInputsKey, kVerdict };
+  template <typename T>
+  bool take(std::optional<T>& slot, T value) {
+    if (slot) odd_ = true;  // a repeated key: the full parse decides
+    slot = std::move(value);
+    field_ = Field::kNone;
+    return true;
+  }
+  bool integer(number_integer_t value) {
+    if (depth_ == 1 && field_ == Field::kClaimVersion && value >= std::numeric_limits<int>::min() &&
+        value <= std::numeric_limits<int>::max()) {
+      return take(claim_version_, static_cast<int>(value));
+    }
+    return other();
+  }
+  // A value of another type, or one of the three where it is not expected.
+  bool other() {
+    if (depth_ == 0 || (depth_ == 1 && field_ != Field::kNone)) odd_ = true;
+    if (depth_ == 1) field_ = Field::kNone;
+    return true;
+  }
+  bool open() {
+    if (depth_ == 0 && top_level_seen_) odd_ = true;
+    if (depth_ == 1 && field_ != Field::kNone) odd_ = true;
+    if (depth_ == 1) field_ = Field::kNone;
+    top_level_seen_ = true;
+    ++depth_;
+    return true;
+  }
+  bool close() {
+    --depth_;
+    return true;
+  }
+  std::size_t depth_ = 0;
+  bool top_level_seen_ = false;
+  Field field_ = Field::kNone;
+  bool odd_ = false;
+  std::optional<int> claim_version_;
+  std::optional<std::string> inputs_key_;
+  std::optional<std::string> verdict_;
+};
+
 void add_prior(const ledger::Entry& entry, bool job_verdicts_only, PriorVerdicts* priors) {
+  PriorFields fields;
+  if (json::sax_parse(entry.payload, &fields) && fields.complete()) {
+    PriorVerdict& prior = (*priors)[{fields.claim_version(), fields.inputs_key()}];
+    prior.any = true;
+    const std::optional<claims::Verdict> verdict = claims::parse_verdict(fields.verdict());
+    if (verdict && verdict != claims::Verdict::kError) {
+      prior = PriorVerdict{true, true, verdict, entry.seq};
+    }
+    return;
+  }
   try {
     const json payload = entry.payload_json();
     if (job_verdicts_only && payload.value("inputs_key", json()).is_null()) return;
