@@ -42,7 +42,7 @@ std::optional<AgentIdentity> identity_of(const Job& job) {
   identity.at = "$." + job.roster_label() + ".agent";
   identity.agent = job.agent.agent;
   identity.by_name = job.agent.path.empty();
-  identity.path = real_path(job.executable);
+  identity.path = job.agent_real_path.empty() ? real_path(job.executable) : job.agent_real_path;
   identity.sha256 = job.agent_sha256;
   return identity;
 }
@@ -69,8 +69,8 @@ json identities_json(const std::vector<AgentIdentity>& identities) {
 
 std::vector<AgentIdentity> identities_from_json(const json& array) {
   std::vector<AgentIdentity> identities;
-  // get<vector<json>> throws type_error unless it is an array.
-  for (const json& element : array.get<std::vector<json>>()) {
+  // get_ref throws type_error unless it is an array.
+  for (const json& element : array.get_ref<const json::array_t&>()) {
     AgentIdentity identity;
     identity.at = element.at("at").get<std::string>();
     identity.agent = element.at("agent").get<std::string>();

@@ -9,6 +9,7 @@
 #include "src/claims/plan.h"
 #include "src/common/canonical_json.h"
 #include "src/common/error.h"
+#include "src/common/parallel_for.h"
 #include "src/common/sha256.h"
 #include "src/ledger/status_error.h"
 
@@ -43,11 +44,12 @@ ledger::Status version_from_entry(const ledger::Entry& entry, const std::string&
   try {
     version.version = payload.at("version").get<int>();
     version.hash = payload.at("hash").get<std::string>();
-    version.document = payload.at("document");
     version.source_path = payload.value("source_path", std::string());
     version.reason = payload.value("reason", std::string());
     version.previous_hash = payload.value("previous_hash", std::string());
     if (payload.contains("agents")) version.agents = identities_from_json(payload["agents"]);
+    // Moved out last, when nothing else can fail: the payload is not read again.
+    version.document = std::move(payload.at("document"));
   } catch (const json::exception& error) {
     return damaged("expected a claim payload, found " + payload.dump());
   }
@@ -73,36 +75,49 @@ ledger::Status with_blame_of_whole_read(ledger::Ledger& ledger, const ledger::St
 
 namespace {
 
+// Fewer claim entries than this are parsed on the calling thread alone.
+constexpr std::size_t kParallelEntries = 64;
+
 // The claims of the whole ledger, or only of `only` through the claim index (with
 // the verdict entries of its jobs in *verdicts, from the same read, when given).
 std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
                                                    std::vector<std::string>* order,
                                                    const std::optional<std::string>& only,
                                                    std::vector<ledger::Entry>* verdicts = nullptr) {
-  std::map<std::string, RegisteredClaim> claims;
-  ledger::Status failure;
+  // The scan reads (and checks) the entries; the claim entries' payloads are parsed
+  // and their hashes checked afterwards on every core, and the first bad one in
+  // ledger order is the one named.
+  std::vector<ledger::Entry> entries;
   ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind == ledger::EntryKind::kVerdict && verdicts) verdicts->push_back(entry);
-        if (entry.kind != ledger::EntryKind::kClaimRegistered &&
-            entry.kind != ledger::EntryKind::kClaimAmended) {
-          return true;
+        if (entry.kind == ledger::EntryKind::kClaimRegistered ||
+            entry.kind == ledger::EntryKind::kClaimAmended) {
+          entries.push_back(entry);
         }
-        RegisteredVersion version;
-        failure = version_from_entry(entry, ledger.path(), &version);
-        if (!failure.ok()) return false;
-        auto [it, inserted] = claims.try_emplace(entry.claim_id);
-        if (inserted) {
-          it->second.id = entry.claim_id;
-          if (order) order->push_back(entry.claim_id);
-        }
-        it->second.versions.push_back(std::move(version));
         return true;
       },
       only, ledger::ClaimEntries::kClaimAndJobs);
   if (only) status = with_blame_of_whole_read(ledger, status);
   ledger::throw_unless_ok(status);
-  ledger::throw_unless_ok(failure);
+  std::vector<RegisteredVersion> versions(entries.size());
+  std::vector<ledger::Status> failures(entries.size());
+  parallel_for(0, entries.size(), thread_count(entries.size() < kParallelEntries ? 1 : 0),
+               [&](std::size_t i) {
+                 failures[i] = version_from_entry(entries[i], ledger.path(), &versions[i]);
+                 entries[i].payload = std::string();
+               });
+  // The first bad entry in ledger order is the one named, as a sequential read would.
+  for (const ledger::Status& failure : failures) ledger::throw_unless_ok(failure);
+  std::map<std::string, RegisteredClaim> claims;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    auto [it, inserted] = claims.try_emplace(entries[i].claim_id);
+    if (inserted) {
+      it->second.id = entries[i].claim_id;
+      if (order) order->push_back(entries[i].claim_id);
+    }
+    it->second.versions.push_back(std::move(versions[i]));
+  }
   return claims;
 }
 
@@ -303,9 +318,10 @@ std::optional<RegisteredClaim> ClaimRegistry::find(const std::string& id,
   return std::move(it->second);
 }
 
-std::vector<RegisteredClaim> ClaimRegistry::all() {
+std::vector<RegisteredClaim> ClaimRegistry::all(std::vector<ledger::Entry>* verdicts) {
   std::vector<std::string> order;
-  std::map<std::string, RegisteredClaim> claims = read_claims(ledger_, &order, std::nullopt);
+  std::map<std::string, RegisteredClaim> claims =
+      read_claims(ledger_, &order, std::nullopt, verdicts);
   std::vector<RegisteredClaim> result;
   for (const std::string& id : order) result.push_back(std::move(claims[id]));
   return result;
@@ -315,8 +331,7 @@ Claim claim_from_registered(const RegisteredClaim& claim, const RegisteredVersio
   const std::string origin =
       version.source_path.empty() ? "ledger claim \"" + claim.id + "\"" : version.source_path;
   const std::string base = fs::path(version.source_path).parent_path().string();
-  Claim result = claim_from_document(version.document, origin, base);
-  return result;
+  return claim_from_stored_document(version.document, version.hash, origin, base);
 }
 
 }  // namespace proofline::claims

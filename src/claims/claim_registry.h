@@ -92,8 +92,9 @@ class ClaimRegistry {
   /// verdict entries of its jobs from the same read, in ledger order.
   std::optional<RegisteredClaim> find(const std::string& id,
                                       std::vector<ledger::Entry>* verdicts = nullptr);
-  /// Every registered claim, in order of first registration.
-  std::vector<RegisteredClaim> all();
+  /// Every registered claim, in order of first registration; `verdicts`, when given,
+  /// receives every verdict entry of the ledger from the same read, in ledger order.
+  std::vector<RegisteredClaim> all(std::vector<ledger::Entry>* verdicts = nullptr);
 
  private:
   /// Conflicts retried before giving up: each one means another writer appended,
@@ -110,7 +111,8 @@ class ClaimRegistry {
 };
 
 /// The validated Claim of a registered version (its rule compiled from the frozen
-/// text, agent paths anchored at the registered file's directory).
+/// text, agent paths anchored at the registered file's directory), with the
+/// version's hash and without a copy of its document (claim_from_stored_document).
 Claim claim_from_registered(const RegisteredClaim& claim, const RegisteredVersion& version);
 
 /// Refuses a claim that could not run as registered: every agent must be an

@@ -1,9 +1,12 @@
 #include "src/orchestrator/verdict_recording.h"
 
+#include <limits>
+#include <optional>
 #include <vector>
 
 #include "src/claims/verdict_key.h"
 #include "src/common/canonical_json.h"
+#include "src/common/parallel_for.h"
 #include "src/ledger/status_error.h"
 #include "src/orchestrator/runner.h"
 
@@ -21,6 +24,147 @@ JudgeContext judge_context(const claims::Claim& claim, const claims::Job& job) {
   return context;
 }
 
+namespace {
+
+// The four top-level fields a prior needs, read by nlohmann's SAX parser without
+// building the document (at 10^4 verdicts the parse was most of a run's reading).
+// complete() only when the payload is an object holding each of them once with the
+// expected type; anything else is decided by the full parse, as before.
+class PriorFields : public json::json_sax_t {
+ public:
+  bool complete() const { return claim_version_ && inputs_key_ && verdict_ && !odd_; }
+  int claim_version() const { return *claim_version_; }
+  const std::string& inputs_key() const { return *inputs_key_; }
+  const std::string& verdict() const { return *verdict_; }
+  /// The fields claims::verdict_unique_key reads, as the full parse would give them.
+  json key_fields() const {
+    json fields = {
+        {"claim_version", *claim_version_}, {"inputs_key", *inputs_key_}, {"verdict", *verdict_}};
+    if (rerun_of_) fields["rerun_of"] = *rerun_of_;
+    return fields;
+  }
+
+  bool null() override {
+    if (depth_ == 1 && field_ == Field::kRerunOf) return take(rerun_of_, json(nullptr));
+    return other();
+  }
+  bool boolean(bool) override { return other(); }
+  bool number_integer(number_integer_t value) override { return integer(value); }
+  bool number_unsigned(number_unsigned_t value) override {
+    if (value > static_cast<number_unsigned_t>(std::numeric_limits<int>::max())) return other();
+    return integer(static_cast<number_integer_t>(value));
+  }
+  bool number_float(number_float_t, const string_t&) override { return other(); }
+  bool string(string_t& value) override {
+    if (depth_ == 1 && field_ == Field::kInputsKey) return take(inputs_key_, std::move(value));
+    if (depth_ == 1 && field_ == Field::kVerdict) return take(verdict_, std::move(value));
+    return other();
+  }
+  bool binary(binary_t&) override { return other(); }
+  bool start_object(std::size_t) override { return open(); }
+  bool key(string_t& name) override {
+    if (depth_ == 1) {
+      field_ = name == "claim_version" ? Field::kClaimVersion
+               : name == "inputs_key"  ? Field::kInputsKey
+               : name == "verdict"     ? Field::kVerdict
+               : name == "rerun_of"    ? Field::kRerunOf
+                                       : Field::kNone;
+    }
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    odd_ = true;
+    return false;
+  }
+
+ private:
+  enum class Field { kNone, kClaimVersion, kInputsKey, kVerdict, kRerunOf };
+  template <typename T>
+  bool take(std::optional<T>& slot, T value) {
+    if (slot) odd_ = true;  // a repeated key: the full parse decides
+    slot = std::move(value);
+    field_ = Field::kNone;
+    return true;
+  }
+  bool integer(number_integer_t value) {
+    if (depth_ == 1 && field_ == Field::kClaimVersion && value >= std::numeric_limits<int>::min() &&
+        value <= std::numeric_limits<int>::max()) {
+      return take(claim_version_, static_cast<int>(value));
+    }
+    if (depth_ == 1 && field_ == Field::kRerunOf) return take(rerun_of_, json(value));
+    return other();
+  }
+  // A value of another type, or one of the three where it is not expected.
+  bool other() {
+    if (depth_ == 0 || (depth_ == 1 && field_ != Field::kNone)) odd_ = true;
+    if (depth_ == 1) field_ = Field::kNone;
+    return true;
+  }
+  bool open() {
+    if (depth_ == 0 && top_level_seen_) odd_ = true;
+    if (depth_ == 1 && field_ != Field::kNone) odd_ = true;
+    if (depth_ == 1) field_ = Field::kNone;
+    top_level_seen_ = true;
+    ++depth_;
+    return true;
+  }
+  bool close() {
+    --depth_;
+    return true;
+  }
+  std::size_t depth_ = 0;
+  bool top_level_seen_ = false;
+  Field field_ = Field::kNone;
+  bool odd_ = false;
+  std::optional<int> claim_version_;
+  std::optional<std::string> inputs_key_;
+  std::optional<std::string> verdict_;
+  std::optional<json> rerun_of_;
+};
+
+// One verdict entry of ledger `file` added to its claim's PriorVerdicts (entries in
+// ledger order); a verdict without an inputs_key belongs to no job and is left out.
+// A Corruption when the entry's stored unique key is not the one its payload gives.
+ledger::Status add_prior(const ledger::Entry& entry, const std::string& file,
+                         PriorVerdicts* priors) {
+  PriorFields fields;
+  if (json::sax_parse(entry.payload, &fields) && fields.complete()) {
+    // Whether a job is decided is read from the payload; the key the ledger holds
+    // it unique under must say the same.
+    const ledger::Status key = claims::check_verdict_key(entry, fields.key_fields(), file);
+    if (!key.ok()) return key;
+    PriorVerdict& prior = (*priors)[{fields.claim_version(), fields.inputs_key()}];
+    prior.any = true;
+    const std::optional<claims::Verdict> verdict = claims::parse_verdict(fields.verdict());
+    if (verdict && verdict != claims::Verdict::kError) {
+      prior = PriorVerdict{true, true, verdict, entry.seq};
+    }
+    return ledger::Status::success();
+  }
+  try {
+    const json payload = entry.payload_json();
+    const ledger::Status key = claims::check_verdict_key(entry, payload, file);
+    if (!key.ok()) return key;
+    if (payload.value("inputs_key", json()).is_null()) return ledger::Status::success();
+    PriorVerdict& prior =
+        (*priors)[{payload.value("claim_version", 0), payload.value("inputs_key", "")}];
+    prior.any = true;
+    const std::optional<claims::Verdict> verdict =
+        claims::parse_verdict(payload.value("verdict", std::string()));
+    if (verdict && verdict != claims::Verdict::kError) {
+      prior = PriorVerdict{true, true, verdict, entry.seq};
+    }
+  } catch (const json::exception&) {
+    // An unreadable payload is verify's business; it does not count here.
+  }
+  return ledger::Status::success();
+}
+
+}  // namespace
+
 ledger::Status prior_verdicts(ledger::Ledger& ledger, const std::string& claim_id,
                               PriorVerdicts* priors_out) {
   PriorVerdicts priors;
@@ -28,23 +172,8 @@ ledger::Status prior_verdicts(ledger::Ledger& ledger, const std::string& claim_i
   const ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind != ledger::EntryKind::kVerdict) return true;
-        try {
-          const json payload = entry.payload_json();
-          // Whether a job is decided is read from the payload; the key the ledger
-          // holds it unique under must say the same.
-          key_status = claims::check_verdict_key(entry, payload, ledger.path());
-          if (!key_status.ok()) return false;
-          PriorVerdict& prior =
-              priors[{payload.value("claim_version", 0), payload.value("inputs_key", "")}];
-          prior.any = true;
-          const std::optional<claims::Verdict> verdict =
-              claims::parse_verdict(payload.value("verdict", std::string()));
-          if (verdict && verdict != claims::Verdict::kError) {
-            prior = PriorVerdict{true, true, verdict, entry.seq};
-          }
-        } catch (const json::exception&) {
-          // An unreadable payload is verify's business; it does not count here.
-        }
+        key_status = add_prior(entry, ledger.path(), &priors);
+        return key_status.ok();
         return true;
       },
       claim_id, ledger::ClaimEntries::kClaimAndJobs);
@@ -52,6 +181,58 @@ ledger::Status prior_verdicts(ledger::Ledger& ledger, const std::string& claim_i
   if (!key_status.ok()) return key_status;
   *priors_out = std::move(priors);
   return status;
+}
+
+ledger::Status prior_verdicts_of(ledger::Ledger& ledger, const std::vector<std::string>& claim_ids,
+                                 std::vector<PriorVerdicts>* priors_out) {
+  std::uint64_t size = 0;
+  const ledger::Status sized = ledger.size(&size);
+  if (!sized.ok()) return sized;
+  std::vector<PriorVerdicts> priors(claim_ids.size());
+  if (claim_ids.size() * kEntriesPerClaimRead < size) {
+    for (std::size_t i = 0; i < claim_ids.size(); ++i) {
+      const ledger::Status read = prior_verdicts(ledger, claim_ids[i], &priors[i]);
+      if (!read.ok()) return read;
+    }
+    *priors_out = std::move(priors);
+    return ledger::Status::success();
+  }
+  std::map<std::string, std::vector<std::size_t>> wanted;  // claim id -> places in claim_ids
+  for (std::size_t i = 0; i < claim_ids.size(); ++i) wanted[claim_ids[i]].push_back(i);
+  // The scan reads and checks the entries; their payloads are parsed afterwards on
+  // every core, each claim's in ledger order.
+  std::vector<ledger::Entry> entries;
+  const ledger::Status status = ledger.for_each([&](const ledger::Entry& entry) {
+    if (entry.kind == ledger::EntryKind::kVerdict && wanted.count(entry.claim_id)) {
+      entries.push_back(entry);
+    }
+    return true;
+  });
+  if (!status.ok()) return status;
+  std::map<std::string, std::vector<const ledger::Entry*>> by_claim;
+  for (const ledger::Entry& entry : entries) by_claim[entry.claim_id].push_back(&entry);
+  std::vector<std::pair<const std::string*, const std::vector<const ledger::Entry*>*>> claims;
+  for (const auto& [id, of_claim] : by_claim) claims.emplace_back(&id, &of_claim);
+  std::vector<PriorVerdicts> parsed(claims.size());
+  std::vector<ledger::Status> failures(claims.size());
+  parallel_for(0, claims.size(), thread_count(0), [&](std::size_t c) {
+    for (const ledger::Entry* entry : *claims[c].second) {
+      failures[c] = add_prior(*entry, ledger.path(), &parsed[c]);
+      if (!failures[c].ok()) return;
+    }
+  });
+  // The first bad entry in ledger order is the one named, as a sequential read would.
+  const ledger::Status* first = nullptr;
+  for (const ledger::Status& failure : failures) {
+    if (!failure.ok() && (first == nullptr || failure.bad_seq() < first->bad_seq()))
+      first = &failure;
+  }
+  if (first != nullptr) return *first;
+  for (std::size_t c = 0; c < claims.size(); ++c) {
+    for (std::size_t place : wanted.at(*claims[c].first)) priors[place] = parsed[c];
+  }
+  *priors_out = std::move(priors);
+  return ledger::Status::success();
 }
 
 claims::VerdictRecord skipped_record(const claims::Job& job, const PriorVerdict& prior) {

@@ -16,6 +16,7 @@
 
 #include "src/claims/claim.h"
 #include "src/orchestrator/run_plan.h"
+#include "src/orchestrator/verdict_recording.h"
 #include "tests/orchestrator/test_support.h"
 #include "tests/support/build_paths.h"
 #include "tests/support/toy_claim.h"
@@ -202,6 +203,93 @@ TEST_F(RunLoopTest, ForceStartsRecordedJobsAndNamesTheVerdictEachRepeats) {
     EXPECT_EQ(verdict.at("verdict"), "BROKEN");
     EXPECT_EQ(verdict.at("rerun_of"), first_seq.at(verdict.at("inputs_key")));
   }
+}
+
+// The priors of many claims come from one read of the whole ledger, of a few through
+// the claim index (verdict_recording.h): both must be what prior_verdicts reads for
+// each claim on its own through the index.
+TEST_F(RunLoopTest, PriorsOfManyClaimsInOneReadAreEachClaimsOwn) {
+  std::vector<ClaimJobs> work;
+  std::vector<std::string> ids;
+  for (int c = 0; c < 3; ++c) {
+    json document = test_support::toy_claim_document("toy-" + std::to_string(c));
+    for (int k = 0; k < 2; ++k)
+      document["rebuilds"].push_back({{"agent", "./good.sh"}, {"params", {{"k", k}}}});
+    const Claim claim =
+        claim_from_document(document, agents_directory() + "/toy-growth.json", agents_directory());
+    work.push_back(planned(claim).front());
+    ids.push_back(claim.id);
+  }
+  // Claim 0: both jobs measured; claim 1: one measured, one ERROR; claim 2: nothing.
+  work.pop_back();
+  ScriptedExecutor executor([&](const Job& job) {
+    if (job.claim_id == "toy-1" && job.roster_index == 1) {
+      AgentOutcome outcome;
+      outcome.ended = AgentError{"refused"};
+      return outcome;
+    }
+    return measured(2.5);
+  });
+  run(work, executor);
+  auto priors_of = [&](const std::vector<std::string>& of) {
+    std::vector<PriorVerdicts> priors;
+    EXPECT_TRUE(prior_verdicts_of(*ledger_, of, &priors).ok());
+    return priors;
+  };
+  auto priors_alone = [&](const std::string& id) {
+    PriorVerdicts priors;
+    EXPECT_TRUE(prior_verdicts(*ledger_, id, &priors).ok());
+    return priors;
+  };
+  auto expect_same = [&](const std::vector<std::string>& of) {
+    const std::vector<PriorVerdicts> together = priors_of(of);
+    ASSERT_EQ(together.size(), of.size());
+    for (std::size_t i = 0; i < of.size(); ++i) {
+      const PriorVerdicts alone = priors_alone(of[i]);
+      ASSERT_EQ(together[i].size(), alone.size()) << of[i];
+      for (const auto& [key, prior] : alone) {
+        ASSERT_EQ(together[i].count(key), 1u) << of[i] << " " << key.second;
+        const PriorVerdict& other = together[i].at(key);
+        EXPECT_EQ(other.any, prior.any);
+        EXPECT_EQ(other.measured, prior.measured);
+        EXPECT_EQ(other.verdict, prior.verdict);
+        EXPECT_EQ(other.seq, prior.seq);
+      }
+    }
+  };
+  std::uint64_t size = 0;
+  ASSERT_TRUE(ledger_->size(&size).ok());
+  ASSERT_GE(ids.size() * kEntriesPerClaimRead, size);  // one read of the whole ledger
+  expect_same(ids);
+  expect_same({"toy-1", "toy-0", "toy-1"});  // any order, an id twice
+  EXPECT_EQ(priors_of(ids)[0].size(), 2u);
+  EXPECT_EQ(priors_of(ids)[2].size(), 0u);
+  // Independently, from each verdict entry's whole payload: what the priors must say.
+  const std::vector<PriorVerdicts> priors = priors_of(ids);
+  int checked = 0;
+  for (const auto& [seq, payload] : verdicts()) {
+    const std::size_t c = payload.at("claim_hash") == work[0].claim.hash ? 0 : 1;
+    const auto key = std::make_pair(payload.at("claim_version").get<int>(),
+                                    payload.at("inputs_key").get<std::string>());
+    ASSERT_EQ(priors[c].count(key), 1u) << seq;
+    const PriorVerdict& prior = priors[c].at(key);
+    const bool measured = payload.at("verdict") != "ERROR";
+    EXPECT_TRUE(prior.any);
+    EXPECT_EQ(prior.measured, measured) << seq;
+    if (measured) {
+      EXPECT_EQ(prior.seq, seq);
+      EXPECT_EQ(claims::to_string(prior.verdict), payload.at("verdict").get<std::string>());
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+  // A ledger of more entries than its claims' reads cost: each claim through the index.
+  const auto many = planned(toy_claim(static_cast<int>(kEntriesPerClaimRead) + 1));
+  ScriptedExecutor more([](const Job&) { return measured(1.5); });
+  run(many, more);
+  ASSERT_TRUE(ledger_->size(&size).ok());
+  ASSERT_LT(kEntriesPerClaimRead, size);
+  expect_same({"toy-1"});
 }
 
 TEST_F(RunLoopTest, FailedStartIsAnErrorWithItsReasonAndIsRetriedOnRerun) {
