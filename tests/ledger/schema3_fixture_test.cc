@@ -292,6 +292,22 @@ TEST(Schema3FixtureTest, RunsOnTheMigratedFileKeyTheirVerdictsAsTheClaimsLibrary
   result = run_proofline(dir, "--ledger ledger.db verify");
   EXPECT_EQ(result.status, 0) << result.out << result.err;
   EXPECT_NE(result.out.find("intact: 13 entries"), std::string::npos) << result.out;
+
+  // A writer with a modified binary stores a second decisive verdict of the job under
+  // a key of its own: the run's reading of what is recorded (every verdict of the
+  // ledger in one read, by the fast field reader) refuses it before running anything.
+  {
+    auto writer = open_writer(path);
+    ASSERT_NE(writer, nullptr);
+    NewEntry forged{EntryKind::kVerdict, "third", verdicts[6].entry.payload_json()};
+    forged.unique_key = UniqueKey{verdicts[6].entry.unique_key->text + " "};
+    ASSERT_LEDGER_OK(writer->append(forged, nullptr));
+  }
+  result = run_proofline(dir, run);
+  EXPECT_EQ(result.status, 1) << result.out << result.err;
+  EXPECT_NE(result.err.find("ledger entry 13 (verdict of claim \"third\"): stored unique key"),
+            std::string::npos)
+      << result.err;
 }
 
 // A writer with the key and a modified binary stores a second decisive verdict of
