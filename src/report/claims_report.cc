@@ -13,11 +13,11 @@
 #include "src/build_info/build_info.h"
 #include "src/common/atomic_file.h"
 #include "src/common/error.h"
+#include "src/common/parallel_for.h"
 #include "src/common/terminal_text.h"
 #include "src/plot/svg_plot.h"
 #include "src/report/claims_report_facts.h"
 #include "src/report/explanation.h"
-#include "src/common/parallel_for.h"
 #include "src/report/report_figures.h"
 #include "src/report/report_files.h"
 
@@ -277,7 +277,9 @@ class Writer {
         old.claim = claims::claim_from_registered(*claim, version);
         old.version = version.version;
         earlier.emplace_back(&version, to_string(synthesize({old}, verdicts).front().status));
-      } catch (const std::exception&) {
+      } catch (const InputError&) {
+        // The frozen text does not compile under this build's rules (a RuleError);
+        // anything else (a bug, the environment) is not this version's fault.
         earlier.emplace_back(&version, "(rule no longer compiles)");
       }
     }

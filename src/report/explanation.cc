@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <map>
 
+#include "src/common/error.h"
 #include "src/report/synthesis.h"
 
 namespace proofline::report {
@@ -43,7 +44,7 @@ std::optional<rules::Rule> rule_of(const claims::RegisteredClaim& claim,
                                    const claims::RegisteredVersion& version) {
   try {
     return claims::claim_from_registered(claim, version).compiled->rule;
-  } catch (const std::exception&) {
+  } catch (const InputError&) {  // the frozen text no longer compiles: no rule to show
     return std::nullopt;
   }
 }

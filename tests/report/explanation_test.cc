@@ -3,11 +3,36 @@
 
 #include <gtest/gtest.h>
 
+#include "src/claims/claim_registry.h"
+#include "src/common/canonical_json.h"
 #include "src/common/error.h"
+#include "src/common/sha256.h"
 #include "src/report/gating.h"
+#include "tests/support/toy_claim.h"
 
 namespace proofline::report {
 namespace {
+
+// A registered version whose frozen rule text no longer compiles has no rule to show
+// (CLAIMS.md says so), and only that: the same version with a rule that compiles
+// gives the rule the claim loader compiles from the same text.
+TEST(Explanation, RuleOfAVersionIsEmptyOnlyWhenItsFrozenRuleDoesNotCompile) {
+  claims::RegisteredClaim claim;
+  claim.id = "toy";
+  claims::RegisteredVersion version;
+  version.document = test_support::toy_claim_document("toy");
+  version.document["rebuilds"].push_back({{"agent", "./toy-agent.sh"}});
+  version.hash = sha256_hex(canonical_json(version.document));
+  version.source_path = "/nonexistent/toy.json";
+  const std::optional<rules::Rule> compiled = rule_of(claim, version);
+  ASSERT_TRUE(compiled.has_value());
+  EXPECT_EQ(compiled->text().confirmed, "gain >= 2");
+
+  version.document["rule"]["confirmed"] = "gain >=";
+  version.hash = sha256_hex(canonical_json(version.document));
+  EXPECT_THROW(claims::claim_from_registered(claim, version), InputError);
+  EXPECT_FALSE(rule_of(claim, version).has_value());
+}
 
 TEST(Explanation, SignedNumbersHaveThreeDigitsAndNoSignOnZero) {
   EXPECT_EQ(signed_number(2.03 - 1.2), "+0.83");
