@@ -125,38 +125,35 @@ class PriorFields : public json::json_sax_t {
   std::optional<json> rerun_of_;
 };
 
+// Notes the verdict entry `entry` for its job in *priors, read from `fields` (its
+// payload, or the fields of it claims::verdict_unique_key reads): a Corruption when
+// the entry's stored unique key is not the one they give. A verdict without an
+// inputs_key belongs to no job and is left out; any other counts as tried, and one
+// that decides its job (claims::decides_job) as measured.
+ledger::Status note_prior(const ledger::Entry& entry, const json& fields, const std::string& file,
+                          PriorVerdicts* priors) {
+  const ledger::Status key = claims::check_verdict_key(entry, fields, file);
+  if (!key.ok()) return key;
+  if (fields.value("inputs_key", json()).is_null()) return ledger::Status::success();
+  PriorVerdict& prior =
+      (*priors)[{fields.value("claim_version", 0), fields.value("inputs_key", "")}];
+  prior.any = true;
+  const std::optional<claims::Verdict> verdict =
+      claims::parse_verdict(fields.value("verdict", std::string()));
+  if (verdict && claims::decides_job(fields)) prior = PriorVerdict{true, true, verdict, entry.seq};
+  return ledger::Status::success();
+}
+
 // One verdict entry of ledger `file` added to its claim's PriorVerdicts (entries in
-// ledger order); a verdict without an inputs_key belongs to no job and is left out.
-// A Corruption when the entry's stored unique key is not the one its payload gives.
+// ledger order), through the SAX fields when they are plain, else the full parse.
 ledger::Status add_prior(const ledger::Entry& entry, const std::string& file,
                          PriorVerdicts* priors) {
   PriorFields fields;
   if (json::sax_parse(entry.payload, &fields) && fields.complete()) {
-    // Whether a job is decided is read from the payload; the key the ledger holds
-    // it unique under must say the same.
-    const ledger::Status key = claims::check_verdict_key(entry, fields.key_fields(), file);
-    if (!key.ok()) return key;
-    PriorVerdict& prior = (*priors)[{fields.claim_version(), fields.inputs_key()}];
-    prior.any = true;
-    const std::optional<claims::Verdict> verdict = claims::parse_verdict(fields.verdict());
-    if (verdict && verdict != claims::Verdict::kError) {
-      prior = PriorVerdict{true, true, verdict, entry.seq};
-    }
-    return ledger::Status::success();
+    return note_prior(entry, fields.key_fields(), file, priors);
   }
   try {
-    const json payload = entry.payload_json();
-    const ledger::Status key = claims::check_verdict_key(entry, payload, file);
-    if (!key.ok()) return key;
-    if (payload.value("inputs_key", json()).is_null()) return ledger::Status::success();
-    PriorVerdict& prior =
-        (*priors)[{payload.value("claim_version", 0), payload.value("inputs_key", "")}];
-    prior.any = true;
-    const std::optional<claims::Verdict> verdict =
-        claims::parse_verdict(payload.value("verdict", std::string()));
-    if (verdict && verdict != claims::Verdict::kError) {
-      prior = PriorVerdict{true, true, verdict, entry.seq};
-    }
+    return note_prior(entry, entry.payload_json(), file, priors);
   } catch (const json::exception&) {
     // An unreadable payload is verify's business; it does not count here.
   }
