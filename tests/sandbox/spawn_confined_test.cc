@@ -62,6 +62,20 @@ class SpawnConfinedTest : public ::testing::Test {
     view_->policy.entries.push_back(shown);
   }
 
+  // `sh -c script` confined by `policy`, reading `stdin_fd`, its stdout and stderr on
+  // `out_fd`.
+  static SpawnRequest shell_request(const std::string& script, const Policy& policy, int stdin_fd,
+                                    int out_fd) {
+    SpawnRequest request;
+    request.executable = "/bin/sh";
+    request.argv = {"sh", "-c", script};
+    request.environment = allowlisted_environment(policy.work);
+    request.stdin_fd = stdin_fd;
+    request.stdout_fd = request.stderr_fd = out_fd;
+    request.policy = &policy;
+    return request;
+  }
+
   Ran sh(const std::string& script) { return sh_in(script, view_->policy); }
 
   static Ran sh_in(const std::string& script, const Policy& policy,
@@ -334,13 +348,7 @@ TEST_F(SpawnConfinedTest, ManyAgentsAtOnceEachSeeOnlyTheirOwnJob) {
                                  "echo other-processes $n; exit 0";
       int out[2];
       ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
-      SpawnRequest request;
-      request.executable = "/bin/sh";
-      request.argv = {"sh", "-c", script};
-      request.environment = allowlisted_environment(policies[job].work);
-      request.stdin_fd = null_fd;
-      request.stdout_fd = request.stderr_fd = out[1];
-      request.policy = &policies[job];
+      SpawnRequest request = shell_request(script, policies[job], null_fd, out[1]);
       std::string error;
       int status_fd = -1;
       const pid_t pid = spawn_confined(request, &status_fd, &error);
@@ -373,13 +381,8 @@ TEST_F(SpawnConfinedTest, TheAgentsExitIsHandedOverOnlyOnceNothingOfTheJobRuns) 
     int out[2];
     ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
     const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
-    SpawnRequest request;
-    request.executable = "/bin/sh";
-    request.argv = {"sh", "-c", "setsid sleep 600 & echo started; exit 7"};
-    request.environment = allowlisted_environment(view_->policy.work);
-    request.stdin_fd = null_fd;
-    request.stdout_fd = request.stderr_fd = out[1];
-    request.policy = &view_->policy;
+    SpawnRequest request =
+        shell_request("setsid sleep 600 & echo started; exit 7", view_->policy, null_fd, out[1]);
     std::string error;
     int status_fd = -1;
     const pid_t pid = spawn_confined(request, &status_fd, &error);
@@ -427,13 +430,7 @@ TEST_F(SpawnConfinedTest, MissingExecutableIsAnErrorNotAChild) {
 TEST_F(SpawnConfinedTest, APreparedAgentRunsOnlyOnceReleased) {
   int out[2];
   ASSERT_EQ(::pipe2(out, O_CLOEXEC | O_NONBLOCK), 0);
-  SpawnRequest request;
-  request.executable = "/bin/sh";
-  request.argv = {"sh", "-c", "echo ran; exit 7"};
-  request.environment = allowlisted_environment(view_->policy.work);
-  request.stdin_fd = 2;
-  request.stdout_fd = request.stderr_fd = out[1];
-  request.policy = &view_->policy;
+  SpawnRequest request = shell_request("echo ran; exit 7", view_->policy, 2, out[1]);
   std::string error;
   std::unique_ptr<ConfinedChild> child = ConfinedChild::prepare(request, &error);
   ::close(out[1]);
@@ -473,12 +470,7 @@ TEST_F(SpawnConfinedTest, APreparedAgentRunsOnlyOnceReleased) {
 TEST_F(SpawnConfinedTest, APreparedChildNeverReleasedIsKilledUnrun) {
   int out[2];
   ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
-  SpawnRequest request;
-  request.executable = "/bin/sh";
-  request.argv = {"sh", "-c", "echo ran"};
-  request.stdin_fd = 2;
-  request.stdout_fd = request.stderr_fd = out[1];
-  request.policy = &view_->policy;
+  SpawnRequest request = shell_request("echo ran", view_->policy, 2, out[1]);
   std::string error;
   std::unique_ptr<ConfinedChild> child = ConfinedChild::prepare(request, &error);
   ::close(out[1]);
