@@ -284,6 +284,7 @@ BENCHMARK(BM_AppendVerdict)->Unit(benchmark::kMillisecond)->UseRealTime();
 void BM_RunJobs(benchmark::State& state) {
   const int jobs_per_run = static_cast<int>(state.range(0));
   const bool confined = state.range(1) != 0;
+  const int parallel = static_cast<int>(state.range(2));
   const std::string directory = scratch_directory();
   // The shipped toy claim, its roster replaced by the trivial agent.
   json document = read_json_file(std::string(PROOFLINE_SOURCE_DIR) + "/claims/toy-growth.json");
@@ -301,7 +302,7 @@ void BM_RunJobs(benchmark::State& state) {
   plan.use_default_agent_directories = false;
   const std::vector<ClaimJobs> work{{claim, claims::plan_jobs(claim, 1, plan)}};
   RunOptions options;
-  options.jobs = 1;
+  options.jobs = parallel;
   options.force = true;
   options.timeout = std::chrono::seconds(10);
   options.confine = confined;
@@ -351,9 +352,13 @@ void BM_RunJobs(benchmark::State& state) {
   fs::remove_all(directory);
 }
 BENCHMARK(BM_RunJobs)
-    ->ArgNames({"jobs", "confined"})
-    ->Args({20, 1})
-    ->Args({20, 0})
+    ->ArgNames({"jobs", "confined", "parallel"})
+    ->Args({20, 1, 1})
+    ->Args({20, 0, 1})
+    ->Args({20, 1, 2})
+    ->Args({20, 0, 2})
+    ->Args({300, 1, 1})
+    ->Args({300, 1, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -40,10 +41,21 @@ std::string process_start(long pid) {
   return "";
 }
 
-// This process's identity. Read for every call: a forked child has its own, and a
-// cache shared by threads would need a lock for the few microseconds one read costs
-// beside the transaction the lease takes.
-std::string own_process_start() { return process_start(static_cast<long>(::getpid())); }
+// This process's identity, read once per process: the start time of a pid does not
+// change, and a forked child (another pid) reads its own. Parsing /proc costs about
+// as much as the lease's transaction, once per job.
+std::string own_process_start() {
+  static std::mutex mutex;
+  static long cached_pid = -1;
+  static std::string cached;
+  const long pid = static_cast<long>(::getpid());
+  std::lock_guard<std::mutex> lock(mutex);
+  if (pid != cached_pid || cached.empty()) {
+    cached = process_start(pid);
+    cached_pid = pid;
+  }
+  return cached;
+}
 
 // Read once: a process does not change hosts.
 const std::string& this_host() {
