@@ -120,8 +120,9 @@ void check_geometry(const mjModel& m, const std::string& source) {
 }
 
 MjModelPtr compile_mjcf_file(const std::string& path) {
+  // A missing file is the user's input (exit 2); an unreadable one the system's (4).
   std::ifstream probe(path, std::ios::binary);
-  if (!probe) throw InputError(path + ": cannot open the file (" + std::strerror(errno) + ")");
+  if (!probe) throw_os_error(path + ": cannot open the file", errno);
   return compile(path, nullptr, path);
 }
 

@@ -3,9 +3,14 @@
 #include "src/ffsm/mjcf_loader.h"
 
 #include <gtest/gtest.h>
+#include <linux/capability.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "src/common/error.h"
 #include "tests/ffsm/mujoco_reference.h"
@@ -95,6 +100,38 @@ TEST_F(Loader, SiteNameIsSelectable) {
 TEST_F(Loader, MissingFileIsNamed) {
   const std::string message = load_error((dir_ / "absent.xml").string());
   EXPECT_NE(message.find("absent.xml: cannot open the file"), std::string::npos) << message;
+}
+
+// A file that is there but cannot be read is the system's failure, not bad input:
+// EnvironmentError (exit 4). Root reads any file, so the child drops the two
+// capabilities that let it, and reports which error it got by its exit status.
+TEST_F(Loader, UnreadableFileIsAnEnvironmentError) {
+  const std::string path = write("unreadable.xml", "<mujoco/>\n");
+  std::filesystem::permissions(path, std::filesystem::perms::none);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    __user_cap_header_struct header{_LINUX_CAPABILITY_VERSION_3, 0};
+    __user_cap_data_struct data[2] = {};
+    if (::syscall(SYS_capget, &header, data) != 0) ::_exit(10);
+    for (int cap : {CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH}) data[0].effective &= ~(1u << cap);
+    if (::syscall(SYS_capset, &header, data) != 0) ::_exit(11);
+    try {
+      load_model(path, "cam");
+    } catch (const EnvironmentError& error) {
+      ::_exit(std::string(error.what()).find("Permission denied") != std::string::npos ? 0 : 12);
+    } catch (const InputError&) {
+      ::_exit(13);
+    } catch (...) {
+      ::_exit(14);
+    }
+    ::_exit(15);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "10/11: capabilities not dropped, 13: InputError, "
+                                       "14: another exception, 15: the file was read";
 }
 
 TEST_F(Loader, InvalidXmlIsOneLineNamingTheFile) {
