@@ -84,12 +84,37 @@ json merged_params(const json& study, const json& agent_params) {
   return params;
 }
 
-std::uint32_t seed_of(const Job& job) {
-  const json inputs = {{"claim_hash", job.claim_hash},
-                       {"params", job.params},
-                       {"role", to_string(job.role)},
-                       {"roster_index", job.roster_index}};
-  const Sha256Digest digest = sha256(canonical_json(inputs));
+// `"key":` and the canonical string `value`, then `,`: one member of a canonical
+// object written key by key.
+void append_member(const char* key, const std::string& value, std::string* out) {
+  *out += '"';
+  *out += key;
+  *out += "\":";
+  append_canonical_string(value, out);
+  *out += ',';
+}
+
+// The tail `"params":P,"role":R,"roster_index":I}` both canonical objects below end
+// with, P being canonical_json(job.params).
+void append_job_tail(const Job& job, const std::string& params, std::string* out) {
+  *out += "\"params\":";
+  *out += params;
+  *out += ',';
+  append_member("role", to_string(job.role), out);
+  *out += "\"roster_index\":";
+  *out += std::to_string(job.roster_index);
+  *out += '}';
+}
+
+// sha256 of canonical_json({claim_hash, params, role, roster_index}), its first four
+// bytes big-endian; written key by key in canonical order (`params`:
+// canonical_json(job.params)).
+std::uint32_t seed_of(const Job& job, const std::string& params) {
+  std::string text = "{";
+  text.reserve(params.size() + 160);
+  append_member("claim_hash", job.claim_hash, &text);
+  append_job_tail(job, params, &text);
+  const Sha256Digest digest = sha256(text);
   return (std::uint32_t{digest[0]} << 24) | (std::uint32_t{digest[1]} << 16) |
          (std::uint32_t{digest[2]} << 8) | std::uint32_t{digest[3]};
 }
@@ -99,13 +124,23 @@ bool is_readable_file(const std::string& path) {
   return fs::is_regular_file(path, error);
 }
 
-std::string inputs_key_of(const Job& job) {
-  json inputs = {{"agent_sha256", job.agent_sha256}, {"claim_hash", job.claim_hash},
-                 {"model_sha256", job.model_sha256}, {"params", job.params},
-                 {"role", to_string(job.role)},      {"roster_index", job.roster_index}};
-  // Only a job that declares extra inputs gets the key, so no other key changes.
-  if (!job.extra_inputs.is_null()) inputs["extra_inputs"] = job.extra_inputs;
-  return sha256_hex(canonical_json(inputs));
+// sha256_hex of canonical_json({agent_sha256, claim_hash, [extra_inputs,]
+// model_sha256, params, role, roster_index}), written key by key in canonical
+// order. Only a job that declares extra inputs has the member, so no other key
+// changes.
+std::string inputs_key_of(const Job& job, const std::string& params) {
+  std::string text = "{";
+  text.reserve(params.size() + 320);
+  append_member("agent_sha256", job.agent_sha256, &text);
+  append_member("claim_hash", job.claim_hash, &text);
+  if (!job.extra_inputs.is_null()) {
+    text += "\"extra_inputs\":";
+    text += canonical_json(job.extra_inputs);
+    text += ',';
+  }
+  append_member("model_sha256", job.model_sha256, &text);
+  append_job_tail(job, params, &text);
+  return sha256_hex(text);
 }
 
 // The commit of the git repository holding `directory` ("-dirty" with uncommitted
@@ -272,8 +307,9 @@ class Planner {
     if (!patterns.empty()) job.extra_inputs = extra_inputs_of(patterns, base_);
     job.inputs_base = base_;
     job.claim_commit = repository_commit(base_);
-    job.seed = seed_of(job);
-    job.inputs_key = inputs_key_of(job);
+    const std::string params = canonical_json(job.params);
+    job.seed = seed_of(job, params);
+    job.inputs_key = inputs_key_of(job, params);
     return job;
   }
 

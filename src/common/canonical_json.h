@@ -16,6 +16,11 @@ namespace proofline {
 /// or of a string that is not valid UTF-8.
 std::string canonical_json(const nlohmann::json& document);
 
+/// Appends canonical_json(nlohmann::json(text)) to *out: a string as it is within a
+/// canonical document, for callers that write a small canonical object key by key
+/// (keys in sorted order) instead of building it. Throws as canonical_json does.
+void append_canonical_string(const std::string& text, std::string* out);
+
 /// True only when `a` and `b` are the same document value for value, each number of
 /// the same JSON type with the same bits: then their canonical_json bytes are the
 /// same (or both refused), without forming them. False does not mean they differ.

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -163,7 +164,131 @@ class BoundsCheck final : public nlohmann::json_sax<nlohmann::json> {
   std::string failure_;
 };
 
+// The parser's events checked one by one against an expected document: each value
+// must be the next one `expected` holds, of the same JSON type (integers signed or
+// unsigned as the parser types them, doubles bit for bit), each object's keys once
+// and all of them, nested no deeper than BoundsCheck allows.
+class DocumentMatch final : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  DocumentMatch(const nlohmann::json& expected, const JsonLimits& limits)
+      : expected_(expected), limits_(limits) {}
+
+  /// Whether the whole text was the expected document (sax_parse returned true).
+  bool matched(bool parsed) const { return parsed && root_taken_ && frames_.empty(); }
+
+  bool null() override {
+    const nlohmann::json* want = take();
+    return want != nullptr && want->is_null();
+  }
+  bool boolean(bool value) override {
+    const nlohmann::json* want = take();
+    return want != nullptr && want->is_boolean() && want->get<bool>() == value;
+  }
+  bool number_integer(number_integer_t value) override {
+    const nlohmann::json* want = take();
+    return want != nullptr && want->type() == nlohmann::json::value_t::number_integer &&
+           want->get<number_integer_t>() == value;
+  }
+  bool number_unsigned(number_unsigned_t value) override {
+    const nlohmann::json* want = take();
+    return want != nullptr && want->type() == nlohmann::json::value_t::number_unsigned &&
+           want->get<number_unsigned_t>() == value;
+  }
+  bool number_float(number_float_t value, const string_t&) override {
+    const nlohmann::json* want = take();
+    if (want == nullptr || !std::isfinite(value) || !want->is_number_float()) return false;
+    const double expected = want->get<double>();
+    return std::memcmp(&expected, &value, sizeof value) == 0;
+  }
+  bool string(string_t& value) override {
+    const nlohmann::json* want = take();
+    return want != nullptr && want->is_string() &&
+           want->get_ref<const nlohmann::json::string_t&>() == value;
+  }
+  bool binary(binary_t&) override { return false; }
+  bool start_object(std::size_t) override {
+    const nlohmann::json* want = take();
+    if (want == nullptr || !want->is_object() || frames_.size() >= limits_.max_depth) return false;
+    frames_.push_back(Frame{want, true, 0, nullptr, seen_.size()});
+    return true;
+  }
+  bool key(string_t& key) override {
+    Frame& frame = frames_.back();
+    const auto& members = frame.container->get_ref<const nlohmann::json::object_t&>();
+    const auto member = members.find(key);
+    if (member == members.end()) return false;
+    frame.pending = &member->second;
+    seen_.push_back(frame.pending);
+    return true;
+  }
+  bool end_object() override {
+    const Frame& frame = frames_.back();
+    // Every member once: as many keys as members, none of them twice.
+    const auto first = seen_.begin() + static_cast<std::ptrdiff_t>(frame.seen_from);
+    if (static_cast<std::size_t>(seen_.end() - first) != frame.container->size()) return false;
+    std::sort(first, seen_.end());
+    if (std::adjacent_find(first, seen_.end()) != seen_.end()) return false;
+    seen_.resize(frame.seen_from);
+    frames_.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t) override {
+    const nlohmann::json* want = take();
+    if (want == nullptr || !want->is_array() || frames_.size() >= limits_.max_depth) return false;
+    frames_.push_back(Frame{want, false, 0, nullptr, seen_.size()});
+    return true;
+  }
+  bool end_array() override {
+    const Frame& frame = frames_.back();
+    if (frame.index != frame.container->size()) return false;
+    frames_.pop_back();
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    return false;
+  }
+
+ private:
+  struct Frame {
+    const nlohmann::json* container;
+    bool object;
+    std::size_t index;               // an array's next element
+    const nlohmann::json* pending;   // an object's member whose key was just read
+    std::size_t seen_from;           // where this object's members start in seen_
+  };
+
+  // The expected value the next event must be, or null when there is none.
+  const nlohmann::json* take() {
+    if (frames_.empty()) {
+      if (root_taken_) return nullptr;
+      root_taken_ = true;
+      return &expected_;
+    }
+    Frame& frame = frames_.back();
+    if (frame.object) {
+      const nlohmann::json* value = frame.pending;
+      frame.pending = nullptr;
+      return value;
+    }
+    const auto& elements = frame.container->get_ref<const nlohmann::json::array_t&>();
+    return frame.index < elements.size() ? &elements[frame.index++] : nullptr;
+  }
+
+  const nlohmann::json& expected_;
+  const JsonLimits& limits_;
+  bool root_taken_ = false;
+  std::vector<Frame> frames_;
+  std::vector<const nlohmann::json*> seen_;
+};
+
 }  // namespace
+
+bool json_text_is(std::string_view text, const nlohmann::json& expected,
+                  const JsonLimits& limits) {
+  DocumentMatch match(expected, limits);
+  const bool parsed = nlohmann::json::sax_parse(text.begin(), text.end(), &match);
+  return match.matched(parsed);
+}
 
 nlohmann::json parse_json_text(std::string_view text, const std::string& origin,
                                const JsonLimits& limits) {

@@ -32,6 +32,15 @@ inline constexpr std::size_t kMaxJsonFileBytes = std::size_t{1} << 20;
 nlohmann::json parse_json_text(std::string_view text, const std::string& origin,
                                const JsonLimits& limits = {});
 
+/// True only when parse_json_text(text, origin, limits) would return, without
+/// throwing, a document identical_json (canonical_json.h) to `expected`: the same
+/// values of the same JSON types, each key once, within `limits`. Decided in one
+/// pass of the parser's events against `expected`, without building a document, so
+/// comparing a file with a document known to match it costs no allocation per
+/// value. False says nothing more (parse the text to know what it holds).
+bool json_text_is(std::string_view text, const nlohmann::json& expected,
+                  const JsonLimits& limits = {});
+
 /// Reads and parses a file of at most `max_bytes`; a missing, unreadable, irregular
 /// or larger file is an InputError naming it.
 nlohmann::json read_json_file(const std::string& path, std::size_t max_bytes = kMaxJsonFileBytes,

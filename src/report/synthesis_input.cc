@@ -133,9 +133,12 @@ namespace {
 // registered version's is that version, which claim_from_registered has validated
 // already, so only a file that differs is validated again (for its problem). A file
 // holding the registered document itself, number for number, has its hash without
-// forming its canonical bytes again.
+// building its document or forming its canonical bytes (json_text_is: the answer
+// read_json_file and identical_json would give).
 std::string disk_hash_of(const std::string& path, const claims::RegisteredVersion& registered) {
-  const nlohmann::json document = read_json_file(path);
+  const std::string text = read_text_file(path, kMaxJsonFileBytes);
+  if (json_text_is(text, registered.document)) return registered.hash;
+  const nlohmann::json document = parse_json_text(text, path);
   if (identical_json(document, registered.document)) return registered.hash;
   const std::string hash = sha256_hex(canonical_json(document));
   return hash == registered.hash ? hash : claims::load_claim_file(path).hash;

@@ -100,6 +100,32 @@ TEST_F(PlanTest, InputsKeyIsTheHashOfTheCanonicalInputs) {
   EXPECT_EQ(job.inputs_key, expected);
 }
 
+TEST_F(PlanTest, InputsKeyWithDeclaredInputsIsTheHashOfTheCanonicalObject) {
+  directory_.write("data/a.txt", "a");
+  directory_.write("data/b.txt", "b");
+  json document = document_;
+  document["inputs"] = {"data/*.txt"};
+  // A string that canonical JSON escapes, in the params both keys hash.
+  document["study"]["note"] = "tab\there \"quoted\" é";
+  const Claim with_inputs =
+      claim_from_document(document, directory_.file("c.json"), directory_.path());
+  for (const Job& job : plan_jobs(with_inputs, 1, options_)) {
+    ASSERT_FALSE(job.extra_inputs.is_null());
+    // The definition, as a document given to canonical_json.
+    const json inputs = {{"agent_sha256", job.agent_sha256}, {"claim_hash", job.claim_hash},
+                         {"extra_inputs", job.extra_inputs}, {"model_sha256", job.model_sha256},
+                         {"params", job.params},             {"role", to_string(job.role)},
+                         {"roster_index", job.roster_index}};
+    EXPECT_EQ(job.inputs_key, sha256_hex(canonical_json(inputs)));
+    const Sha256Digest digest = sha256(canonical_json(json{{"claim_hash", job.claim_hash},
+                                                           {"params", job.params},
+                                                           {"role", to_string(job.role)},
+                                                           {"roster_index", job.roster_index}}));
+    EXPECT_EQ(job.seed, (std::uint32_t{digest[0]} << 24) | (std::uint32_t{digest[1]} << 16) |
+                            (std::uint32_t{digest[2]} << 8) | digest[3]);
+  }
+}
+
 TEST_F(PlanTest, InputsKeyChangesWhenTheAgentBinaryChanges) {
   const std::string before = plan_jobs(claim(), 1, options_)[0].inputs_key;
   directory_.write("agents/my-agent.sh", "#!/bin/sh\necho agent v2\n", true);

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "src/common/canonical_json.h"
 #include "src/common/error.h"
 #include "src/common/json_reader.h"
 
@@ -85,6 +86,76 @@ TEST(JsonFile, NumberBeyondADoubleIsRefused) {
   EXPECT_EQ(message.rfind("claim.json: $.x[1]: expected a number within the range", 0), 0u)
       << message;
   EXPECT_NE(message.find("found -1e999"), std::string::npos) << message;
+}
+
+// json_text_is against its definition: parse_json_text succeeds and gives a
+// document identical_json to the expected one.
+bool parses_identical(const std::string& text, const nlohmann::json& expected) {
+  try {
+    return identical_json(parse_json_text(text, "claim.json"), expected);
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+TEST(JsonFile, TextIsTheDocumentExactlyWhenItParsesToAnIdenticalOne) {
+  const nlohmann::json expected = nlohmann::json::parse(
+      R"({"id": "c", "n": 3, "m": -2, "x": 0.5, "z": 0.0, "ok": true, "none": null,
+          "list": [1, "two", [3.25], {}], "nested": {"a": {"b": []}}, "text": "é\n\"q\""})");
+  const std::vector<std::string> texts = {
+      // the same document, spelled otherwise: white space, key order, escapes
+      R"({"text":"\u00e9\n\"q\"","nested":{"a":{"b":[]}},"list":[1,"two",[3.25],{}],
+          "none":null,"ok":true,"z":0.0,"x":0.5,"m":-2,"n":3,"id":"c"})",
+      R"(  {"id":"c","n":3,"m":-2,"x":5e-1,"z":0e0,"ok":true,"none":null,
+          "list":[1,"two",[325e-2],{}],"nested":{"a":{"b":[]}},"text":"é\n\"q\""}  )",
+      // a member more, a member less, a member twice (the later one as expected)
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,"extra":1,
+          "list":[1,"two",[3.25],{}],"nested":{"a":{"b":[]}},"text":"é\n\"q\""})",
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,
+          "list":[1,"two",[3.25],{}],"nested":{"a":{"b":[]}}})",
+      R"({"id":"x","id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,
+          "list":[1,"two",[3.25],{}],"nested":{"a":{"b":[]}},"text":"é\n\"q\""})",
+      // a value of another JSON type or value: 3.0 for 3, -0.0 for 0.0, false, a string
+      R"({"id":"c","n":3.0,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,
+          "list":[1,"two",[3.25],{}],"nested":{"a":{"b":[]}},"text":"é\n\"q\""})",
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":-0.0,"ok":true,"none":null,
+          "list":[1,"two",[3.25],{}],"nested":{"a":{"b":[]}},"text":"é\n\"q\""})",
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":false,"none":null,
+          "list":[1,"two",[3.25],{}],"nested":{"a":{"b":[]}},"text":"é\n\"q\""})",
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":"null",
+          "list":[1,"two",[3.25],{}],"nested":{"a":{"b":[]}},"text":"é\n\"q\""})",
+      // arrays longer, shorter, reordered
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,
+          "list":[1,"two",[3.25],{},null],"nested":{"a":{"b":[]}},"text":"é\n\"q\""})",
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,
+          "list":[1,"two",[3.25]],"nested":{"a":{"b":[]}},"text":"é\n\"q\""})",
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,
+          "list":["two",1,[3.25],{}],"nested":{"a":{"b":[]}},"text":"é\n\"q\""})",
+      // not one document: trailing text, truncated, empty, two documents
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,
+          "list":[1,"two",[3.25],{}],"nested":{"a":{"b":[]}},"text":"é\n\"q\""} x)",
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,"list":[1,"two")",
+      "", "{} {}"};
+  for (const std::string& text : texts) {
+    EXPECT_EQ(json_text_is(text, expected), parses_identical(text, expected)) << text;
+  }
+  EXPECT_TRUE(json_text_is(texts[0], expected));
+  EXPECT_TRUE(json_text_is(texts[1], expected));
+  EXPECT_FALSE(json_text_is(texts[4], expected));  // parse_json_text refuses the repeated key
+}
+
+TEST(JsonFile, TextIsNoDocumentBeyondTheBoundsEvenWhenEqual) {
+  // The expected document built without the bounds: the text is still refused.
+  const std::string deep = std::string(65, '[') + std::string(65, ']');
+  const nlohmann::json expected = nlohmann::json::parse(deep);
+  EXPECT_FALSE(json_text_is(deep, expected));
+  EXPECT_EQ(json_text_is(deep, expected), parses_identical(deep, expected));
+  const std::string bound = std::string(64, '[') + std::string(64, ']');
+  EXPECT_TRUE(json_text_is(bound, nlohmann::json::parse(bound)));
+  EXPECT_FALSE(json_text_is(R"([1e999])", nlohmann::json::parse("[1]")));
+  EXPECT_FALSE(json_text_is(R"([18446744073709551615])", nlohmann::json::parse("[-1]")));
+  EXPECT_TRUE(json_text_is(R"([18446744073709551615])",
+                           nlohmann::json::parse("[18446744073709551615]")));
 }
 
 TEST(JsonFile, FifoAndDeviceAreRefusedWithoutReading) {
