@@ -167,3 +167,13 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VerdictRecord, claim_hash, claim
                                                 notes, provenance, rerun_of)
 
 }  // namespace proofline::claims
+
+namespace proofline::claims {
+
+/// payload.get<VerdictRecord>(): the same record, or the same exception from the
+/// same field, with each string and document moved out of `payload` instead of
+/// copied (a reader of 10^4 verdicts otherwise holds every one twice). `payload`
+/// is left valid but unspecified.
+VerdictRecord verdict_record_from(nlohmann::json&& payload);
+
+}  // namespace proofline::claims

@@ -31,11 +31,11 @@ std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry,
   verdict.seq = entry.seq;
   verdict.time = entry.time;
   try {
-    const nlohmann::json payload = entry.payload_json();
+    nlohmann::json payload = entry.payload_json();
     // A verdict counts for its job only under the key its payload gives it.
     const ledger::Status key = claims::check_verdict_key(entry, payload, file);
     ledger::throw_unless_ok(key);
-    verdict.record = payload.get<claims::VerdictRecord>();
+    verdict.record = claims::verdict_record_from(std::move(payload));
   } catch (const nlohmann::json::other_error&) {
     return std::nullopt;
   } catch (const nlohmann::json::exception& error) {
@@ -51,9 +51,11 @@ std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry,
 // The earliest version of the unbroken run of versions, ending at the latest, whose
 // decision rule is the latest's.
 RuleFrozen rule_frozen_of(const claims::RegisteredClaim& claim) {
-  const nlohmann::json rule = decision_rule_of(claim.latest().document);
   std::size_t first = claim.versions.size() - 1;
-  while (first > 0 && decision_rule_of(claim.versions[first - 1].document) == rule) --first;
+  if (first > 0) {  // one version alone is its own run: no rule to compare
+    const nlohmann::json rule = decision_rule_of(claim.latest().document);
+    while (first > 0 && decision_rule_of(claim.versions[first - 1].document) == rule) --first;
+  }
   const claims::RegisteredVersion& version = claim.versions[first];
   return RuleFrozen{version.version, version.seq, version.time};
 }

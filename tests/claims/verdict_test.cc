@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <typeinfo>
+#include <vector>
+
 #include "src/claims/claim.h"
 #include "src/claims/verdict_record.h"
 #include "src/common/error.h"
@@ -119,6 +123,79 @@ TEST(VerdictRecord, TypedFieldsKeepTheirJsonForms) {
   EXPECT_THROW(json::parse(R"({"provenance": {"confinement": "sandboxed"}})").get<VerdictRecord>(),
                json::exception);
   EXPECT_THROW(json::parse(R"({"rerun_of": "7"})").get<VerdictRecord>(), json::exception);
+}
+
+// verdict_record_from against its definition, get<VerdictRecord>: the same record
+// (compared through its JSON form), or an exception of the same type and text.
+std::string read_as_get(const json& payload) {
+  try {
+    return json(payload.get<VerdictRecord>()).dump();
+  } catch (const json::exception& error) {
+    return std::string("threw ") + typeid(error).name() + ": " + error.what();
+  }
+}
+std::string read_moving(json payload) {
+  try {
+    return json(verdict_record_from(std::move(payload))).dump();
+  } catch (const json::exception& error) {
+    return std::string("threw ") + typeid(error).name() + ": " + error.what();
+  }
+}
+
+TEST(VerdictRecord, ARecordMovedOutOfItsPayloadIsTheOneGetReads) {
+  VerdictRecord full;
+  full.claim_hash = std::string(64, 'a');
+  full.claim_version = 3;
+  full.role = Role::kSkeptic;
+  full.roster_index = 2;
+  full.agent = "./agents/a-long-agent-name.sh";
+  full.params = {{"alpha", {1, 2.5}}, {"model", "m.xml"}};
+  full.inputs_key = std::string(64, 'b');
+  full.verdict = Verdict::kBroken;
+  full.reason = "broken holds: a reason longer than the small-string buffer";
+  full.lets = {{"gain", 2.5}};
+  full.metrics = {{"y", {{"x", {1, 2}}, {"y", {1.0, 2.5}}}}};
+  full.variants = {VariantRecord{}};
+  full.variants[0].label = "heavier";
+  full.checks = {CheckRecord{"finite", true, "all values finite"}};
+  full.refutes_if = true;
+  full.notes = {{"seen", "yes"}};
+  full.provenance.agent_path = "/abs/path/to/the/agent.sh";
+  full.provenance.agent_sha256 = std::string(64, 'c');
+  full.provenance.exit_status = 1;
+  full.provenance.confinement = Unconfined{};
+  full.provenance.computing_path = {{"engine", "mujoco"}};
+  full.rerun_of = 12;
+  const json stored = full;
+  std::vector<json> payloads = {stored, json::object(), json::parse(R"({"verdict": "BROKEN"})")};
+  // Each field missing in turn, then each of the wrong type in turn.
+  for (const auto& [key, value] : stored.items()) {
+    json without = stored;
+    without.erase(key);
+    payloads.push_back(without);
+    json wrong = stored;
+    wrong[key] = value.is_string() ? json(7) : json("seven");
+    payloads.push_back(wrong);
+  }
+  for (const auto& [key, value] : stored["provenance"].items()) {
+    json wrong = stored;
+    wrong["provenance"][key] = value.is_string() ? json(7) : json("seven");
+    payloads.push_back(wrong);
+  }
+  // Not an object, at the top or as the provenance; an unknown verdict name.
+  for (const json& odd : {json(nullptr), json::array(), json("x"), json(3)}) {
+    payloads.push_back(odd);
+    json with = stored;
+    with["provenance"] = odd;
+    payloads.push_back(with);
+  }
+  json unknown = stored;
+  unknown["verdict"] = "MAYBE";
+  payloads.push_back(unknown);
+  for (const json& payload : payloads) {
+    EXPECT_EQ(read_moving(payload), read_as_get(payload)) << payload.dump();
+  }
+  EXPECT_EQ(read_moving(stored), stored.dump());
 }
 
 }  // namespace
