@@ -10,6 +10,7 @@
 #include "src/common/canonical_json.h"
 #include "src/common/error.h"
 #include "src/common/parallel_for.h"
+#include "src/common/pipeline.h"
 #include "src/common/sha256.h"
 #include "src/ledger/status_error.h"
 
@@ -25,10 +26,12 @@ std::string absolute_path(const std::string& path) {
   return (error ? fs::path(path) : absolute).lexically_normal().string();
 }
 
+}  // namespace
+
 // A stored version is trusted only as far as its hash matches its document; one
 // that does not is a damaged ledger `file` (a Corruption naming the entry).
-ledger::Status version_from_entry(const ledger::Entry& entry, const std::string& file,
-                                  RegisteredVersion* out) {
+ledger::Status registered_version_of(const ledger::Entry& entry, const std::string& file,
+                                     RegisteredVersion* out) {
   const std::string where =
       file + ": ledger entry " + std::to_string(entry.seq) + " (claim \"" + entry.claim_id + "\")";
   auto damaged = [&](const std::string& what) {
@@ -63,8 +66,6 @@ ledger::Status version_from_entry(const ledger::Entry& entry, const std::string&
   return ledger::Status::success();
 }
 
-}  // namespace
-
 ledger::Status with_blame_of_whole_read(ledger::Ledger& ledger, const ledger::Status& status) {
   if (!status.is_corruption()) return status;
   const ledger::Status whole = ledger.for_each([](const ledger::Entry&) { return true; });
@@ -73,10 +74,35 @@ ledger::Status with_blame_of_whole_read(ledger::Ledger& ledger, const ledger::St
                                     status.bad_seq());
 }
 
+std::map<std::string, RegisteredClaim> claims_of(std::vector<ParsedVersion>&& versions,
+                                                 std::vector<std::string>* order) {
+  // The first bad entry in ledger order is the one named, as a sequential read would.
+  for (const ParsedVersion& parsed : versions) ledger::throw_unless_ok(parsed.status);
+  std::map<std::string, RegisteredClaim> claims;
+  for (ParsedVersion& parsed : versions) {
+    auto [it, inserted] = claims.try_emplace(parsed.claim_id);
+    if (inserted) {
+      it->second.id = parsed.claim_id;
+      if (order) order->push_back(parsed.claim_id);
+    }
+    it->second.versions.push_back(std::move(parsed.version));
+  }
+  return claims;
+}
+
 namespace {
 
-// Fewer claim entries than this are parsed on the calling thread alone.
-constexpr std::size_t kParallelEntries = 64;
+bool is_claim_entry(const ledger::Entry& entry) {
+  return entry.kind == ledger::EntryKind::kClaimRegistered ||
+         entry.kind == ledger::EntryKind::kClaimAmended;
+}
+
+ParsedVersion parsed_version_of(const ledger::Entry& entry, const std::string& file) {
+  ParsedVersion parsed;
+  parsed.claim_id = entry.claim_id;
+  parsed.status = registered_version_of(entry, file, &parsed.version);
+  return parsed;
+}
 
 // The claims of the whole ledger, or only of `only` through the claim index (with
 // the verdict entries of its jobs in *verdicts, from the same read, when given).
@@ -85,40 +111,22 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
                                                    const std::optional<std::string>& only,
                                                    std::vector<ledger::Entry>* verdicts = nullptr) {
   // The scan reads (and checks) the entries; the claim entries' payloads are parsed
-  // and their hashes checked afterwards on every core, and the first bad one in
-  // ledger order is the one named.
-  std::vector<ledger::Entry> entries;
+  // and their hashes checked on every core, a whole read's while the scan goes on,
+  // and the first bad one in ledger order is the one named.
+  const std::size_t threads = thread_count(only ? 1 : 0);
+  Pipeline<ledger::Entry, ParsedVersion> parse(threads, [&](ledger::Entry& entry) {
+    return parsed_version_of(entry, ledger.path());
+  });
   ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind == ledger::EntryKind::kVerdict && verdicts) verdicts->push_back(entry);
-        if (entry.kind == ledger::EntryKind::kClaimRegistered ||
-            entry.kind == ledger::EntryKind::kClaimAmended) {
-          entries.push_back(entry);
-        }
+        if (is_claim_entry(entry)) parse.push(entry);
         return true;
       },
       only, ledger::ClaimEntries::kClaimAndJobs);
   if (only) status = with_blame_of_whole_read(ledger, status);
   ledger::throw_unless_ok(status);
-  std::vector<RegisteredVersion> versions(entries.size());
-  std::vector<ledger::Status> failures(entries.size());
-  parallel_for(0, entries.size(), thread_count(entries.size() < kParallelEntries ? 1 : 0),
-               [&](std::size_t i) {
-                 failures[i] = version_from_entry(entries[i], ledger.path(), &versions[i]);
-                 entries[i].payload = std::string();
-               });
-  // The first bad entry in ledger order is the one named, as a sequential read would.
-  for (const ledger::Status& failure : failures) ledger::throw_unless_ok(failure);
-  std::map<std::string, RegisteredClaim> claims;
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    auto [it, inserted] = claims.try_emplace(entries[i].claim_id);
-    if (inserted) {
-      it->second.id = entries[i].claim_id;
-      if (order) order->push_back(entries[i].claim_id);
-    }
-    it->second.versions.push_back(std::move(versions[i]));
-  }
-  return claims;
+  return claims_of(parse.finish(), order);
 }
 
 json payload_of(const Claim& claim, int version, const std::string& reason,

@@ -14,6 +14,7 @@
 // another process appending meanwhile is seen on the next call.
 
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -109,6 +110,26 @@ class ClaimRegistry {
 
   ledger::Ledger& ledger_;
 };
+
+/// One claim entry's stored version (`file` is the ledger's path): its payload
+/// parsed and its hash checked against its document; a version whose hash does not
+/// match, or a payload that is no claim payload, is a Corruption naming the entry.
+ledger::Status registered_version_of(const ledger::Entry& entry, const std::string& file,
+                                     RegisteredVersion* out);
+
+/// A claim entry as registered_version_of read it.
+struct ParsedVersion {
+  std::string claim_id;
+  ledger::Status status;
+  RegisteredVersion version;
+};
+
+/// The claims `versions` (claim entries in ledger order) make, by id, each with its
+/// versions oldest first; `order`, when given, receives the ids in order of first
+/// registration. Throws the Status of the first entry in ledger order that did not
+/// read (ledger::throw_error).
+std::map<std::string, RegisteredClaim> claims_of(std::vector<ParsedVersion>&& versions,
+                                                 std::vector<std::string>* order = nullptr);
 
 /// The validated Claim of a registered version (its rule compiled from the frozen
 /// text, agent paths anchored at the registered file's directory), with the

@@ -1,7 +1,10 @@
 #include "src/report/synthesis_input.h"
 
 #include <algorithm>
+#include <exception>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -13,6 +16,7 @@
 #include "src/common/error.h"
 #include "src/common/json_file.h"
 #include "src/common/parallel_for.h"
+#include "src/common/pipeline.h"
 #include "src/common/sha256.h"
 #include "src/ledger/status_error.h"
 
@@ -62,20 +66,70 @@ RuleFrozen rule_frozen_of(const claims::RegisteredClaim& claim) {
 
 }  // namespace
 
+namespace {
+
+// One claim or verdict entry of a whole read, parsed: its version, or its verdict
+// (none for a verdict that never counts), or what reading the verdict threw.
+struct ParsedEntry {
+  std::unique_ptr<claims::ParsedVersion> version;
+  std::unique_ptr<RecordedVerdict> verdict;
+  std::exception_ptr verdict_failure;
+};
+
+ParsedEntry parsed_entry(const ledger::Entry& entry, const std::string& file) {
+  ParsedEntry parsed;
+  if (entry.kind == ledger::EntryKind::kVerdict) {
+    try {
+      if (std::optional<RecordedVerdict> verdict = verdict_from_entry(entry, file)) {
+        parsed.verdict = std::make_unique<RecordedVerdict>(std::move(*verdict));
+      }
+    } catch (...) {
+      parsed.verdict_failure = std::current_exception();
+    }
+    return parsed;
+  }
+  parsed.version = std::make_unique<claims::ParsedVersion>();
+  parsed.version->claim_id = entry.claim_id;
+  parsed.version->status = claims::registered_version_of(entry, file, &parsed.version->version);
+  return parsed;
+}
+
+}  // namespace
+
 LedgerContents read_ledger_contents(ledger::Ledger& ledger) {
+  // One scan reads (and checks) every entry; the claim entries and verdicts are
+  // parsed on every core while it goes on. As before the scan's own failure comes
+  // first, then the first bad claim entry in ledger order, then the first bad verdict.
+  const std::string& file = ledger.path();
+  Pipeline<ledger::Entry, ParsedEntry> parse(
+      thread_count(0), [&](ledger::Entry& entry) { return parsed_entry(entry, file); });
+  ledger::throw_unless_ok(ledger.for_each([&](const ledger::Entry& entry) {
+    if (entry.kind == ledger::EntryKind::kVerdict ||
+        entry.kind == ledger::EntryKind::kClaimRegistered ||
+        entry.kind == ledger::EntryKind::kClaimAmended) {
+      parse.push(entry);
+    }
+    return true;
+  }));
+  std::vector<ParsedEntry> parsed = parse.finish();
+  std::vector<claims::ParsedVersion> versions;
+  std::size_t verdicts = 0;
+  for (ParsedEntry& entry : parsed) {
+    if (entry.version) versions.push_back(std::move(*entry.version));
+    if (entry.verdict) ++verdicts;
+  }
+  std::vector<std::string> order;
+  std::map<std::string, claims::RegisteredClaim> claims =
+      claims::claims_of(std::move(versions), &order);
   LedgerContents contents;
-  // One scan reads (and checks) every entry; the verdicts' payloads are parsed
-  // afterwards on every core, and the first bad one in ledger order is the one named.
-  std::vector<ledger::Entry> entries;
-  contents.claims = claims::ClaimRegistry(ledger).all(&entries);
-  std::vector<std::optional<RecordedVerdict>> parsed(entries.size());
-  parallel_for(0, entries.size(), thread_count(0), [&](std::size_t i) {
-    parsed[i] = verdict_from_entry(entries[i], ledger.path());
-    entries[i].payload = std::string();
-  });
-  contents.verdicts.reserve(parsed.size());
-  for (std::optional<RecordedVerdict>& verdict : parsed) {
-    if (verdict) contents.verdicts.push_back(std::move(*verdict));
+  contents.claims.reserve(order.size());
+  for (const std::string& id : order) contents.claims.push_back(std::move(claims[id]));
+  for (const ParsedEntry& entry : parsed) {
+    if (entry.verdict_failure) std::rethrow_exception(entry.verdict_failure);
+  }
+  contents.verdicts.reserve(verdicts);
+  for (ParsedEntry& entry : parsed) {
+    if (entry.verdict) contents.verdicts.push_back(std::move(*entry.verdict));
   }
   return contents;
 }
