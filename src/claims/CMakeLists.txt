@@ -10,6 +10,7 @@ add_library(proofline_claims STATIC
   report_section.cc
   verdict.cc
   verdict_key.cc
+  verdict_reader.cc
   verdict_record.cc
 )
 target_include_directories(proofline_claims PUBLIC ${PROJECT_SOURCE_DIR})

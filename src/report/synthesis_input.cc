@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "src/claims/verdict_key.h"
+#include "src/claims/verdict_reader.h"
 #include "src/common/canonical_json.h"
 #include "src/common/error.h"
 #include "src/common/json_file.h"
@@ -34,6 +35,13 @@ std::optional<RecordedVerdict> verdict_from_entry(const ledger::Entry& entry,
   verdict.claim_id = entry.claim_id;
   verdict.seq = entry.seq;
   verdict.time = entry.time;
+  // A payload of the plain shape is read straight into its record; any other is
+  // parsed whole below, which decides it as before (claims/verdict_reader.h).
+  if (std::optional<claims::PlainVerdict> plain = claims::read_plain_verdict(entry.payload)) {
+    ledger::throw_unless_ok(claims::check_verdict_key(entry, plain->key_fields, file));
+    verdict.record = std::move(plain->record);
+    return verdict;
+  }
   try {
     nlohmann::json payload = entry.payload_json();
     // A verdict counts for its job only under the key its payload gives it.
