@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <utility>
 
 namespace proofline::claims {
@@ -57,7 +58,7 @@ enum class Field {
 };
 
 struct Member {
-  const char* name;
+  std::string_view name;
   Field field;
   Kind kind;
 };
@@ -104,9 +105,9 @@ constexpr Member kProvenanceMembers[] = {
 };
 
 template <std::size_t N>
-const Member* member_named(const Member (&members)[N], const std::string& name) {
+const Member* member_named(const Member (&members)[N], std::string_view name) {
   for (const Member& member : members) {
-    if (name == member.name) return &member;
+    if (name.size() == member.name.size() && name == member.name) return &member;
   }
   return nullptr;
 }
@@ -301,7 +302,7 @@ class PlainVerdictReader final : public json::json_sax_t {
   }
   // The member's value, kept for verdict_unique_key.
   bool key_value(json value) {
-    out_.key_fields[member_->name] = std::move(value);
+    out_.key_fields[std::string(member_->name)] = std::move(value);
     return done();
   }
   std::string* string_field() {

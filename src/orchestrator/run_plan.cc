@@ -88,6 +88,7 @@ PlannedRun plan_registered_claims(const std::vector<claims::RegisteredClaim>& cl
     }
   });
   PlannedRun planned;
+  planned.work.reserve(claims.size());
   for (std::size_t i = 0; i < claims.size(); ++i) {
     const claims::RegisteredClaim& claim = claims[i];
     if (!each[i].jobs) {

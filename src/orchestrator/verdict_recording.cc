@@ -7,6 +7,7 @@
 #include "src/claims/verdict_key.h"
 #include "src/common/canonical_json.h"
 #include "src/common/parallel_for.h"
+#include "src/common/pipeline.h"
 #include "src/ledger/status_error.h"
 #include "src/orchestrator/runner.h"
 
@@ -125,39 +126,61 @@ class PriorFields : public json::json_sax_t {
   std::optional<json> rerun_of_;
 };
 
-// Notes the verdict entry `entry` for its job in *priors, read from `fields` (its
-// payload, or the fields of it claims::verdict_unique_key reads): a Corruption when
-// the entry's stored unique key is not the one they give. A verdict without an
-// inputs_key belongs to no job and is left out; any other counts as tried, and one
-// that decides its job (claims::decides_job) as measured.
-ledger::Status note_prior(const ledger::Entry& entry, const json& fields, const std::string& file,
-                          PriorVerdicts* priors) {
-  const ledger::Status key = claims::check_verdict_key(entry, fields, file);
-  if (!key.ok()) return key;
-  if (fields.value("inputs_key", json()).is_null()) return ledger::Status::success();
-  PriorVerdict& prior =
-      (*priors)[{fields.value("claim_version", 0), fields.value("inputs_key", "")}];
-  prior.any = true;
-  const std::optional<claims::Verdict> verdict =
-      claims::parse_verdict(fields.value("verdict", std::string()));
-  if (verdict && claims::decides_job(fields)) prior = PriorVerdict{true, true, verdict, entry.seq};
+// A verdict entry read for the priors of its claim: the fields of its payload
+// claims::verdict_unique_key reads (through the SAX fields when they are plain, else
+// the whole payload), and the check of its stored unique key against them.
+struct ReadPrior {
+  std::uint64_t seq = 0;
+  bool readable = false;  // an unreadable payload is verify's business: it does not count
+  json fields;
+  ledger::Status key;  // a Corruption when the stored key is not the one the fields give
+};
+
+ReadPrior read_prior(const ledger::Entry& entry, const std::string& file) {
+  ReadPrior read;
+  read.seq = entry.seq;
+  PriorFields fields;
+  if (json::sax_parse(entry.payload, &fields) && fields.complete()) {
+    read.fields = fields.key_fields();
+  } else {
+    try {
+      read.fields = entry.payload_json();
+    } catch (const json::exception&) {
+      return read;
+    }
+  }
+  read.readable = true;
+  read.key = claims::check_verdict_key(entry, read.fields, file);
+  return read;
+}
+
+// Notes the verdict entry `read` for its job in *priors: the Corruption of its key
+// check, if any; else a verdict without an inputs_key belongs to no job and is left
+// out, any other counts as tried, and one that decides its job (claims::decides_job)
+// as measured. Fields of other types than a verdict's do not count.
+ledger::Status note_prior(const ReadPrior& read, PriorVerdicts* priors) {
+  if (!read.readable) return ledger::Status::success();
+  if (!read.key.ok()) return read.key;
+  const json& fields = read.fields;
+  try {
+    if (fields.value("inputs_key", json()).is_null()) return ledger::Status::success();
+    PriorVerdict& prior =
+        (*priors)[{fields.value("claim_version", 0), fields.value("inputs_key", "")}];
+    prior.any = true;
+    const std::optional<claims::Verdict> verdict =
+        claims::parse_verdict(fields.value("verdict", std::string()));
+    if (verdict && claims::decides_job(fields)) prior = PriorVerdict{true, true, verdict, read.seq};
+  } catch (const json::exception&) {
+    // A payload whose members are not a verdict's: verify's business.
+  }
   return ledger::Status::success();
 }
 
 // One verdict entry of ledger `file` added to its claim's PriorVerdicts (entries in
-// ledger order), through the SAX fields when they are plain, else the full parse.
+// ledger order).
 ledger::Status add_prior(const ledger::Entry& entry, const std::string& file,
                          PriorVerdicts* priors) {
-  PriorFields fields;
-  if (json::sax_parse(entry.payload, &fields) && fields.complete()) {
-    return note_prior(entry, fields.key_fields(), file, priors);
-  }
-  try {
-    return note_prior(entry, entry.payload_json(), file, priors);
-  } catch (const json::exception&) {
-    // An unreadable payload is verify's business; it does not count here.
-  }
-  return ledger::Status::success();
+  return note_prior(read_prior(entry, file), priors);
 }
 
 }  // namespace
@@ -196,37 +219,28 @@ ledger::Status prior_verdicts_of(ledger::Ledger& ledger, const std::vector<std::
   }
   std::map<std::string, std::vector<std::size_t>> wanted;  // claim id -> places in claim_ids
   for (std::size_t i = 0; i < claim_ids.size(); ++i) wanted[claim_ids[i]].push_back(i);
-  // The scan reads and checks the entries; their payloads are parsed afterwards on
-  // every core, each claim's in ledger order.
-  std::vector<ledger::Entry> entries;
+  // The scan reads and checks the entries; their payloads are read on every core
+  // while it goes on, and noted in ledger order, so the first bad entry in ledger
+  // order is the one named.
+  std::vector<PriorVerdicts*> of_entry;  // each read entry's claim's priors
+  std::map<std::string, PriorVerdicts> by_claim;
+  Pipeline<ledger::Entry, ReadPrior> read(
+      thread_count(0), [&](ledger::Entry& entry) { return read_prior(entry, ledger.path()); });
   const ledger::Status status = ledger.for_each([&](const ledger::Entry& entry) {
     if (entry.kind == ledger::EntryKind::kVerdict && wanted.count(entry.claim_id)) {
-      entries.push_back(entry);
+      of_entry.push_back(&by_claim[entry.claim_id]);
+      read.push(entry);
     }
     return true;
   });
   if (!status.ok()) return status;
-  std::map<std::string, std::vector<const ledger::Entry*>> by_claim;
-  for (const ledger::Entry& entry : entries) by_claim[entry.claim_id].push_back(&entry);
-  std::vector<std::pair<const std::string*, const std::vector<const ledger::Entry*>*>> claims;
-  for (const auto& [id, of_claim] : by_claim) claims.emplace_back(&id, &of_claim);
-  std::vector<PriorVerdicts> parsed(claims.size());
-  std::vector<ledger::Status> failures(claims.size());
-  parallel_for(0, claims.size(), thread_count(0), [&](std::size_t c) {
-    for (const ledger::Entry* entry : *claims[c].second) {
-      failures[c] = add_prior(*entry, ledger.path(), &parsed[c]);
-      if (!failures[c].ok()) return;
-    }
-  });
-  // The first bad entry in ledger order is the one named, as a sequential read would.
-  const ledger::Status* first = nullptr;
-  for (const ledger::Status& failure : failures) {
-    if (!failure.ok() && (first == nullptr || failure.bad_seq() < first->bad_seq()))
-      first = &failure;
+  const std::vector<ReadPrior> reads = read.finish();
+  for (std::size_t i = 0; i < reads.size(); ++i) {
+    const ledger::Status noted = note_prior(reads[i], of_entry[i]);
+    if (!noted.ok()) return noted;
   }
-  if (first != nullptr) return *first;
-  for (std::size_t c = 0; c < claims.size(); ++c) {
-    for (std::size_t place : wanted.at(*claims[c].first)) priors[place] = parsed[c];
+  for (auto& [id, of_claim] : by_claim) {
+    for (std::size_t place : wanted.at(id)) priors[place] = of_claim;
   }
   *priors_out = std::move(priors);
   return ledger::Status::success();
