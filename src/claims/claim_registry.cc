@@ -26,6 +26,19 @@ std::string absolute_path(const std::string& path) {
   return (error ? fs::path(path) : absolute).lexically_normal().string();
 }
 
+// get<std::string>() of `value`, moved out of it when it is a string (the payload is
+// not read again); the same type_error otherwise.
+std::string taken_string(json& value) {
+  return value.is_string() ? std::move(value.get_ref<std::string&>()) : value.get<std::string>();
+}
+
+// value(key, std::string()) of the object `payload`, its string moved out.
+std::string taken_member(json& payload, const char* key) {
+  if (!payload.is_object()) return payload.value(key, std::string());  // throws type_error
+  const auto member = payload.find(key);
+  return member == payload.end() ? std::string() : taken_string(*member);
+}
+
 }  // namespace
 
 // A stored version is trusted only as far as its hash matches its document; one
@@ -46,10 +59,10 @@ ledger::Status registered_version_of(const ledger::Entry& entry, const std::stri
   RegisteredVersion version;
   try {
     version.version = payload.at("version").get<int>();
-    version.hash = payload.at("hash").get<std::string>();
-    version.source_path = payload.value("source_path", std::string());
-    version.reason = payload.value("reason", std::string());
-    version.previous_hash = payload.value("previous_hash", std::string());
+    version.hash = taken_string(payload.at("hash"));
+    version.source_path = taken_member(payload, "source_path");
+    version.reason = taken_member(payload, "reason");
+    version.previous_hash = taken_member(payload, "previous_hash");
     if (payload.contains("agents")) version.agents = identities_from_json(payload["agents"]);
     // Moved out last, when nothing else can fail: the payload is not read again.
     version.document = std::move(payload.at("document"));
@@ -114,9 +127,8 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
   // and their hashes checked on every core, a whole read's while the scan goes on,
   // and the first bad one in ledger order is the one named.
   const std::size_t threads = thread_count(only ? 1 : 0);
-  Pipeline<ledger::Entry, ParsedVersion> parse(threads, [&](ledger::Entry& entry) {
-    return parsed_version_of(entry, ledger.path());
-  });
+  Pipeline<ledger::Entry, ParsedVersion> parse(
+      threads, [&](ledger::Entry& entry) { return parsed_version_of(entry, ledger.path()); });
   ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind == ledger::EntryKind::kVerdict && verdicts) verdicts->push_back(entry);

@@ -412,14 +412,14 @@ class PlainVerdictReader final : public json::json_sax_t {
   }
 
   PlainVerdict out_;
-  int depth_ = 0;           // 0 outside the payload, 1 in it, 2 in its provenance
-  bool finished_ = false;   // the payload's object was closed
+  int depth_ = 0;          // 0 outside the payload, 1 in it, 2 in its provenance
+  bool finished_ = false;  // the payload's object was closed
   bool odd_ = false;
   const Member* member_ = nullptr;  // whose value is due
   bool seen_[static_cast<std::size_t>(Field::kCount)] = {};
-  json value_;                        // a JSON member being built
+  json value_;                         // a JSON member being built
   std::optional<DomBuilder> builder_;  // while one is
-  int sub_depth_ = 0;                 // containers open in it
+  int sub_depth_ = 0;                  // containers open in it
 };
 
 }  // namespace

@@ -6,9 +6,8 @@
 // shortest form that parses back to the same double. Equal documents give equal
 // bytes on every machine. NaN and infinities have no JSON form and are refused.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace proofline {
 

@@ -252,9 +252,9 @@ class DocumentMatch final : public nlohmann::json_sax<nlohmann::json> {
   struct Frame {
     const nlohmann::json* container;
     bool object;
-    std::size_t index;               // an array's next element
-    const nlohmann::json* pending;   // an object's member whose key was just read
-    std::size_t seen_from;           // where this object's members start in seen_
+    std::size_t index;              // an array's next element
+    const nlohmann::json* pending;  // an object's member whose key was just read
+    std::size_t seen_from;          // where this object's members start in seen_
   };
 
   // The expected value the next event must be, or null when there is none.
@@ -283,8 +283,7 @@ class DocumentMatch final : public nlohmann::json_sax<nlohmann::json> {
 
 }  // namespace
 
-bool json_text_is(std::string_view text, const nlohmann::json& expected,
-                  const JsonLimits& limits) {
+bool json_text_is(std::string_view text, const nlohmann::json& expected, const JsonLimits& limits) {
   DocumentMatch match(expected, limits);
   const bool parsed = nlohmann::json::sax_parse(text.begin(), text.end(), &match);
   return match.matched(parsed);

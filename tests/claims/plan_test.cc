@@ -112,9 +112,12 @@ TEST_F(PlanTest, InputsKeyWithDeclaredInputsIsTheHashOfTheCanonicalObject) {
   for (const Job& job : plan_jobs(with_inputs, 1, options_)) {
     ASSERT_FALSE(job.extra_inputs.is_null());
     // The definition, as a document given to canonical_json.
-    const json inputs = {{"agent_sha256", job.agent_sha256}, {"claim_hash", job.claim_hash},
-                         {"extra_inputs", job.extra_inputs}, {"model_sha256", job.model_sha256},
-                         {"params", job.params},             {"role", to_string(job.role)},
+    const json inputs = {{"agent_sha256", job.agent_sha256},
+                         {"claim_hash", job.claim_hash},
+                         {"extra_inputs", job.extra_inputs},
+                         {"model_sha256", job.model_sha256},
+                         {"params", job.params},
+                         {"role", to_string(job.role)},
                          {"roster_index", job.roster_index}};
     EXPECT_EQ(job.inputs_key, sha256_hex(canonical_json(inputs)));
     const Sha256Digest digest = sha256(canonical_json(json{{"claim_hash", job.claim_hash},

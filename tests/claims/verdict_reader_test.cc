@@ -27,8 +27,7 @@ bool read_agrees(const std::string& payload) {
   const json document = json::parse(payload);
   EXPECT_EQ(json(plain->record).dump(), json(verdict_record_from(json(document))).dump())
       << payload;
-  EXPECT_EQ(key_text(verdict_unique_key(plain->key_fields)),
-            key_text(verdict_unique_key(document)))
+  EXPECT_EQ(key_text(verdict_unique_key(plain->key_fields)), key_text(verdict_unique_key(document)))
       << payload;
   return true;
 }
@@ -89,11 +88,11 @@ TEST(PlainVerdict, WhatTheOrchestratorWritesIsReadAsTheFullParseReadsIt) {
 
 TEST(PlainVerdict, AnyOtherPayloadIsLeftToTheFullParseOrReadAsIt) {
   const json full = full_record();
-  std::vector<std::string> payloads = {"", "null", "[]", "\"x\"", "{", "{} {}",
-                                       full.dump() + " x", full.dump() + "{}"};
+  std::vector<std::string> payloads = {
+      "", "null", "[]", "\"x\"", "{", "{} {}", full.dump() + " x", full.dump() + "{}"};
   // Each member missing, of every other JSON type, and twice.
-  const std::vector<json> values = {nullptr, true, 7, -7, 4294967296, 2.5, "seven",
-                                    json::array({1}), json::object({{"a", 1}})};
+  const std::vector<json> values = {
+      nullptr, true, 7, -7, 4294967296, 2.5, "seven", json::array({1}), json::object({{"a", 1}})};
   auto mutate = [&](const json& base, const std::string& key, bool in_provenance) {
     json without = base;
     (in_provenance ? without["provenance"] : without).erase(key);

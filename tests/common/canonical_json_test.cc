@@ -77,8 +77,9 @@ TEST(IdenticalJson, TrueOnlyWhereTheCanonicalBytesAgree) {
 }
 
 TEST(CanonicalJson, AStringAppendedIsItsCanonicalJson) {
-  for (const std::string& text : std::vector<std::string>{"", "plain ascii 0-9 /", "quote \" backslash \\", "tab\t\n\x01",
-                                 "\x7f", "é ü 漢", std::string("nul\0in", 6)}) {
+  for (const std::string& text :
+       std::vector<std::string>{"", "plain ascii 0-9 /", "quote \" backslash \\", "tab\t\n\x01",
+                                "\x7f", "é ü 漢", std::string("nul\0in", 6)}) {
     std::string out = "x";
     append_canonical_string(text, &out);
     EXPECT_EQ(out, "x" + canonical_json(nlohmann::json(text))) << text;

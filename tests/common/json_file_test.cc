@@ -134,8 +134,8 @@ TEST(JsonFile, TextIsTheDocumentExactlyWhenItParsesToAnIdenticalOne) {
       // not one document: trailing text, truncated, empty, two documents
       R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,
           "list":[1,"two",[3.25],{}],"nested":{"a":{"b":[]}},"text":"é\n\"q\""} x)",
-      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,"list":[1,"two")",
-      "", "{} {}"};
+      R"({"id":"c","n":3,"m":-2,"x":0.5,"z":0.0,"ok":true,"none":null,"list":[1,"two")", "",
+      "{} {}"};
   for (const std::string& text : texts) {
     EXPECT_EQ(json_text_is(text, expected), parses_identical(text, expected)) << text;
   }
@@ -154,8 +154,8 @@ TEST(JsonFile, TextIsNoDocumentBeyondTheBoundsEvenWhenEqual) {
   EXPECT_TRUE(json_text_is(bound, nlohmann::json::parse(bound)));
   EXPECT_FALSE(json_text_is(R"([1e999])", nlohmann::json::parse("[1]")));
   EXPECT_FALSE(json_text_is(R"([18446744073709551615])", nlohmann::json::parse("[-1]")));
-  EXPECT_TRUE(json_text_is(R"([18446744073709551615])",
-                           nlohmann::json::parse("[18446744073709551615]")));
+  EXPECT_TRUE(
+      json_text_is(R"([18446744073709551615])", nlohmann::json::parse("[18446744073709551615]")));
 }
 
 TEST(JsonFile, FifoAndDeviceAreRefusedWithoutReading) {

@@ -32,7 +32,8 @@ TEST(Pipeline, WorkOverlapsProductionOnAnotherThread) {
   // Every item is worked on while the producer waits for it: possible only when a
   // thread other than the producer's takes the batches.
   std::atomic<int> done{0};
-  Pipeline<int, int> pipeline(2, [&](int& item) { return ++done, item * 2; }, 1);
+  Pipeline<int, int> pipeline(
+      2, [&](int& item) { return ++done, item * 2; }, 1);
   for (int i = 0; i < 5; ++i) {
     pipeline.push(i);
     for (int wait = 0; done.load() <= i && wait < 100000; ++wait) std::this_thread::yield();
@@ -64,7 +65,8 @@ TEST(Pipeline, TheEarliestItemsExceptionIsRethrownAfterAllWereWorkedOn) {
 TEST(Pipeline, AProducerThatStopsEarlyLeavesNoThreadRunning) {
   std::atomic<int> calls{0};
   {
-    Pipeline<int, int> pipeline(3, [&](int& item) { return ++calls, item; }, 2);
+    Pipeline<int, int> pipeline(
+        3, [&](int& item) { return ++calls, item; }, 2);
     for (int i = 0; i < 50; ++i) pipeline.push(i);
     // No finish(): the destructor stops and joins the workers.
   }
