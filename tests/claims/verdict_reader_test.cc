@@ -10,6 +10,7 @@
 
 #include "src/claims/verdict_key.h"
 #include "src/claims/verdict_record.h"
+#include "tests/claims/sample_verdict.h"
 
 namespace proofline::claims {
 namespace {
@@ -32,34 +33,7 @@ bool read_agrees(const std::string& payload) {
   return true;
 }
 
-json full_record() {
-  VerdictRecord full;
-  full.claim_hash = std::string(64, 'a');
-  full.claim_version = 3;
-  full.role = Role::kSkeptic;
-  full.roster_index = 2;
-  full.agent = "./agents/a-long-agent-name.sh";
-  full.params = {{"alpha", {1, 2.5}}, {"model", "m.xml"}, {"neg", -4}};
-  full.inputs_key = std::string(64, 'b');
-  full.verdict = Verdict::kBroken;
-  full.reason = "broken holds: a reason longer than the small-string buffer";
-  full.lets = {{"gain", 2.5}};
-  full.metrics = {{"y", {{"x", {1, 2}}, {"x_name", "alpha"}, {"y", {1.0, 2.5}}}}};
-  full.variants = {VariantRecord{}};
-  full.variants[0].label = "heavier";
-  full.variants[0].refutes_if = false;
-  full.checks = {CheckRecord{"finite", true, "all values finite"}};
-  full.refutes_if = true;
-  full.within_resolution = {{"decision", "BROKEN"}};
-  full.notes = {{"seen", {"yes", nullptr, true}}};
-  full.provenance.agent_path = "/abs/path/to/the/agent.sh";
-  full.provenance.agent_sha256 = std::string(64, 'c');
-  full.provenance.exit_status = 1;
-  full.provenance.confinement = SandboxDescription{{{"landlock_abi", 7}}};
-  full.provenance.computing_path = {{"engine", "mujoco"}};
-  full.rerun_of = 12;
-  return full;
-}
+json full_record() { return testing::sample_verdict(); }
 
 TEST(PlainVerdict, WhatTheOrchestratorWritesIsReadAsTheFullParseReadsIt) {
   EXPECT_TRUE(read_agrees(full_record().dump()));

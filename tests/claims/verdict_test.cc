@@ -11,6 +11,7 @@
 #include "src/claims/claim.h"
 #include "src/claims/verdict_record.h"
 #include "src/common/error.h"
+#include "tests/claims/sample_verdict.h"
 
 namespace proofline::claims {
 namespace {
@@ -143,29 +144,7 @@ std::string read_moving(json payload) {
 }
 
 TEST(VerdictRecord, ARecordMovedOutOfItsPayloadIsTheOneGetReads) {
-  VerdictRecord full;
-  full.claim_hash = std::string(64, 'a');
-  full.claim_version = 3;
-  full.role = Role::kSkeptic;
-  full.roster_index = 2;
-  full.agent = "./agents/a-long-agent-name.sh";
-  full.params = {{"alpha", {1, 2.5}}, {"model", "m.xml"}};
-  full.inputs_key = std::string(64, 'b');
-  full.verdict = Verdict::kBroken;
-  full.reason = "broken holds: a reason longer than the small-string buffer";
-  full.lets = {{"gain", 2.5}};
-  full.metrics = {{"y", {{"x", {1, 2}}, {"y", {1.0, 2.5}}}}};
-  full.variants = {VariantRecord{}};
-  full.variants[0].label = "heavier";
-  full.checks = {CheckRecord{"finite", true, "all values finite"}};
-  full.refutes_if = true;
-  full.notes = {{"seen", "yes"}};
-  full.provenance.agent_path = "/abs/path/to/the/agent.sh";
-  full.provenance.agent_sha256 = std::string(64, 'c');
-  full.provenance.exit_status = 1;
-  full.provenance.confinement = Unconfined{};
-  full.provenance.computing_path = {{"engine", "mujoco"}};
-  full.rerun_of = 12;
+  const VerdictRecord full = testing::sample_verdict();
   const json stored = full;
   std::vector<json> payloads = {stored, json::object(), json::parse(R"({"verdict": "BROKEN"})")};
   // Each field missing in turn, then each of the wrong type in turn.
