@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "src/common/atomic_file.h"
 #include "src/common/error.h"
@@ -66,44 +68,45 @@ PlannedRun plan_registered_claims(const std::vector<claims::RegisteredClaim>& cl
   claims::PlanOptions plan = plan_options_for_run(run_directory);
   plan.tolerate_missing = lenient;
   plan.agent_lookups = std::make_shared<claims::AgentLookups>();
-  // Each claim is planned on its own, on every core; the results are gathered in the
-  // claims' order, so the plan (and the first error when not lenient) is the same
-  // for any number of threads.
-  struct OneClaim {
-    std::optional<ClaimJobs> jobs;
-    std::vector<claims::AgentCheck> checks;
-    std::string problem;
-  };
-  std::vector<OneClaim> each(claims.size());
+  // Each claim is planned on its own, on every core, into its own place; the results
+  // are gathered in the claims' order, so the plan (and the first error when not
+  // lenient) is the same for any number of threads. A claim planned stays where it
+  // was made (at 10^4 claims, moving each into another vector was a serial 4 % of an
+  // idle run's CPU).
+  std::vector<ClaimJobs> work(claims.size());
+  std::vector<std::vector<claims::AgentCheck>> checks(claims.size());
+  std::vector<std::optional<std::string>> problems(claims.size());
   parallel_for(0, claims.size(), thread_count(0), [&](std::size_t i) {
     const claims::RegisteredVersion& latest = claims[i].latest();
     try {
-      ClaimJobs jobs{claims::claim_from_registered(claims[i], latest), {}};
-      jobs.jobs = claims::plan_jobs(jobs.claim, latest.version, plan);
-      each[i].checks = claims::check_agents(latest.agents, jobs.jobs);
-      each[i].jobs = std::move(jobs);
+      work[i].claim = claims::claim_from_registered(claims[i], latest);
+      work[i].jobs = claims::plan_jobs(work[i].claim, latest.version, plan);
+      checks[i] = claims::check_agents(latest.agents, work[i].jobs);
     } catch (const InputError& error) {
       if (!lenient) throw;
-      each[i].problem = error.what();
+      problems[i] = error.what();
     }
   });
   PlannedRun planned;
-  planned.work.reserve(claims.size());
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < claims.size(); ++i) {
     const claims::RegisteredClaim& claim = claims[i];
-    if (!each[i].jobs) {
-      planned.not_planned.emplace_back(claim.id, each[i].problem);
+    if (problems[i]) {
+      planned.not_planned.emplace_back(claim.id, std::move(*problems[i]));
       continue;
     }
-    for (claims::AgentCheck& check : each[i].checks) {
+    for (claims::AgentCheck& check : checks[i]) {
       if (check.state == claims::AgentState::kFresh) continue;
       const bool stale = check.stale();
-      AgentMismatch mismatch{claim.id, claim.latest().version, each[i].jobs->claim.source_path,
+      AgentMismatch mismatch{claim.id, claim.latest().version, work[i].claim.source_path,
                              std::move(check)};
       (stale ? planned.stale_agents : planned.unrecorded_agents).push_back(std::move(mismatch));
     }
-    planned.work.push_back(std::move(*each[i].jobs));
+    if (kept != i) work[kept] = std::move(work[i]);
+    ++kept;
   }
+  work.resize(kept);
+  planned.work = std::move(work);
   return planned;
 }
 
