@@ -1,5 +1,7 @@
 #include "src/claims/claim_registry.h"
 
+#include <climits>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -9,6 +11,7 @@
 #include "src/claims/plan.h"
 #include "src/common/canonical_json.h"
 #include "src/common/error.h"
+#include "src/common/json_members.h"
 #include "src/common/parallel_for.h"
 #include "src/common/pipeline.h"
 #include "src/common/sha256.h"
@@ -26,17 +29,59 @@ std::string absolute_path(const std::string& path) {
   return (error ? fs::path(path) : absolute).lexically_normal().string();
 }
 
-// get<std::string>() of `value`, moved out of it when it is a string (the payload is
-// not read again); the same type_error otherwise.
-std::string taken_string(json& value) {
-  return value.is_string() ? std::move(value.get_ref<std::string&>()) : value.get<std::string>();
+// *field = the string `value`, moved; false when it is not a string.
+bool take_string(json& value, std::string* field) {
+  if (!value.is_string()) return false;
+  *field = std::move(value.get_ref<std::string&>());
+  return true;
 }
 
-// value(key, std::string()) of the object `payload`, its string moved out.
-std::string taken_member(json& payload, const char* key) {
-  if (!payload.is_object()) return payload.value(key, std::string());  // throws type_error
-  const auto member = payload.find(key);
-  return member == payload.end() ? std::string() : taken_string(*member);
+bool is_int(const json& value) {
+  if (value.is_number_unsigned()) {
+    return value.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX);
+  }
+  return value.is_number_integer() && value.get<std::int64_t>() >= INT_MIN &&
+         value.get<std::int64_t>() <= INT_MAX;
+}
+
+// The version a claim payload of the plain shape holds, read member by member
+// without building the payload's document (for_each_member): an object, each member
+// once, "version" an integer within an int, "hash" a string, a "document", and
+// "source_path", "reason", "previous_hash" strings and "agents" as
+// identities_from_json reads them when present. Then *version is what the full
+// parse in registered_version_of reads from it; false (and *version unspecified)
+// for any other payload, which the full parse decides.
+bool read_plain_version(const std::string& payload, RegisteredVersion* version) {
+  bool has_version = false;
+  bool has_hash = false;
+  bool has_document = false;
+  std::optional<json> agents;
+  const bool plain = for_each_member(payload, [&](const std::string& key, json&& value) {
+    if (key == "version") {
+      if (!is_int(value)) return false;
+      version->version = value.get<int>();
+      return has_version = true;
+    }
+    if (key == "hash") return has_hash = take_string(value, &version->hash);
+    if (key == "source_path") return take_string(value, &version->source_path);
+    if (key == "reason") return take_string(value, &version->reason);
+    if (key == "previous_hash") return take_string(value, &version->previous_hash);
+    if (key == "document") {
+      version->document = std::move(value);
+      return has_document = true;
+    }
+    if (key == "agents") agents = std::move(value);
+    return true;  // "id" and any other member: not part of the version
+  });
+  if (!plain || !has_version || !has_hash || !has_document) return false;
+  if (agents) {
+    try {
+      version->agents = identities_from_json(*agents);
+    } catch (const json::exception&) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -45,29 +90,32 @@ std::string taken_member(json& payload, const char* key) {
 // that does not is a damaged ledger `file` (a Corruption naming the entry).
 ledger::Status registered_version_of(const ledger::Entry& entry, const std::string& file,
                                      RegisteredVersion* out) {
-  const std::string where =
-      file + ": ledger entry " + std::to_string(entry.seq) + " (claim \"" + entry.claim_id + "\")";
   auto damaged = [&](const std::string& what) {
-    return ledger::Status::corruption(where + ": " + what, entry.seq);
+    return ledger::Status::corruption(file + ": ledger entry " + std::to_string(entry.seq) +
+                                          " (claim \"" + entry.claim_id + "\"): " + what,
+                                      entry.seq);
   };
-  json payload;
-  try {
-    payload = entry.payload_json();
-  } catch (const json::exception& error) {
-    return damaged("expected a JSON payload, found unparsable text");
-  }
   RegisteredVersion version;
-  try {
-    version.version = payload.at("version").get<int>();
-    version.hash = taken_string(payload.at("hash"));
-    version.source_path = taken_member(payload, "source_path");
-    version.reason = taken_member(payload, "reason");
-    version.previous_hash = taken_member(payload, "previous_hash");
-    if (payload.contains("agents")) version.agents = identities_from_json(payload["agents"]);
-    // Moved out last, when nothing else can fail: the payload is not read again.
-    version.document = std::move(payload.at("document"));
-  } catch (const json::exception& error) {
-    return damaged("expected a claim payload, found " + payload.dump());
+  if (!read_plain_version(entry.payload, &version)) {
+    version = RegisteredVersion();
+    json payload;
+    try {
+      payload = entry.payload_json();
+    } catch (const json::exception& error) {
+      return damaged("expected a JSON payload, found unparsable text");
+    }
+    try {
+      version.version = payload.at("version").get<int>();
+      version.hash = payload.at("hash").get<std::string>();
+      version.source_path = payload.value("source_path", std::string());
+      version.reason = payload.value("reason", std::string());
+      version.previous_hash = payload.value("previous_hash", std::string());
+      if (payload.contains("agents")) version.agents = identities_from_json(payload["agents"]);
+      // Moved out last, when nothing else can fail: the payload is not read again.
+      version.document = std::move(payload.at("document"));
+    } catch (const json::exception& error) {
+      return damaged("expected a claim payload, found " + payload.dump());
+    }
   }
   if (sha256_hex(canonical_json(version.document)) != version.hash) {
     return damaged("expected the stored hash " + version.hash +

@@ -6,6 +6,7 @@ add_library(proofline_common
   nearest_word.cc
   parallel_for.cc
   json_file.cc
+  json_members.cc
   json_reader.cc
   terminal_text.cc
   sha256.cc

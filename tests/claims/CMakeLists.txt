@@ -1,6 +1,7 @@
 proofline_test(claim_loader_test SOURCES claim_loader_test.cc LIBS proofline_claims)
 proofline_test(malformed_claims_test SOURCES malformed_claims_test.cc LIBS proofline_claims)
-proofline_test(claim_registry_test SOURCES claim_registry_test.cc LIBS proofline_claims)
+proofline_test(claim_registry_test SOURCES claim_registry_test.cc registered_version_test.cc
+               LIBS proofline_claims)
 proofline_test(plan_test SOURCES plan_test.cc agent_locator_test.cc LIBS proofline_claims)
 # Drives the real program: register / amend / show / status against a ledger file.
 proofline_test(claim_commands_test SOURCES claim_commands_test.cc
