@@ -1,5 +1,7 @@
 #include "src/claims/claim_registry.h"
 
+#include <climits>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -9,7 +11,9 @@
 #include "src/claims/plan.h"
 #include "src/common/canonical_json.h"
 #include "src/common/error.h"
+#include "src/common/json_members.h"
 #include "src/common/parallel_for.h"
+#include "src/common/pipeline.h"
 #include "src/common/sha256.h"
 #include "src/ledger/status_error.h"
 
@@ -25,33 +29,93 @@ std::string absolute_path(const std::string& path) {
   return (error ? fs::path(path) : absolute).lexically_normal().string();
 }
 
+// *field = the string `value`, moved; false when it is not a string.
+bool take_string(json& value, std::string* field) {
+  if (!value.is_string()) return false;
+  *field = std::move(value.get_ref<std::string&>());
+  return true;
+}
+
+bool is_int(const json& value) {
+  if (value.is_number_unsigned()) {
+    return value.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX);
+  }
+  return value.is_number_integer() && value.get<std::int64_t>() >= INT_MIN &&
+         value.get<std::int64_t>() <= INT_MAX;
+}
+
+// The version a claim payload of the plain shape holds, read member by member
+// without building the payload's document (for_each_member): an object, each member
+// once, "version" an integer within an int, "hash" a string, a "document", and
+// "source_path", "reason", "previous_hash" strings and "agents" as
+// identities_from_json reads them when present. Then *version is what the full
+// parse in registered_version_of reads from it; false (and *version unspecified)
+// for any other payload, which the full parse decides.
+bool read_plain_version(const std::string& payload, RegisteredVersion* version) {
+  bool has_version = false;
+  bool has_hash = false;
+  bool has_document = false;
+  std::optional<json> agents;
+  const bool plain = for_each_member(payload, [&](const std::string& key, json&& value) {
+    if (key == "version") {
+      if (!is_int(value)) return false;
+      version->version = value.get<int>();
+      return has_version = true;
+    }
+    if (key == "hash") return has_hash = take_string(value, &version->hash);
+    if (key == "source_path") return take_string(value, &version->source_path);
+    if (key == "reason") return take_string(value, &version->reason);
+    if (key == "previous_hash") return take_string(value, &version->previous_hash);
+    if (key == "document") {
+      version->document = std::move(value);
+      return has_document = true;
+    }
+    if (key == "agents") agents = std::move(value);
+    return true;  // "id" and any other member: not part of the version
+  });
+  if (!plain || !has_version || !has_hash || !has_document) return false;
+  if (agents) {
+    try {
+      version->agents = identities_from_json(*agents);
+    } catch (const json::exception&) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 // A stored version is trusted only as far as its hash matches its document; one
 // that does not is a damaged ledger `file` (a Corruption naming the entry).
-ledger::Status version_from_entry(const ledger::Entry& entry, const std::string& file,
-                                  RegisteredVersion* out) {
-  const std::string where =
-      file + ": ledger entry " + std::to_string(entry.seq) + " (claim \"" + entry.claim_id + "\")";
+ledger::Status registered_version_of(const ledger::Entry& entry, const std::string& file,
+                                     RegisteredVersion* out) {
   auto damaged = [&](const std::string& what) {
-    return ledger::Status::corruption(where + ": " + what, entry.seq);
+    return ledger::Status::corruption(file + ": ledger entry " + std::to_string(entry.seq) +
+                                          " (claim \"" + entry.claim_id + "\"): " + what,
+                                      entry.seq);
   };
-  json payload;
-  try {
-    payload = entry.payload_json();
-  } catch (const json::exception& error) {
-    return damaged("expected a JSON payload, found unparsable text");
-  }
   RegisteredVersion version;
-  try {
-    version.version = payload.at("version").get<int>();
-    version.hash = payload.at("hash").get<std::string>();
-    version.source_path = payload.value("source_path", std::string());
-    version.reason = payload.value("reason", std::string());
-    version.previous_hash = payload.value("previous_hash", std::string());
-    if (payload.contains("agents")) version.agents = identities_from_json(payload["agents"]);
-    // Moved out last, when nothing else can fail: the payload is not read again.
-    version.document = std::move(payload.at("document"));
-  } catch (const json::exception& error) {
-    return damaged("expected a claim payload, found " + payload.dump());
+  if (!read_plain_version(entry.payload, &version)) {
+    version = RegisteredVersion();
+    json payload;
+    try {
+      payload = entry.payload_json();
+    } catch (const json::exception& error) {
+      return damaged("expected a JSON payload, found unparsable text");
+    }
+    try {
+      version.version = payload.at("version").get<int>();
+      version.hash = payload.at("hash").get<std::string>();
+      version.source_path = payload.value("source_path", std::string());
+      version.reason = payload.value("reason", std::string());
+      version.previous_hash = payload.value("previous_hash", std::string());
+      if (payload.contains("agents")) version.agents = identities_from_json(payload["agents"]);
+      // Moved out last, when nothing else can fail: the payload is not read again.
+      version.document = std::move(payload.at("document"));
+    } catch (const json::exception& error) {
+      return damaged("expected a claim payload, found " + payload.dump());
+    }
   }
   if (sha256_hex(canonical_json(version.document)) != version.hash) {
     return damaged("expected the stored hash " + version.hash +
@@ -63,8 +127,6 @@ ledger::Status version_from_entry(const ledger::Entry& entry, const std::string&
   return ledger::Status::success();
 }
 
-}  // namespace
-
 ledger::Status with_blame_of_whole_read(ledger::Ledger& ledger, const ledger::Status& status) {
   if (!status.is_corruption()) return status;
   const ledger::Status whole = ledger.for_each([](const ledger::Entry&) { return true; });
@@ -73,10 +135,35 @@ ledger::Status with_blame_of_whole_read(ledger::Ledger& ledger, const ledger::St
                                     status.bad_seq());
 }
 
+std::map<std::string, RegisteredClaim> claims_of(std::vector<ParsedVersion>&& versions,
+                                                 std::vector<std::string>* order) {
+  // The first bad entry in ledger order is the one named, as a sequential read would.
+  for (const ParsedVersion& parsed : versions) ledger::throw_unless_ok(parsed.status);
+  std::map<std::string, RegisteredClaim> claims;
+  for (ParsedVersion& parsed : versions) {
+    auto [it, inserted] = claims.try_emplace(parsed.claim_id);
+    if (inserted) {
+      it->second.id = parsed.claim_id;
+      if (order) order->push_back(parsed.claim_id);
+    }
+    it->second.versions.push_back(std::move(parsed.version));
+  }
+  return claims;
+}
+
 namespace {
 
-// Fewer claim entries than this are parsed on the calling thread alone.
-constexpr std::size_t kParallelEntries = 64;
+bool is_claim_entry(const ledger::Entry& entry) {
+  return entry.kind == ledger::EntryKind::kClaimRegistered ||
+         entry.kind == ledger::EntryKind::kClaimAmended;
+}
+
+ParsedVersion parsed_version_of(const ledger::Entry& entry, const std::string& file) {
+  ParsedVersion parsed;
+  parsed.claim_id = entry.claim_id;
+  parsed.status = registered_version_of(entry, file, &parsed.version);
+  return parsed;
+}
 
 // The claims of the whole ledger, or only of `only` through the claim index (with
 // the verdict entries of its jobs in *verdicts, from the same read, when given).
@@ -85,40 +172,21 @@ std::map<std::string, RegisteredClaim> read_claims(ledger::Ledger& ledger,
                                                    const std::optional<std::string>& only,
                                                    std::vector<ledger::Entry>* verdicts = nullptr) {
   // The scan reads (and checks) the entries; the claim entries' payloads are parsed
-  // and their hashes checked afterwards on every core, and the first bad one in
-  // ledger order is the one named.
-  std::vector<ledger::Entry> entries;
+  // and their hashes checked on every core, a whole read's while the scan goes on,
+  // and the first bad one in ledger order is the one named.
+  const std::size_t threads = thread_count(only ? 1 : 0);
+  Pipeline<ledger::Entry, ParsedVersion> parse(
+      threads, [&](ledger::Entry& entry) { return parsed_version_of(entry, ledger.path()); });
   ledger::Status status = ledger.for_each(
       [&](const ledger::Entry& entry) {
         if (entry.kind == ledger::EntryKind::kVerdict && verdicts) verdicts->push_back(entry);
-        if (entry.kind == ledger::EntryKind::kClaimRegistered ||
-            entry.kind == ledger::EntryKind::kClaimAmended) {
-          entries.push_back(entry);
-        }
+        if (is_claim_entry(entry)) parse.push(entry);
         return true;
       },
       only, ledger::ClaimEntries::kClaimAndJobs);
   if (only) status = with_blame_of_whole_read(ledger, status);
   ledger::throw_unless_ok(status);
-  std::vector<RegisteredVersion> versions(entries.size());
-  std::vector<ledger::Status> failures(entries.size());
-  parallel_for(0, entries.size(), thread_count(entries.size() < kParallelEntries ? 1 : 0),
-               [&](std::size_t i) {
-                 failures[i] = version_from_entry(entries[i], ledger.path(), &versions[i]);
-                 entries[i].payload = std::string();
-               });
-  // The first bad entry in ledger order is the one named, as a sequential read would.
-  for (const ledger::Status& failure : failures) ledger::throw_unless_ok(failure);
-  std::map<std::string, RegisteredClaim> claims;
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    auto [it, inserted] = claims.try_emplace(entries[i].claim_id);
-    if (inserted) {
-      it->second.id = entries[i].claim_id;
-      if (order) order->push_back(entries[i].claim_id);
-    }
-    it->second.versions.push_back(std::move(versions[i]));
-  }
-  return claims;
+  return claims_of(parse.finish(), order);
 }
 
 json payload_of(const Claim& claim, int version, const std::string& reason,
