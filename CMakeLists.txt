@@ -61,6 +61,11 @@ find_package(Threads REQUIRED)
 # librsvg + cairo draw the PNG copies of our SVG pictures (ffsm map --image FILE.png).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
+# jemalloc is the proofline program's allocator (src/cli/proofline/allocator.cc says
+# why); a sanitizer build keeps the sanitizer's own allocator.
+if(NOT PROOFLINE_SANITIZE)
+  pkg_check_modules(JEMALLOC REQUIRED IMPORTED_TARGET jemalloc)
+endif()
 find_package(GTest REQUIRED)
 if(PROOFLINE_BENCH)
   find_package(benchmark REQUIRED)

@@ -48,6 +48,10 @@ target_link_libraries(proofline PRIVATE proofline_cli_support proofline_ledger p
                                         proofline_claims proofline_orchestrator proofline_report
                                         proofline_build_info proofline_plot proofline_models
                                         proofline_model_check)
+if(NOT PROOFLINE_SANITIZE)
+  target_sources(proofline PRIVATE proofline/allocator.cc)
+  target_link_libraries(proofline PRIVATE PkgConfig::JEMALLOC)
+endif()
 # `proofline demo` registers the shipped claims from the source tree by default.
 # The demo's default claims folder is this source tree's: the only absolute path in
 # a compile command of the programs, kept to the one file that needs it.

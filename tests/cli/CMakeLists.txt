@@ -7,3 +7,8 @@ foreach(name ci_recipe_test conventions_test diff_test everyday_use_test exit_st
                  proofline_cli_support PkgConfig::RSVG)
   add_dependencies(cli_${name} proofline ffsm)
 endforeach()
+# The allocator the program links (none under the sanitizers, which bring their own).
+if(NOT PROOFLINE_SANITIZE)
+  proofline_test(cli_allocator_test SOURCES allocator_test.cc LIBS proofline_cli_support)
+  add_dependencies(cli_allocator_test proofline)
+endif()
