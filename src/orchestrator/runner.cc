@@ -21,10 +21,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string host_name() {
-  char name[256] = {0};
-  if (::gethostname(name, sizeof name - 1) != 0) return "unknown";
-  return name;
+// Read once: a process does not change hosts, and every job's record names it
+// (an idle `run --all` builds one for each of its skipped jobs).
+const std::string& host_name() {
+  static const std::string host = [] {
+    char name[256] = {0};
+    if (::gethostname(name, sizeof name - 1) != 0) return std::string("unknown");
+    return std::string(name);
+  }();
+  return host;
 }
 
 // Removes `path` and everything beneath it, whatever modes an agent left: each
