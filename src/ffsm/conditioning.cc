@@ -84,10 +84,21 @@ void six_pipeline(const Model& model, Data& data, const Pose& base_pose, const J
 //   [[I₃, [p_bc]× − Jv_bar C, −Jv_bar U], [0, I₃, 0], [0, C, U]],  C = −UG'.
 // The right factor is orthogonal, so the singular values are Γ⁻¹'s; it turns the
 // R_tbᵀ block into I₃ and J⊕⁻¹ into the triangular U.
-void gamma_inverse_from_qr(const Data& data, const Matrix6& u, const Matrix6x3& qt_g, Matrix12& x) {
-  const Eigen::Matrix<double, 3, 6> jv_bar = data.Jv_bar;
+// What it reads of one configuration's pipeline: Jv_bar and p_bc.
+struct GammaInputs {
+  Eigen::Matrix<double, 3, 6> jv_bar;
+  Vector3 p_bc;
+};
+
+GammaInputs gamma_inputs(const Data& data) {
   const Matrix3& r_tb = data.base_pose.rotation;
-  const Vector3 p_bc = r_tb.transpose() * (data.com - data.base_pose.translation);
+  return {data.Jv_bar, r_tb.transpose() * (data.com - data.base_pose.translation)};
+}
+
+void gamma_inverse_from_qr(const GammaInputs& in, const Matrix6& u, const Matrix6x3& qt_g,
+                           Matrix12& x) {
+  const Eigen::Matrix<double, 3, 6>& jv_bar = in.jv_bar;
+  const Vector3& p_bc = in.p_bc;
   const Matrix6x3 c = -(u * qt_g);
   x.setZero();
   x.block<3, 3>(0, 0).setIdentity();
@@ -109,7 +120,7 @@ SigmaMinima sigma_minima_six(const Model& model, Data& data, const Pose& base_po
   six_pipeline(model, data, base_pose, q, j, j_plus, g);
   triangular_inverses({&j, &j_plus}, {nullptr, &g}, {&u_j, &u}, {nullptr, &qt_g});
   Matrix12 x;
-  gamma_inverse_from_qr(data, u, qt_g, x);
+  gamma_inverse_from_qr(gamma_inputs(data), u, qt_g, x);
   SigmaMinima s;
   sigma_min_of_three(u_j, u, x, s.J, s.J_plus, s.gamma);
   return s;
@@ -130,13 +141,42 @@ void sigma_minima_six_pair(const Model& model, Data& data, const Pose& base_pose
     Matrix6x3 g, qt_g;
     six_pipeline(model, data, base_pose, *q[c], j, j_plus, g);
     triangular_inverses({&j, &j_plus}, {nullptr, &g}, {&u_j[c], &u[c]}, {nullptr, &qt_g});
-    gamma_inverse_from_qr(data, u[c], qt_g, x[c]);
+    gamma_inverse_from_qr(gamma_inputs(data), u[c], qt_g, x[c]);
   }
   std::array<double, 4> six;
   std::array<double, 2> gamma;
   sigma_min_of_three_pair({&u_j[0], &u[0], &u_j[1], &u[1]}, {&x[0], &x[1]}, six, gamma);
   s0 = SigmaMinima{six[0], six[1], gamma[0], 0.0};
   s1 = SigmaMinima{six[2], six[3], gamma[1], 0.0};
+}
+
+// Four n = 6 configurations: the same arithmetic again (bit for bit four
+// sigma_minima_six), the eight 6×6 problems and the four Γ in four-lane vectors
+// (sigma_min.h's four_lanes(); two pairs otherwise).
+void sigma_minima_six_quad(const Model& model, Data& data, const Pose& base_pose,
+                           const std::array<const JointVector*, 4>& q,
+                           std::array<SigmaMinima, 4>& s) {
+  Matrix6 j[4], j_plus[4], u_j[4], u[4];
+  Matrix6x3 g[4], qt_g[4];
+  Matrix12 x[4];
+  GammaInputs inputs[4];
+  for (int c = 0; c < 4; ++c) {
+    six_pipeline(model, data, base_pose, *q[c], j[c], j_plus[c], g[c]);
+    inputs[c] = gamma_inputs(data);
+  }
+  // Two lane groups, the four J and the four J⊕ (only J⊕ carries G_ωb).
+  triangular_inverses_quad({&j[0], &j[1], &j[2], &j[3]}, {nullptr, nullptr, nullptr, nullptr},
+                           {&u_j[0], &u_j[1], &u_j[2], &u_j[3]},
+                           {nullptr, nullptr, nullptr, nullptr});
+  triangular_inverses_quad({&j_plus[0], &j_plus[1], &j_plus[2], &j_plus[3]},
+                           {&g[0], &g[1], &g[2], &g[3]}, {&u[0], &u[1], &u[2], &u[3]},
+                           {&qt_g[0], &qt_g[1], &qt_g[2], &qt_g[3]});
+  for (int c = 0; c < 4; ++c) gamma_inverse_from_qr(inputs[c], u[c], qt_g[c], x[c]);
+  std::array<double, 8> six;
+  std::array<double, 4> gamma;
+  sigma_min_of_three_quad({&u_j[0], &u[0], &u_j[1], &u[1], &u_j[2], &u[2], &u_j[3], &u[3]},
+                          {&x[0], &x[1], &x[2], &x[3]}, six, gamma);
+  for (int c = 0; c < 4; ++c) s[c] = SigmaMinima{six[2 * c], six[2 * c + 1], gamma[c], 0.0};
 }
 
 }  // namespace
@@ -203,6 +243,14 @@ void evaluate_sigma_min_pair(const Model& model, Data& data, const Pose& base_po
   if (model.joints() == 6) return sigma_minima_six_pair(model, data, base_pose, q0, q1, s0, s1);
   s0 = evaluate_sigma_min(model, data, base_pose, q0);
   s1 = evaluate_sigma_min(model, data, base_pose, q1);
+}
+
+void evaluate_sigma_min_quad(const Model& model, Data& data, const Pose& base_pose,
+                             const std::array<const JointVector*, 4>& q,
+                             std::array<SigmaMinima, 4>& s) {
+  for (const JointVector* c : q) check_joint_count(model, *c);
+  if (model.joints() == 6) return sigma_minima_six_quad(model, data, base_pose, q, s);
+  for (int c = 0; c < 4; ++c) s[c] = evaluate_sigma_min(model, data, base_pose, *q[c]);
 }
 
 SigmaMinima evaluate_sigma_min_with_star(const Model& model, Data& data, const Pose& base_pose,

@@ -15,6 +15,7 @@
 // arm) or from Jacobi for the small R of n < 6. Both keep small σ accurate to O(ε·‖A‖); the
 // squared-Gram shortcut would not.
 
+#include <array>
 #include <optional>
 
 #include "src/ffsm/data.h"
@@ -76,6 +77,15 @@ SigmaMinima evaluate_sigma_min(const Model& model, Data& data, const Pose& base_
 void evaluate_sigma_min_pair(const Model& model, Data& data, const Pose& base_pose,
                              const JointVector& q0, const JointVector& q1, SigmaMinima& s0,
                              SigmaMinima& s1);
+
+/// evaluate_sigma_min at four configurations, bit for bit the four single calls: for
+/// n = 6 their kernels share four-lane vectors where the CPU has AVX2 (sigma_min.h's
+/// four_lanes()), two pairs otherwise; other n evaluate one after the other. `data`
+/// holds the last configuration's pipeline afterwards. Allocation-free.
+/// \throws std::invalid_argument when a configuration does not have n entries.
+void evaluate_sigma_min_quad(const Model& model, Data& data, const Pose& base_pose,
+                             const std::array<const JointVector*, 4>& q,
+                             std::array<SigmaMinima, 4>& s);
 
 /// evaluate_sigma_min plus σ_min(J*) (mass matrix, generalized Jacobian). For
 /// `ffsm map --quantity J_star`.

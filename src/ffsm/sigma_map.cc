@@ -1,5 +1,6 @@
 #include "src/ffsm/sigma_map.h"
 
+#include <array>
 #include <thread>
 
 #include "src/common/angles.h"
@@ -20,11 +21,20 @@ SigmaMap compute_sigma_map(const Model& model, const JointVector& q,
   auto rows = [&](unsigned t) {
     Data data;  // one workspace per thread, reused for every cell
     JointVector x = q, y = q;
+    std::array<JointVector, 4> four = {q, q, q, q};
+    std::array<SigmaMinima, 4> four_out;
     for (int j = static_cast<int>(t); j < n; j += static_cast<int>(threads)) {
       x[request.axis_j] = y[request.axis_j] = map_cell_centre(j, n);
+      for (JointVector& c : four) c[request.axis_j] = x[request.axis_j];
       SigmaMinima* row = map.cells.data() + static_cast<size_t>(j) * n;
       int i = 0;
-      if (!request.with_star) {  // two neighbouring cells at a time (SIMD lanes)
+      if (!request.with_star) {  // four, then two neighbouring cells at a time (SIMD lanes)
+        for (; i + 3 < n; i += 4) {
+          for (int c = 0; c < 4; ++c) four[c][request.axis_i] = map_cell_centre(i + c, n);
+          evaluate_sigma_min_quad(model, data, Pose::identity(),
+                                  {&four[0], &four[1], &four[2], &four[3]}, four_out);
+          for (int c = 0; c < 4; ++c) row[i + c] = four_out[c];
+        }
         for (; i + 1 < n; i += 2) {
           x[request.axis_i] = map_cell_centre(i, n);
           y[request.axis_i] = map_cell_centre(i + 1, n);

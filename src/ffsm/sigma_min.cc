@@ -1,10 +1,24 @@
 #include "src/ffsm/sigma_min.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace proofline::ffsm {
+namespace {
+
+// Whether the AVX2 kernels may run: the CPU's answer, and set_four_lanes's.
+const bool kCpuHasAvx2 = __builtin_cpu_supports("avx2");
+std::atomic<bool> four_lanes_enabled{true};
+
+}  // namespace
+
+bool four_lanes() { return kCpuHasAvx2 && four_lanes_enabled.load(std::memory_order_relaxed); }
+
+void set_four_lanes(bool enabled) { four_lanes_enabled.store(enabled, std::memory_order_relaxed); }
+
 namespace {
 
 // Lanes. The kernels below are written once for a "lane" type T: a double, or a GCC
@@ -17,8 +31,19 @@ namespace {
 // select instead of skipping, and Laguerre's loop runs until both lanes have
 // stopped, a stopped lane no longer moving. (Four lanes measured slower: without AVX
 // they are two SSE2 halves, and the kernels run out of registers.)
+//
+// Wider lanes. Where the CPU has AVX2 (four_lanes()), the same kernels also run on a
+// vector of 4 doubles, and the one-at-a-time and two-lane kernels run compiled for
+// AVX2 (the gnu::target("avx2") functions below, dispatched at run time): AVX2 without FMA is
+// still lane-wise IEEE arithmetic in the same order, so every result stays bit for bit
+// the SSE2 kernel's, on any CPU.
 using Pair = double __attribute__((vector_size(16)));
 using PairBits = long long __attribute__((vector_size(16)));
+// Every function taking or returning a Quad is inlined into an AVX2 one, so the
+// calling convention GCC warns about (-Wpsabi: AVX vectors without AVX) never applies.
+#pragma GCC diagnostic ignored "-Wpsabi"
+using Quad = double __attribute__((vector_size(32)));
+using QuadBits = long long __attribute__((vector_size(32)));
 
 template <typename T>
 inline constexpr int kLanes = sizeof(T) / sizeof(double);
@@ -57,6 +82,11 @@ template <typename M, typename T>
   return m ? a : b;
 }
 [[gnu::always_inline]] inline bool any_lane(bool m) { return m; }
+[[gnu::always_inline]] inline bool mask_lane(bool m, int) { return m; }
+template <typename M>
+[[gnu::always_inline]] inline bool mask_lane(M m, int i) {
+  return m[i] != 0;
+}
 template <typename M>
 [[gnu::always_inline]] inline bool any_lane(M m) {
   for (int i = 0; i < static_cast<int>(sizeof(M) / sizeof(m[0])); ++i) {
@@ -66,18 +96,18 @@ template <typename M>
 }
 
 [[gnu::always_inline]] inline double sqrt_of(double x) { return std::sqrt(x); }
-template <typename T>
-[[gnu::always_inline]] inline T sqrt_of(T x) {
-  T r;
+[[gnu::always_inline]] inline Pair sqrt_of(Pair x) {
 #if defined(__SSE2__)
-  for (int i = 0; i < kLanes<T>; i += 2) {
-    const Pair half = __builtin_ia32_sqrtpd(Pair{x[i], x[i + 1]});
-    r[i] = half[0], r[i + 1] = half[1];
-  }
+  return __builtin_ia32_sqrtpd(x);
 #else
-  for (int i = 0; i < kLanes<T>; ++i) r[i] = std::sqrt(x[i]);
+  return Pair{std::sqrt(x[0]), std::sqrt(x[1])};
 #endif
-  return r;
+}
+// Two SSE2 halves: the AVX builtin cannot be named in the generic kernels, and a
+// square root costs the same either way.
+[[gnu::always_inline]] inline Quad sqrt_of(Quad x) {
+  const Pair low = sqrt_of(Pair{x[0], x[1]}), high = sqrt_of(Pair{x[2], x[3]});
+  return Quad{low[0], low[1], high[0], high[1]};
 }
 
 template <typename T>
@@ -105,9 +135,10 @@ template <typename T>
   if constexpr (kLanes<T> == 1) {
     return std::copysign(magnitude, sign);
   } else {
-    const PairBits mask = PairBits{} + (1LL << 63);
-    return reinterpret_cast<T>((reinterpret_cast<PairBits>(magnitude) & ~mask) |
-                               (reinterpret_cast<PairBits>(sign) & mask));
+    using Bits = std::conditional_t<kLanes<T> == 2, PairBits, QuadBits>;
+    const Bits mask = Bits{} + (1LL << 63);
+    return reinterpret_cast<T>((reinterpret_cast<Bits>(magnitude) & ~mask) |
+                               (reinterpret_cast<Bits>(sign) & mask));
   }
 }
 
@@ -227,8 +258,8 @@ class Laguerre {
     running_ = start;
   }
 
-  bool done() const { return !any_lane(running_); }
-  T value() const { return x_ * scale_; }
+  [[gnu::always_inline]] bool done() const { return !any_lane(running_); }
+  [[gnu::always_inline]] T value() const { return x_ * scale_; }
 
   /// One Laguerre step in every lane still running. \pre !done().
   [[gnu::always_inline]] void step() {
@@ -287,8 +318,8 @@ template <int N, typename T>
 // packed into lanes and reduced together. A double lane works on the matrix in place
 // (it is destroyed).
 template <int N, typename T>
-void tridiagonals(Eigen::Matrix<double, N, N>* const (&symmetric)[kLanes<T>], T (&d)[N],
-                  T (&e)[N - 1]) {
+[[gnu::always_inline]] inline void tridiagonals(
+    Eigen::Matrix<double, N, N>* const (&symmetric)[kLanes<T>], T (&d)[N], T (&e)[N - 1]) {
   if constexpr (kLanes<T> == 1) {
     tridiagonalize<N>(symmetric[0]->data(), d, e);
   } else {
@@ -318,16 +349,39 @@ double largest_eigenvalue_of(const Eigen::Matrix<double, N, N>& symmetric) {
   return value[0];
 }
 
+// Gram matrices, one a lane, in one order of summation whatever the lane count (so
+// that every entry point gives the same bits): entry (i, j) = Σ_k X_ik·X_jk with k
+// ascending, both triangles written. x and s are full column-major N×N storage.
+template <int N, typename T>
+[[gnu::always_inline]] inline void dense_gram(const T* x, T* s) {
+  for (int j = 0; j < N; ++j) {
+    for (int i = j; i < N; ++i) {
+      T sum = x[i] * x[j];
+      for (int k = 1; k < N; ++k) sum = sum + x[i + N * k] * x[j + N * k];
+      s[i + N * j] = s[j + N * i] = sum;
+    }
+  }
+}
+
+// kLanes<T> matrices into lanes: packed[k] lane l = matrix l's data()[k].
+template <int N, typename T>
+[[gnu::always_inline]] inline void pack_lanes(
+    const Eigen::Matrix<double, N, N>* const (&m)[kLanes<T>], T (&packed)[N * N]) {
+  for (int k = 0; k < N * N; ++k) {
+    for (int l = 0; l < kLanes<T>; ++l) set_lane(packed[k], l, m[l]->data()[k]);
+  }
+}
+
 // XXᵀ (same non-zero eigenvalues as XᵀX), times 2^(2·exponent) (a power of two:
-// exact). Eigen's coefficient-based product, unrolled and vectorized for fixed sizes.
+// exact), by dense_gram.
 template <int N>
 void scaled_gram(const Eigen::Matrix<double, N, N>& x, int exponent,
                  Eigen::Matrix<double, N, N>& gram) {
   if (exponent == 0) {
-    gram.noalias() = x.lazyProduct(x.transpose());
+    dense_gram<N, double>(x.data(), gram.data());
   } else {
     const Eigen::Matrix<double, N, N> scaled = x * std::ldexp(1.0, exponent);
-    gram.noalias() = scaled.lazyProduct(scaled.transpose());
+    dense_gram<N, double>(scaled.data(), gram.data());
   }
 }
 
@@ -457,10 +511,10 @@ template <int C, typename T>
 
 // triangular_inverses for kLanes<T> problems, one a lane.
 template <typename T>
-void triangular_inverses_of(const Matrix6* const (&a)[kLanes<T>],
-                            const Matrix6x3* const (&g)[kLanes<T>],
-                            Matrix6* const (&r_inverse)[kLanes<T>],
-                            Matrix6x3* const (&qt_g)[kLanes<T>]) {
+[[gnu::always_inline]] inline void triangular_inverses_of(const Matrix6* const (&a)[kLanes<T>],
+                                                          const Matrix6x3* const (&g)[kLanes<T>],
+                                                          Matrix6* const (&r_inverse)[kLanes<T>],
+                                                          Matrix6x3* const (&qt_g)[kLanes<T>]) {
   T m[9][6];
   for (int l = 0; l < kLanes<T>; ++l) {
     for (int j = 0; j < 6; ++j) {
@@ -485,24 +539,45 @@ void triangular_inverses_of(const Matrix6* const (&a)[kLanes<T>],
   }
 }
 
+// Σ_k X(r₀, c₀ + k)·X(r₁, c₀ + k) over k < C, k ascending (X 12×12, column-major): a
+// row of one block of X times a row of another.
+template <int C, typename T>
+[[gnu::always_inline]] inline T block_rows(const T* x, int r0, int r1, int c0) {
+  T sum = x[r0 + 12 * c0] * x[r1 + 12 * c0];
+  for (int k = 1; k < C; ++k) sum = sum + x[r0 + 12 * (c0 + k)] * x[r1 + 12 * (c0 + k)];
+  return sum;
+}
+
 // XXᵀ of X = [[I₃, A, B], [0, I₃, 0], [0, C, K]] (blocks 3, 3, 6) from its blocks:
 //   [[I + AAᵀ + BBᵀ, A, ACᵀ + BKᵀ], [Aᵀ, I, Cᵀ], [CAᵀ + KBᵀ, C, CCᵀ + KKᵀ]],
-// a third of the multiplications of the dense product.
+// a third of the multiplications of the dense product. One lane per matrix; x and s
+// are full column-major 12×12 storage (x's identity and zero blocks are not read).
+template <typename T>
+[[gnu::always_inline]] inline void gamma_gram_lanes(const T* x, T* s) {
+  constexpr int N = 12;
+  for (int j = 0; j < 3; ++j) {
+    for (int i = j; i < 3; ++i) {
+      const T value = block_rows<3>(x, i, j, 3) + block_rows<6>(x, i, j, 6);  // AAᵀ + BBᵀ
+      s[i + N * j] = s[j + N * i] = i == j ? value + 1.0 : value;
+    }
+    for (int i = 6; i < 12; ++i) {  // CAᵀ + KBᵀ
+      s[i + N * j] = s[j + N * i] = block_rows<3>(x, i, j, 3) + block_rows<6>(x, i, j, 6);
+    }
+    for (int i = 0; i < 3; ++i) s[3 + i + N * j] = s[j + N * (3 + i)] = x[j + N * (3 + i)];  // A
+  }
+  for (int j = 3; j < 6; ++j) {
+    for (int i = 3; i < 6; ++i) s[i + N * j] = broadcast<T>(i == j ? 1.0 : 0.0);
+    for (int i = 6; i < 12; ++i) s[i + N * j] = s[j + N * i] = x[i + N * j];  // C
+  }
+  for (int j = 6; j < 12; ++j) {
+    for (int i = j; i < 12; ++i) {  // CCᵀ + KKᵀ
+      s[i + N * j] = s[j + N * i] = block_rows<3>(x, i, j, 3) + block_rows<6>(x, i, j, 6);
+    }
+  }
+}
+
 void gamma_inverse_gram(const Matrix12& x, Matrix12& gram) {
-  const auto a = x.block<3, 3>(0, 3);
-  const auto b = x.block<3, 6>(0, 6);
-  const auto c = x.block<6, 3>(6, 3);
-  const auto k = x.block<6, 6>(6, 6);
-  gram.block<3, 3>(0, 0).noalias() = a.lazyProduct(a.transpose()) + b.lazyProduct(b.transpose());
-  gram.block<3, 3>(0, 0).diagonal().array() += 1.0;
-  gram.block<3, 3>(3, 0) = a.transpose();
-  gram.block<3, 3>(0, 3) = a;
-  gram.block<6, 3>(6, 0).noalias() = c.lazyProduct(a.transpose()) + k.lazyProduct(b.transpose());
-  gram.block<3, 6>(0, 6) = gram.block<6, 3>(6, 0).transpose();
-  gram.block<3, 3>(3, 3).setIdentity();
-  gram.block<6, 3>(6, 3) = c;
-  gram.block<3, 6>(3, 6) = c.transpose();
-  gram.block<6, 6>(6, 6).noalias() = c.lazyProduct(c.transpose()) + k.lazyProduct(k.transpose());
+  gamma_gram_lanes<double>(x.data(), gram.data());
 }
 
 // Step K of the forward elimination of invert() on the augmented rows [A | I]; one
@@ -528,14 +603,49 @@ bool eliminate(double (&row)[6][12], double (&inv_pivot)[6]) {
   }
 }
 
+[[gnu::target("avx2")]] void triangular_inverses_pair_wide(const Matrix6* const (&a)[2],
+                                                           const Matrix6x3* const (&g)[2],
+                                                           Matrix6* const (&r_inverse)[2],
+                                                           Matrix6x3* const (&qt_g)[2]) {
+  triangular_inverses_of<Pair>(a, g, r_inverse, qt_g);
+}
+
+[[gnu::target("avx2")]] void triangular_inverses_quad_wide(const Matrix6* const (&a)[4],
+                                                           const Matrix6x3* const (&g)[4],
+                                                           Matrix6* const (&r_inverse)[4],
+                                                           Matrix6x3* const (&qt_g)[4]) {
+  triangular_inverses_of<Quad>(a, g, r_inverse, qt_g);
+}
+
 }  // namespace
 
 void triangular_inverses(const std::array<const Matrix6*, 2>& a,
                          const std::array<const Matrix6x3*, 2>& g,
                          const std::array<Matrix6*, 2>& r_inverse,
                          const std::array<Matrix6x3*, 2>& qt_g) {
-  triangular_inverses_of<Pair>({a[0], a[1]}, {g[0], g[1]}, {r_inverse[0], r_inverse[1]},
-                               {qt_g[0], qt_g[1]});
+  if (four_lanes()) {
+    triangular_inverses_pair_wide({a[0], a[1]}, {g[0], g[1]}, {r_inverse[0], r_inverse[1]},
+                                  {qt_g[0], qt_g[1]});
+  } else {
+    triangular_inverses_of<Pair>({a[0], a[1]}, {g[0], g[1]}, {r_inverse[0], r_inverse[1]},
+                                 {qt_g[0], qt_g[1]});
+  }
+}
+
+void triangular_inverses_quad(const std::array<const Matrix6*, 4>& a,
+                              const std::array<const Matrix6x3*, 4>& g,
+                              const std::array<Matrix6*, 4>& r_inverse,
+                              const std::array<Matrix6x3*, 4>& qt_g) {
+  if (four_lanes()) {
+    triangular_inverses_quad_wide({a[0], a[1], a[2], a[3]}, {g[0], g[1], g[2], g[3]},
+                                  {r_inverse[0], r_inverse[1], r_inverse[2], r_inverse[3]},
+                                  {qt_g[0], qt_g[1], qt_g[2], qt_g[3]});
+  } else {
+    triangular_inverses({a[0], a[1]}, {g[0], g[1]}, {r_inverse[0], r_inverse[1]},
+                        {qt_g[0], qt_g[1]});
+    triangular_inverses({a[2], a[3]}, {g[2], g[3]}, {r_inverse[2], r_inverse[3]},
+                        {qt_g[2], qt_g[3]});
+  }
 }
 
 void sigma_min_from_inverses(const Matrix6& a_inverse, const Matrix6& b_inverse, double& a_sigma,
@@ -604,50 +714,101 @@ void sigma_min_from_gamma_inverses(const Matrix12& x, const Matrix12& y, double&
 
 namespace {
 
-// sigma_min_of_three for kLanes<G> evaluations (G: the Γ lanes): their 6×6 problems two
-// a lane pair, their Γ one a lane, every Laguerre solve in one loop.
-template <typename G>
-void three_of(const Matrix6* const (&six_inverses)[2 * kLanes<G>],
-              const Matrix12* const (&gamma_x)[kLanes<G>], double (&six_sigmas)[2 * kLanes<G>],
-              double (&gamma_sigmas)[kLanes<G>]) {
-  constexpr int L = kLanes<G>;
-  Matrix6 grams[2 * L];
-  int exponents[2 * L];
+// sigma_min_of_three for kLanes<G> evaluations (G: the Γ lanes): their 6×6 problems
+// kLanes<S> a vector of lane type S, their Γ one a lane, every Laguerre solve in one loop.
+template <typename G, typename S>
+[[gnu::always_inline]] inline void three_of(const Matrix6* const (&six_inverses)[2 * kLanes<G>],
+                                            const Matrix12* const (&gamma_x)[kLanes<G>],
+                                            double (&six_sigmas)[2 * kLanes<G>],
+                                            double (&gamma_sigmas)[kLanes<G>]) {
+  constexpr int L = kLanes<G>, W = kLanes<S>, kGroups = 2 * L / W;
+  static_assert(kGroups * W == 2 * L, "the 6×6 problems fill whole vectors");
+  // The Grams in lanes; a lane outside gram_of_inverse's unscaled range (or not
+  // finite) is redone by gram_of_inverse itself, which then gives the same bits.
+  int exponents[2 * L] = {};
   bool regular[2 * L];
-  for (int k = 0; k < 2 * L; ++k)
-    regular[k] = gram_of_inverse<6>(*six_inverses[k], grams[k], exponents[k]);
-  Laguerre<6, Pair> six[L];
-  for (int c = 0; c < L; ++c) {
-    Pair d[6], e[5];
-    tridiagonals<6, Pair>({&grams[2 * c], &grams[2 * c + 1]}, d, e);
-    six[c] = Laguerre<6, Pair>(d, e);
+  Laguerre<6, S> six[kGroups];
+  for (int c = 0; c < kGroups; ++c) {
+    const Matrix6* members[W];
+    for (int l = 0; l < W; ++l) members[l] = six_inverses[W * c + l];
+    S x[36], s[36];
+    pack_lanes<6, S>(members, x);
+    dense_gram<6, S>(x, s);
+    auto below = s[0] <= 0x1p500;
+    auto above = s[0] >= 0x1p-500;
+    for (int i = 1; i < 6; ++i) {
+      below = below & (s[7 * i] <= 0x1p500);
+      above = above | (s[7 * i] >= 0x1p-500);
+    }
+    const auto plain = below & above;
+    for (int l = 0; l < W; ++l) {
+      regular[W * c + l] = true;
+      if (mask_lane(plain, l)) continue;
+      Matrix6 gram;
+      regular[W * c + l] = gram_of_inverse<6>(*members[l], gram, exponents[W * c + l]);
+      for (int k = 0; k < 36; ++k) set_lane(s[k], l, gram.data()[k]);
+    }
+    S d[6], e[5];
+    tridiagonalize<6>(s, d, e);
+    six[c] = Laguerre<6, S>(d, e);
   }
-  Matrix12 gamma_grams[L];
-  Matrix12* gamma_pointers[L];
+  // Γ: gamma_gram in lanes (its test, every diagonal entry ≤ 2⁵⁰⁰, also fails for a
+  // non-finite X: each entry of X is squared into one), a failing lane zeroed.
   bool structured[L];
-  for (int c = 0; c < L; ++c) {
-    structured[c] = gamma_gram(*gamma_x[c], gamma_grams[c]);
-    gamma_pointers[c] = &gamma_grams[c];
-  }
   G d[12], e[11];
-  tridiagonals<12, G>(gamma_pointers, d, e);
+  {
+    G x[144], s[144];
+    pack_lanes<12, G>(gamma_x, x);
+    gamma_gram_lanes<G>(x, s);
+    auto fits = s[0] <= 0x1p500;
+    for (int i = 1; i < 12; ++i) fits = fits & (s[13 * i] <= 0x1p500);
+    for (int l = 0; l < L; ++l) {
+      structured[l] = mask_lane(fits, l);
+      if (!structured[l]) {
+        for (int k = 0; k < 144; ++k) set_lane(s[k], l, 0.0);
+      }
+    }
+    tridiagonalize<12>(s, d, e);
+  }
   Laguerre<12, G> twelve(d, e);
   bool running = true;
   while (running) {  // independent chains in one loop: they overlap
     running = false;
-    for (int c = 0; c < L; ++c) {
+    for (int c = 0; c < kGroups; ++c) {
       if (!six[c].done()) six[c].step(), running = true;
     }
     if (!twelve.done()) twelve.step(), running = true;
   }
-  for (int c = 0; c < L; ++c) {
-    const Pair norms_squared = six[c].value();
-    for (int l = 0; l < 2; ++l) {
-      const int k = 2 * c + l;
-      six_sigmas[k] = regular[k] ? sigma_from_norm_squared(norms_squared[l], exponents[k]) : 0.0;
+  for (int c = 0; c < kGroups; ++c) {
+    const S norms_squared = six[c].value();
+    for (int l = 0; l < W; ++l) {
+      const int k = W * c + l;
+      six_sigmas[k] =
+          regular[k] ? sigma_from_norm_squared(lane(norms_squared, l), exponents[k]) : 0.0;
     }
-    gamma_sigmas[c] = gamma_sigma(structured[c], lane(twelve.value(), c), *gamma_x[c]);
   }
+  for (int c = 0; c < L; ++c)
+    gamma_sigmas[c] = gamma_sigma(structured[c], lane(twelve.value(), c), *gamma_x[c]);
+}
+
+// The AVX2 builds of the kernels (see "Wider lanes" above); called only where
+// four_lanes() holds.
+[[gnu::target("avx2")]] void three_of_one_wide(const Matrix6* const (&six)[2],
+                                               const Matrix12* const (&gamma_x)[1],
+                                               double (&six_sigmas)[2], double (&gamma)[1]) {
+  three_of<double, Pair>(six, gamma_x, six_sigmas, gamma);
+}
+
+[[gnu::target("avx2")]] void three_of_pair_wide(const Matrix6* const (&six)[4],
+                                                const Matrix12* const (&gamma_x)[2],
+                                                double (&six_sigmas)[4], double (&gamma)[2]) {
+  three_of<Pair, Pair>(six, gamma_x, six_sigmas, gamma);
+}
+
+[[gnu::target("avx2")]] void three_of_quad_wide(const Matrix6* const (&six)[8],
+                                                const Matrix12* const (&gamma_x)[4],
+                                                double (&six_sigmas)[8], double (&gamma)[4]) {
+  three_of<Quad, Quad>(six, gamma_x, six_sigmas, gamma);
 }
 
 }  // namespace
@@ -655,7 +816,11 @@ void three_of(const Matrix6* const (&six_inverses)[2 * kLanes<G>],
 void sigma_min_of_three(const Matrix6& a_inverse, const Matrix6& b_inverse, const Matrix12& gamma_x,
                         double& a_sigma, double& b_sigma, double& gamma_sigma_out) {
   double six[2], gamma[1];
-  three_of<double>({&a_inverse, &b_inverse}, {&gamma_x}, six, gamma);
+  if (four_lanes()) {
+    three_of_one_wide({&a_inverse, &b_inverse}, {&gamma_x}, six, gamma);
+  } else {
+    three_of<double, Pair>({&a_inverse, &b_inverse}, {&gamma_x}, six, gamma);
+  }
   a_sigma = six[0];
   b_sigma = six[1];
   gamma_sigma_out = gamma[0];
@@ -666,10 +831,40 @@ void sigma_min_of_three_pair(const std::array<const Matrix6*, 4>& six_inverses,
                              std::array<double, 4>& six_sigmas,
                              std::array<double, 2>& gamma_sigmas) {
   double six[4], gamma[2];
-  three_of<Pair>({six_inverses[0], six_inverses[1], six_inverses[2], six_inverses[3]},
-                 {gamma_x[0], gamma_x[1]}, six, gamma);
+  const Matrix6* const six_in[4] = {six_inverses[0], six_inverses[1], six_inverses[2],
+                                    six_inverses[3]};
+  const Matrix12* const gamma_in[2] = {gamma_x[0], gamma_x[1]};
+  if (four_lanes()) {
+    three_of_pair_wide(six_in, gamma_in, six, gamma);
+  } else {
+    three_of<Pair, Pair>(six_in, gamma_in, six, gamma);
+  }
   for (int k = 0; k < 4; ++k) six_sigmas[k] = six[k];
   for (int c = 0; c < 2; ++c) gamma_sigmas[c] = gamma[c];
+}
+
+void sigma_min_of_three_quad(const std::array<const Matrix6*, 8>& six_inverses,
+                             const std::array<const Matrix12*, 4>& gamma_x,
+                             std::array<double, 8>& six_sigmas,
+                             std::array<double, 4>& gamma_sigmas) {
+  if (!four_lanes()) {
+    for (int h = 0; h < 2; ++h) {
+      std::array<double, 4> six;
+      std::array<double, 2> gamma;
+      sigma_min_of_three_pair({six_inverses[4 * h], six_inverses[4 * h + 1],
+                               six_inverses[4 * h + 2], six_inverses[4 * h + 3]},
+                              {gamma_x[2 * h], gamma_x[2 * h + 1]}, six, gamma);
+      for (int k = 0; k < 4; ++k) six_sigmas[4 * h + k] = six[k];
+      for (int c = 0; c < 2; ++c) gamma_sigmas[2 * h + c] = gamma[c];
+    }
+    return;
+  }
+  double six[8], gamma[4];
+  const Matrix6* six_in[8];
+  for (int k = 0; k < 8; ++k) six_in[k] = six_inverses[k];
+  three_of_quad_wide(six_in, {gamma_x[0], gamma_x[1], gamma_x[2], gamma_x[3]}, six, gamma);
+  for (int k = 0; k < 8; ++k) six_sigmas[k] = six[k];
+  for (int c = 0; c < 4; ++c) gamma_sigmas[c] = gamma[c];
 }
 
 bool invert(const Matrix6& a, Matrix6& inverse) {

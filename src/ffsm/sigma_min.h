@@ -64,6 +64,23 @@ void sigma_min_of_three_pair(const std::array<const Matrix6*, 4>& six_inverses,
                              std::array<double, 4>& six_sigmas,
                              std::array<double, 2>& gamma_sigmas);
 
+/// sigma_min_of_three for four evaluations: six_inverses = {a₀, b₀, …, a₃, b₃}, the
+/// four Γ in the lanes of one AVX2 vector where four_lanes() holds (else two
+/// sigma_min_of_three_pair calls). Bit for bit four sigma_min_of_three calls.
+void sigma_min_of_three_quad(const std::array<const Matrix6*, 8>& six_inverses,
+                             const std::array<const Matrix12*, 4>& gamma_x,
+                             std::array<double, 8>& six_sigmas,
+                             std::array<double, 4>& gamma_sigmas);
+
+/// Whether the kernels run compiled for AVX2 (four lanes a vector): the CPU has AVX2
+/// and set_four_lanes(false) was not called. Either way every result is the same, bit
+/// for bit (lane-wise IEEE arithmetic without FMA, in the same order); only the time
+/// differs.
+bool four_lanes();
+/// Turns the AVX2 kernels off (false) or back on where the CPU has them (true): for the
+/// tests and benchmarks that compare the two builds. Safe to call from any thread.
+void set_four_lanes(bool enabled);
+
 using Matrix6x3 = Eigen::Matrix<double, 6, 3>;
 
 /// For each of two problems, one a SIMD lane: the Householder QR A = QR of the
@@ -77,6 +94,12 @@ void triangular_inverses(const std::array<const Matrix6*, 2>& a,
                          const std::array<const Matrix6x3*, 2>& g,
                          const std::array<Matrix6*, 2>& r_inverse,
                          const std::array<Matrix6x3*, 2>& qt_g);
+
+/// triangular_inverses for four problems (bit for bit two triangular_inverses calls).
+void triangular_inverses_quad(const std::array<const Matrix6*, 4>& a,
+                              const std::array<const Matrix6x3*, 4>& g,
+                              const std::array<Matrix6*, 4>& r_inverse,
+                              const std::array<Matrix6x3*, 4>& qt_g);
 
 /// A⁻¹ by LU with partial pivoting. \return false, leaving `inverse` unspecified, for
 /// an exactly zero pivot or a non-finite result.
