@@ -48,11 +48,21 @@ void place_links(const Model& model, Data& data, const Pose& base_pose, const Jo
   data.base_pose = base_pose;
   data.q = q;
   data.base_com = base_pose.act(model.base.com);
+  // Link i's rotation in link i−1, R_pᵢ·Rot(aᵢ, qᵢ), and its axis in link i−1, R_pᵢ·aᵢ,
+  // do not depend on one another: computed first, they leave one 3×3 product a joint
+  // on the chain from the base to the tip (the time of this function is that chain).
+  Matrix3 local[kMaxColumns<N>];
+  Vector3 local_axis[kMaxColumns<N>];
+  for (int i = 0; i < n; ++i) {
+    const Matrix3& r_p = model.joint_placement[i].rotation;
+    local[i] = r_p * hinge_rotation(model.joint_axis[i], q[i]);
+    local_axis[i] = r_p * model.joint_axis[i];
+  }
   Pose x = base_pose;
   for (int i = 0; i < n; ++i) {
-    x = x * model.joint_placement[i];
-    data.axis[i] = x.rotation * model.joint_axis[i];
-    x.rotation = x.rotation * hinge_rotation(model.joint_axis[i], q[i]);
+    x.translation += x.rotation * model.joint_placement[i].translation;
+    data.axis[i] = x.rotation * local_axis[i];
+    x.rotation = x.rotation * local[i];
     data.link_pose[i] = x;
     data.link_com[i] = x.act(model.link[i].com);
   }
