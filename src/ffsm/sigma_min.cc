@@ -187,21 +187,22 @@ template <int N, int K, typename T>
     e[K] = select(reflect, alpha, x[0]);
 
     T* block = s + (K + 1) * N + K + 1;  // S(0, 0); column j starts at block + j·N
+    // Sv = Σ_j S_j·v_j: the terms j ≥ 1 (v_j = x_j) do not wait for the square root;
+    // column 0's term, the one that does, comes last. p = τ·Sv and vᵀp = τ·vᵀSv.
     T even[m] = {}, odd[m] = {};
-    for (int j = 0; j < m; j += 2) {
+    for (int j = 2; j < m; j += 2) {
       const T* column = block + j * N;
-      const T vj = tau * v[j];
-      for (int i = 0; i < m; ++i) even[i] += column[i] * vj;
+      for (int i = 0; i < m; ++i) even[i] += column[i] * v[j];
     }
     for (int j = 1; j < m; j += 2) {
       const T* column = block + j * N;
-      const T vj = tau * v[j];
-      for (int i = 0; i < m; ++i) odd[i] += column[i] * vj;
+      for (int i = 0; i < m; ++i) odd[i] += column[i] * v[j];
     }
-    T p[m], vp_terms[m];
-    for (int i = 0; i < m; ++i) p[i] = even[i] + odd[i];
-    for (int i = 0; i < m; ++i) vp_terms[i] = v[i] * p[i];
-    const T half = 0.5 * tau * tree_sum<0, m>(vp_terms);
+    T sv[m], p[m], vp_terms[m];
+    for (int i = 0; i < m; ++i) sv[i] = (even[i] + odd[i]) + block[i] * v[0];
+    for (int i = 0; i < m; ++i) p[i] = tau * sv[i];
+    for (int i = 0; i < m; ++i) vp_terms[i] = v[i] * sv[i];
+    const T half = (0.5 * tau) * (tau * tree_sum<0, m>(vp_terms));  // τ² alone could overflow
     T w[m];
     for (int i = 0; i < m; ++i) w[i] = p[i] - half * v[i];
     for (int j = 0; j < m; ++j) {
