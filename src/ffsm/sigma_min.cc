@@ -467,13 +467,20 @@ template <int C, int K, typename T>
     const auto reflect = norm > 0.0;
     const T tau =
         select(reflect, 1.0 / select(reflect, norm * norm - x[K] * alpha, broadcast<T>(1.0)), T{});
-    x[K] = x[K] - alpha;  // v, in place from the diagonal down
+    // v = (x_K − α, x_{K+1}, …): vᵀy's terms below the diagonal do not wait for the
+    // square root; the diagonal's, which does, is added last.
+    const T v0 = x[K] - alpha;
     for (int j = K + 1; j < C; ++j) {
       T* y = a[j];
-      T products[6 - K];
-      for (int i = K; i < 6; ++i) products[i - K] = x[i] * y[i];
-      const T w = tau * tree_sum<0, 6 - K>(products);
-      for (int i = K; i < 6; ++i) y[i] = y[i] - w * x[i];
+      T below{};
+      if constexpr (K < 5) {
+        T products[5 - K];
+        for (int i = K + 1; i < 6; ++i) products[i - K - 1] = x[i] * y[i];
+        below = tree_sum<0, 5 - K>(products);
+      }
+      const T w = tau * (below + v0 * y[K]);
+      y[K] = y[K] - w * v0;
+      for (int i = K + 1; i < 6; ++i) y[i] = y[i] - w * x[i];
     }
     x[K] = alpha;  // R_KK
     householder_qr_step<C, K + 1>(a);
