@@ -41,32 +41,45 @@ inline Matrix3 hinge_rotation(const Vector3& a, double angle) {
   return r;
 }
 
-/// forward_kinematics without the size check. \pre q.size() == joint_count<N>(model).
+/// kinematics.h's set_hinge_factor. \pre 0 ≤ joint < model.joints().
+inline void hinge_factor(const Model& model, int joint, double angle, Matrix3& rotation,
+                         Vector3& axis) {
+  const Matrix3& r_p = model.joint_placement[joint].rotation;
+  rotation = r_p * hinge_rotation(model.joint_axis[joint], angle);
+  axis = r_p * model.joint_axis[joint];
+}
+
+/// place_links from the hinge factors (kinematics.h's HingeFactors) of q.
+/// \pre rotation[i] and axis[i] are hinge_factor(model, i, q[i]) for every joint i.
 template <int N>
-void place_links(const Model& model, Data& data, const Pose& base_pose, const JointVector& q) {
+void place_links_from(const Model& model, Data& data, const Pose& base_pose, const JointVector& q,
+                      const Matrix3* rotation, const Vector3* axis) {
   const int n = joint_count<N>(model);
   data.base_pose = base_pose;
   data.q = q;
   data.base_com = base_pose.act(model.base.com);
-  // Link i's rotation in link i−1, R_pᵢ·Rot(aᵢ, qᵢ), and its axis in link i−1, R_pᵢ·aᵢ,
-  // do not depend on one another: computed first, they leave one 3×3 product a joint
-  // on the chain from the base to the tip (the time of this function is that chain).
-  Matrix3 local[kMaxColumns<N>];
-  Vector3 local_axis[kMaxColumns<N>];
-  for (int i = 0; i < n; ++i) {
-    const Matrix3& r_p = model.joint_placement[i].rotation;
-    local[i] = r_p * hinge_rotation(model.joint_axis[i], q[i]);
-    local_axis[i] = r_p * model.joint_axis[i];
-  }
   Pose x = base_pose;
   for (int i = 0; i < n; ++i) {
     x.translation += x.rotation * model.joint_placement[i].translation;
-    data.axis[i] = x.rotation * local_axis[i];
-    x.rotation = x.rotation * local[i];
+    data.axis[i] = x.rotation * axis[i];
+    x.rotation = x.rotation * rotation[i];
     data.link_pose[i] = x;
     data.link_com[i] = x.act(model.link[i].com);
   }
   data.frame_pose = x * model.frame_placement;
+}
+
+/// forward_kinematics without the size check. \pre q.size() == joint_count<N>(model).
+/// The hinge factors do not depend on one another: computed first, they leave one 3×3
+/// product a joint on the chain from the base to the tip (this function's time is that
+/// chain).
+template <int N>
+void place_links(const Model& model, Data& data, const Pose& base_pose, const JointVector& q) {
+  Matrix3 rotation[kMaxColumns<N>];
+  Vector3 axis[kMaxColumns<N>];
+  for (int i = 0; i < joint_count<N>(model); ++i)
+    hinge_factor(model, i, q[i], rotation[i], axis[i]);
+  place_links_from<N>(model, data, base_pose, q, rotation, axis);
 }
 
 /// center_of_mass. \pre place_links ran.

@@ -66,9 +66,16 @@ double thin_sigma_min(const Eigen::Matrix<double, Rows, Eigen::Dynamic, 0, Rows,
 
 // n = 6, first half: the whole pipeline on compile-time 6×6 matrices, for each
 // configuration.
+// `factors`: null, or q's HingeFactors.
 void six_pipeline(const Model& model, Data& data, const Pose& base_pose, const JointVector& q,
-                  Matrix6& j, Matrix6& j_plus, Matrix6x3& g) {
-  kernels::place_links<6>(model, data, base_pose, q);
+                  Matrix6& j, Matrix6& j_plus, Matrix6x3& g,
+                  const HingeFactors* factors = nullptr) {
+  if (factors) {
+    kernels::place_links_from<6>(model, data, base_pose, q, factors->rotation.data(),
+                                 factors->axis.data());
+  } else {
+    kernels::place_links<6>(model, data, base_pose, q);
+  }
   kernels::place_masses<6>(model, data);
   kernels::Com<6> jv_bar;
   kernels::com_jacobian_into<6>(model, data, jv_bar);
@@ -155,13 +162,15 @@ void sigma_minima_six_pair(const Model& model, Data& data, const Pose& base_pose
 // (sigma_min.h's four_lanes(); two pairs otherwise).
 void sigma_minima_six_quad(const Model& model, Data& data, const Pose& base_pose,
                            const std::array<const JointVector*, 4>& q,
-                           std::array<SigmaMinima, 4>& s) {
+                           std::array<SigmaMinima, 4>& s,
+                           const std::array<const HingeFactors*, 4>* factors) {
   Matrix6 j[4], j_plus[4], u_j[4], u[4];
   Matrix6x3 g[4], qt_g[4];
   Matrix12 x[4];
   GammaInputs inputs[4];
   for (int c = 0; c < 4; ++c) {
-    six_pipeline(model, data, base_pose, *q[c], j[c], j_plus[c], g[c]);
+    six_pipeline(model, data, base_pose, *q[c], j[c], j_plus[c], g[c],
+                 factors ? (*factors)[c] : nullptr);
     inputs[c] = gamma_inputs(data);
   }
   // Two lane groups, the four J and the four J⊕ (only J⊕ carries G_ωb).
@@ -247,9 +256,10 @@ void evaluate_sigma_min_pair(const Model& model, Data& data, const Pose& base_po
 
 void evaluate_sigma_min_quad(const Model& model, Data& data, const Pose& base_pose,
                              const std::array<const JointVector*, 4>& q,
-                             std::array<SigmaMinima, 4>& s) {
+                             std::array<SigmaMinima, 4>& s,
+                             const std::array<const HingeFactors*, 4>* factors) {
   for (const JointVector* c : q) check_joint_count(model, *c);
-  if (model.joints() == 6) return sigma_minima_six_quad(model, data, base_pose, q, s);
+  if (model.joints() == 6) return sigma_minima_six_quad(model, data, base_pose, q, s, factors);
   for (int c = 0; c < 4; ++c) s[c] = evaluate_sigma_min(model, data, base_pose, *q[c]);
 }
 

@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "src/ffsm/data.h"
+#include "src/ffsm/kinematics.h"
 #include "src/ffsm/model.h"
 #include "src/ffsm/sigma_min.h"
 
@@ -81,11 +82,15 @@ void evaluate_sigma_min_pair(const Model& model, Data& data, const Pose& base_po
 /// evaluate_sigma_min at four configurations, bit for bit the four single calls: for
 /// n = 6 their kernels share four-lane vectors where the CPU has AVX2 (sigma_min.h's
 /// four_lanes()), two pairs otherwise; other n evaluate one after the other. `data`
-/// holds the last configuration's pipeline afterwards. Allocation-free.
+/// holds the last configuration's pipeline afterwards. Allocation-free. `factors`:
+/// null, or for each configuration its HingeFactors (kinematics.h), which then are not
+/// recomputed (same results).
+/// \pre (*factors)[c] holds set_hinge_factor(model, i, (*q[c])[i]) for every joint i.
 /// \throws std::invalid_argument when a configuration does not have n entries.
 void evaluate_sigma_min_quad(const Model& model, Data& data, const Pose& base_pose,
                              const std::array<const JointVector*, 4>& q,
-                             std::array<SigmaMinima, 4>& s);
+                             std::array<SigmaMinima, 4>& s,
+                             const std::array<const HingeFactors*, 4>* factors = nullptr);
 
 /// evaluate_sigma_min plus σ_min(J*) (mass matrix, generalized Jacobian). For
 /// `ffsm map --quantity J_star`.

@@ -22,6 +22,10 @@ void forward_kinematics(const Model& model, Data& data, const Pose& base_pose,
   }
 }
 
+void set_hinge_factor(const Model& model, int joint, double angle, HingeFactors& factors) {
+  kernels::hinge_factor(model, joint, angle, factors.rotation[joint], factors.axis[joint]);
+}
+
 ArmJacobian frame_jacobian(const Model& model, const Data& data, ReferenceFrame frame) {
   const int n = model.joints();
   ArmJacobian jacobian(6, n);

@@ -6,6 +6,8 @@
 // then any of frame_jacobian / center_of_mass, then com_jacobian. Each states what
 // it needs; none allocates.
 
+#include <array>
+
 #include "src/ffsm/data.h"
 #include "src/ffsm/model.h"
 
@@ -18,6 +20,19 @@ namespace proofline::ffsm {
 /// Fills data.base_pose, q, link_pose, axis, frame_pose, base_com, link_com.
 void forward_kinematics(const Model& model, Data& data, const Pose& base_pose,
                         const JointVector& q);
+
+/// The factors of forward kinematics that depend on one joint angle alone: for hinge i,
+/// link i's rotation in link i−1, R_pᵢ·Rot(aᵢ, qᵢ) (R_pᵢ from joint_placement), and its
+/// axis there, R_pᵢ·aᵢ. Evaluations that share most angles (a map's cells) compute
+/// each once and hand them in (conditioning.h's evaluate_sigma_min_quad): the same
+/// numbers, bit for bit, as forward_kinematics computing them itself.
+struct HingeFactors {
+  std::array<Matrix3, kMaxJoints> rotation;
+  std::array<Vector3, kMaxJoints> axis;
+};
+
+/// Sets `joint`'s factors at `angle` (rad). \pre 0 ≤ joint < model.joints().
+void set_hinge_factor(const Model& model, int joint, double angle, HingeFactors& factors);
 
 /// The camera-frame Jacobian with respect to the joints (base held still).
 /// \pre forward_kinematics ran.
