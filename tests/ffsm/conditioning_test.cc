@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -225,6 +226,90 @@ TEST_F(ConditioningTest, PairOfConfigurationsOnOtherChainLengths) {
     EXPECT_THROW(evaluate_sigma_min_pair(m, data_, Pose::identity(), random_.joints(n),
                                          random_.joints(n + 1), s0, s1),
                  std::invalid_argument);
+  }
+}
+
+TEST_F(ConditioningTest, FourConfigurationsEqualFourSingleEvaluationsOnBothBuilds) {
+  // evaluate_sigma_min_quad (n = 6: eight 6×6 and four Γ in four-lane AVX2 vectors
+  // where the CPU has them) gives each configuration's single evaluation bit for bit,
+  // with the AVX2 kernels and without (set_four_lanes), with and without hinge factors
+  // handed in, and agrees with Jacobi SVD of MuJoCo's matrices: random postures, the
+  // elbow singularity approached in one lane, the neutral pose (J⊕ exactly singular).
+  testing::MujocoReference reference(testing::default_model_path(), "cam");
+  std::vector<std::array<JointVector, 4>> quads;
+  for (int s = 0; s < 20; ++s) {
+    quads.push_back({random_.joints(), random_.joints(), random_.joints(), random_.joints()});
+  }
+  JointVector elbow(6);
+  elbow << 0.4, -1.1, 0.0, -0.7, 1.2, 0.3;
+  for (double theta3 = 1e-1; theta3 > 1e-9; theta3 /= 10.0) {
+    elbow[2] = theta3;
+    quads.push_back({random_.joints(), random_.joints(), elbow, random_.joints()});
+  }
+  quads.push_back({joint_vector(6, 0.0), random_.joints(), random_.joints(), elbow});
+  const bool cpu_has_four_lanes = four_lanes();
+  ::testing::Test::RecordProperty("four_lanes", cpu_has_four_lanes ? "AVX2" : "SSE2 only");
+  int compared = 0;
+  for (const std::array<JointVector, 4>& q : quads) {
+    const Pose base = compared % 2 == 0 ? Pose::identity() : random_.base_pose();
+    std::array<HingeFactors, 4> factors;
+    for (int c = 0; c < 4; ++c) {
+      for (int k = 0; k < 6; ++k) set_hinge_factor(model_, k, q[c][k], factors[c]);
+    }
+    const std::array<const HingeFactors*, 4> factor_pointers = {&factors[0], &factors[1],
+                                                                &factors[2], &factors[3]};
+    std::array<std::array<SigmaMinima, 4>, 3> runs;
+    set_four_lanes(true);
+    evaluate_sigma_min_quad(model_, data_, base, {&q[0], &q[1], &q[2], &q[3]}, runs[0]);
+    evaluate_sigma_min_quad(model_, data_, base, {&q[0], &q[1], &q[2], &q[3]}, runs[1],
+                            &factor_pointers);
+    set_four_lanes(false);
+    EXPECT_FALSE(four_lanes());
+    evaluate_sigma_min_quad(model_, data_, base, {&q[0], &q[1], &q[2], &q[3]}, runs[2]);
+    set_four_lanes(true);
+    EXPECT_EQ(four_lanes(), cpu_has_four_lanes);
+    for (int c = 0; c < 4; ++c) {
+      const SigmaMinima single = evaluate_sigma_min(model_, data_, base, q[c]);
+      for (const std::array<SigmaMinima, 4>& run : runs) {
+        EXPECT_EQ(run[c].J, single.J) << compared << " lane " << c;
+        EXPECT_EQ(run[c].J_plus, single.J_plus) << compared << " lane " << c;
+        EXPECT_EQ(run[c].gamma, single.gamma) << compared << " lane " << c;
+      }
+      reference.set_state(base, q[c]);
+      const testing::MujocoMatrices theirs = testing::mujoco_matrices(reference, base);
+      const double j = testing::smallest_singular_value(theirs.J);
+      const double j_plus = testing::smallest_singular_value(theirs.J_plus);
+      const double g = testing::smallest_singular_value(theirs.gamma);
+      EXPECT_NEAR(runs[0][c].J, j, 1e-14 + 1e-8 * j) << compared << " lane " << c;
+      EXPECT_NEAR(runs[0][c].J_plus, j_plus, 1e-14 + 1e-8 * j_plus) << compared << " lane " << c;
+      EXPECT_NEAR(runs[0][c].gamma, g, 1e-14 + 1e-8 * g) << compared << " lane " << c;
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 20 + 8 + 1);
+  // The neutral pose (lane 0 of the last quad): J⊕ singular, σ_min(Γ) = 0 there only.
+  std::array<SigmaMinima, 4> last;
+  const std::array<JointVector, 4>& q = quads.back();
+  evaluate_sigma_min_quad(model_, data_, Pose::identity(), {&q[0], &q[1], &q[2], &q[3]}, last);
+  EXPECT_LT(last[0].gamma, 1e-15);
+  EXPECT_GT(last[1].gamma, 0.0);
+  // n ≠ 6: one after the other, still each single result exactly; a wrong length throws.
+  for (int n : {5, 7}) {
+    const Model m = with_joints(model_, n);
+    const std::array<JointVector, 4> q4 = {random_.joints(n), random_.joints(n), random_.joints(n),
+                                           random_.joints(n)};
+    std::array<SigmaMinima, 4> s;
+    evaluate_sigma_min_quad(m, data_, Pose::identity(), {&q4[0], &q4[1], &q4[2], &q4[3]}, s);
+    for (int c = 0; c < 4; ++c) {
+      const SigmaMinima e = evaluate_sigma_min(m, data_, Pose::identity(), q4[c]);
+      EXPECT_EQ(s[c].J, e.J);
+      EXPECT_EQ(s[c].J_plus, e.J_plus);
+      EXPECT_EQ(s[c].gamma, e.gamma);
+    }
+    const JointVector wrong = random_.joints(n + 1);
+    EXPECT_THROW(
+        evaluate_sigma_min_quad(m, data_, Pose::identity(), {&q4[0], &q4[1], &wrong, &q4[3]}, s),
+        std::invalid_argument);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "src/common/angles.h"
 #include "tests/ffsm/mujoco_reference.h"
@@ -64,6 +65,58 @@ TEST(SigmaMap, CellsMatchMujocoAndDoNotDependOnTheThreadCount) {
     }
   }
   EXPECT_EQ(compared, 81);
+}
+
+TEST(SigmaMap, FastCellsEqualSingleEvaluationsAndMujoco) {
+  // Without J* the map evaluates four cells at a time (then two, then one) with the
+  // hinge factors of a row computed once: every cell must still be evaluate_sigma_min
+  // at its posture bit for bit, with the AVX2 kernels and without, for rows of 11
+  // cells (4 + 4 + 2 + 1) and for several mapped joint pairs, including postures through
+  // the neutral pose (J⊕ singular at its centre); and agree with Jacobi SVD of MuJoCo's
+  // matrices.
+  testing::MujocoReference reference(testing::default_model_path(), "cam");
+  const Model& model = reference.model();
+  JointVector posture(6);
+  posture << 0.3, -1.2, 0.9, -0.6, 1.1, 0.2;
+  Data data;
+  int compared = 0;
+  for (const JointVector& q : {posture, joint_vector(6, 0.0)}) {
+    for (const auto& [axis_i, axis_j] : {std::pair{2, 4}, std::pair{0, 5}, std::pair{5, 1}}) {
+      SigmaMapRequest request;
+      request.axis_i = axis_i;
+      request.axis_j = axis_j;
+      request.resolution = 11;
+      request.threads = 2;
+      set_four_lanes(false);
+      const SigmaMap portable = compute_sigma_map(model, q, request);
+      set_four_lanes(true);
+      const SigmaMap map = compute_sigma_map(model, q, request);
+      ASSERT_EQ(map.cells.size(), 121u);
+      for (int j = 0; j < 11; ++j) {
+        for (int i = 0; i < 11; ++i) {
+          JointVector x = q;
+          x[axis_i] = map_cell_centre(i, 11);
+          x[axis_j] = map_cell_centre(j, 11);
+          const SigmaMinima single = evaluate_sigma_min(model, data, Pose::identity(), x);
+          for (const SigmaMap* m : {&map, &portable}) {
+            const SigmaMinima& cell = m->cells[j * 11 + i];
+            EXPECT_EQ(cell.J, single.J) << axis_i << axis_j << " " << i << "," << j;
+            EXPECT_EQ(cell.J_plus, single.J_plus) << axis_i << axis_j << " " << i << "," << j;
+            EXPECT_EQ(cell.gamma, single.gamma) << axis_i << axis_j << " " << i << "," << j;
+          }
+          reference.set_state(Pose::identity(), x);
+          const testing::MujocoMatrices theirs =
+              testing::mujoco_matrices(reference, Pose::identity());
+          const SigmaMinima& cell = map.cells[j * 11 + i];
+          EXPECT_NEAR(cell.J, testing::smallest_singular_value(theirs.J), 1e-12);
+          EXPECT_NEAR(cell.J_plus, testing::smallest_singular_value(theirs.J_plus), 1e-12);
+          EXPECT_NEAR(cell.gamma, testing::smallest_singular_value(theirs.gamma), 1e-12);
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2 * 3 * 121);
 }
 
 }  // namespace

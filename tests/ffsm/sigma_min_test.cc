@@ -349,5 +349,82 @@ TEST_F(SigmaMinTest, TriangularInversesMatchEigensQrAndSolve) {
   EXPECT_EQ(u_pair[1], u[0]);
 }
 
+TEST_F(SigmaMinTest, FourAtOnceEqualOneAtATimeWithAndWithoutAvx2) {
+  // sigma_min_of_three_quad and triangular_inverses_quad: each lane is the single
+  // kernel's result bit for bit, on the AVX2 build and on the SSE2 one (set_four_lanes),
+  // whatever the other lanes hold: condition numbers 10 to 1e13, a NaN inverse, inverses
+  // scaled by 2^±300 (outside the Gram's unscaled range: the rescaling path) and a huge
+  // Γ⁻¹ block (the dense path); and each equals the prescribed σ_min or Jacobi SVD's.
+  const double smallest[] = {1e-1, 1e-6, 1e-13, 3e-3};
+  std::array<Matrix6, 8> six, six_inverse;
+  std::array<Matrix12, 4> gamma, x;
+  for (int k = 0; k < 8; ++k) {
+    six[k] = with_singular_values<6>(log_uniform_spectrum<6>(smallest[k % 4], engine_), engine_);
+    six_inverse[k] = Eigen::PartialPivLU<Matrix6>(six[k]).inverse();
+  }
+  for (int c = 0; c < 4; ++c) {
+    gamma[c] = random_gamma(smallest[(c + 1) % 4], engine_);
+    x[c] = Eigen::PartialPivLU<Matrix12>(gamma[c]).inverse();
+  }
+  six_inverse[5](2, 4) = std::numeric_limits<double>::quiet_NaN();
+  six_inverse[6] *= 0x1p300;
+  six_inverse[7] *= 0x1p-300;
+  x[3].block<6, 6>(6, 6) *= 1e200;
+  for (bool wide : {true, false}) {
+    set_four_lanes(wide);
+    std::array<double, 8> six_sigma;
+    std::array<double, 4> gamma_sigma;
+    sigma_min_of_three_quad({&six_inverse[0], &six_inverse[1], &six_inverse[2], &six_inverse[3],
+                             &six_inverse[4], &six_inverse[5], &six_inverse[6], &six_inverse[7]},
+                            {&x[0], &x[1], &x[2], &x[3]}, six_sigma, gamma_sigma);
+    for (int k = 0; k < 8; ++k) {
+      EXPECT_EQ(six_sigma[k], sigma_min_from_inverse(six_inverse[k])) << wide << " " << k;
+    }
+    EXPECT_EQ(six_sigma[5], 0.0);
+    for (int k : {0, 1, 2, 3, 4}) {
+      EXPECT_NEAR(six_sigma[k], smallest[k % 4], 1e-14 + 1e-8 * smallest[k % 4]) << k;
+    }
+    // A's scaled by 2^∓300: σ_min too, to the same O(ε·σ_max) accuracy.
+    EXPECT_NEAR(six_sigma[6] * 0x1p300, smallest[2], 1e-14 + 1e-8 * smallest[2]);
+    EXPECT_NEAR(six_sigma[7] * 0x1p-300, smallest[3], 1e-14 + 1e-8 * smallest[3]);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(gamma_sigma[c], sigma_min_from_gamma_inverse(x[c])) << wide << " " << c;
+      const double svd = Eigen::JacobiSVD<Matrix12>(gamma[c]).singularValues()(11);
+      EXPECT_NEAR(gamma_sigma[c], svd, 1e-14 + 1e-8 * svd) << wide << " " << c;
+    }
+    EXPECT_EQ(gamma_sigma[3], sigma_min_from_inverse(x[3]));
+    EXPECT_GT(gamma_sigma[3], 0.0);
+    // The same lanes through sigma_min_of_three, one evaluation at a time.
+    for (int c = 0; c < 4; ++c) {
+      double a = -1.0, b = -1.0, g = -1.0;
+      sigma_min_of_three(six_inverse[2 * c], six_inverse[2 * c + 1], x[c], a, b, g);
+      EXPECT_EQ(a, six_sigma[2 * c]) << wide << " " << c;
+      EXPECT_EQ(b, six_sigma[2 * c + 1]) << wide << " " << c;
+      EXPECT_EQ(g, gamma_sigma[c]) << wide << " " << c;
+    }
+    std::normal_distribution<double> normal;
+    std::array<Matrix6x3, 4> g, qt_g, qt_g_pair;
+    for (Matrix6x3& m : g) {
+      for (int i = 0; i < 18; ++i) m.data()[i] = normal(engine_);
+    }
+    std::array<Matrix6, 4> u, u_pair;
+    triangular_inverses_quad({&six[0], &six[1], &six[2], &six[3]}, {&g[0], nullptr, &g[2], &g[3]},
+                             {&u[0], &u[1], &u[2], &u[3]}, {&qt_g[0], nullptr, &qt_g[2], &qt_g[3]});
+    for (int l = 0; l < 4; l += 2) {
+      triangular_inverses({&six[l], &six[l + 1]}, {&g[l], l == 0 ? nullptr : &g[l + 1]},
+                          {&u_pair[l], &u_pair[l + 1]},
+                          {&qt_g_pair[l], l == 0 ? nullptr : &qt_g_pair[l + 1]});
+    }
+    for (int l = 0; l < 4; ++l) {
+      EXPECT_EQ(u[l], u_pair[l]) << wide << " " << l;
+      if (l != 1) {
+        EXPECT_EQ(qt_g[l], qt_g_pair[l]) << wide << " " << l;
+      }
+      EXPECT_NEAR(sigma_min_from_inverse(u[l]), smallest[l], 1e-14 + 1e-8 * smallest[l]) << l;
+    }
+  }
+  set_four_lanes(true);
+}
+
 }  // namespace
 }  // namespace proofline::ffsm
