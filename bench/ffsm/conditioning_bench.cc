@@ -163,15 +163,19 @@ SigmaMinima fast_sigma_min(const Model& model, Data& data) {
   return s;
 }
 
+// kWide: as MapMillionCells.
+template <bool kWide>
 void OursFastSigma(benchmark::State& state) {
   Fixture& f = fixture();
   Data data;
   size_t k = 0;
+  set_four_lanes(kWide);
   for (auto _ : state) {
     const SigmaMinima s = evaluate_sigma_min(f.model, data, Pose::identity(),
                                              f.configurations[k++ % kConfigurations]);
     benchmark::DoNotOptimize(s);
   }
+  set_four_lanes(true);
 }
 
 void OursJacobiSvd(benchmark::State& state) {
@@ -368,6 +372,30 @@ JointVector map_posture() {
   return q;
 }
 
+// The map must give today's numbers too: every 7th cell (143 000 of them, every row
+// and column) against the frozen path at the same posture, to 1e-12 absolute, or the
+// benchmark aborts.
+void check_map_against_baseline(const Fixture& f, const SigmaMap& map) {
+  fixed6::Data6 data;
+  double worst = 0.0;
+  for (size_t k = 0; k < map.cells.size(); k += 7) {
+    const int i = static_cast<int>(k % kMapResolution), j = static_cast<int>(k / kMapResolution);
+    fixed6::Vector6j x = fixed6::Vector6j(map_posture());
+    x[2] = map_cell_centre(i, kMapResolution);
+    x[4] = map_cell_centre(j, kMapResolution);
+    const fixed6::Minima old = fixed6::evaluate_sigma_min(f.model6, data, Pose::identity(), x);
+    const SigmaMinima& cell = map.cells[k];
+    worst = std::max({worst, std::abs(cell.J - old.J), std::abs(cell.J_plus - old.J_plus),
+                      std::abs(cell.gamma - old.gamma)});
+  }
+  std::fprintf(stderr, "largest difference of the map from the baseline's cells: %.3g absolute\n",
+               worst);
+  if (!(worst <= 1e-12)) std::abort();
+}
+
+// `wide`: with the AVX2 kernels where the CPU has them (sigma_min.h four_lanes), or the
+// SSE2 build of the same code.
+template <bool kWide>
 void MapMillionCells(benchmark::State& state) {
   Fixture& f = fixture();
   SigmaMapRequest request;
@@ -375,10 +403,19 @@ void MapMillionCells(benchmark::State& state) {
   request.axis_j = 4;
   request.resolution = kMapResolution;
   request.threads = kMapThreads;
+  set_four_lanes(kWide);
+  bool checked = false;
   for (auto _ : state) {
     const SigmaMap map = compute_sigma_map(f.model, map_posture(), request);
     benchmark::DoNotOptimize(map.cells.data());
+    if (!checked) {
+      state.PauseTiming();
+      check_map_against_baseline(f, map);
+      checked = true;
+      state.ResumeTiming();
+    }
   }
+  set_four_lanes(true);
 }
 
 void Baseline6MapMillionCells(benchmark::State& state) {
@@ -405,7 +442,8 @@ void Baseline6MapMillionCells(benchmark::State& state) {
   }
 }
 
-BENCHMARK(OursFastSigma);
+BENCHMARK(OursFastSigma<true>)->Name("OursFastSigma");
+BENCHMARK(OursFastSigma<false>)->Name("OursFastSigmaSse2");
 BENCHMARK(Baseline6FastSigma);
 BENCHMARK(Baseline6JacobiSvd);
 BENCHMARK(OursFullConditioning);
@@ -415,7 +453,16 @@ BENCHMARK(MujocoFastSigma);
 BENCHMARK(OursJacobiSvd);
 BENCHMARK(OursKinematicsOnly);
 BENCHMARK(MujocoKinematicsOnly);
-BENCHMARK(MapMillionCells)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(MapMillionCells<true>)
+    ->Name("MapMillionCells")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(MapMillionCells<false>)
+    ->Name("MapMillionCellsSse2")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK(Baseline6MapMillionCells)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(SigmaMinSixBySix<false>)->Name("SigmaMinSixBySix");
 BENCHMARK(SigmaMinSixBySix<true>)->Name("Baseline6SigmaMinSixBySix");
