@@ -274,14 +274,13 @@ class Laguerre {
       p0 = p, p0d = pd, p0dd = pdd;
       p = next, pd = next_d, pdd = next_dd;
     }
-    // g = p'/p = Σ 1/(x − λ_i) and H = g² − p''/p = Σ 1/(x − λ_i)². Above the spectrum
-    // g > 0; once rounding puts x a hair below λ_max, g < 0 and the step changes sign:
-    // taking the denominator's sign from g keeps Laguerre on the nearest (largest) root.
-    const T inv_p = 1.0 / p;
-    const T g = pd * inv_p;
-    const T h = g * g - pdd * inv_p;
-    const T root = sqrt_of(max_of(T{}, (N - 1) * (N * h - g * g)));
-    const T step = N / (g + copysign_of(root, g));
+    // g = p'/p = Σ 1/(x − λ_i) and H = g² − p''/p = Σ 1/(x − λ_i)²; the step
+    // N/(g ± √((N − 1)(NH − g²))), times p/p: N·p/(p' ± √((N − 1)((N − 1)p'² − N·p·p''))),
+    // one division on the chain instead of two. Above the spectrum g > 0; once rounding
+    // puts x a hair below λ_max, g < 0 and the step changes sign: the denominator's sign
+    // that of g·p, i.e. of p', keeps Laguerre on the nearest (largest) root.
+    const T root = sqrt_of(max_of(T{}, (N - 1) * ((N - 1) * (pd * pd) - N * (p * pdd))));
+    const T step = (N * p) / (pd + copysign_of(root, pd));
     const auto moves = running_ & finite(step);  // p = 0: x is an eigenvalue, stop there
     const T x = x_ - step;
     // Near a simple root the error cubes each step, so the next step would be about
