@@ -4,8 +4,9 @@
 // map_cell_centre(i, N) and joint axis_j at map_cell_centre(j, N); the base is at the
 // identity. Rows are shared among threads (row j to thread j mod T), each with its own
 // Data, so a cell allocates nothing and the result does not depend on T. Without J*,
-// a row's cells go in neighbouring pairs through evaluate_sigma_min_pair (the same
-// numbers as one at a time, faster).
+// a row's cells go four at a time through evaluate_sigma_min_quad, with each joint's
+// hinge factors (kinematics.h) computed once per row and per column angle, then in
+// pairs through evaluate_sigma_min_pair (the same numbers as one at a time, faster).
 
 #include <functional>
 #include <vector>

@@ -14,8 +14,9 @@
 // Why hand-written kernels and not Eigen's PartialPivLU, Tridiagonalization and
 // matrix product: for 6×6 and 12×12 those dispatch to blocked, dynamic-size code
 // whose set-up costs more than the arithmetic; these loops have compile-time sizes.
-// The several-at-once entry points put independent problems into the two lanes of an
-// SSE2 vector (bit for bit the one-at-a-time results; sigma_min.cc says why).
+// The several-at-once entry points put independent problems into the lanes of one
+// vector, two (SSE2) or four (AVX2, where four_lanes()), bit for bit the one-at-a-time
+// results (sigma_min.cc says why).
 // Tested against Eigen::JacobiSVD, HouseholderQR and SelfAdjointEigenSolver
 // (tests/ffsm/sigma_min_test.cc); timed in bench/ffsm/conditioning_bench.cc.
 
