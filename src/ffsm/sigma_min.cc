@@ -9,13 +9,21 @@
 namespace proofline::ffsm {
 namespace {
 
-// Whether the AVX2 kernels may run: the CPU's answer, and set_four_lanes's.
-const bool kCpuHasAvx2 = __builtin_cpu_supports("avx2");
+// Whether the AVX2 kernels may run: the CPU's answer (asked on first use, after
+// __builtin_cpu_init, whatever the order of static initialization), and set_four_lanes's.
+bool cpu_has_avx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
+
 std::atomic<bool> four_lanes_enabled{true};
 
 }  // namespace
 
-bool four_lanes() { return kCpuHasAvx2 && four_lanes_enabled.load(std::memory_order_relaxed); }
+bool four_lanes() { return cpu_has_avx2() && four_lanes_enabled.load(std::memory_order_relaxed); }
 
 void set_four_lanes(bool enabled) { four_lanes_enabled.store(enabled, std::memory_order_relaxed); }
 
