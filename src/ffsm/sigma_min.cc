@@ -250,12 +250,17 @@ class Laguerre {
     for (int k = 0; k + 1 < N; ++k) scale_ = max_of(scale_, abs_of(e[k]));
     const T inv_scale = 1.0 / scale_;
     for (int k = 0; k < N; ++k) a_[k] = d[k] * inv_scale;
-    for (int k = 0; k + 1 < N; ++k) beta_[k] = (e[k] * inv_scale) * (e[k] * inv_scale);
+    T off[N - 1];  // |e_k| scaled: √β_k without a square root
+    for (int k = 0; k + 1 < N; ++k) {
+      const T scaled = e[k] * inv_scale;
+      beta_[k] = scaled * scaled;
+      off[k] = abs_of(scaled);
+    }
     T gershgorin{}, trace{};
     for (int k = 0; k < N; ++k) {
       T radius{};
-      if (k > 0) radius = sqrt_of(beta_[k - 1]);
-      if (k < N - 1) radius = radius + sqrt_of(beta_[k]);
+      if (k > 0) radius = off[k - 1];
+      if (k < N - 1) radius = radius + off[k];
       gershgorin = max_of(gershgorin, a_[k] + radius);
       trace = trace + a_[k];
     }
