@@ -61,19 +61,37 @@ std::optional<EntryKind> parse_entry_kind(const std::string& text) {
   return std::nullopt;
 }
 
-// canonical_json of {claim_id, kind, payload_sha256, seq, time}: the keys are
+// canonical_json of {claim_id, [claims_map,] kind, payload_sha256, seq, time}: the keys are
 // written in their sorted byte order, so this is the same string canonical_json
 // would give, without building a JSON document (verify recomputes a million).
 std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
-                        const std::string& time, const std::string& canonical_payload) {
+                        const std::string& time, const std::string& canonical_payload,
+                        const Hash* claims_map) {
+  return entry_bytes_of_digest(seq, kind, claim_id, time, sha256_hex(canonical_payload),
+                               claims_map);
+}
+
+std::string entry_bytes(const Entry& entry) {
+  return entry_bytes(entry.seq, entry.kind, entry.claim_id, entry.time, entry.payload,
+                     entry.claims_map ? &*entry.claims_map : nullptr);
+}
+
+std::string entry_bytes_of_digest(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
+                                  const std::string& time, const std::string& payload_sha256,
+                                  const Hash* claims_map) {
   std::string bytes;
-  bytes.reserve(160 + claim_id.size() + time.size());
+  bytes.reserve(240 + claim_id.size() + time.size());
   bytes += "{\"claim_id\":";
   append_json_string(claim_id, &bytes);
+  if (claims_map != nullptr) {
+    bytes += ",\"claims_map\":\"";
+    bytes += to_hex(*claims_map);
+    bytes += '"';
+  }
   bytes += ",\"kind\":\"";
   bytes += to_string(kind);
   bytes += "\",\"payload_sha256\":\"";
-  bytes += sha256_hex(canonical_payload);
+  bytes += payload_sha256;
   bytes += "\",\"seq\":";
   bytes += std::to_string(seq);
   bytes += ",\"time\":";

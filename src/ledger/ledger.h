@@ -148,6 +148,9 @@ struct Entry {
   /// The writer's key as stored (NewEntry::unique_key); not covered by leaf_hash.
   /// A file of schema 2 read as it is gives the key its migration would store.
   std::optional<UniqueKey> unique_key = std::nullopt;
+  /// The claims map root (claims_map.h) its leaf carries: set on the last entry of
+  /// every append transaction of schema 5, covered by leaf_hash.
+  std::optional<Hash> claims_map = std::nullopt;
 
   nlohmann::json payload_json() const { return nlohmann::json::parse(payload); }
 };
@@ -159,9 +162,20 @@ struct Entry {
 /// large the payload (agent results reach 16 MiB); the payload is exported beside
 /// it and checked against its hash. Any other spelling of the same payload gives
 /// another hash, which is how verify notices a re-spelled payload.
+/// Schema 5: the last entry of every append transaction has a sixth field,
+/// claims_map (the lower-case hex root of the claims map after the transaction,
+/// claims_map.h), between claim_id and kind in the sorted order; `claims_map`
+/// null leaves it out, as every other entry's leaf does.
 /// Throws std::invalid_argument if `claim_id` or `time` is not valid UTF-8.
 std::string entry_bytes(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
-                        const std::string& time, const std::string& canonical_payload);
+                        const std::string& time, const std::string& canonical_payload,
+                        const Hash* claims_map = nullptr);
+/// entry_bytes of a payload whose hex SHA-256 is `payload_sha256`.
+std::string entry_bytes_of_digest(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
+                                  const std::string& time, const std::string& payload_sha256,
+                                  const Hash* claims_map = nullptr);
+/// entry_bytes of a stored entry, with the claims_map field it carries.
+std::string entry_bytes(const Entry& entry);
 
 /// Throws std::invalid_argument, as entry_bytes would, unless `text` (a claim id)
 /// is valid UTF-8.
@@ -256,10 +270,11 @@ enum class ClaimEntries {
 class Ledger {
  public:
   /// Schema version this build writes; a file with a newer one is refused.
-  static constexpr int kSchemaVersion = 4;
-  /// The oldest schema version this build reads: a file of version 2 or 3 is read
-  /// as it is when opened read-only, and migrated in place to version 4 (one
-  /// transaction, leaf bytes unchanged; migration.h) when opened for writing.
+  static constexpr int kSchemaVersion = 5;
+  /// The oldest schema version this build reads: a file of version 2, 3 or 4 is
+  /// read as it is when opened read-only, and migrated in place to version 5 (one
+  /// transaction, leaf bytes unchanged, the claims map built; migration.h) when
+  /// opened for writing.
   static constexpr int kOldestReadableSchemaVersion = 2;
 
   /// Opens (and creates, unless options say otherwise) the ledger at `path`.

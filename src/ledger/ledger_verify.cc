@@ -62,8 +62,7 @@ class TreeWorker {
     if (bytes > kArenaBytes / 4) {
       // Rare and large: checked here, on the calling thread.
       try {
-        const Hash recomputed = merkle::leaf_hash(
-            entry_bytes(entry.seq, entry.kind, entry.claim_id, entry.time, entry.payload));
+        const Hash recomputed = merkle::leaf_hash(entry_bytes(entry));
         if (recomputed != entry.leaf_hash) failed_.store(true, std::memory_order_relaxed);
       } catch (const std::invalid_argument&) {
         failed_.store(true, std::memory_order_relaxed);
@@ -73,6 +72,10 @@ class TreeWorker {
     }
     if (filling_->arena_used + bytes > kArenaBytes) next_block();
     Item item{entry.leaf_hash, Kind::kEntry, entry.kind, entry.seq};
+    if (entry.claims_map) {
+      item.has_map = true;
+      item.map = *entry.claims_map;
+    }
     item.at = static_cast<std::uint32_t>(filling_->arena_used);
     item.claim_id_size = static_cast<std::uint32_t>(entry.claim_id.size());
     item.time_size = static_cast<std::uint32_t>(entry.time.size());
@@ -110,6 +113,8 @@ class TreeWorker {
     std::uint64_t seq = 0;
     std::uint32_t at = 0;  // claim id, time and payload, one after another in the arena
     std::uint32_t claim_id_size = 0, time_size = 0, payload_size = 0;
+    bool has_map = false;  // the leaf carries the claims map root `map`
+    Hash map{};
   };
   struct Block {
     std::array<Item, kItems> items;
@@ -130,8 +135,8 @@ class TreeWorker {
     claim_id_.assign(arena_text(item, 0, item.claim_id_size));
     time_.assign(arena_text(item, item.claim_id_size, item.time_size));
     payload_.assign(arena_text(item, item.claim_id_size + item.time_size, item.payload_size));
-    const Hash recomputed =
-        merkle::leaf_hash(entry_bytes(item.seq, item.entry_kind, claim_id_, time_, payload_));
+    const Hash recomputed = merkle::leaf_hash(entry_bytes(
+        item.seq, item.entry_kind, claim_id_, time_, payload_, item.has_map ? &item.map : nullptr));
     if (recomputed != item.hash) failed_.store(true, std::memory_order_relaxed);
     tree_.add(item.hash, completed_);
   }
@@ -353,6 +358,11 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, 
     return Status::success();
   };
 
+  // The claims map, recomputed from every entry; the root the last map-carrying
+  // leaf holds (claims_map.h).
+  claims_map::Builder claims;
+  std::optional<std::pair<std::uint64_t, Hash>> last_map_root;
+
   Statement& rows = select_all_;
   StatementReset reset(&rows);
   Entry entry;
@@ -373,6 +383,13 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, 
     status = read_entry_row(rows, &entry, /*verify_leaf=*/!worker);
     if (!status.ok()) break;
     auto where = [&file, seq] { return file + ": entry " + std::to_string(seq); };
+    try {
+      claims.add(entry.claim_id, entry.kind, claims_map::base_leaf_hash(entry));
+    } catch (const std::invalid_argument&) {
+      status = Status::corruption(where() + ": fields are not valid UTF-8 (edited)", seq);
+      break;
+    }
+    if (entry.claims_map) last_map_root.emplace(seq, *entry.claims_map);
     if (entry.kind == EntryKind::kTreeHead) {
       // A tree_head entry records the head of the entries before it.
       nlohmann::json recorded = nlohmann::json::parse(entry.payload, nullptr, false);
@@ -447,6 +464,10 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, 
         size);
   }
   if (status.ok()) status = check_coverage(size, stored_subtrees, signed_checkpoints, &report);
+  if (status.ok()) {
+    claims.finish();
+    status = check_claims_map(claims, last_map_root, size);
+  }
   // Everything the hashes cover is intact; an altered constraint or trigger is
   // still tampering.
   if (status.ok())

@@ -5,8 +5,8 @@
 //
 // Contract: one IMMEDIATE transaction, all or nothing. A file another process
 // migrated first is left as it is (success). A file whose schema text is not
-// exactly the one its version was shipped with (schema_v2.sql, schema_v3.sql),
-// or whose rows the new constraints refuse, is refused as a Corruption naming
+// exactly the one its version was shipped with (schema_v2.sql, schema_v3.sql,
+// schema_v4.sql), or whose rows the new constraints refuse, is refused as a Corruption naming
 // what is wrong ("run proofline verify") and left untouched. The leaf bytes never
 // change, so checkpoints, proofs and tiles stay valid.
 
@@ -15,8 +15,9 @@
 
 namespace proofline::ledger::internal {
 
-/// Rebuilds the entries table of a file of schema 2 or 3 (connection's
-/// schema_version) as schema.sql's and sets schema_version 4, as said above; on
+/// Rebuilds the entries table of a file of schema 2, 3 or 4 (connection's
+/// schema_version) as schema.sql's, builds the claims map tables from its
+/// entries and sets schema_version 5, as said above; on
 /// success connection->schema_version() is Ledger::kSchemaVersion.
 [[nodiscard]] Status migrate(Connection* connection);
 

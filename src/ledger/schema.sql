@@ -1,4 +1,4 @@
--- Proofline ledger, schema version 4.
+-- Proofline ledger, schema version 5.
 --
 -- An append-only log: every row of `entries` is a leaf of an RFC 6962 Merkle
 -- tree whose index is `seq`. The triggers make UPDATE and DELETE fail for anyone
@@ -10,6 +10,15 @@
 -- ledger from any other SQLite file; `schema_version` lets an older build refuse
 -- a newer file instead of misreading it.
 --
+-- Schema 5 against schema 4 (src/ledger/schema_v4.sql): the claims map. The
+-- last entry of every append transaction carries, in its leaf bytes and in the
+-- column `claims_map`, the root of an authenticated map from claim id to a
+-- digest of all the claim's entries (src/ledger/claims_map.h), kept in the
+-- tables claims_map_records and claims_map_nodes below; so every signed
+-- checkpoint covers the map as of its size, and a read of one claim proves that
+-- the entries the claim index gives it are all of them. The other entries' leaf
+-- bytes are schema 4's.
+--
 -- Schema 4 against schema 3 (src/ledger/schema_v3.sql): the same entries, leaf
 -- bytes and tables. What a verdict is unique under is no longer derived from its
 -- payload by the schema: the writer passes it with the entry (ledger.h,
@@ -19,18 +28,21 @@
 -- claim (a NULL slot is distinct from every other), so it serves the reads of
 -- one claim's entries too.
 --
--- Migration: files of schema 2 and 3 stay readable as they are (read-only
--- commands and verify read them against schema_v2.sql and schema_v3.sql). The
--- first writer to open one migrates it in place, in one IMMEDIATE transaction
--- (src/ledger/migration.cc): a version-2 file is first rebuilt as schema 3
--- (schema 3's slots computed from the stored payloads by schema 3's own rule),
--- then the entries table is rebuilt with this file's text, every slot copied but
--- schema 3's -1 - seq (a verdict unique under nothing), which becomes NULL; every
--- row passes this file's CHECK, index and version trigger again, in seq order,
--- and schema_version becomes 4. The text slots so copied are the keys
+-- Migration: files of schema 2, 3 and 4 stay readable as they are (read-only
+-- commands and verify read them against schema_v2.sql, schema_v3.sql and
+-- schema_v4.sql). The first writer to open one migrates it in place, in one
+-- IMMEDIATE transaction (src/ledger/migration.cc): the entries table is rebuilt
+-- with this file's text (a version-2 file's slots computed from the stored
+-- payloads by schema 3's own rule), every slot copied but schema 3's -1 - seq (a
+-- verdict unique under nothing), which becomes NULL, and claims_map NULL; every
+-- row passes this file's CHECK, index and version trigger again, in seq order;
+-- the claims map tables are built from every entry, and schema_version becomes
+-- 5. No migrated leaf carries a map root: the first signed append after the
+-- migration rebuilds the map from the entries (checked against the signed tree)
+-- before it writes the first one. The text slots so copied are the keys
 -- src/claims/verdict_key.h computes from the same payloads (schema 3's CHECK held
 -- them to the payload). The leaf bytes do not change, so checkpoints, proofs and
--- tiles of before stay valid. A file whose schema_version is newer than 4 is
+-- tiles of before stay valid. A file whose schema_version is newer than 5 is
 -- refused.
 --
 -- The append-only triggers below are one statement per table and operation,
@@ -44,7 +56,7 @@ CREATE TABLE meta (
 );
 
 INSERT INTO meta (key, value) VALUES ('magic', 'proofline-ledger');
-INSERT INTO meta (key, value) VALUES ('schema_version', '4');
+INSERT INTO meta (key, value) VALUES ('schema_version', '5');
 
 CREATE TABLE entries (
   seq       INTEGER PRIMARY KEY NOT NULL CHECK (seq >= 0),
@@ -59,6 +71,9 @@ CREATE TABLE entries (
   -- writer passed, text the ledger compares but never derives from the payload,
   -- or NULL when the writer passed none (tree heads always).
   slot,
+  -- The claims map root after the transaction this entry ends (its last entry),
+  -- else NULL; in the leaf bytes when set (src/ledger/ledger.h, entry_bytes).
+  claims_map BLOB CHECK (claims_map IS NULL OR length(claims_map) = 32),
   -- A NULL result would pass a CHECK: coalesce makes it a refusal. Named, so
   -- that SQLite's message names it rather than quoting the expression.
   CONSTRAINT slot_matches_payload CHECK (coalesce(CASE kind
@@ -191,3 +206,27 @@ CREATE TRIGGER checkpoints_no_delete BEFORE DELETE ON checkpoints
 BEGIN
   SELECT RAISE(ABORT, 'proofline ledger: checkpoints are append-only (DELETE refused)');
 END;
+
+-- The claims map (src/ledger/claims_map.h): one record per claim id that has
+-- entries, and the hash of every non-empty node of the depth-16 tree over the
+-- buckets (depth 16: a bucket's hash, depth 0: the root), written by every append
+-- transaction for the claims it touches. Mutable, and not trusted by itself: the
+-- writer checks each bucket and path it updates against the root of the last
+-- leaf before it signs, a reader of one claim against the root of the signed
+-- checkpoint's last leaf, and verify recomputes both tables from the entries.
+CREATE TABLE claims_map_records (
+  claim_id      TEXT PRIMARY KEY NOT NULL,
+  bucket        INTEGER NOT NULL CHECK (bucket >= 0 AND bucket < 65536),
+  entries       INTEGER NOT NULL CHECK (entries > 0),
+  claim_entries INTEGER NOT NULL CHECK (claim_entries >= 0),
+  chain         BLOB NOT NULL CHECK (length(chain) = 32)
+) WITHOUT ROWID;
+
+CREATE INDEX claims_map_records_by_bucket ON claims_map_records (bucket, claim_id);
+
+CREATE TABLE claims_map_nodes (
+  depth INTEGER NOT NULL CHECK (depth >= 0 AND depth <= 16),
+  idx   INTEGER NOT NULL CHECK (idx >= 0),
+  hash  BLOB NOT NULL CHECK (length(hash) = 32),
+  PRIMARY KEY (depth, idx)
+) WITHOUT ROWID;

@@ -32,7 +32,16 @@ int read_schema_objects(sqlite3* db, SchemaObjects* objects) {
 }  // namespace
 
 const char* schema_sql_of(int schema_version) {
-  return schema_version == 2 ? kSchemaV2Sql : schema_version == 3 ? kSchemaV3Sql : kSchemaSql;
+    switch (schema_version) {
+    case 2:
+      return kSchemaV2Sql;
+    case 3:
+      return kSchemaV3Sql;
+    case 4:
+      return kSchemaV4Sql;
+    default:
+      return kSchemaSql;
+  }
 }
 
 Status check_schema_text(Connection& connection, const char* schema_sql) {

@@ -16,12 +16,13 @@ namespace proofline::ledger {
 namespace internal {
 namespace {
 
-// The entry columns every read selects, the slot last (read_entry_row). A
-// version-2 file has no slot column: its reads compute the slot its migration
-// would store (migration.h).
+// The entry columns every read selects, the slot and the claims map root last
+// (read_entry_row). A version-2 file has no slot column: its reads compute the
+// slot its migration would store (migration.h); no file before 5 has claims_map.
 std::string entry_columns(int schema_version) {
   return std::string("seq, kind, claim_id, time, payload, leaf_hash, ") +
-         (schema_version == 2 ? std::string(kSchema3KeySql) + " AS slot" : "slot");
+         (schema_version == 2 ? std::string(kSchema3KeySql) + " AS slot" : "slot") +
+         (schema_version >= 5 ? ", claims_map" : ", NULL AS claims_map");
 }
 
 // Binds `slot` to parameter `index` of `statement`.
@@ -76,7 +77,7 @@ Status SqliteLedger::prepare() {
       {&insert_entry_, connection_.schema_version() < kSchemaVersion
                            ? ""
                            : "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash, "
-                             "slot) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
+                             "slot, claims_map) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)"},
       {&next_seq_, "SELECT COALESCE(MAX(seq) + 1, 0) FROM entries"},
       {&select_entry_, "SELECT " + columns + " FROM entries WHERE seq = ?1"},
       {&select_all_, "SELECT " + columns + " FROM entries ORDER BY seq"},
@@ -97,6 +98,7 @@ Status SqliteLedger::prepare() {
     }
   }
   Status status = tree_.prepare();
+  if (status.ok() && connection_.schema_version() >= 5) status = claims_map_.prepare();
   if (!status.ok()) return status;
   // Signed checkpoints (sqlite_checkpoints.cc), and the leaves a rewritten read is
   // located by (sqlite_read_checks.cc).
@@ -131,8 +133,8 @@ Status SqliteLedger::next_seq(std::uint64_t* seq) {
 
 Status SqliteLedger::insert_entry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
                                   const std::string& time, const std::string& canonical_payload,
-                                  const Slot& slot, merkle::Frontier* tree) {
-  const Hash leaf = merkle::leaf_hash(entry_bytes(seq, kind, claim_id, time, canonical_payload));
+                                  const Slot& slot, const std::optional<Hash>& claims_map,
+                                  const Hash& leaf, merkle::Frontier* tree) {
   StatementReset reset(&insert_entry_);
   insert_entry_.bind_int64(1, static_cast<std::int64_t>(seq));
   insert_entry_.bind_text(2, to_string(kind));
@@ -141,6 +143,11 @@ Status SqliteLedger::insert_entry(std::uint64_t seq, EntryKind kind, const std::
   insert_entry_.bind_text(5, canonical_payload);
   insert_entry_.bind_hash(6, leaf);
   bind_slot(&insert_entry_, 7, slot);
+  if (claims_map) {
+    insert_entry_.bind_hash(8, *claims_map);
+  } else {
+    insert_entry_.bind_null(8);
+  }
   const int rc = insert_entry_.step();
   if (rc != SQLITE_DONE) return connection_.error("cannot append entry " + std::to_string(seq), rc);
   return tree_.add_leaf(tree, leaf);
@@ -167,20 +174,44 @@ Status SqliteLedger::append_canonical(const std::vector<Prepared>& entries,
   assigned.reserve(entries.size());
   // One transaction is one instant: every entry of a batch gets the same time.
   const std::string time = utc_now_iso8601();
+  // The claims map after these entries, for the last one's leaf.
+  std::optional<Hash> map_root;
+  std::vector<MapInput> inputs;
+  if (status.ok()) {
+    inputs.reserve(entries.size());
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const Prepared& entry = entries[i];
+      const Hash base = merkle::leaf_hash(entry_bytes_of_digest(
+          next + i, entry.entry->kind, entry.entry->claim_id, time, entry.payload_sha256));
+      inputs.push_back({&entry.entry->claim_id, entry.entry->kind,
+                        entry.slot.type == Slot::Type::kVersion ? entry.slot.version : 0, base});
+    }
+    map_root.emplace();
+    status = advance_claims_map(tree, inputs, &*map_root);
+  }
   for (std::size_t i = 0; status.ok() && i < entries.size(); ++i) {
     const Prepared& entry = entries[i];
+    const bool last = i + 1 == entries.size();
+    // Every leaf but the last is its base leaf; the last carries the map root.
+    const Hash leaf =
+        last ? merkle::leaf_hash(entry_bytes_of_digest(next, entry.entry->kind,
+                                                       entry.entry->claim_id, time,
+                                                       entry.payload_sha256, &*map_root))
+             : inputs[i].base_leaf;
     status = insert_entry(next, entry.entry->kind, entry.entry->claim_id, time, entry.payload,
-                          entry.slot, &tree);
+                          entry.slot, last ? map_root : std::nullopt, leaf, &tree);
     assigned.push_back(next++);
   }
   if (status.ok() && also) status = also();
   if (status.ok() && connection_.options().signer)
     status = store_checkpoint(*connection_.options().signer, tree, time, nullptr);
+  if (status.ok()) pending_map_ = CommittedMap{tree.size(), tree.root(), *map_root};
   if (status.ok()) status = connection_.commit("cannot append");
   if (!status.ok()) {
     connection_.rollback();
     return status;
   }
+  committed_map_ = pending_map_;
   status = record_signed();
   if (!status.ok()) return status;
   if (seqs != nullptr) *seqs = std::move(assigned);
@@ -222,7 +253,9 @@ Status SqliteLedger::canonicalize_batch(const std::vector<NewEntry>& entries,
     }
     try {
       check_leaf_text(entry.claim_id);
-      prepared->push_back({&entry, canonical_json(entry.payload), slot_of(entry)});
+      std::string payload = canonical_json(entry.payload);
+      std::string digest = sha256_hex(payload);
+      prepared->push_back({&entry, std::move(payload), std::move(digest), slot_of(entry)});
     } catch (const std::invalid_argument& error) {
       return Status::invalid_argument(where() + ": " + error.what());
     }
@@ -253,8 +286,7 @@ Status SqliteLedger::check_leaf(const Entry& entry) const {
   const std::string where = connection_.path() + ": entry " + std::to_string(entry.seq);
   Hash recomputed{};
   try {
-    recomputed = merkle::leaf_hash(
-        entry_bytes(entry.seq, entry.kind, entry.claim_id, entry.time, entry.payload));
+    recomputed = merkle::leaf_hash(entry_bytes(entry));
   } catch (const std::invalid_argument&) {
     return Status::corruption(where + ": fields are not valid UTF-8 (edited)", entry.seq);
   }
@@ -292,6 +324,15 @@ Status SqliteLedger::read_entry_row(const Statement& row, Entry* entry, bool ver
   } else {
     entry->unique_key.reset();
   }
+  if (row.column_type(7) == SQLITE_NULL) {
+    entry->claims_map.reset();
+  } else if (Hash root{}; row.column_hash(7, &root)) {
+    entry->claims_map = root;
+  } else {
+    return Status::corruption(connection_.path() + ": entry " + std::to_string(entry->seq) +
+                                  ": stored claims map root is not 32 bytes",
+                              entry->seq);
+  }
   return verify_leaf ? check_leaf(*entry) : Status::success();
 }
 
@@ -321,6 +362,11 @@ Status SqliteLedger::for_each(const std::function<bool(const Entry&)>& visit,
   Statement& query = !claim_id                              ? select_all_
                      : which == ClaimEntries::kClaimAndJobs ? select_claim_and_jobs_
                                                             : select_by_claim_;
+  // A read of one claim proves with the signed claims map that it sees all of
+  // the claim's entries (sqlite_claims_map.cc); it reads them all, visited or not.
+  ClaimMapCheck map_check;
+  if (claim_id) status = load_claim_map(anchor, *claim_id, &map_check);
+  if (!status.ok()) return status;
   StatementReset reset(&query);
   if (claim_id) query.bind_text(1, *claim_id);
   // A whole read hashes its leaves into one tree, checked against the anchor once
@@ -340,12 +386,19 @@ Status SqliteLedger::for_each(const std::function<bool(const Entry&)>& visit,
     if (status.ok()) status = whole ? check_covered(entry, anchor) : check_included(entry, anchor);
     if (!status.ok()) return status;
     if (whole) tree.add(entry.leaf_hash);
+    if (map_check.active) {
+      claims_map::add_entry(&map_check.found, entry.kind, claims_map::base_leaf_hash(entry));
+    }
+    if (!to_the_end) continue;
     if (!visit(entry)) {
       to_the_end = false;
-      break;
+      if (!map_check.active) break;
     }
   }
-  if (to_the_end && rc != SQLITE_DONE) return connection_.error("cannot read the entries", rc);
+  if ((to_the_end || map_check.active) && rc != SQLITE_DONE) {
+    return connection_.error("cannot read the entries", rc);
+  }
+  if (claim_id) return finish_claim_map(map_check);
   return whole ? check_read_prefix(tree, anchor, to_the_end) : Status::success();
 }
 
@@ -375,19 +428,30 @@ Status SqliteLedger::publish_head(TreeHead* head) {
     const int rc = insert_head_.step();
     if (rc != SQLITE_DONE) status = connection_.error("cannot publish a head", rc);
   }
+  std::optional<Hash> map_root;
   if (status.ok()) {
-    const nlohmann::json payload = {{"size", computed.size}, {"root", to_hex(computed.root)}};
-    status = insert_entry(computed.size, EntryKind::kTreeHead, "", computed.time,
-                          canonical_json(payload), Slot{}, &tree);
+    // A tree head belongs to no claim: its leaf carries the map root unchanged.
+    map_root.emplace();
+    status = advance_claims_map(tree, {}, &*map_root);
+  }
+  if (status.ok()) {
+    const std::string payload = canonical_json(
+        nlohmann::json{{"size", computed.size}, {"root", to_hex(computed.root)}});
+    const Hash leaf = merkle::leaf_hash(
+        entry_bytes(computed.size, EntryKind::kTreeHead, "", computed.time, payload, &*map_root));
+    status = insert_entry(computed.size, EntryKind::kTreeHead, "", computed.time, payload, Slot{},
+                          map_root, leaf, &tree);
   }
   if (status.ok() && connection_.options().signer) {
     status = store_checkpoint(*connection_.options().signer, tree, computed.time, nullptr);
   }
+  if (status.ok()) pending_map_ = CommittedMap{tree.size(), tree.root(), *map_root};
   if (status.ok()) status = connection_.commit("cannot publish a head");
   if (!status.ok()) {
     connection_.rollback();
     return status;
   }
+  committed_map_ = pending_map_;
   status = record_signed();
   if (!status.ok()) return status;
   *head = computed;

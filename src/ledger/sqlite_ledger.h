@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "src/ledger/claims_map.h"
+#include "src/ledger/claims_map_store.h"
 #include "src/ledger/ledger.h"
 #include "src/ledger/note.h"
 #include "src/ledger/slot.h"
@@ -66,14 +68,17 @@ class SqliteLedger final : public Ledger {
 
   Status prepare();
 
-  /// Inserts one entry at `seq` inside the caller's transaction.
+  /// Inserts one entry at `seq` inside the caller's transaction, whose leaf hash
+  /// `leaf` is (its leaf bytes carry `claims_map` when set: the transaction's last).
   Status insert_entry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
                       const std::string& time, const std::string& canonical_payload,
-                      const Slot& slot, merkle::Frontier* tree);
+                      const Slot& slot, const std::optional<Hash>& claims_map,
+                      const Hash& leaf, merkle::Frontier* tree);
   /// An entry ready to insert: its canonical payload and its slot.
   struct Prepared {
     const NewEntry* entry;
     std::string payload;
+    std::string payload_sha256;  // hex
     Slot slot;
   };
   /// Refuses bad entries (tree heads, non-finite payloads, overlong claim ids)
@@ -173,12 +178,64 @@ class SqliteLedger final : public Ledger {
   /// means entries were deleted.
   Status check_read_prefix(const merkle::Frontier& tree, const ReadAnchor& anchor,
                            bool read_to_the_end);
+  // The claims map (sqlite_claims_map.cc; claims_map.h), for a file of schema 5.
+  /// One entry of an append transaction, as the map takes it.
+  struct MapInput {
+    const std::string* claim_id;
+    EntryKind kind;
+    std::int64_t version;  // a claim entry's (its slot), else 0
+    Hash base_leaf;
+  };
+  /// Inside an append transaction of the entries `inputs` (after
+  /// verify_before_signing checked `tree`, the tree before them): the map root
+  /// the last leaf carries now, checked against the tree, then each touched
+  /// claim's bucket and path checked against it and updated; the new root, for
+  /// the transaction's last leaf, in *root. A claim registered twice, or amended
+  /// to a version its record says it has, is a Corruption (an entry of it was
+  /// relabelled).
+  Status advance_claims_map(const merkle::Frontier& tree, const std::vector<MapInput>& inputs,
+                            Hash* root);
+  /// The root the last of the first tree.size() entries carries, its leaf checked
+  /// against `tree`; without one (a file migrated, or empty), the map rebuilt
+  /// from every entry (each leaf checked, their root `tree`'s) and compared with
+  /// the stored tables.
+  Status trusted_claims_map_root(const merkle::Frontier& tree, Hash* root);
+  /// What a read of one claim checks its entries against (load_claim_map).
+  struct ClaimMapCheck {
+    bool active = false;  // false: no map root under the anchor; nothing to check
+    std::string claim_id;
+    std::uint64_t root_seq = 0;  // the entry whose leaf carries the root
+    std::optional<claims_map::Record> record;  // none: the map proves the claim absent
+    claims_map::Record found;                  // the entries read, folded
+  };
+  /// Inside a read snapshot: the root the last leaf under `anchor` carries (that
+  /// leaf proved included), and `claim_id`'s record or absence proved against it.
+  Status load_claim_map(const ReadAnchor& anchor, const std::string& claim_id,
+                        ClaimMapCheck* check);
+  /// After every entry of the claim was folded into check.found: it is the record.
+  Status finish_claim_map(const ClaimMapCheck& check) const;
+  /// verify's map check: the root the last entry carries (when an entry carries
+  /// one) and the stored tables are those `built` gives (finished).
+  Status check_claims_map(const claims_map::Builder& built,
+                          const std::optional<std::pair<std::uint64_t, Hash>>& last_root,
+                          std::uint64_t size);
+
   /// The Corruption of a whole read whose leaves do not give the anchor's root,
   /// naming the entries between the older checkpoints that bracket the rewrite.
   Status locate_rewritten(const ReadAnchor& anchor);
 
   Connection connection_;
   SubtreeStore tree_{&connection_};
+  ClaimsMapStore claims_map_{&connection_};
+  /// The map root this object last committed, with the tree it ended: trusted by
+  /// the next append of this process when the tree is still that one.
+  struct CommittedMap {
+    std::uint64_t size = 0;
+    Hash tree_root{};
+    Hash map_root{};
+  };
+  std::optional<CommittedMap> committed_map_;
+  std::optional<CommittedMap> pending_map_;  // this transaction's, until it commits
   Statement insert_entry_;
   Statement next_seq_;
   Statement select_entry_;

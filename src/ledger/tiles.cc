@@ -90,8 +90,7 @@ Status export_tiles(Ledger& ledger, const SignedCheckpoint& checkpoint, const st
     Status visit_status = ledger.for_each([&](const Entry& entry) {
       if (entry.seq >= size) return false;
       ++visited;
-      const std::string bytes =
-          entry_bytes(entry.seq, entry.kind, entry.claim_id, entry.time, entry.payload);
+      const std::string bytes = entry_bytes(entry);
       append_hash(entry.leaf_hash, &leaves);
       append_big_endian(bytes.size(), 2, &bundle);
       bundle += bytes;

@@ -56,8 +56,7 @@ void run_inclusion(const ProveArgs& args) {
   ledger::Entry entry;
   if (status.ok()) status = ledger->get(args.entry, &entry);
   if (!status.ok()) cannot_prove(status.message());
-  const std::string leaf_bytes =
-      ledger::entry_bytes(entry.seq, entry.kind, entry.claim_id, entry.time, entry.payload);
+  const std::string leaf_bytes = ledger::entry_bytes(entry);
   if (!ledger::merkle::verify_inclusion(args.entry, size, ledger::merkle::leaf_hash(leaf_bytes),
                                         proof, checkpoint.body.root)) {
     cannot_prove(ledger->path() + ": entry " + std::to_string(args.entry) +
