@@ -11,9 +11,9 @@ using claims_map::kDepth;
 using claims_map::Record;
 
 std::string node_text(int depth, std::uint32_t index) {
-  return depth == kDepth ? "bucket " + std::to_string(index)
-                         : "node (depth " + std::to_string(depth) + ", index " +
-                               std::to_string(index) + ")";
+  return depth == kDepth
+             ? "bucket " + std::to_string(index)
+             : "node (depth " + std::to_string(depth) + ", index " + std::to_string(index) + ")";
 }
 
 }  // namespace
@@ -140,9 +140,8 @@ Status ClaimsMapStore::store_bucket(const claims_map::Proof& proof, Hash* root) 
 }
 
 Status ClaimsMapStore::write_all(const claims_map::Builder& built) {
-  Status status =
-      connection_->exec("DELETE FROM claims_map_records; DELETE FROM claims_map_nodes;",
-                        "cannot build the claims map");
+  Status status = connection_->exec("DELETE FROM claims_map_records; DELETE FROM claims_map_nodes;",
+                                    "cannot build the claims map");
   for (const auto& [id, record] : built.records()) {
     if (status.ok()) status = put_record(record, claims_map::bucket_of(id));
   }
@@ -177,8 +176,8 @@ Status ClaimsMapStore::compare(const claims_map::Builder& built, std::string* di
     const bool hash_ok = records.column_hash(3, &stored.chain);
     const auto it = built.records().find(stored.claim_id);
     if (it == built.records().end()) {
-      *difference = "the claims map holds a record of claim '" + stored.claim_id +
-                    "', which has no entries";
+      *difference =
+          "the claims map holds a record of claim '" + stored.claim_id + "', which has no entries";
       return Status::success();
     }
     if (!hash_ok || it->second != stored ||
@@ -209,8 +208,8 @@ Status ClaimsMapStore::compare(const claims_map::Builder& built, std::string* di
     Hash hash{};
     const bool hash_ok = nodes.column_hash(2, &hash);
     if (depth < 0 || depth > kDepth || index < 0) {
-      *difference = "the claims map holds a node outside its tree (depth " +
-                    std::to_string(depth) + ", index " + std::to_string(index) + ")";
+      *difference = "the claims map holds a node outside its tree (depth " + std::to_string(depth) +
+                    ", index " + std::to_string(index) + ")";
       return Status::success();
     }
     const auto& level = built.nodes()[static_cast<std::size_t>(depth)];

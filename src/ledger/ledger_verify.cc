@@ -464,14 +464,14 @@ VerifyReport SqliteLedger::verify_pass(const std::optional<TreeHead>& expected, 
         size);
   }
   if (status.ok()) status = check_coverage(size, stored_subtrees, signed_checkpoints, &report);
+  // Everything the tree covers is intact; an altered constraint or trigger is
+  // still tampering, and named before the claims map it let through.
+  if (status.ok())
+    status = check_schema_text(connection_, schema_sql_of(connection_.schema_version()));
   if (status.ok()) {
     claims.finish();
     status = check_claims_map(claims, last_map_root, size);
   }
-  // Everything the hashes cover is intact; an altered constraint or trigger is
-  // still tampering.
-  if (status.ok())
-    status = check_schema_text(connection_, schema_sql_of(connection_.schema_version()));
   report.status = status;
   if (status.ok()) {
     report.head.size = size;

@@ -19,18 +19,19 @@ namespace proofline::ledger::internal {
 namespace {
 
 // The slot of each row of the old table (entries_old), as schema 5 stores it.
-// Schema 4: its slots as they are. Schema 3: its slots but -1 - seq (a verdict unique under nothing), which
-// becomes NULL; its CHECK held every text slot to the payload, so they are the
-// keys the writer computes for the same payloads. Schema 2: a claim entry's
-// version, and schema 3's key of a decisive verdict (kSchema3KeySql).
+// Schema 4: its slots as they are. Schema 3: its slots but -1 - seq (a verdict unique under
+// nothing), which becomes NULL; its CHECK held every text slot to the payload, so they are the keys
+// the writer computes for the same payloads. Schema 2: a claim entry's version, and schema 3's key
+// of a decisive verdict (kSchema3KeySql).
 std::string copy_entries(int from_version) {
   const std::string slot =
-      from_version == 4   ? "slot"
-      : from_version == 3 ? "CASE WHEN typeof(slot) = 'integer' AND slot < 0 THEN NULL ELSE slot END"
-                        : std::string(
-                              "CASE WHEN kind IN ('claim_registered', 'claim_amended') THEN "
-                              "json_extract(payload, '$.version') ELSE ") +
-                              kSchema3KeySql + " END";
+      from_version == 4 ? "slot"
+      : from_version == 3
+          ? "CASE WHEN typeof(slot) = 'integer' AND slot < 0 THEN NULL ELSE slot END"
+          : std::string(
+                "CASE WHEN kind IN ('claim_registered', 'claim_amended') THEN "
+                "json_extract(payload, '$.version') ELSE ") +
+                kSchema3KeySql + " END";
   return "INSERT INTO entries (seq, kind, claim_id, time, payload, leaf_hash, slot) "
          "SELECT seq, kind, claim_id, time, payload, leaf_hash, " +
          slot + " FROM entries_old ORDER BY seq";

@@ -32,7 +32,7 @@ int read_schema_objects(sqlite3* db, SchemaObjects* objects) {
 }  // namespace
 
 const char* schema_sql_of(int schema_version) {
-    switch (schema_version) {
+  switch (schema_version) {
     case 2:
       return kSchemaV2Sql;
     case 3:

@@ -37,13 +37,15 @@ Status SqliteLedger::trusted_claims_map_root(const merkle::Frontier& tree, Hash*
       StatementReset reset(&select_entry_);
       select_entry_.bind_int64(1, static_cast<std::int64_t>(size - 1));
       const int rc = select_entry_.step();
-      if (rc != SQLITE_ROW) return connection_.error("cannot read entry " + std::to_string(size - 1), rc);
+      if (rc != SQLITE_ROW)
+        return connection_.error("cannot read entry " + std::to_string(size - 1), rc);
       Status status = read_entry_row(select_entry_, &last, /*verify_leaf=*/true);
       if (!status.ok()) return Status::corruption(status.message() + kRefusing, status.bad_seq());
     }
     std::vector<Hash> proof;
     Status source_status;
-    const bool built = merkle::inclusion_proof(size - 1, size, tree_.subtrees(&source_status), &proof);
+    const bool built =
+        merkle::inclusion_proof(size - 1, size, tree_.subtrees(&source_status), &proof);
     if (!built || !merkle::verify_inclusion(size - 1, size, last.leaf_hash, proof, tree.root())) {
       return Status::corruption(path + ": entry " + std::to_string(size - 1) +
                                     ": its leaf hash is not the last leaf of the signed tree" +
@@ -68,9 +70,8 @@ Status SqliteLedger::trusted_claims_map_root(const merkle::Frontier& tree, Hash*
     while ((rc = select_range_.step()) == SQLITE_ROW) {
       Status status = read_entry_row(select_range_, &entry, /*verify_leaf=*/true);
       if (status.ok() && entry.seq != rebuilt.size()) {
-        status = Status::corruption(path + ": entry " + std::to_string(rebuilt.size()) +
-                                        " is missing",
-                                    rebuilt.size());
+        status = Status::corruption(
+            path + ": entry " + std::to_string(rebuilt.size()) + " is missing", rebuilt.size());
       }
       if (!status.ok()) return Status::corruption(status.message() + kRefusing, status.bad_seq());
       rebuilt.add(entry.leaf_hash);
@@ -79,7 +80,8 @@ Status SqliteLedger::trusted_claims_map_root(const merkle::Frontier& tree, Hash*
     if (rc != SQLITE_DONE) return connection_.error("cannot read the entries", rc);
   }
   if (rebuilt.size() != size || rebuilt.root() != tree.root()) {
-    return Status::corruption(path + ": the entries do not give the signed tree's root" + kRefusing);
+    return Status::corruption(path + ": the entries do not give the signed tree's root" +
+                              kRefusing);
   }
   built.finish();
   std::string difference;
@@ -93,7 +95,8 @@ Status SqliteLedger::trusted_claims_map_root(const merkle::Frontier& tree, Hash*
 }
 
 Status SqliteLedger::advance_claims_map(const merkle::Frontier& tree,
-                                        const std::vector<MapInput>& inputs, Hash* root) {
+                                        const std::vector<MapInput>& inputs, Hash* root,
+                                        Status* relabelled) {
   const std::string& path = connection_.path();
   Status status = trusted_claims_map_root(tree, root);
   if (!status.ok()) return status;
@@ -128,13 +131,13 @@ Status SqliteLedger::advance_claims_map(const merkle::Frontier& tree,
       // forger took out of the claim.
       const bool registration = input->kind == EntryKind::kClaimRegistered;
       if ((registration || input->kind == EntryKind::kClaimAmended) &&
-          at->claim_entries != static_cast<std::uint64_t>(input->version - 1)) {
-        return Status::corruption(
+          at->claim_entries != static_cast<std::uint64_t>(input->version - 1) && relabelled->ok()) {
+        *relabelled = Status::corruption(
             path + ": claim " + quoted(*claim_id) + ": the signed claims map records " +
-                std::to_string(at->claim_entries) + " versions of it, so version " +
-                std::to_string(input->version) + " cannot be " +
-                (registration ? "registered" : "appended") +
-                ": an entry of it was removed from the claim or relabelled" + kRefusing);
+            std::to_string(at->claim_entries) + " versions of it, so version " +
+            std::to_string(input->version) + " cannot be " +
+            (registration ? "registered" : "appended") +
+            ": an entry of it was removed from the claim or relabelled" + kRefusing);
       }
       claims_map::add_entry(&*at, input->kind, input->base_leaf);
     }
@@ -198,31 +201,30 @@ Status SqliteLedger::finish_claim_map(const ClaimMapCheck& check) const {
                                   : "proves it has no entries";
   return Status::corruption(
       connection_.path() + ": claim " + quoted(check.claim_id) +
-          ": the signed claims map (root in entry " + std::to_string(check.root_seq) + ") " +
-          said + ", but the claim index gives " + std::to_string(check.found.entries) +
+          ": the signed claims map (root in entry " + std::to_string(check.root_seq) + ") " + said +
+          ", but the claim index gives " + std::to_string(check.found.entries) +
           " that do not fold to its record: an entry of it was removed or relabelled (run "
           "proofline verify; --unverified reads it anyway)",
       check.root_seq);
 }
 
-Status SqliteLedger::check_claims_map(const claims_map::Builder& built,
-                                      const std::optional<std::pair<std::uint64_t, Hash>>& last_root,
-                                      std::uint64_t size) {
+Status SqliteLedger::check_claims_map(
+    const claims_map::Builder& built,
+    const std::optional<std::pair<std::uint64_t, Hash>>& last_root, std::uint64_t size) {
   const std::string& path = connection_.path();
   if (connection_.schema_version() < 5) return Status::success();
   if (last_root) {
     if (last_root->first + 1 != size) {
-      return Status::corruption(path + ": entry " + std::to_string(size - 1) +
-                                    " carries no claims map root, but entry " +
-                                    std::to_string(last_root->first) +
-                                    " does: every append transaction ends with one",
-                                size - 1);
+      return Status::corruption(
+          path + ": entry " + std::to_string(size - 1) + " carries no claims map root, but entry " +
+              std::to_string(last_root->first) + " does: every append transaction ends with one",
+          size - 1);
     }
     if (last_root->second != built.root()) {
       return Status::corruption(path + ": entry " + std::to_string(last_root->first) +
                                     " carries the claims map root " + to_hex(last_root->second) +
                                     " but the entries give " + to_hex(built.root()) +
-                                    ": entries were moved between claims",
+                                    ": an entry was rewritten, or moved from one claim to another",
                                 last_root->first);
     }
   }

@@ -177,6 +177,7 @@ Status SqliteLedger::append_canonical(const std::vector<Prepared>& entries,
   // The claims map after these entries, for the last one's leaf.
   std::optional<Hash> map_root;
   std::vector<MapInput> inputs;
+  Status relabelled;
   if (status.ok()) {
     inputs.reserve(entries.size());
     for (std::size_t i = 0; i < entries.size(); ++i) {
@@ -187,21 +188,21 @@ Status SqliteLedger::append_canonical(const std::vector<Prepared>& entries,
                         entry.slot.type == Slot::Type::kVersion ? entry.slot.version : 0, base});
     }
     map_root.emplace();
-    status = advance_claims_map(tree, inputs, &*map_root);
+    status = advance_claims_map(tree, inputs, &*map_root, &relabelled);
   }
   for (std::size_t i = 0; status.ok() && i < entries.size(); ++i) {
     const Prepared& entry = entries[i];
     const bool last = i + 1 == entries.size();
     // Every leaf but the last is its base leaf; the last carries the map root.
-    const Hash leaf =
-        last ? merkle::leaf_hash(entry_bytes_of_digest(next, entry.entry->kind,
-                                                       entry.entry->claim_id, time,
-                                                       entry.payload_sha256, &*map_root))
-             : inputs[i].base_leaf;
+    const Hash leaf = last ? merkle::leaf_hash(entry_bytes_of_digest(
+                                 next, entry.entry->kind, entry.entry->claim_id, time,
+                                 entry.payload_sha256, &*map_root))
+                           : inputs[i].base_leaf;
     status = insert_entry(next, entry.entry->kind, entry.entry->claim_id, time, entry.payload,
                           entry.slot, last ? map_root : std::nullopt, leaf, &tree);
     assigned.push_back(next++);
   }
+  if (status.ok()) status = relabelled;
   if (status.ok() && also) status = also();
   if (status.ok() && connection_.options().signer)
     status = store_checkpoint(*connection_.options().signer, tree, time, nullptr);
@@ -364,9 +365,9 @@ Status SqliteLedger::for_each(const std::function<bool(const Entry&)>& visit,
                                                             : select_by_claim_;
   // A read of one claim proves with the signed claims map that it sees all of
   // the claim's entries (sqlite_claims_map.cc); it reads them all, visited or not.
+  // An entry's own failure is reported before the map's, which it may cause.
   ClaimMapCheck map_check;
-  if (claim_id) status = load_claim_map(anchor, *claim_id, &map_check);
-  if (!status.ok()) return status;
+  const Status map_status = claim_id ? load_claim_map(anchor, *claim_id, &map_check) : Status();
   StatementReset reset(&query);
   if (claim_id) query.bind_text(1, *claim_id);
   // A whole read hashes its leaves into one tree, checked against the anchor once
@@ -398,7 +399,7 @@ Status SqliteLedger::for_each(const std::function<bool(const Entry&)>& visit,
   if ((to_the_end || map_check.active) && rc != SQLITE_DONE) {
     return connection_.error("cannot read the entries", rc);
   }
-  if (claim_id) return finish_claim_map(map_check);
+  if (claim_id) return map_status.ok() ? finish_claim_map(map_check) : map_status;
   return whole ? check_read_prefix(tree, anchor, to_the_end) : Status::success();
 }
 
@@ -432,11 +433,12 @@ Status SqliteLedger::publish_head(TreeHead* head) {
   if (status.ok()) {
     // A tree head belongs to no claim: its leaf carries the map root unchanged.
     map_root.emplace();
-    status = advance_claims_map(tree, {}, &*map_root);
+    Status relabelled;
+    status = advance_claims_map(tree, {}, &*map_root, &relabelled);
   }
   if (status.ok()) {
-    const std::string payload = canonical_json(
-        nlohmann::json{{"size", computed.size}, {"root", to_hex(computed.root)}});
+    const std::string payload =
+        canonical_json(nlohmann::json{{"size", computed.size}, {"root", to_hex(computed.root)}});
     const Hash leaf = merkle::leaf_hash(
         entry_bytes(computed.size, EntryKind::kTreeHead, "", computed.time, payload, &*map_root));
     status = insert_entry(computed.size, EntryKind::kTreeHead, "", computed.time, payload, Slot{},

@@ -72,8 +72,8 @@ class SqliteLedger final : public Ledger {
   /// `leaf` is (its leaf bytes carry `claims_map` when set: the transaction's last).
   Status insert_entry(std::uint64_t seq, EntryKind kind, const std::string& claim_id,
                       const std::string& time, const std::string& canonical_payload,
-                      const Slot& slot, const std::optional<Hash>& claims_map,
-                      const Hash& leaf, merkle::Frontier* tree);
+                      const Slot& slot, const std::optional<Hash>& claims_map, const Hash& leaf,
+                      merkle::Frontier* tree);
   /// An entry ready to insert: its canonical payload and its slot.
   struct Prepared {
     const NewEntry* entry;
@@ -190,11 +190,13 @@ class SqliteLedger final : public Ledger {
   /// verify_before_signing checked `tree`, the tree before them): the map root
   /// the last leaf carries now, checked against the tree, then each touched
   /// claim's bucket and path checked against it and updated; the new root, for
-  /// the transaction's last leaf, in *root. A claim registered twice, or amended
-  /// to a version its record says it has, is a Corruption (an entry of it was
-  /// relabelled).
+  /// the transaction's last leaf, in *root. A claim entry whose version is not
+  /// the one after the versions its record counts sets *relabelled to a
+  /// Corruption (an entry of the claim was taken out of it), which the caller
+  /// returns once the inserts passed the schema's own checks (whose Conflict,
+  /// another writer's version, comes first).
   Status advance_claims_map(const merkle::Frontier& tree, const std::vector<MapInput>& inputs,
-                            Hash* root);
+                            Hash* root, Status* relabelled);
   /// The root the last of the first tree.size() entries carries, its leaf checked
   /// against `tree`; without one (a file migrated, or empty), the map rebuilt
   /// from every entry (each leaf checked, their root `tree`'s) and compared with
@@ -204,7 +206,7 @@ class SqliteLedger final : public Ledger {
   struct ClaimMapCheck {
     bool active = false;  // false: no map root under the anchor; nothing to check
     std::string claim_id;
-    std::uint64_t root_seq = 0;  // the entry whose leaf carries the root
+    std::uint64_t root_seq = 0;                // the entry whose leaf carries the root
     std::optional<claims_map::Record> record;  // none: the map proves the claim absent
     claims_map::Record found;                  // the entries read, folded
   };

@@ -30,6 +30,14 @@ add_dependencies(ledger_laundering_test proofline)
 # without the key that no append follows, run with the proofline program.
 proofline_test(ledger_reader_forgery_test SOURCES reader_forgery_test.cc LIBS ${ledger_test_libs})
 add_dependencies(ledger_reader_forgery_test proofline)
+# The claims map: one-claim reads see all of a claim's entries (entries relabelled,
+# map tables edited, forged absence), run with the proofline program; the map
+# against one recomputed with OpenSSL.
+proofline_test(ledger_claims_map_test SOURCES claims_map_test.cc LIBS ${ledger_test_libs})
+add_dependencies(ledger_claims_map_test proofline)
+# Schema 4 -> 5 on a file written by the schema-4 build (tests/ledger/data/schema4).
+proofline_test(ledger_schema4_fixture_test SOURCES schema4_fixture_test.cc LIBS ${ledger_test_libs})
+add_dependencies(ledger_schema4_fixture_test proofline)
 # Schema 3 -> 4 on a file written by the schema-3 build (tests/ledger/data/schema3),
 # with the claims library's keys, run with the proofline program.
 proofline_test(ledger_schema3_fixture_test SOURCES schema3_fixture_test.cc

@@ -42,14 +42,14 @@ class CliTest : public ::testing::Test {
   std::string independent_root_hex() {
     auto ledger = testing::open_reader(path_);
     std::vector<Hash> leaves;
-    EXPECT_TRUE(
-        ledger
-            ->for_each([&](const Entry& entry) {
-              leaves.push_back(testing::independent_leaf_hash(
-                  entry.seq, to_string(entry.kind), entry.claim_id, entry.time, entry.payload));
-              return true;
-            })
-            .ok());
+    EXPECT_TRUE(ledger
+                    ->for_each([&](const Entry& entry) {
+                      leaves.push_back(testing::independent_leaf_hash(
+                          entry.seq, to_string(entry.kind), entry.claim_id, entry.time,
+                          entry.payload, entry.claims_map));
+                      return true;
+                    })
+                    .ok());
     return to_hex(merkle::root(leaves));
   }
 

@@ -207,7 +207,7 @@ TEST_F(CorruptionTest, ConsistentlyRehashedEditIsCaughtByTheStoredHead) {
       << report.status.message();
 }
 
-TEST_F(CorruptionTest, ConsistentlyRehashedEditAfterTheLastHeadIsCaughtByAKeptHead) {
+TEST_F(CorruptionTest, ConsistentlyRehashedEditAfterTheLastHeadIsCaughtByTheClaimsMapAndAKeptHead) {
   // A careful attacker also puts the triggers back afterwards.
   const std::string triggers = testing::raw_query(
       path_, "SELECT group_concat(sql, ';') FROM sqlite_master WHERE type = 'trigger'");
@@ -231,7 +231,12 @@ TEST_F(CorruptionTest, ConsistentlyRehashedEditAfterTheLastHeadIsCaughtByAKeptHe
   ASSERT_EQ(raw_sql(path_, "DELETE FROM tree_nodes; INSERT INTO tree_nodes VALUES (4, 0, X'" +
                                to_hex(merkle::root(leaves)) + "');" + triggers),
             "");
-  EXPECT_TRUE(verify().status.ok()) << "undetectable without a head from before the edit";
+  // The tree alone no longer tells; the claims map root the last leaf carries
+  // (entry 19, unedited) does: entry 15's claim no longer folds to its record.
+  const VerifyReport without_head = verify();
+  EXPECT_TRUE(without_head.status.is_corruption()) << without_head.status.to_string();
+  EXPECT_NE(without_head.status.message().find("carries the claims map root"), std::string::npos)
+      << without_head.status.message();
   const VerifyReport report = verify(final_head_);
   EXPECT_TRUE(report.status.is_corruption()) << report.status.to_string();
   EXPECT_NE(report.status.message().find("the given head 20:"), std::string::npos)

@@ -144,7 +144,7 @@ TEST(IntegrityConstraintsTest, ConstraintsHoldForAPlainSqliteWriterToo) {
   { auto ledger = open_ledger(path); }
   const std::string insert =
       "INSERT INTO entries VALUES (%d, 'claim_registered', 'c', 't', "
-      "'{\"id\":\"c\",\"version\":1}', zeroblob(32), 1)";
+      "'{\"id\":\"c\",\"version\":1}', zeroblob(32), 1, NULL)";
   char sql[256];
   std::snprintf(sql, sizeof sql, insert.c_str(), 0);
   EXPECT_EQ(raw_sql(path, sql), "");
@@ -186,7 +186,7 @@ TEST(IntegrityConstraintsTest, ASlotTheFileRefusesIsRefusedForAPlainSqliteWriter
                           const char* slot) {
     return raw_sql(path, "INSERT INTO entries VALUES (" + std::to_string(seq) + ", '" + kind +
                              "', '" + claim + "', 't', '" + payload + "', zeroblob(32), " + slot +
-                             ")");
+                             ", NULL)");
   };
   const char* decisive =
       R"({"claim_version":1,"inputs_key":"k","rerun_of":null,"verdict":"BROKEN"})";
@@ -257,7 +257,7 @@ TEST(IntegrityConstraintsTest, VerifyFindsACheckRemovedThroughWritableSchema) {
   const std::string leaf =
       to_hex(testing::independent_leaf_hash(1, "claim_registered", "c", "t", payload));
   ASSERT_EQ(raw_sql(path, "INSERT INTO entries VALUES (1, 'claim_registered', 'c', 't', '" +
-                              payload + "', x'" + leaf + "', 7)"),
+                              payload + "', x'" + leaf + "', 7, NULL)"),
             "");
   EXPECT_EQ(raw_query(path, "SELECT count(*) FROM entries WHERE kind = 'claim_registered'"), "2");
   auto ledger = testing::open_reader(path);

@@ -26,30 +26,9 @@ using cli_test::write_claim;
 using testing::CommandResult;
 using testing::raw_query;
 using testing::raw_sql;
+using testing::rows_of;
 using testing::slurp;
 using testing::TempDir;
-
-// Every row of `sql` as text columns.
-std::vector<std::vector<std::string>> rows_of(const std::string& path, const std::string& sql) {
-  std::vector<std::vector<std::string>> rows;
-  sqlite3* db = nullptr;
-  if (sqlite3_open(path.c_str(), &db) == SQLITE_OK) {
-    sqlite3_stmt* statement = nullptr;
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &statement, nullptr) == SQLITE_OK) {
-      while (sqlite3_step(statement) == SQLITE_ROW) {
-        std::vector<std::string> row;
-        for (int i = 0; i < sqlite3_column_count(statement); ++i) {
-          const unsigned char* text = sqlite3_column_text(statement, i);
-          row.push_back(text != nullptr ? reinterpret_cast<const char*>(text) : "");
-        }
-        rows.push_back(std::move(row));
-      }
-    }
-    sqlite3_finalize(statement);
-  }
-  sqlite3_close(db);
-  return rows;
-}
 
 // The whole forgery a co-researcher without the key can make: every verdict
 // payload holding `from` gets `to` instead, every leaf hash is recomputed (RFC 6962,
@@ -69,9 +48,11 @@ int forge_verdicts(const std::string& db, const std::string& from, const std::st
   merkle::Frontier tree;
   std::string rewrite = "DELETE FROM tree_nodes; DELETE FROM tree_heads; DELETE FROM checkpoints;";
   for (const auto& row :
-       rows_of(db, "SELECT seq, kind, claim_id, time, payload FROM entries ORDER BY seq")) {
-    const Hash leaf =
-        testing::independent_leaf_hash(std::stoull(row[0]), row[1], row[2], row[3], row[4]);
+       rows_of(db,
+               "SELECT seq, kind, claim_id, time, payload, hex(claims_map) FROM entries "
+               "ORDER BY seq")) {
+    const Hash leaf = testing::independent_leaf_hash(std::stoull(row[0]), row[1], row[2], row[3],
+                                                     row[4], testing::claims_map_of_hex(row[5]));
     rewrite += "UPDATE entries SET leaf_hash = X'" + to_hex(leaf) + "' WHERE seq = " + row[0] + ";";
     tree.add(leaf, [&](const merkle::Subtree& subtree) {
       if (subtree.height < merkle::kStoredMinHeight) return;

@@ -24,7 +24,8 @@ std::vector<Hash> independent_leaves(Ledger& ledger) {
   std::vector<Hash> leaves;
   const Status status = ledger.for_each([&](const Entry& entry) {
     leaves.push_back(testing::independent_leaf_hash(entry.seq, to_string(entry.kind),
-                                                    entry.claim_id, entry.time, entry.payload));
+                                                    entry.claim_id, entry.time, entry.payload,
+                                                    entry.claims_map));
     return true;
   });
   EXPECT_TRUE(status.ok()) << status.to_string();
@@ -113,7 +114,7 @@ TEST(LedgerTest, StoredLeafHashIsSha256OfZeroByteAndTheEntry) {
   ASSERT_LEDGER_OK(ledger->for_each([](const Entry& entry) {
     EXPECT_EQ(entry.leaf_hash,
               testing::independent_leaf_hash(entry.seq, to_string(entry.kind), entry.claim_id,
-                                             entry.time, entry.payload));
+                                             entry.time, entry.payload, entry.claims_map));
     return true;
   }));
 }

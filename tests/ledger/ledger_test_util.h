@@ -153,6 +153,29 @@ inline std::string raw_sql(const std::string& path, const std::string& sql) {
   return message;
 }
 
+/// Every row of `sql` as text columns (NULL as "").
+inline std::vector<std::vector<std::string>> rows_of(const std::string& path,
+                                                     const std::string& sql) {
+  std::vector<std::vector<std::string>> rows;
+  sqlite3* db = nullptr;
+  if (sqlite3_open(path.c_str(), &db) == SQLITE_OK) {
+    sqlite3_stmt* statement = nullptr;
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &statement, nullptr) == SQLITE_OK) {
+      while (sqlite3_step(statement) == SQLITE_ROW) {
+        std::vector<std::string> row;
+        for (int i = 0; i < sqlite3_column_count(statement); ++i) {
+          const unsigned char* text = sqlite3_column_text(statement, i);
+          row.push_back(text != nullptr ? reinterpret_cast<const char*>(text) : "");
+        }
+        rows.push_back(std::move(row));
+      }
+    }
+    sqlite3_finalize(statement);
+  }
+  sqlite3_close(db);
+  return rows;
+}
+
 /// The first column of the first row of `sql`, as text.
 inline std::string raw_query(const std::string& path, const std::string& sql) {
   sqlite3* db = nullptr;
@@ -180,15 +203,25 @@ inline const char* kDropTriggers =
 /// The leaf hash of an entry computed independently of entry_bytes(): SHA-256 of
 /// 0x00 followed by canonical_json of the entry object whose payload is committed
 /// to by its SHA-256 (schema 2: {claim_id, kind, payload_sha256, seq, time}).
-inline Sha256Digest independent_leaf_hash(std::uint64_t seq, const std::string& kind,
-                                          const std::string& claim_id, const std::string& time,
-                                          const std::string& payload_text) {
-  const nlohmann::json object = {{"seq", seq},
-                                 {"kind", kind},
-                                 {"claim_id", claim_id},
-                                 {"time", time},
-                                 {"payload_sha256", sha256_hex(payload_text)}};
+inline Sha256Digest independent_leaf_hash(
+    std::uint64_t seq, const std::string& kind, const std::string& claim_id,
+    const std::string& time, const std::string& payload_text,
+    const std::optional<Sha256Digest>& claims_map = std::nullopt) {
+  nlohmann::json object = {{"seq", seq},
+                           {"kind", kind},
+                           {"claim_id", claim_id},
+                           {"time", time},
+                           {"payload_sha256", sha256_hex(payload_text)}};
+  // Schema 5: the last entry of a transaction carries the claims map root.
+  if (claims_map) object["claims_map"] = to_hex(*claims_map);
   return sha256(std::string(1, '\0') + canonical_json(object));
+}
+
+/// A claims_map column as `SELECT hex(claims_map)` prints it: none when empty (NULL).
+inline std::optional<Sha256Digest> claims_map_of_hex(const std::string& hex) {
+  Sha256Digest root{};
+  if (hex.empty() || !from_hex(hex, &root)) return std::nullopt;
+  return root;
 }
 
 }  // namespace proofline::ledger::testing

@@ -133,7 +133,7 @@ TEST(MigrationTest, AWriterMigratesInPlaceKeepingLeavesAndSignedCheckpoints) {
     auto writer = open_ledger(path, testing::signed_by(key));
     ASSERT_NE(writer, nullptr);
   }
-  EXPECT_EQ(raw_query(path, "SELECT value FROM meta WHERE key = 'schema_version'"), "4");
+  EXPECT_EQ(raw_query(path, "SELECT value FROM meta WHERE key = 'schema_version'"), "5");
   EXPECT_EQ(leaf_hashes(path), leaves_before);
   // Schema 3's key of the decisive verdict, no key for the ERROR and the verdict of no job.
   EXPECT_EQ(raw_query(path,

@@ -148,7 +148,7 @@ TEST(ProofsTest, LedgerHeadsAndProofsMatchTheDefinitionsOverItsLeaves) {
   Leaves d;
   ASSERT_LEDGER_OK(ledger->for_each([&d](const Entry& entry) {
     d.push_back(testing::independent_leaf_hash(entry.seq, to_string(entry.kind), entry.claim_id,
-                                               entry.time, entry.payload));
+                                               entry.time, entry.payload, entry.claims_map));
     return true;
   }));
   ASSERT_EQ(d.size(), 207u);

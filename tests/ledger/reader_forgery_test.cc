@@ -79,10 +79,11 @@ class ReaderForgeryTest : public ::testing::Test {
         raw_query(db(), "SELECT kind FROM entries WHERE seq = " + seq_),
         raw_query(db(), "SELECT claim_id FROM entries WHERE seq = " + seq_),
         raw_query(db(), "SELECT time FROM entries WHERE seq = " + seq_),
-        raw_query(db(), "SELECT payload FROM entries WHERE seq = " + seq_)};
+        raw_query(db(), "SELECT payload FROM entries WHERE seq = " + seq_),
+        raw_query(db(), "SELECT hex(claims_map) FROM entries WHERE seq = " + seq_)};
     ASSERT_NE(row[3].find("CONFIRMED"), std::string::npos);
-    const Hash leaf =
-        testing::independent_leaf_hash(std::stoull(seq_), row[0], row[1], row[2], row[3]);
+    const Hash leaf = testing::independent_leaf_hash(std::stoull(seq_), row[0], row[1], row[2],
+                                                     row[3], testing::claims_map_of_hex(row[4]));
     ASSERT_EQ(
         raw_sql(db(), "UPDATE entries SET leaf_hash = X'" + to_hex(leaf) + "' WHERE seq = " + seq_),
         "");
@@ -190,7 +191,9 @@ TEST_F(ReaderForgeryTest, AForgedRegistrationReadByDiffClaimIsRefused) {
   ASSERT_EQ(raw_query(db(), "SELECT payload FROM entries WHERE seq = " + seq), text);
   const Hash leaf = testing::independent_leaf_hash(
       std::stoull(seq), "claim_registered", "c5",
-      raw_query(db(), "SELECT time FROM entries WHERE seq = " + seq), text);
+      raw_query(db(), "SELECT time FROM entries WHERE seq = " + seq), text,
+      testing::claims_map_of_hex(
+          raw_query(db(), "SELECT hex(claims_map) FROM entries WHERE seq = " + seq)));
   ASSERT_EQ(
       raw_sql(db(), "UPDATE entries SET leaf_hash = X'" + to_hex(leaf) + "' WHERE seq = " + seq),
       "");

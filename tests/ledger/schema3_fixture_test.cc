@@ -144,7 +144,7 @@ TEST(Schema3FixtureTest, AReaderLeavesItAsItIsAndAWriterMigratesItToTheWritersKe
   // The first writer (the proofline program, signing a checkpoint) migrates it.
   testing::CommandResult checkpoint = run_proofline(dir, "--ledger ledger.db checkpoint");
   EXPECT_EQ(checkpoint.status, 0) << checkpoint.out << checkpoint.err;
-  EXPECT_EQ(schema_version(path), "4");
+  EXPECT_EQ(schema_version(path), "5");
   EXPECT_EQ(leaf_hashes(path), leaves) << "the migration changed a leaf";
   // Schema 3's slots, but its -1 - seq (the ERROR, entry 3) as NULL.
   std::string expected_slots = v3_slots;
@@ -174,7 +174,7 @@ TEST(Schema3FixtureTest, AReaderLeavesItAsItIsAndAWriterMigratesItToTheWritersKe
   const std::string migrated = slots(path);
   { auto writer = open_writer(path); }
   EXPECT_EQ(slots(path), migrated);
-  EXPECT_EQ(schema_version(path), "4");
+  EXPECT_EQ(schema_version(path), "5");
 }
 
 TEST(Schema3FixtureTest, AfterTheMigrationASecondDecisiveVerdictIsRefusedAndAnErrorAccepted) {
@@ -182,7 +182,7 @@ TEST(Schema3FixtureTest, AfterTheMigrationASecondDecisiveVerdictIsRefusedAndAnEr
   const std::string path = copy_fixture(dir);
   auto writer = open_writer(path);  // migrates
   ASSERT_NE(writer, nullptr);
-  ASSERT_EQ(schema_version(path), "4");
+  ASSERT_EQ(schema_version(path), "5");
 
   // grow's job is decided (entry 2) and its first rerun recorded (entry 5).
   for (const json& rerun_of : {json(nullptr), json(2)}) {
@@ -260,7 +260,7 @@ TEST(Schema3FixtureTest, RunsOnTheMigratedFileKeyTheirVerdictsAsTheClaimsLibrary
   const std::string run = "--ledger ledger.db run --unconfined -j1 third";
   testing::CommandResult result = run_proofline(dir, "--ledger ledger.db register third.json");
   ASSERT_EQ(result.status, 0) << result.out << result.err;
-  EXPECT_EQ(schema_version(path), "4");
+  EXPECT_EQ(schema_version(path), "5");
   result = run_proofline(dir, run);
   EXPECT_EQ(result.status, 1) << result.out << result.err;  // the ERROR
   result = run_proofline(dir, run);
@@ -348,7 +348,7 @@ TEST(Schema3FixtureTest, AnAlteredSchema3FileIsNotMigrated) {
   const Status status = open_signed(path, path + ".key", writer_options(path), &writer, &generated);
   EXPECT_TRUE(status.is_corruption()) << status.to_string();
   EXPECT_EQ(
-      status.message().rfind(path + ": cannot migrate the ledger from schema version 3 to 4", 0),
+      status.message().rfind(path + ": cannot migrate the ledger from schema version 3 to 5", 0),
       0u)
       << status.message();
   EXPECT_NE(status.message().find("claims_version_next"), std::string::npos) << status.message();
