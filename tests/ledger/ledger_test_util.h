@@ -40,6 +40,22 @@ class TempDir : public test_support::ScratchDirectory {
                          prefer_memory && ::access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "") {}
 };
 
+/// The ledger fixture `from` (with its files FROM.key, FROM.key.state, FROM.vkey)
+/// copied into `dir` as ledger.db; returns its path. Git keeps no file mode but the
+/// executable bit, so the copies get the modes the signer gives its own files: the
+/// secret key and its record owner-only.
+inline std::string copy_ledger_fixture(const TempDir& dir, const std::string& from) {
+  namespace fs = std::filesystem;
+  const std::string to = dir.file("ledger.db");
+  for (const char* suffix : {"", ".key", ".key.state", ".vkey"}) {
+    fs::copy_file(from + suffix, to + suffix);
+  }
+  for (const char* secret : {".key", ".key.state"}) {
+    fs::permissions(to + secret, fs::perms::owner_read | fs::perms::owner_write);
+  }
+  return to;
+}
+
 inline NewEntry verdict(const std::string& claim_id, int index) {
   NewEntry entry;
   entry.kind = EntryKind::kVerdict;

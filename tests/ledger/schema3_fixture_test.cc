@@ -35,18 +35,9 @@ constexpr char kGrowInputs[] = "a72dc818bcd164b552acbbf2883e66c4fe5c9481d16b7b91
 constexpr char kFlakyInputs[] = "5a5a7a68d753ef5af704fdf0de834b69828a2ba2c422b8b70ab888af97338178";
 
 // The fixture copied into `dir` as ledger.db with its key files; returns its path.
-// Git keeps no file mode but the executable bit, so the copies are given the modes
-// the signer gives its own files: the secret key and its record owner-only.
 std::string copy_fixture(const TempDir& dir) {
-  const std::string from = test_paths::source_dir() + "/tests/ledger/data/schema3/v3.db";
-  const std::string to = dir.file("ledger.db");
-  for (const char* suffix : {"", ".key", ".key.state", ".vkey"}) {
-    fs::copy_file(from + suffix, to + suffix);
-  }
-  for (const char* secret : {".key", ".key.state"}) {
-    fs::permissions(to + secret, fs::perms::owner_read | fs::perms::owner_write);
-  }
-  return to;
+  return testing::copy_ledger_fixture(
+      dir, test_paths::source_dir() + "/tests/ledger/data/schema3/v3.db");
 }
 
 std::string schema_version(const std::string& path) {

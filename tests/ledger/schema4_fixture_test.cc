@@ -6,7 +6,6 @@
 // recomputed with OpenSSL (tests/ledger/independent_claims_map.h).
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <string>
 
 #include "src/ledger/ledger.h"
@@ -18,23 +17,15 @@
 namespace proofline::ledger {
 namespace {
 
-namespace fs = std::filesystem;
 using testing::raw_query;
 using testing::raw_sql;
 using testing::run_proofline;
 using testing::TempDir;
 
-// The fixture copied into `dir` as ledger.db with its key files (the secret ones
-// owner-only, as the signer keeps them); returns its path.
+// The fixture copied into `dir` as ledger.db with its key files; returns its path.
 std::string copy_fixture(const TempDir& dir) {
-  const std::string from = test_paths::source_dir() + "/tests/ledger/data/schema4/v4.db";
-  const std::string to = dir.file("ledger.db");
-  for (const char* suffix : {"", ".key", ".key.state", ".vkey"})
-    fs::copy_file(from + suffix, to + suffix);
-  for (const char* secret : {".key", ".key.state"}) {
-    fs::permissions(to + secret, fs::perms::owner_read | fs::perms::owner_write);
-  }
-  return to;
+  return testing::copy_ledger_fixture(
+      dir, test_paths::source_dir() + "/tests/ledger/data/schema4/v4.db");
 }
 
 std::string schema_version(const std::string& path) {
@@ -136,13 +127,8 @@ TEST(Schema4FixtureTest, MapTablesEditedBeforeTheFirstRootAreNotSigned) {
 
 TEST(Schema4FixtureTest, TheSchema3FixtureMigratesToTheSameMap) {
   TempDir dir;
-  const std::string from = test_paths::source_dir() + "/tests/ledger/data/schema3/v3.db";
-  const std::string path = dir.file("ledger.db");
-  for (const char* suffix : {"", ".key", ".key.state", ".vkey"})
-    fs::copy_file(from + suffix, path + suffix);
-  for (const char* secret : {".key", ".key.state"}) {
-    fs::permissions(path + secret, fs::perms::owner_read | fs::perms::owner_write);
-  }
+  const std::string path = testing::copy_ledger_fixture(
+      dir, test_paths::source_dir() + "/tests/ledger/data/schema3/v3.db");
   migrate(path);
   EXPECT_EQ(schema_version(path), "5");
   expect_tables_hold(path, testing::independent_map(path));
