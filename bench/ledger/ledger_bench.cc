@@ -348,7 +348,7 @@ BENCHMARK(BM_AppendBatchedBaselineSchema3Raw)
     ->UseRealTime();
 
 void BM_AppendBatchedBaselineSchema4Raw(benchmark::State& state) {
-  static const std::string schema = read_source_file("src/ledger/schema.sql");
+  static const std::string schema = read_source_file("src/ledger/schema_v4.sql");
   append_batches_raw(state, schema, true);
 }
 BENCHMARK(BM_AppendBatchedBaselineSchema4Raw)
