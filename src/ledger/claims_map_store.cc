@@ -10,6 +10,34 @@ namespace {
 using claims_map::kDepth;
 using claims_map::Record;
 
+// One statement each for the 16 siblings of a path and the 17 nodes on it: an
+// append touches a claim's path once, and a statement's step costs more than
+// the b-tree look-up it makes.
+const std::string& path_query() {
+  static const std::string sql = [] {
+    std::string text =
+        "SELECT depth, idx, hash FROM claims_map_nodes WHERE (depth, idx) IN (VALUES ";
+    for (int i = 0; i < kDepth; ++i) {
+      text += (i == 0 ? "" : ", ") + std::string("(?") + std::to_string(2 * i + 1) + ", ?" +
+              std::to_string(2 * i + 2) + ")";
+    }
+    return text + ")";
+  }();
+  return sql;
+}
+
+const std::string& path_upsert() {
+  static const std::string sql = [] {
+    std::string text = "INSERT INTO claims_map_nodes (depth, idx, hash) VALUES ";
+    for (int i = 0; i <= kDepth; ++i) {
+      text += (i == 0 ? "" : ", ") + std::string("(?") + std::to_string(3 * i + 1) + ", ?" +
+              std::to_string(3 * i + 2) + ", ?" + std::to_string(3 * i + 3) + ")";
+    }
+    return text + " ON CONFLICT (depth, idx) DO UPDATE SET hash = excluded.hash";
+  }();
+  return sql;
+}
+
 std::string node_text(int depth, std::uint32_t index) {
   return depth == kDepth
              ? "bucket " + std::to_string(index)
@@ -26,8 +54,7 @@ Status ClaimsMapStore::prepare() {
       {&select_bucket_,
        "SELECT claim_id, entries, claim_entries, chain, bucket FROM claims_map_records "
        "WHERE bucket = ?1 ORDER BY claim_id"},
-      {&select_node_, "SELECT hash FROM claims_map_nodes WHERE depth = ?1 AND idx = ?2"},
-      {&delete_bucket_, "DELETE FROM claims_map_records WHERE bucket = ?1"},
+      {&select_path_, path_query().c_str()},
       {&insert_record_,
        "INSERT INTO claims_map_records (claim_id, bucket, entries, claim_entries, chain) "
        "VALUES (?1, ?2, ?3, ?4, ?5)"},
@@ -35,6 +62,12 @@ Status ClaimsMapStore::prepare() {
        "INSERT INTO claims_map_nodes (depth, idx, hash) VALUES (?1, ?2, ?3) "
        "ON CONFLICT (depth, idx) DO UPDATE SET hash = excluded.hash"},
       {&delete_node_, "DELETE FROM claims_map_nodes WHERE depth = ?1 AND idx = ?2"},
+      {&upsert_record_,
+       "INSERT INTO claims_map_records (claim_id, bucket, entries, claim_entries, chain) "
+       "VALUES (?1, ?2, ?3, ?4, ?5) ON CONFLICT (claim_id) DO UPDATE SET bucket = "
+       "excluded.bucket, entries = excluded.entries, claim_entries = excluded.claim_entries, "
+       "chain = excluded.chain"},
+      {&upsert_path_, path_upsert().c_str()},
   };
   for (const auto& [statement, sql] : statements) {
     if (statement->prepare(connection_->db(), sql) != SQLITE_OK) {
@@ -69,24 +102,27 @@ Status ClaimsMapStore::proof_of(const std::string& claim_id, claims_map::Proof* 
     }
     if (rc != SQLITE_DONE) return connection_->error("cannot read the claims map", rc);
   }
-  std::uint32_t index = proof->bucket;
   for (int depth = kDepth; depth >= 1; --depth) {
-    const std::uint32_t sibling = index ^ 1;
+    proof->siblings[static_cast<std::size_t>(depth - 1)] = claims_map::default_hash(depth);
+  }
+  StatementReset reset(&select_path_);
+  for (int depth = kDepth; depth >= 1; --depth) {
+    const int i = kDepth - depth;
+    select_path_.bind_int64(2 * i + 1, depth);
+    select_path_.bind_int64(2 * i + 2, (proof->bucket >> (kDepth - depth)) ^ 1);
+  }
+  int rc;
+  while ((rc = select_path_.step()) == SQLITE_ROW) {
+    const std::int64_t depth = select_path_.column_int64(0);
+    const std::uint32_t index = static_cast<std::uint32_t>(select_path_.column_int64(1));
     Hash& hash = proof->siblings[static_cast<std::size_t>(depth - 1)];
-    StatementReset reset(&select_node_);
-    select_node_.bind_int64(1, depth);
-    select_node_.bind_int64(2, sibling);
-    const int rc = select_node_.step();
-    if (rc == SQLITE_DONE) {
-      hash = claims_map::default_hash(depth);
-    } else if (rc != SQLITE_ROW) {
-      return connection_->error("cannot read the claims map", rc);
-    } else if (!select_node_.column_hash(0, &hash)) {
-      return Status::corruption(path + ": the claims map's " + node_text(depth, sibling) +
+    if (depth < 1 || depth > kDepth || !select_path_.column_hash(2, &hash)) {
+      return Status::corruption(path + ": the claims map's " +
+                                node_text(static_cast<int>(depth), index) +
                                 " is not 32 bytes (the map was edited)");
     }
-    index >>= 1;
   }
+  if (rc != SQLITE_DONE) return connection_->error("cannot read the claims map", rc);
   return Status::success();
 }
 
@@ -114,28 +150,38 @@ Status ClaimsMapStore::put_node(int depth, std::uint32_t index, const Hash& hash
   return Status::success();
 }
 
-Status ClaimsMapStore::store_bucket(const claims_map::Proof& proof, Hash* root) {
+Status ClaimsMapStore::store_record(const claims_map::Proof& proof, const Record& changed,
+                                    Hash* root) {
   {
-    StatementReset reset(&delete_bucket_);
-    delete_bucket_.bind_int64(1, proof.bucket);
-    const int rc = delete_bucket_.step();
+    StatementReset reset(&upsert_record_);
+    upsert_record_.bind_text(1, changed.claim_id);
+    upsert_record_.bind_int64(2, proof.bucket);
+    upsert_record_.bind_int64(3, static_cast<std::int64_t>(changed.entries));
+    upsert_record_.bind_int64(4, static_cast<std::int64_t>(changed.claim_entries));
+    upsert_record_.bind_hash(5, changed.chain);
+    const int rc = upsert_record_.step();
     if (rc != SQLITE_DONE) return connection_->error("cannot update the claims map", rc);
   }
-  for (const Record& record : proof.records) {
-    Status status = put_record(record, proof.bucket);
-    if (!status.ok()) return status;
-  }
-  Hash hash = claims_map::bucket_hash(proof.records);
+  // The path's hashes live until the statement is reset (bound SQLITE_STATIC).
+  std::array<Hash, kDepth + 1> path;
+  path[kDepth] = claims_map::bucket_hash(proof.records);
   std::uint32_t index = proof.bucket;
+  StatementReset reset(&upsert_path_);
   for (int depth = kDepth; depth >= 0; --depth) {
-    Status status = put_node(depth, index, hash);
-    if (!status.ok()) return status;
+    const int i = kDepth - depth;
+    upsert_path_.bind_int64(3 * i + 1, depth);
+    upsert_path_.bind_int64(3 * i + 2, index);
+    upsert_path_.bind_hash(3 * i + 3, path[static_cast<std::size_t>(depth)]);
     if (depth == 0) break;
     const Hash& sibling = proof.siblings[static_cast<std::size_t>(depth - 1)];
-    hash = (index & 1) == 0 ? merkle::node_hash(hash, sibling) : merkle::node_hash(sibling, hash);
+    const Hash& hash = path[static_cast<std::size_t>(depth)];
+    path[static_cast<std::size_t>(depth - 1)] =
+        (index & 1) == 0 ? merkle::node_hash(hash, sibling) : merkle::node_hash(sibling, hash);
     index >>= 1;
   }
-  *root = hash;
+  const int rc = upsert_path_.step();
+  if (rc != SQLITE_DONE) return connection_->error("cannot update the claims map", rc);
+  *root = path[0];
   return Status::success();
 }
 

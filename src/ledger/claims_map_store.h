@@ -6,6 +6,7 @@
 // transaction or snapshot; nothing read here is trusted until the caller checks
 // the root it gives against a signed one.
 
+#include <array>
 #include <string>
 
 #include "src/ledger/claims_map.h"
@@ -22,10 +23,12 @@ class ClaimsMapStore {
   [[nodiscard]] Status prepare();
   /// The stored records of `claim_id`'s bucket and the siblings of its path.
   [[nodiscard]] Status proof_of(const std::string& claim_id, claims_map::Proof* proof);
-  /// Stores `proof`'s bucket (records replaced by `proof.records`) and the hashes
-  /// of its path up to the root, which it returns; a node whose subtree is empty
-  /// is not stored. \pre proof.records sorted by claim id.
-  [[nodiscard]] Status store_bucket(const claims_map::Proof& proof, Hash* root);
+  /// Stores `changed`, a record of `proof`'s bucket, and the hashes of the path
+  /// from the bucket (whose records are now `proof.records`, `changed` among them)
+  /// to the root, which it returns. The bucket's other records are as stored
+  /// (the caller proved them). \pre proof.records sorted by claim id.
+  [[nodiscard]] Status store_record(const claims_map::Proof& proof,
+                                    const claims_map::Record& changed, Hash* root);
   /// Replaces both tables by `built` (finished).
   [[nodiscard]] Status write_all(const claims_map::Builder& built);
   /// Empty when both tables hold exactly `built` (finished), else what differs first.
@@ -37,10 +40,11 @@ class ClaimsMapStore {
 
   Connection* connection_;
   Statement select_bucket_;
-  Statement select_node_;
-  Statement delete_bucket_;
+  Statement select_path_;
   Statement insert_record_;
+  Statement upsert_record_;
   Statement upsert_node_;
+  Statement upsert_path_;
   Statement delete_node_;
 };
 

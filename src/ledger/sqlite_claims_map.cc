@@ -141,7 +141,7 @@ Status SqliteLedger::advance_claims_map(const merkle::Frontier& tree,
       }
       claims_map::add_entry(&*at, input->kind, input->base_leaf);
     }
-    status = claims_map_.store_bucket(proof, root);
+    status = claims_map_.store_record(proof, *at, root);
     if (!status.ok()) return status;
   }
   return Status::success();
