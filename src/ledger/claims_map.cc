@@ -1,6 +1,7 @@
 #include "src/ledger/claims_map.h"
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 
 #include "src/ledger/merkle.h"
@@ -19,11 +20,11 @@ std::string_view view(const Hash& hash) {
 }  // namespace
 
 Hash chain_next(const Hash& chain, const Hash& base_leaf) {
-  std::string bytes;
-  bytes.reserve(64);
-  bytes.append(view(chain));
-  bytes.append(view(base_leaf));
-  return sha256(bytes);
+  // On the stack: verify folds one chain step per entry.
+  std::array<char, 64> bytes;
+  std::memcpy(bytes.data(), chain.data(), 32);
+  std::memcpy(bytes.data() + 32, base_leaf.data(), 32);
+  return sha256(std::string_view(bytes.data(), bytes.size()));
 }
 
 Hash base_leaf_hash(const Entry& entry) {

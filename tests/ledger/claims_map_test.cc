@@ -23,6 +23,20 @@ using testing::raw_query;
 using testing::raw_sql;
 using testing::TempDir;
 
+// Takes the entries of the file at `path` that `where` selects out of their claim:
+// the triggers dropped and the CHECK that holds a claim entry's id to its payload
+// cut out of the table through writable_schema, as in
+// integrity_constraints_test.cc.
+void relabel_where(const std::string& path, const std::string& where) {
+  ASSERT_EQ(raw_sql(path,
+                    "DROP TRIGGER entries_no_update; PRAGMA writable_schema = ON; UPDATE "
+                    "sqlite_master SET sql = substr(sql, 1, instr(sql, ',' || char(10) || '  -- "
+                    "A NULL result') - 1) || char(10) || ')' WHERE name = 'entries'; PRAGMA "
+                    "writable_schema = OFF;"),
+            "");
+  ASSERT_EQ(raw_sql(path, "UPDATE entries SET claim_id = 'zzz', slot = NULL WHERE " + where), "");
+}
+
 // Two claims: `mixed` has two rebuilds, one CONFIRMED (good.sh) and one BROKEN
 // (flat.sh); `other` one CONFIRMED rebuild.
 class ClaimsMapAttackTest : public ::testing::Test {
@@ -69,18 +83,7 @@ class ClaimsMapAttackTest : public ::testing::Test {
     EXPECT_NE(result.err.find(why), std::string::npos) << result.err;
   }
 
-  // Takes the entries `where` selects out of their claim: the triggers dropped and
-  // the CHECK that holds a claim entry's id to its payload cut out of the table
-  // through writable_schema, as in integrity_constraints_test.cc.
-  void relabel_where(const std::string& where) {
-    ASSERT_EQ(raw_sql(db(),
-                      "DROP TRIGGER entries_no_update; PRAGMA writable_schema = ON; UPDATE "
-                      "sqlite_master SET sql = substr(sql, 1, instr(sql, ',' || char(10) || '  -- "
-                      "A NULL result') - 1) || char(10) || ')' WHERE name = 'entries'; PRAGMA "
-                      "writable_schema = OFF;"),
-              "");
-    ASSERT_EQ(raw_sql(db(), "UPDATE entries SET claim_id = 'zzz', slot = NULL WHERE " + where), "");
-  }
+  void relabel_where(const std::string& where) { ledger::relabel_where(db(), where); }
   void relabel(const std::string& seq) { relabel_where("seq = " + seq); }
 
   std::unique_ptr<Ledger> open_writer() {
@@ -284,6 +287,43 @@ TEST(ClaimsMapTest, VerifyNamesAnEditedRecordAndAMovedEntry) {
   ASSERT_EQ(raw_sql(path, "UPDATE claims_map_records SET entries = 3 WHERE claim_id = 'a'"), "");
   const Status repaired = testing::open_reader(path)->verify(std::nullopt).status;
   EXPECT_TRUE(repaired.ok()) << repaired.to_string();
+}
+
+}  // namespace
+}  // namespace proofline::ledger
+
+namespace proofline::ledger {
+namespace {
+
+NewEntry claim_entry(EntryKind kind, const std::string& id, int version) {
+  NewEntry entry;
+  entry.kind = kind;
+  entry.claim_id = id;
+  entry.payload = {{"id", id}, {"version", version}};
+  return entry;
+}
+
+TEST(ClaimsMapTest, AnAmendmentWhoseVersionTheMapCountsIsRefusedAfterItsEntryWasTakenOut) {
+  TempDir dir;
+  const std::string path = dir.file("ledger.db");
+  {
+    auto ledger = testing::open_ledger(path);
+    ASSERT_LEDGER_OK(ledger->append(claim_entry(EntryKind::kClaimRegistered, "c", 1), nullptr));
+    ASSERT_LEDGER_OK(ledger->append(claim_entry(EntryKind::kClaimAmended, "c", 2), nullptr));
+    ASSERT_LEDGER_OK(ledger->append(testing::verdict("d", 0), nullptr));
+  }
+  relabel_where(path, "seq = 1");
+  auto ledger = testing::open_ledger(path);
+  const Status again = ledger->append(claim_entry(EntryKind::kClaimAmended, "c", 2), nullptr);
+  EXPECT_TRUE(again.is_corruption()) << again.to_string();
+  EXPECT_NE(again.message().find("claim 'c': the signed claims map records 2 versions of it"),
+            std::string::npos)
+      << again.message();
+  EXPECT_EQ(raw_query(path, "SELECT count(*) FROM entries"), "3");
+  // Version 3, the one after those the map counts, is what the claim's history allows.
+  const Status next = ledger->append(claim_entry(EntryKind::kClaimAmended, "c", 3), nullptr);
+  EXPECT_TRUE(next.is_conflict()) << "the schema's trigger: version 2 is not in the index; "
+                                  << next.to_string();
 }
 
 }  // namespace
