@@ -14,14 +14,15 @@ using claims_map::Record;
 // append touches a claim's path once, and a statement's step costs more than
 // the b-tree look-up it makes.
 const std::string& path_query() {
+  // OR of equalities: SQLite searches the primary key once per term (a row-value
+  // IN over VALUES would scan the table).
   static const std::string sql = [] {
-    std::string text =
-        "SELECT depth, idx, hash FROM claims_map_nodes WHERE (depth, idx) IN (VALUES ";
+    std::string text = "SELECT depth, idx, hash FROM claims_map_nodes WHERE ";
     for (int i = 0; i < kDepth; ++i) {
-      text += (i == 0 ? "" : ", ") + std::string("(?") + std::to_string(2 * i + 1) + ", ?" +
-              std::to_string(2 * i + 2) + ")";
+      text += (i == 0 ? "" : " OR ") + std::string("(depth = ?") + std::to_string(2 * i + 1) +
+              " AND idx = ?" + std::to_string(2 * i + 2) + ")";
     }
-    return text + ")";
+    return text;
   }();
   return sql;
 }
