@@ -140,7 +140,7 @@ Status SqliteJobLeases::prepare() {
     Statement* statement;
     const char* sql;
   } const statements[] = {
-      // A range of entries_by_claim_slot (a writer's file is of schema 4).
+      // A range of entries_by_claim_slot (a writer's file is of schema 4 or later).
       {&decided_,
        "SELECT seq FROM entries WHERE claim_id = ?1 AND slot >= ?2 AND slot < ?3 "
        "ORDER BY seq DESC LIMIT 1"},

@@ -2,7 +2,8 @@
 // A Ledger is an append-only, tamper-evident log of claims and verdicts stored in
 // one SQLite file. Every entry is a leaf of an RFC 6962 Merkle tree:
 //   leaf hash = SHA-256(0x00 ‖ entry bytes), node hash = SHA-256(0x01 ‖ left ‖ right),
-// where the entry bytes are the canonical JSON of {seq, kind, claim_id, time, payload}.
+// where the entry bytes are the canonical JSON of {seq, kind, claim_id, time, payload}
+// (entry_bytes below).
 //
 // A Ledger is safe for use by several processes at once: every append runs in its
 // own BEGIN IMMEDIATE transaction (WAL journal, synchronous=FULL, a busy timeout),
@@ -295,6 +296,12 @@ class Ledger {
   /// claim, as `which` says); stops early when it returns false. A whole read's
   /// root is checked against the signed checkpoint after the last visit
   /// (Options::check_leaves): what was visited counts only when it returns OK.
+  /// A read of one claim (schema 5, check_leaves, a signed checkpoint whose last
+  /// leaf carries a claims map root) also proves that it saw all of the claim's
+  /// entries: they must fold to the claim's record in the signed claims map
+  /// (claims_map.h), or the map must prove the claim absent; it reads them all,
+  /// visited or not, and a difference is a Corruption naming the claim (an entry
+  /// of it was removed or relabelled, or the map tables were edited).
   virtual Status for_each(const std::function<bool(const Entry&)>& visit,
                           const std::optional<std::string>& claim_id = std::nullopt,
                           ClaimEntries which = ClaimEntries::kAll) = 0;

@@ -41,7 +41,7 @@ class Connection {
   sqlite3* db() const { return db_.get(); }
   const std::string& path() const { return path_; }
   const Options& options() const { return options_; }
-  /// The file's schema_version: Ledger::kSchemaVersion, or 2 or 3 for an older
+  /// The file's schema_version: Ledger::kSchemaVersion, or 2, 3 or 4 for an older
   /// file opened read-only (a writer's is migrated, migration.h).
   int schema_version() const { return schema_version_; }
   void set_schema_version(int version) { schema_version_ = version; }
