@@ -209,6 +209,18 @@ inline std::string raw_query(const std::string& path, const std::string& sql) {
   return result;
 }
 
+/// The file's meta schema_version, read with plain SQLite.
+inline std::string schema_version(const std::string& path) {
+  return raw_query(path, "SELECT value FROM meta WHERE key = 'schema_version'");
+}
+
+/// Every stored leaf hash in seq order, hex, comma-separated.
+inline std::string leaf_hashes(const std::string& path) {
+  return raw_query(path,
+                   "SELECT group_concat(hex(leaf_hash), ',') FROM (SELECT leaf_hash FROM "
+                   "entries ORDER BY seq)");
+}
+
 inline const char* kDropTriggers =
     "DROP TRIGGER entries_no_update; DROP TRIGGER entries_no_delete; "
     "DROP TRIGGER tree_heads_no_update; DROP TRIGGER tree_heads_no_delete; "

@@ -28,15 +28,8 @@ std::string copy_fixture(const TempDir& dir) {
       dir, test_paths::source_dir() + "/tests/ledger/data/schema4/v4.db");
 }
 
-std::string schema_version(const std::string& path) {
-  return raw_query(path, "SELECT value FROM meta WHERE key = 'schema_version'");
-}
-
-std::string leaf_hashes(const std::string& path) {
-  return raw_query(path,
-                   "SELECT group_concat(hex(leaf_hash), ',') FROM (SELECT leaf_hash FROM "
-                   "entries ORDER BY seq)");
-}
+using testing::leaf_hashes;
+using testing::schema_version;
 
 void migrate(const std::string& path) {
   std::unique_ptr<Ledger> writer;
