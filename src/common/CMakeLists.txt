@@ -2,6 +2,7 @@ add_library(proofline_common
   atomic_file.cc
   canonical_json.cc
   error.cc
+  host_name.cc
   last_line.cc
   nearest_word.cc
   parallel_for.cc

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <utility>
 
+#include "src/common/host_name.h"
 #include "src/ledger/sqlite_ledger.h"
 
 namespace proofline::ledger {
@@ -55,16 +56,6 @@ std::string own_process_start() {
     cached_pid = pid;
   }
   return cached;
-}
-
-// Read once: a process does not change hosts.
-const std::string& this_host() {
-  static const std::string host = [] {
-    char name[256] = {0};
-    if (::gethostname(name, sizeof name - 1) != 0) return std::string("unknown");
-    return std::string(name);
-  }();
-  return host;
 }
 
 std::int64_t unix_now() {
@@ -197,7 +188,7 @@ Status SqliteJobLeases::take_in_transaction(const JobKey& job, const LeaseReques
     return Status::success();
   }
 
-  const std::string& host = this_host();
+  const std::string& host = host_name();
   const long pid = static_cast<long>(::getpid());
   const std::string& start = own_process_start();
   const std::int64_t now = unix_now();
@@ -242,7 +233,7 @@ Status SqliteJobLeases::take_in_transaction(const JobKey& job, const LeaseReques
 Status SqliteJobLeases::delete_lease(const JobKey& job) {
   StatementReset reset(&release_);
   bind_job(&release_, job);
-  release_.bind_text(4, this_host());
+  release_.bind_text(4, host_name());
   release_.bind_int64(5, static_cast<std::int64_t>(::getpid()));
   const int rc = release_.step();
   if (rc != SQLITE_DONE) return connection_->error("cannot release a job lease", rc);

@@ -9,6 +9,7 @@
 
 #include "src/build_info/build_info.h"
 #include "src/common/error.h"
+#include "src/common/host_name.h"
 #include "src/orchestrator/local_executor.h"
 #include "src/orchestrator/run_loop.h"
 
@@ -20,17 +21,6 @@ using claims::VerdictRecord;
 namespace {
 
 namespace fs = std::filesystem;
-
-// Read once: a process does not change hosts, and every job's record names it
-// (an idle `run --all` builds one for each of its skipped jobs).
-const std::string& host_name() {
-  static const std::string host = [] {
-    char name[256] = {0};
-    if (::gethostname(name, sizeof name - 1) != 0) return std::string("unknown");
-    return std::string(name);
-  }();
-  return host;
-}
 
 // Removes `path` and everything beneath it, whatever modes an agent left: each
 // directory is made searchable and writable by its owner (the caller, for a tree it

@@ -42,6 +42,7 @@ void migrate(const std::string& path) {
 
 // The stored map tables hold exactly `map`.
 void expect_tables_hold(const std::string& path, const testing::IndependentMap& map) {
+  ASSERT_FALSE(map.records.empty());  // the fixture's claims: the loop below checks each
   EXPECT_EQ(raw_query(path, "SELECT count(*) FROM claims_map_records"),
             std::to_string(map.records.size()));
   for (const auto& [id, record] : map.records) {
