@@ -8,8 +8,11 @@
 // BM_SpawnBubblewrap the same kind of view through Debian's bwrap.
 //
 //   build/bin/orchestrator_overhead_bench
-// BM_RunJobs/20 runs 20 jobs per iteration: its time / 20 is the time per job
-// (also 1 / items_per_second).
+// BM_RunJobs/jobs:N/confined:C/parallel:J runs N jobs per iteration at --jobs J: its
+// time / N is the time per job (also 1 / items_per_second); $PROOFLINE_BENCH_JOBS adds
+// other N (register_other_sizes). With J > 1 each iteration also times the bare loop
+// run on J threads side by side (bare_side_by_side_ms_per_job): how much this machine
+// gains from overlapping launches at all.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <poll.h>
@@ -18,10 +21,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
+#include <vector>
 
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
@@ -90,10 +97,12 @@ double children_cpu_ms() {
 // Baseline: what any launcher pays for the agent itself.
 void BM_BareSpawn(benchmark::State& state) {
   char* argv[] = {const_cast<char*>(kAgent.c_str()), nullptr};
+  const double cpu_start = children_cpu_ms();
   for (auto _ : state) {
     std::string out;
     if (spawn_and_read(kAgent, argv, &out) != 0) state.SkipWithError("posix_spawn");
   }
+  state.counters["child_cpu_ms"] = (children_cpu_ms() - cpu_start) / state.iterations();
 }
 BENCHMARK(BM_BareSpawn)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -135,6 +144,7 @@ void BM_SpawnConfined(benchmark::State& state) {
   const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   char buffer[4096];
   std::chrono::steady_clock::duration teardown{};
+  const double cpu_start = children_cpu_ms();
   for (auto _ : state) {
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) state.SkipWithError("pipe");
@@ -171,6 +181,7 @@ void BM_SpawnConfined(benchmark::State& state) {
       mounts += entry.kind == sandbox::ViewEntry::Kind::kBind ||
                 entry.kind == sandbox::ViewEntry::Kind::kDevice ||
                 entry.kind == sandbox::ViewEntry::Kind::kOver;
+  state.counters["child_cpu_ms"] = (children_cpu_ms() - cpu_start) / state.iterations();
   state.counters["view_entries"] = static_cast<double>(system.size() + policy.entries.size());
   state.counters["view_mounts"] = static_cast<double>(mounts);
   state.counters["teardown_ms"] =
@@ -315,6 +326,10 @@ void BM_RunJobs(benchmark::State& state) {
   // CPU of the children (agents, reapers and their namespaces' teardown), which a
   // loaded machine does not inflate the way it does wall time.
   double bare_cpu = 0, whole_cpu = 0;
+  // With parallel > 1, a second baseline: the same bare spawns on `parallel` threads
+  // at once, which shows how much the machine gains from running launches side by
+  // side at all (it is not counted in the ratio the goal is about).
+  Clock::duration bare_side_by_side{};
   int serial = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -326,6 +341,21 @@ void BM_RunJobs(benchmark::State& state) {
     }
     bare += Clock::now() - bare_start;
     bare_cpu += children_cpu_ms() - bare_cpu_start;
+    if (parallel > 1) {
+      const Clock::time_point side_start = Clock::now();
+      std::atomic<int> failed{0};
+      std::vector<std::thread> threads;
+      for (int t = 0; t < parallel; ++t)
+        threads.emplace_back([&, t]() {
+          for (int i = t; i < jobs_per_run; i += parallel) {
+            std::string out;
+            if (spawn_and_read(kAgent, argv, &out) != 0) ++failed;
+          }
+        });
+      for (std::thread& thread : threads) thread.join();
+      bare_side_by_side += Clock::now() - side_start;
+      if (failed != 0) state.SkipWithError("posix_spawn");
+    }
     state.ResumeTiming();
     const Clock::time_point start = Clock::now();
     const double cpu_start = children_cpu_ms();
@@ -347,6 +377,10 @@ void BM_RunJobs(benchmark::State& state) {
   state.counters["bare_ms_per_job"] = ms(bare) / jobs;
   state.counters["ratio_to_bare"] = ms(whole) / ms(bare);
   state.counters["child_cpu_ms_per_job"] = whole_cpu / jobs;
+  if (parallel > 1) {
+    state.counters["bare_side_by_side_ms_per_job"] = ms(bare_side_by_side) / jobs;
+    state.counters["ratio_to_side_by_side_bare"] = ms(whole) / ms(bare_side_by_side);
+  }
   state.counters["bare_child_cpu_ms_per_job"] = bare_cpu / jobs;
   ledger.reset();
   fs::remove_all(directory);
@@ -362,7 +396,39 @@ BENCHMARK(BM_RunJobs)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// $PROOFLINE_BENCH_JOBS, a comma-separated list of job counts (say "1,2000"), adds
+// BM_RunJobs rows of those sizes, confined and not, at -j 1 and -j 2.
+void register_other_sizes() {
+  const char* sizes = std::getenv("PROOFLINE_BENCH_JOBS");
+  if (sizes == nullptr) return;
+  std::string list = sizes;
+  for (std::size_t start = 0; start < list.size();) {
+    std::size_t end = list.find(',', start);
+    if (end == std::string::npos) end = list.size();
+    const long jobs = std::strtol(list.substr(start, end - start).c_str(), nullptr, 10);
+    start = end + 1;
+    if (jobs <= 0) {
+      std::fprintf(stderr, "PROOFLINE_BENCH_JOBS: expected positive job counts, got %s\n", sizes);
+      std::exit(2);
+    }
+    for (const int confined : {1, 0})
+      for (const int parallel : {1, 2})
+        benchmark::RegisterBenchmark("BM_RunJobs", BM_RunJobs)
+            ->ArgNames({"jobs", "confined", "parallel"})
+            ->Args({jobs, confined, parallel})
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+  }
+}
+
 }  // namespace
 }  // namespace proofline::orchestrator
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  proofline::orchestrator::register_other_sizes();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
