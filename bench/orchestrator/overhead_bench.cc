@@ -333,14 +333,7 @@ void BM_RunJobs(benchmark::State& state) {
   int serial = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    const Clock::time_point bare_start = Clock::now();
-    const double bare_cpu_start = children_cpu_ms();
-    for (int i = 0; i < jobs_per_run; ++i) {
-      std::string out;
-      if (spawn_and_read(kAgent, argv, &out) != 0) state.SkipWithError("posix_spawn");
-    }
-    bare += Clock::now() - bare_start;
-    bare_cpu += children_cpu_ms() - bare_cpu_start;
+    // First, so that the run follows the serial loop as it does at -j 1.
     if (parallel > 1) {
       const Clock::time_point side_start = Clock::now();
       std::atomic<int> failed{0};
@@ -356,6 +349,14 @@ void BM_RunJobs(benchmark::State& state) {
       bare_side_by_side += Clock::now() - side_start;
       if (failed != 0) state.SkipWithError("posix_spawn");
     }
+    const Clock::time_point bare_start = Clock::now();
+    const double bare_cpu_start = children_cpu_ms();
+    for (int i = 0; i < jobs_per_run; ++i) {
+      std::string out;
+      if (spawn_and_read(kAgent, argv, &out) != 0) state.SkipWithError("posix_spawn");
+    }
+    bare += Clock::now() - bare_start;
+    bare_cpu += children_cpu_ms() - bare_cpu_start;
     state.ResumeTiming();
     const Clock::time_point start = Clock::now();
     const double cpu_start = children_cpu_ms();
