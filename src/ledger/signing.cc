@@ -10,6 +10,7 @@
 
 #include "src/common/atomic_file.h"
 #include "src/common/error.h"
+#include "src/common/host_name.h"
 #include "src/ledger/signer_state.h"
 
 namespace proofline::ledger {
@@ -55,11 +56,9 @@ std::string key_path_for(const std::string& ledger_path, const std::string& flag
 }
 
 std::string default_key_name(const std::string& ledger_path) {
-  char host[256] = {};
-  if (::gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "localhost");
   const std::size_t slash = ledger_path.find_last_of('/');
   const std::string file = slash == std::string::npos ? ledger_path : ledger_path.substr(slash + 1);
-  return "proofline.invalid/" + sanitized(host) + "/" + sanitized(file);
+  return "proofline.invalid/" + sanitized(host_name()) + "/" + sanitized(file);
 }
 
 Status write_key_files(const note::Signer& signer, const std::string& prefix) {

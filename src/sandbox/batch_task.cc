@@ -19,6 +19,7 @@
 #include <optional>
 #include <vector>
 
+#include "src/common/host_name.h"
 #include "src/sandbox/launcher.h"
 
 namespace proofline::sandbox {
@@ -312,11 +313,9 @@ int run_batch_task(const BatchTask& task) {
   action.sa_handler = on_signal;
   sigemptyset(&action.sa_mask);
   for (int sig : {SIGTERM, SIGINT, SIGHUP}) ::sigaction(sig, &action, nullptr);
-  char host[256] = {0};
-  if (::gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "unknown");
   int status = 0;
   {
-    TaskRunner runner(task, staging, id, host);
+    TaskRunner runner(task, staging, id, host_name());
     for (const std::string& key : keys) {
       const int ran = g_cancelled ? kSignalled : runner.run(key);
       if (ran == kSignalled) {
