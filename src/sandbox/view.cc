@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "src/sandbox/sandbox.h"
@@ -105,18 +106,26 @@ std::vector<ViewEntry> view_of(const std::vector<std::string>& roots,
                                const std::vector<std::string>& protected_paths) {
   const std::set<std::string> protected_set = canonical_set(protected_paths);
   std::vector<ViewEntry> out;
+  // Roots share their parents (most of system_view's are in /etc): each parent is
+  // resolved once, which is most of what computing a view costs.
+  std::map<std::string, std::string> parents;
   for (const std::string& root : roots) {
     std::error_code error;
     const fs::path absolute = fs::absolute(root, error);
     if (error) continue;
     // The root's own components resolved (a link to a protected path shows nothing);
     // its last component stays a link when it is one.
-    const std::string parent = canonical_form(absolute.parent_path().string());
+    const std::string unresolved = absolute.parent_path().string();
+    auto known = parents.find(unresolved);
+    if (known == parents.end())
+      known = parents.emplace(unresolved, canonical_form(unresolved)).first;
+    const std::string& parent = known->second;
     const std::string path = (fs::path(parent) / absolute.filename()).lexically_normal().string();
+    const std::string canonical = canonical_form(path);
     const bool hidden =
-        protected_set.count(path) != 0 || protected_set.count(canonical_form(path)) != 0 ||
+        protected_set.count(path) != 0 || protected_set.count(canonical) != 0 ||
         std::any_of(protected_set.begin(), protected_set.end(), [&](const std::string& p) {
-          return is_beneath(path, p) || is_beneath(canonical_form(path), p);
+          return is_beneath(path, p) || is_beneath(canonical, p);
         });
     if (!hidden) add_visible(path, protected_set, &out);
   }
