@@ -3,10 +3,16 @@
 # `run --all` with nothing to do, `report` (with plots, then again unchanged) and
 # `report --html`, each on a small ledger (the baseline, default 100 claims) and a
 # large one (default 10 000), built by scale_ledger in the same run. Prints wall
-# seconds and peak RSS (GNU time) and the large/small ratio, with the load.
+# seconds (bash's microsecond clock), CPU and peak RSS (GNU time) and the large/small
+# ratio, with the load. Any SMALL < LARGE >= 1 works (1, 2, 333, 3*10^4, ...).
+# Each command's output is checked against N: `status` lists N claims CONFIRMED,
+# `run --all` skips N jobs and runs none, `report` writes N claims and N plots, all
+# new the first time and none the second.
 #
 #   bench/report/scale_bench.sh [BUILD_BIN] [SMALL] [LARGE] [AGENT_BYTES]
 #
+# $REPS (default 1) runs `status`, `status --json`, `run --all` and `report --html`
+# that many times each and keeps the fastest (wall) run.
 # $PROOFLINE, when set, is the proofline binary timed (another build's, to compare);
 # the ledgers are built by BUILD_BIN/scale_ledger either way. $BASELINE, when set, is
 # a second binary timed in the same run on the same ledgers, each command run by the
@@ -20,20 +26,62 @@ large=${3:-10000}
 agent_bytes=${4:-1048576}
 proofline=${PROOFLINE:-$bin/proofline}
 baseline=${BASELINE:-}
+reps=${REPS:-1}
+[[ "$small" =~ ^[1-9][0-9]*$ && "$large" =~ ^[1-9][0-9]*$ && "$reps" =~ ^[1-9][0-9]*$ ]] &&
+  ((small < large)) || {
+  echo "scale_bench: expected sizes 1 <= SMALL < LARGE and REPS >= 1, found '$small' '$large' '$reps'" >&2
+  exit 2
+}
 work=$(mktemp -d "${TMPDIR:-/tmp}/proofline-scale.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
-# wall seconds, CPU seconds (user + system) and peak RSS (MB) of one command, run
-# in directory $1
-measure() {
-  local dir=$1
+# "wall_s cpu_s rss_mb" of one command run in directory $1: wall from bash's
+# microsecond clock, CPU (user + system) and peak RSS from GNU time; its output in
+# $work/out.
+measure_once() {
+  local dir=$1 start end
   shift
-  (cd "$dir" && /usr/bin/time -f '%e %U %S %M' -o "$work/time" "$@" >"$work/out" 2>"$work/err") || {
+  start=$EPOCHREALTIME
+  (cd "$dir" && /usr/bin/time -f '%U %S %M' -o "$work/time" "$@" >"$work/out" 2>"$work/err") || {
     echo "failed: $*" >&2
     cat "$work/err" >&2
     exit 1
   }
-  awk '{printf "%s %.2f %.0f", $1, $2 + $3, $4 / 1024}' "$work/time"
+  end=$EPOCHREALTIME
+  awk -v s="$start" -v e="$end" '{printf "%.3f %.2f %.0f", e - s, $1 + $2, $3 / 1024}' "$work/time"
+}
+
+# The fastest (wall) of $reps runs of one command in directory $1.
+measure() {
+  local i
+  for ((i = 0; i < reps; i++)); do
+    measure_once "$@"
+    echo
+  done | sort -n | head -n 1
+}
+
+# expect N KEY: fails unless $work/out (the output of command KEY on the N-claim
+# ledger) says what N claims, one verdict each, must give.
+expect() {
+  local n=$1 key=$2 got pattern
+  case $key in
+    status) pattern='^scale-[0-9]*: CONFIRMED \(version 1\); rebuilds CONFIRMED 1/1;' ;;
+    run) pattern="^ran 0 jobs \\(0 ERROR\\), skipped $n, " ;;
+    report) pattern="^wrote [^ ]*CLAIMS.md \\($n claims?, $n plots?, $n of them new or changed," ;;
+    again) pattern="^wrote [^ ]*CLAIMS.md \\($n claims?, $n plots?, 0 of them new or changed," ;;
+    html) pattern="^wrote [^ ]*CLAIMS.html \\($n claims?," ;;
+  esac
+  if [[ $key == json ]]; then
+    got=$(jq '[.claims[] | select(.status == "CONFIRMED" and .stale == false)] | length' "$work/out")
+  else
+    got=$(grep -cE "$pattern" "$work/out" || true)
+    [[ $key != status && $got == 1 ]] && got=$n
+  fi
+  [[ "$got" == "$n" ]] || {
+    echo "scale_bench: ${names[$key]} at N=$n: expected $n claims, the output says $got:" >&2
+    head -c 2000 "$work/out" >&2
+    exit 1
+  }
 }
 
 # A report without the lines that differ between any two runs (when, which commit).
@@ -61,6 +109,7 @@ for n in "$small" "$large"; do
         report | again) result[$key,$n,$b]=$(measure "$dir" "$exe" report -o "out$b/CLAIMS.md") ;;
         html) result[$key,$n,$b]=$(measure "$dir" "$exe" report --html -o "out$b/CLAIMS.html") ;;
       esac
+      expect "$n" "$key"
       case $key in
         status | json) cp "$work/out" "$work/$key.$b" ;;
       esac
@@ -86,19 +135,19 @@ for n in "$small" "$large"; do
   fi
 done
 
-echo "load: $(uptime | sed 's/.*load average: //')  (agent ${agent_bytes} bytes, shared by all claims)"
+echo "load: $(uptime | sed 's/.*load average: //')  (agent ${agent_bytes} bytes, shared by all claims; fastest of $reps)"
 [[ -n "$baseline" ]] && echo "status, status --json, CLAIMS.md, its plots and CLAIMS.html identical to the baseline's"
 for b in "${!binaries[@]}"; do
   echo "${binaries[$b]}"
-  printf '  %-32s %22s %22s %10s\n' command "N=$small wall/CPU s, MB" "N=$large wall/CPU s, MB" \
+  printf '  %-32s %22s %22s %12s\n' command "N=$small wall/CPU s, MB" "N=$large wall/CPU s, MB" \
     "ratio wall/CPU"
   for key in status json run report again html; do
     name=${names[$key]}
     read -r s_small c_small m_small <<<"${result[$key,$small,$b]}"
     read -r s_large c_large m_large <<<"${result[$key,$large,$b]}"
     ratio=$(awk -v a="$s_large" -v b="$s_small" -v c="$c_large" -v d="$c_small" \
-      'BEGIN { printf "%.0f/%.0f", (b > 0 ? a / b : 0), (d > 0 ? c / d : 0) }')
-    printf '  %-32s %8s / %5s, %4s %8s / %5s, %4s %9sx\n' "$name" "$s_small" "$c_small" \
+      'BEGIN { printf "%.1f/%s", (b > 0 ? a / b : 0), (d > 0 ? sprintf("%.1f", c / d) : "-") }')
+    printf '  %-32s %8s / %5s, %4s %8s / %5s, %4s %11sx\n' "$name" "$s_small" "$c_small" \
       "$m_small" "$s_large" "$c_large" "$m_large" "$ratio"
   done
 done
