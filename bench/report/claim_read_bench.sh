@@ -11,6 +11,10 @@
 #
 #   bench/report/claim_read_bench.sh [BUILD_BIN] [SMALL] [LARGE] [REPS]
 #
+# Any 1 <= SMALL < LARGE works. The amended claim is claim (N/2 + 1) mod N; on a
+# one-claim ledger, where that is claim N/2 itself (whose `run ID` must find its job
+# recorded), it is the first claim `register` added, so every command still reads
+# a claim other than the one it changes.
 # $PROOFLINE, when set, is the proofline binary timed; $BASELINE, when set, is a
 # second binary (another build's) timed in the same run on the same ledgers, and
 # its `show` output (text and --json) must be byte-identical to $PROOFLINE's.
@@ -21,6 +25,11 @@ large=${3:-50000}
 reps=${4:-7}
 proofline=${PROOFLINE:-$bin/proofline}
 baseline=${BASELINE:-}
+[[ "$small" =~ ^[1-9][0-9]*$ && "$large" =~ ^[1-9][0-9]*$ && "$reps" =~ ^[1-9][0-9]*$ ]] &&
+  ((small < large)) || {
+  echo "claim_read_bench: expected sizes 1 <= SMALL < LARGE and REPS >= 1, found '$small' '$large' '$reps'" >&2
+  exit 2
+}
 work=$(mktemp -d "${TMPDIR:-/tmp}/proofline-claim-read.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 
@@ -64,15 +73,20 @@ for n in "$small" "$large"; do
   result[entries,$n]=$entries
   id=$(printf 'scale-%06d' $((n / 2)))
   file=$(printf 'claims/claim-%06d.json' $((n / 2)))
-  # The claim amended (a new title each run) and then diffed: the next one.
-  amended=$(printf 'scale-%06d' $((n / 2 + 1)))
-  amended_file=$(printf 'claims/claim-%06d.json' $((n / 2 + 1)))
   for b in "${!binaries[@]}"; do
     exe=${binaries[$b]}
     # One more claim per run: claim N/2's document under a new id.
     for ((i = 0; i < reps; i++)); do
       sed "s/\"$id\"/\"new-$b-$i\"/" "$dir/$file" >"$dir/claims/new-$b-$i.json"
     done
+    # The claim amended (a new title each run) and then diffed: the next one.
+    if ((n > 1)); then
+      amended=$(printf 'scale-%06d' $(((n / 2 + 1) % n)))
+      amended_file=$(printf 'claims/claim-%06d.json' $(((n / 2 + 1) % n)))
+    else
+      amended=new-$b-0
+      amended_file=claims/new-$b-0.json
+    fi
     (cd "$dir" && "$exe" show "$id" >"$work/show.$b" && "$exe" show "$id" --json >"$work/json.$b")
     result[show,$n,$b]=$(measure "$dir" "$exe show $id")
     result[register,$n,$b]=$(measure "$dir" "$exe register claims/new-$b-@.json")
@@ -81,8 +95,19 @@ for n in "$small" "$large"; do
       sed "s/\"title\": \"[^\"]*\"/\"title\": \"amended $b $i\"/" "$dir/$amended_file" \
         >"$dir/claims/amend-$b-$i.json"
     done
+    before=$(cd "$dir" && "$exe" show "$amended" --json | jq .version)
     result[amend,$n,$b]=$(measure "$dir" "$exe amend claims/amend-$b-@.json --reason 'run @'")
+    after=$(cd "$dir" && "$exe" show "$amended" --json | jq .version)
+    ((after == before + reps)) || {
+      echo "claim_read_bench: $amended at version $after after $reps amends of version $before (N=$n)" >&2
+      exit 1
+    }
     result[run,$n,$b]=$(measure "$dir" "$exe run $id --unconfined")
+    grep -q '^ran 0 jobs (0 ERROR), skipped 1,' "$work/out" || {
+      echo "claim_read_bench: run $id at N=$n did not skip its one recorded job:" >&2
+      cat "$work/out" >&2
+      exit 1
+    }
     result[diff,$n,$b]=$(measure "$dir" "$exe diff claim $amended")
   done
   if [[ -n "$baseline" ]]; then
