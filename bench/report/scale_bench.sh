@@ -51,11 +51,13 @@ measure_once() {
   awk -v s="$start" -v e="$end" '{printf "%.3f %.2f %.0f", e - s, $1 + $2, $3 / 1024}' "$work/time"
 }
 
-# The fastest (wall) of $reps runs of one command in directory $1.
+# The fastest (wall) of $2 runs of one command in directory $1; $work/out holds the
+# output of the last.
 measure() {
-  local i
-  for ((i = 0; i < reps; i++)); do
-    measure_once "$@"
+  local dir=$1 times=$2 i
+  shift 2
+  for ((i = 0; i < times; i++)); do
+    measure_once "$dir" "$@"
     echo
   done | sort -n | head -n 1
 }
@@ -103,11 +105,11 @@ for n in "$small" "$large"; do
       exe=${binaries[$b]}
       mkdir -p "$dir/out$b"
       case $key in
-        status) result[$key,$n,$b]=$(measure "$dir" "$exe" status) ;;
-        json) result[$key,$n,$b]=$(measure "$dir" "$exe" status --json) ;;
-        run) result[$key,$n,$b]=$(measure "$dir" "$exe" run --all --unconfined) ;;
-        report | again) result[$key,$n,$b]=$(measure "$dir" "$exe" report -o "out$b/CLAIMS.md") ;;
-        html) result[$key,$n,$b]=$(measure "$dir" "$exe" report --html -o "out$b/CLAIMS.html") ;;
+        status) result[$key,$n,$b]=$(measure "$dir" "$reps" "$exe" status) ;;
+        json) result[$key,$n,$b]=$(measure "$dir" "$reps" "$exe" status --json) ;;
+        run) result[$key,$n,$b]=$(measure "$dir" "$reps" "$exe" run --all --unconfined) ;;
+        report | again) result[$key,$n,$b]=$(measure "$dir" 1 "$exe" report -o "out$b/CLAIMS.md") ;;
+        html) result[$key,$n,$b]=$(measure "$dir" "$reps" "$exe" report --html -o "out$b/CLAIMS.html") ;;
       esac
       expect "$n" "$key"
       case $key in
