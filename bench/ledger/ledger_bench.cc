@@ -14,6 +14,7 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -22,6 +23,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "src/claims/verdict_key.h"
 #include "src/common/canonical_json.h"
@@ -753,8 +755,8 @@ BENCHMARK(BM_ScanRowsBaseline)
 // one per job (issue 24 §1: verify grew with the number of checkpoints). The
 // entries are appended in batches and the checkpoints signed and stored beside
 // them directly, so that building 10^6 costs one signature each and no fsync.
-// $PROOFLINE_BENCH_KEEP_LEDGER=FILE copies the 10^6 ledger (if built) to FILE with
-// FILE.vkey, for `/usr/bin/time -v proofline verify --ledger FILE`.
+// $PROOFLINE_BENCH_KEEP_DIR=DIR copies each one built to DIR/per-job-SIZE.db with
+// its verifier key beside it (.vkey), for `/usr/bin/time -v proofline verify`.
 const std::string& ledger_with_checkpoint_per_entry(std::int64_t size) {
   static std::map<std::int64_t, std::string> built;
   auto it = built.find(size);
@@ -787,10 +789,11 @@ const std::string& ledger_with_checkpoint_per_entry(std::int64_t size) {
   sqlite3_finalize(insert);
   sqlite3_exec(db, "COMMIT", nullptr, nullptr, nullptr);
   sqlite3_close(db);
-  const char* keep = std::getenv("PROOFLINE_BENCH_KEEP_LEDGER");
-  if (keep != nullptr && *keep != '\0' && size == 1000000) {
-    std::filesystem::copy_file(path, keep, std::filesystem::copy_options::overwrite_existing);
-    std::ofstream(std::string(keep) + ".vkey") << bench_key()->verifier().text() << "\n";
+  const char* keep = std::getenv("PROOFLINE_BENCH_KEEP_DIR");
+  if (keep != nullptr && *keep != '\0') {
+    const std::string copy = std::string(keep) + "/per-job-" + std::to_string(size) + ".db";
+    std::filesystem::copy_file(path, copy, std::filesystem::copy_options::overwrite_existing);
+    std::ofstream(copy + ".vkey") << bench_key()->verifier().text() << "\n";
   }
   return built.emplace(size, path).first->second;
 }
@@ -799,7 +802,8 @@ const std::string& ledger_with_checkpoint_per_entry(std::int64_t size) {
 // signature (Options::verify_all_signatures: the cost of every verify before), the
 // baseline; Arg 0 the latest, the first and a random sample, every root checked
 // against the tree either way. Sizes 10^4 and 10^5 show the growth;
-// $PROOFLINE_BENCH_LARGE=1 adds 10^6.
+// $PROOFLINE_BENCH_LARGE=1 adds 10^6, and $PROOFLINE_BENCH_VERIFY_SIZES=N,M,...
+// (each 1..10^8) replaces them all.
 void BM_VerifyCheckpointPerEntry(benchmark::State& state) {
   const std::string& path = ledger_with_checkpoint_per_entry(state.range(0));
   Options options;
@@ -823,6 +827,25 @@ void verify_sizes(benchmark::internal::Benchmark* benchmark) {
   std::vector<std::int64_t> sizes = {10000, 100000};
   const char* large = std::getenv("PROOFLINE_BENCH_LARGE");
   if (large != nullptr && std::string(large) == "1") sizes.push_back(1000000);
+  if (const char* list = std::getenv("PROOFLINE_BENCH_VERIFY_SIZES"); list != nullptr) {
+    sizes.clear();
+    std::stringstream items(list);
+    for (std::string item; std::getline(items, item, ',');) {
+      std::size_t used = 0;
+      long long size = 0;
+      try {
+        size = std::stoll(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != item.size() || size < 1 || size > 100000000) {
+        std::fprintf(stderr, "PROOFLINE_BENCH_VERIFY_SIZES: expected sizes 1..10^8, found '%s'\n",
+                     item.c_str());
+        std::exit(2);
+      }
+      sizes.push_back(size);
+    }
+  }
   for (std::int64_t size : sizes) {
     for (std::int64_t all : {0, 1}) benchmark->Args({size, all});
   }
