@@ -5,6 +5,7 @@ add_library(proofline_report STATIC
   diff.cc
   explanation.cc
   gating.cc
+  html_markup.cc
   html_report.cc
   independence.cc
   prior_knowledge.cc

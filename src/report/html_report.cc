@@ -4,13 +4,13 @@
 #include <cmark-gfm-extension_api.h>
 #include <cmark-gfm.h>
 
-#include <cctype>
 #include <cstdlib>
 #include <functional>
 #include <memory>
 #include <stdexcept>
 
 #include "src/plot/svg_plot.h"
+#include "src/report/html_markup.h"
 #include "src/report/report_files.h"
 
 namespace proofline::report {
@@ -43,44 +43,6 @@ blockquote { border-left: 4px solid #ccc; margin-left: 0; padding-left: 1em; col
 a.permalink { color: #999; text-decoration: none; font-size: 0.8em; margin-left: 0.3em; }
 a.permalink:hover { color: #222; }
 )";
-
-// A status written in bold ("**BROKEN**": the summary, the verdicts) gets its class;
-// claim texts cannot write <strong> (they are escaped), so these are the report's own.
-std::string classify_statuses(std::string html) {
-  for (const char* name : {"CONFIRMED", "BROKEN", "CONTESTED", "INCONCLUSIVE", "INCOMPLETE"}) {
-    std::string lower = name;
-    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    const std::string plain = std::string("<strong>") + name + "</strong>";
-    const std::string classed =
-        "<strong class=\"status status-" + lower + "\">" + name + "</strong>";
-    for (std::size_t at = html.find(plain); at != std::string::npos;
-         at = html.find(plain, at + classed.size())) {
-      html.replace(at, plain.size(), classed);
-    }
-  }
-  return html;
-}
-
-// Every table in its own horizontally scrolling container.
-std::string wrap_tables(std::string html) {
-  std::string out;
-  out.reserve(html.size() + 64);
-  std::size_t at = 0;
-  while (true) {
-    const std::size_t open = html.find("<table", at);
-    if (open == std::string::npos) break;
-    const std::size_t close = html.find("</table>", open);
-    if (close == std::string::npos) break;
-    const std::size_t end = close + std::string("</table>").size();
-    out.append(html, at, open - at);
-    out += "<div class=\"table-wrap\">";
-    out.append(html, open, end - open);
-    out += "</div>";
-    at = end;
-  }
-  out.append(html, at, std::string::npos);
-  return out;
-}
 
 // Markdown (GitHub flavour: tables) to HTML; raw HTML passes through, which is safe
 // here because the report escapes every text that came from a claim or an agent.
