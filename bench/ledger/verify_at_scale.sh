@@ -12,8 +12,9 @@
 # 2000000, ...). Needs about 1.8 GB per 10^6 entries, twice over while it builds (the
 # bench's file and the kept copy), in $TMPDIR (else /tmp); building takes about
 # 2.5 minutes per 10^6 (one signature per checkpoint). $REPS (default 2) runs
-# `proofline verify` that many times on each ledger and keeps the fastest: the first
-# run may read a file just written from the disk rather than the page cache.
+# `proofline verify` that many times on each ledger and keeps the fastest: on a
+# loaded machine, or with the file not yet in the page cache, one run's wall time can
+# be a few times its CPU time.
 set -euo pipefail
 build=${1:-build}
 size=${2:-1000000}
