@@ -13,8 +13,9 @@ namespace proofline::report {
 /// The HTML document for `input`, rendered with ReportOptions::inline_plots.
 std::string render_html_report(const ReportInput& input, ReportOptions options = {});
 
-/// Writes it whole or not at all, streamed part by part (its memory does not grow
-/// with the claims). Throws InputError or EnvironmentError naming `path` on failure.
+/// Writes it whole or not at all, streamed part by part: what it holds beyond `input`
+/// is the summary part (a table row per claim, converted whole) and a window of claim
+/// sections. Throws InputError or EnvironmentError naming `path` on failure.
 void write_html_report(const std::string& path, const ReportInput& input,
                        ReportOptions options = {});
 
