@@ -65,18 +65,17 @@ measure() {
 # expect N KEY: fails unless $work/out (the output of command KEY on the N-claim
 # ledger) says what N claims, one verdict each, must give.
 expect() {
-  local n=$1 key=$2 got pattern
-  case $key in
-    status) pattern='^scale-[0-9]*: CONFIRMED \(version 1\); rebuilds CONFIRMED 1/1;' ;;
-    run) pattern="^ran 0 jobs \\(0 ERROR\\), skipped $n, " ;;
-    report) pattern="^wrote [^ ]*CLAIMS.md \\($n claims?, $n plots?, $n of them new or changed," ;;
-    again) pattern="^wrote [^ ]*CLAIMS.md \\($n claims?, $n plots?, 0 of them new or changed," ;;
-    html) pattern="^wrote [^ ]*CLAIMS.html \\($n claims?," ;;
-  esac
+  local n=$1 key=$2 got
+  local -A patterns=(
+    [status]='^scale-[0-9]*: CONFIRMED \(version 1\); rebuilds CONFIRMED 1/1;'
+    [run]="^ran 0 jobs \\(0 ERROR\\), skipped $n, "
+    [report]="^wrote [^ ]*CLAIMS.md \\($n claims?, $n plots?, $n of them new or changed,"
+    [again]="^wrote [^ ]*CLAIMS.md \\($n claims?, $n plots?, 0 of them new or changed,"
+    [html]="^wrote [^ ]*CLAIMS.html \\($n claims?,")
   if [[ $key == json ]]; then
     got=$(jq '[.claims[] | select(.status == "CONFIRMED" and .stale == false)] | length' "$work/out")
   else
-    got=$(grep -cE "$pattern" "$work/out" || true)
+    got=$(grep -cE "${patterns[$key]}" "$work/out" || true)
     [[ $key != status && $got == 1 ]] && got=$n
   fi
   [[ "$got" == "$n" ]] || {
