@@ -3,6 +3,7 @@
 // whole command on a real ledger of 10^4 claims: bench/report/scale_bench.sh.
 #include <benchmark/benchmark.h>
 
+#include "src/report/html_markup.h"
 #include "tests/support/report_fixture.h"
 
 namespace proofline::report {
@@ -61,6 +62,24 @@ void BM_BaselineSerialiseRecords(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_BaselineSerialiseRecords)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// The HTML report's markup over a summary of N rows (one part, a status per row):
+// 10^4 rows is the baseline the growth is read against. Linear since the statuses
+// are classed in one pass (replacing each in place was quadratic: about 40 s at
+// 2*10^5 rows).
+void BM_ClassifyStatuses(benchmark::State& state) {
+  const std::string row =
+      "<tr><td><strong>BROKEN</strong></td><td>" + std::string(80, 'x') + "</td></tr>\n";
+  std::string html = "<table>\n";
+  for (int i = 0; i < state.range(0); ++i) html += row;
+  html += "</table>\n";
+  for (auto _ : state) {
+    std::string out = wrap_tables(classify_statuses(html));
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_ClassifyStatuses)->Arg(10000)->Arg(200000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace proofline::report

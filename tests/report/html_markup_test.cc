@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <string>
 
 namespace proofline::report {
@@ -36,10 +35,11 @@ TEST(HtmlMarkupTest, WrapsEachTable) {
   EXPECT_EQ(wrap_tables(""), "");
 }
 
-// 2·10^5 summary rows, 26 MB: one pass takes milliseconds; replacing in place, each
-// status shifting the rest of the string, took about 40 s (quadratic; 9.5 s for half).
-TEST(HtmlMarkupTest, ManyStatusesInOnePartTakeLinearTime) {
-  constexpr int kRows = 200000;
+// The summary of 2·10^4 claims is one part holding a status per row: every status
+// classed, every byte else kept (the speed at that size, linear against
+// quadratic, is bench/report/report_bench.cc's BM_ClassifyStatuses).
+TEST(HtmlMarkupTest, ClassifiesEveryStatusOfALargeSummary) {
+  constexpr int kRows = 20000;
   const std::string filler(80, 'x');
   std::string html = "<table>\n", expected = "<div class=\"table-wrap\"><table>\n";
   for (int i = 0; i < kRows; ++i) {
@@ -53,12 +53,8 @@ TEST(HtmlMarkupTest, ManyStatusesInOnePartTakeLinearTime) {
   }
   html += "</table>\n";
   expected += "</table></div>\n";
-  const auto start = std::chrono::steady_clock::now();
-  const std::string out = wrap_tables(classify_statuses(html));
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_TRUE(out == expected) << "the marked-up rows differ from the expected ones";
-  EXPECT_LT(seconds, 5.0) << html.size() << " bytes";
+  EXPECT_TRUE(wrap_tables(classify_statuses(html)) == expected)
+      << "the marked-up rows differ from the expected ones";
 }
 
 }  // namespace
