@@ -277,16 +277,37 @@ class Laguerre {
 
   /// One Laguerre step in every lane still running. \pre !done().
   [[gnu::always_inline]] void step() {
-    T p0 = broadcast<T>(1.0), p0d{}, p0dd{};           // p_{k-1} and its derivatives
-    T p = a_[0] - x_, pd = broadcast<T>(-1.0), pdd{};  // p_k
-    for (int k = 1; k < N; ++k) {
+    // p(x) = det(T − xI) as the product of two halves, so that two recurrences of N/2
+    // terms run side by side instead of one of N: with f_k the leading minors (rows
+    // [0, k)) and g_k the trailing ones (rows [k, N)), expanding the determinant across
+    // the split gives p = f_H·g_H − β_{H−1}·f_{H−1}·g_{H+1}, and p', p'' by the product
+    // rule. Every minor of the scaled T − xI is bounded by 5ᴺ, as for the single chain.
+    constexpr int H = N / 2;
+    T f0 = broadcast<T>(1.0), f0d{}, f0dd{};           // f_{k-1} and its derivatives
+    T f = a_[0] - x_, fd = broadcast<T>(-1.0), fdd{};  // f_k
+    for (int k = 1; k < H; ++k) {
       const T c = a_[k] - x_;
-      const T next = c * p - beta_[k - 1] * p0;
-      const T next_d = c * pd - p - beta_[k - 1] * p0d;
-      const T next_dd = c * pdd - 2.0 * pd - beta_[k - 1] * p0dd;
-      p0 = p, p0d = pd, p0dd = pdd;
-      p = next, pd = next_d, pdd = next_dd;
+      const T next = c * f - beta_[k - 1] * f0;
+      const T next_d = c * fd - f - beta_[k - 1] * f0d;
+      const T next_dd = c * fdd - 2.0 * fd - beta_[k - 1] * f0dd;
+      f0 = f, f0d = fd, f0dd = fdd;
+      f = next, fd = next_d, fdd = next_dd;
     }
+    T g0 = broadcast<T>(1.0), g0d{}, g0dd{};               // g_{k+1} and its derivatives
+    T g = a_[N - 1] - x_, gd = broadcast<T>(-1.0), gdd{};  // g_k
+    for (int k = N - 2; k >= H; --k) {
+      const T c = a_[k] - x_;
+      const T next = c * g - beta_[k] * g0;
+      const T next_d = c * gd - g - beta_[k] * g0d;
+      const T next_dd = c * gdd - 2.0 * gd - beta_[k] * g0dd;
+      g0 = g, g0d = gd, g0dd = gdd;
+      g = next, gd = next_d, gdd = next_dd;
+    }
+    const T b = beta_[H - 1];
+    const T p = f * g - b * (f0 * g0);
+    const T pd = (fd * g + f * gd) - b * (f0d * g0 + f0 * g0d);
+    const T pdd =
+        (fdd * g + 2.0 * (fd * gd) + f * gdd) - b * (f0dd * g0 + 2.0 * (f0d * g0d) + f0 * g0dd);
     // g = p'/p = Σ 1/(x − λ_i) and H = g² − p''/p = Σ 1/(x − λ_i)²; the step
     // N/(g ± √((N − 1)(NH − g²))), times p/p: N·p/(p' ± √((N − 1)((N − 1)p'² − N·p·p''))),
     // one division on the chain instead of two. Above the spectrum g > 0; once rounding
@@ -596,6 +617,178 @@ template <typename T>
   }
 }
 
+// 12-vectors for certified_power_eigenvalue, in two layouts with the same arithmetic
+// element by element. LaneVector<T>: element i is a T, one problem a lane (the lane
+// kernels). RowVector: one problem, its rows in three four-double vectors, so that
+// one instruction serves four rows (one evaluation at a time). The sums run in one
+// order in both: a product's terms by a balanced tree over j, a dot product as
+// h_l = (p_l + p_{l+4}) + p_{l+8} for l < 4, then (h₀ + h₁) + (h₂ + h₃).
+template <typename T>
+struct LaneVector {
+  using Scalar = T;
+  using Chunk = T;
+  static constexpr int kChunks = 12;
+  T c[12];
+  [[gnu::always_inline]] static LaneVector column(const T* a, int j) {
+    LaneVector v;
+    for (int i = 0; i < 12; ++i) v.c[i] = a[i + 12 * j];
+    return v;
+  }
+  [[gnu::always_inline]] T operator[](int i) const { return c[i]; }
+  [[gnu::always_inline]] static T spread(T x) { return x; }
+};
+
+struct RowVector {
+  using Scalar = double;
+  using Chunk = Quad;
+  static constexpr int kChunks = 3;
+  Quad c[3];
+  [[gnu::always_inline]] static RowVector column(const double* a, int j) {
+    RowVector v;
+    for (int k = 0; k < 3; ++k) {
+      const double* p = a + 12 * j + 4 * k;
+      v.c[k] = Quad{p[0], p[1], p[2], p[3]};
+    }
+    return v;
+  }
+  [[gnu::always_inline]] double operator[](int i) const { return c[i / 4][i % 4]; }
+  [[gnu::always_inline]] static Quad spread(double x) { return broadcast<Quad>(x); }
+};
+
+// The layout for a lane type: rows in vectors for one problem, lanes otherwise.
+template <typename T>
+using PowerVector = std::conditional_t<kLanes<T> == 1, RowVector, LaneVector<T>>;
+
+template <typename T>
+[[gnu::always_inline]] inline T dot12(const LaneVector<T>& x, const LaneVector<T>& y) {
+  T h[4];
+  for (int l = 0; l < 4; ++l)
+    h[l] = (x.c[l] * y.c[l] + x.c[l + 4] * y.c[l + 4]) + x.c[l + 8] * y.c[l + 8];
+  return (h[0] + h[1]) + (h[2] + h[3]);
+}
+
+[[gnu::always_inline]] inline double dot12(const RowVector& x, const RowVector& y) {
+  const Quad h = (x.c[0] * y.c[0] + x.c[1] * y.c[1]) + x.c[2] * y.c[2];
+  return (h[0] + h[1]) + (h[2] + h[3]);
+}
+
+// Σ_j x_j, a balanced tree over j, element by element.
+template <typename V>
+[[gnu::always_inline]] inline V sum12(const V (&x)[12]) {
+  V sum;
+  for (int k = 0; k < V::kChunks; ++k) {
+    typename V::Chunk terms[12];
+    for (int j = 0; j < 12; ++j) terms[j] = x[j].c[k];
+    sum.c[k] = tree_sum<0, 12>(terms);
+  }
+  return sum;
+}
+
+// A·y for A given by its columns a_j: Σ_j a_j·y_j.
+template <typename V>
+[[gnu::always_inline]] inline V multiply12(const V (&a)[12], const V& y) {
+  V terms[12];
+  for (int j = 0; j < 12; ++j) {
+    const typename V::Chunk yj = V::spread(y[j]);
+    for (int k = 0; k < V::kChunks; ++k) terms[j].c[k] = a[j].c[k] * yj;
+  }
+  return sum12(terms);
+}
+
+// λ_max of the symmetric positive semi-definite 12×12 S (full column-major storage, one
+// matrix a lane, or one matrix in RowVectors) by power iteration, where it can be
+// certified; `certified` says in which lanes (the others get 0 and need another method).
+//
+// The certificate (Kato–Temple, with a bound on λ₂ from the Frobenius norm). Let y ≠ 0,
+// ρ = yᵀSy/yᵀy, r = Sy − ρy, and α ≥ λ₂ with α < ρ. Then ρ ≤ λ₁ ≤ ρ + ‖r‖²/(yᵀy·(ρ − α)).
+// Proof: with y = Σ cᵢvᵢ over S's orthonormal eigenvectors, every term of
+// Σ cᵢ²(λᵢ − λ₁)(λᵢ − α) is ≥ 0 (zero for i = 1; two factors ≤ 0 for i ≥ 2, as
+// λᵢ ≤ λ₂ ≤ α < λ₁), and expanding it with Σcᵢ²λᵢ² = ‖Sy‖² = ‖r‖² + ρ²yᵀy (r ⊥ y) and
+// Σcᵢ²λᵢ = ρ·yᵀy gives ‖r‖² + (ρ − λ₁)(ρ − α)·yᵀy ≥ 0. And α: Σλᵢ² = ‖S‖_F², so
+// λ₂² ≤ ‖S‖_F² − λ₁² ≤ ‖S‖_F² − ρ².
+// Rounding: S is first divided by its largest diagonal entry D (D ≤ λ₁ ≤ 12·D, so the
+// iterates neither overflow nor underflow over kPowerSteps steps); the computed ‖S‖_F²
+// is raised by 1e-13 of itself; the computed ‖r‖ may fall short of the true residual of
+// the computed ρ by the rounding of Sy, at most 12·ε·‖|S|‖₂‖y‖ ≤ 12·√12·ε·λ₁‖y‖ < 1e-13·ρ‖y‖
+// while ρ − α ≥ ρ/8 (which also keeps ρ's own rounding, O(12ε)·ρ, from being amplified
+// more than eightfold). A lane is accepted when that gap holds and the bound, with
+// ‖r‖² taken as 2‖r‖² + 2·(1e-13)²·(ρ²yᵀy + ‖r‖²), is at most 2⁻⁵⁰·ρ: then ρ is λ₁ to
+// within a relative 2⁻⁵⁰ plus rounding, about what the tridiagonal path achieves.
+//
+// The iterates: y₀ = S·1, kPlainSteps power steps, then Chebyshev acceleration on
+// [0, β] with β = min(α, ρ) of that step (an upper bound on λ₂ once ρ ≤ λ₁; a poor β
+// only slows it down): yₖ = Tₖ((S − c)/e)·y in the three-term form normalized by the
+// estimate ρ (Saad, Numerical Methods for Large Eigenvalue Problems, §7.4), c = e = β/2.
+// Whatever the iterates, the certificate is checked at each; the iteration stops once
+// every lane is accepted, or after kPowerSteps products. A lane's result depends only
+// on its own iterates, so it is the same bits whatever its neighbours do.
+// Tested against Eigen::JacobiSVD and SelfAdjointEigenSolver in
+// tests/ffsm/sigma_min_test.cc, where spectra that refuse it take the tridiagonal path.
+constexpr int kPowerSteps = 24, kPlainSteps = 2;
+
+template <typename V, typename In>
+[[gnu::always_inline]] inline typename V::Scalar certified_power_eigenvalue(
+    const In* s, decltype(typename V::Scalar{} < typename V::Scalar{}) & certified) {
+  using T = typename V::Scalar;
+  using Chunk = typename V::Chunk;
+  using Mask = decltype(T{} < T{});
+  constexpr int kChunks = V::kChunks;
+  T top = s[0];
+  for (int i = 1; i < 12; ++i) top = max_of(top, s[13 * i]);
+  const Mask usable = (top > 0.0) & finite(top);
+  const Chunk inv_top = V::spread(1.0 / select(usable, top, broadcast<T>(1.0)));
+  V a[12];
+  T columns[12];
+  for (int j = 0; j < 12; ++j) {
+    const V column = V::column(s, j);
+    for (int k = 0; k < kChunks; ++k) a[j].c[k] = column.c[k] * inv_top;
+    columns[j] = dot12(a[j], a[j]);
+  }
+  const T frobenius = tree_sum<0, 12>(columns) * (1.0 + 1e-13);
+  V y = sum12(a), previous{};
+  certified = Mask{};
+  T value{}, centre{}, half_width{}, sigma_1{}, sigma{};
+  for (int step = 0; step < kPowerSteps; ++step) {
+    const V z = multiply12(a, y);
+    const T yy = dot12(y, y);
+    const T rho = dot12(y, z) / yy;
+    const Chunk rho_v = V::spread(rho);
+    V r;
+    for (int k = 0; k < kChunks; ++k) r.c[k] = z.c[k] - rho_v * y.c[k];
+    const T rr = dot12(r, r);
+    const T alpha = sqrt_of(max_of(T{}, frobenius - rho * rho));
+    const T gap = rho - alpha;
+    const T bound = (2.0 * rr + 1e-26 * (rho * rho * yy + rr));
+    const Mask accepted =
+        usable & (gap >= 0.125 * rho) & (bound <= 0x1p-50 * rho * gap * yy) & (certified == 0);
+    value = select(accepted, rho * top, value);
+    certified = certified | accepted;
+    if (!any_lane(certified == 0)) break;
+    V next;
+    if (step < kPlainSteps) {
+      next = z;
+    } else {
+      T f{}, g{};
+      if (step == kPlainSteps) {
+        const T beta = max_of(min_of(alpha, rho), 1e-3 * rho);
+        centre = 0.5 * beta, half_width = 0.5 * beta;
+        sigma_1 = half_width / (rho - centre);
+        sigma = sigma_1;
+        f = sigma_1 / half_width;
+      } else {
+        const T sigma_next = 1.0 / (2.0 / sigma_1 - sigma);
+        f = 2.0 * sigma_next / half_width, g = sigma * sigma_next;
+        sigma = sigma_next;
+      }
+      const Chunk c = V::spread(centre), fv = V::spread(f), gv = V::spread(g);
+      for (int k = 0; k < kChunks; ++k) next.c[k] = fv * (z.c[k] - c * y.c[k]) - gv * previous.c[k];
+    }
+    previous = y;
+    y = next;
+  }
+  return value;
+}
+
 void gamma_inverse_gram(const Matrix12& x, Matrix12& gram) {
   gamma_gram_lanes<double>(x.data(), gram.data());
 }
@@ -710,10 +903,19 @@ void sigma_min_of_gamma_inverses(const Matrix12* const (&xs)[kLanes<T>],
     gram_pointers[l] = &grams[l];
     structured[l] = gamma_gram(*xs[l], grams[l]);
   }
-  double norms_squared[kLanes<T>];
-  largest_eigenvalues<12, T>(gram_pointers, norms_squared);
+  const Matrix12* packed[kLanes<T>];
+  for (int l = 0; l < kLanes<T>; ++l) packed[l] = gram_pointers[l];
+  T s[144];
+  pack_lanes<12, T>(packed, s);
+  decltype(T{} < T{}) certified;
+  T value = certified_power_eigenvalue<PowerVector<T>>(s, certified);
+  if (any_lane(certified == 0)) {
+    T d[12], e[11];
+    tridiagonalize<12>(s, d, e);
+    value = select(certified, value, largest_tridiagonal_eigenvalue<12>(d, e));
+  }
   for (int l = 0; l < kLanes<T>; ++l)
-    sigmas[l] = gamma_sigma(structured[l], norms_squared[l], *xs[l]);
+    sigmas[l] = gamma_sigma(structured[l], lane(value, l), *xs[l]);
 }
 
 }  // namespace
@@ -776,6 +978,9 @@ template <typename G, typename S>
   // non-finite X: each entry of X is squared into one), a failing lane zeroed.
   bool structured[L];
   G d[12], e[11];
+  decltype(G{} < G{}) certified;
+  G power;
+  Laguerre<12, G> twelve;  // the tridiagonal path, for the lanes the power iteration leaves
   {
     G x[144], s[144];
     pack_lanes<12, G>(gamma_x, x);
@@ -788,9 +993,12 @@ template <typename G, typename S>
         for (int k = 0; k < 144; ++k) set_lane(s[k], l, 0.0);
       }
     }
-    tridiagonalize<12>(s, d, e);
+    power = certified_power_eigenvalue<PowerVector<G>>(s, certified);
+    if (any_lane(certified == 0)) {
+      tridiagonalize<12>(s, d, e);
+      twelve = Laguerre<12, G>(d, e);
+    }
   }
-  Laguerre<12, G> twelve(d, e);
   bool running = true;
   while (running) {  // independent chains in one loop: they overlap
     running = false;
@@ -808,7 +1016,8 @@ template <typename G, typename S>
     }
   }
   for (int c = 0; c < L; ++c)
-    gamma_sigmas[c] = gamma_sigma(structured[c], lane(twelve.value(), c), *gamma_x[c]);
+    gamma_sigmas[c] =
+        gamma_sigma(structured[c], lane(select(certified, power, twelve.value()), c), *gamma_x[c]);
 }
 
 // The AVX2 builds of the kernels (see "Wider lanes" above); called only where
