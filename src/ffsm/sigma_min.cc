@@ -706,14 +706,17 @@ template <typename V>
 // λᵢ ≤ λ₂ ≤ α < λ₁), and expanding it with Σcᵢ²λᵢ² = ‖Sy‖² = ‖r‖² + ρ²yᵀy (r ⊥ y) and
 // Σcᵢ²λᵢ = ρ·yᵀy gives ‖r‖² + (ρ − λ₁)(ρ − α)·yᵀy ≥ 0. And α: Σλᵢ² = ‖S‖_F², so
 // λ₂² ≤ ‖S‖_F² − λ₁² ≤ ‖S‖_F² − ρ².
+// The test uses ρ − α ≥ (ρ² − α²)/(2ρ) = (2ρ² − ‖S‖_F²)/(2ρ), valid for 0 ≤ α ≤ ρ, so it
+// needs neither a square root nor a division: a lane is accepted when
+// 2ρ² − ‖S‖_F² ≥ ρ²/4 (so ρ − α ≥ ρ/8) and ‖r‖²/yᵀy ≤ 2⁻⁵¹·(2ρ² − ‖S‖_F²) ≤ 2⁻⁵⁰·ρ(ρ − α):
+// then ρ ≤ λ₁ ≤ ρ(1 + 2⁻⁵⁰), up to rounding.
 // Rounding: S is first divided by its largest diagonal entry D (D ≤ λ₁ ≤ 12·D, so the
 // iterates neither overflow nor underflow over kPowerSteps steps); the computed ‖S‖_F²
 // is raised by 1e-13 of itself; the computed ‖r‖ may fall short of the true residual of
-// the computed ρ by the rounding of Sy, at most 12·ε·‖|S|‖₂‖y‖ ≤ 12·√12·ε·λ₁‖y‖ < 1e-13·ρ‖y‖
-// while ρ − α ≥ ρ/8 (which also keeps ρ's own rounding, O(12ε)·ρ, from being amplified
-// more than eightfold). A lane is accepted when that gap holds and the bound, with
-// ‖r‖² taken as 2‖r‖² + 2·(1e-13)²·(ρ²yᵀy + ‖r‖²), is at most 2⁻⁵⁰·ρ: then ρ is λ₁ to
-// within a relative 2⁻⁵⁰ plus rounding, about what the tridiagonal path achieves.
+// the computed ρ by the rounding of Sy, at most 12·ε·‖|S|‖₂‖y‖ ≤ 12·√12·ε·λ₁‖y‖ < 1e-13·ρ‖y‖,
+// so ‖r‖² is taken as 2‖r‖² + 2·(1e-13)²·(ρ²yᵀy + ‖r‖²); and the gap ρ − α ≥ ρ/8 keeps
+// ρ's own rounding, O(12ε)·ρ, from being amplified more than eightfold. The result is
+// λ₁ to within a relative 2⁻⁵⁰ plus rounding, about what the tridiagonal path achieves.
 //
 // The iterates: y₀ = S·1, kPlainSteps power steps, then Chebyshev acceleration on
 // [0, β] with β = min(α, ρ) of that step (an upper bound on λ₂ once ρ ≤ λ₁; a poor β
@@ -747,7 +750,7 @@ template <typename V, typename In>
   const T frobenius = tree_sum<0, 12>(columns) * (1.0 + 1e-13);
   V y = sum12(a), previous{};
   certified = Mask{};
-  T value{}, centre{}, half_width{}, sigma_1{}, sigma{};
+  T value{}, centre{}, inv_half_width{}, sigma_1{}, two_over_sigma_1{}, sigma{};
   for (int step = 0; step < kPowerSteps; ++step) {
     const V z = multiply12(a, y);
     const T yy = dot12(y, y);
@@ -756,11 +759,13 @@ template <typename V, typename In>
     V r;
     for (int k = 0; k < kChunks; ++k) r.c[k] = z.c[k] - rho_v * y.c[k];
     const T rr = dot12(r, r);
-    const T alpha = sqrt_of(max_of(T{}, frobenius - rho * rho));
-    const T gap = rho - alpha;
-    const T bound = (2.0 * rr + 1e-26 * (rho * rho * yy + rr));
-    const Mask accepted =
-        usable & (gap >= 0.125 * rho) & (bound <= 0x1p-50 * rho * gap * yy) & (certified == 0);
+    // ρ − α ≥ (ρ² − α²)/(2ρ) = (2ρ² − ‖S‖_F²)/(2ρ) while α ≤ ρ: the gap and the bound
+    // without a square root or a division.
+    const T squared = rho * rho;
+    const T twice_gap_rho = (squared + squared) - frobenius;
+    const T residual = 2.0 * rr + 1e-26 * (squared * yy + rr);
+    const Mask accepted = usable & (twice_gap_rho >= 0.25 * squared) &
+                          (residual <= 0x1p-51 * twice_gap_rho * yy) & (certified == 0);
     value = select(accepted, rho * top, value);
     certified = certified | accepted;
     if (!any_lane(certified == 0)) break;
@@ -770,14 +775,17 @@ template <typename V, typename In>
     } else {
       T f{}, g{};
       if (step == kPlainSteps) {
+        const T alpha = sqrt_of(max_of(T{}, frobenius - squared));
         const T beta = max_of(min_of(alpha, rho), 1e-3 * rho);
-        centre = 0.5 * beta, half_width = 0.5 * beta;
-        sigma_1 = half_width / (rho - centre);
+        centre = 0.5 * beta;
+        inv_half_width = 1.0 / centre;
+        sigma_1 = centre / (rho - centre);
+        two_over_sigma_1 = 2.0 / sigma_1;
         sigma = sigma_1;
-        f = sigma_1 / half_width;
+        f = sigma_1 * inv_half_width;
       } else {
-        const T sigma_next = 1.0 / (2.0 / sigma_1 - sigma);
-        f = 2.0 * sigma_next / half_width, g = sigma * sigma_next;
+        const T sigma_next = 1.0 / (two_over_sigma_1 - sigma);
+        f = 2.0 * sigma_next * inv_half_width, g = sigma * sigma_next;
         sigma = sigma_next;
       }
       const Chunk c = V::spread(centre), fv = V::spread(f), gv = V::spread(g);
