@@ -1139,6 +1139,11 @@ double largest_eigenvalue(const Matrix12& symmetric) {
   return largest_eigenvalue_of<12>(symmetric);
 }
 
+double certified_largest_eigenvalue(const Matrix12& symmetric, bool& certified) {
+  const Matrix12 s = symmetric.selfadjointView<Eigen::Lower>();
+  return certified_power_eigenvalue<RowVector>(s.data(), certified);
+}
+
 double sigma_min_from_inverse(const Matrix6& a_inverse) {
   return sigma_min_of_inverse<6>(a_inverse);
 }

@@ -6,7 +6,10 @@
 // Γ, the closed-form inverse of free_flyer.h built on J⊕'s, conditioning.cc), then the
 // largest eigenvalue of the symmetric Gram matrix by Householder
 // tridiagonalization and Laguerre's method on the tridiagonal's characteristic
-// polynomial. Why not the eigenvalues of AᵀA: squaring loses every σ below
+// polynomial. For Γ a power iteration with a Chebyshev acceleration comes first: where
+// its Kato–Temple certificate holds (most postures: λ_max of Γ's Gram usually stands
+// well apart) its Rayleigh quotient is the answer, and only the other postures are
+// tridiagonalized. Why not the eigenvalues of AᵀA: squaring loses every σ below
 // √ε·σ_max ≈ 1e-8, so a singular Γ would read 1e-8 instead of ~1e-17. The largest
 // eigenvalue of A⁻ᵀA⁻¹ is computed to relative accuracy O(ε), and A⁻¹ by a backward
 // stable LU, so the absolute error of σ_min is O(ε·‖A‖), like an SVD's.
@@ -110,5 +113,12 @@ bool invert(const Matrix6& a, Matrix6& inverse);
 /// read); 0 for the zero matrix.
 double largest_eigenvalue(const Matrix6& symmetric);
 double largest_eigenvalue(const Matrix12& symmetric);
+
+/// λ_max of a symmetric positive semi-definite 12×12 matrix (only the lower triangle is
+/// read) by the certified power iteration that σ_min(Γ) tries first (sigma_min.cc: a
+/// Kato–Temple bound with λ₂ ≤ √(‖S‖_F² − ρ²)). `certified` is false, and the result 0,
+/// where the iteration cannot vouch for its result within a relative 2⁻⁵⁰ (plus
+/// rounding); the kernels then take the tridiagonal path. Exposed for the tests.
+double certified_largest_eigenvalue(const Matrix12& symmetric, bool& certified);
 
 }  // namespace proofline::ffsm

@@ -426,5 +426,104 @@ TEST_F(SigmaMinTest, FourAtOnceEqualOneAtATimeWithAndWithoutAvx2) {
   set_four_lanes(true);
 }
 
+// The certified power iteration that σ_min(Γ) tries first: whenever it claims a result
+// (certified), the result is λ_max to within its 2⁻⁵⁰ plus rounding (eight times 10ε,
+// its bound on ρ's own rounding amplified by the gap), against SelfAdjointEigenSolver;
+// it claims every well-separated spectrum; and it refuses an exactly repeated λ_max,
+// where no gap exists (then the tridiagonal path answers).
+TEST_F(SigmaMinTest, CertifiedPowerEigenvalueIsRightWheneverItClaimsAResult) {
+  constexpr double kTolerance = 0x1p-50 + 80.0 * std::numeric_limits<double>::epsilon();
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int claimed = 0, refused = 0;
+  // {λ₂, the largest of λ₃…λ₁₂} with λ₁ = 1: separated, then harder and harder.
+  const std::array<std::pair<double, double>, 9> shapes = {{{1e-3, 1e-4},
+                                                            {0.1, 0.01},
+                                                            {0.3, 0.05},
+                                                            {0.5, 0.05},
+                                                            {0.7, 0.7},
+                                                            {0.9, 0.9},
+                                                            {0.99, 0.5},
+                                                            {1.0 - 1e-9, 0.9},
+                                                            {1.0, 1.0}}};
+  for (size_t shape = 0; shape < shapes.size(); ++shape) {
+    const auto [second, rest] = shapes[shape];
+    for (int s = 0; s < 150; ++s) {
+      Eigen::Matrix<double, 12, 1> spectrum;
+      spectrum(0) = 1.0;
+      spectrum(1) = second;
+      for (int i = 2; i < 12; ++i) spectrum(i) = rest * unit(engine_);
+      const double scale = s % 3 == 0 ? 1e-150 : s % 3 == 1 ? 1.0 : 1e150;
+      const Matrix12 q = random_orthogonal<12>(engine_);
+      Matrix12 spd = q * (scale * spectrum).asDiagonal() * q.transpose();
+      spd = (0.5 * (spd + spd.transpose())).eval();
+      const double expected = Eigen::SelfAdjointEigenSolver<Matrix12>(spd).eigenvalues()(11);
+      bool certified = false;
+      const double ours = certified_largest_eigenvalue(spd, certified);
+      if (certified) {
+        ++claimed;
+        EXPECT_NEAR(ours, expected, kTolerance * expected) << "shape " << shape << " sample " << s;
+      } else {
+        ++refused;
+        EXPECT_EQ(ours, 0.0);
+      }
+      if (shape < 4) {
+        EXPECT_TRUE(certified) << "shape " << shape << " sample " << s;
+      }
+      if (second == 1.0) {
+        EXPECT_FALSE(certified) << "sample " << s;
+      }
+    }
+  }
+  EXPECT_GE(claimed, 600);
+  EXPECT_GT(refused, 150);
+  bool certified = true;
+  EXPECT_EQ(certified_largest_eigenvalue(Matrix12::Zero(), certified), 0.0);
+  EXPECT_FALSE(certified);
+}
+
+// X = [[I₃, A, B], [0, I₃, 0], [0, C, K]] built with exact identity blocks (the shape
+// conditioning.cc builds), so that 1/σ_max(X) by JacobiSVD of the same X is the
+// reference; σ_max(X) from 1 to 1e15 (Γ nearly singular), and X whose two largest
+// singular values are equal (the power iteration cannot certify; the tridiagonal
+// path answers). Each one-at-a-time result also equals the lane and three-at-once
+// kernels' bit for bit.
+TEST_F(SigmaMinTest, GammaSigmaMinEqualsJacobiSvdOfTheSameInverseAtAnyCondition) {
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> exponent(-15.0, 0.0);
+  const Matrix6 identity_inverse = Matrix6::Identity();
+  for (int s = 0; s < 400; ++s) {
+    Matrix12 x = Matrix12::Zero();
+    x.block<3, 3>(0, 0).setIdentity();
+    x.block<3, 3>(3, 3).setIdentity();
+    const bool repeated = s % 8 == 7;
+    const double coupling = repeated ? 0.0 : 1.0;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) x(i, 3 + j) = coupling * normal(engine_);
+      for (int j = 0; j < 6; ++j) x(i, 6 + j) = coupling * normal(engine_);
+    }
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 3; ++j) x(6 + i, 3 + j) = coupling * normal(engine_);
+    }
+    Eigen::Matrix<double, 6, 1> sigma =
+        log_uniform_spectrum<6>(std::pow(10.0, exponent(engine_)), engine_);
+    if (repeated) sigma(1) = sigma(0) = 50.0;
+    x.block<6, 6>(6, 6) = with_singular_values<6>(sigma, engine_) / sigma.minCoeff();
+    const double expected = 1.0 / Eigen::JacobiSVD<Matrix12>(x).singularValues()(0);
+    const double ours = sigma_min_from_gamma_inverse(x);
+    EXPECT_NEAR(ours, expected, 1e-14 * expected) << "sample " << s;
+    bool certified = true;
+    certified_largest_eigenvalue(Matrix12(x * x.transpose()), certified);
+    if (repeated) {
+      EXPECT_FALSE(certified) << "sample " << s;
+    }
+    double pair[2], six_a = 0.0, six_b = 0.0, three = 0.0;
+    sigma_min_from_gamma_inverses(x, Matrix12::Identity(), pair[0], pair[1]);
+    sigma_min_of_three(identity_inverse, identity_inverse, x, six_a, six_b, three);
+    EXPECT_EQ(pair[0], ours) << "sample " << s;
+    EXPECT_EQ(pair[1], 1.0);
+    EXPECT_EQ(three, ours) << "sample " << s;
+  }
+}
+
 }  // namespace
 }  // namespace proofline::ffsm
