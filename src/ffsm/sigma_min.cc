@@ -718,16 +718,17 @@ template <typename V>
 // ρ's own rounding, O(12ε)·ρ, from being amplified more than eightfold. The result is
 // λ₁ to within a relative 2⁻⁵⁰ plus rounding, about what the tridiagonal path achieves.
 //
-// The iterates: y₀ = S·1, kPlainSteps power steps, then Chebyshev acceleration on
+// The iterates: y₀ = the column of S with the largest diagonal entry (S·e_j for the
+// row of X with the largest norm), kPlainSteps power steps, then Chebyshev acceleration on
 // [0, β] with β = min(α, ρ) of that step (an upper bound on λ₂ once ρ ≤ λ₁; a poor β
 // only slows it down): yₖ = Tₖ((S − c)/e)·y in the three-term form normalized by the
-// estimate ρ (Saad, Numerical Methods for Large Eigenvalue Problems, §7.4), c = e = β/2.
-// Whatever the iterates, the certificate is checked at each; the iteration stops once
-// every lane is accepted, or after kPowerSteps products. A lane's result depends only
-// on its own iterates, so it is the same bits whatever its neighbours do.
-// Tested against Eigen::JacobiSVD and SelfAdjointEigenSolver in
-// tests/ffsm/sigma_min_test.cc, where spectra that refuse it take the tridiagonal path.
-constexpr int kPowerSteps = 24, kPlainSteps = 2;
+// estimate ρ (Saad's Chebyshev iteration, Numerical Methods for Large Eigenvalue Problems), c = e =
+// β/2. Whatever the iterates, the certificate is checked at each; the iteration stops once every
+// lane is accepted, or after kPowerSteps products. A lane's result depends only on its own
+// iterates, so it is the same bits whatever its neighbours do. Tested against Eigen::JacobiSVD and
+// SelfAdjointEigenSolver in tests/ffsm/sigma_min_test.cc, where spectra that refuse it take the
+// tridiagonal path.
+constexpr int kPowerSteps = 24, kPlainSteps = 1;
 
 template <typename V, typename In>
 [[gnu::always_inline]] inline typename V::Scalar certified_power_eigenvalue(
@@ -748,7 +749,14 @@ template <typename V, typename In>
     columns[j] = dot12(a[j], a[j]);
   }
   const T frobenius = tree_sum<0, 12>(columns) * (1.0 + 1e-13);
-  V y = sum12(a), previous{};
+  // y₀: the column of S with the largest diagonal entry (the first, in a tie).
+  V y = a[0], previous{};
+  In largest = s[0];
+  for (int j = 1; j < 12; ++j) {
+    const auto larger = s[13 * j] > largest;
+    largest = select(larger, s[13 * j], largest);
+    for (int k = 0; k < kChunks; ++k) y.c[k] = select(larger, a[j].c[k], y.c[k]);
+  }
   certified = Mask{};
   T value{}, centre{}, inv_half_width{}, sigma_1{}, two_over_sigma_1{}, sigma{};
   for (int step = 0; step < kPowerSteps; ++step) {
