@@ -771,7 +771,7 @@ template <typename V, typename In>
     // without a square root or a division.
     const T squared = rho * rho;
     const T twice_gap_rho = (squared + squared) - frobenius;
-    const T residual = 2.0 * rr + 1e-26 * (squared * yy + rr);
+    const T residual = 2.0 * rr + 2e-26 * (squared * yy + rr);  // 2‖r‖² + 2·(1e-13)²·(…)
     const Mask accepted = usable & (twice_gap_rho >= 0.25 * squared) &
                           (residual <= 0x1p-51 * twice_gap_rho * yy) & (certified == 0);
     value = select(accepted, rho * top, value);
