@@ -406,9 +406,11 @@ void register_other_sizes() {
   for (std::size_t start = 0; start < list.size();) {
     std::size_t end = list.find(',', start);
     if (end == std::string::npos) end = list.size();
-    const long jobs = std::strtol(list.substr(start, end - start).c_str(), nullptr, 10);
+    const std::string item = list.substr(start, end - start);
+    char* rest = nullptr;
+    const long jobs = std::strtol(item.c_str(), &rest, 10);
     start = end + 1;
-    if (jobs <= 0) {
+    if (item.empty() || *rest != '\0' || jobs <= 0) {
       std::fprintf(stderr, "PROOFLINE_BENCH_JOBS: expected positive job counts, got %s\n", sizes);
       std::exit(2);
     }
