@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/sizes_from_environment.h"
 #include "src/claims/verdict_key.h"
 #include "src/common/canonical_json.h"
 #include "src/common/sha256.h"
@@ -827,25 +828,8 @@ void verify_sizes(benchmark::internal::Benchmark* benchmark) {
   std::vector<std::int64_t> sizes = {10000, 100000};
   const char* large = std::getenv("PROOFLINE_BENCH_LARGE");
   if (large != nullptr && std::string(large) == "1") sizes.push_back(1000000);
-  if (const char* list = std::getenv("PROOFLINE_BENCH_VERIFY_SIZES"); list != nullptr) {
-    sizes.clear();
-    std::stringstream items(list);
-    for (std::string item; std::getline(items, item, ',');) {
-      std::size_t used = 0;
-      long long size = 0;
-      try {
-        size = std::stoll(item, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != item.size() || size < 1 || size > 100000000) {
-        std::fprintf(stderr, "PROOFLINE_BENCH_VERIFY_SIZES: expected sizes 1..10^8, found '%s'\n",
-                     item.c_str());
-        std::exit(2);
-      }
-      sizes.push_back(size);
-    }
-  }
+  if (auto listed = bench::sizes_from_environment("PROOFLINE_BENCH_VERIFY_SIZES", 100000000))
+    sizes = std::move(*listed);
   for (std::int64_t size : sizes) {
     for (std::int64_t all : {0, 1}) benchmark->Args({size, all});
   }

@@ -23,13 +23,13 @@
 
 #include <atomic>
 #include <chrono>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 #include <vector>
 
+#include "bench/sizes_from_environment.h"
 #include "src/claims/claim.h"
 #include "src/claims/plan.h"
 #include "src/claims/verdict_key.h"
@@ -400,20 +400,9 @@ BENCHMARK(BM_RunJobs)
 // $PROOFLINE_BENCH_JOBS, a comma-separated list of job counts (say "1,2000"), adds
 // BM_RunJobs rows of those sizes, confined and not, at -j 1 and -j 2.
 void register_other_sizes() {
-  const char* sizes = std::getenv("PROOFLINE_BENCH_JOBS");
-  if (sizes == nullptr) return;
-  std::string list = sizes;
-  for (std::size_t start = 0; start < list.size();) {
-    std::size_t end = list.find(',', start);
-    if (end == std::string::npos) end = list.size();
-    const std::string item = list.substr(start, end - start);
-    char* rest = nullptr;
-    const long jobs = std::strtol(item.c_str(), &rest, 10);
-    start = end + 1;
-    if (item.empty() || *rest != '\0' || jobs <= 0) {
-      std::fprintf(stderr, "PROOFLINE_BENCH_JOBS: expected positive job counts, got %s\n", sizes);
-      std::exit(2);
-    }
+  const auto sizes = bench::sizes_from_environment("PROOFLINE_BENCH_JOBS", 1000000);
+  if (!sizes) return;
+  for (const std::int64_t jobs : *sizes)
     for (const int confined : {1, 0})
       for (const int parallel : {1, 2})
         benchmark::RegisterBenchmark("BM_RunJobs", BM_RunJobs)
@@ -421,7 +410,6 @@ void register_other_sizes() {
             ->Args({jobs, confined, parallel})
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
-  }
 }
 
 }  // namespace
