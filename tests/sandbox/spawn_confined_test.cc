@@ -196,6 +196,57 @@ TEST_F(SpawnConfinedTest, SignalsReachTheAgentAsAnyProcess) {
   EXPECT_EQ(sh("exit 7").status, 7);
 }
 
+volatile sig_atomic_t callers_handler_ran = 0;
+void callers_handler(int) { callers_handler_ran = callers_handler_ran + 1; }
+
+TEST_F(SpawnConfinedTest, StartsWithDefaultSignalsAndNeverRunsTheCallersHandlers) {
+  // The caller ignores SIGUSR1 and SIGPIPE, catches SIGUSR2 and blocks SIGTERM; the
+  // agent starts with nothing ignored (execve resets what is caught) and nothing
+  // blocked, and the reaper, which shares the caller's memory, never runs the caller's
+  // handler (it would count here) when the caller's SIGUSR2 reaches it.
+  struct sigaction ignore {
+  }, handle{}, old_usr1{}, old_pipe{}, old_usr2{};
+  ignore.sa_handler = SIG_IGN;
+  handle.sa_handler = callers_handler;
+  ASSERT_EQ(::sigaction(SIGUSR1, &ignore, &old_usr1), 0);
+  ASSERT_EQ(::sigaction(SIGPIPE, &ignore, &old_pipe), 0);
+  ASSERT_EQ(::sigaction(SIGUSR2, &handle, &old_usr2), 0);
+  sigset_t term, old_mask;
+  sigemptyset(&term);
+  sigaddset(&term, SIGTERM);
+  ASSERT_EQ(::pthread_sigmask(SIG_BLOCK, &term, &old_mask), 0);
+  callers_handler_ran = 0;
+  int out[2];
+  ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
+  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  const SpawnRequest request = shell_request("sleep 1; grep -E '^Sig(Blk|Ign)' /proc/self/status",
+                                             view_->policy, null_fd, out[1]);
+  std::string error;
+  int status_fd = -1;
+  const pid_t pid = spawn_confined(request, &status_fd, &error);
+  ::close(out[1]);
+  ::close(null_fd);
+  if (pid > 0) ::kill(pid, SIGUSR2);
+  std::string text;
+  char buffer[512];
+  ssize_t n;
+  while ((n = ::read(out[0], buffer, sizeof buffer)) > 0) text.append(buffer, n);
+  ::close(out[0]);
+  int status = 0;
+  if (pid > 0) ::waitpid(pid, &status, 0);
+  if (status_fd >= 0) ::close(status_fd);
+  const int handler_runs = callers_handler_ran;
+  ::sigaction(SIGUSR1, &old_usr1, nullptr);
+  ::sigaction(SIGPIPE, &old_pipe, nullptr);
+  ::sigaction(SIGUSR2, &old_usr2, nullptr);
+  ::pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
+  ASSERT_GT(pid, 0) << error;
+  for (const char* set : {"SigBlk", "SigIgn"})
+    EXPECT_NE(text.find(std::string(set) + ":\t0000000000000000"), std::string::npos)
+        << set << " in " << text;
+  EXPECT_EQ(handler_runs, 0);
+}
+
 TEST_F(SpawnConfinedTest, AFullWorkDirectoryIsReportedAndTouchesNoHostDisk) {
   view_->policy.limits.disk_bytes = 1 << 20;
   const Ran full = sh("head -c 4194304 /dev/zero > big 2>/dev/null; wc -c < big; exit 0");
