@@ -1,10 +1,12 @@
 #include "src/orchestrator/local_executor.h"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -107,7 +109,16 @@ LocalExecutor::LocalExecutor(const RunOptions& options, std::string run_director
   // empty directory each job's view is mounted on in its own mount namespace.
   protected_ = options.protected_paths;
   protected_.push_back(run_directory_);
-  system_view_ = sandbox::system_view(protected_);
+  // Its files of /etc are written once, to a directory of this run's own (protected),
+  // and each view binds them: one mount per job in place of a file or link per entry.
+  std::string held = run_directory_ + "/etc.XXXXXX";
+  if (::mkdtemp(held.data()) == nullptr)
+    throw_os_error(run_directory_ + ": cannot make the view's /etc there", errno);
+  held_etc_ = held;
+  std::string held_error;
+  if (!sandbox::held_on_host(sandbox::system_view(protected_), "/etc", held_etc_, &system_view_,
+                             &held_error))
+    throw EnvironmentError("run: " + held_error);
   staging_ = run_directory_ + "/view";
   std::error_code error;
   fs::create_directory(staging_, error);
@@ -115,7 +126,12 @@ LocalExecutor::LocalExecutor(const RunOptions& options, std::string run_director
   confinement_ = sandbox::describe(support, options.limits);
 }
 
-LocalExecutor::~LocalExecutor() = default;
+LocalExecutor::~LocalExecutor() {
+  // A reaper still exiting keeps its own bind of it, whatever becomes of the host's.
+  if (held_etc_.empty()) return;
+  std::error_code ignored;
+  fs::remove_all(held_etc_, ignored);
+}
 
 void LocalExecutor::start(const ExecutorJob& given) {
   const Job& job = *given.job;

@@ -71,6 +71,9 @@ class LocalExecutor : public Executor {
   // "script PATH" or "binary PATH" -> the view of the agent's folder.
   std::map<std::string, std::vector<sandbox::ViewEntry>> folders_;
   std::string staging_;
+  /// The view's /etc as every job's view binds it (sandbox::held_on_host), removed with
+  /// this executor.
+  std::string held_etc_;
   nlohmann::json confinement_ = "unconfined";
   std::unique_ptr<SealedAgents> sealed_agents_;
   /// What a confined child's reaper reads while it assembles the view; kept until the

@@ -21,8 +21,6 @@
 
 #include <cerrno>
 #include <cstddef>
-#include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <memory>
@@ -245,8 +243,6 @@ struct ChildPlan {
   bool die_with_parent;
   rlimit address_space, processes, file_size, core;
   const sock_fprog* filter;
-  /// Bit n - 1 for signal n: the dispositions the reaper sets back to SIG_DFL.
-  std::uint64_t reset_signals;
 };
 
 [[noreturn]] PROOFLINE_CHILD_CODE void child_fail(const ChildPlan& plan, int step, long result,
@@ -371,8 +367,7 @@ PROOFLINE_CHILD_CODE int agent_main(void* argument) {
                        reinterpret_cast<long>(none))) != 0)
     child_fail(plan, kStepCapabilities, r);
   raw_syscall(SYS_umask, start.umask);
-  // Signal dispositions are the reaper's (none SIG_IGN; handlers go at execve); the
-  // mask, everything blocked, until just before execve.
+  // Signal dispositions and mask are the reaper's (all default, none blocked).
   if ((r = raw_syscall(SYS_prlimit64, 0, RLIMIT_AS, reinterpret_cast<long>(&plan.address_space),
                        0)) != 0 ||
       (r = raw_syscall(SYS_prlimit64, 0, RLIMIT_NPROC, reinterpret_cast<long>(&plan.processes),
@@ -409,8 +404,6 @@ PROOFLINE_CHILD_CODE int agent_main(void* argument) {
   char go = 0;
   r = raw_syscall(SYS_read, plan.sync_read, reinterpret_cast<long>(&go), 1);
   if (r != 1) child_fail(plan, kStepRelease, r < 0 ? r : -EPIPE);
-  const unsigned long no_signals = 0;
-  raw_syscall(SYS_rt_sigprocmask, SIG_SETMASK, reinterpret_cast<long>(&no_signals), 0, 8);
   if (exec_fd >= 0) {
     r = raw_syscall(SYS_execveat, exec_fd, reinterpret_cast<long>(""),
                     reinterpret_cast<long>(plan.argv), reinterpret_cast<long>(plan.envp),
@@ -455,11 +448,7 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
   // The agent's process group is this process's (the caller signals the group).
   long r = raw_syscall(SYS_setpgid, 0, 0);
   if (r != 0) child_fail(plan, kStepProcessGroup, r);
-  // Every signal stays blocked here, as the caller blocked them around clone, so none
-  // of the caller's handlers ever runs in this process (which shares its memory); the
-  // agent unblocks them right before execve, which resets any handler left. What
-  // execve keeps, SIG_IGN, is set back to SIG_DFL here: for each signal the caller
-  // did not have at SIG_DFL when it cloned (one system call each, not 62).
+  // Signals at their defaults: the caller's handlers are not ours to run.
   struct kernel_sigaction {
     long handler;
     unsigned long flags;
@@ -467,9 +456,11 @@ PROOFLINE_CHILD_CODE int reaper_main(void* argument) {
     unsigned long mask;
   } default_action{0, 0, 0, 0};
   for (int sig = 1; sig < 65; ++sig) {
-    if (sig == SIGKILL || sig == SIGSTOP || (plan.reset_signals >> (sig - 1) & 1) == 0) continue;
+    if (sig == SIGKILL || sig == SIGSTOP) continue;
     raw_syscall(SYS_rt_sigaction, sig, reinterpret_cast<long>(&default_action), 0, 8);
   }
+  const unsigned long no_signals = 0;
+  raw_syscall(SYS_rt_sigprocmask, SIG_SETMASK, reinterpret_cast<long>(&no_signals), 0, 8);
   // The view's files and directories get exactly their modes; the agent gets the
   // caller's umask back.
   const long umask = raw_syscall(SYS_umask, 0);
@@ -635,37 +626,6 @@ std::vector<char*> pointers(const std::vector<std::string>& strings) {
   for (const std::string& s : strings) out.push_back(const_cast<char*>(s.c_str()));
   out.push_back(nullptr);
   return out;
-}
-
-// The signals whose disposition in this process is not SIG_DFL (ignored or caught), bit
-// n - 1 for signal n, from the kernel's SigIgn and SigCgt masks; every signal when
-// they cannot be read. Dispositions are the process's, so a second thread of the
-// caller that changes one while a child is cloned may leave it to the child as it was.
-std::uint64_t signals_not_at_default() {
-  char text[4096];
-  const int fd = ::open("/proc/self/status", O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return ~std::uint64_t{0};
-  std::size_t size = 0;
-  for (;;) {
-    const ssize_t n = ::read(fd, text + size, sizeof text - 1 - size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    size += static_cast<std::size_t>(n);
-    if (size == sizeof text - 1) break;
-  }
-  ::close(fd);
-  text[size] = 0;
-  std::uint64_t mask = 0;
-  for (const char* name : {"\nSigIgn:\t", "\nSigCgt:\t"}) {
-    const char* field = std::strstr(text, name);
-    if (field == nullptr) return ~std::uint64_t{0};
-    char* end = nullptr;
-    errno = 0;
-    const unsigned long long bits = std::strtoull(field + std::strlen(name), &end, 16);
-    if (errno != 0 || end == field + std::strlen(name) || *end != '\n') return ~std::uint64_t{0};
-    mask |= bits;
-  }
-  return mask;
 }
 
 void reap(pid_t pid) {
@@ -915,8 +875,7 @@ std::unique_ptr<ConfinedChild> ConfinedChild::prepare(const SpawnRequest& reques
                           limit_of(limits.max_processes),
                           limit_of(limits.file_size_bytes),
                           rlimit{0, 0},
-                          &filter.fprog,
-                          ~std::uint64_t{0}};
+                          &filter.fprog};
 
   // CLONE_VM: no copy of our page tables and no copy-on-write faults afterwards (a
   // fork of this process costs milliseconds); the reaper runs on its own stack and
@@ -925,7 +884,6 @@ std::unique_ptr<ConfinedChild> ConfinedChild::prepare(const SpawnRequest& reques
   sigset_t all, previous;
   sigfillset(&all);
   ::pthread_sigmask(SIG_SETMASK, &all, &previous);
-  state->plan.reset_signals = signals_not_at_default();
   const int pid = ::clone(reaper_main, static_cast<char*>(stack->base) + ReaperStacks::kBytes,
                           CLONE_VM | CLONE_NEWUSER | CLONE_NEWPID | CLONE_NEWNS | CLONE_NEWIPC |
                               CLONE_NEWUTS | CLONE_CHILD_CLEARTID | SIGCHLD,

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -169,6 +170,98 @@ std::vector<ViewEntry> system_view(const std::vector<std::string>& protected_pat
     out.push_back(std::move(entry));
   }
   return out;
+}
+
+namespace {
+// A step of held_on_host() that failed: its path and the reason, as the caller reports it.
+struct HoldFailure {
+  std::string message;
+};
+}  // namespace
+
+bool held_on_host(const std::vector<ViewEntry>& view, const std::string& root,
+                  const std::string& directory, std::vector<ViewEntry>* held_view,
+                  std::string* error) try {
+  auto made = [&](const std::string& path, int result) {
+    if (result != 0)
+      throw HoldFailure{path + ": cannot hold the view's " + root + " here: " + std::strerror(errno)};
+  };
+  // Modes as given, whatever the umask would take from them: the agent reads these.
+  auto make_directory = [&](const std::string& path) {
+    made(path, ::mkdir(path.c_str(), 0755) != 0 || ::chmod(path.c_str(), 0755) != 0 ? -1 : 0);
+  };
+  made(directory, ::chmod(directory.c_str(), 0755));
+  std::set<std::string> directories{directory};
+  // The directories between `directory` and a host path for `path`, made once each.
+  auto host_path_of = [&](const std::string& path) {
+    const std::string host = directory + path.substr(root.size());
+    for (std::size_t slash = host.find('/', directory.size() + 1); slash != std::string::npos;
+         slash = host.find('/', slash + 1)) {
+      const std::string parent = host.substr(0, slash);
+      if (directories.insert(parent).second) make_directory(parent);
+    }
+    return host;
+  };
+  std::vector<ViewEntry> out, kept;
+  std::size_t at = std::string::npos;
+  for (const ViewEntry& entry : view) {
+    if (!is_beneath(entry.path, root)) {
+      out.push_back(entry);
+      continue;
+    }
+    if (at == std::string::npos) at = out.size();
+    const std::string host = host_path_of(entry.path);
+    switch (entry.kind) {
+      case ViewEntry::Kind::kFile: {
+        const int fd = ::open(host.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
+                              entry.mode);
+        made(host, fd < 0 ? -1 : 0);
+        const std::string empty;
+        const std::string& bytes = entry.bytes != nullptr ? *entry.bytes : empty;
+        std::size_t done = 0;
+        while (done < bytes.size()) {
+          const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+          if (n < 0 && errno == EINTR) continue;
+          if (n <= 0) break;
+          done += static_cast<std::size_t>(n);
+        }
+        const int written = errno;
+        const bool whole = done == bytes.size() && ::fchmod(fd, entry.mode) == 0;
+        const bool closed = ::close(fd) == 0;
+        if (!whole) errno = done == bytes.size() ? errno : (written != 0 ? written : EIO);
+        made(host, whole && closed ? 0 : -1);
+        break;
+      }
+      case ViewEntry::Kind::kSymlink:
+        made(host, ::symlink(entry.source.c_str(), host.c_str()));
+        break;
+      case ViewEntry::Kind::kBind:
+      case ViewEntry::Kind::kOver:
+      case ViewEntry::Kind::kDevice:
+        if (entry.kind == ViewEntry::Kind::kBind && entry.directory) {
+          if (directories.insert(host).second) make_directory(host);
+        } else {
+          const int fd = ::open(host.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
+                                0444);
+          made(host, fd < 0 ? -1 : ::close(fd));
+        }
+        kept.push_back(entry);
+        break;
+    }
+  }
+  if (at == std::string::npos) at = out.size();
+  ViewEntry held;
+  held.kind = ViewEntry::Kind::kBind;
+  held.path = root;
+  held.source = directory;
+  held.directory = true;
+  kept.insert(kept.begin(), std::move(held));
+  out.insert(out.begin() + static_cast<std::ptrdiff_t>(at), kept.begin(), kept.end());
+  *held_view = std::move(out);
+  return true;
+} catch (const HoldFailure& failure) {
+  *error = failure.message;
+  return false;
 }
 
 }  // namespace proofline::sandbox
