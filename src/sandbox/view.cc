@@ -184,7 +184,8 @@ bool held_on_host(const std::vector<ViewEntry>& view, const std::string& root,
                   std::string* error) try {
   auto made = [&](const std::string& path, int result) {
     if (result != 0)
-      throw HoldFailure{path + ": cannot hold the view's " + root + " here: " + std::strerror(errno)};
+      throw HoldFailure{path + ": cannot hold the view's " + root +
+                        " here: " + std::strerror(errno)};
   };
   // Modes as given, whatever the umask would take from them: the agent reads these.
   auto make_directory = [&](const std::string& path) {
@@ -213,8 +214,8 @@ bool held_on_host(const std::vector<ViewEntry>& view, const std::string& root,
     const std::string host = host_path_of(entry.path);
     switch (entry.kind) {
       case ViewEntry::Kind::kFile: {
-        const int fd = ::open(host.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
-                              entry.mode);
+        const int fd =
+            ::open(host.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, entry.mode);
         made(host, fd < 0 ? -1 : 0);
         const std::string empty;
         const std::string& bytes = entry.bytes != nullptr ? *entry.bytes : empty;
@@ -241,8 +242,8 @@ bool held_on_host(const std::vector<ViewEntry>& view, const std::string& root,
         if (entry.kind == ViewEntry::Kind::kBind && entry.directory) {
           if (directories.insert(host).second) make_directory(host);
         } else {
-          const int fd = ::open(host.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
-                                0444);
+          const int fd =
+              ::open(host.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0444);
           made(host, fd < 0 ? -1 : ::close(fd));
         }
         kept.push_back(entry);

@@ -196,6 +196,32 @@ TEST_F(SpawnConfinedTest, SignalsReachTheAgentAsAnyProcess) {
   EXPECT_EQ(sh("exit 7").status, 7);
 }
 
+// The /etc a run holds on the host (held_on_host) is the /etc of the view made in each
+// job's tmpfs: the same names, kinds, modes, link targets and bytes; and read-only.
+TEST_F(SpawnConfinedTest, AnEtcHeldOnTheHostShowsWhatTheViewWouldHoldReadOnly) {
+  const std::string listing =
+      "cd /etc && find . -printf '%p %y %m %l\\n' | sort && find . -type f -exec md5sum {} + | "
+      "sort";
+  const Ran made = sh(listing);
+  const std::string held = root_ + "/etc-held";
+  fs::create_directory(held);
+  std::vector<ViewEntry> held_system;
+  std::string error;
+  ASSERT_TRUE(held_on_host(view_->system, "/etc", held, &held_system, &error)) << error;
+  Policy policy = view_->policy;
+  policy.fixed = &held_system;
+  const Ran bound = sh_in(listing, policy);
+  EXPECT_EQ(made.status, 0) << made.out;
+  EXPECT_NE(made.out.find("./passwd f"), std::string::npos) << made.out;
+  EXPECT_EQ(bound.out, made.out);
+  const Ran write = sh_in(
+      "echo x >> /etc/passwd && echo append-worked; : > /etc/new && echo create-worked; "
+      "chmod 777 /etc && echo chmod-worked",
+      policy);
+  EXPECT_EQ(write.out.find("worked"), std::string::npos) << write.out;
+  EXPECT_EQ(test_support::read_file(held + "/passwd"), test_support::read_file("/etc/passwd"));
+}
+
 volatile sig_atomic_t callers_handler_ran = 0;
 void callers_handler(int) { callers_handler_ran = callers_handler_ran + 1; }
 

@@ -120,5 +120,68 @@ TEST_F(ViewTest, TheSystemViewCopiesTheFilesOfEtcEveryoneMayRead) {
   }
 }
 
+ViewEntry entry_of(ViewEntry::Kind kind, const std::string& path, const std::string& source = "",
+                   bool directory = false) {
+  ViewEntry entry;
+  entry.kind = kind;
+  entry.path = path;
+  entry.source = source;
+  entry.directory = directory;
+  return entry;
+}
+
+// A view's /etc held on the host: its files (modes as given, whatever the umask), links
+// and mount points written once, one read-only bind in their place, the binds kept after
+// it, everything else where it was.
+TEST_F(ViewTest, HeldOnHostWritesTheEntriesOnceAndBindsThemInTheirPlace) {
+  const std::string bytes = "A\n";
+  std::vector<ViewEntry> view{entry_of(ViewEntry::Kind::kBind, "/usr", "/usr", true)};
+  view.push_back(entry_of(ViewEntry::Kind::kFile, "/etc/a"));
+  view.back().bytes = &bytes;
+  view.back().mode = 0444;
+  view.push_back(entry_of(ViewEntry::Kind::kSymlink, "/etc/l", "a"));
+  view.push_back(entry_of(ViewEntry::Kind::kBind, "/etc/d", root_ + "/agents", true));
+  view.push_back(entry_of(ViewEntry::Kind::kFile, "/etc/sub/b"));
+  view.back().mode = 0555;
+  view.push_back(entry_of(ViewEntry::Kind::kBind, "/etc/sub/f", root_ + "/agents/tool"));
+  view.push_back(entry_of(ViewEntry::Kind::kDevice, "/dev/null", "/dev/null"));
+  const std::string held = root_ + "/held";
+  fs::create_directory(held);
+  const mode_t umask_before = ::umask(077);
+  std::vector<ViewEntry> out;
+  std::string error;
+  const bool ok = held_on_host(view, "/etc", held, &out, &error);
+  ::umask(umask_before);
+  ASSERT_TRUE(ok) << error;
+  std::vector<std::string> order;
+  for (const ViewEntry& entry : out) order.push_back(entry.path);
+  EXPECT_EQ(order, (std::vector<std::string>{"/usr", "/etc", "/etc/d", "/etc/sub/f", "/dev/null"}));
+  EXPECT_EQ(out[1].kind, ViewEntry::Kind::kBind);
+  EXPECT_EQ(out[1].source, held);
+  EXPECT_TRUE(out[1].directory);
+  EXPECT_EQ(out[2].source, root_ + "/agents");
+  EXPECT_EQ(test_support::read_file(held + "/a"), "A\n");
+  EXPECT_EQ(test_support::read_file(held + "/sub/b"), "");
+  EXPECT_EQ(fs::read_symlink(held + "/l"), "a");
+  EXPECT_TRUE(fs::is_directory(held + "/d") && fs::is_empty(held + "/d"));
+  EXPECT_TRUE(fs::is_regular_file(held + "/sub/f") && fs::is_empty(held + "/sub/f"));
+  auto mode = [](const std::string& path) {
+    struct stat info {};
+    EXPECT_EQ(::lstat(path.c_str(), &info), 0) << path;
+    return info.st_mode & 07777;
+  };
+  EXPECT_EQ(mode(held), 0755u);
+  EXPECT_EQ(mode(held + "/sub"), 0755u);
+  EXPECT_EQ(mode(held + "/d"), 0755u);
+  EXPECT_EQ(mode(held + "/a"), 0444u);
+  EXPECT_EQ(mode(held + "/sub/b"), 0555u);
+  // A directory it cannot write: the reason names it, and the view is left as it was.
+  std::vector<ViewEntry> untouched{view.front()};
+  EXPECT_FALSE(held_on_host(view, "/etc", root_ + "/missing", &untouched, &error));
+  EXPECT_NE(error.find(root_ + "/missing: cannot hold the view's /etc here"), std::string::npos)
+      << error;
+  EXPECT_EQ(untouched.size(), 1u);
+}
+
 }  // namespace
 }  // namespace proofline::sandbox
