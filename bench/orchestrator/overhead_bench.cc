@@ -110,7 +110,7 @@ BENCHMARK(BM_BareSpawn)->Unit(benchmark::kMillisecond)->UseRealTime();
 // mount, IPC and UTS namespaces, the reaper, the allowlisted view assembled on a tmpfs
 // with the sealed copy of the agent bound over its path, /proc, the work tmpfs,
 // pivot_root, Landlock, seccomp, limits), the system part of the view computed once
-// as a run does.
+// and its /etc held on the host, as a run does.
 void BM_SpawnConfined(benchmark::State& state) {
   if (!sandbox::probe().usable()) {
     state.SkipWithError(sandbox::probe().problem.c_str());
@@ -120,7 +120,14 @@ void BM_SpawnConfined(benchmark::State& state) {
   fs::create_directories(directory + "/view");
   std::vector<std::string> protect = ledger_protected_paths(directory + "/ledger.db");
   protect.push_back(directory);
-  const std::vector<sandbox::ViewEntry> system = sandbox::system_view(protect);
+  std::vector<sandbox::ViewEntry> system;
+  std::string error;
+  fs::create_directory(directory + "/etc");
+  if (!sandbox::held_on_host(sandbox::system_view(protect), "/etc", directory + "/etc", &system,
+                             &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
   const std::string agent_bytes = read_file_bytes(kAgent);
   const std::string job_text = "{}\n";
   const std::vector<sandbox::ViewEntry> folder = sandbox::agent_folder_view(kAgent, false, protect);
@@ -150,7 +157,6 @@ void BM_SpawnConfined(benchmark::State& state) {
     if (::pipe2(fds, O_CLOEXEC) != 0) state.SkipWithError("pipe");
     request.stdin_fd = null_fd;
     request.stdout_fd = request.stderr_fd = fds[1];
-    std::string error;
     int status_fd = -1;
     const pid_t pid = sandbox::spawn_confined(request, &status_fd, &error);
     ::close(fds[1]);
