@@ -93,6 +93,8 @@ class SqliteJobLeases final : public JobLeases {
       : ledger_(ledger), connection_(&ledger->connection()) {}
 
   Status take(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) override;
+  Status take_many(const std::vector<JobKey>& jobs, const std::vector<LeaseRequest>& requests,
+                   std::vector<LeaseGrant>* grants) override;
   Status release(const JobKey& job) override;
   Status append_verdict_releasing(const JobKey& job, const NewEntry& verdict,
                                   std::uint64_t* seq) override;
@@ -102,6 +104,8 @@ class SqliteJobLeases final : public JobLeases {
  private:
   Status prepare();
   Status take_in_transaction(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant);
+  /// take()'s decision and lease row for one job, inside the caller's transaction.
+  Status decide(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant);
   /// Deletes this process's lease row of `job`, inside the caller's transaction or alone.
   Status delete_lease(const JobKey& job);
 
@@ -168,7 +172,36 @@ Status SqliteJobLeases::take_in_transaction(const JobKey& job, const LeaseReques
   Status status = connection_->begin_immediate(what);
   if (!status.ok()) return status;
   const Connection::RollbackOnExit end{connection_};
+  status = decide(job, request, grant);
+  if (!status.ok()) return status;
+  return connection_->commit(what);
+}
 
+Status SqliteJobLeases::take_many(const std::vector<JobKey>& jobs,
+                                  const std::vector<LeaseRequest>& requests,
+                                  std::vector<LeaseGrant>* grants) {
+  if (requests.size() != jobs.size())
+    return Status::invalid_argument(ledger_->path() + ": " + std::to_string(jobs.size()) +
+                                    " jobs to lease but " + std::to_string(requests.size()) +
+                                    " requests");
+  std::vector<LeaseGrant> granted(jobs.size());
+  const Status status = connection_->with_relaxed_durability([&] {
+    const std::string what = "cannot take the leases of " + std::to_string(jobs.size()) + " jobs";
+    Status step = connection_->begin_immediate(what);
+    if (!step.ok()) return step;
+    const Connection::RollbackOnExit end{connection_};
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      step = decide(jobs[i], requests[i], &granted[i]);
+      if (!step.ok()) return step;
+    }
+    return connection_->commit(what);
+  });
+  if (status.ok()) *grants = std::move(granted);
+  return status;
+}
+
+Status SqliteJobLeases::decide(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) {
+  const std::string what = "cannot take the lease of job " + job.inputs_key.substr(0, 12);
   int rc;
   if (!request.decided_key_prefix.empty()) {
     const auto [low, high] = prefix_range(request.decided_key_prefix);
@@ -224,8 +257,6 @@ Status SqliteJobLeases::take_in_transaction(const JobKey& job, const LeaseReques
     rc = take_.step();
     if (rc != SQLITE_DONE) return connection_->error(what, rc);
   }
-  status = connection_->commit(what);
-  if (!status.ok()) return status;
   grant->outcome = LeaseGrant::Outcome::kTaken;
   return Status::success();
 }

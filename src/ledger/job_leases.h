@@ -71,6 +71,12 @@ class JobLeases {
   /// O(log n) range of the claim index), does a live process hold the job, and
   /// if neither, the lease is this process's.
   virtual Status take(const JobKey& job, const LeaseRequest& request, LeaseGrant* grant) = 0;
+  /// take() for several jobs in ONE transaction (a run leasing its next jobs ahead):
+  /// (*grants)[i] is what take(jobs[i], requests[i]) would have granted, in order. All
+  /// or nothing: on any error no lease is taken. `requests` is as long as `jobs`.
+  virtual Status take_many(const std::vector<JobKey>& jobs,
+                           const std::vector<LeaseRequest>& requests,
+                           std::vector<LeaseGrant>* grants) = 0;
   /// Gives back a lease this process holds (after the verdict is appended, or when
   /// the job is abandoned). Releasing a lease not held is not an error.
   virtual Status release(const JobKey& job) = 0;

@@ -1,8 +1,10 @@
 #include "src/orchestrator/run_loop.h"
 
+#include <algorithm>
 #include <deque>
 #include <map>
 #include <memory>
+#include <thread>
 
 #include "src/ledger/status_error.h"
 #include "src/orchestrator/judge.h"
@@ -34,7 +36,18 @@ struct Planned {
   const Job* job;
   std::size_t claim_index;
   const PriorVerdict* prior;  // null when not read, or nothing recorded
+  /// The job's lease, once taken ahead (lease_ahead); empty before.
+  std::optional<ledger::LeaseGrant> lease;
 };
+
+// How long a finished job's verdict may wait for those of jobs finishing after it,
+// to share their group commit (one transaction, checkpoint and fsync): about the time
+// a trivial job takes, and nothing beside a job that measures anything.
+constexpr std::chrono::milliseconds kGroupWait{2};
+
+// How many pending jobs a run leases at once, per job it runs at a time: one
+// transaction in place of one per job.
+constexpr std::size_t kLeasesAheadPerWorker = 4;
 
 struct Started {
   Planned planned;
@@ -54,7 +67,11 @@ class RunLoop {
   void plan();
   void admit(const Planned& planned);
   void admit_pending();
+  void lease_ahead();
+  void release_pending_leases();
   void record(const std::vector<AgentOutcome>& outcomes);
+  bool group_is_due() const;
+  void commit_group();
   VerdictRecord judged(const AgentOutcome& outcome, const Started& started) const;
   void append(const Job& job, const VerdictRecord& verdict, bool release_lease = false);
   void counted(const Job& job, const VerdictRecord& verdict, bool appended);
@@ -71,6 +88,11 @@ class RunLoop {
   std::vector<PriorVerdicts> priors_;
   std::deque<Planned> pending_;
   std::map<std::uint64_t, Started> started_;
+  /// Judged verdicts of leased jobs, their group commit still to come (record()).
+  std::vector<FinishedJob> group_;
+  Clock::time_point group_since_;
+  /// The jobs run at a time: a group of as many is committed without waiting.
+  std::size_t group_size_ = 1;
   std::uint64_t next_ticket_ = 1;
   std::optional<ProgressLine> progress_;
   StopSignals* stop_ = nullptr;
@@ -103,7 +125,7 @@ void RunLoop::plan() {
         if (options_.on_job) options_.on_job(job, skipped_record(job, *prior), true);
         continue;
       }
-      pending_.push_back({&job, c, prior});
+      pending_.push_back({&job, c, prior, std::nullopt});
     }
   }
 }
@@ -118,9 +140,7 @@ void RunLoop::admit(const Planned& planned) {
   }
   Started started{planned, std::nullopt, false};
   if (executor_.leases_jobs()) {
-    ledger::LeaseGrant lease;
-    ledger::throw_unless_ok(
-        lease_job(leases(), job, options_.force, lease_ttl_seconds(options_), &lease));
+    const ledger::LeaseGrant& lease = *planned.lease;  // admit_pending leased it ahead
     if (lease.outcome != ledger::LeaseGrant::Outcome::kTaken) {
       ++summary_.skipped;
       if (options_.on_job) options_.on_job(job, leased_elsewhere_record(ledger_, job, lease), true);
@@ -141,11 +161,12 @@ void RunLoop::admit(const Planned& planned) {
   }
 }
 
-// The jobs of one poll finished together: their recorded verdicts are one group
-// commit (verdict_recording.h), durable before any of them is reported as recorded.
-// An ERROR this run does not record, and a job without a lease, go on their own.
+// Jobs that finish together share a group commit (verdict_recording.h), durable
+// before any of them is reported as recorded: the verdicts judged here join the
+// group, which is committed once it holds as many as run at a time, or nothing
+// else runs, or its first verdict has waited kGroupWait. An ERROR this run does not
+// record, and a job without a lease, go on their own.
 void RunLoop::record(const std::vector<AgentOutcome>& outcomes) {
-  std::vector<FinishedJob> group;
   try {
     for (const AgentOutcome& outcome : outcomes) {
       const auto found = started_.find(outcome.ticket);
@@ -155,25 +176,37 @@ void RunLoop::record(const std::vector<AgentOutcome>& outcomes) {
       const Job& job = *started.planned.job;
       VerdictRecord verdict = judged(outcome, started);
       if (started.leased && (verdict.verdict != Verdict::kError || options_.record_errors)) {
-        group.push_back({&job, std::move(verdict)});
+        if (group_.empty()) group_since_ = Clock::now();
+        group_.push_back({&job, std::move(verdict)});
       } else {
         append(job, verdict, started.leased);
       }
     }
-    if (group.empty()) return;
+    if (group_.empty() || !group_is_due()) return;
     // The next jobs start before the group's commit (its fsync), so that their agents
     // run while it waits for the disk. Nothing is reported as recorded before it is
     // durable, and the group's jobs are no longer running.
     admit_pending();
-    std::vector<bool> recorded;
-    ledger::throw_unless_ok(append_verdicts_releasing_leases(leases(), group, &recorded));
-    for (std::size_t i = 0; i < group.size(); ++i)
-      counted(*group[i].job, group[i].verdict, recorded[i]);
+    commit_group();
   } catch (...) {
     // A group not recorded has given back its leases; the jobs still running go too.
     abandon_started();
     throw;
   }
+}
+
+bool RunLoop::group_is_due() const {
+  return group_.size() >= group_size_ || started_.empty() ||
+         Clock::now() - group_since_ >= kGroupWait;
+}
+
+void RunLoop::commit_group() {
+  const std::vector<FinishedJob> group = std::move(group_);
+  group_.clear();
+  std::vector<bool> recorded;
+  ledger::throw_unless_ok(append_verdicts_releasing_leases(leases(), group, &recorded));
+  for (std::size_t i = 0; i < group.size(); ++i)
+    counted(*group[i].job, group[i].verdict, recorded[i]);
 }
 
 VerdictRecord RunLoop::judged(const AgentOutcome& outcome, const Started& started) const {
@@ -230,8 +263,40 @@ void RunLoop::counted(const Job& job, const VerdictRecord& verdict, bool appende
   }
 }
 
-// Cancels what was started and gives back its leases: nothing of it is recorded, so
-// a rerun runs it again.
+// Leases the next pending jobs that have no lease yet, up to kLeasesAheadPerWorker per
+// job run at a time, in one transaction. A job leased ahead may wait for every one
+// before it to end, so its lease holds for as many time limits on another host.
+void RunLoop::lease_ahead() {
+  const std::size_t most = kLeasesAheadPerWorker * std::max<std::size_t>(1, executor_.capacity());
+  std::vector<Planned*> batch;
+  std::vector<const Job*> jobs;
+  for (Planned& planned : pending_) {
+    if (batch.size() == most) break;
+    if (planned.lease || !planned.job->problem.empty()) continue;
+    batch.push_back(&planned);
+    jobs.push_back(planned.job);
+  }
+  if (batch.empty()) return;
+  const std::size_t workers = std::max<std::size_t>(1, options_.jobs > 0 ? options_.jobs : 1);
+  const std::int64_t ttl =
+      lease_ttl_seconds(options_) * static_cast<std::int64_t>(1 + batch.size() / workers);
+  std::vector<ledger::LeaseGrant> grants;
+  ledger::throw_unless_ok(lease_jobs(leases(), jobs, options_.force, ttl, &grants));
+  for (std::size_t i = 0; i < batch.size(); ++i) batch[i]->lease = std::move(grants[i]);
+}
+
+// Gives back the leases of pending jobs taken ahead and not started.
+void RunLoop::release_pending_leases() {
+  for (Planned& planned : pending_) {
+    // Best effort while stopping, as abandon_started()'s.
+    if (planned.lease && planned.lease->outcome == ledger::LeaseGrant::Outcome::kTaken)
+      static_cast<void>(leases().release(job_key(*planned.job)));
+    planned.lease.reset();
+  }
+}
+
+// Cancels what was started and gives back its leases and those taken ahead: nothing
+// of it is recorded, so a rerun runs it again.
 void RunLoop::abandon_started() {
   executor_.cancel();
   for (const auto& [ticket, started] : started_) {
@@ -240,12 +305,18 @@ void RunLoop::abandon_started() {
     if (started.leased) static_cast<void>(leases().release(job_key(*started.planned.job)));
   }
   started_.clear();
+  for (const FinishedJob& finished : group_)
+    static_cast<void>(leases().release(job_key(*finished.job)));
+  group_.clear();
+  release_pending_leases();
 }
 
 // Starts pending jobs while there is room, unless the run is stopping.
 void RunLoop::admit_pending() {
   while (!summary_.interrupted && !pending_.empty() && started_.size() < executor_.capacity()) {
     if (stop_ != nullptr && stop_->received() != 0) return;
+    if (executor_.leases_jobs() && !pending_.front().lease && pending_.front().job->problem.empty())
+      lease_ahead();
     const Planned next = pending_.front();
     pending_.pop_front();
     admit(next);
@@ -261,11 +332,27 @@ RunSummary RunLoop::run() {
   progress_.emplace(options_.progress, summary_.planned - summary_.skipped,
                     executor_.progress_label());
   const auto tick = options_.progress ? std::chrono::milliseconds(250) : std::chrono::hours(1);
-  while (!pending_.empty() || !started_.empty()) {
+  group_size_ = options_.jobs > 0 ? static_cast<std::size_t>(options_.jobs)
+                                  : std::max(1u, std::thread::hardware_concurrency());
+  while (!pending_.empty() || !started_.empty() || !group_.empty()) {
     admit_pending();
     if (!started_.empty() && stop.received() == 0) {
       progress_->update(summary_.recorded, started_.size(), summary_.errors, Clock::now() - begun);
-      record(executor_.poll(tick, stop.read_fd()));
+      std::chrono::milliseconds wait = tick;
+      if (!group_.empty())
+        wait = std::max(
+            std::chrono::milliseconds(0),
+            std::chrono::ceil<std::chrono::milliseconds>(group_since_ + kGroupWait - Clock::now()));
+      record(executor_.poll(std::min(wait, tick), stop.read_fd()));
+    }
+    // Due, or nothing left to wait for: finished jobs are recorded before anything stops.
+    if (!group_.empty() && (group_is_due() || stop.received() != 0)) {
+      try {
+        commit_group();
+      } catch (...) {
+        abandon_started();
+        throw;
+      }
     }
     if (const int sig = stop.received(); sig != 0) {
       summary_.interrupted = true;

@@ -343,13 +343,20 @@ ledger::JobKey job_key(const claims::Job& job) {
   return {job.claim_id, job.claim_version, job.inputs_key};
 }
 
-ledger::Status lease_job(ledger::JobLeases& leases, const claims::Job& job, bool force,
-                         std::int64_t ttl_seconds, ledger::LeaseGrant* grant) {
-  ledger::LeaseRequest request;
-  request.ttl_seconds = ttl_seconds;
-  request.decided_key_prefix = claims::decisive_key_prefix(job.claim_version, job.inputs_key);
-  request.even_if_decided = force;
-  return leases.take(job_key(job), request, grant);
+ledger::Status lease_jobs(ledger::JobLeases& leases, const std::vector<const claims::Job*>& jobs,
+                          bool force, std::int64_t ttl_seconds,
+                          std::vector<ledger::LeaseGrant>* grants) {
+  std::vector<ledger::JobKey> keys;
+  std::vector<ledger::LeaseRequest> requests;
+  for (const claims::Job* job : jobs) {
+    keys.push_back(job_key(*job));
+    ledger::LeaseRequest request;
+    request.ttl_seconds = ttl_seconds;
+    request.decided_key_prefix = claims::decisive_key_prefix(job->claim_version, job->inputs_key);
+    request.even_if_decided = force;
+    requests.push_back(std::move(request));
+  }
+  return leases.take_many(keys, requests, grants);
 }
 
 claims::VerdictRecord leased_elsewhere_record(ledger::Ledger& ledger, const claims::Job& job,

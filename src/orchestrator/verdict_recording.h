@@ -98,13 +98,15 @@ ledger::Status append_verdicts_releasing_leases(ledger::JobLeases& leases,
 /// `job`'s key in the ledger's verdict index and lease table.
 ledger::JobKey job_key(const claims::Job& job);
 
-/// Takes `job`'s lease before it is launched (job_leases.h, take), decided by the
-/// decisive verdicts claims::decisive_key_prefix finds, and says in *grant whether
-/// it was granted. `force` grants it even when a decisive verdict is recorded;
-/// `ttl_seconds` bounds how long a holder on another host keeps it. The ledger's
-/// Status when it fails.
-ledger::Status lease_job(ledger::JobLeases& leases, const claims::Job& job, bool force,
-                         std::int64_t ttl_seconds, ledger::LeaseGrant* grant);
+/// Takes the leases of `jobs` before they are launched, in one transaction
+/// (job_leases.h, take_many), each decided by the decisive verdicts
+/// claims::decisive_key_prefix finds, and says in (*grants)[i] whether jobs[i]'s was
+/// granted. `force` grants them even when a decisive verdict is recorded;
+/// `ttl_seconds` bounds how long a holder on another host keeps them. The ledger's
+/// Status when it fails (then no lease is taken).
+ledger::Status lease_jobs(ledger::JobLeases& leases, const std::vector<const claims::Job*>& jobs,
+                          bool force, std::int64_t ttl_seconds,
+                          std::vector<ledger::LeaseGrant>* grants);
 
 /// The record RunOptions::on_job receives for a job this run skips because of
 /// `grant` (recorded meanwhile, or held by another live run).

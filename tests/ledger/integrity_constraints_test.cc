@@ -297,6 +297,57 @@ TEST(IntegrityConstraintsTest, SchemaVersionOneIsRefusedWithOneLine) {
   EXPECT_EQ(status.message().find('\n'), std::string::npos);
 }
 
+// take_many: one transaction, each job granted what take() would grant it alone.
+TEST(IntegrityConstraintsTest, LeasesTakenTogetherAreEachDecidedAsOneTakenAlone) {
+  TempDir dir;
+  const std::string path = dir.file("ledger.db");
+  const JobKey held{"c", 1, "held"}, decided{"c", 1, "decided"}, free{"c", 1, "free"};
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t holder = ::fork();
+  if (holder == 0) {
+    auto ledger = open_ledger(path);
+    auto leases = leases_of(*ledger);
+    LeaseGrant grant;
+    const bool taken = leases->take(held, request_for(held), &grant).ok() &&
+                       grant.outcome == LeaseGrant::Outcome::kTaken;
+    const char byte = taken ? 'y' : 'n';
+    (void)!::write(ready[1], &byte, 1);
+    ::pause();
+    ::_exit(0);
+  }
+  char byte = 0;
+  ASSERT_EQ(::read(ready[0], &byte, 1), 1);
+  ASSERT_EQ(byte, 'y');
+  auto ledger = open_ledger(path);
+  std::uint64_t decided_seq = 0;
+  ASSERT_LEDGER_OK(
+      ledger->append(testing::job_verdict("c", 1, "decided", "CONFIRMED"), &decided_seq));
+  auto leases = leases_of(*ledger);
+  std::vector<LeaseGrant> grants;
+  // Requests and jobs must pair up: refused, and nothing taken.
+  EXPECT_TRUE(leases->take_many({free}, {}, &grants).is_invalid_argument());
+  EXPECT_EQ(testing::raw_query(path, "SELECT count(*) FROM job_leases"), "1");
+  ASSERT_LEDGER_OK(leases->take_many({held, decided, free},
+                                     {request_for(held), request_for(decided), request_for(free)},
+                                     &grants));
+  ASSERT_EQ(grants.size(), 3u);
+  EXPECT_EQ(grants[0].outcome, LeaseGrant::Outcome::kHeld);
+  EXPECT_NE(grants[0].holder.find(std::to_string(holder)), std::string::npos) << grants[0].holder;
+  EXPECT_EQ(grants[1].outcome, LeaseGrant::Outcome::kDecided);
+  EXPECT_EQ(grants[1].decided_seq, decided_seq);
+  EXPECT_EQ(grants[2].outcome, LeaseGrant::Outcome::kTaken);
+  // The holder's lease and this process's one on `free`; none on the decided job.
+  EXPECT_EQ(testing::raw_query(path,
+                               "SELECT group_concat(inputs_key, ',') FROM (SELECT "
+                               "inputs_key FROM job_leases ORDER BY inputs_key)"),
+            "free,held");
+  ::kill(holder, SIGKILL);
+  ::waitpid(holder, nullptr, 0);
+  ::close(ready[0]);
+  ::close(ready[1]);
+}
+
 TEST(IntegrityConstraintsTest, LeaseOfALiveHolderIsNotGrantedAndADeadOnesIs) {
   TempDir dir;
   const std::string path = dir.file("ledger.db");

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <deque>
@@ -146,6 +147,29 @@ class RunLoopTest : public ::testing::Test {
     });
     EXPECT_TRUE(read.ok()) << read.to_string();
     return out;
+  }
+
+  // The rows of the ledger's lease table, read by SQLite itself.
+  std::size_t leases_held() { return count_rows("SELECT count(*) FROM job_leases"); }
+  std::size_t verdicts_on_disk() {
+    return count_rows("SELECT count(*) FROM entries WHERE kind = 'verdict'");
+  }
+  // One count through a connection of its own: what another process would read now.
+  std::size_t count_rows(const char* sql) {
+    sqlite3* db = nullptr;
+    std::size_t rows = 0;
+    if (sqlite3_open_v2(scratch_.file("ledger.db").c_str(), &db, SQLITE_OPEN_READONLY, nullptr) ==
+        SQLITE_OK) {
+      sqlite3_stmt* count = nullptr;
+      if (sqlite3_prepare_v2(db, sql, -1, &count, nullptr) == SQLITE_OK &&
+          sqlite3_step(count) == SQLITE_ROW)
+        rows = static_cast<std::size_t>(sqlite3_column_int64(count, 0));
+      else
+        ADD_FAILURE() << sqlite3_errmsg(db);
+      sqlite3_finalize(count);
+    }
+    sqlite3_close(db);
+    return rows;
   }
 
   ScratchDirectory scratch_;
@@ -346,6 +370,27 @@ TEST_F(RunLoopTest, NeverStartsMoreThanTheExecutorsCapacity) {
   EXPECT_EQ(executor.started, (std::vector<int>{0, 1, 2, 3, 4, 5, 6}));
 }
 
+// Verdicts of jobs that finish close together wait for each other to share one commit;
+// none is reported as recorded before it is in the ledger file, and none is left
+// unrecorded at the end of the run.
+TEST_F(RunLoopTest, EachVerdictIsOnDiskWhenItIsReportedAsRecorded) {
+  const auto work = planned(toy_claim(7));
+  ScriptedExecutor executor([](const Job&) { return measured(2.5); }, /*capacity=*/4);
+  RunOptions options;
+  options.jobs = 2;
+  std::vector<std::size_t> on_disk;
+  options.on_job = [&](const Job&, const VerdictRecord&, bool skipped) {
+    if (!skipped) on_disk.push_back(verdicts_on_disk());
+  };
+  const RunSummary summary = run_claims(work, *ledger_, executor, options);
+  EXPECT_EQ(summary.recorded, 7u);
+  ASSERT_EQ(on_disk.size(), 7u);
+  for (std::size_t i = 0; i < on_disk.size(); ++i)
+    EXPECT_GE(on_disk[i], i + 1) << "verdict " << i + 1 << " reported before it was on disk";
+  EXPECT_EQ(verdicts_on_disk(), 7u);
+  EXPECT_EQ(leases_held(), 0u);
+}
+
 TEST_F(RunLoopTest, InterruptionCancelsWhatIsStartedAndRecordsNothingOfIt) {
   const auto work = planned(toy_claim(6));
   ScriptedExecutor executor([](const Job&) { return measured(2.5); }, /*capacity=*/3);
@@ -360,6 +405,9 @@ TEST_F(RunLoopTest, InterruptionCancelsWhatIsStartedAndRecordsNothingOfIt) {
   EXPECT_EQ(summary.recorded, 2u);
   EXPECT_EQ(executor.cancelled, 2u);  // started, never returned
   EXPECT_EQ(summary.not_run, 4u);     // those two and the two never started
+  // Every lease is given back, those the run took ahead for jobs it never started too
+  // (this process, alive, would hold them against any other run).
+  EXPECT_EQ(leases_held(), 0u);
   // Their leases were given back: a rerun starts exactly the four.
   ScriptedExecutor rerun([](const Job&) { return measured(2.5); });
   const RunSummary second = run(work, rerun);
