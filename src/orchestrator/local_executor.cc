@@ -109,16 +109,7 @@ LocalExecutor::LocalExecutor(const RunOptions& options, std::string run_director
   // empty directory each job's view is mounted on in its own mount namespace.
   protected_ = options.protected_paths;
   protected_.push_back(run_directory_);
-  // Its files of /etc are written once, to a directory of this run's own (protected),
-  // and each view binds them: one mount per job in place of a file or link per entry.
-  std::string held = run_directory_ + "/etc.XXXXXX";
-  if (::mkdtemp(held.data()) == nullptr)
-    throw_os_error(run_directory_ + ": cannot make the view's /etc there", errno);
-  held_etc_ = held;
-  std::string held_error;
-  if (!sandbox::held_on_host(sandbox::system_view(protected_), "/etc", held_etc_, &system_view_,
-                             &held_error))
-    throw EnvironmentError("run: " + held_error);
+  system_view_ = sandbox::system_view(protected_);
   staging_ = run_directory_ + "/view";
   std::error_code error;
   fs::create_directory(staging_, error);
@@ -131,6 +122,29 @@ LocalExecutor::~LocalExecutor() {
   if (held_etc_.empty()) return;
   std::error_code ignored;
   fs::remove_all(held_etc_, ignored);
+}
+
+// From the run's kJobsBeforeHolding-th confined job on, the views bind the system
+// part's /etc from a directory of the run's own (sandbox::held_on_host), written once:
+// one mount per job in place of a file or link per entry, at the price of that
+// directory (about 0.7 ms on this machine's disk), which a run of a few jobs would
+// not win back. Views already prepared keep the part they were given (both stay until
+// this executor goes). Should the directory not be written, the run goes on with the
+// views made in each job's tmpfs, which show the same.
+const std::vector<sandbox::ViewEntry>& LocalExecutor::fixed_view() {
+  if (++confined_started_ < kJobsBeforeHolding || tried_holding_)
+    return held_etc_.empty() ? system_view_ : held_view_;
+  tried_holding_ = true;
+  std::string held = run_directory_ + "/etc.XXXXXX";
+  if (::mkdtemp(held.data()) == nullptr) return system_view_;
+  std::string ignored_reason;
+  if (!sandbox::held_on_host(system_view_, "/etc", held, &held_view_, &ignored_reason)) {
+    std::error_code ignored;
+    fs::remove_all(held, ignored);
+    return system_view_;
+  }
+  held_etc_ = held;
+  return held_view_;
 }
 
 void LocalExecutor::start(const ExecutorJob& given) {
@@ -202,7 +216,8 @@ void LocalExecutor::start_confined(const ExecutorJob& given, AgentOutcome outcom
     cached =
         folders_.emplace(key, sandbox::agent_folder_view(job.executable, script, protected_)).first;
   view.agent_folder = &cached->second;
-  view.fixed = &system_view_;
+  const std::vector<sandbox::ViewEntry>& fixed = fixed_view();
+  view.fixed = &fixed;
   if (job.extra_inputs.is_object()) {
     std::vector<std::string> inputs;
     for (const auto& pattern : job.extra_inputs.items())
@@ -224,7 +239,7 @@ void LocalExecutor::start_confined(const ExecutorJob& given, AgentOutcome outcom
 
   sandbox::Policy& policy = own->policy;
   policy.staging = staging_;
-  policy.fixed = &system_view_;
+  policy.fixed = &fixed;
   policy.entries = sandbox::job_entries(view);
   policy.work = sandbox::work_of(view);
   policy.limits = options_.limits;

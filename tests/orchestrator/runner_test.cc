@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "src/build_info/build_info.h"
 #include "src/claims/claim.h"
@@ -307,6 +308,31 @@ TEST(RunnerTest, OneWorkerAndFourWorkersGiveTheSameVerdicts) {
   }
   EXPECT_EQ(by_workers[0].size(), 7u);
   EXPECT_EQ(by_workers[0], by_workers[1]);
+}
+
+// From its eighth confined job on, a run binds /etc from a directory it wrote once
+// (local_executor.h); the jobs before it see the /etc made in their own tmpfs. Every
+// job sees the same /etc, and none can write to it; the directory is gone after the run.
+TEST(RunnerTest, EveryJobOfALongRunSeesTheSameReadOnlyEtc) {
+  ScratchDirectory scratch;
+  auto ledger = open_ledger(scratch.file("ledger.db"));
+  RunOptions options = fast_options(scratch.path());
+  options.jobs = 2;
+  options.timeout = 20s;
+  const RunSummary summary =
+      run_claim(toy_claim(std::vector<std::string>(12, "etc-digest.sh")), *ledger, options);
+  ASSERT_EQ(summary.recorded, 12u);
+  std::set<double> digests;
+  for (const json& verdict : verdicts_in(*ledger)) {
+    ASSERT_EQ(verdict.at("verdict"), "BROKEN") << verdict.dump();  // gain = y[2] / y[0] = 0
+    const json& y = verdict.at("metrics").at("y").at("y");
+    ASSERT_EQ(y.size(), 3u) << verdict.dump();
+    digests.insert(y[1].get<double>());
+    EXPECT_EQ(y[2], 0) << "a job wrote to /etc";
+  }
+  EXPECT_EQ(digests.size(), 1u) << "jobs saw different /etc";
+  for (const auto& entry : fs::directory_iterator(scratch.path()))
+    EXPECT_NE(entry.path().filename().string().rfind("etc.", 0), 0u) << entry.path();
 }
 
 TEST(RunnerTest, RunDirectoryIsRemovedUnlessKept) {
