@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <thread>
 #include <tuple>
 
 #include "src/common/error.h"
@@ -97,8 +96,7 @@ struct LocalExecutor::ConfinedView {
 LocalExecutor::LocalExecutor(const RunOptions& options, std::string run_directory)
     : options_(options),
       run_directory_(std::move(run_directory)),
-      workers_(options.jobs > 0 ? static_cast<std::size_t>(options.jobs)
-                                : std::max(1u, std::thread::hardware_concurrency())),
+      workers_(agents_at_once(options)),
       sealed_agents_(std::make_unique<SealedAgents>()) {
   if (!options.confine) return;
   const sandbox::Support& support = sandbox::probe();

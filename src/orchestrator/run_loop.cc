@@ -4,7 +4,6 @@
 #include <deque>
 #include <map>
 #include <memory>
-#include <thread>
 
 #include "src/ledger/status_error.h"
 #include "src/orchestrator/judge.h"
@@ -277,9 +276,8 @@ void RunLoop::lease_ahead() {
     jobs.push_back(planned.job);
   }
   if (batch.empty()) return;
-  const std::size_t workers = std::max<std::size_t>(1, options_.jobs > 0 ? options_.jobs : 1);
-  const std::int64_t ttl =
-      lease_ttl_seconds(options_) * static_cast<std::int64_t>(1 + batch.size() / workers);
+  const std::int64_t ttl = lease_ttl_seconds(options_) *
+                           static_cast<std::int64_t>(1 + batch.size() / agents_at_once(options_));
   std::vector<ledger::LeaseGrant> grants;
   ledger::throw_unless_ok(lease_jobs(leases(), jobs, options_.force, ttl, &grants));
   for (std::size_t i = 0; i < batch.size(); ++i) batch[i]->lease = std::move(grants[i]);
@@ -332,8 +330,7 @@ RunSummary RunLoop::run() {
   progress_.emplace(options_.progress, summary_.planned - summary_.skipped,
                     executor_.progress_label());
   const auto tick = options_.progress ? std::chrono::milliseconds(250) : std::chrono::hours(1);
-  group_size_ = options_.jobs > 0 ? static_cast<std::size_t>(options_.jobs)
-                                  : std::max(1u, std::thread::hardware_concurrency());
+  group_size_ = agents_at_once(options_);
   while (!pending_.empty() || !started_.empty() || !group_.empty()) {
     admit_pending();
     if (!started_.empty() && stop.received() == 0) {

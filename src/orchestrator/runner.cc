@@ -3,9 +3,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
+#include <thread>
 
 #include "src/build_info/build_info.h"
 #include "src/common/error.h"
@@ -111,6 +113,11 @@ RunSummary run_jobs(const std::vector<ClaimJobs>& work, ledger::Ledger& ledger,
   summary.run_directory = run_directory;
   if (!options.keep_run_directory) remove_tree(run_directory);
   return summary;
+}
+
+std::size_t agents_at_once(const RunOptions& options) {
+  if (options.jobs > 0) return static_cast<std::size_t>(options.jobs);
+  return std::max(1u, std::thread::hardware_concurrency());
 }
 
 }  // namespace proofline::orchestrator

@@ -31,6 +31,7 @@ struct RunOptions {
   int jobs = 0;
   /// Wall-clock limit per agent; zero means none.
   std::chrono::milliseconds timeout{std::chrono::minutes(10)};
+
   /// Time between SIGTERM and SIGKILL when an agent times out.
   std::chrono::milliseconds kill_grace{std::chrono::seconds(2)};
   std::size_t stdout_limit = 16u << 20;
@@ -61,6 +62,9 @@ struct RunOptions {
   /// verdict already recorded (`skipped` true).
   std::function<void(const claims::Job&, const claims::VerdictRecord&, bool skipped)> on_job;
 };
+
+/// RunOptions::jobs as a count: the number of cores when it is 0 (at least 1).
+std::size_t agents_at_once(const RunOptions& options);
 
 /// One claim version's jobs (plan_jobs()).
 struct ClaimJobs {

@@ -156,12 +156,13 @@ std::vector<ViewEntry> view_of(const std::vector<std::string>& roots,
 std::vector<ViewEntry> system_view(const std::vector<std::string>& protected_paths);
 
 /// The same view with its entries beneath `root` (an absolute directory of the view,
-/// such as "/etc") held on the host once instead of made in every view: `directory` (an
-/// empty directory of the caller's, given mode 0755 here, beneath a protected path so
-/// that no view shows it otherwise) receives each kFile's bytes with its mode, each kSymlink,
-/// the directories between, and an empty directory or file as the mount point of each
-/// kBind and kOver there. The result binds `directory` read-only at `root` where the
-/// first such entry was, followed by those kBind and kOver entries, in order. A view then
+/// such as "/etc") held on the host once instead of made in every view: `directory`
+/// (an empty directory of the caller's, given mode 0755 here, beneath a protected path
+/// so that no view shows it otherwise) receives each kFile's bytes with its mode, each
+/// kSymlink, the directories between, and an empty directory or file as the mount
+/// point of each kBind and kOver there. The result binds `directory` read-only at
+/// `root` where the first such entry was, followed by those kBind and kOver entries,
+/// in order (a view with nothing beneath `root` is returned as it is). A view then
 /// costs each job one mount in place of a file, link or directory per entry (a few
 /// system calls and an inode of the job's tmpfs each). False with `error` set ("PATH:
 /// cannot hold the view's ROOT here: REASON") when `directory` cannot be written;

@@ -219,17 +219,18 @@ bool held_on_host(const std::vector<ViewEntry>& view, const std::string& root,
         made(host, fd < 0 ? -1 : 0);
         const std::string empty;
         const std::string& bytes = entry.bytes != nullptr ? *entry.bytes : empty;
-        std::size_t done = 0;
-        while (done < bytes.size()) {
+        bool whole = true;
+        for (std::size_t done = 0; whole && done < bytes.size();) {
           const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
           if (n < 0 && errno == EINTR) continue;
-          if (n <= 0) break;
-          done += static_cast<std::size_t>(n);
+          if (n == 0) errno = EIO;
+          whole = n > 0;
+          if (whole) done += static_cast<std::size_t>(n);
         }
-        const int written = errno;
-        const bool whole = done == bytes.size() && ::fchmod(fd, entry.mode) == 0;
+        whole = whole && ::fchmod(fd, entry.mode) == 0;
+        const int reason = errno;
         const bool closed = ::close(fd) == 0;
-        if (!whole) errno = done == bytes.size() ? errno : (written != 0 ? written : EIO);
+        if (!whole) errno = reason;
         made(host, whole && closed ? 0 : -1);
         break;
       }
@@ -250,7 +251,10 @@ bool held_on_host(const std::vector<ViewEntry>& view, const std::string& root,
         break;
     }
   }
-  if (at == std::string::npos) at = out.size();
+  if (at == std::string::npos) {
+    *held_view = view;  // nothing beneath `root`: no view shows it, and none will
+    return true;
+  }
   ViewEntry held;
   held.kind = ViewEntry::Kind::kBind;
   held.path = root;

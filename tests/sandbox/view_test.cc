@@ -175,6 +175,16 @@ TEST_F(ViewTest, HeldOnHostWritesTheEntriesOnceAndBindsThemInTheirPlace) {
   EXPECT_EQ(mode(held + "/d"), 0755u);
   EXPECT_EQ(mode(held + "/a"), 0444u);
   EXPECT_EQ(mode(held + "/sub/b"), 0555u);
+  // A view with nothing beneath the root: as it was, and nothing written.
+  const std::string unused = root_ + "/unused";
+  fs::create_directory(unused);
+  std::vector<ViewEntry> unchanged;
+  ASSERT_TRUE(held_on_host({view.front(), view.back()}, "/etc", unused, &unchanged, &error))
+      << error;
+  ASSERT_EQ(unchanged.size(), 2u);
+  EXPECT_EQ(unchanged[0].path, "/usr");
+  EXPECT_EQ(unchanged[1].path, "/dev/null");
+  EXPECT_TRUE(fs::is_empty(unused));
   // A directory it cannot write: the reason names it, and the view is left as it was.
   std::vector<ViewEntry> untouched{view.front()};
   EXPECT_FALSE(held_on_host(view, "/etc", root_ + "/missing", &untouched, &error));
