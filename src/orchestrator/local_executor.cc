@@ -1,7 +1,6 @@
 #include "src/orchestrator/local_executor.h"
 
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -129,7 +128,7 @@ LocalExecutor::~LocalExecutor() {
 // not win back. Views already prepared keep the part they were given (both stay until
 // this executor goes). Should the directory not be written, the run goes on with the
 // views made in each job's tmpfs, which show the same.
-const std::vector<sandbox::ViewEntry>& LocalExecutor::fixed_view() {
+const std::vector<sandbox::ViewEntry>& LocalExecutor::fixed_view_for_next_job() {
   if (++confined_started_ < kJobsBeforeHolding || tried_holding_)
     return held_etc_.empty() ? system_view_ : held_view_;
   tried_holding_ = true;
@@ -214,7 +213,7 @@ void LocalExecutor::start_confined(const ExecutorJob& given, AgentOutcome outcom
     cached =
         folders_.emplace(key, sandbox::agent_folder_view(job.executable, script, protected_)).first;
   view.agent_folder = &cached->second;
-  const std::vector<sandbox::ViewEntry>& fixed = fixed_view();
+  const std::vector<sandbox::ViewEntry>& fixed = fixed_view_for_next_job();
   view.fixed = &fixed;
   if (job.extra_inputs.is_object()) {
     std::vector<std::string> inputs;

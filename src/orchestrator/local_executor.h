@@ -5,14 +5,15 @@
 // Confined (src/sandbox/sandbox.h, unless RunOptions::confine is off), each sees an
 // allowlisted view assembled in memory: the system part (built once per run; from the
 // run's eighth job on, its /etc files written once to the run directory and bound in
-// each view, fixed_view()), its folder and declared inputs minus the protected paths, its own
-// job.json and model copy in RUN/job, and RUN/job/work (cwd, HOME, TMPDIR), a tmpfs of --disk-limit
-// and the only place it may write; the agent that runs is the sealed copy of the bytes hashed at
-// launch. Nothing of a job is written to the host's disk, and nothing is left to remove.
-// Unconfined, each job gets a directory of its own under the run directory with the same files. The
-// agent binary and the model are hashed at launch from the bytes read; an agent or model that
-// changed or vanished since planning is an ERROR outcome for that job, without running it, and so
-// is an agent that filled its work/.
+// each view, fixed_view_for_next_job()), its folder and declared inputs minus the
+// protected paths, its own job.json and model copy in RUN/job, and RUN/job/work (cwd,
+// HOME, TMPDIR), a tmpfs of --disk-limit and the only place it may write; the agent
+// that runs is the sealed copy of the bytes hashed at launch. Nothing of a job is
+// written to the host's disk, and nothing is left to remove. Unconfined, each job gets
+// a directory of its own under the run directory with the same files. The agent
+// binary and the model are hashed at launch from the bytes read; an agent or model
+// that changed or vanished since planning is an ERROR outcome for that job, without
+// running it, and so is an agent that filled its work/.
 //
 // Confined, as many jobs again as run are prepared ahead: their reapers assemble the
 // views while the running agents work, and a prepared job's agent starts the moment
@@ -57,7 +58,7 @@ class LocalExecutor : public Executor {
   void start_unconfined(const ExecutorJob& given, AgentOutcome outcome,
                         const std::string& model_bytes);
   ProcessSpec base_spec() const;
-  const std::vector<sandbox::ViewEntry>& fixed_view();
+  const std::vector<sandbox::ViewEntry>& fixed_view_for_next_job();
   void release_prepared();
   std::vector<std::pair<std::string, std::string>> shown_job_paths(const std::string& job_directory,
                                                                    const std::string& model_name,
@@ -72,8 +73,8 @@ class LocalExecutor : public Executor {
   // "script PATH" or "binary PATH" -> the view of the agent's folder.
   std::map<std::string, std::vector<sandbox::ViewEntry>> folders_;
   std::string staging_;
-  /// The system part with its /etc held on the host (fixed_view()), and that directory
-  /// of the run's, removed with this executor; empty until then.
+  /// The system part with its /etc held on the host (fixed_view_for_next_job()), and
+  /// that directory of the run's, removed with this executor; empty until then.
   std::vector<sandbox::ViewEntry> held_view_;
   std::string held_etc_;
   bool tried_holding_ = false;

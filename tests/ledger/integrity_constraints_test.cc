@@ -39,6 +39,50 @@ std::uint64_t size_of(Ledger& ledger) {
   return size;
 }
 
+// A second process that takes `job`'s lease on the ledger at `path` and then lives
+// until end() (or this object's end): a live holder on this host.
+class LeaseHolder {
+ public:
+  LeaseHolder(const std::string& path, const JobKey& job) {
+    int ready[2];
+    if (::pipe(ready) != 0) return;
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      auto ledger = open_ledger(path);
+      auto leases = leases_of(*ledger);
+      LeaseGrant grant;
+      const bool taken = leases->take(job, request_for(job), &grant).ok() &&
+                         grant.outcome == LeaseGrant::Outcome::kTaken;
+      const char byte = taken ? 'y' : 'n';
+      (void)!::write(ready[1], &byte, 1);
+      ::pause();
+      ::_exit(0);
+    }
+    char byte = 0;
+    taken_ = pid_ > 0 && ::read(ready[0], &byte, 1) == 1 && byte == 'y';
+    ::close(ready[0]);
+    ::close(ready[1]);
+  }
+  ~LeaseHolder() { end(); }
+  LeaseHolder(const LeaseHolder&) = delete;
+  LeaseHolder& operator=(const LeaseHolder&) = delete;
+
+  /// True once the holder has the lease.
+  bool taken() const { return taken_; }
+  pid_t pid() const { return pid_; }
+  /// Kills the holder and waits for it: its lease is a dead process's from then on.
+  void end() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool taken_ = false;
+};
+
 TEST(IntegrityConstraintsTest, ZeroByteLedgerIsRefusedNotRecreated) {
   TempDir dir;
   const std::string path = dir.file("ledger.db");
@@ -302,23 +346,8 @@ TEST(IntegrityConstraintsTest, LeasesTakenTogetherAreEachDecidedAsOneTakenAlone)
   TempDir dir;
   const std::string path = dir.file("ledger.db");
   const JobKey held{"c", 1, "held"}, decided{"c", 1, "decided"}, free{"c", 1, "free"};
-  int ready[2];
-  ASSERT_EQ(::pipe(ready), 0);
-  const pid_t holder = ::fork();
-  if (holder == 0) {
-    auto ledger = open_ledger(path);
-    auto leases = leases_of(*ledger);
-    LeaseGrant grant;
-    const bool taken = leases->take(held, request_for(held), &grant).ok() &&
-                       grant.outcome == LeaseGrant::Outcome::kTaken;
-    const char byte = taken ? 'y' : 'n';
-    (void)!::write(ready[1], &byte, 1);
-    ::pause();
-    ::_exit(0);
-  }
-  char byte = 0;
-  ASSERT_EQ(::read(ready[0], &byte, 1), 1);
-  ASSERT_EQ(byte, 'y');
+  LeaseHolder holder(path, held);
+  ASSERT_TRUE(holder.taken());
   auto ledger = open_ledger(path);
   std::uint64_t decided_seq = 0;
   ASSERT_LEDGER_OK(
@@ -333,7 +362,8 @@ TEST(IntegrityConstraintsTest, LeasesTakenTogetherAreEachDecidedAsOneTakenAlone)
                                      &grants));
   ASSERT_EQ(grants.size(), 3u);
   EXPECT_EQ(grants[0].outcome, LeaseGrant::Outcome::kHeld);
-  EXPECT_NE(grants[0].holder.find(std::to_string(holder)), std::string::npos) << grants[0].holder;
+  EXPECT_NE(grants[0].holder.find(std::to_string(holder.pid())), std::string::npos)
+      << grants[0].holder;
   EXPECT_EQ(grants[1].outcome, LeaseGrant::Outcome::kDecided);
   EXPECT_EQ(grants[1].decided_seq, decided_seq);
   EXPECT_EQ(grants[2].outcome, LeaseGrant::Outcome::kTaken);
@@ -342,10 +372,6 @@ TEST(IntegrityConstraintsTest, LeasesTakenTogetherAreEachDecidedAsOneTakenAlone)
                                "SELECT group_concat(inputs_key, ',') FROM (SELECT "
                                "inputs_key FROM job_leases ORDER BY inputs_key)"),
             "free,held");
-  ::kill(holder, SIGKILL);
-  ::waitpid(holder, nullptr, 0);
-  ::close(ready[0]);
-  ::close(ready[1]);
 }
 
 TEST(IntegrityConstraintsTest, LeaseOfALiveHolderIsNotGrantedAndADeadOnesIs) {
@@ -353,36 +379,18 @@ TEST(IntegrityConstraintsTest, LeaseOfALiveHolderIsNotGrantedAndADeadOnesIs) {
   const std::string path = dir.file("ledger.db");
   const JobKey job{"c", 1, "key"};
   // Another process takes the lease: while it lives, it holds the job.
-  int ready[2];
-  ASSERT_EQ(::pipe(ready), 0);
-  const pid_t holder = ::fork();
-  if (holder == 0) {
-    auto ledger = open_ledger(path);
-    auto leases = leases_of(*ledger);
-    LeaseGrant grant;
-    const bool taken = leases->take(job, request_for(job), &grant).ok() &&
-                       grant.outcome == LeaseGrant::Outcome::kTaken;
-    const char byte = taken ? 'y' : 'n';
-    (void)!::write(ready[1], &byte, 1);
-    ::pause();
-    ::_exit(0);
-  }
-  char byte = 0;
-  ASSERT_EQ(::read(ready[0], &byte, 1), 1);
-  ASSERT_EQ(byte, 'y');
+  LeaseHolder holder(path, job);
+  ASSERT_TRUE(holder.taken());
   auto ledger = open_ledger(path);
   auto leases = leases_of(*ledger);
   LeaseGrant grant;
   ASSERT_LEDGER_OK(leases->take(job, request_for(job), &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kHeld);
-  EXPECT_NE(grant.holder.find(std::to_string(holder)), std::string::npos) << grant.holder;
+  EXPECT_NE(grant.holder.find(std::to_string(holder.pid())), std::string::npos) << grant.holder;
 
-  ::kill(holder, SIGKILL);
-  ::waitpid(holder, nullptr, 0);
+  holder.end();
   ASSERT_LEDGER_OK(leases->take(job, request_for(job), &grant));
   EXPECT_EQ(grant.outcome, LeaseGrant::Outcome::kTaken) << "a dead holder keeps the job";
-  ::close(ready[0]);
-  ::close(ready[1]);
 }
 
 TEST(IntegrityConstraintsTest, LeaseIsRefusedOnceADecisiveVerdictIsRecorded) {

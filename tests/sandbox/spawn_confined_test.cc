@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <thread>
 
@@ -78,9 +79,11 @@ class SpawnConfinedTest : public ::testing::Test {
 
   Ran sh(const std::string& script) { return sh_in(script, view_->policy); }
 
+  // `started`, when given, is called with the reaper's pid once it has been started.
   static Ran sh_in(const std::string& script, const Policy& policy,
                    const std::string& executable = "/bin/sh", const std::string& exec_file = "",
-                   std::vector<std::string> argv = {}) {
+                   std::vector<std::string> argv = {},
+                   const std::function<void(pid_t)>& started = nullptr) {
     int out[2];
     EXPECT_EQ(::pipe2(out, O_CLOEXEC), 0);
     const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
@@ -98,6 +101,7 @@ class SpawnConfinedTest : public ::testing::Test {
     const pid_t pid = spawn_confined(request, &status_fd, &error);
     ::close(out[1]);
     ::close(null_fd);
+    if (pid > 0 && started) started(pid);
     Ran ran;
     char buffer[4096];
     ssize_t n;
@@ -242,34 +246,16 @@ TEST_F(SpawnConfinedTest, StartsWithDefaultSignalsAndNeverRunsTheCallersHandlers
   sigaddset(&term, SIGTERM);
   ASSERT_EQ(::pthread_sigmask(SIG_BLOCK, &term, &old_mask), 0);
   callers_handler_ran = 0;
-  int out[2];
-  ASSERT_EQ(::pipe2(out, O_CLOEXEC), 0);
-  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
-  const SpawnRequest request = shell_request("sleep 1; grep -E '^Sig(Blk|Ign)' /proc/self/status",
-                                             view_->policy, null_fd, out[1]);
-  std::string error;
-  int status_fd = -1;
-  const pid_t pid = spawn_confined(request, &status_fd, &error);
-  ::close(out[1]);
-  ::close(null_fd);
-  if (pid > 0) ::kill(pid, SIGUSR2);
-  std::string text;
-  char buffer[512];
-  ssize_t n;
-  while ((n = ::read(out[0], buffer, sizeof buffer)) > 0) text.append(buffer, n);
-  ::close(out[0]);
-  int status = 0;
-  if (pid > 0) ::waitpid(pid, &status, 0);
-  if (status_fd >= 0) ::close(status_fd);
+  const Ran ran = sh_in("sleep 1; grep -E '^Sig(Blk|Ign)' /proc/self/status", view_->policy,
+                        "/bin/sh", "", {}, [](pid_t reaper) { ::kill(reaper, SIGUSR2); });
   const int handler_runs = callers_handler_ran;
   ::sigaction(SIGUSR1, &old_usr1, nullptr);
   ::sigaction(SIGPIPE, &old_pipe, nullptr);
   ::sigaction(SIGUSR2, &old_usr2, nullptr);
   ::pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
-  ASSERT_GT(pid, 0) << error;
   for (const char* set : {"SigBlk", "SigIgn"})
-    EXPECT_NE(text.find(std::string(set) + ":\t0000000000000000"), std::string::npos)
-        << set << " in " << text;
+    EXPECT_NE(ran.out.find(std::string(set) + ":\t0000000000000000"), std::string::npos)
+        << set << " in " << ran.out;
   EXPECT_EQ(handler_runs, 0);
 }
 
